@@ -1,0 +1,105 @@
+"""One error type for every phase, and one way to print it.
+
+Every problem pnc reports about a user's input is a `Diagnostic`: a severity,
+a message, a source span, and an optional hint ("did you mean ...?").
+`PncError` carries one or more error diagnostics; the CLI catches it, prints
+`render()` for each diagnostic and exits with status 2.  Nothing else in pnc
+prints errors, so the format is the same for syntax, model, analysis and
+code-generation problems.
+"""
+
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterable
+
+
+@dataclass(frozen=True)
+class Span:
+    """A place in a source file.  Lines and columns count from 1.
+
+    `end_column` is exclusive and only meaningful when `end_line == line`;
+    it sets the width of the caret underline.
+    """
+
+    file: str
+    line: int
+    column: int
+    end_line: int | None = None
+    end_column: int | None = None
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.column}"
+
+
+#: a span for things that have no text behind them (built in code, defaults)
+NO_SPAN = Span("<builtin>", 0, 0)
+
+
+@dataclass(frozen=True)
+class Diagnostic:
+    severity: str  # "error" | "warning" | "note"
+    message: str
+    span: Span = NO_SPAN
+    hint: str | None = None
+
+    def render(self, source_text: str | None = None) -> str:
+        """`file:line:col: severity: message`, the source line, a caret, the hint."""
+        head = f"{self.span}: {self.severity}: {self.message}" if self.span.line else f"{self.span.file}: {self.severity}: {self.message}"
+        lines = [head]
+        text = source_text if source_text is not None else _read_source(self.span.file)
+        if text is not None and self.span.line:
+            source_lines = text.splitlines()
+            if 0 < self.span.line <= len(source_lines):
+                src = source_lines[self.span.line - 1].expandtabs(1)
+                lines.append("    " + src)
+                width = 1
+                if self.span.end_line in (None, self.span.line) and self.span.end_column:
+                    width = max(1, self.span.end_column - self.span.column)
+                lines.append("    " + " " * (self.span.column - 1) + "^" + "~" * (width - 1))
+        if self.hint:
+            lines.append(f"    hint: {self.hint}")
+        return "\n".join(lines)
+
+
+class PncError(Exception):
+    """Bad input.  Carries the diagnostics to print; the CLI exits with status 2."""
+
+    def __init__(self, diagnostics: Diagnostic | Iterable[Diagnostic]):
+        if isinstance(diagnostics, Diagnostic):
+            diagnostics = [diagnostics]
+        self.diagnostics = list(diagnostics)
+        super().__init__("\n".join(d.message for d in self.diagnostics))
+
+    def render(self) -> str:
+        return "\n".join(d.render() for d in self.diagnostics)
+
+
+def error(message: str, span: Span = NO_SPAN, hint: str | None = None) -> PncError:
+    """Shorthand: `raise error("unknown place 'x'", span, hint)`."""
+    return PncError(Diagnostic("error", message, span, hint))
+
+
+def did_you_mean(name: str, known: Iterable[str]) -> str | None:
+    """A 'did you mean' hint for a misspelt name, or None when nothing is close."""
+    close = difflib.get_close_matches(name, sorted(set(known)), n=1, cutoff=0.6)
+    return f"did you mean '{close[0]}'?" if close else None
+
+
+_source_cache: dict[str, str | None] = {}
+
+
+def register_source(file: str, text: str) -> None:
+    """Remember a file's text so diagnostics can show it without re-reading."""
+    _source_cache[file] = text
+
+
+def _read_source(file: str) -> str | None:
+    if file not in _source_cache:
+        try:
+            _source_cache[file] = Path(file).read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError):
+            _source_cache[file] = None
+    return _source_cache[file]

@@ -1,0 +1,127 @@
+"""The flat place/transition net and the one firing rule.
+
+Every execution of a model (the untimed analyser, the reference simulator,
+the tables of the generated controllers) uses the enabling rule written here:
+
+    t is enabled at marking M  iff  for every place p:
+        M[p] >= pre[t, p]                      (enough tokens on every input arc)
+        and (inhibit[t, p] == 0 or M[p] < inhibit[t, p])   (inhibitor arcs)
+
+Firing t takes pre[t] from M and adds post[t].  The simulator splits a firing
+into its start (take pre) and its completion (add post); the analyser fires
+atomically.  Priorities: `priority[t]`, higher first.  The untimed analysis
+lets only the enabled transitions of the highest priority present fire
+(`fireable`); the simulator starts enabled transitions in priority order.
+
+Markings are numpy int64 rows indexed by place id (the model's composition
+order); transitions are indexed in the same way.  Arrays are read-only.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pnc.errors import NO_SPAN, Span
+from pnc.model import Model
+
+
+def _frozen(array: np.ndarray) -> np.ndarray:
+    array = np.ascontiguousarray(array, dtype=np.int64)
+    array.setflags(write=False)
+    return array
+
+
+@dataclass(frozen=True, eq=False)
+class Net:
+    name: str
+    places: tuple[str, ...]
+    transitions: tuple[str, ...]
+    pre: np.ndarray       # (T, P) tokens taken
+    post: np.ndarray      # (T, P) tokens given
+    inhibit: np.ndarray   # (T, P) inhibitor weight, 0 = no inhibitor arc
+    priority: np.ndarray  # (T,)
+    m0: np.ndarray        # (P,)
+    place_spans: tuple[Span, ...] = ()
+    transition_spans: tuple[Span, ...] = ()
+
+    @staticmethod
+    def build(name, places, transitions, pre, post, inhibit=None, priority=None, m0=None,
+              place_spans=(), transition_spans=()) -> "Net":
+        n_t, n_p = len(transitions), len(places)
+        shape = (n_t, n_p)
+        inhibit = np.zeros(shape, np.int64) if inhibit is None else inhibit
+        priority = np.zeros(n_t, np.int64) if priority is None else priority
+        m0 = np.zeros(n_p, np.int64) if m0 is None else m0
+        return Net(
+            name, tuple(places), tuple(transitions),
+            _frozen(np.reshape(pre, shape)), _frozen(np.reshape(post, shape)),
+            _frozen(np.reshape(inhibit, shape)), _frozen(priority), _frozen(m0),
+            tuple(place_spans) or (NO_SPAN,) * n_p,
+            tuple(transition_spans) or (NO_SPAN,) * n_t,
+        )
+
+    # ---- the firing rule -------------------------------------------------
+    def enabled(self, marking: np.ndarray) -> np.ndarray:
+        """Bool vector over transitions: enabled by tokens and inhibitors."""
+        return enabled_batch(self, np.asarray(marking)[None, :])[0]
+
+    def fireable(self, marking: np.ndarray) -> np.ndarray:
+        """Enabled transitions of the highest priority present (untimed rule)."""
+        return priority_filter(self, self.enabled(marking)[None, :])[0]
+
+    def fire(self, marking: np.ndarray, t: int) -> np.ndarray:
+        return np.asarray(marking) - self.pre[t] + self.post[t]
+
+    @property
+    def incidence(self) -> np.ndarray:
+        """C[t, p] = post - pre: the change of marking when t fires."""
+        return self.post - self.pre
+
+    def index_of_place(self, name: str) -> int:
+        return self.places.index(name)
+
+    def index_of_transition(self, name: str) -> int:
+        return self.transitions.index(name)
+
+
+def enabled_batch(net: Net, markings: np.ndarray) -> np.ndarray:
+    """(N, P) markings -> (N, T) bool: the enabling rule for many markings at once."""
+    m = markings[:, None, :]
+    ok = (m >= net.pre[None, :, :]).all(axis=2)
+    inhibited = ((net.inhibit[None, :, :] > 0) & (m >= net.inhibit[None, :, :])).any(axis=2)
+    return ok & ~inhibited
+
+
+def priority_filter(net: Net, enabled: np.ndarray) -> np.ndarray:
+    """Keep, per row, only the enabled transitions of the highest priority present."""
+    if not net.priority.any():
+        return enabled
+    low = np.iinfo(np.int64).min
+    levels = np.where(enabled, net.priority[None, :], low)
+    return enabled & (levels == levels.max(axis=1, keepdims=True))
+
+
+def net_of(model: Model) -> Net:
+    """The P/T skeleton of a model: run-time logic dropped, typed places
+    counted by their number of tokens."""
+    places = [p.name for p in model.places]
+    transitions = [t.name for t in model.transitions]
+    p_index = {name: i for i, name in enumerate(places)}
+    t_index = {name: i for i, name in enumerate(transitions)}
+    shape = (len(transitions), len(places))
+    pre, post, inhibit = np.zeros(shape, np.int64), np.zeros(shape, np.int64), np.zeros(shape, np.int64)
+    for arc in model.arcs:
+        if arc.inhibitor:
+            inhibit[t_index[arc.target], p_index[arc.source]] = arc.weight
+        elif arc.source in p_index:
+            pre[t_index[arc.target], p_index[arc.source]] += arc.weight
+        else:
+            post[t_index[arc.source], p_index[arc.target]] += arc.weight
+    m0 = np.zeros(len(places), np.int64)
+    for place, tokens in model.dynamics.m0:
+        m0[p_index[place]] = tokens if isinstance(tokens, int) else len(tokens)
+    priority = np.array([model.priority(t) for t in transitions], np.int64)
+    return Net.build(model.name, places, transitions, pre, post, inhibit, priority, m0,
+                     [p.span for p in model.places], [t.span for t in model.transitions])
