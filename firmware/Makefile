@@ -1,0 +1,61 @@
+# The humanoid controller as Cortex-M3 firmware (QEMU lm3s6965evb) and as a
+# host program, both printing the trace of the sample commands.
+#
+#   make cortex-m     build $(BUILD)/cortex-m/fw.elf
+#   make run          build it and run it under QEMU (trace on stdout)
+#   make size         flash/RAM footprint of the controller object alone
+#   make host         build $(BUILD)/host/fw with the host compiler
+#   make run-host     build and run that
+#
+# GEN is the directory holding the generated humanoid.h (`pnc compile
+# models/humanoid -o DIR`); COMMANDS is the command CSV, UNTIL the end time.
+
+FIRMWARE := .
+GEN ?= ../generated
+MODEL ?= ../models/humanoid
+COMMANDS ?= $(MODEL)/commands/figure5.csv
+UNTIL ?= 440
+BUILD ?= build
+PYTHON ?= python3
+HOSTCC ?= cc
+
+include cortex-m.mk
+
+INCLUDES := -I$(GEN) -I$(BUILD) -I$(FIRMWARE)
+HEADER := $(GEN)/humanoid.h
+HOST_BUILD := $(BUILD)/host
+HOST_CFLAGS := -std=c99 -O2 -Wall -Wextra -pedantic
+
+.PHONY: all cortex-m run size host run-host clean
+all: cortex-m
+
+cortex-m: $(ARM_BUILD)/fw.elf
+
+$(BUILD)/commands.inc: $(COMMANDS) $(wildcard $(MODEL)/*.pn) csv2c.py
+	mkdir -p $(BUILD)
+	$(PYTHON) csv2c.py $(MODEL) $(COMMANDS) --until $(UNTIL) -o $@
+
+$(ARM_BUILD)/main.o: $(BUILD)/commands.inc $(HEADER) console.h
+$(ARM_BUILD)/controller.o: $(HEADER)
+$(ARM_RUNTIME): console.h semihost.h
+
+$(ARM_BUILD)/fw.elf: $(ARM_BUILD)/main.o $(ARM_BUILD)/controller.o $(ARM_RUNTIME) lm3s6965.ld
+	$(ARM_CC) $(ARM_CFLAGS) $(ARM_LDFLAGS) $(filter %.o,$^) $(ARM_LIBS) -o $@
+
+run: $(ARM_BUILD)/fw.elf
+	$(QEMU_RUN) $<
+
+size: $(ARM_BUILD)/controller.o
+	$(ARM_SIZE) $<
+
+host: $(HOST_BUILD)/fw
+
+$(HOST_BUILD)/fw: main.c controller.c console_host.c console.h $(BUILD)/commands.inc $(HEADER)
+	mkdir -p $(HOST_BUILD)
+	$(HOSTCC) $(HOST_CFLAGS) $(INCLUDES) $(filter %.c,$^) -o $@
+
+run-host: $(HOST_BUILD)/fw
+	$<
+
+clean:
+	rm -rf $(BUILD)

@@ -1,0 +1,14 @@
+/* Where a program's text output goes, and how it ends: semihosting on the
+ * Cortex-M target (console_semihost.c), stdio on the host (console_host.c).
+ * The firmware and the C example are written against this, so the same
+ * main.c runs on both. */
+#ifndef PNC_CONSOLE_H
+#define PNC_CONSOLE_H
+
+/* Write a NUL-terminated string, byte for byte (no newline translation). */
+void console_write(const char *text);
+
+/* End the program with this exit status.  Never returns. */
+void console_exit(int status) __attribute__((noreturn));
+
+#endif

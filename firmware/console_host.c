@@ -1,0 +1,16 @@
+/* The host side of console.h, for running the same main.c on a PC. */
+#include "console.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+
+void console_write(const char *text)
+{
+    fputs(text, stdout);
+}
+
+void console_exit(int status)
+{
+    fflush(stdout);
+    exit(status);
+}

@@ -1,0 +1,39 @@
+# The Cortex-M3 toolchain, the start-up objects and the QEMU command line,
+# shared by firmware/Makefile and examples/c/Makefile (include it after
+# setting FIRMWARE, the directory of this file, and BUILD).
+
+CROSS ?= arm-none-eabi-
+QEMU ?= qemu-system-arm
+QEMU_TIMEOUT ?= 60
+
+ARM_CC := $(CROSS)gcc
+ARM_SIZE := $(CROSS)size
+ARM_CFLAGS := -mcpu=cortex-m3 -mthumb -Os -ffreestanding -std=c99 -Wall -Wextra -pedantic \
+              -ffunction-sections -fdata-sections
+# No C library and no crt0: startup.c is the entry point, libc_min.c gives
+# the four memory functions GCC may call; libgcc supplies the helpers the
+# compiler itself needs (64-bit division), and only the ones used are linked.
+ARM_LDFLAGS := -nostartfiles -nostdlib -T $(FIRMWARE)/lm3s6965.ld -Wl,--gc-sections
+ARM_LIBS := -lgcc
+
+ARM_BUILD := $(BUILD)/cortex-m
+ARM_RUNTIME := $(addprefix $(ARM_BUILD)/,startup.o semihost.o console_semihost.o libc_min.o)
+
+# Semihosting output goes to its own chardev on stdout, so the program's text
+# is not mixed with QEMU's own messages (which stay on stderr); the serial
+# port and the monitor are off.  `timeout` guards against a hung program.
+QEMU_RUN := timeout $(QEMU_TIMEOUT) $(QEMU) -M lm3s6965evb -nographic -serial null -monitor none \
+            -chardev stdio,id=semihost -semihosting-config enable=on,target=native,chardev=semihost \
+            -kernel
+
+# Otherwise GCC may compile memset's own loop into a call to memset.
+$(ARM_BUILD)/libc_min.o: ARM_EXTRA := -fno-tree-loop-distribute-patterns
+
+$(ARM_BUILD)/%.o: %.c | $(ARM_BUILD)
+	$(ARM_CC) $(ARM_CFLAGS) $(ARM_EXTRA) $(INCLUDES) -c $< -o $@
+
+$(ARM_BUILD)/%.o: $(FIRMWARE)/%.c | $(ARM_BUILD)
+	$(ARM_CC) $(ARM_CFLAGS) $(ARM_EXTRA) $(INCLUDES) -c $< -o $@
+
+$(ARM_BUILD):
+	mkdir -p $@
