@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import io
 from dataclasses import dataclass
-from decimal import Decimal, InvalidOperation
 from pathlib import Path
 
 import numpy as np
@@ -45,7 +44,8 @@ def _save(figure, path: str | Path) -> None:
 
 
 def _end_tick(run) -> int:
-    return max((event.time for event in run.events), default=0)
+    """Where the plot ends: the run's end (stop time), else its last event."""
+    return getattr(run, "end_time", None) or max((event.time for event in run.events), default=0)
 
 
 # --------------------------------------------------------------------------
@@ -165,27 +165,14 @@ def _angles_at(model: Model, run, tick: int) -> dict[str, float]:
     return {name: to_units(t.value_at(tick), model) for name, t in trajectories(model, run).items()}
 
 
-def parse_times(model: Model, times) -> list[int]:
-    """Times in TU (numbers or strings, or one comma-separated string) -> ticks."""
-    if isinstance(times, str):
-        times = [part for part in times.split(",") if part.strip()]
-    ticks = []
-    for time in times:
-        try:
-            value = Decimal(str(time).strip())
-        except InvalidOperation:
-            raise error(f"pose time '{time}' is not a number", hint="write times in TU, e.g. 0,60,120") from None
-        if value < 0:
-            raise error(f"pose time {time} is negative", hint="times start at 0")
-        ticks.append(int(value * model.tick_scale()))
-    return ticks
-
-
 def plot_pose(model: Model, run, path: str | Path, times=()) -> None:
-    """The stick figure at each of `times` (TU; default: 0 and the ends of the
-    movements), front view above, side view below."""
+    """The stick figure at each of `times` (in ticks, as every time in pnc;
+    default: 0 and the ends of the movements), front view above, side view
+    below."""
     plt = _pyplot()
-    ticks = parse_times(model, times) or default_pose_ticks(model, run)
+    ticks = [int(t) for t in times] or default_pose_ticks(model, run)
+    if any(t < 0 for t in ticks):
+        raise error("pose times must not be negative", hint="times start at 0")
     figure, axes = plt.subplots(2, len(ticks), figsize=(2.3 * len(ticks) + 0.6, 6.4), squeeze=False)
     for column, tick in enumerate(ticks):
         angles = _angles_at(model, run, tick)
