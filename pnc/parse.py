@@ -170,7 +170,7 @@ TERMINAL_WORDS = {
     "COMPARE": "a comparison",
     "ADD_OP": "'+' or '-'",
     "MUL_OP": "'*', '/' or 'mod'",
-    "$END": "the end of the file",
+    "$END": "end of file",
 }
 
 #: typical mistakes: message -> example inputs that fail in the same parser
@@ -189,6 +189,7 @@ MISTAKES: dict[str, list[str]] = {
     ],
     "names with '+', '-' or other signs must be quoted: 'pHNa+'": [
         "module m { places p+; }",
+        "module m { places p, p+; }",
         "module m { transitions t-ON; }",
         "module m { places p-; }",
     ],
@@ -218,6 +219,8 @@ MISTAKES: dict[str, list[str]] = {
     ],
     "the file ends inside a block: a '}' is missing": [
         "module m { places a;",
+        "module m { places a; transitions t;",
+        "module m {",
         "dynamics { stop_at = 1;",
         "logic t { on start { x = 1; }",
     ],
@@ -241,10 +244,35 @@ def syntax_diagnostic(problem: UnexpectedInput, text: str, filename: str) -> Dia
 
 
 def _typical_mistake(problem: UnexpectedInput) -> str | None:
-    try:
-        return problem.match_examples(grammar().parse, MISTAKES, use_accepts=True)
-    except Exception:  # a broken example must not hide the user's error
+    """The MISTAKES label whose example fails in the same parser state, with
+    the same expected set (and, preferably, on the same kind of token).
+
+    Like Lark's `match_examples`, but it compares only the state on top of
+    the stack: Lark's also compares the stack depth, which differs between
+    the first and a later element of any list."""
+    if not isinstance(problem, UnexpectedToken) or problem.state is None:
         return None
+    fallback = None
+    for label, position, accepts, token_type in _example_failures():
+        if position == problem.state.position and accepts == frozenset(problem.accepts):
+            if token_type == problem.token.type:
+                return label
+            fallback = fallback or label
+    return fallback
+
+
+@lru_cache(maxsize=1)
+def _example_failures() -> tuple[tuple[str, int, frozenset, str], ...]:
+    failures = []
+    for label, examples in MISTAKES.items():
+        for example in examples:
+            try:
+                grammar().parse(example)
+            except UnexpectedToken as failure:
+                failures.append((label, failure.state.position, frozenset(failure.accepts), failure.token.type))
+            else:
+                raise AssertionError(f"the MISTAKES example {example!r} parses")
+    return tuple(failures)
 
 
 def _problem_span(problem: UnexpectedInput, text: str, filename: str) -> Span:
@@ -259,7 +287,7 @@ def _problem_span(problem: UnexpectedInput, text: str, filename: str) -> Span:
 
 def _describe(token) -> str:
     if token.type == "$END":
-        return "the end of the file"
+        return "end of file"
     if token.type in ("NAME", "QUOTED_NAME"):
         return f"name {str(token)!r}" if token.type == "NAME" else f"name {token}"
     if token.type in ("INT", "DECIMAL"):

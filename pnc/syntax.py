@@ -63,7 +63,7 @@ class ModuleDecl:
     title: str
     places: tuple[Place, ...]
     transitions: tuple[Transition, ...]
-    arcs: tuple[tuple[Arc, Expr], ...]
+    arcs: tuple[tuple[Arc, Expr, Span, Span], ...]  # arc, weight, source span, target span
     ports: tuple[Port, ...]
     variables: tuple[VarDecl, ...]
     constants: tuple[ConstDecl, ...]
@@ -300,8 +300,8 @@ class TreeBuilder(Transformer):
     def inhibitors_block(self, meta, children):
         arcs = []
         for group in children:
-            for arc, weight in group:
-                arcs.append((Arc(arc.source, arc.target, 1, True, arc.span), weight))
+            for arc, weight, source_span, target_span in group:
+                arcs.append((Arc(arc.source, arc.target, 1, True, arc.span), weight, source_span, target_span))
         return ("arcs", arcs)
 
     def chain(self, meta, children):
@@ -309,7 +309,8 @@ class TreeBuilder(Transformer):
         arcs, source = [], first
         for op, target, weight in hops:
             span = self.join(source.span, target.span)
-            arcs.append((Arc(source.text, target.text, 1, op == "-o", span), weight or Literal(1, span=span, type=INT)))
+            arcs.append((Arc(source.text, target.text, 1, op == "-o", span), weight or Literal(1, span=span, type=INT),
+                         source.span, target.span))
             source = target
         return arcs
 
@@ -321,14 +322,16 @@ class TreeBuilder(Transformer):
         source, _op, target, weight = children
         weight = _weight_expr(weight)
         span = self.join(source.span, target.span)
-        return [(Arc(source.text, target.text, 1, True, span), weight or Literal(1, span=span, type=INT))]
+        return [(Arc(source.text, target.text, 1, True, span), weight or Literal(1, span=span, type=INT),
+                 source.span, target.span)]
 
     def triples(self, meta, children):
         return list(children)
 
     def triple(self, meta, children):
         source, target, weight = children
-        return (Arc(source.text, target.text, 1, False, self.join(source.span, target.span)), _weight_expr(weight))
+        return (Arc(source.text, target.text, 1, False, self.join(source.span, target.span)), _weight_expr(weight),
+                source.span, target.span)
 
     def signed_number(self, meta, children):
         sign, number = children

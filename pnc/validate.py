@@ -325,9 +325,9 @@ def _add_place(places, transitions, place: Place, records) -> None:
 
 def resolve_arcs(module: ModuleDecl, places, transitions, scope: Scope) -> tuple[Arc, ...]:
     resolved = []
-    for arc, weight in module.arcs:
-        _check_endpoint(arc.source, arc.span, places, transitions, module)
-        _check_endpoint(arc.target, _target_span(arc.span), places, transitions, module)
+    for arc, weight, source_span, target_span in module.arcs:
+        _check_endpoint(arc.source, source_span, places, transitions, module)
+        _check_endpoint(arc.target, target_span, places, transitions, module)
         _check_arc_kinds(arc, places, transitions)
         value = arc_weight(weight, scope)
         target_place = places.get(arc.target) or places.get(arc.source)
@@ -336,13 +336,6 @@ def resolve_arcs(module: ModuleDecl, places, transitions, scope: Scope) -> tuple
                         weight.span, "each firing moves one structured token")
         resolved.append(replace(arc, weight=value))
     return tuple(resolved)
-
-
-def _target_span(span: Span) -> Span:
-    # arc spans run from the source name to the target name; point at the end
-    if span.end_line == span.line and span.end_column:
-        return span
-    return span
 
 
 def _check_endpoint(name: str, span: Span, places, transitions, module: ModuleDecl) -> None:

@@ -1,0 +1,46 @@
+"""Shared pytest configuration.
+
+`pytest --update-goldens` rewrites golden files (error messages, reports,
+generated code) instead of comparing against them, so a change of output is
+reviewed in the diff rather than silently accepted.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def pytest_addoption(parser):
+    parser.addoption("--update-goldens", action="store_true", default=False,
+                     help="rewrite golden files with the current output instead of comparing")
+
+
+@pytest.fixture
+def update_goldens(request) -> bool:
+    return request.config.getoption("--update-goldens")
+
+
+@pytest.fixture
+def golden(update_goldens):
+    """golden(path, actual): compare `actual` with the file, or rewrite it."""
+
+    def check(path: Path, actual: str) -> None:
+        if update_goldens or not path.exists():
+            if not update_goldens:
+                pytest.fail(f"missing golden file {path}; run pytest --update-goldens and review it")
+            path.write_text(actual, encoding="utf-8")
+            return
+        assert actual == path.read_text(encoding="utf-8"), f"output differs from {path}"
+
+    return check
+
+
+@pytest.fixture
+def repo_root(monkeypatch) -> Path:
+    """Run the test from the repository root (golden messages hold relative paths)."""
+    monkeypatch.chdir(REPO)
+    return REPO

@@ -1,0 +1,46 @@
+"""The table of typical mistakes: every tests/errors/*.pn fails `pnc check`
+with exit 2, no traceback, and exactly the message pinned in its .stderr."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from pnc.cli import main
+from pnc.parse import MISTAKES, grammar, syntax_diagnostic
+
+ERRORS = Path(__file__).parent / "errors"
+CASES = sorted(ERRORS.glob("*.pn"))
+
+
+def test_there_is_a_case_for_each_required_mistake():
+    required = {"syntax_missing_semicolon", "unknown_arc_element", "unknown_port", "unknown_m0", "unknown_ft",
+                "unknown_ip", "duplicate_transition", "arc_place_to_place", "arc_transition_to_transition",
+                "weight_zero", "weight_negative", "weight_non_integer", "inhibitor_from_transition",
+                "negative_firing_time", "unknown_variable", "unknown_field", "unknown_enum_value",
+                "type_mismatch", "too_many_decimals"}
+    assert required <= {c.stem for c in CASES}
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c.stem for c in CASES])
+def test_mistake_gives_its_golden_message(case, repo_root, capsys, golden):
+    status = main(["check", str(case.relative_to(repo_root))])
+    captured = capsys.readouterr()
+    assert status == 2
+    assert captured.out == ""
+    assert "Traceback" not in captured.err
+    assert captured.err.startswith(f"tests/errors/{case.name}:")
+    golden(case.with_suffix(".stderr"), captured.err)
+
+
+@pytest.mark.parametrize("label", list(MISTAKES))
+def test_each_typical_mistake_example_is_recognised(label):
+    for example in MISTAKES[label]:
+        try:
+            grammar().parse(example)
+        except Exception as problem:  # noqa: BLE001 - we inspect what the parser raised
+            diagnostic = syntax_diagnostic(problem, example, "<example>")
+            assert diagnostic.message.startswith(label), (example, diagnostic.message)
+        else:
+            pytest.fail(f"{example!r} parses")
