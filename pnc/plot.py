@@ -21,7 +21,8 @@ import numpy as np
 from pnc.errors import error
 from pnc.model import Model
 from pnc.output import write_atomically
-from pnc.trajectory import Trajectory, default_pose_ticks, format_decimal, moved, to_units, trajectories
+from pnc.trajectory import (Trajectory, default_pose_ticks, format_decimal, moved, movement_ends, to_units,
+                            trajectories)
 
 
 def _pyplot():
@@ -79,10 +80,23 @@ def _draw_trajectory(axis, trajectory: Trajectory, model: Model, end: int) -> No
     low, high = to_units(trajectory.variable.low, model), to_units(trajectory.variable.high, model)
     axis.axhline(low, color="tab:red", linestyle="--", linewidth=1, label=f"ROM {low:g} .. {high:g}")
     axis.axhline(high, color="tab:red", linestyle="--", linewidth=1)
+    _mark_movement_ends(axis, trajectory, model, end)
     axis.set_ylabel(f"{trajectory.name} (°)")
     axis.set_ylim(low - 0.08 * (high - low), high + 0.08 * (high - low))
     axis.grid(True, alpha=0.3)
     axis.legend(loc="upper left", fontsize="small", framealpha=0.9)
+
+
+def _mark_movement_ends(axis, trajectory: Trajectory, model: Model, end: int) -> None:
+    """A dot and "value at t" where each movement ends: what a command achieved."""
+    value_at = dict(trajectory.points)
+    for tick in movement_ends(trajectory)[:8]:
+        t, v = to_units(tick, model), to_units(value_at[tick], model)
+        near_right = tick > 0.85 * end  # keep the label inside the axes
+        axis.plot(t, v, "o", color="tab:blue", markersize=4)
+        axis.annotate(f"{v:g}° at t={t:g}", (t, v), textcoords="offset points",
+                      xytext=(-4 if near_right else 4, 6), ha="right" if near_right else "left",
+                      fontsize="small", color="tab:blue")
 
 
 # --------------------------------------------------------------------------

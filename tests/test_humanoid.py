@@ -187,7 +187,11 @@ def test_figure5_trace_moves_with_the_right_transitions(figure5_run):
     assert completes.count("tHNa+") == 60
     assert completes.count("tHNa-") == 120
     assert not [line for line in lines if " warn " in line]
-    assert "440.000 end stop" in lines
+    # once the last command is done nothing can happen before new commands
+    # arrive: the timed semantics calls that a deadlock; every axis is idle
+    assert lines[-2] == "240.000 end deadlock"
+    assert lines[-1] == "240.000 marking " + " ".join(
+        f"p{name.split('.')[0]}{name.split('.')[1][0]}Idle=1" for name in ANGLES)
     # the fourth command's firings of tHNa- start 0.25 TU before they complete
     assert "180.250 start tHNa-" in lines
     assert any(line.startswith("180.500 complete tHNa- HN.alpha=29.500") for line in lines)
