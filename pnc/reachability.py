@@ -30,7 +30,9 @@ import numpy as np
 
 from pnc.net import Net, priority_filter
 
-EMPTY = -1
+_EMPTY = np.uint64(2**64 - 1)
+_CLAIM = np.uint64(2**63)  # tags a slot claimed during an insert
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _MIX1, _MIX2 = np.uint64(0xBF58476D1CE4E5B9), np.uint64(0x94D049BB133111EB)
 
 
@@ -58,16 +60,31 @@ class _Threshold:
         transitions, starts = np.unique(t, return_index=True)
         return _Threshold(transitions, starts, p, np.maximum(w, 0).astype(np.int64)[:, None])
 
-    def weights_as(self, dtype) -> np.ndarray:
-        if dtype not in self._cast:
-            self._cast[dtype] = self.weights.astype(dtype)
-        return self._cast[dtype]
+    def groups(self) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """Transitions with the same number k of arcs, as (rows, (n_k, k) places,
+        (n_k, k) weights): evaluated with k vector operations per group."""
+        if "groups" not in self._cast:
+            counts = np.diff(np.append(self.starts, len(self.places)))
+            found = []
+            for k in np.unique(counts):
+                rows = np.flatnonzero(counts == k)
+                arc = self.starts[rows][:, None] + np.arange(k)[None, :]
+                found.append((rows, self.places[arc], self.weights[arc, 0]))
+            self._cast["groups"] = found
+        return self._cast["groups"]
 
     def reduce(self, marking_t: np.ndarray, ufunc) -> np.ndarray:
-        """(P, n) markings -> (len(transitions), n) bool.  The markings' dtype
-        must hold every weight (callers pick it so)."""
-        tests = marking_t[self.places] >= self.weights_as(marking_t.dtype)
-        return ufunc.reduceat(tests, self.starts, axis=0)
+        """(P, n) markings -> (len(transitions), n) bool: `ufunc` (logical_and
+        or logical_or) over the tests of each transition's arcs.  The markings'
+        dtype must hold every weight (callers pick it so)."""
+        out = np.empty((len(self.transitions), marking_t.shape[1]), bool)
+        for rows, places, weights in self.groups():
+            weights = weights.astype(marking_t.dtype)
+            acc = marking_t[places[:, 0]] >= weights[:, 0, None]
+            for j in range(1, places.shape[1]):
+                ufunc(acc, marking_t[places[:, j]] >= weights[:, j, None], out=acc)
+            out[rows] = acc
+        return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -108,17 +125,19 @@ class Layout:
     word: np.ndarray
     shift: np.ndarray
     n_words: int
+    one_bit_columns: np.ndarray | None = None  # bit positions when every field is 1 bit wide
 
     @staticmethod
     def for_bits(bits: np.ndarray) -> "Layout":
         word, shift = np.zeros(len(bits), np.int64), np.zeros(len(bits), np.int64)
         current, offset = 0, 0
         for p, b in enumerate(bits):
-            if offset + b > 64:
+            if offset + b > 63:  # bit 63 stays 0: no key is all ones
                 current, offset = current + 1, 0
             word[p], shift[p] = current, offset
             offset += int(b)
-        return Layout(np.asarray(bits, np.int64), word, shift, current + 1)
+        one_bit = (64 * word + shift) if (np.asarray(bits) == 1).all() and sys.byteorder == "little" else None
+        return Layout(np.asarray(bits, np.int64), word, shift, current + 1, one_bit)
 
     @property
     def capacity(self) -> np.ndarray:
@@ -127,6 +146,9 @@ class Layout:
 
     def unpack_t(self, keys: np.ndarray, dtype) -> np.ndarray:
         """(n, W) keys -> (P, n) markings (transposed: one row per place)."""
+        if self.one_bit_columns is not None:  # safe so far: every field is one bit
+            bits = np.unpackbits(keys.view(np.uint8), axis=1, bitorder="little")
+            return np.ascontiguousarray(bits[:, self.one_bit_columns].T).astype(dtype, copy=False)
         fields = keys.T[self.word] >> self.shift.astype(np.uint64)[:, None]
         return (fields & self.capacity.astype(np.uint64)[:, None]).astype(dtype)
 
@@ -177,76 +199,115 @@ def _hash(keys: np.ndarray) -> np.ndarray:
 
 
 class StateStore:
-    """Distinct packed keys, numbered in insertion order (growable arrays)."""
+    """Distinct packed keys, numbered in insertion order (growable arrays).
+
+    The hash table is two parallel 1-D arrays, state ids (int32, -1 empty)
+    and fingerprints (uint64): with one-word keys the fingerprint is the key
+    itself (exact); with longer keys it is a 64-bit hash and a fingerprint
+    match is confirmed against the stored key.  (1-D gathers are several
+    times faster in numpy than gathering rows of a 2-D table.)
+    """
+
+    MAX_LOAD = 0.7
 
     def __init__(self, n_words: int, capacity: int = 1 << 12):
+        self.n_words = n_words
         self.keys = np.zeros((capacity, n_words), np.uint64)
         self.count = 0
-        self.table = np.full(1 << 13, EMPTY, np.int32)
+        self._new_table(1 << 13)
+
+    def _new_table(self, size: int) -> None:
+        self.table_id = np.full(size, -1, np.int32)
+        self.table_fp = np.full(size, _EMPTY, np.uint64)
 
     def nbytes(self) -> int:
-        return self.keys.nbytes + self.table.nbytes
+        return self.keys[: self.count].nbytes + self.table_id.nbytes + self.table_fp.nbytes
 
-    def insert(self, candidates: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Look up / add keys; returns (state id per candidate, bool: new)."""
+    def _fingerprint_and_slot(self, keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        fingerprint = keys[:, 0].copy() if self.n_words == 1 else _hash(keys) >> np.uint64(1)
+        # Fibonacci hashing: the top bits of fingerprint * 2**64/phi
+        bits = np.uint64(64 - (len(self.table_id).bit_length() - 1))
+        return fingerprint, ((fingerprint * _GOLDEN) >> bits).astype(np.intp)
+
+    def insert(self, candidates: np.ndarray, want_ids: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        """Look up / add keys; returns (state id per candidate, bool: new).
+        Without `want_ids` the ids of already known states are not fetched (-1)."""
         m = candidates.shape[0]
         self._reserve(self.count + m)
-        ids = np.empty(m, np.int64)
+        fingerprint, slot = self._fingerprint_and_slot(candidates)
+        mask = len(self.table_id) - 1
+        # fast path: most candidates are found (or missed) at their first slot;
+        # an empty slot's fingerprint is all ones, which no key or hash is
+        hit = self.table_fp[slot] == fingerprint
+        ids = np.full(m, -1, np.int64)
         is_new = np.zeros(m, bool)
-        mask = np.uint64(len(self.table) - 1)
-        slot = (_hash(candidates) & mask).astype(np.int64)
-        pending = np.arange(m)
+        if want_ids or self.n_words > 1:
+            ids[hit] = self.table_id[slot[hit]]
+        if self.n_words > 1:
+            found = np.flatnonzero(hit)
+            hit[found] = (self.keys[ids[found]] == candidates[found]).all(axis=1)
+        pending = np.flatnonzero(~hit)
         while len(pending):
             here = slot[pending]
-            occupant = self.table[here]
-            free = occupant == EMPTY
-            if free.any():
-                claim = pending[free]
-                self.table[here[free]] = -2 - claim  # one claimant per slot wins
-                won = claim[self.table[slot[claim]] == -2 - claim]
-                new_ids = self.count + np.arange(len(won))
-                self.keys[new_ids] = candidates[won]
-                self.table[slot[won]] = new_ids
-                self.count += len(won)
-                ids[won], is_new[won] = new_ids, True
-                occupant = self.table[here]
+            occupant = self.table_id[here].astype(np.int64)
             done = np.zeros(len(pending), bool)
-            taken = occupant >= 0
-            same = taken.copy()
-            same[taken] = (self.keys[occupant[taken]] == candidates[pending[taken]]).all(axis=1)
+            free = np.flatnonzero(occupant < 0)
+            if len(free):
+                won = self._claim(pending[free], here[free], candidates, fingerprint, ids, is_new)
+                done[free[won]] = True
+                lost = free[~won]
+                occupant[lost] = self.table_id[here[lost]]
+            same = ~done
+            same[same] = self.table_fp[here[same]] == fingerprint[pending[same]]
+            if self.n_words > 1 and same.any():
+                where = np.flatnonzero(same)
+                same[where] = (self.keys[occupant[where]] == candidates[pending[where]]).all(axis=1)
             ids[pending[same]] = occupant[same]
             done |= same
-            moving = pending[~done]
-            slot[moving] = (slot[moving] + 1) & int(mask)
-            pending = moving
+            pending = pending[~done]
+            slot[pending] = (slot[pending] + 1) & mask
         return ids, is_new
+
+    def _claim(self, claimants, slots, candidates, fingerprint, ids, is_new) -> np.ndarray:
+        """Empty slots: one claimant per slot wins and becomes a new state."""
+        tags = (-2 - claimants).astype(np.int32)
+        self.table_id[slots] = tags
+        won = self.table_id[slots] == tags
+        winners = claimants[won]
+        new_ids = self.count + np.arange(len(winners))
+        self.keys[new_ids] = candidates[winners]
+        self.table_id[slots[won]] = new_ids
+        self.table_fp[slots[won]] = fingerprint[winners]
+        self.count += len(winners)
+        ids[winners], is_new[winners] = new_ids, True
+        return won
 
     def _reserve(self, needed: int) -> None:
         if needed > len(self.keys):
-            grown = np.zeros((max(needed, 2 * len(self.keys)), self.keys.shape[1]), np.uint64)
+            grown = np.zeros((max(needed, 2 * len(self.keys)), self.n_words), np.uint64)
             grown[: self.count] = self.keys[: self.count]
             self.keys = grown
-        if 2 * needed > len(self.table):
-            size = len(self.table)
-            while 2 * needed > size:
+        if needed > self.MAX_LOAD * len(self.table_id):
+            size = len(self.table_id)
+            while needed > self.MAX_LOAD * size:
                 size *= 2
             self.rehash(size)
 
     def rehash(self, size: int | None = None) -> None:
         """Rebuild the table (after growth or after the keys were repacked)."""
-        self.table = np.full(size or len(self.table), EMPTY, np.int32)
-        mask = len(self.table) - 1
-        slot = (_hash(self.keys[: self.count]) & np.uint64(mask)).astype(np.int64)
+        self._new_table(size or len(self.table_id))
+        fingerprint, slot = self._fingerprint_and_slot(self.keys[: self.count])
+        mask = len(self.table_id) - 1
         pending = np.arange(self.count)
         while len(pending):
-            free = self.table[slot[pending]] == EMPTY
+            free = self.table_id[slot[pending]] < 0
             claim = pending[free]
-            self.table[slot[claim]] = claim
+            self.table_id[slot[claim]] = claim
             placed = np.zeros(len(pending), bool)
-            placed[free] = self.table[slot[claim]] == claim
-            moving = pending[~placed]
-            slot[moving] = (slot[moving] + 1) & mask
-            pending = moving
+            placed[free] = self.table_id[slot[claim]] == claim
+            self.table_fp[slot[pending[placed]]] = fingerprint[pending[placed]]
+            pending = pending[~placed]
+            slot[pending] = (slot[pending] + 1) & mask
 
 
 # --------------------------------------------------------------------------
@@ -412,7 +473,7 @@ class _Explorer:
                     continue  # redo this chunk with the wider layout
                 rows, ts = np.nonzero(fire)
                 successors = self.store.keys[a + rows] + self.delta[ts]
-                ids, is_new = self.store.insert(successors)
+                ids, is_new = self.store.insert(successors, want_ids=self.record_graph)
                 parents.append((a + rows[is_new]).astype(np.int32))
                 vias.append(ts[is_new].astype(np.int32))
                 if self.record_graph:
@@ -422,17 +483,16 @@ class _Explorer:
                 dead_chunks.append(a + np.flatnonzero(degree == 0))
                 fired[ts] = True
                 n_edges += len(ts)
+                chunk_max = marking_t.max(axis=1).astype(np.int64)
+                if self.monotone and (chunk_max > place_max).any():
+                    covering = self._find_covering(a, marking_t, place_max, parents)
+                    stop = "unbounded" if covering is not None else None
+                np.maximum(place_max, chunk_max, out=place_max)
+                max_sum = max(max_sum, int(marking_t.sum(axis=0, dtype=np.int64).max()))
                 a = b
-                stop = self._limit_reached(succ_chunks)
+                stop = stop or self._limit_reached(succ_chunks)
             new_start, new_end = level_end, self.store.count
             if new_end > new_start:
-                level_max, level_sum = self._level_stats(new_start, new_end)
-                if self.monotone and stop is None and (level_max > place_max).any():
-                    covering = self._find_covering(new_start, new_end, place_max, parents, vias)
-                    if covering is not None:
-                        stop = "unbounded"
-                np.maximum(place_max, level_max, out=place_max)
-                max_sum = max(max_sum, level_sum)
                 depth_starts.append(new_start)
             level += 1
             level_start, level_end = new_start, new_end
@@ -449,30 +509,17 @@ class _Explorer:
             return "memory"
         return None
 
-    def _level_stats(self, start: int, end: int) -> tuple[np.ndarray, int]:
-        level_max = np.zeros(len(self.net.places), np.int64)
-        level_sum = 0
-        step = max(1024, (1 << 22) // max(1, len(self.net.places)))
-        for a in range(start, end, step):
-            marking_t = self.layout.unpack_t(self.store.keys[a:min(end, a + step)], np.int64)
-            np.maximum(level_max, marking_t.max(axis=1), out=level_max)
-            level_sum = max(level_sum, int(marking_t.sum(axis=0).max()))
-        return level_max, level_sum
-
-    def _find_covering(self, start, end, place_max, parents, vias) -> tuple[int, int] | None:
-        """A new state that strictly covers one of its BFS ancestors (then the
-        net is unbounded: the path between them can be repeated forever)."""
+    def _find_covering(self, first, marking_t, place_max, parents) -> tuple[int, int] | None:
+        """A state of this chunk that strictly covers one of its BFS ancestors
+        (then the net is unbounded: the path between them can be repeated)."""
         parent = np.concatenate(parents)
-        ids = np.arange(start, end)
-        marking_t = self.layout.unpack_t(self.store.keys[start:end], np.int64)
-        record = (marking_t > place_max[:, None]).any(axis=0)
-        for state in ids[record][:32]:
-            current = self.layout.unpack_t(self.store.keys[[state]], np.int64)[:, 0]
+        record = np.flatnonzero((marking_t > place_max[:, None]).any(axis=0))
+        for row in record[:32]:
+            state, current = first + int(row), marking_t[:, row].astype(np.int64)
             ancestor = int(parent[state])
             while ancestor >= 0:
-                earlier = self.layout.unpack_t(self.store.keys[[ancestor]], np.int64)[:, 0]
-                if (current >= earlier).all():
-                    return ancestor, int(state)
+                if (current >= self.layout.unpack_t(self.store.keys[[ancestor]], np.int64)[:, 0]).all():
+                    return ancestor, state
                 ancestor = int(parent[ancestor])
         return None
 
@@ -493,7 +540,7 @@ class _Explorer:
             self.net, stop is None, stop, count, n_edges, self.layout, self.store.keys[:count].copy(),
             parent, via, np.asarray(depth_starts, np.int64), place_max, max_sum, dead, fired,
             indptr, successors, covering, time.perf_counter() - started,
-            {"table_bytes": self.store.table.nbytes,
+            {"table_bytes": self.store.table_id.nbytes + self.store.table_fp.nbytes,
              "expanded": int(sum(len(d) for d in out_degree))},
         )
 
