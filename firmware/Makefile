@@ -2,7 +2,8 @@
 # host program, both printing the trace of the sample commands.
 #
 #   make cortex-m     build $(BUILD)/cortex-m/fw.elf
-#   make run          build it and run it under QEMU (trace on stdout)
+#   make run          build it and run it under QEMU (trace on stdout);
+#                     `make run ELF=x.elf` runs another program built here
 #   make size         flash/RAM footprint of the controller object alone
 #   make host         build $(BUILD)/host/fw with the host compiler
 #   make run-host     build and run that
@@ -16,6 +17,7 @@ MODEL ?= ../models/humanoid
 COMMANDS ?= $(MODEL)/commands/figure5.csv
 UNTIL ?= 440
 BUILD ?= build
+SOURCES ?=
 PYTHON ?= python3
 HOSTCC ?= cc
 
@@ -40,9 +42,16 @@ $(ARM_BUILD)/controller.o: $(HEADER)
 $(ARM_RUNTIME): console.h semihost.h
 
 $(ARM_BUILD)/fw.elf: $(ARM_BUILD)/main.o $(ARM_BUILD)/controller.o $(ARM_RUNTIME) lm3s6965.ld
-	$(ARM_CC) $(ARM_CFLAGS) $(ARM_LDFLAGS) $(filter %.o,$^) $(ARM_LIBS) -o $@
+	$(ARM_LINK)
 
-run: $(ARM_BUILD)/fw.elf
+# Any other one-file program on the same start-up code, from SOURCES (the
+# tests build small probes this way: exit status, fault handling).
+vpath %.c $(SOURCES)
+$(ARM_BUILD)/%.elf: $(ARM_BUILD)/%.o $(ARM_RUNTIME) lm3s6965.ld
+	$(ARM_LINK)
+
+ELF ?= $(ARM_BUILD)/fw.elf
+run: $(ELF)
 	$(QEMU_RUN) $<
 
 size: $(ARM_BUILD)/controller.o

@@ -16,6 +16,9 @@ ARM_CFLAGS := -mcpu=cortex-m3 -mthumb -Os -ffreestanding -std=c99 -Wall -Wextra 
 ARM_LDFLAGS := -nostartfiles -nostdlib -T $(FIRMWARE)/lm3s6965.ld -Wl,--gc-sections
 ARM_LIBS := -lgcc
 
+# Link: objects first, then libgcc.
+ARM_LINK = $(ARM_CC) $(ARM_CFLAGS) $(ARM_LDFLAGS) $(filter %.o,$^) $(ARM_LIBS) -o $@
+
 ARM_BUILD := $(BUILD)/cortex-m
 ARM_RUNTIME := $(addprefix $(ARM_BUILD)/,startup.o semihost.o console_semihost.o libc_min.o)
 

@@ -23,7 +23,7 @@ import hashlib
 import sys
 from pathlib import Path
 
-from pnc.errors import PncError, error
+from pnc.errors import PncError
 from pnc.model import Model, TokenValue
 from pnc.output import write_atomically
 
@@ -36,18 +36,6 @@ def command_place(model: Model, requested: str | None) -> str:
     from pnc.simulate import command_place as simulator_choice
 
     return simulator_choice(model)
-
-
-def end_ticks(model: Model, until: str) -> int:
-    """`--until` in TU -> ticks, exactly (no float): '440' and '60.25' both work."""
-    whole, _, decimals = until.strip().partition(".")
-    if not whole.lstrip("-").isdigit() or (decimals and not decimals.isdigit()) \
-            or len(decimals) > model.precision:
-        raise error(f"--until must be a time in TU with at most {model.precision} decimals, got {until!r}")
-    sign = -1 if whole.startswith("-") else 1
-    scale = model.tick_scale()
-    fraction = int(decimals.ljust(model.precision, "0") or 0)
-    return sign * (abs(int(whole)) * scale + fraction)
 
 
 def render(model: Model, place: str, tokens: list[TokenValue], csv_path: Path, until: int,
@@ -97,12 +85,14 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         from pnc.parse import load
+        from pnc.simulate import parse_time
         from pnc.tokens import read_tokens_csv
 
         model = load(args.model).model
         place = command_place(model, args.place)
         tokens = read_tokens_csv(model, place, args.csv)
-        text = render(model, place, tokens, Path(args.csv), end_ticks(model, args.until), args.name)
+        until = parse_time(args.until, model.precision)
+        text = render(model, place, tokens, Path(args.csv), until, args.name)
     except PncError as problem:
         print(problem.render(), file=sys.stderr)
         return 2

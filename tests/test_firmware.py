@@ -1,0 +1,147 @@
+"""The humanoid controller as Cortex-M3 firmware under QEMU.
+
+The firmware (firmware/main.c + the committed generated/humanoid.h) pushes
+the figure-5 commands and prints its trace by semihosting.  Its trace must be
+byte-identical to the same main.c built for the host, to the generated host
+trace program (generated/humanoid_trace.c) and to `pnc simulate`.
+
+Needs arm-none-eabi-gcc, qemu-system-arm, gcc and make.  Without them these
+tests skip locally with the reason, and FAIL under CI=true (.ci/run installs
+the tools), so a CI machine can never pass them by not running them.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+FIRMWARE = REPO / "firmware"
+GENERATED = REPO / "generated"
+MODEL = REPO / "models" / "humanoid"
+COMMANDS = MODEL / "commands" / "figure5.csv"
+UNTIL = "440"
+CROSS_TOOLS = ("arm-none-eabi-gcc", "arm-none-eabi-size", "qemu-system-arm", "make")
+HOST_TOOLS = ("gcc", "make")
+QEMU_TIMEOUT = 60
+# The controller is small; a flash footprint near the LM3S6965's 256 KiB
+# would mean the tables or the code generator went badly wrong.
+FLASH_LIMIT = 64 * 1024
+RAM_LIMIT = 16 * 1024
+
+
+def require_tools(*tools: str) -> None:
+    """Skip (locally) or fail (CI=true) when a tool is not on PATH."""
+    missing = [tool for tool in tools if shutil.which(tool) is None]
+    if not missing:
+        return
+    reason = (f"{', '.join(missing)} not installed (Debian: gcc make gcc-arm-none-eabi "
+              f"libnewlib-arm-none-eabi qemu-system-arm; .ci/run installs them)")
+    if os.environ.get("CI") == "true":
+        pytest.fail(f"CI=true but {reason}")
+    pytest.skip(reason)
+
+
+def run(command: list, timeout: float = 120, **kwargs) -> subprocess.CompletedProcess:
+    """Run a command; on failure show its output in the test report."""
+    result = subprocess.run([str(part) for part in command], capture_output=True, text=True,
+                            timeout=timeout, **kwargs)
+    assert result.returncode == 0, (
+        f"{' '.join(map(str, command))} exited {result.returncode}\n"
+        f"stdout:\n{result.stdout[-3000:]}\nstderr:\n{result.stderr[-3000:]}")
+    return result
+
+
+def make(directory: Path, build: Path, *targets: str, timeout: float = 180,
+         **variables: str) -> subprocess.CompletedProcess:
+    assigns = [f"{key}={value}" for key, value in {"BUILD": build, "GEN": GENERATED,
+                                                   "PYTHON": sys.executable, **variables}.items()]
+    return run(["make", "-s", "-C", directory, *assigns, *targets], timeout=timeout)
+
+
+def simulator_trace() -> str:
+    return run([sys.executable, "-m", "pnc.cli", "simulate", MODEL, "--commands", COMMANDS,
+                "--until", UNTIL], cwd=REPO).stdout
+
+
+@pytest.fixture(scope="module")
+def firmware_build(tmp_path_factory) -> Path:
+    """firmware/ built once for both targets, in a scratch directory."""
+    require_tools(*CROSS_TOOLS, *HOST_TOOLS)
+    build = tmp_path_factory.mktemp("firmware")
+    make(FIRMWARE, build, "cortex-m", "host")
+    return build
+
+
+def test_firmware_trace_under_qemu_equals_host_and_simulator(firmware_build, tmp_path):
+    qemu = make(FIRMWARE, firmware_build, "run", timeout=QEMU_TIMEOUT + 10).stdout
+    host = run([firmware_build / "host" / "fw"]).stdout
+    reference = simulator_trace()
+    generated_trace = compile_generated_trace_program(tmp_path)
+    generated = run([generated_trace, UNTIL, command_place_argument(), COMMANDS]).stdout
+
+    # The run really moved the robot (so equality is not of two empty traces).
+    assert "HN.gamma=5.000" in reference and "TR.beta=-40.000" in reference
+    assert re.search(r"^440\.000 end stop$", reference, re.MULTILINE), reference[-500:]
+    assert qemu == reference
+    assert host == reference
+    assert generated == reference
+
+
+def compile_generated_trace_program(directory: Path) -> Path:
+    executable = directory / "humanoid_trace"
+    run(["gcc", "-std=c99", "-O2", "-I", GENERATED, GENERATED / "humanoid_trace.c", "-o", executable])
+    return executable
+
+
+def command_place_argument() -> str:
+    from pnc.parse import load
+    from pnc.simulate import command_place
+
+    return command_place(load(MODEL).model)
+
+
+def test_controller_footprint(firmware_build, capsys):
+    """`arm-none-eabi-size` of the controller object alone (firmware/controller.c
+    holds nothing but the header's implementation)."""
+    output = make(FIRMWARE, firmware_build, "size").stdout
+    text, data, bss = (int(n) for n in output.splitlines()[1].split()[:3])
+    with capsys.disabled():
+        print(f"\ncontroller object (Cortex-M3, -Os): flash {text + data} B (text {text} + data {data}), "
+              f"RAM {data + bss} B (data {data} + bss {bss}); the state struct is the caller's")
+    assert 0 < text + data < FLASH_LIMIT
+    assert data + bss < RAM_LIMIT
+
+
+PROBE_EXIT = r"""
+#include "console.h"
+int main(void) { console_write("bytes: a\nb\r\n\t"); return 3; }
+"""
+PROBE_FAULT = "int main(void) { __builtin_trap(); }\n"
+
+
+@pytest.mark.parametrize("name, source, status, output", [
+    ("probe_exit", PROBE_EXIT, 3, "bytes: a\nb\r\n\t"),
+    ("probe_fault", PROBE_FAULT, 70, "firmware: fault"),
+])
+def test_qemu_reports_exit_status_and_exact_bytes(tmp_path, name, source, status, output):
+    """The harness cannot pass by accident: main's return value becomes
+    QEMU's exit status, a fault ends the run with status 70 and a message,
+    and semihosting output arrives byte for byte."""
+    require_tools(*CROSS_TOOLS)
+    sources = tmp_path / "src"
+    sources.mkdir()
+    (sources / f"{name}.c").write_text(source)
+    elf = tmp_path / "cortex-m" / f"{name}.elf"
+    make(FIRMWARE, tmp_path, str(elf), SOURCES=str(sources))
+    qemu = subprocess.run(["make", "-s", "-C", FIRMWARE, f"BUILD={tmp_path}", f"SOURCES={sources}",
+                           "run", f"ELF={elf}"], capture_output=True, timeout=QEMU_TIMEOUT + 10)
+    assert qemu.returncode != 0
+    assert f"Error {status}" in qemu.stderr.decode()
+    assert qemu.stdout.decode().startswith(output)
