@@ -18,6 +18,7 @@ from importlib import resources
 from pathlib import Path
 
 from lark import Lark, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+from lark.exceptions import VisitError
 
 from pnc.errors import Diagnostic, PncError, Span, error, register_source
 from pnc.model import Model, SourceFile
@@ -78,7 +79,12 @@ def parse_text(text: str, filename: str) -> ParsedFile:
         tree = grammar().parse(text)
     except UnexpectedInput as problem:
         raise PncError(syntax_diagnostic(problem, text, filename)) from None
-    return ParsedFile(filename, TreeBuilder(filename).transform(tree))
+    try:
+        return ParsedFile(filename, TreeBuilder(filename).transform(tree))
+    except VisitError as problem:  # a PncError raised by a builder rule
+        if isinstance(problem.orig_exc, PncError):
+            raise problem.orig_exc from None
+        raise
 
 
 # --------------------------------------------------------------------------

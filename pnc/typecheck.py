@@ -68,13 +68,23 @@ class ExprChecker:
 
     def expect(self, expr: Expr, wanted: Type, what: str) -> Expr:
         """Check `expr` and make it of type `wanted` (an int may become fixed)."""
-        checked = self.check(expr)
+        checked = self.check_hinted(expr, wanted)
         if checked.type == wanted:
             return checked
         if wanted == FIXED and checked.type == INT:
             return to_fixed(checked, self.scope.precision)
         hint = "use int(...) to drop the decimals" if wanted == INT and checked.type == FIXED else None
         raise error(f"type mismatch: {what} must be {wanted}, but this is {checked.type}", expr.span, hint)
+
+    def check_hinted(self, expr: Expr, hint: Type | None) -> Expr:
+        """Check `expr`; a bare enum member that several enums share means the
+        member of `hint` (`cmd.axis == beta` when beta is in two enums)."""
+        if isinstance(expr, Name) and hint is not None and hint.kind == "enum":
+            enum = self.scope.enums[hint.name]
+            if expr.name in enum.members and len(self.scope.members(expr.name)) > 1 and \
+                    expr.name not in self.scope.variables and expr.name not in self.scope.constants:
+                return Literal(EnumValue(enum.name, expr.name), span=expr.span, type=hint)
+        return self.check(expr)
 
     def _Literal(self, expr: Literal) -> Expr:
         return expr
@@ -154,7 +164,12 @@ class ExprChecker:
         return replace(expr, operand=operand, type=operand.type)
 
     def _Binary(self, expr: Binary) -> Expr:
-        left, right = self.check(expr.left), self.check(expr.right)
+        if expr.op in EQUALITY and isinstance(expr.left, Name) and not isinstance(expr.right, Name):
+            right = self.check(expr.right)
+            left = self.check_hinted(expr.left, right.type)
+        else:
+            left = self.check(expr.left)
+            right = self.check_hinted(expr.right, left.type) if expr.op in EQUALITY else self.check(expr.right)
         if expr.op in LOGICAL:
             left = self._need(left, BOOL, f"the left side of '{expr.op}'")
             right = self._need(right, BOOL, f"the right side of '{expr.op}'")

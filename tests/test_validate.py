@@ -1,0 +1,114 @@
+"""Validation: structure and type errors beyond the golden table, and warnings."""
+
+from __future__ import annotations
+
+import pytest
+
+from pnc.cli import main
+from pnc.errors import PncError
+from pnc.parse import load_text
+
+
+def check_error(text: str, message: str, line: int | None = None, hint: str | None = None):
+    with pytest.raises(PncError) as problem:
+        load_text(text, "v.pn")
+    diagnostic = problem.value.diagnostics[0]
+    assert message in diagnostic.message
+    if line is not None:
+        assert diagnostic.span.line == line
+    if hint is not None:
+        assert hint in (diagnostic.hint or "")
+    return diagnostic
+
+
+TYPED = "token C { n: int; }\nmodule m { places pQ: C, pOut: C, p; transitions t; arcs { %s } }\n"
+
+
+@pytest.mark.parametrize("arcs, message", [
+    ("pQ -> t * 2 -> p;", "must have weight 1"),
+    ("pQ -> t -> pOut;", "selects no C token"),
+    ("p -> t -> p; p -> t;", None),
+])
+def test_typed_places(arcs, message):
+    text = TYPED % arcs
+    if message is None:
+        assert load_text(text, "v.pn").model.arcs
+    else:
+        check_error(text, message, line=2)
+
+
+def test_select_rules():
+    base = TYPED % "pQ -> t -> pOut;"
+    check_error(base + "logic t { select c from p; }", "holds plain tokens")
+    check_error(base + "logic t { select c from pOut; }", "not an input place of 't'")
+    check_error(base + "logic t { select c from pQ where c.n; }", "where clause must be bool")
+    check_error(base + "logic t { select c from pQ; select c from pQ; }", "already a name")
+    ok = load_text(base + "logic t { select c from pQ where c.n > 1; }", "v.pn").model
+    assert ok.logic[0].selects[0].place == "pQ"
+
+
+def test_place_declared_with_two_types():
+    check_error("token C { n: int; }\nmodule a { places p: C; }\nmodule b { places p; }", "holds plain tokens here")
+
+
+def test_name_clashes_and_duplicates():
+    check_error("module a { places x; transitions x; }", "already a place")
+    check_error("module a { places p; }\nmodule a { places q; }", "module 'a' is declared twice", line=2)
+    check_error("var x: int = 0;\nvar x: int = 1;", "variable 'x' is declared twice", line=2)
+    check_error("module a { places p; transitions t; }\nlogic t { }\nlogic t { }", "declared twice", line=3)
+    check_error("module a { places p; transitions t; }\nlogic tt { }", "unknown transition 'tt'", hint="'t'")
+    check_error("precision 2;\nprecision 3;", "declared twice", line=2)
+
+
+def test_logic_errors():
+    base = "module a { places p, q; transitions t; arcs { p -> t -> q; } }\nconst K = 3;\nvar b: bool = false;\n"
+    check_error(base + "logic t { on start { K = 4; } }", "cannot assign to the constant 'K'")
+    check_error(base + "logic t { guard b + 1 > 0; }", "'+' needs numbers")
+    check_error(base + "logic t { guard tokens(pp) > 0; }", "unknown place 'pp'", hint="did you mean")
+    check_error(base + "logic t { guard mx(1, 2) > 0; }", "unknown function 'mx'", hint="'max'")
+    check_error(base + "logic t { guard min(1) > 0; }", "takes 2 argument(s)")
+    check_error(base + "logic t { guard b; guard b; }", "a second 'guard'")
+    check_error(base + "logic t { firing_time = b; }", "firing time must be fixed")
+    check_error(base + "logic t { guard (if b then 1 else false) == 1; }", "branches of 'if'")
+    check_error(base + "logic t { guard K == b; }", "cannot compare int with bool")
+    check_error("const A: int = 1 / 0;", "division by zero")
+    check_error("var x: int = y;", "unknown name 'y'")
+
+
+def test_constant_folding_follows_c_semantics():
+    model = load_text("const A = -7 / 2;\nconst B = -7 mod 2;\nconst C: fixed = 1.5 * -0.333;\n"
+                      "const D: fixed = 1 / 3.0;\nconst E = int(-2.7);", "v.pn").model
+    assert [c.value for c in model.constants] == [-3, -1, -499, 333, -2]
+
+
+def test_warnings_through_the_cli(tmp_path, capsys):
+    model = tmp_path / "w.pn"
+    model.write_text("module m {\n    places pA, pB, pLonely;\n    transitions tGo, tIdle, tStuck;\n"
+                     "    arcs { pA -> tGo -> pB; pLonely -> tStuck; }\n}\nvar unused: int = 0;\n"
+                     "dynamics { m0 = { pA: 1 }; }\n")
+    assert main(["check", str(model)]) == 0
+    captured = capsys.readouterr()
+    assert "w: 1 modules, 3 places, 3 transitions, 3 arcs" in captured.out
+    err = captured.err
+    assert f"{model}:3:22: warning: transition 'tIdle' is not connected to any place" in err
+    assert "transition 'tStuck' can never fire: its input place 'pLonely' has no initial tokens" in err
+    assert "variable 'unused' is never used" in err
+    assert "error" not in err
+
+
+def test_never_fire_is_silent_when_the_place_is_fed():
+    model = load_text("module m { places p, q; transitions a, b; arcs { p -> a -> q -> b -> p; } }\n"
+                      "dynamics { m0 = { p: 1 }; }", "v.pn")
+    assert model.warnings == []
+
+
+def test_check_verbose_lists_modules(tmp_path, capsys):
+    model = tmp_path / "m.pn"
+    model.write_text("module a { places p; transitions t; arcs { p -> t -> p; } }\ndynamics { m0 = { p: 1 }; }")
+    assert main(["check", "-v", str(model)]) == 0
+    assert "  module a: 1 places, 1 transitions, 2 arcs" in capsys.readouterr().out
+
+
+def test_missing_path_is_an_error(capsys):
+    assert main(["check", "does/not/exist.pn"]) == 2
+    assert "no such file or directory" in capsys.readouterr().err
