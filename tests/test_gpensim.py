@@ -95,7 +95,7 @@ def test_missing_def_file_is_a_located_error(tmp_path):
 def test_bad_def_gives_located_errors(tmp_path):
     bad = tmp_path / "bad_pdf.m"
     bad.write_text("function [png] = bad_pdf()\npng.set_of_Ps = {'p1'};\npng.set_of_Ts = {'t1'};\n"
-                   "png.set_of_As = {'p1', 't1', 1, 't1', 'p2', 1};\n")
+                   "png.set_of_As = {'p1', 't1', 1, 't1', 'p11', 1};\n")
     with pytest.raises(PncError) as problem:
         load(bad)
     diagnostic = problem.value.diagnostics[0]
