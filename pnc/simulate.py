@@ -1,0 +1,421 @@
+"""The reference timed simulator: docs/semantics.md, implemented once.
+
+The generated Python and C controllers are tested against this module event
+for event.  Structural enabling is `pnc.net`'s firing rule (`Net.enabled`);
+the run-time logic is evaluated by `pnc.evaluate`.  Everything else here is
+the timed semantics: one firing at a time per transition, starts before
+completions at one instant, priority then index order, exact event times.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+
+from pnc.errors import PncError, did_you_mean, error
+from pnc.evaluate import Evaluator, FailStatement, RunError, Scope, checked, reads_now
+from pnc.lower import (MAX_EVENTS_PER_INSTANT, TokenSource, format_value, ticks_to_text, run_limits,
+                       token_sources, zeno_message)
+from pnc.model import Model, TokenValue, Value
+from pnc.net import net_of
+
+#: without --until and without a model `stop_at`, runs stop here (in TU)
+DEFAULT_HORIZON_TU = 1000
+
+
+@dataclass(frozen=True)
+class Event:
+    """One line of the trace.  `time` is in ticks; `changes` are (variable,
+    new value) for start/complete and (place, tokens) for the final marking."""
+
+    time: int
+    kind: str  # "start" | "complete" | "warn" | "end" | "marking"
+    transition: str | None = None
+    changes: tuple[tuple[str, Value], ...] = ()
+    message: str = ""
+
+
+@dataclass(frozen=True)
+class Run:
+    events: tuple[Event, ...]
+    end_time: int
+    reason: str                     # "stop" | "deadlock" | "error: <message>"
+    marking: tuple[tuple[str, int], ...]
+    variables: tuple[tuple[str, Value], ...]
+    precision: int = 3
+
+
+@dataclass
+class _Firing:
+    completion: int
+    seq: int
+    bound: dict[str, TokenValue]
+    taken: dict[str, TokenValue]  # record type -> first token taken of that type
+
+
+def default_until(model: Model) -> int:
+    """The horizon in ticks when none is given: `stop_at`, else DEFAULT_HORIZON_TU."""
+    if model.dynamics.stop_at is not None:
+        return model.dynamics.stop_at
+    return DEFAULT_HORIZON_TU * model.tick_scale()
+
+
+class Simulator:
+    """One run of one model.  Mutable working state, private to `simulate`."""
+
+    def __init__(self, model: Model, until: int):
+        self.model, self.until = model, until
+        self.net = net_of(model)
+        self.evaluator = Evaluator(model)
+        self.limits = run_limits(model)
+        self.sources = token_sources(model)
+        self.place_names = self.net.places
+        self.place_index = {name: i for i, name in enumerate(self.place_names)}
+        self.counts = [int(c) for c in self.net.m0]
+        self.queues: dict[int, list[TokenValue]] = {
+            self.place_index[p.name]: [] for p in model.places if p.token_type}
+        for place, tokens in model.dynamics.m0:
+            if not isinstance(tokens, int):
+                self.queues[self.place_index[place]] = list(tokens)
+        self.variables = {v.name: v.initial for v in model.variables}
+        self.var_order = [v.name for v in model.variables]
+        self.logic = [model.logic_of(t) for t in self.net.transitions]
+        self.scan_order = sorted(range(len(self.net.transitions)),
+                                 key=lambda t: (-int(self.net.priority[t]), t))
+        self.clock_dependent = [lg is not None and (reads_now(lg.guard) or any(reads_now(s.where) for s in lg.selects))
+                                for lg in self.logic]
+        self.inputs = [_row(self.net.pre[t]) for t in range(len(self.net.transitions))]
+        self.outputs = [_row(self.net.post[t]) for t in range(len(self.net.transitions))]
+        self.firing: list[_Firing | None] = [None] * len(self.net.transitions)
+        self.seq = 0
+        self.now = 0
+        self.events: list[Event] = []
+        self.pending_error: str | None = None
+        self._enabled: np.ndarray | None = None
+
+    # ---- the environment ------------------------------------------------
+    def push(self, place: str, tokens: list[TokenValue]) -> None:
+        p = self.place_index[place]
+        for token in tokens:
+            if self.pending_error is None and not self._room(p, 1):
+                self.pending_error = f"queue overflow in {place}"
+            if self.pending_error is None:
+                self.queues[p].append(token)
+                self.counts[p] += 1
+                self._enabled = None
+
+    # ---- the run --------------------------------------------------------
+    def run(self) -> Run:
+        reason = self._run_loop()
+        end = self.until if reason == "stop" else self.now
+        marking = tuple((self.place_names[p], c) for p, c in enumerate(self.counts) if c)
+        self.events.append(Event(end, "end", None, (), reason))
+        self.events.append(Event(end, "marking", None, marking))
+        return Run(tuple(self.events), end, reason, marking,
+                   tuple((n, self.variables[n]) for n in self.var_order), self.model.precision)
+
+    def _run_loop(self) -> str:
+        if self.pending_error is not None:
+            return "error: " + self.pending_error
+        while self.now < self.until:
+            try:
+                self._instant()
+            except RunError as problem:
+                return "error: " + problem.message
+            following = self._next_instant()
+            if following is None:
+                return "deadlock"
+            self.now = following
+        return "stop"
+
+    def _next_instant(self) -> int | None:
+        times = [f.completion for f in self.firing if f is not None]
+        if any(self._waits_for_clock(t) for t in range(len(self.firing))):
+            times.append(self.now + 1)
+        return min(times) if times else None
+
+    def _waits_for_clock(self, t: int) -> bool:
+        """Idle, structurally enabled, and held back only by logic that reads
+        `now`: it may become startable by time alone, so re-check next tick."""
+        return self.clock_dependent[t] and self.firing[t] is None and bool(self._enabled_vector()[t])
+
+    def _instant(self) -> None:
+        events_here = 0
+        while True:
+            changed = False
+            while (choice := self._best_startable()) is not None:
+                self._start(*choice)
+                events_here = self._count(events_here)
+                changed = True
+            while (t := self._earliest_due()) is not None:
+                self._complete(t)
+                events_here = self._count(events_here)
+                changed = True
+            if not changed:
+                return
+
+    def _count(self, events_here: int) -> int:
+        if events_here + 1 > MAX_EVENTS_PER_INSTANT:
+            raise RunError(zeno_message())
+        return events_here + 1
+
+    # ---- enabling -------------------------------------------------------
+    def _enabled_vector(self) -> np.ndarray:
+        if self._enabled is None:
+            self._enabled = self.net.enabled(np.array(self.counts, dtype=np.int64))
+        return self._enabled
+
+    def _best_startable(self) -> tuple[int, dict, dict] | None:
+        enabled = self._enabled_vector()
+        for t in self.scan_order:
+            if self.firing[t] is None and enabled[t]:
+                found = self._logic_allows(t)
+                if found is not None:
+                    return (t, *found)
+        return None
+
+    def _logic_allows(self, t: int) -> tuple[dict, dict] | None:
+        """The tokens bound by the selects (and their queue positions) if the
+        selects all match and the guard holds; None otherwise."""
+        logic = self.logic[t]
+        if logic is None:
+            return {}, {}
+        scope = self._scope({})
+        positions: dict[str, int] = {}
+        try:
+            for select in logic.selects:
+                position = self._select(select, scope)
+                if position is None:
+                    return None
+                positions[select.var] = position
+            if logic.guard is not None and not self.evaluator.value(logic.guard, scope):
+                return None
+        except RunError as problem:
+            raise RunError(f"{problem.message} in {self.net.transitions[t]}") from None
+        return scope.bound, positions
+
+    def _select(self, select, scope: Scope) -> int | None:
+        for position, token in enumerate(self.queues[self.place_index[select.place]]):
+            scope.bound[select.var] = token
+            if select.where is None or self.evaluator.value(select.where, scope):
+                return position
+        scope.bound.pop(select.var, None)
+        return None
+
+    def _scope(self, bound: dict) -> Scope:
+        return Scope(self.variables, self._count_of, self.now, bound, self._warn)
+
+    def _count_of(self, place: str) -> int:
+        return self.counts[self.place_index[place]]
+
+    # ---- starting and completing ---------------------------------------
+    def _start(self, t: int, bound: dict, positions: dict) -> None:
+        name = self.net.transitions[t]
+        self._current = name
+        taken = self._take_inputs(t, positions)
+        before = dict(self.variables)
+        logic = self.logic[t]
+        scope = self._scope(bound)
+        duration = self.model.firing_time(name)
+        try:
+            if logic is not None:
+                self.evaluator.execute(logic.on_start, scope)
+                if logic.firing_time is not None:
+                    duration = self.evaluator.as_fixed(logic.firing_time, scope)
+                    if duration < 0:
+                        raise RunError("negative firing time")
+            completion = checked(self.now + duration)
+        except RunError as problem:
+            raise RunError(f"{problem.message} in {name}") from None
+        except FailStatement as failed:
+            raise RunError(f"fail in {name}: {failed.message}") from None
+        self.firing[t] = _Firing(completion, self.seq, bound, taken)
+        self.seq += 1
+        self.events.append(Event(self.now, "start", name, self._changes(before)))
+
+    def _take_inputs(self, t: int, positions: dict) -> dict[str, TokenValue]:
+        logic = self.logic[t]
+        selected_at = {s.place: positions[s.var] for s in logic.selects} if logic else {}
+        taken: dict[str, TokenValue] = {}
+        for p, weight in self.inputs[t]:
+            self.counts[p] -= weight
+            if p in self.queues:
+                queue = self.queues[p]
+                first = queue.pop(selected_at.get(self.place_names[p], 0))
+                taken.setdefault(first.record, first)
+                del queue[:weight - 1]
+        self._enabled = None
+        return taken
+
+    def _earliest_due(self) -> int | None:
+        due = [(f.completion, f.seq, t) for t, f in enumerate(self.firing) if f is not None and f.completion <= self.now]
+        return min(due)[2] if due else None
+
+    def _complete(self, t: int) -> None:
+        name = self.net.transitions[t]
+        self._current = name
+        firing = self.firing[t]
+        self.firing[t] = None
+        self._deposit(t, firing)
+        before = dict(self.variables)
+        logic = self.logic[t]
+        try:
+            if logic is not None:
+                self.evaluator.execute(logic.on_complete, self._scope(firing.bound))
+        except RunError as problem:
+            raise RunError(f"{problem.message} in {name}") from None
+        except FailStatement as failed:
+            raise RunError(f"fail in {name}: {failed.message}") from None
+        self.events.append(Event(self.now, "complete", name, self._changes(before)))
+
+    def _deposit(self, t: int, firing: _Firing) -> None:
+        for p, weight in self.outputs[t]:
+            place = self.place_names[p]
+            if not self._room(p, weight):
+                raise RunError(("queue overflow in " if p in self.queues else "token count overflow in ") + place)
+            self.counts[p] += weight
+            if p in self.queues:
+                source = self.sources[(self.net.transitions[t], place)]
+                token = firing.bound[source.name] if source.kind == "select" else firing.taken[source.name]
+                self.queues[p].extend([token] * weight)
+        self._enabled = None
+
+    def _room(self, p: int, weight: int) -> bool:
+        if p in self.queues:
+            return self.counts[p] + weight <= self.limits.capacity[self.place_names[p]]
+        return self.counts[p] + weight <= self.limits.counter_max
+
+    def _changes(self, before: Mapping[str, Value]) -> tuple[tuple[str, Value], ...]:
+        return tuple((n, self.variables[n]) for n in self.var_order if self.variables[n] != before[n]
+                     or type(self.variables[n]) is not type(before[n]))
+
+    def _warn(self, message: str) -> None:
+        self.events.append(Event(self.now, "warn", self._current, (), message))
+
+
+def _row(row: np.ndarray) -> tuple[tuple[int, int], ...]:
+    """A dense pre/post row as (place, weight) pairs in place order."""
+    return tuple((int(p), int(row[p])) for p in np.flatnonzero(row))
+
+
+def simulate(model: Model, *, until: int | None = None,
+             tokens: Mapping[str, list[TokenValue]] | None = None) -> Run:
+    """Run `model` from its initial marking until `until` ticks (default: its
+    `stop_at`, else DEFAULT_HORIZON_TU), after pushing `tokens` (place name ->
+    tokens, FIFO order) at time 0.  Run-time errors of the model end the run
+    with reason `error: ...`; they are not exceptions."""
+    simulator = Simulator(model, default_until(model) if until is None else until)
+    for place, values in (tokens or {}).items():
+        simulator.push(place, list(values))
+    return simulator.run()
+
+
+# --------------------------------------------------------------------------
+# The trace
+
+
+def format_event(model: Model, event: Event) -> str:
+    time = ticks_to_text(event.time, model.precision)
+    if event.kind in ("start", "complete"):
+        types = {v.name: v.type for v in model.variables}
+        changes = "".join(f" {n}={format_value(v, types[n], model.precision)}" for n, v in event.changes)
+        return f"{time} {event.kind} {event.transition}{changes}"
+    if event.kind == "warn":
+        return f"{time} warn {event.transition} {event.message}"
+    if event.kind == "end":
+        return f"{time} end {event.message}"
+    return f"{time} marking" + "".join(f" {p}={n}" for p, n in event.changes)
+
+
+def format_trace(model: Model, run: Run) -> str:
+    return "".join(format_event(model, event) + "\n" for event in run.events)
+
+
+# --------------------------------------------------------------------------
+# The command line
+
+
+def command_place(model: Model) -> str:
+    """The place `--commands` pushes into: the unique typed `in` port place
+    that no transition produces into."""
+    produced = {a.target for a in model.arcs if not a.inhibitor and a.source not in {p.name for p in model.places}}
+    typed = {p.name for p in model.places if p.token_type}
+    candidates = sorted({port.place for port in model.ports
+                         if port.direction == "in" and port.place in typed and port.place not in produced},
+                        key=[p.name for p in model.places].index)
+    if len(candidates) != 1:
+        listing = ", ".join(candidates) or "none"
+        raise error(f"--commands needs exactly one typed 'in' port place that no transition fills; "
+                    f"candidates: {listing}", model.span, "use --tokens PLACE=CSV to name the place")
+    return candidates[0]
+
+
+def parse_time(text: str, precision: int, what: str = "--until") -> int:
+    """'60.25' TU -> ticks, exactly (at most `precision` decimals)."""
+    from pnc.tokens import parse_fixed
+
+    value = parse_fixed(text.strip(), precision)
+    if value is None or value < 0:
+        raise error(f"{what} expects a non-negative time in TU with at most {precision} decimals, got {text!r}")
+    return value
+
+
+def tokens_from_args(model: Model, args) -> dict[str, list[TokenValue]]:
+    from pnc.tokens import read_tokens_csv
+
+    pushes: dict[str, list[TokenValue]] = {}
+    if getattr(args, "commands", None):
+        place = command_place(model)
+        pushes.setdefault(place, []).extend(read_tokens_csv(model, place, args.commands))
+    for item in getattr(args, "tokens", None) or []:
+        place, sep, path = item.partition("=")
+        if not sep or not path:
+            raise error(f"--tokens expects PLACE=CSV, got {item!r}")
+        typed = [p.name for p in model.places if p.token_type]
+        if place not in typed:
+            raise error(f"--tokens: '{place}' is not a typed place of {model.name}", hint=did_you_mean(place, typed))
+        pushes.setdefault(place, []).extend(read_tokens_csv(model, place, path))
+    return pushes
+
+
+def run_simulate_command(args) -> int:
+    from pnc.output import write_atomically
+    from pnc.parse import load
+
+    loaded = load(args.path)
+    for warning in loaded.warnings:
+        print(warning.render(), file=sys.stderr)
+    model = loaded.model
+    until = parse_time(args.until, model.precision) if args.until else None
+    if until is None and model.dynamics.stop_at is None:
+        print(f"pnc: note: no --until and no stop_at; stopping at {DEFAULT_HORIZON_TU} TU", file=sys.stderr)
+    run = simulate(model, until=until, tokens=tokens_from_args(model, args))
+    trace = format_trace(model, run)
+    if args.trace:
+        write_atomically(args.trace, trace)
+    else:
+        sys.stdout.write(trace)
+    _write_extras(model, run, args)
+    return 1 if run.reason.startswith("error") else 0
+
+
+def _write_extras(model: Model, run: Run, args) -> None:
+    if getattr(args, "angles", None):
+        from pnc.trajectory import write_angles
+
+        write_angles(model, run, args.angles)
+    if getattr(args, "plot", None):
+        from pnc.plot import plot_angles
+
+        plot_angles(model, run, args.plot)
+    if getattr(args, "pose", None):
+        from pnc.plot import plot_pose
+
+        times = [parse_time(t, model.precision, "--pose-times") for t in args.pose_times.split(",") if t.strip()]
+        plot_pose(model, run, args.pose, times)
+
+
+__all__ = ["Event", "Run", "simulate", "format_trace", "command_place", "run_simulate_command", "PncError"]
