@@ -18,6 +18,7 @@ The first error stops validation (a `PncError` with its span and hint).
 from __future__ import annotations
 
 import re
+from contextlib import contextmanager
 from dataclasses import dataclass, field, fields, is_dataclass, replace
 
 from pnc.errors import NO_SPAN, Diagnostic, PncError, Span, did_you_mean, error
@@ -60,13 +61,16 @@ def build_model(files: list[ParsedFile], default_name: str = "model",
                   {})
     constants = resolve_constants(decls, scope)
     modules = [instantiate(m, decls) if isinstance(m, InstanceDecl) else m for m in decls.modules]
-    _check_unique_modules(modules)
+    _check_no_parameters_left(modules)
     chosen = choose_modules(modules, decls.model)
     places, transitions = compose(chosen, records)
     scope.places = frozenset(places)
     scope.constants = {c.name: Literal(c.value, span=c.span, type=c.type) for c in constants}
-    arcs_of = {m.name: resolve_arcs(m, places, transitions, scope) for m in chosen}
-    ports_of = {m.name: resolve_ports(m, places, transitions) for m in chosen}
+    arcs_of, ports_of = {}, {}
+    for m in chosen:
+        with within(m):
+            arcs_of[m.name] = resolve_arcs(m, places, transitions, scope)
+            ports_of[m.name] = resolve_ports(m, places, transitions)
     variables, var_module = resolve_variables(decls, chosen, scope)
     scope.variables = {v.name: v.type for v in variables}
     logic_of, all_logic = resolve_logic(decls, chosen, places, transitions, arcs_of, scope)
@@ -245,6 +249,19 @@ def _substitute(obj, texts: dict[str, str], values: dict[str, Expr]):
     return replace(obj, **changes)
 
 
+@contextmanager
+def within(module: ModuleDecl | None):
+    """Errors inside a template instance get a note naming the instance (their
+    spans point into the template's text)."""
+    try:
+        yield
+    except PncError as problem:
+        if module is not None and module.instance_of:
+            problem.diagnostics.append(Diagnostic(
+                "note", f"in module {module.name}, an instance of the template {module.instance_of}", module.span))
+        raise
+
+
 def _check_braces(name: str, span: Span, what: str) -> None:
     match = _PARAMETER.search(name)
     if match:
@@ -256,7 +273,7 @@ def _check_braces(name: str, span: Span, what: str) -> None:
 # 3. composition
 
 
-def _check_unique_modules(modules: list[ModuleDecl]) -> None:
+def _check_no_parameters_left(modules: list[ModuleDecl]) -> None:
     for module in modules:
         for element in (*module.places, *module.transitions):
             _check_braces(element.name, element.span, "the name")
@@ -395,12 +412,17 @@ def resolve_variables(decls: Declarations, chosen: list[ModuleDecl], scope: Scop
             ordered.extend((v, item) for v in by_name[item].variables)
     variables, owner, spans = [], {}, {}
     for decl, module in ordered:
-        if decl.name in spans or decl.name in scope.constants:
-            raise _twice(f"variable '{decl.name}'", decl.span, spans.get(decl.name) or scope.constants[decl.name].span)
-        spans[decl.name] = decl.span
-        variables.append(resolve_variable(decl, module, decls, scope))
-        owner[decl.name] = module
+        with within(by_name.get(module)):
+            _add_variable(decl, module, decls, scope, variables, owner, spans)
     return variables, owner
+
+
+def _add_variable(decl, module, decls, scope, variables, owner, spans) -> None:
+    if decl.name in spans or decl.name in scope.constants:
+        raise _twice(f"variable '{decl.name}'", decl.span, spans.get(decl.name) or scope.constants[decl.name].span)
+    spans[decl.name] = decl.span
+    variables.append(resolve_variable(decl, module, decls, scope))
+    owner[decl.name] = module
 
 
 def resolve_variable(decl: VarDecl, module: str | None, decls: Declarations, scope: Scope) -> Variable:
@@ -443,7 +465,8 @@ def resolve_logic(decls: Declarations, chosen, places, transitions, arcs_of, sco
         if logic.transition in seen:
             raise _twice(f"logic for '{logic.transition}'", logic.span, seen[logic.transition])
         seen[logic.transition] = logic.span
-        resolved = resolve_one_logic(logic, places, arcs, scope)
+        with within(by_name.get(module)):
+            resolved = resolve_one_logic(logic, places, arcs, scope)
         resolved_all.append(resolved)
         if module:
             logic_of[module].append(resolved)
