@@ -126,3 +126,33 @@ def test_convert_folder_through_the_cli(tmp_path):
     assert "pDone -o tConsume * 4;" in text and "allothers: 0.500" in text
     check = subprocess.run([sys.executable, "-m", "pnc.cli", "check", str(out)], capture_output=True, text=True)
     assert check.returncode == 0 and "factory: 2 modules, 4 places, 3 transitions, 8 arcs, 1 inhibitor" in check.stdout
+
+
+SEED_MSF = FIXTURES / "hn_seed" / "msf_hn.m"
+
+
+def test_seed_msf_verbatim_has_a_case_typo_pnc_reports(capsys):
+    """The paper's MSF writes 'tHNdispatcher' in dyn.ft but 'tHNDispatcher' in
+    dyn.ip; MATLAB's names are case-sensitive, so one of them is wrong."""
+    assert main(["check", str(FIXTURES / "hn_seed")]) == 2
+    err = capsys.readouterr().err
+    assert f"{SEED_MSF}:20:34: error: unknown transition 'tHNdispatcher' in ft" in err
+    assert "hint: did you mean 'tHNDispatcher'?" in err and "Traceback" not in err
+
+
+def test_seed_msf_with_the_typo_fixed_runs_unchanged_otherwise(tmp_path):
+    for file in (FIXTURES / "hn_seed").glob("*.m"):
+        shutil.copy(file, tmp_path)
+    msf = tmp_path / "msf_hn.m"
+    msf.write_text(msf.read_text().replace("'tHNdispatcher'", "'tHNDispatcher'"))
+    result = load(tmp_path)
+    model = result.model
+    assert [m.name for m in model.modules] == ["HNa", "HNb", "test_HN"]
+    assert len(model.places) == 8 + 4 + 4 and len(model.transitions) == 9 + 6 + 2
+    dyn = model.dynamics
+    assert dyn.stop_at == 440_000 and dyn.default_firing_time == 100 and dyn.m0 == (("pStart", 0),)
+    assert dict(dyn.priorities) == {"tGlobalDispatcher": 3, "tHNDispatcher": 2, "tHNaDispatcher": 1}
+    messages = [w.message for w in result.warnings]
+    assert any("'startTokens', computed by MATLAB code" in m for m in messages)
+    assert any("'aliothers' in dyn.ft is not a transition; read as 'allothers'" in m for m in messages)
+    assert any("missing '...' continuation" in m for m in messages)
