@@ -453,7 +453,9 @@ class _Explorer:
         started = time.perf_counter()
         net, n_p, n_t = self.net, len(self.net.places), len(self.net.transitions)
         self.store.insert(self.layout.pack(net.m0[None, :]))
-        parents, vias, succ_chunks, out_degree, dead_chunks = [np.array([-1])], [np.array([-1])], [], [], []
+        succ_chunks, out_degree, dead_chunks = [], [], []
+        self.parent = np.full(1 << 12, -1, np.int32)   # by state id (ids within a
+        self.via = np.full(1 << 12, -1, np.int32)      # chunk are not in candidate order)
         place_max = net.m0.astype(np.int64).copy()
         max_sum = int(net.m0.sum())
         fired = np.zeros(n_t, bool)
@@ -474,8 +476,7 @@ class _Explorer:
                 rows, ts = np.nonzero(fire)
                 successors = self.store.keys[a + rows] + self.delta[ts]
                 ids, is_new = self.store.insert(successors, want_ids=self.record_graph)
-                parents.append((a + rows[is_new]).astype(np.int32))
-                vias.append(ts[is_new].astype(np.int32))
+                self._record_parents(ids[is_new], a + rows[is_new], ts[is_new])
                 if self.record_graph:
                     succ_chunks.append(ids.astype(np.int32))
                 degree = fire.sum(axis=1)
@@ -485,7 +486,7 @@ class _Explorer:
                 n_edges += len(ts)
                 chunk_max = marking_t.max(axis=1).astype(np.int64)
                 if self.monotone and (chunk_max > place_max).any():
-                    covering = self._find_covering(a, marking_t, place_max, parents)
+                    covering = self._find_covering(a, marking_t, place_max)
                     stop = "unbounded" if covering is not None else None
                 np.maximum(place_max, chunk_max, out=place_max)
                 max_sum = max(max_sum, int(marking_t.sum(axis=0, dtype=np.int64).max()))
@@ -498,7 +499,7 @@ class _Explorer:
             level_start, level_end = new_start, new_end
             self.progress.show(self.store.count, level, new_end - new_start)
         self.progress.close()
-        return self._result(stop, n_edges, parents, vias, succ_chunks, out_degree, dead_chunks,
+        return self._result(stop, n_edges, succ_chunks, out_degree, dead_chunks,
                             depth_starts, place_max, max_sum, fired, covering, started)
 
     def _limit_reached(self, succ_chunks) -> str | None:
@@ -509,10 +510,18 @@ class _Explorer:
             return "memory"
         return None
 
-    def _find_covering(self, first, marking_t, place_max, parents) -> tuple[int, int] | None:
+    def _record_parents(self, new_ids, parents, transitions) -> None:
+        if self.store.count > len(self.parent):
+            size = max(self.store.count, 2 * len(self.parent))
+            self.parent = np.concatenate([self.parent, np.full(size - len(self.parent), -1, np.int32)])
+            self.via = np.concatenate([self.via, np.full(size - len(self.via), -1, np.int32)])
+        self.parent[new_ids] = parents
+        self.via[new_ids] = transitions
+
+    def _find_covering(self, first, marking_t, place_max) -> tuple[int, int] | None:
         """A state of this chunk that strictly covers one of its BFS ancestors
         (then the net is unbounded: the path between them can be repeated)."""
-        parent = np.concatenate(parents)
+        parent = self.parent
         record = np.flatnonzero((marking_t > place_max[:, None]).any(axis=0))
         for row in record[:32]:
             state, current = first + int(row), marking_t[:, row].astype(np.int64)
@@ -523,11 +532,10 @@ class _Explorer:
                 ancestor = int(parent[ancestor])
         return None
 
-    def _result(self, stop, n_edges, parents, vias, succ_chunks, out_degree, dead_chunks,
+    def _result(self, stop, n_edges, succ_chunks, out_degree, dead_chunks,
                 depth_starts, place_max, max_sum, fired, covering, started) -> StateSpace:
         count = self.store.count
-        parent = np.concatenate(parents).astype(np.int32)[:count]
-        via = np.concatenate(vias).astype(np.int32)[:count]
+        parent, via = self.parent[:count].copy(), self.via[:count].copy()
         indptr = successors = None
         if self.record_graph:
             degrees = np.concatenate(out_degree) if out_degree else np.zeros(0, np.int64)

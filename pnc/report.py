@@ -1,0 +1,184 @@
+"""The analysis report: one `ScopeResult` per module / composed model, and its
+three renderings (JSON, stable and documented in docs/analysis.md; text for
+people; markdown for CI summaries).  `None` means unknown and is `null` in
+JSON; nothing unknown is ever printed as a verdict.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, field
+
+#: verdicts that describe the P/T skeleton only when transitions carry run-time
+#: logic (a guard can add a deadlock or kill a transition; it cannot add tokens)
+SKELETON_ONLY = ("deadlock_free", "deadlocks", "live", "live_transitions", "reversible", "home_marking",
+                 "states", "edges")
+
+
+@dataclass(frozen=True)
+class Deadlock:
+    marking: dict          # place -> tokens (places with no token left out)
+    trace: tuple           # transition names, shortest from m0
+    trace_spans: tuple = ()  # "file:line:col" of each transition's declaration
+
+
+@dataclass(frozen=True)
+class ScopeResult:
+    scope: str                      # "module" | "model"
+    name: str
+    places: int
+    transitions: int
+    complete: bool
+    stop_reason: str | None = None
+    seconds: float = 0.0
+    states: int | None = None
+    edges: int | None = None
+    explored_states: int = 0
+    bounded: bool | None = None
+    bounds: dict = field(default_factory=dict)  # place -> int | "omega" | None
+    k_bound: int | None = None
+    safe: bool | None = None
+    max_token_sum: int | None = None
+    observed_max: dict | None = None
+    pumping: dict | None = None
+    covering_witness: dict | None = None
+    coverability_nodes: int | None = None
+    coverability_complete: bool | None = None
+    deadlock_free: bool | None = None
+    deadlocks: list = field(default_factory=list)
+    dead_transitions: list | None = None
+    live: bool | None = None
+    live_transitions: list | None = None
+    reversible: bool | None = None
+    home_marking: bool | None = None
+    home_states: int | None = None
+    terminal_components: int | None = None
+    p_invariants: list = field(default_factory=list)
+    t_invariants: list = field(default_factory=list)
+    invariants_complete: dict = field(default_factory=dict)
+    conservative: bool | None = None
+    strictly_conservative: bool | None = None
+    guarded_transitions: list = field(default_factory=list)
+    environment: list = field(default_factory=list)
+    closure: list = field(default_factory=list)
+    bytes_per_state: float | None = None
+
+    @property
+    def over_approximated(self) -> list[str]:
+        return list(SKELETON_ONLY) if self.guarded_transitions else []
+
+    def to_json(self) -> dict:
+        data = asdict(self)
+        data["deadlocks"] = [{"marking": d.marking, "trace": list(d.trace), "trace_spans": list(d.trace_spans)}
+                             for d in self.deadlocks]
+        data["over_approximated"] = self.over_approximated
+        return data
+
+
+@dataclass(frozen=True)
+class Report:
+    pnc_version: str
+    model: str
+    results: tuple[ScopeResult, ...]
+
+    def to_json(self) -> dict:
+        return {"pnc_version": self.pnc_version, "model": self.model,
+                "results": [r.to_json() for r in self.results]}
+
+
+def render(report: Report, fmt: str) -> str:
+    if fmt == "json":
+        return json.dumps(report.to_json(), indent=2) + "\n"
+    if fmt == "markdown":
+        return render_markdown(report)
+    return render_text(report)
+
+
+def _verdict(value) -> str:
+    return {True: "yes", False: "no", None: "unknown"}.get(value, str(value))
+
+
+def _count(value) -> str:
+    return "unknown" if value is None else f"{value:,}"
+
+
+def _names(names, limit: int = 12) -> str:
+    if names is None:
+        return "unknown"
+    if not names:
+        return "none"
+    shown = ", ".join(names[:limit])
+    return shown + (f", ... ({len(names)} in all)" if len(names) > limit else "")
+
+
+def _bounds_line(result: ScopeResult) -> str:
+    omega = [p for p, b in result.bounds.items() if b == "omega"]
+    unknown = [p for p, b in result.bounds.items() if b is None]
+    parts = []
+    if result.k_bound is not None:
+        parts.append(f"{result.k_bound}-bounded" + (" (safe)" if result.safe else ""))
+    if omega:
+        parts.append(f"unbounded places (ω): {_names(omega)}")
+    if unknown:
+        parts.append(f"no bound proven for {_names(unknown)}")
+    return "; ".join(parts) or "no places"
+
+
+def _scope_text(r: ScopeResult) -> list[str]:
+    lines = [f"{r.scope} {r.name}: {r.places} places, {r.transitions} transitions"]
+    status = "complete" if r.complete else f"INCOMPLETE (stopped: {r.stop_reason})"
+    lines.append(f"  exploration: {status}; {r.explored_states:,} states explored in {r.seconds:.2f} s")
+    lines.append(f"  states: {_count(r.states)}   edges (firings): {_count(r.edges)}")
+    lines.append(f"  bounded: {_verdict(r.bounded)}   {_bounds_line(r)}")
+    for place, pump in (r.pumping or {}).items():
+        lines.append(f"    ω {place}: fire {' '.join(pump['prefix']) or '(nothing)'}, "
+                     f"then repeat {' '.join(pump['loop'])}")
+    lines.append(f"  deadlock-free: {_verdict(r.deadlock_free)}")
+    for number, dead in enumerate(r.deadlocks, 1):
+        marking = ", ".join(f"{p}={v}" for p, v in dead.marking.items()) or "(empty)"
+        lines.append(f"    deadlock {number}: {marking}")
+        lines.append(f"      shortest trace ({len(dead.trace)} firings):" + ("" if dead.trace else " m0 itself"))
+        for name, span in zip(dead.trace, dead.trace_spans):
+            lines.append(f"        {name}  ({span})")
+    lines.append(f"  dead transitions: {_names(r.dead_transitions)}")
+    live_note = "" if r.live is None or r.live or r.live_transitions is None else \
+        f" ({len(r.live_transitions)} of the transitions are live)"
+    lines.append(f"  live (L4, every transition): {_verdict(r.live)}{live_note}")
+    lines.append(f"  reversible: {_verdict(r.reversible)}   home marking: {_verdict(r.home_marking)}"
+                 + ("" if r.terminal_components is None else f"   terminal SCCs: {r.terminal_components}"))
+    lines.append(f"  P-invariants: {len(r.p_invariants)}{'' if r.invariants_complete.get('p', True) else ' (search capped)'}"
+                 f"   T-invariants: {len(r.t_invariants)}{'' if r.invariants_complete.get('t', True) else ' (search capped)'}"
+                 f"   conservative: {_verdict(r.conservative)}")
+    for note in r.closure:
+        lines.append(f"  environment: {note}")
+    if r.guarded_transitions:
+        lines.append(f"  guarded transitions: {_names(r.guarded_transitions)}")
+        lines.append("    (these verdicts are for the P/T skeleton only: " + ", ".join(r.over_approximated)
+                     + "; bounds and safety hold for the guarded model)")
+    return lines
+
+
+def render_text(report: Report) -> str:
+    out = [f"pnc {report.pnc_version} analysis of {report.model}", ""]
+    for result in report.results:
+        out += _scope_text(result) + [""]
+    return "\n".join(out)
+
+
+def render_markdown(report: Report) -> str:
+    out = [f"# Analysis of `{report.model}` (pnc {report.pnc_version})", "",
+           "| scope | name | complete | states | edges | bounded | k | deadlock-free | live | reversible |"
+           " dead transitions | guarded |",
+           "| --- | --- | --- | ---: | ---: | --- | ---: | --- | --- | --- | --- | ---: |"]
+    for r in report.results:
+        dead = "unknown" if r.dead_transitions is None else str(len(r.dead_transitions))
+        out.append(f"| {r.scope} | `{r.name}` | {_verdict(r.complete)} | {_count(r.states)} | {_count(r.edges)} "
+                   f"| {_verdict(r.bounded)} | {'' if r.k_bound is None else r.k_bound} | {_verdict(r.deadlock_free)} "
+                   f"| {_verdict(r.live)} | {_verdict(r.reversible)} | {dead} | {len(r.guarded_transitions)} |")
+    for r in report.results:
+        if r.deadlocks:
+            out += ["", f"## Deadlocks of {r.scope} `{r.name}`", ""]
+            for dead in r.deadlocks:
+                marking = ", ".join(f"{p}={v}" for p, v in dead.marking.items()) or "(empty)"
+                out.append(f"- `{marking}` after `{' '.join(dead.trace) or '(m0)'}`")
+    return "\n".join(out) + "\n"
