@@ -289,3 +289,31 @@ def test_python_example_drives_the_generated_controller(tmp_path):
     lines = result.stdout.splitlines()
     assert "t=440.000 HN.alpha=-30.000 HN.gamma=5.000 TR.beta=-40.000" in lines
     assert "t=60.000 HN.alpha=0.000 HN.gamma=5.000 TR.beta=0.000" in lines
+
+
+# ---------------------------------------------------------------- verification
+
+def test_analyse_verifies_every_module(tmp_path):
+    import json
+
+    report = tmp_path / "report.json"
+    # the composed model (22 concurrent axes) is far too large to explore: cap it
+    result = pnc("analyse", MODEL, "--format", "json", "--max-states", 2000, "--no-progress", "-o", report)
+    assert result.returncode == 0, result.stderr
+    results = json.loads(report.read_text())["results"]
+    modules = {r["name"]: r for r in results if r["scope"] == "module"}
+    assert len(modules) == 33
+    for name, r in modules.items():
+        assert r["complete"] and r["bounded"] and r["deadlock_free"] and r["live"] and r["reversible"], name
+        assert r["dead_transitions"] == [], name
+    axes = [r for name, r in modules.items() if len(name) == 3]
+    assert len(axes) == 22
+    # one token circulates per axis: safe, with the P-invariant pIdle + p + p+ + p+Ready + p- + p-Ready = 1
+    for r in axes:
+        assert r["safe"] and r["states"] == 12
+        idle = next(p for p in r["bounds"] if p.endswith("Idle"))
+        assert any(inv.get(idle) == 1 and len(inv) == 6 for inv in r["p_invariants"])
+    for link in ("HN", "LA", "RA", "LF", "RF", "TR", "LT", "RT", "LL", "RL"):
+        assert modules[link]["bounds"][f"p{link}buffer"] == 8   # the inhibitor arc's bound
+    composed = next(r for r in results if r["scope"] == "model")
+    assert composed["complete"] is False    # honest: not explored to the end
