@@ -183,6 +183,10 @@ def plot_pose(model: Model, run, path: str | Path, times=()) -> None:
     """The stick figure at each of `times` (in ticks, as every time in pnc;
     default: 0 and the ends of the movements), front view above, side view
     below."""
+    known = {f"{s.link}.{axis}" for s in BODY for axis in ("alpha", "beta", "gamma")}
+    if not known & {v.name for v in model.variables}:
+        raise error(f"--pose draws a humanoid, but {model.name} has none of its joint angles",
+                    hint="name the angles as models/humanoid does: HN.alpha, TR.beta, LF.gamma, ...")
     plt = _pyplot()
     ticks = [int(t) for t in times] or default_pose_ticks(model, run)
     if any(t < 0 for t in ticks):

@@ -110,11 +110,12 @@ def test_plots_are_pngs_even_when_nothing_moved(tmp_path):
     pytest.importorskip("matplotlib", reason="matplotlib is in the test extra; install pnc[test]")
     from pnc.plot import plot_angles, plot_pose
 
-    moving = run_of((1000, "complete", "t", (("A.alpha", 500),)), (2000, "end", None, (), "stop"))
+    robot = Model("robot", (), (), (), (), variables=(Variable("HN.alpha", FIXED, 0, -70_000, 70_000),))
+    moving = run_of((1000, "complete", "t", (("HN.alpha", 500),)), (2000, "end", None, (), "stop"))
     still = run_of((5000, "end", None, (), "stop"))
     for name, run in (("moving", moving), ("still", still)):
-        plot_angles(MODEL, run, tmp_path / f"{name}.png")
-        plot_pose(MODEL, run, tmp_path / f"{name}_pose.png", [0, 1000])
+        plot_angles(robot, run, tmp_path / f"{name}.png")
+        plot_pose(robot, run, tmp_path / f"{name}_pose.png", [0, 1000])
         for picture in (tmp_path / f"{name}.png", tmp_path / f"{name}_pose.png"):
             assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
@@ -129,9 +130,19 @@ def test_missing_matplotlib_is_a_clear_error(tmp_path, monkeypatch):
     assert not (tmp_path / "x.png").exists()
 
 
+def test_pose_of_a_model_without_joint_angles_is_an_error(tmp_path):
+    from pnc.plot import plot_pose
+
+    other = Model("pump", (), (), (), (), variables=(Variable("level", INT, 0, 0, 9),))
+    with pytest.raises(PncError) as problem:
+        plot_pose(other, run_of((1000, "end", None, (), "stop")), tmp_path / "x.png", [0])
+    assert "none of its joint angles" in str(problem.value)
+
+
 def test_negative_pose_time_is_an_error(tmp_path):
     pytest.importorskip("matplotlib", reason="matplotlib is in the test extra; install pnc[test]")
     from pnc.plot import plot_pose
 
+    robot = Model("robot", (), (), (), (), variables=(Variable("HN.alpha", FIXED, 0, -70_000, 70_000),))
     with pytest.raises(PncError):
-        plot_pose(MODEL, run_of((1000, "end", None, (), "stop")), tmp_path / "x.png", [-1])
+        plot_pose(robot, run_of((1000, "end", None, (), "stop")), tmp_path / "x.png", [-1])
