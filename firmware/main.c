@@ -4,7 +4,9 @@
  * (output by semihosting) and on the host (stdio); see console.h.
  *
  * commands.inc is written at build time by csv2c.py from the command CSV:
- * the tokens as C initialisers, push_commands() and RUN_UNTIL_TICKS. */
+ * the tokens as C initialisers, push_commands() and RUN_UNTIL_TICKS.
+ * The header hands each trace line to print_trace_line without its line
+ * break. */
 
 #include "humanoid.h"
 
@@ -18,14 +20,7 @@ static void print_trace_line(void *context, const char *line)
 {
     (void)context;
     console_write(line);
-    /* One call per trace line; add the line break if the header leaves it out. */
-    const char *last = line;
-    while (*last && last[1]) {
-        ++last;
-    }
-    if (*last != '\n') {
-        console_write("\n");
-    }
+    console_write("\n");
 }
 
 int main(void)
@@ -36,6 +31,9 @@ int main(void)
         console_write("firmware: the controller refused a command token (queue full?)\n");
         return 1;
     }
-    /* A negative result is a run-time error; the trace already ends with it. */
-    return humanoid_run_until(&controller, RUN_UNTIL_TICKS) < 0 ? 1 : 0;
+    int status = humanoid_run_until(&controller, RUN_UNTIL_TICKS);
+    /* The trace's last two lines: how the run ended and the final marking. */
+    humanoid_finish(&controller, RUN_UNTIL_TICKS);
+    /* A negative status is a run-time error; the trace already says which. */
+    return status < 0 ? 1 : 0;
 }

@@ -3,15 +3,17 @@ prints the angles the reference simulator computes.
 
 The example prints one line per checkpoint, `at t=T: NAME=VALUE ...`, listing
 every angle that is not 0 after everything that happens at T.  The expected
-values are read from `pnc simulate`'s trace, and the paper's end points
+values are read from `pnc simulate --angles`, and the paper's end points
 (figure 5) are also checked literally.
 """
 
 from __future__ import annotations
 
+import csv
 import re
 import subprocess
 import sys
+from decimal import Decimal
 from pathlib import Path
 
 import pytest
@@ -22,7 +24,6 @@ from test_firmware import COMMANDS, CROSS_TOOLS, GENERATED, HOST_TOOLS, MODEL, Q
 EXAMPLE = REPO / "examples" / "c"
 CHECKPOINT = re.compile(r"^at t=(\d+): ?(.*)$")
 ASSIGNMENT = re.compile(r"(\S+)=(-?\d+(?:\.\d+)?)")
-TRACE_EVENT = re.compile(r"^(\d+(?:\.\d+)?) (start|complete) \S+(.*)$")
 
 # The paper's figure 5: where the four commands leave the robot.
 FIGURE5_END_POINTS = {
@@ -48,27 +49,19 @@ def checkpoints(output: str) -> dict[int, dict[str, str]]:
     return found
 
 
-def reference_angles_at(times: list[int]) -> dict[int, dict[str, str]]:
-    """The non-zero variables after every event at or before each time, from
-    `pnc simulate`'s trace (variables that changed are listed per event)."""
-    trace = run([sys.executable, "-m", "pnc.cli", "simulate", MODEL, "--commands", COMMANDS,
-                 "--until", str(max(times) + 1)], cwd=REPO).stdout
-    values: dict[str, str] = {}
-    result, pending = {}, sorted(times)
-    for line in trace.splitlines():
-        match = TRACE_EVENT.match(line)
-        if not match:
-            continue
-        while pending and float(match.group(1)) > pending[0]:
-            result[pending.pop(0)] = _non_zero(values)
-        values.update(ASSIGNMENT.findall(match.group(3)))
-    for time in pending:
-        result[time] = _non_zero(values)
+def reference_angles_at(times: list[int], directory: Path) -> dict[int, dict[str, str]]:
+    """The non-zero angles after every event at or before each time, from
+    `pnc simulate --angles` (one CSV row per change, a column per angle)."""
+    table = directory / "angles.csv"
+    run([sys.executable, "-m", "pnc.cli", "simulate", MODEL, "--commands", COMMANDS,
+         "--until", str(max(times) + 1), "--angles", table], cwd=REPO)
+    rows = list(csv.DictReader(table.read_text().splitlines()))
+    result = {}
+    for time in times:
+        last = [row for row in rows if Decimal(row["time"]) <= time][-1]
+        result[time] = {name: value for name, value in last.items()
+                        if name != "time" and Decimal(value) != 0}
     return result
-
-
-def _non_zero(values: dict[str, str]) -> dict[str, str]:
-    return {name: value for name, value in values.items() if float(value) != 0}
 
 
 @pytest.fixture(scope="module")
@@ -77,12 +70,12 @@ def host_output(tmp_path_factory) -> str:
     return make_example(tmp_path_factory.mktemp("example"), "host")
 
 
-def test_example_on_host_prints_the_reference_angles(host_output):
+def test_example_on_host_prints_the_reference_angles(host_output, tmp_path):
     printed = checkpoints(host_output)
     assert set(printed) >= set(FIGURE5_END_POINTS), host_output
     for time, angles in FIGURE5_END_POINTS.items():
         assert printed[time] == angles, f"at t={time}: {host_output}"
-    assert printed == reference_angles_at(sorted(printed))
+    assert printed == reference_angles_at(sorted(printed), tmp_path)
 
 
 def test_example_under_qemu_prints_the_same(host_output, tmp_path):
