@@ -116,6 +116,8 @@ def test_check_reads_the_whole_humanoid():
     assert "132 variables" in summary
     for module in ("HN", "HNa", "TRb", "RLg", "Commands"):
         assert f"  module {module}:" in result.stdout
+    alone = pnc("check", MODEL / "humanoid.pn")        # its imports make the file the whole model
+    assert alone.returncode == 0 and alone.stdout.splitlines()[0] == summary
 
 
 def test_every_angle_has_its_table_i_range():
