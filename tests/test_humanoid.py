@@ -319,3 +319,15 @@ def test_analyse_verifies_every_module(tmp_path):
         assert modules[link]["bounds"][f"p{link}buffer"] == 8   # the inhibitor arc's bound
     composed = next(r for r in results if r["scope"] == "model")
     assert composed["complete"] is False    # honest: not explored to the end
+
+
+def test_python_example_runs_on_the_committed_controller():
+    import os
+
+    if not (ROOT / "generated" / "humanoid.py").exists():
+        if os.environ.get("CI"):
+            pytest.fail("generated/humanoid.py is missing: run `pnc compile models/humanoid -o generated/`")
+        pytest.skip("generated/humanoid.py not committed yet (the lead regenerates generated/)")
+    result = subprocess.run([sys.executable, EXAMPLE], capture_output=True, text=True, timeout=120, cwd=ROOT)
+    assert result.returncode == 0, result.stderr
+    assert "t=240.000 HN.alpha=-30.000 HN.gamma=5.000 TR.beta=-40.000" in result.stdout.splitlines()
