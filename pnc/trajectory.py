@@ -16,8 +16,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable
-
 from pnc.model import FIXED, Model, Value, Variable
 from pnc.output import write_atomically
 
@@ -155,7 +153,3 @@ def default_pose_ticks(model: Model, run, limit: int = 6) -> list[int]:
 
 def moved(trajectory_map: dict[str, Trajectory]) -> list[Trajectory]:
     return [t for t in trajectory_map.values() if t.moved]
-
-
-def names(trajectory_list: Iterable[Trajectory]) -> list[str]:
-    return [t.name for t in trajectory_list]
