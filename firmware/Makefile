@@ -26,7 +26,7 @@ include cortex-m.mk
 INCLUDES := -I$(GEN) -I$(BUILD) -I$(FIRMWARE)
 HEADER := $(GEN)/humanoid.h
 HOST_BUILD := $(BUILD)/host
-HOST_CFLAGS := -std=c99 -O2 -Wall -Wextra -pedantic
+HOST_CFLAGS := -std=c99 -O2 -Wall -Wextra -pedantic -Wconversion -Wshadow -Werror
 
 .PHONY: all cortex-m run size host run-host clean
 all: cortex-m

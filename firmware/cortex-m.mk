@@ -8,7 +8,8 @@ QEMU_TIMEOUT ?= 60
 
 ARM_CC := $(CROSS)gcc
 ARM_SIZE := $(CROSS)size
-ARM_CFLAGS := -mcpu=cortex-m3 -mthumb -Os -ffreestanding -std=c99 -Wall -Wextra -pedantic \
+ARM_CFLAGS := -mcpu=cortex-m3 -mthumb -Os -ffreestanding -std=c99 \
+              -Wall -Wextra -pedantic -Wconversion -Wshadow -Werror \
               -ffunction-sections -fdata-sections
 # No C library and no crt0: startup.c is the entry point, libc_min.c gives
 # the four memory functions GCC may call; libgcc supplies the helpers the

@@ -155,3 +155,13 @@ def test_qemu_reports_exit_status_and_exact_bytes(tmp_path, name, source, status
     assert qemu.returncode != 0
     assert f"Error {status}" in qemu.stderr.decode()
     assert qemu.stdout.decode().startswith(output)
+
+
+def test_a_missing_tool_fails_under_ci_and_skips_locally(monkeypatch):
+    """The policy every test here relies on: CI=true turns a skip into a failure."""
+    monkeypatch.setenv("CI", "true")
+    with pytest.raises(pytest.fail.Exception, match="CI=true but no-such-tool-pnc not installed"):
+        require_tools("no-such-tool-pnc")
+    monkeypatch.delenv("CI")
+    with pytest.raises(pytest.skip.Exception, match="no-such-tool-pnc not installed"):
+        require_tools("no-such-tool-pnc")
