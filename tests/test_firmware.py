@@ -165,3 +165,29 @@ def test_a_missing_tool_fails_under_ci_and_skips_locally(monkeypatch):
     monkeypatch.delenv("CI")
     with pytest.raises(pytest.skip.Exception, match="no-such-tool-pnc not installed"):
         require_tools("no-such-tool-pnc")
+
+
+def test_csv2c_reports_a_bad_command_at_its_line_and_writes_nothing(tmp_path):
+    """csv2c reads the CSV with pnc's own token reader: the same located
+    error as `pnc simulate --commands`, exit status 2, no output file."""
+    script = tmp_path / "bad.csv"
+    script.write_text("module,axis,action,degrees,start_at,duration\nHM,gamma,add,5,0,60\n")
+    output = tmp_path / "commands.inc"
+    result = subprocess.run([sys.executable, FIRMWARE / "csv2c.py", MODEL, script, "--until", UNTIL,
+                             "-o", output], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2
+    assert f"{script}:2:1: error: 'HM' is not a member of Link" in result.stderr
+    assert "Traceback" not in result.stderr
+    assert not output.exists()
+
+
+def test_csv2c_writes_one_initialiser_per_command(tmp_path):
+    output = tmp_path / "commands.inc"
+    run([sys.executable, FIRMWARE / "csv2c.py", MODEL, COMMANDS, "--until", "60.5", "-o", output])
+    text = output.read_text()
+    assert "#define RUN_UNTIL_TICKS INT64_C(60500)" in text
+    assert "#define COMMAND_COUNT 4" in text
+    rows = [line for line in text.splitlines() if line.startswith("    {HUMANOID_Link_")]
+    assert len(rows) == 4
+    assert rows[1].startswith("    {HUMANOID_Link_TR, HUMANOID_Axis_beta,") \
+        and re.search(r"-\s*INT64_C\(40000\)|INT64_C\(-40000\)", rows[1])
