@@ -51,8 +51,9 @@ def require_tools(*tools: str) -> None:
 
 def run(command: list, timeout: float = 120, **kwargs) -> subprocess.CompletedProcess:
     """Run a command; on failure show its output in the test report."""
+    # No stdin: QEMU's stdio chardev must never wait on (or grab) a terminal.
     result = subprocess.run([str(part) for part in command], capture_output=True, text=True,
-                            timeout=timeout, **kwargs)
+                            timeout=timeout, stdin=subprocess.DEVNULL, **kwargs)
     assert result.returncode == 0, (
         f"{' '.join(map(str, command))} exited {result.returncode}\n"
         f"stdout:\n{result.stdout[-3000:]}\nstderr:\n{result.stderr[-3000:]}")
@@ -151,7 +152,8 @@ def test_qemu_reports_exit_status_and_exact_bytes(tmp_path, name, source, status
     elf = tmp_path / "cortex-m" / f"{name}.elf"
     make(FIRMWARE, tmp_path, str(elf), SOURCES=str(sources))
     qemu = subprocess.run(["make", "-s", "-C", FIRMWARE, f"BUILD={tmp_path}", f"SOURCES={sources}",
-                           "run", f"ELF={elf}"], capture_output=True, timeout=QEMU_TIMEOUT + 10)
+                           "run", f"ELF={elf}"], capture_output=True, stdin=subprocess.DEVNULL,
+                          timeout=QEMU_TIMEOUT + 10)
     assert qemu.returncode != 0
     assert f"Error {status}" in qemu.stderr.decode()
     assert qemu.stdout.decode().startswith(output)
