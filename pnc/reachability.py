@@ -77,6 +77,8 @@ class _Threshold:
         """(P, n) markings -> (len(transitions), n) bool: `ufunc` (logical_and
         or logical_or) over the tests of each transition's arcs.  The markings'
         dtype must hold every weight (callers pick it so)."""
+        if ufunc is np.logical_and and len(self.transitions) >= 64 and len(self.places) > 2 * len(self.transitions):
+            return self._all_two_stage(marking_t)
         out = np.empty((len(self.transitions), marking_t.shape[1]), bool)
         for rows, places, weights in self.groups():
             weights = weights.astype(marking_t.dtype)
@@ -85,6 +87,50 @@ class _Threshold:
                 ufunc(acc, marking_t[places[:, j]] >= weights[:, j, None], out=acc)
             out[rows] = acc
         return out
+
+
+    def _all_two_stage(self, marking_t: np.ndarray) -> np.ndarray:
+        """`all` for nets with many transitions: a transition can only be
+        enabled where its rarest input place is marked, so candidates come
+        from the marked (place, state) pairs through an index of transitions
+        by that place; only the candidates have all their arcs tested."""
+        by_place_start, by_place_count, by_place_rows, arc_places, arc_weights = self._stages()
+        places, states = np.nonzero(marking_t)
+        counts = by_place_count[places]
+        total = int(counts.sum())
+        out = np.zeros((len(self.transitions), marking_t.shape[1]), bool)
+        if total == 0:
+            return out
+        offsets = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
+        rows = by_place_rows[np.repeat(by_place_start[places], counts) + offsets]
+        states = np.repeat(states, counts)
+        for j in range(arc_places.shape[1]):  # rarest place first: candidates drop out early
+            ok = marking_t[arc_places[rows, j], states] >= arc_weights[rows, j].astype(marking_t.dtype)
+            rows, states = rows[ok], states[ok]
+        out[rows, states] = True
+        return out
+
+    def _stages(self):
+        """Index of transitions (rows) by their rarest input place (the one
+        fewest transitions read, so it is marked least often), and every
+        transition's arcs padded with always-true tests (weight 0)."""
+        if "stages" not in self._cast:
+            n_places = int(self.places.max()) + 1
+            popularity = np.bincount(self.places, minlength=n_places)
+            counts = np.diff(np.append(self.starts, len(self.places)))
+            width = int(counts.max())
+            first = np.zeros(len(counts), np.int64)
+            arc_p, arc_w = np.zeros((len(counts), width), np.int64), np.zeros((len(counts), width), np.int64)
+            for i, (start, k) in enumerate(zip(self.starts, counts)):
+                arcs = sorted(range(start, start + k), key=lambda a: popularity[self.places[a]])
+                first[i] = self.places[arcs[0]]
+                arc_p[i, :k] = self.places[arcs]
+                arc_w[i, :k] = self.weights[arcs, 0]
+            rows = np.argsort(first, kind="stable")
+            count = np.bincount(first, minlength=n_places)
+            start = np.cumsum(count) - count
+            self._cast["stages"] = (start, count, rows, arc_p, arc_w)
+        return self._cast["stages"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -410,13 +456,29 @@ class _Explorer:
     def _refresh_layout(self) -> None:
         self.delta = self.layout.deltas(self.incidence)
         capacity = self.layout.capacity
-        # t would overflow place p iff M[p] >= capacity[p] + 1 - C[t, p] (for C > 0)
+        # t would overflow place p iff M[p] >= capacity[p] + 1 - C[t, p] (for C > 0);
+        # per transition a padded row of such tests (padding repeats a real test)
         t, p = np.nonzero(self.incidence > 0)
         thresholds = capacity[p] + 1 - self.incidence[t, p]
-        self.overflow = _Threshold.of_arcs(t, p, thresholds) if len(t) else None
-        largest = max(int(capacity.max()), int(self.net.pre.max(initial=0)),
-                      int(self.net.inhibit.max(initial=0)), int(thresholds.max(initial=0)))
+        self.rise = None
+        if len(t):
+            counts = np.bincount(t, minlength=len(self.net.transitions))
+            width = int(counts.max())
+            rise_p = np.zeros((len(counts), width), np.int64)
+            rise_thr = np.full((len(counts), width), int(capacity.max()) + 1, np.int64)
+            starts = np.cumsum(counts) - counts
+            for row in np.flatnonzero(counts):
+                k = counts[row]
+                rise_p[row, :] = p[starts[row]]
+                rise_thr[row, :] = max(0, thresholds[starts[row]])
+                rise_p[row, :k] = p[starts[row]:starts[row] + k]
+                rise_thr[row, :k] = np.maximum(0, thresholds[starts[row]:starts[row] + k])
+            max_rise = np.maximum(self.incidence, 0).max(axis=0)
+        largest = max(int(capacity.max()) + 1, int(self.net.pre.max(initial=0)),
+                      int(self.net.inhibit.max(initial=0)))
         self.dtype = _dtype_for(largest)
+        if len(t):
+            self.rise = (rise_p, rise_thr.astype(self.dtype), max_rise)
 
     def _widen(self, needed: np.ndarray) -> None:
         """Give overflowing places twice the bits and repack every stored key."""
@@ -430,23 +492,26 @@ class _Explorer:
             b = min(count, a + step)
             keys[a:b] = self.layout.pack(old.unpack_t(self.store.keys[a:b], np.int64).T)
         self.store.keys = keys
+        self.store.n_words = self.layout.n_words
         self.store.rehash()
         self._refresh_layout()
 
     def _fireable(self, marking_t: np.ndarray) -> np.ndarray:
         return priority_filter(self.net, np.ascontiguousarray(self.rule.enabled_t(marking_t).T))
 
-    def _would_overflow(self, marking_t: np.ndarray, fire: np.ndarray) -> np.ndarray | None:
+    def _would_overflow(self, marking_t: np.ndarray, rows: np.ndarray, ts: np.ndarray) -> np.ndarray | None:
         """Places whose field is too narrow for some successor, or None."""
-        if self.overflow is None:
+        if self.rise is None:
             return None
-        over = np.zeros_like(fire.T)
-        over[self.overflow.transitions] = self.overflow.reduce(marking_t, np.logical_or)
-        bad = over.T & fire
+        rise_places, rise_thresholds, max_rise = self.rise
+        if (marking_t.max(axis=1) + max_rise <= self.layout.capacity).all():
+            return None  # no firing can reach a field's limit from this chunk
+        bad = np.zeros(len(ts), bool)
+        for j in range(rise_places.shape[1]):
+            bad |= marking_t[rise_places[ts, j], rows] >= rise_thresholds[ts, j]
         if not bad.any():
             return None
-        rows, ts = np.nonzero(bad)
-        after = marking_t[:, rows].T.astype(np.int64) + self.incidence[ts]
+        after = marking_t[:, rows[bad]].T.astype(np.int64) + self.incidence[ts[bad]]
         return (after > self.layout.capacity[None, :]).any(axis=0)
 
     def run(self) -> StateSpace:
@@ -462,18 +527,18 @@ class _Explorer:
         n_edges, level, level_start, level_end = 0, 0, 0, 1
         depth_starts = [0]
         stop, covering = None, None
-        chunk = max(256, (1 << 21) // max(1, n_p, n_t, len(self.rule.inputs.places)))
+        chunk = max(256, (1 << 21) // max(1, n_p, n_t, len(self.rule.inputs.places) // 4))
         while level_start < level_end and stop is None:
             a = level_start
             while a < level_end and stop is None:
                 b = min(level_end, a + chunk)
                 marking_t = self.layout.unpack_t(self.store.keys[a:b], self.dtype)
                 fire = self._fireable(marking_t)
-                widen = self._would_overflow(marking_t, fire)
+                rows, ts = np.nonzero(fire)
+                widen = self._would_overflow(marking_t, rows, ts)
                 if widen is not None:
                     self._widen(widen)
                     continue  # redo this chunk with the wider layout
-                rows, ts = np.nonzero(fire)
                 successors = self.store.keys[a + rows] + self.delta[ts]
                 ids, is_new = self.store.insert(successors, want_ids=self.record_graph)
                 self._record_parents(ids[is_new], a + rows[is_new], ts[is_new])
