@@ -96,6 +96,38 @@ def test_firmware_trace_under_qemu_equals_host_and_simulator(firmware_build, tmp
     assert generated == reference
 
 
+# Several links at once, a remainder step (20.25 is not a multiple of 0.5),
+# a clamped target, steps run back to back, two overlapping commands for one
+# axis, a start time between ticks of the step grid: exercises the header's
+# 64-bit fixed-point arithmetic and warnings on the 32-bit core.
+BUSY_SCRIPT = """\
+# every kind of command the model handles, on several links at once
+module,axis,action,degrees,start_at,duration
+LA,alpha,add,20.25,0,30
+RA,beta,goto,-200,5,20
+LL,gamma,add,10,10,1
+LL,gamma,add,-5,10,10
+TR,gamma,goto,15,0,15
+RL,gamma,goto,-12.5,50,25
+HN,beta,add,3,100,6
+RT,alpha,goto,-7.5,20.125,3.3
+"""
+
+
+def test_firmware_trace_equals_simulator_for_a_busy_script(tmp_path):
+    require_tools(*CROSS_TOOLS)
+    script = tmp_path / "busy.csv"
+    script.write_text(BUSY_SCRIPT)
+    until = "200"
+    qemu = make(FIRMWARE, tmp_path, "run", COMMANDS=str(script), UNTIL=until,
+                timeout=QEMU_TIMEOUT + 120).stdout
+    reference = run([sys.executable, "-m", "pnc.cli", "simulate", MODEL, "--commands", script,
+                     "--until", until], cwd=REPO).stdout
+    assert " warn " in reference and "clamped" in reference
+    assert len(reference.splitlines()) > 1000
+    assert qemu == reference
+
+
 def compile_generated_trace_program(directory: Path) -> Path:
     executable = directory / "humanoid_trace"
     run(["gcc", "-std=c99", "-O2", "-I", GENERATED, GENERATED / "humanoid_trace.c", "-o", executable])
