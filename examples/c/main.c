@@ -3,8 +3,10 @@
  * generated/humanoid.h is what `pnc compile models/humanoid -o generated`
  * writes: the whole controller in one C99 header, with a caller-owned state
  * struct, no heap and no stdio.  This program pushes the paper's four sample
- * commands (figure 5), advances the controller's clock in steps and prints
- * the joint angles that are not at 0 after each step.
+ * commands (figure 5), lets a completion callback stand in for the servos
+ * (one call per completed move), runs the clock to 440 TU and prints the
+ * commanded angles along the way, exactly as examples/python/drive_humanoid.py
+ * does with the generated Python controller.
  *
  *   make host        runs it on this machine
  *   make cortex-m    runs it on a Cortex-M3 under QEMU (same output)
@@ -22,68 +24,103 @@
  *     #include "humanoid.h"                                              */
 
 #define TU(x) ((int64_t)(x) * HUMANOID_TICKS_PER_TU) /* TU -> ticks */
+#define COUNT_OF(array) (sizeof(array) / sizeof((array)[0]))
 
 /* Figure 5: module, axis, action, degrees, start_at, duration.  Fixed-point
- * fields are scaled integers, like every time (3 decimals: 5.0 is 5000). */
+ * fields are scaled integers, like every time (at 3 decimals 5.0 is 5000). */
 static const humanoid_Command figure5[] = {
     {HUMANOID_Link_HN, HUMANOID_Axis_gamma, HUMANOID_Action_add, TU(5), TU(0), TU(60)},
     {HUMANOID_Link_TR, HUMANOID_Axis_beta, HUMANOID_Action_x_goto, TU(-40), TU(60), TU(60)},
     {HUMANOID_Link_HN, HUMANOID_Axis_alpha, HUMANOID_Action_x_goto, TU(30), TU(120), TU(60)},
     {HUMANOID_Link_HN, HUMANOID_Axis_alpha, HUMANOID_Action_x_goto, TU(-30), TU(180), TU(60)},
 };
-#define FIGURE5_COUNT (sizeof figure5 / sizeof figure5[0])
 
-/* The 22 joint angles, by the ids the header defines for the model's
+/* The angles those commands move, by the ids the header gives the model's
  * variables (`HN.alpha` is HUMANOID_V_HN_dot_alpha). */
-static const int angles[] = {
-    HUMANOID_V_HN_dot_alpha, HUMANOID_V_HN_dot_beta, HUMANOID_V_HN_dot_gamma,
-    HUMANOID_V_LA_dot_alpha, HUMANOID_V_LA_dot_beta, HUMANOID_V_LA_dot_gamma,
-    HUMANOID_V_RA_dot_alpha, HUMANOID_V_RA_dot_beta, HUMANOID_V_RA_dot_gamma,
-    HUMANOID_V_LF_dot_gamma, HUMANOID_V_RF_dot_gamma,
-    HUMANOID_V_TR_dot_alpha, HUMANOID_V_TR_dot_beta, HUMANOID_V_TR_dot_gamma,
-    HUMANOID_V_LT_dot_alpha, HUMANOID_V_LT_dot_beta, HUMANOID_V_LT_dot_gamma,
-    HUMANOID_V_RT_dot_alpha, HUMANOID_V_RT_dot_beta, HUMANOID_V_RT_dot_gamma,
-    HUMANOID_V_LL_dot_gamma, HUMANOID_V_RL_dot_gamma,
-};
-#define ANGLE_COUNT (sizeof angles / sizeof angles[0])
+static const int shown[] = {HUMANOID_V_HN_dot_alpha, HUMANOID_V_HN_dot_gamma, HUMANOID_V_TR_dot_beta};
 
-/* Print the moments when each command should have finished, and the end. */
-static const int checkpoints[] = {60, 120, 180, 240, 440};
-#define CHECKPOINT_COUNT (sizeof checkpoints / sizeof checkpoints[0])
+/* Where figure 5's commands start and end, in TU. */
+static const int checkpoints[] = {0, 60, 120, 180, 240};
+#define UNTIL_TU 440
 
-static humanoid_state robot; /* static: in .bss, not on the stack */
+static humanoid_state robot;                            /* static: in .bss, not on the stack */
+static uint32_t servo_moves[HUMANOID_TRANSITION_COUNT]; /* completed moves per transition */
 
-/* Unsigned decimal, no stdio (the board has none). */
-static void write_number(unsigned value)
+/* On a robot this is where the new angle would go to the joint's servo. */
+static void servo(void *context, humanoid_state *s)
 {
-    char digits[12];
-    int n = 0;
-    do {
-        digits[n++] = (char)('0' + value % 10u);
-        value /= 10u;
-    } while (value != 0u);
-    char text[12];
-    for (int i = 0; i < n; ++i) {
-        text[i] = digits[n - 1 - i];
-    }
-    text[n] = '\0';
-    console_write(text);
+    (void)s;
+    uint32_t *moves = context;
+    ++*moves;
 }
 
-/* One line: `at t=60: HN.gamma=5.000` (angles at 0 are left out). */
-static void print_angles(int time)
+/* The moving transitions are the ones named like 'tHNa+' and 'tHNa-'. */
+static int is_move(const char *name)
 {
-    console_write("at t=");
-    write_number((unsigned)time);
-    console_write(":");
-    for (unsigned i = 0; i < ANGLE_COUNT; ++i) {
-        if (humanoid_var(&robot, angles[i]) != 0) {
-            char value[32];
-            humanoid_format_var(&robot, angles[i], value, sizeof value);
+    const char *last = name;
+    while (last[0] != '\0' && last[1] != '\0') {
+        ++last;
+    }
+    return *last == '+' || *last == '-';
+}
+
+static void attach_servos(void)
+{
+    for (int t = 0; t < HUMANOID_TRANSITION_COUNT; ++t) {
+        if (is_move(humanoid_transition_names[t])) {
+            humanoid_on_complete(&robot, t, servo, &servo_moves[t]);
+        }
+    }
+}
+
+/* Decimal digits without stdio (the board has none); at least min_digits. */
+static void write_digits(uint64_t value, int min_digits)
+{
+    char text[24];
+    int n = (int)sizeof text - 1;
+    text[n] = '\0';
+    do {
+        text[--n] = (char)('0' + value % 10u);
+        value /= 10u;
+    } while (value != 0u || (int)sizeof text - 1 - n < min_digits);
+    console_write(&text[n]);
+}
+
+/* A non-negative time in ticks as TU with the model's decimals: "60.000". */
+static void write_time(int64_t ticks)
+{
+    write_digits((uint64_t)(ticks / HUMANOID_TICKS_PER_TU), 1);
+    console_write(".");
+    write_digits((uint64_t)(ticks % HUMANOID_TICKS_PER_TU), HUMANOID_PRECISION);
+}
+
+/* `t=60.000 HN.alpha=0.000 HN.gamma=5.000 TR.beta=0.000` */
+static void print_angles(int64_t ticks)
+{
+    console_write("t=");
+    write_time(ticks);
+    for (unsigned i = 0; i < COUNT_OF(shown); ++i) {
+        char value[32];
+        humanoid_format_var(&robot, shown[i], value, sizeof value);
+        console_write(" ");
+        console_write(humanoid_var_names[shown[i]]);
+        console_write("=");
+        console_write(value);
+    }
+    console_write("\n");
+}
+
+/* `servo moves: tHNa+ 60, tHNa- 120, ...` in transition order. */
+static void print_servo_moves(void)
+{
+    const char *separator = "servo moves: ";
+    for (int t = 0; t < HUMANOID_TRANSITION_COUNT; ++t) {
+        if (servo_moves[t] != 0u) {
+            console_write(separator);
+            console_write(humanoid_transition_names[t]);
             console_write(" ");
-            console_write(humanoid_var_names[angles[i]]);
-            console_write("=");
-            console_write(value);
+            write_digits(servo_moves[t], 1);
+            separator = ", ";
         }
     }
     console_write("\n");
@@ -92,21 +129,27 @@ static void print_angles(int time)
 int main(void)
 {
     humanoid_init(&robot);
-    for (unsigned i = 0; i < FIGURE5_COUNT; ++i) {
+    for (unsigned i = 0; i < COUNT_OF(figure5); ++i) {
         if (humanoid_push_pCommandsBuffer(&robot, &figure5[i]) != HUMANOID_OK) {
-            console_write("the command queue is full\n");
+            console_write("the command buffer is full\n");
             return 1;
         }
     }
-    for (unsigned i = 0; i < CHECKPOINT_COUNT; ++i) {
-        /* run_until(T) handles every event before T (like STOP_AT, nothing
-         * happens at T itself): one tick more includes the moves at T. */
-        int status = humanoid_run_until(&robot, TU(checkpoints[i]) + 1);
-        if (status != HUMANOID_OK) {
-            console_write("the controller stopped with an error\n");
+    attach_servos();
+    for (unsigned i = 0; i < COUNT_OF(checkpoints); ++i) {
+        /* run_until(T) handles every instant before T (nothing happens at T
+         * itself, as at STOP_AT): one tick more includes the moves at T. */
+        if (humanoid_run_until(&robot, TU(checkpoints[i]) + 1) != HUMANOID_OK) {
+            console_write("run-time error\n");
             return 1;
         }
-        print_angles(checkpoints[i]);
+        print_angles(TU(checkpoints[i]));
     }
+    if (humanoid_run_until(&robot, TU(UNTIL_TU)) != HUMANOID_OK) {
+        console_write("run-time error\n");
+        return 1;
+    }
+    print_angles(TU(UNTIL_TU));
+    print_servo_moves();
     return 0;
 }
