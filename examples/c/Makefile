@@ -18,7 +18,7 @@ include $(FIRMWARE)/cortex-m.mk
 INCLUDES := -I$(GEN) -I$(FIRMWARE)
 HEADER := $(GEN)/humanoid.h
 HOST_BUILD := $(BUILD)/host
-HOST_CFLAGS := -std=c99 -O2 -Wall -Wextra -pedantic
+HOST_CFLAGS := -std=c99 -O2 -Wall -Wextra -pedantic -Wconversion -Wshadow -Werror
 
 .PHONY: host cortex-m clean
 
