@@ -27,7 +27,7 @@ GENERATED = REPO / "generated"
 MODEL = REPO / "models" / "humanoid"
 COMMANDS = MODEL / "commands" / "figure5.csv"
 UNTIL = "440"
-CROSS_TOOLS = ("arm-none-eabi-gcc", "arm-none-eabi-size", "qemu-system-arm", "make")
+CROSS_TOOLS = ("arm-none-eabi-gcc", "arm-none-eabi-size", "arm-none-eabi-nm", "qemu-system-arm", "make")
 HOST_TOOLS = ("gcc", "make")
 QEMU_TIMEOUT = 60
 # Sanity limits for the controller object: half the LM3S6965's 256 KiB of
@@ -154,6 +154,15 @@ def test_controller_footprint(firmware_build, capsys):
               f"whole firmware: flash {fw_text + fw_data} B, RAM {fw_data + fw_bss} B incl. the state")
     assert 0 < text + data < FLASH_LIMIT
     assert data + bss < RAM_LIMIT
+
+
+def test_firmware_links_no_c_library(firmware_build):
+    """Bare metal: no newlib, no heap, no stdio in the image; only libgcc's
+    64-bit division helpers besides our own code."""
+    symbols = run(["arm-none-eabi-nm", firmware_build / "cortex-m" / "fw.elf"]).stdout
+    defined = {line.split()[-1] for line in symbols.splitlines() if len(line.split()) == 3}
+    assert {"reset_handler", "main", "humanoid_run_until", "semihost_write0"} <= defined
+    assert not defined & {"malloc", "free", "_sbrk", "printf", "puts", "_write", "_exit", "__libc_init_array"}
 
 
 def section_sizes(size_output: str) -> tuple[int, int, int]:
