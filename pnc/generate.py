@@ -12,7 +12,6 @@ import shutil
 import subprocess
 import sys
 import tempfile
-from importlib.resources import files
 from pathlib import Path
 
 import jinja2
@@ -21,11 +20,12 @@ from pnc import __version__
 from pnc.lower import MAX_EVENTS_PER_INSTANT, Lowered, lower
 from pnc.model import Model
 from pnc.names import python_comment, python_string
+from pnc.resources import data_dir
 
 
 def _environment() -> jinja2.Environment:
     return jinja2.Environment(
-        loader=jinja2.FileSystemLoader(str(files("pnc.templates"))),
+        loader=jinja2.FileSystemLoader(str(data_dir("templates"))),
         undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True,
         keep_trailing_newline=True, autoescape=False)
 

@@ -14,7 +14,6 @@ import hashlib
 import os
 from dataclasses import dataclass, field
 from functools import lru_cache
-from importlib import resources
 from pathlib import Path
 
 from lark import Lark, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
@@ -22,6 +21,7 @@ from lark.exceptions import VisitError
 
 from pnc.errors import Diagnostic, PncError, Span, error, register_source
 from pnc.model import Model, SourceFile
+from pnc.resources import data_dir
 from pnc.syntax import ImportDecl, ParsedFile, TreeBuilder
 
 
@@ -33,7 +33,7 @@ class LoadResult:
 
 @lru_cache(maxsize=1)
 def grammar() -> Lark:
-    text = (resources.files("pnc.grammar") / "pnc.lark").read_text(encoding="utf-8")
+    text = (data_dir("grammar") / "pnc.lark").read_text(encoding="utf-8")
     return Lark(text, parser="lalr", lexer="contextual", propagate_positions=True,
                 maybe_placeholders=True)
 
