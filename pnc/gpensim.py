@@ -162,6 +162,8 @@ class MatlabFile:
                 args = [self._value()] if self.peek().text != ")" else []
                 return Value("call", token.text, token.span, tuple(args))
             return Value("name", token.text, token.span)
+        if token.kind not in ("newline", "end") and token.text not in ("}", ",", ";"):
+            self.advance()  # always make progress, whatever the token
         return Value("unknown", token.text, token.span)
 
     def _cell(self) -> Value:

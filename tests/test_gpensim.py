@@ -156,3 +156,10 @@ def test_seed_msf_with_the_typo_fixed_runs_unchanged_otherwise(tmp_path):
     assert any("'startTokens', computed by MATLAB code" in m for m in messages)
     assert any("'aliothers' in dyn.ft is not a transition; read as 'allothers'" in m for m in messages)
     assert any("missing '...' continuation" in m for m in messages)
+
+
+def test_stray_symbols_inside_a_cell_are_errors_not_hangs(tmp_path):
+    bad = tmp_path / "x_pdf.m"
+    bad.write_text("function [png] = x_pdf()\npng.set_of_Ps = {'a', ) = -};\n")
+    with pytest.raises(PncError, match="expected a quoted name in png.set_of_Ps, found '\\)'"):
+        load(bad)

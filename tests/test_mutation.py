@@ -109,3 +109,29 @@ def test_seeds_are_valid():
             path.write_text(seed)
             with redirect_stderr(io.StringIO()), redirect_stdout(io.StringIO()):
                 assert main(["check", str(path)]) == 0
+
+
+GPENSIM_SEED = (Path(__file__).parent / "fixtures" / "gpensim" / "HNa_pdf.m").read_text(encoding="utf-8")
+
+
+@st.composite
+def mutated_def(draw):
+    text = GPENSIM_SEED
+    for _ in range(draw(st.integers(1, 3))):
+        text = draw(_one_mutation(text))
+    return text
+
+
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(mutated_def())
+def test_gpensim_import_accepts_or_reports_a_located_error(text):
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "HNa_pdf.m"
+        path.write_text(text, encoding="utf-8")
+        err, out = io.StringIO(), io.StringIO()
+        with redirect_stderr(err), redirect_stdout(out):
+            status = main(["check", str(path)])
+    assert status in (0, 2)
+    assert "Traceback" not in err.getvalue()
+    if status == 2:
+        assert re.search(rf"^{re.escape(str(path))}(:\d+:\d+)?: error: ", err.getvalue(), re.M), err.getvalue()
