@@ -271,7 +271,9 @@ def read_gpensim(path: Path):
     for file in opened.values():
         warnings += file.warnings
     files = [ParsedFile(str(main.path if main else defs[0].path), tuple(items))]
-    sources = [SourceFile(str(f.path), _sha256(f.path)) for f in opened.values()]
+    from pnc.parse import source_name
+
+    sources = [SourceFile(source_name(f.path, folder), _sha256(f.path)) for f in opened.values()]
     return files, warnings, sources, name
 
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from pathlib import Path
 
@@ -55,9 +55,9 @@ def load(path: str | os.PathLike) -> LoadResult:
         from pnc.gpensim import load_gpensim
 
         return load_gpensim(path)
-    if suffix == ".pnml":
+    if suffix == ".pnml" or (suffix == ".xml" and _looks_like_pnml(path)):
         return _load_pnml(path)
-    return _load_pn_files([path], default_name=path.stem)
+    return _load_pn_files([path], default_name=path.stem, root=path.parent)
 
 
 def load_text(text: str, filename: str = "<string>") -> LoadResult:
@@ -94,7 +94,7 @@ def parse_text(text: str, filename: str) -> ParsedFile:
 def _load_directory(directory: Path) -> LoadResult:
     pn_files = sorted(directory.glob("*.pn"))
     if pn_files:
-        return _load_pn_files(pn_files, default_name=directory.resolve().name)
+        return _load_pn_files(pn_files, default_name=directory.resolve().name, root=directory)
     if any(directory.glob("*.m")):
         from pnc.gpensim import load_gpensim
 
@@ -106,19 +106,27 @@ def _load_directory(directory: Path) -> LoadResult:
                 Span(str(directory), 0, 0), "a model directory holds *.pn files; subdirectories are not read")
 
 
-def _load_pn_files(paths: list[Path], default_name: str) -> LoadResult:
+def source_name(path: Path, root: Path) -> str:
+    """How a source file is named in `Model.sources` (and so in generated
+    code): POSIX-style, relative to the folder the model was loaded from, so
+    the output does not depend on the working directory or the absolute path."""
+    return Path(os.path.relpath(path.resolve(), root.resolve())).as_posix()
+
+
+def _load_pn_files(paths: list[Path], default_name: str, root: Path) -> LoadResult:
     from pnc.validate import build_model
 
     parsed: list[ParsedFile] = []
-    sources: list[SourceFile] = []
+    files: list[tuple[Path, str]] = []
     seen: set[Path] = set()
     for path in paths:
-        _read_with_imports(path, parsed, sources, seen)
+        _read_with_imports(path, parsed, files, seen)
+    sources = [SourceFile(source_name(path, root), _sha256(text)) for path, text in files]
     model, warnings = build_model(parsed, default_name=default_name, sources=sources)
     return LoadResult(model, warnings)
 
 
-def _read_with_imports(path: Path, parsed: list[ParsedFile], sources: list[SourceFile],
+def _read_with_imports(path: Path, parsed: list[ParsedFile], files: list[tuple[Path, str]],
                        seen: set[Path], imported_at: Span | None = None) -> None:
     """Read `path` and, after it, each file it imports (pre-order, once each:
     import cycles are fine)."""
@@ -129,11 +137,11 @@ def _read_with_imports(path: Path, parsed: list[ParsedFile], sources: list[Sourc
     text = _read_text(path, imported_at)
     file = parse_text(text, str(path))
     parsed.append(file)
-    sources.append(SourceFile(str(path), _sha256(text)))
+    files.append((path, text))
     for item in file.items:
         if isinstance(item, ImportDecl):
             target = Path(os.path.normpath(path.parent / item.path))
-            _read_with_imports(target, parsed, sources, seen, item.span)
+            _read_with_imports(target, parsed, files, seen, item.span)
 
 
 def _read_text(path: Path, imported_at: Span | None) -> str:
@@ -156,7 +164,17 @@ def _load_pnml(path: Path) -> LoadResult:
     except ImportError:
         raise error("PNML input is not available in this build (pnc.pnml.read_pnml is missing)",
                     Span(str(path), 0, 0)) from None
-    return LoadResult(read_pnml(path), [])
+    model = read_pnml(path)
+    source = SourceFile(path.name, hashlib.sha256(path.read_bytes()).hexdigest())
+    return LoadResult(replace(model, sources=(source,)), [])
+
+
+def _looks_like_pnml(path: Path) -> bool:
+    try:
+        with path.open("rb") as handle:
+            return b"<pnml" in handle.read(4096)
+    except OSError:
+        return False
 
 
 def _sha256(text: str) -> str:

@@ -156,7 +156,10 @@ def test_directory_and_imports(tmp_path):
     model = load(tmp_path).model
     assert [m.name for m in model.modules] == ["a", "b"]
     assert model.dynamics.m0 == (("p", 2),)
-    assert len(model.sources) == 3 and model.name == tmp_path.name
+    assert [s.path for s in model.sources] == ["a.pn", "b.pn", "sub/shared.pn"]
+    assert model.name == tmp_path.name
+    single = load(tmp_path / "sub" / "shared.pn").model
+    assert [s.path for s in single.sources] == ["shared.pn", "../b.pn"]
 
 
 def test_missing_import_is_a_located_error(tmp_path):
@@ -168,9 +171,9 @@ def test_missing_import_is_a_located_error(tmp_path):
 
 
 def test_grammar_is_shipped_as_package_data():
-    from importlib import resources
+    from pnc.resources import data_dir
 
-    assert "module_def" in (resources.files("pnc.grammar") / "pnc.lark").read_text()
+    assert "module_def" in (data_dir("grammar") / "pnc.lark").read_text()
 
 
 def test_humanoid_model_checks():
