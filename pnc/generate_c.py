@@ -74,6 +74,7 @@ def header_context(low: Lowered) -> dict:
         places=[dict(index=p.index, c=p.c_name, comment=_place_comment(p), name=c_string(p.name),
                      record=record_ids.get(p.record, -1), capacity=p.capacity, offset=p.offset, m0=p.m0,
                      typed=bool(p.record), record_c=_record_c(low, p.record)) for p in low.places],
+        used_records=sorted({_record_c(low, p.record) for p in typed}),
         typed_places=[dict(index=p.index, c=p.c_name, name=c_string(p.name), record_c=_record_c(low, p.record),
                            comment=_place_comment(p)) for p in typed],
         initial_tokens=[dict(place=p.index, record_c=_record_c(low, p.record),

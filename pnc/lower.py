@@ -11,6 +11,8 @@ expressions): templates only lay out what Python decided.
 
 from __future__ import annotations
 
+import functools
+import sys
 from dataclasses import dataclass
 
 from pnc.errors import error
@@ -68,13 +70,27 @@ class Limits:
         return tuple(p for p, b in self.bounds if b is None)
 
 
+#: the analyser's exploration cap when it is asked for bounds at compile/simulate time
+BOUNDS_MAX_STATES = 2_000
+
+
+@functools.lru_cache(maxsize=32)
 def proven_bounds(model: Model) -> dict[str, int | None]:
-    """The analyser's proven bounds, or all unproven while it is not there."""
+    """The analyser's proven bounds (P-invariants, a capped exploration), or
+    all unproven when the analyser is not there or fails: the controllers then
+    get wide checked counters, which is always safe.  Cached per model, since
+    the simulator and the code generator must use the very same limits."""
+    unproven = {p.name: None for p in model.places}
     try:
         from pnc.analyse import proven_bounds as analysed
     except ImportError:
-        return {p.name: None for p in model.places}
-    bounds = analysed(model)
+        return unproven
+    try:
+        bounds = analysed(model, max_states=BOUNDS_MAX_STATES)
+    except Exception as problem:  # noqa: BLE001 - an analyser bug must not stop a compile
+        print(f"pnc: note: no proven bounds ({type(problem).__name__}: {problem}); using checked 32-bit counters",
+              file=sys.stderr)
+        return unproven
     return {p.name: bounds.get(p.name) for p in model.places}
 
 
@@ -256,3 +272,34 @@ def lower(model: Model, base: str | None = None, bounds: dict[str, int | None] |
     from pnc.lower_tables import build
 
     return build(model, base, run_limits(model, bounds))
+
+
+@dataclass(frozen=True)
+class CTokenSpelling:
+    """How the generated header spells one typed place's API (for firmware
+    generators such as firmware/csv2c.py)."""
+
+    state_type: str
+    record_type: str
+    push_function: str
+    low: Lowered
+    record: str
+
+    def initialiser(self, token) -> str:
+        from pnc.generate_c import initialiser
+        from pnc.lower_logic import LogicContext
+        from pnc.lower_tables import raw_token
+
+        model = self.low.model
+        ctx = LogicContext(model, {}, {}, {(e.name, m): i for e in model.enums for i, m in enumerate(e.members)}, {})
+        return initialiser(self.low, self.record, raw_token(ctx, token))
+
+
+def c_token_spelling(model: Model, place: str, name: str | None = None) -> CTokenSpelling:
+    low = lower(model, name)
+    row = next((p for p in low.places if p.name == place and p.record), None)
+    if row is None:
+        raise error(f"'{place}' is not a typed place of {model.name}")
+    record = next(r for r in low.records if r.name == row.record)
+    return CTokenSpelling(f"{low.base}_state", f"{low.base}_{record.c_name}", f"{low.base}_push_{row.c_name}",
+                          low, row.record)

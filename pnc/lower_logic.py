@@ -218,7 +218,9 @@ class CLogic:
         if isinstance(e, Now):
             return "s->now"
         if isinstance(e, TokenCount):
-            return f"(int64_t)s->marking[{self.ctx.place_index[e.place]}]"
+            # through a function: a cast of a narrow counter would let gcc flag
+            # comparisons with negative constants as always false (-Wtype-limits)
+            return f"{self.prefix}_count_of(s, {self.ctx.place_index[e.place]})"
         if isinstance(e, Unary):
             inner = self.expr(e.operand)
             return self.temp(f"!{inner}", False) if e.op == "not" else self.call("neg", inner)

@@ -281,20 +281,20 @@ def _c_functions(ctx: LogicContext, row: TransitionRow, logic, base: str, slot_a
             emit.emit(f"return {value} != 0;")
         else:
             emit.emit("return true;")
-        blocks.append(f"{note}\nstatic bool {base}_try_{row.index}({base}_state *s) {{\n" + "\n".join(emit.lines) + "\n}")
+        blocks.append(f"{note}\nstatic bool {base}_try_{row.index}({base}_state *s) {{\n    (void)s;\n" + "\n".join(emit.lines) + "\n}")
     if row.has_start:
         emit.start("return;")
         emit.body(logic.on_start)
-        blocks.append(f"{note}\nstatic void {base}_start_{row.index}({base}_state *s) {{\n" + "\n".join(emit.lines) + "\n}")
+        blocks.append(f"{note}\nstatic void {base}_start_{row.index}({base}_state *s) {{\n    (void)s;\n" + "\n".join(emit.lines) + "\n}")
     if row.has_ft:
         emit.start("return 0;")
         value = emit.fixed(logic.firing_time)
         emit.emit(f"return {value};")
-        blocks.append(f"{note}\nstatic int64_t {base}_ft_{row.index}({base}_state *s) {{\n" + "\n".join(emit.lines) + "\n}")
+        blocks.append(f"{note}\nstatic int64_t {base}_ft_{row.index}({base}_state *s) {{\n    (void)s;\n" + "\n".join(emit.lines) + "\n}")
     if row.has_complete:
         emit.start("return;")
         emit.body(logic.on_complete)
-        blocks.append(f"{note}\nstatic void {base}_complete_{row.index}({base}_state *s) {{\n" + "\n".join(emit.lines) + "\n}")
+        blocks.append(f"{note}\nstatic void {base}_complete_{row.index}({base}_state *s) {{\n    (void)s;\n" + "\n".join(emit.lines) + "\n}")
     ctx.slot_of = saved
     return blocks
 

@@ -1,0 +1,424 @@
+"""Random valid, resolved, typed Models for differential tests.
+
+`random_model(r)` builds one model from a chooser `r` with `integers(lo, hi)`,
+`booleans()` and `choice(seq)`; `models()` is the hypothesis strategy,
+`seeded_model(seed)` the same generator driven by `random.Random(seed)` (for
+batches of C programs compiled once per test session).
+
+The models have places (some typed with a record), transitions, weights,
+inhibitors, priorities, firing times incl. 0, guards and actions over
+int/fixed/bool/enum variables, selects with where-clauses on token fields,
+firing_time expressions, and names that are hostile to generated code.  A
+zero firing time is only given to transitions that consume from a place no
+transition refills, so no zero-time cycle runs into the Zeno limit.
+"""
+
+from __future__ import annotations
+
+import random
+
+from hypothesis import strategies as st
+
+from pnc.model import (BOOL, FIXED, INT, Arc, Assign, Binary, Call, Conditional, Dynamics, EnumDecl, EnumValue,
+                       FieldDecl, Field, If, Literal, Logic, Model, Now, Place, Port, RecordDecl, Select,
+                       TokenCount, TokenValue, Transition, Type, Unary, VarRef, Variable, Warn)
+
+COLOR = Type("enum", "Color")
+MEMBERS = ("red", "green", "blue")
+RECORD = "Tok"
+FIELDS = (("a", INT), ("f", FIXED), ("c", COLOR), ("b", BOOL))
+NASTY = ("pHNa+", "x*/y", "__init__", "int", "while", '"; DROP', "p x", "a??/b", "t*/", "/*c", "self", "None")
+
+
+class _Seeded:
+    def __init__(self, seed: int):
+        self.rng = random.Random(seed)
+
+    def integers(self, lo: int, hi: int) -> int:
+        return self.rng.randint(lo, hi)
+
+    def booleans(self) -> bool:
+        return self.rng.random() < 0.5
+
+    def choice(self, seq):
+        return seq[self.rng.randrange(len(seq))]
+
+
+class _Drawn:
+    def __init__(self, draw):
+        self.draw = draw
+
+    def integers(self, lo: int, hi: int) -> int:
+        return self.draw(st.integers(lo, hi))
+
+    def booleans(self) -> bool:
+        return self.draw(st.booleans())
+
+    def choice(self, seq):
+        return self.draw(st.sampled_from(list(seq)))
+
+
+class _Builder:
+    def __init__(self, r, precision: int, nasty: bool):
+        self.r, self.precision, self.scale = r, precision, 10 ** precision
+        self.nasty = nasty
+        self.vars: list[Variable] = []
+        self.places: list[Place] = []
+        self.bound: list[str] = []  # select variables in scope
+        self.used_names: set[str] = set()
+
+    def name(self, prefix: str, i: int) -> str:
+        if self.nasty and self.r.integers(0, 2) == 0:
+            candidate = self.r.choice(NASTY)
+            if candidate not in self.used_names:
+                self.used_names.add(candidate)
+                return candidate
+        name = f"{prefix}{i}"
+        self.used_names.add(name)
+        return name
+
+    # ---- expressions ----
+    def expr(self, kind: str, depth: int):
+        r = self.r
+        leaf = depth <= 0 or r.integers(0, 2) == 0
+        if kind == "int":
+            return self._int_leaf() if leaf else self._int_node(depth)
+        if kind == "fixed":
+            return self._fixed_leaf() if leaf else self._fixed_node(depth)
+        if kind == "bool":
+            return self._bool_leaf() if leaf else self._bool_node(depth)
+        return self._enum(depth)
+
+    def _vars_of(self, kind: str):
+        return [v for v in self.vars if v.type.kind == kind]
+
+    def _field(self, name: str, type_: Type):
+        if not self.bound:
+            return None
+        return Field(self.r.choice(self.bound), name, type=type_)
+
+    def _int_leaf(self):
+        r = self.r
+        pick = r.integers(0, 4)
+        if pick == 1 and self._vars_of("int"):
+            return VarRef(r.choice(self._vars_of("int")).name, type=INT)
+        if pick == 2 and self.places:
+            return TokenCount(r.choice(self.places).name, type=INT)
+        if pick == 3 and self.bound:
+            return self._field("a", INT)
+        return Literal(r.integers(-4, 9), type=INT)
+
+    def _int_node(self, depth: int):
+        r = self.r
+        op = r.choice(("+", "-", "*", "/", "mod", "abs", "min", "clamp", "int", "neg", "if"))
+        if op in ("/", "mod"):
+            divisor = Literal(r.choice((1, 2, 3, -2, 7)), type=INT) if r.integers(0, 12) else self.expr("int", 0)
+            return Binary(op, self.expr("int", depth - 1), divisor, type=INT)
+        if op in ("+", "-", "*"):
+            return Binary(op, self.expr("int", depth - 1), self.expr("int", depth - 1), type=INT)
+        if op == "abs":
+            return Call("abs", (self.expr("int", depth - 1),), type=INT)
+        if op == "min":
+            return Call(r.choice(("min", "max")), (self.expr("int", depth - 1), self.expr("int", depth - 1)), type=INT)
+        if op == "clamp":
+            return Call("clamp", (self.expr("int", depth - 1), Literal(-3, type=INT), Literal(r.integers(-3, 20), type=INT)), type=INT)
+        if op == "int":
+            return Call("int", (self.expr("fixed", depth - 1),), type=INT)
+        if op == "neg":
+            return Unary("-", self.expr("int", depth - 1), type=INT)
+        return Conditional(self.expr("bool", depth - 1), self.expr("int", depth - 1), self.expr("int", depth - 1), type=INT)
+
+    def _fixed_leaf(self):
+        r = self.r
+        pick = r.integers(0, 4)
+        if pick == 1 and self._vars_of("fixed"):
+            return VarRef(r.choice(self._vars_of("fixed")).name, type=FIXED)
+        if pick == 2:
+            return Now(type=FIXED)
+        if pick == 3 and self.bound:
+            return self._field("f", FIXED)
+        return Literal(r.integers(-3 * self.scale, 5 * self.scale) // max(1, self.scale // 4 or 1) * max(1, self.scale // 4 or 1),
+                       type=FIXED)
+
+    def _fixed_node(self, depth: int):
+        r = self.r
+        op = r.choice(("+", "-", "*", "/", "mixed", "fixed", "abs", "max", "if", "mod"))
+        if op == "mod":
+            return Binary(op, self.expr("fixed", depth - 1), Literal(3 * self.scale // 2 or 1, type=FIXED), type=FIXED)
+        if op in ("+", "-", "*"):
+            return Binary(op, self.expr("fixed", depth - 1), self.expr("fixed", depth - 1), type=FIXED)
+        if op == "/":
+            divisor = Literal(r.choice((1, 2, 4)) * self.scale, type=FIXED) if r.integers(0, 12) else self.expr("fixed", 0)
+            return Binary("/", self.expr("fixed", depth - 1), divisor, type=FIXED)
+        if op == "mixed":
+            left, right = self.expr("fixed", depth - 1), self.expr("int", depth - 1)
+            if r.booleans():
+                left, right = right, left
+            return Binary(r.choice(("+", "-", "*", "/")), left, right, type=FIXED)
+        if op == "fixed":
+            return Call("fixed", (self.expr("int", depth - 1),), type=FIXED)
+        if op == "abs":
+            return Call("abs", (self.expr("fixed", depth - 1),), type=FIXED)
+        if op == "max":
+            return Call(r.choice(("min", "max")), (self.expr("fixed", depth - 1), self.expr("int", depth - 1)), type=FIXED)
+        return Conditional(self.expr("bool", depth - 1), self.expr("fixed", depth - 1), self.expr("int", depth - 1), type=FIXED)
+
+    def _bool_leaf(self):
+        r = self.r
+        pick = r.integers(0, 3)
+        if pick == 1 and self._vars_of("bool"):
+            return VarRef(r.choice(self._vars_of("bool")).name, type=BOOL)
+        if pick == 2 and self.bound:
+            return self._field("b", BOOL)
+        return Literal(r.booleans(), type=BOOL)
+
+    def _bool_node(self, depth: int):
+        r = self.r
+        op = r.choice(("cmp", "cmp", "fcmp", "and", "or", "not", "enum"))
+        if op == "cmp":
+            return Binary(r.choice(("==", "!=", "<", "<=", ">", ">=")), self.expr("int", depth - 1),
+                          self.expr("int", depth - 1), type=BOOL)
+        if op == "fcmp":
+            return Binary(r.choice(("<", "<=", ">", ">=", "==")), self.expr("fixed", depth - 1),
+                          self.expr(r.choice(("fixed", "int")), depth - 1), type=BOOL)
+        if op in ("and", "or"):
+            return Binary(op, self.expr("bool", depth - 1), self.expr("bool", depth - 1), type=BOOL)
+        if op == "not":
+            return Unary("not", self.expr("bool", depth - 1), type=BOOL)
+        return Binary(r.choice(("==", "!=")), self._enum(depth - 1), self._enum(depth - 1), type=BOOL)
+
+    def _enum(self, depth: int):
+        r = self.r
+        pick = r.integers(0, 3)
+        if pick == 1 and self._vars_of("enum"):
+            return VarRef(r.choice(self._vars_of("enum")).name, type=COLOR)
+        if pick == 2 and self.bound:
+            return self._field("c", COLOR)
+        if pick == 3 and depth > 0:
+            return Conditional(self.expr("bool", depth - 1), self._enum(depth - 1), self._enum(depth - 1), type=COLOR)
+        return Literal(EnumValue("Color", r.choice(MEMBERS)), type=COLOR)
+
+    def statements(self, depth: int, count: int):
+        r = self.r
+        out = []
+        for _ in range(count):
+            pick = r.integers(0, 6)
+            if pick <= 3 and self.vars:
+                v = r.choice(self.vars)
+                out.append(Assign(v.name, self.expr(v.type.kind, 2)))
+            elif pick == 4 and depth > 0:
+                out.append(If(self.expr("bool", 2), tuple(self.statements(depth - 1, 1)),
+                              tuple(self.statements(depth - 1, r.integers(0, 1)))))
+            elif pick == 5:
+                out.append(Warn(r.choice(("hello", "watch */ out", 'quote " and \\ back', "x??/y"))))
+        return out
+
+
+def _initial(kind: str, r, scale: int):
+    if kind == "int":
+        return r.integers(-3, 3)
+    if kind == "fixed":
+        return r.integers(-2, 2) * scale
+    if kind == "bool":
+        return r.booleans()
+    return EnumValue("Color", r.choice(MEMBERS))
+
+
+def _token(r, scale: int) -> TokenValue:
+    return TokenValue(RECORD, (r.integers(-2, 6), r.integers(0, 8) * scale // 4, EnumValue("Color", r.choice(MEMBERS)),
+                               r.booleans()))
+
+
+def random_model(r, nasty: bool = True) -> Model:
+    precision = r.choice((0, 1, 2, 3, 3))
+    scale = 10 ** precision
+    b = _Builder(r, precision, nasty)
+    for i in range(r.integers(0, 4)):
+        kind = r.choice(("int", "fixed", "bool", "enum"))
+        type_ = {"int": INT, "fixed": FIXED, "bool": BOOL, "enum": COLOR}[kind]
+        low = high = None
+        initial = _initial(kind, r, scale)
+        if kind in ("int", "fixed") and r.integers(0, 2) == 0:
+            unit = 1 if kind == "int" else scale
+            low, high = -20 * unit, 20 * unit
+        b.vars.append(Variable(r.choice((f"v{i}", f"m{i}.x")) if not nasty else f"v{i}", type_, initial, low, high))
+    n_places = r.integers(1, 5)
+    for i in range(n_places):
+        typed = r.integers(0, 2) == 0
+        capacity = r.choice((None, 2, 4, 8)) if typed else None
+        b.places.append(Place(b.name("p", i), token_type=RECORD if typed else None, capacity=capacity))
+    transitions = [Transition(b.name("t", i)) for i in range(r.integers(1, 5))]
+    arcs, logic = [], []
+    for t in transitions:
+        inputs = _pick_places(r, b.places, 0, 2)
+        typed_inputs = [p for p in inputs if p.token_type]
+        for p in inputs:
+            arcs.append(Arc(p.name, t.name, 1 if p.token_type else r.integers(1, 2)))
+        for p in _pick_places(r, b.places, 0, 2):
+            if p.token_type and not typed_inputs:
+                continue
+            arcs.append(Arc(t.name, p.name, 1 if p.token_type else r.integers(1, 2)))
+        if r.integers(0, 3) == 0:
+            p = r.choice(b.places)
+            if p.name not in {a.source for a in arcs if a.target == t.name}:
+                arcs.append(Arc(p.name, t.name, r.integers(1, 3), inhibitor=True))
+        logic_block = _logic(b, r, t, typed_inputs)
+        if logic_block is not None:
+            logic.append(logic_block)
+    refilled = {a.target for a in arcs if not a.inhibitor and a.source in {t.name for t in transitions}}
+    firing_times = []
+    for t in transitions:
+        sources = [a.source for a in arcs if a.target == t.name and not a.inhibitor]
+        may_be_instant = any(s not in refilled for s in sources)
+        ticks = r.integers(0 if may_be_instant else 1, 8) * scale // 4 or (0 if may_be_instant else 1)
+        firing_times.append((t.name, ticks))
+    logic = [_instant_safe(lg, dict(firing_times)) for lg in logic]
+    m0 = []
+    for p in b.places:
+        if p.token_type:
+            tokens = tuple(_token(r, scale) for _ in range(r.integers(0, min(3, p.capacity or 3))))
+            if tokens:
+                m0.append((p.name, tokens))
+        elif (count := r.integers(0, 3)):
+            m0.append((p.name, count))
+    priorities = tuple((t.name, r.integers(0, 2)) for t in transitions if r.booleans())
+    stop_at = r.integers(2, 12) * scale if precision < 3 else r.integers(2, 6) * scale // 2
+    ports = tuple(Port(p.name, "in") for p in b.places if p.token_type and p.name not in refilled)
+    return Model(
+        name=r.choice(("rnd", "net", "__init__", "x*/y", "while")) if nasty else "rnd",
+        modules=(), places=tuple(b.places), transitions=tuple(transitions), arcs=tuple(arcs), ports=ports,
+        enums=(EnumDecl("Color", MEMBERS),),
+        records=(RecordDecl(RECORD, tuple(FieldDecl(n, t) for n, t in FIELDS)),),
+        variables=tuple(b.vars), logic=tuple(logic),
+        dynamics=Dynamics(m0=tuple(m0), firing_times=tuple(firing_times), default_firing_time=scale,
+                          priorities=priorities, stop_at=stop_at),
+        precision=precision)
+
+
+def _pick_places(r, places, lo, hi):
+    count = r.integers(lo, min(hi, len(places)))
+    chosen = []
+    for _ in range(count):
+        p = r.choice(places)
+        if p not in chosen:
+            chosen.append(p)
+    return chosen
+
+
+def _logic(b: _Builder, r, t: Transition, typed_inputs) -> Logic | None:
+    if r.integers(0, 3) == 0 and not typed_inputs:
+        return None
+    b.bound = []
+    selects = []
+    for i, p in enumerate(typed_inputs):
+        if r.integers(0, 2):
+            var = f"k{i}"
+            where = None
+            if r.booleans():
+                b.bound = [var]
+                where = b.expr("bool", 2)
+            selects.append(Select(var, p.name, where))
+    b.bound = [s.var for s in selects]
+    guard = b.expr("bool", 2) if r.integers(0, 2) == 0 else None
+    on_start = tuple(b.statements(1, r.integers(0, 2)))
+    firing_time = None
+    if r.integers(0, 4) == 0:
+        firing_time = Call("max", (b.expr("fixed", 1), Literal(r.choice((-1, 1, 2)) * b.scale // 2 or 1, type=FIXED)),
+                           type=FIXED)
+    on_complete = tuple(b.statements(1, r.integers(0, 2)))
+    b.bound = []
+    return Logic(t.name, tuple(selects), guard, firing_time, on_start, on_complete)
+
+
+def _instant_safe(logic: Logic, firing_times: dict[str, int]) -> Logic:
+    """A firing_time expression may not make a refilled transition instant (Zeno)."""
+    if logic.firing_time is None or firing_times[logic.transition] == 0:
+        return logic
+    floor = Literal(1, type=FIXED)
+    return Logic(logic.transition, logic.selects, logic.guard,
+                 Call("max", (logic.firing_time, floor), type=FIXED), logic.on_start, logic.on_complete)
+
+
+@st.composite
+def models(draw, nasty: bool = True) -> Model:
+    return random_model(_Drawn(draw), nasty)
+
+
+def seeded_model(seed: int, nasty: bool = True) -> Model:
+    return random_model(_Seeded(seed), nasty)
+
+
+# --------------------------------------------------------------------------
+# Running the three back ends (shared by the codegen tests)
+
+import importlib.util  # noqa: E402
+import shutil  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+STRICT_C = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wconversion", "-Wshadow"]
+SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=undefined", "-g", "-O1"]
+
+
+def reference_trace(model: Model, until: int | None = None, tokens=None) -> str:
+    from pnc.simulate import format_trace, simulate
+
+    return format_trace(model, simulate(model, until=until, tokens=tokens))
+
+
+def load_python_controller(path: Path):
+    spec = importlib.util.spec_from_file_location(f"pnc_generated_{abs(hash(str(path)))}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def python_trace(module, until: int, pushes=()) -> str:
+    """Run a generated Python controller in-process; `pushes` are (place, raw token tuple)."""
+    lines: list[str] = []
+    c = module.CONTROLLER()
+    c.trace = lines.append
+    for place, token in pushes:
+        c.push(place, token)
+    c.run_until_ticks(until)
+    c.finish(until)
+    return "".join(line + "\n" for line in lines)
+
+
+def have_gcc() -> bool:
+    return shutil.which("gcc") is not None
+
+
+def compile_c(sources: list[Path], output: Path, extra: list[str] = ()) -> None:
+    result = subprocess.run(["gcc", *STRICT_C, *SANITIZE, *extra, "-o", str(output), *map(str, sources)],
+                            capture_output=True, text=True)
+    if result.returncode != 0:
+        raise AssertionError("gcc failed:\n" + result.stderr[-6000:])
+
+
+def run_program(args: list[str], timeout: float = 60) -> str:
+    result = subprocess.run(args, capture_output=True, text=True, timeout=timeout)
+    assert result.returncode == 0, result.stderr[-3000:]
+    return result.stdout
+
+
+def batch_driver(bases: list[str]) -> str:
+    """One C program running any of several generated controllers: `prog K UNTIL_TICKS`."""
+    lines = ["#include <stdio.h>", "#include <stdlib.h>"]
+    for base in bases:
+        lines += [f"#define {base.upper()}_IMPLEMENTATION", f'#include "{base}.h"']
+    lines += ["static void print_line(void *ctx, const char *line) { (void)ctx; puts(line); }",
+              "int main(int argc, char **argv) {", "    int k;", "    int64_t until;",
+              "    if (argc != 3) return 2;", "    k = atoi(argv[1]);", "    until = (int64_t)atoll(argv[2]);",
+              "    switch (k) {"]
+    for k, base in enumerate(bases):
+        lines += [f"    case {k}: {{", f"        static {base}_state s;", f"        {base}_init(&s);",
+                  f"        {base}_set_trace(&s, print_line, NULL);", f"        (void){base}_run_until(&s, until);",
+                  f"        {base}_finish(&s, until);", "        break;", "    }"]
+    lines += ["    default:", "        return 2;", "    }", "    return 0;", "}"]
+    return "\n".join(lines) + "\n"
+
+
+def python_executable() -> str:
+    return sys.executable
