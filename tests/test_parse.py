@@ -176,8 +176,9 @@ def test_grammar_is_shipped_as_package_data():
     assert "module_def" in (data_dir("grammar") / "pnc.lark").read_text()
 
 
-def test_humanoid_model_checks():
-    model = load("models/humanoid").model if __import__("pathlib").Path("models/humanoid").exists() else None
-    if model is None:
-        pytest.skip("run from the repository root")
-    assert len(model.transitions) > 9
+def test_humanoid_model_checks_without_errors():
+    from pathlib import Path
+
+    result = load(Path(__file__).resolve().parent.parent / "models" / "humanoid")
+    assert len(result.model.modules) > 2 and len(result.model.transitions) > 9
+    assert all(w.severity == "warning" for w in result.warnings)
