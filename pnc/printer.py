@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import re
 
+from pnc.errors import error
+
 from pnc.model import (
     FIXED, Assign, Binary, Call, Conditional, EnumValue, Expr, Fail, Field, If, Literal, Logic, Model, Module,
     Now, Stmt, TokenCount, TokenValue, Type, Unary, Variable, VarRef, Warn,
@@ -27,7 +29,12 @@ INDENT = "    "
 
 def element(name: str) -> str:
     """A place/transition/module name, quoted when it is not a plain name."""
-    return name if _PLAIN.match(name) and name not in KEYWORDS else f"'{name}'"
+    if _PLAIN.match(name) and name not in KEYWORDS:
+        return name
+    if not name or "'" in name or "\n" in name:
+        raise error(f"the name {name!r} cannot be written in pnc's DSL (a quoted name holds no ' and no line "
+                    "break)", hint="rename it in the source model")
+    return f"'{name}'"
 
 
 def string(text: str) -> str:
