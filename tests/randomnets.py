@@ -358,7 +358,7 @@ import sys  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 STRICT_C = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wconversion", "-Wshadow"]
-SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=undefined", "-g", "-O1"]
+SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=undefined", "-O0"]
 
 
 def reference_trace(model: Model, until: int | None = None, tokens=None) -> str:
