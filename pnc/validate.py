@@ -12,7 +12,9 @@ The order matters and is this:
 6. convert the dynamics to ticks and check them against the net;
 7. warnings (unconnected elements, transitions that can never fire, unused
    variables).
-The first error stops validation (a `PncError` with its span and hint).
+The first error stops validation (a `PncError` with its span and hint),
+except in step 4, where the bad arcs and ports of every module are reported
+together (most mistakes in a hand-written or imported net are misspelt names).
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ from pnc.typecheck import ExprChecker, Scope, evaluate_constant, is_numeric
 
 DEFAULT_PRECISION = 3
 MAX_PRECISION = 9
+MAX_REPORTED = 20  # errors shown at once before pnc stops looking
 
 
 @dataclass
@@ -67,10 +70,18 @@ def build_model(files: list[ParsedFile], default_name: str = "model",
     scope.places = frozenset(places)
     scope.constants = {c.name: Literal(c.value, span=c.span, type=c.type) for c in constants}
     arcs_of, ports_of = {}, {}
+    problems: list[Diagnostic] = []  # report every bad arc and port at once, up to a limit
     for m in chosen:
-        with within(m):
-            arcs_of[m.name] = resolve_arcs(m, places, transitions, scope)
-            ports_of[m.name] = resolve_ports(m, places, transitions)
+        for resolve in (_resolve_module_arcs, _resolve_module_ports):
+            try:
+                with within(m):
+                    resolve(m, places, transitions, scope, arcs_of, ports_of)
+            except PncError as problem:
+                problems += problem.diagnostics
+        if len(problems) >= MAX_REPORTED:
+            break
+    if problems:
+        raise PncError(problems[:MAX_REPORTED])
     variables, var_module = resolve_variables(decls, chosen, scope)
     scope.variables = {v.name: v.type for v in variables}
     logic_of, all_logic = resolve_logic(decls, chosen, places, transitions, arcs_of, scope)
@@ -340,19 +351,37 @@ def _add_place(places, transitions, place: Place, records) -> None:
 # 4. arcs and ports
 
 
+def _resolve_module_arcs(module, places, transitions, scope, arcs_of, ports_of) -> None:
+    arcs_of[module.name] = resolve_arcs(module, places, transitions, scope)
+
+
+def _resolve_module_ports(module, places, transitions, scope, arcs_of, ports_of) -> None:
+    ports_of[module.name] = resolve_ports(module, places, transitions)
+
+
 def resolve_arcs(module: ModuleDecl, places, transitions, scope: Scope) -> tuple[Arc, ...]:
-    resolved = []
+    resolved, problems = [], []
     for arc, weight, source_span, target_span in module.arcs:
-        _check_endpoint(arc.source, source_span, places, transitions, module)
-        _check_endpoint(arc.target, target_span, places, transitions, module)
-        _check_arc_kinds(arc, places, transitions)
-        value = arc_weight(weight, scope)
-        target_place = places.get(arc.target) or places.get(arc.source)
-        if target_place and target_place.token_type and value != 1 and not arc.inhibitor:
-            raise error(f"an arc touching the typed place '{target_place.name}' must have weight 1, not {value}",
-                        weight.span, "each firing moves one structured token")
-        resolved.append(replace(arc, weight=value))
+        try:
+            resolved.append(resolve_arc(arc, weight, source_span, target_span, places, transitions, scope, module))
+        except PncError as problem:
+            problems += problem.diagnostics
+    if problems:
+        raise PncError(problems[:MAX_REPORTED])
     return tuple(resolved)
+
+
+def resolve_arc(arc: Arc, weight: Expr, source_span: Span, target_span: Span, places, transitions, scope: Scope,
+                module: ModuleDecl) -> Arc:
+    _check_endpoint(arc.source, source_span, places, transitions, module)
+    _check_endpoint(arc.target, target_span, places, transitions, module)
+    _check_arc_kinds(arc, places, transitions)
+    value = arc_weight(weight, scope)
+    typed_place = places.get(arc.target) or places.get(arc.source)
+    if typed_place and typed_place.token_type and value != 1 and not arc.inhibitor:
+        raise error(f"an arc touching the typed place '{typed_place.name}' must have weight 1, not {value}",
+                    weight.span, "each firing moves one structured token")
+    return replace(arc, weight=value)
 
 
 def _check_endpoint(name: str, span: Span, places, transitions, module: ModuleDecl) -> None:

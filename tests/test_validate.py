@@ -112,3 +112,15 @@ def test_check_verbose_lists_modules(tmp_path, capsys):
 def test_missing_path_is_an_error(capsys):
     assert main(["check", "does/not/exist.pn"]) == 2
     assert "no such file or directory" in capsys.readouterr().err
+
+
+def test_all_bad_arcs_and_ports_are_reported_at_once():
+    text = ("module m {\n places pA, pB;\n transitions t;\n arcs { pX -> t -> pY; pA -> t; }\n ports pZ;\n}\n"
+            "module n { places q; transitions u; arcs { q -> q; } }\n")
+    with pytest.raises(PncError) as problem:
+        load_text(text, "v.pn")
+    found = [(d.span.line, d.span.column, d.message.split(":")[0]) for d in problem.value.diagnostics]
+    assert found == [(4, 9, "unknown place or transition 'pX' in an arc of module m"),
+                     (4, 20, "unknown place or transition 'pY' in an arc of module m"),
+                     (5, 8, "unknown place 'pZ' in the ports of module m"),
+                     (7, 44, "arc from place 'q' to place 'q'")]
