@@ -323,8 +323,8 @@ def _describe(token) -> str:
 
 def expected_words(terminals) -> str:
     words = sorted({_terminal_word(t) for t in terminals}, key=lambda w: (w.startswith("'"), w))
-    if len(words) > 8:
-        words = words[:8] + ["..."]
+    if len(words) > 12:
+        words = words[:12] + ["..."]
     return words[0] if len(words) == 1 else ", ".join(words[:-1]) + " or " + words[-1]
 
 
