@@ -59,9 +59,9 @@ def _m0(item: DynamicsItem, places, transitions, scope: Scope):
     for entry in _map_entries(item):
         place = places.get(entry.key)
         if place is None:
-            what = "a transition; m0 gives the tokens of places" if entry.key in transitions else "not a place"
-            raise error(f"unknown place '{entry.key}' in m0 ('{entry.key}' is {what})", entry.span,
-                        did_you_mean(entry.key, places))
+            if entry.key in transitions:
+                raise error(f"'{entry.key}' is a transition; m0 gives the initial tokens of places", entry.span)
+            raise error(f"unknown place '{entry.key}' in m0", entry.span, did_you_mean(entry.key, places))
         if place.token_type is None:
             count = _constant(entry.value, INT, f"the initial tokens of '{entry.key}'", scope)
             if count < 0:
