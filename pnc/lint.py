@@ -30,9 +30,10 @@ def _never_enabled(model: Model) -> list[Diagnostic]:
     produced = {a.target for a in model.arcs if not a.inhibitor}
     initial = {place for place, tokens in model.dynamics.m0 if tokens}
     typed = {p.name for p in model.places if p.token_type}
+    places = {p.name for p in model.places}
     warnings, reported = [], set()
     for arc in model.arcs:
-        if arc.inhibitor or arc.target in reported or arc.source not in {p.name for p in model.places}:
+        if arc.inhibitor or arc.target in reported or arc.source not in places:
             continue
         if arc.source in produced or arc.source in initial or arc.source in typed:
             continue
