@@ -26,11 +26,17 @@ HNA_ARCS = [
 ]
 
 
+#: sha256 of the HNa_pdf listing as printed in section VII of the seed paper
+HNA_SHA256 = "5808fb1f2cbb2107466cbd24d7a7a077aef8c76035af18796c6ef305ad0f62e2"
+
+
 def test_hna_fixture_is_the_seed_text_verbatim():
-    seed = Path("/work/shared/seeds/000_861a7571b0def900.txt")
-    if not seed.exists():
-        pytest.skip("the seed paper is not on this machine")
-    assert HNA.read_text() in seed.read_text()
+    import hashlib
+
+    assert hashlib.sha256(HNA.read_bytes()).hexdigest() == HNA_SHA256
+    seed = Path("/work/shared/seeds/000_861a7571b0def900.txt")  # present on the development machine
+    if seed.exists():
+        assert HNA.read_text() in seed.read_text()
 
 
 def test_hna_imports_with_its_places_transitions_and_arcs():
