@@ -51,6 +51,7 @@ class Scope:
     selects: dict[str, str] = field(default_factory=dict)  # token var -> record name
     places: frozenset[str] = frozenset()
     constant_only: bool = False                  # no variables, now, tokens(), fields
+    ranges: dict[str, tuple[int, int]] = field(default_factory=dict)  # variable -> declared range
     used_variables: set[str] = field(default_factory=set)
 
     def members(self, member: str) -> list[str]:
@@ -253,6 +254,11 @@ class ExprChecker:
                         did_you_mean(stmt.var, scope.variables) or "declare it with 'var'")
         scope.used_variables.add(stmt.var)
         value = self.expect(stmt.value, scope.variables[stmt.var], f"the value assigned to '{stmt.var}'")
+        if isinstance(value, Literal) and stmt.var in scope.ranges:
+            low, high = scope.ranges[stmt.var]
+            if not low <= value.value <= high:
+                raise error(f"this value is outside the range of '{stmt.var}'", stmt.value.span,
+                            "every assignment must stay within the variable's 'in LO .. HI'")
         return replace(stmt, value=value)
 
 

@@ -84,6 +84,7 @@ def build_model(files: list[ParsedFile], default_name: str = "model",
         raise PncError(problems[:MAX_REPORTED])
     variables, var_module = resolve_variables(decls, chosen, scope)
     scope.variables = {v.name: v.type for v in variables}
+    scope.ranges = {v.name: (v.low, v.high) for v in variables if v.low is not None}
     logic_of, all_logic = resolve_logic(decls, chosen, places, transitions, arcs_of, scope)
     all_arcs = tuple(a for m in chosen for a in arcs_of[m.name])
     dynamics = build_dynamics(decls.dynamics, places, transitions, scope)

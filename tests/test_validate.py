@@ -124,3 +124,37 @@ def test_all_bad_arcs_and_ports_are_reported_at_once():
                      (4, 20, "unknown place or transition 'pY' in an arc of module m"),
                      (5, 8, "unknown place 'pZ' in the ports of module m"),
                      (7, 44, "arc from place 'q' to place 'q'")]
+
+
+def test_constant_assignment_outside_the_range_is_an_error():
+    base = ("module a { places p, q; transitions t; arcs { p -> t -> q; } }\n"
+            "var angle: fixed = 0 in -70 .. 70;\nlogic t { on start { angle = %s; } }\n")
+    check_error(base % "-70.5", "outside the range of 'angle'", line=3)
+    assert load_text(base % "-70", "v.pn").model.logic[0].on_start[0].value.value == -70000
+
+
+def test_every_expression_of_the_humanoid_is_resolved_and_typed():
+    from dataclasses import fields, is_dataclass
+    from pathlib import Path
+
+    from pnc.model import Expr, Name
+    from pnc.parse import load
+    from pnc.syntax import DecimalLiteral
+
+    model = load(Path(__file__).resolve().parent.parent / "models" / "humanoid").model
+    seen = []
+
+    def walk(value):
+        if isinstance(value, tuple):
+            for item in value:
+                walk(item)
+        elif is_dataclass(value) and not isinstance(value, type):
+            if isinstance(value, Expr):
+                assert not isinstance(value, (Name, DecimalLiteral)), value
+                assert value.type is not None, value
+                seen.append(value)
+            for f in fields(value):
+                walk(getattr(value, f.name))
+
+    walk(model.logic)
+    assert len(seen) > 100
