@@ -132,7 +132,9 @@ def footprint(header: Path, base: str) -> tuple[int, int] | None:
         return None
     with tempfile.TemporaryDirectory() as tmp:
         source = Path(tmp) / "controller.c"
-        source.write_text(f'#define {base.upper()}_IMPLEMENTATION\n#include "{header.resolve()}"\n', encoding="utf-8")
+        # one state instance, so RAM counts what a firmware really needs
+        source.write_text(f'#define {base.upper()}_IMPLEMENTATION\n#include "{header.resolve()}"\n'
+                          f'{base}_state {base}_footprint_state;\n', encoding="utf-8")
         obj = Path(tmp) / "controller.o"
         built = subprocess.run([gcc, "-mcpu=cortex-m3", "-mthumb", "-Os", "-std=c99", "-ffreestanding",
                                 "-c", str(source), "-o", str(obj)], capture_output=True, text=True)
@@ -157,5 +159,5 @@ def run_compile_command(args) -> int:
     sizes = footprint(header, header.stem)
     if sizes is not None:
         print(f"cortex-m3 controller object ({header.name}, -Os): flash {sizes[0]} bytes (text+data), "
-              f"RAM {sizes[1]} bytes (data+bss)")
+              f"RAM {sizes[1]} bytes (data+bss, one {header.stem}_state included)")
     return 0

@@ -81,7 +81,7 @@ def header_context(low: Lowered) -> dict:
                              init=initialiser(low, p.record, tok), comment=c_comment(p.name))
                         for p in typed for tok in p.m0_tokens],
         transitions=[dict(index=t.index, c=t.c_name, name=c_string(t.name), comment=_t_comment(t),
-                          priority=t.priority, ft=c_int64(t.firing_time), clock=int(t.clock),
+                          priority=t.priority, ft=str(t.firing_time) if -2 ** 31 < t.firing_time < 2 ** 31 else c_int64(t.firing_time), clock=int(t.clock),
                           has_try=t.has_try, has_start=t.has_start, has_ft=t.has_ft, has_complete=t.has_complete)
                      for t in low.transitions],
         pre=pre, post=post, inhibit=inhibit,
@@ -99,6 +99,13 @@ def header_context(low: Lowered) -> dict:
         zeno=c_string(zeno_message()),
         logic=list(low.c_logic),
         cost=_cost(low, pre, inhibit),
+        weight_type=_int_type(max([e.weight for t in low.transitions for e in t.inputs + t.outputs]
+                                  + [w for t in low.transitions for _, w in t.inhibitors] + [1])),
+        slot_type=_int_type(len(low.slot_records) + 1, signed=True),
+        start_type=_int_type(max(pre["total"], post["total"], inhibit["total"], len(low.slot_records), 1)),
+        cap_type=_int_type(max([p.capacity + p.offset for p in low.places] + [p.m0 for p in low.places] + [1])),
+        ft_type="int32_t" if all(-2 ** 31 <= t.firing_time < 2 ** 31 for t in low.transitions) else "int64_t",
+        prio_type=_int_type(max([abs(t.priority) for t in low.transitions] + [1]) + 1, signed=True),
         index_type=_int_type(max(len(low.places), len(low.transitions), len(low.slot_records), 1) + 1),
     )
 

@@ -240,7 +240,7 @@ def test_cli_simulate_writes_the_trace(tmp_path, capsys):
 
 def test_cli_simulate_exit_status_on_bad_input_and_run_errors(tmp_path):
     model = tmp_path / "m.pn"
-    model.write_text(ERRORS % "x = 5;", encoding="utf-8")
+    model.write_text(ERRORS % "x = x + 3;", encoding="utf-8")
     bad_until = subprocess.run([sys.executable, "-m", "pnc.cli", "simulate", str(model), "--until", "soon"],
                                capture_output=True, text=True)
     assert bad_until.returncode == 2 and "--until expects" in bad_until.stderr and "Traceback" not in bad_until.stderr

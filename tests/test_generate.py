@@ -1,0 +1,239 @@
+"""pnc compile: deterministic, injection-proof, atomic, strict C99, and usable as an API."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from pnc.cli import main
+from pnc.generate import render_files
+from pnc.parse import load_text
+from randomnets import compile_c, have_gcc, load_python_controller, python_trace, reference_trace, run_program
+
+REPO = Path(__file__).resolve().parent.parent
+CI = os.environ.get("CI") == "true"
+
+HOSTILE = """
+token Cmd { n: int; }
+var total: int = 0;
+module '__init__' {
+    places 'pHNa+', 'x*/y', 'int', 'while', '"; DROP', 'p x', 'q??/': Cmd, 'r*/': Cmd;
+    transitions 'tHNa+', 't*/', 'main', 'self', 'state', 'init';
+    arcs { 'pHNa+' -> 'tHNa+' -> 'x*/y' -> 't*/' -> 'int' -> 'main' -> 'while' -> 'self' -> '"; DROP';
+           'q??/' -> 'state' -> 'r*/' -> 'init'; 'init' -> 'p x'; }
+    ports in 'q??/';
+}
+logic 'state' { select c from 'q??/'; on complete { total = total + c.n; } }
+logic 'init' { select c from 'r*/'; on start { warn "*/ ??/ \\" \\\\ done"; } }
+model 'x*/y' { modules '__init__'; }
+dynamics { m0 = { 'pHNa+': 2, 'q??/': [Cmd{n: 3}, Cmd{n: 4}] }; ft = { allothers: 0.5 }; stop_at = 10; }
+"""
+
+
+def _need_gcc():
+    if not have_gcc():
+        if CI:
+            pytest.fail("gcc is required in CI")
+        pytest.skip("gcc not installed (CI installs it)")
+
+
+@pytest.fixture(scope="module")
+def hostile(tmp_path_factory):
+    directory = tmp_path_factory.mktemp("hostile")
+    source = directory / "hostile.pn"
+    source.write_text(HOSTILE, encoding="utf-8")
+    out = directory / "out"
+    assert main(["compile", str(source), "-o", str(out)]) == 0
+    return load_text(HOSTILE, str(source)).model, out
+
+
+def test_compile_writes_the_three_files_named_after_the_model(hostile):
+    _, out = hostile
+    assert sorted(p.name for p in out.iterdir()) == ["x_star_slash_y.h", "x_star_slash_y.py", "x_star_slash_y_trace.c"]
+
+
+def test_hostile_names_compile_strictly_and_behave(hostile):
+    _need_gcc()
+    model, out = hostile
+    expected = reference_trace(model)
+    assert "warn init */ ??/" in expected and "total=7" in expected
+    assert python_trace(load_python_controller(out / "x_star_slash_y.py"), model.dynamics.stop_at) == expected
+    program = out / "trace"
+    compile_c([out / "x_star_slash_y_trace.c"], program)
+    assert run_program([str(program), "10"]) == expected
+    python = subprocess.run([sys.executable, str(out / "x_star_slash_y.py"), "--until", "10"], capture_output=True,
+                            text=True, check=True)
+    assert python.stdout == expected
+
+
+def test_header_uses_only_stdint_and_stdbool_and_no_heap(hostile):
+    _, out = hostile
+    header = (out / "x_star_slash_y.h").read_text(encoding="utf-8")
+    code = re.sub(r"/\*.*?\*/", "", header, flags=re.S)
+    assert re.findall(r"#include\s*<([^>]+)>", code) == ["stdbool.h", "stdint.h"]
+    for banned in ("malloc", "calloc", "realloc", "free(", "printf", "stdio", "FILE", "float", "double"):
+        assert banned not in code, banned
+
+
+def test_header_names_sources_hashes_and_version_without_timestamps(hostile):
+    model, out = hostile
+    header = (out / "x_star_slash_y.h").read_text(encoding="utf-8")
+    python = (out / "x_star_slash_y.py").read_text(encoding="utf-8")
+    for text in (header, python):
+        assert "pnc 0.1.0" in text
+        assert all(s.sha256 in text for s in model.sources) and model.sources
+        assert not re.search(r"20\d\d-\d\d-\d\d|\d\d:\d\d:\d\d", text)
+
+
+def test_each_table_row_names_its_element_and_line(hostile):
+    _, out = hostile
+    header = (out / "x_star_slash_y.h").read_text(encoding="utf-8")
+    assert re.search(r"\{0, 1u, -1, -1\}, /\* tHNa\+ \(line \d+\) \*/", header)
+    assert "* /" in header  # the `*/` in names was defused inside comments
+
+
+def _compile_in_subprocess(source: Path, out: Path, seed: str) -> dict[str, bytes]:
+    env = dict(os.environ, PYTHONHASHSEED=seed)
+    subprocess.run([sys.executable, "-m", "pnc.cli", "compile", str(source), "-o", str(out)], env=env, check=True,
+                   capture_output=True)
+    return {p.name: p.read_bytes() for p in sorted(out.iterdir())}
+
+
+@pytest.mark.parametrize("which", ["hostile", "humanoid"])
+def test_output_is_deterministic_across_hash_seeds(tmp_path, which):
+    if which == "hostile":
+        source = tmp_path / "hostile.pn"
+        source.write_text(HOSTILE, encoding="utf-8")
+    else:
+        source = REPO / "models" / "humanoid"
+        if not source.is_dir():
+            pytest.skip("models/humanoid not there yet")
+    first = _compile_in_subprocess(source, tmp_path / "a", "1")
+    second = _compile_in_subprocess(source, tmp_path / "b", "2")
+    assert first == second and len(first) == 3
+
+
+def test_a_failing_compile_leaves_previous_files_untouched(tmp_path, monkeypatch, capsys):
+    source = tmp_path / "m.pn"
+    source.write_text(HOSTILE, encoding="utf-8")
+    out = tmp_path / "out"
+    assert main(["compile", str(source), "-o", str(out)]) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    import pnc.generate_c
+
+    def broken(*_args, **_kwargs):
+        from pnc.errors import error
+        raise error("simulated failure while rendering the C trace program")
+
+    monkeypatch.setattr(pnc.generate_c, "render_trace_program", broken)
+    source.write_text(HOSTILE.replace("stop_at = 10", "stop_at = 20"), encoding="utf-8")
+    assert main(["compile", str(source), "-o", str(out)]) == 2
+    assert "simulated failure" in capsys.readouterr().err
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+def test_a_model_error_is_reported_not_raised(tmp_path, capsys):
+    source = tmp_path / "bad.pn"
+    source.write_text("module m { places p; transitions t; arcs { p -> tt; } }\n", encoding="utf-8")
+    assert main(["compile", str(source), "-o", str(tmp_path / "out")]) == 2
+    assert "error" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+API_MODEL = """
+enum Axis { alpha, beta }
+token Cmd { axis: Axis; degrees: fixed; }
+var angle: fixed = 0 in -90 .. 90;
+var moves: int = 0;
+module m {
+    places pCmd: Cmd[4], pDone;
+    transitions tMove;
+    arcs { pCmd -> tMove -> pDone; }
+    ports in pCmd;
+}
+logic tMove { select c from pCmd where c.axis == beta; on complete { angle = angle + c.degrees; moves = moves + 1; } }
+dynamics { ft = { tMove: 0.25 }; stop_at = 100; }
+"""
+
+
+def test_generated_python_is_an_importable_controller(tmp_path):
+    model = load_text(API_MODEL).model
+    (tmp_path / "api.py").write_text(render_files(model, "api")["api.py"], encoding="utf-8")
+    module = load_python_controller(tmp_path / "api.py")
+    c = module.CONTROLLER()
+    completed = []
+    c.on_complete("tMove", lambda controller: completed.append(controller.now))
+    assert c.push("pCmd", {"axis": "beta", "degrees": "12.5"})
+    assert c.push("pCmd", {"axis": "alpha", "degrees": 1})
+    assert c.push("pCmd", {"axis": "beta", "degrees": -2})
+    c.run_until(1)
+    assert completed == [250, 500]
+    assert str(c.variables()["angle"]) == "10.5" and c.variables()["moves"] == 2
+    assert c.marking_dict() == {"pCmd": 1, "pDone": 2}
+    lines = [e.line for e in c.events()]
+    assert lines == ["0.000 start tMove", "0.250 complete tMove angle=12.500 moves=1", "0.250 start tMove",
+                     "0.500 complete tMove angle=10.500 moves=2"]
+    assert c.events() == []
+    for _ in range(3):
+        assert c.push("pCmd", {"axis": "alpha", "degrees": 0})
+    assert not c.push("pCmd", {"axis": "alpha", "degrees": 0})  # capacity 4: overflow is reported
+    c.finish(1000)
+    assert c.events()[-2].line == "0.500 end error: queue overflow in pCmd"
+
+
+C_API_MAIN = r"""
+#include <stdio.h>
+#define API_IMPLEMENTATION
+#include "api.h"
+
+static int completions = 0;
+static void on_move(void *ctx, api_state *s) { (void)ctx; (void)s; completions++; }
+static void ignore(void *ctx, const char *line) { (void)ctx; (void)line; }
+
+int main(void) {
+    static api_state s;
+    char text[32];
+    api_Cmd beta = {API_Axis_beta, INT64_C(12500)};
+    api_Cmd alpha = {API_Axis_alpha, INT64_C(1000)};
+    int i, result = 0;
+    api_init(&s);
+    api_set_trace(&s, ignore, NULL);
+    api_on_complete(&s, API_T_tMove, on_move, NULL);
+    if (api_push_pCmd(&s, &beta) != API_OK || api_push_pCmd(&s, &alpha) != API_OK) return 1;
+    if (api_run_until(&s, 1000) != API_OK) return 2;
+    api_format_var(&s, API_V_angle, text, sizeof text);
+    printf("%d %s %lld %u\n", completions, text, (long long)api_var(&s, API_V_moves), api_tokens(&s, API_P_pCmd));
+    for (i = 0; i < 4; i++) result = api_push_pCmd(&s, &alpha);
+    printf("%d %d\n", result == API_ERR_QUEUE_OVERFLOW, api_add_tokens(&s, API_P_pCmd, 1) == API_ERR_BAD_PLACE);
+    return 0;
+}
+"""
+
+
+def test_generated_c_api_pushes_runs_and_reads(tmp_path):
+    _need_gcc()
+    model = load_text(API_MODEL).model
+    for name, content in render_files(model, "api").items():
+        (tmp_path / name).write_text(content, encoding="utf-8")
+    (tmp_path / "main.c").write_text(C_API_MAIN, encoding="utf-8")
+    compile_c([tmp_path / "main.c"], tmp_path / "main", ["-I", str(tmp_path)])
+    assert run_program([str(tmp_path / "main")]).splitlines() == ["1 12.500 1 1", "1 1"]
+
+
+def test_compile_reports_the_cortex_m_footprint(tmp_path, capsys):
+    if not (shutil.which("arm-none-eabi-gcc") and shutil.which("arm-none-eabi-size")):
+        if CI:
+            pytest.fail("arm-none-eabi-gcc is required in CI")
+        pytest.skip("arm-none-eabi-gcc not installed (CI installs it)")
+    source = tmp_path / "api.pn"
+    source.write_text(API_MODEL, encoding="utf-8")
+    assert main(["compile", str(source), "-o", str(tmp_path / "out")]) == 0
+    report = capsys.readouterr().out
+    match = re.search(r"flash (\d+) bytes \(text\+data\), RAM (\d+) bytes", report)
+    assert match and 0 < int(match.group(1)) < 16384 and 0 < int(match.group(2)) < 4096
