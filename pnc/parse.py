@@ -204,12 +204,26 @@ MISTAKES: dict[str, list[str]] = {
         "module m { places a transitions t; }",
         "module m { transitions t places a; }",
         "module m { places a, b }",
+        "module m { places a arcs { } }",
+        "module m { places a inhibitors { } }",
+        "module m { places a ports a; }",
+        "module m { places a var x: int = 0; }",
+        "module m { places a logic t { } }",
+        "module m { transitions t arcs { } }",
+        "module m { transitions t }",
         "module m { ports in a }",
+        "model x { modules m }",
     ],
     "missing ';' at the end of the statement": [
         "dynamics { stop_at = 1 }",
+        "dynamics { m0 = { p: 1 } ft = { t: 1 }; }",
         "var x: int = 0 }",
+        "var x: int = 0 var y: int = 0;",
+        "var x: int = 0 module m { }",
         "logic t { guard true }",
+        "logic t { guard true on start { } }",
+        "logic t { on start { x = 1 } }",
+        "logic t { on start { x = 1 y = 2; } }",
     ],
     "names with '+', '-' or other signs must be quoted: 'pHNa+'": [
         "module m { places p+; }",
@@ -226,6 +240,24 @@ MISTAKES: dict[str, list[str]] = {
     ],
     "an inhibitor arc is written 'p -o t'": [
         "module m { inhibitors { p -> t; } }",
+    ],
+    "a weight is written after '*', like p -> t * 2": [
+        "module m { arcs { p -> t 2; } }",
+        "module m { inhibitors { p -o t 2; } }",
+    ],
+    "map entries are written name: value (GPenSIM's 'p', 1 pairs become p: 1)": [
+        "dynamics { m0 = { 'pStart', 1 }; }",
+        "dynamics { m0 = { pStart = 1 }; }",
+        "dynamics { ft = { tA: 1, 'tB', 2 }; }",
+    ],
+    "a block ends with '}'; no ';' after it": [
+        "module m { arcs { p -> t; }; }",
+        "module m { places p; };",
+        "logic t { on start { x = 1; }; }",
+    ],
+    "a range is written LO .. HI": [
+        "var x: fixed = 0 in 0 to 5;",
+        "var x: fixed = 0 in 0, 5;",
     ],
     "m0, ft and ip take a map in braces, like m0 = { pStart: 1 };": [
         "dynamics { m0 = pStart: 1; }",
@@ -263,26 +295,39 @@ def syntax_diagnostic(problem: UnexpectedInput, text: str, filename: str) -> Dia
     label = _typical_mistake(problem)
     found = _describe(problem.token) if isinstance(problem, UnexpectedToken) else "input"
     if label:
+        if label.startswith("missing ';'"):
+            span = _after_previous_token(problem, span)
         return Diagnostic("error", f"{label} (found {found})", span, f"expected {expected}")
     return Diagnostic("error", f"unexpected {found}; expected {expected}", span)
 
 
+def _after_previous_token(problem: UnexpectedInput, fallback: Span) -> Span:
+    """Where a missing terminator belongs: right after what was parsed last
+    (the next token may be lines further down)."""
+    stack = getattr(problem.state, "value_stack", None) or []
+    last = stack[-1] if stack else None
+    meta = getattr(last, "meta", None)
+    end_line = getattr(last, "end_line", None) or (getattr(meta, "end_line", None) if meta else None)
+    end_column = getattr(last, "end_column", None) or (getattr(meta, "end_column", None) if meta else None)
+    if not end_line or not end_column:
+        return fallback
+    return Span(fallback.file, end_line, end_column)
+
+
 def _typical_mistake(problem: UnexpectedInput) -> str | None:
     """The MISTAKES label whose example fails in the same parser state, with
-    the same expected set (and, preferably, on the same kind of token).
+    the same expected set, on the same kind of token.
 
     Like Lark's `match_examples`, but it compares only the state on top of
     the stack: Lark's also compares the stack depth, which differs between
     the first and a later element of any list."""
     if not isinstance(problem, UnexpectedToken) or problem.state is None:
         return None
-    fallback = None
     for label, position, accepts, token_type in _example_failures():
-        if position == problem.state.position and accepts == frozenset(problem.accepts):
-            if token_type == problem.token.type:
-                return label
-            fallback = fallback or label
-    return fallback
+        if (position, accepts, token_type) == (problem.state.position, frozenset(problem.accepts),
+                                               problem.token.type):
+            return label
+    return None
 
 
 @lru_cache(maxsize=1)
