@@ -5,6 +5,7 @@
 #   make run          build it and run it under QEMU (trace on stdout);
 #                     `make run ELF=x.elf` runs another program built here
 #   make size         flash/RAM footprint of the controller object alone
+#   make stack        its worst-case stack depth (and proof of no recursion)
 #   make host         build $(BUILD)/host/fw with the host compiler
 #   make run-host     build and run that
 #
@@ -28,7 +29,7 @@ HEADER := $(GEN)/humanoid.h
 HOST_BUILD := $(BUILD)/host
 HOST_CFLAGS := -std=c99 -O2 -Wall -Wextra -pedantic -Wconversion -Wshadow -Werror
 
-.PHONY: all cortex-m run size host run-host clean
+.PHONY: all cortex-m run size stack host run-host clean
 all: cortex-m
 
 cortex-m: $(ARM_BUILD)/fw.elf
@@ -56,6 +57,16 @@ run: $(ELF)
 
 size: $(ARM_BUILD)/controller.o
 	$(ARM_SIZE) $<
+
+# Worst-case stack of the controller's entry points, from GCC's own call
+# graph of the same code (-fno-ipa-icf keeps a node for every function).
+STACK_ROOTS ?= humanoid_run_until humanoid_finish humanoid_push_pCommandsBuffer
+stack: $(ARM_BUILD)/stack/controller.ci stack_usage.py
+	$(PYTHON) stack_usage.py $< $(STACK_ROOTS)
+
+$(ARM_BUILD)/stack/controller.ci: controller.c $(HEADER)
+	mkdir -p $(@D)
+	$(ARM_CC) $(ARM_CFLAGS) -fno-ipa-icf -fcallgraph-info=su $(INCLUDES) -c $< -o $(@D)/controller.o
 
 host: $(HOST_BUILD)/fw
 

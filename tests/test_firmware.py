@@ -165,6 +165,38 @@ def test_firmware_links_no_c_library(firmware_build):
     assert not defined & {"malloc", "free", "_sbrk", "printf", "puts", "_write", "_exit", "__libc_init_array"}
 
 
+# The stack the linker script keeps free (lm3s6965.ld, __stack_size), and
+# what is left of it for what the call graph cannot size: libgcc's division
+# helpers and the caller's callbacks.
+STACK_RESERVE = 8 * 1024
+UNSIZED_ALLOWANCE = 1024
+
+
+def test_controller_stack_is_bounded_and_has_no_recursion(firmware_build, capsys):
+    output = make(FIRMWARE, firmware_build, "stack").stdout
+    depths = {m.group(1): int(m.group(2))
+              for m in re.finditer(r"^(\w+): worst-case stack (\d+) bytes, no recursion", output, re.MULTILINE)}
+    with capsys.disabled():
+        print("\n" + output.strip())
+    assert set(depths) == {"humanoid_run_until", "humanoid_finish", "humanoid_push_pCommandsBuffer"}
+    assert 0 < depths["humanoid_run_until"] <= STACK_RESERVE - UNSIZED_ALLOWANCE
+
+
+def test_stack_usage_reports_recursion(tmp_path):
+    """The no-recursion verdict can fail: a two-function cycle is an error."""
+    graph = tmp_path / "cycle.ci"
+    graph.write_text("\n".join([
+        'node: { title: "x.c:ping" label: "ping\\nx.c:1:1\\n16 bytes (static)" }',
+        'node: { title: "x.c:pong" label: "pong\\nx.c:2:1\\n8 bytes (static)" }',
+        'edge: { sourcename: "x.c:ping" targetname: "x.c:pong" }',
+        'edge: { sourcename: "x.c:pong" targetname: "x.c:ping" }',
+    ]) + "\n")
+    result = subprocess.run([sys.executable, FIRMWARE / "stack_usage.py", graph, "ping"],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 1
+    assert "recursion: ping calls itself through ping -> pong" in result.stderr
+
+
 def section_sizes(size_output: str) -> tuple[int, int, int]:
     """text, data, bss from `arm-none-eabi-size` (Berkeley format)."""
     text, data, bss = (int(n) for n in size_output.splitlines()[1].split()[:3])
