@@ -111,7 +111,7 @@ def build_model(files: list[ParsedFile], default_name: str = "model",
         sources=tuple(sources or ()),
         span=decls.model.span if decls.model else NO_SPAN,
     )
-    return model, model_warnings(model, scope.used_variables)
+    return model, model_warnings(model, scope.used_variables) + _unused_templates(decls)
 
 
 # --------------------------------------------------------------------------
@@ -281,6 +281,14 @@ def _check_braces(name: str, span: Span, what: str) -> None:
                     "(or a parameter the template does not declare)", span)
 
 
+def _unused_templates(decls: Declarations) -> list[Diagnostic]:
+    """A template's body is only checked through its instances, so say when there are none."""
+    used = {m.template for m in decls.modules if isinstance(m, InstanceDecl)}
+    return [Diagnostic("warning", f"template '{name}' is never instantiated, so its body is not checked",
+                       template.span, f"instantiate it: module X = {name}(...);")
+            for name, template in decls.templates.items() if name not in used]
+
+
 # --------------------------------------------------------------------------
 # 3. composition
 
@@ -333,6 +341,8 @@ def _add_place(places, transitions, place: Place, records) -> None:
     if place.token_type is not None and place.token_type not in records:
         raise error(f"unknown token type '{place.token_type}' of place '{place.name}'", place.span,
                     did_you_mean(place.token_type, records) or "declare it: token NAME { field: type; }")
+    if place.capacity is not None and place.capacity < 1:
+        raise error(f"the queue capacity of '{place.name}' must be at least 1", place.span)
     if place.name in transitions:
         raise error(f"'{place.name}' is already a transition", place.span)
     first = places.get(place.name)

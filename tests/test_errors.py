@@ -44,3 +44,16 @@ def test_each_typical_mistake_example_is_recognised(label):
             assert diagnostic.message.startswith(label), (example, diagnostic.message)
         else:
             pytest.fail(f"{example!r} parses")
+
+
+WARNINGS = sorted((ERRORS / "warnings").glob("*.pn"))
+
+
+@pytest.mark.parametrize("case", WARNINGS, ids=[c.stem for c in WARNINGS])
+def test_warnings_give_their_golden_message_and_exit_0(case, repo_root, capsys, golden):
+    status = main(["check", str(case.relative_to(repo_root))])
+    captured = capsys.readouterr()
+    assert status == 0
+    assert captured.out.startswith(f"{case.stem}: ")
+    assert ": error:" not in captured.err and "Traceback" not in captured.err
+    golden(case.with_suffix(".stderr"), captured.err)
