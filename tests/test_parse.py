@@ -182,3 +182,21 @@ def test_humanoid_model_checks_without_errors():
     result = load(Path(__file__).resolve().parent.parent / "models" / "humanoid")
     assert len(result.model.modules) > 2 and len(result.model.transitions) > 9
     assert all(w.severity == "warning" for w in result.warnings)
+
+
+def test_no_lark_object_leaks_into_the_model():
+    from dataclasses import fields, is_dataclass
+
+    import lark
+
+    def walk(value, path="model"):
+        assert not isinstance(value, (lark.Token, lark.Tree)), path
+        if isinstance(value, tuple):
+            for i, item in enumerate(value):
+                walk(item, f"{path}[{i}]")
+        elif is_dataclass(value) and not isinstance(value, type):
+            for f in fields(value):
+                walk(getattr(value, f.name), f"{path}.{f.name}")
+
+    for text in (FACTORY, LOGIC, TEMPLATE):
+        walk(load_text(text, "x.pn").model)
