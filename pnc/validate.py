@@ -69,19 +69,7 @@ def build_model(files: list[ParsedFile], default_name: str = "model",
     places, transitions = compose(chosen, records)
     scope.places = frozenset(places)
     scope.constants = {c.name: Literal(c.value, span=c.span, type=c.type) for c in constants}
-    arcs_of, ports_of = {}, {}
-    problems: list[Diagnostic] = []  # report every bad arc and port at once, up to a limit
-    for m in chosen:
-        for resolve in (_resolve_module_arcs, _resolve_module_ports):
-            try:
-                with within(m):
-                    resolve(m, places, transitions, scope, arcs_of, ports_of)
-            except PncError as problem:
-                problems += problem.diagnostics
-        if len(problems) >= MAX_REPORTED:
-            break
-    if problems:
-        raise PncError(problems[:MAX_REPORTED])
+    arcs_of, ports_of = resolve_structure(chosen, places, transitions, scope)
     variables, var_module = resolve_variables(decls, chosen, scope)
     scope.variables = {v.name: v.type for v in variables}
     scope.ranges = {v.name: (v.low, v.high) for v in variables if v.low is not None}
@@ -89,8 +77,8 @@ def build_model(files: list[ParsedFile], default_name: str = "model",
     all_arcs = tuple(a for m in chosen for a in arcs_of[m.name])
     dynamics = build_dynamics(decls.dynamics, places, transitions, scope)
     built_modules = tuple(
-        Module(m.name, m.title, m.places and tuple(places[p.name] if p.name in places else p for p in m.places),
-               m.transitions, arcs_of[m.name], ports_of[m.name],
+        Module(m.name, m.title, tuple(places[p.name] for p in m.places),
+               tuple(transitions[t.name] for t in m.transitions), arcs_of[m.name], ports_of[m.name],
                tuple(v for v in variables if var_module.get(v.name) == m.name), logic_of[m.name], m.span)
         for m in chosen
     )
@@ -360,6 +348,24 @@ def _add_place(places, transitions, place: Place, records) -> None:
 
 # --------------------------------------------------------------------------
 # 4. arcs and ports
+
+
+def resolve_structure(chosen: list[ModuleDecl], places, transitions, scope: Scope):
+    """Arcs and ports of every module; all bad ones are reported at once (up to a limit)."""
+    arcs_of, ports_of = {}, {}
+    problems: list[Diagnostic] = []
+    for m in chosen:
+        for resolve in (_resolve_module_arcs, _resolve_module_ports):
+            try:
+                with within(m):
+                    resolve(m, places, transitions, scope, arcs_of, ports_of)
+            except PncError as problem:
+                problems += problem.diagnostics
+        if len(problems) >= MAX_REPORTED:
+            break
+    if problems:
+        raise PncError(problems[:MAX_REPORTED])
+    return arcs_of, ports_of
 
 
 def _resolve_module_arcs(module, places, transitions, scope, arcs_of, ports_of) -> None:
