@@ -72,6 +72,19 @@ def simulator_trace() -> str:
                 "--until", UNTIL], cwd=REPO).stdout
 
 
+def compile_generated_trace_program(directory: Path) -> Path:
+    executable = directory / "humanoid_trace"
+    run(["gcc", "-std=c99", "-O2", "-I", GENERATED, GENERATED / "humanoid_trace.c", "-o", executable])
+    return executable
+
+
+def command_place_argument() -> str:
+    from pnc.parse import load
+    from pnc.simulate import command_place
+
+    return command_place(load(MODEL).model)
+
+
 @pytest.fixture(scope="module")
 def firmware_build(tmp_path_factory) -> Path:
     """firmware/ built once for both targets, in a scratch directory."""
@@ -126,19 +139,6 @@ def test_firmware_trace_equals_simulator_for_a_busy_script(tmp_path):
     assert " warn " in reference and "clamped" in reference
     assert len(reference.splitlines()) > 1000
     assert qemu == reference
-
-
-def compile_generated_trace_program(directory: Path) -> Path:
-    executable = directory / "humanoid_trace"
-    run(["gcc", "-std=c99", "-O2", "-I", GENERATED, GENERATED / "humanoid_trace.c", "-o", executable])
-    return executable
-
-
-def command_place_argument() -> str:
-    from pnc.parse import load
-    from pnc.simulate import command_place
-
-    return command_place(load(MODEL).model)
 
 
 def test_controller_footprint(firmware_build, capsys):
