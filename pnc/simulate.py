@@ -94,7 +94,7 @@ class Simulator:
         self.now = 0
         self.events: list[Event] = []
         self.pending_error: str | None = None
-        self._enabled: np.ndarray | None = None
+        self._enabled: list[bool] | None = None
 
     # ---- the environment ------------------------------------------------
     def push(self, place: str, tokens: list[TokenValue]) -> None:
@@ -133,14 +133,14 @@ class Simulator:
 
     def _next_instant(self) -> int | None:
         times = [f.completion for f in self.firing if f is not None]
-        if any(self._waits_for_clock(t) for t in range(len(self.firing))):
+        if any(self.clock_dependent) and any(self._waits_for_clock(t) for t in range(len(self.firing))):
             times.append(self.now + 1)
         return min(times) if times else None
 
     def _waits_for_clock(self, t: int) -> bool:
         """Idle, structurally enabled, and held back only by logic that reads
         `now`: it may become startable by time alone, so re-check next tick."""
-        return self.clock_dependent[t] and self.firing[t] is None and bool(self._enabled_vector()[t])
+        return self.clock_dependent[t] and self.firing[t] is None and self._enabled_vector()[t]
 
     def _instant(self) -> None:
         events_here = 0
@@ -163,9 +163,11 @@ class Simulator:
         return events_here + 1
 
     # ---- enabling -------------------------------------------------------
-    def _enabled_vector(self) -> np.ndarray:
+    def _enabled_vector(self) -> list[bool]:
+        """pnc.net's firing rule on the current marking, recomputed only after
+        the marking changed (a plain list: indexing numpy scalars is slow)."""
         if self._enabled is None:
-            self._enabled = self.net.enabled(np.array(self.counts, dtype=np.int64))
+            self._enabled = self.net.enabled(np.array(self.counts, dtype=np.int64)).tolist()
         return self._enabled
 
     def _best_startable(self) -> tuple[int, dict, dict] | None:

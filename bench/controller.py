@@ -1,0 +1,174 @@
+"""Events per second: reference simulator vs generated Python vs compiled C (gcc -O2).
+
+    python bench/controller.py [--repeat-c N]
+
+Two workloads: the humanoid with the figure-5 commands (until 440 TU), and a
+large random P/T net (300 places, 300 transitions, priorities, inhibitors,
+firing times).  An event is one trace line of kind start/complete.  Each
+back end produces its full trace (the C one through the emit callback, into
+a counter); the three traces are checked to be equal before timing counts.
+"""
+
+from __future__ import annotations
+
+import argparse
+import random
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO / "tests"))
+
+from pnc.generate import render_files  # noqa: E402
+from pnc.lower import c_token_spelling  # noqa: E402
+from pnc.model import Arc, Dynamics, Model, Place, Transition  # noqa: E402
+from pnc.simulate import format_trace, simulate  # noqa: E402
+from randomnets import load_python_controller, python_trace  # noqa: E402
+
+
+def large_random_net(seed: int = 7, size: int = 300) -> Model:
+    """A ring of `size` places with shared resources (semaphores) and
+    inhibitors: tokens are conserved, so it is bounded, and it stays busy."""
+    rng = random.Random(seed)
+    resources = 10
+    places = tuple(Place(f"p{i}") for i in range(size)) + tuple(Place(f"r{k}") for k in range(resources))
+    transitions = tuple(Transition(f"t{i}") for i in range(size))
+    arcs = []
+    for i in range(size):
+        arcs.append(Arc(f"p{i}", f"t{i}"))
+        arcs.append(Arc(f"t{i}", f"p{(i + 1) % size}"))
+        if rng.random() < 0.3:  # a shared resource (semaphore of 2): taken at start, given back at completion
+            k = rng.randrange(resources)
+            arcs.append(Arc(f"r{k}", f"t{i}"))
+            arcs.append(Arc(f"t{i}", f"r{k}"))
+        if rng.random() < 0.2:
+            arcs.append(Arc(f"p{rng.randrange(size)}", f"t{i}", rng.randint(6, 9), inhibitor=True))
+    m0 = tuple((f"p{i}", rng.randint(1, 3)) for i in range(0, size, 3)) + tuple((f"r{k}", 2) for k in range(resources))
+    firing = tuple((f"t{i}", rng.randint(1, 8) * 125) for i in range(size))
+    priorities = tuple((f"t{i}", rng.randint(0, 3)) for i in range(size) if rng.random() < 0.3)
+    return Model(name="bignet", modules=(), places=places, transitions=transitions, arcs=tuple(arcs),
+                 dynamics=Dynamics(m0=m0, firing_times=firing, default_firing_time=1000, priorities=priorities,
+                                   stop_at=200_000))
+
+
+def humanoid():
+    from pnc.parse import load
+    from pnc.simulate import command_place
+    from pnc.tokens import read_tokens_csv
+
+    path = REPO / "models" / "humanoid"
+    model = load(str(path)).model
+    place = command_place(model)
+    tokens = read_tokens_csv(model, place, path / "commands" / "figure5.csv")
+    return model, 440_000, {place: tokens}
+
+
+def count_events(trace: str) -> int:
+    return sum(1 for line in trace.splitlines() if " start " in line or " complete " in line)
+
+
+def time_reference(model, until, tokens):
+    from pnc.lower import run_limits
+
+    run_limits(model)  # the analyser's bounds, cached: the generated code has them built in
+    start = time.perf_counter()
+    trace = format_trace(model, simulate(model, until=until, tokens=tokens))
+    return trace, time.perf_counter() - start
+
+
+def time_python(model, until, tokens, directory: Path):
+    (directory / "ctl.py").write_text(render_files(model, "ctl")["ctl.py"], encoding="utf-8")
+    module = load_python_controller(directory / "ctl.py")
+    raw = _raw_pushes(model, tokens)
+    start = time.perf_counter()
+    trace = python_trace(module, until, raw)
+    return trace, time.perf_counter() - start
+
+
+def _raw_pushes(model, tokens):
+    from pnc.lower_logic import LogicContext
+    from pnc.lower_tables import raw_token
+
+    ctx = LogicContext(model, {}, {}, {(e.name, m): i for e in model.enums for i, m in enumerate(e.members)}, {})
+    return [(place, raw_token(ctx, t)) for place, values in tokens.items() for t in values]
+
+
+C_BENCH = """#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#define CTL_IMPLEMENTATION
+#include "ctl.h"
+
+static unsigned long lines = 0;
+static FILE *out = NULL;
+static void emit(void *ctx, const char *line) { (void)ctx; lines++; if (out) { fputs(line, out); fputc('\\n', out); } }
+
+int main(int argc, char **argv) {
+    static ctl_state s;
+    int r, repeat = atoi(argv[1]);
+    int64_t until = (int64_t)atoll(argv[2]);
+    clock_t start;
+    for (r = 0; r <= repeat; r++) {
+        out = (r == 0) ? stdout : NULL;   /* run 0 prints the trace; the timed runs only count lines */
+        if (r == 1) start = clock();
+        ctl_init(&s);
+        ctl_set_trace(&s, emit, NULL);
+%PUSHES%
+        (void)ctl_run_until(&s, until);
+        ctl_finish(&s, until);
+    }
+    fprintf(stderr, "%.6f\\n", (double)(clock() - start) / CLOCKS_PER_SEC / repeat);
+    return 0;
+}
+"""
+
+
+def time_c(model, until, tokens, directory: Path, repeat: int):
+    for name, content in render_files(model, "ctl").items():
+        (directory / name).write_text(content, encoding="utf-8")
+    pushes = []
+    for place, values in tokens.items():
+        spelling = c_token_spelling(model, place, "ctl")
+        for k, token in enumerate(values):
+            pushes.append(f"        {{ static const {spelling.record_type} t{k} = {spelling.initialiser(token)}; "
+                          f"(void){spelling.push_function}(&s, &t{k}); }}")
+    source = directory / "bench.c"
+    source.write_text(C_BENCH.replace("%PUSHES%", "\n".join(pushes)), encoding="utf-8")
+    program = directory / "bench"
+    subprocess.run(["gcc", "-std=c99", "-O2", "-Wno-maybe-uninitialized", "-o", str(program), str(source)],
+                   check=True, capture_output=True)
+    result = subprocess.run([str(program), str(repeat), str(until)], capture_output=True, text=True, check=True)
+    return result.stdout, float(result.stderr.strip())
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat-c", type=int, default=20, help="timed C runs to average (default 20)")
+    args = parser.parse_args()
+    workloads = [("humanoid (figure 5, 440 TU)", *humanoid()),
+                 ("random net 310p/300t (100 TU)", large_random_net(), 100_000, {})]
+    rows = []
+    for title, model, until, tokens in workloads:
+        with tempfile.TemporaryDirectory() as tmp:
+            reference, t_ref = time_reference(model, until, tokens)
+            python, t_py = time_python(model, until, tokens, Path(tmp))
+            c, t_c = time_c(model, until, tokens, Path(tmp), args.repeat_c)
+        if not (reference == python == c):
+            print(f"{title}: TRACES DIFFER", file=sys.stderr)
+            return 1
+        events = count_events(reference)
+        rows.append((title, events, events / t_ref, events / t_py, events / t_c))
+    print(f"{'workload':32} {'events':>8} {'reference ev/s':>15} {'python ev/s':>12} {'C -O2 ev/s':>12} "
+          f"{'py/ref':>7} {'C/ref':>8} {'C/py':>7}")
+    for title, events, ref, py, c in rows:
+        print(f"{title:32} {events:8d} {ref:15,.0f} {py:12,.0f} {c:12,.0f} {py / ref:7.1f} {c / ref:8.0f} {c / py:7.0f}")
+    print("(all three traces identical; C time is the mean of --repeat-c runs without printing)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
