@@ -27,10 +27,10 @@ int main(void)
 {
     humanoid_init(&controller);
     humanoid_set_trace(&controller, print_trace_line, 0);
-    if (push_commands(&controller) != 0) {
-        console_write("firmware: the controller refused a command token (queue full?)\n");
-        return 1;
-    }
+    /* A refused token (a full queue) is not handled here: the controller
+     * keeps the error, run_until returns it at once, and the trace ends with
+     * `end error: queue overflow in ...`, exactly as in pnc simulate. */
+    (void)push_commands(&controller);
     int status = humanoid_run_until(&controller, RUN_UNTIL_TICKS);
     /* The trace's last two lines: how the run ended and the final marking. */
     humanoid_finish(&controller, RUN_UNTIL_TICKS);

@@ -141,6 +141,27 @@ def test_firmware_trace_equals_simulator_for_a_busy_script(tmp_path):
     assert qemu == reference
 
 
+def test_firmware_ends_a_queue_overflow_like_the_simulator(tmp_path):
+    """More commands than the command queue holds: the run-time error path on
+    the target.  Same trace as pnc simulate (ending `end error: queue
+    overflow ...`), and a failing exit status from both."""
+    require_tools(*CROSS_TOOLS)
+    script = tmp_path / "too_many.csv"
+    script.write_text("module,axis,action,degrees,start_at,duration\n"
+                      + "".join(f"HN,gamma,add,0.5,{i},1\n" for i in range(1, 71)))
+    make(FIRMWARE, tmp_path, "cortex-m", COMMANDS=str(script))
+    qemu = subprocess.run(["make", "-s", "-C", FIRMWARE, f"BUILD={tmp_path}", f"GEN={GENERATED}",
+                           f"PYTHON={sys.executable}", f"COMMANDS={script}", "run"],
+                          capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=QEMU_TIMEOUT + 10)
+    simulator = subprocess.run([sys.executable, "-m", "pnc.cli", "simulate", MODEL, "--commands", script,
+                                "--until", UNTIL], cwd=REPO, capture_output=True, text=True, timeout=120)
+    assert "end error: queue overflow in pCommandsBuffer" in simulator.stdout
+    assert qemu.stdout == simulator.stdout
+    # Both fail: pnc simulate with its run-time-error status, QEMU with main's 1.
+    assert simulator.returncode != 0
+    assert qemu.returncode != 0 and "Error 1" in qemu.stderr
+
+
 def test_controller_footprint(firmware_build, capsys):
     """`arm-none-eabi-size` of the controller object alone (firmware/controller.c
     holds nothing but the header's implementation)."""
