@@ -150,3 +150,91 @@ def test_until_formatting_matches_precision():
     assert ticks_to_text(440000, 3) == "440.000"
     assert ticks_to_text(7, 0) == "7"
     assert ticks_to_text(5, 2) == "0.05"
+
+
+# --------------------------------------------------------------------------
+# Run-time errors: the same `end error:` line from all three back ends
+
+ERROR_MODELS = {
+    "range": ("var x: int = 0 in 0 .. 2;", "on complete { x = x + 1; }"),
+    "division": ("var d: int = 0;", "on complete { d = 1 / d; }"),
+    "mod": ("var d: fixed = 0;", "on start { d = 1.5 mod d; }"),
+    "overflow": ("var d: int = 9223372036854775806;", "on complete { d = d + 1; }"),
+    "fixed_product": ("var f: fixed = 4000000000;", "on complete { f = f * f; }"),
+    "fail": ("var x: int = 0;", 'on complete { if x == 0 { warn "about to fail"; fail "*/ stop"; } }'),
+    "negative_ft": ("var x: int = 0;", "firing_time = now - 1;"),
+    "guard": ("var d: int = 0;", "guard 5 / d > 1;"),
+}
+
+
+def _error_model(declaration: str, logic: str) -> str:
+    return (f"{declaration}\nmodule m {{ places p; transitions t; arcs {{ p -> t -> p; }} }}\n"
+            f"logic t {{ {logic} }}\ndynamics {{ m0 = {{ p: 1 }}; ft = {{ t: 0.5 }}; stop_at = 10; }}\n")
+
+
+ZENO = "module m { places p; transitions t; arcs { p -> t -> p; } }\ndynamics { m0 = { p: 1 }; stop_at = 1; }\n"
+OVERFLOW = ("token Tok { n: int; }\nmodule m { places pQ: Tok[3], pR: Tok[2]; transitions t; arcs { pQ -> t -> pR; } }\n"
+            "logic t { select k from pQ; }\n"
+            "dynamics { m0 = { pQ: [Tok{n: 1}, Tok{n: 2}, Tok{n: 3}] }; ft = { t: 1 }; stop_at = 10; }\n")
+
+
+def test_run_time_errors_are_identical_in_all_three(tmp_path):
+    _need_gcc()
+    from pnc.parse import load_text
+
+    sources = {name: _error_model(*parts) for name, parts in ERROR_MODELS.items()}
+    sources.update(zeno=ZENO, queue=OVERFLOW)
+    bases, models = [], []
+    for name, source in sources.items():
+        model = load_text(source, f"{name}.pn").model
+        for file, content in render_files(model, f"e_{name}").items():
+            (tmp_path / file).write_text(content, encoding="utf-8")
+        bases.append(f"e_{name}")
+        models.append((name, model))
+    (tmp_path / "driver.c").write_text(batch_driver(bases), encoding="utf-8")
+    compile_c([tmp_path / "driver.c"], tmp_path / "driver", ["-I", str(tmp_path)])
+    seen = set()
+    for k, (name, model) in enumerate(models):
+        expected = reference_trace(model)
+        end = expected.splitlines()[-2]
+        assert " end error: " in end, (name, end)
+        seen.add(end.split(" end error: ")[1].split(" in ")[0])
+        assert python_trace(load_python_controller(tmp_path / f"e_{name}.py"), model.dynamics.stop_at) == expected, name
+        assert run_program([str(tmp_path / "driver"), str(k), str(model.dynamics.stop_at)]) == expected, name
+    assert {"x out of range", "division by zero", "overflow", "fail", "negative firing time",
+            "queue overflow"} <= seen
+
+
+PNML = """<?xml version="1.0" encoding="UTF-8"?>
+<pnml><net id="mutex" type="http://www.pnml.org/version-2009/grammar/ptnet"><page id="g">
+  <place id="idle1"><initialMarking><text>1</text></initialMarking></place>
+  <place id="idle2"><initialMarking><text>1</text></initialMarking></place>
+  <place id="lock"><initialMarking><text>1</text></initialMarking></place>
+  <place id="crit1"/><place id="crit2"/>
+  <transition id="enter1"/><transition id="enter2"/><transition id="leave1"/><transition id="leave2"/>
+  <arc id="a1" source="idle1" target="enter1"/><arc id="a2" source="lock" target="enter1"/>
+  <arc id="a3" source="enter1" target="crit1"/><arc id="a4" source="crit1" target="leave1"/>
+  <arc id="a5" source="leave1" target="idle1"/><arc id="a6" source="leave1" target="lock"/>
+  <arc id="b1" source="idle2" target="enter2"/><arc id="b2" source="lock" target="enter2"/>
+  <arc id="b3" source="enter2" target="crit2"/><arc id="b4" source="crit2" target="leave2"/>
+  <arc id="b5" source="leave2" target="idle2"/><arc id="b6" source="leave2" target="lock"/>
+</page></net></pnml>
+"""
+
+
+def test_a_pnml_net_runs_through_all_three_with_unit_firing_times(tmp_path):
+    _need_gcc()
+    net = tmp_path / "mutex.pnml"
+    net.write_text(PNML, encoding="utf-8")
+    reference = subprocess.run([sys.executable, "-m", "pnc.cli", "simulate", str(net), "--until", "6"],
+                               capture_output=True, text=True)
+    assert reference.returncode == 0, reference.stderr
+    assert reference.stdout.splitlines()[:3] == ["0.000 start enter1", "1.000 complete enter1", "1.000 start leave1"]
+    out = tmp_path / "out"
+    subprocess.run([sys.executable, "-m", "pnc.cli", "compile", str(net), "-o", str(out)], check=True,
+                   capture_output=True)
+    script = next(out.glob("*.py"))
+    python = subprocess.run([sys.executable, str(script), "--until", "6"], capture_output=True, text=True, check=True)
+    assert python.stdout == reference.stdout
+    compile_c([out / f"{script.stem}_trace.c"], out / "trace")
+    assert run_program([str(out / "trace"), "6"]) == reference.stdout
