@@ -14,7 +14,8 @@ import pytest
 from pnc.cli import main
 from pnc.generate import render_files
 from pnc.parse import load_text
-from randomnets import compile_c, have_gcc, load_python_controller, python_trace, reference_trace, run_program
+from randomnets import (STRICT_C, compile_c, have_gcc, load_python_controller, python_trace, reference_trace,
+                        run_program)
 
 REPO = Path(__file__).resolve().parent.parent
 CI = os.environ.get("CI") == "true"
@@ -237,3 +238,22 @@ def test_compile_reports_the_cortex_m_footprint(tmp_path, capsys):
     report = capsys.readouterr().out
     match = re.search(r"flash (\d+) bytes \(text\+data\), RAM (\d+) bytes", report)
     assert match and 0 < int(match.group(1)) < 16384 and 0 < int(match.group(2)) < 4096
+
+
+def test_headers_cross_compile_strictly_for_cortex_m(hostile, tmp_path):
+    gcc = shutil.which("arm-none-eabi-gcc")
+    if not gcc:
+        if CI:
+            pytest.fail("arm-none-eabi-gcc is required in CI")
+        pytest.skip("arm-none-eabi-gcc not installed (CI installs it)")
+    _, out = hostile
+    model = load_text(API_MODEL).model
+    for name, content in render_files(model, "api").items():
+        (tmp_path / name).write_text(content, encoding="utf-8")
+    for header, base in ((out / "x_star_slash_y.h", "x_star_slash_y"), (tmp_path / "api.h", "api")):
+        unit = tmp_path / f"{base}_unit.c"
+        unit.write_text(f'#define {base.upper()}_IMPLEMENTATION\n#include "{header}"\n{base}_state state;\n',
+                        encoding="utf-8")
+        built = subprocess.run([gcc, "-mcpu=cortex-m3", "-mthumb", "-Os", "-ffreestanding", "-c", *STRICT_C,
+                                str(unit), "-o", str(tmp_path / f"{base}.o")], capture_output=True, text=True)
+        assert built.returncode == 0, built.stderr
