@@ -270,6 +270,14 @@ def test_a_command_for_a_missing_axis_is_dropped_with_a_warning(tmp_path):
     assert {name for name, changes in got.items() if changes} == {"LF.gamma"}
 
 
+def test_more_commands_than_the_buffer_holds_is_a_run_time_error(tmp_path):
+    commands = tmp_path / "many.csv"
+    commands.write_text(HEADER + "\n" + "HN,alpha,add,0.5,0,1\n" * 65)
+    result = pnc("simulate", MODEL, "--commands", commands, "--until", 100)
+    assert result.returncode == 1
+    assert result.stdout.splitlines()[-2] == "0.000 end error: queue overflow in pCommandsBuffer"
+
+
 def test_an_unknown_link_in_the_script_is_a_located_error(tmp_path):
     commands = tmp_path / "bad.csv"
     commands.write_text(f"{HEADER}\nHM,alpha,add,10,0,10\n")
