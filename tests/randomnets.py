@@ -27,6 +27,7 @@ COLOR = Type("enum", "Color")
 MEMBERS = ("red", "green", "blue")
 RECORD = "Tok"
 FIELDS = (("a", INT), ("f", FIXED), ("c", COLOR), ("b", BOOL))
+EDGES = (2 ** 63 - 1, -(2 ** 63), 2 ** 62, -(2 ** 62), 3037000499, -3037000500, 10 ** 15, -(10 ** 15))
 NASTY = ("pHNa+", "x*/y", "__init__", "int", "while", '"; DROP', "p x", "a??/b", "t*/", "/*c", "self", "None")
 
 
@@ -106,6 +107,8 @@ class _Builder:
             return TokenCount(r.choice(self.places).name, type=INT)
         if pick == 3 and self.bound:
             return self._field("a", INT)
+        if r.integers(0, 14) == 0:  # the edges of int64, where overflow checks live
+            return Literal(r.choice(EDGES), type=INT)
         return Literal(r.integers(-4, 9), type=INT)
 
     def _int_node(self, depth: int):
@@ -137,6 +140,8 @@ class _Builder:
             return Now(type=FIXED)
         if pick == 3 and self.bound:
             return self._field("f", FIXED)
+        if r.integers(0, 14) == 0:
+            return Literal(r.choice(EDGES), type=FIXED)
         return Literal(r.integers(-3 * self.scale, 5 * self.scale) // max(1, self.scale // 4 or 1) * max(1, self.scale // 4 or 1),
                        type=FIXED)
 

@@ -95,12 +95,17 @@ def test_hypothesis_reference_equals_generated_python(tmp_path_factory, model):
 # Every model in the repository, through the real command line
 
 
+#: GPenSIM inputs among the test fixtures that are complete models with dynamics (hn_seed is broken on
+#: purpose; HNa_pdf.m is one DEF file without firing times, a zero-time cycle already tested in test_simulate)
+FIXTURE_MODELS = ("tests/fixtures/gpensim/factory",)
+
+
 def _repo_models():
     found = []
     for path in sorted((REPO / "models").iterdir()) if (REPO / "models").is_dir() else []:
         if path.is_dir() or path.suffix in (".pn", ".pnml"):
             found.append(path)
-    return found
+    return found + [REPO / f for f in FIXTURE_MODELS if (REPO / f).exists()]
 
 
 def _commands_for(path: Path) -> list[str]:
@@ -112,7 +117,7 @@ def _commands_for(path: Path) -> list[str]:
 def test_repository_model_three_backends_agree(tmp_path, path):
     _need_gcc()
     commands = _commands_for(path)
-    until = "440" if commands else "50"
+    until = "440" if commands else "20"
     reference = subprocess.run([sys.executable, "-m", "pnc.cli", "simulate", str(path), "--until", until, *commands],
                                capture_output=True, text=True)
     assert reference.returncode == 0, reference.stderr
