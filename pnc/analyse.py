@@ -223,7 +223,8 @@ def _unbounded_facts(net: Net, space: StateSpace, own: list[int]) -> dict:
     if not cover.complete:
         facts["bounds"] = {net.places[p]: ("omega" if p in omega else None) for p in range(len(net.places))}
     facts.update(pumping={net.places[p]: {"prefix": [net.transitions[t] for t in pump.prefix],
-                                           "loop": [net.transitions[t] for t in pump.loop]}
+                                           "loop": [net.transitions[t] for t in pump.loop],
+                                           "pump_first": [net.places[q] for q in pump.needs]}
                           for p, pump in sorted(cover.pumps.items())},
                  covering_witness={"prefix": [net.transitions[t] for t in space.path(ancestor)],
                                    "loop": [net.transitions[t] for t in space.path_between(ancestor, state)]},

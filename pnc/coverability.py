@@ -25,8 +25,9 @@ OMEGA = -1  # in a coverability marking: unboundedly many tokens
 
 @dataclass(frozen=True)
 class Pump:
-    prefix: tuple[int, ...]  # transitions from m0 to the covered marking
+    prefix: tuple[int, ...]  # transitions from m0 to the covered node of the graph
     loop: tuple[int, ...]    # repeating this adds tokens to the place
+    needs: tuple[int, ...] = ()  # places already ω there: pump them first (their own pumps)
 
 
 @dataclass(frozen=True)
@@ -94,8 +95,9 @@ def _accelerate(successor: list[int], node: int, t: int, markings, parent, via, 
             if grown:
                 prefix = _path(ancestor, parent, via)
                 loop = _path(node, parent, via)[len(prefix):] + [t]
+                needs = tuple(q for q, e in enumerate(earlier) if e == OMEGA)
                 for p in grown:
-                    pumps.setdefault(p, Pump(tuple(prefix), tuple(loop)))
+                    pumps.setdefault(p, Pump(tuple(prefix), tuple(loop), needs))
                     successor[p] = OMEGA
         ancestor = parent[ancestor]
     return tuple(successor)

@@ -519,6 +519,7 @@ class _Explorer:
         net, n_p, n_t = self.net, len(self.net.places), len(self.net.transitions)
         self.store.insert(self.layout.pack(net.m0[None, :]))
         succ_chunks, out_degree, dead_chunks = [], [], []
+        self.graph_bytes = 0
         self.parent = np.full(1 << 12, -1, np.int32)   # by state id (ids within a
         self.via = np.full(1 << 12, -1, np.int32)      # chunk are not in candidate order)
         place_max = net.m0.astype(np.int64).copy()
@@ -570,8 +571,9 @@ class _Explorer:
     def _limit_reached(self, succ_chunks) -> str | None:
         if self.store.count >= self.max_states:
             return "max-states"
-        graph = sum(c.nbytes for c in succ_chunks)
-        if self.store.nbytes() + graph + 8 * self.store.count > self.max_bytes:
+        if succ_chunks:
+            self.graph_bytes += succ_chunks[-1].nbytes
+        if self.store.nbytes() + self.graph_bytes + 8 * self.store.count > self.max_bytes:
             return "memory"
         return None
 

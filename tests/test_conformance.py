@@ -1,0 +1,77 @@
+"""pnc against the Model Checking Contest: 43 published P/T nets with their
+oracle state-space results (../shared/conformance/mcc/EXPECTED.tsv, see its
+README for the provenance).  Every net must match exactly: states, firings
+(edges), max tokens in a place, max token sum, deadlock verdict."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+
+from pnc.analyse import analyse_model
+from pnc.cli import main
+from pnc.net import net_of
+from pnc.pnml import read_pnml
+from pnc.reachability import explore
+
+REPO = Path(__file__).resolve().parents[1]
+# CI checks shared/ out beside the clone; locally the repo lives in /work/main
+CANDIDATES = [REPO.parent / "shared" / "conformance" / "mcc", REPO.parents[1] / "shared" / "conformance" / "mcc"]
+MCC = next((c for c in CANDIDATES if (c / "EXPECTED.tsv").exists()), CANDIDATES[0])
+ROWS = list(csv.DictReader((MCC / "EXPECTED.tsv").open(), delimiter="\t")) if (MCC / "EXPECTED.tsv").exists() else []
+FULL_ANALYSIS_LIMIT = 100_000  # nets up to this size also go through the whole analyse pipeline
+
+
+def expected(row):
+    return (int(row["states"]), int(row["edges_or_firings"]), int(row["max_tokens_in_place"]),
+            int(row["max_token_sum"]), row["deadlock"] == "TRUE")
+
+
+def test_the_conformance_folder_is_there():
+    assert len(ROWS) == 43, f"expected 43 MCC nets in {MCC}"
+
+
+@pytest.mark.parametrize("row", ROWS, ids=[r["file"] for r in ROWS])
+def test_state_space_matches_the_mcc_oracle(row):
+    net = net_of(read_pnml(MCC / row["file"]))
+    assert (len(net.places), len(net.transitions)) == (int(row["places"]), int(row["transitions"]))
+    space = explore(net, record_graph=False)
+    assert space.complete
+    found = (space.n_states, space.n_edges, int(space.place_max.max()), space.max_token_sum,
+             bool(len(space.dead_states)))
+    assert found == expected(row)
+
+
+SMALL = [r for r in ROWS if int(r["states"]) <= FULL_ANALYSIS_LIMIT]
+
+
+@pytest.mark.parametrize("row", SMALL, ids=[r["file"] for r in SMALL])
+def test_full_analysis_agrees_with_the_oracle(row):
+    model = read_pnml(MCC / row["file"])
+    (result,) = analyse_model(model).results
+    states, edges, max_tokens, max_sum, deadlock = expected(row)
+    assert (result.states, result.edges, result.k_bound, result.max_token_sum) == (states, edges, max_tokens, max_sum)
+    assert result.deadlock_free is (not deadlock)
+    assert result.bounded is True and result.safe is (max_tokens <= 1)
+    if deadlock:
+        assert result.live is False and result.deadlocks
+    # every P-invariant found is one: y . M is the same in m0 and in each deadlock
+    net = net_of(model)
+    for dead in result.deadlocks:
+        for y in result.p_invariants:
+            weight = sum(c * dead.marking.get(p, 0) for p, c in y.items())
+            start = sum(c * int(net.m0[net.index_of_place(p)]) for p, c in y.items())
+            assert weight == start
+
+
+def test_cli_json_on_a_million_state_net(capsys):
+    """The whole `pnc analyse` (liveness, witnesses) on ResAllocation-PT-R003C010."""
+    assert main(["analyse", str(MCC / "ResAllocation-PT-R003C010.pnml"), "--format", "json", "--no-progress"]) == 0
+    (result,) = json.loads(capsys.readouterr().out)["results"]
+    assert (result["states"], result["edges"], result["deadlock_free"]) == (823552, 6286720, False)
+    assert result["bounds"] and set(result["bounds"].values()) == {1}
+    assert result["live"] is False and result["reversible"] is False
+    assert all(d["trace"] for d in result["deadlocks"])

@@ -1,0 +1,178 @@
+"""The explorer against an independent naive BFS, and its parts against the
+definitions: the enabling rule of pnc.net, invariants, Karp–Miller, terminal
+SCCs (networkx)."""
+
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from pnc.coverability import karp_miller
+from pnc.invariants import invariant_bounds, p_invariants, t_invariants
+from pnc.liveness import terminal_components_networkx, terminal_components_numpy
+from pnc.net import Net, enabled_batch
+from pnc.reachability import enabling_matrix, explore
+
+
+@st.composite
+def nets(draw, max_places=5, max_transitions=5, max_weight=2):
+    n_p = draw(st.integers(1, max_places))
+    n_t = draw(st.integers(1, max_transitions))
+    matrix = st.lists(st.lists(st.integers(0, max_weight), min_size=n_p, max_size=n_p), min_size=n_t, max_size=n_t)
+    pre, post = np.array(draw(matrix)), np.array(draw(matrix))
+    inhibit = np.array(draw(matrix)) * np.array(draw(st.lists(st.lists(st.booleans(), min_size=n_p, max_size=n_p),
+                                                              min_size=n_t, max_size=n_t)))
+    inhibit = np.where(draw(st.booleans()), inhibit, 0)
+    priority = np.array(draw(st.lists(st.integers(0, 2), min_size=n_t, max_size=n_t))) \
+        if draw(st.booleans()) else np.zeros(n_t, np.int64)
+    m0 = np.array(draw(st.lists(st.integers(0, 3), min_size=n_p, max_size=n_p)))
+    return Net.build("random", [f"p{i}" for i in range(n_p)], [f"t{i}" for i in range(n_t)],
+                     pre, post, inhibit, priority, m0)
+
+
+def naive_bfs(net: Net, limit: int):
+    """Written for the test: Python sets, the one firing rule of pnc.net."""
+    start = tuple(int(v) for v in net.m0)
+    seen, queue, edges, dead = {start}, deque([start]), 0, set()
+    while queue:
+        marking = queue.popleft()
+        fireable = np.flatnonzero(net.fireable(np.array(marking)))
+        if not len(fireable):
+            dead.add(marking)
+        for t in fireable:
+            edges += 1
+            successor = tuple(int(v) for v in net.fire(np.array(marking), t))
+            if successor not in seen:
+                if len(seen) >= limit:
+                    return None
+                seen.add(successor)
+                queue.append(successor)
+    return seen, edges, dead
+
+
+@settings(max_examples=80, deadline=None)
+@given(nets())
+def test_state_count_edges_and_deadlocks_equal_a_naive_bfs(net):
+    reference = naive_bfs(net, 3000)
+    space = explore(net, max_states=20_000)
+    if reference is None:  # the naive search gave up: pnc must not claim less
+        assert not space.complete or space.n_states > 3000
+        return
+    states, edges, dead = reference
+    if space.stop_reason == "unbounded":
+        raise AssertionError("a bounded net was reported unbounded")
+    assert space.complete
+    assert (space.n_states, space.n_edges) == (len(states), edges)
+    assert {tuple(int(v) for v in space.marking(s)) for s in range(space.n_states)} == states
+    assert {tuple(int(v) for v in space.marking(int(s))) for s in space.dead_states} == dead
+    for s in space.dead_states:  # every witness replays to its dead marking
+        marking = net.m0.copy()
+        for t in space.path(int(s)):
+            assert net.fireable(marking)[t]
+            marking = net.fire(marking, t)
+        assert (marking == space.marking(int(s))).all() and not net.fireable(marking).any()
+
+
+@settings(max_examples=100, deadline=None)
+@given(nets(max_places=6, max_transitions=6, max_weight=3), st.integers(0, 2**32 - 1))
+def test_sparse_enabling_rule_equals_enabled_batch(net, seed):
+    markings = np.random.default_rng(seed).integers(0, 5, (40, len(net.places)))
+    assert (enabling_matrix(net, markings) == enabled_batch(net, markings)).all()
+
+
+def test_many_transition_path_of_the_enabling_rule_equals_enabled_batch():
+    rng = np.random.default_rng(7)
+    for _ in range(5):
+        n_p, n_t = 30, 90  # >= 64 transitions with several arcs: the indexed path
+        pre = rng.integers(0, 3, (n_t, n_p)) * (rng.random((n_t, n_p)) < 0.12)
+        pre[:, 0] = np.maximum(pre[:, 0], 1)
+        inhibit = (rng.random((n_t, n_p)) < 0.03) * rng.integers(1, 3, (n_t, n_p))
+        net = Net.build("big", [f"p{i}" for i in range(n_p)], [f"t{i}" for i in range(n_t)],
+                        pre, pre[::-1], inhibit)
+        markings = rng.integers(0, 3, (200, n_p)) * (rng.random((200, n_p)) < 0.5)
+        assert (enabling_matrix(net, markings) == enabled_batch(net, markings)).all()
+
+
+def test_fields_widen_when_counts_grow():
+    # t0 moves one token at a time from p0 (300 tokens) to p1: p1 outgrows its first field
+    net = Net.build("grow", ["p0", "p1"], ["t0"], [[1, 0]], [[0, 1]], m0=np.array([300, 0]))
+    space = explore(net)
+    assert space.complete and space.n_states == 301 and space.place_max.tolist() == [300, 300]
+    assert space.layout.bits[1] >= 9
+
+
+def test_max_states_stops_honestly():
+    net = Net.build("grow", ["p0", "p1"], ["t0"], [[1, 0]], [[0, 1]], m0=np.array([300, 0]))
+    space = explore(net, max_states=50)
+    assert not space.complete and space.stop_reason == "max-states" and space.n_states >= 50
+
+
+def test_an_unbounded_net_is_detected_and_karp_miller_pumps_it():
+    # t0: p0 -> p0 + p1 (p1 grows forever); t1: p1 -> p2
+    net = Net.build("pump", ["p0", "p1", "p2"], ["t0", "t1"], [[1, 0, 0], [0, 1, 0]],
+                    [[1, 1, 0], [0, 0, 1]], m0=np.array([1, 0, 0]))
+    space = explore(net)
+    assert not space.complete and space.stop_reason == "unbounded"
+    cover = karp_miller(net)
+    assert cover.complete and cover.bounds == (1, None, None)
+    for p, pump in cover.pumps.items():  # the loop adds tokens to p and takes none elsewhere
+        effect = sum(net.incidence[t] for t in pump.loop)
+        assert effect[p] > 0
+        assert all(effect[q] >= 0 for q in range(3) if q not in pump.needs)
+        if not pump.needs:  # a pump of its own: it replays from m0
+            marking = net.m0.copy()
+            for t in pump.prefix:
+                marking = net.fire(marking, t)
+            for _ in range(3):
+                for t in pump.loop:
+                    assert net.fireable(marking)[t]
+                    marking = net.fire(marking, t)
+    # the explorer's own witness is a real firing sequence that strictly grows
+    ancestor, state = space.covering
+    assert (space.marking(state) >= space.marking(ancestor)).all()
+    assert (space.marking(state) != space.marking(ancestor)).any()
+
+
+def test_karp_miller_on_a_bounded_net_gives_exact_bounds():
+    net = Net.build("cycle", ["a", "b"], ["t", "u"], [[1, 0], [0, 1]], [[0, 1], [1, 0]], m0=np.array([2, 0]))
+    assert karp_miller(net).bounds == (2, 2)
+
+
+@settings(max_examples=60, deadline=None)
+@given(nets(max_places=6, max_transitions=6, max_weight=2))
+def test_invariants_are_invariants_and_bound_the_reachable_markings(net):
+    p_inv, t_inv = p_invariants(net), t_invariants(net)
+    for y in p_inv.vectors:
+        assert min(y) >= 0 and max(y) > 0 and not (net.incidence @ np.array(y)).any()
+    for x in t_inv.vectors:
+        assert min(x) >= 0 and max(x) > 0 and not (np.array(x) @ net.incidence).any()
+    bounds = invariant_bounds(net, p_inv)
+    space = explore(net, max_states=2_000)
+    for p, bound in enumerate(bounds):
+        if bound is not None:
+            assert space.place_max[p] <= bound
+
+
+def test_farkas_finds_the_textbook_invariants():
+    # a mutex: idle/critical for two processes and one lock
+    pre = [[1, 0, 0, 0, 1], [0, 1, 0, 0, 0], [0, 0, 1, 0, 1], [0, 0, 0, 1, 0]]
+    post = [[0, 1, 0, 0, 0], [1, 0, 0, 0, 1], [0, 0, 0, 1, 0], [0, 0, 1, 0, 1]]
+    net = Net.build("mutex", ["i1", "c1", "i2", "c2", "lock"], ["e1", "x1", "e2", "x2"], pre, post,
+                    m0=np.array([1, 0, 1, 0, 1]))
+    assert set(p_invariants(net).vectors) == {(1, 1, 0, 0, 0), (0, 0, 1, 1, 0), (0, 1, 0, 1, 1)}
+    assert set(t_invariants(net).vectors) == {(1, 1, 0, 0), (0, 0, 1, 1)}
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(2, 40), st.integers(0, 2**32 - 1))
+def test_terminal_components_numpy_equal_networkx(n, seed):
+    rng = np.random.default_rng(seed)
+    degree = rng.integers(0, 3, n)
+    indptr = np.concatenate([[0], np.cumsum(degree)])
+    successors = rng.integers(0, n, int(degree.sum())).astype(np.int32)
+    mine = {tuple(c.tolist()) for c in terminal_components_numpy(indptr, successors)}
+    theirs = {tuple(c.tolist()) for c in terminal_components_networkx(indptr, successors)}
+    assert mine == theirs
