@@ -32,7 +32,7 @@ _TOKEN = re.compile(r"""
   | (?P<comment>%[^\n]*)
   | (?P<newline>\n)
   | (?P<space>[ \t\r]+)
-  | (?P<string>'(?:[^'\n]|'')*')
+  | (?P<string>'(?:[^'\n]|'')*'|"(?:[^"\n]|"")*")
   | (?P<number>\d+(?:\.\d*)?(?:[eE][-+]?\d+)?)
   | (?P<name>[A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z_][A-Za-z0-9_]*)*)
   | (?P<symbol>[{}()\[\]=,;\-+*/])
@@ -152,7 +152,8 @@ class MatlabFile:
             return Value("number", "-" + number.text, token.span)
         if token.kind in ("string", "number"):
             self.advance()
-            text = token.text[1:-1].replace("''", "'") if token.kind == "string" else token.text
+            quote = token.text[0]
+            text = token.text[1:-1].replace(quote * 2, quote) if token.kind == "string" else token.text
             return Value(token.kind, text, token.span)
         if token.kind == "name":
             self.advance()

@@ -169,3 +169,13 @@ def test_stray_symbols_inside_a_cell_are_errors_not_hangs(tmp_path):
     bad.write_text("function [png] = x_pdf()\npng.set_of_Ps = {'a', ) = -};\n")
     with pytest.raises(PncError, match="expected a quoted name in png.set_of_Ps, found '\\)'"):
         load(bad)
+
+
+def test_double_quoted_strings_and_space_separated_cells(tmp_path):
+    file = tmp_path / "dq_pdf.m"
+    file.write_text('function [png] = dq_pdf()\npng.PN_name = "say ""hi""";\npng.set_of_Ps = {"p1" \'p2\'};\n'
+                    'png.set_of_Ts = {"t1"};\npng.set_of_As = {"p1", "t1", 1, "t1", "p2", 1};\n')
+    model = load(file).model
+    assert model.modules[0].title == 'say "hi"'
+    assert [p.name for p in model.places] == ["p1", "p2"]
+    assert [(a.source, a.target) for a in model.arcs] == [("p1", "t1"), ("t1", "p2")]
