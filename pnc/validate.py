@@ -14,7 +14,8 @@ The order matters and is this:
    variables).
 The first error stops validation (a `PncError` with its span and hint),
 except in step 4, where the bad arcs and ports of every module are reported
-together (most mistakes in a hand-written or imported net are misspelt names).
+together (most mistakes in a hand-written or imported net are misspelt
+names), and in step 5, where each logic block reports its first error.
 """
 
 from __future__ import annotations
@@ -503,21 +504,33 @@ def resolve_logic(decls: Declarations, chosen, places, transitions, arcs_of, sco
     arcs = [a for m in chosen for a in arcs_of[m.name]]
     logic_of = {m.name: [] for m in chosen}
     seen: dict[str, Span] = {}
-    resolved_all = []
-    for logic, module in ordered:
-        if logic.transition not in transitions:
-            raise error(f"logic for unknown transition '{logic.transition}'", logic.span,
-                        did_you_mean(logic.transition, transitions))
-        if logic.transition in seen:
-            raise _twice(f"logic for '{logic.transition}'", logic.span, seen[logic.transition])
-        seen[logic.transition] = logic.span
-        with within(by_name.get(module)):
-            resolved = resolve_one_logic(logic, places, arcs, scope)
+    resolved_all, problems = [], []
+    for logic, module in ordered:  # one error per logic block, all blocks reported
+        try:
+            with within(by_name.get(module)):
+                resolved = _resolve_logic_block(logic, transitions, seen, places, arcs, scope)
+        except PncError as problem:
+            problems += problem.diagnostics
+            if len(problems) >= MAX_REPORTED:
+                break
+            continue
         resolved_all.append(resolved)
         if module:
             logic_of[module].append(resolved)
+    if problems:
+        raise PncError(problems[:MAX_REPORTED])
     _check_typed_outputs(arcs, places, {lg.transition: lg for lg in resolved_all})
     return {k: tuple(v) for k, v in logic_of.items()}, resolved_all
+
+
+def _resolve_logic_block(logic: Logic, transitions, seen: dict[str, Span], places, arcs, scope: Scope) -> Logic:
+    if logic.transition not in transitions:
+        raise error(f"logic for unknown transition '{logic.transition}'", logic.span,
+                    did_you_mean(logic.transition, transitions))
+    if logic.transition in seen:
+        raise _twice(f"logic for '{logic.transition}'", logic.span, seen[logic.transition])
+    seen[logic.transition] = logic.span
+    return resolve_one_logic(logic, places, arcs, scope)
 
 
 def resolve_one_logic(logic: Logic, places, arcs, scope: Scope) -> Logic:

@@ -158,3 +158,14 @@ def test_every_expression_of_the_humanoid_is_resolved_and_typed():
 
     walk(model.logic)
     assert len(seen) > 100
+
+
+def test_each_logic_block_reports_its_first_error():
+    text = ("module a { places p, q; transitions t, u; arcs { p -> t -> q -> u -> p; } }\nvar n: int = 0;\n"
+            "logic t { on start { m = 1; nn = 2; } }\nlogic u { guard n; }\nlogic w { }\n")
+    with pytest.raises(PncError) as problem:
+        load_text(text, "v.pn")
+    assert [(d.span.line, d.message) for d in problem.value.diagnostics] == [
+        (3, "unknown variable 'm'"),
+        (4, "type mismatch: a guard must be bool, but this is int"),
+        (5, "logic for unknown transition 'w'")]
