@@ -83,7 +83,7 @@ def python_context(low: Lowered) -> dict:
 
 def _place_note(p) -> str:
     kind = f" {python_comment(p.record)}[{p.capacity}]" if p.record else ""
-    bound = "bound unproven" if p.bound is None else f"bound {p.bound}"
+    bound = "bound unproven" if p.bound is None else f"bound {p.bound} from m0"
     return f"{kind}{_line_note(p.line)}, {bound}"
 
 

@@ -214,31 +214,44 @@ def _outputs(net, t, places, model: Model, name: str, ctx: LogicContext, keep_of
 
 def _python_functions(ctx: LogicContext, row: TransitionRow, logic) -> list[str]:
     emit = PythonLogic(ctx)
-    head = ["    V = c.vars", "    M = c.marking", "    B = c.bound", "    now = c.now"]
     blocks = []
     if row.has_try:
-        lines = [f"def _try_{row.index}(c):  # {_py_comment(row.name)}"] + head
+        lines = [f"def _try_{row.index}(c):  # {_py_comment(row.name)}"]
         for (slot, place, var), select in zip(row.selects, logic.selects):
             lines += [f"    for i, token in enumerate(c.queues[{place}]):", f"        B[{slot}] = token"]
             condition = emit.expr(select.where) if select.where is not None else "True"
             lines += [f"        if {condition}:", f"            c.positions[{slot}] = i", "            break",
                       "    else:", "        return False"]
         lines.append(f"    return bool({emit.expr(logic.guard)})" if logic.guard is not None else "    return True")
-        blocks.append("\n".join(lines))
+        blocks.append(_with_locals(lines))
     if row.has_start or row.has_ft:
-        lines = [f"def _start_{row.index}(c):  # {_py_comment(row.name)}"] + head
+        lines = [f"def _start_{row.index}(c):  # {_py_comment(row.name)}"]
         lines += emit.body(logic.on_start, 1, row.name)
         if row.has_ft:
             lines += [f"    ft = {emit.fixed(logic.firing_time)}", "    if ft < 0:",
                       "        raise _RunError('negative firing time')", "    return ft"]
         else:
             lines.append(f"    return {row.firing_time}")
-        blocks.append("\n".join(lines))
+        blocks.append(_with_locals(lines))
     if row.has_complete:
-        lines = [f"def _complete_{row.index}(c):  # {_py_comment(row.name)}"] + head
+        lines = [f"def _complete_{row.index}(c):  # {_py_comment(row.name)}"]
         lines += emit.body(logic.on_complete, 1, row.name)
-        blocks.append("\n".join(lines))
+        blocks.append(_with_locals(lines))
     return blocks
+
+
+_LOCALS = (("V", "    V = c.vars"), ("M", "    M = c.marking"), ("B", "    B = c.bound"), ("now", "    now = c.now"))
+
+
+def _with_locals(lines: list[str]) -> str:
+    """The function with only the local aliases its body uses (fast, and no unused names)."""
+    import re
+
+    body = "\n".join(lines[1:])
+    used = [line for name, line in _LOCALS if re.search(rf"\b{name}\b", body)]
+    if len(lines) == 1:
+        lines = lines + ["    pass"]
+    return "\n".join([lines[0], *used, *lines[1:]])
 
 
 def _py_comment(text: str) -> str:

@@ -107,7 +107,7 @@ class _Builder:
             return TokenCount(r.choice(self.places).name, type=INT)
         if pick == 3 and self.bound:
             return self._field("a", INT)
-        if r.integers(0, 14) == 0:  # the edges of int64, where overflow checks live
+        if r.integers(0, 7) == 0:  # the edges of int64, where overflow checks live
             return Literal(r.choice(EDGES), type=INT)
         return Literal(r.integers(-4, 9), type=INT)
 
@@ -140,7 +140,7 @@ class _Builder:
             return Now(type=FIXED)
         if pick == 3 and self.bound:
             return self._field("f", FIXED)
-        if r.integers(0, 14) == 0:
+        if r.integers(0, 7) == 0:
             return Literal(r.choice(EDGES), type=FIXED)
         return Literal(r.integers(-3 * self.scale, 5 * self.scale) // max(1, self.scale // 4 or 1) * max(1, self.scale // 4 or 1),
                        type=FIXED)
