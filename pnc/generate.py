@@ -48,8 +48,8 @@ def python_context(low: Lowered) -> dict:
     records = {r.name: r for r in low.records}
     logic_index = {t.index for t in low.transitions}
     return dict(
-        version=__version__, model_title=python_comment(low.model.name).replace('"""', "'''"),
-        sources=[(python_comment(path), sha) for path, sha in low.sources],
+        version=__version__, model_title=_docstring_text(low.model.name),
+        sources=[(_docstring_text(path), sha) for path, sha in low.sources],
         class_name=low.python_class, base=low.base, precision=low.precision, scale=low.scale,
         max_events=MAX_EVENTS_PER_INSTANT, counter_max=low.limits.counter_max, default_until=low.default_until,
         command_place=python_string(low.command_place) if low.command_place else "None",
@@ -79,6 +79,11 @@ def python_context(low: Lowered) -> dict:
         start_table=", ".join(f"{t.index}: _start_{t.index}" for t in low.transitions if t.has_start or t.has_ft),
         complete_table=", ".join(f"{t.index}: _complete_{t.index}" for t in low.transitions if t.has_complete),
     )
+
+
+def _docstring_text(text: str) -> str:
+    """Text safe inside a (non-raw) docstring: one line, backslashes doubled, no closing quotes."""
+    return python_comment(text).replace("\\", "\\\\").replace(3 * '"', 3 * "'")
 
 
 def _place_note(p) -> str:

@@ -257,3 +257,14 @@ def test_headers_cross_compile_strictly_for_cortex_m(hostile, tmp_path):
         built = subprocess.run([gcc, "-mcpu=cortex-m3", "-mthumb", "-Os", "-ffreestanding", "-c", *STRICT_C,
                                 str(unit), "-o", str(tmp_path / f"{base}.o")], capture_output=True, text=True)
         assert built.returncode == 0, built.stderr
+
+
+def test_backslashes_and_quotes_in_names_cannot_break_the_python_module(tmp_path):
+    from pnc.model import Arc, Dynamics, Model, Place, Transition
+
+    model = Model(name='a\\N{x """ \\', modules=(), places=(Place('p\\N"""'),), transitions=(Transition("t'\\x"),),
+                  arcs=(Arc('p\\N"""', "t'\\x"),), dynamics=Dynamics(m0=(('p\\N"""', 1),), stop_at=1000))
+    files = render_files(model, "bs")
+    (tmp_path / "bs.py").write_text(files["bs.py"], encoding="utf-8")
+    module = load_python_controller(tmp_path / "bs.py")
+    assert python_trace(module, 1000) == reference_trace(model)
