@@ -257,3 +257,53 @@ def children(expr: Expr) -> tuple[Expr, ...]:
     if isinstance(expr, Conditional):
         return (expr.condition, expr.then, expr.otherwise)
     return ()
+
+
+# --------------------------------------------------------------------------
+# When could a guard that reads `now` become true?  (an exact shortcut)
+
+_MIRROR = {">=": "<=", ">": "<", "<=": ">=", "<": ">", "==": "==", "!=": "!="}
+
+
+def wake_time(evaluator: Evaluator, expr: Expr, scope: Scope) -> int | None:
+    """A lower bound on the first tick after `scope.now` at which `expr` could
+    be true if nothing but the clock changes; None: not before the next event.
+
+    The semantics re-check such a guard every tick; this only lets a back end
+    skip ticks at which the guard is provably false, so traces are the same.
+    It is exact for `now >= E`, `now > E`, `now == E` (E not reading `now`)
+    and their `and`/`or` combinations; anything else gives `now + 1` (poll).
+    A sub-expression that raises gives `now + 1` too: the real evaluation at
+    the next tick reports the error, as plain polling would."""
+    following = scope.now + 1
+    try:
+        if not reads_now(expr):
+            return following if evaluator.value(expr, scope) else None
+        if isinstance(expr, Binary) and expr.op in ("and", "or"):
+            left, right = wake_time(evaluator, expr.left, scope), wake_time(evaluator, expr.right, scope)
+            if expr.op == "and":
+                return None if left is None or right is None else max(left, right)
+            return min((w for w in (left, right) if w is not None), default=None)
+        if isinstance(expr, Binary) and expr.op in _MIRROR:
+            if isinstance(expr.left, Now) and not reads_now(expr.right):
+                return _compare_wake(expr.op, evaluator.as_fixed(expr.right, scope), scope.now)
+            if isinstance(expr.right, Now) and not reads_now(expr.left):
+                return _compare_wake(_MIRROR[expr.op], evaluator.as_fixed(expr.left, scope), scope.now)
+    except RunError:
+        return following
+    return following
+
+
+def _compare_wake(op: str, bound: int, now: int) -> int | None:
+    """First tick t > now at which `t op bound` could hold (None: never)."""
+    following = now + 1
+    if op == ">=":
+        return max(following, bound)
+    if op == ">":
+        return max(following, bound + 1)
+    if op == "==":
+        return bound if bound >= following else None
+    if op in ("<=", "<"):
+        limit = bound if op == "<=" else bound - 1
+        return following if following <= limit else None
+    return following  # "!="

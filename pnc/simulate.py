@@ -16,7 +16,7 @@ from typing import Mapping
 import numpy as np
 
 from pnc.errors import PncError, did_you_mean, error
-from pnc.evaluate import Evaluator, FailStatement, RunError, Scope, checked, reads_now
+from pnc.evaluate import Evaluator, FailStatement, RunError, Scope, checked, reads_now, wake_time
 from pnc.lower import (MAX_EVENTS_PER_INSTANT, TokenSource, format_value, ticks_to_text, run_limits,
                        token_sources, zeno_message)
 from pnc.model import Model, TokenValue, Value
@@ -133,14 +133,26 @@ class Simulator:
 
     def _next_instant(self) -> int | None:
         times = [f.completion for f in self.firing if f is not None]
-        if any(self.clock_dependent) and any(self._waits_for_clock(t) for t in range(len(self.firing))):
-            times.append(self.now + 1)
+        if any(self.clock_dependent):
+            times += [w for t in range(len(self.firing)) if (w := self._clock_wake(t)) is not None]
         return min(times) if times else None
 
-    def _waits_for_clock(self, t: int) -> bool:
-        """Idle, structurally enabled, and held back only by logic that reads
-        `now`: it may become startable by time alone, so re-check next tick."""
-        return self.clock_dependent[t] and self.firing[t] is None and self._enabled_vector()[t]
+    def _clock_wake(self, t: int) -> int | None:
+        """For an idle, structurally enabled transition held back by logic
+        that reads `now`: the next tick at which time alone could let it
+        start (semantics: every tick; `wake_time` skips provably idle ticks)."""
+        if not (self.clock_dependent[t] and self.firing[t] is None and self._enabled_vector()[t]):
+            return None
+        logic = self.logic[t]
+        if any(reads_now(s.where) for s in logic.selects):
+            return self.now + 1
+        scope = self._scope({})
+        try:
+            if any(self._select(select, scope) is None for select in logic.selects):
+                return None  # a select on tokens that only an event can change
+        except RunError:
+            return self.now + 1
+        return wake_time(self.evaluator, logic.guard, scope)
 
     def _instant(self) -> None:
         events_here = 0

@@ -243,3 +243,35 @@ def test_a_pnml_net_runs_through_all_three_with_unit_firing_times(tmp_path):
     assert python.stdout == reference.stdout
     compile_c([out / f"{script.stem}_trace.c"], out / "trace")
     assert run_program([str(out / "trace"), "6"]) == reference.stdout
+
+
+CLOCK_GUARDS = """
+var x: fixed = 0;
+token Tok { at: fixed; }
+module m {
+    places p, q, r, pQ: Tok;
+    transitions tA, tB, tC, tD;
+    arcs { p -> tA -> p; q -> tB -> q; r -> tC; pQ -> tD; }
+}
+logic tA { guard now >= x + 0.75; on complete { x = now; } }
+logic tB { guard (now > 1.5 and now < 2) or now == 3.25; }
+logic tC { guard not (now < 2.5); }
+logic tD { select k from pQ where k.at <= now; }
+dynamics { m0 = { p: 1, q: 1, r: 1, pQ: [Tok{at: 1.125}, Tok{at: 0.5}] }; ft = { allothers: 0.25 }; stop_at = 5; }
+"""
+
+
+def test_guards_on_the_clock_agree_in_all_three(tmp_path):
+    """The reference skips provably idle ticks (wake_time); the generated code
+    re-checks every tick: the traces must still be the same."""
+    _need_gcc()
+    from pnc.parse import load_text
+
+    model = load_text(CLOCK_GUARDS, "clock.pn").model
+    for name, content in render_files(model, "clk").items():
+        (tmp_path / name).write_text(content, encoding="utf-8")
+    expected = reference_trace(model)
+    assert "3.250 start tB" in expected and "2.500 start tC" in expected and "0.500 start tD" in expected
+    assert python_trace(load_python_controller(tmp_path / "clk.py"), model.dynamics.stop_at) == expected
+    compile_c([tmp_path / "clk_trace.c"], tmp_path / "clk")
+    assert run_program([str(tmp_path / "clk"), "5"]) == expected

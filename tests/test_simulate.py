@@ -265,3 +265,18 @@ def test_command_place_must_be_unique():
     model = load_text(SELECTS).model
     with pytest.raises(PncError, match="candidates: none"):
         command_place(model)
+
+
+def test_a_long_wait_on_the_clock_is_cheap_and_exact():
+    import time
+
+    started = time.perf_counter()
+    lines = trace("""
+        var late: bool = false;
+        module m { places p, q; transitions t, u; arcs { p -> t; q -> u; } }
+        logic t { guard now >= 400.125 and not late; }
+        logic u { guard now == 3.5 or now > 1000; }
+        dynamics { m0 = { p: 1, q: 1 }; ft = { t: 1, u: 1 }; stop_at = 500; }""")
+    assert lines[:2] == ["3.500 start u", "4.500 complete u"]
+    assert lines[2] == "400.125 start t"
+    assert time.perf_counter() - started < 5  # 500 000 ticks are skipped, not polled one by one
