@@ -78,6 +78,7 @@ def python_context(low: Lowered) -> dict:
         try_table=", ".join(f"{t.index}: _try_{t.index}" for t in low.transitions if t.has_try and t.index in logic_index),
         start_table=", ".join(f"{t.index}: _start_{t.index}" for t in low.transitions if t.has_start or t.has_ft),
         complete_table=", ".join(f"{t.index}: _complete_{t.index}" for t in low.transitions if t.has_complete),
+        wake_table=", ".join(f"{t.index}: _wake_{t.index}" for t in low.transitions if t.clock),
     )
 
 

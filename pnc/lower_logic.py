@@ -136,6 +136,23 @@ class PythonLogic:
             return f"_{f}({values[0]}, {values[1]})"
         return f"_clamp({values[0]}, {values[1]}, {values[2]})"
 
+    def wake(self, e: Expr) -> str:
+        """Python for pnc.evaluate.wake_time: a lower bound on the next tick at
+        which `e` could hold by time alone (an exception means: poll)."""
+        from pnc.evaluate import reads_now
+
+        if not reads_now(e):
+            return f"(now + 1 if {self.expr(e)} else None)"
+        if isinstance(e, Binary) and e.op in ("and", "or"):
+            return f"_w{e.op}({self.wake(e.left)}, {self.wake(e.right)})"
+        mirror = {">=": "<=", ">": "<", "<=": ">=", "<": ">", "==": "==", "!=": "!="}
+        if isinstance(e, Binary) and e.op in mirror:
+            if isinstance(e.left, Now) and not reads_now(e.right):
+                return f"_wcmp({e.op!r}, {self.fixed(e.right)}, now)"
+            if isinstance(e.right, Now) and not reads_now(e.left):
+                return f"_wcmp({mirror[e.op]!r}, {self.fixed(e.left)}, now)"
+        return "now + 1"
+
     def body(self, stmts: tuple[Stmt, ...], indent: int, transition: str) -> list[str]:
         pad = "    " * indent
         lines: list[str] = []

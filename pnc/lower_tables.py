@@ -224,6 +224,8 @@ def _python_functions(ctx: LogicContext, row: TransitionRow, logic) -> list[str]
                       "    else:", "        return False"]
         lines.append(f"    return bool({emit.expr(logic.guard)})" if logic.guard is not None else "    return True")
         blocks.append(_with_locals(lines))
+    if row.clock:
+        blocks.append(_python_wake(emit, row, logic))
     if row.has_start or row.has_ft:
         lines = [f"def _start_{row.index}(c):  # {_py_comment(row.name)}"]
         lines += emit.body(logic.on_start, 1, row.name)
@@ -238,6 +240,19 @@ def _python_functions(ctx: LogicContext, row: TransitionRow, logic) -> list[str]
         lines += emit.body(logic.on_complete, 1, row.name)
         blocks.append(_with_locals(lines))
     return blocks
+
+
+def _python_wake(emit: PythonLogic, row: TransitionRow, logic) -> str:
+    """`_wake_N(c)`: when could time alone let this transition start? (see pnc.evaluate.wake_time)"""
+    lines = [f"def _wake_{row.index}(c):  # {_py_comment(row.name)}"]
+    if any(reads_now(s.where) for s in logic.selects):
+        return _with_locals(lines + ["    return c.now + 1"])
+    for (slot, place, var), select in zip(row.selects, logic.selects):
+        condition = emit.expr(select.where) if select.where is not None else "True"
+        lines += [f"    for token in c.queues[{place}]:", f"        B[{slot}] = token", f"        if {condition}:",
+                  "            break", "    else:", "        return None"]
+    lines += ["    try:", f"        return {emit.wake(logic.guard)}", "    except _RunError:", "        return now + 1"]
+    return _with_locals(lines)
 
 
 _LOCALS = (("V", "    V = c.vars"), ("M", "    M = c.marking"), ("B", "    B = c.bound"), ("now", "    now = c.now"))
