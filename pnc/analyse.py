@@ -87,19 +87,21 @@ def close_module(model: Model, module: Module):
     and arcs; `in` ports and places it consumes that another module produces
     are fed; `out` ports and places it produces that another module consumes
     are drained."""
-    names = {p.name for p in module.places} | {a.source for a in module.arcs} | {a.target for a in module.arcs}
-    names -= {t.name for t in module.transitions}
+    own = {t.name for t in module.transitions}
+    # an arc declared here on another module's transition belongs to that one
+    arcs = [a for a in module.arcs if a.source in own or a.target in own]
+    names = {p.name for p in module.places} | {a.source for a in arcs} | {a.target for a in arcs}
+    names -= own
     places = [p for p in model.places if p.name in names]
-    consumed, produced = _flows(module.arcs, names)
-    others = [a for a in model.arcs if a not in set(module.arcs)]
+    consumed, produced = _flows(arcs, names)
+    others = [a for a in model.arcs if a.source not in own and a.target not in own]
     other_consumed, other_produced = _flows(others, names)
     direction = {port.place: port.direction for port in module.ports}
     feed = [p.name for p in places if p.name not in produced and (
         direction.get(p.name) == "in" or (p.name in consumed and p.name in other_produced))]
     drain = [p.name for p in places if p.name not in consumed and (
         direction.get(p.name) == "out" or (p.name in produced and p.name in other_consumed))]
-    return _with_environment(model, module.name, places, module.transitions, module.arcs, feed, drain,
-                             (module,))
+    return _with_environment(model, module.name, places, module.transitions, arcs, feed, drain, (module,))
 
 
 def close_model(model: Model):
@@ -174,7 +176,7 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_s
     if space.complete:
         facts.update(_complete_facts(net, space, own))
     elif space.stop_reason == "unbounded":
-        facts.update(_unbounded_facts(net, space, own))
+        facts.update(_unbounded_facts(net, space, own, inv_bounds))
     else:
         facts.update(_partial_facts(net, space, inv_bounds))
     return ScopeResult(**facts)
@@ -212,11 +214,19 @@ def _complete_facts(net: Net, space: StateSpace, own: list[int]) -> dict:
     return facts
 
 
-def _unbounded_facts(net: Net, space: StateSpace, own: list[int]) -> dict:
-    cover = karp_miller(net)
+def _unbounded_facts(net: Net, space: StateSpace, own: list[int], inv_bounds) -> dict:
     ancestor, state = space.covering
-    pumped = np.flatnonzero(space.marking(state) > space.marking(ancestor))
-    omega = {p for p, b in enumerate(cover.bounds) if b is None} | {int(p) for p in pumped}
+    pumped = {int(p) for p in np.flatnonzero(space.marking(state) > space.marking(ancestor))}
+    witness = {"prefix": [net.transitions[t] for t in space.path(ancestor)],
+               "loop": [net.transitions[t] for t in space.path_between(ancestor, state)]}
+    if net.inhibit.any():  # Karp–Miller needs monotone firing: keep to what the witness proves
+        facts = _bounds_facts(net, [b for b in inv_bounds], pumped)
+        facts["bounds"] = {net.places[p]: ("omega" if p in pumped else b) for p, b in enumerate(inv_bounds)}
+        facts.update(covering_witness=witness, reversible=None,
+                     pumping={net.places[p]: dict(witness, pump_first=[]) for p in sorted(pumped)})
+        return facts
+    cover = karp_miller(net)
+    omega = {p for p, b in enumerate(cover.bounds) if b is None} | pumped
     # an unfinished coverability graph proves the ω it found, nothing else
     bounds = list(cover.bounds) if cover.complete else [None] * len(net.places)
     facts = _bounds_facts(net, bounds, omega)
@@ -226,8 +236,7 @@ def _unbounded_facts(net: Net, space: StateSpace, own: list[int]) -> dict:
                                            "loop": [net.transitions[t] for t in pump.loop],
                                            "pump_first": [net.places[q] for q in pump.needs]}
                           for p, pump in sorted(cover.pumps.items())},
-                 covering_witness={"prefix": [net.transitions[t] for t in space.path(ancestor)],
-                                   "loop": [net.transitions[t] for t in space.path_between(ancestor, state)]},
+                 covering_witness=witness,
                  coverability_nodes=cover.nodes, coverability_complete=cover.complete,
                  reversible=None)
     if cover.complete:

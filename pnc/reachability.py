@@ -450,7 +450,9 @@ class _Explorer:
         self.layout = Layout.for_bits(_bits_for(seed))
         self._refresh_layout()
         self.store = StateStore(self.layout.n_words)
-        self.monotone = not net.inhibit.any() and not net.priority.any()
+        # a covering proves unboundedness only if the path can be replayed:
+        # no priorities (a bigger marking may enable a preempting transition)
+        self.monotone = not net.priority.any()
         self.progress = _Progress(progress)
 
     def _refresh_layout(self) -> None:
@@ -587,17 +589,31 @@ class _Explorer:
 
     def _find_covering(self, first, marking_t, place_max) -> tuple[int, int] | None:
         """A state of this chunk that strictly covers one of its BFS ancestors
-        (then the net is unbounded: the path between them can be repeated)."""
+        such that the path between them can be repeated forever: then the net
+        is unbounded.  Firing is monotone except for inhibitor arcs, so the
+        path replays from the bigger marking when no place that inhibits a
+        transition of the path has grown."""
         parent = self.parent
         record = np.flatnonzero((marking_t > place_max[:, None]).any(axis=0))
         for row in record[:32]:
             state, current = first + int(row), marking_t[:, row].astype(np.int64)
             ancestor = int(parent[state])
             while ancestor >= 0:
-                if (current >= self.layout.unpack_t(self.store.keys[[ancestor]], np.int64)[:, 0]).all():
+                earlier = self.layout.unpack_t(self.store.keys[[ancestor]], np.int64)[:, 0]
+                if (current >= earlier).all() and self._replays(ancestor, state, current - earlier):
                     return ancestor, state
                 ancestor = int(parent[ancestor])
         return None
+
+    def _replays(self, ancestor: int, state: int, growth: np.ndarray) -> bool:
+        if not self.net.inhibit.any():
+            return True
+        path = []
+        while state != ancestor:
+            path.append(int(self.via[state]))
+            state = int(self.parent[state])
+        inhibitors = self.net.inhibit[path] > 0
+        return not (inhibitors & (growth > 0)[None, :]).any()
 
     def _result(self, stop, n_edges, succ_chunks, out_degree, dead_chunks,
                 depth_starts, place_max, max_sum, fired, covering, started) -> StateSpace:
