@@ -1,0 +1,263 @@
+"""Side-by-side benchmark: pnc's reachability graph against pm4py and SNAKES.
+
+    python bench/reachability.py [--timeout 60] [--quick] [--no-peers]
+
+The peers are installed by this script into its own virtualenv,
+bench/.venv-peers (gitignored), never as pnc dependencies.  pnc runs in this
+process; each peer runs in a subprocess of that venv with a timeout, gets the
+net as JSON on stdin and answers with its state count, seconds and peak RSS.
+All three must agree on the state count wherever they finish.
+
+Nets: dining philosophers (the MCC structure: 3**n states), independent
+cycles, chains of bounded buffers, and MCC models from the conformance folder.
+Within a family, a peer that timed out is not run on the larger sizes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+import tracemalloc
+import venv
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from pnc.net import Net, net_of  # noqa: E402
+from pnc.pnml import read_pnml  # noqa: E402
+from pnc.reachability import explore  # noqa: E402
+
+VENV = REPO / "bench" / ".venv-peers"
+PEERS = {"pm4py": "pm4py==2.7.23.11", "snakes": "snakes==0.9.33"}
+MCC = next((c for c in (REPO.parent / "shared/conformance/mcc", REPO.parents[1] / "shared/conformance/mcc")
+            if c.exists()), REPO.parent / "shared/conformance/mcc")
+
+# --------------------------------------------------------------------------
+# Nets, as plain descriptions: places, transitions, arcs (source, target, weight), m0
+
+
+def philosophers(n: int) -> dict:
+    """As Philosophers-PT in the MCC: take either fork first."""
+    places, transitions, arcs, m0 = [], [], [], {}
+    for i in range(n):
+        j = (i + 1) % n
+        places += [f"think{i}", f"fork{i}", f"left{i}", f"right{i}", f"eat{i}"]
+        m0[f"think{i}"] = m0[f"fork{i}"] = 1
+        transitions += [f"takeL{i}", f"takeR{i}", f"thenR{i}", f"thenL{i}", f"end{i}"]
+        arcs += [(f"think{i}", f"takeL{i}", 1), (f"fork{i}", f"takeL{i}", 1), (f"takeL{i}", f"left{i}", 1),
+                 (f"think{i}", f"takeR{i}", 1), (f"fork{j}", f"takeR{i}", 1), (f"takeR{i}", f"right{i}", 1),
+                 (f"left{i}", f"thenR{i}", 1), (f"fork{j}", f"thenR{i}", 1), (f"thenR{i}", f"eat{i}", 1),
+                 (f"right{i}", f"thenL{i}", 1), (f"fork{i}", f"thenL{i}", 1), (f"thenL{i}", f"eat{i}", 1),
+                 (f"eat{i}", f"end{i}", 1), (f"end{i}", f"think{i}", 1), (f"end{i}", f"fork{i}", 1),
+                 (f"end{i}", f"fork{j}", 1)]
+    return dict(places=places, transitions=transitions, arcs=arcs, m0=m0)
+
+
+def cycles(k: int, length: int = 3) -> dict:
+    """k independent cycles of `length` places with one token each: length**k states."""
+    places = [f"c{i}_{s}" for i in range(k) for s in range(length)]
+    transitions = [f"t{i}_{s}" for i in range(k) for s in range(length)]
+    arcs = []
+    for i in range(k):
+        for s in range(length):
+            arcs += [(f"c{i}_{s}", f"t{i}_{s}", 1), (f"t{i}_{s}", f"c{i}_{(s + 1) % length}", 1)]
+    return dict(places=places, transitions=transitions, arcs=arcs, m0={f"c{i}_0": 1 for i in range(k)})
+
+
+def buffers(stages: int, capacity: int = 3) -> dict:
+    """A producer, `stages` bounded buffers in a row (capacity each), a consumer."""
+    places = [p for s in range(stages) for p in (f"full{s}", f"free{s}")]
+    transitions = ["produce"] + [f"move{s}" for s in range(stages - 1)] + ["consume"]
+    arcs = [("free0", "produce", 1), ("produce", "full0", 1),
+            (f"full{stages - 1}", "consume", 1), ("consume", f"free{stages - 1}", 1)]
+    for s in range(stages - 1):
+        arcs += [(f"full{s}", f"move{s}", 1), (f"move{s}", f"free{s}", 1),
+                 (f"free{s + 1}", f"move{s}", 1), (f"move{s}", f"full{s + 1}", 1)]
+    return dict(places=places, transitions=transitions, arcs=arcs, m0={f"free{s}": capacity for s in range(stages)})
+
+
+def from_pnml(name: str) -> dict:
+    model = read_pnml(MCC / f"{name}.pnml")
+    m0 = {p: (v if isinstance(v, int) else len(v)) for p, v in model.dynamics.m0}
+    return dict(places=[p.name for p in model.places], transitions=[t.name for t in model.transitions],
+                arcs=[(a.source, a.target, a.weight) for a in model.arcs], m0=m0)
+
+
+def to_net(name: str, desc: dict) -> Net:
+    p_index = {p: i for i, p in enumerate(desc["places"])}
+    t_index = {t: i for i, t in enumerate(desc["transitions"])}
+    pre = np.zeros((len(t_index), len(p_index)), np.int64)
+    post = np.zeros_like(pre)
+    for source, target, weight in desc["arcs"]:
+        if source in p_index:
+            pre[t_index[target], p_index[source]] += weight
+        else:
+            post[t_index[source], p_index[target]] += weight
+    m0 = np.zeros(len(p_index), np.int64)
+    for place, tokens in desc["m0"].items():
+        m0[p_index[place]] = tokens
+    return Net.build(name, desc["places"], desc["transitions"], pre, post, m0=m0)
+
+
+def families(quick: bool) -> list[tuple[str, list[tuple[str, dict]]]]:
+    top = 7 if quick else 10
+    mcc = ["Philosophers-PT-000005", "SharedMemory-PT-000005", "Dekker-PT-010", "Philosophers-PT-000010",
+           "RobotManipulation-PT-00005", "ResAllocation-PT-R003C010", "Kanban-PT-00005"]
+    return [
+        ("philosophers", [(f"philosophers n={n}", philosophers(n)) for n in range(2, top + 1)]),
+        ("cycles", [(f"cycles k={k} (3 places)", cycles(k)) for k in range(2, top + 2)]),
+        ("buffers", [(f"buffers {s}x3", buffers(s)) for s in range(2, top)]),
+        ("mcc", [(name, from_pnml(name)) for name in (mcc[:3] if quick else mcc)]),
+    ]
+
+
+# --------------------------------------------------------------------------
+# Running pnc and the peers
+
+WORKER = r'''
+import json, resource, sys, time
+job = json.load(sys.stdin)
+desc, tool = job["net"], job["tool"]
+if tool == "pm4py":
+    from pm4py.objects.petri_net.obj import PetriNet, Marking
+    from pm4py.objects.petri_net.utils import petri_utils, reachability_graph
+    net, nodes = PetriNet("bench"), {}
+    for p in desc["places"]:
+        nodes[p] = PetriNet.Place(p); net.places.add(nodes[p])
+    for t in desc["transitions"]:
+        nodes[t] = PetriNet.Transition(t, t); net.transitions.add(nodes[t])
+    for s, d, w in desc["arcs"]:
+        petri_utils.add_arc_from_to(nodes[s], nodes[d], net, weight=w)
+    m0 = Marking({nodes[p]: k for p, k in desc["m0"].items()})
+    start = time.perf_counter()
+    graph = reachability_graph.construct_reachability_graph(net, m0)
+    states = len(graph.states)
+else:
+    from snakes.nets import PetriNet, Place, Transition, Value, MultiArc, StateGraph, dot
+    net, places = PetriNet("bench"), set(desc["places"])
+    for p in desc["places"]:
+        net.add_place(Place(p, [dot] * desc["m0"].get(p, 0)))
+    for t in desc["transitions"]:
+        net.add_transition(Transition(t))
+    for s, d, w in desc["arcs"]:
+        label = Value(dot) if w == 1 else MultiArc([Value(dot)] * w)
+        if s in places:
+            net.add_input(s, d, label)
+        else:
+            net.add_output(d, s, label)
+    start = time.perf_counter()
+    graph = StateGraph(net)
+    graph.build()
+    states = len(graph)
+seconds = time.perf_counter() - start
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+print(json.dumps({"states": states, "seconds": seconds, "peak_mib": peak}))
+'''
+
+
+def ensure_peers() -> Path:
+    python = VENV / "bin" / "python"
+    if not python.exists():
+        print(f"creating {VENV} and installing {', '.join(PEERS.values())} ...", file=sys.stderr)
+        venv.create(VENV, with_pip=True)
+    missing = [spec for tool, spec in PEERS.items()
+               if subprocess.run([str(python), "-c", f"import {tool}"], capture_output=True).returncode]
+    if missing:
+        subprocess.run([str(python), "-m", "pip", "install", "-q", *missing], check=True)
+    return python
+
+
+def run_pnc(name: str, desc: dict) -> dict:
+    net = to_net(name, desc)
+    tracemalloc.start()
+    start = time.perf_counter()
+    space = explore(net, max_states=10_000_000)
+    seconds = time.perf_counter() - start
+    peak = tracemalloc.get_traced_memory()[1] / 2**20
+    tracemalloc.stop()
+    assert space.complete, name
+    return {"states": space.n_states, "seconds": seconds, "peak_mib": peak}
+
+
+def run_peer(python: Path, tool: str, desc: dict, timeout: float) -> dict | None:
+    try:
+        done = subprocess.run([str(python), "-c", WORKER], input=json.dumps({"tool": tool, "net": desc}),
+                              capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return None
+    if done.returncode:
+        return {"error": done.stderr.strip().splitlines()[-1] if done.stderr.strip() else "failed"}
+    return json.loads(done.stdout)
+
+
+def cell(result: dict | None, timeout: float) -> str:
+    if result is None:
+        return f"timeout (> {timeout:.0f} s)"
+    if result.get("skipped"):
+        return "not run (timed out on a smaller size)"
+    if "error" in result:
+        return f"error: {result['error'][:60]}"
+    rate = result["states"] / max(result["seconds"], 1e-9)
+    return f"{result['seconds']:.3f} s, {rate:,.0f}/s, {result['peak_mib']:.0f} MiB"
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--timeout", type=float, default=60.0, help="seconds per peer run")
+    parser.add_argument("--quick", action="store_true", help="smaller sizes only")
+    parser.add_argument("--no-peers", action="store_true", help="pnc alone")
+    args = parser.parse_args(argv)
+    python = None if args.no_peers else ensure_peers()
+    tools = [] if args.no_peers else list(PEERS)
+    rows, disagreements = [], []
+    for family, instances in families(args.quick):
+        gave_up = set()
+        for name, desc in instances:
+            ours = run_pnc(name, desc)
+            row = {"net": name, "states": ours["states"], "pnc": ours}
+            for tool in tools:
+                if tool in gave_up:
+                    row[tool] = {"skipped": True}
+                    continue
+                result = run_peer(python, tool, desc, args.timeout)
+                if result is None:
+                    gave_up.add(tool)
+                elif "error" not in result and result["states"] != ours["states"]:
+                    disagreements.append(f"{name}: pnc {ours['states']} states, {tool} {result['states']}")
+                row[tool] = result
+            rows.append(row)
+            print(f"  done {name}: {ours['states']:,} states", file=sys.stderr, flush=True)
+    print(table(rows, tools, args.timeout))
+    for line in disagreements:
+        print("DISAGREE:", line)
+    return 1 if disagreements else 0
+
+
+def table(rows, tools, timeout) -> str:
+    head = "| net | states | pnc | " + " | ".join(tools) + " | " + " | ".join(f"pnc vs {t}" for t in tools) + " |"
+    lines = [head, "|" + " --- |" * (3 + 2 * len(tools))]
+    for row in rows:
+        ours = row["pnc"]
+        cells = [row["net"], f"{row['states']:,}", cell(ours, timeout)]
+        ratios = []
+        for tool in tools:
+            result = row.get(tool)
+            cells.append(cell(result, timeout))
+            if result is None or result.get("skipped"):
+                ratios.append(f"> {timeout / max(ours['seconds'], 1e-9):,.0f}x")
+            elif "error" in result:
+                ratios.append("")
+            else:
+                ratios.append(f"{result['seconds'] / max(ours['seconds'], 1e-9):,.0f}x")
+        lines.append("| " + " | ".join(cells + ratios) + " |")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
