@@ -100,12 +100,22 @@ def test_hypothesis_reference_equals_generated_python(tmp_path_factory, model):
 FIXTURE_MODELS = ("tests/fixtures/gpensim/factory",)
 
 
+def _models_in(folder: Path) -> list[Path]:
+    """A folder in which exactly one .pn file has the `model` block is one
+    model (models/humanoid); otherwise each .pn/.pnml file and each sub-folder
+    in it is one (models/examples)."""
+    own = sorted(folder.glob("*.pn"))
+    if sum("\nmodel " in "\n" + p.read_text(encoding="utf-8") for p in own) == 1 and len(own) > 1:
+        return [folder]
+    found = [p for p in sorted(folder.iterdir()) if p.suffix in (".pn", ".pnml")]
+    for sub in sorted(p for p in folder.iterdir() if p.is_dir() and p.name != "commands"):
+        found += _models_in(sub)
+    return found
+
+
 def _repo_models():
-    found = []
-    for path in sorted((REPO / "models").iterdir()) if (REPO / "models").is_dir() else []:
-        if path.is_dir() or path.suffix in (".pn", ".pnml"):
-            found.append(path)
-    return found + [REPO / f for f in FIXTURE_MODELS if (REPO / f).exists()]
+    models = _models_in(REPO / "models") if (REPO / "models").is_dir() else []
+    return models + [REPO / f for f in FIXTURE_MODELS if (REPO / f).exists()]
 
 
 def _commands_for(path: Path) -> list[str]:
