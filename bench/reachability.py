@@ -254,7 +254,7 @@ def table(rows, tools, timeout) -> str:
             elif "error" in result:
                 ratios.append("")
             else:
-                ratios.append(f"{result['seconds'] / max(ours['seconds'], 1e-9):,.0f}x")
+                ratios.append(f"{result['seconds'] / max(ours['seconds'], 1e-9):,.1f}x")
         lines.append("| " + " | ".join(cells + ratios) + " |")
     return "\n".join(lines)
 
