@@ -284,3 +284,15 @@ def test_generated_python_waits_on_the_clock_cheaply(tmp_path):
     out = python_trace(module, 500_000)
     assert time.perf_counter() - started < 2  # ticks are skipped, not polled one by one
     assert out == reference_trace(model) and "400.125 start t" in out
+
+
+def test_compile_name_option_sets_the_base_name(tmp_path, capsys):
+    source = tmp_path / "api.pn"
+    source.write_text(API_MODEL, encoding="utf-8")
+    assert main(["compile", str(source), "-o", str(tmp_path / "out"), "--name", "my-robot"]) == 0
+    printed = capsys.readouterr().out
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["my_minus_robot.h", "my_minus_robot.py",
+                                                                  "my_minus_robot_trace.c"]
+    assert "wrote " in printed and "my_minus_robot.h" in printed
+    header = (tmp_path / "out" / "my_minus_robot.h").read_text(encoding="utf-8")
+    assert "int my_minus_robot_push_pCmd(my_minus_robot_state *s, const my_minus_robot_Cmd *token);" in header
