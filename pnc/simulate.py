@@ -15,9 +15,9 @@ from typing import Mapping
 
 import numpy as np
 
-from pnc.errors import PncError, did_you_mean, error
+from pnc.errors import did_you_mean, error
 from pnc.evaluate import Evaluator, FailStatement, RunError, Scope, checked, reads_now, wake_time
-from pnc.lower import (MAX_EVENTS_PER_INSTANT, TokenSource, format_value, ticks_to_text, run_limits,
+from pnc.lower import (MAX_EVENTS_PER_INSTANT, format_value, ticks_to_text, run_limits,
                        token_sources, zeno_message)
 from pnc.model import Model, TokenValue, Value
 from pnc.net import net_of
@@ -303,8 +303,7 @@ class Simulator:
         return self.counts[p] + weight <= self.limits.counter_max
 
     def _changes(self, before: Mapping[str, Value]) -> tuple[tuple[str, Value], ...]:
-        return tuple((n, self.variables[n]) for n in self.var_order if self.variables[n] != before[n]
-                     or type(self.variables[n]) is not type(before[n]))
+        return tuple((n, self.variables[n]) for n in self.var_order if self.variables[n] != before[n])
 
     def _warn(self, message: str) -> None:
         self.events.append(Event(self.now, "warn", self._current, (), message))
@@ -432,4 +431,4 @@ def _write_extras(model: Model, run: Run, args) -> None:
         plot_pose(model, run, args.pose, times)
 
 
-__all__ = ["Event", "Run", "simulate", "format_trace", "command_place", "run_simulate_command", "PncError"]
+__all__ = ["Event", "Run", "simulate", "format_trace", "command_place", "run_simulate_command"]
