@@ -15,8 +15,11 @@ import functools
 import sys
 from dataclasses import dataclass
 
+import numpy as np
+
 from pnc.errors import error
 from pnc.model import EnumValue, Model, Type, Value
+from pnc.net import net_of
 
 #: a zero-time cycle: this many events at one instant end the run with an error
 MAX_EVENTS_PER_INSTANT = 100_000
@@ -76,22 +79,33 @@ BOUNDS_MAX_STATES = 2_000
 
 @functools.lru_cache(maxsize=32)
 def proven_bounds(model: Model) -> dict[str, int | None]:
-    """The analyser's proven bounds (P-invariants, a capped exploration), or
-    all unproven when the analyser is not there or fails: the controllers then
-    get wide checked counters, which is always safe.  Cached per model, since
-    the simulator and the code generator must use the very same limits."""
+    """Proven token bounds (P-invariants, sharpened by a capped exploration),
+    or all unproven when the analyser is not there or fails: the controllers
+    then get wide checked counters, which is always safe.  Cached per model,
+    since the simulator and the code generator must use the very same limits.
+
+    This is `pnc.analyse.proven_bounds` with one difference that matters for
+    generated code: no time limit on the invariants (only the analyser's row
+    cap), so the bounds, and so the output bytes, do not depend on how busy
+    the machine is."""
     unproven = {p.name: None for p in model.places}
     try:
-        from pnc.analyse import proven_bounds as analysed
+        from pnc.invariants import invariant_bounds, p_invariants
+        from pnc.reachability import explore
     except ImportError:
         return unproven
     try:
-        bounds = analysed(model, max_states=BOUNDS_MAX_STATES)
+        net = net_of(model)
+        bounds = invariant_bounds(net, p_invariants(net, seconds=float("inf")))
+        seed = np.array([b if b is not None else 1 for b in bounds], np.int64)
+        space = explore(net, max_states=BOUNDS_MAX_STATES, record_graph=False, bounds=seed)
+        if space.complete:
+            return {p: int(v) for p, v in zip(net.places, space.place_max)}
+        return dict(zip(net.places, bounds))
     except Exception as problem:  # noqa: BLE001 - an analyser bug must not stop a compile
         print(f"pnc: note: no proven bounds ({type(problem).__name__}: {problem}); using checked 32-bit counters",
               file=sys.stderr)
         return unproven
-    return {p.name: bounds.get(p.name) for p in model.places}
 
 
 def run_limits(model: Model, bounds: dict[str, int | None] | None = None) -> Limits:
