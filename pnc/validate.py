@@ -77,6 +77,7 @@ def build_model(files: list[ParsedFile], default_name: str = "model",
     logic_of, all_logic = resolve_logic(decls, chosen, places, transitions, arcs_of, scope)
     all_arcs = tuple(a for m in chosen for a in arcs_of[m.name])
     dynamics = build_dynamics(decls.dynamics, places, transitions, scope)
+    _check_not_empty(places, transitions, files, decls)  # last: a more specific error comes first
     built_modules = tuple(
         Module(m.name, m.title, tuple(places[p.name] for p in m.places),
                tuple(transitions[t.name] for t in m.transitions), arcs_of[m.name], ports_of[m.name],
@@ -101,6 +102,17 @@ def build_model(files: list[ParsedFile], default_name: str = "model",
         span=decls.model.span if decls.model else NO_SPAN,
     )
     return model, model_warnings(model, scope.used_variables) + _unused_templates(decls)
+
+
+def _check_not_empty(places, transitions, files: list[ParsedFile], decls: Declarations) -> None:
+    """A model with no place and no transition is almost always the wrong
+    file (an empty file, a directory of stubs): say so instead of silently
+    compiling a controller that does nothing."""
+    if places or transitions:
+        return
+    where = decls.model.span if decls.model else Span(files[0].path if files else "<string>", 1, 1)
+    raise error("the model has no places and no transitions: expected at least one module with places",
+                where, "declare `module NAME { places ...; transitions ...; arcs { ... } }`")
 
 
 # --------------------------------------------------------------------------

@@ -77,8 +77,20 @@ def test_logic_errors():
 
 def test_constant_folding_follows_c_semantics():
     model = load_text("const A = -7 / 2;\nconst B = -7 mod 2;\nconst C: fixed = 1.5 * -0.333;\n"
-                      "const D: fixed = 1 / 3.0;\nconst E = int(-2.7);", "v.pn").model
+                      "const D: fixed = 1 / 3.0;\nconst E = int(-2.7);\nmodule m { places p; }", "v.pn").model
     assert [c.value for c in model.constants] == [-3, -1, -499, 333, -2]
+
+
+@pytest.mark.parametrize("text", ["", "# only a comment\n", "module a { }\n", "const N = 4;\n"])
+def test_an_empty_model_is_an_error_not_a_controller_that_does_nothing(tmp_path, capsys, text):
+    path = tmp_path / "empty.pn"
+    path.write_text(text)
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert f"{path}:1:1: error: the model has no places and no transitions" in err
+    assert "Traceback" not in err
+    assert main(["compile", str(path), "-o", str(tmp_path / "out")]) == 2
+    assert not (tmp_path / "out").exists()
 
 
 def test_warnings_through_the_cli(tmp_path, capsys):
