@@ -1,0 +1,13 @@
+% DEF: two printers; each page takes a sheet from the shared tray,
+% the operator refills the tray one sheet at a time, up to 2
+function [png] = printers_pdf()
+png.PN_name = 'Printers';
+png.set_of_Ps = {'pPrinter1', 'pPrinter2', 'pPaper'};
+png.set_of_Ts = {'tPrint1', 'tPrint2', 'tRefill'};
+png.set_of_As = {'pQueue', 'tPrint1', 1, 'pPrinter1', 'tPrint1', 1, 'pPaper', 'tPrint1', 1, ...
+                 'tPrint1', 'pPrinter1', 1, ...
+                 'pQueue', 'tPrint2', 1, 'pPrinter2', 'tPrint2', 1, 'pPaper', 'tPrint2', 1, ...
+                 'tPrint2', 'pPrinter2', 1, ...
+                 'tRefill', 'pPaper', 1};
+png.set_of_Is = {'pPaper', 'tRefill', 2};
+png.set_of_Ports = {'pQueue'};
