@@ -25,6 +25,7 @@ def run_convert_command(args) -> int:
     print_warnings(result.warnings)
     if args.to == "pnml":
         text, suffix = _pnml(result.model), ".pnml"
+        _warn_about_pnml_losses(result.model, args.path)
     else:
         text, suffix = convert_to_pn(result.model, result.warnings), ".pn"
     if not args.output:
@@ -33,7 +34,11 @@ def run_convert_command(args) -> int:
     target = Path(args.output)
     if target.is_dir() or args.output.endswith(("/", "\\")):
         target = target / (_file_stem(result.model) + suffix)
-    write_atomically(target, text)
+    try:
+        write_atomically(target, text)
+    except OSError as problem:
+        raise error(f"cannot write '{target}': {problem.strerror or problem}", Span(str(target), 0, 0),
+                    "-o needs a writable file or an existing directory") from None
     print(f"wrote {target}", file=sys.stderr)
     return 0
 
@@ -57,6 +62,36 @@ def _pnml(model: Model) -> str:
         raise error("PNML output is not available in this build (pnc.pnml.write_pnml is missing)",
                     Span("<convert>", 0, 0)) from None
     return write_pnml(model)
+
+
+def pnml_losses(model: Model) -> list[str]:
+    """What a PNML P/T net cannot hold, so `--to pnml` says what it drops
+    instead of quietly turning a controller into a different net."""
+    dynamics = model.dynamics
+    lost = []
+    if len(model.modules) > 1:
+        lost.append(f"the {len(model.modules)} modules (the net is flat)")
+    if model.logic:
+        lost.append(f"{len(model.logic)} logic blocks (guards, selects, actions, firing_time)")
+    if model.variables:
+        lost.append(f"{len(model.variables)} variables")
+    if any(p.token_type for p in model.places):
+        lost.append("token types of typed places (tokens become counts)")
+    one_tu = 10 ** model.precision  # what a PNML net's transitions take when read back
+    if dynamics.firing_times or dynamics.default_firing_time not in (0, one_tu):
+        lost.append("firing times (ft)")
+    if dynamics.priorities:
+        lost.append("priorities (ip)")
+    if dynamics.stop_at is not None:
+        lost.append("stop_at")
+    return lost
+
+
+def _warn_about_pnml_losses(model: Model, path: str) -> None:
+    lost = pnml_losses(model)
+    if lost:
+        print(Diagnostic("warning", "PNML holds the P/T net and its initial marking only; dropped: "
+                         + "; ".join(lost), Span(str(path), 0, 0)).render(), file=sys.stderr)
 
 
 def _file_stem(model: Model) -> str:

@@ -134,3 +134,22 @@ def test_convert_bad_input_writes_nothing(tmp_path):
     run = cli("convert", str(bad), "-o", str(out))
     assert run.returncode == 2 and not out.exists()
     assert "Traceback" not in run.stderr and "unknown place or transition 'q'" in run.stderr
+
+
+def test_convert_to_pnml_says_what_it_drops(tmp_path):
+    out = tmp_path / "conveyor.pnml"
+    run = cli("convert", "models/examples/conveyor.pn", "--to", "pnml", "-o", str(out))
+    assert run.returncode == 0, run.stderr
+    assert ("warning: PNML holds the P/T net and its initial marking only; dropped: the 2 modules (the net is "
+            "flat); 4 logic blocks") in run.stderr
+    assert "firing times (ft); stop_at" in run.stderr
+    again = cli("convert", str(out), "--to", "pnml", "-o", str(tmp_path / "again.pnml"))
+    assert again.returncode == 0 and "warning" not in again.stderr  # a plain net loses nothing
+
+
+def test_convert_into_an_unwritable_place_is_a_located_error(tmp_path):
+    target = tmp_path / "no" / "such" / "dir" / "x.pnml"
+    (tmp_path / "no").write_text("a file, not a directory")
+    run = cli("convert", "models/examples/mutex.pn", "--to", "pnml", "-o", str(target))
+    assert run.returncode == 2 and "Traceback" not in run.stderr
+    assert f"{target}: error: cannot write '{target}'" in run.stderr
