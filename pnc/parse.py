@@ -165,6 +165,9 @@ def _load_pnml(path: Path) -> LoadResult:
         raise error("PNML input is not available in this build (pnc.pnml.read_pnml is missing)",
                     Span(str(path), 0, 0)) from None
     model = read_pnml(path)
+    if not model.places and not model.transitions:
+        raise error("the PNML net has no places and no transitions: expected at least one <place>",
+                    Span(str(path), 1, 1), "is this the right file? pnc reads the first <net> of a PNML document")
     source = SourceFile(path.name, hashlib.sha256(path.read_bytes()).hexdigest())
     return LoadResult(replace(model, sources=(source,)), [])
 

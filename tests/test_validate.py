@@ -181,3 +181,13 @@ def test_each_logic_block_reports_its_first_error():
         (3, "unknown variable 'm'"),
         (4, "type mismatch: a guard must be bool, but this is int"),
         (5, "logic for unknown transition 'w'")]
+
+
+def test_an_empty_pnml_net_is_an_error(tmp_path, capsys):
+    path = tmp_path / "empty.pnml"
+    path.write_text('<pnml><net id="n"><page id="p"/></net></pnml>')
+    for command in (["check", str(path)], ["analyse", str(path)], ["simulate", str(path)]):
+        assert main(command) == 2, command
+        err = capsys.readouterr().err
+        assert f"{path}:1:1: error: the PNML net has no places and no transitions" in err
+        assert "Traceback" not in err
