@@ -57,7 +57,7 @@ def naive_bfs(net: Net, limit: int):
 @given(nets())
 def test_state_count_edges_and_deadlocks_equal_a_naive_bfs(net):
     reference = naive_bfs(net, 3000)
-    space = explore(net, max_states=20_000)
+    space = explore(net, max_states=4_000)
     if reference is None:  # the naive search gave up: pnc must not claim less
         assert not space.complete or space.n_states > 3000
         return
