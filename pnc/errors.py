@@ -47,7 +47,7 @@ class Diagnostic:
 
     def render(self, source_text: str | None = None) -> str:
         """`file:line:col: severity: message`, the source line, a caret, the hint."""
-        head = f"{self.span}: {self.severity}: {self.message}" if self.span.line else f"{self.span.file}: {self.severity}: {self.message}"
+        head = f"{self._where()}: {self.severity}: {self.message}"
         lines = [head]
         text = source_text if source_text is not None else _read_source(self.span.file)
         if text is not None and self.span.line:
@@ -62,6 +62,13 @@ class Diagnostic:
         if self.hint:
             lines.append(f"    hint: {self.hint}")
         return "\n".join(lines)
+
+
+    def _where(self) -> str:
+        """`file:line:col`, just `file` without a line, `pnc` without a file."""
+        if self.span.file == NO_SPAN.file:
+            return "pnc"
+        return str(self.span) if self.span.line else self.span.file
 
 
 class PncError(Exception):

@@ -1,4 +1,10 @@
-"""Writing output files so that a failure never leaves half of them behind."""
+"""Writing output files so that a failure never leaves half of them behind.
+
+Every file is first written in full to a temporary file beside its target;
+only when all of them are on disk are they renamed into place.  A problem
+with the destination (missing folder that cannot be made, no permission,
+full disk) is a `PncError` naming the path, never a traceback.
+"""
 
 from __future__ import annotations
 
@@ -6,39 +12,82 @@ import os
 import tempfile
 from pathlib import Path
 
+from pnc.errors import Span, error
+
 
 def write_atomically(path: str | Path, content: str | bytes) -> None:
     """Write one file via a temporary file in the same folder and a rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    data = content.encode("utf-8") if isinstance(content, str) else content
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-        os.chmod(tmp, _default_mode())  # mkstemp makes 0600; give what open() would
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
-def _default_mode() -> int:
-    umask = os.umask(0)
-    os.umask(umask)
-    return 0o666 & ~umask
+    write_all(Path(path).parent, {Path(path).name: content})
 
 
 def write_all(directory: str | Path, files: dict[str, str | bytes]) -> list[Path]:
     """Write a set of files only once all of them have been produced.
 
     The caller builds every file's content first (so a code-generation error
-    raises before anything is touched); then each is renamed into place.
+    raises before anything is touched); then all are staged as temporary
+    files and only then renamed into place.
     """
     directory = Path(directory)
-    written = []
-    for name in sorted(files):
-        target = directory / name
-        write_atomically(target, files[name])
-        written.append(target)
-    return written
+    staged: list[tuple[Path, Path]] = []
+    target = directory
+    try:
+        for name in sorted(files):
+            target = directory / name
+            staged.append((_stage(target, files[name]), target))
+        _replace_all(staged)
+    except OSError as problem:
+        where = problem.filename2 or target  # a failed rename names its target there
+        raise error(f"cannot write '{where}': {problem.strerror or problem}", Span(str(where), 0, 0)) from None
+    finally:
+        for tmp, _ in staged:
+            tmp.unlink(missing_ok=True)
+    return [target for _, target in staged]
+
+
+def _replace_all(staged: list[tuple[Path, Path]]) -> None:
+    """Rename every staged file onto its target; on a failure, put back the
+    targets already replaced, so the set of files changes all or not at all."""
+    done: list[tuple[Path, Path | None]] = []  # (target, its old content) once replaced
+    try:
+        for tmp, target in staged:
+            backup = None
+            if target.is_file():
+                backup = target.with_name(f".{target.name}.{os.getpid()}.bak")
+                os.replace(target, backup)
+            try:
+                os.replace(tmp, target)
+            except OSError:
+                if backup is not None:
+                    os.replace(backup, target)
+                raise
+            done.append((target, backup))
+    except OSError:
+        for target, backup in reversed(done):
+            if backup is not None:
+                os.replace(backup, target)
+            else:
+                target.unlink(missing_ok=True)
+        raise
+    for _, backup in done:
+        if backup is not None:
+            backup.unlink(missing_ok=True)
+
+
+def _stage(target: Path, content: str | bytes) -> Path:
+    data = content.encode("utf-8") if isinstance(content, str) else content
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+        os.chmod(tmp, _default_mode())  # mkstemp makes 0600; give what open() would
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return Path(tmp)
+
+
+def _default_mode() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
