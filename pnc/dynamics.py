@@ -11,7 +11,7 @@ from dataclasses import replace
 from pnc.errors import NO_SPAN, Span, did_you_mean, error
 from pnc.model import FIXED, INT, Dynamics, Expr, TokenLiteral, TokenValue, Type
 from pnc.syntax import DynamicsDecl, DynamicsItem, MapEntry
-from pnc.typecheck import ExprChecker, Scope, evaluate_constant
+from pnc.typecheck import MAX_TOKEN_COUNT, ExprChecker, Scope, evaluate_constant
 
 KEYS = ("m0", "ft", "ip", "stop_at")
 ALIASES = {"STOP_AT": "stop_at", "STOP_at": "stop_at"}
@@ -66,6 +66,9 @@ def _m0(item: DynamicsItem, places, transitions, scope: Scope):
             count = _constant(entry.value, INT, f"the initial tokens of '{entry.key}'", scope)
             if count < 0:
                 raise error(f"negative initial marking {count} for '{entry.key}'", entry.value_span)
+            if count > MAX_TOKEN_COUNT:
+                raise error(f"initial marking {count} for '{entry.key}' is larger than a token counter holds "
+                            f"({MAX_TOKEN_COUNT})", entry.value_span, "token counters are at most 32 bits")
             marking.append((entry.key, count))
         elif isinstance(entry.value, tuple):
             marking.append((entry.key, tuple(_token(t, place, scope) for t in entry.value)))

@@ -88,10 +88,12 @@ class ExprChecker:
         return self.check(expr)
 
     def _Literal(self, expr: Literal) -> Expr:
+        check_int64(expr.value, expr.span, "this number")
         return expr
 
     def _DecimalLiteral(self, expr: DecimalLiteral) -> Expr:
-        return Literal(scale_decimal(expr.text, self.scope.precision, expr.span), span=expr.span, type=FIXED)
+        scaled = check_int64(scale_decimal(expr.text, self.scope.precision, expr.span), expr.span, "this number")
+        return Literal(scaled, span=expr.span, type=FIXED)
 
     def _Now(self, expr: Now) -> Expr:
         self._not_in_constant(expr, "'now'")
@@ -281,8 +283,25 @@ def truncating_div(a: int, b: int) -> int:
     return quotient if (a >= 0) == (b >= 0) else -quotient
 
 
+INT64_MIN, INT64_MAX = -(2 ** 63), 2 ** 63 - 1
+MAX_TOKEN_COUNT = 2 ** 32 - 1  # the widest token counter of the generated code (semantics.md, Limits)
+
+
+def check_int64(value, span, what: str = "this value"):
+    """Every int and scaled fixed value is an int64 in all back ends: one
+    outside that range is a model error here, not a wrapped number in C."""
+    if isinstance(value, int) and not isinstance(value, bool) and not INT64_MIN <= value <= INT64_MAX:
+        raise error(f"{what} is outside the 64-bit range of pnc numbers", span,
+                    "ints and fixed-point values (scaled by 10^precision) are int64")
+    return value
+
+
 def evaluate_constant(expr: Expr, precision: int):
     """The value of a checked constant expression (ints, scaled fixed, bools, enums)."""
+    return check_int64(_evaluate_constant(expr, precision), expr.span, "this constant")
+
+
+def _evaluate_constant(expr: Expr, precision: int):
     scale = 10 ** precision
     if isinstance(expr, Literal):
         return expr.value

@@ -33,7 +33,7 @@ from pnc.syntax import (
     ConstDecl, DecimalLiteral, DynamicsDecl, ImportDecl, InstanceDecl, ModelDecl, ModuleDecl, ParsedFile,
     PrecisionDecl, VarDecl,
 )
-from pnc.typecheck import ExprChecker, Scope, evaluate_constant, is_numeric
+from pnc.typecheck import MAX_TOKEN_COUNT, ExprChecker, Scope, evaluate_constant, is_numeric
 
 DEFAULT_PRECISION = 3
 MAX_PRECISION = 9
@@ -444,6 +444,9 @@ def arc_weight(weight: Expr, scope: Scope) -> int:
     if value <= 0:
         raise error(f"arc weight {value} is not positive", weight.span,
                     "weights count tokens: a positive integer; to forbid, use an inhibitor arc '-o'")
+    if value > MAX_TOKEN_COUNT:
+        raise error(f"arc weight {value} is larger than a token counter holds ({MAX_TOKEN_COUNT})", weight.span,
+                    "token counters are at most 32 bits in the generated code")
     return value
 
 

@@ -191,3 +191,27 @@ def test_an_empty_pnml_net_is_an_error(tmp_path, capsys):
         err = capsys.readouterr().err
         assert f"{path}:1:1: error: the PNML net has no places and no transitions" in err
         assert "Traceback" not in err
+
+
+@pytest.mark.parametrize("text, message, line_col", [
+    ("const N = 99999999999999999999;", "this number is outside the 64-bit range of pnc numbers", "1:11"),
+    ("var x: fixed = 9999999999999999.5;", "this number is outside the 64-bit range", "1:16"),
+    ("dynamics { stop_at = 99999999999999999; }", "this constant is outside the 64-bit range", "1:22"),
+    ("dynamics { m0 = { pA: 4294967296 }; }", "initial marking 4294967296 for 'pA' is larger than a token counter",
+     "1:23"),
+    ("module w { transitions u; arcs { pA -> u * 4294967296; } }", "arc weight 4294967296 is larger", "1:44"),
+    ("var x: int = 0;\nlogic t { on start { x = 9223372036854775808; } }", "outside the 64-bit range", "2:26"),
+])
+def test_numbers_beyond_what_the_generated_code_holds_are_rejected(text, message, line_col):
+    base = "module m { places pA, pB; transitions t; arcs { pA -> t -> pB; } }\n"
+    with pytest.raises(PncError) as problem:
+        load_text(text + "\n" + base, "n.pn")
+    diagnostic = problem.value.diagnostics[0]
+    assert message in diagnostic.message
+    assert f"{diagnostic.span.line}:{diagnostic.span.column}" == line_col
+
+
+def test_the_largest_numbers_that_fit_are_fine():
+    model = load_text("var x: int = 9223372036854775807;\nmodule m { places pA; transitions t; arcs { pA -> t * "
+                      "4294967295; } }\ndynamics { m0 = { pA: 4294967295 }; }", "n.pn").model
+    assert model.variables[0].initial == 9223372036854775807 and model.arcs[0].weight == 4294967295
