@@ -9,9 +9,12 @@ the tables of the generated controllers) uses the enabling rule written here:
 
 Firing t takes pre[t] from M and adds post[t].  The simulator splits a firing
 into its start (take pre) and its completion (add post); the analyser fires
-atomically.  Priorities: `priority[t]`, higher first.  The untimed analysis
-lets only the enabled transitions of the highest priority present fire
-(`fireable`); the simulator starts enabled transitions in priority order.
+atomically.  Priorities: `priority[t]`, higher first.  The simulator starts
+enabled transitions in priority order within an instant; since a busy
+higher-priority transition lets lower ones start, the untimed analysis by
+default ignores priorities (an over-approximation, like dropping guards) and
+applies the classical filter (`fireable`, `priority_filter`: only the enabled
+transitions of the highest priority present fire) only when asked to.
 
 Markings are numpy int64 rows indexed by place id (the model's composition
 order); transitions are indexed in the same way.  Arrays are read-only.
