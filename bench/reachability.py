@@ -1,6 +1,7 @@
 """Side-by-side benchmark: pnc's reachability graph against pm4py and SNAKES.
 
     python bench/reachability.py [--timeout 60] [--quick] [--no-peers]
+    python bench/reachability.py --rates     # pnc's exploration rate on the million-state MCC nets
 
 The peers are installed by this script into its own virtualenv,
 bench/.venv-peers (gitignored), never as pnc dependencies.  pnc runs in this
@@ -207,12 +208,35 @@ def cell(result: dict | None, timeout: float) -> str:
     return f"{result['seconds']:.3f} s, {rate:,.0f}/s, {result['peak_mib']:.0f} MiB"
 
 
+def rates() -> str:
+    """Best of two explorations, with and without the successor graph."""
+    lines = ["| net | states | exploration only | with the graph | bytes/state beyond the marking |",
+             "| --- | ---: | --- | --- | --- |"]
+    for name in ("ResAllocation-PT-R003C010", "Kanban-PT-00005", "NeoElection-PT-3"):
+        net = net_of(read_pnml(MCC / f"{name}.pnml"))
+        cells = []
+        for record_graph in (False, True):
+            best = None
+            for _ in range(2):
+                start = time.perf_counter()
+                space = explore(net, record_graph=record_graph)
+                best = min(best or 1e9, time.perf_counter() - start)
+            cells.append((f"{best:.2f} s = {space.n_states / best / 1e6:.2f} M states/s", space.bytes_per_state()))
+        lines.append(f"| {name} | {space.n_states:,} | {cells[0][0]} | {cells[1][0]} "
+                     f"| {cells[0][1]:.1f} ({cells[1][1]:.1f} with the graph) |")
+    return "\n".join(lines)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--timeout", type=float, default=60.0, help="seconds per peer run")
     parser.add_argument("--quick", action="store_true", help="smaller sizes only")
     parser.add_argument("--no-peers", action="store_true", help="pnc alone")
+    parser.add_argument("--rates", action="store_true", help="only pnc's rate on the million-state MCC nets")
     args = parser.parse_args(argv)
+    if args.rates:
+        print(rates())
+        return 0
     python = None if args.no_peers else ensure_peers()
     tools = [] if args.no_peers else list(PEERS)
     rows, disagreements = [], []
