@@ -56,6 +56,8 @@ def read_tokens_csv(model: Model, place: str, path: str | Path) -> list[TokenVal
             header = _header(record, cells, str(path), number)
             continue
         tokens.append(_token(model, record, header, cells, str(path), number))
+    if header is None:  # an empty file is a mistake, not "no tokens": say what belongs in it
+        raise error(f"missing header row (expected {', '.join(record.field_names())})", Span(str(path), 1, 1))
     return tokens
 
 

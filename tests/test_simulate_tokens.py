@@ -47,6 +47,7 @@ def test_header_in_any_order_comments_and_case_insensitive_enums(tmp_path):
     ("module,axis,action,degrees,start_at,count,urgent\nHN,gamma,add,5,0,1.5,true\n", "field count expects an integer", "3:18"),
     ("module,axis,action,degrees,start_at,count,urgent\nHN,gamma,add,5,0,1\n", "expected 7 cells", "3:1"),
     ("module,axis,action,degrees,start_at,count,urgent\nHN,gamma,add,5,0,1,yes\n", "expects true or false", "3:20"),
+    ("", "missing header row (expected module, axis, action, degrees, start_at, count, urgent)", "1:1"),
 ])
 def test_mistakes_point_at_file_line_and_column(tmp_path, text, message, where):
     path = write(tmp_path, "# header follows\n" + text)
