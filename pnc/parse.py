@@ -270,6 +270,10 @@ MISTAKES: dict[str, list[str]] = {
         "logic t { guard x = 1; }",
         "logic t { select c from p where c.a = 1; }",
     ],
+    "a statement assigns with '=' (x = 1;); '==' only compares": [
+        "logic t { on start { x == 1; } }",
+        "logic t { on complete { if a { x == 1; } } }",
+    ],
     "a declaration is expected here (module, model, dynamics, logic, enum, token, const, var, import or precision)": [
         "places a;",
         "transitions t;",
