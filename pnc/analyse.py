@@ -278,18 +278,47 @@ def analyse_model(model: Model, *, module: str | None = None, max_states: int = 
     return Report(__version__, model.name, tuple(results))
 
 
+def input_places(model: Model) -> list[str]:
+    """Places that tokens are pushed into at run time: `in` ports and typed
+    places that no transition of the model produces into."""
+    _, produced = _flows(model.arcs, {p.name for p in model.places})
+    ports = {port.place for module in model.modules for port in module.ports if port.direction == "in"}
+    ports |= {port.place for port in model.ports if port.direction == "in"}
+    return [p.name for p in model.places
+            if p.name not in produced and (p.name in ports or p.token_type is not None)]
+
+
 def proven_bounds(model: Model, max_states: int = 100_000) -> dict[str, int | None]:
-    """Token bounds per place that hold in every run (None: none proven).
-    P-invariant bounds, sharpened by a complete exploration when the
-    skeleton has at most `max_states` states.  Run-time logic only removes
-    behaviour, so these bound the model with its logic too."""
-    net = net_of(model)
+    """Token bounds per place that hold in every run (None: none proven),
+    also when any number of tokens is pushed into the input places
+    (`input_places`) at run time: each gets a free feeder transition, so the
+    bounds of the places it reaches are not taken from m0 alone.  P-invariant
+    bounds of that closed net, sharpened by a complete exploration when it has
+    at most `max_states` states.  Run-time logic only removes behaviour, so
+    these bound the model with its logic too.  Pushing tokens into any other
+    place (e.g. `_add_tokens` on an internal place) is not covered."""
+    net = _with_free_inputs(net_of(model), input_places(model))
     bounds = invariant_bounds(net, p_invariants(net, seconds=1.0))
     seed = np.array([b if b is not None else 1 for b in bounds], np.int64)
     space = explore(net, max_states=max_states, record_graph=False, bounds=seed)
     if space.complete:
         return {p: int(v) for p, v in zip(net.places, space.place_max)}
     return dict(zip(net.places, bounds))
+
+
+def _with_free_inputs(net: Net, places: list[str]) -> Net:
+    """`net` plus one transition per input place that adds a token, always enabled."""
+    if not places:
+        return net
+    extra = np.zeros((len(places), len(net.places)), np.int64)
+    for row, place in enumerate(places):
+        extra[row, net.index_of_place(place)] = 1
+    zeros = np.zeros_like(extra)
+    return Net.build(net.name, net.places, net.transitions + tuple(f"push>{p}" for p in places),
+                     np.vstack([net.pre, zeros]), np.vstack([net.post, extra]),
+                     np.vstack([net.inhibit, zeros]), np.concatenate([net.priority, np.zeros(len(places), np.int64)]),
+                     net.m0, net.place_spans, net.transition_spans + tuple(net.place_spans[net.index_of_place(p)]
+                                                                            for p in places))
 
 
 REQUIREMENTS = {

@@ -195,3 +195,17 @@ def test_the_humanoid_modules_all_complete(capsys):
     assert composed["complete"] in (True, False) and composed["guarded_transitions"]
     if not composed["complete"]:
         assert composed["states"] is None and composed["stop_reason"] in ("max-states", "memory", "unbounded")
+
+
+def test_proven_bounds_cover_tokens_pushed_into_input_places():
+    model = load_text("""
+module m {
+    places pIn, pOut, lock;
+    transitions t;
+    arcs { pIn -> t -> pOut; lock -> t -> lock; }
+    ports in pIn;
+}
+dynamics { m0 = { lock: 1 }; }
+""", "inputs.pn").model
+    # m0 alone would give pIn = pOut = 0; any number of tokens may be pushed into pIn
+    assert proven_bounds(model) == {"pIn": None, "pOut": None, "lock": 1}
