@@ -271,3 +271,23 @@ def test_an_empty_directory_is_an_error(tmp_path):
     run = pnc("compile", str(tmp_path), "-o", str(out), check_rc=2)
     assert "empty.pn:1:1: error: the model has no places and no transitions" in run.stderr
     assert not out.exists()
+
+
+def test_unwritable_outputs_are_errors_and_nothing_is_half_written(tmp_path):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("not a directory")
+    for args in (["compile", "models/examples/mutex.pn", "-o", str(blocker / "out")],
+                 ["analyse", "models/examples/mutex.pn", "-o", str(blocker / "report.txt")],
+                 ["simulate", "models/examples/mutex.pn", "--trace", str(blocker / "trace.txt")]):
+        run = pnc(*args, check_rc=2)
+        assert "error: cannot write" in run.stderr, args
+    half = tmp_path / "half"
+    (half / "mutex.py").mkdir(parents=True)  # the controller's file name is taken by a directory
+    run = pnc("compile", "models/examples/mutex.pn", "-o", str(half), check_rc=2)
+    assert f"cannot write '{half / 'mutex.py'}'" in run.stderr
+    assert sorted(p.name for p in half.iterdir()) == ["mutex.py"]  # no mutex.h, no mutex_trace.c
+
+
+def test_an_empty_token_csv_is_an_error():
+    run = pnc("simulate", "models/examples/conveyor.pn", "--tokens", "pIncoming=/dev/null", check_rc=2)
+    assert "error: missing header row (expected size, weight, dest)" in run.stderr
