@@ -27,7 +27,7 @@ from pnc.coverability import karp_miller
 from pnc.errors import did_you_mean, error
 from pnc.invariants import conservativeness, invariant_bounds, p_invariants, t_invariants
 from pnc.liveness import analyse_graph, live_transitions
-from pnc.model import Arc, Dynamics, Model, Module, Transition
+from pnc.model import Arc, Model, Module, Transition
 from pnc.net import Net, net_of, priority_filter
 from pnc.reachability import EnablingRule, StateSpace, explore
 from pnc.report import Deadlock, Report, ScopeResult, render
