@@ -57,7 +57,7 @@ class Declarations:
 def build_model(files: list[ParsedFile], default_name: str = "model",
                 sources: list[SourceFile] | None = None) -> tuple[Model, list[Diagnostic]]:
     from pnc.dynamics import build_dynamics
-    from pnc.lint import model_warnings
+    from pnc.lint import check_inhibitor_repeats, model_warnings
 
     decls = collect(files)
     records = {name: resolve_record(r, decls) for name, r in decls.records.items()}
@@ -76,6 +76,7 @@ def build_model(files: list[ParsedFile], default_name: str = "model",
     scope.ranges = {v.name: (v.low, v.high) for v in variables if v.low is not None}
     logic_of, all_logic = resolve_logic(decls, chosen, places, transitions, arcs_of, scope)
     all_arcs = tuple(a for m in chosen for a in arcs_of[m.name])
+    check_inhibitor_repeats(all_arcs)
     dynamics = build_dynamics(decls.dynamics, places, transitions, scope)
     _check_not_empty(places, transitions, files, decls)  # last: a more specific error comes first
     built_modules = tuple(

@@ -83,13 +83,14 @@ NAMES = st.from_regex(r"[a-z][a-zA-Z0-9_+\-]{0,6}", fullmatch=True)
 @given(st.lists(NAMES, min_size=2, max_size=8, unique=True), st.data())
 def test_round_trip_of_random_nets(names, data):
     places, transitions = names[: len(names) // 2], names[len(names) // 2:]
-    arcs = []
+    arcs, inhibitor_weights = [], {}
     for _ in range(data.draw(st.integers(0, 6))):
         p, t = data.draw(st.sampled_from(places)), data.draw(st.sampled_from(transitions))
         w = data.draw(st.integers(1, 4))
+        inhibitor_w = inhibitor_weights.setdefault((p, t), w)  # a repeated inhibitor must repeat its weight
         arcs.append(data.draw(st.sampled_from([f"{element(p)} -> {element(t)} * {w};",
                                                f"{element(t)} -> {element(p)} * {w};",
-                                               f"{element(p)} -o {element(t)} * {w};"])))
+                                               f"{element(p)} -o {element(t)} * {inhibitor_w};"])))
     text = (f"module m {{ places {', '.join(map(element, places))}; "
             f"transitions {', '.join(map(element, transitions))}; arcs {{ {' '.join(arcs)} }} }}\n"
             f"dynamics {{ m0 = {{ {element(places[0])}: {data.draw(st.integers(0, 9))} }}; }}")

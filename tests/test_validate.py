@@ -215,3 +215,17 @@ def test_the_largest_numbers_that_fit_are_fine():
     model = load_text("var x: int = 9223372036854775807;\nmodule m { places pA; transitions t; arcs { pA -> t * "
                       "4294967295; } }\ndynamics { m0 = { pA: 4294967295 }; }", "n.pn").model
     assert model.variables[0].initial == 9223372036854775807 and model.arcs[0].weight == 4294967295
+
+
+def test_repeated_arcs_warn_and_inhibitors_with_two_weights_are_an_error():
+    text = ("module m { places p, q; transitions t; arcs { p -> t -> q; p -> t * 2; }\n"
+            "  inhibitors { q -o t * 2; q -o t * 2; } }\ndynamics { m0 = { p: 3 }; }")
+    result = load_text(text, "d.pn")
+    messages = [(w.message, w.span.line, w.span.column) for w in result.warnings]
+    assert ("arc p -> t is written 2 times; the weights add up to 3", 1, 60) in messages
+    assert ("inhibitor arc q -o t is written 2 times; one applies", 2, 28) in messages
+    with pytest.raises(PncError) as problem:
+        load_text(text.replace("q -o t * 2; q -o t * 2;", "q -o t * 2; q -o t * 3;"), "d.pn")
+    first, note = problem.value.diagnostics
+    assert first.message == "inhibitor arc q -o t is written twice with different weights (2 and 3)"
+    assert (first.span.line, first.span.column, note.span.column) == (2, 28, 16)
