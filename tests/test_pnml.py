@@ -63,8 +63,10 @@ def test_round_trip_through_write_pnml(tmp_path):
 
 
 def test_round_trip_of_an_mcc_net(tmp_path):
-    from tests.test_conformance import MCC
-    model = read_pnml(MCC / "BridgeAndVehicles-PT-V04P05N02.pnml")  # weighted arcs
+    repo = Path(__file__).resolve().parents[1]
+    mcc = next(c for c in (repo.parent / "shared/conformance/mcc", repo.parents[1] / "shared/conformance/mcc")
+               if c.exists())
+    model = read_pnml(mcc / "BridgeAndVehicles-PT-V04P05N02.pnml")  # weighted arcs
     again = read_pnml(write(tmp_path, write_pnml(model)))
     assert np.array_equal(net_of(model).pre, net_of(again).pre)
     assert np.array_equal(net_of(model).post, net_of(again).post)
