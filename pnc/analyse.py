@@ -25,7 +25,7 @@ import numpy as np
 from pnc import __version__
 from pnc.coverability import karp_miller
 from pnc.errors import did_you_mean, error
-from pnc.invariants import conservativeness, invariant_bounds, p_invariants, t_invariants
+from pnc.invariants import conservativeness, p_invariants, structural_bounds, t_invariants
 from pnc.liveness import analyse_graph, live_transitions
 from pnc.model import Arc, Model, Module, Transition
 from pnc.net import Net, net_of, priority_filter
@@ -62,9 +62,11 @@ def _with_environment(model: Model, name: str, places, transitions, arcs, feed, 
     env_t, env_arcs, notes = [], [], []
     for place in feed:
         t = _fresh(f"env>{place}", taken)
+        need = max([a.weight for a in arcs if a.source == place and not a.inhibitor], default=1)
         env_t.append(Transition(t, model.place(place).span, module="<environment>"))
-        env_arcs += [Arc(place, t, 1, inhibitor=True), Arc(t, place, 1)]
-        notes.append(f"{place}: fed by {t} (one token whenever it is empty)")
+        env_arcs += [Arc(place, t, need, inhibitor=True), Arc(t, place, 1)]
+        notes.append(f"{place}: fed by {t} (one token whenever it holds fewer than {need})"
+                     if need > 1 else f"{place}: fed by {t} (one token whenever it is empty)")
     for place in drain:
         t = _fresh(f"{place}>env", taken)
         env_t.append(Transition(t, model.place(place).span, module="<environment>"))
@@ -151,12 +153,25 @@ def _deadlocks(net: Net, space: StateSpace, cap: int) -> list[Deadlock]:
     return found
 
 
-def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_states=DEFAULT_MAX_STATES,
-                  max_memory_mib=4096, max_deadlocks=10, progress=False) -> ScopeResult:
+def skeleton(model: Model, priorities: str = "ignored") -> Net:
+    """The net the analysis explores.  By default priorities are ignored: in
+    the timed semantics a busy higher-priority transition lets lower ones
+    start, so the classical filter would exclude real behaviour; ignoring them
+    over-approximates (like dropping guards).  "filter" applies the classical
+    prioritised rule (pnc.net.priority_filter)."""
     net = net_of(model)
+    if priorities == "filter" or not net.priority.any():
+        return net
+    return Net.build(net.name, net.places, net.transitions, net.pre, net.post, net.inhibit, None, net.m0,
+                     net.place_spans, net.transition_spans)
+
+
+def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_states=DEFAULT_MAX_STATES,
+                  max_memory_mib=4096, max_deadlocks=10, progress=False, priorities="ignored") -> ScopeResult:
+    net = skeleton(model, priorities)
     p_inv = p_invariants(net, seconds=INVARIANT_SECONDS)
     t_inv = t_invariants(net, seconds=INVARIANT_SECONDS)
-    inv_bounds = invariant_bounds(net, p_inv)
+    inv_bounds, bound_reasons = structural_bounds(net, p_inv)
     seed = np.array([b if b is not None else 1 for b in inv_bounds], np.int64)
     space = explore(net, max_states=max_states, max_memory_mib=max_memory_mib, bounds=seed, progress=progress)
     conservative, strictly = conservativeness(net, p_inv)
@@ -170,6 +185,7 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_s
         conservative=conservative, strictly_conservative=strictly,
         guarded_transitions=_guarded(model), environment=list(environment), closure=list(closure),
         deadlocks=_deadlocks(net, space, max_deadlocks), explored_states=space.n_states,
+        priorities=priorities if any(model.priority(t.name) for t in model.transitions) else "none",
     )
     if space.dead_states.size:
         facts.update(deadlock_free=False, live=False)
@@ -179,6 +195,9 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_s
         facts.update(_unbounded_facts(net, space, own, inv_bounds))
     else:
         facts.update(_partial_facts(net, space, inv_bounds))
+        facts["bound_reasons"] = {net.places[p]: why for p, why in enumerate(bound_reasons) if why}
+    if not own:  # a scope of places only (a shared resource): no behaviour of its own to judge
+        facts.update(deadlock_free=None, deadlocks=[], live=None, reversible=None, home_marking=None)
     return ScopeResult(**facts)
 
 
@@ -259,11 +278,16 @@ def _partial_facts(net: Net, space: StateSpace, inv_bounds: list[int | None]) ->
 
 
 def analyse_model(model: Model, *, module: str | None = None, max_states: int = DEFAULT_MAX_STATES,
-                  max_memory_mib: int = 4096, max_deadlocks: int = 10, progress: bool = False) -> Report:
+                  max_memory_mib: int = 4096, max_deadlocks: int = 10, progress: bool = False,
+                  priorities: str = "ignored") -> Report:
     """Analyse every module (closed by its ports) and the composed model, or
     only `module`.  A model of one module (a PNML net) gives one result."""
+    if max_states < 1:
+        raise error(f"expected a positive number for --max-states, found {max_states}")
+    if priorities not in ("ignored", "filter"):
+        raise error(f"expected 'ignored' or 'filter' for priorities, found {priorities!r}")
     options = dict(max_states=max_states, max_memory_mib=max_memory_mib, max_deadlocks=max_deadlocks,
-                   progress=progress)
+                   progress=progress, priorities=priorities)
     names = [m.name for m in model.modules]
     if module is not None:
         if module not in names:
@@ -297,8 +321,8 @@ def proven_bounds(model: Model, max_states: int = 100_000) -> dict[str, int | No
     at most `max_states` states.  Run-time logic only removes behaviour, so
     these bound the model with its logic too.  Pushing tokens into any other
     place (e.g. `_add_tokens` on an internal place) is not covered."""
-    net = _with_free_inputs(net_of(model), input_places(model))
-    bounds = invariant_bounds(net, p_invariants(net, seconds=1.0))
+    net = _with_free_inputs(skeleton(model), input_places(model))
+    bounds, _ = structural_bounds(net, p_invariants(net, seconds=None))  # no clock: deterministic
     seed = np.array([b if b is not None else 1 for b in bounds], np.int64)
     space = explore(net, max_states=max_states, record_graph=False, bounds=seed)
     if space.complete:
@@ -345,6 +369,8 @@ def _requirements(text: str) -> list[str]:
 def failed_requirements(report: Report, wanted: list[str]) -> list[str]:
     problems = []
     for result in report.results:
+        if result.transitions == len(result.environment):
+            continue  # places only: nothing of its own to require
         for name in wanted:
             verdict = REQUIREMENTS[name](result)
             if verdict is not True:
@@ -363,7 +389,7 @@ def run_analyse_command(args) -> int:
     print_warnings(loaded.warnings)
     report = analyse_model(loaded.model, module=args.module, max_states=args.max_states,
                            max_memory_mib=args.max_memory, max_deadlocks=args.max_deadlocks,
-                           progress=not args.no_progress)
+                           progress=not args.no_progress, priorities=getattr(args, "priorities", None) or "ignored")
     text = render(report, args.format)
     if args.output:
         write_atomically(args.output, text)

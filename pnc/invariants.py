@@ -83,10 +83,10 @@ def _next_column(rows: np.ndarray, remaining: list[int]) -> int:
     return min(remaining, key=growth)
 
 
-def farkas(matrix: np.ndarray, max_rows: int = MAX_ROWS, seconds: float = 5.0) -> Invariants:
+def farkas(matrix: np.ndarray, max_rows: int = MAX_ROWS, seconds: float | None = 5.0) -> Invariants:
     """Minimal semi-positive y with y @ matrix = 0 (matrix: (n, m) integer).
     Stops with complete=False past `max_rows` rows or `seconds`."""
-    deadline = time.perf_counter() + seconds
+    deadline = time.perf_counter() + (float("inf") if seconds is None else seconds)
     n, m = matrix.shape
     rows = np.concatenate([np.asarray(matrix, np.int64), np.eye(n, dtype=np.int64)], axis=1)
     remaining = [c for c in range(m) if rows[:, c].any()]
@@ -114,11 +114,11 @@ def _vectors(rows: np.ndarray, n: int) -> tuple[tuple[int, ...], ...]:
     return tuple(sorted(found, reverse=True))
 
 
-def p_invariants(net: Net, max_rows: int = MAX_ROWS, seconds: float = 5.0) -> Invariants:
+def p_invariants(net: Net, max_rows: int = MAX_ROWS, seconds: float | None = 5.0) -> Invariants:
     return farkas(net.incidence.T, max_rows, seconds)
 
 
-def t_invariants(net: Net, max_rows: int = MAX_ROWS, seconds: float = 5.0) -> Invariants:
+def t_invariants(net: Net, max_rows: int = MAX_ROWS, seconds: float | None = 5.0) -> Invariants:
     return farkas(net.incidence, max_rows, seconds)
 
 
@@ -146,3 +146,33 @@ def conservativeness(net: Net, invariants: Invariants) -> tuple[bool | None, boo
         return True, strictly
     # a place outside every minimal invariant is outside every invariant
     return (False if invariants.complete else None), strictly
+
+
+def inhibitor_bounds(net: Net) -> list[int | None]:
+    """Per place p: if every transition that adds tokens to p (C[t, p] > 0) is
+    inhibited by p with some weight w_t, p never holds more than
+    max(m0[p], max_t (w_t - 1 + C[t, p])): such a t only fires while p < w_t.
+    None where some producer is not inhibited by p."""
+    bounds: list[int | None] = []
+    for p in range(len(net.places)):
+        producers = np.flatnonzero(net.incidence[:, p] > 0)
+        weights = net.inhibit[producers, p]
+        if (weights == 0).any():
+            bounds.append(None)
+            continue
+        rise = net.incidence[producers, p]
+        bounds.append(max([int(net.m0[p])] + [int(w) - 1 + int(c) for w, c in zip(weights, rise)]))
+    return bounds
+
+
+def structural_bounds(net: Net, invariants: Invariants) -> tuple[list[int | None], list[str | None]]:
+    """The smaller of the P-invariant and the inhibitor bound of each place,
+    and which rule gave it ("p-invariant" | "inhibitor" | None)."""
+    bounds, reasons = [], []
+    for by_invariant, by_inhibitor in zip(invariant_bounds(net, invariants), inhibitor_bounds(net)):
+        candidates = [(b, why) for b, why in ((by_invariant, "p-invariant"), (by_inhibitor, "inhibitor"))
+                      if b is not None]
+        best = min(candidates, default=(None, None))
+        bounds.append(best[0])
+        reasons.append(best[1])
+    return bounds, reasons

@@ -62,10 +62,14 @@ class ScopeResult:
     environment: list = field(default_factory=list)
     closure: list = field(default_factory=list)
     bytes_per_state: float | None = None
+    priorities: str = "none"        # "none" (no ip) | "ignored" (default) | "filter"
+    bound_reasons: dict | None = None  # place -> "p-invariant" | "inhibitor" (incomplete explorations)
 
     @property
     def over_approximated(self) -> list[str]:
-        return list(SKELETON_ONLY) if self.guarded_transitions else []
+        """Verdicts that hold for the skeleton only: guards restrict it, and
+        ignored priorities (the default) widen it."""
+        return list(SKELETON_ONLY) if self.guarded_transitions or self.priorities == "ignored" else []
 
     def to_json(self) -> dict:
         data = asdict(self)
@@ -151,7 +155,10 @@ def _scope_text(r: ScopeResult) -> list[str]:
                  f"   conservative: {_verdict(r.conservative)}")
     for note in r.closure:
         lines.append(f"  environment: {note}")
-    if r.guarded_transitions:
+    if r.priorities != "none":
+        lines.append(f"  priorities (ip): {r.priorities}" + (" (every enabled transition may fire, as while a "
+                     "higher one is busy)" if r.priorities == "ignored" else " (only the highest enabled fire)"))
+    if r.guarded_transitions or r.priorities == "ignored":
         lines.append(f"  guarded transitions: {_names(r.guarded_transitions)}")
         lines.append("    (these verdicts are for the P/T skeleton only: " + ", ".join(r.over_approximated)
                      + "; bounds and safety hold for the guarded model)")

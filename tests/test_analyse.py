@@ -209,3 +209,53 @@ dynamics { m0 = { lock: 1 }; }
 """, "inputs.pn").model
     # m0 alone would give pIn = pOut = 0; any number of tokens may be pushed into pIn
     assert proven_bounds(model) == {"pIn": None, "pOut": None, "lock": 1}
+
+
+def test_inhibitor_bounds_prove_bounded_without_a_complete_exploration(tmp_path, capsys):
+    # a counter that a guard-free skeleton keeps below 4 only through its inhibitor arc
+    text = """
+module gate {
+    places src, buf;
+    transitions put, take;
+    arcs { src -> put -> src; put -> buf; buf -> take; }
+    inhibitors { buf -o put * 4; }
+}
+dynamics { m0 = { src: 1 }; }
+"""
+    code, report = run_json(capsys, write(tmp_path, "gate.pn", text), "--max-states", "2", "--require", "bounded")
+    (result,) = report["results"]
+    assert code == 0 and result["complete"] is False and result["bounded"] is True
+    assert result["bounds"]["buf"] == 4 and result["bound_reasons"]["buf"] == "inhibitor"
+    code, report = run_json(capsys, tmp_path / "gate.pn")
+    assert report["results"][0]["bounds"]["buf"] == 4  # the exploration agrees: the rule is tight here
+
+
+def test_priorities_are_ignored_by_default_and_filtered_on_request():
+    text = """
+module prio {
+    places p;
+    transitions hi, lo;
+    arcs { p -> hi -> p; p -> lo -> p; }
+}
+dynamics { m0 = { p: 1 }; ip = { hi: 1 }; }
+"""
+    model = load_text(text, "prio.pn").model
+    (ignored,) = analyse_model(model).results
+    assert ignored.priorities == "ignored" and ignored.dead_transitions == [] and ignored.live is True
+    assert "live" in ignored.over_approximated
+    (filtered,) = analyse_model(model, priorities="filter").results
+    assert filtered.priorities == "filter" and filtered.dead_transitions == ["lo"]
+
+
+def test_a_module_of_places_only_has_no_deadlock_verdict(tmp_path, capsys):
+    text = MUTEX.replace("dynamics", "module semaphore { places lock; ports lock; }\ndynamics")
+    text = text.replace("module mutex", "module procs") + "\nmodel m { modules procs, semaphore; }\n"
+    path = write(tmp_path, "sem.pn", text)
+    code, report = run_json(capsys, path, "--require", "deadlock-free")
+    semaphore = next(r for r in report["results"] if r["name"] == "semaphore")
+    assert code == 0 and semaphore["deadlock_free"] is None
+
+
+def test_max_states_must_be_positive(tmp_path, capsys):
+    assert main(["analyse", str(write(tmp_path, "mutex.pn", MUTEX)), "--max-states", "0"]) == 2
+    assert "expected a positive number for --max-states" in capsys.readouterr().err

@@ -86,9 +86,6 @@ def test_mutex_is_safe_live_and_reversible_with_the_mutual_exclusion_invariant()
         "--require", "deadlock-free,bounded,safe,live,reversible")
 
 
-@pytest.mark.xfail(strict=True, reason="a module with places only (the semaphore) is reported as a deadlock "
-                                       "('m0 itself'), so --require deadlock-free fails for the whole mutex: "
-                                       "see REQUESTS.md qa -> analysis 8")
 def test_mutex_meets_every_requirement():
     pnc("analyse", "models/examples/mutex.pn", "--require", "deadlock-free,bounded,safe,live,reversible")
 
@@ -145,9 +142,6 @@ def test_the_gpensim_printshop_is_bounded_and_deadlock_free():
     assert (r["bounds"]["pQueue"], r["bounds"]["pPaper"]) == (3, 2)
 
 
-@pytest.mark.xfail(strict=True, reason="analysis applies ip as a priority filter on the untimed graph, so tPrint2 "
-                                       "(lower priority, fires while tPrint1 is busy) is called dead: see "
-                                       "REQUESTS.md qa -> analysis 1")
 def test_the_printshop_second_printer_is_not_dead():
     run = pnc("simulate", "models/examples/gpensim_printshop")
     assert "start tPrint2" in run.stdout
@@ -159,7 +153,7 @@ def test_analyse_formats_module_and_output_file(tmp_path):
     pnc("analyse", "models/examples/cell", "--format", "markdown", "-o", str(out))
     markdown = out.read_text()
     assert markdown.startswith("# Analysis of `cell`")
-    assert "| model | `cell` | yes | 94 |" in markdown
+    assert "| model | `cell` | yes | 108 |" in markdown  # ip ignored by default (94 with the priority filter)
     alone = pnc("analyse", "models/examples/cell", "--module", "machineA").stdout
     assert "module machineA" in alone and "model cell" not in alone
     missing = pnc("analyse", "models/examples/cell", "--module", "machineC", check_rc=2)
