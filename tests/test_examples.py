@@ -145,7 +145,12 @@ def test_the_gpensim_printshop_is_bounded_and_deadlock_free():
 def test_the_printshop_second_printer_is_not_dead():
     run = pnc("simulate", "models/examples/gpensim_printshop")
     assert "start tPrint2" in run.stdout
-    assert report("gpensim_printshop")["dead_transitions"] == []
+    r = report("gpensim_printshop")
+    assert r["dead_transitions"] == [] and r["live"]
+    # the packer alone: its in port is fed enough for the weight-2 arc, so tPack is not dead
+    results = json.loads(pnc("analyse", "models/examples/producer_unbounded.pn", "--module", "packer",
+                             "--format", "json").stdout)["results"]
+    assert results[0]["dead_transitions"] == []
 
 
 def test_analyse_formats_module_and_output_file(tmp_path):
