@@ -91,6 +91,9 @@ def build_parser() -> argparse.ArgumentParser:
                          help="comma-separated properties that must hold (deadlock-free,bounded,safe,live,"
                               "reversible,no-dead-transitions); exit 1 if one fails or is unknown")
     analyse.add_argument("-o", "--output", help="write the report to this file instead of stdout")
+    analyse.add_argument("--priorities", choices=["ignored", "filter"], default="ignored",
+                         help="'ignored' (default): any enabled transition may fire, an over-approximation of the "
+                              "timed model; 'filter': the classical rule, only the highest enabled priority fires")
     analyse.add_argument("--no-progress", action="store_true", help="never draw a progress bar")
     analyse.set_defaults(handler=_analyse)
 

@@ -89,8 +89,7 @@ def _docstring_text(text: str) -> str:
 
 def _place_note(p) -> str:
     kind = f" {python_comment(p.record)}[{p.capacity}]" if p.record else ""
-    bound = "bound unproven" if p.bound is None else f"bound {p.bound} from m0"
-    return f"{kind}{_line_note(p.line)}, {bound}"
+    return f"{kind}{_line_note(p.line)}, {p.bound_note()}"
 
 
 def _python_transition(t) -> dict:

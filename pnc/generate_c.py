@@ -124,9 +124,8 @@ def _record_c(low: Lowered, record: str | None) -> str:
 
 def _place_comment(p) -> str:
     kind = f", {c_comment(p.record)} queue of {p.capacity}" if p.record else ""
-    bound = "bound unproven" if p.bound is None else f"bound {p.bound} from m0"
     line = f" (line {p.line})" if p.line else ""
-    return f"{c_comment(p.name)}{line}{kind}, {bound}"
+    return f"{c_comment(p.name)}{line}{kind}, {p.bound_note()}"
 
 
 def _t_comment(t) -> str:

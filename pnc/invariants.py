@@ -151,8 +151,15 @@ def conservativeness(net: Net, invariants: Invariants) -> tuple[bool | None, boo
 def inhibitor_bounds(net: Net) -> list[int | None]:
     """Per place p: if every transition that adds tokens to p (C[t, p] > 0) is
     inhibited by p with some weight w_t, p never holds more than
-    max(m0[p], max_t (w_t - 1 + C[t, p])): such a t only fires while p < w_t.
-    None where some producer is not inhibited by p."""
+    max(m0[p], max_t w_t - 1 + sum_t C[t, p]).  None where some producer is
+    not inhibited by p.
+
+    Why the sum: each producer starts only while p < w_t and only consumers
+    lower p after that; in the timed semantics tokens arrive when a firing
+    completes, and every producer may have one firing in flight, so all of
+    their deposits can land on top of the last check.  (The untimed rule
+    alone would allow max_t instead of sum_t; the sum makes the bound hold
+    for the simulator and the generated counters too.)"""
     bounds: list[int | None] = []
     for p in range(len(net.places)):
         producers = np.flatnonzero(net.incidence[:, p] > 0)
@@ -160,8 +167,11 @@ def inhibitor_bounds(net: Net) -> list[int | None]:
         if (weights == 0).any():
             bounds.append(None)
             continue
-        rise = net.incidence[producers, p]
-        bounds.append(max([int(net.m0[p])] + [int(w) - 1 + int(c) for w, c in zip(weights, rise)]))
+        if producers.size == 0:
+            bounds.append(int(net.m0[p]))
+            continue
+        rise = int(net.incidence[producers, p].sum())
+        bounds.append(max(int(net.m0[p]), int(weights.max()) - 1 + rise))
     return bounds
 
 

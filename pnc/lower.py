@@ -79,33 +79,20 @@ BOUNDS_MAX_STATES = 2_000
 
 @functools.lru_cache(maxsize=32)
 def proven_bounds(model: Model) -> dict[str, int | None]:
-    """Proven token bounds (P-invariants, sharpened by a capped exploration),
-    or all unproven when the analyser is not there or fails: the controllers
-    then get wide checked counters, which is always safe.  Cached per model,
-    since the simulator and the code generator must use the very same limits.
+    """The analyser's proven token bounds (`pnc.analyse.proven_bounds`: sound
+    for any tokens pushed into the input places, and free of any clock, so the
+    output bytes do not depend on the machine), or all unproven when it fails:
+    the controllers then get wide checked counters, which is always safe.
+    Cached per model, since the simulator and the code generator must use the
+    very same limits."""
+    from pnc.analyse import proven_bounds as analysed_bounds
 
-    This is `pnc.analyse.proven_bounds` with one difference that matters for
-    generated code: no time limit on the invariants (only the analyser's row
-    cap), so the bounds, and so the output bytes, do not depend on how busy
-    the machine is."""
-    unproven = {p.name: None for p in model.places}
     try:
-        from pnc.invariants import invariant_bounds, p_invariants
-        from pnc.reachability import explore
-    except ImportError:
-        return unproven
-    try:
-        net = net_of(model)
-        bounds = invariant_bounds(net, p_invariants(net, seconds=float("inf")))
-        seed = np.array([b if b is not None else 1 for b in bounds], np.int64)
-        space = explore(net, max_states=BOUNDS_MAX_STATES, record_graph=False, bounds=seed)
-        if space.complete:
-            return {p: int(v) for p, v in zip(net.places, space.place_max)}
-        return dict(zip(net.places, bounds))
+        return analysed_bounds(model, max_states=BOUNDS_MAX_STATES)
     except Exception as problem:  # noqa: BLE001 - an analyser bug must not stop a compile
         print(f"pnc: note: no proven bounds ({type(problem).__name__}: {problem}); using checked 32-bit counters",
               file=sys.stderr)
-        return unproven
+        return {p.name: None for p in model.places}
 
 
 def run_limits(model: Model, bounds: dict[str, int | None] | None = None) -> Limits:
@@ -180,6 +167,10 @@ class PlaceRow:
     m0: int
     m0_tokens: tuple[tuple[int, ...], ...]  # raw field values of the initial tokens
     bound: int | None
+
+    def bound_note(self) -> str:
+        """How the generated code states this place's bound in its comments."""
+        return "bound unproven" if self.bound is None else f"proven bound {self.bound}"
 
 
 @dataclass(frozen=True)

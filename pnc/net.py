@@ -116,8 +116,9 @@ def net_of(model: Model) -> Net:
     shape = (len(transitions), len(places))
     pre, post, inhibit = np.zeros(shape, np.int64), np.zeros(shape, np.int64), np.zeros(shape, np.int64)
     for arc in model.arcs:
-        if arc.inhibitor:
-            inhibit[t_index[arc.target], p_index[arc.source]] = arc.weight
+        if arc.inhibitor:  # two inhibitor arcs p -o t both hold only below the smaller weight
+            t, p = t_index[arc.target], p_index[arc.source]
+            inhibit[t, p] = arc.weight if inhibit[t, p] == 0 else min(inhibit[t, p], arc.weight)
         elif arc.source in p_index:
             pre[t_index[arc.target], p_index[arc.source]] += arc.weight
         else:
