@@ -323,6 +323,12 @@ def proven_bounds(model: Model, max_states: int = 100_000) -> dict[str, int | No
     place (e.g. `_add_tokens` on an internal place) is not covered."""
     net = _with_free_inputs(skeleton(model), input_places(model))
     bounds, _ = structural_bounds(net, p_invariants(net, seconds=None))  # no clock: deterministic
+    if net.inhibit.any():
+        # The explorer fires atomically.  In the timed semantics outputs arrive
+        # only when a firing completes, and an inhibitor arc may let a second
+        # transition start meanwhile, so the timed model can exceed the
+        # untimed maxima (tests/test_bounds.py).  Structural bounds hold for both.
+        return dict(zip(net.places, bounds))
     seed = np.array([b if b is not None else 1 for b in bounds], np.int64)
     space = explore(net, max_states=max_states, record_graph=False, bounds=seed)
     if space.complete:
