@@ -18,7 +18,7 @@ from pnc.pnml import read_pnml
 from pnc.reachability import explore
 
 REPO = Path(__file__).resolve().parents[1]
-# CI checks shared/ out beside the clone; locally the repo lives in /work/main
+# shared/ (the workplace's reference material) sits beside the clone, or one level further up
 CANDIDATES = [REPO.parent / "shared" / "conformance" / "mcc", REPO.parents[1] / "shared" / "conformance" / "mcc"]
 MCC = next((c for c in CANDIDATES if (c / "EXPECTED.tsv").exists()), CANDIDATES[0])
 ROWS = list(csv.DictReader((MCC / "EXPECTED.tsv").open(), delimiter="\t")) if (MCC / "EXPECTED.tsv").exists() else []

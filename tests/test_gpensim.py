@@ -34,7 +34,8 @@ def test_hna_fixture_is_the_seed_text_verbatim():
     import hashlib
 
     assert hashlib.sha256(HNA.read_bytes()).hexdigest() == HNA_SHA256
-    seed = Path("/work/shared/seeds/000_861a7571b0def900.txt")  # present on the development machine
+    repo = Path(__file__).resolve().parents[1]
+    seed = repo.parent / "shared" / "seeds" / "000_861a7571b0def900.txt"  # beside the clone, where there is one
     if seed.exists():
         assert HNA.read_text() in seed.read_text()
 
