@@ -9,9 +9,19 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import os
+
 import pytest
+from hypothesis import HealthCheck, settings
 
 REPO = Path(__file__).resolve().parent.parent
+
+# Under CI the property tests draw the same examples every run, so a landing is
+# never decided by luck; locally they explore new examples each time.  A busy
+# 2-core CI machine must not fail a test for being slow either.
+settings.register_profile("ci", derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+if os.environ.get("CI"):
+    settings.load_profile("ci")
 
 
 def pytest_addoption(parser):
