@@ -39,7 +39,7 @@ def assert_round_trip(model):
 
 
 @pytest.mark.parametrize("path", [
-    REPO / "models" / "humanoid", FIXTURES / "HNa_pdf.m", FIXTURES / "factory",
+    REPO / "models" / "humanoid", FIXTURES / "hn_seed" / "HNa_pdf.m", FIXTURES / "factory",
 ], ids=lambda p: p.name)
 def test_round_trip_of_real_models(path):
     if not path.exists():
@@ -108,12 +108,12 @@ def cli(*args):
 
 
 def test_convert_def_to_stdout_and_to_a_folder(tmp_path):
-    run = cli("convert", str(FIXTURES / "HNa_pdf.m"))
+    run = cli("convert", str(FIXTURES / "hn_seed" / "HNa_pdf.m"))
     assert run.returncode == 0
     assert "module HNa \"Head & Neck, Alpha angle on the X-axis\" {" in run.stdout
     assert "'pHNa+' -> 'tHNa+';" in run.stdout
     assert "missing '...' continuation" in run.stderr
-    run = cli("convert", str(FIXTURES / "HNa_pdf.m"), "-o", str(tmp_path) + "/")
+    run = cli("convert", str(FIXTURES / "hn_seed" / "HNa_pdf.m"), "-o", str(tmp_path) + "/")
     assert run.returncode == 0 and (tmp_path / "HNa.pn").exists()
     assert cli("check", str(tmp_path / "HNa.pn")).returncode == 0
 

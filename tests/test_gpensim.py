@@ -14,7 +14,7 @@ from pnc.errors import PncError
 from pnc.parse import load
 
 FIXTURES = Path(__file__).parent / "fixtures" / "gpensim"
-HNA = FIXTURES / "HNa_pdf.m"
+HNA = FIXTURES / "hn_seed" / "HNa_pdf.m"
 FACTORY = FIXTURES / "factory"
 
 HNA_ARCS = [

@@ -90,28 +90,31 @@ def _one_mutation(text: str):
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(mutated())
 def test_check_accepts_or_reports_a_located_error(text):
-    with tempfile.TemporaryDirectory() as folder:
-        path = Path(folder) / "mutant.pn"
-        path.write_text(text, encoding="utf-8")
-        err, out = io.StringIO(), io.StringIO()
-        with redirect_stderr(err), redirect_stdout(out):
-            status = main(["check", str(path)])
+    path, status, err = _check(text, "mutant.pn")
     assert status in (0, 2)
-    assert "Traceback" not in err.getvalue()
+    assert "Traceback" not in err
     if status == 2:
-        assert re.search(rf"^{re.escape(str(path))}:\d+:\d+: error: ", err.getvalue(), re.M), err.getvalue()
+        assert re.search(rf"^{re.escape(str(path))}:\d+:\d+: error: ", err, re.M), err
+
+
+def _check(text: str, name: str) -> tuple[Path, int, str]:
+    """`pnc check` on `text` saved as `name`: (the path it had, exit status, stderr)."""
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / name
+        path.write_text(text, encoding="utf-8")
+        err = io.StringIO()
+        with redirect_stderr(err), redirect_stdout(io.StringIO()):
+            status = main(["check", str(path)])
+    return path, status, err.getvalue()
 
 
 def test_seeds_are_valid():
     for seed in SEEDS:
-        with tempfile.TemporaryDirectory() as folder:
-            path = Path(folder) / "seed.pn"
-            path.write_text(seed)
-            with redirect_stderr(io.StringIO()), redirect_stdout(io.StringIO()):
-                assert main(["check", str(path)]) == 0
+        _, status, err = _check(seed, "seed.pn")
+        assert status == 0, err
 
 
-GPENSIM_SEED = (Path(__file__).parent / "fixtures" / "gpensim" / "HNa_pdf.m").read_text(encoding="utf-8")
+GPENSIM_SEED = (Path(__file__).parent / "fixtures" / "gpensim" / "hn_seed" / "HNa_pdf.m").read_text(encoding="utf-8")
 
 
 @st.composite
@@ -125,13 +128,8 @@ def mutated_def(draw):
 @settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(mutated_def())
 def test_gpensim_import_accepts_or_reports_a_located_error(text):
-    with tempfile.TemporaryDirectory() as folder:
-        path = Path(folder) / "HNa_pdf.m"
-        path.write_text(text, encoding="utf-8")
-        err, out = io.StringIO(), io.StringIO()
-        with redirect_stderr(err), redirect_stdout(out):
-            status = main(["check", str(path)])
+    path, status, err = _check(text, "HNa_pdf.m")
     assert status in (0, 2)
-    assert "Traceback" not in err.getvalue()
+    assert "Traceback" not in err
     if status == 2:
-        assert re.search(rf"^{re.escape(str(path))}(:\d+:\d+)?: error: ", err.getvalue(), re.M), err.getvalue()
+        assert re.search(rf"^{re.escape(str(path))}(:\d+:\d+)?: error: ", err, re.M), err
