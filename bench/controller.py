@@ -22,10 +22,10 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO / "tests"))
 
-from pnc.generate import render_files  # noqa: E402
-from pnc.lower import c_token_spelling  # noqa: E402
+from pnc.backends.c import c_token_spelling  # noqa: E402
 from pnc.model import Arc, Dynamics, Model, Place, Transition  # noqa: E402
-from pnc.simulate import format_trace, simulate  # noqa: E402
+from pnc.pipeline import lowered, render_files, simulate  # noqa: E402
+from pnc.simulation.simulate import format_trace  # noqa: E402
 from randomnets import load_python_controller, python_trace  # noqa: E402
 
 
@@ -55,9 +55,9 @@ def large_random_net(seed: int = 7, size: int = 300) -> Model:
 
 
 def humanoid():
-    from pnc.parse import load
-    from pnc.simulate import command_place
-    from pnc.tokens import read_tokens_csv
+    from pnc.frontend.load import load
+    from pnc.model.interface import command_place
+    from pnc.frontend.tokens import read_tokens_csv
 
     path = REPO / "models" / "humanoid"
     model = load(str(path)).model
@@ -71,9 +71,9 @@ def count_events(trace: str) -> int:
 
 
 def time_reference(model, until, tokens):
-    from pnc.lower import run_limits
+    from pnc.pipeline import limits
 
-    run_limits(model)  # the analyser's bounds, cached: the generated code has them built in
+    limits(model)  # the analyser's bounds, cached: the generated code has them built in
     start = time.perf_counter()
     trace = format_trace(model, simulate(model, until=until, tokens=tokens))
     return trace, time.perf_counter() - start
@@ -89,8 +89,8 @@ def time_python(model, until, tokens, directory: Path):
 
 
 def _raw_pushes(model, tokens):
-    from pnc.lower_logic import LogicContext
-    from pnc.lower_tables import raw_token
+    from pnc.ir.logic import LogicContext
+    from pnc.ir.lower import raw_token
 
     ctx = LogicContext(model, {}, {}, {(e.name, m): i for e in model.enums for i, m in enumerate(e.members)}, {})
     return [(place, raw_token(ctx, t)) for place, values in tokens.items() for t in values]
@@ -132,7 +132,7 @@ def time_c(model, until, tokens, directory: Path, repeat: int):
         (directory / name).write_text(content, encoding="utf-8")
     pushes = []
     for place, values in tokens.items():
-        spelling = c_token_spelling(model, place, "ctl")
+        spelling = c_token_spelling(lowered(model, "ctl"), place)
         for k, token in enumerate(values):
             pushes.append(f"        {{ static const {spelling.record_type} t{k} = {spelling.initialiser(token)}; "
                           f"(void){spelling.push_function}(&s, &t{k}); }}")

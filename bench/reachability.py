@@ -30,9 +30,9 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from pnc.net import Net, net_of  # noqa: E402
-from pnc.pnml import read_pnml  # noqa: E402
-from pnc.reachability import explore  # noqa: E402
+from pnc.model.net import Net, net_of  # noqa: E402
+from pnc.frontend.pnml import read_pnml  # noqa: E402
+from pnc.analysis.reachability import explore  # noqa: E402
 
 VENV = REPO / "bench" / ".venv-peers"
 PEERS = {"pm4py": "pm4py==2.7.23.11", "snakes": "snakes==0.9.33"}

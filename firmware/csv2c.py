@@ -2,10 +2,10 @@
 
     python firmware/csv2c.py MODEL CSV --until T -o commands.inc [--place P] [--name N]
 
-The CSV is read by pnc's own token reader (`pnc.tokens.read_tokens_csv`), so
+The CSV is read by pnc's own token reader (`pnc.frontend.tokens.read_tokens_csv`), so
 it means exactly what it means to `pnc simulate --commands CSV`; the C
 spellings (record type, enum members, push function) come from the code
-generator's own naming (`pnc.lower.c_token_spelling`), so they match the
+generator's own naming (`pnc.backends.c.c_token_spelling`), so they match the
 generated header.  The output holds:
 
     RUN_UNTIL_TICKS         the end time in ticks of the model's clock
@@ -24,13 +24,14 @@ import sys
 from pathlib import Path
 
 from pnc.errors import PncError, did_you_mean, error
-from pnc.lower import c_token_spelling
+from pnc.backends.c import c_token_spelling
 from pnc.model import Model, TokenValue
-from pnc.names import c_comment
+from pnc.ir.names import c_comment
 from pnc.output import write_atomically
-from pnc.parse import load
-from pnc.simulate import command_place as simulator_command_place, parse_time
-from pnc.tokens import read_tokens_csv
+from pnc.pipeline import load
+from pnc.frontend.tokens import parse_time, read_tokens_csv
+from pnc.model.interface import command_place as simulator_command_place
+from pnc.pipeline import lowered
 
 
 def command_place(model: Model, requested: str | None) -> str:
@@ -47,7 +48,7 @@ def command_place(model: Model, requested: str | None) -> str:
 
 def render(model: Model, place: str, tokens: list[TokenValue], csv_path: Path, until: int,
            name: str | None) -> str:
-    spelling = c_token_spelling(model, place, name=name)
+    spelling = c_token_spelling(lowered(model, name), place)
     digest = hashlib.sha256(csv_path.read_bytes()).hexdigest()
     rows = [f"    {spelling.initialiser(token)}," for token in tokens]
     return "\n".join([

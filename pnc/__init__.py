@@ -1,15 +1,56 @@
 """pnc: a Petri-net model compiler.
 
-The pipeline, one module per phase (see docs/architecture in README):
+The pipeline (pnc.pipeline strings the phases together, in this order):
 
-    parse  -> pnc.parse      text (pnc DSL, GPenSIM .m, PNML) to the typed model
-    check  -> pnc.validate   names, types, structure; warnings
-    model  -> pnc.model      frozen dataclasses, every element with its source span
-    net    -> pnc.net        the flat P/T net and the one firing rule everything uses
-    analyse-> pnc.analyse    reachability, coverability, liveness, invariants
-    simulate> pnc.simulate   the reference timed simulator
-    lower  -> pnc.lower      tables for the code generators (needs the analysed bounds)
-    emit   -> pnc.generate   Python controller and C header from templates/
+    pnc.frontend    text (pnc DSL, GPenSIM .m, PNML) -> a validated pnc.model.Model
+    pnc.analysis    reachability, coverability, liveness, invariants, proven bounds
+    pnc.ir          Model + proven bounds -> the lowered tables every back end formats
+    pnc.simulation  the reference timed simulator
+    pnc.backends    Python controller, C header, PNML and .pn text
+    pnc.reports     verdicts, plots and pictures for people
+    pnc.cli         the `pnc` command
+
+The Python API is four functions; each imports its phase only when called,
+so `import pnc` stays cheap:
+
+    result = pnc.load("models/humanoid")           # LoadResult: .model, .warnings
+    report = pnc.analyse(result.model)            # analysis Report (.to_json())
+    files = pnc.compile(result.model, "out")      # paths written
+    run = pnc.simulate(result.model, until=1000)  # simulation Run (.events, .reason)
 """
 
-__version__ = "0.1.0"
+from __future__ import annotations
+
+from pnc.version import __version__
+
+
+def load(path):
+    """Read and validate a model (a .pn file or folder, GPenSIM .m files, PNML)."""
+    from pnc.pipeline import load as load_model
+
+    return load_model(path)
+
+
+def analyse(model, **options):
+    """Verify each module (closed by its ports) and the composed model.
+    Options are those of pnc.analysis.analyse.analyse_model."""
+    from pnc.analysis.analyse import analyse_model
+
+    return analyse_model(model, **options)
+
+
+def compile(model, directory, base=None):  # noqa: A001 - the verb users know, as in `pnc compile`
+    """Write the Python controller and the C header into `directory`."""
+    from pnc.pipeline import compile_model
+
+    return compile_model(model, directory, base)
+
+
+def simulate(model, *, until=None, tokens=None):
+    """Run the reference timed simulator (`until` in ticks; `tokens`: place -> tokens)."""
+    from pnc.pipeline import simulate as run
+
+    return run(model, until=until, tokens=tokens)
+
+
+__all__ = ["__version__", "load", "analyse", "compile", "simulate"]

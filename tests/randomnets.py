@@ -367,7 +367,8 @@ SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=undefined", "
 
 
 def reference_trace(model: Model, until: int | None = None, tokens=None) -> str:
-    from pnc.simulate import format_trace, simulate
+    from pnc.pipeline import simulate
+    from pnc.simulation.simulate import format_trace
 
     return format_trace(model, simulate(model, until=until, tokens=tokens))
 

@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pytest
 
-from pnc.analyse import analyse_model, proven_bounds
+from pnc.analysis.analyse import analyse_model, proven_bounds
 from pnc.cli import main
-from pnc.parse import load, load_text
+from pnc.frontend.load import load, load_text
 
 REPO = Path(__file__).resolve().parents[1]
 

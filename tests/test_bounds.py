@@ -3,11 +3,11 @@ queues are sized from them."""
 
 from __future__ import annotations
 
-from pnc.analyse import proven_bounds
-from pnc.invariants import inhibitor_bounds
-from pnc.net import net_of
-from pnc.parse import load_text
-from pnc.simulate import simulate
+from pnc.analysis.analyse import proven_bounds
+from pnc.analysis.invariants import inhibitor_bounds
+from pnc.model.net import net_of
+from pnc.frontend.load import load_text
+from pnc.pipeline import simulate
 
 # Two producers, each allowed to start only while p is empty: both start at 0,
 # and both deposits land at 1, so p reaches 2 although each checked p < 1.

@@ -11,11 +11,11 @@ from pathlib import Path
 
 import pytest
 
-from pnc.analyse import analyse_model
+from pnc.analysis.analyse import analyse_model
 from pnc.cli import main
-from pnc.net import net_of
-from pnc.pnml import read_pnml
-from pnc.reachability import explore
+from pnc.model.net import net_of
+from pnc.frontend.pnml import read_pnml
+from pnc.analysis.reachability import explore
 
 REPO = Path(__file__).resolve().parents[1]
 # shared/ (the workplace's reference material) sits beside the clone, or one level further up

@@ -12,8 +12,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pnc.errors import NO_SPAN, Span
-from pnc.parse import load, load_text
-from pnc.printer import element, fixed_text, print_model
+from pnc.frontend.load import load, load_text
+from pnc.backends.printer import element, fixed_text, print_model
 
 REPO = Path(__file__).resolve().parent.parent
 FIXTURES = REPO / "tests" / "fixtures" / "gpensim"

@@ -19,8 +19,8 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, given, settings
 
-from pnc.generate import render_files
-from pnc.lower import ticks_to_text
+from pnc.pipeline import render_files
+from pnc.ir.text import ticks_to_text
 from randomnets import (batch_driver, compile_c, have_gcc, load_python_controller, models, python_trace,
                         reference_trace, run_program, seeded_model)
 
@@ -143,8 +143,8 @@ def test_repository_model_three_backends_agree(tmp_path, path):
     compile_c([tmp_path / f"{base}_trace.c"], program)
     c_args = []
     if commands:
-        from pnc.parse import load
-        from pnc.simulate import command_place
+        from pnc.frontend.load import load
+        from pnc.model.interface import command_place
 
         c_args = [command_place(load(str(path)).model), commands[1]]
     assert run_program([str(program), until, *c_args]) == reference.stdout
@@ -195,7 +195,7 @@ OVERFLOW = ("token Tok { n: int; }\nmodule m { places pQ: Tok[3], pR: Tok[2]; tr
 
 def test_run_time_errors_are_identical_in_all_three(tmp_path):
     _need_gcc()
-    from pnc.parse import load_text
+    from pnc.frontend.load import load_text
 
     sources = {name: _error_model(*parts) for name, parts in ERROR_MODELS.items()}
     sources.update(zeno=ZENO, queue=OVERFLOW)
@@ -275,7 +275,7 @@ def test_guards_on_the_clock_agree_in_all_three(tmp_path):
     """The reference skips provably idle ticks (wake_time); the generated code
     re-checks every tick: the traces must still be the same."""
     _need_gcc()
-    from pnc.parse import load_text
+    from pnc.frontend.load import load_text
 
     model = load_text(CLOCK_GUARDS, "clock.pn").model
     for name, content in render_files(model, "clk").items():

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from pnc.cli import main
-from pnc.parse import MISTAKES, grammar, syntax_diagnostic
+from pnc.frontend.parse import MISTAKES, grammar, syntax_diagnostic
 
 ERRORS = Path(__file__).parent / "errors"
 CASES = sorted(ERRORS.glob("*.pn"))

@@ -79,8 +79,8 @@ def compile_generated_trace_program(directory: Path) -> Path:
 
 
 def command_place_argument() -> str:
-    from pnc.parse import load
-    from pnc.simulate import command_place
+    from pnc.frontend.load import load
+    from pnc.model.interface import command_place
 
     return command_place(load(MODEL).model)
 

@@ -12,8 +12,8 @@ from pathlib import Path
 import pytest
 
 from pnc.cli import main
-from pnc.generate import render_files
-from pnc.parse import load_text
+from pnc.pipeline import render_files
+from pnc.frontend.load import load_text
 from randomnets import (STRICT_C, compile_c, have_gcc, load_python_controller, python_trace, reference_trace,
                         run_program)
 
@@ -126,13 +126,13 @@ def test_a_failing_compile_leaves_previous_files_untouched(tmp_path, monkeypatch
     out = tmp_path / "out"
     assert main(["compile", str(source), "-o", str(out)]) == 0
     before = {p.name: p.read_bytes() for p in out.iterdir()}
-    import pnc.generate_c
+    import pnc.backends.c
 
     def broken(*_args, **_kwargs):
         from pnc.errors import error
         raise error("simulated failure while rendering the C trace program")
 
-    monkeypatch.setattr(pnc.generate_c, "render_trace_program", broken)
+    monkeypatch.setattr(pnc.backends.c, "render_trace_program", broken)
     source.write_text(HOSTILE.replace("stop_at = 10", "stop_at = 20"), encoding="utf-8")
     assert main(["compile", str(source), "-o", str(out)]) == 2
     assert "simulated failure" in capsys.readouterr().err

@@ -11,7 +11,7 @@ import pytest
 
 from pnc.cli import main
 from pnc.errors import PncError
-from pnc.parse import load
+from pnc.frontend.load import load
 
 FIXTURES = Path(__file__).parent / "fixtures" / "gpensim"
 HNA = FIXTURES / "hn_seed" / "HNa_pdf.m"

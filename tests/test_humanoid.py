@@ -121,7 +121,7 @@ def test_check_reads_the_whole_humanoid():
 
 
 def test_every_angle_has_its_table_i_range():
-    from pnc.parse import load
+    from pnc.frontend.load import load
 
     model = load(MODEL).model
     ranged = {v.name: (v.low, v.high) for v in model.variables if v.low is not None}

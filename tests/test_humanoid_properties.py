@@ -16,9 +16,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pnc.model import EnumValue, TokenValue
-from pnc.parse import load
-from pnc.simulate import simulate
-from pnc.trajectory import trajectories
+from pnc.frontend.load import load
+from pnc.pipeline import simulate
+from pnc.simulation.trajectory import trajectories
 from test_humanoid import MODEL, TABLE_I
 
 SCALE = 1000                      # precision 3

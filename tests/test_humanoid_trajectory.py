@@ -1,4 +1,4 @@
-"""pnc.trajectory and pnc.plot on hand-made runs (no parser, no simulator)."""
+"""pnc.simulation.trajectory and pnc.reports.plots on hand-made runs (no parser, no simulator)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import pytest
 
 from pnc.errors import PncError
 from pnc.model import FIXED, INT, Model, Variable
-from pnc.trajectory import (angle_rows, angles_csv, default_pose_ticks, format_decimal, movement_ends,
+from pnc.simulation.trajectory import (angle_rows, angles_csv, default_pose_ticks, format_decimal, movement_ends,
                             trajectories, write_angles)
 
 
@@ -91,7 +91,7 @@ def test_movement_ends_are_reversals_rests_and_the_last_change():
 
 
 def test_forward_kinematics_moves_what_the_angles_say():
-    from pnc.plot import forward_kinematics
+    from pnc.reports.plots import forward_kinematics
 
     rest = forward_kinematics({})
     assert np.allclose(rest["HN"][1], [0, 0, 0.8])                   # head on top of the torso
@@ -108,7 +108,7 @@ def test_forward_kinematics_moves_what_the_angles_say():
 
 def test_plots_are_pngs_even_when_nothing_moved(tmp_path):
     pytest.importorskip("matplotlib", reason="matplotlib is in the test extra; install pnc[test]")
-    from pnc.plot import plot_angles, plot_pose
+    from pnc.reports.plots import plot_angles, plot_pose
 
     robot = Model("robot", (), (), (), (), variables=(Variable("HN.alpha", FIXED, 0, -70_000, 70_000),))
     moving = run_of((1000, "complete", "t", (("HN.alpha", 500),)), (2000, "end", None, (), "stop"))
@@ -121,7 +121,7 @@ def test_plots_are_pngs_even_when_nothing_moved(tmp_path):
 
 
 def test_missing_matplotlib_is_a_clear_error(tmp_path, monkeypatch):
-    from pnc.plot import plot_angles
+    from pnc.reports.plots import plot_angles
 
     monkeypatch.setitem(sys.modules, "matplotlib", None)   # makes `import matplotlib` fail
     with pytest.raises(PncError) as problem:
@@ -131,7 +131,7 @@ def test_missing_matplotlib_is_a_clear_error(tmp_path, monkeypatch):
 
 
 def test_pose_of_a_model_without_joint_angles_is_an_error(tmp_path):
-    from pnc.plot import plot_pose
+    from pnc.reports.plots import plot_pose
 
     other = Model("pump", (), (), (), (), variables=(Variable("level", INT, 0, 0, 9),))
     with pytest.raises(PncError) as problem:
@@ -141,7 +141,7 @@ def test_pose_of_a_model_without_joint_angles_is_an_error(tmp_path):
 
 def test_negative_pose_time_is_an_error(tmp_path):
     pytest.importorskip("matplotlib", reason="matplotlib is in the test extra; install pnc[test]")
-    from pnc.plot import plot_pose
+    from pnc.reports.plots import plot_pose
 
     robot = Model("robot", (), (), (), (), variables=(Variable("HN.alpha", FIXED, 0, -70_000, 70_000),))
     with pytest.raises(PncError):

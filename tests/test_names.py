@@ -1,4 +1,4 @@
-"""pnc.names: safe identifiers and escaped text for generated code."""
+"""pnc.ir.names: safe identifiers and escaped text for generated code."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import shutil
 import pytest
 from hypothesis import given, strategies as st
 
-from pnc.names import (C_KEYWORDS, PYTHON_RESERVED, Namer, c_comment, c_identifier, c_string, python_comment,
+from pnc.ir.names import (C_KEYWORDS, PYTHON_RESERVED, Namer, c_comment, c_identifier, c_string, python_comment,
                        python_identifier, python_string)
 
 HOSTILE = ["pHNa+", "pHNa-", "x*/y", "__init__", "int", "while", '"; DROP', "p x", "p_x", "p__x", "9lives",

@@ -1,11 +1,11 @@
-"""The flat net and its firing rule (pnc/net.py)."""
+"""The flat net and its firing rule (pnc/model/net.py)."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from pnc.model import Arc, Dynamics, Model, Place, Transition
-from pnc.net import enabled_batch, net_of, priority_filter
+from pnc.model.net import enabled_batch, net_of, priority_filter
 
 
 def _model(arcs, m0=(), priorities=()):

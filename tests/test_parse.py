@@ -6,7 +6,7 @@ import pytest
 
 from pnc.errors import PncError
 from pnc.model import FIXED, INT, Binary, Call, EnumValue, Field, Literal, TokenValue, VarRef
-from pnc.parse import load, load_text
+from pnc.frontend.load import load, load_text
 
 FACTORY = """
 module producer "Produce items" {

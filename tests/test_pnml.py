@@ -9,8 +9,9 @@ import pytest
 
 from pnc.cli import main
 from pnc.errors import PncError
-from pnc.net import net_of
-from pnc.pnml import read_pnml, write_pnml
+from pnc.model.net import net_of
+from pnc.backends.pnml import write_pnml
+from pnc.frontend.pnml import read_pnml
 
 NS = 'xmlns="http://www.pnml.org/version-2009/grammar/pnml"'
 NET = f"""<?xml version="1.0"?>

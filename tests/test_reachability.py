@@ -1,5 +1,5 @@
 """The explorer against an independent naive BFS, and its parts against the
-definitions: the enabling rule of pnc.net, invariants, Karp–Miller, terminal
+definitions: the enabling rule of pnc.model.net, invariants, Karp–Miller, terminal
 SCCs (networkx)."""
 
 from __future__ import annotations
@@ -10,11 +10,11 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pnc.coverability import karp_miller
-from pnc.invariants import invariant_bounds, p_invariants, t_invariants
-from pnc.liveness import terminal_components_networkx, terminal_components_numpy
-from pnc.net import Net, enabled_batch
-from pnc.reachability import enabling_matrix, explore
+from pnc.analysis.coverability import karp_miller
+from pnc.analysis.invariants import invariant_bounds, p_invariants, t_invariants
+from pnc.analysis.liveness import terminal_components_networkx, terminal_components_numpy
+from pnc.model.net import Net, enabled_batch
+from pnc.analysis.reachability import enabling_matrix, explore
 
 
 @st.composite
@@ -34,7 +34,7 @@ def nets(draw, max_places=5, max_transitions=5, max_weight=2):
 
 
 def naive_bfs(net: Net, limit: int):
-    """Written for the test: Python sets, the one firing rule of pnc.net."""
+    """Written for the test: Python sets, the one firing rule of pnc.model.net."""
     start = tuple(int(v) for v in net.m0)
     seen, queue, edges, dead = {start}, deque([start]), 0, set()
     while queue:

@@ -9,9 +9,12 @@ import pytest
 
 from pnc.cli import main
 from pnc.errors import PncError
-from pnc.evaluate import INT64_MAX
-from pnc.parse import load_text
-from pnc.simulate import command_place, format_trace, parse_time, simulate
+from pnc.model.evaluate import INT64_MAX
+from pnc.frontend.load import load_text
+from pnc.frontend.tokens import parse_time
+from pnc.model.interface import command_place
+from pnc.pipeline import simulate
+from pnc.simulation.simulate import format_trace
 
 
 def trace(source: str, until: int | None = None, tokens=None) -> list[str]:

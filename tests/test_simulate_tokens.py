@@ -1,4 +1,4 @@
-"""pnc.tokens: structured tokens from a CSV a person writes."""
+"""pnc.frontend.tokens: structured tokens from a CSV a person writes."""
 
 from __future__ import annotations
 
@@ -6,8 +6,8 @@ import pytest
 
 from pnc.errors import PncError
 from pnc.model import EnumValue, TokenValue
-from pnc.parse import load_text
-from pnc.tokens import parse_fixed, read_tokens_csv
+from pnc.frontend.load import load_text
+from pnc.frontend.tokens import parse_fixed, read_tokens_csv
 
 MODEL = load_text("""
     enum Link { HN, TR }

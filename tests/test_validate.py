@@ -6,7 +6,7 @@ import pytest
 
 from pnc.cli import main
 from pnc.errors import PncError
-from pnc.parse import load_text
+from pnc.frontend.load import load_text
 
 
 def check_error(text: str, message: str, line: int | None = None, hint: str | None = None):
@@ -150,8 +150,8 @@ def test_every_expression_of_the_humanoid_is_resolved_and_typed():
     from pathlib import Path
 
     from pnc.model import Expr, Name
-    from pnc.parse import load
-    from pnc.syntax import DecimalLiteral
+    from pnc.frontend.load import load
+    from pnc.frontend.syntax import DecimalLiteral
 
     model = load(Path(__file__).resolve().parent.parent / "models" / "humanoid").model
     seen = []

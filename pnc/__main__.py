@@ -1,0 +1,5 @@
+import sys
+
+from pnc.cli import main
+
+sys.exit(main())

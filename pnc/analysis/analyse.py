@@ -1,0 +1,369 @@
+"""`pnc analyse`: verify each module (closed by its ports) and the composed model.
+
+The pipeline for one scope (a closed net):
+
+    close the ports -> flat net (pnc.model.net.net_of) -> P/T-invariants (structural,
+    cheap, also bound the places) -> explore the reachability graph (the
+    invariant bounds only size the packed fields) -> if the exploration finds
+    a marking strictly covering an ancestor: Karp–Miller for the ω bounds ->
+    deadlocks with their shortest traces, dead transitions, terminal SCCs for
+    liveness / reversibility / home markings -> a `ScopeResult`.
+
+Every verdict is True, False or None (unknown: exploration incomplete, too
+many components, ...); nothing is cut off silently.  The closure of ports and
+what the skeleton's verdicts mean for a model with run-time logic are
+documented in docs/analysis.md.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from pnc.version import __version__
+from pnc.analysis.coverability import karp_miller
+from pnc.errors import did_you_mean, error
+from pnc.analysis.invariants import conservativeness, p_invariants, structural_bounds, t_invariants
+from pnc.analysis.liveness import analyse_graph, live_transitions
+from pnc.model import Arc, Model, Module, Transition
+from pnc.model.interface import flows, input_places
+from pnc.model.net import Net, net_of, priority_filter
+from pnc.analysis.reachability import EnablingRule, StateSpace, explore
+from pnc.analysis.results import Deadlock, Report, ScopeResult
+
+DEFAULT_MAX_STATES = 5_000_000
+INVARIANT_SECONDS = 2.0
+
+
+# --------------------------------------------------------------------------
+# Closing a scope: environment transitions for the open ports
+
+
+def _fresh(name: str, taken: set[str]) -> str:
+    while name in taken:
+        name += "'"
+    taken.add(name)
+    return name
+
+
+def _with_environment(model: Model, name: str, places, transitions, arcs, feed, drain,
+                      modules) -> tuple[Model, tuple[str, ...], tuple[str, ...]]:
+    """A model of `places`/`transitions`/`arcs` plus a feeder for each place
+    in `feed` (adds one token while the place is empty: inhibitor of weight 1)
+    and a drain for each place in `drain` (takes one token)."""
+    taken = {p.name for p in places} | {t.name for t in transitions}
+    env_t, env_arcs, notes = [], [], []
+    for place in feed:
+        t = _fresh(f"env>{place}", taken)
+        need = max([a.weight for a in arcs if a.source == place and not a.inhibitor], default=1)
+        env_t.append(Transition(t, model.place(place).span, module="<environment>"))
+        env_arcs += [Arc(place, t, need, inhibitor=True), Arc(t, place, 1)]
+        notes.append(f"{place}: fed by {t} (one token whenever it holds fewer than {need})"
+                     if need > 1 else f"{place}: fed by {t} (one token whenever it is empty)")
+    for place in drain:
+        t = _fresh(f"{place}>env", taken)
+        env_t.append(Transition(t, model.place(place).span, module="<environment>"))
+        env_arcs.append(Arc(place, t, 1))
+        notes.append(f"{place}: drained by {t} (takes one token at a time)")
+    names = {p.name for p in places}
+    t_names = {t.name for t in transitions}
+    dynamics = replace(model.dynamics,
+                       m0=tuple((p, m) for p, m in model.dynamics.m0 if p in names),
+                       firing_times=tuple(x for x in model.dynamics.firing_times if x[0] in t_names),
+                       priorities=tuple(x for x in model.dynamics.priorities if x[0] in t_names))
+    closed = replace(model, name=name, modules=modules, places=tuple(places),
+                     transitions=tuple(transitions) + tuple(env_t), arcs=tuple(arcs) + tuple(env_arcs),
+                     logic=tuple(lg for lg in model.logic if lg.transition in t_names), dynamics=dynamics)
+    return closed, tuple(t.name for t in env_t), tuple(notes)
+
+
+def close_module(model: Model, module: Module):
+    """The module alone: its own places (and any its arcs touch), transitions
+    and arcs; `in` ports and places it consumes that another module produces
+    are fed; `out` ports and places it produces that another module consumes
+    are drained."""
+    own = {t.name for t in module.transitions}
+    # an arc declared here on another module's transition belongs to that one
+    arcs = [a for a in module.arcs if a.source in own or a.target in own]
+    names = {p.name for p in module.places} | {a.source for a in arcs} | {a.target for a in arcs}
+    names -= own
+    places = [p for p in model.places if p.name in names]
+    consumed, produced = flows(arcs, names)
+    others = [a for a in model.arcs if a.source not in own and a.target not in own]
+    other_consumed, other_produced = flows(others, names)
+    direction = {port.place: port.direction for port in module.ports}
+    feed = [p.name for p in places if p.name not in produced and (
+        direction.get(p.name) == "in" or (p.name in consumed and p.name in other_produced))]
+    drain = [p.name for p in places if p.name not in consumed and (
+        direction.get(p.name) == "out" or (p.name in produced and p.name in other_consumed))]
+    return _with_environment(model, module.name, places, module.transitions, arcs, feed, drain, (module,))
+
+
+def close_model(model: Model):
+    """The composed model: `in` ports that no transition produces are fed,
+    `out` ports that no transition consumes are drained."""
+    names = {p.name for p in model.places}
+    consumed, produced = flows(model.arcs, names)
+    ports = [port for module in model.modules for port in module.ports] + list(model.ports)
+    feed = sorted({p.place for p in ports if p.direction == "in" and p.place not in produced})
+    drain = sorted({p.place for p in ports if p.direction == "out" and p.place not in consumed})
+    return _with_environment(model, model.name, model.places, model.transitions, model.arcs,
+                             feed, drain, model.modules)
+
+
+# --------------------------------------------------------------------------
+# Analysing one closed scope
+
+
+def _guarded(model: Model) -> list[str]:
+    return [lg.transition for lg in model.logic if lg.guard is not None or lg.selects or lg.firing_time is not None]
+
+
+def _fireable_in(net: Net, space: StateSpace):
+    rule = EnablingRule.of(net)
+
+    def fireable(states: np.ndarray) -> np.ndarray:
+        found = np.zeros(len(net.transitions), bool)
+        step = max(1024, (1 << 21) // max(1, len(net.places)))
+        for a in range(0, len(states), step):
+            marking_t = space.layout.unpack_t(space.keys[states[a:a + step]], np.int64)
+            found |= priority_filter(net, np.ascontiguousarray(rule.enabled_t(marking_t).T)).any(axis=0)
+        return found
+    return fireable
+
+
+def _marking_dict(net: Net, marking) -> dict[str, int]:
+    return {net.places[p]: int(v) for p, v in enumerate(marking) if v}
+
+
+def _deadlocks(net: Net, space: StateSpace, cap: int) -> list[Deadlock]:
+    found = []
+    for state in space.dead_states[:cap]:
+        trace = space.path(int(state))
+        found.append(Deadlock(_marking_dict(net, space.marking(int(state))),
+                              tuple(net.transitions[t] for t in trace),
+                              tuple(str(net.transition_spans[t]) for t in trace)))
+    return found
+
+
+def skeleton(model: Model, priorities: str = "ignored") -> Net:
+    """The net the analysis explores.  By default priorities are ignored: in
+    the timed semantics a busy higher-priority transition lets lower ones
+    start, so the classical filter would exclude real behaviour; ignoring them
+    over-approximates (like dropping guards).  "filter" applies the classical
+    prioritised rule (pnc.model.net.priority_filter)."""
+    net = net_of(model)
+    if priorities == "filter" or not net.priority.any():
+        return net
+    return Net.build(net.name, net.places, net.transitions, net.pre, net.post, net.inhibit, None, net.m0,
+                     net.place_spans, net.transition_spans)
+
+
+def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_states=DEFAULT_MAX_STATES,
+                  max_memory_mib=4096, max_deadlocks=10, progress=False, priorities="ignored") -> ScopeResult:
+    net = skeleton(model, priorities)
+    p_inv = p_invariants(net, seconds=INVARIANT_SECONDS)
+    t_inv = t_invariants(net, seconds=INVARIANT_SECONDS)
+    inv_bounds, bound_reasons = structural_bounds(net, p_inv)
+    seed = np.array([b if b is not None else 1 for b in inv_bounds], np.int64)
+    space = explore(net, max_states=max_states, max_memory_mib=max_memory_mib, bounds=seed, progress=progress)
+    conservative, strictly = conservativeness(net, p_inv)
+    own = [i for i, t in enumerate(model.transitions) if t.name not in set(environment)]
+    facts = dict(
+        scope=scope, name=model.name, places=len(net.places), transitions=len(net.transitions),
+        complete=space.complete, stop_reason=space.stop_reason, seconds=round(space.seconds, 3),
+        p_invariants=[{net.places[p]: c for p, c in enumerate(y) if c} for y in p_inv.vectors],
+        t_invariants=[{net.transitions[t]: c for t, c in enumerate(x) if c} for x in t_inv.vectors],
+        invariants_complete={"p": p_inv.complete, "t": t_inv.complete},
+        conservative=conservative, strictly_conservative=strictly,
+        guarded_transitions=_guarded(model), environment=list(environment), closure=list(closure),
+        deadlocks=_deadlocks(net, space, max_deadlocks), explored_states=space.n_states,
+        priorities=priorities if any(model.priority(t.name) for t in model.transitions) else "none",
+    )
+    if space.dead_states.size:
+        facts.update(deadlock_free=False, live=False)
+    if space.complete:
+        facts.update(_complete_facts(net, space, own))
+    elif space.stop_reason == "unbounded":
+        facts.update(_unbounded_facts(net, space, own, inv_bounds))
+    else:
+        facts.update(_partial_facts(net, space, inv_bounds))
+        facts["bound_reasons"] = {net.places[p]: why for p, why in enumerate(bound_reasons) if why}
+    if not own:  # a scope of places only (a shared resource): no behaviour of its own to judge
+        facts.update(deadlock_free=None, deadlocks=[], live=None, reversible=None, home_marking=None)
+    return ScopeResult(**facts)
+
+
+def _bounds_facts(net: Net, bounds: list[int | None], omega: set[int] = frozenset()) -> dict:
+    shown = {net.places[p]: ("omega" if p in omega else b) for p, b in enumerate(bounds)}
+    if omega:
+        bounded = False
+    elif all(b is not None for b in bounds):
+        bounded = True
+    else:
+        bounded = None
+    k = max((b for b in bounds if b is not None), default=0) if bounded else None
+    return dict(bounds=shown, bounded=bounded, k_bound=k, safe=None if k is None else k <= 1)
+
+
+def _complete_facts(net: Net, space: StateSpace, own: list[int]) -> dict:
+    facts = _bounds_facts(net, [int(v) for v in space.place_max])
+    graph = analyse_graph(space.indptr, space.successors)
+    dead = [net.transitions[t] for t in own if not space.fired[t]]
+    live = None
+    if graph.terminal_components is not None:
+        live_mask = live_transitions(graph.terminal_components, _fireable_in(net, space))
+        live = [net.transitions[t] for t in own if live_mask[t]]
+    elif space.dead_states.size:
+        live = []
+    facts.update(states=space.n_states, edges=space.n_edges, max_token_sum=space.max_token_sum,
+                 deadlock_free=not space.dead_states.size, dead_transitions=dead,
+                 live_transitions=live, live=None if live is None else len(live) == len(own),
+                 reversible=graph.reversible, terminal_components=graph.n_terminal,
+                 home_marking=None if graph.home_states is None else bool(len(graph.home_states)),
+                 home_states=None if graph.home_states is None else int(len(graph.home_states)),
+                 bytes_per_state=round(space.bytes_per_state(), 1))
+    return facts
+
+
+def _unbounded_facts(net: Net, space: StateSpace, own: list[int], inv_bounds) -> dict:
+    ancestor, state = space.covering
+    pumped = {int(p) for p in np.flatnonzero(space.marking(state) > space.marking(ancestor))}
+    witness = {"prefix": [net.transitions[t] for t in space.path(ancestor)],
+               "loop": [net.transitions[t] for t in space.path_between(ancestor, state)]}
+    if net.inhibit.any():  # Karp–Miller needs monotone firing: keep to what the witness proves
+        facts = _bounds_facts(net, [b for b in inv_bounds], pumped)
+        facts["bounds"] = {net.places[p]: ("omega" if p in pumped else b) for p, b in enumerate(inv_bounds)}
+        facts.update(covering_witness=witness, reversible=None,
+                     pumping={net.places[p]: dict(witness, pump_first=[]) for p in sorted(pumped)})
+        return facts
+    cover = karp_miller(net)
+    omega = {p for p, b in enumerate(cover.bounds) if b is None} | pumped
+    # an unfinished coverability graph proves the ω it found, nothing else
+    bounds = list(cover.bounds) if cover.complete else [None] * len(net.places)
+    facts = _bounds_facts(net, bounds, omega)
+    if not cover.complete:
+        facts["bounds"] = {net.places[p]: ("omega" if p in omega else None) for p in range(len(net.places))}
+    facts.update(pumping={net.places[p]: {"prefix": [net.transitions[t] for t in pump.prefix],
+                                           "loop": [net.transitions[t] for t in pump.loop],
+                                           "pump_first": [net.places[q] for q in pump.needs]}
+                          for p, pump in sorted(cover.pumps.items())},
+                 covering_witness=witness,
+                 coverability_nodes=cover.nodes, coverability_complete=cover.complete,
+                 reversible=None)
+    if cover.complete:
+        dead = [net.transitions[t] for t in own if not cover.fireable[t]]
+        facts["dead_transitions"] = dead
+        if dead:
+            facts["live"] = False
+    return facts
+
+
+def _partial_facts(net: Net, space: StateSpace, inv_bounds: list[int | None]) -> dict:
+    """Stopped by --max-states or the memory guard: only what is proven."""
+    facts = _bounds_facts(net, inv_bounds)
+    facts["observed_max"] = {net.places[p]: int(v) for p, v in enumerate(space.place_max)}
+    return facts
+
+
+# --------------------------------------------------------------------------
+# Public entry points
+
+
+def analyse_model(model: Model, *, module: str | None = None, max_states: int = DEFAULT_MAX_STATES,
+                  max_memory_mib: int = 4096, max_deadlocks: int = 10, progress: bool = False,
+                  priorities: str = "ignored") -> Report:
+    """Analyse every module (closed by its ports) and the composed model, or
+    only `module`.  A model of one module (a PNML net) gives one result."""
+    if max_states < 1:
+        raise error(f"expected a positive number for --max-states, found {max_states}")
+    if priorities not in ("ignored", "filter"):
+        raise error(f"expected 'ignored' or 'filter' for priorities, found {priorities!r}")
+    options = dict(max_states=max_states, max_memory_mib=max_memory_mib, max_deadlocks=max_deadlocks,
+                   progress=progress, priorities=priorities)
+    names = [m.name for m in model.modules]
+    if module is not None:
+        if module not in names:
+            raise error(f"no module named '{module}' in model '{model.name}'",
+                        hint=did_you_mean(module, names) or f"modules: {', '.join(names)}")
+        chosen = [next(m for m in model.modules if m.name == module)]
+    else:
+        chosen = list(model.modules) if len(model.modules) > 1 else []
+    results = [analyse_scope("module", *close_module(model, m), **options) for m in chosen]
+    if module is None:
+        results.append(analyse_scope("model", *close_model(model), **options))
+    return Report(__version__, model.name, tuple(results))
+
+
+def proven_bounds(model: Model, max_states: int = 100_000) -> dict[str, int | None]:
+    """Token bounds per place that hold in every run (None: none proven),
+    also when any number of tokens is pushed into the input places
+    (`input_places`) at run time: each gets a free feeder transition, so the
+    bounds of the places it reaches are not taken from m0 alone.  P-invariant
+    bounds of that closed net, sharpened by a complete exploration when it has
+    at most `max_states` states.  Run-time logic only removes behaviour, so
+    these bound the model with its logic too.  Pushing tokens into any other
+    place (e.g. `_add_tokens` on an internal place) is not covered."""
+    net = _with_free_inputs(skeleton(model), input_places(model))
+    bounds, _ = structural_bounds(net, p_invariants(net, seconds=None))  # no clock: deterministic
+    if net.inhibit.any():
+        # The explorer fires atomically.  In the timed semantics outputs arrive
+        # only when a firing completes, and an inhibitor arc may let a second
+        # transition start meanwhile, so the timed model can exceed the
+        # untimed maxima (tests/test_bounds.py).  Structural bounds hold for both.
+        return dict(zip(net.places, bounds))
+    seed = np.array([b if b is not None else 1 for b in bounds], np.int64)
+    space = explore(net, max_states=max_states, record_graph=False, bounds=seed)
+    if space.complete:
+        return {p: int(v) for p, v in zip(net.places, space.place_max)}
+    return dict(zip(net.places, bounds))
+
+
+def _with_free_inputs(net: Net, places: list[str]) -> Net:
+    """`net` plus one transition per input place that adds a token, always enabled."""
+    if not places:
+        return net
+    extra = np.zeros((len(places), len(net.places)), np.int64)
+    for row, place in enumerate(places):
+        extra[row, net.index_of_place(place)] = 1
+    zeros = np.zeros_like(extra)
+    return Net.build(net.name, net.places, net.transitions + tuple(f"push>{p}" for p in places),
+                     np.vstack([net.pre, zeros]), np.vstack([net.post, extra]),
+                     np.vstack([net.inhibit, zeros]), np.concatenate([net.priority, np.zeros(len(places), np.int64)]),
+                     net.m0, net.place_spans, net.transition_spans + tuple(net.place_spans[net.index_of_place(p)]
+                                                                            for p in places))
+
+
+REQUIREMENTS = {
+    "deadlock-free": lambda r: r.deadlock_free,
+    "bounded": lambda r: r.bounded,
+    "safe": lambda r: r.safe,
+    "live": lambda r: r.live,
+    "reversible": lambda r: r.reversible,
+    "no-dead-transitions": lambda r: None if r.dead_transitions is None else not r.dead_transitions,
+    "home-marking": lambda r: r.home_marking,
+    "conservative": lambda r: r.conservative,
+}
+
+
+def parse_requirements(text: str) -> list[str]:
+    wanted = [w.strip() for w in text.split(",") if w.strip()]
+    for name in wanted:
+        if name not in REQUIREMENTS:
+            raise error(f"unknown property '{name}' in --require; expected one of "
+                        f"{', '.join(REQUIREMENTS)}", hint=did_you_mean(name, REQUIREMENTS))
+    return wanted
+
+
+def failed_requirements(report: Report, wanted: list[str]) -> list[str]:
+    problems = []
+    for result in report.results:
+        if result.transitions == len(result.environment):
+            continue  # places only: nothing of its own to require
+        for name in wanted:
+            verdict = REQUIREMENTS[name](result)
+            if verdict is not True:
+                state = "unknown" if verdict is None else "fails"
+                problems.append(f"{result.scope} {result.name}: {name} {state}")
+    return problems

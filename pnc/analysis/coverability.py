@@ -1,0 +1,103 @@
+"""Karp–Miller coverability: an answer for unbounded nets.
+
+The explorer stops with `stop_reason="unbounded"` as soon as a marking
+strictly covers one of its ancestors.  Then this builds the coverability
+graph: markings over N ∪ {ω}; a successor that strictly covers an ancestor
+on its path gets ω in every place where it is larger (the path between them
+can be repeated to pump those places as high as one likes).  Markings are
+deduplicated globally, which keeps the graph finite and small.
+
+The construction is sound for plain P/T nets (monotone firing).  Inhibitor
+arcs and priorities break monotonicity, so callers only use it without them.
+Each ω comes with its pumping sequence: a firing sequence from m0 to the
+covered ancestor (the prefix) and the loop that strictly increases the place.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+from pnc.model.net import Net
+
+OMEGA = -1  # in a coverability marking: unboundedly many tokens
+
+
+@dataclass(frozen=True)
+class Pump:
+    prefix: tuple[int, ...]  # transitions from m0 to the covered node of the graph
+    loop: tuple[int, ...]    # repeating this adds tokens to the place
+    needs: tuple[int, ...] = ()  # places already ω there: pump them first (their own pumps)
+
+
+@dataclass(frozen=True)
+class Coverability:
+    complete: bool
+    nodes: int
+    bounds: tuple[int | None, ...]  # None = ω (unbounded)
+    pumps: dict                      # place index -> Pump
+    fireable: tuple[bool, ...]       # transition enabled in some coverability node
+
+
+def _enabled(marking, pre_arcs) -> bool:
+    return all(marking[p] == OMEGA or marking[p] >= w for p, w in pre_arcs)
+
+
+def _fire(marking, change) -> list[int]:
+    return [m if m == OMEGA else m + change[p] for p, m in enumerate(marking)]
+
+
+def karp_miller(net: Net, max_nodes: int = 100_000) -> Coverability:
+    pre_arcs = [[(int(p), int(net.pre[t, p])) for p in net.pre[t].nonzero()[0]]
+                for t in range(len(net.transitions))]
+    change = [[int(v) for v in row] for row in net.incidence]
+    root = tuple(int(v) for v in net.m0)
+    index = {root: 0}
+    parent, via, markings = [-1], [-1], [root]
+    pumps: dict[int, Pump] = {}
+    fireable = [False] * len(net.transitions)
+    queue = deque([0])
+    while queue and len(markings) < max_nodes:
+        node = queue.popleft()
+        for t, arcs in enumerate(pre_arcs):
+            if not _enabled(markings[node], arcs):
+                continue
+            fireable[t] = True
+            successor = _accelerate(_fire(markings[node], change[t]), node, t, markings, parent, via, pumps)
+            if successor not in index:
+                index[successor] = len(markings)
+                markings.append(successor)
+                parent.append(node)
+                via.append(t)
+                queue.append(index[successor])
+    bounds = tuple(None if any(m[p] == OMEGA for m in markings) else max(m[p] for m in markings)
+                   for p in range(len(net.places)))
+    return Coverability(not queue, len(markings), bounds, pumps, tuple(fireable))
+
+
+def _path(node: int, parent, via) -> list[int]:
+    steps = []
+    while parent[node] >= 0:
+        steps.append(via[node])
+        node = parent[node]
+    return steps[::-1]
+
+
+def _accelerate(successor: list[int], node: int, t: int, markings, parent, via, pumps) -> tuple[int, ...]:
+    """ω where the successor strictly covers an ancestor (node and above)."""
+    ancestor = node
+    while ancestor >= 0:
+        earlier = markings[ancestor]
+        covers = all(s == OMEGA or (e != OMEGA and s >= e) for s, e in zip(successor, earlier))
+        if covers and list(earlier) != successor:
+            grown = [p for p, (s, e) in enumerate(zip(successor, earlier))
+                     if s != OMEGA and e != OMEGA and s > e]
+            if grown:
+                prefix = _path(ancestor, parent, via)
+                loop = _path(node, parent, via)[len(prefix):] + [t]
+                needs = tuple(q for q, e in enumerate(earlier) if e == OMEGA)
+                for p in grown:
+                    pumps.setdefault(p, Pump(tuple(prefix), tuple(loop), needs))
+                    successor[p] = OMEGA
+        ancestor = parent[ancestor]
+    return tuple(successor)

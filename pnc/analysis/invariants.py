@@ -1,0 +1,188 @@
+"""Structural results: minimal semi-positive P- and T-invariants (Farkas),
+conservativeness, and place bounds that follow from the invariants.
+
+A P-invariant is y >= 0, y != 0 with C y = 0 (C[t, p] = post - pre): the
+weighted token sum y . M is the same in every reachable marking, whatever
+fires, so `y . M <= y . m0` bounds every place in its support.  This holds
+for inhibitor arcs, priorities and run-time guards too, because it is a
+property of each single firing.  A T-invariant is x >= 0 with x C = 0: a
+firing count vector that reproduces the marking.
+
+The Farkas algorithm eliminates one column at a time, combining rows of
+opposite sign; rows whose support contains another row's support are not
+minimal and are dropped.  It can blow up, so the number of rows is capped:
+past the cap the result says `complete=False` (and the bounds it gives are
+still valid, just maybe not all found).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import time
+from math import gcd
+
+import numpy as np
+
+from pnc.model.net import Net
+
+MAX_ROWS = 2000
+_MAX_COEFFICIENT = 1 << 40
+
+
+@dataclass(frozen=True)
+class Invariants:
+    vectors: tuple[tuple[int, ...], ...]  # each over places (P-) or transitions (T-)
+    complete: bool                         # False: the row cap stopped the algorithm
+
+
+def _normalise(rows: np.ndarray) -> np.ndarray:
+    out = rows.copy()
+    for i, row in enumerate(out):
+        divisor = 0
+        for value in row:
+            divisor = gcd(divisor, int(value))
+        if divisor > 1:
+            out[i] //= divisor
+    return out
+
+
+def _supports(rows: np.ndarray, width: int) -> np.ndarray:
+    """The identity part's supports as packed bit rows (R, words) uint8."""
+    return np.packbits(rows[:, -width:] != 0, axis=1)
+
+
+def _drop_non_minimal(old: np.ndarray, new: np.ndarray, width: int) -> np.ndarray:
+    """Old rows are minimal among themselves; keep the new rows whose support
+    contains no other row's, and the old rows that contain no new row's."""
+    if len(new) == 0:
+        return old
+    new = np.unique(new, axis=0)
+    s_old, s_new = _supports(old, width), _supports(new, width)
+    keep_new = np.ones(len(new), bool)
+    keep_old = np.ones(len(old), bool)
+    for i in range(len(new)):
+        mine = s_new[i]
+        if len(old) and ((s_old & mine) == s_old).all(axis=1).any():
+            keep_new[i] = False  # an old row's support is inside this one
+            continue
+        inside = ((s_new & mine) == s_new).all(axis=1) & keep_new
+        inside[i] = False
+        if inside.any():
+            keep_new[i] = False
+            continue
+        keep_old &= ~((s_old & mine) == mine).all(axis=1)
+    return np.concatenate([old[keep_old], new[keep_new]], axis=0)
+
+
+def _next_column(rows: np.ndarray, remaining: list[int]) -> int:
+    """The column whose elimination creates the fewest rows (a classic heuristic)."""
+    def growth(column: int) -> int:
+        values = rows[:, column]
+        pos, neg = int((values > 0).sum()), int((values < 0).sum())
+        return pos * neg - pos - neg
+    return min(remaining, key=growth)
+
+
+def farkas(matrix: np.ndarray, max_rows: int = MAX_ROWS, seconds: float | None = 5.0) -> Invariants:
+    """Minimal semi-positive y with y @ matrix = 0 (matrix: (n, m) integer).
+    Stops with complete=False past `max_rows` rows or `seconds`."""
+    deadline = time.perf_counter() + (float("inf") if seconds is None else seconds)
+    n, m = matrix.shape
+    rows = np.concatenate([np.asarray(matrix, np.int64), np.eye(n, dtype=np.int64)], axis=1)
+    remaining = [c for c in range(m) if rows[:, c].any()]
+    while remaining:
+        column = _next_column(rows, remaining)
+        remaining.remove(column)
+        values = rows[:, column]
+        positive, negative = np.flatnonzero(values > 0), np.flatnonzero(values < 0)
+        zero = rows[values == 0]
+        if len(positive) * len(negative) + len(zero) > max_rows or time.perf_counter() > deadline:
+            return Invariants(_vectors(zero, n), False)
+        new = np.zeros((0, rows.shape[1]), np.int64)
+        if len(positive) and len(negative):
+            a = rows[positive][:, None, :] * (-values[negative])[None, :, None]
+            b = rows[negative][None, :, :] * values[positive][:, None, None]
+            new = _normalise((a + b).reshape(-1, rows.shape[1]))
+            if np.abs(new).max() > _MAX_COEFFICIENT:
+                return Invariants(_vectors(zero, n), False)
+        rows = _drop_non_minimal(zero, new, n)
+    return Invariants(_vectors(rows, n), True)
+
+
+def _vectors(rows: np.ndarray, n: int) -> tuple[tuple[int, ...], ...]:
+    found = {tuple(int(v) for v in row[-n:]) for row in rows if (row[:-n] == 0).all() and row[-n:].any()}
+    return tuple(sorted(found, reverse=True))
+
+
+def p_invariants(net: Net, max_rows: int = MAX_ROWS, seconds: float | None = 5.0) -> Invariants:
+    return farkas(net.incidence.T, max_rows, seconds)
+
+
+def t_invariants(net: Net, max_rows: int = MAX_ROWS, seconds: float | None = 5.0) -> Invariants:
+    return farkas(net.incidence, max_rows, seconds)
+
+
+def invariant_bounds(net: Net, invariants: Invariants) -> list[int | None]:
+    """Per place: min over invariants y with y[p] > 0 of floor(y . m0 / y[p])."""
+    bounds: list[int | None] = [None] * len(net.places)
+    m0 = [int(v) for v in net.m0]
+    for y in invariants.vectors:
+        total = sum(c * m for c, m in zip(y, m0))
+        for p, coefficient in enumerate(y):
+            if coefficient > 0:
+                bound = total // coefficient
+                bounds[p] = bound if bounds[p] is None else min(bounds[p], bound)
+    return bounds
+
+
+def conservativeness(net: Net, invariants: Invariants) -> tuple[bool | None, bool]:
+    """(conservative: some positive invariant covers every place, strictly
+    conservative: the plain token count never changes)."""
+    strictly = not net.incidence.sum(axis=1).any()
+    covered = np.zeros(len(net.places), bool)
+    for y in invariants.vectors:
+        covered |= np.asarray(y) > 0
+    if covered.all() or strictly:
+        return True, strictly
+    # a place outside every minimal invariant is outside every invariant
+    return (False if invariants.complete else None), strictly
+
+
+def inhibitor_bounds(net: Net) -> list[int | None]:
+    """Per place p: if every transition that adds tokens to p (C[t, p] > 0) is
+    inhibited by p with some weight w_t, p never holds more than
+    max(m0[p], max_t w_t - 1 + sum_t C[t, p]).  None where some producer is
+    not inhibited by p.
+
+    Why the sum: each producer starts only while p < w_t and only consumers
+    lower p after that; in the timed semantics tokens arrive when a firing
+    completes, and every producer may have one firing in flight, so all of
+    their deposits can land on top of the last check.  (The untimed rule
+    alone would allow max_t instead of sum_t; the sum makes the bound hold
+    for the simulator and the generated counters too.)"""
+    bounds: list[int | None] = []
+    for p in range(len(net.places)):
+        producers = np.flatnonzero(net.incidence[:, p] > 0)
+        weights = net.inhibit[producers, p]
+        if (weights == 0).any():
+            bounds.append(None)
+            continue
+        if producers.size == 0:
+            bounds.append(int(net.m0[p]))
+            continue
+        rise = int(net.incidence[producers, p].sum())
+        bounds.append(max(int(net.m0[p]), int(weights.max()) - 1 + rise))
+    return bounds
+
+
+def structural_bounds(net: Net, invariants: Invariants) -> tuple[list[int | None], list[str | None]]:
+    """The smaller of the P-invariant and the inhibitor bound of each place,
+    and which rule gave it ("p-invariant" | "inhibitor" | None)."""
+    bounds, reasons = [], []
+    for by_invariant, by_inhibitor in zip(invariant_bounds(net, invariants), inhibitor_bounds(net)):
+        candidates = [(b, why) for b, why in ((by_invariant, "p-invariant"), (by_inhibitor, "inhibitor"))
+                      if b is not None]
+        best = min(candidates, default=(None, None))
+        bounds.append(best[0])
+        reasons.append(best[1])
+    return bounds, reasons

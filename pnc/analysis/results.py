@@ -1,0 +1,88 @@
+"""The analysis results: one `ScopeResult` per module / composed model, in a
+`Report`.  `None` means unknown and is `null` in JSON (`to_json`, stable and
+documented in docs/analysis.md); pnc.reports.verdicts renders them for people.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+#: verdicts that describe the P/T skeleton only when transitions carry run-time
+#: logic (a guard can add a deadlock or kill a transition; it cannot add tokens)
+SKELETON_ONLY = ("deadlock_free", "deadlocks", "live", "live_transitions", "reversible", "home_marking",
+                 "states", "edges")
+
+
+@dataclass(frozen=True)
+class Deadlock:
+    marking: dict          # place -> tokens (places with no token left out)
+    trace: tuple           # transition names, shortest from m0
+    trace_spans: tuple = ()  # "file:line:col" of each transition's declaration
+
+
+@dataclass(frozen=True)
+class ScopeResult:
+    scope: str                      # "module" | "model"
+    name: str
+    places: int
+    transitions: int
+    complete: bool
+    stop_reason: str | None = None
+    seconds: float = 0.0
+    states: int | None = None
+    edges: int | None = None
+    explored_states: int = 0
+    bounded: bool | None = None
+    bounds: dict = field(default_factory=dict)  # place -> int | "omega" | None
+    k_bound: int | None = None
+    safe: bool | None = None
+    max_token_sum: int | None = None
+    observed_max: dict | None = None
+    pumping: dict | None = None
+    covering_witness: dict | None = None
+    coverability_nodes: int | None = None
+    coverability_complete: bool | None = None
+    deadlock_free: bool | None = None
+    deadlocks: list = field(default_factory=list)
+    dead_transitions: list | None = None
+    live: bool | None = None
+    live_transitions: list | None = None
+    reversible: bool | None = None
+    home_marking: bool | None = None
+    home_states: int | None = None
+    terminal_components: int | None = None
+    p_invariants: list = field(default_factory=list)
+    t_invariants: list = field(default_factory=list)
+    invariants_complete: dict = field(default_factory=dict)
+    conservative: bool | None = None
+    strictly_conservative: bool | None = None
+    guarded_transitions: list = field(default_factory=list)
+    environment: list = field(default_factory=list)
+    closure: list = field(default_factory=list)
+    bytes_per_state: float | None = None
+    priorities: str = "none"        # "none" (no ip) | "ignored" (default) | "filter"
+    bound_reasons: dict | None = None  # place -> "p-invariant" | "inhibitor" (incomplete explorations)
+
+    @property
+    def over_approximated(self) -> list[str]:
+        """Verdicts that hold for the skeleton only: guards restrict it, and
+        ignored priorities (the default) widen it."""
+        return list(SKELETON_ONLY) if self.guarded_transitions or self.priorities == "ignored" else []
+
+    def to_json(self) -> dict:
+        data = asdict(self)
+        data["deadlocks"] = [{"marking": d.marking, "trace": list(d.trace), "trace_spans": list(d.trace_spans)}
+                             for d in self.deadlocks]
+        data["over_approximated"] = self.over_approximated
+        return data
+
+
+@dataclass(frozen=True)
+class Report:
+    pnc_version: str
+    model: str
+    results: tuple[ScopeResult, ...]
+
+    def to_json(self) -> dict:
+        return {"pnc_version": self.pnc_version, "model": self.model,
+                "results": [r.to_json() for r in self.results]}

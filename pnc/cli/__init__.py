@@ -1,0 +1,109 @@
+"""The `pnc` command line: the argument parser and `main`.
+
+Each subcommand is a function of pnc.cli.commands that runs the pipeline.
+Every user-facing problem is a `PncError`: printed here, exit status 2, never
+a traceback.  `--require` failures of `pnc analyse` exit with status 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from pnc.version import __version__
+from pnc.errors import PncError
+
+EXIT_OK, EXIT_REQUIREMENT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+
+
+def _command(name: str):
+    """The handler `pnc.cli.commands.<name>`, imported only when it runs, so
+    `pnc --version` and `pnc check` do not pay for numpy or the analyser."""
+    def handler(args) -> int:
+        from pnc.cli import commands
+
+        return getattr(commands, name)(args)
+    return handler
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="pnc",
+        description="pnc compiles modular Petri-net models (GPenSIM style) into verified "
+                    "Python and C controllers.",
+    )
+    parser.add_argument("--version", action="version", version=f"pnc {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    check = sub.add_parser("check", help="parse and validate a model (file or directory) and summarise it")
+    check.add_argument("path", help="a .pn file, a directory of them, a GPenSIM .m file or folder, or a .pnml net")
+    check.add_argument("-v", "--verbose", action="store_true", help="also list the modules")
+    check.set_defaults(handler=_command("check"))
+
+    analyse = sub.add_parser("analyse", aliases=["analyze"],
+                             help="verify a model: reachability, bounds, deadlocks, liveness, invariants")
+    analyse.add_argument("path")
+    analyse.add_argument("--module", help="analyse only this module (closed by its ports)")
+    analyse.add_argument("--max-states", type=int, default=5_000_000,
+                         help="stop exploring after this many states (the report says complete: false)")
+    analyse.add_argument("--max-memory", type=int, default=4096, metavar="MIB",
+                         help="stop exploring before the state store passes this many MiB")
+    analyse.add_argument("--max-deadlocks", type=int, default=10, help="how many dead markings to report")
+    analyse.add_argument("--format", choices=["text", "json", "markdown"], default="text")
+    analyse.add_argument("--require", default="",
+                         help="comma-separated properties that must hold (deadlock-free,bounded,safe,live,"
+                              "reversible,no-dead-transitions); exit 1 if one fails or is unknown")
+    analyse.add_argument("-o", "--output", help="write the report to this file instead of stdout")
+    analyse.add_argument("--priorities", choices=["ignored", "filter"], default="ignored",
+                         help="'ignored' (default): any enabled transition may fire, an over-approximation of the "
+                              "timed model; 'filter': the classical rule, only the highest enabled priority fires")
+    analyse.add_argument("--no-progress", action="store_true", help="never draw a progress bar")
+    analyse.set_defaults(handler=_command("analyse"))
+
+    simulate = sub.add_parser("simulate", help="run the reference timed simulator and print the trace")
+    simulate.add_argument("path")
+    simulate.add_argument("--until", help="stop at this time in TU (default: the model's stop_at)")
+    simulate.add_argument("--trace", help="write the trace to this file instead of stdout")
+    simulate.add_argument("--commands", help="CSV of tokens to push into the model's command input place")
+    simulate.add_argument("--tokens", action="append", default=[], metavar="PLACE=CSV",
+                          help="CSV of tokens to push into a typed place (repeatable)")
+    simulate.add_argument("--angles", help="write the variables' trajectories as CSV (one row per change)")
+    simulate.add_argument("--plot", help="plot the variables that moved to this PNG (needs matplotlib)")
+    simulate.add_argument("--pose", help="draw the pose (stick figure) at chosen times to this PNG")
+    simulate.add_argument("--pose-times", default="", help="comma-separated times for --pose")
+    simulate.set_defaults(handler=_command("simulate"))
+
+    compile_ = sub.add_parser("compile", help="generate the Python controller and the C header")
+    compile_.add_argument("path")
+    compile_.add_argument("-o", "--output", required=True, metavar="DIR", help="output directory")
+    compile_.add_argument("--name", help="base name of the generated files (default: the model name)")
+    compile_.set_defaults(handler=_command("compile_"))
+
+    convert = sub.add_parser("convert", help="convert GPenSIM files or PNML into pnc's DSL (or a model to PNML)")
+    convert.add_argument("path", help="a GPenSIM DEF/main .m file or folder, a .pnml net, or a pnc model")
+    convert.add_argument("-o", "--output", help="output file or directory (default: stdout)")
+    convert.add_argument("--to", choices=["pn", "pnml"], default="pn", help="target format")
+    convert.set_defaults(handler=_command("convert"))
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "handler", None):
+        parser.print_help()
+        return EXIT_BAD_INPUT
+    try:
+        return args.handler(args)
+    except PncError as problem:
+        print(problem.render(), file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("pnc: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return EXIT_OK
+
+
+if __name__ == "__main__":
+    sys.exit(main())

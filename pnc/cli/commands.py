@@ -1,0 +1,158 @@
+"""The subcommands: each reads its arguments, runs the pipeline
+(pnc.pipeline) and prints.  No phase of the pipeline knows about argparse.
+
+Exit status: 0 fine, 1 a `--require`d property fails (analyse) or the run
+ended in a run-time error (simulate); bad input is a `PncError`, which
+pnc.cli prints with status 2.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from pnc.cli.show import print_warnings
+from pnc.errors import did_you_mean, error
+from pnc.model import Model, TokenValue
+
+EXIT_OK, EXIT_FAILED = 0, 1
+
+
+def check(args) -> int:
+    from pnc.pipeline import load
+
+    result = load(args.path)
+    print_warnings(result.warnings)
+    model = result.model
+    n_arcs = sum(1 for a in model.arcs if not a.inhibitor)
+    n_inhibitors = sum(1 for a in model.arcs if a.inhibitor)
+    print(f"{model.name}: {len(model.modules)} modules, {len(model.places)} places, "
+          f"{len(model.transitions)} transitions, {n_arcs} arcs, {n_inhibitors} inhibitor arcs, "
+          f"{len(model.variables)} variables, {len(model.logic)} logic blocks")
+    if args.verbose:
+        for module in model.modules:
+            print(f"  module {module.name}: {len(module.places)} places, "
+                  f"{len(module.transitions)} transitions, {len(module.arcs)} arcs")
+    return EXIT_OK
+
+
+# --------------------------------------------------------------------------
+# pnc analyse
+
+
+def analyse(args) -> int:
+    from pnc.analysis.analyse import analyse_model, failed_requirements, parse_requirements
+    from pnc.output import write_atomically
+    from pnc.pipeline import load
+    from pnc.reports.verdicts import render
+
+    wanted = parse_requirements(args.require or "")
+    loaded = load(args.path)
+    print_warnings(loaded.warnings)
+    report = analyse_model(loaded.model, module=args.module, max_states=args.max_states,
+                           max_memory_mib=args.max_memory, max_deadlocks=args.max_deadlocks,
+                           progress=not args.no_progress, priorities=getattr(args, "priorities", None) or "ignored")
+    text = render(report, args.format)
+    if args.output:
+        write_atomically(args.output, text)
+    else:
+        sys.stdout.write(text)
+    problems = failed_requirements(report, wanted)
+    for problem in problems:
+        print(f"pnc analyse: requirement not met: {problem}", file=sys.stderr)
+    return EXIT_FAILED if problems else EXIT_OK
+
+
+# --------------------------------------------------------------------------
+# pnc simulate
+
+
+def simulate(args) -> int:
+    from pnc.frontend.tokens import parse_time
+    from pnc.model.interface import DEFAULT_HORIZON_TU
+    from pnc.output import write_atomically
+    from pnc.pipeline import load, simulate as run_model
+    from pnc.simulation.simulate import format_trace
+
+    loaded = load(args.path)
+    print_warnings(loaded.warnings)
+    model = loaded.model
+    until = parse_time(args.until, model.precision) if args.until else None
+    if until is None and model.dynamics.stop_at is None:
+        print(f"pnc: note: no --until and no stop_at; stopping at {DEFAULT_HORIZON_TU} TU", file=sys.stderr)
+    run = run_model(model, until=until, tokens=tokens_from_args(model, args))
+    trace = format_trace(model, run)
+    if args.trace:
+        write_atomically(args.trace, trace)
+    else:
+        sys.stdout.write(trace)
+    _write_extras(model, run, args)
+    return EXIT_FAILED if run.reason.startswith("error") else EXIT_OK
+
+
+def tokens_from_args(model: Model, args) -> dict[str, list[TokenValue]]:
+    """The tokens `--commands CSV` and `--tokens PLACE=CSV` push at time 0."""
+    from pnc.frontend.tokens import read_tokens_csv
+    from pnc.model.interface import command_place
+
+    pushes: dict[str, list[TokenValue]] = {}
+    if getattr(args, "commands", None):
+        place = command_place(model)
+        pushes.setdefault(place, []).extend(read_tokens_csv(model, place, args.commands))
+    for item in getattr(args, "tokens", None) or []:
+        place, sep, path = item.partition("=")
+        if not sep or not path:
+            raise error(f"--tokens expects PLACE=CSV, got {item!r}")
+        typed = [p.name for p in model.places if p.token_type]
+        if place not in typed:
+            raise error(f"--tokens: '{place}' is not a typed place of {model.name}", hint=did_you_mean(place, typed))
+        pushes.setdefault(place, []).extend(read_tokens_csv(model, place, path))
+    return pushes
+
+
+def _write_extras(model: Model, run, args) -> None:
+    from pnc.frontend.tokens import parse_time
+
+    if getattr(args, "angles", None):
+        from pnc.simulation.trajectory import write_angles
+
+        write_angles(model, run, args.angles)
+    if getattr(args, "plot", None):
+        from pnc.reports.plots import plot_angles
+
+        plot_angles(model, run, args.plot)
+    if getattr(args, "pose", None):
+        from pnc.reports.plots import plot_pose
+
+        times = [parse_time(t, model.precision, "--pose-times") for t in args.pose_times.split(",") if t.strip()]
+        plot_pose(model, run, args.pose, times)
+
+
+# --------------------------------------------------------------------------
+# pnc compile
+
+
+def compile_(args) -> int:
+    from pnc.backends.footprint import footprint
+    from pnc.pipeline import compile_model, load
+
+    loaded = load(args.path)
+    print_warnings(loaded.warnings)
+    written = compile_model(loaded.model, args.output, args.name)
+    for path in written:
+        print(f"wrote {path}")
+    header = next(p for p in written if p.suffix == ".h")
+    sizes = footprint(header, header.stem)
+    if sizes is not None:
+        print(f"cortex-m3 controller object ({header.name}, -Os): flash {sizes[0]} bytes (text+data), "
+              f"RAM {sizes[1]} bytes (data+bss, one {header.stem}_state included)")
+    return EXIT_OK
+
+
+# --------------------------------------------------------------------------
+# pnc convert
+
+
+def convert(args) -> int:
+    from pnc.cli.convert import run_convert_command
+
+    return run_convert_command(args)

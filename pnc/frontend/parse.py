@@ -1,0 +1,246 @@
+"""Parsing pnc's DSL: one file's text -> its syntax objects (pnc.frontend.syntax).
+
+The Lark grammar is grammar/pnc.lark.  Syntax errors become `PncError`s with
+a readable "expected ..." list and, for the typical mistakes in `MISTAKES`, a
+message written for people.  Reading files, following `import`s and the
+other input formats are pnc.frontend.load's.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+from lark import Lark, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+from lark.exceptions import VisitError
+
+from pnc.errors import Diagnostic, PncError, Span, register_source
+from pnc.resources import data_dir
+from pnc.frontend.syntax import ParsedFile, TreeBuilder
+
+
+@lru_cache(maxsize=1)
+def grammar() -> Lark:
+    text = (data_dir("grammar") / "pnc.lark").read_text(encoding="utf-8")
+    return Lark(text, parser="lalr", lexer="contextual", propagate_positions=True,
+                maybe_placeholders=True)
+
+
+def parse_text(text: str, filename: str) -> ParsedFile:
+    """One file's text -> its syntax objects (raises PncError on a syntax error)."""
+    register_source(filename, text)
+    try:
+        tree = grammar().parse(text)
+    except UnexpectedInput as problem:
+        raise PncError(syntax_diagnostic(problem, text, filename)) from None
+    try:
+        return ParsedFile(filename, TreeBuilder(filename).transform(tree))
+    except VisitError as problem:  # a PncError raised by a builder rule
+        if isinstance(problem.orig_exc, PncError):
+            raise problem.orig_exc from None
+        raise
+
+
+# --------------------------------------------------------------------------
+# Syntax errors
+
+#: terminals that are not a fixed string, in words
+TERMINAL_WORDS = {
+    "NAME": "a name",
+    "QUOTED_NAME": "a quoted name",
+    "STRING": 'a string "..."',
+    "INT": "an integer",
+    "DECIMAL": "a decimal number",
+    "COMPARE": "a comparison",
+    "ADD_OP": "'+' or '-'",
+    "MUL_OP": "'*', '/' or 'mod'",
+    "$END": "end of file",
+}
+
+#: typical mistakes: message -> example inputs that fail in the same parser
+#: state.  tests/test_parse.py loops over this table.
+MISTAKES: dict[str, list[str]] = {
+    "missing ';' at the end of the list": [
+        "module m { places a transitions t; }",
+        "module m { transitions t places a; }",
+        "module m { places a, b }",
+        "module m { places a arcs { } }",
+        "module m { places a inhibitors { } }",
+        "module m { places a ports a; }",
+        "module m { places a var x: int = 0; }",
+        "module m { places a logic t { } }",
+        "module m { transitions t arcs { } }",
+        "module m { transitions t }",
+        "module m { ports in a }",
+        "model x { modules m }",
+    ],
+    "missing ';' at the end of the statement": [
+        "dynamics { stop_at = 1 }",
+        "dynamics { m0 = { p: 1 } ft = { t: 1 }; }",
+        "var x: int = 0 }",
+        "var x: int = 0 var y: int = 0;",
+        "var x: int = 0 module m { }",
+        "logic t { guard true }",
+        "logic t { guard true on start { } }",
+        "logic t { on start { x = 1 } }",
+        "logic t { on start { x = 1 y = 2; } }",
+    ],
+    "names with '+', '-' or other signs must be quoted: 'pHNa+'": [
+        "module m { places p+; }",
+        "module m { places p, p+; }",
+        "module m { transitions t-ON; }",
+        "module m { places p-; }",
+    ],
+    "arcs are written in a block: arcs { p -> t; }": [
+        "module m { arcs p -> t; }",
+    ],
+    "an arc needs '->' (or '-o' for an inhibitor) between a place and a transition": [
+        "module m { arcs { p t; } }",
+        "module m { arcs { p => t; } }",
+    ],
+    "an inhibitor arc is written 'p -o t'": [
+        "module m { inhibitors { p -> t; } }",
+    ],
+    "a weight is written after '*', like p -> t * 2": [
+        "module m { arcs { p -> t 2; } }",
+        "module m { inhibitors { p -o t 2; } }",
+    ],
+    "map entries are written name: value (GPenSIM's 'p', 1 pairs become p: 1)": [
+        "dynamics { m0 = { 'pStart', 1 }; }",
+        "dynamics { m0 = { pStart = 1 }; }",
+        "dynamics { ft = { tA: 1, 'tB', 2 }; }",
+    ],
+    "a block ends with '}'; no ';' after it": [
+        "module m { arcs { p -> t; }; }",
+        "module m { places p; };",
+        "logic t { on start { x = 1; }; }",
+    ],
+    "a range is written LO .. HI": [
+        "var x: fixed = 0 in 0 to 5;",
+        "var x: fixed = 0 in 0, 5;",
+    ],
+    "m0, ft and ip take a map in braces, like m0 = { pStart: 1 };": [
+        "dynamics { m0 = pStart: 1; }",
+        "dynamics { ft = tA: 1; }",
+    ],
+    "'==' compares; '=' only assigns a variable in 'on start' or 'on complete'": [
+        "logic t { guard x = 1; }",
+        "logic t { select c from p where c.a = 1; }",
+    ],
+    "a statement assigns with '=' (x = 1;); '==' only compares": [
+        "logic t { on start { x == 1; } }",
+        "logic t { on complete { if a { x == 1; } } }",
+    ],
+    "a declaration is expected here (module, model, dynamics, logic, enum, token, const, var, import or precision)": [
+        "places a;",
+        "transitions t;",
+        "arcs { }",
+        "modul m { }",
+    ],
+    "the file ends inside a block: a '}' is missing": [
+        "module m { places a;",
+        "module m { places a; transitions t;",
+        "module m {",
+        "dynamics { stop_at = 1;",
+        "logic t { on start { x = 1; }",
+    ],
+}
+
+
+def syntax_diagnostic(problem: UnexpectedInput, text: str, filename: str) -> Diagnostic:
+    span = _problem_span(problem, text, filename)
+    if isinstance(problem, UnexpectedCharacters):
+        char = text[problem.pos_in_stream] if problem.pos_in_stream < len(text) else ""
+        if char == '"':
+            return Diagnostic("error", "unterminated string", span, 'a string ends with " on the same line')
+        return Diagnostic("error", f"unexpected character {char!r}", span,
+                          f"expected {expected_words(problem.allowed)}" if problem.allowed else None)
+    expected = expected_words(getattr(problem, "accepts", None) or problem.expected)
+    label = _typical_mistake(problem)
+    found = _describe(problem.token) if isinstance(problem, UnexpectedToken) else "input"
+    if label:
+        if label.startswith("missing ';'"):
+            span = _after_previous_token(problem, span)
+        return Diagnostic("error", f"{label} (found {found})", span, f"expected {expected}")
+    return Diagnostic("error", f"unexpected {found}; expected {expected}", span)
+
+
+def _after_previous_token(problem: UnexpectedInput, fallback: Span) -> Span:
+    """Where a missing terminator belongs: right after what was parsed last
+    (the next token may be lines further down)."""
+    stack = getattr(problem.state, "value_stack", None) or []
+    last = stack[-1] if stack else None
+    meta = getattr(last, "meta", None)
+    end_line = getattr(last, "end_line", None) or (getattr(meta, "end_line", None) if meta else None)
+    end_column = getattr(last, "end_column", None) or (getattr(meta, "end_column", None) if meta else None)
+    if not end_line or not end_column:
+        return fallback
+    return Span(fallback.file, end_line, end_column)
+
+
+def _typical_mistake(problem: UnexpectedInput) -> str | None:
+    """The MISTAKES label whose example fails in the same parser state, with
+    the same expected set, on the same kind of token.
+
+    Like Lark's `match_examples`, but it compares only the state on top of
+    the stack: Lark's also compares the stack depth, which differs between
+    the first and a later element of any list."""
+    if not isinstance(problem, UnexpectedToken) or problem.state is None:
+        return None
+    for label, position, accepts, token_type in _example_failures():
+        if (position, accepts, token_type) == (problem.state.position, frozenset(problem.accepts),
+                                               problem.token.type):
+            return label
+    return None
+
+
+@lru_cache(maxsize=1)
+def _example_failures() -> tuple[tuple[str, int, frozenset, str], ...]:
+    failures = []
+    for label, examples in MISTAKES.items():
+        for example in examples:
+            try:
+                grammar().parse(example)
+            except UnexpectedToken as failure:
+                failures.append((label, failure.state.position, frozenset(failure.accepts), failure.token.type))
+            else:
+                raise AssertionError(f"the MISTAKES example {example!r} parses")
+    return tuple(failures)
+
+
+def _problem_span(problem: UnexpectedInput, text: str, filename: str) -> Span:
+    token = getattr(problem, "token", None)
+    if token is not None and token.type == "$END" or getattr(problem, "line", -1) in (-1, None):
+        lines = text.splitlines() or [""]
+        return Span(filename, len(lines), len(lines[-1]) + 1)
+    if token is not None and token.end_column and token.end_line == token.line:
+        return Span(filename, token.line, token.column, token.line, token.end_column)
+    return Span(filename, problem.line, problem.column)
+
+
+def _describe(token) -> str:
+    if token.type == "$END":
+        return "end of file"
+    if token.type in ("NAME", "QUOTED_NAME"):
+        return f"name {str(token)!r}" if token.type == "NAME" else f"name {token}"
+    if token.type in ("INT", "DECIMAL"):
+        return f"number {token}"
+    if token.type == "STRING":
+        return f"string {token}"
+    return f"'{token}'"
+
+
+def expected_words(terminals) -> str:
+    words = sorted({_terminal_word(t) for t in terminals}, key=lambda w: (w.startswith("'"), w))
+    if len(words) > 12:
+        words = words[:12] + ["..."]
+    return words[0] if len(words) == 1 else ", ".join(words[:-1]) + " or " + words[-1]
+
+
+@lru_cache(maxsize=None)
+def _terminal_word(name: str) -> str:
+    if name in TERMINAL_WORDS:
+        return TERMINAL_WORDS[name]
+    for terminal in grammar().terminals:
+        if terminal.name == name and terminal.pattern.type == "str":
+            return f"'{terminal.pattern.value}'"
+    return name.lower()

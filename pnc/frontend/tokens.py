@@ -1,0 +1,132 @@
+"""Structured tokens from CSV: `read_tokens_csv(model, place, path)`.
+
+The format a person writes a command script in:
+
+    # figure 5 of the paper
+    module, axis, action, degrees, start_at, duration
+    HN, gamma, add, 5, 0, 60
+
+- the first non-comment row names the record's fields, in any order; every
+  field must be there, and no other column;
+- `#` starts a comment (whole line or the rest of a line); blank lines are skipped;
+- enum members are matched case-insensitively; bools are true/false;
+- numbers are exact: at most `precision` decimals for fixed fields, none for int.
+Every problem is a PncError pointing at file:line:column.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from pnc.errors import Span, did_you_mean, error
+from pnc.model import EnumValue, Model, TokenValue, Value
+
+
+def parse_fixed(text: str, precision: int) -> int | None:
+    """'-1.25' -> -1250 at precision 3, exactly; None unless a plain decimal
+    number with at most `precision` decimals."""
+    body = text[1:] if text[:1] in "+-" else text
+    whole, dot, frac = body.partition(".")
+    if not (whole or frac) or (dot and not frac and not whole):
+        return None
+    if not all(part == "" or (part.isascii() and part.isdigit()) for part in (whole, frac)):
+        return None
+    if len(frac) > precision:
+        return None
+    value = int(whole or "0") * 10 ** precision + int((frac + "0" * precision)[:precision] or "0")
+    return -value if text.startswith("-") else value
+
+
+def read_tokens_csv(model: Model, place: str, path: str | Path) -> list[TokenValue]:
+    typed = {p.name: p.token_type for p in model.places if p.token_type}
+    if place not in typed:
+        raise error(f"'{place}' is not a typed place of {model.name}", hint=did_you_mean(place, typed))
+    record = model.record(typed[place])
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as problem:
+        raise error(f"cannot read token file {path}: {problem}") from None
+    header: list[tuple[str, int]] | None = None
+    tokens = []
+    for number, line in enumerate(text.splitlines(), 1):
+        cells = _cells(line)
+        if not cells:
+            continue
+        if header is None:
+            header = _header(record, cells, str(path), number)
+            continue
+        tokens.append(_token(model, record, header, cells, str(path), number))
+    if header is None:  # an empty file is a mistake, not "no tokens": say what belongs in it
+        raise error(f"missing header row (expected {', '.join(record.field_names())})", Span(str(path), 1, 1))
+    return tokens
+
+
+def _cells(line: str) -> list[tuple[str, int]]:
+    """(text, column) per cell, stripped; [] for a blank or comment line."""
+    content = line.split("#", 1)[0]
+    if not content.strip():
+        return []
+    cells, start = [], 0
+    for part in content.split(","):
+        stripped = part.strip()
+        column = start + (len(part) - len(part.lstrip())) + 1
+        cells.append((stripped, column))
+        start += len(part) + 1
+    return cells
+
+
+def _header(record, cells, path: str, number: int) -> list[tuple[str, int]]:
+    fields = record.field_names()
+    seen = set()
+    for name, column in cells:
+        if name not in fields:
+            raise error(f"unknown column '{name}': {record.name} has fields {', '.join(fields)}",
+                        Span(path, number, column, number, column + len(name)), did_you_mean(name, fields))
+        if name in seen:
+            raise error(f"column '{name}' appears twice", Span(path, number, column, number, column + len(name)))
+        seen.add(name)
+    missing = [f for f in fields if f not in seen]
+    if missing:
+        raise error(f"missing column(s) {', '.join(missing)} for {record.name}", Span(path, number, 1),
+                    f"the header must name every field: {', '.join(fields)}")
+    return cells
+
+
+def _token(model: Model, record, header, cells, path: str, number: int) -> TokenValue:
+    if len(cells) != len(header):
+        raise error(f"expected {len(header)} cells (as in the header), got {len(cells)}", Span(path, number, 1))
+    by_name = {name: cell for (name, _), cell in zip(header, cells)}
+    values = tuple(_value(model, f.type, by_name[f.name], f.name, path, number) for f in record.fields)
+    return TokenValue(record.name, values)
+
+
+def _value(model: Model, type_, cell: tuple[str, int], field: str, path: str, number: int) -> Value:
+    text, column = cell
+    span = Span(path, number, column, number, column + max(1, len(text)))
+    if type_.kind == "enum":
+        members = model.enum(type_.name).members
+        match = [m for m in members if m.lower() == text.lower()]
+        if not match:
+            raise error(f"'{text}' is not a member of {type_.name} (field {field}): expected one of "
+                        f"{', '.join(members)}", span, did_you_mean(text, members))
+        return EnumValue(type_.name, match[0])
+    if type_.kind == "bool":
+        if text.lower() not in ("true", "false"):
+            raise error(f"field {field} expects true or false, got '{text}'", span)
+        return text.lower() == "true"
+    decimals = model.precision if type_.kind == "fixed" else 0
+    value = parse_fixed(text, decimals)
+    if value is None:
+        kind = f"a number with at most {decimals} decimals" if decimals else "an integer"
+        raise error(f"field {field} expects {kind}, got '{text}'", span)
+    if not -(2 ** 63) <= value < 2 ** 63:
+        raise error(f"field {field}: {text} does not fit in int64", span)
+    return value
+
+
+def parse_time(text: str, precision: int, what: str = "--until") -> int:
+    """'60.25' TU -> ticks, exactly (at most `precision` decimals)."""
+    value = parse_fixed(text.strip(), precision)
+    if value is None or value < 0:
+        raise error(f"{what} expects a non-negative time in TU with at most {precision} decimals, got {text!r}")
+    return value

@@ -1,0 +1,392 @@
+"""The typed model: what every phase after the parser works on.
+
+Everything here is a frozen dataclass and every element carries the `Span` of
+the text it came from, so any later phase can point back at the source.  No
+Lark object ever appears in these types.
+
+Numbers.  All fixed-point values and all times are *scaled integers*: a model
+has one `precision` d (decimal places, default 3), a fixed-point value v is
+stored as the int round(v * 10**d), and one tick of the clock is 10**-d time
+units (TU).  So `0.25` at precision 3 is the int 250, and a firing time of
+0.25 TU is 250 ticks.  This is exact and identical in Python and C (int64).
+`int` values are plain integers.  See docs/language.md, "Numbers and time".
+
+Expressions are a small tree (`Expr` subclasses).  The parser builds them
+with `type=None`; `pnc.frontend.validate` returns the same tree with every `type`
+filled in and every name resolved, so later phases never look names up.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Union
+
+from pnc.errors import NO_SPAN, Span
+
+# --------------------------------------------------------------------------
+# Types of the run-time logic
+
+
+@dataclass(frozen=True)
+class Type:
+    """`kind` is one of "int", "fixed", "bool", "enum", "record"; `name` names
+    the enum or record type for those kinds."""
+
+    kind: str
+    name: str | None = None
+
+    def __str__(self) -> str:
+        return self.name if self.kind in ("enum", "record") else self.kind
+
+
+INT = Type("int")
+FIXED = Type("fixed")
+BOOL = Type("bool")
+
+
+@dataclass(frozen=True)
+class EnumDecl:
+    name: str
+    members: tuple[str, ...]
+    span: Span = NO_SPAN
+
+
+@dataclass(frozen=True)
+class FieldDecl:
+    name: str
+    type: Type
+    span: Span = NO_SPAN
+
+
+@dataclass(frozen=True)
+class RecordDecl:
+    """A structured token type: `token Command { module: Module; ... }`."""
+
+    name: str
+    fields: tuple[FieldDecl, ...]
+    span: Span = NO_SPAN
+
+    def field_names(self) -> tuple[str, ...]:
+        return tuple(f.name for f in self.fields)
+
+
+# --------------------------------------------------------------------------
+# Values.  An int/fixed value is a Python int (fixed already scaled), a bool is
+# a bool, an enum value is an `EnumValue`, a token is a `TokenValue`.
+
+
+@dataclass(frozen=True)
+class EnumValue:
+    enum: str
+    member: str
+
+    def __str__(self) -> str:
+        return self.member
+
+
+@dataclass(frozen=True)
+class TokenValue:
+    """A structured token: field values in the record's field order."""
+
+    record: str
+    values: tuple["Value", ...]
+
+
+Value = Union[int, bool, EnumValue, TokenValue]
+
+# --------------------------------------------------------------------------
+# Expressions
+
+
+@dataclass(frozen=True)
+class Expr:
+    span: Span = field(default=NO_SPAN, kw_only=True)
+    type: Type | None = field(default=None, kw_only=True)
+
+
+@dataclass(frozen=True)
+class Literal(Expr):
+    """A constant value (ints, scaled fixed, bools, enum values).  Named
+    constants are folded into literals by the validator."""
+
+    value: Value
+
+
+@dataclass(frozen=True)
+class Name(Expr):
+    """An unresolved name, as parsed.  The validator replaces it with a
+    `VarRef`, a `Literal` (constant or enum member) or a `Field`."""
+
+    name: str
+
+
+@dataclass(frozen=True)
+class VarRef(Expr):
+    name: str
+
+
+@dataclass(frozen=True)
+class Field(Expr):
+    """`cmd.degrees`: a field of the token bound by a `select`."""
+
+    token: str
+    field: str
+
+
+@dataclass(frozen=True)
+class Now(Expr):
+    """The current time in TU (a fixed-point value)."""
+
+
+@dataclass(frozen=True)
+class TokenCount(Expr):
+    """`tokens(pX)`: the number of tokens in a place (an int)."""
+
+    place: str
+
+
+@dataclass(frozen=True)
+class Unary(Expr):
+    op: str  # "-" | "not"
+    operand: Expr
+
+
+@dataclass(frozen=True)
+class Binary(Expr):
+    op: str  # "+" "-" "*" "/" "mod" "==" "!=" "<" "<=" ">" ">=" "and" "or"
+    left: Expr
+    right: Expr
+
+
+@dataclass(frozen=True)
+class Call(Expr):
+    """Built-in functions: abs, min, max, clamp, int, fixed."""
+
+    func: str
+    args: tuple[Expr, ...]
+
+
+@dataclass(frozen=True)
+class Conditional(Expr):
+    """`if c then a else b` as an expression."""
+
+    condition: Expr
+    then: Expr
+    otherwise: Expr
+
+
+@dataclass(frozen=True)
+class TokenLiteral(Expr):
+    """`Command{module: HN, degrees: 5, ...}` (only in `m0` and token pushes)."""
+
+    record: str
+    fields: tuple[tuple[str, Expr], ...]
+
+
+# --------------------------------------------------------------------------
+# Statements (the bodies of `on start` / `on complete`)
+
+
+@dataclass(frozen=True)
+class Stmt:
+    span: Span = field(default=NO_SPAN, kw_only=True)
+
+
+@dataclass(frozen=True)
+class Assign(Stmt):
+    var: str
+    value: Expr
+
+
+@dataclass(frozen=True)
+class If(Stmt):
+    condition: Expr
+    then: tuple[Stmt, ...]
+    otherwise: tuple[Stmt, ...] = ()
+
+
+@dataclass(frozen=True)
+class Warn(Stmt):
+    """`warn "text";` writes a `warn` event to the trace; the run goes on."""
+
+    message: str
+
+
+@dataclass(frozen=True)
+class Fail(Stmt):
+    """`fail "text";` stops the run with an `error` event."""
+
+    message: str
+
+
+# --------------------------------------------------------------------------
+# The net structure
+
+
+@dataclass(frozen=True)
+class Place:
+    name: str
+    span: Span = NO_SPAN
+    token_type: str | None = None  # record name for a place of structured tokens
+    capacity: int | None = None    # declared queue capacity (`pX: Command[32]`)
+    module: str | None = None      # the module that first declared it
+
+
+@dataclass(frozen=True)
+class Transition:
+    name: str
+    span: Span = NO_SPAN
+    module: str | None = None
+
+
+@dataclass(frozen=True)
+class Arc:
+    """A normal arc place->transition or transition->place, or an inhibitor
+    arc (always place->transition: enabled only while tokens(place) < weight)."""
+
+    source: str
+    target: str
+    weight: int = 1
+    inhibitor: bool = False
+    span: Span = NO_SPAN
+
+
+@dataclass(frozen=True)
+class Port:
+    place: str
+    direction: str = "inout"  # "in" | "out" | "inout"
+    span: Span = NO_SPAN
+
+
+@dataclass(frozen=True)
+class Variable:
+    """A global variable ("pigeon hole"), optionally with a range [low, high]
+    that every assignment must respect (a run-time error otherwise)."""
+
+    name: str
+    type: Type
+    initial: Value
+    low: Value | None = None
+    high: Value | None = None
+    span: Span = NO_SPAN
+    module: str | None = None
+
+
+@dataclass(frozen=True)
+class Constant:
+    name: str
+    type: Type
+    value: Value
+    span: Span = NO_SPAN
+
+
+@dataclass(frozen=True)
+class Select:
+    """`select cmd from pX where <cond>`: bind the first token of pX, in FIFO
+    order, for which cond holds.  No match: the transition may not start."""
+
+    var: str
+    place: str
+    where: Expr | None = None
+    span: Span = NO_SPAN
+
+
+@dataclass(frozen=True)
+class Logic:
+    """The run-time ("soft-coded") logic of one transition."""
+
+    transition: str
+    selects: tuple[Select, ...] = ()
+    guard: Expr | None = None
+    firing_time: Expr | None = None  # evaluated at start, after on_start
+    on_start: tuple[Stmt, ...] = ()
+    on_complete: tuple[Stmt, ...] = ()
+    span: Span = NO_SPAN
+
+
+@dataclass(frozen=True)
+class Module:
+    """One GPenSIM DEF file: a named piece of net (plus its logic)."""
+
+    name: str
+    title: str = ""
+    places: tuple[Place, ...] = ()
+    transitions: tuple[Transition, ...] = ()
+    arcs: tuple[Arc, ...] = ()
+    ports: tuple[Port, ...] = ()
+    variables: tuple[Variable, ...] = ()
+    logic: tuple[Logic, ...] = ()
+    span: Span = NO_SPAN
+
+
+@dataclass(frozen=True)
+class Dynamics:
+    """The main simulation file's initial dynamics.  Times are in ticks."""
+
+    m0: tuple[tuple[str, int | tuple[TokenValue, ...]], ...] = ()
+    firing_times: tuple[tuple[str, int], ...] = ()  # explicit ft per transition
+    default_firing_time: int = 0                    # `allothers`
+    priorities: tuple[tuple[str, int], ...] = ()    # ip; default 0, higher first
+    stop_at: int | None = None
+    span: Span = NO_SPAN
+
+
+@dataclass(frozen=True)
+class SourceFile:
+    path: str
+    sha256: str
+
+
+@dataclass(frozen=True)
+class Model:
+    """A composed, resolved, validated model (the result of `pnc.frontend.load.load`).
+
+    Places and transitions are in their composition order: modules in the
+    order the model lists them, elements in declaration order within each
+    module, a shared place where it first appears.  That order is the
+    index order of the flat net and the tie-break order of the simulator.
+    """
+
+    name: str
+    modules: tuple[Module, ...]
+    places: tuple[Place, ...]
+    transitions: tuple[Transition, ...]
+    arcs: tuple[Arc, ...]
+    ports: tuple[Port, ...] = ()
+    enums: tuple[EnumDecl, ...] = ()
+    records: tuple[RecordDecl, ...] = ()
+    constants: tuple[Constant, ...] = ()
+    variables: tuple[Variable, ...] = ()
+    logic: tuple[Logic, ...] = ()
+    dynamics: Dynamics = Dynamics()
+    precision: int = 3
+    sources: tuple[SourceFile, ...] = ()
+    span: Span = NO_SPAN
+
+    # ---- lookups (cheap helpers; the model itself stays frozen) ----
+    def place(self, name: str) -> Place:
+        return next(p for p in self.places if p.name == name)
+
+    def transition(self, name: str) -> Transition:
+        return next(t for t in self.transitions if t.name == name)
+
+    def logic_of(self, transition: str) -> Logic | None:
+        return next((lg for lg in self.logic if lg.transition == transition), None)
+
+    def record(self, name: str) -> RecordDecl:
+        return next(r for r in self.records if r.name == name)
+
+    def enum(self, name: str) -> EnumDecl:
+        return next(e for e in self.enums if e.name == name)
+
+    def firing_time(self, transition: str) -> int:
+        """The constant firing time in ticks (a `firing_time` expression in the
+        transition's logic overrides it at run time)."""
+        return dict(self.dynamics.firing_times).get(transition, self.dynamics.default_firing_time)
+
+    def priority(self, transition: str) -> int:
+        return dict(self.dynamics.priorities).get(transition, 0)
+
+    def tick_scale(self) -> int:
+        """Ticks per TU, 10**precision; also the scale of fixed-point values."""
+        return 10 ** self.precision

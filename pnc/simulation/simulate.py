@@ -1,0 +1,339 @@
+"""The reference timed simulator: docs/semantics.md, implemented once.
+
+The generated Python and C controllers are tested against this module event
+for event.  Structural enabling is `pnc.model.net`'s firing rule (`Net.enabled`);
+the run-time logic is evaluated by `pnc.model.evaluate`.  Everything else here is
+the timed semantics: one firing at a time per transition, starts before
+completions at one instant, priority then index order, exact event times.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+
+from pnc.model.evaluate import Evaluator, FailStatement, RunError, Scope, checked, reads_now, wake_time
+from pnc.ir.limits import MAX_EVENTS_PER_INSTANT, Limits, zeno_message
+from pnc.ir.rows import token_sources
+from pnc.ir.text import format_value, ticks_to_text
+from pnc.model import Model, TokenValue, Value
+from pnc.model.interface import default_until
+from pnc.model.net import net_of
+
+
+@dataclass(frozen=True)
+class Event:
+    """One line of the trace.  `time` is in ticks; `changes` are (variable,
+    new value) for start/complete and (place, tokens) for the final marking."""
+
+    time: int
+    kind: str  # "start" | "complete" | "warn" | "end" | "marking"
+    transition: str | None = None
+    changes: tuple[tuple[str, Value], ...] = ()
+    message: str = ""
+
+
+@dataclass(frozen=True)
+class Run:
+    events: tuple[Event, ...]
+    end_time: int
+    reason: str                     # "stop" | "deadlock" | "error: <message>"
+    marking: tuple[tuple[str, int], ...]
+    variables: tuple[tuple[str, Value], ...]
+    precision: int = 3
+
+
+@dataclass
+class _Firing:
+    completion: int
+    seq: int
+    bound: dict[str, TokenValue]
+    taken: dict[str, TokenValue]  # record type -> first token taken of that type
+
+
+class Simulator:
+    """One run of one model.  Mutable working state, private to `simulate`."""
+
+    def __init__(self, model: Model, limits: Limits, until: int):
+        self.model, self.until = model, until
+        self.net = net_of(model)
+        self.evaluator = Evaluator(model)
+        self.limits = limits
+        self.sources = token_sources(model)
+        self.place_names = self.net.places
+        self.place_index = {name: i for i, name in enumerate(self.place_names)}
+        self.counts = [int(c) for c in self.net.m0]
+        self.queues: dict[int, list[TokenValue]] = {
+            self.place_index[p.name]: [] for p in model.places if p.token_type}
+        for place, tokens in model.dynamics.m0:
+            if not isinstance(tokens, int):
+                self.queues[self.place_index[place]] = list(tokens)
+        self.variables = {v.name: v.initial for v in model.variables}
+        self.var_order = [v.name for v in model.variables]
+        self.logic = [model.logic_of(t) for t in self.net.transitions]
+        self.scan_order = sorted(range(len(self.net.transitions)),
+                                 key=lambda t: (-int(self.net.priority[t]), t))
+        self.clock_dependent = [lg is not None and (reads_now(lg.guard) or any(reads_now(s.where) for s in lg.selects))
+                                for lg in self.logic]
+        self.inputs = [_row(self.net.pre[t]) for t in range(len(self.net.transitions))]
+        self.outputs = [_row(self.net.post[t]) for t in range(len(self.net.transitions))]
+        self.firing: list[_Firing | None] = [None] * len(self.net.transitions)
+        self.seq = 0
+        self.now = 0
+        self.events: list[Event] = []
+        self.pending_error: str | None = None
+        self._enabled: list[bool] | None = None
+
+    # ---- the environment ------------------------------------------------
+    def push(self, place: str, tokens: list[TokenValue]) -> None:
+        p = self.place_index[place]
+        for token in tokens:
+            if self.pending_error is None and not self._room(p, 1):
+                self.pending_error = f"queue overflow in {place}"
+            if self.pending_error is None:
+                self.queues[p].append(token)
+                self.counts[p] += 1
+                self._enabled = None
+
+    # ---- the run --------------------------------------------------------
+    def run(self) -> Run:
+        reason = self._run_loop()
+        end = self.until if reason == "stop" else self.now
+        marking = tuple((self.place_names[p], c) for p, c in enumerate(self.counts) if c)
+        self.events.append(Event(end, "end", None, (), reason))
+        self.events.append(Event(end, "marking", None, marking))
+        return Run(tuple(self.events), end, reason, marking,
+                   tuple((n, self.variables[n]) for n in self.var_order), self.model.precision)
+
+    def _run_loop(self) -> str:
+        if self.pending_error is not None:
+            return "error: " + self.pending_error
+        while self.now < self.until:
+            try:
+                self._instant()
+            except RunError as problem:
+                return "error: " + problem.message
+            following = self._next_instant()
+            if following is None:
+                return "deadlock"
+            self.now = following
+        return "stop"
+
+    def _next_instant(self) -> int | None:
+        times = [f.completion for f in self.firing if f is not None]
+        if any(self.clock_dependent):
+            times += [w for t in range(len(self.firing)) if (w := self._clock_wake(t)) is not None]
+        return min(times) if times else None
+
+    def _clock_wake(self, t: int) -> int | None:
+        """For an idle, structurally enabled transition held back by logic
+        that reads `now`: the next tick at which time alone could let it
+        start (semantics: every tick; `wake_time` skips provably idle ticks)."""
+        if not (self.clock_dependent[t] and self.firing[t] is None and self._enabled_vector()[t]):
+            return None
+        logic = self.logic[t]
+        if any(reads_now(s.where) for s in logic.selects):
+            return self.now + 1
+        scope = self._scope({})
+        try:
+            if any(self._select(select, scope) is None for select in logic.selects):
+                return None  # a select on tokens that only an event can change
+        except RunError:
+            return self.now + 1
+        return wake_time(self.evaluator, logic.guard, scope)
+
+    def _instant(self) -> None:
+        events_here = 0
+        while True:
+            changed = False
+            while (choice := self._best_startable()) is not None:
+                self._start(*choice)
+                events_here = self._count(events_here)
+                changed = True
+            while (t := self._earliest_due()) is not None:
+                self._complete(t)
+                events_here = self._count(events_here)
+                changed = True
+            if not changed:
+                return
+
+    def _count(self, events_here: int) -> int:
+        if events_here + 1 > MAX_EVENTS_PER_INSTANT:
+            raise RunError(zeno_message())
+        return events_here + 1
+
+    # ---- enabling -------------------------------------------------------
+    def _enabled_vector(self) -> list[bool]:
+        """pnc.model.net's firing rule on the current marking, recomputed only after
+        the marking changed (a plain list: indexing numpy scalars is slow)."""
+        if self._enabled is None:
+            self._enabled = self.net.enabled(np.array(self.counts, dtype=np.int64)).tolist()
+        return self._enabled
+
+    def _best_startable(self) -> tuple[int, dict, dict] | None:
+        enabled = self._enabled_vector()
+        for t in self.scan_order:
+            if self.firing[t] is None and enabled[t]:
+                found = self._logic_allows(t)
+                if found is not None:
+                    return (t, *found)
+        return None
+
+    def _logic_allows(self, t: int) -> tuple[dict, dict] | None:
+        """The tokens bound by the selects (and their queue positions) if the
+        selects all match and the guard holds; None otherwise."""
+        logic = self.logic[t]
+        if logic is None:
+            return {}, {}
+        scope = self._scope({})
+        positions: dict[str, int] = {}
+        try:
+            for select in logic.selects:
+                position = self._select(select, scope)
+                if position is None:
+                    return None
+                positions[select.var] = position
+            if logic.guard is not None and not self.evaluator.value(logic.guard, scope):
+                return None
+        except RunError as problem:
+            raise RunError(f"{problem.message} in {self.net.transitions[t]}") from None
+        return scope.bound, positions
+
+    def _select(self, select, scope: Scope) -> int | None:
+        for position, token in enumerate(self.queues[self.place_index[select.place]]):
+            scope.bound[select.var] = token
+            if select.where is None or self.evaluator.value(select.where, scope):
+                return position
+        scope.bound.pop(select.var, None)
+        return None
+
+    def _scope(self, bound: dict) -> Scope:
+        return Scope(self.variables, self._count_of, self.now, bound, self._warn)
+
+    def _count_of(self, place: str) -> int:
+        return self.counts[self.place_index[place]]
+
+    # ---- starting and completing ---------------------------------------
+    def _start(self, t: int, bound: dict, positions: dict) -> None:
+        name = self.net.transitions[t]
+        self._current = name
+        taken = self._take_inputs(t, positions)
+        before = dict(self.variables)
+        logic = self.logic[t]
+        scope = self._scope(bound)
+        duration = self.model.firing_time(name)
+        try:
+            if logic is not None:
+                self.evaluator.execute(logic.on_start, scope)
+                if logic.firing_time is not None:
+                    duration = self.evaluator.as_fixed(logic.firing_time, scope)
+                    if duration < 0:
+                        raise RunError("negative firing time")
+            completion = checked(self.now + duration)
+        except RunError as problem:
+            raise RunError(f"{problem.message} in {name}") from None
+        except FailStatement as failed:
+            raise RunError(f"fail in {name}: {failed.message}") from None
+        self.firing[t] = _Firing(completion, self.seq, bound, taken)
+        self.seq += 1
+        self.events.append(Event(self.now, "start", name, self._changes(before)))
+
+    def _take_inputs(self, t: int, positions: dict) -> dict[str, TokenValue]:
+        logic = self.logic[t]
+        selected_at = {s.place: positions[s.var] for s in logic.selects} if logic else {}
+        taken: dict[str, TokenValue] = {}
+        for p, weight in self.inputs[t]:
+            self.counts[p] -= weight
+            if p in self.queues:
+                queue = self.queues[p]
+                first = queue.pop(selected_at.get(self.place_names[p], 0))
+                taken.setdefault(first.record, first)
+                del queue[:weight - 1]
+        self._enabled = None
+        return taken
+
+    def _earliest_due(self) -> int | None:
+        due = [(f.completion, f.seq, t) for t, f in enumerate(self.firing) if f is not None and f.completion <= self.now]
+        return min(due)[2] if due else None
+
+    def _complete(self, t: int) -> None:
+        name = self.net.transitions[t]
+        self._current = name
+        firing = self.firing[t]
+        self.firing[t] = None
+        self._deposit(t, firing)
+        before = dict(self.variables)
+        logic = self.logic[t]
+        try:
+            if logic is not None:
+                self.evaluator.execute(logic.on_complete, self._scope(firing.bound))
+        except RunError as problem:
+            raise RunError(f"{problem.message} in {name}") from None
+        except FailStatement as failed:
+            raise RunError(f"fail in {name}: {failed.message}") from None
+        self.events.append(Event(self.now, "complete", name, self._changes(before)))
+
+    def _deposit(self, t: int, firing: _Firing) -> None:
+        for p, weight in self.outputs[t]:
+            place = self.place_names[p]
+            if not self._room(p, weight):
+                raise RunError(("queue overflow in " if p in self.queues else "token count overflow in ") + place)
+            self.counts[p] += weight
+            if p in self.queues:
+                source = self.sources[(self.net.transitions[t], place)]
+                token = firing.bound[source.name] if source.kind == "select" else firing.taken[source.name]
+                self.queues[p].extend([token] * weight)
+        self._enabled = None
+
+    def _room(self, p: int, weight: int) -> bool:
+        if p in self.queues:
+            return self.counts[p] + weight <= self.limits.capacity[self.place_names[p]]
+        return self.counts[p] + weight <= self.limits.counter_max
+
+    def _changes(self, before: Mapping[str, Value]) -> tuple[tuple[str, Value], ...]:
+        return tuple((n, self.variables[n]) for n in self.var_order if self.variables[n] != before[n])
+
+    def _warn(self, message: str) -> None:
+        self.events.append(Event(self.now, "warn", self._current, (), message))
+
+
+def _row(row: np.ndarray) -> tuple[tuple[int, int], ...]:
+    """A dense pre/post row as (place, weight) pairs in place order."""
+    return tuple((int(p), int(row[p])) for p in np.flatnonzero(row))
+
+
+def simulate(model: Model, limits: Limits, *, until: int | None = None,
+             tokens: Mapping[str, list[TokenValue]] | None = None) -> Run:
+    """Run `model` with the run-time `limits` (pnc.ir.limits.run_limits: the
+    same queue capacities and counter widths as the generated code) from its
+    initial marking until `until` ticks (default: its `stop_at`, else
+    DEFAULT_HORIZON_TU), after pushing `tokens` (place name -> tokens, FIFO
+    order) at time 0.  Run-time errors of the model end the run with reason
+    `error: ...`; they are not exceptions."""
+    simulator = Simulator(model, limits, default_until(model) if until is None else until)
+    for place, values in (tokens or {}).items():
+        simulator.push(place, list(values))
+    return simulator.run()
+
+
+# --------------------------------------------------------------------------
+# The trace
+
+
+def format_event(model: Model, event: Event) -> str:
+    time = ticks_to_text(event.time, model.precision)
+    if event.kind in ("start", "complete"):
+        types = {v.name: v.type for v in model.variables}
+        changes = "".join(f" {n}={format_value(v, types[n], model.precision)}" for n, v in event.changes)
+        return f"{time} {event.kind} {event.transition}{changes}"
+    if event.kind == "warn":
+        return f"{time} warn {event.transition} {event.message}"
+    if event.kind == "end":
+        return f"{time} end {event.message}"
+    return f"{time} marking" + "".join(f" {p}={n}" for p, n in event.changes)
+
+
+def format_trace(model: Model, run: Run) -> str:
+    return "".join(format_event(model, event) + "\n" for event in run.events)
