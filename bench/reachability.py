@@ -36,8 +36,7 @@ from pnc.analysis.reachability import explore  # noqa: E402
 
 VENV = REPO / "bench" / ".venv-peers"
 PEERS = {"pm4py": "pm4py==2.7.23.11", "snakes": "snakes==0.9.33"}
-MCC = next((c for c in (REPO.parent / "shared/conformance/mcc", REPO.parents[1] / "shared/conformance/mcc")
-            if c.exists()), REPO.parent / "shared/conformance/mcc")
+MCC = REPO / "tests" / "data" / "mcc"  # the MCC nets, copied with their provenance
 
 # --------------------------------------------------------------------------
 # Nets, as plain descriptions: places, transitions, arcs (source, target, weight), m0

@@ -15,6 +15,8 @@ import pytest
 from hypothesis import HealthCheck, settings
 
 REPO = Path(__file__).resolve().parent.parent
+#: the Model Checking Contest nets, formulas and oracles (provenance in its README.md)
+MCC = REPO / "tests" / "data" / "mcc"
 
 # Under CI the property tests draw the same examples every run, so a landing is
 # never decided by luck; locally they explore new examples each time.  A busy

@@ -1,6 +1,6 @@
 """pnc against the Model Checking Contest: 43 published P/T nets with their
-oracle state-space results (../shared/conformance/mcc/EXPECTED.tsv, see its
-README for the provenance).  Every net must match exactly: states, firings
+oracle state-space results (tests/data/mcc/EXPECTED.tsv, see its README for
+the provenance).  Every net must match exactly: states, firings
 (edges), max tokens in a place, max token sum, deadlock verdict."""
 
 from __future__ import annotations
@@ -17,11 +17,9 @@ from pnc.model.net import net_of
 from pnc.frontend.pnml import read_pnml
 from pnc.analysis.reachability import explore
 
-REPO = Path(__file__).resolve().parents[1]
-# shared/ (the workplace's reference material) sits beside the clone, or one level further up
-CANDIDATES = [REPO.parent / "shared" / "conformance" / "mcc", REPO.parents[1] / "shared" / "conformance" / "mcc"]
-MCC = next((c for c in CANDIDATES if (c / "EXPECTED.tsv").exists()), CANDIDATES[0])
-ROWS = list(csv.DictReader((MCC / "EXPECTED.tsv").open(), delimiter="\t")) if (MCC / "EXPECTED.tsv").exists() else []
+from conftest import MCC
+
+ROWS = list(csv.DictReader((MCC / "EXPECTED.tsv").open(), delimiter="\t"))
 FULL_ANALYSIS_LIMIT = 100_000  # nets up to this size also go through the whole analyse pipeline
 
 

@@ -13,6 +13,8 @@ from pnc.model.net import net_of
 from pnc.backends.pnml import write_pnml
 from pnc.frontend.pnml import read_pnml
 
+from conftest import MCC
+
 NS = 'xmlns="http://www.pnml.org/version-2009/grammar/pnml"'
 NET = f"""<?xml version="1.0"?>
 <pnml {NS}>
@@ -64,10 +66,7 @@ def test_round_trip_through_write_pnml(tmp_path):
 
 
 def test_round_trip_of_an_mcc_net(tmp_path):
-    repo = Path(__file__).resolve().parents[1]
-    mcc = next(c for c in (repo.parent / "shared/conformance/mcc", repo.parents[1] / "shared/conformance/mcc")
-               if c.exists())
-    model = read_pnml(mcc / "BridgeAndVehicles-PT-V04P05N02.pnml")  # weighted arcs
+    model = read_pnml(MCC / "BridgeAndVehicles-PT-V04P05N02.pnml")  # weighted arcs
     again = read_pnml(write(tmp_path, write_pnml(model)))
     assert np.array_equal(net_of(model).pre, net_of(again).pre)
     assert np.array_equal(net_of(model).post, net_of(again).post)
