@@ -25,7 +25,7 @@ sys.path.insert(0, str(REPO / "tests"))
 from pnc.backends.c import c_token_spelling  # noqa: E402
 from pnc.model import Arc, Dynamics, Model, Place, Transition  # noqa: E402
 from pnc.pipeline import lowered, render_files, simulate  # noqa: E402
-from pnc.simulation.simulate import format_trace  # noqa: E402
+from pnc.simulation.run import format_trace  # noqa: E402
 from randomnets import load_python_controller, python_trace  # noqa: E402
 
 
@@ -89,11 +89,10 @@ def time_python(model, until, tokens, directory: Path):
 
 
 def _raw_pushes(model, tokens):
-    from pnc.ir.logic import LogicContext
     from pnc.ir.lower import raw_token
 
-    ctx = LogicContext(model, {}, {}, {(e.name, m): i for e in model.enums for i, m in enumerate(e.members)}, {})
-    return [(place, raw_token(ctx, t)) for place, values in tokens.items() for t in values]
+    enums = {(e.name, m): i for e in model.enums for i, m in enumerate(e.members)}
+    return [(place, raw_token(enums, t)) for place, values in tokens.items() for t in values]
 
 
 C_BENCH = """#include <stdio.h>

@@ -44,7 +44,7 @@
 #define HUMANOID_PRECISION 3
 #define HUMANOID_TICKS_PER_TU INT64_C(1000)
 #define HUMANOID_MAX_EVENTS_PER_INSTANT 100000u
-#define HUMANOID_LINE_MAX 4067
+#define HUMANOID_LINE_MAX 10210
 #define HUMANOID_COUNT_MAX 255u
 
 /* return codes: 0 ok, negative errors */
@@ -2498,34 +2498,34 @@ static bool humanoid_try_0(humanoid_state *s) {
 /* tRejectCommand (line 12) */
 static void humanoid_start_0(humanoid_state *s) {
     (void)s;
-    humanoid_warn(s, 0);
+    humanoid_warn(s, (int)INT64_C(0));
 }
 
 /* tHNdispatcher (line 13) */
 static bool humanoid_try_1(humanoid_state *s) {
     (void)s;
-    uint32_t i1;
-    for (i1 = 0; i1 < (uint32_t)s->marking[0]; i1++) {
-        humanoid_get_Command(s, 0, i1, &s->slot_Command[1]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
+        humanoid_get_Command(s, 0, i0, &s->slot_Command[1]);
         int64_t t0 = ((int64_t)s->slot_Command[1].module == INT64_C(0));
         if (t0) break;
     }
-    if (i1 >= (uint32_t)s->marking[0]) return false;
-    s->positions[1] = i1;
+    if (i0 >= (uint32_t)s->marking[0]) return false;
+    s->positions[1] = i0;
     return true;
 }
 
 /* tHNaDispatcher (line 32) */
 static bool humanoid_try_2(humanoid_state *s) {
     (void)s;
-    uint32_t i2;
-    for (i2 = 0; i2 < (uint32_t)s->marking[1]; i2++) {
-        humanoid_get_Command(s, 1, i2, &s->slot_Command[2]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[1]; i0++) {
+        humanoid_get_Command(s, 1, i0, &s->slot_Command[2]);
         int64_t t0 = ((int64_t)s->slot_Command[2].axis == INT64_C(0));
         if (t0) break;
     }
-    if (i2 >= (uint32_t)s->marking[1]) return false;
-    s->positions[2] = i2;
+    if (i0 >= (uint32_t)s->marking[1]) return false;
+    s->positions[2] = i0;
     return true;
 }
 
@@ -2549,7 +2549,7 @@ static void humanoid_start_2(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[1], (-INT64_C(70000)), INT64_C(70000));
         s->vars[1] = t5;
     }
@@ -2594,7 +2594,7 @@ static void humanoid_start_2(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -2755,14 +2755,14 @@ static bool humanoid_try_11(humanoid_state *s) {
 /* tHNbDispatcher (line 32) */
 static bool humanoid_try_12(humanoid_state *s) {
     (void)s;
-    uint32_t i3;
-    for (i3 = 0; i3 < (uint32_t)s->marking[1]; i3++) {
-        humanoid_get_Command(s, 1, i3, &s->slot_Command[3]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[1]; i0++) {
+        humanoid_get_Command(s, 1, i0, &s->slot_Command[3]);
         int64_t t0 = ((int64_t)s->slot_Command[3].axis == INT64_C(1));
         if (t0) break;
     }
-    if (i3 >= (uint32_t)s->marking[1]) return false;
-    s->positions[3] = i3;
+    if (i0 >= (uint32_t)s->marking[1]) return false;
+    s->positions[3] = i0;
     return true;
 }
 
@@ -2786,7 +2786,7 @@ static void humanoid_start_12(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[7], (-INT64_C(63000)), INT64_C(63000));
         s->vars[7] = t5;
     }
@@ -2831,7 +2831,7 @@ static void humanoid_start_12(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -2992,14 +2992,14 @@ static bool humanoid_try_21(humanoid_state *s) {
 /* tHNgDispatcher (line 32) */
 static bool humanoid_try_22(humanoid_state *s) {
     (void)s;
-    uint32_t i4;
-    for (i4 = 0; i4 < (uint32_t)s->marking[1]; i4++) {
-        humanoid_get_Command(s, 1, i4, &s->slot_Command[4]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[1]; i0++) {
+        humanoid_get_Command(s, 1, i0, &s->slot_Command[4]);
         int64_t t0 = ((int64_t)s->slot_Command[4].axis == INT64_C(2));
         if (t0) break;
     }
-    if (i4 >= (uint32_t)s->marking[1]) return false;
-    s->positions[4] = i4;
+    if (i0 >= (uint32_t)s->marking[1]) return false;
+    s->positions[4] = i0;
     return true;
 }
 
@@ -3023,7 +3023,7 @@ static void humanoid_start_22(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[13], (-INT64_C(60000)), INT64_C(30000));
         s->vars[13] = t5;
     }
@@ -3068,7 +3068,7 @@ static void humanoid_start_22(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -3229,28 +3229,28 @@ static bool humanoid_try_31(humanoid_state *s) {
 /* tLAdispatcher (line 13) */
 static bool humanoid_try_32(humanoid_state *s) {
     (void)s;
-    uint32_t i5;
-    for (i5 = 0; i5 < (uint32_t)s->marking[0]; i5++) {
-        humanoid_get_Command(s, 0, i5, &s->slot_Command[5]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
+        humanoid_get_Command(s, 0, i0, &s->slot_Command[5]);
         int64_t t0 = ((int64_t)s->slot_Command[5].module == INT64_C(1));
         if (t0) break;
     }
-    if (i5 >= (uint32_t)s->marking[0]) return false;
-    s->positions[5] = i5;
+    if (i0 >= (uint32_t)s->marking[0]) return false;
+    s->positions[5] = i0;
     return true;
 }
 
 /* tLAaDispatcher (line 32) */
 static bool humanoid_try_33(humanoid_state *s) {
     (void)s;
-    uint32_t i6;
-    for (i6 = 0; i6 < (uint32_t)s->marking[20]; i6++) {
-        humanoid_get_Command(s, 20, i6, &s->slot_Command[6]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[20]; i0++) {
+        humanoid_get_Command(s, 20, i0, &s->slot_Command[6]);
         int64_t t0 = ((int64_t)s->slot_Command[6].axis == INT64_C(0));
         if (t0) break;
     }
-    if (i6 >= (uint32_t)s->marking[20]) return false;
-    s->positions[6] = i6;
+    if (i0 >= (uint32_t)s->marking[20]) return false;
+    s->positions[6] = i0;
     return true;
 }
 
@@ -3274,7 +3274,7 @@ static void humanoid_start_33(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[19], (-INT64_C(30000)), INT64_C(130000));
         s->vars[19] = t5;
     }
@@ -3319,7 +3319,7 @@ static void humanoid_start_33(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -3480,14 +3480,14 @@ static bool humanoid_try_42(humanoid_state *s) {
 /* tLAbDispatcher (line 32) */
 static bool humanoid_try_43(humanoid_state *s) {
     (void)s;
-    uint32_t i7;
-    for (i7 = 0; i7 < (uint32_t)s->marking[20]; i7++) {
-        humanoid_get_Command(s, 20, i7, &s->slot_Command[7]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[20]; i0++) {
+        humanoid_get_Command(s, 20, i0, &s->slot_Command[7]);
         int64_t t0 = ((int64_t)s->slot_Command[7].axis == INT64_C(1));
         if (t0) break;
     }
-    if (i7 >= (uint32_t)s->marking[20]) return false;
-    s->positions[7] = i7;
+    if (i0 >= (uint32_t)s->marking[20]) return false;
+    s->positions[7] = i0;
     return true;
 }
 
@@ -3511,7 +3511,7 @@ static void humanoid_start_43(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[25], (-INT64_C(40000)), INT64_C(170000));
         s->vars[25] = t5;
     }
@@ -3556,7 +3556,7 @@ static void humanoid_start_43(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -3717,14 +3717,14 @@ static bool humanoid_try_52(humanoid_state *s) {
 /* tLAgDispatcher (line 32) */
 static bool humanoid_try_53(humanoid_state *s) {
     (void)s;
-    uint32_t i8;
-    for (i8 = 0; i8 < (uint32_t)s->marking[20]; i8++) {
-        humanoid_get_Command(s, 20, i8, &s->slot_Command[8]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[20]; i0++) {
+        humanoid_get_Command(s, 20, i0, &s->slot_Command[8]);
         int64_t t0 = ((int64_t)s->slot_Command[8].axis == INT64_C(2));
         if (t0) break;
     }
-    if (i8 >= (uint32_t)s->marking[20]) return false;
-    s->positions[8] = i8;
+    if (i0 >= (uint32_t)s->marking[20]) return false;
+    s->positions[8] = i0;
     return true;
 }
 
@@ -3748,7 +3748,7 @@ static void humanoid_start_53(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[31], (-INT64_C(40000)), INT64_C(170000));
         s->vars[31] = t5;
     }
@@ -3793,7 +3793,7 @@ static void humanoid_start_53(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -3954,28 +3954,28 @@ static bool humanoid_try_62(humanoid_state *s) {
 /* tRAdispatcher (line 13) */
 static bool humanoid_try_63(humanoid_state *s) {
     (void)s;
-    uint32_t i9;
-    for (i9 = 0; i9 < (uint32_t)s->marking[0]; i9++) {
-        humanoid_get_Command(s, 0, i9, &s->slot_Command[9]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
+        humanoid_get_Command(s, 0, i0, &s->slot_Command[9]);
         int64_t t0 = ((int64_t)s->slot_Command[9].module == INT64_C(2));
         if (t0) break;
     }
-    if (i9 >= (uint32_t)s->marking[0]) return false;
-    s->positions[9] = i9;
+    if (i0 >= (uint32_t)s->marking[0]) return false;
+    s->positions[9] = i0;
     return true;
 }
 
 /* tRAaDispatcher (line 32) */
 static bool humanoid_try_64(humanoid_state *s) {
     (void)s;
-    uint32_t i10;
-    for (i10 = 0; i10 < (uint32_t)s->marking[39]; i10++) {
-        humanoid_get_Command(s, 39, i10, &s->slot_Command[10]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[39]; i0++) {
+        humanoid_get_Command(s, 39, i0, &s->slot_Command[10]);
         int64_t t0 = ((int64_t)s->slot_Command[10].axis == INT64_C(0));
         if (t0) break;
     }
-    if (i10 >= (uint32_t)s->marking[39]) return false;
-    s->positions[10] = i10;
+    if (i0 >= (uint32_t)s->marking[39]) return false;
+    s->positions[10] = i0;
     return true;
 }
 
@@ -3999,7 +3999,7 @@ static void humanoid_start_64(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[37], (-INT64_C(130000)), INT64_C(30000));
         s->vars[37] = t5;
     }
@@ -4044,7 +4044,7 @@ static void humanoid_start_64(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -4205,14 +4205,14 @@ static bool humanoid_try_73(humanoid_state *s) {
 /* tRAbDispatcher (line 32) */
 static bool humanoid_try_74(humanoid_state *s) {
     (void)s;
-    uint32_t i11;
-    for (i11 = 0; i11 < (uint32_t)s->marking[39]; i11++) {
-        humanoid_get_Command(s, 39, i11, &s->slot_Command[11]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[39]; i0++) {
+        humanoid_get_Command(s, 39, i0, &s->slot_Command[11]);
         int64_t t0 = ((int64_t)s->slot_Command[11].axis == INT64_C(1));
         if (t0) break;
     }
-    if (i11 >= (uint32_t)s->marking[39]) return false;
-    s->positions[11] = i11;
+    if (i0 >= (uint32_t)s->marking[39]) return false;
+    s->positions[11] = i0;
     return true;
 }
 
@@ -4236,7 +4236,7 @@ static void humanoid_start_74(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[43], (-INT64_C(170000)), INT64_C(40000));
         s->vars[43] = t5;
     }
@@ -4281,7 +4281,7 @@ static void humanoid_start_74(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -4442,14 +4442,14 @@ static bool humanoid_try_83(humanoid_state *s) {
 /* tRAgDispatcher (line 32) */
 static bool humanoid_try_84(humanoid_state *s) {
     (void)s;
-    uint32_t i12;
-    for (i12 = 0; i12 < (uint32_t)s->marking[39]; i12++) {
-        humanoid_get_Command(s, 39, i12, &s->slot_Command[12]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[39]; i0++) {
+        humanoid_get_Command(s, 39, i0, &s->slot_Command[12]);
         int64_t t0 = ((int64_t)s->slot_Command[12].axis == INT64_C(2));
         if (t0) break;
     }
-    if (i12 >= (uint32_t)s->marking[39]) return false;
-    s->positions[12] = i12;
+    if (i0 >= (uint32_t)s->marking[39]) return false;
+    s->positions[12] = i0;
     return true;
 }
 
@@ -4473,7 +4473,7 @@ static void humanoid_start_84(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[49], (-INT64_C(40000)), INT64_C(170000));
         s->vars[49] = t5;
     }
@@ -4518,7 +4518,7 @@ static void humanoid_start_84(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -4679,9 +4679,9 @@ static bool humanoid_try_93(humanoid_state *s) {
 /* tLFdispatcher (line 25) */
 static bool humanoid_try_94(humanoid_state *s) {
     (void)s;
-    uint32_t i13;
-    for (i13 = 0; i13 < (uint32_t)s->marking[0]; i13++) {
-        humanoid_get_Command(s, 0, i13, &s->slot_Command[13]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
+        humanoid_get_Command(s, 0, i0, &s->slot_Command[13]);
         int64_t t0 = ((int64_t)s->slot_Command[13].module == INT64_C(3));
         int64_t t1;
         if (t0) {
@@ -4692,22 +4692,22 @@ static bool humanoid_try_94(humanoid_state *s) {
         }
         if (t1) break;
     }
-    if (i13 >= (uint32_t)s->marking[0]) return false;
-    s->positions[13] = i13;
+    if (i0 >= (uint32_t)s->marking[0]) return false;
+    s->positions[13] = i0;
     return true;
 }
 
 /* tLFgDispatcher (line 32) */
 static bool humanoid_try_95(humanoid_state *s) {
     (void)s;
-    uint32_t i14;
-    for (i14 = 0; i14 < (uint32_t)s->marking[58]; i14++) {
-        humanoid_get_Command(s, 58, i14, &s->slot_Command[14]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[58]; i0++) {
+        humanoid_get_Command(s, 58, i0, &s->slot_Command[14]);
         int64_t t0 = ((int64_t)s->slot_Command[14].axis == INT64_C(2));
         if (t0) break;
     }
-    if (i14 >= (uint32_t)s->marking[58]) return false;
-    s->positions[14] = i14;
+    if (i0 >= (uint32_t)s->marking[58]) return false;
+    s->positions[14] = i0;
     return true;
 }
 
@@ -4731,7 +4731,7 @@ static void humanoid_start_95(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[55], INT64_C(0), INT64_C(150000));
         s->vars[55] = t5;
     }
@@ -4776,7 +4776,7 @@ static void humanoid_start_95(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -4937,9 +4937,9 @@ static bool humanoid_try_104(humanoid_state *s) {
 /* tRFdispatcher (line 25) */
 static bool humanoid_try_105(humanoid_state *s) {
     (void)s;
-    uint32_t i15;
-    for (i15 = 0; i15 < (uint32_t)s->marking[0]; i15++) {
-        humanoid_get_Command(s, 0, i15, &s->slot_Command[15]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
+        humanoid_get_Command(s, 0, i0, &s->slot_Command[15]);
         int64_t t0 = ((int64_t)s->slot_Command[15].module == INT64_C(4));
         int64_t t1;
         if (t0) {
@@ -4950,22 +4950,22 @@ static bool humanoid_try_105(humanoid_state *s) {
         }
         if (t1) break;
     }
-    if (i15 >= (uint32_t)s->marking[0]) return false;
-    s->positions[15] = i15;
+    if (i0 >= (uint32_t)s->marking[0]) return false;
+    s->positions[15] = i0;
     return true;
 }
 
 /* tRFgDispatcher (line 32) */
 static bool humanoid_try_106(humanoid_state *s) {
     (void)s;
-    uint32_t i16;
-    for (i16 = 0; i16 < (uint32_t)s->marking[65]; i16++) {
-        humanoid_get_Command(s, 65, i16, &s->slot_Command[16]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[65]; i0++) {
+        humanoid_get_Command(s, 65, i0, &s->slot_Command[16]);
         int64_t t0 = ((int64_t)s->slot_Command[16].axis == INT64_C(2));
         if (t0) break;
     }
-    if (i16 >= (uint32_t)s->marking[65]) return false;
-    s->positions[16] = i16;
+    if (i0 >= (uint32_t)s->marking[65]) return false;
+    s->positions[16] = i0;
     return true;
 }
 
@@ -4989,7 +4989,7 @@ static void humanoid_start_106(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[61], INT64_C(0), INT64_C(150000));
         s->vars[61] = t5;
     }
@@ -5034,7 +5034,7 @@ static void humanoid_start_106(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -5195,28 +5195,28 @@ static bool humanoid_try_115(humanoid_state *s) {
 /* tTRdispatcher (line 13) */
 static bool humanoid_try_116(humanoid_state *s) {
     (void)s;
-    uint32_t i17;
-    for (i17 = 0; i17 < (uint32_t)s->marking[0]; i17++) {
-        humanoid_get_Command(s, 0, i17, &s->slot_Command[17]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
+        humanoid_get_Command(s, 0, i0, &s->slot_Command[17]);
         int64_t t0 = ((int64_t)s->slot_Command[17].module == INT64_C(5));
         if (t0) break;
     }
-    if (i17 >= (uint32_t)s->marking[0]) return false;
-    s->positions[17] = i17;
+    if (i0 >= (uint32_t)s->marking[0]) return false;
+    s->positions[17] = i0;
     return true;
 }
 
 /* tTRaDispatcher (line 32) */
 static bool humanoid_try_117(humanoid_state *s) {
     (void)s;
-    uint32_t i18;
-    for (i18 = 0; i18 < (uint32_t)s->marking[72]; i18++) {
-        humanoid_get_Command(s, 72, i18, &s->slot_Command[18]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[72]; i0++) {
+        humanoid_get_Command(s, 72, i0, &s->slot_Command[18]);
         int64_t t0 = ((int64_t)s->slot_Command[18].axis == INT64_C(0));
         if (t0) break;
     }
-    if (i18 >= (uint32_t)s->marking[72]) return false;
-    s->positions[18] = i18;
+    if (i0 >= (uint32_t)s->marking[72]) return false;
+    s->positions[18] = i0;
     return true;
 }
 
@@ -5240,7 +5240,7 @@ static void humanoid_start_117(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[67], (-INT64_C(30000)), INT64_C(30000));
         s->vars[67] = t5;
     }
@@ -5285,7 +5285,7 @@ static void humanoid_start_117(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -5446,14 +5446,14 @@ static bool humanoid_try_126(humanoid_state *s) {
 /* tTRbDispatcher (line 32) */
 static bool humanoid_try_127(humanoid_state *s) {
     (void)s;
-    uint32_t i19;
-    for (i19 = 0; i19 < (uint32_t)s->marking[72]; i19++) {
-        humanoid_get_Command(s, 72, i19, &s->slot_Command[19]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[72]; i0++) {
+        humanoid_get_Command(s, 72, i0, &s->slot_Command[19]);
         int64_t t0 = ((int64_t)s->slot_Command[19].axis == INT64_C(1));
         if (t0) break;
     }
-    if (i19 >= (uint32_t)s->marking[72]) return false;
-    s->positions[19] = i19;
+    if (i0 >= (uint32_t)s->marking[72]) return false;
+    s->positions[19] = i0;
     return true;
 }
 
@@ -5477,7 +5477,7 @@ static void humanoid_start_127(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[73], (-INT64_C(40000)), INT64_C(40000));
         s->vars[73] = t5;
     }
@@ -5522,7 +5522,7 @@ static void humanoid_start_127(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -5683,14 +5683,14 @@ static bool humanoid_try_136(humanoid_state *s) {
 /* tTRgDispatcher (line 32) */
 static bool humanoid_try_137(humanoid_state *s) {
     (void)s;
-    uint32_t i20;
-    for (i20 = 0; i20 < (uint32_t)s->marking[72]; i20++) {
-        humanoid_get_Command(s, 72, i20, &s->slot_Command[20]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[72]; i0++) {
+        humanoid_get_Command(s, 72, i0, &s->slot_Command[20]);
         int64_t t0 = ((int64_t)s->slot_Command[20].axis == INT64_C(2));
         if (t0) break;
     }
-    if (i20 >= (uint32_t)s->marking[72]) return false;
-    s->positions[20] = i20;
+    if (i0 >= (uint32_t)s->marking[72]) return false;
+    s->positions[20] = i0;
     return true;
 }
 
@@ -5714,7 +5714,7 @@ static void humanoid_start_137(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[79], (-INT64_C(90000)), INT64_C(30000));
         s->vars[79] = t5;
     }
@@ -5759,7 +5759,7 @@ static void humanoid_start_137(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -5920,28 +5920,28 @@ static bool humanoid_try_146(humanoid_state *s) {
 /* tLTdispatcher (line 13) */
 static bool humanoid_try_147(humanoid_state *s) {
     (void)s;
-    uint32_t i21;
-    for (i21 = 0; i21 < (uint32_t)s->marking[0]; i21++) {
-        humanoid_get_Command(s, 0, i21, &s->slot_Command[21]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
+        humanoid_get_Command(s, 0, i0, &s->slot_Command[21]);
         int64_t t0 = ((int64_t)s->slot_Command[21].module == INT64_C(6));
         if (t0) break;
     }
-    if (i21 >= (uint32_t)s->marking[0]) return false;
-    s->positions[21] = i21;
+    if (i0 >= (uint32_t)s->marking[0]) return false;
+    s->positions[21] = i0;
     return true;
 }
 
 /* tLTaDispatcher (line 32) */
 static bool humanoid_try_148(humanoid_state *s) {
     (void)s;
-    uint32_t i22;
-    for (i22 = 0; i22 < (uint32_t)s->marking[91]; i22++) {
-        humanoid_get_Command(s, 91, i22, &s->slot_Command[22]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[91]; i0++) {
+        humanoid_get_Command(s, 91, i0, &s->slot_Command[22]);
         int64_t t0 = ((int64_t)s->slot_Command[22].axis == INT64_C(0));
         if (t0) break;
     }
-    if (i22 >= (uint32_t)s->marking[91]) return false;
-    s->positions[22] = i22;
+    if (i0 >= (uint32_t)s->marking[91]) return false;
+    s->positions[22] = i0;
     return true;
 }
 
@@ -5965,7 +5965,7 @@ static void humanoid_start_148(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[85], (-INT64_C(50000)), INT64_C(45000));
         s->vars[85] = t5;
     }
@@ -6010,7 +6010,7 @@ static void humanoid_start_148(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -6171,14 +6171,14 @@ static bool humanoid_try_157(humanoid_state *s) {
 /* tLTbDispatcher (line 32) */
 static bool humanoid_try_158(humanoid_state *s) {
     (void)s;
-    uint32_t i23;
-    for (i23 = 0; i23 < (uint32_t)s->marking[91]; i23++) {
-        humanoid_get_Command(s, 91, i23, &s->slot_Command[23]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[91]; i0++) {
+        humanoid_get_Command(s, 91, i0, &s->slot_Command[23]);
         int64_t t0 = ((int64_t)s->slot_Command[23].axis == INT64_C(1));
         if (t0) break;
     }
-    if (i23 >= (uint32_t)s->marking[91]) return false;
-    s->positions[23] = i23;
+    if (i0 >= (uint32_t)s->marking[91]) return false;
+    s->positions[23] = i0;
     return true;
 }
 
@@ -6202,7 +6202,7 @@ static void humanoid_start_158(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[91], (-INT64_C(30000)), INT64_C(45000));
         s->vars[91] = t5;
     }
@@ -6247,7 +6247,7 @@ static void humanoid_start_158(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -6408,14 +6408,14 @@ static bool humanoid_try_167(humanoid_state *s) {
 /* tLTgDispatcher (line 32) */
 static bool humanoid_try_168(humanoid_state *s) {
     (void)s;
-    uint32_t i24;
-    for (i24 = 0; i24 < (uint32_t)s->marking[91]; i24++) {
-        humanoid_get_Command(s, 91, i24, &s->slot_Command[24]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[91]; i0++) {
+        humanoid_get_Command(s, 91, i0, &s->slot_Command[24]);
         int64_t t0 = ((int64_t)s->slot_Command[24].axis == INT64_C(2));
         if (t0) break;
     }
-    if (i24 >= (uint32_t)s->marking[91]) return false;
-    s->positions[24] = i24;
+    if (i0 >= (uint32_t)s->marking[91]) return false;
+    s->positions[24] = i0;
     return true;
 }
 
@@ -6439,7 +6439,7 @@ static void humanoid_start_168(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[97], (-INT64_C(15000)), INT64_C(90000));
         s->vars[97] = t5;
     }
@@ -6484,7 +6484,7 @@ static void humanoid_start_168(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -6645,28 +6645,28 @@ static bool humanoid_try_177(humanoid_state *s) {
 /* tRTdispatcher (line 13) */
 static bool humanoid_try_178(humanoid_state *s) {
     (void)s;
-    uint32_t i25;
-    for (i25 = 0; i25 < (uint32_t)s->marking[0]; i25++) {
-        humanoid_get_Command(s, 0, i25, &s->slot_Command[25]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
+        humanoid_get_Command(s, 0, i0, &s->slot_Command[25]);
         int64_t t0 = ((int64_t)s->slot_Command[25].module == INT64_C(7));
         if (t0) break;
     }
-    if (i25 >= (uint32_t)s->marking[0]) return false;
-    s->positions[25] = i25;
+    if (i0 >= (uint32_t)s->marking[0]) return false;
+    s->positions[25] = i0;
     return true;
 }
 
 /* tRTaDispatcher (line 32) */
 static bool humanoid_try_179(humanoid_state *s) {
     (void)s;
-    uint32_t i26;
-    for (i26 = 0; i26 < (uint32_t)s->marking[110]; i26++) {
-        humanoid_get_Command(s, 110, i26, &s->slot_Command[26]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[110]; i0++) {
+        humanoid_get_Command(s, 110, i0, &s->slot_Command[26]);
         int64_t t0 = ((int64_t)s->slot_Command[26].axis == INT64_C(0));
         if (t0) break;
     }
-    if (i26 >= (uint32_t)s->marking[110]) return false;
-    s->positions[26] = i26;
+    if (i0 >= (uint32_t)s->marking[110]) return false;
+    s->positions[26] = i0;
     return true;
 }
 
@@ -6690,7 +6690,7 @@ static void humanoid_start_179(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[103], (-INT64_C(45000)), INT64_C(50000));
         s->vars[103] = t5;
     }
@@ -6735,7 +6735,7 @@ static void humanoid_start_179(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -6896,14 +6896,14 @@ static bool humanoid_try_188(humanoid_state *s) {
 /* tRTbDispatcher (line 32) */
 static bool humanoid_try_189(humanoid_state *s) {
     (void)s;
-    uint32_t i27;
-    for (i27 = 0; i27 < (uint32_t)s->marking[110]; i27++) {
-        humanoid_get_Command(s, 110, i27, &s->slot_Command[27]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[110]; i0++) {
+        humanoid_get_Command(s, 110, i0, &s->slot_Command[27]);
         int64_t t0 = ((int64_t)s->slot_Command[27].axis == INT64_C(1));
         if (t0) break;
     }
-    if (i27 >= (uint32_t)s->marking[110]) return false;
-    s->positions[27] = i27;
+    if (i0 >= (uint32_t)s->marking[110]) return false;
+    s->positions[27] = i0;
     return true;
 }
 
@@ -6927,7 +6927,7 @@ static void humanoid_start_189(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[109], (-INT64_C(45000)), INT64_C(30000));
         s->vars[109] = t5;
     }
@@ -6972,7 +6972,7 @@ static void humanoid_start_189(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -7133,14 +7133,14 @@ static bool humanoid_try_198(humanoid_state *s) {
 /* tRTgDispatcher (line 32) */
 static bool humanoid_try_199(humanoid_state *s) {
     (void)s;
-    uint32_t i28;
-    for (i28 = 0; i28 < (uint32_t)s->marking[110]; i28++) {
-        humanoid_get_Command(s, 110, i28, &s->slot_Command[28]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[110]; i0++) {
+        humanoid_get_Command(s, 110, i0, &s->slot_Command[28]);
         int64_t t0 = ((int64_t)s->slot_Command[28].axis == INT64_C(2));
         if (t0) break;
     }
-    if (i28 >= (uint32_t)s->marking[110]) return false;
-    s->positions[28] = i28;
+    if (i0 >= (uint32_t)s->marking[110]) return false;
+    s->positions[28] = i0;
     return true;
 }
 
@@ -7164,7 +7164,7 @@ static void humanoid_start_199(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[115], (-INT64_C(15000)), INT64_C(90000));
         s->vars[115] = t5;
     }
@@ -7209,7 +7209,7 @@ static void humanoid_start_199(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -7370,9 +7370,9 @@ static bool humanoid_try_208(humanoid_state *s) {
 /* tLLdispatcher (line 25) */
 static bool humanoid_try_209(humanoid_state *s) {
     (void)s;
-    uint32_t i29;
-    for (i29 = 0; i29 < (uint32_t)s->marking[0]; i29++) {
-        humanoid_get_Command(s, 0, i29, &s->slot_Command[29]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
+        humanoid_get_Command(s, 0, i0, &s->slot_Command[29]);
         int64_t t0 = ((int64_t)s->slot_Command[29].module == INT64_C(8));
         int64_t t1;
         if (t0) {
@@ -7383,22 +7383,22 @@ static bool humanoid_try_209(humanoid_state *s) {
         }
         if (t1) break;
     }
-    if (i29 >= (uint32_t)s->marking[0]) return false;
-    s->positions[29] = i29;
+    if (i0 >= (uint32_t)s->marking[0]) return false;
+    s->positions[29] = i0;
     return true;
 }
 
 /* tLLgDispatcher (line 32) */
 static bool humanoid_try_210(humanoid_state *s) {
     (void)s;
-    uint32_t i30;
-    for (i30 = 0; i30 < (uint32_t)s->marking[129]; i30++) {
-        humanoid_get_Command(s, 129, i30, &s->slot_Command[30]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[129]; i0++) {
+        humanoid_get_Command(s, 129, i0, &s->slot_Command[30]);
         int64_t t0 = ((int64_t)s->slot_Command[30].axis == INT64_C(2));
         if (t0) break;
     }
-    if (i30 >= (uint32_t)s->marking[129]) return false;
-    s->positions[30] = i30;
+    if (i0 >= (uint32_t)s->marking[129]) return false;
+    s->positions[30] = i0;
     return true;
 }
 
@@ -7422,7 +7422,7 @@ static void humanoid_start_210(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[121], (-INT64_C(145000)), INT64_C(0));
         s->vars[121] = t5;
     }
@@ -7467,7 +7467,7 @@ static void humanoid_start_210(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -7628,9 +7628,9 @@ static bool humanoid_try_219(humanoid_state *s) {
 /* tRLdispatcher (line 25) */
 static bool humanoid_try_220(humanoid_state *s) {
     (void)s;
-    uint32_t i31;
-    for (i31 = 0; i31 < (uint32_t)s->marking[0]; i31++) {
-        humanoid_get_Command(s, 0, i31, &s->slot_Command[31]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
+        humanoid_get_Command(s, 0, i0, &s->slot_Command[31]);
         int64_t t0 = ((int64_t)s->slot_Command[31].module == INT64_C(9));
         int64_t t1;
         if (t0) {
@@ -7641,22 +7641,22 @@ static bool humanoid_try_220(humanoid_state *s) {
         }
         if (t1) break;
     }
-    if (i31 >= (uint32_t)s->marking[0]) return false;
-    s->positions[31] = i31;
+    if (i0 >= (uint32_t)s->marking[0]) return false;
+    s->positions[31] = i0;
     return true;
 }
 
 /* tRLgDispatcher (line 32) */
 static bool humanoid_try_221(humanoid_state *s) {
     (void)s;
-    uint32_t i32;
-    for (i32 = 0; i32 < (uint32_t)s->marking[136]; i32++) {
-        humanoid_get_Command(s, 136, i32, &s->slot_Command[32]);
+    uint32_t i0;
+    for (i0 = 0; i0 < (uint32_t)s->marking[136]; i0++) {
+        humanoid_get_Command(s, 136, i0, &s->slot_Command[32]);
         int64_t t0 = ((int64_t)s->slot_Command[32].axis == INT64_C(2));
         if (t0) break;
     }
-    if (i32 >= (uint32_t)s->marking[136]) return false;
-    s->positions[32] = i32;
+    if (i0 >= (uint32_t)s->marking[136]) return false;
+    s->positions[32] = i0;
     return true;
 }
 
@@ -7680,7 +7680,7 @@ static void humanoid_start_221(humanoid_state *s) {
         t3 = (t4 != 0);
     }
     if (t3) {
-        humanoid_warn(s, 1);
+        humanoid_warn(s, (int)INT64_C(1));
         int64_t t5 = humanoid_clamp(s->vars[127], (-INT64_C(145000)), INT64_C(0));
         s->vars[127] = t5;
     }
@@ -7725,7 +7725,7 @@ static void humanoid_start_221(humanoid_state *s) {
         t19 = 0;
     }
     if (t19) {
-        humanoid_warn(s, 2);
+        humanoid_warn(s, (int)INT64_C(2));
     }
 }
 
@@ -9316,15 +9316,42 @@ static inline uint32_t humanoid_error_text(humanoid_state *s, uint32_t len) {
     return humanoid_put_text(b, len, size, where);
 }
 
+/* dead and waiting for the environment: the model has input places and all are empty */
+static inline bool humanoid_quiescent(const humanoid_state *s) {
+    static const uint8_t inputs[] = { 0 };
+    uint32_t i;
+    for (i = 0; i < (uint32_t)(sizeof inputs / sizeof inputs[0]); i++) {
+        if (s->marking[inputs[i]] != 0u) {
+            return false;
+        }
+    }
+    return true;
+}
+
+/* the firing in flight that completes next after (time, sequence), or -1 */
+static inline int humanoid_next_in_flight(const humanoid_state *s, bool first, int64_t time, uint64_t sequence) {
+    int t, best = -1;
+    for (t = 0; t < HUMANOID_TRANSITION_COUNT; t++) {
+        if (s->busy[t] && (first || s->completion[t] > time ||
+                           (s->completion[t] == time && s->sequence[t] > sequence)) &&
+            (best < 0 || s->completion[t] < s->completion[best] ||
+             (s->completion[t] == s->completion[best] && s->sequence[t] < s->sequence[best]))) {
+            best = t;
+        }
+    }
+    return best;
+}
+
 void humanoid_finish(humanoid_state *s, int64_t until_ticks) {
-    int p;
+    int p, t;
     int64_t end = (s->error != 0 || s->idle) ? s->now : until_ticks;
     uint32_t len = humanoid_line_start(s, end, " end ");
     if (s->error != 0) {
         len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, "error: ");
         len = humanoid_error_text(s, len);
     } else {
-        len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, s->idle ? "deadlock" : "stop");
+        len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX,
+                               s->idle ? (humanoid_quiescent(s) ? "quiescent" : "deadlock") : "stop");
     }
     humanoid_line_done(s, len);
     len = humanoid_line_start(s, end, " marking");
@@ -9335,6 +9362,17 @@ void humanoid_finish(humanoid_state *s, int64_t until_ticks) {
             len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, "=");
             len = humanoid_put_unsigned(s->line, len, HUMANOID_LINE_MAX, (uint64_t)s->marking[p], 1);
         }
+    }
+    t = humanoid_next_in_flight(s, true, 0, 0u);
+    if (t >= 0) {
+        len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, " firing");
+    }
+    while (t >= 0) {
+        len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, " ");
+        len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, humanoid_transition_names[t]);
+        len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, "@");
+        len = humanoid_put_fixed(s->line, len, HUMANOID_LINE_MAX, s->completion[t]);
+        t = humanoid_next_in_flight(s, false, s->completion[t], s->sequence[t]);
     }
     humanoid_line_done(s, len);
 }

@@ -20,13 +20,732 @@ Use it:
 Run it:  python humanoid.py --until T [--tokens PLACE=CSV]... [--commands CSV]
 """
 
+# ---- pnc's Python runtime (pnc/runtime/engine.py, verbatim) ----
+"""pnc's Python runtime: the timed semantics of docs/semantics.md over one program's tables.
+
+Standard library only, and no pnc import: the generated Python controllers
+contain this file verbatim (so they run anywhere), and `pnc simulate` runs
+it as `pnc.runtime.engine` with the same tables and logic.
+
+The engine is event-driven (docs/ir.md, "The engine"):
+
+- a *candidate* bit per transition, in scan order (priority, then index),
+  says that its start condition may have changed since it was last found
+  false.  An event marks only the transitions whose inputs or read
+  variables it changed (the IR's `after_start` / `after_complete` lists);
+  the best startable transition is the first candidate that really can start;
+- firings in flight wait in a heap ordered by (completion time, start order);
+- a transition whose start condition reads the clock and is held back by it
+  gets a wake-up time (the first tick at which time alone could let it
+  start); the clock jumps to the earliest completion or wake-up.  At every
+  instant such transitions are re-examined, as the semantics says.
+
+Work per event: its arcs, its logic, and the start conditions of the
+transitions it marked, plus one heap operation (log of the firings in flight).
+"""
+
+import argparse
+import difflib
 import sys
 from decimal import Decimal
+from heapq import heappop, heappush
+
+_INT64_MIN, _INT64_MAX = -(2 ** 63), 2 ** 63 - 1
+
+
+class _RunError(Exception):
+    """A run-time error of the model: ends the run with `end error: ...`."""
+
+
+class _Fail(Exception):
+    """`fail "...";` ran (its message index)."""
+
+
+class _RangeError(Exception):
+    """An assignment outside a variable's range (the variable's index)."""
+
+
+class APIError(ValueError):
+    """A wrong call of the controller's API (an unknown place, a bad token, ...)."""
+
+
+# ---- checked arithmetic (pnc.model.evaluate, bit for bit) ----
+
+def _chk(v):
+    if v < _INT64_MIN or v > _INT64_MAX:
+        raise _RunError("overflow")
+    return v
+
+
+def _div(a, b):
+    if b == 0:
+        raise _RunError("division by zero")
+    q = abs(a) // abs(b)
+    return _chk(q if (a < 0) == (b < 0) else -q)
+
+
+def _mod(a, b):
+    if b == 0:
+        raise _RunError("division by zero")
+    r = abs(a) % abs(b)
+    return -r if a < 0 else r
+
+
+def _fmul(a, b, scale):
+    return _div(_chk(a * b), scale)
+
+
+def _fdiv(a, b, scale):
+    if b == 0:
+        raise _RunError("division by zero")
+    return _div(_chk(a * scale), b)
+
+
+def _min(a, b):
+    return a if a < b else b
+
+
+def _max(a, b):
+    return a if a > b else b
+
+
+def _clamp(x, lo, hi):
+    return _max(lo, _min(x, hi))
+
+
+# ---- wake-up times (pnc.model.evaluate.wake_time) ----
+
+def _wtry(part, now):
+    """One part of a wake-up computation; an error in it means: poll."""
+    try:
+        return part()
+    except _RunError:
+        return now + 1
+
+
+def _wand(a, b):
+    return None if a is None or b is None else (a if a > b else b)
+
+
+def _wor(a, b):
+    return b if a is None else a if b is None else (a if a < b else b)
+
+
+def _wcmp(op, bound, now):
+    """First tick after `now` at which `tick op bound` could hold (None: never)."""
+    following = now + 1
+    if op == "ge":
+        return following if following > bound else bound
+    if op == "gt":
+        return following if following > bound + 1 else bound + 1
+    if op == "eq":
+        return bound if bound >= following else None
+    if op in ("le", "lt"):
+        return following if following <= (bound if op == "le" else bound - 1) else None
+    return following
+
+
+# ---- text ----
+
+def _text(value, precision):
+    sign = "-" if value < 0 else ""
+    whole, frac = divmod(abs(value), 10 ** precision)
+    return "%s%d.%0*d" % (sign, whole, precision, frac) if precision else "%s%d" % (sign, whole)
+
+
+def _parse_fixed(text, precision):
+    """'-1.25' -> scaled int, exactly; None if not a number with <= precision decimals."""
+    text = text.strip()
+    sign = -1 if text.startswith("-") else 1
+    body = text[1:] if text[:1] in "+-" else text
+    whole, _, frac = body.partition(".")
+    if not (whole or frac) or not (whole.isdigit() or whole == "") or not (frac.isdigit() or frac == ""):
+        return None
+    if len(frac) > precision or not whole.isascii() or not frac.isascii():
+        return None
+    return sign * (int(whole or "0") * 10 ** precision + int((frac + "0" * precision)[:precision] or "0"))
+
+
+class Program:
+    """One model's tables (written by pnc's Python back end) and the logic
+    instantiated for each transition.  Shared by all its controllers."""
+
+    def __init__(self, **tables):
+        for name, value in tables.items():
+            setattr(self, name, value)
+        count = len(self.transitions)
+        self.rank = [0] * count
+        for r, t in enumerate(self.scan_order):
+            self.rank[t] = r
+        bit = [1 << self.rank[t] for t in range(count)]
+        self.bit = bit
+        self.all_mask = (1 << count) - 1
+        self.after_start_mask = [_mask(bit, ts) for ts in self.after_start]
+        self.after_complete_mask = [_mask(bit, ts) for ts in self.after_complete]
+        self.readers_mask = [_mask(bit, ts) for ts in self.readers]
+        self.clock_mask = _mask(bit, [t for t in range(count) if self.clock[t]])
+        self.enabling = [tuple((p, w) for p, w, _, _ in self.pre[t]) for t in range(count)]
+        self.typed = frozenset(self.capacity)
+        self.plain_inputs = [not any(p in self.typed for p, _ in self.enabling[t]) for t in range(count)]
+        self.try_, self.wake, self.start, self.complete = ([None] * count for _ in range(4))
+        for t, instance in enumerate(self.logic_rows):
+            if instance is not None:
+                body, row = instance
+                self.try_[t], self.wake[t], self.start[t], self.complete[t] = self.logic[body](*row)
+
+    def place(self, place):
+        if isinstance(place, int) and 0 <= place < len(self.places):
+            return place
+        if place in self.places:
+            return self.places.index(place)
+        raise APIError("%s has no place %r%s" % (self.name, place, _close(place, self.places)))
+
+    def transition(self, transition):
+        if isinstance(transition, int) and 0 <= transition < len(self.transitions):
+            return transition
+        if transition in self.transitions:
+            return self.transitions.index(transition)
+        raise APIError("%s has no transition %r%s" % (self.name, transition, _close(transition, self.transitions)))
+
+    def format_var(self, i, value):
+        kind = self.var_kinds[i]
+        if kind == "fixed":
+            return _text(value, self.precision)
+        if kind == "bool":
+            return "true" if value else "false"
+        if kind == "enum":
+            return self.enum_members[self.var_enums[i]][value]
+        return str(value)
+
+    def raw_token(self, p, token):
+        """A token for typed place p: a tuple of raw values, or a dict
+        {field: value} (enum members by name, fixed values as int, str or
+        Decimal in TU)."""
+        fields = self.record_fields[p]
+        record = self.place_records[p]
+        if isinstance(token, tuple):
+            if len(token) != len(fields) or not all(isinstance(v, int) for v in token):
+                raise APIError("%s: a raw %s token is a tuple of %d ints" % (self.places[p], record, len(fields)))
+            return token
+        if not isinstance(token, dict):
+            raise APIError("%s: a %s token is a dict {field: value}, got %r" % (self.places[p], record, token))
+        names = [name for name, _, _ in fields]
+        unknown = [key for key in token if key not in names]
+        if unknown:
+            raise APIError("%s has no field %r (its fields: %s)" % (record, unknown[0], ", ".join(names)))
+        missing = [name for name in names if name not in token]
+        if missing:
+            raise APIError("a %s token needs %s (its fields: %s)" % (record, ", ".join(missing), ", ".join(names)))
+        return tuple(self._raw_field(record, name, kind, enum, token[name]) for name, kind, enum in fields)
+
+    def _raw_field(self, record, name, kind, enum, value):
+        where = "%s.%s" % (record, name)
+        if kind == "enum":
+            members = self.enum_members[enum]
+            if isinstance(value, str) and value in members:
+                return members.index(value)
+            if isinstance(value, int) and not isinstance(value, bool) and 0 <= value < len(members):
+                return value
+            raise APIError("%s: %r is not one of %s" % (where, value, ", ".join(members)))
+        if kind == "bool":
+            if isinstance(value, bool):
+                return int(value)
+            raise APIError("%s: expected True or False, got %r" % (where, value))
+        if isinstance(value, bool) or not isinstance(value, (int, str, Decimal)):
+            raise APIError("%s: expected a number, got %r" % (where, value))
+        if kind == "int":
+            if isinstance(value, int):
+                return value
+            raise APIError("%s: expected an int, got %r" % (where, value))
+        if isinstance(value, int):
+            return value * self.scale
+        try:
+            scaled = Decimal(str(value)) * self.scale
+        except ArithmeticError:
+            raise APIError("%s: %r is not a number" % (where, value)) from None
+        if not scaled.is_finite() or scaled != scaled.to_integral_value():
+            raise APIError("%s: %r has more than %d decimals" % (where, value, self.precision))
+        return int(scaled)
+
+    def read_tokens_csv(self, place, path):
+        """The tokens of a CSV file for a typed place (the rules of pnc.frontend.tokens)."""
+        p = self.place(place)
+        if p not in self.typed:
+            raise APIError("%s holds plain tokens, not records" % self.places[p])
+        fields = self.record_fields[p]
+        tokens, header = [], None
+        with open(path, encoding="utf-8") as handle:
+            for number, raw_line in enumerate(handle, 1):
+                line = raw_line.split("#", 1)[0].strip()
+                if not line:
+                    continue
+                cells = [cell.strip() for cell in line.split(",")]
+                if header is None:
+                    header = cells
+                    missing = [name for name, _, _ in fields if name not in header]
+                    if missing:
+                        raise SystemExit("%s:%d: missing columns: %s" % (path, number, ", ".join(missing)))
+                    continue
+                if len(cells) != len(header):
+                    raise SystemExit("%s:%d: expected %d cells, got %d" % (path, number, len(header), len(cells)))
+                row = dict(zip(header, cells, strict=True))
+                tokens.append(tuple(self._cell(row[name], kind, enum, path, number) for name, kind, enum in fields))
+        if header is None:
+            raise SystemExit("%s:1: missing header row" % path)
+        return tokens
+
+    def _cell(self, text, kind, enum, path, number):
+        if kind == "enum":
+            lowered = [m.lower() for m in self.enum_members[enum]]
+            if text.lower() not in lowered:
+                raise SystemExit("%s:%d: unknown value %r" % (path, number, text))
+            return lowered.index(text.lower())
+        if kind == "bool":
+            if text.lower() not in ("true", "false"):
+                raise SystemExit("%s:%d: expected true or false, got %r" % (path, number, text))
+            return 1 if text.lower() == "true" else 0
+        value = _parse_fixed(text, self.precision if kind == "fixed" else 0)
+        if value is None:
+            raise SystemExit("%s:%d: bad number %r" % (path, number, text))
+        return value
+
+
+def _attributed(program, t, problem):
+    """A run-time error of transition t's logic, with the transition named (docs/semantics.md)."""
+    name = program.transitions[t]
+    if isinstance(problem, _Fail):
+        return _RunError("fail in %s: %s" % (name, program.fail_messages[problem.args[0]]))
+    if isinstance(problem, _RangeError):
+        return _RunError("%s out of range in %s" % (program.variables[problem.args[0]], name))
+    return _RunError("%s in %s" % (problem, name))
+
+
+def _mask(bit, transitions):
+    mask = 0
+    for t in transitions:
+        mask |= bit[t]
+    return mask
+
+
+def _close(name, names):
+    found = difflib.get_close_matches(str(name), [str(n) for n in names], n=1)
+    return "; did you mean %r?" % found[0] if found else ""
+
+
+class Event:
+    """One trace event: `time` (ticks), `kind`, `transition`, `changes`
+    ((variable, raw value), ...; (place, count) for the final marking),
+    `message`, `in_flight` ((transition index, completion tick), ... in the
+    final marking), and its trace `line`."""
+
+    __slots__ = ("time", "kind", "index", "raw_changes", "message", "in_flight", "_program", "_line")
+
+    def __init__(self, program, time, kind, index, raw_changes, message, in_flight=()):
+        self._program = program
+        self.time, self.kind, self.index, self.raw_changes, self.message = time, kind, index, raw_changes, message
+        self.in_flight = in_flight
+        self._line = None
+
+    @property
+    def transition(self):
+        return None if self.index < 0 or self.kind in ("end", "marking") else self._program.transitions[self.index]
+
+    @property
+    def changes(self):
+        names = self._program.places if self.kind == "marking" else self._program.variables
+        return tuple((names[i], v) for i, v in self.raw_changes)
+
+    @property
+    def line(self):
+        if self._line is None:
+            self._line = _format(self._program, self)
+        return self._line
+
+    def __repr__(self):
+        return "Event(%r)" % self.line
+
+
+def _format(program, event):
+    time = _text(event.time, program.precision)
+    kind = event.kind
+    if kind in ("start", "complete"):
+        values = "".join(" %s=%s" % (program.variables[i], program.format_var(i, v)) for i, v in event.raw_changes)
+        return "%s %s %s%s" % (time, kind, program.transitions[event.index], values)
+    if kind == "warn":
+        return "%s warn %s %s" % (time, program.transitions[event.index], event.message)
+    if kind == "end":
+        return "%s end %s" % (time, event.message)
+    places = "".join(" %s=%d" % (program.places[p], n) for p, n in event.raw_changes)
+    firing = "".join(" %s@%s" % (program.transitions[t], _text(c, program.precision)) for t, c in event.in_flight)
+    return "%s marking%s%s" % (time, places, " firing" + firing if firing else "")
+
+
+class Controller:
+    """One controller: its marking, queues, variables, clock and firings.
+
+    `run_until(t)` processes every instant strictly before t (TU); `step(t)`
+    one instant (ticks).  `finish(t)` writes the trace's `end` and `marking`
+    lines.  `trace`, if set, is called with every trace line."""
+
+    def __init__(self, program):
+        p = program
+        self.program = p
+        self.now = 0
+        self.marking = list(p.m0)
+        self.queues = {q: list(tokens) for q, tokens in p.queues0.items()}
+        self.vars = list(p.var_init)
+        self.bound = [None] * p.slot_count
+        self.positions = [0] * p.slot_count
+        self.completion = [None] * len(p.transitions)
+        self.error = None
+        self.idle = False
+        self.current = -1
+        self.trace = None
+        self._candidates = p.all_mask
+        self._in_flight = []        # heap of (completion, start order, transition)
+        self._started = 0
+        self._waits = {}            # transition -> wake-up tick (blocked by the clock)
+        self._events = []
+        self._callbacks = {}
+
+    # ---- the environment ------------------------------------------------
+    def push(self, place, token):
+        """Put a token into a typed place (see Program.raw_token).  Returns
+        False when it does not fit: the run then ends with a queue overflow."""
+        p = self.program.place(place)
+        if p not in self.program.typed:
+            raise APIError("push: %s holds plain tokens, not records; use add_tokens(%r, n)"
+                           % (self.program.places[p], self.program.places[p]))
+        raw = self.program.raw_token(p, token)
+        if self.error is not None:
+            return False
+        if self.marking[p] + 1 > self.program.capacity[p]:
+            self._fail_now("queue overflow in " + self.program.places[p])
+            return False
+        self.queues[p].append(raw)
+        self.marking[p] += 1
+        self._candidates |= self.program.readers_mask[p]
+        self.idle = False
+        return True
+
+    def add_tokens(self, place, count):
+        """Add `count` plain tokens to an untyped place."""
+        p = self.program.place(place)
+        if p in self.program.typed:
+            raise APIError("add_tokens: %s holds %s records; use push(%r, {...})"
+                           % (self.program.places[p], self.program.place_records[p], self.program.places[p]))
+        if not isinstance(count, int) or isinstance(count, bool) or count < 0:
+            raise APIError("add_tokens: the count is an int >= 0, got %r" % (count,))
+        if self.error is not None:
+            return False
+        if self.marking[p] + count > self.program.counter_max:
+            self._fail_now("token count overflow in " + self.program.places[p])
+            return False
+        self.marking[p] += count
+        self._candidates |= self.program.readers_mask[p]
+        self.idle = False
+        return True
+
+    def on_complete(self, transition, callback):
+        """callback(controller) runs after `transition` completes (and its trace line)."""
+        if not callable(callback):
+            raise APIError("on_complete: the callback must be callable, got %r" % (callback,))
+        t = self.program.transition(transition)
+        self._callbacks.setdefault(t, []).append(callback)
+
+    # ---- reading it ------------------------------------------------------
+    def tokens(self, place):
+        return self.marking[self.program.place(place)]
+
+    def marking_dict(self):
+        return {name: self.marking[p] for p, name in enumerate(self.program.places)}
+
+    def variables(self):
+        """Variable values: fixed as Decimal, enums by member name, bools as bool."""
+        p = self.program
+        out = {}
+        for i, name in enumerate(p.variables):
+            value, kind = self.vars[i], p.var_kinds[i]
+            if kind == "fixed":
+                value = Decimal(value) / p.scale
+            elif kind == "enum":
+                value = p.enum_members[p.var_enums[i]][value]
+            elif kind == "bool":
+                value = bool(value)
+            out[name] = value
+        return out
+
+    def in_flight(self):
+        """The firings in progress: (transition name, completion tick), in completion order."""
+        return [(self.program.transitions[t], c) for c, _, t in sorted(self._in_flight)]
+
+    def events(self):
+        """The events since the last call."""
+        events, self._events = self._events, []
+        return events
+
+    # ---- running it ------------------------------------------------------
+    def run_until(self, until):
+        """Process every instant strictly before `until` (TU: int, str or Decimal)."""
+        try:
+            ticks = Decimal(str(until)) * self.program.scale
+        except ArithmeticError:
+            raise APIError("run_until: %r is not a time in TU" % (until,)) from None
+        if not ticks.is_finite() or ticks != ticks.to_integral_value():
+            raise APIError("run_until: %r has more than %d decimals" % (until, self.program.precision))
+        return self.run_until_ticks(int(ticks))
+
+    def run_until_ticks(self, until):
+        while self.step(until):
+            pass
+        return self.error is None
+
+    def step(self, until):
+        """One instant, if it is before `until` ticks.  True if more may follow."""
+        if self.error is not None or self.idle or self.now >= until:
+            return False
+        try:
+            self._instant()
+        except _RunError as problem:
+            self.error = str(problem)
+            return False
+        following = self._next_instant()
+        if following is None:
+            self.idle = True  # dead, until someone pushes a token
+            return False
+        self.now = following
+        self._candidates |= self.program.clock_mask  # the clock moved: re-examine what reads it
+        return True
+
+    def end_reason(self, until):
+        """Why a run that stopped at `until` ends: stop, quiescent, deadlock or error: ..."""
+        if self.error is not None:
+            return "error: " + self.error
+        if not self.idle:
+            return "stop"
+        inputs = self.program.inputs
+        return "quiescent" if inputs and not any(self.marking[p] for p in inputs) else "deadlock"
+
+    def finish(self, until):
+        """The trace's last two lines: why the run ended, and the marking with the firings in flight."""
+        reason = self.end_reason(until)
+        end = until if reason == "stop" else self.now
+        self._emit(Event(self.program, end, "end", -1, (), reason))
+        marking = tuple((p, n) for p, n in enumerate(self.marking) if n)
+        flying = tuple((t, c) for c, _, t in sorted(self._in_flight))
+        self._emit(Event(self.program, end, "marking", -1, marking, "", flying))
+
+    # ---- the semantics ---------------------------------------------------
+    def _fail_now(self, message):
+        if self.error is None:
+            self.error = message
+
+    def _instant(self):
+        limit = self.program.max_events
+        heap = self._in_flight
+        events = 0
+        while True:
+            changed = False
+            t = self._best_startable()
+            while t >= 0:
+                self._start(t)
+                events += 1
+                if events > limit:
+                    raise _RunError("zeno: more than %d events at one instant" % limit)
+                changed = True
+                t = self._best_startable()
+            now = self.now
+            while heap and heap[0][0] <= now:
+                self._complete(heappop(heap)[2])
+                events += 1
+                if events > limit:
+                    raise _RunError("zeno: more than %d events at one instant" % limit)
+                changed = True
+            if not changed:
+                return
+
+    def _best_startable(self):
+        """The first candidate in scan order that can start now, or -1; the
+        candidates found unable to start are no longer candidates."""
+        candidates = self._candidates
+        if not candidates:
+            return -1
+        p = self.program
+        order, enabling, inhibit, checks = p.scan_order, p.enabling, p.inhibit, p.try_
+        completion, marking = self.completion, self.marking
+        while candidates:
+            lowest = candidates & -candidates
+            candidates ^= lowest
+            t = order[lowest.bit_length() - 1]
+            if completion[t] is not None:
+                continue  # firing: it cannot start again before it completes
+            for place, weight in enabling[t]:
+                if marking[place] < weight:
+                    break
+            else:
+                for place, weight in inhibit[t]:
+                    if marking[place] >= weight:
+                        break
+                else:
+                    check = checks[t]
+                    if check is None or self._logic_allows(t, check):
+                        self._candidates = candidates | lowest
+                        return t
+                    continue
+            if p.clock[t]:
+                self._waits.pop(t, None)  # structurally disabled: only an event can change that
+        self._candidates = 0
+        return -1
+
+    def _logic_allows(self, t, check):
+        """Its selects and guard; a transition held back by the clock gets its wake-up time."""
+        self.current = t
+        try:
+            if check(self):
+                return True
+        except _RunError as problem:
+            raise _RunError("%s in %s" % (problem, self.program.transitions[t])) from None
+        if self.program.clock[t]:
+            wake = self._wake_up(t)
+            if wake is None:
+                self._waits.pop(t, None)
+            else:
+                self._waits[t] = wake
+        return False
+
+    def _wake_up(self, t):
+        """When could time alone let t start?  (an error in its selects: poll)"""
+        try:
+            return self.program.wake[t](self)
+        except _RunError:
+            return self.now + 1
+
+    def _next_instant(self):
+        following = self._in_flight[0][0] if self._in_flight else None
+        for wake in self._waits.values():
+            if following is None or wake < following:
+                following = wake
+        step = self.program.clock_step
+        if following is not None and step:
+            following = -(-following // step) * step
+        return following
+
+    def _start(self, t):
+        p = self.program
+        self.current = t
+        self._candidates &= ~p.bit[t]
+        if p.clock[t]:
+            self._waits.pop(t, None)
+        marking = self.marking
+        if p.plain_inputs[t]:
+            for place, weight in p.enabling[t]:
+                marking[place] -= weight
+        else:
+            self._take(p.pre[t])
+        written = p.writes_start[t]
+        before = [self.vars[i] for i in written] if written else None
+        action = p.start[t]
+        try:
+            duration = None if action is None else action(self)
+            completion = _chk(self.now + (p.firing_time[t] if duration is None else duration))
+        except (_RunError, _Fail, _RangeError) as problem:
+            raise _attributed(p, t, problem) from None
+        self.completion[t] = completion
+        heappush(self._in_flight, (completion, self._started, t))
+        self._started += 1
+        self._candidates |= p.after_start_mask[t]
+        self._event(t, "start", written, before)
+
+    def _take(self, inputs):
+        marking, queues, positions, bound = self.marking, self.queues, self.positions, self.bound
+        for place, weight, select, keep in inputs:
+            marking[place] -= weight
+            if place in queues:
+                queue = queues[place]
+                token = queue.pop(positions[select] if select >= 0 else 0)
+                if keep >= 0:
+                    bound[keep] = token
+                del queue[:weight - 1]
+
+    def _complete(self, t):
+        p = self.program
+        self.current = t
+        self.completion[t] = None
+        marking, queues, bound = self.marking, self.queues, self.bound
+        for place, weight, slot in p.post[t]:
+            if place in queues:
+                if marking[place] + weight > p.capacity[place]:
+                    raise _RunError("queue overflow in " + p.places[place])
+                queues[place].extend([bound[slot]] * weight)
+            elif marking[place] + weight > p.counter_max:
+                raise _RunError("token count overflow in " + p.places[place])
+            marking[place] += weight
+        written = p.writes_complete[t]
+        before = [self.vars[i] for i in written] if written else None
+        action = p.complete[t]
+        if action is not None:
+            try:
+                action(self)
+            except (_RunError, _Fail, _RangeError) as problem:
+                raise _attributed(p, t, problem) from None
+        self._candidates |= p.after_complete_mask[t]
+        self._event(t, "complete", written, before)
+        callbacks = self._callbacks.get(t)
+        if callbacks:
+            for callback in callbacks:
+                callback(self)
+
+    def _event(self, t, kind, written, before):
+        if written:
+            values = self.vars
+            changes = tuple((i, values[i]) for i, old in zip(written, before, strict=True) if values[i] != old)
+        else:
+            changes = ()
+        self._emit(Event(self.program, self.now, kind, t, changes, ""))
+
+    def _warn(self, message):
+        self._emit(Event(self.program, self.now, "warn", self.current, (), self.program.warn_messages[message]))
+
+    def _emit(self, event):
+        self._events.append(event)
+        if self.trace is not None:
+            self.trace(event.line)
+
+
+def run_main(program, controller_class, argv=None):
+    """`python <model>.py --until T [--tokens PLACE=CSV]... [--commands CSV]`: print the trace."""
+    parser = argparse.ArgumentParser(description="Run the generated controller and print its trace.")
+    parser.add_argument("--until", help="stop time in TU (default: the model's stop_at)")
+    parser.add_argument("--tokens", action="append", default=[], metavar="PLACE=CSV")
+    parser.add_argument("--commands", help="CSV of tokens for the command input place")
+    args = parser.parse_args(argv)
+    until = program.default_until if args.until is None else _parse_fixed(args.until, program.precision)
+    if until is None or until < 0:
+        parser.error("--until expects a time in TU with at most %d decimals" % program.precision)
+    controller = controller_class()
+    out = sys.stdout
+    controller.trace = lambda line: out.write(line + "\n")
+    pushes = []
+    if args.commands:
+        if program.command_place is None:
+            parser.error("this model has no command input place; use --tokens PLACE=CSV")
+        pushes.append((program.command_place, args.commands))
+    for item in args.tokens:
+        place, _, path = item.partition("=")
+        if place not in program.places or program.places.index(place) not in program.typed:
+            parser.error("--tokens: %r is not a typed place" % place)
+        pushes.append((place, path))
+    for place, path in pushes:
+        for token in program.read_tokens_csv(place, path):
+            controller.push(place, token)
+    controller.run_until_ticks(until)
+    controller.finish(until)
+    return 0
+
+# ---- the model: tables and logic, generated by pnc ----
 
 PRECISION = 3
 SCALE = 1000  # ticks per TU, and the scale of fixed-point values
-MAX_EVENTS_PER_INSTANT = 100000
-COUNTER_MAX = 255
 DEFAULT_UNTIL = 440000  # ticks
 COMMAND_PLACE = 'pCommandsBuffer'
 
@@ -408,715 +1127,6 @@ TRANSITIONS = (
     'tRLg-',  # 229 (line 34)
     'tRLg-Off',  # 230 (line 34)
 )
-M0 = (0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0,)
-CAPACITY = {0: 64, 1: 8, 20: 8, 39: 8, 58: 8, 65: 8, 72: 8, 91: 8, 110: 8, 129: 8, 136: 8}  # typed place -> queue capacity
-QUEUES0 = {0: [], 1: [], 20: [], 39: [], 58: [], 65: [], 72: [], 91: [], 110: [], 129: [], 136: []}  # typed place -> initial tokens
-PRIORITY = (0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,)
-FIRING_TIME = (0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,)
-SCAN_ORDER = (0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41, 42, 43, 44, 45, 46, 47, 48, 49, 50, 51, 52, 53, 54, 55, 56, 57, 58, 59, 60, 61, 62, 63, 64, 65, 66, 67, 68, 69, 70, 71, 72, 73, 74, 75, 76, 77, 78, 79, 80, 81, 82, 83, 84, 85, 86, 87, 88, 89, 90, 91, 92, 93, 94, 95, 96, 97, 98, 99, 100, 101, 102, 103, 104, 105, 106, 107, 108, 109, 110, 111, 112, 113, 114, 115, 116, 117, 118, 119, 120, 121, 122, 123, 124, 125, 126, 127, 128, 129, 130, 131, 132, 133, 134, 135, 136, 137, 138, 139, 140, 141, 142, 143, 144, 145, 146, 147, 148, 149, 150, 151, 152, 153, 154, 155, 156, 157, 158, 159, 160, 161, 162, 163, 164, 165, 166, 167, 168, 169, 170, 171, 172, 173, 174, 175, 176, 177, 178, 179, 180, 181, 182, 183, 184, 185, 186, 187, 188, 189, 190, 191, 192, 193, 194, 195, 196, 197, 198, 199, 200, 201, 202, 203, 204, 205, 206, 207, 208, 209, 210, 211, 212, 213, 214, 215, 216, 217, 218, 219, 220, 221, 222, 223, 224, 225, 226, 227, 228, 229, 230,)  # priority, then index
-CLOCK = (False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False,)  # logic reads `now`: re-checked every tick while waiting
-# per transition: (place, weight, select slot or -1, kept slot or -1)
-PRE = (
-    ((0, 1, 0, 0),),  # 0 tRejectCommand
-    ((0, 1, 1, 1),),  # 1 tHNdispatcher
-    ((1, 1, 2, 2), (2, 1, -1, -1),),  # 2 tHNaDispatcher
-    ((3, 1, -1, -1),),  # 3 tHNa0
-    ((3, 1, -1, -1),),  # 4 tHNa+ON
-    ((4, 1, -1, -1),),  # 5 tHNa+Pause
-    ((5, 1, -1, -1),),  # 6 tHNa+
-    ((4, 1, -1, -1),),  # 7 tHNa+Off
-    ((3, 1, -1, -1),),  # 8 tHNa-ON
-    ((6, 1, -1, -1),),  # 9 tHNa-Pause
-    ((7, 1, -1, -1),),  # 10 tHNa-
-    ((6, 1, -1, -1),),  # 11 tHNa-Off
-    ((1, 1, 3, 3), (8, 1, -1, -1),),  # 12 tHNbDispatcher
-    ((9, 1, -1, -1),),  # 13 tHNb0
-    ((9, 1, -1, -1),),  # 14 tHNb+ON
-    ((10, 1, -1, -1),),  # 15 tHNb+Pause
-    ((11, 1, -1, -1),),  # 16 tHNb+
-    ((10, 1, -1, -1),),  # 17 tHNb+Off
-    ((9, 1, -1, -1),),  # 18 tHNb-ON
-    ((12, 1, -1, -1),),  # 19 tHNb-Pause
-    ((13, 1, -1, -1),),  # 20 tHNb-
-    ((12, 1, -1, -1),),  # 21 tHNb-Off
-    ((1, 1, 4, 4), (14, 1, -1, -1),),  # 22 tHNgDispatcher
-    ((15, 1, -1, -1),),  # 23 tHNg0
-    ((15, 1, -1, -1),),  # 24 tHNg+ON
-    ((16, 1, -1, -1),),  # 25 tHNg+Pause
-    ((17, 1, -1, -1),),  # 26 tHNg+
-    ((16, 1, -1, -1),),  # 27 tHNg+Off
-    ((15, 1, -1, -1),),  # 28 tHNg-ON
-    ((18, 1, -1, -1),),  # 29 tHNg-Pause
-    ((19, 1, -1, -1),),  # 30 tHNg-
-    ((18, 1, -1, -1),),  # 31 tHNg-Off
-    ((0, 1, 5, 5),),  # 32 tLAdispatcher
-    ((20, 1, 6, 6), (21, 1, -1, -1),),  # 33 tLAaDispatcher
-    ((22, 1, -1, -1),),  # 34 tLAa0
-    ((22, 1, -1, -1),),  # 35 tLAa+ON
-    ((23, 1, -1, -1),),  # 36 tLAa+Pause
-    ((24, 1, -1, -1),),  # 37 tLAa+
-    ((23, 1, -1, -1),),  # 38 tLAa+Off
-    ((22, 1, -1, -1),),  # 39 tLAa-ON
-    ((25, 1, -1, -1),),  # 40 tLAa-Pause
-    ((26, 1, -1, -1),),  # 41 tLAa-
-    ((25, 1, -1, -1),),  # 42 tLAa-Off
-    ((20, 1, 7, 7), (27, 1, -1, -1),),  # 43 tLAbDispatcher
-    ((28, 1, -1, -1),),  # 44 tLAb0
-    ((28, 1, -1, -1),),  # 45 tLAb+ON
-    ((29, 1, -1, -1),),  # 46 tLAb+Pause
-    ((30, 1, -1, -1),),  # 47 tLAb+
-    ((29, 1, -1, -1),),  # 48 tLAb+Off
-    ((28, 1, -1, -1),),  # 49 tLAb-ON
-    ((31, 1, -1, -1),),  # 50 tLAb-Pause
-    ((32, 1, -1, -1),),  # 51 tLAb-
-    ((31, 1, -1, -1),),  # 52 tLAb-Off
-    ((20, 1, 8, 8), (33, 1, -1, -1),),  # 53 tLAgDispatcher
-    ((34, 1, -1, -1),),  # 54 tLAg0
-    ((34, 1, -1, -1),),  # 55 tLAg+ON
-    ((35, 1, -1, -1),),  # 56 tLAg+Pause
-    ((36, 1, -1, -1),),  # 57 tLAg+
-    ((35, 1, -1, -1),),  # 58 tLAg+Off
-    ((34, 1, -1, -1),),  # 59 tLAg-ON
-    ((37, 1, -1, -1),),  # 60 tLAg-Pause
-    ((38, 1, -1, -1),),  # 61 tLAg-
-    ((37, 1, -1, -1),),  # 62 tLAg-Off
-    ((0, 1, 9, 9),),  # 63 tRAdispatcher
-    ((39, 1, 10, 10), (40, 1, -1, -1),),  # 64 tRAaDispatcher
-    ((41, 1, -1, -1),),  # 65 tRAa0
-    ((41, 1, -1, -1),),  # 66 tRAa+ON
-    ((42, 1, -1, -1),),  # 67 tRAa+Pause
-    ((43, 1, -1, -1),),  # 68 tRAa+
-    ((42, 1, -1, -1),),  # 69 tRAa+Off
-    ((41, 1, -1, -1),),  # 70 tRAa-ON
-    ((44, 1, -1, -1),),  # 71 tRAa-Pause
-    ((45, 1, -1, -1),),  # 72 tRAa-
-    ((44, 1, -1, -1),),  # 73 tRAa-Off
-    ((39, 1, 11, 11), (46, 1, -1, -1),),  # 74 tRAbDispatcher
-    ((47, 1, -1, -1),),  # 75 tRAb0
-    ((47, 1, -1, -1),),  # 76 tRAb+ON
-    ((48, 1, -1, -1),),  # 77 tRAb+Pause
-    ((49, 1, -1, -1),),  # 78 tRAb+
-    ((48, 1, -1, -1),),  # 79 tRAb+Off
-    ((47, 1, -1, -1),),  # 80 tRAb-ON
-    ((50, 1, -1, -1),),  # 81 tRAb-Pause
-    ((51, 1, -1, -1),),  # 82 tRAb-
-    ((50, 1, -1, -1),),  # 83 tRAb-Off
-    ((39, 1, 12, 12), (52, 1, -1, -1),),  # 84 tRAgDispatcher
-    ((53, 1, -1, -1),),  # 85 tRAg0
-    ((53, 1, -1, -1),),  # 86 tRAg+ON
-    ((54, 1, -1, -1),),  # 87 tRAg+Pause
-    ((55, 1, -1, -1),),  # 88 tRAg+
-    ((54, 1, -1, -1),),  # 89 tRAg+Off
-    ((53, 1, -1, -1),),  # 90 tRAg-ON
-    ((56, 1, -1, -1),),  # 91 tRAg-Pause
-    ((57, 1, -1, -1),),  # 92 tRAg-
-    ((56, 1, -1, -1),),  # 93 tRAg-Off
-    ((0, 1, 13, 13),),  # 94 tLFdispatcher
-    ((58, 1, 14, 14), (59, 1, -1, -1),),  # 95 tLFgDispatcher
-    ((60, 1, -1, -1),),  # 96 tLFg0
-    ((60, 1, -1, -1),),  # 97 tLFg+ON
-    ((61, 1, -1, -1),),  # 98 tLFg+Pause
-    ((62, 1, -1, -1),),  # 99 tLFg+
-    ((61, 1, -1, -1),),  # 100 tLFg+Off
-    ((60, 1, -1, -1),),  # 101 tLFg-ON
-    ((63, 1, -1, -1),),  # 102 tLFg-Pause
-    ((64, 1, -1, -1),),  # 103 tLFg-
-    ((63, 1, -1, -1),),  # 104 tLFg-Off
-    ((0, 1, 15, 15),),  # 105 tRFdispatcher
-    ((65, 1, 16, 16), (66, 1, -1, -1),),  # 106 tRFgDispatcher
-    ((67, 1, -1, -1),),  # 107 tRFg0
-    ((67, 1, -1, -1),),  # 108 tRFg+ON
-    ((68, 1, -1, -1),),  # 109 tRFg+Pause
-    ((69, 1, -1, -1),),  # 110 tRFg+
-    ((68, 1, -1, -1),),  # 111 tRFg+Off
-    ((67, 1, -1, -1),),  # 112 tRFg-ON
-    ((70, 1, -1, -1),),  # 113 tRFg-Pause
-    ((71, 1, -1, -1),),  # 114 tRFg-
-    ((70, 1, -1, -1),),  # 115 tRFg-Off
-    ((0, 1, 17, 17),),  # 116 tTRdispatcher
-    ((72, 1, 18, 18), (73, 1, -1, -1),),  # 117 tTRaDispatcher
-    ((74, 1, -1, -1),),  # 118 tTRa0
-    ((74, 1, -1, -1),),  # 119 tTRa+ON
-    ((75, 1, -1, -1),),  # 120 tTRa+Pause
-    ((76, 1, -1, -1),),  # 121 tTRa+
-    ((75, 1, -1, -1),),  # 122 tTRa+Off
-    ((74, 1, -1, -1),),  # 123 tTRa-ON
-    ((77, 1, -1, -1),),  # 124 tTRa-Pause
-    ((78, 1, -1, -1),),  # 125 tTRa-
-    ((77, 1, -1, -1),),  # 126 tTRa-Off
-    ((72, 1, 19, 19), (79, 1, -1, -1),),  # 127 tTRbDispatcher
-    ((80, 1, -1, -1),),  # 128 tTRb0
-    ((80, 1, -1, -1),),  # 129 tTRb+ON
-    ((81, 1, -1, -1),),  # 130 tTRb+Pause
-    ((82, 1, -1, -1),),  # 131 tTRb+
-    ((81, 1, -1, -1),),  # 132 tTRb+Off
-    ((80, 1, -1, -1),),  # 133 tTRb-ON
-    ((83, 1, -1, -1),),  # 134 tTRb-Pause
-    ((84, 1, -1, -1),),  # 135 tTRb-
-    ((83, 1, -1, -1),),  # 136 tTRb-Off
-    ((72, 1, 20, 20), (85, 1, -1, -1),),  # 137 tTRgDispatcher
-    ((86, 1, -1, -1),),  # 138 tTRg0
-    ((86, 1, -1, -1),),  # 139 tTRg+ON
-    ((87, 1, -1, -1),),  # 140 tTRg+Pause
-    ((88, 1, -1, -1),),  # 141 tTRg+
-    ((87, 1, -1, -1),),  # 142 tTRg+Off
-    ((86, 1, -1, -1),),  # 143 tTRg-ON
-    ((89, 1, -1, -1),),  # 144 tTRg-Pause
-    ((90, 1, -1, -1),),  # 145 tTRg-
-    ((89, 1, -1, -1),),  # 146 tTRg-Off
-    ((0, 1, 21, 21),),  # 147 tLTdispatcher
-    ((91, 1, 22, 22), (92, 1, -1, -1),),  # 148 tLTaDispatcher
-    ((93, 1, -1, -1),),  # 149 tLTa0
-    ((93, 1, -1, -1),),  # 150 tLTa+ON
-    ((94, 1, -1, -1),),  # 151 tLTa+Pause
-    ((95, 1, -1, -1),),  # 152 tLTa+
-    ((94, 1, -1, -1),),  # 153 tLTa+Off
-    ((93, 1, -1, -1),),  # 154 tLTa-ON
-    ((96, 1, -1, -1),),  # 155 tLTa-Pause
-    ((97, 1, -1, -1),),  # 156 tLTa-
-    ((96, 1, -1, -1),),  # 157 tLTa-Off
-    ((91, 1, 23, 23), (98, 1, -1, -1),),  # 158 tLTbDispatcher
-    ((99, 1, -1, -1),),  # 159 tLTb0
-    ((99, 1, -1, -1),),  # 160 tLTb+ON
-    ((100, 1, -1, -1),),  # 161 tLTb+Pause
-    ((101, 1, -1, -1),),  # 162 tLTb+
-    ((100, 1, -1, -1),),  # 163 tLTb+Off
-    ((99, 1, -1, -1),),  # 164 tLTb-ON
-    ((102, 1, -1, -1),),  # 165 tLTb-Pause
-    ((103, 1, -1, -1),),  # 166 tLTb-
-    ((102, 1, -1, -1),),  # 167 tLTb-Off
-    ((91, 1, 24, 24), (104, 1, -1, -1),),  # 168 tLTgDispatcher
-    ((105, 1, -1, -1),),  # 169 tLTg0
-    ((105, 1, -1, -1),),  # 170 tLTg+ON
-    ((106, 1, -1, -1),),  # 171 tLTg+Pause
-    ((107, 1, -1, -1),),  # 172 tLTg+
-    ((106, 1, -1, -1),),  # 173 tLTg+Off
-    ((105, 1, -1, -1),),  # 174 tLTg-ON
-    ((108, 1, -1, -1),),  # 175 tLTg-Pause
-    ((109, 1, -1, -1),),  # 176 tLTg-
-    ((108, 1, -1, -1),),  # 177 tLTg-Off
-    ((0, 1, 25, 25),),  # 178 tRTdispatcher
-    ((110, 1, 26, 26), (111, 1, -1, -1),),  # 179 tRTaDispatcher
-    ((112, 1, -1, -1),),  # 180 tRTa0
-    ((112, 1, -1, -1),),  # 181 tRTa+ON
-    ((113, 1, -1, -1),),  # 182 tRTa+Pause
-    ((114, 1, -1, -1),),  # 183 tRTa+
-    ((113, 1, -1, -1),),  # 184 tRTa+Off
-    ((112, 1, -1, -1),),  # 185 tRTa-ON
-    ((115, 1, -1, -1),),  # 186 tRTa-Pause
-    ((116, 1, -1, -1),),  # 187 tRTa-
-    ((115, 1, -1, -1),),  # 188 tRTa-Off
-    ((110, 1, 27, 27), (117, 1, -1, -1),),  # 189 tRTbDispatcher
-    ((118, 1, -1, -1),),  # 190 tRTb0
-    ((118, 1, -1, -1),),  # 191 tRTb+ON
-    ((119, 1, -1, -1),),  # 192 tRTb+Pause
-    ((120, 1, -1, -1),),  # 193 tRTb+
-    ((119, 1, -1, -1),),  # 194 tRTb+Off
-    ((118, 1, -1, -1),),  # 195 tRTb-ON
-    ((121, 1, -1, -1),),  # 196 tRTb-Pause
-    ((122, 1, -1, -1),),  # 197 tRTb-
-    ((121, 1, -1, -1),),  # 198 tRTb-Off
-    ((110, 1, 28, 28), (123, 1, -1, -1),),  # 199 tRTgDispatcher
-    ((124, 1, -1, -1),),  # 200 tRTg0
-    ((124, 1, -1, -1),),  # 201 tRTg+ON
-    ((125, 1, -1, -1),),  # 202 tRTg+Pause
-    ((126, 1, -1, -1),),  # 203 tRTg+
-    ((125, 1, -1, -1),),  # 204 tRTg+Off
-    ((124, 1, -1, -1),),  # 205 tRTg-ON
-    ((127, 1, -1, -1),),  # 206 tRTg-Pause
-    ((128, 1, -1, -1),),  # 207 tRTg-
-    ((127, 1, -1, -1),),  # 208 tRTg-Off
-    ((0, 1, 29, 29),),  # 209 tLLdispatcher
-    ((129, 1, 30, 30), (130, 1, -1, -1),),  # 210 tLLgDispatcher
-    ((131, 1, -1, -1),),  # 211 tLLg0
-    ((131, 1, -1, -1),),  # 212 tLLg+ON
-    ((132, 1, -1, -1),),  # 213 tLLg+Pause
-    ((133, 1, -1, -1),),  # 214 tLLg+
-    ((132, 1, -1, -1),),  # 215 tLLg+Off
-    ((131, 1, -1, -1),),  # 216 tLLg-ON
-    ((134, 1, -1, -1),),  # 217 tLLg-Pause
-    ((135, 1, -1, -1),),  # 218 tLLg-
-    ((134, 1, -1, -1),),  # 219 tLLg-Off
-    ((0, 1, 31, 31),),  # 220 tRLdispatcher
-    ((136, 1, 32, 32), (137, 1, -1, -1),),  # 221 tRLgDispatcher
-    ((138, 1, -1, -1),),  # 222 tRLg0
-    ((138, 1, -1, -1),),  # 223 tRLg+ON
-    ((139, 1, -1, -1),),  # 224 tRLg+Pause
-    ((140, 1, -1, -1),),  # 225 tRLg+
-    ((139, 1, -1, -1),),  # 226 tRLg+Off
-    ((138, 1, -1, -1),),  # 227 tRLg-ON
-    ((141, 1, -1, -1),),  # 228 tRLg-Pause
-    ((142, 1, -1, -1),),  # 229 tRLg-
-    ((141, 1, -1, -1),),  # 230 tRLg-Off
-)
-# per transition: (place, weight, slot copied into a typed place or -1)
-POST = (
-    (),  # 0 tRejectCommand
-    ((1, 1, 1),),  # 1 tHNdispatcher
-    ((3, 1, -1),),  # 2 tHNaDispatcher
-    ((2, 1, -1),),  # 3 tHNa0
-    ((4, 1, -1),),  # 4 tHNa+ON
-    ((5, 1, -1),),  # 5 tHNa+Pause
-    ((4, 1, -1),),  # 6 tHNa+
-    ((2, 1, -1),),  # 7 tHNa+Off
-    ((6, 1, -1),),  # 8 tHNa-ON
-    ((7, 1, -1),),  # 9 tHNa-Pause
-    ((6, 1, -1),),  # 10 tHNa-
-    ((2, 1, -1),),  # 11 tHNa-Off
-    ((9, 1, -1),),  # 12 tHNbDispatcher
-    ((8, 1, -1),),  # 13 tHNb0
-    ((10, 1, -1),),  # 14 tHNb+ON
-    ((11, 1, -1),),  # 15 tHNb+Pause
-    ((10, 1, -1),),  # 16 tHNb+
-    ((8, 1, -1),),  # 17 tHNb+Off
-    ((12, 1, -1),),  # 18 tHNb-ON
-    ((13, 1, -1),),  # 19 tHNb-Pause
-    ((12, 1, -1),),  # 20 tHNb-
-    ((8, 1, -1),),  # 21 tHNb-Off
-    ((15, 1, -1),),  # 22 tHNgDispatcher
-    ((14, 1, -1),),  # 23 tHNg0
-    ((16, 1, -1),),  # 24 tHNg+ON
-    ((17, 1, -1),),  # 25 tHNg+Pause
-    ((16, 1, -1),),  # 26 tHNg+
-    ((14, 1, -1),),  # 27 tHNg+Off
-    ((18, 1, -1),),  # 28 tHNg-ON
-    ((19, 1, -1),),  # 29 tHNg-Pause
-    ((18, 1, -1),),  # 30 tHNg-
-    ((14, 1, -1),),  # 31 tHNg-Off
-    ((20, 1, 5),),  # 32 tLAdispatcher
-    ((22, 1, -1),),  # 33 tLAaDispatcher
-    ((21, 1, -1),),  # 34 tLAa0
-    ((23, 1, -1),),  # 35 tLAa+ON
-    ((24, 1, -1),),  # 36 tLAa+Pause
-    ((23, 1, -1),),  # 37 tLAa+
-    ((21, 1, -1),),  # 38 tLAa+Off
-    ((25, 1, -1),),  # 39 tLAa-ON
-    ((26, 1, -1),),  # 40 tLAa-Pause
-    ((25, 1, -1),),  # 41 tLAa-
-    ((21, 1, -1),),  # 42 tLAa-Off
-    ((28, 1, -1),),  # 43 tLAbDispatcher
-    ((27, 1, -1),),  # 44 tLAb0
-    ((29, 1, -1),),  # 45 tLAb+ON
-    ((30, 1, -1),),  # 46 tLAb+Pause
-    ((29, 1, -1),),  # 47 tLAb+
-    ((27, 1, -1),),  # 48 tLAb+Off
-    ((31, 1, -1),),  # 49 tLAb-ON
-    ((32, 1, -1),),  # 50 tLAb-Pause
-    ((31, 1, -1),),  # 51 tLAb-
-    ((27, 1, -1),),  # 52 tLAb-Off
-    ((34, 1, -1),),  # 53 tLAgDispatcher
-    ((33, 1, -1),),  # 54 tLAg0
-    ((35, 1, -1),),  # 55 tLAg+ON
-    ((36, 1, -1),),  # 56 tLAg+Pause
-    ((35, 1, -1),),  # 57 tLAg+
-    ((33, 1, -1),),  # 58 tLAg+Off
-    ((37, 1, -1),),  # 59 tLAg-ON
-    ((38, 1, -1),),  # 60 tLAg-Pause
-    ((37, 1, -1),),  # 61 tLAg-
-    ((33, 1, -1),),  # 62 tLAg-Off
-    ((39, 1, 9),),  # 63 tRAdispatcher
-    ((41, 1, -1),),  # 64 tRAaDispatcher
-    ((40, 1, -1),),  # 65 tRAa0
-    ((42, 1, -1),),  # 66 tRAa+ON
-    ((43, 1, -1),),  # 67 tRAa+Pause
-    ((42, 1, -1),),  # 68 tRAa+
-    ((40, 1, -1),),  # 69 tRAa+Off
-    ((44, 1, -1),),  # 70 tRAa-ON
-    ((45, 1, -1),),  # 71 tRAa-Pause
-    ((44, 1, -1),),  # 72 tRAa-
-    ((40, 1, -1),),  # 73 tRAa-Off
-    ((47, 1, -1),),  # 74 tRAbDispatcher
-    ((46, 1, -1),),  # 75 tRAb0
-    ((48, 1, -1),),  # 76 tRAb+ON
-    ((49, 1, -1),),  # 77 tRAb+Pause
-    ((48, 1, -1),),  # 78 tRAb+
-    ((46, 1, -1),),  # 79 tRAb+Off
-    ((50, 1, -1),),  # 80 tRAb-ON
-    ((51, 1, -1),),  # 81 tRAb-Pause
-    ((50, 1, -1),),  # 82 tRAb-
-    ((46, 1, -1),),  # 83 tRAb-Off
-    ((53, 1, -1),),  # 84 tRAgDispatcher
-    ((52, 1, -1),),  # 85 tRAg0
-    ((54, 1, -1),),  # 86 tRAg+ON
-    ((55, 1, -1),),  # 87 tRAg+Pause
-    ((54, 1, -1),),  # 88 tRAg+
-    ((52, 1, -1),),  # 89 tRAg+Off
-    ((56, 1, -1),),  # 90 tRAg-ON
-    ((57, 1, -1),),  # 91 tRAg-Pause
-    ((56, 1, -1),),  # 92 tRAg-
-    ((52, 1, -1),),  # 93 tRAg-Off
-    ((58, 1, 13),),  # 94 tLFdispatcher
-    ((60, 1, -1),),  # 95 tLFgDispatcher
-    ((59, 1, -1),),  # 96 tLFg0
-    ((61, 1, -1),),  # 97 tLFg+ON
-    ((62, 1, -1),),  # 98 tLFg+Pause
-    ((61, 1, -1),),  # 99 tLFg+
-    ((59, 1, -1),),  # 100 tLFg+Off
-    ((63, 1, -1),),  # 101 tLFg-ON
-    ((64, 1, -1),),  # 102 tLFg-Pause
-    ((63, 1, -1),),  # 103 tLFg-
-    ((59, 1, -1),),  # 104 tLFg-Off
-    ((65, 1, 15),),  # 105 tRFdispatcher
-    ((67, 1, -1),),  # 106 tRFgDispatcher
-    ((66, 1, -1),),  # 107 tRFg0
-    ((68, 1, -1),),  # 108 tRFg+ON
-    ((69, 1, -1),),  # 109 tRFg+Pause
-    ((68, 1, -1),),  # 110 tRFg+
-    ((66, 1, -1),),  # 111 tRFg+Off
-    ((70, 1, -1),),  # 112 tRFg-ON
-    ((71, 1, -1),),  # 113 tRFg-Pause
-    ((70, 1, -1),),  # 114 tRFg-
-    ((66, 1, -1),),  # 115 tRFg-Off
-    ((72, 1, 17),),  # 116 tTRdispatcher
-    ((74, 1, -1),),  # 117 tTRaDispatcher
-    ((73, 1, -1),),  # 118 tTRa0
-    ((75, 1, -1),),  # 119 tTRa+ON
-    ((76, 1, -1),),  # 120 tTRa+Pause
-    ((75, 1, -1),),  # 121 tTRa+
-    ((73, 1, -1),),  # 122 tTRa+Off
-    ((77, 1, -1),),  # 123 tTRa-ON
-    ((78, 1, -1),),  # 124 tTRa-Pause
-    ((77, 1, -1),),  # 125 tTRa-
-    ((73, 1, -1),),  # 126 tTRa-Off
-    ((80, 1, -1),),  # 127 tTRbDispatcher
-    ((79, 1, -1),),  # 128 tTRb0
-    ((81, 1, -1),),  # 129 tTRb+ON
-    ((82, 1, -1),),  # 130 tTRb+Pause
-    ((81, 1, -1),),  # 131 tTRb+
-    ((79, 1, -1),),  # 132 tTRb+Off
-    ((83, 1, -1),),  # 133 tTRb-ON
-    ((84, 1, -1),),  # 134 tTRb-Pause
-    ((83, 1, -1),),  # 135 tTRb-
-    ((79, 1, -1),),  # 136 tTRb-Off
-    ((86, 1, -1),),  # 137 tTRgDispatcher
-    ((85, 1, -1),),  # 138 tTRg0
-    ((87, 1, -1),),  # 139 tTRg+ON
-    ((88, 1, -1),),  # 140 tTRg+Pause
-    ((87, 1, -1),),  # 141 tTRg+
-    ((85, 1, -1),),  # 142 tTRg+Off
-    ((89, 1, -1),),  # 143 tTRg-ON
-    ((90, 1, -1),),  # 144 tTRg-Pause
-    ((89, 1, -1),),  # 145 tTRg-
-    ((85, 1, -1),),  # 146 tTRg-Off
-    ((91, 1, 21),),  # 147 tLTdispatcher
-    ((93, 1, -1),),  # 148 tLTaDispatcher
-    ((92, 1, -1),),  # 149 tLTa0
-    ((94, 1, -1),),  # 150 tLTa+ON
-    ((95, 1, -1),),  # 151 tLTa+Pause
-    ((94, 1, -1),),  # 152 tLTa+
-    ((92, 1, -1),),  # 153 tLTa+Off
-    ((96, 1, -1),),  # 154 tLTa-ON
-    ((97, 1, -1),),  # 155 tLTa-Pause
-    ((96, 1, -1),),  # 156 tLTa-
-    ((92, 1, -1),),  # 157 tLTa-Off
-    ((99, 1, -1),),  # 158 tLTbDispatcher
-    ((98, 1, -1),),  # 159 tLTb0
-    ((100, 1, -1),),  # 160 tLTb+ON
-    ((101, 1, -1),),  # 161 tLTb+Pause
-    ((100, 1, -1),),  # 162 tLTb+
-    ((98, 1, -1),),  # 163 tLTb+Off
-    ((102, 1, -1),),  # 164 tLTb-ON
-    ((103, 1, -1),),  # 165 tLTb-Pause
-    ((102, 1, -1),),  # 166 tLTb-
-    ((98, 1, -1),),  # 167 tLTb-Off
-    ((105, 1, -1),),  # 168 tLTgDispatcher
-    ((104, 1, -1),),  # 169 tLTg0
-    ((106, 1, -1),),  # 170 tLTg+ON
-    ((107, 1, -1),),  # 171 tLTg+Pause
-    ((106, 1, -1),),  # 172 tLTg+
-    ((104, 1, -1),),  # 173 tLTg+Off
-    ((108, 1, -1),),  # 174 tLTg-ON
-    ((109, 1, -1),),  # 175 tLTg-Pause
-    ((108, 1, -1),),  # 176 tLTg-
-    ((104, 1, -1),),  # 177 tLTg-Off
-    ((110, 1, 25),),  # 178 tRTdispatcher
-    ((112, 1, -1),),  # 179 tRTaDispatcher
-    ((111, 1, -1),),  # 180 tRTa0
-    ((113, 1, -1),),  # 181 tRTa+ON
-    ((114, 1, -1),),  # 182 tRTa+Pause
-    ((113, 1, -1),),  # 183 tRTa+
-    ((111, 1, -1),),  # 184 tRTa+Off
-    ((115, 1, -1),),  # 185 tRTa-ON
-    ((116, 1, -1),),  # 186 tRTa-Pause
-    ((115, 1, -1),),  # 187 tRTa-
-    ((111, 1, -1),),  # 188 tRTa-Off
-    ((118, 1, -1),),  # 189 tRTbDispatcher
-    ((117, 1, -1),),  # 190 tRTb0
-    ((119, 1, -1),),  # 191 tRTb+ON
-    ((120, 1, -1),),  # 192 tRTb+Pause
-    ((119, 1, -1),),  # 193 tRTb+
-    ((117, 1, -1),),  # 194 tRTb+Off
-    ((121, 1, -1),),  # 195 tRTb-ON
-    ((122, 1, -1),),  # 196 tRTb-Pause
-    ((121, 1, -1),),  # 197 tRTb-
-    ((117, 1, -1),),  # 198 tRTb-Off
-    ((124, 1, -1),),  # 199 tRTgDispatcher
-    ((123, 1, -1),),  # 200 tRTg0
-    ((125, 1, -1),),  # 201 tRTg+ON
-    ((126, 1, -1),),  # 202 tRTg+Pause
-    ((125, 1, -1),),  # 203 tRTg+
-    ((123, 1, -1),),  # 204 tRTg+Off
-    ((127, 1, -1),),  # 205 tRTg-ON
-    ((128, 1, -1),),  # 206 tRTg-Pause
-    ((127, 1, -1),),  # 207 tRTg-
-    ((123, 1, -1),),  # 208 tRTg-Off
-    ((129, 1, 29),),  # 209 tLLdispatcher
-    ((131, 1, -1),),  # 210 tLLgDispatcher
-    ((130, 1, -1),),  # 211 tLLg0
-    ((132, 1, -1),),  # 212 tLLg+ON
-    ((133, 1, -1),),  # 213 tLLg+Pause
-    ((132, 1, -1),),  # 214 tLLg+
-    ((130, 1, -1),),  # 215 tLLg+Off
-    ((134, 1, -1),),  # 216 tLLg-ON
-    ((135, 1, -1),),  # 217 tLLg-Pause
-    ((134, 1, -1),),  # 218 tLLg-
-    ((130, 1, -1),),  # 219 tLLg-Off
-    ((136, 1, 31),),  # 220 tRLdispatcher
-    ((138, 1, -1),),  # 221 tRLgDispatcher
-    ((137, 1, -1),),  # 222 tRLg0
-    ((139, 1, -1),),  # 223 tRLg+ON
-    ((140, 1, -1),),  # 224 tRLg+Pause
-    ((139, 1, -1),),  # 225 tRLg+
-    ((137, 1, -1),),  # 226 tRLg+Off
-    ((141, 1, -1),),  # 227 tRLg-ON
-    ((142, 1, -1),),  # 228 tRLg-Pause
-    ((141, 1, -1),),  # 229 tRLg-
-    ((137, 1, -1),),  # 230 tRLg-Off
-)
-# per transition: (place, weight): enabled only while tokens(place) < weight
-INHIBIT = (
-    (),  # 0 tRejectCommand
-    ((1, 8),),  # 1 tHNdispatcher
-    (),  # 2 tHNaDispatcher
-    (),  # 3 tHNa0
-    (),  # 4 tHNa+ON
-    (),  # 5 tHNa+Pause
-    (),  # 6 tHNa+
-    (),  # 7 tHNa+Off
-    (),  # 8 tHNa-ON
-    (),  # 9 tHNa-Pause
-    (),  # 10 tHNa-
-    (),  # 11 tHNa-Off
-    (),  # 12 tHNbDispatcher
-    (),  # 13 tHNb0
-    (),  # 14 tHNb+ON
-    (),  # 15 tHNb+Pause
-    (),  # 16 tHNb+
-    (),  # 17 tHNb+Off
-    (),  # 18 tHNb-ON
-    (),  # 19 tHNb-Pause
-    (),  # 20 tHNb-
-    (),  # 21 tHNb-Off
-    (),  # 22 tHNgDispatcher
-    (),  # 23 tHNg0
-    (),  # 24 tHNg+ON
-    (),  # 25 tHNg+Pause
-    (),  # 26 tHNg+
-    (),  # 27 tHNg+Off
-    (),  # 28 tHNg-ON
-    (),  # 29 tHNg-Pause
-    (),  # 30 tHNg-
-    (),  # 31 tHNg-Off
-    ((20, 8),),  # 32 tLAdispatcher
-    (),  # 33 tLAaDispatcher
-    (),  # 34 tLAa0
-    (),  # 35 tLAa+ON
-    (),  # 36 tLAa+Pause
-    (),  # 37 tLAa+
-    (),  # 38 tLAa+Off
-    (),  # 39 tLAa-ON
-    (),  # 40 tLAa-Pause
-    (),  # 41 tLAa-
-    (),  # 42 tLAa-Off
-    (),  # 43 tLAbDispatcher
-    (),  # 44 tLAb0
-    (),  # 45 tLAb+ON
-    (),  # 46 tLAb+Pause
-    (),  # 47 tLAb+
-    (),  # 48 tLAb+Off
-    (),  # 49 tLAb-ON
-    (),  # 50 tLAb-Pause
-    (),  # 51 tLAb-
-    (),  # 52 tLAb-Off
-    (),  # 53 tLAgDispatcher
-    (),  # 54 tLAg0
-    (),  # 55 tLAg+ON
-    (),  # 56 tLAg+Pause
-    (),  # 57 tLAg+
-    (),  # 58 tLAg+Off
-    (),  # 59 tLAg-ON
-    (),  # 60 tLAg-Pause
-    (),  # 61 tLAg-
-    (),  # 62 tLAg-Off
-    ((39, 8),),  # 63 tRAdispatcher
-    (),  # 64 tRAaDispatcher
-    (),  # 65 tRAa0
-    (),  # 66 tRAa+ON
-    (),  # 67 tRAa+Pause
-    (),  # 68 tRAa+
-    (),  # 69 tRAa+Off
-    (),  # 70 tRAa-ON
-    (),  # 71 tRAa-Pause
-    (),  # 72 tRAa-
-    (),  # 73 tRAa-Off
-    (),  # 74 tRAbDispatcher
-    (),  # 75 tRAb0
-    (),  # 76 tRAb+ON
-    (),  # 77 tRAb+Pause
-    (),  # 78 tRAb+
-    (),  # 79 tRAb+Off
-    (),  # 80 tRAb-ON
-    (),  # 81 tRAb-Pause
-    (),  # 82 tRAb-
-    (),  # 83 tRAb-Off
-    (),  # 84 tRAgDispatcher
-    (),  # 85 tRAg0
-    (),  # 86 tRAg+ON
-    (),  # 87 tRAg+Pause
-    (),  # 88 tRAg+
-    (),  # 89 tRAg+Off
-    (),  # 90 tRAg-ON
-    (),  # 91 tRAg-Pause
-    (),  # 92 tRAg-
-    (),  # 93 tRAg-Off
-    ((58, 8),),  # 94 tLFdispatcher
-    (),  # 95 tLFgDispatcher
-    (),  # 96 tLFg0
-    (),  # 97 tLFg+ON
-    (),  # 98 tLFg+Pause
-    (),  # 99 tLFg+
-    (),  # 100 tLFg+Off
-    (),  # 101 tLFg-ON
-    (),  # 102 tLFg-Pause
-    (),  # 103 tLFg-
-    (),  # 104 tLFg-Off
-    ((65, 8),),  # 105 tRFdispatcher
-    (),  # 106 tRFgDispatcher
-    (),  # 107 tRFg0
-    (),  # 108 tRFg+ON
-    (),  # 109 tRFg+Pause
-    (),  # 110 tRFg+
-    (),  # 111 tRFg+Off
-    (),  # 112 tRFg-ON
-    (),  # 113 tRFg-Pause
-    (),  # 114 tRFg-
-    (),  # 115 tRFg-Off
-    ((72, 8),),  # 116 tTRdispatcher
-    (),  # 117 tTRaDispatcher
-    (),  # 118 tTRa0
-    (),  # 119 tTRa+ON
-    (),  # 120 tTRa+Pause
-    (),  # 121 tTRa+
-    (),  # 122 tTRa+Off
-    (),  # 123 tTRa-ON
-    (),  # 124 tTRa-Pause
-    (),  # 125 tTRa-
-    (),  # 126 tTRa-Off
-    (),  # 127 tTRbDispatcher
-    (),  # 128 tTRb0
-    (),  # 129 tTRb+ON
-    (),  # 130 tTRb+Pause
-    (),  # 131 tTRb+
-    (),  # 132 tTRb+Off
-    (),  # 133 tTRb-ON
-    (),  # 134 tTRb-Pause
-    (),  # 135 tTRb-
-    (),  # 136 tTRb-Off
-    (),  # 137 tTRgDispatcher
-    (),  # 138 tTRg0
-    (),  # 139 tTRg+ON
-    (),  # 140 tTRg+Pause
-    (),  # 141 tTRg+
-    (),  # 142 tTRg+Off
-    (),  # 143 tTRg-ON
-    (),  # 144 tTRg-Pause
-    (),  # 145 tTRg-
-    (),  # 146 tTRg-Off
-    ((91, 8),),  # 147 tLTdispatcher
-    (),  # 148 tLTaDispatcher
-    (),  # 149 tLTa0
-    (),  # 150 tLTa+ON
-    (),  # 151 tLTa+Pause
-    (),  # 152 tLTa+
-    (),  # 153 tLTa+Off
-    (),  # 154 tLTa-ON
-    (),  # 155 tLTa-Pause
-    (),  # 156 tLTa-
-    (),  # 157 tLTa-Off
-    (),  # 158 tLTbDispatcher
-    (),  # 159 tLTb0
-    (),  # 160 tLTb+ON
-    (),  # 161 tLTb+Pause
-    (),  # 162 tLTb+
-    (),  # 163 tLTb+Off
-    (),  # 164 tLTb-ON
-    (),  # 165 tLTb-Pause
-    (),  # 166 tLTb-
-    (),  # 167 tLTb-Off
-    (),  # 168 tLTgDispatcher
-    (),  # 169 tLTg0
-    (),  # 170 tLTg+ON
-    (),  # 171 tLTg+Pause
-    (),  # 172 tLTg+
-    (),  # 173 tLTg+Off
-    (),  # 174 tLTg-ON
-    (),  # 175 tLTg-Pause
-    (),  # 176 tLTg-
-    (),  # 177 tLTg-Off
-    ((110, 8),),  # 178 tRTdispatcher
-    (),  # 179 tRTaDispatcher
-    (),  # 180 tRTa0
-    (),  # 181 tRTa+ON
-    (),  # 182 tRTa+Pause
-    (),  # 183 tRTa+
-    (),  # 184 tRTa+Off
-    (),  # 185 tRTa-ON
-    (),  # 186 tRTa-Pause
-    (),  # 187 tRTa-
-    (),  # 188 tRTa-Off
-    (),  # 189 tRTbDispatcher
-    (),  # 190 tRTb0
-    (),  # 191 tRTb+ON
-    (),  # 192 tRTb+Pause
-    (),  # 193 tRTb+
-    (),  # 194 tRTb+Off
-    (),  # 195 tRTb-ON
-    (),  # 196 tRTb-Pause
-    (),  # 197 tRTb-
-    (),  # 198 tRTb-Off
-    (),  # 199 tRTgDispatcher
-    (),  # 200 tRTg0
-    (),  # 201 tRTg+ON
-    (),  # 202 tRTg+Pause
-    (),  # 203 tRTg+
-    (),  # 204 tRTg+Off
-    (),  # 205 tRTg-ON
-    (),  # 206 tRTg-Pause
-    (),  # 207 tRTg-
-    (),  # 208 tRTg-Off
-    ((129, 8),),  # 209 tLLdispatcher
-    (),  # 210 tLLgDispatcher
-    (),  # 211 tLLg0
-    (),  # 212 tLLg+ON
-    (),  # 213 tLLg+Pause
-    (),  # 214 tLLg+
-    (),  # 215 tLLg+Off
-    (),  # 216 tLLg-ON
-    (),  # 217 tLLg-Pause
-    (),  # 218 tLLg-
-    (),  # 219 tLLg-Off
-    ((136, 8),),  # 220 tRLdispatcher
-    (),  # 221 tRLgDispatcher
-    (),  # 222 tRLg0
-    (),  # 223 tRLg+ON
-    (),  # 224 tRLg+Pause
-    (),  # 225 tRLg+
-    (),  # 226 tRLg+Off
-    (),  # 227 tRLg-ON
-    (),  # 228 tRLg-Pause
-    (),  # 229 tRLg-
-    (),  # 230 tRLg-Off
-)
 VARIABLES = (
     'HN.alpha',  # fixed (line 48)
     'HNa_goal',  # fixed (line 49)
@@ -1251,3547 +1261,2252 @@ VARIABLES = (
     'RLg_t0',  # fixed (line 52)
     'RLg_dur',  # fixed (line 53)
 )
-VAR_KIND = ('fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed',)
-VAR_ENUM = (-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,)
-VAR_INIT = (0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,)
 ENUM_MEMBERS = (
     ('HN', 'LA', 'RA', 'LF', 'RF', 'TR', 'LT', 'RT', 'LL', 'RL',),
     ('alpha', 'beta', 'gamma',),
     ('add', 'goto',),
 )
-# typed place -> ((field name, kind, enum index or -1), ...)
-RECORD_FIELDS = {0: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 1: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 20: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 39: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 58: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 65: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 72: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 91: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 110: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 129: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 136: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),)}
-SLOT_COUNT = 33
-WARN_MESSAGES = ('command for an axis that forearms and legs do not have (they move on gamma only): dropped', 'target outside the range of motion (Table I): clamped to the limit', 'duration shorter than n firings of 0.25 TU: the steps run back to back',)
-FAIL_MESSAGES = ()
-_RANGE_MESSAGES = tuple(name + " out of range" for name in VARIABLES)
-_INT64_MIN, _INT64_MAX = -(2 ** 63), 2 ** 63 - 1
 
 
-class _RunError(Exception):
-    pass
-
-
-class _Fail(Exception):
-    pass
-
-
-def _chk(v):
-    if v < _INT64_MIN or v > _INT64_MAX:
-        raise _RunError("overflow")
-    return v
-
-
-def _div(a, b):
-    if b == 0:
-        raise _RunError("division by zero")
-    q = abs(a) // abs(b)
-    return _chk(q if (a < 0) == (b < 0) else -q)
-
-
-def _mod(a, b):
-    if b == 0:
-        raise _RunError("division by zero")
-    r = abs(a) % abs(b)
-    return -r if a < 0 else r
-
-
-def _fmul(a, b):
-    return _div(_chk(a * b), SCALE)
-
-
-def _fdiv(a, b):
-    if b == 0:
-        raise _RunError("division by zero")
-    return _div(_chk(a * SCALE), b)
-
-
-def _min(a, b):
-    return a if a < b else b
-
-
-def _max(a, b):
-    return a if a > b else b
-
-
-def _clamp(x, lo, hi):
-    return _max(lo, _min(x, hi))
-
-
-# ---- the run-time logic, one function per guard/action (lowered by pnc) ----
-
-
-def _try_0(c):  # tRejectCommand
-    B = c.bound
-    for i, token in enumerate(c.queues[0]):
-        B[0] = token
-        if (bool((bool((bool((bool((B[0][0] == 3)) or bool((B[0][0] == 4)))) or bool((B[0][0] == 8)))) or bool((B[0][0] == 9)))) and bool((B[0][1] != 2))):
-            c.positions[0] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_0(c):  # tRejectCommand
-    c._warn(0)
-    return 0
-
-
-def _try_1(c):  # tHNdispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[0]):
-        B[1] = token
-        if (B[1][0] == 0):
-            c.positions[1] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _try_2(c):  # tHNaDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[1]):
-        B[2] = token
-        if (B[2][1] == 0):
-            c.positions[2] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_2(c):  # tHNaDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[2][2] == 1):
-        v = B[2][3]
-        V[1] = v
-    else:
-        v = _chk(V[0] + B[2][3])
-        V[1] = v
-    if (bool((V[1] < -70000)) or bool((V[1] > 70000))):
-        c._warn(1)
-        v = _clamp(V[1], -70000, 70000)
-        V[1] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[1] - V[0]))), 500), 1000)
-    V[2] = v
-    if (_fmul(_chk(V[2] * 1000), 500) < _chk(abs(_chk(V[1] - V[0])))):
-        v = _chk(V[2] + 1)
-        V[2] = v
-    v = 0
-    V[3] = v
-    v = _max(now, B[2][4])
-    V[4] = v
-    v = _max(0, B[2][5])
-    V[5] = v
-    if (bool((V[2] > 0)) and bool((V[5] < _fmul(_chk(V[2] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[2][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_3(c):  # tHNa0
-    V = c.vars
-    return bool((V[1] == V[0]))
-
-
-def _try_4(c):  # tHNa+ON
-    V = c.vars
-    return bool((V[1] > V[0]))
-
-
-def _try_5(c):  # tHNa+Pause
-    V = c.vars
-    return bool((V[3] < V[2]))
-
-
-def _start_5(c):  # tHNa+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[3] + 1)
-    V[3] = v
-    ft = _max(0, _chk(_chk(_chk(V[4] + _fdiv(_fmul(_chk(V[3] * 1000), V[5]), _chk(V[2] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_6(c):  # tHNa+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_6(c):  # tHNa+
-    V = c.vars
-    v = _min(_chk(V[0] + 500), V[1])
-    if v < -70000 or v > 70000:
-        raise _RunError(_RANGE_MESSAGES[0])
-    V[0] = v
-
-
-def _try_7(c):  # tHNa+Off
-    V = c.vars
-    return bool((V[3] == V[2]))
-
-
-def _try_8(c):  # tHNa-ON
-    V = c.vars
-    return bool((V[1] < V[0]))
-
-
-def _try_9(c):  # tHNa-Pause
-    V = c.vars
-    return bool((V[3] < V[2]))
-
-
-def _start_9(c):  # tHNa-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[3] + 1)
-    V[3] = v
-    ft = _max(0, _chk(_chk(_chk(V[4] + _fdiv(_fmul(_chk(V[3] * 1000), V[5]), _chk(V[2] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_10(c):  # tHNa-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_10(c):  # tHNa-
-    V = c.vars
-    v = _max(_chk(V[0] - 500), V[1])
-    if v < -70000 or v > 70000:
-        raise _RunError(_RANGE_MESSAGES[0])
-    V[0] = v
-
-
-def _try_11(c):  # tHNa-Off
-    V = c.vars
-    return bool((V[3] == V[2]))
-
-
-def _try_12(c):  # tHNbDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[1]):
-        B[3] = token
-        if (B[3][1] == 1):
-            c.positions[3] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_12(c):  # tHNbDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[3][2] == 1):
-        v = B[3][3]
-        V[7] = v
-    else:
-        v = _chk(V[6] + B[3][3])
-        V[7] = v
-    if (bool((V[7] < -63000)) or bool((V[7] > 63000))):
-        c._warn(1)
-        v = _clamp(V[7], -63000, 63000)
-        V[7] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[7] - V[6]))), 500), 1000)
-    V[8] = v
-    if (_fmul(_chk(V[8] * 1000), 500) < _chk(abs(_chk(V[7] - V[6])))):
-        v = _chk(V[8] + 1)
-        V[8] = v
-    v = 0
-    V[9] = v
-    v = _max(now, B[3][4])
-    V[10] = v
-    v = _max(0, B[3][5])
-    V[11] = v
-    if (bool((V[8] > 0)) and bool((V[11] < _fmul(_chk(V[8] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[3][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_13(c):  # tHNb0
-    V = c.vars
-    return bool((V[7] == V[6]))
-
-
-def _try_14(c):  # tHNb+ON
-    V = c.vars
-    return bool((V[7] > V[6]))
-
-
-def _try_15(c):  # tHNb+Pause
-    V = c.vars
-    return bool((V[9] < V[8]))
-
-
-def _start_15(c):  # tHNb+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[9] + 1)
-    V[9] = v
-    ft = _max(0, _chk(_chk(_chk(V[10] + _fdiv(_fmul(_chk(V[9] * 1000), V[11]), _chk(V[8] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_16(c):  # tHNb+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_16(c):  # tHNb+
-    V = c.vars
-    v = _min(_chk(V[6] + 500), V[7])
-    if v < -63000 or v > 63000:
-        raise _RunError(_RANGE_MESSAGES[6])
-    V[6] = v
-
-
-def _try_17(c):  # tHNb+Off
-    V = c.vars
-    return bool((V[9] == V[8]))
-
-
-def _try_18(c):  # tHNb-ON
-    V = c.vars
-    return bool((V[7] < V[6]))
-
-
-def _try_19(c):  # tHNb-Pause
-    V = c.vars
-    return bool((V[9] < V[8]))
-
-
-def _start_19(c):  # tHNb-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[9] + 1)
-    V[9] = v
-    ft = _max(0, _chk(_chk(_chk(V[10] + _fdiv(_fmul(_chk(V[9] * 1000), V[11]), _chk(V[8] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_20(c):  # tHNb-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_20(c):  # tHNb-
-    V = c.vars
-    v = _max(_chk(V[6] - 500), V[7])
-    if v < -63000 or v > 63000:
-        raise _RunError(_RANGE_MESSAGES[6])
-    V[6] = v
-
-
-def _try_21(c):  # tHNb-Off
-    V = c.vars
-    return bool((V[9] == V[8]))
-
-
-def _try_22(c):  # tHNgDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[1]):
-        B[4] = token
-        if (B[4][1] == 2):
-            c.positions[4] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_22(c):  # tHNgDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[4][2] == 1):
-        v = B[4][3]
-        V[13] = v
-    else:
-        v = _chk(V[12] + B[4][3])
-        V[13] = v
-    if (bool((V[13] < -60000)) or bool((V[13] > 30000))):
-        c._warn(1)
-        v = _clamp(V[13], -60000, 30000)
-        V[13] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[13] - V[12]))), 500), 1000)
-    V[14] = v
-    if (_fmul(_chk(V[14] * 1000), 500) < _chk(abs(_chk(V[13] - V[12])))):
-        v = _chk(V[14] + 1)
-        V[14] = v
-    v = 0
-    V[15] = v
-    v = _max(now, B[4][4])
-    V[16] = v
-    v = _max(0, B[4][5])
-    V[17] = v
-    if (bool((V[14] > 0)) and bool((V[17] < _fmul(_chk(V[14] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[4][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_23(c):  # tHNg0
-    V = c.vars
-    return bool((V[13] == V[12]))
-
-
-def _try_24(c):  # tHNg+ON
-    V = c.vars
-    return bool((V[13] > V[12]))
-
-
-def _try_25(c):  # tHNg+Pause
-    V = c.vars
-    return bool((V[15] < V[14]))
-
-
-def _start_25(c):  # tHNg+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[15] + 1)
-    V[15] = v
-    ft = _max(0, _chk(_chk(_chk(V[16] + _fdiv(_fmul(_chk(V[15] * 1000), V[17]), _chk(V[14] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_26(c):  # tHNg+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_26(c):  # tHNg+
-    V = c.vars
-    v = _min(_chk(V[12] + 500), V[13])
-    if v < -60000 or v > 30000:
-        raise _RunError(_RANGE_MESSAGES[12])
-    V[12] = v
-
-
-def _try_27(c):  # tHNg+Off
-    V = c.vars
-    return bool((V[15] == V[14]))
-
-
-def _try_28(c):  # tHNg-ON
-    V = c.vars
-    return bool((V[13] < V[12]))
-
-
-def _try_29(c):  # tHNg-Pause
-    V = c.vars
-    return bool((V[15] < V[14]))
-
-
-def _start_29(c):  # tHNg-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[15] + 1)
-    V[15] = v
-    ft = _max(0, _chk(_chk(_chk(V[16] + _fdiv(_fmul(_chk(V[15] * 1000), V[17]), _chk(V[14] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_30(c):  # tHNg-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_30(c):  # tHNg-
-    V = c.vars
-    v = _max(_chk(V[12] - 500), V[13])
-    if v < -60000 or v > 30000:
-        raise _RunError(_RANGE_MESSAGES[12])
-    V[12] = v
-
-
-def _try_31(c):  # tHNg-Off
-    V = c.vars
-    return bool((V[15] == V[14]))
-
-
-def _try_32(c):  # tLAdispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[0]):
-        B[5] = token
-        if (B[5][0] == 1):
-            c.positions[5] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _try_33(c):  # tLAaDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[20]):
-        B[6] = token
-        if (B[6][1] == 0):
-            c.positions[6] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_33(c):  # tLAaDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[6][2] == 1):
-        v = B[6][3]
-        V[19] = v
-    else:
-        v = _chk(V[18] + B[6][3])
-        V[19] = v
-    if (bool((V[19] < -30000)) or bool((V[19] > 130000))):
-        c._warn(1)
-        v = _clamp(V[19], -30000, 130000)
-        V[19] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[19] - V[18]))), 500), 1000)
-    V[20] = v
-    if (_fmul(_chk(V[20] * 1000), 500) < _chk(abs(_chk(V[19] - V[18])))):
-        v = _chk(V[20] + 1)
-        V[20] = v
-    v = 0
-    V[21] = v
-    v = _max(now, B[6][4])
-    V[22] = v
-    v = _max(0, B[6][5])
-    V[23] = v
-    if (bool((V[20] > 0)) and bool((V[23] < _fmul(_chk(V[20] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[6][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_34(c):  # tLAa0
-    V = c.vars
-    return bool((V[19] == V[18]))
-
-
-def _try_35(c):  # tLAa+ON
-    V = c.vars
-    return bool((V[19] > V[18]))
-
-
-def _try_36(c):  # tLAa+Pause
-    V = c.vars
-    return bool((V[21] < V[20]))
-
-
-def _start_36(c):  # tLAa+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[21] + 1)
-    V[21] = v
-    ft = _max(0, _chk(_chk(_chk(V[22] + _fdiv(_fmul(_chk(V[21] * 1000), V[23]), _chk(V[20] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_37(c):  # tLAa+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_37(c):  # tLAa+
-    V = c.vars
-    v = _min(_chk(V[18] + 500), V[19])
-    if v < -30000 or v > 130000:
-        raise _RunError(_RANGE_MESSAGES[18])
-    V[18] = v
-
-
-def _try_38(c):  # tLAa+Off
-    V = c.vars
-    return bool((V[21] == V[20]))
-
-
-def _try_39(c):  # tLAa-ON
-    V = c.vars
-    return bool((V[19] < V[18]))
-
-
-def _try_40(c):  # tLAa-Pause
-    V = c.vars
-    return bool((V[21] < V[20]))
-
-
-def _start_40(c):  # tLAa-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[21] + 1)
-    V[21] = v
-    ft = _max(0, _chk(_chk(_chk(V[22] + _fdiv(_fmul(_chk(V[21] * 1000), V[23]), _chk(V[20] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_41(c):  # tLAa-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_41(c):  # tLAa-
-    V = c.vars
-    v = _max(_chk(V[18] - 500), V[19])
-    if v < -30000 or v > 130000:
-        raise _RunError(_RANGE_MESSAGES[18])
-    V[18] = v
-
-
-def _try_42(c):  # tLAa-Off
-    V = c.vars
-    return bool((V[21] == V[20]))
-
-
-def _try_43(c):  # tLAbDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[20]):
-        B[7] = token
-        if (B[7][1] == 1):
-            c.positions[7] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_43(c):  # tLAbDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[7][2] == 1):
-        v = B[7][3]
-        V[25] = v
-    else:
-        v = _chk(V[24] + B[7][3])
-        V[25] = v
-    if (bool((V[25] < -40000)) or bool((V[25] > 170000))):
-        c._warn(1)
-        v = _clamp(V[25], -40000, 170000)
-        V[25] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[25] - V[24]))), 500), 1000)
-    V[26] = v
-    if (_fmul(_chk(V[26] * 1000), 500) < _chk(abs(_chk(V[25] - V[24])))):
-        v = _chk(V[26] + 1)
-        V[26] = v
-    v = 0
-    V[27] = v
-    v = _max(now, B[7][4])
-    V[28] = v
-    v = _max(0, B[7][5])
-    V[29] = v
-    if (bool((V[26] > 0)) and bool((V[29] < _fmul(_chk(V[26] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[7][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_44(c):  # tLAb0
-    V = c.vars
-    return bool((V[25] == V[24]))
-
-
-def _try_45(c):  # tLAb+ON
-    V = c.vars
-    return bool((V[25] > V[24]))
-
-
-def _try_46(c):  # tLAb+Pause
-    V = c.vars
-    return bool((V[27] < V[26]))
-
-
-def _start_46(c):  # tLAb+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[27] + 1)
-    V[27] = v
-    ft = _max(0, _chk(_chk(_chk(V[28] + _fdiv(_fmul(_chk(V[27] * 1000), V[29]), _chk(V[26] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_47(c):  # tLAb+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_47(c):  # tLAb+
-    V = c.vars
-    v = _min(_chk(V[24] + 500), V[25])
-    if v < -40000 or v > 170000:
-        raise _RunError(_RANGE_MESSAGES[24])
-    V[24] = v
-
-
-def _try_48(c):  # tLAb+Off
-    V = c.vars
-    return bool((V[27] == V[26]))
-
-
-def _try_49(c):  # tLAb-ON
-    V = c.vars
-    return bool((V[25] < V[24]))
-
-
-def _try_50(c):  # tLAb-Pause
-    V = c.vars
-    return bool((V[27] < V[26]))
-
-
-def _start_50(c):  # tLAb-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[27] + 1)
-    V[27] = v
-    ft = _max(0, _chk(_chk(_chk(V[28] + _fdiv(_fmul(_chk(V[27] * 1000), V[29]), _chk(V[26] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_51(c):  # tLAb-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_51(c):  # tLAb-
-    V = c.vars
-    v = _max(_chk(V[24] - 500), V[25])
-    if v < -40000 or v > 170000:
-        raise _RunError(_RANGE_MESSAGES[24])
-    V[24] = v
-
-
-def _try_52(c):  # tLAb-Off
-    V = c.vars
-    return bool((V[27] == V[26]))
-
-
-def _try_53(c):  # tLAgDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[20]):
-        B[8] = token
-        if (B[8][1] == 2):
-            c.positions[8] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_53(c):  # tLAgDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[8][2] == 1):
-        v = B[8][3]
-        V[31] = v
-    else:
-        v = _chk(V[30] + B[8][3])
-        V[31] = v
-    if (bool((V[31] < -40000)) or bool((V[31] > 170000))):
-        c._warn(1)
-        v = _clamp(V[31], -40000, 170000)
-        V[31] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[31] - V[30]))), 500), 1000)
-    V[32] = v
-    if (_fmul(_chk(V[32] * 1000), 500) < _chk(abs(_chk(V[31] - V[30])))):
-        v = _chk(V[32] + 1)
-        V[32] = v
-    v = 0
-    V[33] = v
-    v = _max(now, B[8][4])
-    V[34] = v
-    v = _max(0, B[8][5])
-    V[35] = v
-    if (bool((V[32] > 0)) and bool((V[35] < _fmul(_chk(V[32] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[8][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_54(c):  # tLAg0
-    V = c.vars
-    return bool((V[31] == V[30]))
-
-
-def _try_55(c):  # tLAg+ON
-    V = c.vars
-    return bool((V[31] > V[30]))
-
-
-def _try_56(c):  # tLAg+Pause
-    V = c.vars
-    return bool((V[33] < V[32]))
-
-
-def _start_56(c):  # tLAg+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[33] + 1)
-    V[33] = v
-    ft = _max(0, _chk(_chk(_chk(V[34] + _fdiv(_fmul(_chk(V[33] * 1000), V[35]), _chk(V[32] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_57(c):  # tLAg+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_57(c):  # tLAg+
-    V = c.vars
-    v = _min(_chk(V[30] + 500), V[31])
-    if v < -40000 or v > 170000:
-        raise _RunError(_RANGE_MESSAGES[30])
-    V[30] = v
-
-
-def _try_58(c):  # tLAg+Off
-    V = c.vars
-    return bool((V[33] == V[32]))
-
-
-def _try_59(c):  # tLAg-ON
-    V = c.vars
-    return bool((V[31] < V[30]))
-
-
-def _try_60(c):  # tLAg-Pause
-    V = c.vars
-    return bool((V[33] < V[32]))
-
-
-def _start_60(c):  # tLAg-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[33] + 1)
-    V[33] = v
-    ft = _max(0, _chk(_chk(_chk(V[34] + _fdiv(_fmul(_chk(V[33] * 1000), V[35]), _chk(V[32] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_61(c):  # tLAg-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_61(c):  # tLAg-
-    V = c.vars
-    v = _max(_chk(V[30] - 500), V[31])
-    if v < -40000 or v > 170000:
-        raise _RunError(_RANGE_MESSAGES[30])
-    V[30] = v
-
-
-def _try_62(c):  # tLAg-Off
-    V = c.vars
-    return bool((V[33] == V[32]))
-
-
-def _try_63(c):  # tRAdispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[0]):
-        B[9] = token
-        if (B[9][0] == 2):
-            c.positions[9] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _try_64(c):  # tRAaDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[39]):
-        B[10] = token
-        if (B[10][1] == 0):
-            c.positions[10] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_64(c):  # tRAaDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[10][2] == 1):
-        v = B[10][3]
-        V[37] = v
-    else:
-        v = _chk(V[36] + B[10][3])
-        V[37] = v
-    if (bool((V[37] < -130000)) or bool((V[37] > 30000))):
-        c._warn(1)
-        v = _clamp(V[37], -130000, 30000)
-        V[37] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[37] - V[36]))), 500), 1000)
-    V[38] = v
-    if (_fmul(_chk(V[38] * 1000), 500) < _chk(abs(_chk(V[37] - V[36])))):
-        v = _chk(V[38] + 1)
-        V[38] = v
-    v = 0
-    V[39] = v
-    v = _max(now, B[10][4])
-    V[40] = v
-    v = _max(0, B[10][5])
-    V[41] = v
-    if (bool((V[38] > 0)) and bool((V[41] < _fmul(_chk(V[38] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[10][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_65(c):  # tRAa0
-    V = c.vars
-    return bool((V[37] == V[36]))
-
-
-def _try_66(c):  # tRAa+ON
-    V = c.vars
-    return bool((V[37] > V[36]))
-
-
-def _try_67(c):  # tRAa+Pause
-    V = c.vars
-    return bool((V[39] < V[38]))
-
-
-def _start_67(c):  # tRAa+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[39] + 1)
-    V[39] = v
-    ft = _max(0, _chk(_chk(_chk(V[40] + _fdiv(_fmul(_chk(V[39] * 1000), V[41]), _chk(V[38] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_68(c):  # tRAa+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_68(c):  # tRAa+
-    V = c.vars
-    v = _min(_chk(V[36] + 500), V[37])
-    if v < -130000 or v > 30000:
-        raise _RunError(_RANGE_MESSAGES[36])
-    V[36] = v
-
-
-def _try_69(c):  # tRAa+Off
-    V = c.vars
-    return bool((V[39] == V[38]))
-
-
-def _try_70(c):  # tRAa-ON
-    V = c.vars
-    return bool((V[37] < V[36]))
-
-
-def _try_71(c):  # tRAa-Pause
-    V = c.vars
-    return bool((V[39] < V[38]))
-
-
-def _start_71(c):  # tRAa-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[39] + 1)
-    V[39] = v
-    ft = _max(0, _chk(_chk(_chk(V[40] + _fdiv(_fmul(_chk(V[39] * 1000), V[41]), _chk(V[38] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_72(c):  # tRAa-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_72(c):  # tRAa-
-    V = c.vars
-    v = _max(_chk(V[36] - 500), V[37])
-    if v < -130000 or v > 30000:
-        raise _RunError(_RANGE_MESSAGES[36])
-    V[36] = v
-
-
-def _try_73(c):  # tRAa-Off
-    V = c.vars
-    return bool((V[39] == V[38]))
-
-
-def _try_74(c):  # tRAbDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[39]):
-        B[11] = token
-        if (B[11][1] == 1):
-            c.positions[11] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_74(c):  # tRAbDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[11][2] == 1):
-        v = B[11][3]
-        V[43] = v
-    else:
-        v = _chk(V[42] + B[11][3])
-        V[43] = v
-    if (bool((V[43] < -170000)) or bool((V[43] > 40000))):
-        c._warn(1)
-        v = _clamp(V[43], -170000, 40000)
-        V[43] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[43] - V[42]))), 500), 1000)
-    V[44] = v
-    if (_fmul(_chk(V[44] * 1000), 500) < _chk(abs(_chk(V[43] - V[42])))):
-        v = _chk(V[44] + 1)
-        V[44] = v
-    v = 0
-    V[45] = v
-    v = _max(now, B[11][4])
-    V[46] = v
-    v = _max(0, B[11][5])
-    V[47] = v
-    if (bool((V[44] > 0)) and bool((V[47] < _fmul(_chk(V[44] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[11][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_75(c):  # tRAb0
-    V = c.vars
-    return bool((V[43] == V[42]))
-
-
-def _try_76(c):  # tRAb+ON
-    V = c.vars
-    return bool((V[43] > V[42]))
-
-
-def _try_77(c):  # tRAb+Pause
-    V = c.vars
-    return bool((V[45] < V[44]))
-
-
-def _start_77(c):  # tRAb+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[45] + 1)
-    V[45] = v
-    ft = _max(0, _chk(_chk(_chk(V[46] + _fdiv(_fmul(_chk(V[45] * 1000), V[47]), _chk(V[44] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_78(c):  # tRAb+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_78(c):  # tRAb+
-    V = c.vars
-    v = _min(_chk(V[42] + 500), V[43])
-    if v < -170000 or v > 40000:
-        raise _RunError(_RANGE_MESSAGES[42])
-    V[42] = v
-
-
-def _try_79(c):  # tRAb+Off
-    V = c.vars
-    return bool((V[45] == V[44]))
-
-
-def _try_80(c):  # tRAb-ON
-    V = c.vars
-    return bool((V[43] < V[42]))
-
-
-def _try_81(c):  # tRAb-Pause
-    V = c.vars
-    return bool((V[45] < V[44]))
-
-
-def _start_81(c):  # tRAb-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[45] + 1)
-    V[45] = v
-    ft = _max(0, _chk(_chk(_chk(V[46] + _fdiv(_fmul(_chk(V[45] * 1000), V[47]), _chk(V[44] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_82(c):  # tRAb-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_82(c):  # tRAb-
-    V = c.vars
-    v = _max(_chk(V[42] - 500), V[43])
-    if v < -170000 or v > 40000:
-        raise _RunError(_RANGE_MESSAGES[42])
-    V[42] = v
-
-
-def _try_83(c):  # tRAb-Off
-    V = c.vars
-    return bool((V[45] == V[44]))
-
-
-def _try_84(c):  # tRAgDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[39]):
-        B[12] = token
-        if (B[12][1] == 2):
-            c.positions[12] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_84(c):  # tRAgDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[12][2] == 1):
-        v = B[12][3]
-        V[49] = v
-    else:
-        v = _chk(V[48] + B[12][3])
-        V[49] = v
-    if (bool((V[49] < -40000)) or bool((V[49] > 170000))):
-        c._warn(1)
-        v = _clamp(V[49], -40000, 170000)
-        V[49] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[49] - V[48]))), 500), 1000)
-    V[50] = v
-    if (_fmul(_chk(V[50] * 1000), 500) < _chk(abs(_chk(V[49] - V[48])))):
-        v = _chk(V[50] + 1)
-        V[50] = v
-    v = 0
-    V[51] = v
-    v = _max(now, B[12][4])
-    V[52] = v
-    v = _max(0, B[12][5])
-    V[53] = v
-    if (bool((V[50] > 0)) and bool((V[53] < _fmul(_chk(V[50] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[12][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_85(c):  # tRAg0
-    V = c.vars
-    return bool((V[49] == V[48]))
-
-
-def _try_86(c):  # tRAg+ON
-    V = c.vars
-    return bool((V[49] > V[48]))
-
-
-def _try_87(c):  # tRAg+Pause
-    V = c.vars
-    return bool((V[51] < V[50]))
-
-
-def _start_87(c):  # tRAg+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[51] + 1)
-    V[51] = v
-    ft = _max(0, _chk(_chk(_chk(V[52] + _fdiv(_fmul(_chk(V[51] * 1000), V[53]), _chk(V[50] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_88(c):  # tRAg+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_88(c):  # tRAg+
-    V = c.vars
-    v = _min(_chk(V[48] + 500), V[49])
-    if v < -40000 or v > 170000:
-        raise _RunError(_RANGE_MESSAGES[48])
-    V[48] = v
-
-
-def _try_89(c):  # tRAg+Off
-    V = c.vars
-    return bool((V[51] == V[50]))
-
-
-def _try_90(c):  # tRAg-ON
-    V = c.vars
-    return bool((V[49] < V[48]))
-
-
-def _try_91(c):  # tRAg-Pause
-    V = c.vars
-    return bool((V[51] < V[50]))
-
-
-def _start_91(c):  # tRAg-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[51] + 1)
-    V[51] = v
-    ft = _max(0, _chk(_chk(_chk(V[52] + _fdiv(_fmul(_chk(V[51] * 1000), V[53]), _chk(V[50] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_92(c):  # tRAg-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_92(c):  # tRAg-
-    V = c.vars
-    v = _max(_chk(V[48] - 500), V[49])
-    if v < -40000 or v > 170000:
-        raise _RunError(_RANGE_MESSAGES[48])
-    V[48] = v
-
-
-def _try_93(c):  # tRAg-Off
-    V = c.vars
-    return bool((V[51] == V[50]))
-
-
-def _try_94(c):  # tLFdispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[0]):
-        B[13] = token
-        if (bool((B[13][0] == 3)) and bool((B[13][1] == 2))):
-            c.positions[13] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _try_95(c):  # tLFgDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[58]):
-        B[14] = token
-        if (B[14][1] == 2):
-            c.positions[14] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_95(c):  # tLFgDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[14][2] == 1):
-        v = B[14][3]
-        V[55] = v
-    else:
-        v = _chk(V[54] + B[14][3])
-        V[55] = v
-    if (bool((V[55] < 0)) or bool((V[55] > 150000))):
-        c._warn(1)
-        v = _clamp(V[55], 0, 150000)
-        V[55] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[55] - V[54]))), 500), 1000)
-    V[56] = v
-    if (_fmul(_chk(V[56] * 1000), 500) < _chk(abs(_chk(V[55] - V[54])))):
-        v = _chk(V[56] + 1)
-        V[56] = v
-    v = 0
-    V[57] = v
-    v = _max(now, B[14][4])
-    V[58] = v
-    v = _max(0, B[14][5])
-    V[59] = v
-    if (bool((V[56] > 0)) and bool((V[59] < _fmul(_chk(V[56] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[14][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_96(c):  # tLFg0
-    V = c.vars
-    return bool((V[55] == V[54]))
-
-
-def _try_97(c):  # tLFg+ON
-    V = c.vars
-    return bool((V[55] > V[54]))
-
-
-def _try_98(c):  # tLFg+Pause
-    V = c.vars
-    return bool((V[57] < V[56]))
-
-
-def _start_98(c):  # tLFg+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[57] + 1)
-    V[57] = v
-    ft = _max(0, _chk(_chk(_chk(V[58] + _fdiv(_fmul(_chk(V[57] * 1000), V[59]), _chk(V[56] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_99(c):  # tLFg+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_99(c):  # tLFg+
-    V = c.vars
-    v = _min(_chk(V[54] + 500), V[55])
-    if v < 0 or v > 150000:
-        raise _RunError(_RANGE_MESSAGES[54])
-    V[54] = v
-
-
-def _try_100(c):  # tLFg+Off
-    V = c.vars
-    return bool((V[57] == V[56]))
-
-
-def _try_101(c):  # tLFg-ON
-    V = c.vars
-    return bool((V[55] < V[54]))
-
-
-def _try_102(c):  # tLFg-Pause
-    V = c.vars
-    return bool((V[57] < V[56]))
-
-
-def _start_102(c):  # tLFg-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[57] + 1)
-    V[57] = v
-    ft = _max(0, _chk(_chk(_chk(V[58] + _fdiv(_fmul(_chk(V[57] * 1000), V[59]), _chk(V[56] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_103(c):  # tLFg-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_103(c):  # tLFg-
-    V = c.vars
-    v = _max(_chk(V[54] - 500), V[55])
-    if v < 0 or v > 150000:
-        raise _RunError(_RANGE_MESSAGES[54])
-    V[54] = v
-
-
-def _try_104(c):  # tLFg-Off
-    V = c.vars
-    return bool((V[57] == V[56]))
-
-
-def _try_105(c):  # tRFdispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[0]):
-        B[15] = token
-        if (bool((B[15][0] == 4)) and bool((B[15][1] == 2))):
-            c.positions[15] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _try_106(c):  # tRFgDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[65]):
-        B[16] = token
-        if (B[16][1] == 2):
-            c.positions[16] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_106(c):  # tRFgDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[16][2] == 1):
-        v = B[16][3]
-        V[61] = v
-    else:
-        v = _chk(V[60] + B[16][3])
-        V[61] = v
-    if (bool((V[61] < 0)) or bool((V[61] > 150000))):
-        c._warn(1)
-        v = _clamp(V[61], 0, 150000)
-        V[61] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[61] - V[60]))), 500), 1000)
-    V[62] = v
-    if (_fmul(_chk(V[62] * 1000), 500) < _chk(abs(_chk(V[61] - V[60])))):
-        v = _chk(V[62] + 1)
-        V[62] = v
-    v = 0
-    V[63] = v
-    v = _max(now, B[16][4])
-    V[64] = v
-    v = _max(0, B[16][5])
-    V[65] = v
-    if (bool((V[62] > 0)) and bool((V[65] < _fmul(_chk(V[62] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[16][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_107(c):  # tRFg0
-    V = c.vars
-    return bool((V[61] == V[60]))
-
-
-def _try_108(c):  # tRFg+ON
-    V = c.vars
-    return bool((V[61] > V[60]))
-
-
-def _try_109(c):  # tRFg+Pause
-    V = c.vars
-    return bool((V[63] < V[62]))
-
-
-def _start_109(c):  # tRFg+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[63] + 1)
-    V[63] = v
-    ft = _max(0, _chk(_chk(_chk(V[64] + _fdiv(_fmul(_chk(V[63] * 1000), V[65]), _chk(V[62] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_110(c):  # tRFg+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_110(c):  # tRFg+
-    V = c.vars
-    v = _min(_chk(V[60] + 500), V[61])
-    if v < 0 or v > 150000:
-        raise _RunError(_RANGE_MESSAGES[60])
-    V[60] = v
-
-
-def _try_111(c):  # tRFg+Off
-    V = c.vars
-    return bool((V[63] == V[62]))
-
-
-def _try_112(c):  # tRFg-ON
-    V = c.vars
-    return bool((V[61] < V[60]))
-
-
-def _try_113(c):  # tRFg-Pause
-    V = c.vars
-    return bool((V[63] < V[62]))
-
-
-def _start_113(c):  # tRFg-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[63] + 1)
-    V[63] = v
-    ft = _max(0, _chk(_chk(_chk(V[64] + _fdiv(_fmul(_chk(V[63] * 1000), V[65]), _chk(V[62] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_114(c):  # tRFg-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_114(c):  # tRFg-
-    V = c.vars
-    v = _max(_chk(V[60] - 500), V[61])
-    if v < 0 or v > 150000:
-        raise _RunError(_RANGE_MESSAGES[60])
-    V[60] = v
-
-
-def _try_115(c):  # tRFg-Off
-    V = c.vars
-    return bool((V[63] == V[62]))
-
-
-def _try_116(c):  # tTRdispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[0]):
-        B[17] = token
-        if (B[17][0] == 5):
-            c.positions[17] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _try_117(c):  # tTRaDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[72]):
-        B[18] = token
-        if (B[18][1] == 0):
-            c.positions[18] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_117(c):  # tTRaDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[18][2] == 1):
-        v = B[18][3]
-        V[67] = v
-    else:
-        v = _chk(V[66] + B[18][3])
-        V[67] = v
-    if (bool((V[67] < -30000)) or bool((V[67] > 30000))):
-        c._warn(1)
-        v = _clamp(V[67], -30000, 30000)
-        V[67] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[67] - V[66]))), 500), 1000)
-    V[68] = v
-    if (_fmul(_chk(V[68] * 1000), 500) < _chk(abs(_chk(V[67] - V[66])))):
-        v = _chk(V[68] + 1)
-        V[68] = v
-    v = 0
-    V[69] = v
-    v = _max(now, B[18][4])
-    V[70] = v
-    v = _max(0, B[18][5])
-    V[71] = v
-    if (bool((V[68] > 0)) and bool((V[71] < _fmul(_chk(V[68] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[18][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_118(c):  # tTRa0
-    V = c.vars
-    return bool((V[67] == V[66]))
-
-
-def _try_119(c):  # tTRa+ON
-    V = c.vars
-    return bool((V[67] > V[66]))
-
-
-def _try_120(c):  # tTRa+Pause
-    V = c.vars
-    return bool((V[69] < V[68]))
-
-
-def _start_120(c):  # tTRa+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[69] + 1)
-    V[69] = v
-    ft = _max(0, _chk(_chk(_chk(V[70] + _fdiv(_fmul(_chk(V[69] * 1000), V[71]), _chk(V[68] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_121(c):  # tTRa+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_121(c):  # tTRa+
-    V = c.vars
-    v = _min(_chk(V[66] + 500), V[67])
-    if v < -30000 or v > 30000:
-        raise _RunError(_RANGE_MESSAGES[66])
-    V[66] = v
-
-
-def _try_122(c):  # tTRa+Off
-    V = c.vars
-    return bool((V[69] == V[68]))
-
-
-def _try_123(c):  # tTRa-ON
-    V = c.vars
-    return bool((V[67] < V[66]))
-
-
-def _try_124(c):  # tTRa-Pause
-    V = c.vars
-    return bool((V[69] < V[68]))
-
-
-def _start_124(c):  # tTRa-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[69] + 1)
-    V[69] = v
-    ft = _max(0, _chk(_chk(_chk(V[70] + _fdiv(_fmul(_chk(V[69] * 1000), V[71]), _chk(V[68] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_125(c):  # tTRa-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_125(c):  # tTRa-
-    V = c.vars
-    v = _max(_chk(V[66] - 500), V[67])
-    if v < -30000 or v > 30000:
-        raise _RunError(_RANGE_MESSAGES[66])
-    V[66] = v
-
-
-def _try_126(c):  # tTRa-Off
-    V = c.vars
-    return bool((V[69] == V[68]))
-
-
-def _try_127(c):  # tTRbDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[72]):
-        B[19] = token
-        if (B[19][1] == 1):
-            c.positions[19] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_127(c):  # tTRbDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[19][2] == 1):
-        v = B[19][3]
-        V[73] = v
-    else:
-        v = _chk(V[72] + B[19][3])
-        V[73] = v
-    if (bool((V[73] < -40000)) or bool((V[73] > 40000))):
-        c._warn(1)
-        v = _clamp(V[73], -40000, 40000)
-        V[73] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[73] - V[72]))), 500), 1000)
-    V[74] = v
-    if (_fmul(_chk(V[74] * 1000), 500) < _chk(abs(_chk(V[73] - V[72])))):
-        v = _chk(V[74] + 1)
-        V[74] = v
-    v = 0
-    V[75] = v
-    v = _max(now, B[19][4])
-    V[76] = v
-    v = _max(0, B[19][5])
-    V[77] = v
-    if (bool((V[74] > 0)) and bool((V[77] < _fmul(_chk(V[74] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[19][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_128(c):  # tTRb0
-    V = c.vars
-    return bool((V[73] == V[72]))
-
-
-def _try_129(c):  # tTRb+ON
-    V = c.vars
-    return bool((V[73] > V[72]))
-
-
-def _try_130(c):  # tTRb+Pause
-    V = c.vars
-    return bool((V[75] < V[74]))
-
-
-def _start_130(c):  # tTRb+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[75] + 1)
-    V[75] = v
-    ft = _max(0, _chk(_chk(_chk(V[76] + _fdiv(_fmul(_chk(V[75] * 1000), V[77]), _chk(V[74] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_131(c):  # tTRb+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_131(c):  # tTRb+
-    V = c.vars
-    v = _min(_chk(V[72] + 500), V[73])
-    if v < -40000 or v > 40000:
-        raise _RunError(_RANGE_MESSAGES[72])
-    V[72] = v
-
-
-def _try_132(c):  # tTRb+Off
-    V = c.vars
-    return bool((V[75] == V[74]))
-
-
-def _try_133(c):  # tTRb-ON
-    V = c.vars
-    return bool((V[73] < V[72]))
-
-
-def _try_134(c):  # tTRb-Pause
-    V = c.vars
-    return bool((V[75] < V[74]))
-
-
-def _start_134(c):  # tTRb-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[75] + 1)
-    V[75] = v
-    ft = _max(0, _chk(_chk(_chk(V[76] + _fdiv(_fmul(_chk(V[75] * 1000), V[77]), _chk(V[74] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_135(c):  # tTRb-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_135(c):  # tTRb-
-    V = c.vars
-    v = _max(_chk(V[72] - 500), V[73])
-    if v < -40000 or v > 40000:
-        raise _RunError(_RANGE_MESSAGES[72])
-    V[72] = v
-
-
-def _try_136(c):  # tTRb-Off
-    V = c.vars
-    return bool((V[75] == V[74]))
-
-
-def _try_137(c):  # tTRgDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[72]):
-        B[20] = token
-        if (B[20][1] == 2):
-            c.positions[20] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_137(c):  # tTRgDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[20][2] == 1):
-        v = B[20][3]
-        V[79] = v
-    else:
-        v = _chk(V[78] + B[20][3])
-        V[79] = v
-    if (bool((V[79] < -90000)) or bool((V[79] > 30000))):
-        c._warn(1)
-        v = _clamp(V[79], -90000, 30000)
-        V[79] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[79] - V[78]))), 500), 1000)
-    V[80] = v
-    if (_fmul(_chk(V[80] * 1000), 500) < _chk(abs(_chk(V[79] - V[78])))):
-        v = _chk(V[80] + 1)
-        V[80] = v
-    v = 0
-    V[81] = v
-    v = _max(now, B[20][4])
-    V[82] = v
-    v = _max(0, B[20][5])
-    V[83] = v
-    if (bool((V[80] > 0)) and bool((V[83] < _fmul(_chk(V[80] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[20][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_138(c):  # tTRg0
-    V = c.vars
-    return bool((V[79] == V[78]))
-
-
-def _try_139(c):  # tTRg+ON
-    V = c.vars
-    return bool((V[79] > V[78]))
-
-
-def _try_140(c):  # tTRg+Pause
-    V = c.vars
-    return bool((V[81] < V[80]))
-
-
-def _start_140(c):  # tTRg+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[81] + 1)
-    V[81] = v
-    ft = _max(0, _chk(_chk(_chk(V[82] + _fdiv(_fmul(_chk(V[81] * 1000), V[83]), _chk(V[80] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_141(c):  # tTRg+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_141(c):  # tTRg+
-    V = c.vars
-    v = _min(_chk(V[78] + 500), V[79])
-    if v < -90000 or v > 30000:
-        raise _RunError(_RANGE_MESSAGES[78])
-    V[78] = v
-
-
-def _try_142(c):  # tTRg+Off
-    V = c.vars
-    return bool((V[81] == V[80]))
-
-
-def _try_143(c):  # tTRg-ON
-    V = c.vars
-    return bool((V[79] < V[78]))
-
-
-def _try_144(c):  # tTRg-Pause
-    V = c.vars
-    return bool((V[81] < V[80]))
-
-
-def _start_144(c):  # tTRg-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[81] + 1)
-    V[81] = v
-    ft = _max(0, _chk(_chk(_chk(V[82] + _fdiv(_fmul(_chk(V[81] * 1000), V[83]), _chk(V[80] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_145(c):  # tTRg-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_145(c):  # tTRg-
-    V = c.vars
-    v = _max(_chk(V[78] - 500), V[79])
-    if v < -90000 or v > 30000:
-        raise _RunError(_RANGE_MESSAGES[78])
-    V[78] = v
-
-
-def _try_146(c):  # tTRg-Off
-    V = c.vars
-    return bool((V[81] == V[80]))
-
-
-def _try_147(c):  # tLTdispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[0]):
-        B[21] = token
-        if (B[21][0] == 6):
-            c.positions[21] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _try_148(c):  # tLTaDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[91]):
-        B[22] = token
-        if (B[22][1] == 0):
-            c.positions[22] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_148(c):  # tLTaDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[22][2] == 1):
-        v = B[22][3]
-        V[85] = v
-    else:
-        v = _chk(V[84] + B[22][3])
-        V[85] = v
-    if (bool((V[85] < -50000)) or bool((V[85] > 45000))):
-        c._warn(1)
-        v = _clamp(V[85], -50000, 45000)
-        V[85] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[85] - V[84]))), 500), 1000)
-    V[86] = v
-    if (_fmul(_chk(V[86] * 1000), 500) < _chk(abs(_chk(V[85] - V[84])))):
-        v = _chk(V[86] + 1)
-        V[86] = v
-    v = 0
-    V[87] = v
-    v = _max(now, B[22][4])
-    V[88] = v
-    v = _max(0, B[22][5])
-    V[89] = v
-    if (bool((V[86] > 0)) and bool((V[89] < _fmul(_chk(V[86] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[22][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_149(c):  # tLTa0
-    V = c.vars
-    return bool((V[85] == V[84]))
-
-
-def _try_150(c):  # tLTa+ON
-    V = c.vars
-    return bool((V[85] > V[84]))
-
-
-def _try_151(c):  # tLTa+Pause
-    V = c.vars
-    return bool((V[87] < V[86]))
-
-
-def _start_151(c):  # tLTa+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[87] + 1)
-    V[87] = v
-    ft = _max(0, _chk(_chk(_chk(V[88] + _fdiv(_fmul(_chk(V[87] * 1000), V[89]), _chk(V[86] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_152(c):  # tLTa+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_152(c):  # tLTa+
-    V = c.vars
-    v = _min(_chk(V[84] + 500), V[85])
-    if v < -50000 or v > 45000:
-        raise _RunError(_RANGE_MESSAGES[84])
-    V[84] = v
-
-
-def _try_153(c):  # tLTa+Off
-    V = c.vars
-    return bool((V[87] == V[86]))
-
-
-def _try_154(c):  # tLTa-ON
-    V = c.vars
-    return bool((V[85] < V[84]))
-
-
-def _try_155(c):  # tLTa-Pause
-    V = c.vars
-    return bool((V[87] < V[86]))
-
-
-def _start_155(c):  # tLTa-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[87] + 1)
-    V[87] = v
-    ft = _max(0, _chk(_chk(_chk(V[88] + _fdiv(_fmul(_chk(V[87] * 1000), V[89]), _chk(V[86] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_156(c):  # tLTa-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_156(c):  # tLTa-
-    V = c.vars
-    v = _max(_chk(V[84] - 500), V[85])
-    if v < -50000 or v > 45000:
-        raise _RunError(_RANGE_MESSAGES[84])
-    V[84] = v
-
-
-def _try_157(c):  # tLTa-Off
-    V = c.vars
-    return bool((V[87] == V[86]))
-
-
-def _try_158(c):  # tLTbDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[91]):
-        B[23] = token
-        if (B[23][1] == 1):
-            c.positions[23] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_158(c):  # tLTbDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[23][2] == 1):
-        v = B[23][3]
-        V[91] = v
-    else:
-        v = _chk(V[90] + B[23][3])
-        V[91] = v
-    if (bool((V[91] < -30000)) or bool((V[91] > 45000))):
-        c._warn(1)
-        v = _clamp(V[91], -30000, 45000)
-        V[91] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[91] - V[90]))), 500), 1000)
-    V[92] = v
-    if (_fmul(_chk(V[92] * 1000), 500) < _chk(abs(_chk(V[91] - V[90])))):
-        v = _chk(V[92] + 1)
-        V[92] = v
-    v = 0
-    V[93] = v
-    v = _max(now, B[23][4])
-    V[94] = v
-    v = _max(0, B[23][5])
-    V[95] = v
-    if (bool((V[92] > 0)) and bool((V[95] < _fmul(_chk(V[92] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[23][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_159(c):  # tLTb0
-    V = c.vars
-    return bool((V[91] == V[90]))
-
-
-def _try_160(c):  # tLTb+ON
-    V = c.vars
-    return bool((V[91] > V[90]))
-
-
-def _try_161(c):  # tLTb+Pause
-    V = c.vars
-    return bool((V[93] < V[92]))
-
-
-def _start_161(c):  # tLTb+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[93] + 1)
-    V[93] = v
-    ft = _max(0, _chk(_chk(_chk(V[94] + _fdiv(_fmul(_chk(V[93] * 1000), V[95]), _chk(V[92] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_162(c):  # tLTb+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_162(c):  # tLTb+
-    V = c.vars
-    v = _min(_chk(V[90] + 500), V[91])
-    if v < -30000 or v > 45000:
-        raise _RunError(_RANGE_MESSAGES[90])
-    V[90] = v
-
-
-def _try_163(c):  # tLTb+Off
-    V = c.vars
-    return bool((V[93] == V[92]))
-
-
-def _try_164(c):  # tLTb-ON
-    V = c.vars
-    return bool((V[91] < V[90]))
-
-
-def _try_165(c):  # tLTb-Pause
-    V = c.vars
-    return bool((V[93] < V[92]))
-
-
-def _start_165(c):  # tLTb-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[93] + 1)
-    V[93] = v
-    ft = _max(0, _chk(_chk(_chk(V[94] + _fdiv(_fmul(_chk(V[93] * 1000), V[95]), _chk(V[92] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_166(c):  # tLTb-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_166(c):  # tLTb-
-    V = c.vars
-    v = _max(_chk(V[90] - 500), V[91])
-    if v < -30000 or v > 45000:
-        raise _RunError(_RANGE_MESSAGES[90])
-    V[90] = v
-
-
-def _try_167(c):  # tLTb-Off
-    V = c.vars
-    return bool((V[93] == V[92]))
-
-
-def _try_168(c):  # tLTgDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[91]):
-        B[24] = token
-        if (B[24][1] == 2):
-            c.positions[24] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_168(c):  # tLTgDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[24][2] == 1):
-        v = B[24][3]
-        V[97] = v
-    else:
-        v = _chk(V[96] + B[24][3])
-        V[97] = v
-    if (bool((V[97] < -15000)) or bool((V[97] > 90000))):
-        c._warn(1)
-        v = _clamp(V[97], -15000, 90000)
-        V[97] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[97] - V[96]))), 500), 1000)
-    V[98] = v
-    if (_fmul(_chk(V[98] * 1000), 500) < _chk(abs(_chk(V[97] - V[96])))):
-        v = _chk(V[98] + 1)
-        V[98] = v
-    v = 0
-    V[99] = v
-    v = _max(now, B[24][4])
-    V[100] = v
-    v = _max(0, B[24][5])
-    V[101] = v
-    if (bool((V[98] > 0)) and bool((V[101] < _fmul(_chk(V[98] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[24][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_169(c):  # tLTg0
-    V = c.vars
-    return bool((V[97] == V[96]))
-
-
-def _try_170(c):  # tLTg+ON
-    V = c.vars
-    return bool((V[97] > V[96]))
-
-
-def _try_171(c):  # tLTg+Pause
-    V = c.vars
-    return bool((V[99] < V[98]))
-
-
-def _start_171(c):  # tLTg+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[99] + 1)
-    V[99] = v
-    ft = _max(0, _chk(_chk(_chk(V[100] + _fdiv(_fmul(_chk(V[99] * 1000), V[101]), _chk(V[98] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_172(c):  # tLTg+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_172(c):  # tLTg+
-    V = c.vars
-    v = _min(_chk(V[96] + 500), V[97])
-    if v < -15000 or v > 90000:
-        raise _RunError(_RANGE_MESSAGES[96])
-    V[96] = v
-
-
-def _try_173(c):  # tLTg+Off
-    V = c.vars
-    return bool((V[99] == V[98]))
-
-
-def _try_174(c):  # tLTg-ON
-    V = c.vars
-    return bool((V[97] < V[96]))
-
-
-def _try_175(c):  # tLTg-Pause
-    V = c.vars
-    return bool((V[99] < V[98]))
-
-
-def _start_175(c):  # tLTg-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[99] + 1)
-    V[99] = v
-    ft = _max(0, _chk(_chk(_chk(V[100] + _fdiv(_fmul(_chk(V[99] * 1000), V[101]), _chk(V[98] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_176(c):  # tLTg-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_176(c):  # tLTg-
-    V = c.vars
-    v = _max(_chk(V[96] - 500), V[97])
-    if v < -15000 or v > 90000:
-        raise _RunError(_RANGE_MESSAGES[96])
-    V[96] = v
-
-
-def _try_177(c):  # tLTg-Off
-    V = c.vars
-    return bool((V[99] == V[98]))
-
-
-def _try_178(c):  # tRTdispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[0]):
-        B[25] = token
-        if (B[25][0] == 7):
-            c.positions[25] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _try_179(c):  # tRTaDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[110]):
-        B[26] = token
-        if (B[26][1] == 0):
-            c.positions[26] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_179(c):  # tRTaDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[26][2] == 1):
-        v = B[26][3]
-        V[103] = v
-    else:
-        v = _chk(V[102] + B[26][3])
-        V[103] = v
-    if (bool((V[103] < -45000)) or bool((V[103] > 50000))):
-        c._warn(1)
-        v = _clamp(V[103], -45000, 50000)
-        V[103] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[103] - V[102]))), 500), 1000)
-    V[104] = v
-    if (_fmul(_chk(V[104] * 1000), 500) < _chk(abs(_chk(V[103] - V[102])))):
-        v = _chk(V[104] + 1)
-        V[104] = v
-    v = 0
-    V[105] = v
-    v = _max(now, B[26][4])
-    V[106] = v
-    v = _max(0, B[26][5])
-    V[107] = v
-    if (bool((V[104] > 0)) and bool((V[107] < _fmul(_chk(V[104] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[26][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_180(c):  # tRTa0
-    V = c.vars
-    return bool((V[103] == V[102]))
-
-
-def _try_181(c):  # tRTa+ON
-    V = c.vars
-    return bool((V[103] > V[102]))
-
-
-def _try_182(c):  # tRTa+Pause
-    V = c.vars
-    return bool((V[105] < V[104]))
-
-
-def _start_182(c):  # tRTa+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[105] + 1)
-    V[105] = v
-    ft = _max(0, _chk(_chk(_chk(V[106] + _fdiv(_fmul(_chk(V[105] * 1000), V[107]), _chk(V[104] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_183(c):  # tRTa+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_183(c):  # tRTa+
-    V = c.vars
-    v = _min(_chk(V[102] + 500), V[103])
-    if v < -45000 or v > 50000:
-        raise _RunError(_RANGE_MESSAGES[102])
-    V[102] = v
-
-
-def _try_184(c):  # tRTa+Off
-    V = c.vars
-    return bool((V[105] == V[104]))
-
-
-def _try_185(c):  # tRTa-ON
-    V = c.vars
-    return bool((V[103] < V[102]))
-
-
-def _try_186(c):  # tRTa-Pause
-    V = c.vars
-    return bool((V[105] < V[104]))
-
-
-def _start_186(c):  # tRTa-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[105] + 1)
-    V[105] = v
-    ft = _max(0, _chk(_chk(_chk(V[106] + _fdiv(_fmul(_chk(V[105] * 1000), V[107]), _chk(V[104] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_187(c):  # tRTa-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_187(c):  # tRTa-
-    V = c.vars
-    v = _max(_chk(V[102] - 500), V[103])
-    if v < -45000 or v > 50000:
-        raise _RunError(_RANGE_MESSAGES[102])
-    V[102] = v
-
-
-def _try_188(c):  # tRTa-Off
-    V = c.vars
-    return bool((V[105] == V[104]))
-
-
-def _try_189(c):  # tRTbDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[110]):
-        B[27] = token
-        if (B[27][1] == 1):
-            c.positions[27] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_189(c):  # tRTbDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[27][2] == 1):
-        v = B[27][3]
-        V[109] = v
-    else:
-        v = _chk(V[108] + B[27][3])
-        V[109] = v
-    if (bool((V[109] < -45000)) or bool((V[109] > 30000))):
-        c._warn(1)
-        v = _clamp(V[109], -45000, 30000)
-        V[109] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[109] - V[108]))), 500), 1000)
-    V[110] = v
-    if (_fmul(_chk(V[110] * 1000), 500) < _chk(abs(_chk(V[109] - V[108])))):
-        v = _chk(V[110] + 1)
-        V[110] = v
-    v = 0
-    V[111] = v
-    v = _max(now, B[27][4])
-    V[112] = v
-    v = _max(0, B[27][5])
-    V[113] = v
-    if (bool((V[110] > 0)) and bool((V[113] < _fmul(_chk(V[110] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[27][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_190(c):  # tRTb0
-    V = c.vars
-    return bool((V[109] == V[108]))
-
-
-def _try_191(c):  # tRTb+ON
-    V = c.vars
-    return bool((V[109] > V[108]))
-
-
-def _try_192(c):  # tRTb+Pause
-    V = c.vars
-    return bool((V[111] < V[110]))
-
-
-def _start_192(c):  # tRTb+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[111] + 1)
-    V[111] = v
-    ft = _max(0, _chk(_chk(_chk(V[112] + _fdiv(_fmul(_chk(V[111] * 1000), V[113]), _chk(V[110] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_193(c):  # tRTb+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_193(c):  # tRTb+
-    V = c.vars
-    v = _min(_chk(V[108] + 500), V[109])
-    if v < -45000 or v > 30000:
-        raise _RunError(_RANGE_MESSAGES[108])
-    V[108] = v
-
-
-def _try_194(c):  # tRTb+Off
-    V = c.vars
-    return bool((V[111] == V[110]))
-
-
-def _try_195(c):  # tRTb-ON
-    V = c.vars
-    return bool((V[109] < V[108]))
-
-
-def _try_196(c):  # tRTb-Pause
-    V = c.vars
-    return bool((V[111] < V[110]))
-
-
-def _start_196(c):  # tRTb-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[111] + 1)
-    V[111] = v
-    ft = _max(0, _chk(_chk(_chk(V[112] + _fdiv(_fmul(_chk(V[111] * 1000), V[113]), _chk(V[110] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_197(c):  # tRTb-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_197(c):  # tRTb-
-    V = c.vars
-    v = _max(_chk(V[108] - 500), V[109])
-    if v < -45000 or v > 30000:
-        raise _RunError(_RANGE_MESSAGES[108])
-    V[108] = v
-
-
-def _try_198(c):  # tRTb-Off
-    V = c.vars
-    return bool((V[111] == V[110]))
-
-
-def _try_199(c):  # tRTgDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[110]):
-        B[28] = token
-        if (B[28][1] == 2):
-            c.positions[28] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_199(c):  # tRTgDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[28][2] == 1):
-        v = B[28][3]
-        V[115] = v
-    else:
-        v = _chk(V[114] + B[28][3])
-        V[115] = v
-    if (bool((V[115] < -15000)) or bool((V[115] > 90000))):
-        c._warn(1)
-        v = _clamp(V[115], -15000, 90000)
-        V[115] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[115] - V[114]))), 500), 1000)
-    V[116] = v
-    if (_fmul(_chk(V[116] * 1000), 500) < _chk(abs(_chk(V[115] - V[114])))):
-        v = _chk(V[116] + 1)
-        V[116] = v
-    v = 0
-    V[117] = v
-    v = _max(now, B[28][4])
-    V[118] = v
-    v = _max(0, B[28][5])
-    V[119] = v
-    if (bool((V[116] > 0)) and bool((V[119] < _fmul(_chk(V[116] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[28][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_200(c):  # tRTg0
-    V = c.vars
-    return bool((V[115] == V[114]))
-
-
-def _try_201(c):  # tRTg+ON
-    V = c.vars
-    return bool((V[115] > V[114]))
-
-
-def _try_202(c):  # tRTg+Pause
-    V = c.vars
-    return bool((V[117] < V[116]))
-
-
-def _start_202(c):  # tRTg+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[117] + 1)
-    V[117] = v
-    ft = _max(0, _chk(_chk(_chk(V[118] + _fdiv(_fmul(_chk(V[117] * 1000), V[119]), _chk(V[116] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_203(c):  # tRTg+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_203(c):  # tRTg+
-    V = c.vars
-    v = _min(_chk(V[114] + 500), V[115])
-    if v < -15000 or v > 90000:
-        raise _RunError(_RANGE_MESSAGES[114])
-    V[114] = v
-
-
-def _try_204(c):  # tRTg+Off
-    V = c.vars
-    return bool((V[117] == V[116]))
-
-
-def _try_205(c):  # tRTg-ON
-    V = c.vars
-    return bool((V[115] < V[114]))
-
-
-def _try_206(c):  # tRTg-Pause
-    V = c.vars
-    return bool((V[117] < V[116]))
-
-
-def _start_206(c):  # tRTg-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[117] + 1)
-    V[117] = v
-    ft = _max(0, _chk(_chk(_chk(V[118] + _fdiv(_fmul(_chk(V[117] * 1000), V[119]), _chk(V[116] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_207(c):  # tRTg-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_207(c):  # tRTg-
-    V = c.vars
-    v = _max(_chk(V[114] - 500), V[115])
-    if v < -15000 or v > 90000:
-        raise _RunError(_RANGE_MESSAGES[114])
-    V[114] = v
-
-
-def _try_208(c):  # tRTg-Off
-    V = c.vars
-    return bool((V[117] == V[116]))
-
-
-def _try_209(c):  # tLLdispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[0]):
-        B[29] = token
-        if (bool((B[29][0] == 8)) and bool((B[29][1] == 2))):
-            c.positions[29] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _try_210(c):  # tLLgDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[129]):
-        B[30] = token
-        if (B[30][1] == 2):
-            c.positions[30] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_210(c):  # tLLgDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[30][2] == 1):
-        v = B[30][3]
-        V[121] = v
-    else:
-        v = _chk(V[120] + B[30][3])
-        V[121] = v
-    if (bool((V[121] < -145000)) or bool((V[121] > 0))):
-        c._warn(1)
-        v = _clamp(V[121], -145000, 0)
-        V[121] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[121] - V[120]))), 500), 1000)
-    V[122] = v
-    if (_fmul(_chk(V[122] * 1000), 500) < _chk(abs(_chk(V[121] - V[120])))):
-        v = _chk(V[122] + 1)
-        V[122] = v
-    v = 0
-    V[123] = v
-    v = _max(now, B[30][4])
-    V[124] = v
-    v = _max(0, B[30][5])
-    V[125] = v
-    if (bool((V[122] > 0)) and bool((V[125] < _fmul(_chk(V[122] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[30][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_211(c):  # tLLg0
-    V = c.vars
-    return bool((V[121] == V[120]))
-
-
-def _try_212(c):  # tLLg+ON
-    V = c.vars
-    return bool((V[121] > V[120]))
-
-
-def _try_213(c):  # tLLg+Pause
-    V = c.vars
-    return bool((V[123] < V[122]))
-
-
-def _start_213(c):  # tLLg+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[123] + 1)
-    V[123] = v
-    ft = _max(0, _chk(_chk(_chk(V[124] + _fdiv(_fmul(_chk(V[123] * 1000), V[125]), _chk(V[122] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_214(c):  # tLLg+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_214(c):  # tLLg+
-    V = c.vars
-    v = _min(_chk(V[120] + 500), V[121])
-    if v < -145000 or v > 0:
-        raise _RunError(_RANGE_MESSAGES[120])
-    V[120] = v
-
-
-def _try_215(c):  # tLLg+Off
-    V = c.vars
-    return bool((V[123] == V[122]))
-
-
-def _try_216(c):  # tLLg-ON
-    V = c.vars
-    return bool((V[121] < V[120]))
-
-
-def _try_217(c):  # tLLg-Pause
-    V = c.vars
-    return bool((V[123] < V[122]))
-
-
-def _start_217(c):  # tLLg-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[123] + 1)
-    V[123] = v
-    ft = _max(0, _chk(_chk(_chk(V[124] + _fdiv(_fmul(_chk(V[123] * 1000), V[125]), _chk(V[122] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_218(c):  # tLLg-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_218(c):  # tLLg-
-    V = c.vars
-    v = _max(_chk(V[120] - 500), V[121])
-    if v < -145000 or v > 0:
-        raise _RunError(_RANGE_MESSAGES[120])
-    V[120] = v
-
-
-def _try_219(c):  # tLLg-Off
-    V = c.vars
-    return bool((V[123] == V[122]))
-
-
-def _try_220(c):  # tRLdispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[0]):
-        B[31] = token
-        if (bool((B[31][0] == 9)) and bool((B[31][1] == 2))):
-            c.positions[31] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _try_221(c):  # tRLgDispatcher
-    B = c.bound
-    for i, token in enumerate(c.queues[136]):
-        B[32] = token
-        if (B[32][1] == 2):
-            c.positions[32] = i
-            break
-    else:
-        return False
-    return True
-
-
-def _start_221(c):  # tRLgDispatcher
-    V = c.vars
-    B = c.bound
-    now = c.now
-    if (B[32][2] == 1):
-        v = B[32][3]
-        V[127] = v
-    else:
-        v = _chk(V[126] + B[32][3])
-        V[127] = v
-    if (bool((V[127] < -145000)) or bool((V[127] > 0))):
-        c._warn(1)
-        v = _clamp(V[127], -145000, 0)
-        V[127] = v
-    v = _div(_fdiv(_chk(abs(_chk(V[127] - V[126]))), 500), 1000)
-    V[128] = v
-    if (_fmul(_chk(V[128] * 1000), 500) < _chk(abs(_chk(V[127] - V[126])))):
-        v = _chk(V[128] + 1)
-        V[128] = v
-    v = 0
-    V[129] = v
-    v = _max(now, B[32][4])
-    V[130] = v
-    v = _max(0, B[32][5])
-    V[131] = v
-    if (bool((V[128] > 0)) and bool((V[131] < _fmul(_chk(V[128] * 1000), 250)))):
-        c._warn(2)
-    ft = _max(0, _chk(B[32][4] - now))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _try_222(c):  # tRLg0
-    V = c.vars
-    return bool((V[127] == V[126]))
-
-
-def _try_223(c):  # tRLg+ON
-    V = c.vars
-    return bool((V[127] > V[126]))
-
-
-def _try_224(c):  # tRLg+Pause
-    V = c.vars
-    return bool((V[129] < V[128]))
-
-
-def _start_224(c):  # tRLg+Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[129] + 1)
-    V[129] = v
-    ft = _max(0, _chk(_chk(_chk(V[130] + _fdiv(_fmul(_chk(V[129] * 1000), V[131]), _chk(V[128] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_225(c):  # tRLg+
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_225(c):  # tRLg+
-    V = c.vars
-    v = _min(_chk(V[126] + 500), V[127])
-    if v < -145000 or v > 0:
-        raise _RunError(_RANGE_MESSAGES[126])
-    V[126] = v
-
-
-def _try_226(c):  # tRLg+Off
-    V = c.vars
-    return bool((V[129] == V[128]))
-
-
-def _try_227(c):  # tRLg-ON
-    V = c.vars
-    return bool((V[127] < V[126]))
-
-
-def _try_228(c):  # tRLg-Pause
-    V = c.vars
-    return bool((V[129] < V[128]))
-
-
-def _start_228(c):  # tRLg-Pause
-    V = c.vars
-    now = c.now
-    v = _chk(V[129] + 1)
-    V[129] = v
-    ft = _max(0, _chk(_chk(_chk(V[130] + _fdiv(_fmul(_chk(V[129] * 1000), V[131]), _chk(V[128] * 1000))) - now) - 250))
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _start_229(c):  # tRLg-
-    ft = 250
-    if ft < 0:
-        raise _RunError('negative firing time')
-    return ft
-
-
-def _complete_229(c):  # tRLg-
-    V = c.vars
-    v = _max(_chk(V[126] - 500), V[127])
-    if v < -145000 or v > 0:
-        raise _RunError(_RANGE_MESSAGES[126])
-    V[126] = v
-
-
-def _try_230(c):  # tRLg-Off
-    V = c.vars
-    return bool((V[129] == V[128]))
-
-
-_TRY = {0: _try_0, 1: _try_1, 2: _try_2, 3: _try_3, 4: _try_4, 5: _try_5, 7: _try_7, 8: _try_8, 9: _try_9, 11: _try_11, 12: _try_12, 13: _try_13, 14: _try_14, 15: _try_15, 17: _try_17, 18: _try_18, 19: _try_19, 21: _try_21, 22: _try_22, 23: _try_23, 24: _try_24, 25: _try_25, 27: _try_27, 28: _try_28, 29: _try_29, 31: _try_31, 32: _try_32, 33: _try_33, 34: _try_34, 35: _try_35, 36: _try_36, 38: _try_38, 39: _try_39, 40: _try_40, 42: _try_42, 43: _try_43, 44: _try_44, 45: _try_45, 46: _try_46, 48: _try_48, 49: _try_49, 50: _try_50, 52: _try_52, 53: _try_53, 54: _try_54, 55: _try_55, 56: _try_56, 58: _try_58, 59: _try_59, 60: _try_60, 62: _try_62, 63: _try_63, 64: _try_64, 65: _try_65, 66: _try_66, 67: _try_67, 69: _try_69, 70: _try_70, 71: _try_71, 73: _try_73, 74: _try_74, 75: _try_75, 76: _try_76, 77: _try_77, 79: _try_79, 80: _try_80, 81: _try_81, 83: _try_83, 84: _try_84, 85: _try_85, 86: _try_86, 87: _try_87, 89: _try_89, 90: _try_90, 91: _try_91, 93: _try_93, 94: _try_94, 95: _try_95, 96: _try_96, 97: _try_97, 98: _try_98, 100: _try_100, 101: _try_101, 102: _try_102, 104: _try_104, 105: _try_105, 106: _try_106, 107: _try_107, 108: _try_108, 109: _try_109, 111: _try_111, 112: _try_112, 113: _try_113, 115: _try_115, 116: _try_116, 117: _try_117, 118: _try_118, 119: _try_119, 120: _try_120, 122: _try_122, 123: _try_123, 124: _try_124, 126: _try_126, 127: _try_127, 128: _try_128, 129: _try_129, 130: _try_130, 132: _try_132, 133: _try_133, 134: _try_134, 136: _try_136, 137: _try_137, 138: _try_138, 139: _try_139, 140: _try_140, 142: _try_142, 143: _try_143, 144: _try_144, 146: _try_146, 147: _try_147, 148: _try_148, 149: _try_149, 150: _try_150, 151: _try_151, 153: _try_153, 154: _try_154, 155: _try_155, 157: _try_157, 158: _try_158, 159: _try_159, 160: _try_160, 161: _try_161, 163: _try_163, 164: _try_164, 165: _try_165, 167: _try_167, 168: _try_168, 169: _try_169, 170: _try_170, 171: _try_171, 173: _try_173, 174: _try_174, 175: _try_175, 177: _try_177, 178: _try_178, 179: _try_179, 180: _try_180, 181: _try_181, 182: _try_182, 184: _try_184, 185: _try_185, 186: _try_186, 188: _try_188, 189: _try_189, 190: _try_190, 191: _try_191, 192: _try_192, 194: _try_194, 195: _try_195, 196: _try_196, 198: _try_198, 199: _try_199, 200: _try_200, 201: _try_201, 202: _try_202, 204: _try_204, 205: _try_205, 206: _try_206, 208: _try_208, 209: _try_209, 210: _try_210, 211: _try_211, 212: _try_212, 213: _try_213, 215: _try_215, 216: _try_216, 217: _try_217, 219: _try_219, 220: _try_220, 221: _try_221, 222: _try_222, 223: _try_223, 224: _try_224, 226: _try_226, 227: _try_227, 228: _try_228, 230: _try_230}
-_START = {0: _start_0, 2: _start_2, 5: _start_5, 6: _start_6, 9: _start_9, 10: _start_10, 12: _start_12, 15: _start_15, 16: _start_16, 19: _start_19, 20: _start_20, 22: _start_22, 25: _start_25, 26: _start_26, 29: _start_29, 30: _start_30, 33: _start_33, 36: _start_36, 37: _start_37, 40: _start_40, 41: _start_41, 43: _start_43, 46: _start_46, 47: _start_47, 50: _start_50, 51: _start_51, 53: _start_53, 56: _start_56, 57: _start_57, 60: _start_60, 61: _start_61, 64: _start_64, 67: _start_67, 68: _start_68, 71: _start_71, 72: _start_72, 74: _start_74, 77: _start_77, 78: _start_78, 81: _start_81, 82: _start_82, 84: _start_84, 87: _start_87, 88: _start_88, 91: _start_91, 92: _start_92, 95: _start_95, 98: _start_98, 99: _start_99, 102: _start_102, 103: _start_103, 106: _start_106, 109: _start_109, 110: _start_110, 113: _start_113, 114: _start_114, 117: _start_117, 120: _start_120, 121: _start_121, 124: _start_124, 125: _start_125, 127: _start_127, 130: _start_130, 131: _start_131, 134: _start_134, 135: _start_135, 137: _start_137, 140: _start_140, 141: _start_141, 144: _start_144, 145: _start_145, 148: _start_148, 151: _start_151, 152: _start_152, 155: _start_155, 156: _start_156, 158: _start_158, 161: _start_161, 162: _start_162, 165: _start_165, 166: _start_166, 168: _start_168, 171: _start_171, 172: _start_172, 175: _start_175, 176: _start_176, 179: _start_179, 182: _start_182, 183: _start_183, 186: _start_186, 187: _start_187, 189: _start_189, 192: _start_192, 193: _start_193, 196: _start_196, 197: _start_197, 199: _start_199, 202: _start_202, 203: _start_203, 206: _start_206, 207: _start_207, 210: _start_210, 213: _start_213, 214: _start_214, 217: _start_217, 218: _start_218, 221: _start_221, 224: _start_224, 225: _start_225, 228: _start_228, 229: _start_229}
-_COMPLETE = {6: _complete_6, 10: _complete_10, 16: _complete_16, 20: _complete_20, 26: _complete_26, 30: _complete_30, 37: _complete_37, 41: _complete_41, 47: _complete_47, 51: _complete_51, 57: _complete_57, 61: _complete_61, 68: _complete_68, 72: _complete_72, 78: _complete_78, 82: _complete_82, 88: _complete_88, 92: _complete_92, 99: _complete_99, 103: _complete_103, 110: _complete_110, 114: _complete_114, 121: _complete_121, 125: _complete_125, 131: _complete_131, 135: _complete_135, 141: _complete_141, 145: _complete_145, 152: _complete_152, 156: _complete_156, 162: _complete_162, 166: _complete_166, 172: _complete_172, 176: _complete_176, 183: _complete_183, 187: _complete_187, 193: _complete_193, 197: _complete_197, 203: _complete_203, 207: _complete_207, 214: _complete_214, 218: _complete_218, 225: _complete_225, 229: _complete_229}
-_WAKE = {}  # transitions whose logic reads `now`
-
-
-def _wand(a, b):
-    return None if a is None or b is None else (a if a > b else b)
-
-
-def _wor(a, b):
-    return b if a is None else a if b is None else (a if a < b else b)
-
-
-def _wcmp(op, bound, now):
-    """First tick after `now` at which `tick op bound` could hold (None: never)."""
-    following = now + 1
-    if op == ">=":
-        return following if following > bound else bound
-    if op == ">":
-        return following if following > bound + 1 else bound + 1
-    if op == "==":
-        return bound if bound >= following else None
-    if op in ("<=", "<"):
-        return following if following <= (bound if op == "<=" else bound - 1) else None
-    return following
-
-
-def _text(value, precision=PRECISION):
-    sign = "-" if value < 0 else ""
-    whole, frac = divmod(abs(value), 10 ** precision)
-    return "%s%d.%0*d" % (sign, whole, precision, frac) if precision else "%s%d" % (sign, whole)
-
-
-def _format_var(i, value):
-    kind = VAR_KIND[i]
-    if kind == "fixed":
-        return _text(value)
-    if kind == "bool":
-        return "true" if value else "false"
-    if kind == "enum":
-        return ENUM_MEMBERS[VAR_ENUM[i]][value]
-    return str(value)
-
-
-def _parse_fixed(text, precision=PRECISION):
-    """'-1.25' -> scaled int, exactly; None if not a number with <= precision decimals."""
-    text = text.strip()
-    sign = -1 if text.startswith("-") else 1
-    body = text[1:] if text[:1] in "+-" else text
-    whole, _, frac = body.partition(".")
-    if not (whole or frac) or not (whole.isdigit() or whole == "") or not (frac.isdigit() or frac == ""):
-        return None
-    if len(frac) > precision or not whole.isascii() or not frac.isascii():
-        return None
-    return sign * (int(whole or "0") * 10 ** precision + int((frac + "0" * precision)[:precision] or "0"))
-
-
-class Event(tuple):
-    """(time in ticks, kind, transition, changes, message) plus its trace `line`."""
-
-    __slots__ = ()
-
-    def __new__(cls, time, kind, transition, changes, message, line):
-        return tuple.__new__(cls, (time, kind, transition, changes, message, line))
-
-    time = property(lambda self: self[0])
-    kind = property(lambda self: self[1])
-    transition = property(lambda self: self[2])
-    changes = property(lambda self: self[3])
-    message = property(lambda self: self[4])
-    line = property(lambda self: self[5])
-
-
-class HumanoidController:
-    """One controller: its marking, queues, variables, clock and firings.
-
-    `run_until(t)` processes every instant strictly before t (TU); `step(t)`
-    one instant.  `finish(t)` writes the trace's `end` and `marking` lines."""
+# ---- the logic: one factory per shared body; each transition's row of parameters is in _TRANSITION_LOGIC ----
+def _logic_0(p0, p1):  # tRejectCommand
+    def try_(c):
+        B = c.bound
+        for i, token in enumerate(c.queues[p1]):
+            B[p0] = token
+            if (bool((bool((bool((bool((B[p0][0] == 3)) or bool((B[p0][0] == 4)))) or bool((B[p0][0] == 8)))) or bool((B[p0][0] == 9)))) and bool((B[p0][1] != 2))):
+                c.positions[p0] = i
+                break
+        else:
+            return False
+        return True
+
+    def start(c):
+        c._warn(0)
+
+    return try_, None, start, None
+
+
+def _logic_1(p0, p1, p2):  # tHNdispatcher and 5 more
+    def try_(c):
+        B = c.bound
+        for i, token in enumerate(c.queues[p1]):
+            B[p0] = token
+            if (B[p0][0] == p2):
+                c.positions[p0] = i
+                break
+        else:
+            return False
+        return True
+
+    return try_, None, None, None
+
+
+def _logic_2(p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10):  # tHNaDispatcher and 21 more
+    def try_(c):
+        B = c.bound
+        for i, token in enumerate(c.queues[p1]):
+            B[p0] = token
+            if (B[p0][1] == p2):
+                c.positions[p0] = i
+                break
+        else:
+            return False
+        return True
+
+    def start(c):
+        V = c.vars
+        B = c.bound
+        now = c.now
+        if (B[p0][2] == 1):
+            v = B[p0][3]
+            V[p3] = v
+        else:
+            v = _chk(V[p4] + B[p0][3])
+            V[p3] = v
+        if (bool((V[p3] < p5)) or bool((V[p3] > p6))):
+            c._warn(1)
+            v = _clamp(V[p3], p5, p6)
+            V[p3] = v
+        v = _div(_fdiv(_chk(abs(_chk(V[p3] - V[p4]))), 500, 1000), 1000)
+        V[p7] = v
+        if (_fmul(_chk(V[p7] * 1000), 500, 1000) < _chk(abs(_chk(V[p3] - V[p4])))):
+            v = _chk(V[p7] + 1)
+            V[p7] = v
+        v = 0
+        V[p8] = v
+        v = _max(now, B[p0][4])
+        V[p9] = v
+        v = _max(0, B[p0][5])
+        V[p10] = v
+        if (bool((V[p7] > 0)) and bool((V[p10] < _fmul(_chk(V[p7] * 1000), 250, 1000)))):
+            c._warn(2)
+        ft = _max(0, _chk(B[p0][4] - now))
+        if ft < 0:
+            raise _RunError('negative firing time')
+        return ft
+
+    return try_, None, start, None
+
+
+def _logic_3(p0, p1):  # tHNa0 and 65 more
+    def try_(c):
+        V = c.vars
+        return bool((V[p0] == V[p1]))
+
+    return try_, None, None, None
+
+
+def _logic_4(p0, p1):  # tHNa+ON and 21 more
+    def try_(c):
+        V = c.vars
+        return bool((V[p0] > V[p1]))
+
+    return try_, None, None, None
+
+
+def _logic_5(p0, p1, p2, p3):  # tHNa+Pause and 43 more
+    def try_(c):
+        V = c.vars
+        return bool((V[p0] < V[p1]))
+
+    def start(c):
+        V = c.vars
+        now = c.now
+        v = _chk(V[p0] + 1)
+        V[p0] = v
+        ft = _max(0, _chk(_chk(_chk(V[p2] + _fdiv(_fmul(_chk(V[p0] * 1000), V[p3], 1000), _chk(V[p1] * 1000), 1000)) - now) - 250))
+        if ft < 0:
+            raise _RunError('negative firing time')
+        return ft
+
+    return try_, None, start, None
+
+
+def _logic_6(p0, p1, p2, p3):  # tHNa+ and 21 more
+    def start(c):
+        ft = 250
+        if ft < 0:
+            raise _RunError('negative firing time')
+        return ft
+
+    def complete(c):
+        V = c.vars
+        v = _min(_chk(V[p0] + 500), V[p1])
+        if v < p2 or v > p3:
+            raise _RangeError(p0)
+        V[p0] = v
+
+    return None, None, start, complete
+
+
+def _logic_7(p0, p1):  # tHNa-ON and 21 more
+    def try_(c):
+        V = c.vars
+        return bool((V[p0] < V[p1]))
+
+    return try_, None, None, None
+
+
+def _logic_8(p0, p1, p2, p3):  # tHNa- and 21 more
+    def start(c):
+        ft = 250
+        if ft < 0:
+            raise _RunError('negative firing time')
+        return ft
+
+    def complete(c):
+        V = c.vars
+        v = _max(_chk(V[p0] - 500), V[p1])
+        if v < p2 or v > p3:
+            raise _RangeError(p0)
+        V[p0] = v
+
+    return None, None, start, complete
+
+
+def _logic_9(p0, p1, p2):  # tLFdispatcher and 3 more
+    def try_(c):
+        B = c.bound
+        for i, token in enumerate(c.queues[p1]):
+            B[p0] = token
+            if (bool((B[p0][0] == p2)) and bool((B[p0][1] == 2))):
+                c.positions[p0] = i
+                break
+        else:
+            return False
+        return True
+
+    return try_, None, None, None
+
+
+PROGRAM = Program(
+    name='humanoid',
+    precision=PRECISION,
+    scale=SCALE,
+    max_events=100000,  # events at one instant: more is a zero-time cycle
+    counter_max=255,  # a token counter's largest value
+    default_until=DEFAULT_UNTIL,
+    command_place=COMMAND_PLACE,
+    clock_step=None,  # run-time policy: instants only at multiples of this many ticks
+    retry='always',
+    places=PLACES,
+    m0=(0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0,),
+    inputs=(0,),  # places tokens are pushed into from outside
+    capacity={0: 64, 1: 8, 20: 8, 39: 8, 58: 8, 65: 8, 72: 8, 91: 8, 110: 8, 129: 8, 136: 8},  # typed place -> queue capacity
+    place_records={0: 'Command', 1: 'Command', 20: 'Command', 39: 'Command', 58: 'Command', 65: 'Command', 72: 'Command', 91: 'Command', 110: 'Command', 129: 'Command', 136: 'Command'},
+    queues0={0: [], 1: [], 20: [], 39: [], 58: [], 65: [], 72: [], 91: [], 110: [], 129: [], 136: []},  # typed place -> initial tokens
+    # typed place -> ((field name, kind, enum index or -1), ...)
+    record_fields={0: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 1: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 20: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 39: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 58: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 65: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 72: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 91: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 110: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 129: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 136: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),)},
+    # per place: the transitions whose start condition reads it
+    readers=(
+        (0, 1, 32, 63, 94, 105, 116, 147, 178, 209, 220,),  # 0 pCommandsBuffer
+        (1, 2, 12, 22,),  # 1 pHNbuffer
+        (2,),  # 2 pHNaIdle
+        (3, 4, 8,),  # 3 pHNa
+        (5, 7,),  # 4 pHNa+
+        (6,),  # 5 pHNa+Ready
+        (9, 11,),  # 6 pHNa-
+        (10,),  # 7 pHNa-Ready
+        (12,),  # 8 pHNbIdle
+        (13, 14, 18,),  # 9 pHNb
+        (15, 17,),  # 10 pHNb+
+        (16,),  # 11 pHNb+Ready
+        (19, 21,),  # 12 pHNb-
+        (20,),  # 13 pHNb-Ready
+        (22,),  # 14 pHNgIdle
+        (23, 24, 28,),  # 15 pHNg
+        (25, 27,),  # 16 pHNg+
+        (26,),  # 17 pHNg+Ready
+        (29, 31,),  # 18 pHNg-
+        (30,),  # 19 pHNg-Ready
+        (32, 33, 43, 53,),  # 20 pLAbuffer
+        (33,),  # 21 pLAaIdle
+        (34, 35, 39,),  # 22 pLAa
+        (36, 38,),  # 23 pLAa+
+        (37,),  # 24 pLAa+Ready
+        (40, 42,),  # 25 pLAa-
+        (41,),  # 26 pLAa-Ready
+        (43,),  # 27 pLAbIdle
+        (44, 45, 49,),  # 28 pLAb
+        (46, 48,),  # 29 pLAb+
+        (47,),  # 30 pLAb+Ready
+        (50, 52,),  # 31 pLAb-
+        (51,),  # 32 pLAb-Ready
+        (53,),  # 33 pLAgIdle
+        (54, 55, 59,),  # 34 pLAg
+        (56, 58,),  # 35 pLAg+
+        (57,),  # 36 pLAg+Ready
+        (60, 62,),  # 37 pLAg-
+        (61,),  # 38 pLAg-Ready
+        (63, 64, 74, 84,),  # 39 pRAbuffer
+        (64,),  # 40 pRAaIdle
+        (65, 66, 70,),  # 41 pRAa
+        (67, 69,),  # 42 pRAa+
+        (68,),  # 43 pRAa+Ready
+        (71, 73,),  # 44 pRAa-
+        (72,),  # 45 pRAa-Ready
+        (74,),  # 46 pRAbIdle
+        (75, 76, 80,),  # 47 pRAb
+        (77, 79,),  # 48 pRAb+
+        (78,),  # 49 pRAb+Ready
+        (81, 83,),  # 50 pRAb-
+        (82,),  # 51 pRAb-Ready
+        (84,),  # 52 pRAgIdle
+        (85, 86, 90,),  # 53 pRAg
+        (87, 89,),  # 54 pRAg+
+        (88,),  # 55 pRAg+Ready
+        (91, 93,),  # 56 pRAg-
+        (92,),  # 57 pRAg-Ready
+        (94, 95,),  # 58 pLFbuffer
+        (95,),  # 59 pLFgIdle
+        (96, 97, 101,),  # 60 pLFg
+        (98, 100,),  # 61 pLFg+
+        (99,),  # 62 pLFg+Ready
+        (102, 104,),  # 63 pLFg-
+        (103,),  # 64 pLFg-Ready
+        (105, 106,),  # 65 pRFbuffer
+        (106,),  # 66 pRFgIdle
+        (107, 108, 112,),  # 67 pRFg
+        (109, 111,),  # 68 pRFg+
+        (110,),  # 69 pRFg+Ready
+        (113, 115,),  # 70 pRFg-
+        (114,),  # 71 pRFg-Ready
+        (116, 117, 127, 137,),  # 72 pTRbuffer
+        (117,),  # 73 pTRaIdle
+        (118, 119, 123,),  # 74 pTRa
+        (120, 122,),  # 75 pTRa+
+        (121,),  # 76 pTRa+Ready
+        (124, 126,),  # 77 pTRa-
+        (125,),  # 78 pTRa-Ready
+        (127,),  # 79 pTRbIdle
+        (128, 129, 133,),  # 80 pTRb
+        (130, 132,),  # 81 pTRb+
+        (131,),  # 82 pTRb+Ready
+        (134, 136,),  # 83 pTRb-
+        (135,),  # 84 pTRb-Ready
+        (137,),  # 85 pTRgIdle
+        (138, 139, 143,),  # 86 pTRg
+        (140, 142,),  # 87 pTRg+
+        (141,),  # 88 pTRg+Ready
+        (144, 146,),  # 89 pTRg-
+        (145,),  # 90 pTRg-Ready
+        (147, 148, 158, 168,),  # 91 pLTbuffer
+        (148,),  # 92 pLTaIdle
+        (149, 150, 154,),  # 93 pLTa
+        (151, 153,),  # 94 pLTa+
+        (152,),  # 95 pLTa+Ready
+        (155, 157,),  # 96 pLTa-
+        (156,),  # 97 pLTa-Ready
+        (158,),  # 98 pLTbIdle
+        (159, 160, 164,),  # 99 pLTb
+        (161, 163,),  # 100 pLTb+
+        (162,),  # 101 pLTb+Ready
+        (165, 167,),  # 102 pLTb-
+        (166,),  # 103 pLTb-Ready
+        (168,),  # 104 pLTgIdle
+        (169, 170, 174,),  # 105 pLTg
+        (171, 173,),  # 106 pLTg+
+        (172,),  # 107 pLTg+Ready
+        (175, 177,),  # 108 pLTg-
+        (176,),  # 109 pLTg-Ready
+        (178, 179, 189, 199,),  # 110 pRTbuffer
+        (179,),  # 111 pRTaIdle
+        (180, 181, 185,),  # 112 pRTa
+        (182, 184,),  # 113 pRTa+
+        (183,),  # 114 pRTa+Ready
+        (186, 188,),  # 115 pRTa-
+        (187,),  # 116 pRTa-Ready
+        (189,),  # 117 pRTbIdle
+        (190, 191, 195,),  # 118 pRTb
+        (192, 194,),  # 119 pRTb+
+        (193,),  # 120 pRTb+Ready
+        (196, 198,),  # 121 pRTb-
+        (197,),  # 122 pRTb-Ready
+        (199,),  # 123 pRTgIdle
+        (200, 201, 205,),  # 124 pRTg
+        (202, 204,),  # 125 pRTg+
+        (203,),  # 126 pRTg+Ready
+        (206, 208,),  # 127 pRTg-
+        (207,),  # 128 pRTg-Ready
+        (209, 210,),  # 129 pLLbuffer
+        (210,),  # 130 pLLgIdle
+        (211, 212, 216,),  # 131 pLLg
+        (213, 215,),  # 132 pLLg+
+        (214,),  # 133 pLLg+Ready
+        (217, 219,),  # 134 pLLg-
+        (218,),  # 135 pLLg-Ready
+        (220, 221,),  # 136 pRLbuffer
+        (221,),  # 137 pRLgIdle
+        (222, 223, 227,),  # 138 pRLg
+        (224, 226,),  # 139 pRLg+
+        (225,),  # 140 pRLg+Ready
+        (228, 230,),  # 141 pRLg-
+        (229,),  # 142 pRLg-Ready
+    ),
+    transitions=TRANSITIONS,
+    firing_time=(0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,),
+    scan_order=(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41, 42, 43, 44, 45, 46, 47, 48, 49, 50, 51, 52, 53, 54, 55, 56, 57, 58, 59, 60, 61, 62, 63, 64, 65, 66, 67, 68, 69, 70, 71, 72, 73, 74, 75, 76, 77, 78, 79, 80, 81, 82, 83, 84, 85, 86, 87, 88, 89, 90, 91, 92, 93, 94, 95, 96, 97, 98, 99, 100, 101, 102, 103, 104, 105, 106, 107, 108, 109, 110, 111, 112, 113, 114, 115, 116, 117, 118, 119, 120, 121, 122, 123, 124, 125, 126, 127, 128, 129, 130, 131, 132, 133, 134, 135, 136, 137, 138, 139, 140, 141, 142, 143, 144, 145, 146, 147, 148, 149, 150, 151, 152, 153, 154, 155, 156, 157, 158, 159, 160, 161, 162, 163, 164, 165, 166, 167, 168, 169, 170, 171, 172, 173, 174, 175, 176, 177, 178, 179, 180, 181, 182, 183, 184, 185, 186, 187, 188, 189, 190, 191, 192, 193, 194, 195, 196, 197, 198, 199, 200, 201, 202, 203, 204, 205, 206, 207, 208, 209, 210, 211, 212, 213, 214, 215, 216, 217, 218, 219, 220, 221, 222, 223, 224, 225, 226, 227, 228, 229, 230,),  # priority, then index
+    clock=(False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False, False,),  # the start condition reads `now`
+    # per transition: (place, weight, select slot or -1, kept slot or -1)
+    pre=(
+        ((0, 1, 0, 0),),  # 0 tRejectCommand
+        ((0, 1, 1, 1),),  # 1 tHNdispatcher
+        ((1, 1, 2, 2), (2, 1, -1, -1),),  # 2 tHNaDispatcher
+        ((3, 1, -1, -1),),  # 3 tHNa0
+        ((3, 1, -1, -1),),  # 4 tHNa+ON
+        ((4, 1, -1, -1),),  # 5 tHNa+Pause
+        ((5, 1, -1, -1),),  # 6 tHNa+
+        ((4, 1, -1, -1),),  # 7 tHNa+Off
+        ((3, 1, -1, -1),),  # 8 tHNa-ON
+        ((6, 1, -1, -1),),  # 9 tHNa-Pause
+        ((7, 1, -1, -1),),  # 10 tHNa-
+        ((6, 1, -1, -1),),  # 11 tHNa-Off
+        ((1, 1, 3, 3), (8, 1, -1, -1),),  # 12 tHNbDispatcher
+        ((9, 1, -1, -1),),  # 13 tHNb0
+        ((9, 1, -1, -1),),  # 14 tHNb+ON
+        ((10, 1, -1, -1),),  # 15 tHNb+Pause
+        ((11, 1, -1, -1),),  # 16 tHNb+
+        ((10, 1, -1, -1),),  # 17 tHNb+Off
+        ((9, 1, -1, -1),),  # 18 tHNb-ON
+        ((12, 1, -1, -1),),  # 19 tHNb-Pause
+        ((13, 1, -1, -1),),  # 20 tHNb-
+        ((12, 1, -1, -1),),  # 21 tHNb-Off
+        ((1, 1, 4, 4), (14, 1, -1, -1),),  # 22 tHNgDispatcher
+        ((15, 1, -1, -1),),  # 23 tHNg0
+        ((15, 1, -1, -1),),  # 24 tHNg+ON
+        ((16, 1, -1, -1),),  # 25 tHNg+Pause
+        ((17, 1, -1, -1),),  # 26 tHNg+
+        ((16, 1, -1, -1),),  # 27 tHNg+Off
+        ((15, 1, -1, -1),),  # 28 tHNg-ON
+        ((18, 1, -1, -1),),  # 29 tHNg-Pause
+        ((19, 1, -1, -1),),  # 30 tHNg-
+        ((18, 1, -1, -1),),  # 31 tHNg-Off
+        ((0, 1, 5, 5),),  # 32 tLAdispatcher
+        ((20, 1, 6, 6), (21, 1, -1, -1),),  # 33 tLAaDispatcher
+        ((22, 1, -1, -1),),  # 34 tLAa0
+        ((22, 1, -1, -1),),  # 35 tLAa+ON
+        ((23, 1, -1, -1),),  # 36 tLAa+Pause
+        ((24, 1, -1, -1),),  # 37 tLAa+
+        ((23, 1, -1, -1),),  # 38 tLAa+Off
+        ((22, 1, -1, -1),),  # 39 tLAa-ON
+        ((25, 1, -1, -1),),  # 40 tLAa-Pause
+        ((26, 1, -1, -1),),  # 41 tLAa-
+        ((25, 1, -1, -1),),  # 42 tLAa-Off
+        ((20, 1, 7, 7), (27, 1, -1, -1),),  # 43 tLAbDispatcher
+        ((28, 1, -1, -1),),  # 44 tLAb0
+        ((28, 1, -1, -1),),  # 45 tLAb+ON
+        ((29, 1, -1, -1),),  # 46 tLAb+Pause
+        ((30, 1, -1, -1),),  # 47 tLAb+
+        ((29, 1, -1, -1),),  # 48 tLAb+Off
+        ((28, 1, -1, -1),),  # 49 tLAb-ON
+        ((31, 1, -1, -1),),  # 50 tLAb-Pause
+        ((32, 1, -1, -1),),  # 51 tLAb-
+        ((31, 1, -1, -1),),  # 52 tLAb-Off
+        ((20, 1, 8, 8), (33, 1, -1, -1),),  # 53 tLAgDispatcher
+        ((34, 1, -1, -1),),  # 54 tLAg0
+        ((34, 1, -1, -1),),  # 55 tLAg+ON
+        ((35, 1, -1, -1),),  # 56 tLAg+Pause
+        ((36, 1, -1, -1),),  # 57 tLAg+
+        ((35, 1, -1, -1),),  # 58 tLAg+Off
+        ((34, 1, -1, -1),),  # 59 tLAg-ON
+        ((37, 1, -1, -1),),  # 60 tLAg-Pause
+        ((38, 1, -1, -1),),  # 61 tLAg-
+        ((37, 1, -1, -1),),  # 62 tLAg-Off
+        ((0, 1, 9, 9),),  # 63 tRAdispatcher
+        ((39, 1, 10, 10), (40, 1, -1, -1),),  # 64 tRAaDispatcher
+        ((41, 1, -1, -1),),  # 65 tRAa0
+        ((41, 1, -1, -1),),  # 66 tRAa+ON
+        ((42, 1, -1, -1),),  # 67 tRAa+Pause
+        ((43, 1, -1, -1),),  # 68 tRAa+
+        ((42, 1, -1, -1),),  # 69 tRAa+Off
+        ((41, 1, -1, -1),),  # 70 tRAa-ON
+        ((44, 1, -1, -1),),  # 71 tRAa-Pause
+        ((45, 1, -1, -1),),  # 72 tRAa-
+        ((44, 1, -1, -1),),  # 73 tRAa-Off
+        ((39, 1, 11, 11), (46, 1, -1, -1),),  # 74 tRAbDispatcher
+        ((47, 1, -1, -1),),  # 75 tRAb0
+        ((47, 1, -1, -1),),  # 76 tRAb+ON
+        ((48, 1, -1, -1),),  # 77 tRAb+Pause
+        ((49, 1, -1, -1),),  # 78 tRAb+
+        ((48, 1, -1, -1),),  # 79 tRAb+Off
+        ((47, 1, -1, -1),),  # 80 tRAb-ON
+        ((50, 1, -1, -1),),  # 81 tRAb-Pause
+        ((51, 1, -1, -1),),  # 82 tRAb-
+        ((50, 1, -1, -1),),  # 83 tRAb-Off
+        ((39, 1, 12, 12), (52, 1, -1, -1),),  # 84 tRAgDispatcher
+        ((53, 1, -1, -1),),  # 85 tRAg0
+        ((53, 1, -1, -1),),  # 86 tRAg+ON
+        ((54, 1, -1, -1),),  # 87 tRAg+Pause
+        ((55, 1, -1, -1),),  # 88 tRAg+
+        ((54, 1, -1, -1),),  # 89 tRAg+Off
+        ((53, 1, -1, -1),),  # 90 tRAg-ON
+        ((56, 1, -1, -1),),  # 91 tRAg-Pause
+        ((57, 1, -1, -1),),  # 92 tRAg-
+        ((56, 1, -1, -1),),  # 93 tRAg-Off
+        ((0, 1, 13, 13),),  # 94 tLFdispatcher
+        ((58, 1, 14, 14), (59, 1, -1, -1),),  # 95 tLFgDispatcher
+        ((60, 1, -1, -1),),  # 96 tLFg0
+        ((60, 1, -1, -1),),  # 97 tLFg+ON
+        ((61, 1, -1, -1),),  # 98 tLFg+Pause
+        ((62, 1, -1, -1),),  # 99 tLFg+
+        ((61, 1, -1, -1),),  # 100 tLFg+Off
+        ((60, 1, -1, -1),),  # 101 tLFg-ON
+        ((63, 1, -1, -1),),  # 102 tLFg-Pause
+        ((64, 1, -1, -1),),  # 103 tLFg-
+        ((63, 1, -1, -1),),  # 104 tLFg-Off
+        ((0, 1, 15, 15),),  # 105 tRFdispatcher
+        ((65, 1, 16, 16), (66, 1, -1, -1),),  # 106 tRFgDispatcher
+        ((67, 1, -1, -1),),  # 107 tRFg0
+        ((67, 1, -1, -1),),  # 108 tRFg+ON
+        ((68, 1, -1, -1),),  # 109 tRFg+Pause
+        ((69, 1, -1, -1),),  # 110 tRFg+
+        ((68, 1, -1, -1),),  # 111 tRFg+Off
+        ((67, 1, -1, -1),),  # 112 tRFg-ON
+        ((70, 1, -1, -1),),  # 113 tRFg-Pause
+        ((71, 1, -1, -1),),  # 114 tRFg-
+        ((70, 1, -1, -1),),  # 115 tRFg-Off
+        ((0, 1, 17, 17),),  # 116 tTRdispatcher
+        ((72, 1, 18, 18), (73, 1, -1, -1),),  # 117 tTRaDispatcher
+        ((74, 1, -1, -1),),  # 118 tTRa0
+        ((74, 1, -1, -1),),  # 119 tTRa+ON
+        ((75, 1, -1, -1),),  # 120 tTRa+Pause
+        ((76, 1, -1, -1),),  # 121 tTRa+
+        ((75, 1, -1, -1),),  # 122 tTRa+Off
+        ((74, 1, -1, -1),),  # 123 tTRa-ON
+        ((77, 1, -1, -1),),  # 124 tTRa-Pause
+        ((78, 1, -1, -1),),  # 125 tTRa-
+        ((77, 1, -1, -1),),  # 126 tTRa-Off
+        ((72, 1, 19, 19), (79, 1, -1, -1),),  # 127 tTRbDispatcher
+        ((80, 1, -1, -1),),  # 128 tTRb0
+        ((80, 1, -1, -1),),  # 129 tTRb+ON
+        ((81, 1, -1, -1),),  # 130 tTRb+Pause
+        ((82, 1, -1, -1),),  # 131 tTRb+
+        ((81, 1, -1, -1),),  # 132 tTRb+Off
+        ((80, 1, -1, -1),),  # 133 tTRb-ON
+        ((83, 1, -1, -1),),  # 134 tTRb-Pause
+        ((84, 1, -1, -1),),  # 135 tTRb-
+        ((83, 1, -1, -1),),  # 136 tTRb-Off
+        ((72, 1, 20, 20), (85, 1, -1, -1),),  # 137 tTRgDispatcher
+        ((86, 1, -1, -1),),  # 138 tTRg0
+        ((86, 1, -1, -1),),  # 139 tTRg+ON
+        ((87, 1, -1, -1),),  # 140 tTRg+Pause
+        ((88, 1, -1, -1),),  # 141 tTRg+
+        ((87, 1, -1, -1),),  # 142 tTRg+Off
+        ((86, 1, -1, -1),),  # 143 tTRg-ON
+        ((89, 1, -1, -1),),  # 144 tTRg-Pause
+        ((90, 1, -1, -1),),  # 145 tTRg-
+        ((89, 1, -1, -1),),  # 146 tTRg-Off
+        ((0, 1, 21, 21),),  # 147 tLTdispatcher
+        ((91, 1, 22, 22), (92, 1, -1, -1),),  # 148 tLTaDispatcher
+        ((93, 1, -1, -1),),  # 149 tLTa0
+        ((93, 1, -1, -1),),  # 150 tLTa+ON
+        ((94, 1, -1, -1),),  # 151 tLTa+Pause
+        ((95, 1, -1, -1),),  # 152 tLTa+
+        ((94, 1, -1, -1),),  # 153 tLTa+Off
+        ((93, 1, -1, -1),),  # 154 tLTa-ON
+        ((96, 1, -1, -1),),  # 155 tLTa-Pause
+        ((97, 1, -1, -1),),  # 156 tLTa-
+        ((96, 1, -1, -1),),  # 157 tLTa-Off
+        ((91, 1, 23, 23), (98, 1, -1, -1),),  # 158 tLTbDispatcher
+        ((99, 1, -1, -1),),  # 159 tLTb0
+        ((99, 1, -1, -1),),  # 160 tLTb+ON
+        ((100, 1, -1, -1),),  # 161 tLTb+Pause
+        ((101, 1, -1, -1),),  # 162 tLTb+
+        ((100, 1, -1, -1),),  # 163 tLTb+Off
+        ((99, 1, -1, -1),),  # 164 tLTb-ON
+        ((102, 1, -1, -1),),  # 165 tLTb-Pause
+        ((103, 1, -1, -1),),  # 166 tLTb-
+        ((102, 1, -1, -1),),  # 167 tLTb-Off
+        ((91, 1, 24, 24), (104, 1, -1, -1),),  # 168 tLTgDispatcher
+        ((105, 1, -1, -1),),  # 169 tLTg0
+        ((105, 1, -1, -1),),  # 170 tLTg+ON
+        ((106, 1, -1, -1),),  # 171 tLTg+Pause
+        ((107, 1, -1, -1),),  # 172 tLTg+
+        ((106, 1, -1, -1),),  # 173 tLTg+Off
+        ((105, 1, -1, -1),),  # 174 tLTg-ON
+        ((108, 1, -1, -1),),  # 175 tLTg-Pause
+        ((109, 1, -1, -1),),  # 176 tLTg-
+        ((108, 1, -1, -1),),  # 177 tLTg-Off
+        ((0, 1, 25, 25),),  # 178 tRTdispatcher
+        ((110, 1, 26, 26), (111, 1, -1, -1),),  # 179 tRTaDispatcher
+        ((112, 1, -1, -1),),  # 180 tRTa0
+        ((112, 1, -1, -1),),  # 181 tRTa+ON
+        ((113, 1, -1, -1),),  # 182 tRTa+Pause
+        ((114, 1, -1, -1),),  # 183 tRTa+
+        ((113, 1, -1, -1),),  # 184 tRTa+Off
+        ((112, 1, -1, -1),),  # 185 tRTa-ON
+        ((115, 1, -1, -1),),  # 186 tRTa-Pause
+        ((116, 1, -1, -1),),  # 187 tRTa-
+        ((115, 1, -1, -1),),  # 188 tRTa-Off
+        ((110, 1, 27, 27), (117, 1, -1, -1),),  # 189 tRTbDispatcher
+        ((118, 1, -1, -1),),  # 190 tRTb0
+        ((118, 1, -1, -1),),  # 191 tRTb+ON
+        ((119, 1, -1, -1),),  # 192 tRTb+Pause
+        ((120, 1, -1, -1),),  # 193 tRTb+
+        ((119, 1, -1, -1),),  # 194 tRTb+Off
+        ((118, 1, -1, -1),),  # 195 tRTb-ON
+        ((121, 1, -1, -1),),  # 196 tRTb-Pause
+        ((122, 1, -1, -1),),  # 197 tRTb-
+        ((121, 1, -1, -1),),  # 198 tRTb-Off
+        ((110, 1, 28, 28), (123, 1, -1, -1),),  # 199 tRTgDispatcher
+        ((124, 1, -1, -1),),  # 200 tRTg0
+        ((124, 1, -1, -1),),  # 201 tRTg+ON
+        ((125, 1, -1, -1),),  # 202 tRTg+Pause
+        ((126, 1, -1, -1),),  # 203 tRTg+
+        ((125, 1, -1, -1),),  # 204 tRTg+Off
+        ((124, 1, -1, -1),),  # 205 tRTg-ON
+        ((127, 1, -1, -1),),  # 206 tRTg-Pause
+        ((128, 1, -1, -1),),  # 207 tRTg-
+        ((127, 1, -1, -1),),  # 208 tRTg-Off
+        ((0, 1, 29, 29),),  # 209 tLLdispatcher
+        ((129, 1, 30, 30), (130, 1, -1, -1),),  # 210 tLLgDispatcher
+        ((131, 1, -1, -1),),  # 211 tLLg0
+        ((131, 1, -1, -1),),  # 212 tLLg+ON
+        ((132, 1, -1, -1),),  # 213 tLLg+Pause
+        ((133, 1, -1, -1),),  # 214 tLLg+
+        ((132, 1, -1, -1),),  # 215 tLLg+Off
+        ((131, 1, -1, -1),),  # 216 tLLg-ON
+        ((134, 1, -1, -1),),  # 217 tLLg-Pause
+        ((135, 1, -1, -1),),  # 218 tLLg-
+        ((134, 1, -1, -1),),  # 219 tLLg-Off
+        ((0, 1, 31, 31),),  # 220 tRLdispatcher
+        ((136, 1, 32, 32), (137, 1, -1, -1),),  # 221 tRLgDispatcher
+        ((138, 1, -1, -1),),  # 222 tRLg0
+        ((138, 1, -1, -1),),  # 223 tRLg+ON
+        ((139, 1, -1, -1),),  # 224 tRLg+Pause
+        ((140, 1, -1, -1),),  # 225 tRLg+
+        ((139, 1, -1, -1),),  # 226 tRLg+Off
+        ((138, 1, -1, -1),),  # 227 tRLg-ON
+        ((141, 1, -1, -1),),  # 228 tRLg-Pause
+        ((142, 1, -1, -1),),  # 229 tRLg-
+        ((141, 1, -1, -1),),  # 230 tRLg-Off
+    ),
+    # per transition: (place, weight, slot copied into a typed place or -1)
+    post=(
+        (),  # 0 tRejectCommand
+        ((1, 1, 1),),  # 1 tHNdispatcher
+        ((3, 1, -1),),  # 2 tHNaDispatcher
+        ((2, 1, -1),),  # 3 tHNa0
+        ((4, 1, -1),),  # 4 tHNa+ON
+        ((5, 1, -1),),  # 5 tHNa+Pause
+        ((4, 1, -1),),  # 6 tHNa+
+        ((2, 1, -1),),  # 7 tHNa+Off
+        ((6, 1, -1),),  # 8 tHNa-ON
+        ((7, 1, -1),),  # 9 tHNa-Pause
+        ((6, 1, -1),),  # 10 tHNa-
+        ((2, 1, -1),),  # 11 tHNa-Off
+        ((9, 1, -1),),  # 12 tHNbDispatcher
+        ((8, 1, -1),),  # 13 tHNb0
+        ((10, 1, -1),),  # 14 tHNb+ON
+        ((11, 1, -1),),  # 15 tHNb+Pause
+        ((10, 1, -1),),  # 16 tHNb+
+        ((8, 1, -1),),  # 17 tHNb+Off
+        ((12, 1, -1),),  # 18 tHNb-ON
+        ((13, 1, -1),),  # 19 tHNb-Pause
+        ((12, 1, -1),),  # 20 tHNb-
+        ((8, 1, -1),),  # 21 tHNb-Off
+        ((15, 1, -1),),  # 22 tHNgDispatcher
+        ((14, 1, -1),),  # 23 tHNg0
+        ((16, 1, -1),),  # 24 tHNg+ON
+        ((17, 1, -1),),  # 25 tHNg+Pause
+        ((16, 1, -1),),  # 26 tHNg+
+        ((14, 1, -1),),  # 27 tHNg+Off
+        ((18, 1, -1),),  # 28 tHNg-ON
+        ((19, 1, -1),),  # 29 tHNg-Pause
+        ((18, 1, -1),),  # 30 tHNg-
+        ((14, 1, -1),),  # 31 tHNg-Off
+        ((20, 1, 5),),  # 32 tLAdispatcher
+        ((22, 1, -1),),  # 33 tLAaDispatcher
+        ((21, 1, -1),),  # 34 tLAa0
+        ((23, 1, -1),),  # 35 tLAa+ON
+        ((24, 1, -1),),  # 36 tLAa+Pause
+        ((23, 1, -1),),  # 37 tLAa+
+        ((21, 1, -1),),  # 38 tLAa+Off
+        ((25, 1, -1),),  # 39 tLAa-ON
+        ((26, 1, -1),),  # 40 tLAa-Pause
+        ((25, 1, -1),),  # 41 tLAa-
+        ((21, 1, -1),),  # 42 tLAa-Off
+        ((28, 1, -1),),  # 43 tLAbDispatcher
+        ((27, 1, -1),),  # 44 tLAb0
+        ((29, 1, -1),),  # 45 tLAb+ON
+        ((30, 1, -1),),  # 46 tLAb+Pause
+        ((29, 1, -1),),  # 47 tLAb+
+        ((27, 1, -1),),  # 48 tLAb+Off
+        ((31, 1, -1),),  # 49 tLAb-ON
+        ((32, 1, -1),),  # 50 tLAb-Pause
+        ((31, 1, -1),),  # 51 tLAb-
+        ((27, 1, -1),),  # 52 tLAb-Off
+        ((34, 1, -1),),  # 53 tLAgDispatcher
+        ((33, 1, -1),),  # 54 tLAg0
+        ((35, 1, -1),),  # 55 tLAg+ON
+        ((36, 1, -1),),  # 56 tLAg+Pause
+        ((35, 1, -1),),  # 57 tLAg+
+        ((33, 1, -1),),  # 58 tLAg+Off
+        ((37, 1, -1),),  # 59 tLAg-ON
+        ((38, 1, -1),),  # 60 tLAg-Pause
+        ((37, 1, -1),),  # 61 tLAg-
+        ((33, 1, -1),),  # 62 tLAg-Off
+        ((39, 1, 9),),  # 63 tRAdispatcher
+        ((41, 1, -1),),  # 64 tRAaDispatcher
+        ((40, 1, -1),),  # 65 tRAa0
+        ((42, 1, -1),),  # 66 tRAa+ON
+        ((43, 1, -1),),  # 67 tRAa+Pause
+        ((42, 1, -1),),  # 68 tRAa+
+        ((40, 1, -1),),  # 69 tRAa+Off
+        ((44, 1, -1),),  # 70 tRAa-ON
+        ((45, 1, -1),),  # 71 tRAa-Pause
+        ((44, 1, -1),),  # 72 tRAa-
+        ((40, 1, -1),),  # 73 tRAa-Off
+        ((47, 1, -1),),  # 74 tRAbDispatcher
+        ((46, 1, -1),),  # 75 tRAb0
+        ((48, 1, -1),),  # 76 tRAb+ON
+        ((49, 1, -1),),  # 77 tRAb+Pause
+        ((48, 1, -1),),  # 78 tRAb+
+        ((46, 1, -1),),  # 79 tRAb+Off
+        ((50, 1, -1),),  # 80 tRAb-ON
+        ((51, 1, -1),),  # 81 tRAb-Pause
+        ((50, 1, -1),),  # 82 tRAb-
+        ((46, 1, -1),),  # 83 tRAb-Off
+        ((53, 1, -1),),  # 84 tRAgDispatcher
+        ((52, 1, -1),),  # 85 tRAg0
+        ((54, 1, -1),),  # 86 tRAg+ON
+        ((55, 1, -1),),  # 87 tRAg+Pause
+        ((54, 1, -1),),  # 88 tRAg+
+        ((52, 1, -1),),  # 89 tRAg+Off
+        ((56, 1, -1),),  # 90 tRAg-ON
+        ((57, 1, -1),),  # 91 tRAg-Pause
+        ((56, 1, -1),),  # 92 tRAg-
+        ((52, 1, -1),),  # 93 tRAg-Off
+        ((58, 1, 13),),  # 94 tLFdispatcher
+        ((60, 1, -1),),  # 95 tLFgDispatcher
+        ((59, 1, -1),),  # 96 tLFg0
+        ((61, 1, -1),),  # 97 tLFg+ON
+        ((62, 1, -1),),  # 98 tLFg+Pause
+        ((61, 1, -1),),  # 99 tLFg+
+        ((59, 1, -1),),  # 100 tLFg+Off
+        ((63, 1, -1),),  # 101 tLFg-ON
+        ((64, 1, -1),),  # 102 tLFg-Pause
+        ((63, 1, -1),),  # 103 tLFg-
+        ((59, 1, -1),),  # 104 tLFg-Off
+        ((65, 1, 15),),  # 105 tRFdispatcher
+        ((67, 1, -1),),  # 106 tRFgDispatcher
+        ((66, 1, -1),),  # 107 tRFg0
+        ((68, 1, -1),),  # 108 tRFg+ON
+        ((69, 1, -1),),  # 109 tRFg+Pause
+        ((68, 1, -1),),  # 110 tRFg+
+        ((66, 1, -1),),  # 111 tRFg+Off
+        ((70, 1, -1),),  # 112 tRFg-ON
+        ((71, 1, -1),),  # 113 tRFg-Pause
+        ((70, 1, -1),),  # 114 tRFg-
+        ((66, 1, -1),),  # 115 tRFg-Off
+        ((72, 1, 17),),  # 116 tTRdispatcher
+        ((74, 1, -1),),  # 117 tTRaDispatcher
+        ((73, 1, -1),),  # 118 tTRa0
+        ((75, 1, -1),),  # 119 tTRa+ON
+        ((76, 1, -1),),  # 120 tTRa+Pause
+        ((75, 1, -1),),  # 121 tTRa+
+        ((73, 1, -1),),  # 122 tTRa+Off
+        ((77, 1, -1),),  # 123 tTRa-ON
+        ((78, 1, -1),),  # 124 tTRa-Pause
+        ((77, 1, -1),),  # 125 tTRa-
+        ((73, 1, -1),),  # 126 tTRa-Off
+        ((80, 1, -1),),  # 127 tTRbDispatcher
+        ((79, 1, -1),),  # 128 tTRb0
+        ((81, 1, -1),),  # 129 tTRb+ON
+        ((82, 1, -1),),  # 130 tTRb+Pause
+        ((81, 1, -1),),  # 131 tTRb+
+        ((79, 1, -1),),  # 132 tTRb+Off
+        ((83, 1, -1),),  # 133 tTRb-ON
+        ((84, 1, -1),),  # 134 tTRb-Pause
+        ((83, 1, -1),),  # 135 tTRb-
+        ((79, 1, -1),),  # 136 tTRb-Off
+        ((86, 1, -1),),  # 137 tTRgDispatcher
+        ((85, 1, -1),),  # 138 tTRg0
+        ((87, 1, -1),),  # 139 tTRg+ON
+        ((88, 1, -1),),  # 140 tTRg+Pause
+        ((87, 1, -1),),  # 141 tTRg+
+        ((85, 1, -1),),  # 142 tTRg+Off
+        ((89, 1, -1),),  # 143 tTRg-ON
+        ((90, 1, -1),),  # 144 tTRg-Pause
+        ((89, 1, -1),),  # 145 tTRg-
+        ((85, 1, -1),),  # 146 tTRg-Off
+        ((91, 1, 21),),  # 147 tLTdispatcher
+        ((93, 1, -1),),  # 148 tLTaDispatcher
+        ((92, 1, -1),),  # 149 tLTa0
+        ((94, 1, -1),),  # 150 tLTa+ON
+        ((95, 1, -1),),  # 151 tLTa+Pause
+        ((94, 1, -1),),  # 152 tLTa+
+        ((92, 1, -1),),  # 153 tLTa+Off
+        ((96, 1, -1),),  # 154 tLTa-ON
+        ((97, 1, -1),),  # 155 tLTa-Pause
+        ((96, 1, -1),),  # 156 tLTa-
+        ((92, 1, -1),),  # 157 tLTa-Off
+        ((99, 1, -1),),  # 158 tLTbDispatcher
+        ((98, 1, -1),),  # 159 tLTb0
+        ((100, 1, -1),),  # 160 tLTb+ON
+        ((101, 1, -1),),  # 161 tLTb+Pause
+        ((100, 1, -1),),  # 162 tLTb+
+        ((98, 1, -1),),  # 163 tLTb+Off
+        ((102, 1, -1),),  # 164 tLTb-ON
+        ((103, 1, -1),),  # 165 tLTb-Pause
+        ((102, 1, -1),),  # 166 tLTb-
+        ((98, 1, -1),),  # 167 tLTb-Off
+        ((105, 1, -1),),  # 168 tLTgDispatcher
+        ((104, 1, -1),),  # 169 tLTg0
+        ((106, 1, -1),),  # 170 tLTg+ON
+        ((107, 1, -1),),  # 171 tLTg+Pause
+        ((106, 1, -1),),  # 172 tLTg+
+        ((104, 1, -1),),  # 173 tLTg+Off
+        ((108, 1, -1),),  # 174 tLTg-ON
+        ((109, 1, -1),),  # 175 tLTg-Pause
+        ((108, 1, -1),),  # 176 tLTg-
+        ((104, 1, -1),),  # 177 tLTg-Off
+        ((110, 1, 25),),  # 178 tRTdispatcher
+        ((112, 1, -1),),  # 179 tRTaDispatcher
+        ((111, 1, -1),),  # 180 tRTa0
+        ((113, 1, -1),),  # 181 tRTa+ON
+        ((114, 1, -1),),  # 182 tRTa+Pause
+        ((113, 1, -1),),  # 183 tRTa+
+        ((111, 1, -1),),  # 184 tRTa+Off
+        ((115, 1, -1),),  # 185 tRTa-ON
+        ((116, 1, -1),),  # 186 tRTa-Pause
+        ((115, 1, -1),),  # 187 tRTa-
+        ((111, 1, -1),),  # 188 tRTa-Off
+        ((118, 1, -1),),  # 189 tRTbDispatcher
+        ((117, 1, -1),),  # 190 tRTb0
+        ((119, 1, -1),),  # 191 tRTb+ON
+        ((120, 1, -1),),  # 192 tRTb+Pause
+        ((119, 1, -1),),  # 193 tRTb+
+        ((117, 1, -1),),  # 194 tRTb+Off
+        ((121, 1, -1),),  # 195 tRTb-ON
+        ((122, 1, -1),),  # 196 tRTb-Pause
+        ((121, 1, -1),),  # 197 tRTb-
+        ((117, 1, -1),),  # 198 tRTb-Off
+        ((124, 1, -1),),  # 199 tRTgDispatcher
+        ((123, 1, -1),),  # 200 tRTg0
+        ((125, 1, -1),),  # 201 tRTg+ON
+        ((126, 1, -1),),  # 202 tRTg+Pause
+        ((125, 1, -1),),  # 203 tRTg+
+        ((123, 1, -1),),  # 204 tRTg+Off
+        ((127, 1, -1),),  # 205 tRTg-ON
+        ((128, 1, -1),),  # 206 tRTg-Pause
+        ((127, 1, -1),),  # 207 tRTg-
+        ((123, 1, -1),),  # 208 tRTg-Off
+        ((129, 1, 29),),  # 209 tLLdispatcher
+        ((131, 1, -1),),  # 210 tLLgDispatcher
+        ((130, 1, -1),),  # 211 tLLg0
+        ((132, 1, -1),),  # 212 tLLg+ON
+        ((133, 1, -1),),  # 213 tLLg+Pause
+        ((132, 1, -1),),  # 214 tLLg+
+        ((130, 1, -1),),  # 215 tLLg+Off
+        ((134, 1, -1),),  # 216 tLLg-ON
+        ((135, 1, -1),),  # 217 tLLg-Pause
+        ((134, 1, -1),),  # 218 tLLg-
+        ((130, 1, -1),),  # 219 tLLg-Off
+        ((136, 1, 31),),  # 220 tRLdispatcher
+        ((138, 1, -1),),  # 221 tRLgDispatcher
+        ((137, 1, -1),),  # 222 tRLg0
+        ((139, 1, -1),),  # 223 tRLg+ON
+        ((140, 1, -1),),  # 224 tRLg+Pause
+        ((139, 1, -1),),  # 225 tRLg+
+        ((137, 1, -1),),  # 226 tRLg+Off
+        ((141, 1, -1),),  # 227 tRLg-ON
+        ((142, 1, -1),),  # 228 tRLg-Pause
+        ((141, 1, -1),),  # 229 tRLg-
+        ((137, 1, -1),),  # 230 tRLg-Off
+    ),
+    # per transition: (place, weight): enabled only while tokens(place) < weight
+    inhibit=(
+        (),  # 0 tRejectCommand
+        ((1, 8),),  # 1 tHNdispatcher
+        (),  # 2 tHNaDispatcher
+        (),  # 3 tHNa0
+        (),  # 4 tHNa+ON
+        (),  # 5 tHNa+Pause
+        (),  # 6 tHNa+
+        (),  # 7 tHNa+Off
+        (),  # 8 tHNa-ON
+        (),  # 9 tHNa-Pause
+        (),  # 10 tHNa-
+        (),  # 11 tHNa-Off
+        (),  # 12 tHNbDispatcher
+        (),  # 13 tHNb0
+        (),  # 14 tHNb+ON
+        (),  # 15 tHNb+Pause
+        (),  # 16 tHNb+
+        (),  # 17 tHNb+Off
+        (),  # 18 tHNb-ON
+        (),  # 19 tHNb-Pause
+        (),  # 20 tHNb-
+        (),  # 21 tHNb-Off
+        (),  # 22 tHNgDispatcher
+        (),  # 23 tHNg0
+        (),  # 24 tHNg+ON
+        (),  # 25 tHNg+Pause
+        (),  # 26 tHNg+
+        (),  # 27 tHNg+Off
+        (),  # 28 tHNg-ON
+        (),  # 29 tHNg-Pause
+        (),  # 30 tHNg-
+        (),  # 31 tHNg-Off
+        ((20, 8),),  # 32 tLAdispatcher
+        (),  # 33 tLAaDispatcher
+        (),  # 34 tLAa0
+        (),  # 35 tLAa+ON
+        (),  # 36 tLAa+Pause
+        (),  # 37 tLAa+
+        (),  # 38 tLAa+Off
+        (),  # 39 tLAa-ON
+        (),  # 40 tLAa-Pause
+        (),  # 41 tLAa-
+        (),  # 42 tLAa-Off
+        (),  # 43 tLAbDispatcher
+        (),  # 44 tLAb0
+        (),  # 45 tLAb+ON
+        (),  # 46 tLAb+Pause
+        (),  # 47 tLAb+
+        (),  # 48 tLAb+Off
+        (),  # 49 tLAb-ON
+        (),  # 50 tLAb-Pause
+        (),  # 51 tLAb-
+        (),  # 52 tLAb-Off
+        (),  # 53 tLAgDispatcher
+        (),  # 54 tLAg0
+        (),  # 55 tLAg+ON
+        (),  # 56 tLAg+Pause
+        (),  # 57 tLAg+
+        (),  # 58 tLAg+Off
+        (),  # 59 tLAg-ON
+        (),  # 60 tLAg-Pause
+        (),  # 61 tLAg-
+        (),  # 62 tLAg-Off
+        ((39, 8),),  # 63 tRAdispatcher
+        (),  # 64 tRAaDispatcher
+        (),  # 65 tRAa0
+        (),  # 66 tRAa+ON
+        (),  # 67 tRAa+Pause
+        (),  # 68 tRAa+
+        (),  # 69 tRAa+Off
+        (),  # 70 tRAa-ON
+        (),  # 71 tRAa-Pause
+        (),  # 72 tRAa-
+        (),  # 73 tRAa-Off
+        (),  # 74 tRAbDispatcher
+        (),  # 75 tRAb0
+        (),  # 76 tRAb+ON
+        (),  # 77 tRAb+Pause
+        (),  # 78 tRAb+
+        (),  # 79 tRAb+Off
+        (),  # 80 tRAb-ON
+        (),  # 81 tRAb-Pause
+        (),  # 82 tRAb-
+        (),  # 83 tRAb-Off
+        (),  # 84 tRAgDispatcher
+        (),  # 85 tRAg0
+        (),  # 86 tRAg+ON
+        (),  # 87 tRAg+Pause
+        (),  # 88 tRAg+
+        (),  # 89 tRAg+Off
+        (),  # 90 tRAg-ON
+        (),  # 91 tRAg-Pause
+        (),  # 92 tRAg-
+        (),  # 93 tRAg-Off
+        ((58, 8),),  # 94 tLFdispatcher
+        (),  # 95 tLFgDispatcher
+        (),  # 96 tLFg0
+        (),  # 97 tLFg+ON
+        (),  # 98 tLFg+Pause
+        (),  # 99 tLFg+
+        (),  # 100 tLFg+Off
+        (),  # 101 tLFg-ON
+        (),  # 102 tLFg-Pause
+        (),  # 103 tLFg-
+        (),  # 104 tLFg-Off
+        ((65, 8),),  # 105 tRFdispatcher
+        (),  # 106 tRFgDispatcher
+        (),  # 107 tRFg0
+        (),  # 108 tRFg+ON
+        (),  # 109 tRFg+Pause
+        (),  # 110 tRFg+
+        (),  # 111 tRFg+Off
+        (),  # 112 tRFg-ON
+        (),  # 113 tRFg-Pause
+        (),  # 114 tRFg-
+        (),  # 115 tRFg-Off
+        ((72, 8),),  # 116 tTRdispatcher
+        (),  # 117 tTRaDispatcher
+        (),  # 118 tTRa0
+        (),  # 119 tTRa+ON
+        (),  # 120 tTRa+Pause
+        (),  # 121 tTRa+
+        (),  # 122 tTRa+Off
+        (),  # 123 tTRa-ON
+        (),  # 124 tTRa-Pause
+        (),  # 125 tTRa-
+        (),  # 126 tTRa-Off
+        (),  # 127 tTRbDispatcher
+        (),  # 128 tTRb0
+        (),  # 129 tTRb+ON
+        (),  # 130 tTRb+Pause
+        (),  # 131 tTRb+
+        (),  # 132 tTRb+Off
+        (),  # 133 tTRb-ON
+        (),  # 134 tTRb-Pause
+        (),  # 135 tTRb-
+        (),  # 136 tTRb-Off
+        (),  # 137 tTRgDispatcher
+        (),  # 138 tTRg0
+        (),  # 139 tTRg+ON
+        (),  # 140 tTRg+Pause
+        (),  # 141 tTRg+
+        (),  # 142 tTRg+Off
+        (),  # 143 tTRg-ON
+        (),  # 144 tTRg-Pause
+        (),  # 145 tTRg-
+        (),  # 146 tTRg-Off
+        ((91, 8),),  # 147 tLTdispatcher
+        (),  # 148 tLTaDispatcher
+        (),  # 149 tLTa0
+        (),  # 150 tLTa+ON
+        (),  # 151 tLTa+Pause
+        (),  # 152 tLTa+
+        (),  # 153 tLTa+Off
+        (),  # 154 tLTa-ON
+        (),  # 155 tLTa-Pause
+        (),  # 156 tLTa-
+        (),  # 157 tLTa-Off
+        (),  # 158 tLTbDispatcher
+        (),  # 159 tLTb0
+        (),  # 160 tLTb+ON
+        (),  # 161 tLTb+Pause
+        (),  # 162 tLTb+
+        (),  # 163 tLTb+Off
+        (),  # 164 tLTb-ON
+        (),  # 165 tLTb-Pause
+        (),  # 166 tLTb-
+        (),  # 167 tLTb-Off
+        (),  # 168 tLTgDispatcher
+        (),  # 169 tLTg0
+        (),  # 170 tLTg+ON
+        (),  # 171 tLTg+Pause
+        (),  # 172 tLTg+
+        (),  # 173 tLTg+Off
+        (),  # 174 tLTg-ON
+        (),  # 175 tLTg-Pause
+        (),  # 176 tLTg-
+        (),  # 177 tLTg-Off
+        ((110, 8),),  # 178 tRTdispatcher
+        (),  # 179 tRTaDispatcher
+        (),  # 180 tRTa0
+        (),  # 181 tRTa+ON
+        (),  # 182 tRTa+Pause
+        (),  # 183 tRTa+
+        (),  # 184 tRTa+Off
+        (),  # 185 tRTa-ON
+        (),  # 186 tRTa-Pause
+        (),  # 187 tRTa-
+        (),  # 188 tRTa-Off
+        (),  # 189 tRTbDispatcher
+        (),  # 190 tRTb0
+        (),  # 191 tRTb+ON
+        (),  # 192 tRTb+Pause
+        (),  # 193 tRTb+
+        (),  # 194 tRTb+Off
+        (),  # 195 tRTb-ON
+        (),  # 196 tRTb-Pause
+        (),  # 197 tRTb-
+        (),  # 198 tRTb-Off
+        (),  # 199 tRTgDispatcher
+        (),  # 200 tRTg0
+        (),  # 201 tRTg+ON
+        (),  # 202 tRTg+Pause
+        (),  # 203 tRTg+
+        (),  # 204 tRTg+Off
+        (),  # 205 tRTg-ON
+        (),  # 206 tRTg-Pause
+        (),  # 207 tRTg-
+        (),  # 208 tRTg-Off
+        ((129, 8),),  # 209 tLLdispatcher
+        (),  # 210 tLLgDispatcher
+        (),  # 211 tLLg0
+        (),  # 212 tLLg+ON
+        (),  # 213 tLLg+Pause
+        (),  # 214 tLLg+
+        (),  # 215 tLLg+Off
+        (),  # 216 tLLg-ON
+        (),  # 217 tLLg-Pause
+        (),  # 218 tLLg-
+        (),  # 219 tLLg-Off
+        ((136, 8),),  # 220 tRLdispatcher
+        (),  # 221 tRLgDispatcher
+        (),  # 222 tRLg0
+        (),  # 223 tRLg+ON
+        (),  # 224 tRLg+Pause
+        (),  # 225 tRLg+
+        (),  # 226 tRLg+Off
+        (),  # 227 tRLg-ON
+        (),  # 228 tRLg-Pause
+        (),  # 229 tRLg-
+        (),  # 230 tRLg-Off
+    ),
+    # per transition: who to re-examine after it starts / completes
+    after_start=(
+        (1, 32, 63, 94, 105, 116, 147, 178, 209, 220,),  # 0 tRejectCommand
+        (0, 32, 63, 94, 105, 116, 147, 178, 209, 220,),  # 1 tHNdispatcher
+        (1, 3, 4, 5, 7, 8, 9, 11, 12, 22,),  # 2 tHNaDispatcher
+        (4, 8,),  # 3 tHNa0
+        (3, 8,),  # 4 tHNa+ON
+        (7, 9, 11,),  # 5 tHNa+Pause
+        (),  # 6 tHNa+
+        (5,),  # 7 tHNa+Off
+        (3, 4,),  # 8 tHNa-ON
+        (5, 7, 11,),  # 9 tHNa-Pause
+        (),  # 10 tHNa-
+        (9,),  # 11 tHNa-Off
+        (1, 2, 13, 14, 15, 17, 18, 19, 21, 22,),  # 12 tHNbDispatcher
+        (14, 18,),  # 13 tHNb0
+        (13, 18,),  # 14 tHNb+ON
+        (17, 19, 21,),  # 15 tHNb+Pause
+        (),  # 16 tHNb+
+        (15,),  # 17 tHNb+Off
+        (13, 14,),  # 18 tHNb-ON
+        (15, 17, 21,),  # 19 tHNb-Pause
+        (),  # 20 tHNb-
+        (19,),  # 21 tHNb-Off
+        (1, 2, 12, 23, 24, 25, 27, 28, 29, 31,),  # 22 tHNgDispatcher
+        (24, 28,),  # 23 tHNg0
+        (23, 28,),  # 24 tHNg+ON
+        (27, 29, 31,),  # 25 tHNg+Pause
+        (),  # 26 tHNg+
+        (25,),  # 27 tHNg+Off
+        (23, 24,),  # 28 tHNg-ON
+        (25, 27, 31,),  # 29 tHNg-Pause
+        (),  # 30 tHNg-
+        (29,),  # 31 tHNg-Off
+        (0, 1, 63, 94, 105, 116, 147, 178, 209, 220,),  # 32 tLAdispatcher
+        (32, 34, 35, 36, 38, 39, 40, 42, 43, 53,),  # 33 tLAaDispatcher
+        (35, 39,),  # 34 tLAa0
+        (34, 39,),  # 35 tLAa+ON
+        (38, 40, 42,),  # 36 tLAa+Pause
+        (),  # 37 tLAa+
+        (36,),  # 38 tLAa+Off
+        (34, 35,),  # 39 tLAa-ON
+        (36, 38, 42,),  # 40 tLAa-Pause
+        (),  # 41 tLAa-
+        (40,),  # 42 tLAa-Off
+        (32, 33, 44, 45, 46, 48, 49, 50, 52, 53,),  # 43 tLAbDispatcher
+        (45, 49,),  # 44 tLAb0
+        (44, 49,),  # 45 tLAb+ON
+        (48, 50, 52,),  # 46 tLAb+Pause
+        (),  # 47 tLAb+
+        (46,),  # 48 tLAb+Off
+        (44, 45,),  # 49 tLAb-ON
+        (46, 48, 52,),  # 50 tLAb-Pause
+        (),  # 51 tLAb-
+        (50,),  # 52 tLAb-Off
+        (32, 33, 43, 54, 55, 56, 58, 59, 60, 62,),  # 53 tLAgDispatcher
+        (55, 59,),  # 54 tLAg0
+        (54, 59,),  # 55 tLAg+ON
+        (58, 60, 62,),  # 56 tLAg+Pause
+        (),  # 57 tLAg+
+        (56,),  # 58 tLAg+Off
+        (54, 55,),  # 59 tLAg-ON
+        (56, 58, 62,),  # 60 tLAg-Pause
+        (),  # 61 tLAg-
+        (60,),  # 62 tLAg-Off
+        (0, 1, 32, 94, 105, 116, 147, 178, 209, 220,),  # 63 tRAdispatcher
+        (63, 65, 66, 67, 69, 70, 71, 73, 74, 84,),  # 64 tRAaDispatcher
+        (66, 70,),  # 65 tRAa0
+        (65, 70,),  # 66 tRAa+ON
+        (69, 71, 73,),  # 67 tRAa+Pause
+        (),  # 68 tRAa+
+        (67,),  # 69 tRAa+Off
+        (65, 66,),  # 70 tRAa-ON
+        (67, 69, 73,),  # 71 tRAa-Pause
+        (),  # 72 tRAa-
+        (71,),  # 73 tRAa-Off
+        (63, 64, 75, 76, 77, 79, 80, 81, 83, 84,),  # 74 tRAbDispatcher
+        (76, 80,),  # 75 tRAb0
+        (75, 80,),  # 76 tRAb+ON
+        (79, 81, 83,),  # 77 tRAb+Pause
+        (),  # 78 tRAb+
+        (77,),  # 79 tRAb+Off
+        (75, 76,),  # 80 tRAb-ON
+        (77, 79, 83,),  # 81 tRAb-Pause
+        (),  # 82 tRAb-
+        (81,),  # 83 tRAb-Off
+        (63, 64, 74, 85, 86, 87, 89, 90, 91, 93,),  # 84 tRAgDispatcher
+        (86, 90,),  # 85 tRAg0
+        (85, 90,),  # 86 tRAg+ON
+        (89, 91, 93,),  # 87 tRAg+Pause
+        (),  # 88 tRAg+
+        (87,),  # 89 tRAg+Off
+        (85, 86,),  # 90 tRAg-ON
+        (87, 89, 93,),  # 91 tRAg-Pause
+        (),  # 92 tRAg-
+        (91,),  # 93 tRAg-Off
+        (0, 1, 32, 63, 105, 116, 147, 178, 209, 220,),  # 94 tLFdispatcher
+        (94, 96, 97, 98, 100, 101, 102, 104,),  # 95 tLFgDispatcher
+        (97, 101,),  # 96 tLFg0
+        (96, 101,),  # 97 tLFg+ON
+        (100, 102, 104,),  # 98 tLFg+Pause
+        (),  # 99 tLFg+
+        (98,),  # 100 tLFg+Off
+        (96, 97,),  # 101 tLFg-ON
+        (98, 100, 104,),  # 102 tLFg-Pause
+        (),  # 103 tLFg-
+        (102,),  # 104 tLFg-Off
+        (0, 1, 32, 63, 94, 116, 147, 178, 209, 220,),  # 105 tRFdispatcher
+        (105, 107, 108, 109, 111, 112, 113, 115,),  # 106 tRFgDispatcher
+        (108, 112,),  # 107 tRFg0
+        (107, 112,),  # 108 tRFg+ON
+        (111, 113, 115,),  # 109 tRFg+Pause
+        (),  # 110 tRFg+
+        (109,),  # 111 tRFg+Off
+        (107, 108,),  # 112 tRFg-ON
+        (109, 111, 115,),  # 113 tRFg-Pause
+        (),  # 114 tRFg-
+        (113,),  # 115 tRFg-Off
+        (0, 1, 32, 63, 94, 105, 147, 178, 209, 220,),  # 116 tTRdispatcher
+        (116, 118, 119, 120, 122, 123, 124, 126, 127, 137,),  # 117 tTRaDispatcher
+        (119, 123,),  # 118 tTRa0
+        (118, 123,),  # 119 tTRa+ON
+        (122, 124, 126,),  # 120 tTRa+Pause
+        (),  # 121 tTRa+
+        (120,),  # 122 tTRa+Off
+        (118, 119,),  # 123 tTRa-ON
+        (120, 122, 126,),  # 124 tTRa-Pause
+        (),  # 125 tTRa-
+        (124,),  # 126 tTRa-Off
+        (116, 117, 128, 129, 130, 132, 133, 134, 136, 137,),  # 127 tTRbDispatcher
+        (129, 133,),  # 128 tTRb0
+        (128, 133,),  # 129 tTRb+ON
+        (132, 134, 136,),  # 130 tTRb+Pause
+        (),  # 131 tTRb+
+        (130,),  # 132 tTRb+Off
+        (128, 129,),  # 133 tTRb-ON
+        (130, 132, 136,),  # 134 tTRb-Pause
+        (),  # 135 tTRb-
+        (134,),  # 136 tTRb-Off
+        (116, 117, 127, 138, 139, 140, 142, 143, 144, 146,),  # 137 tTRgDispatcher
+        (139, 143,),  # 138 tTRg0
+        (138, 143,),  # 139 tTRg+ON
+        (142, 144, 146,),  # 140 tTRg+Pause
+        (),  # 141 tTRg+
+        (140,),  # 142 tTRg+Off
+        (138, 139,),  # 143 tTRg-ON
+        (140, 142, 146,),  # 144 tTRg-Pause
+        (),  # 145 tTRg-
+        (144,),  # 146 tTRg-Off
+        (0, 1, 32, 63, 94, 105, 116, 178, 209, 220,),  # 147 tLTdispatcher
+        (147, 149, 150, 151, 153, 154, 155, 157, 158, 168,),  # 148 tLTaDispatcher
+        (150, 154,),  # 149 tLTa0
+        (149, 154,),  # 150 tLTa+ON
+        (153, 155, 157,),  # 151 tLTa+Pause
+        (),  # 152 tLTa+
+        (151,),  # 153 tLTa+Off
+        (149, 150,),  # 154 tLTa-ON
+        (151, 153, 157,),  # 155 tLTa-Pause
+        (),  # 156 tLTa-
+        (155,),  # 157 tLTa-Off
+        (147, 148, 159, 160, 161, 163, 164, 165, 167, 168,),  # 158 tLTbDispatcher
+        (160, 164,),  # 159 tLTb0
+        (159, 164,),  # 160 tLTb+ON
+        (163, 165, 167,),  # 161 tLTb+Pause
+        (),  # 162 tLTb+
+        (161,),  # 163 tLTb+Off
+        (159, 160,),  # 164 tLTb-ON
+        (161, 163, 167,),  # 165 tLTb-Pause
+        (),  # 166 tLTb-
+        (165,),  # 167 tLTb-Off
+        (147, 148, 158, 169, 170, 171, 173, 174, 175, 177,),  # 168 tLTgDispatcher
+        (170, 174,),  # 169 tLTg0
+        (169, 174,),  # 170 tLTg+ON
+        (173, 175, 177,),  # 171 tLTg+Pause
+        (),  # 172 tLTg+
+        (171,),  # 173 tLTg+Off
+        (169, 170,),  # 174 tLTg-ON
+        (171, 173, 177,),  # 175 tLTg-Pause
+        (),  # 176 tLTg-
+        (175,),  # 177 tLTg-Off
+        (0, 1, 32, 63, 94, 105, 116, 147, 209, 220,),  # 178 tRTdispatcher
+        (178, 180, 181, 182, 184, 185, 186, 188, 189, 199,),  # 179 tRTaDispatcher
+        (181, 185,),  # 180 tRTa0
+        (180, 185,),  # 181 tRTa+ON
+        (184, 186, 188,),  # 182 tRTa+Pause
+        (),  # 183 tRTa+
+        (182,),  # 184 tRTa+Off
+        (180, 181,),  # 185 tRTa-ON
+        (182, 184, 188,),  # 186 tRTa-Pause
+        (),  # 187 tRTa-
+        (186,),  # 188 tRTa-Off
+        (178, 179, 190, 191, 192, 194, 195, 196, 198, 199,),  # 189 tRTbDispatcher
+        (191, 195,),  # 190 tRTb0
+        (190, 195,),  # 191 tRTb+ON
+        (194, 196, 198,),  # 192 tRTb+Pause
+        (),  # 193 tRTb+
+        (192,),  # 194 tRTb+Off
+        (190, 191,),  # 195 tRTb-ON
+        (192, 194, 198,),  # 196 tRTb-Pause
+        (),  # 197 tRTb-
+        (196,),  # 198 tRTb-Off
+        (178, 179, 189, 200, 201, 202, 204, 205, 206, 208,),  # 199 tRTgDispatcher
+        (201, 205,),  # 200 tRTg0
+        (200, 205,),  # 201 tRTg+ON
+        (204, 206, 208,),  # 202 tRTg+Pause
+        (),  # 203 tRTg+
+        (202,),  # 204 tRTg+Off
+        (200, 201,),  # 205 tRTg-ON
+        (202, 204, 208,),  # 206 tRTg-Pause
+        (),  # 207 tRTg-
+        (206,),  # 208 tRTg-Off
+        (0, 1, 32, 63, 94, 105, 116, 147, 178, 220,),  # 209 tLLdispatcher
+        (209, 211, 212, 213, 215, 216, 217, 219,),  # 210 tLLgDispatcher
+        (212, 216,),  # 211 tLLg0
+        (211, 216,),  # 212 tLLg+ON
+        (215, 217, 219,),  # 213 tLLg+Pause
+        (),  # 214 tLLg+
+        (213,),  # 215 tLLg+Off
+        (211, 212,),  # 216 tLLg-ON
+        (213, 215, 219,),  # 217 tLLg-Pause
+        (),  # 218 tLLg-
+        (217,),  # 219 tLLg-Off
+        (0, 1, 32, 63, 94, 105, 116, 147, 178, 209,),  # 220 tRLdispatcher
+        (220, 222, 223, 224, 226, 227, 228, 230,),  # 221 tRLgDispatcher
+        (223, 227,),  # 222 tRLg0
+        (222, 227,),  # 223 tRLg+ON
+        (226, 228, 230,),  # 224 tRLg+Pause
+        (),  # 225 tRLg+
+        (224,),  # 226 tRLg+Off
+        (222, 223,),  # 227 tRLg-ON
+        (224, 226, 230,),  # 228 tRLg-Pause
+        (),  # 229 tRLg-
+        (228,),  # 230 tRLg-Off
+    ),
+    after_complete=(
+        (0,),  # 0 tRejectCommand
+        (1, 2, 12, 22,),  # 1 tHNdispatcher
+        (2, 3, 4, 8,),  # 2 tHNaDispatcher
+        (2, 3,),  # 3 tHNa0
+        (4, 5, 7,),  # 4 tHNa+ON
+        (5, 6,),  # 5 tHNa+Pause
+        (3, 4, 5, 6, 7, 8,),  # 6 tHNa+
+        (2, 7,),  # 7 tHNa+Off
+        (8, 9, 11,),  # 8 tHNa-ON
+        (9, 10,),  # 9 tHNa-Pause
+        (3, 4, 8, 9, 10, 11,),  # 10 tHNa-
+        (2, 11,),  # 11 tHNa-Off
+        (12, 13, 14, 18,),  # 12 tHNbDispatcher
+        (12, 13,),  # 13 tHNb0
+        (14, 15, 17,),  # 14 tHNb+ON
+        (15, 16,),  # 15 tHNb+Pause
+        (13, 14, 15, 16, 17, 18,),  # 16 tHNb+
+        (12, 17,),  # 17 tHNb+Off
+        (18, 19, 21,),  # 18 tHNb-ON
+        (19, 20,),  # 19 tHNb-Pause
+        (13, 14, 18, 19, 20, 21,),  # 20 tHNb-
+        (12, 21,),  # 21 tHNb-Off
+        (22, 23, 24, 28,),  # 22 tHNgDispatcher
+        (22, 23,),  # 23 tHNg0
+        (24, 25, 27,),  # 24 tHNg+ON
+        (25, 26,),  # 25 tHNg+Pause
+        (23, 24, 25, 26, 27, 28,),  # 26 tHNg+
+        (22, 27,),  # 27 tHNg+Off
+        (28, 29, 31,),  # 28 tHNg-ON
+        (29, 30,),  # 29 tHNg-Pause
+        (23, 24, 28, 29, 30, 31,),  # 30 tHNg-
+        (22, 31,),  # 31 tHNg-Off
+        (32, 33, 43, 53,),  # 32 tLAdispatcher
+        (33, 34, 35, 39,),  # 33 tLAaDispatcher
+        (33, 34,),  # 34 tLAa0
+        (35, 36, 38,),  # 35 tLAa+ON
+        (36, 37,),  # 36 tLAa+Pause
+        (34, 35, 36, 37, 38, 39,),  # 37 tLAa+
+        (33, 38,),  # 38 tLAa+Off
+        (39, 40, 42,),  # 39 tLAa-ON
+        (40, 41,),  # 40 tLAa-Pause
+        (34, 35, 39, 40, 41, 42,),  # 41 tLAa-
+        (33, 42,),  # 42 tLAa-Off
+        (43, 44, 45, 49,),  # 43 tLAbDispatcher
+        (43, 44,),  # 44 tLAb0
+        (45, 46, 48,),  # 45 tLAb+ON
+        (46, 47,),  # 46 tLAb+Pause
+        (44, 45, 46, 47, 48, 49,),  # 47 tLAb+
+        (43, 48,),  # 48 tLAb+Off
+        (49, 50, 52,),  # 49 tLAb-ON
+        (50, 51,),  # 50 tLAb-Pause
+        (44, 45, 49, 50, 51, 52,),  # 51 tLAb-
+        (43, 52,),  # 52 tLAb-Off
+        (53, 54, 55, 59,),  # 53 tLAgDispatcher
+        (53, 54,),  # 54 tLAg0
+        (55, 56, 58,),  # 55 tLAg+ON
+        (56, 57,),  # 56 tLAg+Pause
+        (54, 55, 56, 57, 58, 59,),  # 57 tLAg+
+        (53, 58,),  # 58 tLAg+Off
+        (59, 60, 62,),  # 59 tLAg-ON
+        (60, 61,),  # 60 tLAg-Pause
+        (54, 55, 59, 60, 61, 62,),  # 61 tLAg-
+        (53, 62,),  # 62 tLAg-Off
+        (63, 64, 74, 84,),  # 63 tRAdispatcher
+        (64, 65, 66, 70,),  # 64 tRAaDispatcher
+        (64, 65,),  # 65 tRAa0
+        (66, 67, 69,),  # 66 tRAa+ON
+        (67, 68,),  # 67 tRAa+Pause
+        (65, 66, 67, 68, 69, 70,),  # 68 tRAa+
+        (64, 69,),  # 69 tRAa+Off
+        (70, 71, 73,),  # 70 tRAa-ON
+        (71, 72,),  # 71 tRAa-Pause
+        (65, 66, 70, 71, 72, 73,),  # 72 tRAa-
+        (64, 73,),  # 73 tRAa-Off
+        (74, 75, 76, 80,),  # 74 tRAbDispatcher
+        (74, 75,),  # 75 tRAb0
+        (76, 77, 79,),  # 76 tRAb+ON
+        (77, 78,),  # 77 tRAb+Pause
+        (75, 76, 77, 78, 79, 80,),  # 78 tRAb+
+        (74, 79,),  # 79 tRAb+Off
+        (80, 81, 83,),  # 80 tRAb-ON
+        (81, 82,),  # 81 tRAb-Pause
+        (75, 76, 80, 81, 82, 83,),  # 82 tRAb-
+        (74, 83,),  # 83 tRAb-Off
+        (84, 85, 86, 90,),  # 84 tRAgDispatcher
+        (84, 85,),  # 85 tRAg0
+        (86, 87, 89,),  # 86 tRAg+ON
+        (87, 88,),  # 87 tRAg+Pause
+        (85, 86, 87, 88, 89, 90,),  # 88 tRAg+
+        (84, 89,),  # 89 tRAg+Off
+        (90, 91, 93,),  # 90 tRAg-ON
+        (91, 92,),  # 91 tRAg-Pause
+        (85, 86, 90, 91, 92, 93,),  # 92 tRAg-
+        (84, 93,),  # 93 tRAg-Off
+        (94, 95,),  # 94 tLFdispatcher
+        (95, 96, 97, 101,),  # 95 tLFgDispatcher
+        (95, 96,),  # 96 tLFg0
+        (97, 98, 100,),  # 97 tLFg+ON
+        (98, 99,),  # 98 tLFg+Pause
+        (96, 97, 98, 99, 100, 101,),  # 99 tLFg+
+        (95, 100,),  # 100 tLFg+Off
+        (101, 102, 104,),  # 101 tLFg-ON
+        (102, 103,),  # 102 tLFg-Pause
+        (96, 97, 101, 102, 103, 104,),  # 103 tLFg-
+        (95, 104,),  # 104 tLFg-Off
+        (105, 106,),  # 105 tRFdispatcher
+        (106, 107, 108, 112,),  # 106 tRFgDispatcher
+        (106, 107,),  # 107 tRFg0
+        (108, 109, 111,),  # 108 tRFg+ON
+        (109, 110,),  # 109 tRFg+Pause
+        (107, 108, 109, 110, 111, 112,),  # 110 tRFg+
+        (106, 111,),  # 111 tRFg+Off
+        (112, 113, 115,),  # 112 tRFg-ON
+        (113, 114,),  # 113 tRFg-Pause
+        (107, 108, 112, 113, 114, 115,),  # 114 tRFg-
+        (106, 115,),  # 115 tRFg-Off
+        (116, 117, 127, 137,),  # 116 tTRdispatcher
+        (117, 118, 119, 123,),  # 117 tTRaDispatcher
+        (117, 118,),  # 118 tTRa0
+        (119, 120, 122,),  # 119 tTRa+ON
+        (120, 121,),  # 120 tTRa+Pause
+        (118, 119, 120, 121, 122, 123,),  # 121 tTRa+
+        (117, 122,),  # 122 tTRa+Off
+        (123, 124, 126,),  # 123 tTRa-ON
+        (124, 125,),  # 124 tTRa-Pause
+        (118, 119, 123, 124, 125, 126,),  # 125 tTRa-
+        (117, 126,),  # 126 tTRa-Off
+        (127, 128, 129, 133,),  # 127 tTRbDispatcher
+        (127, 128,),  # 128 tTRb0
+        (129, 130, 132,),  # 129 tTRb+ON
+        (130, 131,),  # 130 tTRb+Pause
+        (128, 129, 130, 131, 132, 133,),  # 131 tTRb+
+        (127, 132,),  # 132 tTRb+Off
+        (133, 134, 136,),  # 133 tTRb-ON
+        (134, 135,),  # 134 tTRb-Pause
+        (128, 129, 133, 134, 135, 136,),  # 135 tTRb-
+        (127, 136,),  # 136 tTRb-Off
+        (137, 138, 139, 143,),  # 137 tTRgDispatcher
+        (137, 138,),  # 138 tTRg0
+        (139, 140, 142,),  # 139 tTRg+ON
+        (140, 141,),  # 140 tTRg+Pause
+        (138, 139, 140, 141, 142, 143,),  # 141 tTRg+
+        (137, 142,),  # 142 tTRg+Off
+        (143, 144, 146,),  # 143 tTRg-ON
+        (144, 145,),  # 144 tTRg-Pause
+        (138, 139, 143, 144, 145, 146,),  # 145 tTRg-
+        (137, 146,),  # 146 tTRg-Off
+        (147, 148, 158, 168,),  # 147 tLTdispatcher
+        (148, 149, 150, 154,),  # 148 tLTaDispatcher
+        (148, 149,),  # 149 tLTa0
+        (150, 151, 153,),  # 150 tLTa+ON
+        (151, 152,),  # 151 tLTa+Pause
+        (149, 150, 151, 152, 153, 154,),  # 152 tLTa+
+        (148, 153,),  # 153 tLTa+Off
+        (154, 155, 157,),  # 154 tLTa-ON
+        (155, 156,),  # 155 tLTa-Pause
+        (149, 150, 154, 155, 156, 157,),  # 156 tLTa-
+        (148, 157,),  # 157 tLTa-Off
+        (158, 159, 160, 164,),  # 158 tLTbDispatcher
+        (158, 159,),  # 159 tLTb0
+        (160, 161, 163,),  # 160 tLTb+ON
+        (161, 162,),  # 161 tLTb+Pause
+        (159, 160, 161, 162, 163, 164,),  # 162 tLTb+
+        (158, 163,),  # 163 tLTb+Off
+        (164, 165, 167,),  # 164 tLTb-ON
+        (165, 166,),  # 165 tLTb-Pause
+        (159, 160, 164, 165, 166, 167,),  # 166 tLTb-
+        (158, 167,),  # 167 tLTb-Off
+        (168, 169, 170, 174,),  # 168 tLTgDispatcher
+        (168, 169,),  # 169 tLTg0
+        (170, 171, 173,),  # 170 tLTg+ON
+        (171, 172,),  # 171 tLTg+Pause
+        (169, 170, 171, 172, 173, 174,),  # 172 tLTg+
+        (168, 173,),  # 173 tLTg+Off
+        (174, 175, 177,),  # 174 tLTg-ON
+        (175, 176,),  # 175 tLTg-Pause
+        (169, 170, 174, 175, 176, 177,),  # 176 tLTg-
+        (168, 177,),  # 177 tLTg-Off
+        (178, 179, 189, 199,),  # 178 tRTdispatcher
+        (179, 180, 181, 185,),  # 179 tRTaDispatcher
+        (179, 180,),  # 180 tRTa0
+        (181, 182, 184,),  # 181 tRTa+ON
+        (182, 183,),  # 182 tRTa+Pause
+        (180, 181, 182, 183, 184, 185,),  # 183 tRTa+
+        (179, 184,),  # 184 tRTa+Off
+        (185, 186, 188,),  # 185 tRTa-ON
+        (186, 187,),  # 186 tRTa-Pause
+        (180, 181, 185, 186, 187, 188,),  # 187 tRTa-
+        (179, 188,),  # 188 tRTa-Off
+        (189, 190, 191, 195,),  # 189 tRTbDispatcher
+        (189, 190,),  # 190 tRTb0
+        (191, 192, 194,),  # 191 tRTb+ON
+        (192, 193,),  # 192 tRTb+Pause
+        (190, 191, 192, 193, 194, 195,),  # 193 tRTb+
+        (189, 194,),  # 194 tRTb+Off
+        (195, 196, 198,),  # 195 tRTb-ON
+        (196, 197,),  # 196 tRTb-Pause
+        (190, 191, 195, 196, 197, 198,),  # 197 tRTb-
+        (189, 198,),  # 198 tRTb-Off
+        (199, 200, 201, 205,),  # 199 tRTgDispatcher
+        (199, 200,),  # 200 tRTg0
+        (201, 202, 204,),  # 201 tRTg+ON
+        (202, 203,),  # 202 tRTg+Pause
+        (200, 201, 202, 203, 204, 205,),  # 203 tRTg+
+        (199, 204,),  # 204 tRTg+Off
+        (205, 206, 208,),  # 205 tRTg-ON
+        (206, 207,),  # 206 tRTg-Pause
+        (200, 201, 205, 206, 207, 208,),  # 207 tRTg-
+        (199, 208,),  # 208 tRTg-Off
+        (209, 210,),  # 209 tLLdispatcher
+        (210, 211, 212, 216,),  # 210 tLLgDispatcher
+        (210, 211,),  # 211 tLLg0
+        (212, 213, 215,),  # 212 tLLg+ON
+        (213, 214,),  # 213 tLLg+Pause
+        (211, 212, 213, 214, 215, 216,),  # 214 tLLg+
+        (210, 215,),  # 215 tLLg+Off
+        (216, 217, 219,),  # 216 tLLg-ON
+        (217, 218,),  # 217 tLLg-Pause
+        (211, 212, 216, 217, 218, 219,),  # 218 tLLg-
+        (210, 219,),  # 219 tLLg-Off
+        (220, 221,),  # 220 tRLdispatcher
+        (221, 222, 223, 227,),  # 221 tRLgDispatcher
+        (221, 222,),  # 222 tRLg0
+        (223, 224, 226,),  # 223 tRLg+ON
+        (224, 225,),  # 224 tRLg+Pause
+        (222, 223, 224, 225, 226, 227,),  # 225 tRLg+
+        (221, 226,),  # 226 tRLg+Off
+        (227, 228, 230,),  # 227 tRLg-ON
+        (228, 229,),  # 228 tRLg-Pause
+        (222, 223, 227, 228, 229, 230,),  # 229 tRLg-
+        (221, 230,),  # 230 tRLg-Off
+    ),
+    # per transition: the variables its start / completion may assign
+    writes_start=(
+        (),  # 0 tRejectCommand
+        (),  # 1 tHNdispatcher
+        (1, 2, 3, 4, 5,),  # 2 tHNaDispatcher
+        (),  # 3 tHNa0
+        (),  # 4 tHNa+ON
+        (3,),  # 5 tHNa+Pause
+        (),  # 6 tHNa+
+        (),  # 7 tHNa+Off
+        (),  # 8 tHNa-ON
+        (3,),  # 9 tHNa-Pause
+        (),  # 10 tHNa-
+        (),  # 11 tHNa-Off
+        (7, 8, 9, 10, 11,),  # 12 tHNbDispatcher
+        (),  # 13 tHNb0
+        (),  # 14 tHNb+ON
+        (9,),  # 15 tHNb+Pause
+        (),  # 16 tHNb+
+        (),  # 17 tHNb+Off
+        (),  # 18 tHNb-ON
+        (9,),  # 19 tHNb-Pause
+        (),  # 20 tHNb-
+        (),  # 21 tHNb-Off
+        (13, 14, 15, 16, 17,),  # 22 tHNgDispatcher
+        (),  # 23 tHNg0
+        (),  # 24 tHNg+ON
+        (15,),  # 25 tHNg+Pause
+        (),  # 26 tHNg+
+        (),  # 27 tHNg+Off
+        (),  # 28 tHNg-ON
+        (15,),  # 29 tHNg-Pause
+        (),  # 30 tHNg-
+        (),  # 31 tHNg-Off
+        (),  # 32 tLAdispatcher
+        (19, 20, 21, 22, 23,),  # 33 tLAaDispatcher
+        (),  # 34 tLAa0
+        (),  # 35 tLAa+ON
+        (21,),  # 36 tLAa+Pause
+        (),  # 37 tLAa+
+        (),  # 38 tLAa+Off
+        (),  # 39 tLAa-ON
+        (21,),  # 40 tLAa-Pause
+        (),  # 41 tLAa-
+        (),  # 42 tLAa-Off
+        (25, 26, 27, 28, 29,),  # 43 tLAbDispatcher
+        (),  # 44 tLAb0
+        (),  # 45 tLAb+ON
+        (27,),  # 46 tLAb+Pause
+        (),  # 47 tLAb+
+        (),  # 48 tLAb+Off
+        (),  # 49 tLAb-ON
+        (27,),  # 50 tLAb-Pause
+        (),  # 51 tLAb-
+        (),  # 52 tLAb-Off
+        (31, 32, 33, 34, 35,),  # 53 tLAgDispatcher
+        (),  # 54 tLAg0
+        (),  # 55 tLAg+ON
+        (33,),  # 56 tLAg+Pause
+        (),  # 57 tLAg+
+        (),  # 58 tLAg+Off
+        (),  # 59 tLAg-ON
+        (33,),  # 60 tLAg-Pause
+        (),  # 61 tLAg-
+        (),  # 62 tLAg-Off
+        (),  # 63 tRAdispatcher
+        (37, 38, 39, 40, 41,),  # 64 tRAaDispatcher
+        (),  # 65 tRAa0
+        (),  # 66 tRAa+ON
+        (39,),  # 67 tRAa+Pause
+        (),  # 68 tRAa+
+        (),  # 69 tRAa+Off
+        (),  # 70 tRAa-ON
+        (39,),  # 71 tRAa-Pause
+        (),  # 72 tRAa-
+        (),  # 73 tRAa-Off
+        (43, 44, 45, 46, 47,),  # 74 tRAbDispatcher
+        (),  # 75 tRAb0
+        (),  # 76 tRAb+ON
+        (45,),  # 77 tRAb+Pause
+        (),  # 78 tRAb+
+        (),  # 79 tRAb+Off
+        (),  # 80 tRAb-ON
+        (45,),  # 81 tRAb-Pause
+        (),  # 82 tRAb-
+        (),  # 83 tRAb-Off
+        (49, 50, 51, 52, 53,),  # 84 tRAgDispatcher
+        (),  # 85 tRAg0
+        (),  # 86 tRAg+ON
+        (51,),  # 87 tRAg+Pause
+        (),  # 88 tRAg+
+        (),  # 89 tRAg+Off
+        (),  # 90 tRAg-ON
+        (51,),  # 91 tRAg-Pause
+        (),  # 92 tRAg-
+        (),  # 93 tRAg-Off
+        (),  # 94 tLFdispatcher
+        (55, 56, 57, 58, 59,),  # 95 tLFgDispatcher
+        (),  # 96 tLFg0
+        (),  # 97 tLFg+ON
+        (57,),  # 98 tLFg+Pause
+        (),  # 99 tLFg+
+        (),  # 100 tLFg+Off
+        (),  # 101 tLFg-ON
+        (57,),  # 102 tLFg-Pause
+        (),  # 103 tLFg-
+        (),  # 104 tLFg-Off
+        (),  # 105 tRFdispatcher
+        (61, 62, 63, 64, 65,),  # 106 tRFgDispatcher
+        (),  # 107 tRFg0
+        (),  # 108 tRFg+ON
+        (63,),  # 109 tRFg+Pause
+        (),  # 110 tRFg+
+        (),  # 111 tRFg+Off
+        (),  # 112 tRFg-ON
+        (63,),  # 113 tRFg-Pause
+        (),  # 114 tRFg-
+        (),  # 115 tRFg-Off
+        (),  # 116 tTRdispatcher
+        (67, 68, 69, 70, 71,),  # 117 tTRaDispatcher
+        (),  # 118 tTRa0
+        (),  # 119 tTRa+ON
+        (69,),  # 120 tTRa+Pause
+        (),  # 121 tTRa+
+        (),  # 122 tTRa+Off
+        (),  # 123 tTRa-ON
+        (69,),  # 124 tTRa-Pause
+        (),  # 125 tTRa-
+        (),  # 126 tTRa-Off
+        (73, 74, 75, 76, 77,),  # 127 tTRbDispatcher
+        (),  # 128 tTRb0
+        (),  # 129 tTRb+ON
+        (75,),  # 130 tTRb+Pause
+        (),  # 131 tTRb+
+        (),  # 132 tTRb+Off
+        (),  # 133 tTRb-ON
+        (75,),  # 134 tTRb-Pause
+        (),  # 135 tTRb-
+        (),  # 136 tTRb-Off
+        (79, 80, 81, 82, 83,),  # 137 tTRgDispatcher
+        (),  # 138 tTRg0
+        (),  # 139 tTRg+ON
+        (81,),  # 140 tTRg+Pause
+        (),  # 141 tTRg+
+        (),  # 142 tTRg+Off
+        (),  # 143 tTRg-ON
+        (81,),  # 144 tTRg-Pause
+        (),  # 145 tTRg-
+        (),  # 146 tTRg-Off
+        (),  # 147 tLTdispatcher
+        (85, 86, 87, 88, 89,),  # 148 tLTaDispatcher
+        (),  # 149 tLTa0
+        (),  # 150 tLTa+ON
+        (87,),  # 151 tLTa+Pause
+        (),  # 152 tLTa+
+        (),  # 153 tLTa+Off
+        (),  # 154 tLTa-ON
+        (87,),  # 155 tLTa-Pause
+        (),  # 156 tLTa-
+        (),  # 157 tLTa-Off
+        (91, 92, 93, 94, 95,),  # 158 tLTbDispatcher
+        (),  # 159 tLTb0
+        (),  # 160 tLTb+ON
+        (93,),  # 161 tLTb+Pause
+        (),  # 162 tLTb+
+        (),  # 163 tLTb+Off
+        (),  # 164 tLTb-ON
+        (93,),  # 165 tLTb-Pause
+        (),  # 166 tLTb-
+        (),  # 167 tLTb-Off
+        (97, 98, 99, 100, 101,),  # 168 tLTgDispatcher
+        (),  # 169 tLTg0
+        (),  # 170 tLTg+ON
+        (99,),  # 171 tLTg+Pause
+        (),  # 172 tLTg+
+        (),  # 173 tLTg+Off
+        (),  # 174 tLTg-ON
+        (99,),  # 175 tLTg-Pause
+        (),  # 176 tLTg-
+        (),  # 177 tLTg-Off
+        (),  # 178 tRTdispatcher
+        (103, 104, 105, 106, 107,),  # 179 tRTaDispatcher
+        (),  # 180 tRTa0
+        (),  # 181 tRTa+ON
+        (105,),  # 182 tRTa+Pause
+        (),  # 183 tRTa+
+        (),  # 184 tRTa+Off
+        (),  # 185 tRTa-ON
+        (105,),  # 186 tRTa-Pause
+        (),  # 187 tRTa-
+        (),  # 188 tRTa-Off
+        (109, 110, 111, 112, 113,),  # 189 tRTbDispatcher
+        (),  # 190 tRTb0
+        (),  # 191 tRTb+ON
+        (111,),  # 192 tRTb+Pause
+        (),  # 193 tRTb+
+        (),  # 194 tRTb+Off
+        (),  # 195 tRTb-ON
+        (111,),  # 196 tRTb-Pause
+        (),  # 197 tRTb-
+        (),  # 198 tRTb-Off
+        (115, 116, 117, 118, 119,),  # 199 tRTgDispatcher
+        (),  # 200 tRTg0
+        (),  # 201 tRTg+ON
+        (117,),  # 202 tRTg+Pause
+        (),  # 203 tRTg+
+        (),  # 204 tRTg+Off
+        (),  # 205 tRTg-ON
+        (117,),  # 206 tRTg-Pause
+        (),  # 207 tRTg-
+        (),  # 208 tRTg-Off
+        (),  # 209 tLLdispatcher
+        (121, 122, 123, 124, 125,),  # 210 tLLgDispatcher
+        (),  # 211 tLLg0
+        (),  # 212 tLLg+ON
+        (123,),  # 213 tLLg+Pause
+        (),  # 214 tLLg+
+        (),  # 215 tLLg+Off
+        (),  # 216 tLLg-ON
+        (123,),  # 217 tLLg-Pause
+        (),  # 218 tLLg-
+        (),  # 219 tLLg-Off
+        (),  # 220 tRLdispatcher
+        (127, 128, 129, 130, 131,),  # 221 tRLgDispatcher
+        (),  # 222 tRLg0
+        (),  # 223 tRLg+ON
+        (129,),  # 224 tRLg+Pause
+        (),  # 225 tRLg+
+        (),  # 226 tRLg+Off
+        (),  # 227 tRLg-ON
+        (129,),  # 228 tRLg-Pause
+        (),  # 229 tRLg-
+        (),  # 230 tRLg-Off
+    ),
+    writes_complete=(
+        (),  # 0 tRejectCommand
+        (),  # 1 tHNdispatcher
+        (),  # 2 tHNaDispatcher
+        (),  # 3 tHNa0
+        (),  # 4 tHNa+ON
+        (),  # 5 tHNa+Pause
+        (0,),  # 6 tHNa+
+        (),  # 7 tHNa+Off
+        (),  # 8 tHNa-ON
+        (),  # 9 tHNa-Pause
+        (0,),  # 10 tHNa-
+        (),  # 11 tHNa-Off
+        (),  # 12 tHNbDispatcher
+        (),  # 13 tHNb0
+        (),  # 14 tHNb+ON
+        (),  # 15 tHNb+Pause
+        (6,),  # 16 tHNb+
+        (),  # 17 tHNb+Off
+        (),  # 18 tHNb-ON
+        (),  # 19 tHNb-Pause
+        (6,),  # 20 tHNb-
+        (),  # 21 tHNb-Off
+        (),  # 22 tHNgDispatcher
+        (),  # 23 tHNg0
+        (),  # 24 tHNg+ON
+        (),  # 25 tHNg+Pause
+        (12,),  # 26 tHNg+
+        (),  # 27 tHNg+Off
+        (),  # 28 tHNg-ON
+        (),  # 29 tHNg-Pause
+        (12,),  # 30 tHNg-
+        (),  # 31 tHNg-Off
+        (),  # 32 tLAdispatcher
+        (),  # 33 tLAaDispatcher
+        (),  # 34 tLAa0
+        (),  # 35 tLAa+ON
+        (),  # 36 tLAa+Pause
+        (18,),  # 37 tLAa+
+        (),  # 38 tLAa+Off
+        (),  # 39 tLAa-ON
+        (),  # 40 tLAa-Pause
+        (18,),  # 41 tLAa-
+        (),  # 42 tLAa-Off
+        (),  # 43 tLAbDispatcher
+        (),  # 44 tLAb0
+        (),  # 45 tLAb+ON
+        (),  # 46 tLAb+Pause
+        (24,),  # 47 tLAb+
+        (),  # 48 tLAb+Off
+        (),  # 49 tLAb-ON
+        (),  # 50 tLAb-Pause
+        (24,),  # 51 tLAb-
+        (),  # 52 tLAb-Off
+        (),  # 53 tLAgDispatcher
+        (),  # 54 tLAg0
+        (),  # 55 tLAg+ON
+        (),  # 56 tLAg+Pause
+        (30,),  # 57 tLAg+
+        (),  # 58 tLAg+Off
+        (),  # 59 tLAg-ON
+        (),  # 60 tLAg-Pause
+        (30,),  # 61 tLAg-
+        (),  # 62 tLAg-Off
+        (),  # 63 tRAdispatcher
+        (),  # 64 tRAaDispatcher
+        (),  # 65 tRAa0
+        (),  # 66 tRAa+ON
+        (),  # 67 tRAa+Pause
+        (36,),  # 68 tRAa+
+        (),  # 69 tRAa+Off
+        (),  # 70 tRAa-ON
+        (),  # 71 tRAa-Pause
+        (36,),  # 72 tRAa-
+        (),  # 73 tRAa-Off
+        (),  # 74 tRAbDispatcher
+        (),  # 75 tRAb0
+        (),  # 76 tRAb+ON
+        (),  # 77 tRAb+Pause
+        (42,),  # 78 tRAb+
+        (),  # 79 tRAb+Off
+        (),  # 80 tRAb-ON
+        (),  # 81 tRAb-Pause
+        (42,),  # 82 tRAb-
+        (),  # 83 tRAb-Off
+        (),  # 84 tRAgDispatcher
+        (),  # 85 tRAg0
+        (),  # 86 tRAg+ON
+        (),  # 87 tRAg+Pause
+        (48,),  # 88 tRAg+
+        (),  # 89 tRAg+Off
+        (),  # 90 tRAg-ON
+        (),  # 91 tRAg-Pause
+        (48,),  # 92 tRAg-
+        (),  # 93 tRAg-Off
+        (),  # 94 tLFdispatcher
+        (),  # 95 tLFgDispatcher
+        (),  # 96 tLFg0
+        (),  # 97 tLFg+ON
+        (),  # 98 tLFg+Pause
+        (54,),  # 99 tLFg+
+        (),  # 100 tLFg+Off
+        (),  # 101 tLFg-ON
+        (),  # 102 tLFg-Pause
+        (54,),  # 103 tLFg-
+        (),  # 104 tLFg-Off
+        (),  # 105 tRFdispatcher
+        (),  # 106 tRFgDispatcher
+        (),  # 107 tRFg0
+        (),  # 108 tRFg+ON
+        (),  # 109 tRFg+Pause
+        (60,),  # 110 tRFg+
+        (),  # 111 tRFg+Off
+        (),  # 112 tRFg-ON
+        (),  # 113 tRFg-Pause
+        (60,),  # 114 tRFg-
+        (),  # 115 tRFg-Off
+        (),  # 116 tTRdispatcher
+        (),  # 117 tTRaDispatcher
+        (),  # 118 tTRa0
+        (),  # 119 tTRa+ON
+        (),  # 120 tTRa+Pause
+        (66,),  # 121 tTRa+
+        (),  # 122 tTRa+Off
+        (),  # 123 tTRa-ON
+        (),  # 124 tTRa-Pause
+        (66,),  # 125 tTRa-
+        (),  # 126 tTRa-Off
+        (),  # 127 tTRbDispatcher
+        (),  # 128 tTRb0
+        (),  # 129 tTRb+ON
+        (),  # 130 tTRb+Pause
+        (72,),  # 131 tTRb+
+        (),  # 132 tTRb+Off
+        (),  # 133 tTRb-ON
+        (),  # 134 tTRb-Pause
+        (72,),  # 135 tTRb-
+        (),  # 136 tTRb-Off
+        (),  # 137 tTRgDispatcher
+        (),  # 138 tTRg0
+        (),  # 139 tTRg+ON
+        (),  # 140 tTRg+Pause
+        (78,),  # 141 tTRg+
+        (),  # 142 tTRg+Off
+        (),  # 143 tTRg-ON
+        (),  # 144 tTRg-Pause
+        (78,),  # 145 tTRg-
+        (),  # 146 tTRg-Off
+        (),  # 147 tLTdispatcher
+        (),  # 148 tLTaDispatcher
+        (),  # 149 tLTa0
+        (),  # 150 tLTa+ON
+        (),  # 151 tLTa+Pause
+        (84,),  # 152 tLTa+
+        (),  # 153 tLTa+Off
+        (),  # 154 tLTa-ON
+        (),  # 155 tLTa-Pause
+        (84,),  # 156 tLTa-
+        (),  # 157 tLTa-Off
+        (),  # 158 tLTbDispatcher
+        (),  # 159 tLTb0
+        (),  # 160 tLTb+ON
+        (),  # 161 tLTb+Pause
+        (90,),  # 162 tLTb+
+        (),  # 163 tLTb+Off
+        (),  # 164 tLTb-ON
+        (),  # 165 tLTb-Pause
+        (90,),  # 166 tLTb-
+        (),  # 167 tLTb-Off
+        (),  # 168 tLTgDispatcher
+        (),  # 169 tLTg0
+        (),  # 170 tLTg+ON
+        (),  # 171 tLTg+Pause
+        (96,),  # 172 tLTg+
+        (),  # 173 tLTg+Off
+        (),  # 174 tLTg-ON
+        (),  # 175 tLTg-Pause
+        (96,),  # 176 tLTg-
+        (),  # 177 tLTg-Off
+        (),  # 178 tRTdispatcher
+        (),  # 179 tRTaDispatcher
+        (),  # 180 tRTa0
+        (),  # 181 tRTa+ON
+        (),  # 182 tRTa+Pause
+        (102,),  # 183 tRTa+
+        (),  # 184 tRTa+Off
+        (),  # 185 tRTa-ON
+        (),  # 186 tRTa-Pause
+        (102,),  # 187 tRTa-
+        (),  # 188 tRTa-Off
+        (),  # 189 tRTbDispatcher
+        (),  # 190 tRTb0
+        (),  # 191 tRTb+ON
+        (),  # 192 tRTb+Pause
+        (108,),  # 193 tRTb+
+        (),  # 194 tRTb+Off
+        (),  # 195 tRTb-ON
+        (),  # 196 tRTb-Pause
+        (108,),  # 197 tRTb-
+        (),  # 198 tRTb-Off
+        (),  # 199 tRTgDispatcher
+        (),  # 200 tRTg0
+        (),  # 201 tRTg+ON
+        (),  # 202 tRTg+Pause
+        (114,),  # 203 tRTg+
+        (),  # 204 tRTg+Off
+        (),  # 205 tRTg-ON
+        (),  # 206 tRTg-Pause
+        (114,),  # 207 tRTg-
+        (),  # 208 tRTg-Off
+        (),  # 209 tLLdispatcher
+        (),  # 210 tLLgDispatcher
+        (),  # 211 tLLg0
+        (),  # 212 tLLg+ON
+        (),  # 213 tLLg+Pause
+        (120,),  # 214 tLLg+
+        (),  # 215 tLLg+Off
+        (),  # 216 tLLg-ON
+        (),  # 217 tLLg-Pause
+        (120,),  # 218 tLLg-
+        (),  # 219 tLLg-Off
+        (),  # 220 tRLdispatcher
+        (),  # 221 tRLgDispatcher
+        (),  # 222 tRLg0
+        (),  # 223 tRLg+ON
+        (),  # 224 tRLg+Pause
+        (126,),  # 225 tRLg+
+        (),  # 226 tRLg+Off
+        (),  # 227 tRLg-ON
+        (),  # 228 tRLg-Pause
+        (126,),  # 229 tRLg-
+        (),  # 230 tRLg-Off
+    ),
+    variables=VARIABLES,
+    var_kinds=('fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed', 'fixed', 'fixed', 'int', 'int', 'fixed', 'fixed',),
+    var_enums=(-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,),
+    var_init=(0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,),
+    enum_members=ENUM_MEMBERS,
+    slot_count=33,
+    warn_messages=('command for an axis that forearms and legs do not have (they move on gamma only): dropped', 'target outside the range of motion (Table I): clamped to the limit', 'duration shorter than n firings of 0.25 TU: the steps run back to back',),
+    fail_messages=(),
+    logic=(_logic_0, _logic_1, _logic_2, _logic_3, _logic_4, _logic_5, _logic_6, _logic_7, _logic_8, _logic_9,),
+    # per transition: (logic body, its parameter row), or None
+    logic_rows=(
+        (0, (0, 0,)),  # 0 tRejectCommand
+        (1, (1, 0, 0,)),  # 1 tHNdispatcher
+        (2, (2, 1, 0, 1, 0, -70000, 70000, 2, 3, 4, 5,)),  # 2 tHNaDispatcher
+        (3, (1, 0,)),  # 3 tHNa0
+        (4, (1, 0,)),  # 4 tHNa+ON
+        (5, (3, 2, 4, 5,)),  # 5 tHNa+Pause
+        (6, (0, 1, -70000, 70000,)),  # 6 tHNa+
+        (3, (3, 2,)),  # 7 tHNa+Off
+        (7, (1, 0,)),  # 8 tHNa-ON
+        (5, (3, 2, 4, 5,)),  # 9 tHNa-Pause
+        (8, (0, 1, -70000, 70000,)),  # 10 tHNa-
+        (3, (3, 2,)),  # 11 tHNa-Off
+        (2, (3, 1, 1, 7, 6, -63000, 63000, 8, 9, 10, 11,)),  # 12 tHNbDispatcher
+        (3, (7, 6,)),  # 13 tHNb0
+        (4, (7, 6,)),  # 14 tHNb+ON
+        (5, (9, 8, 10, 11,)),  # 15 tHNb+Pause
+        (6, (6, 7, -63000, 63000,)),  # 16 tHNb+
+        (3, (9, 8,)),  # 17 tHNb+Off
+        (7, (7, 6,)),  # 18 tHNb-ON
+        (5, (9, 8, 10, 11,)),  # 19 tHNb-Pause
+        (8, (6, 7, -63000, 63000,)),  # 20 tHNb-
+        (3, (9, 8,)),  # 21 tHNb-Off
+        (2, (4, 1, 2, 13, 12, -60000, 30000, 14, 15, 16, 17,)),  # 22 tHNgDispatcher
+        (3, (13, 12,)),  # 23 tHNg0
+        (4, (13, 12,)),  # 24 tHNg+ON
+        (5, (15, 14, 16, 17,)),  # 25 tHNg+Pause
+        (6, (12, 13, -60000, 30000,)),  # 26 tHNg+
+        (3, (15, 14,)),  # 27 tHNg+Off
+        (7, (13, 12,)),  # 28 tHNg-ON
+        (5, (15, 14, 16, 17,)),  # 29 tHNg-Pause
+        (8, (12, 13, -60000, 30000,)),  # 30 tHNg-
+        (3, (15, 14,)),  # 31 tHNg-Off
+        (1, (5, 0, 1,)),  # 32 tLAdispatcher
+        (2, (6, 20, 0, 19, 18, -30000, 130000, 20, 21, 22, 23,)),  # 33 tLAaDispatcher
+        (3, (19, 18,)),  # 34 tLAa0
+        (4, (19, 18,)),  # 35 tLAa+ON
+        (5, (21, 20, 22, 23,)),  # 36 tLAa+Pause
+        (6, (18, 19, -30000, 130000,)),  # 37 tLAa+
+        (3, (21, 20,)),  # 38 tLAa+Off
+        (7, (19, 18,)),  # 39 tLAa-ON
+        (5, (21, 20, 22, 23,)),  # 40 tLAa-Pause
+        (8, (18, 19, -30000, 130000,)),  # 41 tLAa-
+        (3, (21, 20,)),  # 42 tLAa-Off
+        (2, (7, 20, 1, 25, 24, -40000, 170000, 26, 27, 28, 29,)),  # 43 tLAbDispatcher
+        (3, (25, 24,)),  # 44 tLAb0
+        (4, (25, 24,)),  # 45 tLAb+ON
+        (5, (27, 26, 28, 29,)),  # 46 tLAb+Pause
+        (6, (24, 25, -40000, 170000,)),  # 47 tLAb+
+        (3, (27, 26,)),  # 48 tLAb+Off
+        (7, (25, 24,)),  # 49 tLAb-ON
+        (5, (27, 26, 28, 29,)),  # 50 tLAb-Pause
+        (8, (24, 25, -40000, 170000,)),  # 51 tLAb-
+        (3, (27, 26,)),  # 52 tLAb-Off
+        (2, (8, 20, 2, 31, 30, -40000, 170000, 32, 33, 34, 35,)),  # 53 tLAgDispatcher
+        (3, (31, 30,)),  # 54 tLAg0
+        (4, (31, 30,)),  # 55 tLAg+ON
+        (5, (33, 32, 34, 35,)),  # 56 tLAg+Pause
+        (6, (30, 31, -40000, 170000,)),  # 57 tLAg+
+        (3, (33, 32,)),  # 58 tLAg+Off
+        (7, (31, 30,)),  # 59 tLAg-ON
+        (5, (33, 32, 34, 35,)),  # 60 tLAg-Pause
+        (8, (30, 31, -40000, 170000,)),  # 61 tLAg-
+        (3, (33, 32,)),  # 62 tLAg-Off
+        (1, (9, 0, 2,)),  # 63 tRAdispatcher
+        (2, (10, 39, 0, 37, 36, -130000, 30000, 38, 39, 40, 41,)),  # 64 tRAaDispatcher
+        (3, (37, 36,)),  # 65 tRAa0
+        (4, (37, 36,)),  # 66 tRAa+ON
+        (5, (39, 38, 40, 41,)),  # 67 tRAa+Pause
+        (6, (36, 37, -130000, 30000,)),  # 68 tRAa+
+        (3, (39, 38,)),  # 69 tRAa+Off
+        (7, (37, 36,)),  # 70 tRAa-ON
+        (5, (39, 38, 40, 41,)),  # 71 tRAa-Pause
+        (8, (36, 37, -130000, 30000,)),  # 72 tRAa-
+        (3, (39, 38,)),  # 73 tRAa-Off
+        (2, (11, 39, 1, 43, 42, -170000, 40000, 44, 45, 46, 47,)),  # 74 tRAbDispatcher
+        (3, (43, 42,)),  # 75 tRAb0
+        (4, (43, 42,)),  # 76 tRAb+ON
+        (5, (45, 44, 46, 47,)),  # 77 tRAb+Pause
+        (6, (42, 43, -170000, 40000,)),  # 78 tRAb+
+        (3, (45, 44,)),  # 79 tRAb+Off
+        (7, (43, 42,)),  # 80 tRAb-ON
+        (5, (45, 44, 46, 47,)),  # 81 tRAb-Pause
+        (8, (42, 43, -170000, 40000,)),  # 82 tRAb-
+        (3, (45, 44,)),  # 83 tRAb-Off
+        (2, (12, 39, 2, 49, 48, -40000, 170000, 50, 51, 52, 53,)),  # 84 tRAgDispatcher
+        (3, (49, 48,)),  # 85 tRAg0
+        (4, (49, 48,)),  # 86 tRAg+ON
+        (5, (51, 50, 52, 53,)),  # 87 tRAg+Pause
+        (6, (48, 49, -40000, 170000,)),  # 88 tRAg+
+        (3, (51, 50,)),  # 89 tRAg+Off
+        (7, (49, 48,)),  # 90 tRAg-ON
+        (5, (51, 50, 52, 53,)),  # 91 tRAg-Pause
+        (8, (48, 49, -40000, 170000,)),  # 92 tRAg-
+        (3, (51, 50,)),  # 93 tRAg-Off
+        (9, (13, 0, 3,)),  # 94 tLFdispatcher
+        (2, (14, 58, 2, 55, 54, 0, 150000, 56, 57, 58, 59,)),  # 95 tLFgDispatcher
+        (3, (55, 54,)),  # 96 tLFg0
+        (4, (55, 54,)),  # 97 tLFg+ON
+        (5, (57, 56, 58, 59,)),  # 98 tLFg+Pause
+        (6, (54, 55, 0, 150000,)),  # 99 tLFg+
+        (3, (57, 56,)),  # 100 tLFg+Off
+        (7, (55, 54,)),  # 101 tLFg-ON
+        (5, (57, 56, 58, 59,)),  # 102 tLFg-Pause
+        (8, (54, 55, 0, 150000,)),  # 103 tLFg-
+        (3, (57, 56,)),  # 104 tLFg-Off
+        (9, (15, 0, 4,)),  # 105 tRFdispatcher
+        (2, (16, 65, 2, 61, 60, 0, 150000, 62, 63, 64, 65,)),  # 106 tRFgDispatcher
+        (3, (61, 60,)),  # 107 tRFg0
+        (4, (61, 60,)),  # 108 tRFg+ON
+        (5, (63, 62, 64, 65,)),  # 109 tRFg+Pause
+        (6, (60, 61, 0, 150000,)),  # 110 tRFg+
+        (3, (63, 62,)),  # 111 tRFg+Off
+        (7, (61, 60,)),  # 112 tRFg-ON
+        (5, (63, 62, 64, 65,)),  # 113 tRFg-Pause
+        (8, (60, 61, 0, 150000,)),  # 114 tRFg-
+        (3, (63, 62,)),  # 115 tRFg-Off
+        (1, (17, 0, 5,)),  # 116 tTRdispatcher
+        (2, (18, 72, 0, 67, 66, -30000, 30000, 68, 69, 70, 71,)),  # 117 tTRaDispatcher
+        (3, (67, 66,)),  # 118 tTRa0
+        (4, (67, 66,)),  # 119 tTRa+ON
+        (5, (69, 68, 70, 71,)),  # 120 tTRa+Pause
+        (6, (66, 67, -30000, 30000,)),  # 121 tTRa+
+        (3, (69, 68,)),  # 122 tTRa+Off
+        (7, (67, 66,)),  # 123 tTRa-ON
+        (5, (69, 68, 70, 71,)),  # 124 tTRa-Pause
+        (8, (66, 67, -30000, 30000,)),  # 125 tTRa-
+        (3, (69, 68,)),  # 126 tTRa-Off
+        (2, (19, 72, 1, 73, 72, -40000, 40000, 74, 75, 76, 77,)),  # 127 tTRbDispatcher
+        (3, (73, 72,)),  # 128 tTRb0
+        (4, (73, 72,)),  # 129 tTRb+ON
+        (5, (75, 74, 76, 77,)),  # 130 tTRb+Pause
+        (6, (72, 73, -40000, 40000,)),  # 131 tTRb+
+        (3, (75, 74,)),  # 132 tTRb+Off
+        (7, (73, 72,)),  # 133 tTRb-ON
+        (5, (75, 74, 76, 77,)),  # 134 tTRb-Pause
+        (8, (72, 73, -40000, 40000,)),  # 135 tTRb-
+        (3, (75, 74,)),  # 136 tTRb-Off
+        (2, (20, 72, 2, 79, 78, -90000, 30000, 80, 81, 82, 83,)),  # 137 tTRgDispatcher
+        (3, (79, 78,)),  # 138 tTRg0
+        (4, (79, 78,)),  # 139 tTRg+ON
+        (5, (81, 80, 82, 83,)),  # 140 tTRg+Pause
+        (6, (78, 79, -90000, 30000,)),  # 141 tTRg+
+        (3, (81, 80,)),  # 142 tTRg+Off
+        (7, (79, 78,)),  # 143 tTRg-ON
+        (5, (81, 80, 82, 83,)),  # 144 tTRg-Pause
+        (8, (78, 79, -90000, 30000,)),  # 145 tTRg-
+        (3, (81, 80,)),  # 146 tTRg-Off
+        (1, (21, 0, 6,)),  # 147 tLTdispatcher
+        (2, (22, 91, 0, 85, 84, -50000, 45000, 86, 87, 88, 89,)),  # 148 tLTaDispatcher
+        (3, (85, 84,)),  # 149 tLTa0
+        (4, (85, 84,)),  # 150 tLTa+ON
+        (5, (87, 86, 88, 89,)),  # 151 tLTa+Pause
+        (6, (84, 85, -50000, 45000,)),  # 152 tLTa+
+        (3, (87, 86,)),  # 153 tLTa+Off
+        (7, (85, 84,)),  # 154 tLTa-ON
+        (5, (87, 86, 88, 89,)),  # 155 tLTa-Pause
+        (8, (84, 85, -50000, 45000,)),  # 156 tLTa-
+        (3, (87, 86,)),  # 157 tLTa-Off
+        (2, (23, 91, 1, 91, 90, -30000, 45000, 92, 93, 94, 95,)),  # 158 tLTbDispatcher
+        (3, (91, 90,)),  # 159 tLTb0
+        (4, (91, 90,)),  # 160 tLTb+ON
+        (5, (93, 92, 94, 95,)),  # 161 tLTb+Pause
+        (6, (90, 91, -30000, 45000,)),  # 162 tLTb+
+        (3, (93, 92,)),  # 163 tLTb+Off
+        (7, (91, 90,)),  # 164 tLTb-ON
+        (5, (93, 92, 94, 95,)),  # 165 tLTb-Pause
+        (8, (90, 91, -30000, 45000,)),  # 166 tLTb-
+        (3, (93, 92,)),  # 167 tLTb-Off
+        (2, (24, 91, 2, 97, 96, -15000, 90000, 98, 99, 100, 101,)),  # 168 tLTgDispatcher
+        (3, (97, 96,)),  # 169 tLTg0
+        (4, (97, 96,)),  # 170 tLTg+ON
+        (5, (99, 98, 100, 101,)),  # 171 tLTg+Pause
+        (6, (96, 97, -15000, 90000,)),  # 172 tLTg+
+        (3, (99, 98,)),  # 173 tLTg+Off
+        (7, (97, 96,)),  # 174 tLTg-ON
+        (5, (99, 98, 100, 101,)),  # 175 tLTg-Pause
+        (8, (96, 97, -15000, 90000,)),  # 176 tLTg-
+        (3, (99, 98,)),  # 177 tLTg-Off
+        (1, (25, 0, 7,)),  # 178 tRTdispatcher
+        (2, (26, 110, 0, 103, 102, -45000, 50000, 104, 105, 106, 107,)),  # 179 tRTaDispatcher
+        (3, (103, 102,)),  # 180 tRTa0
+        (4, (103, 102,)),  # 181 tRTa+ON
+        (5, (105, 104, 106, 107,)),  # 182 tRTa+Pause
+        (6, (102, 103, -45000, 50000,)),  # 183 tRTa+
+        (3, (105, 104,)),  # 184 tRTa+Off
+        (7, (103, 102,)),  # 185 tRTa-ON
+        (5, (105, 104, 106, 107,)),  # 186 tRTa-Pause
+        (8, (102, 103, -45000, 50000,)),  # 187 tRTa-
+        (3, (105, 104,)),  # 188 tRTa-Off
+        (2, (27, 110, 1, 109, 108, -45000, 30000, 110, 111, 112, 113,)),  # 189 tRTbDispatcher
+        (3, (109, 108,)),  # 190 tRTb0
+        (4, (109, 108,)),  # 191 tRTb+ON
+        (5, (111, 110, 112, 113,)),  # 192 tRTb+Pause
+        (6, (108, 109, -45000, 30000,)),  # 193 tRTb+
+        (3, (111, 110,)),  # 194 tRTb+Off
+        (7, (109, 108,)),  # 195 tRTb-ON
+        (5, (111, 110, 112, 113,)),  # 196 tRTb-Pause
+        (8, (108, 109, -45000, 30000,)),  # 197 tRTb-
+        (3, (111, 110,)),  # 198 tRTb-Off
+        (2, (28, 110, 2, 115, 114, -15000, 90000, 116, 117, 118, 119,)),  # 199 tRTgDispatcher
+        (3, (115, 114,)),  # 200 tRTg0
+        (4, (115, 114,)),  # 201 tRTg+ON
+        (5, (117, 116, 118, 119,)),  # 202 tRTg+Pause
+        (6, (114, 115, -15000, 90000,)),  # 203 tRTg+
+        (3, (117, 116,)),  # 204 tRTg+Off
+        (7, (115, 114,)),  # 205 tRTg-ON
+        (5, (117, 116, 118, 119,)),  # 206 tRTg-Pause
+        (8, (114, 115, -15000, 90000,)),  # 207 tRTg-
+        (3, (117, 116,)),  # 208 tRTg-Off
+        (9, (29, 0, 8,)),  # 209 tLLdispatcher
+        (2, (30, 129, 2, 121, 120, -145000, 0, 122, 123, 124, 125,)),  # 210 tLLgDispatcher
+        (3, (121, 120,)),  # 211 tLLg0
+        (4, (121, 120,)),  # 212 tLLg+ON
+        (5, (123, 122, 124, 125,)),  # 213 tLLg+Pause
+        (6, (120, 121, -145000, 0,)),  # 214 tLLg+
+        (3, (123, 122,)),  # 215 tLLg+Off
+        (7, (121, 120,)),  # 216 tLLg-ON
+        (5, (123, 122, 124, 125,)),  # 217 tLLg-Pause
+        (8, (120, 121, -145000, 0,)),  # 218 tLLg-
+        (3, (123, 122,)),  # 219 tLLg-Off
+        (9, (31, 0, 9,)),  # 220 tRLdispatcher
+        (2, (32, 136, 2, 127, 126, -145000, 0, 128, 129, 130, 131,)),  # 221 tRLgDispatcher
+        (3, (127, 126,)),  # 222 tRLg0
+        (4, (127, 126,)),  # 223 tRLg+ON
+        (5, (129, 128, 130, 131,)),  # 224 tRLg+Pause
+        (6, (126, 127, -145000, 0,)),  # 225 tRLg+
+        (3, (129, 128,)),  # 226 tRLg+Off
+        (7, (127, 126,)),  # 227 tRLg-ON
+        (5, (129, 128, 130, 131,)),  # 228 tRLg-Pause
+        (8, (126, 127, -145000, 0,)),  # 229 tRLg-
+        (3, (129, 128,)),  # 230 tRLg-Off
+    ),
+)
+
+
+class HumanoidController(Controller):
+    """One controller of humanoid (pnc's runtime over PROGRAM)."""
 
     def __init__(self):
-        self.now = 0
-        self.marking = list(M0)
-        self.queues = {p: list(tokens) for p, tokens in QUEUES0.items()}
-        self.vars = list(VAR_INIT)
-        self.bound = [None] * SLOT_COUNT
-        self.positions = [0] * SLOT_COUNT
-        self.completion = [None] * len(TRANSITIONS)
-        self.sequence = [0] * len(TRANSITIONS)
-        self.next_sequence = 0
-        self.error = None
-        self.idle = False
-        self.current = None
-        self._events = []
-        self._callbacks = {}
-        self.trace = None  # optional callable(line) called with every trace line
-
-    # ---- the environment ------------------------------------------------
-    def push(self, place, token):
-        """Put a token into a typed place: a dict {field: value} (enum members
-        by name, fixed values as int, str or Decimal in TU units) or a tuple of
-        raw values (scaled ints, enum indices).  Returns False on overflow."""
-        p = place if isinstance(place, int) else PLACES.index(place)
-        raw = token if isinstance(token, tuple) else self._raw_token(p, token)
-        if self.error is not None:
-            return False
-        if self.marking[p] + 1 > CAPACITY[p]:
-            self._fail_now("queue overflow in " + PLACES[p])
-            return False
-        self.queues[p].append(raw)
-        self.marking[p] += 1
-        self.idle = False
-        return True
-
-    def add_tokens(self, place, count):
-        p = place if isinstance(place, int) else PLACES.index(place)
-        if p in CAPACITY or count < 0:
-            raise ValueError("add_tokens is for untyped places; use push for %s" % PLACES[p])
-        if self.error is not None:
-            return False
-        if self.marking[p] + count > COUNTER_MAX:
-            self._fail_now("token count overflow in " + PLACES[p])
-            return False
-        self.marking[p] += count
-        self.idle = False
-        return True
-
-    def on_complete(self, transition, callback):
-        """callback(controller) runs after `transition` completes (and its trace line)."""
-        t = transition if isinstance(transition, int) else TRANSITIONS.index(transition)
-        self._callbacks.setdefault(t, []).append(callback)
-
-    def _raw_token(self, p, fields):
-        raw = []
-        for name, kind, enum in RECORD_FIELDS[p]:
-            value = fields[name]
-            if kind == "enum":
-                value = value if isinstance(value, int) else ENUM_MEMBERS[enum].index(value)
-            elif kind == "fixed" and not isinstance(value, int):
-                scaled = Decimal(str(value)) * SCALE
-                if scaled != scaled.to_integral_value():
-                    raise ValueError("%s: %r has more than %d decimals" % (name, value, PRECISION))
-                value = int(scaled)
-            elif kind == "fixed":
-                value = value * SCALE
-            raw.append(int(value))
-        return tuple(raw)
-
-    # ---- reading it ------------------------------------------------------
-    def tokens(self, place):
-        return self.marking[PLACES.index(place)]
-
-    def marking_dict(self):
-        return {name: self.marking[p] for p, name in enumerate(PLACES)}
-
-    def variables(self):
-        """Variable values: fixed as Decimal, enums by member name."""
-        out = {}
-        for i, name in enumerate(VARIABLES):
-            value = self.vars[i]
-            if VAR_KIND[i] == "fixed":
-                value = Decimal(value) / SCALE
-            elif VAR_KIND[i] == "enum":
-                value = ENUM_MEMBERS[VAR_ENUM[i]][value]
-            elif VAR_KIND[i] == "bool":
-                value = bool(value)
-            out[name] = value
-        return out
-
-    def events(self):
-        """The events since the last call."""
-        events, self._events = self._events, []
-        return events
-
-    # ---- running it ------------------------------------------------------
-    def run_until(self, until):
-        """Process every instant strictly before `until` (TU: int, str or Decimal)."""
-        return self.run_until_ticks(int(Decimal(str(until)) * SCALE))
-
-    def run_until_ticks(self, until):
-        while self.step(until):
-            pass
-        return self.error is None
-
-    def step(self, until):
-        """One instant, if it is before `until` ticks.  True if more may follow."""
-        if self.error is not None or self.idle or self.now >= until:
-            return False
-        try:
-            self._instant()
-        except _RunError as problem:
-            self.error = str(problem)
-            return False
-        following = self._next_instant()
-        if following is None:
-            self.idle = True  # a deadlock, until someone pushes a token
-            return False
-        self.now = following
-        return True
-
-    def finish(self, until):
-        """The trace's last two lines: why the run ended, and the marking."""
-        if self.error is not None:
-            end, reason = self.now, "error: " + self.error
-        elif self.idle:
-            end, reason = self.now, "deadlock"
-        else:
-            end, reason = until, "stop"
-        self._emit(end, "end", None, (), reason, "%s end %s" % (_text(end), reason))
-        marking = tuple((PLACES[p], n) for p, n in enumerate(self.marking) if n)
-        self._emit(end, "marking", None, marking, "",
-                   "%s marking%s" % (_text(end), "".join(" %s=%d" % item for item in marking)))
-
-    def _fail_now(self, message):
-        if self.error is None:
-            self.error = message
-
-    def _instant(self):
-        events_here = 0
-        while True:
-            changed = False
-            t = self._best_startable()
-            while t is not None:
-                self._start(t)
-                events_here = self._count(events_here)
-                changed = True
-                t = self._best_startable()
-            t = self._earliest_due()
-            while t is not None:
-                self._complete(t)
-                events_here = self._count(events_here)
-                changed = True
-                t = self._earliest_due()
-            if not changed:
-                return
-
-    @staticmethod
-    def _count(events_here):
-        if events_here + 1 > MAX_EVENTS_PER_INSTANT:
-            raise _RunError("zeno: more than %d events at one instant" % MAX_EVENTS_PER_INSTANT)
-        return events_here + 1
-
-    def _enabled(self, t):
-        """pnc.net's firing rule: enough tokens on every input arc, every
-        inhibitor place below its weight."""
-        marking = self.marking
-        for p, w, _select, _keep in PRE[t]:
-            if marking[p] < w:
-                return False
-        for p, w in INHIBIT[t]:
-            if marking[p] >= w:
-                return False
-        return True
-
-    def _best_startable(self):
-        completion = self.completion
-        for t in SCAN_ORDER:
-            if completion[t] is None and self._enabled(t):
-                check = _TRY.get(t)
-                if check is None:
-                    return t
-                try:
-                    if check(self):
-                        return t
-                except _RunError as problem:
-                    raise _RunError("%s in %s" % (problem, TRANSITIONS[t])) from None
-        return None
-
-    def _next_instant(self):
-        """The earliest completion, or the first tick at which an idle, enabled
-        transition whose logic reads `now` could start by time alone (the
-        semantics re-check it every tick; `_wake_N` skips provably idle ticks)."""
-        times = [c for c in self.completion if c is not None]
-        for t, wake in _WAKE.items():
-            if self.completion[t] is None and self._enabled(t):
-                w = wake(self)
-                if w is not None:
-                    times.append(w)
-        return min(times) if times else None
-
-    def _earliest_due(self):
-        best = None
-        for t, c in enumerate(self.completion):
-            if c is not None and c <= self.now:
-                key = (c, self.sequence[t])
-                if best is None or key < best[0]:
-                    best = (key, t)
-        return None if best is None else best[1]
-
-    def _start(self, t):
-        self.current = t
-        for p, w, select, keep in PRE[t]:
-            self.marking[p] -= w
-            if p in CAPACITY:
-                queue = self.queues[p]
-                token = queue.pop(self.positions[select] if select >= 0 else 0)
-                if keep >= 0:
-                    self.bound[keep] = token
-                del queue[:w - 1]
-        before = list(self.vars)
-        action = _START.get(t)
-        try:
-            duration = FIRING_TIME[t] if action is None else action(self)
-            completion = _chk(self.now + duration)
-        except _RunError as problem:
-            raise _RunError("%s in %s" % (problem, TRANSITIONS[t])) from None
-        except _Fail as failed:
-            raise _RunError("fail in %s: %s" % (TRANSITIONS[t], FAIL_MESSAGES[failed.args[0]])) from None
-        self.completion[t] = completion
-        self.sequence[t] = self.next_sequence
-        self.next_sequence += 1
-        self._event(t, "start", before)
-
-    def _complete(self, t):
-        self.current = t
-        self.completion[t] = None
-        for p, w, slot in POST[t]:
-            if p in CAPACITY:
-                if self.marking[p] + w > CAPACITY[p]:
-                    raise _RunError("queue overflow in " + PLACES[p])
-                self.queues[p].extend([self.bound[slot]] * w)
-            elif self.marking[p] + w > COUNTER_MAX:
-                raise _RunError("token count overflow in " + PLACES[p])
-            self.marking[p] += w
-        before = list(self.vars)
-        action = _COMPLETE.get(t)
-        if action is not None:
-            try:
-                action(self)
-            except _RunError as problem:
-                raise _RunError("%s in %s" % (problem, TRANSITIONS[t])) from None
-            except _Fail as failed:
-                raise _RunError("fail in %s: %s" % (TRANSITIONS[t], FAIL_MESSAGES[failed.args[0]])) from None
-        self._event(t, "complete", before)
-        for callback in self._callbacks.get(t, ()):
-            callback(self)
-
-    def _event(self, t, kind, before):
-        changes = tuple((i, v) for i, (v, old) in enumerate(zip(self.vars, before)) if v != old)
-        text = "".join(" %s=%s" % (VARIABLES[i], _format_var(i, v)) for i, v in changes)
-        line = "%s %s %s%s" % (_text(self.now), kind, TRANSITIONS[t], text)
-        self._emit(self.now, kind, TRANSITIONS[t], tuple((VARIABLES[i], v) for i, v in changes), "", line)
-
-    def _warn(self, message_id):
-        t = self.current
-        message = WARN_MESSAGES[message_id]
-        self._emit(self.now, "warn", TRANSITIONS[t], (), message,
-                   "%s warn %s %s" % (_text(self.now), TRANSITIONS[t], message))
-
-    def _emit(self, time, kind, transition, changes, message, line):
-        self._events.append(Event(time, kind, transition, changes, message, line))
-        if self.trace is not None:
-            self.trace(line)
+        Controller.__init__(self, PROGRAM)
 
 
 CONTROLLER = HumanoidController  # the controller class, under a fixed name
 
 
-# ---- reading tokens from CSV (the same rules as pnc.tokens) ----
 def read_tokens_csv(place, path):
-    p = PLACES.index(place)
-    fields = RECORD_FIELDS[p]
-    tokens, header = [], None
-    with open(path, encoding="utf-8") as handle:
-        for number, raw_line in enumerate(handle, 1):
-            line = raw_line.split("#", 1)[0].strip()
-            if not line:
-                continue
-            cells = [cell.strip() for cell in line.split(",")]
-            if header is None:
-                header = cells
-                missing = [name for name, _, _ in fields if name not in header]
-                if missing:
-                    raise SystemExit("%s:%d: missing columns: %s" % (path, number, ", ".join(missing)))
-                continue
-            if len(cells) != len(header):
-                raise SystemExit("%s:%d: expected %d cells, got %d" % (path, number, len(header), len(cells)))
-            row = dict(zip(header, cells))
-            tokens.append(tuple(_cell(row[name], kind, enum, path, number) for name, kind, enum in fields))
-    if header is None:
-        raise SystemExit("%s:1: missing header row" % path)
-    return tokens
-
-
-def _cell(text, kind, enum, path, number):
-    if kind == "enum":
-        lowered = [m.lower() for m in ENUM_MEMBERS[enum]]
-        if text.lower() not in lowered:
-            raise SystemExit("%s:%d: unknown value %r" % (path, number, text))
-        return lowered.index(text.lower())
-    if kind == "bool":
-        if text.lower() not in ("true", "false"):
-            raise SystemExit("%s:%d: expected true or false, got %r" % (path, number, text))
-        return 1 if text.lower() == "true" else 0
-    value = _parse_fixed(text, PRECISION if kind == "fixed" else 0)
-    if value is None:
-        raise SystemExit("%s:%d: bad number %r" % (path, number, text))
-    return value
+    """The tokens of a CSV file for a typed place (the rules of `pnc simulate --tokens`)."""
+    return PROGRAM.read_tokens_csv(place, path)
 
 
 def main(argv=None):
-    import argparse
-
-    parser = argparse.ArgumentParser(description="Run the generated controller and print its trace.")
-    parser.add_argument("--until", help="stop time in TU (default: the model's stop_at)")
-    parser.add_argument("--tokens", action="append", default=[], metavar="PLACE=CSV")
-    parser.add_argument("--commands", help="CSV of tokens for the command input place")
-    args = parser.parse_args(argv)
-    until = DEFAULT_UNTIL if args.until is None else _parse_fixed(args.until)
-    if until is None or until < 0:
-        parser.error("--until expects a time in TU with at most %d decimals" % PRECISION)
-    controller = HumanoidController()
-    out = sys.stdout
-    controller.trace = lambda line: out.write(line + "\n")
-    pushes = []
-    if args.commands:
-        if COMMAND_PLACE is None:
-            parser.error("this model has no command input place; use --tokens PLACE=CSV")
-        pushes.append((COMMAND_PLACE, args.commands))
-    for item in args.tokens:
-        place, _, path = item.partition("=")
-        if place not in PLACES or PLACES.index(place) not in CAPACITY:
-            parser.error("--tokens: %r is not a typed place" % place)
-        pushes.append((place, path))
-    for place, path in pushes:
-        for token in read_tokens_csv(place, path):
-            controller.push(place, token)
-    controller.run_until_ticks(until)
-    controller.finish(until)
-    return 0
+    return run_main(PROGRAM, CONTROLLER, argv)
 
 
 if __name__ == "__main__":

@@ -4,8 +4,9 @@ The pipeline (pnc.pipeline strings the phases together, in this order):
 
     pnc.frontend    text (pnc DSL, GPenSIM .m, PNML) -> a validated pnc.model.Model
     pnc.analysis    reachability, coverability, liveness, invariants, proven bounds
-    pnc.ir          Model + proven bounds -> the lowered tables every back end formats
-    pnc.simulation  the reference timed simulator
+    pnc.ir          Model + proven bounds -> the IR every execution reads (docs/ir.md)
+    pnc.runtime     the runtimes as source files (Python engine, C engine)
+    pnc.simulation  runs of the Python runtime; the reference simulator (the oracle)
     pnc.backends    Python controller, C header, PNML and .pn text
     pnc.reports     verdicts, plots and pictures for people
     pnc.cli         the `pnc` command
@@ -47,7 +48,7 @@ def compile(model, directory, base=None):  # noqa: A001 - the verb users know, a
 
 
 def simulate(model, *, until=None, tokens=None):
-    """Run the reference timed simulator (`until` in ticks; `tokens`: place -> tokens)."""
+    """Run the model (pnc's Python runtime over its IR; `until` in ticks; `tokens`: place -> tokens)."""
     from pnc.pipeline import simulate as run
 
     return run(model, until=until, tokens=tokens)

@@ -2,15 +2,18 @@
 
     load       pnc.frontend     text (pnc DSL, GPenSIM .m, PNML) -> a validated Model
     bounds     pnc.analysis     proven token bounds of the model's P/T skeleton
-    lower      pnc.ir           Model + bounds -> flat tables (Lowered)
-    emit       pnc.backends     Lowered -> Python controller, C header, C trace program
-    simulate   pnc.simulation   the reference timed simulator, with the same limits
+    lower      pnc.ir           Model + bounds -> the IR (pnc.ir.program.Program)
+    emit       pnc.backends     IR -> Python controller, C header, C trace program
+    simulate   pnc.simulation   the Python runtime (pnc/runtime/engine.py) over the IR
 
 The order matters in one place: bounds must be known before lowering, because
-they choose the C integer widths and the queue capacities, and the simulator
-must run with the very same limits, so that every execution agrees even when
-a queue overflows.  Phases never call back up this list; this module is the
-only one that strings them together (the CLI and pnc's Python API call it).
+they choose the integer widths and the queue capacities, and every execution
+reads the very same IR, so that they agree even when a queue overflows.
+`pnc simulate` runs the generated Python module itself (the runtime plus the
+IR's tables and logic), so it is the Python execution; the reference
+simulator (pnc.simulation.reference, the Model-level oracle) is for the tests.
+Phases never call back up this list; this module is the only one that
+strings them together (the CLI and pnc's Python API call it).
 """
 
 from __future__ import annotations
@@ -25,8 +28,8 @@ from pnc.model import Model, TokenValue
 if TYPE_CHECKING:  # the phases are imported when they run
     from pnc.frontend.load import LoadResult
     from pnc.ir.limits import Limits
-    from pnc.ir.rows import Lowered
-    from pnc.simulation.simulate import Run
+    from pnc.ir.program import Program, RunPolicy
+    from pnc.simulation.run import Run
 
 #: the analyser's exploration cap when it is asked for bounds at compile/simulate time
 BOUNDS_MAX_STATES = 2_000
@@ -64,11 +67,12 @@ def limits(model: Model) -> Limits:
     return run_limits(model, proven_bounds(model))
 
 
-def lowered(model: Model, base: str | None = None) -> Lowered:
-    """The model as the back ends' tables, with its proven bounds."""
+def lowered(model: Model, base: str | None = None, policy: RunPolicy | None = None) -> Program:
+    """The model as the IR, with its proven bounds and run-time policy."""
     from pnc.ir.lower import lower
+    from pnc.ir.program import RunPolicy
 
-    return lower(model, proven_bounds(model), base)
+    return lower(model, proven_bounds(model), base, policy or RunPolicy())
 
 
 def render_files(model: Model, base: str | None = None) -> dict[str, str]:
@@ -77,12 +81,12 @@ def render_files(model: Model, base: str | None = None) -> dict[str, str]:
     from pnc.backends.python import render_python
     from pnc.backends.templates import template_environment
 
-    low = lowered(model, base)
+    program = lowered(model, base)
     env = template_environment()
     return {
-        f"{low.base}.py": render_python(low, env),
-        f"{low.base}.h": render_header(low, env),
-        f"{low.base}_trace.c": render_trace_program(low, env),
+        f"{program.base}.py": render_python(program, env),
+        f"{program.base}.h": render_header(program, env),
+        f"{program.base}_trace.c": render_trace_program(program, env),
     }
 
 
@@ -94,10 +98,32 @@ def compile_model(model: Model, directory: str | Path, base: str | None = None) 
     return write_all(directory, render_files(model, base))
 
 
+@functools.lru_cache(maxsize=8)
+def python_controller(model: Model, base: str | None = None):
+    """(IR, controller class) of the generated Python module, executed in memory."""
+    from pnc.backends.python import load_python_module
+
+    program = lowered(model, base)
+    return program, load_python_module(program).CONTROLLER
+
+
 def simulate(model: Model, *, until: int | None = None,
              tokens: Mapping[str, list[TokenValue]] | None = None) -> Run:
-    """One run of the reference simulator with the model's run-time limits
-    (see pnc.simulation.simulate.simulate)."""
-    from pnc.simulation.simulate import simulate as run
+    """One run of the Python runtime over the model's IR (what `pnc simulate`
+    prints): from the initial marking until `until` ticks (default: the
+    model's `stop_at`, else DEFAULT_HORIZON_TU), after pushing `tokens`
+    (place name -> tokens, FIFO order) at time 0.  Run-time errors of the
+    model end the run with reason `error: ...`; they are not exceptions."""
+    from pnc.model.interface import default_until
+    from pnc.simulation.run import run_controller
+
+    program, controller = python_controller(model)
+    return run_controller(program, controller, default_until(model) if until is None else until, tokens)
+
+
+def reference_simulate(model: Model, *, until: int | None = None,
+                       tokens: Mapping[str, list[TokenValue]] | None = None) -> Run:
+    """One run of the reference simulator (the oracle) with the model's run-time limits."""
+    from pnc.simulation.reference import simulate as run
 
     return run(model, limits(model), until=until, tokens=tokens)

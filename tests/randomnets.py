@@ -367,8 +367,17 @@ SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=undefined", "
 
 
 def reference_trace(model: Model, until: int | None = None, tokens=None) -> str:
+    """The oracle's trace: the Model-level reference simulator (pnc.simulation.reference)."""
+    from pnc.pipeline import reference_simulate
+    from pnc.simulation.run import format_trace
+
+    return format_trace(model, reference_simulate(model, until=until, tokens=tokens))
+
+
+def runtime_trace(model: Model, until: int | None = None, tokens=None) -> str:
+    """`pnc simulate`'s trace: the Python runtime over the IR."""
     from pnc.pipeline import simulate
-    from pnc.simulation.simulate import format_trace
+    from pnc.simulation.run import format_trace
 
     return format_trace(model, simulate(model, until=until, tokens=tokens))
 

@@ -209,11 +209,12 @@ def test_the_timed_runs_do_what_the_headers_say(compiled):
     assert philosophers[-2:] == ["1.000 end deadlock", "1.000 marking pLeft0=1 pLeft1=1 pLeft2=1"]
     producer = three_traces(compiled, "producer_unbounded.pn")[0].splitlines()
     # 19 parts made by 19; tPack takes 2 at 2, 7, 12 and 17; at 20 both transitions are firing
-    # (their tokens are out of pReady and pPacker), so only the store shows: 19 - 8 = 11
-    assert producer[-1] == "20.000 marking pStore=11"
+    # (their tokens are out of pReady and pPacker), so the store shows 19 - 8 = 11, and the
+    # two firings in flight are listed with their completion times
+    assert producer[-1] == "20.000 marking pStore=11 firing tProduce@20.000 tPack@22.000"
     conveyor = three_traces(compiled, "conveyor.pn")[0]
     assert "0.75 warn tScan overweight parcel\n0.75 start tScan scanned=2" in conveyor
-    assert conveyor.endswith("4.00 end deadlock\n4.00 marking pNorth=1 pSouth=1 pFreight=1\n")
+    assert conveyor.endswith("4.00 end quiescent\n4.00 marking pNorth=1 pSouth=1 pFreight=1\n")
     traffic = three_traces(compiled, "traffic_light.pn")[0]
     assert "warn tSideCaution pedestrians are queueing up" in traffic
 
@@ -222,7 +223,7 @@ def test_tokens_from_a_csv_reach_all_three_alike(compiled, tmp_path):
     csv = tmp_path / "parcels.csv"
     csv.write_text("# two more parcels\nweight,dest,size\n3.25,north,SMALL\n21,south,large\n")
     reference, python, c = three_traces(compiled, "conveyor.pn", ("pIncoming", csv))
-    assert reference.endswith("6.50 end deadlock\n6.50 marking pNorth=2 pSouth=1 pFreight=2\n")
+    assert reference.endswith("6.50 end quiescent\n6.50 marking pNorth=2 pSouth=1 pFreight=2\n")
     assert python == reference and c == reference
 
 

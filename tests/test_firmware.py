@@ -103,7 +103,7 @@ def test_firmware_trace_under_qemu_equals_host_and_simulator(firmware_build, tmp
 
     # The run really moved the robot (so equality is not of two empty traces).
     assert "HN.gamma=5.000" in reference and "TR.beta=-40.000" in reference
-    assert re.search(r"^\d+\.000 end (stop|deadlock)$", reference, re.MULTILINE), reference[-500:]
+    assert re.search(r"^\d+\.000 end (stop|quiescent)$", reference, re.MULTILINE), reference[-500:]
     assert qemu == reference
     assert host == reference
     assert generated == reference

@@ -190,8 +190,8 @@ def test_figure5_trace_moves_with_the_right_transitions(figure5_run):
     assert completes.count("tHNa-") == 120
     assert not [line for line in lines if " warn " in line]
     # once the last command is done nothing can happen before new commands
-    # arrive: the timed semantics calls that a deadlock; every axis is idle
-    assert lines[-2] == "240.000 end deadlock"
+    # arrive, and the command queue is empty: the run ends quiescent, every axis idle
+    assert lines[-2] == "240.000 end quiescent"
     assert lines[-1] == "240.000 marking " + " ".join(
         f"p{name.split('.')[0]}{name.split('.')[1][0]}Idle=1" for name in ANGLES)
     # the fourth command's firings of tHNa- start 0.25 TU before they complete

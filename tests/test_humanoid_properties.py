@@ -97,8 +97,8 @@ commands_strategy = st.lists(
 def test_random_scripts_follow_the_rules(commands):
     model = humanoid()
     run = simulate(model, until=600 * SCALE, tokens={"pCommandsBuffer": [token(*c) for c in commands]})
-    assert run.reason in ("deadlock", "stop"), run.reason       # never a run-time error
-    assert run.reason == "deadlock"                             # everything done: idle
+    assert run.reason in ("quiescent", "stop"), run.reason      # never a run-time error, never stuck
+    assert run.reason == "quiescent"                            # everything done: idle, waiting for commands
     changes, warnings = expected(commands)
     got = {name: list(t.points[1:]) for name, t in trajectories(model, run).items() if t.moved}
     assert got == {name: points for name, points in changes.items() if points}

@@ -20,6 +20,7 @@ BASE = {"pnc.errors", "pnc.resources", "pnc.output", "pnc.version"}
 #: package -> the packages it may import (besides itself and BASE)
 ALLOWED = {
     "pnc.model": set(),
+    "pnc.runtime": set(),  # the runtimes import nothing of pnc: the generated code includes them verbatim
     "pnc.frontend": {"pnc.model"},
     "pnc.analysis": {"pnc.model"},
     "pnc.ir": {"pnc.model"},

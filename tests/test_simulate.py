@@ -13,13 +13,17 @@ from pnc.model.evaluate import INT64_MAX
 from pnc.frontend.load import load_text
 from pnc.frontend.tokens import parse_time
 from pnc.model.interface import command_place
-from pnc.pipeline import simulate
-from pnc.simulation.simulate import format_trace
+from pnc.pipeline import reference_simulate, simulate
+from pnc.simulation.run import format_trace
 
 
 def trace(source: str, until: int | None = None, tokens=None) -> list[str]:
+    """The trace of `pnc simulate` (the Python runtime over the IR), checked
+    against the reference simulator's (the oracle) on every rule below."""
     model = load_text(source).model
-    return format_trace(model, simulate(model, until=until, tokens=tokens)).splitlines()
+    runtime = format_trace(model, simulate(model, until=until, tokens=tokens))
+    assert runtime == format_trace(model, reference_simulate(model, until=until, tokens=tokens))
+    return runtime.splitlines()
 
 
 def test_inputs_leave_at_start_outputs_arrive_at_completion():
@@ -81,7 +85,8 @@ def test_nothing_happens_at_stop_at_itself():
     lines = trace("""
         module m { places p; transitions t; arcs { p -> t -> p; } }
         dynamics { m0 = { p: 1 }; ft = { t: 1 }; stop_at = 2; }""")
-    assert lines == ["0.000 start t", "1.000 complete t", "1.000 start t", "2.000 end stop", "2.000 marking"]
+    # the firing that started at 1 is still in flight at the stop
+    assert lines == ["0.000 start t", "1.000 complete t", "1.000 start t", "2.000 end stop", "2.000 marking firing t@2.000"]
 
 
 def test_until_overrides_stop_at():
@@ -238,7 +243,7 @@ def test_cli_simulate_writes_the_trace(tmp_path, capsys):
                                                     "1.000 marking"]
     out = tmp_path / "trace.txt"
     assert main(["simulate", str(model), "--until", "0.5", "--trace", str(out)]) == 0
-    assert out.read_text(encoding="utf-8") == "0.000 start t\n0.500 end stop\n0.500 marking\n"
+    assert out.read_text(encoding="utf-8") == "0.000 start t\n0.500 end stop\n0.500 marking firing t@1.000\n"
 
 
 def test_cli_simulate_exit_status_on_bad_input_and_run_errors(tmp_path):

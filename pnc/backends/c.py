@@ -1,6 +1,6 @@
 """The C99 header and the C trace program: context for templates/controller.h.j2 and trace.c.j2.
 
-Every identifier comes from pnc.ir.lower (mangled by pnc.ir.names), every string
+Every identifier comes from the IR (mangled by pnc.ir.names), every string
 through `c_string`, every comment through `c_comment`.
 """
 
@@ -10,13 +10,13 @@ from dataclasses import dataclass
 
 import jinja2
 
-from pnc.version import __version__
-from pnc.ir.limits import MAX_EVENTS_PER_INSTANT, zeno_message
-from pnc.ir.rows import Lowered
+from pnc.backends.c_logic import c_int64, transition_functions
 from pnc.errors import error
-from pnc.ir.logic import LogicContext, c_int64
-from pnc.ir.lower import raw_token
+from pnc.ir.limits import MAX_EVENTS_PER_INSTANT, zeno_message
+from pnc.ir.lower import enum_indices, raw_token
 from pnc.ir.names import c_comment, c_string
+from pnc.ir.program import Program
+from pnc.version import __version__
 
 _ERRORS = ("DIV_ZERO", "OVERFLOW", "RANGE", "NEGATIVE_FT", "QUEUE_OVERFLOW", "COUNT_OVERFLOW", "FAIL", "ZENO",
            "BAD_PLACE")
@@ -26,7 +26,7 @@ def _byte_len(text: str) -> int:
     return len(text.encode("utf-8"))
 
 
-def line_max(low: Lowered) -> int:
+def line_max(low: Program) -> int:
     """The longest trace line the header can format, plus the NUL."""
     time = 22
     names = [_byte_len(t.name) for t in low.transitions] or [0]
@@ -38,7 +38,8 @@ def line_max(low: Lowered) -> int:
     errors = max(errors, max([_byte_len(v.name) for v in low.variables] or [0]) + max(names) + 20,
                  max(place_names) + 30, _byte_len(zeno_message()) + 8)
     end = time + 12 + errors
-    marking = time + 9 + sum(2 + n + 10 for n in place_names)
+    in_flight = 7 + sum(2 + n + 22 for n in names)
+    marking = time + 9 + sum(2 + n + 10 for n in place_names) + in_flight
     return max(event, warn, end, marking, 64) + 1
 
 
@@ -49,7 +50,7 @@ def _int_type(limit: int, signed: bool = False) -> str:
     return "int64_t" if signed else "uint64_t"
 
 
-def header_context(low: Lowered) -> dict:
+def header_context(low: Program) -> dict:
     n, N = low.base, low.base.upper()
     typed = [p for p in low.places if p.record]
     record_ids = {r.name: i for i, r in enumerate(low.records)}
@@ -66,12 +67,12 @@ def header_context(low: Lowered) -> dict:
     pre, post, inhibit = _sparse(low, "inputs"), _sparse(low, "outputs"), _sparse(low, "inhibitors")
     unproven = low.limits.unproven()
     return dict(
-        n=n, N=N, version=__version__, model_name=c_comment(low.model.name),
+        n=n, N=N, version=__version__, model_name=c_comment(low.name),
         sources=[(c_comment(path), sha) for path, sha in low.sources],
         precision=low.precision, scale=low.scale, max_events=MAX_EVENTS_PER_INSTANT,
         place_count=len(low.places), transition_count=len(low.transitions), var_count=len(low.variables),
         var_array=max(1, len(low.variables)), place_array=max(1, len(low.places)),
-        transition_array=max(1, len(low.transitions)), slot_array=max(1, len(low.slot_records)),
+        transition_array=max(1, len(low.transitions)), slot_array=max(1, len(low.slots)),
         line_max=line_max(low), errors=list(enumerate(_ERRORS, 1)),
         counter_type=f"uint{low.limits.counter_bits}_t", counter_max=low.limits.counter_max,
         counter_note=_counter_note(low, unproven),
@@ -87,7 +88,7 @@ def header_context(low: Lowered) -> dict:
                         for p in typed for tok in p.m0_tokens],
         transitions=[dict(index=t.index, c=t.c_name, name=c_string(t.name), comment=_t_comment(t),
                           priority=t.priority, ft=str(t.firing_time) if -2 ** 31 < t.firing_time < 2 ** 31 else c_int64(t.firing_time), clock=int(t.clock),
-                          has_try=t.has_try, has_start=t.has_start, has_ft=t.has_ft, has_complete=t.has_complete)
+                          **_logic_flags(low, t))
                      for t in low.transitions],
         pre=pre, post=post, inhibit=inhibit,
         scan=", ".join(str(i) for i in low.scan_order) or "0",
@@ -98,24 +99,31 @@ def header_context(low: Lowered) -> dict:
                for e in low.enums],
         enum_offsets=_enum_offsets(low),
         enum_names=[c_string(m) for e in low.enums for m, _ in e.members] or ['""'],
-        records=records, slot_local=", ".join(str(i) for i in low.slot_local) or "0",
+        records=records, slot_local=", ".join(str(s.local) for s in low.slots) or "0",
+        inputs=[p.index for p in low.places if p.is_input],
         warn_messages=[c_string(m) for m in low.warn_messages] or ['""'],
         fail_messages=[c_string(m) for m in low.fail_messages] or ['""'],
         zeno=c_string(zeno_message()),
-        logic=list(low.c_logic),
+        logic=[block for t in range(len(low.transitions)) for block in transition_functions(low, t, n)],
         cost=_cost(low, pre, inhibit),
         weight_type=_int_type(max([e.weight for t in low.transitions for e in t.inputs + t.outputs]
                                   + [w for t in low.transitions for _, w in t.inhibitors] + [1])),
-        slot_type=_int_type(len(low.slot_records) + 1, signed=True),
-        start_type=_int_type(max(pre["total"], post["total"], inhibit["total"], len(low.slot_records), 1)),
+        slot_type=_int_type(len(low.slots) + 1, signed=True),
+        start_type=_int_type(max(pre["total"], post["total"], inhibit["total"], len(low.slots), 1)),
         cap_type=_int_type(max([p.capacity + p.offset for p in low.places] + [p.m0 for p in low.places] + [1])),
         ft_type="int32_t" if all(-2 ** 31 <= t.firing_time < 2 ** 31 for t in low.transitions) else "int64_t",
         prio_type=_int_type(max([abs(t.priority) for t in low.transitions] + [1]) + 1, signed=True),
-        index_type=_int_type(max(len(low.places), len(low.transitions), len(low.slot_records), 1) + 1),
+        index_type=_int_type(max(len(low.places), len(low.transitions), len(low.slots), 1) + 1),
     )
 
 
-def _counter_note(low: Lowered, unproven) -> str:
+def _logic_flags(low: Program, t) -> dict:
+    body = low.logic[t.logic] if t.logic >= 0 else None
+    return dict(has_try=bool(body and body.has_try), has_start=bool(body and body.on_start),
+                has_ft=bool(body and body.firing_time is not None), has_complete=bool(body and body.on_complete))
+
+
+def _counter_note(low: Program, unproven) -> str:
     if unproven:
         listed = ", ".join(c_comment(p) for p in unproven[:12]) + (" ..." if len(unproven) > 12 else "")
         return (f"uint{low.limits.counter_bits}_t, checked on every deposit: no bound proven for "
@@ -123,7 +131,7 @@ def _counter_note(low: Lowered, unproven) -> str:
     return f"uint{low.limits.counter_bits}_t (every place has a proven bound), still checked on every deposit"
 
 
-def _record_c(low: Lowered, record: str | None) -> str:
+def _record_c(low: Program, record: str | None) -> str:
     return next((r.c_name for r in low.records if r.name == record), "")
 
 
@@ -138,7 +146,7 @@ def _t_comment(t) -> str:
     return f"{c_comment(t.name)}{line}"
 
 
-def _sparse(low: Lowered, which: str) -> dict:
+def _sparse(low: Program, which: str) -> dict:
     """A sparse table: one row per transition, start offsets, flat entries."""
     starts, rows, total = [], [], 0
     for t in low.transitions:
@@ -156,7 +164,7 @@ def _sparse(low: Lowered, which: str) -> dict:
     return dict(starts=", ".join(map(str, starts)), rows=rows, total=total, max_row=max([len(getattr(t, which)) for t in low.transitions] or [0]))
 
 
-def _enum_offsets(low: Lowered) -> str:
+def _enum_offsets(low: Program) -> str:
     offsets, total = [], 0
     for e in low.enums:
         offsets.append(total)
@@ -164,16 +172,16 @@ def _enum_offsets(low: Lowered) -> str:
     return ", ".join(map(str, offsets)) or "0"
 
 
-def _cost(low: Lowered, pre: dict, inhibit: dict) -> dict:
+def _cost(low: Program, pre: dict, inhibit: dict) -> dict:
     t_count = len(low.transitions)
     capacity = max([p.capacity for p in low.places] or [0])
-    selects = max([len(t.selects) for t in low.transitions] or [0])
+    selects = max([len(b.selects) for b in low.logic] or [0])
     per_scan = t_count * (pre["max_row"] + inhibit["max_row"] + selects * capacity)
     return dict(per_scan=per_scan, per_event=per_scan + t_count, transitions=t_count, capacity=capacity,
                 selects=selects)
 
 
-def initialiser(low: Lowered, record: str, raw: tuple[int, ...]) -> str:
+def initialiser(low: Program, record: str, raw: tuple[int, ...]) -> str:
     """A C99 initialiser for one token of `record` (raw field values)."""
     rec = next(r for r in low.records if r.name == record)
     enums = low.enums
@@ -188,11 +196,11 @@ def initialiser(low: Lowered, record: str, raw: tuple[int, ...]) -> str:
     return "{" + ", ".join(cells) + "}"
 
 
-def render_header(low: Lowered, env: jinja2.Environment) -> str:
+def render_header(low: Program, env: jinja2.Environment) -> str:
     return env.get_template("controller.h.j2").render(**header_context(low))
 
 
-def render_trace_program(low: Lowered, env: jinja2.Environment) -> str:
+def render_trace_program(low: Program, env: jinja2.Environment) -> str:
     return env.get_template("trace.c.j2").render(**header_context(low))
 
 
@@ -204,19 +212,17 @@ class CTokenSpelling:
     state_type: str
     record_type: str
     push_function: str
-    low: Lowered
+    low: Program
     record: str
 
     def initialiser(self, token) -> str:
-        model = self.low.model
-        ctx = LogicContext(model, {}, {}, {(e.name, m): i for e in model.enums for i, m in enumerate(e.members)}, {})
-        return initialiser(self.low, self.record, raw_token(ctx, token))
+        return initialiser(self.low, self.record, raw_token(enum_indices(self.low), token))
 
 
-def c_token_spelling(low: Lowered, place: str) -> CTokenSpelling:
+def c_token_spelling(low: Program, place: str) -> CTokenSpelling:
     row = next((p for p in low.places if p.name == place and p.record), None)
     if row is None:
-        raise error(f"'{place}' is not a typed place of {low.model.name}")
+        raise error(f"'{place}' is not a typed place of {low.name}")
     record = next(r for r in low.records if r.name == row.record)
     return CTokenSpelling(f"{low.base}_state", f"{low.base}_{record.c_name}", f"{low.base}_push_{row.c_name}",
                           low, row.record)

@@ -1,18 +1,31 @@
-"""Emit the Python controller: context for templates/controller.py.j2.
+"""Emit the Python controller: the runtime verbatim, the IR's tables, and one
+factory per shared logic body (templates/controller.py.j2 lays them out).
 
-The template lays out what pnc.ir.lower computed; the small formatting
-helpers here turn tables into literal text (ASCII only, escaped,
-deterministic).
+A factory takes one parameter row and returns the body's functions for that
+instance (closures over the row), so the 22 axes of the humanoid share one
+body each.  `logic_source` is also what `pnc simulate` executes, so the
+simulator and the generated module run the same code.
 """
 
 from __future__ import annotations
 
+import re
+
 import jinja2
 
-from pnc.version import __version__
 from pnc.ir.limits import MAX_EVENTS_PER_INSTANT
-from pnc.ir.rows import Lowered
 from pnc.ir.names import python_comment, python_string
+from pnc.ir.program import (Clock, Const, Fail, Logic, Node, Op, Param, Program, SetVar, TokenField, Tokens, Var,
+                            Wake, WakeAll, WakeAny, WakeAt, WakeIf, WakePoll, Warn, When)
+from pnc.resources import data_dir
+from pnc.version import __version__
+
+RUNTIME = "engine.py"
+
+
+def runtime_source() -> str:
+    """pnc/runtime/engine.py, as the generated module includes it."""
+    return (data_dir("runtime") / RUNTIME).read_text(encoding="utf-8")
 
 
 def _tuple(items) -> str:
@@ -25,46 +38,205 @@ def _line_note(line: int) -> str:
 
 
 # --------------------------------------------------------------------------
-# Python
+# Logic bodies -> Python
 
 
-def python_context(low: Lowered) -> dict:
-    typed = [p for p in low.places if p.record]
-    records = {r.name: r for r in low.records}
-    logic_index = {t.index for t in low.transitions}
+_CALLS = {"add": "_chk({0} + {1})", "sub": "_chk({0} - {1})", "mul": "_chk({0} * {1})", "div": "_div({0}, {1})",
+          "mod": "_mod({0}, {1})", "fmul": "_fmul({0}, {1}, {scale})", "fdiv": "_fdiv({0}, {1}, {scale})",
+          "min": "_min({0}, {1})", "max": "_max({0}, {1})", "clamp": "_clamp({0}, {1}, {2})",
+          "neg": "_chk(-{0})", "abs": "_chk(abs({0}))", "not": "(not {0})",
+          "scale": "_chk({0} * {scale})", "unscale": "_div({0}, {scale})",
+          "eq": "({0} == {1})", "ne": "({0} != {1})", "lt": "({0} < {1})", "le": "({0} <= {1})",
+          "gt": "({0} > {1})", "ge": "({0} >= {1})",
+          "and": "(bool({0}) and bool({1}))", "or": "(bool({0}) or bool({1}))", "if": "({1} if {0} else {2})"}
+
+
+class PythonLogic:
+    """Python text for one body's expressions and statements.  Inside the
+    functions: `V` variables, `M` marking, `B` slots, `now`, `p<k>` params."""
+
+    def __init__(self, scale: int):
+        self.scale = scale
+
+    def expr(self, node: Node) -> str:
+        if isinstance(node, Const):
+            return str(node.value)
+        if isinstance(node, Param):
+            return f"p{node.index}"
+        if isinstance(node, Var):
+            return f"V[p{node.param}]"
+        if isinstance(node, Tokens):
+            return f"M[p{node.param}]"
+        if isinstance(node, TokenField):
+            return f"B[p{node.param}][{node.field}]"
+        if isinstance(node, Clock):
+            return "now"
+        if isinstance(node, Op):
+            return _CALLS[node.op].format(*(self.expr(a) for a in node.args), scale=self.scale)
+        raise AssertionError(f"cannot format {node!r}")
+
+    def body(self, stmts, depth: int) -> list[str]:
+        pad = "    " * depth
+        lines: list[str] = []
+        for stmt in stmts:
+            if isinstance(stmt, SetVar):
+                lines.append(f"{pad}v = {self.expr(stmt.value)}")
+                checks = [f"v < {self.expr(stmt.low)}"] if stmt.low is not None else []
+                checks += [f"v > {self.expr(stmt.high)}"] if stmt.high is not None else []
+                if checks:
+                    lines += [f"{pad}if {' or '.join(checks)}:", f"{pad}    raise _RangeError(p{stmt.param})"]
+                lines.append(f"{pad}V[p{stmt.param}] = v")
+            elif isinstance(stmt, When):
+                lines.append(f"{pad}if {self.expr(stmt.condition)}:")
+                lines += self.body(stmt.then, depth + 1) or [pad + "    pass"]
+                if stmt.otherwise:
+                    lines.append(f"{pad}else:")
+                    lines += self.body(stmt.otherwise, depth + 1)
+            elif isinstance(stmt, Warn):
+                lines.append(f"{pad}c._warn({self.expr(stmt.message)})")
+            elif isinstance(stmt, Fail):
+                lines.append(f"{pad}raise _Fail({self.expr(stmt.message)})")
+        return lines
+
+    def wake(self, wake: Wake) -> str:
+        """Each part evaluated on its own: an error in it means `now + 1` (pnc.model.evaluate.wake_time)."""
+        if isinstance(wake, WakeIf):
+            return f"_wtry(lambda: now + 1 if {self.expr(wake.condition)} else None, now)"
+        if isinstance(wake, WakeAt):
+            return f"_wtry(lambda: _wcmp({wake.op!r}, {self.expr(wake.bound)}, now), now)"
+        if isinstance(wake, (WakeAll, WakeAny)):
+            combine = "_wand" if isinstance(wake, WakeAll) else "_wor"
+            text = self.wake(wake.parts[0])
+            for part in wake.parts[1:]:
+                text = f"{combine}({text}, {self.wake(part)})"
+            return text
+        assert isinstance(wake, WakePoll)
+        return "now + 1"
+
+
+def logic_factory(body: Logic, scale: int, note: str) -> str:
+    """`def _logic_N(p0, ...)`: the body's (try, wake, start, complete) for one row."""
+    emit = PythonLogic(scale)
+    params = ", ".join(f"p{i}" for i in range(len(body.params)))
+    blocks, names = [], []
+    if body.has_try:
+        lines = ["def try_(c):"]
+        for s in body.selects:
+            condition = emit.expr(s.where) if s.where is not None else "True"
+            lines += [f"    for i, token in enumerate(c.queues[p{s.place}]):", f"        B[p{s.slot}] = token",
+                      f"        if {condition}:", f"            c.positions[p{s.slot}] = i", "            break",
+                      "    else:", "        return False"]
+        lines.append(f"    return bool({emit.expr(body.guard)})" if body.guard is not None else "    return True")
+        blocks.append(_with_locals(lines))
+    names.append("try_" if body.has_try else "None")
+    if body.wake is not None:
+        lines = ["def wake(c):"]
+        if isinstance(body.wake, WakePoll):
+            lines.append("    return c.now + 1")
+        else:
+            for s in body.selects:
+                condition = emit.expr(s.where) if s.where is not None else "True"
+                lines += [f"    for token in c.queues[p{s.place}]:", f"        B[p{s.slot}] = token",
+                          f"        if {condition}:", "            break", "    else:", "        return None"]
+            lines.append(f"    return {emit.wake(body.wake)}")
+        blocks.append(_with_locals(lines))
+    names.append("wake" if body.wake is not None else "None")
+    if body.on_start or body.firing_time is not None:
+        lines = ["def start(c):", *emit.body(body.on_start, 1)]
+        if body.firing_time is not None:
+            lines += [f"    ft = {emit.expr(body.firing_time)}", "    if ft < 0:",
+                      "        raise _RunError('negative firing time')", "    return ft"]
+        blocks.append(_with_locals(lines))
+    names.append("start" if body.on_start or body.firing_time is not None else "None")
+    if body.on_complete:
+        blocks.append(_with_locals(["def complete(c):", *emit.body(body.on_complete, 1)]))
+    names.append("complete" if body.on_complete else "None")
+    inner = "\n\n".join("\n".join("    " + line if line else line for line in block.splitlines()) for block in blocks)
+    return (f"def _logic_{body.index}({params}):  # {note}\n" + (inner + "\n\n" if inner else "")
+            + f"    return {', '.join(names)}")
+
+
+_LOCALS = (("V", "    V = c.vars"), ("M", "    M = c.marking"), ("B", "    B = c.bound"), ("now", "    now = c.now"))
+
+
+def _with_locals(lines: list[str]) -> str:
+    """The function with only the local aliases its body uses (fast, and no unused names)."""
+    body = "\n".join(lines[1:])
+    used = [line for name, line in _LOCALS if re.search(rf"(?<![.\w]){name}\b", body)]
+    return "\n".join([lines[0], *used, *lines[1:]])
+
+
+def _body_note(program: Program, body: Logic) -> str:
+    first = python_comment(program.transitions[body.instances[0]].name)
+    more = len(body.instances) - 1
+    return first + (f" and {more} more" if more else "")
+
+
+def logic_source(program: Program) -> str:
+    """The logic factories and the table of each transition's (body, row)."""
+    blocks = [logic_factory(body, program.scale, _body_note(program, body)) for body in program.logic]
+    return "\n\n\n".join(blocks)
+
+
+# --------------------------------------------------------------------------
+# The module
+
+
+def python_context(program: Program) -> dict:
+    typed = [p for p in program.places if p.record]
+    records = {r.name: r for r in program.records}
+    writes = _writes(program)
     return dict(
-        version=__version__, model_title=_docstring_text(low.model.name),
-        sources=[(_docstring_text(path), sha) for path, sha in low.sources],
-        class_name=low.python_class, base=low.base, precision=low.precision, scale=low.scale,
-        max_events=MAX_EVENTS_PER_INSTANT, counter_max=low.limits.counter_max, default_until=low.default_until,
-        command_place=python_string(low.command_place) if low.command_place else "None",
+        version=__version__, model_title=_docstring_text(program.name),
+        model_name=python_string(program.name),
+        sources=[(_docstring_text(path), sha) for path, sha in program.sources],
+        class_name=program.python_class, base=program.base, precision=program.precision, scale=program.scale,
+        max_events=MAX_EVENTS_PER_INSTANT, counter_max=program.limits.counter_max,
+        default_until=program.default_until,
+        command_place=python_string(program.command_place) if program.command_place else "None",
         example_place=python_string(typed[0].name) if typed else "'<typed place>'",
-        places=[dict(index=p.index, name_literal=python_string(p.name), note=_place_note(p)) for p in low.places],
-        transitions=[_python_transition(t) for t in low.transitions],
-        m0=_tuple(p.m0 for p in low.places),
+        clock_step=program.policy.clock_step, retry=python_string(program.policy.retry),
+        places=[dict(index=p.index, name_literal=python_string(p.name), note=_place_note(p)) for p in program.places],
+        transitions=[_python_transition(program, t, writes) for t in program.transitions],
+        m0=_tuple(p.m0 for p in program.places),
+        inputs=_tuple(p.index for p in program.places if p.is_input),
         capacity=", ".join(f"{p.index}: {p.capacity}" for p in typed),
+        place_records=", ".join(f"{p.index}: {python_string(p.record)}" for p in typed),
         queues0=", ".join(f"{p.index}: [{', '.join(repr(tok) for tok in p.m0_tokens)}]" for p in typed),
-        priority=_tuple(t.priority for t in low.transitions),
-        firing_time=_tuple(t.firing_time for t in low.transitions),
-        scan_order=_tuple(low.scan_order),
-        clock=_tuple(t.clock for t in low.transitions),
-        variables=[dict(name_literal=python_string(v.name), kind=v.kind, note=_line_note(v.line)) for v in low.variables],
-        var_kinds=_tuple(python_string(v.kind) for v in low.variables),
-        var_enums=_tuple(v.enum for v in low.variables),
-        var_init=_tuple(v.initial for v in low.variables),
-        enums=[_tuple(python_string(m) for m, _ in e.members) for e in low.enums],
+        readers=[dict(list=_tuple(p.readers), comment=f"{p.index} {python_comment(p.name)}") for p in program.places],
+        firing_time=_tuple(t.firing_time for t in program.transitions),
+        scan_order=_tuple(program.scan_order),
+        clock=_tuple(t.clock for t in program.transitions),
+        variables=[dict(name_literal=python_string(v.name), kind=v.kind, note=_line_note(v.line))
+                   for v in program.variables],
+        var_kinds=_tuple(python_string(v.kind) for v in program.variables),
+        var_enums=_tuple(v.enum for v in program.variables),
+        var_init=_tuple(v.initial for v in program.variables),
+        enums=[_tuple(python_string(m) for m, _ in e.members) for e in program.enums],
         record_fields=", ".join(
             f"{p.index}: ({_tuple('(' + _tuple([python_string(f[0]), python_string(f[2]), f[3]]) + ')' for f in records[p.record].fields)})"
             for p in typed),
-        slot_count=len(low.slot_records),
-        warn_messages=_tuple(python_string(m) for m in low.warn_messages),
-        fail_messages=_tuple(python_string(m) for m in low.fail_messages),
-        python_logic=list(low.python_logic),
-        try_table=", ".join(f"{t.index}: _try_{t.index}" for t in low.transitions if t.has_try and t.index in logic_index),
-        start_table=", ".join(f"{t.index}: _start_{t.index}" for t in low.transitions if t.has_start or t.has_ft),
-        complete_table=", ".join(f"{t.index}: _complete_{t.index}" for t in low.transitions if t.has_complete),
-        wake_table=", ".join(f"{t.index}: _wake_{t.index}" for t in low.transitions if t.clock),
+        slot_count=len(program.slots),
+        warn_messages=_tuple(python_string(m) for m in program.warn_messages),
+        fail_messages=_tuple(python_string(m) for m in program.fail_messages),
+        logic=logic_source(program),
+        logic_names=_tuple(f"_logic_{b.index}" for b in program.logic),
     )
+
+
+def _writes(program: Program) -> dict[int, tuple[tuple[int, ...], tuple[int, ...]]]:
+    """Per transition: the variables its start and its completion may assign (sorted: the trace's order)."""
+    from pnc.ir.lower import assigned
+
+    out = {}
+    for t in program.transitions:
+        if t.logic < 0:
+            out[t.index] = ((), ())
+            continue
+        body, row = program.logic_of(t.index)
+        out[t.index] = tuple(tuple(sorted({row[k] for k in assigned(stmts)}))
+                             for stmts in (body.on_start, body.on_complete))
+    return out
 
 
 def _docstring_text(text: str) -> str:
@@ -77,14 +249,30 @@ def _place_note(p) -> str:
     return f"{kind}{_line_note(p.line)}, {p.bound_note()}"
 
 
-def _python_transition(t) -> dict:
+def _python_transition(program: Program, t, writes) -> dict:
+    logic = "None" if t.logic < 0 else f"({t.logic}, ({_tuple(program.logic[t.logic].rows[t.row])}))"
     return dict(
         index=t.index, name_literal=python_string(t.name), note=_line_note(t.line),
         comment=f"{t.index} {python_comment(t.name)}",
         pre=_tuple(f"({i.place}, {i.weight}, {i.select}, {i.keep})" for i in t.inputs),
         post=_tuple(f"({o.place}, {o.weight}, {o.slot})" for o in t.outputs),
-        inhibit=_tuple(f"({p}, {w})" for p, w in t.inhibitors))
+        inhibit=_tuple(f"({p}, {w})" for p, w in t.inhibitors),
+        after_start=_tuple(t.after_start), after_complete=_tuple(t.after_complete),
+        writes_start=_tuple(writes[t.index][0]), writes_complete=_tuple(writes[t.index][1]),
+        logic=logic)
 
 
-def render_python(low: Lowered, env: jinja2.Environment) -> str:
-    return env.get_template("controller.py.j2").render(**python_context(low))
+def render_python(program: Program, env: jinja2.Environment) -> str:
+    return env.get_template("controller.py.j2").render(runtime=runtime_source(), **python_context(program))
+
+
+def load_python_module(program: Program):
+    """The generated module, executed in memory (`pnc simulate` runs it)."""
+    import types
+
+    from pnc.backends.templates import template_environment
+
+    source = render_python(program, template_environment())
+    module = types.ModuleType(f"pnc_generated_{program.base}")
+    exec(compile(source, f"<pnc: {program.base}.py>", "exec"), module.__dict__)  # noqa: S102 - pnc's own output
+    return module

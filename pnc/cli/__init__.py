@@ -60,7 +60,7 @@ def build_parser() -> argparse.ArgumentParser:
     analyse.add_argument("--no-progress", action="store_true", help="never draw a progress bar")
     analyse.set_defaults(handler=_command("analyse"))
 
-    simulate = sub.add_parser("simulate", help="run the reference timed simulator and print the trace")
+    simulate = sub.add_parser("simulate", help="run the model (timed semantics) and print the trace")
     simulate.add_argument("path")
     simulate.add_argument("--until", help="stop at this time in TU (default: the model's stop_at)")
     simulate.add_argument("--trace", help="write the trace to this file instead of stdout")

@@ -71,7 +71,7 @@ def simulate(args) -> int:
     from pnc.model.interface import DEFAULT_HORIZON_TU
     from pnc.output import write_atomically
     from pnc.pipeline import load, simulate as run_model
-    from pnc.simulation.simulate import format_trace
+    from pnc.simulation.run import format_trace
 
     loaded = load(args.path)
     print_warnings(loaded.warnings)

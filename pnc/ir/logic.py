@@ -1,27 +1,30 @@
-"""Lowering of the run-time logic (expressions and statements) to Python and C.
+"""Lowering of the run-time logic: model expressions -> shared IR bodies.
 
-Both emitters implement pnc.model.evaluate exactly, including the order in which
-sub-expressions are evaluated (so the first run-time error is the same one):
+Each transition's logic is lowered with *every* variable, place, bound token
+and literal behind a parameter (`_Lowering`).  Transitions whose lowered
+bodies are equal share one `Logic`; within such a group, a literal that has
+the same value in every instance goes back into the body as a constant, the
+others stay parameters with one value per instance (`share_bodies`).
 
-- Python: one expression per source expression, calling small checked
-  helpers (`_chk`, `_div`, ...) of the generated module; Python evaluates
-  arguments left to right, as pnc.model.evaluate does;
-- C: three-address code.  C leaves the order of evaluation of function
-  arguments unspecified, so every checked operation gets its own statement
-  and temporary, followed by `if (s->error) return ...;`.
-
-Values in generated code are all int64: ints, scaled fixed, bools as 0/1,
-enum members as their index.  Tokens bound by `select` live in numbered
-slots (`slot_of[var]`).
+The lowering implements pnc.model.evaluate exactly: which operand is scaled,
+which op is checked, and the left-to-right order in which sub-expressions
+are evaluated (so the first run-time error is the same one everywhere).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
-from pnc.model.evaluate import INT64_MAX, INT64_MIN
-from pnc.model import (Assign, Binary, Call, Conditional, EnumValue, Expr, Fail, Field, If, Literal,
-                       Model, Now, Stmt, TokenCount, Unary, VarRef, Warn)
+from pnc.ir.program import (Clock, Const, Fail, Logic, Node, Op, Param, SelectStep, SetVar, Stmt, TokenField,
+                            Tokens, Var, Wake, WakeAll, WakeAny, WakeAt, WakeIf, WakePoll, Warn, When)
+from pnc.model import (Assign, Binary, Call, Conditional, EnumValue, Expr, Fail as FailStmt, Field, If, Literal,
+                       Model, Now, TokenCount, Unary, VarRef, Warn as WarnStmt)
+from pnc.model import Logic as ModelLogic
+from pnc.model.evaluate import INT64_MAX, INT64_MIN, reads_now
+from pnc.model.visit import ExprVisitor
+
+_COMPARE = {"==": "eq", "!=": "ne", "<": "lt", "<=": "le", ">": "gt", ">=": "ge"}
+_MIRROR = {"ge": "le", "gt": "lt", "le": "ge", "lt": "gt", "eq": "eq", "ne": "ne"}
 
 
 def _is(expr: Expr, kind: str) -> bool:
@@ -29,20 +32,19 @@ def _is(expr: Expr, kind: str) -> bool:
 
 
 @dataclass
-class LogicContext:
-    """What an emitter needs to know about the model to lower one transition's logic."""
+class Names:
+    """Indices of the model's elements, and the message tables being built."""
 
     model: Model
     place_index: dict[str, int]
     var_index: dict[str, int]
     enum_index: dict[tuple[str, str], int]
     field_index: dict[tuple[str, str], int]
-    slot_of: dict[str, tuple[str, int]] = field(default_factory=dict)  # select var -> (record, slot)
     warn_ids: dict[str, int] = field(default_factory=dict)
     fail_ids: dict[str, int] = field(default_factory=dict)
-    field_c: dict[tuple[str, str], str] = field(default_factory=dict)  # (record, field) -> C member
 
-    def literal(self, value) -> int:
+    def raw(self, value) -> int:
+        """A model value as its raw int (enum members by index, bools 0/1)."""
         if isinstance(value, EnumValue):
             return self.enum_index[(value.enum, value.member)]
         return int(value)
@@ -54,299 +56,249 @@ class LogicContext:
         return self.fail_ids.setdefault(message, len(self.fail_ids))
 
 
-def _scaled_literal(expr: Expr, scale: int) -> int | None:
-    """An int literal used as a fixed, scaled at compile time when that cannot overflow."""
-    if isinstance(expr, Literal) and _is(expr, "int") and INT64_MIN <= expr.value * scale <= INT64_MAX:
-        return expr.value * scale
-    return None
+@dataclass
+class _Params:
+    """The parameters of one transition's body, in order of first use."""
+
+    kinds: list[str] = field(default_factory=list)
+    values: list[int] = field(default_factory=list)
+    shared: dict[tuple[str, int], int] = field(default_factory=dict)
+
+    def ref(self, kind: str, value: int) -> int:
+        """A variable, place or slot: one parameter per element, however often used."""
+        key = (kind, value)
+        if key not in self.shared:
+            self.shared[key] = self.number(kind, value)
+        return self.shared[key]
+
+    def number(self, kind: str, value: int) -> int:
+        self.kinds.append(kind)
+        self.values.append(value)
+        return len(self.kinds) - 1
+
+    def value(self, value: int) -> Param:
+        """A literal: its own parameter at every use (share_bodies folds the constant ones)."""
+        return Param(self.number("value", value))
 
 
-# --------------------------------------------------------------------------
-# Python
+class _Lowering(ExprVisitor):
+    """One transition's logic -> IR nodes; `params` collects its parameter values."""
 
+    def __init__(self, names: Names, record_of_slot: dict[str, tuple[str, int]]):
+        self.names = names
+        self.scale = names.model.tick_scale()
+        self.params = _Params()
+        self.slot_of = record_of_slot  # select var -> (record, global slot)
 
-class PythonLogic:
-    """Python source for expressions and statement bodies.  Inside the
-    generated functions: `V` variables, `M` marking, `B` slots, `now`."""
+    # ---- expressions (pnc.model.evaluate.Evaluator.value) ----
+    def visit_Literal(self, e: Literal) -> Node:
+        return self.params.value(self.names.raw(e.value))
 
-    def __init__(self, ctx: LogicContext):
-        self.ctx = ctx
-        self.scale = ctx.model.tick_scale()
+    def visit_VarRef(self, e: VarRef) -> Node:
+        return Var(self.params.ref("var", self.names.var_index[e.name]))
 
-    def expr(self, e: Expr) -> str:
-        if isinstance(e, Literal):
-            return str(self.ctx.literal(e.value))
-        if isinstance(e, VarRef):
-            return f"V[{self.ctx.var_index[e.name]}]"
-        if isinstance(e, Field):
-            record, slot = self.ctx.slot_of[e.token]
-            return f"B[{slot}][{self.ctx.field_index[(record, e.field)]}]"
-        if isinstance(e, Now):
-            return "now"
-        if isinstance(e, TokenCount):
-            return f"M[{self.ctx.place_index[e.place]}]"
-        if isinstance(e, Unary):
-            inner = self.expr(e.operand)
-            return f"(not {inner})" if e.op == "not" else f"_chk(-{inner})"
-        if isinstance(e, Binary):
-            return self._binary(e)
-        if isinstance(e, Call):
-            return self._call(e)
-        if isinstance(e, Conditional):
-            pick = self.fixed if _is(e, "fixed") else self.expr
-            return f"({pick(e.then)} if {self.expr(e.condition)} else {pick(e.otherwise)})"
-        raise AssertionError(f"cannot lower {e!r}")
+    def visit_Field(self, e: Field) -> Node:
+        record, slot = self.slot_of[e.token]
+        return TokenField(self.params.ref("slot", slot), self.names.field_index[(record, e.field)])
 
-    def fixed(self, e: Expr) -> str:
-        """The expression as a scaled fixed (an int operand is scaled, checked)."""
-        if not _is(e, "int"):
-            return self.expr(e)
-        constant = _scaled_literal(e, self.scale)
-        return str(constant) if constant is not None else f"_chk({self.expr(e)} * {self.scale})"
+    def visit_Now(self, e: Now) -> Node:
+        return Clock()
 
-    def _binary(self, e: Binary) -> str:
-        op = e.op
-        if op in ("and", "or"):
-            return f"(bool({self.expr(e.left)}) {op} bool({self.expr(e.right)}))"
-        if op in ("==", "!=", "<", "<=", ">", ">="):
-            pick = self.fixed if (_is(e.left, "fixed") or _is(e.right, "fixed")) else self.expr
-            return f"({pick(e.left)} {op} {pick(e.right)})"
+    def visit_TokenCount(self, e: TokenCount) -> Node:
+        return Tokens(self.params.ref("place", self.names.place_index[e.place]))
+
+    def visit_Unary(self, e: Unary) -> Node:
+        return Op("not" if e.op == "not" else "neg", (self.visit(e.operand),))
+
+    def visit_Binary(self, e: Binary) -> Node:
+        if e.op in ("and", "or"):
+            return Op(e.op, (self.visit(e.left), self.visit(e.right)))
+        if e.op in _COMPARE:
+            pick = self.fixed if (_is(e.left, "fixed") or _is(e.right, "fixed")) else self.visit
+            return Op(_COMPARE[e.op], (pick(e.left), pick(e.right)))
         fixed = _is(e, "fixed")
-        pick = self.fixed if fixed else self.expr
-        a, b = pick(e.left), pick(e.right)
-        if op in ("+", "-"):
-            return f"_chk({a} {op} {b})"
-        if op == "*":
-            return f"_fmul({a}, {b})" if fixed else f"_chk({a} * {b})"
-        if op == "/":
-            return f"_fdiv({a}, {b})" if fixed else f"_div({a}, {b})"
-        return f"_mod({a}, {b})"
+        pick = self.fixed if fixed else self.visit
+        left, right = pick(e.left), pick(e.right)
+        op = {"+": "add", "-": "sub", "*": "fmul" if fixed else "mul", "/": "fdiv" if fixed else "div",
+              "mod": "mod"}[e.op]
+        return Op(op, (left, right))
 
-    def _call(self, e: Call) -> str:
-        f, args = e.func, e.args
-        if f == "int":
-            return f"_div({self.expr(args[0])}, {self.scale})" if _is(args[0], "fixed") else self.expr(args[0])
-        if f == "fixed":
-            return self.fixed(args[0])
-        pick = self.fixed if _is(e, "fixed") else self.expr
-        values = [pick(a) for a in args]
-        if f == "abs":
-            return f"_chk(abs({values[0]}))"
-        if f in ("min", "max"):
-            return f"_{f}({values[0]}, {values[1]})"
-        return f"_clamp({values[0]}, {values[1]}, {values[2]})"
+    def visit_Call(self, e: Call) -> Node:
+        if e.func == "int":
+            inner = self.visit(e.args[0])
+            return Op("unscale", (inner,)) if _is(e.args[0], "fixed") else inner
+        if e.func == "fixed":
+            return self.fixed(e.args[0])
+        pick = self.fixed if _is(e, "fixed") else self.visit
+        return Op(e.func, tuple(pick(a) for a in e.args))
 
-    def wake(self, e: Expr) -> str:
-        """Python for pnc.model.evaluate.wake_time: a lower bound on the next tick at
-        which `e` could hold by time alone (an exception means: poll)."""
-        from pnc.model.evaluate import reads_now
+    def visit_Conditional(self, e: Conditional) -> Node:
+        pick = self.fixed if _is(e, "fixed") else self.visit
+        return Op("if", (self.visit(e.condition), pick(e.then), pick(e.otherwise)))
 
+    def fixed(self, e: Expr) -> Node:
+        """Evaluator.as_fixed: an int operand scaled (checked); a literal scaled now when it fits."""
+        if not _is(e, "int"):
+            return self.visit(e)
+        if isinstance(e, Literal) and INT64_MIN <= e.value * self.scale <= INT64_MAX:
+            return self.params.value(e.value * self.scale)
+        return Op("scale", (self.visit(e),))
+
+    # ---- statements (Evaluator.execute) ----
+    def body(self, stmts) -> tuple[Stmt, ...]:
+        return tuple(self.statement(s) for s in stmts)
+
+    def statement(self, stmt) -> Stmt:
+        if isinstance(stmt, Assign):
+            variable = next(v for v in self.names.model.variables if v.name == stmt.var)
+            value = self.fixed(stmt.value) if variable.type.kind == "fixed" else self.visit(stmt.value)
+            param = self.params.ref("var", self.names.var_index[stmt.var])
+            low = None if variable.low is None else self.params.value(self.names.raw(variable.low))
+            high = None if variable.high is None else self.params.value(self.names.raw(variable.high))
+            return SetVar(param, value, low, high)
+        if isinstance(stmt, If):
+            return When(self.visit(stmt.condition), self.body(stmt.then), self.body(stmt.otherwise))
+        if isinstance(stmt, WarnStmt):
+            return Warn(self.params.value(self.names.warn_id(stmt.message)))
+        if isinstance(stmt, FailStmt):
+            return Fail(self.params.value(self.names.fail_id(stmt.message)))
+        raise AssertionError(f"unknown statement {stmt!r}")
+
+    # ---- when could time alone make the start condition true? (evaluate.wake_time) ----
+    def wake(self, e: Expr) -> Wake:
         if not reads_now(e):
-            return f"(now + 1 if {self.expr(e)} else None)"
+            return WakeIf(self.visit(e))
         if isinstance(e, Binary) and e.op in ("and", "or"):
-            return f"_w{e.op}({self.wake(e.left)}, {self.wake(e.right)})"
-        mirror = {">=": "<=", ">": "<", "<=": ">=", "<": ">", "==": "==", "!=": "!="}
-        if isinstance(e, Binary) and e.op in mirror:
+            parts = (self.wake(e.left), self.wake(e.right))
+            return WakeAll(parts) if e.op == "and" else WakeAny(parts)
+        if isinstance(e, Binary) and e.op in _COMPARE:
+            op = _COMPARE[e.op]
             if isinstance(e.left, Now) and not reads_now(e.right):
-                return f"_wcmp({e.op!r}, {self.fixed(e.right)}, now)"
+                return WakeAt(op, self.fixed(e.right))
             if isinstance(e.right, Now) and not reads_now(e.left):
-                return f"_wcmp({mirror[e.op]!r}, {self.fixed(e.left)}, now)"
-        return "now + 1"
-
-    def body(self, stmts: tuple[Stmt, ...], indent: int, transition: str) -> list[str]:
-        pad = "    " * indent
-        lines: list[str] = []
-        for stmt in stmts:
-            if isinstance(stmt, Assign):
-                lines += self._assign(stmt, pad)
-            elif isinstance(stmt, If):
-                lines.append(f"{pad}if {self.expr(stmt.condition)}:")
-                lines += self.body(stmt.then, indent + 1, transition) or [pad + "    pass"]
-                if stmt.otherwise:
-                    lines.append(f"{pad}else:")
-                    lines += self.body(stmt.otherwise, indent + 1, transition)
-            elif isinstance(stmt, Warn):
-                lines.append(f"{pad}c._warn({self.ctx.warn_id(stmt.message)})")
-            elif isinstance(stmt, Fail):
-                lines.append(f"{pad}raise _Fail({self.ctx.fail_id(stmt.message)})")
-        return lines
-
-    def _assign(self, stmt: Assign, pad: str) -> list[str]:
-        variable = next(v for v in self.ctx.model.variables if v.name == stmt.var)
-        value = self.fixed(stmt.value) if variable.type.kind == "fixed" else self.expr(stmt.value)
-        i = self.ctx.var_index[stmt.var]
-        lines = [f"{pad}v = {value}"]
-        checks = []
-        if variable.low is not None:
-            checks.append(f"v < {self.ctx.literal(variable.low)}")
-        if variable.high is not None:
-            checks.append(f"v > {self.ctx.literal(variable.high)}")
-        if checks:
-            lines.append(f"{pad}if {' or '.join(checks)}:")
-            lines.append(f"{pad}    raise _RunError(_RANGE_MESSAGES[{i}])")
-        lines.append(f"{pad}V[{i}] = v")
-        return lines
+                return WakeAt(_MIRROR[op], self.fixed(e.left))
+        return WakePoll()
 
 
-# --------------------------------------------------------------------------
-# C
+@dataclass(frozen=True)
+class LoweredLogic:
+    """One transition's body before sharing: every reference is a parameter."""
+
+    transition: int
+    key: tuple  # the body with parameter numbers: equal keys share a Logic
+    kinds: tuple[str, ...]
+    values: tuple[int, ...]
 
 
-class CLogic:
-    """C99 statements for expressions and bodies, as three-address code.
-    `prefix` is the generated identifier prefix (`humanoid`), `bail` the
-    statement that leaves the current function after an error."""
-
-    def __init__(self, ctx: LogicContext, prefix: str, slot_arrays: dict[str, str]):
-        self.ctx = ctx
-        self.prefix = prefix
-        self.slot_arrays = slot_arrays  # record -> state member holding its slots
-        self.scale = ctx.model.tick_scale()
-        self.lines: list[str] = []
-        self.depth = 1
-        self.temps = 0
-        self.bail = "return 0;"
-
-    def start(self, bail: str) -> None:
-        self.lines, self.depth, self.temps, self.bail = [], 1, 0, bail
-
-    def emit(self, line: str) -> None:
-        self.lines.append("    " * self.depth + line)
-
-    def temp(self, value: str, checked: bool) -> str:
-        name = f"t{self.temps}"
-        self.temps += 1
-        self.emit(f"int64_t {name} = {value};")
-        if checked:
-            self.emit(f"if (s->error) {self.bail}")
-        return name
-
-    def call(self, helper: str, *args: str) -> str:
-        return self.temp(f"{self.prefix}_{helper}(s, {', '.join(args)})", checked=True)
-
-    def expr(self, e: Expr) -> str:
-        if isinstance(e, Literal):
-            return c_int64(self.ctx.literal(e.value))
-        if isinstance(e, VarRef):
-            return f"s->vars[{self.ctx.var_index[e.name]}]"
-        if isinstance(e, Field):
-            record, slot = self.ctx.slot_of[e.token]
-            return f"(int64_t)s->{self.slot_arrays[record]}[{slot}].{self.ctx.field_c[(record, e.field)]}"
-        if isinstance(e, Now):
-            return "s->now"
-        if isinstance(e, TokenCount):
-            # through a function: a cast of a narrow counter would let gcc flag
-            # comparisons with negative constants as always false (-Wtype-limits)
-            return f"{self.prefix}_count_of(s, {self.ctx.place_index[e.place]})"
-        if isinstance(e, Unary):
-            inner = self.expr(e.operand)
-            return self.temp(f"!{inner}", False) if e.op == "not" else self.call("neg", inner)
-        if isinstance(e, Binary):
-            return self._binary(e)
-        if isinstance(e, Call):
-            return self._call(e)
-        if isinstance(e, Conditional):
-            pick = self.fixed if _is(e, "fixed") else self.expr
-            condition = self.expr(e.condition)
-            return self._branch(condition, lambda: pick(e.then), lambda: pick(e.otherwise))
-        raise AssertionError(f"cannot lower {e!r}")
-
-    def _branch(self, condition: str, then, otherwise) -> str:
-        name = f"t{self.temps}"
-        self.temps += 1
-        self.emit(f"int64_t {name};")
-        self.emit(f"if ({condition}) {{")
-        self.depth += 1
-        self.emit(f"{name} = {then()};")
-        self.depth -= 1
-        self.emit("} else {")
-        self.depth += 1
-        self.emit(f"{name} = {otherwise()};")
-        self.depth -= 1
-        self.emit("}")
-        return name
-
-    def fixed(self, e: Expr) -> str:
-        if not _is(e, "int"):
-            return self.expr(e)
-        constant = _scaled_literal(e, self.scale)
-        return c_int64(constant) if constant is not None else self.call("mul", self.expr(e), c_int64(self.scale))
-
-    def _binary(self, e: Binary) -> str:
-        op = e.op
-        if op == "and":
-            return self._branch(self.expr(e.left), lambda: f"({self.expr(e.right)} != 0)", lambda: "0")
-        if op == "or":
-            return self._branch(self.expr(e.left), lambda: "1", lambda: f"({self.expr(e.right)} != 0)")
-        if op in ("==", "!=", "<", "<=", ">", ">="):
-            pick = self.fixed if (_is(e.left, "fixed") or _is(e.right, "fixed")) else self.expr
-            a = pick(e.left)
-            b = pick(e.right)
-            return self.temp(f"({a} {op} {b})", False)
-        fixed = _is(e, "fixed")
-        pick = self.fixed if fixed else self.expr
-        a = pick(e.left)
-        b = pick(e.right)
-        helper = {"+": "add", "-": "sub", "*": "fmul" if fixed else "mul", "/": "fdiv" if fixed else "div",
-                  "mod": "mod"}[op]
-        return self.call(helper, a, b)
-
-    def _call(self, e: Call) -> str:
-        f, args = e.func, e.args
-        if f == "int":
-            inner = self.expr(args[0])
-            return self.call("div", inner, c_int64(self.scale)) if _is(args[0], "fixed") else inner
-        if f == "fixed":
-            return self.fixed(args[0])
-        pick = self.fixed if _is(e, "fixed") else self.expr
-        values = [pick(a) for a in args]
-        if f == "abs":
-            return self.call("abs", values[0])
-        if f in ("min", "max"):
-            sign = "<" if f == "min" else ">"
-            return self.temp(f"({values[0]} {sign} {values[1]} ? {values[0]} : {values[1]})", False)
-        return self.temp(f"{self.prefix}_clamp({values[0]}, {values[1]}, {values[2]})", False)
-
-    def body(self, stmts: tuple[Stmt, ...]) -> None:
-        for stmt in stmts:
-            if isinstance(stmt, Assign):
-                self._assign(stmt)
-            elif isinstance(stmt, If):
-                condition = self.expr(stmt.condition)
-                self.emit(f"if ({condition}) {{")
-                self.depth += 1
-                self.body(stmt.then)
-                self.depth -= 1
-                if stmt.otherwise:
-                    self.emit("} else {")
-                    self.depth += 1
-                    self.body(stmt.otherwise)
-                    self.depth -= 1
-                self.emit("}")
-            elif isinstance(stmt, Warn):
-                self.emit(f"{self.prefix}_warn(s, {self.ctx.warn_id(stmt.message)});")
-            elif isinstance(stmt, Fail):
-                self.emit(f"{self.prefix}_fail(s, {self.prefix.upper()}_ERR_FAIL, {self.ctx.fail_id(stmt.message)});")
-                self.emit(self.bail)
-
-    def _assign(self, stmt: Assign) -> None:
-        variable = next(v for v in self.ctx.model.variables if v.name == stmt.var)
-        value = self.fixed(stmt.value) if variable.type.kind == "fixed" else self.expr(stmt.value)
-        i = self.ctx.var_index[stmt.var]
-        checks = []
-        if variable.low is not None:
-            checks.append(f"{value} < {c_int64(self.ctx.literal(variable.low))}")
-        if variable.high is not None:
-            checks.append(f"{value} > {c_int64(self.ctx.literal(variable.high))}")
-        if checks:
-            self.emit(f"if ({' || '.join(checks)}) {{")
-            self.emit(f"    {self.prefix}_fail(s, {self.prefix.upper()}_ERR_RANGE, {i});")
-            self.emit(f"    {self.bail}")
-            self.emit("}")
-        self.emit(f"s->vars[{i}] = {value};")
+def lower_logic(names: Names, transition: int, logic: ModelLogic,
+                slot_of: dict[str, tuple[str, int]]) -> LoweredLogic:
+    """The logic of one transition, every reference behind a parameter.
+    `slot_of` maps each select variable to its (record, global slot)."""
+    lowering = _Lowering(names, slot_of)
+    selects = []
+    for select in logic.selects:
+        slot = lowering.params.ref("slot", slot_of[select.var][1])
+        place = lowering.params.ref("place", names.place_index[select.place])
+        where = lowering.visit(select.where) if select.where is not None else None
+        selects.append(SelectStep(slot, place, where))
+    guard = lowering.visit(logic.guard) if logic.guard is not None else None
+    wake = None
+    if any(reads_now(s.where) for s in logic.selects):
+        wake = WakePoll()
+    elif reads_now(logic.guard):
+        wake = lowering.wake(logic.guard)
+    firing_time = lowering.fixed(logic.firing_time) if logic.firing_time is not None else None
+    on_start = lowering.body(logic.on_start)
+    on_complete = lowering.body(logic.on_complete)
+    params = lowering.params
+    key = (tuple(params.kinds), tuple(selects), guard, wake, firing_time, on_start, on_complete)
+    return LoweredLogic(transition, key, tuple(params.kinds), tuple(params.values))
 
 
-def c_int64(value: int) -> str:
-    if value == INT64_MIN:
-        return "INT64_MIN"
-    return f"INT64_C({value})" if value >= 0 else f"(-INT64_C({-value}))"
+def share_bodies(lowered: list[LoweredLogic]) -> tuple[tuple[Logic, ...], dict[int, tuple[int, int]]]:
+    """Group equal bodies into shared `Logic`s; returns them and, per
+    transition, (logic index, row index)."""
+    groups: dict[tuple, list[LoweredLogic]] = {}
+    for item in lowered:
+        groups.setdefault(item.key, []).append(item)
+    bodies, where = [], {}
+    for index, members in enumerate(groups.values()):
+        bodies.append(_shared(index, members))
+        for row, member in enumerate(members):
+            where[member.transition] = (index, row)
+    return tuple(bodies), where
+
+
+def _shared(index: int, members: list[LoweredLogic]) -> Logic:
+    kinds = members[0].kinds
+    columns = list(zip(*(m.values for m in members))) if kinds else []
+    mapping: dict[int, Node | int] = {}
+    kept: list[int] = []
+    same_numbers: dict[tuple[int, ...], int] = {}
+    for i, kind in enumerate(kinds):
+        if kind == "value" and len(set(columns[i])) == 1:
+            mapping[i] = Const(columns[i][0])  # the same number in every instance: a constant
+        elif kind == "value" and columns[i] in same_numbers:
+            mapping[i] = same_numbers[columns[i]]  # equal to another number in every instance: one parameter
+        else:
+            mapping[i] = len(kept)
+            kept.append(i)
+            if kind == "value":
+                same_numbers[columns[i]] = mapping[i]
+    kinds_kept = tuple(kinds[i] for i in kept)
+    rows = tuple(tuple(m.values[i] for i in kept) for m in members)
+    renumber = _Renumber(mapping)
+    _, selects, guard, wake, firing_time, on_start, on_complete = members[0].key
+    return Logic(index, kinds_kept, tuple(renumber.select(s) for s in selects), renumber.node(guard),
+                 renumber.wake(wake), renumber.node(firing_time), renumber.body(on_start),
+                 renumber.body(on_complete), tuple(m.transition for m in members), rows)
+
+
+class _Renumber:
+    """Rewrites parameter references: a folded literal becomes its Const."""
+
+    def __init__(self, mapping: dict[int, Node | int]):
+        self.mapping = mapping
+
+    def index(self, i: int) -> int:
+        new = self.mapping[i]
+        assert isinstance(new, int), "a variable, place or slot parameter is never folded"
+        return new
+
+    def node(self, node: Node | None) -> Node | None:
+        if node is None:
+            return None
+        if isinstance(node, Param):
+            new = self.mapping[node.index]
+            return new if not isinstance(new, int) else Param(new)
+        if isinstance(node, Var):
+            return Var(self.index(node.param))
+        if isinstance(node, Tokens):
+            return Tokens(self.index(node.param))
+        if isinstance(node, TokenField):
+            return TokenField(self.index(node.param), node.field)
+        if isinstance(node, Op):
+            return Op(node.op, tuple(self.node(a) for a in node.args))
+        return node
+
+    def select(self, s: SelectStep) -> SelectStep:
+        return SelectStep(self.index(s.slot), self.index(s.place), self.node(s.where))
+
+    def body(self, stmts: tuple[Stmt, ...]) -> tuple[Stmt, ...]:
+        return tuple(self.statement(s) for s in stmts)
+
+    def statement(self, stmt: Stmt) -> Stmt:
+        if isinstance(stmt, SetVar):
+            return SetVar(self.index(stmt.param), self.node(stmt.value), self.node(stmt.low), self.node(stmt.high))
+        if isinstance(stmt, When):
+            return When(self.node(stmt.condition), self.body(stmt.then), self.body(stmt.otherwise))
+        return replace(stmt, message=self.node(stmt.message))
+
+    def wake(self, wake: Wake | None) -> Wake | None:
+        if isinstance(wake, WakeIf):
+            return WakeIf(self.node(wake.condition))
+        if isinstance(wake, WakeAt):
+            return WakeAt(wake.op, self.node(wake.bound))
+        if isinstance(wake, (WakeAll, WakeAny)):
+            return type(wake)(tuple(self.wake(w) for w in wake.parts))
+        return wake

@@ -1,73 +1,80 @@
-"""Lowering: the model -> flat tables (pnc.ir.rows) for the back ends.
+"""Lowering: a validated model + its proven bounds -> the IR (pnc.ir.program).
 
 The pipeline position matters: bounds must be known before lowering, because
 the analyser's proven bounds (passed in by pnc.pipeline, never fetched here)
-choose the C integer width of the marking and the capacity of the token
-queues (pnc.ir.limits.run_limits).  Names, rows, slots and the lowered logic
-are all computed here; the templates only lay them out.
+choose the integer widths of the marking and the capacity of the token
+queues (pnc.ir.limits.run_limits).  Names, rows, slots, the shared logic
+bodies and the dependency lists are all computed here; the back ends only
+format them.
 """
 
 from __future__ import annotations
 
-import dataclasses
-
-from pnc.model.evaluate import reads_now
-from pnc.ir.limits import Limits, run_limits
-from pnc.ir.rows import (EnumRow, InputRow, Lowered, OutputRow, PlaceRow, RecordRow, TransitionRow,
-                         VariableRow, token_sources)
-from pnc.ir.logic import CLogic, LogicContext, PythonLogic
 from pnc.errors import PncError
-from pnc.model import Model, TokenValue
-from pnc.model.interface import command_place, default_until
+from pnc.ir.limits import Limits, run_limits
+from pnc.ir.logic import Names, lower_logic, share_bodies
 from pnc.ir.names import Namer, c_identifier, python_identifier
+from pnc.ir.program import (EnumRow, InputRow, Logic, OutputRow, PlaceRow, Program, RecordRow, RunPolicy,
+                            SetVar, SlotRow, Tokens, TransitionRow, Var, VariableRow, When, walk)
+from pnc.model import Model, TokenValue
+from pnc.model.interface import command_place, default_until, input_places, token_sources
 from pnc.model.net import net_of
-
 
 #: names the generated C API uses itself: a model element never gets them
 C_API_WORDS = frozenset({"state", "init", "add_tokens", "set_trace", "run_until", "step", "on_complete",
                           "finish", "var", "format_var", "marking", "now", "count"})
 
 
-def lower(model: Model, bounds: dict[str, int | None], base: str | None = None) -> Lowered:
-    """The model as tables.  `bounds` (the analyser's proven bounds) must be
+def lower(model: Model, bounds: dict[str, int | None], base: str | None = None,
+          policy: RunPolicy = RunPolicy()) -> Program:
+    """The model as the IR.  `bounds` (the analyser's proven bounds) must be
     known here: they choose the counter width and queue capacities."""
-    return build(model, base, run_limits(model, bounds))
+    return build(model, base, run_limits(model, bounds), policy)
 
 
-def build(model: Model, base: str | None, limits: Limits) -> Lowered:
-    base = c_identifier(base or model.name)
+def build(model: Model, base: str | None, limits: Limits, policy: RunPolicy = RunPolicy()) -> Program:
     net = net_of(model)
-    enums = _enum_rows(model)
-    records = _record_pre_rows(model)
-    enum_index = {(e.name, m): i for e in model.enums for i, m in enumerate(e.members)}
-    field_index = {(r.name, f.name): i for r in model.records for i, f in enumerate(r.fields)}
-    place_index = {name: i for i, name in enumerate(net.places)}
-    var_index = {v.name: i for i, v in enumerate(model.variables)}
-    ctx = LogicContext(model, place_index, var_index, enum_index, field_index)
-    ctx.field_c = {(r.name, f[0]): f[1] for r in records for f in r.fields}
-    places = _place_rows(model, net, limits, ctx)
-    slots = _Slots()
-    transitions, py_logic, c_logic = [], [], []
-    slot_arrays = {r.name: f"slot_{r.c_name}" for r in records}
-    transition_namer = Namer(c_identifier)
+    names = Names(model, {name: i for i, name in enumerate(net.places)},
+                  {v.name: i for i, v in enumerate(model.variables)},
+                  {(e.name, m): i for e in model.enums for i, m in enumerate(e.members)},
+                  {(r.name, f.name): i for r in model.records for i, f in enumerate(r.fields)})
+    records = _record_rows(model)
+    places = _place_rows(model, net, limits, names)
+    slots: list[SlotRow] = []
+    arcs, lowered = [], []
     for t, name in enumerate(net.transitions):
-        row, py_code, c_code = _transition(model, net, t, name, places, slots, ctx, base, slot_arrays)
-        row = dataclasses.replace(row, c_name=transition_namer(name))
-        transitions.append(row)
-        py_logic += py_code
-        c_logic += c_code
-    records = tuple(RecordRow(r.name, r.c_name, r.fields, slots.count(r.name), sum(p.capacity for p in places if p.record == r.name))
-                    for r in records)
-    scan = tuple(sorted(range(len(transitions)), key=lambda i: (-transitions[i].priority, i)))
-    return Lowered(
-        model=model, base=base, python_class=_class_name(model.name), precision=model.precision,
-        scale=model.tick_scale(), limits=limits, places=tuple(places), transitions=tuple(transitions),
-        variables=_variable_rows(model, ctx), records=records, enums=enums, scan_order=scan,
-        slot_records=tuple(slots.records), slot_local=tuple(slots.local),
-        warn_messages=tuple(ctx.warn_ids), fail_messages=tuple(ctx.fail_ids),
-        python_logic=tuple(py_logic), c_logic=tuple(c_logic),
+        slot_of, select_at = _select_slots(model, name, t, places, names, slots)
+        arcs.append(_arcs(model, net, t, name, places, slot_of, select_at, slots))
+        logic = model.logic_of(name)
+        if logic is not None:
+            lowered.append(lower_logic(names, t, logic, slot_of))
+    bodies, where = share_bodies(lowered)
+    reads = _start_condition_reads(net, arcs, bodies, where)
+    place_readers = _readers(len(places), [r[0] for r in reads])
+    var_readers = _readers(len(model.variables), [r[1] for r in reads])
+    transitions = _transition_rows(model, net, arcs, bodies, where, place_readers, var_readers)
+    places = tuple(PlaceRow(**{**p.__dict__, "readers": place_readers[p.index]}) for p in places)
+    return Program(
+        name=model.name, base=c_identifier(base or model.name), python_class=_class_name(model.name),
+        precision=model.precision, scale=model.tick_scale(), limits=limits, policy=policy,
+        places=places, transitions=transitions,
+        variables=_variable_rows(model, names, var_readers),
+        records=tuple(RecordRow(r.name, r.c_name, r.fields, sum(s.record == r.name for s in slots),
+                                sum(p.capacity for p in places if p.record == r.name)) for r in records),
+        enums=_enum_rows(model), logic=bodies, slots=tuple(slots),
+        scan_order=tuple(sorted(range(len(transitions)), key=lambda i: (-transitions[i].priority, i))),
+        warn_messages=tuple(names.warn_ids), fail_messages=tuple(names.fail_ids),
         default_until=default_until(model), command_place=_command_place_or_none(model),
         sources=tuple((s.path, s.sha256) for s in model.sources))
+
+
+def raw_token(program_enums: dict[tuple[str, str], int], token: TokenValue) -> tuple[int, ...]:
+    """A token's field values as raw ints (enum members by index)."""
+    return tuple(program_enums[(v.enum, v.member)] if hasattr(v, "member") else int(v) for v in token.values)
+
+
+def enum_indices(program: Program) -> dict[tuple[str, str], int]:
+    return {(e.name, m): i for e in program.enums for i, (m, _) in enumerate(e.members)}
 
 
 def _command_place_or_none(model: Model) -> str | None:
@@ -82,21 +89,8 @@ def _class_name(name: str) -> str:
     return ident[:1].upper() + ident[1:] + ("Controller" if not ident.endswith("Controller") else "")
 
 
-class _Slots:
-    """Token slots: one per select and one per kept input token.  Numbered
-    globally (Python) and within their record type (C arrays)."""
-
-    def __init__(self):
-        self.records: list[str] = []
-        self.local: list[int] = []
-
-    def new(self, record: str) -> int:
-        self.local.append(self.records.count(record))
-        self.records.append(record)
-        return len(self.records) - 1
-
-    def count(self, record: str) -> int:
-        return self.records.count(record)
+# --------------------------------------------------------------------------
+# Rows
 
 
 def _enum_rows(model: Model) -> tuple[EnumRow, ...]:
@@ -108,7 +102,7 @@ def _enum_rows(model: Model) -> tuple[EnumRow, ...]:
     return tuple(rows)
 
 
-def _record_pre_rows(model: Model) -> list[RecordRow]:
+def _record_rows(model: Model) -> list[RecordRow]:
     namer = Namer(c_identifier, reserved=C_API_WORDS)
     enum_ids = {e.name: i for i, e in enumerate(model.enums)}
     rows = []
@@ -123,14 +117,11 @@ def _record_pre_rows(model: Model) -> list[RecordRow]:
     return rows
 
 
-def raw_token(ctx: LogicContext, token: TokenValue) -> tuple[int, ...]:
-    return tuple(ctx.literal(v) for v in token.values)
-
-
-def _place_rows(model: Model, net, limits: Limits, ctx: LogicContext) -> list[PlaceRow]:
+def _place_rows(model: Model, net, limits: Limits, names: Names) -> list[PlaceRow]:
     namer = Namer(c_identifier)
     m0_tokens = {p: t for p, t in model.dynamics.m0 if not isinstance(t, int)}
     bounds = dict(limits.bounds)
+    inputs = set(input_places(model))
     offsets: dict[str, int] = {}
     rows = []
     for i, place in enumerate(model.places):
@@ -138,76 +129,66 @@ def _place_rows(model: Model, net, limits: Limits, ctx: LogicContext) -> list[Pl
         offset = offsets.get(place.token_type, 0) if place.token_type else 0
         if place.token_type:
             offsets[place.token_type] = offset + capacity
-        tokens = tuple(raw_token(ctx, t) for t in m0_tokens.get(place.name, ()))
+        tokens = tuple(tuple(names.raw(v) for v in t.values) for t in m0_tokens.get(place.name, ()))
         rows.append(PlaceRow(i, place.name, namer(place.name), place.span.line, place.token_type, capacity,
-                             offset, int(net.m0[i]), tokens, bounds.get(place.name)))
+                             offset, int(net.m0[i]), tokens, bounds.get(place.name), place.name in inputs, ()))
     return rows
 
 
-def _variable_rows(model: Model, ctx: LogicContext) -> tuple[VariableRow, ...]:
+def _variable_rows(model: Model, names: Names, readers: list[tuple[int, ...]]) -> tuple[VariableRow, ...]:
     namer = Namer(c_identifier)
     enum_ids = {e.name: i for i, e in enumerate(model.enums)}
-    rows = []
-    for i, v in enumerate(model.variables):
-        def raw(value):
-            return None if value is None else ctx.literal(value)
-        rows.append(VariableRow(i, v.name, namer(v.name), v.span.line, v.type.kind,
-                                enum_ids.get(v.type.name, -1) if v.type.kind == "enum" else -1,
-                                ctx.literal(v.initial), raw(v.low), raw(v.high)))
-    return tuple(rows)
+
+    def raw(value):
+        return None if value is None else names.raw(value)
+
+    return tuple(VariableRow(i, v.name, namer(v.name), v.span.line, v.type.kind,
+                             enum_ids.get(v.type.name, -1) if v.type.kind == "enum" else -1,
+                             names.raw(v.initial), raw(v.low), raw(v.high), readers[i])
+                 for i, v in enumerate(model.variables))
 
 
-def _transition(model: Model, net, t: int, name: str, places, slots: _Slots, ctx: LogicContext, base: str,
-                slot_arrays: dict[str, str]):
+# --------------------------------------------------------------------------
+# Slots and arcs
+
+
+def _select_slots(model: Model, name: str, t: int, places: list[PlaceRow], names: Names,
+                  slots: list[SlotRow]) -> tuple[dict[str, tuple[str, int]], dict[int, int]]:
+    """A new global slot for each select of transition `name`: select
+    variable -> (record, slot), and place -> the slot selected from it."""
     logic = model.logic_of(name)
-    selects = logic.selects if logic else ()
-    ctx.slot_of = {}
-    select_rows = []
-    for select in selects:
-        record = places[ctx.place_index[select.place]].record
-        slot = slots.new(record)
-        ctx.slot_of[select.var] = (record, slot)
-        select_rows.append((slot, ctx.place_index[select.place], select.var))
-    inputs, keep_of_record = _inputs(net, t, places, select_rows, slots, model, name)
-    outputs = _outputs(net, t, places, model, name, ctx, keep_of_record)
-    inhibitors = tuple((int(p), int(net.inhibit[t, p])) for p in range(len(places)) if net.inhibit[t, p])
-    clock = logic is not None and (reads_now(logic.guard) or any(reads_now(s.where) for s in selects))
-    row = TransitionRow(
-        t, name, "", model.transition(name).span.line, model.priority(name), model.firing_time(name),
-        inputs, outputs, inhibitors, clock, tuple(select_rows),
-        has_try=bool(selects) or (logic is not None and logic.guard is not None),
-        has_start=bool(logic and logic.on_start), has_ft=bool(logic and logic.firing_time is not None),
-        has_complete=bool(logic and logic.on_complete))
-    py_code = _python_functions(ctx, row, logic) if logic else []
-    c_code = _c_functions(ctx, row, logic, base, slot_arrays, places, slots) if logic else []
-    return row, py_code, c_code
+    slot_of, select_at = {}, {}
+    for select in (logic.selects if logic else ()):
+        place = names.place_index[select.place]
+        slot_of[select.var] = (places[place].record, _new_slot(slots, places[place].record, t))
+        select_at[place] = slot_of[select.var][1]
+    return slot_of, select_at
 
 
-def _inputs(net, t, places, select_rows, slots: _Slots, model: Model, name: str):
-    """Input rows; a kept slot for the first token taken of each record type
-    that an output copies without a select (see token_sources)."""
+def _new_slot(slots: list[SlotRow], record: str, t: int) -> int:
+    slots.append(SlotRow(record, sum(s.record == record for s in slots), t))
+    return len(slots) - 1
+
+
+def _arcs(model: Model, net, t: int, name: str, places: list[PlaceRow], slot_of, select_at,
+          slots: list[SlotRow]):
+    """(inputs, outputs, inhibitors) of transition t.  An input keeps its
+    first token in a slot when an output copies that record without a select
+    (pnc.model.interface.token_sources)."""
     sources = token_sources(model)
     wanted = {src.name for (tr, _), src in sources.items() if tr == name and src.kind == "input"}
-    select_at = {p: slot for slot, p, _ in select_rows}
-    keep_of_record: dict[str, int] = {}
-    rows = []
+    kept: dict[str, int] = {}
+    inputs = []
     for p in range(len(places)):
         weight = int(net.pre[t, p])
         if not weight:
             continue
-        record = places[p].record
-        select = select_at.get(p, -1)
+        record, select = places[p].record, select_at.get(p, -1)
         keep = select
-        if record in wanted and select < 0 and record not in keep_of_record:
-            keep = slots.new(record)
-            keep_of_record[record] = keep
-        rows.append(InputRow(p, weight, select, keep))
-    return tuple(rows), keep_of_record
-
-
-def _outputs(net, t, places, model: Model, name: str, ctx: LogicContext, keep_of_record):
-    sources = token_sources(model)
-    rows = []
+        if record in wanted and select < 0 and record not in kept:
+            keep = kept[record] = _new_slot(slots, record, t)
+        inputs.append(InputRow(p, weight, select, keep))
+    outputs = []
     for p in range(len(places)):
         weight = int(net.post[t, p])
         if not weight:
@@ -215,130 +196,80 @@ def _outputs(net, t, places, model: Model, name: str, ctx: LogicContext, keep_of
         slot = -1
         if places[p].record:
             source = sources[(name, places[p].name)]
-            slot = ctx.slot_of[source.name][1] if source.kind == "select" else keep_of_record[source.name]
-        rows.append(OutputRow(p, weight, slot))
-    return tuple(rows)
+            slot = slot_of[source.name][1] if source.kind == "select" else kept[source.name]
+        outputs.append(OutputRow(p, weight, slot))
+    inhibitors = tuple((int(p), int(net.inhibit[t, p])) for p in range(len(places)) if net.inhibit[t, p])
+    return tuple(inputs), tuple(outputs), inhibitors
 
 
 # --------------------------------------------------------------------------
-# Logic functions
+# Dependencies: who must be re-examined after an event
 
 
-def _python_functions(ctx: LogicContext, row: TransitionRow, logic) -> list[str]:
-    emit = PythonLogic(ctx)
-    blocks = []
-    if row.has_try:
-        lines = [f"def _try_{row.index}(c):  # {_py_comment(row.name)}"]
-        for (slot, place, var), select in zip(row.selects, logic.selects):
-            lines += [f"    for i, token in enumerate(c.queues[{place}]):", f"        B[{slot}] = token"]
-            condition = emit.expr(select.where) if select.where is not None else "True"
-            lines += [f"        if {condition}:", f"            c.positions[{slot}] = i", "            break",
-                      "    else:", "        return False"]
-        lines.append(f"    return bool({emit.expr(logic.guard)})" if logic.guard is not None else "    return True")
-        blocks.append(_with_locals(lines))
-    if row.clock:
-        blocks.append(_python_wake(emit, row, logic))
-    if row.has_start or row.has_ft:
-        lines = [f"def _start_{row.index}(c):  # {_py_comment(row.name)}"]
-        lines += emit.body(logic.on_start, 1, row.name)
-        if row.has_ft:
-            lines += [f"    ft = {emit.fixed(logic.firing_time)}", "    if ft < 0:",
-                      "        raise _RunError('negative firing time')", "    return ft"]
-        else:
-            lines.append(f"    return {row.firing_time}")
-        blocks.append(_with_locals(lines))
-    if row.has_complete:
-        lines = [f"def _complete_{row.index}(c):  # {_py_comment(row.name)}"]
-        lines += emit.body(logic.on_complete, 1, row.name)
-        blocks.append(_with_locals(lines))
-    return blocks
+def _start_condition_reads(net, arcs, bodies: tuple[Logic, ...], where) -> list[tuple[set[int], set[int]]]:
+    """Per transition: the places and variables its start condition reads
+    (arcs, inhibitors, selects, tokens() and variables in guard and wheres)."""
+    reads = []
+    for t in range(len(net.transitions)):
+        inputs, _, inhibitors = arcs[t]
+        places = {i.place for i in inputs} | {p for p, _ in inhibitors}
+        variables: set[int] = set()
+        if t in where:
+            body = bodies[where[t][0]]
+            row = body.rows[where[t][1]]
+            trees = [s.where for s in body.selects if s.where is not None]
+            trees += [body.guard] if body.guard is not None else []
+            places |= {row[s.place] for s in body.selects}
+            for tree in trees:
+                for node in walk(tree):
+                    if isinstance(node, Var):
+                        variables.add(row[node.param])
+                    elif isinstance(node, Tokens):
+                        places.add(row[node.param])
+        reads.append((places, variables))
+    return reads
 
 
-def _python_wake(emit: PythonLogic, row: TransitionRow, logic) -> str:
-    """`_wake_N(c)`: when could time alone let this transition start? (see pnc.model.evaluate.wake_time)"""
-    lines = [f"def _wake_{row.index}(c):  # {_py_comment(row.name)}"]
-    if any(reads_now(s.where) for s in logic.selects):
-        return _with_locals(lines + ["    return c.now + 1"])
-    for (slot, place, var), select in zip(row.selects, logic.selects):
-        condition = emit.expr(select.where) if select.where is not None else "True"
-        lines += [f"    for token in c.queues[{place}]:", f"        B[{slot}] = token", f"        if {condition}:",
-                  "            break", "    else:", "        return None"]
-    lines += ["    try:", f"        return {emit.wake(logic.guard)}", "    except _RunError:", "        return now + 1"]
-    return _with_locals(lines)
+def _readers(count: int, reads: list[set[int]]) -> list[tuple[int, ...]]:
+    readers: list[list[int]] = [[] for _ in range(count)]
+    for t, elements in enumerate(reads):
+        for element in elements:
+            readers[element].append(t)
+    return [tuple(r) for r in readers]
 
 
-_LOCALS = (("V", "    V = c.vars"), ("M", "    M = c.marking"), ("B", "    B = c.bound"), ("now", "    now = c.now"))
+def assigned(stmts) -> set[int]:
+    """The variable parameters a statement list may assign."""
+    found: set[int] = set()
+    for stmt in stmts:
+        if isinstance(stmt, SetVar):
+            found.add(stmt.param)
+        elif isinstance(stmt, When):
+            found |= assigned(stmt.then) | assigned(stmt.otherwise)
+    return found
 
 
-def _with_locals(lines: list[str]) -> str:
-    """The function with only the local aliases its body uses (fast, and no unused names)."""
-    import re
-
-    body = "\n".join(lines[1:])
-    used = [line for name, line in _LOCALS if re.search(rf"\b{name}\b", body)]
-    if len(lines) == 1:
-        lines = lines + ["    pass"]
-    return "\n".join([lines[0], *used, *lines[1:]])
-
-
-def _py_comment(text: str) -> str:
-    from pnc.ir.names import python_comment
-
-    return python_comment(text)
-
-
-def _c_functions(ctx: LogicContext, row: TransitionRow, logic, base: str, slot_arrays, places,
-                 slots: _Slots) -> list[str]:
-    from pnc.ir.names import c_comment
-
-    local = {v: (rec, slots.local[slot]) for v, (rec, slot) in ctx.slot_of.items()}
-    saved = ctx.slot_of
-    ctx.slot_of = local
-    emit = CLogic(ctx, base, slot_arrays)
-    blocks = []
-    note = f"/* {c_comment(row.name)} (line {row.line}) */"
-    if row.has_try:
-        emit.start("return false;")
-        for (slot, place, var), select in zip(row.selects, logic.selects):
-            record = places[place].record
-            k = local[var][1]
-            i = f"i{slot}"
-            emit.emit(f"uint32_t {i};")
-            emit.emit(f"for ({i} = 0; {i} < (uint32_t)s->marking[{place}]; {i}++) {{")
-            emit.depth += 1
-            emit.emit(f"{base}_get_{_rec_c(record, slot_arrays)}(s, {place}, {i}, &s->{slot_arrays[record]}[{k}]);")
-            if select.where is not None:
-                value = emit.expr(select.where)
-                emit.emit(f"if ({value}) break;")
-            else:
-                emit.emit("break;")
-            emit.depth -= 1
-            emit.emit("}")
-            emit.emit(f"if ({i} >= (uint32_t)s->marking[{place}]) return false;")
-            emit.emit(f"s->positions[{slot}] = {i};")
-        if logic.guard is not None:
-            value = emit.expr(logic.guard)
-            emit.emit(f"return {value} != 0;")
-        else:
-            emit.emit("return true;")
-        blocks.append(f"{note}\nstatic bool {base}_try_{row.index}({base}_state *s) {{\n    (void)s;\n" + "\n".join(emit.lines) + "\n}")
-    if row.has_start:
-        emit.start("return;")
-        emit.body(logic.on_start)
-        blocks.append(f"{note}\nstatic void {base}_start_{row.index}({base}_state *s) {{\n    (void)s;\n" + "\n".join(emit.lines) + "\n}")
-    if row.has_ft:
-        emit.start("return 0;")
-        value = emit.fixed(logic.firing_time)
-        emit.emit(f"return {value};")
-        blocks.append(f"{note}\nstatic int64_t {base}_ft_{row.index}({base}_state *s) {{\n    (void)s;\n" + "\n".join(emit.lines) + "\n}")
-    if row.has_complete:
-        emit.start("return;")
-        emit.body(logic.on_complete)
-        blocks.append(f"{note}\nstatic void {base}_complete_{row.index}({base}_state *s) {{\n    (void)s;\n" + "\n".join(emit.lines) + "\n}")
-    ctx.slot_of = saved
-    return blocks
-
-
-def _rec_c(record: str, slot_arrays) -> str:
-    return slot_arrays[record][len("slot_"):]
+def _transition_rows(model: Model, net, arcs, bodies, where, place_readers, var_readers) -> tuple[TransitionRow, ...]:
+    namer = Namer(c_identifier)
+    rows = []
+    for t, name in enumerate(net.transitions):
+        inputs, outputs, inhibitors = arcs[t]
+        logic, row = where.get(t, (-1, -1))
+        started, completed = set(), {t}
+        for i in inputs:
+            started |= set(place_readers[i.place])
+        for o in outputs:
+            completed |= set(place_readers[o.place])
+        if logic >= 0:
+            body, values = bodies[logic], bodies[logic].rows[row]
+            for param in assigned(body.on_start):
+                started |= set(var_readers[values[param]])
+            for param in assigned(body.on_complete):
+                completed |= set(var_readers[values[param]])
+        started.discard(t)  # it is firing: it cannot start again before it completes
+        rows.append(TransitionRow(
+            t, name, namer(name), model.transition(name).span.line, model.priority(name), model.firing_time(name),
+            inputs, outputs, inhibitors, logic, row, logic >= 0 and bodies[logic].wake is not None,
+            tuple(sorted(started)), tuple(sorted(completed))))
+    return tuple(rows)
 

@@ -8,6 +8,8 @@ agree on which places are inputs.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from pnc.errors import error
 from pnc.model import Model
 
@@ -31,6 +33,17 @@ def input_places(model: Model) -> list[str]:
             if p.name not in produced and (p.name in ports or p.token_type is not None)]
 
 
+
+def dead_end_reason(model: Model, counts) -> str:
+    """The name of a dead state (nothing in flight, nothing may start, nothing
+    waits on the clock), as the trace's `end` line and the analysis say it:
+    "quiescent" when the model has input places and they are all empty (the
+    controller waits for its environment), else "deadlock".  `counts` is the
+    token count of every place, in place order."""
+    index = {p.name: i for i, p in enumerate(model.places)}
+    inputs = input_places(model)
+    return "quiescent" if inputs and all(counts[index[p]] == 0 for p in inputs) else "deadlock"
+
 def command_place(model: Model) -> str:
     """The place `--commands` pushes into: the unique typed `in` port place
     that no transition produces into."""
@@ -51,3 +64,40 @@ def default_until(model: Model) -> int:
     if model.dynamics.stop_at is not None:
         return model.dynamics.stop_at
     return DEFAULT_HORIZON_TU * model.tick_scale()
+
+
+# --------------------------------------------------------------------------
+# Where the tokens put into a typed place come from (GPenSIM's colour inheritance)
+
+
+@dataclass(frozen=True)
+class TokenSource:
+    kind: str  # "select": the token bound to select variable `name`;
+    name: str  # "input": the first token taken of record type `name`
+
+
+def token_sources(model: Model) -> dict[tuple[str, str], TokenSource]:
+    """(transition, typed output place) -> where its tokens come from
+    (docs/semantics.md, "Tokens"): the first select on a place of the same
+    record type, else the first token of that type the transition takes."""
+    places = {p.name: p for p in model.places}
+    sources = {}
+    for arc in model.arcs:
+        if arc.inhibitor or arc.source in places or not places[arc.target].token_type:
+            continue
+        sources[(arc.source, arc.target)] = _source_of(model, arc.source, places[arc.target].token_type, arc)
+    return sources
+
+
+def _source_of(model: Model, transition: str, record: str, arc) -> TokenSource:
+    places = {p.name: p for p in model.places}
+    logic = model.logic_of(transition)
+    for select in (logic.selects if logic else ()):
+        if places[select.place].token_type == record:
+            return TokenSource("select", select.var)
+    for a in model.arcs:
+        if not a.inhibitor and a.target == transition and places.get(a.source) and places[a.source].token_type == record:
+            return TokenSource("input", record)
+    raise error(f"transition '{transition}' puts tokens into typed place '{arc.target}' but takes no "
+                f"token of type {record} to copy", arc.span,
+                f"add `select x from <a place of type {record}>;` to the logic of {transition}")

@@ -52,7 +52,7 @@ def trajectories(model: Model, run) -> dict[str, Trajectory]:
     """Every ranged variable's trajectory, keyed by name, in declaration order.
 
     `run` is anything with `events` whose items have `time` (ticks) and
-    `changes` ((name, value) pairs), as `pnc.simulation.simulate.Run` has.
+    `changes` ((name, value) pairs), as `pnc.simulation.run.Run` has.
     """
     variables = ranged_variables(model)
     points: dict[str, list[tuple[int, Value]]] = {v.name: [(0, v.initial)] for v in variables}

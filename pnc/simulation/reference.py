@@ -1,10 +1,14 @@
-"""The reference timed simulator: docs/semantics.md, implemented once.
+"""The reference timed simulator: the oracle every execution is compared with.
 
-The generated Python and C controllers are tested against this module event
-for event.  Structural enabling is `pnc.model.net`'s firing rule (`Net.enabled`);
-the run-time logic is evaluated by `pnc.model.evaluate`.  Everything else here is
-the timed semantics: one firing at a time per transition, starts before
-completions at one instant, priority then index order, exact event times.
+It reads the `Model` itself, not the IR, and shares no code with the
+runtimes: structural enabling is `pnc.model.net`'s firing rule
+(`Net.enabled`), the run-time logic is evaluated by the AST evaluator
+`pnc.model.evaluate`, and everything else here is docs/semantics.md written
+down once, as plainly as possible: one firing at a time per transition,
+starts before completions at one instant, priority then index order, exact
+event times, every transition re-checked at every scan.  It is slow on
+purpose.  `pnc simulate` runs the Python runtime over the IR
+(pnc.simulation.run); the tests and `bench/controller.py` run this.
 """
 
 from __future__ import annotations
@@ -14,35 +18,12 @@ from typing import Mapping
 
 import numpy as np
 
-from pnc.model.evaluate import Evaluator, FailStatement, RunError, Scope, checked, reads_now, wake_time
 from pnc.ir.limits import MAX_EVENTS_PER_INSTANT, Limits, zeno_message
-from pnc.ir.rows import token_sources
-from pnc.ir.text import format_value, ticks_to_text
 from pnc.model import Model, TokenValue, Value
-from pnc.model.interface import default_until
+from pnc.model.evaluate import Evaluator, FailStatement, RunError, Scope, checked, reads_now, wake_time
+from pnc.model.interface import dead_end_reason, default_until, token_sources
 from pnc.model.net import net_of
-
-
-@dataclass(frozen=True)
-class Event:
-    """One line of the trace.  `time` is in ticks; `changes` are (variable,
-    new value) for start/complete and (place, tokens) for the final marking."""
-
-    time: int
-    kind: str  # "start" | "complete" | "warn" | "end" | "marking"
-    transition: str | None = None
-    changes: tuple[tuple[str, Value], ...] = ()
-    message: str = ""
-
-
-@dataclass(frozen=True)
-class Run:
-    events: tuple[Event, ...]
-    end_time: int
-    reason: str                     # "stop" | "deadlock" | "error: <message>"
-    marking: tuple[tuple[str, int], ...]
-    variables: tuple[tuple[str, Value], ...]
-    precision: int = 3
+from pnc.simulation.run import Event, Run
 
 
 @dataclass
@@ -100,12 +81,17 @@ class Simulator:
     # ---- the run --------------------------------------------------------
     def run(self) -> Run:
         reason = self._run_loop()
+        if reason == "dead":
+            reason = dead_end_reason(self.model, self.counts)
         end = self.until if reason == "stop" else self.now
         marking = tuple((self.place_names[p], c) for p, c in enumerate(self.counts) if c)
+        in_flight = tuple((self.net.transitions[t], f.completion)
+                          for f, t in sorted(((f, t) for t, f in enumerate(self.firing) if f is not None),
+                                             key=lambda item: (item[0].completion, item[0].seq)))
         self.events.append(Event(end, "end", None, (), reason))
-        self.events.append(Event(end, "marking", None, marking))
+        self.events.append(Event(end, "marking", None, marking, in_flight=in_flight))
         return Run(tuple(self.events), end, reason, marking,
-                   tuple((n, self.variables[n]) for n in self.var_order), self.model.precision)
+                   tuple((n, self.variables[n]) for n in self.var_order), self.model.precision, in_flight)
 
     def _run_loop(self) -> str:
         if self.pending_error is not None:
@@ -117,7 +103,7 @@ class Simulator:
                 return "error: " + problem.message
             following = self._next_instant()
             if following is None:
-                return "deadlock"
+                return "dead"
             self.now = following
         return "stop"
 
@@ -316,24 +302,3 @@ def simulate(model: Model, limits: Limits, *, until: int | None = None,
     for place, values in (tokens or {}).items():
         simulator.push(place, list(values))
     return simulator.run()
-
-
-# --------------------------------------------------------------------------
-# The trace
-
-
-def format_event(model: Model, event: Event) -> str:
-    time = ticks_to_text(event.time, model.precision)
-    if event.kind in ("start", "complete"):
-        types = {v.name: v.type for v in model.variables}
-        changes = "".join(f" {n}={format_value(v, types[n], model.precision)}" for n, v in event.changes)
-        return f"{time} {event.kind} {event.transition}{changes}"
-    if event.kind == "warn":
-        return f"{time} warn {event.transition} {event.message}"
-    if event.kind == "end":
-        return f"{time} end {event.message}"
-    return f"{time} marking" + "".join(f" {p}={n}" for p, n in event.changes)
-
-
-def format_trace(model: Model, run: Run) -> str:
-    return "".join(format_event(model, event) + "\n" for event in run.events)

@@ -1,0 +1,368 @@
+"""The IR: one lowered program that every execution reads (docs/ir.md).
+
+It is data only: frozen tables of integers and names, no `Model`, no source
+text of any target.  `pnc.ir.lower` builds it from a validated model and the
+analyser's proven bounds; the Python runtime, the Python and C back ends and
+`pnc simulate` only read it.
+
+Values.  Every run-time value is an int64 *raw* value: ints as they are,
+fixed-point values scaled by `scale`, bools 0/1, enum members by their index.
+
+Logic.  The logic of a transition is an instance of a shared `Logic` body:
+the body refers to variables, places, bound tokens and the numbers that
+differ between instances only through *parameters*, and each instance
+(transition) has one row of parameter values.  The 22 axes of the humanoid
+are 22 rows of the same ten bodies.
+
+Expressions are `Const`, `Param`, `Var`, `Tokens`, `TokenField`, `Clock` and
+`Op` nodes; `Op.op` is one of `OPS` (the arithmetic is pnc.model.evaluate's,
+and every runtime implements each op exactly so).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Union
+
+from pnc.ir.limits import Limits
+
+# --------------------------------------------------------------------------
+# Expressions
+
+
+@dataclass(frozen=True)
+class Const:
+    value: int
+
+
+@dataclass(frozen=True)
+class Param:
+    """A number that differs between the instances of a body: its row's entry."""
+
+    index: int
+
+
+@dataclass(frozen=True)
+class Var:
+    """The variable named by parameter `param`."""
+
+    param: int
+
+
+@dataclass(frozen=True)
+class Tokens:
+    """The token count of the place named by parameter `param`."""
+
+    param: int
+
+
+@dataclass(frozen=True)
+class TokenField:
+    """Field `field` (its index in the record) of the token in the slot named by parameter `param`."""
+
+    param: int
+    field: int
+
+
+@dataclass(frozen=True)
+class Clock:
+    """`now`, in ticks (a fixed-point value: one tick is one unit of the scale)."""
+
+
+#: op -> number of arguments.  Checked ops raise `overflow` / `division by zero`
+#: exactly where pnc.model.evaluate does; `and`, `or` and `if` evaluate lazily.
+OPS = {
+    "neg": 1, "not": 1, "abs": 1,
+    "scale": 1,      # an int used as fixed: checked x * scale
+    "unscale": 1,    # int(fixed): x / scale, truncated toward zero
+    "add": 2, "sub": 2, "mul": 2,
+    "div": 2,        # int /: truncated toward zero, checked
+    "mod": 2,        # sign of the dividend, as C's %
+    "fmul": 2,       # fixed *: trunc(a * b / scale), the product checked
+    "fdiv": 2,       # fixed /: trunc(a * scale / b), the scaled dividend checked
+    "min": 2, "max": 2,
+    "eq": 2, "ne": 2, "lt": 2, "le": 2, "gt": 2, "ge": 2,
+    "and": 2, "or": 2,
+    "clamp": 3,      # max(lo, min(x, hi))
+    "if": 3,         # cond ? a : b
+}
+
+
+@dataclass(frozen=True)
+class Op:
+    op: str
+    args: tuple["Node", ...]
+
+
+Node = Union[Const, Param, Var, Tokens, TokenField, Clock, Op]
+
+
+def children(node: Node) -> tuple[Node, ...]:
+    return node.args if isinstance(node, Op) else ()
+
+
+def walk(node: Node):
+    """Every node of the tree, parents first."""
+    stack = [node]
+    while stack:
+        current = stack.pop()
+        yield current
+        stack.extend(reversed(children(current)))
+
+
+# --------------------------------------------------------------------------
+# Statements
+
+
+@dataclass(frozen=True)
+class SetVar:
+    """`var = value`; outside [low, high] (where given) is the error `<var> out of range`."""
+
+    param: int
+    value: Node
+    low: Node | None = None
+    high: Node | None = None
+
+
+@dataclass(frozen=True)
+class When:
+    condition: Node
+    then: tuple["Stmt", ...]
+    otherwise: tuple["Stmt", ...] = ()
+
+
+@dataclass(frozen=True)
+class Warn:
+    message: Node  # an index into Program.warn_messages
+
+
+@dataclass(frozen=True)
+class Fail:
+    message: Node  # an index into Program.fail_messages
+
+
+Stmt = Union[SetVar, When, Warn, Fail]
+
+
+# --------------------------------------------------------------------------
+# When could a guard that reads the clock become true?  (pnc.model.evaluate.wake_time)
+
+
+@dataclass(frozen=True)
+class WakeIf:
+    """A part that does not read the clock: the next tick if it holds, else never."""
+
+    condition: Node
+
+
+@dataclass(frozen=True)
+class WakeAt:
+    """`now <op> bound` (op: ge gt le lt eq ne): its first tick after now."""
+
+    op: str
+    bound: Node
+
+
+@dataclass(frozen=True)
+class WakeAll:
+    parts: tuple["Wake", ...]  # and: the latest, never if one never holds
+
+
+@dataclass(frozen=True)
+class WakeAny:
+    parts: tuple["Wake", ...]  # or: the earliest
+
+
+@dataclass(frozen=True)
+class WakePoll:
+    """Anything else: re-check at the next tick."""
+
+
+Wake = Union[WakeIf, WakeAt, WakeAll, WakeAny, WakePoll]
+
+
+# --------------------------------------------------------------------------
+# Shared logic bodies
+
+
+@dataclass(frozen=True)
+class SelectStep:
+    """`select` into the slot named by parameter `slot`, from the place named
+    by parameter `place`: the first token in FIFO order for which `where` holds."""
+
+    slot: int
+    place: int
+    where: Node | None
+
+
+PARAM_KINDS = ("var", "place", "slot", "value")
+
+
+@dataclass(frozen=True)
+class Logic:
+    """One logic body, shared by the transitions in `instances`.
+
+    `params` gives the kind of each parameter: a variable index, a place
+    index, a global slot index or a plain number; `rows[i]` holds the
+    parameter values of `instances[i]`.  `wake` is None when the start
+    condition does not read the clock."""
+
+    index: int
+    params: tuple[str, ...]
+    selects: tuple[SelectStep, ...]
+    guard: Node | None
+    wake: Wake | None
+    firing_time: Node | None
+    on_start: tuple[Stmt, ...]
+    on_complete: tuple[Stmt, ...]
+    instances: tuple[int, ...]
+    rows: tuple[tuple[int, ...], ...]
+
+    @property
+    def has_try(self) -> bool:
+        return bool(self.selects) or self.guard is not None
+
+
+# --------------------------------------------------------------------------
+# The tables
+
+
+@dataclass(frozen=True)
+class PlaceRow:
+    index: int
+    name: str
+    c_name: str          # C identifier part (unique among places)
+    line: int
+    record: str | None   # record type of a typed place
+    capacity: int        # queue capacity (0 for an untyped place)
+    offset: int          # first cell of its queue in the record's pool
+    m0: int
+    m0_tokens: tuple[tuple[int, ...], ...]  # raw field values of the initial tokens
+    bound: int | None
+    is_input: bool       # tokens are pushed into it from outside (pnc.model.interface.input_places)
+    readers: tuple[int, ...]  # transitions whose start condition reads this place
+
+    def bound_note(self) -> str:
+        """How the generated code states this place's bound in its comments."""
+        return "bound unproven" if self.bound is None else f"proven bound {self.bound}"
+
+
+@dataclass(frozen=True)
+class InputRow:
+    place: int
+    weight: int
+    select: int       # global slot bound by a select on this place, or -1 (take the FIFO head)
+    keep: int         # global slot that keeps the (first) token taken, or -1
+
+
+@dataclass(frozen=True)
+class OutputRow:
+    place: int
+    weight: int
+    slot: int         # global slot whose token is copied into a typed place, or -1
+
+
+@dataclass(frozen=True)
+class TransitionRow:
+    index: int
+    name: str
+    c_name: str
+    line: int
+    priority: int
+    firing_time: int                      # constant firing time in ticks (a logic firing_time overrides it)
+    inputs: tuple[InputRow, ...]
+    outputs: tuple[OutputRow, ...]
+    inhibitors: tuple[tuple[int, int], ...]
+    logic: int                            # its Logic body, or -1
+    row: int                              # its row in that body, or -1
+    clock: bool                           # its start condition reads `now`
+    after_start: tuple[int, ...]          # transitions to re-examine after it starts
+    after_complete: tuple[int, ...]       # ... after it completes (itself included)
+
+
+@dataclass(frozen=True)
+class VariableRow:
+    index: int
+    name: str
+    c_name: str
+    line: int
+    kind: str              # int | fixed | bool | enum
+    enum: int              # enum index for kind "enum", else -1
+    initial: int
+    low: int | None        # declared range (checked on every assignment)
+    high: int | None
+    readers: tuple[int, ...]  # transitions whose start condition reads it
+
+
+@dataclass(frozen=True)
+class RecordRow:
+    name: str
+    c_name: str
+    fields: tuple[tuple[str, str, str, int], ...]  # (name, c field, kind, enum index or -1)
+    slots: int             # number of slots of this type
+    pool: int              # total queue cells of this type
+
+
+@dataclass(frozen=True)
+class EnumRow:
+    name: str
+    c_name: str
+    members: tuple[tuple[str, str], ...]  # (member, C spelling)
+
+
+@dataclass(frozen=True)
+class SlotRow:
+    """A place for one bound token: a select's, or an input token kept for an output."""
+
+    record: str
+    local: int             # its number among the slots of its record (the C arrays)
+    transition: int
+
+
+@dataclass(frozen=True)
+class RunPolicy:
+    """The run-time rules that are parameters of a run, not of the model.
+
+    pnc's own semantics (docs/semantics.md) is the default.  `clock_step`
+    (ticks): instants happen only at multiples of it; `retry`: "always"
+    (starts are re-tried after every event) or "after_completions"."""
+
+    clock_step: int | None = None
+    retry: str = "always"
+
+
+@dataclass(frozen=True)
+class Program:
+    """Everything every execution needs, computed once."""
+
+    name: str                      # the model's name, for titles
+    base: str                      # file base name and C prefix (`humanoid`)
+    python_class: str
+    precision: int
+    scale: int
+    limits: Limits
+    policy: RunPolicy
+    places: tuple[PlaceRow, ...]
+    transitions: tuple[TransitionRow, ...]
+    variables: tuple[VariableRow, ...]
+    records: tuple[RecordRow, ...]
+    enums: tuple[EnumRow, ...]
+    logic: tuple[Logic, ...]
+    slots: tuple[SlotRow, ...]
+    scan_order: tuple[int, ...]    # priority, then index
+    warn_messages: tuple[str, ...]
+    fail_messages: tuple[str, ...]
+    default_until: int
+    command_place: str | None
+    sources: tuple[tuple[str, str], ...]  # (path, sha256)
+
+    def logic_of(self, transition: int) -> tuple[Logic, tuple[int, ...]] | None:
+        """The body and the parameter row of a transition's logic."""
+        t = self.transitions[transition]
+        if t.logic < 0:
+            return None
+        body = self.logic[t.logic]
+        return body, body.rows[t.row]
+
+    def record(self, name: str) -> RecordRow:
+        return next(r for r in self.records if r.name == name)

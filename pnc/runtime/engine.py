@@ -1,0 +1,720 @@
+"""pnc's Python runtime: the timed semantics of docs/semantics.md over one program's tables.
+
+Standard library only, and no pnc import: the generated Python controllers
+contain this file verbatim (so they run anywhere), and `pnc simulate` runs
+it as `pnc.runtime.engine` with the same tables and logic.
+
+The engine is event-driven (docs/ir.md, "The engine"):
+
+- a *candidate* bit per transition, in scan order (priority, then index),
+  says that its start condition may have changed since it was last found
+  false.  An event marks only the transitions whose inputs or read
+  variables it changed (the IR's `after_start` / `after_complete` lists);
+  the best startable transition is the first candidate that really can start;
+- firings in flight wait in a heap ordered by (completion time, start order);
+- a transition whose start condition reads the clock and is held back by it
+  gets a wake-up time (the first tick at which time alone could let it
+  start); the clock jumps to the earliest completion or wake-up.  At every
+  instant such transitions are re-examined, as the semantics says.
+
+Work per event: its arcs, its logic, and the start conditions of the
+transitions it marked, plus one heap operation (log of the firings in flight).
+"""
+
+import argparse
+import difflib
+import sys
+from decimal import Decimal
+from heapq import heappop, heappush
+
+_INT64_MIN, _INT64_MAX = -(2 ** 63), 2 ** 63 - 1
+
+
+class _RunError(Exception):
+    """A run-time error of the model: ends the run with `end error: ...`."""
+
+
+class _Fail(Exception):
+    """`fail "...";` ran (its message index)."""
+
+
+class _RangeError(Exception):
+    """An assignment outside a variable's range (the variable's index)."""
+
+
+class APIError(ValueError):
+    """A wrong call of the controller's API (an unknown place, a bad token, ...)."""
+
+
+# ---- checked arithmetic (pnc.model.evaluate, bit for bit) ----
+
+def _chk(v):
+    if v < _INT64_MIN or v > _INT64_MAX:
+        raise _RunError("overflow")
+    return v
+
+
+def _div(a, b):
+    if b == 0:
+        raise _RunError("division by zero")
+    q = abs(a) // abs(b)
+    return _chk(q if (a < 0) == (b < 0) else -q)
+
+
+def _mod(a, b):
+    if b == 0:
+        raise _RunError("division by zero")
+    r = abs(a) % abs(b)
+    return -r if a < 0 else r
+
+
+def _fmul(a, b, scale):
+    return _div(_chk(a * b), scale)
+
+
+def _fdiv(a, b, scale):
+    if b == 0:
+        raise _RunError("division by zero")
+    return _div(_chk(a * scale), b)
+
+
+def _min(a, b):
+    return a if a < b else b
+
+
+def _max(a, b):
+    return a if a > b else b
+
+
+def _clamp(x, lo, hi):
+    return _max(lo, _min(x, hi))
+
+
+# ---- wake-up times (pnc.model.evaluate.wake_time) ----
+
+def _wtry(part, now):
+    """One part of a wake-up computation; an error in it means: poll."""
+    try:
+        return part()
+    except _RunError:
+        return now + 1
+
+
+def _wand(a, b):
+    return None if a is None or b is None else (a if a > b else b)
+
+
+def _wor(a, b):
+    return b if a is None else a if b is None else (a if a < b else b)
+
+
+def _wcmp(op, bound, now):
+    """First tick after `now` at which `tick op bound` could hold (None: never)."""
+    following = now + 1
+    if op == "ge":
+        return following if following > bound else bound
+    if op == "gt":
+        return following if following > bound + 1 else bound + 1
+    if op == "eq":
+        return bound if bound >= following else None
+    if op in ("le", "lt"):
+        return following if following <= (bound if op == "le" else bound - 1) else None
+    return following
+
+
+# ---- text ----
+
+def _text(value, precision):
+    sign = "-" if value < 0 else ""
+    whole, frac = divmod(abs(value), 10 ** precision)
+    return "%s%d.%0*d" % (sign, whole, precision, frac) if precision else "%s%d" % (sign, whole)
+
+
+def _parse_fixed(text, precision):
+    """'-1.25' -> scaled int, exactly; None if not a number with <= precision decimals."""
+    text = text.strip()
+    sign = -1 if text.startswith("-") else 1
+    body = text[1:] if text[:1] in "+-" else text
+    whole, _, frac = body.partition(".")
+    if not (whole or frac) or not (whole.isdigit() or whole == "") or not (frac.isdigit() or frac == ""):
+        return None
+    if len(frac) > precision or not whole.isascii() or not frac.isascii():
+        return None
+    return sign * (int(whole or "0") * 10 ** precision + int((frac + "0" * precision)[:precision] or "0"))
+
+
+class Program:
+    """One model's tables (written by pnc's Python back end) and the logic
+    instantiated for each transition.  Shared by all its controllers."""
+
+    def __init__(self, **tables):
+        for name, value in tables.items():
+            setattr(self, name, value)
+        count = len(self.transitions)
+        self.rank = [0] * count
+        for r, t in enumerate(self.scan_order):
+            self.rank[t] = r
+        bit = [1 << self.rank[t] for t in range(count)]
+        self.bit = bit
+        self.all_mask = (1 << count) - 1
+        self.after_start_mask = [_mask(bit, ts) for ts in self.after_start]
+        self.after_complete_mask = [_mask(bit, ts) for ts in self.after_complete]
+        self.readers_mask = [_mask(bit, ts) for ts in self.readers]
+        self.clock_mask = _mask(bit, [t for t in range(count) if self.clock[t]])
+        self.enabling = [tuple((p, w) for p, w, _, _ in self.pre[t]) for t in range(count)]
+        self.typed = frozenset(self.capacity)
+        self.plain_inputs = [not any(p in self.typed for p, _ in self.enabling[t]) for t in range(count)]
+        self.try_, self.wake, self.start, self.complete = ([None] * count for _ in range(4))
+        for t, instance in enumerate(self.logic_rows):
+            if instance is not None:
+                body, row = instance
+                self.try_[t], self.wake[t], self.start[t], self.complete[t] = self.logic[body](*row)
+
+    def place(self, place):
+        if isinstance(place, int) and 0 <= place < len(self.places):
+            return place
+        if place in self.places:
+            return self.places.index(place)
+        raise APIError("%s has no place %r%s" % (self.name, place, _close(place, self.places)))
+
+    def transition(self, transition):
+        if isinstance(transition, int) and 0 <= transition < len(self.transitions):
+            return transition
+        if transition in self.transitions:
+            return self.transitions.index(transition)
+        raise APIError("%s has no transition %r%s" % (self.name, transition, _close(transition, self.transitions)))
+
+    def format_var(self, i, value):
+        kind = self.var_kinds[i]
+        if kind == "fixed":
+            return _text(value, self.precision)
+        if kind == "bool":
+            return "true" if value else "false"
+        if kind == "enum":
+            return self.enum_members[self.var_enums[i]][value]
+        return str(value)
+
+    def raw_token(self, p, token):
+        """A token for typed place p: a tuple of raw values, or a dict
+        {field: value} (enum members by name, fixed values as int, str or
+        Decimal in TU)."""
+        fields = self.record_fields[p]
+        record = self.place_records[p]
+        if isinstance(token, tuple):
+            if len(token) != len(fields) or not all(isinstance(v, int) for v in token):
+                raise APIError("%s: a raw %s token is a tuple of %d ints" % (self.places[p], record, len(fields)))
+            return token
+        if not isinstance(token, dict):
+            raise APIError("%s: a %s token is a dict {field: value}, got %r" % (self.places[p], record, token))
+        names = [name for name, _, _ in fields]
+        unknown = [key for key in token if key not in names]
+        if unknown:
+            raise APIError("%s has no field %r (its fields: %s)" % (record, unknown[0], ", ".join(names)))
+        missing = [name for name in names if name not in token]
+        if missing:
+            raise APIError("a %s token needs %s (its fields: %s)" % (record, ", ".join(missing), ", ".join(names)))
+        return tuple(self._raw_field(record, name, kind, enum, token[name]) for name, kind, enum in fields)
+
+    def _raw_field(self, record, name, kind, enum, value):
+        where = "%s.%s" % (record, name)
+        if kind == "enum":
+            members = self.enum_members[enum]
+            if isinstance(value, str) and value in members:
+                return members.index(value)
+            if isinstance(value, int) and not isinstance(value, bool) and 0 <= value < len(members):
+                return value
+            raise APIError("%s: %r is not one of %s" % (where, value, ", ".join(members)))
+        if kind == "bool":
+            if isinstance(value, bool):
+                return int(value)
+            raise APIError("%s: expected True or False, got %r" % (where, value))
+        if isinstance(value, bool) or not isinstance(value, (int, str, Decimal)):
+            raise APIError("%s: expected a number, got %r" % (where, value))
+        if kind == "int":
+            if isinstance(value, int):
+                return value
+            raise APIError("%s: expected an int, got %r" % (where, value))
+        if isinstance(value, int):
+            return value * self.scale
+        try:
+            scaled = Decimal(str(value)) * self.scale
+        except ArithmeticError:
+            raise APIError("%s: %r is not a number" % (where, value)) from None
+        if not scaled.is_finite() or scaled != scaled.to_integral_value():
+            raise APIError("%s: %r has more than %d decimals" % (where, value, self.precision))
+        return int(scaled)
+
+    def read_tokens_csv(self, place, path):
+        """The tokens of a CSV file for a typed place (the rules of pnc.frontend.tokens)."""
+        p = self.place(place)
+        if p not in self.typed:
+            raise APIError("%s holds plain tokens, not records" % self.places[p])
+        fields = self.record_fields[p]
+        tokens, header = [], None
+        with open(path, encoding="utf-8") as handle:
+            for number, raw_line in enumerate(handle, 1):
+                line = raw_line.split("#", 1)[0].strip()
+                if not line:
+                    continue
+                cells = [cell.strip() for cell in line.split(",")]
+                if header is None:
+                    header = cells
+                    missing = [name for name, _, _ in fields if name not in header]
+                    if missing:
+                        raise SystemExit("%s:%d: missing columns: %s" % (path, number, ", ".join(missing)))
+                    continue
+                if len(cells) != len(header):
+                    raise SystemExit("%s:%d: expected %d cells, got %d" % (path, number, len(header), len(cells)))
+                row = dict(zip(header, cells, strict=True))
+                tokens.append(tuple(self._cell(row[name], kind, enum, path, number) for name, kind, enum in fields))
+        if header is None:
+            raise SystemExit("%s:1: missing header row" % path)
+        return tokens
+
+    def _cell(self, text, kind, enum, path, number):
+        if kind == "enum":
+            lowered = [m.lower() for m in self.enum_members[enum]]
+            if text.lower() not in lowered:
+                raise SystemExit("%s:%d: unknown value %r" % (path, number, text))
+            return lowered.index(text.lower())
+        if kind == "bool":
+            if text.lower() not in ("true", "false"):
+                raise SystemExit("%s:%d: expected true or false, got %r" % (path, number, text))
+            return 1 if text.lower() == "true" else 0
+        value = _parse_fixed(text, self.precision if kind == "fixed" else 0)
+        if value is None:
+            raise SystemExit("%s:%d: bad number %r" % (path, number, text))
+        return value
+
+
+def _attributed(program, t, problem):
+    """A run-time error of transition t's logic, with the transition named (docs/semantics.md)."""
+    name = program.transitions[t]
+    if isinstance(problem, _Fail):
+        return _RunError("fail in %s: %s" % (name, program.fail_messages[problem.args[0]]))
+    if isinstance(problem, _RangeError):
+        return _RunError("%s out of range in %s" % (program.variables[problem.args[0]], name))
+    return _RunError("%s in %s" % (problem, name))
+
+
+def _mask(bit, transitions):
+    mask = 0
+    for t in transitions:
+        mask |= bit[t]
+    return mask
+
+
+def _close(name, names):
+    found = difflib.get_close_matches(str(name), [str(n) for n in names], n=1)
+    return "; did you mean %r?" % found[0] if found else ""
+
+
+class Event:
+    """One trace event: `time` (ticks), `kind`, `transition`, `changes`
+    ((variable, raw value), ...; (place, count) for the final marking),
+    `message`, `in_flight` ((transition index, completion tick), ... in the
+    final marking), and its trace `line`."""
+
+    __slots__ = ("time", "kind", "index", "raw_changes", "message", "in_flight", "_program", "_line")
+
+    def __init__(self, program, time, kind, index, raw_changes, message, in_flight=()):
+        self._program = program
+        self.time, self.kind, self.index, self.raw_changes, self.message = time, kind, index, raw_changes, message
+        self.in_flight = in_flight
+        self._line = None
+
+    @property
+    def transition(self):
+        return None if self.index < 0 or self.kind in ("end", "marking") else self._program.transitions[self.index]
+
+    @property
+    def changes(self):
+        names = self._program.places if self.kind == "marking" else self._program.variables
+        return tuple((names[i], v) for i, v in self.raw_changes)
+
+    @property
+    def line(self):
+        if self._line is None:
+            self._line = _format(self._program, self)
+        return self._line
+
+    def __repr__(self):
+        return "Event(%r)" % self.line
+
+
+def _format(program, event):
+    time = _text(event.time, program.precision)
+    kind = event.kind
+    if kind in ("start", "complete"):
+        values = "".join(" %s=%s" % (program.variables[i], program.format_var(i, v)) for i, v in event.raw_changes)
+        return "%s %s %s%s" % (time, kind, program.transitions[event.index], values)
+    if kind == "warn":
+        return "%s warn %s %s" % (time, program.transitions[event.index], event.message)
+    if kind == "end":
+        return "%s end %s" % (time, event.message)
+    places = "".join(" %s=%d" % (program.places[p], n) for p, n in event.raw_changes)
+    firing = "".join(" %s@%s" % (program.transitions[t], _text(c, program.precision)) for t, c in event.in_flight)
+    return "%s marking%s%s" % (time, places, " firing" + firing if firing else "")
+
+
+class Controller:
+    """One controller: its marking, queues, variables, clock and firings.
+
+    `run_until(t)` processes every instant strictly before t (TU); `step(t)`
+    one instant (ticks).  `finish(t)` writes the trace's `end` and `marking`
+    lines.  `trace`, if set, is called with every trace line."""
+
+    def __init__(self, program):
+        p = program
+        self.program = p
+        self.now = 0
+        self.marking = list(p.m0)
+        self.queues = {q: list(tokens) for q, tokens in p.queues0.items()}
+        self.vars = list(p.var_init)
+        self.bound = [None] * p.slot_count
+        self.positions = [0] * p.slot_count
+        self.completion = [None] * len(p.transitions)
+        self.error = None
+        self.idle = False
+        self.current = -1
+        self.trace = None
+        self._candidates = p.all_mask
+        self._in_flight = []        # heap of (completion, start order, transition)
+        self._started = 0
+        self._waits = {}            # transition -> wake-up tick (blocked by the clock)
+        self._events = []
+        self._callbacks = {}
+
+    # ---- the environment ------------------------------------------------
+    def push(self, place, token):
+        """Put a token into a typed place (see Program.raw_token).  Returns
+        False when it does not fit: the run then ends with a queue overflow."""
+        p = self.program.place(place)
+        if p not in self.program.typed:
+            raise APIError("push: %s holds plain tokens, not records; use add_tokens(%r, n)"
+                           % (self.program.places[p], self.program.places[p]))
+        raw = self.program.raw_token(p, token)
+        if self.error is not None:
+            return False
+        if self.marking[p] + 1 > self.program.capacity[p]:
+            self._fail_now("queue overflow in " + self.program.places[p])
+            return False
+        self.queues[p].append(raw)
+        self.marking[p] += 1
+        self._candidates |= self.program.readers_mask[p]
+        self.idle = False
+        return True
+
+    def add_tokens(self, place, count):
+        """Add `count` plain tokens to an untyped place."""
+        p = self.program.place(place)
+        if p in self.program.typed:
+            raise APIError("add_tokens: %s holds %s records; use push(%r, {...})"
+                           % (self.program.places[p], self.program.place_records[p], self.program.places[p]))
+        if not isinstance(count, int) or isinstance(count, bool) or count < 0:
+            raise APIError("add_tokens: the count is an int >= 0, got %r" % (count,))
+        if self.error is not None:
+            return False
+        if self.marking[p] + count > self.program.counter_max:
+            self._fail_now("token count overflow in " + self.program.places[p])
+            return False
+        self.marking[p] += count
+        self._candidates |= self.program.readers_mask[p]
+        self.idle = False
+        return True
+
+    def on_complete(self, transition, callback):
+        """callback(controller) runs after `transition` completes (and its trace line)."""
+        if not callable(callback):
+            raise APIError("on_complete: the callback must be callable, got %r" % (callback,))
+        t = self.program.transition(transition)
+        self._callbacks.setdefault(t, []).append(callback)
+
+    # ---- reading it ------------------------------------------------------
+    def tokens(self, place):
+        return self.marking[self.program.place(place)]
+
+    def marking_dict(self):
+        return {name: self.marking[p] for p, name in enumerate(self.program.places)}
+
+    def variables(self):
+        """Variable values: fixed as Decimal, enums by member name, bools as bool."""
+        p = self.program
+        out = {}
+        for i, name in enumerate(p.variables):
+            value, kind = self.vars[i], p.var_kinds[i]
+            if kind == "fixed":
+                value = Decimal(value) / p.scale
+            elif kind == "enum":
+                value = p.enum_members[p.var_enums[i]][value]
+            elif kind == "bool":
+                value = bool(value)
+            out[name] = value
+        return out
+
+    def in_flight(self):
+        """The firings in progress: (transition name, completion tick), in completion order."""
+        return [(self.program.transitions[t], c) for c, _, t in sorted(self._in_flight)]
+
+    def events(self):
+        """The events since the last call."""
+        events, self._events = self._events, []
+        return events
+
+    # ---- running it ------------------------------------------------------
+    def run_until(self, until):
+        """Process every instant strictly before `until` (TU: int, str or Decimal)."""
+        try:
+            ticks = Decimal(str(until)) * self.program.scale
+        except ArithmeticError:
+            raise APIError("run_until: %r is not a time in TU" % (until,)) from None
+        if not ticks.is_finite() or ticks != ticks.to_integral_value():
+            raise APIError("run_until: %r has more than %d decimals" % (until, self.program.precision))
+        return self.run_until_ticks(int(ticks))
+
+    def run_until_ticks(self, until):
+        while self.step(until):
+            pass
+        return self.error is None
+
+    def step(self, until):
+        """One instant, if it is before `until` ticks.  True if more may follow."""
+        if self.error is not None or self.idle or self.now >= until:
+            return False
+        try:
+            self._instant()
+        except _RunError as problem:
+            self.error = str(problem)
+            return False
+        following = self._next_instant()
+        if following is None:
+            self.idle = True  # dead, until someone pushes a token
+            return False
+        self.now = following
+        self._candidates |= self.program.clock_mask  # the clock moved: re-examine what reads it
+        return True
+
+    def end_reason(self, until):
+        """Why a run that stopped at `until` ends: stop, quiescent, deadlock or error: ..."""
+        if self.error is not None:
+            return "error: " + self.error
+        if not self.idle:
+            return "stop"
+        inputs = self.program.inputs
+        return "quiescent" if inputs and not any(self.marking[p] for p in inputs) else "deadlock"
+
+    def finish(self, until):
+        """The trace's last two lines: why the run ended, and the marking with the firings in flight."""
+        reason = self.end_reason(until)
+        end = until if reason == "stop" else self.now
+        self._emit(Event(self.program, end, "end", -1, (), reason))
+        marking = tuple((p, n) for p, n in enumerate(self.marking) if n)
+        flying = tuple((t, c) for c, _, t in sorted(self._in_flight))
+        self._emit(Event(self.program, end, "marking", -1, marking, "", flying))
+
+    # ---- the semantics ---------------------------------------------------
+    def _fail_now(self, message):
+        if self.error is None:
+            self.error = message
+
+    def _instant(self):
+        limit = self.program.max_events
+        heap = self._in_flight
+        events = 0
+        while True:
+            changed = False
+            t = self._best_startable()
+            while t >= 0:
+                self._start(t)
+                events += 1
+                if events > limit:
+                    raise _RunError("zeno: more than %d events at one instant" % limit)
+                changed = True
+                t = self._best_startable()
+            now = self.now
+            while heap and heap[0][0] <= now:
+                self._complete(heappop(heap)[2])
+                events += 1
+                if events > limit:
+                    raise _RunError("zeno: more than %d events at one instant" % limit)
+                changed = True
+            if not changed:
+                return
+
+    def _best_startable(self):
+        """The first candidate in scan order that can start now, or -1; the
+        candidates found unable to start are no longer candidates."""
+        candidates = self._candidates
+        if not candidates:
+            return -1
+        p = self.program
+        order, enabling, inhibit, checks = p.scan_order, p.enabling, p.inhibit, p.try_
+        completion, marking = self.completion, self.marking
+        while candidates:
+            lowest = candidates & -candidates
+            candidates ^= lowest
+            t = order[lowest.bit_length() - 1]
+            if completion[t] is not None:
+                continue  # firing: it cannot start again before it completes
+            for place, weight in enabling[t]:
+                if marking[place] < weight:
+                    break
+            else:
+                for place, weight in inhibit[t]:
+                    if marking[place] >= weight:
+                        break
+                else:
+                    check = checks[t]
+                    if check is None or self._logic_allows(t, check):
+                        self._candidates = candidates | lowest
+                        return t
+                    continue
+            if p.clock[t]:
+                self._waits.pop(t, None)  # structurally disabled: only an event can change that
+        self._candidates = 0
+        return -1
+
+    def _logic_allows(self, t, check):
+        """Its selects and guard; a transition held back by the clock gets its wake-up time."""
+        self.current = t
+        try:
+            if check(self):
+                return True
+        except _RunError as problem:
+            raise _RunError("%s in %s" % (problem, self.program.transitions[t])) from None
+        if self.program.clock[t]:
+            wake = self._wake_up(t)
+            if wake is None:
+                self._waits.pop(t, None)
+            else:
+                self._waits[t] = wake
+        return False
+
+    def _wake_up(self, t):
+        """When could time alone let t start?  (an error in its selects: poll)"""
+        try:
+            return self.program.wake[t](self)
+        except _RunError:
+            return self.now + 1
+
+    def _next_instant(self):
+        following = self._in_flight[0][0] if self._in_flight else None
+        for wake in self._waits.values():
+            if following is None or wake < following:
+                following = wake
+        step = self.program.clock_step
+        if following is not None and step:
+            following = -(-following // step) * step
+        return following
+
+    def _start(self, t):
+        p = self.program
+        self.current = t
+        self._candidates &= ~p.bit[t]
+        if p.clock[t]:
+            self._waits.pop(t, None)
+        marking = self.marking
+        if p.plain_inputs[t]:
+            for place, weight in p.enabling[t]:
+                marking[place] -= weight
+        else:
+            self._take(p.pre[t])
+        written = p.writes_start[t]
+        before = [self.vars[i] for i in written] if written else None
+        action = p.start[t]
+        try:
+            duration = None if action is None else action(self)
+            completion = _chk(self.now + (p.firing_time[t] if duration is None else duration))
+        except (_RunError, _Fail, _RangeError) as problem:
+            raise _attributed(p, t, problem) from None
+        self.completion[t] = completion
+        heappush(self._in_flight, (completion, self._started, t))
+        self._started += 1
+        self._candidates |= p.after_start_mask[t]
+        self._event(t, "start", written, before)
+
+    def _take(self, inputs):
+        marking, queues, positions, bound = self.marking, self.queues, self.positions, self.bound
+        for place, weight, select, keep in inputs:
+            marking[place] -= weight
+            if place in queues:
+                queue = queues[place]
+                token = queue.pop(positions[select] if select >= 0 else 0)
+                if keep >= 0:
+                    bound[keep] = token
+                del queue[:weight - 1]
+
+    def _complete(self, t):
+        p = self.program
+        self.current = t
+        self.completion[t] = None
+        marking, queues, bound = self.marking, self.queues, self.bound
+        for place, weight, slot in p.post[t]:
+            if place in queues:
+                if marking[place] + weight > p.capacity[place]:
+                    raise _RunError("queue overflow in " + p.places[place])
+                queues[place].extend([bound[slot]] * weight)
+            elif marking[place] + weight > p.counter_max:
+                raise _RunError("token count overflow in " + p.places[place])
+            marking[place] += weight
+        written = p.writes_complete[t]
+        before = [self.vars[i] for i in written] if written else None
+        action = p.complete[t]
+        if action is not None:
+            try:
+                action(self)
+            except (_RunError, _Fail, _RangeError) as problem:
+                raise _attributed(p, t, problem) from None
+        self._candidates |= p.after_complete_mask[t]
+        self._event(t, "complete", written, before)
+        callbacks = self._callbacks.get(t)
+        if callbacks:
+            for callback in callbacks:
+                callback(self)
+
+    def _event(self, t, kind, written, before):
+        if written:
+            values = self.vars
+            changes = tuple((i, values[i]) for i, old in zip(written, before, strict=True) if values[i] != old)
+        else:
+            changes = ()
+        self._emit(Event(self.program, self.now, kind, t, changes, ""))
+
+    def _warn(self, message):
+        self._emit(Event(self.program, self.now, "warn", self.current, (), self.program.warn_messages[message]))
+
+    def _emit(self, event):
+        self._events.append(event)
+        if self.trace is not None:
+            self.trace(event.line)
+
+
+def run_main(program, controller_class, argv=None):
+    """`python <model>.py --until T [--tokens PLACE=CSV]... [--commands CSV]`: print the trace."""
+    parser = argparse.ArgumentParser(description="Run the generated controller and print its trace.")
+    parser.add_argument("--until", help="stop time in TU (default: the model's stop_at)")
+    parser.add_argument("--tokens", action="append", default=[], metavar="PLACE=CSV")
+    parser.add_argument("--commands", help="CSV of tokens for the command input place")
+    args = parser.parse_args(argv)
+    until = program.default_until if args.until is None else _parse_fixed(args.until, program.precision)
+    if until is None or until < 0:
+        parser.error("--until expects a time in TU with at most %d decimals" % program.precision)
+    controller = controller_class()
+    out = sys.stdout
+    controller.trace = lambda line: out.write(line + "\n")
+    pushes = []
+    if args.commands:
+        if program.command_place is None:
+            parser.error("this model has no command input place; use --tokens PLACE=CSV")
+        pushes.append((program.command_place, args.commands))
+    for item in args.tokens:
+        place, _, path = item.partition("=")
+        if place not in program.places or program.places.index(place) not in program.typed:
+            parser.error("--tokens: %r is not a typed place" % place)
+        pushes.append((place, path))
+    for place, path in pushes:
+        for token in program.read_tokens_csv(place, path):
+            controller.push(place, token)
+    controller.run_until_ticks(until)
+    controller.finish(until)
+    return 0
