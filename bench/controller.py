@@ -102,9 +102,9 @@ C_BENCH = """#include <stdio.h>
 #define CTL_IMPLEMENTATION
 #include "ctl.h"
 
-static unsigned long lines = 0;
+static unsigned long bytes = 0;
 static FILE *out = NULL;
-static void emit(void *ctx, const char *line) { (void)ctx; lines++; if (out) { fputs(line, out); fputc('\\n', out); } }
+static void emit(void *ctx, const char *text, uint32_t length) { (void)ctx; bytes += length; if (out) fwrite(text, 1, length, out); }
 
 int main(int argc, char **argv) {
     static ctl_state s;

@@ -5,8 +5,13 @@
 #ifndef PNC_CONSOLE_H
 #define PNC_CONSOLE_H
 
+#include <stdint.h>
+
 /* Write a NUL-terminated string, byte for byte (no newline translation). */
 void console_write(const char *text);
+
+/* Write `length` bytes of text (no NUL needed): a piece of a controller's trace. */
+void console_write_n(const char *text, uint32_t length);
 
 /* End the program with this exit status.  Never returns. */
 void console_exit(int status) __attribute__((noreturn));

@@ -9,6 +9,11 @@ void console_write(const char *text)
     fputs(text, stdout);
 }
 
+void console_write_n(const char *text, uint32_t length)
+{
+    fwrite(text, 1, length, stdout);
+}
+
 void console_exit(int status)
 {
     fflush(stdout);

@@ -5,8 +5,8 @@
  *
  * commands.inc is written at build time by csv2c.py from the command CSV:
  * the tokens as C initialisers, push_commands() and RUN_UNTIL_TICKS.
- * The header hands each trace line to print_trace_line without its line
- * break. */
+ * The controller streams its trace piece by piece (each line ends with its
+ * '\n'), so no line buffer is needed. */
 
 #include "humanoid.h"
 
@@ -16,17 +16,16 @@
 /* Static, so the controller's state lives in .bss rather than on the stack. */
 static humanoid_state controller;
 
-static void print_trace_line(void *context, const char *line)
+static void write_trace(void *context, const char *text, uint32_t length)
 {
     (void)context;
-    console_write(line);
-    console_write("\n");
+    console_write_n(text, length);
 }
 
 int main(void)
 {
     humanoid_init(&controller);
-    humanoid_set_trace(&controller, print_trace_line, 0);
+    humanoid_set_trace(&controller, write_trace, 0);
     /* A refused token (a full queue) is not handled here: the controller
      * keeps the error, run_until returns it at once, and the trace ends with
      * `end error: queue overflow in ...`, exactly as in pnc simulate. */

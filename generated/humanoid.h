@@ -11,26 +11,30 @@
  * point, no stdio.  The state is a caller-owned struct (humanoid_state).
  * In exactly one .c file:   #define HUMANOID_IMPLEMENTATION
  *                           #include "humanoid.h"
+ * Options, the same in every file (default 1): -DPNC_TRACE=0 leaves out the
+ * trace and the names, -DPNC_CALLBACKS=0 the completion callback.
+ * HUMANOID_CAPACITY_<place> sets a typed place's queue capacity for a build
+ * (HUMANOID_POOL_<record>: the cells its queues share); a smaller one is a
+ * checked "queue overflow", never a silent loss.
  *
  * Time is an int64 count of ticks: 1 TU = 1000 ticks (precision 3).
  * Fixed-point values are int64 scaled by 1000.  The timed semantics are
  * pnc's docs/semantics.md; the trace equals `pnc simulate` byte for byte.
+ * The engine is pnc's (pnc/runtime/pnc_engine.c, docs/ir.md).
  *
  * Token counters: uint8_t, checked on every deposit: no bound proven for 1 place(s): pCommandsBuffer.
- * Typed-place queues are fixed-size; an overflow ends the run with
- * HUMANOID_ERR_QUEUE_OVERFLOW ("end error: queue overflow in <place>"), never silently.
  *
- * Worst-case cost: one instant (humanoid_step) handles at most 100000 events
- * (more is a zero-time cycle, HUMANOID_ERR_ZENO).  Choosing each start scans the
- * 231 transitions: at most 15477 arc tests and token inspections
- * (arcs per row, plus 1 select(s) x 64 queued tokens); each
- * completion scans 231 firings.  So one event costs at most about
- * 15708 basic steps plus its guard and action code, which has no loops.
- * An idle, enabled transition whose guard or `where` reads `now` is re-checked
- * every tick (1/1000 TU) while it waits; nothing else costs time between events.
+ * Worst-case cost: one instant (humanoid_step) handles at most 100000 events (more is a
+ * zero-time cycle, HUMANOID_ERR_ZENO).  An event walks its arcs (at most 3), marks the
+ * transitions that read what it changed (at most 11 per place, 4 per variable
+ * changed), inserts into the firings in flight (at most 231 moved), then the next start is
+ * chosen among the marked candidates only: each costs its arcs, its selects (1 at most,
+ * each scanning at most 64 queued tokens) and its guard, which has no loops.
+ * Nothing costs time between events: a guard on `now` schedules its wake-up
+ * (0 transition(s) read the clock; each is re-examined once per instant).
  *
- * Trace: humanoid_set_trace(s, emit, ctx) calls emit(ctx, line) once per trace
- * line; `line` is NUL-terminated and has NO trailing newline.
+ * Trace: humanoid_set_trace(s, write, ctx) calls write(ctx, text, length) with the
+ * trace piece by piece (not NUL-terminated); every line ends with '\n'.
  */
 #ifndef HUMANOID_H
 #define HUMANOID_H
@@ -38,13 +42,19 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#ifndef PNC_TRACE
+#define PNC_TRACE 1
+#endif
+#ifndef PNC_CALLBACKS
+#define PNC_CALLBACKS 1
+#endif
+
 #define HUMANOID_PLACE_COUNT 143
 #define HUMANOID_TRANSITION_COUNT 231
 #define HUMANOID_VAR_COUNT 132
 #define HUMANOID_PRECISION 3
 #define HUMANOID_TICKS_PER_TU INT64_C(1000)
 #define HUMANOID_MAX_EVENTS_PER_INSTANT 100000u
-#define HUMANOID_LINE_MAX 10210
 #define HUMANOID_COUNT_MAX 255u
 
 /* return codes: 0 ok, negative errors */
@@ -58,6 +68,12 @@
 #define HUMANOID_ERR_FAIL (-7)
 #define HUMANOID_ERR_ZENO (-8)
 #define HUMANOID_ERR_BAD_PLACE (-9)
+
+/* how a run ends (humanoid_end_reason) */
+#define HUMANOID_END_STOP 0
+#define HUMANOID_END_QUIESCENT 1
+#define HUMANOID_END_DEADLOCK 2
+#define HUMANOID_END_ERROR 3
 
 /* places */
 #define HUMANOID_P_pCommandsBuffer 0 /* pCommandsBuffer (line 11), Command queue of 64, bound unproven */
@@ -588,9 +604,6 @@
 #define HUMANOID_Action_add 0 /* add */
 #define HUMANOID_Action_x_goto 1 /* goto */
 
-/* the token counter of every place */
-typedef uint8_t humanoid_count;
-
 /* structured tokens */
 typedef struct {
     uint8_t module; /* module: enum */
@@ -601,1629 +614,989 @@ typedef struct {
     int64_t duration; /* duration: fixed */
 } humanoid_Command; /* Command */
 
+/* queue capacities and the pool of cells the queues of one record type share, per build */
+#ifndef HUMANOID_CAPACITY_pCommandsBuffer
+#define HUMANOID_CAPACITY_pCommandsBuffer 64u
+#endif
+#ifndef HUMANOID_CAPACITY_pHNbuffer
+#define HUMANOID_CAPACITY_pHNbuffer 8u
+#endif
+#ifndef HUMANOID_CAPACITY_pLAbuffer
+#define HUMANOID_CAPACITY_pLAbuffer 8u
+#endif
+#ifndef HUMANOID_CAPACITY_pRAbuffer
+#define HUMANOID_CAPACITY_pRAbuffer 8u
+#endif
+#ifndef HUMANOID_CAPACITY_pLFbuffer
+#define HUMANOID_CAPACITY_pLFbuffer 8u
+#endif
+#ifndef HUMANOID_CAPACITY_pRFbuffer
+#define HUMANOID_CAPACITY_pRFbuffer 8u
+#endif
+#ifndef HUMANOID_CAPACITY_pTRbuffer
+#define HUMANOID_CAPACITY_pTRbuffer 8u
+#endif
+#ifndef HUMANOID_CAPACITY_pLTbuffer
+#define HUMANOID_CAPACITY_pLTbuffer 8u
+#endif
+#ifndef HUMANOID_CAPACITY_pRTbuffer
+#define HUMANOID_CAPACITY_pRTbuffer 8u
+#endif
+#ifndef HUMANOID_CAPACITY_pLLbuffer
+#define HUMANOID_CAPACITY_pLLbuffer 8u
+#endif
+#ifndef HUMANOID_CAPACITY_pRLbuffer
+#define HUMANOID_CAPACITY_pRLbuffer 8u
+#endif
+#ifndef HUMANOID_POOL_Command
+#define HUMANOID_POOL_Command 144u
+#endif
+
+typedef uint8_t humanoid_count;
 typedef struct humanoid_state humanoid_state;
 
 /* The whole state of one controller; the caller owns it (static storage is fine). */
 struct humanoid_state {
-    int64_t now;                                  /* ticks */
+    int64_t now;                                   /* ticks */
     humanoid_count marking[143];
     int64_t vars[132];
-    int64_t before[132];               /* variables before the current event */
-    int64_t completion[231];      /* completion time of a firing */
-    uint64_t sequence[231];       /* start order, breaks completion ties */
-    bool busy[231];
-    uint64_t next_sequence;
-    uint32_t head[143];               /* queue head of a typed place */
-    humanoid_Command pool_Command[144];          /* queue cells of all Command places */
-    humanoid_Command slot_Command[33];          /* tokens bound by selects / kept for outputs */
-    uint32_t positions[33];           /* queue position found by each select */
-    int error;                                    /* 0 or a HUMANOID_ERR_* code: the run has ended */
-    int error_arg;                                /* the place, variable or message of the error */
-    int error_transition;
-    int current;                                  /* the transition being started/completed */
-    bool idle;                                    /* deadlock: nothing firing, nothing can start */
-    void (*emit)(void *ctx, const char *line);
-    void *emit_ctx;
-    void (*callback[231])(void *ctx, humanoid_state *s);
-    void *callback_ctx[231];
-    char line[HUMANOID_LINE_MAX];
+    uint8_t candidates[29];                      /* by rank: may start now */
+    uint8_t candidates_low;
+    uint8_t busy[29];                            /* by transition: firing */
+    int64_t flying_when[231];                      /* firings in flight, by completion */
+    uint8_t flying_transition[231];
+    uint8_t flying_first, flying;
+    uint8_t next_cell[0u + HUMANOID_POOL_Command]; /* the queues' linked lists */
+    uint8_t queue_head[11], queue_tail[11];
+    uint8_t free_cell[1];
+    humanoid_Command pool_Command[HUMANOID_POOL_Command];          /* queue cells of Command */
+    humanoid_Command slot_Command[11];          /* tokens bound by selects / kept for outputs */
+    uint16_t positions[1];                        /* where each select found its token */
+    int16_t error;                                 /* 0 or a HUMANOID_ERR_* code: the run has ended */
+    int16_t error_arg;                             /* the place, variable or message of the error */
+    uint8_t error_transition, current;
+    bool dead;                                     /* nothing in flight, nothing can start */
+#if PNC_TRACE
+    uint8_t journal_count;                         /* the variables an event changed, and their old values */
+    uint8_t journal_var[5];
+    int64_t journal_old[5];
+    void (*write)(void *ctx, const char *text, uint32_t length);
+    void *write_ctx;
+#endif
+#if PNC_CALLBACKS
+    void (*callback)(void *ctx, humanoid_state *s, int transition);
+    void *callback_ctx;
+#endif
 };
 
-void humanoid_init(humanoid_state *s);
-void humanoid_set_trace(humanoid_state *s, void (*emit)(void *ctx, const char *line), void *ctx);
-void humanoid_on_complete(humanoid_state *s, int transition, void (*cb)(void *ctx, humanoid_state *s), void *ctx);
-int humanoid_push_pCommandsBuffer(humanoid_state *s, const humanoid_Command *token); /* pCommandsBuffer (line 11), Command queue of 64, bound unproven */
-int humanoid_push_pHNbuffer(humanoid_state *s, const humanoid_Command *token); /* pHNbuffer (line 12), Command queue of 8, proven bound 8 */
-int humanoid_push_pLAbuffer(humanoid_state *s, const humanoid_Command *token); /* pLAbuffer (line 12), Command queue of 8, proven bound 8 */
-int humanoid_push_pRAbuffer(humanoid_state *s, const humanoid_Command *token); /* pRAbuffer (line 12), Command queue of 8, proven bound 8 */
-int humanoid_push_pLFbuffer(humanoid_state *s, const humanoid_Command *token); /* pLFbuffer (line 24), Command queue of 8, proven bound 8 */
-int humanoid_push_pRFbuffer(humanoid_state *s, const humanoid_Command *token); /* pRFbuffer (line 24), Command queue of 8, proven bound 8 */
-int humanoid_push_pTRbuffer(humanoid_state *s, const humanoid_Command *token); /* pTRbuffer (line 12), Command queue of 8, proven bound 8 */
-int humanoid_push_pLTbuffer(humanoid_state *s, const humanoid_Command *token); /* pLTbuffer (line 12), Command queue of 8, proven bound 8 */
-int humanoid_push_pRTbuffer(humanoid_state *s, const humanoid_Command *token); /* pRTbuffer (line 12), Command queue of 8, proven bound 8 */
-int humanoid_push_pLLbuffer(humanoid_state *s, const humanoid_Command *token); /* pLLbuffer (line 24), Command queue of 8, proven bound 8 */
-int humanoid_push_pRLbuffer(humanoid_state *s, const humanoid_Command *token); /* pRLbuffer (line 24), Command queue of 8, proven bound 8 */
-int humanoid_add_tokens(humanoid_state *s, int place, uint32_t count);
-/* one instant, if it is before until_ticks: 1 if more may follow, 0 if not, <0 error */
-int humanoid_step(humanoid_state *s, int64_t until_ticks);
-/* every instant strictly before until_ticks: 0 ok (stopped or idle), <0 error */
-int humanoid_run_until(humanoid_state *s, int64_t until_ticks);
-/* the trace's last two lines: `end ...` and `marking ...` */
-void humanoid_finish(humanoid_state *s, int64_t until_ticks);
-int64_t humanoid_var(const humanoid_state *s, int var);
-uint32_t humanoid_tokens(const humanoid_state *s, int place);
-/* a variable's value as the trace prints it; returns its length (without NUL) */
-uint32_t humanoid_format_var(const humanoid_state *s, int var, char *buf, uint32_t size);
-extern const char *const humanoid_place_names[143];
-extern const char *const humanoid_transition_names[231];
-extern const char *const humanoid_var_names[132];
+#define PNC(name) humanoid_##name
+/* ---- pnc's C runtime: pnc/runtime/pnc_engine.h, verbatim ---- */
+/* pnc_engine.h: the API of a controller generated by pnc (C99).
+ *
+ * This file is part of pnc's C runtime; the generated header `<model>.h`
+ * contains it verbatim, after defining PNC(name) as `<model>_name`, so every
+ * identifier below is the model's own (humanoid_init, humanoid_step, ...).
+ * See pnc_engine.c for the engine and docs/ir.md for the tables it reads.
+ *
+ * It also holds what every model of a program shares: flash placement of the
+ * constant tables, the error and end codes.
+ *
+ * Compile-time options (0 or 1, default 1), the same for every model of a
+ * program:
+ *   PNC_TRACE      trace output (set_trace, finish, format_var, the names)
+ *   PNC_CALLBACKS  the completion callback (on_complete)
+ */
+
+#ifndef PNC_TRACE
+#define PNC_TRACE 1
+#endif
+#ifndef PNC_CALLBACKS
+#define PNC_CALLBACKS 1
+#endif
+
+/* ---- definitions shared by every model of a program ---- */
+#ifndef PNC_ENGINE_COMMON
+#define PNC_ENGINE_COMMON
+
+/* Constant tables go to flash: on an AVR they need PROGMEM and reads through
+ * <avr/pgmspace.h>; elsewhere a constant table is already in flash. */
+#if defined(__AVR__)
+#include <avr/pgmspace.h>
+#define PNC_ROM PROGMEM
+#define PNC_R8(x) ((unsigned)pgm_read_byte(&(x)))
+#define PNC_R16(x) ((unsigned)pgm_read_word(&(x)))
+#define PNC_R32(x) ((uint32_t)pgm_read_dword(&(x)))
+#else
+#define PNC_ROM
+#define PNC_R8(x) ((unsigned)(uint8_t)(x))
+#define PNC_R16(x) ((unsigned)(uint16_t)(x))
+#define PNC_R32(x) ((uint32_t)(x))
+#endif
+#if defined(__AVR__)
+static inline int64_t pnc_rom_int64(const int64_t *x) {
+    int64_t value;
+    memcpy_P(&value, x, sizeof value);
+    return value;
+}
+#define PNC_R64(x) pnc_rom_int64(&(x))
+/* a table row, copied out of flash into `local`, or read where it is */
+#define PNC_ROW(local, entry) (memcpy_P(&(local), &(entry), sizeof(local)), &(local))
+#define PNC_PSTR(text) PSTR(text)
+static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
+    memcpy_P(to, from, size);
+}
+#else
+#define PNC_R64(x) ((int64_t)(x))
+#define PNC_ROW(local, entry) ((void)&(local), &(entry))
+#define PNC_PSTR(text) (text)
+static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
+    unsigned char *out = (unsigned char *)to;
+    const unsigned char *in = (const unsigned char *)from;
+    while (size-- > 0u) {
+        *out++ = *in++;
+    }
+}
+#endif
+
+#define PNC_OK 0
+#define PNC_ERR_DIV_ZERO (-1)
+#define PNC_ERR_OVERFLOW (-2)
+#define PNC_ERR_RANGE (-3)
+#define PNC_ERR_NEGATIVE_FT (-4)
+#define PNC_ERR_QUEUE_OVERFLOW (-5)
+#define PNC_ERR_COUNT_OVERFLOW (-6)
+#define PNC_ERR_FAIL (-7)
+#define PNC_ERR_ZENO (-8)
+#define PNC_ERR_BAD_PLACE (-9)
+
+#define PNC_END_STOP 0
+#define PNC_END_QUIESCENT 1
+#define PNC_END_DEADLOCK 2
+#define PNC_END_ERROR 3
+
+#define PNC_NEVER INT64_MAX          /* a wake-up that time alone never brings */
+#define PNC_WAKE_ERROR INT64_MIN     /* a part of a wake-up computation failed: poll */
+#define PNC_NONE 0xFFu               /* no token operation on an arc */
+#define PNC_SELECTED 0x80u           /* an input arc takes the token select j found (j in the low bits) */
+
+#endif /* PNC_ENGINE_COMMON */
+
+/* Initialise (or reset) a controller: initial marking, tokens and variables, time 0. */
+void PNC(init)(PNC(state) *s);
+
+/* Add `count` plain tokens to an untyped place: 0, or a negative error. */
+int PNC(add_tokens)(PNC(state) *s, int place, uint32_t count);
+
+/* One instant, if it is before `until` ticks: 1 if more may follow, 0 if not (stopped,
+ * or dead until a token is pushed), a negative error code once the run has failed. */
+int PNC(step)(PNC(state) *s, int64_t until);
+
+/* Every instant strictly before `until` ticks: 0 (stopped or dead), or a negative error. */
+int PNC(run_until)(PNC(state) *s, int64_t until);
+
+/* Why a run that stopped at `until` ends: the PNC_END_* code. */
+int PNC(end_reason)(const PNC(state) *s);
+
+/* The raw value of a variable (fixed scaled by the TICKS_PER_TU, enums by index); 0 for a bad index. */
+int64_t PNC(var)(const PNC(state) *s, int var);
+
+/* The token count of a place; 0 for a bad index. */
+uint32_t PNC(tokens)(const PNC(state) *s, int place);
+
+/* The run's error code (0: none), and the place, variable or message it names. */
+int PNC(error)(const PNC(state) *s);
+
+#if PNC_TRACE
+/* Trace output, piece by piece: write(ctx, text, length) gets consecutive
+ * pieces of the trace (not NUL-terminated); each line ends with '\n'. */
+void PNC(set_trace)(PNC(state) *s, void (*write)(void *ctx, const char *text, uint32_t length), void *ctx);
+
+/* The trace's last two lines: `end <reason>` and `marking ...` (with the firings in flight). */
+void PNC(finish)(PNC(state) *s, int64_t until);
+
+/* A variable's value as the trace prints it, NUL-terminated in buf; its length. */
+uint32_t PNC(format_var)(const PNC(state) *s, int var, char *buf, uint32_t size);
+
+/* The names of the model's elements, as written in the model (NUL-terminated;
+ * on an AVR they are in flash: read them with the <avr/pgmspace.h> functions). */
+const char *PNC(place_name)(int place);
+const char *PNC(transition_name)(int transition);
+const char *PNC(var_name)(int var);
+#endif
+
+#if PNC_CALLBACKS
+/* callback(ctx, s, transition) runs after every completion (after its trace
+ * line); one callback per controller, 0 removes it. */
+void PNC(on_complete)(PNC(state) *s, void (*callback)(void *ctx, PNC(state) *s, int transition), void *ctx);
+#endif
+
+/* ---- end of pnc_engine.h ---- */
+#undef PNC
+
+/* pCommandsBuffer (line 11), Command queue of 64, bound unproven: 0, or a negative error */
+int humanoid_push_pCommandsBuffer(humanoid_state *s, const humanoid_Command *token);
+/* pHNbuffer (line 12), Command queue of 8, proven bound 8: 0, or a negative error */
+int humanoid_push_pHNbuffer(humanoid_state *s, const humanoid_Command *token);
+/* pLAbuffer (line 12), Command queue of 8, proven bound 8: 0, or a negative error */
+int humanoid_push_pLAbuffer(humanoid_state *s, const humanoid_Command *token);
+/* pRAbuffer (line 12), Command queue of 8, proven bound 8: 0, or a negative error */
+int humanoid_push_pRAbuffer(humanoid_state *s, const humanoid_Command *token);
+/* pLFbuffer (line 24), Command queue of 8, proven bound 8: 0, or a negative error */
+int humanoid_push_pLFbuffer(humanoid_state *s, const humanoid_Command *token);
+/* pRFbuffer (line 24), Command queue of 8, proven bound 8: 0, or a negative error */
+int humanoid_push_pRFbuffer(humanoid_state *s, const humanoid_Command *token);
+/* pTRbuffer (line 12), Command queue of 8, proven bound 8: 0, or a negative error */
+int humanoid_push_pTRbuffer(humanoid_state *s, const humanoid_Command *token);
+/* pLTbuffer (line 12), Command queue of 8, proven bound 8: 0, or a negative error */
+int humanoid_push_pLTbuffer(humanoid_state *s, const humanoid_Command *token);
+/* pRTbuffer (line 12), Command queue of 8, proven bound 8: 0, or a negative error */
+int humanoid_push_pRTbuffer(humanoid_state *s, const humanoid_Command *token);
+/* pLLbuffer (line 24), Command queue of 8, proven bound 8: 0, or a negative error */
+int humanoid_push_pLLbuffer(humanoid_state *s, const humanoid_Command *token);
+/* pRLbuffer (line 24), Command queue of 8, proven bound 8: 0, or a negative error */
+int humanoid_push_pRLbuffer(humanoid_state *s, const humanoid_Command *token);
 
 #ifdef HUMANOID_IMPLEMENTATION
 
 /* assumptions, checked at compile time (C99 has no _Static_assert) */
 typedef char humanoid_assert_int64_is_8_bytes[(sizeof(int64_t) == 8) ? 1 : -1];
 typedef char humanoid_assert_division_truncates[(-7 / 2 == -3 && -7 % 2 == -1) ? 1 : -1];
-typedef char humanoid_assert_queues_fit_counter[(64u <= HUMANOID_COUNT_MAX) ? 1 : -1];
 
-const char *const humanoid_place_names[143] = {
-    "pCommandsBuffer",
-    "pHNbuffer",
-    "pHNaIdle",
-    "pHNa",
-    "pHNa+",
-    "pHNa+Ready",
-    "pHNa-",
-    "pHNa-Ready",
-    "pHNbIdle",
-    "pHNb",
-    "pHNb+",
-    "pHNb+Ready",
-    "pHNb-",
-    "pHNb-Ready",
-    "pHNgIdle",
-    "pHNg",
-    "pHNg+",
-    "pHNg+Ready",
-    "pHNg-",
-    "pHNg-Ready",
-    "pLAbuffer",
-    "pLAaIdle",
-    "pLAa",
-    "pLAa+",
-    "pLAa+Ready",
-    "pLAa-",
-    "pLAa-Ready",
-    "pLAbIdle",
-    "pLAb",
-    "pLAb+",
-    "pLAb+Ready",
-    "pLAb-",
-    "pLAb-Ready",
-    "pLAgIdle",
-    "pLAg",
-    "pLAg+",
-    "pLAg+Ready",
-    "pLAg-",
-    "pLAg-Ready",
-    "pRAbuffer",
-    "pRAaIdle",
-    "pRAa",
-    "pRAa+",
-    "pRAa+Ready",
-    "pRAa-",
-    "pRAa-Ready",
-    "pRAbIdle",
-    "pRAb",
-    "pRAb+",
-    "pRAb+Ready",
-    "pRAb-",
-    "pRAb-Ready",
-    "pRAgIdle",
-    "pRAg",
-    "pRAg+",
-    "pRAg+Ready",
-    "pRAg-",
-    "pRAg-Ready",
-    "pLFbuffer",
-    "pLFgIdle",
-    "pLFg",
-    "pLFg+",
-    "pLFg+Ready",
-    "pLFg-",
-    "pLFg-Ready",
-    "pRFbuffer",
-    "pRFgIdle",
-    "pRFg",
-    "pRFg+",
-    "pRFg+Ready",
-    "pRFg-",
-    "pRFg-Ready",
-    "pTRbuffer",
-    "pTRaIdle",
-    "pTRa",
-    "pTRa+",
-    "pTRa+Ready",
-    "pTRa-",
-    "pTRa-Ready",
-    "pTRbIdle",
-    "pTRb",
-    "pTRb+",
-    "pTRb+Ready",
-    "pTRb-",
-    "pTRb-Ready",
-    "pTRgIdle",
-    "pTRg",
-    "pTRg+",
-    "pTRg+Ready",
-    "pTRg-",
-    "pTRg-Ready",
-    "pLTbuffer",
-    "pLTaIdle",
-    "pLTa",
-    "pLTa+",
-    "pLTa+Ready",
-    "pLTa-",
-    "pLTa-Ready",
-    "pLTbIdle",
-    "pLTb",
-    "pLTb+",
-    "pLTb+Ready",
-    "pLTb-",
-    "pLTb-Ready",
-    "pLTgIdle",
-    "pLTg",
-    "pLTg+",
-    "pLTg+Ready",
-    "pLTg-",
-    "pLTg-Ready",
-    "pRTbuffer",
-    "pRTaIdle",
-    "pRTa",
-    "pRTa+",
-    "pRTa+Ready",
-    "pRTa-",
-    "pRTa-Ready",
-    "pRTbIdle",
-    "pRTb",
-    "pRTb+",
-    "pRTb+Ready",
-    "pRTb-",
-    "pRTb-Ready",
-    "pRTgIdle",
-    "pRTg",
-    "pRTg+",
-    "pRTg+Ready",
-    "pRTg-",
-    "pRTg-Ready",
-    "pLLbuffer",
-    "pLLgIdle",
-    "pLLg",
-    "pLLg+",
-    "pLLg+Ready",
-    "pLLg-",
-    "pLLg-Ready",
-    "pRLbuffer",
-    "pRLgIdle",
-    "pRLg",
-    "pRLg+",
-    "pRLg+Ready",
-    "pRLg-",
-    "pRLg-Ready",
-};
-const char *const humanoid_transition_names[231] = {
-    "tRejectCommand",
-    "tHNdispatcher",
-    "tHNaDispatcher",
-    "tHNa0",
-    "tHNa+ON",
-    "tHNa+Pause",
-    "tHNa+",
-    "tHNa+Off",
-    "tHNa-ON",
-    "tHNa-Pause",
-    "tHNa-",
-    "tHNa-Off",
-    "tHNbDispatcher",
-    "tHNb0",
-    "tHNb+ON",
-    "tHNb+Pause",
-    "tHNb+",
-    "tHNb+Off",
-    "tHNb-ON",
-    "tHNb-Pause",
-    "tHNb-",
-    "tHNb-Off",
-    "tHNgDispatcher",
-    "tHNg0",
-    "tHNg+ON",
-    "tHNg+Pause",
-    "tHNg+",
-    "tHNg+Off",
-    "tHNg-ON",
-    "tHNg-Pause",
-    "tHNg-",
-    "tHNg-Off",
-    "tLAdispatcher",
-    "tLAaDispatcher",
-    "tLAa0",
-    "tLAa+ON",
-    "tLAa+Pause",
-    "tLAa+",
-    "tLAa+Off",
-    "tLAa-ON",
-    "tLAa-Pause",
-    "tLAa-",
-    "tLAa-Off",
-    "tLAbDispatcher",
-    "tLAb0",
-    "tLAb+ON",
-    "tLAb+Pause",
-    "tLAb+",
-    "tLAb+Off",
-    "tLAb-ON",
-    "tLAb-Pause",
-    "tLAb-",
-    "tLAb-Off",
-    "tLAgDispatcher",
-    "tLAg0",
-    "tLAg+ON",
-    "tLAg+Pause",
-    "tLAg+",
-    "tLAg+Off",
-    "tLAg-ON",
-    "tLAg-Pause",
-    "tLAg-",
-    "tLAg-Off",
-    "tRAdispatcher",
-    "tRAaDispatcher",
-    "tRAa0",
-    "tRAa+ON",
-    "tRAa+Pause",
-    "tRAa+",
-    "tRAa+Off",
-    "tRAa-ON",
-    "tRAa-Pause",
-    "tRAa-",
-    "tRAa-Off",
-    "tRAbDispatcher",
-    "tRAb0",
-    "tRAb+ON",
-    "tRAb+Pause",
-    "tRAb+",
-    "tRAb+Off",
-    "tRAb-ON",
-    "tRAb-Pause",
-    "tRAb-",
-    "tRAb-Off",
-    "tRAgDispatcher",
-    "tRAg0",
-    "tRAg+ON",
-    "tRAg+Pause",
-    "tRAg+",
-    "tRAg+Off",
-    "tRAg-ON",
-    "tRAg-Pause",
-    "tRAg-",
-    "tRAg-Off",
-    "tLFdispatcher",
-    "tLFgDispatcher",
-    "tLFg0",
-    "tLFg+ON",
-    "tLFg+Pause",
-    "tLFg+",
-    "tLFg+Off",
-    "tLFg-ON",
-    "tLFg-Pause",
-    "tLFg-",
-    "tLFg-Off",
-    "tRFdispatcher",
-    "tRFgDispatcher",
-    "tRFg0",
-    "tRFg+ON",
-    "tRFg+Pause",
-    "tRFg+",
-    "tRFg+Off",
-    "tRFg-ON",
-    "tRFg-Pause",
-    "tRFg-",
-    "tRFg-Off",
-    "tTRdispatcher",
-    "tTRaDispatcher",
-    "tTRa0",
-    "tTRa+ON",
-    "tTRa+Pause",
-    "tTRa+",
-    "tTRa+Off",
-    "tTRa-ON",
-    "tTRa-Pause",
-    "tTRa-",
-    "tTRa-Off",
-    "tTRbDispatcher",
-    "tTRb0",
-    "tTRb+ON",
-    "tTRb+Pause",
-    "tTRb+",
-    "tTRb+Off",
-    "tTRb-ON",
-    "tTRb-Pause",
-    "tTRb-",
-    "tTRb-Off",
-    "tTRgDispatcher",
-    "tTRg0",
-    "tTRg+ON",
-    "tTRg+Pause",
-    "tTRg+",
-    "tTRg+Off",
-    "tTRg-ON",
-    "tTRg-Pause",
-    "tTRg-",
-    "tTRg-Off",
-    "tLTdispatcher",
-    "tLTaDispatcher",
-    "tLTa0",
-    "tLTa+ON",
-    "tLTa+Pause",
-    "tLTa+",
-    "tLTa+Off",
-    "tLTa-ON",
-    "tLTa-Pause",
-    "tLTa-",
-    "tLTa-Off",
-    "tLTbDispatcher",
-    "tLTb0",
-    "tLTb+ON",
-    "tLTb+Pause",
-    "tLTb+",
-    "tLTb+Off",
-    "tLTb-ON",
-    "tLTb-Pause",
-    "tLTb-",
-    "tLTb-Off",
-    "tLTgDispatcher",
-    "tLTg0",
-    "tLTg+ON",
-    "tLTg+Pause",
-    "tLTg+",
-    "tLTg+Off",
-    "tLTg-ON",
-    "tLTg-Pause",
-    "tLTg-",
-    "tLTg-Off",
-    "tRTdispatcher",
-    "tRTaDispatcher",
-    "tRTa0",
-    "tRTa+ON",
-    "tRTa+Pause",
-    "tRTa+",
-    "tRTa+Off",
-    "tRTa-ON",
-    "tRTa-Pause",
-    "tRTa-",
-    "tRTa-Off",
-    "tRTbDispatcher",
-    "tRTb0",
-    "tRTb+ON",
-    "tRTb+Pause",
-    "tRTb+",
-    "tRTb+Off",
-    "tRTb-ON",
-    "tRTb-Pause",
-    "tRTb-",
-    "tRTb-Off",
-    "tRTgDispatcher",
-    "tRTg0",
-    "tRTg+ON",
-    "tRTg+Pause",
-    "tRTg+",
-    "tRTg+Off",
-    "tRTg-ON",
-    "tRTg-Pause",
-    "tRTg-",
-    "tRTg-Off",
-    "tLLdispatcher",
-    "tLLgDispatcher",
-    "tLLg0",
-    "tLLg+ON",
-    "tLLg+Pause",
-    "tLLg+",
-    "tLLg+Off",
-    "tLLg-ON",
-    "tLLg-Pause",
-    "tLLg-",
-    "tLLg-Off",
-    "tRLdispatcher",
-    "tRLgDispatcher",
-    "tRLg0",
-    "tRLg+ON",
-    "tRLg+Pause",
-    "tRLg+",
-    "tRLg+Off",
-    "tRLg-ON",
-    "tRLg-Pause",
-    "tRLg-",
-    "tRLg-Off",
-};
-const char *const humanoid_var_names[132] = {
-    "HN.alpha",
-    "HNa_goal",
-    "HNa_n",
-    "HNa_k",
-    "HNa_t0",
-    "HNa_dur",
-    "HN.beta",
-    "HNb_goal",
-    "HNb_n",
-    "HNb_k",
-    "HNb_t0",
-    "HNb_dur",
-    "HN.gamma",
-    "HNg_goal",
-    "HNg_n",
-    "HNg_k",
-    "HNg_t0",
-    "HNg_dur",
-    "LA.alpha",
-    "LAa_goal",
-    "LAa_n",
-    "LAa_k",
-    "LAa_t0",
-    "LAa_dur",
-    "LA.beta",
-    "LAb_goal",
-    "LAb_n",
-    "LAb_k",
-    "LAb_t0",
-    "LAb_dur",
-    "LA.gamma",
-    "LAg_goal",
-    "LAg_n",
-    "LAg_k",
-    "LAg_t0",
-    "LAg_dur",
-    "RA.alpha",
-    "RAa_goal",
-    "RAa_n",
-    "RAa_k",
-    "RAa_t0",
-    "RAa_dur",
-    "RA.beta",
-    "RAb_goal",
-    "RAb_n",
-    "RAb_k",
-    "RAb_t0",
-    "RAb_dur",
-    "RA.gamma",
-    "RAg_goal",
-    "RAg_n",
-    "RAg_k",
-    "RAg_t0",
-    "RAg_dur",
-    "LF.gamma",
-    "LFg_goal",
-    "LFg_n",
-    "LFg_k",
-    "LFg_t0",
-    "LFg_dur",
-    "RF.gamma",
-    "RFg_goal",
-    "RFg_n",
-    "RFg_k",
-    "RFg_t0",
-    "RFg_dur",
-    "TR.alpha",
-    "TRa_goal",
-    "TRa_n",
-    "TRa_k",
-    "TRa_t0",
-    "TRa_dur",
-    "TR.beta",
-    "TRb_goal",
-    "TRb_n",
-    "TRb_k",
-    "TRb_t0",
-    "TRb_dur",
-    "TR.gamma",
-    "TRg_goal",
-    "TRg_n",
-    "TRg_k",
-    "TRg_t0",
-    "TRg_dur",
-    "LT.alpha",
-    "LTa_goal",
-    "LTa_n",
-    "LTa_k",
-    "LTa_t0",
-    "LTa_dur",
-    "LT.beta",
-    "LTb_goal",
-    "LTb_n",
-    "LTb_k",
-    "LTb_t0",
-    "LTb_dur",
-    "LT.gamma",
-    "LTg_goal",
-    "LTg_n",
-    "LTg_k",
-    "LTg_t0",
-    "LTg_dur",
-    "RT.alpha",
-    "RTa_goal",
-    "RTa_n",
-    "RTa_k",
-    "RTa_t0",
-    "RTa_dur",
-    "RT.beta",
-    "RTb_goal",
-    "RTb_n",
-    "RTb_k",
-    "RTb_t0",
-    "RTb_dur",
-    "RT.gamma",
-    "RTg_goal",
-    "RTg_n",
-    "RTg_k",
-    "RTg_t0",
-    "RTg_dur",
-    "LL.gamma",
-    "LLg_goal",
-    "LLg_n",
-    "LLg_k",
-    "LLg_t0",
-    "LLg_dur",
-    "RL.gamma",
-    "RLg_goal",
-    "RLg_n",
-    "RLg_k",
-    "RLg_t0",
-    "RLg_dur",
-};
-static const char *const humanoid_enum_names[] = { "HN", "LA", "RA", "LF", "RF", "TR", "LT", "RT", "LL", "RL", "alpha", "beta", "gamma", "add", "goto" };
-static const uint32_t humanoid_enum_offset[] = { 0, 10, 13 };
-static const char *const humanoid_warn_messages[] = { "command for an axis that forearms and legs do not have (they move on gamma only): dropped", "target outside the range of motion (Table I): clamped to the limit", "duration shorter than n firings of 0.25 TU: the steps run back to back" };
-static const char *const humanoid_fail_messages[] = { "" };
+/* the engine's view of this model */
+#define PNC(name) humanoid_##name
+#define PNC_PLACE_COUNT 143
+#define PNC_TRANSITION_COUNT 231
+#define PNC_VAR_COUNT 132
+#define PNC_CANDIDATE_BYTES 29u
+#define PNC_IN_FLIGHT 231u
+#define PNC_CLOCKS 0
+#define PNC_CLOCK_STEP 0
+#define PNC_JOURNAL 5u
+#define PNC_HAS_QUEUES 1
+#define PNC_QUEUES 11u
+#define PNC_RECORDS 1u
+#define PNC_INPUT_COUNT 1u
+#define PNC_MAX_EVENTS_PER_INSTANT 100000u
+#define PNC_COUNT_MAX 255u
+#define PNC_TICKS_PER_TU INT64_C(1000)
+#define PNC_PRECISION 3
+#define PNC_VALUE_MAX 24
+#define PNC_COUNT_T humanoid_count
+#define PNC_RANK_T uint8_t
+#define PNC_TRANSITION_T uint8_t
+#define PNC_VAR_T uint8_t
+#define PNC_CELL_T uint8_t
+#define PNC_NO_CELL ((uint8_t)0xFFu)
+#define PNC_FLYING_T uint8_t
+#define PNC_READ_OFFSET(x) PNC_R16(x)
+#define PNC_READ_PLACE(x) PNC_R8(x)
+#define PNC_READ_RANK(x) PNC_R8(x)
+#define PNC_READ_CELL(x) ((uint8_t)PNC_R8(x))
+#define PNC_READ_COUNT(x) PNC_R8(x)
+#define PNC_ARC_WEIGHT(arc) ((uint32_t)PNC_R8(humanoid_arc_weight[arc]))
+#define PNC_SCAN(rank) (rank)                      /* every priority is the same: rank = index */
+#define PNC_RANK(t) ((unsigned)(t))
+#define PNC_FIRST_CELL_0 (0u)
+#define PNC_CELLS (0u + HUMANOID_POOL_Command)
 
-typedef struct { uint8_t place; uint8_t weight; int8_t select; int8_t keep; } humanoid_input;
-typedef struct { uint8_t place; uint8_t weight; int8_t slot; } humanoid_output;
-typedef struct { uint8_t place; uint8_t weight; } humanoid_inhibitor;
 
-/* per place: record type (-1 untyped), queue capacity, first pool cell, initial tokens */
-static const struct { uint8_t capacity; uint8_t offset; uint8_t m0; int8_t record; } humanoid_place_table[143] = {
-    {64u, 0u, 0u, 0}, /* 0 pCommandsBuffer (line 11), Command queue of 64, bound unproven */
-    {8u, 64u, 0u, 0}, /* 1 pHNbuffer (line 12), Command queue of 8, proven bound 8 */
-    {0u, 0u, 1u, -1}, /* 2 pHNaIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 3 pHNa (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 4 pHNa+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 5 pHNa+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 6 pHNa- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 7 pHNa-Ready (line 31), proven bound 1 */
-    {0u, 0u, 1u, -1}, /* 8 pHNbIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 9 pHNb (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 10 pHNb+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 11 pHNb+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 12 pHNb- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 13 pHNb-Ready (line 31), proven bound 1 */
-    {0u, 0u, 1u, -1}, /* 14 pHNgIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 15 pHNg (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 16 pHNg+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 17 pHNg+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 18 pHNg- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 19 pHNg-Ready (line 31), proven bound 1 */
-    {8u, 72u, 0u, 0}, /* 20 pLAbuffer (line 12), Command queue of 8, proven bound 8 */
-    {0u, 0u, 1u, -1}, /* 21 pLAaIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 22 pLAa (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 23 pLAa+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 24 pLAa+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 25 pLAa- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 26 pLAa-Ready (line 31), proven bound 1 */
-    {0u, 0u, 1u, -1}, /* 27 pLAbIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 28 pLAb (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 29 pLAb+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 30 pLAb+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 31 pLAb- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 32 pLAb-Ready (line 31), proven bound 1 */
-    {0u, 0u, 1u, -1}, /* 33 pLAgIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 34 pLAg (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 35 pLAg+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 36 pLAg+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 37 pLAg- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 38 pLAg-Ready (line 31), proven bound 1 */
-    {8u, 80u, 0u, 0}, /* 39 pRAbuffer (line 12), Command queue of 8, proven bound 8 */
-    {0u, 0u, 1u, -1}, /* 40 pRAaIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 41 pRAa (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 42 pRAa+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 43 pRAa+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 44 pRAa- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 45 pRAa-Ready (line 31), proven bound 1 */
-    {0u, 0u, 1u, -1}, /* 46 pRAbIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 47 pRAb (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 48 pRAb+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 49 pRAb+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 50 pRAb- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 51 pRAb-Ready (line 31), proven bound 1 */
-    {0u, 0u, 1u, -1}, /* 52 pRAgIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 53 pRAg (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 54 pRAg+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 55 pRAg+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 56 pRAg- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 57 pRAg-Ready (line 31), proven bound 1 */
-    {8u, 88u, 0u, 0}, /* 58 pLFbuffer (line 24), Command queue of 8, proven bound 8 */
-    {0u, 0u, 1u, -1}, /* 59 pLFgIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 60 pLFg (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 61 pLFg+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 62 pLFg+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 63 pLFg- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 64 pLFg-Ready (line 31), proven bound 1 */
-    {8u, 96u, 0u, 0}, /* 65 pRFbuffer (line 24), Command queue of 8, proven bound 8 */
-    {0u, 0u, 1u, -1}, /* 66 pRFgIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 67 pRFg (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 68 pRFg+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 69 pRFg+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 70 pRFg- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 71 pRFg-Ready (line 31), proven bound 1 */
-    {8u, 104u, 0u, 0}, /* 72 pTRbuffer (line 12), Command queue of 8, proven bound 8 */
-    {0u, 0u, 1u, -1}, /* 73 pTRaIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 74 pTRa (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 75 pTRa+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 76 pTRa+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 77 pTRa- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 78 pTRa-Ready (line 31), proven bound 1 */
-    {0u, 0u, 1u, -1}, /* 79 pTRbIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 80 pTRb (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 81 pTRb+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 82 pTRb+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 83 pTRb- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 84 pTRb-Ready (line 31), proven bound 1 */
-    {0u, 0u, 1u, -1}, /* 85 pTRgIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 86 pTRg (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 87 pTRg+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 88 pTRg+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 89 pTRg- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 90 pTRg-Ready (line 31), proven bound 1 */
-    {8u, 112u, 0u, 0}, /* 91 pLTbuffer (line 12), Command queue of 8, proven bound 8 */
-    {0u, 0u, 1u, -1}, /* 92 pLTaIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 93 pLTa (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 94 pLTa+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 95 pLTa+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 96 pLTa- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 97 pLTa-Ready (line 31), proven bound 1 */
-    {0u, 0u, 1u, -1}, /* 98 pLTbIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 99 pLTb (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 100 pLTb+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 101 pLTb+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 102 pLTb- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 103 pLTb-Ready (line 31), proven bound 1 */
-    {0u, 0u, 1u, -1}, /* 104 pLTgIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 105 pLTg (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 106 pLTg+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 107 pLTg+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 108 pLTg- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 109 pLTg-Ready (line 31), proven bound 1 */
-    {8u, 120u, 0u, 0}, /* 110 pRTbuffer (line 12), Command queue of 8, proven bound 8 */
-    {0u, 0u, 1u, -1}, /* 111 pRTaIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 112 pRTa (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 113 pRTa+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 114 pRTa+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 115 pRTa- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 116 pRTa-Ready (line 31), proven bound 1 */
-    {0u, 0u, 1u, -1}, /* 117 pRTbIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 118 pRTb (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 119 pRTb+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 120 pRTb+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 121 pRTb- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 122 pRTb-Ready (line 31), proven bound 1 */
-    {0u, 0u, 1u, -1}, /* 123 pRTgIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 124 pRTg (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 125 pRTg+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 126 pRTg+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 127 pRTg- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 128 pRTg-Ready (line 31), proven bound 1 */
-    {8u, 128u, 0u, 0}, /* 129 pLLbuffer (line 24), Command queue of 8, proven bound 8 */
-    {0u, 0u, 1u, -1}, /* 130 pLLgIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 131 pLLg (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 132 pLLg+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 133 pLLg+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 134 pLLg- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 135 pLLg-Ready (line 31), proven bound 1 */
-    {8u, 136u, 0u, 0}, /* 136 pRLbuffer (line 24), Command queue of 8, proven bound 8 */
-    {0u, 0u, 1u, -1}, /* 137 pRLgIdle (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 138 pRLg (line 30), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 139 pRLg+ (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 140 pRLg+Ready (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 141 pRLg- (line 31), proven bound 1 */
-    {0u, 0u, 0u, -1}, /* 142 pRLg-Ready (line 31), proven bound 1 */
+/* per transition: its first arc (inputs, then inhibitors, then outputs) and how many inputs and inhibitors */
+static const uint16_t humanoid_arc_first[232] PNC_ROM = {
+    0, /* 0 tRejectCommand (line 12) */
+    1, /* 1 tHNdispatcher (line 13) */
+    4, /* 2 tHNaDispatcher (line 32) */
+    7, /* 3 tHNa0 (line 32) */
+    9, /* 4 tHNa+ON (line 33) */
+    11, /* 5 tHNa+Pause (line 33) */
+    13, /* 6 tHNa+ (line 33) */
+    15, /* 7 tHNa+Off (line 33) */
+    17, /* 8 tHNa-ON (line 34) */
+    19, /* 9 tHNa-Pause (line 34) */
+    21, /* 10 tHNa- (line 34) */
+    23, /* 11 tHNa-Off (line 34) */
+    25, /* 12 tHNbDispatcher (line 32) */
+    28, /* 13 tHNb0 (line 32) */
+    30, /* 14 tHNb+ON (line 33) */
+    32, /* 15 tHNb+Pause (line 33) */
+    34, /* 16 tHNb+ (line 33) */
+    36, /* 17 tHNb+Off (line 33) */
+    38, /* 18 tHNb-ON (line 34) */
+    40, /* 19 tHNb-Pause (line 34) */
+    42, /* 20 tHNb- (line 34) */
+    44, /* 21 tHNb-Off (line 34) */
+    46, /* 22 tHNgDispatcher (line 32) */
+    49, /* 23 tHNg0 (line 32) */
+    51, /* 24 tHNg+ON (line 33) */
+    53, /* 25 tHNg+Pause (line 33) */
+    55, /* 26 tHNg+ (line 33) */
+    57, /* 27 tHNg+Off (line 33) */
+    59, /* 28 tHNg-ON (line 34) */
+    61, /* 29 tHNg-Pause (line 34) */
+    63, /* 30 tHNg- (line 34) */
+    65, /* 31 tHNg-Off (line 34) */
+    67, /* 32 tLAdispatcher (line 13) */
+    70, /* 33 tLAaDispatcher (line 32) */
+    73, /* 34 tLAa0 (line 32) */
+    75, /* 35 tLAa+ON (line 33) */
+    77, /* 36 tLAa+Pause (line 33) */
+    79, /* 37 tLAa+ (line 33) */
+    81, /* 38 tLAa+Off (line 33) */
+    83, /* 39 tLAa-ON (line 34) */
+    85, /* 40 tLAa-Pause (line 34) */
+    87, /* 41 tLAa- (line 34) */
+    89, /* 42 tLAa-Off (line 34) */
+    91, /* 43 tLAbDispatcher (line 32) */
+    94, /* 44 tLAb0 (line 32) */
+    96, /* 45 tLAb+ON (line 33) */
+    98, /* 46 tLAb+Pause (line 33) */
+    100, /* 47 tLAb+ (line 33) */
+    102, /* 48 tLAb+Off (line 33) */
+    104, /* 49 tLAb-ON (line 34) */
+    106, /* 50 tLAb-Pause (line 34) */
+    108, /* 51 tLAb- (line 34) */
+    110, /* 52 tLAb-Off (line 34) */
+    112, /* 53 tLAgDispatcher (line 32) */
+    115, /* 54 tLAg0 (line 32) */
+    117, /* 55 tLAg+ON (line 33) */
+    119, /* 56 tLAg+Pause (line 33) */
+    121, /* 57 tLAg+ (line 33) */
+    123, /* 58 tLAg+Off (line 33) */
+    125, /* 59 tLAg-ON (line 34) */
+    127, /* 60 tLAg-Pause (line 34) */
+    129, /* 61 tLAg- (line 34) */
+    131, /* 62 tLAg-Off (line 34) */
+    133, /* 63 tRAdispatcher (line 13) */
+    136, /* 64 tRAaDispatcher (line 32) */
+    139, /* 65 tRAa0 (line 32) */
+    141, /* 66 tRAa+ON (line 33) */
+    143, /* 67 tRAa+Pause (line 33) */
+    145, /* 68 tRAa+ (line 33) */
+    147, /* 69 tRAa+Off (line 33) */
+    149, /* 70 tRAa-ON (line 34) */
+    151, /* 71 tRAa-Pause (line 34) */
+    153, /* 72 tRAa- (line 34) */
+    155, /* 73 tRAa-Off (line 34) */
+    157, /* 74 tRAbDispatcher (line 32) */
+    160, /* 75 tRAb0 (line 32) */
+    162, /* 76 tRAb+ON (line 33) */
+    164, /* 77 tRAb+Pause (line 33) */
+    166, /* 78 tRAb+ (line 33) */
+    168, /* 79 tRAb+Off (line 33) */
+    170, /* 80 tRAb-ON (line 34) */
+    172, /* 81 tRAb-Pause (line 34) */
+    174, /* 82 tRAb- (line 34) */
+    176, /* 83 tRAb-Off (line 34) */
+    178, /* 84 tRAgDispatcher (line 32) */
+    181, /* 85 tRAg0 (line 32) */
+    183, /* 86 tRAg+ON (line 33) */
+    185, /* 87 tRAg+Pause (line 33) */
+    187, /* 88 tRAg+ (line 33) */
+    189, /* 89 tRAg+Off (line 33) */
+    191, /* 90 tRAg-ON (line 34) */
+    193, /* 91 tRAg-Pause (line 34) */
+    195, /* 92 tRAg- (line 34) */
+    197, /* 93 tRAg-Off (line 34) */
+    199, /* 94 tLFdispatcher (line 25) */
+    202, /* 95 tLFgDispatcher (line 32) */
+    205, /* 96 tLFg0 (line 32) */
+    207, /* 97 tLFg+ON (line 33) */
+    209, /* 98 tLFg+Pause (line 33) */
+    211, /* 99 tLFg+ (line 33) */
+    213, /* 100 tLFg+Off (line 33) */
+    215, /* 101 tLFg-ON (line 34) */
+    217, /* 102 tLFg-Pause (line 34) */
+    219, /* 103 tLFg- (line 34) */
+    221, /* 104 tLFg-Off (line 34) */
+    223, /* 105 tRFdispatcher (line 25) */
+    226, /* 106 tRFgDispatcher (line 32) */
+    229, /* 107 tRFg0 (line 32) */
+    231, /* 108 tRFg+ON (line 33) */
+    233, /* 109 tRFg+Pause (line 33) */
+    235, /* 110 tRFg+ (line 33) */
+    237, /* 111 tRFg+Off (line 33) */
+    239, /* 112 tRFg-ON (line 34) */
+    241, /* 113 tRFg-Pause (line 34) */
+    243, /* 114 tRFg- (line 34) */
+    245, /* 115 tRFg-Off (line 34) */
+    247, /* 116 tTRdispatcher (line 13) */
+    250, /* 117 tTRaDispatcher (line 32) */
+    253, /* 118 tTRa0 (line 32) */
+    255, /* 119 tTRa+ON (line 33) */
+    257, /* 120 tTRa+Pause (line 33) */
+    259, /* 121 tTRa+ (line 33) */
+    261, /* 122 tTRa+Off (line 33) */
+    263, /* 123 tTRa-ON (line 34) */
+    265, /* 124 tTRa-Pause (line 34) */
+    267, /* 125 tTRa- (line 34) */
+    269, /* 126 tTRa-Off (line 34) */
+    271, /* 127 tTRbDispatcher (line 32) */
+    274, /* 128 tTRb0 (line 32) */
+    276, /* 129 tTRb+ON (line 33) */
+    278, /* 130 tTRb+Pause (line 33) */
+    280, /* 131 tTRb+ (line 33) */
+    282, /* 132 tTRb+Off (line 33) */
+    284, /* 133 tTRb-ON (line 34) */
+    286, /* 134 tTRb-Pause (line 34) */
+    288, /* 135 tTRb- (line 34) */
+    290, /* 136 tTRb-Off (line 34) */
+    292, /* 137 tTRgDispatcher (line 32) */
+    295, /* 138 tTRg0 (line 32) */
+    297, /* 139 tTRg+ON (line 33) */
+    299, /* 140 tTRg+Pause (line 33) */
+    301, /* 141 tTRg+ (line 33) */
+    303, /* 142 tTRg+Off (line 33) */
+    305, /* 143 tTRg-ON (line 34) */
+    307, /* 144 tTRg-Pause (line 34) */
+    309, /* 145 tTRg- (line 34) */
+    311, /* 146 tTRg-Off (line 34) */
+    313, /* 147 tLTdispatcher (line 13) */
+    316, /* 148 tLTaDispatcher (line 32) */
+    319, /* 149 tLTa0 (line 32) */
+    321, /* 150 tLTa+ON (line 33) */
+    323, /* 151 tLTa+Pause (line 33) */
+    325, /* 152 tLTa+ (line 33) */
+    327, /* 153 tLTa+Off (line 33) */
+    329, /* 154 tLTa-ON (line 34) */
+    331, /* 155 tLTa-Pause (line 34) */
+    333, /* 156 tLTa- (line 34) */
+    335, /* 157 tLTa-Off (line 34) */
+    337, /* 158 tLTbDispatcher (line 32) */
+    340, /* 159 tLTb0 (line 32) */
+    342, /* 160 tLTb+ON (line 33) */
+    344, /* 161 tLTb+Pause (line 33) */
+    346, /* 162 tLTb+ (line 33) */
+    348, /* 163 tLTb+Off (line 33) */
+    350, /* 164 tLTb-ON (line 34) */
+    352, /* 165 tLTb-Pause (line 34) */
+    354, /* 166 tLTb- (line 34) */
+    356, /* 167 tLTb-Off (line 34) */
+    358, /* 168 tLTgDispatcher (line 32) */
+    361, /* 169 tLTg0 (line 32) */
+    363, /* 170 tLTg+ON (line 33) */
+    365, /* 171 tLTg+Pause (line 33) */
+    367, /* 172 tLTg+ (line 33) */
+    369, /* 173 tLTg+Off (line 33) */
+    371, /* 174 tLTg-ON (line 34) */
+    373, /* 175 tLTg-Pause (line 34) */
+    375, /* 176 tLTg- (line 34) */
+    377, /* 177 tLTg-Off (line 34) */
+    379, /* 178 tRTdispatcher (line 13) */
+    382, /* 179 tRTaDispatcher (line 32) */
+    385, /* 180 tRTa0 (line 32) */
+    387, /* 181 tRTa+ON (line 33) */
+    389, /* 182 tRTa+Pause (line 33) */
+    391, /* 183 tRTa+ (line 33) */
+    393, /* 184 tRTa+Off (line 33) */
+    395, /* 185 tRTa-ON (line 34) */
+    397, /* 186 tRTa-Pause (line 34) */
+    399, /* 187 tRTa- (line 34) */
+    401, /* 188 tRTa-Off (line 34) */
+    403, /* 189 tRTbDispatcher (line 32) */
+    406, /* 190 tRTb0 (line 32) */
+    408, /* 191 tRTb+ON (line 33) */
+    410, /* 192 tRTb+Pause (line 33) */
+    412, /* 193 tRTb+ (line 33) */
+    414, /* 194 tRTb+Off (line 33) */
+    416, /* 195 tRTb-ON (line 34) */
+    418, /* 196 tRTb-Pause (line 34) */
+    420, /* 197 tRTb- (line 34) */
+    422, /* 198 tRTb-Off (line 34) */
+    424, /* 199 tRTgDispatcher (line 32) */
+    427, /* 200 tRTg0 (line 32) */
+    429, /* 201 tRTg+ON (line 33) */
+    431, /* 202 tRTg+Pause (line 33) */
+    433, /* 203 tRTg+ (line 33) */
+    435, /* 204 tRTg+Off (line 33) */
+    437, /* 205 tRTg-ON (line 34) */
+    439, /* 206 tRTg-Pause (line 34) */
+    441, /* 207 tRTg- (line 34) */
+    443, /* 208 tRTg-Off (line 34) */
+    445, /* 209 tLLdispatcher (line 25) */
+    448, /* 210 tLLgDispatcher (line 32) */
+    451, /* 211 tLLg0 (line 32) */
+    453, /* 212 tLLg+ON (line 33) */
+    455, /* 213 tLLg+Pause (line 33) */
+    457, /* 214 tLLg+ (line 33) */
+    459, /* 215 tLLg+Off (line 33) */
+    461, /* 216 tLLg-ON (line 34) */
+    463, /* 217 tLLg-Pause (line 34) */
+    465, /* 218 tLLg- (line 34) */
+    467, /* 219 tLLg-Off (line 34) */
+    469, /* 220 tRLdispatcher (line 25) */
+    472, /* 221 tRLgDispatcher (line 32) */
+    475, /* 222 tRLg0 (line 32) */
+    477, /* 223 tRLg+ON (line 33) */
+    479, /* 224 tRLg+Pause (line 33) */
+    481, /* 225 tRLg+ (line 33) */
+    483, /* 226 tRLg+Off (line 33) */
+    485, /* 227 tRLg-ON (line 34) */
+    487, /* 228 tRLg-Pause (line 34) */
+    489, /* 229 tRLg- (line 34) */
+    491, /* 230 tRLg-Off (line 34) */
+    493
+};
+static const uint8_t humanoid_arc_inputs[231] PNC_ROM = {
+    1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1,
+    1, 1, 1, 1, 1, 1, 1
+};
+static const uint8_t humanoid_arc_inhibitors[231] PNC_ROM = {
+    0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0
+};
+static const uint8_t humanoid_arc_place[] PNC_ROM = {
+    0, 0, 1, 1, 1, 2, 3, 3, 2, 3, 4, 4, 5, 5, 4, 4,
+    2, 3, 6, 6, 7, 7, 6, 6, 2, 1, 8, 9, 9, 8, 9, 10,
+    10, 11, 11, 10, 10, 8, 9, 12, 12, 13, 13, 12, 12, 8, 1, 14,
+    15, 15, 14, 15, 16, 16, 17, 17, 16, 16, 14, 15, 18, 18, 19, 19,
+    18, 18, 14, 0, 20, 20, 20, 21, 22, 22, 21, 22, 23, 23, 24, 24,
+    23, 23, 21, 22, 25, 25, 26, 26, 25, 25, 21, 20, 27, 28, 28, 27,
+    28, 29, 29, 30, 30, 29, 29, 27, 28, 31, 31, 32, 32, 31, 31, 27,
+    20, 33, 34, 34, 33, 34, 35, 35, 36, 36, 35, 35, 33, 34, 37, 37,
+    38, 38, 37, 37, 33, 0, 39, 39, 39, 40, 41, 41, 40, 41, 42, 42,
+    43, 43, 42, 42, 40, 41, 44, 44, 45, 45, 44, 44, 40, 39, 46, 47,
+    47, 46, 47, 48, 48, 49, 49, 48, 48, 46, 47, 50, 50, 51, 51, 50,
+    50, 46, 39, 52, 53, 53, 52, 53, 54, 54, 55, 55, 54, 54, 52, 53,
+    56, 56, 57, 57, 56, 56, 52, 0, 58, 58, 58, 59, 60, 60, 59, 60,
+    61, 61, 62, 62, 61, 61, 59, 60, 63, 63, 64, 64, 63, 63, 59, 0,
+    65, 65, 65, 66, 67, 67, 66, 67, 68, 68, 69, 69, 68, 68, 66, 67,
+    70, 70, 71, 71, 70, 70, 66, 0, 72, 72, 72, 73, 74, 74, 73, 74,
+    75, 75, 76, 76, 75, 75, 73, 74, 77, 77, 78, 78, 77, 77, 73, 72,
+    79, 80, 80, 79, 80, 81, 81, 82, 82, 81, 81, 79, 80, 83, 83, 84,
+    84, 83, 83, 79, 72, 85, 86, 86, 85, 86, 87, 87, 88, 88, 87, 87,
+    85, 86, 89, 89, 90, 90, 89, 89, 85, 0, 91, 91, 91, 92, 93, 93,
+    92, 93, 94, 94, 95, 95, 94, 94, 92, 93, 96, 96, 97, 97, 96, 96,
+    92, 91, 98, 99, 99, 98, 99, 100, 100, 101, 101, 100, 100, 98, 99, 102,
+    102, 103, 103, 102, 102, 98, 91, 104, 105, 105, 104, 105, 106, 106, 107, 107,
+    106, 106, 104, 105, 108, 108, 109, 109, 108, 108, 104, 0, 110, 110, 110, 111,
+    112, 112, 111, 112, 113, 113, 114, 114, 113, 113, 111, 112, 115, 115, 116, 116,
+    115, 115, 111, 110, 117, 118, 118, 117, 118, 119, 119, 120, 120, 119, 119, 117,
+    118, 121, 121, 122, 122, 121, 121, 117, 110, 123, 124, 124, 123, 124, 125, 125,
+    126, 126, 125, 125, 123, 124, 127, 127, 128, 128, 127, 127, 123, 0, 129, 129,
+    129, 130, 131, 131, 130, 131, 132, 132, 133, 133, 132, 132, 130, 131, 134, 134,
+    135, 135, 134, 134, 130, 0, 136, 136, 136, 137, 138, 138, 137, 138, 139, 139,
+    140, 140, 139, 139, 137, 138, 141, 141, 142, 142, 141, 141, 137
+};
+static const uint8_t humanoid_arc_weight[] PNC_ROM = {
+    1, 1, 8, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 8, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 8, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 8, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    8, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 8, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 8, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 8, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 8, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 8, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1
+};
+/* per arc: 0x80 | j takes the token select j found; else the slot it keeps / copies (0xFF none) */
+static const uint8_t humanoid_arc_token[] PNC_ROM = {
+    128, 128, 255, 0, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 128, 255, 1, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 128, 255, 2, 128, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 128, 255, 3, 128, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128,
+    255, 4, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 128, 255, 5, 128, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 6, 128, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 7, 128, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 8,
+    128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 128, 255, 9, 128, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255
 };
 
-/* per transition: priority, constant firing time (ticks), reads `now` */
-static const struct { int32_t firing_time; int8_t priority; bool clock; } humanoid_transition_table[231] = {
-    {0, 0, false}, /* 0 tRejectCommand (line 12) */
-    {0, 0, false}, /* 1 tHNdispatcher (line 13) */
-    {0, 0, false}, /* 2 tHNaDispatcher (line 32) */
-    {0, 0, false}, /* 3 tHNa0 (line 32) */
-    {0, 0, false}, /* 4 tHNa+ON (line 33) */
-    {0, 0, false}, /* 5 tHNa+Pause (line 33) */
-    {0, 0, false}, /* 6 tHNa+ (line 33) */
-    {0, 0, false}, /* 7 tHNa+Off (line 33) */
-    {0, 0, false}, /* 8 tHNa-ON (line 34) */
-    {0, 0, false}, /* 9 tHNa-Pause (line 34) */
-    {0, 0, false}, /* 10 tHNa- (line 34) */
-    {0, 0, false}, /* 11 tHNa-Off (line 34) */
-    {0, 0, false}, /* 12 tHNbDispatcher (line 32) */
-    {0, 0, false}, /* 13 tHNb0 (line 32) */
-    {0, 0, false}, /* 14 tHNb+ON (line 33) */
-    {0, 0, false}, /* 15 tHNb+Pause (line 33) */
-    {0, 0, false}, /* 16 tHNb+ (line 33) */
-    {0, 0, false}, /* 17 tHNb+Off (line 33) */
-    {0, 0, false}, /* 18 tHNb-ON (line 34) */
-    {0, 0, false}, /* 19 tHNb-Pause (line 34) */
-    {0, 0, false}, /* 20 tHNb- (line 34) */
-    {0, 0, false}, /* 21 tHNb-Off (line 34) */
-    {0, 0, false}, /* 22 tHNgDispatcher (line 32) */
-    {0, 0, false}, /* 23 tHNg0 (line 32) */
-    {0, 0, false}, /* 24 tHNg+ON (line 33) */
-    {0, 0, false}, /* 25 tHNg+Pause (line 33) */
-    {0, 0, false}, /* 26 tHNg+ (line 33) */
-    {0, 0, false}, /* 27 tHNg+Off (line 33) */
-    {0, 0, false}, /* 28 tHNg-ON (line 34) */
-    {0, 0, false}, /* 29 tHNg-Pause (line 34) */
-    {0, 0, false}, /* 30 tHNg- (line 34) */
-    {0, 0, false}, /* 31 tHNg-Off (line 34) */
-    {0, 0, false}, /* 32 tLAdispatcher (line 13) */
-    {0, 0, false}, /* 33 tLAaDispatcher (line 32) */
-    {0, 0, false}, /* 34 tLAa0 (line 32) */
-    {0, 0, false}, /* 35 tLAa+ON (line 33) */
-    {0, 0, false}, /* 36 tLAa+Pause (line 33) */
-    {0, 0, false}, /* 37 tLAa+ (line 33) */
-    {0, 0, false}, /* 38 tLAa+Off (line 33) */
-    {0, 0, false}, /* 39 tLAa-ON (line 34) */
-    {0, 0, false}, /* 40 tLAa-Pause (line 34) */
-    {0, 0, false}, /* 41 tLAa- (line 34) */
-    {0, 0, false}, /* 42 tLAa-Off (line 34) */
-    {0, 0, false}, /* 43 tLAbDispatcher (line 32) */
-    {0, 0, false}, /* 44 tLAb0 (line 32) */
-    {0, 0, false}, /* 45 tLAb+ON (line 33) */
-    {0, 0, false}, /* 46 tLAb+Pause (line 33) */
-    {0, 0, false}, /* 47 tLAb+ (line 33) */
-    {0, 0, false}, /* 48 tLAb+Off (line 33) */
-    {0, 0, false}, /* 49 tLAb-ON (line 34) */
-    {0, 0, false}, /* 50 tLAb-Pause (line 34) */
-    {0, 0, false}, /* 51 tLAb- (line 34) */
-    {0, 0, false}, /* 52 tLAb-Off (line 34) */
-    {0, 0, false}, /* 53 tLAgDispatcher (line 32) */
-    {0, 0, false}, /* 54 tLAg0 (line 32) */
-    {0, 0, false}, /* 55 tLAg+ON (line 33) */
-    {0, 0, false}, /* 56 tLAg+Pause (line 33) */
-    {0, 0, false}, /* 57 tLAg+ (line 33) */
-    {0, 0, false}, /* 58 tLAg+Off (line 33) */
-    {0, 0, false}, /* 59 tLAg-ON (line 34) */
-    {0, 0, false}, /* 60 tLAg-Pause (line 34) */
-    {0, 0, false}, /* 61 tLAg- (line 34) */
-    {0, 0, false}, /* 62 tLAg-Off (line 34) */
-    {0, 0, false}, /* 63 tRAdispatcher (line 13) */
-    {0, 0, false}, /* 64 tRAaDispatcher (line 32) */
-    {0, 0, false}, /* 65 tRAa0 (line 32) */
-    {0, 0, false}, /* 66 tRAa+ON (line 33) */
-    {0, 0, false}, /* 67 tRAa+Pause (line 33) */
-    {0, 0, false}, /* 68 tRAa+ (line 33) */
-    {0, 0, false}, /* 69 tRAa+Off (line 33) */
-    {0, 0, false}, /* 70 tRAa-ON (line 34) */
-    {0, 0, false}, /* 71 tRAa-Pause (line 34) */
-    {0, 0, false}, /* 72 tRAa- (line 34) */
-    {0, 0, false}, /* 73 tRAa-Off (line 34) */
-    {0, 0, false}, /* 74 tRAbDispatcher (line 32) */
-    {0, 0, false}, /* 75 tRAb0 (line 32) */
-    {0, 0, false}, /* 76 tRAb+ON (line 33) */
-    {0, 0, false}, /* 77 tRAb+Pause (line 33) */
-    {0, 0, false}, /* 78 tRAb+ (line 33) */
-    {0, 0, false}, /* 79 tRAb+Off (line 33) */
-    {0, 0, false}, /* 80 tRAb-ON (line 34) */
-    {0, 0, false}, /* 81 tRAb-Pause (line 34) */
-    {0, 0, false}, /* 82 tRAb- (line 34) */
-    {0, 0, false}, /* 83 tRAb-Off (line 34) */
-    {0, 0, false}, /* 84 tRAgDispatcher (line 32) */
-    {0, 0, false}, /* 85 tRAg0 (line 32) */
-    {0, 0, false}, /* 86 tRAg+ON (line 33) */
-    {0, 0, false}, /* 87 tRAg+Pause (line 33) */
-    {0, 0, false}, /* 88 tRAg+ (line 33) */
-    {0, 0, false}, /* 89 tRAg+Off (line 33) */
-    {0, 0, false}, /* 90 tRAg-ON (line 34) */
-    {0, 0, false}, /* 91 tRAg-Pause (line 34) */
-    {0, 0, false}, /* 92 tRAg- (line 34) */
-    {0, 0, false}, /* 93 tRAg-Off (line 34) */
-    {0, 0, false}, /* 94 tLFdispatcher (line 25) */
-    {0, 0, false}, /* 95 tLFgDispatcher (line 32) */
-    {0, 0, false}, /* 96 tLFg0 (line 32) */
-    {0, 0, false}, /* 97 tLFg+ON (line 33) */
-    {0, 0, false}, /* 98 tLFg+Pause (line 33) */
-    {0, 0, false}, /* 99 tLFg+ (line 33) */
-    {0, 0, false}, /* 100 tLFg+Off (line 33) */
-    {0, 0, false}, /* 101 tLFg-ON (line 34) */
-    {0, 0, false}, /* 102 tLFg-Pause (line 34) */
-    {0, 0, false}, /* 103 tLFg- (line 34) */
-    {0, 0, false}, /* 104 tLFg-Off (line 34) */
-    {0, 0, false}, /* 105 tRFdispatcher (line 25) */
-    {0, 0, false}, /* 106 tRFgDispatcher (line 32) */
-    {0, 0, false}, /* 107 tRFg0 (line 32) */
-    {0, 0, false}, /* 108 tRFg+ON (line 33) */
-    {0, 0, false}, /* 109 tRFg+Pause (line 33) */
-    {0, 0, false}, /* 110 tRFg+ (line 33) */
-    {0, 0, false}, /* 111 tRFg+Off (line 33) */
-    {0, 0, false}, /* 112 tRFg-ON (line 34) */
-    {0, 0, false}, /* 113 tRFg-Pause (line 34) */
-    {0, 0, false}, /* 114 tRFg- (line 34) */
-    {0, 0, false}, /* 115 tRFg-Off (line 34) */
-    {0, 0, false}, /* 116 tTRdispatcher (line 13) */
-    {0, 0, false}, /* 117 tTRaDispatcher (line 32) */
-    {0, 0, false}, /* 118 tTRa0 (line 32) */
-    {0, 0, false}, /* 119 tTRa+ON (line 33) */
-    {0, 0, false}, /* 120 tTRa+Pause (line 33) */
-    {0, 0, false}, /* 121 tTRa+ (line 33) */
-    {0, 0, false}, /* 122 tTRa+Off (line 33) */
-    {0, 0, false}, /* 123 tTRa-ON (line 34) */
-    {0, 0, false}, /* 124 tTRa-Pause (line 34) */
-    {0, 0, false}, /* 125 tTRa- (line 34) */
-    {0, 0, false}, /* 126 tTRa-Off (line 34) */
-    {0, 0, false}, /* 127 tTRbDispatcher (line 32) */
-    {0, 0, false}, /* 128 tTRb0 (line 32) */
-    {0, 0, false}, /* 129 tTRb+ON (line 33) */
-    {0, 0, false}, /* 130 tTRb+Pause (line 33) */
-    {0, 0, false}, /* 131 tTRb+ (line 33) */
-    {0, 0, false}, /* 132 tTRb+Off (line 33) */
-    {0, 0, false}, /* 133 tTRb-ON (line 34) */
-    {0, 0, false}, /* 134 tTRb-Pause (line 34) */
-    {0, 0, false}, /* 135 tTRb- (line 34) */
-    {0, 0, false}, /* 136 tTRb-Off (line 34) */
-    {0, 0, false}, /* 137 tTRgDispatcher (line 32) */
-    {0, 0, false}, /* 138 tTRg0 (line 32) */
-    {0, 0, false}, /* 139 tTRg+ON (line 33) */
-    {0, 0, false}, /* 140 tTRg+Pause (line 33) */
-    {0, 0, false}, /* 141 tTRg+ (line 33) */
-    {0, 0, false}, /* 142 tTRg+Off (line 33) */
-    {0, 0, false}, /* 143 tTRg-ON (line 34) */
-    {0, 0, false}, /* 144 tTRg-Pause (line 34) */
-    {0, 0, false}, /* 145 tTRg- (line 34) */
-    {0, 0, false}, /* 146 tTRg-Off (line 34) */
-    {0, 0, false}, /* 147 tLTdispatcher (line 13) */
-    {0, 0, false}, /* 148 tLTaDispatcher (line 32) */
-    {0, 0, false}, /* 149 tLTa0 (line 32) */
-    {0, 0, false}, /* 150 tLTa+ON (line 33) */
-    {0, 0, false}, /* 151 tLTa+Pause (line 33) */
-    {0, 0, false}, /* 152 tLTa+ (line 33) */
-    {0, 0, false}, /* 153 tLTa+Off (line 33) */
-    {0, 0, false}, /* 154 tLTa-ON (line 34) */
-    {0, 0, false}, /* 155 tLTa-Pause (line 34) */
-    {0, 0, false}, /* 156 tLTa- (line 34) */
-    {0, 0, false}, /* 157 tLTa-Off (line 34) */
-    {0, 0, false}, /* 158 tLTbDispatcher (line 32) */
-    {0, 0, false}, /* 159 tLTb0 (line 32) */
-    {0, 0, false}, /* 160 tLTb+ON (line 33) */
-    {0, 0, false}, /* 161 tLTb+Pause (line 33) */
-    {0, 0, false}, /* 162 tLTb+ (line 33) */
-    {0, 0, false}, /* 163 tLTb+Off (line 33) */
-    {0, 0, false}, /* 164 tLTb-ON (line 34) */
-    {0, 0, false}, /* 165 tLTb-Pause (line 34) */
-    {0, 0, false}, /* 166 tLTb- (line 34) */
-    {0, 0, false}, /* 167 tLTb-Off (line 34) */
-    {0, 0, false}, /* 168 tLTgDispatcher (line 32) */
-    {0, 0, false}, /* 169 tLTg0 (line 32) */
-    {0, 0, false}, /* 170 tLTg+ON (line 33) */
-    {0, 0, false}, /* 171 tLTg+Pause (line 33) */
-    {0, 0, false}, /* 172 tLTg+ (line 33) */
-    {0, 0, false}, /* 173 tLTg+Off (line 33) */
-    {0, 0, false}, /* 174 tLTg-ON (line 34) */
-    {0, 0, false}, /* 175 tLTg-Pause (line 34) */
-    {0, 0, false}, /* 176 tLTg- (line 34) */
-    {0, 0, false}, /* 177 tLTg-Off (line 34) */
-    {0, 0, false}, /* 178 tRTdispatcher (line 13) */
-    {0, 0, false}, /* 179 tRTaDispatcher (line 32) */
-    {0, 0, false}, /* 180 tRTa0 (line 32) */
-    {0, 0, false}, /* 181 tRTa+ON (line 33) */
-    {0, 0, false}, /* 182 tRTa+Pause (line 33) */
-    {0, 0, false}, /* 183 tRTa+ (line 33) */
-    {0, 0, false}, /* 184 tRTa+Off (line 33) */
-    {0, 0, false}, /* 185 tRTa-ON (line 34) */
-    {0, 0, false}, /* 186 tRTa-Pause (line 34) */
-    {0, 0, false}, /* 187 tRTa- (line 34) */
-    {0, 0, false}, /* 188 tRTa-Off (line 34) */
-    {0, 0, false}, /* 189 tRTbDispatcher (line 32) */
-    {0, 0, false}, /* 190 tRTb0 (line 32) */
-    {0, 0, false}, /* 191 tRTb+ON (line 33) */
-    {0, 0, false}, /* 192 tRTb+Pause (line 33) */
-    {0, 0, false}, /* 193 tRTb+ (line 33) */
-    {0, 0, false}, /* 194 tRTb+Off (line 33) */
-    {0, 0, false}, /* 195 tRTb-ON (line 34) */
-    {0, 0, false}, /* 196 tRTb-Pause (line 34) */
-    {0, 0, false}, /* 197 tRTb- (line 34) */
-    {0, 0, false}, /* 198 tRTb-Off (line 34) */
-    {0, 0, false}, /* 199 tRTgDispatcher (line 32) */
-    {0, 0, false}, /* 200 tRTg0 (line 32) */
-    {0, 0, false}, /* 201 tRTg+ON (line 33) */
-    {0, 0, false}, /* 202 tRTg+Pause (line 33) */
-    {0, 0, false}, /* 203 tRTg+ (line 33) */
-    {0, 0, false}, /* 204 tRTg+Off (line 33) */
-    {0, 0, false}, /* 205 tRTg-ON (line 34) */
-    {0, 0, false}, /* 206 tRTg-Pause (line 34) */
-    {0, 0, false}, /* 207 tRTg- (line 34) */
-    {0, 0, false}, /* 208 tRTg-Off (line 34) */
-    {0, 0, false}, /* 209 tLLdispatcher (line 25) */
-    {0, 0, false}, /* 210 tLLgDispatcher (line 32) */
-    {0, 0, false}, /* 211 tLLg0 (line 32) */
-    {0, 0, false}, /* 212 tLLg+ON (line 33) */
-    {0, 0, false}, /* 213 tLLg+Pause (line 33) */
-    {0, 0, false}, /* 214 tLLg+ (line 33) */
-    {0, 0, false}, /* 215 tLLg+Off (line 33) */
-    {0, 0, false}, /* 216 tLLg-ON (line 34) */
-    {0, 0, false}, /* 217 tLLg-Pause (line 34) */
-    {0, 0, false}, /* 218 tLLg- (line 34) */
-    {0, 0, false}, /* 219 tLLg-Off (line 34) */
-    {0, 0, false}, /* 220 tRLdispatcher (line 25) */
-    {0, 0, false}, /* 221 tRLgDispatcher (line 32) */
-    {0, 0, false}, /* 222 tRLg0 (line 32) */
-    {0, 0, false}, /* 223 tRLg+ON (line 33) */
-    {0, 0, false}, /* 224 tRLg+Pause (line 33) */
-    {0, 0, false}, /* 225 tRLg+ (line 33) */
-    {0, 0, false}, /* 226 tRLg+Off (line 33) */
-    {0, 0, false}, /* 227 tRLg-ON (line 34) */
-    {0, 0, false}, /* 228 tRLg-Pause (line 34) */
-    {0, 0, false}, /* 229 tRLg- (line 34) */
-    {0, 0, false}, /* 230 tRLg-Off (line 34) */
+/* who reads what: the ranks of the transitions whose start condition reads a place / a variable */
+static const uint16_t humanoid_place_readers_first[144] PNC_ROM = {
+    0, 11, 15, 16, 19, 21, 22, 24, 25, 26, 29, 31, 32, 34, 35, 36,
+    39, 41, 42, 44, 45, 49, 50, 53, 55, 56, 58, 59, 60, 63, 65, 66,
+    68, 69, 70, 73, 75, 76, 78, 79, 83, 84, 87, 89, 90, 92, 93, 94,
+    97, 99, 100, 102, 103, 104, 107, 109, 110, 112, 113, 115, 116, 119, 121, 122,
+    124, 125, 127, 128, 131, 133, 134, 136, 137, 141, 142, 145, 147, 148, 150, 151,
+    152, 155, 157, 158, 160, 161, 162, 165, 167, 168, 170, 171, 175, 176, 179, 181,
+    182, 184, 185, 186, 189, 191, 192, 194, 195, 196, 199, 201, 202, 204, 205, 209,
+    210, 213, 215, 216, 218, 219, 220, 223, 225, 226, 228, 229, 230, 233, 235, 236,
+    238, 239, 241, 242, 245, 247, 248, 250, 251, 253, 254, 257, 259, 260, 262, 263
+};
+static const uint8_t humanoid_place_readers[] PNC_ROM = {
+    0, 1, 32, 63, 94, 105, 116, 147, 178, 209, 220, 1, 2, 12, 22, 2,
+    3, 4, 8, 5, 7, 6, 9, 11, 10, 12, 13, 14, 18, 15, 17, 16,
+    19, 21, 20, 22, 23, 24, 28, 25, 27, 26, 29, 31, 30, 32, 33, 43,
+    53, 33, 34, 35, 39, 36, 38, 37, 40, 42, 41, 43, 44, 45, 49, 46,
+    48, 47, 50, 52, 51, 53, 54, 55, 59, 56, 58, 57, 60, 62, 61, 63,
+    64, 74, 84, 64, 65, 66, 70, 67, 69, 68, 71, 73, 72, 74, 75, 76,
+    80, 77, 79, 78, 81, 83, 82, 84, 85, 86, 90, 87, 89, 88, 91, 93,
+    92, 94, 95, 95, 96, 97, 101, 98, 100, 99, 102, 104, 103, 105, 106, 106,
+    107, 108, 112, 109, 111, 110, 113, 115, 114, 116, 117, 127, 137, 117, 118, 119,
+    123, 120, 122, 121, 124, 126, 125, 127, 128, 129, 133, 130, 132, 131, 134, 136,
+    135, 137, 138, 139, 143, 140, 142, 141, 144, 146, 145, 147, 148, 158, 168, 148,
+    149, 150, 154, 151, 153, 152, 155, 157, 156, 158, 159, 160, 164, 161, 163, 162,
+    165, 167, 166, 168, 169, 170, 174, 171, 173, 172, 175, 177, 176, 178, 179, 189,
+    199, 179, 180, 181, 185, 182, 184, 183, 186, 188, 187, 189, 190, 191, 195, 192,
+    194, 193, 196, 198, 197, 199, 200, 201, 205, 202, 204, 203, 206, 208, 207, 209,
+    210, 210, 211, 212, 216, 213, 215, 214, 217, 219, 218, 220, 221, 221, 222, 223,
+    227, 224, 226, 225, 228, 230, 229
+};
+static const uint16_t humanoid_var_readers_first[133] PNC_ROM = {
+    0, 3, 6, 10, 14, 14, 14, 17, 20, 24, 28, 28, 28, 31, 34, 38,
+    42, 42, 42, 45, 48, 52, 56, 56, 56, 59, 62, 66, 70, 70, 70, 73,
+    76, 80, 84, 84, 84, 87, 90, 94, 98, 98, 98, 101, 104, 108, 112, 112,
+    112, 115, 118, 122, 126, 126, 126, 129, 132, 136, 140, 140, 140, 143, 146, 150,
+    154, 154, 154, 157, 160, 164, 168, 168, 168, 171, 174, 178, 182, 182, 182, 185,
+    188, 192, 196, 196, 196, 199, 202, 206, 210, 210, 210, 213, 216, 220, 224, 224,
+    224, 227, 230, 234, 238, 238, 238, 241, 244, 248, 252, 252, 252, 255, 258, 262,
+    266, 266, 266, 269, 272, 276, 280, 280, 280, 283, 286, 290, 294, 294, 294, 297,
+    300, 304, 308, 308, 308
+};
+static const uint8_t humanoid_var_readers[] PNC_ROM = {
+    3, 4, 8, 3, 4, 8, 5, 7, 9, 11, 5, 7, 9, 11, 13, 14,
+    18, 13, 14, 18, 15, 17, 19, 21, 15, 17, 19, 21, 23, 24, 28, 23,
+    24, 28, 25, 27, 29, 31, 25, 27, 29, 31, 34, 35, 39, 34, 35, 39,
+    36, 38, 40, 42, 36, 38, 40, 42, 44, 45, 49, 44, 45, 49, 46, 48,
+    50, 52, 46, 48, 50, 52, 54, 55, 59, 54, 55, 59, 56, 58, 60, 62,
+    56, 58, 60, 62, 65, 66, 70, 65, 66, 70, 67, 69, 71, 73, 67, 69,
+    71, 73, 75, 76, 80, 75, 76, 80, 77, 79, 81, 83, 77, 79, 81, 83,
+    85, 86, 90, 85, 86, 90, 87, 89, 91, 93, 87, 89, 91, 93, 96, 97,
+    101, 96, 97, 101, 98, 100, 102, 104, 98, 100, 102, 104, 107, 108, 112, 107,
+    108, 112, 109, 111, 113, 115, 109, 111, 113, 115, 118, 119, 123, 118, 119, 123,
+    120, 122, 124, 126, 120, 122, 124, 126, 128, 129, 133, 128, 129, 133, 130, 132,
+    134, 136, 130, 132, 134, 136, 138, 139, 143, 138, 139, 143, 140, 142, 144, 146,
+    140, 142, 144, 146, 149, 150, 154, 149, 150, 154, 151, 153, 155, 157, 151, 153,
+    155, 157, 159, 160, 164, 159, 160, 164, 161, 163, 165, 167, 161, 163, 165, 167,
+    169, 170, 174, 169, 170, 174, 171, 173, 175, 177, 171, 173, 175, 177, 180, 181,
+    185, 180, 181, 185, 182, 184, 186, 188, 182, 184, 186, 188, 190, 191, 195, 190,
+    191, 195, 192, 194, 196, 198, 192, 194, 196, 198, 200, 201, 205, 200, 201, 205,
+    202, 204, 206, 208, 202, 204, 206, 208, 211, 212, 216, 211, 212, 216, 213, 215,
+    217, 219, 213, 215, 217, 219, 222, 223, 227, 222, 223, 227, 224, 226, 228, 230,
+    224, 226, 228, 230
 };
 
-/* start order: priority first, then index */
-static const uint8_t humanoid_scan[231] = { 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41, 42, 43, 44, 45, 46, 47, 48, 49, 50, 51, 52, 53, 54, 55, 56, 57, 58, 59, 60, 61, 62, 63, 64, 65, 66, 67, 68, 69, 70, 71, 72, 73, 74, 75, 76, 77, 78, 79, 80, 81, 82, 83, 84, 85, 86, 87, 88, 89, 90, 91, 92, 93, 94, 95, 96, 97, 98, 99, 100, 101, 102, 103, 104, 105, 106, 107, 108, 109, 110, 111, 112, 113, 114, 115, 116, 117, 118, 119, 120, 121, 122, 123, 124, 125, 126, 127, 128, 129, 130, 131, 132, 133, 134, 135, 136, 137, 138, 139, 140, 141, 142, 143, 144, 145, 146, 147, 148, 149, 150, 151, 152, 153, 154, 155, 156, 157, 158, 159, 160, 161, 162, 163, 164, 165, 166, 167, 168, 169, 170, 171, 172, 173, 174, 175, 176, 177, 178, 179, 180, 181, 182, 183, 184, 185, 186, 187, 188, 189, 190, 191, 192, 193, 194, 195, 196, 197, 198, 199, 200, 201, 202, 203, 204, 205, 206, 207, 208, 209, 210, 211, 212, 213, 214, 215, 216, 217, 218, 219, 220, 221, 222, 223, 224, 225, 226, 227, 228, 229, 230 };
-
-/* input arcs (place, weight, select slot, kept slot), one row per transition */
-static const uint8_t humanoid_pre_start[] = { 0, 1, 2, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 38, 39, 40, 41, 42, 43, 44, 45, 46, 47, 49, 50, 51, 52, 53, 54, 55, 56, 57, 58, 60, 61, 62, 63, 64, 65, 66, 67, 68, 69, 70, 72, 73, 74, 75, 76, 77, 78, 79, 80, 81, 83, 84, 85, 86, 87, 88, 89, 90, 91, 92, 94, 95, 96, 97, 98, 99, 100, 101, 102, 103, 104, 106, 107, 108, 109, 110, 111, 112, 113, 114, 115, 116, 118, 119, 120, 121, 122, 123, 124, 125, 126, 127, 128, 130, 131, 132, 133, 134, 135, 136, 137, 138, 139, 141, 142, 143, 144, 145, 146, 147, 148, 149, 150, 152, 153, 154, 155, 156, 157, 158, 159, 160, 161, 162, 164, 165, 166, 167, 168, 169, 170, 171, 172, 173, 175, 176, 177, 178, 179, 180, 181, 182, 183, 184, 186, 187, 188, 189, 190, 191, 192, 193, 194, 195, 196, 198, 199, 200, 201, 202, 203, 204, 205, 206, 207, 209, 210, 211, 212, 213, 214, 215, 216, 217, 218, 220, 221, 222, 223, 224, 225, 226, 227, 228, 229, 230, 232, 233, 234, 235, 236, 237, 238, 239, 240, 241, 242, 244, 245, 246, 247, 248, 249, 250, 251, 252, 253 };
-static const humanoid_input humanoid_pre[253] = {
-    {0, 1u, 0, 0}, /* tRejectCommand (line 12) */
-    {0, 1u, 1, 1}, /* tHNdispatcher (line 13) */
-    {1, 1u, 2, 2}, {2, 1u, -1, -1}, /* tHNaDispatcher (line 32) */
-    {3, 1u, -1, -1}, /* tHNa0 (line 32) */
-    {3, 1u, -1, -1}, /* tHNa+ON (line 33) */
-    {4, 1u, -1, -1}, /* tHNa+Pause (line 33) */
-    {5, 1u, -1, -1}, /* tHNa+ (line 33) */
-    {4, 1u, -1, -1}, /* tHNa+Off (line 33) */
-    {3, 1u, -1, -1}, /* tHNa-ON (line 34) */
-    {6, 1u, -1, -1}, /* tHNa-Pause (line 34) */
-    {7, 1u, -1, -1}, /* tHNa- (line 34) */
-    {6, 1u, -1, -1}, /* tHNa-Off (line 34) */
-    {1, 1u, 3, 3}, {8, 1u, -1, -1}, /* tHNbDispatcher (line 32) */
-    {9, 1u, -1, -1}, /* tHNb0 (line 32) */
-    {9, 1u, -1, -1}, /* tHNb+ON (line 33) */
-    {10, 1u, -1, -1}, /* tHNb+Pause (line 33) */
-    {11, 1u, -1, -1}, /* tHNb+ (line 33) */
-    {10, 1u, -1, -1}, /* tHNb+Off (line 33) */
-    {9, 1u, -1, -1}, /* tHNb-ON (line 34) */
-    {12, 1u, -1, -1}, /* tHNb-Pause (line 34) */
-    {13, 1u, -1, -1}, /* tHNb- (line 34) */
-    {12, 1u, -1, -1}, /* tHNb-Off (line 34) */
-    {1, 1u, 4, 4}, {14, 1u, -1, -1}, /* tHNgDispatcher (line 32) */
-    {15, 1u, -1, -1}, /* tHNg0 (line 32) */
-    {15, 1u, -1, -1}, /* tHNg+ON (line 33) */
-    {16, 1u, -1, -1}, /* tHNg+Pause (line 33) */
-    {17, 1u, -1, -1}, /* tHNg+ (line 33) */
-    {16, 1u, -1, -1}, /* tHNg+Off (line 33) */
-    {15, 1u, -1, -1}, /* tHNg-ON (line 34) */
-    {18, 1u, -1, -1}, /* tHNg-Pause (line 34) */
-    {19, 1u, -1, -1}, /* tHNg- (line 34) */
-    {18, 1u, -1, -1}, /* tHNg-Off (line 34) */
-    {0, 1u, 5, 5}, /* tLAdispatcher (line 13) */
-    {20, 1u, 6, 6}, {21, 1u, -1, -1}, /* tLAaDispatcher (line 32) */
-    {22, 1u, -1, -1}, /* tLAa0 (line 32) */
-    {22, 1u, -1, -1}, /* tLAa+ON (line 33) */
-    {23, 1u, -1, -1}, /* tLAa+Pause (line 33) */
-    {24, 1u, -1, -1}, /* tLAa+ (line 33) */
-    {23, 1u, -1, -1}, /* tLAa+Off (line 33) */
-    {22, 1u, -1, -1}, /* tLAa-ON (line 34) */
-    {25, 1u, -1, -1}, /* tLAa-Pause (line 34) */
-    {26, 1u, -1, -1}, /* tLAa- (line 34) */
-    {25, 1u, -1, -1}, /* tLAa-Off (line 34) */
-    {20, 1u, 7, 7}, {27, 1u, -1, -1}, /* tLAbDispatcher (line 32) */
-    {28, 1u, -1, -1}, /* tLAb0 (line 32) */
-    {28, 1u, -1, -1}, /* tLAb+ON (line 33) */
-    {29, 1u, -1, -1}, /* tLAb+Pause (line 33) */
-    {30, 1u, -1, -1}, /* tLAb+ (line 33) */
-    {29, 1u, -1, -1}, /* tLAb+Off (line 33) */
-    {28, 1u, -1, -1}, /* tLAb-ON (line 34) */
-    {31, 1u, -1, -1}, /* tLAb-Pause (line 34) */
-    {32, 1u, -1, -1}, /* tLAb- (line 34) */
-    {31, 1u, -1, -1}, /* tLAb-Off (line 34) */
-    {20, 1u, 8, 8}, {33, 1u, -1, -1}, /* tLAgDispatcher (line 32) */
-    {34, 1u, -1, -1}, /* tLAg0 (line 32) */
-    {34, 1u, -1, -1}, /* tLAg+ON (line 33) */
-    {35, 1u, -1, -1}, /* tLAg+Pause (line 33) */
-    {36, 1u, -1, -1}, /* tLAg+ (line 33) */
-    {35, 1u, -1, -1}, /* tLAg+Off (line 33) */
-    {34, 1u, -1, -1}, /* tLAg-ON (line 34) */
-    {37, 1u, -1, -1}, /* tLAg-Pause (line 34) */
-    {38, 1u, -1, -1}, /* tLAg- (line 34) */
-    {37, 1u, -1, -1}, /* tLAg-Off (line 34) */
-    {0, 1u, 9, 9}, /* tRAdispatcher (line 13) */
-    {39, 1u, 10, 10}, {40, 1u, -1, -1}, /* tRAaDispatcher (line 32) */
-    {41, 1u, -1, -1}, /* tRAa0 (line 32) */
-    {41, 1u, -1, -1}, /* tRAa+ON (line 33) */
-    {42, 1u, -1, -1}, /* tRAa+Pause (line 33) */
-    {43, 1u, -1, -1}, /* tRAa+ (line 33) */
-    {42, 1u, -1, -1}, /* tRAa+Off (line 33) */
-    {41, 1u, -1, -1}, /* tRAa-ON (line 34) */
-    {44, 1u, -1, -1}, /* tRAa-Pause (line 34) */
-    {45, 1u, -1, -1}, /* tRAa- (line 34) */
-    {44, 1u, -1, -1}, /* tRAa-Off (line 34) */
-    {39, 1u, 11, 11}, {46, 1u, -1, -1}, /* tRAbDispatcher (line 32) */
-    {47, 1u, -1, -1}, /* tRAb0 (line 32) */
-    {47, 1u, -1, -1}, /* tRAb+ON (line 33) */
-    {48, 1u, -1, -1}, /* tRAb+Pause (line 33) */
-    {49, 1u, -1, -1}, /* tRAb+ (line 33) */
-    {48, 1u, -1, -1}, /* tRAb+Off (line 33) */
-    {47, 1u, -1, -1}, /* tRAb-ON (line 34) */
-    {50, 1u, -1, -1}, /* tRAb-Pause (line 34) */
-    {51, 1u, -1, -1}, /* tRAb- (line 34) */
-    {50, 1u, -1, -1}, /* tRAb-Off (line 34) */
-    {39, 1u, 12, 12}, {52, 1u, -1, -1}, /* tRAgDispatcher (line 32) */
-    {53, 1u, -1, -1}, /* tRAg0 (line 32) */
-    {53, 1u, -1, -1}, /* tRAg+ON (line 33) */
-    {54, 1u, -1, -1}, /* tRAg+Pause (line 33) */
-    {55, 1u, -1, -1}, /* tRAg+ (line 33) */
-    {54, 1u, -1, -1}, /* tRAg+Off (line 33) */
-    {53, 1u, -1, -1}, /* tRAg-ON (line 34) */
-    {56, 1u, -1, -1}, /* tRAg-Pause (line 34) */
-    {57, 1u, -1, -1}, /* tRAg- (line 34) */
-    {56, 1u, -1, -1}, /* tRAg-Off (line 34) */
-    {0, 1u, 13, 13}, /* tLFdispatcher (line 25) */
-    {58, 1u, 14, 14}, {59, 1u, -1, -1}, /* tLFgDispatcher (line 32) */
-    {60, 1u, -1, -1}, /* tLFg0 (line 32) */
-    {60, 1u, -1, -1}, /* tLFg+ON (line 33) */
-    {61, 1u, -1, -1}, /* tLFg+Pause (line 33) */
-    {62, 1u, -1, -1}, /* tLFg+ (line 33) */
-    {61, 1u, -1, -1}, /* tLFg+Off (line 33) */
-    {60, 1u, -1, -1}, /* tLFg-ON (line 34) */
-    {63, 1u, -1, -1}, /* tLFg-Pause (line 34) */
-    {64, 1u, -1, -1}, /* tLFg- (line 34) */
-    {63, 1u, -1, -1}, /* tLFg-Off (line 34) */
-    {0, 1u, 15, 15}, /* tRFdispatcher (line 25) */
-    {65, 1u, 16, 16}, {66, 1u, -1, -1}, /* tRFgDispatcher (line 32) */
-    {67, 1u, -1, -1}, /* tRFg0 (line 32) */
-    {67, 1u, -1, -1}, /* tRFg+ON (line 33) */
-    {68, 1u, -1, -1}, /* tRFg+Pause (line 33) */
-    {69, 1u, -1, -1}, /* tRFg+ (line 33) */
-    {68, 1u, -1, -1}, /* tRFg+Off (line 33) */
-    {67, 1u, -1, -1}, /* tRFg-ON (line 34) */
-    {70, 1u, -1, -1}, /* tRFg-Pause (line 34) */
-    {71, 1u, -1, -1}, /* tRFg- (line 34) */
-    {70, 1u, -1, -1}, /* tRFg-Off (line 34) */
-    {0, 1u, 17, 17}, /* tTRdispatcher (line 13) */
-    {72, 1u, 18, 18}, {73, 1u, -1, -1}, /* tTRaDispatcher (line 32) */
-    {74, 1u, -1, -1}, /* tTRa0 (line 32) */
-    {74, 1u, -1, -1}, /* tTRa+ON (line 33) */
-    {75, 1u, -1, -1}, /* tTRa+Pause (line 33) */
-    {76, 1u, -1, -1}, /* tTRa+ (line 33) */
-    {75, 1u, -1, -1}, /* tTRa+Off (line 33) */
-    {74, 1u, -1, -1}, /* tTRa-ON (line 34) */
-    {77, 1u, -1, -1}, /* tTRa-Pause (line 34) */
-    {78, 1u, -1, -1}, /* tTRa- (line 34) */
-    {77, 1u, -1, -1}, /* tTRa-Off (line 34) */
-    {72, 1u, 19, 19}, {79, 1u, -1, -1}, /* tTRbDispatcher (line 32) */
-    {80, 1u, -1, -1}, /* tTRb0 (line 32) */
-    {80, 1u, -1, -1}, /* tTRb+ON (line 33) */
-    {81, 1u, -1, -1}, /* tTRb+Pause (line 33) */
-    {82, 1u, -1, -1}, /* tTRb+ (line 33) */
-    {81, 1u, -1, -1}, /* tTRb+Off (line 33) */
-    {80, 1u, -1, -1}, /* tTRb-ON (line 34) */
-    {83, 1u, -1, -1}, /* tTRb-Pause (line 34) */
-    {84, 1u, -1, -1}, /* tTRb- (line 34) */
-    {83, 1u, -1, -1}, /* tTRb-Off (line 34) */
-    {72, 1u, 20, 20}, {85, 1u, -1, -1}, /* tTRgDispatcher (line 32) */
-    {86, 1u, -1, -1}, /* tTRg0 (line 32) */
-    {86, 1u, -1, -1}, /* tTRg+ON (line 33) */
-    {87, 1u, -1, -1}, /* tTRg+Pause (line 33) */
-    {88, 1u, -1, -1}, /* tTRg+ (line 33) */
-    {87, 1u, -1, -1}, /* tTRg+Off (line 33) */
-    {86, 1u, -1, -1}, /* tTRg-ON (line 34) */
-    {89, 1u, -1, -1}, /* tTRg-Pause (line 34) */
-    {90, 1u, -1, -1}, /* tTRg- (line 34) */
-    {89, 1u, -1, -1}, /* tTRg-Off (line 34) */
-    {0, 1u, 21, 21}, /* tLTdispatcher (line 13) */
-    {91, 1u, 22, 22}, {92, 1u, -1, -1}, /* tLTaDispatcher (line 32) */
-    {93, 1u, -1, -1}, /* tLTa0 (line 32) */
-    {93, 1u, -1, -1}, /* tLTa+ON (line 33) */
-    {94, 1u, -1, -1}, /* tLTa+Pause (line 33) */
-    {95, 1u, -1, -1}, /* tLTa+ (line 33) */
-    {94, 1u, -1, -1}, /* tLTa+Off (line 33) */
-    {93, 1u, -1, -1}, /* tLTa-ON (line 34) */
-    {96, 1u, -1, -1}, /* tLTa-Pause (line 34) */
-    {97, 1u, -1, -1}, /* tLTa- (line 34) */
-    {96, 1u, -1, -1}, /* tLTa-Off (line 34) */
-    {91, 1u, 23, 23}, {98, 1u, -1, -1}, /* tLTbDispatcher (line 32) */
-    {99, 1u, -1, -1}, /* tLTb0 (line 32) */
-    {99, 1u, -1, -1}, /* tLTb+ON (line 33) */
-    {100, 1u, -1, -1}, /* tLTb+Pause (line 33) */
-    {101, 1u, -1, -1}, /* tLTb+ (line 33) */
-    {100, 1u, -1, -1}, /* tLTb+Off (line 33) */
-    {99, 1u, -1, -1}, /* tLTb-ON (line 34) */
-    {102, 1u, -1, -1}, /* tLTb-Pause (line 34) */
-    {103, 1u, -1, -1}, /* tLTb- (line 34) */
-    {102, 1u, -1, -1}, /* tLTb-Off (line 34) */
-    {91, 1u, 24, 24}, {104, 1u, -1, -1}, /* tLTgDispatcher (line 32) */
-    {105, 1u, -1, -1}, /* tLTg0 (line 32) */
-    {105, 1u, -1, -1}, /* tLTg+ON (line 33) */
-    {106, 1u, -1, -1}, /* tLTg+Pause (line 33) */
-    {107, 1u, -1, -1}, /* tLTg+ (line 33) */
-    {106, 1u, -1, -1}, /* tLTg+Off (line 33) */
-    {105, 1u, -1, -1}, /* tLTg-ON (line 34) */
-    {108, 1u, -1, -1}, /* tLTg-Pause (line 34) */
-    {109, 1u, -1, -1}, /* tLTg- (line 34) */
-    {108, 1u, -1, -1}, /* tLTg-Off (line 34) */
-    {0, 1u, 25, 25}, /* tRTdispatcher (line 13) */
-    {110, 1u, 26, 26}, {111, 1u, -1, -1}, /* tRTaDispatcher (line 32) */
-    {112, 1u, -1, -1}, /* tRTa0 (line 32) */
-    {112, 1u, -1, -1}, /* tRTa+ON (line 33) */
-    {113, 1u, -1, -1}, /* tRTa+Pause (line 33) */
-    {114, 1u, -1, -1}, /* tRTa+ (line 33) */
-    {113, 1u, -1, -1}, /* tRTa+Off (line 33) */
-    {112, 1u, -1, -1}, /* tRTa-ON (line 34) */
-    {115, 1u, -1, -1}, /* tRTa-Pause (line 34) */
-    {116, 1u, -1, -1}, /* tRTa- (line 34) */
-    {115, 1u, -1, -1}, /* tRTa-Off (line 34) */
-    {110, 1u, 27, 27}, {117, 1u, -1, -1}, /* tRTbDispatcher (line 32) */
-    {118, 1u, -1, -1}, /* tRTb0 (line 32) */
-    {118, 1u, -1, -1}, /* tRTb+ON (line 33) */
-    {119, 1u, -1, -1}, /* tRTb+Pause (line 33) */
-    {120, 1u, -1, -1}, /* tRTb+ (line 33) */
-    {119, 1u, -1, -1}, /* tRTb+Off (line 33) */
-    {118, 1u, -1, -1}, /* tRTb-ON (line 34) */
-    {121, 1u, -1, -1}, /* tRTb-Pause (line 34) */
-    {122, 1u, -1, -1}, /* tRTb- (line 34) */
-    {121, 1u, -1, -1}, /* tRTb-Off (line 34) */
-    {110, 1u, 28, 28}, {123, 1u, -1, -1}, /* tRTgDispatcher (line 32) */
-    {124, 1u, -1, -1}, /* tRTg0 (line 32) */
-    {124, 1u, -1, -1}, /* tRTg+ON (line 33) */
-    {125, 1u, -1, -1}, /* tRTg+Pause (line 33) */
-    {126, 1u, -1, -1}, /* tRTg+ (line 33) */
-    {125, 1u, -1, -1}, /* tRTg+Off (line 33) */
-    {124, 1u, -1, -1}, /* tRTg-ON (line 34) */
-    {127, 1u, -1, -1}, /* tRTg-Pause (line 34) */
-    {128, 1u, -1, -1}, /* tRTg- (line 34) */
-    {127, 1u, -1, -1}, /* tRTg-Off (line 34) */
-    {0, 1u, 29, 29}, /* tLLdispatcher (line 25) */
-    {129, 1u, 30, 30}, {130, 1u, -1, -1}, /* tLLgDispatcher (line 32) */
-    {131, 1u, -1, -1}, /* tLLg0 (line 32) */
-    {131, 1u, -1, -1}, /* tLLg+ON (line 33) */
-    {132, 1u, -1, -1}, /* tLLg+Pause (line 33) */
-    {133, 1u, -1, -1}, /* tLLg+ (line 33) */
-    {132, 1u, -1, -1}, /* tLLg+Off (line 33) */
-    {131, 1u, -1, -1}, /* tLLg-ON (line 34) */
-    {134, 1u, -1, -1}, /* tLLg-Pause (line 34) */
-    {135, 1u, -1, -1}, /* tLLg- (line 34) */
-    {134, 1u, -1, -1}, /* tLLg-Off (line 34) */
-    {0, 1u, 31, 31}, /* tRLdispatcher (line 25) */
-    {136, 1u, 32, 32}, {137, 1u, -1, -1}, /* tRLgDispatcher (line 32) */
-    {138, 1u, -1, -1}, /* tRLg0 (line 32) */
-    {138, 1u, -1, -1}, /* tRLg+ON (line 33) */
-    {139, 1u, -1, -1}, /* tRLg+Pause (line 33) */
-    {140, 1u, -1, -1}, /* tRLg+ (line 33) */
-    {139, 1u, -1, -1}, /* tRLg+Off (line 33) */
-    {138, 1u, -1, -1}, /* tRLg-ON (line 34) */
-    {141, 1u, -1, -1}, /* tRLg-Pause (line 34) */
-    {142, 1u, -1, -1}, /* tRLg- (line 34) */
-    {141, 1u, -1, -1}, /* tRLg-Off (line 34) */
+/* initial marking of the untyped places (typed ones get their tokens in init) */
+static const uint8_t humanoid_m0[143] PNC_ROM = {
+    0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0,
+    0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0,
+    0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0,
+    0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0,
+    0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1,
+    0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0,
+    0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1,
+    0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0,
+    0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0
 };
 
-/* output arcs (place, weight, slot copied into a typed place) */
-static const uint8_t humanoid_post_start[] = { 0, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41, 42, 43, 44, 45, 46, 47, 48, 49, 50, 51, 52, 53, 54, 55, 56, 57, 58, 59, 60, 61, 62, 63, 64, 65, 66, 67, 68, 69, 70, 71, 72, 73, 74, 75, 76, 77, 78, 79, 80, 81, 82, 83, 84, 85, 86, 87, 88, 89, 90, 91, 92, 93, 94, 95, 96, 97, 98, 99, 100, 101, 102, 103, 104, 105, 106, 107, 108, 109, 110, 111, 112, 113, 114, 115, 116, 117, 118, 119, 120, 121, 122, 123, 124, 125, 126, 127, 128, 129, 130, 131, 132, 133, 134, 135, 136, 137, 138, 139, 140, 141, 142, 143, 144, 145, 146, 147, 148, 149, 150, 151, 152, 153, 154, 155, 156, 157, 158, 159, 160, 161, 162, 163, 164, 165, 166, 167, 168, 169, 170, 171, 172, 173, 174, 175, 176, 177, 178, 179, 180, 181, 182, 183, 184, 185, 186, 187, 188, 189, 190, 191, 192, 193, 194, 195, 196, 197, 198, 199, 200, 201, 202, 203, 204, 205, 206, 207, 208, 209, 210, 211, 212, 213, 214, 215, 216, 217, 218, 219, 220, 221, 222, 223, 224, 225, 226, 227, 228, 229, 230 };
-static const humanoid_output humanoid_post[230] = {
-    {1, 1u, 1}, /* tHNdispatcher (line 13) */
-    {3, 1u, -1}, /* tHNaDispatcher (line 32) */
-    {2, 1u, -1}, /* tHNa0 (line 32) */
-    {4, 1u, -1}, /* tHNa+ON (line 33) */
-    {5, 1u, -1}, /* tHNa+Pause (line 33) */
-    {4, 1u, -1}, /* tHNa+ (line 33) */
-    {2, 1u, -1}, /* tHNa+Off (line 33) */
-    {6, 1u, -1}, /* tHNa-ON (line 34) */
-    {7, 1u, -1}, /* tHNa-Pause (line 34) */
-    {6, 1u, -1}, /* tHNa- (line 34) */
-    {2, 1u, -1}, /* tHNa-Off (line 34) */
-    {9, 1u, -1}, /* tHNbDispatcher (line 32) */
-    {8, 1u, -1}, /* tHNb0 (line 32) */
-    {10, 1u, -1}, /* tHNb+ON (line 33) */
-    {11, 1u, -1}, /* tHNb+Pause (line 33) */
-    {10, 1u, -1}, /* tHNb+ (line 33) */
-    {8, 1u, -1}, /* tHNb+Off (line 33) */
-    {12, 1u, -1}, /* tHNb-ON (line 34) */
-    {13, 1u, -1}, /* tHNb-Pause (line 34) */
-    {12, 1u, -1}, /* tHNb- (line 34) */
-    {8, 1u, -1}, /* tHNb-Off (line 34) */
-    {15, 1u, -1}, /* tHNgDispatcher (line 32) */
-    {14, 1u, -1}, /* tHNg0 (line 32) */
-    {16, 1u, -1}, /* tHNg+ON (line 33) */
-    {17, 1u, -1}, /* tHNg+Pause (line 33) */
-    {16, 1u, -1}, /* tHNg+ (line 33) */
-    {14, 1u, -1}, /* tHNg+Off (line 33) */
-    {18, 1u, -1}, /* tHNg-ON (line 34) */
-    {19, 1u, -1}, /* tHNg-Pause (line 34) */
-    {18, 1u, -1}, /* tHNg- (line 34) */
-    {14, 1u, -1}, /* tHNg-Off (line 34) */
-    {20, 1u, 5}, /* tLAdispatcher (line 13) */
-    {22, 1u, -1}, /* tLAaDispatcher (line 32) */
-    {21, 1u, -1}, /* tLAa0 (line 32) */
-    {23, 1u, -1}, /* tLAa+ON (line 33) */
-    {24, 1u, -1}, /* tLAa+Pause (line 33) */
-    {23, 1u, -1}, /* tLAa+ (line 33) */
-    {21, 1u, -1}, /* tLAa+Off (line 33) */
-    {25, 1u, -1}, /* tLAa-ON (line 34) */
-    {26, 1u, -1}, /* tLAa-Pause (line 34) */
-    {25, 1u, -1}, /* tLAa- (line 34) */
-    {21, 1u, -1}, /* tLAa-Off (line 34) */
-    {28, 1u, -1}, /* tLAbDispatcher (line 32) */
-    {27, 1u, -1}, /* tLAb0 (line 32) */
-    {29, 1u, -1}, /* tLAb+ON (line 33) */
-    {30, 1u, -1}, /* tLAb+Pause (line 33) */
-    {29, 1u, -1}, /* tLAb+ (line 33) */
-    {27, 1u, -1}, /* tLAb+Off (line 33) */
-    {31, 1u, -1}, /* tLAb-ON (line 34) */
-    {32, 1u, -1}, /* tLAb-Pause (line 34) */
-    {31, 1u, -1}, /* tLAb- (line 34) */
-    {27, 1u, -1}, /* tLAb-Off (line 34) */
-    {34, 1u, -1}, /* tLAgDispatcher (line 32) */
-    {33, 1u, -1}, /* tLAg0 (line 32) */
-    {35, 1u, -1}, /* tLAg+ON (line 33) */
-    {36, 1u, -1}, /* tLAg+Pause (line 33) */
-    {35, 1u, -1}, /* tLAg+ (line 33) */
-    {33, 1u, -1}, /* tLAg+Off (line 33) */
-    {37, 1u, -1}, /* tLAg-ON (line 34) */
-    {38, 1u, -1}, /* tLAg-Pause (line 34) */
-    {37, 1u, -1}, /* tLAg- (line 34) */
-    {33, 1u, -1}, /* tLAg-Off (line 34) */
-    {39, 1u, 9}, /* tRAdispatcher (line 13) */
-    {41, 1u, -1}, /* tRAaDispatcher (line 32) */
-    {40, 1u, -1}, /* tRAa0 (line 32) */
-    {42, 1u, -1}, /* tRAa+ON (line 33) */
-    {43, 1u, -1}, /* tRAa+Pause (line 33) */
-    {42, 1u, -1}, /* tRAa+ (line 33) */
-    {40, 1u, -1}, /* tRAa+Off (line 33) */
-    {44, 1u, -1}, /* tRAa-ON (line 34) */
-    {45, 1u, -1}, /* tRAa-Pause (line 34) */
-    {44, 1u, -1}, /* tRAa- (line 34) */
-    {40, 1u, -1}, /* tRAa-Off (line 34) */
-    {47, 1u, -1}, /* tRAbDispatcher (line 32) */
-    {46, 1u, -1}, /* tRAb0 (line 32) */
-    {48, 1u, -1}, /* tRAb+ON (line 33) */
-    {49, 1u, -1}, /* tRAb+Pause (line 33) */
-    {48, 1u, -1}, /* tRAb+ (line 33) */
-    {46, 1u, -1}, /* tRAb+Off (line 33) */
-    {50, 1u, -1}, /* tRAb-ON (line 34) */
-    {51, 1u, -1}, /* tRAb-Pause (line 34) */
-    {50, 1u, -1}, /* tRAb- (line 34) */
-    {46, 1u, -1}, /* tRAb-Off (line 34) */
-    {53, 1u, -1}, /* tRAgDispatcher (line 32) */
-    {52, 1u, -1}, /* tRAg0 (line 32) */
-    {54, 1u, -1}, /* tRAg+ON (line 33) */
-    {55, 1u, -1}, /* tRAg+Pause (line 33) */
-    {54, 1u, -1}, /* tRAg+ (line 33) */
-    {52, 1u, -1}, /* tRAg+Off (line 33) */
-    {56, 1u, -1}, /* tRAg-ON (line 34) */
-    {57, 1u, -1}, /* tRAg-Pause (line 34) */
-    {56, 1u, -1}, /* tRAg- (line 34) */
-    {52, 1u, -1}, /* tRAg-Off (line 34) */
-    {58, 1u, 13}, /* tLFdispatcher (line 25) */
-    {60, 1u, -1}, /* tLFgDispatcher (line 32) */
-    {59, 1u, -1}, /* tLFg0 (line 32) */
-    {61, 1u, -1}, /* tLFg+ON (line 33) */
-    {62, 1u, -1}, /* tLFg+Pause (line 33) */
-    {61, 1u, -1}, /* tLFg+ (line 33) */
-    {59, 1u, -1}, /* tLFg+Off (line 33) */
-    {63, 1u, -1}, /* tLFg-ON (line 34) */
-    {64, 1u, -1}, /* tLFg-Pause (line 34) */
-    {63, 1u, -1}, /* tLFg- (line 34) */
-    {59, 1u, -1}, /* tLFg-Off (line 34) */
-    {65, 1u, 15}, /* tRFdispatcher (line 25) */
-    {67, 1u, -1}, /* tRFgDispatcher (line 32) */
-    {66, 1u, -1}, /* tRFg0 (line 32) */
-    {68, 1u, -1}, /* tRFg+ON (line 33) */
-    {69, 1u, -1}, /* tRFg+Pause (line 33) */
-    {68, 1u, -1}, /* tRFg+ (line 33) */
-    {66, 1u, -1}, /* tRFg+Off (line 33) */
-    {70, 1u, -1}, /* tRFg-ON (line 34) */
-    {71, 1u, -1}, /* tRFg-Pause (line 34) */
-    {70, 1u, -1}, /* tRFg- (line 34) */
-    {66, 1u, -1}, /* tRFg-Off (line 34) */
-    {72, 1u, 17}, /* tTRdispatcher (line 13) */
-    {74, 1u, -1}, /* tTRaDispatcher (line 32) */
-    {73, 1u, -1}, /* tTRa0 (line 32) */
-    {75, 1u, -1}, /* tTRa+ON (line 33) */
-    {76, 1u, -1}, /* tTRa+Pause (line 33) */
-    {75, 1u, -1}, /* tTRa+ (line 33) */
-    {73, 1u, -1}, /* tTRa+Off (line 33) */
-    {77, 1u, -1}, /* tTRa-ON (line 34) */
-    {78, 1u, -1}, /* tTRa-Pause (line 34) */
-    {77, 1u, -1}, /* tTRa- (line 34) */
-    {73, 1u, -1}, /* tTRa-Off (line 34) */
-    {80, 1u, -1}, /* tTRbDispatcher (line 32) */
-    {79, 1u, -1}, /* tTRb0 (line 32) */
-    {81, 1u, -1}, /* tTRb+ON (line 33) */
-    {82, 1u, -1}, /* tTRb+Pause (line 33) */
-    {81, 1u, -1}, /* tTRb+ (line 33) */
-    {79, 1u, -1}, /* tTRb+Off (line 33) */
-    {83, 1u, -1}, /* tTRb-ON (line 34) */
-    {84, 1u, -1}, /* tTRb-Pause (line 34) */
-    {83, 1u, -1}, /* tTRb- (line 34) */
-    {79, 1u, -1}, /* tTRb-Off (line 34) */
-    {86, 1u, -1}, /* tTRgDispatcher (line 32) */
-    {85, 1u, -1}, /* tTRg0 (line 32) */
-    {87, 1u, -1}, /* tTRg+ON (line 33) */
-    {88, 1u, -1}, /* tTRg+Pause (line 33) */
-    {87, 1u, -1}, /* tTRg+ (line 33) */
-    {85, 1u, -1}, /* tTRg+Off (line 33) */
-    {89, 1u, -1}, /* tTRg-ON (line 34) */
-    {90, 1u, -1}, /* tTRg-Pause (line 34) */
-    {89, 1u, -1}, /* tTRg- (line 34) */
-    {85, 1u, -1}, /* tTRg-Off (line 34) */
-    {91, 1u, 21}, /* tLTdispatcher (line 13) */
-    {93, 1u, -1}, /* tLTaDispatcher (line 32) */
-    {92, 1u, -1}, /* tLTa0 (line 32) */
-    {94, 1u, -1}, /* tLTa+ON (line 33) */
-    {95, 1u, -1}, /* tLTa+Pause (line 33) */
-    {94, 1u, -1}, /* tLTa+ (line 33) */
-    {92, 1u, -1}, /* tLTa+Off (line 33) */
-    {96, 1u, -1}, /* tLTa-ON (line 34) */
-    {97, 1u, -1}, /* tLTa-Pause (line 34) */
-    {96, 1u, -1}, /* tLTa- (line 34) */
-    {92, 1u, -1}, /* tLTa-Off (line 34) */
-    {99, 1u, -1}, /* tLTbDispatcher (line 32) */
-    {98, 1u, -1}, /* tLTb0 (line 32) */
-    {100, 1u, -1}, /* tLTb+ON (line 33) */
-    {101, 1u, -1}, /* tLTb+Pause (line 33) */
-    {100, 1u, -1}, /* tLTb+ (line 33) */
-    {98, 1u, -1}, /* tLTb+Off (line 33) */
-    {102, 1u, -1}, /* tLTb-ON (line 34) */
-    {103, 1u, -1}, /* tLTb-Pause (line 34) */
-    {102, 1u, -1}, /* tLTb- (line 34) */
-    {98, 1u, -1}, /* tLTb-Off (line 34) */
-    {105, 1u, -1}, /* tLTgDispatcher (line 32) */
-    {104, 1u, -1}, /* tLTg0 (line 32) */
-    {106, 1u, -1}, /* tLTg+ON (line 33) */
-    {107, 1u, -1}, /* tLTg+Pause (line 33) */
-    {106, 1u, -1}, /* tLTg+ (line 33) */
-    {104, 1u, -1}, /* tLTg+Off (line 33) */
-    {108, 1u, -1}, /* tLTg-ON (line 34) */
-    {109, 1u, -1}, /* tLTg-Pause (line 34) */
-    {108, 1u, -1}, /* tLTg- (line 34) */
-    {104, 1u, -1}, /* tLTg-Off (line 34) */
-    {110, 1u, 25}, /* tRTdispatcher (line 13) */
-    {112, 1u, -1}, /* tRTaDispatcher (line 32) */
-    {111, 1u, -1}, /* tRTa0 (line 32) */
-    {113, 1u, -1}, /* tRTa+ON (line 33) */
-    {114, 1u, -1}, /* tRTa+Pause (line 33) */
-    {113, 1u, -1}, /* tRTa+ (line 33) */
-    {111, 1u, -1}, /* tRTa+Off (line 33) */
-    {115, 1u, -1}, /* tRTa-ON (line 34) */
-    {116, 1u, -1}, /* tRTa-Pause (line 34) */
-    {115, 1u, -1}, /* tRTa- (line 34) */
-    {111, 1u, -1}, /* tRTa-Off (line 34) */
-    {118, 1u, -1}, /* tRTbDispatcher (line 32) */
-    {117, 1u, -1}, /* tRTb0 (line 32) */
-    {119, 1u, -1}, /* tRTb+ON (line 33) */
-    {120, 1u, -1}, /* tRTb+Pause (line 33) */
-    {119, 1u, -1}, /* tRTb+ (line 33) */
-    {117, 1u, -1}, /* tRTb+Off (line 33) */
-    {121, 1u, -1}, /* tRTb-ON (line 34) */
-    {122, 1u, -1}, /* tRTb-Pause (line 34) */
-    {121, 1u, -1}, /* tRTb- (line 34) */
-    {117, 1u, -1}, /* tRTb-Off (line 34) */
-    {124, 1u, -1}, /* tRTgDispatcher (line 32) */
-    {123, 1u, -1}, /* tRTg0 (line 32) */
-    {125, 1u, -1}, /* tRTg+ON (line 33) */
-    {126, 1u, -1}, /* tRTg+Pause (line 33) */
-    {125, 1u, -1}, /* tRTg+ (line 33) */
-    {123, 1u, -1}, /* tRTg+Off (line 33) */
-    {127, 1u, -1}, /* tRTg-ON (line 34) */
-    {128, 1u, -1}, /* tRTg-Pause (line 34) */
-    {127, 1u, -1}, /* tRTg- (line 34) */
-    {123, 1u, -1}, /* tRTg-Off (line 34) */
-    {129, 1u, 29}, /* tLLdispatcher (line 25) */
-    {131, 1u, -1}, /* tLLgDispatcher (line 32) */
-    {130, 1u, -1}, /* tLLg0 (line 32) */
-    {132, 1u, -1}, /* tLLg+ON (line 33) */
-    {133, 1u, -1}, /* tLLg+Pause (line 33) */
-    {132, 1u, -1}, /* tLLg+ (line 33) */
-    {130, 1u, -1}, /* tLLg+Off (line 33) */
-    {134, 1u, -1}, /* tLLg-ON (line 34) */
-    {135, 1u, -1}, /* tLLg-Pause (line 34) */
-    {134, 1u, -1}, /* tLLg- (line 34) */
-    {130, 1u, -1}, /* tLLg-Off (line 34) */
-    {136, 1u, 31}, /* tRLdispatcher (line 25) */
-    {138, 1u, -1}, /* tRLgDispatcher (line 32) */
-    {137, 1u, -1}, /* tRLg0 (line 32) */
-    {139, 1u, -1}, /* tRLg+ON (line 33) */
-    {140, 1u, -1}, /* tRLg+Pause (line 33) */
-    {139, 1u, -1}, /* tRLg+ (line 33) */
-    {137, 1u, -1}, /* tRLg+Off (line 33) */
-    {141, 1u, -1}, /* tRLg-ON (line 34) */
-    {142, 1u, -1}, /* tRLg-Pause (line 34) */
-    {141, 1u, -1}, /* tRLg- (line 34) */
-    {137, 1u, -1}, /* tRLg-Off (line 34) */
+/* the places tokens are pushed into from outside: a dead run with all of them empty is quiescent */
+static const uint8_t humanoid_inputs[1] PNC_ROM = {
+    0
 };
 
-/* inhibitor arcs (place, weight): enabled only while tokens(place) < weight */
-static const uint8_t humanoid_inhibit_start[] = { 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10 };
-static const humanoid_inhibitor humanoid_inhibit[10] = {
-    {1, 8u}, /* tHNdispatcher (line 13) */
-    {20, 8u}, /* tLAdispatcher (line 13) */
-    {39, 8u}, /* tRAdispatcher (line 13) */
-    {58, 8u}, /* tLFdispatcher (line 25) */
-    {65, 8u}, /* tRFdispatcher (line 25) */
-    {72, 8u}, /* tTRdispatcher (line 13) */
-    {91, 8u}, /* tLTdispatcher (line 13) */
-    {110, 8u}, /* tRTdispatcher (line 13) */
-    {129, 8u}, /* tLLdispatcher (line 25) */
-    {136, 8u}, /* tRLdispatcher (line 25) */
+/* per place: its queue (0xFF: untyped); per queue: its record and capacity */
+static const uint8_t humanoid_place_queue[143] PNC_ROM = {
+    0, 1, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 2, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 3, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 4, 255, 255, 255, 255, 255,
+    255, 5, 255, 255, 255, 255, 255, 255, 6, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 7, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 8, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 9, 255, 255, 255, 255, 255, 255, 10, 255, 255, 255, 255, 255, 255
+};
+static const uint8_t humanoid_typed_record[11] PNC_ROM = {
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0
+};
+static const uint32_t humanoid_queue_capacity[11] PNC_ROM = {
+    HUMANOID_CAPACITY_pCommandsBuffer,
+    HUMANOID_CAPACITY_pHNbuffer,
+    HUMANOID_CAPACITY_pLAbuffer,
+    HUMANOID_CAPACITY_pRAbuffer,
+    HUMANOID_CAPACITY_pLFbuffer,
+    HUMANOID_CAPACITY_pRFbuffer,
+    HUMANOID_CAPACITY_pTRbuffer,
+    HUMANOID_CAPACITY_pLTbuffer,
+    HUMANOID_CAPACITY_pRTbuffer,
+    HUMANOID_CAPACITY_pLLbuffer,
+    HUMANOID_CAPACITY_pRLbuffer,
+};
+static const uint16_t humanoid_record_size[1] PNC_ROM = {
+    (uint16_t)sizeof(humanoid_Command),
+};
+static const uint8_t humanoid_record_first_cell[2] PNC_ROM = {
+    PNC_FIRST_CELL_0,
+    PNC_CELLS
+};
+typedef char humanoid_assert_cells_fit[(PNC_CELLS < 0xFFu) ? 1 : -1];
+
+static inline unsigned char *humanoid_cell_bytes(humanoid_state *s, int record, unsigned cell) {
+    switch (record) {
+    case 0:
+        return (unsigned char *)&s->pool_Command[cell];
+    default:
+        return (unsigned char *)s;
+    }
+}
+
+static inline unsigned char *humanoid_slot_bytes(humanoid_state *s, int record, unsigned slot) {
+    switch (record) {
+    case 0:
+        return (unsigned char *)&s->slot_Command[slot];
+    default:
+        return (unsigned char *)s;
+    }
+}
+
+int64_t humanoid_var(const humanoid_state *s, int var) {
+    return (var >= 0 && var < 132) ? s->vars[var] : 0;
+}
+
+static inline void humanoid_init_variables(humanoid_state *s) {
+    (void)s;
+}
+
+#if PNC_TRACE
+/* the names and messages, NUL-separated, in chunks a C99 compiler must accept */
+static const char humanoid_text0[] PNC_ROM = "\000pCommandsBuffer\000pHNbuffer\000pHNaIdle\000pHNa\000pHNa+\000pHNa+Ready\000pHNa-\000pHNa-Ready\000pHNbIdle\000pHNb\000pHNb+\000pHNb+Ready\000pHNb-\000pHNb-Ready\000pHNgIdle\000pHNg\000pHNg+\000pHNg+Ready\000pHNg-\000pHNg-Ready\000pLAbuffer\000pLAaIdle\000pLAa\000pLAa+\000pLAa+Ready\000pLAa-\000pLAa-Ready\000pLAbIdle\000pLAb\000pLAb+\000pLAb+Ready\000pLAb-\000pLAb-Ready\000pLAgIdle\000pLAg\000pLAg+\000pLAg+Ready\000pLAg-\000pLAg-Ready\000pRAbuffer\000pRAaIdle\000pRAa\000pRAa+\000pRAa+Ready\000pRAa-\000pRAa-Ready\000pRAbIdle\000pRAb\000pRAb+\000pRAb+Ready\000pRAb-\000pRAb-Ready\000pRAgIdle\000pRAg\000pRAg+\000pRAg+Ready\000pRAg-\000pRAg-Ready\000pLFbuffer\000pLFgIdle\000pLFg\000pLFg+\000pLFg+Ready\000pLFg-\000pLFg-Ready\000pRFbuffer\000pRFgIdle\000pRFg\000pRFg+\000pRFg+Ready\000pRFg-\000pRFg-Ready\000pTRbuffer\000pTRaIdle\000pTRa\000pTRa+\000pTRa+Ready\000pTRa-\000pTRa-Ready\000pTRbIdle\000pTRb\000pTRb+\000pTRb+Ready\000pTRb-\000pTRb-Ready\000pTRgIdle\000pTRg\000pTRg+\000pTRg+Ready\000pTRg-\000pTRg-Ready\000pLTbuffer\000pLTaIdle\000pLTa\000pLTa+\000pLTa+Ready\000pLTa-\000pLTa-Ready\000pLTbIdle\000pLTb\000pLTb+\000pLTb+Ready\000pLTb-\000pLTb-Ready\000pLTgIdle\000pLTg\000pLTg+\000pLTg+Ready\000pLTg-\000pLTg-Ready\000pRTbuffer\000pRTaIdle\000pRTa\000pRTa+\000pRTa+Ready\000pRTa-\000pRTa-Ready\000pRTbIdle\000pRTb\000pRTb+\000pRTb+Ready\000pRTb-\000pRTb-Ready\000pRTgIdle\000pRTg\000pRTg+\000pRTg+Ready\000pRTg-\000pRTg-Ready\000pLLbuffer\000pLLgIdle\000pLLg\000pLLg+\000pLLg+Ready\000pLLg-\000pLLg-Ready\000pRLbuffer\000pRLgIdle\000pRLg\000pRLg+\000pRLg+Ready\000pRLg-\000pRLg-Ready\000tRejectCommand\000tHNdispatcher\000tHNaDispatcher\000tHNa0\000tHNa+ON\000tHNa+Pause\000tHNa+\000tHNa+Off\000tHNa-ON\000tHNa-Pause\000tHNa-\000tHNa-Off\000tHNbDispatcher\000tHNb0\000tHNb+ON\000tHNb+Pause\000tHNb+\000tHNb+Off\000tHNb-ON\000tHNb-Pause\000tHNb-\000tHNb-Off\000tHNgDispatcher\000tHNg0\000tHNg+ON\000tHNg+Pause\000tHNg+\000tHNg+Off\000tHNg-ON\000tHNg-Pause\000tHNg-\000tHNg-Off\000tLAdispatcher\000tLAaDispatcher\000tLAa0\000tLAa+ON\000tLAa+Pause\000tLAa+\000tLAa+Off\000tLAa-ON\000tLAa-Pause\000tLAa-\000tLAa-Off\000tLAbDispatcher\000tLAb0\000tLAb+ON\000tLAb+Pause\000tLAb+\000tLAb+Off\000tLAb-ON\000tLAb-Pause\000tLAb-\000tLAb-Off\000tLAgDispatcher\000tLAg0\000tLAg+ON\000tLAg+Pause\000tLAg+\000tLAg+Off\000tLAg-ON\000tLAg-Pause\000tLAg-\000tLAg-Off\000tRAdispatcher\000tRAaDispatcher\000tRAa0\000tRAa+ON\000tRAa+Pause\000tRAa+\000tRAa+Off\000tRAa-ON\000tRAa-Pause\000tRAa-\000tRAa-Off\000tRAbDispatcher\000tRAb0\000tRAb+ON\000tRAb+Pause\000tRAb+\000tRAb+Off\000tRAb-ON\000tRAb-Pause\000tRAb-\000tRAb-Off\000tRAgDispatcher\000tRAg0\000tRAg+ON\000tRAg+Pause\000tRAg+\000tRAg+Off\000tRAg-ON\000tRAg-Pause\000tRAg-\000tRAg-Off\000tLFdispatcher\000tLFgDispatcher\000tLFg0\000tLFg+ON\000tLFg+Pause\000tLFg+\000tLFg+Off\000tLFg-ON\000tLFg-Pause\000tLFg-\000tLFg-Off\000tRFdispatcher\000tRFgDispatcher\000tRFg0\000tRFg+ON\000tRFg+Pause\000tRFg+\000tRFg+Off\000tRFg-ON\000tRFg-Pause\000tRFg-\000tRFg-Off\000tTRdispatcher\000tTRaDispatcher\000tTRa0\000tTRa+ON\000tTRa+Pause\000tTRa+\000tTRa+Off\000tTRa-ON\000tTRa-Pause\000tTRa-\000tTRa-Off\000tTRbDispatcher\000tTRb0\000tTRb+ON\000tTRb+Pause\000tTRb+\000tTRb+Off\000tTRb-ON\000tTRb-Pause\000tTRb-\000tTRb-Off\000tTRgDispatcher\000tTRg0\000tTRg+ON\000tTRg+Pause\000tTRg+\000tTRg+Off\000tTRg-ON\000tTRg-Pause\000tTRg-\000tTRg-Off\000tLTdispatcher\000tLTaDispatcher\000tLTa0\000tLTa+ON\000tLTa+Pause\000tLTa+\000tLTa+Off\000tLTa-ON\000tLTa-Pause\000tLTa-\000tLTa-Off\000tLTbDispatcher\000tLTb0\000tLTb+ON\000tLTb+Pause\000tLTb+\000tLTb+Off\000tLTb-ON\000tLTb-Pause\000tLTb-\000tLTb-Off\000tLTgDispatcher\000tLTg0\000tLTg+ON\000tLTg+Pause\000tLTg+\000tLTg+Off\000tLTg-ON\000tLTg-Pause\000tLTg-\000tLTg-Off\000tRTdispatcher\000tRTaDispatcher\000tRTa0\000tRTa+ON\000tRTa+Pause\000tRTa+\000tRTa+Off\000tRTa-ON\000tRTa-Pause\000tRTa-\000tRTa-Off\000tRTbDispatcher\000tRTb0\000tRTb+ON\000tRTb+Pause\000tRTb+\000tRTb+Off\000tRTb-ON\000tRTb-Pause\000tRTb-\000tRTb-Off\000tRTgDispatcher\000tRTg0\000tRTg+ON\000tRTg+Pause\000tRTg+\000tRTg+Off\000tRTg-ON\000tRTg-Pause\000tRTg-\000tRTg-Off\000tLLdispatcher\000tLLgDispatcher\000tLLg0\000tLLg+ON\000tLLg+Pause\000tLLg+\000tLLg+Off\000tLLg-ON\000tLLg-Pause\000tLLg-\000tLLg-Off\000tRLdispatcher\000tRLgDispatcher\000tRLg0\000tRLg+ON\000tRLg+Pause\000tRLg+\000tRLg+Off\000tRLg-ON\000tRLg-Pause\000tRLg-\000tRLg-Off\000HN.alpha\000HNa_goal\000HNa_n\000HNa_k\000HNa_t0\000HNa_dur\000HN.beta\000HNb_goal\000HNb_n\000HNb_k\000HNb_t0\000HNb_dur\000HN.gamma\000HNg_goal\000HNg_n\000HNg_k\000HNg_t0\000HNg_dur\000LA.alpha\000LAa_goal\000LAa_n\000LAa_k\000LAa_t0\000LAa_dur\000LA.beta\000LAb_goal\000LAb_n\000LAb_k\000LAb_t0\000LAb_dur\000LA.gamma\000LAg_goal\000LAg_n\000LAg_k\000LAg_t0\000LAg_dur\000RA.alpha\000RAa_goal\000RAa_n\000RAa_k\000RAa_t0\000RAa_dur\000RA.beta\000RAb_goal\000RAb_n\000RAb_k\000RAb_t0\000RAb_dur\000RA.gamma\000RAg_goal\000RAg_n\000RAg_k\000RAg_t0\000RAg_dur\000LF.gamma\000LFg_goal\000LFg_n\000LFg_k\000LFg_t0\000LFg_dur\000RF.gamma\000RFg_goal\000RFg_n\000RFg_k\000RFg_t0\000RFg_dur\000TR.alpha\000TRa_goal\000TRa_n\000TRa_k\000TRa_t0\000TRa_dur\000TR.beta\000TRb_goal\000TRb_n\000TRb_k\000TRb_t0\000TRb_dur\000TR.gamma\000TRg_goal\000TRg_n\000TRg_k\000TRg_t0\000TRg_dur\000LT.alpha\000LTa_goal\000LTa_n\000LTa_k\000LTa_t0\000LTa_dur\000LT.beta\000LTb_goal\000LTb_n\000LTb_k\000LTb_t0\000";
+static const char humanoid_text1[] PNC_ROM = "LTb_dur\000LT.gamma\000LTg_goal\000LTg_n\000LTg_k\000LTg_t0\000LTg_dur\000RT.alpha\000RTa_goal\000RTa_n\000RTa_k\000RTa_t0\000RTa_dur\000RT.beta\000RTb_goal\000RTb_n\000RTb_k\000RTb_t0\000RTb_dur\000RT.gamma\000RTg_goal\000RTg_n\000RTg_k\000RTg_t0\000RTg_dur\000LL.gamma\000LLg_goal\000LLg_n\000LLg_k\000LLg_t0\000LLg_dur\000RL.gamma\000RLg_goal\000RLg_n\000RLg_k\000RLg_t0\000RLg_dur\000HN\000LA\000RA\000LF\000RF\000TR\000LT\000RT\000LL\000RL\000alpha\000beta\000gamma\000add\000goto\000command for an axis that forearms and legs do not have (they move on gamma only): dropped\000target outside the range of motion (Table I): clamped to the limit\000duration shorter than n firings of 0.25 TU: the steps run back to back\000";
+static const uint16_t humanoid_place_name_at[143] PNC_ROM = {
+    1, 17, 27, 36, 41, 47, 58, 64, 75, 84, 89, 95, 106, 112, 123, 132,
+    137, 143, 154, 160, 171, 181, 190, 195, 201, 212, 218, 229, 238, 243, 249, 260,
+    266, 277, 286, 291, 297, 308, 314, 325, 335, 344, 349, 355, 366, 372, 383, 392,
+    397, 403, 414, 420, 431, 440, 445, 451, 462, 468, 479, 489, 498, 503, 509, 520,
+    526, 537, 547, 556, 561, 567, 578, 584, 595, 605, 614, 619, 625, 636, 642, 653,
+    662, 667, 673, 684, 690, 701, 710, 715, 721, 732, 738, 749, 759, 768, 773, 779,
+    790, 796, 807, 816, 821, 827, 838, 844, 855, 864, 869, 875, 886, 892, 903, 913,
+    922, 927, 933, 944, 950, 961, 970, 975, 981, 992, 998, 1009, 1018, 1023, 1029, 1040,
+    1046, 1057, 1067, 1076, 1081, 1087, 1098, 1104, 1115, 1125, 1134, 1139, 1145, 1156, 1162
+};
+static const uint16_t humanoid_transition_name_at[231] PNC_ROM = {
+    1173, 1188, 1202, 1217, 1223, 1231, 1242, 1248, 1257, 1265, 1276, 1282, 1291, 1306, 1312, 1320,
+    1331, 1337, 1346, 1354, 1365, 1371, 1380, 1395, 1401, 1409, 1420, 1426, 1435, 1443, 1454, 1460,
+    1469, 1483, 1498, 1504, 1512, 1523, 1529, 1538, 1546, 1557, 1563, 1572, 1587, 1593, 1601, 1612,
+    1618, 1627, 1635, 1646, 1652, 1661, 1676, 1682, 1690, 1701, 1707, 1716, 1724, 1735, 1741, 1750,
+    1764, 1779, 1785, 1793, 1804, 1810, 1819, 1827, 1838, 1844, 1853, 1868, 1874, 1882, 1893, 1899,
+    1908, 1916, 1927, 1933, 1942, 1957, 1963, 1971, 1982, 1988, 1997, 2005, 2016, 2022, 2031, 2045,
+    2060, 2066, 2074, 2085, 2091, 2100, 2108, 2119, 2125, 2134, 2148, 2163, 2169, 2177, 2188, 2194,
+    2203, 2211, 2222, 2228, 2237, 2251, 2266, 2272, 2280, 2291, 2297, 2306, 2314, 2325, 2331, 2340,
+    2355, 2361, 2369, 2380, 2386, 2395, 2403, 2414, 2420, 2429, 2444, 2450, 2458, 2469, 2475, 2484,
+    2492, 2503, 2509, 2518, 2532, 2547, 2553, 2561, 2572, 2578, 2587, 2595, 2606, 2612, 2621, 2636,
+    2642, 2650, 2661, 2667, 2676, 2684, 2695, 2701, 2710, 2725, 2731, 2739, 2750, 2756, 2765, 2773,
+    2784, 2790, 2799, 2813, 2828, 2834, 2842, 2853, 2859, 2868, 2876, 2887, 2893, 2902, 2917, 2923,
+    2931, 2942, 2948, 2957, 2965, 2976, 2982, 2991, 3006, 3012, 3020, 3031, 3037, 3046, 3054, 3065,
+    3071, 3080, 3094, 3109, 3115, 3123, 3134, 3140, 3149, 3157, 3168, 3174, 3183, 3197, 3212, 3218,
+    3226, 3237, 3243, 3252, 3260, 3271, 3277
+};
+static const uint16_t humanoid_var_name_at[132] PNC_ROM = {
+    3286, 3295, 3304, 3310, 3316, 3323, 3331, 3339, 3348, 3354, 3360, 3367, 3375, 3384, 3393, 3399,
+    3405, 3412, 3420, 3429, 3438, 3444, 3450, 3457, 3465, 3473, 3482, 3488, 3494, 3501, 3509, 3518,
+    3527, 3533, 3539, 3546, 3554, 3563, 3572, 3578, 3584, 3591, 3599, 3607, 3616, 3622, 3628, 3635,
+    3643, 3652, 3661, 3667, 3673, 3680, 3688, 3697, 3706, 3712, 3718, 3725, 3733, 3742, 3751, 3757,
+    3763, 3770, 3778, 3787, 3796, 3802, 3808, 3815, 3823, 3831, 3840, 3846, 3852, 3859, 3867, 3876,
+    3885, 3891, 3897, 3904, 3912, 3921, 3930, 3936, 3942, 3949, 3957, 3965, 3974, 3980, 3986, 8192,
+    8200, 8209, 8218, 8224, 8230, 8237, 8245, 8254, 8263, 8269, 8275, 8282, 8290, 8298, 8307, 8313,
+    8319, 8326, 8334, 8343, 8352, 8358, 8364, 8371, 8379, 8388, 8397, 8403, 8409, 8416, 8424, 8433,
+    8442, 8448, 8454, 8461
+};
+static const uint16_t humanoid_enum_name_at[] PNC_ROM = {
+    8469, 8472, 8475, 8478, 8481, 8484, 8487, 8490, 8493, 8496, 8499, 8505, 8510, 8516, 8520
+};
+static const uint16_t humanoid_enum_first[] PNC_ROM = {
+    0, 10, 13
+};
+static const uint16_t humanoid_warn_at[] PNC_ROM = {
+    8525, 8615, 8682
+};
+static const uint16_t humanoid_fail_at[] PNC_ROM = {
+    0
+};
+/* per variable: kind (0 int, 1 fixed, 2 bool, 3 enum) and enum */
+static const uint8_t humanoid_var_kind[132] PNC_ROM = {
+    1, 1, 0, 0, 1, 1, 1, 1, 0, 0, 1, 1, 1, 1, 0, 0,
+    1, 1, 1, 1, 0, 0, 1, 1, 1, 1, 0, 0, 1, 1, 1, 1,
+    0, 0, 1, 1, 1, 1, 0, 0, 1, 1, 1, 1, 0, 0, 1, 1,
+    1, 1, 0, 0, 1, 1, 1, 1, 0, 0, 1, 1, 1, 1, 0, 0,
+    1, 1, 1, 1, 0, 0, 1, 1, 1, 1, 0, 0, 1, 1, 1, 1,
+    0, 0, 1, 1, 1, 1, 0, 0, 1, 1, 1, 1, 0, 0, 1, 1,
+    1, 1, 0, 0, 1, 1, 1, 1, 0, 0, 1, 1, 1, 1, 0, 0,
+    1, 1, 1, 1, 0, 0, 1, 1, 1, 1, 0, 0, 1, 1, 1, 1,
+    0, 0, 1, 1
+};
+static const uint8_t humanoid_var_enum[132] PNC_ROM = {
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0
 };
 
-/* variables: kind (0 int, 1 fixed, 2 bool, 3 enum), enum, initial value */
-static const struct { int64_t initial; int16_t enum_id; uint8_t kind; } humanoid_var_table[132] = {
-    {INT64_C(0), -1, 1u}, /* 0 HN.alpha (line 48) */
-    {INT64_C(0), -1, 1u}, /* 1 HNa_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 2 HNa_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 3 HNa_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 4 HNa_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 5 HNa_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 6 HN.beta (line 48) */
-    {INT64_C(0), -1, 1u}, /* 7 HNb_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 8 HNb_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 9 HNb_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 10 HNb_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 11 HNb_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 12 HN.gamma (line 48) */
-    {INT64_C(0), -1, 1u}, /* 13 HNg_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 14 HNg_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 15 HNg_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 16 HNg_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 17 HNg_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 18 LA.alpha (line 48) */
-    {INT64_C(0), -1, 1u}, /* 19 LAa_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 20 LAa_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 21 LAa_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 22 LAa_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 23 LAa_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 24 LA.beta (line 48) */
-    {INT64_C(0), -1, 1u}, /* 25 LAb_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 26 LAb_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 27 LAb_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 28 LAb_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 29 LAb_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 30 LA.gamma (line 48) */
-    {INT64_C(0), -1, 1u}, /* 31 LAg_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 32 LAg_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 33 LAg_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 34 LAg_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 35 LAg_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 36 RA.alpha (line 48) */
-    {INT64_C(0), -1, 1u}, /* 37 RAa_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 38 RAa_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 39 RAa_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 40 RAa_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 41 RAa_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 42 RA.beta (line 48) */
-    {INT64_C(0), -1, 1u}, /* 43 RAb_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 44 RAb_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 45 RAb_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 46 RAb_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 47 RAb_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 48 RA.gamma (line 48) */
-    {INT64_C(0), -1, 1u}, /* 49 RAg_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 50 RAg_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 51 RAg_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 52 RAg_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 53 RAg_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 54 LF.gamma (line 48) */
-    {INT64_C(0), -1, 1u}, /* 55 LFg_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 56 LFg_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 57 LFg_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 58 LFg_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 59 LFg_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 60 RF.gamma (line 48) */
-    {INT64_C(0), -1, 1u}, /* 61 RFg_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 62 RFg_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 63 RFg_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 64 RFg_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 65 RFg_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 66 TR.alpha (line 48) */
-    {INT64_C(0), -1, 1u}, /* 67 TRa_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 68 TRa_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 69 TRa_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 70 TRa_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 71 TRa_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 72 TR.beta (line 48) */
-    {INT64_C(0), -1, 1u}, /* 73 TRb_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 74 TRb_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 75 TRb_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 76 TRb_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 77 TRb_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 78 TR.gamma (line 48) */
-    {INT64_C(0), -1, 1u}, /* 79 TRg_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 80 TRg_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 81 TRg_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 82 TRg_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 83 TRg_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 84 LT.alpha (line 48) */
-    {INT64_C(0), -1, 1u}, /* 85 LTa_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 86 LTa_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 87 LTa_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 88 LTa_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 89 LTa_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 90 LT.beta (line 48) */
-    {INT64_C(0), -1, 1u}, /* 91 LTb_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 92 LTb_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 93 LTb_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 94 LTb_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 95 LTb_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 96 LT.gamma (line 48) */
-    {INT64_C(0), -1, 1u}, /* 97 LTg_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 98 LTg_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 99 LTg_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 100 LTg_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 101 LTg_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 102 RT.alpha (line 48) */
-    {INT64_C(0), -1, 1u}, /* 103 RTa_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 104 RTa_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 105 RTa_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 106 RTa_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 107 RTa_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 108 RT.beta (line 48) */
-    {INT64_C(0), -1, 1u}, /* 109 RTb_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 110 RTb_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 111 RTb_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 112 RTb_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 113 RTb_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 114 RT.gamma (line 48) */
-    {INT64_C(0), -1, 1u}, /* 115 RTg_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 116 RTg_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 117 RTg_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 118 RTg_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 119 RTg_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 120 LL.gamma (line 48) */
-    {INT64_C(0), -1, 1u}, /* 121 LLg_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 122 LLg_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 123 LLg_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 124 LLg_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 125 LLg_dur (line 53) */
-    {INT64_C(0), -1, 1u}, /* 126 RL.gamma (line 48) */
-    {INT64_C(0), -1, 1u}, /* 127 RLg_goal (line 49) */
-    {INT64_C(0), -1, 0u}, /* 128 RLg_n (line 50) */
-    {INT64_C(0), -1, 0u}, /* 129 RLg_k (line 51) */
-    {INT64_C(0), -1, 1u}, /* 130 RLg_t0 (line 52) */
-    {INT64_C(0), -1, 1u}, /* 131 RLg_dur (line 53) */
-};
+static inline const char *humanoid_text(uint16_t at) {
+    switch (at >> 13) {
+    case 0:
+        return humanoid_text0 + (at & 0x1FFFu);
+    case 1:
+        return humanoid_text1 + (at & 0x1FFFu);
+    default:
+        return humanoid_text0;
+    }
+}
 
-/* slot number within its record's slot array */
-static const uint8_t humanoid_slot_local[33] = { 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32 };
+const char *humanoid_place_name(int place) {
+    return humanoid_text((place >= 0 && place < 143) ? PNC_R16(humanoid_place_name_at[place]) : 0u);
+}
 
+const char *humanoid_transition_name(int transition) {
+    return humanoid_text((transition >= 0 && transition < 231) ? PNC_R16(humanoid_transition_name_at[transition]) : 0u);
+}
 
-/* ---- checked int64 arithmetic: an error ends the run, the result is then 0 ---- */
+const char *humanoid_var_name(int var) {
+    return humanoid_text((var >= 0 && var < 132) ? PNC_R16(humanoid_var_name_at[var]) : 0u);
+}
 
-static inline void humanoid_fail(humanoid_state *s, int code, int arg) {
+static inline const char *humanoid_warn_message(int message) {
+    return humanoid_text(PNC_R16(humanoid_warn_at[message]));
+}
+
+static inline const char *humanoid_fail_message(int message) {
+    return humanoid_text(PNC_R16(humanoid_fail_at[message]));
+}
+
+/* an enum member's name into buf; its length */
+static inline uint32_t humanoid_enum_text(char *buf, int enum_id, int member) {
+    const char *text = humanoid_text(PNC_R16(humanoid_enum_name_at[PNC_R16(humanoid_enum_first[enum_id]) + (unsigned)member]));
+    uint32_t length = 0;
+    char c;
+    while ((c = (char)PNC_R8(text[length])) != '\0') {
+        buf[length++] = c;
+    }
+    return length;
+}
+#endif
+
+/* the logic, dispatched by transition (defined after the engine) */
+static bool humanoid_logic_try(humanoid_state *s, int t);
+static int64_t humanoid_logic_start(humanoid_state *s, int t);
+static void humanoid_logic_complete(humanoid_state *s, int t);
+static void humanoid_init_tokens(humanoid_state *s);
+
+/* ---- pnc's C runtime: pnc/runtime/pnc_engine.c, verbatim ---- */
+/* pnc_engine.c: pnc's C engine, the timed semantics of docs/semantics.md over one model's tables.
+ *
+ * C99, <stdint.h> and <stdbool.h> only: no heap, no recursion, no floating
+ * point, no stdio.  The generated header `<model>.h` contains this file
+ * verbatim in its implementation part, after the model's configuration
+ * macros, tables, state struct and the prototypes of its logic; PNC(name)
+ * is `<model>_name`, so two models can live in one program.  docs/ir.md
+ * describes the tables; tests/test_runtime_c.py tests this file on its own.
+ *
+ * Event-driven (docs/ir.md, "The engine"):
+ * - a candidate bit per transition, in scan order (priority, then index),
+ *   says that its start condition may have changed since it was last found
+ *   false.  A change of a place's marking or of a variable marks only the
+ *   transitions that read it (the `readers` tables); the transition to start
+ *   is the first candidate that can start.
+ * - the firings in flight wait in a ring sorted by (completion, start order);
+ * - a transition held back by a guard on the clock stores its wake-up tick;
+ *   the clock jumps to the earliest completion or wake-up.
+ * Work per event: its arcs and logic, one bit per transition it marks, and
+ * the start conditions of those candidates; inserting a firing moves at most
+ * the firings in flight that complete later (the header states the bounds).
+ */
+
+/* ---- errors: the first one ends the run ---- */
+
+static inline void PNC(fail)(PNC(state) *s, int code, int arg) {
     if (s->error == 0) {
-        s->error = code;
-        s->error_arg = arg;
+        s->error = (int16_t)code;
+        s->error_arg = (int16_t)arg;
         s->error_transition = s->current;
     }
 }
 
-static inline int64_t humanoid_add(humanoid_state *s, int64_t a, int64_t b) {
+/* ---- checked int64 arithmetic (pnc.model.evaluate); after an error the result is 0 ---- */
+
+static inline int64_t PNC(add)(PNC(state) *s, int64_t a, int64_t b) {
     if ((b > 0 && a > INT64_MAX - b) || (b < 0 && a < INT64_MIN - b)) {
-        humanoid_fail(s, HUMANOID_ERR_OVERFLOW, 0);
+        PNC(fail)(s, PNC_ERR_OVERFLOW, 0);
         return 0;
     }
     return a + b;
 }
 
-static inline int64_t humanoid_sub(humanoid_state *s, int64_t a, int64_t b) {
+static inline int64_t PNC(sub)(PNC(state) *s, int64_t a, int64_t b) {
     if ((b < 0 && a > INT64_MAX + b) || (b > 0 && a < INT64_MIN + b)) {
-        humanoid_fail(s, HUMANOID_ERR_OVERFLOW, 0);
+        PNC(fail)(s, PNC_ERR_OVERFLOW, 0);
         return 0;
     }
     return a - b;
 }
 
-static inline int64_t humanoid_mul(humanoid_state *s, int64_t a, int64_t b) {
+static inline int64_t PNC(mul)(PNC(state) *s, int64_t a, int64_t b) {
     bool overflow;
     if (a > 0) {
         overflow = b > 0 ? a > INT64_MAX / b : b < INT64_MIN / a;
@@ -2231,6760 +1604,582 @@ static inline int64_t humanoid_mul(humanoid_state *s, int64_t a, int64_t b) {
         overflow = b > 0 ? a < INT64_MIN / b : (a != 0 && b < INT64_MAX / a);
     }
     if (overflow) {
-        humanoid_fail(s, HUMANOID_ERR_OVERFLOW, 0);
+        PNC(fail)(s, PNC_ERR_OVERFLOW, 0);
         return 0;
     }
     return a * b;
 }
 
-static inline int64_t humanoid_div(humanoid_state *s, int64_t a, int64_t b) {
+static inline int64_t PNC(div)(PNC(state) *s, int64_t a, int64_t b) {
     if (b == 0) {
-        humanoid_fail(s, HUMANOID_ERR_DIV_ZERO, 0);
+        PNC(fail)(s, PNC_ERR_DIV_ZERO, 0);
         return 0;
     }
     if (a == INT64_MIN && b == -1) {
-        humanoid_fail(s, HUMANOID_ERR_OVERFLOW, 0);
+        PNC(fail)(s, PNC_ERR_OVERFLOW, 0);
         return 0;
     }
     return a / b;
 }
 
-static inline int64_t humanoid_mod(humanoid_state *s, int64_t a, int64_t b) {
+static inline int64_t PNC(mod)(PNC(state) *s, int64_t a, int64_t b) {
     if (b == 0) {
-        humanoid_fail(s, HUMANOID_ERR_DIV_ZERO, 0);
+        PNC(fail)(s, PNC_ERR_DIV_ZERO, 0);
         return 0;
     }
     return b == -1 ? 0 : a % b;
 }
 
-static inline int64_t humanoid_neg(humanoid_state *s, int64_t a) {
+static inline int64_t PNC(neg)(PNC(state) *s, int64_t a) {
     if (a == INT64_MIN) {
-        humanoid_fail(s, HUMANOID_ERR_OVERFLOW, 0);
+        PNC(fail)(s, PNC_ERR_OVERFLOW, 0);
         return 0;
     }
     return -a;
 }
 
-static inline int64_t humanoid_abs(humanoid_state *s, int64_t a) {
-    return a < 0 ? humanoid_neg(s, a) : a;
+static inline int64_t PNC(abs)(PNC(state) *s, int64_t a) {
+    return a < 0 ? PNC(neg)(s, a) : a;
 }
 
 /* fixed a*b: the exact product must fit int64, then truncate toward zero */
-static inline int64_t humanoid_fmul(humanoid_state *s, int64_t a, int64_t b) {
-    int64_t product = humanoid_mul(s, a, b);
-    return s->error ? 0 : humanoid_div(s, product, HUMANOID_TICKS_PER_TU);
+static inline int64_t PNC(fmul)(PNC(state) *s, int64_t a, int64_t b) {
+    int64_t product = PNC(mul)(s, a, b);
+    return s->error ? 0 : PNC(div)(s, product, PNC_TICKS_PER_TU);
 }
 
-static inline int64_t humanoid_fdiv(humanoid_state *s, int64_t a, int64_t b) {
+static inline int64_t PNC(fdiv)(PNC(state) *s, int64_t a, int64_t b) {
     int64_t scaled;
     if (b == 0) {
-        humanoid_fail(s, HUMANOID_ERR_DIV_ZERO, 0);
+        PNC(fail)(s, PNC_ERR_DIV_ZERO, 0);
         return 0;
     }
-    scaled = humanoid_mul(s, a, HUMANOID_TICKS_PER_TU);
-    return s->error ? 0 : humanoid_div(s, scaled, b);
+    scaled = PNC(mul)(s, a, PNC_TICKS_PER_TU);
+    return s->error ? 0 : PNC(div)(s, scaled, b);
 }
 
-static inline int64_t humanoid_clamp(int64_t x, int64_t lo, int64_t hi) {
-    int64_t low = x < hi ? x : hi;
-    return lo > low ? lo : low;
+static inline int64_t PNC(min)(int64_t a, int64_t b) {
+    return a < b ? a : b;
 }
 
-/* ---- token queues (ring buffers in one pool per record type) ---- */
-
-static inline humanoid_Command *humanoid_cell_Command(humanoid_state *s, int p, uint32_t position) {
-    uint32_t capacity = humanoid_place_table[p].capacity;
-    return &s->pool_Command[humanoid_place_table[p].offset + (s->head[p] + position) % capacity];
+static inline int64_t PNC(max)(int64_t a, int64_t b) {
+    return a > b ? a : b;
 }
 
-static inline void humanoid_get_Command(humanoid_state *s, int p, uint32_t position, humanoid_Command *out) {
-    *out = *humanoid_cell_Command(s, p, position);
+static inline int64_t PNC(clamp)(int64_t x, int64_t lo, int64_t hi) {
+    return PNC(max)(lo, PNC(min)(x, hi));
 }
 
-/* remove the token at `position`: the ones before it move up one cell */
-static inline void humanoid_remove_Command(humanoid_state *s, int p, uint32_t position) {
-    uint32_t i;
-    for (i = position; i > 0; i--) {
-        *humanoid_cell_Command(s, p, i) = *humanoid_cell_Command(s, p, i - 1);
+/* ---- wake-up times (pnc.model.evaluate.wake_time); PNC_NEVER: not by time alone ---- */
+
+static inline int64_t PNC(wake_part)(PNC(state) *s, int64_t part) {
+    if (part == PNC_WAKE_ERROR) {
+        s->error = 0; /* the error of a trial evaluation is not the run's: poll instead */
+        return s->now + 1;
     }
-    s->head[p] = (s->head[p] + 1u) % humanoid_place_table[p].capacity;
+    return part;
 }
 
-static inline void humanoid_append_Command(humanoid_state *s, int p, const humanoid_Command *token) {
-    *humanoid_cell_Command(s, p, (uint32_t)s->marking[p]) = *token;
+static inline int64_t PNC(wake_and)(int64_t a, int64_t b) {
+    return (a == PNC_NEVER || b == PNC_NEVER) ? PNC_NEVER : PNC(max)(a, b);
 }
 
-/* take the token at `position` of typed place p (into slot `keep` if >= 0) */
-static inline void humanoid_take_token(humanoid_state *s, int p, uint32_t position, int32_t keep) {
-    (void)s;
-    switch (humanoid_place_table[p].record) {
+static inline int64_t PNC(wake_or)(int64_t a, int64_t b) {
+    return PNC(min)(a, b);
+}
+
+/* first tick after now at which `tick op bound` could hold: op 0 >=, 1 >, 2 <=, 3 <, 4 ==, 5 != */
+static inline int64_t PNC(wake_cmp)(int op, int64_t bound, int64_t now) {
+    int64_t following = now + 1;
+    switch (op) {
     case 0:
-        if (keep >= 0) {
-            humanoid_get_Command(s, p, position, &s->slot_Command[humanoid_slot_local[keep]]);
-        }
-        humanoid_remove_Command(s, p, position);
-        break;
-    default:
-        break;
-    }
-    (void)position;
-    (void)keep;
-}
-
-/* append a copy of the token in `slot` to typed place p */
-static inline void humanoid_put_token(humanoid_state *s, int p, int32_t slot) {
-    (void)s;
-    switch (humanoid_place_table[p].record) {
-    case 0:
-        humanoid_append_Command(s, p, &s->slot_Command[humanoid_slot_local[slot]]);
-        break;
-    default:
-        break;
-    }
-    (void)slot;
-}
-
-/* ---- trace lines, formatted without stdio ---- */
-
-static inline uint32_t humanoid_put_text(char *buf, uint32_t len, uint32_t size, const char *text) {
-    while (*text != '\0' && len + 1u < size) {
-        buf[len++] = *text++;
-    }
-    return len;
-}
-
-static inline uint32_t humanoid_put_unsigned(char *buf, uint32_t len, uint32_t size, uint64_t value, int min_digits) {
-    char digits[24];
-    int count = 0;
-    do {
-        digits[count++] = (char)('0' + (int)(value % 10u));
-        value /= 10u;
-    } while (value != 0u || count < min_digits);
-    while (count > 0 && len + 1u < size) {
-        buf[len++] = digits[--count];
-    }
-    return len;
-}
-
-/* a scaled value with exactly HUMANOID_PRECISION decimals ("-40.000") */
-static inline uint32_t humanoid_put_fixed(char *buf, uint32_t len, uint32_t size, int64_t value) {
-    uint64_t magnitude = value < 0 ? (uint64_t)(-(value + 1)) + 1u : (uint64_t)value;
-    if (value < 0) {
-        len = humanoid_put_text(buf, len, size, "-");
-    }
-    len = humanoid_put_unsigned(buf, len, size, magnitude / (uint64_t)HUMANOID_TICKS_PER_TU, 1);
-    len = humanoid_put_text(buf, len, size, ".");
-    len = humanoid_put_unsigned(buf, len, size, magnitude % (uint64_t)HUMANOID_TICKS_PER_TU, HUMANOID_PRECISION);
-    return len;
-}
-
-static inline uint32_t humanoid_put_value(char *buf, uint32_t len, uint32_t size, int var, int64_t value) {
-    switch (humanoid_var_table[var].kind) {
+        return PNC(max)(following, bound);
     case 1:
-        return humanoid_put_fixed(buf, len, size, value);
+        return bound == INT64_MAX ? PNC_NEVER : PNC(max)(following, bound + 1);
     case 2:
-        return humanoid_put_text(buf, len, size, value ? "true" : "false");
+        return following <= bound ? following : PNC_NEVER;
     case 3:
-        return humanoid_put_text(buf, len, size,
-                              humanoid_enum_names[humanoid_enum_offset[humanoid_var_table[var].enum_id] + (uint32_t)value]);
-    default:
-        if (value < 0) {
-            len = humanoid_put_text(buf, len, size, "-");
-            return humanoid_put_unsigned(buf, len, size, (uint64_t)(-(value + 1)) + 1u, 1);
-        }
-        return humanoid_put_unsigned(buf, len, size, (uint64_t)value, 1);
-    }
-}
-
-static inline void humanoid_line_done(humanoid_state *s, uint32_t len) {
-    s->line[len] = '\0';
-    if (s->emit != 0) {
-        s->emit(s->emit_ctx, s->line);
-    }
-}
-
-static inline uint32_t humanoid_line_start(humanoid_state *s, int64_t time, const char *kind) {
-    uint32_t len = humanoid_put_fixed(s->line, 0u, HUMANOID_LINE_MAX, time);
-    return humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, kind);
-}
-
-static inline void humanoid_event_line(humanoid_state *s, int t, const char *kind) {
-    int v;
-    uint32_t len;
-    if (s->emit == 0) {
-        return;
-    }
-    len = humanoid_line_start(s, s->now, kind);
-    len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, humanoid_transition_names[t]);
-    for (v = 0; v < HUMANOID_VAR_COUNT; v++) {
-        if (s->vars[v] != s->before[v]) {
-            len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, " ");
-            len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, humanoid_var_names[v]);
-            len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, "=");
-            len = humanoid_put_value(s->line, len, HUMANOID_LINE_MAX, v, s->vars[v]);
-        }
-    }
-    humanoid_line_done(s, len);
-}
-
-static inline void humanoid_warn(humanoid_state *s, int message) {
-    uint32_t len;
-    if (s->emit == 0) {
-        return;
-    }
-    len = humanoid_line_start(s, s->now, " warn ");
-    len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, humanoid_transition_names[s->current]);
-    len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, " ");
-    len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, humanoid_warn_messages[message]);
-    humanoid_line_done(s, len);
-}
-
-static inline void humanoid_snapshot(humanoid_state *s) {
-    int v;
-    for (v = 0; v < HUMANOID_VAR_COUNT; v++) {
-        s->before[v] = s->vars[v];
-    }
-}
-
-static inline int64_t humanoid_count_of(const humanoid_state *s, int p) {
-    return (int64_t)s->marking[p];
-}
-
-/* ---- the run-time logic, lowered by pnc (three-address code: C leaves the
- * order of argument evaluation open, pnc fixes it) ---- */
-
-/* tRejectCommand (line 12) */
-static bool humanoid_try_0(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
-        humanoid_get_Command(s, 0, i0, &s->slot_Command[0]);
-        int64_t t0 = ((int64_t)s->slot_Command[0].module == INT64_C(3));
-        int64_t t1;
-        if (t0) {
-            t1 = 1;
-        } else {
-            int64_t t2 = ((int64_t)s->slot_Command[0].module == INT64_C(4));
-            t1 = (t2 != 0);
-        }
-        int64_t t3;
-        if (t1) {
-            t3 = 1;
-        } else {
-            int64_t t4 = ((int64_t)s->slot_Command[0].module == INT64_C(8));
-            t3 = (t4 != 0);
-        }
-        int64_t t5;
-        if (t3) {
-            t5 = 1;
-        } else {
-            int64_t t6 = ((int64_t)s->slot_Command[0].module == INT64_C(9));
-            t5 = (t6 != 0);
-        }
-        int64_t t7;
-        if (t5) {
-            int64_t t8 = ((int64_t)s->slot_Command[0].axis != INT64_C(2));
-            t7 = (t8 != 0);
-        } else {
-            t7 = 0;
-        }
-        if (t7) break;
-    }
-    if (i0 >= (uint32_t)s->marking[0]) return false;
-    s->positions[0] = i0;
-    return true;
-}
-
-/* tRejectCommand (line 12) */
-static void humanoid_start_0(humanoid_state *s) {
-    (void)s;
-    humanoid_warn(s, (int)INT64_C(0));
-}
-
-/* tHNdispatcher (line 13) */
-static bool humanoid_try_1(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
-        humanoid_get_Command(s, 0, i0, &s->slot_Command[1]);
-        int64_t t0 = ((int64_t)s->slot_Command[1].module == INT64_C(0));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[0]) return false;
-    s->positions[1] = i0;
-    return true;
-}
-
-/* tHNaDispatcher (line 32) */
-static bool humanoid_try_2(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[1]; i0++) {
-        humanoid_get_Command(s, 1, i0, &s->slot_Command[2]);
-        int64_t t0 = ((int64_t)s->slot_Command[2].axis == INT64_C(0));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[1]) return false;
-    s->positions[2] = i0;
-    return true;
-}
-
-/* tHNaDispatcher (line 32) */
-static void humanoid_start_2(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[2].action == INT64_C(1));
-    if (t0) {
-        s->vars[1] = (int64_t)s->slot_Command[2].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[0], (int64_t)s->slot_Command[2].degrees);
-        if (s->error) return;
-        s->vars[1] = t1;
-    }
-    int64_t t2 = (s->vars[1] < (-INT64_C(70000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[1] > INT64_C(70000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[1], (-INT64_C(70000)), INT64_C(70000));
-        s->vars[1] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[1], s->vars[0]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[2] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[2], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[1], s->vars[0]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[2], INT64_C(1));
-        if (s->error) return;
-        s->vars[2] = t15;
-    }
-    s->vars[3] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[2].start_at ? s->now : (int64_t)s->slot_Command[2].start_at);
-    s->vars[4] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[2].duration ? INT64_C(0) : (int64_t)s->slot_Command[2].duration);
-    s->vars[5] = t17;
-    int64_t t18 = (s->vars[2] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[2], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[5] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tHNaDispatcher (line 32) */
-static int64_t humanoid_ft_2(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[2].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tHNa0 (line 32) */
-static bool humanoid_try_3(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[1] == s->vars[0]);
-    return t0 != 0;
-}
-
-/* tHNa+ON (line 33) */
-static bool humanoid_try_4(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[1] > s->vars[0]);
-    return t0 != 0;
-}
-
-/* tHNa+Pause (line 33) */
-static bool humanoid_try_5(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[3] < s->vars[2]);
-    return t0 != 0;
-}
-
-/* tHNa+Pause (line 33) */
-static void humanoid_start_5(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[3], INT64_C(1));
-    if (s->error) return;
-    s->vars[3] = t0;
-}
-
-/* tHNa+Pause (line 33) */
-static int64_t humanoid_ft_5(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[3], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[5]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[2], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[4], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tHNa+ (line 33) */
-static int64_t humanoid_ft_6(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tHNa+ (line 33) */
-static void humanoid_complete_6(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[0], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[1] ? t0 : s->vars[1]);
-    if (t1 < (-INT64_C(70000)) || t1 > INT64_C(70000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 0);
-        return;
-    }
-    s->vars[0] = t1;
-}
-
-/* tHNa+Off (line 33) */
-static bool humanoid_try_7(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[3] == s->vars[2]);
-    return t0 != 0;
-}
-
-/* tHNa-ON (line 34) */
-static bool humanoid_try_8(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[1] < s->vars[0]);
-    return t0 != 0;
-}
-
-/* tHNa-Pause (line 34) */
-static bool humanoid_try_9(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[3] < s->vars[2]);
-    return t0 != 0;
-}
-
-/* tHNa-Pause (line 34) */
-static void humanoid_start_9(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[3], INT64_C(1));
-    if (s->error) return;
-    s->vars[3] = t0;
-}
-
-/* tHNa-Pause (line 34) */
-static int64_t humanoid_ft_9(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[3], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[5]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[2], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[4], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tHNa- (line 34) */
-static int64_t humanoid_ft_10(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tHNa- (line 34) */
-static void humanoid_complete_10(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[0], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[1] ? t0 : s->vars[1]);
-    if (t1 < (-INT64_C(70000)) || t1 > INT64_C(70000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 0);
-        return;
-    }
-    s->vars[0] = t1;
-}
-
-/* tHNa-Off (line 34) */
-static bool humanoid_try_11(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[3] == s->vars[2]);
-    return t0 != 0;
-}
-
-/* tHNbDispatcher (line 32) */
-static bool humanoid_try_12(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[1]; i0++) {
-        humanoid_get_Command(s, 1, i0, &s->slot_Command[3]);
-        int64_t t0 = ((int64_t)s->slot_Command[3].axis == INT64_C(1));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[1]) return false;
-    s->positions[3] = i0;
-    return true;
-}
-
-/* tHNbDispatcher (line 32) */
-static void humanoid_start_12(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[3].action == INT64_C(1));
-    if (t0) {
-        s->vars[7] = (int64_t)s->slot_Command[3].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[6], (int64_t)s->slot_Command[3].degrees);
-        if (s->error) return;
-        s->vars[7] = t1;
-    }
-    int64_t t2 = (s->vars[7] < (-INT64_C(63000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[7] > INT64_C(63000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[7], (-INT64_C(63000)), INT64_C(63000));
-        s->vars[7] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[7], s->vars[6]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[8] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[8], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[7], s->vars[6]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[8], INT64_C(1));
-        if (s->error) return;
-        s->vars[8] = t15;
-    }
-    s->vars[9] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[3].start_at ? s->now : (int64_t)s->slot_Command[3].start_at);
-    s->vars[10] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[3].duration ? INT64_C(0) : (int64_t)s->slot_Command[3].duration);
-    s->vars[11] = t17;
-    int64_t t18 = (s->vars[8] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[8], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[11] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tHNbDispatcher (line 32) */
-static int64_t humanoid_ft_12(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[3].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tHNb0 (line 32) */
-static bool humanoid_try_13(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[7] == s->vars[6]);
-    return t0 != 0;
-}
-
-/* tHNb+ON (line 33) */
-static bool humanoid_try_14(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[7] > s->vars[6]);
-    return t0 != 0;
-}
-
-/* tHNb+Pause (line 33) */
-static bool humanoid_try_15(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[9] < s->vars[8]);
-    return t0 != 0;
-}
-
-/* tHNb+Pause (line 33) */
-static void humanoid_start_15(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[9], INT64_C(1));
-    if (s->error) return;
-    s->vars[9] = t0;
-}
-
-/* tHNb+Pause (line 33) */
-static int64_t humanoid_ft_15(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[9], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[11]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[8], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[10], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tHNb+ (line 33) */
-static int64_t humanoid_ft_16(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tHNb+ (line 33) */
-static void humanoid_complete_16(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[6], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[7] ? t0 : s->vars[7]);
-    if (t1 < (-INT64_C(63000)) || t1 > INT64_C(63000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 6);
-        return;
-    }
-    s->vars[6] = t1;
-}
-
-/* tHNb+Off (line 33) */
-static bool humanoid_try_17(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[9] == s->vars[8]);
-    return t0 != 0;
-}
-
-/* tHNb-ON (line 34) */
-static bool humanoid_try_18(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[7] < s->vars[6]);
-    return t0 != 0;
-}
-
-/* tHNb-Pause (line 34) */
-static bool humanoid_try_19(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[9] < s->vars[8]);
-    return t0 != 0;
-}
-
-/* tHNb-Pause (line 34) */
-static void humanoid_start_19(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[9], INT64_C(1));
-    if (s->error) return;
-    s->vars[9] = t0;
-}
-
-/* tHNb-Pause (line 34) */
-static int64_t humanoid_ft_19(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[9], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[11]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[8], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[10], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tHNb- (line 34) */
-static int64_t humanoid_ft_20(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tHNb- (line 34) */
-static void humanoid_complete_20(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[6], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[7] ? t0 : s->vars[7]);
-    if (t1 < (-INT64_C(63000)) || t1 > INT64_C(63000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 6);
-        return;
-    }
-    s->vars[6] = t1;
-}
-
-/* tHNb-Off (line 34) */
-static bool humanoid_try_21(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[9] == s->vars[8]);
-    return t0 != 0;
-}
-
-/* tHNgDispatcher (line 32) */
-static bool humanoid_try_22(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[1]; i0++) {
-        humanoid_get_Command(s, 1, i0, &s->slot_Command[4]);
-        int64_t t0 = ((int64_t)s->slot_Command[4].axis == INT64_C(2));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[1]) return false;
-    s->positions[4] = i0;
-    return true;
-}
-
-/* tHNgDispatcher (line 32) */
-static void humanoid_start_22(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[4].action == INT64_C(1));
-    if (t0) {
-        s->vars[13] = (int64_t)s->slot_Command[4].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[12], (int64_t)s->slot_Command[4].degrees);
-        if (s->error) return;
-        s->vars[13] = t1;
-    }
-    int64_t t2 = (s->vars[13] < (-INT64_C(60000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[13] > INT64_C(30000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[13], (-INT64_C(60000)), INT64_C(30000));
-        s->vars[13] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[13], s->vars[12]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[14] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[14], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[13], s->vars[12]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[14], INT64_C(1));
-        if (s->error) return;
-        s->vars[14] = t15;
-    }
-    s->vars[15] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[4].start_at ? s->now : (int64_t)s->slot_Command[4].start_at);
-    s->vars[16] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[4].duration ? INT64_C(0) : (int64_t)s->slot_Command[4].duration);
-    s->vars[17] = t17;
-    int64_t t18 = (s->vars[14] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[14], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[17] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tHNgDispatcher (line 32) */
-static int64_t humanoid_ft_22(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[4].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tHNg0 (line 32) */
-static bool humanoid_try_23(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[13] == s->vars[12]);
-    return t0 != 0;
-}
-
-/* tHNg+ON (line 33) */
-static bool humanoid_try_24(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[13] > s->vars[12]);
-    return t0 != 0;
-}
-
-/* tHNg+Pause (line 33) */
-static bool humanoid_try_25(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[15] < s->vars[14]);
-    return t0 != 0;
-}
-
-/* tHNg+Pause (line 33) */
-static void humanoid_start_25(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[15], INT64_C(1));
-    if (s->error) return;
-    s->vars[15] = t0;
-}
-
-/* tHNg+Pause (line 33) */
-static int64_t humanoid_ft_25(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[15], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[17]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[14], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[16], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tHNg+ (line 33) */
-static int64_t humanoid_ft_26(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tHNg+ (line 33) */
-static void humanoid_complete_26(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[12], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[13] ? t0 : s->vars[13]);
-    if (t1 < (-INT64_C(60000)) || t1 > INT64_C(30000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 12);
-        return;
-    }
-    s->vars[12] = t1;
-}
-
-/* tHNg+Off (line 33) */
-static bool humanoid_try_27(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[15] == s->vars[14]);
-    return t0 != 0;
-}
-
-/* tHNg-ON (line 34) */
-static bool humanoid_try_28(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[13] < s->vars[12]);
-    return t0 != 0;
-}
-
-/* tHNg-Pause (line 34) */
-static bool humanoid_try_29(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[15] < s->vars[14]);
-    return t0 != 0;
-}
-
-/* tHNg-Pause (line 34) */
-static void humanoid_start_29(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[15], INT64_C(1));
-    if (s->error) return;
-    s->vars[15] = t0;
-}
-
-/* tHNg-Pause (line 34) */
-static int64_t humanoid_ft_29(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[15], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[17]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[14], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[16], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tHNg- (line 34) */
-static int64_t humanoid_ft_30(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tHNg- (line 34) */
-static void humanoid_complete_30(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[12], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[13] ? t0 : s->vars[13]);
-    if (t1 < (-INT64_C(60000)) || t1 > INT64_C(30000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 12);
-        return;
-    }
-    s->vars[12] = t1;
-}
-
-/* tHNg-Off (line 34) */
-static bool humanoid_try_31(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[15] == s->vars[14]);
-    return t0 != 0;
-}
-
-/* tLAdispatcher (line 13) */
-static bool humanoid_try_32(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
-        humanoid_get_Command(s, 0, i0, &s->slot_Command[5]);
-        int64_t t0 = ((int64_t)s->slot_Command[5].module == INT64_C(1));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[0]) return false;
-    s->positions[5] = i0;
-    return true;
-}
-
-/* tLAaDispatcher (line 32) */
-static bool humanoid_try_33(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[20]; i0++) {
-        humanoid_get_Command(s, 20, i0, &s->slot_Command[6]);
-        int64_t t0 = ((int64_t)s->slot_Command[6].axis == INT64_C(0));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[20]) return false;
-    s->positions[6] = i0;
-    return true;
-}
-
-/* tLAaDispatcher (line 32) */
-static void humanoid_start_33(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[6].action == INT64_C(1));
-    if (t0) {
-        s->vars[19] = (int64_t)s->slot_Command[6].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[18], (int64_t)s->slot_Command[6].degrees);
-        if (s->error) return;
-        s->vars[19] = t1;
-    }
-    int64_t t2 = (s->vars[19] < (-INT64_C(30000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[19] > INT64_C(130000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[19], (-INT64_C(30000)), INT64_C(130000));
-        s->vars[19] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[19], s->vars[18]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[20] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[20], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[19], s->vars[18]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[20], INT64_C(1));
-        if (s->error) return;
-        s->vars[20] = t15;
-    }
-    s->vars[21] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[6].start_at ? s->now : (int64_t)s->slot_Command[6].start_at);
-    s->vars[22] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[6].duration ? INT64_C(0) : (int64_t)s->slot_Command[6].duration);
-    s->vars[23] = t17;
-    int64_t t18 = (s->vars[20] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[20], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[23] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tLAaDispatcher (line 32) */
-static int64_t humanoid_ft_33(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[6].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tLAa0 (line 32) */
-static bool humanoid_try_34(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[19] == s->vars[18]);
-    return t0 != 0;
-}
-
-/* tLAa+ON (line 33) */
-static bool humanoid_try_35(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[19] > s->vars[18]);
-    return t0 != 0;
-}
-
-/* tLAa+Pause (line 33) */
-static bool humanoid_try_36(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[21] < s->vars[20]);
-    return t0 != 0;
-}
-
-/* tLAa+Pause (line 33) */
-static void humanoid_start_36(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[21], INT64_C(1));
-    if (s->error) return;
-    s->vars[21] = t0;
-}
-
-/* tLAa+Pause (line 33) */
-static int64_t humanoid_ft_36(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[21], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[23]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[20], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[22], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tLAa+ (line 33) */
-static int64_t humanoid_ft_37(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tLAa+ (line 33) */
-static void humanoid_complete_37(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[18], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[19] ? t0 : s->vars[19]);
-    if (t1 < (-INT64_C(30000)) || t1 > INT64_C(130000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 18);
-        return;
-    }
-    s->vars[18] = t1;
-}
-
-/* tLAa+Off (line 33) */
-static bool humanoid_try_38(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[21] == s->vars[20]);
-    return t0 != 0;
-}
-
-/* tLAa-ON (line 34) */
-static bool humanoid_try_39(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[19] < s->vars[18]);
-    return t0 != 0;
-}
-
-/* tLAa-Pause (line 34) */
-static bool humanoid_try_40(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[21] < s->vars[20]);
-    return t0 != 0;
-}
-
-/* tLAa-Pause (line 34) */
-static void humanoid_start_40(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[21], INT64_C(1));
-    if (s->error) return;
-    s->vars[21] = t0;
-}
-
-/* tLAa-Pause (line 34) */
-static int64_t humanoid_ft_40(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[21], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[23]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[20], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[22], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tLAa- (line 34) */
-static int64_t humanoid_ft_41(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tLAa- (line 34) */
-static void humanoid_complete_41(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[18], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[19] ? t0 : s->vars[19]);
-    if (t1 < (-INT64_C(30000)) || t1 > INT64_C(130000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 18);
-        return;
-    }
-    s->vars[18] = t1;
-}
-
-/* tLAa-Off (line 34) */
-static bool humanoid_try_42(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[21] == s->vars[20]);
-    return t0 != 0;
-}
-
-/* tLAbDispatcher (line 32) */
-static bool humanoid_try_43(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[20]; i0++) {
-        humanoid_get_Command(s, 20, i0, &s->slot_Command[7]);
-        int64_t t0 = ((int64_t)s->slot_Command[7].axis == INT64_C(1));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[20]) return false;
-    s->positions[7] = i0;
-    return true;
-}
-
-/* tLAbDispatcher (line 32) */
-static void humanoid_start_43(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[7].action == INT64_C(1));
-    if (t0) {
-        s->vars[25] = (int64_t)s->slot_Command[7].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[24], (int64_t)s->slot_Command[7].degrees);
-        if (s->error) return;
-        s->vars[25] = t1;
-    }
-    int64_t t2 = (s->vars[25] < (-INT64_C(40000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[25] > INT64_C(170000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[25], (-INT64_C(40000)), INT64_C(170000));
-        s->vars[25] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[25], s->vars[24]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[26] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[26], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[25], s->vars[24]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[26], INT64_C(1));
-        if (s->error) return;
-        s->vars[26] = t15;
-    }
-    s->vars[27] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[7].start_at ? s->now : (int64_t)s->slot_Command[7].start_at);
-    s->vars[28] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[7].duration ? INT64_C(0) : (int64_t)s->slot_Command[7].duration);
-    s->vars[29] = t17;
-    int64_t t18 = (s->vars[26] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[26], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[29] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tLAbDispatcher (line 32) */
-static int64_t humanoid_ft_43(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[7].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tLAb0 (line 32) */
-static bool humanoid_try_44(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[25] == s->vars[24]);
-    return t0 != 0;
-}
-
-/* tLAb+ON (line 33) */
-static bool humanoid_try_45(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[25] > s->vars[24]);
-    return t0 != 0;
-}
-
-/* tLAb+Pause (line 33) */
-static bool humanoid_try_46(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[27] < s->vars[26]);
-    return t0 != 0;
-}
-
-/* tLAb+Pause (line 33) */
-static void humanoid_start_46(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[27], INT64_C(1));
-    if (s->error) return;
-    s->vars[27] = t0;
-}
-
-/* tLAb+Pause (line 33) */
-static int64_t humanoid_ft_46(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[27], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[29]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[26], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[28], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tLAb+ (line 33) */
-static int64_t humanoid_ft_47(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tLAb+ (line 33) */
-static void humanoid_complete_47(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[24], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[25] ? t0 : s->vars[25]);
-    if (t1 < (-INT64_C(40000)) || t1 > INT64_C(170000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 24);
-        return;
-    }
-    s->vars[24] = t1;
-}
-
-/* tLAb+Off (line 33) */
-static bool humanoid_try_48(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[27] == s->vars[26]);
-    return t0 != 0;
-}
-
-/* tLAb-ON (line 34) */
-static bool humanoid_try_49(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[25] < s->vars[24]);
-    return t0 != 0;
-}
-
-/* tLAb-Pause (line 34) */
-static bool humanoid_try_50(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[27] < s->vars[26]);
-    return t0 != 0;
-}
-
-/* tLAb-Pause (line 34) */
-static void humanoid_start_50(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[27], INT64_C(1));
-    if (s->error) return;
-    s->vars[27] = t0;
-}
-
-/* tLAb-Pause (line 34) */
-static int64_t humanoid_ft_50(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[27], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[29]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[26], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[28], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tLAb- (line 34) */
-static int64_t humanoid_ft_51(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tLAb- (line 34) */
-static void humanoid_complete_51(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[24], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[25] ? t0 : s->vars[25]);
-    if (t1 < (-INT64_C(40000)) || t1 > INT64_C(170000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 24);
-        return;
-    }
-    s->vars[24] = t1;
-}
-
-/* tLAb-Off (line 34) */
-static bool humanoid_try_52(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[27] == s->vars[26]);
-    return t0 != 0;
-}
-
-/* tLAgDispatcher (line 32) */
-static bool humanoid_try_53(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[20]; i0++) {
-        humanoid_get_Command(s, 20, i0, &s->slot_Command[8]);
-        int64_t t0 = ((int64_t)s->slot_Command[8].axis == INT64_C(2));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[20]) return false;
-    s->positions[8] = i0;
-    return true;
-}
-
-/* tLAgDispatcher (line 32) */
-static void humanoid_start_53(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[8].action == INT64_C(1));
-    if (t0) {
-        s->vars[31] = (int64_t)s->slot_Command[8].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[30], (int64_t)s->slot_Command[8].degrees);
-        if (s->error) return;
-        s->vars[31] = t1;
-    }
-    int64_t t2 = (s->vars[31] < (-INT64_C(40000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[31] > INT64_C(170000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[31], (-INT64_C(40000)), INT64_C(170000));
-        s->vars[31] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[31], s->vars[30]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[32] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[32], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[31], s->vars[30]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[32], INT64_C(1));
-        if (s->error) return;
-        s->vars[32] = t15;
-    }
-    s->vars[33] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[8].start_at ? s->now : (int64_t)s->slot_Command[8].start_at);
-    s->vars[34] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[8].duration ? INT64_C(0) : (int64_t)s->slot_Command[8].duration);
-    s->vars[35] = t17;
-    int64_t t18 = (s->vars[32] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[32], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[35] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tLAgDispatcher (line 32) */
-static int64_t humanoid_ft_53(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[8].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tLAg0 (line 32) */
-static bool humanoid_try_54(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[31] == s->vars[30]);
-    return t0 != 0;
-}
-
-/* tLAg+ON (line 33) */
-static bool humanoid_try_55(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[31] > s->vars[30]);
-    return t0 != 0;
-}
-
-/* tLAg+Pause (line 33) */
-static bool humanoid_try_56(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[33] < s->vars[32]);
-    return t0 != 0;
-}
-
-/* tLAg+Pause (line 33) */
-static void humanoid_start_56(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[33], INT64_C(1));
-    if (s->error) return;
-    s->vars[33] = t0;
-}
-
-/* tLAg+Pause (line 33) */
-static int64_t humanoid_ft_56(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[33], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[35]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[32], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[34], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tLAg+ (line 33) */
-static int64_t humanoid_ft_57(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tLAg+ (line 33) */
-static void humanoid_complete_57(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[30], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[31] ? t0 : s->vars[31]);
-    if (t1 < (-INT64_C(40000)) || t1 > INT64_C(170000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 30);
-        return;
-    }
-    s->vars[30] = t1;
-}
-
-/* tLAg+Off (line 33) */
-static bool humanoid_try_58(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[33] == s->vars[32]);
-    return t0 != 0;
-}
-
-/* tLAg-ON (line 34) */
-static bool humanoid_try_59(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[31] < s->vars[30]);
-    return t0 != 0;
-}
-
-/* tLAg-Pause (line 34) */
-static bool humanoid_try_60(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[33] < s->vars[32]);
-    return t0 != 0;
-}
-
-/* tLAg-Pause (line 34) */
-static void humanoid_start_60(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[33], INT64_C(1));
-    if (s->error) return;
-    s->vars[33] = t0;
-}
-
-/* tLAg-Pause (line 34) */
-static int64_t humanoid_ft_60(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[33], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[35]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[32], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[34], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tLAg- (line 34) */
-static int64_t humanoid_ft_61(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tLAg- (line 34) */
-static void humanoid_complete_61(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[30], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[31] ? t0 : s->vars[31]);
-    if (t1 < (-INT64_C(40000)) || t1 > INT64_C(170000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 30);
-        return;
-    }
-    s->vars[30] = t1;
-}
-
-/* tLAg-Off (line 34) */
-static bool humanoid_try_62(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[33] == s->vars[32]);
-    return t0 != 0;
-}
-
-/* tRAdispatcher (line 13) */
-static bool humanoid_try_63(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
-        humanoid_get_Command(s, 0, i0, &s->slot_Command[9]);
-        int64_t t0 = ((int64_t)s->slot_Command[9].module == INT64_C(2));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[0]) return false;
-    s->positions[9] = i0;
-    return true;
-}
-
-/* tRAaDispatcher (line 32) */
-static bool humanoid_try_64(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[39]; i0++) {
-        humanoid_get_Command(s, 39, i0, &s->slot_Command[10]);
-        int64_t t0 = ((int64_t)s->slot_Command[10].axis == INT64_C(0));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[39]) return false;
-    s->positions[10] = i0;
-    return true;
-}
-
-/* tRAaDispatcher (line 32) */
-static void humanoid_start_64(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[10].action == INT64_C(1));
-    if (t0) {
-        s->vars[37] = (int64_t)s->slot_Command[10].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[36], (int64_t)s->slot_Command[10].degrees);
-        if (s->error) return;
-        s->vars[37] = t1;
-    }
-    int64_t t2 = (s->vars[37] < (-INT64_C(130000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[37] > INT64_C(30000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[37], (-INT64_C(130000)), INT64_C(30000));
-        s->vars[37] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[37], s->vars[36]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[38] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[38], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[37], s->vars[36]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[38], INT64_C(1));
-        if (s->error) return;
-        s->vars[38] = t15;
-    }
-    s->vars[39] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[10].start_at ? s->now : (int64_t)s->slot_Command[10].start_at);
-    s->vars[40] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[10].duration ? INT64_C(0) : (int64_t)s->slot_Command[10].duration);
-    s->vars[41] = t17;
-    int64_t t18 = (s->vars[38] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[38], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[41] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tRAaDispatcher (line 32) */
-static int64_t humanoid_ft_64(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[10].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tRAa0 (line 32) */
-static bool humanoid_try_65(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[37] == s->vars[36]);
-    return t0 != 0;
-}
-
-/* tRAa+ON (line 33) */
-static bool humanoid_try_66(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[37] > s->vars[36]);
-    return t0 != 0;
-}
-
-/* tRAa+Pause (line 33) */
-static bool humanoid_try_67(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[39] < s->vars[38]);
-    return t0 != 0;
-}
-
-/* tRAa+Pause (line 33) */
-static void humanoid_start_67(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[39], INT64_C(1));
-    if (s->error) return;
-    s->vars[39] = t0;
-}
-
-/* tRAa+Pause (line 33) */
-static int64_t humanoid_ft_67(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[39], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[41]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[38], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[40], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tRAa+ (line 33) */
-static int64_t humanoid_ft_68(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tRAa+ (line 33) */
-static void humanoid_complete_68(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[36], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[37] ? t0 : s->vars[37]);
-    if (t1 < (-INT64_C(130000)) || t1 > INT64_C(30000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 36);
-        return;
-    }
-    s->vars[36] = t1;
-}
-
-/* tRAa+Off (line 33) */
-static bool humanoid_try_69(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[39] == s->vars[38]);
-    return t0 != 0;
-}
-
-/* tRAa-ON (line 34) */
-static bool humanoid_try_70(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[37] < s->vars[36]);
-    return t0 != 0;
-}
-
-/* tRAa-Pause (line 34) */
-static bool humanoid_try_71(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[39] < s->vars[38]);
-    return t0 != 0;
-}
-
-/* tRAa-Pause (line 34) */
-static void humanoid_start_71(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[39], INT64_C(1));
-    if (s->error) return;
-    s->vars[39] = t0;
-}
-
-/* tRAa-Pause (line 34) */
-static int64_t humanoid_ft_71(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[39], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[41]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[38], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[40], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tRAa- (line 34) */
-static int64_t humanoid_ft_72(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tRAa- (line 34) */
-static void humanoid_complete_72(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[36], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[37] ? t0 : s->vars[37]);
-    if (t1 < (-INT64_C(130000)) || t1 > INT64_C(30000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 36);
-        return;
-    }
-    s->vars[36] = t1;
-}
-
-/* tRAa-Off (line 34) */
-static bool humanoid_try_73(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[39] == s->vars[38]);
-    return t0 != 0;
-}
-
-/* tRAbDispatcher (line 32) */
-static bool humanoid_try_74(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[39]; i0++) {
-        humanoid_get_Command(s, 39, i0, &s->slot_Command[11]);
-        int64_t t0 = ((int64_t)s->slot_Command[11].axis == INT64_C(1));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[39]) return false;
-    s->positions[11] = i0;
-    return true;
-}
-
-/* tRAbDispatcher (line 32) */
-static void humanoid_start_74(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[11].action == INT64_C(1));
-    if (t0) {
-        s->vars[43] = (int64_t)s->slot_Command[11].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[42], (int64_t)s->slot_Command[11].degrees);
-        if (s->error) return;
-        s->vars[43] = t1;
-    }
-    int64_t t2 = (s->vars[43] < (-INT64_C(170000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[43] > INT64_C(40000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[43], (-INT64_C(170000)), INT64_C(40000));
-        s->vars[43] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[43], s->vars[42]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[44] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[44], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[43], s->vars[42]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[44], INT64_C(1));
-        if (s->error) return;
-        s->vars[44] = t15;
-    }
-    s->vars[45] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[11].start_at ? s->now : (int64_t)s->slot_Command[11].start_at);
-    s->vars[46] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[11].duration ? INT64_C(0) : (int64_t)s->slot_Command[11].duration);
-    s->vars[47] = t17;
-    int64_t t18 = (s->vars[44] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[44], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[47] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tRAbDispatcher (line 32) */
-static int64_t humanoid_ft_74(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[11].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tRAb0 (line 32) */
-static bool humanoid_try_75(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[43] == s->vars[42]);
-    return t0 != 0;
-}
-
-/* tRAb+ON (line 33) */
-static bool humanoid_try_76(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[43] > s->vars[42]);
-    return t0 != 0;
-}
-
-/* tRAb+Pause (line 33) */
-static bool humanoid_try_77(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[45] < s->vars[44]);
-    return t0 != 0;
-}
-
-/* tRAb+Pause (line 33) */
-static void humanoid_start_77(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[45], INT64_C(1));
-    if (s->error) return;
-    s->vars[45] = t0;
-}
-
-/* tRAb+Pause (line 33) */
-static int64_t humanoid_ft_77(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[45], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[47]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[44], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[46], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tRAb+ (line 33) */
-static int64_t humanoid_ft_78(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tRAb+ (line 33) */
-static void humanoid_complete_78(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[42], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[43] ? t0 : s->vars[43]);
-    if (t1 < (-INT64_C(170000)) || t1 > INT64_C(40000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 42);
-        return;
-    }
-    s->vars[42] = t1;
-}
-
-/* tRAb+Off (line 33) */
-static bool humanoid_try_79(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[45] == s->vars[44]);
-    return t0 != 0;
-}
-
-/* tRAb-ON (line 34) */
-static bool humanoid_try_80(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[43] < s->vars[42]);
-    return t0 != 0;
-}
-
-/* tRAb-Pause (line 34) */
-static bool humanoid_try_81(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[45] < s->vars[44]);
-    return t0 != 0;
-}
-
-/* tRAb-Pause (line 34) */
-static void humanoid_start_81(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[45], INT64_C(1));
-    if (s->error) return;
-    s->vars[45] = t0;
-}
-
-/* tRAb-Pause (line 34) */
-static int64_t humanoid_ft_81(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[45], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[47]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[44], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[46], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tRAb- (line 34) */
-static int64_t humanoid_ft_82(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tRAb- (line 34) */
-static void humanoid_complete_82(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[42], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[43] ? t0 : s->vars[43]);
-    if (t1 < (-INT64_C(170000)) || t1 > INT64_C(40000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 42);
-        return;
-    }
-    s->vars[42] = t1;
-}
-
-/* tRAb-Off (line 34) */
-static bool humanoid_try_83(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[45] == s->vars[44]);
-    return t0 != 0;
-}
-
-/* tRAgDispatcher (line 32) */
-static bool humanoid_try_84(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[39]; i0++) {
-        humanoid_get_Command(s, 39, i0, &s->slot_Command[12]);
-        int64_t t0 = ((int64_t)s->slot_Command[12].axis == INT64_C(2));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[39]) return false;
-    s->positions[12] = i0;
-    return true;
-}
-
-/* tRAgDispatcher (line 32) */
-static void humanoid_start_84(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[12].action == INT64_C(1));
-    if (t0) {
-        s->vars[49] = (int64_t)s->slot_Command[12].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[48], (int64_t)s->slot_Command[12].degrees);
-        if (s->error) return;
-        s->vars[49] = t1;
-    }
-    int64_t t2 = (s->vars[49] < (-INT64_C(40000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[49] > INT64_C(170000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[49], (-INT64_C(40000)), INT64_C(170000));
-        s->vars[49] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[49], s->vars[48]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[50] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[50], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[49], s->vars[48]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[50], INT64_C(1));
-        if (s->error) return;
-        s->vars[50] = t15;
-    }
-    s->vars[51] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[12].start_at ? s->now : (int64_t)s->slot_Command[12].start_at);
-    s->vars[52] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[12].duration ? INT64_C(0) : (int64_t)s->slot_Command[12].duration);
-    s->vars[53] = t17;
-    int64_t t18 = (s->vars[50] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[50], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[53] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tRAgDispatcher (line 32) */
-static int64_t humanoid_ft_84(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[12].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tRAg0 (line 32) */
-static bool humanoid_try_85(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[49] == s->vars[48]);
-    return t0 != 0;
-}
-
-/* tRAg+ON (line 33) */
-static bool humanoid_try_86(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[49] > s->vars[48]);
-    return t0 != 0;
-}
-
-/* tRAg+Pause (line 33) */
-static bool humanoid_try_87(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[51] < s->vars[50]);
-    return t0 != 0;
-}
-
-/* tRAg+Pause (line 33) */
-static void humanoid_start_87(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[51], INT64_C(1));
-    if (s->error) return;
-    s->vars[51] = t0;
-}
-
-/* tRAg+Pause (line 33) */
-static int64_t humanoid_ft_87(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[51], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[53]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[50], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[52], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tRAg+ (line 33) */
-static int64_t humanoid_ft_88(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tRAg+ (line 33) */
-static void humanoid_complete_88(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[48], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[49] ? t0 : s->vars[49]);
-    if (t1 < (-INT64_C(40000)) || t1 > INT64_C(170000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 48);
-        return;
-    }
-    s->vars[48] = t1;
-}
-
-/* tRAg+Off (line 33) */
-static bool humanoid_try_89(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[51] == s->vars[50]);
-    return t0 != 0;
-}
-
-/* tRAg-ON (line 34) */
-static bool humanoid_try_90(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[49] < s->vars[48]);
-    return t0 != 0;
-}
-
-/* tRAg-Pause (line 34) */
-static bool humanoid_try_91(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[51] < s->vars[50]);
-    return t0 != 0;
-}
-
-/* tRAg-Pause (line 34) */
-static void humanoid_start_91(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[51], INT64_C(1));
-    if (s->error) return;
-    s->vars[51] = t0;
-}
-
-/* tRAg-Pause (line 34) */
-static int64_t humanoid_ft_91(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[51], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[53]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[50], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[52], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tRAg- (line 34) */
-static int64_t humanoid_ft_92(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tRAg- (line 34) */
-static void humanoid_complete_92(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[48], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[49] ? t0 : s->vars[49]);
-    if (t1 < (-INT64_C(40000)) || t1 > INT64_C(170000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 48);
-        return;
-    }
-    s->vars[48] = t1;
-}
-
-/* tRAg-Off (line 34) */
-static bool humanoid_try_93(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[51] == s->vars[50]);
-    return t0 != 0;
-}
-
-/* tLFdispatcher (line 25) */
-static bool humanoid_try_94(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
-        humanoid_get_Command(s, 0, i0, &s->slot_Command[13]);
-        int64_t t0 = ((int64_t)s->slot_Command[13].module == INT64_C(3));
-        int64_t t1;
-        if (t0) {
-            int64_t t2 = ((int64_t)s->slot_Command[13].axis == INT64_C(2));
-            t1 = (t2 != 0);
-        } else {
-            t1 = 0;
-        }
-        if (t1) break;
-    }
-    if (i0 >= (uint32_t)s->marking[0]) return false;
-    s->positions[13] = i0;
-    return true;
-}
-
-/* tLFgDispatcher (line 32) */
-static bool humanoid_try_95(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[58]; i0++) {
-        humanoid_get_Command(s, 58, i0, &s->slot_Command[14]);
-        int64_t t0 = ((int64_t)s->slot_Command[14].axis == INT64_C(2));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[58]) return false;
-    s->positions[14] = i0;
-    return true;
-}
-
-/* tLFgDispatcher (line 32) */
-static void humanoid_start_95(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[14].action == INT64_C(1));
-    if (t0) {
-        s->vars[55] = (int64_t)s->slot_Command[14].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[54], (int64_t)s->slot_Command[14].degrees);
-        if (s->error) return;
-        s->vars[55] = t1;
-    }
-    int64_t t2 = (s->vars[55] < INT64_C(0));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[55] > INT64_C(150000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[55], INT64_C(0), INT64_C(150000));
-        s->vars[55] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[55], s->vars[54]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[56] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[56], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[55], s->vars[54]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[56], INT64_C(1));
-        if (s->error) return;
-        s->vars[56] = t15;
-    }
-    s->vars[57] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[14].start_at ? s->now : (int64_t)s->slot_Command[14].start_at);
-    s->vars[58] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[14].duration ? INT64_C(0) : (int64_t)s->slot_Command[14].duration);
-    s->vars[59] = t17;
-    int64_t t18 = (s->vars[56] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[56], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[59] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tLFgDispatcher (line 32) */
-static int64_t humanoid_ft_95(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[14].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tLFg0 (line 32) */
-static bool humanoid_try_96(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[55] == s->vars[54]);
-    return t0 != 0;
-}
-
-/* tLFg+ON (line 33) */
-static bool humanoid_try_97(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[55] > s->vars[54]);
-    return t0 != 0;
-}
-
-/* tLFg+Pause (line 33) */
-static bool humanoid_try_98(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[57] < s->vars[56]);
-    return t0 != 0;
-}
-
-/* tLFg+Pause (line 33) */
-static void humanoid_start_98(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[57], INT64_C(1));
-    if (s->error) return;
-    s->vars[57] = t0;
-}
-
-/* tLFg+Pause (line 33) */
-static int64_t humanoid_ft_98(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[57], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[59]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[56], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[58], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tLFg+ (line 33) */
-static int64_t humanoid_ft_99(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tLFg+ (line 33) */
-static void humanoid_complete_99(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[54], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[55] ? t0 : s->vars[55]);
-    if (t1 < INT64_C(0) || t1 > INT64_C(150000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 54);
-        return;
-    }
-    s->vars[54] = t1;
-}
-
-/* tLFg+Off (line 33) */
-static bool humanoid_try_100(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[57] == s->vars[56]);
-    return t0 != 0;
-}
-
-/* tLFg-ON (line 34) */
-static bool humanoid_try_101(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[55] < s->vars[54]);
-    return t0 != 0;
-}
-
-/* tLFg-Pause (line 34) */
-static bool humanoid_try_102(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[57] < s->vars[56]);
-    return t0 != 0;
-}
-
-/* tLFg-Pause (line 34) */
-static void humanoid_start_102(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[57], INT64_C(1));
-    if (s->error) return;
-    s->vars[57] = t0;
-}
-
-/* tLFg-Pause (line 34) */
-static int64_t humanoid_ft_102(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[57], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[59]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[56], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[58], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tLFg- (line 34) */
-static int64_t humanoid_ft_103(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tLFg- (line 34) */
-static void humanoid_complete_103(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[54], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[55] ? t0 : s->vars[55]);
-    if (t1 < INT64_C(0) || t1 > INT64_C(150000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 54);
-        return;
-    }
-    s->vars[54] = t1;
-}
-
-/* tLFg-Off (line 34) */
-static bool humanoid_try_104(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[57] == s->vars[56]);
-    return t0 != 0;
-}
-
-/* tRFdispatcher (line 25) */
-static bool humanoid_try_105(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
-        humanoid_get_Command(s, 0, i0, &s->slot_Command[15]);
-        int64_t t0 = ((int64_t)s->slot_Command[15].module == INT64_C(4));
-        int64_t t1;
-        if (t0) {
-            int64_t t2 = ((int64_t)s->slot_Command[15].axis == INT64_C(2));
-            t1 = (t2 != 0);
-        } else {
-            t1 = 0;
-        }
-        if (t1) break;
-    }
-    if (i0 >= (uint32_t)s->marking[0]) return false;
-    s->positions[15] = i0;
-    return true;
-}
-
-/* tRFgDispatcher (line 32) */
-static bool humanoid_try_106(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[65]; i0++) {
-        humanoid_get_Command(s, 65, i0, &s->slot_Command[16]);
-        int64_t t0 = ((int64_t)s->slot_Command[16].axis == INT64_C(2));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[65]) return false;
-    s->positions[16] = i0;
-    return true;
-}
-
-/* tRFgDispatcher (line 32) */
-static void humanoid_start_106(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[16].action == INT64_C(1));
-    if (t0) {
-        s->vars[61] = (int64_t)s->slot_Command[16].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[60], (int64_t)s->slot_Command[16].degrees);
-        if (s->error) return;
-        s->vars[61] = t1;
-    }
-    int64_t t2 = (s->vars[61] < INT64_C(0));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[61] > INT64_C(150000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[61], INT64_C(0), INT64_C(150000));
-        s->vars[61] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[61], s->vars[60]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[62] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[62], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[61], s->vars[60]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[62], INT64_C(1));
-        if (s->error) return;
-        s->vars[62] = t15;
-    }
-    s->vars[63] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[16].start_at ? s->now : (int64_t)s->slot_Command[16].start_at);
-    s->vars[64] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[16].duration ? INT64_C(0) : (int64_t)s->slot_Command[16].duration);
-    s->vars[65] = t17;
-    int64_t t18 = (s->vars[62] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[62], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[65] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tRFgDispatcher (line 32) */
-static int64_t humanoid_ft_106(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[16].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tRFg0 (line 32) */
-static bool humanoid_try_107(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[61] == s->vars[60]);
-    return t0 != 0;
-}
-
-/* tRFg+ON (line 33) */
-static bool humanoid_try_108(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[61] > s->vars[60]);
-    return t0 != 0;
-}
-
-/* tRFg+Pause (line 33) */
-static bool humanoid_try_109(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[63] < s->vars[62]);
-    return t0 != 0;
-}
-
-/* tRFg+Pause (line 33) */
-static void humanoid_start_109(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[63], INT64_C(1));
-    if (s->error) return;
-    s->vars[63] = t0;
-}
-
-/* tRFg+Pause (line 33) */
-static int64_t humanoid_ft_109(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[63], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[65]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[62], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[64], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tRFg+ (line 33) */
-static int64_t humanoid_ft_110(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tRFg+ (line 33) */
-static void humanoid_complete_110(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[60], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[61] ? t0 : s->vars[61]);
-    if (t1 < INT64_C(0) || t1 > INT64_C(150000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 60);
-        return;
-    }
-    s->vars[60] = t1;
-}
-
-/* tRFg+Off (line 33) */
-static bool humanoid_try_111(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[63] == s->vars[62]);
-    return t0 != 0;
-}
-
-/* tRFg-ON (line 34) */
-static bool humanoid_try_112(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[61] < s->vars[60]);
-    return t0 != 0;
-}
-
-/* tRFg-Pause (line 34) */
-static bool humanoid_try_113(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[63] < s->vars[62]);
-    return t0 != 0;
-}
-
-/* tRFg-Pause (line 34) */
-static void humanoid_start_113(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[63], INT64_C(1));
-    if (s->error) return;
-    s->vars[63] = t0;
-}
-
-/* tRFg-Pause (line 34) */
-static int64_t humanoid_ft_113(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[63], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[65]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[62], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[64], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tRFg- (line 34) */
-static int64_t humanoid_ft_114(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tRFg- (line 34) */
-static void humanoid_complete_114(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[60], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[61] ? t0 : s->vars[61]);
-    if (t1 < INT64_C(0) || t1 > INT64_C(150000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 60);
-        return;
-    }
-    s->vars[60] = t1;
-}
-
-/* tRFg-Off (line 34) */
-static bool humanoid_try_115(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[63] == s->vars[62]);
-    return t0 != 0;
-}
-
-/* tTRdispatcher (line 13) */
-static bool humanoid_try_116(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
-        humanoid_get_Command(s, 0, i0, &s->slot_Command[17]);
-        int64_t t0 = ((int64_t)s->slot_Command[17].module == INT64_C(5));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[0]) return false;
-    s->positions[17] = i0;
-    return true;
-}
-
-/* tTRaDispatcher (line 32) */
-static bool humanoid_try_117(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[72]; i0++) {
-        humanoid_get_Command(s, 72, i0, &s->slot_Command[18]);
-        int64_t t0 = ((int64_t)s->slot_Command[18].axis == INT64_C(0));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[72]) return false;
-    s->positions[18] = i0;
-    return true;
-}
-
-/* tTRaDispatcher (line 32) */
-static void humanoid_start_117(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[18].action == INT64_C(1));
-    if (t0) {
-        s->vars[67] = (int64_t)s->slot_Command[18].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[66], (int64_t)s->slot_Command[18].degrees);
-        if (s->error) return;
-        s->vars[67] = t1;
-    }
-    int64_t t2 = (s->vars[67] < (-INT64_C(30000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[67] > INT64_C(30000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[67], (-INT64_C(30000)), INT64_C(30000));
-        s->vars[67] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[67], s->vars[66]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[68] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[68], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[67], s->vars[66]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[68], INT64_C(1));
-        if (s->error) return;
-        s->vars[68] = t15;
-    }
-    s->vars[69] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[18].start_at ? s->now : (int64_t)s->slot_Command[18].start_at);
-    s->vars[70] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[18].duration ? INT64_C(0) : (int64_t)s->slot_Command[18].duration);
-    s->vars[71] = t17;
-    int64_t t18 = (s->vars[68] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[68], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[71] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tTRaDispatcher (line 32) */
-static int64_t humanoid_ft_117(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[18].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tTRa0 (line 32) */
-static bool humanoid_try_118(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[67] == s->vars[66]);
-    return t0 != 0;
-}
-
-/* tTRa+ON (line 33) */
-static bool humanoid_try_119(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[67] > s->vars[66]);
-    return t0 != 0;
-}
-
-/* tTRa+Pause (line 33) */
-static bool humanoid_try_120(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[69] < s->vars[68]);
-    return t0 != 0;
-}
-
-/* tTRa+Pause (line 33) */
-static void humanoid_start_120(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[69], INT64_C(1));
-    if (s->error) return;
-    s->vars[69] = t0;
-}
-
-/* tTRa+Pause (line 33) */
-static int64_t humanoid_ft_120(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[69], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[71]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[68], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[70], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tTRa+ (line 33) */
-static int64_t humanoid_ft_121(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tTRa+ (line 33) */
-static void humanoid_complete_121(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[66], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[67] ? t0 : s->vars[67]);
-    if (t1 < (-INT64_C(30000)) || t1 > INT64_C(30000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 66);
-        return;
-    }
-    s->vars[66] = t1;
-}
-
-/* tTRa+Off (line 33) */
-static bool humanoid_try_122(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[69] == s->vars[68]);
-    return t0 != 0;
-}
-
-/* tTRa-ON (line 34) */
-static bool humanoid_try_123(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[67] < s->vars[66]);
-    return t0 != 0;
-}
-
-/* tTRa-Pause (line 34) */
-static bool humanoid_try_124(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[69] < s->vars[68]);
-    return t0 != 0;
-}
-
-/* tTRa-Pause (line 34) */
-static void humanoid_start_124(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[69], INT64_C(1));
-    if (s->error) return;
-    s->vars[69] = t0;
-}
-
-/* tTRa-Pause (line 34) */
-static int64_t humanoid_ft_124(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[69], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[71]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[68], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[70], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tTRa- (line 34) */
-static int64_t humanoid_ft_125(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tTRa- (line 34) */
-static void humanoid_complete_125(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[66], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[67] ? t0 : s->vars[67]);
-    if (t1 < (-INT64_C(30000)) || t1 > INT64_C(30000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 66);
-        return;
-    }
-    s->vars[66] = t1;
-}
-
-/* tTRa-Off (line 34) */
-static bool humanoid_try_126(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[69] == s->vars[68]);
-    return t0 != 0;
-}
-
-/* tTRbDispatcher (line 32) */
-static bool humanoid_try_127(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[72]; i0++) {
-        humanoid_get_Command(s, 72, i0, &s->slot_Command[19]);
-        int64_t t0 = ((int64_t)s->slot_Command[19].axis == INT64_C(1));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[72]) return false;
-    s->positions[19] = i0;
-    return true;
-}
-
-/* tTRbDispatcher (line 32) */
-static void humanoid_start_127(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[19].action == INT64_C(1));
-    if (t0) {
-        s->vars[73] = (int64_t)s->slot_Command[19].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[72], (int64_t)s->slot_Command[19].degrees);
-        if (s->error) return;
-        s->vars[73] = t1;
-    }
-    int64_t t2 = (s->vars[73] < (-INT64_C(40000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[73] > INT64_C(40000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[73], (-INT64_C(40000)), INT64_C(40000));
-        s->vars[73] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[73], s->vars[72]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[74] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[74], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[73], s->vars[72]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[74], INT64_C(1));
-        if (s->error) return;
-        s->vars[74] = t15;
-    }
-    s->vars[75] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[19].start_at ? s->now : (int64_t)s->slot_Command[19].start_at);
-    s->vars[76] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[19].duration ? INT64_C(0) : (int64_t)s->slot_Command[19].duration);
-    s->vars[77] = t17;
-    int64_t t18 = (s->vars[74] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[74], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[77] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tTRbDispatcher (line 32) */
-static int64_t humanoid_ft_127(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[19].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tTRb0 (line 32) */
-static bool humanoid_try_128(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[73] == s->vars[72]);
-    return t0 != 0;
-}
-
-/* tTRb+ON (line 33) */
-static bool humanoid_try_129(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[73] > s->vars[72]);
-    return t0 != 0;
-}
-
-/* tTRb+Pause (line 33) */
-static bool humanoid_try_130(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[75] < s->vars[74]);
-    return t0 != 0;
-}
-
-/* tTRb+Pause (line 33) */
-static void humanoid_start_130(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[75], INT64_C(1));
-    if (s->error) return;
-    s->vars[75] = t0;
-}
-
-/* tTRb+Pause (line 33) */
-static int64_t humanoid_ft_130(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[75], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[77]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[74], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[76], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tTRb+ (line 33) */
-static int64_t humanoid_ft_131(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tTRb+ (line 33) */
-static void humanoid_complete_131(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[72], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[73] ? t0 : s->vars[73]);
-    if (t1 < (-INT64_C(40000)) || t1 > INT64_C(40000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 72);
-        return;
-    }
-    s->vars[72] = t1;
-}
-
-/* tTRb+Off (line 33) */
-static bool humanoid_try_132(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[75] == s->vars[74]);
-    return t0 != 0;
-}
-
-/* tTRb-ON (line 34) */
-static bool humanoid_try_133(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[73] < s->vars[72]);
-    return t0 != 0;
-}
-
-/* tTRb-Pause (line 34) */
-static bool humanoid_try_134(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[75] < s->vars[74]);
-    return t0 != 0;
-}
-
-/* tTRb-Pause (line 34) */
-static void humanoid_start_134(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[75], INT64_C(1));
-    if (s->error) return;
-    s->vars[75] = t0;
-}
-
-/* tTRb-Pause (line 34) */
-static int64_t humanoid_ft_134(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[75], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[77]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[74], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[76], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tTRb- (line 34) */
-static int64_t humanoid_ft_135(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tTRb- (line 34) */
-static void humanoid_complete_135(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[72], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[73] ? t0 : s->vars[73]);
-    if (t1 < (-INT64_C(40000)) || t1 > INT64_C(40000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 72);
-        return;
-    }
-    s->vars[72] = t1;
-}
-
-/* tTRb-Off (line 34) */
-static bool humanoid_try_136(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[75] == s->vars[74]);
-    return t0 != 0;
-}
-
-/* tTRgDispatcher (line 32) */
-static bool humanoid_try_137(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[72]; i0++) {
-        humanoid_get_Command(s, 72, i0, &s->slot_Command[20]);
-        int64_t t0 = ((int64_t)s->slot_Command[20].axis == INT64_C(2));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[72]) return false;
-    s->positions[20] = i0;
-    return true;
-}
-
-/* tTRgDispatcher (line 32) */
-static void humanoid_start_137(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[20].action == INT64_C(1));
-    if (t0) {
-        s->vars[79] = (int64_t)s->slot_Command[20].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[78], (int64_t)s->slot_Command[20].degrees);
-        if (s->error) return;
-        s->vars[79] = t1;
-    }
-    int64_t t2 = (s->vars[79] < (-INT64_C(90000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[79] > INT64_C(30000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[79], (-INT64_C(90000)), INT64_C(30000));
-        s->vars[79] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[79], s->vars[78]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[80] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[80], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[79], s->vars[78]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[80], INT64_C(1));
-        if (s->error) return;
-        s->vars[80] = t15;
-    }
-    s->vars[81] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[20].start_at ? s->now : (int64_t)s->slot_Command[20].start_at);
-    s->vars[82] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[20].duration ? INT64_C(0) : (int64_t)s->slot_Command[20].duration);
-    s->vars[83] = t17;
-    int64_t t18 = (s->vars[80] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[80], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[83] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tTRgDispatcher (line 32) */
-static int64_t humanoid_ft_137(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[20].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tTRg0 (line 32) */
-static bool humanoid_try_138(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[79] == s->vars[78]);
-    return t0 != 0;
-}
-
-/* tTRg+ON (line 33) */
-static bool humanoid_try_139(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[79] > s->vars[78]);
-    return t0 != 0;
-}
-
-/* tTRg+Pause (line 33) */
-static bool humanoid_try_140(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[81] < s->vars[80]);
-    return t0 != 0;
-}
-
-/* tTRg+Pause (line 33) */
-static void humanoid_start_140(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[81], INT64_C(1));
-    if (s->error) return;
-    s->vars[81] = t0;
-}
-
-/* tTRg+Pause (line 33) */
-static int64_t humanoid_ft_140(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[81], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[83]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[80], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[82], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tTRg+ (line 33) */
-static int64_t humanoid_ft_141(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tTRg+ (line 33) */
-static void humanoid_complete_141(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[78], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[79] ? t0 : s->vars[79]);
-    if (t1 < (-INT64_C(90000)) || t1 > INT64_C(30000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 78);
-        return;
-    }
-    s->vars[78] = t1;
-}
-
-/* tTRg+Off (line 33) */
-static bool humanoid_try_142(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[81] == s->vars[80]);
-    return t0 != 0;
-}
-
-/* tTRg-ON (line 34) */
-static bool humanoid_try_143(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[79] < s->vars[78]);
-    return t0 != 0;
-}
-
-/* tTRg-Pause (line 34) */
-static bool humanoid_try_144(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[81] < s->vars[80]);
-    return t0 != 0;
-}
-
-/* tTRg-Pause (line 34) */
-static void humanoid_start_144(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[81], INT64_C(1));
-    if (s->error) return;
-    s->vars[81] = t0;
-}
-
-/* tTRg-Pause (line 34) */
-static int64_t humanoid_ft_144(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[81], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[83]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[80], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[82], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tTRg- (line 34) */
-static int64_t humanoid_ft_145(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tTRg- (line 34) */
-static void humanoid_complete_145(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[78], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[79] ? t0 : s->vars[79]);
-    if (t1 < (-INT64_C(90000)) || t1 > INT64_C(30000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 78);
-        return;
-    }
-    s->vars[78] = t1;
-}
-
-/* tTRg-Off (line 34) */
-static bool humanoid_try_146(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[81] == s->vars[80]);
-    return t0 != 0;
-}
-
-/* tLTdispatcher (line 13) */
-static bool humanoid_try_147(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
-        humanoid_get_Command(s, 0, i0, &s->slot_Command[21]);
-        int64_t t0 = ((int64_t)s->slot_Command[21].module == INT64_C(6));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[0]) return false;
-    s->positions[21] = i0;
-    return true;
-}
-
-/* tLTaDispatcher (line 32) */
-static bool humanoid_try_148(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[91]; i0++) {
-        humanoid_get_Command(s, 91, i0, &s->slot_Command[22]);
-        int64_t t0 = ((int64_t)s->slot_Command[22].axis == INT64_C(0));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[91]) return false;
-    s->positions[22] = i0;
-    return true;
-}
-
-/* tLTaDispatcher (line 32) */
-static void humanoid_start_148(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[22].action == INT64_C(1));
-    if (t0) {
-        s->vars[85] = (int64_t)s->slot_Command[22].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[84], (int64_t)s->slot_Command[22].degrees);
-        if (s->error) return;
-        s->vars[85] = t1;
-    }
-    int64_t t2 = (s->vars[85] < (-INT64_C(50000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[85] > INT64_C(45000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[85], (-INT64_C(50000)), INT64_C(45000));
-        s->vars[85] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[85], s->vars[84]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[86] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[86], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[85], s->vars[84]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[86], INT64_C(1));
-        if (s->error) return;
-        s->vars[86] = t15;
-    }
-    s->vars[87] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[22].start_at ? s->now : (int64_t)s->slot_Command[22].start_at);
-    s->vars[88] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[22].duration ? INT64_C(0) : (int64_t)s->slot_Command[22].duration);
-    s->vars[89] = t17;
-    int64_t t18 = (s->vars[86] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[86], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[89] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tLTaDispatcher (line 32) */
-static int64_t humanoid_ft_148(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[22].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tLTa0 (line 32) */
-static bool humanoid_try_149(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[85] == s->vars[84]);
-    return t0 != 0;
-}
-
-/* tLTa+ON (line 33) */
-static bool humanoid_try_150(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[85] > s->vars[84]);
-    return t0 != 0;
-}
-
-/* tLTa+Pause (line 33) */
-static bool humanoid_try_151(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[87] < s->vars[86]);
-    return t0 != 0;
-}
-
-/* tLTa+Pause (line 33) */
-static void humanoid_start_151(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[87], INT64_C(1));
-    if (s->error) return;
-    s->vars[87] = t0;
-}
-
-/* tLTa+Pause (line 33) */
-static int64_t humanoid_ft_151(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[87], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[89]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[86], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[88], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tLTa+ (line 33) */
-static int64_t humanoid_ft_152(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tLTa+ (line 33) */
-static void humanoid_complete_152(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[84], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[85] ? t0 : s->vars[85]);
-    if (t1 < (-INT64_C(50000)) || t1 > INT64_C(45000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 84);
-        return;
-    }
-    s->vars[84] = t1;
-}
-
-/* tLTa+Off (line 33) */
-static bool humanoid_try_153(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[87] == s->vars[86]);
-    return t0 != 0;
-}
-
-/* tLTa-ON (line 34) */
-static bool humanoid_try_154(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[85] < s->vars[84]);
-    return t0 != 0;
-}
-
-/* tLTa-Pause (line 34) */
-static bool humanoid_try_155(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[87] < s->vars[86]);
-    return t0 != 0;
-}
-
-/* tLTa-Pause (line 34) */
-static void humanoid_start_155(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[87], INT64_C(1));
-    if (s->error) return;
-    s->vars[87] = t0;
-}
-
-/* tLTa-Pause (line 34) */
-static int64_t humanoid_ft_155(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[87], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[89]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[86], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[88], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tLTa- (line 34) */
-static int64_t humanoid_ft_156(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tLTa- (line 34) */
-static void humanoid_complete_156(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[84], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[85] ? t0 : s->vars[85]);
-    if (t1 < (-INT64_C(50000)) || t1 > INT64_C(45000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 84);
-        return;
-    }
-    s->vars[84] = t1;
-}
-
-/* tLTa-Off (line 34) */
-static bool humanoid_try_157(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[87] == s->vars[86]);
-    return t0 != 0;
-}
-
-/* tLTbDispatcher (line 32) */
-static bool humanoid_try_158(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[91]; i0++) {
-        humanoid_get_Command(s, 91, i0, &s->slot_Command[23]);
-        int64_t t0 = ((int64_t)s->slot_Command[23].axis == INT64_C(1));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[91]) return false;
-    s->positions[23] = i0;
-    return true;
-}
-
-/* tLTbDispatcher (line 32) */
-static void humanoid_start_158(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[23].action == INT64_C(1));
-    if (t0) {
-        s->vars[91] = (int64_t)s->slot_Command[23].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[90], (int64_t)s->slot_Command[23].degrees);
-        if (s->error) return;
-        s->vars[91] = t1;
-    }
-    int64_t t2 = (s->vars[91] < (-INT64_C(30000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[91] > INT64_C(45000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[91], (-INT64_C(30000)), INT64_C(45000));
-        s->vars[91] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[91], s->vars[90]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[92] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[92], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[91], s->vars[90]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[92], INT64_C(1));
-        if (s->error) return;
-        s->vars[92] = t15;
-    }
-    s->vars[93] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[23].start_at ? s->now : (int64_t)s->slot_Command[23].start_at);
-    s->vars[94] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[23].duration ? INT64_C(0) : (int64_t)s->slot_Command[23].duration);
-    s->vars[95] = t17;
-    int64_t t18 = (s->vars[92] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[92], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[95] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tLTbDispatcher (line 32) */
-static int64_t humanoid_ft_158(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[23].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tLTb0 (line 32) */
-static bool humanoid_try_159(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[91] == s->vars[90]);
-    return t0 != 0;
-}
-
-/* tLTb+ON (line 33) */
-static bool humanoid_try_160(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[91] > s->vars[90]);
-    return t0 != 0;
-}
-
-/* tLTb+Pause (line 33) */
-static bool humanoid_try_161(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[93] < s->vars[92]);
-    return t0 != 0;
-}
-
-/* tLTb+Pause (line 33) */
-static void humanoid_start_161(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[93], INT64_C(1));
-    if (s->error) return;
-    s->vars[93] = t0;
-}
-
-/* tLTb+Pause (line 33) */
-static int64_t humanoid_ft_161(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[93], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[95]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[92], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[94], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tLTb+ (line 33) */
-static int64_t humanoid_ft_162(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tLTb+ (line 33) */
-static void humanoid_complete_162(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[90], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[91] ? t0 : s->vars[91]);
-    if (t1 < (-INT64_C(30000)) || t1 > INT64_C(45000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 90);
-        return;
-    }
-    s->vars[90] = t1;
-}
-
-/* tLTb+Off (line 33) */
-static bool humanoid_try_163(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[93] == s->vars[92]);
-    return t0 != 0;
-}
-
-/* tLTb-ON (line 34) */
-static bool humanoid_try_164(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[91] < s->vars[90]);
-    return t0 != 0;
-}
-
-/* tLTb-Pause (line 34) */
-static bool humanoid_try_165(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[93] < s->vars[92]);
-    return t0 != 0;
-}
-
-/* tLTb-Pause (line 34) */
-static void humanoid_start_165(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[93], INT64_C(1));
-    if (s->error) return;
-    s->vars[93] = t0;
-}
-
-/* tLTb-Pause (line 34) */
-static int64_t humanoid_ft_165(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[93], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[95]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[92], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[94], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tLTb- (line 34) */
-static int64_t humanoid_ft_166(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tLTb- (line 34) */
-static void humanoid_complete_166(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[90], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[91] ? t0 : s->vars[91]);
-    if (t1 < (-INT64_C(30000)) || t1 > INT64_C(45000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 90);
-        return;
-    }
-    s->vars[90] = t1;
-}
-
-/* tLTb-Off (line 34) */
-static bool humanoid_try_167(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[93] == s->vars[92]);
-    return t0 != 0;
-}
-
-/* tLTgDispatcher (line 32) */
-static bool humanoid_try_168(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[91]; i0++) {
-        humanoid_get_Command(s, 91, i0, &s->slot_Command[24]);
-        int64_t t0 = ((int64_t)s->slot_Command[24].axis == INT64_C(2));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[91]) return false;
-    s->positions[24] = i0;
-    return true;
-}
-
-/* tLTgDispatcher (line 32) */
-static void humanoid_start_168(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[24].action == INT64_C(1));
-    if (t0) {
-        s->vars[97] = (int64_t)s->slot_Command[24].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[96], (int64_t)s->slot_Command[24].degrees);
-        if (s->error) return;
-        s->vars[97] = t1;
-    }
-    int64_t t2 = (s->vars[97] < (-INT64_C(15000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[97] > INT64_C(90000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[97], (-INT64_C(15000)), INT64_C(90000));
-        s->vars[97] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[97], s->vars[96]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[98] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[98], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[97], s->vars[96]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[98], INT64_C(1));
-        if (s->error) return;
-        s->vars[98] = t15;
-    }
-    s->vars[99] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[24].start_at ? s->now : (int64_t)s->slot_Command[24].start_at);
-    s->vars[100] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[24].duration ? INT64_C(0) : (int64_t)s->slot_Command[24].duration);
-    s->vars[101] = t17;
-    int64_t t18 = (s->vars[98] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[98], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[101] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tLTgDispatcher (line 32) */
-static int64_t humanoid_ft_168(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[24].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tLTg0 (line 32) */
-static bool humanoid_try_169(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[97] == s->vars[96]);
-    return t0 != 0;
-}
-
-/* tLTg+ON (line 33) */
-static bool humanoid_try_170(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[97] > s->vars[96]);
-    return t0 != 0;
-}
-
-/* tLTg+Pause (line 33) */
-static bool humanoid_try_171(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[99] < s->vars[98]);
-    return t0 != 0;
-}
-
-/* tLTg+Pause (line 33) */
-static void humanoid_start_171(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[99], INT64_C(1));
-    if (s->error) return;
-    s->vars[99] = t0;
-}
-
-/* tLTg+Pause (line 33) */
-static int64_t humanoid_ft_171(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[99], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[101]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[98], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[100], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tLTg+ (line 33) */
-static int64_t humanoid_ft_172(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tLTg+ (line 33) */
-static void humanoid_complete_172(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[96], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[97] ? t0 : s->vars[97]);
-    if (t1 < (-INT64_C(15000)) || t1 > INT64_C(90000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 96);
-        return;
-    }
-    s->vars[96] = t1;
-}
-
-/* tLTg+Off (line 33) */
-static bool humanoid_try_173(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[99] == s->vars[98]);
-    return t0 != 0;
-}
-
-/* tLTg-ON (line 34) */
-static bool humanoid_try_174(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[97] < s->vars[96]);
-    return t0 != 0;
-}
-
-/* tLTg-Pause (line 34) */
-static bool humanoid_try_175(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[99] < s->vars[98]);
-    return t0 != 0;
-}
-
-/* tLTg-Pause (line 34) */
-static void humanoid_start_175(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[99], INT64_C(1));
-    if (s->error) return;
-    s->vars[99] = t0;
-}
-
-/* tLTg-Pause (line 34) */
-static int64_t humanoid_ft_175(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[99], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[101]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[98], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[100], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tLTg- (line 34) */
-static int64_t humanoid_ft_176(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tLTg- (line 34) */
-static void humanoid_complete_176(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[96], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[97] ? t0 : s->vars[97]);
-    if (t1 < (-INT64_C(15000)) || t1 > INT64_C(90000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 96);
-        return;
-    }
-    s->vars[96] = t1;
-}
-
-/* tLTg-Off (line 34) */
-static bool humanoid_try_177(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[99] == s->vars[98]);
-    return t0 != 0;
-}
-
-/* tRTdispatcher (line 13) */
-static bool humanoid_try_178(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
-        humanoid_get_Command(s, 0, i0, &s->slot_Command[25]);
-        int64_t t0 = ((int64_t)s->slot_Command[25].module == INT64_C(7));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[0]) return false;
-    s->positions[25] = i0;
-    return true;
-}
-
-/* tRTaDispatcher (line 32) */
-static bool humanoid_try_179(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[110]; i0++) {
-        humanoid_get_Command(s, 110, i0, &s->slot_Command[26]);
-        int64_t t0 = ((int64_t)s->slot_Command[26].axis == INT64_C(0));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[110]) return false;
-    s->positions[26] = i0;
-    return true;
-}
-
-/* tRTaDispatcher (line 32) */
-static void humanoid_start_179(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[26].action == INT64_C(1));
-    if (t0) {
-        s->vars[103] = (int64_t)s->slot_Command[26].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[102], (int64_t)s->slot_Command[26].degrees);
-        if (s->error) return;
-        s->vars[103] = t1;
-    }
-    int64_t t2 = (s->vars[103] < (-INT64_C(45000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[103] > INT64_C(50000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[103], (-INT64_C(45000)), INT64_C(50000));
-        s->vars[103] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[103], s->vars[102]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[104] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[104], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[103], s->vars[102]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[104], INT64_C(1));
-        if (s->error) return;
-        s->vars[104] = t15;
-    }
-    s->vars[105] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[26].start_at ? s->now : (int64_t)s->slot_Command[26].start_at);
-    s->vars[106] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[26].duration ? INT64_C(0) : (int64_t)s->slot_Command[26].duration);
-    s->vars[107] = t17;
-    int64_t t18 = (s->vars[104] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[104], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[107] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tRTaDispatcher (line 32) */
-static int64_t humanoid_ft_179(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[26].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tRTa0 (line 32) */
-static bool humanoid_try_180(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[103] == s->vars[102]);
-    return t0 != 0;
-}
-
-/* tRTa+ON (line 33) */
-static bool humanoid_try_181(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[103] > s->vars[102]);
-    return t0 != 0;
-}
-
-/* tRTa+Pause (line 33) */
-static bool humanoid_try_182(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[105] < s->vars[104]);
-    return t0 != 0;
-}
-
-/* tRTa+Pause (line 33) */
-static void humanoid_start_182(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[105], INT64_C(1));
-    if (s->error) return;
-    s->vars[105] = t0;
-}
-
-/* tRTa+Pause (line 33) */
-static int64_t humanoid_ft_182(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[105], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[107]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[104], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[106], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tRTa+ (line 33) */
-static int64_t humanoid_ft_183(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tRTa+ (line 33) */
-static void humanoid_complete_183(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[102], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[103] ? t0 : s->vars[103]);
-    if (t1 < (-INT64_C(45000)) || t1 > INT64_C(50000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 102);
-        return;
-    }
-    s->vars[102] = t1;
-}
-
-/* tRTa+Off (line 33) */
-static bool humanoid_try_184(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[105] == s->vars[104]);
-    return t0 != 0;
-}
-
-/* tRTa-ON (line 34) */
-static bool humanoid_try_185(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[103] < s->vars[102]);
-    return t0 != 0;
-}
-
-/* tRTa-Pause (line 34) */
-static bool humanoid_try_186(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[105] < s->vars[104]);
-    return t0 != 0;
-}
-
-/* tRTa-Pause (line 34) */
-static void humanoid_start_186(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[105], INT64_C(1));
-    if (s->error) return;
-    s->vars[105] = t0;
-}
-
-/* tRTa-Pause (line 34) */
-static int64_t humanoid_ft_186(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[105], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[107]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[104], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[106], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tRTa- (line 34) */
-static int64_t humanoid_ft_187(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tRTa- (line 34) */
-static void humanoid_complete_187(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[102], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[103] ? t0 : s->vars[103]);
-    if (t1 < (-INT64_C(45000)) || t1 > INT64_C(50000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 102);
-        return;
-    }
-    s->vars[102] = t1;
-}
-
-/* tRTa-Off (line 34) */
-static bool humanoid_try_188(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[105] == s->vars[104]);
-    return t0 != 0;
-}
-
-/* tRTbDispatcher (line 32) */
-static bool humanoid_try_189(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[110]; i0++) {
-        humanoid_get_Command(s, 110, i0, &s->slot_Command[27]);
-        int64_t t0 = ((int64_t)s->slot_Command[27].axis == INT64_C(1));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[110]) return false;
-    s->positions[27] = i0;
-    return true;
-}
-
-/* tRTbDispatcher (line 32) */
-static void humanoid_start_189(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[27].action == INT64_C(1));
-    if (t0) {
-        s->vars[109] = (int64_t)s->slot_Command[27].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[108], (int64_t)s->slot_Command[27].degrees);
-        if (s->error) return;
-        s->vars[109] = t1;
-    }
-    int64_t t2 = (s->vars[109] < (-INT64_C(45000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[109] > INT64_C(30000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[109], (-INT64_C(45000)), INT64_C(30000));
-        s->vars[109] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[109], s->vars[108]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[110] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[110], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[109], s->vars[108]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[110], INT64_C(1));
-        if (s->error) return;
-        s->vars[110] = t15;
-    }
-    s->vars[111] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[27].start_at ? s->now : (int64_t)s->slot_Command[27].start_at);
-    s->vars[112] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[27].duration ? INT64_C(0) : (int64_t)s->slot_Command[27].duration);
-    s->vars[113] = t17;
-    int64_t t18 = (s->vars[110] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[110], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[113] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tRTbDispatcher (line 32) */
-static int64_t humanoid_ft_189(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[27].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tRTb0 (line 32) */
-static bool humanoid_try_190(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[109] == s->vars[108]);
-    return t0 != 0;
-}
-
-/* tRTb+ON (line 33) */
-static bool humanoid_try_191(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[109] > s->vars[108]);
-    return t0 != 0;
-}
-
-/* tRTb+Pause (line 33) */
-static bool humanoid_try_192(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[111] < s->vars[110]);
-    return t0 != 0;
-}
-
-/* tRTb+Pause (line 33) */
-static void humanoid_start_192(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[111], INT64_C(1));
-    if (s->error) return;
-    s->vars[111] = t0;
-}
-
-/* tRTb+Pause (line 33) */
-static int64_t humanoid_ft_192(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[111], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[113]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[110], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[112], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tRTb+ (line 33) */
-static int64_t humanoid_ft_193(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tRTb+ (line 33) */
-static void humanoid_complete_193(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[108], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[109] ? t0 : s->vars[109]);
-    if (t1 < (-INT64_C(45000)) || t1 > INT64_C(30000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 108);
-        return;
-    }
-    s->vars[108] = t1;
-}
-
-/* tRTb+Off (line 33) */
-static bool humanoid_try_194(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[111] == s->vars[110]);
-    return t0 != 0;
-}
-
-/* tRTb-ON (line 34) */
-static bool humanoid_try_195(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[109] < s->vars[108]);
-    return t0 != 0;
-}
-
-/* tRTb-Pause (line 34) */
-static bool humanoid_try_196(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[111] < s->vars[110]);
-    return t0 != 0;
-}
-
-/* tRTb-Pause (line 34) */
-static void humanoid_start_196(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[111], INT64_C(1));
-    if (s->error) return;
-    s->vars[111] = t0;
-}
-
-/* tRTb-Pause (line 34) */
-static int64_t humanoid_ft_196(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[111], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[113]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[110], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[112], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tRTb- (line 34) */
-static int64_t humanoid_ft_197(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tRTb- (line 34) */
-static void humanoid_complete_197(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[108], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[109] ? t0 : s->vars[109]);
-    if (t1 < (-INT64_C(45000)) || t1 > INT64_C(30000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 108);
-        return;
-    }
-    s->vars[108] = t1;
-}
-
-/* tRTb-Off (line 34) */
-static bool humanoid_try_198(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[111] == s->vars[110]);
-    return t0 != 0;
-}
-
-/* tRTgDispatcher (line 32) */
-static bool humanoid_try_199(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[110]; i0++) {
-        humanoid_get_Command(s, 110, i0, &s->slot_Command[28]);
-        int64_t t0 = ((int64_t)s->slot_Command[28].axis == INT64_C(2));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[110]) return false;
-    s->positions[28] = i0;
-    return true;
-}
-
-/* tRTgDispatcher (line 32) */
-static void humanoid_start_199(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[28].action == INT64_C(1));
-    if (t0) {
-        s->vars[115] = (int64_t)s->slot_Command[28].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[114], (int64_t)s->slot_Command[28].degrees);
-        if (s->error) return;
-        s->vars[115] = t1;
-    }
-    int64_t t2 = (s->vars[115] < (-INT64_C(15000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[115] > INT64_C(90000));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[115], (-INT64_C(15000)), INT64_C(90000));
-        s->vars[115] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[115], s->vars[114]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[116] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[116], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[115], s->vars[114]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[116], INT64_C(1));
-        if (s->error) return;
-        s->vars[116] = t15;
-    }
-    s->vars[117] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[28].start_at ? s->now : (int64_t)s->slot_Command[28].start_at);
-    s->vars[118] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[28].duration ? INT64_C(0) : (int64_t)s->slot_Command[28].duration);
-    s->vars[119] = t17;
-    int64_t t18 = (s->vars[116] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[116], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[119] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tRTgDispatcher (line 32) */
-static int64_t humanoid_ft_199(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[28].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tRTg0 (line 32) */
-static bool humanoid_try_200(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[115] == s->vars[114]);
-    return t0 != 0;
-}
-
-/* tRTg+ON (line 33) */
-static bool humanoid_try_201(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[115] > s->vars[114]);
-    return t0 != 0;
-}
-
-/* tRTg+Pause (line 33) */
-static bool humanoid_try_202(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[117] < s->vars[116]);
-    return t0 != 0;
-}
-
-/* tRTg+Pause (line 33) */
-static void humanoid_start_202(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[117], INT64_C(1));
-    if (s->error) return;
-    s->vars[117] = t0;
-}
-
-/* tRTg+Pause (line 33) */
-static int64_t humanoid_ft_202(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[117], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[119]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[116], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[118], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tRTg+ (line 33) */
-static int64_t humanoid_ft_203(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tRTg+ (line 33) */
-static void humanoid_complete_203(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[114], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[115] ? t0 : s->vars[115]);
-    if (t1 < (-INT64_C(15000)) || t1 > INT64_C(90000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 114);
-        return;
-    }
-    s->vars[114] = t1;
-}
-
-/* tRTg+Off (line 33) */
-static bool humanoid_try_204(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[117] == s->vars[116]);
-    return t0 != 0;
-}
-
-/* tRTg-ON (line 34) */
-static bool humanoid_try_205(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[115] < s->vars[114]);
-    return t0 != 0;
-}
-
-/* tRTg-Pause (line 34) */
-static bool humanoid_try_206(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[117] < s->vars[116]);
-    return t0 != 0;
-}
-
-/* tRTg-Pause (line 34) */
-static void humanoid_start_206(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[117], INT64_C(1));
-    if (s->error) return;
-    s->vars[117] = t0;
-}
-
-/* tRTg-Pause (line 34) */
-static int64_t humanoid_ft_206(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[117], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[119]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[116], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[118], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tRTg- (line 34) */
-static int64_t humanoid_ft_207(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tRTg- (line 34) */
-static void humanoid_complete_207(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[114], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[115] ? t0 : s->vars[115]);
-    if (t1 < (-INT64_C(15000)) || t1 > INT64_C(90000)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 114);
-        return;
-    }
-    s->vars[114] = t1;
-}
-
-/* tRTg-Off (line 34) */
-static bool humanoid_try_208(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[117] == s->vars[116]);
-    return t0 != 0;
-}
-
-/* tLLdispatcher (line 25) */
-static bool humanoid_try_209(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
-        humanoid_get_Command(s, 0, i0, &s->slot_Command[29]);
-        int64_t t0 = ((int64_t)s->slot_Command[29].module == INT64_C(8));
-        int64_t t1;
-        if (t0) {
-            int64_t t2 = ((int64_t)s->slot_Command[29].axis == INT64_C(2));
-            t1 = (t2 != 0);
-        } else {
-            t1 = 0;
-        }
-        if (t1) break;
-    }
-    if (i0 >= (uint32_t)s->marking[0]) return false;
-    s->positions[29] = i0;
-    return true;
-}
-
-/* tLLgDispatcher (line 32) */
-static bool humanoid_try_210(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[129]; i0++) {
-        humanoid_get_Command(s, 129, i0, &s->slot_Command[30]);
-        int64_t t0 = ((int64_t)s->slot_Command[30].axis == INT64_C(2));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[129]) return false;
-    s->positions[30] = i0;
-    return true;
-}
-
-/* tLLgDispatcher (line 32) */
-static void humanoid_start_210(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[30].action == INT64_C(1));
-    if (t0) {
-        s->vars[121] = (int64_t)s->slot_Command[30].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[120], (int64_t)s->slot_Command[30].degrees);
-        if (s->error) return;
-        s->vars[121] = t1;
-    }
-    int64_t t2 = (s->vars[121] < (-INT64_C(145000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[121] > INT64_C(0));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[121], (-INT64_C(145000)), INT64_C(0));
-        s->vars[121] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[121], s->vars[120]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[122] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[122], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[121], s->vars[120]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[122], INT64_C(1));
-        if (s->error) return;
-        s->vars[122] = t15;
-    }
-    s->vars[123] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[30].start_at ? s->now : (int64_t)s->slot_Command[30].start_at);
-    s->vars[124] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[30].duration ? INT64_C(0) : (int64_t)s->slot_Command[30].duration);
-    s->vars[125] = t17;
-    int64_t t18 = (s->vars[122] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[122], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[125] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tLLgDispatcher (line 32) */
-static int64_t humanoid_ft_210(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[30].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tLLg0 (line 32) */
-static bool humanoid_try_211(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[121] == s->vars[120]);
-    return t0 != 0;
-}
-
-/* tLLg+ON (line 33) */
-static bool humanoid_try_212(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[121] > s->vars[120]);
-    return t0 != 0;
-}
-
-/* tLLg+Pause (line 33) */
-static bool humanoid_try_213(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[123] < s->vars[122]);
-    return t0 != 0;
-}
-
-/* tLLg+Pause (line 33) */
-static void humanoid_start_213(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[123], INT64_C(1));
-    if (s->error) return;
-    s->vars[123] = t0;
-}
-
-/* tLLg+Pause (line 33) */
-static int64_t humanoid_ft_213(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[123], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[125]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[122], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[124], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tLLg+ (line 33) */
-static int64_t humanoid_ft_214(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tLLg+ (line 33) */
-static void humanoid_complete_214(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[120], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[121] ? t0 : s->vars[121]);
-    if (t1 < (-INT64_C(145000)) || t1 > INT64_C(0)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 120);
-        return;
-    }
-    s->vars[120] = t1;
-}
-
-/* tLLg+Off (line 33) */
-static bool humanoid_try_215(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[123] == s->vars[122]);
-    return t0 != 0;
-}
-
-/* tLLg-ON (line 34) */
-static bool humanoid_try_216(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[121] < s->vars[120]);
-    return t0 != 0;
-}
-
-/* tLLg-Pause (line 34) */
-static bool humanoid_try_217(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[123] < s->vars[122]);
-    return t0 != 0;
-}
-
-/* tLLg-Pause (line 34) */
-static void humanoid_start_217(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[123], INT64_C(1));
-    if (s->error) return;
-    s->vars[123] = t0;
-}
-
-/* tLLg-Pause (line 34) */
-static int64_t humanoid_ft_217(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[123], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[125]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[122], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[124], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tLLg- (line 34) */
-static int64_t humanoid_ft_218(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tLLg- (line 34) */
-static void humanoid_complete_218(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[120], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[121] ? t0 : s->vars[121]);
-    if (t1 < (-INT64_C(145000)) || t1 > INT64_C(0)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 120);
-        return;
-    }
-    s->vars[120] = t1;
-}
-
-/* tLLg-Off (line 34) */
-static bool humanoid_try_219(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[123] == s->vars[122]);
-    return t0 != 0;
-}
-
-/* tRLdispatcher (line 25) */
-static bool humanoid_try_220(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[0]; i0++) {
-        humanoid_get_Command(s, 0, i0, &s->slot_Command[31]);
-        int64_t t0 = ((int64_t)s->slot_Command[31].module == INT64_C(9));
-        int64_t t1;
-        if (t0) {
-            int64_t t2 = ((int64_t)s->slot_Command[31].axis == INT64_C(2));
-            t1 = (t2 != 0);
-        } else {
-            t1 = 0;
-        }
-        if (t1) break;
-    }
-    if (i0 >= (uint32_t)s->marking[0]) return false;
-    s->positions[31] = i0;
-    return true;
-}
-
-/* tRLgDispatcher (line 32) */
-static bool humanoid_try_221(humanoid_state *s) {
-    (void)s;
-    uint32_t i0;
-    for (i0 = 0; i0 < (uint32_t)s->marking[136]; i0++) {
-        humanoid_get_Command(s, 136, i0, &s->slot_Command[32]);
-        int64_t t0 = ((int64_t)s->slot_Command[32].axis == INT64_C(2));
-        if (t0) break;
-    }
-    if (i0 >= (uint32_t)s->marking[136]) return false;
-    s->positions[32] = i0;
-    return true;
-}
-
-/* tRLgDispatcher (line 32) */
-static void humanoid_start_221(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = ((int64_t)s->slot_Command[32].action == INT64_C(1));
-    if (t0) {
-        s->vars[127] = (int64_t)s->slot_Command[32].degrees;
-    } else {
-        int64_t t1 = humanoid_add(s, s->vars[126], (int64_t)s->slot_Command[32].degrees);
-        if (s->error) return;
-        s->vars[127] = t1;
-    }
-    int64_t t2 = (s->vars[127] < (-INT64_C(145000)));
-    int64_t t3;
-    if (t2) {
-        t3 = 1;
-    } else {
-        int64_t t4 = (s->vars[127] > INT64_C(0));
-        t3 = (t4 != 0);
-    }
-    if (t3) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t5 = humanoid_clamp(s->vars[127], (-INT64_C(145000)), INT64_C(0));
-        s->vars[127] = t5;
-    }
-    int64_t t6 = humanoid_sub(s, s->vars[127], s->vars[126]);
-    if (s->error) return;
-    int64_t t7 = humanoid_abs(s, t6);
-    if (s->error) return;
-    int64_t t8 = humanoid_fdiv(s, t7, INT64_C(500));
-    if (s->error) return;
-    int64_t t9 = humanoid_div(s, t8, INT64_C(1000));
-    if (s->error) return;
-    s->vars[128] = t9;
-    int64_t t10 = humanoid_mul(s, s->vars[128], INT64_C(1000));
-    if (s->error) return;
-    int64_t t11 = humanoid_fmul(s, t10, INT64_C(500));
-    if (s->error) return;
-    int64_t t12 = humanoid_sub(s, s->vars[127], s->vars[126]);
-    if (s->error) return;
-    int64_t t13 = humanoid_abs(s, t12);
-    if (s->error) return;
-    int64_t t14 = (t11 < t13);
-    if (t14) {
-        int64_t t15 = humanoid_add(s, s->vars[128], INT64_C(1));
-        if (s->error) return;
-        s->vars[128] = t15;
-    }
-    s->vars[129] = INT64_C(0);
-    int64_t t16 = (s->now > (int64_t)s->slot_Command[32].start_at ? s->now : (int64_t)s->slot_Command[32].start_at);
-    s->vars[130] = t16;
-    int64_t t17 = (INT64_C(0) > (int64_t)s->slot_Command[32].duration ? INT64_C(0) : (int64_t)s->slot_Command[32].duration);
-    s->vars[131] = t17;
-    int64_t t18 = (s->vars[128] > INT64_C(0));
-    int64_t t19;
-    if (t18) {
-        int64_t t20 = humanoid_mul(s, s->vars[128], INT64_C(1000));
-        if (s->error) return;
-        int64_t t21 = humanoid_fmul(s, t20, INT64_C(250));
-        if (s->error) return;
-        int64_t t22 = (s->vars[131] < t21);
-        t19 = (t22 != 0);
-    } else {
-        t19 = 0;
-    }
-    if (t19) {
-        humanoid_warn(s, (int)INT64_C(2));
-    }
-}
-
-/* tRLgDispatcher (line 32) */
-static int64_t humanoid_ft_221(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->slot_Command[32].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t1 = (INT64_C(0) > t0 ? INT64_C(0) : t0);
-    return t1;
-}
-
-/* tRLg0 (line 32) */
-static bool humanoid_try_222(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[127] == s->vars[126]);
-    return t0 != 0;
-}
-
-/* tRLg+ON (line 33) */
-static bool humanoid_try_223(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[127] > s->vars[126]);
-    return t0 != 0;
-}
-
-/* tRLg+Pause (line 33) */
-static bool humanoid_try_224(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[129] < s->vars[128]);
-    return t0 != 0;
-}
-
-/* tRLg+Pause (line 33) */
-static void humanoid_start_224(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[129], INT64_C(1));
-    if (s->error) return;
-    s->vars[129] = t0;
-}
-
-/* tRLg+Pause (line 33) */
-static int64_t humanoid_ft_224(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[129], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[131]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[128], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[130], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tRLg+ (line 33) */
-static int64_t humanoid_ft_225(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tRLg+ (line 33) */
-static void humanoid_complete_225(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[126], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 < s->vars[127] ? t0 : s->vars[127]);
-    if (t1 < (-INT64_C(145000)) || t1 > INT64_C(0)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 126);
-        return;
-    }
-    s->vars[126] = t1;
-}
-
-/* tRLg+Off (line 33) */
-static bool humanoid_try_226(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[129] == s->vars[128]);
-    return t0 != 0;
-}
-
-/* tRLg-ON (line 34) */
-static bool humanoid_try_227(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[127] < s->vars[126]);
-    return t0 != 0;
-}
-
-/* tRLg-Pause (line 34) */
-static bool humanoid_try_228(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[129] < s->vars[128]);
-    return t0 != 0;
-}
-
-/* tRLg-Pause (line 34) */
-static void humanoid_start_228(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_add(s, s->vars[129], INT64_C(1));
-    if (s->error) return;
-    s->vars[129] = t0;
-}
-
-/* tRLg-Pause (line 34) */
-static int64_t humanoid_ft_228(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_mul(s, s->vars[129], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t1 = humanoid_fmul(s, t0, s->vars[131]);
-    if (s->error) return 0;
-    int64_t t2 = humanoid_mul(s, s->vars[128], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t3 = humanoid_fdiv(s, t1, t2);
-    if (s->error) return 0;
-    int64_t t4 = humanoid_add(s, s->vars[130], t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_sub(s, t4, s->now);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t7 = (INT64_C(0) > t6 ? INT64_C(0) : t6);
-    return t7;
-}
-
-/* tRLg- (line 34) */
-static int64_t humanoid_ft_229(humanoid_state *s) {
-    (void)s;
-    return INT64_C(250);
-}
-
-/* tRLg- (line 34) */
-static void humanoid_complete_229(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = humanoid_sub(s, s->vars[126], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = (t0 > s->vars[127] ? t0 : s->vars[127]);
-    if (t1 < (-INT64_C(145000)) || t1 > INT64_C(0)) {
-        humanoid_fail(s, HUMANOID_ERR_RANGE, 126);
-        return;
-    }
-    s->vars[126] = t1;
-}
-
-/* tRLg-Off (line 34) */
-static bool humanoid_try_230(humanoid_state *s) {
-    (void)s;
-    int64_t t0 = (s->vars[129] == s->vars[128]);
-    return t0 != 0;
-}
-
-static inline bool humanoid_try(humanoid_state *s, int t) {
-    (void)s;
-    switch (t) {
-    case 0:
-        return humanoid_try_0(s);
-    case 1:
-        return humanoid_try_1(s);
-    case 2:
-        return humanoid_try_2(s);
-    case 3:
-        return humanoid_try_3(s);
+        return following < bound ? following : PNC_NEVER;
     case 4:
-        return humanoid_try_4(s);
-    case 5:
-        return humanoid_try_5(s);
-    case 7:
-        return humanoid_try_7(s);
-    case 8:
-        return humanoid_try_8(s);
-    case 9:
-        return humanoid_try_9(s);
-    case 11:
-        return humanoid_try_11(s);
-    case 12:
-        return humanoid_try_12(s);
-    case 13:
-        return humanoid_try_13(s);
-    case 14:
-        return humanoid_try_14(s);
-    case 15:
-        return humanoid_try_15(s);
-    case 17:
-        return humanoid_try_17(s);
-    case 18:
-        return humanoid_try_18(s);
-    case 19:
-        return humanoid_try_19(s);
-    case 21:
-        return humanoid_try_21(s);
-    case 22:
-        return humanoid_try_22(s);
-    case 23:
-        return humanoid_try_23(s);
-    case 24:
-        return humanoid_try_24(s);
-    case 25:
-        return humanoid_try_25(s);
-    case 27:
-        return humanoid_try_27(s);
-    case 28:
-        return humanoid_try_28(s);
-    case 29:
-        return humanoid_try_29(s);
-    case 31:
-        return humanoid_try_31(s);
-    case 32:
-        return humanoid_try_32(s);
-    case 33:
-        return humanoid_try_33(s);
-    case 34:
-        return humanoid_try_34(s);
-    case 35:
-        return humanoid_try_35(s);
-    case 36:
-        return humanoid_try_36(s);
-    case 38:
-        return humanoid_try_38(s);
-    case 39:
-        return humanoid_try_39(s);
-    case 40:
-        return humanoid_try_40(s);
-    case 42:
-        return humanoid_try_42(s);
-    case 43:
-        return humanoid_try_43(s);
-    case 44:
-        return humanoid_try_44(s);
-    case 45:
-        return humanoid_try_45(s);
-    case 46:
-        return humanoid_try_46(s);
-    case 48:
-        return humanoid_try_48(s);
-    case 49:
-        return humanoid_try_49(s);
-    case 50:
-        return humanoid_try_50(s);
-    case 52:
-        return humanoid_try_52(s);
-    case 53:
-        return humanoid_try_53(s);
-    case 54:
-        return humanoid_try_54(s);
-    case 55:
-        return humanoid_try_55(s);
-    case 56:
-        return humanoid_try_56(s);
-    case 58:
-        return humanoid_try_58(s);
-    case 59:
-        return humanoid_try_59(s);
-    case 60:
-        return humanoid_try_60(s);
-    case 62:
-        return humanoid_try_62(s);
-    case 63:
-        return humanoid_try_63(s);
-    case 64:
-        return humanoid_try_64(s);
-    case 65:
-        return humanoid_try_65(s);
-    case 66:
-        return humanoid_try_66(s);
-    case 67:
-        return humanoid_try_67(s);
-    case 69:
-        return humanoid_try_69(s);
-    case 70:
-        return humanoid_try_70(s);
-    case 71:
-        return humanoid_try_71(s);
-    case 73:
-        return humanoid_try_73(s);
-    case 74:
-        return humanoid_try_74(s);
-    case 75:
-        return humanoid_try_75(s);
-    case 76:
-        return humanoid_try_76(s);
-    case 77:
-        return humanoid_try_77(s);
-    case 79:
-        return humanoid_try_79(s);
-    case 80:
-        return humanoid_try_80(s);
-    case 81:
-        return humanoid_try_81(s);
-    case 83:
-        return humanoid_try_83(s);
-    case 84:
-        return humanoid_try_84(s);
-    case 85:
-        return humanoid_try_85(s);
-    case 86:
-        return humanoid_try_86(s);
-    case 87:
-        return humanoid_try_87(s);
-    case 89:
-        return humanoid_try_89(s);
-    case 90:
-        return humanoid_try_90(s);
-    case 91:
-        return humanoid_try_91(s);
-    case 93:
-        return humanoid_try_93(s);
-    case 94:
-        return humanoid_try_94(s);
-    case 95:
-        return humanoid_try_95(s);
-    case 96:
-        return humanoid_try_96(s);
-    case 97:
-        return humanoid_try_97(s);
-    case 98:
-        return humanoid_try_98(s);
-    case 100:
-        return humanoid_try_100(s);
-    case 101:
-        return humanoid_try_101(s);
-    case 102:
-        return humanoid_try_102(s);
-    case 104:
-        return humanoid_try_104(s);
-    case 105:
-        return humanoid_try_105(s);
-    case 106:
-        return humanoid_try_106(s);
-    case 107:
-        return humanoid_try_107(s);
-    case 108:
-        return humanoid_try_108(s);
-    case 109:
-        return humanoid_try_109(s);
-    case 111:
-        return humanoid_try_111(s);
-    case 112:
-        return humanoid_try_112(s);
-    case 113:
-        return humanoid_try_113(s);
-    case 115:
-        return humanoid_try_115(s);
-    case 116:
-        return humanoid_try_116(s);
-    case 117:
-        return humanoid_try_117(s);
-    case 118:
-        return humanoid_try_118(s);
-    case 119:
-        return humanoid_try_119(s);
-    case 120:
-        return humanoid_try_120(s);
-    case 122:
-        return humanoid_try_122(s);
-    case 123:
-        return humanoid_try_123(s);
-    case 124:
-        return humanoid_try_124(s);
-    case 126:
-        return humanoid_try_126(s);
-    case 127:
-        return humanoid_try_127(s);
-    case 128:
-        return humanoid_try_128(s);
-    case 129:
-        return humanoid_try_129(s);
-    case 130:
-        return humanoid_try_130(s);
-    case 132:
-        return humanoid_try_132(s);
-    case 133:
-        return humanoid_try_133(s);
-    case 134:
-        return humanoid_try_134(s);
-    case 136:
-        return humanoid_try_136(s);
-    case 137:
-        return humanoid_try_137(s);
-    case 138:
-        return humanoid_try_138(s);
-    case 139:
-        return humanoid_try_139(s);
-    case 140:
-        return humanoid_try_140(s);
-    case 142:
-        return humanoid_try_142(s);
-    case 143:
-        return humanoid_try_143(s);
-    case 144:
-        return humanoid_try_144(s);
-    case 146:
-        return humanoid_try_146(s);
-    case 147:
-        return humanoid_try_147(s);
-    case 148:
-        return humanoid_try_148(s);
-    case 149:
-        return humanoid_try_149(s);
-    case 150:
-        return humanoid_try_150(s);
-    case 151:
-        return humanoid_try_151(s);
-    case 153:
-        return humanoid_try_153(s);
-    case 154:
-        return humanoid_try_154(s);
-    case 155:
-        return humanoid_try_155(s);
-    case 157:
-        return humanoid_try_157(s);
-    case 158:
-        return humanoid_try_158(s);
-    case 159:
-        return humanoid_try_159(s);
-    case 160:
-        return humanoid_try_160(s);
-    case 161:
-        return humanoid_try_161(s);
-    case 163:
-        return humanoid_try_163(s);
-    case 164:
-        return humanoid_try_164(s);
-    case 165:
-        return humanoid_try_165(s);
-    case 167:
-        return humanoid_try_167(s);
-    case 168:
-        return humanoid_try_168(s);
-    case 169:
-        return humanoid_try_169(s);
-    case 170:
-        return humanoid_try_170(s);
-    case 171:
-        return humanoid_try_171(s);
-    case 173:
-        return humanoid_try_173(s);
-    case 174:
-        return humanoid_try_174(s);
-    case 175:
-        return humanoid_try_175(s);
-    case 177:
-        return humanoid_try_177(s);
-    case 178:
-        return humanoid_try_178(s);
-    case 179:
-        return humanoid_try_179(s);
-    case 180:
-        return humanoid_try_180(s);
-    case 181:
-        return humanoid_try_181(s);
-    case 182:
-        return humanoid_try_182(s);
-    case 184:
-        return humanoid_try_184(s);
-    case 185:
-        return humanoid_try_185(s);
-    case 186:
-        return humanoid_try_186(s);
-    case 188:
-        return humanoid_try_188(s);
-    case 189:
-        return humanoid_try_189(s);
-    case 190:
-        return humanoid_try_190(s);
-    case 191:
-        return humanoid_try_191(s);
-    case 192:
-        return humanoid_try_192(s);
-    case 194:
-        return humanoid_try_194(s);
-    case 195:
-        return humanoid_try_195(s);
-    case 196:
-        return humanoid_try_196(s);
-    case 198:
-        return humanoid_try_198(s);
-    case 199:
-        return humanoid_try_199(s);
-    case 200:
-        return humanoid_try_200(s);
-    case 201:
-        return humanoid_try_201(s);
-    case 202:
-        return humanoid_try_202(s);
-    case 204:
-        return humanoid_try_204(s);
-    case 205:
-        return humanoid_try_205(s);
-    case 206:
-        return humanoid_try_206(s);
-    case 208:
-        return humanoid_try_208(s);
-    case 209:
-        return humanoid_try_209(s);
-    case 210:
-        return humanoid_try_210(s);
-    case 211:
-        return humanoid_try_211(s);
-    case 212:
-        return humanoid_try_212(s);
-    case 213:
-        return humanoid_try_213(s);
-    case 215:
-        return humanoid_try_215(s);
-    case 216:
-        return humanoid_try_216(s);
-    case 217:
-        return humanoid_try_217(s);
-    case 219:
-        return humanoid_try_219(s);
-    case 220:
-        return humanoid_try_220(s);
-    case 221:
-        return humanoid_try_221(s);
-    case 222:
-        return humanoid_try_222(s);
-    case 223:
-        return humanoid_try_223(s);
-    case 224:
-        return humanoid_try_224(s);
-    case 226:
-        return humanoid_try_226(s);
-    case 227:
-        return humanoid_try_227(s);
-    case 228:
-        return humanoid_try_228(s);
-    case 230:
-        return humanoid_try_230(s);
+        return bound >= following ? bound : PNC_NEVER;
     default:
-        return true;
+        return following;
     }
 }
 
-static inline void humanoid_on_start_logic(humanoid_state *s, int t) {
-    (void)s;
-    switch (t) {
-    case 0:
-        humanoid_start_0(s);
-        break;
-    case 2:
-        humanoid_start_2(s);
-        break;
-    case 5:
-        humanoid_start_5(s);
-        break;
-    case 9:
-        humanoid_start_9(s);
-        break;
-    case 12:
-        humanoid_start_12(s);
-        break;
-    case 15:
-        humanoid_start_15(s);
-        break;
-    case 19:
-        humanoid_start_19(s);
-        break;
-    case 22:
-        humanoid_start_22(s);
-        break;
-    case 25:
-        humanoid_start_25(s);
-        break;
-    case 29:
-        humanoid_start_29(s);
-        break;
-    case 33:
-        humanoid_start_33(s);
-        break;
-    case 36:
-        humanoid_start_36(s);
-        break;
-    case 40:
-        humanoid_start_40(s);
-        break;
-    case 43:
-        humanoid_start_43(s);
-        break;
-    case 46:
-        humanoid_start_46(s);
-        break;
-    case 50:
-        humanoid_start_50(s);
-        break;
-    case 53:
-        humanoid_start_53(s);
-        break;
-    case 56:
-        humanoid_start_56(s);
-        break;
-    case 60:
-        humanoid_start_60(s);
-        break;
-    case 64:
-        humanoid_start_64(s);
-        break;
-    case 67:
-        humanoid_start_67(s);
-        break;
-    case 71:
-        humanoid_start_71(s);
-        break;
-    case 74:
-        humanoid_start_74(s);
-        break;
-    case 77:
-        humanoid_start_77(s);
-        break;
-    case 81:
-        humanoid_start_81(s);
-        break;
-    case 84:
-        humanoid_start_84(s);
-        break;
-    case 87:
-        humanoid_start_87(s);
-        break;
-    case 91:
-        humanoid_start_91(s);
-        break;
-    case 95:
-        humanoid_start_95(s);
-        break;
-    case 98:
-        humanoid_start_98(s);
-        break;
-    case 102:
-        humanoid_start_102(s);
-        break;
-    case 106:
-        humanoid_start_106(s);
-        break;
-    case 109:
-        humanoid_start_109(s);
-        break;
-    case 113:
-        humanoid_start_113(s);
-        break;
-    case 117:
-        humanoid_start_117(s);
-        break;
-    case 120:
-        humanoid_start_120(s);
-        break;
-    case 124:
-        humanoid_start_124(s);
-        break;
-    case 127:
-        humanoid_start_127(s);
-        break;
-    case 130:
-        humanoid_start_130(s);
-        break;
-    case 134:
-        humanoid_start_134(s);
-        break;
-    case 137:
-        humanoid_start_137(s);
-        break;
-    case 140:
-        humanoid_start_140(s);
-        break;
-    case 144:
-        humanoid_start_144(s);
-        break;
-    case 148:
-        humanoid_start_148(s);
-        break;
-    case 151:
-        humanoid_start_151(s);
-        break;
-    case 155:
-        humanoid_start_155(s);
-        break;
-    case 158:
-        humanoid_start_158(s);
-        break;
-    case 161:
-        humanoid_start_161(s);
-        break;
-    case 165:
-        humanoid_start_165(s);
-        break;
-    case 168:
-        humanoid_start_168(s);
-        break;
-    case 171:
-        humanoid_start_171(s);
-        break;
-    case 175:
-        humanoid_start_175(s);
-        break;
-    case 179:
-        humanoid_start_179(s);
-        break;
-    case 182:
-        humanoid_start_182(s);
-        break;
-    case 186:
-        humanoid_start_186(s);
-        break;
-    case 189:
-        humanoid_start_189(s);
-        break;
-    case 192:
-        humanoid_start_192(s);
-        break;
-    case 196:
-        humanoid_start_196(s);
-        break;
-    case 199:
-        humanoid_start_199(s);
-        break;
-    case 202:
-        humanoid_start_202(s);
-        break;
-    case 206:
-        humanoid_start_206(s);
-        break;
-    case 210:
-        humanoid_start_210(s);
-        break;
-    case 213:
-        humanoid_start_213(s);
-        break;
-    case 217:
-        humanoid_start_217(s);
-        break;
-    case 221:
-        humanoid_start_221(s);
-        break;
-    case 224:
-        humanoid_start_224(s);
-        break;
-    case 228:
-        humanoid_start_228(s);
-        break;
-    default:
-        break;
+/* ---- the candidates: one bit per transition, by rank (scan order) ---- */
+
+static inline void PNC(mark_rank)(PNC(state) *s, unsigned rank) {
+    unsigned byte = rank >> 3;
+    s->candidates[byte] = (uint8_t)(s->candidates[byte] | (1u << (rank & 7u)));
+    if (byte < s->candidates_low) {
+        s->candidates_low = (uint8_t)byte;
     }
 }
 
-static inline int64_t humanoid_firing_time(humanoid_state *s, int t) {
-    (void)s;
-    switch (t) {
-    case 2:
-        return humanoid_ft_2(s);
-    case 5:
-        return humanoid_ft_5(s);
-    case 6:
-        return humanoid_ft_6(s);
-    case 9:
-        return humanoid_ft_9(s);
-    case 10:
-        return humanoid_ft_10(s);
-    case 12:
-        return humanoid_ft_12(s);
-    case 15:
-        return humanoid_ft_15(s);
-    case 16:
-        return humanoid_ft_16(s);
-    case 19:
-        return humanoid_ft_19(s);
-    case 20:
-        return humanoid_ft_20(s);
-    case 22:
-        return humanoid_ft_22(s);
-    case 25:
-        return humanoid_ft_25(s);
-    case 26:
-        return humanoid_ft_26(s);
-    case 29:
-        return humanoid_ft_29(s);
-    case 30:
-        return humanoid_ft_30(s);
-    case 33:
-        return humanoid_ft_33(s);
-    case 36:
-        return humanoid_ft_36(s);
-    case 37:
-        return humanoid_ft_37(s);
-    case 40:
-        return humanoid_ft_40(s);
-    case 41:
-        return humanoid_ft_41(s);
-    case 43:
-        return humanoid_ft_43(s);
-    case 46:
-        return humanoid_ft_46(s);
-    case 47:
-        return humanoid_ft_47(s);
-    case 50:
-        return humanoid_ft_50(s);
-    case 51:
-        return humanoid_ft_51(s);
-    case 53:
-        return humanoid_ft_53(s);
-    case 56:
-        return humanoid_ft_56(s);
-    case 57:
-        return humanoid_ft_57(s);
-    case 60:
-        return humanoid_ft_60(s);
-    case 61:
-        return humanoid_ft_61(s);
-    case 64:
-        return humanoid_ft_64(s);
-    case 67:
-        return humanoid_ft_67(s);
-    case 68:
-        return humanoid_ft_68(s);
-    case 71:
-        return humanoid_ft_71(s);
-    case 72:
-        return humanoid_ft_72(s);
-    case 74:
-        return humanoid_ft_74(s);
-    case 77:
-        return humanoid_ft_77(s);
-    case 78:
-        return humanoid_ft_78(s);
-    case 81:
-        return humanoid_ft_81(s);
-    case 82:
-        return humanoid_ft_82(s);
-    case 84:
-        return humanoid_ft_84(s);
-    case 87:
-        return humanoid_ft_87(s);
-    case 88:
-        return humanoid_ft_88(s);
-    case 91:
-        return humanoid_ft_91(s);
-    case 92:
-        return humanoid_ft_92(s);
-    case 95:
-        return humanoid_ft_95(s);
-    case 98:
-        return humanoid_ft_98(s);
-    case 99:
-        return humanoid_ft_99(s);
-    case 102:
-        return humanoid_ft_102(s);
-    case 103:
-        return humanoid_ft_103(s);
-    case 106:
-        return humanoid_ft_106(s);
-    case 109:
-        return humanoid_ft_109(s);
-    case 110:
-        return humanoid_ft_110(s);
-    case 113:
-        return humanoid_ft_113(s);
-    case 114:
-        return humanoid_ft_114(s);
-    case 117:
-        return humanoid_ft_117(s);
-    case 120:
-        return humanoid_ft_120(s);
-    case 121:
-        return humanoid_ft_121(s);
-    case 124:
-        return humanoid_ft_124(s);
-    case 125:
-        return humanoid_ft_125(s);
-    case 127:
-        return humanoid_ft_127(s);
-    case 130:
-        return humanoid_ft_130(s);
-    case 131:
-        return humanoid_ft_131(s);
-    case 134:
-        return humanoid_ft_134(s);
-    case 135:
-        return humanoid_ft_135(s);
-    case 137:
-        return humanoid_ft_137(s);
-    case 140:
-        return humanoid_ft_140(s);
-    case 141:
-        return humanoid_ft_141(s);
-    case 144:
-        return humanoid_ft_144(s);
-    case 145:
-        return humanoid_ft_145(s);
-    case 148:
-        return humanoid_ft_148(s);
-    case 151:
-        return humanoid_ft_151(s);
-    case 152:
-        return humanoid_ft_152(s);
-    case 155:
-        return humanoid_ft_155(s);
-    case 156:
-        return humanoid_ft_156(s);
-    case 158:
-        return humanoid_ft_158(s);
-    case 161:
-        return humanoid_ft_161(s);
-    case 162:
-        return humanoid_ft_162(s);
-    case 165:
-        return humanoid_ft_165(s);
-    case 166:
-        return humanoid_ft_166(s);
-    case 168:
-        return humanoid_ft_168(s);
-    case 171:
-        return humanoid_ft_171(s);
-    case 172:
-        return humanoid_ft_172(s);
-    case 175:
-        return humanoid_ft_175(s);
-    case 176:
-        return humanoid_ft_176(s);
-    case 179:
-        return humanoid_ft_179(s);
-    case 182:
-        return humanoid_ft_182(s);
-    case 183:
-        return humanoid_ft_183(s);
-    case 186:
-        return humanoid_ft_186(s);
-    case 187:
-        return humanoid_ft_187(s);
-    case 189:
-        return humanoid_ft_189(s);
-    case 192:
-        return humanoid_ft_192(s);
-    case 193:
-        return humanoid_ft_193(s);
-    case 196:
-        return humanoid_ft_196(s);
-    case 197:
-        return humanoid_ft_197(s);
-    case 199:
-        return humanoid_ft_199(s);
-    case 202:
-        return humanoid_ft_202(s);
-    case 203:
-        return humanoid_ft_203(s);
-    case 206:
-        return humanoid_ft_206(s);
-    case 207:
-        return humanoid_ft_207(s);
-    case 210:
-        return humanoid_ft_210(s);
-    case 213:
-        return humanoid_ft_213(s);
-    case 214:
-        return humanoid_ft_214(s);
-    case 217:
-        return humanoid_ft_217(s);
-    case 218:
-        return humanoid_ft_218(s);
-    case 221:
-        return humanoid_ft_221(s);
-    case 224:
-        return humanoid_ft_224(s);
-    case 225:
-        return humanoid_ft_225(s);
-    case 228:
-        return humanoid_ft_228(s);
-    case 229:
-        return humanoid_ft_229(s);
-    default:
-        return humanoid_transition_table[t].firing_time;
-    }
-}
-
-static inline void humanoid_on_complete_logic(humanoid_state *s, int t) {
-    (void)s;
-    switch (t) {
-    case 6:
-        humanoid_complete_6(s);
-        break;
-    case 10:
-        humanoid_complete_10(s);
-        break;
-    case 16:
-        humanoid_complete_16(s);
-        break;
-    case 20:
-        humanoid_complete_20(s);
-        break;
-    case 26:
-        humanoid_complete_26(s);
-        break;
-    case 30:
-        humanoid_complete_30(s);
-        break;
-    case 37:
-        humanoid_complete_37(s);
-        break;
-    case 41:
-        humanoid_complete_41(s);
-        break;
-    case 47:
-        humanoid_complete_47(s);
-        break;
-    case 51:
-        humanoid_complete_51(s);
-        break;
-    case 57:
-        humanoid_complete_57(s);
-        break;
-    case 61:
-        humanoid_complete_61(s);
-        break;
-    case 68:
-        humanoid_complete_68(s);
-        break;
-    case 72:
-        humanoid_complete_72(s);
-        break;
-    case 78:
-        humanoid_complete_78(s);
-        break;
-    case 82:
-        humanoid_complete_82(s);
-        break;
-    case 88:
-        humanoid_complete_88(s);
-        break;
-    case 92:
-        humanoid_complete_92(s);
-        break;
-    case 99:
-        humanoid_complete_99(s);
-        break;
-    case 103:
-        humanoid_complete_103(s);
-        break;
-    case 110:
-        humanoid_complete_110(s);
-        break;
-    case 114:
-        humanoid_complete_114(s);
-        break;
-    case 121:
-        humanoid_complete_121(s);
-        break;
-    case 125:
-        humanoid_complete_125(s);
-        break;
-    case 131:
-        humanoid_complete_131(s);
-        break;
-    case 135:
-        humanoid_complete_135(s);
-        break;
-    case 141:
-        humanoid_complete_141(s);
-        break;
-    case 145:
-        humanoid_complete_145(s);
-        break;
-    case 152:
-        humanoid_complete_152(s);
-        break;
-    case 156:
-        humanoid_complete_156(s);
-        break;
-    case 162:
-        humanoid_complete_162(s);
-        break;
-    case 166:
-        humanoid_complete_166(s);
-        break;
-    case 172:
-        humanoid_complete_172(s);
-        break;
-    case 176:
-        humanoid_complete_176(s);
-        break;
-    case 183:
-        humanoid_complete_183(s);
-        break;
-    case 187:
-        humanoid_complete_187(s);
-        break;
-    case 193:
-        humanoid_complete_193(s);
-        break;
-    case 197:
-        humanoid_complete_197(s);
-        break;
-    case 203:
-        humanoid_complete_203(s);
-        break;
-    case 207:
-        humanoid_complete_207(s);
-        break;
-    case 214:
-        humanoid_complete_214(s);
-        break;
-    case 218:
-        humanoid_complete_218(s);
-        break;
-    case 225:
-        humanoid_complete_225(s);
-        break;
-    case 229:
-        humanoid_complete_229(s);
-        break;
-    default:
-        break;
-    }
-}
-
-/* ---- the timed semantics (docs/semantics.md) ---- */
-
-/* pnc.net's firing rule: enough tokens on every input arc, every inhibitor place below its weight */
-static inline bool humanoid_enabled(const humanoid_state *s, int t) {
-    uint32_t i;
-    for (i = humanoid_pre_start[t]; i < humanoid_pre_start[t + 1]; i++) {
-        if ((uint32_t)s->marking[humanoid_pre[i].place] < humanoid_pre[i].weight) {
-            return false;
-        }
-    }
-    for (i = humanoid_inhibit_start[t]; i < humanoid_inhibit_start[t + 1]; i++) {
-        if ((uint32_t)s->marking[humanoid_inhibit[i].place] >= humanoid_inhibit[i].weight) {
-            return false;
-        }
-    }
-    return true;
-}
-
-/* the first transition in scan order that may start now, or -1 */
-static inline int humanoid_best_startable(humanoid_state *s) {
-    int k;
-    for (k = 0; k < HUMANOID_TRANSITION_COUNT; k++) {
-        int t = (int)humanoid_scan[k];
-        if (!s->busy[t] && humanoid_enabled(s, t)) {
-            bool allowed;
-            s->current = t;
-            allowed = humanoid_try(s, t);
-            if (s->error != 0) {
-                return -1;
+/* the lowest candidate rank, removed from the candidates; -1 if none */
+static inline int PNC(take_candidate)(PNC(state) *s) {
+    unsigned byte;
+    for (byte = s->candidates_low; byte < PNC_CANDIDATE_BYTES; byte++) {
+        unsigned bits = s->candidates[byte];
+        if (bits != 0u) {
+            unsigned bit = 0;
+            while ((bits & 1u) == 0u) {
+                bits >>= 1;
+                bit++;
             }
-            if (allowed) {
-                return t;
-            }
+            s->candidates[byte] = (uint8_t)(s->candidates[byte] & ~(1u << bit));
+            s->candidates_low = (uint8_t)byte;
+            return (int)(byte * 8u + bit);
         }
     }
+    s->candidates_low = (uint8_t)PNC_CANDIDATE_BYTES;
     return -1;
 }
 
-static inline void humanoid_start(humanoid_state *s, int t) {
-    uint32_t i;
-    int64_t duration;
-    s->current = t;
-    for (i = humanoid_pre_start[t]; i < humanoid_pre_start[t + 1]; i++) {
-        int p = (int)humanoid_pre[i].place;
-        uint32_t w = humanoid_pre[i].weight;
-        if (humanoid_place_table[p].record >= 0) {
-            uint32_t k;
-            int32_t select = humanoid_pre[i].select;
-            humanoid_take_token(s, p, select >= 0 ? s->positions[select] : 0u, humanoid_pre[i].keep);
-            s->marking[p] = (humanoid_count)(s->marking[p] - 1u);
-            for (k = 1; k < w; k++) {
-                humanoid_take_token(s, p, 0u, -1);
-                s->marking[p] = (humanoid_count)(s->marking[p] - 1u);
-            }
-        } else {
-            s->marking[p] = (humanoid_count)(s->marking[p] - w);
+static inline void PNC(mark_readers)(PNC(state) *s, unsigned first, unsigned last, const PNC_RANK_T *readers) {
+    unsigned i;
+    for (i = first; i < last; i++) {
+        PNC(mark_rank)(s, PNC_READ_RANK(readers[i]));
+    }
+}
+
+/* the transitions whose start condition reads place p */
+static inline void PNC(touch_place)(PNC(state) *s, int p) {
+    PNC(mark_readers)(s, PNC_READ_OFFSET(PNC(place_readers_first)[p]), PNC_READ_OFFSET(PNC(place_readers_first)[p + 1]),
+                      PNC(place_readers));
+}
+
+/* variable v is about to change from `old`: mark its readers (and note the old value for the trace) */
+static inline void PNC(touch_var)(PNC(state) *s, int v, int64_t old) {
+#if PNC_TRACE
+    unsigned i;
+    for (i = 0; i < s->journal_count && s->journal_var[i] != (PNC_VAR_T)v; i++) {
+    }
+    if (i == s->journal_count && i < PNC_JOURNAL) {
+        s->journal_var[i] = (PNC_VAR_T)v;
+        s->journal_old[i] = old;
+        s->journal_count = (uint8_t)(i + 1u);
+    }
+#else
+    (void)old;
+#endif
+    PNC(mark_readers)(s, PNC_READ_OFFSET(PNC(var_readers_first)[v]), PNC_READ_OFFSET(PNC(var_readers_first)[v + 1]),
+                      PNC(var_readers));
+}
+
+static inline bool PNC(busy)(const PNC(state) *s, int t) {
+    return (s->busy[(unsigned)t >> 3] & (1u << ((unsigned)t & 7u))) != 0u;
+}
+
+static inline void PNC(set_busy)(PNC(state) *s, int t, bool busy) {
+    unsigned byte = (unsigned)t >> 3, bit = 1u << ((unsigned)t & 7u);
+    s->busy[byte] = (uint8_t)(busy ? (s->busy[byte] | bit) : (s->busy[byte] & ~bit));
+}
+
+static inline int64_t PNC(count_of)(const PNC(state) *s, int p) {
+    return (int64_t)s->marking[p];
+}
+
+/* ---- token queues: one pool of cells per record type, a linked list per typed place ---- */
+#if PNC_HAS_QUEUES
+
+/* the bytes of a token: cell `cell` of the pool, or slot `slot`, of a record type */
+static inline unsigned char *PNC(cell)(PNC(state) *s, int record, PNC_CELL_T cell) {
+    return PNC(cell_bytes)(s, record, (unsigned)(cell - PNC_READ_CELL(PNC(record_first_cell)[record])));
+}
+
+static inline void PNC(copy)(unsigned char *to, const unsigned char *from, unsigned size) {
+    while (size-- > 0u) {
+        *to++ = *from++;
+    }
+}
+
+/* remove the token at `position` of typed place q (into slot `keep` of its record if not PNC_NONE) */
+static inline void PNC(take_token)(PNC(state) *s, int q, uint32_t position, unsigned keep) {
+    int record = PNC_R8(PNC(typed_record)[q]);
+    PNC_CELL_T previous = PNC_NO_CELL, cell = s->queue_head[q];
+    while (position-- > 0u) {
+        previous = cell;
+        cell = s->next_cell[cell];
+    }
+    if (keep != PNC_NONE) {
+        PNC(copy)(PNC(slot_bytes)(s, record, keep), PNC(cell)(s, record, cell), PNC_R16(PNC(record_size)[record]));
+    }
+    if (previous == PNC_NO_CELL) {
+        s->queue_head[q] = s->next_cell[cell];
+    } else {
+        s->next_cell[previous] = s->next_cell[cell];
+    }
+    if (s->queue_tail[q] == cell) {
+        s->queue_tail[q] = previous;
+    }
+    s->next_cell[cell] = s->free_cell[record];
+    s->free_cell[record] = cell;
+}
+
+/* append a copy of `token` to typed place q; false if the pool of its record is exhausted */
+static inline bool PNC(append_token)(PNC(state) *s, int q, const unsigned char *token) {
+    int record = PNC_R8(PNC(typed_record)[q]);
+    PNC_CELL_T cell = s->free_cell[record];
+    if (cell == PNC_NO_CELL) {
+        return false;
+    }
+    s->free_cell[record] = s->next_cell[cell];
+    PNC(copy)(PNC(cell)(s, record, cell), token, PNC_R16(PNC(record_size)[record]));
+    s->next_cell[cell] = PNC_NO_CELL;
+    if (s->queue_tail[q] == PNC_NO_CELL) {
+        s->queue_head[q] = cell;
+    } else {
+        s->next_cell[s->queue_tail[q]] = cell;
+    }
+    s->queue_tail[q] = cell;
+    return true;
+}
+
+static inline bool PNC(cells_free)(const PNC(state) *s, int record, uint32_t wanted) {
+    PNC_CELL_T cell = s->free_cell[record];
+    while (wanted > 0u && cell != PNC_NO_CELL) {
+        wanted--;
+        cell = s->next_cell[cell];
+    }
+    return wanted == 0u;
+}
+#endif
+
+/* ---- enabling ---- */
+
+/* pnc.model.net's firing rule: enough tokens on every input arc, every inhibitor place below its weight */
+static inline bool PNC(enabled)(const PNC(state) *s, int t) {
+    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[t]);
+    unsigned inputs = arc + PNC_R8(PNC(arc_inputs)[t]);
+    unsigned inhibitors = inputs + PNC_R8(PNC(arc_inhibitors)[t]);
+    for (; arc < inputs; arc++) {
+        if ((uint32_t)s->marking[PNC_READ_PLACE(PNC(arc_place)[arc])] < PNC_ARC_WEIGHT(arc)) {
+            return false;
         }
     }
-    humanoid_snapshot(s);
-    humanoid_on_start_logic(s, t);
-    if (s->error != 0) {
+    for (; arc < inhibitors; arc++) {
+        if ((uint32_t)s->marking[PNC_READ_PLACE(PNC(arc_place)[arc])] >= PNC_ARC_WEIGHT(arc)) {
+            return false;
+        }
+    }
+    return true;
+}
+
+/* the first candidate in scan order that can start now, or -1 (the others
+ * looked at are no longer candidates; an error also gives -1) */
+static inline int PNC(best_startable)(PNC(state) *s) {
+    for (;;) {
+        int rank = PNC(take_candidate)(s);
+        int t;
+        if (rank < 0) {
+            return -1;
+        }
+        t = (int)PNC_SCAN(rank);
+        if (PNC(busy)(s, t)) {
+            continue;
+        }
+        if (!PNC(enabled)(s, t)) {
+#if PNC_CLOCKS > 0
+            if (PNC_CLOCK_OF(t) != PNC_NONE) {
+                s->wake[PNC_CLOCK_OF(t)] = PNC_NEVER;
+            }
+#endif
+            continue;
+        }
+        s->current = (PNC_TRANSITION_T)t;
+        if (PNC(logic_try)(s, t)) {
+            return t;
+        }
+        if (s->error != 0) {
+            return -1;
+        }
+#if PNC_CLOCKS > 0
+        if (PNC_CLOCK_OF(t) != PNC_NONE) {
+            s->wake[PNC_CLOCK_OF(t)] = PNC(logic_wake)(s, t);
+        }
+#endif
+    }
+}
+
+/* ---- the firings in flight: a ring sorted by (completion, start order) ---- */
+
+static inline unsigned PNC(ring)(unsigned i) {
+    return i >= PNC_IN_FLIGHT ? i - PNC_IN_FLIGHT : i;
+}
+
+static inline void PNC(fly)(PNC(state) *s, int t, int64_t completion) {
+    unsigned k = s->flying;
+    /* after every firing that completes at the same time or earlier: they started before it */
+    while (k > 0u && s->flying_when[PNC(ring)(s->flying_first + k - 1u)] > completion) {
+        unsigned from = PNC(ring)(s->flying_first + k - 1u), to = PNC(ring)(s->flying_first + k);
+        s->flying_when[to] = s->flying_when[from];
+        s->flying_transition[to] = s->flying_transition[from];
+        k--;
+    }
+    k = PNC(ring)(s->flying_first + k);
+    s->flying_when[k] = completion;
+    s->flying_transition[k] = (PNC_TRANSITION_T)t;
+    s->flying = (PNC_FLYING_T)(s->flying + 1u);
+}
+
+/* ---- trace output, piece by piece ---- */
+#if PNC_TRACE
+
+static inline void PNC(out)(PNC(state) *s, const char *text, uint32_t length) {
+    if (s->write != 0 && length > 0u) {
+        s->write(s->write_ctx, text, length);
+    }
+}
+
+/* a NUL-terminated string from the constant tables (flash on an AVR) */
+static inline void PNC(out_rom)(PNC(state) *s, const char *text) {
+#if defined(__AVR__)
+    char piece[16];
+    uint32_t n = 0;
+    char c;
+    while ((c = (char)pgm_read_byte(text++)) != '\0') {
+        piece[n++] = c;
+        if (n == sizeof piece) {
+            PNC(out)(s, piece, n);
+            n = 0;
+        }
+    }
+    PNC(out)(s, piece, n);
+#else
+    uint32_t n = 0;
+    while (text[n] != '\0') {
+        n++;
+    }
+    PNC(out)(s, text, n);
+#endif
+}
+
+/* the digits of `value`, at least min_digits of them, right-aligned before `end` */
+static inline char *PNC(digits)(char *end, uint64_t value, int min_digits) {
+    do {
+        *--end = (char)('0' + (int)(value % 10u));
+        value /= 10u;
+        min_digits--;
+    } while (value != 0u || min_digits > 0);
+    return end;
+}
+
+/* a value as text into buf (kind: 0 int, 1 fixed, 2 bool, 3 enum); its length */
+static inline uint32_t PNC(value_text)(char *buf, int kind, int enum_id, int64_t value) {
+    char digits[24];
+    char *end = digits + sizeof digits, *first;
+    uint32_t n = 0;
+    uint64_t magnitude = value < 0 ? (uint64_t)(-(value + 1)) + 1u : (uint64_t)value;
+    if (kind == 2) {
+        if (value) {
+            buf[0] = 't', buf[1] = 'r', buf[2] = 'u', buf[3] = 'e';
+            return 4;
+        }
+        buf[0] = 'f', buf[1] = 'a', buf[2] = 'l', buf[3] = 's', buf[4] = 'e';
+        return 5;
+    }
+    if (kind == 3) {
+        return PNC(enum_text)(buf, enum_id, (int)value);
+    }
+    if (kind == 1) {
+#if PNC_PRECISION > 0
+        first = PNC(digits)(end, magnitude % (uint64_t)PNC_TICKS_PER_TU, PNC_PRECISION);
+        *--first = '.';
+        first = PNC(digits)(first, magnitude / (uint64_t)PNC_TICKS_PER_TU, 1);
+#else
+        first = PNC(digits)(end, magnitude, 1);
+#endif
+    } else {
+        first = PNC(digits)(end, magnitude, 1);
+    }
+    if (value < 0) {
+        *--first = '-';
+    }
+    while (first < end) {
+        buf[n++] = *first++;
+    }
+    return n;
+}
+
+static inline void PNC(out_time)(PNC(state) *s, int64_t ticks) {
+    char text[24];
+    PNC(out)(s, text, PNC(value_text)(text, 1, 0, ticks));
+}
+
+/* `<time> start|complete <transition>[ <var>=<value>...]`: the variables that changed, in declaration order */
+static inline void PNC(event_line)(PNC(state) *s, int t, const char *kind) {
+    unsigned printed = 0;
+    int last = -1;
+    if (s->write == 0) {
         return;
     }
-    duration = humanoid_firing_time(s, t);
+    PNC(out_time)(s, s->now);
+    PNC(out_rom)(s, kind);
+    PNC(out_rom)(s, PNC(transition_name)(t));
+    while (printed < s->journal_count) {
+        unsigned i, best = PNC_JOURNAL;
+        for (i = 0; i < s->journal_count; i++) {
+            if ((int)s->journal_var[i] > last && (best == PNC_JOURNAL || s->journal_var[i] < s->journal_var[best])) {
+                best = i;
+            }
+        }
+        last = (int)s->journal_var[best];
+        printed++;
+        if (PNC(var)(s, last) != s->journal_old[best]) {
+            char text[48];
+            PNC(out_rom)(s, PNC_PSTR(" "));
+            PNC(out_rom)(s, PNC(var_name)(last));
+            PNC(out_rom)(s, PNC_PSTR("="));
+            PNC(out)(s, text, PNC(format_var)(s, last, text, sizeof text) );
+        }
+    }
+    PNC(out_rom)(s, PNC_PSTR("\n"));
+}
+
+static inline void PNC(warn)(PNC(state) *s, int message) {
+    if (s->write == 0) {
+        return;
+    }
+    PNC(out_time)(s, s->now);
+    PNC(out_rom)(s, PNC_PSTR(" warn "));
+    PNC(out_rom)(s, PNC(transition_name)(s->current));
+    PNC(out_rom)(s, PNC_PSTR(" "));
+    PNC(out_rom)(s, PNC(warn_message)(message));
+    PNC(out_rom)(s, PNC_PSTR("\n"));
+}
+#else
+static inline void PNC(warn)(PNC(state) *s, int message) {
+    (void)s;
+    (void)message;
+}
+#endif
+
+/* ---- starting and completing ---- */
+
+static inline void PNC(start)(PNC(state) *s, int t) {
+    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[t]);
+    unsigned inputs = arc + PNC_R8(PNC(arc_inputs)[t]);
+    int64_t duration;
+    s->current = (PNC_TRANSITION_T)t;
+#if PNC_CLOCKS > 0
+    if (PNC_CLOCK_OF(t) != PNC_NONE) {
+        s->wake[PNC_CLOCK_OF(t)] = PNC_NEVER;
+    }
+#endif
+    for (; arc < inputs; arc++) {
+        int p = (int)PNC_READ_PLACE(PNC(arc_place)[arc]);
+        uint32_t w = PNC_ARC_WEIGHT(arc);
+#if PNC_HAS_QUEUES
+        int q = PNC_R8(PNC(place_queue)[p]);
+        if (q != (int)PNC_NONE) {
+            unsigned token = PNC_R8(PNC(arc_token)[arc]);
+            uint32_t k;
+            if (token != PNC_NONE && (token & PNC_SELECTED) != 0u) {
+                PNC(take_token)(s, q, s->positions[token & ~PNC_SELECTED], PNC_NONE);
+            } else {
+                PNC(take_token)(s, q, 0u, token);
+            }
+            for (k = 1; k < w; k++) {
+                PNC(take_token)(s, q, 0u, PNC_NONE);
+            }
+        }
+#endif
+        s->marking[p] = (PNC_COUNT_T)(s->marking[p] - w);
+        PNC(touch_place)(s, p);
+    }
+#if PNC_TRACE
+    s->journal_count = 0;
+#endif
+    duration = PNC(logic_start)(s, t);
     if (s->error != 0) {
         return;
     }
     if (duration < 0) {
-        humanoid_fail(s, HUMANOID_ERR_NEGATIVE_FT, 0);
+        PNC(fail)(s, PNC_ERR_NEGATIVE_FT, 0);
         return;
     }
-    s->completion[t] = humanoid_add(s, s->now, duration);
+    duration = PNC(add)(s, s->now, duration);
     if (s->error != 0) {
         return;
     }
-    s->busy[t] = true;
-    s->sequence[t] = s->next_sequence++;
-    humanoid_event_line(s, t, " start ");
+    PNC(set_busy)(s, t, true);
+    PNC(fly)(s, t, duration);
+#if PNC_TRACE
+    PNC(event_line)(s, t, PNC_PSTR(" start "));
+#endif
 }
 
-static inline void humanoid_complete(humanoid_state *s, int t) {
-    uint32_t i;
-    s->current = t;
-    s->busy[t] = false;
-    for (i = humanoid_post_start[t]; i < humanoid_post_start[t + 1]; i++) {
-        int p = (int)humanoid_post[i].place;
-        uint32_t w = humanoid_post[i].weight;
-        if (humanoid_place_table[p].record >= 0) {
+/* deposit the outputs of t: false after an overflow (the run's error) */
+static inline bool PNC(deposit)(PNC(state) *s, int t) {
+    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[t]) + PNC_R8(PNC(arc_inputs)[t]) + PNC_R8(PNC(arc_inhibitors)[t]);
+    unsigned last = PNC_READ_OFFSET(PNC(arc_first)[t + 1]);
+    for (; arc < last; arc++) {
+        int p = (int)PNC_READ_PLACE(PNC(arc_place)[arc]);
+        uint32_t w = PNC_ARC_WEIGHT(arc);
+#if PNC_HAS_QUEUES
+        int q = PNC_R8(PNC(place_queue)[p]);
+        if (q != (int)PNC_NONE) {
+            int record = PNC_R8(PNC(typed_record)[q]);
             uint32_t k;
-            if ((uint64_t)s->marking[p] + w > humanoid_place_table[p].capacity) {
-                humanoid_fail(s, HUMANOID_ERR_QUEUE_OVERFLOW, p);
-                return;
+            if ((uint64_t)s->marking[p] + w > PNC_R32(PNC(queue_capacity)[q]) || !PNC(cells_free)(s, record, w)) {
+                PNC(fail)(s, PNC_ERR_QUEUE_OVERFLOW, p);
+                return false;
             }
             for (k = 0; k < w; k++) {
-                humanoid_put_token(s, p, humanoid_post[i].slot);
-                s->marking[p] = (humanoid_count)(s->marking[p] + 1u);
+                (void)PNC(append_token)(s, q, PNC(slot_bytes)(s, record, PNC_R8(PNC(arc_token)[arc])));
             }
-        } else {
-            if ((uint64_t)s->marking[p] + w > HUMANOID_COUNT_MAX) {
-                humanoid_fail(s, HUMANOID_ERR_COUNT_OVERFLOW, p);
-                return;
-            }
-            s->marking[p] = (humanoid_count)(s->marking[p] + w);
+        } else
+#endif
+        if ((uint64_t)s->marking[p] + w > PNC_COUNT_MAX) {
+            PNC(fail)(s, PNC_ERR_COUNT_OVERFLOW, p);
+            return false;
         }
+        s->marking[p] = (PNC_COUNT_T)(s->marking[p] + w);
+        PNC(touch_place)(s, p);
     }
-    humanoid_snapshot(s);
-    humanoid_on_complete_logic(s, t);
+    return true;
+}
+
+static inline void PNC(complete)(PNC(state) *s, int t) {
+    s->current = (PNC_TRANSITION_T)t;
+    PNC(set_busy)(s, t, false);
+    PNC(mark_rank)(s, PNC_RANK(t)); /* idle again: it may start again */
+    if (!PNC(deposit)(s, t)) {
+        return;
+    }
+#if PNC_TRACE
+    s->journal_count = 0;
+#endif
+    PNC(logic_complete)(s, t);
     if (s->error != 0) {
         return;
     }
-    humanoid_event_line(s, t, " complete ");
-    if (s->callback[t] != 0) {
-        s->callback[t](s->callback_ctx[t], s);
+#if PNC_TRACE
+    PNC(event_line)(s, t, PNC_PSTR(" complete "));
+#endif
+#if PNC_CALLBACKS
+    if (s->callback != 0) {
+        s->callback(s->callback_ctx, s, t);
     }
-}
-
-/* the firing due now with the earliest (completion time, start order), or -1 */
-static inline int humanoid_earliest_due(const humanoid_state *s) {
-    int t, best = -1;
-    for (t = 0; t < HUMANOID_TRANSITION_COUNT; t++) {
-        if (s->busy[t] && s->completion[t] <= s->now &&
-            (best < 0 || s->completion[t] < s->completion[best] ||
-             (s->completion[t] == s->completion[best] && s->sequence[t] < s->sequence[best]))) {
-            best = t;
-        }
-    }
-    return best;
+#endif
 }
 
 /* one instant: starts before completions, until nothing changes */
-static inline void humanoid_instant(humanoid_state *s) {
+static inline void PNC(instant)(PNC(state) *s) {
     uint32_t events = 0;
     bool changed;
     do {
         int t;
         changed = false;
-        while ((t = humanoid_best_startable(s)) >= 0) {
-            humanoid_start(s, t);
+        while ((t = PNC(best_startable)(s)) >= 0) {
+            PNC(start)(s, t);
             if (s->error != 0) {
                 return;
             }
-            if (++events > HUMANOID_MAX_EVENTS_PER_INSTANT) {
-                humanoid_fail(s, HUMANOID_ERR_ZENO, 0);
+            if (++events > PNC_MAX_EVENTS_PER_INSTANT) {
+                PNC(fail)(s, PNC_ERR_ZENO, 0);
                 return;
             }
             changed = true;
@@ -8992,13 +2187,16 @@ static inline void humanoid_instant(humanoid_state *s) {
         if (s->error != 0) {
             return;
         }
-        while ((t = humanoid_earliest_due(s)) >= 0) {
-            humanoid_complete(s, t);
+        while (s->flying > 0u && s->flying_when[s->flying_first] <= s->now) {
+            t = (int)s->flying_transition[s->flying_first];
+            s->flying_first = (PNC_FLYING_T)PNC(ring)(s->flying_first + 1u);
+            s->flying = (PNC_FLYING_T)(s->flying - 1u);
+            PNC(complete)(s, t);
             if (s->error != 0) {
                 return;
             }
-            if (++events > HUMANOID_MAX_EVENTS_PER_INSTANT) {
-                humanoid_fail(s, HUMANOID_ERR_ZENO, 0);
+            if (++events > PNC_MAX_EVENTS_PER_INSTANT) {
+                PNC(fail)(s, PNC_ERR_ZENO, 0);
                 return;
             }
             changed = true;
@@ -9006,396 +2204,1110 @@ static inline void humanoid_instant(humanoid_state *s) {
     } while (changed);
 }
 
-/* the next instant: the earliest completion, or the next tick while an idle,
- * enabled transition waits on logic that reads `now`; false if none */
-static inline bool humanoid_next_instant(const humanoid_state *s, int64_t *next) {
-    int t;
-    bool found = false;
-    for (t = 0; t < HUMANOID_TRANSITION_COUNT; t++) {
-        int64_t candidate;
-        if (s->busy[t]) {
-            candidate = s->completion[t];
-        } else if (humanoid_transition_table[t].clock && humanoid_enabled(s, t)) {
-            candidate = s->now + 1;
-        } else {
-            continue;
-        }
-        if (!found || candidate < *next) {
-            *next = candidate;
-            found = true;
-        }
+/* the next instant: the earliest completion or wake-up; false if there is none */
+static inline bool PNC(next_instant)(const PNC(state) *s, int64_t *next) {
+    int64_t earliest = s->flying > 0u ? s->flying_when[s->flying_first] : PNC_NEVER;
+#if PNC_CLOCKS > 0
+    unsigned c;
+    for (c = 0; c < PNC_CLOCKS; c++) {
+        earliest = PNC(min)(earliest, s->wake[c]);
     }
-    return found;
+#endif
+    if (earliest == PNC_NEVER) {
+        return false;
+    }
+#if PNC_CLOCK_STEP > 0
+    earliest = (earliest + (PNC_CLOCK_STEP - 1)) / PNC_CLOCK_STEP * PNC_CLOCK_STEP;
+#endif
+    *next = earliest;
+    return true;
 }
 
 /* ---- the API ---- */
 
-void humanoid_init(humanoid_state *s) {
-    int i;
-    s->now = 0;
-    for (i = 0; i < 143; i++) {
-        s->marking[i] = 0;
-        s->head[i] = 0u;
+void PNC(init)(PNC(state) *s) {
+    unsigned i;
+    unsigned char *bytes = (unsigned char *)s;
+    for (i = 0; i < (unsigned)sizeof *s; i++) {
+        bytes[i] = 0u;
     }
-    for (i = 0; i < HUMANOID_PLACE_COUNT; i++) {
-        if (humanoid_place_table[i].record < 0) {
-            s->marking[i] = (humanoid_count)humanoid_place_table[i].m0;
+    for (i = 0; i < PNC_PLACE_COUNT; i++) {
+        s->marking[i] = (PNC_COUNT_T)PNC_READ_COUNT(PNC(m0)[i]);
+    }
+    for (i = 0; i < PNC_TRANSITION_COUNT; i++) {
+        PNC(mark_rank)(s, i); /* everything is new: every transition is a candidate */
+    }
+#if PNC_CLOCKS > 0
+    for (i = 0; i < PNC_CLOCKS; i++) {
+        s->wake[i] = PNC_NEVER;
+    }
+#endif
+#if PNC_HAS_QUEUES
+    for (i = 0; i < PNC_QUEUES; i++) {
+        s->queue_head[i] = PNC_NO_CELL;
+        s->queue_tail[i] = PNC_NO_CELL;
+    }
+    for (i = 0; i < PNC_RECORDS; i++) {
+        PNC_CELL_T first = PNC_READ_CELL(PNC(record_first_cell)[i]), last = PNC_READ_CELL(PNC(record_first_cell)[i + 1]);
+        PNC_CELL_T cell;
+        s->free_cell[i] = first < last ? first : PNC_NO_CELL;
+        for (cell = first; cell < last; cell++) {
+            s->next_cell[cell] = (PNC_CELL_T)(cell + 1u < last ? cell + 1u : PNC_NO_CELL);
         }
     }
-    for (i = 0; i < 132; i++) {
-        s->vars[i] = humanoid_var_table[i].initial;
-        s->before[i] = s->vars[i];
-    }
-    for (i = 0; i < 231; i++) {
-        s->completion[i] = 0;
-        s->sequence[i] = 0u;
-        s->busy[i] = false;
-        s->callback[i] = 0;
-        s->callback_ctx[i] = 0;
-    }
-    for (i = 0; i < 33; i++) {
-        s->positions[i] = 0u;
-    }
-    s->next_sequence = 0u;
-    s->error = 0;
-    s->error_arg = 0;
-    s->error_transition = 0;
-    s->current = 0;
-    s->idle = false;
-    s->emit = 0;
-    s->emit_ctx = 0;
-    s->line[0] = '\0';
+#endif
+    PNC(init_variables)(s);
+    PNC(init_tokens)(s);
 }
 
-void humanoid_set_trace(humanoid_state *s, void (*emit)(void *ctx, const char *line), void *ctx) {
-    s->emit = emit;
-    s->emit_ctx = ctx;
-}
-
-void humanoid_on_complete(humanoid_state *s, int transition, void (*cb)(void *ctx, humanoid_state *s), void *ctx) {
-    if (transition >= 0 && transition < HUMANOID_TRANSITION_COUNT) {
-        s->callback[transition] = cb;
-        s->callback_ctx[transition] = ctx;
-    }
-}
-
-int humanoid_push_pCommandsBuffer(humanoid_state *s, const humanoid_Command *token) {
-    if (s->error != 0) {
-        return s->error;
-    }
-    if ((uint32_t)s->marking[0] + 1u > humanoid_place_table[0].capacity) {
-        humanoid_fail(s, HUMANOID_ERR_QUEUE_OVERFLOW, 0);
-        return s->error;
-    }
-    humanoid_append_Command(s, 0, token);
-    s->marking[0] = (humanoid_count)(s->marking[0] + 1u);
-    s->idle = false;
-    return HUMANOID_OK;
-}
-
-int humanoid_push_pHNbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if (s->error != 0) {
-        return s->error;
-    }
-    if ((uint32_t)s->marking[1] + 1u > humanoid_place_table[1].capacity) {
-        humanoid_fail(s, HUMANOID_ERR_QUEUE_OVERFLOW, 1);
-        return s->error;
-    }
-    humanoid_append_Command(s, 1, token);
-    s->marking[1] = (humanoid_count)(s->marking[1] + 1u);
-    s->idle = false;
-    return HUMANOID_OK;
-}
-
-int humanoid_push_pLAbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if (s->error != 0) {
-        return s->error;
-    }
-    if ((uint32_t)s->marking[20] + 1u > humanoid_place_table[20].capacity) {
-        humanoid_fail(s, HUMANOID_ERR_QUEUE_OVERFLOW, 20);
-        return s->error;
-    }
-    humanoid_append_Command(s, 20, token);
-    s->marking[20] = (humanoid_count)(s->marking[20] + 1u);
-    s->idle = false;
-    return HUMANOID_OK;
-}
-
-int humanoid_push_pRAbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if (s->error != 0) {
-        return s->error;
-    }
-    if ((uint32_t)s->marking[39] + 1u > humanoid_place_table[39].capacity) {
-        humanoid_fail(s, HUMANOID_ERR_QUEUE_OVERFLOW, 39);
-        return s->error;
-    }
-    humanoid_append_Command(s, 39, token);
-    s->marking[39] = (humanoid_count)(s->marking[39] + 1u);
-    s->idle = false;
-    return HUMANOID_OK;
-}
-
-int humanoid_push_pLFbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if (s->error != 0) {
-        return s->error;
-    }
-    if ((uint32_t)s->marking[58] + 1u > humanoid_place_table[58].capacity) {
-        humanoid_fail(s, HUMANOID_ERR_QUEUE_OVERFLOW, 58);
-        return s->error;
-    }
-    humanoid_append_Command(s, 58, token);
-    s->marking[58] = (humanoid_count)(s->marking[58] + 1u);
-    s->idle = false;
-    return HUMANOID_OK;
-}
-
-int humanoid_push_pRFbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if (s->error != 0) {
-        return s->error;
-    }
-    if ((uint32_t)s->marking[65] + 1u > humanoid_place_table[65].capacity) {
-        humanoid_fail(s, HUMANOID_ERR_QUEUE_OVERFLOW, 65);
-        return s->error;
-    }
-    humanoid_append_Command(s, 65, token);
-    s->marking[65] = (humanoid_count)(s->marking[65] + 1u);
-    s->idle = false;
-    return HUMANOID_OK;
-}
-
-int humanoid_push_pTRbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if (s->error != 0) {
-        return s->error;
-    }
-    if ((uint32_t)s->marking[72] + 1u > humanoid_place_table[72].capacity) {
-        humanoid_fail(s, HUMANOID_ERR_QUEUE_OVERFLOW, 72);
-        return s->error;
-    }
-    humanoid_append_Command(s, 72, token);
-    s->marking[72] = (humanoid_count)(s->marking[72] + 1u);
-    s->idle = false;
-    return HUMANOID_OK;
-}
-
-int humanoid_push_pLTbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if (s->error != 0) {
-        return s->error;
-    }
-    if ((uint32_t)s->marking[91] + 1u > humanoid_place_table[91].capacity) {
-        humanoid_fail(s, HUMANOID_ERR_QUEUE_OVERFLOW, 91);
-        return s->error;
-    }
-    humanoid_append_Command(s, 91, token);
-    s->marking[91] = (humanoid_count)(s->marking[91] + 1u);
-    s->idle = false;
-    return HUMANOID_OK;
-}
-
-int humanoid_push_pRTbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if (s->error != 0) {
-        return s->error;
-    }
-    if ((uint32_t)s->marking[110] + 1u > humanoid_place_table[110].capacity) {
-        humanoid_fail(s, HUMANOID_ERR_QUEUE_OVERFLOW, 110);
-        return s->error;
-    }
-    humanoid_append_Command(s, 110, token);
-    s->marking[110] = (humanoid_count)(s->marking[110] + 1u);
-    s->idle = false;
-    return HUMANOID_OK;
-}
-
-int humanoid_push_pLLbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if (s->error != 0) {
-        return s->error;
-    }
-    if ((uint32_t)s->marking[129] + 1u > humanoid_place_table[129].capacity) {
-        humanoid_fail(s, HUMANOID_ERR_QUEUE_OVERFLOW, 129);
-        return s->error;
-    }
-    humanoid_append_Command(s, 129, token);
-    s->marking[129] = (humanoid_count)(s->marking[129] + 1u);
-    s->idle = false;
-    return HUMANOID_OK;
-}
-
-int humanoid_push_pRLbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if (s->error != 0) {
-        return s->error;
-    }
-    if ((uint32_t)s->marking[136] + 1u > humanoid_place_table[136].capacity) {
-        humanoid_fail(s, HUMANOID_ERR_QUEUE_OVERFLOW, 136);
-        return s->error;
-    }
-    humanoid_append_Command(s, 136, token);
-    s->marking[136] = (humanoid_count)(s->marking[136] + 1u);
-    s->idle = false;
-    return HUMANOID_OK;
-}
-
-int humanoid_add_tokens(humanoid_state *s, int place, uint32_t count) {
-    if (place < 0 || place >= HUMANOID_PLACE_COUNT || humanoid_place_table[place].record >= 0) {
-        return HUMANOID_ERR_BAD_PLACE;
+int PNC(add_tokens)(PNC(state) *s, int place, uint32_t count) {
+    if (place < 0 || place >= PNC_PLACE_COUNT
+#if PNC_HAS_QUEUES
+        || PNC_R8(PNC(place_queue)[place]) != PNC_NONE
+#endif
+    ) {
+        return PNC_ERR_BAD_PLACE;
     }
     if (s->error != 0) {
         return s->error;
     }
-    if ((uint64_t)s->marking[place] + count > HUMANOID_COUNT_MAX) {
-        humanoid_fail(s, HUMANOID_ERR_COUNT_OVERFLOW, place);
+    if ((uint64_t)s->marking[place] + count > PNC_COUNT_MAX) {
+        PNC(fail)(s, PNC_ERR_COUNT_OVERFLOW, place);
         return s->error;
     }
-    s->marking[place] = (humanoid_count)(s->marking[place] + count);
-    s->idle = false;
-    return HUMANOID_OK;
+    s->marking[place] = (PNC_COUNT_T)(s->marking[place] + count);
+    PNC(touch_place)(s, place);
+    s->dead = false;
+    return PNC_OK;
 }
 
-int humanoid_step(humanoid_state *s, int64_t until_ticks) {
+#if PNC_HAS_QUEUES
+/* the push_<place> functions: append a token to typed place p */
+static inline int PNC(push)(PNC(state) *s, int p, const void *token) {
+    int q = PNC_R8(PNC(place_queue)[p]);
+    if (s->error != 0) {
+        return s->error;
+    }
+    if ((uint32_t)s->marking[p] + 1u > PNC_R32(PNC(queue_capacity)[q]) ||
+        !PNC(append_token)(s, q, (const unsigned char *)token)) {
+        PNC(fail)(s, PNC_ERR_QUEUE_OVERFLOW, p);
+        return s->error;
+    }
+    s->marking[p] = (PNC_COUNT_T)(s->marking[p] + 1u);
+    PNC(touch_place)(s, p);
+    s->dead = false;
+    return PNC_OK;
+}
+#endif
+
+int PNC(step)(PNC(state) *s, int64_t until) {
     int64_t next = 0;
     if (s->error != 0) {
         return s->error;
     }
-    if (s->idle || s->now >= until_ticks) {
+    if (s->dead || s->now >= until) {
         return 0;
     }
-    humanoid_instant(s);
+    PNC(instant)(s);
     if (s->error != 0) {
         return s->error;
     }
-    if (!humanoid_next_instant(s, &next)) {
-        s->idle = true;
+    if (!PNC(next_instant)(s, &next)) {
+        s->dead = true; /* until a token is pushed */
         return 0;
     }
     s->now = next;
+#if PNC_CLOCKS > 0
+    {
+        unsigned c;
+        for (c = 0; c < PNC_CLOCKS; c++) { /* the clock moved: re-examine what reads it */
+            PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
+        }
+    }
+#endif
     return 1;
 }
 
-int humanoid_run_until(humanoid_state *s, int64_t until_ticks) {
+int PNC(run_until)(PNC(state) *s, int64_t until) {
     int result;
     do {
-        result = humanoid_step(s, until_ticks);
+        result = PNC(step)(s, until);
     } while (result > 0);
     return result;
 }
 
-static inline uint32_t humanoid_error_text(humanoid_state *s, uint32_t len) {
-    const char *where = humanoid_transition_names[s->error_transition];
-    char *b = s->line;
-    uint32_t size = HUMANOID_LINE_MAX;
-    switch (s->error) {
-    case HUMANOID_ERR_DIV_ZERO:
-        len = humanoid_put_text(b, len, size, "division by zero in ");
-        break;
-    case HUMANOID_ERR_OVERFLOW:
-        len = humanoid_put_text(b, len, size, "overflow in ");
-        break;
-    case HUMANOID_ERR_RANGE:
-        len = humanoid_put_text(b, len, size, humanoid_var_names[s->error_arg]);
-        len = humanoid_put_text(b, len, size, " out of range in ");
-        break;
-    case HUMANOID_ERR_NEGATIVE_FT:
-        len = humanoid_put_text(b, len, size, "negative firing time in ");
-        break;
-    case HUMANOID_ERR_QUEUE_OVERFLOW:
-        len = humanoid_put_text(b, len, size, "queue overflow in ");
-        where = humanoid_place_names[s->error_arg];
-        break;
-    case HUMANOID_ERR_COUNT_OVERFLOW:
-        len = humanoid_put_text(b, len, size, "token count overflow in ");
-        where = humanoid_place_names[s->error_arg];
-        break;
-    case HUMANOID_ERR_FAIL:
-        len = humanoid_put_text(b, len, size, "fail in ");
-        len = humanoid_put_text(b, len, size, where);
-        len = humanoid_put_text(b, len, size, ": ");
-        where = humanoid_fail_messages[s->error_arg];
-        break;
-    default:
-        where = "zeno: more than 100000 events at one instant";
-        break;
+int PNC(end_reason)(const PNC(state) *s) {
+    unsigned i;
+    if (s->error != 0) {
+        return PNC_END_ERROR;
     }
-    return humanoid_put_text(b, len, size, where);
+    if (!s->dead) {
+        return PNC_END_STOP;
+    }
+#if PNC_INPUT_COUNT > 0
+    for (i = 0; i < PNC_INPUT_COUNT; i++) {
+        if (s->marking[PNC_READ_PLACE(PNC(inputs)[i])] != 0u) {
+            return PNC_END_DEADLOCK;
+        }
+    }
+    return PNC_END_QUIESCENT;
+#else
+    (void)i;
+    return PNC_END_DEADLOCK;
+#endif
 }
 
-/* dead and waiting for the environment: the model has input places and all are empty */
-static inline bool humanoid_quiescent(const humanoid_state *s) {
-    static const uint8_t inputs[] = { 0 };
-    uint32_t i;
-    for (i = 0; i < (uint32_t)(sizeof inputs / sizeof inputs[0]); i++) {
-        if (s->marking[inputs[i]] != 0u) {
-            return false;
+uint32_t PNC(tokens)(const PNC(state) *s, int place) {
+    return (place >= 0 && place < PNC_PLACE_COUNT) ? (uint32_t)s->marking[place] : 0u;
+}
+
+int PNC(error)(const PNC(state) *s) {
+    return s->error;
+}
+
+#if PNC_CALLBACKS
+void PNC(on_complete)(PNC(state) *s, void (*callback)(void *ctx, PNC(state) *s, int transition), void *ctx) {
+    s->callback = callback;
+    s->callback_ctx = ctx;
+}
+#endif
+
+#if PNC_TRACE
+void PNC(set_trace)(PNC(state) *s, void (*write)(void *ctx, const char *text, uint32_t length), void *ctx) {
+    s->write = write;
+    s->write_ctx = ctx;
+}
+
+uint32_t PNC(format_var)(const PNC(state) *s, int var, char *buf, uint32_t size) {
+    char text[48];
+    uint32_t n = 0, i;
+    if (size == 0u) {
+        return 0u;
+    }
+    if (var >= 0 && var < PNC_VAR_COUNT) {
+        n = PNC(value_text)(text, PNC_R8(PNC(var_kind)[var]), PNC_R8(PNC(var_enum)[var]), PNC(var)(s, var));
+    }
+    if (n > size - 1u) {
+        n = size - 1u;
+    }
+    for (i = 0; i < n; i++) {
+        buf[i] = text[i];
+    }
+    buf[n] = '\0';
+    return n;
+}
+
+static inline void PNC(error_text)(PNC(state) *s) {
+    const char *where = PNC(transition_name)(s->error_transition);
+    switch (s->error) {
+    case PNC_ERR_DIV_ZERO:
+        PNC(out_rom)(s, PNC_PSTR("division by zero in "));
+        break;
+    case PNC_ERR_OVERFLOW:
+        PNC(out_rom)(s, PNC_PSTR("overflow in "));
+        break;
+    case PNC_ERR_RANGE:
+        PNC(out_rom)(s, PNC(var_name)(s->error_arg));
+        PNC(out_rom)(s, PNC_PSTR(" out of range in "));
+        break;
+    case PNC_ERR_NEGATIVE_FT:
+        PNC(out_rom)(s, PNC_PSTR("negative firing time in "));
+        break;
+    case PNC_ERR_QUEUE_OVERFLOW:
+        PNC(out_rom)(s, PNC_PSTR("queue overflow in "));
+        where = PNC(place_name)(s->error_arg);
+        break;
+    case PNC_ERR_COUNT_OVERFLOW:
+        PNC(out_rom)(s, PNC_PSTR("token count overflow in "));
+        where = PNC(place_name)(s->error_arg);
+        break;
+    case PNC_ERR_FAIL:
+        PNC(out_rom)(s, PNC_PSTR("fail in "));
+        PNC(out_rom)(s, where);
+        PNC(out_rom)(s, PNC_PSTR(": "));
+        where = PNC(fail_message)(s->error_arg);
+        break;
+    default:
+        PNC(out_rom)(s, PNC_PSTR("zeno: more than "));
+        {
+            char text[24];
+            PNC(out)(s, text, PNC(value_text)(text, 0, 0, PNC_MAX_EVENTS_PER_INSTANT));
         }
+        PNC(out_rom)(s, PNC_PSTR(" events at one instant\n"));
+        return;
+    }
+    PNC(out_rom)(s, where);
+    PNC(out_rom)(s, PNC_PSTR("\n"));
+}
+
+void PNC(finish)(PNC(state) *s, int64_t until) {
+    int reason = PNC(end_reason)(s), p;
+    int64_t end = reason == PNC_END_STOP ? until : s->now;
+    unsigned k;
+    if (s->write == 0) {
+        return;
+    }
+    PNC(out_time)(s, end);
+    PNC(out_rom)(s, PNC_PSTR(" end "));
+    if (reason == PNC_END_ERROR) {
+        PNC(out_rom)(s, PNC_PSTR("error: "));
+        PNC(error_text)(s);
+    } else if (reason == PNC_END_STOP) {
+        PNC(out_rom)(s, PNC_PSTR("stop\n"));
+    } else {
+        PNC(out_rom)(s, reason == PNC_END_QUIESCENT ? PNC_PSTR("quiescent\n") : PNC_PSTR("deadlock\n"));
+    }
+    PNC(out_time)(s, end);
+    PNC(out_rom)(s, PNC_PSTR(" marking"));
+    for (p = 0; p < PNC_PLACE_COUNT; p++) {
+        if (s->marking[p] != 0u) {
+            char text[24];
+            PNC(out_rom)(s, PNC_PSTR(" "));
+            PNC(out_rom)(s, PNC(place_name)(p));
+            PNC(out_rom)(s, PNC_PSTR("="));
+            PNC(out)(s, text, PNC(value_text)(text, 0, 0, (int64_t)s->marking[p]));
+        }
+    }
+    if (s->flying > 0u) {
+        PNC(out_rom)(s, PNC_PSTR(" firing"));
+    }
+    for (k = 0; k < s->flying; k++) {
+        unsigned i = PNC(ring)(s->flying_first + k);
+        PNC(out_rom)(s, PNC_PSTR(" "));
+        PNC(out_rom)(s, PNC(transition_name)(s->flying_transition[i]));
+        PNC(out_rom)(s, PNC_PSTR("@"));
+        PNC(out_time)(s, s->flying_when[i]);
+    }
+    PNC(out_rom)(s, PNC_PSTR("\n"));
+}
+#endif
+
+/* ---- end of pnc_engine.c ---- */
+
+/* ---- the logic: one set of functions per shared body, one parameter row per transition ---- */
+
+/* tRejectCommand (line 12) */
+typedef struct { uint8_t p0; uint8_t p1; } humanoid_row0;
+static const humanoid_row0 humanoid_row0s[1] PNC_ROM = {
+    {10u, 0u} /* tRejectCommand */
+};
+
+/* tHNdispatcher and 5 more (line 13) */
+typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; } humanoid_row1;
+static const humanoid_row1 humanoid_row1s[6] PNC_ROM = {
+    {0u, 0u, 0u} /* tHNdispatcher */,
+    {1u, 0u, 1u} /* tLAdispatcher */,
+    {2u, 0u, 2u} /* tRAdispatcher */,
+    {5u, 0u, 5u} /* tTRdispatcher */,
+    {6u, 0u, 6u} /* tLTdispatcher */,
+    {7u, 0u, 7u} /* tRTdispatcher */
+};
+
+/* tHNaDispatcher and 21 more (line 32) */
+typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; uint8_t p4; int32_t p5; uint32_t p6; uint8_t p7; uint8_t p8; uint8_t p9; uint8_t p10; } humanoid_row2;
+static const humanoid_row2 humanoid_row2s[22] PNC_ROM = {
+    {10u, 1u, 0u, 1u, 0u, -70000, 70000u, 2u, 3u, 4u, 5u} /* tHNaDispatcher */,
+    {10u, 1u, 1u, 7u, 6u, -63000, 63000u, 8u, 9u, 10u, 11u} /* tHNbDispatcher */,
+    {10u, 1u, 2u, 13u, 12u, -60000, 30000u, 14u, 15u, 16u, 17u} /* tHNgDispatcher */,
+    {10u, 20u, 0u, 19u, 18u, -30000, 130000u, 20u, 21u, 22u, 23u} /* tLAaDispatcher */,
+    {10u, 20u, 1u, 25u, 24u, -40000, 170000u, 26u, 27u, 28u, 29u} /* tLAbDispatcher */,
+    {10u, 20u, 2u, 31u, 30u, -40000, 170000u, 32u, 33u, 34u, 35u} /* tLAgDispatcher */,
+    {10u, 39u, 0u, 37u, 36u, -130000, 30000u, 38u, 39u, 40u, 41u} /* tRAaDispatcher */,
+    {10u, 39u, 1u, 43u, 42u, -170000, 40000u, 44u, 45u, 46u, 47u} /* tRAbDispatcher */,
+    {10u, 39u, 2u, 49u, 48u, -40000, 170000u, 50u, 51u, 52u, 53u} /* tRAgDispatcher */,
+    {10u, 58u, 2u, 55u, 54u, 0, 150000u, 56u, 57u, 58u, 59u} /* tLFgDispatcher */,
+    {10u, 65u, 2u, 61u, 60u, 0, 150000u, 62u, 63u, 64u, 65u} /* tRFgDispatcher */,
+    {10u, 72u, 0u, 67u, 66u, -30000, 30000u, 68u, 69u, 70u, 71u} /* tTRaDispatcher */,
+    {10u, 72u, 1u, 73u, 72u, -40000, 40000u, 74u, 75u, 76u, 77u} /* tTRbDispatcher */,
+    {10u, 72u, 2u, 79u, 78u, -90000, 30000u, 80u, 81u, 82u, 83u} /* tTRgDispatcher */,
+    {10u, 91u, 0u, 85u, 84u, -50000, 45000u, 86u, 87u, 88u, 89u} /* tLTaDispatcher */,
+    {10u, 91u, 1u, 91u, 90u, -30000, 45000u, 92u, 93u, 94u, 95u} /* tLTbDispatcher */,
+    {10u, 91u, 2u, 97u, 96u, -15000, 90000u, 98u, 99u, 100u, 101u} /* tLTgDispatcher */,
+    {10u, 110u, 0u, 103u, 102u, -45000, 50000u, 104u, 105u, 106u, 107u} /* tRTaDispatcher */,
+    {10u, 110u, 1u, 109u, 108u, -45000, 30000u, 110u, 111u, 112u, 113u} /* tRTbDispatcher */,
+    {10u, 110u, 2u, 115u, 114u, -15000, 90000u, 116u, 117u, 118u, 119u} /* tRTgDispatcher */,
+    {10u, 129u, 2u, 121u, 120u, -145000, 0u, 122u, 123u, 124u, 125u} /* tLLgDispatcher */,
+    {10u, 136u, 2u, 127u, 126u, -145000, 0u, 128u, 129u, 130u, 131u} /* tRLgDispatcher */
+};
+
+/* tHNa0 and 65 more (line 32) */
+typedef struct { uint8_t p0; uint8_t p1; } humanoid_row3;
+static const humanoid_row3 humanoid_row3s[66] PNC_ROM = {
+    {1u, 0u} /* tHNa0 */,
+    {3u, 2u} /* tHNa+Off */,
+    {3u, 2u} /* tHNa-Off */,
+    {7u, 6u} /* tHNb0 */,
+    {9u, 8u} /* tHNb+Off */,
+    {9u, 8u} /* tHNb-Off */,
+    {13u, 12u} /* tHNg0 */,
+    {15u, 14u} /* tHNg+Off */,
+    {15u, 14u} /* tHNg-Off */,
+    {19u, 18u} /* tLAa0 */,
+    {21u, 20u} /* tLAa+Off */,
+    {21u, 20u} /* tLAa-Off */,
+    {25u, 24u} /* tLAb0 */,
+    {27u, 26u} /* tLAb+Off */,
+    {27u, 26u} /* tLAb-Off */,
+    {31u, 30u} /* tLAg0 */,
+    {33u, 32u} /* tLAg+Off */,
+    {33u, 32u} /* tLAg-Off */,
+    {37u, 36u} /* tRAa0 */,
+    {39u, 38u} /* tRAa+Off */,
+    {39u, 38u} /* tRAa-Off */,
+    {43u, 42u} /* tRAb0 */,
+    {45u, 44u} /* tRAb+Off */,
+    {45u, 44u} /* tRAb-Off */,
+    {49u, 48u} /* tRAg0 */,
+    {51u, 50u} /* tRAg+Off */,
+    {51u, 50u} /* tRAg-Off */,
+    {55u, 54u} /* tLFg0 */,
+    {57u, 56u} /* tLFg+Off */,
+    {57u, 56u} /* tLFg-Off */,
+    {61u, 60u} /* tRFg0 */,
+    {63u, 62u} /* tRFg+Off */,
+    {63u, 62u} /* tRFg-Off */,
+    {67u, 66u} /* tTRa0 */,
+    {69u, 68u} /* tTRa+Off */,
+    {69u, 68u} /* tTRa-Off */,
+    {73u, 72u} /* tTRb0 */,
+    {75u, 74u} /* tTRb+Off */,
+    {75u, 74u} /* tTRb-Off */,
+    {79u, 78u} /* tTRg0 */,
+    {81u, 80u} /* tTRg+Off */,
+    {81u, 80u} /* tTRg-Off */,
+    {85u, 84u} /* tLTa0 */,
+    {87u, 86u} /* tLTa+Off */,
+    {87u, 86u} /* tLTa-Off */,
+    {91u, 90u} /* tLTb0 */,
+    {93u, 92u} /* tLTb+Off */,
+    {93u, 92u} /* tLTb-Off */,
+    {97u, 96u} /* tLTg0 */,
+    {99u, 98u} /* tLTg+Off */,
+    {99u, 98u} /* tLTg-Off */,
+    {103u, 102u} /* tRTa0 */,
+    {105u, 104u} /* tRTa+Off */,
+    {105u, 104u} /* tRTa-Off */,
+    {109u, 108u} /* tRTb0 */,
+    {111u, 110u} /* tRTb+Off */,
+    {111u, 110u} /* tRTb-Off */,
+    {115u, 114u} /* tRTg0 */,
+    {117u, 116u} /* tRTg+Off */,
+    {117u, 116u} /* tRTg-Off */,
+    {121u, 120u} /* tLLg0 */,
+    {123u, 122u} /* tLLg+Off */,
+    {123u, 122u} /* tLLg-Off */,
+    {127u, 126u} /* tRLg0 */,
+    {129u, 128u} /* tRLg+Off */,
+    {129u, 128u} /* tRLg-Off */
+};
+
+/* tHNa+ON and 21 more (line 33) */
+typedef struct { uint8_t p0; uint8_t p1; } humanoid_row4;
+static const humanoid_row4 humanoid_row4s[22] PNC_ROM = {
+    {1u, 0u} /* tHNa+ON */,
+    {7u, 6u} /* tHNb+ON */,
+    {13u, 12u} /* tHNg+ON */,
+    {19u, 18u} /* tLAa+ON */,
+    {25u, 24u} /* tLAb+ON */,
+    {31u, 30u} /* tLAg+ON */,
+    {37u, 36u} /* tRAa+ON */,
+    {43u, 42u} /* tRAb+ON */,
+    {49u, 48u} /* tRAg+ON */,
+    {55u, 54u} /* tLFg+ON */,
+    {61u, 60u} /* tRFg+ON */,
+    {67u, 66u} /* tTRa+ON */,
+    {73u, 72u} /* tTRb+ON */,
+    {79u, 78u} /* tTRg+ON */,
+    {85u, 84u} /* tLTa+ON */,
+    {91u, 90u} /* tLTb+ON */,
+    {97u, 96u} /* tLTg+ON */,
+    {103u, 102u} /* tRTa+ON */,
+    {109u, 108u} /* tRTb+ON */,
+    {115u, 114u} /* tRTg+ON */,
+    {121u, 120u} /* tLLg+ON */,
+    {127u, 126u} /* tRLg+ON */
+};
+
+/* tHNa+Pause and 43 more (line 33) */
+typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; } humanoid_row5;
+static const humanoid_row5 humanoid_row5s[44] PNC_ROM = {
+    {3u, 2u, 4u, 5u} /* tHNa+Pause */,
+    {3u, 2u, 4u, 5u} /* tHNa-Pause */,
+    {9u, 8u, 10u, 11u} /* tHNb+Pause */,
+    {9u, 8u, 10u, 11u} /* tHNb-Pause */,
+    {15u, 14u, 16u, 17u} /* tHNg+Pause */,
+    {15u, 14u, 16u, 17u} /* tHNg-Pause */,
+    {21u, 20u, 22u, 23u} /* tLAa+Pause */,
+    {21u, 20u, 22u, 23u} /* tLAa-Pause */,
+    {27u, 26u, 28u, 29u} /* tLAb+Pause */,
+    {27u, 26u, 28u, 29u} /* tLAb-Pause */,
+    {33u, 32u, 34u, 35u} /* tLAg+Pause */,
+    {33u, 32u, 34u, 35u} /* tLAg-Pause */,
+    {39u, 38u, 40u, 41u} /* tRAa+Pause */,
+    {39u, 38u, 40u, 41u} /* tRAa-Pause */,
+    {45u, 44u, 46u, 47u} /* tRAb+Pause */,
+    {45u, 44u, 46u, 47u} /* tRAb-Pause */,
+    {51u, 50u, 52u, 53u} /* tRAg+Pause */,
+    {51u, 50u, 52u, 53u} /* tRAg-Pause */,
+    {57u, 56u, 58u, 59u} /* tLFg+Pause */,
+    {57u, 56u, 58u, 59u} /* tLFg-Pause */,
+    {63u, 62u, 64u, 65u} /* tRFg+Pause */,
+    {63u, 62u, 64u, 65u} /* tRFg-Pause */,
+    {69u, 68u, 70u, 71u} /* tTRa+Pause */,
+    {69u, 68u, 70u, 71u} /* tTRa-Pause */,
+    {75u, 74u, 76u, 77u} /* tTRb+Pause */,
+    {75u, 74u, 76u, 77u} /* tTRb-Pause */,
+    {81u, 80u, 82u, 83u} /* tTRg+Pause */,
+    {81u, 80u, 82u, 83u} /* tTRg-Pause */,
+    {87u, 86u, 88u, 89u} /* tLTa+Pause */,
+    {87u, 86u, 88u, 89u} /* tLTa-Pause */,
+    {93u, 92u, 94u, 95u} /* tLTb+Pause */,
+    {93u, 92u, 94u, 95u} /* tLTb-Pause */,
+    {99u, 98u, 100u, 101u} /* tLTg+Pause */,
+    {99u, 98u, 100u, 101u} /* tLTg-Pause */,
+    {105u, 104u, 106u, 107u} /* tRTa+Pause */,
+    {105u, 104u, 106u, 107u} /* tRTa-Pause */,
+    {111u, 110u, 112u, 113u} /* tRTb+Pause */,
+    {111u, 110u, 112u, 113u} /* tRTb-Pause */,
+    {117u, 116u, 118u, 119u} /* tRTg+Pause */,
+    {117u, 116u, 118u, 119u} /* tRTg-Pause */,
+    {123u, 122u, 124u, 125u} /* tLLg+Pause */,
+    {123u, 122u, 124u, 125u} /* tLLg-Pause */,
+    {129u, 128u, 130u, 131u} /* tRLg+Pause */,
+    {129u, 128u, 130u, 131u} /* tRLg-Pause */
+};
+
+/* tHNa+ and 21 more (line 33) */
+typedef struct { uint8_t p0; uint8_t p1; int32_t p2; uint32_t p3; } humanoid_row6;
+static const humanoid_row6 humanoid_row6s[22] PNC_ROM = {
+    {0u, 1u, -70000, 70000u} /* tHNa+ */,
+    {6u, 7u, -63000, 63000u} /* tHNb+ */,
+    {12u, 13u, -60000, 30000u} /* tHNg+ */,
+    {18u, 19u, -30000, 130000u} /* tLAa+ */,
+    {24u, 25u, -40000, 170000u} /* tLAb+ */,
+    {30u, 31u, -40000, 170000u} /* tLAg+ */,
+    {36u, 37u, -130000, 30000u} /* tRAa+ */,
+    {42u, 43u, -170000, 40000u} /* tRAb+ */,
+    {48u, 49u, -40000, 170000u} /* tRAg+ */,
+    {54u, 55u, 0, 150000u} /* tLFg+ */,
+    {60u, 61u, 0, 150000u} /* tRFg+ */,
+    {66u, 67u, -30000, 30000u} /* tTRa+ */,
+    {72u, 73u, -40000, 40000u} /* tTRb+ */,
+    {78u, 79u, -90000, 30000u} /* tTRg+ */,
+    {84u, 85u, -50000, 45000u} /* tLTa+ */,
+    {90u, 91u, -30000, 45000u} /* tLTb+ */,
+    {96u, 97u, -15000, 90000u} /* tLTg+ */,
+    {102u, 103u, -45000, 50000u} /* tRTa+ */,
+    {108u, 109u, -45000, 30000u} /* tRTb+ */,
+    {114u, 115u, -15000, 90000u} /* tRTg+ */,
+    {120u, 121u, -145000, 0u} /* tLLg+ */,
+    {126u, 127u, -145000, 0u} /* tRLg+ */
+};
+
+/* tHNa-ON and 21 more (line 34) */
+typedef struct { uint8_t p0; uint8_t p1; } humanoid_row7;
+static const humanoid_row7 humanoid_row7s[22] PNC_ROM = {
+    {1u, 0u} /* tHNa-ON */,
+    {7u, 6u} /* tHNb-ON */,
+    {13u, 12u} /* tHNg-ON */,
+    {19u, 18u} /* tLAa-ON */,
+    {25u, 24u} /* tLAb-ON */,
+    {31u, 30u} /* tLAg-ON */,
+    {37u, 36u} /* tRAa-ON */,
+    {43u, 42u} /* tRAb-ON */,
+    {49u, 48u} /* tRAg-ON */,
+    {55u, 54u} /* tLFg-ON */,
+    {61u, 60u} /* tRFg-ON */,
+    {67u, 66u} /* tTRa-ON */,
+    {73u, 72u} /* tTRb-ON */,
+    {79u, 78u} /* tTRg-ON */,
+    {85u, 84u} /* tLTa-ON */,
+    {91u, 90u} /* tLTb-ON */,
+    {97u, 96u} /* tLTg-ON */,
+    {103u, 102u} /* tRTa-ON */,
+    {109u, 108u} /* tRTb-ON */,
+    {115u, 114u} /* tRTg-ON */,
+    {121u, 120u} /* tLLg-ON */,
+    {127u, 126u} /* tRLg-ON */
+};
+
+/* tHNa- and 21 more (line 34) */
+typedef struct { uint8_t p0; uint8_t p1; int32_t p2; uint32_t p3; } humanoid_row8;
+static const humanoid_row8 humanoid_row8s[22] PNC_ROM = {
+    {0u, 1u, -70000, 70000u} /* tHNa- */,
+    {6u, 7u, -63000, 63000u} /* tHNb- */,
+    {12u, 13u, -60000, 30000u} /* tHNg- */,
+    {18u, 19u, -30000, 130000u} /* tLAa- */,
+    {24u, 25u, -40000, 170000u} /* tLAb- */,
+    {30u, 31u, -40000, 170000u} /* tLAg- */,
+    {36u, 37u, -130000, 30000u} /* tRAa- */,
+    {42u, 43u, -170000, 40000u} /* tRAb- */,
+    {48u, 49u, -40000, 170000u} /* tRAg- */,
+    {54u, 55u, 0, 150000u} /* tLFg- */,
+    {60u, 61u, 0, 150000u} /* tRFg- */,
+    {66u, 67u, -30000, 30000u} /* tTRa- */,
+    {72u, 73u, -40000, 40000u} /* tTRb- */,
+    {78u, 79u, -90000, 30000u} /* tTRg- */,
+    {84u, 85u, -50000, 45000u} /* tLTa- */,
+    {90u, 91u, -30000, 45000u} /* tLTb- */,
+    {96u, 97u, -15000, 90000u} /* tLTg- */,
+    {102u, 103u, -45000, 50000u} /* tRTa- */,
+    {108u, 109u, -45000, 30000u} /* tRTb- */,
+    {114u, 115u, -15000, 90000u} /* tRTg- */,
+    {120u, 121u, -145000, 0u} /* tLLg- */,
+    {126u, 127u, -145000, 0u} /* tRLg- */
+};
+
+/* tLFdispatcher and 3 more (line 25) */
+typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; } humanoid_row9;
+static const humanoid_row9 humanoid_row9s[4] PNC_ROM = {
+    {3u, 0u, 3u} /* tLFdispatcher */,
+    {4u, 0u, 4u} /* tRFdispatcher */,
+    {8u, 0u, 8u} /* tLLdispatcher */,
+    {9u, 0u, 9u} /* tRLdispatcher */
+};
+
+/* tRejectCommand (line 12) */
+static bool humanoid_try0(humanoid_state *s, const humanoid_row0 *p) {
+    (void)s;
+    (void)p;
+    {
+        PNC_CELL_T c;
+        uint16_t i = 0;
+        for (c = s->queue_head[PNC_R8(humanoid_place_queue[p->p1])]; c != PNC_NO_CELL; c = s->next_cell[c], i++) {
+            s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0];
+            int64_t t0 = ((int64_t)s->slot_Command[p->p0].module == INT64_C(3));
+            int64_t t1;
+            if (t0) {
+                t1 = 1;
+            } else {
+                int64_t t2 = ((int64_t)s->slot_Command[p->p0].module == INT64_C(4));
+                t1 = (t2 != 0);
+            }
+            int64_t t3;
+            if (t1) {
+                t3 = 1;
+            } else {
+                int64_t t4 = ((int64_t)s->slot_Command[p->p0].module == INT64_C(8));
+                t3 = (t4 != 0);
+            }
+            int64_t t5;
+            if (t3) {
+                t5 = 1;
+            } else {
+                int64_t t6 = ((int64_t)s->slot_Command[p->p0].module == INT64_C(9));
+                t5 = (t6 != 0);
+            }
+            int64_t t7;
+            if (t5) {
+                int64_t t8 = ((int64_t)s->slot_Command[p->p0].axis != INT64_C(2));
+                t7 = (t8 != 0);
+            } else {
+                t7 = 0;
+            }
+            if (t7) {
+                break;
+            }
+        }
+        if (c == PNC_NO_CELL) { return false; }
+        s->positions[0] = i;
     }
     return true;
 }
 
-/* the firing in flight that completes next after (time, sequence), or -1 */
-static inline int humanoid_next_in_flight(const humanoid_state *s, bool first, int64_t time, uint64_t sequence) {
-    int t, best = -1;
-    for (t = 0; t < HUMANOID_TRANSITION_COUNT; t++) {
-        if (s->busy[t] && (first || s->completion[t] > time ||
-                           (s->completion[t] == time && s->sequence[t] > sequence)) &&
-            (best < 0 || s->completion[t] < s->completion[best] ||
-             (s->completion[t] == s->completion[best] && s->sequence[t] < s->sequence[best]))) {
-            best = t;
-        }
-    }
-    return best;
+/* tRejectCommand (line 12) */
+static void humanoid_start0(humanoid_state *s, const humanoid_row0 *p) {
+    (void)s;
+    (void)p;
+    humanoid_warn(s, (int)INT64_C(0));
 }
 
-void humanoid_finish(humanoid_state *s, int64_t until_ticks) {
-    int p, t;
-    int64_t end = (s->error != 0 || s->idle) ? s->now : until_ticks;
-    uint32_t len = humanoid_line_start(s, end, " end ");
-    if (s->error != 0) {
-        len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, "error: ");
-        len = humanoid_error_text(s, len);
+/* tHNdispatcher and 5 more (line 13) */
+static bool humanoid_try1(humanoid_state *s, const humanoid_row1 *p) {
+    (void)s;
+    (void)p;
+    {
+        PNC_CELL_T c;
+        uint16_t i = 0;
+        for (c = s->queue_head[PNC_R8(humanoid_place_queue[p->p1])]; c != PNC_NO_CELL; c = s->next_cell[c], i++) {
+            s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0];
+            int64_t t0 = ((int64_t)s->slot_Command[p->p0].module == (int64_t)p->p2);
+            if (t0) {
+                break;
+            }
+        }
+        if (c == PNC_NO_CELL) { return false; }
+        s->positions[0] = i;
+    }
+    return true;
+}
+
+/* tHNaDispatcher and 21 more (line 32) */
+static bool humanoid_try2(humanoid_state *s, const humanoid_row2 *p) {
+    (void)s;
+    (void)p;
+    {
+        PNC_CELL_T c;
+        uint16_t i = 0;
+        for (c = s->queue_head[PNC_R8(humanoid_place_queue[p->p1])]; c != PNC_NO_CELL; c = s->next_cell[c], i++) {
+            s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0];
+            int64_t t0 = ((int64_t)s->slot_Command[p->p0].axis == (int64_t)p->p2);
+            if (t0) {
+                break;
+            }
+        }
+        if (c == PNC_NO_CELL) { return false; }
+        s->positions[0] = i;
+    }
+    return true;
+}
+
+/* tHNaDispatcher and 21 more (line 32) */
+static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = ((int64_t)s->slot_Command[p->p0].action == INT64_C(1));
+    if (t0) {
+        int64_t t1 = (int64_t)s->slot_Command[p->p0].degrees;
+        if (t1 != s->vars[p->p3]) {
+            humanoid_touch_var(s, (int)p->p3, s->vars[p->p3]);
+            s->vars[p->p3] = t1;
+        }
     } else {
-        len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX,
-                               s->idle ? (humanoid_quiescent(s) ? "quiescent" : "deadlock") : "stop");
-    }
-    humanoid_line_done(s, len);
-    len = humanoid_line_start(s, end, " marking");
-    for (p = 0; p < HUMANOID_PLACE_COUNT; p++) {
-        if (s->marking[p] != 0u) {
-            len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, " ");
-            len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, humanoid_place_names[p]);
-            len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, "=");
-            len = humanoid_put_unsigned(s->line, len, HUMANOID_LINE_MAX, (uint64_t)s->marking[p], 1);
+        int64_t t2 = humanoid_add(s, s->vars[p->p4], (int64_t)s->slot_Command[p->p0].degrees);
+        if (s->error) return 0;
+        if (t2 != s->vars[p->p3]) {
+            humanoid_touch_var(s, (int)p->p3, s->vars[p->p3]);
+            s->vars[p->p3] = t2;
         }
     }
-    t = humanoid_next_in_flight(s, true, 0, 0u);
-    if (t >= 0) {
-        len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, " firing");
+    int64_t t3 = (s->vars[p->p3] < (int64_t)p->p5);
+    int64_t t4;
+    if (t3) {
+        t4 = 1;
+    } else {
+        int64_t t5 = (s->vars[p->p3] > (int64_t)p->p6);
+        t4 = (t5 != 0);
     }
-    while (t >= 0) {
-        len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, " ");
-        len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, humanoid_transition_names[t]);
-        len = humanoid_put_text(s->line, len, HUMANOID_LINE_MAX, "@");
-        len = humanoid_put_fixed(s->line, len, HUMANOID_LINE_MAX, s->completion[t]);
-        t = humanoid_next_in_flight(s, false, s->completion[t], s->sequence[t]);
+    if (t4) {
+        humanoid_warn(s, (int)INT64_C(1));
+        int64_t t6 = humanoid_clamp(s->vars[p->p3], (int64_t)p->p5, (int64_t)p->p6);
+        if (t6 != s->vars[p->p3]) {
+            humanoid_touch_var(s, (int)p->p3, s->vars[p->p3]);
+            s->vars[p->p3] = t6;
+        }
     }
-    humanoid_line_done(s, len);
+    int64_t t7 = humanoid_sub(s, s->vars[p->p3], s->vars[p->p4]);
+    if (s->error) return 0;
+    int64_t t8 = humanoid_abs(s, t7);
+    if (s->error) return 0;
+    int64_t t9 = humanoid_fdiv(s, t8, INT64_C(500));
+    if (s->error) return 0;
+    int64_t t10 = humanoid_div(s, t9, INT64_C(1000));
+    if (s->error) return 0;
+    if (t10 != s->vars[p->p7]) {
+        humanoid_touch_var(s, (int)p->p7, s->vars[p->p7]);
+        s->vars[p->p7] = t10;
+    }
+    int64_t t11 = humanoid_mul(s, s->vars[p->p7], INT64_C(1000));
+    if (s->error) return 0;
+    int64_t t12 = humanoid_fmul(s, t11, INT64_C(500));
+    if (s->error) return 0;
+    int64_t t13 = humanoid_sub(s, s->vars[p->p3], s->vars[p->p4]);
+    if (s->error) return 0;
+    int64_t t14 = humanoid_abs(s, t13);
+    if (s->error) return 0;
+    int64_t t15 = (t12 < t14);
+    if (t15) {
+        int64_t t16 = humanoid_add(s, s->vars[p->p7], INT64_C(1));
+        if (s->error) return 0;
+        if (t16 != s->vars[p->p7]) {
+            humanoid_touch_var(s, (int)p->p7, s->vars[p->p7]);
+            s->vars[p->p7] = t16;
+        }
+    }
+    int64_t t17 = INT64_C(0);
+    if (t17 != s->vars[p->p8]) {
+        humanoid_touch_var(s, (int)p->p8, s->vars[p->p8]);
+        s->vars[p->p8] = t17;
+    }
+    int64_t t18 = humanoid_max(s->now, (int64_t)s->slot_Command[p->p0].start_at);
+    if (t18 != s->vars[p->p9]) {
+        humanoid_touch_var(s, (int)p->p9, s->vars[p->p9]);
+        s->vars[p->p9] = t18;
+    }
+    int64_t t19 = humanoid_max(INT64_C(0), (int64_t)s->slot_Command[p->p0].duration);
+    if (t19 != s->vars[p->p10]) {
+        humanoid_touch_var(s, (int)p->p10, s->vars[p->p10]);
+        s->vars[p->p10] = t19;
+    }
+    int64_t t20 = (s->vars[p->p7] > INT64_C(0));
+    int64_t t21;
+    if (t20) {
+        int64_t t22 = humanoid_mul(s, s->vars[p->p7], INT64_C(1000));
+        if (s->error) return 0;
+        int64_t t23 = humanoid_fmul(s, t22, INT64_C(250));
+        if (s->error) return 0;
+        int64_t t24 = (s->vars[p->p10] < t23);
+        t21 = (t24 != 0);
+    } else {
+        t21 = 0;
+    }
+    if (t21) {
+        humanoid_warn(s, (int)INT64_C(2));
+    }
+    int64_t t25 = humanoid_sub(s, (int64_t)s->slot_Command[p->p0].start_at, s->now);
+    if (s->error) return 0;
+    int64_t t26 = humanoid_max(INT64_C(0), t25);
+    return t26;
 }
 
-int64_t humanoid_var(const humanoid_state *s, int var) {
-    return (var >= 0 && var < HUMANOID_VAR_COUNT) ? s->vars[var] : 0;
+/* tHNa0 and 65 more (line 32) */
+static bool humanoid_try3(humanoid_state *s, const humanoid_row3 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = (s->vars[p->p0] == s->vars[p->p1]);
+    return t0 != 0;
 }
 
-uint32_t humanoid_tokens(const humanoid_state *s, int place) {
-    return (place >= 0 && place < HUMANOID_PLACE_COUNT) ? (uint32_t)s->marking[place] : 0u;
+/* tHNa+ON and 21 more (line 33) */
+static bool humanoid_try4(humanoid_state *s, const humanoid_row4 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = (s->vars[p->p0] > s->vars[p->p1]);
+    return t0 != 0;
 }
 
-uint32_t humanoid_format_var(const humanoid_state *s, int var, char *buf, uint32_t size) {
-    uint32_t len = 0u;
-    if (size == 0u) {
-        return 0u;
-    }
-    if (var >= 0 && var < HUMANOID_VAR_COUNT) {
-        len = humanoid_put_value(buf, 0u, size, var, s->vars[var]);
-    }
-    buf[len] = '\0';
-    return len;
+/* tHNa+Pause and 43 more (line 33) */
+static bool humanoid_try5(humanoid_state *s, const humanoid_row5 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = (s->vars[p->p0] < s->vars[p->p1]);
+    return t0 != 0;
 }
+
+/* tHNa+Pause and 43 more (line 33) */
+static int64_t humanoid_start5(humanoid_state *s, const humanoid_row5 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = humanoid_add(s, s->vars[p->p0], INT64_C(1));
+    if (s->error) return 0;
+    if (t0 != s->vars[p->p0]) {
+        humanoid_touch_var(s, (int)p->p0, s->vars[p->p0]);
+        s->vars[p->p0] = t0;
+    }
+    int64_t t1 = humanoid_mul(s, s->vars[p->p0], INT64_C(1000));
+    if (s->error) return 0;
+    int64_t t2 = humanoid_fmul(s, t1, s->vars[p->p3]);
+    if (s->error) return 0;
+    int64_t t3 = humanoid_mul(s, s->vars[p->p1], INT64_C(1000));
+    if (s->error) return 0;
+    int64_t t4 = humanoid_fdiv(s, t2, t3);
+    if (s->error) return 0;
+    int64_t t5 = humanoid_add(s, s->vars[p->p2], t4);
+    if (s->error) return 0;
+    int64_t t6 = humanoid_sub(s, t5, s->now);
+    if (s->error) return 0;
+    int64_t t7 = humanoid_sub(s, t6, INT64_C(250));
+    if (s->error) return 0;
+    int64_t t8 = humanoid_max(INT64_C(0), t7);
+    return t8;
+}
+
+/* tHNa+ and 21 more (line 33) */
+static int64_t humanoid_start6(humanoid_state *s, const humanoid_row6 *p) {
+    (void)s;
+    (void)p;
+    return INT64_C(250);
+}
+
+/* tHNa+ and 21 more (line 33) */
+static void humanoid_complete6(humanoid_state *s, const humanoid_row6 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = humanoid_add(s, s->vars[p->p0], INT64_C(500));
+    if (s->error) return;
+    int64_t t1 = humanoid_min(t0, s->vars[p->p1]);
+    if (t1 < (int64_t)p->p2 || t1 > (int64_t)p->p3) {
+        humanoid_fail(s, PNC_ERR_RANGE, (int)p->p0);
+        return;
+    }
+    if (t1 != s->vars[p->p0]) {
+        humanoid_touch_var(s, (int)p->p0, s->vars[p->p0]);
+        s->vars[p->p0] = t1;
+    }
+}
+
+/* tHNa-ON and 21 more (line 34) */
+static bool humanoid_try7(humanoid_state *s, const humanoid_row7 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = (s->vars[p->p0] < s->vars[p->p1]);
+    return t0 != 0;
+}
+
+/* tHNa- and 21 more (line 34) */
+static int64_t humanoid_start8(humanoid_state *s, const humanoid_row8 *p) {
+    (void)s;
+    (void)p;
+    return INT64_C(250);
+}
+
+/* tHNa- and 21 more (line 34) */
+static void humanoid_complete8(humanoid_state *s, const humanoid_row8 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = humanoid_sub(s, s->vars[p->p0], INT64_C(500));
+    if (s->error) return;
+    int64_t t1 = humanoid_max(t0, s->vars[p->p1]);
+    if (t1 < (int64_t)p->p2 || t1 > (int64_t)p->p3) {
+        humanoid_fail(s, PNC_ERR_RANGE, (int)p->p0);
+        return;
+    }
+    if (t1 != s->vars[p->p0]) {
+        humanoid_touch_var(s, (int)p->p0, s->vars[p->p0]);
+        s->vars[p->p0] = t1;
+    }
+}
+
+/* tLFdispatcher and 3 more (line 25) */
+static bool humanoid_try9(humanoid_state *s, const humanoid_row9 *p) {
+    (void)s;
+    (void)p;
+    {
+        PNC_CELL_T c;
+        uint16_t i = 0;
+        for (c = s->queue_head[PNC_R8(humanoid_place_queue[p->p1])]; c != PNC_NO_CELL; c = s->next_cell[c], i++) {
+            s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0];
+            int64_t t0 = ((int64_t)s->slot_Command[p->p0].module == (int64_t)p->p2);
+            int64_t t1;
+            if (t0) {
+                int64_t t2 = ((int64_t)s->slot_Command[p->p0].axis == INT64_C(2));
+                t1 = (t2 != 0);
+            } else {
+                t1 = 0;
+            }
+            if (t1) {
+                break;
+            }
+        }
+        if (c == PNC_NO_CELL) { return false; }
+        s->positions[0] = i;
+    }
+    return true;
+}
+
+/* per transition: its logic body (0xFF: none) and its row in that body's table */
+static const uint8_t humanoid_body_of[231] PNC_ROM = {
+    0, 1, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 2, 3, 4, 5,
+    6, 3, 7, 5, 8, 3, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3,
+    1, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 2, 3, 4, 5, 6,
+    3, 7, 5, 8, 3, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 1,
+    2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 2, 3, 4, 5, 6, 3,
+    7, 5, 8, 3, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 9, 2,
+    3, 4, 5, 6, 3, 7, 5, 8, 3, 9, 2, 3, 4, 5, 6, 3,
+    7, 5, 8, 3, 1, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 2,
+    3, 4, 5, 6, 3, 7, 5, 8, 3, 2, 3, 4, 5, 6, 3, 7,
+    5, 8, 3, 1, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 2, 3,
+    4, 5, 6, 3, 7, 5, 8, 3, 2, 3, 4, 5, 6, 3, 7, 5,
+    8, 3, 1, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 2, 3, 4,
+    5, 6, 3, 7, 5, 8, 3, 2, 3, 4, 5, 6, 3, 7, 5, 8,
+    3, 9, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 9, 2, 3, 4,
+    5, 6, 3, 7, 5, 8, 3
+};
+static const uint8_t humanoid_row_of[231] PNC_ROM = {
+    0, 0, 0, 0, 0, 0, 0, 1, 0, 1, 0, 2, 1, 3, 1, 2,
+    1, 4, 1, 3, 1, 5, 2, 6, 2, 4, 2, 7, 2, 5, 2, 8,
+    1, 3, 9, 3, 6, 3, 10, 3, 7, 3, 11, 4, 12, 4, 8, 4,
+    13, 4, 9, 4, 14, 5, 15, 5, 10, 5, 16, 5, 11, 5, 17, 2,
+    6, 18, 6, 12, 6, 19, 6, 13, 6, 20, 7, 21, 7, 14, 7, 22,
+    7, 15, 7, 23, 8, 24, 8, 16, 8, 25, 8, 17, 8, 26, 0, 9,
+    27, 9, 18, 9, 28, 9, 19, 9, 29, 1, 10, 30, 10, 20, 10, 31,
+    10, 21, 10, 32, 3, 11, 33, 11, 22, 11, 34, 11, 23, 11, 35, 12,
+    36, 12, 24, 12, 37, 12, 25, 12, 38, 13, 39, 13, 26, 13, 40, 13,
+    27, 13, 41, 4, 14, 42, 14, 28, 14, 43, 14, 29, 14, 44, 15, 45,
+    15, 30, 15, 46, 15, 31, 15, 47, 16, 48, 16, 32, 16, 49, 16, 33,
+    16, 50, 5, 17, 51, 17, 34, 17, 52, 17, 35, 17, 53, 18, 54, 18,
+    36, 18, 55, 18, 37, 18, 56, 19, 57, 19, 38, 19, 58, 19, 39, 19,
+    59, 2, 20, 60, 20, 40, 20, 61, 20, 41, 20, 62, 3, 21, 63, 21,
+    42, 21, 64, 21, 43, 21, 65
+};
+#define PNC_FT(t) ((void)(t), INT64_C(0))     /* every constant firing time is 0 */
+
+static bool humanoid_logic_try(humanoid_state *s, int t) {
+    switch (PNC_R8(humanoid_body_of[t])) {
+    case 0: {
+        humanoid_row0 r;
+        return humanoid_try0(s, PNC_ROW(r, humanoid_row0s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 1: {
+        humanoid_row1 r;
+        return humanoid_try1(s, PNC_ROW(r, humanoid_row1s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 2: {
+        humanoid_row2 r;
+        return humanoid_try2(s, PNC_ROW(r, humanoid_row2s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 3: {
+        humanoid_row3 r;
+        return humanoid_try3(s, PNC_ROW(r, humanoid_row3s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 4: {
+        humanoid_row4 r;
+        return humanoid_try4(s, PNC_ROW(r, humanoid_row4s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 5: {
+        humanoid_row5 r;
+        return humanoid_try5(s, PNC_ROW(r, humanoid_row5s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 7: {
+        humanoid_row7 r;
+        return humanoid_try7(s, PNC_ROW(r, humanoid_row7s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 9: {
+        humanoid_row9 r;
+        return humanoid_try9(s, PNC_ROW(r, humanoid_row9s[PNC_R8(humanoid_row_of[t])]));
+    }
+    default:
+        (void)s;
+        return true;
+    }
+}
+
+/* on start, then the firing time (the constant one when the logic has none) */
+static int64_t humanoid_logic_start(humanoid_state *s, int t) {
+    switch (PNC_R8(humanoid_body_of[t])) {
+    case 2: {
+        humanoid_row2 r;
+        return humanoid_start2(s, PNC_ROW(r, humanoid_row2s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 5: {
+        humanoid_row5 r;
+        return humanoid_start5(s, PNC_ROW(r, humanoid_row5s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 6: {
+        humanoid_row6 r;
+        return humanoid_start6(s, PNC_ROW(r, humanoid_row6s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 8: {
+        humanoid_row8 r;
+        return humanoid_start8(s, PNC_ROW(r, humanoid_row8s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 0: {
+        humanoid_row0 r;
+        humanoid_start0(s, PNC_ROW(r, humanoid_row0s[PNC_R8(humanoid_row_of[t])]));
+        return PNC_FT(t);
+    }
+    default:
+        (void)s;
+        return PNC_FT(t);
+    }
+}
+
+static void humanoid_logic_complete(humanoid_state *s, int t) {
+    switch (PNC_R8(humanoid_body_of[t])) {
+    case 6: {
+        humanoid_row6 r;
+        humanoid_complete6(s, PNC_ROW(r, humanoid_row6s[PNC_R8(humanoid_row_of[t])]));
+        break;
+    }
+    case 8: {
+        humanoid_row8 r;
+        humanoid_complete8(s, PNC_ROW(r, humanoid_row8s[PNC_R8(humanoid_row_of[t])]));
+        break;
+    }
+    default:
+        (void)s;
+        break;
+    }
+}
+
+static void humanoid_init_tokens(humanoid_state *s) {
+    (void)s;
+}
+
+int humanoid_push_pCommandsBuffer(humanoid_state *s, const humanoid_Command *token) {
+    return humanoid_push(s, 0, token);
+}
+
+int humanoid_push_pHNbuffer(humanoid_state *s, const humanoid_Command *token) {
+    return humanoid_push(s, 1, token);
+}
+
+int humanoid_push_pLAbuffer(humanoid_state *s, const humanoid_Command *token) {
+    return humanoid_push(s, 20, token);
+}
+
+int humanoid_push_pRAbuffer(humanoid_state *s, const humanoid_Command *token) {
+    return humanoid_push(s, 39, token);
+}
+
+int humanoid_push_pLFbuffer(humanoid_state *s, const humanoid_Command *token) {
+    return humanoid_push(s, 58, token);
+}
+
+int humanoid_push_pRFbuffer(humanoid_state *s, const humanoid_Command *token) {
+    return humanoid_push(s, 65, token);
+}
+
+int humanoid_push_pTRbuffer(humanoid_state *s, const humanoid_Command *token) {
+    return humanoid_push(s, 72, token);
+}
+
+int humanoid_push_pLTbuffer(humanoid_state *s, const humanoid_Command *token) {
+    return humanoid_push(s, 91, token);
+}
+
+int humanoid_push_pRTbuffer(humanoid_state *s, const humanoid_Command *token) {
+    return humanoid_push(s, 110, token);
+}
+
+int humanoid_push_pLLbuffer(humanoid_state *s, const humanoid_Command *token) {
+    return humanoid_push(s, 129, token);
+}
+
+int humanoid_push_pRLbuffer(humanoid_state *s, const humanoid_Command *token) {
+    return humanoid_push(s, 136, token);
+}
+
+#undef PNC
+#undef PNC_PLACE_COUNT
+#undef PNC_TRANSITION_COUNT
+#undef PNC_VAR_COUNT
+#undef PNC_CANDIDATE_BYTES
+#undef PNC_IN_FLIGHT
+#undef PNC_CLOCKS
+#undef PNC_CLOCK_STEP
+#undef PNC_JOURNAL
+#undef PNC_HAS_QUEUES
+#undef PNC_QUEUES
+#undef PNC_RECORDS
+#undef PNC_INPUT_COUNT
+#undef PNC_MAX_EVENTS_PER_INSTANT
+#undef PNC_COUNT_MAX
+#undef PNC_TICKS_PER_TU
+#undef PNC_PRECISION
+#undef PNC_VALUE_MAX
+#undef PNC_COUNT_T
+#undef PNC_RANK_T
+#undef PNC_TRANSITION_T
+#undef PNC_VAR_T
+#undef PNC_CELL_T
+#undef PNC_NO_CELL
+#undef PNC_FLYING_T
+#undef PNC_READ_OFFSET
+#undef PNC_READ_PLACE
+#undef PNC_READ_RANK
+#undef PNC_READ_CELL
+#undef PNC_READ_COUNT
+#undef PNC_ARC_WEIGHT
+#undef PNC_SCAN
+#undef PNC_RANK
+#undef PNC_CLOCK_OF
+#undef PNC_CLOCK_TRANSITION
+#undef PNC_FT
+#undef PNC_CELLS
+#undef PNC_FIRST_CELL_0
 
 #endif /* HUMANOID_IMPLEMENTATION */
 #endif /* HUMANOID_H */

@@ -23,10 +23,9 @@
 
 #define MAX_CELLS 64
 
-static void print_line(void *ctx, const char *line) {
+static void print_trace(void *ctx, const char *text, uint32_t length) {
     (void)ctx;
-    fputs(line, stdout);
-    fputc('\n', stdout);
+    fwrite(text, 1, length, stdout);
 }
 
 /* "-12.5" -> -12500 at precision 3; 0 if it is not a number with <= `precision` decimals */
@@ -57,6 +56,27 @@ static int parse_scaled(const char *text, int precision, int64_t *out) {
     *out = sign * (whole + frac);
     return 1;
 }
+
+/* enum members, for the CSV cells (matched case-insensitively) */
+static const char *const enum_members[] = {
+    "HN",
+    "LA",
+    "RA",
+    "LF",
+    "RF",
+    "TR",
+    "LT",
+    "RT",
+    "LL",
+    "RL",
+    "alpha",
+    "beta",
+    "gamma",
+    "add",
+    "goto",
+    ""
+};
+static const int enum_first[] = { 0, 10, 13 };
 
 static int same_text_ignoring_case(const char *a, const char *b) {
     for (; *a != '\0' && *b != '\0'; a++, b++) {
@@ -129,7 +149,7 @@ static inline int64_t cell_number(const char *path, int line, const char *text, 
 static inline int64_t cell_enum(const char *path, int line, const char *text, int enum_id, int members) {
     int i;
     for (i = 0; i < members; i++) {
-        if (same_text_ignoring_case(text, humanoid_enum_names[humanoid_enum_offset[enum_id] + (uint32_t)i])) {
+        if (same_text_ignoring_case(text, enum_members[enum_first[enum_id] + i])) {
             return i;
         }
     }
@@ -238,11 +258,13 @@ static void load_Command(humanoid_state *s, int place, const char *path) {
     }
 }
 
+static const int record_of[] = { 0, 0, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1 };
+
 static void load(const char *name, humanoid_state *s, const char *path) {
     int p;
     for (p = 0; p < HUMANOID_PLACE_COUNT; p++) {
-        if (strcmp(humanoid_place_names[p], name) == 0) {
-            switch (humanoid_place_table[p].record) {
+        if (strcmp(humanoid_place_name(p), name) == 0) {
+            switch (record_of[p]) {
             case 0:
                 load_Command(s, p, path);
                 return;
@@ -266,7 +288,7 @@ int main(int argc, char **argv) {
         return 2;
     }
     humanoid_init(&state);
-    humanoid_set_trace(&state, print_line, NULL);
+    humanoid_set_trace(&state, print_trace, NULL);
     for (i = 2; i + 1 < argc; i += 2) {
         load(argv[i], &state, argv[i + 1]);
     }

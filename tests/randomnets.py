@@ -423,13 +423,14 @@ def batch_driver(bases: list[str]) -> str:
     lines = ["#include <stdio.h>", "#include <stdlib.h>"]
     for base in bases:
         lines += [f"#define {base.upper()}_IMPLEMENTATION", f'#include "{base}.h"']
-    lines += ["static void print_line(void *ctx, const char *line) { (void)ctx; puts(line); }",
+    lines += ["static void print_trace(void *ctx, const char *text, uint32_t length) "
+              "{ (void)ctx; fwrite(text, 1, length, stdout); }",
               "int main(int argc, char **argv) {", "    int k;", "    int64_t until;",
               "    if (argc != 3) return 2;", "    k = atoi(argv[1]);", "    until = (int64_t)atoll(argv[2]);",
               "    switch (k) {"]
     for k, base in enumerate(bases):
         lines += [f"    case {k}: {{", f"        static {base}_state s;", f"        {base}_init(&s);",
-                  f"        {base}_set_trace(&s, print_line, NULL);", f"        (void){base}_run_until(&s, until);",
+                  f"        {base}_set_trace(&s, print_trace, NULL);", f"        (void){base}_run_until(&s, until);",
                   f"        {base}_finish(&s, until);", "        break;", "    }"]
     lines += ["    default:", "        return 2;", "    }", "    return 0;", "}"]
     return "\n".join(lines) + "\n"

@@ -77,7 +77,9 @@ def test_header_uses_only_stdint_and_stdbool_and_no_heap(hostile):
     _, out = hostile
     header = (out / "x_star_slash_y.h").read_text(encoding="utf-8")
     code = re.sub(r"/\*.*?\*/", "", header, flags=re.S)
-    assert re.findall(r"#include\s*<([^>]+)>", code) == ["stdbool.h", "stdint.h"]
+    # and, on an AVR only, avr-libc's header for the tables in flash
+    assert re.findall(r"#include\s*<([^>]+)>", code) == ["stdbool.h", "stdint.h", "avr/pgmspace.h"]
+    assert re.search(r"#if defined\(__AVR__\)\n#include <avr/pgmspace.h>", code)
     for banned in ("malloc", "calloc", "realloc", "free(", "printf", "stdio", "FILE", "float", "double"):
         assert banned not in code, banned
 
@@ -95,7 +97,7 @@ def test_header_names_sources_hashes_and_version_without_timestamps(hostile):
 def test_each_table_row_names_its_element_and_line(hostile):
     _, out = hostile
     header = (out / "x_star_slash_y.h").read_text(encoding="utf-8")
-    assert re.search(r"\{0, 1u, -1, -1\}, /\* tHNa\+ \(line \d+\) \*/", header)
+    assert re.search(r"    \d+, /\* \d+ tHNa\+ \(line \d+\) \*/", header)  # the transition's arcs
     assert "* /" in header  # the `*/` in names was defused inside comments
 
 
@@ -194,8 +196,8 @@ C_API_MAIN = r"""
 #include "api.h"
 
 static int completions = 0;
-static void on_move(void *ctx, api_state *s) { (void)ctx; (void)s; completions++; }
-static void ignore(void *ctx, const char *line) { (void)ctx; (void)line; }
+static void on_move(void *ctx, api_state *s, int t) { (void)ctx; (void)s; completions += t == API_T_tMove; }
+static void ignore(void *ctx, const char *text, uint32_t length) { (void)ctx; (void)text; (void)length; }
 
 int main(void) {
     static api_state s;
@@ -205,7 +207,7 @@ int main(void) {
     int i, result = 0;
     api_init(&s);
     api_set_trace(&s, ignore, NULL);
-    api_on_complete(&s, API_T_tMove, on_move, NULL);
+    api_on_complete(&s, on_move, NULL);
     if (api_push_pCmd(&s, &beta) != API_OK || api_push_pCmd(&s, &alpha) != API_OK) return 1;
     if (api_run_until(&s, 1000) != API_OK) return 2;
     api_format_var(&s, API_V_angle, text, sizeof text);

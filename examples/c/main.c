@@ -46,14 +46,6 @@ static const int checkpoints[] = {0, 60, 120, 180, 240};
 static humanoid_state robot;                            /* static: in .bss, not on the stack */
 static uint32_t servo_moves[HUMANOID_TRANSITION_COUNT]; /* completed moves per transition */
 
-/* On a robot this is where the new angle would go to the joint's servo. */
-static void servo(void *context, humanoid_state *s)
-{
-    (void)s;
-    uint32_t *moves = context;
-    ++*moves;
-}
-
 /* The moving transitions are the ones named like 'tHNa+' and 'tHNa-'. */
 static int is_move(const char *name)
 {
@@ -64,13 +56,20 @@ static int is_move(const char *name)
     return *last == '+' || *last == '-';
 }
 
+/* Called after every completion: on a robot this is where a move's new angle
+ * would go to the joint's servo. */
+static void servo(void *context, humanoid_state *s, int transition)
+{
+    (void)s;
+    uint32_t *moves = context;
+    if (is_move(humanoid_transition_name(transition))) {
+        ++moves[transition];
+    }
+}
+
 static void attach_servos(void)
 {
-    for (int t = 0; t < HUMANOID_TRANSITION_COUNT; ++t) {
-        if (is_move(humanoid_transition_names[t])) {
-            humanoid_on_complete(&robot, t, servo, &servo_moves[t]);
-        }
-    }
+    humanoid_on_complete(&robot, servo, servo_moves);
 }
 
 /* Decimal digits without stdio (the board has none); at least min_digits. */
@@ -103,7 +102,7 @@ static void print_angles(int64_t ticks)
         char value[32];
         humanoid_format_var(&robot, shown[i], value, sizeof value);
         console_write(" ");
-        console_write(humanoid_var_names[shown[i]]);
+        console_write(humanoid_var_name(shown[i]));
         console_write("=");
         console_write(value);
     }
@@ -117,7 +116,7 @@ static void print_servo_moves(void)
     for (int t = 0; t < HUMANOID_TRANSITION_COUNT; ++t) {
         if (servo_moves[t] != 0u) {
             console_write(separator);
-            console_write(humanoid_transition_names[t]);
+            console_write(humanoid_transition_name(t));
             console_write(" ");
             write_digits(servo_moves[t], 1);
             separator = ", ";

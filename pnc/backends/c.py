@@ -1,7 +1,10 @@
-"""The C99 header and the C trace program: context for templates/controller.h.j2 and trace.c.j2.
+"""The C99 header and the C trace program: the IR's tables, the shared logic
+bodies, and pnc's C engine (pnc/runtime/pnc_engine.h/.c) verbatim.
 
-Every identifier comes from the IR (mangled by pnc.ir.names), every string
-through `c_string`, every comment through `c_comment`.
+templates/controller.h.j2 and trace.c.j2 lay out what this module computes:
+every identifier comes from the IR (mangled by pnc.ir.names), every string
+goes through `c_string`, every comment through `c_comment`, and every table
+gets the narrowest integer type its values need.
 """
 
 from __future__ import annotations
@@ -10,129 +13,288 @@ from dataclasses import dataclass
 
 import jinja2
 
-from pnc.backends.c_logic import c_int64, transition_functions
+from pnc.backends.c_logic import CBody, body_functions, c_int64, c_int_type
 from pnc.errors import error
-from pnc.ir.limits import MAX_EVENTS_PER_INSTANT, zeno_message
+from pnc.ir.limits import MAX_EVENTS_PER_INSTANT
 from pnc.ir.lower import enum_indices, raw_token
 from pnc.ir.names import c_comment, c_string
 from pnc.ir.program import Program
+from pnc.resources import data_dir
 from pnc.version import __version__
 
-_ERRORS = ("DIV_ZERO", "OVERFLOW", "RANGE", "NEGATIVE_FT", "QUEUE_OVERFLOW", "COUNT_OVERFLOW", "FAIL", "ZENO",
-           "BAD_PLACE")
+#: a C99 compiler need not accept longer string literals (-Woverlength-strings)
+STRING_CHUNK = 4000
+_KINDS = {"int": 0, "fixed": 1, "bool": 2, "enum": 3}
+#: how the engine reads a constant table of each type (from flash on an AVR)
+_READ = {"uint8_t": "PNC_R8", "uint16_t": "PNC_R16", "uint32_t": "PNC_R32", "int64_t": "PNC_R64"}
 
 
-def _byte_len(text: str) -> int:
-    return len(text.encode("utf-8"))
+def runtime_file(name: str) -> str:
+    return (data_dir("runtime") / name).read_text(encoding="utf-8")
 
 
-def line_max(low: Program) -> int:
-    """The longest trace line the header can format, plus the NUL."""
-    time = 22
-    names = [_byte_len(t.name) for t in low.transitions] or [0]
-    values = sum(1 + _byte_len(v.name) + 1 + 22 for v in low.variables)
-    event = time + 10 + max(names) + values
-    warn = time + 6 + max(names) + 1 + max([_byte_len(m) for m in low.warn_messages] or [0])
-    place_names = [_byte_len(p.name) for p in low.places] or [0]
-    errors = max([_byte_len(m) for m in low.fail_messages] or [0]) + max(names) + 16
-    errors = max(errors, max([_byte_len(v.name) for v in low.variables] or [0]) + max(names) + 20,
-                 max(place_names) + 30, _byte_len(zeno_message()) + 8)
-    end = time + 12 + errors
-    in_flight = 7 + sum(2 + n + 22 for n in names)
-    marking = time + 9 + sum(2 + n + 10 for n in place_names) + in_flight
-    return max(event, warn, end, marking, 64) + 1
+def _list(values, per_line: int = 16) -> str:
+    """Numbers for a C initialiser, `per_line` to a line (never empty: C has no empty initialiser)."""
+    items = [str(v) for v in values] or ["0"]
+    return ",\n    ".join(", ".join(items[i:i + per_line]) for i in range(0, len(items), per_line))
 
 
-def _int_type(limit: int, signed: bool = False) -> str:
-    for bits in (8, 16, 32):
-        if limit < 2 ** (bits - (1 if signed else 0)):
-            return f"{'' if signed else 'u'}int{bits}_t"
-    return "int64_t" if signed else "uint64_t"
+def _unsigned(limit: int) -> str:
+    return c_int_type(0, max(limit, 0))
 
 
-def header_context(low: Program) -> dict:
-    n, N = low.base, low.base.upper()
-    typed = [p for p in low.places if p.record]
-    record_ids = {r.name: i for i, r in enumerate(low.records)}
-    field_types = {"int": "int64_t", "fixed": "int64_t", "bool": "bool"}
-    enum_sizes = [len(e.members) for e in low.enums]
-    records = []
-    for r in low.records:
+def _offsets(lists) -> tuple[list[int], list[int]]:
+    """A CSR table: the start of each list (and the end of the last), and the flat entries."""
+    first, flat = [], []
+    for items in lists:
+        first.append(len(flat))
+        flat.extend(items)
+    first.append(len(flat))
+    return first, flat
+
+
+# --------------------------------------------------------------------------
+# Slots: persistent ones have their own cell, the others share scratch cells
+
+
+def slot_cells(program: Program) -> tuple[dict[int, int], dict[str, int]]:
+    """Global slot -> cell index in its record's slot array; record -> cells."""
+    cells: dict[int, int] = {}
+    persistent: dict[str, int] = {}
+    for i, slot in enumerate(program.slots):
+        if slot.persistent:
+            cells[i] = persistent.get(slot.record, 0)
+            persistent[slot.record] = cells[i] + 1
+    scratch: dict[str, int] = {}
+    for t in program.transitions:
+        used: dict[str, int] = {}
+        for i, slot in enumerate(program.slots):
+            if slot.transition == t.index and not slot.persistent:
+                cells[i] = persistent.get(slot.record, 0) + used.get(slot.record, 0)
+                used[slot.record] = used.get(slot.record, 0) + 1
+        for record, count in used.items():
+            scratch[record] = max(scratch.get(record, 0), count)
+    totals = {r.name: persistent.get(r.name, 0) + scratch.get(r.name, 0) for r in program.records}
+    return cells, totals
+
+
+def _c_bodies(program: Program, prefix: str, cells: dict[int, int]) -> list[CBody]:
+    records = {r.name: r.c_name for r in program.records}
+    bodies = []
+    for body in program.logic:
+        slot_params = [k for k, kind in enumerate(body.params) if kind == "slot"]
+        rows = tuple(tuple(cells[v] if k in slot_params else v for k, v in enumerate(row)) for row in body.rows)
+        slot_records = {k: records[program.slots[body.rows[0][k]].record] for k in slot_params}
+        bodies.append(CBody(body, rows, slot_records, prefix))
+    return bodies
+
+
+# --------------------------------------------------------------------------
+# The context
+
+
+def header_context(program: Program) -> dict:
+    n, N = program.base, program.base.upper()
+    cells, slot_totals = slot_cells(program)
+    bodies = _c_bodies(program, n, cells)
+    typed = [p for p in program.places if p.record]
+    queue_of = {p.index: q for q, p in enumerate(typed)}
+    record_ids = {r.name: i for i, r in enumerate(program.records)}
+    context = dict(
+        n=n, N=N, version=__version__, model_name=c_comment(program.name),
+        sources=[(c_comment(path), sha) for path, sha in program.sources],
+        precision=program.precision, scale=program.scale, max_events=MAX_EVENTS_PER_INSTANT,
+        place_count=len(program.places), transition_count=len(program.transitions),
+        var_count=len(program.variables), counter_max=program.limits.counter_max,
+        counter_type=f"uint{program.limits.counter_bits}_t", counter_note=_counter_note(program),
+        places=[dict(index=p.index, c=p.c_name, comment=_place_comment(p)) for p in program.places],
+        transitions=[dict(index=t.index, c=t.c_name, comment=_t_comment(t)) for t in program.transitions],
+        variables=[dict(index=v.index, c=v.c_name, comment=c_comment(v.name)) for v in program.variables],
+        enums=[dict(c=e.c_name, members=[(m_c, i, c_comment(m)) for i, (m, m_c) in enumerate(e.members)])
+               for e in program.enums],
+        records=_records(program, slot_totals),
+        typed_places=[dict(index=p.index, c=p.c_name, record_c=program.record(p.record).c_name,
+                           capacity=p.capacity, comment=_place_comment(p)) for p in typed],
+        read=_READ,
+        clock_step=program.policy.clock_step or 0,
+    )
+    context.update(_structure(program, queue_of, record_ids, cells, bodies))
+    context.update(_trace_tables(program))
+    context.update(_logic(program, bodies))
+    context["cost"] = _cost(program, context)
+    return context
+
+
+def _records(program: Program, slot_totals: dict[str, int]) -> list[dict]:
+    enum_sizes = [len(e.members) for e in program.enums]
+    rows, first = [], 0
+    for i, r in enumerate(program.records):
         fields = [dict(c=f[1], name=c_comment(f[0]), name_c=c_string(f[0]), kind=f[2], enum=f[3],
                        members=enum_sizes[f[3]] if f[2] == "enum" else 0,
-                       type=field_types.get(f[2]) or _int_type(max(enum_sizes[f[3]] if f[3] >= 0 else 1, 1)))
+                       type={"int": "int64_t", "fixed": "int64_t", "bool": "bool"}.get(f[2])
+                       or _unsigned(enum_sizes[f[3]] - 1))
                   for f in r.fields]
-        records.append(dict(c=r.c_name, name=c_comment(r.name), id=record_ids[r.name], fields=fields,
-                            slots=max(1, r.slots), pool=max(1, r.pool)))
-    pre, post, inhibit = _sparse(low, "inputs"), _sparse(low, "outputs"), _sparse(low, "inhibitors")
-    unproven = low.limits.unproven()
+        pool = max(1, r.pool)
+        rows.append(dict(c=r.c_name, name=c_comment(r.name), id=i, fields=fields, pool=pool,
+                         slots=max(1, slot_totals.get(r.name, 0)), first_cell=first))
+        first += pool
+    return rows
+
+
+def _structure(program: Program, queue_of, record_ids, cells, bodies) -> dict:
+    """The net's tables: arcs, readers, queues, in flight, clock."""
+    rank = {t: r for r, t in enumerate(program.scan_order)}
+    arcs_of, arc_rows, places, weights, tokens = [], [], [], [], []
+    for t in program.transitions:
+        body = program.logic[t.logic] if t.logic >= 0 else None
+        row = body.rows[t.row] if body else ()
+        select_index = {row[s.slot]: j for j, s in enumerate(body.selects)} if body else {}
+        arc_rows.append(len(places))
+        for i in t.inputs:
+            places.append(i.place)
+            weights.append(i.weight)
+            tokens.append(0x80 | select_index[i.select] if i.select >= 0 else (cells[i.keep] if i.keep >= 0 else 255))
+        for p, w in t.inhibitors:
+            places.append(p)
+            weights.append(w)
+            tokens.append(255)
+        for o in t.outputs:
+            places.append(o.place)
+            weights.append(o.weight)
+            tokens.append(cells[o.slot] if o.slot >= 0 else 255)
+        arcs_of.append((len(t.inputs), len(t.inhibitors)))
+    arc_rows.append(len(places))
+    place_first, place_readers = _offsets([[rank[t] for t in p.readers] for p in program.places])
+    var_first, var_readers = _offsets([[rank[t] for t in v.readers] for v in program.variables])
+    clocks = [t.index for t in program.transitions if t.clock]
+    total_cells = sum(max(1, r.pool) for r in program.records)
+    offsets = max(len(places), len(place_readers), len(var_readers), 1)
+    identity = list(program.scan_order) == list(range(len(program.transitions)))
+    typed = [p for p in program.places if p.record]
     return dict(
-        n=n, N=N, version=__version__, model_name=c_comment(low.name),
-        sources=[(c_comment(path), sha) for path, sha in low.sources],
-        precision=low.precision, scale=low.scale, max_events=MAX_EVENTS_PER_INSTANT,
-        place_count=len(low.places), transition_count=len(low.transitions), var_count=len(low.variables),
-        var_array=max(1, len(low.variables)), place_array=max(1, len(low.places)),
-        transition_array=max(1, len(low.transitions)), slot_array=max(1, len(low.slots)),
-        line_max=line_max(low), errors=list(enumerate(_ERRORS, 1)),
-        counter_type=f"uint{low.limits.counter_bits}_t", counter_max=low.limits.counter_max,
-        counter_note=_counter_note(low, unproven),
-        max_capacity=max([p.capacity for p in typed] or [0]),
-        places=[dict(index=p.index, c=p.c_name, comment=_place_comment(p), name=c_string(p.name),
-                     record=record_ids.get(p.record, -1), capacity=p.capacity, offset=p.offset, m0=p.m0,
-                     typed=bool(p.record), record_c=_record_c(low, p.record)) for p in low.places],
-        used_records=sorted({_record_c(low, p.record) for p in typed}),
-        typed_places=[dict(index=p.index, c=p.c_name, name=c_string(p.name), record_c=_record_c(low, p.record),
-                           comment=_place_comment(p)) for p in typed],
-        initial_tokens=[dict(place=p.index, record_c=_record_c(low, p.record),
-                             init=initialiser(low, p.record, tok), comment=c_comment(p.name))
+        identity_scan=identity, scan=_list(program.scan_order), rank=_list(rank[t] for t in range(len(rank))),
+        rank_type=_unsigned(len(program.transitions)), transition_type=_unsigned(len(program.transitions)),
+        place_type=_unsigned(len(program.places)), var_type=_unsigned(len(program.variables)),
+        offset_type=_unsigned(offsets), cell_type=_unsigned(total_cells + 1), no_cell=_max_of(_unsigned(total_cells + 1)),
+        arc_first=_list(arc_rows), arc_inputs=_list(i for i, _ in arcs_of), arc_inhibitors=_list(h for _, h in arcs_of),
+        arc_place=_list(places), unit_weights=all(w == 1 for w in weights),
+        weight_type=_unsigned(max(weights + [1])), arc_weight=_list(weights), arc_token=_list(tokens),
+        arc_rows=[dict(comment=_t_comment(t), first=arc_rows[t.index]) for t in program.transitions],
+        arc_total=arc_rows[-1],
+        place_readers_first=_list(place_first), place_readers=_list(place_readers),
+        var_readers_first=_list(var_first), var_readers=_list(var_readers),
+        m0=_list(0 if p.record else p.m0 for p in program.places),
+        inputs=[p.index for p in program.places if p.is_input],
+        queues=len(typed), place_queue=_list(queue_of.get(p.index, 255) for p in program.places),
+        typed_record=_list(record_ids[p.record] for p in typed),
+        queue_capacity=_list(p.capacity for p in typed),
+        total_cells=total_cells, in_flight=max(1, len(program.transitions)),
+        flying_type=_unsigned(len(program.transitions) + 1),
+        clocks=len(clocks), clock_transitions=_list(clocks),
+        clock_of=_list(clocks.index(t.index) if t.clock else 255 for t in program.transitions),
+        selects=max([len(b.body.selects) for b in bodies] + [1]),
+        initial_tokens=[dict(place=p.index, record_c=program.record(p.record).c_name,
+                             init=initialiser(program, p.record, tok), comment=c_comment(p.name))
                         for p in typed for tok in p.m0_tokens],
-        transitions=[dict(index=t.index, c=t.c_name, name=c_string(t.name), comment=_t_comment(t),
-                          priority=t.priority, ft=str(t.firing_time) if -2 ** 31 < t.firing_time < 2 ** 31 else c_int64(t.firing_time), clock=int(t.clock),
-                          **_logic_flags(low, t))
-                     for t in low.transitions],
-        pre=pre, post=post, inhibit=inhibit,
-        scan=", ".join(str(i) for i in low.scan_order) or "0",
-        variables=[dict(index=v.index, c=v.c_name, name=c_string(v.name), comment=c_comment(v.name),
-                        kind={"int": 0, "fixed": 1, "bool": 2, "enum": 3}[v.kind], enum=v.enum,
-                        init=c_int64(v.initial), line=v.line) for v in low.variables],
-        enums=[dict(c=e.c_name, members=[(m_c, i, c_comment(m), c_string(m)) for i, (m, m_c) in enumerate(e.members)])
-               for e in low.enums],
-        enum_offsets=_enum_offsets(low),
-        enum_names=[c_string(m) for e in low.enums for m, _ in e.members] or ['""'],
-        records=records, slot_local=", ".join(str(s.local) for s in low.slots) or "0",
-        inputs=[p.index for p in low.places if p.is_input],
-        warn_messages=[c_string(m) for m in low.warn_messages] or ['""'],
-        fail_messages=[c_string(m) for m in low.fail_messages] or ['""'],
-        zeno=c_string(zeno_message()),
-        logic=[block for t in range(len(low.transitions)) for block in transition_functions(low, t, n)],
-        cost=_cost(low, pre, inhibit),
-        weight_type=_int_type(max([e.weight for t in low.transitions for e in t.inputs + t.outputs]
-                                  + [w for t in low.transitions for _, w in t.inhibitors] + [1])),
-        slot_type=_int_type(len(low.slots) + 1, signed=True),
-        start_type=_int_type(max(pre["total"], post["total"], inhibit["total"], len(low.slots), 1)),
-        cap_type=_int_type(max([p.capacity + p.offset for p in low.places] + [p.m0 for p in low.places] + [1])),
-        ft_type="int32_t" if all(-2 ** 31 <= t.firing_time < 2 ** 31 for t in low.transitions) else "int64_t",
-        prio_type=_int_type(max([abs(t.priority) for t in low.transitions] + [1]) + 1, signed=True),
-        index_type=_int_type(max(len(low.places), len(low.transitions), len(low.slots), 1) + 1),
+        var_init=[(v.index, c_int64(v.initial)) for v in program.variables if v.initial != 0],
     )
 
 
-def _logic_flags(low: Program, t) -> dict:
-    body = low.logic[t.logic] if t.logic >= 0 else None
-    return dict(has_try=bool(body and body.has_try), has_start=bool(body and body.on_start),
-                has_ft=bool(body and body.firing_time is not None), has_complete=bool(body and body.on_complete))
+def _max_of(c_type: str) -> str:
+    return {"uint8_t": "0xFFu", "uint16_t": "0xFFFFu", "uint32_t": "0xFFFFFFFFu"}[c_type]
 
 
-def _counter_note(low: Program, unproven) -> str:
+def _trace_tables(program: Program) -> dict:
+    """The names and messages the trace prints, in string chunks (flash on an AVR)."""
+    chunks: list[list[bytes]] = [[b""]]
+    sizes = [1]
+    position: dict[str, int] = {"": 0}
+
+    def add(text: str) -> int:
+        if text in position:
+            return position[text]
+        data = text.encode("utf-8")
+        if sizes[-1] + len(data) + 1 > STRING_CHUNK:
+            chunks.append([])
+            sizes.append(0)
+        offset = (len(chunks) - 1) * 8192 + sizes[-1]
+        chunks[-1].append(data)
+        sizes[-1] += len(data) + 1
+        position[text] = offset
+        return offset
+
+    place_at = [add(p.name) for p in program.places]
+    transition_at = [add(t.name) for t in program.transitions]
+    var_at = [add(v.name) for v in program.variables]
+    enum_at = [add(m) for e in program.enums for m, _ in e.members]
+    enum_first, total = [], 0
+    for e in program.enums:
+        enum_first.append(total)
+        total += len(e.members)
+    warn_at = [add(m) for m in program.warn_messages]
+    fail_at = [add(m) for m in program.fail_messages]
+    longest = max([len(m.encode("utf-8")) for e in program.enums for m, _ in e.members] + [0])
+    return dict(
+        name_chunks=[c_string("".join(piece.decode("utf-8") + "\0" for piece in chunk)) for chunk in chunks],
+        place_name_at=_list(place_at), transition_name_at=_list(transition_at), var_name_at=_list(var_at),
+        enum_name_at=_list(enum_at), enum_first=_list(enum_first), warn_at=_list(warn_at), fail_at=_list(fail_at),
+        var_kind=_list(_KINDS[v.kind] for v in program.variables), var_enum=_list(max(v.enum, 0) for v in program.variables),
+        value_max=max(24, longest + 1),
+    )
+
+
+def _logic(program: Program, bodies: list[CBody]) -> dict:
+    functions, row_tables = [], []
+    for body in bodies:
+        note = _body_note(program, body.body)
+        if body.has_params:
+            types = body.field_types()
+            fields = " ".join(f"{ty} p{k};" for k, ty in enumerate(types))
+            rows = ",\n    ".join(
+                "{" + ", ".join(_c_value(v, ty) for v, ty in zip(row, types)) + "}"
+                + f" /* {c_comment(program.transitions[t].name)} */" for row, t in zip(body.rows, body.body.instances))
+            row_tables.append(dict(type=body.row_type, fields=fields, table=f"{body.row_type}s", rows=rows,
+                                   count=len(body.rows), note=note))
+        functions += body_functions(program, body, note)
+    row_count = max([len(b.rows) for b in bodies] + [1])
+    fts = [t.firing_time for t in program.transitions]
+    return dict(
+        row_tables=row_tables, functions=functions,
+        body_of=_list(t.logic if t.logic >= 0 else 255 for t in program.transitions),
+        row_of=_list(max(t.row, 0) for t in program.transitions), row_type=_unsigned(row_count),
+        bodies=[dict(index=b.body.index, params=b.has_params, row_type=b.row_type, table=f"{b.row_type}s",
+                     has_try=b.body.has_try, has_wake=b.body.wake is not None,
+                     has_start=bool(b.body.on_start), has_ft=b.body.firing_time is not None,
+                     has_complete=bool(b.body.on_complete)) for b in bodies],
+        zero_ft=all(ft == 0 for ft in fts), ft=_list(c_int64(ft) for ft in fts),
+        journal=max([_assigned_count(b.body) for b in bodies] + [1]),
+        has_logic=bool(bodies),
+    )
+
+
+def _c_value(value: int, c_type: str) -> str:
+    return c_int64(value) if c_type == "int64_t" else (f"{value}u" if c_type.startswith("u") else str(value))
+
+
+def _assigned_count(body) -> int:
+    from pnc.ir.lower import assigned
+
+    return max(len(assigned(body.on_start)), len(assigned(body.on_complete)))
+
+
+def _body_note(program: Program, body) -> str:
+    first = program.transitions[body.instances[0]]
+    more = len(body.instances) - 1
+    return c_comment(first.name) + (f" and {more} more" if more else "") + (f" (line {first.line})" if first.line else "")
+
+
+def _counter_note(program: Program) -> str:
+    unproven = program.limits.unproven()
+    bits = program.limits.counter_bits
     if unproven:
         listed = ", ".join(c_comment(p) for p in unproven[:12]) + (" ..." if len(unproven) > 12 else "")
-        return (f"uint{low.limits.counter_bits}_t, checked on every deposit: no bound proven for "
-                f"{len(unproven)} place(s): {listed}")
-    return f"uint{low.limits.counter_bits}_t (every place has a proven bound), still checked on every deposit"
-
-
-def _record_c(low: Program, record: str | None) -> str:
-    return next((r.c_name for r in low.records if r.name == record), "")
+        return f"uint{bits}_t, checked on every deposit: no bound proven for {len(unproven)} place(s): {listed}"
+    return f"uint{bits}_t (every place has a proven bound), still checked on every deposit"
 
 
 def _place_comment(p) -> str:
@@ -146,49 +308,25 @@ def _t_comment(t) -> str:
     return f"{c_comment(t.name)}{line}"
 
 
-def _sparse(low: Program, which: str) -> dict:
-    """A sparse table: one row per transition, start offsets, flat entries."""
-    starts, rows, total = [], [], 0
-    for t in low.transitions:
-        entries = getattr(t, which)
-        starts.append(total)
-        if which == "inputs":
-            cells = [f"{{{e.place}, {e.weight}u, {e.select}, {e.keep}}}" for e in entries]
-        elif which == "outputs":
-            cells = [f"{{{e.place}, {e.weight}u, {e.slot}}}" for e in entries]
-        else:
-            cells = [f"{{{p}, {w}u}}" for p, w in entries]
-        rows.append(dict(cells=", ".join(cells), comment=_t_comment(t), empty=not cells))
-        total += len(cells)
-    starts.append(total)
-    return dict(starts=", ".join(map(str, starts)), rows=rows, total=total, max_row=max([len(getattr(t, which)) for t in low.transitions] or [0]))
+def _cost(program: Program, context: dict) -> dict:
+    """The worst case of one event, for the header's comment."""
+    place_marks = max([len(p.readers) for p in program.places] + [0])
+    var_marks = max([len(v.readers) for v in program.variables] + [0])
+    arcs = max([len(t.inputs) + len(t.inhibitors) + len(t.outputs) for t in program.transitions] + [0])
+    capacity = max([p.capacity for p in program.places] + [0])
+    return dict(arcs=arcs, place_marks=place_marks, var_marks=var_marks, capacity=capacity,
+                selects=context["selects"], in_flight=context["in_flight"], transitions=len(program.transitions),
+                clocks=context["clocks"])
 
 
-def _enum_offsets(low: Program) -> str:
-    offsets, total = [], 0
-    for e in low.enums:
-        offsets.append(total)
-        total += len(e.members)
-    return ", ".join(map(str, offsets)) or "0"
-
-
-def _cost(low: Program, pre: dict, inhibit: dict) -> dict:
-    t_count = len(low.transitions)
-    capacity = max([p.capacity for p in low.places] or [0])
-    selects = max([len(b.selects) for b in low.logic] or [0])
-    per_scan = t_count * (pre["max_row"] + inhibit["max_row"] + selects * capacity)
-    return dict(per_scan=per_scan, per_event=per_scan + t_count, transitions=t_count, capacity=capacity,
-                selects=selects)
-
-
-def initialiser(low: Program, record: str, raw: tuple[int, ...]) -> str:
+def initialiser(program: Program, record: str, raw: tuple[int, ...]) -> str:
     """A C99 initialiser for one token of `record` (raw field values)."""
-    rec = next(r for r in low.records if r.name == record)
-    enums = low.enums
+    rec = program.record(record)
+    enums = program.enums
     cells = []
-    for (name, c_field, kind, enum), value in zip(rec.fields, raw):
+    for (_name, _c_field, kind, enum), value in zip(rec.fields, raw):
         if kind == "enum":
-            cells.append(f"{low.base.upper()}_{enums[enum].c_name}_{enums[enum].members[value][1]}")
+            cells.append(f"{program.base.upper()}_{enums[enum].c_name}_{enums[enum].members[value][1]}")
         elif kind == "bool":
             cells.append("true" if value else "false")
         else:
@@ -196,12 +334,25 @@ def initialiser(low: Program, record: str, raw: tuple[int, ...]) -> str:
     return "{" + ", ".join(cells) + "}"
 
 
-def render_header(low: Program, env: jinja2.Environment) -> str:
-    return env.get_template("controller.h.j2").render(**header_context(low))
+def render_header(program: Program, env: jinja2.Environment) -> str:
+    return env.get_template("controller.h.j2").render(
+        engine_h=runtime_file("pnc_engine.h"), engine_c=runtime_file("pnc_engine.c"), **header_context(program))
 
 
-def render_trace_program(low: Program, env: jinja2.Environment) -> str:
-    return env.get_template("trace.c.j2").render(**header_context(low))
+def render_trace_program(program: Program, env: jinja2.Environment) -> str:
+    context = header_context(program)
+    used = {p.record for p in program.places if p.record}
+    records = [dict(r, used=program.records[r["id"]].name in used) for r in context["records"]]
+    enum_first, total = [], 0
+    for e in program.enums:
+        enum_first.append(str(total))
+        total += len(e.members)
+    record_ids = {r.name: i for i, r in enumerate(program.records)}
+    return env.get_template("trace.c.j2").render(**{
+        **context, "records": records,
+        "enum_names": [c_string(m) for e in program.enums for m, _ in e.members],
+        "enum_first_list": ", ".join(enum_first) or "0",
+        "place_record_list": ", ".join(str(record_ids.get(p.record, -1)) for p in program.places) or "0"})
 
 
 @dataclass(frozen=True)
@@ -212,17 +363,17 @@ class CTokenSpelling:
     state_type: str
     record_type: str
     push_function: str
-    low: Program
+    program: Program
     record: str
 
     def initialiser(self, token) -> str:
-        return initialiser(self.low, self.record, raw_token(enum_indices(self.low), token))
+        return initialiser(self.program, self.record, raw_token(enum_indices(self.program), token))
 
 
-def c_token_spelling(low: Program, place: str) -> CTokenSpelling:
-    row = next((p for p in low.places if p.name == place and p.record), None)
+def c_token_spelling(program: Program, place: str) -> CTokenSpelling:
+    row = next((p for p in program.places if p.name == place and p.record), None)
     if row is None:
-        raise error(f"'{place}' is not a typed place of {low.name}")
-    record = next(r for r in low.records if r.name == row.record)
-    return CTokenSpelling(f"{low.base}_state", f"{low.base}_{record.c_name}", f"{low.base}_push_{row.c_name}",
-                          low, row.record)
+        raise error(f"'{place}' is not a typed place of {program.name}")
+    record = program.record(row.record)
+    return CTokenSpelling(f"{program.base}_state", f"{program.base}_{record.c_name}",
+                          f"{program.base}_push_{row.c_name}", program, row.record)

@@ -1,4 +1,4 @@
-"""IR logic bodies -> C99 statements, as three-address code.
+"""IR logic bodies -> C99 functions, one set per shared body, as three-address code.
 
 C leaves the order in which function arguments are evaluated open, so every
 checked operation gets its own statement and temporary, followed by
@@ -6,15 +6,24 @@ checked operation gets its own statement and temporary, followed by
 pnc.model.evaluate reports.  Values are int64 (raw: fixed scaled, bools
 0/1, enum members by index).
 
-Where a body's parameters come from is a `CParams` strategy: `RowParams`
-writes one instance's values as constants (one C function per transition).
+A body's functions take the state and a pointer to one row of its parameter
+table (`const <model>_row<k> *p`): `p->p3` is parameter 3 of the instance
+being run.  The dispatchers (`<model>_logic_try` ...) find the body and row of
+a transition and call them; the engine (pnc/runtime/pnc_engine.c) calls the
+dispatchers.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from pnc.ir.program import (Clock, Const, Fail, Logic, Node, Op, Param, Program, SetVar, TokenField, Tokens, Var,
-                            Warn, When)
+                            Wake, WakeAll, WakeAny, WakeAt, WakeIf, WakePoll, Warn, When)
 from pnc.model.evaluate import INT64_MIN
+
+_WAKE_OPS = {"ge": 0, "gt": 1, "le": 2, "lt": 3, "eq": 4, "ne": 5}
+_CHECKED = {"add", "sub", "mul", "div", "mod", "fmul", "fdiv", "neg", "abs"}
+_COMPARE = {"eq": "==", "ne": "!=", "lt": "<", "le": "<=", "gt": ">", "ge": ">="}
 
 
 def c_int64(value: int) -> str:
@@ -23,48 +32,43 @@ def c_int64(value: int) -> str:
     return f"INT64_C({value})" if value >= 0 else f"(-INT64_C({-value}))"
 
 
-class RowParams:
-    """One instance's parameter values, written into the code as constants."""
-
-    def __init__(self, program: Program, body: Logic, row: tuple[int, ...]):
-        self.program, self.body, self.row = program, body, row
-
-    def value(self, k: int) -> str:
-        return c_int64(self.row[k])
-
-    def var(self, k: int) -> str:
-        return f"s->vars[{self.row[k]}]"
-
-    def var_index(self, k: int) -> str:
-        return str(self.row[k])
-
-    def place(self, k: int) -> str:
-        return str(self.row[k])
-
-    def slot(self, k: int) -> str:
-        """The state member holding the token of slot parameter k."""
-        slot = self.program.slots[self.row[k]]
-        record = self.program.record(slot.record)
-        return f"s->slot_{record.c_name}[{slot.local}]"
-
-    def slot_index(self, k: int) -> str:
-        return str(self.row[k])
-
-    def slot_record(self, k: int) -> str:
-        return self.program.slots[self.row[k]].record
+def c_int_type(low: int, high: int) -> str:
+    """The narrowest C integer type holding low .. high."""
+    for bits in (8, 16, 32):
+        if 0 <= low and high < 2 ** bits:
+            return f"uint{bits}_t"
+        if -(2 ** (bits - 1)) <= low and high < 2 ** (bits - 1):
+            return f"int{bits}_t"
+    return "int64_t"
 
 
-_CHECKED = {"add": "add", "sub": "sub", "mul": "mul", "div": "div", "mod": "mod", "fmul": "fmul", "fdiv": "fdiv"}
-_COMPARE = {"eq": "==", "ne": "!=", "lt": "<", "le": "<=", "gt": ">", "ge": ">="}
+@dataclass(frozen=True)
+class CBody:
+    """The C spelling of one body: its row type and the C value of every row."""
+
+    body: Logic
+    rows: tuple[tuple[int, ...], ...]   # the IR rows, slots replaced by their C cells
+    slot_records: dict[int, str]        # slot parameter -> record C name
+    prefix: str
+
+    @property
+    def row_type(self) -> str:
+        return f"{self.prefix}_row{self.body.index}"
+
+    @property
+    def has_params(self) -> bool:
+        return bool(self.body.params)
+
+    def field_types(self) -> list[str]:
+        return [c_int_type(min(column), max(column)) for column in zip(*self.rows)] if self.rows[0] else []
 
 
 class CLogic:
-    """C statements for one body's expressions and statements.  `prefix` is
-    the generated identifier prefix (`humanoid`), `bail` the statement that
-    leaves the current function after an error."""
+    """C statements for one body.  `bail` is the statement that leaves the
+    current function after an error."""
 
-    def __init__(self, program: Program, params, prefix: str):
-        self.program, self.params, self.prefix = program, params, prefix
+    def __init__(self, program: Program, body: CBody):
+        self.program, self.body, self.prefix = program, body, body.prefix
         self.scale = program.scale
         self.lines: list[str] = []
         self.depth = 1
@@ -88,25 +92,33 @@ class CLogic:
     def call(self, helper: str, *args: str) -> str:
         return self.temp(f"{self.prefix}_{helper}(s, {', '.join(args)})", checked=True)
 
-    def field(self, node: TokenField) -> str:
-        record = self.program.record(self.params.slot_record(node.param))
-        return f"{self.params.slot(node.param)}.{record.fields[node.field][1]}"
+    # ---- parameters ----
+    def param(self, k: int) -> str:
+        return f"p->p{k}"
 
+    def var(self, k: int) -> str:
+        return f"s->vars[{self.param(k)}]"
+
+    def slot(self, k: int) -> str:
+        return f"s->slot_{self.body.slot_records[k]}[{self.param(k)}]"
+
+    # ---- expressions ----
     def expr(self, node: Node) -> str:
         if isinstance(node, Const):
             return c_int64(node.value)
         if isinstance(node, Param):
-            return self.params.value(node.index)
+            return f"(int64_t){self.param(node.index)}"
         if isinstance(node, Var):
-            return self.params.var(node.param)
+            return self.var(node.param)
         if isinstance(node, TokenField):
-            return f"(int64_t){self.field(node)}"
+            record = next(r for r in self.program.records if r.c_name == self.body.slot_records[node.param])
+            return f"(int64_t){self.slot(node.param)}.{record.fields[node.field][1]}"
         if isinstance(node, Clock):
             return "s->now"
         if isinstance(node, Tokens):
             # through a function: a cast of a narrow counter would let gcc flag
             # comparisons with negative constants as always false (-Wtype-limits)
-            return f"{self.prefix}_count_of(s, {self.params.place(node.param)})"
+            return f"{self.prefix}_count_of(s, (int){self.param(node.param)})"
         assert isinstance(node, Op), node
         return self._op(node)
 
@@ -120,22 +132,16 @@ class CLogic:
             return self._branch(self.expr(args[0]), lambda: self.expr(args[1]), lambda: self.expr(args[2]))
         values = [self.expr(a) for a in args]
         if op in _CHECKED:
-            return self.call(_CHECKED[op], *values)
+            return self.call(op, *values)
         if op in _COMPARE:
             return self.temp(f"({values[0]} {_COMPARE[op]} {values[1]})", False)
         if op == "not":
             return self.temp(f"!{values[0]}", False)
-        if op in ("neg", "abs"):
-            return self.call(op, values[0])
         if op == "scale":
             return self.call("mul", values[0], c_int64(self.scale))
         if op == "unscale":
             return self.call("div", values[0], c_int64(self.scale))
-        if op in ("min", "max"):
-            sign = "<" if op == "min" else ">"
-            return self.temp(f"({values[0]} {sign} {values[1]} ? {values[0]} : {values[1]})", False)
-        assert op == "clamp", op
-        return self.temp(f"{self.prefix}_clamp({values[0]}, {values[1]}, {values[2]})", False)
+        return self.temp(f"{self.prefix}_{op}({', '.join(values)})", False)  # min, max, clamp
 
     def _branch(self, condition: str, then, otherwise) -> str:
         name = f"t{self.temps}"
@@ -152,7 +158,8 @@ class CLogic:
         self.emit("}")
         return name
 
-    def body(self, stmts) -> None:
+    # ---- statements ----
+    def statements(self, stmts) -> None:
         for stmt in stmts:
             if isinstance(stmt, SetVar):
                 self._assign(stmt)
@@ -160,73 +167,143 @@ class CLogic:
                 condition = self.expr(stmt.condition)
                 self.emit(f"if ({condition}) {{")
                 self.depth += 1
-                self.body(stmt.then)
+                self.statements(stmt.then)
                 self.depth -= 1
                 if stmt.otherwise:
                     self.emit("} else {")
                     self.depth += 1
-                    self.body(stmt.otherwise)
+                    self.statements(stmt.otherwise)
                     self.depth -= 1
                 self.emit("}")
             elif isinstance(stmt, Warn):
                 self.emit(f"{self.prefix}_warn(s, (int){self.expr(stmt.message)});")
             elif isinstance(stmt, Fail):
-                self.emit(f"{self.prefix}_fail(s, {self.prefix.upper()}_ERR_FAIL, (int){self.expr(stmt.message)});")
+                self.emit(f"{self.prefix}_fail(s, PNC_ERR_FAIL, (int){self.expr(stmt.message)});")
                 self.emit(self.bail)
 
     def _assign(self, stmt: SetVar) -> None:
         value = self.expr(stmt.value)
+        if not value.startswith("t"):
+            value = self.temp(value, False)  # `x = x` must not compare x with itself
         checks = [f"{value} < {self.expr(stmt.low)}"] if stmt.low is not None else []
         checks += [f"{value} > {self.expr(stmt.high)}"] if stmt.high is not None else []
+        index = f"(int){self.param(stmt.param)}"
         if checks:
             self.emit(f"if ({' || '.join(checks)}) {{")
-            self.emit(f"    {self.prefix}_fail(s, {self.prefix.upper()}_ERR_RANGE, {self.params.var_index(stmt.param)});")
+            self.emit(f"    {self.prefix}_fail(s, PNC_ERR_RANGE, {index});")
             self.emit(f"    {self.bail}")
             self.emit("}")
-        self.emit(f"{self.params.var(stmt.param)} = {value};")
+        target = self.var(stmt.param)
+        self.emit(f"if ({value} != {target}) {{")
+        self.emit(f"    {self.prefix}_touch_var(s, {index}, {target});")
+        self.emit(f"    {target} = {value};")
+        self.emit("}")
+
+    def selects(self, found_position: bool, missing: str) -> None:
+        """Bind the body's selects, each to the first matching token in FIFO order."""
+        for j, select in enumerate(self.body.body.selects):
+            record = self.body.slot_records[select.slot]
+            first = next(i for i, r in enumerate(self.program.records) if r.c_name == record)
+            self.emit("{")
+            self.depth += 1
+            self.emit("PNC_CELL_T c;")
+            self.emit("uint16_t i = 0;")
+            self.emit(f"for (c = s->queue_head[PNC_R8({self.prefix}_place_queue[{self.param(select.place)}])]; "
+                      f"c != PNC_NO_CELL; c = s->next_cell[c], i++) {{")
+            self.depth += 1
+            self.emit(f"{self.slot(select.slot)} = s->pool_{record}[c - PNC_FIRST_CELL_{first}];")
+            if select.where is not None:
+                value = self.expr(select.where)
+                self.emit(f"if ({value}) {{")
+                self.emit("    break;")
+                self.emit("}")
+            else:
+                self.emit("break;")
+            self.depth -= 1
+            self.emit("}")
+            self.emit(f"if (c == PNC_NO_CELL) {{ {missing} }}")
+            if found_position:
+                self.emit(f"s->positions[{j}] = i;")
+            else:
+                self.emit("(void)i;")
+            self.depth -= 1
+            self.emit("}")
 
 
-def transition_functions(program: Program, t: int, prefix: str) -> list[str]:
-    """The C functions of one transition's logic (`<prefix>_try_<t>` ...), its row's values as constants."""
-    from pnc.ir.names import c_comment
+# --------------------------------------------------------------------------
+# The functions of one body
 
-    found = program.logic_of(t)
-    if found is None:
-        return []
-    body, row = found
-    params = RowParams(program, body, row)
-    emit = CLogic(program, params, prefix)
-    transition = program.transitions[t]
-    note = f"/* {c_comment(transition.name)} (line {transition.line}) */"
-    state = f"{prefix}_state *s"
+
+def _function(signature: str, note: str, lines: list[str]) -> str:
+    used = ["    (void)s;"] + (["    (void)p;"] if "*p)" in signature else [])
+    return f"/* {note} */\n{signature} {{\n" + "\n".join(used + lines) + "\n}"
+
+
+def body_functions(program: Program, body: CBody, note: str) -> list[str]:
+    """The row table and the functions of one shared body."""
+    b, n = body.body, body.prefix
+    params = f", const {body.row_type} *p" if body.has_params else ""
+    emit = CLogic(program, body)
     blocks = []
-    if body.has_try:
+    if b.has_try:
         emit.start("return false;")
-        for s in body.selects:
-            record = program.record(params.slot_record(s.slot))
-            i, place = f"i{s.slot}", params.place(s.place)
-            emit.emit(f"uint32_t {i};")
-            emit.emit(f"for ({i} = 0; {i} < (uint32_t)s->marking[{place}]; {i}++) {{")
-            emit.depth += 1
-            emit.emit(f"{prefix}_get_{record.c_name}(s, {place}, {i}, &{params.slot(s.slot)});")
-            emit.emit(f"if ({emit.expr(s.where)}) break;" if s.where is not None else "break;")
-            emit.depth -= 1
-            emit.emit("}")
-            emit.emit(f"if ({i} >= (uint32_t)s->marking[{place}]) return false;")
-            emit.emit(f"s->positions[{params.slot_index(s.slot)}] = {i};")
-        emit.emit(f"return {emit.expr(body.guard)} != 0;" if body.guard is not None else "return true;")
-        blocks.append(f"{note}\nstatic bool {prefix}_try_{t}({state}) {{\n    (void)s;\n" + "\n".join(emit.lines) + "\n}")
-    if body.on_start:
+        emit.selects(True, "return false;")
+        emit.emit(f"return {emit.expr(b.guard)} != 0;" if b.guard is not None else "return true;")
+        blocks.append(_function(f"static bool {n}_try{b.index}({n}_state *s{params})", note, emit.lines))
+    if b.wake is not None:
+        blocks += _wake_functions(program, body, note, params)
+    if b.on_start or b.firing_time is not None:
+        returns = b.firing_time is not None
+        emit.start("return 0;" if returns else "return;")
+        emit.statements(b.on_start)
+        if returns:
+            value = emit.expr(b.firing_time)
+            emit.emit(f"return {value};")
+        kind = "int64_t" if returns else "void"
+        blocks.append(_function(f"static {kind} {n}_start{b.index}({n}_state *s{params})", note, emit.lines))
+    if b.on_complete:
         emit.start("return;")
-        emit.body(body.on_start)
-        blocks.append(f"{note}\nstatic void {prefix}_start_{t}({state}) {{\n    (void)s;\n" + "\n".join(emit.lines) + "\n}")
-    if body.firing_time is not None:
-        emit.start("return 0;")
-        value = emit.expr(body.firing_time)
-        emit.emit(f"return {value};")
-        blocks.append(f"{note}\nstatic int64_t {prefix}_ft_{t}({state}) {{\n    (void)s;\n" + "\n".join(emit.lines) + "\n}")
-    if body.on_complete:
-        emit.start("return;")
-        emit.body(body.on_complete)
-        blocks.append(f"{note}\nstatic void {prefix}_complete_{t}({state}) {{\n    (void)s;\n" + "\n".join(emit.lines) + "\n}")
+        emit.statements(b.on_complete)
+        blocks.append(_function(f"static void {n}_complete{b.index}({n}_state *s{params})", note, emit.lines))
     return blocks
+
+
+def _wake_functions(program: Program, body: CBody, note: str, params: str) -> list[str]:
+    """`<n>_wake<k>`: the first tick at which time alone could let the
+    instance start (PNC_NEVER: not before an event).  Each part of the guard
+    is its own function: an error in one part means `now + 1` for that part
+    (pnc.model.evaluate.wake_time)."""
+    b, n = body.body, body.prefix
+    args = "s, p" if body.has_params else "s"
+    parts: list[str] = []
+    emit = CLogic(program, body)
+
+    def combine(wake: Wake) -> str:
+        if isinstance(wake, (WakeAll, WakeAny)):
+            helper = "wake_and" if isinstance(wake, WakeAll) else "wake_or"
+            text = combine(wake.parts[0])
+            for part in wake.parts[1:]:
+                text = f"{n}_{helper}({text}, {combine(part)})"
+            return text
+        if isinstance(wake, WakePoll):
+            return "s->now + 1"
+        index = len(parts)
+        emit.start("return PNC_WAKE_ERROR;")
+        if isinstance(wake, WakeIf):
+            value = emit.expr(wake.condition)
+            emit.emit(f"return {value} != 0 ? s->now + 1 : PNC_NEVER;")
+        else:
+            assert isinstance(wake, WakeAt)
+            value = emit.expr(wake.bound)
+            emit.emit(f"return {n}_wake_cmp({_WAKE_OPS[wake.op]}, {value}, s->now);")
+        parts.append(_function(f"static int64_t {n}_wake{b.index}_{index}({n}_state *s{params})", note, emit.lines))
+        return f"{n}_wake_part(s, {n}_wake{b.index}_{index}({args}))"
+
+    main = CLogic(program, body)
+    main.start("{ s->error = 0; return s->now + 1; }")
+    if isinstance(b.wake, WakePoll):
+        main.emit("return s->now + 1;")
+    else:
+        main.selects(False, "return PNC_NEVER;")
+        main.emit(f"return {combine(b.wake)};")
+    return parts + [_function(f"static int64_t {n}_wake{b.index}({n}_state *s{params})", note, main.lines)]

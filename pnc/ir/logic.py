@@ -62,18 +62,21 @@ class _Params:
 
     kinds: list[str] = field(default_factory=list)
     values: list[int] = field(default_factory=list)
+    classes: list[object] = field(default_factory=list)  # what instances sharing a body must agree on
     shared: dict[tuple[str, int], int] = field(default_factory=dict)
 
-    def ref(self, kind: str, value: int) -> int:
-        """A variable, place or slot: one parameter per element, however often used."""
+    def ref(self, kind: str, value: int, klass: object = None) -> int:
+        """A variable, place or slot: one parameter per element, however often used.
+        `klass` (a slot's record type) must be the same in every instance of a body."""
         key = (kind, value)
         if key not in self.shared:
-            self.shared[key] = self.number(kind, value)
+            self.shared[key] = self.number(kind, value, klass)
         return self.shared[key]
 
-    def number(self, kind: str, value: int) -> int:
+    def number(self, kind: str, value: int, klass: object = None) -> int:
         self.kinds.append(kind)
         self.values.append(value)
+        self.classes.append(klass)
         return len(self.kinds) - 1
 
     def value(self, value: int) -> Param:
@@ -99,7 +102,7 @@ class _Lowering(ExprVisitor):
 
     def visit_Field(self, e: Field) -> Node:
         record, slot = self.slot_of[e.token]
-        return TokenField(self.params.ref("slot", slot), self.names.field_index[(record, e.field)])
+        return TokenField(self.params.ref("slot", slot, record), self.names.field_index[(record, e.field)])
 
     def visit_Now(self, e: Now) -> Node:
         return Clock()
@@ -197,7 +200,7 @@ def lower_logic(names: Names, transition: int, logic: ModelLogic,
     lowering = _Lowering(names, slot_of)
     selects = []
     for select in logic.selects:
-        slot = lowering.params.ref("slot", slot_of[select.var][1])
+        slot = lowering.params.ref("slot", slot_of[select.var][1], slot_of[select.var][0])
         place = lowering.params.ref("place", names.place_index[select.place])
         where = lowering.visit(select.where) if select.where is not None else None
         selects.append(SelectStep(slot, place, where))
@@ -211,7 +214,7 @@ def lower_logic(names: Names, transition: int, logic: ModelLogic,
     on_start = lowering.body(logic.on_start)
     on_complete = lowering.body(logic.on_complete)
     params = lowering.params
-    key = (tuple(params.kinds), tuple(selects), guard, wake, firing_time, on_start, on_complete)
+    key = (tuple(params.kinds), tuple(params.classes), tuple(selects), guard, wake, firing_time, on_start, on_complete)
     return LoweredLogic(transition, key, tuple(params.kinds), tuple(params.values))
 
 
@@ -248,7 +251,7 @@ def _shared(index: int, members: list[LoweredLogic]) -> Logic:
     kinds_kept = tuple(kinds[i] for i in kept)
     rows = tuple(tuple(m.values[i] for i in kept) for m in members)
     renumber = _Renumber(mapping)
-    _, selects, guard, wake, firing_time, on_start, on_complete = members[0].key
+    _, _, selects, guard, wake, firing_time, on_start, on_complete = members[0].key
     return Logic(index, kinds_kept, tuple(renumber.select(s) for s in selects), renumber.node(guard),
                  renumber.wake(wake), renumber.node(firing_time), renumber.body(on_start),
                  renumber.body(on_complete), tuple(m.transition for m in members), rows)

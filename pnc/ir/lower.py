@@ -15,7 +15,8 @@ from pnc.ir.limits import Limits, run_limits
 from pnc.ir.logic import Names, lower_logic, share_bodies
 from pnc.ir.names import Namer, c_identifier, python_identifier
 from pnc.ir.program import (EnumRow, InputRow, Logic, OutputRow, PlaceRow, Program, RecordRow, RunPolicy,
-                            SetVar, SlotRow, Tokens, TransitionRow, Var, VariableRow, When, walk)
+                            SetVar, SlotRow, TokenField, Tokens, TransitionRow, Var, VariableRow, When,
+                            walk)
 from pnc.model import Model, TokenValue
 from pnc.model.interface import command_place, default_until, input_places, token_sources
 from pnc.model.net import net_of
@@ -49,6 +50,7 @@ def build(model: Model, base: str | None, limits: Limits, policy: RunPolicy = Ru
         if logic is not None:
             lowered.append(lower_logic(names, t, logic, slot_of))
     bodies, where = share_bodies(lowered)
+    slots = _mark_persistent(slots, arcs, bodies, where)
     reads = _start_condition_reads(net, arcs, bodies, where)
     place_readers = _readers(len(places), [r[0] for r in reads])
     var_readers = _readers(len(model.variables), [r[1] for r in reads])
@@ -163,6 +165,33 @@ def _select_slots(model: Model, name: str, t: int, places: list[PlaceRow], names
         slot_of[select.var] = (places[place].record, _new_slot(slots, places[place].record, t))
         select_at[place] = slot_of[select.var][1]
     return slot_of, select_at
+
+
+def _mark_persistent(slots: list[SlotRow], arcs, bodies: tuple[Logic, ...], where) -> list[SlotRow]:
+    """Which slots hold their token past the start (SlotRow.persistent)."""
+    needed = {o.slot for _, outputs, _ in arcs for o in outputs if o.slot >= 0}
+    for t, (logic, row) in where.items():
+        values = bodies[logic].rows[row]
+        for stmt in _statements(bodies[logic].on_complete):
+            for tree in _trees(stmt):
+                needed |= {values[n.param] for n in walk(tree) if isinstance(n, TokenField)}
+    return [SlotRow(s.record, s.local, s.transition, i in needed) for i, s in enumerate(slots)]
+
+
+def _statements(stmts):
+    for stmt in stmts:
+        yield stmt
+        if isinstance(stmt, When):
+            yield from _statements(stmt.then)
+            yield from _statements(stmt.otherwise)
+
+
+def _trees(stmt):
+    if isinstance(stmt, SetVar):
+        return [t for t in (stmt.value, stmt.low, stmt.high) if t is not None]
+    if isinstance(stmt, When):
+        return [stmt.condition]
+    return [stmt.message]
 
 
 def _new_slot(slots: list[SlotRow], record: str, t: int) -> int:

@@ -312,11 +312,17 @@ class EnumRow:
 
 @dataclass(frozen=True)
 class SlotRow:
-    """A place for one bound token: a select's, or an input token kept for an output."""
+    """A place for one bound token: a select's, or an input token kept for an output.
+
+    A slot is *persistent* when its token is needed after the start: an
+    output copies it, or the completion reads its fields.  Otherwise it is
+    only used from the transition's start condition to its start, with no
+    other event in between, so the C engine lets such slots share cells."""
 
     record: str
-    local: int             # its number among the slots of its record (the C arrays)
+    local: int             # its number among the slots of its record
     transition: int
+    persistent: bool = True
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,936 @@
+/* pnc_engine.c: pnc's C engine, the timed semantics of docs/semantics.md over one model's tables.
+ *
+ * C99, <stdint.h> and <stdbool.h> only: no heap, no recursion, no floating
+ * point, no stdio.  The generated header `<model>.h` contains this file
+ * verbatim in its implementation part, after the model's configuration
+ * macros, tables, state struct and the prototypes of its logic; PNC(name)
+ * is `<model>_name`, so two models can live in one program.  docs/ir.md
+ * describes the tables; tests/test_runtime_c.py tests this file on its own.
+ *
+ * Event-driven (docs/ir.md, "The engine"):
+ * - a candidate bit per transition, in scan order (priority, then index),
+ *   says that its start condition may have changed since it was last found
+ *   false.  A change of a place's marking or of a variable marks only the
+ *   transitions that read it (the `readers` tables); the transition to start
+ *   is the first candidate that can start.
+ * - the firings in flight wait in a ring sorted by (completion, start order);
+ * - a transition held back by a guard on the clock stores its wake-up tick;
+ *   the clock jumps to the earliest completion or wake-up.
+ * Work per event: its arcs and logic, one bit per transition it marks, and
+ * the start conditions of those candidates; inserting a firing moves at most
+ * the firings in flight that complete later (the header states the bounds).
+ */
+
+/* ---- errors: the first one ends the run ---- */
+
+static inline void PNC(fail)(PNC(state) *s, int code, int arg) {
+    if (s->error == 0) {
+        s->error = (int16_t)code;
+        s->error_arg = (int16_t)arg;
+        s->error_transition = s->current;
+    }
+}
+
+/* ---- checked int64 arithmetic (pnc.model.evaluate); after an error the result is 0 ---- */
+
+static inline int64_t PNC(add)(PNC(state) *s, int64_t a, int64_t b) {
+    if ((b > 0 && a > INT64_MAX - b) || (b < 0 && a < INT64_MIN - b)) {
+        PNC(fail)(s, PNC_ERR_OVERFLOW, 0);
+        return 0;
+    }
+    return a + b;
+}
+
+static inline int64_t PNC(sub)(PNC(state) *s, int64_t a, int64_t b) {
+    if ((b < 0 && a > INT64_MAX + b) || (b > 0 && a < INT64_MIN + b)) {
+        PNC(fail)(s, PNC_ERR_OVERFLOW, 0);
+        return 0;
+    }
+    return a - b;
+}
+
+static inline int64_t PNC(mul)(PNC(state) *s, int64_t a, int64_t b) {
+    bool overflow;
+    if (a > 0) {
+        overflow = b > 0 ? a > INT64_MAX / b : b < INT64_MIN / a;
+    } else {
+        overflow = b > 0 ? a < INT64_MIN / b : (a != 0 && b < INT64_MAX / a);
+    }
+    if (overflow) {
+        PNC(fail)(s, PNC_ERR_OVERFLOW, 0);
+        return 0;
+    }
+    return a * b;
+}
+
+static inline int64_t PNC(div)(PNC(state) *s, int64_t a, int64_t b) {
+    if (b == 0) {
+        PNC(fail)(s, PNC_ERR_DIV_ZERO, 0);
+        return 0;
+    }
+    if (a == INT64_MIN && b == -1) {
+        PNC(fail)(s, PNC_ERR_OVERFLOW, 0);
+        return 0;
+    }
+    return a / b;
+}
+
+static inline int64_t PNC(mod)(PNC(state) *s, int64_t a, int64_t b) {
+    if (b == 0) {
+        PNC(fail)(s, PNC_ERR_DIV_ZERO, 0);
+        return 0;
+    }
+    return b == -1 ? 0 : a % b;
+}
+
+static inline int64_t PNC(neg)(PNC(state) *s, int64_t a) {
+    if (a == INT64_MIN) {
+        PNC(fail)(s, PNC_ERR_OVERFLOW, 0);
+        return 0;
+    }
+    return -a;
+}
+
+static inline int64_t PNC(abs)(PNC(state) *s, int64_t a) {
+    return a < 0 ? PNC(neg)(s, a) : a;
+}
+
+/* fixed a*b: the exact product must fit int64, then truncate toward zero */
+static inline int64_t PNC(fmul)(PNC(state) *s, int64_t a, int64_t b) {
+    int64_t product = PNC(mul)(s, a, b);
+    return s->error ? 0 : PNC(div)(s, product, PNC_TICKS_PER_TU);
+}
+
+static inline int64_t PNC(fdiv)(PNC(state) *s, int64_t a, int64_t b) {
+    int64_t scaled;
+    if (b == 0) {
+        PNC(fail)(s, PNC_ERR_DIV_ZERO, 0);
+        return 0;
+    }
+    scaled = PNC(mul)(s, a, PNC_TICKS_PER_TU);
+    return s->error ? 0 : PNC(div)(s, scaled, b);
+}
+
+static inline int64_t PNC(min)(int64_t a, int64_t b) {
+    return a < b ? a : b;
+}
+
+static inline int64_t PNC(max)(int64_t a, int64_t b) {
+    return a > b ? a : b;
+}
+
+static inline int64_t PNC(clamp)(int64_t x, int64_t lo, int64_t hi) {
+    return PNC(max)(lo, PNC(min)(x, hi));
+}
+
+/* ---- wake-up times (pnc.model.evaluate.wake_time); PNC_NEVER: not by time alone ---- */
+
+static inline int64_t PNC(wake_part)(PNC(state) *s, int64_t part) {
+    if (part == PNC_WAKE_ERROR) {
+        s->error = 0; /* the error of a trial evaluation is not the run's: poll instead */
+        return s->now + 1;
+    }
+    return part;
+}
+
+static inline int64_t PNC(wake_and)(int64_t a, int64_t b) {
+    return (a == PNC_NEVER || b == PNC_NEVER) ? PNC_NEVER : PNC(max)(a, b);
+}
+
+static inline int64_t PNC(wake_or)(int64_t a, int64_t b) {
+    return PNC(min)(a, b);
+}
+
+/* first tick after now at which `tick op bound` could hold: op 0 >=, 1 >, 2 <=, 3 <, 4 ==, 5 != */
+static inline int64_t PNC(wake_cmp)(int op, int64_t bound, int64_t now) {
+    int64_t following = now + 1;
+    switch (op) {
+    case 0:
+        return PNC(max)(following, bound);
+    case 1:
+        return bound == INT64_MAX ? PNC_NEVER : PNC(max)(following, bound + 1);
+    case 2:
+        return following <= bound ? following : PNC_NEVER;
+    case 3:
+        return following < bound ? following : PNC_NEVER;
+    case 4:
+        return bound >= following ? bound : PNC_NEVER;
+    default:
+        return following;
+    }
+}
+
+/* ---- the candidates: one bit per transition, by rank (scan order) ---- */
+
+static inline void PNC(mark_rank)(PNC(state) *s, unsigned rank) {
+    unsigned byte = rank >> 3;
+    s->candidates[byte] = (uint8_t)(s->candidates[byte] | (1u << (rank & 7u)));
+    if (byte < s->candidates_low) {
+        s->candidates_low = (uint8_t)byte;
+    }
+}
+
+/* the lowest candidate rank, removed from the candidates; -1 if none */
+static inline int PNC(take_candidate)(PNC(state) *s) {
+    unsigned byte;
+    for (byte = s->candidates_low; byte < PNC_CANDIDATE_BYTES; byte++) {
+        unsigned bits = s->candidates[byte];
+        if (bits != 0u) {
+            unsigned bit = 0;
+            while ((bits & 1u) == 0u) {
+                bits >>= 1;
+                bit++;
+            }
+            s->candidates[byte] = (uint8_t)(s->candidates[byte] & ~(1u << bit));
+            s->candidates_low = (uint8_t)byte;
+            return (int)(byte * 8u + bit);
+        }
+    }
+    s->candidates_low = (uint8_t)PNC_CANDIDATE_BYTES;
+    return -1;
+}
+
+static inline void PNC(mark_readers)(PNC(state) *s, unsigned first, unsigned last, const PNC_RANK_T *readers) {
+    unsigned i;
+    for (i = first; i < last; i++) {
+        PNC(mark_rank)(s, PNC_READ_RANK(readers[i]));
+    }
+}
+
+/* the transitions whose start condition reads place p */
+static inline void PNC(touch_place)(PNC(state) *s, int p) {
+    PNC(mark_readers)(s, PNC_READ_OFFSET(PNC(place_readers_first)[p]), PNC_READ_OFFSET(PNC(place_readers_first)[p + 1]),
+                      PNC(place_readers));
+}
+
+/* variable v is about to change from `old`: mark its readers (and note the old value for the trace) */
+static inline void PNC(touch_var)(PNC(state) *s, int v, int64_t old) {
+#if PNC_TRACE
+    unsigned i;
+    for (i = 0; i < s->journal_count && s->journal_var[i] != (PNC_VAR_T)v; i++) {
+    }
+    if (i == s->journal_count && i < PNC_JOURNAL) {
+        s->journal_var[i] = (PNC_VAR_T)v;
+        s->journal_old[i] = old;
+        s->journal_count = (uint8_t)(i + 1u);
+    }
+#else
+    (void)old;
+#endif
+    PNC(mark_readers)(s, PNC_READ_OFFSET(PNC(var_readers_first)[v]), PNC_READ_OFFSET(PNC(var_readers_first)[v + 1]),
+                      PNC(var_readers));
+}
+
+static inline bool PNC(busy)(const PNC(state) *s, int t) {
+    return (s->busy[(unsigned)t >> 3] & (1u << ((unsigned)t & 7u))) != 0u;
+}
+
+static inline void PNC(set_busy)(PNC(state) *s, int t, bool busy) {
+    unsigned byte = (unsigned)t >> 3, bit = 1u << ((unsigned)t & 7u);
+    s->busy[byte] = (uint8_t)(busy ? (s->busy[byte] | bit) : (s->busy[byte] & ~bit));
+}
+
+static inline int64_t PNC(count_of)(const PNC(state) *s, int p) {
+    return (int64_t)s->marking[p];
+}
+
+/* ---- token queues: one pool of cells per record type, a linked list per typed place ---- */
+#if PNC_HAS_QUEUES
+
+/* the bytes of a token: cell `cell` of the pool, or slot `slot`, of a record type */
+static inline unsigned char *PNC(cell)(PNC(state) *s, int record, PNC_CELL_T cell) {
+    return PNC(cell_bytes)(s, record, (unsigned)(cell - PNC_READ_CELL(PNC(record_first_cell)[record])));
+}
+
+static inline void PNC(copy)(unsigned char *to, const unsigned char *from, unsigned size) {
+    while (size-- > 0u) {
+        *to++ = *from++;
+    }
+}
+
+/* remove the token at `position` of typed place q (into slot `keep` of its record if not PNC_NONE) */
+static inline void PNC(take_token)(PNC(state) *s, int q, uint32_t position, unsigned keep) {
+    int record = PNC_R8(PNC(typed_record)[q]);
+    PNC_CELL_T previous = PNC_NO_CELL, cell = s->queue_head[q];
+    while (position-- > 0u) {
+        previous = cell;
+        cell = s->next_cell[cell];
+    }
+    if (keep != PNC_NONE) {
+        PNC(copy)(PNC(slot_bytes)(s, record, keep), PNC(cell)(s, record, cell), PNC_R16(PNC(record_size)[record]));
+    }
+    if (previous == PNC_NO_CELL) {
+        s->queue_head[q] = s->next_cell[cell];
+    } else {
+        s->next_cell[previous] = s->next_cell[cell];
+    }
+    if (s->queue_tail[q] == cell) {
+        s->queue_tail[q] = previous;
+    }
+    s->next_cell[cell] = s->free_cell[record];
+    s->free_cell[record] = cell;
+}
+
+/* append a copy of `token` to typed place q; false if the pool of its record is exhausted */
+static inline bool PNC(append_token)(PNC(state) *s, int q, const unsigned char *token) {
+    int record = PNC_R8(PNC(typed_record)[q]);
+    PNC_CELL_T cell = s->free_cell[record];
+    if (cell == PNC_NO_CELL) {
+        return false;
+    }
+    s->free_cell[record] = s->next_cell[cell];
+    PNC(copy)(PNC(cell)(s, record, cell), token, PNC_R16(PNC(record_size)[record]));
+    s->next_cell[cell] = PNC_NO_CELL;
+    if (s->queue_tail[q] == PNC_NO_CELL) {
+        s->queue_head[q] = cell;
+    } else {
+        s->next_cell[s->queue_tail[q]] = cell;
+    }
+    s->queue_tail[q] = cell;
+    return true;
+}
+
+static inline bool PNC(cells_free)(const PNC(state) *s, int record, uint32_t wanted) {
+    PNC_CELL_T cell = s->free_cell[record];
+    while (wanted > 0u && cell != PNC_NO_CELL) {
+        wanted--;
+        cell = s->next_cell[cell];
+    }
+    return wanted == 0u;
+}
+#endif
+
+/* ---- enabling ---- */
+
+/* pnc.model.net's firing rule: enough tokens on every input arc, every inhibitor place below its weight */
+static inline bool PNC(enabled)(const PNC(state) *s, int t) {
+    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[t]);
+    unsigned inputs = arc + PNC_R8(PNC(arc_inputs)[t]);
+    unsigned inhibitors = inputs + PNC_R8(PNC(arc_inhibitors)[t]);
+    for (; arc < inputs; arc++) {
+        if ((uint32_t)s->marking[PNC_READ_PLACE(PNC(arc_place)[arc])] < PNC_ARC_WEIGHT(arc)) {
+            return false;
+        }
+    }
+    for (; arc < inhibitors; arc++) {
+        if ((uint32_t)s->marking[PNC_READ_PLACE(PNC(arc_place)[arc])] >= PNC_ARC_WEIGHT(arc)) {
+            return false;
+        }
+    }
+    return true;
+}
+
+/* the first candidate in scan order that can start now, or -1 (the others
+ * looked at are no longer candidates; an error also gives -1) */
+static inline int PNC(best_startable)(PNC(state) *s) {
+    for (;;) {
+        int rank = PNC(take_candidate)(s);
+        int t;
+        if (rank < 0) {
+            return -1;
+        }
+        t = (int)PNC_SCAN(rank);
+        if (PNC(busy)(s, t)) {
+            continue;
+        }
+        if (!PNC(enabled)(s, t)) {
+#if PNC_CLOCKS > 0
+            if (PNC_CLOCK_OF(t) != PNC_NONE) {
+                s->wake[PNC_CLOCK_OF(t)] = PNC_NEVER;
+            }
+#endif
+            continue;
+        }
+        s->current = (PNC_TRANSITION_T)t;
+        if (PNC(logic_try)(s, t)) {
+            return t;
+        }
+        if (s->error != 0) {
+            return -1;
+        }
+#if PNC_CLOCKS > 0
+        if (PNC_CLOCK_OF(t) != PNC_NONE) {
+            s->wake[PNC_CLOCK_OF(t)] = PNC(logic_wake)(s, t);
+        }
+#endif
+    }
+}
+
+/* ---- the firings in flight: a ring sorted by (completion, start order) ---- */
+
+static inline unsigned PNC(ring)(unsigned i) {
+    return i >= PNC_IN_FLIGHT ? i - PNC_IN_FLIGHT : i;
+}
+
+static inline void PNC(fly)(PNC(state) *s, int t, int64_t completion) {
+    unsigned k = s->flying;
+    /* after every firing that completes at the same time or earlier: they started before it */
+    while (k > 0u && s->flying_when[PNC(ring)(s->flying_first + k - 1u)] > completion) {
+        unsigned from = PNC(ring)(s->flying_first + k - 1u), to = PNC(ring)(s->flying_first + k);
+        s->flying_when[to] = s->flying_when[from];
+        s->flying_transition[to] = s->flying_transition[from];
+        k--;
+    }
+    k = PNC(ring)(s->flying_first + k);
+    s->flying_when[k] = completion;
+    s->flying_transition[k] = (PNC_TRANSITION_T)t;
+    s->flying = (PNC_FLYING_T)(s->flying + 1u);
+}
+
+/* ---- trace output, piece by piece ---- */
+#if PNC_TRACE
+
+static inline void PNC(out)(PNC(state) *s, const char *text, uint32_t length) {
+    if (s->write != 0 && length > 0u) {
+        s->write(s->write_ctx, text, length);
+    }
+}
+
+/* a NUL-terminated string from the constant tables (flash on an AVR) */
+static inline void PNC(out_rom)(PNC(state) *s, const char *text) {
+#if defined(__AVR__)
+    char piece[16];
+    uint32_t n = 0;
+    char c;
+    while ((c = (char)pgm_read_byte(text++)) != '\0') {
+        piece[n++] = c;
+        if (n == sizeof piece) {
+            PNC(out)(s, piece, n);
+            n = 0;
+        }
+    }
+    PNC(out)(s, piece, n);
+#else
+    uint32_t n = 0;
+    while (text[n] != '\0') {
+        n++;
+    }
+    PNC(out)(s, text, n);
+#endif
+}
+
+/* the digits of `value`, at least min_digits of them, right-aligned before `end` */
+static inline char *PNC(digits)(char *end, uint64_t value, int min_digits) {
+    do {
+        *--end = (char)('0' + (int)(value % 10u));
+        value /= 10u;
+        min_digits--;
+    } while (value != 0u || min_digits > 0);
+    return end;
+}
+
+/* a value as text into buf (kind: 0 int, 1 fixed, 2 bool, 3 enum); its length */
+static inline uint32_t PNC(value_text)(char *buf, int kind, int enum_id, int64_t value) {
+    char digits[24];
+    char *end = digits + sizeof digits, *first;
+    uint32_t n = 0;
+    uint64_t magnitude = value < 0 ? (uint64_t)(-(value + 1)) + 1u : (uint64_t)value;
+    if (kind == 2) {
+        if (value) {
+            buf[0] = 't', buf[1] = 'r', buf[2] = 'u', buf[3] = 'e';
+            return 4;
+        }
+        buf[0] = 'f', buf[1] = 'a', buf[2] = 'l', buf[3] = 's', buf[4] = 'e';
+        return 5;
+    }
+    if (kind == 3) {
+        return PNC(enum_text)(buf, enum_id, (int)value);
+    }
+    if (kind == 1) {
+#if PNC_PRECISION > 0
+        first = PNC(digits)(end, magnitude % (uint64_t)PNC_TICKS_PER_TU, PNC_PRECISION);
+        *--first = '.';
+        first = PNC(digits)(first, magnitude / (uint64_t)PNC_TICKS_PER_TU, 1);
+#else
+        first = PNC(digits)(end, magnitude, 1);
+#endif
+    } else {
+        first = PNC(digits)(end, magnitude, 1);
+    }
+    if (value < 0) {
+        *--first = '-';
+    }
+    while (first < end) {
+        buf[n++] = *first++;
+    }
+    return n;
+}
+
+static inline void PNC(out_time)(PNC(state) *s, int64_t ticks) {
+    char text[24];
+    PNC(out)(s, text, PNC(value_text)(text, 1, 0, ticks));
+}
+
+/* `<time> start|complete <transition>[ <var>=<value>...]`: the variables that changed, in declaration order */
+static inline void PNC(event_line)(PNC(state) *s, int t, const char *kind) {
+    unsigned printed = 0;
+    int last = -1;
+    if (s->write == 0) {
+        return;
+    }
+    PNC(out_time)(s, s->now);
+    PNC(out_rom)(s, kind);
+    PNC(out_rom)(s, PNC(transition_name)(t));
+    while (printed < s->journal_count) {
+        unsigned i, best = PNC_JOURNAL;
+        for (i = 0; i < s->journal_count; i++) {
+            if ((int)s->journal_var[i] > last && (best == PNC_JOURNAL || s->journal_var[i] < s->journal_var[best])) {
+                best = i;
+            }
+        }
+        last = (int)s->journal_var[best];
+        printed++;
+        if (PNC(var)(s, last) != s->journal_old[best]) {
+            char text[48];
+            PNC(out_rom)(s, PNC_PSTR(" "));
+            PNC(out_rom)(s, PNC(var_name)(last));
+            PNC(out_rom)(s, PNC_PSTR("="));
+            PNC(out)(s, text, PNC(format_var)(s, last, text, sizeof text) );
+        }
+    }
+    PNC(out_rom)(s, PNC_PSTR("\n"));
+}
+
+static inline void PNC(warn)(PNC(state) *s, int message) {
+    if (s->write == 0) {
+        return;
+    }
+    PNC(out_time)(s, s->now);
+    PNC(out_rom)(s, PNC_PSTR(" warn "));
+    PNC(out_rom)(s, PNC(transition_name)(s->current));
+    PNC(out_rom)(s, PNC_PSTR(" "));
+    PNC(out_rom)(s, PNC(warn_message)(message));
+    PNC(out_rom)(s, PNC_PSTR("\n"));
+}
+#else
+static inline void PNC(warn)(PNC(state) *s, int message) {
+    (void)s;
+    (void)message;
+}
+#endif
+
+/* ---- starting and completing ---- */
+
+static inline void PNC(start)(PNC(state) *s, int t) {
+    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[t]);
+    unsigned inputs = arc + PNC_R8(PNC(arc_inputs)[t]);
+    int64_t duration;
+    s->current = (PNC_TRANSITION_T)t;
+#if PNC_CLOCKS > 0
+    if (PNC_CLOCK_OF(t) != PNC_NONE) {
+        s->wake[PNC_CLOCK_OF(t)] = PNC_NEVER;
+    }
+#endif
+    for (; arc < inputs; arc++) {
+        int p = (int)PNC_READ_PLACE(PNC(arc_place)[arc]);
+        uint32_t w = PNC_ARC_WEIGHT(arc);
+#if PNC_HAS_QUEUES
+        int q = PNC_R8(PNC(place_queue)[p]);
+        if (q != (int)PNC_NONE) {
+            unsigned token = PNC_R8(PNC(arc_token)[arc]);
+            uint32_t k;
+            if (token != PNC_NONE && (token & PNC_SELECTED) != 0u) {
+                PNC(take_token)(s, q, s->positions[token & ~PNC_SELECTED], PNC_NONE);
+            } else {
+                PNC(take_token)(s, q, 0u, token);
+            }
+            for (k = 1; k < w; k++) {
+                PNC(take_token)(s, q, 0u, PNC_NONE);
+            }
+        }
+#endif
+        s->marking[p] = (PNC_COUNT_T)(s->marking[p] - w);
+        PNC(touch_place)(s, p);
+    }
+#if PNC_TRACE
+    s->journal_count = 0;
+#endif
+    duration = PNC(logic_start)(s, t);
+    if (s->error != 0) {
+        return;
+    }
+    if (duration < 0) {
+        PNC(fail)(s, PNC_ERR_NEGATIVE_FT, 0);
+        return;
+    }
+    duration = PNC(add)(s, s->now, duration);
+    if (s->error != 0) {
+        return;
+    }
+    PNC(set_busy)(s, t, true);
+    PNC(fly)(s, t, duration);
+#if PNC_TRACE
+    PNC(event_line)(s, t, PNC_PSTR(" start "));
+#endif
+}
+
+/* deposit the outputs of t: false after an overflow (the run's error) */
+static inline bool PNC(deposit)(PNC(state) *s, int t) {
+    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[t]) + PNC_R8(PNC(arc_inputs)[t]) + PNC_R8(PNC(arc_inhibitors)[t]);
+    unsigned last = PNC_READ_OFFSET(PNC(arc_first)[t + 1]);
+    for (; arc < last; arc++) {
+        int p = (int)PNC_READ_PLACE(PNC(arc_place)[arc]);
+        uint32_t w = PNC_ARC_WEIGHT(arc);
+#if PNC_HAS_QUEUES
+        int q = PNC_R8(PNC(place_queue)[p]);
+        if (q != (int)PNC_NONE) {
+            int record = PNC_R8(PNC(typed_record)[q]);
+            uint32_t k;
+            if ((uint64_t)s->marking[p] + w > PNC_R32(PNC(queue_capacity)[q]) || !PNC(cells_free)(s, record, w)) {
+                PNC(fail)(s, PNC_ERR_QUEUE_OVERFLOW, p);
+                return false;
+            }
+            for (k = 0; k < w; k++) {
+                (void)PNC(append_token)(s, q, PNC(slot_bytes)(s, record, PNC_R8(PNC(arc_token)[arc])));
+            }
+        } else
+#endif
+        if ((uint64_t)s->marking[p] + w > PNC_COUNT_MAX) {
+            PNC(fail)(s, PNC_ERR_COUNT_OVERFLOW, p);
+            return false;
+        }
+        s->marking[p] = (PNC_COUNT_T)(s->marking[p] + w);
+        PNC(touch_place)(s, p);
+    }
+    return true;
+}
+
+static inline void PNC(complete)(PNC(state) *s, int t) {
+    s->current = (PNC_TRANSITION_T)t;
+    PNC(set_busy)(s, t, false);
+    PNC(mark_rank)(s, PNC_RANK(t)); /* idle again: it may start again */
+    if (!PNC(deposit)(s, t)) {
+        return;
+    }
+#if PNC_TRACE
+    s->journal_count = 0;
+#endif
+    PNC(logic_complete)(s, t);
+    if (s->error != 0) {
+        return;
+    }
+#if PNC_TRACE
+    PNC(event_line)(s, t, PNC_PSTR(" complete "));
+#endif
+#if PNC_CALLBACKS
+    if (s->callback != 0) {
+        s->callback(s->callback_ctx, s, t);
+    }
+#endif
+}
+
+/* one instant: starts before completions, until nothing changes */
+static inline void PNC(instant)(PNC(state) *s) {
+    uint32_t events = 0;
+    bool changed;
+    do {
+        int t;
+        changed = false;
+        while ((t = PNC(best_startable)(s)) >= 0) {
+            PNC(start)(s, t);
+            if (s->error != 0) {
+                return;
+            }
+            if (++events > PNC_MAX_EVENTS_PER_INSTANT) {
+                PNC(fail)(s, PNC_ERR_ZENO, 0);
+                return;
+            }
+            changed = true;
+        }
+        if (s->error != 0) {
+            return;
+        }
+        while (s->flying > 0u && s->flying_when[s->flying_first] <= s->now) {
+            t = (int)s->flying_transition[s->flying_first];
+            s->flying_first = (PNC_FLYING_T)PNC(ring)(s->flying_first + 1u);
+            s->flying = (PNC_FLYING_T)(s->flying - 1u);
+            PNC(complete)(s, t);
+            if (s->error != 0) {
+                return;
+            }
+            if (++events > PNC_MAX_EVENTS_PER_INSTANT) {
+                PNC(fail)(s, PNC_ERR_ZENO, 0);
+                return;
+            }
+            changed = true;
+        }
+    } while (changed);
+}
+
+/* the next instant: the earliest completion or wake-up; false if there is none */
+static inline bool PNC(next_instant)(const PNC(state) *s, int64_t *next) {
+    int64_t earliest = s->flying > 0u ? s->flying_when[s->flying_first] : PNC_NEVER;
+#if PNC_CLOCKS > 0
+    unsigned c;
+    for (c = 0; c < PNC_CLOCKS; c++) {
+        earliest = PNC(min)(earliest, s->wake[c]);
+    }
+#endif
+    if (earliest == PNC_NEVER) {
+        return false;
+    }
+#if PNC_CLOCK_STEP > 0
+    earliest = (earliest + (PNC_CLOCK_STEP - 1)) / PNC_CLOCK_STEP * PNC_CLOCK_STEP;
+#endif
+    *next = earliest;
+    return true;
+}
+
+/* ---- the API ---- */
+
+void PNC(init)(PNC(state) *s) {
+    unsigned i;
+    unsigned char *bytes = (unsigned char *)s;
+    for (i = 0; i < (unsigned)sizeof *s; i++) {
+        bytes[i] = 0u;
+    }
+    for (i = 0; i < PNC_PLACE_COUNT; i++) {
+        s->marking[i] = (PNC_COUNT_T)PNC_READ_COUNT(PNC(m0)[i]);
+    }
+    for (i = 0; i < PNC_TRANSITION_COUNT; i++) {
+        PNC(mark_rank)(s, i); /* everything is new: every transition is a candidate */
+    }
+#if PNC_CLOCKS > 0
+    for (i = 0; i < PNC_CLOCKS; i++) {
+        s->wake[i] = PNC_NEVER;
+    }
+#endif
+#if PNC_HAS_QUEUES
+    for (i = 0; i < PNC_QUEUES; i++) {
+        s->queue_head[i] = PNC_NO_CELL;
+        s->queue_tail[i] = PNC_NO_CELL;
+    }
+    for (i = 0; i < PNC_RECORDS; i++) {
+        PNC_CELL_T first = PNC_READ_CELL(PNC(record_first_cell)[i]), last = PNC_READ_CELL(PNC(record_first_cell)[i + 1]);
+        PNC_CELL_T cell;
+        s->free_cell[i] = first < last ? first : PNC_NO_CELL;
+        for (cell = first; cell < last; cell++) {
+            s->next_cell[cell] = (PNC_CELL_T)(cell + 1u < last ? cell + 1u : PNC_NO_CELL);
+        }
+    }
+#endif
+    PNC(init_variables)(s);
+    PNC(init_tokens)(s);
+}
+
+int PNC(add_tokens)(PNC(state) *s, int place, uint32_t count) {
+    if (place < 0 || place >= PNC_PLACE_COUNT
+#if PNC_HAS_QUEUES
+        || PNC_R8(PNC(place_queue)[place]) != PNC_NONE
+#endif
+    ) {
+        return PNC_ERR_BAD_PLACE;
+    }
+    if (s->error != 0) {
+        return s->error;
+    }
+    if ((uint64_t)s->marking[place] + count > PNC_COUNT_MAX) {
+        PNC(fail)(s, PNC_ERR_COUNT_OVERFLOW, place);
+        return s->error;
+    }
+    s->marking[place] = (PNC_COUNT_T)(s->marking[place] + count);
+    PNC(touch_place)(s, place);
+    s->dead = false;
+    return PNC_OK;
+}
+
+#if PNC_HAS_QUEUES
+/* the push_<place> functions: append a token to typed place p */
+static inline int PNC(push)(PNC(state) *s, int p, const void *token) {
+    int q = PNC_R8(PNC(place_queue)[p]);
+    if (s->error != 0) {
+        return s->error;
+    }
+    if ((uint32_t)s->marking[p] + 1u > PNC_R32(PNC(queue_capacity)[q]) ||
+        !PNC(append_token)(s, q, (const unsigned char *)token)) {
+        PNC(fail)(s, PNC_ERR_QUEUE_OVERFLOW, p);
+        return s->error;
+    }
+    s->marking[p] = (PNC_COUNT_T)(s->marking[p] + 1u);
+    PNC(touch_place)(s, p);
+    s->dead = false;
+    return PNC_OK;
+}
+#endif
+
+int PNC(step)(PNC(state) *s, int64_t until) {
+    int64_t next = 0;
+    if (s->error != 0) {
+        return s->error;
+    }
+    if (s->dead || s->now >= until) {
+        return 0;
+    }
+    PNC(instant)(s);
+    if (s->error != 0) {
+        return s->error;
+    }
+    if (!PNC(next_instant)(s, &next)) {
+        s->dead = true; /* until a token is pushed */
+        return 0;
+    }
+    s->now = next;
+#if PNC_CLOCKS > 0
+    {
+        unsigned c;
+        for (c = 0; c < PNC_CLOCKS; c++) { /* the clock moved: re-examine what reads it */
+            PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
+        }
+    }
+#endif
+    return 1;
+}
+
+int PNC(run_until)(PNC(state) *s, int64_t until) {
+    int result;
+    do {
+        result = PNC(step)(s, until);
+    } while (result > 0);
+    return result;
+}
+
+int PNC(end_reason)(const PNC(state) *s) {
+    unsigned i;
+    if (s->error != 0) {
+        return PNC_END_ERROR;
+    }
+    if (!s->dead) {
+        return PNC_END_STOP;
+    }
+#if PNC_INPUT_COUNT > 0
+    for (i = 0; i < PNC_INPUT_COUNT; i++) {
+        if (s->marking[PNC_READ_PLACE(PNC(inputs)[i])] != 0u) {
+            return PNC_END_DEADLOCK;
+        }
+    }
+    return PNC_END_QUIESCENT;
+#else
+    (void)i;
+    return PNC_END_DEADLOCK;
+#endif
+}
+
+uint32_t PNC(tokens)(const PNC(state) *s, int place) {
+    return (place >= 0 && place < PNC_PLACE_COUNT) ? (uint32_t)s->marking[place] : 0u;
+}
+
+int PNC(error)(const PNC(state) *s) {
+    return s->error;
+}
+
+#if PNC_CALLBACKS
+void PNC(on_complete)(PNC(state) *s, void (*callback)(void *ctx, PNC(state) *s, int transition), void *ctx) {
+    s->callback = callback;
+    s->callback_ctx = ctx;
+}
+#endif
+
+#if PNC_TRACE
+void PNC(set_trace)(PNC(state) *s, void (*write)(void *ctx, const char *text, uint32_t length), void *ctx) {
+    s->write = write;
+    s->write_ctx = ctx;
+}
+
+uint32_t PNC(format_var)(const PNC(state) *s, int var, char *buf, uint32_t size) {
+    char text[48];
+    uint32_t n = 0, i;
+    if (size == 0u) {
+        return 0u;
+    }
+    if (var >= 0 && var < PNC_VAR_COUNT) {
+        n = PNC(value_text)(text, PNC_R8(PNC(var_kind)[var]), PNC_R8(PNC(var_enum)[var]), PNC(var)(s, var));
+    }
+    if (n > size - 1u) {
+        n = size - 1u;
+    }
+    for (i = 0; i < n; i++) {
+        buf[i] = text[i];
+    }
+    buf[n] = '\0';
+    return n;
+}
+
+static inline void PNC(error_text)(PNC(state) *s) {
+    const char *where = PNC(transition_name)(s->error_transition);
+    switch (s->error) {
+    case PNC_ERR_DIV_ZERO:
+        PNC(out_rom)(s, PNC_PSTR("division by zero in "));
+        break;
+    case PNC_ERR_OVERFLOW:
+        PNC(out_rom)(s, PNC_PSTR("overflow in "));
+        break;
+    case PNC_ERR_RANGE:
+        PNC(out_rom)(s, PNC(var_name)(s->error_arg));
+        PNC(out_rom)(s, PNC_PSTR(" out of range in "));
+        break;
+    case PNC_ERR_NEGATIVE_FT:
+        PNC(out_rom)(s, PNC_PSTR("negative firing time in "));
+        break;
+    case PNC_ERR_QUEUE_OVERFLOW:
+        PNC(out_rom)(s, PNC_PSTR("queue overflow in "));
+        where = PNC(place_name)(s->error_arg);
+        break;
+    case PNC_ERR_COUNT_OVERFLOW:
+        PNC(out_rom)(s, PNC_PSTR("token count overflow in "));
+        where = PNC(place_name)(s->error_arg);
+        break;
+    case PNC_ERR_FAIL:
+        PNC(out_rom)(s, PNC_PSTR("fail in "));
+        PNC(out_rom)(s, where);
+        PNC(out_rom)(s, PNC_PSTR(": "));
+        where = PNC(fail_message)(s->error_arg);
+        break;
+    default:
+        PNC(out_rom)(s, PNC_PSTR("zeno: more than "));
+        {
+            char text[24];
+            PNC(out)(s, text, PNC(value_text)(text, 0, 0, PNC_MAX_EVENTS_PER_INSTANT));
+        }
+        PNC(out_rom)(s, PNC_PSTR(" events at one instant\n"));
+        return;
+    }
+    PNC(out_rom)(s, where);
+    PNC(out_rom)(s, PNC_PSTR("\n"));
+}
+
+void PNC(finish)(PNC(state) *s, int64_t until) {
+    int reason = PNC(end_reason)(s), p;
+    int64_t end = reason == PNC_END_STOP ? until : s->now;
+    unsigned k;
+    if (s->write == 0) {
+        return;
+    }
+    PNC(out_time)(s, end);
+    PNC(out_rom)(s, PNC_PSTR(" end "));
+    if (reason == PNC_END_ERROR) {
+        PNC(out_rom)(s, PNC_PSTR("error: "));
+        PNC(error_text)(s);
+    } else if (reason == PNC_END_STOP) {
+        PNC(out_rom)(s, PNC_PSTR("stop\n"));
+    } else {
+        PNC(out_rom)(s, reason == PNC_END_QUIESCENT ? PNC_PSTR("quiescent\n") : PNC_PSTR("deadlock\n"));
+    }
+    PNC(out_time)(s, end);
+    PNC(out_rom)(s, PNC_PSTR(" marking"));
+    for (p = 0; p < PNC_PLACE_COUNT; p++) {
+        if (s->marking[p] != 0u) {
+            char text[24];
+            PNC(out_rom)(s, PNC_PSTR(" "));
+            PNC(out_rom)(s, PNC(place_name)(p));
+            PNC(out_rom)(s, PNC_PSTR("="));
+            PNC(out)(s, text, PNC(value_text)(text, 0, 0, (int64_t)s->marking[p]));
+        }
+    }
+    if (s->flying > 0u) {
+        PNC(out_rom)(s, PNC_PSTR(" firing"));
+    }
+    for (k = 0; k < s->flying; k++) {
+        unsigned i = PNC(ring)(s->flying_first + k);
+        PNC(out_rom)(s, PNC_PSTR(" "));
+        PNC(out_rom)(s, PNC(transition_name)(s->flying_transition[i]));
+        PNC(out_rom)(s, PNC_PSTR("@"));
+        PNC(out_time)(s, s->flying_when[i]);
+    }
+    PNC(out_rom)(s, PNC_PSTR("\n"));
+}
+#endif
