@@ -81,6 +81,13 @@ def render_files(model: Model, base: str | None = None) -> dict[str, str]:
     from pnc.backends.python import render_python
     from pnc.backends.templates import template_environment
 
+    if model.dynamics.semantics == "gpensim":
+        # ir (issue 8) builds GPenSIM's rules into the runtimes; until then, never compile pnc's rules silently
+        from pnc.errors import error
+
+        raise error(f"{model.name} runs under GPenSIM's rules (semantics = gpensim), which the generated "
+                    "controllers do not run yet", model.dynamics.span,
+                    "compile with `--semantics pnc` to get pnc's own rules (docs/semantics.md)")
     program = lowered(model, base)
     env = template_environment()
     return {
@@ -117,6 +124,10 @@ def simulate(model: Model, *, until: int | None = None,
     from pnc.model.interface import default_until
     from pnc.simulation.run import run_controller
 
+    if model.dynamics.semantics == "gpensim":
+        # until ir's runtimes run GPenSIM's rules (issue 8), GPenSIM models run in the reference simulator's
+        # GPenSIM loop, which tests/test_gpensim_oracle.py holds to GPenSIM's own traces
+        return reference_simulate(model, until=until, tokens=tokens)
     program, controller = python_controller(model)
     return run_controller(program, controller, default_until(model) if until is None else until, tokens)
 
@@ -124,6 +135,9 @@ def simulate(model: Model, *, until: int | None = None,
 def reference_simulate(model: Model, *, until: int | None = None,
                        tokens: Mapping[str, list[TokenValue]] | None = None) -> Run:
     """One run of the reference simulator (the oracle) with the model's run-time limits."""
-    from pnc.simulation.reference import simulate as run
+    if model.dynamics.semantics == "gpensim":
+        from pnc.simulation.gpensim_loop import simulate_gpensim as run
+    else:
+        from pnc.simulation.reference import simulate as run
 
     return run(model, limits(model), until=until, tokens=tokens)

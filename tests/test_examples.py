@@ -35,6 +35,10 @@ MODELS = {
     "gpensim_printshop": ("gpensim_printshop", "40"),
 }
 
+#: GPenSIM models run under GPenSIM's rules, which the generated controllers do not run yet (issue 8);
+#: until they do, the three executions of a GPenSIM example are compared under pnc's own rules
+RULES = {"gpensim_printshop": ["--semantics", "pnc"]}
+
 
 def pnc(*args: str, check_rc: int | None = 0) -> subprocess.CompletedProcess:
     run = subprocess.run([sys.executable, "-m", "pnc.cli", *args], capture_output=True, text=True, cwd=REPO,
@@ -177,7 +181,7 @@ def compiled(tmp_path_factory):
     root = tmp_path_factory.mktemp("examples")
     for example, (name, _) in MODELS.items():
         out = root / name
-        pnc("compile", f"models/examples/{example}", "-o", str(out))
+        pnc("compile", f"models/examples/{example}", "-o", str(out), *RULES.get(example, []))
         build = subprocess.run(["gcc", *STRICT_C, str(out / f"{name}_trace.c"), "-o", str(out / "trace")],
                                capture_output=True, text=True)
         assert build.returncode == 0, build.stderr
@@ -187,7 +191,8 @@ def compiled(tmp_path_factory):
 def three_traces(compiled: Path, example: str, *tokens: tuple[str, Path]) -> tuple[str, str, str]:
     name, until = MODELS[example]
     token_args = [arg for place, csv in tokens for arg in ("--tokens", f"{place}={csv}")]
-    reference = pnc("simulate", f"models/examples/{example}", "--until", until, *token_args).stdout
+    reference = pnc("simulate", f"models/examples/{example}", "--until", until, *token_args,
+                    *RULES.get(example, [])).stdout
     python = subprocess.run([sys.executable, str(compiled / name / f"{name}.py"), "--until", until, *token_args],
                             capture_output=True, text=True, check=True).stdout
     c_args = [arg for place, csv in tokens for arg in (place, str(csv))]

@@ -73,16 +73,55 @@ def test_folder_with_main_file_is_one_model():
     assert dyn.m0 == (("pIdle", 1), ("pFree", 3))
     assert dyn.firing_times == (("tProduce", 1500), ("tConsume", 2000))
     assert dyn.default_firing_time == 500 and dyn.priorities == (("tConsume", 1),) and dyn.stop_at == 20000
+    assert dyn.semantics == "gpensim"
 
 
-def test_folder_warnings_name_processor_files_and_aliothers():
-    messages = [(w.span.file, w.message, w.hint) for w in load(FACTORY).warnings]
-    pre = next(m for m in messages if "COMMON_PRE.m" in m[1])
-    assert "cannot run" in pre[1] and "guard" in pre[2]
-    post = next(m for m in messages if "tShip_post.m" in m[1])
-    assert "logic tShip { on complete" in post[2]
-    alio = next(m for m in messages if "aliothers" in m[1])
-    assert "read as 'allothers'" in alio[1] and "did you mean 'allothers'?" in alio[2]
+def test_transition_ports_become_the_shared_places(tmp_path):
+    """GPenSIM's ports are transitions; pnc's modules get the places they share as ports."""
+    producer, consumer = load(FACTORY).model.modules
+    assert [(p.place, p.direction) for p in producer.ports] == [("pBuffer", "out"), ("pFree", "in")]
+    assert [(p.place, p.direction) for p in consumer.ports] == [("pBuffer", "in"), ("pFree", "out")]
+    (tmp_path / "one_pdf.m").write_text("function [png] = one_pdf()\npng.set_of_Ps = {'p1', 'p2'};\n"
+                                        "png.set_of_Ts = {'t1'};\npng.set_of_As = {'p1', 't1', 1, 't1', 'p2', 1};\n"
+                                        "png.set_of_Ports = {'t1'};\n")
+    assert load(tmp_path / "one_pdf.m").model.transitions[0].name == "t1"
+
+
+def test_a_place_in_set_of_ports_is_gpensims_error(tmp_path):
+    (tmp_path / "one_pdf.m").write_text("function [png] = one_pdf()\npng.set_of_Ps = {'p1'};\n"
+                                        "png.set_of_Ts = {'t1'};\npng.set_of_As = {'p1', 't1', 1};\n"
+                                        "png.set_of_Ports = {'p1'};\n")
+    with pytest.raises(PncError) as problem:
+        load(tmp_path / "one_pdf.m")
+    diagnostic = problem.value.diagnostics[0]
+    assert "GPenSIM's ports are transitions" in diagnostic.message and "Wrong transition name" in diagnostic.message
+    assert (diagnostic.span.line, diagnostic.span.column) == (5, 21)
+
+
+def test_the_folders_processor_files_are_translated():
+    result = load(FACTORY)
+    model = result.model
+    assert [v.name for v in model.variables] == ["made"]
+    produce = model.logic_of("tProduce")
+    assert produce.guard is not None and produce.on_complete
+    (printing,) = [w for w in result.warnings if "tShip_post.m" in w.span.file]
+    assert printing.message.startswith("a printing statement is not translated (line 2)")
+
+
+def test_a_misspelt_allothers_is_read_with_a_warning_any_case_is_silent(tmp_path):
+    shutil.copy(FACTORY / "producer_pdf.m", tmp_path)
+    shutil.copy(FACTORY / "consumer_pdf.m", tmp_path)
+    main_file = tmp_path / "main.m"
+    main_file.write_text("pns = pnstruct({'producer_pdf', 'consumer_pdf'});\n"
+                         "dyn.ft = {'tProduce', 1.5, 'aliothers', 0.5};\npni = initialdynamics(pns, dyn);\n")
+    result = load(tmp_path)
+    assert result.model.dynamics.default_firing_time == 500
+    alio = next(w for w in result.warnings if "aliothers" in w.message)
+    assert "read as 'allothers'" in alio.message and "GPenSIM would not recognise 'aliothers'" in alio.hint
+    main_file.write_text(main_file.read_text().replace("aliothers", "AllOthers"))
+    result = load(tmp_path)
+    assert result.model.dynamics.default_firing_time == 500
+    assert not any("llothers" in w.message.lower() for w in result.warnings)
 
 
 def test_main_file_alone_reads_its_defs():
@@ -96,7 +135,8 @@ def test_missing_def_file_is_a_located_error(tmp_path):
     with pytest.raises(PncError) as problem:
         load(tmp_path)
     diagnostic = problem.value.diagnostics[0]
-    assert "'consumer_pdf.m' named in pnstruct" in diagnostic.message and diagnostic.span.line == 6
+    assert "the DEF file named in pnstruct, 'consumer_pdf.m' is not on GPenSIM's path" in diagnostic.message
+    assert (diagnostic.span.line, diagnostic.span.column) == (7, 33)
 
 
 def test_bad_def_gives_located_errors(tmp_path):
@@ -116,11 +156,14 @@ def test_bad_def_gives_located_errors(tmp_path):
 def test_msf_value_computed_by_matlab_is_a_warning(tmp_path):
     shutil.copy(FACTORY / "producer_pdf.m", tmp_path)
     shutil.copy(FACTORY / "consumer_pdf.m", tmp_path)
-    (tmp_path / "main.m").write_text("n = length(x);\npng = pnstruct({'producer_pdf', 'consumer_pdf'});\n"
-                                     "dyn.m0 = {'pIdle', n};\n")
+    (tmp_path / "main.m").write_text("n = randi(4);\npng = pnstruct({'producer_pdf', 'consumer_pdf'});\n"
+                                     "dyn.m0 = {'pIdle', n, 'pFree', 2};\npni = initialdynamics(png, dyn);\n")
     result = load(tmp_path)
-    assert result.model.dynamics.m0 == (("pIdle", 0),)
-    assert any("computed by MATLAB code" in w.message for w in result.warnings)
+    assert result.model.dynamics.m0 == (("pFree", 2),)
+    warning = next(w for w in result.warnings if "initial marking of 'pIdle'" in w.message)
+    assert "not a constant ('randi' draws a random number" in warning.message
+    assert (warning.span.line, warning.span.column) == (3, 11) and warning.hint.startswith(f"the value comes from "
+                                                                                         f"{tmp_path}/main.m:1:5")
 
 
 def test_convert_folder_through_the_cli(tmp_path):
@@ -129,8 +172,9 @@ def test_convert_folder_through_the_cli(tmp_path):
                          capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     text = out.read_text()
-    assert "# " in text and "processor file 'COMMON_PRE.m'" in text
-    assert "pDone -o tConsume * 4;" in text and "allothers: 0.500" in text
+    assert "# " in text and "a printing statement is not translated" in text
+    assert "var made: int = 0;" in text and "guard (made < 10);" in text and "made = (made + 1);" in text
+    assert "pDone -o tConsume * 4;" in text and "allothers: 0.500" in text and "semantics = gpensim;" in text
     check = subprocess.run([sys.executable, "-m", "pnc.cli", "check", str(out)], capture_output=True, text=True)
     assert check.returncode == 0 and "factory: 2 modules, 4 places, 3 transitions, 8 arcs, 1 inhibitor" in check.stdout
 
@@ -157,18 +201,20 @@ def test_seed_msf_with_the_typo_fixed_runs_unchanged_otherwise(tmp_path):
     assert [m.name for m in model.modules] == ["HNa", "HNb", "test_HN"]
     assert len(model.places) == 8 + 4 + 4 and len(model.transitions) == 9 + 6 + 2
     dyn = model.dynamics
-    assert dyn.stop_at == 440_000 and dyn.default_firing_time == 100 and dyn.m0 == (("pStart", 0),)
+    assert dyn.stop_at == 440_000 and dyn.default_firing_time == 100 and dyn.m0 == ()
     assert dict(dyn.priorities) == {"tGlobalDispatcher": 3, "tHNDispatcher": 2, "tHNaDispatcher": 1}
     messages = [w.message for w in result.warnings]
-    assert any("'startTokens', computed by MATLAB code" in m for m in messages)
-    assert any("'aliothers' in dyn.ft is not a transition; read as 'allothers'" in m for m in messages)
+    assert any("'globalStaticConstants' is neither a MATLAB function pnc knows nor a file" in m for m in messages)
+    assert any("the initial marking of 'pStart' is not a constant ('global_info.CENTRAL_COMMAND_Q' is not set)"
+               in m for m in messages)
+    assert any("'aliothers' in ft is not a transition; read as 'allothers'" in m for m in messages)
     assert any("missing '...' continuation" in m for m in messages)
 
 
 def test_stray_symbols_inside_a_cell_are_errors_not_hangs(tmp_path):
     bad = tmp_path / "x_pdf.m"
     bad.write_text("function [png] = x_pdf()\npng.set_of_Ps = {'a', ) = -};\n")
-    with pytest.raises(PncError, match="expected a quoted name in png.set_of_Ps, found '\\)'"):
+    with pytest.raises(PncError, match="expected a value, found '\\)'"):
         load(bad)
 
 

@@ -175,6 +175,14 @@ class Printer:
             entries.append("ip = { " + ", ".join(f"{element(t)}: {v}" for t, v in d.priorities) + " };")
         if d.stop_at is not None:
             entries.append(f"stop_at = {fixed_text(d.stop_at, self.precision)};")
+        if d.semantics != "pnc":
+            entries.append(f"semantics = {d.semantics};")
+        if d.delta_time is not None:
+            entries.append(f"delta_time = {fixed_text(d.delta_time, self.precision)};")
+        if d.max_loop is not None:
+            entries.append(f"max_loop = {d.max_loop};")
+        if d.start_at:
+            entries.append(f"start_at = {fixed_text(d.start_at, self.precision)};")
         if not entries:
             return []
         return ["dynamics {", *(INDENT + e for e in entries), "}"]

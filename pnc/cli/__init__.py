@@ -71,12 +71,14 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--plot", help="plot the variables that moved to this PNG (needs matplotlib)")
     simulate.add_argument("--pose", help="draw the pose (stick figure) at chosen times to this PNG")
     simulate.add_argument("--pose-times", default="", help="comma-separated times for --pose")
+    _semantics_options(simulate)
     simulate.set_defaults(handler=_command("simulate"))
 
     compile_ = sub.add_parser("compile", help="generate the Python controller and the C header")
     compile_.add_argument("path")
     compile_.add_argument("-o", "--output", required=True, metavar="DIR", help="output directory")
     compile_.add_argument("--name", help="base name of the generated files (default: the model name)")
+    _semantics_options(compile_)
     compile_.set_defaults(handler=_command("compile_"))
 
     convert = sub.add_parser("convert", help="convert GPenSIM files or PNML into pnc's DSL (or a model to PNML)")
@@ -85,6 +87,15 @@ def build_parser() -> argparse.ArgumentParser:
     convert.add_argument("--to", choices=["pn", "pnml"], default="pn", help="target format")
     convert.set_defaults(handler=_command("convert"))
     return parser
+
+
+def _semantics_options(command: argparse.ArgumentParser) -> None:
+    choice = command.add_mutually_exclusive_group()
+    choice.add_argument("--semantics", choices=["pnc", "gpensim"],
+                        help="the run-time rules: pnc's (docs/semantics.md) or GPenSIM v10's (docs/gpensim.md); "
+                             "default: the model's own (GPenSIM files: gpensim, .pn files: pnc unless they say)")
+    choice.add_argument("--gpensim", dest="semantics", action="store_const", const="gpensim",
+                        help="short for --semantics gpensim")
 
 
 def main(argv: list[str] | None = None) -> int:

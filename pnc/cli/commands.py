@@ -73,12 +73,20 @@ def simulate(args) -> int:
     from pnc.pipeline import load, simulate as run_model
     from pnc.simulation.run import format_trace
 
+    from pnc.model.gpensim import with_semantics
+
     loaded = load(args.path)
     print_warnings(loaded.warnings)
-    model = loaded.model
+    model = with_semantics(loaded.model, args.semantics)
     until = parse_time(args.until, model.precision) if args.until else None
     if until is None and model.dynamics.stop_at is None:
-        print(f"pnc: note: no --until and no stop_at; stopping at {DEFAULT_HORIZON_TU} TU", file=sys.stderr)
+        if model.dynamics.semantics == "gpensim":
+            from pnc.model.gpensim import max_loop
+
+            print(f"pnc: note: no --until and no stop_at; stopping after {max_loop(model)} loops, as GPenSIM "
+                  "does (MAX_LOOP)", file=sys.stderr)
+        else:
+            print(f"pnc: note: no --until and no stop_at; stopping at {DEFAULT_HORIZON_TU} TU", file=sys.stderr)
     run = run_model(model, until=until, tokens=tokens_from_args(model, args))
     trace = format_trace(model, run)
     if args.trace:
@@ -133,11 +141,12 @@ def _write_extras(model: Model, run, args) -> None:
 
 def compile_(args) -> int:
     from pnc.backends.footprint import footprint
+    from pnc.model.gpensim import with_semantics
     from pnc.pipeline import compile_model, load
 
     loaded = load(args.path)
     print_warnings(loaded.warnings)
-    written = compile_model(loaded.model, args.output, args.name)
+    written = compile_model(with_semantics(loaded.model, args.semantics), args.output, args.name)
     for path in written:
         print(f"wrote {path}")
     header = next(p for p in written if p.suffix == ".h")

@@ -13,8 +13,10 @@ from pnc.model import FIXED, INT, Dynamics, Expr, TokenLiteral, TokenValue, Type
 from pnc.frontend.syntax import DynamicsDecl, DynamicsItem, MapEntry
 from pnc.frontend.typecheck import MAX_TOKEN_COUNT, ExprChecker, Scope, evaluate_constant
 
-KEYS = ("m0", "ft", "ip", "stop_at")
-ALIASES = {"STOP_AT": "stop_at", "STOP_at": "stop_at"}
+KEYS = ("m0", "ft", "ip", "stop_at", "semantics", "delta_time", "max_loop", "start_at")
+ALIASES = {"STOP_AT": "stop_at", "STOP_at": "stop_at", "DELTA_TIME": "delta_time", "MAX_LOOP": "max_loop",
+           "START_AT": "start_at"}
+SEMANTICS = ("pnc", "gpensim")
 ALL_OTHERS = "allothers"
 
 
@@ -27,14 +29,29 @@ def build_dynamics(decl: DynamicsDecl | None, places, transitions, scope: Scope)
         key = ALIASES.get(item.key, item.key)
         if key not in KEYS:
             raise error(f"unknown dynamics entry '{item.key}'", item.span,
-                        did_you_mean(item.key, KEYS) or "entries: m0, ft, ip, stop_at")
+                        did_you_mean(item.key, KEYS) or f"entries: {', '.join(KEYS)}")
         if key in seen:
             raise error(f"'{key}' is given twice in the dynamics", item.span)
         seen[key] = item.span
         values[key] = _ENTRY[key](item, places, transitions, replace(scope, constant_only=True))
     ft = values.get("ft", ((), 0))
+    if values.get("semantics") == "gpensim" and "delta_time" not in values:
+        _check_quarter_step(ft, transitions, scope, seen["semantics"])
     return Dynamics(m0=values.get("m0", ()), firing_times=ft[0], default_firing_time=ft[1],
-                    priorities=values.get("ip", ()), stop_at=values.get("stop_at"), span=decl.span)
+                    priorities=values.get("ip", ()), stop_at=values.get("stop_at"), span=decl.span,
+                    semantics=values.get("semantics", "pnc"), delta_time=values.get("delta_time"),
+                    max_loop=values.get("max_loop"), start_at=values.get("start_at", 0))
+
+
+def _check_quarter_step(ft, transitions, scope: Scope, span: Span) -> None:
+    """Under GPenSIM's rules the clock steps by a quarter of the smallest firing time:
+    that must be a whole number of ticks (pnc.model.gpensim.clock_step)."""
+    times = dict(ft[0])
+    smallest = min((times.get(t, ft[1]) for t in transitions), default=0)
+    if smallest % 4:
+        raise error(f"GPenSIM's clock step, a quarter of the smallest firing time ({smallest} ticks), is not a "
+                    f"whole number of ticks at precision {scope.precision}", span,
+                    f"write `precision {scope.precision + 2};`, or give the step: `delta_time = ...;`")
 
 
 def _map_entries(item: DynamicsItem) -> tuple[MapEntry, ...]:
@@ -118,12 +135,45 @@ def _ip(item: DynamicsItem, places, transitions, scope: Scope):
 
 
 def _stop_at(item: DynamicsItem, places, transitions, scope: Scope):
+    return _time(item, scope)
+
+
+def _time(item: DynamicsItem, scope: Scope) -> int:
+    key = ALIASES.get(item.key, item.key)
     if isinstance(item.value, tuple):
-        raise error("stop_at takes a time, not a map", item.span)
-    ticks = _constant(item.value, FIXED, "stop_at", scope)
+        raise error(f"{key} takes a time, not a map", item.span)
+    ticks = _constant(item.value, FIXED, key, scope)
     if ticks < 0:
-        raise error("stop_at is negative", item.value.span)
+        raise error(f"{key} is negative", item.value.span)
     return ticks
+
+
+def _semantics(item: DynamicsItem, places, transitions, scope: Scope) -> str:
+    value = item.value
+    name = getattr(value, "name", None) if not isinstance(value, tuple) else None
+    if name not in SEMANTICS:
+        raise error("semantics is pnc or gpensim", value.span if not isinstance(value, tuple) else item.span,
+                    did_you_mean(str(name), SEMANTICS) or "semantics = gpensim; runs GPenSIM v10's rules "
+                    "(docs/gpensim.md)")
+    return name
+
+
+def _delta_time(item: DynamicsItem, places, transitions, scope: Scope) -> int:
+    ticks = _time(item, scope)
+    if ticks == 0:
+        raise error("delta_time must be positive", item.value.span, "it is the step of GPenSIM's clock")
+    return ticks
+
+
+def _max_loop(item: DynamicsItem, places, transitions, scope: Scope) -> int:
+    loops = _constant(item.value, INT, "max_loop", scope)
+    if loops < 1:
+        raise error("max_loop must be at least 1", item.value.span)
+    return loops
+
+
+def _start_at(item: DynamicsItem, places, transitions, scope: Scope) -> int:
+    return _time(item, scope)
 
 
 def _need_transition(entry: MapEntry, where: str, transitions, places, extra=()) -> None:
@@ -133,4 +183,5 @@ def _need_transition(entry: MapEntry, where: str, transitions, places, extra=())
                     did_you_mean(entry.key, [*transitions, *extra]))
 
 
-_ENTRY = {"m0": _m0, "ft": _ft, "ip": _ip, "stop_at": _stop_at}
+_ENTRY = {"m0": _m0, "ft": _ft, "ip": _ip, "stop_at": _stop_at, "semantics": _semantics,
+          "delta_time": _delta_time, "max_loop": _max_loop, "start_at": _start_at}

@@ -321,7 +321,13 @@ class Module:
 
 @dataclass(frozen=True)
 class Dynamics:
-    """The main simulation file's initial dynamics.  Times are in ticks."""
+    """The main simulation file's initial dynamics.  Times are in ticks.
+
+    `semantics` chooses the run-time rules every execution applies:
+    "pnc" (docs/semantics.md) or "gpensim" (GPenSIM v10's sampled loop,
+    docs/gpensim.md), whose clock step is `delta_time` (GPenSIM's DELTA_TIME;
+    None: a quarter of the smallest firing time), which starts at `start_at`
+    and, without `stop_at`, ends after `max_loop` loops (None: GPenSIM's 200)."""
 
     m0: tuple[tuple[str, int | tuple[TokenValue, ...]], ...] = ()
     firing_times: tuple[tuple[str, int], ...] = ()  # explicit ft per transition
@@ -329,6 +335,10 @@ class Dynamics:
     priorities: tuple[tuple[str, int], ...] = ()    # ip; default 0, higher first
     stop_at: int | None = None
     span: Span = NO_SPAN
+    semantics: str = "pnc"                          # "pnc" | "gpensim"
+    delta_time: int | None = None
+    max_loop: int | None = None
+    start_at: int = 0
 
 
 @dataclass(frozen=True)

@@ -298,7 +298,14 @@ def simulate(model: Model, limits: Limits, *, until: int | None = None,
     DEFAULT_HORIZON_TU), after pushing `tokens` (place name -> tokens, FIFO
     order) at time 0.  Run-time errors of the model end the run with reason
     `error: ...`; they are not exceptions."""
-    simulator = Simulator(model, limits, default_until(model) if until is None else until)
+    if model.dynamics.semantics != "pnc":
+        raise ValueError("a model under GPenSIM's rules runs in pnc.simulation.gpensim_loop (pnc.pipeline.simulate "
+                         "chooses)")
+    return run_simulator(Simulator(model, limits, default_until(model) if until is None else until), tokens)
+
+
+def run_simulator(simulator: Simulator, tokens: Mapping[str, list[TokenValue]] | None) -> Run:
+    """Push `tokens` (place name -> tokens, FIFO order) at time 0, then run."""
     for place, values in (tokens or {}).items():
         simulator.push(place, list(values))
     return simulator.run()

@@ -6,4 +6,4 @@ png.set_of_Ts = {'tSubmit'};
 png.set_of_As = {'pClient', 'tSubmit', 1, 'tSubmit', 'pClient', 1, ...
                  'tSubmit', 'pQueue', 1};
 png.set_of_Is = {'pQueue', 'tSubmit', 3};
-png.set_of_Ports = {'pQueue'};
+png.set_of_Ports = {'tSubmit'};   % GPenSIM's ports are transitions

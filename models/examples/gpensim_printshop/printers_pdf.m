@@ -10,4 +10,4 @@ png.set_of_As = {'pQueue', 'tPrint1', 1, 'pPrinter1', 'tPrint1', 1, 'pPaper', 't
                  'tPrint2', 'pPrinter2', 1, ...
                  'tRefill', 'pPaper', 1};
 png.set_of_Is = {'pPaper', 'tRefill', 2};
-png.set_of_Ports = {'pQueue'};
+png.set_of_Ports = {'tPrint1', 'tPrint2'};   % GPenSIM's ports are transitions

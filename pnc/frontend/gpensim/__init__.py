@@ -1,0 +1,107 @@
+"""Reading GPenSIM models: the main simulation file, DEF files, processor files.
+
+GPenSIM models are MATLAB programs, so pnc reads them by running the part
+that runs before the simulation (pnc.frontend.matlab.interpret): the main
+simulation file (MSF) with its variables and `global_info`, and the DEF files
+`pnstruct` names, found on the MATLAB path (the MSF's folder and what
+`addpath`/`genpath` add).  What they compute becomes the same syntax objects
+as .pn files (pnc.frontend.syntax), so validation and errors are shared:
+
+    run.py        the MSF / DEF files, run on constants, with GPenSIM's functions recorded
+    net.py        DEF structs -> modules (GPenSIM's transition ports -> pnc's place ports)
+    dynamics.py   the initial dynamics and GPenSIM's options -> the dynamics block
+    numbers.py    doubles -> exact decimals; the model's precision
+    processors.py the processor files -> guards, on start / on complete, variables, resources
+    symbolic.py   runs a transition's processors symbolically (MATLAB -> pnc expressions)
+    project.py    the files: which folder, which main file, which DEFs
+
+A model read from GPenSIM files runs under GPenSIM's own run-time rules
+(`semantics = gpensim`, docs/gpensim.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+from pnc.errors import Diagnostic, Span, error
+from pnc.frontend.gpensim.dynamics import dynamics_decl, model_precision, read_dynamics
+from pnc.frontend.gpensim.net import check_ports, module_name, read_def, with_place_ports
+from pnc.frontend.gpensim.processors import read_processor_files, translate_processors
+from pnc.frontend.gpensim.project import Project, is_def, is_processor_name
+from pnc.frontend.gpensim.run import Evaluated, evaluate_defs, evaluate_main
+from pnc.frontend.sources import file_sha256, source_name
+from pnc.frontend.syntax import ModelDecl, ModuleDecl, ParsedFile, PrecisionDecl
+from pnc.frontend.gpensim.numbers import DEFAULT_PRECISION
+from pnc.model import SourceFile
+
+
+def read_gpensim(path: Path):
+    """-> (parsed files, warnings, sources, model name)."""
+    folder = path if path.is_dir() else path.parent
+    project = Project(folder)
+    evaluated, name = _evaluate(project, path)
+    warnings: list[Diagnostic] = list(evaluated.warnings)
+    decls, infos = [], []
+    for d in evaluated.defs:
+        decl, info = read_def(d, warnings)
+        decls.append(decl)
+        infos.append(info)
+    check_ports(infos)
+    decls = with_place_ports(decls)
+    places = [p.name for m in decls for p in m.places]
+    transitions = [t.name for m in decls for t in m.transitions]
+    raw, more = read_dynamics(evaluated, places, transitions)
+    warnings += more
+    files = read_processor_files(project, infos, warnings)
+    logic = translate_processors(files, infos, decls, evaluated.global_info, raw.resources, raw.resources_at)
+    warnings += logic.warnings
+    decls = [_with_arcs(m, logic.arcs.get(m.name, [])) for m in decls]
+    raw.m0 += [(place, n, evaluated.dynamics_call or decls[0].span, evaluated.dynamics_call or decls[0].span)
+               for place, n in logic.m0]
+    precision = model_precision(raw, transitions, logic.numbers)
+    modules = [*decls, *(i for i in logic.items if isinstance(i, ModuleDecl))]
+    items: list[object] = list(modules) + [i for i in logic.items if not isinstance(i, ModuleDecl)]
+    anchor = evaluated.pnstruct_at or decls[0].span
+    if precision != DEFAULT_PRECISION:
+        items.append(PrecisionDecl(precision, anchor))
+    if evaluated.main is not None:
+        items.append(ModelDecl(name, "", tuple((m.name, m.span) for m in modules), anchor))
+    items.append(dynamics_decl(raw, precision, transitions, warnings, evaluated.dynamics_call or anchor))
+    source = project.display(evaluated.main or evaluated.defs[0].path)
+    files = [ParsedFile(str(source), tuple(items))]
+    sources = [SourceFile(source_name(f, folder), file_sha256(f)) for f in project.used]
+    return files, warnings, sources, name
+
+
+def _evaluate(project: Project, path: Path) -> tuple[Evaluated, str]:
+    if path.is_dir():
+        mains = project.main_candidates()
+        if len(mains) > 1:
+            listing = ", ".join(m.name for m in mains)
+            raise error(f"'{path}' holds several main simulation files (scripts calling pnstruct): {listing}",
+                        Span(str(path), 0, 0), f"give the one to read: pnc check {project.display(mains[0])}")
+        if mains:
+            return evaluate_main(project, mains[0]), path.resolve().name
+        defs = project.def_candidates()
+        if not defs:
+            raise error(f"no GPenSIM DEF file (png.set_of_Ps ...) and no main simulation file in '{path}'",
+                        Span(str(path), 0, 0))
+        return evaluate_defs(project, defs), path.resolve().name
+    mfile = project.parse(path)
+    if mfile.script:
+        return evaluate_main(project, path), path.stem
+    if is_processor_name(path.stem) and not is_def(mfile):
+        raise error(f"'{path.name}' is a GPenSIM processor file, not a model", Span(str(path), 0, 0),
+                    "give the model's folder or its main simulation file")
+    if not is_def(mfile):
+        raise error(f"no GPenSIM DEF file (png.set_of_Ps ...) in '{path}'", Span(str(path), 0, 0),
+                    "a DEF file is a function that sets set_of_Ps, set_of_Ts and set_of_As")
+    evaluated = evaluate_defs(project, [path])
+    return evaluated, module_name(evaluated.defs[0].name)
+
+
+def _with_arcs(module: ModuleDecl, arcs: list) -> ModuleDecl:
+    if not arcs:
+        return module
+    return replace(module, arcs=module.arcs + tuple(arcs))

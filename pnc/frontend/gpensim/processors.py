@@ -1,0 +1,481 @@
+"""Processor files -> pnc logic: guards, `on start`, `on complete`, variables.
+
+Which processors GPenSIM v10 runs for a transition t (firing_preconditions,
+firing_postactions), in this order:
+- `t_pre` / `t_post`;
+- `MOD_<module>_PRE` / `_POST` when t is in a module (a DEF with set_of_Ports,
+  named by its PN_name);
+- `COMMON_PRE` / `COMMON_POST` when t is in no module, or is one of its ports.
+All pre-processors run, each on the state the previous ones left, and t fires
+only if every one says `fire`.  pnc.frontend.gpensim.symbolic runs them for
+each transition; here the result becomes
+- the guard: the condition under which they all say fire;
+- `on start`: the `global_info` assignments they make (pnc runs them once,
+  when the firing starts; a pre-processor that assigns on an attempt that
+  does not fire is outside the subset: GPenSIM would assign at every attempt);
+- `on complete`: the post-processors' assignments;
+- resources (`dyn.re`): each becomes a place holding its free instances;
+  `requestSR({'R', n})` an arc R -> t of weight n, `release()` in t's
+  post-processor an arc t -> R (`release('tX')`: the instances tX took);
+- `global_info` fields the processors assign: variables (a string-valued one
+  an enum); fields they only read: constants; `timesfired('tX')`: a counter.
+What is outside the subset is reported with file:line:col, and the
+transition keeps no logic at all (never half of it).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from pnc.errors import Diagnostic, PncError, Span
+from pnc.frontend.gpensim.net import GpensimModule
+from pnc.frontend.gpensim.numbers import number_expr
+from pnc.frontend.gpensim.project import Project
+from pnc.frontend.gpensim.symbolic import (
+    Const, Context, Executor, Leaf, Processor, Untranslatable, Variable, _identifier, _member,
+)
+from pnc.frontend.matlab.syntax import Assign, Field, Ident, MFile, String, walk
+from pnc.frontend.matlab.values import Cell, NumArray, Struct, Value
+from pnc.frontend.syntax import ConstDecl, ModuleDecl, VarDecl, unresolved_type
+from pnc.model import BOOL, INT, Arc, Assign as PncAssign, Binary, Conditional, EnumDecl, Expr, If, Literal, Logic, \
+    Name, Place, Port, Unary
+
+RESOURCE_MODULE = "resources"
+
+
+@dataclass
+class ProcessorFiles:
+    common_pre: Processor | None = None
+    common_post: Processor | None = None
+    module_pre: dict[str, Processor] = field(default_factory=dict)
+    module_post: dict[str, Processor] = field(default_factory=dict)
+    pre: dict[str, Processor] = field(default_factory=dict)
+    post: dict[str, Processor] = field(default_factory=dict)
+
+    def all(self) -> list[Processor]:
+        found = [p for p in (self.common_pre, self.common_post) if p]
+        for table in (self.module_pre, self.module_post, self.pre, self.post):
+            found += list(table.values())
+        return found
+
+
+@dataclass
+class Translation:
+    items: list = field(default_factory=list)          # VarDecl, ConstDecl, EnumDecl, Logic, the resource module
+    arcs: dict[str, list] = field(default_factory=dict)  # module -> extra arcs (resource arcs of its transitions)
+    warnings: list[Diagnostic] = field(default_factory=list)
+    numbers: list[float] = field(default_factory=list)   # decimals the logic writes (for the precision)
+    m0: list[tuple[str, int]] = field(default_factory=list)
+
+
+def read_processor_files(project: Project, infos: list[GpensimModule], warnings: list[Diagnostic]) -> ProcessorFiles:
+    transitions = {t for m in infos for t in m.transitions}
+    modules = {m.gpensim_name for m in infos if m.is_module}
+    files = ProcessorFiles()
+    for path in project.processor_files():
+        processor = _load(project, path, warnings)
+        if processor is None:
+            continue
+        stem = path.stem
+        if stem in ("COMMON_PRE", "COMMON_POST"):
+            setattr(files, stem.lower(), processor)
+        elif stem.startswith("MOD_") and stem.endswith(("_PRE", "_POST")):
+            name = stem[4:stem.rindex("_")]
+            if name not in modules:
+                warnings.append(Diagnostic("warning", f"'{path.name}' names no module of the model ('{name}': a "
+                                           "module is a DEF with set_of_Ports, named by its PN_name); GPenSIM "
+                                           "does not run it", processor.function.span))
+                continue
+            (files.module_pre if stem.endswith("_PRE") else files.module_post)[name] = processor
+        else:
+            name = stem[:stem.rindex("_")]
+            if name not in transitions:
+                warnings.append(Diagnostic("warning", f"'{path.name}' names no transition of the model "
+                                           f"('{name}'); GPenSIM does not run it", processor.function.span))
+                continue
+            (files.pre if stem.endswith("_pre") else files.post)[name] = processor
+    return files
+
+
+def _load(project: Project, path: Path, warnings: list[Diagnostic]) -> Processor | None:
+    try:
+        mfile: MFile = project.parse(path)
+    except PncError as problem:
+        first = problem.diagnostics[0]
+        warnings.append(Diagnostic("warning", f"pnc cannot read the processor file '{path.name}': {first.message}; "
+                                   "it is not translated", first.span))
+        return None
+    if not mfile.is_function_file:
+        warnings.append(Diagnostic("warning", f"'{path.name}' is a script; GPenSIM calls processor files as "
+                                   "functions, and pnc does not translate it", Span(mfile.path, 1, 1)))
+        return None
+    kind = "pre" if path.stem.upper().endswith("_PRE") else "post"
+    return Processor(mfile.functions[0], mfile.path, kind)
+
+
+def chains(files: ProcessorFiles, infos: list[GpensimModule], transition: str):
+    """(pre-processors, post-processors) GPenSIM runs for `transition`, in its order."""
+    module = next((m for m in infos if m.is_module and transition in m.transitions), None)
+    common = module is None or transition in module.ports
+    pre = [files.pre.get(transition), files.module_pre.get(module.gpensim_name) if module else None,
+           files.common_pre if common else None]
+    post = [files.post.get(transition), files.module_post.get(module.gpensim_name) if module else None,
+            files.common_post if common else None]
+    return [p for p in pre if p], [p for p in post if p]
+
+
+# --------------------------------------------------------------------------
+# The translation
+
+
+class _Translator:
+    def __init__(self, files: ProcessorFiles, infos, decls: list[ModuleDecl], global_info: Struct,
+                 resources: Value, resources_at: Span | None):
+        self.files, self.infos, self.decls = files, infos, decls
+        self.global_info = global_info
+        self.out = Translation()
+        self.places = {p.name for m in decls for p in m.places}
+        self.transitions = [t.name for m in decls for t in m.transitions]
+        self.inputs = {t: {} for t in self.transitions}
+        for m in decls:
+            for arc, weight, _, _ in m.arcs:
+                if not arc.inhibitor and arc.target in self.inputs and arc.source in self.places:
+                    self.inputs[arc.target][arc.source] = weight.value
+        self.resources = self.read_resources(resources, resources_at)
+        self.assigned_fields = self.fields_assigned()
+
+    # ---- what the processors share
+    def read_resources(self, value: Value, span: Span | None) -> dict[str, tuple[int, Span]]:
+        if value is None:
+            return {}
+        items = list(value.data) if isinstance(value, Cell) else []
+        if len(items) % 3 or not items:
+            self.warn("dyn.re must list 'resource', instances, MAX_CAP triples; ignored", span)
+            return {}
+        found = {}
+        for i in range(0, len(items), 3):
+            name, instances, cap = items[i:i + 3]
+            if not isinstance(name, str) or not isinstance(instances, (float, int)) or instances != int(instances):
+                self.warn(f"dyn.re: '{name}' needs a whole number of instances; ignored", span)
+                continue
+            if isinstance(cap, (float, int)) and not math.isinf(cap):
+                self.warn(f"resource '{name}': MAX_CAP {cap:g} (a limit on each instance's total use) is not "
+                          "modelled; pnc's instances never wear out", span)
+            found[str(name)] = (int(instances), getattr(name, "span", span))
+        return found
+
+    def fields_assigned(self) -> dict[str, list[Value]]:
+        """global_info fields the processors assign, with the string constants they assign to them."""
+        fields: dict[str, list[Value]] = {}
+        for processor in self.files.all():
+            for node in walk(processor.function.body):
+                if isinstance(node, Assign):
+                    for target in node.targets:
+                        if isinstance(target, Field) and isinstance(target.base, Ident) and \
+                                target.base.name == "global_info":
+                            values = fields.setdefault(target.name, [])
+                            if isinstance(node.value, String):
+                                values.append(node.value.value)
+        return fields
+
+    def variables(self, types: dict[str, str]) -> tuple[dict[str, Variable], dict[str, tuple[str, ...]]]:
+        variables, enums = {}, {}
+        for name, strings in self.assigned_fields.items():
+            initial = self.global_info.get(name)
+            if isinstance(initial, str) or strings:
+                members = tuple(dict.fromkeys(_member(str(s)) for s in [initial, *strings] if isinstance(s, str)))
+                enum = _identifier(name[:1].upper() + name[1:] + "Value")
+                enums[enum] = members
+                variables[name] = Variable(_identifier(name), f"enum:{enum}")
+            elif isinstance(initial, bool):
+                variables[name] = Variable(_identifier(name), "bool")
+            else:
+                whole = isinstance(initial, (float, int)) and float(initial) == int(initial) if initial is not None \
+                    and not isinstance(initial, (NumArray, Cell, Struct)) else initial is None
+                variables[name] = Variable(_identifier(name), types.get(name, "int" if whole else "fixed"))
+        return variables, enums
+
+    def warn(self, message: str, span: Span | None, hint: str | None = None) -> None:
+        self.out.warnings.append(Diagnostic("warning", message, span or Span("<dyn.re>", 0, 0), hint))
+
+    # ---- one pass over every transition
+    def run(self) -> Translation:
+        types: dict[str, str] = {}
+        for _ in range(4):  # a variable assigned a fixed value is widened from int to fixed, then all again
+            context, results = self.translate_all(types)
+            if not context.widen:
+                break
+            types.update(context.widen)
+        self.assemble(context, results)
+        return self.out
+
+    def translate_all(self, types):
+        variables, enums = self.variables(types)
+        constants = {n: v for n, v in self.global_info.fields if n not in variables}
+        context = Context("", {}, self.places, set(self.transitions), variables, constants, enums,
+                          set(self.resources), {})
+        results = {}
+        for transition in self.transitions:
+            pre, post = chains(self.files, self.infos, transition)
+            if not pre and not post:
+                continue
+            context.transition, context.inputs = transition, self.inputs[transition]
+            try:
+                results[transition] = (self.translate(context, pre), self.translate(context, post))
+            except Untranslatable as problem:
+                results[transition] = problem
+        return context, results
+
+    def translate(self, context: Context, processors: list[Processor]):
+        if not processors:
+            return None
+        executor = Executor(context, processors)
+        tree = executor.run()
+        return executor, tree
+
+    # ---- the pnc syntax
+    def assemble(self, context: Context, results) -> None:
+        acquired: dict[str, list[tuple[str, int]]] = {}
+        logic: dict[str, tuple] = {}
+        for transition, result in results.items():
+            if isinstance(result, Untranslatable):
+                self.report(transition, result)
+                continue
+            try:
+                logic[transition] = self.logic_parts(transition, result)
+            except Untranslatable as problem:
+                self.report(transition, problem)
+                continue
+            acquired[transition] = logic[transition][3]
+        for transition, (guard, on_start, on_complete, takes, releases, span) in logic.items():
+            self.resource_arcs(transition, takes, releases, acquired, span)
+        counters = dict(context.counters)
+        for transition, (guard, on_start, on_complete, _, _, span) in logic.items():
+            if transition in counters:
+                on_complete = (_increment(counters.pop(transition), span),) + on_complete
+            if guard is not None or on_start or on_complete:
+                self.out.items.append(Logic(transition, (), guard, None, on_start, on_complete, span))
+        for transition, counter in counters.items():
+            span = Span("<timesfired>", 0, 0)
+            self.out.items.append(Logic(transition, (), None, None, (), (_increment(counter, span),), span))
+        self.declarations(context)
+        self.dropped(context)
+
+    def report(self, transition: str, problem: Untranslatable) -> None:
+        self.out.warnings.append(Diagnostic(
+            "warning", f"pnc cannot translate the processor logic of '{transition}': {problem.reason}; "
+            f"'{transition}' keeps none of it", problem.span,
+            "write its logic in pnc's DSL (docs/gpensim.md, 'Processor files')"))
+
+    def logic_parts(self, transition: str, result):
+        (pre, post) = result
+        guard, on_start, takes, span = None, (), [], Span("<processor>", 0, 0)
+        if pre is not None:
+            executor, tree = pre
+            span = executor.processors[0].function.span
+            self.check_leaves(executor, tree, transition)
+            guard = _simplify_guard(self.guard(executor, tree))
+            on_start = self.statements(tree, executor) or ()
+            takes = self.acquisitions(executor, tree)
+        on_complete, releases = (), []
+        if post is not None:
+            executor, tree = post
+            span = span if pre is not None else executor.processors[0].function.span
+            on_complete = self.statements(tree) or ()
+            releases = self.releases(tree)
+        return guard, on_start, on_complete, takes, releases, span
+
+    def fire_of(self, executor: Executor, leaf: Leaf):
+        total = Const(True)
+        for value, span in leaf.path.fires:
+            total = executor.combine_logic("and", total, leaf.path.known(executor.truth(value, span)), span)
+        return total
+
+    def check_leaves(self, executor: Executor, tree, transition: str) -> None:
+        for leaf in _leaves(tree):
+            fire = self.fire_of(executor, leaf)
+            if leaf.path.effects and not (isinstance(fire, Const) and fire.value):
+                raise Untranslatable(
+                    "this assignment also runs on attempts where the pre-processors do not let "
+                    f"'{transition}' fire; GPenSIM makes it at every such attempt, pnc's `on start` only when a "
+                    "firing starts", leaf.path.first_effect)
+
+    def guard(self, executor: Executor, tree) -> Expr:
+        if isinstance(tree, Leaf):
+            fire = self.fire_of(executor, tree)
+            return Literal(bool(fire.value), type=BOOL) if isinstance(fire, Const) else fire.g
+        return Conditional(tree.condition.g, self.guard(executor, tree.then), self.guard(executor, tree.otherwise),
+                           span=tree.span)
+
+    def statements(self, tree, executor: Executor | None = None, start: int = 0) -> tuple | None:
+        """The actions of the tree, from its `start`-th assignment on; None for a branch that
+        cannot start (every leaf says no fire): `on start` runs only after the guard held, so
+        such branches need no `if`.  The assignments made before a fork come first, once, and
+        the fork's condition is read where the fork was (its `q` view)."""
+        if isinstance(tree, Leaf):
+            if executor is not None and self.fire_of(executor, tree) == Const(False):
+                return None
+            return tuple(tree.path.effects[start:])
+        head = tuple(next(_leaves(tree)).path.effects[start:tree.effects_before])
+        then = self.statements(tree.then, executor, tree.effects_before)
+        otherwise = self.statements(tree.otherwise, executor, tree.effects_before)
+        if then is None and otherwise is None:
+            return None
+        if then is None or otherwise is None:
+            return head + (otherwise if then is None else then)
+        if not then and not otherwise:
+            return head
+        return head + (If(tree.condition.q, then, otherwise, span=tree.span),)
+
+    def acquisitions(self, executor: Executor, tree) -> list[tuple[str, int]]:
+        found = None
+        requests = [s for leaf in _leaves(tree) for _, _, s in leaf.path.acquired]
+        for leaf in _leaves(tree):
+            fire = self.fire_of(executor, leaf)
+            if isinstance(fire, Const) and not fire.value:
+                continue
+            taken = sorted((r, n) for r, n, _ in leaf.path.acquired)
+            if found is not None and taken != found:
+                span = requests[0] if requests else executor.processors[0].function.span
+                raise Untranslatable("the resources it requests differ from one run to the next; pnc takes "
+                                     "resources with arcs, the same on every firing", span)
+            found = taken
+        return found or []
+
+    def releases(self, tree) -> list[str]:
+        found = None
+        for leaf in _leaves(tree):
+            released = sorted({owner for owner, _ in leaf.path.released})
+            if found is not None and released != found:
+                span = (leaf.path.released or [(None, Span("<post>", 0, 0))])[0][1]
+                raise Untranslatable("it releases resources on some runs only; pnc returns resources with arcs, "
+                                     "the same on every firing", span)
+            found = released
+        return found or []
+
+    def resource_arcs(self, transition, takes, releases, acquired, span) -> None:
+        module = next(m.name for m in self.decls if any(t.name == transition for t in m.transitions))
+        arcs = self.out.arcs.setdefault(module, [])
+        for resource, count in takes:
+            arcs.append(_arc(self.resource_place(resource), transition, count, span))
+        for owner in releases:
+            for resource, count in acquired.get(owner, []):
+                arcs.append(_arc(transition, self.resource_place(resource), count, span))
+
+    def resource_place(self, resource: str) -> str:
+        names = self.places | set(self.transitions)
+        return resource if resource not in names else f"{resource}_resource"
+
+    def declarations(self, context: Context) -> None:
+        for enum, members in context.enums.items():
+            self.out.items.append(EnumDecl(enum, members, Span("<global_info>", 0, 0)))
+        spans = {}
+        for name, variable in context.variables.items():
+            initial = self.global_info.get(name)
+            self.out.items.append(VarDecl(variable.name, _type_of(variable),
+                                          self.initial(initial, variable, context.enums),
+                                          span=spans.get(name, Span("<global_info>", 0, 0))))
+        for name in sorted(context.used_constants):
+            value = context.constants[name]
+            if isinstance(value, (float, int)) and not isinstance(value, bool) and value != int(value):
+                self.out.numbers.append(float(value))
+            self.out.items.append(ConstDecl(name, None, _literal(value), Span("<global_info>", 0, 0)))
+        for counter in sorted(context.counters.values()):
+            self.out.items.append(VarDecl(counter, unresolved_type("int"), Literal(0, type=INT),
+                                          span=Span("<timesfired>", 0, 0)))
+        if self.resources:
+            places = tuple(Place(self.resource_place(r), s) for r, (_, s) in self.resources.items())
+            ports = tuple(Port(p.name, "inout", p.span) for p in places)
+            self.out.items.append(ModuleDecl(RESOURCE_MODULE, "GPenSIM's resources (dyn.re)", places, (), (), ports,
+                                             (), (), (), places[0].span))
+            self.out.m0 = [(self.resource_place(r), n) for r, (n, _) in self.resources.items() if n]
+
+    def initial(self, value: Value, variable: Variable, enums: dict[str, tuple[str, ...]]) -> Expr:
+        if variable.type.startswith("enum:"):
+            return Name(_member(value) if isinstance(value, str) else enums[variable.type[5:]][0])
+        if variable.type == "bool":
+            return Literal(bool(value) if isinstance(value, (bool, float, int)) else False, type=BOOL)
+        number = float(value) if isinstance(value, (bool, float, int)) else 0.0
+        if number != int(number):
+            self.out.numbers.append(number)
+        return number_expr(number, Span("<global_info>", 0, 0)) if variable.type == "fixed" or number != int(number) \
+            else Literal(int(number), type=INT)
+
+    def dropped(self, context: Context) -> None:
+        by_file: dict[str, list[Span]] = {}
+        for what, span in context.dropped:
+            by_file.setdefault(span.file, []).append(span)
+        for file, spans in by_file.items():
+            lines = sorted({s.line for s in spans})
+            what = "a printing statement is" if len(lines) == 1 else f"{len(lines)} printing statements are"
+            listing = ", ".join(str(n) for n in lines[:8]) + (" ..." if len(lines) > 8 else "")
+            self.out.warnings.append(Diagnostic(
+                "warning", f"{what} not translated (line{'s' if len(lines) > 1 else ''} {listing}): printing "
+                "changes nothing in the model", spans[0]))
+
+
+def translate_processors(files: ProcessorFiles, infos, decls, global_info: Struct, resources: Value,
+                         resources_at: Span | None) -> Translation:
+    return _Translator(files, infos, decls, global_info, resources, resources_at).run()
+
+
+def _leaves(tree):
+    if isinstance(tree, Leaf):
+        yield tree
+    else:
+        yield from _leaves(tree.then)
+        yield from _leaves(tree.otherwise)
+
+
+def _simplify_guard(expr: Expr) -> Expr | None:
+    expr = _fold(expr)
+    if isinstance(expr, Literal) and expr.value is True:
+        return None
+    return expr
+
+
+def _fold(expr: Expr) -> Expr:
+    """`if c then true else false` -> c, and the like (the guards read as a person writes them)."""
+    if not isinstance(expr, Conditional):
+        return expr
+    then, otherwise = _fold(expr.then), _fold(expr.otherwise)
+    c = expr.condition
+    if _is_bool(then, True) and _is_bool(otherwise, False):
+        return c
+    if _is_bool(then, False) and _is_bool(otherwise, True):
+        return Unary("not", c, span=expr.span)
+    if _is_bool(otherwise, False):
+        return Binary("and", c, then, span=expr.span)
+    if _is_bool(then, True):
+        return Binary("or", c, otherwise, span=expr.span)
+    if _is_bool(then, False):
+        return Binary("and", Unary("not", c, span=expr.span), otherwise, span=expr.span)
+    if then == otherwise:
+        return then
+    return Conditional(c, then, otherwise, span=expr.span)
+
+
+def _is_bool(expr: Expr, value: bool) -> bool:
+    return isinstance(expr, Literal) and expr.value is value
+
+
+def _increment(counter: str, span: Span):
+    return PncAssign(counter, Binary("+", Name(counter, span=span), Literal(1, type=INT), span=span), span=span)
+
+
+def _arc(source: str, target: str, weight: int, span: Span):
+    return (Arc(source, target, 1, False, span), Literal(weight, span=span, type=INT), span, span)
+
+
+def _type_of(variable: Variable):
+    return unresolved_type(variable.type[5:] if variable.type.startswith("enum:") else variable.type)
+
+
+def _literal(value: Value) -> Expr:
+    if isinstance(value, bool):
+        return Literal(value, type=BOOL)
+    if isinstance(value, (float, int)):
+        return number_expr(float(value), Span("<global_info>", 0, 0))
+    raise Untranslatable(f"the constant {value!r}", Span("<global_info>", 0, 0))

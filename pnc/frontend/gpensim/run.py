@@ -1,0 +1,183 @@
+"""Running a GPenSIM model's MATLAB up to the simulation, as GPenSIM would.
+
+The main simulation file (MSF) runs statement by statement; `pnstruct`
+runs each DEF file it names (with `global_info` as the MSF set it so far, so
+an `if` on a `global_info` field in a DEF takes the branch GPenSIM takes);
+`initialdynamics` records the initial dynamics struct, whatever its name
+(`dyn`, `dynamic`, `d`); `gpensim(...)` ends the run: what follows it reads
+simulation results.  `addpath`/`genpath` add folders to where files are
+looked for.  A DEF file given alone runs with an empty `global_info`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from pnc.errors import Diagnostic, Span, error
+from pnc.frontend.gpensim.project import Project
+from pnc.frontend.matlab.interpret import Interpreter, StopScript
+from pnc.frontend.matlab.syntax import MFile
+from pnc.frontend.matlab.values import Cell, EvalError, NumArray, Opaque, Struct, Unknown, Value, describe, span_of
+
+
+@dataclass
+class DefFile:
+    """One DEF file as GPenSIM ran it: the struct it returned, and where each field was set."""
+
+    name: str
+    path: Path
+    struct: Struct
+    fields_at: dict[str, Span]
+    header: Span
+
+
+@dataclass
+class Evaluated:
+    project: Project
+    main: Path | None = None
+    defs: list[DefFile] = field(default_factory=list)
+    pnstruct_at: Span | None = None
+    dynamics: Struct | None = None
+    dynamics_at: dict[str, Span] = field(default_factory=dict)
+    dynamics_call: Span | None = None
+    global_info: Struct = Struct()
+    global_info_at: dict[str, Span] = field(default_factory=dict)
+    warnings: list[Diagnostic] = field(default_factory=list)
+
+
+class _GPenSIMHooks:
+    """GPenSIM's functions, recorded instead of run."""
+
+    def __init__(self, project: Project, result: Evaluated):
+        self.project, self.result = project, result
+
+    def table(self) -> dict:
+        return {"pnstruct": self.pnstruct, "initialdynamics": self.initialdynamics, "gpensim": self.gpensim,
+                "addpath": self.addpath, "genpath": self.genpath, "rmpath": lambda i, a, s: NumArray(0, 0, ()),
+                "exist": self.exist, "cd": self.cd}
+
+    def pnstruct(self, interp: Interpreter, args: list[Value], span: Span) -> Value:
+        if self.result.pnstruct_at is not None:
+            interp.warn("pnstruct is called a second time; pnc reads the net of the last call", span)
+            self.result.defs = []
+        self.result.pnstruct_at = span
+        names = args[0] if args else Cell(0, 0, ())
+        names = names.data if isinstance(names, Cell) else (names,)
+        for name in names:
+            self.result.defs.append(self.run_def(interp, name, span))
+        return Opaque("net", list(self.result.defs))
+
+    def run_def(self, interp: Interpreter, name: Value, call: Span) -> DefFile:
+        if not isinstance(name, str):
+            raise error(f"pnstruct takes the names of DEF files, not {describe(name)}", span_of(name, call))
+        stem = name[:-2] if name.endswith(".m") else name
+        path = self.project.find(stem)
+        if path is None:
+            raise self.project.missing_file(stem, span_of(name, call), "the DEF file named in pnstruct,")
+        mfile = self.project.parse(path)
+        if not mfile.is_function_file:
+            raise error(f"the DEF file '{path.name}' is a script; a DEF is a function returning the net struct",
+                        span_of(name, call), f"begin it with: function [png] = {stem}()")
+        return run_def_function(interp, mfile, path, span_of(name, call))
+
+    def initialdynamics(self, interp: Interpreter, args: list[Value], span: Span) -> Value:
+        self.result.dynamics_call = span
+        dynamics = args[1] if len(args) > 1 else Struct()
+        if isinstance(dynamics, Unknown):
+            raise error(f"pnc cannot compute the initial dynamics: {dynamics.reason}", dynamics.span)
+        if not isinstance(dynamics, Struct):
+            raise error(f"initialdynamics takes a struct of initial dynamics, not {describe(dynamics)}", span)
+        self.result.dynamics = dynamics
+        self.result.dynamics_at = _fields_assigned(interp, dynamics)
+        self.snapshot(interp)
+        return Opaque("dynamics")
+
+    def gpensim(self, interp: Interpreter, args: list[Value], span: Span) -> Value:
+        if not args:
+            return NumArray(0, 0, ())  # `gpensim` alone prints the version
+        self.snapshot(interp)
+        raise StopScript()
+
+    def snapshot(self, interp: Interpreter) -> None:
+        info = interp.globals.get("global_info")
+        self.result.global_info = info if isinstance(info, Struct) else Struct()
+        self.result.global_info_at = {path[1]: s for path, s in interp.assigned_at.items()
+                                      if len(path) == 2 and path[0] == "global_info"}
+
+    def addpath(self, interp: Interpreter, args: list[Value], span: Span) -> Value:
+        for arg in args:
+            if isinstance(arg, str) and not arg.startswith("-"):
+                problem = self.project.add_folder(arg, span)
+                if problem:
+                    interp.warn(problem, span_of(arg, span), "GPenSIM would not find files there either")
+        return NumArray(0, 0, ())
+
+    def genpath(self, interp: Interpreter, args: list[Value], span: Span) -> Value:
+        if not args or not isinstance(args[0], str):
+            raise EvalError("genpath takes a folder name", span)
+        return self.project.genpath(args[0])
+
+    def exist(self, interp: Interpreter, args: list[Value], span: Span) -> Value:
+        if not args or not isinstance(args[0], str):
+            raise EvalError("exist takes a name", span)
+        return 2.0 if self.project.find(args[0]) is not None else 0.0
+
+    def cd(self, interp: Interpreter, args: list[Value], span: Span) -> Value:
+        interp.warn("cd: pnc reads files relative to the main file's folder and ignores cd", span)
+        return NumArray(0, 0, ())
+
+
+def run_def_function(interp: Interpreter, mfile: MFile, path: Path, called_at: Span) -> DefFile:
+    function = mfile.functions[0]
+    outer, interp.assigned_at = interp.assigned_at, {}
+    try:
+        values = interp.call_function(function, mfile, [], called_at, 1)
+    except EvalError as problem:
+        raise error(f"pnc cannot run the DEF file: {problem.reason}", problem.span) from None
+    finally:
+        inner, interp.assigned_at = interp.assigned_at, outer
+    struct = values[0] if values else Struct()
+    if not isinstance(struct, Struct):
+        raise error(f"the DEF file returns {describe(struct)}, not the net struct", function.span)
+    output = function.outputs[0] if function.outputs else ""
+    fields_at = {p[1]: s for p, s in inner.items() if len(p) == 2 and p[0] == output}
+    return DefFile(function.name, path, struct, fields_at, function.span)
+
+
+def _fields_assigned(interp: Interpreter, struct: Struct) -> dict[str, Span]:
+    """Where the fields of the dynamics struct were set, whatever the variable is called."""
+    spans: dict[str, Span] = {}
+    for path, span in interp.assigned_at.items():
+        if len(path) == 2 and struct.has(path[1]):
+            spans[path[1]] = span
+    return spans
+
+
+def evaluate_main(project: Project, main: Path) -> Evaluated:
+    result = Evaluated(project, main)
+    hooks = _GPenSIMHooks(project, result)
+    interp = Interpreter(project.find_parsed, hooks.table())
+    mfile = project.parse(main)
+    try:
+        interp.run_script(mfile)
+    except StopScript:
+        pass
+    if result.pnstruct_at is None:
+        raise error("the main simulation file never calls pnstruct({...}) to name its DEF files",
+                    Span(str(project.display(main)), 1, 1))
+    if result.dynamics is None:
+        hooks.snapshot(interp)
+    result.warnings = interp.warnings
+    return result
+
+
+def evaluate_defs(project: Project, files: list[Path]) -> Evaluated:
+    """DEF files without a main file: each runs with an empty global_info."""
+    result = Evaluated(project)
+    interp = Interpreter(project.find_parsed, _GPenSIMHooks(project, result).table())
+    for file in files:
+        mfile = project.parse(file)
+        result.defs.append(run_def_function(interp, mfile, file, mfile.functions[0].span))
+    result.warnings = interp.warnings
+    return result

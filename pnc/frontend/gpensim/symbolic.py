@@ -1,0 +1,816 @@
+"""Runs a transition's processor files symbolically: MATLAB -> pnc logic.
+
+A GPenSIM pre-processor is a function of the run-time state (`global_info`,
+the marking, the clock) that answers `fire` and may change `global_info`.
+For one transition, `transition.name` is a constant, so most of the code
+(`if strcmp(transition.name, 'tX')`, `switch transition.name`) folds away;
+what is left depends on run-time values.  The executor follows every path
+through it (a condition on a run-time value forks), and a path ends in a
+`Leaf`: the values `fire` took, the assignments made, the resources asked
+for.  `pnc.frontend.gpensim.processors` turns the tree into a guard and
+`on start` / `on complete` blocks.
+
+A run-time value (`Sym`) carries its pnc expression three times over, for the
+three moments pnc evaluates logic at:
+- `g`: in the guard (the state GPenSIM's pre-processor saw);
+- `s`: on entry to `on start` (the start has taken the input tokens, so
+  `ntokens('p')` is `tokens(p) + w` for an input place) or `on complete`;
+- `q`: at this point of the actions (after the assignments made so far).
+Anything outside the translated subset raises `Untranslatable`, located.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, field
+
+from pnc.errors import Span
+from pnc.frontend.matlab.builtins import FUNCTIONS, OUTPUT, RANDOM
+from pnc.frontend.matlab.interpret import binary_value
+from pnc.frontend.matlab.syntax import (
+    Apply, Assign, BinOp, Brackets, CellIndex, Command, ExprStmt, Field, For, Function, Global, Ident, If, Jump,
+    Node, Number, String, Switch, Transpose, Try, UnOp, While,
+)
+from pnc.frontend.matlab.values import Cell, EvalError, NumArray, Struct, Value, describe, truth
+from pnc.frontend.gpensim.numbers import number_expr
+from pnc.model import BOOL, INT, Assign as PncAssign, Binary, Call, Conditional, Expr, Literal, Name, \
+    Now, TokenCount, Unary
+
+MAX_LEAVES = 512
+COMPARISONS = {"==": "==", "~=": "!=", "!=": "!=", "<": "<", "<=": "<=", ">": ">", ">=": ">="}
+FUNCTION_OPERATORS = {"ge": ">=", "gt": ">", "le": "<=", "lt": "<", "eq": "==", "ne": "!=",
+                      "plus": "+", "minus": "-", "times": "*", "mtimes": "*"}
+RESOURCE_FUNCTIONS = ("requestAR", "requestGR", "request", "requestWR", "requestWA")
+COLOUR_FUNCTIONS = ("tokenAnyColor", "tokenAllColor", "tokenEXColor", "tokenColorless", "tokenWOAnyColor",
+                    "tokenWOAllColor", "tokenWOEXColor", "get_color", "tokenArrivedBetween", "tokenArrivedEarly",
+                    "tokenArrivedLate", "tokenCheap", "tokenExpensive", "tokenCostBetween")
+OUTPUT_FUNCTIONS = OUTPUT | {"markings_string", "sprintf", "num2str", "int2str", "disp", "fprintf"}
+
+
+class Untranslatable(Exception):
+    def __init__(self, reason: str, span: Span):
+        super().__init__(reason)
+        self.reason, self.span = reason, span
+
+
+@dataclass(frozen=True)
+class Sym:
+    """A run-time value (see the module docstring)."""
+
+    type: str   # "bool" | "int" | "fixed" | "enum:<Name>"
+    g: Expr
+    s: Expr
+    q: Expr
+
+    @staticmethod
+    def same(type_: str, expr: Expr) -> "Sym":
+        return Sym(type_, expr, expr, expr)
+
+    def map(self, type_: str, build) -> "Sym":
+        """`build(expr)` in each of the three views."""
+        return Sym(type_, build(self.g), build(self.s), build(self.q))
+
+    def join(self, other: "Sym", type_: str, build) -> "Sym":
+        """`build(mine, other's)` in each of the three views."""
+        return Sym(type_, build(self.g, other.g), build(self.s, other.s), build(self.q, other.q))
+
+
+@dataclass(frozen=True)
+class Const:
+    """A value known when the model is read; `name` is the pnc constant that stands for it."""
+
+    value: Value
+    name: str | None = None
+
+
+@dataclass(frozen=True)
+class Marker:
+    """`global_info`, GPenSIM's `PN`, the processor's `transition` argument."""
+
+    kind: str
+
+
+@dataclass
+class TransitionArg:
+    """The `transition` struct a processor receives and returns."""
+
+    name: str
+    fields: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Variable:
+    name: str       # pnc's variable
+    type: str
+
+
+@dataclass
+class Path:
+    locals: dict = field(default_factory=dict)
+    assigned: dict = field(default_factory=dict)      # global_info field -> its Sym after this path's assignments
+    effects: list = field(default_factory=list)       # pnc statements (q view), in order
+    fires: list = field(default_factory=list)         # (fire value, span) of each processor run so far
+    acquired: list = field(default_factory=list)      # (resource, instances, span)
+    released: list = field(default_factory=list)      # (owner transition, span)
+    colours: list = field(default_factory=list)       # spans of colour assignments
+    first_effect: Span | None = None
+    facts: list = field(default_factory=list)          # (condition, its value) of the forks taken to get here
+
+    def known(self, value):
+        """A condition this path has already decided, as a Const; else the value itself."""
+        for condition, outcome in self.facts:
+            if value == condition:
+                return Const(outcome)
+        return value
+
+
+@dataclass
+class Leaf:
+    path: Path
+
+
+@dataclass
+class Fork:
+    condition: Sym
+    then: object
+    otherwise: object
+    span: Span
+    effects_before: int = 0   # the assignments made on the way here (the same in both branches)
+
+
+@dataclass(frozen=True)
+class Processor:
+    """One processor function, run for one transition."""
+
+    function: Function
+    file: str
+    kind: str   # "pre" | "post"
+
+
+@dataclass
+class Context:
+    """What the executor knows about the model."""
+
+    transition: str
+    inputs: dict[str, int]                 # input place -> weight, of this transition
+    places: set[str]
+    transitions: set[str]
+    variables: dict[str, Variable]         # global_info fields processors assign -> pnc variables
+    constants: dict[str, Value]            # global_info fields processors only read -> their values
+    enums: dict[str, tuple[str, ...]]      # enum type -> members (string-valued variables)
+    resources: set[str]
+    counters: dict[str, str]               # transition -> its times-fired variable (asked for on the way)
+    used_constants: set[str] = field(default_factory=set)
+    dropped: list = field(default_factory=list)   # (what, span) of printing statements left out
+    widen: dict = field(default_factory=dict)      # variable -> type its assignments need
+
+
+class Executor:
+    def __init__(self, context: Context, processors: list[Processor]):
+        self.c, self.processors = context, processors
+        self.leaves = 0
+        self.phase = processors[0].kind if processors else "pre"
+
+    # ---- the tree
+    def run(self):
+        frames = []
+        for processor in reversed(self.processors):
+            frames.append(("exit", processor))
+            frames.append(("block", processor.function.body, 0))
+            frames.append(("enter", processor))
+        return self.resume(tuple(frames), Path())
+
+    def resume(self, frames: tuple, path: Path):
+        while frames:
+            frame, frames = frames[-1], frames[:-1]
+            kind = frame[0]
+            if kind == "enter":
+                self.enter(frame[1], path)
+            elif kind == "exit":
+                self.exit(frame[1], path)
+            elif kind == "block":
+                _, statements, index = frame
+                if index >= len(statements):
+                    continue
+                frames = frames + (("block", statements, index + 1),)
+                fork = self.statement(statements[index], frames, path)
+                if fork is not None:
+                    return fork
+            elif kind == "for":
+                _, var, items, index, body = frame
+                if index < len(items):
+                    path.locals[var] = items[index]
+                    frames = frames + (("for", var, items, index + 1, body), ("block", body, 0))
+        self.leaves += 1
+        if self.leaves > MAX_LEAVES:
+            raise Untranslatable(f"more than {MAX_LEAVES} paths through the processors",
+                                 self.processors[0].function.span)
+        return Leaf(path)
+
+    def fork(self, condition: Sym, then_frames: tuple, else_frames: tuple, path: Path, span: Span):
+        other = copy.deepcopy(path)
+        path.facts.append((condition, True))
+        other.facts.append((condition, False))
+        before = len(path.effects)
+        return Fork(condition, self.resume(then_frames, path), self.resume(else_frames, other), span, before)
+
+    def enter(self, processor: Processor, path: Path) -> None:
+        function = processor.function
+        path.locals = {}
+        if function.inputs:
+            path.locals[function.inputs[0]] = TransitionArg(self.c.transition)
+        path.locals["__processor__"] = processor
+
+    def exit(self, processor: Processor, path: Path) -> None:
+        function = processor.function
+        if processor.kind == "pre":
+            name = function.outputs[0] if function.outputs else "fire"
+            value = path.locals.get(name)
+            if value is None:
+                value = Const(False)  # MATLAB stops with "fire undefined"; GPenSIM cannot start it either
+            path.fires.append((value, function.span))
+            if len(function.outputs) > 1 and isinstance(path.locals.get(function.outputs[1]), TransitionArg):
+                arg = path.locals[function.outputs[1]]
+                if arg.fields.get("new_color") not in (None, Const(Cell(0, 0, ()))):
+                    path.colours.append(function.span)
+
+    # ---- statements
+    def statement(self, node: Node, frames: tuple, path: Path):
+        if isinstance(node, Assign):
+            self.assign(node, path)
+        elif isinstance(node, ExprStmt):
+            self.expression_statement(node, path)
+        elif isinstance(node, If):
+            return self.if_statement(node, frames, path)
+        elif isinstance(node, Switch):
+            return self.switch_statement(node, frames, path)
+        elif isinstance(node, For):
+            if not _no_jumps(node.body):
+                raise Untranslatable("break and continue in a loop", node.span)
+            items = self.constant(self.eval(node.iterable, path), node.iterable.span, "the loop's range")
+            return self.resume(frames + (("for", node.var, _iterate(items), 0, node.body),), path)
+        elif isinstance(node, While):
+            condition = self.truth(self.eval(node.condition, path), node.condition.span)
+            if not (isinstance(condition, Const) and not condition.value):
+                raise Untranslatable("a while loop on a run-time value", node.span)
+        elif isinstance(node, Global):
+            for name in node.names:
+                path.locals[name] = Marker({"global_info": "global_info", "PN": "PN"}.get(name, "global"))
+        elif isinstance(node, Jump):
+            if node.kind != "return":
+                raise Untranslatable(f"'{node.kind}' outside a loop pnc unrolls", node.span)
+            return self.resume(_after_return(frames), path)
+        elif isinstance(node, Command):
+            if node.name not in OUTPUT_FUNCTIONS and node.name not in ("clc", "format", "hold"):
+                raise Untranslatable(f"the command '{node.name}'", node.span)
+            self.c.dropped.append((node.name, node.span))
+        elif isinstance(node, Try):
+            raise Untranslatable("try/catch", node.span)
+        else:
+            raise Untranslatable(f"a {type(node).__name__} statement", node.span)
+        return None
+
+    def if_statement(self, node: If, frames: tuple, path: Path):
+        (condition_node, body), rest = node.clauses[0], node.clauses[1:]
+        condition = path.known(self.truth(self.eval(condition_node, path), condition_node.span))
+        otherwise: tuple = ()
+        if rest:
+            otherwise = (If(node.span, rest, node.otherwise),)
+        elif node.otherwise is not None:
+            otherwise = node.otherwise
+        then_frames = frames + (("block", body, 0),)
+        else_frames = frames + (("block", otherwise, 0),)
+        if isinstance(condition, Const):
+            return self.resume(then_frames if condition.value else else_frames, path)
+        return self.fork(condition, then_frames, else_frames, path, condition_node.span)
+
+    def switch_statement(self, node: Switch, frames: tuple, path: Path):
+        subject = self.eval(node.subject, path)
+        for index, (value_node, body) in enumerate(node.cases):
+            value = self.constant(self.eval(value_node, path), value_node.span, "a case value")
+            options = value.data if isinstance(value, Cell) else (value,)
+            matches = [self.equals(subject, Const(option), value_node.span) for option in options]
+            match = self.any_of(matches, value_node.span)
+            rest = Switch(node.span, node.subject, node.cases[index + 1:], node.otherwise)
+            if isinstance(match, Const):
+                if match.value:
+                    return self.resume(frames + (("block", body, 0),), path)
+                continue
+            return self.fork(match, frames + (("block", body, 0),), frames + (("block", (rest,), 0),), path,
+                             value_node.span)
+        return self.resume(frames + (("block", node.otherwise or (), 0),), path)
+
+    def assign(self, node: Assign, path: Path) -> None:
+        if len(node.targets) != 1:
+            raise Untranslatable("an assignment to several outputs", node.span)
+        target = node.targets[0]
+        value = self.eval(node.value, path)
+        if isinstance(target, Ident):
+            path.locals[target.name] = value
+            return
+        if isinstance(target, Field) and isinstance(target.base, Ident):
+            base = path.locals.get(target.base.name)
+            if isinstance(base, Marker) and base.kind == "global_info":
+                self.assign_global(target.name, value, node.span, path)
+                return
+            if isinstance(base, TransitionArg):
+                self.assign_transition_field(base, target.name, value, node.span, path)
+                return
+            if base is None or isinstance(base, Const) and isinstance(base.value, Struct):
+                struct = base.value if isinstance(base, Const) else Struct()
+                path.locals[target.base.name] = Const(struct.with_field(target.name, self.constant(
+                    value, node.value.span, "a field of a local struct")))
+                return
+        raise Untranslatable("this assignment (pnc translates assignments to local variables, global_info "
+                             "fields and the transition's fields)", target.span)
+
+    def assign_global(self, name: str, value, span: Span, path: Path) -> None:
+        variable = self.c.variables[name]
+        sym = self.as_type(value, variable, span)
+        path.effects.append(PncAssign(variable.name, sym.q, span=span))
+        path.first_effect = path.first_effect or span
+        path.assigned[name] = Sym(variable.type, sym.g, sym.s, Name(variable.name, span=span))
+
+    def assign_transition_field(self, arg: TransitionArg, name: str, value, span: Span, path: Path) -> None:
+        if name in ("new_color", "override", "selected_tokens"):
+            arg.fields[name] = value
+            if name == "new_color":
+                path.colours.append(span)
+            return
+        if name == "additional_cost":
+            self.c.dropped.append(("transition.additional_cost (firing costs)", span))
+            return
+        raise Untranslatable(f"transition.{name} is not a field GPenSIM reads back", span)
+
+    def expression_statement(self, node: ExprStmt, path: Path) -> None:
+        expr = node.expr
+        if isinstance(expr, (Apply, Ident)):
+            name = (expr.base if isinstance(expr, Apply) else expr)
+            if isinstance(name, Ident) and name.name in OUTPUT_FUNCTIONS and name.name not in path.locals:
+                self.c.dropped.append((name.name, node.span))
+                return
+        self.eval(expr, path)
+
+    # ---- expressions
+    def eval(self, node: Node, path: Path):
+        if isinstance(node, Number):
+            return Const(node.value)
+        if isinstance(node, String):
+            return Const(node.value)
+        if isinstance(node, Ident):
+            if node.name in path.locals:
+                return path.locals[node.name]
+            return self.call(node.name, [], node.span, path)
+        if isinstance(node, Field):
+            return self.field(node, path)
+        if isinstance(node, Apply):
+            if isinstance(node.base, Ident) and node.base.name not in path.locals:
+                args = [self.eval(a, path) for a in node.args]
+                return self.call(node.base.name, args, node.span, path)
+            return self.index(self.eval(node.base, path), [self.eval(a, path) for a in node.args], node.span)
+        if isinstance(node, BinOp):
+            return self.binary(node, path)
+        if isinstance(node, UnOp):
+            return self.unary(node.op, self.eval(node.operand, path), node.span)
+        if isinstance(node, Transpose):
+            return self.eval(node.operand, path)
+        if isinstance(node, Brackets):
+            return self.brackets(node, path)
+        if isinstance(node, CellIndex):
+            base = self.constant(self.eval(node.base, path), node.span, "a cell array")
+            args = [self.constant(self.eval(a, path), a.span, "an index") for a in node.args]
+            return Const(_index_value(base, args, node.span, braces=True))
+        raise Untranslatable(f"the expression {type(node).__name__}", node.span)
+
+    def field(self, node: Field, path: Path):
+        base = self.eval(node.base, path)
+        if isinstance(base, TransitionArg):
+            if node.name == "name":
+                return Const(base.name)
+            if node.name in base.fields:
+                return base.fields[node.name]
+            if node.name in ("new_color", "selected_tokens"):
+                return Const(Cell(0, 0, ()))
+            if node.name == "override":
+                return Const(0.0)
+            raise Untranslatable(f"transition.{node.name}", node.span)
+        if isinstance(base, Marker):
+            if base.kind == "global_info":
+                return self.global_field(node.name, node.span, path)
+            raise Untranslatable("GPenSIM's internal state PN (use ntokens, current_time, timesfired)", node.span)
+        if isinstance(base, Const) and isinstance(base.value, Struct):
+            if not base.value.has(node.name):
+                raise Untranslatable(f"there is no field '{node.name}'", node.span)
+            return Const(base.value.get(node.name))
+        if isinstance(base, Const) and isinstance(base.value, tuple) and base.value[0] == "transition":
+            return self.transition_record(base.value[1], node.name, node.span)
+        raise Untranslatable(f"'.{node.name}' of a run-time value", node.span)
+
+    def global_field(self, name: str, span: Span, path: Path):
+        if name in path.assigned:
+            return path.assigned[name]
+        if name in self.c.variables:
+            variable = self.c.variables[name]
+            return Sym.same(variable.type, Name(variable.name, span=span))
+        if name in self.c.constants:
+            return Const(self.c.constants[name], name)
+        raise Untranslatable(f"global_info.{name} is read before anything sets it", span)
+
+    def transition_record(self, transition: str, name: str, span: Span):
+        if name == "times_fired":
+            return Sym.same("int", Name(self.counter(transition, span), span=span))
+        raise Untranslatable(f"get_trans(...).{name}", span)
+
+    def counter(self, transition: str, span: Span) -> str:
+        if transition not in self.c.transitions:
+            raise Untranslatable(f"'{transition}' is not a transition", span)
+        return self.c.counters.setdefault(transition, f"timesfired_{_identifier(transition)}")
+
+    def index(self, base, args: list, span: Span):
+        if isinstance(base, Const) and all(isinstance(a, Const) for a in args):
+            return Const(_index_value(base.value, [a.value for a in args], span, braces=False))
+        if isinstance(base, Sym) and all(isinstance(a, Const) and a.value == 1 for a in args):
+            return base
+        raise Untranslatable("indexing with a run-time value", span)
+
+    def brackets(self, node: Brackets, path: Path):
+        values = [self.eval(item, path) for row in node.rows for item in row]
+        if all(isinstance(v, Const) for v in values):
+            rows = [[v.value for v in (self.eval(item, path) for item in row)] for row in node.rows]
+            if node.kind == "{":
+                return Const(Cell.row(v for r in rows for v in r) if len(rows) <= 1 else
+                             Cell(len(rows), len(rows[0]), tuple(v for r in rows for v in r)))
+            flat = [v for r in rows for v in r]
+            if all(isinstance(v, str) for v in flat):
+                return Const("".join(flat))
+            if len(flat) == 1:
+                return Const(flat[0])
+            try:
+                return Const(NumArray.row(float(v) for v in flat))
+            except (TypeError, ValueError):
+                raise Untranslatable("this array", node.span) from None
+        if len(values) == 1 and node.kind == "[":
+            return values[0]
+        raise Untranslatable("an array of run-time values", node.span)
+
+    # ---- calls
+    def call(self, name: str, args: list, span: Span, path: Path):
+        handler = _CALLS.get(name)
+        if handler is not None:
+            return handler(self, args, span, path)
+        if name in FUNCTION_OPERATORS:
+            return self.arithmetic_or_compare(FUNCTION_OPERATORS[name], args, span)
+        if name in RANDOM:
+            raise Untranslatable(f"'{name}' draws a random number; pnc's logic is deterministic", span)
+        if name in RESOURCE_FUNCTIONS:
+            raise Untranslatable(f"'{name}' (pnc translates requestSR, which names the resources it takes)", span)
+        if name in COLOUR_FUNCTIONS:
+            raise Untranslatable(f"'{name}' reads token colours, which pnc does not translate yet", span)
+        if name in OUTPUT_FUNCTIONS:
+            self.c.dropped.append((name, span))
+            return Const(NumArray(0, 0, ()))
+        if name in FUNCTIONS and all(isinstance(a, Const) for a in args):
+            try:
+                return Const(FUNCTIONS[name]([a.value for a in args], span))
+            except EvalError as problem:
+                raise Untranslatable(problem.reason, problem.span) from None
+        raise Untranslatable(f"'{name}' is not in the subset of MATLAB pnc translates", span)
+
+    def place_argument(self, args: list, span: Span, what: str) -> str:
+        if not args or not isinstance(args[0], Const) or not isinstance(args[0].value, str):
+            raise Untranslatable(f"{what} needs a place name", span)
+        place = str(args[0].value)
+        if place not in self.c.places:
+            raise Untranslatable(f"'{place}' is not a place of the model", span)
+        return place
+
+    def ntokens(self, args: list, span: Span, path: Path):
+        place = self.place_argument(args, span, "ntokens")
+        count = TokenCount(place, span=span)
+        weight = self.c.inputs.get(place, 0) if self.phase == "pre" else 0
+        after = Binary("+", count, Literal(weight, span=span, type=INT), span=span) if weight else count
+        return Sym("int", count, after, after)
+
+    def current_time(self, args: list, span: Span, path: Path):
+        return Sym.same("fixed", Now(span=span))
+
+    def timesfired(self, args: list, span: Span, path: Path):
+        if not args or not isinstance(args[0], Const) or not isinstance(args[0].value, str):
+            raise Untranslatable("timesfired needs a transition name", span)
+        return Sym.same("int", Name(self.counter(str(args[0].value), span), span=span))
+
+    def get_trans(self, args: list, span: Span, path: Path):
+        if not args or not isinstance(args[0], Const) or not isinstance(args[0].value, str):
+            raise Untranslatable("get_trans needs a transition name", span)
+        return Const(("transition", str(args[0].value)))
+
+    def token_any(self, args: list, span: Span, path: Path):
+        place = self.place_argument(args, span, "tokenAny")
+        wanted = self.constant(args[1], span, "the number of tokens") if len(args) > 1 else 1.0
+        available = Binary(">=", TokenCount(place, span=span), Literal(int(wanted), span=span, type=INT), span=span)
+        return Sym("bool", available, Literal(True, span=span, type=BOOL), Literal(True, span=span, type=BOOL))
+
+    def request_sr(self, args: list, span: Span, path: Path):
+        if self.phase != "pre":
+            raise Untranslatable("requestSR outside a pre-processor", span)
+        wanted = self.constant(args[0] if args else Const(Cell(0, 0, ())), span, "requestSR's resources")
+        items = list(wanted.data) if isinstance(wanted, Cell) else []
+        if len(items) % 2 or not items:
+            raise Untranslatable("requestSR takes {'resource', instances, ...}", span)
+        for i in range(0, len(items), 2):
+            resource, count = items[i], items[i + 1]
+            if not isinstance(resource, str) or resource not in self.c.resources:
+                raise Untranslatable(f"'{resource}' is not a resource of dyn.re", span)
+            path.acquired.append((str(resource), int(count), span))
+        # granted: the start takes the instances from the resource's place, so whenever the
+        # transition can start, they are there (checked by the caller on every path that fires)
+        return Const(True)
+
+    def release(self, args: list, span: Span, path: Path):
+        if self.phase != "post":
+            raise Untranslatable("release() in a pre-processor", span)
+        owner = self.c.transition
+        if args:
+            if not isinstance(args[0], Const) or not isinstance(args[0].value, str):
+                raise Untranslatable("release takes a transition name", span)
+            owner = str(args[0].value)
+        path.released.append((owner, span))
+        return Const(NumArray(0, 0, ()))
+
+    def strcmp(self, args: list, span: Span, path: Path, fold: bool = False):
+        if len(args) != 2:
+            raise Untranslatable("strcmp takes two arguments", span)
+        a, b = args
+        if isinstance(a, Const) and isinstance(b, Const):
+            if isinstance(a.value, Cell) or isinstance(b.value, Cell):
+                return Const(FUNCTIONS["strcmpi" if fold else "strcmp"]([a.value, b.value], span))
+            same = isinstance(a.value, str) and isinstance(b.value, str) and \
+                (a.value.lower() == b.value.lower() if fold else a.value == b.value)
+            return Const(same)
+        return self.equals(a, b, span)
+
+    def ismember(self, args: list, span: Span, path: Path):
+        if len(args) != 2:
+            raise Untranslatable("ismember takes two arguments", span)
+        item, pool = args
+        pool_value = self.constant(pool, span, "ismember's set")
+        options = pool_value.data if isinstance(pool_value, (Cell, NumArray)) else (pool_value,)
+        return self.any_of([self.equals(item, Const(o), span) for o in options], span)
+
+    def floored_mod(self, a: Sym, b: Sym, span: Span) -> Sym:
+        """MATLAB's mod takes the divisor's sign; pnc's `mod` the dividend's: ((a mod b) + b) mod b."""
+        kind = _numeric_type(a.type, b.type)
+
+        def build(x: Expr, y: Expr) -> Expr:
+            inner = Binary("+", Binary("mod", x, y, span=span), y, span=span)
+            return Binary("mod", inner, y, span=span)
+        return a.join(b, kind, build)
+
+    # ---- operators
+    def binary(self, node: BinOp, path: Path):
+        if node.op in ("&&", "||"):
+            left = self.truth(self.eval(node.left, path), node.left.span)
+            if isinstance(left, Const):
+                if left.value == (node.op == "||"):
+                    return left
+                return self.truth(self.eval(node.right, path), node.right.span)
+            right = self.truth(self.eval(node.right, path), node.right.span)
+            return self.combine_logic("or" if node.op == "||" else "and", left, right, node.span)
+        left, right = self.eval(node.left, path), self.eval(node.right, path)
+        if node.op in ("&", "|"):
+            return self.combine_logic("and" if node.op == "&" else "or", self.truth(left, node.span),
+                                      self.truth(right, node.span), node.span)
+        return self.arithmetic_or_compare(node.op, [left, right], node.span)
+
+    def arithmetic_or_compare(self, op: str, args: list, span: Span):
+        left, right = args
+        if isinstance(left, Const) and isinstance(right, Const):
+            try:
+                return Const(binary_value(op, left.value, right.value, span))
+            except EvalError as problem:
+                raise Untranslatable(problem.reason, span) from None
+        if op in ("==", "~=", "!=") and (_is_string(left) or _is_string(right)):
+            equal = self.equals(left, right, span)
+            return equal if op == "==" else self.unary("~", equal, span)
+        a, b = self.lift(left, span), self.lift(right, span)
+        if op in COMPARISONS:
+            if a.type.startswith("enum:") or b.type.startswith("enum:"):
+                if a.type != b.type or op not in ("==", "~=", "!="):
+                    raise Untranslatable("comparing an enum value", span)
+            return a.join(b, "bool", lambda x, y: Binary(COMPARISONS[op], x, y, span=span))
+        if op in ("+", "-", "*", ".*"):
+            kind = _numeric_type(a.type, b.type)
+            return a.join(b, kind, lambda x, y: Binary(op.lstrip("."), x, y, span=span))
+        if op in ("/", "./"):
+            def divide(x: Expr, y: Expr) -> Expr:
+                return Binary("/", Call("fixed", (x,), span=span), y, span=span)
+            return a.join(b, "fixed", divide)
+        if op in ("^", ".^") and isinstance(right, Const) and right.value in (2.0, 3.0):
+            power = a
+            for _ in range(int(right.value) - 1):
+                power = power.join(a, a.type, lambda x, y: Binary("*", x, y, span=span))
+            return power
+        raise Untranslatable(f"the operator '{op}' on run-time values", span)
+
+    def unary(self, op: str, value, span: Span):
+        if isinstance(value, Const):
+            if op == "~":
+                return Const(not truth(value.value, span))
+            if op == "-":
+                return Const(-value.value if isinstance(value.value, (float, int)) else
+                             binary_value("-", 0.0, value.value, span))
+            return value
+        if op == "~":
+            sym = self.truth(value, span)
+            return sym.map("bool", lambda x: Unary("not", x, span=span))
+        sym = self.lift(value, span)
+        if op == "-":
+            return sym.map(sym.type, lambda x: Unary("-", x, span=span))
+        return sym
+
+    def combine_logic(self, op: str, a, b, span: Span):
+        if isinstance(a, Const):
+            a, b = b, a
+        if isinstance(b, Const):
+            if bool(b.value) == (op == "or"):
+                return b
+            return a
+        return a.join(b, "bool", lambda x, y: Binary(op, x, y, span=span))
+
+    def any_of(self, values: list, span: Span):
+        result = Const(False)
+        for value in values:
+            result = self.combine_logic("or", result, value, span) if not isinstance(result, Const) or \
+                not isinstance(value, Const) else Const(bool(result.value) or bool(value.value))
+        return result
+
+    def equals(self, a, b, span: Span):
+        if isinstance(a, Const) and isinstance(b, Const):
+            return Const(a.value == b.value if not (isinstance(a.value, str) and isinstance(b.value, str))
+                         else str(a.value) == str(b.value))
+        if isinstance(b, Sym):
+            a, b = b, a
+        if not isinstance(a, Sym):
+            raise Untranslatable("comparing run-time values pnc does not hold", span)
+        if a.type.startswith("enum:") and isinstance(b, Const) and isinstance(b.value, str):
+            enum = a.type[5:]
+            if str(b.value) not in self.c.enums[enum]:
+                return Const(False)
+            member = Name(_member(str(b.value)), span=span)
+            return a.map("bool", lambda x: Binary("==", x, member, span=span))
+        return self.arithmetic_or_compare("==", [a, b], span)
+
+    # ---- conversions
+    def truth(self, value, span: Span):
+        """MATLAB's truth of a value: a Const bool, or a bool Sym."""
+        if isinstance(value, Const):
+            try:
+                return Const(truth(value.value, span))
+            except EvalError as problem:
+                raise Untranslatable(problem.reason, span) from None
+        if not isinstance(value, Sym):
+            raise Untranslatable(f"the truth of {describe(value)}", span)
+        if value.type == "bool":
+            return value
+        if value.type.startswith("enum:"):
+            raise Untranslatable("an enum value as a condition", span)
+        zero = Literal(0, span=span, type=INT)
+        return value.map("bool", lambda x: Binary("!=", x, zero, span=span))
+
+    def lift(self, value, span: Span) -> Sym:
+        """A Const as a pnc expression (a named constant by its name)."""
+        if isinstance(value, Sym):
+            return value
+        if not isinstance(value, Const):
+            raise Untranslatable("this value in an expression", span)
+        v = value.value
+        if isinstance(v, NumArray) and len(v.data) == 1:
+            v = v.data[0]
+        if isinstance(v, bool):
+            expr: Expr = Literal(v, span=span, type=BOOL)
+            kind = "bool"
+        elif isinstance(v, (float, int)):
+            if v != v or v in (float("inf"), float("-inf")):
+                raise Untranslatable(f"the number {v}", span)
+            expr, kind = number_expr(float(v), span), "int" if float(v) == int(v) else "fixed"
+        else:
+            raise Untranslatable(f"{describe(v)} in an expression", span)
+        if value.name is not None:
+            self.c.used_constants.add(value.name)
+            expr = Name(value.name, span=span)
+        return Sym.same(kind, expr)
+
+    def as_type(self, value, variable: Variable, span: Span) -> Sym:
+        if variable.type.startswith("enum:"):
+            if isinstance(value, Const) and isinstance(value.value, str):
+                return Sym.same(variable.type, Name(_member(str(value.value)), span=span))
+            if isinstance(value, Sym) and value.type == variable.type:
+                return value
+            raise Untranslatable(f"global_info.{variable.name} holds strings; this is not one", span)
+        if variable.type == "bool":
+            return self.truth(value, span) if not isinstance(value, Const) else \
+                Sym.same("bool", Literal(truth(value.value, span), span=span, type=BOOL))
+        sym = self.lift(value, span) if not (isinstance(value, Sym) and value.type == "bool") else \
+            value.map("int", lambda x: Conditional(x, Literal(1, type=INT), Literal(0, type=INT), span=span))
+        if sym.type == "fixed" and variable.type == "int":
+            self.c.widen[variable.name] = "fixed"
+        return sym
+
+    def constant(self, value, span: Span, what: str) -> Value:
+        if not isinstance(value, Const):
+            raise Untranslatable(f"{what} must be known when the model is read", span)
+        if isinstance(value.value, tuple):
+            raise Untranslatable(f"{what}", span)
+        return value.value
+
+
+def _logical(op: str):
+    def handler(executor: Executor, args, span, path):
+        if op == "not":
+            return executor.unary("~", args[0], span)
+        result = executor.truth(args[0], span)
+        for other in args[1:]:
+            result = executor.combine_logic(op, result, executor.truth(other, span), span)
+        return result
+    return handler
+
+
+def _numeric(name: str):
+    def handler(executor: Executor, args, span, path):
+        if all(isinstance(a, Const) for a in args):
+            return Const(FUNCTIONS[name]([a.value for a in args], span))
+        syms = [executor.lift(a, span) for a in args]
+        if name == "abs" and len(syms) == 1:
+            return syms[0].map(syms[0].type, lambda e: Call("abs", (e,), span=span))
+        if name in ("min", "max") and len(syms) == 2:
+            kind = _numeric_type(syms[0].type, syms[1].type)
+            return syms[0].join(syms[1], kind, lambda x, y: Call(name, (x, y), span=span))
+        if name == "mod" and len(syms) == 2 and isinstance(args[1], Const):
+            return executor.floored_mod(syms[0], syms[1], span)
+        raise Untranslatable(f"'{name}' of run-time values", span)
+    return handler
+
+
+_CALLS = {
+    "ntokens": Executor.ntokens, "current_time": Executor.current_time, "timesfired": Executor.timesfired,
+    "get_trans": Executor.get_trans, "tokenAny": Executor.token_any, "requestSR": Executor.request_sr,
+    "release": Executor.release, "strcmp": Executor.strcmp,
+    "strcmpi": lambda self, args, span, path: Executor.strcmp(self, args, span, path, fold=True),
+    "isequal": lambda self, args, span, path: self.equals(args[0], args[1], span),
+    "ismember": Executor.ismember,
+    "and": _logical("and"), "or": _logical("or"), "not": _logical("not"),
+    "true": lambda self, args, span, path: Const(True), "false": lambda self, args, span, path: Const(False),
+    **{name: _numeric(name) for name in ("abs", "min", "max", "mod")},
+}
+
+
+def _numeric_type(a: str, b: str) -> str:
+    for kind in (a, b):
+        if kind not in ("int", "fixed"):
+            raise Untranslatable(f"arithmetic on a {kind} value", Span("<processor>", 0, 0))
+    return "fixed" if "fixed" in (a, b) else "int"
+
+
+def _is_string(value) -> bool:
+    return isinstance(value, Const) and isinstance(value.value, str) or \
+        isinstance(value, Sym) and value.type.startswith("enum:")
+
+
+def _iterate(value: Value) -> list:
+    if isinstance(value, NumArray):
+        return [Const(v) for v in value.data]
+    if isinstance(value, Cell):
+        return [Const(Cell(1, 1, (v,))) for v in value.data]
+    return [Const(value)]
+
+
+def _no_jumps(body) -> bool:
+    from pnc.frontend.matlab.syntax import walk
+    return not any(isinstance(n, Jump) and n.kind in ("break", "continue") for n in walk(body))
+
+
+def _after_return(frames: tuple) -> tuple:
+    """The frames after a `return`: everything up to the current processor's exit is skipped."""
+    for index in range(len(frames) - 1, -1, -1):
+        if frames[index][0] == "exit":
+            return frames[:index + 1]
+    return ()
+
+
+def _index_value(base: Value, args: list, span: Span, braces: bool) -> Value:
+    from pnc.frontend.matlab.interpret import _All, _get_index  # the import-time interpreter's indexing
+    try:
+        return _get_index(base, [a if not isinstance(a, str) or a != ":" else _All() for a in args], braces, span)
+    except EvalError as problem:
+        raise Untranslatable(problem.reason, span) from None
+
+
+def _identifier(name: str) -> str:
+    import re
+    text = re.sub(r"[^A-Za-z0-9_]", "_", name)
+    return text if text and not text[0].isdigit() else "_" + text
+
+
+def _member(value: str) -> str:
+    """An enum member for a string value of global_info."""
+    return _identifier(value)

@@ -1,0 +1,772 @@
+"""Runs MATLAB on constants: what a GPenSIM model computes before it simulates.
+
+The main simulation file and the DEF files it names are ordinary MATLAB:
+variables, arithmetic, `if`/`switch`/`for` on `global_info`, helper
+functions in other files.  `Interpreter` runs them as MATLAB would, with
+doubles, strings, cell arrays and structs, and with `global` variables
+shared between files.  GPenSIM's own functions are `hooks` supplied by the
+caller (pnc.frontend.gpensim records `pnstruct` and `initialdynamics` rather
+than running them).
+
+What cannot be computed (a random number, a function with no file) becomes an
+`Unknown` that carries the reason and the place; it is reported only if pnc
+needs the value.  A statement that fails outright is a warning.  A condition
+that cannot be decided is an error: the model would depend on it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable
+
+from pnc.errors import NO_SPAN, Diagnostic, Span, error
+from pnc.frontend.matlab.builtins import FUNCTIONS, OUTPUT, RANDOM
+from pnc.frontend.matlab.syntax import (
+    Apply, Assign, BinOp, Brackets, CellIndex, Colon, Command, DynamicField, EndIndex, ExprStmt, Field, For,
+    Function, FunctionHandle, Global, Ident, If, Jump, MFile, Node, Number, Range, String, Switch, Transpose, Try,
+    UnOp, While,
+)
+from pnc.frontend.matlab.values import (
+    Cell, EvalError, Num, NumArray, Opaque, Struct, Text, Unknown, Value, as_index, describe, elements, numel, scalar, truth,
+    unknown_of,
+)
+
+MAX_LOOP_ITERATIONS = 100_000
+MAX_CALL_DEPTH = 64
+
+Hook = Callable[["Interpreter", list, Span], Value]
+
+
+class StopScript(Exception):
+    """Raised by a hook to end the main simulation file (at `gpensim(...)`)."""
+
+
+class _Break(Exception):
+    pass
+
+
+class _Continue(Exception):
+    pass
+
+
+class _Return(Exception):
+    pass
+
+
+@dataclass
+class Workspace:
+    variables: dict[str, Value] = field(default_factory=dict)
+    global_names: set[str] = field(default_factory=set)
+    file: MFile | None = None
+    nargin: int = 0
+
+
+@dataclass(frozen=True)
+class _CsList:
+    """`c{:}`: several values where one is expected (spread into a list)."""
+
+    values: tuple[Value, ...]
+
+
+@dataclass(frozen=True)
+class _All:
+    """A bare `:` index."""
+
+
+class Interpreter:
+    def __init__(self, find_file: Callable[[str], MFile | None], hooks: dict[str, Hook]):
+        self.find_file = find_file
+        self.hooks = hooks
+        self.globals: dict[str, Value] = {}
+        self.warnings: list[Diagnostic] = []
+        self.depth = 0
+        self._ends: list[tuple[Value, int, int]] = []  # (indexed value, argument count, argument position)
+        self.assigned_at: dict[tuple[str, ...], Span] = {}  # ("png", "set_of_As") -> the last assignment's target
+
+    # ---- entry points
+    def run_script(self, mfile: MFile, workspace: Workspace | None = None) -> Workspace:
+        workspace = workspace or Workspace(file=mfile)
+        try:
+            self.block(mfile.script, workspace)
+        except _Return:
+            pass
+        return workspace
+
+    def call_function(self, function: Function, file: MFile, args: list[Value], span: Span,
+                      nargout: int = 1) -> list[Value]:
+        if self.depth >= MAX_CALL_DEPTH:
+            raise EvalError(f"calls nest deeper than {MAX_CALL_DEPTH} (a recursion?)", span)
+        workspace = Workspace(file=file, nargin=len(args))
+        for name, value in zip(function.inputs, args):
+            workspace.variables[name] = value
+        self.depth += 1
+        try:
+            self.block(function.body, workspace)
+        except _Return:
+            pass
+        finally:
+            self.depth -= 1
+        outputs = []
+        for name in function.outputs[:max(1, nargout)]:
+            if not self.has(workspace, name):
+                if nargout == 0:
+                    break
+                raise EvalError(f"{function.name} does not set its output '{name}'", function.span)
+            outputs.append(self.lookup(workspace, name))
+        return outputs
+
+    def warn(self, message: str, span: Span, hint: str | None = None) -> None:
+        self.warnings.append(Diagnostic("warning", message, span, hint))
+
+    # ---- variables
+    def has(self, workspace: Workspace, name: str) -> bool:
+        if name in workspace.global_names:
+            return name in self.globals
+        return name in workspace.variables
+
+    def lookup(self, workspace: Workspace, name: str) -> Value:
+        if name in workspace.global_names:
+            return self.globals.get(name, NumArray(0, 0, ()))
+        return workspace.variables[name]
+
+    def bind(self, workspace: Workspace, name: str, value: Value) -> None:
+        if name in workspace.global_names:
+            self.globals[name] = value
+        else:
+            workspace.variables[name] = value
+
+    # ---- statements
+    def block(self, statements, workspace: Workspace) -> None:
+        for statement in statements:
+            self.statement(statement, workspace)
+
+    def statement(self, node: Node, workspace: Workspace) -> None:
+        handler = _STATEMENTS.get(type(node))
+        if handler is None:
+            raise error(f"pnc cannot run this {type(node).__name__} statement", node.span)
+        handler(self, node, workspace)
+
+    def assign(self, node: Assign, workspace: Workspace) -> None:
+        nargout = len(node.targets)
+        try:
+            if nargout > 1:
+                values = self.call_expression(node.value, workspace, nargout)
+            else:
+                values = [self.single(self.expression(node.value, workspace), node.value.span)]
+        except EvalError as problem:
+            values = [Unknown(problem.reason, problem.span)] * nargout
+        for target, value in zip(node.targets, values):
+            if isinstance(target, Ident) and target.name == "~":
+                continue
+            path = _field_path(target)
+            if path:
+                self.assigned_at[path] = target.span
+            try:
+                self.store(target, value, workspace)
+            except EvalError as problem:
+                self.warn(f"pnc cannot run this assignment: {problem.reason}", problem.span)
+
+    def expression_statement(self, node: ExprStmt, workspace: Workspace) -> None:
+        try:
+            if isinstance(node.expr, (Ident, Apply)) and self._names_function(node.expr, workspace):
+                self.call_expression(node.expr, workspace, 0)
+            else:
+                self.expression(node.expr, workspace)
+        except EvalError as problem:
+            self.warn(f"pnc cannot run this statement: {problem.reason}", problem.span,
+                      "what it computes is unknown to pnc; a value that depends on it is reported where it is used")
+
+    def command(self, node: Command, workspace: Workspace) -> None:
+        if node.name == "clear":
+            self.clear(node.words, workspace)
+            return
+        try:
+            self.call(node.name, list(node.words), node.span, workspace, 0)
+        except EvalError as problem:
+            self.warn(f"pnc cannot run this command: {problem.reason}", problem.span)
+
+    def clear(self, words, workspace: Workspace) -> None:
+        if not words or words[0] in ("all", "variables", "-all"):
+            workspace.variables.clear()
+        if words and words[0] in ("all", "global", "-all"):
+            self.globals.clear()
+            workspace.global_names.clear()
+        for word in words:
+            if word not in ("all", "variables", "global", "functions", "-all"):
+                workspace.variables.pop(word, None)
+
+    def global_statement(self, node: Global, workspace: Workspace) -> None:
+        for name in node.names:
+            workspace.global_names.add(name)
+            self.globals.setdefault(name, NumArray(0, 0, ()))
+
+    def if_statement(self, node: If, workspace: Workspace) -> None:
+        for condition, body in node.clauses:
+            if self.condition(condition, workspace, "if"):
+                self.block(body, workspace)
+                return
+        if node.otherwise is not None:
+            self.block(node.otherwise, workspace)
+
+    def switch_statement(self, node: Switch, workspace: Workspace) -> None:
+        subject = self.known(self.expression(node.subject, workspace), "the switch", node.subject.span)
+        for value_node, body in node.cases:
+            value = self.known(self.expression(value_node, workspace), "a case", value_node.span)
+            options = value.data if isinstance(value, Cell) else (value,)
+            if any(_case_matches(subject, option) for option in options):
+                self.block(body, workspace)
+                return
+        if node.otherwise is not None:
+            self.block(node.otherwise, workspace)
+
+    def for_statement(self, node: For, workspace: Workspace) -> None:
+        iterable = self.known(self.expression(node.iterable, workspace), "the loop's range", node.iterable.span)
+        items = _columns(iterable)
+        if len(items) > MAX_LOOP_ITERATIONS:
+            raise error(f"this loop runs {len(items)} times; pnc evaluates at most {MAX_LOOP_ITERATIONS}", node.span)
+        for item in items:
+            self.bind(workspace, node.var, item)
+            try:
+                self.block(node.body, workspace)
+            except _Break:
+                break
+            except _Continue:
+                continue
+
+    def while_statement(self, node: While, workspace: Workspace) -> None:
+        for _ in range(MAX_LOOP_ITERATIONS):
+            if not self.condition(node.condition, workspace, "while"):
+                return
+            try:
+                self.block(node.body, workspace)
+            except _Break:
+                return
+            except _Continue:
+                continue
+        raise error(f"this loop runs more than {MAX_LOOP_ITERATIONS} times", node.span,
+                    "pnc evaluates loops over constants only")
+
+    def try_statement(self, node: Try, workspace: Workspace) -> None:
+        try:
+            self.block(node.body, workspace)
+        except EvalError:
+            self.block(node.handler, workspace)
+
+    def jump(self, node: Jump, workspace: Workspace) -> None:
+        raise {"break": _Break, "continue": _Continue, "return": _Return}[node.kind]()
+
+    def condition(self, node: Node, workspace: Workspace, what: str) -> bool:
+        try:
+            value = self.expression(node, workspace)
+            return truth(self.single(value, node.span), node.span)
+        except EvalError as problem:
+            raise error(f"pnc cannot decide this {what}: {problem.reason}", node.span,
+                        f"the value comes from {problem.span}" if problem.span != node.span else None) from None
+
+    def known(self, value: Value, what: str, span: Span) -> Value:
+        unknown = unknown_of(value)
+        if unknown is not None:
+            raise error(f"pnc cannot compute {what}: {unknown.reason}", span,
+                        f"the value comes from {unknown.span}" if unknown.span != span else None)
+        return value
+
+    # ---- assignment targets
+    def store(self, target: Node, value: Value, workspace: Workspace) -> None:
+        if isinstance(target, Ident):
+            self.bind(workspace, target.name, value)
+            return
+        if isinstance(target, (Field, DynamicField)):
+            base = self.current(target.base, workspace, Struct())
+            if not isinstance(base, Struct):
+                base = Struct() if numel(base) == 0 else base
+            if not isinstance(base, Struct):
+                raise EvalError(f"a field of {describe(base)}", target.span)
+            name = target.name if isinstance(target, Field) else self.text(target.name, workspace)
+            self.store(target.base, base.with_field(name, value), workspace)
+            return
+        if isinstance(target, (Apply, CellIndex)):
+            empty = Cell(0, 0, ()) if isinstance(target, CellIndex) or isinstance(value, Cell) else NumArray(0, 0, ())
+            base = self.current(target.base, workspace, empty)
+            indices = self.indices(target.args, base, workspace)
+            self.store(target.base, _set_index(base, indices, value, isinstance(target, CellIndex), target.span),
+                       workspace)
+            return
+        raise EvalError("this is not something a value can be assigned to", target.span)
+
+    def current(self, node: Node, workspace: Workspace, default: Value) -> Value:
+        """The present value of an assignment target's base, or `default` if it has none yet."""
+        if isinstance(node, Ident):
+            return self.lookup(workspace, node.name) if self.has(workspace, node.name) else default
+        if isinstance(node, (Field, DynamicField)):
+            base = self.current(node.base, workspace, Struct())
+            name = node.name if isinstance(node, Field) else self.text(node.name, workspace)
+            return base.get(name, default) if isinstance(base, Struct) else default
+        return self.expression(node, workspace)
+
+    def text(self, node: Node, workspace: Workspace) -> str:
+        value = self.expression(node, workspace)
+        if not isinstance(value, str):
+            raise EvalError(f"a field name must be a string, not {describe(value)}", node.span)
+        return value
+
+    # ---- expressions
+    def expression(self, node: Node, workspace: Workspace) -> Value:
+        handler = _EXPRESSIONS.get(type(node))
+        if handler is None:
+            raise EvalError(f"pnc cannot evaluate {type(node).__name__}", node.span)
+        return handler(self, node, workspace)
+
+    def single(self, value: Value, span: Span) -> Value:
+        if isinstance(value, _CsList):
+            if len(value.values) != 1:
+                raise EvalError(f"{len(value.values)} values where one is expected", span)
+            return value.values[0]
+        return value
+
+    def ident(self, node: Ident, workspace: Workspace) -> Value:
+        if self.has(workspace, node.name):
+            return self.lookup(workspace, node.name)
+        return self.call(node.name, [], node.span, workspace, 1)[0]
+
+    def field(self, node: Field, workspace: Workspace) -> Value:
+        base = self.single(self.expression(node.base, workspace), node.base.span)
+        if isinstance(base, Struct) and not base.has(node.name) and _field_path(node):
+            raise EvalError(f"'{'.'.join(_field_path(node))}' is not set", node.span)
+        return self._field_of(base, node.name, node.span)
+
+    def dynamic_field(self, node: DynamicField, workspace: Workspace) -> Value:
+        base = self.single(self.expression(node.base, workspace), node.base.span)
+        return self._field_of(base, self.text(node.name, workspace), node.span)
+
+    @staticmethod
+    def _field_of(base: Value, name: str, span: Span) -> Value:
+        if isinstance(base, Unknown):
+            return base
+        if not isinstance(base, Struct):
+            raise EvalError(f"'.{name}' of {describe(base)}", span)
+        if not base.has(name):
+            raise EvalError(f"there is no field '{name}'", span)
+        return base.get(name)
+
+    def apply(self, node: Apply, workspace: Workspace) -> Value:
+        values = self.call_expression(node, workspace, 1)
+        return values[0] if len(values) == 1 else _CsList(tuple(values))
+
+    def _names_function(self, node: Node, workspace: Workspace) -> bool:
+        base = node.base if isinstance(node, Apply) else node
+        return isinstance(base, Ident) and not self.has(workspace, base.name)
+
+    def call_expression(self, node: Node, workspace: Workspace, nargout: int) -> list[Value]:
+        """`f(args)` as a call when `f` is no variable, else an index; returns the values."""
+        if isinstance(node, Apply) and self._names_function(node, workspace):
+            args = self.arguments(node.args, workspace)
+            return self.call(node.base.name, args, node.span, workspace, nargout)
+        if isinstance(node, Ident) and not self.has(workspace, node.name):
+            return self.call(node.name, [], node.span, workspace, nargout)
+        if isinstance(node, Apply):
+            base = self.single(self.expression(node.base, workspace), node.base.span)
+            if isinstance(base, Unknown):
+                return [base]
+            return [_get_index(base, self.indices(node.args, base, workspace), False, node.span)]
+        return [self.single(self.expression(node, workspace), node.span)]
+
+    def arguments(self, nodes, workspace: Workspace) -> list[Value]:
+        values: list[Value] = []
+        for node in nodes:
+            value = self.expression(node, workspace)
+            values.extend(value.values if isinstance(value, _CsList) else [value])
+        return values
+
+    def call(self, name: str, args: list[Value], span: Span, workspace: Workspace, nargout: int) -> list[Value]:
+        if name in self.hooks:
+            return [self.hooks[name](self, args, span)]
+        local = workspace.file.function(name) if workspace.file else None
+        if local is not None:
+            return self.call_function(local, workspace.file, args, span, nargout)
+        if name in RANDOM:
+            raise EvalError(f"'{name}' draws a random number; pnc runs models deterministically", span)
+        if name == "nargin":
+            return [float(workspace.nargin)]
+        if name in FUNCTIONS:
+            unknown = unknown_of(*args)
+            if unknown is not None:
+                return [unknown]
+            return [FUNCTIONS[name](args, span)]
+        mfile = self.find_file(name)
+        if mfile is not None:
+            if mfile.is_function_file:
+                return self.call_function(mfile.functions[0], mfile, args, span, nargout)
+            if self.depth >= MAX_CALL_DEPTH:
+                raise EvalError(f"scripts run each other deeper than {MAX_CALL_DEPTH} (a recursion?)", span)
+            self.depth += 1
+            try:
+                self.run_script(mfile, workspace)
+            finally:
+                self.depth -= 1
+            return [NumArray(0, 0, ())]
+        if name in OUTPUT:
+            return [NumArray(0, 0, ())]
+        raise EvalError(f"'{name}' is neither a MATLAB function pnc knows nor a file {name}.m in the model's "
+                        "folders", span)
+
+    def cell_index(self, node: CellIndex, workspace: Workspace) -> Value:
+        base = self.single(self.expression(node.base, workspace), node.base.span)
+        if isinstance(base, Unknown):
+            return base
+        return _get_index(base, self.indices(node.args, base, workspace), True, node.span)
+
+    def indices(self, nodes, base: Value, workspace: Workspace) -> list:
+        result = []
+        for position, node in enumerate(nodes):
+            if isinstance(node, Colon):
+                result.append(_All())
+                continue
+            self._ends.append((base, len(nodes), position))
+            try:
+                result.append(self.known(self.single(self.expression(node, workspace), node.span), "an index",
+                                         node.span))
+            finally:
+                self._ends.pop()
+        return result
+
+    def end_index(self, node: EndIndex, workspace: Workspace) -> Value:
+        if not self._ends:
+            raise EvalError("'end' outside an index", node.span)
+        base, count, position = self._ends[-1]
+        if count == 1:
+            return float(numel(base))
+        shape = (base.rows, base.cols) if isinstance(base, (NumArray, Cell)) else (1, numel(base))
+        return float(shape[position] if position < 2 else 1)
+
+    def brackets(self, node: Brackets, workspace: Workspace) -> Value:
+        rows = [[v for item in row for v in _spread(self.element(item, workspace))] for row in node.rows]
+        if node.kind == "{":
+            return self.cell_literal(rows, node)
+        return _concatenate(rows, node.span)
+
+    def element(self, node: Node, workspace: Workspace) -> Value:
+        """One item of [...] or {...}: a value that cannot be computed stays that one item's problem."""
+        try:
+            return self.expression(node, workspace)
+        except EvalError as problem:
+            return Unknown(problem.reason, problem.span)
+
+    def cell_literal(self, rows: list[list[Value]], node: Brackets) -> Value:
+        if not rows:
+            return Cell(0, 0, ())
+        widths = {len(r) for r in rows}
+        if len(widths) == 1:
+            width = widths.pop()
+            return Cell(len(rows), width, tuple(v for r in rows for v in r))
+        span, kind = node.row_breaks[0] if node.row_breaks else (node.span, ";")
+        if kind == "newline":
+            self.warn("not valid MATLAB: missing '...' continuation (a line break inside {...} starts a new "
+                      "row); pnc reads the cell as one list, as GPenSIM users mean it", span,
+                      "end the line with '...'")
+        else:
+            self.warn("';' inside {...} starts a new row in MATLAB; pnc reads the cell as one list", span)
+        return Cell.row(v for r in rows for v in r)
+
+    def number(self, node: Number, workspace: Workspace) -> Value:
+        return Num(node.value, node.span)
+
+    def string(self, node: String, workspace: Workspace) -> Value:
+        return Text(node.value, node.span)
+
+    def range_expression(self, node: Range, workspace: Workspace) -> Value:
+        start = self.scalar(node.start, workspace)
+        step = self.scalar(node.step, workspace) if node.step is not None else 1.0
+        stop = self.scalar(node.stop, workspace)
+        if step == 0 or (stop - start) / step < 0:
+            return NumArray(1, 0, ())
+        count = int(math.floor((stop - start) / step + 1e-10)) + 1
+        if count > MAX_LOOP_ITERATIONS:
+            raise EvalError(f"the range has {count} elements", node.span)
+        return NumArray.row(start + i * step for i in range(count))
+
+    def scalar(self, node: Node, workspace: Workspace) -> float:
+        return scalar(self.single(self.expression(node, workspace), node.span), "a range end", node.span)
+
+    def unary(self, node: UnOp, workspace: Workspace) -> Value:
+        value = self.single(self.expression(node.operand, workspace), node.operand.span)
+        if isinstance(value, Unknown):
+            return value
+        if node.op == "~":
+            return _elementwise(lambda x: float(x == 0), value, node.span, logical=True)
+        if node.op == "-":
+            return _elementwise(lambda x: -x, value, node.span)
+        return value
+
+    def transpose(self, node: Transpose, workspace: Workspace) -> Value:
+        value = self.single(self.expression(node.operand, workspace), node.operand.span)
+        if isinstance(value, (NumArray, Cell)):
+            data = tuple(value.data[r * value.cols + c] for c in range(value.cols) for r in range(value.rows))
+            return type(value)(value.cols, value.rows, data)
+        return value
+
+    def binary(self, node: BinOp, workspace: Workspace) -> Value:
+        if node.op in ("&&", "||"):
+            left = truth(self.single(self.expression(node.left, workspace), node.left.span), node.left.span)
+            if left == (node.op == "||"):
+                return left
+            return truth(self.single(self.expression(node.right, workspace), node.right.span), node.right.span)
+        left = self.single(self.expression(node.left, workspace), node.left.span)
+        right = self.single(self.expression(node.right, workspace), node.right.span)
+        unknown = unknown_of(left, right)
+        if unknown is not None:
+            return unknown
+        return binary_value(node.op, left, right, node.span)
+
+    def function_handle(self, node: FunctionHandle, workspace: Workspace) -> Value:
+        return Unknown("pnc does not evaluate function handles", node.span)
+
+
+def _field_path(node: Node) -> tuple[str, ...]:
+    """`png.set_of_As` -> ("png", "set_of_As"); () for anything but a plain dotted name."""
+    if isinstance(node, Ident):
+        return (node.name,)
+    if isinstance(node, Field):
+        base = _field_path(node.base)
+        return base + (node.name,) if base else ()
+    return ()
+
+
+def binary_value(op: str, left: Value, right: Value, span: Span) -> Value:
+    """MATLAB's `left op right` on numbers, logicals, arrays and (for == and ~=) strings."""
+    if isinstance(left, str) and isinstance(right, str) and op in ("==", "~=", "!="):
+        if len(left) != len(right) and len(left) != 1 and len(right) != 1:
+            raise EvalError("comparing strings of different lengths with '=='; use strcmp", span)
+        equal = left == right
+        return equal if op == "==" else not equal
+    function = _ARITHMETIC.get(op)
+    if function is None:
+        raise EvalError(f"pnc does not evaluate '{op}' here", span)
+    logical = op in ("==", "~=", "!=", "<", "<=", ">", ">=", "&", "|")
+    if op in ("*", "/") and isinstance(left, NumArray) and isinstance(right, NumArray) \
+            and len(left) > 1 and len(right) > 1:
+        raise EvalError("matrix products are not evaluated; use .* for element-wise products", span)
+    return _combine(function, left, right, span, logical)
+
+
+def _divide(a: float, b: float) -> float:
+    if b == 0:
+        return math.copysign(math.inf, a) if a else math.nan
+    return a / b
+
+
+_ARITHMETIC = {
+    "+": lambda a, b: a + b, "-": lambda a, b: a - b, "*": lambda a, b: a * b, ".*": lambda a, b: a * b,
+    "/": _divide, "./": _divide, "\\": lambda a, b: _divide(b, a), ".\\": lambda a, b: _divide(b, a),
+    "^": lambda a, b: a ** b, ".^": lambda a, b: a ** b,
+    "==": lambda a, b: float(a == b), "~=": lambda a, b: float(a != b), "!=": lambda a, b: float(a != b),
+    "<": lambda a, b: float(a < b), "<=": lambda a, b: float(a <= b),
+    ">": lambda a, b: float(a > b), ">=": lambda a, b: float(a >= b),
+    "&": lambda a, b: float(bool(a) and bool(b)), "|": lambda a, b: float(bool(a) or bool(b)),
+}
+
+
+def _numbers(value: Value, span: Span) -> tuple[tuple[int, int], list[float]] | None:
+    if isinstance(value, bool):
+        return None, [1.0 if value else 0.0]
+    if isinstance(value, (float, int)):
+        return None, [float(value)]
+    if isinstance(value, NumArray):
+        return (value.rows, value.cols), list(value.data)
+    raise EvalError(f"arithmetic on {describe(value)}", span)
+
+
+def _combine(function, left: Value, right: Value, span: Span, logical: bool) -> Value:
+    left_shape, a = _numbers(left, span)
+    right_shape, b = _numbers(right, span)
+    if left_shape is None and right_shape is None:
+        result = function(a[0], b[0])
+        return bool(result) if logical else result
+    shape = left_shape or right_shape
+    if left_shape and right_shape and left_shape != right_shape:
+        raise EvalError(f"arrays of sizes {left_shape} and {right_shape}", span)
+    n = shape[0] * shape[1]
+    a, b = (a * n if len(a) == 1 else a), (b * n if len(b) == 1 else b)
+    return NumArray(shape[0], shape[1], tuple(function(x, y) for x, y in zip(a, b)))
+
+
+def _elementwise(function, value: Value, span: Span, logical: bool = False) -> Value:
+    shape, numbers = _numbers(value, span)
+    if shape is None:
+        result = function(numbers[0])
+        return bool(result) if logical else result
+    return NumArray(shape[0], shape[1], tuple(function(x) for x in numbers))
+
+
+def _spread(value: Value) -> list[Value]:
+    return list(value.values) if isinstance(value, _CsList) else [value]
+
+
+def _concatenate(rows: list[list[Value]], span: Span) -> Value:
+    """`[a, b; c, d]`: strings join, numbers make an array, cells make a cell."""
+    flat = [v for row in rows for v in row]
+    unknown = unknown_of(*flat)
+    if unknown is not None:
+        return unknown
+    if not flat:
+        return NumArray(0, 0, ())
+    if any(isinstance(v, Cell) for v in flat):
+        return _concatenate_cells(rows, span)
+    if all(isinstance(v, str) for v in flat):
+        if len(rows) > 1:
+            raise EvalError("a char matrix (strings in several rows)", span)
+        return "".join(flat)
+    if any(isinstance(v, (str, Struct, Opaque)) for v in flat):
+        raise EvalError("pnc joins strings with strings and numbers with numbers only", span)
+    built = [[x for v in row for x in elements(v)] for row in rows]
+    widths = {len(r) for r in built if r}
+    if len(widths) > 1:
+        raise EvalError("the rows of this array have different lengths", span)
+    built = [r for r in built if r]
+    return NumArray(len(built), widths.pop() if widths else 0, tuple(float(x) for r in built for x in r))
+
+
+def _concatenate_cells(rows: list[list[Value]], span: Span) -> Value:
+    out_rows = []
+    for row in rows:
+        items: list[Value] = []
+        for value in row:
+            if isinstance(value, Cell):
+                items.extend(value.data)
+            elif isinstance(value, NumArray) and not value.data:
+                continue
+            else:
+                items.append(value)
+        if items:
+            out_rows.append(items)
+    if not out_rows:
+        return Cell(0, 0, ())
+    width = len(out_rows[0])
+    if any(len(r) != width for r in out_rows):
+        raise EvalError("the rows of this cell array have different lengths", span)
+    return Cell(len(out_rows), width, tuple(v for r in out_rows for v in r))
+
+
+def _columns(value: Value) -> list[Value]:
+    """What `for x = value` iterates over: the columns (elements of a row)."""
+    if isinstance(value, NumArray):
+        if value.rows <= 1:
+            return list(value.data)
+        return [NumArray(value.rows, 1, tuple(value.data[r * value.cols + c] for r in range(value.rows)))
+                for c in range(value.cols)]
+    if isinstance(value, Cell):
+        return [Cell(1, 1, (v,)) for v in elements(value)] if value.rows <= 1 else \
+            [Cell(value.rows, 1, tuple(value.data[r * value.cols + c] for r in range(value.rows)))
+             for c in range(value.cols)]
+    if isinstance(value, str):
+        return list(value)
+    return [value]
+
+
+def _case_matches(subject: Value, option: Value) -> bool:
+    if isinstance(subject, str) or isinstance(option, str):
+        return isinstance(subject, str) and isinstance(option, str) and subject == option
+    try:
+        return scalar(subject, "", NO_SPAN) == scalar(option, "", NO_SPAN)
+    except EvalError:
+        return False
+
+
+def _positions(indices: list, base: Value, span: Span) -> list[int]:
+    """0-based linear positions of `indices` into `base` (one or two indices)."""
+    rows, cols = (base.rows, base.cols) if isinstance(base, (NumArray, Cell)) else (1, numel(base))
+    if len(indices) == 1:
+        return _one_axis(indices[0], numel(base), span)
+    if len(indices) == 2:
+        r_list, c_list = _one_axis(indices[0], rows, span), _one_axis(indices[1], cols, span)
+        return [(r, c) for c in c_list for r in r_list]
+    raise EvalError("pnc indexes with one or two indices", span)
+
+
+def _one_axis(index, length: int, span: Span) -> list[int]:
+    if isinstance(index, _All):
+        return list(range(length))
+    if isinstance(index, NumArray):
+        return [as_index(v, span) - 1 for v in index.data]
+    if isinstance(index, bool):
+        return [0] if index else []
+    return [as_index(index, span) - 1]
+
+
+def _get_index(base: Value, indices: list, braces: bool, span: Span) -> Value:
+    if isinstance(base, Struct):
+        if all(not isinstance(i, _All) and scalar(i, "an index", span) == 1 for i in indices):
+            return base
+        raise EvalError("struct arrays are not evaluated", span)
+    positions = _positions(indices, base, span)
+    linear = [p if isinstance(p, int) else _linear(p, base) for p in positions]
+    size = numel(base)
+    for p in linear:
+        if p >= size:
+            raise EvalError(f"index {p + 1} exceeds the {size} elements", span)
+    items = elements(base)  # linear positions count column by column, as elements() lists them
+    picked = [items[p] for p in linear]
+    if isinstance(base, str):
+        return "".join(picked)
+    if isinstance(base, Cell):
+        if braces:
+            return picked[0] if len(picked) == 1 else _CsList(tuple(picked))
+        return Cell.row(picked)
+    if braces:
+        raise EvalError(f"'{{...}}' on {describe(base)}, which is not a cell array", span)
+    if not isinstance(base, NumArray):
+        if linear == [0]:
+            return base
+        raise EvalError(f"index into {describe(base)}", span)
+    return picked[0] if len(picked) == 1 else NumArray.row(picked)
+
+
+def _linear(position: tuple[int, int], base: Value) -> int:
+    rows = base.rows if isinstance(base, (NumArray, Cell)) else 1
+    return position[1] * rows + position[0]
+
+
+def _set_index(base: Value, indices: list, value: Value, braces: bool, span: Span) -> Value:
+    """`base(i) = value` / `base{i} = value` for row vectors and cells (growing them as MATLAB does)."""
+    if len(indices) == 2 and not isinstance(indices[0], _All) and scalar(indices[0], "an index", span) == 1:
+        indices = indices[1:]
+    if len(indices) != 1 or isinstance(indices[0], _All):
+        raise EvalError("pnc assigns into row vectors and cell rows with one index", span)
+    positions = _one_axis(indices[0], numel(base), span)
+    if isinstance(base, Cell) or braces or isinstance(value, Cell) and not isinstance(base, NumArray):
+        items = list(elements(base)) if isinstance(base, Cell) else []
+        new = list(value.data) if isinstance(value, Cell) and not braces else [value] * len(positions)
+        return Cell.row(_placed(items, positions, new, NumArray(0, 0, ()), span))
+    if isinstance(base, str) and isinstance(value, str):
+        return "".join(_placed(list(base), positions, list(value) * len(positions), " ", span))
+    items = [float(v) for v in elements(base)] if isinstance(base, NumArray) else \
+        ([scalar(base, "an array", span)] if numel(base) else [])
+    new = [float(v) for v in elements(value)] if isinstance(value, NumArray) else \
+        [scalar(value, "an element", span)] * len(positions)
+    return NumArray.row(_placed(items, positions, new, 0.0, span))
+
+
+def _placed(items: list, positions: list[int], new: list, fill, span: Span) -> list:
+    if len(new) != len(positions):
+        raise EvalError(f"{len(new)} values into {len(positions)} places", span)
+    for position, item in zip(positions, new):
+        while len(items) <= position:
+            items.append(fill)
+        items[position] = item
+    return items
+
+
+_STATEMENTS = {
+    Assign: Interpreter.assign, ExprStmt: Interpreter.expression_statement, Command: Interpreter.command,
+    Global: Interpreter.global_statement, If: Interpreter.if_statement, Switch: Interpreter.switch_statement,
+    For: Interpreter.for_statement, While: Interpreter.while_statement, Try: Interpreter.try_statement,
+    Jump: Interpreter.jump,
+}
+
+_EXPRESSIONS = {
+    Number: Interpreter.number, String: Interpreter.string, Ident: Interpreter.ident, Field: Interpreter.field,
+    DynamicField: Interpreter.dynamic_field, Apply: Interpreter.apply, CellIndex: Interpreter.cell_index,
+    Brackets: Interpreter.brackets, BinOp: Interpreter.binary, UnOp: Interpreter.unary,
+    Transpose: Interpreter.transpose, Range: Interpreter.range_expression, EndIndex: Interpreter.end_index,
+    FunctionHandle: Interpreter.function_handle,
+}

@@ -1,0 +1,2 @@
+function [fire, transition] = tInspect_pre(transition)
+fire = requestSR({'Robot', 1});

@@ -1,0 +1,2 @@
+function [] = tLoad_post(transition)
+release();

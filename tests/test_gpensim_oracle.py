@@ -1,0 +1,87 @@
+"""pnc against GPenSIM v10 itself, on models written for these tests.
+
+The traces in tests/data/gpensim/*/gpensim_v10.trace were recorded by
+running each model in GPenSIM 10.0 under GNU Octave (tests/gpensim_oracle.py).
+The import must give GPenSIM's own net (places, transitions, arcs), initial
+marking, firing times (after `allothers`), priorities and clock step.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from gpensim_oracle import models, oracle
+from pnc.frontend.gpensim.processors import RESOURCE_MODULE
+from pnc.frontend.load import load
+from pnc.model.gpensim import clock_step_seconds
+from pnc.pipeline import simulate
+
+MODELS = models()
+
+
+@pytest.fixture(params=MODELS, ids=[m.name for m in MODELS])
+def imported(request):
+    return request.param, load(request.param).model, oracle(request.param)
+
+
+def test_there_are_oracle_models():
+    assert len(MODELS) >= 10
+    assert all("GPenSIM 10.0" in oracle(m).version for m in MODELS)
+
+
+def resource_places(model) -> set[str]:
+    """The places pnc adds for GPenSIM's resources (dyn.re), which GPenSIM keeps outside its net."""
+    return {p.name for m in model.modules if m.name == RESOURCE_MODULE for p in m.places}
+
+
+def test_the_net_is_gpensims(imported):
+    _, model, trace = imported
+    resources = resource_places(model)
+    places = [p for p in model.places if p.name not in resources]
+    arcs = [a for a in model.arcs if not a.inhibitor and not {a.source, a.target} & resources]
+    inhibitors = [a for a in model.arcs if a.inhibitor]
+    assert (len(places), len(model.transitions), len(arcs), len(inhibitors)) == \
+        (trace.places, trace.transitions, trace.arcs, trace.inhibitors)
+    assert sorted(p.name for p in places) == sorted(trace.m0)
+    assert sorted(t.name for t in model.transitions) == sorted(trace.ft)
+
+
+def test_the_initial_dynamics_are_gpensims(imported):
+    _, model, trace = imported
+    scale = model.tick_scale()
+    resources = resource_places(model)
+    assert {p: n for p, n in model.dynamics.m0 if n and p not in resources} == \
+        {p: n for p, n in trace.m0.items() if n}
+    assert {t: model.firing_time(t) / scale for t in trace.ft} == pytest.approx(trace.ft)
+    assert {t: model.priority(t) for t in trace.ip} == trace.ip
+    assert clock_step_seconds(model) == trace.delta_t
+    assert model.dynamics.semantics == "gpensim"
+
+
+def firings(model, run) -> list[tuple[int, int, str]]:
+    """(start, completion, transition) of every completed firing, in completion order, in ticks."""
+    started: dict[str, int] = {}
+    out = []
+    for event in run.events:
+        if event.kind == "start":
+            started[event.transition] = event.time
+        elif event.kind == "complete":
+            out.append((started[event.transition], event.time, event.transition))
+    return out
+
+
+@pytest.mark.parametrize("model_dir", MODELS, ids=[m.name for m in MODELS])
+def test_the_simulation_is_gpensims(model_dir):
+    """Under GPenSIM's rules pnc fires what GPenSIM fired, when it fired it.  Without any
+    priority GPenSIM picks among enabled transitions at random: then the firings of each
+    instant are compared as a set."""
+    model, trace = load(model_dir).model, oracle(model_dir)
+    scale = model.tick_scale()
+    run = simulate(model)
+    expected = [(round(s * scale), round(c * scale), t) for s, c, t in trace.fires]
+    got = firings(model, run)
+    if not any(model.priority(t.name) for t in model.transitions):
+        got, expected = sorted(got, key=lambda f: (f[1], f[2])), sorted(expected, key=lambda f: (f[1], f[2]))
+    assert got == expected
+    resources = resource_places(model)
+    assert {p: n for p, n in run.marking if p not in resources} == trace.marking

@@ -1,0 +1,128 @@
+"""Processor files translated into pnc's logic, and what is outside the subset.
+
+GPenSIM's own traces for translated processors are in test_gpensim_oracle.py
+(tests/data/gpensim/processors, modules, resources, and the factory fixture);
+these tests pin the translation of each construct and the located reports.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+from pnc.backends.printer import print_model
+from pnc.frontend.load import load
+
+DEF = ("function [png] = line_pdf()\npng.PN_name = 'Line';\n"
+       "png.set_of_Ps = {'pIn', 'pMid', 'pOut'};\npng.set_of_Ts = {'tA', 'tB'};\n"
+       "png.set_of_As = {'pIn', 'tA', 1, 'tA', 'pMid', 1, 'pMid', 'tB', 1, 'tB', 'pOut', 1};\n")
+MAIN = ("global global_info\nglobal_info.count = 0;\nglobal_info.mode = 'idle';\nglobal_info.LIMIT = 3;\n"
+        "pns = pnstruct('line_pdf');\ndyn.m0 = {'pIn', 5};\ndyn.ft = {'allothers', 1};\n"
+        "dyn.ip = {'tA', 1};\npni = initialdynamics(pns, dyn);\n")
+
+
+def model_with(tmp_path: Path, main: str = MAIN, **processors: str):
+    (tmp_path / "line_pdf.m").write_text(DEF)
+    (tmp_path / "main.m").write_text(main)
+    for name, text in processors.items():
+        (tmp_path / f"{name}.m").write_text(text)
+    return load(tmp_path)
+
+
+def logic(result, transition: str):
+    return result.model.logic_of(transition)
+
+
+def reports(result) -> list:
+    return [w for w in result.warnings if "cannot translate" in w.message]
+
+
+def test_common_pre_dispatches_on_the_transition_name(tmp_path):
+    result = model_with(tmp_path, COMMON_PRE="function [fire, transition] = COMMON_PRE(transition)\n"
+                        "global global_info\nswitch transition.name\n  case 'tA'\n"
+                        "    fire = global_info.count < global_info.LIMIT;\n"
+                        "    if fire, global_info.count = global_info.count + 1; end\n"
+                        "  otherwise\n    fire = ntokens('pOut') < 2;\nend\n")
+    text = print_model(result.model)
+    assert "guard (count < 3);" in text and "count = (count + 1);" in text
+    assert "guard (tokens(pOut) < 2);" in text and reports(result) == []
+
+
+def test_string_pigeon_holes_become_enums(tmp_path):
+    result = model_with(tmp_path, tB_post="function [] = tB_post(transition)\nglobal global_info\n"
+                        "if strcmp(global_info.mode, 'idle')\n  global_info.mode = 'busy';\n"
+                        "else\n  global_info.mode = 'idle';\nend\n")
+    model = result.model
+    assert [e.members for e in model.enums] == [("idle", "busy")]
+    assert [v.name for v in model.variables] == ["mode"]
+    assert logic(result, "tB").on_complete
+
+
+def test_a_number_that_becomes_fractional_is_a_fixed_variable(tmp_path):
+    result = model_with(tmp_path, tA_post="function [] = tA_post(transition)\nglobal global_info\n"
+                        "global_info.count = global_info.count + 0.5;\n")
+    assert [(v.name, v.type.kind) for v in result.model.variables] == [("count", "fixed")]
+
+
+def test_timesfired_is_a_counter_the_transition_keeps(tmp_path):
+    result = model_with(tmp_path, tB_pre="function [fire, transition] = tB_pre(transition)\n"
+                        "fire = timesfired('tA') > timesfired('tB');\n")
+    model = result.model
+    assert {v.name for v in model.variables} == {"timesfired_tA", "timesfired_tB"}
+    assert logic(result, "tA").on_complete and logic(result, "tB").guard is not None
+
+
+def test_an_assignment_on_an_attempt_that_does_not_fire_is_reported(tmp_path):
+    result = model_with(tmp_path, tA_pre="function [fire, transition] = tA_pre(transition)\nglobal global_info\n"
+                        "global_info.count = global_info.count + 1;   % counts the attempts\n"
+                        "fire = global_info.count > 2;\n")
+    (report,) = reports(result)
+    assert "'tA'" in report.message and "at every such attempt" in report.message
+    assert (report.span.file.endswith("tA_pre.m"), report.span.line, report.span.column) == (True, 3, 1)
+    assert logic(result, "tA") is None
+
+
+def test_random_numbers_and_gpensims_internals_are_reported(tmp_path):
+    result = model_with(tmp_path, COMMON_PRE="function [fire, transition] = COMMON_PRE(transition)\n"
+                        "global PN\nif strcmp(transition.name, 'tA')\n  fire = rand() < 0.5;\n"
+                        "else\n  fire = PN.X(1) > 0;\nend\n")
+    found = {w.message.split("'")[1]: w for w in reports(result)}
+    assert "'rand' draws a random number" in found["tA"].message and found["tA"].span.line == 4
+    assert "GPenSIM's internal state PN" in found["tB"].message and found["tB"].span.line == 6
+
+
+def test_conditional_resources_are_reported(tmp_path):
+    main = MAIN.replace("pni =", "dyn.re = {'Robot', 1, inf};\npni =")
+    result = model_with(tmp_path, main, tA_pre="function [fire, transition] = tA_pre(transition)\n"
+                        "if ntokens('pMid') > 1\n  fire = requestSR({'Robot', 1});\nelse\n  fire = 1;\nend\n")
+    (report,) = reports(result)
+    assert "the resources it requests differ from one run to the next" in report.message
+    assert report.span.line == 3
+
+
+def test_a_processor_with_a_syntax_error_is_a_warning(tmp_path):
+    result = model_with(tmp_path, tA_pre="function [fire, transition] = tA_pre(transition)\nfire = (1;\n")
+    warning = next(w for w in result.warnings if "cannot read the processor file 'tA_pre.m'" in w.message)
+    assert warning.span.line == 2 and logic(result, "tA") is None
+
+
+def test_a_translated_model_checks_simulates_and_compiles_without_edits(tmp_path):
+    source = tmp_path / "gpensim"
+    source.mkdir()
+    model_with(source, COMMON_PRE="function [fire, transition] = COMMON_PRE(transition)\nglobal global_info\n"
+               "fire = 1;\nif strcmp(transition.name, 'tA')\n  fire = global_info.count < 3;\nend\n",
+               COMMON_POST="function [] = COMMON_POST(transition)\nglobal global_info\n"
+               "if strcmp(transition.name, 'tA')\n  global_info.count = global_info.count + 1;\nend\n")
+    converted = tmp_path / "line.pn"
+
+    def pnc(*args):
+        run = subprocess.run([sys.executable, "-m", "pnc.cli", *args], capture_output=True, text=True)
+        assert run.returncode == 0, run.stderr
+        return run
+    pnc("convert", str(source), "-o", str(converted))
+    assert pnc("check", str(converted)).stderr == ""
+    original = pnc("simulate", str(source)).stdout
+    assert pnc("simulate", str(converted)).stdout == original
+    assert original.count("complete tA") == 3
+    pnc("compile", str(converted), "--semantics", "pnc", "-o", str(tmp_path / "out"))
