@@ -1,7 +1,8 @@
 """GPenSIM itself as the oracle: models written for pnc's tests, and the traces
 GPenSIM v10 recorded for them.
 
-Each folder of tests/data/gpensim/ is a GPenSIM model (its main simulation
+Each folder of tests/data/gpensim/ (and a GPenSIM fixture or example with a
+trace) is a GPenSIM model (its main simulation
 file is the script that calls pnstruct) with `gpensim_v10.trace`, what
 `record_trace.m` printed when GPenSIM ran it.  GPenSIM's code is not in this
 repository; to record the traces again, fetch GPenSIM 10 and run
@@ -22,6 +23,7 @@ from pathlib import Path
 
 ORACLE = Path(__file__).parent / "data" / "gpensim"
 FIXTURES = Path(__file__).parent / "fixtures" / "gpensim"
+EXAMPLES = Path(__file__).parent.parent / "models" / "examples"
 TRACE = "gpensim_v10.trace"
 HEADER = "# recorded by tests/gpensim_oracle.py with GPenSIM {version} under {octave}\n"
 
@@ -45,7 +47,7 @@ class OracleTrace:
 
 def models() -> list[Path]:
     """Every model folder with a recorded trace (the oracle models and the GPenSIM fixtures)."""
-    return sorted((p for root in (ORACLE, FIXTURES) for p in root.iterdir() if (p / TRACE).exists()),
+    return sorted((p for root in (ORACLE, FIXTURES, EXAMPLES) for p in root.iterdir() if (p / TRACE).exists()),
                   key=lambda p: p.name)
 
 

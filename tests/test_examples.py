@@ -33,11 +33,12 @@ MODELS = {
     "traffic_light.pn": ("traffic", "80"),
     "conveyor.pn": ("conveyor", "100"),
     "gpensim_printshop": ("gpensim_printshop", "40"),
+    "gpensim_bottling": ("gpensim_bottling", "60"),
 }
 
 #: GPenSIM models run under GPenSIM's rules, which the generated controllers do not run yet (issue 8);
 #: until they do, the three executions of a GPenSIM example are compared under pnc's own rules
-RULES = {"gpensim_printshop": ["--semantics", "pnc"]}
+RULES = {"gpensim_printshop": ["--semantics", "pnc"], "gpensim_bottling": ["--semantics", "pnc"]}
 
 
 def pnc(*args: str, check_rc: int | None = 0) -> subprocess.CompletedProcess:

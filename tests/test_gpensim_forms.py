@@ -182,3 +182,19 @@ def test_a_processor_for_no_transition_is_named(tmp_path):
                                                                                        "tX_pre(t)\nfire = 1;\n"})
     assert any(m == "'tX_pre.m' names no transition of the model ('tX'); GPenSIM does not run it"
                for m in messages(result))
+
+
+def test_a_loop_over_what_pnc_cannot_compute_is_a_located_error(tmp_path):
+    main = "pns = pnstruct('net_pdf');\nfor i = 1:numel(webread('x'))\n  y = i;\nend\n"
+    with pytest.raises(PncError) as problem:
+        model_of(tmp_path, main)
+    diagnostic = problem.value.diagnostics[0]
+    assert diagnostic.message.startswith("pnc cannot compute the loop's range: 'webread' is neither")
+    assert (diagnostic.span.line, diagnostic.span.column) == (2, 9)
+
+
+def test_data_files_next_to_the_model_are_read(tmp_path):
+    (tmp_path / "jobs.txt").write_text("3 1\n% a comment\n2 5\n")
+    main = ("global global_info\njobs = dlmread('jobs.txt');\nn = 0;\nfor i = 1:size(jobs)\n  n = n + jobs(i, 1);\nend\n"
+            "pns = pnstruct('net_pdf');\ndyn.m0 = {'p1', n};\npni = initialdynamics(pns, dyn);\n")
+    assert model_of(tmp_path, main).model.dynamics.m0 == (("p1", 5),)

@@ -126,3 +126,44 @@ def test_a_translated_model_checks_simulates_and_compiles_without_edits(tmp_path
     assert pnc("simulate", str(converted)).stdout == original
     assert original.count("complete tA") == 3
     pnc("compile", str(converted), "--semantics", "pnc", "-o", str(tmp_path / "out"))
+
+
+# --------------------------------------------------------------------------
+# Broken MATLAB never gives a traceback: the main file and a processor file, mutated
+
+import io  # noqa: E402
+import shutil  # noqa: E402
+import tempfile  # noqa: E402
+from contextlib import redirect_stderr, redirect_stdout  # noqa: E402
+
+from hypothesis import HealthCheck, given, settings, strategies as st  # noqa: E402
+
+from pnc.cli import main  # noqa: E402
+from test_mutation import _one_mutation  # noqa: E402
+
+FACTORY = Path(__file__).parent / "fixtures" / "gpensim" / "factory"
+
+
+@st.composite
+def mutated_file(draw):
+    name = draw(st.sampled_from(["msf_factory.m", "COMMON_PRE.m", "tProduce_post.m"]))
+    text = (FACTORY / name).read_text(encoding="utf-8")
+    for _ in range(draw(st.integers(1, 3))):
+        text = draw(_one_mutation(text))
+    return name, text
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(mutated_file())
+def test_a_mutated_gpensim_folder_is_read_or_a_located_error(mutant):
+    name, text = mutant
+    with tempfile.TemporaryDirectory() as folder:
+        for file in FACTORY.glob("*.m"):
+            shutil.copy(file, folder)
+        (Path(folder) / name).write_text(text, encoding="utf-8")
+        err = io.StringIO()
+        with redirect_stderr(err), redirect_stdout(io.StringIO()):
+            status = main(["check", folder])
+    assert status in (0, 2) and "Traceback" not in err.getvalue()
+    if status == 2:
+        assert ": error: " in err.getvalue()

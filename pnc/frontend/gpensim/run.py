@@ -55,7 +55,8 @@ class _GPenSIMHooks:
     def table(self) -> dict:
         return {"pnstruct": self.pnstruct, "initialdynamics": self.initialdynamics, "gpensim": self.gpensim,
                 "addpath": self.addpath, "genpath": self.genpath, "rmpath": lambda i, a, s: NumArray(0, 0, ()),
-                "exist": self.exist, "cd": self.cd}
+                "exist": self.exist, "cd": self.cd, "dlmread": self.read_numbers, "csvread": self.read_numbers,
+                "readmatrix": self.read_numbers, "load": self.read_numbers}
 
     def pnstruct(self, interp: Interpreter, args: list[Value], span: Span) -> Value:
         if self.result.pnstruct_at is not None:
@@ -123,6 +124,30 @@ class _GPenSIMHooks:
             raise EvalError("exist takes a name", span)
         return 2.0 if self.project.find(args[0]) is not None else 0.0
 
+    def read_numbers(self, interp: Interpreter, args: list[Value], span: Span) -> Value:
+        """`dlmread('jobs.txt')`, `csvread(...)`, `load('x.txt')`: a numeric text file next to the model."""
+        if not args or not isinstance(args[0], str):
+            raise EvalError("reading a data file needs its name", span)
+        path = self.project.root / str(args[0]).replace("\\", "/")
+        try:
+            text = path.read_text(encoding="utf-8", errors="replace")
+        except OSError:
+            raise EvalError(f"there is no data file '{args[0]}' in the model's folder", span) from None
+        rows = []
+        for line in text.splitlines():
+            line = line.split("%")[0].strip()
+            if not line:
+                continue
+            try:
+                rows.append([float(x) for x in line.replace(",", " ").replace(";", " ").split()])
+            except ValueError:
+                raise EvalError(f"'{args[0]}' is not a file of numbers (line: {line[:40]!r})", span) from None
+        width = max((len(r) for r in rows), default=0)
+        data = tuple(v for r in rows for v in r + [0.0] * (width - len(r)))
+        if len(data) == 1:
+            return data[0]
+        return NumArray(len(rows), width, data)
+
     def cd(self, interp: Interpreter, args: list[Value], span: Span) -> Value:
         interp.warn("cd: pnc reads files relative to the main file's folder and ignores cd", span)
         return NumArray(0, 0, ())
@@ -163,6 +188,8 @@ def evaluate_main(project: Project, main: Path) -> Evaluated:
         interp.run_script(mfile)
     except StopScript:
         pass
+    except EvalError as problem:  # a safety net: statements turn these into warnings or located errors
+        raise error(f"pnc cannot run the main simulation file: {problem.reason}", problem.span) from None
     if result.pnstruct_at is None:
         raise error("the main simulation file never calls pnstruct({...}) to name its DEF files",
                     Span(str(project.display(main)), 1, 1))

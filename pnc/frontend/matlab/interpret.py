@@ -60,6 +60,7 @@ class Workspace:
     global_names: set[str] = field(default_factory=set)
     file: MFile | None = None
     nargin: int = 0
+    nargout: int = 0
 
 
 @dataclass(frozen=True)
@@ -97,7 +98,7 @@ class Interpreter:
                       nargout: int = 1) -> list[Value]:
         if self.depth >= MAX_CALL_DEPTH:
             raise EvalError(f"calls nest deeper than {MAX_CALL_DEPTH} (a recursion?)", span)
-        workspace = Workspace(file=file, nargin=len(args))
+        workspace = Workspace(file=file, nargin=len(args), nargout=nargout)
         for name, value in zip(function.inputs, args):
             workspace.variables[name] = value
         self.depth += 1
@@ -210,9 +211,9 @@ class Interpreter:
             self.block(node.otherwise, workspace)
 
     def switch_statement(self, node: Switch, workspace: Workspace) -> None:
-        subject = self.known(self.expression(node.subject, workspace), "the switch", node.subject.span)
+        subject = self.decided(node.subject, workspace, "the switch")
         for value_node, body in node.cases:
-            value = self.known(self.expression(value_node, workspace), "a case", value_node.span)
+            value = self.decided(value_node, workspace, "a case")
             options = value.data if isinstance(value, Cell) else (value,)
             if any(_case_matches(subject, option) for option in options):
                 self.block(body, workspace)
@@ -221,7 +222,7 @@ class Interpreter:
             self.block(node.otherwise, workspace)
 
     def for_statement(self, node: For, workspace: Workspace) -> None:
-        iterable = self.known(self.expression(node.iterable, workspace), "the loop's range", node.iterable.span)
+        iterable = self.decided(node.iterable, workspace, "the loop's range")
         items = _columns(iterable)
         if len(items) > MAX_LOOP_ITERATIONS:
             raise error(f"this loop runs {len(items)} times; pnc evaluates at most {MAX_LOOP_ITERATIONS}", node.span)
@@ -263,6 +264,15 @@ class Interpreter:
         except EvalError as problem:
             raise error(f"pnc cannot decide this {what}: {problem.reason}", node.span,
                         f"the value comes from {problem.span}" if problem.span != node.span else None) from None
+
+    def decided(self, node: Node, workspace: Workspace, what: str) -> Value:
+        """A value control flow depends on: what cannot be computed is an error here."""
+        try:
+            value = self.single(self.expression(node, workspace), node.span)
+        except EvalError as problem:
+            raise error(f"pnc cannot compute {what}: {problem.reason}", node.span,
+                        f"the value comes from {problem.span}" if problem.span != node.span else None) from None
+        return self.known(value, what, node.span)
 
     def known(self, value: Value, what: str, span: Span) -> Value:
         unknown = unknown_of(value)
@@ -388,6 +398,8 @@ class Interpreter:
             raise EvalError(f"'{name}' draws a random number; pnc runs models deterministically", span)
         if name == "nargin":
             return [float(workspace.nargin)]
+        if name == "nargout":
+            return [float(workspace.nargout)]
         if name in FUNCTIONS:
             unknown = unknown_of(*args)
             if unknown is not None:
@@ -486,7 +498,10 @@ class Interpreter:
         return NumArray.row(start + i * step for i in range(count))
 
     def scalar(self, node: Node, workspace: Workspace) -> float:
-        return scalar(self.single(self.expression(node, workspace), node.span), "a range end", node.span)
+        value = self.single(self.expression(node, workspace), node.span)
+        if isinstance(value, NumArray) and value.data:
+            value = value.data[0]  # MATLAB: `1:size(x)` counts to the first element
+        return scalar(value, "a range end", node.span)
 
     def unary(self, node: UnOp, workspace: Workspace) -> Value:
         value = self.single(self.expression(node.operand, workspace), node.operand.span)

@@ -166,6 +166,8 @@ class _Parser:
         start = self.pos
         targets = self.multiple_targets()
         if targets is not None and self.peek().is_op("="):
+            if not targets:
+                raise error("'[] = ...' assigns to nothing", self.peek().span, "name the variables: [a, b] = f(...)")
             self.advance()
             value = self.expression()
             return Assign(_join(targets[0].span, value.span), tuple(targets), value)

@@ -5,7 +5,14 @@ function record_trace(model_dir, msf)
 % reads GPenSIM's results.  The main file must leave gpensim()'s result in `sim`.
 %   octave-cli --eval "addpath(genpath(GPENSIM)); addpath(HERE); record_trace(DIR, 'msf')"
   cd(model_dir);
-  evalin('base', msf);
+  try
+    evalin('base', msf);
+  catch problem
+    % what follows gpensim() (plots, printing) may fail headless; the results are in `sim` already
+    if ~evalin('base', 'exist(''sim'', ''var'')')
+      rethrow(problem);
+    end
+  end
   sim = evalin('base', 'sim');
   global global_info
   Ps = sim.No_of_places;

@@ -1,0 +1,2 @@
+function [] = tRefill_post(transition)
+release();
