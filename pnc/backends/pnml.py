@@ -54,4 +54,6 @@ def pnml_losses(model: Model) -> list[str]:
         lost.append("priorities (ip)")
     if dynamics.stop_at is not None:
         lost.append("stop_at")
+    if model.properties:
+        lost.append(f"{len(model.properties)} properties (PNML has no formulas; the MCC keeps them in XML files)")
     return lost

@@ -17,12 +17,13 @@ from pnc.model import (
     FIXED, Assign, Binary, Call, Conditional, EnumValue, Expr, Fail, Field, If, Literal, Logic, Model, Module,
     Now, Stmt, TokenCount, TokenValue, Type, Unary, Variable, VarRef, Warn,
 )
+from pnc.model.properties import Property
 
 _PLAIN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 KEYWORDS = frozenset("""
     module model modules dynamics logic enum token const var import precision places transitions arcs
     inhibitors ports in out inout select from where guard on start complete firing_time if then else warn
-    fail and or not mod true false now tokens
+    fail and or not mod true false now tokens property fireable
 """.split())
 INDENT = "    "
 
@@ -150,7 +151,13 @@ class Printer:
         lines += [INDENT + self.variable(v) for v in m.variables]
         for lg in m.logic:
             lines += self.logic(lg, 1)
+        lines += [INDENT + self.property(prop) for prop in m.properties]
         return lines + ["}"]
+
+    @staticmethod
+    def property(prop: Property) -> str:
+        title = f" {string(prop.description)}" if prop.description else ""
+        return f"property {element(prop.name)}{title}: {prop.text(element)};"
 
     def _place(self, p) -> str:
         text = element(p.name)
@@ -208,6 +215,7 @@ class Printer:
                 out += self.logic(item, 0)
         out.append(f"model {element(m.name)} {{ modules {', '.join(element(x.name) for x in m.modules)}; }}")
         out += self.dynamics()
+        out += [self.property(prop) for prop in m.properties if prop.module is None]
         return "\n".join(out) + "\n"
 
     def _top_level_order(self) -> list[tuple[str, object]]:

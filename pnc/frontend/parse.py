@@ -130,7 +130,14 @@ MISTAKES: dict[str, list[str]] = {
         "logic t { on start { x == 1; } }",
         "logic t { on complete { if a { x == 1; } } }",
     ],
-    "a declaration is expected here (module, model, dynamics, logic, enum, token, const, var, import or precision)": [
+    "a property is AG <condition>, EF <condition> or bound(place, ...); other temporal operators are not "
+    "supported": [
+        "property q: AF tokens(p) >= 1;",
+        "property q: tokens(p) <= 1;",
+        "property q: A G tokens(p) <= 1;",
+    ],
+    "a declaration is expected here (module, model, dynamics, logic, enum, token, const, var, import, precision "
+    "or property)": [
         "places a;",
         "transitions t;",
         "arcs { }",

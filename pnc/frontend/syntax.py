@@ -30,6 +30,26 @@ class DecimalLiteral(Expr):
     text: str
 
 
+@dataclass(frozen=True)
+class FireableRef(Expr):
+    """`fireable(t, ...)` as written: only property formulas may use it."""
+
+    transitions: tuple[tuple[str, Span], ...]
+
+
+@dataclass(frozen=True)
+class PropertyDecl:
+    """`property NAME ["text"]: AG expr;` (or EF, or `bound(p, ...)`) as written;
+    pnc.frontend.properties turns the expression into a formula."""
+
+    name: str
+    kind: str                                   # "AG" | "EF" | "bound"
+    expr: Expr | None
+    places: tuple[tuple[str, Span], ...]        # bound(...)
+    description: str
+    span: Span
+
+
 def unresolved_type(name: str) -> Type:
     """A type as written (`fixed`, `Axis`); the validator resolves it."""
     return Type("unresolved", name)
@@ -71,6 +91,7 @@ class ModuleDecl:
     span: Span
     params: tuple[str, ...] | None = None
     instance_of: str | None = None
+    properties: tuple[PropertyDecl, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -235,7 +256,7 @@ class TreeBuilder(Transformer):
 
     def _module(self, name: Named, title, body, meta, params) -> ModuleDecl:
         parts: dict[str, list] = {"places": [], "transitions": [], "arcs": [], "ports": [],
-                                  "variables": [], "constants": [], "logic": []}
+                                  "variables": [], "constants": [], "logic": [], "properties": []}
         for kind, items in body:
             parts[kind].extend(items)
         return ModuleDecl(
@@ -243,7 +264,7 @@ class TreeBuilder(Transformer):
             tuple(parts["places"]), tuple(parts["transitions"]), tuple(parts["arcs"]),
             tuple(parts["ports"]), tuple(parts["variables"]), tuple(parts["constants"]),
             tuple(parts["logic"]), name.span,
-            params,
+            params, properties=tuple(parts["properties"]),
         )
 
     def instance_def(self, meta, children):
@@ -268,6 +289,8 @@ class TreeBuilder(Transformer):
                 grouped.append(("constants", [child]))
             elif isinstance(child, Logic):
                 grouped.append(("logic", [child]))
+            elif isinstance(child, PropertyDecl):
+                grouped.append(("properties", [child]))
             else:
                 grouped.append(child)
         return grouped
@@ -375,6 +398,24 @@ class TreeBuilder(Transformer):
     def field_init(self, meta, children):
         name, value = children
         return (str(name), value)
+
+    # ---- properties
+    def property_def(self, meta, children):
+        name, description, (kind, expr, places) = children
+        return PropertyDecl(name.text, kind, expr, places, _string_value(description) if description else "",
+                            name.span)
+
+    def always(self, meta, children):
+        return ("AG", children[0], ())
+
+    def eventually(self, meta, children):
+        return ("EF", children[0], ())
+
+    def place_bound(self, meta, children):
+        return ("bound", None, tuple((c.text, c.span) for c in children if c is not None))
+
+    def fireable(self, meta, children):
+        return FireableRef(tuple((c.text, c.span) for c in children if c is not None), span=self.meta_span(meta))
 
     # ---- logic
     def logic_def(self, meta, children):

@@ -17,7 +17,7 @@ from pnc.model import (
     BOOL, FIXED, INT, Assign, Binary, Call, Conditional, EnumDecl, EnumValue, Expr, Fail, Field, If, Literal,
     Name, Now, Stmt, TokenCount, Type, Unary, VarRef, Warn,
 )
-from pnc.frontend.syntax import DecimalLiteral
+from pnc.frontend.syntax import DecimalLiteral, FireableRef
 
 ARITHMETIC = {"+", "-", "*", "/", "mod"}
 ORDERING = {"<", "<=", ">", ">="}
@@ -94,6 +94,10 @@ class ExprChecker:
     def _DecimalLiteral(self, expr: DecimalLiteral) -> Expr:
         scaled = check_int64(scale_decimal(expr.text, self.scope.precision, expr.span), expr.span, "this number")
         return Literal(scaled, span=expr.span, type=FIXED)
+
+    def _FireableRef(self, expr: FireableRef) -> Expr:
+        raise error("fireable(...) is only for property formulas", expr.span,
+                    "in a guard, test the tokens the transition needs: tokens(p) >= 1")
 
     def _Now(self, expr: Now) -> Expr:
         self._not_in_constant(expr, "'now'")

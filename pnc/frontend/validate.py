@@ -31,7 +31,7 @@ from pnc.model import (
 )
 from pnc.frontend.syntax import (
     ConstDecl, DecimalLiteral, DynamicsDecl, ImportDecl, InstanceDecl, ModelDecl, ModuleDecl, ParsedFile,
-    PrecisionDecl, VarDecl,
+    PrecisionDecl, PropertyDecl, VarDecl,
 )
 from pnc.frontend.typecheck import MAX_TOKEN_COUNT, ExprChecker, Scope, evaluate_constant, is_numeric
 
@@ -52,6 +52,7 @@ class Declarations:
     dynamics: DynamicsDecl | None = None
     # top-level variables and logic, interleaved with module names, in reading order
     sequence: list[object] = field(default_factory=list)
+    properties: list[PropertyDecl] = field(default_factory=list)  # the top level's
 
 
 def build_model(files: list[ParsedFile], default_name: str = "model",
@@ -79,10 +80,12 @@ def build_model(files: list[ParsedFile], default_name: str = "model",
     check_inhibitor_repeats(all_arcs)
     dynamics = build_dynamics(decls.dynamics, places, transitions, scope)
     _check_not_empty(places, transitions, files, decls)  # last: a more specific error comes first
+    properties_of = resolve_properties(decls, chosen, places, transitions, arcs_of, scope)
     built_modules = tuple(
         Module(m.name, m.title, tuple(places[p.name] for p in m.places),
                tuple(transitions[t.name] for t in m.transitions), arcs_of[m.name], ports_of[m.name],
-               tuple(v for v in variables if var_module.get(v.name) == m.name), logic_of[m.name], m.span)
+               tuple(v for v in variables if var_module.get(v.name) == m.name), logic_of[m.name], m.span,
+               properties_of[m.name])
         for m in chosen
     )
     model = Model(
@@ -101,6 +104,7 @@ def build_model(files: list[ParsedFile], default_name: str = "model",
         precision=decls.precision,
         sources=tuple(sources or ()),
         span=decls.model.span if decls.model else NO_SPAN,
+        properties=tuple(p for props in properties_of.values() for p in props),
     )
     return model, model_warnings(model, scope.used_variables) + _unused_templates(decls)
 
@@ -180,6 +184,8 @@ def _collect_item(item, decls: Declarations, seen: dict[str, Span]) -> None:
         decls.sequence.append(("var", item))
     elif isinstance(item, Logic):
         decls.sequence.append(("logic", item))
+    elif isinstance(item, PropertyDecl):
+        decls.properties.append(item)
     else:
         assert isinstance(item, (ImportDecl, PrecisionDecl)), item
 
@@ -578,6 +584,27 @@ def _resolve_select(select: Select, transition: str, places, arcs, local: Scope,
     local.selects[select.var] = place.token_type
     where = checker.expect(select.where, BOOL, "a where clause") if select.where is not None else None
     return replace(select, where=where)
+
+
+def resolve_properties(decls: Declarations, chosen, places, transitions, arcs_of, scope: Scope):
+    """Module name (None: the top level) -> its checked properties.  A module's
+    property reads the module's own places (those it declares or its arcs
+    touch) and transitions, so it can be checked on the module alone too."""
+    from pnc.frontend.properties import PropertyScope, check_unique, resolve_property
+
+    found: dict[str | None, tuple] = {}
+    composed = frozenset(places) | frozenset(transitions)
+    for module in chosen:
+        touched = {a.source for a in arcs_of[module.name]} | {a.target for a in arcs_of[module.name]}
+        own_transitions = frozenset(t.name for t in module.transitions)
+        local = PropertyScope(frozenset(p.name for p in module.places) | (touched - own_transitions),
+                              own_transitions, scope.constants, frozenset(scope.variables), module.name, composed)
+        with within(module):
+            found[module.name] = tuple(resolve_property(d, local) for d in module.properties)
+    top = PropertyScope(frozenset(places), frozenset(transitions), scope.constants, frozenset(scope.variables))
+    found[None] = tuple(resolve_property(d, top) for d in decls.properties)
+    check_unique([p for props in found.values() for p in props])
+    return found
 
 
 def _check_typed_outputs(arcs, places, logic_by_transition) -> None:

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from typing import Union
 
 from pnc.errors import NO_SPAN, Span
+from pnc.model.properties import Property
 
 # --------------------------------------------------------------------------
 # Types of the run-time logic
@@ -317,6 +318,7 @@ class Module:
     variables: tuple[Variable, ...] = ()
     logic: tuple[Logic, ...] = ()
     span: Span = NO_SPAN
+    properties: tuple[Property, ...] = ()  # declared in the module (`property NAME: ...;`)
 
 
 @dataclass(frozen=True)
@@ -372,6 +374,7 @@ class Model:
     precision: int = 3
     sources: tuple[SourceFile, ...] = ()
     span: Span = NO_SPAN
+    properties: tuple[Property, ...] = ()  # every property: the modules' ones, then the top level's
 
     # ---- lookups (cheap helpers; the model itself stays frozen) ----
     def place(self, name: str) -> Place:
