@@ -1,7 +1,9 @@
 """pnc against the Model Checking Contest: 43 published P/T nets with their
 oracle state-space results (tests/data/mcc/EXPECTED.tsv, see its README for
 the provenance).  Every net must match exactly: states, firings
-(edges), max tokens in a place, max token sum, deadlock verdict."""
+(edges), max tokens in a place, max token sum, deadlock verdict; and the
+same exploration answers the net's 48 MCC formulas (ReachabilityCardinality,
+ReachabilityFireability, UpperBounds), each as the published oracle does."""
 
 from __future__ import annotations
 
@@ -12,7 +14,10 @@ from pathlib import Path
 import pytest
 
 from pnc.analysis.analyse import analyse_model
+from pnc.analysis.invariants import p_invariants, structural_bounds
+from pnc.analysis.properties import PropertyObserver
 from pnc.cli import main
+from pnc.frontend.mcc import read_properties
 from pnc.model.net import net_of
 from pnc.frontend.pnml import read_pnml
 from pnc.analysis.reachability import explore
@@ -32,15 +37,39 @@ def test_the_conformance_folder_is_there():
     assert len(ROWS) == 43, f"expected 43 MCC nets in {MCC}"
 
 
+EXAMINATIONS = {"RC": "ReachabilityCardinality", "RF": "ReachabilityFireability", "UB": "UpperBounds"}
+
+
+def mcc_formulas(model, name: str):
+    """The net's 48 properties and the published answer of each."""
+    properties, answers = [], {}
+    for short, examination in EXAMINATIONS.items():
+        properties += read_properties(MCC / "properties" / name / f"{examination}.xml", model)
+        for line in (MCC / "oracles" / f"{name}-{short}.out").read_text().splitlines():
+            if line.startswith("FORMULA "):
+                _, ident, value, *_ = line.split()
+                answers[ident] = value == "TRUE" if value in ("TRUE", "FALSE") else int(value)
+    return properties, answers
+
+
 @pytest.mark.parametrize("row", ROWS, ids=[r["file"] for r in ROWS])
-def test_state_space_matches_the_mcc_oracle(row):
-    net = net_of(read_pnml(MCC / row["file"]))
+def test_state_space_and_formulas_match_the_mcc_oracle(row):
+    model = read_pnml(MCC / row["file"])
+    net = net_of(model)
     assert (len(net.places), len(net.transitions)) == (int(row["places"]), int(row["transitions"]))
-    space = explore(net, record_graph=False)
+    properties, answers = mcc_formulas(model, row["model_name"])
+    assert len(properties) == len(answers) == 48
+    observer = PropertyObserver(net, properties, structural_bounds(net, p_invariants(net, seconds=2.0))[0],
+                                stop_when_decided=False)
+    space = explore(net, record_graph=False, observer=observer)
     assert space.complete
     found = (space.n_states, space.n_edges, int(space.place_max.max()), space.max_token_sum,
              bool(len(space.dead_states)))
     assert found == expected(row)
+    results = observer.results(space)
+    unknown = [r.id for r in results if r.value is None]
+    assert unknown == []  # stated, never guessed: none is left open on these nets
+    assert {r.id: r.value for r in results} == answers
 
 
 SMALL = [r for r in ROWS if int(r["states"]) <= FULL_ANALYSIS_LIMIT]

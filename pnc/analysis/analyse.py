@@ -29,6 +29,8 @@ from pnc.analysis.liveness import analyse_graph, live_transitions
 from pnc.model import Arc, Model, Module, Transition
 from pnc.model.interface import flows, input_places
 from pnc.model.net import Net, net_of, priority_filter
+from pnc.analysis.properties import PropertyObserver, timed_answer
+from pnc.analysis.timed import check_timed, required_split, split_net, timed_split
 from pnc.analysis.reachability import EnablingRule, StateSpace, explore
 from pnc.analysis.results import Deadlock, Report, ScopeResult
 
@@ -161,13 +163,26 @@ def skeleton(model: Model, priorities: str = "ignored") -> Net:
 
 
 def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_states=DEFAULT_MAX_STATES,
-                  max_memory_mib=4096, max_deadlocks=10, progress=False, priorities="ignored") -> ScopeResult:
+                  max_memory_mib=4096, max_deadlocks=10, progress=False, priorities="ignored",
+                  properties=(), properties_only=False) -> ScopeResult:
+    """The verdicts of one closed scope, and its `properties` checked in the
+    same exploration.  `properties_only`: nothing else, and the search stops
+    as soon as every property is decided."""
     net = skeleton(model, priorities)
     p_inv = p_invariants(net, seconds=INVARIANT_SECONDS)
-    t_inv = t_invariants(net, seconds=INVARIANT_SECONDS)
     inv_bounds, bound_reasons = structural_bounds(net, p_inv)
+    observer = PropertyObserver(net, list(properties), inv_bounds, stop_when_decided=properties_only)
     seed = np.array([b if b is not None else 1 for b in inv_bounds], np.int64)
-    space = explore(net, max_states=max_states, max_memory_mib=max_memory_mib, bounds=seed, progress=progress)
+    if properties_only:
+        space = explore(net, max_states=max_states, max_memory_mib=max_memory_mib, bounds=seed, progress=progress,
+                        record_graph=False, observer=observer if observer.open else lambda *_: True)
+        return ScopeResult(scope, model.name, len(net.places), len(net.transitions), space.complete,
+                           space.stop_reason, round(space.seconds, 3), explored_states=space.n_states,
+                           environment=list(environment), closure=list(closure),
+                           properties=observer.results(space), properties_only=True)
+    t_inv = t_invariants(net, seconds=INVARIANT_SECONDS)
+    space = explore(net, max_states=max_states, max_memory_mib=max_memory_mib, bounds=seed, progress=progress,
+                    observer=observer if observer.open else None)
     conservative, strictly = conservativeness(net, p_inv)
     own = [i for i, t in enumerate(model.transitions) if t.name not in set(environment)]
     facts = dict(
@@ -180,6 +195,7 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_s
         guarded_transitions=_guarded(model), environment=list(environment), closure=list(closure),
         deadlocks=_deadlocks(net, space, max_deadlocks), explored_states=space.n_states,
         priorities=priorities if any(model.priority(t.name) for t in model.transitions) else "none",
+        properties=observer.results(space),
     )
     if space.dead_states.size:
         facts.update(deadlock_free=False, live=False)
@@ -190,9 +206,73 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_s
     else:
         facts.update(_partial_facts(net, space, inv_bounds))
         facts["bound_reasons"] = {net.places[p]: why for p, why in enumerate(bound_reasons) if why}
+    facts.update(_timed_facts(model, facts, inv_bounds, own, list(properties), priorities == "filter",
+                              dict(max_states=max_states, max_memory_mib=max_memory_mib,
+                                   max_deadlocks=max_deadlocks, progress=progress)))
     if not own:  # a scope of places only (a shared resource): no behaviour of its own to judge
         facts.update(deadlock_free=None, deadlocks=[], live=None, reversible=None, home_marking=None)
     return ScopeResult(**facts)
+
+
+def _timed_facts(model: Model, facts: dict, inv_bounds, own: list[int], properties, filtered: bool,
+                 limits: dict) -> dict:
+    """The verdicts for every timed run (pnc.analysis.timed), and which
+    semantics each reported verdict holds for.  Where the atomic graph does
+    not cover the timed runs (inhibitor arcs, the classical priority filter,
+    invariants that are not downward closed), the split net is explored and
+    the reported bounds are its (upper bounds for both semantics); the atomic
+    graph's exact maxima stay in `untimed_bounds`."""
+    base = skeleton(model, "ignored")
+    split = timed_split(base, properties, filtered and net_of(model).priority.any())
+    untimed = facts["properties"]
+    covered = split is None
+    if covered:  # the atomic graph over-approximates every timed run, for every question asked
+        timed = {p.name: timed_answer(r, "atomic graph") for p, r in zip(properties, untimed)
+                 if p.semantics == "both"}
+        out = {"semantics": _semantics(facts, covered=True, timed_deadlock_free=facts.get("deadlock_free"))}
+    else:
+        check = check_timed(base, split, properties, inv_bounds, **limits)
+        timed = {r.id: timed_answer(r, "split net") for r in check.properties}
+        own_names = {base.transitions[t] for t in own}
+        shown = check if check.dead_transitions is None else \
+            replace(check, dead_transitions=[t for t in check.dead_transitions if t in own_names])
+        out = {"timed": shown.to_json(),
+               "semantics": _semantics(facts, covered=False, timed_deadlock_free=check.deadlock_free)}
+        out.update(_timed_bounds(base, facts, check, inv_bounds))
+    out["properties"] = [replace(r, timed=timed.get(r.id)) for r in untimed]
+    return out
+
+
+def _timed_bounds(net: Net, facts: dict, check, inv_bounds) -> dict:
+    """Bounds that hold for both semantics: the split net's maxima, or the
+    structural bounds when its exploration stopped; ω stays ω."""
+    atomic = facts.get("bounds", {})
+    if check.complete:
+        sound = [check.bounds[p] for p in net.places]
+    else:
+        sound = list(inv_bounds)
+    omega = {i for i, p in enumerate(net.places) if atomic.get(p) == "omega"}
+    out = _bounds_facts(net, sound, omega)
+    if any(atomic.get(p) != out["bounds"][p] for p in net.places):
+        out["untimed_bounds"] = atomic
+    return out
+
+
+def _semantics(facts: dict, covered: bool, timed_deadlock_free) -> dict:
+    """Verdict -> the semantics it holds for ("untimed": atomic firing, the
+    classical reachability graph; "timed": every run of the timed
+    simulator, whatever the firing times, as an over-approximation)."""
+    both, untimed = ["untimed", "timed"], ["untimed"]
+    deadlock_free = facts.get("deadlock_free")
+    return {
+        "bounds": both, "bounded": both if facts.get("bounded") is not False else untimed,
+        "safe": both if facts.get("safe") is not False else untimed,
+        "deadlock_free": both if deadlock_free is True and timed_deadlock_free is True else untimed,
+        "deadlocks": untimed,
+        "dead_transitions": both if covered else untimed,
+        "live": untimed, "live_transitions": untimed, "reversible": untimed, "home_marking": untimed,
+        "states": untimed, "edges": untimed, "p_invariants": untimed, "conservative": untimed,
+    }
 
 
 def _bounds_facts(net: Net, bounds: list[int | None], omega: set[int] = frozenset()) -> dict:
@@ -273,15 +353,17 @@ def _partial_facts(net: Net, space: StateSpace, inv_bounds: list[int | None]) ->
 
 def analyse_model(model: Model, *, module: str | None = None, max_states: int = DEFAULT_MAX_STATES,
                   max_memory_mib: int = 4096, max_deadlocks: int = 10, progress: bool = False,
-                  priorities: str = "ignored") -> Report:
+                  priorities: str = "ignored", properties_only: bool = False) -> Report:
     """Analyse every module (closed by its ports) and the composed model, or
-    only `module`.  A model of one module (a PNML net) gives one result."""
+    only `module`.  A model of one module (a PNML net) gives one result.
+    Each scope checks the properties declared for it: a module its own, the
+    composed model all of them (`properties_only`: only those)."""
     if max_states < 1:
         raise error(f"expected a positive number for --max-states, found {max_states}")
     if priorities not in ("ignored", "filter"):
         raise error(f"expected 'ignored' or 'filter' for priorities, found {priorities!r}")
     options = dict(max_states=max_states, max_memory_mib=max_memory_mib, max_deadlocks=max_deadlocks,
-                   progress=progress, priorities=priorities)
+                   progress=progress, priorities=priorities, properties_only=properties_only)
     names = [m.name for m in model.modules]
     if module is not None:
         if module not in names:
@@ -290,9 +372,10 @@ def analyse_model(model: Model, *, module: str | None = None, max_states: int = 
         chosen = [next(m for m in model.modules if m.name == module)]
     else:
         chosen = list(model.modules) if len(model.modules) > 1 else []
-    results = [analyse_scope("module", *close_module(model, m), **options) for m in chosen]
+    results = [analyse_scope("module", *close_module(model, m), **options,
+                             properties=[p for p in model.properties if p.module == m.name]) for m in chosen]
     if module is None:
-        results.append(analyse_scope("model", *close_model(model), **options))
+        results.append(analyse_scope("model", *close_model(model), **options, properties=model.properties))
     return Report(__version__, model.name, tuple(results))
 
 
@@ -302,19 +385,23 @@ def proven_bounds(model: Model, max_states: int = 100_000) -> dict[str, int | No
     (`input_places`) at run time: each gets a free feeder transition, so the
     bounds of the places it reaches are not taken from m0 alone.  P-invariant
     bounds of that closed net, sharpened by a complete exploration when it has
-    at most `max_states` states.  Run-time logic only removes behaviour, so
+    at most `max_states` states (of the start/complete split net when there
+    are inhibitor arcs: the bounds hold for the timed semantics, whatever
+    the firing times).  Run-time logic only removes behaviour, so
     these bound the model with its logic too.  Pushing tokens into any other
     place (e.g. `_add_tokens` on an internal place) is not covered."""
     net = _with_free_inputs(skeleton(model), input_places(model))
     bounds, _ = structural_bounds(net, p_invariants(net, seconds=None))  # no clock: deterministic
-    if net.inhibit.any():
-        # The explorer fires atomically.  In the timed semantics outputs arrive
-        # only when a firing completes, and an inhibitor arc may let a second
-        # transition start meanwhile, so the timed model can exceed the
-        # untimed maxima (tests/test_bounds.py).  Structural bounds hold for both.
-        return dict(zip(net.places, bounds))
-    seed = np.array([b if b is not None else 1 for b in bounds], np.int64)
-    space = explore(net, max_states=max_states, record_graph=False, bounds=seed)
+    # The explorer fires atomically.  In the timed semantics outputs arrive
+    # only when a firing completes, and an inhibitor arc may let a second
+    # transition start meanwhile, so with inhibitor arcs the timed model can
+    # exceed the atomic maxima (tests/test_bounds.py): explore the split net
+    # then (pnc.analysis.timed), whose maxima bound every timed run.
+    split = required_split(net)
+    explored = split_net(net, split).net if split else net
+    seed = np.array([b if b is not None else 1 for b in bounds] + [1] * (len(explored.places) - len(net.places)),
+                    np.int64)
+    space = explore(explored, max_states=max_states, record_graph=False, bounds=seed)
     if space.complete:
         return {p: int(v) for p, v in zip(net.places, space.place_max)}
     return dict(zip(net.places, bounds))

@@ -161,8 +161,9 @@ def inhibitor_bounds(net: Net) -> list[int | None]:
     alone would allow max_t instead of sum_t; the sum makes the bound hold
     for the simulator and the generated counters too.)"""
     bounds: list[int | None] = []
+    incidence = net.incidence  # a property that computes post - pre: once, not per place
     for p in range(len(net.places)):
-        producers = np.flatnonzero(net.incidence[:, p] > 0)
+        producers = np.flatnonzero(incidence[:, p] > 0)
         weights = net.inhibit[producers, p]
         if (weights == 0).any():
             bounds.append(None)
@@ -170,7 +171,7 @@ def inhibitor_bounds(net: Net) -> list[int | None]:
         if producers.size == 0:
             bounds.append(int(net.m0[p]))
             continue
-        rise = int(net.incidence[producers, p].sum())
+        rise = int(incidence[producers, p].sum())
         bounds.append(max(int(net.m0[p]), int(weights.max()) - 1 + rise))
     return bounds
 

@@ -235,7 +235,7 @@ class StateSpace:
 
     net: Net
     complete: bool
-    stop_reason: str | None  # None | "max-states" | "memory" | "unbounded"
+    stop_reason: str | None  # None | "max-states" | "memory" | "unbounded" | "decided" (by the observer)
     n_states: int
     n_edges: int
     layout: Layout
@@ -309,8 +309,9 @@ class _Progress:
 
 class _Explorer:
     def __init__(self, net: Net, max_states: int, max_bytes: int, record_graph: bool,
-                 bounds: np.ndarray | None, progress: bool):
+                 bounds: np.ndarray | None, progress: bool, observer=None):
         self.net, self.max_states, self.max_bytes = net, max_states, max_bytes
+        self.observer = observer
         self.record_graph = record_graph
         self.rule = EnablingRule.of(net)
         self.incidence = net.incidence
@@ -410,6 +411,8 @@ class _Explorer:
                 if widen is not None:
                     self._widen(widen)
                     continue  # redo this chunk with the wider layout
+                if self.observer is not None and self.observer(a, marking_t, fire):
+                    stop = "decided"
                 successors = self.store.keys[a + rows] + self.delta[ts]
                 ids, is_new = self.store.insert(successors, want_ids=self.record_graph)
                 self._record_parents(ids[is_new], a + rows[is_new], ts[is_new])
@@ -423,7 +426,7 @@ class _Explorer:
                 chunk_max = marking_t.max(axis=1).astype(np.int64)
                 if self.monotone and (chunk_max > place_max).any():
                     covering = self._find_covering(a, marking_t, place_max)
-                    stop = "unbounded" if covering is not None else None
+                    stop = "unbounded" if covering is not None else stop
                 np.maximum(place_max, chunk_max, out=place_max)
                 max_sum = max(max_sum, int(marking_t.sum(axis=0, dtype=np.int64).max()))
                 a = b
@@ -506,10 +509,14 @@ class _Explorer:
 
 def explore(net: Net, *, max_states: int = 5_000_000, max_memory_mib: int = 4096,
             record_graph: bool = True, bounds: np.ndarray | None = None,
-            progress: bool = False) -> StateSpace:
+            progress: bool = False, observer=None) -> StateSpace:
     """Breadth-first reachability graph of `net` from its m0 (see module docstring).
 
     `bounds` (per place, e.g. from P-invariants) only chooses the initial
-    field widths; exploration stays exact without it.
+    field widths; exploration stays exact without it.  `observer(first_id,
+    marking_t, fireable)` sees every expanded chunk in BFS order (state ids
+    first_id.., their (P, n) markings and (n, T) fireable matrix) and stops
+    the search (`stop_reason="decided"`) by returning True: on-the-fly checks
+    such as pnc.analysis.properties.
     """
-    return _Explorer(net, max_states, max_memory_mib << 20, record_graph, bounds, progress).run()
+    return _Explorer(net, max_states, max_memory_mib << 20, record_graph, bounds, progress, observer).run()

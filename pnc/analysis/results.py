@@ -62,6 +62,11 @@ class ScopeResult:
     bytes_per_state: float | None = None
     priorities: str = "none"        # "none" (no ip) | "ignored" (default) | "filter"
     bound_reasons: dict | None = None  # place -> "p-invariant" | "inhibitor" (incomplete explorations)
+    properties: list = field(default_factory=list)  # PropertyResult (pnc.analysis.properties), declared order
+    properties_only: bool = False   # --properties-only: no other verdict was computed
+    timed: dict | None = None       # the split net's verdicts, where the atomic graph does not cover the timed runs
+    untimed_bounds: dict | None = None  # the atomic graph's maxima, where `bounds` had to be raised for timed runs
+    semantics: dict = field(default_factory=dict)  # verdict -> ["untimed"] or ["untimed", "timed"]
 
     @property
     def over_approximated(self) -> list[str]:
@@ -74,6 +79,7 @@ class ScopeResult:
         data["deadlocks"] = [{"marking": d.marking, "trace": list(d.trace), "trace_spans": list(d.trace_spans)}
                              for d in self.deadlocks]
         data["over_approximated"] = self.over_approximated
+        data["properties"] = [p.to_json() for p in self.properties]
         return data
 
 

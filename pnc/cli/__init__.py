@@ -57,6 +57,11 @@ def build_parser() -> argparse.ArgumentParser:
     analyse.add_argument("--priorities", choices=["ignored", "filter"], default="ignored",
                          help="'ignored' (default): any enabled transition may fire, an over-approximation of the "
                               "timed model; 'filter': the classical rule, only the highest enabled priority fires")
+    analyse.add_argument("--properties", action="append", default=[], metavar="FILE.xml",
+                         help="also check the formulas of this Model Checking Contest XML file "
+                              "(ReachabilityCardinality, ReachabilityFireability, UpperBounds; repeatable)")
+    analyse.add_argument("--properties-only", action="store_true",
+                         help="check only the properties, and stop exploring once they are all decided")
     analyse.add_argument("--no-progress", action="store_true", help="never draw a progress bar")
     analyse.set_defaults(handler=_command("analyse"))
 

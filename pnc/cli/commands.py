@@ -41,6 +41,7 @@ def check(args) -> int:
 
 def analyse(args) -> int:
     from pnc.analysis.analyse import analyse_model, failed_requirements, parse_requirements
+    from pnc.frontend.mcc import attach_properties
     from pnc.output import write_atomically
     from pnc.pipeline import load
     from pnc.reports.verdicts import render
@@ -48,9 +49,11 @@ def analyse(args) -> int:
     wanted = parse_requirements(args.require or "")
     loaded = load(args.path)
     print_warnings(loaded.warnings)
-    report = analyse_model(loaded.model, module=args.module, max_states=args.max_states,
+    model = attach_properties(loaded.model, args.path, getattr(args, "properties", None) or [])
+    report = analyse_model(model, module=args.module, max_states=args.max_states,
                            max_memory_mib=args.max_memory, max_deadlocks=args.max_deadlocks,
-                           progress=not args.no_progress, priorities=getattr(args, "priorities", None) or "ignored")
+                           progress=not args.no_progress, priorities=getattr(args, "priorities", None) or "ignored",
+                           properties_only=getattr(args, "properties_only", False))
     text = render(report, args.format)
     if args.output:
         write_atomically(args.output, text)

@@ -44,7 +44,7 @@ def load(path: str | os.PathLike) -> LoadResult:
     suffix = path.suffix.lower()
     if suffix == ".m":
         return _load_gpensim(path)
-    if suffix == ".pnml" or (suffix == ".xml" and _looks_like_pnml(path)):
+    if suffix == ".pnml" or (suffix == ".xml" and looks_like_pnml(path)):
         return _load_pnml(path)
     return _load_pn_files([path], default_name=path.stem, root=path.parent)
 
@@ -135,7 +135,7 @@ def _load_pnml(path: Path) -> LoadResult:
     return LoadResult(replace(model, sources=(source,)), [])
 
 
-def _looks_like_pnml(path: Path) -> bool:
+def looks_like_pnml(path: Path) -> bool:
     try:
         with path.open("rb") as handle:
             return b"<pnml" in handle.read(4096)

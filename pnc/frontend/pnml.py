@@ -161,6 +161,16 @@ def read_pnml(path: str | Path) -> Model:
                  dynamics=dynamics, precision=DEFAULT_PRECISION, span=Span(file, 1, 1))
 
 
+def pnml_names(path: str | Path) -> dict[str, str]:
+    """PNML id -> the name `read_pnml` gives that place or transition (formula
+    files such as the MCC's name elements by id)."""
+    raw = _parse(Path(path))
+    taken: set[str] = set()
+    names = _unique_names([(i, n) for i, n, _, _ in raw.places], taken)
+    names.update(_unique_names([(i, n) for i, n, _ in raw.transitions], taken))
+    return names
+
+
 def _arc(place_names, transition_names, raw_arc, file: str) -> Arc:
     ident, source, target, weight, inhibitor, line = raw_arc
     span = Span(file, line, 1)

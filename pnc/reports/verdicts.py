@@ -52,6 +52,8 @@ def _scope_text(r: ScopeResult) -> list[str]:
     lines = [f"{r.scope} {r.name}: {r.places} places, {r.transitions} transitions"]
     status = "complete" if r.complete else f"INCOMPLETE (stopped: {r.stop_reason})"
     lines.append(f"  exploration: {status}; {r.explored_states:,} states explored in {r.seconds:.2f} s")
+    if r.properties_only:
+        return lines + _properties_text(r)
     lines.append(f"  states: {_count(r.states)}   edges (firings): {_count(r.edges)}")
     lines.append(f"  bounded: {_verdict(r.bounded)}   {_bounds_line(r)}")
     for place, pump in (r.pumping or {}).items():
@@ -73,6 +75,7 @@ def _scope_text(r: ScopeResult) -> list[str]:
     lines.append(f"  P-invariants: {len(r.p_invariants)}{'' if r.invariants_complete.get('p', True) else ' (search capped)'}"
                  f"   T-invariants: {len(r.t_invariants)}{'' if r.invariants_complete.get('t', True) else ' (search capped)'}"
                  f"   conservative: {_verdict(r.conservative)}")
+    lines += _properties_text(r)
     for note in r.closure:
         lines.append(f"  environment: {note}")
     if r.priorities != "none":
@@ -82,6 +85,28 @@ def _scope_text(r: ScopeResult) -> list[str]:
         lines.append(f"  guarded transitions: {_names(r.guarded_transitions)}")
         lines.append("    (these verdicts are for the P/T skeleton only: " + ", ".join(r.over_approximated)
                      + "; bounds and safety hold for the guarded model)")
+    return lines
+
+
+def _property_value(value) -> str:
+    if value is None or isinstance(value, bool):
+        return {True: "true", False: "false", None: "unknown"}[value]
+    return "unbounded (ω)" if value == "omega" else str(value)
+
+
+def _properties_text(r: ScopeResult) -> list[str]:
+    if not r.properties:
+        return []
+    lines = [f"  properties: {len(r.properties)}"]
+    for prop in r.properties:
+        how = f" ({prop.method})" if prop.method else f" ({prop.reason})"
+        lines.append(f"    {prop.id}: {_property_value(prop.value)}{how}   {prop.formula}")
+        if prop.witness:
+            label = "reaching the bound" if prop.kind == "bound" else \
+                "witness" if prop.kind == "EF" else "counterexample"
+            lines.append(f"      {label} ({len(prop.witness)} firings): {' '.join(prop.witness)}")
+        if prop.loop:
+            lines.append(f"      then repeat: {' '.join(prop.loop)}")
     return lines
 
 

@@ -1,0 +1,244 @@
+"""Checking properties (pnc.model.properties) on a flat net.
+
+Two methods, cheapest first; each answer says which one gave it:
+1. **structural** (`structural`): per-place upper bounds that hold in every
+   run (P-invariants, the inhibitor rule) bound every linear atom, so some
+   formulas are decided without exploring: `AG φ` when φ holds on the whole
+   box of possible markings, `EF φ` when it holds nowhere, `bound(P)` when
+   the marking m0 already reaches the box's bound.
+2. **explicit** (`PropertyObserver`): on the fly, during the breadth-first
+   exploration (pnc.analysis.reachability.explore's observer): `EF φ` is true
+   at the first marking satisfying φ, `AG φ` false at the first violating
+   it, with the shortest firing sequence as witness; a `bound` is the
+   largest value seen, decided early when it meets the structural bound.
+   The search stops once every property is decided.  When it explores every
+   reachable marking, the rest follow (EF false, AG true, the maximum);
+   when it stops early (--max-states, memory, an unbounded net) they are
+   unknown, never guessed.  On an unbounded net a `bound` whose places the
+   witnessed pumping loop raises is "omega".
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pnc.analysis.formulas import AllOf, AnyOf, Atom, Batch, compile_formula, compile_value
+from pnc.model.net import Net
+from pnc.model.properties import Property
+
+UNKNOWN = None
+
+
+@dataclass(frozen=True)
+class PropertyResult:
+    """One property's answer.  `value`: True / False (AG, EF), an int or
+    "omega" (bound), None when unknown (`reason` says why)."""
+
+    id: str
+    kind: str
+    value: bool | int | str | None
+    method: str | None = None        # "structural" | "explicit" | ...
+    witness: tuple[str, ...] | None = None  # EF true / AG false: a firing sequence from m0; bound: to the maximum
+    loop: tuple[str, ...] | None = None     # bound "omega": repeat this after the witness
+    reason: str | None = None
+    formula: str = ""
+    description: str = ""
+    span: str = ""
+    timed: dict | None = None        # the answer for every timed run (`timed_answer`), when asked
+
+    def to_json(self) -> dict:
+        data = {"id": self.id, "value": self.value, "kind": self.kind, "formula": self.formula,
+                "method": self.method, "witness": None if self.witness is None else list(self.witness),
+                "semantics": "untimed (atomic firing)", "timed": self.timed}
+        if self.loop is not None:
+            data["loop"] = list(self.loop)
+        if self.reason is not None:
+            data["reason"] = self.reason
+        if self.description:
+            data["description"] = self.description
+        if self.span:
+            data["span"] = self.span
+        return data
+
+
+# --------------------------------------------------------------------------
+# 1. structural: interval bounds of linear atoms
+
+
+def _atom_range(atom: Atom, bounds) -> tuple[float, float]:
+    low = high = 0.0
+    for p, c in zip(atom.places, atom.coefficients):
+        top = np.inf if bounds[p] is None else bounds[p]
+        if c > 0:
+            high += c * top
+        else:
+            low += c * top
+    return low, high
+
+
+def _three_valued(node, bounds):
+    """True / False when the node has that value on every marking within
+    `bounds` (0 <= M[p] <= bounds[p], None = unbounded), else None."""
+    if isinstance(node, bool):
+        return node
+    if isinstance(node, Atom):
+        low, high = _atom_range(node, bounds)
+        return True if high <= node.bound else False if low > node.bound else None
+    values = [_three_valued(part, bounds) for part in node.parts]
+    decided, unit = (False, True) if isinstance(node, AllOf) else (True, False)
+    if decided in values:
+        return decided
+    return unit if all(v is unit for v in values) else None
+
+
+def structural(prop: Property, compiled, net: Net, bounds: list[int | None]) -> PropertyResult | None:
+    """The answer from the per-place bounds alone, or None (`compiled`: the
+    property's CompiledFormula or CompiledValue)."""
+    if prop.kind == "bound":
+        top = upper_bound(compiled, bounds)
+        if top is not None and top == int(net.m0[list(compiled.places)].sum()):
+            return _answer(prop, top, "structural", witness=())
+        return None
+    value = _three_valued(compiled.nnf(), bounds)
+    if prop.kind == "AG" and value is True:
+        return _answer(prop, True, "structural")
+    if prop.kind == "EF" and value is False:
+        return _answer(prop, False, "structural")
+    return None
+
+
+def upper_bound(value, bounds: list[int | None]) -> int | None:
+    """The largest `value` (a CompiledValue) the per-place bounds allow, or None."""
+    return None if any(bounds[p] is None for p in value.places) else sum(bounds[p] for p in value.places)
+
+
+def _answer(prop: Property, value, method: str, witness=None, loop=None, reason=None) -> PropertyResult:
+    return PropertyResult(prop.name, prop.kind, value, method, witness, loop, reason, prop.text(),
+                          prop.description, str(prop.span) if prop.span.line else "")
+
+
+# --------------------------------------------------------------------------
+# 2. explicit: on the fly, during the exploration
+
+
+class PropertyObserver:
+    """An observer for `explore`: evaluates every open property on each chunk
+    of expanded states.  `stop_when_decided=False` lets the exploration go on
+    (`pnc analyse` explores everything anyway, for its other verdicts)."""
+
+    def __init__(self, net: Net, properties: list[Property], bounds: list[int | None],
+                 stop_when_decided: bool = True):
+        self.net, self.properties, self.stop_when_decided = net, properties, stop_when_decided
+        self.decided: dict[str, PropertyResult] = {}
+        self.found: dict[str, int] = {}          # property -> state id (EF true / AG false)
+        self.best: dict[str, tuple[int, int]] = {}  # bound -> (value, state id)
+        self.open = []
+        for prop in properties:
+            compiled = compile_value(prop.places, net) if prop.kind == "bound" else compile_formula(prop.formula, net)
+            answer = structural(prop, compiled, net, bounds)
+            if answer is not None:
+                self.decided[prop.name] = answer
+            else:
+                self.open.append((prop, compiled, upper_bound(compiled, bounds) if prop.kind == "bound" else None))
+
+    def __call__(self, first: int, marking_t: np.ndarray, fireable: np.ndarray) -> bool:
+        still_open = []
+        batch = Batch(self.net, marking_t, fireable)
+        for prop, compiled, top in self.open:
+            if prop.kind == "bound":
+                values = compiled.value(marking_t)
+                row = int(values.argmax())
+                if prop.name not in self.best or values[row] > self.best[prop.name][0]:
+                    self.best[prop.name] = (int(values[row]), first + row)
+                if top is not None and self.best[prop.name][0] >= top:
+                    self.found[prop.name] = self.best[prop.name][1]
+                    continue
+            else:
+                holds = compiled.holds(marking_t, batch=batch)
+                hits = holds if prop.kind == "EF" else ~holds
+                if hits.any():
+                    self.found[prop.name] = first + int(hits.argmax())
+                    continue
+            still_open.append((prop, compiled, top))
+        self.open = still_open
+        return self.stop_when_decided and not still_open
+
+    def results(self, space) -> list[PropertyResult]:
+        """The answers once the exploration `space` (a StateSpace) ended."""
+        return [self._result(prop, space) for prop in self.properties]
+
+    def _result(self, prop: Property, space) -> PropertyResult:
+        if prop.name in self.decided:
+            return self.decided[prop.name]
+        trace = self._trace(space, self.found.get(prop.name))
+        if prop.kind == "bound":
+            return self._bound_result(prop, space, trace)
+        if prop.name in self.found:
+            return _answer(prop, prop.kind == "EF", "explicit", witness=trace)
+        if space.complete:
+            return _answer(prop, prop.kind == "AG", "explicit")
+        return _answer(prop, UNKNOWN, None, reason=_why_unknown(space))
+
+    def _bound_result(self, prop: Property, space, trace) -> PropertyResult:
+        if prop.name in self.found or space.complete:
+            value, state = self.best[prop.name]
+            return _answer(prop, value, "explicit", witness=trace or self._trace(space, state))
+        if space.stop_reason == "unbounded" and space.covering is not None:
+            ancestor, state = space.covering
+            pumped = space.marking(state) > space.marking(ancestor)
+            if pumped[list(compile_value(prop.places, self.net).places)].any():
+                names = self.net.transitions
+                return _answer(prop, "omega", "explicit",
+                               witness=tuple(names[t] for t in space.path(ancestor)),
+                               loop=tuple(names[t] for t in space.path_between(ancestor, state)))
+        return _answer(prop, UNKNOWN, None, reason=_why_unknown(space))
+
+    def _trace(self, space, state: int | None):
+        if state is None:
+            return None
+        return tuple(self.net.transitions[t] for t in space.path(int(state)))
+
+
+def timed_answer(over: PropertyResult, source: str) -> dict:
+    """What an answer on an over-approximation of the timed runs (`source`:
+    the split net, or the atomic graph where it covers them) says about
+    every timed run: AG true, EF false and bounds carry over (a bound as an
+    upper bound); AG false and EF true are only possible, with the witness."""
+    if over.value is None:
+        return {"value": None, "source": source, "reason": over.reason}
+    if over.kind == "bound":
+        return {"value": over.value, "source": source, "exact": False,
+                "note": "an upper bound: no timed run exceeds it"}
+    if over.value == (over.kind == "AG"):
+        return {"value": over.value, "source": source}
+    return {"value": None, "source": source, "possible_witness": list(over.witness or ()),
+            "reason": "possibly " + ("false" if over.kind == "AG" else "true") +
+                      ": the witness may need firing times the model does not have"}
+
+
+def _why_unknown(space) -> str:
+    return {"max-states": f"the exploration stopped at --max-states ({space.n_states:,} states)",
+            "memory": "the exploration stopped at --max-memory",
+            "unbounded": "the net is unbounded: the explicit search cannot finish"}.get(
+        space.stop_reason, f"the exploration stopped ({space.stop_reason})")
+
+
+def check_properties(net: Net, properties: list[Property], *, bounds: list[int | None] | None = None,
+                     max_states: int = 5_000_000, max_memory_mib: int = 4096,
+                     progress=False) -> list[PropertyResult]:
+    """Every property of `properties` on `net`: structural first, then one
+    on-the-fly exploration that stops as soon as all are decided."""
+    from pnc.analysis.invariants import p_invariants, structural_bounds
+    from pnc.analysis.reachability import explore
+
+    if bounds is None:
+        bounds, _ = structural_bounds(net, p_invariants(net, seconds=2.0))
+    observer = PropertyObserver(net, properties, bounds)
+    if not observer.open:
+        return observer.results(None)
+    seed = np.array([b if b is not None else 1 for b in bounds], np.int64)
+    space = explore(net, max_states=max_states, max_memory_mib=max_memory_mib, record_graph=False,
+                    bounds=seed, progress=progress, observer=observer)
+    return observer.results(space)

@@ -1,0 +1,124 @@
+"""The timed over-approximation (pnc.analysis.timed) against the timed
+simulator: on random nets with inhibitor arcs and random firing times, no
+marking of any simulated run exceeds a reported bound, a run ends in a
+deadlock only where the analysis allows one, and an invariant proven for the
+timed semantics holds in every marking of the run."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from pnc.analysis.analyse import analyse_model, proven_bounds
+from pnc.analysis.timed import required_split, split_net
+from pnc.frontend.load import load_text
+from pnc.model import Arc, Dynamics, Model, Place, Transition
+from pnc.model.net import net_of
+from pnc.model.properties import Compare, Linear, Or, Property
+from pnc.pipeline import simulate
+
+from randomnets import models
+
+# The issue's example: two producers guarded by inhibitors both start while pX is empty.
+INHIBITED = """
+module m { places pX, pDone; transitions tA, tB, tC;
+           arcs { tA -> pX; tB -> pX; pX -> tC -> pDone; }
+           inhibitors { pX -o tA; pX -o tB; pDone -o tA * 3; pDone -o tB * 3; } }
+dynamics { ft = { tA: 1, tB: 1, tC: 5 }; stop_at = 30; }
+"""
+
+
+def markings_of_run(model: Model, run) -> list[np.ndarray]:
+    """Every marking of the run, after each start and each completion (tokens
+    leave at the start and arrive at the completion)."""
+    net = net_of(model)
+    marking = net.m0.copy()
+    seen = [marking.copy()]
+    for event in run.events:
+        if event.kind in ("start", "complete"):
+            t = net.index_of_transition(event.transition)
+            marking = marking - net.pre[t] if event.kind == "start" else marking + net.post[t]
+            seen.append(marking.copy())
+    return seen
+
+
+def test_the_issue_example_reports_the_timed_bound_and_names_the_semantics():
+    model = load_text(INHIBITED, "inhibited.pn").model
+    peak = max(int(m[0]) for m in markings_of_run(model, simulate(model)))
+    assert peak == 2
+    (result,) = analyse_model(model).results
+    assert result.bounds["pX"] == 2 and result.untimed_bounds["pX"] == 1
+    assert result.semantics["bounds"] == ["untimed", "timed"]
+    assert result.semantics["deadlocks"] == ["untimed"]
+    assert result.timed["split"] == ["tA", "tB", "tC"]
+    assert {"pDone": 4} in [d["marking"] for d in result.timed["possible_deadlocks"]]
+    assert proven_bounds(model)["pX"] == 2
+
+
+@st.composite
+def timed_nets(draw):
+    """P/T models with inhibitor arcs, weights and random firing times (0 included)."""
+    n_p, n_t = draw(st.integers(1, 4)), draw(st.integers(1, 4))
+    places = [Place(f"p{i}") for i in range(n_p)]
+    transitions = [Transition(f"t{i}") for i in range(n_t)]
+    arcs = []
+    for t in transitions:
+        for p in places:
+            kind = draw(st.sampled_from(["", "", "in", "out", "inhibit", "guarded out"]))
+            if kind == "in":
+                arcs.append(Arc(p.name, t.name, draw(st.integers(1, 2))))
+            if kind in ("out", "guarded out"):
+                arcs.append(Arc(t.name, p.name, draw(st.integers(1, 2))))
+            if kind in ("inhibit", "guarded out"):  # guarded: produce only while p is low (the issue's pattern)
+                arcs.append(Arc(p.name, t.name, draw(st.integers(1, 3)), inhibitor=True))
+    consumers = {a.target for a in arcs if not a.inhibitor}
+    # a transition with no input could fire at time 0 forever: give those a positive time
+    times = tuple((t.name, draw(st.integers(0 if t.name in consumers else 1, 4))) for t in transitions)
+    m0 = tuple((p.name, v) for p in places if (v := draw(st.integers(0, 2))))
+    priorities = tuple((t.name, draw(st.integers(0, 2))) for t in transitions if draw(st.booleans()))
+    return Model("timed", (), tuple(places), tuple(transitions), tuple(arcs),
+                 dynamics=Dynamics(m0=m0, firing_times=times, default_firing_time=1, priorities=priorities,
+                                   stop_at=40), precision=0)
+
+
+def _within(marking: np.ndarray, places, bounds) -> bool:
+    return all(not isinstance(bounds[p], int) or int(marking[i]) <= bounds[p] for i, p in enumerate(places))
+
+
+@settings(max_examples=150, deadline=None)
+@given(timed_nets())
+def test_no_timed_run_exceeds_a_reported_bound_or_breaks_a_timed_invariant(model):
+    net = net_of(model)
+    invariant = Property("few", "AG", Or((Compare("<=", Linear(((net.places[0], 1),)), Linear((), 1)),
+                                          Compare("<=", Linear(tuple((p, 1) for p in net.places)), Linear((), 3)))))
+    model = Model(**{**model.__dict__, "properties": (invariant,)})
+    (result,) = analyse_model(model, max_states=20_000).results
+    run = simulate(model)
+    markings = markings_of_run(model, run)
+    code_bounds = proven_bounds(model)
+    for marking in markings:
+        assert _within(marking, net.places, result.bounds)
+        assert _within(marking, net.places, code_bounds)
+    if result.deadlock_free and "timed" in result.semantics["deadlock_free"]:
+        assert run.reason != "deadlock"
+    (checked,) = result.properties
+    if checked.timed and checked.timed["value"] is True:
+        assert all(int(m[0]) <= 1 or int(m.sum()) <= 3 for m in markings)
+
+
+@settings(max_examples=60, deadline=None)
+@given(models(nasty=False))
+def test_random_models_with_logic_stay_within_the_reported_bounds(model):
+    (result,) = analyse_model(model, max_states=20_000).results[-1:]
+    run = simulate(model)
+    for marking in markings_of_run(model, run):
+        assert _within(marking, [p.name for p in model.places], result.bounds)
+
+
+def test_the_split_net_keeps_the_original_places_and_one_firing_at_a_time():
+    net = net_of(load_text(INHIBITED, "inhibited.pn").model)
+    split = split_net(net, required_split(net))
+    assert split.net.places[:2] == ("pX", "pDone")
+    assert split.net.transitions == ("tA", "tB", "tC", "tA:complete", "tB:complete", "tC:complete")
+    assert "tA:idle" in split.net.places and "tA:busy" in split.net.places
