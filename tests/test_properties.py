@@ -302,3 +302,33 @@ def test_the_printer_writes_properties_back(tmp_path):
     again = load_text(print_model(model), "printed.pn").model
     assert [(p.name, p.kind, p.formula, p.places, p.module, p.description) for p in again.properties] == \
         [(p.name, p.kind, p.formula, p.places, p.module, p.description) for p in model.properties]
+
+
+class _View:
+    """An engine's batch view, as the engines' protocol describes it."""
+
+    def __init__(self, net, markings):
+        self.net, self.markings = net, markings
+        self.n = len(markings)
+
+    def tokens(self, place):
+        return self.markings[:, self.net.index_of_place(place)]
+
+    def fireable(self, transition):
+        return np.array([self.net.fireable(m)[self.net.index_of_transition(transition)] for m in self.markings])
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.data())
+def test_the_engines_predicate_protocol_means_the_formula(data):
+    from pnc.analysis.formulas import Predicate
+
+    net = data.draw(nets(max_places=4, max_transitions=4))
+    formula = data.draw(formulas(net))
+    markings = np.array(data.draw(st.lists(st.lists(st.integers(0, 4), min_size=len(net.places),
+                                                    max_size=len(net.places)), min_size=1, max_size=12)))
+    predicate = Predicate(formula, net)
+    expected = [evaluate(formula, net, tuple(m)) for m in markings]
+    assert list(predicate.evaluate(_View(net, markings))) == expected
+    assert list(predicate.negated().evaluate(_View(net, markings))) == [not e for e in expected]
+    assert predicate.places <= set(net.places) and predicate.transitions <= set(net.transitions)

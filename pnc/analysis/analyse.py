@@ -29,8 +29,10 @@ from pnc.analysis.liveness import analyse_graph, live_transitions
 from pnc.model import Arc, Model, Module, Transition
 from pnc.model.interface import flows, input_places
 from pnc.model.net import Net, net_of, priority_filter
+from pnc.analysis.progress import progress_for
 from pnc.analysis.properties import PropertyObserver, timed_answer
 from pnc.analysis.timed import check_timed, required_split, split_net, timed_split
+from pnc.analysis.witnesses import earliest_covering, shorten_loop, shortest_loop
 from pnc.analysis.reachability import EnablingRule, StateSpace, explore
 from pnc.analysis.results import Deadlock, Report, ScopeResult
 
@@ -167,24 +169,61 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_s
                   properties=(), properties_only=False) -> ScopeResult:
     """The verdicts of one closed scope, and its `properties` checked in the
     same exploration.  `properties_only`: nothing else, and the search stops
-    as soon as every property is decided."""
-    net = skeleton(model, priorities)
-    p_inv = p_invariants(net, seconds=INVARIANT_SECONDS)
-    inv_bounds, bound_reasons = structural_bounds(net, p_inv)
-    observer = PropertyObserver(net, list(properties), inv_bounds, stop_when_decided=properties_only)
+    as soon as every property is decided.  `progress`: True for a bar on a
+    terminal, or a callable (pnc.analysis.progress)."""
+    report = progress_for(progress, f"{scope} {model.name}", max_states)
+    try:
+        report({"phase": "invariants"})
+        net = skeleton(model, priorities)
+        p_inv = p_invariants(net, seconds=INVARIANT_SECONDS)
+        inv_bounds, bound_reasons = structural_bounds(net, p_inv)
+        observer = PropertyObserver(net, list(properties), inv_bounds, stop_when_decided=properties_only,
+                                    invariants=p_inv.vectors)
+        limits = dict(max_states=max_states, max_memory_mib=max_memory_mib, progress=report)
+        if properties_only:
+            return _properties_scope(scope, model, net, observer, inv_bounds, environment, closure, limits)
+        t_inv = t_invariants(net, seconds=INVARIANT_SECONDS)
+        seed = np.array([b if b is not None else 1 for b in inv_bounds], np.int64)
+        space = explore(net, bounds=seed, observer=observer if observer.open else None, **limits)
+        own = [i for i, t in enumerate(model.transitions) if t.name not in set(environment)]
+        facts = _exploration_facts(scope, model, net, space, (p_inv, t_inv), environment, closure, max_deadlocks)
+        facts["properties"] = observer.results(space)
+        if space.complete:
+            report({"phase": "liveness"})
+            facts.update(_complete_facts(net, space, own))
+        elif space.stop_reason == "unbounded":
+            report({"phase": "coverability"})
+            facts.update(_unbounded_facts(net, space, own, inv_bounds, max_deadlocks))
+        else:
+            facts.update(_partial_facts(net, space, inv_bounds))
+            facts["bound_reasons"] = {net.places[p]: why for p, why in enumerate(bound_reasons) if why}
+        timed_limits = dict(limits, max_deadlocks=max_deadlocks,
+                            progress=lambda event: report({**event, "phase": "timed runs (split net)"}))
+        facts.update(_timed_facts(model, facts, (inv_bounds, p_inv.vectors), own, list(properties),
+                                  priorities == "filter", timed_limits))
+        facts.update(_deadlock_consequences(net, facts))
+        if not own:  # a scope of places only (a shared resource): no behaviour of its own to judge
+            facts.update(deadlock_free=None, deadlocks=[], live=None, reversible=None, home_marking=None)
+        return ScopeResult(**facts)
+    finally:
+        getattr(report, "close", lambda: None)()
+
+
+def _properties_scope(scope, model, net, observer, inv_bounds, environment, closure, limits) -> ScopeResult:
+    """--properties-only: one exploration, stopped once every property is decided."""
     seed = np.array([b if b is not None else 1 for b in inv_bounds], np.int64)
-    if properties_only:
-        space = explore(net, max_states=max_states, max_memory_mib=max_memory_mib, bounds=seed, progress=progress,
-                        record_graph=False, observer=observer if observer.open else lambda *_: True)
-        return ScopeResult(scope, model.name, len(net.places), len(net.transitions), space.complete,
-                           space.stop_reason, round(space.seconds, 3), explored_states=space.n_states,
-                           environment=list(environment), closure=list(closure),
-                           properties=observer.results(space), properties_only=True)
-    t_inv = t_invariants(net, seconds=INVARIANT_SECONDS)
-    space = explore(net, max_states=max_states, max_memory_mib=max_memory_mib, bounds=seed, progress=progress,
-                    observer=observer if observer.open else None)
+    space = explore(net, bounds=seed, record_graph=False, observer=observer if observer.open else lambda *_: True,
+                    **limits)
+    return ScopeResult(scope, model.name, len(net.places), len(net.transitions), space.complete,
+                       space.stop_reason, round(space.seconds, 3), explored_states=space.n_states,
+                       environment=list(environment), closure=list(closure),
+                       properties=observer.results(space), properties_only=True)
+
+
+def _exploration_facts(scope, model, net, space, invariants, environment, closure, max_deadlocks) -> dict:
+    """What every scope reports, complete or not."""
+    p_inv, t_inv = invariants
     conservative, strictly = conservativeness(net, p_inv)
-    own = [i for i, t in enumerate(model.transitions) if t.name not in set(environment)]
     facts = dict(
         scope=scope, name=model.name, places=len(net.places), transitions=len(net.transitions),
         complete=space.complete, stop_reason=space.stop_reason, seconds=round(space.seconds, 3),
@@ -194,34 +233,46 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_s
         conservative=conservative, strictly_conservative=strictly,
         guarded_transitions=_guarded(model), environment=list(environment), closure=list(closure),
         deadlocks=_deadlocks(net, space, max_deadlocks), explored_states=space.n_states,
-        priorities=priorities if any(model.priority(t.name) for t in model.transitions) else "none",
-        properties=observer.results(space),
+        priorities=priorities_of(model, net),
     )
     if space.dead_states.size:
         facts.update(deadlock_free=False, live=False)
-    if space.complete:
-        facts.update(_complete_facts(net, space, own))
-    elif space.stop_reason == "unbounded":
-        facts.update(_unbounded_facts(net, space, own, inv_bounds))
-    else:
-        facts.update(_partial_facts(net, space, inv_bounds))
-        facts["bound_reasons"] = {net.places[p]: why for p, why in enumerate(bound_reasons) if why}
-    facts.update(_timed_facts(model, facts, inv_bounds, own, list(properties), priorities == "filter",
-                              dict(max_states=max_states, max_memory_mib=max_memory_mib,
-                                   max_deadlocks=max_deadlocks, progress=progress)))
-    if not own:  # a scope of places only (a shared resource): no behaviour of its own to judge
-        facts.update(deadlock_free=None, deadlocks=[], live=None, reversible=None, home_marking=None)
-    return ScopeResult(**facts)
+    return facts
 
 
-def _timed_facts(model: Model, facts: dict, inv_bounds, own: list[int], properties, filtered: bool,
+def priorities_of(model: Model, net: Net) -> str:
+    if not any(model.priority(t.name) for t in model.transitions):
+        return "none"
+    return "filter" if net.priority.any() else "ignored"
+
+
+def _deadlock_consequences(net: Net, facts: dict) -> dict:
+    """What reachable deadlocks decide even where the graph is not complete:
+    from a dead marking other than m0, m0 is out of reach (not reversible);
+    two different dead markings cannot both be reached from each other (no
+    home marking)."""
+    if facts.get("reversible") is not None and facts.get("home_marking") is not None:
+        return {}
+    start = _marking_dict(net, net.m0)
+    dead = [d.marking for d in facts.get("deadlocks", [])]
+    out = {}
+    if facts.get("reversible") is None and any(m != start for m in dead):
+        out["reversible"] = False
+    if facts.get("home_marking") is None and len({tuple(sorted(m.items())) for m in dead}) > 1:
+        out["home_marking"] = False
+    return out
+
+
+def _timed_facts(model: Model, facts: dict, structure, own: list[int], properties, filtered: bool,
                  limits: dict) -> dict:
     """The verdicts for every timed run (pnc.analysis.timed), and which
     semantics each reported verdict holds for.  Where the atomic graph does
     not cover the timed runs (inhibitor arcs, the classical priority filter,
     invariants that are not downward closed), the split net is explored and
     the reported bounds are its (upper bounds for both semantics); the atomic
-    graph's exact maxima stay in `untimed_bounds`."""
+    graph's exact maxima stay in `untimed_bounds`.  `structure`: the
+    scope's structural bounds and P-invariants (they hold for timed runs too)."""
+    inv_bounds, invariants = structure
     base = skeleton(model, "ignored")
     split = timed_split(base, properties, filtered and net_of(model).priority.any())
     untimed = facts["properties"]
@@ -231,14 +282,15 @@ def _timed_facts(model: Model, facts: dict, inv_bounds, own: list[int], properti
                  if p.semantics == "both"}
         out = {"semantics": _semantics(facts, covered=True, timed_deadlock_free=facts.get("deadlock_free"))}
     else:
-        check = check_timed(base, split, properties, inv_bounds, **limits)
+        skip = "" if facts["complete"] or facts["stop_reason"] == "unbounded" else \
+            f"the split net was not explored: the atomic graph already stopped ({facts['stop_reason']})"
+        check = check_timed(base, split, properties, inv_bounds, invariants, **limits, skip=skip)
         timed = {r.id: timed_answer(r, "split net") for r in check.properties}
         own_names = {base.transitions[t] for t in own}
         shown = check if check.dead_transitions is None else \
             replace(check, dead_transitions=[t for t in check.dead_transitions if t in own_names])
-        out = {"timed": shown.to_json(),
-               "semantics": _semantics(facts, covered=False, timed_deadlock_free=check.deadlock_free)}
-        out.update(_timed_bounds(base, facts, check, inv_bounds))
+        out = {"timed": shown.to_json(), **_timed_bounds(base, facts, check, inv_bounds)}
+        out["semantics"] = _semantics({**facts, **out}, covered=False, timed_deadlock_free=check.deadlock_free)
     out["properties"] = [replace(r, timed=timed.get(r.id)) for r in untimed]
     return out
 
@@ -255,6 +307,8 @@ def _timed_bounds(net: Net, facts: dict, check, inv_bounds) -> dict:
     out = _bounds_facts(net, sound, omega)
     if any(atomic.get(p) != out["bounds"][p] for p in net.places):
         out["untimed_bounds"] = atomic
+    if out["safe"] is None and facts.get("safe") is False:  # an exact untimed maximum above 1
+        out["safe"] = False
     return out
 
 
@@ -265,8 +319,8 @@ def _semantics(facts: dict, covered: bool, timed_deadlock_free) -> dict:
     both, untimed = ["untimed", "timed"], ["untimed"]
     deadlock_free = facts.get("deadlock_free")
     return {
-        "bounds": both, "bounded": both if facts.get("bounded") is not False else untimed,
-        "safe": both if facts.get("safe") is not False else untimed,
+        "bounds": both, "bounded": both if facts.get("bounded") is True else untimed,
+        "safe": both if facts.get("safe") is True else untimed,
         "deadlock_free": both if deadlock_free is True and timed_deadlock_free is True else untimed,
         "deadlocks": untimed,
         "dead_transitions": both if covered else untimed,
@@ -275,7 +329,10 @@ def _semantics(facts: dict, covered: bool, timed_deadlock_free) -> dict:
     }
 
 
-def _bounds_facts(net: Net, bounds: list[int | None], omega: set[int] = frozenset()) -> dict:
+def _bounds_facts(net: Net, bounds: list[int | None], omega: set[int] = frozenset(), exact: bool = False) -> dict:
+    """`bounds`: upper bounds per place (None: none), the maxima themselves
+    when `exact`; `omega`: places proven unbounded.  Not safe needs a place
+    proven to hold 2 tokens: an exact maximum above 1, or an ω."""
     shown = {net.places[p]: ("omega" if p in omega else b) for p, b in enumerate(bounds)}
     if omega:
         bounded = False
@@ -284,11 +341,15 @@ def _bounds_facts(net: Net, bounds: list[int | None], omega: set[int] = frozense
     else:
         bounded = None
     k = max((b for b in bounds if b is not None), default=0) if bounded else None
-    return dict(bounds=shown, bounded=bounded, k_bound=k, safe=None if k is None else k <= 1)
+    if bounded is False or (exact and k is not None and k > 1):
+        safe = False
+    else:
+        safe = True if k is not None and k <= 1 else None
+    return dict(bounds=shown, bounded=bounded, k_bound=k, safe=safe)
 
 
 def _complete_facts(net: Net, space: StateSpace, own: list[int]) -> dict:
-    facts = _bounds_facts(net, [int(v) for v in space.place_max])
+    facts = _bounds_facts(net, [int(v) for v in space.place_max], exact=True)
     graph = analyse_graph(space.indptr, space.successors)
     dead = [net.transitions[t] for t in own if not space.fired[t]]
     live = None
@@ -307,11 +368,13 @@ def _complete_facts(net: Net, space: StateSpace, own: list[int]) -> dict:
     return facts
 
 
-def _unbounded_facts(net: Net, space: StateSpace, own: list[int], inv_bounds) -> dict:
-    ancestor, state = space.covering
-    pumped = {int(p) for p in np.flatnonzero(space.marking(state) > space.marking(ancestor))}
-    witness = {"prefix": [net.transitions[t] for t in space.path(ancestor)],
-               "loop": [net.transitions[t] for t in space.path_between(ancestor, state)]}
+def _unbounded_facts(net: Net, space: StateSpace, own: list[int], inv_bounds, max_deadlocks: int) -> dict:
+    ancestor, state = earliest_covering(net, space) or space.covering
+    prefix = space.path(ancestor)
+    loop = shortest_loop(net, space, ancestor) or space.path_between(ancestor, state)
+    loop = shorten_loop(net, prefix, loop)
+    pumped = {int(p) for p in np.flatnonzero(np.asarray(net.incidence)[loop].sum(axis=0) > 0)}
+    witness = {"prefix": [net.transitions[t] for t in prefix], "loop": [net.transitions[t] for t in loop]}
     if net.inhibit.any():  # Karp–Miller needs monotone firing: keep to what the witness proves
         facts = _bounds_facts(net, [b for b in inv_bounds], pumped)
         facts["bounds"] = {net.places[p]: ("omega" if p in pumped else b) for p, b in enumerate(inv_bounds)}
@@ -322,22 +385,44 @@ def _unbounded_facts(net: Net, space: StateSpace, own: list[int], inv_bounds) ->
     omega = {p for p, b in enumerate(cover.bounds) if b is None} | pumped
     # an unfinished coverability graph proves the ω it found, nothing else
     bounds = list(cover.bounds) if cover.complete else [None] * len(net.places)
-    facts = _bounds_facts(net, bounds, omega)
+    facts = _bounds_facts(net, bounds, omega, exact=cover.complete)
     if not cover.complete:
         facts["bounds"] = {net.places[p]: ("omega" if p in omega else None) for p in range(len(net.places))}
-    facts.update(pumping={net.places[p]: {"prefix": [net.transitions[t] for t in pump.prefix],
-                                           "loop": [net.transitions[t] for t in pump.loop],
-                                           "pump_first": [net.places[q] for q in pump.needs]}
-                          for p, pump in sorted(cover.pumps.items())},
+    facts.update(pumping={net.places[p]: _pump(net, pump) for p, pump in sorted(cover.pumps.items())},
                  covering_witness=witness,
                  coverability_nodes=cover.nodes, coverability_complete=cover.complete,
                  reversible=None)
+    for p in pumped:  # the explorer's witness is a real, self-contained one: prefer it where it pumps
+        facts["pumping"][net.places[p]] = dict(witness, pump_first=[])
     if cover.complete:
         dead = [net.transitions[t] for t in own if not cover.fireable[t]]
         facts["dead_transitions"] = dead
         if dead:
             facts["live"] = False
+    deadlocks = _coverability_deadlocks(net, cover, max_deadlocks)
+    if deadlocks and not space.dead_states.size:
+        facts.update(deadlocks=deadlocks, deadlock_free=False, live=False)
     return facts
+
+
+def _pump(net: Net, pump) -> dict:
+    loop = list(pump.loop) if pump.needs else shorten_loop(net, list(pump.prefix), list(pump.loop))
+    return {"prefix": [net.transitions[t] for t in pump.prefix], "loop": [net.transitions[t] for t in loop],
+            "pump_first": [net.places[q] for q in pump.needs]}
+
+
+def _coverability_deadlocks(net: Net, cover, cap: int) -> list[Deadlock]:
+    """The dead nodes of the coverability graph, each made a real run (its
+    ω places pumped enough): deadlocks the explorer had not reached yet."""
+    found = []
+    for node in cover.dead_nodes[:cap]:
+        realised = cover.realise(net, node)
+        if realised is not None:
+            sequence, marking = realised
+            found.append(Deadlock({net.places[p]: v for p, v in enumerate(marking) if v},
+                                  tuple(net.transitions[t] for t in sequence),
+                                  tuple(str(net.transition_spans[t]) for t in sequence)))
+    return found
 
 
 def _partial_facts(net: Net, space: StateSpace, inv_bounds: list[int | None]) -> dict:
@@ -420,37 +505,3 @@ def _with_free_inputs(net: Net, places: list[str]) -> Net:
                      np.vstack([net.inhibit, zeros]), np.concatenate([net.priority, np.zeros(len(places), np.int64)]),
                      net.m0, net.place_spans, net.transition_spans + tuple(net.place_spans[net.index_of_place(p)]
                                                                             for p in places))
-
-
-REQUIREMENTS = {
-    "deadlock-free": lambda r: r.deadlock_free,
-    "bounded": lambda r: r.bounded,
-    "safe": lambda r: r.safe,
-    "live": lambda r: r.live,
-    "reversible": lambda r: r.reversible,
-    "no-dead-transitions": lambda r: None if r.dead_transitions is None else not r.dead_transitions,
-    "home-marking": lambda r: r.home_marking,
-    "conservative": lambda r: r.conservative,
-}
-
-
-def parse_requirements(text: str) -> list[str]:
-    wanted = [w.strip() for w in text.split(",") if w.strip()]
-    for name in wanted:
-        if name not in REQUIREMENTS:
-            raise error(f"unknown property '{name}' in --require; expected one of "
-                        f"{', '.join(REQUIREMENTS)}", hint=did_you_mean(name, REQUIREMENTS))
-    return wanted
-
-
-def failed_requirements(report: Report, wanted: list[str]) -> list[str]:
-    problems = []
-    for result in report.results:
-        if result.transitions == len(result.environment):
-            continue  # places only: nothing of its own to require
-        for name in wanted:
-            verdict = REQUIREMENTS[name](result)
-            if verdict is not True:
-                state = "unknown" if verdict is None else "fails"
-                problems.append(f"{result.scope} {result.name}: {name} {state}")
-    return problems

@@ -37,6 +37,29 @@ class Coverability:
     bounds: tuple[int | None, ...]  # None = ω (unbounded)
     pumps: dict                      # place index -> Pump
     fireable: tuple[bool, ...]       # transition enabled in some coverability node
+    dead_nodes: tuple[int, ...] = ()  # nodes where no transition is enabled, in BFS order
+    tree: tuple = ()                 # (parent, via, loops per node, markings): for `realise`
+
+    def realise(self, net: Net, node: int, max_repeats: int = 1 << 12):
+        """A real firing sequence from m0 to a marking of `node` (its finite
+        places exactly, its ω places some number), and that marking: the
+        tree path with each acceleration's loop repeated N times, for the
+        smallest N = 1, 2, 4, ... that lets every firing happen.  None if
+        none up to `max_repeats` does (never for a complete graph of a
+        net without inhibitor arcs, where some N always works)."""
+        parent, via, loops, _ = self.tree
+        steps = []
+        while parent[node] >= 0:
+            steps.append((via[node], loops[node]))
+            node = parent[node]
+        repeats = 1
+        while repeats <= max_repeats:
+            sequence = [x for t, grow in reversed(steps) for x in [t] + [u for loop in grow for u in loop] * repeats]
+            marking = _replay(net, sequence)
+            if marking is not None:
+                return sequence, marking
+            repeats *= 2
+        return None
 
 
 def _enabled(marking, pre_arcs) -> bool:
@@ -47,32 +70,49 @@ def _fire(marking, change) -> list[int]:
     return [m if m == OMEGA else m + change[p] for p, m in enumerate(marking)]
 
 
+def _replay(net: Net, sequence: list[int]) -> list[int] | None:
+    """The marking after firing `sequence` from m0, or None if a firing is not enabled."""
+    marking = [int(v) for v in net.m0]
+    pre, change = net.pre.tolist(), net.incidence.tolist()
+    for t in sequence:
+        if any(m < w for m, w in zip(marking, pre[t])):
+            return None
+        marking = [m + c for m, c in zip(marking, change[t])]
+    return marking
+
+
 def karp_miller(net: Net, max_nodes: int = 100_000) -> Coverability:
     pre_arcs = [[(int(p), int(net.pre[t, p])) for p in net.pre[t].nonzero()[0]]
                 for t in range(len(net.transitions))]
     change = [[int(v) for v in row] for row in net.incidence]
     root = tuple(int(v) for v in net.m0)
     index = {root: 0}
-    parent, via, markings = [-1], [-1], [root]
+    parent, via, markings, loops = [-1], [-1], [root], [()]
     pumps: dict[int, Pump] = {}
     fireable = [False] * len(net.transitions)
+    dead = []
     queue = deque([0])
     while queue and len(markings) < max_nodes:
         node = queue.popleft()
-        for t, arcs in enumerate(pre_arcs):
-            if not _enabled(markings[node], arcs):
-                continue
+        enabled = [t for t, arcs in enumerate(pre_arcs) if _enabled(markings[node], arcs)]
+        if not enabled:
+            dead.append(node)
+        for t in enabled:
             fireable[t] = True
-            successor = _accelerate(_fire(markings[node], change[t]), node, t, markings, parent, via, pumps)
+            grown: list[tuple[int, ...]] = []
+            successor = _accelerate(_fire(markings[node], change[t]), node, t, markings, parent, via, pumps,
+                                    grown)
             if successor not in index:
                 index[successor] = len(markings)
                 markings.append(successor)
                 parent.append(node)
                 via.append(t)
+                loops.append(tuple(grown))
                 queue.append(index[successor])
     bounds = tuple(None if any(m[p] == OMEGA for m in markings) else max(m[p] for m in markings)
                    for p in range(len(net.places)))
-    return Coverability(not queue, len(markings), bounds, pumps, tuple(fireable))
+    return Coverability(not queue, len(markings), bounds, pumps, tuple(fireable), tuple(dead),
+                        (parent, via, loops, markings))
 
 
 def _path(node: int, parent, via) -> list[int]:
@@ -83,8 +123,10 @@ def _path(node: int, parent, via) -> list[int]:
     return steps[::-1]
 
 
-def _accelerate(successor: list[int], node: int, t: int, markings, parent, via, pumps) -> tuple[int, ...]:
-    """ω where the successor strictly covers an ancestor (node and above)."""
+def _accelerate(successor: list[int], node: int, t: int, markings, parent, via, pumps,
+                loops_out: list) -> tuple[int, ...]:
+    """ω where the successor strictly covers an ancestor (node and above);
+    each loop that put an ω there is appended to `loops_out`."""
     ancestor = node
     while ancestor >= 0:
         earlier = markings[ancestor]
@@ -96,6 +138,7 @@ def _accelerate(successor: list[int], node: int, t: int, markings, parent, via, 
                 prefix = _path(ancestor, parent, via)
                 loop = _path(node, parent, via)[len(prefix):] + [t]
                 needs = tuple(q for q, e in enumerate(earlier) if e == OMEGA)
+                loops_out.append(tuple(loop))
                 for p in grown:
                     pumps.setdefault(p, Pump(tuple(prefix), tuple(loop), needs))
                     successor[p] = OMEGA

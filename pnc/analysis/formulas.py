@@ -101,12 +101,13 @@ def _enabled_node(net: Net, t: int):
     return AllOf(tuple(parts)) if parts else True
 
 
-def _negate(node):
+def negate(node):
+    """The normal form of not node."""
     if isinstance(node, bool):
         return not node
     if isinstance(node, Atom):  # not (a <= k)  ==  -a <= -k - 1
         return Atom(node.places, tuple(-c for c in node.coefficients), -node.bound - 1)
-    return (AnyOf if isinstance(node, AllOf) else AllOf)(tuple(_negate(p) for p in node.parts))
+    return (AnyOf if isinstance(node, AllOf) else AllOf)(tuple(negate(p) for p in node.parts))
 
 
 def _simplify(kind, parts):
@@ -160,14 +161,14 @@ class CompiledFormula:
         if isinstance(f, Compare):
             terms, k = _difference(f, self.net)
             node = _atom(terms, f.op, k)
-            return node if positive else _negate(node)
+            return node if positive else negate(node)
         if isinstance(f, Fireable):
             node = _simplify(AnyOf, [_fireable_node(self.net, self.net.index_of_transition(t))
                                      for t in f.transitions])
-            return node if positive else _negate(node)
+            return node if positive else negate(node)
         assert isinstance(f, Deadlock), f
         node = _simplify(AnyOf, [_enabled_node(self.net, t) for t in range(len(self.net.transitions))])
-        return _negate(node) if positive else node
+        return negate(node) if positive else node
 
 
 def _difference(f: Compare, net: Net) -> tuple[dict[int, int], int]:
@@ -184,7 +185,7 @@ def _fireable_node(net: Net, t: int):
     """Enabled, and (classical priorities) no enabled transition of a higher priority."""
     enabled = _enabled_node(net, t)
     higher = np.flatnonzero(net.priority > net.priority[t])
-    return _simplify(AllOf, [enabled, *(_negate(_enabled_node(net, int(u))) for u in higher)])
+    return _simplify(AllOf, [enabled, *(negate(_enabled_node(net, int(u))) for u in higher)])
 
 
 # --------------------------------------------------------------------------
@@ -284,3 +285,69 @@ class CompiledValue:
 
 def compile_value(places, net: Net) -> CompiledValue:
     return CompiledValue(tuple(dict.fromkeys(net.index_of_place(p) for p in places)))
+
+
+# --------------------------------------------------------------------------
+# The engines' predicate protocol (NOTES.md, "engines, 2026-12-16")
+
+
+class Predicate:
+    """A state formula as pnc.analysis.engines asks for it: by names, over an
+    engine's batch view (`view.n`, `view.tokens(place)`, `view.fireable(t)`)
+    or its symbolic atoms (`atoms.linear({place: c}, op, k)`,
+    `atoms.fireable(t)`, `atoms.true`, `atoms.false`, with & | ~)."""
+
+    def __init__(self, formula: Formula, net: Net):
+        self.formula, self.net, self.all_transitions = formula, net, net.transitions
+        self.places = frozenset(places_read(formula))
+        self.transitions = frozenset(net.transitions) if _reads_deadlock(formula) else \
+            frozenset(transitions_read(formula))
+
+    def negated(self) -> "Predicate":
+        """not φ: what `search` looks for to refute AG φ."""
+        return Predicate(Not(self.formula), self.net)
+
+    def evaluate(self, view) -> np.ndarray:
+        return self._walk(self.formula, _ViewAlgebra(view))
+
+    def symbolic(self, atoms):
+        return self._walk(self.formula, atoms)
+
+    def _walk(self, f: Formula, atoms):
+        if isinstance(f, Truth):
+            return atoms.true if f.value else atoms.false
+        if isinstance(f, Not):
+            return ~self._walk(f.operand, atoms)
+        if isinstance(f, (And, Or)):
+            result = self._walk(f.operands[0], atoms)
+            for g in f.operands[1:]:
+                result = (result & self._walk(g, atoms)) if isinstance(f, And) else (result | self._walk(g, atoms))
+            return result
+        if isinstance(f, Compare):
+            terms: dict[str, int] = {}
+            for linear, sign in ((f.left, 1), (f.right, -1)):
+                for place, c in linear.coefficients:
+                    terms[place] = terms.get(place, 0) + sign * c
+            return atoms.linear({p: c for p, c in terms.items() if c}, f.op, f.right.constant - f.left.constant)
+        names = f.transitions if isinstance(f, Fireable) else self.all_transitions
+        result = atoms.false
+        for name in names:
+            result = result | atoms.fireable(name)
+        return result if isinstance(f, Fireable) else ~result
+
+
+class _ViewAlgebra:
+    """Evaluates the atoms on an engine's batch view (numpy bool arrays)."""
+
+    def __init__(self, view):
+        self.view = view
+        self.true, self.false = np.ones(view.n, bool), np.zeros(view.n, bool)
+
+    def linear(self, terms: dict[str, int], op: str, k: int) -> np.ndarray:
+        total = np.zeros(self.view.n, np.int64)
+        for place, c in terms.items():
+            total += c * np.asarray(self.view.tokens(place), np.int64)
+        return _COMPARE[op](total, k)
+
+    def fireable(self, transition: str) -> np.ndarray:
+        return np.asarray(self.view.fireable(transition), bool)

@@ -21,10 +21,11 @@ Two methods, cheapest first; each answer says which one gave it:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numpy as np
 
-from pnc.analysis.formulas import AllOf, AnyOf, Atom, Batch, compile_formula, compile_value
+from pnc.analysis.formulas import AllOf, AnyOf, Atom, Batch, compile_formula, compile_value, negate
 from pnc.model.net import Net
 from pnc.model.properties import Property
 
@@ -93,20 +94,75 @@ def _three_valued(node, bounds):
     return unit if all(v is unit for v in values) else None
 
 
-def structural(prop: Property, compiled, net: Net, bounds: list[int | None]) -> PropertyResult | None:
-    """The answer from the per-place bounds alone, or None (`compiled`: the
-    property's CompiledFormula or CompiledValue)."""
+def structural(prop: Property, compiled, net: Net, bounds: list[int | None],
+               invariants=()) -> PropertyResult | None:
+    """The answer from the per-place bounds and the P-invariants alone, or
+    None (`compiled`: the property's CompiledFormula or CompiledValue)."""
     if prop.kind == "bound":
         top = upper_bound(compiled, bounds)
         if top is not None and top == int(net.m0[list(compiled.places)].sum()):
             return _answer(prop, top, "structural", witness=())
         return None
-    value = _three_valued(compiled.nnf(), bounds)
+    node = compiled.nnf()
+    value = _three_valued(node, bounds)
     if prop.kind == "AG" and value is True:
         return _answer(prop, True, "structural")
     if prop.kind == "EF" and value is False:
         return _answer(prop, False, "structural")
+    unwanted = negate(node) if prop.kind == "AG" else node  # AG φ holds iff no marking satisfies not φ
+    conjuncts = _dnf(unwanted)
+    m0 = [int(v) for v in net.m0]
+    if conjuncts is not None and all(_refuted(c, bounds, invariants, m0) for c in conjuncts):
+        return _answer(prop, prop.kind == "AG", "structural")
     return None
+
+
+MAX_CONJUNCTS = 64
+
+
+def _dnf(node) -> list[list[Atom]] | None:
+    """The normal form as a disjunction of conjunctions of atoms (None: more
+    than MAX_CONJUNCTS of them, or true somewhere)."""
+    if node is False:
+        return []
+    if node is True:
+        return None
+    if isinstance(node, Atom):
+        return [[node]]
+    parts = [_dnf(part) for part in node.parts]
+    if any(p is None for p in parts):
+        return None
+    if isinstance(node, AnyOf):
+        found = [c for p in parts for c in p]
+        return found if len(found) <= MAX_CONJUNCTS else None
+    product: list[list[Atom]] = [[]]
+    for p in parts:
+        product = [a + b for a in product for b in p]
+        if len(product) > MAX_CONJUNCTS:
+            return None
+    return product
+
+
+def _refuted(conjunct: list[Atom], bounds, invariants, m0: list[int]) -> bool:
+    """No marking satisfies every atom: one atom is out of the places' bounds,
+    or some P-invariant y (y . M <= y . m0 in every run, timed ones too:
+    tokens in flight only lower it) cannot reach the weight the atoms'
+    lower bounds put on it (`sum(a_p * M[p]) >= k` over disjoint places)."""
+    if any(_atom_range(atom, bounds)[0] > atom.bound for atom in conjunct):
+        return True
+    floors = [(atom.places, [-c for c in atom.coefficients], -atom.bound) for atom in conjunct
+              if all(c < 0 for c in atom.coefficients) and atom.bound < 0]
+    for y in invariants:
+        used: set[int] = set()
+        weight = Fraction(0)
+        for places, weights, k in floors:
+            if used & set(places):
+                continue
+            used |= set(places)
+            weight += k * min(Fraction(y[p], a) for p, a in zip(places, weights))
+        if weight > sum(c * m for c, m in zip(y, m0)):
+            return True
+    return False
 
 
 def upper_bound(value, bounds: list[int | None]) -> int | None:
@@ -129,7 +185,7 @@ class PropertyObserver:
     (`pnc analyse` explores everything anyway, for its other verdicts)."""
 
     def __init__(self, net: Net, properties: list[Property], bounds: list[int | None],
-                 stop_when_decided: bool = True):
+                 stop_when_decided: bool = True, invariants=()):
         self.net, self.properties, self.stop_when_decided = net, properties, stop_when_decided
         self.decided: dict[str, PropertyResult] = {}
         self.found: dict[str, int] = {}          # property -> state id (EF true / AG false)
@@ -137,7 +193,7 @@ class PropertyObserver:
         self.open = []
         for prop in properties:
             compiled = compile_value(prop.places, net) if prop.kind == "bound" else compile_formula(prop.formula, net)
-            answer = structural(prop, compiled, net, bounds)
+            answer = structural(prop, compiled, net, bounds, invariants)
             if answer is not None:
                 self.decided[prop.name] = answer
             else:
@@ -165,13 +221,16 @@ class PropertyObserver:
         self.open = still_open
         return self.stop_when_decided and not still_open
 
-    def results(self, space) -> list[PropertyResult]:
-        """The answers once the exploration `space` (a StateSpace) ended."""
-        return [self._result(prop, space) for prop in self.properties]
+    def results(self, space, not_explored: str = "") -> list[PropertyResult]:
+        """The answers once the exploration `space` (a StateSpace) ended;
+        `space` None: nothing was explored, for the reason `not_explored`."""
+        return [self._result(prop, space, not_explored) for prop in self.properties]
 
-    def _result(self, prop: Property, space) -> PropertyResult:
+    def _result(self, prop: Property, space, not_explored: str = "") -> PropertyResult:
         if prop.name in self.decided:
             return self.decided[prop.name]
+        if space is None:
+            return _answer(prop, UNKNOWN, None, reason=not_explored)
         trace = self._trace(space, self.found.get(prop.name))
         if prop.kind == "bound":
             return self._bound_result(prop, space, trace)
@@ -233,9 +292,10 @@ def check_properties(net: Net, properties: list[Property], *, bounds: list[int |
     from pnc.analysis.invariants import p_invariants, structural_bounds
     from pnc.analysis.reachability import explore
 
+    invariants = p_invariants(net, seconds=2.0)
     if bounds is None:
-        bounds, _ = structural_bounds(net, p_invariants(net, seconds=2.0))
-    observer = PropertyObserver(net, properties, bounds)
+        bounds, _ = structural_bounds(net, invariants)
+    observer = PropertyObserver(net, properties, bounds, invariants=invariants.vectors)
     if not observer.open:
         return observer.results(None)
     seed = np.array([b if b is not None else 1 for b in bounds], np.int64)

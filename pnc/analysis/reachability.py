@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pnc.model.net import Net, priority_filter
+from pnc.analysis.progress import progress_for
 from pnc.analysis.statestore import StateStore
 
 
@@ -287,31 +288,12 @@ class StateSpace:
 # The search
 
 
-class _Progress:
-    def __init__(self, enabled: bool):
-        self.enabled = enabled and sys.stderr.isatty()
-        self.start = time.perf_counter()
-        self.drawn = False
-
-    def show(self, states: int, level: int, frontier: int) -> None:
-        if not self.enabled or time.perf_counter() - self.start < 1.0:
-            return
-        rate = states / max(1e-9, time.perf_counter() - self.start)
-        sys.stderr.write(f"\rexploring: {states:,} states, level {level}, frontier {frontier:,}, "
-                         f"{rate:,.0f} states/s ")
-        sys.stderr.flush()
-        self.drawn = True
-
-    def close(self) -> None:
-        if self.drawn:
-            sys.stderr.write("\n")
-
-
 class _Explorer:
     def __init__(self, net: Net, max_states: int, max_bytes: int, record_graph: bool,
                  bounds: np.ndarray | None, progress: bool, observer=None):
         self.net, self.max_states, self.max_bytes = net, max_states, max_bytes
         self.observer = observer
+        self._progress_given = progress
         self.record_graph = record_graph
         self.rule = EnablingRule.of(net)
         self.incidence = net.incidence
@@ -322,7 +304,7 @@ class _Explorer:
         # a covering proves unboundedness only if the path can be replayed:
         # no priorities (a bigger marking may enable a preempting transition)
         self.monotone = not net.priority.any()
-        self.progress = _Progress(progress)
+        self.progress = progress_for(progress, net.name, max_states)
 
     def _refresh_layout(self) -> None:
         self.delta = self.layout.deltas(self.incidence)
@@ -431,13 +413,15 @@ class _Explorer:
                 max_sum = max(max_sum, int(marking_t.sum(axis=0, dtype=np.int64).max()))
                 a = b
                 stop = stop or self._limit_reached(succ_chunks)
+                self.progress({"engine": "explicit", "phase": "explore", "states": self.store.count,
+                               "level": level, "frontier": level_end - a, "max_states": self.max_states})
             new_start, new_end = level_end, self.store.count
             if new_end > new_start:
                 depth_starts.append(new_start)
             level += 1
             level_start, level_end = new_start, new_end
-            self.progress.show(self.store.count, level, new_end - new_start)
-        self.progress.close()
+        if not callable(self._progress_given):  # a bar of its own: erase it
+            getattr(self.progress, "close", lambda: None)()
         return self._result(stop, n_edges, succ_chunks, out_degree, dead_chunks,
                             depth_starts, place_max, max_sum, fired, covering, started)
 
@@ -517,6 +501,7 @@ def explore(net: Net, *, max_states: int = 5_000_000, max_memory_mib: int = 4096
     marking_t, fireable)` sees every expanded chunk in BFS order (state ids
     first_id.., their (P, n) markings and (n, T) fireable matrix) and stops
     the search (`stop_reason="decided"`) by returning True: on-the-fly checks
-    such as pnc.analysis.properties.
+    such as pnc.analysis.properties.  `progress`: True for a bar on a
+    terminal, or a callable (pnc.analysis.progress) told after every chunk.
     """
     return _Explorer(net, max_states, max_memory_mib << 20, record_graph, bounds, progress, observer).run()

@@ -162,13 +162,16 @@ def timed_split(net: Net, properties, priorities_filtered: bool) -> set[int] | N
     return split if split or priorities_filtered else None
 
 
-def check_timed(net: Net, split: set[int], properties, bounds, *, max_states: int, max_memory_mib: int,
-                max_deadlocks: int, progress=False) -> TimedCheck:
+def check_timed(net: Net, split: set[int], properties, bounds, invariants=(), *, max_states: int,
+                max_memory_mib: int, max_deadlocks: int, progress=False, skip: str = "") -> TimedCheck:
     """Explore the split net of `net` (priorities dropped) with every
     property asked of the timed semantics checked on the fly.  `bounds`:
     the original net's structural bounds (they hold for the split net too:
     P-invariants only lose weight to tokens in flight, the inhibitor rule
-    already counts one deposit in flight per producer)."""
+    already counts one deposit in flight per producer; `invariants`, the
+    original P-invariants, for the same reason).  `skip`: do not explore, for
+    this reason (the split net has at least the atomic graph's states, so it
+    cannot finish where that one stopped at a limit): structural answers only."""
     from pnc.analysis.properties import PropertyObserver
     from pnc.analysis.reachability import explore
     from pnc.analysis.results import Deadlock
@@ -179,7 +182,12 @@ def check_timed(net: Net, split: set[int], properties, bounds, *, max_states: in
     full = split_net_.net
     full_bounds = list(bounds) + [1] * (len(full.places) - len(net.places))
     asked = [p for p in properties if p.semantics == "both"]
-    observer = PropertyObserver(full, asked, full_bounds, stop_when_decided=False)
+    extra = len(full.places) - len(net.places)
+    observer = PropertyObserver(full, asked, full_bounds, stop_when_decided=False,
+                                invariants=[tuple(y) + (0,) * extra for y in invariants])
+    if skip:
+        return TimedCheck(tuple(net.transitions[t] for t in split_net_.split), False, "not explored", None, 0,
+                          None, None, [], None, observer.results(None, skip))
     seed = np.array([b if b is not None else 1 for b in full_bounds], np.int64)
     space = explore(full, max_states=max_states, max_memory_mib=max_memory_mib, record_graph=False,
                     bounds=seed, progress=progress, observer=observer if observer.open else None)

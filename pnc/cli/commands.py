@@ -40,16 +40,17 @@ def check(args) -> int:
 
 
 def analyse(args) -> int:
-    from pnc.analysis.analyse import analyse_model, failed_requirements, parse_requirements
+    from pnc.analysis.analyse import analyse_model
+    from pnc.analysis.requirements import failed_requirements, parse_requirements
     from pnc.frontend.mcc import attach_properties
     from pnc.output import write_atomically
     from pnc.pipeline import load
     from pnc.reports.verdicts import render
 
-    wanted = parse_requirements(args.require or "")
     loaded = load(args.path)
     print_warnings(loaded.warnings)
     model = attach_properties(loaded.model, args.path, getattr(args, "properties", None) or [])
+    wanted = parse_requirements(args.require or "", model)
     report = analyse_model(model, module=args.module, max_states=args.max_states,
                            max_memory_mib=args.max_memory, max_deadlocks=args.max_deadlocks,
                            progress=not args.no_progress, priorities=getattr(args, "priorities", None) or "ignored",

@@ -77,7 +77,7 @@ def _transition(name: str, span: Span, scope: PropertyScope) -> str:
 def _outside(name: str, scope: PropertyScope) -> str | None:
     if scope.module and name in scope.composed:
         return ("a module's property reads only that module's places and transitions; declare it at the "
-                f"top level (outside every module) to read the composed model")
+                "top level (outside every module) to read the composed model")
     return None
 
 

@@ -55,18 +55,22 @@ def _scope_text(r: ScopeResult) -> list[str]:
     if r.properties_only:
         return lines + _properties_text(r)
     lines.append(f"  states: {_count(r.states)}   edges (firings): {_count(r.edges)}")
-    lines.append(f"  bounded: {_verdict(r.bounded)}   {_bounds_line(r)}")
+    lines.append(f"  bounded: {_verdict(r.bounded)}   {_bounds_line(r)}{_holds_for(r, 'bounds')}")
+    if r.untimed_bounds:
+        raised = [f"{p}: {v} untimed, {r.bounds[p]} timed" for p, v in r.untimed_bounds.items()
+                  if v != r.bounds.get(p)]
+        lines.append(f"    raised for the timed runs (tokens in flight): {_names(raised)}")
     for place, pump in (r.pumping or {}).items():
         lines.append(f"    ω {place}: fire {' '.join(pump['prefix']) or '(nothing)'}, "
                      f"then repeat {' '.join(pump['loop'])}")
-    lines.append(f"  deadlock-free: {_verdict(r.deadlock_free)}")
+    lines.append(f"  deadlock-free: {_verdict(r.deadlock_free)}{_holds_for(r, 'deadlock_free')}")
     for number, dead in enumerate(r.deadlocks, 1):
         marking = ", ".join(f"{p}={v}" for p, v in dead.marking.items()) or "(empty)"
         lines.append(f"    deadlock {number}: {marking}")
         lines.append(f"      shortest trace ({len(dead.trace)} firings):" + ("" if dead.trace else " m0 itself"))
         for name, span in zip(dead.trace, dead.trace_spans):
             lines.append(f"        {name}  ({span})")
-    lines.append(f"  dead transitions: {_names(r.dead_transitions)}")
+    lines.append(f"  dead transitions: {_names(r.dead_transitions)}{_holds_for(r, 'dead_transitions')}")
     live_note = "" if r.live is None or r.live or r.live_transitions is None else \
         f" ({len(r.live_transitions)} of the transitions are live)"
     lines.append(f"  live (L4, every transition): {_verdict(r.live)}{live_note}")
@@ -75,7 +79,7 @@ def _scope_text(r: ScopeResult) -> list[str]:
     lines.append(f"  P-invariants: {len(r.p_invariants)}{'' if r.invariants_complete.get('p', True) else ' (search capped)'}"
                  f"   T-invariants: {len(r.t_invariants)}{'' if r.invariants_complete.get('t', True) else ' (search capped)'}"
                  f"   conservative: {_verdict(r.conservative)}")
-    lines += _properties_text(r)
+    lines += _timed_text(r) + _properties_text(r)
     for note in r.closure:
         lines.append(f"  environment: {note}")
     if r.priorities != "none":
@@ -86,6 +90,36 @@ def _scope_text(r: ScopeResult) -> list[str]:
         lines.append("    (these verdicts are for the P/T skeleton only: " + ", ".join(r.over_approximated)
                      + "; bounds and safety hold for the guarded model)")
     return lines
+
+
+def _holds_for(r: ScopeResult, verdict: str) -> str:
+    semantics = r.semantics.get(verdict)
+    if not semantics:
+        return ""
+    return "   [untimed and timed]" if "timed" in semantics else "   [untimed only]"
+
+
+def _timed_text(r: ScopeResult) -> list[str]:
+    timed = r.timed
+    if not timed:
+        return []
+    status = "complete" if timed["complete"] else f"INCOMPLETE ({timed['stop_reason']})"
+    lines = [f"  timed runs (start/complete split of {_names(timed['split'])}): {status}, "
+             f"{timed['explored_states']:,} states"]
+    if timed["complete"]:
+        free = "yes" if timed["deadlock_free"] else "not proven"
+        lines.append(f"    deadlock-free in every timed run: {free}")
+    for dead in timed["possible_deadlocks"]:
+        marking = ", ".join(f"{p}={v}" for p, v in dead["marking"].items()) or "(empty)"
+        lines.append(f"    possible timed deadlock: {marking} after {' '.join(dead['trace']) or '(m0)'}")
+    return lines
+
+
+def _timed_value(prop) -> str:
+    value = prop.timed["value"]
+    if value is None and "possible_witness" in prop.timed:
+        return "possibly false" if prop.kind == "AG" else "possibly true"
+    return _property_value(value) + (" (upper bound)" if prop.kind == "bound" and value is not None else "")
 
 
 def _property_value(value) -> str:
@@ -100,7 +134,8 @@ def _properties_text(r: ScopeResult) -> list[str]:
     lines = [f"  properties: {len(r.properties)}"]
     for prop in r.properties:
         how = f" ({prop.method})" if prop.method else f" ({prop.reason})"
-        lines.append(f"    {prop.id}: {_property_value(prop.value)}{how}   {prop.formula}")
+        timed = "" if prop.timed is None else f"; timed: {_timed_value(prop)}"
+        lines.append(f"    {prop.id}: {_property_value(prop.value)}{how}{timed}   {prop.formula}")
         if prop.witness:
             label = "reaching the bound" if prop.kind == "bound" else \
                 "witness" if prop.kind == "EF" else "counterexample"
