@@ -79,6 +79,12 @@ def formulas(draw, net: Net, depth: int = 3):
     return And(parts) if kind == "and" else Or(parts)
 
 
+def markings_of(net: Net, most: int):
+    """A strategy: a few arbitrary (not necessarily reachable) markings of `net`, as rows."""
+    row = st.lists(st.integers(0, 4), min_size=len(net.places), max_size=len(net.places))
+    return st.lists(row, min_size=1, max_size=most).map(np.array)
+
+
 @st.composite
 def nets_with_properties(draw):
     net = draw(nets(max_places=4, max_transitions=4))
@@ -149,8 +155,7 @@ class _Evaluate:
 def test_the_linear_normal_form_means_the_formula(data):
     net = data.draw(nets(max_places=4, max_transitions=4))
     formula = data.draw(formulas(net))
-    markings = np.array(data.draw(st.lists(st.lists(st.integers(0, 4), min_size=len(net.places),
-                                                    max_size=len(net.places)), min_size=1, max_size=20)))
+    markings = data.draw(markings_of(net, 20))
     compiled = compile_formula(formula, net)
     direct = compiled.holds(markings.T)
     assert list(direct) == [evaluate(formula, net, tuple(m)) for m in markings]
@@ -325,8 +330,7 @@ def test_the_engines_predicate_protocol_means_the_formula(data):
 
     net = data.draw(nets(max_places=4, max_transitions=4))
     formula = data.draw(formulas(net))
-    markings = np.array(data.draw(st.lists(st.lists(st.integers(0, 4), min_size=len(net.places),
-                                                    max_size=len(net.places)), min_size=1, max_size=12)))
+    markings = data.draw(markings_of(net, 12))
     predicate = Predicate(formula, net)
     expected = [evaluate(formula, net, tuple(m)) for m in markings]
     assert list(predicate.evaluate(_View(net, markings))) == expected

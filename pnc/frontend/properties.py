@@ -53,32 +53,28 @@ def check_unique(properties: list[Property]) -> None:
 
 
 def _place(name: str, span: Span, scope: PropertyScope) -> str:
-    if name not in scope.places:
-        hint = did_you_mean(name, scope.places)
-        if name in scope.transitions:
-            hint = f"'{name}' is a transition; fireable({name}) asks whether it may fire"
-        if _outside(name, scope):
-            raise error(f"place '{name}' is not in module {scope.module}", span, _outside(name, scope))
-        raise error(f"unknown place '{name}' in a property{scope.where()}", span, hint)
-    return name
+    return _element(name, span, scope, "place")
 
 
 def _transition(name: str, span: Span, scope: PropertyScope) -> str:
-    if name not in scope.transitions:
-        hint = did_you_mean(name, scope.transitions)
-        if name in scope.places:
-            hint = f"'{name}' is a place; tokens({name}) counts its tokens"
-        if _outside(name, scope):
-            raise error(f"transition '{name}' is not in module {scope.module}", span, _outside(name, scope))
-        raise error(f"unknown transition '{name}' in fireable(...){scope.where()}", span, hint)
-    return name
+    return _element(name, span, scope, "transition")
 
 
-def _outside(name: str, scope: PropertyScope) -> str | None:
+def _element(name: str, span: Span, scope: PropertyScope, kind: str) -> str:
+    """`name` if it is a place (kind "place") or transition of the scope, else a located error."""
+    known, other = (scope.places, scope.transitions) if kind == "place" else (scope.transitions, scope.places)
+    if name in known:
+        return name
     if scope.module and name in scope.composed:
-        return ("a module's property reads only that module's places and transitions; declare it at the "
-                "top level (outside every module) to read the composed model")
-    return None
+        raise error(f"{kind} '{name}' is not in module {scope.module}", span,
+                    "a module's property reads only that module's places and transitions; declare it at the "
+                    "top level (outside every module) to read the composed model")
+    hint = did_you_mean(name, known)
+    if name in other:
+        hint = (f"'{name}' is a transition; fireable({name}) asks whether it may fire" if kind == "place"
+                else f"'{name}' is a place; tokens({name}) counts its tokens")
+    where = "a property" if kind == "place" else "fireable(...)"
+    raise error(f"unknown {kind} '{name}' in {where}{scope.where()}", span, hint)
 
 
 class Formulas:
