@@ -2,6 +2,13 @@
 
     python bench/reachability.py [--timeout 60] [--quick] [--no-peers]
     python bench/reachability.py --rates     # pnc's exploration rate on the million-state MCC nets
+    python bench/reachability.py --targets   # issue 10's targets, side by side with the naive BFS
+
+The naive baseline (`naive_bfs`) is what anyone would write first: a dict of
+markings and a deque, every transition tested in every state, in pure
+Python.  It runs in this process under a time cap; where it does not finish,
+its rate (states per second) is measured on the part it explored, and the
+ratios compare rates.
 
 The peers are installed by this script into its own virtualenv,
 bench/.venv-peers (gitignored), never as pnc dependencies.  pnc runs in this
@@ -103,6 +110,103 @@ def to_net(name: str, desc: dict) -> Net:
     for place, tokens in desc["m0"].items():
         m0[p_index[place]] = tokens
     return Net.build(name, desc["places"], desc["transitions"], pre, post, m0=m0)
+
+
+def naive_bfs(net: Net, seconds: float = 1e9) -> dict:
+    """The baseline: states, edges and rate of a plain Python BFS (stops after `seconds`)."""
+    from collections import deque
+
+    inputs = [[(int(p), int(net.pre[t, p])) for p in np.flatnonzero(net.pre[t])] for t in range(len(net.transitions))]
+    change = [[(int(p), int(net.post[t, p] - net.pre[t, p])) for p in np.flatnonzero(net.post[t] - net.pre[t])]
+              for t in range(len(net.transitions))]
+    start = tuple(int(v) for v in net.m0)
+    seen, queue, edges = {start}, deque([start]), 0
+    began = time.perf_counter()
+    while queue:
+        marking = queue.popleft()
+        for t, arcs in enumerate(inputs):
+            if all(marking[p] >= w for p, w in arcs):
+                edges += 1
+                successor = list(marking)
+                for p, c in change[t]:
+                    successor[p] += c
+                successor = tuple(successor)
+                if successor not in seen:
+                    seen.add(successor)
+                    queue.append(successor)
+        if len(seen) % 4096 == 0 and time.perf_counter() - began > seconds:
+            break
+    elapsed = time.perf_counter() - began
+    return {"states": len(seen), "edges": edges, "seconds": elapsed, "complete": not queue,
+            "rate": len(seen) / max(elapsed, 1e-9)}
+
+
+def producer_consumer(n: int) -> str:
+    """The quadratic case of issue 10: a buffer of capacity n between a producer and a consumer."""
+    return ("module pc { places pProdIdle, pFree, pBuf, pConsIdle; transitions tProduce, tConsume;\n"
+            "  arcs { pProdIdle -> tProduce -> pProdIdle; pFree -> tProduce -> pBuf;\n"
+            "         pConsIdle -> tConsume -> pConsIdle; pBuf -> tConsume -> pFree; } }\n"
+            f"dynamics {{ m0 = {{ pFree: {n}, pProdIdle: 1, pConsIdle: 1 }}; }}\n")
+
+
+def chain(tokens: int) -> str:
+    """A deep chain: tokens / 3 + 1 states in as many BFS levels."""
+    return ("module chain { places pA, pB; transitions tMove; arcs { pA -> tMove * 3 -> pB * 3; } }\n"
+            f"dynamics {{ m0 = {{ pA: {tokens} }}; }}\n")
+
+
+def whole_analyse(path: Path, *extra: str) -> float:
+    """Seconds of the whole `pnc analyse` command in a fresh interpreter (imports included)."""
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "pnc", "analyse", str(path), "--no-progress", "--format", "json",
+                    *extra], check=True, capture_output=True, cwd=REPO)
+    return time.perf_counter() - start
+
+
+def targets(naive_seconds: float) -> str:
+    """Issue 10's targets measured in one run, as ratios."""
+    import tempfile
+
+    lines = ["| target | pnc | baseline | ratio | goal |", "| --- | --- | --- | ---: | --- |"]
+    for name in ("ResAllocation-PT-R003C010", "Kanban-PT-00005", "NeoElection-PT-3"):
+        net = net_of(read_pnml(MCC / f"{name}.pnml"))
+        best = None
+        for _ in range(2):
+            start = time.perf_counter()
+            space = explore(net, record_graph=False)
+            best = min(best or 1e9, time.perf_counter() - start)
+        ours = space.n_states / best
+        naive = naive_bfs(net, naive_seconds)
+        done = "complete" if naive["complete"] else f"{naive['states']:,} states in {naive['seconds']:.0f} s"
+        lines.append(f"| exploration, {name} | {best:.2f} s, {ours / 1e6:.2f} M states/s, "
+                     f"{space.bytes_per_state():.1f} B/state beyond the marking | naive BFS {naive['rate']:,.0f} "
+                     f"states/s ({done}) | {ours / naive['rate']:.0f}x | >= 60x, <= 32 B/state |")
+    with tempfile.TemporaryDirectory() as folder:
+        folder = Path(folder)
+        res = MCC / "ResAllocation-PT-R003C010.pnml"
+        net = net_of(read_pnml(res))
+        whole = whole_analyse(res)
+        naive = naive_bfs(net)
+        lines.append(f"| whole `pnc analyse` ResAllocation-PT-R003C010 | {whole:.2f} s | naive BFS {naive['seconds']:.2f} s "
+                     f"| {naive['seconds'] / whole:.1f}x | >= 30x |")
+        times = {}
+        for n in (1000, 4000):
+            (folder / f"pc{n}.pn").write_text(producer_consumer(n))
+            times[n] = whole_analyse(folder / f"pc{n}.pn")
+        lines.append(f"| buffer of capacity 4,000 vs 1,000, whole `pnc analyse` | {times[4000]:.2f} s | "
+                     f"{times[1000]:.2f} s | {times[4000] / times[1000]:.1f}x | <= 6x |")
+        (folder / "chain.pn").write_text(chain(30000))
+        seconds = whole_analyse(folder / "chain.pn")
+        lines.append(f"| chain of 10,001 states, whole `pnc analyse` | {seconds:.2f} s | | | <= 2 s |")
+        start = time.perf_counter()
+        done = subprocess.run([sys.executable, "-m", "pnc", "analyse", "models/humanoid", "--no-progress",
+                               "--format", "json"], capture_output=True, text=True, cwd=REPO)
+        seconds = time.perf_counter() - start
+        composed = json.loads(done.stdout)["results"][-1]
+        verdicts = {k: composed[k] for k in ("deadlock_free", "live", "reversible", "bounded")}
+        lines.append(f"| composed humanoid, whole `pnc analyse` | {seconds:.1f} s, engine {composed['engine']}, "
+                     f"{composed['states']:,} markings, {verdicts} | | | every verdict answered |")
+    return "\n".join(lines)
 
 
 def families(quick: bool) -> list[tuple[str, list[tuple[str, dict]]]]:
@@ -232,9 +336,15 @@ def main(argv=None) -> int:
     parser.add_argument("--quick", action="store_true", help="smaller sizes only")
     parser.add_argument("--no-peers", action="store_true", help="pnc alone")
     parser.add_argument("--rates", action="store_true", help="only pnc's rate on the million-state MCC nets")
+    parser.add_argument("--targets", action="store_true", help="issue 10's targets against the naive BFS")
+    parser.add_argument("--naive-seconds", type=float, default=60.0,
+                        help="time cap of the naive BFS on each million-state net (its rate is measured)")
     args = parser.parse_args(argv)
     if args.rates:
         print(rates())
+        return 0
+    if args.targets:
+        print(targets(args.naive_seconds))
         return 0
     python = None if args.no_peers else ensure_peers()
     tools = [] if args.no_peers else list(PEERS)

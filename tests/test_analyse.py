@@ -114,17 +114,25 @@ def test_require_rejects_an_unknown_property_with_a_hint(tmp_path, capsys):
 
 def test_unknown_is_not_a_pass(tmp_path, capsys):
     path = write(tmp_path, "mutex.pn", MUTEX)
-    assert main(["analyse", str(path), "--max-states", "2", "--require", "deadlock-free", "--no-progress"]) == 1
+    assert main(["analyse", str(path), "--engine", "explicit", "--max-states", "2", "--require", "deadlock-free",
+                 "--no-progress"]) == 1
     assert "deadlock-free unknown" in capsys.readouterr().err
 
 
 def test_max_states_gives_complete_false_and_nulls(tmp_path, capsys):
-    code, report = run_json(capsys, write(tmp_path, "mutex.pn", MUTEX), "--max-states", "2")
+    code, report = run_json(capsys, write(tmp_path, "mutex.pn", MUTEX), "--max-states", "2", "--engine", "explicit")
     (result,) = report["results"]
     assert result["complete"] is False and result["stop_reason"] == "max-states"
     assert result["states"] is None and result["deadlock_free"] is None and result["live"] is None
     assert result["bounds"]["lock"] == 1  # still proven, by a P-invariant
-    assert result["bounded"] is True
+    assert result["bounded"] is True and result["engine"] == "explicit"
+
+
+def test_auto_answers_with_decision_diagrams_where_the_explicit_graph_does_not_fit(tmp_path, capsys):
+    code, report = run_json(capsys, write(tmp_path, "mutex.pn", MUTEX), "--max-states", "2")
+    (result,) = report["results"]
+    assert result["engine"] == "symbolic" and result["complete"] is True and result["reduction"] is None
+    assert (result["states"], result["edges"], result["deadlock_free"], result["live"]) == (3, 4, True, True)
 
 
 def test_output_file_and_markdown(tmp_path, capsys):
@@ -222,7 +230,8 @@ module gate {
 }
 dynamics { m0 = { src: 1 }; }
 """
-    code, report = run_json(capsys, write(tmp_path, "gate.pn", text), "--max-states", "2", "--require", "bounded")
+    code, report = run_json(capsys, write(tmp_path, "gate.pn", text), "--max-states", "2", "--require", "bounded",
+                            "--engine", "explicit")
     (result,) = report["results"]
     assert code == 0 and result["complete"] is False and result["bounded"] is True
     assert result["bounds"]["buf"] == 4 and result["bound_reasons"]["buf"] == "inhibitor"

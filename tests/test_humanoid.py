@@ -307,7 +307,7 @@ def test_analyse_verifies_every_module(tmp_path):
     import json
 
     report = tmp_path / "report.json"
-    # the composed model (22 concurrent axes) is far too large to explore: cap it
+    # the composed model (22 concurrent axes) is far too large to explore: the symbolic engine answers
     result = pnc("analyse", MODEL, "--format", "json", "--max-states", 2000, "--no-progress", "-o", report)
     assert result.returncode == 0, result.stderr
     results = json.loads(report.read_text())["results"]
@@ -318,15 +318,23 @@ def test_analyse_verifies_every_module(tmp_path):
         assert r["dead_transitions"] == [], name
     axes = [r for name, r in modules.items() if len(name) == 3]
     assert len(axes) == 22
-    # one token circulates per axis: safe, with the P-invariant pIdle + p + p+ + p+Ready + p- + p-Ready = 1
+    # one token circulates per axis (the P-invariant pIdle + p + p+ + p+Ready + p- + p-Ready = 1), and the
+    # environment fills the link buffer up to its capacity of 8: 6 x 9 markings
     for r in axes:
-        assert r["safe"] and r["states"] == 12
+        assert r["states"] == 6 * 9 and r["k_bound"] == 8
         idle = next(p for p in r["bounds"] if p.endswith("Idle"))
+        assert all(b == 1 for p, b in r["bounds"].items() if not p.endswith("buffer"))
         assert any(inv.get(idle) == 1 and len(inv) == 6 for inv in r["p_invariants"])
     for link in ("HN", "LA", "RA", "LF", "RF", "TR", "LT", "RT", "LL", "RL"):
         assert modules[link]["bounds"][f"p{link}buffer"] == 8   # the inhibitor arc's bound
     composed = next(r for r in results if r["scope"] == "model")
-    assert composed["complete"] is False    # honest: not explored to the end
+    assert composed["engine"] == "symbolic" and composed["complete"] is True
+    # every combination: 65 queue fillings x 9 per link buffer x 6 states per axis
+    assert composed["states"] == 65 * 9 ** 10 * 6 ** 22
+    assert composed["deadlock_free"] and composed["live"] and composed["reversible"] and composed["home_marking"]
+    assert composed["bounds"]["pCommandsBuffer"] == 64 and composed["bounds"]["pHNbuffer"] == 8
+    assert composed["quiescent_states"] == 1 and composed["quiescent_witness"]["trace"] == []
+    assert "capacity 64" in composed["closure"][0]
 
 
 def test_python_example_runs_on_the_committed_controller():

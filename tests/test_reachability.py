@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from pnc.analysis.coverability import karp_miller
 from pnc.analysis.invariants import invariant_bounds, p_invariants, t_invariants
-from pnc.analysis.liveness import terminal_components_networkx, terminal_components_numpy
+from pnc.analysis.liveness import terminal_components, terminal_components_networkx
 from pnc.model.net import Net, enabled_batch
 from pnc.analysis.reachability import enabling_matrix, explore
 
@@ -168,11 +168,11 @@ def test_farkas_finds_the_textbook_invariants():
 
 @settings(max_examples=60, deadline=None)
 @given(st.integers(2, 40), st.integers(0, 2**32 - 1))
-def test_terminal_components_numpy_equal_networkx(n, seed):
+def test_terminal_components_equal_networkx(n, seed):
     rng = np.random.default_rng(seed)
     degree = rng.integers(0, 3, n)
     indptr = np.concatenate([[0], np.cumsum(degree)])
     successors = rng.integers(0, n, int(degree.sum())).astype(np.int32)
-    mine = {tuple(c.tolist()) for c in terminal_components_numpy(indptr, successors)}
+    mine = {tuple(c.tolist()) for c in terminal_components(indptr, successors)}
     theirs = {tuple(c.tolist()) for c in terminal_components_networkx(indptr, successors)}
     assert mine == theirs

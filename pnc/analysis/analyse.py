@@ -25,11 +25,11 @@ from pnc.version import __version__
 from pnc.analysis.coverability import karp_miller
 from pnc.errors import did_you_mean, error
 from pnc.analysis.invariants import conservativeness, p_invariants, structural_bounds, t_invariants
-from pnc.analysis.liveness import analyse_graph, live_transitions
 from pnc.model import Arc, Model, Module, Transition
 from pnc.model.interface import flows, input_places
 from pnc.model.net import Net, net_of, priority_filter
-from pnc.analysis.reachability import EnablingRule, StateSpace, explore
+from pnc.analysis import engines
+from pnc.analysis.reachability import StateSpace, explore
 from pnc.analysis.results import Deadlock, Report, ScopeResult
 
 DEFAULT_MAX_STATES = 5_000_000
@@ -56,11 +56,16 @@ def _with_environment(model: Model, name: str, places, transitions, arcs, feed, 
     env_t, env_arcs, notes = [], [], []
     for place in feed:
         t = _fresh(f"env>{place}", taken)
-        need = max([a.weight for a in arcs if a.source == place and not a.inhibitor], default=1)
+        capacity = model.place(place).capacity
+        need = capacity or max([a.weight for a in arcs if a.source == place and not a.inhibitor], default=1)
         env_t.append(Transition(t, model.place(place).span, module="<environment>"))
         env_arcs += [Arc(place, t, need, inhibitor=True), Arc(t, place, 1)]
-        notes.append(f"{place}: fed by {t} (one token whenever it holds fewer than {need})"
-                     if need > 1 else f"{place}: fed by {t} (one token whenever it is empty)")
+        if capacity:
+            notes.append(f"{place}: fed by {t} (pushes one token at a time while the queue has room: "
+                         f"fewer than its capacity {capacity})")
+        else:
+            notes.append(f"{place}: fed by {t} (one token whenever it holds fewer than {need})"
+                         if need > 1 else f"{place}: fed by {t} (one token whenever it is empty)")
     for place in drain:
         t = _fresh(f"{place}>env", taken)
         env_t.append(Transition(t, model.place(place).span, module="<environment>"))
@@ -120,33 +125,6 @@ def _guarded(model: Model) -> list[str]:
     return [lg.transition for lg in model.logic if lg.guard is not None or lg.selects or lg.firing_time is not None]
 
 
-def _fireable_in(net: Net, space: StateSpace):
-    rule = EnablingRule.of(net)
-
-    def fireable(states: np.ndarray) -> np.ndarray:
-        found = np.zeros(len(net.transitions), bool)
-        step = max(1024, (1 << 21) // max(1, len(net.places)))
-        for a in range(0, len(states), step):
-            marking_t = space.layout.unpack_t(space.keys[states[a:a + step]], np.int64)
-            found |= priority_filter(net, np.ascontiguousarray(rule.enabled_t(marking_t).T)).any(axis=0)
-        return found
-    return fireable
-
-
-def _marking_dict(net: Net, marking) -> dict[str, int]:
-    return {net.places[p]: int(v) for p, v in enumerate(marking) if v}
-
-
-def _deadlocks(net: Net, space: StateSpace, cap: int) -> list[Deadlock]:
-    found = []
-    for state in space.dead_states[:cap]:
-        trace = space.path(int(state))
-        found.append(Deadlock(_marking_dict(net, space.marking(int(state))),
-                              tuple(net.transitions[t] for t in trace),
-                              tuple(str(net.transition_spans[t]) for t in trace)))
-    return found
-
-
 def skeleton(model: Model, priorities: str = "ignored") -> Net:
     """The net the analysis explores.  By default priorities are ignored: in
     the timed semantics a busy higher-priority transition lets lower ones
@@ -161,38 +139,62 @@ def skeleton(model: Model, priorities: str = "ignored") -> Net:
 
 
 def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_states=DEFAULT_MAX_STATES,
-                  max_memory_mib=4096, max_deadlocks=10, progress=False, priorities="ignored") -> ScopeResult:
+                  max_memory_mib=4096, max_deadlocks=10, progress=False, priorities="ignored",
+                  engine="auto", seconds: float | None = None) -> ScopeResult:
     net = skeleton(model, priorities)
     p_inv = p_invariants(net, seconds=INVARIANT_SECONDS)
     t_inv = t_invariants(net, seconds=INVARIANT_SECONDS)
     inv_bounds, bound_reasons = structural_bounds(net, p_inv)
     seed = np.array([b if b is not None else 1 for b in inv_bounds], np.int64)
-    space = explore(net, max_states=max_states, max_memory_mib=max_memory_mib, bounds=seed, progress=progress)
+    bounded = np.array([b is not None for b in inv_bounds], bool)
+    found = engines.explore(net, engines.Budget(max_states, max_memory_mib, seconds), engine,
+                            max_deadlocks=max_deadlocks, progress=progress, seed_bounds=seed, bounded=bounded,
+                            environment=frozenset(environment))
     conservative, strictly = conservativeness(net, p_inv)
     own = [i for i, t in enumerate(model.transitions) if t.name not in set(environment)]
     facts = dict(
         scope=scope, name=model.name, places=len(net.places), transitions=len(net.transitions),
-        complete=space.complete, stop_reason=space.stop_reason, seconds=round(space.seconds, 3),
+        complete=found.complete, stop_reason=found.stop_reason, seconds=round(found.seconds, 3),
         p_invariants=[{net.places[p]: c for p, c in enumerate(y) if c} for y in p_inv.vectors],
         t_invariants=[{net.transitions[t]: c for t, c in enumerate(x) if c} for x in t_inv.vectors],
         invariants_complete={"p": p_inv.complete, "t": t_inv.complete},
         conservative=conservative, strictly_conservative=strictly,
         guarded_transitions=_guarded(model), environment=list(environment), closure=list(closure),
-        deadlocks=_deadlocks(net, space, max_deadlocks), explored_states=space.n_states,
+        deadlocks=[_deadlock(net, w) for w in found.deadlocks], explored_states=found.explored,
         priorities=priorities if any(model.priority(t.name) for t in model.transitions) else "none",
+        engine=found.engine, reduction=found.reduction,
     )
-    if space.dead_states.size:
+    if found.deadlock_free is False:
         facts.update(deadlock_free=False, live=False)
-    if space.complete:
-        facts.update(_complete_facts(net, space, own))
-    elif space.stop_reason == "unbounded":
-        facts.update(_unbounded_facts(net, space, own, inv_bounds))
+    if found.complete and found.engine == "por":
+        facts.update(_partial_facts(net, found.space, inv_bounds), deadlock_free=found.deadlock_free)
+    elif found.complete:
+        facts.update(_complete_facts(net, found, own))
+        facts.update(_quiescence(model, net, found, environment))
+    elif found.stop_reason == "unbounded":
+        facts.update(_unbounded_facts(net, found.space, own, inv_bounds))
     else:
-        facts.update(_partial_facts(net, space, inv_bounds))
+        facts.update(_partial_facts(net, found.space, inv_bounds))
         facts["bound_reasons"] = {net.places[p]: why for p, why in enumerate(bound_reasons) if why}
     if not own:  # a scope of places only (a shared resource): no behaviour of its own to judge
-        facts.update(deadlock_free=None, deadlocks=[], live=None, reversible=None, home_marking=None)
+        facts.update(deadlock_free=None, deadlocks=[], live=None, reversible=None, home_marking=None,
+                     quiescent_states=None)
     return ScopeResult(**facts)
+
+
+def _deadlock(net: Net, found: engines.Witness) -> Deadlock:
+    index = {t: i for i, t in enumerate(net.transitions)}
+    return Deadlock(found.marking, found.trace, tuple(str(net.transition_spans[index[t]]) for t in found.trace))
+
+
+def _quiescence(model: Model, net: Net, found: engines.Exploration, environment) -> dict:
+    """Markings where only the environment can move and every input place is
+    empty: the controller waits for its environment (not a deadlock)."""
+    if not environment or found.quiescent is None:
+        return {}
+    return dict(quiescent_states=found.quiescent,
+                quiescent_witness=None if found.quiescent_witness is None else
+                {"marking": found.quiescent_witness.marking, "trace": list(found.quiescent_witness.trace)})
 
 
 def _bounds_facts(net: Net, bounds: list[int | None], omega: set[int] = frozenset()) -> dict:
@@ -207,23 +209,24 @@ def _bounds_facts(net: Net, bounds: list[int | None], omega: set[int] = frozense
     return dict(bounds=shown, bounded=bounded, k_bound=k, safe=None if k is None else k <= 1)
 
 
-def _complete_facts(net: Net, space: StateSpace, own: list[int]) -> dict:
-    facts = _bounds_facts(net, [int(v) for v in space.place_max])
-    graph = analyse_graph(space.indptr, space.successors)
-    dead = [net.transitions[t] for t in own if not space.fired[t]]
+def _complete_facts(net: Net, found: engines.Exploration, own: list[int]) -> dict:
+    facts = _bounds_facts(net, [found.bounds[p] for p in net.places])
+    own_names = [net.transitions[t] for t in own]
+    dead = [t for t in own_names if t in set(found.dead_transitions or ())]
     live = None
-    if graph.terminal_components is not None:
-        live_mask = live_transitions(graph.terminal_components, _fireable_in(net, space))
-        live = [net.transitions[t] for t in own if live_mask[t]]
-    elif space.dead_states.size:
+    if found.live_transitions is not None:
+        live = [t for t in own_names if t in set(found.live_transitions)]
+    elif found.deadlock_free is False:
         live = []
-    facts.update(states=space.n_states, edges=space.n_edges, max_token_sum=space.max_token_sum,
-                 deadlock_free=not space.dead_states.size, dead_transitions=dead,
+    graph = found.graph
+    facts.update(states=found.states, edges=found.edges, max_token_sum=found.max_token_sum,
+                 deadlock_free=found.deadlock_free, dead_transitions=dead,
                  live_transitions=live, live=None if live is None else len(live) == len(own),
-                 reversible=graph.reversible, terminal_components=graph.n_terminal,
-                 home_marking=None if graph.home_states is None else bool(len(graph.home_states)),
-                 home_states=None if graph.home_states is None else int(len(graph.home_states)),
-                 bytes_per_state=round(space.bytes_per_state(), 1))
+                 reversible=found.reversible,
+                 terminal_components=None if graph is None else graph.n_terminal,
+                 home_marking=found.home_marking,
+                 home_states=None if graph is None or graph.home_states is None else int(len(graph.home_states)),
+                 bytes_per_state=None if found.space is None else round(found.space.bytes_per_state(), 1))
     return facts
 
 
@@ -260,10 +263,11 @@ def _unbounded_facts(net: Net, space: StateSpace, own: list[int], inv_bounds) ->
     return facts
 
 
-def _partial_facts(net: Net, space: StateSpace, inv_bounds: list[int | None]) -> dict:
+def _partial_facts(net: Net, space: StateSpace | None, inv_bounds: list[int | None]) -> dict:
     """Stopped by --max-states or the memory guard: only what is proven."""
     facts = _bounds_facts(net, inv_bounds)
-    facts["observed_max"] = {net.places[p]: int(v) for p, v in enumerate(space.place_max)}
+    if space is not None:
+        facts["observed_max"] = {net.places[p]: int(v) for p, v in enumerate(space.place_max)}
     return facts
 
 
@@ -273,15 +277,16 @@ def _partial_facts(net: Net, space: StateSpace, inv_bounds: list[int | None]) ->
 
 def analyse_model(model: Model, *, module: str | None = None, max_states: int = DEFAULT_MAX_STATES,
                   max_memory_mib: int = 4096, max_deadlocks: int = 10, progress: bool = False,
-                  priorities: str = "ignored") -> Report:
+                  priorities: str = "ignored", engine: str = "auto") -> Report:
     """Analyse every module (closed by its ports) and the composed model, or
     only `module`.  A model of one module (a PNML net) gives one result."""
     if max_states < 1:
         raise error(f"expected a positive number for --max-states, found {max_states}")
     if priorities not in ("ignored", "filter"):
         raise error(f"expected 'ignored' or 'filter' for priorities, found {priorities!r}")
+    engines.check_engine(engine)
     options = dict(max_states=max_states, max_memory_mib=max_memory_mib, max_deadlocks=max_deadlocks,
-                   progress=progress, priorities=priorities)
+                   progress=progress, priorities=priorities, engine=engine)
     names = [m.name for m in model.modules]
     if module is not None:
         if module not in names:

@@ -6,22 +6,19 @@ every terminal component; the net is reversible iff m0 is reachable from
 everywhere (one component holds everything); home markings exist iff there
 is exactly one terminal component, and they are its states.
 
-Small graphs go through networkx (`attracting_components`).  Large ones
-(millions of edges, where building a networkx graph alone takes minutes) use
-breadth-first searches over CSR arrays with numpy: a terminal component is
-found as a set F = forward(v) with backward(v) ∩ F = F; if not, any state of
-F outside backward(v) has a strictly smaller forward set, so the loop ends.
-The tests check both ways agree.
+The components come from SciPy's strongly connected components on the CSR
+graph (Pearce's iterative variant of Tarjan's algorithm, in C): linear in
+states + edges, with no sort and no Python object per state.  A component is
+terminal iff no edge leaves it.  networkx's `attracting_components` stays as
+the tests' independent oracle (`terminal_components_networkx`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-import networkx as nx
 import numpy as np
 
-NETWORKX_MAX_EDGES = 200_000
 MAX_TERMINAL_COMPONENTS = 1000
 
 
@@ -31,69 +28,47 @@ class Liveness:
     reversible: bool
     home_states: np.ndarray | None   # states that are home markings (None: unknown)
     n_terminal: int | None
+    labels: np.ndarray | None = None      # component of each state
+    terminal: np.ndarray | None = None    # bool per component label
 
 
-def _reach(indptr: np.ndarray, targets: np.ndarray, seeds: np.ndarray,
-           allowed: np.ndarray | None = None) -> np.ndarray:
-    """Bool mask of states reachable from `seeds` (inside `allowed`)."""
-    seen = np.zeros(len(indptr) - 1, bool)
-    frontier = np.unique(np.asarray(seeds, np.int64))
-    seen[frontier] = True
-    while len(frontier):
-        starts, counts = indptr[frontier], indptr[frontier + 1] - indptr[frontier]
-        total = int(counts.sum())
-        if total == 0:
-            break
-        offsets = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
-        neighbours = targets[np.repeat(starts, counts) + offsets]
-        neighbours = neighbours[~seen[neighbours]]
-        if allowed is not None:
-            neighbours = neighbours[allowed[neighbours]]
-        frontier = np.unique(neighbours)
-        seen[frontier] = True
-    return seen
+def strong_components(indptr: np.ndarray, successors: np.ndarray) -> tuple[int, np.ndarray]:
+    """(number of SCCs, label of each state), linear time."""
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import connected_components
 
-
-def reverse_csr(indptr: np.ndarray, successors: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     n = len(indptr) - 1
-    sources = np.repeat(np.arange(n, dtype=np.int32), np.diff(indptr))
-    order = np.argsort(successors, kind="stable")
-    rev_indptr = np.zeros(n + 1, np.int64)
-    rev_indptr[1:] = np.cumsum(np.bincount(successors, minlength=n))
-    return rev_indptr, sources[order]
+    graph = csr_matrix((np.ones(len(successors), np.int8), successors.astype(np.int32, copy=False),
+                        indptr), shape=(n, n))
+    return connected_components(graph, directed=True, connection="strong")
 
 
-def terminal_components_numpy(indptr, successors, limit=MAX_TERMINAL_COMPONENTS):
-    """Terminal SCCs as arrays of state ids (None past `limit` of them)."""
-    n = len(indptr) - 1
-    rev = reverse_csr(indptr, successors)
-    found: list[np.ndarray] = []
-    dead = np.flatnonzero(np.diff(indptr) == 0)
-    found.extend(dead[:, None])
-    if len(found) > limit:
+def terminal_labels(indptr: np.ndarray, successors: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(label per state, bool per label: terminal, i.e. no edge leaves it)."""
+    count, labels = strong_components(indptr, successors)
+    sources = np.repeat(labels, np.diff(indptr))
+    targets = labels[successors]
+    terminal = np.ones(count, bool)
+    terminal[sources[sources != targets]] = False
+    return labels, terminal
+
+
+def terminal_components(indptr, successors, limit=MAX_TERMINAL_COMPONENTS):
+    """Terminal SCCs as sorted arrays of state ids (None past `limit` of them)."""
+    labels, terminal = terminal_labels(indptr, successors)
+    if terminal.sum() > limit:
         return None
-    resolved = _reach(*rev, dead) if len(dead) else np.zeros(n, bool)
-    while not resolved.all():
-        start = int(np.flatnonzero(~resolved)[0])
-        component = _terminal_below(indptr, successors, rev, start)
-        found.append(component)
-        if len(found) > limit:
-            return None
-        resolved |= _reach(*rev, component)
-    return found
-
-
-def _terminal_below(indptr, successors, rev, start: int) -> np.ndarray:
-    while True:
-        forward = _reach(indptr, successors, [start])
-        backward = _reach(*rev, [start], allowed=forward)
-        outside = forward & ~backward
-        if not outside.any():
-            return np.flatnonzero(forward)
-        start = int(np.flatnonzero(outside)[0])
+    states = np.flatnonzero(terminal[labels])
+    order = np.argsort(labels[states], kind="stable")
+    states = states[order]
+    cuts = np.flatnonzero(np.diff(labels[states])) + 1
+    return [np.sort(c) for c in np.split(states, cuts)] if len(states) else []
 
 
 def terminal_components_networkx(indptr, successors):
+    """The oracle of the tests: networkx's attracting components."""
+    import networkx as nx
+
     graph = nx.DiGraph()
     n = len(indptr) - 1
     graph.add_nodes_from(range(n))
@@ -103,26 +78,35 @@ def terminal_components_networkx(indptr, successors):
 
 
 def analyse_graph(indptr: np.ndarray, successors: np.ndarray) -> Liveness:
-    if len(successors) <= NETWORKX_MAX_EDGES:
-        components = terminal_components_networkx(indptr, successors)
-    else:
-        components = terminal_components_numpy(indptr, successors)
+    labels, terminal = terminal_labels(indptr, successors)
+    n_terminal = int(terminal.sum())
     n = len(indptr) - 1
-    if components is None:  # more than the limit, so certainly not one: no home marking
-        return Liveness(None, False, np.zeros(0, np.int64), None)
-    components = sorted(components, key=lambda c: int(c[0]))
-    reversible = len(components) == 1 and len(components[0]) == n
-    home = components[0] if len(components) == 1 else np.zeros(0, np.int64)
-    return Liveness(tuple(components), reversible, home, len(components))
+    reversible = n_terminal == 1 and bool(terminal[labels].all())
+    home = np.flatnonzero(terminal[labels]) if n_terminal == 1 else np.zeros(0, np.int64)
+    components = None
+    if n_terminal <= MAX_TERMINAL_COMPONENTS:
+        components = tuple(terminal_components(indptr, successors) or ())
+    return Liveness(components, reversible or n == 0, home, n_terminal, labels, terminal)
 
 
-def live_transitions(components, fireable_in) -> np.ndarray:
-    """(T,) bool: fireable somewhere in every terminal component.
-    `fireable_in(states) -> (T,) bool` evaluates the firing rule on states."""
-    live = None
-    for component in components:
-        here = fireable_in(component)
-        live = here if live is None else live & here
-        if not live.any():
-            break
-    return live
+def live_transitions(graph: Liveness, fireable_rows, chunk: int = 1 << 16) -> np.ndarray:
+    """(T,) bool: fireable somewhere in every terminal component (L4-live).
+    `fireable_rows(states) -> (len(states), T) bool` is the firing rule on
+    explored states; it is evaluated on the states of terminal components
+    only, in chunks, and folded per component with one sort."""
+    states = np.flatnonzero(graph.terminal[graph.labels])
+    order = np.argsort(graph.labels[states], kind="stable")
+    states = states[order]
+    compact = np.cumsum(np.r_[True, np.diff(graph.labels[states]) != 0]) - 1
+    n_components = int(compact[-1]) + 1 if len(states) else 0
+    seen = None
+    for a in range(0, len(states), chunk):
+        rows = fireable_rows(states[a:a + chunk])
+        if seen is None:
+            seen = np.zeros((n_components, rows.shape[1]), bool)
+        part = compact[a:a + chunk]
+        cuts = np.flatnonzero(np.r_[True, np.diff(part) != 0])
+        seen[part[cuts]] |= np.logical_or.reduceat(rows, cuts, axis=0)
+    if seen is None:
+        return np.zeros(0, bool)
+    return seen.all(axis=0)

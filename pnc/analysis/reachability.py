@@ -309,9 +309,16 @@ class _Progress:
 
 class _Explorer:
     def __init__(self, net: Net, max_states: int, max_bytes: int, record_graph: bool,
-                 bounds: np.ndarray | None, progress: bool):
+                 bounds: np.ndarray | None, progress, goal=None, seconds: float | None = None,
+                 bounded: np.ndarray | None = None):
         self.net, self.max_states, self.max_bytes = net, max_states, max_bytes
         self.record_graph = record_graph
+        self.goal, self.found = goal, None
+        self.deadline = None if seconds is None else time.perf_counter() + seconds
+        # places proven bounded (e.g. by a P-invariant) can never be pumped:
+        # a new maximum there needs no search for a covered ancestor
+        self.pumpable = np.ones(len(net.places), bool) if bounded is None else ~np.asarray(bounded, bool)
+        self.checked_max = np.zeros(len(net.places), np.int64)
         self.rule = EnablingRule.of(net)
         self.incidence = net.incidence
         seed = np.maximum(net.m0, 1) if bounds is None else np.maximum(net.m0, np.maximum(bounds, 1))
@@ -321,7 +328,7 @@ class _Explorer:
         # a covering proves unboundedness only if the path can be replayed:
         # no priorities (a bigger marking may enable a preempting transition)
         self.monotone = not net.priority.any()
-        self.progress = _Progress(progress)
+        self.progress = progress if callable(progress) else _Progress(progress)
 
     def _refresh_layout(self) -> None:
         self.delta = self.layout.deltas(self.incidence)
@@ -404,6 +411,11 @@ class _Explorer:
             while a < level_end and stop is None:
                 b = min(level_end, a + chunk)
                 marking_t = self.layout.unpack_t(self.store.keys[a:b], self.dtype)
+                if self.goal is not None:
+                    hits = np.flatnonzero(self.goal(marking_t))
+                    if len(hits):
+                        self.found, stop = a + int(hits[0]), "found"
+                        break
                 fire = self._fireable(marking_t)
                 rows, ts = np.nonzero(fire)
                 widen = self._would_overflow(marking_t, rows, ts)
@@ -421,19 +433,24 @@ class _Explorer:
                 fired[ts] = True
                 n_edges += len(ts)
                 chunk_max = marking_t.max(axis=1).astype(np.int64)
-                if self.monotone and (chunk_max > place_max).any():
+                if self.monotone and self._worth_a_covering_search(chunk_max):
                     covering = self._find_covering(a, marking_t, place_max)
                     stop = "unbounded" if covering is not None else None
                 np.maximum(place_max, chunk_max, out=place_max)
                 max_sum = max(max_sum, int(marking_t.sum(axis=0, dtype=np.int64).max()))
                 a = b
                 stop = stop or self._limit_reached(succ_chunks)
+                if b - level_start >= chunk or level_end - level_start > chunk:  # within a wide level too
+                    self.progress.show(self.store.count, level, level_end - b)
+            if stop == "found":
+                break
             new_start, new_end = level_end, self.store.count
             if new_end > new_start:
                 depth_starts.append(new_start)
             level += 1
             level_start, level_end = new_start, new_end
-            self.progress.show(self.store.count, level, new_end - new_start)
+            if level % 64 == 0:
+                self.progress.show(self.store.count, level, new_end - new_start)
         self.progress.close()
         return self._result(stop, n_edges, succ_chunks, out_degree, dead_chunks,
                             depth_starts, place_max, max_sum, fired, covering, started)
@@ -441,6 +458,8 @@ class _Explorer:
     def _limit_reached(self, succ_chunks) -> str | None:
         if self.store.count >= self.max_states:
             return "max-states"
+        if self.deadline is not None and time.perf_counter() > self.deadline:
+            return "time"
         if succ_chunks:
             self.graph_bytes += succ_chunks[-1].nbytes
         if self.store.nbytes() + self.graph_bytes + 8 * self.store.count > self.max_bytes:
@@ -455,22 +474,45 @@ class _Explorer:
         self.parent[new_ids] = parents
         self.via[new_ids] = transitions
 
+    def _worth_a_covering_search(self, chunk_max: np.ndarray) -> bool:
+        """Search for a covered ancestor only when a place that could be
+        unbounded reaches twice the maximum it had at the last search: a
+        pumping loop doubles a place quickly, and the search costs a walk
+        over the BFS depth, so this keeps it to O(log max) walks per place
+        (one at every new maximum made deep chains quadratic)."""
+        grown = self.pumpable & (chunk_max > 2 * self.checked_max)
+        if not grown.any():
+            return False
+        self.checked_max[grown] = chunk_max[grown]
+        return True
+
     def _find_covering(self, first, marking_t, place_max) -> tuple[int, int] | None:
         """A state of this chunk that strictly covers one of its BFS ancestors
         such that the path between them can be repeated forever: then the net
         is unbounded.  Firing is monotone except for inhibitor arcs, so the
         path replays from the bigger marking when no place that inhibits a
-        transition of the path has grown."""
-        parent = self.parent
-        record = np.flatnonzero((marking_t > place_max[:, None]).any(axis=0))
-        for row in record[:32]:
-            state, current = first + int(row), marking_t[:, row].astype(np.int64)
-            ancestor = int(parent[state])
-            while ancestor >= 0:
-                earlier = self.layout.unpack_t(self.store.keys[[ancestor]], np.int64)[:, 0]
-                if (current >= earlier).all() and self._replays(ancestor, state, current - earlier):
+        transition of the path has grown.  The ancestors of up to 32 states
+        are walked together, one vector step per BFS level, and compared in
+        blocks."""
+        record = np.flatnonzero((marking_t > place_max[:, None]).any(axis=0))[:32]
+        if not len(record):
+            return None
+        states = first + record.astype(np.int64)
+        current = marking_t[:, record].astype(np.int64)          # (P, k)
+        chain, ids = [], self.parent[states].astype(np.int64)
+        while (ids >= 0).any():
+            chain.append(ids)
+            ids = np.where(ids >= 0, self.parent[np.maximum(ids, 0)], -1)
+        for block in range(0, len(chain), 256):
+            ancestors = np.stack(chain[block:block + 256])         # (depth, k)
+            valid = ancestors >= 0
+            earlier = self.layout.unpack_t(self.store.keys[np.maximum(ancestors, 0).ravel()], np.int64)
+            earlier = earlier.reshape(len(self.net.places), *ancestors.shape)
+            covers = valid & (current[:, None, :] >= earlier).all(axis=0)
+            for depth, column in zip(*np.nonzero(covers)):
+                ancestor, state = int(ancestors[depth, column]), int(states[column])
+                if self._replays(ancestor, state, current[:, column] - earlier[:, depth, column]):
                     return ancestor, state
-                ancestor = int(parent[ancestor])
         return None
 
     def _replays(self, ancestor: int, state: int, growth: np.ndarray) -> bool:
@@ -506,10 +548,22 @@ class _Explorer:
 
 def explore(net: Net, *, max_states: int = 5_000_000, max_memory_mib: int = 4096,
             record_graph: bool = True, bounds: np.ndarray | None = None,
-            progress: bool = False) -> StateSpace:
+            progress=False, goal=None, seconds: float | None = None,
+            bounded: np.ndarray | None = None) -> StateSpace:
     """Breadth-first reachability graph of `net` from its m0 (see module docstring).
 
     `bounds` (per place, e.g. from P-invariants) only chooses the initial
-    field widths; exploration stays exact without it.
+    field widths; exploration stays exact without it.  `bounded` (bool per
+    place, proven bounded) spares the search for pumping loops there.
+    `goal((P, n) markings) -> (n,) bool` stops the search at the first state
+    (in BFS order, so with a shortest trace) where it holds: `stop_reason`
+    "found", its id in `extra["found"]`.  `seconds` is a time budget
+    (`stop_reason` "time").  `progress` is a bool (draw a line on a
+    terminal) or an object with `show(states, level, frontier)`/`close()`.
     """
-    return _Explorer(net, max_states, max_memory_mib << 20, record_graph, bounds, progress).run()
+    explorer = _Explorer(net, max_states, max_memory_mib << 20, record_graph, bounds, progress,
+                         goal, seconds, bounded)
+    space = explorer.run()
+    if explorer.found is not None:
+        space.extra["found"] = explorer.found
+    return space

@@ -10,7 +10,7 @@ from dataclasses import asdict, dataclass, field
 #: verdicts that describe the P/T skeleton only when transitions carry run-time
 #: logic (a guard can add a deadlock or kill a transition; it cannot add tokens)
 SKELETON_ONLY = ("deadlock_free", "deadlocks", "live", "live_transitions", "reversible", "home_marking",
-                 "states", "edges")
+                 "states", "edges", "quiescent_states")
 
 
 @dataclass(frozen=True)
@@ -62,6 +62,10 @@ class ScopeResult:
     bytes_per_state: float | None = None
     priorities: str = "none"        # "none" (no ip) | "ignored" (default) | "filter"
     bound_reasons: dict | None = None  # place -> "p-invariant" | "inhibitor" (incomplete explorations)
+    engine: str = "explicit"        # the engine that answered: "explicit" | "symbolic" | "por"
+    reduction: str | None = None    # the reduction behind the verdicts (POR), None: the full state space
+    quiescent_states: int | None = None  # markings where only the environment can move, inputs empty
+    quiescent_witness: dict | None = None  # {"marking", "trace"} of the first one found
 
     @property
     def over_approximated(self) -> list[str]:

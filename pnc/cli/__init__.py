@@ -57,6 +57,10 @@ def build_parser() -> argparse.ArgumentParser:
     analyse.add_argument("--priorities", choices=["ignored", "filter"], default="ignored",
                          help="'ignored' (default): any enabled transition may fire, an over-approximation of the "
                               "timed model; 'filter': the classical rule, only the highest enabled priority fires")
+    analyse.add_argument("--engine", choices=["auto", "explicit", "por", "symbolic"], default="auto",
+                         help="'auto' (default): the explicit state space, then decision diagrams where it does not "
+                              "fit, then partial-order reduction for the deadlock verdict; or one engine "
+                              "(docs/analysis.md)")
     analyse.add_argument("--no-progress", action="store_true", help="never draw a progress bar")
     analyse.set_defaults(handler=_command("analyse"))
 

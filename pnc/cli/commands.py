@@ -50,7 +50,8 @@ def analyse(args) -> int:
     print_warnings(loaded.warnings)
     report = analyse_model(loaded.model, module=args.module, max_states=args.max_states,
                            max_memory_mib=args.max_memory, max_deadlocks=args.max_deadlocks,
-                           progress=not args.no_progress, priorities=getattr(args, "priorities", None) or "ignored")
+                           progress=not args.no_progress, priorities=getattr(args, "priorities", None) or "ignored",
+                           engine=getattr(args, "engine", None) or "auto")
     text = render(report, args.format)
     if args.output:
         write_atomically(args.output, text)

@@ -51,17 +51,21 @@ def _bounds_line(result: ScopeResult) -> str:
 def _scope_text(r: ScopeResult) -> list[str]:
     lines = [f"{r.scope} {r.name}: {r.places} places, {r.transitions} transitions"]
     status = "complete" if r.complete else f"INCOMPLETE (stopped: {r.stop_reason})"
-    lines.append(f"  exploration: {status}; {r.explored_states:,} states explored in {r.seconds:.2f} s")
+    engine = r.engine + (f", {r.reduction}" if r.reduction else "")
+    lines.append(f"  exploration: {status}; engine {engine}; {r.explored_states:,} states explored in {r.seconds:.2f} s")
     lines.append(f"  states: {_count(r.states)}   edges (firings): {_count(r.edges)}")
     lines.append(f"  bounded: {_verdict(r.bounded)}   {_bounds_line(r)}")
     for place, pump in (r.pumping or {}).items():
         lines.append(f"    ω {place}: fire {' '.join(pump['prefix']) or '(nothing)'}, "
                      f"then repeat {' '.join(pump['loop'])}")
-    lines.append(f"  deadlock-free: {_verdict(r.deadlock_free)}")
+    lines.append(f"  deadlock-free: {_verdict(r.deadlock_free)}"
+                 + ("" if r.quiescent_states is None else
+                    f"   quiescent markings (only the environment can move): {r.quiescent_states:,}"))
     for number, dead in enumerate(r.deadlocks, 1):
         marking = ", ".join(f"{p}={v}" for p, v in dead.marking.items()) or "(empty)"
         lines.append(f"    deadlock {number}: {marking}")
-        lines.append(f"      shortest trace ({len(dead.trace)} firings):" + ("" if dead.trace else " m0 itself"))
+        kind = "shortest trace" if r.engine == "explicit" else "trace"
+        lines.append(f"      {kind} ({len(dead.trace)} firings):" + ("" if dead.trace else " m0 itself"))
         for name, span in zip(dead.trace, dead.trace_spans):
             lines.append(f"        {name}  ({span})")
     lines.append(f"  dead transitions: {_names(r.dead_transitions)}")

@@ -1,0 +1,174 @@
+"""The verification engines behind one interface.
+
+    explore(net, budget, engine)          the reachable markings: counts, bounds, deadlocks, liveness
+    search(net, predicate, budget, engine)    EF predicate, stopping at the first hit (AG = not EF not)
+    upper_bound(net, weights, budget, engine) max of a weighted token sum
+
+Engines (docs/analysis.md says what each proves):
+
+    explicit   the full reachability graph, numpy-vectorised BFS (exact, shortest witnesses)
+    por        stubborn-set partial-order reduction (deadlocks; predicates made visible)
+    symbolic   binary decision diagrams (oxidd): exact counts, bounds, deadlocks, liveness
+    auto       explicit on a probe (AUTO_PROBE_STATES), then symbolic where that does not fit, then
+               explicit with the whole budget, then por for the deadlock verdict
+
+Each result names the engine and the reduction that answered.  Witnesses are
+always firing sequences of the full net.  Engines are imported when used, so
+`import pnc` stays cheap.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import replace
+
+from pnc.analysis.engines.base import (ENGINES, BoundResult, Budget, Exploration, MarkingView, Predicate,
+                                       SearchResult, Witness, replay)
+from pnc.errors import did_you_mean, error
+from pnc.model.net import Net
+
+__all__ = ["ENGINES", "Budget", "BoundResult", "Exploration", "MarkingView", "Predicate", "SearchResult",
+           "Witness", "explore", "search", "upper_bound", "replay", "check_engine"]
+
+
+#: `auto`: the explicit engine's first try, in states (a few seconds at most)
+AUTO_PROBE_STATES = 250_000
+#: `auto`: the symbolic engine's time when the budget sets none
+AUTO_SYMBOLIC_SECONDS = 60.0
+
+
+def check_engine(engine: str) -> str:
+    if engine not in ENGINES:
+        raise error(f"unknown engine '{engine}'; expected one of {', '.join(ENGINES)}",
+                    hint=did_you_mean(engine, ENGINES))
+    return engine
+
+
+def _left(budget: Budget, started: float) -> Budget:
+    if budget.seconds is None:
+        return budget
+    return replace(budget, seconds=max(0.0, budget.seconds - (time.perf_counter() - started)))
+
+
+def _symbolic_applies(net: Net) -> bool:
+    """The symbolic engine encodes P/T nets with inhibitor arcs; the
+    classical priority filter is not encoded (pnc ignores priorities by
+    default, see pnc.analysis.analyse.skeleton)."""
+    return not net.priority.any()
+
+
+def explore(net: Net, budget: Budget = Budget(), engine: str = "auto", *, liveness: bool = True,
+            max_deadlocks: int = 10, progress=None, seed_bounds=None, bounded=None,
+            environment=frozenset()) -> Exploration:
+    """The reachable markings of `net` with the chosen engine (see the module
+    docstring).  `environment`: names of the transitions that stand for the
+    world outside (the closure of open ports); a marking where only they can
+    move and every place they feed is empty is *quiescent*, counted apart
+    from deadlocks (where nothing at all can move)."""
+    check_engine(engine)
+    started = time.perf_counter()
+    options = dict(liveness=liveness, max_deadlocks=max_deadlocks, environment=environment)
+    if engine == "explicit":
+        from pnc.analysis.engines import explicit
+
+        return explicit.explore(net, budget, progress=progress, seed_bounds=seed_bounds, bounded=bounded, **options)
+    if engine == "symbolic":
+        from pnc.analysis.engines import symbolic
+
+        if not _symbolic_applies(net):
+            raise error("the symbolic engine does not encode the classical priority filter; "
+                        "use --priorities ignored or another engine")
+        return symbolic.explore(net, budget, progress=_callback(progress), seed_bounds=seed_bounds, **options)
+    if engine == "por":
+        from pnc.analysis.engines import por
+
+        return por.explore(net, budget, max_deadlocks=max_deadlocks, progress=_callback(progress))
+    return _auto(net, budget, started, progress, seed_bounds, bounded, options)
+
+
+def _auto(net: Net, budget: Budget, started: float, progress, seed_bounds, bounded, options) -> Exploration:
+    """explicit on a probe of AUTO_PROBE_STATES; then symbolic (for at most
+    AUTO_SYMBOLIC_SECONDS unless the budget says otherwise); then explicit
+    with the whole budget; then POR for the deadlock verdict."""
+    from pnc.analysis.engines import explicit
+
+    probe = replace(budget, max_states=min(budget.max_states, AUTO_PROBE_STATES))
+    found = explicit.explore(net, probe, progress=progress, seed_bounds=seed_bounds, bounded=bounded, **options)
+    if found.complete or found.stop_reason in ("unbounded", "time"):
+        return found
+    if _symbolic_applies(net):
+        from pnc.analysis.engines import symbolic
+
+        left = _left(budget, started)
+        symbolic_budget = left if left.seconds is not None else replace(left, seconds=AUTO_SYMBOLIC_SECONDS)
+        answer = symbolic.explore(net, symbolic_budget, progress=_callback(progress), seed_bounds=seed_bounds,
+                                  **options)
+        if answer.complete:
+            return answer
+    if budget.max_states > probe.max_states:
+        found = explicit.explore(net, _left(budget, started), progress=progress, seed_bounds=seed_bounds,
+                                 bounded=bounded, **options)
+        if found.complete or found.stop_reason == "unbounded" or not _symbolic_applies(net):
+            return found
+    elif not _symbolic_applies(net):
+        return found
+    return _then_por(net, found, budget, started, options["max_deadlocks"], progress)
+
+
+def _callback(progress):
+    """The engines report progress to a callable; a bool asks only the
+    explicit engine for its own terminal line."""
+    return progress if callable(progress) else None
+
+
+def _then_por(net, earlier: Exploration, budget, started, max_deadlocks, progress) -> Exploration:
+    """When neither full engine finished: the deadlock verdict from the reduced
+    graph, keeping what the earlier engine proved (e.g. a deadlock it found)."""
+    from pnc.analysis.engines import por
+
+    reduced = por.explore(net, _left(budget, started), max_deadlocks=max_deadlocks, progress=_callback(progress))
+    if reduced.deadlock_free is None:
+        return earlier
+    return reduced
+
+
+def search(net: Net, predicate, budget: Budget = Budget(), engine: str = "auto", *, progress=None) -> SearchResult:
+    """EF `predicate` (pnc.analysis.engines.base.Predicate) on `net`."""
+    check_engine(engine)
+    started = time.perf_counter()
+    if engine in ("auto", "explicit"):
+        from pnc.analysis.engines import explicit
+
+        found = explicit.search(net, predicate, budget, progress=progress)
+        if engine == "explicit" or found.found is not None:
+            return found
+    if engine in ("auto", "symbolic") and hasattr(predicate, "symbolic") and _symbolic_applies(net):
+        from pnc.analysis.engines import symbolic
+
+        found = symbolic.search(net, predicate, _left(budget, started), progress=_callback(progress))
+        if engine == "symbolic" or found.found is not None:
+            return found
+    if engine == "symbolic":
+        raise error("the symbolic engine needs the predicate's symbolic form")
+    from pnc.analysis.engines import por
+
+    reduced = por.search(net, predicate, _left(budget, started) if engine == "auto" else budget,
+                         progress=_callback(progress))
+    return reduced if engine == "por" or reduced.found is not None else found
+
+
+def upper_bound(net: Net, weights: dict[str, int], budget: Budget = Budget(), engine: str = "auto") -> BoundResult:
+    """max over reachable M of sum(weights[p] * M(p))."""
+    check_engine(engine)
+    started = time.perf_counter()
+    if engine == "por":
+        raise error("partial-order reduction does not preserve bounds; use explicit, symbolic or auto")
+    if engine in ("auto", "explicit"):
+        from pnc.analysis.engines import explicit
+
+        found = explicit.upper_bound(net, weights, budget)
+        if engine == "explicit" or found.value is not None:
+            return found
+    from pnc.analysis.engines import symbolic
+
+    return symbolic.upper_bound(net, weights, _left(budget, started))

@@ -1,0 +1,576 @@
+"""The symbolic engine: sets of markings as binary decision diagrams (oxidd).
+
+Encoding.  Place p holds an unsigned binary number of `bits[p]` bits
+(least significant first); every bit has a current and a next variable,
+interleaved, and places follow the net's order (a module's places are
+adjacent, which keeps nets made of loosely coupled modules small).  The
+widths come from the structural bounds when known; a firing that would
+carry out of a field is detected (`overflow`), the field is doubled and the
+search starts again, so the encoding never truncates silently.
+
+Transitions.  For t, only the places it touches are in its relation:
+En_t(x) (x_p >= pre, x_p < inhibitor weight) and x'_p = x_p + C[t, p] for the
+places it changes, a carry-chain adder per place.  The image of a set S is
+(exists x_changed. S & R_t)[x' -> x], the pre-image the same backwards.
+
+Exploration is breadth first, level by level (kept for witnesses: a trace to
+any found marking is rebuilt backwards through the levels with pre-images, so
+it is a shortest firing sequence of the full net).  On the fixpoint:
+
+- states = |Reach| (exact, Python int: sat_count is arbitrary precision);
+- edges = sum over t of |Reach & En_t|;
+- deadlocks = Reach & not(any En_t), counted, with witnesses;
+- bounds: the largest value of each field in Reach (greedy from the top bit),
+  max token sum by a longest-path pass over the diagram;
+- liveness: if m0 is reachable from every reachable marking (one backward
+  fixpoint) the net is reversible, m0 is a home marking, and t is live iff
+  it is enabled somewhere in Reach; otherwise t is live iff Reach implies
+  EF En_t (one backward fixpoint per transition), and home markings exist iff
+  every marking reaches the one terminal component found from m0.
+
+Priorities (the classical filter) are not encoded: pnc ignores them by
+default, and `auto` keeps the explicit engine where they apply.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from pnc.analysis.engines.base import (BoundResult, Budget, Exploration, SearchResult, Witness,
+                                       environment_places, marking_dict)
+from pnc.model.net import Net
+
+MAX_BITS = 24          # a field wider than this means "too wide to encode" (likely unbounded)
+MIN_NODES = 1 << 20    # oxidd allocates its node table up front: start small, grow on demand
+BYTES_PER_NODE = 24
+
+
+class Overflow(Exception):
+    def __init__(self, places):
+        super().__init__(places)
+        self.places = places
+
+
+class OutOfBudget(Exception):
+    def __init__(self, reason: str):
+        super().__init__(reason)
+        self.reason = reason
+
+
+@dataclass
+class _Transition:
+    index: int
+    enabled: object        # En_t over current variables
+    relation: object       # En_t & x' = x + C on the changed places
+    cur_changed: object    # cube of the changed places' current variables
+    nxt_changed: object    # cube of their next variables
+    to_cur: object         # substitution x' -> x on the changed places
+    to_nxt: object         # substitution x -> x' on the changed places
+    overflow: object       # En_t & some changed field would carry out
+    repeats: bool          # t may fire twice in a row (its inputs can hold enough)
+
+
+class Encoding:
+    """The variables of a net's markings in one oxidd manager."""
+
+    def __init__(self, net: Net, bits: np.ndarray, nodes: int):
+        import oxidd.bdd as obdd
+        from oxidd.util import BooleanOperator
+
+        self.net, self.bits = net, np.asarray(bits, np.int64)
+        self.AND = BooleanOperator.AND
+        self.manager = obdd.BDDManager(nodes, max(1 << 16, nodes // 4), 1)
+        total = int(self.bits.sum())
+        self.manager.add_vars(2 * total)
+        self.n_cur = total
+        self.cur, self.nxt, k = [], [], 0
+        for b in self.bits:
+            self.cur.append([2 * (k + i) for i in range(b)])
+            self.nxt.append([2 * (k + i) + 1 for i in range(b)])
+            k += int(b)
+        self.true, self.false = self.manager.true(), self.manager.false()
+        self.capacity = (np.int64(1) << self.bits) - 1
+        self.transitions = [self._transition(t) for t in range(len(net.transitions))]
+        # chaining order: deepest first, by the top-most variable a transition
+        # touches (as saturation works bottom-up); measured on the composed
+        # humanoid it is 15x faster than the net's order
+        touched = (net.pre > 0) | (net.post > 0) | (net.inhibit > 0)
+        top = [int(np.flatnonzero(row).min()) if row.any() else len(net.places) for row in touched]
+        self.order = [self.transitions[t] for t in sorted(range(len(top)), key=lambda t: -top[t])]
+
+    # ---- building blocks --------------------------------------------------
+    def var(self, v: int):
+        return self.manager.var(v)
+
+    def cube(self, variables):
+        out = self.true
+        for v in variables:
+            out = out & self.var(v)
+        return out
+
+    def equals(self, p: int, value: int, primed: bool = False):
+        """x_p == value (value within the field)."""
+        out = self.true
+        for i, v in enumerate(self.nxt[p] if primed else self.cur[p]):
+            out = out & (self.var(v) if (value >> i) & 1 else ~self.var(v))
+        return out
+
+    def at_least(self, p: int, k: int):
+        """x_p >= k, built from the least significant bit up."""
+        if k <= 0:
+            return self.true
+        if k > self.capacity[p]:
+            return self.false
+        out = self.true
+        for i, v in enumerate(self.cur[p]):
+            out = (self.var(v) & out) if (k >> i) & 1 else (self.var(v) | out)
+        return out
+
+    def adds(self, p: int, c: int):
+        """x'_p == x_p + c, with no carry out of the field (c may be negative:
+        then x_p == x'_p + |c|)."""
+        a, b = (self.cur[p], self.nxt[p]) if c >= 0 else (self.nxt[p], self.cur[p])
+        c = abs(c)
+        n = len(a)
+        # carry[i][carry_in] = the relation on bits i.. given the carry into bit i
+        below = {0: self.true, 1: self.false}  # past the top bit: no carry may be left
+        for i in reversed(range(n)):
+            here = {}
+            for carry in (0, 1):
+                options = self.false
+                for bit in (0, 1):
+                    total = bit + ((c >> i) & 1) + carry
+                    out_bit, carry_out = total & 1, total >> 1
+                    lit_a = self.var(a[i]) if bit else ~self.var(a[i])
+                    lit_b = self.var(b[i]) if out_bit else ~self.var(b[i])
+                    options = options | (lit_a & lit_b & below[carry_out])
+                here[carry] = options
+            below = here
+        if c >> n:  # the constant itself does not fit: never
+            return self.false
+        return below[0]
+
+    def _transition(self, t: int) -> _Transition:
+        net = self.net
+        enabled, overflow = self.true, self.false
+        for p in np.flatnonzero(net.pre[t]):
+            enabled = enabled & self.at_least(int(p), int(net.pre[t, p]))
+        for p in np.flatnonzero(net.inhibit[t]):
+            enabled = enabled & ~self.at_least(int(p), int(net.inhibit[t, p]))
+        change = net.post[t] - net.pre[t]
+        changed = [int(p) for p in np.flatnonzero(change)]
+        relation = enabled
+        for p in changed:
+            c = int(change[p])
+            if c > 0:
+                overflow = overflow | self.at_least(p, int(self.capacity[p]) + 1 - c)
+            relation = relation & self.adds(p, c)
+        cur_vars = [v for p in changed for v in self.cur[p]]
+        nxt_vars = [v for p in changed for v in self.nxt[p]]
+        to_cur = self.true.make_substitution([(n, self.var(c)) for c, n in zip(cur_vars, nxt_vars)])
+        to_nxt = self.true.make_substitution([(c, self.var(n)) for c, n in zip(cur_vars, nxt_vars)])
+        repeats = all(self.capacity[p] + net.post[t, p] >= 2 * net.pre[t, p] for p in np.flatnonzero(net.pre[t]))
+        return _Transition(t, enabled, relation, self.cube(cur_vars), self.cube(nxt_vars), to_cur, to_nxt,
+                           enabled & overflow, bool(repeats))
+
+    # ---- images -------------------------------------------------------------
+    def image(self, tr: _Transition, states):
+        return states.apply_exists(self.AND, tr.relation, tr.cur_changed).substitute(tr.to_cur)
+
+    def preimage(self, tr: _Transition, states):
+        return states.substitute(tr.to_nxt).apply_exists(self.AND, tr.relation, tr.nxt_changed)
+
+    def marking(self, states) -> np.ndarray:
+        """One marking of a non-empty set (unassigned bits read as 0)."""
+        cube = states.pick_cube()
+        return np.array([sum(1 << i for i, v in enumerate(vs) if cube[v]) for vs in self.cur], np.int64)
+
+    def state(self, marking) -> object:
+        out = self.true
+        for p, value in enumerate(marking):
+            out = out & self.equals(p, int(value))
+        return out
+
+    def count(self, states) -> int:
+        return states.sat_count(2 * self.n_cur) >> self.n_cur
+
+    def field_max(self, states, p: int) -> int:
+        value = 0
+        for i in reversed(range(len(self.cur[p]))):
+            bit = self.var(self.cur[p][i])
+            if (states & bit).satisfiable():
+                states, value = states & bit, value | (1 << i)
+            else:
+                states = states & ~bit
+        return value
+
+    def max_weighted(self, states, weights: np.ndarray) -> int | None:
+        """max over the set of sum(weights[p] * x_p): longest path through the
+        diagram (a variable skipped on a path takes its better value)."""
+        if not states.satisfiable():
+            return None
+        gain = np.zeros(2 * self.n_cur + 1, object)
+        for p, vs in enumerate(self.cur):
+            for i, v in enumerate(vs):
+                gain[v] = int(weights[p]) << i
+        free = [0] * (2 * self.n_cur + 1)  # best sum of the variables from level l down, all free
+        for level in reversed(range(2 * self.n_cur)):
+            free[level] = free[level + 1] + max(0, gain[level])
+        memo: dict = {}
+
+        def best(f, level: int):
+            top = f.node_level()
+            top = 2 * self.n_cur if top is None else top
+            skipped = free[level] - free[top]
+            if top == 2 * self.n_cur:
+                return skipped if f.valid() else None
+            if f in memo:
+                inner = memo[f]
+            else:
+                high, low = f.cofactors()
+                a, b = best(high, top + 1), best(low, top + 1)
+                a = None if a is None else a + gain[top]
+                inner = max(x for x in (a, b) if x is not None)
+                memo[f] = inner
+            return skipped + inner
+
+        import sys
+        limit = sys.getrecursionlimit()
+        sys.setrecursionlimit(max(limit, 4 * self.n_cur + 100))
+        try:
+            return best(states, 0)
+        finally:
+            sys.setrecursionlimit(limit)
+
+
+# --------------------------------------------------------------------------
+# The search
+
+
+def _initial_bits(net: Net, seed_bounds) -> np.ndarray:
+    need = np.maximum(net.m0, 1)
+    need = np.maximum(need, net.pre.max(axis=0, initial=0))
+    need = np.maximum(need, net.inhibit.max(axis=0, initial=0))
+    if seed_bounds is not None:
+        need = np.maximum(need, np.asarray(seed_bounds, np.int64))
+    return np.maximum(1, np.ceil(np.log2(need.astype(np.float64) + 1)).astype(np.int64))
+
+
+class _Search:
+    """Reachability by chaining: each transition in turn is applied to the
+    whole set reached so far, until a full round adds nothing.  (Breadth-first
+    frontiers of a product of independent components are not products, and
+    their diagrams explode; the reached sets chaining builds stay close to
+    products, so they stay small.)  After each transition that added
+    markings, the reached set is kept as a record (transition, reached): a
+    marking first in record i has a predecessor through record i's
+    transition in record i - 1, so a witness is rebuilt backwards."""
+
+    def __init__(self, enc: Encoding, budget: Budget, started: float, progress):
+        self.enc, self.budget, self.started, self.progress = enc, budget, started, progress
+        self.records: list[tuple[int, object]] = []
+        self.rounds = 0
+
+    def _check_budget(self) -> None:
+        if self.budget.seconds is not None and time.perf_counter() - self.started > self.budget.seconds:
+            raise OutOfBudget("time")
+
+    def run(self, goal=None):
+        """The fixpoint, or the first markings meeting `goal` (returns
+        (reached, hit)).  Raises Overflow / OutOfBudget."""
+        enc = self.enc
+        init = enc.state(enc.net.m0)
+        reached = init
+        self.records = [(-1, init)]
+        if goal is not None and (init & goal).satisfiable():
+            return reached, init & goal
+        # a transition needs applying again only after the set grew since its last turn
+        seen = {tr.index: enc.false for tr in enc.transitions}
+        changed = True
+        while changed:
+            changed = False
+            self.rounds += 1
+            for tr in enc.order:
+                if seen[tr.index] == reached:
+                    continue
+                seen[tr.index] = reached
+                if (reached & tr.overflow).satisfiable():
+                    raise Overflow(self._overflowing(tr, reached))
+                grown = reached | enc.image(tr, reached)
+                if grown == reached:
+                    continue
+                changed = True
+                while True:  # fire t to its own fixpoint: a feeder fills its place in one turn
+                    self.records.append((tr.index, grown))
+                    if goal is not None:
+                        hit = grown & ~reached & goal
+                        if hit.satisfiable():
+                            return grown, hit
+                    reached = grown
+                    if not tr.repeats:
+                        break
+                    if (reached & tr.overflow).satisfiable():
+                        raise Overflow(self._overflowing(tr, reached))
+                    grown = reached | enc.image(tr, reached)
+                    if grown == reached:
+                        break
+                seen[tr.index] = reached
+            self._check_budget()
+            if self.progress is not None:
+                self.progress(dict(engine="symbolic", phase="explore", level=self.rounds,
+                                   states=None, frontier=None, max_states=None))
+        return reached, None
+
+    def _overflowing(self, tr: _Transition, frontier) -> list[int]:
+        enc, net = self.enc, self.enc.net
+        change = net.post[tr.index] - net.pre[tr.index]
+        return [int(p) for p in np.flatnonzero(change > 0)
+                if (frontier & tr.enabled & enc.at_least(int(p), int(enc.capacity[p]) + 1 - int(change[p])))
+                .satisfiable()]
+
+    def _first_record(self, states, below: int) -> int:
+        """The first record (of the first `below`) meeting `states`: the
+        records grow, so a binary search."""
+        low, high = 0, below - 1
+        while low < high:
+            middle = (low + high) // 2
+            if (self.records[middle][1] & states).satisfiable():
+                high = middle
+            else:
+                low = middle + 1
+        return low
+
+    def trace_to(self, target) -> list[int]:
+        """A firing sequence from m0 to some marking of `target`."""
+        enc = self.enc
+        at = self._first_record(target, len(self.records))
+        state = enc.state(enc.marking(self.records[at][1] & target))
+        steps = []
+        while at > 0:
+            t = self.records[at][0]
+            before = enc.preimage(enc.transitions[t], state) & self.records[at - 1][1]
+            at = self._first_record(before, at)
+            steps.append(t)
+            state = enc.state(enc.marking(self.records[at][1] & before))
+        return steps[::-1]
+
+
+def _witness(net: Net, steps: list[int]) -> Witness:
+    marking = net.m0.copy()
+    for t in steps:
+        marking = net.fire(marking, t)
+    return Witness(tuple(net.transitions[t] for t in steps), marking_dict(net, marking))
+
+
+def _run(net: Net, budget: Budget, seed_bounds, progress, finish, goal_of=None):
+    """finish(search, reached, hit) on a wide enough encoding, or raises OutOfBudget.
+    The node table starts small (oxidd allocates it up front) and grows 8x
+    whenever it fills, up to the memory budget."""
+    started = time.perf_counter()
+    bits = _initial_bits(net, seed_bounds)
+    nodes, most = MIN_NODES, max(MIN_NODES, (budget.max_memory_mib << 20) // BYTES_PER_NODE)
+    while True:
+        try:
+            enc = Encoding(net, bits, nodes)
+            search = _Search(enc, budget, started, progress)
+            reached, hit = search.run(None if goal_of is None else goal_of(enc))
+            return finish(search, reached, hit)
+        except Overflow as wide:
+            bits = bits.copy()
+            bits[wide.places] *= 2
+            if bits.max() > MAX_BITS:
+                raise OutOfBudget("unbounded") from None
+        except Exception as problem:  # oxidd's DDMemoryError
+            if type(problem).__name__ != "DDMemoryError" and not isinstance(problem, MemoryError):
+                raise
+            if nodes >= most:
+                raise OutOfBudget("memory") from None
+            nodes = min(most, nodes * 8)
+
+
+def explore(net: Net, budget: Budget, *, liveness: bool = True, max_deadlocks: int = 10, progress=None,
+            seed_bounds=None, environment=frozenset()) -> Exploration:
+    started = time.perf_counter()
+
+    def finish(search: _Search, reached, _hit) -> Exploration:
+        enc = search.enc
+        any_enabled = enc.false
+        edges = 0
+        for tr in enc.transitions:
+            here = reached & tr.enabled
+            edges += enc.count(here)
+            any_enabled = any_enabled | here
+        dead = reached & ~any_enabled
+        n_dead = enc.count(dead)
+        deadlocks = []
+        remaining = dead
+        while len(deadlocks) < min(max_deadlocks, n_dead):
+            one = enc.state(enc.marking(remaining))
+            deadlocks.append(_witness(net, search.trace_to(one)))
+            remaining = remaining & ~one
+        bounds = {name: enc.field_max(reached, p) for p, name in enumerate(net.places)}
+        facts = dict(states=enc.count(reached), edges=edges, bounds=bounds,
+                     max_token_sum=enc.max_weighted(reached, np.ones(len(net.places), np.int64)),
+                     deadlock_free=n_dead == 0, deadlocks=tuple(deadlocks), n_deadlocks=n_dead,
+                     dead_transitions=tuple(net.transitions[tr.index] for tr in enc.transitions
+                                            if not (reached & tr.enabled).satisfiable()))
+        if liveness:
+            facts.update(_liveness(enc, reached, budget, started))
+        if environment:
+            env, fed = environment_places(net, environment)
+            quiet = reached
+            for tr in enc.transitions:
+                if not env[tr.index]:
+                    quiet = quiet & ~tr.enabled
+            for p in np.flatnonzero(fed):
+                quiet = quiet & enc.equals(int(p), 0)
+            facts["quiescent"] = enc.count(quiet)
+            if facts["quiescent"]:
+                facts["quiescent_witness"] = _witness(net, search.trace_to(enc.state(enc.marking(quiet))))
+        return Exploration("symbolic", None, True, None, facts["states"], seconds=time.perf_counter() - started,
+                           notes=(f"{search.rounds} chaining rounds, {enc.n_cur} state variables",), **facts)
+
+    try:
+        return _run(net, budget, seed_bounds, progress, finish)
+    except OutOfBudget as out:
+        return Exploration("symbolic", None, False, out.reason, 0, seconds=time.perf_counter() - started)
+
+
+def _chain(enc: Encoding, reached, start, step, budget: Budget, started: float):
+    """The closure of `start` inside `reached` under `step(transition, set)`
+    (image or pre-image), by chaining with local fixpoints, like the search."""
+    seen = start & reached
+    changed = True
+    while changed:
+        changed = False
+        for tr in enc.order:
+            while True:
+                grown = seen | (step(tr, seen) & reached)
+                if grown == seen:
+                    break
+                seen, changed = grown, True
+                if not tr.repeats:
+                    break
+        if budget.seconds is not None and time.perf_counter() - started > budget.seconds:
+            raise OutOfBudget("time")
+    return seen
+
+
+def _backward(enc: Encoding, reached, target, budget: Budget, started: float):
+    """The markings of `reached` from which some marking of `target` is reachable."""
+    return _chain(enc, reached, target, enc.preimage, budget, started)
+
+
+def _forward(enc: Encoding, reached, source, budget: Budget, started: float):
+    return _chain(enc, reached, source, enc.image, budget, started)
+
+
+def _liveness(enc: Encoding, reached, budget: Budget, started: float) -> dict:
+    try:
+        init = enc.state(enc.net.m0)
+        home = _backward(enc, reached, init, budget, started)
+        if home == reached:  # reversible: one terminal component, everything
+            live = [tr for tr in enc.transitions if (reached & tr.enabled).satisfiable()]
+            return dict(reversible=True, home_marking=True,
+                        live_transitions=tuple(enc.net.transitions[tr.index] for tr in live))
+        live = [tr for tr in enc.transitions
+                if _backward(enc, reached, reached & tr.enabled, budget, started) == reached]
+        # a terminal component below m0: walk down until forward(s) is inside backward(s)
+        state = init
+        while True:
+            forward = _forward(enc, reached, state, budget, started)
+            back = _backward(enc, reached, state, budget, started)
+            outside = forward & ~back
+            if not outside.satisfiable():
+                break
+            state = enc.state(enc.marking(outside))
+        unique = _backward(enc, reached, forward, budget, started) == reached
+        return dict(reversible=False, home_marking=unique,
+                    live_transitions=tuple(enc.net.transitions[tr.index] for tr in live))
+    except OutOfBudget:
+        return {}
+
+
+# --------------------------------------------------------------------------
+# Predicates
+
+
+class Atoms:
+    """What a predicate's `symbolic(atoms)` builds its set from."""
+
+    OPS = ("<", "<=", "==", "!=", ">=", ">")
+    MAX_PARTIAL_SUMS = 200_000
+
+    def __init__(self, enc: Encoding):
+        self.enc = enc
+        self.true, self.false = enc.true, enc.false
+        self._place = {p: i for i, p in enumerate(enc.net.places)}
+        self._transition = {t: i for i, t in enumerate(enc.net.transitions)}
+
+    def fireable(self, transition: str):
+        return self.enc.transitions[self._transition[transition]].enabled
+
+    def linear(self, coefficients: dict[str, int], op: str, constant: int):
+        """sum(coef * M(p)) op constant."""
+        if op not in self.OPS:
+            raise ValueError(f"unknown comparison {op!r}")
+        terms = sorted(((self._place[p], int(c)) for p, c in coefficients.items() if c), key=lambda x: x[0])
+        test = {"<": lambda s: s < constant, "<=": lambda s: s <= constant, "==": lambda s: s == constant,
+                "!=": lambda s: s != constant, ">=": lambda s: s >= constant, ">": lambda s: s > constant}[op]
+        enc = self.enc
+        if len(terms) == 1 and terms[0][1] == 1 and op in (">=", ">", "<", "<="):
+            p = terms[0][0]
+            at_least = {">=": constant, ">": constant + 1, "<": constant, "<=": constant + 1}[op]
+            out = enc.at_least(p, at_least)
+            return out if op in (">=", ">") else ~out
+        memo: dict = {}
+        work = [0]
+
+        def build(i: int, partial: int):
+            if i == len(terms):
+                return enc.true if test(partial) else enc.false
+            key = (i, partial)
+            if key not in memo:
+                work[0] += 1
+                if work[0] > self.MAX_PARTIAL_SUMS:
+                    raise OutOfBudget("predicate too large to encode")
+                p, c = terms[i]
+                out = enc.false
+                for value in range(int(enc.capacity[p]) + 1):
+                    out = out | (enc.equals(p, value) & build(i + 1, partial + c * value))
+                memo[key] = out
+            return memo[key]
+        return build(0, 0)
+
+
+def search(net: Net, predicate, budget: Budget, *, progress=None) -> SearchResult:
+    started = time.perf_counter()
+
+    def finish(found: _Search, reached, hit) -> SearchResult:
+        seconds = time.perf_counter() - started
+        if hit is None:
+            return SearchResult(False, None, "symbolic", None, found.enc.count(reached), True, None, seconds)
+        return SearchResult(True, _witness(net, found.trace_to(hit)), "symbolic", None, found.enc.count(reached),
+                            False, "found", seconds)
+
+    try:
+        return _run(net, budget, None, progress, finish, lambda enc: predicate.symbolic(Atoms(enc)))
+    except OutOfBudget as out:
+        return SearchResult(None, None, "symbolic", None, 0, False, out.reason, time.perf_counter() - started)
+
+
+def upper_bound(net: Net, weights: dict[str, int], budget: Budget) -> BoundResult:
+    w = np.zeros(len(net.places), np.int64)
+    for place, weight in weights.items():
+        w[net.index_of_place(place)] = weight
+
+    def finish(found: _Search, reached, _hit) -> BoundResult:
+        return BoundResult(found.enc.max_weighted(reached, w), True, "symbolic", None, found.enc.count(reached))
+
+    try:
+        return _run(net, budget, None, None, finish)
+    except OutOfBudget:
+        return BoundResult(None, False, "symbolic")

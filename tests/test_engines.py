@@ -1,0 +1,158 @@
+"""Every engine against the explicit one on random nets, through the one
+interface (pnc.analysis.engines): the same counts, bounds, deadlocks,
+liveness and search answers, and witnesses that replay on the full net."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from pnc.analysis.engines import Budget, explore, replay, search, upper_bound
+from pnc.analysis.engines.base import MarkingView
+from pnc.model.net import Net
+
+BUDGET = Budget(max_states=3000, seconds=60)
+
+
+@st.composite
+def nets(draw, max_places=5, max_transitions=5, max_weight=2, inhibitors=True):
+    """Random P/T nets (inhibitor arcs, no priorities: POR and symbolic do not encode the filter)."""
+    n_p = draw(st.integers(1, max_places))
+    n_t = draw(st.integers(1, max_transitions))
+    row = st.lists(st.integers(0, max_weight), min_size=n_p, max_size=n_p)
+    matrix = st.lists(row, min_size=n_t, max_size=n_t)
+    pre, post = np.array(draw(matrix)), np.array(draw(matrix))
+    inhibit = np.array(draw(matrix)) * np.array(draw(st.lists(st.lists(st.booleans(), min_size=n_p, max_size=n_p),
+                                                              min_size=n_t, max_size=n_t)))
+    inhibit = inhibit if inhibitors and draw(st.booleans()) else np.zeros_like(inhibit)
+    m0 = np.array(draw(st.lists(st.integers(0, 3), min_size=n_p, max_size=n_p)))
+    return Net.build("random", [f"p{i}" for i in range(n_p)], [f"t{i}" for i in range(n_t)],
+                     pre, post, inhibit, None, m0)
+
+
+def _dead(net: Net, marking_dict) -> bool:
+    marking = np.array([marking_dict.get(p, 0) for p in net.places])
+    return not net.fireable(marking).any()
+
+
+def _replays_to(net: Net, found) -> None:
+    end = replay(net, found.trace)
+    assert {p: int(v) for p, v in zip(net.places, end) if v} == found.marking
+
+
+@settings(max_examples=60, deadline=None)
+@given(nets())
+def test_symbolic_equals_explicit(net):
+    reference = explore(net, BUDGET, "explicit")
+    if not reference.complete:
+        return  # unbounded or too big for the reference: nothing to compare
+    found = explore(net, BUDGET, "symbolic")
+    assert found.complete and found.engine == "symbolic"
+    assert (found.states, found.edges, found.max_token_sum) == (reference.states, reference.edges,
+                                                                reference.max_token_sum)
+    assert found.bounds == reference.bounds
+    assert (found.deadlock_free, found.n_deadlocks) == (reference.deadlock_free, reference.n_deadlocks)
+    assert set(found.dead_transitions) == set(reference.dead_transitions)
+    assert set(found.live_transitions) == set(reference.live_transitions)
+    assert (found.reversible, found.home_marking) == (reference.reversible, reference.home_marking)
+    for dead in found.deadlocks:
+        _replays_to(net, dead)
+        assert _dead(net, dead.marking)
+
+
+@settings(max_examples=60, deadline=None)
+@given(nets(max_places=6, max_transitions=6))
+def test_stubborn_sets_keep_every_deadlock(net):
+    reference = explore(net, BUDGET, "explicit", max_deadlocks=10_000)
+    if not reference.complete:
+        return
+    reduced = explore(net, BUDGET, "por", max_deadlocks=10_000)
+    assert reduced.complete and reduced.reduction and reduced.explored <= reference.states
+    assert reduced.deadlock_free == reference.deadlock_free
+    assert {tuple(sorted(d.marking.items())) for d in reduced.deadlocks} == \
+        {tuple(sorted(d.marking.items())) for d in reference.deadlocks}
+    for dead in reduced.deadlocks:
+        _replays_to(net, dead)
+
+
+class AtLeast:
+    """A tiny predicate of the interface's protocol: M(place) >= k, or t fireable."""
+
+    def __init__(self, place=None, k=0, transition=None):
+        self.place, self.k, self.transition = place, k, transition
+        self.places = frozenset([place] if place else [])
+        self.transitions = frozenset([transition] if transition else [])
+
+    def evaluate(self, view: MarkingView) -> np.ndarray:
+        if self.transition:
+            return view.fireable(self.transition)
+        return view.tokens(self.place) >= self.k
+
+    def symbolic(self, atoms):
+        if self.transition:
+            return atoms.fireable(self.transition)
+        return atoms.linear({self.place: 1}, ">=", self.k)
+
+    def holds(self, net: Net, marking: dict) -> bool:
+        m = np.array([marking.get(p, 0) for p in net.places])
+        if self.transition:
+            return bool(net.fireable(m)[net.index_of_transition(self.transition)])
+        return m[net.index_of_place(self.place)] >= self.k
+
+
+@settings(max_examples=60, deadline=None)
+@given(nets(), st.integers(0, 5), st.integers(0, 4), st.booleans())
+def test_search_agrees_on_every_engine(net, which, k, by_transition):
+    reference = explore(net, BUDGET, "explicit")
+    if not reference.complete:
+        return
+    predicate = AtLeast(transition=net.transitions[which % len(net.transitions)]) if by_transition \
+        else AtLeast(net.places[which % len(net.places)], k)
+    if by_transition:
+        expected = predicate.transition not in reference.dead_transitions
+    else:
+        expected = reference.bounds[predicate.place] >= k
+    for engine in ("explicit", "symbolic", "por"):
+        answer = search(net, predicate, BUDGET, engine)
+        assert answer.found is expected, engine
+        if expected:
+            _replays_to(net, answer.witness)
+            assert predicate.holds(net, answer.witness.marking)
+
+
+@settings(max_examples=40, deadline=None)
+@given(nets(), st.lists(st.integers(0, 2), min_size=6, max_size=6))
+def test_upper_bounds_agree(net, weights):
+    reference = explore(net, BUDGET, "explicit")
+    if not reference.complete:
+        return
+    w = {p: weights[i] for i, p in enumerate(net.places)}
+    markings = reference.space.markings(np.arange(reference.states))
+    expected = int((markings @ np.array([w[p] for p in net.places])).max())
+    assert upper_bound(net, w, BUDGET, "explicit").value == expected
+    assert upper_bound(net, w, BUDGET, "symbolic").value == expected
+
+
+def test_counts_beyond_int64_are_exact():
+    # 40 independent two-place toggles: 2**40 markings; 70 of them: beyond int64
+    k = 70
+    pre = np.zeros((2 * k, 2 * k), np.int64)
+    post = np.zeros_like(pre)
+    for i in range(k):
+        pre[2 * i, 2 * i] = post[2 * i, 2 * i + 1] = 1
+        pre[2 * i + 1, 2 * i + 1] = post[2 * i + 1, 2 * i] = 1
+    m0 = np.array([1, 0] * k)
+    net = Net.build("toggles", [f"p{i}" for i in range(2 * k)], [f"t{i}" for i in range(2 * k)], pre, post, m0=m0)
+    found = explore(net, Budget(max_states=1000), "auto")
+    assert found.engine == "symbolic" and found.states == 2 ** k and isinstance(found.states, int)
+    assert found.edges == k * 2 ** k and found.deadlock_free is True and found.reversible is True
+
+
+def test_an_unknown_engine_is_a_clear_error():
+    from pnc.errors import PncError
+
+    net = Net.build("one", ["p"], ["t"], [[1]], [[1]], m0=np.array([1]))
+    with pytest.raises(PncError, match="unknown engine 'symbolc'"):
+        explore(net, BUDGET, "symbolc")
