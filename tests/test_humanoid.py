@@ -334,6 +334,13 @@ def test_analyse_verifies_every_module(tmp_path):
     assert composed["deadlock_free"] and composed["live"] and composed["reversible"] and composed["home_marking"]
     assert composed["bounds"]["pCommandsBuffer"] == 64 and composed["bounds"]["pHNbuffer"] == 8
     assert composed["quiescent_states"] == 1 and composed["quiescent_witness"]["trace"] == []
+    # the same predicate as the traces' `end quiescent` (pnc.model.interface.dead_end_reason)
+    from pnc.model.interface import dead_end_reason
+    from pnc.pipeline import load
+
+    model = load(MODEL).model
+    quiet = composed["quiescent_witness"]["marking"]
+    assert dead_end_reason(model, [quiet.get(p.name, 0) for p in model.places]) == "quiescent"
     assert "capacity 64" in composed["closure"][0]
 
 

@@ -22,13 +22,35 @@ from __future__ import annotations
 import time
 from dataclasses import replace
 
-from pnc.analysis.engines.base import (ENGINES, BoundResult, Budget, Exploration, MarkingView, Predicate,
-                                       SearchResult, Witness, replay)
+from pnc.analysis.engines.base import (
+    ENGINES,
+    BoundResult,
+    Budget,
+    Exploration,
+    MarkingView,
+    Predicate,
+    SearchResult,
+    Witness,
+    replay,
+)
 from pnc.errors import did_you_mean, error
 from pnc.model.net import Net
 
-__all__ = ["ENGINES", "Budget", "BoundResult", "Exploration", "MarkingView", "Predicate", "SearchResult",
-           "Witness", "explore", "search", "upper_bound", "replay", "check_engine"]
+__all__ = [
+    "ENGINES",
+    "BoundResult",
+    "Budget",
+    "Exploration",
+    "MarkingView",
+    "Predicate",
+    "SearchResult",
+    "Witness",
+    "check_engine",
+    "explore",
+    "replay",
+    "search",
+    "upper_bound",
+]
 
 
 #: `auto`: the explicit engine's first try, in states (a few seconds at most)
@@ -57,7 +79,7 @@ def _symbolic_applies(net: Net) -> bool:
     return not net.priority.any()
 
 
-def explore(net: Net, budget: Budget = Budget(), engine: str = "auto", *, liveness: bool = True,
+def explore(net: Net, budget: Budget | None = None, engine: str = "auto", *, liveness: bool = True,
             max_deadlocks: int = 10, progress=None, seed_bounds=None, bounded=None,
             environment=frozenset()) -> Exploration:
     """The reachable markings of `net` with the chosen engine (see the module
@@ -66,6 +88,7 @@ def explore(net: Net, budget: Budget = Budget(), engine: str = "auto", *, livene
     move and every place they feed is empty is *quiescent*, counted apart
     from deadlocks (where nothing at all can move)."""
     check_engine(engine)
+    budget = budget or Budget()
     started = time.perf_counter()
     options = dict(liveness=liveness, max_deadlocks=max_deadlocks, environment=environment)
     if engine == "explicit":
@@ -132,9 +155,10 @@ def _then_por(net, earlier: Exploration, budget, started, max_deadlocks, progres
     return reduced
 
 
-def search(net: Net, predicate, budget: Budget = Budget(), engine: str = "auto", *, progress=None) -> SearchResult:
+def search(net: Net, predicate, budget: Budget | None = None, engine: str = "auto", *, progress=None) -> SearchResult:
     """EF `predicate` (pnc.analysis.engines.base.Predicate) on `net`."""
     check_engine(engine)
+    budget = budget or Budget()
     started = time.perf_counter()
     if engine in ("auto", "explicit"):
         from pnc.analysis.engines import explicit
@@ -157,9 +181,10 @@ def search(net: Net, predicate, budget: Budget = Budget(), engine: str = "auto",
     return reduced if engine == "por" or reduced.found is not None else found
 
 
-def upper_bound(net: Net, weights: dict[str, int], budget: Budget = Budget(), engine: str = "auto") -> BoundResult:
+def upper_bound(net: Net, weights: dict[str, int], budget: Budget | None = None, engine: str = "auto") -> BoundResult:
     """max over reachable M of sum(weights[p] * M(p))."""
     check_engine(engine)
+    budget = budget or Budget()
     started = time.perf_counter()
     if engine == "por":
         raise error("partial-order reduction does not preserve bounds; use explicit, symbolic or auto")

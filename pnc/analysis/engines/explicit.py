@@ -6,10 +6,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from pnc.analysis.engines.base import (Budget, BoundResult, Exploration, MarkingView, SearchResult,
-                                       environment_places, witness)
+from pnc.analysis.engines.base import (
+    BoundResult,
+    Budget,
+    Exploration,
+    MarkingView,
+    SearchResult,
+    environment_places,
+    witness,
+)
 from pnc.analysis.liveness import analyse_graph, live_transitions
-from pnc.analysis.reachability import EnablingRule, StateSpace, explore as explore_graph
+from pnc.analysis.reachability import EnablingRule, StateSpace
+from pnc.analysis.reachability import explore as explore_graph
 from pnc.model.net import Net, priority_filter
 
 
@@ -56,7 +64,7 @@ def explore(net: Net, budget: Budget, *, liveness: bool = True, max_deadlocks: i
     deadlocks = tuple(witness(net, space.path(int(s))) for s in space.dead_states[:max_deadlocks])
     facts = dict(engine="explicit", reduction=None, complete=space.complete, stop_reason=space.stop_reason,
                  explored=int(space.n_states), deadlocks=deadlocks, seconds=space.seconds, space=space,
-                 n_deadlocks=int(len(space.dead_states)) if space.complete else None)
+                 n_deadlocks=len(space.dead_states) if space.complete else None)
     if space.dead_states.size:
         facts["deadlock_free"] = False
     if not space.complete:

@@ -38,7 +38,13 @@ from collections import deque
 
 import numpy as np
 
-from pnc.analysis.engines.base import Budget, Exploration, MarkingView, SearchResult, witness
+from pnc.analysis.engines.base import (
+    Budget,
+    Exploration,
+    MarkingView,
+    SearchResult,
+    witness,
+)
 from pnc.errors import error
 from pnc.model.net import Net
 

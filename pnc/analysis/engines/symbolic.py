@@ -39,8 +39,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pnc.analysis.engines.base import (BoundResult, Budget, Exploration, SearchResult, Witness,
-                                       environment_places, marking_dict)
+from pnc.analysis.engines.base import (
+    BoundResult,
+    Budget,
+    Exploration,
+    SearchResult,
+    Witness,
+    environment_places,
+    marking_dict,
+)
 from pnc.model.net import Net
 
 MAX_BITS = 24          # a field wider than this means "too wide to encode" (likely unbounded)
