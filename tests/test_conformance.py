@@ -15,6 +15,7 @@ from pnc.analysis.analyse import analyse_model
 from pnc.cli import main
 from pnc.model.net import net_of
 from pnc.frontend.pnml import read_pnml
+from pnc.analysis.engines import replay
 from pnc.analysis.reachability import explore
 
 from conftest import MCC
@@ -73,3 +74,28 @@ def test_cli_json_on_a_million_state_net(capsys):
     assert result["bounds"] and set(result["bounds"].values()) == {1}
     assert result["live"] is False and result["reversible"] is False
     assert all(d["trace"] for d in result["deadlocks"])
+
+
+LARGE = sorted((MCC / "large").glob("*.pnml"))
+INDEX = {r["model_name"]: r for r in csv.DictReader((MCC / "ORACLE_INDEX_PT.tsv").open(), delimiter="\t")}
+
+
+@pytest.mark.parametrize("path", LARGE, ids=[p.stem for p in LARGE])
+def test_decision_diagrams_match_the_oracle_beyond_explicit_reach(path):
+    """States (up to 7.2e23), firings, bounds, max token sum and the deadlock verdict, exactly."""
+    from pnc.analysis.engines import Budget, explore as explore_with
+
+    row = INDEX[path.stem]
+    net = net_of(read_pnml(path))
+    found = explore_with(net, Budget(seconds=300), "symbolic", liveness=False)
+    assert found.complete and found.engine == "symbolic"
+    assert (found.states, found.edges, max(found.bounds.values()), found.max_token_sum, not found.deadlock_free) == \
+        (int(row["states"]), int(row["firings"]), int(row["max_tokens_in_place"]), int(row["max_token_sum"]),
+         row["deadlock"] == "TRUE")
+    for dead in found.deadlocks:  # witnesses replay on the full net
+        end = replay(net, dead.trace)
+        assert not net.fireable(end).any()
+
+
+def test_the_large_nets_are_there():
+    assert len(LARGE) == 7 and all(p.stem in INDEX for p in LARGE)

@@ -93,11 +93,12 @@ class Encoding:
         total = int(self.bits.sum())
         self.manager.add_vars(2 * total)
         self.n_cur = total
-        self.cur, self.nxt, k = [], [], 0
-        for b in self.bits:
-            self.cur.append([2 * (k + i) for i in range(b)])
-            self.nxt.append([2 * (k + i) + 1 for i in range(b)])
-            k += int(b)
+        self.cur, self.nxt = [[] for _ in self.bits], [[] for _ in self.bits]
+        k = 0
+        for p in place_order(net):
+            self.cur[p] = [2 * (k + i) for i in range(self.bits[p])]
+            self.nxt[p] = [2 * (k + i) + 1 for i in range(self.bits[p])]
+            k += int(self.bits[p])
         self.true, self.false = self.manager.true(), self.manager.false()
         self.capacity = (np.int64(1) << self.bits) - 1
         self.transitions = [self._transition(t) for t in range(len(net.transitions))]
@@ -105,7 +106,7 @@ class Encoding:
         # touches (as saturation works bottom-up); measured on the composed
         # humanoid it is 15x faster than the net's order
         touched = (net.pre > 0) | (net.post > 0) | (net.inhibit > 0)
-        top = [int(np.flatnonzero(row).min()) if row.any() else len(net.places) for row in touched]
+        top = [min((self.cur[p][0] for p in np.flatnonzero(row)), default=2 * total) for row in touched]
         self.order = [self.transitions[t] for t in sorted(range(len(top)), key=lambda t: -top[t])]
 
     # ---- building blocks --------------------------------------------------
@@ -251,6 +252,49 @@ class Encoding:
             return best(states, 0)
         finally:
             sys.setrecursionlimit(limit)
+
+
+def _span(touched: np.ndarray, position: np.ndarray) -> int:
+    """Sum over transitions of the distance between the first and last place they touch."""
+    spans = 0
+    for row in touched:
+        where = position[row]
+        if len(where):
+            spans += int(where.max() - where.min())
+    return spans
+
+
+def place_order(net: Net, rounds: int = 24) -> list[int]:
+    """The places' order in the diagram: the net's own (a model keeps a
+    module's places together) unless the FORCE heuristic (Aloul, Markov and
+    Sakallah 2003: move each place to the mean centre of the transitions
+    touching it, repeatedly) makes the transitions' spans smaller.  Chaining
+    and image sizes both grow with the span; PNML files list places in any
+    order (the MCC's philosophers list all forks first)."""
+    n = len(net.places)
+    touched = [np.flatnonzero(row) for row in (net.pre > 0) | (net.post > 0) | (net.inhibit > 0)]
+    touched = [row for row in touched if len(row)]
+    if n < 3 or not touched:
+        return list(range(n))
+    best = np.arange(n)
+    best_span = _span(touched, best)
+    position = best.astype(np.float64)
+    for _ in range(rounds):
+        centre = np.zeros(n)
+        weight = np.zeros(n)
+        for row in touched:
+            c = position[row].mean()
+            centre[row] += c
+            weight[row] += 1
+        moved = np.where(weight > 0, centre / np.maximum(weight, 1), position)
+        order = np.argsort(moved, kind="stable")
+        rank = np.empty(n, np.int64)
+        rank[order] = np.arange(n)
+        span = _span(touched, rank)
+        if span < best_span:
+            best, best_span = rank.copy(), span
+        position = rank.astype(np.float64)
+    return [int(p) for p in np.argsort(best, kind="stable")]
 
 
 # --------------------------------------------------------------------------
