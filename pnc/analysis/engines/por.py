@@ -76,21 +76,24 @@ class _Structure:
     def stubborn(self, marking, enabled: list[int], visible: set[int] | None) -> list[int]:
         """The enabled members of a stubborn set (the smallest of a few seeds)."""
         best = None
+        enabled_set = set(enabled)
         for seed in enabled[:SEEDS]:
-            chosen = self._closure(marking, seed, visible)
-            members = [t for t in enabled if t in chosen]
+            members = self._closure(marking, seed, visible, enabled_set)
             if best is None or len(members) < len(best):
                 best = members
             if len(best) == 1:
                 break
-        return best
+        return sorted(best)
 
-    def _closure(self, marking, seed: int, visible: set[int] | None) -> set[int]:
+    def _closure(self, marking, seed: int, visible: set[int] | None, enabled: set[int]) -> set[int]:
+        """The enabled members of the closure of {seed}; stops as soon as it
+        holds every enabled transition (nothing left to reduce)."""
         chosen, work = {seed}, [seed]
+        members = {seed}
         added_visible = False
         while work:
             t = work.pop()
-            if self._enabled(marking, t):
+            if t in enabled:
                 more = self.conflicts[t]
                 if visible is not None and not added_visible and t in visible:
                     added_visible = True
@@ -101,7 +104,11 @@ class _Structure:
                 if u not in chosen:
                     chosen.add(u)
                     work.append(u)
-        return chosen
+                    if u in enabled:
+                        members.add(u)
+                        if len(members) == len(enabled):
+                            return members
+        return members
 
     def _enabled(self, marking, t: int) -> bool:
         return all(marking[p] >= w for p, w in self.inputs[t]) and \
@@ -149,7 +156,9 @@ def _reduced_bfs(net: Net, budget: Budget, visible: set[int] | None, goal=None, 
             found = state
             stop = "found"
             break
-        enabled = [t for t in range(len(net.transitions)) if structure._enabled(marking, t)]
+        row = np.asarray(marking)
+        enabled = np.flatnonzero((row >= net.pre).all(axis=1)
+                                 & ~((net.inhibit > 0) & (row >= net.inhibit)).any(axis=1)).tolist()
         if not enabled:
             dead.append(state)
             continue
