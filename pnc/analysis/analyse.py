@@ -25,16 +25,16 @@ from pnc.version import __version__
 from pnc.analysis.coverability import karp_miller
 from pnc.errors import did_you_mean, error
 from pnc.analysis.invariants import conservativeness, p_invariants, structural_bounds, t_invariants
-from pnc.analysis.liveness import analyse_graph, live_transitions
 from pnc.model import Arc, Model, Module, Transition
 from pnc.model.interface import flows, input_places
-from pnc.model.net import Net, net_of, priority_filter
+from pnc.model.net import Net, net_of
+from pnc.analysis import engines
 from pnc.analysis.progress import progress_for
-from pnc.analysis.properties import PropertyObserver, timed_answer
+from pnc.analysis.properties import PropertyObserver, check_after, engine_answer, timed_answer
+from pnc.analysis.reachability import StateSpace, explore
+from pnc.analysis.results import Deadlock, Report, ScopeResult
 from pnc.analysis.timed import check_timed, required_split, split_net, timed_split
 from pnc.analysis.witnesses import earliest_covering, shorten_loop, shortest_loop
-from pnc.analysis.reachability import EnablingRule, StateSpace, explore
-from pnc.analysis.results import Deadlock, Report, ScopeResult
 
 DEFAULT_MAX_STATES = 5_000_000
 INVARIANT_SECONDS = 2.0
@@ -60,11 +60,16 @@ def _with_environment(model: Model, name: str, places, transitions, arcs, feed, 
     env_t, env_arcs, notes = [], [], []
     for place in feed:
         t = _fresh(f"env>{place}", taken)
-        need = max([a.weight for a in arcs if a.source == place and not a.inhibitor], default=1)
+        capacity = model.place(place).capacity
+        need = capacity or max([a.weight for a in arcs if a.source == place and not a.inhibitor], default=1)
         env_t.append(Transition(t, model.place(place).span, module="<environment>"))
         env_arcs += [Arc(place, t, need, inhibitor=True), Arc(t, place, 1)]
-        notes.append(f"{place}: fed by {t} (one token whenever it holds fewer than {need})"
-                     if need > 1 else f"{place}: fed by {t} (one token whenever it is empty)")
+        if capacity:
+            notes.append(f"{place}: fed by {t} (pushes one token at a time while the queue has room: "
+                         f"fewer than its capacity {capacity})")
+        else:
+            notes.append(f"{place}: fed by {t} (one token whenever it holds fewer than {need})"
+                         if need > 1 else f"{place}: fed by {t} (one token whenever it is empty)")
     for place in drain:
         t = _fresh(f"{place}>env", taken)
         env_t.append(Transition(t, model.place(place).span, module="<environment>"))
@@ -124,33 +129,6 @@ def _guarded(model: Model) -> list[str]:
     return [lg.transition for lg in model.logic if lg.guard is not None or lg.selects or lg.firing_time is not None]
 
 
-def _fireable_in(net: Net, space: StateSpace):
-    rule = EnablingRule.of(net)
-
-    def fireable(states: np.ndarray) -> np.ndarray:
-        found = np.zeros(len(net.transitions), bool)
-        step = max(1024, (1 << 21) // max(1, len(net.places)))
-        for a in range(0, len(states), step):
-            marking_t = space.layout.unpack_t(space.keys[states[a:a + step]], np.int64)
-            found |= priority_filter(net, np.ascontiguousarray(rule.enabled_t(marking_t).T)).any(axis=0)
-        return found
-    return fireable
-
-
-def _marking_dict(net: Net, marking) -> dict[str, int]:
-    return {net.places[p]: int(v) for p, v in enumerate(marking) if v}
-
-
-def _deadlocks(net: Net, space: StateSpace, cap: int) -> list[Deadlock]:
-    found = []
-    for state in space.dead_states[:cap]:
-        trace = space.path(int(state))
-        found.append(Deadlock(_marking_dict(net, space.marking(int(state))),
-                              tuple(net.transitions[t] for t in trace),
-                              tuple(str(net.transition_spans[t]) for t in trace)))
-    return found
-
-
 def skeleton(model: Model, priorities: str = "ignored") -> Net:
     """The net the analysis explores.  By default priorities are ignored: in
     the timed semantics a busy higher-priority transition lets lower ones
@@ -166,76 +144,108 @@ def skeleton(model: Model, priorities: str = "ignored") -> Net:
 
 def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_states=DEFAULT_MAX_STATES,
                   max_memory_mib=4096, max_deadlocks=10, progress=False, priorities="ignored",
-                  properties=(), properties_only=False) -> ScopeResult:
-    """The verdicts of one closed scope, and its `properties` checked in the
-    same exploration.  `properties_only`: nothing else, and the search stops
-    as soon as every property is decided.  `progress`: True for a bar on a
-    terminal, or a callable (pnc.analysis.progress)."""
+                  engine="auto", seconds: float | None = None, properties=(),
+                  properties_only=False) -> ScopeResult:
+    """The verdicts of one closed scope, and its `properties`.  `properties_only`:
+    nothing else, and the search stops as soon as every property is decided.
+    `progress`: True for a bar on a terminal, or a callable (pnc.analysis.progress)."""
     report = progress_for(progress, f"{scope} {model.name}", max_states)
     try:
         report({"phase": "invariants"})
         net = skeleton(model, priorities)
         p_inv = p_invariants(net, seconds=INVARIANT_SECONDS)
         inv_bounds, bound_reasons = structural_bounds(net, p_inv)
-        observer = PropertyObserver(net, list(properties), inv_bounds, stop_when_decided=properties_only,
-                                    invariants=p_inv.vectors)
-        limits = dict(max_states=max_states, max_memory_mib=max_memory_mib, progress=report)
+        budget = engines.Budget(max_states, max_memory_mib, seconds)
         if properties_only:
-            return _properties_scope(scope, model, net, observer, inv_bounds, environment, closure, limits)
+            return _properties_scope(scope, model, net, list(properties), (inv_bounds, p_inv.vectors),
+                                     environment, closure, budget, engine, report)
         t_inv = t_invariants(net, seconds=INVARIANT_SECONDS)
         seed = np.array([b if b is not None else 1 for b in inv_bounds], np.int64)
-        space = explore(net, bounds=seed, observer=observer if observer.open else None, **limits)
+        bounded = np.array([b is not None for b in inv_bounds], bool)
+        found = engines.explore(net, budget, engine, max_deadlocks=max_deadlocks, progress=report,
+                                seed_bounds=seed, bounded=bounded, environment=frozenset(environment))
         own = [i for i, t in enumerate(model.transitions) if t.name not in set(environment)]
-        facts = _exploration_facts(scope, model, net, space, (p_inv, t_inv), environment, closure, max_deadlocks)
-        facts["properties"] = observer.results(space)
-        if space.complete:
-            report({"phase": "liveness"})
-            facts.update(_complete_facts(net, space, own))
-        elif space.stop_reason == "unbounded":
+        facts = _exploration_facts(scope, model, net, found, (p_inv, t_inv), environment, closure)
+        if found.complete and found.engine == "por":
+            facts.update(_partial_facts(net, found.space, inv_bounds), deadlock_free=found.deadlock_free)
+        elif found.complete:
+            facts.update(_complete_facts(net, found, own))
+            facts.update(_quiescence(model, net, found, environment))
+        elif found.stop_reason == "unbounded":
             report({"phase": "coverability"})
-            facts.update(_unbounded_facts(net, space, own, inv_bounds, max_deadlocks))
+            facts.update(_unbounded_facts(net, found.space, own, inv_bounds, max_deadlocks))
         else:
-            facts.update(_partial_facts(net, space, inv_bounds))
+            facts.update(_partial_facts(net, found.space, inv_bounds))
             facts["bound_reasons"] = {net.places[p]: why for p, why in enumerate(bound_reasons) if why}
-        timed_limits = dict(limits, max_deadlocks=max_deadlocks,
+        report({"phase": "properties"})
+        facts["properties"] = check_after(net, list(properties), inv_bounds, p_inv.vectors, found, budget, engine,
+                                          report)
+        timed_limits = dict(budget=_timed_budget(budget, found), engine=_timed_engine(engine, found),
+                            max_deadlocks=max_deadlocks,
                             progress=lambda event: report({**event, "phase": "timed runs (split net)"}))
         facts.update(_timed_facts(model, facts, (inv_bounds, p_inv.vectors), own, list(properties),
                                   priorities == "filter", timed_limits))
         facts.update(_deadlock_consequences(net, facts))
         if not own:  # a scope of places only (a shared resource): no behaviour of its own to judge
-            facts.update(deadlock_free=None, deadlocks=[], live=None, reversible=None, home_marking=None)
+            facts.update(deadlock_free=None, deadlocks=[], live=None, reversible=None, home_marking=None,
+                         quiescent_states=None)
         return ScopeResult(**facts)
     finally:
         getattr(report, "close", lambda: None)()
 
 
-def _properties_scope(scope, model, net, observer, inv_bounds, environment, closure, limits) -> ScopeResult:
-    """--properties-only: one exploration, stopped once every property is decided."""
+#: the split net's exploration gets this many times the atomic one's time (at least TIMED_MIN_SECONDS)
+TIMED_TIME_FACTOR, TIMED_MIN_SECONDS = 3.0, 10.0
+
+
+def _timed_budget(budget: engines.Budget, found) -> engines.Budget:
+    """The split net has more states than the atomic graph; its exploration is
+    an extra answer, so it may not cost much more than the atomic one did."""
+    allowed = max(TIMED_MIN_SECONDS, TIMED_TIME_FACTOR * found.seconds)
+    return replace(budget, seconds=allowed if budget.seconds is None else min(budget.seconds, allowed))
+
+
+def _timed_engine(engine: str, found) -> str:
+    """The engine that answered the atomic graph answers the split net (under
+    `auto`): trying the others again there costs their whole budgets."""
+    return found.engine if engine == "auto" else engine
+
+
+def _properties_scope(scope, model, net, properties, structure, environment, closure, budget, engine,
+                      report) -> ScopeResult:
+    """--properties-only: one explicit exploration, stopped once every property
+    is decided; what it leaves open goes to the chosen engine."""
+    inv_bounds, invariants = structure
+    observer = PropertyObserver(net, properties, inv_bounds, invariants=invariants)
     seed = np.array([b if b is not None else 1 for b in inv_bounds], np.int64)
     space = explore(net, bounds=seed, record_graph=False, observer=observer if observer.open else lambda *_: True,
-                    **limits)
+                    max_states=budget.max_states, max_memory_mib=budget.max_memory_mib, progress=report)
+    results = observer.results(space)
+    if engine != "explicit" and not space.complete:
+        results = [engine_answer(p, net, budget, engine, report) if r.value is None else r
+                   for p, r in zip(properties, results)]
     return ScopeResult(scope, model.name, len(net.places), len(net.transitions), space.complete,
                        space.stop_reason, round(space.seconds, 3), explored_states=space.n_states,
                        environment=list(environment), closure=list(closure),
-                       properties=observer.results(space), properties_only=True)
+                       properties=results, properties_only=True)
 
 
-def _exploration_facts(scope, model, net, space, invariants, environment, closure, max_deadlocks) -> dict:
-    """What every scope reports, complete or not."""
+def _exploration_facts(scope, model, net, found, invariants, environment, closure) -> dict:
+    """What every scope reports, whatever the engine found."""
     p_inv, t_inv = invariants
     conservative, strictly = conservativeness(net, p_inv)
     facts = dict(
         scope=scope, name=model.name, places=len(net.places), transitions=len(net.transitions),
-        complete=space.complete, stop_reason=space.stop_reason, seconds=round(space.seconds, 3),
+        complete=found.complete, stop_reason=found.stop_reason, seconds=round(found.seconds, 3),
         p_invariants=[{net.places[p]: c for p, c in enumerate(y) if c} for y in p_inv.vectors],
         t_invariants=[{net.transitions[t]: c for t, c in enumerate(x) if c} for x in t_inv.vectors],
         invariants_complete={"p": p_inv.complete, "t": t_inv.complete},
         conservative=conservative, strictly_conservative=strictly,
         guarded_transitions=_guarded(model), environment=list(environment), closure=list(closure),
-        deadlocks=_deadlocks(net, space, max_deadlocks), explored_states=space.n_states,
-        priorities=priorities_of(model, net),
+        deadlocks=[_deadlock(net, w) for w in found.deadlocks], explored_states=found.explored,
+        priorities=priorities_of(model, net), engine=found.engine, reduction=found.reduction,
     )
-    if space.dead_states.size:
+    if found.deadlock_free is False:
         facts.update(deadlock_free=False, live=False)
     return facts
 
@@ -246,6 +256,21 @@ def priorities_of(model: Model, net: Net) -> str:
     return "filter" if net.priority.any() else "ignored"
 
 
+def _deadlock(net: Net, found: engines.Witness) -> Deadlock:
+    index = {t: i for i, t in enumerate(net.transitions)}
+    return Deadlock(found.marking, found.trace, tuple(str(net.transition_spans[index[t]]) for t in found.trace))
+
+
+def _quiescence(model: Model, net: Net, found: engines.Exploration, environment) -> dict:
+    """Markings where only the environment can move and every input place is
+    empty: the controller waits for its environment (not a deadlock)."""
+    if not environment or found.quiescent is None:
+        return {}
+    return dict(quiescent_states=found.quiescent,
+                quiescent_witness=None if found.quiescent_witness is None else
+                {"marking": found.quiescent_witness.marking, "trace": list(found.quiescent_witness.trace)})
+
+
 def _deadlock_consequences(net: Net, facts: dict) -> dict:
     """What reachable deadlocks decide even where the graph is not complete:
     from a dead marking other than m0, m0 is out of reach (not reversible);
@@ -253,7 +278,7 @@ def _deadlock_consequences(net: Net, facts: dict) -> dict:
     home marking)."""
     if facts.get("reversible") is not None and facts.get("home_marking") is not None:
         return {}
-    start = _marking_dict(net, net.m0)
+    start = {net.places[p]: int(v) for p, v in enumerate(net.m0) if v}
     dead = [d.marking for d in facts.get("deadlocks", [])]
     out = {}
     if facts.get("reversible") is None and any(m != start for m in dead):
@@ -283,7 +308,7 @@ def _timed_facts(model: Model, facts: dict, structure, own: list[int], propertie
         out = {"semantics": _semantics(facts, covered=True, timed_deadlock_free=facts.get("deadlock_free"))}
     else:
         skip = "" if facts["complete"] or facts["stop_reason"] == "unbounded" else \
-            f"the split net was not explored: the atomic graph already stopped ({facts['stop_reason']})"
+            f"the split net was not explored: the atomic exploration already stopped ({facts['stop_reason']})"
         check = check_timed(base, split, properties, inv_bounds, invariants, **limits, skip=skip)
         timed = {r.id: timed_answer(r, "split net") for r in check.properties}
         own_names = {base.transitions[t] for t in own}
@@ -348,23 +373,24 @@ def _bounds_facts(net: Net, bounds: list[int | None], omega: set[int] = frozense
     return dict(bounds=shown, bounded=bounded, k_bound=k, safe=safe)
 
 
-def _complete_facts(net: Net, space: StateSpace, own: list[int]) -> dict:
-    facts = _bounds_facts(net, [int(v) for v in space.place_max], exact=True)
-    graph = analyse_graph(space.indptr, space.successors)
-    dead = [net.transitions[t] for t in own if not space.fired[t]]
+def _complete_facts(net: Net, found: engines.Exploration, own: list[int]) -> dict:
+    facts = _bounds_facts(net, [found.bounds[p] for p in net.places], exact=True)
+    own_names = [net.transitions[t] for t in own]
+    dead = [t for t in own_names if t in set(found.dead_transitions or ())]
     live = None
-    if graph.terminal_components is not None:
-        live_mask = live_transitions(graph.terminal_components, _fireable_in(net, space))
-        live = [net.transitions[t] for t in own if live_mask[t]]
-    elif space.dead_states.size:
+    if found.live_transitions is not None:
+        live = [t for t in own_names if t in set(found.live_transitions)]
+    elif found.deadlock_free is False:
         live = []
-    facts.update(states=space.n_states, edges=space.n_edges, max_token_sum=space.max_token_sum,
-                 deadlock_free=not space.dead_states.size, dead_transitions=dead,
+    graph = found.graph
+    facts.update(states=found.states, edges=found.edges, max_token_sum=found.max_token_sum,
+                 deadlock_free=found.deadlock_free, dead_transitions=dead,
                  live_transitions=live, live=None if live is None else len(live) == len(own),
-                 reversible=graph.reversible, terminal_components=graph.n_terminal,
-                 home_marking=None if graph.home_states is None else bool(len(graph.home_states)),
-                 home_states=None if graph.home_states is None else int(len(graph.home_states)),
-                 bytes_per_state=round(space.bytes_per_state(), 1))
+                 reversible=found.reversible,
+                 terminal_components=None if graph is None else graph.n_terminal,
+                 home_marking=found.home_marking,
+                 home_states=None if graph is None or graph.home_states is None else int(len(graph.home_states)),
+                 bytes_per_state=None if found.space is None else round(found.space.bytes_per_state(), 1))
     return facts
 
 
@@ -425,10 +451,11 @@ def _coverability_deadlocks(net: Net, cover, cap: int) -> list[Deadlock]:
     return found
 
 
-def _partial_facts(net: Net, space: StateSpace, inv_bounds: list[int | None]) -> dict:
+def _partial_facts(net: Net, space: StateSpace | None, inv_bounds: list[int | None]) -> dict:
     """Stopped by --max-states or the memory guard: only what is proven."""
     facts = _bounds_facts(net, inv_bounds)
-    facts["observed_max"] = {net.places[p]: int(v) for p, v in enumerate(space.place_max)}
+    if space is not None:
+        facts["observed_max"] = {net.places[p]: int(v) for p, v in enumerate(space.place_max)}
     return facts
 
 
@@ -438,7 +465,7 @@ def _partial_facts(net: Net, space: StateSpace, inv_bounds: list[int | None]) ->
 
 def analyse_model(model: Model, *, module: str | None = None, max_states: int = DEFAULT_MAX_STATES,
                   max_memory_mib: int = 4096, max_deadlocks: int = 10, progress: bool = False,
-                  priorities: str = "ignored", properties_only: bool = False) -> Report:
+                  priorities: str = "ignored", engine: str = "auto", properties_only: bool = False) -> Report:
     """Analyse every module (closed by its ports) and the composed model, or
     only `module`.  A model of one module (a PNML net) gives one result.
     Each scope checks the properties declared for it: a module its own, the
@@ -447,8 +474,9 @@ def analyse_model(model: Model, *, module: str | None = None, max_states: int = 
         raise error(f"expected a positive number for --max-states, found {max_states}")
     if priorities not in ("ignored", "filter"):
         raise error(f"expected 'ignored' or 'filter' for priorities, found {priorities!r}")
+    engines.check_engine(engine)
     options = dict(max_states=max_states, max_memory_mib=max_memory_mib, max_deadlocks=max_deadlocks,
-                   progress=progress, priorities=priorities, properties_only=properties_only)
+                   progress=progress, priorities=priorities, engine=engine, properties_only=properties_only)
     names = [m.name for m in model.modules]
     if module is not None:
         if module not in names:

@@ -302,3 +302,69 @@ def check_properties(net: Net, properties: list[Property], *, bounds: list[int |
     space = explore(net, max_states=max_states, max_memory_mib=max_memory_mib, record_graph=False,
                     bounds=seed, progress=progress, observer=observer)
     return observer.results(space)
+
+
+# --------------------------------------------------------------------------
+# 3. after an engine's exploration (pnc.analysis.engines)
+
+
+def observe_space(observer: PropertyObserver, net: Net, space) -> None:
+    """Feed the states an explicit exploration stored to `observer`, in BFS
+    order and in chunks, as the explorer would have (ids, so witnesses are
+    the space's shortest paths)."""
+    from pnc.analysis.reachability import EnablingRule
+    from pnc.model.net import priority_filter
+
+    rule = EnablingRule.of(net)
+    step = max(1024, (1 << 21) // max(1, len(net.places), len(net.transitions)))
+    for first in range(0, space.n_states, step):
+        marking_t = space.layout.unpack_t(space.keys[first:first + step], np.int64)
+        fireable = priority_filter(net, np.ascontiguousarray(rule.enabled_t(marking_t).T))
+        if observer(first, marking_t, fireable) or not observer.open:
+            return
+
+
+def check_after(net: Net, properties: list[Property], bounds, invariants, found, budget, engine: str = "auto",
+                progress=None) -> list[PropertyResult]:
+    """Every property of a scope that `found` (an engines.Exploration of
+    `net`) explored: structural answers first, then the explicit states it
+    stored, then, for what is still open, the engine that answered when it
+    was not the explicit one (the symbolic engine decides EF/AG and bounds
+    where the explicit graph does not fit)."""
+    observer = PropertyObserver(net, properties, bounds, stop_when_decided=False, invariants=invariants)
+    space = getattr(found, "space", None)
+    if observer.open and space is not None:
+        observe_space(observer, net, space)
+    why = f"the {found.engine} engine stopped ({found.stop_reason})" if found is not None else "not explored"
+    results = observer.results(space, why)
+    if found is None or found.engine not in ("symbolic", "por"):
+        return results  # the explicit engine stored what it saw; `auto` already tried the others
+    return [engine_answer(prop, net, budget, found.engine, progress) if result.value is None else result
+            for prop, result in zip(properties, results)]
+
+
+def engine_answer(prop: Property, net: Net, budget, engine: str, progress=None) -> PropertyResult:
+    """One property from pnc.analysis.engines' search / upper_bound."""
+    from pnc.analysis import engines
+    from pnc.analysis.formulas import Predicate
+    from pnc.errors import PncError
+
+    try:
+        if prop.kind == "bound":
+            if engine == "por":
+                return _answer(prop, UNKNOWN, None, reason="partial-order reduction does not preserve bounds")
+            bound = engines.upper_bound(net, {p: 1 for p in dict.fromkeys(prop.places)}, budget, engine)
+            witness = None if bound.witness is None else tuple(bound.witness.trace)
+            return _answer(prop, bound.value, bound.engine if bound.value is not None else None, witness=witness,
+                           reason=None if bound.value is not None else f"the {bound.engine} engine stopped")
+        predicate = Predicate(prop.formula, net)
+        asked = predicate if prop.kind == "EF" else predicate.negated()
+        found = engines.search(net, asked, budget, engine, progress=progress)
+    except PncError as problem:  # e.g. an engine that cannot encode this net
+        return _answer(prop, UNKNOWN, None, reason=problem.diagnostics[0].message)
+    if found.found is None:
+        return _answer(prop, UNKNOWN, None, reason=f"the {found.engine} engine stopped ({found.stop_reason})")
+    value = found.found if prop.kind == "EF" else not found.found
+    witness = tuple(found.witness.trace) if found.found and found.witness is not None else None
+    method = found.engine + (f", {found.reduction}" if found.reduction else "")
+    return _answer(prop, value, method, witness=witness)

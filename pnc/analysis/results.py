@@ -10,7 +10,7 @@ from dataclasses import asdict, dataclass, field
 #: verdicts that describe the P/T skeleton only when transitions carry run-time
 #: logic (a guard can add a deadlock or kill a transition; it cannot add tokens)
 SKELETON_ONLY = ("deadlock_free", "deadlocks", "live", "live_transitions", "reversible", "home_marking",
-                 "states", "edges")
+                 "states", "edges", "quiescent_states")
 
 
 @dataclass(frozen=True)
@@ -67,6 +67,10 @@ class ScopeResult:
     timed: dict | None = None       # the split net's verdicts, where the atomic graph does not cover the timed runs
     untimed_bounds: dict | None = None  # the atomic graph's maxima, where `bounds` had to be raised for timed runs
     semantics: dict = field(default_factory=dict)  # verdict -> ["untimed"] or ["untimed", "timed"]
+    engine: str = "explicit"        # the engine that answered: "explicit" | "symbolic" | "por"
+    reduction: str | None = None    # the reduction behind the verdicts (POR), None: the full state space
+    quiescent_states: int | None = None  # markings where only the environment can move, inputs empty
+    quiescent_witness: dict | None = None  # {"marking", "trace"} of the first one found
 
     @property
     def over_approximated(self) -> list[str]:

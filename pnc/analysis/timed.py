@@ -38,7 +38,7 @@ false, `EF` true) are only *possible* in the timed model.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -162,49 +162,45 @@ def timed_split(net: Net, properties, priorities_filtered: bool) -> set[int] | N
     return split if split or priorities_filtered else None
 
 
-def check_timed(net: Net, split: set[int], properties, bounds, invariants=(), *, max_states: int,
-                max_memory_mib: int, max_deadlocks: int, progress=False, skip: str = "") -> TimedCheck:
-    """Explore the split net of `net` (priorities dropped) with every
-    property asked of the timed semantics checked on the fly.  `bounds`:
+def check_timed(net: Net, split: set[int], properties, bounds, invariants=(), *, budget, engine: str = "auto",
+                max_deadlocks: int = 10, progress=None, skip: str = "") -> TimedCheck:
+    """Explore the split net of `net` (priorities dropped) with the engines,
+    and check every property asked of the timed semantics on it.  `bounds`:
     the original net's structural bounds (they hold for the split net too:
     P-invariants only lose weight to tokens in flight, the inhibitor rule
     already counts one deposit in flight per producer; `invariants`, the
     original P-invariants, for the same reason).  `skip`: do not explore, for
     this reason (the split net has at least the atomic graph's states, so it
     cannot finish where that one stopped at a limit): structural answers only."""
-    from pnc.analysis.properties import PropertyObserver
-    from pnc.analysis.reachability import explore
+    from pnc.analysis import engines
+    from pnc.analysis.properties import check_after
     from pnc.analysis.results import Deadlock
 
     unprioritised = Net.build(net.name, net.places, net.transitions, net.pre, net.post, net.inhibit, None, net.m0,
                               net.place_spans, net.transition_spans)
     split_net_ = split_net(unprioritised, split)
     full = split_net_.net
-    full_bounds = list(bounds) + [1] * (len(full.places) - len(net.places))
-    asked = [p for p in properties if p.semantics == "both"]
     extra = len(full.places) - len(net.places)
-    observer = PropertyObserver(full, asked, full_bounds, stop_when_decided=False,
-                                invariants=[tuple(y) + (0,) * extra for y in invariants])
+    full_bounds = list(bounds) + [1] * extra
+    full_invariants = [tuple(y) + (0,) * extra for y in invariants]
+    asked = [p for p in properties if p.semantics == "both"]
+    names = tuple(net.transitions[t] for t in split_net_.split)
     if skip:
-        return TimedCheck(tuple(net.transitions[t] for t in split_net_.split), False, "not explored", None, 0,
-                          None, None, [], None, observer.results(None, skip))
+        answers = check_after(full, asked, full_bounds, full_invariants, None, budget)
+        return TimedCheck(names, False, "not explored", None, 0, None, None, [], None,
+                          [replace(a, reason=skip) if a.value is None else a for a in answers])
     seed = np.array([b if b is not None else 1 for b in full_bounds], np.int64)
-    space = explore(full, max_states=max_states, max_memory_mib=max_memory_mib, record_graph=False,
-                    bounds=seed, progress=progress, observer=observer if observer.open else None)
-    n_p = len(net.places)
-    dead = []
-    for state in space.dead_states[:max_deadlocks]:
-        marking = split_net_.project(space.marking(int(state)))
-        trace = tuple(full.transitions[t] for t in space.path(int(state)))
-        dead.append(Deadlock({net.places[p]: int(v) for p, v in enumerate(marking) if v}, trace))
-    complete = space.complete
+    found = engines.explore(full, budget, engine, liveness=False, max_deadlocks=max_deadlocks, progress=progress,
+                            seed_bounds=seed, bounded=np.array([b is not None for b in full_bounds], bool))
+    dead = [Deadlock({p: v for p, v in w.marking.items() if p in set(net.places)}, tuple(w.trace))
+            for w in found.deadlocks]
+    complete = found.complete and found.reduction is None
     return TimedCheck(
-        split=tuple(net.transitions[t] for t in split_net_.split), complete=complete,
-        stop_reason=space.stop_reason, states=space.n_states if complete else None,
-        explored_states=space.n_states,
-        bounds={net.places[p]: int(space.place_max[p]) for p in range(n_p)} if complete else None,
-        deadlock_free=True if complete and not space.dead_states.size else None,
+        split=names, complete=complete, stop_reason=found.stop_reason,
+        states=found.states if complete else None, explored_states=found.explored,
+        bounds={p: found.bounds[p] for p in net.places} if complete and found.bounds else None,
+        deadlock_free=True if found.deadlock_free else None,
         possible_deadlocks=dead,
-        dead_transitions=[net.transitions[t] for t in range(len(net.transitions)) if not space.fired[t]]
-        if complete else None,
-        properties=observer.results(space))
+        dead_transitions=[t for t in net.transitions if t in set(found.dead_transitions)]
+        if complete and found.dead_transitions is not None else None,
+        properties=check_after(full, asked, full_bounds, full_invariants, found, budget, engine, progress))

@@ -65,6 +65,10 @@ def build_parser() -> argparse.ArgumentParser:
                               "(ReachabilityCardinality, ReachabilityFireability, UpperBounds; repeatable)")
     analyse.add_argument("--properties-only", action="store_true",
                          help="check only the properties, and stop exploring once they are all decided")
+    analyse.add_argument("--engine", choices=["auto", "explicit", "por", "symbolic"], default="auto",
+                         help="'auto' (default): the explicit state space, then decision diagrams where it does not "
+                              "fit, then partial-order reduction for the deadlock verdict; or one engine "
+                              "(docs/analysis.md)")
     analyse.add_argument("--no-progress", action="store_true", help="never draw a progress bar")
     analyse.set_defaults(handler=_command("analyse"))
 

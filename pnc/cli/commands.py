@@ -54,7 +54,8 @@ def analyse(args) -> int:
     report = analyse_model(model, module=args.module, max_states=args.max_states,
                            max_memory_mib=args.max_memory, max_deadlocks=args.max_deadlocks,
                            progress=not args.no_progress, priorities=getattr(args, "priorities", None) or "ignored",
-                           properties_only=getattr(args, "properties_only", False))
+                           properties_only=getattr(args, "properties_only", False),
+                           engine=getattr(args, "engine", None) or "auto")
     text = render(report, args.format)
     if args.output:
         write_atomically(args.output, text)
