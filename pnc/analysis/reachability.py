@@ -73,7 +73,7 @@ class _Threshold:
         """(P, n) markings -> (len(transitions), n) bool: `ufunc` (logical_and
         or logical_or) over the tests of each transition's arcs.  The markings'
         dtype must hold every weight (callers pick it so)."""
-        if ufunc is np.logical_and and len(self.transitions) >= 64 and len(self.places) > 2 * len(self.transitions):
+        if self.two_stage_applies(ufunc):
             return self._all_two_stage(marking_t)
         out = np.empty((len(self.transitions), marking_t.shape[1]), bool)
         for rows, places, weights in self.groups():
@@ -85,8 +85,12 @@ class _Threshold:
         return out
 
 
-    def _all_two_stage(self, marking_t: np.ndarray) -> np.ndarray:
-        """`all` for nets with many transitions: a transition can only be
+    def two_stage_applies(self, ufunc=np.logical_and) -> bool:
+        return ufunc is np.logical_and and len(self.transitions) >= 64 and len(self.places) > 2 * len(self.transitions)
+
+    def all_pairs(self, marking_t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The (row into `transitions`, state) pairs where every arc's test
+        holds, without a dense (T, n) matrix: a transition can only be
         enabled where its rarest input place is marked, so candidates come
         from the marked (place, state) pairs through an index of transitions
         by that place; only the candidates have all their arcs tested."""
@@ -94,15 +98,20 @@ class _Threshold:
         places, states = np.nonzero(marking_t)
         counts = by_place_count[places]
         total = int(counts.sum())
-        out = np.zeros((len(self.transitions), marking_t.shape[1]), bool)
         if total == 0:
-            return out
+            return np.zeros(0, np.int64), np.zeros(0, np.int64)
         offsets = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
         rows = by_place_rows[np.repeat(by_place_start[places], counts) + offsets]
         states = np.repeat(states, counts)
         for j in range(arc_places.shape[1]):  # rarest place first: candidates drop out early
             ok = marking_t[arc_places[rows, j], states] >= arc_weights[rows, j].astype(marking_t.dtype)
             rows, states = rows[ok], states[ok]
+        return rows, states
+
+    def _all_two_stage(self, marking_t: np.ndarray) -> np.ndarray:
+        """`all` for nets with many transitions, through `all_pairs`."""
+        rows, states = self.all_pairs(marking_t)
+        out = np.zeros((len(self.transitions), marking_t.shape[1]), bool)
         out[rows, states] = True
         return out
 
@@ -148,6 +157,21 @@ class EnablingRule:
         if len(self.inhibitors.places):
             enabled[self.inhibitors.transitions] &= ~self.inhibitors.reduce(marking_t, np.logical_or)
         return enabled
+
+
+    def enabled_pairs(self, marking_t: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+        """(state, transition) pairs of the enabled firings in row-major order
+        (as `np.nonzero` of the dense matrix), computed sparsely for wide nets
+        (many transitions, every one with an input arc, no inhibitor arcs);
+        None where the dense form is the one that applies."""
+        inputs = self.inputs
+        if len(self.inhibitors.places) or len(inputs.transitions) != len(self.net.transitions) \
+                or not inputs.two_stage_applies():
+            return None
+        rows, states = inputs.all_pairs(marking_t)
+        ts = inputs.transitions[rows]
+        order = np.lexsort((ts, states))
+        return states[order], ts[order]
 
 
 def enabling_matrix(net: Net, markings: np.ndarray) -> np.ndarray:
@@ -416,8 +440,11 @@ class _Explorer:
                     if len(hits):
                         self.found, stop = a + int(hits[0]), "found"
                         break
-                fire = self._fireable(marking_t)
-                rows, ts = np.nonzero(fire)
+                pairs = None if self.net.priority.any() else self.rule.enabled_pairs(marking_t)
+                if pairs is None:
+                    rows, ts = np.nonzero(self._fireable(marking_t))
+                else:
+                    rows, ts = pairs
                 widen = self._would_overflow(marking_t, rows, ts)
                 if widen is not None:
                     self._widen(widen)
@@ -427,7 +454,7 @@ class _Explorer:
                 self._record_parents(ids[is_new], a + rows[is_new], ts[is_new])
                 if self.record_graph:
                     succ_chunks.append(ids.astype(np.int32))
-                degree = fire.sum(axis=1)
+                degree = np.bincount(rows, minlength=b - a)
                 out_degree.append(degree)
                 dead_chunks.append(a + np.flatnonzero(degree == 0))
                 fired[ts] = True
