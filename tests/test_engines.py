@@ -156,3 +156,18 @@ def test_an_unknown_engine_is_a_clear_error():
     net = Net.build("one", ["p"], ["t"], [[1]], [[1]], m0=np.array([1]))
     with pytest.raises(PncError, match="unknown engine 'symbolc'"):
         explore(net, BUDGET, "symbolc")
+
+
+def test_deep_chains_and_long_buffers_are_explored_completely():
+    """The shapes that made the covering search quadratic (issue 10): a
+    10,001-level chain and a buffer of capacity 2,000; bench/reachability.py
+    --targets times them."""
+    chain = Net.build("chain", ["pA", "pB"], ["tMove"], [[3, 0]], [[0, 3]], m0=np.array([30000, 0]))
+    found = explore(chain, Budget(), "explicit")
+    assert (found.states, found.bounds, found.n_deadlocks) == (10_001, {"pA": 30000, "pB": 30000}, 1)
+    assert len(found.deadlocks[0].trace) == 10_000
+    # places pProdIdle, pFree, pBuf, pConsIdle; transitions tProduce, tConsume
+    buffer = Net.build("pc", ["pProdIdle", "pFree", "pBuf", "pConsIdle"], ["tProduce", "tConsume"],
+                       [[1, 1, 0, 0], [0, 0, 1, 1]], [[1, 0, 1, 0], [0, 1, 0, 1]], m0=np.array([1, 2000, 0, 1]))
+    found = explore(buffer, Budget(), "explicit")
+    assert found.states == 2001 and found.bounds["pBuf"] == 2000 and found.reversible is True
