@@ -27,7 +27,7 @@ from pnc.errors import did_you_mean, error
 from pnc.analysis.invariants import conservativeness, p_invariants, structural_bounds, t_invariants
 from pnc.model import Arc, Model, Module, Transition
 from pnc.model.interface import flows, input_places
-from pnc.model.net import Net, net_of, priority_filter
+from pnc.model.net import Net, net_of
 from pnc.analysis import engines
 from pnc.analysis.reachability import StateSpace, explore
 from pnc.analysis.results import Deadlock, Report, ScopeResult
@@ -170,7 +170,7 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_s
         facts.update(_partial_facts(net, found.space, inv_bounds), deadlock_free=found.deadlock_free)
     elif found.complete:
         facts.update(_complete_facts(net, found, own))
-        facts.update(_quiescence(model, net, found, environment))
+        facts.update(_quiescence(found, environment))
     elif found.stop_reason == "unbounded":
         facts.update(_unbounded_facts(net, found.space, own, inv_bounds))
     else:
@@ -187,7 +187,7 @@ def _deadlock(net: Net, found: engines.Witness) -> Deadlock:
     return Deadlock(found.marking, found.trace, tuple(str(net.transition_spans[index[t]]) for t in found.trace))
 
 
-def _quiescence(model: Model, net: Net, found: engines.Exploration, environment) -> dict:
+def _quiescence(found: engines.Exploration, environment) -> dict:
     """Markings where only the environment can move and every input place is
     empty: the controller waits for its environment (not a deadlock)."""
     if not environment or found.quiescent is None:
