@@ -69,13 +69,15 @@ def test_hours_minutes_seconds_and_fine_decimals_choose_the_precision(tmp_path):
 
 def test_what_is_not_a_constant_is_reported_where_it_is_used(tmp_path):
     main = ("pns = pnstruct('net_pdf');\nk = unifrnd(1, 3);\ndyn.m0 = {'p1', 1};\n"
-            "dyn.ft = {'t1', k, 't2', 'unifrnd(2, 4)', 'allothers', 1};\npni = initialdynamics(pns, dyn);\n")
+            "dyn.ft = {'t1', k, 't2', 'unifrnd(2, 4)', 'allothers', '1.5 + 0.5*randn(1)'};\n"
+            "pni = initialdynamics(pns, dyn);\n")
     result = model_of(tmp_path, main)
     found = messages(result)
     assert any(m.startswith("the firing time of 't1' is not a constant ('unifrnd' draws a random number") for m in found)
     mean = next(w for w in result.warnings if "'unifrnd(2, 4)'" in w.message)
     assert "uses its mean, 3" in mean.message and (mean.span.line, mean.span.column) == (4, 26)
     assert dict(result.model.dynamics.firing_times) == {"t2": 3000}
+    assert result.model.dynamics.default_firing_time == 1500  # randn's mean is 0
 
 
 def test_a_weight_that_is_not_a_constant_is_an_error(tmp_path):

@@ -17,15 +17,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from pnc.errors import Diagnostic, Span, did_you_mean
+from pnc.errors import Diagnostic, PncError, Span, did_you_mean
 from pnc.frontend.gpensim.numbers import choose_precision, decimal_text, number_expr, rounded
 from pnc.frontend.gpensim.run import Evaluated
+from pnc.frontend.matlab.interpret import Interpreter, Workspace
 from pnc.frontend.matlab.parser import parse_matlab
-from pnc.frontend.matlab.syntax import Apply, ExprStmt, Ident, Number
-from pnc.frontend.matlab.values import Cell, NumArray, Unknown, Value, describe, span_of
+from pnc.frontend.matlab.syntax import Apply, ExprStmt, Ident, walk
+from pnc.frontend.matlab.values import Cell, EvalError, NumArray, Unknown, Value, describe, scalar, span_of
 from pnc.frontend.syntax import DynamicsDecl, DynamicsItem, MapEntry
 from pnc.model import INT, Literal, Name
-from pnc.errors import PncError
 
 ALL_OTHERS = "allothers"
 GLOBAL_OPTIONS = ("STOP_AT", "START_AT", "DELTA_TIME", "MAX_LOOP")
@@ -38,9 +38,25 @@ UNSUPPORTED_OPTIONS = {
 }
 QUIET_OPTIONS = ("PRINT_LOOP_NUMBER",)  # printing only
 COSTS = ("fc_fixed", "fc_variable", "rc_fixed", "rc_variable")
-#: the mean of the distributions GPenSIM models write as firing-time strings
-MEANS = {"unifrnd": lambda a, b=None: (a + b) / 2 if b is not None else a, "normrnd": lambda mu, *_: mu,
-         "exprnd": lambda mu, *_: mu}
+#: the mean of each random function GPenSIM models use in firing-time strings
+MEANS = {
+    "rand": lambda *_: 0.5, "randn": lambda *_: 0.0,
+    "randi": lambda limits, *_: (sum(limits) / 2 if isinstance(limits, tuple) else (1 + limits) / 2),
+    "unifrnd": lambda a, b=None: (a + b) / 2 if b is not None else a, "normrnd": lambda mu, *_: mu,
+    "exprnd": lambda mu, *_: mu, "poissrnd": lambda mu, *_: mu,
+}
+
+
+def _mean_of(name: str):
+    def hook(interpreter, args, span):
+        numbers = []
+        for arg in args:
+            if isinstance(arg, NumArray):
+                numbers.append(tuple(arg.data))
+            else:
+                numbers.append(scalar(arg, f"an argument of {name}", span))
+        return float(MEANS[name](*numbers))
+    return hook
 
 
 @dataclass
@@ -199,24 +215,31 @@ class _Reader:
         return float(value)
 
     def random_time(self, text: str, what: str, span: Span) -> float | None:
-        """GPenSIM evaluates a string firing time at every firing (a random delay)."""
+        """GPenSIM evaluates a string firing time at every firing (a random delay, such as
+        `'unifrnd(1, 3)'` or `'2 + 0.5*randn(1)'`).  pnc runs deterministically: it takes
+        the value with every random draw at its mean (for a linear expression, the mean)."""
         try:
             statements = parse_matlab(text, str(span)).script
         except PncError:
             statements = ()
-        expr = statements[0].expr if len(statements) == 1 and isinstance(statements[0], ExprStmt) else None
-        if isinstance(expr, Number):
-            return expr.value
-        if isinstance(expr, Apply) and isinstance(expr.base, Ident) and expr.base.name in MEANS \
-                and all(isinstance(a, Number) for a in expr.args):
-            mean = MEANS[expr.base.name](*(a.value for a in expr.args))
-            self.warn(f"{what} is '{text}', a random delay GPenSIM draws at every firing; pnc runs "
-                      f"deterministically and uses its mean, {decimal_text(mean)}", span,
-                      "write the time you want in the converted model's ft")
-            return float(mean)
-        self.warn(f"{what} is '{text}', which MATLAB evaluates at every firing; pnc cannot, and ignores it", span,
-                  "write a number in the converted model's ft")
-        return None
+        if len(statements) != 1 or not isinstance(statements[0], ExprStmt):
+            self.warn(f"{what} is '{text}', which is not an expression pnc can read; ignored", span)
+            return None
+        interpreter = Interpreter(lambda name: None, {name: _mean_of(name) for name in MEANS})
+        try:
+            value = interpreter.single(interpreter.expression(statements[0].expr, Workspace()), span)
+            mean = scalar(value, what, span)
+        except EvalError as problem:
+            self.warn(f"{what} is '{text}', which MATLAB evaluates at every firing; pnc cannot ({problem.reason}), "
+                      "and ignores it", span, "write a number in the converted model's ft")
+            return None
+        if not any(isinstance(n, Apply) and isinstance(n.base, Ident) and n.base.name in MEANS
+                   for n in walk(statements[0].expr)):
+            return mean
+        self.warn(f"{what} is '{text}', a random delay GPenSIM draws at every firing; pnc runs "
+                  f"deterministically and uses its mean, {decimal_text(mean)}", span,
+                  "write the time you want in the converted model's ft")
+        return mean
 
     def check_zero_times(self) -> None:
         if self.raw.allothers is not None and self.raw.allothers.value:

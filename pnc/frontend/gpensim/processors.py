@@ -39,6 +39,7 @@ from pnc.frontend.gpensim.symbolic import (
 from pnc.frontend.matlab.syntax import Assign, Field, Ident, MFile, String, walk
 from pnc.frontend.matlab.values import Cell, NumArray, Struct, Value
 from pnc.frontend.syntax import ConstDecl, ModuleDecl, VarDecl, unresolved_type
+from pnc.model.visit import walk as walk_expr
 from pnc.model import BOOL, INT, Arc, Assign as PncAssign, Binary, Conditional, EnumDecl, Expr, If, Literal, Logic, \
     Name, Place, Port, Unary
 
@@ -260,7 +261,7 @@ class _Translator:
         for transition, counter in counters.items():
             span = Span("<timesfired>", 0, 0)
             self.out.items.append(Logic(transition, (), None, None, (), (_increment(counter, span),), span))
-        self.declarations(context)
+        self.declarations(context, _names_in(i for i in self.out.items if isinstance(i, Logic)))
         self.dropped(context)
 
     def report(self, transition: str, problem: Untranslatable) -> None:
@@ -368,11 +369,16 @@ class _Translator:
         names = self.places | set(self.transitions)
         return resource if resource not in names else f"{resource}_resource"
 
-    def declarations(self, context: Context) -> None:
+    def declarations(self, context: Context, used: set[str]) -> None:
+        """The variables, enums and constants the translated logic uses (a field only an
+        untranslated processor assigns is not declared: nothing would read it)."""
+        variables = {n: v for n, v in context.variables.items() if v.name in used}
+        enums = {v.type[5:] for v in variables.values() if v.type.startswith("enum:")}
         for enum, members in context.enums.items():
-            self.out.items.append(EnumDecl(enum, members, Span("<global_info>", 0, 0)))
+            if enum in enums:
+                self.out.items.append(EnumDecl(enum, members, Span("<global_info>", 0, 0)))
         spans = {}
-        for name, variable in context.variables.items():
+        for name, variable in variables.items():
             initial = self.global_info.get(name)
             self.out.items.append(VarDecl(variable.name, _type_of(variable),
                                           self.initial(initial, variable, context.enums),
@@ -419,6 +425,30 @@ class _Translator:
 def translate_processors(files: ProcessorFiles, infos, decls, global_info: Struct, resources: Value,
                          resources_at: Span | None) -> Translation:
     return _Translator(files, infos, decls, global_info, resources, resources_at).run()
+
+
+def _names_in(logic_blocks) -> set[str]:
+    """Every variable or constant name the logic reads or assigns."""
+    names: set[str] = set()
+
+    def expressions(expr):
+        names.update(node.name for node in walk_expr(expr) if isinstance(node, Name))
+
+    def statements(stmts):
+        for stmt in stmts:
+            if isinstance(stmt, PncAssign):
+                names.add(stmt.var)
+                expressions(stmt.value)
+            elif isinstance(stmt, If):
+                expressions(stmt.condition)
+                statements(stmt.then)
+                statements(stmt.otherwise)
+
+    for logic in logic_blocks:
+        expressions(logic.guard)
+        statements(logic.on_start)
+        statements(logic.on_complete)
+    return names
 
 
 def _leaves(tree):

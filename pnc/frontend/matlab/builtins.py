@@ -226,6 +226,33 @@ def _logical(args: list[Value], span: Span) -> Value:
     return _num(args[0], span) != 0
 
 
+def _char(args: list[Value], span: Span) -> Value:
+    value = args[0]
+    if isinstance(value, str):
+        return value
+    if isinstance(value, Cell) and len(value) == 1 and isinstance(value.data[0], str):
+        return value.data[0]
+    if isinstance(value, (float, int)) and not isinstance(value, bool):
+        return chr(int(value))
+    raise EvalError(f"char of {describe(value)}", span)
+
+
+def _strsplit(args: list[Value], span: Span) -> Value:
+    text = _text(args[0], span)
+    separator = _text(args[1], span) if len(args) > 1 else " "
+    return Cell.row(text.split(separator))
+
+
+def _str2double(args: list[Value], span: Span) -> Value:
+    value = args[0]
+    if isinstance(value, Cell) and len(value) == 1:
+        value = value.data[0]
+    try:
+        return float(_text(value, span).strip())
+    except ValueError:
+        return math.nan
+
+
 _UNARY_MATH = {
     "abs": abs, "floor": math.floor, "ceil": math.ceil, "round": _round_half_away, "fix": math.trunc,
     "sqrt": math.sqrt, "exp": math.exp, "log": math.log, "log10": math.log10, "log2": math.log2,
@@ -256,7 +283,8 @@ FUNCTIONS = {
     "strcmp": _compare_strings(False), "strcmpi": _compare_strings(True),
     "isequal": lambda args, span: args[0] == args[1],
     "upper": _upper_lower(str.upper), "lower": _upper_lower(str.lower), "strtrim": _upper_lower(str.strip),
-    "ismember": _ismember, "logical": _logical,
+    "ismember": _ismember, "logical": _logical, "char": _char, "strsplit": _strsplit,
+    "str2double": _str2double, "str2num": _str2double,
     "true": lambda args, span: True, "false": lambda args, span: False,
     "pi": lambda args, span: math.pi, "inf": lambda args, span: math.inf, "Inf": lambda args, span: math.inf,
     "nan": lambda args, span: math.nan, "NaN": lambda args, span: math.nan, "eps": lambda args, span: 2.0 ** -52,

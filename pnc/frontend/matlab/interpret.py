@@ -33,6 +33,8 @@ from pnc.frontend.matlab.values import (
 )
 
 MAX_LOOP_ITERATIONS = 100_000
+OPERATOR_FUNCTIONS = {"gt": ">", "ge": ">=", "lt": "<", "le": "<=", "eq": "==", "ne": "~=", "plus": "+",
+                      "minus": "-", "times": ".*", "mtimes": "*", "rdivide": "./", "mrdivide": "/", "power": ".^"}
 MAX_CALL_DEPTH = 64
 
 Hook = Callable[["Interpreter", list, Span], Value]
@@ -400,10 +402,23 @@ class Interpreter:
             return [float(workspace.nargin)]
         if name == "nargout":
             return [float(workspace.nargout)]
-        if name in FUNCTIONS:
+        if name in OPERATOR_FUNCTIONS and len(args) == 2:  # gt(a, b) is a > b
+            unknown = unknown_of(*args)
+            return [unknown if unknown is not None else binary_value(OPERATOR_FUNCTIONS[name], args[0], args[1], span)]
+        if name in ("not", "and", "or", "xor") and args:
             unknown = unknown_of(*args)
             if unknown is not None:
                 return [unknown]
+            truths = [truth(a, span) for a in args]
+            return [{"not": lambda t: not t[0], "and": all, "or": any,
+                     "xor": lambda t: t[0] != t[1]}[name](truths)]
+        if name in FUNCTIONS:
+            unknown = unknown_of(*args)
+            if unknown is not None:
+                return [unknown] * max(1, nargout)
+            if name == "size" and nargout > 1 and len(args) == 1:  # [rows, cols] = size(x)
+                shape = FUNCTIONS["size"](args, span)
+                return [shape.data[0], shape.data[1]] + [1.0] * (nargout - 2)
             return [FUNCTIONS[name](args, span)]
         mfile = self.find_file(name)
         if mfile is not None:
