@@ -167,3 +167,11 @@ def test_a_mutated_gpensim_folder_is_read_or_a_located_error(mutant):
     assert status in (0, 2) and "Traceback" not in err.getvalue()
     if status == 2:
         assert ": error: " in err.getvalue()
+
+
+def test_colours_nothing_reads_are_left_out_with_a_warning(tmp_path):
+    result = model_with(tmp_path, tA_pre="function [fire, transition] = tA_pre(transition)\n"
+                        "transition.new_color = 'red';\nfire = 1;\n")
+    (warning,) = [w for w in result.warnings if "colours" in w.message]
+    assert "transition.new_color is left out here (line 2)" in warning.message
+    assert "nothing in the model reads colours" in warning.message and logic(result, "tA") is None

@@ -34,9 +34,9 @@ from pnc.frontend.gpensim.net import GpensimModule
 from pnc.frontend.gpensim.numbers import number_expr
 from pnc.frontend.gpensim.project import Project
 from pnc.frontend.gpensim.symbolic import (
-    Const, Context, Executor, Leaf, Processor, Untranslatable, Variable, _identifier, _member,
+    COLOUR_FUNCTIONS, Const, Context, Executor, Leaf, Processor, Untranslatable, Variable, _identifier, _member,
 )
-from pnc.frontend.matlab.syntax import Assign, Field, Ident, MFile, String, walk
+from pnc.frontend.matlab.syntax import Apply, Assign, Field, Ident, MFile, String, walk
 from pnc.frontend.matlab.values import Cell, NumArray, Struct, Value
 from pnc.frontend.syntax import ConstDecl, ModuleDecl, VarDecl, unresolved_type
 from pnc.model.visit import walk as walk_expr
@@ -263,6 +263,7 @@ class _Translator:
             self.out.items.append(Logic(transition, (), None, None, (), (_increment(counter, span),), span))
         self.declarations(context, _names_in(i for i in self.out.items if isinstance(i, Logic)))
         self.dropped(context)
+        self.colours_dropped(results, logic)
 
     def report(self, transition: str, problem: Untranslatable) -> None:
         self.out.warnings.append(Diagnostic(
@@ -408,6 +409,28 @@ class _Translator:
             self.out.numbers.append(number)
         return number_expr(number, Span("<global_info>", 0, 0)) if variable.type == "fixed" or number != int(number) \
             else Literal(int(number), type=INT)
+
+    def colours_dropped(self, results, logic) -> None:
+        """`transition.new_color` in translated logic: pnc keeps no colours.  Say whether
+        anything reads them (then the transitions that do are reported already)."""
+        spans = sorted({s for t in logic for part in results[t] if part is not None
+                        for leaf in _leaves(part[1]) for s in leaf.path.colours},
+                       key=lambda s: (s.file, s.line, s.column))
+        if not spans:
+            return
+        read = any(isinstance(n, Apply) and isinstance(n.base, Ident) and n.base.name in COLOUR_FUNCTIONS
+                   for p in self.files.all() for n in walk(p.function.body))
+        by_file: dict[str, list[Span]] = {}
+        for span in spans:
+            by_file.setdefault(span.file, []).append(span)
+        for file, found in by_file.items():
+            consequence = ("the transitions that read colours are reported above" if read else
+                           "nothing in the model reads colours (no tokenAnyColor, get_color ...), so no firing "
+                           "changes")
+            self.out.warnings.append(Diagnostic(
+                "warning", f"pnc keeps no token colours: transition.new_color is left out here "
+                f"(line{'s' if len(found) > 1 else ''} {', '.join(str(s.line) for s in found[:8])}); "
+                f"{consequence}", found[0]))
 
     def dropped(self, context: Context) -> None:
         by_file: dict[str, list[Span]] = {}

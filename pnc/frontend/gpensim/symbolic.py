@@ -229,10 +229,6 @@ class Executor:
             if value is None:
                 value = Const(False)  # MATLAB stops with "fire undefined"; GPenSIM cannot start it either
             path.fires.append((value, function.span))
-            if len(function.outputs) > 1 and isinstance(path.locals.get(function.outputs[1]), TransitionArg):
-                arg = path.locals[function.outputs[1]]
-                if arg.fields.get("new_color") not in (None, Const(Cell(0, 0, ()))):
-                    path.colours.append(function.span)
 
     # ---- statements
     def statement(self, node: Node, frames: tuple, path: Path):
