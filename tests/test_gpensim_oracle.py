@@ -14,7 +14,9 @@ from gpensim_oracle import models, oracle
 from pnc.frontend.gpensim.processors import RESOURCE_MODULE
 from pnc.frontend.load import load
 from pnc.model.gpensim import clock_step_seconds
+from pnc.backends.printer import print_model
 from pnc.pipeline import simulate
+from pnc.simulation.run import format_trace
 
 MODELS = models()
 
@@ -85,3 +87,13 @@ def test_the_simulation_is_gpensims(model_dir):
     assert got == expected
     resources = resource_places(model)
     assert {p: n for p, n in run.marking if p not in resources} == trace.marking
+
+
+@pytest.mark.parametrize("model_dir", MODELS, ids=[m.name for m in MODELS])
+def test_the_converted_model_runs_the_same(model_dir, tmp_path):
+    """`pnc convert` writes a .pn model that runs exactly as the GPenSIM files do."""
+    model = load(model_dir).model
+    converted = tmp_path / "converted.pn"
+    converted.write_text(print_model(model), encoding="utf-8")
+    again = load(converted).model
+    assert format_trace(again, simulate(again)) == format_trace(model, simulate(model))
