@@ -1,7 +1,7 @@
 """The pipeline, written down in one place.
 
     load       pnc.frontend     text (pnc DSL, GPenSIM .m, PNML) -> a validated Model
-    bounds     pnc.analysis     proven token bounds of the model's P/T skeleton
+    bounds     pnc.analysis     proven token bounds and most firings in flight
     lower      pnc.ir           Model + bounds -> the IR (pnc.ir.program.Program)
     emit       pnc.backends     IR -> Python controller, C header, C trace program
     simulate   pnc.simulation   the Python runtime (pnc/runtime/engine.py) over the IR
@@ -60,11 +60,25 @@ def proven_bounds(model: Model) -> dict[str, int | None]:
         return {p.name: None for p in model.places}
 
 
+@functools.lru_cache(maxsize=32)
+def proven_concurrency(model: Model) -> int | None:
+    """The analyser's bound on the firings in flight at once (None when it fails:
+    then the C engine keeps room for one firing per transition)."""
+    from pnc.analysis.analyse import proven_concurrency as analysed
+
+    try:
+        return analysed(model)
+    except Exception as problem:  # noqa: BLE001 - an analyser bug must not stop a compile
+        print(f"pnc: note: no proven bound on the firings in flight ({type(problem).__name__}: {problem})",
+              file=sys.stderr)
+        return None
+
+
 def limits(model: Model) -> Limits:
     """The run-time limits every execution of `model` applies."""
     from pnc.ir.limits import run_limits
 
-    return run_limits(model, proven_bounds(model))
+    return run_limits(model, proven_bounds(model), proven_concurrency(model))
 
 
 def lowered(model: Model, base: str | None = None, policy: RunPolicy | None = None) -> Program:
@@ -72,7 +86,7 @@ def lowered(model: Model, base: str | None = None, policy: RunPolicy | None = No
     from pnc.ir.lower import lower
     from pnc.ir.program import RunPolicy
 
-    return lower(model, proven_bounds(model), base, policy or RunPolicy())
+    return lower(model, proven_bounds(model), base, policy or RunPolicy(), proven_concurrency(model))
 
 
 def render_files(model: Model, base: str | None = None) -> dict[str, str]:

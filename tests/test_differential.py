@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, given, settings
 
-from pnc.pipeline import render_files
+from pnc.pipeline import limits, render_files
 from pnc.ir.text import ticks_to_text
 from randomnets import (batch_driver, compile_c, have_gcc, load_python_controller, models, python_trace,
                         reference_trace, run_program, seeded_model)
@@ -56,6 +56,16 @@ def batch(tmp_path_factory):
     return directory, program, built
 
 
+def most_in_flight(trace: str) -> int:
+    """The most firings in flight at once in a trace (starts minus completions)."""
+    flying = most = 0
+    for line in trace.splitlines():
+        kind = line.split()[1]
+        flying += (kind == "start") - (kind == "complete")
+        most = max(most, flying)
+    return most
+
+
 @pytest.mark.parametrize("k", range(len(SEEDS)))
 def test_random_model_three_backends_agree(batch, k):
     directory, program, built = batch
@@ -66,6 +76,7 @@ def test_random_model_three_backends_agree(batch, k):
     c = run_program([str(program), str(k), str(until)])
     assert python == expected, f"seed {seed}: generated Python differs from the reference"
     assert c == expected, f"seed {seed}: compiled C differs from the reference"
+    assert most_in_flight(expected) <= limits(model).in_flight, f"seed {seed}: the in-flight bound is not sound"
 
 
 def test_random_batch_covers_the_semantics(batch):
@@ -88,7 +99,9 @@ def test_hypothesis_reference_equals_generated_python(tmp_path_factory, model):
     files = render_files(model, "h")
     (directory / "h.py").write_text(files["h.py"], encoding="utf-8")
     module = load_python_controller(directory / "h.py")
-    assert python_trace(module, model.dynamics.stop_at) == reference_trace(model)
+    expected = reference_trace(model)
+    assert python_trace(module, model.dynamics.stop_at) == expected
+    assert most_in_flight(expected) <= limits(model).in_flight
 
 
 # --------------------------------------------------------------------------

@@ -310,7 +310,7 @@ def proven_bounds(model: Model, max_states: int = 100_000) -> dict[str, int | No
     at most `max_states` states.  Run-time logic only removes behaviour, so
     these bound the model with its logic too.  Pushing tokens into any other
     place (e.g. `_add_tokens` on an internal place) is not covered."""
-    net = _with_free_inputs(skeleton(model), input_places(model))
+    net = free_input_net(model)
     bounds, _ = structural_bounds(net, p_invariants(net, seconds=None))  # no clock: deterministic
     if net.inhibit.any():
         # The explorer fires atomically.  In the timed semantics outputs arrive
@@ -323,6 +323,21 @@ def proven_bounds(model: Model, max_states: int = 100_000) -> dict[str, int | No
     if space.complete:
         return {p: int(v) for p, v in zip(net.places, space.place_max)}
     return dict(zip(net.places, bounds))
+
+
+def free_input_net(model: Model) -> Net:
+    """The P/T skeleton with a free feeder for every input place: what any
+    environment pushing tokens into the input places can do."""
+    return _with_free_inputs(skeleton(model), input_places(model))
+
+
+def proven_concurrency(model: Model) -> int:
+    """A bound on the firings in flight at once in every timed run (also with
+    any tokens pushed into the input places): pnc.analysis.concurrency."""
+    from pnc.analysis.concurrency import max_in_flight
+
+    net = free_input_net(model)
+    return max_in_flight(net, p_invariants(net, seconds=None), len(model.transitions))
 
 
 def _with_free_inputs(net: Net, places: list[str]) -> Net:

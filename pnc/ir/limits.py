@@ -31,14 +31,17 @@ class Limits:
     capacity_origin: dict[str, str]             # "declared" | "proven bound" | "default"
     counter_bits: int                           # width of every token counter in C
     counter_max: int                            # deposits beyond this are a run-time error
+    in_flight: int = 0                          # proven most firings in flight at once (0: not known)
 
     def unproven(self) -> tuple[str, ...]:
         return tuple(p for p, b in self.bounds if b is None)
 
 
-def run_limits(model: Model, bounds: dict[str, int | None]) -> Limits:
+def run_limits(model: Model, bounds: dict[str, int | None], in_flight: int | None = None) -> Limits:
     """Queue capacities and counter widths from the proven `bounds` (place ->
-    bound, None where none is proven)."""
+    bound, None where none is proven); `in_flight`: the proven most firings in
+    flight at once (pnc.analysis.concurrency), else the number of transitions
+    (a transition fires one at a time)."""
     capacity, origin = {}, {}
     for place in model.places:
         if place.token_type is None:
@@ -56,4 +59,6 @@ def run_limits(model: Model, bounds: dict[str, int | None]) -> Limits:
     bits, limit = _WIDTHS[-1]
     if all(n is not None for n in needed):
         bits, limit = next(((b, m) for b, m in _WIDTHS if max(needed, default=0) <= m), _WIDTHS[-1])
-    return Limits(tuple((p.name, bounds.get(p.name)) for p in model.places), capacity, origin, bits, limit)
+    flying = len(model.transitions) if in_flight is None else min(in_flight, len(model.transitions))
+    return Limits(tuple((p.name, bounds.get(p.name)) for p in model.places), capacity, origin, bits, limit,
+                  max(flying, 1))

@@ -27,10 +27,11 @@ C_API_WORDS = frozenset({"state", "init", "add_tokens", "set_trace", "run_until"
 
 
 def lower(model: Model, bounds: dict[str, int | None], base: str | None = None,
-          policy: RunPolicy = RunPolicy()) -> Program:
-    """The model as the IR.  `bounds` (the analyser's proven bounds) must be
-    known here: they choose the counter width and queue capacities."""
-    return build(model, base, run_limits(model, bounds), policy)
+          policy: RunPolicy = RunPolicy(), in_flight: int | None = None) -> Program:
+    """The model as the IR.  `bounds` and `in_flight` (the analyser's proven
+    bounds and most firings in flight) must be known here: they choose the
+    counter width, the queue capacities and the size of the in-flight list."""
+    return build(model, base, run_limits(model, bounds, in_flight), policy)
 
 
 def build(model: Model, base: str | None, limits: Limits, policy: RunPolicy = RunPolicy()) -> Program:

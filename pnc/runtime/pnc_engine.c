@@ -364,6 +364,12 @@ static inline unsigned PNC(ring)(unsigned i) {
 
 static inline void PNC(fly)(PNC(state) *s, int t, int64_t completion) {
     unsigned k = s->flying;
+#if PNC_IN_FLIGHT < PNC_TRANSITION_COUNT
+    if (k == PNC_IN_FLIGHT) { /* beyond the proven bound: tokens were added where the proof did not allow */
+        PNC(fail)(s, PNC_ERR_IN_FLIGHT, PNC_IN_FLIGHT);
+        return;
+    }
+#endif
     /* after every firing that completes at the same time or earlier: they started before it */
     while (k > 0u && s->flying_when[PNC(ring)(s->flying_first + k - 1u)] > completion) {
         unsigned from = PNC(ring)(s->flying_first + k - 1u), to = PNC(ring)(s->flying_first + k);
@@ -557,8 +563,11 @@ static inline void PNC(start)(PNC(state) *s, int t) {
     if (s->error != 0) {
         return;
     }
-    PNC(set_busy)(s, t, true);
     PNC(fly)(s, t, duration);
+    if (s->error != 0) {
+        return;
+    }
+    PNC(set_busy)(s, t, true);
 #if PNC_TRACE
     PNC(event_line)(s, t, PNC_PSTR(" start "));
 #endif
@@ -880,6 +889,14 @@ static inline void PNC(error_text)(PNC(state) *s) {
         PNC(out_rom)(s, PNC_PSTR(": "));
         where = PNC(fail_message)(s->error_arg);
         break;
+    case PNC_ERR_IN_FLIGHT:
+        PNC(out_rom)(s, PNC_PSTR("more firings in flight than the proven "));
+        {
+            char text[24];
+            PNC(out)(s, text, PNC(value_text)(text, 0, 0, s->error_arg));
+        }
+        PNC(out_rom)(s, PNC_PSTR(" (tokens added to a place that is not an input)\n"));
+        return;
     default:
         PNC(out_rom)(s, PNC_PSTR("zeno: more than "));
         {

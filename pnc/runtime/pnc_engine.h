@@ -75,6 +75,7 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
 #define PNC_ERR_FAIL (-7)
 #define PNC_ERR_ZENO (-8)
 #define PNC_ERR_BAD_PLACE (-9)
+#define PNC_ERR_IN_FLIGHT (-10)
 
 #define PNC_END_STOP 0
 #define PNC_END_QUIESCENT 1
