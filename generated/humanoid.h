@@ -4,7 +4,7 @@
  *   axis.pn  sha256 c492fce3bca01e6c36238c4dfba4b5ce54cb2c73ee2b6934c0b160481ec4484b
  *   dispatcher.pn  sha256 e7a68bb63234961f2c65824b53f89a83368fc88c8c6478431c7bb49b8b583efb
  *   humanoid.pn  sha256 61330784b07beb43315ef54c486d64a28d7b5943645e48a6e661c4630d55ce73
- *   types.pn  sha256 4d12229d88be73572b20ae51e5d1fb01ecbee4cfb4219c827ae4eac88aca84c9
+ *   types.pn  sha256 17648d45aadaf6d4f7b7f0eee48e19cf04022e3aaa7b7f86ee46a16bd9407b22
  *   links.pn  sha256 a21e03d1ac04e0c8ddf9ee1b194733b7db1a6f07a05f5610a84be33d7b3b6f6d
  *
  * C99, <stdint.h> and <stdbool.h> only: no heap, no recursion, no floating
@@ -27,7 +27,7 @@
  * Worst-case cost: one instant (humanoid_step) handles at most 100000 events (more is a
  * zero-time cycle, HUMANOID_ERR_ZENO).  An event walks its arcs (at most 3), marks the
  * transitions that read what it changed (at most 11 per place, 4 per variable
- * changed), inserts into the firings in flight (at most 231 moved), then the next start is
+ * changed), inserts into the firings in flight (at most 33 moved), then the next start is
  * chosen among the marked candidates only: each costs its arcs, its selects (1 at most,
  * each scanning at most 64 queued tokens) and its guard, which has no loops.
  * Nothing costs time between events: a guard on `now` schedules its wake-up
@@ -68,6 +68,7 @@
 #define HUMANOID_ERR_FAIL (-7)
 #define HUMANOID_ERR_ZENO (-8)
 #define HUMANOID_ERR_BAD_PLACE (-9)
+#define HUMANOID_ERR_IN_FLIGHT (-10)
 
 /* how a run ends (humanoid_end_reason) */
 #define HUMANOID_END_STOP 0
@@ -609,9 +610,9 @@ typedef struct {
     uint8_t module; /* module: enum */
     uint8_t axis; /* axis: enum */
     uint8_t action; /* action: enum */
-    int64_t degrees; /* degrees: fixed */
-    int64_t start_at; /* start_at: fixed */
-    int64_t duration; /* duration: fixed */
+    int32_t degrees; /* degrees: fixed */
+    int32_t start_at; /* start_at: fixed */
+    int32_t duration; /* duration: fixed */
 } humanoid_Command; /* Command */
 
 /* queue capacities and the pool of cells the queues of one record type share, per build */
@@ -659,12 +660,15 @@ typedef struct humanoid_state humanoid_state;
 struct humanoid_state {
     int64_t now;                                   /* ticks */
     humanoid_count marking[143];
-    int64_t vars[132];
+    int8_t v8[2];                                /* the variables of 8 bits (their proven ranges) */
+    int16_t v16[43];                                /* the variables of 16 bits (their proven ranges) */
+    int32_t v32[65];                                /* the variables of 32 bits (their proven ranges) */
+    int64_t v64[22];                                /* the variables of 64 bits (their proven ranges) */
     uint8_t candidates[29];                      /* by rank: may start now */
     uint8_t candidates_low;
     uint8_t busy[29];                            /* by transition: firing */
-    int64_t flying_when[231];                      /* firings in flight, by completion */
-    uint8_t flying_transition[231];
+    int64_t flying_when[33];                      /* firings in flight, by completion */
+    uint8_t flying_transition[33];
     uint8_t flying_first, flying;
     uint8_t next_cell[0u + HUMANOID_POOL_Command]; /* the queues' linked lists */
     uint8_t queue_head[11], queue_tail[11];
@@ -768,6 +772,7 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
 #define PNC_ERR_FAIL (-7)
 #define PNC_ERR_ZENO (-8)
 #define PNC_ERR_BAD_PLACE (-9)
+#define PNC_ERR_IN_FLIGHT (-10)
 
 #define PNC_END_STOP 0
 #define PNC_END_QUIESCENT 1
@@ -833,27 +838,27 @@ void PNC(on_complete)(PNC(state) *s, void (*callback)(void *ctx, PNC(state) *s, 
 /* ---- end of pnc_engine.h ---- */
 #undef PNC
 
-/* pCommandsBuffer (line 11), Command queue of 64, bound unproven: 0, or a negative error */
+/* pCommandsBuffer (line 11), Command queue of 64, bound unproven: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
 int humanoid_push_pCommandsBuffer(humanoid_state *s, const humanoid_Command *token);
-/* pHNbuffer (line 12), Command queue of 8, proven bound 8: 0, or a negative error */
+/* pHNbuffer (line 12), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
 int humanoid_push_pHNbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pLAbuffer (line 12), Command queue of 8, proven bound 8: 0, or a negative error */
+/* pLAbuffer (line 12), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
 int humanoid_push_pLAbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pRAbuffer (line 12), Command queue of 8, proven bound 8: 0, or a negative error */
+/* pRAbuffer (line 12), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
 int humanoid_push_pRAbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pLFbuffer (line 24), Command queue of 8, proven bound 8: 0, or a negative error */
+/* pLFbuffer (line 24), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
 int humanoid_push_pLFbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pRFbuffer (line 24), Command queue of 8, proven bound 8: 0, or a negative error */
+/* pRFbuffer (line 24), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
 int humanoid_push_pRFbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pTRbuffer (line 12), Command queue of 8, proven bound 8: 0, or a negative error */
+/* pTRbuffer (line 12), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
 int humanoid_push_pTRbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pLTbuffer (line 12), Command queue of 8, proven bound 8: 0, or a negative error */
+/* pLTbuffer (line 12), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
 int humanoid_push_pLTbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pRTbuffer (line 12), Command queue of 8, proven bound 8: 0, or a negative error */
+/* pRTbuffer (line 12), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
 int humanoid_push_pRTbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pLLbuffer (line 24), Command queue of 8, proven bound 8: 0, or a negative error */
+/* pLLbuffer (line 24), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
 int humanoid_push_pLLbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pRLbuffer (line 24), Command queue of 8, proven bound 8: 0, or a negative error */
+/* pRLbuffer (line 24), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
 int humanoid_push_pRLbuffer(humanoid_state *s, const humanoid_Command *token);
 
 #ifdef HUMANOID_IMPLEMENTATION
@@ -868,7 +873,7 @@ typedef char humanoid_assert_division_truncates[(-7 / 2 == -3 && -7 % 2 == -1) ?
 #define PNC_TRANSITION_COUNT 231
 #define PNC_VAR_COUNT 132
 #define PNC_CANDIDATE_BYTES 29u
-#define PNC_IN_FLIGHT 231u
+#define PNC_IN_FLIGHT 33u
 #define PNC_CLOCKS 0
 #define PNC_CLOCK_STEP 0
 #define PNC_JOURNAL 5u
@@ -1408,8 +1413,38 @@ static inline unsigned char *humanoid_slot_bytes(humanoid_state *s, int record, 
     }
 }
 
+/* per variable: the array that holds it (0: 8 bits .. 3: 64 bits) and its index there */
+static const uint16_t humanoid_var_where[132] PNC_ROM = {
+    32768, 32769, 16384, 16385, 49152, 32770, 32771, 32772, 16386, 16387, 49153, 32773, 32774, 32775, 16388, 16389,
+    49154, 32776, 32777, 32778, 16390, 16391, 49155, 32779, 32780, 32781, 16392, 16393, 49156, 32782, 32783, 32784,
+    16394, 16395, 49157, 32785, 32786, 32787, 16396, 16397, 49158, 32788, 32789, 32790, 16398, 16399, 49159, 32791,
+    32792, 32793, 16400, 16401, 49160, 32794, 32795, 32796, 16402, 16403, 49161, 32797, 32798, 32799, 16404, 16405,
+    49162, 32800, 16406, 32801, 0, 1, 49163, 32802, 32803, 32804, 16407, 16408, 49164, 32805, 32806, 32807,
+    16409, 16410, 49165, 32808, 32809, 32810, 16411, 16412, 49166, 32811, 32812, 32813, 16413, 16414, 49167, 32814,
+    32815, 32816, 16415, 16416, 49168, 32817, 32818, 32819, 16417, 16418, 49169, 32820, 32821, 32822, 16419, 16420,
+    49170, 32823, 32824, 32825, 16421, 16422, 49171, 32826, 32827, 32828, 16423, 16424, 49172, 32829, 32830, 32831,
+    16425, 16426, 49173, 32832
+};
+
 int64_t humanoid_var(const humanoid_state *s, int var) {
-    return (var >= 0 && var < 132) ? s->vars[var] : 0;
+    unsigned where, i;
+    if (var < 0 || var >= 132) {
+        return 0;
+    }
+    where = PNC_R16(humanoid_var_where[var]);
+    i = where & 0x3FFFu;
+    switch (where >> 14) {
+    case 0:
+        return (int64_t)s->v8[i];
+    case 1:
+        return (int64_t)s->v16[i];
+    case 2:
+        return (int64_t)s->v32[i];
+    case 3:
+        return (int64_t)s->v64[i];
+    default:
+        return 0;
+    }
 }
 
 static inline void humanoid_init_variables(humanoid_state *s) {
@@ -1911,6 +1946,12 @@ static inline unsigned PNC(ring)(unsigned i) {
 
 static inline void PNC(fly)(PNC(state) *s, int t, int64_t completion) {
     unsigned k = s->flying;
+#if PNC_IN_FLIGHT < PNC_TRANSITION_COUNT
+    if (k == PNC_IN_FLIGHT) { /* beyond the proven bound: tokens were added where the proof did not allow */
+        PNC(fail)(s, PNC_ERR_IN_FLIGHT, PNC_IN_FLIGHT);
+        return;
+    }
+#endif
     /* after every firing that completes at the same time or earlier: they started before it */
     while (k > 0u && s->flying_when[PNC(ring)(s->flying_first + k - 1u)] > completion) {
         unsigned from = PNC(ring)(s->flying_first + k - 1u), to = PNC(ring)(s->flying_first + k);
@@ -2104,8 +2145,11 @@ static inline void PNC(start)(PNC(state) *s, int t) {
     if (s->error != 0) {
         return;
     }
-    PNC(set_busy)(s, t, true);
     PNC(fly)(s, t, duration);
+    if (s->error != 0) {
+        return;
+    }
+    PNC(set_busy)(s, t, true);
 #if PNC_TRACE
     PNC(event_line)(s, t, PNC_PSTR(" start "));
 #endif
@@ -2427,6 +2471,14 @@ static inline void PNC(error_text)(PNC(state) *s) {
         PNC(out_rom)(s, PNC_PSTR(": "));
         where = PNC(fail_message)(s->error_arg);
         break;
+    case PNC_ERR_IN_FLIGHT:
+        PNC(out_rom)(s, PNC_PSTR("more firings in flight than the proven "));
+        {
+            char text[24];
+            PNC(out)(s, text, PNC(value_text)(text, 0, 0, s->error_arg));
+        }
+        PNC(out_rom)(s, PNC_PSTR(" (tokens added to a place that is not an input)\n"));
+        return;
     default:
         PNC(out_rom)(s, PNC_PSTR("zeno: more than "));
         {
@@ -2503,264 +2555,309 @@ static const humanoid_row1 humanoid_row1s[6] PNC_ROM = {
     {7u, 0u, 7u} /* tRTdispatcher */
 };
 
-/* tHNaDispatcher and 21 more (line 32) */
-typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; uint8_t p4; int32_t p5; uint32_t p6; uint8_t p7; uint8_t p8; uint8_t p9; uint8_t p10; } humanoid_row2;
-static const humanoid_row2 humanoid_row2s[22] PNC_ROM = {
-    {10u, 1u, 0u, 1u, 0u, -70000, 70000u, 2u, 3u, 4u, 5u} /* tHNaDispatcher */,
-    {10u, 1u, 1u, 7u, 6u, -63000, 63000u, 8u, 9u, 10u, 11u} /* tHNbDispatcher */,
-    {10u, 1u, 2u, 13u, 12u, -60000, 30000u, 14u, 15u, 16u, 17u} /* tHNgDispatcher */,
-    {10u, 20u, 0u, 19u, 18u, -30000, 130000u, 20u, 21u, 22u, 23u} /* tLAaDispatcher */,
-    {10u, 20u, 1u, 25u, 24u, -40000, 170000u, 26u, 27u, 28u, 29u} /* tLAbDispatcher */,
-    {10u, 20u, 2u, 31u, 30u, -40000, 170000u, 32u, 33u, 34u, 35u} /* tLAgDispatcher */,
-    {10u, 39u, 0u, 37u, 36u, -130000, 30000u, 38u, 39u, 40u, 41u} /* tRAaDispatcher */,
-    {10u, 39u, 1u, 43u, 42u, -170000, 40000u, 44u, 45u, 46u, 47u} /* tRAbDispatcher */,
-    {10u, 39u, 2u, 49u, 48u, -40000, 170000u, 50u, 51u, 52u, 53u} /* tRAgDispatcher */,
-    {10u, 58u, 2u, 55u, 54u, 0, 150000u, 56u, 57u, 58u, 59u} /* tLFgDispatcher */,
-    {10u, 65u, 2u, 61u, 60u, 0, 150000u, 62u, 63u, 64u, 65u} /* tRFgDispatcher */,
-    {10u, 72u, 0u, 67u, 66u, -30000, 30000u, 68u, 69u, 70u, 71u} /* tTRaDispatcher */,
-    {10u, 72u, 1u, 73u, 72u, -40000, 40000u, 74u, 75u, 76u, 77u} /* tTRbDispatcher */,
-    {10u, 72u, 2u, 79u, 78u, -90000, 30000u, 80u, 81u, 82u, 83u} /* tTRgDispatcher */,
-    {10u, 91u, 0u, 85u, 84u, -50000, 45000u, 86u, 87u, 88u, 89u} /* tLTaDispatcher */,
-    {10u, 91u, 1u, 91u, 90u, -30000, 45000u, 92u, 93u, 94u, 95u} /* tLTbDispatcher */,
-    {10u, 91u, 2u, 97u, 96u, -15000, 90000u, 98u, 99u, 100u, 101u} /* tLTgDispatcher */,
-    {10u, 110u, 0u, 103u, 102u, -45000, 50000u, 104u, 105u, 106u, 107u} /* tRTaDispatcher */,
-    {10u, 110u, 1u, 109u, 108u, -45000, 30000u, 110u, 111u, 112u, 113u} /* tRTbDispatcher */,
-    {10u, 110u, 2u, 115u, 114u, -15000, 90000u, 116u, 117u, 118u, 119u} /* tRTgDispatcher */,
-    {10u, 129u, 2u, 121u, 120u, -145000, 0u, 122u, 123u, 124u, 125u} /* tLLgDispatcher */,
-    {10u, 136u, 2u, 127u, 126u, -145000, 0u, 128u, 129u, 130u, 131u} /* tRLgDispatcher */
+/* tHNaDispatcher and 20 more (line 32) */
+typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; uint8_t p4; int32_t p5; uint32_t p6; uint8_t p7; uint8_t p8; uint8_t p9; uint8_t p10; uint8_t g3; uint8_t g4; uint8_t g7; uint8_t g8; uint8_t g9; uint8_t g10; } humanoid_row2;
+static const humanoid_row2 humanoid_row2s[21] PNC_ROM = {
+    {10u, 1u, 0u, 1u, 0u, -70000, 70000u, 0u, 1u, 0u, 2u, 1u, 0u, 2u, 3u, 4u, 5u} /* tHNaDispatcher */,
+    {10u, 1u, 1u, 4u, 3u, -63000, 63000u, 2u, 3u, 1u, 5u, 7u, 6u, 8u, 9u, 10u, 11u} /* tHNbDispatcher */,
+    {10u, 1u, 2u, 7u, 6u, -60000, 30000u, 4u, 5u, 2u, 8u, 13u, 12u, 14u, 15u, 16u, 17u} /* tHNgDispatcher */,
+    {10u, 20u, 0u, 10u, 9u, -30000, 130000u, 6u, 7u, 3u, 11u, 19u, 18u, 20u, 21u, 22u, 23u} /* tLAaDispatcher */,
+    {10u, 20u, 1u, 13u, 12u, -40000, 170000u, 8u, 9u, 4u, 14u, 25u, 24u, 26u, 27u, 28u, 29u} /* tLAbDispatcher */,
+    {10u, 20u, 2u, 16u, 15u, -40000, 170000u, 10u, 11u, 5u, 17u, 31u, 30u, 32u, 33u, 34u, 35u} /* tLAgDispatcher */,
+    {10u, 39u, 0u, 19u, 18u, -130000, 30000u, 12u, 13u, 6u, 20u, 37u, 36u, 38u, 39u, 40u, 41u} /* tRAaDispatcher */,
+    {10u, 39u, 1u, 22u, 21u, -170000, 40000u, 14u, 15u, 7u, 23u, 43u, 42u, 44u, 45u, 46u, 47u} /* tRAbDispatcher */,
+    {10u, 39u, 2u, 25u, 24u, -40000, 170000u, 16u, 17u, 8u, 26u, 49u, 48u, 50u, 51u, 52u, 53u} /* tRAgDispatcher */,
+    {10u, 58u, 2u, 28u, 27u, 0, 150000u, 18u, 19u, 9u, 29u, 55u, 54u, 56u, 57u, 58u, 59u} /* tLFgDispatcher */,
+    {10u, 65u, 2u, 31u, 30u, 0, 150000u, 20u, 21u, 10u, 32u, 61u, 60u, 62u, 63u, 64u, 65u} /* tRFgDispatcher */,
+    {10u, 72u, 1u, 36u, 35u, -40000, 40000u, 23u, 24u, 12u, 37u, 73u, 72u, 74u, 75u, 76u, 77u} /* tTRbDispatcher */,
+    {10u, 72u, 2u, 39u, 38u, -90000, 30000u, 25u, 26u, 13u, 40u, 79u, 78u, 80u, 81u, 82u, 83u} /* tTRgDispatcher */,
+    {10u, 91u, 0u, 42u, 41u, -50000, 45000u, 27u, 28u, 14u, 43u, 85u, 84u, 86u, 87u, 88u, 89u} /* tLTaDispatcher */,
+    {10u, 91u, 1u, 45u, 44u, -30000, 45000u, 29u, 30u, 15u, 46u, 91u, 90u, 92u, 93u, 94u, 95u} /* tLTbDispatcher */,
+    {10u, 91u, 2u, 48u, 47u, -15000, 90000u, 31u, 32u, 16u, 49u, 97u, 96u, 98u, 99u, 100u, 101u} /* tLTgDispatcher */,
+    {10u, 110u, 0u, 51u, 50u, -45000, 50000u, 33u, 34u, 17u, 52u, 103u, 102u, 104u, 105u, 106u, 107u} /* tRTaDispatcher */,
+    {10u, 110u, 1u, 54u, 53u, -45000, 30000u, 35u, 36u, 18u, 55u, 109u, 108u, 110u, 111u, 112u, 113u} /* tRTbDispatcher */,
+    {10u, 110u, 2u, 57u, 56u, -15000, 90000u, 37u, 38u, 19u, 58u, 115u, 114u, 116u, 117u, 118u, 119u} /* tRTgDispatcher */,
+    {10u, 129u, 2u, 60u, 59u, -145000, 0u, 39u, 40u, 20u, 61u, 121u, 120u, 122u, 123u, 124u, 125u} /* tLLgDispatcher */,
+    {10u, 136u, 2u, 63u, 62u, -145000, 0u, 41u, 42u, 21u, 64u, 127u, 126u, 128u, 129u, 130u, 131u} /* tRLgDispatcher */
 };
 
-/* tHNa0 and 65 more (line 32) */
-typedef struct { uint8_t p0; uint8_t p1; } humanoid_row3;
-static const humanoid_row3 humanoid_row3s[66] PNC_ROM = {
-    {1u, 0u} /* tHNa0 */,
-    {3u, 2u} /* tHNa+Off */,
-    {3u, 2u} /* tHNa-Off */,
-    {7u, 6u} /* tHNb0 */,
-    {9u, 8u} /* tHNb+Off */,
-    {9u, 8u} /* tHNb-Off */,
-    {13u, 12u} /* tHNg0 */,
-    {15u, 14u} /* tHNg+Off */,
-    {15u, 14u} /* tHNg-Off */,
-    {19u, 18u} /* tLAa0 */,
-    {21u, 20u} /* tLAa+Off */,
-    {21u, 20u} /* tLAa-Off */,
-    {25u, 24u} /* tLAb0 */,
-    {27u, 26u} /* tLAb+Off */,
-    {27u, 26u} /* tLAb-Off */,
-    {31u, 30u} /* tLAg0 */,
-    {33u, 32u} /* tLAg+Off */,
-    {33u, 32u} /* tLAg-Off */,
-    {37u, 36u} /* tRAa0 */,
-    {39u, 38u} /* tRAa+Off */,
-    {39u, 38u} /* tRAa-Off */,
-    {43u, 42u} /* tRAb0 */,
-    {45u, 44u} /* tRAb+Off */,
-    {45u, 44u} /* tRAb-Off */,
-    {49u, 48u} /* tRAg0 */,
-    {51u, 50u} /* tRAg+Off */,
-    {51u, 50u} /* tRAg-Off */,
-    {55u, 54u} /* tLFg0 */,
-    {57u, 56u} /* tLFg+Off */,
-    {57u, 56u} /* tLFg-Off */,
-    {61u, 60u} /* tRFg0 */,
-    {63u, 62u} /* tRFg+Off */,
-    {63u, 62u} /* tRFg-Off */,
-    {67u, 66u} /* tTRa0 */,
-    {69u, 68u} /* tTRa+Off */,
-    {69u, 68u} /* tTRa-Off */,
-    {73u, 72u} /* tTRb0 */,
-    {75u, 74u} /* tTRb+Off */,
-    {75u, 74u} /* tTRb-Off */,
-    {79u, 78u} /* tTRg0 */,
-    {81u, 80u} /* tTRg+Off */,
-    {81u, 80u} /* tTRg-Off */,
-    {85u, 84u} /* tLTa0 */,
-    {87u, 86u} /* tLTa+Off */,
-    {87u, 86u} /* tLTa-Off */,
-    {91u, 90u} /* tLTb0 */,
-    {93u, 92u} /* tLTb+Off */,
-    {93u, 92u} /* tLTb-Off */,
-    {97u, 96u} /* tLTg0 */,
-    {99u, 98u} /* tLTg+Off */,
-    {99u, 98u} /* tLTg-Off */,
-    {103u, 102u} /* tRTa0 */,
-    {105u, 104u} /* tRTa+Off */,
-    {105u, 104u} /* tRTa-Off */,
-    {109u, 108u} /* tRTb0 */,
-    {111u, 110u} /* tRTb+Off */,
-    {111u, 110u} /* tRTb-Off */,
-    {115u, 114u} /* tRTg0 */,
-    {117u, 116u} /* tRTg+Off */,
-    {117u, 116u} /* tRTg-Off */,
-    {121u, 120u} /* tLLg0 */,
-    {123u, 122u} /* tLLg+Off */,
-    {123u, 122u} /* tLLg-Off */,
-    {127u, 126u} /* tRLg0 */,
-    {129u, 128u} /* tRLg+Off */,
-    {129u, 128u} /* tRLg-Off */
+/* tTRaDispatcher (line 32) */
+typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; uint8_t p4; int16_t p5; uint16_t p6; uint8_t p7; uint8_t p8; uint8_t p9; uint8_t p10; uint8_t g3; uint8_t g4; uint8_t g7; uint8_t g8; uint8_t g9; uint8_t g10; } humanoid_row3;
+static const humanoid_row3 humanoid_row3s[1] PNC_ROM = {
+    {10u, 72u, 0u, 33u, 22u, -30000, 30000u, 0u, 1u, 11u, 34u, 67u, 66u, 68u, 69u, 70u, 71u} /* tTRaDispatcher */
 };
 
-/* tHNa+ON and 21 more (line 33) */
-typedef struct { uint8_t p0; uint8_t p1; } humanoid_row4;
-static const humanoid_row4 humanoid_row4s[22] PNC_ROM = {
-    {1u, 0u} /* tHNa+ON */,
-    {7u, 6u} /* tHNb+ON */,
-    {13u, 12u} /* tHNg+ON */,
-    {19u, 18u} /* tLAa+ON */,
-    {25u, 24u} /* tLAb+ON */,
-    {31u, 30u} /* tLAg+ON */,
-    {37u, 36u} /* tRAa+ON */,
-    {43u, 42u} /* tRAb+ON */,
-    {49u, 48u} /* tRAg+ON */,
-    {55u, 54u} /* tLFg+ON */,
-    {61u, 60u} /* tRFg+ON */,
-    {67u, 66u} /* tTRa+ON */,
-    {73u, 72u} /* tTRb+ON */,
-    {79u, 78u} /* tTRg+ON */,
-    {85u, 84u} /* tLTa+ON */,
-    {91u, 90u} /* tLTb+ON */,
-    {97u, 96u} /* tLTg+ON */,
-    {103u, 102u} /* tRTa+ON */,
-    {109u, 108u} /* tRTb+ON */,
-    {115u, 114u} /* tRTg+ON */,
-    {121u, 120u} /* tLLg+ON */,
-    {127u, 126u} /* tRLg+ON */
+/* tHNa0 and 20 more (line 32) */
+typedef struct { uint8_t p0; uint8_t p1; uint8_t g0; uint8_t g1; } humanoid_row4;
+static const humanoid_row4 humanoid_row4s[21] PNC_ROM = {
+    {1u, 0u, 1u, 0u} /* tHNa0 */,
+    {4u, 3u, 7u, 6u} /* tHNb0 */,
+    {7u, 6u, 13u, 12u} /* tHNg0 */,
+    {10u, 9u, 19u, 18u} /* tLAa0 */,
+    {13u, 12u, 25u, 24u} /* tLAb0 */,
+    {16u, 15u, 31u, 30u} /* tLAg0 */,
+    {19u, 18u, 37u, 36u} /* tRAa0 */,
+    {22u, 21u, 43u, 42u} /* tRAb0 */,
+    {25u, 24u, 49u, 48u} /* tRAg0 */,
+    {28u, 27u, 55u, 54u} /* tLFg0 */,
+    {31u, 30u, 61u, 60u} /* tRFg0 */,
+    {36u, 35u, 73u, 72u} /* tTRb0 */,
+    {39u, 38u, 79u, 78u} /* tTRg0 */,
+    {42u, 41u, 85u, 84u} /* tLTa0 */,
+    {45u, 44u, 91u, 90u} /* tLTb0 */,
+    {48u, 47u, 97u, 96u} /* tLTg0 */,
+    {51u, 50u, 103u, 102u} /* tRTa0 */,
+    {54u, 53u, 109u, 108u} /* tRTb0 */,
+    {57u, 56u, 115u, 114u} /* tRTg0 */,
+    {60u, 59u, 121u, 120u} /* tLLg0 */,
+    {63u, 62u, 127u, 126u} /* tRLg0 */
 };
 
-/* tHNa+Pause and 43 more (line 33) */
-typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; } humanoid_row5;
-static const humanoid_row5 humanoid_row5s[44] PNC_ROM = {
-    {3u, 2u, 4u, 5u} /* tHNa+Pause */,
-    {3u, 2u, 4u, 5u} /* tHNa-Pause */,
-    {9u, 8u, 10u, 11u} /* tHNb+Pause */,
-    {9u, 8u, 10u, 11u} /* tHNb-Pause */,
-    {15u, 14u, 16u, 17u} /* tHNg+Pause */,
-    {15u, 14u, 16u, 17u} /* tHNg-Pause */,
-    {21u, 20u, 22u, 23u} /* tLAa+Pause */,
-    {21u, 20u, 22u, 23u} /* tLAa-Pause */,
-    {27u, 26u, 28u, 29u} /* tLAb+Pause */,
-    {27u, 26u, 28u, 29u} /* tLAb-Pause */,
-    {33u, 32u, 34u, 35u} /* tLAg+Pause */,
-    {33u, 32u, 34u, 35u} /* tLAg-Pause */,
-    {39u, 38u, 40u, 41u} /* tRAa+Pause */,
-    {39u, 38u, 40u, 41u} /* tRAa-Pause */,
-    {45u, 44u, 46u, 47u} /* tRAb+Pause */,
-    {45u, 44u, 46u, 47u} /* tRAb-Pause */,
-    {51u, 50u, 52u, 53u} /* tRAg+Pause */,
-    {51u, 50u, 52u, 53u} /* tRAg-Pause */,
-    {57u, 56u, 58u, 59u} /* tLFg+Pause */,
-    {57u, 56u, 58u, 59u} /* tLFg-Pause */,
-    {63u, 62u, 64u, 65u} /* tRFg+Pause */,
-    {63u, 62u, 64u, 65u} /* tRFg-Pause */,
-    {69u, 68u, 70u, 71u} /* tTRa+Pause */,
-    {69u, 68u, 70u, 71u} /* tTRa-Pause */,
-    {75u, 74u, 76u, 77u} /* tTRb+Pause */,
-    {75u, 74u, 76u, 77u} /* tTRb-Pause */,
-    {81u, 80u, 82u, 83u} /* tTRg+Pause */,
-    {81u, 80u, 82u, 83u} /* tTRg-Pause */,
-    {87u, 86u, 88u, 89u} /* tLTa+Pause */,
-    {87u, 86u, 88u, 89u} /* tLTa-Pause */,
-    {93u, 92u, 94u, 95u} /* tLTb+Pause */,
-    {93u, 92u, 94u, 95u} /* tLTb-Pause */,
-    {99u, 98u, 100u, 101u} /* tLTg+Pause */,
-    {99u, 98u, 100u, 101u} /* tLTg-Pause */,
-    {105u, 104u, 106u, 107u} /* tRTa+Pause */,
-    {105u, 104u, 106u, 107u} /* tRTa-Pause */,
-    {111u, 110u, 112u, 113u} /* tRTb+Pause */,
-    {111u, 110u, 112u, 113u} /* tRTb-Pause */,
-    {117u, 116u, 118u, 119u} /* tRTg+Pause */,
-    {117u, 116u, 118u, 119u} /* tRTg-Pause */,
-    {123u, 122u, 124u, 125u} /* tLLg+Pause */,
-    {123u, 122u, 124u, 125u} /* tLLg-Pause */,
-    {129u, 128u, 130u, 131u} /* tRLg+Pause */,
-    {129u, 128u, 130u, 131u} /* tRLg-Pause */
+/* tHNa+Off and 41 more (line 33) */
+typedef struct { uint8_t p0; uint8_t p1; uint8_t g0; uint8_t g1; } humanoid_row5;
+static const humanoid_row5 humanoid_row5s[42] PNC_ROM = {
+    {1u, 0u, 3u, 2u} /* tHNa+Off */,
+    {1u, 0u, 3u, 2u} /* tHNa-Off */,
+    {3u, 2u, 9u, 8u} /* tHNb+Off */,
+    {3u, 2u, 9u, 8u} /* tHNb-Off */,
+    {5u, 4u, 15u, 14u} /* tHNg+Off */,
+    {5u, 4u, 15u, 14u} /* tHNg-Off */,
+    {7u, 6u, 21u, 20u} /* tLAa+Off */,
+    {7u, 6u, 21u, 20u} /* tLAa-Off */,
+    {9u, 8u, 27u, 26u} /* tLAb+Off */,
+    {9u, 8u, 27u, 26u} /* tLAb-Off */,
+    {11u, 10u, 33u, 32u} /* tLAg+Off */,
+    {11u, 10u, 33u, 32u} /* tLAg-Off */,
+    {13u, 12u, 39u, 38u} /* tRAa+Off */,
+    {13u, 12u, 39u, 38u} /* tRAa-Off */,
+    {15u, 14u, 45u, 44u} /* tRAb+Off */,
+    {15u, 14u, 45u, 44u} /* tRAb-Off */,
+    {17u, 16u, 51u, 50u} /* tRAg+Off */,
+    {17u, 16u, 51u, 50u} /* tRAg-Off */,
+    {19u, 18u, 57u, 56u} /* tLFg+Off */,
+    {19u, 18u, 57u, 56u} /* tLFg-Off */,
+    {21u, 20u, 63u, 62u} /* tRFg+Off */,
+    {21u, 20u, 63u, 62u} /* tRFg-Off */,
+    {24u, 23u, 75u, 74u} /* tTRb+Off */,
+    {24u, 23u, 75u, 74u} /* tTRb-Off */,
+    {26u, 25u, 81u, 80u} /* tTRg+Off */,
+    {26u, 25u, 81u, 80u} /* tTRg-Off */,
+    {28u, 27u, 87u, 86u} /* tLTa+Off */,
+    {28u, 27u, 87u, 86u} /* tLTa-Off */,
+    {30u, 29u, 93u, 92u} /* tLTb+Off */,
+    {30u, 29u, 93u, 92u} /* tLTb-Off */,
+    {32u, 31u, 99u, 98u} /* tLTg+Off */,
+    {32u, 31u, 99u, 98u} /* tLTg-Off */,
+    {34u, 33u, 105u, 104u} /* tRTa+Off */,
+    {34u, 33u, 105u, 104u} /* tRTa-Off */,
+    {36u, 35u, 111u, 110u} /* tRTb+Off */,
+    {36u, 35u, 111u, 110u} /* tRTb-Off */,
+    {38u, 37u, 117u, 116u} /* tRTg+Off */,
+    {38u, 37u, 117u, 116u} /* tRTg-Off */,
+    {40u, 39u, 123u, 122u} /* tLLg+Off */,
+    {40u, 39u, 123u, 122u} /* tLLg-Off */,
+    {42u, 41u, 129u, 128u} /* tRLg+Off */,
+    {42u, 41u, 129u, 128u} /* tRLg-Off */
 };
 
-/* tHNa+ and 21 more (line 33) */
-typedef struct { uint8_t p0; uint8_t p1; int32_t p2; uint32_t p3; } humanoid_row6;
-static const humanoid_row6 humanoid_row6s[22] PNC_ROM = {
-    {0u, 1u, -70000, 70000u} /* tHNa+ */,
-    {6u, 7u, -63000, 63000u} /* tHNb+ */,
-    {12u, 13u, -60000, 30000u} /* tHNg+ */,
-    {18u, 19u, -30000, 130000u} /* tLAa+ */,
-    {24u, 25u, -40000, 170000u} /* tLAb+ */,
-    {30u, 31u, -40000, 170000u} /* tLAg+ */,
-    {36u, 37u, -130000, 30000u} /* tRAa+ */,
-    {42u, 43u, -170000, 40000u} /* tRAb+ */,
-    {48u, 49u, -40000, 170000u} /* tRAg+ */,
-    {54u, 55u, 0, 150000u} /* tLFg+ */,
-    {60u, 61u, 0, 150000u} /* tRFg+ */,
-    {66u, 67u, -30000, 30000u} /* tTRa+ */,
-    {72u, 73u, -40000, 40000u} /* tTRb+ */,
-    {78u, 79u, -90000, 30000u} /* tTRg+ */,
-    {84u, 85u, -50000, 45000u} /* tLTa+ */,
-    {90u, 91u, -30000, 45000u} /* tLTb+ */,
-    {96u, 97u, -15000, 90000u} /* tLTg+ */,
-    {102u, 103u, -45000, 50000u} /* tRTa+ */,
-    {108u, 109u, -45000, 30000u} /* tRTb+ */,
-    {114u, 115u, -15000, 90000u} /* tRTg+ */,
-    {120u, 121u, -145000, 0u} /* tLLg+ */,
-    {126u, 127u, -145000, 0u} /* tRLg+ */
+/* tTRa0 (line 32) */
+typedef struct { uint8_t p0; uint8_t p1; uint8_t g0; uint8_t g1; } humanoid_row6;
+static const humanoid_row6 humanoid_row6s[1] PNC_ROM = {
+    {33u, 22u, 67u, 66u} /* tTRa0 */
 };
 
-/* tHNa-ON and 21 more (line 34) */
-typedef struct { uint8_t p0; uint8_t p1; } humanoid_row7;
-static const humanoid_row7 humanoid_row7s[22] PNC_ROM = {
-    {1u, 0u} /* tHNa-ON */,
-    {7u, 6u} /* tHNb-ON */,
-    {13u, 12u} /* tHNg-ON */,
-    {19u, 18u} /* tLAa-ON */,
-    {25u, 24u} /* tLAb-ON */,
-    {31u, 30u} /* tLAg-ON */,
-    {37u, 36u} /* tRAa-ON */,
-    {43u, 42u} /* tRAb-ON */,
-    {49u, 48u} /* tRAg-ON */,
-    {55u, 54u} /* tLFg-ON */,
-    {61u, 60u} /* tRFg-ON */,
-    {67u, 66u} /* tTRa-ON */,
-    {73u, 72u} /* tTRb-ON */,
-    {79u, 78u} /* tTRg-ON */,
-    {85u, 84u} /* tLTa-ON */,
-    {91u, 90u} /* tLTb-ON */,
-    {97u, 96u} /* tLTg-ON */,
-    {103u, 102u} /* tRTa-ON */,
-    {109u, 108u} /* tRTb-ON */,
-    {115u, 114u} /* tRTg-ON */,
-    {121u, 120u} /* tLLg-ON */,
-    {127u, 126u} /* tRLg-ON */
+/* tTRa+Off and 1 more (line 33) */
+typedef struct { uint8_t p0; uint8_t p1; uint8_t g0; uint8_t g1; } humanoid_row7;
+static const humanoid_row7 humanoid_row7s[2] PNC_ROM = {
+    {1u, 0u, 69u, 68u} /* tTRa+Off */,
+    {1u, 0u, 69u, 68u} /* tTRa-Off */
 };
 
-/* tHNa- and 21 more (line 34) */
-typedef struct { uint8_t p0; uint8_t p1; int32_t p2; uint32_t p3; } humanoid_row8;
-static const humanoid_row8 humanoid_row8s[22] PNC_ROM = {
-    {0u, 1u, -70000, 70000u} /* tHNa- */,
-    {6u, 7u, -63000, 63000u} /* tHNb- */,
-    {12u, 13u, -60000, 30000u} /* tHNg- */,
-    {18u, 19u, -30000, 130000u} /* tLAa- */,
-    {24u, 25u, -40000, 170000u} /* tLAb- */,
-    {30u, 31u, -40000, 170000u} /* tLAg- */,
-    {36u, 37u, -130000, 30000u} /* tRAa- */,
-    {42u, 43u, -170000, 40000u} /* tRAb- */,
-    {48u, 49u, -40000, 170000u} /* tRAg- */,
-    {54u, 55u, 0, 150000u} /* tLFg- */,
-    {60u, 61u, 0, 150000u} /* tRFg- */,
-    {66u, 67u, -30000, 30000u} /* tTRa- */,
-    {72u, 73u, -40000, 40000u} /* tTRb- */,
-    {78u, 79u, -90000, 30000u} /* tTRg- */,
-    {84u, 85u, -50000, 45000u} /* tLTa- */,
-    {90u, 91u, -30000, 45000u} /* tLTb- */,
-    {96u, 97u, -15000, 90000u} /* tLTg- */,
-    {102u, 103u, -45000, 50000u} /* tRTa- */,
-    {108u, 109u, -45000, 30000u} /* tRTb- */,
-    {114u, 115u, -15000, 90000u} /* tRTg- */,
-    {120u, 121u, -145000, 0u} /* tLLg- */,
-    {126u, 127u, -145000, 0u} /* tRLg- */
+/* tHNa+ON and 20 more (line 33) */
+typedef struct { uint8_t p0; uint8_t p1; uint8_t g0; uint8_t g1; } humanoid_row8;
+static const humanoid_row8 humanoid_row8s[21] PNC_ROM = {
+    {1u, 0u, 1u, 0u} /* tHNa+ON */,
+    {4u, 3u, 7u, 6u} /* tHNb+ON */,
+    {7u, 6u, 13u, 12u} /* tHNg+ON */,
+    {10u, 9u, 19u, 18u} /* tLAa+ON */,
+    {13u, 12u, 25u, 24u} /* tLAb+ON */,
+    {16u, 15u, 31u, 30u} /* tLAg+ON */,
+    {19u, 18u, 37u, 36u} /* tRAa+ON */,
+    {22u, 21u, 43u, 42u} /* tRAb+ON */,
+    {25u, 24u, 49u, 48u} /* tRAg+ON */,
+    {28u, 27u, 55u, 54u} /* tLFg+ON */,
+    {31u, 30u, 61u, 60u} /* tRFg+ON */,
+    {36u, 35u, 73u, 72u} /* tTRb+ON */,
+    {39u, 38u, 79u, 78u} /* tTRg+ON */,
+    {42u, 41u, 85u, 84u} /* tLTa+ON */,
+    {45u, 44u, 91u, 90u} /* tLTb+ON */,
+    {48u, 47u, 97u, 96u} /* tLTg+ON */,
+    {51u, 50u, 103u, 102u} /* tRTa+ON */,
+    {54u, 53u, 109u, 108u} /* tRTb+ON */,
+    {57u, 56u, 115u, 114u} /* tRTg+ON */,
+    {60u, 59u, 121u, 120u} /* tLLg+ON */,
+    {63u, 62u, 127u, 126u} /* tRLg+ON */
+};
+
+/* tTRa+ON (line 33) */
+typedef struct { uint8_t p0; uint8_t p1; uint8_t g0; uint8_t g1; } humanoid_row9;
+static const humanoid_row9 humanoid_row9s[1] PNC_ROM = {
+    {33u, 22u, 67u, 66u} /* tTRa+ON */
+};
+
+/* tHNa+Pause and 41 more (line 33) */
+typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; uint8_t g0; uint8_t g1; uint8_t g2; uint8_t g3; } humanoid_row10;
+static const humanoid_row10 humanoid_row10s[42] PNC_ROM = {
+    {1u, 0u, 0u, 2u, 3u, 2u, 4u, 5u} /* tHNa+Pause */,
+    {1u, 0u, 0u, 2u, 3u, 2u, 4u, 5u} /* tHNa-Pause */,
+    {3u, 2u, 1u, 5u, 9u, 8u, 10u, 11u} /* tHNb+Pause */,
+    {3u, 2u, 1u, 5u, 9u, 8u, 10u, 11u} /* tHNb-Pause */,
+    {5u, 4u, 2u, 8u, 15u, 14u, 16u, 17u} /* tHNg+Pause */,
+    {5u, 4u, 2u, 8u, 15u, 14u, 16u, 17u} /* tHNg-Pause */,
+    {7u, 6u, 3u, 11u, 21u, 20u, 22u, 23u} /* tLAa+Pause */,
+    {7u, 6u, 3u, 11u, 21u, 20u, 22u, 23u} /* tLAa-Pause */,
+    {9u, 8u, 4u, 14u, 27u, 26u, 28u, 29u} /* tLAb+Pause */,
+    {9u, 8u, 4u, 14u, 27u, 26u, 28u, 29u} /* tLAb-Pause */,
+    {11u, 10u, 5u, 17u, 33u, 32u, 34u, 35u} /* tLAg+Pause */,
+    {11u, 10u, 5u, 17u, 33u, 32u, 34u, 35u} /* tLAg-Pause */,
+    {13u, 12u, 6u, 20u, 39u, 38u, 40u, 41u} /* tRAa+Pause */,
+    {13u, 12u, 6u, 20u, 39u, 38u, 40u, 41u} /* tRAa-Pause */,
+    {15u, 14u, 7u, 23u, 45u, 44u, 46u, 47u} /* tRAb+Pause */,
+    {15u, 14u, 7u, 23u, 45u, 44u, 46u, 47u} /* tRAb-Pause */,
+    {17u, 16u, 8u, 26u, 51u, 50u, 52u, 53u} /* tRAg+Pause */,
+    {17u, 16u, 8u, 26u, 51u, 50u, 52u, 53u} /* tRAg-Pause */,
+    {19u, 18u, 9u, 29u, 57u, 56u, 58u, 59u} /* tLFg+Pause */,
+    {19u, 18u, 9u, 29u, 57u, 56u, 58u, 59u} /* tLFg-Pause */,
+    {21u, 20u, 10u, 32u, 63u, 62u, 64u, 65u} /* tRFg+Pause */,
+    {21u, 20u, 10u, 32u, 63u, 62u, 64u, 65u} /* tRFg-Pause */,
+    {24u, 23u, 12u, 37u, 75u, 74u, 76u, 77u} /* tTRb+Pause */,
+    {24u, 23u, 12u, 37u, 75u, 74u, 76u, 77u} /* tTRb-Pause */,
+    {26u, 25u, 13u, 40u, 81u, 80u, 82u, 83u} /* tTRg+Pause */,
+    {26u, 25u, 13u, 40u, 81u, 80u, 82u, 83u} /* tTRg-Pause */,
+    {28u, 27u, 14u, 43u, 87u, 86u, 88u, 89u} /* tLTa+Pause */,
+    {28u, 27u, 14u, 43u, 87u, 86u, 88u, 89u} /* tLTa-Pause */,
+    {30u, 29u, 15u, 46u, 93u, 92u, 94u, 95u} /* tLTb+Pause */,
+    {30u, 29u, 15u, 46u, 93u, 92u, 94u, 95u} /* tLTb-Pause */,
+    {32u, 31u, 16u, 49u, 99u, 98u, 100u, 101u} /* tLTg+Pause */,
+    {32u, 31u, 16u, 49u, 99u, 98u, 100u, 101u} /* tLTg-Pause */,
+    {34u, 33u, 17u, 52u, 105u, 104u, 106u, 107u} /* tRTa+Pause */,
+    {34u, 33u, 17u, 52u, 105u, 104u, 106u, 107u} /* tRTa-Pause */,
+    {36u, 35u, 18u, 55u, 111u, 110u, 112u, 113u} /* tRTb+Pause */,
+    {36u, 35u, 18u, 55u, 111u, 110u, 112u, 113u} /* tRTb-Pause */,
+    {38u, 37u, 19u, 58u, 117u, 116u, 118u, 119u} /* tRTg+Pause */,
+    {38u, 37u, 19u, 58u, 117u, 116u, 118u, 119u} /* tRTg-Pause */,
+    {40u, 39u, 20u, 61u, 123u, 122u, 124u, 125u} /* tLLg+Pause */,
+    {40u, 39u, 20u, 61u, 123u, 122u, 124u, 125u} /* tLLg-Pause */,
+    {42u, 41u, 21u, 64u, 129u, 128u, 130u, 131u} /* tRLg+Pause */,
+    {42u, 41u, 21u, 64u, 129u, 128u, 130u, 131u} /* tRLg-Pause */
+};
+
+/* tTRa+Pause and 1 more (line 33) */
+typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; uint8_t g0; uint8_t g1; uint8_t g2; uint8_t g3; } humanoid_row11;
+static const humanoid_row11 humanoid_row11s[2] PNC_ROM = {
+    {1u, 0u, 11u, 34u, 69u, 68u, 70u, 71u} /* tTRa+Pause */,
+    {1u, 0u, 11u, 34u, 69u, 68u, 70u, 71u} /* tTRa-Pause */
+};
+
+/* tHNa+ and 20 more (line 33) */
+typedef struct { uint8_t p0; uint8_t p1; int32_t p2; uint32_t p3; uint8_t g0; uint8_t g1; } humanoid_row12;
+static const humanoid_row12 humanoid_row12s[21] PNC_ROM = {
+    {0u, 1u, -70000, 70000u, 0u, 1u} /* tHNa+ */,
+    {3u, 4u, -63000, 63000u, 6u, 7u} /* tHNb+ */,
+    {6u, 7u, -60000, 30000u, 12u, 13u} /* tHNg+ */,
+    {9u, 10u, -30000, 130000u, 18u, 19u} /* tLAa+ */,
+    {12u, 13u, -40000, 170000u, 24u, 25u} /* tLAb+ */,
+    {15u, 16u, -40000, 170000u, 30u, 31u} /* tLAg+ */,
+    {18u, 19u, -130000, 30000u, 36u, 37u} /* tRAa+ */,
+    {21u, 22u, -170000, 40000u, 42u, 43u} /* tRAb+ */,
+    {24u, 25u, -40000, 170000u, 48u, 49u} /* tRAg+ */,
+    {27u, 28u, 0, 150000u, 54u, 55u} /* tLFg+ */,
+    {30u, 31u, 0, 150000u, 60u, 61u} /* tRFg+ */,
+    {35u, 36u, -40000, 40000u, 72u, 73u} /* tTRb+ */,
+    {38u, 39u, -90000, 30000u, 78u, 79u} /* tTRg+ */,
+    {41u, 42u, -50000, 45000u, 84u, 85u} /* tLTa+ */,
+    {44u, 45u, -30000, 45000u, 90u, 91u} /* tLTb+ */,
+    {47u, 48u, -15000, 90000u, 96u, 97u} /* tLTg+ */,
+    {50u, 51u, -45000, 50000u, 102u, 103u} /* tRTa+ */,
+    {53u, 54u, -45000, 30000u, 108u, 109u} /* tRTb+ */,
+    {56u, 57u, -15000, 90000u, 114u, 115u} /* tRTg+ */,
+    {59u, 60u, -145000, 0u, 120u, 121u} /* tLLg+ */,
+    {62u, 63u, -145000, 0u, 126u, 127u} /* tRLg+ */
+};
+
+/* tTRa+ (line 33) */
+typedef struct { uint8_t p0; uint8_t p1; int16_t p2; uint16_t p3; uint8_t g0; uint8_t g1; } humanoid_row13;
+static const humanoid_row13 humanoid_row13s[1] PNC_ROM = {
+    {22u, 33u, -30000, 30000u, 66u, 67u} /* tTRa+ */
+};
+
+/* tHNa-ON and 20 more (line 34) */
+typedef struct { uint8_t p0; uint8_t p1; uint8_t g0; uint8_t g1; } humanoid_row14;
+static const humanoid_row14 humanoid_row14s[21] PNC_ROM = {
+    {1u, 0u, 1u, 0u} /* tHNa-ON */,
+    {4u, 3u, 7u, 6u} /* tHNb-ON */,
+    {7u, 6u, 13u, 12u} /* tHNg-ON */,
+    {10u, 9u, 19u, 18u} /* tLAa-ON */,
+    {13u, 12u, 25u, 24u} /* tLAb-ON */,
+    {16u, 15u, 31u, 30u} /* tLAg-ON */,
+    {19u, 18u, 37u, 36u} /* tRAa-ON */,
+    {22u, 21u, 43u, 42u} /* tRAb-ON */,
+    {25u, 24u, 49u, 48u} /* tRAg-ON */,
+    {28u, 27u, 55u, 54u} /* tLFg-ON */,
+    {31u, 30u, 61u, 60u} /* tRFg-ON */,
+    {36u, 35u, 73u, 72u} /* tTRb-ON */,
+    {39u, 38u, 79u, 78u} /* tTRg-ON */,
+    {42u, 41u, 85u, 84u} /* tLTa-ON */,
+    {45u, 44u, 91u, 90u} /* tLTb-ON */,
+    {48u, 47u, 97u, 96u} /* tLTg-ON */,
+    {51u, 50u, 103u, 102u} /* tRTa-ON */,
+    {54u, 53u, 109u, 108u} /* tRTb-ON */,
+    {57u, 56u, 115u, 114u} /* tRTg-ON */,
+    {60u, 59u, 121u, 120u} /* tLLg-ON */,
+    {63u, 62u, 127u, 126u} /* tRLg-ON */
+};
+
+/* tTRa-ON (line 34) */
+typedef struct { uint8_t p0; uint8_t p1; uint8_t g0; uint8_t g1; } humanoid_row15;
+static const humanoid_row15 humanoid_row15s[1] PNC_ROM = {
+    {33u, 22u, 67u, 66u} /* tTRa-ON */
+};
+
+/* tHNa- and 20 more (line 34) */
+typedef struct { uint8_t p0; uint8_t p1; int32_t p2; uint32_t p3; uint8_t g0; uint8_t g1; } humanoid_row16;
+static const humanoid_row16 humanoid_row16s[21] PNC_ROM = {
+    {0u, 1u, -70000, 70000u, 0u, 1u} /* tHNa- */,
+    {3u, 4u, -63000, 63000u, 6u, 7u} /* tHNb- */,
+    {6u, 7u, -60000, 30000u, 12u, 13u} /* tHNg- */,
+    {9u, 10u, -30000, 130000u, 18u, 19u} /* tLAa- */,
+    {12u, 13u, -40000, 170000u, 24u, 25u} /* tLAb- */,
+    {15u, 16u, -40000, 170000u, 30u, 31u} /* tLAg- */,
+    {18u, 19u, -130000, 30000u, 36u, 37u} /* tRAa- */,
+    {21u, 22u, -170000, 40000u, 42u, 43u} /* tRAb- */,
+    {24u, 25u, -40000, 170000u, 48u, 49u} /* tRAg- */,
+    {27u, 28u, 0, 150000u, 54u, 55u} /* tLFg- */,
+    {30u, 31u, 0, 150000u, 60u, 61u} /* tRFg- */,
+    {35u, 36u, -40000, 40000u, 72u, 73u} /* tTRb- */,
+    {38u, 39u, -90000, 30000u, 78u, 79u} /* tTRg- */,
+    {41u, 42u, -50000, 45000u, 84u, 85u} /* tLTa- */,
+    {44u, 45u, -30000, 45000u, 90u, 91u} /* tLTb- */,
+    {47u, 48u, -15000, 90000u, 96u, 97u} /* tLTg- */,
+    {50u, 51u, -45000, 50000u, 102u, 103u} /* tRTa- */,
+    {53u, 54u, -45000, 30000u, 108u, 109u} /* tRTb- */,
+    {56u, 57u, -15000, 90000u, 114u, 115u} /* tRTg- */,
+    {59u, 60u, -145000, 0u, 120u, 121u} /* tLLg- */,
+    {62u, 63u, -145000, 0u, 126u, 127u} /* tRLg- */
+};
+
+/* tTRa- (line 34) */
+typedef struct { uint8_t p0; uint8_t p1; int16_t p2; uint16_t p3; uint8_t g0; uint8_t g1; } humanoid_row17;
+static const humanoid_row17 humanoid_row17s[1] PNC_ROM = {
+    {22u, 33u, -30000, 30000u, 66u, 67u} /* tTRa- */
 };
 
 /* tLFdispatcher and 3 more (line 25) */
-typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; } humanoid_row9;
-static const humanoid_row9 humanoid_row9s[4] PNC_ROM = {
+typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; } humanoid_row18;
+static const humanoid_row18 humanoid_row18s[4] PNC_ROM = {
     {3u, 0u, 3u} /* tLFdispatcher */,
     {4u, 0u, 4u} /* tRFdispatcher */,
     {8u, 0u, 8u} /* tLLdispatcher */,
@@ -2842,7 +2939,7 @@ static bool humanoid_try1(humanoid_state *s, const humanoid_row1 *p) {
     return true;
 }
 
-/* tHNaDispatcher and 21 more (line 32) */
+/* tHNaDispatcher and 20 more (line 32) */
 static bool humanoid_try2(humanoid_state *s, const humanoid_row2 *p) {
     (void)s;
     (void)p;
@@ -2862,42 +2959,42 @@ static bool humanoid_try2(humanoid_state *s, const humanoid_row2 *p) {
     return true;
 }
 
-/* tHNaDispatcher and 21 more (line 32) */
+/* tHNaDispatcher and 20 more (line 32) */
 static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
     (void)s;
     (void)p;
     int64_t t0 = ((int64_t)s->slot_Command[p->p0].action == INT64_C(1));
     if (t0) {
         int64_t t1 = (int64_t)s->slot_Command[p->p0].degrees;
-        if (t1 != s->vars[p->p3]) {
-            humanoid_touch_var(s, (int)p->p3, s->vars[p->p3]);
-            s->vars[p->p3] = t1;
+        if (t1 != (int64_t)s->v32[p->p3]) {
+            humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
+            s->v32[p->p3] = (int32_t)t1;
         }
     } else {
-        int64_t t2 = humanoid_add(s, s->vars[p->p4], (int64_t)s->slot_Command[p->p0].degrees);
+        int64_t t2 = humanoid_add(s, (int64_t)s->v32[p->p4], (int64_t)s->slot_Command[p->p0].degrees);
         if (s->error) return 0;
-        if (t2 != s->vars[p->p3]) {
-            humanoid_touch_var(s, (int)p->p3, s->vars[p->p3]);
-            s->vars[p->p3] = t2;
+        if (t2 != (int64_t)s->v32[p->p3]) {
+            humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
+            s->v32[p->p3] = (int32_t)t2;
         }
     }
-    int64_t t3 = (s->vars[p->p3] < (int64_t)p->p5);
+    int64_t t3 = ((int64_t)s->v32[p->p3] < (int64_t)p->p5);
     int64_t t4;
     if (t3) {
         t4 = 1;
     } else {
-        int64_t t5 = (s->vars[p->p3] > (int64_t)p->p6);
+        int64_t t5 = ((int64_t)s->v32[p->p3] > (int64_t)p->p6);
         t4 = (t5 != 0);
     }
     if (t4) {
         humanoid_warn(s, (int)INT64_C(1));
-        int64_t t6 = humanoid_clamp(s->vars[p->p3], (int64_t)p->p5, (int64_t)p->p6);
-        if (t6 != s->vars[p->p3]) {
-            humanoid_touch_var(s, (int)p->p3, s->vars[p->p3]);
-            s->vars[p->p3] = t6;
+        int64_t t6 = humanoid_clamp((int64_t)s->v32[p->p3], (int64_t)p->p5, (int64_t)p->p6);
+        if (t6 != (int64_t)s->v32[p->p3]) {
+            humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
+            s->v32[p->p3] = (int32_t)t6;
         }
     }
-    int64_t t7 = humanoid_sub(s, s->vars[p->p3], s->vars[p->p4]);
+    int64_t t7 = humanoid_sub(s, (int64_t)s->v32[p->p3], (int64_t)s->v32[p->p4]);
     if (s->error) return 0;
     int64_t t8 = humanoid_abs(s, t7);
     if (s->error) return 0;
@@ -2905,50 +3002,50 @@ static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
     if (s->error) return 0;
     int64_t t10 = humanoid_div(s, t9, INT64_C(1000));
     if (s->error) return 0;
-    if (t10 != s->vars[p->p7]) {
-        humanoid_touch_var(s, (int)p->p7, s->vars[p->p7]);
-        s->vars[p->p7] = t10;
+    if (t10 != (int64_t)s->v16[p->p7]) {
+        humanoid_touch_var(s, (int)p->g7, (int64_t)s->v16[p->p7]);
+        s->v16[p->p7] = (int16_t)t10;
     }
-    int64_t t11 = humanoid_mul(s, s->vars[p->p7], INT64_C(1000));
+    int64_t t11 = humanoid_mul(s, (int64_t)s->v16[p->p7], INT64_C(1000));
     if (s->error) return 0;
     int64_t t12 = humanoid_fmul(s, t11, INT64_C(500));
     if (s->error) return 0;
-    int64_t t13 = humanoid_sub(s, s->vars[p->p3], s->vars[p->p4]);
+    int64_t t13 = humanoid_sub(s, (int64_t)s->v32[p->p3], (int64_t)s->v32[p->p4]);
     if (s->error) return 0;
     int64_t t14 = humanoid_abs(s, t13);
     if (s->error) return 0;
     int64_t t15 = (t12 < t14);
     if (t15) {
-        int64_t t16 = humanoid_add(s, s->vars[p->p7], INT64_C(1));
+        int64_t t16 = humanoid_add(s, (int64_t)s->v16[p->p7], INT64_C(1));
         if (s->error) return 0;
-        if (t16 != s->vars[p->p7]) {
-            humanoid_touch_var(s, (int)p->p7, s->vars[p->p7]);
-            s->vars[p->p7] = t16;
+        if (t16 != (int64_t)s->v16[p->p7]) {
+            humanoid_touch_var(s, (int)p->g7, (int64_t)s->v16[p->p7]);
+            s->v16[p->p7] = (int16_t)t16;
         }
     }
     int64_t t17 = INT64_C(0);
-    if (t17 != s->vars[p->p8]) {
-        humanoid_touch_var(s, (int)p->p8, s->vars[p->p8]);
-        s->vars[p->p8] = t17;
+    if (t17 != (int64_t)s->v16[p->p8]) {
+        humanoid_touch_var(s, (int)p->g8, (int64_t)s->v16[p->p8]);
+        s->v16[p->p8] = (int16_t)t17;
     }
     int64_t t18 = humanoid_max(s->now, (int64_t)s->slot_Command[p->p0].start_at);
-    if (t18 != s->vars[p->p9]) {
-        humanoid_touch_var(s, (int)p->p9, s->vars[p->p9]);
-        s->vars[p->p9] = t18;
+    if (t18 != (int64_t)s->v64[p->p9]) {
+        humanoid_touch_var(s, (int)p->g9, (int64_t)s->v64[p->p9]);
+        s->v64[p->p9] = t18;
     }
     int64_t t19 = humanoid_max(INT64_C(0), (int64_t)s->slot_Command[p->p0].duration);
-    if (t19 != s->vars[p->p10]) {
-        humanoid_touch_var(s, (int)p->p10, s->vars[p->p10]);
-        s->vars[p->p10] = t19;
+    if (t19 != (int64_t)s->v32[p->p10]) {
+        humanoid_touch_var(s, (int)p->g10, (int64_t)s->v32[p->p10]);
+        s->v32[p->p10] = (int32_t)t19;
     }
-    int64_t t20 = (s->vars[p->p7] > INT64_C(0));
+    int64_t t20 = ((int64_t)s->v16[p->p7] > INT64_C(0));
     int64_t t21;
     if (t20) {
-        int64_t t22 = humanoid_mul(s, s->vars[p->p7], INT64_C(1000));
+        int64_t t22 = humanoid_mul(s, (int64_t)s->v16[p->p7], INT64_C(1000));
         if (s->error) return 0;
         int64_t t23 = humanoid_fmul(s, t22, INT64_C(250));
         if (s->error) return 0;
-        int64_t t24 = (s->vars[p->p10] < t23);
+        int64_t t24 = ((int64_t)s->v32[p->p10] < t23);
         t21 = (t24 != 0);
     } else {
         t21 = 0;
@@ -2962,49 +3059,201 @@ static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
     return t26;
 }
 
-/* tHNa0 and 65 more (line 32) */
+/* tTRaDispatcher (line 32) */
 static bool humanoid_try3(humanoid_state *s, const humanoid_row3 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = (s->vars[p->p0] == s->vars[p->p1]);
-    return t0 != 0;
+    {
+        PNC_CELL_T c;
+        uint16_t i = 0;
+        for (c = s->queue_head[PNC_R8(humanoid_place_queue[p->p1])]; c != PNC_NO_CELL; c = s->next_cell[c], i++) {
+            s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0];
+            int64_t t0 = ((int64_t)s->slot_Command[p->p0].axis == (int64_t)p->p2);
+            if (t0) {
+                break;
+            }
+        }
+        if (c == PNC_NO_CELL) { return false; }
+        s->positions[0] = i;
+    }
+    return true;
 }
 
-/* tHNa+ON and 21 more (line 33) */
+/* tTRaDispatcher (line 32) */
+static int64_t humanoid_start3(humanoid_state *s, const humanoid_row3 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = ((int64_t)s->slot_Command[p->p0].action == INT64_C(1));
+    if (t0) {
+        int64_t t1 = (int64_t)s->slot_Command[p->p0].degrees;
+        if (t1 != (int64_t)s->v32[p->p3]) {
+            humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
+            s->v32[p->p3] = (int32_t)t1;
+        }
+    } else {
+        int64_t t2 = humanoid_add(s, (int64_t)s->v16[p->p4], (int64_t)s->slot_Command[p->p0].degrees);
+        if (s->error) return 0;
+        if (t2 != (int64_t)s->v32[p->p3]) {
+            humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
+            s->v32[p->p3] = (int32_t)t2;
+        }
+    }
+    int64_t t3 = ((int64_t)s->v32[p->p3] < (int64_t)p->p5);
+    int64_t t4;
+    if (t3) {
+        t4 = 1;
+    } else {
+        int64_t t5 = ((int64_t)s->v32[p->p3] > (int64_t)p->p6);
+        t4 = (t5 != 0);
+    }
+    if (t4) {
+        humanoid_warn(s, (int)INT64_C(1));
+        int64_t t6 = humanoid_clamp((int64_t)s->v32[p->p3], (int64_t)p->p5, (int64_t)p->p6);
+        if (t6 != (int64_t)s->v32[p->p3]) {
+            humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
+            s->v32[p->p3] = (int32_t)t6;
+        }
+    }
+    int64_t t7 = humanoid_sub(s, (int64_t)s->v32[p->p3], (int64_t)s->v16[p->p4]);
+    if (s->error) return 0;
+    int64_t t8 = humanoid_abs(s, t7);
+    if (s->error) return 0;
+    int64_t t9 = humanoid_fdiv(s, t8, INT64_C(500));
+    if (s->error) return 0;
+    int64_t t10 = humanoid_div(s, t9, INT64_C(1000));
+    if (s->error) return 0;
+    if (t10 != (int64_t)s->v8[p->p7]) {
+        humanoid_touch_var(s, (int)p->g7, (int64_t)s->v8[p->p7]);
+        s->v8[p->p7] = (int8_t)t10;
+    }
+    int64_t t11 = humanoid_mul(s, (int64_t)s->v8[p->p7], INT64_C(1000));
+    if (s->error) return 0;
+    int64_t t12 = humanoid_fmul(s, t11, INT64_C(500));
+    if (s->error) return 0;
+    int64_t t13 = humanoid_sub(s, (int64_t)s->v32[p->p3], (int64_t)s->v16[p->p4]);
+    if (s->error) return 0;
+    int64_t t14 = humanoid_abs(s, t13);
+    if (s->error) return 0;
+    int64_t t15 = (t12 < t14);
+    if (t15) {
+        int64_t t16 = humanoid_add(s, (int64_t)s->v8[p->p7], INT64_C(1));
+        if (s->error) return 0;
+        if (t16 != (int64_t)s->v8[p->p7]) {
+            humanoid_touch_var(s, (int)p->g7, (int64_t)s->v8[p->p7]);
+            s->v8[p->p7] = (int8_t)t16;
+        }
+    }
+    int64_t t17 = INT64_C(0);
+    if (t17 != (int64_t)s->v8[p->p8]) {
+        humanoid_touch_var(s, (int)p->g8, (int64_t)s->v8[p->p8]);
+        s->v8[p->p8] = (int8_t)t17;
+    }
+    int64_t t18 = humanoid_max(s->now, (int64_t)s->slot_Command[p->p0].start_at);
+    if (t18 != (int64_t)s->v64[p->p9]) {
+        humanoid_touch_var(s, (int)p->g9, (int64_t)s->v64[p->p9]);
+        s->v64[p->p9] = t18;
+    }
+    int64_t t19 = humanoid_max(INT64_C(0), (int64_t)s->slot_Command[p->p0].duration);
+    if (t19 != (int64_t)s->v32[p->p10]) {
+        humanoid_touch_var(s, (int)p->g10, (int64_t)s->v32[p->p10]);
+        s->v32[p->p10] = (int32_t)t19;
+    }
+    int64_t t20 = ((int64_t)s->v8[p->p7] > INT64_C(0));
+    int64_t t21;
+    if (t20) {
+        int64_t t22 = humanoid_mul(s, (int64_t)s->v8[p->p7], INT64_C(1000));
+        if (s->error) return 0;
+        int64_t t23 = humanoid_fmul(s, t22, INT64_C(250));
+        if (s->error) return 0;
+        int64_t t24 = ((int64_t)s->v32[p->p10] < t23);
+        t21 = (t24 != 0);
+    } else {
+        t21 = 0;
+    }
+    if (t21) {
+        humanoid_warn(s, (int)INT64_C(2));
+    }
+    int64_t t25 = humanoid_sub(s, (int64_t)s->slot_Command[p->p0].start_at, s->now);
+    if (s->error) return 0;
+    int64_t t26 = humanoid_max(INT64_C(0), t25);
+    return t26;
+}
+
+/* tHNa0 and 20 more (line 32) */
 static bool humanoid_try4(humanoid_state *s, const humanoid_row4 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = (s->vars[p->p0] > s->vars[p->p1]);
+    int64_t t0 = ((int64_t)s->v32[p->p0] == (int64_t)s->v32[p->p1]);
     return t0 != 0;
 }
 
-/* tHNa+Pause and 43 more (line 33) */
+/* tHNa+Off and 41 more (line 33) */
 static bool humanoid_try5(humanoid_state *s, const humanoid_row5 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = (s->vars[p->p0] < s->vars[p->p1]);
+    int64_t t0 = ((int64_t)s->v16[p->p0] == (int64_t)s->v16[p->p1]);
     return t0 != 0;
 }
 
-/* tHNa+Pause and 43 more (line 33) */
-static int64_t humanoid_start5(humanoid_state *s, const humanoid_row5 *p) {
+/* tTRa0 (line 32) */
+static bool humanoid_try6(humanoid_state *s, const humanoid_row6 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = humanoid_add(s, s->vars[p->p0], INT64_C(1));
+    int64_t t0 = ((int64_t)s->v32[p->p0] == (int64_t)s->v16[p->p1]);
+    return t0 != 0;
+}
+
+/* tTRa+Off and 1 more (line 33) */
+static bool humanoid_try7(humanoid_state *s, const humanoid_row7 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = ((int64_t)s->v8[p->p0] == (int64_t)s->v8[p->p1]);
+    return t0 != 0;
+}
+
+/* tHNa+ON and 20 more (line 33) */
+static bool humanoid_try8(humanoid_state *s, const humanoid_row8 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = ((int64_t)s->v32[p->p0] > (int64_t)s->v32[p->p1]);
+    return t0 != 0;
+}
+
+/* tTRa+ON (line 33) */
+static bool humanoid_try9(humanoid_state *s, const humanoid_row9 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = ((int64_t)s->v32[p->p0] > (int64_t)s->v16[p->p1]);
+    return t0 != 0;
+}
+
+/* tHNa+Pause and 41 more (line 33) */
+static bool humanoid_try10(humanoid_state *s, const humanoid_row10 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = ((int64_t)s->v16[p->p0] < (int64_t)s->v16[p->p1]);
+    return t0 != 0;
+}
+
+/* tHNa+Pause and 41 more (line 33) */
+static int64_t humanoid_start10(humanoid_state *s, const humanoid_row10 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = humanoid_add(s, (int64_t)s->v16[p->p0], INT64_C(1));
     if (s->error) return 0;
-    if (t0 != s->vars[p->p0]) {
-        humanoid_touch_var(s, (int)p->p0, s->vars[p->p0]);
-        s->vars[p->p0] = t0;
+    if (t0 != (int64_t)s->v16[p->p0]) {
+        humanoid_touch_var(s, (int)p->g0, (int64_t)s->v16[p->p0]);
+        s->v16[p->p0] = (int16_t)t0;
     }
-    int64_t t1 = humanoid_mul(s, s->vars[p->p0], INT64_C(1000));
+    int64_t t1 = humanoid_mul(s, (int64_t)s->v16[p->p0], INT64_C(1000));
     if (s->error) return 0;
-    int64_t t2 = humanoid_fmul(s, t1, s->vars[p->p3]);
+    int64_t t2 = humanoid_fmul(s, t1, (int64_t)s->v32[p->p3]);
     if (s->error) return 0;
-    int64_t t3 = humanoid_mul(s, s->vars[p->p1], INT64_C(1000));
+    int64_t t3 = humanoid_mul(s, (int64_t)s->v16[p->p1], INT64_C(1000));
     if (s->error) return 0;
     int64_t t4 = humanoid_fdiv(s, t2, t3);
     if (s->error) return 0;
-    int64_t t5 = humanoid_add(s, s->vars[p->p2], t4);
+    int64_t t5 = humanoid_add(s, (int64_t)s->v64[p->p2], t4);
     if (s->error) return 0;
     int64_t t6 = humanoid_sub(s, t5, s->now);
     if (s->error) return 0;
@@ -3014,64 +3263,156 @@ static int64_t humanoid_start5(humanoid_state *s, const humanoid_row5 *p) {
     return t8;
 }
 
-/* tHNa+ and 21 more (line 33) */
-static int64_t humanoid_start6(humanoid_state *s, const humanoid_row6 *p) {
+/* tTRa+Pause and 1 more (line 33) */
+static bool humanoid_try11(humanoid_state *s, const humanoid_row11 *p) {
     (void)s;
     (void)p;
-    return INT64_C(250);
-}
-
-/* tHNa+ and 21 more (line 33) */
-static void humanoid_complete6(humanoid_state *s, const humanoid_row6 *p) {
-    (void)s;
-    (void)p;
-    int64_t t0 = humanoid_add(s, s->vars[p->p0], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = humanoid_min(t0, s->vars[p->p1]);
-    if (t1 < (int64_t)p->p2 || t1 > (int64_t)p->p3) {
-        humanoid_fail(s, PNC_ERR_RANGE, (int)p->p0);
-        return;
-    }
-    if (t1 != s->vars[p->p0]) {
-        humanoid_touch_var(s, (int)p->p0, s->vars[p->p0]);
-        s->vars[p->p0] = t1;
-    }
-}
-
-/* tHNa-ON and 21 more (line 34) */
-static bool humanoid_try7(humanoid_state *s, const humanoid_row7 *p) {
-    (void)s;
-    (void)p;
-    int64_t t0 = (s->vars[p->p0] < s->vars[p->p1]);
+    int64_t t0 = ((int64_t)s->v8[p->p0] < (int64_t)s->v8[p->p1]);
     return t0 != 0;
 }
 
-/* tHNa- and 21 more (line 34) */
-static int64_t humanoid_start8(humanoid_state *s, const humanoid_row8 *p) {
+/* tTRa+Pause and 1 more (line 33) */
+static int64_t humanoid_start11(humanoid_state *s, const humanoid_row11 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = humanoid_add(s, (int64_t)s->v8[p->p0], INT64_C(1));
+    if (s->error) return 0;
+    if (t0 != (int64_t)s->v8[p->p0]) {
+        humanoid_touch_var(s, (int)p->g0, (int64_t)s->v8[p->p0]);
+        s->v8[p->p0] = (int8_t)t0;
+    }
+    int64_t t1 = humanoid_mul(s, (int64_t)s->v8[p->p0], INT64_C(1000));
+    if (s->error) return 0;
+    int64_t t2 = humanoid_fmul(s, t1, (int64_t)s->v32[p->p3]);
+    if (s->error) return 0;
+    int64_t t3 = humanoid_mul(s, (int64_t)s->v8[p->p1], INT64_C(1000));
+    if (s->error) return 0;
+    int64_t t4 = humanoid_fdiv(s, t2, t3);
+    if (s->error) return 0;
+    int64_t t5 = humanoid_add(s, (int64_t)s->v64[p->p2], t4);
+    if (s->error) return 0;
+    int64_t t6 = humanoid_sub(s, t5, s->now);
+    if (s->error) return 0;
+    int64_t t7 = humanoid_sub(s, t6, INT64_C(250));
+    if (s->error) return 0;
+    int64_t t8 = humanoid_max(INT64_C(0), t7);
+    return t8;
+}
+
+/* tHNa+ and 20 more (line 33) */
+static int64_t humanoid_start12(humanoid_state *s, const humanoid_row12 *p) {
     (void)s;
     (void)p;
     return INT64_C(250);
 }
 
-/* tHNa- and 21 more (line 34) */
-static void humanoid_complete8(humanoid_state *s, const humanoid_row8 *p) {
+/* tHNa+ and 20 more (line 33) */
+static void humanoid_complete12(humanoid_state *s, const humanoid_row12 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = humanoid_sub(s, s->vars[p->p0], INT64_C(500));
+    int64_t t0 = humanoid_add(s, (int64_t)s->v32[p->p0], INT64_C(500));
     if (s->error) return;
-    int64_t t1 = humanoid_max(t0, s->vars[p->p1]);
+    int64_t t1 = humanoid_min(t0, (int64_t)s->v32[p->p1]);
     if (t1 < (int64_t)p->p2 || t1 > (int64_t)p->p3) {
-        humanoid_fail(s, PNC_ERR_RANGE, (int)p->p0);
+        humanoid_fail(s, PNC_ERR_RANGE, (int)p->g0);
         return;
     }
-    if (t1 != s->vars[p->p0]) {
-        humanoid_touch_var(s, (int)p->p0, s->vars[p->p0]);
-        s->vars[p->p0] = t1;
+    if (t1 != (int64_t)s->v32[p->p0]) {
+        humanoid_touch_var(s, (int)p->g0, (int64_t)s->v32[p->p0]);
+        s->v32[p->p0] = (int32_t)t1;
+    }
+}
+
+/* tTRa+ (line 33) */
+static int64_t humanoid_start13(humanoid_state *s, const humanoid_row13 *p) {
+    (void)s;
+    (void)p;
+    return INT64_C(250);
+}
+
+/* tTRa+ (line 33) */
+static void humanoid_complete13(humanoid_state *s, const humanoid_row13 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = humanoid_add(s, (int64_t)s->v16[p->p0], INT64_C(500));
+    if (s->error) return;
+    int64_t t1 = humanoid_min(t0, (int64_t)s->v32[p->p1]);
+    if (t1 < (int64_t)p->p2 || t1 > (int64_t)p->p3) {
+        humanoid_fail(s, PNC_ERR_RANGE, (int)p->g0);
+        return;
+    }
+    if (t1 != (int64_t)s->v16[p->p0]) {
+        humanoid_touch_var(s, (int)p->g0, (int64_t)s->v16[p->p0]);
+        s->v16[p->p0] = (int16_t)t1;
+    }
+}
+
+/* tHNa-ON and 20 more (line 34) */
+static bool humanoid_try14(humanoid_state *s, const humanoid_row14 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = ((int64_t)s->v32[p->p0] < (int64_t)s->v32[p->p1]);
+    return t0 != 0;
+}
+
+/* tTRa-ON (line 34) */
+static bool humanoid_try15(humanoid_state *s, const humanoid_row15 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = ((int64_t)s->v32[p->p0] < (int64_t)s->v16[p->p1]);
+    return t0 != 0;
+}
+
+/* tHNa- and 20 more (line 34) */
+static int64_t humanoid_start16(humanoid_state *s, const humanoid_row16 *p) {
+    (void)s;
+    (void)p;
+    return INT64_C(250);
+}
+
+/* tHNa- and 20 more (line 34) */
+static void humanoid_complete16(humanoid_state *s, const humanoid_row16 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = humanoid_sub(s, (int64_t)s->v32[p->p0], INT64_C(500));
+    if (s->error) return;
+    int64_t t1 = humanoid_max(t0, (int64_t)s->v32[p->p1]);
+    if (t1 < (int64_t)p->p2 || t1 > (int64_t)p->p3) {
+        humanoid_fail(s, PNC_ERR_RANGE, (int)p->g0);
+        return;
+    }
+    if (t1 != (int64_t)s->v32[p->p0]) {
+        humanoid_touch_var(s, (int)p->g0, (int64_t)s->v32[p->p0]);
+        s->v32[p->p0] = (int32_t)t1;
+    }
+}
+
+/* tTRa- (line 34) */
+static int64_t humanoid_start17(humanoid_state *s, const humanoid_row17 *p) {
+    (void)s;
+    (void)p;
+    return INT64_C(250);
+}
+
+/* tTRa- (line 34) */
+static void humanoid_complete17(humanoid_state *s, const humanoid_row17 *p) {
+    (void)s;
+    (void)p;
+    int64_t t0 = humanoid_sub(s, (int64_t)s->v16[p->p0], INT64_C(500));
+    if (s->error) return;
+    int64_t t1 = humanoid_max(t0, (int64_t)s->v32[p->p1]);
+    if (t1 < (int64_t)p->p2 || t1 > (int64_t)p->p3) {
+        humanoid_fail(s, PNC_ERR_RANGE, (int)p->g0);
+        return;
+    }
+    if (t1 != (int64_t)s->v16[p->p0]) {
+        humanoid_touch_var(s, (int)p->g0, (int64_t)s->v16[p->p0]);
+        s->v16[p->p0] = (int16_t)t1;
     }
 }
 
 /* tLFdispatcher and 3 more (line 25) */
-static bool humanoid_try9(humanoid_state *s, const humanoid_row9 *p) {
+static bool humanoid_try18(humanoid_state *s, const humanoid_row18 *p) {
     (void)s;
     (void)p;
     {
@@ -3099,38 +3440,38 @@ static bool humanoid_try9(humanoid_state *s, const humanoid_row9 *p) {
 
 /* per transition: its logic body (0xFF: none) and its row in that body's table */
 static const uint8_t humanoid_body_of[231] PNC_ROM = {
-    0, 1, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 2, 3, 4, 5,
-    6, 3, 7, 5, 8, 3, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3,
-    1, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 2, 3, 4, 5, 6,
-    3, 7, 5, 8, 3, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 1,
-    2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 2, 3, 4, 5, 6, 3,
-    7, 5, 8, 3, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 9, 2,
-    3, 4, 5, 6, 3, 7, 5, 8, 3, 9, 2, 3, 4, 5, 6, 3,
-    7, 5, 8, 3, 1, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 2,
-    3, 4, 5, 6, 3, 7, 5, 8, 3, 2, 3, 4, 5, 6, 3, 7,
-    5, 8, 3, 1, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 2, 3,
-    4, 5, 6, 3, 7, 5, 8, 3, 2, 3, 4, 5, 6, 3, 7, 5,
-    8, 3, 1, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 2, 3, 4,
-    5, 6, 3, 7, 5, 8, 3, 2, 3, 4, 5, 6, 3, 7, 5, 8,
-    3, 9, 2, 3, 4, 5, 6, 3, 7, 5, 8, 3, 9, 2, 3, 4,
-    5, 6, 3, 7, 5, 8, 3
+    0, 1, 2, 4, 8, 10, 12, 5, 14, 10, 16, 5, 2, 4, 8, 10,
+    12, 5, 14, 10, 16, 5, 2, 4, 8, 10, 12, 5, 14, 10, 16, 5,
+    1, 2, 4, 8, 10, 12, 5, 14, 10, 16, 5, 2, 4, 8, 10, 12,
+    5, 14, 10, 16, 5, 2, 4, 8, 10, 12, 5, 14, 10, 16, 5, 1,
+    2, 4, 8, 10, 12, 5, 14, 10, 16, 5, 2, 4, 8, 10, 12, 5,
+    14, 10, 16, 5, 2, 4, 8, 10, 12, 5, 14, 10, 16, 5, 18, 2,
+    4, 8, 10, 12, 5, 14, 10, 16, 5, 18, 2, 4, 8, 10, 12, 5,
+    14, 10, 16, 5, 1, 3, 6, 9, 11, 13, 7, 15, 11, 17, 7, 2,
+    4, 8, 10, 12, 5, 14, 10, 16, 5, 2, 4, 8, 10, 12, 5, 14,
+    10, 16, 5, 1, 2, 4, 8, 10, 12, 5, 14, 10, 16, 5, 2, 4,
+    8, 10, 12, 5, 14, 10, 16, 5, 2, 4, 8, 10, 12, 5, 14, 10,
+    16, 5, 1, 2, 4, 8, 10, 12, 5, 14, 10, 16, 5, 2, 4, 8,
+    10, 12, 5, 14, 10, 16, 5, 2, 4, 8, 10, 12, 5, 14, 10, 16,
+    5, 18, 2, 4, 8, 10, 12, 5, 14, 10, 16, 5, 18, 2, 4, 8,
+    10, 12, 5, 14, 10, 16, 5
 };
 static const uint8_t humanoid_row_of[231] PNC_ROM = {
-    0, 0, 0, 0, 0, 0, 0, 1, 0, 1, 0, 2, 1, 3, 1, 2,
-    1, 4, 1, 3, 1, 5, 2, 6, 2, 4, 2, 7, 2, 5, 2, 8,
-    1, 3, 9, 3, 6, 3, 10, 3, 7, 3, 11, 4, 12, 4, 8, 4,
-    13, 4, 9, 4, 14, 5, 15, 5, 10, 5, 16, 5, 11, 5, 17, 2,
-    6, 18, 6, 12, 6, 19, 6, 13, 6, 20, 7, 21, 7, 14, 7, 22,
-    7, 15, 7, 23, 8, 24, 8, 16, 8, 25, 8, 17, 8, 26, 0, 9,
-    27, 9, 18, 9, 28, 9, 19, 9, 29, 1, 10, 30, 10, 20, 10, 31,
-    10, 21, 10, 32, 3, 11, 33, 11, 22, 11, 34, 11, 23, 11, 35, 12,
-    36, 12, 24, 12, 37, 12, 25, 12, 38, 13, 39, 13, 26, 13, 40, 13,
-    27, 13, 41, 4, 14, 42, 14, 28, 14, 43, 14, 29, 14, 44, 15, 45,
-    15, 30, 15, 46, 15, 31, 15, 47, 16, 48, 16, 32, 16, 49, 16, 33,
-    16, 50, 5, 17, 51, 17, 34, 17, 52, 17, 35, 17, 53, 18, 54, 18,
-    36, 18, 55, 18, 37, 18, 56, 19, 57, 19, 38, 19, 58, 19, 39, 19,
-    59, 2, 20, 60, 20, 40, 20, 61, 20, 41, 20, 62, 3, 21, 63, 21,
-    42, 21, 64, 21, 43, 21, 65
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 1, 1, 1, 1, 2,
+    1, 2, 1, 3, 1, 3, 2, 2, 2, 4, 2, 4, 2, 5, 2, 5,
+    1, 3, 3, 3, 6, 3, 6, 3, 7, 3, 7, 4, 4, 4, 8, 4,
+    8, 4, 9, 4, 9, 5, 5, 5, 10, 5, 10, 5, 11, 5, 11, 2,
+    6, 6, 6, 12, 6, 12, 6, 13, 6, 13, 7, 7, 7, 14, 7, 14,
+    7, 15, 7, 15, 8, 8, 8, 16, 8, 16, 8, 17, 8, 17, 0, 9,
+    9, 9, 18, 9, 18, 9, 19, 9, 19, 1, 10, 10, 10, 20, 10, 20,
+    10, 21, 10, 21, 3, 0, 0, 0, 0, 0, 0, 0, 1, 0, 1, 11,
+    11, 11, 22, 11, 22, 11, 23, 11, 23, 12, 12, 12, 24, 12, 24, 12,
+    25, 12, 25, 4, 13, 13, 13, 26, 13, 26, 13, 27, 13, 27, 14, 14,
+    14, 28, 14, 28, 14, 29, 14, 29, 15, 15, 15, 30, 15, 30, 15, 31,
+    15, 31, 5, 16, 16, 16, 32, 16, 32, 16, 33, 16, 33, 17, 17, 17,
+    34, 17, 34, 17, 35, 17, 35, 18, 18, 18, 36, 18, 36, 18, 37, 18,
+    37, 2, 19, 19, 19, 38, 19, 38, 19, 39, 19, 39, 3, 20, 20, 20,
+    40, 20, 40, 20, 41, 20, 41
 };
 #define PNC_FT(t) ((void)(t), INT64_C(0))     /* every constant firing time is 0 */
 
@@ -3160,13 +3501,41 @@ static bool humanoid_logic_try(humanoid_state *s, int t) {
         humanoid_row5 r;
         return humanoid_try5(s, PNC_ROW(r, humanoid_row5s[PNC_R8(humanoid_row_of[t])]));
     }
+    case 6: {
+        humanoid_row6 r;
+        return humanoid_try6(s, PNC_ROW(r, humanoid_row6s[PNC_R8(humanoid_row_of[t])]));
+    }
     case 7: {
         humanoid_row7 r;
         return humanoid_try7(s, PNC_ROW(r, humanoid_row7s[PNC_R8(humanoid_row_of[t])]));
     }
+    case 8: {
+        humanoid_row8 r;
+        return humanoid_try8(s, PNC_ROW(r, humanoid_row8s[PNC_R8(humanoid_row_of[t])]));
+    }
     case 9: {
         humanoid_row9 r;
         return humanoid_try9(s, PNC_ROW(r, humanoid_row9s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 10: {
+        humanoid_row10 r;
+        return humanoid_try10(s, PNC_ROW(r, humanoid_row10s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 11: {
+        humanoid_row11 r;
+        return humanoid_try11(s, PNC_ROW(r, humanoid_row11s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 14: {
+        humanoid_row14 r;
+        return humanoid_try14(s, PNC_ROW(r, humanoid_row14s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 15: {
+        humanoid_row15 r;
+        return humanoid_try15(s, PNC_ROW(r, humanoid_row15s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 18: {
+        humanoid_row18 r;
+        return humanoid_try18(s, PNC_ROW(r, humanoid_row18s[PNC_R8(humanoid_row_of[t])]));
     }
     default:
         (void)s;
@@ -3181,17 +3550,33 @@ static int64_t humanoid_logic_start(humanoid_state *s, int t) {
         humanoid_row2 r;
         return humanoid_start2(s, PNC_ROW(r, humanoid_row2s[PNC_R8(humanoid_row_of[t])]));
     }
-    case 5: {
-        humanoid_row5 r;
-        return humanoid_start5(s, PNC_ROW(r, humanoid_row5s[PNC_R8(humanoid_row_of[t])]));
+    case 3: {
+        humanoid_row3 r;
+        return humanoid_start3(s, PNC_ROW(r, humanoid_row3s[PNC_R8(humanoid_row_of[t])]));
     }
-    case 6: {
-        humanoid_row6 r;
-        return humanoid_start6(s, PNC_ROW(r, humanoid_row6s[PNC_R8(humanoid_row_of[t])]));
+    case 10: {
+        humanoid_row10 r;
+        return humanoid_start10(s, PNC_ROW(r, humanoid_row10s[PNC_R8(humanoid_row_of[t])]));
     }
-    case 8: {
-        humanoid_row8 r;
-        return humanoid_start8(s, PNC_ROW(r, humanoid_row8s[PNC_R8(humanoid_row_of[t])]));
+    case 11: {
+        humanoid_row11 r;
+        return humanoid_start11(s, PNC_ROW(r, humanoid_row11s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 12: {
+        humanoid_row12 r;
+        return humanoid_start12(s, PNC_ROW(r, humanoid_row12s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 13: {
+        humanoid_row13 r;
+        return humanoid_start13(s, PNC_ROW(r, humanoid_row13s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 16: {
+        humanoid_row16 r;
+        return humanoid_start16(s, PNC_ROW(r, humanoid_row16s[PNC_R8(humanoid_row_of[t])]));
+    }
+    case 17: {
+        humanoid_row17 r;
+        return humanoid_start17(s, PNC_ROW(r, humanoid_row17s[PNC_R8(humanoid_row_of[t])]));
     }
     case 0: {
         humanoid_row0 r;
@@ -3206,14 +3591,24 @@ static int64_t humanoid_logic_start(humanoid_state *s, int t) {
 
 static void humanoid_logic_complete(humanoid_state *s, int t) {
     switch (PNC_R8(humanoid_body_of[t])) {
-    case 6: {
-        humanoid_row6 r;
-        humanoid_complete6(s, PNC_ROW(r, humanoid_row6s[PNC_R8(humanoid_row_of[t])]));
+    case 12: {
+        humanoid_row12 r;
+        humanoid_complete12(s, PNC_ROW(r, humanoid_row12s[PNC_R8(humanoid_row_of[t])]));
         break;
     }
-    case 8: {
-        humanoid_row8 r;
-        humanoid_complete8(s, PNC_ROW(r, humanoid_row8s[PNC_R8(humanoid_row_of[t])]));
+    case 13: {
+        humanoid_row13 r;
+        humanoid_complete13(s, PNC_ROW(r, humanoid_row13s[PNC_R8(humanoid_row_of[t])]));
+        break;
+    }
+    case 16: {
+        humanoid_row16 r;
+        humanoid_complete16(s, PNC_ROW(r, humanoid_row16s[PNC_R8(humanoid_row_of[t])]));
+        break;
+    }
+    case 17: {
+        humanoid_row17 r;
+        humanoid_complete17(s, PNC_ROW(r, humanoid_row17s[PNC_R8(humanoid_row_of[t])]));
         break;
     }
     default:
@@ -3227,46 +3622,145 @@ static void humanoid_init_tokens(humanoid_state *s) {
 }
 
 int humanoid_push_pCommandsBuffer(humanoid_state *s, const humanoid_Command *token) {
+    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
+        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
+        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
+        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
+    }
     return humanoid_push(s, 0, token);
 }
 
 int humanoid_push_pHNbuffer(humanoid_state *s, const humanoid_Command *token) {
+    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
+        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
+        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
+        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
+    }
     return humanoid_push(s, 1, token);
 }
 
 int humanoid_push_pLAbuffer(humanoid_state *s, const humanoid_Command *token) {
+    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
+        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
+        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
+        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
+    }
     return humanoid_push(s, 20, token);
 }
 
 int humanoid_push_pRAbuffer(humanoid_state *s, const humanoid_Command *token) {
+    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
+        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
+        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
+        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
+    }
     return humanoid_push(s, 39, token);
 }
 
 int humanoid_push_pLFbuffer(humanoid_state *s, const humanoid_Command *token) {
+    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
+        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
+        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
+        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
+    }
     return humanoid_push(s, 58, token);
 }
 
 int humanoid_push_pRFbuffer(humanoid_state *s, const humanoid_Command *token) {
+    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
+        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
+        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
+        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
+    }
     return humanoid_push(s, 65, token);
 }
 
 int humanoid_push_pTRbuffer(humanoid_state *s, const humanoid_Command *token) {
+    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
+        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
+        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
+        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
+    }
     return humanoid_push(s, 72, token);
 }
 
 int humanoid_push_pLTbuffer(humanoid_state *s, const humanoid_Command *token) {
+    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
+        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
+        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
+        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
+    }
     return humanoid_push(s, 91, token);
 }
 
 int humanoid_push_pRTbuffer(humanoid_state *s, const humanoid_Command *token) {
+    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
+        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
+        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
+        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
+    }
     return humanoid_push(s, 110, token);
 }
 
 int humanoid_push_pLLbuffer(humanoid_state *s, const humanoid_Command *token) {
+    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
+        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
+        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
+        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
+    }
     return humanoid_push(s, 129, token);
 }
 
 int humanoid_push_pRLbuffer(humanoid_state *s, const humanoid_Command *token) {
+    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
+        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
+        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
+    }
+    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
+        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
+    }
     return humanoid_push(s, 136, token);
 }
 

@@ -4,7 +4,7 @@ Generated from:
     axis.pn  sha256 c492fce3bca01e6c36238c4dfba4b5ce54cb2c73ee2b6934c0b160481ec4484b
     dispatcher.pn  sha256 e7a68bb63234961f2c65824b53f89a83368fc88c8c6478431c7bb49b8b583efb
     humanoid.pn  sha256 61330784b07beb43315ef54c486d64a28d7b5943645e48a6e661c4630d55ce73
-    types.pn  sha256 4d12229d88be73572b20ae51e5d1fb01ecbee4cfb4219c827ae4eac88aca84c9
+    types.pn  sha256 17648d45aadaf6d4f7b7f0eee48e19cf04022e3aaa7b7f86ee46a16bd9407b22
     links.pn  sha256 a21e03d1ac04e0c8ddf9ee1b194733b7db1a6f07a05f5610a84be33d7b3b6f6d
 Do not edit: regenerate with `pnc compile`.  Needs only the Python standard
 library.  The timed semantics are pnc's docs/semantics.md; the trace this
@@ -226,19 +226,34 @@ class Program:
         if isinstance(token, tuple):
             if len(token) != len(fields) or not all(isinstance(v, int) for v in token):
                 raise APIError("%s: a raw %s token is a tuple of %d ints" % (self.places[p], record, len(fields)))
+            for field, value in zip(fields, token, strict=True):
+                self._check_range(record, field, value, value)
             return token
         if not isinstance(token, dict):
             raise APIError("%s: a %s token is a dict {field: value}, got %r" % (self.places[p], record, token))
-        names = [name for name, _, _ in fields]
+        names = [field[0] for field in fields]
         unknown = [key for key in token if key not in names]
         if unknown:
             raise APIError("%s has no field %r (its fields: %s)" % (record, unknown[0], ", ".join(names)))
         missing = [name for name in names if name not in token]
         if missing:
             raise APIError("a %s token needs %s (its fields: %s)" % (record, ", ".join(missing), ", ".join(names)))
-        return tuple(self._raw_field(record, name, kind, enum, token[name]) for name, kind, enum in fields)
+        return tuple(self._raw_field(record, field, token[field[0]]) for field in fields)
 
-    def _raw_field(self, record, name, kind, enum, value):
+    def _check_range(self, record, field, raw, given):
+        name, kind, _, low, high = field
+        if low is not None and not low <= raw <= high:
+            decimals = self.precision if kind == "fixed" else 0
+            raise APIError("%s.%s: %r is outside its range %s .. %s" % (
+                record, name, given, _text(low, decimals), _text(high, decimals)))
+
+    def _raw_field(self, record, field, value):
+        name, kind, enum, _, _ = field
+        raw = self._raw_value(record, name, kind, enum, value)
+        self._check_range(record, field, raw, value)
+        return raw
+
+    def _raw_value(self, record, name, kind, enum, value):
         where = "%s.%s" % (record, name)
         if kind == "enum":
             members = self.enum_members[enum]
@@ -282,19 +297,20 @@ class Program:
                 cells = [cell.strip() for cell in line.split(",")]
                 if header is None:
                     header = cells
-                    missing = [name for name, _, _ in fields if name not in header]
+                    missing = [field[0] for field in fields if field[0] not in header]
                     if missing:
                         raise SystemExit("%s:%d: missing columns: %s" % (path, number, ", ".join(missing)))
                     continue
                 if len(cells) != len(header):
                     raise SystemExit("%s:%d: expected %d cells, got %d" % (path, number, len(header), len(cells)))
                 row = dict(zip(header, cells, strict=True))
-                tokens.append(tuple(self._cell(row[name], kind, enum, path, number) for name, kind, enum in fields))
+                tokens.append(tuple(self._cell(row[name], kind, enum, path, number, low, high)
+                                    for name, kind, enum, low, high in fields))
         if header is None:
             raise SystemExit("%s:1: missing header row" % path)
         return tokens
 
-    def _cell(self, text, kind, enum, path, number):
+    def _cell(self, text, kind, enum, path, number, low=None, high=None):
         if kind == "enum":
             lowered = [m.lower() for m in self.enum_members[enum]]
             if text.lower() not in lowered:
@@ -307,6 +323,8 @@ class Program:
         value = _parse_fixed(text, self.precision if kind == "fixed" else 0)
         if value is None:
             raise SystemExit("%s:%d: bad number %r" % (path, number, text))
+        if low is not None and not low <= value <= high:
+            raise SystemExit("%s:%d: %r is outside the field's range" % (path, number, text))
         return value
 
 
@@ -1456,8 +1474,8 @@ PROGRAM = Program(
     capacity={0: 64, 1: 8, 20: 8, 39: 8, 58: 8, 65: 8, 72: 8, 91: 8, 110: 8, 129: 8, 136: 8},  # typed place -> queue capacity
     place_records={0: 'Command', 1: 'Command', 20: 'Command', 39: 'Command', 58: 'Command', 65: 'Command', 72: 'Command', 91: 'Command', 110: 'Command', 129: 'Command', 136: 'Command'},
     queues0={0: [], 1: [], 20: [], 39: [], 58: [], 65: [], 72: [], 91: [], 110: [], 129: [], 136: []},  # typed place -> initial tokens
-    # typed place -> ((field name, kind, enum index or -1), ...)
-    record_fields={0: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 1: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 20: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 39: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 58: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 65: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 72: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 91: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 110: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 129: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),), 136: (('module', 'enum', 0,), ('axis', 'enum', 1,), ('action', 'enum', 2,), ('degrees', 'fixed', -1,), ('start_at', 'fixed', -1,), ('duration', 'fixed', -1,),)},
+    # typed place -> ((field name, kind, enum index or -1, low, high), ...); low/high: the declared range
+    record_fields={0: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 1000000000,), ('duration', 'fixed', -1, -100000000, 100000000,),), 1: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 1000000000,), ('duration', 'fixed', -1, -100000000, 100000000,),), 20: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 1000000000,), ('duration', 'fixed', -1, -100000000, 100000000,),), 39: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 1000000000,), ('duration', 'fixed', -1, -100000000, 100000000,),), 58: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 1000000000,), ('duration', 'fixed', -1, -100000000, 100000000,),), 65: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 1000000000,), ('duration', 'fixed', -1, -100000000, 100000000,),), 72: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 1000000000,), ('duration', 'fixed', -1, -100000000, 100000000,),), 91: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 1000000000,), ('duration', 'fixed', -1, -100000000, 100000000,),), 110: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 1000000000,), ('duration', 'fixed', -1, -100000000, 100000000,),), 129: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 1000000000,), ('duration', 'fixed', -1, -100000000, 100000000,),), 136: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 1000000000,), ('duration', 'fixed', -1, -100000000, 100000000,),)},
     # per place: the transitions whose start condition reads it
     readers=(
         (0, 1, 32, 63, 94, 105, 116, 147, 178, 209, 220,),  # 0 pCommandsBuffer

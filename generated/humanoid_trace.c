@@ -4,7 +4,7 @@
  *   axis.pn  sha256 c492fce3bca01e6c36238c4dfba4b5ce54cb2c73ee2b6934c0b160481ec4484b
  *   dispatcher.pn  sha256 e7a68bb63234961f2c65824b53f89a83368fc88c8c6478431c7bb49b8b583efb
  *   humanoid.pn  sha256 61330784b07beb43315ef54c486d64a28d7b5943645e48a6e661c4630d55ce73
- *   types.pn  sha256 4d12229d88be73572b20ae51e5d1fb01ecbee4cfb4219c827ae4eac88aca84c9
+ *   types.pn  sha256 17648d45aadaf6d4f7b7f0eee48e19cf04022e3aaa7b7f86ee46a16bd9407b22
  *   links.pn  sha256 a21e03d1ac04e0c8ddf9ee1b194733b7db1a6f07a05f5610a84be33d7b3b6f6d
  *
  * Usage: humanoid_trace T [PLACE CSVFILE]...
@@ -146,6 +146,15 @@ static inline int64_t cell_number(const char *path, int line, const char *text, 
     return value;
 }
 
+static inline int64_t cell_in_range(const char *path, int line, const char *text, int precision, int64_t low,
+                                    int64_t high) {
+    int64_t value = cell_number(path, line, text, precision);
+    if (value < low || value > high) {
+        bad(path, line, "outside the field's range", text);
+    }
+    return value;
+}
+
 static inline int64_t cell_enum(const char *path, int line, const char *text, int enum_id, int members) {
     int i;
     for (i = 0; i < members; i++) {
@@ -210,9 +219,9 @@ static void load_Command(humanoid_state *s, int place, const char *path) {
             token.module = (uint8_t)cell_enum(path, line, cells[field[0]], 0, 10);
             token.axis = (uint8_t)cell_enum(path, line, cells[field[1]], 1, 3);
             token.action = (uint8_t)cell_enum(path, line, cells[field[2]], 2, 2);
-            token.degrees = cell_number(path, line, cells[field[3]], 3);
-            token.start_at = cell_number(path, line, cells[field[4]], 3);
-            token.duration = cell_number(path, line, cells[field[5]], 3);
+            token.degrees = (int32_t)cell_in_range(path, line, cells[field[3]], 3, (-INT64_C(360000)), INT64_C(360000));
+            token.start_at = (int32_t)cell_in_range(path, line, cells[field[4]], 3, INT64_C(0), INT64_C(1000000000));
+            token.duration = (int32_t)cell_in_range(path, line, cells[field[5]], 3, (-INT64_C(100000000)), INT64_C(100000000));
             switch (place) {
             case 0:
                 (void)humanoid_push_pCommandsBuffer(s, &token);

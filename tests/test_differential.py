@@ -56,6 +56,26 @@ def batch(tmp_path_factory):
     return directory, program, built
 
 
+def values_outside_ranges(model) -> list[str]:
+    """Every value the oracle's run stores that the IR's interval analysis (pnc.ir.ranges) missed."""
+    from pnc.model import EnumValue
+    from pnc.pipeline import lowered, reference_simulate
+
+    program = lowered(model)
+    ranges = {v.name: v.range for v in program.variables}
+    enums = {(e.name, m): i for e in program.enums for i, (m, _) in enumerate(e.members)}
+    run = reference_simulate(model)
+    wrong = []
+    for event in run.events:
+        if event.kind not in ("start", "complete"):
+            continue
+        for name, value in event.changes:
+            raw = enums[(value.enum, value.member)] if isinstance(value, EnumValue) else int(value)
+            if not ranges[name][0] <= raw <= ranges[name][1]:
+                wrong.append(f"{name}={raw} outside {ranges[name]}")
+    return wrong
+
+
 def most_in_flight(trace: str) -> int:
     """The most firings in flight at once in a trace (starts minus completions)."""
     flying = most = 0
@@ -77,6 +97,7 @@ def test_random_model_three_backends_agree(batch, k):
     assert python == expected, f"seed {seed}: generated Python differs from the reference"
     assert c == expected, f"seed {seed}: compiled C differs from the reference"
     assert most_in_flight(expected) <= limits(model).in_flight, f"seed {seed}: the in-flight bound is not sound"
+    assert values_outside_ranges(model) == [], f"seed {seed}: a variable's proven range is not sound"
 
 
 def test_random_batch_covers_the_semantics(batch):
@@ -102,6 +123,7 @@ def test_hypothesis_reference_equals_generated_python(tmp_path_factory, model):
     expected = reference_trace(model)
     assert python_trace(module, model.dynamics.stop_at) == expected
     assert most_in_flight(expected) <= limits(model).in_flight
+    assert values_outside_ranges(model) == []
 
 
 # --------------------------------------------------------------------------

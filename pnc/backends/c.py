@@ -13,12 +13,13 @@ from dataclasses import dataclass
 
 import jinja2
 
-from pnc.backends.c_logic import CBody, body_functions, c_int64, c_int_type
+from pnc.backends.c_logic import CBody, body_functions, c_int64, c_int_type, c_signed_bits
 from pnc.errors import error
 from pnc.ir.limits import MAX_EVENTS_PER_INSTANT
 from pnc.ir.lower import enum_indices, raw_token
 from pnc.ir.names import c_comment, c_string
 from pnc.ir.program import Program
+from pnc.model.evaluate import INT64_MAX, INT64_MIN
 from pnc.resources import data_dir
 from pnc.version import __version__
 
@@ -78,14 +79,34 @@ def slot_cells(program: Program) -> tuple[dict[int, int], dict[str, int]]:
     return cells, totals
 
 
-def _c_bodies(program: Program, prefix: str, cells: dict[int, int]) -> list[CBody]:
+def var_storage(program: Program) -> list[tuple[int, int]]:
+    """Per variable: the width of the array that holds it (its proven range's) and its index there."""
+    counts: dict[int, int] = {}
+    where = []
+    for v in program.variables:
+        bits = c_signed_bits(*v.range)
+        where.append((bits, counts.get(bits, 0)))
+        counts[bits] = counts.get(bits, 0) + 1
+    return where
+
+
+def _c_bodies(program: Program, prefix: str, cells: dict[int, int], storage) -> list[CBody]:
+    """The C bodies: an IR body's instances, split by the widths of their variables."""
     records = {r.name: r.c_name for r in program.records}
-    bodies = []
+    bodies: list[CBody] = []
     for body in program.logic:
         slot_params = [k for k, kind in enumerate(body.params) if kind == "slot"]
-        rows = tuple(tuple(cells[v] if k in slot_params else v for k, v in enumerate(row)) for row in body.rows)
-        slot_records = {k: records[program.slots[body.rows[0][k]].record] for k in slot_params}
-        bodies.append(CBody(body, rows, slot_records, prefix))
+        var_params = [k for k, kind in enumerate(body.params) if kind == "var"]
+        groups: dict[tuple[int, ...], list[int]] = {}
+        for i, row in enumerate(body.rows):
+            groups.setdefault(tuple(storage[row[k]][0] for k in var_params), []).append(i)
+        for widths, members in groups.items():
+            rows = tuple(tuple(cells[v] if k in slot_params else storage[v][1] if k in var_params else v
+                               for k, v in enumerate(body.rows[i])) + tuple(body.rows[i][k] for k in var_params)
+                         for i in members)
+            slot_records = {k: records[program.slots[body.rows[members[0]][k]].record] for k in slot_params}
+            bodies.append(CBody(len(bodies), body, tuple(body.instances[i] for i in members), rows, slot_records,
+                                dict(zip(var_params, widths)), prefix))
     return bodies
 
 
@@ -96,7 +117,8 @@ def _c_bodies(program: Program, prefix: str, cells: dict[int, int]) -> list[CBod
 def header_context(program: Program) -> dict:
     n, N = program.base, program.base.upper()
     cells, slot_totals = slot_cells(program)
-    bodies = _c_bodies(program, n, cells)
+    storage = var_storage(program)
+    bodies = _c_bodies(program, n, cells, storage)
     typed = [p for p in program.places if p.record]
     queue_of = {p.index: q for q, p in enumerate(typed)}
     record_ids = {r.name: i for i, r in enumerate(program.records)}
@@ -117,12 +139,26 @@ def header_context(program: Program) -> dict:
                            capacity=p.capacity, comment=_place_comment(p)) for p in typed],
         read=_READ,
         clock_step=program.policy.clock_step or 0,
+        var_arrays=[(bits, sum(1 for b, _ in storage if b == bits)) for bits in (8, 16, 32, 64)
+                    if any(b == bits for b, _ in storage)],
+        var_where=_list(_var_code(bits, i) for bits, i in storage),
+        var_where_type="uint16_t",
     )
-    context.update(_structure(program, queue_of, record_ids, cells, bodies))
+    context.update(_structure(program, queue_of, record_ids, cells, bodies, storage))
+    ranged = {r["c"]: [f for f in r["fields"] if f["ranged"]] for r in context["records"]}
+    for p in context["typed_places"]:
+        p["ranged_fields"] = ranged[p["record_c"]]
     context.update(_trace_tables(program))
     context.update(_logic(program, bodies))
     context["cost"] = _cost(program, context)
     return context
+
+
+def _field_type(kind: str, low: int, high: int) -> str:
+    """A token field's C type: the narrowest its declared range allows (enums by their members)."""
+    if kind == "bool":
+        return "bool"
+    return _unsigned(high) if kind == "enum" else f"int{c_signed_bits(low, high)}_t"
 
 
 def _records(program: Program, slot_totals: dict[str, int]) -> list[dict]:
@@ -130,10 +166,10 @@ def _records(program: Program, slot_totals: dict[str, int]) -> list[dict]:
     rows, first = [], 0
     for i, r in enumerate(program.records):
         fields = [dict(c=f[1], name=c_comment(f[0]), name_c=c_string(f[0]), kind=f[2], enum=f[3],
-                       members=enum_sizes[f[3]] if f[2] == "enum" else 0,
-                       type={"int": "int64_t", "fixed": "int64_t", "bool": "bool"}.get(f[2])
-                       or _unsigned(enum_sizes[f[3]] - 1))
-                  for f in r.fields]
+                       members=enum_sizes[f[3]] if f[2] == "enum" else 0, type=_field_type(f[2], *span),
+                       ranged=f[2] in ("int", "fixed") and span != (INT64_MIN, INT64_MAX),
+                       low=c_int64(span[0]), high=c_int64(span[1]))
+                  for f, span in zip(r.fields, r.ranges)]
         pool = max(1, r.pool)
         rows.append(dict(c=r.c_name, name=c_comment(r.name), id=i, fields=fields, pool=pool,
                          slots=max(1, slot_totals.get(r.name, 0)), first_cell=first))
@@ -141,7 +177,7 @@ def _records(program: Program, slot_totals: dict[str, int]) -> list[dict]:
     return rows
 
 
-def _structure(program: Program, queue_of, record_ids, cells, bodies) -> dict:
+def _structure(program: Program, queue_of, record_ids, cells, bodies, storage) -> dict:
     """The net's tables: arcs, readers, queues, in flight, clock."""
     rank = {t: r for r, t in enumerate(program.scan_order)}
     arcs_of, arc_rows, places, weights, tokens = [], [], [], [], []
@@ -196,8 +232,21 @@ def _structure(program: Program, queue_of, record_ids, cells, bodies) -> dict:
         initial_tokens=[dict(place=p.index, record_c=program.record(p.record).c_name,
                              init=initialiser(program, p.record, tok), comment=c_comment(p.name))
                         for p in typed for tok in p.m0_tokens],
-        var_init=[(v.index, c_int64(v.initial)) for v in program.variables if v.initial != 0],
+        var_init=[(f"v{storage[v.index][0]}[{storage[v.index][1]}]", _narrow(c_int64(v.initial), storage[v.index][0]))
+                  for v in program.variables if v.initial != 0],
     )
+
+
+_BITS_CODE = {8: 0, 16: 1, 32: 2, 64: 3}
+
+
+def _var_code(bits: int, index: int) -> int:
+    """Where a variable is, in one number: its array (2 bits) and its index there."""
+    return _BITS_CODE[bits] << 14 | index
+
+
+def _narrow(value: str, bits: int) -> str:
+    return value if bits == 64 else f"(int{bits}_t){value}"
 
 
 def _max_of(c_type: str) -> str:
@@ -245,14 +294,16 @@ def _trace_tables(program: Program) -> dict:
 
 def _logic(program: Program, bodies: list[CBody]) -> dict:
     functions, row_tables = [], []
+    body_of = {t: b.index for b in bodies for t in b.instances}
+    row_of = {t: i for b in bodies for i, t in enumerate(b.instances)}
     for body in bodies:
-        note = _body_note(program, body.body)
+        note = _body_note(program, body)
         if body.has_params:
             types = body.field_types()
-            fields = " ".join(f"{ty} p{k};" for k, ty in enumerate(types))
+            fields = " ".join(f"{ty} {name};" for name, ty in zip(body.column_names(), types))
             rows = ",\n    ".join(
                 "{" + ", ".join(_c_value(v, ty) for v, ty in zip(row, types)) + "}"
-                + f" /* {c_comment(program.transitions[t].name)} */" for row, t in zip(body.rows, body.body.instances))
+                + f" /* {c_comment(program.transitions[t].name)} */" for row, t in zip(body.rows, body.instances))
             row_tables.append(dict(type=body.row_type, fields=fields, table=f"{body.row_type}s", rows=rows,
                                    count=len(body.rows), note=note))
         functions += body_functions(program, body, note)
@@ -260,9 +311,9 @@ def _logic(program: Program, bodies: list[CBody]) -> dict:
     fts = [t.firing_time for t in program.transitions]
     return dict(
         row_tables=row_tables, functions=functions,
-        body_of=_list(t.logic if t.logic >= 0 else 255 for t in program.transitions),
-        row_of=_list(max(t.row, 0) for t in program.transitions), row_type=_unsigned(row_count),
-        bodies=[dict(index=b.body.index, params=b.has_params, row_type=b.row_type, table=f"{b.row_type}s",
+        body_of=_list(body_of.get(t.index, 255) for t in program.transitions),
+        row_of=_list(row_of.get(t.index, 0) for t in program.transitions), row_type=_unsigned(row_count),
+        bodies=[dict(index=b.index, params=b.has_params, row_type=b.row_type, table=f"{b.row_type}s",
                      has_try=b.body.has_try, has_wake=b.body.wake is not None,
                      has_start=bool(b.body.on_start), has_ft=b.body.firing_time is not None,
                      has_complete=bool(b.body.on_complete)) for b in bodies],
@@ -282,7 +333,7 @@ def _assigned_count(body) -> int:
     return max(len(assigned(body.on_start)), len(assigned(body.on_complete)))
 
 
-def _body_note(program: Program, body) -> str:
+def _body_note(program: Program, body: CBody) -> str:
     first = program.transitions[body.instances[0]]
     more = len(body.instances) - 1
     return c_comment(first.name) + (f" and {more} more" if more else "") + (f" (line {first.line})" if first.line else "")

@@ -32,6 +32,11 @@ def c_int64(value: int) -> str:
     return f"INT64_C({value})" if value >= 0 else f"(-INT64_C({-value}))"
 
 
+def c_signed_bits(low: int, high: int) -> int:
+    """The narrowest signed width (8, 16, 32, 64) holding low .. high."""
+    return next(bits for bits in (8, 16, 32, 64) if -(2 ** (bits - 1)) <= low and high < 2 ** (bits - 1))
+
+
 def c_int_type(low: int, high: int) -> str:
     """The narrowest C integer type holding low .. high."""
     for bits in (8, 16, 32):
@@ -44,16 +49,25 @@ def c_int_type(low: int, high: int) -> str:
 
 @dataclass(frozen=True)
 class CBody:
-    """The C spelling of one body: its row type and the C value of every row."""
+    """The C spelling of one body for the instances whose variables have the
+    same widths: its row type and the C value of every row.  A variable
+    parameter k is its index in the array of its width (`p<k>`) and, last in
+    the row, its index among all variables (`g<k>`)."""
 
+    index: int                          # its number among the C bodies
     body: Logic
-    rows: tuple[tuple[int, ...], ...]   # the IR rows, slots replaced by their C cells
+    instances: tuple[int, ...]          # transitions
+    rows: tuple[tuple[int, ...], ...]   # the row values, then the global index of each variable parameter
     slot_records: dict[int, str]        # slot parameter -> record C name
+    var_bits: dict[int, int]            # variable parameter -> the width of its array
     prefix: str
 
     @property
     def row_type(self) -> str:
-        return f"{self.prefix}_row{self.body.index}"
+        return f"{self.prefix}_row{self.index}"
+
+    def column_names(self) -> list[str]:
+        return [f"p{k}" for k in range(len(self.body.params))] + [f"g{k}" for k in sorted(self.var_bits)]
 
     @property
     def has_params(self) -> bool:
@@ -61,6 +75,9 @@ class CBody:
 
     def field_types(self) -> list[str]:
         return [c_int_type(min(column), max(column)) for column in zip(*self.rows)] if self.rows[0] else []
+
+    def function(self, kind: str) -> str:
+        return f"{self.prefix}_{kind}{self.index}"
 
 
 class CLogic:
@@ -97,7 +114,10 @@ class CLogic:
         return f"p->p{k}"
 
     def var(self, k: int) -> str:
-        return f"s->vars[{self.param(k)}]"
+        return f"s->v{self.body.var_bits[k]}[{self.param(k)}]"
+
+    def var_index(self, k: int) -> str:
+        return f"(int)p->g{k}"
 
     def slot(self, k: int) -> str:
         return f"s->slot_{self.body.slot_records[k]}[{self.param(k)}]"
@@ -109,7 +129,7 @@ class CLogic:
         if isinstance(node, Param):
             return f"(int64_t){self.param(node.index)}"
         if isinstance(node, Var):
-            return self.var(node.param)
+            return f"(int64_t){self.var(node.param)}"
         if isinstance(node, TokenField):
             record = next(r for r in self.program.records if r.c_name == self.body.slot_records[node.param])
             return f"(int64_t){self.slot(node.param)}.{record.fields[node.field][1]}"
@@ -187,16 +207,17 @@ class CLogic:
             value = self.temp(value, False)  # `x = x` must not compare x with itself
         checks = [f"{value} < {self.expr(stmt.low)}"] if stmt.low is not None else []
         checks += [f"{value} > {self.expr(stmt.high)}"] if stmt.high is not None else []
-        index = f"(int){self.param(stmt.param)}"
+        index = self.var_index(stmt.param)
         if checks:
             self.emit(f"if ({' || '.join(checks)}) {{")
             self.emit(f"    {self.prefix}_fail(s, PNC_ERR_RANGE, {index});")
             self.emit(f"    {self.bail}")
             self.emit("}")
-        target = self.var(stmt.param)
-        self.emit(f"if ({value} != {target}) {{")
-        self.emit(f"    {self.prefix}_touch_var(s, {index}, {target});")
-        self.emit(f"    {target} = {value};")
+        target, bits = self.var(stmt.param), self.body.var_bits[stmt.param]
+        self.emit(f"if ({value} != (int64_t){target}) {{")
+        self.emit(f"    {self.prefix}_touch_var(s, {index}, (int64_t){target});")
+        # the value is within the variable's proven range (pnc.ir.ranges): its width holds it
+        self.emit(f"    {target} = {value if bits == 64 else f'(int{bits}_t){value}'};")
         self.emit("}")
 
     def selects(self, found_position: bool, missing: str) -> None:
@@ -249,7 +270,7 @@ def body_functions(program: Program, body: CBody, note: str) -> list[str]:
         emit.start("return false;")
         emit.selects(True, "return false;")
         emit.emit(f"return {emit.expr(b.guard)} != 0;" if b.guard is not None else "return true;")
-        blocks.append(_function(f"static bool {n}_try{b.index}({n}_state *s{params})", note, emit.lines))
+        blocks.append(_function(f"static bool {body.function('try')}({n}_state *s{params})", note, emit.lines))
     if b.wake is not None:
         blocks += _wake_functions(program, body, note, params)
     if b.on_start or b.firing_time is not None:
@@ -260,11 +281,11 @@ def body_functions(program: Program, body: CBody, note: str) -> list[str]:
             value = emit.expr(b.firing_time)
             emit.emit(f"return {value};")
         kind = "int64_t" if returns else "void"
-        blocks.append(_function(f"static {kind} {n}_start{b.index}({n}_state *s{params})", note, emit.lines))
+        blocks.append(_function(f"static {kind} {body.function('start')}({n}_state *s{params})", note, emit.lines))
     if b.on_complete:
         emit.start("return;")
         emit.statements(b.on_complete)
-        blocks.append(_function(f"static void {n}_complete{b.index}({n}_state *s{params})", note, emit.lines))
+        blocks.append(_function(f"static void {body.function('complete')}({n}_state *s{params})", note, emit.lines))
     return blocks
 
 
@@ -296,8 +317,9 @@ def _wake_functions(program: Program, body: CBody, note: str, params: str) -> li
             assert isinstance(wake, WakeAt)
             value = emit.expr(wake.bound)
             emit.emit(f"return {n}_wake_cmp({_WAKE_OPS[wake.op]}, {value}, s->now);")
-        parts.append(_function(f"static int64_t {n}_wake{b.index}_{index}({n}_state *s{params})", note, emit.lines))
-        return f"{n}_wake_part(s, {n}_wake{b.index}_{index}({args}))"
+        parts.append(_function(f"static int64_t {body.function('wake')}_{index}({n}_state *s{params})", note,
+                               emit.lines))
+        return f"{n}_wake_part(s, {body.function('wake')}_{index}({args}))"
 
     main = CLogic(program, body)
     main.start("{ s->error = 0; return s->now + 1; }")
@@ -306,4 +328,4 @@ def _wake_functions(program: Program, body: CBody, note: str, params: str) -> li
     else:
         main.selects(False, "return PNC_NEVER;")
         main.emit(f"return {combine(b.wake)};")
-    return parts + [_function(f"static int64_t {n}_wake{b.index}({n}_state *s{params})", note, main.lines)]
+    return parts + [_function(f"static int64_t {body.function('wake')}({n}_state *s{params})", note, main.lines)]

@@ -107,6 +107,12 @@ class Printer:
         return lines
 
     # ---- declarations
+    def field_text(self, f) -> str:
+        text = f"{f.name}: {f.type}"
+        if f.low is not None:
+            text += f" in {self.value(f.low, f.type)} .. {self.value(f.high, f.type)}"
+        return text + ";"
+
     def variable(self, v: Variable) -> str:
         text = f"var {v.name}: {v.type} = {self.value(v.initial, v.type)}"
         if v.low is not None:
@@ -194,7 +200,7 @@ class Printer:
         for e in m.enums:
             out.append(f"enum {e.name} {{ {', '.join(e.members)} }}")
         for r in m.records:
-            out.append(f"token {r.name} {{ " + " ".join(f"{f.name}: {f.type};" for f in r.fields) + " }")
+            out.append(f"token {r.name} {{ " + " ".join(self.field_text(f) for f in r.fields) + " }")
         for c in m.constants:
             out.append(f"const {c.name}: {c.type} = {self.value(c.value, c.type)};")
         if len(out) > 3:

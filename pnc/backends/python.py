@@ -214,7 +214,7 @@ def python_context(program: Program) -> dict:
         var_init=_tuple(v.initial for v in program.variables),
         enums=[_tuple(python_string(m) for m, _ in e.members) for e in program.enums],
         record_fields=", ".join(
-            f"{p.index}: ({_tuple('(' + _tuple([python_string(f[0]), python_string(f[2]), f[3]]) + ')' for f in records[p.record].fields)})"
+            f"{p.index}: ({_tuple('(' + _tuple([python_string(f[0]), python_string(f[2]), f[3], *_field_range(f[2], span)]) + ')' for f, span in zip(records[p.record].fields, records[p.record].ranges))})"
             for p in typed),
         slot_count=len(program.slots),
         warn_messages=_tuple(python_string(m) for m in program.warn_messages),
@@ -222,6 +222,13 @@ def python_context(program: Program) -> dict:
         logic=logic_source(program),
         logic_names=_tuple(f"_logic_{b.index}" for b in program.logic),
     )
+
+
+def _field_range(kind: str, span: tuple[int, int]) -> tuple:
+    """A field's declared range for the runtime's checks, (None, None) when it has none."""
+    if kind in ("int", "fixed") and span != (-(2 ** 63), 2 ** 63 - 1):
+        return span
+    return (None, None)
 
 
 def _writes(program: Program) -> dict[int, tuple[tuple[int, ...], tuple[int, ...]]]:

@@ -109,6 +109,11 @@ def _token(literal: TokenLiteral, place, scope: Scope) -> TokenValue:
         raise error(f"{literal.record} token without {', '.join(missing)}", literal.span,
                     "every field needs a value")
     values = tuple(_constant(given[f], t, f"field '{f}'", scope) for f, t in fields.items())
+    for f, value in zip(fields, values):
+        low, high = scope.field_ranges.get((literal.record, f), (None, None))
+        if low is not None and not low <= value <= high:
+            raise error(f"field '{f}' of this {literal.record} token is outside its range", given[f].span,
+                        "the token type declares `in LO .. HI` for it")
     return TokenValue(literal.record, values)
 
 

@@ -212,8 +212,8 @@ class TreeBuilder(Transformer):
         return RecordDecl(str(name), tuple(fields), self.meta_span(meta))
 
     def field_decl(self, meta, children):
-        name, type_name = children
-        return FieldDecl(str(name), unresolved_type(str(type_name)), self.meta_span(meta))
+        name, type_name, low, high = children
+        return FieldDecl(str(name), unresolved_type(str(type_name)), self.meta_span(meta), low, high)
 
     def const_def(self, meta, children):
         name, type_name, value = children

@@ -96,8 +96,17 @@ def _token(model: Model, record, header, cells, path: str, number: int) -> Token
     if len(cells) != len(header):
         raise error(f"expected {len(header)} cells (as in the header), got {len(cells)}", Span(path, number, 1))
     by_name = {name: cell for (name, _), cell in zip(header, cells)}
-    values = tuple(_value(model, f.type, by_name[f.name], f.name, path, number) for f in record.fields)
+    values = tuple(_field_value(model, f, by_name[f.name], path, number) for f in record.fields)
     return TokenValue(record.name, values)
+
+
+def _field_value(model: Model, field_decl, cell: tuple[str, int], path: str, number: int) -> Value:
+    value = _value(model, field_decl.type, cell, field_decl.name, path, number)
+    if not isinstance(value, (bool, EnumValue)) and not field_decl.in_range(value):
+        text, column = cell
+        raise error(f"field {field_decl.name}: {text} is outside its range", Span(path, number, column),
+                    "the token type declares `in LO .. HI` for it")
+    return value
 
 
 def _value(model: Model, type_, cell: tuple[str, int], field: str, path: str, number: int) -> Value:

@@ -52,6 +52,7 @@ class Scope:
     places: frozenset[str] = frozenset()
     constant_only: bool = False                  # no variables, now, tokens(), fields
     ranges: dict[str, tuple[int, int]] = field(default_factory=dict)  # variable -> declared range
+    field_ranges: dict[tuple[str, str], tuple[int, int]] = field(default_factory=dict)  # (record, field) -> range
     used_variables: set[str] = field(default_factory=set)
 
     def members(self, member: str) -> list[str]:

@@ -64,6 +64,10 @@ def build_model(files: list[ParsedFile], default_name: str = "model",
     scope = Scope(decls.precision, decls.enums, {n: {f.name: f.type for f in r.fields} for n, r in records.items()},
                   {})
     constants = resolve_constants(decls, scope)
+    scope.constants = {c.name: Literal(c.value, span=c.span, type=c.type) for c in constants}
+    records = {name: resolve_field_ranges(r, scope) for name, r in records.items()}
+    scope.field_ranges = {(r.name, f.name): (f.low, f.high) for r in records.values() for f in r.fields
+                          if f.low is not None}
     modules = [instantiate(m, decls) if isinstance(m, InstanceDecl) else m for m in decls.modules]
     _check_no_parameters_left(modules)
     chosen = choose_modules(modules, decls.model)
@@ -207,8 +211,25 @@ def resolve_record(record: RecordDecl, decls: Declarations) -> RecordDecl:
     for i, f in enumerate(record.fields):
         if f.name in names[:i]:
             raise error(f"field '{f.name}' appears twice in token {record.name}", f.span)
-    return replace(record, fields=tuple(FieldDecl(f.name, resolve_type(f.type.name, f.span, decls), f.span)
-                                        for f in record.fields))
+    return replace(record, fields=tuple(FieldDecl(f.name, resolve_type(f.type.name, f.span, decls), f.span,
+                                                  f.low, f.high) for f in record.fields))
+
+
+def resolve_field_ranges(record: RecordDecl, scope: Scope) -> RecordDecl:
+    """`field: fixed in LO .. HI;`: the range's ends as raw constants (checked like a variable's)."""
+    checker = ExprChecker(replace(scope, constant_only=True))
+    fields = []
+    for f in record.fields:
+        low = high = None
+        if f.low is not None:
+            if not is_numeric(f.type):
+                raise error(f"only int and fixed fields have a range; '{f.name}' is {f.type}", f.low.span)
+            low = evaluate_constant(checker.expect(f.low, f.type, "the range's low end"), scope.precision)
+            high = evaluate_constant(checker.expect(f.high, f.type, "the range's high end"), scope.precision)
+            if low > high:
+                raise error(f"empty range for field '{f.name}': the low end is above the high end", f.low.span)
+        fields.append(FieldDecl(f.name, f.type, f.span, low, high))
+    return replace(record, fields=tuple(fields))
 
 
 def resolve_constants(decls: Declarations, scope: Scope) -> list[Constant]:

@@ -14,6 +14,7 @@ from pnc.errors import PncError
 from pnc.ir.limits import Limits, run_limits
 from pnc.ir.logic import Names, lower_logic, share_bodies
 from pnc.ir.names import Namer, c_identifier, python_identifier
+from pnc.ir.ranges import Facts, variable_ranges
 from pnc.ir.program import (EnumRow, InputRow, Logic, OutputRow, PlaceRow, Program, RecordRow, RunPolicy,
                             SetVar, SlotRow, TokenField, Tokens, TransitionRow, Var, VariableRow, When,
                             walk)
@@ -57,13 +58,21 @@ def build(model: Model, base: str | None, limits: Limits, policy: RunPolicy = Ru
     var_readers = _readers(len(model.variables), [r[1] for r in reads])
     transitions = _transition_rows(model, net, arcs, bodies, where, place_readers, var_readers)
     places = tuple(PlaceRow(**{**p.__dict__, "readers": place_readers[p.index]}) for p in places)
+    field_ranges = _field_ranges(model)
+    variables = _variable_rows(model, names, var_readers)
+    ranges = variable_ranges(_facts(model, places, variables, field_ranges, limits), [
+        (bodies[logic], bodies[logic].rows[row], {k: slots[v].record for k, v in enumerate(bodies[logic].rows[row])
+                                                  if bodies[logic].params[k] == "slot"})
+        for _, (logic, row) in sorted(where.items())], [v.initial for v in variables])
+    variables = tuple(VariableRow(**{**v.__dict__, "range": r}) for v, r in zip(variables, ranges))
     return Program(
         name=model.name, base=c_identifier(base or model.name), python_class=_class_name(model.name),
         precision=model.precision, scale=model.tick_scale(), limits=limits, policy=policy,
         places=places, transitions=transitions,
-        variables=_variable_rows(model, names, var_readers),
+        variables=variables,
         records=tuple(RecordRow(r.name, r.c_name, r.fields, sum(s.record == r.name for s in slots),
-                                sum(p.capacity for p in places if p.record == r.name)) for r in records),
+                                sum(p.capacity for p in places if p.record == r.name),
+                                tuple(field_ranges[(r.name, i)] for i in range(len(r.fields)))) for r in records),
         enums=_enum_rows(model), logic=bodies, slots=tuple(slots),
         scan_order=tuple(sorted(range(len(transitions)), key=lambda i: (-transitions[i].priority, i))),
         warn_messages=tuple(names.warn_ids), fail_messages=tuple(names.fail_ids),
@@ -78,6 +87,35 @@ def raw_token(program_enums: dict[tuple[str, str], int], token: TokenValue) -> t
 
 def enum_indices(program: Program) -> dict[tuple[str, str], int]:
     return {(e.name, m): i for e in program.enums for i, (m, _) in enumerate(e.members)}
+
+
+def _field_ranges(model: Model) -> dict[tuple[str, int], tuple[int, int]]:
+    """(record, field index) -> the raw values a token's field can hold."""
+    ranges = {}
+    for r in model.records:
+        for i, f in enumerate(r.fields):
+            if f.type.kind == "enum":
+                ranges[(r.name, i)] = (0, len(model.enum(f.type.name).members) - 1)
+            elif f.type.kind == "bool":
+                ranges[(r.name, i)] = (0, 1)
+            elif f.low is not None:
+                ranges[(r.name, i)] = (f.low, f.high)
+            else:
+                ranges[(r.name, i)] = (-(2 ** 63), 2 ** 63 - 1)
+    return ranges
+
+
+def _facts(model: Model, places, variables, field_ranges, limits: Limits) -> Facts:
+    declared = []
+    for v in variables:
+        if v.kind == "enum":
+            declared.append((0, len(model.enums[v.enum].members) - 1))
+        elif v.kind == "bool":
+            declared.append((0, 1))
+        else:
+            declared.append(None if v.low is None else (v.low, v.high))
+    place_max = [p.capacity if p.record else (p.bound if p.bound is not None else limits.counter_max) for p in places]
+    return Facts(model.tick_scale(), declared, [v.kind for v in variables], place_max, field_ranges)
 
 
 def _command_place_or_none(model: Model) -> str | None:

@@ -292,6 +292,7 @@ class VariableRow:
     low: int | None        # declared range (checked on every assignment)
     high: int | None
     readers: tuple[int, ...]  # transitions whose start condition reads it
+    range: tuple[int, int] = (-(2 ** 63), 2 ** 63 - 1)  # every value it can hold (pnc.ir.ranges)
 
 
 @dataclass(frozen=True)
@@ -301,6 +302,7 @@ class RecordRow:
     fields: tuple[tuple[str, str, str, int], ...]  # (name, c field, kind, enum index or -1)
     slots: int             # number of slots of this type
     pool: int              # total queue cells of this type
+    ranges: tuple[tuple[int, int], ...] = ()       # per field: the raw values a token can hold
 
 
 @dataclass(frozen=True)

@@ -53,9 +53,17 @@ class EnumDecl:
 
 @dataclass(frozen=True)
 class FieldDecl:
+    """A field of a token type, optionally with a range [low, high] that every
+    token must respect (raw values once validated; expressions as parsed)."""
+
     name: str
     type: Type
     span: Span = NO_SPAN
+    low: object = None
+    high: object = None
+
+    def in_range(self, value) -> bool:
+        return (self.low is None or value >= self.low) and (self.high is None or value <= self.high)
 
 
 @dataclass(frozen=True)

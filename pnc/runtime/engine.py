@@ -203,19 +203,34 @@ class Program:
         if isinstance(token, tuple):
             if len(token) != len(fields) or not all(isinstance(v, int) for v in token):
                 raise APIError("%s: a raw %s token is a tuple of %d ints" % (self.places[p], record, len(fields)))
+            for field, value in zip(fields, token, strict=True):
+                self._check_range(record, field, value, value)
             return token
         if not isinstance(token, dict):
             raise APIError("%s: a %s token is a dict {field: value}, got %r" % (self.places[p], record, token))
-        names = [name for name, _, _ in fields]
+        names = [field[0] for field in fields]
         unknown = [key for key in token if key not in names]
         if unknown:
             raise APIError("%s has no field %r (its fields: %s)" % (record, unknown[0], ", ".join(names)))
         missing = [name for name in names if name not in token]
         if missing:
             raise APIError("a %s token needs %s (its fields: %s)" % (record, ", ".join(missing), ", ".join(names)))
-        return tuple(self._raw_field(record, name, kind, enum, token[name]) for name, kind, enum in fields)
+        return tuple(self._raw_field(record, field, token[field[0]]) for field in fields)
 
-    def _raw_field(self, record, name, kind, enum, value):
+    def _check_range(self, record, field, raw, given):
+        name, kind, _, low, high = field
+        if low is not None and not low <= raw <= high:
+            decimals = self.precision if kind == "fixed" else 0
+            raise APIError("%s.%s: %r is outside its range %s .. %s" % (
+                record, name, given, _text(low, decimals), _text(high, decimals)))
+
+    def _raw_field(self, record, field, value):
+        name, kind, enum, _, _ = field
+        raw = self._raw_value(record, name, kind, enum, value)
+        self._check_range(record, field, raw, value)
+        return raw
+
+    def _raw_value(self, record, name, kind, enum, value):
         where = "%s.%s" % (record, name)
         if kind == "enum":
             members = self.enum_members[enum]
@@ -259,19 +274,20 @@ class Program:
                 cells = [cell.strip() for cell in line.split(",")]
                 if header is None:
                     header = cells
-                    missing = [name for name, _, _ in fields if name not in header]
+                    missing = [field[0] for field in fields if field[0] not in header]
                     if missing:
                         raise SystemExit("%s:%d: missing columns: %s" % (path, number, ", ".join(missing)))
                     continue
                 if len(cells) != len(header):
                     raise SystemExit("%s:%d: expected %d cells, got %d" % (path, number, len(header), len(cells)))
                 row = dict(zip(header, cells, strict=True))
-                tokens.append(tuple(self._cell(row[name], kind, enum, path, number) for name, kind, enum in fields))
+                tokens.append(tuple(self._cell(row[name], kind, enum, path, number, low, high)
+                                    for name, kind, enum, low, high in fields))
         if header is None:
             raise SystemExit("%s:1: missing header row" % path)
         return tokens
 
-    def _cell(self, text, kind, enum, path, number):
+    def _cell(self, text, kind, enum, path, number, low=None, high=None):
         if kind == "enum":
             lowered = [m.lower() for m in self.enum_members[enum]]
             if text.lower() not in lowered:
@@ -284,6 +300,8 @@ class Program:
         value = _parse_fixed(text, self.precision if kind == "fixed" else 0)
         if value is None:
             raise SystemExit("%s:%d: bad number %r" % (path, number, text))
+        if low is not None and not low <= value <= high:
+            raise SystemExit("%s:%d: %r is outside the field's range" % (path, number, text))
         return value
 
 
