@@ -469,7 +469,7 @@ def explore(net: Net, budget: Budget, *, liveness: bool = True, max_deadlocks: i
                      dead_transitions=tuple(net.transitions[tr.index] for tr in enc.transitions
                                             if not (reached & tr.enabled).satisfiable()))
         if liveness:
-            facts.update(_liveness(enc, reached, budget, started))
+            facts.update(_liveness(enc, reached, budget, started, dead, n_dead))
         if environment:
             env, fed = environment_places(net, environment)
             quiet = reached
@@ -519,9 +519,14 @@ def _forward(enc: Encoding, reached, source, budget: Budget, started: float):
     return _chain(enc, reached, source, enc.image, budget, started)
 
 
-def _liveness(enc: Encoding, reached, budget: Budget, started: float) -> dict:
+def _liveness(enc: Encoding, reached, budget: Budget, started: float, dead=None, n_dead: int = 0) -> dict:
     try:
         init = enc.state(enc.net.m0)
+        if n_dead:  # a dead marking is a terminal component where nothing fires: nothing is live
+            if n_dead > 1:  # two terminal components: no home marking, not reversible
+                return dict(reversible=False, home_marking=False, live_transitions=())
+            home = _backward(enc, reached, dead, budget, started) == reached
+            return dict(reversible=home and enc.count(reached) == 1, home_marking=home, live_transitions=())
         home = _backward(enc, reached, init, budget, started)
         if home == reached:  # reversible: one terminal component, everything
             live = [tr for tr in enc.transitions if (reached & tr.enabled).satisfiable()]
