@@ -369,7 +369,7 @@ class _Search:
                     if grown == reached:
                         break
                 seen[tr.index] = reached
-            self._check_budget()
+                self._check_budget()  # after each transition: a round of a wide net can be long
             if self.progress is not None:
                 self.progress(dict(engine="symbolic", phase="explore", level=self.rounds,
                                    states=None, frontier=None, max_states=None))
