@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pnc.analysis.engines import Budget, explore, replay, search, upper_bound
+from pnc.analysis.engines import Budget, explore, replay, search, search_all, upper_bound
 from pnc.analysis.engines.base import MarkingView
 from pnc.model.net import Net
 
@@ -114,9 +114,10 @@ def test_search_agrees_on_every_engine(net, which, k, by_transition):
         expected = predicate.transition not in reference.dead_transitions
     else:
         expected = reference.bounds[predicate.place] >= k
-    for engine in ("explicit", "symbolic", "por"):
-        answer = search(net, predicate, BUDGET, engine)
-        assert answer.found is expected, engine
+    answers = [search(net, predicate, BUDGET, engine) for engine in ("explicit", "symbolic", "por")]
+    answers += search_all(net, [predicate, AtLeast(net.places[0], 0)], BUDGET)[:1]  # one fixpoint, many predicates
+    for answer in answers:
+        assert answer.found is expected, answer.engine
         if expected:
             _replays_to(net, answer.witness)
             assert predicate.holds(net, answer.witness.marking)

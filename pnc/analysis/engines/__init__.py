@@ -49,6 +49,7 @@ __all__ = [
     "explore",
     "replay",
     "search",
+    "search_all",
     "upper_bound",
 ]
 
@@ -179,6 +180,17 @@ def search(net: Net, predicate, budget: Budget | None = None, engine: str = "aut
     reduced = por.search(net, predicate, _left(budget, started) if engine == "auto" else budget,
                          progress=_callback(progress))
     return reduced if engine == "por" or reduced.found is not None else found
+
+
+def search_all(net: Net, predicates, budget: Budget | None = None, *, progress=None) -> list[SearchResult]:
+    """EF p for each predicate, with the symbolic engine: one reachable set for
+    all of them (the explicit engine's equivalent is reachability.explore's
+    observer hook)."""
+    from pnc.analysis.engines import symbolic
+
+    if not _symbolic_applies(net):
+        raise error("the symbolic engine does not encode the classical priority filter")
+    return symbolic.search_all(net, predicates, budget or Budget(), progress=_callback(progress))
 
 
 def upper_bound(net: Net, weights: dict[str, int], budget: Budget | None = None, engine: str = "auto") -> BoundResult:

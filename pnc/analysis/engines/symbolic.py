@@ -630,3 +630,31 @@ def upper_bound(net: Net, weights: dict[str, int], budget: Budget) -> BoundResul
         return _run(net, budget, None, None, finish)
     except OutOfBudget:
         return BoundResult(None, False, "symbolic")
+
+
+def search_all(net: Net, predicates, budget: Budget, *, progress=None) -> list[SearchResult]:
+    """EF p for many predicates over one reachable set (one fixpoint for all):
+    a predicate whose symbolic form cannot be built is answered None."""
+    started = time.perf_counter()
+
+    def finish(found: _Search, reached, _hit) -> list[SearchResult]:
+        atoms, answers = Atoms(found.enc), []
+        explored = found.enc.count(reached)
+        for predicate in predicates:
+            try:
+                hit = reached & predicate.symbolic(atoms)
+            except OutOfBudget as out:
+                answers.append(SearchResult(None, None, "symbolic", None, explored, False, out.reason))
+                continue
+            seconds = time.perf_counter() - started
+            if not hit.satisfiable():
+                answers.append(SearchResult(False, None, "symbolic", None, explored, True, None, seconds))
+            else:
+                answers.append(SearchResult(True, _witness(net, found.trace_to(hit)), "symbolic", None, explored,
+                                            True, "found", seconds))
+        return answers
+
+    try:
+        return _run(net, budget, None, progress, finish)
+    except OutOfBudget as out:
+        return [SearchResult(None, None, "symbolic", None, 0, False, out.reason) for _ in predicates]
