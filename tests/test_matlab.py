@@ -101,3 +101,11 @@ def test_function_files_and_local_functions():
     interpreter = Interpreter(files.get, {})
     workspace = interpreter.run_script(parse_matlab("v = twice(3);", "main.m"))
     assert workspace.variables["v"] == 8.0
+
+
+def test_containers_map_holds_lookup_tables():
+    values = run("global global_info\nm = containers.Map({'a', 'b'}, {1, 2});\nx = m('b');\nm('c') = 5;\n"
+                 "global_info.T = containers.Map('KeyType', 'char', 'ValueType', 'double');\n"
+                 "global_info.T('t1') = 3;\ny = global_info.T('t1') + m.Count;\nk = keys(m);\nh = isKey(m, 'z');")
+    assert (values["x"], values["y"], values["h"]) == (2.0, 6.0, False)
+    assert values["k"] == Cell.row(["a", "b", "c"])

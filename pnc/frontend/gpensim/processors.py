@@ -34,7 +34,7 @@ from pnc.frontend.gpensim.net import GpensimModule
 from pnc.frontend.gpensim.numbers import number_expr
 from pnc.frontend.gpensim.project import Project
 from pnc.frontend.gpensim.symbolic import (
-    COLOUR_FUNCTIONS, Const, Context, Executor, Leaf, Processor, Untranslatable, Variable, _identifier, _member,
+    COLOUR_FUNCTIONS, Const, Context, Executor, Leaf, Processor, Untranslatable, Variable, identifier, enum_member,
 )
 from pnc.frontend.matlab.syntax import Apply, Assign, Field, Ident, MFile, String, walk
 from pnc.frontend.matlab.values import Cell, NumArray, Struct, Value
@@ -186,16 +186,16 @@ class _Translator:
         for name, strings in self.assigned_fields.items():
             initial = self.global_info.get(name)
             if isinstance(initial, str) or strings:
-                members = tuple(dict.fromkeys(_member(str(s)) for s in [initial, *strings] if isinstance(s, str)))
-                enum = _identifier(name[:1].upper() + name[1:] + "Value")
+                members = tuple(dict.fromkeys(enum_member(str(s)) for s in [initial, *strings] if isinstance(s, str)))
+                enum = identifier(name[:1].upper() + name[1:] + "Value")
                 enums[enum] = members
-                variables[name] = Variable(_identifier(name), f"enum:{enum}")
+                variables[name] = Variable(identifier(name), f"enum:{enum}")
             elif isinstance(initial, bool):
-                variables[name] = Variable(_identifier(name), "bool")
+                variables[name] = Variable(identifier(name), "bool")
             else:
                 whole = isinstance(initial, (float, int)) and float(initial) == int(initial) if initial is not None \
                     and not isinstance(initial, (NumArray, Cell, Struct)) else initial is None
-                variables[name] = Variable(_identifier(name), types.get(name, "int" if whole else "fixed"))
+                variables[name] = Variable(identifier(name), types.get(name, "int" if whole else "fixed"))
         return variables, enums
 
     def warn(self, message: str, span: Span | None, hint: str | None = None) -> None:
@@ -401,7 +401,7 @@ class _Translator:
 
     def initial(self, value: Value, variable: Variable, enums: dict[str, tuple[str, ...]]) -> Expr:
         if variable.type.startswith("enum:"):
-            return Name(_member(value) if isinstance(value, str) else enums[variable.type[5:]][0])
+            return Name(enum_member(value) if isinstance(value, str) else enums[variable.type[5:]][0])
         if variable.type == "bool":
             return Literal(bool(value) if isinstance(value, (bool, float, int)) else False, type=BOOL)
         number = float(value) if isinstance(value, (bool, float, int)) else 0.0

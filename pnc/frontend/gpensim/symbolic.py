@@ -22,14 +22,15 @@ Anything outside the translated subset raises `Untranslatable`, located.
 from __future__ import annotations
 
 import copy
+import re
 from dataclasses import dataclass, field
 
 from pnc.errors import Span
 from pnc.frontend.matlab.builtins import FUNCTIONS, OUTPUT, RANDOM
-from pnc.frontend.matlab.interpret import binary_value
+from pnc.frontend.matlab.interpret import WholeIndex, binary_value, index_value
 from pnc.frontend.matlab.syntax import (
     Apply, Assign, BinOp, Brackets, CellIndex, Command, ExprStmt, Field, For, Function, Global, Ident, If, Jump,
-    Node, Number, String, Switch, Transpose, Try, UnOp, While,
+    Node, Number, String, Switch, Transpose, Try, UnOp, While, walk,
 )
 from pnc.frontend.matlab.values import Cell, EvalError, NumArray, Struct, Value, describe, truth
 from pnc.frontend.gpensim.numbers import number_expr
@@ -420,7 +421,7 @@ class Executor:
     def counter(self, transition: str, span: Span) -> str:
         if transition not in self.c.transitions:
             raise Untranslatable(f"'{transition}' is not a transition", span)
-        return self.c.counters.setdefault(transition, f"timesfired_{_identifier(transition)}")
+        return self.c.counters.setdefault(transition, f"timesfired_{identifier(transition)}")
 
     def index(self, base, args: list, span: Span):
         if isinstance(base, Const) and all(isinstance(a, Const) for a in args):
@@ -652,7 +653,7 @@ class Executor:
             enum = a.type[5:]
             if str(b.value) not in self.c.enums[enum]:
                 return Const(False)
-            member = Name(_member(str(b.value)), span=span)
+            member = Name(enum_member(str(b.value)), span=span)
             return a.map("bool", lambda x: Binary("==", x, member, span=span))
         return self.arithmetic_or_compare("==", [a, b], span)
 
@@ -699,7 +700,7 @@ class Executor:
     def as_type(self, value, variable: Variable, span: Span) -> Sym:
         if variable.type.startswith("enum:"):
             if isinstance(value, Const) and isinstance(value.value, str):
-                return Sym.same(variable.type, Name(_member(str(value.value)), span=span))
+                return Sym.same(variable.type, Name(enum_member(str(value.value)), span=span))
             if isinstance(value, Sym) and value.type == variable.type:
                 return value
             raise Untranslatable(f"global_info.{variable.name} holds strings; this is not one", span)
@@ -781,7 +782,6 @@ def _iterate(value: Value) -> list:
 
 
 def _no_jumps(body) -> bool:
-    from pnc.frontend.matlab.syntax import walk
     return not any(isinstance(n, Jump) and n.kind in ("break", "continue") for n in walk(body))
 
 
@@ -794,19 +794,17 @@ def _after_return(frames: tuple) -> tuple:
 
 
 def _index_value(base: Value, args: list, span: Span, braces: bool) -> Value:
-    from pnc.frontend.matlab.interpret import _All, _get_index  # the import-time interpreter's indexing
     try:
-        return _get_index(base, [a if not isinstance(a, str) or a != ":" else _All() for a in args], braces, span)
+        return index_value(base, [a if not isinstance(a, str) or a != ":" else WholeIndex() for a in args], braces, span)
     except EvalError as problem:
         raise Untranslatable(problem.reason, span) from None
 
 
-def _identifier(name: str) -> str:
-    import re
+def identifier(name: str) -> str:
     text = re.sub(r"[^A-Za-z0-9_]", "_", name)
     return text if text and not text[0].isdigit() else "_" + text
 
 
-def _member(value: str) -> str:
+def enum_member(value: str) -> str:
     """An enum member for a string value of global_info."""
-    return _identifier(value)
+    return identifier(value)

@@ -13,7 +13,7 @@ import re
 
 from pnc.errors import Span
 from pnc.frontend.matlab.values import (
-    Cell, EvalError, NumArray, Struct, Unknown, Value, describe, elements, format_number, is_numeric, numel,
+    Cell, EvalError, MapValue, NumArray, Struct, Unknown, Value, describe, elements, format_number, is_numeric, numel,
     scalar,
 )
 
@@ -253,6 +253,17 @@ def _str2double(args: list[Value], span: Span) -> Value:
         return math.nan
 
 
+def _map_of(args: list[Value], span: Span) -> MapValue:
+    if not args or not isinstance(args[0], MapValue):
+        raise EvalError("this function takes a containers.Map", span)
+    return args[0]
+
+
+def _is_key(args: list[Value], span: Span) -> Value:
+    key = args[1]
+    return any(k == (str(key) if isinstance(key, str) else _num(key, span)) for k, _ in _map_of(args, span).entries)
+
+
 _UNARY_MATH = {
     "abs": abs, "floor": math.floor, "ceil": math.ceil, "round": _round_half_away, "fix": math.trunc,
     "sqrt": math.sqrt, "exp": math.exp, "log": math.log, "log10": math.log10, "log2": math.log2,
@@ -285,6 +296,8 @@ FUNCTIONS = {
     "upper": _upper_lower(str.upper), "lower": _upper_lower(str.lower), "strtrim": _upper_lower(str.strip),
     "ismember": _ismember, "logical": _logical, "char": _char, "strsplit": _strsplit,
     "str2double": _str2double, "str2num": _str2double,
+    "isKey": _is_key, "keys": lambda args, span: Cell.row(k for k, _ in _map_of(args, span).entries),
+    "values": lambda args, span: Cell.row(v for _, v in _map_of(args, span).entries),
     "true": lambda args, span: True, "false": lambda args, span: False,
     "pi": lambda args, span: math.pi, "inf": lambda args, span: math.inf, "Inf": lambda args, span: math.inf,
     "nan": lambda args, span: math.nan, "NaN": lambda args, span: math.nan, "eps": lambda args, span: 2.0 ** -52,

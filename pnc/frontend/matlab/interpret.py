@@ -28,7 +28,7 @@ from pnc.frontend.matlab.syntax import (
     UnOp, While,
 )
 from pnc.frontend.matlab.values import (
-    Cell, EvalError, Num, NumArray, Opaque, Struct, Text, Unknown, Value, as_index, describe, elements, numel, scalar, truth,
+    Cell, EvalError, MapValue, Num, NumArray, Opaque, Struct, Text, Unknown, Value, as_index, describe, elements, numel, scalar, truth,
     unknown_of,
 )
 
@@ -73,7 +73,7 @@ class _CsList:
 
 
 @dataclass(frozen=True)
-class _All:
+class WholeIndex:
     """A bare `:` index."""
 
 
@@ -355,6 +355,8 @@ class Interpreter:
     def _field_of(base: Value, name: str, span: Span) -> Value:
         if isinstance(base, Unknown):
             return base
+        if isinstance(base, MapValue) and name == "Count":
+            return float(len(base.entries))
         if not isinstance(base, Struct):
             raise EvalError(f"'.{name}' of {describe(base)}", span)
         if not base.has(name):
@@ -371,6 +373,8 @@ class Interpreter:
 
     def call_expression(self, node: Node, workspace: Workspace, nargout: int) -> list[Value]:
         """`f(args)` as a call when `f` is no variable, else an index; returns the values."""
+        if isinstance(node, Apply) and _is_containers_map(node.base, self, workspace):
+            return [new_map(self.arguments(node.args, workspace), node.span)]
         if isinstance(node, Apply) and self._names_function(node, workspace):
             args = self.arguments(node.args, workspace)
             return self.call(node.base.name, args, node.span, workspace, nargout)
@@ -380,7 +384,7 @@ class Interpreter:
             base = self.single(self.expression(node.base, workspace), node.base.span)
             if isinstance(base, Unknown):
                 return [base]
-            return [_get_index(base, self.indices(node.args, base, workspace), False, node.span)]
+            return [index_value(base, self.indices(node.args, base, workspace), False, node.span)]
         return [self.single(self.expression(node, workspace), node.span)]
 
     def arguments(self, nodes, workspace: Workspace) -> list[Value]:
@@ -441,13 +445,13 @@ class Interpreter:
         base = self.single(self.expression(node.base, workspace), node.base.span)
         if isinstance(base, Unknown):
             return base
-        return _get_index(base, self.indices(node.args, base, workspace), True, node.span)
+        return index_value(base, self.indices(node.args, base, workspace), True, node.span)
 
     def indices(self, nodes, base: Value, workspace: Workspace) -> list:
         result = []
         for position, node in enumerate(nodes):
             if isinstance(node, Colon):
-                result.append(_All())
+                result.append(WholeIndex())
                 continue
             self._ends.append((base, len(nodes), position))
             try:
@@ -550,6 +554,34 @@ class Interpreter:
 
     def function_handle(self, node: FunctionHandle, workspace: Workspace) -> Value:
         return Unknown("pnc does not evaluate function handles", node.span)
+
+
+def _is_containers_map(node: Node, interpreter: "Interpreter", workspace: Workspace) -> bool:
+    return isinstance(node, Field) and node.name == "Map" and isinstance(node.base, Ident) and \
+        node.base.name == "containers" and not interpreter.has(workspace, "containers")
+
+
+def new_map(args: list[Value], span: Span) -> MapValue:
+    """containers.Map(), containers.Map(keys, values), containers.Map('KeyType', ..., 'ValueType', ...)."""
+    if not args or (isinstance(args[0], str) and args[0] in ("KeyType", "ValueType", "UniformValues")):
+        return MapValue()
+    if len(args) < 2:
+        raise EvalError("containers.Map takes keys and values", span)
+    keys, values = args[0], args[1]
+    keys = list(keys.data) if isinstance(keys, (Cell, NumArray)) else [keys]
+    values = list(values.data) if isinstance(values, (Cell, NumArray)) and len(keys) > 1 else [values]
+    if len(keys) != len(values):
+        raise EvalError(f"containers.Map: {len(keys)} keys but {len(values)} values", span)
+    result = MapValue()
+    for key, value in zip(keys, values):
+        result = result.with_entry(_map_key(key, span), value)
+    return result
+
+
+def _map_key(key: Value, span: Span):
+    if isinstance(key, str):
+        return str(key)
+    return scalar(key, "a map key", span)
 
 
 def _field_path(node: Node) -> tuple[str, ...]:
@@ -714,7 +746,7 @@ def _positions(indices: list, base: Value, span: Span) -> list[int]:
 
 
 def _one_axis(index, length: int, span: Span) -> list[int]:
-    if isinstance(index, _All):
+    if isinstance(index, WholeIndex):
         return list(range(length))
     if isinstance(index, NumArray):
         return [as_index(v, span) - 1 for v in index.data]
@@ -723,9 +755,13 @@ def _one_axis(index, length: int, span: Span) -> list[int]:
     return [as_index(index, span) - 1]
 
 
-def _get_index(base: Value, indices: list, braces: bool, span: Span) -> Value:
+def index_value(base: Value, indices: list, braces: bool, span: Span) -> Value:
+    if isinstance(base, MapValue):
+        if len(indices) != 1:
+            raise EvalError("a map takes one key", span)
+        return base.get(_map_key(indices[0], span), span)
     if isinstance(base, Struct):
-        if all(not isinstance(i, _All) and scalar(i, "an index", span) == 1 for i in indices):
+        if all(not isinstance(i, WholeIndex) and scalar(i, "an index", span) == 1 for i in indices):
             return base
         raise EvalError("struct arrays are not evaluated", span)
     positions = _positions(indices, base, span)
@@ -757,10 +793,13 @@ def _linear(position: tuple[int, int], base: Value) -> int:
 
 
 def _set_index(base: Value, indices: list, value: Value, braces: bool, span: Span) -> Value:
-    """`base(i) = value` / `base{i} = value` for row vectors and cells (growing them as MATLAB does)."""
-    if len(indices) == 2 and not isinstance(indices[0], _All) and scalar(indices[0], "an index", span) == 1:
+    """`base(i) = value` / `base{i} = value` for row vectors and cells (growing them as MATLAB does),
+    and `map(key) = value`."""
+    if isinstance(base, MapValue):
+        return base.with_entry(_map_key(indices[0], span), value)
+    if len(indices) == 2 and not isinstance(indices[0], WholeIndex) and scalar(indices[0], "an index", span) == 1:
         indices = indices[1:]
-    if len(indices) != 1 or isinstance(indices[0], _All):
+    if len(indices) != 1 or isinstance(indices[0], WholeIndex):
         raise EvalError("pnc assigns into row vectors and cell rows with one index", span)
     positions = _one_axis(indices[0], numel(base), span)
     if isinstance(base, Cell) or braces or isinstance(value, Cell) and not isinstance(base, NumArray):

@@ -100,6 +100,23 @@ class Struct:
 
 
 @dataclass(frozen=True)
+class MapValue:
+    """`containers.Map`: keys (strings or numbers) -> values, in key order."""
+
+    entries: tuple[tuple[object, Value], ...] = ()
+
+    def get(self, key, span: Span) -> Value:
+        for k, v in self.entries:
+            if k == key:
+                return v
+        raise EvalError(f"the map has no key {key!r}", span)
+
+    def with_entry(self, key, value: Value) -> "MapValue":
+        kept = tuple((k, v) for k, v in self.entries if k != key)
+        return MapValue(tuple(sorted(kept + ((key, value),), key=lambda kv: (isinstance(kv[0], str), kv[0]))))
+
+
+@dataclass(frozen=True)
 class Unknown:
     """A value pnc cannot compute: `reason` says why, `span` where."""
 
@@ -153,8 +170,8 @@ def numel(value: Value) -> int:
         return len(value.data)
     if isinstance(value, str):
         return len(value)
-    if isinstance(value, Struct):
-        return 1
+    if isinstance(value, MapValue):
+        return len(value.entries)
     return 1
 
 
@@ -199,6 +216,8 @@ def describe(value: Value) -> str:
         return f"a {value.rows}x{value.cols} cell array"
     if isinstance(value, Struct):
         return "a struct"
+    if isinstance(value, MapValue):
+        return "a containers.Map"
     if isinstance(value, Opaque):
         return f"GPenSIM's {value.kind}"
     if isinstance(value, Unknown):
