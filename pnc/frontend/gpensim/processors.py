@@ -33,9 +33,11 @@ from pnc.errors import Diagnostic, PncError, Span
 from pnc.frontend.gpensim.net import GpensimModule
 from pnc.frontend.gpensim.numbers import number_expr
 from pnc.frontend.gpensim.project import Project
-from pnc.frontend.gpensim.symbolic import (
-    COLOUR_FUNCTIONS, Const, Context, Executor, Leaf, Processor, Untranslatable, Variable, identifier, enum_member,
+from pnc.frontend.gpensim.functions import COLOUR_FUNCTIONS
+from pnc.frontend.gpensim.paths import (
+    Const, Context, Leaf, Processor, Untranslatable, Variable, enum_member, identifier,
 )
+from pnc.frontend.gpensim.symbolic import Executor
 from pnc.frontend.matlab.syntax import Apply, Assign, Field, Ident, MFile, String, walk
 from pnc.frontend.matlab.values import Cell, NumArray, Struct, Value
 from pnc.frontend.syntax import ConstDecl, ModuleDecl, VarDecl, unresolved_type

@@ -22,148 +22,28 @@ Anything outside the translated subset raises `Untranslatable`, located.
 from __future__ import annotations
 
 import copy
-import re
-from dataclasses import dataclass, field
 
 from pnc.errors import Span
-from pnc.frontend.matlab.builtins import FUNCTIONS, OUTPUT, RANDOM
-from pnc.frontend.matlab.interpret import WholeIndex, binary_value, index_value
+from pnc.frontend.gpensim.functions import (
+    CALLS, COLOUR_FUNCTIONS, FUNCTION_OPERATORS, OUTPUT_FUNCTIONS, RESOURCE_FUNCTIONS,
+)
+from pnc.frontend.gpensim.paths import (
+    Const, Context, Fork, Leaf, Marker, Path, Processor, Sym, TransitionArg, Untranslatable, Variable, enum_member,
+    identifier, numeric_type,
+)
+from pnc.frontend.matlab.builtins import FUNCTIONS, RANDOM
+from pnc.frontend.matlab.operations import WholeIndex, binary_value, index_value
 from pnc.frontend.matlab.syntax import (
-    Apply, Assign, BinOp, Brackets, CellIndex, Command, ExprStmt, Field, For, Function, Global, Ident, If, Jump,
+    Apply, Assign, BinOp, Brackets, CellIndex, Command, ExprStmt, Field, For, Global, Ident, If, Jump,
     Node, Number, String, Switch, Transpose, Try, UnOp, While, walk,
 )
 from pnc.frontend.matlab.values import Cell, EvalError, NumArray, Struct, Value, describe, truth
 from pnc.frontend.gpensim.numbers import number_expr
 from pnc.model import BOOL, INT, Assign as PncAssign, Binary, Call, Conditional, Expr, Literal, Name, \
-    Now, TokenCount, Unary
+    Unary
 
 MAX_LEAVES = 512
 COMPARISONS = {"==": "==", "~=": "!=", "!=": "!=", "<": "<", "<=": "<=", ">": ">", ">=": ">="}
-FUNCTION_OPERATORS = {"ge": ">=", "gt": ">", "le": "<=", "lt": "<", "eq": "==", "ne": "!=",
-                      "plus": "+", "minus": "-", "times": "*", "mtimes": "*"}
-RESOURCE_FUNCTIONS = ("requestAR", "requestGR", "request", "requestWR", "requestWA")
-COLOUR_FUNCTIONS = ("tokenAnyColor", "tokenAllColor", "tokenEXColor", "tokenColorless", "tokenWOAnyColor",
-                    "tokenWOAllColor", "tokenWOEXColor", "get_color", "tokenArrivedBetween", "tokenArrivedEarly",
-                    "tokenArrivedLate", "tokenCheap", "tokenExpensive", "tokenCostBetween")
-OUTPUT_FUNCTIONS = OUTPUT | {"markings_string", "sprintf", "num2str", "int2str", "disp", "fprintf"}
-
-
-class Untranslatable(Exception):
-    def __init__(self, reason: str, span: Span):
-        super().__init__(reason)
-        self.reason, self.span = reason, span
-
-
-@dataclass(frozen=True)
-class Sym:
-    """A run-time value (see the module docstring)."""
-
-    type: str   # "bool" | "int" | "fixed" | "enum:<Name>"
-    g: Expr
-    s: Expr
-    q: Expr
-
-    @staticmethod
-    def same(type_: str, expr: Expr) -> "Sym":
-        return Sym(type_, expr, expr, expr)
-
-    def map(self, type_: str, build) -> "Sym":
-        """`build(expr)` in each of the three views."""
-        return Sym(type_, build(self.g), build(self.s), build(self.q))
-
-    def join(self, other: "Sym", type_: str, build) -> "Sym":
-        """`build(mine, other's)` in each of the three views."""
-        return Sym(type_, build(self.g, other.g), build(self.s, other.s), build(self.q, other.q))
-
-
-@dataclass(frozen=True)
-class Const:
-    """A value known when the model is read; `name` is the pnc constant that stands for it."""
-
-    value: Value
-    name: str | None = None
-
-
-@dataclass(frozen=True)
-class Marker:
-    """`global_info`, GPenSIM's `PN`, the processor's `transition` argument."""
-
-    kind: str
-
-
-@dataclass
-class TransitionArg:
-    """The `transition` struct a processor receives and returns."""
-
-    name: str
-    fields: dict = field(default_factory=dict)
-
-
-@dataclass(frozen=True)
-class Variable:
-    name: str       # pnc's variable
-    type: str
-
-
-@dataclass
-class Path:
-    locals: dict = field(default_factory=dict)
-    assigned: dict = field(default_factory=dict)      # global_info field -> its Sym after this path's assignments
-    effects: list = field(default_factory=list)       # pnc statements (q view), in order
-    fires: list = field(default_factory=list)         # (fire value, span) of each processor run so far
-    acquired: list = field(default_factory=list)      # (resource, instances, span)
-    released: list = field(default_factory=list)      # (owner transition, span)
-    colours: list = field(default_factory=list)       # spans of colour assignments
-    first_effect: Span | None = None
-    facts: list = field(default_factory=list)          # (condition, its value) of the forks taken to get here
-
-    def known(self, value):
-        """A condition this path has already decided, as a Const; else the value itself."""
-        for condition, outcome in self.facts:
-            if value == condition:
-                return Const(outcome)
-        return value
-
-
-@dataclass
-class Leaf:
-    path: Path
-
-
-@dataclass
-class Fork:
-    condition: Sym
-    then: object
-    otherwise: object
-    span: Span
-    effects_before: int = 0   # the assignments made on the way here (the same in both branches)
-
-
-@dataclass(frozen=True)
-class Processor:
-    """One processor function, run for one transition."""
-
-    function: Function
-    file: str
-    kind: str   # "pre" | "post"
-
-
-@dataclass
-class Context:
-    """What the executor knows about the model."""
-
-    transition: str
-    inputs: dict[str, int]                 # input place -> weight, of this transition
-    places: set[str]
-    transitions: set[str]
-    variables: dict[str, Variable]         # global_info fields processors assign -> pnc variables
-    constants: dict[str, Value]            # global_info fields processors only read -> their values
-    enums: dict[str, tuple[str, ...]]      # enum type -> members (string-valued variables)
-    resources: set[str]
-    counters: dict[str, str]               # transition -> its times-fired variable (asked for on the way)
-    used_constants: set[str] = field(default_factory=set)
-    dropped: list = field(default_factory=list)   # (what, span) of printing statements left out
-    widen: dict = field(default_factory=dict)      # variable -> type its assignments need
 
 
 class Executor:
@@ -220,7 +100,6 @@ class Executor:
         path.locals = {}
         if function.inputs:
             path.locals[function.inputs[0]] = TransitionArg(self.c.transition)
-        path.locals["__processor__"] = processor
 
     def exit(self, processor: Processor, path: Path) -> None:
         function = processor.function
@@ -452,7 +331,7 @@ class Executor:
 
     # ---- calls
     def call(self, name: str, args: list, span: Span, path: Path):
-        handler = _CALLS.get(name)
+        handler = CALLS.get(name)
         if handler is not None:
             return handler(self, args, span, path)
         if name in FUNCTION_OPERATORS:
@@ -473,95 +352,6 @@ class Executor:
                 raise Untranslatable(problem.reason, problem.span) from None
         raise Untranslatable(f"'{name}' is not in the subset of MATLAB pnc translates", span)
 
-    def place_argument(self, args: list, span: Span, what: str) -> str:
-        if not args or not isinstance(args[0], Const) or not isinstance(args[0].value, str):
-            raise Untranslatable(f"{what} needs a place name", span)
-        place = str(args[0].value)
-        if place not in self.c.places:
-            raise Untranslatable(f"'{place}' is not a place of the model", span)
-        return place
-
-    def ntokens(self, args: list, span: Span, path: Path):
-        place = self.place_argument(args, span, "ntokens")
-        count = TokenCount(place, span=span)
-        weight = self.c.inputs.get(place, 0) if self.phase == "pre" else 0
-        after = Binary("+", count, Literal(weight, span=span, type=INT), span=span) if weight else count
-        return Sym("int", count, after, after)
-
-    def current_time(self, args: list, span: Span, path: Path):
-        return Sym.same("fixed", Now(span=span))
-
-    def timesfired(self, args: list, span: Span, path: Path):
-        if not args or not isinstance(args[0], Const) or not isinstance(args[0].value, str):
-            raise Untranslatable("timesfired needs a transition name", span)
-        return Sym.same("int", Name(self.counter(str(args[0].value), span), span=span))
-
-    def get_trans(self, args: list, span: Span, path: Path):
-        if not args or not isinstance(args[0], Const) or not isinstance(args[0].value, str):
-            raise Untranslatable("get_trans needs a transition name", span)
-        return Const(("transition", str(args[0].value)))
-
-    def token_any(self, args: list, span: Span, path: Path):
-        place = self.place_argument(args, span, "tokenAny")
-        wanted = self.constant(args[1], span, "the number of tokens") if len(args) > 1 else 1.0
-        available = Binary(">=", TokenCount(place, span=span), Literal(int(wanted), span=span, type=INT), span=span)
-        return Sym("bool", available, Literal(True, span=span, type=BOOL), Literal(True, span=span, type=BOOL))
-
-    def request_sr(self, args: list, span: Span, path: Path):
-        if self.phase != "pre":
-            raise Untranslatable("requestSR outside a pre-processor", span)
-        wanted = self.constant(args[0] if args else Const(Cell(0, 0, ())), span, "requestSR's resources")
-        items = list(wanted.data) if isinstance(wanted, Cell) else []
-        if len(items) % 2 or not items:
-            raise Untranslatable("requestSR takes {'resource', instances, ...}", span)
-        for i in range(0, len(items), 2):
-            resource, count = items[i], items[i + 1]
-            if not isinstance(resource, str) or resource not in self.c.resources:
-                raise Untranslatable(f"'{resource}' is not a resource of dyn.re", span)
-            path.acquired.append((str(resource), int(count), span))
-        # granted: the start takes the instances from the resource's place, so whenever the
-        # transition can start, they are there (checked by the caller on every path that fires)
-        return Const(True)
-
-    def release(self, args: list, span: Span, path: Path):
-        if self.phase != "post":
-            raise Untranslatable("release() in a pre-processor", span)
-        owner = self.c.transition
-        if args:
-            if not isinstance(args[0], Const) or not isinstance(args[0].value, str):
-                raise Untranslatable("release takes a transition name", span)
-            owner = str(args[0].value)
-        path.released.append((owner, span))
-        return Const(NumArray(0, 0, ()))
-
-    def strcmp(self, args: list, span: Span, path: Path, fold: bool = False):
-        if len(args) != 2:
-            raise Untranslatable("strcmp takes two arguments", span)
-        a, b = args
-        if isinstance(a, Const) and isinstance(b, Const):
-            if isinstance(a.value, Cell) or isinstance(b.value, Cell):
-                return Const(FUNCTIONS["strcmpi" if fold else "strcmp"]([a.value, b.value], span))
-            same = isinstance(a.value, str) and isinstance(b.value, str) and \
-                (a.value.lower() == b.value.lower() if fold else a.value == b.value)
-            return Const(same)
-        return self.equals(a, b, span)
-
-    def ismember(self, args: list, span: Span, path: Path):
-        if len(args) != 2:
-            raise Untranslatable("ismember takes two arguments", span)
-        item, pool = args
-        pool_value = self.constant(pool, span, "ismember's set")
-        options = pool_value.data if isinstance(pool_value, (Cell, NumArray)) else (pool_value,)
-        return self.any_of([self.equals(item, Const(o), span) for o in options], span)
-
-    def floored_mod(self, a: Sym, b: Sym, span: Span) -> Sym:
-        """MATLAB's mod takes the divisor's sign; pnc's `mod` the dividend's: ((a mod b) + b) mod b."""
-        kind = _numeric_type(a.type, b.type)
-
-        def build(x: Expr, y: Expr) -> Expr:
-            inner = Binary("+", Binary("mod", x, y, span=span), y, span=span)
-            return Binary("mod", inner, y, span=span)
-        return a.join(b, kind, build)
 
     # ---- operators
     def binary(self, node: BinOp, path: Path):
@@ -596,7 +386,7 @@ class Executor:
                     raise Untranslatable("comparing an enum value", span)
             return a.join(b, "bool", lambda x, y: Binary(COMPARISONS[op], x, y, span=span))
         if op in ("+", "-", "*", ".*"):
-            kind = _numeric_type(a.type, b.type)
+            kind = numeric_type(a.type, b.type)
             return a.join(b, kind, lambda x, y: Binary(op.lstrip("."), x, y, span=span))
         if op in ("/", "./"):
             def divide(x: Expr, y: Expr) -> Expr:
@@ -721,53 +511,6 @@ class Executor:
         return value.value
 
 
-def _logical(op: str):
-    def handler(executor: Executor, args, span, path):
-        if op == "not":
-            return executor.unary("~", args[0], span)
-        result = executor.truth(args[0], span)
-        for other in args[1:]:
-            result = executor.combine_logic(op, result, executor.truth(other, span), span)
-        return result
-    return handler
-
-
-def _numeric(name: str):
-    def handler(executor: Executor, args, span, path):
-        if all(isinstance(a, Const) for a in args):
-            return Const(FUNCTIONS[name]([a.value for a in args], span))
-        syms = [executor.lift(a, span) for a in args]
-        if name == "abs" and len(syms) == 1:
-            return syms[0].map(syms[0].type, lambda e: Call("abs", (e,), span=span))
-        if name in ("min", "max") and len(syms) == 2:
-            kind = _numeric_type(syms[0].type, syms[1].type)
-            return syms[0].join(syms[1], kind, lambda x, y: Call(name, (x, y), span=span))
-        if name == "mod" and len(syms) == 2 and isinstance(args[1], Const):
-            return executor.floored_mod(syms[0], syms[1], span)
-        raise Untranslatable(f"'{name}' of run-time values", span)
-    return handler
-
-
-_CALLS = {
-    "ntokens": Executor.ntokens, "current_time": Executor.current_time, "timesfired": Executor.timesfired,
-    "get_trans": Executor.get_trans, "tokenAny": Executor.token_any, "requestSR": Executor.request_sr,
-    "release": Executor.release, "strcmp": Executor.strcmp,
-    "strcmpi": lambda self, args, span, path: Executor.strcmp(self, args, span, path, fold=True),
-    "isequal": lambda self, args, span, path: self.equals(args[0], args[1], span),
-    "ismember": Executor.ismember,
-    "and": _logical("and"), "or": _logical("or"), "not": _logical("not"),
-    "true": lambda self, args, span, path: Const(True), "false": lambda self, args, span, path: Const(False),
-    **{name: _numeric(name) for name in ("abs", "min", "max", "mod")},
-}
-
-
-def _numeric_type(a: str, b: str) -> str:
-    for kind in (a, b):
-        if kind not in ("int", "fixed"):
-            raise Untranslatable(f"arithmetic on a {kind} value", Span("<processor>", 0, 0))
-    return "fixed" if "fixed" in (a, b) else "int"
-
-
 def _is_string(value) -> bool:
     return isinstance(value, Const) and isinstance(value.value, str) or \
         isinstance(value, Sym) and value.type.startswith("enum:")
@@ -800,11 +543,3 @@ def _index_value(base: Value, args: list, span: Span, braces: bool) -> Value:
         raise Untranslatable(problem.reason, span) from None
 
 
-def identifier(name: str) -> str:
-    text = re.sub(r"[^A-Za-z0-9_]", "_", name)
-    return text if text and not text[0].isdigit() else "_" + text
-
-
-def enum_member(value: str) -> str:
-    """An enum member for a string value of global_info."""
-    return identifier(value)

@@ -4,6 +4,7 @@
   transpose, a space inside `[...]`/`{...}` separates elements, `...`
   continues a line, `%{ ... %}` is a block comment);
 - `parser`: statements and expressions as located syntax nodes (`syntax`);
+- `operations`: MATLAB's arithmetic, concatenation and indexing on values;
 - `interpret`: runs the part of a model that MATLAB runs before the simulation
   (DEF files, the main simulation file) on constants, with GPenSIM's own
   functions (`pnstruct`, `initialdynamics`, `gpensim`) recorded, not run.

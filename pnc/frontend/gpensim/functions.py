@@ -1,0 +1,165 @@
+"""The functions a processor file may call, as the symbolic executor runs them.
+
+GPenSIM's (`ntokens`, `current_time`, `timesfired`, `get_trans`, `tokenAny`,
+`requestSR`, `release`) and MATLAB's (`strcmp`, `ismember`, `and`/`or`/`not`,
+`abs`/`min`/`max`/`mod`).  Each takes the executor (pnc.frontend.gpensim.
+symbolic), the evaluated arguments, the call's span and the path, and returns
+a `Const` or a `Sym`.
+"""
+
+from __future__ import annotations
+
+from pnc.errors import Span
+from pnc.frontend.gpensim.paths import Const, Path, Sym, Untranslatable, numeric_type
+from pnc.frontend.matlab.builtins import FUNCTIONS, OUTPUT
+from pnc.frontend.matlab.values import Cell, NumArray
+from pnc.model import BOOL, INT, Binary, Call, Expr, Literal, Name, Now, TokenCount
+
+FUNCTION_OPERATORS = {"ge": ">=", "gt": ">", "le": "<=", "lt": "<", "eq": "==", "ne": "!=",
+                      "plus": "+", "minus": "-", "times": "*", "mtimes": "*"}
+RESOURCE_FUNCTIONS = ("requestAR", "requestGR", "request", "requestWR", "requestWA")
+COLOUR_FUNCTIONS = ("tokenAnyColor", "tokenAllColor", "tokenEXColor", "tokenColorless", "tokenWOAnyColor",
+                    "tokenWOAllColor", "tokenWOEXColor", "get_color", "tokenArrivedBetween", "tokenArrivedEarly",
+                    "tokenArrivedLate", "tokenCheap", "tokenExpensive", "tokenCostBetween")
+OUTPUT_FUNCTIONS = OUTPUT | {"markings_string", "sprintf", "num2str", "int2str", "disp", "fprintf"}
+
+
+def place_argument(executor, args: list, span: Span, what: str) -> str:
+    if not args or not isinstance(args[0], Const) or not isinstance(args[0].value, str):
+        raise Untranslatable(f"{what} needs a place name", span)
+    place = str(args[0].value)
+    if place not in executor.c.places:
+        raise Untranslatable(f"'{place}' is not a place of the model", span)
+    return place
+
+
+def ntokens(executor, args: list, span: Span, path: Path):
+    place = place_argument(executor, args, span, "ntokens")
+    count = TokenCount(place, span=span)
+    weight = executor.c.inputs.get(place, 0) if executor.phase == "pre" else 0
+    after = Binary("+", count, Literal(weight, span=span, type=INT), span=span) if weight else count
+    return Sym("int", count, after, after)
+
+
+def current_time(executor, args: list, span: Span, path: Path):
+    return Sym.same("fixed", Now(span=span))
+
+
+def timesfired(executor, args: list, span: Span, path: Path):
+    if not args or not isinstance(args[0], Const) or not isinstance(args[0].value, str):
+        raise Untranslatable("timesfired needs a transition name", span)
+    return Sym.same("int", Name(executor.counter(str(args[0].value), span), span=span))
+
+
+def get_trans(executor, args: list, span: Span, path: Path):
+    if not args or not isinstance(args[0], Const) or not isinstance(args[0].value, str):
+        raise Untranslatable("get_trans needs a transition name", span)
+    return Const(("transition", str(args[0].value)))
+
+
+def token_any(executor, args: list, span: Span, path: Path):
+    place = place_argument(executor, args, span, "tokenAny")
+    wanted = executor.constant(args[1], span, "the number of tokens") if len(args) > 1 else 1.0
+    available = Binary(">=", TokenCount(place, span=span), Literal(int(wanted), span=span, type=INT), span=span)
+    return Sym("bool", available, Literal(True, span=span, type=BOOL), Literal(True, span=span, type=BOOL))
+
+
+def request_sr(executor, args: list, span: Span, path: Path):
+    if executor.phase != "pre":
+        raise Untranslatable("requestSR outside a pre-processor", span)
+    wanted = executor.constant(args[0] if args else Const(Cell(0, 0, ())), span, "requestSR's resources")
+    items = list(wanted.data) if isinstance(wanted, Cell) else []
+    if len(items) % 2 or not items:
+        raise Untranslatable("requestSR takes {'resource', instances, ...}", span)
+    for i in range(0, len(items), 2):
+        resource, count = items[i], items[i + 1]
+        if not isinstance(resource, str) or resource not in executor.c.resources:
+            raise Untranslatable(f"'{resource}' is not a resource of dyn.re", span)
+        path.acquired.append((str(resource), int(count), span))
+    # granted: the start takes the instances from the resource's place, so whenever the
+    # transition can start, they are there (checked by the caller on every path that fires)
+    return Const(True)
+
+
+def release(executor, args: list, span: Span, path: Path):
+    if executor.phase != "post":
+        raise Untranslatable("release() in a pre-processor", span)
+    owner = executor.c.transition
+    if args:
+        if not isinstance(args[0], Const) or not isinstance(args[0].value, str):
+            raise Untranslatable("release takes a transition name", span)
+        owner = str(args[0].value)
+    path.released.append((owner, span))
+    return Const(NumArray(0, 0, ()))
+
+
+def strcmp(executor, args: list, span: Span, path: Path, fold: bool = False):
+    if len(args) != 2:
+        raise Untranslatable("strcmp takes two arguments", span)
+    a, b = args
+    if isinstance(a, Const) and isinstance(b, Const):
+        if isinstance(a.value, Cell) or isinstance(b.value, Cell):
+            return Const(FUNCTIONS["strcmpi" if fold else "strcmp"]([a.value, b.value], span))
+        same = isinstance(a.value, str) and isinstance(b.value, str) and \
+            (a.value.lower() == b.value.lower() if fold else a.value == b.value)
+        return Const(same)
+    return executor.equals(a, b, span)
+
+
+def ismember(executor, args: list, span: Span, path: Path):
+    if len(args) != 2:
+        raise Untranslatable("ismember takes two arguments", span)
+    item, pool = args
+    pool_value = executor.constant(pool, span, "ismember's set")
+    options = pool_value.data if isinstance(pool_value, (Cell, NumArray)) else (pool_value,)
+    return executor.any_of([executor.equals(item, Const(o), span) for o in options], span)
+
+
+def floored_mod(executor, a: Sym, b: Sym, span: Span) -> Sym:
+    """MATLAB's mod takes the divisor's sign; pnc's `mod` the dividend's: ((a mod b) + b) mod b."""
+    kind = numeric_type(a.type, b.type)
+
+    def build(x: Expr, y: Expr) -> Expr:
+        inner = Binary("+", Binary("mod", x, y, span=span), y, span=span)
+        return Binary("mod", inner, y, span=span)
+    return a.join(b, kind, build)
+
+
+def _logical(op: str):
+    def handler(executor, args, span, path):
+        if op == "not":
+            return executor.unary("~", args[0], span)
+        result = executor.truth(args[0], span)
+        for other in args[1:]:
+            result = executor.combine_logic(op, result, executor.truth(other, span), span)
+        return result
+    return handler
+
+
+def _numeric(name: str):
+    def handler(executor, args, span, path):
+        if all(isinstance(a, Const) for a in args):
+            return Const(FUNCTIONS[name]([a.value for a in args], span))
+        syms = [executor.lift(a, span) for a in args]
+        if name == "abs" and len(syms) == 1:
+            return syms[0].map(syms[0].type, lambda e: Call("abs", (e,), span=span))
+        if name in ("min", "max") and len(syms) == 2:
+            kind = numeric_type(syms[0].type, syms[1].type)
+            return syms[0].join(syms[1], kind, lambda x, y: Call(name, (x, y), span=span))
+        if name == "mod" and len(syms) == 2 and isinstance(args[1], Const):
+            return floored_mod(executor, syms[0], syms[1], span)
+        raise Untranslatable(f"'{name}' of run-time values", span)
+    return handler
+
+
+CALLS = {
+    "ntokens": ntokens, "current_time": current_time, "timesfired": timesfired,
+    "get_trans": get_trans, "tokenAny": token_any, "requestSR": request_sr,
+    "release": release, "strcmp": strcmp,
+    "strcmpi": lambda executor, args, span, path: strcmp(executor, args, span, path, fold=True),
+    "isequal": lambda executor, args, span, path: executor.equals(args[0], args[1], span),
+    "ismember": ismember,
+    "and": _logical("and"), "or": _logical("or"), "not": _logical("not"),
+    "true": lambda executor, args, span, path: Const(True), "false": lambda executor, args, span, path: Const(False),
+    **{name: _numeric(name) for name in ("abs", "min", "max", "mod")},
+}

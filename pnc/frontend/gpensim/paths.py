@@ -1,0 +1,149 @@
+"""What the symbolic executor (pnc.frontend.gpensim.symbolic) works with and
+produces: run-time values (`Sym`), constants (`Const`), the paths through a
+transition's processors (`Path`), and the tree of them (`Fork`, `Leaf`).
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+from pnc.errors import Span
+from pnc.frontend.matlab.syntax import Function
+from pnc.frontend.matlab.values import Value
+from pnc.model import Expr
+
+
+class Untranslatable(Exception):
+    def __init__(self, reason: str, span: Span):
+        super().__init__(reason)
+        self.reason, self.span = reason, span
+
+
+@dataclass(frozen=True)
+class Sym:
+    """A run-time value (see the module docstring)."""
+
+    type: str   # "bool" | "int" | "fixed" | "enum:<Name>"
+    g: Expr
+    s: Expr
+    q: Expr
+
+    @staticmethod
+    def same(type_: str, expr: Expr) -> "Sym":
+        return Sym(type_, expr, expr, expr)
+
+    def map(self, type_: str, build) -> "Sym":
+        """`build(expr)` in each of the three views."""
+        return Sym(type_, build(self.g), build(self.s), build(self.q))
+
+    def join(self, other: "Sym", type_: str, build) -> "Sym":
+        """`build(mine, other's)` in each of the three views."""
+        return Sym(type_, build(self.g, other.g), build(self.s, other.s), build(self.q, other.q))
+
+
+@dataclass(frozen=True)
+class Const:
+    """A value known when the model is read; `name` is the pnc constant that stands for it."""
+
+    value: Value
+    name: str | None = None
+
+
+@dataclass(frozen=True)
+class Marker:
+    """`global_info`, GPenSIM's `PN`, the processor's `transition` argument."""
+
+    kind: str
+
+
+@dataclass
+class TransitionArg:
+    """The `transition` struct a processor receives and returns."""
+
+    name: str
+    fields: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Variable:
+    name: str       # pnc's variable
+    type: str
+
+
+@dataclass
+class Path:
+    locals: dict = field(default_factory=dict)
+    assigned: dict = field(default_factory=dict)      # global_info field -> its Sym after this path's assignments
+    effects: list = field(default_factory=list)       # pnc statements (q view), in order
+    fires: list = field(default_factory=list)         # (fire value, span) of each processor run so far
+    acquired: list = field(default_factory=list)      # (resource, instances, span)
+    released: list = field(default_factory=list)      # (owner transition, span)
+    colours: list = field(default_factory=list)       # spans of colour assignments
+    first_effect: Span | None = None
+    facts: list = field(default_factory=list)          # (condition, its value) of the forks taken to get here
+
+    def known(self, value):
+        """A condition this path has already decided, as a Const; else the value itself."""
+        for condition, outcome in self.facts:
+            if value == condition:
+                return Const(outcome)
+        return value
+
+
+@dataclass
+class Leaf:
+    path: Path
+
+
+@dataclass
+class Fork:
+    condition: Sym
+    then: object
+    otherwise: object
+    span: Span
+    effects_before: int = 0   # the assignments made on the way here (the same in both branches)
+
+
+@dataclass(frozen=True)
+class Processor:
+    """One processor function, run for one transition."""
+
+    function: Function
+    file: str
+    kind: str   # "pre" | "post"
+
+
+@dataclass
+class Context:
+    """What the executor knows about the model."""
+
+    transition: str
+    inputs: dict[str, int]                 # input place -> weight, of this transition
+    places: set[str]
+    transitions: set[str]
+    variables: dict[str, Variable]         # global_info fields processors assign -> pnc variables
+    constants: dict[str, Value]            # global_info fields processors only read -> their values
+    enums: dict[str, tuple[str, ...]]      # enum type -> members (string-valued variables)
+    resources: set[str]
+    counters: dict[str, str]               # transition -> its times-fired variable (asked for on the way)
+    used_constants: set[str] = field(default_factory=set)
+    dropped: list = field(default_factory=list)   # (what, span) of printing statements left out
+    widen: dict = field(default_factory=dict)      # variable -> type its assignments need
+
+
+def identifier(name: str) -> str:
+    text = re.sub(r"[^A-Za-z0-9_]", "_", name)
+    return text if text and not text[0].isdigit() else "_" + text
+
+
+def enum_member(value: str) -> str:
+    """An enum member for a string value of global_info."""
+    return identifier(value)
+
+
+def numeric_type(a: str, b: str) -> str:
+    for kind in (a, b):
+        if kind not in ("int", "fixed"):
+            raise Untranslatable(f"arithmetic on a {kind} value", Span("<processor>", 0, 0))
+    return "fixed" if "fixed" in (a, b) else "int"
