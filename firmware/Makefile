@@ -19,7 +19,8 @@ COMMANDS ?= $(MODEL)/commands/figure5.csv
 UNTIL ?= 440
 BUILD ?= build
 SOURCES ?=
-PYTHON ?= python3
+# the quick start's .venv when it is there (csv2c.py imports pnc), else python3
+PYTHON ?= $(if $(wildcard ../.venv/bin/python),../.venv/bin/python,python3)
 HOSTCC ?= cc
 
 include cortex-m.mk

@@ -1,4 +1,6 @@
-"""Every ```pn block of docs/*.md is a complete model that `pnc check` accepts."""
+"""Every ```pn block of README.md and docs/*.md is a complete model that
+`pnc check` accepts without a zero-time warning, and that simulates without
+firing endlessly at one instant."""
 
 from __future__ import annotations
 
@@ -14,7 +16,7 @@ BLOCK = re.compile(r"^```pn\n(.*?)^```", re.S | re.M)
 
 
 def blocks():
-    for doc in sorted(DOCS.glob("*.md")):
+    for doc in [DOCS.parent / "README.md", *sorted(DOCS.glob("*.md"))]:
         text = doc.read_text(encoding="utf-8")
         for number, match in enumerate(BLOCK.finditer(text), 1):
             line = text[:match.start()].count("\n") + 2
@@ -32,3 +34,22 @@ def test_doc_example_checks(source, tmp_path):
     run = subprocess.run([sys.executable, "-m", "pnc.cli", "check", str(path)], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     assert "error" not in run.stderr
+    assert "without end" not in run.stderr
+    simulated = subprocess.run([sys.executable, "-m", "pnc.cli", "simulate", str(path), "--until", "50"],
+                               capture_output=True, text=True)
+    assert "Traceback" not in simulated.stderr
+    assert " end zeno" not in simulated.stdout and "zeno:" not in simulated.stdout
+
+
+def test_the_readme_language_example_prints_the_trace_it_shows(tmp_path):
+    readme = (DOCS.parent / "README.md").read_text(encoding="utf-8")
+    section = readme[readme.index("## The language in brief"):]
+    model = BLOCK.search(section).group(1)
+    shown = re.search(r"^```\n(.*?)^```", section[section.index("pnc simulate"):], re.S | re.M).group(1).splitlines()
+    (tmp_path / "hna.pn").write_text(model, encoding="utf-8")
+    run = subprocess.run([sys.executable, "-m", "pnc.cli", "simulate", str(tmp_path / "hna.pn")],
+                         capture_output=True, text=True, check=True)
+    printed = run.stdout.splitlines()
+    cut = shown.index("...")
+    assert printed[:cut] == shown[:cut] and printed[-(len(shown) - cut - 1):] == shown[cut + 1:]
+    assert run.stderr == ""

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from pnc.cli import main
-from pnc.frontend.parse import MISTAKES, grammar, syntax_diagnostic
+from pnc.frontend.parse import MISTAKES, TEXT_MISTAKES, grammar, syntax_diagnostic
 
 ERRORS = Path(__file__).parent / "errors"
 CASES = sorted(ERRORS.glob("*.pn"))
@@ -19,7 +19,10 @@ def test_there_is_a_case_for_each_required_mistake():
                 "unknown_ip", "duplicate_transition", "arc_place_to_place", "arc_transition_to_transition",
                 "weight_zero", "weight_negative", "weight_non_integer", "inhibitor_from_transition",
                 "negative_firing_time", "unknown_variable", "unknown_field", "unknown_enum_value",
-                "type_mismatch", "too_many_decimals"}
+                "type_mismatch", "too_many_decimals",
+                # what a new user tripped over (issue 11)
+                "syntax_transition_singular", "syntax_slash_comment", "syntax_non_ascii_name",
+                "syntax_power_operator", "syntax_missing_brace_at_end"}
     assert required <= {c.stem for c in CASES}
 
 
@@ -34,9 +37,9 @@ def test_mistake_gives_its_golden_message(case, repo_root, capsys, golden):
     golden(case.with_suffix(".stderr"), captured.err)
 
 
-@pytest.mark.parametrize("label", list(MISTAKES))
+@pytest.mark.parametrize("label", list(MISTAKES) + list(TEXT_MISTAKES))
 def test_each_typical_mistake_example_is_recognised(label):
-    for example in MISTAKES[label]:
+    for example in MISTAKES.get(label) or TEXT_MISTAKES[label]:
         try:
             grammar().parse(example)
         except Exception as problem:  # noqa: BLE001 - we inspect what the parser raised

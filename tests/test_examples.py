@@ -128,7 +128,7 @@ def test_the_traffic_light_never_shows_two_greens():
     assert r["complete"] and r["safe"] and r["deadlock_free"] and r["live"] and r["reversible"]
     # pClear + every non-red light = 1: at most one road is not red
     assert {"pClear": 1, "pMainGreen": 1, "pMainYellow": 1, "pSideGreen": 1, "pSideYellow": 1} in r["p_invariants"]
-    assert set(r["guarded_transitions"]) == {"tPress", "tSideCaution"}
+    assert r["guarded_transitions"] == ["tPress"]  # tSideCaution only has a firing_time: it forbids nothing
 
 
 def test_the_conveyor_ends_with_every_parcel_in_a_lane():

@@ -122,7 +122,11 @@ def close_model(model: Model):
 
 
 def _guarded(model: Model) -> list[str]:
-    return [lg.transition for lg in model.logic if lg.guard is not None or lg.selects or lg.firing_time is not None]
+    """Transitions whose logic can forbid a firing that the skeleton allows:
+    a guard, or a `select ... where`.  A `firing_time` or a plain select
+    (the FIFO head) forbids nothing."""
+    return [lg.transition for lg in model.logic
+            if lg.guard is not None or any(select.where is not None for select in lg.selects)]
 
 
 def skeleton(model: Model, priorities: str = "ignored") -> Net:

@@ -51,8 +51,9 @@ def build_parser() -> argparse.ArgumentParser:
     analyse.add_argument("--max-deadlocks", type=int, default=10, help="how many dead markings to report")
     analyse.add_argument("--format", choices=["text", "json", "markdown"], default="text")
     analyse.add_argument("--require", default="",
-                         help="comma-separated properties that must hold (deadlock-free,bounded,safe,live,"
-                              "reversible,no-dead-transitions); exit 1 if one fails or is unknown")
+                         help="comma-separated properties that must hold (deadlock-free, bounded, safe, live, "
+                              "reversible, no-dead-transitions, home-marking, conservative); exit 1 if one fails "
+                              "or is unknown")
     analyse.add_argument("-o", "--output", help="write the report to this file instead of stdout")
     analyse.add_argument("--priorities", choices=["ignored", "filter"], default="ignored",
                          help="'ignored' (default): any enabled transition may fire, an over-approximation of the "

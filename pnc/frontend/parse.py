@@ -8,6 +8,8 @@ other input formats are pnc.frontend.load's.
 
 from __future__ import annotations
 
+import difflib
+import re
 from functools import lru_cache
 
 from lark import Lark, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
@@ -31,7 +33,8 @@ def parse_text(text: str, filename: str) -> ParsedFile:
     try:
         tree = grammar().parse(text)
     except UnexpectedInput as problem:
-        raise PncError(syntax_diagnostic(problem, text, filename)) from None
+        raise PncError([syntax_diagnostic(problem, text, filename), *unclosed_block_notes(problem, text, filename)]
+                       ) from None
     try:
         return ParsedFile(filename, TreeBuilder(filename).transform(tree))
     except VisitError as problem:  # a PncError raised by a builder rule
@@ -56,8 +59,10 @@ TERMINAL_WORDS = {
     "$END": "end of file",
 }
 
+END_INSIDE_BLOCK = "the file ends inside a block: a '}' is missing"
+
 #: typical mistakes: message -> example inputs that fail in the same parser
-#: state.  tests/test_parse.py loops over this table.
+#: state.  tests/test_errors.py loops over this table.
 MISTAKES: dict[str, list[str]] = {
     "missing ';' at the end of the list": [
         "module m { places a transitions t; }",
@@ -134,9 +139,8 @@ MISTAKES: dict[str, list[str]] = {
         "places a;",
         "transitions t;",
         "arcs { }",
-        "modul m { }",
     ],
-    "the file ends inside a block: a '}' is missing": [
+    END_INSIDE_BLOCK: [
         "module m { places a;",
         "module m { places a; transitions t;",
         "module m {",
@@ -146,8 +150,150 @@ MISTAKES: dict[str, list[str]] = {
 }
 
 
+#: mistakes seen in the text at the error rather than in the parser state:
+#: message (its start) -> example inputs.  `_text_mistake` recognises them;
+#: tests/test_errors.py loops over this table too.
+TEXT_MISTAKES: dict[str, list[str]] = {
+    "pn comments start with '#'": [
+        "// the head\nmodule m { places p; }",
+        "module m { places p; // the place\n}",
+        "module m { /* the place */ places p; }",
+    ],
+    "unknown keyword": [
+        "module m { transition t; }",
+        "module m { place p; }",
+        "module m { places p; inhibitor { p -o t; } }",
+        "dynamic { stop_at = 1; }",
+        "modul m { }",
+    ],
+    "pn has no power operator": [
+        "dynamics { m0 = { p: 10**30 }; }",
+        "const N = 2 ** 8;",
+        "const N = 2^8;",
+    ],
+    "an unquoted name is ASCII letters, digits and '_'": [
+        "module m { places pÉtat; }",
+        "module m { transitions tÜber, t2; }",
+        "module m { places État; }",
+    ],
+}
+
+#: the first characters of a name, and of a whole word, for the hints
+_WORD = re.compile(r"[^\W]+")
+_NUMBER_BEFORE = re.compile(r"(\d+)\s*$")
+_NUMBER_AFTER = re.compile(r"^\s*(\d+)")
+INT64_MAX = 2**63 - 1
+
+
+def _text_mistake(problem: UnexpectedInput, text: str, span: Span) -> Diagnostic | None:
+    """A typical mistake recognised from the characters at the error."""
+    position = _error_position(problem)
+    if position is None:
+        return None
+    at = text[position:position + 2]
+    if at in ("//", "/*"):
+        where = Span(span.file, span.line, span.column, span.line, span.column + 2)
+        return Diagnostic("error", f"pn comments start with '#', not '{at}'", where,
+                          "write # a comment  (GPenSIM's MATLAB '%' works too)")
+    if at[:1] == "^" or (at[:1] == "*" and text[position - 1:position] == "*"):
+        return _power_operator(text, position, span)
+    if at[:1] and not at[:1].isascii() and at[:1].isalpha():
+        return _non_ascii_name(text, position, span)
+    if isinstance(problem, UnexpectedToken) and problem.token.type == "NAME":
+        return _misspelt_keyword(problem, span)
+    return None
+
+
+def _error_position(problem: UnexpectedInput) -> int | None:
+    if isinstance(problem, UnexpectedCharacters):
+        return problem.pos_in_stream
+    token = getattr(problem, "token", None)
+    if token is None or token.type == "$END" or token.start_pos is None:
+        return None
+    return token.start_pos
+
+
+def _power_operator(text: str, position: int, span: Span) -> Diagnostic:
+    operator = "^" if text[position] == "^" else "**"
+    start = position if operator == "^" else position - 1
+    base = _NUMBER_BEFORE.search(text[:start])
+    exponent = _NUMBER_AFTER.match(text[start + len(operator):])
+    hint = "write the value as a number, e.g. 1000 for 10**3"
+    if base and exponent and len(exponent.group(1)) < 4:
+        value = int(base.group(1)) ** int(exponent.group(1))
+        written = f"{base.group(1)}{operator}{exponent.group(1)}"
+        hint = (f"write {written} as {value}" if value <= INT64_MAX else
+                f"{written} is outside pnc's numbers, which are 64-bit integers (at most {INT64_MAX:,})")
+    column = span.column - (position - start)
+    where = Span(span.file, span.line, column, span.line, column + len(operator))
+    return Diagnostic("error", f"pn has no power operator '{operator}'", where, hint)
+
+
+def _non_ascii_name(text: str, position: int, span: Span) -> Diagnostic:
+    start = position
+    while start > 0 and (text[start - 1].isalnum() or text[start - 1] == "_"):
+        start -= 1
+    name = _WORD.match(text, start).group(0)
+    line_start = text.rfind("\n", 0, start) + 1
+    where = Span(span.file, span.line, start - line_start + 1, span.line, start - line_start + 1 + len(name))
+    return Diagnostic("error", f"an unquoted name is ASCII letters, digits and '_'; '{name}' must be quoted", where,
+                      f"write '{name}' (a quoted name may hold any character but ' and a line break)")
+
+
+def _misspelt_keyword(problem: UnexpectedToken, span: Span) -> Diagnostic | None:
+    """A name where only keywords fit, close to one of them: `transition t;`."""
+    if "NAME" in problem.accepts or "QUOTED_NAME" in problem.accepts:
+        return None
+    keywords = [word.strip("'") for word in map(_terminal_word, problem.accepts) if word.startswith("'")]
+    keywords = [k for k in keywords if k.isidentifier()]
+    close = difflib.get_close_matches(str(problem.token), keywords, n=1, cutoff=0.75)
+    if not close:
+        return None
+    return Diagnostic("error", f"unknown keyword '{problem.token}'; did you mean '{close[0]}'?", span,
+                      f"expected {expected_words(problem.accepts)}")
+
+
+def _ends_inside_a_block(problem: UnexpectedInput) -> bool:
+    return (isinstance(problem, UnexpectedToken) and problem.token.type == "$END"
+            and "RBRACE" in problem.accepts)
+
+
+def unclosed_block_notes(problem: UnexpectedInput, text: str, filename: str) -> list[Diagnostic]:
+    """Where the block that the end of the file leaves open began."""
+    if not _ends_inside_a_block(problem):
+        return []
+    opened = _open_braces(text)
+    if not opened:
+        return []
+    line, column = opened[-1]
+    return [Diagnostic("note", "this '{' has no matching '}'", Span(filename, line, column, line, column + 1))]
+
+
+def _open_braces(text: str) -> list[tuple[int, int]]:
+    """The (line, column) of each '{' still open at the end of `text`,
+    skipping comments, strings and quoted names."""
+    opened: list[tuple[int, int]] = []
+    for number, line in enumerate(text.splitlines(), 1):
+        quote = None
+        for column, char in enumerate(line, 1):
+            if quote:
+                quote = None if char == quote else quote
+            elif char in "\"'":
+                quote = char
+            elif char in "#%":
+                break
+            elif char == "{":
+                opened.append((number, column))
+            elif char == "}" and opened:
+                opened.pop()
+    return opened
+
+
 def syntax_diagnostic(problem: UnexpectedInput, text: str, filename: str) -> Diagnostic:
     span = _problem_span(problem, text, filename)
+    written = _text_mistake(problem, text, span)
+    if written:
+        return written
     if isinstance(problem, UnexpectedCharacters):
         char = text[problem.pos_in_stream] if problem.pos_in_stream < len(text) else ""
         if char == '"':
@@ -156,6 +302,8 @@ def syntax_diagnostic(problem: UnexpectedInput, text: str, filename: str) -> Dia
                           f"expected {expected_words(problem.allowed)}" if problem.allowed else None)
     expected = expected_words(getattr(problem, "accepts", None) or problem.expected)
     label = _typical_mistake(problem)
+    if not label and _ends_inside_a_block(problem):
+        label = END_INSIDE_BLOCK
     found = _describe(problem.token) if isinstance(problem, UnexpectedToken) else "input"
     if label:
         if label.startswith("missing ';'"):

@@ -56,8 +56,7 @@ def _scope_text(r: ScopeResult) -> list[str]:
     lines.append(f"  states: {_count(r.states)}   edges (firings): {_count(r.edges)}")
     lines.append(f"  bounded: {_verdict(r.bounded)}   {_bounds_line(r)}")
     for place, pump in (r.pumping or {}).items():
-        lines.append(f"    ω {place}: fire {' '.join(pump['prefix']) or '(nothing)'}, "
-                     f"then repeat {' '.join(pump['loop'])}")
+        lines.append(f"    ω {place}: {_pumping(pump)}")
     lines.append(f"  deadlock-free: {_verdict(r.deadlock_free)}"
                  + ("" if r.quiescent_states is None else
                     f"   quiescent markings (only the environment can move): {r.quiescent_states:,}"))
@@ -65,7 +64,7 @@ def _scope_text(r: ScopeResult) -> list[str]:
         marking = ", ".join(f"{p}={v}" for p, v in dead.marking.items()) or "(empty)"
         lines.append(f"    deadlock {number}: {marking}")
         kind = "shortest trace" if r.engine == "explicit" else "trace"
-        lines.append(f"      {kind} ({len(dead.trace)} firings):" + ("" if dead.trace else " m0 itself"))
+        lines.append(f"      {kind} ({_firings(len(dead.trace))}):" + ("" if dead.trace else " m0 itself"))
         for name, span in zip(dead.trace, dead.trace_spans):
             lines.append(f"        {name}  ({span})")
     lines.append(f"  dead transitions: {_names(r.dead_transitions)}")
@@ -82,11 +81,45 @@ def _scope_text(r: ScopeResult) -> list[str]:
     if r.priorities != "none":
         lines.append(f"  priorities (ip): {r.priorities}" + (" (every enabled transition may fire, as while a "
                      "higher one is busy)" if r.priorities == "ignored" else " (only the highest enabled fire)"))
-    if r.guarded_transitions or r.priorities == "ignored":
+    if r.guarded_transitions:
         lines.append(f"  guarded transitions: {_names(r.guarded_transitions)}")
-        lines.append("    (these verdicts are for the P/T skeleton only: " + ", ".join(r.over_approximated)
-                     + "; bounds and safety hold for the guarded model)")
+    if r.over_approximated:
+        lines.append(f"  {_skeleton_note(r)}")
     return lines
+
+
+#: the verdicts of `ScopeResult.over_approximated`, in words
+SKELETON_WORDS = {"deadlock_free": "deadlock-freedom", "deadlocks": "the deadlocks", "live": "liveness",
+                  "live_transitions": None, "reversible": "reversibility", "home_marking": "the home marking",
+                  "states": "the state count", "edges": "the edge count"}
+
+
+def _skeleton_note(r: ScopeResult) -> str:
+    """Which verdicts hold for the P/T skeleton only, and the real reasons why."""
+    reasons = []
+    if r.guarded_transitions:
+        guarded = r.guarded_transitions
+        if len(guarded) == 1:
+            reasons.append(f"the guard of {guarded[0]} is not evaluated")
+        elif len(guarded) <= 3:
+            reasons.append(f"the guards of {', '.join(guarded)} are not evaluated")
+        else:
+            reasons.append(f"the guards of {len(guarded)} transitions are not evaluated")
+    if r.priorities == "ignored":
+        reasons.append("priorities are ignored")
+    verdicts = [word for word in (SKELETON_WORDS.get(name, name) for name in r.over_approximated) if word]
+    listed = ", ".join(verdicts[:-1]) + " and " + verdicts[-1] if len(verdicts) > 1 else "".join(verdicts)
+    return (f"{listed[0].upper()}{listed[1:]} hold for the P/T skeleton only, because {' and '.join(reasons)}; "
+            "bounds and safety hold for the model itself.")
+
+
+def _pumping(pump: dict) -> str:
+    loop = " ".join(pump["loop"])
+    return f"fire {' '.join(pump['prefix'])}, then repeat {loop}" if pump["prefix"] else f"repeat {loop} from m0"
+
+
+def _firings(n: int) -> str:
+    return f"{n} firing" + ("" if n == 1 else "s")
 
 
 def render_text(report: Report) -> str:
@@ -107,9 +140,18 @@ def render_markdown(report: Report) -> str:
                    f"| {_verdict(r.bounded)} | {'' if r.k_bound is None else r.k_bound} | {_verdict(r.deadlock_free)} "
                    f"| {_verdict(r.live)} | {_verdict(r.reversible)} | {dead} | {len(r.guarded_transitions)} |")
     for r in report.results:
+        omega = [p for p, b in r.bounds.items() if b == "omega"]
+        if omega:
+            out += ["", f"## Unbounded places (ω) of {r.scope} `{r.name}`", ""]
+            for place in omega:
+                pump = (r.pumping or {}).get(place)
+                out.append(f"- `{place}`" + (f": {_pumping(pump)}" if pump else ""))
         if r.deadlocks:
             out += ["", f"## Deadlocks of {r.scope} `{r.name}`", ""]
             for dead in r.deadlocks:
                 marking = ", ".join(f"{p}={v}" for p, v in dead.marking.items()) or "(empty)"
                 out.append(f"- `{marking}` after `{' '.join(dead.trace) or '(m0)'}`")
+    notes = [f"- {r.scope} `{r.name}`: {_skeleton_note(r)}" for r in report.results if r.over_approximated]
+    if notes:
+        out += ["", "## What is approximated", ""] + notes
     return "\n".join(out) + "\n"

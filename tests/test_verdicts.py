@@ -1,0 +1,64 @@
+"""The wording of the analysis reports (pnc.reports.verdicts): each verdict
+says what it holds for and why, in the text and the markdown report."""
+
+from __future__ import annotations
+
+from pnc.analysis.analyse import REQUIREMENTS, analyse_model
+from pnc.cli import build_parser
+from pnc.frontend.load import load_text
+from pnc.reports.verdicts import render
+
+PRIORITIES_ONLY = """
+module m {
+    places pA, pB, pC;
+    transitions t1, t2, t3;
+    arcs { pA -> t1 -> pB; pA -> t2 -> pC; pB -> t3 -> pA; }
+    var x: int = 0;
+    logic t1 { firing_time = 2; on start { x = 4; } }
+}
+dynamics { m0 = { pA: 1 }; ip = { t1: 2 }; }
+"""
+
+
+def report_of(source: str, fmt: str) -> str:
+    return render(analyse_model(load_text(source, "m.pn").model, progress=False), fmt)
+
+
+def test_a_firing_time_is_not_a_guard_and_the_note_names_the_real_reason():
+    text = report_of(PRIORITIES_ONLY, "text")
+    assert "guarded transitions" not in text
+    assert ("Deadlock-freedom, the deadlocks, liveness, reversibility, the home marking, the state count and the "
+            "edge count hold for the P/T skeleton only, because priorities are ignored; bounds and safety hold for "
+            "the model itself.") in text
+
+
+def test_guards_are_named_as_the_reason():
+    source = PRIORITIES_ONLY.replace("firing_time = 2;", "guard x < 3;").replace("ip = { t1: 2 };", "")
+    text = report_of(source, "text")
+    assert "guarded transitions: t1" in text
+    assert "only, because the guard of t1 is not evaluated;" in text
+
+
+def test_one_firing_is_singular():
+    text = report_of("module m { places p, q; transitions t; arcs { p -> t -> q; } } dynamics { m0 = { p: 1 }; }",
+                     "text")
+    assert "shortest trace (1 firing):" in text
+
+
+def test_markdown_names_the_unbounded_places_and_how_they_grow():
+    source = """module m { places pReady, pStore; transitions tProduce;
+                  arcs { pReady -> tProduce -> pReady; tProduce -> pStore; } }
+                dynamics { m0 = { pReady: 1 }; }"""
+    markdown = report_of(source, "markdown")
+    assert "## Unbounded places (ω) of model `m`\n\n- `pStore`: repeat tProduce from m0" in markdown
+
+
+def test_markdown_says_what_is_approximated():
+    markdown = report_of(PRIORITIES_ONLY, "markdown")
+    assert "## What is approximated\n\n- model `m`: Deadlock-freedom" in markdown
+
+
+def test_require_help_lists_every_property():
+    analyse = build_parser()._subparsers._group_actions[0].choices["analyse"]
+    (require,) = [a for a in analyse._actions if "--require" in a.option_strings]
+    assert all(name in require.help for name in REQUIREMENTS)
