@@ -111,7 +111,7 @@ def test_warnings_through_the_cli(tmp_path, capsys):
 def test_never_fire_is_silent_when_the_place_is_fed():
     model = load_text("module m { places p, q; transitions a, b; arcs { p -> a -> q -> b -> p; } }\n"
                       "dynamics { m0 = { p: 1 }; }", "v.pn")
-    assert model.warnings == []
+    assert [w for w in model.warnings if "never fire" in w.message] == []  # (it is a zero-time cycle: test_lint)
 
 
 def test_check_verbose_lists_modules(tmp_path, capsys):

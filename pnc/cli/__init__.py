@@ -79,6 +79,21 @@ def build_parser() -> argparse.ArgumentParser:
     _semantics_options(simulate)
     simulate.set_defaults(handler=_command("simulate"))
 
+    draw = sub.add_parser("draw", help="draw the net (or its reachability graph) with Graphviz")
+    draw.add_argument("path")
+    draw.add_argument("-o", "--output", metavar="FILE",
+                      help="FILE.svg, .png, .pdf or .dot (default: <model>.svg); a big model's module pictures "
+                           "go beside it as FILE-stem.<module>.svg")
+    draw.add_argument("--module", help="draw only this module, or a template once")
+    draw.add_argument("--marking", nargs="?", const="m0", metavar="PLACE=N,...",
+                      help="draw tokens: the initial marking, or the one given")
+    draw.add_argument("--reachability", action="store_true",
+                      help="draw the reachability graph of a small net (at most 200 markings), deadlocks and "
+                           "the shortest trace to each in red")
+    draw.add_argument("--priorities", choices=["ignored", "filter"], default="ignored",
+                      help="for --reachability, as for pnc analyse")
+    draw.set_defaults(handler=_command("draw"))
+
     compile_ = sub.add_parser("compile", help="generate the Python controller and the C header")
     compile_.add_argument("path")
     compile_.add_argument("-o", "--output", required=True, metavar="DIR", help="output directory")

@@ -137,6 +137,73 @@ def _write_extras(model: Model, run, args) -> None:
 
 
 # --------------------------------------------------------------------------
+# pnc draw
+
+
+def draw(args) -> int:
+    from pnc.pipeline import load
+    from pnc.reports import drawing
+
+    loaded = load(args.path)
+    print_warnings(loaded.warnings)
+    model = loaded.model
+    output = args.output or f"{model.name}.svg"
+    drawing.output_format(output)  # a wrong suffix fails before any work
+    if args.reachability:
+        drawn, note = [_reachability_picture(model, args)], None
+    else:
+        drawn, note = drawing.pictures(model, args.module, _marking(model, args.marking))
+    if note:
+        print(f"pnc draw: note: {note}", file=sys.stderr)
+    for path in drawing.write_pictures(drawn, output):
+        print(f"wrote {path}")
+    return EXIT_OK
+
+
+def _reachability_picture(model: Model, args):
+    """The state graph of the scope `pnc analyse` would check (the model, or
+    one module closed by its ports), with the deadlock traces it reports."""
+    from pnc.analysis.analyse import analyse_model, close_model, close_module
+    from pnc.model.net import net_of
+    from pnc.reports import drawing
+
+    if args.module:
+        module = next((m for m in model.modules if m.name == args.module), None)
+        if module is None:
+            raise error(f"{model.name} has no module '{args.module}'",
+                        hint=did_you_mean(args.module, [m.name for m in model.modules]))
+        closed, title = close_module(model, module)[0], f"module {module.name} of {model.name}"
+    else:
+        closed, title = close_model(model)[0], f"{model.name}"
+    graph = drawing.state_graph(net_of(closed), args.priorities)  # refuses a big graph before analysing it
+    report = analyse_model(model, module=args.module, priorities=args.priorities, progress=False,
+                           max_deadlocks=len(graph.deadlocks) or 1)
+    scope = "module" if args.module else "model"
+    result = next(r for r in report.results if r.scope == scope and (not args.module or r.name == args.module))
+    return drawing.reachability_picture(graph, f"reachability graph of {title} (priorities {args.priorities})",
+                                        [dead.trace for dead in result.deadlocks])
+
+
+def _marking(model: Model, text: str | None) -> dict[str, int] | None:
+    """--marking: absent (no tokens), m0, or PLACE=N,..."""
+    from pnc.reports.drawing import initial_marking
+
+    if text is None:
+        return None
+    if text == "m0":
+        return initial_marking(model)
+    marking, places = {}, [p.name for p in model.places]
+    for item in text.split(","):
+        place, sep, count = item.strip().partition("=")
+        if place not in places:
+            raise error(f"--marking: '{place}' is not a place of {model.name}", hint=did_you_mean(place, places))
+        if sep and not count.strip().isdigit():
+            raise error(f"--marking: '{item.strip()}' needs a whole number of tokens, like {place}=2")
+        marking[place] = int(count) if sep else 1
+    return marking
+
+
+# --------------------------------------------------------------------------
 # pnc compile
 
 

@@ -71,6 +71,7 @@ class ModuleDecl:
     span: Span
     params: tuple[str, ...] | None = None
     instance_of: str | None = None
+    arguments: tuple[tuple[str, str], ...] = ()  # an instance's (parameter, argument text)
 
 
 @dataclass(frozen=True)

@@ -86,7 +86,8 @@ def build_model(files: list[ParsedFile], default_name: str = "model",
     built_modules = tuple(
         Module(m.name, m.title, tuple(places[p.name] for p in m.places),
                tuple(transitions[t.name] for t in m.transitions), arcs_of[m.name], ports_of[m.name],
-               tuple(v for v in variables if var_module.get(v.name) == m.name), logic_of[m.name], m.span)
+               tuple(v for v in variables if var_module.get(v.name) == m.name), logic_of[m.name], m.span,
+               m.instance_of, m.arguments)
         for m in chosen
     )
     model = Model(
@@ -268,7 +269,8 @@ def instantiate(instance: InstanceDecl, decls: Declarations) -> ModuleDecl:
     texts = {p: text for p, (text, _) in zip(template.params, instance.args)}
     values = {p: value for p, (_, value) in zip(template.params, instance.args)}
     body = _substitute(template, texts, values)
-    return replace(body, name=instance.name, params=None, instance_of=template.name, span=instance.span)
+    return replace(body, name=instance.name, params=None, instance_of=template.name, span=instance.span,
+                   arguments=tuple(texts.items()))
 
 
 def _substitute(obj, texts: dict[str, str], values: dict[str, Expr]):

@@ -325,6 +325,8 @@ class Module:
     variables: tuple[Variable, ...] = ()
     logic: tuple[Logic, ...] = ()
     span: Span = NO_SPAN
+    instance_of: str | None = None                # the template it instantiates, if any
+    arguments: tuple[tuple[str, str], ...] = ()   # (parameter, argument as written)
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,187 @@
+"""`pnc draw`: nets and reachability graphs with Graphviz, on the humanoid,
+the example models and MCC nets; the notation, the big-model fallback,
+templates drawn once, deterministic bytes, clear errors."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import xml.etree.ElementTree as ElementTree
+from pathlib import Path
+
+import pytest
+
+from conftest import MCC
+from pnc.cli import main
+from pnc.frontend.load import load, load_text
+from pnc.reports import drawing
+
+REPO = Path(__file__).resolve().parents[1]
+EXAMPLES = sorted(p for p in (REPO / "models" / "examples").iterdir() if p.suffix == ".pn" or p.is_dir())
+
+
+
+@pytest.fixture(autouse=True)
+def graphviz_dot():
+    """Skip locally, fail under CI=true (.ci/run installs Debian's graphviz)."""
+    if shutil.which("dot") is None:
+        if os.environ.get("CI") == "true":
+            pytest.fail("CI=true but Graphviz's dot is not installed")
+        pytest.skip("Graphviz's dot is not installed (Debian: apt install graphviz)")
+
+
+def draw(capsys, *args: str) -> tuple[int, str, str]:
+    status = main(["draw", *args])
+    captured = capsys.readouterr()
+    return status, captured.out, captured.err
+
+
+def svg_texts(path: Path) -> list[str]:
+    root = ElementTree.parse(path).getroot()  # also proves the SVG is well-formed
+    return [t.text for t in root.iter("{http://www.w3.org/2000/svg}text") if t.text]
+
+
+INHIBITED = """
+module cell {
+    places pRaw, pBuffer, pDone;
+    transitions tLoad, tPack;
+    arcs { pRaw -> tLoad -> pBuffer; pBuffer -> tPack * 2 -> pDone; }
+    inhibitors { pBuffer -o tLoad * 3; }
+    ports in pRaw, out pDone;
+}
+dynamics { m0 = { pRaw: 7 }; ft = { tPack: 1.5 }; }
+"""
+
+
+def test_the_notation_places_tokens_bars_weights_inhibitors_ports():
+    model = load_text(INHIBITED, "cell.pn").model
+    (picture,), note = drawing.pictures(model, marking=drawing.initial_marking(model))
+    dot = picture.graph.source
+    assert note is None
+    assert dot.count("shape=circle") == 3 and dot.count("shape=rect") == 2
+    assert 'label=7' in dot  # seven tokens are written as a number
+    assert re.search(r"fillcolor=black[^\]]*xlabel=tLoad\b", dot)  # immediate: a black bar
+    assert re.search(r"fillcolor=white[^\]]*xlabel=\"tPack\n1.5 TU\"", dot)  # timed: white, with its time
+    assert re.search(r"label=2\]", dot)  # the weight of pBuffer -> tPack
+    assert "arrowhead=odot" in dot  # the inhibitor arc
+    assert dot.count("peripheries=2") == 2 and "pRaw (in port)" in dot and "pDone (out port)" in dot
+
+
+def test_tokens_are_dots_up_to_four():
+    assert [drawing.tokens_label(n) for n in range(6)] == ["", "●", "●●", "●●\n●", "●●\n●●", "5"]
+
+
+def test_without_marking_no_token_is_drawn(tmp_path, capsys):
+    status, out, _ = draw(capsys, str(REPO / "models/examples/mutex.pn"), "-o", str(tmp_path / "m.dot"))
+    assert status == 0 and "●" not in (tmp_path / "m.dot").read_text()
+    draw(capsys, str(REPO / "models/examples/mutex.pn"), "-o", str(tmp_path / "m.dot"), "--marking")
+    assert "●" in (tmp_path / "m.dot").read_text()
+
+
+def test_a_given_marking_is_drawn_and_a_wrong_place_named(tmp_path, capsys):
+    model = REPO / "models/examples/mutex.pn"
+    status, _, _ = draw(capsys, str(model), "-o", str(tmp_path / "m.dot"), "--marking", "pCrit1,pSem=0")
+    assert status == 0
+    status, _, err = draw(capsys, str(model), "-o", str(tmp_path / "m.dot"), "--marking", "pCrit9")
+    assert status == 2 and "'pCrit9' is not a place" in err and "did you mean 'pCrit" in err
+
+
+def test_modules_are_clusters_and_shared_places_sit_between_them():
+    model = load(REPO / "models/examples/traffic_light.pn").model
+    (picture,), _ = drawing.pictures(model)
+    body = picture.graph.source
+    assert body.count("subgraph cluster_") == 3  # Main, Side and junction (pedestrians has no transition)
+    assert "module Main = Road(Main, Side)" in body  # an instance names its template and arguments
+    clusters = re.findall(r"subgraph cluster_\d+ \{(.*?)\n\t\}", body, re.S)
+    assert not any("pClear" in c for c in clusters)  # shared by both roads and the junction
+
+
+@pytest.mark.parametrize("example", EXAMPLES, ids=[p.name for p in EXAMPLES])
+def test_every_example_model_draws_as_svg(example, tmp_path, capsys):
+    status, out, err = draw(capsys, str(example), "-o", str(tmp_path / "net.svg"), "--marking")
+    assert status == 0, err
+    texts = svg_texts(tmp_path / "net.svg")
+    model = load(example).model
+    assert {p.name for p in model.places} <= {t.split(" (")[0].split(":")[0] for t in texts}
+
+
+def test_the_humanoid_is_drawn_as_its_composition_and_each_module_templates_once(tmp_path, capsys):
+    status, out, err = draw(capsys, str(REPO / "models/humanoid"), "-o", str(tmp_path / "humanoid.svg"))
+    assert status == 0
+    assert "too many to read in one picture" in err and "each template once: Link3, AngleAxis, Link1" in err
+    written = sorted(p.name for p in tmp_path.iterdir())
+    assert written == ["humanoid.AngleAxis.svg", "humanoid.Commands.svg", "humanoid.Link1.svg",
+                       "humanoid.Link3.svg", "humanoid.svg"]
+    overview = " ".join(svg_texts(tmp_path / "humanoid.svg"))
+    assert "33 modules and the places they share" in overview and "AngleAxis(HN, a, alpha, -70, 70)" in overview
+    axis = " ".join(svg_texts(tmp_path / "humanoid.AngleAxis.svg"))
+    assert "template AngleAxis(L, S, A, LO, HI), drawn for its instance HNa" in axis
+    assert "22 instances: HNa, HNb" in axis and "RLg" in axis
+
+
+def test_one_module_or_one_template_on_request(tmp_path, capsys):
+    status, out, _ = draw(capsys, str(REPO / "models/humanoid"), "--module", "LAb", "-o", str(tmp_path / "x.dot"))
+    assert status == 0 and out == f"wrote {tmp_path / 'x.LAb.dot'}\n"
+    assert "module LAb = AngleAxis(LA, b, beta, -40, 170)" in (tmp_path / "x.LAb.dot").read_text()
+    status, _, _ = draw(capsys, str(REPO / "models/humanoid"), "--module", "Link1", "-o", str(tmp_path / "x.dot"))
+    assert status == 0 and "4 instances: LF, RF, LL, RL" in (tmp_path / "x.Link1.dot").read_text()
+    status, _, err = draw(capsys, str(REPO / "models/humanoid"), "--module", "HNx", "-o", str(tmp_path / "x.dot"))
+    assert status == 2 and "no module or template 'HNx'" in err and "did you mean" in err
+
+
+def test_the_same_model_gives_the_same_bytes(tmp_path, capsys):
+    for name in ("a", "b"):
+        draw(capsys, str(REPO / "models/examples/cell"), "--marking", "-o", str(tmp_path / f"{name}.png"))
+        draw(capsys, str(REPO / "models/examples/philosophers.pn"), "--reachability",
+             "-o", str(tmp_path / f"{name}-r.svg"))
+    assert (tmp_path / "a.png").read_bytes() == (tmp_path / "b.png").read_bytes()
+    assert (tmp_path / "a-r.svg").read_bytes() == (tmp_path / "b-r.svg").read_bytes()
+
+
+def test_the_reachability_graph_shows_the_deadlock_and_the_trace_analyse_reports(tmp_path, capsys):
+    from pnc.analysis.analyse import analyse_model
+
+    path = REPO / "models/examples/philosophers.pn"
+    status, _, _ = draw(capsys, str(path), "--reachability", "-o", str(tmp_path / "r.dot"))
+    assert status == 0
+    dot = (tmp_path / "r.dot").read_text()
+    assert "14 markings, 27 firings, 1 deadlock (red)" in dot
+    red_edges = re.findall(r"(s\d+) -> (s\d+) \[label=(\w+) color=\"#c0392b\"", dot)
+    (result,) = [r for r in analyse_model(load(path).model, progress=False).results if r.scope == "model"]
+    (dead,) = result.deadlocks
+    assert [label for _, _, label in red_edges] == list(dead.trace)
+    assert re.search(r'label="deadlock\npLeft0\npLeft1\npLeft2" [^\]]*fillcolor="#f6c6c6"', dot)
+
+
+def test_a_module_reachability_graph_is_closed_like_analyse(tmp_path, capsys):
+    status, _, err = draw(capsys, str(REPO / "models/humanoid"), "--reachability", "--module", "HNa",
+                          "-o", str(tmp_path / "r.dot"))
+    assert status == 0, err
+    dot = (tmp_path / "r.dot").read_text()
+    assert "12 markings, 25 firings, no deadlock" in dot and "env>pHNbuffer" in dot
+
+
+def test_a_state_graph_too_big_to_draw_is_refused_clearly(tmp_path, capsys):
+    status, _, err = draw(capsys, str(REPO / "models/humanoid"), "--reachability", "-o", str(tmp_path / "r.svg"))
+    assert status == 2 and "more than 200 markings: too many to draw legibly" in err
+    assert "Traceback" not in err and not (tmp_path / "r.svg").exists()
+    status, _, err = draw(capsys, str(REPO / "models/examples/producer_unbounded.pn"), "--reachability",
+                          "-o", str(tmp_path / "r.svg"))
+    assert status == 2 and "too many to draw" in err
+
+
+@pytest.mark.parametrize("net", ["CSRepetitions-PT-02", "Dekker-PT-010", "SharedMemory-PT-000005"])
+def test_mcc_nets_draw(net, tmp_path, capsys):
+    (pnml,) = MCC.glob(f"{net}.pnml")
+    status, _, err = draw(capsys, str(pnml), "-o", str(tmp_path / "net.svg"))
+    assert status == 0, err
+    texts = svg_texts(tmp_path / "net.svg")
+    assert any("every transition takes 1 TU" in t for t in texts)
+    assert not any(t.endswith("1 TU") and "every" not in t for t in texts)  # said once, in the title
+
+
+def test_a_wrong_file_name_is_refused_before_any_work(tmp_path, capsys):
+    status, _, err = draw(capsys, str(REPO / "models/examples/mutex.pn"), "-o", str(tmp_path / "net.jpeg"))
+    assert status == 2 and "must end in .svg, .png, .pdf or .dot" in err
+    assert list(tmp_path.iterdir()) == []
