@@ -325,8 +325,10 @@ class Module:
     variables: tuple[Variable, ...] = ()
     logic: tuple[Logic, ...] = ()
     span: Span = NO_SPAN
-    instance_of: str | None = None                # the template it instantiates, if any
-    arguments: tuple[tuple[str, str], ...] = ()   # (parameter, argument as written)
+    # where it came from (for pictures and reports), not what it means: a
+    # model printed flat by pnc.backends.printer is the same model
+    instance_of: str | None = field(default=None, compare=False)          # its template, if any
+    arguments: tuple[tuple[str, str], ...] = field(default=(), compare=False)  # (parameter, argument text)
 
 
 @dataclass(frozen=True)
