@@ -108,24 +108,24 @@ def test_forward_kinematics_moves_what_the_angles_say():
 
 def test_plots_are_pngs_even_when_nothing_moved(tmp_path):
     pytest.importorskip("matplotlib", reason="matplotlib is in the test extra; install pnc[test]")
-    from pnc.reports.plots import plot_angles, plot_pose
+    from pnc.reports.plots import plot_run, plot_pose
 
     robot = Model("robot", (), (), (), (), variables=(Variable("HN.alpha", FIXED, 0, -70_000, 70_000),))
     moving = run_of((1000, "complete", "t", (("HN.alpha", 500),)), (2000, "end", None, (), "stop"))
     still = run_of((5000, "end", None, (), "stop"))
     for name, run in (("moving", moving), ("still", still)):
-        plot_angles(robot, run, tmp_path / f"{name}.png")
+        plot_run(robot, run, tmp_path / f"{name}.png")
         plot_pose(robot, run, tmp_path / f"{name}_pose.png", [0, 1000])
         for picture in (tmp_path / f"{name}.png", tmp_path / f"{name}_pose.png"):
             assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_missing_matplotlib_is_a_clear_error(tmp_path, monkeypatch):
-    from pnc.reports.plots import plot_angles
+    from pnc.reports.plots import plot_run
 
     monkeypatch.setitem(sys.modules, "matplotlib", None)   # makes `import matplotlib` fail
     with pytest.raises(PncError) as problem:
-        plot_angles(MODEL, run_of((1000, "end", None, (), "stop")), tmp_path / "x.png")
+        plot_run(MODEL, run_of((1000, "end", None, (), "stop")), tmp_path / "x.png")
     assert "matplotlib" in str(problem.value)
     assert not (tmp_path / "x.png").exists()
 

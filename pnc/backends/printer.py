@@ -117,6 +117,8 @@ class Printer:
         text = f"var {v.name}: {v.type} = {self.value(v.initial, v.type)}"
         if v.low is not None:
             text += f" in {self.value(v.low, v.type)} .. {self.value(v.high, v.type)}"
+        if v.unit is not None:
+            text += f" unit {string(v.unit)}"
         return text + ";"
 
     def logic(self, lg: Logic, depth: int) -> list[str]:

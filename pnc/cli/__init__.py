@@ -72,8 +72,16 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--commands", help="CSV of tokens to push into the model's command input place")
     simulate.add_argument("--tokens", action="append", default=[], metavar="PLACE=CSV",
                           help="CSV of tokens to push into a typed place (repeatable)")
-    simulate.add_argument("--angles", help="write the variables' trajectories as CSV (one row per change)")
-    simulate.add_argument("--plot", help="plot the variables that moved to this PNG (needs matplotlib)")
+    simulate.add_argument("--variables", metavar="CSV",
+                          help="write every variable's values over time as CSV (one row per instant with a change)")
+    simulate.add_argument("--angles", metavar="CSV", help="the same for the ranged variables only (the angles)")
+    simulate.add_argument("--plot", metavar="FILE",
+                          help="plot to FILE.png/.svg/.pdf (needs matplotlib): the tokens of --places and the "
+                               "--plot-variables over time; by default the ranged variables that moved, else the "
+                               "places whose tokens changed and the variables that moved")
+    simulate.add_argument("--places", metavar="P,...", help="places whose tokens --plot draws (as GPenSIM's plotp)")
+    simulate.add_argument("--plot-variables", metavar="V,...", help="variables --plot draws, one panel each")
+    simulate.add_argument("--transitions", metavar="T,...", help="transitions --plot draws as bars while they fire")
     simulate.add_argument("--pose", help="draw the pose (stick figure) at chosen times to this PNG")
     simulate.add_argument("--pose-times", default="", help="comma-separated times for --pose")
     _semantics_options(simulate)

@@ -88,13 +88,14 @@ def simulate(args) -> int:
                   "does (MAX_LOOP)", file=sys.stderr)
         else:
             print(f"pnc: note: no --until and no stop_at; stopping at {DEFAULT_HORIZON_TU} TU", file=sys.stderr)
-    run = run_model(model, until=until, tokens=tokens_from_args(model, args))
+    pushes = tokens_from_args(model, args)
+    run = run_model(model, until=until, tokens=pushes)
     trace = format_trace(model, run)
     if args.trace:
         write_atomically(args.trace, trace)
     else:
         sys.stdout.write(trace)
-    _write_extras(model, run, args)
+    _write_extras(model, run, args, {place: len(tokens) for place, tokens in pushes.items()})
     return EXIT_FAILED if run.reason.startswith("error") else EXIT_OK
 
 
@@ -118,17 +119,29 @@ def tokens_from_args(model: Model, args) -> dict[str, list[TokenValue]]:
     return pushes
 
 
-def _write_extras(model: Model, run, args) -> None:
+def _names(text: str | None) -> list[str]:
+    return [name.strip() for name in (text or "").split(",") if name.strip()]
+
+
+def _write_extras(model: Model, run, args, pushed: dict[str, int]) -> None:
     from pnc.frontend.tokens import parse_time
 
     if getattr(args, "angles", None):
         from pnc.simulation.trajectory import write_angles
 
         write_angles(model, run, args.angles)
-    if getattr(args, "plot", None):
-        from pnc.reports.plots import plot_angles
+    if getattr(args, "variables", None):
+        from pnc.simulation.trajectory import write_variables
 
-        plot_angles(model, run, args.plot)
+        write_variables(model, run, args.variables)
+    if getattr(args, "plot", None):
+        from pnc.reports.plots import plot_run
+
+        plot_run(model, run, args.plot, _names(args.places), _names(args.plot_variables), pushed,
+                 _names(args.transitions))
+    elif any(getattr(args, name, None) for name in ("places", "plot_variables", "transitions")):
+        raise error("--places, --plot-variables and --transitions choose what --plot draws",
+                    hint="add --plot FILE.png")
     if getattr(args, "pose", None):
         from pnc.reports.plots import plot_pose
 

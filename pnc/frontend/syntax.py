@@ -44,6 +44,7 @@ class VarDecl:
     high: Expr | None = None
     span: Span | None = None
     module: str | None = None
+    unit: str | None = None  # what its values measure, for plots ("°", "mm")
 
 
 @dataclass(frozen=True)
@@ -222,8 +223,9 @@ class TreeBuilder(Transformer):
                          self.meta_span(meta))
 
     def var_def(self, meta, children):
-        name, type_name, initial, low, high = children
-        return VarDecl(name.text, unresolved_type(str(type_name)), initial, low, high, self.meta_span(meta))
+        name, type_name, initial, low, high, unit = children
+        return VarDecl(name.text, unresolved_type(str(type_name)), initial, low, high, self.meta_span(meta),
+                       unit=_string_value(unit) if unit else None)
 
     # ---- modules
     def module_def(self, meta, children):

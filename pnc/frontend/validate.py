@@ -529,7 +529,7 @@ def resolve_variable(decl: VarDecl, module: str | None, decls: Declarations, sco
             raise error(f"empty range for '{decl.name}': the low end is above the high end", decl.low.span)
         if not low <= initial <= high:
             raise error(f"the initial value of '{decl.name}' is outside its range", decl.initial.span)
-    return Variable(decl.name, var_type, initial, low, high, decl.span, module)
+    return Variable(decl.name, var_type, initial, low, high, decl.span, module, decl.unit)
 
 
 def resolve_logic(decls: Declarations, chosen, places, transitions, arcs_of, scope: Scope):

@@ -278,6 +278,7 @@ class Variable:
     high: Value | None = None
     span: Span = NO_SPAN
     module: str | None = None
+    unit: str | None = None  # `unit "°"`: what the values measure, for plots and reports
 
 
 @dataclass(frozen=True)

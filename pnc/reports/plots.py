@@ -1,10 +1,12 @@
-"""Pictures of a run: the angles against time, and the robot's pose.
+"""Pictures of a run: tokens and variables against time, and the robot's pose.
 
-`plot_angles` draws each angle that moved as a step plot (a value holds until
-the next change, like GPenSIM's `plotp`), one subplot per angle, with its
-range of motion as dashed lines.  `plot_pose` draws the ten links as a stick
-figure, by forward kinematics (section III of the seed paper), seen from the
-front and from the side at chosen times.
+`plot_run` draws, as GPenSIM's `plotp` does, the tokens of chosen places over
+time as steps (a count holds until the next event) in one panel, and each
+chosen variable in a panel of its own, with its range dashed and its unit
+from the model (`var x: fixed = 0 in 0 .. 10 unit "mm";`).  `plot_pose`
+draws the humanoid's ten links as a stick figure, by forward kinematics
+(section III of the seed paper), seen from the front and from the side at
+chosen times; `animate_pose` makes the same figure move over the whole run.
 
 matplotlib is an optional extra (`pip install 'pnc[plot]'`): it is imported
 only here, only when a picture is asked for, and its absence is a PncError.
@@ -18,11 +20,22 @@ from pathlib import Path
 
 import numpy as np
 
-from pnc.errors import error
-from pnc.model import Model
+from pnc.errors import did_you_mean, error
+from pnc.model import BOOL, Model, Variable
 from pnc.output import write_atomically
-from pnc.simulation.trajectory import (Trajectory, default_pose_ticks, format_decimal, moved, movement_ends, to_units,
-                            trajectories)
+from pnc.simulation.trajectory import (Trajectory, default_pose_ticks, format_decimal, movement_ends,
+                                       plotted_value, ranged_variables, to_units, token_trajectories,
+                                       trajectories)
+
+#: a default plot shows at most this many places and variables
+DEFAULT_MAX_PANELS = 12
+#: a variable's range is drawn to scale while it is at most this many times
+#: wider than the values the run took
+RANGE_ZOOM = 25
+#: up to this many places asked for by name share one tokens panel, as in
+#: GPenSIM's plotp; otherwise each gets its own, since equal counts would
+#: hide each other
+SHARED_TOKEN_PANEL = 3
 
 
 def _pyplot():
@@ -32,16 +45,30 @@ def _pyplot():
         raise error("plotting needs matplotlib, which is not installed",
                     hint="pip install 'pnc[plot]'  (or: pip install matplotlib)") from None
     matplotlib.use("Agg")  # files only, never a window
+    matplotlib.rcParams["svg.hashsalt"] = "pnc"  # the SVG's ids are the same on every run
     import matplotlib.pyplot as plt
 
     return plt
 
 
-def _save(figure, path: str | Path) -> None:
+def _save(figure, path: str | Path, fmt: str | None = None) -> None:
+    write_atomically(path, figure_bytes(figure, fmt or _format_of(path)))
+
+
+def figure_bytes(figure, fmt: str = "png") -> bytes:
+    """The figure as PNG or SVG bytes, with no date or version in it, so the
+    same run gives the same bytes."""
     buffer = io.BytesIO()
-    # no timestamp in the file, so the same run gives the same bytes
-    figure.savefig(buffer, format="png", dpi=100, metadata={"Software": None})
-    write_atomically(path, buffer.getvalue())
+    metadata = {"Software": None} if fmt == "png" else {"Date": None, "Creator": None}
+    figure.savefig(buffer, format=fmt, dpi=100, metadata=metadata)
+    return buffer.getvalue()
+
+
+def _format_of(path: str | Path) -> str:
+    suffix = Path(path).suffix.lower().lstrip(".")
+    if suffix not in ("png", "svg", "pdf"):
+        raise error(f"cannot plot into '{path}': the file name must end in .png, .svg or .pdf")
+    return suffix
 
 
 def _end_tick(run) -> int:
@@ -50,51 +77,204 @@ def _end_tick(run) -> int:
 
 
 # --------------------------------------------------------------------------
-# Angles against time
+# Tokens and variables against time
 
 
-def plot_angles(model: Model, run, path: str | Path) -> None:
-    """One step-plot subplot per angle that moved, ROM limits dashed."""
+@dataclass(frozen=True)
+class Selection:
+    """What a plot shows: places (their tokens) and variables, in model order."""
+
+    places: tuple[str, ...]
+    variables: tuple[Variable, ...]
+    together: bool = False  # the places asked for share one panel, as in plotp
+    transitions: tuple[str, ...] = ()  # drawn as bars while they fire
+
+
+def choose(model: Model, run, places: list[str] | None = None, variables: list[str] | None = None,
+           pushed: dict[str, int] | None = None, transitions: list[str] | None = None) -> Selection:
+    """The names asked for (checked, with "did you mean"), or by default
+    what changed: the places whose tokens changed, when there are at most
+    DEFAULT_MAX_PANELS of them, and the variables that moved; of those, only
+    the ranged ones when some are (a robot's angles, not its counters), and
+    at most DEFAULT_MAX_PANELS."""
+    if places or variables or transitions:
+        chosen = _known(places or [], [p.name for p in model.places], "place", model, "--places")
+        return Selection(chosen, tuple(_variable(model, name) for name in variables or []),
+                         together=len(chosen) <= SHARED_TOKEN_PANEL,
+                         transitions=_known(transitions or [], [t.name for t in model.transitions], "transition",
+                                            model, "--transitions"))
+    moved = [t.variable for t in trajectories(model, run, model.variables).values() if t.moved]
+    ranged = [v for v in moved if v in ranged_variables(model)]
+    counts = token_trajectories(model, run, pushed)
+    changed = [p.name for p in model.places if any(n != counts[p.name][0][1] for _, n in counts[p.name])]
+    return Selection(tuple(changed) if len(changed) <= DEFAULT_MAX_PANELS else (),
+                     tuple((ranged or moved)[:DEFAULT_MAX_PANELS]))
+
+
+def _known(names: list[str], known: list[str], what: str, model: Model, option: str) -> tuple[str, ...]:
+    for name in names:
+        if name not in known:
+            raise error(f"{option}: '{name}' is not a {what} of {model.name}", hint=did_you_mean(name, known))
+    return tuple(n for n in known if n in names)
+
+
+def _variable(model: Model, name: str) -> Variable:
+    for variable in model.variables:
+        if variable.name == name:
+            return variable
+    raise error(f"--plot-variables: '{name}' is not a variable of {model.name}",
+                hint=did_you_mean(name, [v.name for v in model.variables]))
+
+
+def run_figure(model: Model, run, selection: Selection, pushed: dict[str, int] | None = None):
+    """A matplotlib figure: the tokens of the selected places in one panel
+    (GPenSIM's plotp), then a panel per selected variable."""
     plt = _pyplot()
-    angles = moved(trajectories(model, run))
     end = _end_tick(run)
-    rows = max(1, len(angles))
-    figure, axes = plt.subplots(rows, 1, sharex=True, figsize=(8, 1.9 * rows + 0.9), squeeze=False)
-    if not angles:
-        axes[0][0].text(0.5, 0.5, f"no angle moved before t = {format_decimal(end, model.precision)}",
-                        ha="center", va="center", transform=axes[0][0].transAxes)
-    for axis, trajectory in zip(axes[:, 0], angles):
-        _draw_trajectory(axis, trajectory, model, end)
+    places = selection.places
+    groups = [places] if places and selection.together else [(p,) for p in places]
+    lanes = selection.transitions
+    heights = ([0.5 + 0.32 * len(lanes)] if lanes else []) + [2.4 if len(g) > 1 else 1.25 for g in groups] \
+        + [1.9] * len(selection.variables)
+    figure, axes = plt.subplots(max(1, len(heights)), 1, sharex=True, squeeze=False,
+                                figsize=(8, sum(heights or [1.9]) + 0.9),
+                                gridspec_kw={"height_ratios": heights or [1]})
+    column = list(axes[:, 0])
+    if not heights:
+        column[0].text(0.5, 0.5, f"nothing changed before t = {format_decimal(end, model.precision)}",
+                       ha="center", va="center", transform=column[0].transAxes)
+    if lanes:
+        _draw_firings(column.pop(0), model, run, lanes, end)
+    counts = token_trajectories(model, run, pushed) if places else {}
+    for group in groups:
+        _draw_tokens(column.pop(0), model, counts, group, end)
+    chosen = trajectories(model, run, selection.variables)
+    for axis, variable in zip(column, selection.variables):
+        _draw_variable(axis, chosen[variable.name], model, end)
     axes[-1][0].set_xlabel("time (TU)")
-    figure.suptitle(f"{model.name}: joint angles that moved (steps of the simulation)")
+    what = " and ".join(w for w in ("firings" if lanes else "", "tokens" if selection.places else "",
+                                    "variables" if selection.variables else "") if w)
+    what = what.replace(" and ", ", ", what.count(" and ") - 1)
+    figure.suptitle(f"{model.name}: {what or 'the run'} over time")
     figure.tight_layout()
-    _save(figure, path)
+    return figure
+
+
+def plot_run(model: Model, run, path: str | Path, places: list[str] | None = None,
+             variables: list[str] | None = None, pushed: dict[str, int] | None = None,
+             transitions: list[str] | None = None) -> None:
+    """`pnc simulate --plot FILE [--places P,...] [--plot-variables V,...] [--transitions T,...]`."""
+    fmt = _format_of(path)
+    plt = _pyplot()
+    figure = run_figure(model, run, choose(model, run, places, variables, pushed, transitions), pushed)
+    _save(figure, path, fmt)
     plt.close(figure)
 
 
-def _draw_trajectory(axis, trajectory: Trajectory, model: Model, end: int) -> None:
-    times = [to_units(t, model) for t, _ in trajectory.points] + [to_units(end, model)]
-    values = [to_units(v, model) for _, v in trajectory.points]
-    values.append(values[-1])
+def _steps(points, end: int, model: Model, value=lambda v: v) -> tuple[list[float], list[float]]:
+    times = [to_units(t, model) for t, _ in points] + [to_units(end, model)]
+    values = [value(v) for _, v in points]
+    return times, values + values[-1:]
+
+
+def firing_intervals(run, transition: str, end: int) -> list[tuple[int, int]]:
+    """(start, completion) ticks of each firing; one still in flight at the
+    end of the run lasts until the end."""
+    intervals, started = [], None
+    for event in run.events:
+        if event.transition != transition:
+            continue
+        if event.kind == "start":
+            started = event.time
+        elif event.kind == "complete" and started is not None:
+            intervals.append((started, event.time))
+            started = None
+    if started is not None:
+        intervals.append((started, end))
+    return intervals
+
+
+def _draw_firings(axis, model: Model, run, transitions: tuple[str, ...], end: int) -> None:
+    """A lane per transition, a bar while it fires (a firing of time 0 is a tick mark)."""
+    for lane, transition in enumerate(reversed(transitions)):
+        spans = firing_intervals(run, transition, end)
+        bars = [(to_units(a, model), to_units(b - a, model)) for a, b in spans if b > a]
+        axis.broken_barh(bars, (lane - 0.35, 0.7), color="tab:green", alpha=0.8)
+        instant = [to_units(a, model) for a, b in spans if b == a]
+        axis.plot(instant, [lane] * len(instant), "|", color="tab:green", markersize=9)
+    axis.set_yticks(range(len(transitions)), list(reversed(transitions)))
+    axis.set_ylim(-0.6, len(transitions) - 0.4)
+    axis.set_ylabel("firing")
+    axis.grid(True, axis="x", alpha=0.3)
+
+
+def _draw_tokens(axis, model: Model, counts: dict[str, tuple], places: tuple[str, ...], end: int) -> None:
+    top = 1
+    for place in places:
+        times, values = _steps(counts[place], end, model, float)
+        axis.step(times, values, where="post", linewidth=1.6, label=place)
+        top = max(top, max(values))
+    axis.set_ylabel("tokens" if len(places) > 1 else f"{places[0]}\n(tokens)")
+    axis.set_ylim(-0.1 * top, 1.15 * top)
+    axis.yaxis.get_major_locator().set_params(integer=True)
+    axis.grid(True, alpha=0.3)
+    if len(places) > 1:
+        axis.legend(loc="upper left", fontsize="small", framealpha=0.9, ncol=min(4, len(places)))
+
+
+def _draw_variable(axis, trajectory: Trajectory, model: Model, end: int) -> None:
+    variable = trajectory.variable
+    times, values = _steps(trajectory.points, end, model, lambda v: plotted_value(variable, v, model))
     axis.step(times, values, where="post", color="tab:blue", linewidth=1.6, label=trajectory.name)
-    low, high = to_units(trajectory.variable.low, model), to_units(trajectory.variable.high, model)
-    axis.axhline(low, color="tab:red", linestyle="--", linewidth=1, label=f"ROM {low:g} .. {high:g}")
-    axis.axhline(high, color="tab:red", linestyle="--", linewidth=1)
+    unit = f" ({variable.unit})" if variable.unit else ""
+    low_high = [min(values), max(values)]
+    if variable.low is not None:
+        low, high = plotted_value(variable, variable.low, model), plotted_value(variable, variable.high, model)
+        label = f"range {low:g} .. {with_unit(high, variable.unit)}"
+        if high - low <= RANGE_ZOOM * max(low_high[1] - low_high[0], 1e-9):
+            axis.axhline(low, color="tab:red", linestyle="--", linewidth=1, label=label)
+            axis.axhline(high, color="tab:red", linestyle="--", linewidth=1)
+            low_high = [low, high]
+        else:  # a range far wider than the values would flatten them: name it only
+            axis.plot([], [], color="tab:red", linestyle="--", linewidth=1, label=label + " (off the scale)")
     _mark_movement_ends(axis, trajectory, model, end)
-    axis.set_ylabel(f"{trajectory.name} (°)")
-    axis.set_ylim(low - 0.08 * (high - low), high + 0.08 * (high - low))
+    _value_ticks(axis, variable, model)
+    axis.set_ylabel(f"{trajectory.name}{unit}")
+    span = (low_high[1] - low_high[0]) or 1.0
+    axis.set_ylim(low_high[0] - 0.08 * span, low_high[1] + 0.12 * span)
     axis.grid(True, alpha=0.3)
     axis.legend(loc="upper left", fontsize="small", framealpha=0.9)
 
 
+def with_unit(value: float, unit: str | None) -> str:
+    """12.5°, 40 %, 3 mm: a degree sign sits on the number, other units apart."""
+    if not unit:
+        return f"{value:g}"
+    return f"{value:g}{unit}" if unit in ("°", "′", "″") else f"{value:g} {unit}"
+
+
+def _value_ticks(axis, variable: Variable, model: Model) -> None:
+    """Bools and enums are labelled by their values, not by numbers."""
+    if variable.type == BOOL:
+        axis.set_yticks([0, 1], ["false", "true"])
+    elif variable.type.kind == "enum":
+        members = model.enum(variable.type.name).members
+        axis.set_yticks(range(len(members)), members)
+    elif variable.type.kind == "int":
+        axis.yaxis.get_major_locator().set_params(integer=True)
+
+
 def _mark_movement_ends(axis, trajectory: Trajectory, model: Model, end: int) -> None:
     """A dot and "value at t" where each movement ends: what a command achieved."""
+    variable = trajectory.variable
+    if variable.type.kind != "fixed":  # a counter's every step would be an "end"
+        return
     value_at = dict(trajectory.points)
     for tick in movement_ends(trajectory)[:8]:
-        t, v = to_units(tick, model), to_units(value_at[tick], model)
+        t, v = to_units(tick, model), plotted_value(variable, value_at[tick], model)
         near_right = tick > 0.85 * end  # keep the label inside the axes
         axis.plot(t, v, "o", color="tab:blue", markersize=4)
-        axis.annotate(f"{v:g}° at t={t:g}", (t, v), textcoords="offset points",
+        axis.annotate(f"{with_unit(v, variable.unit)} at t={t:g}", (t, v), textcoords="offset points",
                       xytext=(-4 if near_right else 4, 6), ha="right" if near_right else "left",
                       fontsize="small", color="tab:blue")
 

@@ -1,22 +1,25 @@
-"""Joint-angle trajectories of a simulation run (`pnc simulate --angles`).
+"""Trajectories of a simulation run: variables (`pnc simulate --variables`,
+`--angles`) and token counts (`--plot --places`).
 
-A *trajectory* is the history of one ranged variable (for the humanoid: the
-22 angles, `HN.alpha` ...): its initial value at time 0 and every value it
-took afterwards, read from the `changes` of the run's events.  Times are in
-ticks and fixed-point values are scaled ints, as everywhere in pnc
-(pnc/model.py); only the CSV and the plots turn them into decimals.
+A *trajectory* is the history of one variable (for the humanoid: the 22
+angles, `HN.alpha` ...): its initial value at time 0 and every value it took
+afterwards, read from the `changes` of the run's events.  A place's token
+count is replayed from the starts (inputs leave) and completions (outputs
+arrive).  Times are in ticks and fixed-point values are scaled ints, as
+everywhere in pnc (pnc/model); only the CSV and the plots turn them into
+decimals.
 
-The angles CSV has a `time` column and one column per ranged variable, named
-as declared.  Its first row holds the initial values at time 0; after that
-there is one row per instant at which some angle changed, holding every
-angle's value after that instant.
+The CSV has a `time` column and one column per variable, named as declared
+(`--variables`: every variable; `--angles`: the ranged ones).  Its first row
+holds the initial values at time 0; after that there is one row per instant
+at which some of them changed, holding every value after that instant.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from pnc.model import FIXED, Model, Value, Variable
+from pnc.model import FIXED, EnumValue, Model, Value, Variable
 from pnc.output import write_atomically
 
 
@@ -48,30 +51,37 @@ def ranged_variables(model: Model) -> tuple[Variable, ...]:
     return tuple(v for v in model.variables if v.low is not None and v.high is not None)
 
 
-def trajectories(model: Model, run) -> dict[str, Trajectory]:
-    """Every ranged variable's trajectory, keyed by name, in declaration order.
+def trajectories(model: Model, run, variables: tuple[Variable, ...] | None = None) -> dict[str, Trajectory]:
+    """The trajectory of each of `variables` (default: the ranged ones),
+    keyed by name, in declaration order.
 
     `run` is anything with `events` whose items have `time` (ticks) and
     `changes` ((name, value) pairs), as `pnc.simulation.run.Run` has.
     """
-    variables = ranged_variables(model)
+    variables = ranged_variables(model) if variables is None else variables
     points: dict[str, list[tuple[int, Value]]] = {v.name: [(0, v.initial)] for v in variables}
     for event in run.events:
+        if event.kind == "marking":  # (place, tokens), not variables
+            continue
         for name, value in event.changes:
             if name in points:
                 points[name].append((event.time, value))
     return {v.name: Trajectory(v.name, v, tuple(points[v.name])) for v in variables}
 
 
-def angle_rows(model: Model, run) -> list[tuple[int, tuple[Value, ...]]]:
+def angle_rows(model: Model, run, variables: tuple[Variable, ...] | None = None
+               ) -> list[tuple[int, tuple[Value, ...]]]:
     """The CSV rows as data: (tick, values in declaration order), the initial
-    row first, then one row per instant at which some ranged variable changed."""
-    variables = ranged_variables(model)
+    row first, then one row per instant at which one of `variables` (default:
+    the ranged ones) changed."""
+    variables = ranged_variables(model) if variables is None else variables
     index = {v.name: i for i, v in enumerate(variables)}
     current = [v.initial for v in variables]
     rows: list[tuple[int, tuple[Value, ...]]] = [(0, tuple(current))]
     changed_at: int | None = None
     for event in run.events:
+        if event.kind == "marking":
+            continue
         touched = [(index[name], value) for name, value in event.changes if name in index]
         if not touched:
             continue
@@ -102,10 +112,10 @@ def format_value(variable: Variable, value: Value, precision: int) -> str:
     return str(value)
 
 
-def angles_csv(model: Model, run) -> str:
-    variables = ranged_variables(model)
+def angles_csv(model: Model, run, variables: tuple[Variable, ...] | None = None) -> str:
+    variables = ranged_variables(model) if variables is None else variables
     lines = [",".join(["time", *(v.name for v in variables)])]
-    for tick, values in angle_rows(model, run):
+    for tick, values in angle_rows(model, run, variables):
         cells = [format_value(v, value, model.precision) for v, value in zip(variables, values)]
         lines.append(",".join([format_decimal(tick, model.precision), *cells]))
     return "\n".join(lines) + "\n"
@@ -116,9 +126,58 @@ def write_angles(model: Model, run, path: str | Path) -> None:
     write_atomically(path, angles_csv(model, run))
 
 
+def write_variables(model: Model, run, path: str | Path) -> None:
+    """Write every variable's values over time as CSV, atomically."""
+    write_atomically(path, angles_csv(model, run, model.variables))
+
+
 def to_units(value: int, model: Model) -> float:
     """A tick count or a scaled fixed value as a float, for plotting only."""
     return value / model.tick_scale()
+
+
+def plotted_value(variable: Variable, value: Value, model: Model) -> float:
+    """A variable's value as a number on a plot's axis: a fixed value in its
+    units, an int as it is, a bool 0/1, an enum by its member's index."""
+    if variable.type == FIXED:
+        return to_units(int(value), model)
+    if isinstance(value, bool):
+        return float(value)
+    if isinstance(value, EnumValue):
+        return float(model.enum(value.enum).members.index(value.member))
+    return float(value)
+
+
+def token_trajectories(model: Model, run, pushed: dict[str, int] | None = None) -> dict[str, tuple]:
+    """place -> ((tick, tokens), ...): the initial marking plus the tokens
+    `pushed` at time 0, then a point after every instant at which the count
+    changed (inputs leave when a firing starts, outputs arrive when it
+    completes).  Its last points agree with the run's final marking line."""
+    counts = {p.name: 0 for p in model.places}
+    for place, tokens in model.dynamics.m0:
+        counts[place] += tokens if isinstance(tokens, int) else len(tokens)
+    for place, n in (pushed or {}).items():
+        counts[place] += n
+    taken: dict[str, list[tuple[str, int]]] = {t.name: [] for t in model.transitions}
+    given: dict[str, list[tuple[str, int]]] = {t.name: [] for t in model.transitions}
+    for arc in model.arcs:
+        if not arc.inhibitor:
+            (taken[arc.target] if arc.target in taken else given[arc.source]).append(
+                (arc.source if arc.target in taken else arc.target, arc.weight))
+    points = {place: [(0, n)] for place, n in counts.items()}
+    for event in run.events:
+        moves = taken if event.kind == "start" else given if event.kind == "complete" else None
+        if moves is None:
+            continue
+        sign = -1 if event.kind == "start" else 1
+        for place, weight in moves.get(event.transition, ()):
+            counts[place] += sign * weight
+            series = points[place]
+            if series[-1][0] == event.time:
+                series[-1] = (event.time, counts[place])
+            else:
+                series.append((event.time, counts[place]))
+    return {place: tuple(series) for place, series in points.items()}
 
 
 def movement_ends(trajectory: Trajectory) -> list[int]:
