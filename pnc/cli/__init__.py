@@ -49,7 +49,9 @@ def build_parser() -> argparse.ArgumentParser:
     analyse.add_argument("--max-memory", type=int, default=4096, metavar="MIB",
                          help="stop exploring before the state store passes this many MiB")
     analyse.add_argument("--max-deadlocks", type=int, default=10, help="how many dead markings to report")
-    analyse.add_argument("--format", choices=["text", "json", "markdown"], default="text")
+    analyse.add_argument("--format", choices=["text", "json", "markdown", "html"], default="text",
+                         help="html: one self-contained page with pictures, witnesses and their source lines "
+                              "(write it with -o report.html)")
     analyse.add_argument("--require", default="",
                          help="comma-separated properties that must hold (deadlock-free, bounded, safe, live, "
                               "reversible, no-dead-transitions, home-marking, conservative); exit 1 if one fails "
@@ -82,6 +84,8 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--places", metavar="P,...", help="places whose tokens --plot draws (as GPenSIM's plotp)")
     simulate.add_argument("--plot-variables", metavar="V,...", help="variables --plot draws, one panel each")
     simulate.add_argument("--transitions", metavar="T,...", help="transitions --plot draws as bars while they fire")
+    simulate.add_argument("--report", metavar="HTML",
+                          help="write one self-contained HTML page: the plots of the run, its end, the trace")
     simulate.add_argument("--pose", help="draw the pose (stick figure) at chosen times to this PNG")
     simulate.add_argument("--pose-times", default="", help="comma-separated times for --pose")
     _semantics_options(simulate)

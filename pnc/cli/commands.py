@@ -11,7 +11,7 @@ from __future__ import annotations
 import sys
 
 from pnc.cli.show import print_warnings
-from pnc.errors import did_you_mean, error
+from pnc.errors import PncError, did_you_mean, error
 from pnc.model import Model, TokenValue
 
 EXIT_OK, EXIT_FAILED = 0, 1
@@ -52,7 +52,12 @@ def analyse(args) -> int:
                            max_memory_mib=args.max_memory, max_deadlocks=args.max_deadlocks,
                            progress=not args.no_progress, priorities=getattr(args, "priorities", None) or "ignored",
                            engine=getattr(args, "engine", None) or "auto")
-    text = render(report, args.format)
+    if args.format == "html":
+        from pnc.reports.html import analysis_html
+
+        text = analysis_html(report, loaded.model)
+    else:
+        text = render(report, args.format)
     if args.output:
         write_atomically(args.output, text)
     else:
@@ -139,14 +144,40 @@ def _write_extras(model: Model, run, args, pushed: dict[str, int]) -> None:
 
         plot_run(model, run, args.plot, _names(args.places), _names(args.plot_variables), pushed,
                  _names(args.transitions))
-    elif any(getattr(args, name, None) for name in ("places", "plot_variables", "transitions")):
-        raise error("--places, --plot-variables and --transitions choose what --plot draws",
+    elif not getattr(args, "report", None) and any(getattr(args, name, None)
+                                                   for name in ("places", "plot_variables", "transitions")):
+        raise error("--places, --plot-variables and --transitions choose what --plot (or --report) draws",
                     hint="add --plot FILE.png")
+    if getattr(args, "report", None):
+        from pnc.output import write_atomically
+
+        write_atomically(args.report, _run_report(model, run, args, pushed))
     if getattr(args, "pose", None):
         from pnc.reports.plots import plot_pose
 
         times = [parse_time(t, model.precision, "--pose-times") for t in args.pose_times.split(",") if t.strip()]
         plot_pose(model, run, args.pose, times)
+
+
+def _run_report(model: Model, run, args, pushed: dict[str, int]) -> str:
+    """The HTML page of a run: the same plot as --plot (the same choice of
+    places and variables), and for a humanoid its pose."""
+    from pnc.reports import plots
+    from pnc.reports.html import Figure, data_uri, simulation_html
+    from pnc.simulation.simulate import format_trace
+
+    figures = []
+    try:
+        selection = plots.choose(model, run, _names(args.places), _names(args.plot_variables), pushed,
+                                 _names(args.transitions))
+        figure = plots.run_figure(model, run, selection, pushed)
+        figures.append(Figure("tokens and variables over time", data_uri(plots.figure_bytes(figure), "image/png")))
+        if plots.has_pose(model):
+            figures.append(Figure("the pose at the ends of the movements (forward kinematics)",
+                                  data_uri(plots.figure_bytes(plots.pose_figure(model, run)), "image/png")))
+    except PncError as problem:  # no matplotlib: the page still has the run and the trace
+        figures.append(Figure("plots", missing=problem.diagnostics[0].message))
+    return simulation_html(model, run, format_trace(model, run), figures)
 
 
 # --------------------------------------------------------------------------

@@ -92,11 +92,12 @@ class Selection:
 
 def choose(model: Model, run, places: list[str] | None = None, variables: list[str] | None = None,
            pushed: dict[str, int] | None = None, transitions: list[str] | None = None) -> Selection:
-    """The names asked for (checked, with "did you mean"), or by default
-    what changed: the places whose tokens changed, when there are at most
-    DEFAULT_MAX_PANELS of them, and the variables that moved; of those, only
-    the ranged ones when some are (a robot's angles, not its counters), and
-    at most DEFAULT_MAX_PANELS."""
+    """The names asked for (checked, with "did you mean"), or by default:
+    the ranged variables that moved, when some did (what a model declares a
+    range for is what it is about: a robot's angles, not its counters);
+    else what changed: the places whose tokens changed, when there are at
+    most DEFAULT_MAX_PANELS of them, and up to DEFAULT_MAX_PANELS variables
+    that moved."""
     if places or variables or transitions:
         chosen = _known(places or [], [p.name for p in model.places], "place", model, "--places")
         return Selection(chosen, tuple(_variable(model, name) for name in variables or []),
@@ -105,10 +106,11 @@ def choose(model: Model, run, places: list[str] | None = None, variables: list[s
                                             model, "--transitions"))
     moved = [t.variable for t in trajectories(model, run, model.variables).values() if t.moved]
     ranged = [v for v in moved if v in ranged_variables(model)]
+    if ranged:
+        return Selection((), tuple(ranged[:DEFAULT_MAX_PANELS]))
     counts = token_trajectories(model, run, pushed)
     changed = [p.name for p in model.places if any(n != counts[p.name][0][1] for _, n in counts[p.name])]
-    return Selection(tuple(changed) if len(changed) <= DEFAULT_MAX_PANELS else (),
-                     tuple((ranged or moved)[:DEFAULT_MAX_PANELS]))
+    return Selection(tuple(changed) if len(changed) <= DEFAULT_MAX_PANELS else (), tuple(moved[:DEFAULT_MAX_PANELS]))
 
 
 def _known(names: list[str], known: list[str], what: str, model: Model, option: str) -> tuple[str, ...]:
@@ -359,14 +361,26 @@ def _angles_at(model: Model, run, tick: int) -> dict[str, float]:
     return {name: to_units(t.value_at(tick), model) for name, t in trajectories(model, run).items()}
 
 
+def has_pose(model: Model) -> bool:
+    """Whether the model has some of the humanoid's joint angles (HN.alpha ...)."""
+    known = {f"{s.link}.{axis}" for s in BODY for axis in ("alpha", "beta", "gamma")}
+    return bool(known & {v.name for v in model.variables})
+
+
 def plot_pose(model: Model, run, path: str | Path, times=()) -> None:
     """The stick figure at each of `times` (in ticks, as every time in pnc;
     default: 0 and the ends of the movements), front view above, side view
     below."""
-    known = {f"{s.link}.{axis}" for s in BODY for axis in ("alpha", "beta", "gamma")}
-    if not known & {v.name for v in model.variables}:
+    if not has_pose(model):
         raise error(f"--pose draws a humanoid, but {model.name} has none of its joint angles",
                     hint="name the angles as models/humanoid does: HN.alpha, TR.beta, LF.gamma, ...")
+    plt = _pyplot()
+    figure = pose_figure(model, run, times)
+    _save(figure, path)
+    plt.close(figure)
+
+
+def pose_figure(model: Model, run, times=()):
     plt = _pyplot()
     ticks = [int(t) for t in times] or default_pose_ticks(model, run)
     if any(t < 0 for t in ticks):
@@ -383,8 +397,7 @@ def plot_pose(model: Model, run, path: str | Path, times=()) -> None:
     axes[1][0].set_ylabel("side view\nz (up)")
     figure.suptitle(f"{model.name}: pose by forward kinematics (left side blue, right side red)")
     figure.tight_layout()
-    _save(figure, path)
-    plt.close(figure)
+    return figure
 
 
 def _moved_label(angles: dict[str, float]) -> str:

@@ -22,11 +22,11 @@ def _verdict(value) -> str:
     return {True: "yes", False: "no", None: "unknown"}.get(value, str(value))
 
 
-def _count(value) -> str:
+def count_text(value) -> str:
     return "unknown" if value is None else f"{value:,}"
 
 
-def _names(names, limit: int = 12) -> str:
+def names_text(names, limit: int = 12) -> str:
     if names is None:
         return "unknown"
     if not names:
@@ -35,16 +35,16 @@ def _names(names, limit: int = 12) -> str:
     return shown + (f", ... ({len(names)} in all)" if len(names) > limit else "")
 
 
-def _bounds_line(result: ScopeResult) -> str:
+def bounds_text(result: ScopeResult) -> str:
     omega = [p for p, b in result.bounds.items() if b == "omega"]
     unknown = [p for p, b in result.bounds.items() if b is None]
     parts = []
     if result.k_bound is not None:
         parts.append(f"{result.k_bound}-bounded" + (" (safe)" if result.safe else ""))
     if omega:
-        parts.append(f"unbounded places (ω): {_names(omega)}")
+        parts.append(f"unbounded places (ω): {names_text(omega)}")
     if unknown:
-        parts.append(f"no bound proven for {_names(unknown)}")
+        parts.append(f"no bound proven for {names_text(unknown)}")
     return "; ".join(parts) or "no places"
 
 
@@ -53,10 +53,10 @@ def _scope_text(r: ScopeResult) -> list[str]:
     status = "complete" if r.complete else f"INCOMPLETE (stopped: {r.stop_reason})"
     engine = r.engine + (f", {r.reduction}" if r.reduction else "")
     lines.append(f"  exploration: {status}; engine {engine}; {r.explored_states:,} states explored in {r.seconds:.2f} s")
-    lines.append(f"  states: {_count(r.states)}   edges (firings): {_count(r.edges)}")
-    lines.append(f"  bounded: {_verdict(r.bounded)}   {_bounds_line(r)}")
+    lines.append(f"  states: {count_text(r.states)}   edges (firings): {count_text(r.edges)}")
+    lines.append(f"  bounded: {_verdict(r.bounded)}   {bounds_text(r)}")
     for place, pump in (r.pumping or {}).items():
-        lines.append(f"    ω {place}: {_pumping(pump)}")
+        lines.append(f"    ω {place}: {pumping_text(pump)}")
     lines.append(f"  deadlock-free: {_verdict(r.deadlock_free)}"
                  + ("" if r.quiescent_states is None else
                     f"   quiescent markings (only the environment can move): {r.quiescent_states:,}"))
@@ -67,7 +67,7 @@ def _scope_text(r: ScopeResult) -> list[str]:
         lines.append(f"      {kind} ({_firings(len(dead.trace))}):" + ("" if dead.trace else " m0 itself"))
         for name, span in zip(dead.trace, dead.trace_spans):
             lines.append(f"        {name}  ({span})")
-    lines.append(f"  dead transitions: {_names(r.dead_transitions)}")
+    lines.append(f"  dead transitions: {names_text(r.dead_transitions)}")
     live_note = "" if r.live is None or r.live or r.live_transitions is None else \
         f" ({len(r.live_transitions)} of the transitions are live)"
     lines.append(f"  live (L4, every transition): {_verdict(r.live)}{live_note}")
@@ -82,9 +82,9 @@ def _scope_text(r: ScopeResult) -> list[str]:
         lines.append(f"  priorities (ip): {r.priorities}" + (" (every enabled transition may fire, as while a "
                      "higher one is busy)" if r.priorities == "ignored" else " (only the highest enabled fire)"))
     if r.guarded_transitions:
-        lines.append(f"  guarded transitions: {_names(r.guarded_transitions)}")
+        lines.append(f"  guarded transitions: {names_text(r.guarded_transitions)}")
     if r.over_approximated:
-        lines.append(f"  {_skeleton_note(r)}")
+        lines.append(f"  {skeleton_note(r)}")
     return lines
 
 
@@ -94,7 +94,7 @@ SKELETON_WORDS = {"deadlock_free": "deadlock-freedom", "deadlocks": "the deadloc
                   "states": "the state count", "edges": "the edge count"}
 
 
-def _skeleton_note(r: ScopeResult) -> str:
+def skeleton_note(r: ScopeResult) -> str:
     """Which verdicts hold for the P/T skeleton only, and the real reasons why."""
     reasons = []
     if r.guarded_transitions:
@@ -113,7 +113,7 @@ def _skeleton_note(r: ScopeResult) -> str:
             "bounds and safety hold for the model itself.")
 
 
-def _pumping(pump: dict) -> str:
+def pumping_text(pump: dict) -> str:
     loop = " ".join(pump["loop"])
     return f"fire {' '.join(pump['prefix'])}, then repeat {loop}" if pump["prefix"] else f"repeat {loop} from m0"
 
@@ -136,7 +136,7 @@ def render_markdown(report: Report) -> str:
            "| --- | --- | --- | ---: | ---: | --- | ---: | --- | --- | --- | --- | ---: |"]
     for r in report.results:
         dead = "unknown" if r.dead_transitions is None else str(len(r.dead_transitions))
-        out.append(f"| {r.scope} | `{r.name}` | {_verdict(r.complete)} | {_count(r.states)} | {_count(r.edges)} "
+        out.append(f"| {r.scope} | `{r.name}` | {_verdict(r.complete)} | {count_text(r.states)} | {count_text(r.edges)} "
                    f"| {_verdict(r.bounded)} | {'' if r.k_bound is None else r.k_bound} | {_verdict(r.deadlock_free)} "
                    f"| {_verdict(r.live)} | {_verdict(r.reversible)} | {dead} | {len(r.guarded_transitions)} |")
     for r in report.results:
@@ -145,13 +145,13 @@ def render_markdown(report: Report) -> str:
             out += ["", f"## Unbounded places (ω) of {r.scope} `{r.name}`", ""]
             for place in omega:
                 pump = (r.pumping or {}).get(place)
-                out.append(f"- `{place}`" + (f": {_pumping(pump)}" if pump else ""))
+                out.append(f"- `{place}`" + (f": {pumping_text(pump)}" if pump else ""))
         if r.deadlocks:
             out += ["", f"## Deadlocks of {r.scope} `{r.name}`", ""]
             for dead in r.deadlocks:
                 marking = ", ".join(f"{p}={v}" for p, v in dead.marking.items()) or "(empty)"
                 out.append(f"- `{marking}` after `{' '.join(dead.trace) or '(m0)'}`")
-    notes = [f"- {r.scope} `{r.name}`: {_skeleton_note(r)}" for r in report.results if r.over_approximated]
+    notes = [f"- {r.scope} `{r.name}`: {skeleton_note(r)}" for r in report.results if r.over_approximated]
     if notes:
         out += ["", "## What is approximated", ""] + notes
     return "\n".join(out) + "\n"

@@ -1,0 +1,312 @@
+"""Reports a person opens and shows: one self-contained HTML file.
+
+`analysis_html` (`pnc analyse --format html`): a summary table of every
+scope, the composed model first, then per scope its picture, its verdicts,
+the deadlocks with their firing sequences and the source line of each step,
+the unbounded places with how they grow, the invariants, and what each
+verdict is approximated by.  `simulation_html` (`pnc simulate --report`):
+the plots of the run, its end and final marking, and the trace.
+
+Everything is inside the one file: CSS inline, pictures as data: URIs (SVG
+from Graphviz, PNG from matplotlib), no script, no font, no link out, so it
+opens offline and can be mailed.  The page is laid out by report.html.j2;
+this module computes what it shows.  Without Graphviz or matplotlib the
+report still renders, and says which pictures are missing and why.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import jinja2
+
+from pnc.analysis.results import Report, ScopeResult
+from pnc.errors import PncError
+from pnc.model import Model, Module
+from pnc.reports import verdicts
+from pnc.reports.highlight import highlighted, stylesheet
+
+#: scopes with deadlocks and at most this many states get their state graph drawn
+MAX_STATE_GRAPH = 60
+
+
+@dataclass
+class Figure:
+    """A picture in the page: a data: URI, or the reason it is missing."""
+
+    title: str
+    uri: str | None = None
+    missing: str | None = None
+    anchor: str | None = None
+
+
+@dataclass
+class Row:
+    label: str
+    value: str
+    verdict: str = ""  # "yes" | "no" | "unknown" | "" (not a verdict): the colour
+    note: str = ""
+
+
+@dataclass
+class Step:
+    transition: str
+    where: str
+    line: str  # highlighted HTML of the source line ("" when there is none)
+
+
+@dataclass
+class Section:
+    anchor: str
+    heading: str
+    subtitle: str
+    result: ScopeResult
+    rows: list[Row]
+    figure: Figure | None
+    see_figure: tuple[str, str] | None  # (anchor, title) of a template's picture drawn elsewhere
+    deadlocks: list[tuple[str, list[Step]]] = field(default_factory=list)
+    omega: list[tuple[str, str]] = field(default_factory=list)
+    invariants: list[str] = field(default_factory=list)
+    t_invariants: list[str] = field(default_factory=list)
+    approximations: list[str] = field(default_factory=list)
+    state_graph: Figure | None = None
+    problem: bool = False
+
+
+def _environment() -> jinja2.Environment:
+    folder = resources.files("pnc.reports")
+    return jinja2.Environment(
+        loader=jinja2.FunctionLoader(lambda name: (folder / name).read_text(encoding="utf-8")),
+        undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
+        autoescape=True)
+
+
+def _css() -> str:
+    return (resources.files("pnc.reports") / "report.css").read_text(encoding="utf-8") + stylesheet()
+
+
+def data_uri(data: bytes, mime: str) -> str:
+    return f"data:{mime};base64,{base64.b64encode(data).decode('ascii')}"
+
+
+# --------------------------------------------------------------------------
+# Pictures
+
+
+def _net_figure(picture, title: str, anchor: str | None = None) -> Figure:
+    from pnc.reports.drawing import rendered
+
+    try:
+        return Figure(title, data_uri(rendered(picture, "svg"), "image/svg+xml"), anchor=anchor)
+    except PncError as problem:  # no Graphviz: the report still tells everything else
+        return Figure(title, missing=problem.diagnostics[0].message + (
+            f" ({problem.diagnostics[0].hint})" if problem.diagnostics[0].hint else ""), anchor=anchor)
+
+
+def _scope_figure(model: Model, result: ScopeResult, drawn_templates: dict[str, str]) -> tuple:
+    """(figure, see_figure) of a scope: the module's picture, a template's
+    once (the later instances point at it), the composition for the model."""
+    from pnc.reports import drawing
+
+    marking = drawing.initial_marking(model)
+    if result.scope == "model":
+        pictures, _ = drawing.pictures(model, marking=marking)
+        title = "the composed model" if len(pictures) == 1 else "the composition: modules and the places they share"
+        return _net_figure(pictures[0], title), None
+    module = next((m for m in model.modules if m.name == result.name), None)
+    if module is None:
+        return None, None
+    if module.instance_of:
+        if module.instance_of in drawn_templates:
+            return None, (drawn_templates[module.instance_of], f"template {module.instance_of}")
+        anchor = f"template-{_slug(module.instance_of)}"
+        drawn_templates[module.instance_of] = anchor
+        instances = [m for m in model.modules if m.instance_of == module.instance_of]
+        picture = drawing.module_picture(model, module, marking, instances)
+        return _net_figure(picture, f"template {module.instance_of}, drawn once for its "
+                                    f"{len(instances)} instances", anchor), None
+    return _net_figure(drawing.module_picture(model, module, marking), f"module {module.name}"), None
+
+
+def _state_graph_figure(model: Model, result: ScopeResult) -> Figure | None:
+    """The reachability graph of a small scope with deadlocks, with their traces in red."""
+    if not result.deadlocks or not result.complete or (result.states or 0) > MAX_STATE_GRAPH:
+        return None
+    from pnc.analysis.analyse import close_model, close_module
+    from pnc.model.net import net_of
+    from pnc.reports import drawing
+
+    module = next((m for m in model.modules if m.name == result.name), None)
+    closed = close_model(model)[0] if result.scope == "model" else close_module(model, module)[0]
+    try:
+        graph = drawing.state_graph(net_of(closed), result.priorities if result.priorities == "filter" else "ignored")
+    except PncError:
+        return None
+    picture = drawing.reachability_picture(graph, f"reachability graph of {result.scope} {result.name}",
+                                           [dead.trace for dead in result.deadlocks])
+    return _net_figure(picture, "the reachability graph: deadlocks and the shortest trace to each in red")
+
+
+# --------------------------------------------------------------------------
+# Verdicts
+
+
+def _verdict(value) -> str:
+    return {True: "yes", False: "no", None: "unknown"}.get(value, str(value))
+
+
+def _rows(r: ScopeResult) -> list[Row]:
+    exploration = "complete" if r.complete else f"stopped ({r.stop_reason})"
+    rows = [Row("exploration", f"{exploration}: {r.explored_states:,} states in {r.seconds:.2f} s",
+                "" if r.complete else "unknown"),
+            Row("reachable markings", verdicts.count_text(r.states)),
+            Row("firings (edges)", verdicts.count_text(r.edges)),
+            Row("bounded", _verdict(r.bounded), _verdict(r.bounded), verdicts.bounds_text(r)),
+            Row("safe (1-bounded)", _verdict(r.safe), _verdict(r.safe)),
+            Row("deadlock-free", _verdict(r.deadlock_free), _verdict(r.deadlock_free),
+                f"{len(r.deadlocks)} listed below" if r.deadlocks else ""),
+            Row("dead transitions", verdicts.names_text(r.dead_transitions),
+                "unknown" if r.dead_transitions is None else ("no" if r.dead_transitions else "yes")),
+            Row("live (L4, every transition)", _verdict(r.live), _verdict(r.live),
+                "" if r.live is None or r.live or r.live_transitions is None
+                else f"{len(r.live_transitions)} of {r.transitions} transitions are live"),
+            Row("reversible", _verdict(r.reversible), _verdict(r.reversible)),
+            Row("home marking", _verdict(r.home_marking), _verdict(r.home_marking)),
+            Row("conservative", _verdict(r.conservative), _verdict(r.conservative))]
+    return rows
+
+
+def _equation(vector: dict, m0: dict[str, int] | None) -> str:
+    terms = " + ".join(name if weight == 1 else f"{weight}·{name}" for name, weight in vector.items())
+    if m0 is None:
+        return terms
+    return f"{terms} = {sum(weight * m0.get(name, 0) for name, weight in vector.items())}"
+
+
+def _steps(trace, spans) -> list[Step]:
+    steps = []
+    for name, where in zip(trace, list(spans) + [""] * (len(trace) - len(spans))):
+        steps.append(Step(name, where, _source_line(where)))
+    return steps
+
+
+def _source_line(where: str) -> str:
+    """The highlighted text of `file:line:col`, or "" when it cannot be read."""
+    try:
+        file, line, _ = where.rsplit(":", 2)
+        text = Path(file).read_text(encoding="utf-8").splitlines()[int(line) - 1]
+    except (ValueError, OSError, IndexError, UnicodeDecodeError):
+        return ""
+    return highlighted(text.strip()).rstrip("\n")
+
+
+def _approximations(r: ScopeResult) -> list[str]:
+    notes = []
+    if not r.complete:
+        notes.append(f"The exploration stopped ({r.stop_reason}) after {r.explored_states:,} states: verdicts that "
+                     "need the whole state space are unknown; bounds come from invariants where they are proven.")
+    if r.over_approximated:
+        notes.append(verdicts.skeleton_note(r))
+    if r.priorities == "ignored":
+        notes.append("Priorities (ip) are ignored: every enabled transition may fire, as while a higher one is "
+                     "busy firing; this over-approximates the timed model.")
+    elif r.priorities == "filter":
+        notes.append("Priorities (ip) filter: only the highest enabled priority fires (the classical rule).")
+    notes += [f"Environment: {note}" for note in r.closure]
+    return notes
+
+
+def _section(model: Model, r: ScopeResult, drawn_templates: dict[str, str], pictures: bool) -> Section:
+    module = next((m for m in model.modules if m.name == r.name), None) if r.scope == "module" else None
+    figure, see = _scope_figure(model, r, drawn_templates) if pictures else (None, None)
+    m0 = {p: t if isinstance(t, int) else len(t) for p, t in model.dynamics.m0}
+    section = Section(
+        anchor=f"{r.scope}-{_slug(r.name)}", heading=f"{r.scope} {r.name}", subtitle=_subtitle(module, r),
+        result=r, rows=_rows(r), figure=figure, see_figure=see,
+        deadlocks=[(", ".join(f"{p}={v}" for p, v in d.marking.items()) or "(empty)",
+                    _steps(d.trace, d.trace_spans)) for d in r.deadlocks],
+        omega=[(place, verdicts.pumping_text(pump)) for place, pump in (r.pumping or {}).items()],
+        invariants=[_equation(v, m0) for v in r.p_invariants],
+        t_invariants=[_equation(v, None) for v in r.t_invariants],
+        approximations=_approximations(r),
+        state_graph=_state_graph_figure(model, r) if pictures else None)
+    section.problem = any(row.verdict in ("no", "unknown") for row in section.rows)
+    return section
+
+
+def _subtitle(module: Module | None, r: ScopeResult) -> str:
+    parts = [f"{r.places} places, {r.transitions} transitions"]
+    if module is not None and module.instance_of:
+        parts.insert(0, f"{module.instance_of}({', '.join(text for _, text in module.arguments)})")
+    if module is not None and module.title:
+        parts.insert(0, module.title)
+    return " · ".join(parts)
+
+
+def _slug(name: str) -> str:
+    return "".join(c if c.isalnum() or c in "-_" else f"_{ord(c):x}" for c in name)
+
+
+def _sources(model: Model) -> list[tuple[str, str]]:
+    listed = []
+    for source in model.sources:
+        try:
+            text = Path(source.path).read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError):
+            continue
+        if source.path.endswith(".pn"):
+            listed.append((source.path, highlighted(text)))
+        else:
+            listed.append((source.path, html.escape(text)))
+    return listed
+
+
+def analysis_html(report: Report, model: Model, pictures: bool = True) -> str:
+    """The whole analysis report as one HTML page."""
+    drawn_templates: dict[str, str] = {}
+    ordered = sorted(report.results, key=lambda r: r.scope != "model")  # the composed model first
+    sections = [_section(model, r, drawn_templates, pictures) for r in ordered]
+    return _environment().get_template("report.html.j2").render(
+        kind="analysis", title=f"pnc analysis of {report.model}", version=report.pnc_version, model=model,
+        sections=sections, sources=_sources(model), css=_css(), run=None)
+
+
+# --------------------------------------------------------------------------
+# A simulation run
+
+
+@dataclass
+class RunSummary:
+    end: str
+    reason: str
+    events: int
+    marking: str
+    warnings: list[str]
+    figures: list[Figure]
+    trace: str
+    trace_lines: int
+
+
+def simulation_html(model: Model, run, trace: str, figures: list[Figure]) -> str:
+    """`pnc simulate --report`: the run's plots, its end, and the trace."""
+    from pnc.simulation.trajectory import format_decimal
+
+    events = [e for e in run.events if e.kind in ("start", "complete")]
+    summary = RunSummary(
+        end=format_decimal(run.end_time, model.precision), reason=run.reason, events=len(events),
+        marking=", ".join(f"{p}={n}" for p, n in run.marking) or "(empty)",
+        warnings=[line for line in trace.splitlines() if " warn " in line][:50],
+        figures=figures, trace="\n".join(trace.splitlines()[:2000]), trace_lines=len(trace.splitlines()))
+    return _environment().get_template("report.html.j2").render(
+        kind="simulation", title=f"pnc simulation of {model.name}", version=_version(), model=model,
+        sections=[], sources=_sources(model), css=_css(), run=summary)
+
+
+def _version() -> str:
+    from pnc.version import __version__
+
+    return __version__
