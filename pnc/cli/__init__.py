@@ -106,6 +106,13 @@ def build_parser() -> argparse.ArgumentParser:
                       help="for --reachability, as for pnc analyse")
     draw.set_defaults(handler=_command("draw"))
 
+    fmt = sub.add_parser("fmt", help="rewrite .pn files in pnc's canonical layout (comments kept)")
+    fmt.add_argument("paths", nargs="+", metavar="PATH", help=".pn files, or folders of them")
+    fmt.add_argument("--check", action="store_true",
+                     help="change nothing; exit 1 and name the files that are not in the canonical layout")
+    fmt.add_argument("--diff", action="store_true", help="change nothing; print what would change")
+    fmt.set_defaults(handler=_command("fmt"))
+
     compile_ = sub.add_parser("compile", help="generate the Python controller and the C header")
     compile_.add_argument("path")
     compile_.add_argument("-o", "--output", required=True, metavar="DIR", help="output directory")

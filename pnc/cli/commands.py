@@ -248,6 +248,56 @@ def _marking(model: Model, text: str | None) -> dict[str, int] | None:
 
 
 # --------------------------------------------------------------------------
+# pnc fmt
+
+
+def fmt(args) -> int:
+    """Every file is formatted (and proven to say the same) before any is
+    written; a syntax error anywhere writes nothing."""
+    from pathlib import Path
+
+    from pnc.frontend.layout import format_source, unified_diff
+    from pnc.output import write_all
+
+    files = _pn_files(args.paths)
+    changed: dict[Path, str] = {}
+    for path in files:
+        text = path.read_text(encoding="utf-8")
+        formatted = format_source(text, str(path))
+        if formatted != text:
+            changed[path] = formatted
+            if args.diff:
+                sys.stdout.write(unified_diff(text, formatted, str(path)))
+    if args.check or args.diff:
+        for path in changed:
+            if args.check:
+                print(f"{path}: not in the canonical layout (pnc fmt {path})", file=sys.stderr)
+        return EXIT_FAILED if changed else EXIT_OK
+    for path, text in changed.items():
+        write_all(path.parent, {path.name: text})
+        print(f"formatted {path}")
+    print(f"pnc fmt: {len(changed)} of {len(files)} file{'s' if len(files) != 1 else ''} changed", file=sys.stderr)
+    return EXIT_OK
+
+
+def _pn_files(paths: list[str]):
+    from pathlib import Path
+
+    files = []
+    for name in paths:
+        path = Path(name)
+        if path.is_dir():
+            files += sorted(path.rglob("*.pn"))
+        elif path.is_file():
+            files.append(path)
+        else:
+            raise error(f"pnc fmt: no such file or folder: {name}")
+    if not files:
+        raise error(f"pnc fmt: no .pn file in {', '.join(paths)}")
+    return files
+
+
+# --------------------------------------------------------------------------
 # pnc compile
 
 
