@@ -164,7 +164,7 @@ def _run_report(model: Model, run, args, pushed: dict[str, int]) -> str:
     places and variables), and for a humanoid its pose."""
     from pnc.reports import plots
     from pnc.reports.html import Figure, data_uri, simulation_html
-    from pnc.simulation.simulate import format_trace
+    from pnc.simulation.run import format_trace
 
     figures = []
     try:
