@@ -129,29 +129,36 @@ def python_controller(model: Model, base: str | None = None):
 
 
 def simulate(model: Model, *, until: int | None = None,
-             tokens: Mapping[str, list[TokenValue]] | None = None) -> Run:
+             tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=()) -> Run:
     """One run of the Python runtime over the model's IR (what `pnc simulate`
     prints): from the initial marking until `until` ticks (default: the
     model's `stop_at`, else DEFAULT_HORIZON_TU), after pushing `tokens`
-    (place name -> tokens, FIFO order) at time 0.  Run-time errors of the
-    model end the run with reason `error: ...`; they are not exceptions."""
+    (place name -> tokens, FIFO order) at time 0, with the plain tokens of
+    `arrivals` ((tick, place, count)) added at the beginning of their
+    instant.  Run-time errors of the model end the run with reason
+    `error: ...`; they are not exceptions."""
     from pnc.model.interface import default_until
     from pnc.simulation.run import run_controller
 
     if model.dynamics.semantics == "gpensim":
         # until ir's runtimes run GPenSIM's rules (issue 8), GPenSIM models run in the reference simulator's
         # GPenSIM loop, which tests/test_gpensim_oracle.py holds to GPenSIM's own traces
-        return reference_simulate(model, until=until, tokens=tokens)
+        return reference_simulate(model, until=until, tokens=tokens, arrivals=arrivals)
     program, controller = python_controller(model)
-    return run_controller(program, controller, default_until(model) if until is None else until, tokens)
+    return run_controller(program, controller, default_until(model) if until is None else until, tokens, arrivals)
 
 
 def reference_simulate(model: Model, *, until: int | None = None,
-                       tokens: Mapping[str, list[TokenValue]] | None = None) -> Run:
+                       tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=()) -> Run:
     """One run of the reference simulator (the oracle) with the model's run-time limits."""
     if model.dynamics.semantics == "gpensim":
-        from pnc.simulation.gpensim_loop import simulate_gpensim as run
-    else:
-        from pnc.simulation.reference import simulate as run
+        from pnc.errors import error
+        from pnc.simulation.gpensim_loop import simulate_gpensim
 
-    return run(model, limits(model), until=until, tokens=tokens)
+        if arrivals:
+            raise error("plain tokens at given times (--tokens PLACE@T) run under pnc's rules only",
+                        hint="add --semantics pnc")
+        return simulate_gpensim(model, limits(model), until=until, tokens=tokens)
+    from pnc.simulation.reference import simulate as run
+
+    return run(model, limits(model), until=until, tokens=tokens, arrivals=arrivals)

@@ -254,7 +254,7 @@ def test_gpensim_to_pn_and_pn_to_pnml_round_trips(tmp_path):
     (["check", "models/examples/nowhere.pn"], "no such file or directory"),
     (["simulate", "models/examples/mutex.pn", "--until", "soon"], "--until expects a non-negative time"),
     (["simulate", "models/examples/mutex.pn", "--until", "1.2345"], "at most 3 decimals"),
-    (["simulate", "models/examples/conveyor.pn", "--tokens", "pNowhere=x.csv"], "'pNowhere' is not a typed place"),
+    (["simulate", "models/examples/conveyor.pn", "--tokens", "pNowhere=x.csv"], "'pNowhere' is not a place of conveyor"),
     (["analyse", "models/examples/mutex.pn", "--require", "fast"], "unknown property 'fast'"),
 ])
 def test_misuse_is_a_clear_error(args, message):

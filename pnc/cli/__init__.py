@@ -72,8 +72,10 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--until", help="stop at this time in TU (default: the model's stop_at)")
     simulate.add_argument("--trace", help="write the trace to this file instead of stdout")
     simulate.add_argument("--commands", help="CSV of tokens to push into the model's command input place")
-    simulate.add_argument("--tokens", action="append", default=[], metavar="PLACE=CSV",
-                          help="CSV of tokens to push into a typed place (repeatable)")
+    simulate.add_argument("--tokens", action="append", default=[], metavar="PLACE=CSV|PLACE@T1,T2",
+                          help="tokens from outside (repeatable): a CSV of records pushed into a typed place at "
+                               "time 0; for a plain place, a CSV with columns time[,count], or PLACE@T1,T2,... (one "
+                               "token at each time in TU: a button press)")
     simulate.add_argument("--variables", metavar="CSV",
                           help="write every variable's values over time as CSV (one row per instant with a change)")
     simulate.add_argument("--angles", metavar="CSV", help="the same for the ranged variables only (the angles)")

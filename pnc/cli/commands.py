@@ -93,42 +93,52 @@ def simulate(args) -> int:
                   "does (MAX_LOOP)", file=sys.stderr)
         else:
             print(f"pnc: note: no --until and no stop_at; stopping at {DEFAULT_HORIZON_TU} TU", file=sys.stderr)
-    pushes = tokens_from_args(model, args)
-    run = run_model(model, until=until, tokens=pushes)
+    pushes, arrivals = tokens_from_args(model, args)
+    run = run_model(model, until=until, tokens=pushes, arrivals=arrivals)
     trace = format_trace(model, run)
     if args.trace:
         write_atomically(args.trace, trace)
     else:
         sys.stdout.write(trace)
-    _write_extras(model, run, args, {place: len(tokens) for place, tokens in pushes.items()})
+    added = [(0, place, len(tokens)) for place, tokens in pushes.items()] + arrivals
+    _write_extras(model, run, args, added)
     return EXIT_FAILED if run.reason.startswith("error") else EXIT_OK
 
 
-def tokens_from_args(model: Model, args) -> dict[str, list[TokenValue]]:
-    """The tokens `--commands CSV` and `--tokens PLACE=CSV` push at time 0."""
-    from pnc.frontend.tokens import read_tokens_csv
+def tokens_from_args(model: Model, args):
+    """(pushes, arrivals): the records `--commands CSV` and `--tokens PLACE=CSV`
+    push at time 0 (place -> tokens), and the plain tokens of
+    `--tokens PLACE@T1,T2` or `--tokens PLACE=CSV` (time, count) on an
+    untyped place, as (tick, place, count) in time order."""
+    from pnc.frontend.tokens import arrival_times, read_arrivals_csv, read_tokens_csv
     from pnc.model.interface import command_place
 
     pushes: dict[str, list[TokenValue]] = {}
+    arrivals = []
     if getattr(args, "commands", None):
         place = command_place(model)
         pushes.setdefault(place, []).extend(read_tokens_csv(model, place, args.commands))
+    typed = {p.name for p in model.places if p.token_type}
     for item in getattr(args, "tokens", None) or []:
+        at, equals = item.find("@"), item.find("=")
+        if at > 0 and (equals < 0 or at < equals):
+            arrivals += arrival_times(model, item[:at], item[at + 1:])
+            continue
         place, sep, path = item.partition("=")
         if not sep or not path:
-            raise error(f"--tokens expects PLACE=CSV, got {item!r}")
-        typed = [p.name for p in model.places if p.token_type]
-        if place not in typed:
-            raise error(f"--tokens: '{place}' is not a typed place of {model.name}", hint=did_you_mean(place, typed))
-        pushes.setdefault(place, []).extend(read_tokens_csv(model, place, path))
-    return pushes
+            raise error(f"--tokens expects PLACE=CSV or PLACE@T1,T2,..., got {item!r}")
+        if place in typed:
+            pushes.setdefault(place, []).extend(read_tokens_csv(model, place, path))
+        else:
+            arrivals += read_arrivals_csv(model, place, path)
+    return pushes, sorted(arrivals)
 
 
 def _names(text: str | None) -> list[str]:
     return [name.strip() for name in (text or "").split(",") if name.strip()]
 
 
-def _write_extras(model: Model, run, args, pushed: dict[str, int]) -> None:
+def _write_extras(model: Model, run, args, added) -> None:
     from pnc.frontend.tokens import parse_time
 
     if getattr(args, "angles", None):
@@ -142,7 +152,7 @@ def _write_extras(model: Model, run, args, pushed: dict[str, int]) -> None:
     if getattr(args, "plot", None):
         from pnc.reports.plots import plot_run
 
-        plot_run(model, run, args.plot, _names(args.places), _names(args.plot_variables), pushed,
+        plot_run(model, run, args.plot, _names(args.places), _names(args.plot_variables), added,
                  _names(args.transitions))
     elif not getattr(args, "report", None) and any(getattr(args, name, None)
                                                    for name in ("places", "plot_variables", "transitions")):
@@ -151,7 +161,7 @@ def _write_extras(model: Model, run, args, pushed: dict[str, int]) -> None:
     if getattr(args, "report", None):
         from pnc.output import write_atomically
 
-        write_atomically(args.report, _run_report(model, run, args, pushed))
+        write_atomically(args.report, _run_report(model, run, args, added))
     if getattr(args, "pose", None):
         from pnc.reports.plots import plot_pose
 
@@ -159,7 +169,7 @@ def _write_extras(model: Model, run, args, pushed: dict[str, int]) -> None:
         plot_pose(model, run, args.pose, times)
 
 
-def _run_report(model: Model, run, args, pushed: dict[str, int]) -> str:
+def _run_report(model: Model, run, args, added) -> str:
     """The HTML page of a run: the same plot as --plot (the same choice of
     places and variables), and for a humanoid its pose."""
     from pnc.reports import plots
@@ -168,9 +178,9 @@ def _run_report(model: Model, run, args, pushed: dict[str, int]) -> str:
 
     figures = []
     try:
-        selection = plots.choose(model, run, _names(args.places), _names(args.plot_variables), pushed,
+        selection = plots.choose(model, run, _names(args.places), _names(args.plot_variables), added,
                                  _names(args.transitions))
-        figure = plots.run_figure(model, run, selection, pushed)
+        figure = plots.run_figure(model, run, selection, added)
         figures.append(Figure("tokens and variables over time", data_uri(plots.figure_bytes(figure), "image/png")))
         if plots.has_pose(model):
             figures.append(Figure("the pose at the ends of the movements (forward kinematics)",

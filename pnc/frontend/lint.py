@@ -7,6 +7,7 @@ from fractions import Fraction
 
 from pnc.errors import Diagnostic, PncError
 from pnc.model import Literal, Model
+from pnc.model.interface import input_places
 
 
 def model_warnings(model: Model, used_variables: set[str]) -> list[Diagnostic]:
@@ -28,11 +29,11 @@ def _unconnected(model: Model) -> list[Diagnostic]:
 
 def _never_enabled(model: Model) -> list[Diagnostic]:
     """A transition with an (untyped) input place that starts empty and that
-    no transition ever fills can never fire.  Typed places are skipped: their
-    tokens come from outside (pushed commands)."""
+    no transition ever fills can never fire.  Typed places and `in` ports
+    are skipped: their tokens come from outside (pushed commands, a button)."""
     produced = {a.target for a in model.arcs if not a.inhibitor}
     initial = {place for place, tokens in model.dynamics.m0 if tokens}
-    typed = {p.name for p in model.places if p.token_type}
+    typed = {p.name for p in model.places if p.token_type} | set(input_places(model))
     places = {p.name for p in model.places}
     warnings, reported = [], set()
     for arc in model.arcs:

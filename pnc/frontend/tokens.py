@@ -139,3 +139,82 @@ def parse_time(text: str, precision: int, what: str = "--until") -> int:
     if value is None or value < 0:
         raise error(f"{what} expects a non-negative time in TU with at most {precision} decimals, got {text!r}")
     return value
+
+
+# --------------------------------------------------------------------------
+# Plain tokens at given times (a button press): `--tokens PLACE@T1,T2` and
+# `--tokens PLACE=CSV` for an untyped place, the CSV having a `time` column
+# (TU) and an optional `count` column (default 1).
+
+#: (tick, untyped place, count): tokens that arrive at the start of that instant
+Arrival = tuple[int, str, int]
+
+
+def untyped_place(model: Model, place: str, option: str = "--tokens") -> str:
+    plain = [p.name for p in model.places if not p.token_type]
+    if place not in plain:
+        known = [p.name for p in model.places]
+        what = "a typed place (its tokens are records: PLACE=CSV of records)" if place in known else "not a place"
+        raise error(f"{option}: '{place}' is {what} of {model.name}", hint=did_you_mean(place, plain))
+    return place
+
+
+def arrival_times(model: Model, place: str, times: str) -> list[Arrival]:
+    """`PLACE@T1,T2,...`: one token at each time (a time twice: two tokens)."""
+    untyped_place(model, place)
+    found = [(parse_time(t, model.precision, f"--tokens {place}@"), place, 1) for t in times.split(",") if t.strip()]
+    if not found:
+        raise error(f"--tokens {place}@ needs at least one time, like {place}@5,12.5")
+    return sorted(found)
+
+
+def read_arrivals_csv(model: Model, place: str, path: str | Path) -> list[Arrival]:
+    """An untyped place's CSV: a `time` column (TU) and an optional `count`."""
+    untyped_place(model, place)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as problem:
+        raise error(f"cannot read token file {path}: {problem}") from None
+    header: dict[str, int] | None = None
+    found: list[Arrival] = []
+    for number, line in enumerate(text.splitlines(), 1):
+        cells = _cells(line)
+        if not cells:
+            continue
+        if header is None:
+            header = _arrival_header(cells, str(path), number)
+            continue
+        if len(cells) != len(header):
+            raise error(f"expected {len(header)} cells (as in the header), got {len(cells)}", Span(str(path), number, 1))
+        found.append(_arrival(model, place, header, cells, str(path), number))
+    if header is None:
+        raise error(f"missing header row (expected time, and optionally count: {place} holds plain tokens)",
+                    Span(str(path), 1, 1))
+    return sorted(found)
+
+
+def _arrival_header(cells, path: str, number: int) -> dict[str, int]:
+    names = [name for name, _ in cells]
+    for name, column in cells:
+        if name not in ("time", "count") or names.count(name) > 1:
+            raise error(f"unexpected column '{name}': a file of plain tokens has the columns time and count",
+                        Span(path, number, column, number, column + len(name)), did_you_mean(name, ["time", "count"]))
+    if "time" not in names:
+        raise error("missing column time", Span(path, number, 1), "the header is: time, count")
+    return {name: i for i, name in enumerate(names)}
+
+
+def _arrival(model: Model, place: str, header: dict[str, int], cells, path: str, number: int) -> Arrival:
+    text, column = cells[header["time"]]
+    ticks = parse_fixed(text, model.precision)
+    if ticks is None or ticks < 0:
+        raise error(f"time expects a non-negative number of TU with at most {model.precision} decimals, got '{text}'",
+                    Span(path, number, column, number, column + max(1, len(text))))
+    count = 1
+    if "count" in header:
+        text, column = cells[header["count"]]
+        if not (text.isascii() and text.isdigit()):
+            raise error(f"count expects a whole number of tokens, got '{text}'",
+                        Span(path, number, column, number, column + max(1, len(text))))
+        count = int(text)
+    return ticks, place, count

@@ -91,7 +91,7 @@ class Selection:
 
 
 def choose(model: Model, run, places: list[str] | None = None, variables: list[str] | None = None,
-           pushed: dict[str, int] | None = None, transitions: list[str] | None = None) -> Selection:
+           added=(), transitions: list[str] | None = None) -> Selection:
     """The names asked for (checked, with "did you mean"), or by default:
     the ranged variables that moved, when some did (what a model declares a
     range for is what it is about: a robot's angles, not its counters);
@@ -108,7 +108,7 @@ def choose(model: Model, run, places: list[str] | None = None, variables: list[s
     ranged = [v for v in moved if v in ranged_variables(model)]
     if ranged:
         return Selection((), tuple(ranged[:DEFAULT_MAX_PANELS]))
-    counts = token_trajectories(model, run, pushed)
+    counts = token_trajectories(model, run, added)
     changed = [p.name for p in model.places if any(n != counts[p.name][0][1] for _, n in counts[p.name])]
     return Selection(tuple(changed) if len(changed) <= DEFAULT_MAX_PANELS else (), tuple(moved[:DEFAULT_MAX_PANELS]))
 
@@ -128,7 +128,7 @@ def _variable(model: Model, name: str) -> Variable:
                 hint=did_you_mean(name, [v.name for v in model.variables]))
 
 
-def run_figure(model: Model, run, selection: Selection, pushed: dict[str, int] | None = None):
+def run_figure(model: Model, run, selection: Selection, added=()):
     """A matplotlib figure: the tokens of the selected places in one panel
     (GPenSIM's plotp), then a panel per selected variable."""
     plt = _pyplot()
@@ -147,7 +147,7 @@ def run_figure(model: Model, run, selection: Selection, pushed: dict[str, int] |
                        ha="center", va="center", transform=column[0].transAxes)
     if lanes:
         _draw_firings(column.pop(0), model, run, lanes, end)
-    counts = token_trajectories(model, run, pushed) if places else {}
+    counts = token_trajectories(model, run, added) if places else {}
     for group in groups:
         _draw_tokens(column.pop(0), model, counts, group, end)
     chosen = trajectories(model, run, selection.variables)
@@ -163,12 +163,12 @@ def run_figure(model: Model, run, selection: Selection, pushed: dict[str, int] |
 
 
 def plot_run(model: Model, run, path: str | Path, places: list[str] | None = None,
-             variables: list[str] | None = None, pushed: dict[str, int] | None = None,
+             variables: list[str] | None = None, added=(),
              transitions: list[str] | None = None) -> None:
     """`pnc simulate --plot FILE [--places P,...] [--plot-variables V,...] [--transitions T,...]`."""
     fmt = _format_of(path)
     plt = _pyplot()
-    figure = run_figure(model, run, choose(model, run, places, variables, pushed, transitions), pushed)
+    figure = run_figure(model, run, choose(model, run, places, variables, added, transitions), added)
     _save(figure, path, fmt)
     plt.close(figure)
 

@@ -287,6 +287,50 @@ class Program:
             raise SystemExit("%s:1: missing header row" % path)
         return tokens
 
+    def read_arrivals(self, place, times):
+        """`PLACE@T1,T2`: (tick, place, 1) per time, for a plain place."""
+        self._plain(place)
+        found = []
+        for text in (t.strip() for t in times.split(",")):
+            tick = _parse_fixed(text, self.precision)
+            if tick is None or tick < 0:
+                raise APIError("--tokens %s@: %r is not a time in TU with at most %d decimals"
+                               % (place, text, self.precision))
+            found.append((tick, place, 1))
+        return found
+
+    def read_arrivals_csv(self, place, path):
+        """A plain place's CSV: a `time` column (TU), an optional `count` (the rules of pnc.frontend.tokens)."""
+        self._plain(place)
+        found, header = [], None
+        with open(path, encoding="utf-8") as handle:
+            for number, raw_line in enumerate(handle, 1):
+                line = raw_line.split("#", 1)[0].strip()
+                if not line:
+                    continue
+                cells = [cell.strip() for cell in line.split(",")]
+                if header is None:
+                    if "time" not in cells or any(c not in ("time", "count") for c in cells):
+                        raise SystemExit("%s:%d: the header of plain tokens is: time, count" % (path, number))
+                    header = cells
+                    continue
+                if len(cells) != len(header):
+                    raise SystemExit("%s:%d: expected %d cells, got %d" % (path, number, len(header), len(cells)))
+                row = dict(zip(header, cells, strict=True))
+                tick = _parse_fixed(row["time"], self.precision)
+                count = row.get("count", "1")
+                if tick is None or tick < 0 or not count.isdigit():
+                    raise SystemExit("%s:%d: bad time or count" % (path, number))
+                found.append((tick, place, int(count)))
+        if header is None:
+            raise SystemExit("%s:1: missing header row" % path)
+        return found
+
+    def _plain(self, place):
+        p = self.place(place)
+        if p in self.typed:
+            raise APIError("--tokens: %s holds %s records, not plain tokens" % (place, self.place_records[p]))
+
     def _cell(self, text, kind, enum, path, number, low=None, high=None):
         if kind == "enum":
             lowered = [m.lower() for m in self.enum_members[enum]]
@@ -493,6 +537,16 @@ class Controller:
     def run_until_ticks(self, until):
         while self.step(until):
             pass
+        return self.error is None
+
+    def advance_to(self, ticks):
+        """Process every instant strictly before `ticks`, then hold the clock
+        at `ticks`: tokens pushed or added now arrive at the very beginning
+        of that instant (a button pressed at a known time)."""
+        self.run_until_ticks(ticks)
+        if self.error is None and (self.idle or self.now > ticks):
+            self.now = ticks  # nothing was due in between
+            self._candidates |= self.program.clock_mask
         return self.error is None
 
     def step(self, until):
@@ -711,7 +765,8 @@ def run_main(program, controller_class, argv=None):
     """`python <model>.py --until T [--tokens PLACE=CSV]... [--commands CSV]`: print the trace."""
     parser = argparse.ArgumentParser(description="Run the generated controller and print its trace.")
     parser.add_argument("--until", help="stop time in TU (default: the model's stop_at)")
-    parser.add_argument("--tokens", action="append", default=[], metavar="PLACE=CSV")
+    parser.add_argument("--tokens", action="append", default=[], metavar="PLACE=CSV|PLACE@T1,T2",
+                        help="records for a typed place; for a plain place, a CSV of time[,count] or the times")
     parser.add_argument("--commands", help="CSV of tokens for the command input place")
     args = parser.parse_args(argv)
     until = program.default_until if args.until is None else _parse_fixed(args.until, program.precision)
@@ -720,19 +775,32 @@ def run_main(program, controller_class, argv=None):
     controller = controller_class()
     out = sys.stdout
     controller.trace = lambda line: out.write(line + "\n")
-    pushes = []
+    pushes, arrivals = [], []
     if args.commands:
         if program.command_place is None:
             parser.error("this model has no command input place; use --tokens PLACE=CSV")
         pushes.append((program.command_place, args.commands))
     for item in args.tokens:
-        place, _, path = item.partition("=")
-        if place not in program.places or program.places.index(place) not in program.typed:
-            parser.error("--tokens: %r is not a typed place" % place)
-        pushes.append((place, path))
+        at = item.find("@") if "@" in item and ("=" not in item or item.find("@") < item.find("=")) else -1
+        place = item[:at] if at >= 0 else item.partition("=")[0]
+        if place not in program.places:
+            parser.error("--tokens: %r is not a place%s" % (place, _close(place, program.places)))
+        if at >= 0 or program.places.index(place) not in program.typed:
+            try:
+                arrivals += program.read_arrivals(place, item[at + 1:]) if at >= 0 else \
+                    program.read_arrivals_csv(place, item.partition("=")[2])
+            except APIError as problem:
+                parser.error(str(problem))
+        else:
+            pushes.append((place, item.partition("=")[2]))
     for place, path in pushes:
         for token in program.read_tokens_csv(place, path):
             controller.push(place, token)
+    for tick, place, count in sorted(arrivals):
+        if tick >= until:
+            break
+        controller.advance_to(tick)
+        controller.add_tokens(place, count)
     controller.run_until_ticks(until)
     controller.finish(until)
     return 0

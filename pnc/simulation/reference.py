@@ -66,6 +66,7 @@ class Simulator:
         self.events: list[Event] = []
         self.pending_error: str | None = None
         self._enabled: list[bool] | None = None
+        self.arrivals: list[tuple[int, str, int]] = []  # plain tokens due later: (tick, place, count)
 
     # ---- the environment ------------------------------------------------
     def push(self, place: str, tokens: list[TokenValue]) -> None:
@@ -77,6 +78,20 @@ class Simulator:
                 self.queues[p].append(token)
                 self.counts[p] += 1
                 self._enabled = None
+
+    def add_tokens(self, place: str, count: int) -> None:
+        p = self.place_index[place]
+        if self.pending_error is None and not self._room(p, count):
+            self.pending_error = f"token count overflow in {place}"
+        if self.pending_error is None:
+            self.counts[p] += count
+            self._enabled = None
+
+    def _arrive(self) -> None:
+        """The tokens due now arrive at the very beginning of the instant."""
+        while self.arrivals and self.arrivals[0][0] <= self.now:
+            _, place, count = self.arrivals.pop(0)
+            self.add_tokens(place, count)
 
     # ---- the run --------------------------------------------------------
     def run(self) -> Run:
@@ -97,6 +112,9 @@ class Simulator:
         if self.pending_error is not None:
             return "error: " + self.pending_error
         while self.now < self.until:
+            self._arrive()
+            if self.pending_error is not None:
+                return "error: " + self.pending_error
             try:
                 self._instant()
             except RunError as problem:
@@ -109,6 +127,8 @@ class Simulator:
 
     def _next_instant(self) -> int | None:
         times = [f.completion for f in self.firing if f is not None]
+        if self.arrivals:  # an arrival is an event: the clock stops there
+            times.append(self.arrivals[0][0])
         if any(self.clock_dependent):
             times += [w for t in range(len(self.firing)) if (w := self._clock_wake(t)) is not None]
         return min(times) if times else None
@@ -291,21 +311,24 @@ def _row(row: np.ndarray) -> tuple[tuple[int, int], ...]:
 
 
 def simulate(model: Model, limits: Limits, *, until: int | None = None,
-             tokens: Mapping[str, list[TokenValue]] | None = None) -> Run:
+             tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=()) -> Run:
     """Run `model` with the run-time `limits` (pnc.ir.limits.run_limits: the
     same queue capacities and counter widths as the generated code) from its
     initial marking until `until` ticks (default: its `stop_at`, else
     DEFAULT_HORIZON_TU), after pushing `tokens` (place name -> tokens, FIFO
-    order) at time 0.  Run-time errors of the model end the run with reason
-    `error: ...`; they are not exceptions."""
+    order) at time 0, and with plain tokens `arrivals` ((tick, place, count))
+    added at the very beginning of their instant.  Run-time errors of the
+    model end the run with reason `error: ...`; they are not exceptions."""
     if model.dynamics.semantics != "pnc":
         raise ValueError("a model under GPenSIM's rules runs in pnc.simulation.gpensim_loop (pnc.pipeline.simulate "
                          "chooses)")
-    return run_simulator(Simulator(model, limits, default_until(model) if until is None else until), tokens)
+    return run_simulator(Simulator(model, limits, default_until(model) if until is None else until), tokens, arrivals)
 
 
-def run_simulator(simulator: Simulator, tokens: Mapping[str, list[TokenValue]] | None) -> Run:
-    """Push `tokens` (place name -> tokens, FIFO order) at time 0, then run."""
+def run_simulator(simulator: Simulator, tokens: Mapping[str, list[TokenValue]] | None, arrivals=()) -> Run:
+    """Push `tokens` (place name -> tokens, FIFO order) at time 0, schedule
+    the plain `arrivals`, then run."""
     for place, values in (tokens or {}).items():
         simulator.push(place, list(values))
+    simulator.arrivals = sorted(a for a in arrivals if a[0] < simulator.until)  # none at or after the end
     return simulator.run()

@@ -47,14 +47,20 @@ class Run:
 
 
 def run_controller(program: Program, controller_class, until: int,
-                   tokens: Mapping[str, list[TokenValue]] | None = None) -> Run:
-    """Push `tokens` at time 0 into a new controller, run it until `until`
+                   tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=()) -> Run:
+    """Push `tokens` at time 0 into a new controller, add the plain tokens of
+    `arrivals` ((tick, place, count)) at their times, run it until `until`
     ticks and finish it (its `end` and `marking` events)."""
     controller = controller_class()
     enums = {(e.name, m): i for e in program.enums for i, (m, _) in enumerate(e.members)}
     for place, values in (tokens or {}).items():
         for token in values:
             controller.push(place, tuple(_raw(enums, v) for v in token.values))
+    for tick, place, count in sorted(arrivals):
+        if tick >= until:
+            break
+        controller.advance_to(tick)
+        controller.add_tokens(place, count)
     controller.run_until_ticks(until)
     controller.finish(until)
     values = _Values(program)

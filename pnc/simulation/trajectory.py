@@ -148,16 +148,18 @@ def plotted_value(variable: Variable, value: Value, model: Model) -> float:
     return float(value)
 
 
-def token_trajectories(model: Model, run, pushed: dict[str, int] | None = None) -> dict[str, tuple]:
-    """place -> ((tick, tokens), ...): the initial marking plus the tokens
-    `pushed` at time 0, then a point after every instant at which the count
-    changed (inputs leave when a firing starts, outputs arrive when it
-    completes).  Its last points agree with the run's final marking line."""
+def token_trajectories(model: Model, run, added=()) -> dict[str, tuple]:
+    """place -> ((tick, tokens), ...): the initial marking, then a point
+    after every instant at which the count changed: tokens `added` from
+    outside ((tick, place, count), at the beginning of their instant), inputs
+    leaving when a firing starts, outputs arriving when it completes.  Its
+    last points agree with the run's final marking line."""
     counts = {p.name: 0 for p in model.places}
     for place, tokens in model.dynamics.m0:
         counts[place] += tokens if isinstance(tokens, int) else len(tokens)
-    for place, n in (pushed or {}).items():
-        counts[place] += n
+    outside = sorted(added)
+    while outside and outside[0][0] == 0:
+        counts[outside[0][1]] += outside.pop(0)[2]
     taken: dict[str, list[tuple[str, int]]] = {t.name: [] for t in model.transitions}
     given: dict[str, list[tuple[str, int]]] = {t.name: [] for t in model.transitions}
     for arc in model.arcs:
@@ -165,18 +167,26 @@ def token_trajectories(model: Model, run, pushed: dict[str, int] | None = None) 
             (taken[arc.target] if arc.target in taken else given[arc.source]).append(
                 (arc.source if arc.target in taken else arc.target, arc.weight))
     points = {place: [(0, n)] for place, n in counts.items()}
+
+    def change(place: str, tick: int, delta: int) -> None:
+        counts[place] += delta
+        series = points[place]
+        if series[-1][0] == tick:
+            series[-1] = (tick, counts[place])
+        else:
+            series.append((tick, counts[place]))
+
     for event in run.events:
+        while outside and event.kind in ("start", "complete", "end") and (
+                outside[0][0] <= event.time if event.kind != "end" else outside[0][0] < event.time):
+            tick, place, count = outside.pop(0)
+            change(place, tick, count)
         moves = taken if event.kind == "start" else given if event.kind == "complete" else None
         if moves is None:
             continue
         sign = -1 if event.kind == "start" else 1
         for place, weight in moves.get(event.transition, ()):
-            counts[place] += sign * weight
-            series = points[place]
-            if series[-1][0] == event.time:
-                series[-1] = (event.time, counts[place])
-            else:
-                series.append((event.time, counts[place]))
+            change(place, event.time, sign * weight)
     return {place: tuple(series) for place, series in points.items()}
 
 
