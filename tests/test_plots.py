@@ -125,3 +125,35 @@ def test_unknown_names_are_clear_errors(tmp_path, capsys):
     assert main(["simulate", traffic, "--plot", str(tmp_path / "x.jpg")]) == 2
     assert "must end in .png, .svg or .pdf" in capsys.readouterr().err
     assert not list(tmp_path.iterdir())
+
+
+def test_the_pose_animation_is_a_gif_of_the_whole_run(tmp_path):
+    from PIL import Image
+
+    from pnc.reports.plots import animate_pose, animation_ticks
+
+    source = """
+    module arm { places p, q; transitions tUp; arcs { p -> tUp -> q; }
+                 var HN.alpha: fixed = 0 in -70 .. 70 unit "°"; var TR.beta: fixed = 0 in -40 .. 40 unit "°"; }
+    logic tUp { on complete { HN.alpha = 30; TR.beta = -20; } }
+    dynamics { m0 = { p: 1 }; ft = { tUp: 4 }; stop_at = 10; }
+    """
+    model = load_text(source, "arm.pn").model
+    run = simulate(model)
+    ticks = animation_ticks(model, run, frames=5)
+    assert ticks[0] == 0 and 4000 in ticks and ticks == sorted(set(ticks))  # the movement's end is a frame
+    for name in ("a.gif", "b.gif"):
+        animate_pose(model, run, tmp_path / name, frames=5)
+    assert (tmp_path / "a.gif").read_bytes() == (tmp_path / "b.gif").read_bytes()
+    with Image.open(tmp_path / "a.gif") as film:
+        assert film.n_frames == len(ticks)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.gif", "b.gif"]  # no scratch file left
+
+
+def test_an_animation_needs_a_humanoid_and_a_gif(tmp_path):
+    from pnc.errors import PncError
+    from pnc.reports.plots import animate_pose
+
+    model = load_text(COUNTER, "m.pn").model
+    with pytest.raises(PncError, match="has none of its joint angles"):
+        animate_pose(model, simulate(model), tmp_path / "x.gif")

@@ -90,6 +90,7 @@ def build_parser() -> argparse.ArgumentParser:
                           help="write one self-contained HTML page: the plots of the run, its end, the trace")
     simulate.add_argument("--pose", help="draw the pose (stick figure) at chosen times to this PNG")
     simulate.add_argument("--pose-times", default="", help="comma-separated times for --pose")
+    simulate.add_argument("--pose-animation", metavar="GIF", help="the pose moving through the whole run, as a GIF")
     _semantics_options(simulate)
     simulate.set_defaults(handler=_command("simulate"))
 

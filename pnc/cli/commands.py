@@ -167,6 +167,10 @@ def _write_extras(model: Model, run, args, added) -> None:
 
         times = [parse_time(t, model.precision, "--pose-times") for t in args.pose_times.split(",") if t.strip()]
         plot_pose(model, run, args.pose, times)
+    if getattr(args, "pose_animation", None):
+        from pnc.reports.plots import animate_pose
+
+        animate_pose(model, run, args.pose_animation)
 
 
 def _run_report(model: Model, run, args, added) -> str:

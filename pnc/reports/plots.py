@@ -433,3 +433,80 @@ def _draw_view(axis, links, view: tuple[int, float]) -> None:
     axis.set_aspect("equal")
     axis.set_xticks([])
     axis.set_yticks([])
+
+
+# --------------------------------------------------------------------------
+# The pose over the whole run: an animated GIF
+
+#: an animation has about this many frames, whatever the run's length
+ANIMATION_FRAMES = 120
+
+
+def animation_ticks(model: Model, run, frames: int = ANIMATION_FRAMES) -> list[int]:
+    """Evenly spaced times from 0 to the run's end (its last movement if the
+    run ends much later), always including the end of every movement."""
+    end = _end_tick(run)
+    moves = [t for trajectory in trajectories(model, run).values() for t in movement_ends(trajectory)]
+    if moves:
+        end = min(end, max(moves) + max(1, end // 20))
+    step = _nice_step(end / max(1, frames - 1))
+    return sorted(set(range(0, end + 1, step)) | {t for t in moves if t <= end} | {end})
+
+
+def _nice_step(at_least: float) -> int:
+    """The smallest 1, 2 or 5 times a power of ten (ticks) of at least `at_least`."""
+    scale = 1
+    while True:
+        for factor in (1, 2, 5):
+            if factor * scale >= at_least:
+                return factor * scale
+        scale *= 10
+
+
+def animate_pose(model: Model, run, path: str | Path, frames: int = ANIMATION_FRAMES) -> None:
+    """`pnc simulate --pose-animation FILE.gif`: the stick figure, front and
+    side view, moving through the run (one frame per time step, 10 per
+    second of film), with the clock and the angles that are not 0."""
+    if not has_pose(model):
+        raise error(f"--pose-animation draws a humanoid, but {model.name} has none of its joint angles",
+                    hint="name the angles as models/humanoid does: HN.alpha, TR.beta, LF.gamma, ...")
+    if Path(path).suffix.lower() != ".gif":
+        raise error(f"cannot animate into '{path}': the file name must end in .gif")
+    plt = _pyplot()
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    angles = trajectories(model, run)
+    ticks = animation_ticks(model, run, frames)
+    figure, (front, side) = plt.subplots(1, 2, figsize=(5.6, 3.9))
+
+    def draw(tick: int):
+        values = {name: to_units(t.value_at(tick), model) for name, t in angles.items()}
+        links = forward_kinematics(values)
+        for axis, view, title in ((front, FRONT, "front"), (side, SIDE, "side (robot's right)")):
+            axis.clear()
+            _draw_view(axis, links, view)
+            axis.set_title(title, fontsize="small")
+        side.set_xlabel(_moved_label(values), fontsize="x-small")
+        figure.suptitle(f"{model.name}: t = {format_decimal(tick, model.precision)} TU", fontsize="medium")
+        figure.subplots_adjust(left=0.03, right=0.97, top=0.86, bottom=0.12, wspace=0.08)
+        return []
+
+    film = FuncAnimation(figure, draw, frames=ticks, blit=False)
+    with _temporary(Path(path)) as scratch:
+        film.save(scratch, writer=PillowWriter(fps=10), dpi=80)
+        write_atomically(path, scratch.read_bytes())
+    plt.close(figure)
+
+
+class _temporary:
+    """A scratch file beside the target, removed afterwards (PillowWriter
+    writes to a path; the target itself is written atomically)."""
+
+    def __init__(self, target: Path):
+        self.path = target.with_name(f".{target.name}.frames.gif")
+
+    def __enter__(self) -> Path:
+        return self.path
+
+    def __exit__(self, *exc) -> None:
+        self.path.unlink(missing_ok=True)
