@@ -53,3 +53,16 @@ def test_the_readme_language_example_prints_the_trace_it_shows(tmp_path):
     cut = shown.index("...")
     assert printed[:cut] == shown[:cut] and printed[-(len(shown) - cut - 1):] == shown[cut + 1:]
     assert run.stderr == ""
+
+
+def test_every_picture_the_docs_show_is_there():
+    """docs/ shows the humanoid's modules, a reachability graph with a witness,
+    the pose animation and a tokens-over-time plot (issue 11), and every
+    picture a page links to exists."""
+    linked = set()
+    for doc in [DOCS.parent / "README.md", *DOCS.glob("*.md")]:
+        for target in re.findall(r"\]\((img/[^)\s]+)\)", doc.read_text(encoding="utf-8")):
+            assert (DOCS / target).is_file(), f"{doc.name} links to a missing {target}"
+            linked.add(target)
+    assert {"img/humanoid.svg", "img/humanoid.AngleAxis.svg", "img/philosophers_reachability.svg",
+            "img/humanoid_figure5_pose.gif", "img/traffic_light_phases.png", "img/timed_phase.png"} <= linked

@@ -75,6 +75,7 @@ class Section:
     approximations: list[str] = field(default_factory=list)
     state_graph: Figure | None = None
     problem: bool = False
+    places_only: bool = False  # a module of shared places: nothing of its own to verify
 
 
 def _environment() -> jinja2.Environment:
@@ -234,6 +235,11 @@ def _section(model: Model, r: ScopeResult, drawn_templates: dict[str, str], pict
         t_invariants=[_equation(v, None) for v in r.t_invariants],
         approximations=_approximations(r),
         state_graph=_state_graph_figure(model, r) if pictures else None)
+    section.places_only = r.transitions == len(r.environment)
+    if section.places_only:
+        section.rows = [row for row in section.rows if row.label in ("exploration", "bounded", "safe (1-bounded)")]
+        section.approximations.insert(0, "This module has places only (shared with the modules that use them): "
+                                         "deadlock, liveness and reversibility are verdicts of the modules around it.")
     section.problem = any(row.verdict in ("no", "unknown") for row in section.rows)
     return section
 
