@@ -185,7 +185,8 @@ def read_arrivals_csv(model: Model, place: str, path: str | Path) -> list[Arriva
             header = _arrival_header(cells, str(path), number)
             continue
         if len(cells) != len(header):
-            raise error(f"expected {len(header)} cells (as in the header), got {len(cells)}", Span(str(path), number, 1))
+            raise error(f"expected {len(header)} cells (as in the header), got {len(cells)}",
+                        Span(str(path), number, 1))
         found.append(_arrival(model, place, header, cells, str(path), number))
     if header is None:
         raise error(f"missing header row (expected time, and optionally count: {place} holds plain tokens)",

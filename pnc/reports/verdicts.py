@@ -73,8 +73,8 @@ def _scope_text(r: ScopeResult) -> list[str]:
     lines.append(f"  live (L4, every transition): {_verdict(r.live)}{live_note}")
     lines.append(f"  reversible: {_verdict(r.reversible)}   home marking: {_verdict(r.home_marking)}"
                  + ("" if r.terminal_components is None else f"   terminal SCCs: {r.terminal_components}"))
-    lines.append(f"  P-invariants: {len(r.p_invariants)}{'' if r.invariants_complete.get('p', True) else ' (search capped)'}"
-                 f"   T-invariants: {len(r.t_invariants)}{'' if r.invariants_complete.get('t', True) else ' (search capped)'}"
+    capped = {kind: "" if r.invariants_complete.get(kind, True) else " (search capped)" for kind in "pt"}
+    lines.append(f"  P-invariants: {len(r.p_invariants)}{capped['p']}   T-invariants: {len(r.t_invariants)}{capped['t']}"
                  f"   conservative: {_verdict(r.conservative)}")
     for note in r.closure:
         lines.append(f"  environment: {note}")
@@ -136,8 +136,8 @@ def render_markdown(report: Report) -> str:
            "| --- | --- | --- | ---: | ---: | --- | ---: | --- | --- | --- | --- | ---: |"]
     for r in report.results:
         dead = "unknown" if r.dead_transitions is None else str(len(r.dead_transitions))
-        out.append(f"| {r.scope} | `{r.name}` | {_verdict(r.complete)} | {count_text(r.states)} | {count_text(r.edges)} "
-                   f"| {_verdict(r.bounded)} | {'' if r.k_bound is None else r.k_bound} | {_verdict(r.deadlock_free)} "
+        out.append(f"| {r.scope} | `{r.name}` | {_verdict(r.complete)} | {count_text(r.states)} "
+                   f"| {count_text(r.edges)} | {_verdict(r.bounded)} | {'' if r.k_bound is None else r.k_bound} | {_verdict(r.deadlock_free)} "
                    f"| {_verdict(r.live)} | {_verdict(r.reversible)} | {dead} | {len(r.guarded_transitions)} |")
     for r in report.results:
         omega = [p for p, b in r.bounds.items() if b == "omega"]

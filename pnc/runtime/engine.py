@@ -265,26 +265,15 @@ class Program:
         if p not in self.typed:
             raise APIError("%s holds plain tokens, not records" % self.places[p])
         fields = self.record_fields[p]
-        tokens, header = [], None
-        with open(path, encoding="utf-8") as handle:
-            for number, raw_line in enumerate(handle, 1):
-                line = raw_line.split("#", 1)[0].strip()
-                if not line:
-                    continue
-                cells = [cell.strip() for cell in line.split(",")]
-                if header is None:
-                    header = cells
-                    missing = [field[0] for field in fields if field[0] not in header]
-                    if missing:
-                        raise SystemExit("%s:%d: missing columns: %s" % (path, number, ", ".join(missing)))
-                    continue
-                if len(cells) != len(header):
-                    raise SystemExit("%s:%d: expected %d cells, got %d" % (path, number, len(header), len(cells)))
-                row = dict(zip(header, cells, strict=True))
-                tokens.append(tuple(self._cell(row[name], kind, enum, path, number, low, high)
-                                    for name, kind, enum, low, high in fields))
-        if header is None:
-            raise SystemExit("%s:1: missing header row" % path)
+        tokens = []
+        for number, header, row in _csv_rows(path):
+            if row is None:
+                missing = [field[0] for field in fields if field[0] not in header]
+                if missing:
+                    raise SystemExit("%s:%d: missing columns: %s" % (path, number, ", ".join(missing)))
+                continue
+            tokens.append(tuple(self._cell(row[name], kind, enum, path, number, low, high)
+                                for name, kind, enum, low, high in fields))
         return tokens
 
     def read_arrivals(self, place, times):
@@ -302,28 +291,17 @@ class Program:
     def read_arrivals_csv(self, place, path):
         """A plain place's CSV: a `time` column (TU), an optional `count` (the rules of pnc.frontend.tokens)."""
         self._plain(place)
-        found, header = [], None
-        with open(path, encoding="utf-8") as handle:
-            for number, raw_line in enumerate(handle, 1):
-                line = raw_line.split("#", 1)[0].strip()
-                if not line:
-                    continue
-                cells = [cell.strip() for cell in line.split(",")]
-                if header is None:
-                    if "time" not in cells or any(c not in ("time", "count") for c in cells):
-                        raise SystemExit("%s:%d: the header of plain tokens is: time, count" % (path, number))
-                    header = cells
-                    continue
-                if len(cells) != len(header):
-                    raise SystemExit("%s:%d: expected %d cells, got %d" % (path, number, len(header), len(cells)))
-                row = dict(zip(header, cells, strict=True))
-                tick = _parse_fixed(row["time"], self.precision)
-                count = row.get("count", "1")
-                if tick is None or tick < 0 or not count.isdigit():
-                    raise SystemExit("%s:%d: bad time or count" % (path, number))
-                found.append((tick, place, int(count)))
-        if header is None:
-            raise SystemExit("%s:1: missing header row" % path)
+        found = []
+        for number, header, row in _csv_rows(path):
+            if row is None:
+                if "time" not in header or any(c not in ("time", "count") for c in header):
+                    raise SystemExit("%s:%d: the header of plain tokens is: time, count" % (path, number))
+                continue
+            tick = _parse_fixed(row["time"], self.precision)
+            count = row.get("count", "1")
+            if tick is None or tick < 0 or not count.isdigit():
+                raise SystemExit("%s:%d: bad time or count" % (path, number))
+            found.append((tick, place, int(count)))
         return found
 
     def _plain(self, place):
@@ -347,6 +325,27 @@ class Program:
         if low is not None and not low <= value <= high:
             raise SystemExit("%s:%d: %r is outside the field's range" % (path, number, text))
         return value
+
+
+def _csv_rows(path):
+    """(line number, header, row) for each row of a CSV file, `#` comments and
+    blank lines skipped: first (number, header, None), then a dict per row."""
+    header = None
+    with open(path, encoding="utf-8") as handle:
+        for number, raw_line in enumerate(handle, 1):
+            line = raw_line.split("#", 1)[0].strip()
+            if not line:
+                continue
+            cells = [cell.strip() for cell in line.split(",")]
+            if header is None:
+                header = cells
+                yield number, header, None
+                continue
+            if len(cells) != len(header):
+                raise SystemExit("%s:%d: expected %d cells, got %d" % (path, number, len(header), len(cells)))
+            yield number, header, dict(zip(header, cells, strict=True))
+    if header is None:
+        raise SystemExit("%s:1: missing header row" % path)
 
 
 def _attributed(program, t, problem):
