@@ -157,3 +157,14 @@ def test_an_animation_needs_a_humanoid_and_a_gif(tmp_path):
     model = load_text(COUNTER, "m.pn").model
     with pytest.raises(PncError, match="has none of its joint angles"):
         animate_pose(model, simulate(model), tmp_path / "x.gif")
+
+
+def test_a_wrong_name_fails_before_the_run_and_writes_nothing(tmp_path, capsys):
+    traffic = str(REPO / "models/examples/traffic_light.pn")
+    trace = tmp_path / "trace.txt"
+    assert main(["simulate", traffic, "--trace", str(trace), "--plot", str(tmp_path / "x.png"),
+                 "--transitions", "tMainGoo"]) == 2
+    assert "did you mean 'tMainGo'?" in capsys.readouterr().err
+    assert main(["simulate", traffic, "--trace", str(trace), "--pose-animation", str(tmp_path / "x.mp4")]) == 2
+    assert "must end in .gif" in capsys.readouterr().err
+    assert not list(tmp_path.iterdir())

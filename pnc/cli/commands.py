@@ -94,6 +94,7 @@ def simulate(args) -> int:
         else:
             print(f"pnc: note: no --until and no stop_at; stopping at {DEFAULT_HORIZON_TU} TU", file=sys.stderr)
     pushes, arrivals = tokens_from_args(model, args)
+    _check_extras(model, args)
     run = run_model(model, until=until, tokens=pushes, arrivals=arrivals)
     trace = format_trace(model, run)
     if args.trace:
@@ -138,6 +139,19 @@ def _names(text: str | None) -> list[str]:
     return [name.strip() for name in (text or "").split(",") if name.strip()]
 
 
+def _check_extras(model: Model, args) -> None:
+    """Bad names or file names of the pictures fail before the run, so nothing is half written."""
+    from pnc.reports.plots import check_options
+
+    if not any(getattr(args, name, None) for name in ("plot", "report", "pose_animation")) and any(
+            getattr(args, name, None) for name in ("places", "plot_variables", "transitions")):
+        raise error("--places, --plot-variables and --transitions choose what --plot (or --report) draws",
+                    hint="add --plot FILE.png")
+    check_options(model, getattr(args, "plot", None), _names(getattr(args, "places", None)),
+                  _names(getattr(args, "plot_variables", None)), _names(getattr(args, "transitions", None)),
+                  getattr(args, "pose_animation", None))
+
+
 def _write_extras(model: Model, run, args, added) -> None:
     from pnc.frontend.tokens import parse_time
 
@@ -154,10 +168,6 @@ def _write_extras(model: Model, run, args, added) -> None:
 
         plot_run(model, run, args.plot, _names(args.places), _names(args.plot_variables), added,
                  _names(args.transitions))
-    elif not getattr(args, "report", None) and any(getattr(args, name, None)
-                                                   for name in ("places", "plot_variables", "transitions")):
-        raise error("--places, --plot-variables and --transitions choose what --plot (or --report) draws",
-                    hint="add --plot FILE.png")
     if getattr(args, "report", None):
         from pnc.output import write_atomically
 
@@ -184,11 +194,13 @@ def _run_report(model: Model, run, args, added) -> str:
     try:
         selection = plots.choose(model, run, _names(args.places), _names(args.plot_variables), added,
                                  _names(args.transitions))
-        figure = plots.run_figure(model, run, selection, added)
-        figures.append(Figure("tokens and variables over time", data_uri(plots.figure_bytes(figure), "image/png")))
+        figures.append(Figure("tokens and variables over time",
+                              data_uri(plots.figure_bytes(plots.run_figure(model, run, selection, added),
+                                                          close=True), "image/png")))
         if plots.has_pose(model):
             figures.append(Figure("the pose at the ends of the movements (forward kinematics)",
-                                  data_uri(plots.figure_bytes(plots.pose_figure(model, run)), "image/png")))
+                                  data_uri(plots.figure_bytes(plots.pose_figure(model, run), close=True),
+                                           "image/png")))
     except PncError as problem:  # no matplotlib: the page still has the run and the trace
         figures.append(Figure("plots", missing=problem.diagnostics[0].message))
     return simulation_html(model, run, format_trace(model, run), figures)

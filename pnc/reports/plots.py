@@ -55,12 +55,14 @@ def _save(figure, path: str | Path, fmt: str | None = None) -> None:
     write_atomically(path, figure_bytes(figure, fmt or _format_of(path)))
 
 
-def figure_bytes(figure, fmt: str = "png") -> bytes:
+def figure_bytes(figure, fmt: str = "png", close: bool = False) -> bytes:
     """The figure as PNG or SVG bytes, with no date or version in it, so the
     same run gives the same bytes."""
     buffer = io.BytesIO()
     metadata = {"Software": None} if fmt == "png" else {"Date": None, "Creator": None}
     figure.savefig(buffer, format=fmt, dpi=100, metadata=metadata)
+    if close:
+        _pyplot().close(figure)
     return buffer.getvalue()
 
 
@@ -111,6 +113,20 @@ def choose(model: Model, run, places: list[str] | None = None, variables: list[s
     counts = token_trajectories(model, run, added)
     changed = [p.name for p in model.places if any(n != counts[p.name][0][1] for _, n in counts[p.name])]
     return Selection(tuple(changed) if len(changed) <= DEFAULT_MAX_PANELS else (), tuple(moved[:DEFAULT_MAX_PANELS]))
+
+
+def check_options(model: Model, plot: str | None = None, places=(), variables=(), transitions=(),
+                  animation: str | None = None) -> None:
+    """What `pnc simulate` checks before it runs: the names and the file
+    names of what it will draw, so a mistake costs no run and no output."""
+    if plot:
+        _format_of(plot)
+    if animation and Path(animation).suffix.lower() != ".gif":
+        raise error(f"cannot animate into '{animation}': the file name must end in .gif")
+    _known(list(places), [p.name for p in model.places], "place", model, "--places")
+    _known(list(transitions), [t.name for t in model.transitions], "transition", model, "--transitions")
+    for name in variables:
+        _variable(model, name)
 
 
 def _known(names: list[str], known: list[str], what: str, model: Model, option: str) -> tuple[str, ...]:
