@@ -74,8 +74,8 @@ def _scope_text(r: ScopeResult) -> list[str]:
     lines.append(f"  reversible: {_verdict(r.reversible)}   home marking: {_verdict(r.home_marking)}"
                  + ("" if r.terminal_components is None else f"   terminal SCCs: {r.terminal_components}"))
     capped = {kind: "" if r.invariants_complete.get(kind, True) else " (search capped)" for kind in "pt"}
-    lines.append(f"  P-invariants: {len(r.p_invariants)}{capped['p']}   T-invariants: {len(r.t_invariants)}{capped['t']}"
-                 f"   conservative: {_verdict(r.conservative)}")
+    lines.append(f"  P-invariants: {len(r.p_invariants)}{capped['p']}   "
+                 f"T-invariants: {len(r.t_invariants)}{capped['t']}   conservative: {_verdict(r.conservative)}")
     for note in r.closure:
         lines.append(f"  environment: {note}")
     if r.priorities != "none":
@@ -136,8 +136,9 @@ def render_markdown(report: Report) -> str:
            "| --- | --- | --- | ---: | ---: | --- | ---: | --- | --- | --- | --- | ---: |"]
     for r in report.results:
         dead = "unknown" if r.dead_transitions is None else str(len(r.dead_transitions))
+        k = "" if r.k_bound is None else r.k_bound
         out.append(f"| {r.scope} | `{r.name}` | {_verdict(r.complete)} | {count_text(r.states)} "
-                   f"| {count_text(r.edges)} | {_verdict(r.bounded)} | {'' if r.k_bound is None else r.k_bound} | {_verdict(r.deadlock_free)} "
+                   f"| {count_text(r.edges)} | {_verdict(r.bounded)} | {k} | {_verdict(r.deadlock_free)} "
                    f"| {_verdict(r.live)} | {_verdict(r.reversible)} | {dead} | {len(r.guarded_transitions)} |")
     for r in report.results:
         omega = [p for p, b in r.bounds.items() if b == "omega"]
