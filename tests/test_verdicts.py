@@ -62,3 +62,13 @@ def test_require_help_lists_every_property():
     analyse = build_parser()._subparsers._group_actions[0].choices["analyse"]
     (require,) = [a for a in analyse._actions if "--require" in a.option_strings]
     assert all(name in require.help for name in REQUIREMENTS)
+
+
+def test_a_module_of_places_only_says_so_instead_of_unknown():
+    from pathlib import Path
+
+    from pnc.frontend.load import load
+
+    model = load(Path(__file__).resolve().parents[1] / "models/examples/philosophers.pn").model
+    text = render(analyse_model(model, module="table", progress=False), "text")
+    assert "places only: no transition of its own to verify" in text and "unknown" not in text

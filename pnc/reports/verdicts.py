@@ -57,6 +57,10 @@ def _scope_text(r: ScopeResult) -> list[str]:
     lines.append(f"  bounded: {_verdict(r.bounded)}   {bounds_text(r)}")
     for place, pump in (r.pumping or {}).items():
         lines.append(f"    ω {place}: {pumping_text(pump)}")
+    if r.transitions == len(r.environment):  # a module of shared places
+        lines.append("  places only: no transition of its own to verify; deadlock-freedom, liveness and "
+                     "reversibility are verdicts of the modules around it")
+        return lines
     lines.append(f"  deadlock-free: {_verdict(r.deadlock_free)}"
                  + ("" if r.quiescent_states is None else
                     f"   quiescent markings (only the environment can move): {r.quiescent_states:,}"))
