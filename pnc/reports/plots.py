@@ -90,6 +90,7 @@ class Selection:
     variables: tuple[Variable, ...]
     together: bool = False  # the places asked for share one panel, as in plotp
     transitions: tuple[str, ...] = ()  # drawn as bars while they fire
+    left_out: str = ""  # what a default choice did not show, for the title
 
 
 def choose(model: Model, run, places: list[str] | None = None, variables: list[str] | None = None,
@@ -97,9 +98,8 @@ def choose(model: Model, run, places: list[str] | None = None, variables: list[s
     """The names asked for (checked, with "did you mean"), or by default:
     the ranged variables that moved, when some did (what a model declares a
     range for is what it is about: a robot's angles, not its counters);
-    else what changed: the places whose tokens changed, when there are at
-    most DEFAULT_MAX_PANELS of them, and up to DEFAULT_MAX_PANELS variables
-    that moved."""
+    else what changed: up to DEFAULT_MAX_PANELS places whose tokens changed
+    and as many variables that moved (the title says what was left out)."""
     if places or variables or transitions:
         chosen = _known(places or [], [p.name for p in model.places], "place", model, "--places")
         return Selection(chosen, tuple(_variable(model, name) for name in variables or []),
@@ -112,7 +112,10 @@ def choose(model: Model, run, places: list[str] | None = None, variables: list[s
         return Selection((), tuple(ranged[:DEFAULT_MAX_PANELS]))
     counts = token_trajectories(model, run, added)
     changed = [p.name for p in model.places if any(n != counts[p.name][0][1] for _, n in counts[p.name])]
-    return Selection(tuple(changed) if len(changed) <= DEFAULT_MAX_PANELS else (), tuple(moved[:DEFAULT_MAX_PANELS]))
+    left_out = [f"{len(found) - DEFAULT_MAX_PANELS} more {what} changed"
+                for found, what in ((changed, "places"), (moved, "variables")) if len(found) > DEFAULT_MAX_PANELS]
+    return Selection(tuple(changed[:DEFAULT_MAX_PANELS]), tuple(moved[:DEFAULT_MAX_PANELS]),
+                     left_out="; ".join(left_out) + (" (choose with --places, --plot-variables)" if left_out else ""))
 
 
 def check_options(model: Model, plot: str | None = None, places=(), variables=(), transitions=(),
@@ -173,7 +176,8 @@ def run_figure(model: Model, run, selection: Selection, added=()):
     what = " and ".join(w for w in ("firings" if lanes else "", "tokens" if selection.places else "",
                                     "variables" if selection.variables else "") if w)
     what = what.replace(" and ", ", ", what.count(" and ") - 1)
-    figure.suptitle(f"{model.name}: {what or 'the run'} over time")
+    figure.suptitle(f"{model.name}: {what or 'the run'} over time"
+                    + (f"\n{selection.left_out}" if selection.left_out else ""), fontsize="medium")
     figure.tight_layout()
     return figure
 
