@@ -155,7 +155,8 @@ def untyped_place(model: Model, place: str, option: str = "--tokens") -> str:
     if place not in plain:
         known = [p.name for p in model.places]
         what = "a typed place (its tokens are records: PLACE=CSV of records)" if place in known else "not a place"
-        raise error(f"{option}: '{place}' is {what} of {model.name}", hint=did_you_mean(place, plain))
+        raise error(f"{option}: '{place}' is {what} of {model.name}",
+                    hint=did_you_mean(place, plain if place in known else known))
     return place
 
 
