@@ -138,7 +138,7 @@ def _place_node(graph, model: Model, place: str, marking: dict[str, int] | None,
     name = place + (f": {declared.token_type}" if declared.token_type else "") + (
         f"[{declared.capacity}]" if declared.capacity else "")
     attributes = {"shape": "circle", "fixedsize": "true", "width": "0.42", "label": tokens_label(count),
-                  "xlabel": _label(name), "fontsize": "10" if count <= 4 else "12"}
+                  "xlabel": _label(name)}
     if port:
         words = {"in": "in port", "out": "out port"}.get(port, "port")
         attributes.update(peripheries="2", color={"in": INPUT_PORT, "out": OUTPUT_PORT}.get(port, "black"),
