@@ -159,7 +159,10 @@ def test_a_module_reachability_graph_is_closed_like_analyse(tmp_path, capsys):
                           "-o", str(tmp_path / "r.dot"))
     assert status == 0, err
     dot = (tmp_path / "r.dot").read_text()
-    assert "12 markings, 25 firings, no deadlock" in dot and "env>pHNbuffer" in dot
+    from pnc.analysis.analyse import analyse_model
+
+    (result,) = analyse_model(load(REPO / "models/humanoid").model, module="HNa", progress=False).results
+    assert f"{result.states} markings, {result.edges} firings, no deadlock" in dot and "env>pHNbuffer" in dot
 
 
 def test_a_state_graph_too_big_to_draw_is_refused_clearly(tmp_path, capsys):

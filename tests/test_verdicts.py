@@ -27,9 +27,9 @@ def report_of(source: str, fmt: str) -> str:
 def test_a_firing_time_is_not_a_guard_and_the_note_names_the_real_reason():
     text = report_of(PRIORITIES_ONLY, "text")
     assert "guarded transitions" not in text
-    assert ("Deadlock-freedom, the deadlocks, liveness, reversibility, the home marking, the state count and the "
-            "edge count hold for the P/T skeleton only, because priorities are ignored; bounds and safety hold for "
-            "the model itself.") in text
+    assert ("Deadlock-freedom, the deadlocks, liveness, reversibility, the home marking, the state count, the "
+            "edge count and the quiescent markings hold for the P/T skeleton only, because priorities are ignored; "
+            "bounds and safety hold for the model itself.") in text
 
 
 def test_guards_are_named_as_the_reason():

@@ -162,14 +162,18 @@ def _verdict(value) -> str:
 
 def _rows(r: ScopeResult) -> list[Row]:
     exploration = "complete" if r.complete else f"stopped ({r.stop_reason})"
+    how = f"engine {r.engine}" + (f", {r.reduction}" if r.reduction else "")
     rows = [Row("exploration", f"{exploration}: {r.explored_states:,} states in {r.seconds:.2f} s",
-                "" if r.complete else "unknown"),
+                "" if r.complete else "unknown", how),
             Row("reachable markings", verdicts.count_text(r.states)),
             Row("firings (edges)", verdicts.count_text(r.edges)),
             Row("bounded", _verdict(r.bounded), _verdict(r.bounded), verdicts.bounds_text(r)),
             Row("safe (1-bounded)", _verdict(r.safe), _verdict(r.safe)),
             Row("deadlock-free", _verdict(r.deadlock_free), _verdict(r.deadlock_free),
-                f"{len(r.deadlocks)} listed below" if r.deadlocks else ""),
+                f"{len(r.deadlocks)} listed below" if r.deadlocks else
+                "" if r.quiescent_states is None else
+                f"{r.quiescent_states:,} quiescent marking{'s' if r.quiescent_states != 1 else ''}: only the "
+                "environment can move (waiting for input, not a deadlock)"),
             Row("dead transitions", verdicts.names_text(r.dead_transitions),
                 "unknown" if r.dead_transitions is None else ("no" if r.dead_transitions else "yes")),
             Row("live (L4, every transition)", _verdict(r.live), _verdict(r.live),

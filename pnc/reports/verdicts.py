@@ -95,7 +95,8 @@ def _scope_text(r: ScopeResult) -> list[str]:
 #: the verdicts of `ScopeResult.over_approximated`, in words
 SKELETON_WORDS = {"deadlock_free": "deadlock-freedom", "deadlocks": "the deadlocks", "live": "liveness",
                   "live_transitions": None, "reversible": "reversibility", "home_marking": "the home marking",
-                  "states": "the state count", "edges": "the edge count"}
+                  "states": "the state count", "edges": "the edge count",
+                  "quiescent_states": "the quiescent markings"}
 
 
 def skeleton_note(r: ScopeResult) -> str:
