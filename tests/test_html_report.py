@@ -123,3 +123,10 @@ def test_the_checker_sees_a_broken_image_and_a_console_error(tmp_path):
                     '<script>console.error("boom")</script></body></html>')
     problems = check_page(page, tmp_path / "bad.png")
     assert "boom" in problems and "broken image: lost" in problems
+
+
+def test_huge_counts_are_short_in_the_page_and_exact_in_a_note():
+    from pnc.reports.html import short_count
+
+    assert short_count(29_830_872_746_366_822_928_183_459_840) == "2.98 × 10²⁸"
+    assert short_count(123_456_789) == "123,456,789" and short_count(None) == "unknown"

@@ -80,10 +80,25 @@ class Section:
 
 def _environment() -> jinja2.Environment:
     folder = resources.files("pnc.reports")
-    return jinja2.Environment(
+    environment = jinja2.Environment(
         loader=jinja2.FunctionLoader(lambda name: (folder / name).read_text(encoding="utf-8")),
         undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
         autoescape=True)
+    environment.filters["count"] = short_count
+    return environment
+
+
+SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
+
+
+def short_count(value: int | None) -> str:
+    """A count as people read it: 14, 1,234,567, 2.98 × 10²⁸ (exact in the JSON)."""
+    if value is None:
+        return "unknown"
+    if value < 10**9:
+        return f"{value:,}"
+    exponent = len(str(value)) - 1
+    return f"{value / 10**exponent:.2f} × 10{str(exponent).translate(SUPERSCRIPT)}"
 
 
 def _css() -> str:
@@ -165,8 +180,8 @@ def _rows(r: ScopeResult) -> list[Row]:
     how = f"engine {r.engine}" + (f", {r.reduction}" if r.reduction else "")
     rows = [Row("exploration", f"{exploration}: {r.explored_states:,} states in {r.seconds:.2f} s",
                 "" if r.complete else "unknown", how),
-            Row("reachable markings", verdicts.count_text(r.states)),
-            Row("firings (edges)", verdicts.count_text(r.edges)),
+            Row("reachable markings", short_count(r.states), "", _exact(r.states)),
+            Row("firings (edges)", short_count(r.edges), "", _exact(r.edges)),
             Row("bounded", _verdict(r.bounded), _verdict(r.bounded), verdicts.bounds_text(r)),
             Row("safe (1-bounded)", _verdict(r.safe), _verdict(r.safe)),
             Row("deadlock-free", _verdict(r.deadlock_free), _verdict(r.deadlock_free),
@@ -183,6 +198,10 @@ def _rows(r: ScopeResult) -> list[Row]:
             Row("home marking", _verdict(r.home_marking), _verdict(r.home_marking)),
             Row("conservative", _verdict(r.conservative), _verdict(r.conservative))]
     return rows
+
+
+def _exact(value: int | None) -> str:
+    return f"exactly {value:,}" if value is not None and value >= 10**9 else ""
 
 
 def _equation(vector: dict, m0: dict[str, int] | None) -> str:
