@@ -24,6 +24,7 @@ deterministic, so the same model gives the same bytes on every run.  The
 from __future__ import annotations
 
 from collections import deque
+from contextlib import nullcontext
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -166,7 +167,7 @@ def _arc_edges(graph, arcs, transitions: set[str]) -> None:
         graph.edge(tail, head, **attributes)
 
 
-def _port_directions(model: Model, modules) -> dict[str, str]:
+def _port_directions(modules) -> dict[str, str]:
     """place -> in, out or inout: "port" when the modules do not agree (an
     out port of one module is often the in port of the next)."""
     directions: dict[str, str] = {}
@@ -202,7 +203,7 @@ def net_picture(model: Model, marking: dict[str, int] | None = None) -> Picture:
     """The whole model: a cluster per module, shared places between them."""
     graph = _digraph(_net_title(model, f"{len(model.places)} places, {len(model.transitions)} transitions"))
     users = _users(model)
-    directions = _port_directions(model, model.modules)
+    directions = _port_directions(model.modules)
     transitions = {t.name for t in model.transitions}
     clustered = len(model.modules) > 1 or any(m.ports for m in model.modules)
     for number, module in enumerate(model.modules):
@@ -210,7 +211,7 @@ def net_picture(model: Model, marking: dict[str, int] | None = None) -> Picture:
         own_transitions = [t.name for t in module.transitions]
         if not own_places and not own_transitions:
             continue  # a module of shared places only: nothing inside a frame
-        target = graph.subgraph(name=f"cluster_{number}") if clustered else _nullcontext(graph)
+        target = graph.subgraph(name=f"cluster_{number}") if clustered else nullcontext(graph)
         with target as cluster:
             if clustered:
                 cluster.attr(label=_label(_module_title(module)), style="rounded", color="#999999",
@@ -225,19 +226,6 @@ def net_picture(model: Model, marking: dict[str, int] | None = None) -> Picture:
     return Picture("", graph)
 
 
-class _nullcontext:
-    """`with` over the graph itself, for a model of one plain module."""
-
-    def __init__(self, graph):
-        self.graph = graph
-
-    def __enter__(self):
-        return self.graph
-
-    def __exit__(self, *exc) -> None:
-        return None
-
-
 def module_picture(model: Model, module: Module, marking: dict[str, int] | None = None,
                    instances: list[Module] | None = None) -> Picture:
     """One module: its transitions, the places they touch (another module's
@@ -249,7 +237,7 @@ def module_picture(model: Model, module: Module, marking: dict[str, int] | None 
     touched = [a.source if a.target in own_transitions else a.target for a in arcs]
     ordered = [p.name for p in model.places if p.name in set(declared) | set(touched)]
     users = _users(model)
-    directions = _port_directions(model, [module])
+    directions = _port_directions([module])
     if instances:
         template = module.instance_of
         parameters = ", ".join(name for name, _ in module.arguments)
@@ -287,7 +275,7 @@ def composition_picture(model: Model, marking: dict[str, int] | None = None) -> 
     graph = _digraph(_label(f"{model.name}: {len(model.modules)} modules and the places they share "
                             f"({len(model.places)} places, {len(model.transitions)} transitions in all)"))
     users = _users(model)
-    directions = _port_directions(model, model.modules)
+    directions = _port_directions(model.modules)
     shared = [p.name for p in model.places if len(users[p.name]) > 1]
     owner = {t.name: t.module for t in model.transitions}
     for module in model.modules:
