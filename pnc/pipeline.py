@@ -1,7 +1,7 @@
 """The pipeline, written down in one place.
 
     load       pnc.frontend     text (pnc DSL, GPenSIM .m, PNML) -> a validated Model
-    bounds     pnc.analysis     proven token bounds of the model's P/T skeleton
+    bounds     pnc.analysis     proven token bounds and most firings in flight
     lower      pnc.ir           Model + bounds -> the IR (pnc.ir.program.Program)
     emit       pnc.backends     IR -> Python controller, C header, C trace program
     simulate   pnc.simulation   the Python runtime (pnc/runtime/engine.py) over the IR
@@ -60,11 +60,25 @@ def proven_bounds(model: Model) -> dict[str, int | None]:
         return {p.name: None for p in model.places}
 
 
+@functools.lru_cache(maxsize=32)
+def proven_concurrency(model: Model) -> int | None:
+    """The analyser's bound on the firings in flight at once (None when it fails:
+    then the C engine keeps room for one firing per transition)."""
+    from pnc.analysis.analyse import proven_concurrency as analysed
+
+    try:
+        return analysed(model)
+    except Exception as problem:  # noqa: BLE001 - an analyser bug must not stop a compile
+        print(f"pnc: note: no proven bound on the firings in flight ({type(problem).__name__}: {problem})",
+              file=sys.stderr)
+        return None
+
+
 def limits(model: Model) -> Limits:
     """The run-time limits every execution of `model` applies."""
     from pnc.ir.limits import run_limits
 
-    return run_limits(model, proven_bounds(model))
+    return run_limits(model, proven_bounds(model), proven_concurrency(model))
 
 
 def lowered(model: Model, base: str | None = None, policy: RunPolicy | None = None) -> Program:
@@ -72,7 +86,7 @@ def lowered(model: Model, base: str | None = None, policy: RunPolicy | None = No
     from pnc.ir.lower import lower
     from pnc.ir.program import RunPolicy
 
-    return lower(model, proven_bounds(model), base, policy or RunPolicy())
+    return lower(model, proven_bounds(model), base, policy or RunPolicy(), proven_concurrency(model))
 
 
 def render_files(model: Model, base: str | None = None) -> dict[str, str]:
@@ -115,29 +129,36 @@ def python_controller(model: Model, base: str | None = None):
 
 
 def simulate(model: Model, *, until: int | None = None,
-             tokens: Mapping[str, list[TokenValue]] | None = None) -> Run:
+             tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=()) -> Run:
     """One run of the Python runtime over the model's IR (what `pnc simulate`
     prints): from the initial marking until `until` ticks (default: the
     model's `stop_at`, else DEFAULT_HORIZON_TU), after pushing `tokens`
-    (place name -> tokens, FIFO order) at time 0.  Run-time errors of the
-    model end the run with reason `error: ...`; they are not exceptions."""
+    (place name -> tokens, FIFO order) at time 0, with the plain tokens of
+    `arrivals` ((tick, place, count)) added at the beginning of their
+    instant.  Run-time errors of the model end the run with reason
+    `error: ...`; they are not exceptions."""
     from pnc.model.interface import default_until
     from pnc.simulation.run import run_controller
 
     if model.dynamics.semantics == "gpensim":
         # until ir's runtimes run GPenSIM's rules (issue 8), GPenSIM models run in the reference simulator's
         # GPenSIM loop, which tests/test_gpensim_oracle.py holds to GPenSIM's own traces
-        return reference_simulate(model, until=until, tokens=tokens)
+        return reference_simulate(model, until=until, tokens=tokens, arrivals=arrivals)
     program, controller = python_controller(model)
-    return run_controller(program, controller, default_until(model) if until is None else until, tokens)
+    return run_controller(program, controller, default_until(model) if until is None else until, tokens, arrivals)
 
 
 def reference_simulate(model: Model, *, until: int | None = None,
-                       tokens: Mapping[str, list[TokenValue]] | None = None) -> Run:
+                       tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=()) -> Run:
     """One run of the reference simulator (the oracle) with the model's run-time limits."""
     if model.dynamics.semantics == "gpensim":
-        from pnc.simulation.gpensim_loop import simulate_gpensim as run
-    else:
-        from pnc.simulation.reference import simulate as run
+        from pnc.errors import error
+        from pnc.simulation.gpensim_loop import simulate_gpensim
 
-    return run(model, limits(model), until=until, tokens=tokens)
+        if arrivals:
+            raise error("plain tokens at given times (--tokens PLACE@T) run under pnc's rules only",
+                        hint="add --semantics pnc")
+        return simulate_gpensim(model, limits(model), until=until, tokens=tokens)
+    from pnc.simulation.reference import simulate as run
+
+    return run(model, limits(model), until=until, tokens=tokens, arrivals=arrivals)

@@ -122,3 +122,26 @@ def test_the_split_net_keeps_the_original_places_and_one_firing_at_a_time():
     assert split.net.places[:2] == ("pX", "pDone")
     assert split.net.transitions == ("tA", "tB", "tC", "tA:complete", "tB:complete", "tC:complete")
     assert "tA:idle" in split.net.places and "tA:busy" in split.net.places
+
+
+# A read arc lowers p while its transition fires, so a producer guarded by
+# `p -o t` can start meanwhile; the token read comes back on top (found by
+# the random runs above: p0 reaches 2 although every producer checks p0 < 1).
+READ_ARC = """
+module m { places p0, p1; transitions tRead, tFill;
+           arcs { p0 -> tRead -> p0; p1 -> tFill -> p0; }
+           inhibitors { p0 -o tFill; } }
+dynamics { m0 = { p1: 2 }; ft = { tRead: 1, tFill: 0 }; stop_at = 10; }
+"""
+
+
+def test_a_read_arc_in_flight_counts_in_the_inhibitor_rule():
+    model = load_text(READ_ARC, "read.pn").model
+    peak = max(int(m[0]) for m in markings_of_run(model, simulate(model)))
+    assert peak == 2
+    from pnc.analysis.invariants import inhibitor_bounds
+
+    net = net_of(model)
+    assert inhibitor_bounds(net)[net.index_of_place("p0")] == 2
+    (result,) = analyse_model(model).results
+    assert result.bounds["p0"] >= 2 and proven_bounds(model)["p0"] >= 2

@@ -126,7 +126,11 @@ def close_model(model: Model):
 
 
 def _guarded(model: Model) -> list[str]:
-    return [lg.transition for lg in model.logic if lg.guard is not None or lg.selects or lg.firing_time is not None]
+    """Transitions whose logic can forbid a firing that the skeleton allows:
+    a guard, or a `select ... where`.  A `firing_time` or a plain select
+    (the FIFO head) forbids nothing."""
+    return [lg.transition for lg in model.logic
+            if lg.guard is not None or any(select.where is not None for select in lg.selects)]
 
 
 def skeleton(model: Model, priorities: str = "ignored") -> Net:
@@ -170,7 +174,7 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_s
             facts.update(_partial_facts(net, found.space, inv_bounds), deadlock_free=found.deadlock_free)
         elif found.complete:
             facts.update(_complete_facts(net, found, own))
-            facts.update(_quiescence(model, net, found, environment))
+            facts.update(_quiescence(found, environment))
         elif found.stop_reason == "unbounded":
             report({"phase": "coverability"})
             facts.update(_unbounded_facts(net, found.space, own, inv_bounds, max_deadlocks))
@@ -261,7 +265,7 @@ def _deadlock(net: Net, found: engines.Witness) -> Deadlock:
     return Deadlock(found.marking, found.trace, tuple(str(net.transition_spans[index[t]]) for t in found.trace))
 
 
-def _quiescence(model: Model, net: Net, found: engines.Exploration, environment) -> dict:
+def _quiescence(found: engines.Exploration, environment) -> dict:
     """Markings where only the environment can move and every input place is
     empty: the controller waits for its environment (not a deadlock)."""
     if not environment or found.quiescent is None:
@@ -503,7 +507,7 @@ def proven_bounds(model: Model, max_states: int = 100_000) -> dict[str, int | No
     the firing times).  Run-time logic only removes behaviour, so
     these bound the model with its logic too.  Pushing tokens into any other
     place (e.g. `_add_tokens` on an internal place) is not covered."""
-    net = _with_free_inputs(skeleton(model), input_places(model))
+    net = free_input_net(model)
     bounds, _ = structural_bounds(net, p_invariants(net, seconds=None))  # no clock: deterministic
     # The explorer fires atomically.  In the timed semantics outputs arrive
     # only when a firing completes, and an inhibitor arc may let a second
@@ -518,6 +522,21 @@ def proven_bounds(model: Model, max_states: int = 100_000) -> dict[str, int | No
     if space.complete:
         return {p: int(v) for p, v in zip(net.places, space.place_max)}
     return dict(zip(net.places, bounds))
+
+
+def free_input_net(model: Model) -> Net:
+    """The P/T skeleton with a free feeder for every input place: what any
+    environment pushing tokens into the input places can do."""
+    return _with_free_inputs(skeleton(model), input_places(model))
+
+
+def proven_concurrency(model: Model) -> int:
+    """A bound on the firings in flight at once in every timed run (also with
+    any tokens pushed into the input places): pnc.analysis.concurrency."""
+    from pnc.analysis.concurrency import max_in_flight
+
+    net = free_input_net(model)
+    return max_in_flight(net, p_invariants(net, seconds=None), len(model.transitions))
 
 
 def _with_free_inputs(net: Net, places: list[str]) -> Net:

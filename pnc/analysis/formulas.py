@@ -3,7 +3,7 @@
 `compile_formula(formula, net)` gives a `CompiledFormula`:
 - `holds(marking_t, fireable=None) -> (n,) bool` for a batch of markings in
   the explorer's layout ((P, n), one row per place).  `fireable` is the
-  explorer's own (n, T) fireable matrix for the batch when it has one (so
+  explorer's own fireable matrix (n, T), or its (rows, ts) pairs, when it has one (so
   `fireable(t)` and `deadlock` mean exactly what the explorer fires,
   priorities included); without it the net's rule is evaluated here.
 - `places`: every place the formula reads, the input and inhibitor places
@@ -211,7 +211,8 @@ def _plan(f: Formula, net: Net):
 
 class Batch:
     """One batch of markings ((P, n)); its fireable sets ((T, n), one row per
-    transition) are computed once, when first asked."""
+    transition) are computed once, when first asked, from what the caller
+    gives: an (n, T) matrix, the explorer's (rows, ts) pairs, or nothing."""
 
     def __init__(self, net: Net, marking_t: np.ndarray, fireable: np.ndarray | None = None):
         self.net, self.marking_t = net, marking_t
@@ -219,6 +220,10 @@ class Batch:
         self._fireable_t = None
 
     def fireable_t(self) -> np.ndarray:
+        if self._fireable_t is None and isinstance(self._given, tuple):  # the explorer's (rows, ts) pairs
+            rows, ts = self._given
+            self._fireable_t = np.zeros((len(self.net.transitions), self.marking_t.shape[1]), bool)
+            self._fireable_t[ts, rows] = True
         if self._fireable_t is None:
             fireable = self._given
             if fireable is None:

@@ -151,15 +151,19 @@ def conservativeness(net: Net, invariants: Invariants) -> tuple[bool | None, boo
 def inhibitor_bounds(net: Net) -> list[int | None]:
     """Per place p: if every transition that adds tokens to p (C[t, p] > 0) is
     inhibited by p with some weight w_t, p never holds more than
-    max(m0[p], max_t w_t - 1 + sum_t C[t, p]).  None where some producer is
-    not inhibited by p.
+    max(m0[p], max_t (w_t - 1 + C[t, p] + sum over the other transitions u of post[u, p])).
+    None where some producer is not inhibited by p.
 
-    Why the sum: each producer starts only while p < w_t and only consumers
-    lower p after that; in the timed semantics tokens arrive when a firing
-    completes, and every producer may have one firing in flight, so all of
-    their deposits can land on top of the last check.  (The untimed rule
-    alone would allow max_t instead of sum_t; the sum makes the bound hold
-    for the simulator and the generated counters too.)"""
+    Why, in the timed semantics (where tokens leave at the start and arrive
+    at the completion, and a transition fires one at a time): let A be p's
+    tokens plus the deposits into p still in flight.  Only a start changes A,
+    by C[t, p], exactly as an atomic firing would; so A only grows when a
+    producer starts, which it does only while p < w_t.  At that moment the
+    deposits in flight are at most those of the other transitions, one
+    firing each, whatever they are: a transition that takes a token from p
+    and gives it back (a read arc) lowers p while it fires and lets a
+    producer in, and its token comes back on top.  p <= A, so the bound holds
+    for the atomic runs, the simulator and the generated counters alike."""
     bounds: list[int | None] = []
     incidence = net.incidence  # a property that computes post - pre: once, not per place
     for p in range(len(net.places)):
@@ -171,8 +175,10 @@ def inhibitor_bounds(net: Net) -> list[int | None]:
         if producers.size == 0:
             bounds.append(int(net.m0[p]))
             continue
-        rise = int(incidence[producers, p].sum())
-        bounds.append(max(int(net.m0[p]), int(weights.max()) - 1 + rise))
+        deposits = int(net.post[:, p].sum())
+        worst = max(int(w) - 1 + int(incidence[t, p]) + deposits - int(net.post[t, p])
+                    for t, w in zip(producers, weights))
+        bounds.append(max(int(net.m0[p]), worst))
     return bounds
 
 

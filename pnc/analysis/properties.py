@@ -199,7 +199,7 @@ class PropertyObserver:
             else:
                 self.open.append((prop, compiled, upper_bound(compiled, bounds) if prop.kind == "bound" else None))
 
-    def __call__(self, first: int, marking_t: np.ndarray, fireable: np.ndarray) -> bool:
+    def __call__(self, first: int, marking_t: np.ndarray, fireable) -> bool:
         still_open = []
         batch = Batch(self.net, marking_t, fireable)
         for prop, compiled, top in self.open:

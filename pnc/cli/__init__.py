@@ -49,7 +49,9 @@ def build_parser() -> argparse.ArgumentParser:
     analyse.add_argument("--max-memory", type=int, default=4096, metavar="MIB",
                          help="stop exploring before the state store passes this many MiB")
     analyse.add_argument("--max-deadlocks", type=int, default=10, help="how many dead markings to report")
-    analyse.add_argument("--format", choices=["text", "json", "markdown"], default="text")
+    analyse.add_argument("--format", choices=["text", "json", "markdown", "html"], default="text",
+                         help="html: one self-contained page with pictures, witnesses and their source lines "
+                              "(write it with -o report.html)")
     analyse.add_argument("--require", default="", metavar="[SCOPE:]PROP,...",
                          help="comma-separated verdicts that must hold (deadlock-free, bounded, safe, live, "
                               "reversible, no-dead-transitions, home-marking, conservative, properties, or a "
@@ -77,14 +79,49 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--until", help="stop at this time in TU (default: the model's stop_at)")
     simulate.add_argument("--trace", help="write the trace to this file instead of stdout")
     simulate.add_argument("--commands", help="CSV of tokens to push into the model's command input place")
-    simulate.add_argument("--tokens", action="append", default=[], metavar="PLACE=CSV",
-                          help="CSV of tokens to push into a typed place (repeatable)")
-    simulate.add_argument("--angles", help="write the variables' trajectories as CSV (one row per change)")
-    simulate.add_argument("--plot", help="plot the variables that moved to this PNG (needs matplotlib)")
+    simulate.add_argument("--tokens", action="append", default=[], metavar="PLACE=CSV|PLACE@T1,T2",
+                          help="tokens from outside (repeatable): a CSV of records pushed into a typed place at "
+                               "time 0; for a plain place, a CSV with columns time[,count], or PLACE@T1,T2,... (one "
+                               "token at each time in TU: a button press)")
+    simulate.add_argument("--variables", metavar="CSV",
+                          help="write every variable's values over time as CSV (one row per instant with a change)")
+    simulate.add_argument("--angles", metavar="CSV", help="the same for the ranged variables only (the angles)")
+    simulate.add_argument("--plot", metavar="FILE",
+                          help="plot to FILE.png/.svg/.pdf (needs matplotlib): the tokens of --places and the "
+                               "--plot-variables over time; by default the ranged variables that moved, else the "
+                               "places whose tokens changed and the variables that moved")
+    simulate.add_argument("--places", metavar="P,...", help="places whose tokens --plot draws (as GPenSIM's plotp)")
+    simulate.add_argument("--plot-variables", metavar="V,...", help="variables --plot draws, one panel each")
+    simulate.add_argument("--transitions", metavar="T,...", help="transitions --plot draws as bars while they fire")
+    simulate.add_argument("--report", metavar="HTML",
+                          help="write one self-contained HTML page: the plots of the run, its end, the trace")
     simulate.add_argument("--pose", help="draw the pose (stick figure) at chosen times to this PNG")
     simulate.add_argument("--pose-times", default="", help="comma-separated times for --pose")
+    simulate.add_argument("--pose-animation", metavar="GIF", help="the pose moving through the whole run, as a GIF")
     _semantics_options(simulate)
     simulate.set_defaults(handler=_command("simulate"))
+
+    draw = sub.add_parser("draw", help="draw the net (or its reachability graph) with Graphviz")
+    draw.add_argument("path")
+    draw.add_argument("-o", "--output", metavar="FILE",
+                      help="FILE.svg, .png, .pdf or .dot (default: <model>.svg); a big model's module pictures "
+                           "go beside it as FILE-stem.<module>.svg")
+    draw.add_argument("--module", help="draw only this module, or a template once")
+    draw.add_argument("--marking", nargs="?", const="m0", metavar="PLACE=N,...",
+                      help="draw tokens: the initial marking, or the one given")
+    draw.add_argument("--reachability", action="store_true",
+                      help="draw the reachability graph of a small net (at most 200 markings), deadlocks and "
+                           "the shortest trace to each in red")
+    draw.add_argument("--priorities", choices=["ignored", "filter"], default="ignored",
+                      help="for --reachability, as for pnc analyse")
+    draw.set_defaults(handler=_command("draw"))
+
+    fmt = sub.add_parser("fmt", help="rewrite .pn files in pnc's canonical layout (comments kept)")
+    fmt.add_argument("paths", nargs="+", metavar="PATH", help=".pn files, or folders of them")
+    fmt.add_argument("--check", action="store_true",
+                     help="change nothing; exit 1 and name the files that are not in the canonical layout")
+    fmt.add_argument("--diff", action="store_true", help="change nothing; print what would change")
+    fmt.set_defaults(handler=_command("fmt"))
 
     compile_ = sub.add_parser("compile", help="generate the Python controller and the C header")
     compile_.add_argument("path")

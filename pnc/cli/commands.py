@@ -11,7 +11,7 @@ from __future__ import annotations
 import sys
 
 from pnc.cli.show import print_warnings
-from pnc.errors import did_you_mean, error
+from pnc.errors import PncError, did_you_mean, error
 from pnc.model import Model, TokenValue
 
 EXIT_OK, EXIT_FAILED = 0, 1
@@ -56,7 +56,12 @@ def analyse(args) -> int:
                            progress=not args.no_progress, priorities=getattr(args, "priorities", None) or "ignored",
                            properties_only=getattr(args, "properties_only", False),
                            engine=getattr(args, "engine", None) or "auto")
-    text = render(report, args.format)
+    if args.format == "html":
+        from pnc.reports.html import analysis_html
+
+        text = analysis_html(report, loaded.model)
+    else:
+        text = render(report, args.format)
     if args.output:
         write_atomically(args.output, text)
     else:
@@ -92,52 +97,234 @@ def simulate(args) -> int:
                   "does (MAX_LOOP)", file=sys.stderr)
         else:
             print(f"pnc: note: no --until and no stop_at; stopping at {DEFAULT_HORIZON_TU} TU", file=sys.stderr)
-    run = run_model(model, until=until, tokens=tokens_from_args(model, args))
+    pushes, arrivals = tokens_from_args(model, args)
+    _check_extras(model, args)
+    run = run_model(model, until=until, tokens=pushes, arrivals=arrivals)
     trace = format_trace(model, run)
     if args.trace:
         write_atomically(args.trace, trace)
     else:
         sys.stdout.write(trace)
-    _write_extras(model, run, args)
+    added = [(0, place, len(tokens)) for place, tokens in pushes.items()] + arrivals
+    _write_extras(model, run, args, added)
     return EXIT_FAILED if run.reason.startswith("error") else EXIT_OK
 
 
-def tokens_from_args(model: Model, args) -> dict[str, list[TokenValue]]:
-    """The tokens `--commands CSV` and `--tokens PLACE=CSV` push at time 0."""
-    from pnc.frontend.tokens import read_tokens_csv
+def tokens_from_args(model: Model, args):
+    """(pushes, arrivals): the records `--commands CSV` and `--tokens PLACE=CSV`
+    push at time 0 (place -> tokens), and the plain tokens of
+    `--tokens PLACE@T1,T2` or `--tokens PLACE=CSV` (time, count) on an
+    untyped place, as (tick, place, count) in time order."""
+    from pnc.frontend.tokens import arrival_times, read_arrivals_csv, read_tokens_csv
     from pnc.model.interface import command_place
 
     pushes: dict[str, list[TokenValue]] = {}
+    arrivals = []
     if getattr(args, "commands", None):
         place = command_place(model)
         pushes.setdefault(place, []).extend(read_tokens_csv(model, place, args.commands))
+    typed = {p.name for p in model.places if p.token_type}
     for item in getattr(args, "tokens", None) or []:
+        at, equals = item.find("@"), item.find("=")
+        if at > 0 and (equals < 0 or at < equals):
+            arrivals += arrival_times(model, item[:at], item[at + 1:])
+            continue
         place, sep, path = item.partition("=")
         if not sep or not path:
-            raise error(f"--tokens expects PLACE=CSV, got {item!r}")
-        typed = [p.name for p in model.places if p.token_type]
-        if place not in typed:
-            raise error(f"--tokens: '{place}' is not a typed place of {model.name}", hint=did_you_mean(place, typed))
-        pushes.setdefault(place, []).extend(read_tokens_csv(model, place, path))
-    return pushes
+            raise error(f"--tokens expects PLACE=CSV or PLACE@T1,T2,..., got {item!r}")
+        if place in typed:
+            pushes.setdefault(place, []).extend(read_tokens_csv(model, place, path))
+        else:
+            arrivals += read_arrivals_csv(model, place, path)
+    return pushes, sorted(arrivals)
 
 
-def _write_extras(model: Model, run, args) -> None:
+def _names(text: str | None) -> list[str]:
+    return [name.strip() for name in (text or "").split(",") if name.strip()]
+
+
+def _check_extras(model: Model, args) -> None:
+    """Bad names or file names of the pictures fail before the run, so nothing is half written."""
+    from pnc.reports.plots import check_options
+
+    if not any(getattr(args, name, None) for name in ("plot", "report", "pose_animation")) and any(
+            getattr(args, name, None) for name in ("places", "plot_variables", "transitions")):
+        raise error("--places, --plot-variables and --transitions choose what --plot (or --report) draws",
+                    hint="add --plot FILE.png")
+    check_options(model, getattr(args, "plot", None), _names(getattr(args, "places", None)),
+                  _names(getattr(args, "plot_variables", None)), _names(getattr(args, "transitions", None)),
+                  getattr(args, "pose_animation", None))
+
+
+def _write_extras(model: Model, run, args, added) -> None:
     from pnc.frontend.tokens import parse_time
 
     if getattr(args, "angles", None):
         from pnc.simulation.trajectory import write_angles
 
         write_angles(model, run, args.angles)
-    if getattr(args, "plot", None):
-        from pnc.reports.plots import plot_angles
+    if getattr(args, "variables", None):
+        from pnc.simulation.trajectory import write_variables
 
-        plot_angles(model, run, args.plot)
+        write_variables(model, run, args.variables)
+    if getattr(args, "plot", None):
+        from pnc.reports.plots import plot_run
+
+        plot_run(model, run, args.plot, _names(args.places), _names(args.plot_variables), added,
+                 _names(args.transitions))
+    if getattr(args, "report", None):
+        from pnc.output import write_atomically
+
+        write_atomically(args.report, _run_report(model, run, args, added))
     if getattr(args, "pose", None):
         from pnc.reports.plots import plot_pose
 
         times = [parse_time(t, model.precision, "--pose-times") for t in args.pose_times.split(",") if t.strip()]
         plot_pose(model, run, args.pose, times)
+    if getattr(args, "pose_animation", None):
+        from pnc.reports.plots import animate_pose
+
+        animate_pose(model, run, args.pose_animation)
+
+
+def _run_report(model: Model, run, args, added) -> str:
+    """The HTML page of a run: the same plot as --plot (the same choice of
+    places and variables), and for a humanoid its pose."""
+    from pnc.reports import plots
+    from pnc.reports.html import Figure, data_uri, simulation_html
+    from pnc.simulation.run import format_trace
+
+    figures = []
+    try:
+        selection = plots.choose(model, run, _names(args.places), _names(args.plot_variables), added,
+                                 _names(args.transitions))
+        figures.append(Figure("tokens and variables over time",
+                              data_uri(plots.figure_bytes(plots.run_figure(model, run, selection, added),
+                                                          close=True), "image/png")))
+        if plots.has_pose(model):
+            figures.append(Figure("the pose at the ends of the movements (forward kinematics)",
+                                  data_uri(plots.figure_bytes(plots.pose_figure(model, run), close=True),
+                                           "image/png")))
+    except PncError as problem:  # no matplotlib: the page still has the run and the trace
+        figures.append(Figure("plots", missing=problem.diagnostics[0].message))
+    return simulation_html(model, run, format_trace(model, run), figures)
+
+
+# --------------------------------------------------------------------------
+# pnc draw
+
+
+def draw(args) -> int:
+    from pnc.pipeline import load
+    from pnc.reports import drawing
+
+    loaded = load(args.path)
+    print_warnings(loaded.warnings)
+    model = loaded.model
+    output = args.output or f"{model.name}.svg"
+    drawing.output_format(output)  # a wrong suffix fails before any work
+    if args.reachability:
+        drawn, note = [_reachability_picture(model, args)], None
+    else:
+        drawn, note = drawing.pictures(model, args.module, _marking(model, args.marking))
+    if note:
+        print(f"pnc draw: note: {note}", file=sys.stderr)
+    for path in drawing.write_pictures(drawn, output):
+        print(f"wrote {path}")
+    return EXIT_OK
+
+
+def _reachability_picture(model: Model, args):
+    """The state graph of the scope `pnc analyse` would check (the model, or
+    one module closed by its ports), with the deadlock traces it reports."""
+    from pnc.analysis.analyse import analyse_model, close_model, close_module
+    from pnc.model.net import net_of
+    from pnc.reports import drawing
+
+    if args.module:
+        module = next((m for m in model.modules if m.name == args.module), None)
+        if module is None:
+            raise error(f"{model.name} has no module '{args.module}'",
+                        hint=did_you_mean(args.module, [m.name for m in model.modules]))
+        closed, title = close_module(model, module)[0], f"module {module.name} of {model.name}"
+    else:
+        closed, title = close_model(model)[0], f"{model.name}"
+    graph = drawing.state_graph(net_of(closed), args.priorities)  # refuses a big graph before analysing it
+    report = analyse_model(model, module=args.module, priorities=args.priorities, progress=False,
+                           max_deadlocks=len(graph.deadlocks) or 1)
+    scope = "module" if args.module else "model"
+    result = next(r for r in report.results if r.scope == scope and (not args.module or r.name == args.module))
+    return drawing.reachability_picture(graph, f"reachability graph of {title} (priorities {args.priorities})",
+                                        [dead.trace for dead in result.deadlocks])
+
+
+def _marking(model: Model, text: str | None) -> dict[str, int] | None:
+    """--marking: absent (no tokens), m0, or PLACE=N,..."""
+    from pnc.reports.drawing import initial_marking
+
+    if text is None:
+        return None
+    if text == "m0":
+        return initial_marking(model)
+    marking, places = {}, [p.name for p in model.places]
+    for item in text.split(","):
+        place, sep, count = item.strip().partition("=")
+        if place not in places:
+            raise error(f"--marking: '{place}' is not a place of {model.name}", hint=did_you_mean(place, places))
+        if sep and not count.strip().isdigit():
+            raise error(f"--marking: '{item.strip()}' needs a whole number of tokens, like {place}=2")
+        marking[place] = int(count) if sep else 1
+    return marking
+
+
+# --------------------------------------------------------------------------
+# pnc fmt
+
+
+def fmt(args) -> int:
+    """Every file is formatted (and proven to say the same) before any is
+    written; a syntax error anywhere writes nothing."""
+    from pathlib import Path
+
+    from pnc.frontend.layout import format_source, unified_diff
+    from pnc.output import write_all
+
+    files = _pn_files(args.paths)
+    changed: dict[Path, str] = {}
+    for path in files:
+        text = path.read_text(encoding="utf-8")
+        formatted = format_source(text, str(path))
+        if formatted != text:
+            changed[path] = formatted
+            if args.diff:
+                sys.stdout.write(unified_diff(text, formatted, str(path)))
+    if args.check or args.diff:
+        for path in changed:
+            if args.check:
+                print(f"{path}: not in the canonical layout (pnc fmt {path})", file=sys.stderr)
+        return EXIT_FAILED if changed else EXIT_OK
+    for path, text in changed.items():
+        write_all(path.parent, {path.name: text})
+        print(f"formatted {path}")
+    print(f"pnc fmt: {len(changed)} of {len(files)} file{'s' if len(files) != 1 else ''} changed", file=sys.stderr)
+    return EXIT_OK
+
+
+def _pn_files(paths: list[str]):
+    from pathlib import Path
+
+    files = []
+    for name in paths:
+        path = Path(name)
+        if path.is_dir():
+            files += sorted(path.rglob("*.pn"))
+        elif path.is_file():
+            files.append(path)
+        else:
+            raise error(f"pnc fmt: no such file or folder: {name}")
+    if not files:
+        raise error(f"pnc fmt: no .pn file in {', '.join(paths)}")
+    return files
 
 
 # --------------------------------------------------------------------------

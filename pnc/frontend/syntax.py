@@ -64,6 +64,7 @@ class VarDecl:
     high: Expr | None = None
     span: Span | None = None
     module: str | None = None
+    unit: str | None = None  # what its values measure, for plots ("°", "mm")
 
 
 @dataclass(frozen=True)
@@ -92,6 +93,7 @@ class ModuleDecl:
     params: tuple[str, ...] | None = None
     instance_of: str | None = None
     properties: tuple[PropertyDecl, ...] = ()
+    arguments: tuple[tuple[str, str], ...] = ()  # an instance's (parameter, argument text)
 
 
 @dataclass(frozen=True)
@@ -233,8 +235,8 @@ class TreeBuilder(Transformer):
         return RecordDecl(str(name), tuple(fields), self.meta_span(meta))
 
     def field_decl(self, meta, children):
-        name, type_name = children
-        return FieldDecl(str(name), unresolved_type(str(type_name)), self.meta_span(meta))
+        name, type_name, low, high = children
+        return FieldDecl(str(name), unresolved_type(str(type_name)), self.meta_span(meta), low, high)
 
     def const_def(self, meta, children):
         name, type_name, value = children
@@ -242,8 +244,9 @@ class TreeBuilder(Transformer):
                          self.meta_span(meta))
 
     def var_def(self, meta, children):
-        name, type_name, initial, low, high = children
-        return VarDecl(name.text, unresolved_type(str(type_name)), initial, low, high, self.meta_span(meta))
+        name, type_name, initial, low, high, unit = children
+        return VarDecl(name.text, unresolved_type(str(type_name)), initial, low, high, self.meta_span(meta),
+                       unit=_string_value(unit) if unit else None)
 
     # ---- modules
     def module_def(self, meta, children):

@@ -65,6 +65,10 @@ def build_model(files: list[ParsedFile], default_name: str = "model",
     scope = Scope(decls.precision, decls.enums, {n: {f.name: f.type for f in r.fields} for n, r in records.items()},
                   {})
     constants = resolve_constants(decls, scope)
+    scope.constants = {c.name: Literal(c.value, span=c.span, type=c.type) for c in constants}
+    records = {name: resolve_field_ranges(r, scope) for name, r in records.items()}
+    scope.field_ranges = {(r.name, f.name): (f.low, f.high) for r in records.values() for f in r.fields
+                          if f.low is not None}
     modules = [instantiate(m, decls) if isinstance(m, InstanceDecl) else m for m in decls.modules]
     _check_no_parameters_left(modules)
     chosen = choose_modules(modules, decls.model)
@@ -85,7 +89,7 @@ def build_model(files: list[ParsedFile], default_name: str = "model",
         Module(m.name, m.title, tuple(places[p.name] for p in m.places),
                tuple(transitions[t.name] for t in m.transitions), arcs_of[m.name], ports_of[m.name],
                tuple(v for v in variables if var_module.get(v.name) == m.name), logic_of[m.name], m.span,
-               properties_of[m.name])
+               properties=properties_of[m.name], instance_of=m.instance_of, arguments=m.arguments)
         for m in chosen
     )
     model = Model(
@@ -213,8 +217,25 @@ def resolve_record(record: RecordDecl, decls: Declarations) -> RecordDecl:
     for i, f in enumerate(record.fields):
         if f.name in names[:i]:
             raise error(f"field '{f.name}' appears twice in token {record.name}", f.span)
-    return replace(record, fields=tuple(FieldDecl(f.name, resolve_type(f.type.name, f.span, decls), f.span)
-                                        for f in record.fields))
+    return replace(record, fields=tuple(FieldDecl(f.name, resolve_type(f.type.name, f.span, decls), f.span,
+                                                  f.low, f.high) for f in record.fields))
+
+
+def resolve_field_ranges(record: RecordDecl, scope: Scope) -> RecordDecl:
+    """`field: fixed in LO .. HI;`: the range's ends as raw constants (checked like a variable's)."""
+    checker = ExprChecker(replace(scope, constant_only=True))
+    fields = []
+    for f in record.fields:
+        low = high = None
+        if f.low is not None:
+            if not is_numeric(f.type):
+                raise error(f"only int and fixed fields have a range; '{f.name}' is {f.type}", f.low.span)
+            low = evaluate_constant(checker.expect(f.low, f.type, "the range's low end"), scope.precision)
+            high = evaluate_constant(checker.expect(f.high, f.type, "the range's high end"), scope.precision)
+            if low > high:
+                raise error(f"empty range for field '{f.name}': the low end is above the high end", f.low.span)
+        fields.append(FieldDecl(f.name, f.type, f.span, low, high))
+    return replace(record, fields=tuple(fields))
 
 
 def resolve_constants(decls: Declarations, scope: Scope) -> list[Constant]:
@@ -253,7 +274,8 @@ def instantiate(instance: InstanceDecl, decls: Declarations) -> ModuleDecl:
     texts = {p: text for p, (text, _) in zip(template.params, instance.args)}
     values = {p: value for p, (_, value) in zip(template.params, instance.args)}
     body = _substitute(template, texts, values)
-    return replace(body, name=instance.name, params=None, instance_of=template.name, span=instance.span)
+    return replace(body, name=instance.name, params=None, instance_of=template.name, span=instance.span,
+                   arguments=tuple(texts.items()))
 
 
 def _substitute(obj, texts: dict[str, str], values: dict[str, Expr]):
@@ -512,7 +534,7 @@ def resolve_variable(decl: VarDecl, module: str | None, decls: Declarations, sco
             raise error(f"empty range for '{decl.name}': the low end is above the high end", decl.low.span)
         if not low <= initial <= high:
             raise error(f"the initial value of '{decl.name}' is outside its range", decl.initial.span)
-    return Variable(decl.name, var_type, initial, low, high, decl.span, module)
+    return Variable(decl.name, var_type, initial, low, high, decl.span, module, decl.unit)
 
 
 def resolve_logic(decls: Declarations, chosen, places, transitions, arcs_of, scope: Scope):

@@ -54,9 +54,17 @@ class EnumDecl:
 
 @dataclass(frozen=True)
 class FieldDecl:
+    """A field of a token type, optionally with a range [low, high] that every
+    token must respect (raw values once validated; expressions as parsed)."""
+
     name: str
     type: Type
     span: Span = NO_SPAN
+    low: object = None
+    high: object = None
+
+    def in_range(self, value) -> bool:
+        return (self.low is None or value >= self.low) and (self.high is None or value <= self.high)
 
 
 @dataclass(frozen=True)
@@ -271,6 +279,7 @@ class Variable:
     high: Value | None = None
     span: Span = NO_SPAN
     module: str | None = None
+    unit: str | None = None  # `unit "°"`: what the values measure, for plots and reports
 
 
 @dataclass(frozen=True)
@@ -319,6 +328,10 @@ class Module:
     logic: tuple[Logic, ...] = ()
     span: Span = NO_SPAN
     properties: tuple[Property, ...] = ()  # declared in the module (`property NAME: ...;`)
+    # where it came from (for pictures and reports), not what it means: a
+    # model printed flat by pnc.backends.printer is the same model
+    instance_of: str | None = field(default=None, compare=False)          # its template, if any
+    arguments: tuple[tuple[str, str], ...] = field(default=(), compare=False)  # (parameter, argument text)
 
 
 @dataclass(frozen=True)

@@ -203,19 +203,34 @@ class Program:
         if isinstance(token, tuple):
             if len(token) != len(fields) or not all(isinstance(v, int) for v in token):
                 raise APIError("%s: a raw %s token is a tuple of %d ints" % (self.places[p], record, len(fields)))
+            for field, value in zip(fields, token, strict=True):
+                self._check_range(record, field, value, value)
             return token
         if not isinstance(token, dict):
             raise APIError("%s: a %s token is a dict {field: value}, got %r" % (self.places[p], record, token))
-        names = [name for name, _, _ in fields]
+        names = [field[0] for field in fields]
         unknown = [key for key in token if key not in names]
         if unknown:
             raise APIError("%s has no field %r (its fields: %s)" % (record, unknown[0], ", ".join(names)))
         missing = [name for name in names if name not in token]
         if missing:
             raise APIError("a %s token needs %s (its fields: %s)" % (record, ", ".join(missing), ", ".join(names)))
-        return tuple(self._raw_field(record, name, kind, enum, token[name]) for name, kind, enum in fields)
+        return tuple(self._raw_field(record, field, token[field[0]]) for field in fields)
 
-    def _raw_field(self, record, name, kind, enum, value):
+    def _check_range(self, record, field, raw, given):
+        name, kind, _, low, high = field
+        if low is not None and not low <= raw <= high:
+            decimals = self.precision if kind == "fixed" else 0
+            raise APIError("%s.%s: %r is outside its range %s .. %s" % (
+                record, name, given, _text(low, decimals), _text(high, decimals)))
+
+    def _raw_field(self, record, field, value):
+        name, kind, enum, _, _ = field
+        raw = self._raw_value(record, name, kind, enum, value)
+        self._check_range(record, field, raw, value)
+        return raw
+
+    def _raw_value(self, record, name, kind, enum, value):
         where = "%s.%s" % (record, name)
         if kind == "enum":
             members = self.enum_members[enum]
@@ -250,28 +265,51 @@ class Program:
         if p not in self.typed:
             raise APIError("%s holds plain tokens, not records" % self.places[p])
         fields = self.record_fields[p]
-        tokens, header = [], None
-        with open(path, encoding="utf-8") as handle:
-            for number, raw_line in enumerate(handle, 1):
-                line = raw_line.split("#", 1)[0].strip()
-                if not line:
-                    continue
-                cells = [cell.strip() for cell in line.split(",")]
-                if header is None:
-                    header = cells
-                    missing = [name for name, _, _ in fields if name not in header]
-                    if missing:
-                        raise SystemExit("%s:%d: missing columns: %s" % (path, number, ", ".join(missing)))
-                    continue
-                if len(cells) != len(header):
-                    raise SystemExit("%s:%d: expected %d cells, got %d" % (path, number, len(header), len(cells)))
-                row = dict(zip(header, cells, strict=True))
-                tokens.append(tuple(self._cell(row[name], kind, enum, path, number) for name, kind, enum in fields))
-        if header is None:
-            raise SystemExit("%s:1: missing header row" % path)
+        tokens = []
+        for number, header, row in _csv_rows(path):
+            if row is None:
+                missing = [field[0] for field in fields if field[0] not in header]
+                if missing:
+                    raise SystemExit("%s:%d: missing columns: %s" % (path, number, ", ".join(missing)))
+                continue
+            tokens.append(tuple(self._cell(row[name], kind, enum, path, number, low, high)
+                                for name, kind, enum, low, high in fields))
         return tokens
 
-    def _cell(self, text, kind, enum, path, number):
+    def read_arrivals(self, place, times):
+        """`PLACE@T1,T2`: (tick, place, 1) per time, for a plain place."""
+        self._plain(place)
+        found = []
+        for text in (t.strip() for t in times.split(",")):
+            tick = _parse_fixed(text, self.precision)
+            if tick is None or tick < 0:
+                raise APIError("--tokens %s@: %r is not a time in TU with at most %d decimals"
+                               % (place, text, self.precision))
+            found.append((tick, place, 1))
+        return found
+
+    def read_arrivals_csv(self, place, path):
+        """A plain place's CSV: a `time` column (TU), an optional `count` (the rules of pnc.frontend.tokens)."""
+        self._plain(place)
+        found = []
+        for number, header, row in _csv_rows(path):
+            if row is None:
+                if "time" not in header or any(c not in ("time", "count") for c in header):
+                    raise SystemExit("%s:%d: the header of plain tokens is: time, count" % (path, number))
+                continue
+            tick = _parse_fixed(row["time"], self.precision)
+            count = row.get("count", "1")
+            if tick is None or tick < 0 or not count.isdigit():
+                raise SystemExit("%s:%d: bad time or count" % (path, number))
+            found.append((tick, place, int(count)))
+        return found
+
+    def _plain(self, place):
+        p = self.place(place)
+        if p in self.typed:
+            raise APIError("--tokens: %s holds %s records, not plain tokens" % (place, self.place_records[p]))
+
+    def _cell(self, text, kind, enum, path, number, low=None, high=None):
         if kind == "enum":
             lowered = [m.lower() for m in self.enum_members[enum]]
             if text.lower() not in lowered:
@@ -284,7 +322,30 @@ class Program:
         value = _parse_fixed(text, self.precision if kind == "fixed" else 0)
         if value is None:
             raise SystemExit("%s:%d: bad number %r" % (path, number, text))
+        if low is not None and not low <= value <= high:
+            raise SystemExit("%s:%d: %r is outside the field's range" % (path, number, text))
         return value
+
+
+def _csv_rows(path):
+    """(line number, header, row) for each row of a CSV file, `#` comments and
+    blank lines skipped: first (number, header, None), then a dict per row."""
+    header = None
+    with open(path, encoding="utf-8") as handle:
+        for number, raw_line in enumerate(handle, 1):
+            line = raw_line.split("#", 1)[0].strip()
+            if not line:
+                continue
+            cells = [cell.strip() for cell in line.split(",")]
+            if header is None:
+                header = cells
+                yield number, header, None
+                continue
+            if len(cells) != len(header):
+                raise SystemExit("%s:%d: expected %d cells, got %d" % (path, number, len(header), len(cells)))
+            yield number, header, dict(zip(header, cells, strict=True))
+    if header is None:
+        raise SystemExit("%s:1: missing header row" % path)
 
 
 def _attributed(program, t, problem):
@@ -475,6 +536,16 @@ class Controller:
     def run_until_ticks(self, until):
         while self.step(until):
             pass
+        return self.error is None
+
+    def advance_to(self, ticks):
+        """Process every instant strictly before `ticks`, then hold the clock
+        at `ticks`: tokens pushed or added now arrive at the very beginning
+        of that instant (a button pressed at a known time)."""
+        self.run_until_ticks(ticks)
+        if self.error is None and (self.idle or self.now > ticks):
+            self.now = ticks  # nothing was due in between
+            self._candidates |= self.program.clock_mask
         return self.error is None
 
     def step(self, until):
@@ -693,7 +764,8 @@ def run_main(program, controller_class, argv=None):
     """`python <model>.py --until T [--tokens PLACE=CSV]... [--commands CSV]`: print the trace."""
     parser = argparse.ArgumentParser(description="Run the generated controller and print its trace.")
     parser.add_argument("--until", help="stop time in TU (default: the model's stop_at)")
-    parser.add_argument("--tokens", action="append", default=[], metavar="PLACE=CSV")
+    parser.add_argument("--tokens", action="append", default=[], metavar="PLACE=CSV|PLACE@T1,T2",
+                        help="records for a typed place; for a plain place, a CSV of time[,count] or the times")
     parser.add_argument("--commands", help="CSV of tokens for the command input place")
     args = parser.parse_args(argv)
     until = program.default_until if args.until is None else _parse_fixed(args.until, program.precision)
@@ -702,19 +774,32 @@ def run_main(program, controller_class, argv=None):
     controller = controller_class()
     out = sys.stdout
     controller.trace = lambda line: out.write(line + "\n")
-    pushes = []
+    pushes, arrivals = [], []
     if args.commands:
         if program.command_place is None:
             parser.error("this model has no command input place; use --tokens PLACE=CSV")
         pushes.append((program.command_place, args.commands))
     for item in args.tokens:
-        place, _, path = item.partition("=")
-        if place not in program.places or program.places.index(place) not in program.typed:
-            parser.error("--tokens: %r is not a typed place" % place)
-        pushes.append((place, path))
+        at = item.find("@") if "@" in item and ("=" not in item or item.find("@") < item.find("=")) else -1
+        place = item[:at] if at >= 0 else item.partition("=")[0]
+        if place not in program.places:
+            parser.error("--tokens: %r is not a place%s" % (place, _close(place, program.places)))
+        if at >= 0 or program.places.index(place) not in program.typed:
+            try:
+                arrivals += program.read_arrivals(place, item[at + 1:]) if at >= 0 else \
+                    program.read_arrivals_csv(place, item.partition("=")[2])
+            except APIError as problem:
+                parser.error(str(problem))
+        else:
+            pushes.append((place, item.partition("=")[2]))
     for place, path in pushes:
         for token in program.read_tokens_csv(place, path):
             controller.push(place, token)
+    for tick, place, count in sorted(arrivals):
+        if tick >= until:
+            break
+        controller.advance_to(tick)
+        controller.add_tokens(place, count)
     controller.run_until_ticks(until)
     controller.finish(until)
     return 0

@@ -369,7 +369,7 @@ class _Search:
                     if grown == reached:
                         break
                 seen[tr.index] = reached
-            self._check_budget()
+                self._check_budget()  # after each transition: a round of a wide net can be long
             if self.progress is not None:
                 self.progress(dict(engine="symbolic", phase="explore", level=self.rounds,
                                    states=None, frontier=None, max_states=None))
@@ -469,7 +469,7 @@ def explore(net: Net, budget: Budget, *, liveness: bool = True, max_deadlocks: i
                      dead_transitions=tuple(net.transitions[tr.index] for tr in enc.transitions
                                             if not (reached & tr.enabled).satisfiable()))
         if liveness:
-            facts.update(_liveness(enc, reached, budget, started))
+            facts.update(_liveness(enc, reached, budget, started, dead, n_dead))
         if environment:
             env, fed = environment_places(net, environment)
             quiet = reached
@@ -519,9 +519,14 @@ def _forward(enc: Encoding, reached, source, budget: Budget, started: float):
     return _chain(enc, reached, source, enc.image, budget, started)
 
 
-def _liveness(enc: Encoding, reached, budget: Budget, started: float) -> dict:
+def _liveness(enc: Encoding, reached, budget: Budget, started: float, dead=None, n_dead: int = 0) -> dict:
     try:
         init = enc.state(enc.net.m0)
+        if n_dead:  # a dead marking is a terminal component where nothing fires: nothing is live
+            if n_dead > 1:  # two terminal components: no home marking, not reversible
+                return dict(reversible=False, home_marking=False, live_transitions=())
+            home = _backward(enc, reached, dead, budget, started) == reached
+            return dict(reversible=home and enc.count(reached) == 1, home_marking=home, live_transitions=())
         home = _backward(enc, reached, init, budget, started)
         if home == reached:  # reversible: one terminal component, everything
             live = [tr for tr in enc.transitions if (reached & tr.enabled).satisfiable()]
@@ -625,3 +630,31 @@ def upper_bound(net: Net, weights: dict[str, int], budget: Budget) -> BoundResul
         return _run(net, budget, None, None, finish)
     except OutOfBudget:
         return BoundResult(None, False, "symbolic")
+
+
+def search_all(net: Net, predicates, budget: Budget, *, progress=None) -> list[SearchResult]:
+    """EF p for many predicates over one reachable set (one fixpoint for all):
+    a predicate whose symbolic form cannot be built is answered None."""
+    started = time.perf_counter()
+
+    def finish(found: _Search, reached, _hit) -> list[SearchResult]:
+        atoms, answers = Atoms(found.enc), []
+        explored = found.enc.count(reached)
+        for predicate in predicates:
+            try:
+                hit = reached & predicate.symbolic(atoms)
+            except OutOfBudget as out:
+                answers.append(SearchResult(None, None, "symbolic", None, explored, False, out.reason))
+                continue
+            seconds = time.perf_counter() - started
+            if not hit.satisfiable():
+                answers.append(SearchResult(False, None, "symbolic", None, explored, True, None, seconds))
+            else:
+                answers.append(SearchResult(True, _witness(net, found.trace_to(hit)), "symbolic", None, explored,
+                                            True, "found", seconds))
+        return answers
+
+    try:
+        return _run(net, budget, None, progress, finish)
+    except OutOfBudget as out:
+        return [SearchResult(None, None, "symbolic", None, 0, False, out.reason) for _ in predicates]

@@ -33,12 +33,15 @@ from pnc.errors import Diagnostic, PncError, Span
 from pnc.frontend.gpensim.net import GpensimModule
 from pnc.frontend.gpensim.numbers import number_expr
 from pnc.frontend.gpensim.project import Project
-from pnc.frontend.gpensim.symbolic import (
-    Const, Context, Executor, Leaf, Processor, Untranslatable, Variable, _identifier, _member,
+from pnc.frontend.gpensim.functions import COLOUR_FUNCTIONS
+from pnc.frontend.gpensim.paths import (
+    Const, Context, Leaf, Processor, Untranslatable, Variable, enum_member, identifier,
 )
-from pnc.frontend.matlab.syntax import Assign, Field, Ident, MFile, String, walk
+from pnc.frontend.gpensim.symbolic import Executor
+from pnc.frontend.matlab.syntax import Apply, Assign, Field, Ident, MFile, String, walk
 from pnc.frontend.matlab.values import Cell, NumArray, Struct, Value
 from pnc.frontend.syntax import ConstDecl, ModuleDecl, VarDecl, unresolved_type
+from pnc.model.visit import walk as walk_expr
 from pnc.model import BOOL, INT, Arc, Assign as PncAssign, Binary, Conditional, EnumDecl, Expr, If, Literal, Logic, \
     Name, Place, Port, Unary
 
@@ -185,16 +188,16 @@ class _Translator:
         for name, strings in self.assigned_fields.items():
             initial = self.global_info.get(name)
             if isinstance(initial, str) or strings:
-                members = tuple(dict.fromkeys(_member(str(s)) for s in [initial, *strings] if isinstance(s, str)))
-                enum = _identifier(name[:1].upper() + name[1:] + "Value")
+                members = tuple(dict.fromkeys(enum_member(str(s)) for s in [initial, *strings] if isinstance(s, str)))
+                enum = identifier(name[:1].upper() + name[1:] + "Value")
                 enums[enum] = members
-                variables[name] = Variable(_identifier(name), f"enum:{enum}")
+                variables[name] = Variable(identifier(name), f"enum:{enum}")
             elif isinstance(initial, bool):
-                variables[name] = Variable(_identifier(name), "bool")
+                variables[name] = Variable(identifier(name), "bool")
             else:
                 whole = isinstance(initial, (float, int)) and float(initial) == int(initial) if initial is not None \
                     and not isinstance(initial, (NumArray, Cell, Struct)) else initial is None
-                variables[name] = Variable(_identifier(name), types.get(name, "int" if whole else "fixed"))
+                variables[name] = Variable(identifier(name), types.get(name, "int" if whole else "fixed"))
         return variables, enums
 
     def warn(self, message: str, span: Span | None, hint: str | None = None) -> None:
@@ -260,8 +263,9 @@ class _Translator:
         for transition, counter in counters.items():
             span = Span("<timesfired>", 0, 0)
             self.out.items.append(Logic(transition, (), None, None, (), (_increment(counter, span),), span))
-        self.declarations(context)
+        self.declarations(context, _names_in(i for i in self.out.items if isinstance(i, Logic)))
         self.dropped(context)
+        self.colours_dropped(results, logic)
 
     def report(self, transition: str, problem: Untranslatable) -> None:
         self.out.warnings.append(Diagnostic(
@@ -368,11 +372,16 @@ class _Translator:
         names = self.places | set(self.transitions)
         return resource if resource not in names else f"{resource}_resource"
 
-    def declarations(self, context: Context) -> None:
+    def declarations(self, context: Context, used: set[str]) -> None:
+        """The variables, enums and constants the translated logic uses (a field only an
+        untranslated processor assigns is not declared: nothing would read it)."""
+        variables = {n: v for n, v in context.variables.items() if v.name in used}
+        enums = {v.type[5:] for v in variables.values() if v.type.startswith("enum:")}
         for enum, members in context.enums.items():
-            self.out.items.append(EnumDecl(enum, members, Span("<global_info>", 0, 0)))
+            if enum in enums:
+                self.out.items.append(EnumDecl(enum, members, Span("<global_info>", 0, 0)))
         spans = {}
-        for name, variable in context.variables.items():
+        for name, variable in variables.items():
             initial = self.global_info.get(name)
             self.out.items.append(VarDecl(variable.name, _type_of(variable),
                                           self.initial(initial, variable, context.enums),
@@ -394,7 +403,7 @@ class _Translator:
 
     def initial(self, value: Value, variable: Variable, enums: dict[str, tuple[str, ...]]) -> Expr:
         if variable.type.startswith("enum:"):
-            return Name(_member(value) if isinstance(value, str) else enums[variable.type[5:]][0])
+            return Name(enum_member(value) if isinstance(value, str) else enums[variable.type[5:]][0])
         if variable.type == "bool":
             return Literal(bool(value) if isinstance(value, (bool, float, int)) else False, type=BOOL)
         number = float(value) if isinstance(value, (bool, float, int)) else 0.0
@@ -402,6 +411,28 @@ class _Translator:
             self.out.numbers.append(number)
         return number_expr(number, Span("<global_info>", 0, 0)) if variable.type == "fixed" or number != int(number) \
             else Literal(int(number), type=INT)
+
+    def colours_dropped(self, results, logic) -> None:
+        """`transition.new_color` in translated logic: pnc keeps no colours.  Say whether
+        anything reads them (then the transitions that do are reported already)."""
+        spans = sorted({s for t in logic for part in results[t] if part is not None
+                        for leaf in _leaves(part[1]) for s in leaf.path.colours},
+                       key=lambda s: (s.file, s.line, s.column))
+        if not spans:
+            return
+        read = any(isinstance(n, Apply) and isinstance(n.base, Ident) and n.base.name in COLOUR_FUNCTIONS
+                   for p in self.files.all() for n in walk(p.function.body))
+        by_file: dict[str, list[Span]] = {}
+        for span in spans:
+            by_file.setdefault(span.file, []).append(span)
+        for file, found in by_file.items():
+            consequence = ("the transitions that read colours are reported above" if read else
+                           "nothing in the model reads colours (no tokenAnyColor, get_color ...), so no firing "
+                           "changes")
+            self.out.warnings.append(Diagnostic(
+                "warning", f"pnc keeps no token colours: transition.new_color is left out here "
+                f"(line{'s' if len(found) > 1 else ''} {', '.join(str(s.line) for s in found[:8])}); "
+                f"{consequence}", found[0]))
 
     def dropped(self, context: Context) -> None:
         by_file: dict[str, list[Span]] = {}
@@ -419,6 +450,30 @@ class _Translator:
 def translate_processors(files: ProcessorFiles, infos, decls, global_info: Struct, resources: Value,
                          resources_at: Span | None) -> Translation:
     return _Translator(files, infos, decls, global_info, resources, resources_at).run()
+
+
+def _names_in(logic_blocks) -> set[str]:
+    """Every variable or constant name the logic reads or assigns."""
+    names: set[str] = set()
+
+    def expressions(expr):
+        names.update(node.name for node in walk_expr(expr) if isinstance(node, Name))
+
+    def statements(stmts):
+        for stmt in stmts:
+            if isinstance(stmt, PncAssign):
+                names.add(stmt.var)
+                expressions(stmt.value)
+            elif isinstance(stmt, If):
+                expressions(stmt.condition)
+                statements(stmt.then)
+                statements(stmt.otherwise)
+
+    for logic in logic_blocks:
+        expressions(logic.guard)
+        statements(logic.on_start)
+        statements(logic.on_complete)
+    return names
 
 
 def _leaves(tree):
