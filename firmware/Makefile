@@ -1,10 +1,14 @@
-# The humanoid controller as Cortex-M3 firmware (QEMU lm3s6965evb) and as a
-# host program, both printing the trace of the sample commands.
+# The humanoid controller as Cortex-M3 firmware (QEMU lm3s6965evb), as
+# ATmega328P firmware (an Arduino Uno: qemu-system-avr or simavr) and as a
+# host program, all printing the trace of the sample commands.
 #
 #   make cortex-m     build $(BUILD)/cortex-m/fw.elf
 #   make run          build it and run it under QEMU (trace on stdout);
 #                     `make run ELF=x.elf` runs another program built here
-#   make size         flash/RAM footprint of the controller object alone
+#   make avr          build $(BUILD)/avr/fw.elf
+#   make run-avr      build it and run it (AVR_EMULATOR=qemu|simavr; the
+#                     trace on stdout, the measured stack on stderr)
+#   make size         flash/RAM footprints, Cortex-M3 and ATmega328P side by side
 #   make stack        its worst-case stack depth (and proof of no recursion)
 #   make host         build $(BUILD)/host/fw with the host compiler
 #   make run-host     build and run that
@@ -24,13 +28,14 @@ PYTHON ?= $(if $(wildcard ../.venv/bin/python),../.venv/bin/python,python3)
 HOSTCC ?= cc
 
 include cortex-m.mk
+include avr.mk
 
 INCLUDES := -I$(GEN) -I$(BUILD) -I$(FIRMWARE)
 HEADER := $(GEN)/humanoid.h
 HOST_BUILD := $(BUILD)/host
 HOST_CFLAGS := -std=c99 -O2 -Wall -Wextra -pedantic -Wconversion -Wshadow -Werror
 
-.PHONY: all cortex-m run size stack host run-host clean
+.PHONY: all cortex-m run size stack host run-host avr run-avr clean
 all: cortex-m
 
 cortex-m: $(ARM_BUILD)/fw.elf
@@ -46,6 +51,18 @@ $(ARM_RUNTIME): console.h semihost.h
 $(ARM_BUILD)/fw.elf: $(ARM_BUILD)/main.o $(ARM_BUILD)/controller.o $(ARM_RUNTIME) lm3s6965.ld
 	$(ARM_LINK)
 
+avr: $(AVR_BUILD)/fw.elf
+
+$(AVR_BUILD)/main.o: $(BUILD)/commands.inc $(HEADER) console.h
+$(AVR_BUILD)/controller.o: $(HEADER)
+$(AVR_BUILD)/console_avr.o: console.h
+
+$(AVR_BUILD)/fw.elf: $(AVR_BUILD)/main.o $(AVR_BUILD)/controller.o $(AVR_BUILD)/console_avr.o
+	$(AVR_CC) $(AVR_CFLAGS) $(AVR_LDFLAGS) $(filter %.o,$^) -o $@
+
+run-avr: $(AVR_BUILD)/fw.elf
+	$(AVR_RUN) $<
+
 # Any other one-file program on the same start-up code, from SOURCES (the
 # tests build small probes this way: exit status, fault handling).
 vpath %.c $(SOURCES)
@@ -56,8 +73,19 @@ ELF ?= $(ARM_BUILD)/fw.elf
 run: $(ELF)
 	$(QEMU_RUN) $<
 
-size: $(ARM_BUILD)/controller.o
-	$(ARM_SIZE) $<
+# The footprints side by side: the controller object alone for each target,
+# with the trace (the default) and lean (-DPNC_TRACE=0 -DPNC_CALLBACKS=0),
+# then the whole firmware images (.bss is mostly the static controller state).
+size: $(ARM_BUILD)/controller.o $(ARM_BUILD)/controller_lean.o $(ARM_BUILD)/fw.elf \
+      $(AVR_BUILD)/controller.o $(AVR_BUILD)/controller_lean.o $(AVR_BUILD)/fw.elf
+	$(ARM_SIZE) $(ARM_BUILD)/controller.o $(ARM_BUILD)/controller_lean.o $(ARM_BUILD)/fw.elf
+	$(AVR_SIZE) $(AVR_BUILD)/controller.o $(AVR_BUILD)/controller_lean.o $(AVR_BUILD)/fw.elf
+
+$(ARM_BUILD)/controller_lean.o: controller.c $(HEADER) | $(ARM_BUILD)
+	$(ARM_CC) $(ARM_CFLAGS) -DPNC_TRACE=0 -DPNC_CALLBACKS=0 $(INCLUDES) -c $< -o $@
+
+$(AVR_BUILD)/controller_lean.o: controller.c $(HEADER) | $(AVR_BUILD)
+	$(AVR_CC) $(AVR_CFLAGS) -DPNC_TRACE=0 $(INCLUDES) -c $< -o $@
 
 # Worst-case stack of the controller's entry points, from GCC's own call
 # graph of the same code (-fno-ipa-icf keeps a node for every function).

@@ -1,7 +1,8 @@
 /* The humanoid controller as firmware: push the sample commands, run the
  * timed net to the end time and print its trace, one event per line, exactly
  * as `pnc simulate` prints it.  The same file runs on the Cortex-M target
- * (output by semihosting) and on the host (stdio); see console.h.
+ * (output by semihosting), on the ATmega328P (its UART) and on the host
+ * (stdio); see console.h.
  *
  * commands.inc is written at build time by csv2c.py from the command CSV:
  * the tokens as C initialisers, push_commands() and RUN_UNTIL_TICKS.
@@ -34,5 +35,6 @@ int main(void)
     /* The trace's last two lines: how the run ended and the final marking. */
     humanoid_finish(&controller, RUN_UNTIL_TICKS);
     /* A negative status is a run-time error; the trace already says which. */
-    return status < 0 ? 1 : 0;
+    console_exit(status < 0 ? 1 : 0);
+    return 0;
 }

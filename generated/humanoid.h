@@ -898,7 +898,8 @@ typedef char humanoid_assert_division_truncates[(-7 / 2 == -3 && -7 % 2 == -1) ?
 #define PNC_READ_RANK(x) PNC_R8(x)
 #define PNC_READ_CELL(x) ((uint8_t)PNC_R8(x))
 #define PNC_READ_COUNT(x) PNC_R8(x)
-#define PNC_ARC_WEIGHT(arc) ((uint32_t)PNC_R8(humanoid_arc_weight[arc]))
+#define PNC_INHIBITOR_WEIGHT(arc) ((uint32_t)PNC_R8(humanoid_arc_extra[arc]))
+#define PNC_ARC_WEIGHT(arc) 1u                   /* every input and output arc has weight 1 */
 #define PNC_SCAN(rank) (rank)                      /* every priority is the same: rank = index */
 #define PNC_RANK(t) ((unsigned)(t))
 #define PNC_FIRST_CELL_0 (0u)
@@ -1207,71 +1208,39 @@ static const uint8_t humanoid_arc_place[] PNC_ROM = {
     135, 135, 134, 134, 130, 0, 136, 136, 136, 137, 138, 138, 137, 138, 139, 139,
     140, 140, 139, 139, 137, 138, 141, 141, 142, 142, 141, 141, 137
 };
-static const uint8_t humanoid_arc_weight[] PNC_ROM = {
-    1, 1, 8, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 8, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 8, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 8, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    8, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 8, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 8, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 8, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 8, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 8, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1
-};
-/* per arc: 0x80 | j takes the token select j found; else the slot it keeps / copies (0xFF none) */
-static const uint8_t humanoid_arc_token[] PNC_ROM = {
-    128, 128, 255, 0, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+/* per arc: an inhibitor's weight; an input's 0x80 | j takes the token select j found, else the slot an
+ * input keeps or an output copies (0xFF: none) */
+static const uint8_t humanoid_arc_extra[] PNC_ROM = {
+    128, 128, 8, 0, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
     255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 255, 255, 255, 255, 255,
     255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255,
     255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 128, 255, 1, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 128, 8, 1, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255,
     255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 255, 255, 255,
     255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
     128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 128, 255, 2, 128, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 128, 8, 2, 128, 255, 255, 255, 255, 255, 255, 255,
     255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 255,
     255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
     255, 255, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 128, 255, 3, 128, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 128, 8, 3, 128, 255, 255, 255, 255, 255,
     255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128,
-    255, 4, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 128, 255, 5, 128, 255, 255, 255, 255, 255,
+    8, 4, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 128, 8, 5, 128, 255, 255, 255, 255, 255,
     255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128,
     255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
     255, 255, 255, 255, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 6, 128, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 8, 6, 128, 255, 255, 255,
     255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
     255, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
     255, 255, 255, 255, 255, 255, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 7, 128, 255,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 8, 7, 128, 255,
     255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
     255, 255, 255, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
     255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 8,
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 8, 8,
     128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 128, 255, 9, 128, 255, 255, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 128, 8, 9, 128, 255, 255, 255, 255, 255, 255, 255,
     255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255
 };
 
@@ -1895,7 +1864,7 @@ static inline bool PNC(enabled)(const PNC(state) *s, int t) {
         }
     }
     for (; arc < inhibitors; arc++) {
-        if ((uint32_t)s->marking[PNC_READ_PLACE(PNC(arc_place)[arc])] >= PNC_ARC_WEIGHT(arc)) {
+        if ((uint32_t)s->marking[PNC_READ_PLACE(PNC(arc_place)[arc])] >= PNC_INHIBITOR_WEIGHT(arc)) {
             return false;
         }
     }
@@ -2115,7 +2084,7 @@ static inline void PNC(start)(PNC(state) *s, int t) {
 #if PNC_HAS_QUEUES
         int q = PNC_R8(PNC(place_queue)[p]);
         if (q != (int)PNC_NONE) {
-            unsigned token = PNC_R8(PNC(arc_token)[arc]);
+            unsigned token = PNC_R8(PNC(arc_extra)[arc]);
             uint32_t k;
             if (token != PNC_NONE && (token & PNC_SELECTED) != 0u) {
                 PNC(take_token)(s, q, s->positions[token & ~PNC_SELECTED], PNC_NONE);
@@ -2172,7 +2141,7 @@ static inline bool PNC(deposit)(PNC(state) *s, int t) {
                 return false;
             }
             for (k = 0; k < w; k++) {
-                (void)PNC(append_token)(s, q, PNC(slot_bytes)(s, record, PNC_R8(PNC(arc_token)[arc])));
+                (void)PNC(append_token)(s, q, PNC(slot_bytes)(s, record, PNC_R8(PNC(arc_extra)[arc])));
             }
         } else
 #endif
@@ -2873,32 +2842,32 @@ static bool humanoid_try0(humanoid_state *s, const humanoid_row0 *p) {
         uint16_t i = 0;
         for (c = s->queue_head[PNC_R8(humanoid_place_queue[p->p1])]; c != PNC_NO_CELL; c = s->next_cell[c], i++) {
             s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0];
-            int64_t t0 = ((int64_t)s->slot_Command[p->p0].module == INT64_C(3));
-            int64_t t1;
+            int32_t t0 = (int32_t)s->slot_Command[p->p0].module == 3;
+            int32_t t1;
             if (t0) {
                 t1 = 1;
             } else {
-                int64_t t2 = ((int64_t)s->slot_Command[p->p0].module == INT64_C(4));
-                t1 = (t2 != 0);
+                int32_t t2 = (int32_t)s->slot_Command[p->p0].module == 4;
+                t1 = (int32_t)(t2 != 0);
             }
-            int64_t t3;
+            int32_t t3;
             if (t1) {
                 t3 = 1;
             } else {
-                int64_t t4 = ((int64_t)s->slot_Command[p->p0].module == INT64_C(8));
-                t3 = (t4 != 0);
+                int32_t t4 = (int32_t)s->slot_Command[p->p0].module == 8;
+                t3 = (int32_t)(t4 != 0);
             }
-            int64_t t5;
+            int32_t t5;
             if (t3) {
                 t5 = 1;
             } else {
-                int64_t t6 = ((int64_t)s->slot_Command[p->p0].module == INT64_C(9));
-                t5 = (t6 != 0);
+                int32_t t6 = (int32_t)s->slot_Command[p->p0].module == 9;
+                t5 = (int32_t)(t6 != 0);
             }
-            int64_t t7;
+            int32_t t7;
             if (t5) {
-                int64_t t8 = ((int64_t)s->slot_Command[p->p0].axis != INT64_C(2));
-                t7 = (t8 != 0);
+                int32_t t8 = (int32_t)s->slot_Command[p->p0].axis != 2;
+                t7 = (int32_t)(t8 != 0);
             } else {
                 t7 = 0;
             }
@@ -2916,7 +2885,7 @@ static bool humanoid_try0(humanoid_state *s, const humanoid_row0 *p) {
 static void humanoid_start0(humanoid_state *s, const humanoid_row0 *p) {
     (void)s;
     (void)p;
-    humanoid_warn(s, (int)INT64_C(0));
+    humanoid_warn(s, (int)0);
 }
 
 /* tHNdispatcher and 5 more (line 13) */
@@ -2928,7 +2897,7 @@ static bool humanoid_try1(humanoid_state *s, const humanoid_row1 *p) {
         uint16_t i = 0;
         for (c = s->queue_head[PNC_R8(humanoid_place_queue[p->p1])]; c != PNC_NO_CELL; c = s->next_cell[c], i++) {
             s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0];
-            int64_t t0 = ((int64_t)s->slot_Command[p->p0].module == (int64_t)p->p2);
+            int32_t t0 = (int32_t)s->slot_Command[p->p0].module == (int32_t)p->p2;
             if (t0) {
                 break;
             }
@@ -2948,7 +2917,7 @@ static bool humanoid_try2(humanoid_state *s, const humanoid_row2 *p) {
         uint16_t i = 0;
         for (c = s->queue_head[PNC_R8(humanoid_place_queue[p->p1])]; c != PNC_NO_CELL; c = s->next_cell[c], i++) {
             s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0];
-            int64_t t0 = ((int64_t)s->slot_Command[p->p0].axis == (int64_t)p->p2);
+            int32_t t0 = (int32_t)s->slot_Command[p->p0].axis == (int32_t)p->p2;
             if (t0) {
                 break;
             }
@@ -2963,100 +2932,88 @@ static bool humanoid_try2(humanoid_state *s, const humanoid_row2 *p) {
 static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = ((int64_t)s->slot_Command[p->p0].action == INT64_C(1));
+    int32_t t0 = (int32_t)s->slot_Command[p->p0].action == 1;
     if (t0) {
-        int64_t t1 = (int64_t)s->slot_Command[p->p0].degrees;
-        if (t1 != (int64_t)s->v32[p->p3]) {
+        int32_t t1 = (int32_t)((int64_t)s->slot_Command[p->p0].degrees);
+        if ((int64_t)t1 != (int64_t)s->v32[p->p3]) {
             humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
-            s->v32[p->p3] = (int32_t)t1;
+            s->v32[p->p3] = t1;
         }
     } else {
-        int64_t t2 = humanoid_add(s, (int64_t)s->v32[p->p4], (int64_t)s->slot_Command[p->p0].degrees);
-        if (s->error) return 0;
-        if (t2 != (int64_t)s->v32[p->p3]) {
+        int32_t t2 = s->v32[p->p4] + (int32_t)s->slot_Command[p->p0].degrees;
+        if ((int64_t)t2 != (int64_t)s->v32[p->p3]) {
             humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
-            s->v32[p->p3] = (int32_t)t2;
+            s->v32[p->p3] = t2;
         }
     }
-    int64_t t3 = ((int64_t)s->v32[p->p3] < (int64_t)p->p5);
-    int64_t t4;
+    int32_t t3 = s->v32[p->p3] < (int32_t)p->p5;
+    int32_t t4;
     if (t3) {
         t4 = 1;
     } else {
-        int64_t t5 = ((int64_t)s->v32[p->p3] > (int64_t)p->p6);
-        t4 = (t5 != 0);
+        int32_t t5 = s->v32[p->p3] > (int32_t)p->p6;
+        t4 = (int32_t)(t5 != 0);
     }
     if (t4) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t6 = humanoid_clamp((int64_t)s->v32[p->p3], (int64_t)p->p5, (int64_t)p->p6);
-        if (t6 != (int64_t)s->v32[p->p3]) {
+        humanoid_warn(s, (int)1);
+        int32_t t6 = s->v32[p->p3] < (int32_t)p->p6 ? s->v32[p->p3] : (int32_t)p->p6;
+        int32_t t7 = (int32_t)p->p5 > t6 ? (int32_t)p->p5 : t6;
+        if ((int64_t)t7 != (int64_t)s->v32[p->p3]) {
             humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
-            s->v32[p->p3] = (int32_t)t6;
+            s->v32[p->p3] = t7;
         }
     }
-    int64_t t7 = humanoid_sub(s, (int64_t)s->v32[p->p3], (int64_t)s->v32[p->p4]);
-    if (s->error) return 0;
-    int64_t t8 = humanoid_abs(s, t7);
-    if (s->error) return 0;
-    int64_t t9 = humanoid_fdiv(s, t8, INT64_C(500));
-    if (s->error) return 0;
-    int64_t t10 = humanoid_div(s, t9, INT64_C(1000));
-    if (s->error) return 0;
-    if (t10 != (int64_t)s->v16[p->p7]) {
+    int32_t t8 = s->v32[p->p3] - s->v32[p->p4];
+    int32_t t9 = t8 < 0 ? -t8 : t8;
+    int32_t t10 = t9 * 1000 / 500;
+    int32_t t11 = t10 / 1000;
+    if ((int64_t)t11 != (int64_t)s->v16[p->p7]) {
         humanoid_touch_var(s, (int)p->g7, (int64_t)s->v16[p->p7]);
-        s->v16[p->p7] = (int16_t)t10;
+        s->v16[p->p7] = (int16_t)t11;
     }
-    int64_t t11 = humanoid_mul(s, (int64_t)s->v16[p->p7], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t12 = humanoid_fmul(s, t11, INT64_C(500));
-    if (s->error) return 0;
-    int64_t t13 = humanoid_sub(s, (int64_t)s->v32[p->p3], (int64_t)s->v32[p->p4]);
-    if (s->error) return 0;
-    int64_t t14 = humanoid_abs(s, t13);
-    if (s->error) return 0;
-    int64_t t15 = (t12 < t14);
-    if (t15) {
-        int64_t t16 = humanoid_add(s, (int64_t)s->v16[p->p7], INT64_C(1));
-        if (s->error) return 0;
-        if (t16 != (int64_t)s->v16[p->p7]) {
+    int32_t t12 = (int32_t)s->v16[p->p7] * 1000;
+    int32_t t13 = t12 * 500 / 1000;
+    int32_t t14 = s->v32[p->p3] - s->v32[p->p4];
+    int32_t t15 = t14 < 0 ? -t14 : t14;
+    int32_t t16 = t13 < t15;
+    if (t16) {
+        int32_t t17 = (int32_t)s->v16[p->p7] + 1;
+        if ((int64_t)t17 != (int64_t)s->v16[p->p7]) {
             humanoid_touch_var(s, (int)p->g7, (int64_t)s->v16[p->p7]);
-            s->v16[p->p7] = (int16_t)t16;
+            s->v16[p->p7] = (int16_t)t17;
         }
     }
-    int64_t t17 = INT64_C(0);
-    if (t17 != (int64_t)s->v16[p->p8]) {
+    int32_t t18 = (int32_t)((int64_t)0);
+    if ((int64_t)t18 != (int64_t)s->v16[p->p8]) {
         humanoid_touch_var(s, (int)p->g8, (int64_t)s->v16[p->p8]);
-        s->v16[p->p8] = (int16_t)t17;
+        s->v16[p->p8] = (int16_t)t18;
     }
-    int64_t t18 = humanoid_max(s->now, (int64_t)s->slot_Command[p->p0].start_at);
-    if (t18 != (int64_t)s->v64[p->p9]) {
+    int64_t t19 = s->now > (int64_t)s->slot_Command[p->p0].start_at ? s->now : (int64_t)s->slot_Command[p->p0].start_at;
+    if (t19 != (int64_t)s->v64[p->p9]) {
         humanoid_touch_var(s, (int)p->g9, (int64_t)s->v64[p->p9]);
-        s->v64[p->p9] = t18;
+        s->v64[p->p9] = t19;
     }
-    int64_t t19 = humanoid_max(INT64_C(0), (int64_t)s->slot_Command[p->p0].duration);
-    if (t19 != (int64_t)s->v32[p->p10]) {
+    int32_t t20 = 0 > (int32_t)s->slot_Command[p->p0].duration ? 0 : (int32_t)s->slot_Command[p->p0].duration;
+    if ((int64_t)t20 != (int64_t)s->v32[p->p10]) {
         humanoid_touch_var(s, (int)p->g10, (int64_t)s->v32[p->p10]);
-        s->v32[p->p10] = (int32_t)t19;
+        s->v32[p->p10] = t20;
     }
-    int64_t t20 = ((int64_t)s->v16[p->p7] > INT64_C(0));
-    int64_t t21;
-    if (t20) {
-        int64_t t22 = humanoid_mul(s, (int64_t)s->v16[p->p7], INT64_C(1000));
-        if (s->error) return 0;
-        int64_t t23 = humanoid_fmul(s, t22, INT64_C(250));
-        if (s->error) return 0;
-        int64_t t24 = ((int64_t)s->v32[p->p10] < t23);
-        t21 = (t24 != 0);
-    } else {
-        t21 = 0;
-    }
+    int32_t t21 = (int32_t)s->v16[p->p7] > 0;
+    int32_t t22;
     if (t21) {
-        humanoid_warn(s, (int)INT64_C(2));
+        int32_t t23 = (int32_t)s->v16[p->p7] * 1000;
+        int32_t t24 = t23 * 250 / 1000;
+        int32_t t25 = s->v32[p->p10] < t24;
+        t22 = (int32_t)(t25 != 0);
+    } else {
+        t22 = 0;
     }
-    int64_t t25 = humanoid_sub(s, (int64_t)s->slot_Command[p->p0].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t26 = humanoid_max(INT64_C(0), t25);
-    return t26;
+    if (t22) {
+        humanoid_warn(s, (int)2);
+    }
+    int64_t t26 = (int64_t)s->slot_Command[p->p0].start_at - s->now;
+    int32_t t27 = (int32_t)((int64_t)0 > t26 ? (int64_t)0 : t26);
+    return (int64_t)t27;
 }
 
 /* tTRaDispatcher (line 32) */
@@ -3068,7 +3025,7 @@ static bool humanoid_try3(humanoid_state *s, const humanoid_row3 *p) {
         uint16_t i = 0;
         for (c = s->queue_head[PNC_R8(humanoid_place_queue[p->p1])]; c != PNC_NO_CELL; c = s->next_cell[c], i++) {
             s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0];
-            int64_t t0 = ((int64_t)s->slot_Command[p->p0].axis == (int64_t)p->p2);
+            int32_t t0 = (int32_t)s->slot_Command[p->p0].axis == (int32_t)p->p2;
             if (t0) {
                 break;
             }
@@ -3083,107 +3040,95 @@ static bool humanoid_try3(humanoid_state *s, const humanoid_row3 *p) {
 static int64_t humanoid_start3(humanoid_state *s, const humanoid_row3 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = ((int64_t)s->slot_Command[p->p0].action == INT64_C(1));
+    int32_t t0 = (int32_t)s->slot_Command[p->p0].action == 1;
     if (t0) {
-        int64_t t1 = (int64_t)s->slot_Command[p->p0].degrees;
-        if (t1 != (int64_t)s->v32[p->p3]) {
+        int32_t t1 = (int32_t)((int64_t)s->slot_Command[p->p0].degrees);
+        if ((int64_t)t1 != (int64_t)s->v32[p->p3]) {
             humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
-            s->v32[p->p3] = (int32_t)t1;
+            s->v32[p->p3] = t1;
         }
     } else {
-        int64_t t2 = humanoid_add(s, (int64_t)s->v16[p->p4], (int64_t)s->slot_Command[p->p0].degrees);
-        if (s->error) return 0;
-        if (t2 != (int64_t)s->v32[p->p3]) {
+        int32_t t2 = (int32_t)s->v16[p->p4] + (int32_t)s->slot_Command[p->p0].degrees;
+        if ((int64_t)t2 != (int64_t)s->v32[p->p3]) {
             humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
-            s->v32[p->p3] = (int32_t)t2;
+            s->v32[p->p3] = t2;
         }
     }
-    int64_t t3 = ((int64_t)s->v32[p->p3] < (int64_t)p->p5);
-    int64_t t4;
+    int32_t t3 = s->v32[p->p3] < (int32_t)p->p5;
+    int32_t t4;
     if (t3) {
         t4 = 1;
     } else {
-        int64_t t5 = ((int64_t)s->v32[p->p3] > (int64_t)p->p6);
-        t4 = (t5 != 0);
+        int32_t t5 = s->v32[p->p3] > (int32_t)p->p6;
+        t4 = (int32_t)(t5 != 0);
     }
     if (t4) {
-        humanoid_warn(s, (int)INT64_C(1));
-        int64_t t6 = humanoid_clamp((int64_t)s->v32[p->p3], (int64_t)p->p5, (int64_t)p->p6);
-        if (t6 != (int64_t)s->v32[p->p3]) {
+        humanoid_warn(s, (int)1);
+        int32_t t6 = s->v32[p->p3] < (int32_t)p->p6 ? s->v32[p->p3] : (int32_t)p->p6;
+        int32_t t7 = (int32_t)p->p5 > t6 ? (int32_t)p->p5 : t6;
+        if ((int64_t)t7 != (int64_t)s->v32[p->p3]) {
             humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
-            s->v32[p->p3] = (int32_t)t6;
+            s->v32[p->p3] = t7;
         }
     }
-    int64_t t7 = humanoid_sub(s, (int64_t)s->v32[p->p3], (int64_t)s->v16[p->p4]);
-    if (s->error) return 0;
-    int64_t t8 = humanoid_abs(s, t7);
-    if (s->error) return 0;
-    int64_t t9 = humanoid_fdiv(s, t8, INT64_C(500));
-    if (s->error) return 0;
-    int64_t t10 = humanoid_div(s, t9, INT64_C(1000));
-    if (s->error) return 0;
-    if (t10 != (int64_t)s->v8[p->p7]) {
+    int32_t t8 = s->v32[p->p3] - (int32_t)s->v16[p->p4];
+    int32_t t9 = t8 < 0 ? -t8 : t8;
+    int32_t t10 = t9 * 1000 / 500;
+    int32_t t11 = t10 / 1000;
+    if ((int64_t)t11 != (int64_t)s->v8[p->p7]) {
         humanoid_touch_var(s, (int)p->g7, (int64_t)s->v8[p->p7]);
-        s->v8[p->p7] = (int8_t)t10;
+        s->v8[p->p7] = (int8_t)t11;
     }
-    int64_t t11 = humanoid_mul(s, (int64_t)s->v8[p->p7], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t12 = humanoid_fmul(s, t11, INT64_C(500));
-    if (s->error) return 0;
-    int64_t t13 = humanoid_sub(s, (int64_t)s->v32[p->p3], (int64_t)s->v16[p->p4]);
-    if (s->error) return 0;
-    int64_t t14 = humanoid_abs(s, t13);
-    if (s->error) return 0;
-    int64_t t15 = (t12 < t14);
-    if (t15) {
-        int64_t t16 = humanoid_add(s, (int64_t)s->v8[p->p7], INT64_C(1));
-        if (s->error) return 0;
-        if (t16 != (int64_t)s->v8[p->p7]) {
+    int32_t t12 = (int32_t)s->v8[p->p7] * 1000;
+    int32_t t13 = t12 * 500 / 1000;
+    int32_t t14 = s->v32[p->p3] - (int32_t)s->v16[p->p4];
+    int32_t t15 = t14 < 0 ? -t14 : t14;
+    int32_t t16 = t13 < t15;
+    if (t16) {
+        int32_t t17 = (int32_t)s->v8[p->p7] + 1;
+        if ((int64_t)t17 != (int64_t)s->v8[p->p7]) {
             humanoid_touch_var(s, (int)p->g7, (int64_t)s->v8[p->p7]);
-            s->v8[p->p7] = (int8_t)t16;
+            s->v8[p->p7] = (int8_t)t17;
         }
     }
-    int64_t t17 = INT64_C(0);
-    if (t17 != (int64_t)s->v8[p->p8]) {
+    int32_t t18 = (int32_t)((int64_t)0);
+    if ((int64_t)t18 != (int64_t)s->v8[p->p8]) {
         humanoid_touch_var(s, (int)p->g8, (int64_t)s->v8[p->p8]);
-        s->v8[p->p8] = (int8_t)t17;
+        s->v8[p->p8] = (int8_t)t18;
     }
-    int64_t t18 = humanoid_max(s->now, (int64_t)s->slot_Command[p->p0].start_at);
-    if (t18 != (int64_t)s->v64[p->p9]) {
+    int64_t t19 = s->now > (int64_t)s->slot_Command[p->p0].start_at ? s->now : (int64_t)s->slot_Command[p->p0].start_at;
+    if (t19 != (int64_t)s->v64[p->p9]) {
         humanoid_touch_var(s, (int)p->g9, (int64_t)s->v64[p->p9]);
-        s->v64[p->p9] = t18;
+        s->v64[p->p9] = t19;
     }
-    int64_t t19 = humanoid_max(INT64_C(0), (int64_t)s->slot_Command[p->p0].duration);
-    if (t19 != (int64_t)s->v32[p->p10]) {
+    int32_t t20 = 0 > (int32_t)s->slot_Command[p->p0].duration ? 0 : (int32_t)s->slot_Command[p->p0].duration;
+    if ((int64_t)t20 != (int64_t)s->v32[p->p10]) {
         humanoid_touch_var(s, (int)p->g10, (int64_t)s->v32[p->p10]);
-        s->v32[p->p10] = (int32_t)t19;
+        s->v32[p->p10] = t20;
     }
-    int64_t t20 = ((int64_t)s->v8[p->p7] > INT64_C(0));
-    int64_t t21;
-    if (t20) {
-        int64_t t22 = humanoid_mul(s, (int64_t)s->v8[p->p7], INT64_C(1000));
-        if (s->error) return 0;
-        int64_t t23 = humanoid_fmul(s, t22, INT64_C(250));
-        if (s->error) return 0;
-        int64_t t24 = ((int64_t)s->v32[p->p10] < t23);
-        t21 = (t24 != 0);
-    } else {
-        t21 = 0;
-    }
+    int32_t t21 = (int32_t)s->v8[p->p7] > 0;
+    int32_t t22;
     if (t21) {
-        humanoid_warn(s, (int)INT64_C(2));
+        int32_t t23 = (int32_t)s->v8[p->p7] * 1000;
+        int32_t t24 = t23 * 250 / 1000;
+        int32_t t25 = s->v32[p->p10] < t24;
+        t22 = (int32_t)(t25 != 0);
+    } else {
+        t22 = 0;
     }
-    int64_t t25 = humanoid_sub(s, (int64_t)s->slot_Command[p->p0].start_at, s->now);
-    if (s->error) return 0;
-    int64_t t26 = humanoid_max(INT64_C(0), t25);
-    return t26;
+    if (t22) {
+        humanoid_warn(s, (int)2);
+    }
+    int64_t t26 = (int64_t)s->slot_Command[p->p0].start_at - s->now;
+    int32_t t27 = (int32_t)((int64_t)0 > t26 ? (int64_t)0 : t26);
+    return (int64_t)t27;
 }
 
 /* tHNa0 and 20 more (line 32) */
 static bool humanoid_try4(humanoid_state *s, const humanoid_row4 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = ((int64_t)s->v32[p->p0] == (int64_t)s->v32[p->p1]);
+    int32_t t0 = s->v32[p->p0] == s->v32[p->p1];
     return t0 != 0;
 }
 
@@ -3191,7 +3136,7 @@ static bool humanoid_try4(humanoid_state *s, const humanoid_row4 *p) {
 static bool humanoid_try5(humanoid_state *s, const humanoid_row5 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = ((int64_t)s->v16[p->p0] == (int64_t)s->v16[p->p1]);
+    int32_t t0 = (int32_t)s->v16[p->p0] == (int32_t)s->v16[p->p1];
     return t0 != 0;
 }
 
@@ -3199,7 +3144,7 @@ static bool humanoid_try5(humanoid_state *s, const humanoid_row5 *p) {
 static bool humanoid_try6(humanoid_state *s, const humanoid_row6 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = ((int64_t)s->v32[p->p0] == (int64_t)s->v16[p->p1]);
+    int32_t t0 = s->v32[p->p0] == (int32_t)s->v16[p->p1];
     return t0 != 0;
 }
 
@@ -3207,7 +3152,7 @@ static bool humanoid_try6(humanoid_state *s, const humanoid_row6 *p) {
 static bool humanoid_try7(humanoid_state *s, const humanoid_row7 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = ((int64_t)s->v8[p->p0] == (int64_t)s->v8[p->p1]);
+    int32_t t0 = (int32_t)s->v8[p->p0] == (int32_t)s->v8[p->p1];
     return t0 != 0;
 }
 
@@ -3215,7 +3160,7 @@ static bool humanoid_try7(humanoid_state *s, const humanoid_row7 *p) {
 static bool humanoid_try8(humanoid_state *s, const humanoid_row8 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = ((int64_t)s->v32[p->p0] > (int64_t)s->v32[p->p1]);
+    int32_t t0 = s->v32[p->p0] > s->v32[p->p1];
     return t0 != 0;
 }
 
@@ -3223,7 +3168,7 @@ static bool humanoid_try8(humanoid_state *s, const humanoid_row8 *p) {
 static bool humanoid_try9(humanoid_state *s, const humanoid_row9 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = ((int64_t)s->v32[p->p0] > (int64_t)s->v16[p->p1]);
+    int32_t t0 = s->v32[p->p0] > (int32_t)s->v16[p->p1];
     return t0 != 0;
 }
 
@@ -3231,7 +3176,7 @@ static bool humanoid_try9(humanoid_state *s, const humanoid_row9 *p) {
 static bool humanoid_try10(humanoid_state *s, const humanoid_row10 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = ((int64_t)s->v16[p->p0] < (int64_t)s->v16[p->p1]);
+    int32_t t0 = (int32_t)s->v16[p->p0] < (int32_t)s->v16[p->p1];
     return t0 != 0;
 }
 
@@ -3239,27 +3184,21 @@ static bool humanoid_try10(humanoid_state *s, const humanoid_row10 *p) {
 static int64_t humanoid_start10(humanoid_state *s, const humanoid_row10 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = humanoid_add(s, (int64_t)s->v16[p->p0], INT64_C(1));
-    if (s->error) return 0;
-    if (t0 != (int64_t)s->v16[p->p0]) {
+    int32_t t0 = (int32_t)s->v16[p->p0] + 1;
+    if ((int64_t)t0 != (int64_t)s->v16[p->p0]) {
         humanoid_touch_var(s, (int)p->g0, (int64_t)s->v16[p->p0]);
         s->v16[p->p0] = (int16_t)t0;
     }
-    int64_t t1 = humanoid_mul(s, (int64_t)s->v16[p->p0], INT64_C(1000));
+    int32_t t1 = (int32_t)s->v16[p->p0] * 1000;
+    int64_t t2 = (int64_t)t1 * (int64_t)s->v32[p->p3] / (int64_t)1000;
+    int32_t t3 = (int32_t)s->v16[p->p1] * 1000;
+    int64_t t4 = t2 * (int64_t)1000 / (int64_t)t3;
+    int64_t t5 = humanoid_add(s, s->v64[p->p2], t4);
     if (s->error) return 0;
-    int64_t t2 = humanoid_fmul(s, t1, (int64_t)s->v32[p->p3]);
+    int64_t t6 = t5 - s->now;
+    int64_t t7 = humanoid_sub(s, t6, (int64_t)250);
     if (s->error) return 0;
-    int64_t t3 = humanoid_mul(s, (int64_t)s->v16[p->p1], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t4 = humanoid_fdiv(s, t2, t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_add(s, (int64_t)s->v64[p->p2], t4);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, s->now);
-    if (s->error) return 0;
-    int64_t t7 = humanoid_sub(s, t6, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t8 = humanoid_max(INT64_C(0), t7);
+    int64_t t8 = (int64_t)0 > t7 ? (int64_t)0 : t7;
     return t8;
 }
 
@@ -3267,7 +3206,7 @@ static int64_t humanoid_start10(humanoid_state *s, const humanoid_row10 *p) {
 static bool humanoid_try11(humanoid_state *s, const humanoid_row11 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = ((int64_t)s->v8[p->p0] < (int64_t)s->v8[p->p1]);
+    int32_t t0 = (int32_t)s->v8[p->p0] < (int32_t)s->v8[p->p1];
     return t0 != 0;
 }
 
@@ -3275,27 +3214,21 @@ static bool humanoid_try11(humanoid_state *s, const humanoid_row11 *p) {
 static int64_t humanoid_start11(humanoid_state *s, const humanoid_row11 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = humanoid_add(s, (int64_t)s->v8[p->p0], INT64_C(1));
-    if (s->error) return 0;
-    if (t0 != (int64_t)s->v8[p->p0]) {
+    int32_t t0 = (int32_t)s->v8[p->p0] + 1;
+    if ((int64_t)t0 != (int64_t)s->v8[p->p0]) {
         humanoid_touch_var(s, (int)p->g0, (int64_t)s->v8[p->p0]);
         s->v8[p->p0] = (int8_t)t0;
     }
-    int64_t t1 = humanoid_mul(s, (int64_t)s->v8[p->p0], INT64_C(1000));
+    int32_t t1 = (int32_t)s->v8[p->p0] * 1000;
+    int64_t t2 = (int64_t)t1 * (int64_t)s->v32[p->p3] / (int64_t)1000;
+    int32_t t3 = (int32_t)s->v8[p->p1] * 1000;
+    int64_t t4 = t2 * (int64_t)1000 / (int64_t)t3;
+    int64_t t5 = humanoid_add(s, s->v64[p->p2], t4);
     if (s->error) return 0;
-    int64_t t2 = humanoid_fmul(s, t1, (int64_t)s->v32[p->p3]);
+    int64_t t6 = t5 - s->now;
+    int64_t t7 = humanoid_sub(s, t6, (int64_t)250);
     if (s->error) return 0;
-    int64_t t3 = humanoid_mul(s, (int64_t)s->v8[p->p1], INT64_C(1000));
-    if (s->error) return 0;
-    int64_t t4 = humanoid_fdiv(s, t2, t3);
-    if (s->error) return 0;
-    int64_t t5 = humanoid_add(s, (int64_t)s->v64[p->p2], t4);
-    if (s->error) return 0;
-    int64_t t6 = humanoid_sub(s, t5, s->now);
-    if (s->error) return 0;
-    int64_t t7 = humanoid_sub(s, t6, INT64_C(250));
-    if (s->error) return 0;
-    int64_t t8 = humanoid_max(INT64_C(0), t7);
+    int64_t t8 = (int64_t)0 > t7 ? (int64_t)0 : t7;
     return t8;
 }
 
@@ -3303,23 +3236,22 @@ static int64_t humanoid_start11(humanoid_state *s, const humanoid_row11 *p) {
 static int64_t humanoid_start12(humanoid_state *s, const humanoid_row12 *p) {
     (void)s;
     (void)p;
-    return INT64_C(250);
+    return (int64_t)250;
 }
 
 /* tHNa+ and 20 more (line 33) */
 static void humanoid_complete12(humanoid_state *s, const humanoid_row12 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = humanoid_add(s, (int64_t)s->v32[p->p0], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = humanoid_min(t0, (int64_t)s->v32[p->p1]);
-    if (t1 < (int64_t)p->p2 || t1 > (int64_t)p->p3) {
+    int32_t t0 = s->v32[p->p0] + 500;
+    int32_t t1 = t0 < s->v32[p->p1] ? t0 : s->v32[p->p1];
+    if ((int64_t)t1 < (int64_t)p->p2 || (int64_t)t1 > (int64_t)p->p3) {
         humanoid_fail(s, PNC_ERR_RANGE, (int)p->g0);
         return;
     }
-    if (t1 != (int64_t)s->v32[p->p0]) {
+    if ((int64_t)t1 != (int64_t)s->v32[p->p0]) {
         humanoid_touch_var(s, (int)p->g0, (int64_t)s->v32[p->p0]);
-        s->v32[p->p0] = (int32_t)t1;
+        s->v32[p->p0] = t1;
     }
 }
 
@@ -3327,21 +3259,20 @@ static void humanoid_complete12(humanoid_state *s, const humanoid_row12 *p) {
 static int64_t humanoid_start13(humanoid_state *s, const humanoid_row13 *p) {
     (void)s;
     (void)p;
-    return INT64_C(250);
+    return (int64_t)250;
 }
 
 /* tTRa+ (line 33) */
 static void humanoid_complete13(humanoid_state *s, const humanoid_row13 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = humanoid_add(s, (int64_t)s->v16[p->p0], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = humanoid_min(t0, (int64_t)s->v32[p->p1]);
-    if (t1 < (int64_t)p->p2 || t1 > (int64_t)p->p3) {
+    int32_t t0 = (int32_t)s->v16[p->p0] + 500;
+    int32_t t1 = t0 < s->v32[p->p1] ? t0 : s->v32[p->p1];
+    if ((int64_t)t1 < (int64_t)p->p2 || (int64_t)t1 > (int64_t)p->p3) {
         humanoid_fail(s, PNC_ERR_RANGE, (int)p->g0);
         return;
     }
-    if (t1 != (int64_t)s->v16[p->p0]) {
+    if ((int64_t)t1 != (int64_t)s->v16[p->p0]) {
         humanoid_touch_var(s, (int)p->g0, (int64_t)s->v16[p->p0]);
         s->v16[p->p0] = (int16_t)t1;
     }
@@ -3351,7 +3282,7 @@ static void humanoid_complete13(humanoid_state *s, const humanoid_row13 *p) {
 static bool humanoid_try14(humanoid_state *s, const humanoid_row14 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = ((int64_t)s->v32[p->p0] < (int64_t)s->v32[p->p1]);
+    int32_t t0 = s->v32[p->p0] < s->v32[p->p1];
     return t0 != 0;
 }
 
@@ -3359,7 +3290,7 @@ static bool humanoid_try14(humanoid_state *s, const humanoid_row14 *p) {
 static bool humanoid_try15(humanoid_state *s, const humanoid_row15 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = ((int64_t)s->v32[p->p0] < (int64_t)s->v16[p->p1]);
+    int32_t t0 = s->v32[p->p0] < (int32_t)s->v16[p->p1];
     return t0 != 0;
 }
 
@@ -3367,23 +3298,22 @@ static bool humanoid_try15(humanoid_state *s, const humanoid_row15 *p) {
 static int64_t humanoid_start16(humanoid_state *s, const humanoid_row16 *p) {
     (void)s;
     (void)p;
-    return INT64_C(250);
+    return (int64_t)250;
 }
 
 /* tHNa- and 20 more (line 34) */
 static void humanoid_complete16(humanoid_state *s, const humanoid_row16 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->v32[p->p0], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = humanoid_max(t0, (int64_t)s->v32[p->p1]);
-    if (t1 < (int64_t)p->p2 || t1 > (int64_t)p->p3) {
+    int32_t t0 = s->v32[p->p0] - 500;
+    int32_t t1 = t0 > s->v32[p->p1] ? t0 : s->v32[p->p1];
+    if ((int64_t)t1 < (int64_t)p->p2 || (int64_t)t1 > (int64_t)p->p3) {
         humanoid_fail(s, PNC_ERR_RANGE, (int)p->g0);
         return;
     }
-    if (t1 != (int64_t)s->v32[p->p0]) {
+    if ((int64_t)t1 != (int64_t)s->v32[p->p0]) {
         humanoid_touch_var(s, (int)p->g0, (int64_t)s->v32[p->p0]);
-        s->v32[p->p0] = (int32_t)t1;
+        s->v32[p->p0] = t1;
     }
 }
 
@@ -3391,21 +3321,20 @@ static void humanoid_complete16(humanoid_state *s, const humanoid_row16 *p) {
 static int64_t humanoid_start17(humanoid_state *s, const humanoid_row17 *p) {
     (void)s;
     (void)p;
-    return INT64_C(250);
+    return (int64_t)250;
 }
 
 /* tTRa- (line 34) */
 static void humanoid_complete17(humanoid_state *s, const humanoid_row17 *p) {
     (void)s;
     (void)p;
-    int64_t t0 = humanoid_sub(s, (int64_t)s->v16[p->p0], INT64_C(500));
-    if (s->error) return;
-    int64_t t1 = humanoid_max(t0, (int64_t)s->v32[p->p1]);
-    if (t1 < (int64_t)p->p2 || t1 > (int64_t)p->p3) {
+    int32_t t0 = (int32_t)s->v16[p->p0] - 500;
+    int32_t t1 = t0 > s->v32[p->p1] ? t0 : s->v32[p->p1];
+    if ((int64_t)t1 < (int64_t)p->p2 || (int64_t)t1 > (int64_t)p->p3) {
         humanoid_fail(s, PNC_ERR_RANGE, (int)p->g0);
         return;
     }
-    if (t1 != (int64_t)s->v16[p->p0]) {
+    if ((int64_t)t1 != (int64_t)s->v16[p->p0]) {
         humanoid_touch_var(s, (int)p->g0, (int64_t)s->v16[p->p0]);
         s->v16[p->p0] = (int16_t)t1;
     }
@@ -3420,11 +3349,11 @@ static bool humanoid_try18(humanoid_state *s, const humanoid_row18 *p) {
         uint16_t i = 0;
         for (c = s->queue_head[PNC_R8(humanoid_place_queue[p->p1])]; c != PNC_NO_CELL; c = s->next_cell[c], i++) {
             s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0];
-            int64_t t0 = ((int64_t)s->slot_Command[p->p0].module == (int64_t)p->p2);
-            int64_t t1;
+            int32_t t0 = (int32_t)s->slot_Command[p->p0].module == (int32_t)p->p2;
+            int32_t t1;
             if (t0) {
-                int64_t t2 = ((int64_t)s->slot_Command[p->p0].axis == INT64_C(2));
-                t1 = (t2 != 0);
+                int32_t t2 = (int32_t)s->slot_Command[p->p0].axis == 2;
+                t1 = (int32_t)(t2 != 0);
             } else {
                 t1 = 0;
             }
@@ -3795,6 +3724,7 @@ int humanoid_push_pRLbuffer(humanoid_state *s, const humanoid_Command *token) {
 #undef PNC_READ_CELL
 #undef PNC_READ_COUNT
 #undef PNC_ARC_WEIGHT
+#undef PNC_INHIBITOR_WEIGHT
 #undef PNC_SCAN
 #undef PNC_RANK
 #undef PNC_CLOCK_OF

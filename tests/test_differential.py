@@ -25,7 +25,7 @@ from randomnets import (batch_driver, compile_c, have_gcc, load_python_controlle
                         reference_trace, run_program, seeded_model)
 
 REPO = Path(__file__).resolve().parent.parent
-SEEDS = range(1000, 1030)
+SEEDS = range(1000, 1060)
 CI = os.environ.get("CI") == "true"
 
 

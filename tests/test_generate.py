@@ -229,17 +229,22 @@ def test_generated_c_api_pushes_runs_and_reads(tmp_path):
     assert run_program([str(tmp_path / "main")]).splitlines() == ["1 12.500 1 1", "1 1"]
 
 
-def test_compile_reports_the_cortex_m_footprint(tmp_path, capsys):
-    if not (shutil.which("arm-none-eabi-gcc") and shutil.which("arm-none-eabi-size")):
-        if CI:
-            pytest.fail("arm-none-eabi-gcc is required in CI")
-        pytest.skip("arm-none-eabi-gcc not installed (CI installs it)")
+def test_compile_reports_the_footprint_per_target(tmp_path, capsys):
+    for compiler in ("arm-none-eabi-gcc", "avr-gcc"):
+        if not shutil.which(compiler):
+            if CI:
+                pytest.fail(f"{compiler} is required in CI")
+            pytest.skip(f"{compiler} not installed (CI installs it)")
     source = tmp_path / "api.pn"
     source.write_text(API_MODEL, encoding="utf-8")
     assert main(["compile", str(source), "-o", str(tmp_path / "out")]) == 0
     report = capsys.readouterr().out
-    match = re.search(r"flash (\d+) bytes \(text\+data\), RAM (\d+) bytes", report)
-    assert match and 0 < int(match.group(1)) < 16384 and 0 < int(match.group(2)) < 4096
+    for target in ("cortex-m3", "atmega328p"):
+        line = next(line for line in report.splitlines() if line.startswith(target))
+        sizes = [int(n) for n in re.findall(r"(?:flash|state) (\d+) B", line)]
+        assert len(sizes) == 4 and all(0 < n < 16384 for n in sizes), line
+        with_trace, lean = sizes[0], sizes[2]
+        assert lean < with_trace  # the trace and the callback are left out
 
 
 def test_headers_cross_compile_strictly_for_cortex_m(hostile, tmp_path):

@@ -190,10 +190,10 @@ def _structure(program: Program, queue_of, record_ids, cells, bodies, storage) -
             places.append(i.place)
             weights.append(i.weight)
             tokens.append(0x80 | select_index[i.select] if i.select >= 0 else (cells[i.keep] if i.keep >= 0 else 255))
-        for p, w in t.inhibitors:
+        for p, w in t.inhibitors:  # an inhibitor has no token: its weight goes there
             places.append(p)
-            weights.append(w)
-            tokens.append(255)
+            weights.append(1)
+            tokens.append(w)
         for o in t.outputs:
             places.append(o.place)
             weights.append(o.weight)
@@ -211,10 +211,13 @@ def _structure(program: Program, queue_of, record_ids, cells, bodies, storage) -
         identity_scan=identity, scan=_list(program.scan_order), rank=_list(rank[t] for t in range(len(rank))),
         rank_type=_unsigned(len(program.transitions)), transition_type=_unsigned(len(program.transitions)),
         place_type=_unsigned(len(program.places)), var_type=_unsigned(len(program.variables)),
-        offset_type=_unsigned(offsets), cell_type=_unsigned(total_cells + 1), no_cell=_max_of(_unsigned(total_cells + 1)),
+        offset_type=_unsigned(offsets), cell_type=_unsigned(total_cells + 1),
+        no_cell=_max_of(_unsigned(total_cells + 1)),
         arc_first=_list(arc_rows), arc_inputs=_list(i for i, _ in arcs_of), arc_inhibitors=_list(h for _, h in arcs_of),
         arc_place=_list(places), unit_weights=all(w == 1 for w in weights),
-        weight_type=_unsigned(max(weights + [1])), arc_weight=_list(weights), arc_token=_list(tokens),
+        weight_type=_unsigned(max(weights + [1])), arc_weight=_list(weights), arc_extra=_list(tokens),
+        extra_type=_unsigned(max(tokens + [0])),
+        has_extra=bool(typed) or any(t.inhibitors for t in program.transitions),
         arc_rows=[dict(comment=_t_comment(t), first=arc_rows[t.index]) for t in program.transitions],
         arc_total=arc_rows[-1],
         place_readers_first=_list(place_first), place_readers=_list(place_readers),
@@ -287,7 +290,8 @@ def _trace_tables(program: Program) -> dict:
         name_chunks=[c_string("".join(piece.decode("utf-8") + "\0" for piece in chunk)) for chunk in chunks],
         place_name_at=_list(place_at), transition_name_at=_list(transition_at), var_name_at=_list(var_at),
         enum_name_at=_list(enum_at), enum_first=_list(enum_first), warn_at=_list(warn_at), fail_at=_list(fail_at),
-        var_kind=_list(_KINDS[v.kind] for v in program.variables), var_enum=_list(max(v.enum, 0) for v in program.variables),
+        var_kind=_list(_KINDS[v.kind] for v in program.variables),
+        var_enum=_list(max(v.enum, 0) for v in program.variables),
         value_max=max(24, longest + 1),
     )
 
@@ -336,7 +340,8 @@ def _assigned_count(body) -> int:
 def _body_note(program: Program, body: CBody) -> str:
     first = program.transitions[body.instances[0]]
     more = len(body.instances) - 1
-    return c_comment(first.name) + (f" and {more} more" if more else "") + (f" (line {first.line})" if first.line else "")
+    line = f" (line {first.line})" if first.line else ""
+    return c_comment(first.name) + (f" and {more} more" if more else "") + line
 
 
 def _counter_note(program: Program) -> str:

@@ -1,16 +1,27 @@
 """IR logic bodies -> C99 functions, one set per shared body, as three-address code.
 
 C leaves the order in which function arguments are evaluated open, so every
-checked operation gets its own statement and temporary, followed by
-`if (s->error) <bail>`: the first run-time error is then the one
-pnc.model.evaluate reports.  Values are int64 (raw: fixed scaled, bools
-0/1, enum members by index).
+operation gets its own statement and temporary, and a checked one is
+followed by `if (s->error) <bail>`: the first run-time error is then the one
+pnc.model.evaluate reports.  Values are raw (fixed scaled, bools 0/1, enum
+members by index).
+
+The proven ranges (pnc.ir.ranges) decide how each operation is written:
+every instance of the body is evaluated on intervals along the code, and
+
+- an operation that cannot overflow or divide by zero in any instance is
+  plain C, not a checked helper (and an assignment that cannot leave its
+  variable's declared range has no check);
+- a value that fits 32 bits in every instance is computed in 32 bits (an
+  8-bit target pays dearly for 64-bit arithmetic);
+- anything that could still fail is checked, as before: never undefined
+  behaviour.
 
 A body's functions take the state and a pointer to one row of its parameter
 table (`const <model>_row<k> *p`): `p->p3` is parameter 3 of the instance
-being run.  The dispatchers (`<model>_logic_try` ...) find the body and row of
-a transition and call them; the engine (pnc/runtime/pnc_engine.c) calls the
-dispatchers.
+being run.  The dispatchers (`<model>_logic_try` ...) find the body and row
+of a transition and call them; the engine (pnc/runtime/pnc_engine.c) calls
+the dispatchers.
 """
 
 from __future__ import annotations
@@ -19,11 +30,13 @@ from dataclasses import dataclass
 
 from pnc.ir.program import (Clock, Const, Fail, Logic, Node, Op, Param, Program, SetVar, TokenField, Tokens, Var,
                             Wake, WakeAll, WakeAny, WakeAt, WakeIf, WakePoll, Warn, When)
+from pnc.ir.ranges import Facts, _Evaluator, _hull, program_facts
 from pnc.model.evaluate import INT64_MIN
 
 _WAKE_OPS = {"ge": 0, "gt": 1, "le": 2, "lt": 3, "eq": 4, "ne": 5}
-_CHECKED = {"add", "sub", "mul", "div", "mod", "fmul", "fdiv", "neg", "abs"}
 _COMPARE = {"eq": "==", "ne": "!=", "lt": "<", "le": "<=", "gt": ">", "ge": ">="}
+_ARITHMETIC = {"add": "+", "sub": "-", "mul": "*"}
+INT32_MIN, INT32_MAX = -(2 ** 31), 2 ** 31 - 1
 
 
 def c_int64(value: int) -> str:
@@ -47,6 +60,10 @@ def c_int_type(low: int, high: int) -> str:
     return "int64_t"
 
 
+def _fits(low: int, high: int, bits: int = 64) -> bool:
+    return -(2 ** (bits - 1)) <= low and high < 2 ** (bits - 1)
+
+
 @dataclass(frozen=True)
 class CBody:
     """The C spelling of one body for the instances whose variables have the
@@ -66,12 +83,12 @@ class CBody:
     def row_type(self) -> str:
         return f"{self.prefix}_row{self.index}"
 
-    def column_names(self) -> list[str]:
-        return [f"p{k}" for k in range(len(self.body.params))] + [f"g{k}" for k in sorted(self.var_bits)]
-
     @property
     def has_params(self) -> bool:
         return bool(self.body.params)
+
+    def column_names(self) -> list[str]:
+        return [f"p{k}" for k in range(len(self.body.params))] + [f"g{k}" for k in sorted(self.var_bits)]
 
     def field_types(self) -> list[str]:
         return [c_int_type(min(column), max(column)) for column in zip(*self.rows)] if self.rows[0] else []
@@ -80,34 +97,117 @@ class CBody:
         return f"{self.prefix}_{kind}{self.index}"
 
 
+@dataclass(frozen=True)
+class CValue:
+    """A C expression, its type, and the interval its value lies in (in every instance)."""
+
+    text: str
+    ctype: str
+    low: int
+    high: int
+
+    def as_type(self, ctype: str) -> str:
+        return self.text if self.ctype == ctype else f"({ctype}){self.text}"
+
+    @property
+    def fits32(self) -> bool:
+        return _fits(self.low, self.high, 32)
+
+
+class Flow:
+    """The intervals of the variables along a body, one state per instance (pnc.ir.ranges)."""
+
+    def __init__(self, evaluators: list[_Evaluator], states: list[dict[int, tuple[int, int]]], facts: Facts):
+        self.evaluators, self.states, self.facts = evaluators, states, facts
+
+    def interval(self, node: Node) -> tuple[int, int]:
+        values = [e.value(node, s) for e, s in zip(self.evaluators, self.states)]
+        low, high = values[0]
+        for value in values[1:]:
+            low, high = _hull((low, high), value)
+        return low, high
+
+    def narrowed(self, condition: Node, holds: bool) -> Flow:
+        states = [e.narrowed(condition, dict(s), holds) for e, s in zip(self.evaluators, self.states)]
+        return Flow(self.evaluators, states, self.facts)
+
+    def copy(self) -> Flow:
+        return Flow(self.evaluators, [dict(s) for s in self.states], self.facts)
+
+    def assign(self, stmt: SetVar) -> None:
+        for evaluator, state in zip(self.evaluators, self.states):
+            v = evaluator.row[stmt.param]
+            low, high = evaluator.value(stmt.value, state)
+            declared = self.facts.var_declared[v]
+            if declared is not None:
+                low, high = max(low, declared[0]), min(high, declared[1])
+            if low <= high:
+                state[v] = (low, high)
+
+    def join(self, other: Flow) -> None:
+        for mine, theirs in zip(self.states, other.states):
+            for v in mine:
+                mine[v] = _hull(mine[v], theirs[v])
+
+    def declared(self, stmt: SetVar) -> list[tuple[int, int] | None]:
+        return [self.facts.var_declared[e.row[stmt.param]] for e in self.evaluators]
+
+
+def entry_flow(program: Program, body: CBody, facts: Facts, after_guard: bool) -> Flow:
+    """The variables' proven ranges for each instance; after its guard held, narrowed by it."""
+    evaluators, states = [], []
+    for t in body.instances:
+        logic, row = program.logic_of(t)
+        slots = {k: program.slots[row[k]].record for k, kind in enumerate(logic.params) if kind == "slot"}
+        evaluator = _Evaluator(facts, row, slots)
+        state = {v.index: v.range for v in program.variables}
+        if after_guard and logic.guard is not None:
+            state = evaluator.narrowed(logic.guard, state, True)
+        evaluators.append(evaluator)
+        states.append(state)
+    return Flow(evaluators, states, facts)
+
+
 class CLogic:
     """C statements for one body.  `bail` is the statement that leaves the
-    current function after an error."""
+    current function after an error; `flow` the intervals where the code is."""
 
-    def __init__(self, program: Program, body: CBody):
+    def __init__(self, program: Program, body: CBody, facts: Facts | None = None):
         self.program, self.body, self.prefix = program, body, body.prefix
+        self.facts = facts or program_facts(program)
         self.scale = program.scale
         self.lines: list[str] = []
         self.depth = 1
         self.temps = 0
         self.bail = "return 0;"
+        self.flow = entry_flow(program, body, self.facts, False)
 
-    def start(self, bail: str) -> None:
+    def start(self, bail: str, after_guard: bool = False) -> None:
         self.lines, self.depth, self.temps, self.bail = [], 1, 0, bail
+        self.flow = entry_flow(self.program, self.body, self.facts, after_guard)
 
     def emit(self, line: str) -> None:
         self.lines.append("    " * self.depth + line)
 
-    def temp(self, value: str, checked: bool) -> str:
+    def temp(self, value: str, low: int, high: int, computed_in: str = "int") -> CValue:
+        """A temporary of 32 bits when its interval fits them, else 64; `computed_in`: the
+        type of `value` (a 64-bit value proven to fit 32 bits is cast, exactly)."""
+        ctype = "int32_t" if _fits(low, high, 32) else "int64_t"
+        if ctype == "int32_t" and computed_in == "int64_t":
+            value = f"(int32_t)({value})"
         name = f"t{self.temps}"
         self.temps += 1
-        self.emit(f"int64_t {name} = {value};")
-        if checked:
-            self.emit(f"if (s->error) {self.bail}")
-        return name
+        self.emit(f"{ctype} {name} = {value};")
+        return CValue(name, ctype, low, high)
 
-    def call(self, helper: str, *args: str) -> str:
-        return self.temp(f"{self.prefix}_{helper}(s, {', '.join(args)})", checked=True)
+    def checked(self, helper: str, low: int, high: int, *args: CValue) -> CValue:
+        """A checked int64 helper of the engine (the error ends the run, as pnc.model.evaluate's)."""
+        text = f"{self.prefix}_{helper}(s, {', '.join(a.as_type('int64_t') for a in args)})"
+        name = f"t{self.temps}"
+        self.temps += 1
+        self.emit(f"int64_t {name} = {text};")
+        self.emit(f"if (s->error) {self.bail}")
+        return CValue(name, "int64_t", low, high)
 
     # ---- parameters ----
     def param(self, k: int) -> str:
@@ -122,91 +222,185 @@ class CLogic:
     def slot(self, k: int) -> str:
         return f"s->slot_{self.body.slot_records[k]}[{self.param(k)}]"
 
+    def _record(self, k: int):
+        return next(r for r in self.program.records if r.c_name == self.body.slot_records[k])
+
     # ---- expressions ----
-    def expr(self, node: Node) -> str:
+    def expr(self, node: Node) -> CValue:
+        low, high = self.flow.interval(node)
         if isinstance(node, Const):
-            return c_int64(node.value)
+            return _constant(node.value)
         if isinstance(node, Param):
-            return f"(int64_t){self.param(node.index)}"
+            return CValue(self.param(node.index), "row", low, high)
         if isinstance(node, Var):
-            return f"(int64_t){self.var(node.param)}"
+            return CValue(self.var(node.param), f"int{self.body.var_bits[node.param]}_t", low, high)
         if isinstance(node, TokenField):
-            record = next(r for r in self.program.records if r.c_name == self.body.slot_records[node.param])
-            return f"(int64_t){self.slot(node.param)}.{record.fields[node.field][1]}"
+            record = self._record(node.param)
+            return CValue(f"{self.slot(node.param)}.{record.fields[node.field][1]}", "field", low, high)
         if isinstance(node, Clock):
-            return "s->now"
+            return CValue("s->now", "int64_t", low, high)
         if isinstance(node, Tokens):
             # through a function: a cast of a narrow counter would let gcc flag
             # comparisons with negative constants as always false (-Wtype-limits)
-            return f"{self.prefix}_count_of(s, (int){self.param(node.param)})"
+            return CValue(f"{self.prefix}_count_of(s, (int){self.param(node.param)})", "int64_t", low, high)
         assert isinstance(node, Op), node
-        return self._op(node)
+        return self._op(node, low, high)
 
-    def _op(self, node: Op) -> str:
+    def _op(self, node: Op, low: int, high: int) -> CValue:
         op, args = node.op, node.args
         if op == "and":
-            return self._branch(self.expr(args[0]), lambda: f"({self.expr(args[1])} != 0)", lambda: "0")
+            left = self.expr(args[0])
+            return self._branch(left, lambda: self._truth(args[1]), lambda: CValue("0", "int32_t", 0, 0), 0, 1)
         if op == "or":
-            return self._branch(self.expr(args[0]), lambda: "1", lambda: f"({self.expr(args[1])} != 0)")
+            left = self.expr(args[0])
+            return self._branch(left, lambda: CValue("1", "int32_t", 1, 1), lambda: self._truth(args[1]), 0, 1)
         if op == "if":
-            return self._branch(self.expr(args[0]), lambda: self.expr(args[1]), lambda: self.expr(args[2]))
+            condition = self.expr(args[0])
+            return self._branch(condition, lambda: self.expr(args[1]), lambda: self.expr(args[2]), low, high)
         values = [self.expr(a) for a in args]
-        if op in _CHECKED:
-            return self.call(op, *values)
         if op in _COMPARE:
-            return self.temp(f"({values[0]} {_COMPARE[op]} {values[1]})", False)
+            decided = _decided(op, *values)
+            if decided is not None:  # (a comparison a narrow type settles would also upset -Wtype-limits)
+                for value in values:
+                    if value.text.startswith("t"):
+                        self.emit(f"(void){value.text};")  # evaluated for its errors only
+                return CValue(str(int(decided)), "int32_t", int(decided), int(decided))
+            common = self._common(*values)
+            return self.temp(f"{values[0].as_type(common)} {_COMPARE[op]} {values[1].as_type(common)}", 0, 1)
         if op == "not":
-            return self.temp(f"!{values[0]}", False)
-        if op == "scale":
-            return self.call("mul", values[0], c_int64(self.scale))
-        if op == "unscale":
-            return self.call("div", values[0], c_int64(self.scale))
-        return self.temp(f"{self.prefix}_{op}({', '.join(values)})", False)  # min, max, clamp
+            return self.temp(f"!{values[0].text}", 0, 1)
+        if op in ("min", "max"):
+            a, b = values
+            common = self._common(a, b)
+            sign = "<" if op == "min" else ">"
+            return self.temp(f"{a.as_type(common)} {sign} {b.as_type(common)} ? {a.as_type(common)} : "
+                             f"{b.as_type(common)}", low, high, common)
+        if op == "clamp":
+            x, lo, hi = values
+            common = self._common(x, lo, hi)
+            below = self.temp(f"{x.as_type(common)} < {hi.as_type(common)} ? {x.as_type(common)} : "
+                              f"{hi.as_type(common)}", min(x.low, hi.low), min(x.high, hi.high), common)
+            return self.temp(f"{lo.as_type(common)} > {below.as_type(common)} ? {lo.as_type(common)} : "
+                             f"{below.as_type(common)}", low, high, common)
+        return self._arithmetic(op, values, low, high)
 
-    def _branch(self, condition: str, then, otherwise) -> str:
+    def _common(self, *values: CValue) -> str:
+        return "int32_t" if all(v.fits32 for v in values) else "int64_t"
+
+    def _truth(self, node: Node) -> CValue:
+        value = self.expr(node)
+        return CValue(f"({value.text} != 0)", "int", 0, 1)
+
+    def _arithmetic(self, op: str, values: list[CValue], low: int, high: int) -> CValue:
+        """An operation that can fail: plain C where the intervals prove it cannot, else the checked helper."""
+        a = values[0]
+        b = values[1] if len(values) > 1 else None
+        scale = _constant(self.scale)
+        if op in _ARITHMETIC:
+            return self._plain(f"{{a}} {_ARITHMETIC[op]} {{b}}", _exact(op, a, b), low, high, a, b) or \
+                self.checked(op, low, high, a, b)
+        if op == "neg":
+            return self._plain("-{a}", (-a.high, -a.low), low, high, a) or self.checked("neg", low, high, a)
+        if op == "abs":
+            exact = (0, max(abs(a.low), abs(a.high)))
+            return self._plain("{a} < 0 ? -{a} : {a}", exact, low, high, a) or self.checked("abs", low, high, a)
+        if op == "scale":
+            return self._plain("{a} * {b}", _exact("mul", a, scale), low, high, a, scale) or \
+                self.checked("mul", low, high, a, scale)
+        if op == "unscale":  # by the scale, never 0: cannot fail
+            return self._plain("{a} / {b}", _quotient(a, scale), low, high, a, scale)
+        if op in ("div", "mod"):
+            quotient = _quotient(a, b)
+            pattern = "{a} / {b}" if op == "div" else "{a} % {b}"
+            found = self._plain(pattern, quotient, low, high, a, b) if quotient is not None else None
+            return found or self.checked(op, low, high, a, b)
+        if op == "fmul":
+            product = _exact("mul", a, b)
+            if _fits(*product):
+                common = "int32_t" if _fits(*product, 32) and a.fits32 and b.fits32 else "int64_t"
+                return self.temp(f"{a.as_type(common)} * {b.as_type(common)} / {scale.as_type(common)}", low, high,
+                                 common)
+            return self.checked("fmul", low, high, a, b)
+        assert op == "fdiv", op
+        scaled = _exact("mul", a, scale)
+        dividend = CValue("", "int64_t", *scaled)
+        quotient = _quotient(dividend, b) if _fits(*scaled) else None
+        if quotient is not None and _fits(*quotient):
+            common = "int32_t" if _fits(*scaled, 32) and _fits(*quotient, 32) and b.fits32 else "int64_t"
+            return self.temp(f"{a.as_type(common)} * {scale.as_type(common)} / {b.as_type(common)}", low, high,
+                             common)
+        return self.checked("fdiv", low, high, a, b)
+
+    def _plain(self, pattern: str, exact: tuple[int, int], low: int, high: int, *values: CValue) -> CValue | None:
+        """The operation in plain C when its exact result cannot overflow: in 32 bits when it and its
+        operands fit them; None when it could overflow."""
+        if not _fits(*exact):
+            return None
+        common = "int32_t" if _fits(*exact, 32) and all(v.fits32 for v in values) else "int64_t"
+        names = dict(zip("ab", (v.as_type(common) for v in values)))
+        return self.temp(pattern.format(**names), low, high, common)
+
+    def _branch(self, condition: CValue, then, otherwise, low: int, high: int) -> CValue:
+        ctype = "int32_t" if _fits(low, high, 32) else "int64_t"
         name = f"t{self.temps}"
         self.temps += 1
-        self.emit(f"int64_t {name};")
-        self.emit(f"if ({condition}) {{")
+        self.emit(f"{ctype} {name};")
+        self.emit(f"if ({condition.text}) {{")
         self.depth += 1
-        self.emit(f"{name} = {then()};")
+        value = then()
+        self.emit(f"{name} = {value.as_type(ctype)};")
         self.depth -= 1
         self.emit("} else {")
         self.depth += 1
-        self.emit(f"{name} = {otherwise()};")
+        value = otherwise()
+        self.emit(f"{name} = {value.as_type(ctype)};")
         self.depth -= 1
         self.emit("}")
-        return name
+        return CValue(name, ctype, low, high)
 
     # ---- statements ----
     def statements(self, stmts) -> None:
         for stmt in stmts:
             if isinstance(stmt, SetVar):
                 self._assign(stmt)
+                self.flow.assign(stmt)
             elif isinstance(stmt, When):
                 condition = self.expr(stmt.condition)
-                self.emit(f"if ({condition}) {{")
+                before = self.flow
+                self.emit(f"if ({condition.text}) {{")
                 self.depth += 1
+                self.flow = before.narrowed(stmt.condition, True)
                 self.statements(stmt.then)
+                after = self.flow
                 self.depth -= 1
+                self.flow = before.narrowed(stmt.condition, False)
                 if stmt.otherwise:
                     self.emit("} else {")
                     self.depth += 1
                     self.statements(stmt.otherwise)
                     self.depth -= 1
                 self.emit("}")
+                self.flow.join(after)
             elif isinstance(stmt, Warn):
-                self.emit(f"{self.prefix}_warn(s, (int){self.expr(stmt.message)});")
+                self.emit(f"{self.prefix}_warn(s, (int){self.expr(stmt.message).text});")
             elif isinstance(stmt, Fail):
-                self.emit(f"{self.prefix}_fail(s, PNC_ERR_FAIL, (int){self.expr(stmt.message)});")
+                self.emit(f"{self.prefix}_fail(s, PNC_ERR_FAIL, (int){self.expr(stmt.message).text});")
                 self.emit(self.bail)
 
     def _assign(self, stmt: SetVar) -> None:
         value = self.expr(stmt.value)
-        if not value.startswith("t"):
-            value = self.temp(value, False)  # `x = x` must not compare x with itself
-        checks = [f"{value} < {self.expr(stmt.low)}"] if stmt.low is not None else []
-        checks += [f"{value} > {self.expr(stmt.high)}"] if stmt.high is not None else []
+        if not value.text.startswith("t"):  # `x = x` must not compare x with itself
+            value = self.temp(value.as_type("int64_t"), value.low, value.high, "int64_t")
+        declared = self.flow.declared(stmt)
+        checks = []
+        if stmt.low is not None:
+            low = self.expr(stmt.low)
+            if any(d is None or value.low < d[0] for d in declared):
+                checks.append(f"{value.as_type('int64_t')} < {low.as_type('int64_t')}")
+        if stmt.high is not None:
+            high = self.expr(stmt.high)
+            if any(d is None or value.high > d[1] for d in declared):
+                checks.append(f"{value.as_type('int64_t')} > {high.as_type('int64_t')}")
         index = self.var_index(stmt.param)
         if checks:
             self.emit(f"if ({' || '.join(checks)}) {{")
@@ -214,10 +408,10 @@ class CLogic:
             self.emit(f"    {self.bail}")
             self.emit("}")
         target, bits = self.var(stmt.param), self.body.var_bits[stmt.param]
-        self.emit(f"if ({value} != (int64_t){target}) {{")
+        self.emit(f"if ({value.as_type('int64_t')} != (int64_t){target}) {{")
         self.emit(f"    {self.prefix}_touch_var(s, {index}, (int64_t){target});")
         # the value is within the variable's proven range (pnc.ir.ranges): its width holds it
-        self.emit(f"    {target} = {value if bits == 64 else f'(int{bits}_t){value}'};")
+        self.emit(f"    {target} = {value.as_type(f'int{bits}_t')};")
         self.emit("}")
 
     def selects(self, found_position: bool, missing: str) -> None:
@@ -235,7 +429,7 @@ class CLogic:
             self.emit(f"{self.slot(select.slot)} = s->pool_{record}[c - PNC_FIRST_CELL_{first}];")
             if select.where is not None:
                 value = self.expr(select.where)
-                self.emit(f"if ({value}) {{")
+                self.emit(f"if ({value.text}) {{")
                 self.emit("    break;")
                 self.emit("}")
             else:
@@ -251,6 +445,46 @@ class CLogic:
             self.emit("}")
 
 
+def _constant(value: int) -> CValue:
+    if _fits(value, value, 16):
+        return CValue(str(value) if value >= 0 else f"({value})", "int32_t", value, value)
+    if _fits(value, value, 32):
+        return CValue(f"INT32_C({value})" if value >= 0 else f"(-INT32_C({-value}))", "int32_t", value, value)
+    return CValue(c_int64(value), "int64_t", value, value)
+
+
+def _decided(op: str, a: CValue, b: CValue) -> bool | None:
+    """A comparison the intervals settle in every instance (True/False), else None."""
+    always = {"lt": (a.high < b.low, a.low >= b.high), "le": (a.high <= b.low, a.low > b.high),
+              "gt": (a.low > b.high, a.high <= b.low), "ge": (a.low >= b.high, a.high < b.low),
+              "eq": (a.low == a.high == b.low == b.high, a.high < b.low or b.high < a.low),
+              "ne": (a.high < b.low or b.high < a.low, a.low == a.high == b.low == b.high)}[op]
+    return True if always[0] else False if always[1] else None
+
+
+def _quotient(a: CValue, b: CValue) -> tuple[int, int] | None:
+    """The exact interval of trunc(a / b), unbounded; None if b may be 0.  Trunc division is monotone
+    in each argument where b keeps its sign, so the corners bound it."""
+    if b.low <= 0 <= b.high:
+        return None
+    values = []
+    for x in (a.low, a.high):
+        for y in (b.low, b.high):
+            q = abs(x) // abs(y)
+            values.append(q if (x < 0) == (y < 0) else -q)
+    return min(values), max(values)
+
+
+def _exact(op: str, a: CValue, b: CValue) -> tuple[int, int]:
+    """The exact result interval of a + b, a - b, a * b (unbounded integers)."""
+    if op == "add":
+        return a.low + b.low, a.high + b.high
+    if op == "sub":
+        return a.low - b.high, a.high - b.low
+    products = [x * y for x in (a.low, a.high) for y in (b.low, b.high)]
+    return min(products), max(products)
+
+
 # --------------------------------------------------------------------------
 # The functions of one body
 
@@ -261,25 +495,26 @@ def _function(signature: str, note: str, lines: list[str]) -> str:
 
 
 def body_functions(program: Program, body: CBody, note: str) -> list[str]:
-    """The row table and the functions of one shared body."""
+    """The functions of one shared body."""
     b, n = body.body, body.prefix
+    facts = program_facts(program)
     params = f", const {body.row_type} *p" if body.has_params else ""
-    emit = CLogic(program, body)
+    emit = CLogic(program, body, facts)
     blocks = []
     if b.has_try:
         emit.start("return false;")
         emit.selects(True, "return false;")
-        emit.emit(f"return {emit.expr(b.guard)} != 0;" if b.guard is not None else "return true;")
+        emit.emit(f"return {emit.expr(b.guard).text} != 0;" if b.guard is not None else "return true;")
         blocks.append(_function(f"static bool {body.function('try')}({n}_state *s{params})", note, emit.lines))
     if b.wake is not None:
-        blocks += _wake_functions(program, body, note, params)
+        blocks += _wake_functions(program, body, note, params, facts)
     if b.on_start or b.firing_time is not None:
         returns = b.firing_time is not None
-        emit.start("return 0;" if returns else "return;")
+        emit.start("return 0;" if returns else "return;", after_guard=True)
         emit.statements(b.on_start)
         if returns:
             value = emit.expr(b.firing_time)
-            emit.emit(f"return {value};")
+            emit.emit(f"return {value.as_type('int64_t')};")
         kind = "int64_t" if returns else "void"
         blocks.append(_function(f"static {kind} {body.function('start')}({n}_state *s{params})", note, emit.lines))
     if b.on_complete:
@@ -289,7 +524,7 @@ def body_functions(program: Program, body: CBody, note: str) -> list[str]:
     return blocks
 
 
-def _wake_functions(program: Program, body: CBody, note: str, params: str) -> list[str]:
+def _wake_functions(program: Program, body: CBody, note: str, params: str, facts: Facts) -> list[str]:
     """`<n>_wake<k>`: the first tick at which time alone could let the
     instance start (PNC_NEVER: not before an event).  Each part of the guard
     is its own function: an error in one part means `now + 1` for that part
@@ -297,7 +532,7 @@ def _wake_functions(program: Program, body: CBody, note: str, params: str) -> li
     b, n = body.body, body.prefix
     args = "s, p" if body.has_params else "s"
     parts: list[str] = []
-    emit = CLogic(program, body)
+    emit = CLogic(program, body, facts)
 
     def combine(wake: Wake) -> str:
         if isinstance(wake, (WakeAll, WakeAny)):
@@ -312,16 +547,16 @@ def _wake_functions(program: Program, body: CBody, note: str, params: str) -> li
         emit.start("return PNC_WAKE_ERROR;")
         if isinstance(wake, WakeIf):
             value = emit.expr(wake.condition)
-            emit.emit(f"return {value} != 0 ? s->now + 1 : PNC_NEVER;")
+            emit.emit(f"return {value.text} != 0 ? s->now + 1 : PNC_NEVER;")
         else:
             assert isinstance(wake, WakeAt)
             value = emit.expr(wake.bound)
-            emit.emit(f"return {n}_wake_cmp({_WAKE_OPS[wake.op]}, {value}, s->now);")
+            emit.emit(f"return {n}_wake_cmp({_WAKE_OPS[wake.op]}, {value.as_type('int64_t')}, s->now);")
         parts.append(_function(f"static int64_t {body.function('wake')}_{index}({n}_state *s{params})", note,
                                emit.lines))
         return f"{n}_wake_part(s, {body.function('wake')}_{index}({args}))"
 
-    main = CLogic(program, body)
+    main = CLogic(program, body, facts)
     main.start("{ s->error = 0; return s->now + 1; }")
     if isinstance(b.wake, WakePoll):
         main.emit("return s->now + 1;")
@@ -329,3 +564,5 @@ def _wake_functions(program: Program, body: CBody, note: str, params: str) -> li
         main.selects(False, "return PNC_NEVER;")
         main.emit(f"return {combine(b.wake)};")
     return parts + [_function(f"static int64_t {body.function('wake')}({n}_state *s{params})", note, main.lines)]
+
+

@@ -213,15 +213,19 @@ def python_context(program: Program) -> dict:
         var_enums=_tuple(v.enum for v in program.variables),
         var_init=_tuple(v.initial for v in program.variables),
         enums=[_tuple(python_string(m) for m, _ in e.members) for e in program.enums],
-        record_fields=", ".join(
-            f"{p.index}: ({_tuple('(' + _tuple([python_string(f[0]), python_string(f[2]), f[3], *_field_range(f[2], span)]) + ')' for f, span in zip(records[p.record].fields, records[p.record].ranges))})"
-            for p in typed),
+        record_fields=", ".join(f"{p.index}: ({_record_fields(records[p.record])})" for p in typed),
         slot_count=len(program.slots),
         warn_messages=_tuple(python_string(m) for m in program.warn_messages),
         fail_messages=_tuple(python_string(m) for m in program.fail_messages),
         logic=logic_source(program),
         logic_names=_tuple(f"_logic_{b.index}" for b in program.logic),
     )
+
+
+def _record_fields(record) -> str:
+    """((name, kind, enum, low, high), ...) of a record, as the runtime's Program reads them."""
+    return _tuple("(" + _tuple([python_string(f[0]), python_string(f[2]), f[3], *_field_range(f[2], span)]) + ")"
+                  for f, span in zip(record.fields, record.ranges))
 
 
 def _field_range(kind: str, span: tuple[int, int]) -> tuple:

@@ -328,7 +328,7 @@ def _pn_files(paths: list[str]):
 
 
 def compile_(args) -> int:
-    from pnc.backends.footprint import footprint
+    from pnc.backends.footprint import describe, footprints
     from pnc.model.gpensim import with_semantics
     from pnc.pipeline import compile_model, load
 
@@ -338,10 +338,8 @@ def compile_(args) -> int:
     for path in written:
         print(f"wrote {path}")
     header = next(p for p in written if p.suffix == ".h")
-    sizes = footprint(header, header.stem)
-    if sizes is not None:
-        print(f"cortex-m3 controller object ({header.name}, -Os): flash {sizes[0]} bytes (text+data), "
-              f"RAM {sizes[1]} bytes (data+bss, one {header.stem}_state included)")
+    for line in describe(footprints(header, header.stem), header.name):
+        print(line)
     return EXIT_OK
 
 

@@ -14,7 +14,7 @@ from pnc.errors import PncError
 from pnc.ir.limits import Limits, run_limits
 from pnc.ir.logic import Names, lower_logic, share_bodies
 from pnc.ir.names import Namer, c_identifier, python_identifier
-from pnc.ir.ranges import Facts, variable_ranges
+from pnc.ir.ranges import Facts, declared_ranges, variable_ranges
 from pnc.ir.program import (EnumRow, InputRow, Logic, OutputRow, PlaceRow, Program, RecordRow, RunPolicy,
                             SetVar, SlotRow, TokenField, Tokens, TransitionRow, Var, VariableRow, When,
                             walk)
@@ -106,14 +106,7 @@ def _field_ranges(model: Model) -> dict[tuple[str, int], tuple[int, int]]:
 
 
 def _facts(model: Model, places, variables, field_ranges, limits: Limits) -> Facts:
-    declared = []
-    for v in variables:
-        if v.kind == "enum":
-            declared.append((0, len(model.enums[v.enum].members) - 1))
-        elif v.kind == "bool":
-            declared.append((0, 1))
-        else:
-            declared.append(None if v.low is None else (v.low, v.high))
+    declared = declared_ranges(variables, [len(e.members) for e in model.enums])
     place_max = [p.capacity if p.record else (p.bound if p.bound is not None else limits.counter_max) for p in places]
     return Facts(model.tick_scale(), declared, [v.kind for v in variables], place_max, field_ranges)
 

@@ -126,7 +126,8 @@ class _Evaluator:
             products = [x * y for x in a for y in b]
             low, high = min(products), max(products)
             if op == "fmul":
-                low, high = _trunc_div(max(low, INT64_MIN), self.facts.scale), _trunc_div(min(high, INT64_MAX), self.facts.scale)
+                scale = self.facts.scale
+                low, high = _trunc_div(max(low, INT64_MIN), scale), _trunc_div(min(high, INT64_MAX), scale)
             return _clip(low, high)
         if op in ("div", "fdiv"):
             result = _divide(a, b, self.facts.scale if op == "fdiv" else 1)
@@ -176,6 +177,28 @@ class _Evaluator:
 
 _FLIP = {"lt": "gt", "le": "ge", "gt": "lt", "ge": "le", "eq": "eq", "ne": "ne"}
 _NEGATE = {"lt": "ge", "le": "gt", "gt": "le", "ge": "lt", "eq": "ne", "ne": "eq"}
+
+
+def declared_ranges(variables, enum_sizes: list[int]) -> list[Interval | None]:
+    """Per variable row: what it may hold by its type and declaration (None: anything)."""
+    out = []
+    for v in variables:
+        if v.kind == "enum":
+            out.append((0, enum_sizes[v.enum] - 1))
+        elif v.kind == "bool":
+            out.append(BOOL)
+        else:
+            out.append(None if v.low is None else (v.low, v.high))
+    return out
+
+
+def program_facts(program) -> Facts:
+    """The facts of a lowered program (pnc.ir.program.Program), its variables' proven ranges included."""
+    place_max = [p.capacity if p.record else (p.bound if p.bound is not None else program.limits.counter_max)
+                 for p in program.places]
+    fields = {(r.name, i): span for r in program.records for i, span in enumerate(r.ranges)}
+    return Facts(program.scale, declared_ranges(program.variables, [len(e.members) for e in program.enums]),
+                 [v.kind for v in program.variables], place_max, fields)
 
 
 def variable_ranges(facts: Facts, instances: list[tuple[Logic, tuple[int, ...], dict[int, str]]],

@@ -313,7 +313,7 @@ static inline bool PNC(enabled)(const PNC(state) *s, int t) {
         }
     }
     for (; arc < inhibitors; arc++) {
-        if ((uint32_t)s->marking[PNC_READ_PLACE(PNC(arc_place)[arc])] >= PNC_ARC_WEIGHT(arc)) {
+        if ((uint32_t)s->marking[PNC_READ_PLACE(PNC(arc_place)[arc])] >= PNC_INHIBITOR_WEIGHT(arc)) {
             return false;
         }
     }
@@ -533,7 +533,7 @@ static inline void PNC(start)(PNC(state) *s, int t) {
 #if PNC_HAS_QUEUES
         int q = PNC_R8(PNC(place_queue)[p]);
         if (q != (int)PNC_NONE) {
-            unsigned token = PNC_R8(PNC(arc_token)[arc]);
+            unsigned token = PNC_R8(PNC(arc_extra)[arc]);
             uint32_t k;
             if (token != PNC_NONE && (token & PNC_SELECTED) != 0u) {
                 PNC(take_token)(s, q, s->positions[token & ~PNC_SELECTED], PNC_NONE);
@@ -590,7 +590,7 @@ static inline bool PNC(deposit)(PNC(state) *s, int t) {
                 return false;
             }
             for (k = 0; k < w; k++) {
-                (void)PNC(append_token)(s, q, PNC(slot_bytes)(s, record, PNC_R8(PNC(arc_token)[arc])));
+                (void)PNC(append_token)(s, q, PNC(slot_bytes)(s, record, PNC_R8(PNC(arc_extra)[arc])));
             }
         } else
 #endif

@@ -81,6 +81,7 @@ struct tiny_state {
 #define PNC_READ_CELL(x) ((uint8_t)PNC_R8(x))
 #define PNC_READ_COUNT(x) PNC_R8(x)
 #define PNC_ARC_WEIGHT(arc) 1u
+#define PNC_INHIBITOR_WEIGHT(arc) PNC_R8(tiny_arc_extra[arc])
 #define PNC_SCAN(rank) (rank)
 #define PNC_RANK(t) ((unsigned)(t))
 #define PNC_CLOCK_OF(t) PNC_R8(tiny_clock_of[t])
@@ -91,7 +92,7 @@ static const uint8_t tiny_arc_first[4] = {0, 3, 4, 5};
 static const uint8_t tiny_arc_inputs[3] = {1, 1, 1};
 static const uint8_t tiny_arc_inhibitors[3] = {0, 0, 0};
 static const uint8_t tiny_arc_place[5] = {0, 0, 1, 1, 2};
-static const uint8_t tiny_arc_token[5] = {0xFF, 0xFF, 0xFF, 0xFF, 0xFF};
+static const uint8_t tiny_arc_extra[5] = {0xFF, 0xFF, 0xFF, 0xFF, 0xFF};
 static const uint8_t tiny_place_readers_first[5] = {0, 1, 2, 3, 3};
 static const uint8_t tiny_place_readers[3] = {0, 1, 2};
 static const uint8_t tiny_var_readers_first[2] = {0, 0};

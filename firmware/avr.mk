@@ -1,0 +1,30 @@
+# The ATmega328P (Arduino Uno) toolchain and its emulators, for firmware/Makefile.
+#
+# The firmware is the same main.c as on the Cortex-M3, with console_avr.c
+# (USART0).  Its options: no completion callback (the firmware uses none), and
+# the command queues share a pool of AVR_POOL cells instead of one per
+# possible token (a script needing more stops with "queue overflow").
+
+AVR_CC ?= avr-gcc
+AVR_SIZE ?= avr-size
+AVR_MCU ?= atmega328p
+AVR_POOL ?= 16
+AVR_CFLAGS := -mmcu=$(AVR_MCU) -DF_CPU=16000000UL -Os -std=c99 \
+              -Wall -Wextra -pedantic -Wconversion -Wshadow -Werror \
+              -ffunction-sections -fdata-sections \
+              -DPNC_CALLBACKS=0 -DHUMANOID_POOL_Command=$(AVR_POOL)
+AVR_LDFLAGS := -Wl,--gc-sections
+AVR_BUILD := $(BUILD)/avr
+# firmware/avr_run.py: qemu-system-avr (exact bytes) or simavr; the trace on
+# stdout, the measured stack on stderr
+AVR_EMULATOR ?= qemu
+AVR_RUN = $(PYTHON) $(FIRMWARE)/avr_run.py --emulator $(AVR_EMULATOR)
+
+$(AVR_BUILD)/%.o: %.c | $(AVR_BUILD)
+	$(AVR_CC) $(AVR_CFLAGS) $(INCLUDES) -c $< -o $@
+
+$(AVR_BUILD)/%.o: $(FIRMWARE)/%.c | $(AVR_BUILD)
+	$(AVR_CC) $(AVR_CFLAGS) $(INCLUDES) -c $< -o $@
+
+$(AVR_BUILD):
+	mkdir -p $@

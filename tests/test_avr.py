@@ -1,0 +1,117 @@
+"""The controllers on an 8-bit ATmega328P (an Arduino Uno), emulated.
+
+The humanoid's firmware (firmware/main.c, console_avr.c and the committed
+generated/humanoid.h) runs the figure-5 commands under qemu-system-avr and
+under simavr; its UART output must be byte-identical to `pnc simulate`, and it
+must fit the chip: 32 KiB of flash, 2 KiB of RAM with the stack it really
+used (painted and measured by console_avr.c).  A few random nets run there too.
+
+Needs avr-gcc, avr-libc, qemu-system-avr and simavr (Debian: gcc-avr avr-libc
+qemu-system-misc simavr); without them these tests skip locally and fail
+under CI=true.
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from randomnets import reference_trace, seeded_model
+from test_firmware import FIRMWARE, make, require_tools, run, simulator_trace
+
+from pnc.pipeline import render_files
+
+AVR_TOOLS = ("avr-gcc", "avr-size", "make", "qemu-system-avr", "simavr")
+FLASH = 32 * 1024
+RAM = 2 * 1024
+CONTROLLER_FLASH = 28 * 1024
+STATE = 1536
+
+
+def avr_size(path: Path) -> tuple[int, int, int]:
+    text, data, bss = (int(n) for n in run(["avr-size", path]).stdout.splitlines()[1].split()[:3])
+    return text, data, bss
+
+
+@pytest.fixture(scope="module")
+def avr_build(tmp_path_factory) -> Path:
+    require_tools(*AVR_TOOLS)
+    build = tmp_path_factory.mktemp("avr")
+    make(FIRMWARE, build, "avr")
+    return build
+
+
+@pytest.fixture(scope="module")
+def avr_runs(avr_build) -> dict[str, subprocess.CompletedProcess]:
+    elf = avr_build / "avr" / "fw.elf"
+    return {emulator: run([sys.executable, FIRMWARE / "avr_run.py", "--emulator", emulator, elf])
+            for emulator in ("qemu", "simavr")}
+
+
+@pytest.mark.parametrize("emulator", ["qemu", "simavr"])
+def test_the_uno_prints_the_simulators_trace(avr_runs, emulator):
+    trace = avr_runs[emulator].stdout
+    assert "HN.gamma=5.000" in trace and trace.endswith("\n")
+    assert trace == simulator_trace()
+
+
+def test_the_firmware_fits_an_arduino_uno(avr_build, avr_runs, capsys):
+    text, data, bss = avr_size(avr_build / "avr" / "fw.elf")
+    controller = sum(avr_size(avr_build / "avr" / "controller.o")[:2])
+    stack = int(re.search(r"stack=(\d+)", avr_runs["qemu"].stderr).group(1))
+    assert stack == int(re.search(r"stack=(\d+)", avr_runs["simavr"].stderr).group(1))
+    with capsys.disabled():
+        print(f"\nATmega328P firmware: flash {text + data} B of {FLASH} (controller {controller} B); "
+              f"RAM {data + bss} B static + {stack} B stack (measured) of {RAM}")
+    assert text + data <= FLASH
+    assert controller <= CONTROLLER_FLASH
+    assert data + bss + stack <= RAM
+    assert 0 < stack < 1024
+
+
+def test_the_state_and_its_tables_fit_and_tables_stay_in_flash(avr_build):
+    """The controller keeps no RAM of its own (its tables and names are PROGMEM),
+    and one state with the firmware's 16 command cells is at most 1.5 KiB."""
+    text, data, bss = avr_size(avr_build / "avr" / "controller.o")
+    assert data == 0 and bss == 0
+    _, _, main_bss = avr_size(avr_build / "avr" / "main.o")
+    assert main_bss <= STATE  # main.o's .bss is the static humanoid_state
+
+
+AVR_MAIN = """\
+#include "console.h"
+#define {N}_IMPLEMENTATION
+#include "{n}.h"
+static {n}_state state;
+static void write_trace(void *ctx, const char *text, uint32_t length) {{ (void)ctx; console_write_n(text, length); }}
+int main(void) {{
+    {n}_init(&state);
+    {n}_set_trace(&state, write_trace, 0);
+    (void){n}_run_until(&state, INT64_C({until}));
+    {n}_finish(&state, INT64_C({until}));
+    console_exit(0);
+    return 0;
+}}
+"""
+
+
+@pytest.mark.parametrize("seed", [1003, 1011, 1017])
+def test_random_nets_run_on_the_uno_as_in_the_simulator(tmp_path, seed):
+    require_tools(*AVR_TOOLS)
+    model = seeded_model(seed)
+    base = f"m{seed}"
+    for name, content in render_files(model, base).items():
+        (tmp_path / name).write_text(content, encoding="utf-8")
+    until = model.dynamics.stop_at
+    (tmp_path / "main.c").write_text(AVR_MAIN.format(n=base, N=base.upper(), until=until), encoding="utf-8")
+    elf = tmp_path / "main.elf"
+    run(["avr-gcc", "-mmcu=atmega328p", "-DF_CPU=16000000UL", "-Os", "-std=c99", "-Wall", "-Wextra", "-Werror",
+         "-pedantic", "-Wconversion", "-Wshadow", "-DPNC_CALLBACKS=0", "-I", tmp_path, "-I", FIRMWARE,
+         tmp_path / "main.c", FIRMWARE / "console_avr.c", "-o", elf])
+    result = run([sys.executable, FIRMWARE / "avr_run.py", elf], timeout=180)
+    assert result.stdout == reference_trace(model)
+
