@@ -175,3 +175,51 @@ def test_colours_nothing_reads_are_left_out_with_a_warning(tmp_path):
     (warning,) = [w for w in result.warnings if "colours" in w.message]
     assert "transition.new_color is left out here (line 2)" in warning.message
     assert "nothing in the model reads colours" in warning.message and logic(result, "tA") is None
+
+
+def test_helper_functions_called_by_a_processor_are_inlined(tmp_path):
+    (tmp_path / "allow.m").write_text("function [fire, transition] = allow(transition, limit)\nglobal global_info\n"
+                                      "fire = global_info.count < limit;\nif fire\n"
+                                      "    global_info.count = bump(global_info.count);\nend\n")
+    (tmp_path / "bump.m").write_text("function y = bump(x)\ny = x + 1;\n")
+    result = model_with(tmp_path, COMMON_PRE="function [fire, transition] = COMMON_PRE(transition)\n"
+                        "fire = 1;\nif strcmp(transition.name, 'tA')\n  [fire, transition] = allow(transition, 2);\n"
+                        "  return\nend\nfire = ntokens('pMid') > 0;\n")
+    text = print_model(result.model)
+    assert "guard (count < 2);" in text and "count = (count + 1);" in text and reports(result) == []
+    assert "guard (tokens(pMid) > 0);" in text
+
+
+def test_string_tests_on_the_transition_name_fold_away(tmp_path):
+    result = model_with(tmp_path, COMMON_PRE="function [fire, transition] = COMMON_PRE(transition)\n"
+                        "fire = 1;\nif ~isempty(strfind(transition.name, 'B')) && strcmp(transition.name(1:end-1), 't')\n"
+                        "  fire = isempty(tokIDs('pOut')) || tokenArrivedEarly('pMid', 2) == 0;\nend\n")
+    assert logic(result, "tA") is None
+    assert print_model(result.model).count("guard ((tokens(pOut) == 0) or") == 1 and reports(result) == []
+
+
+def test_fine_decimals_in_the_logic_raise_the_precision(tmp_path):
+    result = model_with(tmp_path, tA_post="function [] = tA_post(transition)\nglobal global_info\n"
+                        "global_info.count = global_info.count + 0.0005;\n")
+    assert result.model.precision == 4 and reports(result) == []
+
+
+def test_translated_logic_that_fails_pnc_checks_is_left_out_not_fatal(tmp_path):
+    from pnc.frontend.gpensim import _checked_logic
+    from pnc.frontend.syntax import ParsedFile
+    from pnc.model import Logic, Name
+
+    model_with(tmp_path)
+    good = load(tmp_path)
+    parsed = ParsedFile(str(tmp_path / "main.m"), (*(i for i in _items(tmp_path)),
+                                                   Logic("tA", (), Name("no_such_variable"))))
+    warnings = []
+    (kept,) = _checked_logic(parsed, "line", good.model.sources, warnings)
+    assert not any(isinstance(i, Logic) for i in kept.items)
+    assert "the logic pnc translated for 'tA' does not pass pnc's checks" in warnings[0].message
+
+
+def _items(folder):
+    from pnc.frontend.gpensim import read_gpensim
+    files, _, _, _ = read_gpensim(folder)
+    return files[0].items

@@ -24,7 +24,7 @@ from __future__ import annotations
 from dataclasses import replace
 from pathlib import Path
 
-from pnc.errors import Diagnostic, Span, error
+from pnc.errors import Diagnostic, PncError, Span, error
 from pnc.frontend.gpensim.dynamics import dynamics_decl, model_precision, read_dynamics
 from pnc.frontend.gpensim.net import check_ports, module_name, read_def, with_place_ports
 from pnc.frontend.gpensim.processors import read_processor_files, translate_processors
@@ -33,7 +33,8 @@ from pnc.frontend.gpensim.run import Evaluated, evaluate_defs, evaluate_main
 from pnc.frontend.sources import file_sha256, source_name
 from pnc.frontend.syntax import ModelDecl, ModuleDecl, ParsedFile, PrecisionDecl
 from pnc.frontend.gpensim.numbers import DEFAULT_PRECISION
-from pnc.model import SourceFile
+from pnc.frontend.validate import build_model
+from pnc.model import Logic, SourceFile
 
 
 def read_gpensim(path: Path):
@@ -54,7 +55,8 @@ def read_gpensim(path: Path):
     raw, more = read_dynamics(evaluated, places, transitions)
     warnings += more
     files = read_processor_files(project, infos, warnings)
-    logic = translate_processors(files, infos, decls, evaluated.global_info, raw.resources, raw.resources_at)
+    logic = translate_processors(files, infos, decls, evaluated.global_info, raw.resources, raw.resources_at,
+                                 project)
     warnings += logic.warnings
     decls = [_with_arcs(m, logic.arcs.get(m.name, [])) for m in decls]
     raw.m0 += [(place, n, evaluated.dynamics_call or decls[0].span, evaluated.dynamics_call or decls[0].span)
@@ -69,9 +71,32 @@ def read_gpensim(path: Path):
         items.append(ModelDecl(name, "", tuple((m.name, m.span) for m in modules), anchor))
     items.append(dynamics_decl(raw, precision, transitions, warnings, evaluated.dynamics_call or anchor))
     source = project.display(evaluated.main or evaluated.defs[0].path)
-    files = [ParsedFile(str(source), tuple(items))]
     sources = [SourceFile(source_name(f, folder), file_sha256(f)) for f in project.used]
+    files = _checked_logic(ParsedFile(str(source), tuple(items)), name, sources, warnings)
     return files, warnings, sources, name
+
+
+def _checked_logic(parsed: ParsedFile, name: str, sources, warnings: list[Diagnostic]) -> list[ParsedFile]:
+    """A safety net for the translator: a logic block that pnc's checks reject is left out, with
+    the reason, rather than stopping the whole import (errors of the net itself still stop it)."""
+    try:
+        build_model([parsed], default_name=name, sources=sources)
+        return [parsed]
+    except PncError:
+        pass
+    base = [i for i in parsed.items if not isinstance(i, Logic)]
+    build_model([ParsedFile(parsed.path, tuple(base))], default_name=name, sources=sources)
+    kept: list[Logic] = []
+    for block in (i for i in parsed.items if isinstance(i, Logic)):
+        try:
+            build_model([ParsedFile(parsed.path, tuple(base + kept + [block]))], default_name=name, sources=sources)
+            kept.append(block)
+        except PncError as problem:
+            first = problem.diagnostics[0]
+            warnings.append(Diagnostic("warning", f"the logic pnc translated for '{block.transition}' does not pass "
+                                       f"pnc's checks ({first.message}); '{block.transition}' keeps none of it",
+                                       first.span, "write its logic in pnc's DSL (docs/gpensim.md, 'Processor files')"))
+    return [ParsedFile(parsed.path, tuple(base + kept))]
 
 
 def _evaluate(project: Project, path: Path) -> tuple[Evaluated, str]:

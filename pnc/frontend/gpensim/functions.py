@@ -10,17 +10,17 @@ a `Const` or a `Sym`.
 from __future__ import annotations
 
 from pnc.errors import Span
-from pnc.frontend.gpensim.paths import Const, Path, Sym, Untranslatable, numeric_type
+from pnc.frontend.gpensim.paths import Const, Path, Sym, TokenIds, Untranslatable, numeric_type
 from pnc.frontend.matlab.builtins import FUNCTIONS, OUTPUT
 from pnc.frontend.matlab.values import Cell, NumArray
-from pnc.model import BOOL, INT, Binary, Call, Expr, Literal, Name, Now, TokenCount
+from pnc.model import INT, Binary, Call, Conditional, Expr, Literal, Name, Now, TokenCount
 
 FUNCTION_OPERATORS = {"ge": ">=", "gt": ">", "le": "<=", "lt": "<", "eq": "==", "ne": "!=",
                       "plus": "+", "minus": "-", "times": "*", "mtimes": "*"}
-RESOURCE_FUNCTIONS = ("requestAR", "requestGR", "request", "requestWR", "requestWA")
+RESOURCE_FUNCTIONS = ("requestAR", "requestGR", "requestWR", "requestWA")
 COLOUR_FUNCTIONS = ("tokenAnyColor", "tokenAllColor", "tokenEXColor", "tokenColorless", "tokenWOAnyColor",
-                    "tokenWOAllColor", "tokenWOEXColor", "get_color", "tokenArrivedBetween", "tokenArrivedEarly",
-                    "tokenArrivedLate", "tokenCheap", "tokenExpensive", "tokenCostBetween")
+                    "tokenWOAllColor", "tokenWOEXColor", "get_color", "tokenArrivedBetween", "tokenCheap",
+                    "tokenExpensive", "tokenCostBetween")
 OUTPUT_FUNCTIONS = OUTPUT | {"markings_string", "sprintf", "num2str", "int2str", "disp", "fprintf"}
 
 
@@ -58,10 +58,32 @@ def get_trans(executor, args: list, span: Span, path: Path):
 
 
 def token_any(executor, args: list, span: Span, path: Path):
+    """`tokenAny('p', n)` (and the oldest/newest selections `tokenArrivedEarly/Late`, which on
+    uncoloured tokens pick as many): token ids, non-zero when p holds n tokens.  As a number: 1 if
+    so, else 0 (the ids themselves matter only with colours); a start that fired had them."""
     place = place_argument(executor, args, span, "tokenAny")
     wanted = executor.constant(args[1], span, "the number of tokens") if len(args) > 1 else 1.0
     available = Binary(">=", TokenCount(place, span=span), Literal(int(wanted), span=span, type=INT), span=span)
-    return Sym("bool", available, Literal(True, span=span, type=BOOL), Literal(True, span=span, type=BOOL))
+    one = Literal(1, span=span, type=INT)
+    return Sym("int", Conditional(available, one, Literal(0, span=span, type=INT), span=span), one, one)
+
+
+def token_ids(executor, args: list, span: Span, path: Path):
+    """`tokIDs('p')`: the ids of p's tokens; pnc knows their number (`isempty`, `length`, `numel`)."""
+    return TokenIds(place_argument(executor, args, span, "tokIDs"), span)
+
+
+def size_of(name: str):
+    def handler(executor, args, span, path):
+        if args and isinstance(args[0], TokenIds):
+            count = TokenCount(args[0].place, span=span)
+            if name == "isempty":
+                return Sym.same("bool", Binary("==", count, Literal(0, span=span, type=INT), span=span))
+            return Sym.same("int", count)
+        if all(isinstance(a, Const) for a in args):
+            return Const(FUNCTIONS[name]([a.value for a in args], span))
+        raise Untranslatable(f"'{name}' of a run-time value", span)
+    return handler
 
 
 def request_sr(executor, args: list, span: Span, path: Path):
@@ -79,6 +101,14 @@ def request_sr(executor, args: list, span: Span, path: Path):
     # granted: the start takes the instances from the resource's place, so whenever the
     # transition can start, they are there (checked by the caller on every path that fires)
     return Const(True)
+
+
+def request(executor, args: list, span: Span, path: Path):
+    """GPenSIM v10's `request({'R', n, ...})` reserves like requestSR (resource_request_one_res)."""
+    if len(args) != 1:
+        raise Untranslatable("request with other than one argument (GPenSIM v10's request takes the "
+                             "{'resource', instances} list; it returns false for two arguments)", span)
+    return request_sr(executor, args, span, path)
 
 
 def release(executor, args: list, span: Span, path: Path):
@@ -154,7 +184,9 @@ def _numeric(name: str):
 
 CALLS = {
     "ntokens": ntokens, "current_time": current_time, "timesfired": timesfired,
-    "get_trans": get_trans, "tokenAny": token_any, "requestSR": request_sr,
+    "get_trans": get_trans, "tokenAny": token_any, "tokenArrivedEarly": token_any, "tokenArrivedLate": token_any,
+    "tokIDs": token_ids, "requestSR": request_sr, "request": request,
+    **{name: size_of(name) for name in ("isempty", "length", "numel")},
     "release": release, "strcmp": strcmp,
     "strcmpi": lambda executor, args, span, path: strcmp(executor, args, span, path, fold=True),
     "isequal": lambda executor, args, span, path: executor.equals(args[0], args[1], span),

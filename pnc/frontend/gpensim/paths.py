@@ -57,6 +57,14 @@ class Marker:
     kind: str
 
 
+@dataclass(frozen=True)
+class TokenIds:
+    """`tokIDs('p')`: the ids of the tokens in a place (pnc holds their number)."""
+
+    place: str
+    span: Span
+
+
 @dataclass
 class TransitionArg:
     """The `transition` struct a processor receives and returns."""
@@ -127,7 +135,9 @@ class Context:
     enums: dict[str, tuple[str, ...]]      # enum type -> members (string-valued variables)
     resources: set[str]
     counters: dict[str, str]               # transition -> its times-fired variable (asked for on the way)
+    find_function: object = None           # name -> (Function, file) of a helper function, or None
     used_constants: set[str] = field(default_factory=set)
+    numbers: list = field(default_factory=list)    # the decimals the logic writes (they choose the precision)
     dropped: list = field(default_factory=list)   # (what, span) of printing statements left out
     widen: dict = field(default_factory=dict)      # variable -> type its assignments need
 

@@ -33,12 +33,13 @@ from pnc.errors import Diagnostic, PncError, Span
 from pnc.frontend.gpensim.net import GpensimModule
 from pnc.frontend.gpensim.numbers import number_expr
 from pnc.frontend.gpensim.project import Project
-from pnc.frontend.gpensim.functions import COLOUR_FUNCTIONS
+from pnc.frontend.gpensim.functions import CALLS, COLOUR_FUNCTIONS
 from pnc.frontend.gpensim.paths import (
     Const, Context, Leaf, Processor, Untranslatable, Variable, enum_member, identifier,
 )
 from pnc.frontend.gpensim.symbolic import Executor
 from pnc.frontend.matlab.syntax import Apply, Assign, Field, Ident, MFile, String, walk
+from pnc.frontend.matlab.builtins import FUNCTIONS
 from pnc.frontend.matlab.values import Cell, NumArray, Struct, Value
 from pnc.frontend.syntax import ConstDecl, ModuleDecl, VarDecl, unresolved_type
 from pnc.model.visit import walk as walk_expr
@@ -135,8 +136,8 @@ def chains(files: ProcessorFiles, infos: list[GpensimModule], transition: str):
 
 class _Translator:
     def __init__(self, files: ProcessorFiles, infos, decls: list[ModuleDecl], global_info: Struct,
-                 resources: Value, resources_at: Span | None):
-        self.files, self.infos, self.decls = files, infos, decls
+                 resources: Value, resources_at: Span | None, project: Project):
+        self.files, self.infos, self.decls, self.project = files, infos, decls, project
         self.global_info = global_info
         self.out = Translation()
         self.places = {p.name for m in decls for p in m.places}
@@ -147,6 +148,7 @@ class _Translator:
                 if not arc.inhibitor and arc.target in self.inputs and arc.source in self.places:
                     self.inputs[arc.target][arc.source] = weight.value
         self.resources = self.read_resources(resources, resources_at)
+        self._helpers: dict[str, object] = {}
         self.assigned_fields = self.fields_assigned()
 
     # ---- what the processors share
@@ -169,11 +171,30 @@ class _Translator:
             found[str(name)] = (int(instances), getattr(name, "span", span))
         return found
 
+    def bodies(self) -> list:
+        """The bodies of the processors and of the helper functions they call (transitively)."""
+        found, seen = [], set()
+        pending = [p.function for p in self.files.all()]
+        while pending:
+            function = pending.pop()
+            if id(function) in seen:
+                continue
+            seen.add(id(function))
+            found.append(function.body)
+            for node in walk(function.body):
+                name = node.base.name if isinstance(node, Apply) and isinstance(node.base, Ident) else \
+                    node.name if isinstance(node, Ident) else None
+                helper = self.find_function(name) if name else None
+                if helper is not None:
+                    pending.append(helper[0])
+        return found
+
     def fields_assigned(self) -> dict[str, list[Value]]:
-        """global_info fields the processors assign, with the string constants they assign to them."""
+        """global_info fields the processors (and their helpers) assign, with the string constants they
+        assign to them."""
         fields: dict[str, list[Value]] = {}
-        for processor in self.files.all():
-            for node in walk(processor.function.body):
+        for body in self.bodies():
+            for node in walk(body):
                 if isinstance(node, Assign):
                     for target in node.targets:
                         if isinstance(target, Field) and isinstance(target.base, Ident) and \
@@ -200,6 +221,24 @@ class _Translator:
                 variables[name] = Variable(identifier(name), types.get(name, "int" if whole else "fixed"))
         return variables, enums
 
+    def find_function(self, name: str):
+        """A helper function a processor calls: a local function of a processor file, or a file."""
+        if name not in self._helpers:
+            self._helpers[name] = self._find_function(name)
+        return self._helpers[name]
+
+    def _find_function(self, name: str):
+        if name in FUNCTIONS or name in CALLS or name in ("global_info", "transition", "fire"):
+            return None
+        for processor in self.files.all():
+            local = self.project.parsed.get(Path(processor.file).resolve())
+            if local is not None and local.function(name) is not None and local.functions[0].name != name:
+                return local.function(name), processor.file
+        mfile = self.project.find_parsed(name)
+        if mfile is not None and mfile.is_function_file:
+            return mfile.functions[0], mfile.path
+        return None
+
     def warn(self, message: str, span: Span | None, hint: str | None = None) -> None:
         self.out.warnings.append(Diagnostic("warning", message, span or Span("<dyn.re>", 0, 0), hint))
 
@@ -218,7 +257,7 @@ class _Translator:
         variables, enums = self.variables(types)
         constants = {n: v for n, v in self.global_info.fields if n not in variables}
         context = Context("", {}, self.places, set(self.transitions), variables, constants, enums,
-                          set(self.resources), {})
+                          set(self.resources), {}, self.find_function)
         results = {}
         for transition in self.transitions:
             pre, post = chains(self.files, self.infos, transition)
@@ -264,6 +303,7 @@ class _Translator:
             span = Span("<timesfired>", 0, 0)
             self.out.items.append(Logic(transition, (), None, None, (), (_increment(counter, span),), span))
         self.declarations(context, _names_in(i for i in self.out.items if isinstance(i, Logic)))
+        self.out.numbers += context.numbers
         self.dropped(context)
         self.colours_dropped(results, logic)
 
@@ -448,8 +488,8 @@ class _Translator:
 
 
 def translate_processors(files: ProcessorFiles, infos, decls, global_info: Struct, resources: Value,
-                         resources_at: Span | None) -> Translation:
-    return _Translator(files, infos, decls, global_info, resources, resources_at).run()
+                         resources_at: Span | None, project: Project) -> Translation:
+    return _Translator(files, infos, decls, global_info, resources, resources_at, project).run()
 
 
 def _names_in(logic_blocks) -> set[str]:

@@ -34,10 +34,10 @@ from pnc.frontend.gpensim.paths import (
 from pnc.frontend.matlab.builtins import FUNCTIONS, RANDOM
 from pnc.frontend.matlab.operations import WholeIndex, binary_value, index_value
 from pnc.frontend.matlab.syntax import (
-    Apply, Assign, BinOp, Brackets, CellIndex, Command, ExprStmt, Field, For, Global, Ident, If, Jump,
-    Node, Number, String, Switch, Transpose, Try, UnOp, While, walk,
+    Apply, Assign, BinOp, Brackets, CellIndex, Command, EndIndex, ExprStmt, Field, For, Global, Ident, If, Jump,
+    Node, Number, Range, String, Switch, Transpose, Try, UnOp, While, walk,
 )
-from pnc.frontend.matlab.values import Cell, EvalError, NumArray, Struct, Value, describe, truth
+from pnc.frontend.matlab.values import Cell, EvalError, NumArray, Struct, Value, describe, numel, scalar, truth
 from pnc.frontend.gpensim.numbers import number_expr
 from pnc.model import BOOL, INT, Assign as PncAssign, Binary, Call, Conditional, Expr, Literal, Name, \
     Unary
@@ -50,6 +50,7 @@ class Executor:
     def __init__(self, context: Context, processors: list[Processor]):
         self.c, self.processors = context, processors
         self.leaves = 0
+        self.ends: list = []   # (indexed value, argument count) while an index's arguments are evaluated
         self.phase = processors[0].kind if processors else "pre"
 
     # ---- the tree
@@ -82,6 +83,8 @@ class Executor:
                 if index < len(items):
                     path.locals[var] = items[index]
                     frames = frames + (("for", var, items, index + 1, body), ("block", body, 0))
+            elif kind == "return_to":
+                self.return_to(frame, path)
         self.leaves += 1
         if self.leaves > MAX_LEAVES:
             raise Untranslatable(f"more than {MAX_LEAVES} paths through the processors",
@@ -110,8 +113,43 @@ class Executor:
                 value = Const(False)  # MATLAB stops with "fire undefined"; GPenSIM cannot start it either
             path.fires.append((value, function.span))
 
+    # ---- helper functions: a call that is a whole statement runs the callee's body in place
+    def helper_call(self, node: Node, frames: tuple, path: Path):
+        """`[fire, transition] = pre_tX(transition)`, `x = f(a)`, `f(a);` with f in a file of the model (or
+        a local function): the frames that run f's body and bind its outputs; None if f is no helper."""
+        targets = node.targets if isinstance(node, Assign) else ()
+        call = node.value if isinstance(node, Assign) else node.expr
+        base = call.base if isinstance(call, Apply) else call
+        if not isinstance(base, Ident) or base.name in path.locals or base.name in CALLS or \
+                base.name in FUNCTIONS or self.c.find_function is None:
+            return None
+        found = self.c.find_function(base.name)
+        if found is None:
+            return None
+        function, _ = found
+        if len(targets) > max(1, len(function.outputs)):
+            raise Untranslatable(f"'{base.name}' has {len(function.outputs)} outputs", node.span)
+        args = [self.eval(a, path) for a in call.args] if isinstance(call, Apply) else []
+        callee = {name: value for name, value in zip(function.inputs, args)}
+        frame = ("return_to", targets, copy.deepcopy(path.locals), function)
+        path.locals = callee
+        return self.resume(frames + (frame, ("block", function.body, 0)), path)
+
+    def return_to(self, frame, path: Path) -> None:
+        _, targets, caller, function = frame
+        outputs = [path.locals.get(name) for name in function.outputs]
+        path.locals = copy.deepcopy(caller)
+        for target, value in zip(targets, outputs):
+            if value is None:
+                raise Untranslatable(f"'{function.name}' does not set its output", function.span)
+            self.store(target, value, target.span, path)
+
     # ---- statements
     def statement(self, node: Node, frames: tuple, path: Path):
+        if isinstance(node, (Assign, ExprStmt)):
+            inlined = self.helper_call(node, frames, path)
+            if inlined is not None:
+                return inlined
         if isinstance(node, Assign):
             self.assign(node, path)
         elif isinstance(node, ExprStmt):
@@ -178,24 +216,26 @@ class Executor:
 
     def assign(self, node: Assign, path: Path) -> None:
         if len(node.targets) != 1:
-            raise Untranslatable("an assignment to several outputs", node.span)
-        target = node.targets[0]
-        value = self.eval(node.value, path)
+            raise Untranslatable("an assignment to several outputs of a function pnc does not know", node.span)
+        self.store(node.targets[0], self.eval(node.value, path), node.span, path)
+
+    def store(self, target: Node, value, span: Span, path: Path) -> None:
         if isinstance(target, Ident):
-            path.locals[target.name] = value
+            if target.name != "~":
+                path.locals[target.name] = value
             return
         if isinstance(target, Field) and isinstance(target.base, Ident):
             base = path.locals.get(target.base.name)
             if isinstance(base, Marker) and base.kind == "global_info":
-                self.assign_global(target.name, value, node.span, path)
+                self.assign_global(target.name, value, span, path)
                 return
             if isinstance(base, TransitionArg):
-                self.assign_transition_field(base, target.name, value, node.span, path)
+                self.assign_transition_field(base, target.name, value, span, path)
                 return
             if base is None or isinstance(base, Const) and isinstance(base.value, Struct):
                 struct = base.value if isinstance(base, Const) else Struct()
                 path.locals[target.base.name] = Const(struct.with_field(target.name, self.constant(
-                    value, node.value.span, "a field of a local struct")))
+                    value, span, "a field of a local struct")))
                 return
         raise Untranslatable("this assignment (pnc translates assignments to local variables, global_info "
                              "fields and the transition's fields)", target.span)
@@ -243,7 +283,24 @@ class Executor:
             if isinstance(node.base, Ident) and node.base.name not in path.locals:
                 args = [self.eval(a, path) for a in node.args]
                 return self.call(node.base.name, args, node.span, path)
-            return self.index(self.eval(node.base, path), [self.eval(a, path) for a in node.args], node.span)
+            base = self.eval(node.base, path)
+            self.ends.append((base, len(node.args)))
+            try:
+                args = [self.eval(a, path) for a in node.args]
+            finally:
+                self.ends.pop()
+            return self.index(base, args, node.span)
+        if isinstance(node, Range):
+            parts = [self.constant(self.eval(p, path), p.span, "a range end")
+                     for p in (node.start, node.step or Number(node.span, 1.0, "1"), node.stop)]
+            start, step, stop = (float(scalar(p, "a range end", node.span)) for p in parts)
+            count = int((stop - start) / step + 1e-10) + 1 if step and (stop - start) / step >= 0 else 0
+            return Const(NumArray.row(start + i * step for i in range(count)))
+        if isinstance(node, EndIndex):
+            if not self.ends or not isinstance(self.ends[-1][0], Const):
+                raise Untranslatable("'end' in an index of a run-time value", node.span)
+            base, count = self.ends[-1]
+            return Const(float(numel(base.value)) if count == 1 else float(len(base.value)))
         if isinstance(node, BinOp):
             return self.binary(node, path)
         if isinstance(node, UnOp):
@@ -379,7 +436,7 @@ class Executor:
         if op in ("==", "~=", "!=") and (_is_string(left) or _is_string(right)):
             equal = self.equals(left, right, span)
             return equal if op == "==" else self.unary("~", equal, span)
-        a, b = self.lift(left, span), self.lift(right, span)
+        a, b = _as_number(self.lift(left, span)), _as_number(self.lift(right, span))
         if op in COMPARISONS:
             if a.type.startswith("enum:") or b.type.startswith("enum:"):
                 if a.type != b.type or op not in ("==", "~=", "!="):
@@ -462,7 +519,7 @@ class Executor:
         if value.type.startswith("enum:"):
             raise Untranslatable("an enum value as a condition", span)
         zero = Literal(0, span=span, type=INT)
-        return value.map("bool", lambda x: Binary("!=", x, zero, span=span))
+        return value.map("bool", lambda x: _condition_of(x) or Binary("!=", x, zero, span=span))
 
     def lift(self, value, span: Span) -> Sym:
         """A Const as a pnc expression (a named constant by its name)."""
@@ -480,6 +537,8 @@ class Executor:
             if v != v or v in (float("inf"), float("-inf")):
                 raise Untranslatable(f"the number {v}", span)
             expr, kind = number_expr(float(v), span), "int" if float(v) == int(v) else "fixed"
+            if kind == "fixed":
+                self.c.numbers.append(float(v))
         else:
             raise Untranslatable(f"{describe(v)} in an expression", span)
         if value.name is not None:
@@ -511,6 +570,27 @@ class Executor:
         return value.value
 
 
+def _as_number(sym: Sym) -> Sym:
+    """MATLAB's logicals are numbers in arithmetic and comparisons: true is 1."""
+    if sym.type != "bool":
+        return sym
+    return sym.map("int", lambda x: Conditional(x, Literal(1, span=x.span, type=INT), Literal(0, span=x.span, type=INT),
+                                                span=x.span))
+
+
+def _condition_of(expr: Expr) -> Expr | None:
+    """`if c then 1 else 0` as a truth value is `c`; a non-zero literal is true."""
+    if isinstance(expr, Conditional) and _literal_is(expr.then, 1) and _literal_is(expr.otherwise, 0):
+        return expr.condition
+    if isinstance(expr, Literal) and expr.type == INT:
+        return Literal(expr.value != 0, span=expr.span, type=BOOL)
+    return None
+
+
+def _literal_is(expr: Expr, value: int) -> bool:
+    return isinstance(expr, Literal) and expr.type == INT and expr.value == value
+
+
 def _is_string(value) -> bool:
     return isinstance(value, Const) and isinstance(value.value, str) or \
         isinstance(value, Sym) and value.type.startswith("enum:")
@@ -529,9 +609,10 @@ def _no_jumps(body) -> bool:
 
 
 def _after_return(frames: tuple) -> tuple:
-    """The frames after a `return`: everything up to the current processor's exit is skipped."""
+    """The frames after a `return`: everything up to the current function's end is skipped (its
+    return to the caller, or the processor's exit)."""
     for index in range(len(frames) - 1, -1, -1):
-        if frames[index][0] == "exit":
+        if frames[index][0] in ("exit", "return_to"):
             return frames[:index + 1]
     return ()
 

@@ -243,6 +243,12 @@ def _strsplit(args: list[Value], span: Span) -> Value:
     return Cell.row(text.split(separator))
 
 
+def _strfind(args: list[Value], span: Span) -> Value:
+    text, pattern = _text(args[0], span), _text(args[1], span)
+    found = [float(i + 1) for i in range(len(text)) if pattern and text.startswith(pattern, i)]
+    return NumArray.row(found) if len(found) != 1 else found[0]
+
+
 def _str2double(args: list[Value], span: Span) -> Value:
     value = args[0]
     if isinstance(value, Cell) and len(value) == 1:
@@ -296,6 +302,10 @@ FUNCTIONS = {
     "upper": _upper_lower(str.upper), "lower": _upper_lower(str.lower), "strtrim": _upper_lower(str.strip),
     "ismember": _ismember, "logical": _logical, "char": _char, "strsplit": _strsplit,
     "str2double": _str2double, "str2num": _str2double,
+    "strfind": _strfind,
+    "contains": lambda args, span: _text(args[1], span) in _text(args[0], span),
+    "startsWith": lambda args, span: _text(args[0], span).startswith(_text(args[1], span)),
+    "endsWith": lambda args, span: _text(args[0], span).endswith(_text(args[1], span)),
     "isKey": _is_key, "keys": lambda args, span: Cell.row(k for k, _ in _map_of(args, span).entries),
     "values": lambda args, span: Cell.row(v for _, v in _map_of(args, span).entries),
     "true": lambda args, span: True, "false": lambda args, span: False,
