@@ -14,13 +14,15 @@ from pygments.token import Comment, Keyword, Name, Number, Operator, Punctuation
 
 #: declarations and block keywords of the language
 DECLARATIONS = ("module", "model", "modules", "dynamics", "logic", "enum", "token", "const", "var", "import",
-                "precision", "places", "transitions", "arcs", "inhibitors", "ports")
+                "precision", "places", "transitions", "arcs", "inhibitors", "ports", "property")
 #: keywords inside logic and expressions
 STATEMENTS = ("select", "from", "where", "guard", "on", "start", "complete", "firing_time", "if", "then", "else",
-              "warn", "fail", "in", "out", "inout", "unit", "and", "or", "not", "mod", "tokens", "now")
+              "warn", "fail", "in", "out", "inout", "unit", "and", "or", "not", "mod", "tokens", "now",
+              "fireable", "bound")
 CONSTANTS = ("true", "false")
 #: names with a meaning of their own in `dynamics` and in expressions
-BUILTINS = ("m0", "ft", "ip", "stop_at", "allothers", "abs", "min", "max", "clamp", "int", "fixed", "bool")
+BUILTINS = ("m0", "ft", "ip", "stop_at", "allothers", "abs", "min", "max", "clamp", "int", "fixed", "bool",
+            "AG", "EF", "deadlock")
 
 
 class PnLexer(RegexLexer):
