@@ -66,3 +66,18 @@ def test_every_picture_the_docs_show_is_there():
             linked.add(target)
     assert {"img/humanoid.svg", "img/humanoid.AngleAxis.svg", "img/philosophers_reachability.svg",
             "img/humanoid_figure5_pose.gif", "img/traffic_light_phases.png", "img/timed_phase.png"} <= linked
+
+
+def test_make_firmware_uses_the_quick_starts_venv(tmp_path):
+    """README's `make -C firmware run` right after the quick start: csv2c.py
+    imports pnc, which only the quick start's .venv has (issue 11)."""
+    import shutil
+
+    if shutil.which("make") is None:
+        pytest.skip("no make")
+    repo = DOCS.parent
+    build = tmp_path / "build"
+    run = subprocess.run(["make", "-n", "-B", "-C", str(repo / "firmware"), f"BUILD={build}",
+                          f"{build}/commands.inc"], capture_output=True, text=True, check=True)
+    expected = "../.venv/bin/python csv2c.py" if (repo / ".venv" / "bin" / "python").exists() else "python3 csv2c.py"
+    assert expected in run.stdout
