@@ -95,7 +95,7 @@ def test_a_run_report_has_the_plots_and_the_trace(tmp_path, capsys):
     assert main(["simulate", "models/examples/traffic_light.pn", "--report", str(path), "--trace",
                  str(tmp_path / "trace.txt"), "--transitions", "tMainGo,tMainCaution,tMainStop"]) == 0
     page = path.read_text(encoding="utf-8")
-    assert "at 80.0 TU: stop" in page and len(data_images(page)) == 1
+    assert "at 80.0 TU: stop: the end time was reached" in page and len(data_images(page)) == 1
     assert (tmp_path / "trace.txt").read_text().splitlines()[0] in page
 
 

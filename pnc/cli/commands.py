@@ -194,7 +194,7 @@ def _run_report(model: Model, run, args, added) -> str:
     try:
         selection = plots.choose(model, run, _names(args.places), _names(args.plot_variables), added,
                                  _names(args.transitions))
-        figures.append(Figure("tokens and variables over time",
+        figures.append(Figure("the run over time",
                               data_uri(plots.figure_bytes(plots.run_figure(model, run, selection, added),
                                                           close=True), "image/png")))
         if plots.has_pose(model):

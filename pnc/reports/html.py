@@ -325,14 +325,24 @@ def simulation_html(model: Model, run, trace: str, figures: list[Figure]) -> str
     from pnc.simulation.trajectory import format_decimal
 
     events = [e for e in run.events if e.kind in ("start", "complete")]
+    flying = ", ".join(f"{t} (completes at {format_decimal(c, model.precision)})" for t, c in run.in_flight)
     summary = RunSummary(
-        end=format_decimal(run.end_time, model.precision), reason=run.reason, events=len(events),
-        marking=", ".join(f"{p}={n}" for p, n in run.marking) or "(empty)",
+        end=format_decimal(run.end_time, model.precision), reason=_reason(run.reason), events=len(events),
+        marking=(", ".join(f"{p}={n}" for p, n in run.marking) or "(empty)") + (f"; firing: {flying}" if flying else ""),
         warnings=[line for line in trace.splitlines() if " warn " in line][:50],
         figures=figures, trace="\n".join(trace.splitlines()[:2000]), trace_lines=len(trace.splitlines()))
     return _environment().get_template("report.html.j2").render(
         kind="simulation", title=f"pnc simulation of {model.name}", version=_version(), model=model,
         sections=[], sources=_sources(model), css=_css(), run=summary)
+
+
+#: the end of a run, in words (docs/semantics.md, "The end of a run")
+REASONS = {"stop": "stop: the end time was reached", "quiescent": "quiescent: waiting for input from outside",
+           "deadlock": "deadlock: nothing is firing and nothing can start"}
+
+
+def _reason(reason: str) -> str:
+    return REASONS.get(reason, reason)
 
 
 def _version() -> str:
