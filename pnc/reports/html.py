@@ -328,7 +328,8 @@ def simulation_html(model: Model, run, trace: str, figures: list[Figure]) -> str
     flying = ", ".join(f"{t} (completes at {format_decimal(c, model.precision)})" for t, c in run.in_flight)
     summary = RunSummary(
         end=format_decimal(run.end_time, model.precision), reason=_reason(run.reason), events=len(events),
-        marking=(", ".join(f"{p}={n}" for p, n in run.marking) or "(empty)") + (f"; firing: {flying}" if flying else ""),
+        marking=(", ".join(f"{p}={n}" for p, n in run.marking) or "(empty)")
+        + (f"; firing: {flying}" if flying else ""),
         warnings=[line for line in trace.splitlines() if " warn " in line][:50],
         figures=figures, trace="\n".join(trace.splitlines()[:2000]), trace_lines=len(trace.splitlines()))
     return _environment().get_template("report.html.j2").render(

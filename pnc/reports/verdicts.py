@@ -52,7 +52,8 @@ def _scope_text(r: ScopeResult) -> list[str]:
     lines = [f"{r.scope} {r.name}: {r.places} places, {r.transitions} transitions"]
     status = "complete" if r.complete else f"INCOMPLETE (stopped: {r.stop_reason})"
     engine = r.engine + (f", {r.reduction}" if r.reduction else "")
-    lines.append(f"  exploration: {status}; engine {engine}; {r.explored_states:,} states explored in {r.seconds:.2f} s")
+    lines.append(f"  exploration: {status}; engine {engine}; "
+                 f"{r.explored_states:,} states explored in {r.seconds:.2f} s")
     lines.append(f"  states: {count_text(r.states)}   edges (firings): {count_text(r.edges)}")
     lines.append(f"  bounded: {_verdict(r.bounded)}   {bounds_text(r)}")
     for place, pump in (r.pumping or {}).items():
