@@ -30,11 +30,18 @@ def write_all(directory: str | Path, files: dict[str, str | bytes]) -> list[Path
     directory = Path(directory)
     staged: list[tuple[Path, Path]] = []
     target = directory
+    special = [name for name in sorted(files) if _is_special(directory / name)]
     try:
         for name in sorted(files):
             target = directory / name
-            staged.append((_stage(target, files[name]), target))
+            if name not in special:
+                staged.append((_stage(target, files[name]), target))
         _replace_all(staged)
+        for name in special:  # /dev/null, /dev/stdout, a pipe: written into, never replaced
+            target = directory / name
+            data = files[name].encode("utf-8") if isinstance(files[name], str) else files[name]
+            with open(target, "wb") as handle:
+                handle.write(data)
     except OSError as problem:
         where = problem.filename2 or target  # a failed rename names its target there
         raise error(f"cannot write '{where}': {problem.strerror or problem}", Span(str(where), 0, 0)) from None
@@ -42,6 +49,12 @@ def write_all(directory: str | Path, files: dict[str, str | bytes]) -> list[Path
         for tmp, _ in staged:
             tmp.unlink(missing_ok=True)
     return [target for _, target in staged]
+
+
+def _is_special(target: Path) -> bool:
+    """A device, a pipe or a socket: renaming a file onto it would replace
+    it (as root, /dev/null itself), so it is written into instead."""
+    return target.exists() and not target.is_file() and not target.is_dir()
 
 
 def _replace_all(staged: list[tuple[Path, Path]]) -> None:

@@ -30,3 +30,24 @@ def test_an_impossible_destination_is_a_pnc_error(tmp_path):
     with pytest.raises(PncError) as caught:
         write_all(blocker / "sub", {"x.txt": "x"})
     assert caught.value.render().startswith(f"{blocker / 'sub' / 'x.txt'}: error: cannot write")
+
+
+def test_a_device_or_a_pipe_is_written_into_never_replaced(tmp_path):
+    """`--trace /dev/null` must not turn /dev/null into a regular file (as
+    root a rename onto it would); a FIFO stands in for the device here."""
+    import os
+    import stat
+    import threading
+
+    from pnc.output import write_atomically
+
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    received = []
+    reader = threading.Thread(target=lambda: received.append(fifo.read_bytes()))
+    reader.start()
+    write_atomically(fifo, "0.000 end stop\n")
+    reader.join(timeout=10)
+    assert received == [b"0.000 end stop\n"]
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe"]  # no staged file left beside it
