@@ -799,6 +799,10 @@ int PNC(step)(PNC(state) *s, int64_t until);
 /* Every instant strictly before `until` ticks: 0 (stopped or dead), or a negative error. */
 int PNC(run_until)(PNC(state) *s, int64_t until);
 
+/* Every instant strictly before `ticks`, then the clock held at `ticks`: tokens added or pushed now
+ * arrive at the very beginning of that instant (a button pressed at a known time). */
+int PNC(advance_to)(PNC(state) *s, int64_t ticks);
+
 /* Why a run that stopped at `until` ends: the PNC_END_* code. */
 int PNC(end_reason)(const PNC(state) *s);
 
@@ -2346,6 +2350,22 @@ int PNC(run_until)(PNC(state) *s, int64_t until) {
     do {
         result = PNC(step)(s, until);
     } while (result > 0);
+    return result;
+}
+
+int PNC(advance_to)(PNC(state) *s, int64_t ticks) {
+    int result = PNC(run_until)(s, ticks);
+    if (result == 0 && (s->dead || s->now > ticks)) {
+        s->now = ticks; /* nothing was due in between */
+#if PNC_CLOCKS > 0
+        {
+            unsigned c;
+            for (c = 0; c < PNC_CLOCKS; c++) {
+                PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
+            }
+        }
+#endif
+    }
     return result;
 }
 

@@ -9,8 +9,10 @@
  *
  * Usage: humanoid_trace T [PLACE CSVFILE]...
  *   T        the stop time in TU (at most 3 decimals)
- *   PLACE    a typed place; CSVFILE has a header row of field names (any
- *            order), `#` comments, enum members matched case-insensitively.
+ *   PLACE    a typed place: CSVFILE has a header row of field names (any
+ *            order), `#` comments, enum members matched case-insensitively;
+ *            a plain place: CSVFILE has the columns `time` (TU) and, if
+ *            wanted, `count` (default 1): tokens added at those times.
  * Build:   cc -std=c99 -o humanoid_trace humanoid_trace.c
  */
 #include <ctype.h>
@@ -55,36 +57,6 @@ static int parse_scaled(const char *text, int precision, int64_t *out) {
     }
     *out = sign * (whole + frac);
     return 1;
-}
-
-/* enum members, for the CSV cells (matched case-insensitively) */
-static const char *const enum_members[] = {
-    "HN",
-    "LA",
-    "RA",
-    "LF",
-    "RF",
-    "TR",
-    "LT",
-    "RT",
-    "LL",
-    "RL",
-    "alpha",
-    "beta",
-    "gamma",
-    "add",
-    "goto",
-    ""
-};
-static const int enum_first[] = { 0, 10, 13 };
-
-static int same_text_ignoring_case(const char *a, const char *b) {
-    for (; *a != '\0' && *b != '\0'; a++, b++) {
-        if (tolower((unsigned char)*a) != tolower((unsigned char)*b)) {
-            return 0;
-        }
-    }
-    return *a == *b;
 }
 
 static char *trim(char *text) {
@@ -153,6 +125,36 @@ static inline int64_t cell_in_range(const char *path, int line, const char *text
         bad(path, line, "outside the field's range", text);
     }
     return value;
+}
+
+/* enum members, for the CSV cells (matched case-insensitively) */
+static const char *const enum_members[] = {
+    "HN",
+    "LA",
+    "RA",
+    "LF",
+    "RF",
+    "TR",
+    "LT",
+    "RT",
+    "LL",
+    "RL",
+    "alpha",
+    "beta",
+    "gamma",
+    "add",
+    "goto",
+    ""
+};
+static const int enum_first[] = { 0, 10, 13 };
+
+static int same_text_ignoring_case(const char *a, const char *b) {
+    for (; *a != '\0' && *b != '\0'; a++, b++) {
+        if (tolower((unsigned char)*a) != tolower((unsigned char)*b)) {
+            return 0;
+        }
+    }
+    return *a == *b;
 }
 
 static inline int64_t cell_enum(const char *path, int line, const char *text, int enum_id, int members) {
@@ -269,6 +271,80 @@ static void load_Command(humanoid_state *s, int place, const char *path) {
 
 static const int record_of[] = { 0, 0, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1, -1 };
 
+/* plain tokens at given times, from every plain place's CSV, in time order at the end */
+#define MAX_ARRIVALS 4096
+static struct { int64_t tick; int place; uint32_t count; } arrivals[MAX_ARRIVALS];
+static int arrival_count = 0;
+
+static void load_arrivals(int place, const char *path) {
+    char buffer[4096];
+    char *header[MAX_CELLS], *cells[MAX_CELLS];
+    char header_line[4096];
+    int columns = 0, line = 0, time_column = -1, count_column = -1;
+    FILE *file = fopen(path, "r");
+    if (file == NULL) {
+        bad(path, 0, "cannot open", path);
+    }
+    while (fgets(buffer, sizeof buffer, file) != NULL) {
+        int count, i;
+        line++;
+        if (columns == 0) {
+            strcpy(header_line, buffer);
+            columns = split(header_line, header);
+            for (i = 0; i < columns; i++) {
+                if (strcmp(header[i], "time") != 0 && strcmp(header[i], "count") != 0) {
+                    bad(path, line, "the header of plain tokens is: time, count", header[i]);
+                }
+            }
+            time_column = column_of(header, columns, "time");
+            count_column = column_of(header, columns, "count");
+            if (columns > 0 && time_column < 0) {
+                bad(path, line, "missing column", "time");
+            }
+            continue;
+        }
+        count = split(buffer, cells);
+        if (count == 0) {
+            continue;
+        }
+        if (count != columns || arrival_count == MAX_ARRIVALS) {
+            bad(path, line, count != columns ? "wrong number of cells" : "too many rows", buffer);
+        }
+        arrivals[arrival_count].tick = cell_number(path, line, cells[time_column], 3);
+        arrivals[arrival_count].count = count_column < 0 ? 1u
+            : (uint32_t)cell_in_range(path, line, cells[count_column], 0, 1, UINT32_MAX);
+        if (arrivals[arrival_count].tick < 0) {
+            bad(path, line, "a time is not negative", cells[time_column]);
+        }
+        arrivals[arrival_count].place = place;
+        arrival_count++;
+    }
+    fclose(file);
+    if (columns == 0) {
+        bad(path, 1, "missing header row", "");
+    }
+}
+
+/* add the tokens in time order (a stable sort: one file's rows keep their order), each at its instant */
+static void deliver_arrivals(humanoid_state *s, int64_t until) {
+    int i, j;
+    for (i = 1; i < arrival_count; i++) {
+        for (j = i; j > 0 && arrivals[j - 1].tick > arrivals[j].tick; j--) {
+            int64_t tick = arrivals[j].tick;
+            int place = arrivals[j].place;
+            uint32_t count = arrivals[j].count;
+            arrivals[j] = arrivals[j - 1];
+            arrivals[j - 1].tick = tick;
+            arrivals[j - 1].place = place;
+            arrivals[j - 1].count = count;
+        }
+    }
+    for (i = 0; i < arrival_count && arrivals[i].tick < until; i++) {
+        (void)humanoid_advance_to(s, arrivals[i].tick);
+        (void)humanoid_add_tokens(s, arrivals[i].place, arrivals[i].count);
+    }
+}
+
 static void load(const char *name, humanoid_state *s, const char *path) {
     int p;
     for (p = 0; p < HUMANOID_PLACE_COUNT; p++) {
@@ -278,11 +354,12 @@ static void load(const char *name, humanoid_state *s, const char *path) {
                 load_Command(s, p, path);
                 return;
             default:
-                break;
+                load_arrivals(p, path);
+                return;
             }
         }
     }
-    fprintf(stderr, "%s: not a typed place\n", name);
+    fprintf(stderr, "%s: not a place\n", name);
     exit(2);
     (void)s;
     (void)path;
@@ -301,6 +378,7 @@ int main(int argc, char **argv) {
     for (i = 2; i + 1 < argc; i += 2) {
         load(argv[i], &state, argv[i + 1]);
     }
+    deliver_arrivals(&state, until);
     (void)humanoid_run_until(&state, until);
     humanoid_finish(&state, until);
     return 0;

@@ -366,12 +366,30 @@ STRICT_C = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wconversio
 SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=undefined", "-O0"]
 
 
-def reference_trace(model: Model, until: int | None = None, tokens=None) -> str:
+def reference_trace(model: Model, until: int | None = None, tokens=None, arrivals=()) -> str:
     """The oracle's trace: the Model-level reference simulator (pnc.simulation.reference)."""
     from pnc.pipeline import reference_simulate
     from pnc.simulation.run import format_trace
 
-    return format_trace(model, reference_simulate(model, until=until, tokens=tokens))
+    return format_trace(model, reference_simulate(model, until=until, tokens=tokens, arrivals=arrivals))
+
+
+def with_inputs(model: Model, seed: int) -> tuple[Model, list[tuple[int, str, int]]]:
+    """The model with one or two plain places made `in` ports, and a few tokens at given times
+    for them, drawn from the seed: (tick, place, count) in time order.  (Tokens from outside go
+    into input places: the proofs the C engine is sized by count on that.)"""
+    from dataclasses import replace
+
+    from pnc.model import Port
+
+    plain = [p.name for p in model.places if not p.token_type]
+    until = model.dynamics.stop_at or 0
+    if not plain or until < 2:
+        return model, []
+    rng = random.Random(seed)
+    chosen = sorted({rng.choice(plain) for _ in range(2)})
+    model = replace(model, ports=model.ports + tuple(Port(p, "in") for p in chosen))
+    return model, sorted((rng.randrange(until), rng.choice(chosen), rng.randint(1, 2)) for _ in range(3))
 
 
 def runtime_trace(model: Model, until: int | None = None, tokens=None) -> str:
@@ -389,13 +407,19 @@ def load_python_controller(path: Path):
     return module
 
 
-def python_trace(module, until: int, pushes=()) -> str:
-    """Run a generated Python controller in-process; `pushes` are (place, raw token tuple)."""
+def python_trace(module, until: int, pushes=(), arrivals=()) -> str:
+    """Run a generated Python controller in-process; `pushes` are (place, raw token tuple),
+    `arrivals` (tick, place, count) in time order."""
     lines: list[str] = []
     c = module.CONTROLLER()
     c.trace = lines.append
     for place, token in pushes:
         c.push(place, token)
+    for tick, place, count in arrivals:
+        if tick >= until:
+            break
+        c.advance_to(tick)
+        c.add_tokens(place, count)
     c.run_until_ticks(until)
     c.finish(until)
     return "".join(line + "\n" for line in lines)
@@ -418,8 +442,9 @@ def run_program(args: list[str], timeout: float = 60) -> str:
     return result.stdout
 
 
-def batch_driver(bases: list[str]) -> str:
-    """One C program running any of several generated controllers: `prog K UNTIL_TICKS`."""
+def batch_driver(bases: list[str], arrivals: dict[str, list[tuple[int, int, int]]] | None = None) -> str:
+    """One C program running any of several generated controllers: `prog K UNTIL_TICKS`;
+    `arrivals`: per base, plain tokens (tick, place index, count) to add at their times."""
     lines = ["#include <stdio.h>", "#include <stdlib.h>"]
     for base in bases:
         lines += [f"#define {base.upper()}_IMPLEMENTATION", f'#include "{base}.h"']
@@ -430,8 +455,12 @@ def batch_driver(bases: list[str]) -> str:
               "    switch (k) {"]
     for k, base in enumerate(bases):
         lines += [f"    case {k}: {{", f"        static {base}_state s;", f"        {base}_init(&s);",
-                  f"        {base}_set_trace(&s, print_trace, NULL);", f"        (void){base}_run_until(&s, until);",
-                  f"        {base}_finish(&s, until);", "        break;", "    }"]
+                  f"        {base}_set_trace(&s, print_trace, NULL);"]
+        for tick, place, count in (arrivals or {}).get(base, ()):
+            lines += [f"        if (INT64_C({tick}) < until) {{", f"            (void){base}_advance_to(&s, INT64_C({tick}));",
+                      f"            (void){base}_add_tokens(&s, {place}, {count}u);", "        }"]
+        lines += [f"        (void){base}_run_until(&s, until);", f"        {base}_finish(&s, until);", "        break;",
+                  "    }"]
     lines += ["    default:", "        return 2;", "    }", "    return 0;", "}"]
     return "\n".join(lines) + "\n"
 

@@ -110,3 +110,18 @@ def test_bad_schedules_are_clear_errors(tmp_path):
     with pytest.raises(PncError) as problem:
         read_arrivals_csv(MODEL, "pButton", bad)
     assert "bad.csv:1:7: error: unexpected column 'presses'" in problem.value.render()
+
+
+def test_the_c_trace_program_takes_the_same_schedule(tmp_path):
+    """The C engine (`advance_to`) and the generated trace program: a CSV of time,count for a plain place."""
+    import shutil
+
+    from randomnets import compile_c, run_program
+
+    if shutil.which("gcc") is None:
+        pytest.skip("gcc not installed (CI installs it)")
+    compile_model(MODEL, tmp_path)
+    (tmp_path / "presses.csv").write_text("time, count\n2, 1\n3.5, 2\n20, 1\n")
+    compile_c([tmp_path / "button_trace.c"], tmp_path / "trace")
+    out = run_program([str(tmp_path / "trace"), "30", "pButton", str(tmp_path / "presses.csv")])
+    assert out == both(MODEL, PRESSES)

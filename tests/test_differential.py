@@ -22,7 +22,7 @@ from hypothesis import HealthCheck, given, settings
 from pnc.pipeline import limits, render_files
 from pnc.ir.text import ticks_to_text
 from randomnets import (batch_driver, compile_c, have_gcc, load_python_controller, models, python_trace,
-                        reference_trace, run_program, seeded_model)
+                        reference_trace, run_program, seeded_model, with_inputs)
 
 REPO = Path(__file__).resolve().parent.parent
 SEEDS = range(1000, 1060)
@@ -41,16 +41,20 @@ def batch(tmp_path_factory):
     """The seeded models, their generated files, and one compiled C program for all of them."""
     _need_gcc()
     directory = tmp_path_factory.mktemp("batch")
-    bases, built = [], []
+    bases, built, arrivals = [], [], {}
     for seed in SEEDS:
-        model = seeded_model(seed)
+        model, schedule = seeded_model(seed), []
+        if seed % 2:  # plain tokens at given times, for half of them
+            model, schedule = with_inputs(model, seed)
         base = f"m{seed}"
         for name, content in render_files(model, base).items():
             (directory / name).write_text(content, encoding="utf-8")
         bases.append(base)
-        built.append((seed, model, base))
+        index = {p.name: i for i, p in enumerate(model.places)}
+        arrivals[base] = [(tick, index[place], count) for tick, place, count in schedule]
+        built.append((seed, model, base, schedule))
     driver = directory / "driver.c"
-    driver.write_text(batch_driver(bases), encoding="utf-8")
+    driver.write_text(batch_driver(bases, arrivals), encoding="utf-8")
     program = directory / "driver"
     compile_c([driver], program, ["-I", str(directory)])
     return directory, program, built
@@ -89,10 +93,10 @@ def most_in_flight(trace: str) -> int:
 @pytest.mark.parametrize("k", range(len(SEEDS)))
 def test_random_model_three_backends_agree(batch, k):
     directory, program, built = batch
-    seed, model, base = built[k]
+    seed, model, base, schedule = built[k]
     until = model.dynamics.stop_at
-    expected = reference_trace(model)
-    python = python_trace(load_python_controller(directory / f"{base}.py"), until)
+    expected = reference_trace(model, arrivals=schedule)
+    python = python_trace(load_python_controller(directory / f"{base}.py"), until, arrivals=schedule)
     c = run_program([str(program), str(k), str(until)])
     assert python == expected, f"seed {seed}: generated Python differs from the reference"
     assert c == expected, f"seed {seed}: compiled C differs from the reference"
@@ -103,14 +107,15 @@ def test_random_model_three_backends_agree(batch, k):
 def test_random_batch_covers_the_semantics(batch):
     """The batch is only worth something if it exercises the interesting paths."""
     _, _, built = batch
-    traces = [reference_trace(model) for _, model, _ in built]
+    traces = [reference_trace(model) for _, model, _, _ in built]
     joined = "".join(traces)
     assert joined.count(" start ") > 100
     assert " warn " in joined
     assert "end error:" in joined
     assert "end deadlock" in joined and "end stop" in joined
-    assert any(lg.selects and any(s.where is not None for s in lg.selects) for _, m, _ in built for lg in m.logic)
-    assert any(a.inhibitor for _, m, _ in built for a in m.arcs)
+    assert any(lg.selects and any(s.where is not None for s in lg.selects) for _, m, _, _ in built for lg in m.logic)
+    assert any(a.inhibitor for _, m, _, _ in built for a in m.arcs)
+    assert sum(bool(schedule) for _, _, _, schedule in built) >= 5  # plain tokens at given times, in all three
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])

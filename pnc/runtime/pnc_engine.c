@@ -798,6 +798,22 @@ int PNC(run_until)(PNC(state) *s, int64_t until) {
     return result;
 }
 
+int PNC(advance_to)(PNC(state) *s, int64_t ticks) {
+    int result = PNC(run_until)(s, ticks);
+    if (result == 0 && (s->dead || s->now > ticks)) {
+        s->now = ticks; /* nothing was due in between */
+#if PNC_CLOCKS > 0
+        {
+            unsigned c;
+            for (c = 0; c < PNC_CLOCKS; c++) {
+                PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
+            }
+        }
+#endif
+    }
+    return result;
+}
+
 int PNC(end_reason)(const PNC(state) *s) {
     unsigned i;
     if (s->error != 0) {

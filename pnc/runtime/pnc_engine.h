@@ -102,6 +102,10 @@ int PNC(step)(PNC(state) *s, int64_t until);
 /* Every instant strictly before `until` ticks: 0 (stopped or dead), or a negative error. */
 int PNC(run_until)(PNC(state) *s, int64_t until);
 
+/* Every instant strictly before `ticks`, then the clock held at `ticks`: tokens added or pushed now
+ * arrive at the very beginning of that instant (a button pressed at a known time). */
+int PNC(advance_to)(PNC(state) *s, int64_t ticks);
+
 /* Why a run that stopped at `until` ends: the PNC_END_* code. */
 int PNC(end_reason)(const PNC(state) *s);
 
