@@ -174,14 +174,42 @@ def test_a_state_graph_too_big_to_draw_is_refused_clearly(tmp_path, capsys):
     assert status == 2 and "too many to draw" in err
 
 
-@pytest.mark.parametrize("net", ["CSRepetitions-PT-02", "Dekker-PT-010", "SharedMemory-PT-000005"])
-def test_mcc_nets_draw(net, tmp_path, capsys):
-    (pnml,) = MCC.glob(f"{net}.pnml")
-    status, _, err = draw(capsys, str(pnml), "-o", str(tmp_path / "net.svg"))
-    assert status == 0, err
+MCC_NETS = sorted(MCC.glob("*.pnml")) + sorted((MCC / "large").glob("*.pnml"))
+
+#: nets up to this size are laid out by Graphviz in the test; bigger ones (up to 2,480 nodes and 18,190 arcs)
+#: take seconds each, so for them the test stops at the DOT text `pnc draw -o net.dot` writes
+LAID_OUT = 300
+
+
+@pytest.mark.parametrize("pnml", MCC_NETS, ids=[p.stem for p in MCC_NETS])
+def test_every_mcc_net_draws(pnml, tmp_path):
+    """The 50 MCC nets, as `pnc draw` does it: every place and transition is a node, the uniform firing time
+    is said once, in the title, and a net too dense to read in one picture gets a force-directed layout."""
+    model = load(pnml).model
+    drawn, note = drawing.pictures(model, marking=drawing.initial_marking(model))
+    (picture,) = drawn  # a PNML net is one module: one picture
+    nodes = len(model.places) + len(model.transitions)
+    dense = nodes > drawing.MAX_LEGIBLE_NODES or len(model.arcs) > drawing.MAX_LEGIBLE_ARCS
+    assert (picture.engine == "sfdp") == dense and (note is not None) == dense
+    wanted = {drawing._id("p", p.name) for p in model.places} | {drawing._id("t", t.name) for t in model.transitions}
+    if nodes > LAID_OUT:
+        text = drawing.rendered(picture, None).decode()
+        assert all(f"\t{node} [" in text for node in wanted)
+        return
+    (tmp_path / "net.svg").write_bytes(drawing.rendered(picture, "svg"))
+    root = ElementTree.parse(tmp_path / "net.svg").getroot()
+    titles = {t.text for t in root.iter("{http://www.w3.org/2000/svg}title")}
+    assert wanted <= titles
     texts = svg_texts(tmp_path / "net.svg")
-    assert any("every transition takes 1 TU" in t for t in texts)
-    assert not any(t.endswith("1 TU") and "every" not in t for t in texts)  # said once, in the title
+    assert sum("every transition takes 1 TU" in t for t in texts) == 1
+    assert not any(t.endswith(" TU") and "every" not in t for t in texts)
+
+
+def test_an_mcc_net_through_the_command_line(tmp_path, capsys):
+    (pnml,) = MCC.glob("CSRepetitions-PT-02.pnml")
+    status, out, err = draw(capsys, str(pnml), "-o", str(tmp_path / "net.svg"))
+    assert status == 0 and err == "" and "wrote" in out
+    assert any("every transition takes 1 TU" in t for t in svg_texts(tmp_path / "net.svg"))
 
 
 def test_a_wrong_file_name_is_refused_before_any_work(tmp_path, capsys):

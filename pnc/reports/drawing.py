@@ -34,7 +34,7 @@ from pnc.output import write_all
 
 #: more places and transitions than this are not legible in one picture
 MAX_LEGIBLE_NODES = 150
-MAX_LEGIBLE_ARCS = 400
+MAX_LEGIBLE_ARCS = 250
 #: the largest state graph `--reachability` draws
 MAX_DRAWN_STATES = 200
 
@@ -100,17 +100,17 @@ def initial_marking(model: Model) -> dict[str, int]:
     return {place: tokens if isinstance(tokens, int) else len(tokens) for place, tokens in model.dynamics.m0}
 
 
-def _time_label(model: Model, transition: str) -> str | None:
+def _time_label(model: Model, transition: str, uniform: bool) -> str | None:
     """The firing time as drawn under a timed transition ("" when every
-    transition takes the same time, which the title says; None when it
-    takes no time)."""
+    transition takes the same time (`uniform`), which the title says; None
+    when it takes no time)."""
     logic = model.logic_of(transition)
     if logic is not None and logic.firing_time is not None:
         return "firing_time"
     ticks = model.firing_time(transition)
     if not ticks:
         return None
-    return "" if _uniform_time(model) else _decimal(ticks, model.precision) + " TU"
+    return "" if uniform else _decimal(ticks, model.precision) + " TU"
 
 
 def _uniform_time(model: Model) -> str | None:
@@ -149,8 +149,8 @@ def _place_node(graph, model: Model, place: str, marking: dict[str, int] | None,
     graph.node(_id("p", place), **attributes)
 
 
-def _transition_node(graph, model: Model, transition: str) -> None:
-    time = _time_label(model, transition)
+def _transition_node(graph, model: Model, transition: str, uniform: bool) -> None:
+    time = _time_label(model, transition, uniform)
     timed = time is not None
     graph.node(_id("t", transition), shape="rect", fixedsize="true", width="0.14" if timed else "0.09", height="0.5",
                label="", style="filled", fillcolor=TIMED_FILL if timed else "black",
@@ -202,6 +202,7 @@ def _module_title(module: Module) -> str:
 def net_picture(model: Model, marking: dict[str, int] | None = None) -> Picture:
     """The whole model: a cluster per module, shared places between them."""
     graph = _digraph(_net_title(model, f"{len(model.places)} places, {len(model.transitions)} transitions"))
+    uniform = _uniform_time(model) is not None  # once: a PNML net has thousands of transitions
     users = _users(model)
     directions = _port_directions(model.modules)
     transitions = {t.name for t in model.transitions}
@@ -219,7 +220,7 @@ def net_picture(model: Model, marking: dict[str, int] | None = None) -> Picture:
             for place in own_places:
                 _place_node(cluster, model, place, marking, directions.get(place))
             for transition in own_transitions:
-                _transition_node(cluster, model, transition)
+                _transition_node(cluster, model, transition, uniform)
     for place in (p.name for p in model.places if len(users[p.name]) != 1):
         _place_node(graph, model, place, marking, directions.get(place))
     _arc_edges(graph, model.arcs, transitions)
@@ -235,7 +236,8 @@ def module_picture(model: Model, module: Module, marking: dict[str, int] | None 
     arcs = [a for a in module.arcs if a.source in own_transitions or a.target in own_transitions]
     declared = [p.name for p in module.places]
     touched = [a.source if a.target in own_transitions else a.target for a in arcs]
-    ordered = [p.name for p in model.places if p.name in set(declared) | set(touched)]
+    drawn = set(declared) | set(touched)
+    ordered = [p.name for p in model.places if p.name in drawn]
     users = _users(model)
     directions = _port_directions([module])
     if instances:
@@ -247,13 +249,14 @@ def module_picture(model: Model, module: Module, marking: dict[str, int] | None 
     else:
         title = _module_title(module)
     graph = _digraph(_net_title(model, title))
+    uniform = _uniform_time(model) is not None
     with graph.subgraph(name="cluster_module") as cluster:
         cluster.attr(label="", style="rounded", color="#999999")
         for place in ordered:
             if place in declared or users.get(place) == [module.name]:
                 _place_node(cluster, model, place, marking, directions.get(place))
         for transition in (t.name for t in module.transitions):
-            _transition_node(cluster, model, transition)
+            _transition_node(cluster, model, transition, uniform)
     for place in ordered:
         if not (place in declared or users.get(place) == [module.name]):
             _place_node(graph, model, place, marking, None, foreign=True)
@@ -328,9 +331,11 @@ def pictures(model: Model, module: str | None = None,
             drawn.append(module_picture(model, m, marking))
         elif templates[m.instance_of][0] is m:
             drawn.append(module_picture(model, m, marking, templates[m.instance_of]))
-    note = (f"{model.name} has {nodes} places and transitions, too many to read in one picture (at most "
-            f"{MAX_LEGIBLE_NODES}): drawing its composition of {len(model.modules)} modules, and each module "
-            f"on its own" + (f" (each template once: {', '.join(templates)})" if templates else ""))
+    size = (f"{nodes} places and transitions" if nodes > MAX_LEGIBLE_NODES else f"{len(model.arcs)} arcs")
+    limit = MAX_LEGIBLE_NODES if nodes > MAX_LEGIBLE_NODES else MAX_LEGIBLE_ARCS
+    note = (f"{model.name} has {size}, too many to read in one picture (at most {limit}): drawing its "
+            f"composition of {len(model.modules)} modules, and each module on its own"
+            + (f" (each template once: {', '.join(templates)})" if templates else ""))
     return drawn, note
 
 
