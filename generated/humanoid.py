@@ -708,11 +708,14 @@ class Controller:
         if p.clock[t]:
             self._waits.pop(t, None)
         marking = self.marking
+        output = p.output[t]
         if p.plain_inputs[t]:
             for place, weight in p.enabling[t]:
                 marking[place] -= weight
+            if output is not None:  # made from nothing: every colour false
+                self.bound[output[0]] = (0,) * output[1]
         else:
-            self._take(p.pre[t])
+            self._take(p.pre[t], output)
         written = p.writes_start[t]
         before = [self.vars[i] for i in written] if written else None
         action = p.start[t]
@@ -727,8 +730,11 @@ class Controller:
         self._candidates |= p.after_start_mask[t]
         self._event(t, "start", written, before)
 
-    def _take(self, inputs):
+    def _take(self, inputs, output):
+        """Remove the input tokens: from a typed place the selected one (else the head), then the
+        next ones in FIFO order; those of the output token's colour set are OR-ed into it."""
         marking, queues, positions, bound = self.marking, self.queues, self.positions, self.bound
+        merged = None
         for place, weight, select, keep in inputs:
             marking[place] -= weight
             if place in queues:
@@ -736,7 +742,12 @@ class Controller:
                 token = queue.pop(positions[select] if select >= 0 else 0)
                 if keep >= 0:
                     bound[keep] = token
+                if output is not None and place in output[2]:
+                    for other in [token] + queue[:weight - 1]:
+                        merged = other if merged is None else tuple(a | b for a, b in zip(merged, other, strict=True))
                 del queue[:weight - 1]
+        if output is not None:
+            bound[output[0]] = merged if merged is not None else (0,) * output[1]
 
     def _complete(self, t):
         p = self.program
@@ -2160,6 +2171,240 @@ PROGRAM = Program(
         ((142, 1, -1),),  # 228 tRLg-Pause
         ((141, 1, -1),),  # 229 tRLg-
         ((137, 1, -1),),  # 230 tRLg-Off
+    ),
+    # per transition: its output token (`output o;`): (slot, fields, places OR-ed into it) or None
+    output=(
+        None,  # 0 tRejectCommand
+        None,  # 1 tHNdispatcher
+        None,  # 2 tHNaDispatcher
+        None,  # 3 tHNa0
+        None,  # 4 tHNa+ON
+        None,  # 5 tHNa+Pause
+        None,  # 6 tHNa+
+        None,  # 7 tHNa+Off
+        None,  # 8 tHNa-ON
+        None,  # 9 tHNa-Pause
+        None,  # 10 tHNa-
+        None,  # 11 tHNa-Off
+        None,  # 12 tHNbDispatcher
+        None,  # 13 tHNb0
+        None,  # 14 tHNb+ON
+        None,  # 15 tHNb+Pause
+        None,  # 16 tHNb+
+        None,  # 17 tHNb+Off
+        None,  # 18 tHNb-ON
+        None,  # 19 tHNb-Pause
+        None,  # 20 tHNb-
+        None,  # 21 tHNb-Off
+        None,  # 22 tHNgDispatcher
+        None,  # 23 tHNg0
+        None,  # 24 tHNg+ON
+        None,  # 25 tHNg+Pause
+        None,  # 26 tHNg+
+        None,  # 27 tHNg+Off
+        None,  # 28 tHNg-ON
+        None,  # 29 tHNg-Pause
+        None,  # 30 tHNg-
+        None,  # 31 tHNg-Off
+        None,  # 32 tLAdispatcher
+        None,  # 33 tLAaDispatcher
+        None,  # 34 tLAa0
+        None,  # 35 tLAa+ON
+        None,  # 36 tLAa+Pause
+        None,  # 37 tLAa+
+        None,  # 38 tLAa+Off
+        None,  # 39 tLAa-ON
+        None,  # 40 tLAa-Pause
+        None,  # 41 tLAa-
+        None,  # 42 tLAa-Off
+        None,  # 43 tLAbDispatcher
+        None,  # 44 tLAb0
+        None,  # 45 tLAb+ON
+        None,  # 46 tLAb+Pause
+        None,  # 47 tLAb+
+        None,  # 48 tLAb+Off
+        None,  # 49 tLAb-ON
+        None,  # 50 tLAb-Pause
+        None,  # 51 tLAb-
+        None,  # 52 tLAb-Off
+        None,  # 53 tLAgDispatcher
+        None,  # 54 tLAg0
+        None,  # 55 tLAg+ON
+        None,  # 56 tLAg+Pause
+        None,  # 57 tLAg+
+        None,  # 58 tLAg+Off
+        None,  # 59 tLAg-ON
+        None,  # 60 tLAg-Pause
+        None,  # 61 tLAg-
+        None,  # 62 tLAg-Off
+        None,  # 63 tRAdispatcher
+        None,  # 64 tRAaDispatcher
+        None,  # 65 tRAa0
+        None,  # 66 tRAa+ON
+        None,  # 67 tRAa+Pause
+        None,  # 68 tRAa+
+        None,  # 69 tRAa+Off
+        None,  # 70 tRAa-ON
+        None,  # 71 tRAa-Pause
+        None,  # 72 tRAa-
+        None,  # 73 tRAa-Off
+        None,  # 74 tRAbDispatcher
+        None,  # 75 tRAb0
+        None,  # 76 tRAb+ON
+        None,  # 77 tRAb+Pause
+        None,  # 78 tRAb+
+        None,  # 79 tRAb+Off
+        None,  # 80 tRAb-ON
+        None,  # 81 tRAb-Pause
+        None,  # 82 tRAb-
+        None,  # 83 tRAb-Off
+        None,  # 84 tRAgDispatcher
+        None,  # 85 tRAg0
+        None,  # 86 tRAg+ON
+        None,  # 87 tRAg+Pause
+        None,  # 88 tRAg+
+        None,  # 89 tRAg+Off
+        None,  # 90 tRAg-ON
+        None,  # 91 tRAg-Pause
+        None,  # 92 tRAg-
+        None,  # 93 tRAg-Off
+        None,  # 94 tLFdispatcher
+        None,  # 95 tLFgDispatcher
+        None,  # 96 tLFg0
+        None,  # 97 tLFg+ON
+        None,  # 98 tLFg+Pause
+        None,  # 99 tLFg+
+        None,  # 100 tLFg+Off
+        None,  # 101 tLFg-ON
+        None,  # 102 tLFg-Pause
+        None,  # 103 tLFg-
+        None,  # 104 tLFg-Off
+        None,  # 105 tRFdispatcher
+        None,  # 106 tRFgDispatcher
+        None,  # 107 tRFg0
+        None,  # 108 tRFg+ON
+        None,  # 109 tRFg+Pause
+        None,  # 110 tRFg+
+        None,  # 111 tRFg+Off
+        None,  # 112 tRFg-ON
+        None,  # 113 tRFg-Pause
+        None,  # 114 tRFg-
+        None,  # 115 tRFg-Off
+        None,  # 116 tTRdispatcher
+        None,  # 117 tTRaDispatcher
+        None,  # 118 tTRa0
+        None,  # 119 tTRa+ON
+        None,  # 120 tTRa+Pause
+        None,  # 121 tTRa+
+        None,  # 122 tTRa+Off
+        None,  # 123 tTRa-ON
+        None,  # 124 tTRa-Pause
+        None,  # 125 tTRa-
+        None,  # 126 tTRa-Off
+        None,  # 127 tTRbDispatcher
+        None,  # 128 tTRb0
+        None,  # 129 tTRb+ON
+        None,  # 130 tTRb+Pause
+        None,  # 131 tTRb+
+        None,  # 132 tTRb+Off
+        None,  # 133 tTRb-ON
+        None,  # 134 tTRb-Pause
+        None,  # 135 tTRb-
+        None,  # 136 tTRb-Off
+        None,  # 137 tTRgDispatcher
+        None,  # 138 tTRg0
+        None,  # 139 tTRg+ON
+        None,  # 140 tTRg+Pause
+        None,  # 141 tTRg+
+        None,  # 142 tTRg+Off
+        None,  # 143 tTRg-ON
+        None,  # 144 tTRg-Pause
+        None,  # 145 tTRg-
+        None,  # 146 tTRg-Off
+        None,  # 147 tLTdispatcher
+        None,  # 148 tLTaDispatcher
+        None,  # 149 tLTa0
+        None,  # 150 tLTa+ON
+        None,  # 151 tLTa+Pause
+        None,  # 152 tLTa+
+        None,  # 153 tLTa+Off
+        None,  # 154 tLTa-ON
+        None,  # 155 tLTa-Pause
+        None,  # 156 tLTa-
+        None,  # 157 tLTa-Off
+        None,  # 158 tLTbDispatcher
+        None,  # 159 tLTb0
+        None,  # 160 tLTb+ON
+        None,  # 161 tLTb+Pause
+        None,  # 162 tLTb+
+        None,  # 163 tLTb+Off
+        None,  # 164 tLTb-ON
+        None,  # 165 tLTb-Pause
+        None,  # 166 tLTb-
+        None,  # 167 tLTb-Off
+        None,  # 168 tLTgDispatcher
+        None,  # 169 tLTg0
+        None,  # 170 tLTg+ON
+        None,  # 171 tLTg+Pause
+        None,  # 172 tLTg+
+        None,  # 173 tLTg+Off
+        None,  # 174 tLTg-ON
+        None,  # 175 tLTg-Pause
+        None,  # 176 tLTg-
+        None,  # 177 tLTg-Off
+        None,  # 178 tRTdispatcher
+        None,  # 179 tRTaDispatcher
+        None,  # 180 tRTa0
+        None,  # 181 tRTa+ON
+        None,  # 182 tRTa+Pause
+        None,  # 183 tRTa+
+        None,  # 184 tRTa+Off
+        None,  # 185 tRTa-ON
+        None,  # 186 tRTa-Pause
+        None,  # 187 tRTa-
+        None,  # 188 tRTa-Off
+        None,  # 189 tRTbDispatcher
+        None,  # 190 tRTb0
+        None,  # 191 tRTb+ON
+        None,  # 192 tRTb+Pause
+        None,  # 193 tRTb+
+        None,  # 194 tRTb+Off
+        None,  # 195 tRTb-ON
+        None,  # 196 tRTb-Pause
+        None,  # 197 tRTb-
+        None,  # 198 tRTb-Off
+        None,  # 199 tRTgDispatcher
+        None,  # 200 tRTg0
+        None,  # 201 tRTg+ON
+        None,  # 202 tRTg+Pause
+        None,  # 203 tRTg+
+        None,  # 204 tRTg+Off
+        None,  # 205 tRTg-ON
+        None,  # 206 tRTg-Pause
+        None,  # 207 tRTg-
+        None,  # 208 tRTg-Off
+        None,  # 209 tLLdispatcher
+        None,  # 210 tLLgDispatcher
+        None,  # 211 tLLg0
+        None,  # 212 tLLg+ON
+        None,  # 213 tLLg+Pause
+        None,  # 214 tLLg+
+        None,  # 215 tLLg+Off
+        None,  # 216 tLLg-ON
+        None,  # 217 tLLg-Pause
+        None,  # 218 tLLg-
+        None,  # 219 tLLg-Off
+        None,  # 220 tRLdispatcher
+        None,  # 221 tRLgDispatcher
+        None,  # 222 tRLg0
+        None,  # 223 tRLg+ON
+        None,  # 224 tRLg+Pause
+        None,  # 225 tRLg+
+        None,  # 226 tRLg+Off
+        None,  # 227 tRLg-ON
+        None,  # 228 tRLg-Pause
+        None,  # 229 tRLg-
+        None,  # 230 tRLg-Off
     ),
     # per transition: (place, weight): enabled only while tokens(place) < weight
     inhibit=(

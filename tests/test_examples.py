@@ -32,6 +32,7 @@ MODELS = {
     "cell": ("cell", "60"),
     "traffic_light.pn": ("traffic", "80"),
     "conveyor.pn": ("conveyor", "100"),
+    "paint_shop.pn": ("paint_shop", "40"),
     "gpensim_printshop": ("gpensim_printshop", "40"),
     "gpensim_bottling": ("gpensim_bottling", "60"),
 }

@@ -25,7 +25,6 @@ TYPED = "token C { n: int; }\nmodule m { places pQ: C, pOut: C, p; transitions t
 
 
 @pytest.mark.parametrize("arcs, message", [
-    ("pQ -> t * 2 -> p;", "must have weight 1"),
     ("pQ -> t -> pOut;", "selects no C token"),
     ("p -> t -> p; p -> t;", None),
 ])

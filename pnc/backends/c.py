@@ -226,6 +226,10 @@ def _structure(program: Program, queue_of, record_ids, cells, bodies, storage) -
         inputs=[p.index for p in program.places if p.is_input],
         queues=len(typed), place_queue=_list(queue_of.get(p.index, 255) for p in program.places),
         typed_record=_list(record_ids[p.record] for p in typed),
+        output_tokens=any(t.output >= 0 for t in program.transitions),
+        output_record=_list(record_ids[program.slots[t.output].record] if t.output >= 0 else 255
+                            for t in program.transitions),
+        output_cell=_list(cells[t.output] if t.output >= 0 else 255 for t in program.transitions),
         queue_capacity=_list(p.capacity for p in typed),
         total_cells=total_cells, in_flight=program.limits.in_flight,
         flying_type=_unsigned(program.limits.in_flight + 1),

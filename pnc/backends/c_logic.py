@@ -28,8 +28,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from pnc.ir.program import (Clock, Const, Fail, Logic, Node, Op, Param, Program, SetVar, TokenField, Tokens, Var,
-                            Wake, WakeAll, WakeAny, WakeAt, WakeIf, WakePoll, Warn, When)
+from pnc.ir.program import (Clock, Const, Fail, Logic, Node, Op, Param, Program, SetField, SetVar, TokenField,
+                            Tokens, Var, Wake, WakeAll, WakeAny, WakeAt, WakeIf, WakePoll, Warn, When)
 from pnc.ir.ranges import Facts, _Evaluator, _hull, program_facts
 from pnc.model.evaluate import INT64_MIN
 
@@ -364,6 +364,11 @@ class CLogic:
             if isinstance(stmt, SetVar):
                 self._assign(stmt)
                 self.flow.assign(stmt)
+            elif isinstance(stmt, SetField):
+                record = self._record(stmt.param)
+                name, c_field, kind, _ = record.fields[stmt.field]
+                assert kind == "bool", f"output token field {name} of {record.name}: only colour sets are written"
+                self.emit(f"{self.slot(stmt.param)}.{c_field} = {self.expr(stmt.value).as_type('bool')};")
             elif isinstance(stmt, When):
                 condition = self.expr(stmt.condition)
                 before = self.flow

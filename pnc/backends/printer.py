@@ -15,14 +15,14 @@ from pnc.errors import error
 
 from pnc.model import (
     FIXED, Assign, Binary, Call, Conditional, EnumValue, Expr, Fail, Field, If, Literal, Logic, Model, Module,
-    Now, Stmt, TokenCount, TokenValue, Type, Unary, Variable, VarRef, Warn,
+    Now, SetField, Stmt, TokenCount, TokenValue, Type, Unary, Variable, VarRef, Warn,
 )
 
 _PLAIN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 KEYWORDS = frozenset("""
     module model modules dynamics logic enum token const var import precision places transitions arcs
     inhibitors ports in out inout select from where guard on start complete firing_time if then else warn
-    fail and or not mod true false now tokens
+    fail and or not mod true false now tokens output
 """.split())
 INDENT = "    "
 
@@ -93,6 +93,8 @@ class Printer:
         for s in stmts:
             if isinstance(s, Assign):
                 lines.append(f"{pad}{s.var} = {self.expr(s.value)};")
+            elif isinstance(s, SetField):
+                lines.append(f"{pad}{s.token}.{s.field} = {self.expr(s.value)};")
             elif isinstance(s, If):
                 lines.append(f"{pad}if {self.expr(s.condition)} {{")
                 lines += self.statements(s.then, depth + 1)
@@ -129,6 +131,8 @@ class Printer:
             lines.append(f"{inner}select {s.var} from {element(s.place)}{where};")
         if lg.guard is not None:
             lines.append(f"{inner}guard {self.expr(lg.guard)};")
+        if lg.output is not None:
+            lines.append(f"{inner}output {lg.output};")
         if lg.on_start:
             lines += [f"{inner}on start {{", *self.statements(lg.on_start, depth + 2), f"{inner}}}"]
         if lg.firing_time is not None:

@@ -15,8 +15,8 @@ import jinja2
 
 from pnc.ir.limits import MAX_EVENTS_PER_INSTANT
 from pnc.ir.names import python_comment, python_string
-from pnc.ir.program import (Clock, Const, Fail, Logic, Node, Op, Param, Program, SetVar, TokenField, Tokens, Var,
-                            Wake, WakeAll, WakeAny, WakeAt, WakeIf, WakePoll, Warn, When)
+from pnc.ir.program import (Clock, Const, Fail, Logic, Node, Op, Param, Program, SetField, SetVar, TokenField,
+                            Tokens, Var, Wake, WakeAll, WakeAny, WakeAt, WakeIf, WakePoll, Warn, When)
 from pnc.resources import data_dir
 from pnc.version import __version__
 
@@ -86,6 +86,9 @@ class PythonLogic:
                 if checks:
                     lines += [f"{pad}if {' or '.join(checks)}:", f"{pad}    raise _RangeError(p{stmt.param})"]
                 lines.append(f"{pad}V[p{stmt.param}] = v")
+            elif isinstance(stmt, SetField):
+                token, k = f"B[p{stmt.param}]", stmt.field
+                lines.append(f"{pad}{token} = {token}[:{k}] + (int({self.expr(stmt.value)}),) + {token}[{k + 1}:]")
             elif isinstance(stmt, When):
                 lines.append(f"{pad}if {self.expr(stmt.condition)}:")
                 lines += self.body(stmt.then, depth + 1) or [pad + "    pass"]
@@ -267,10 +270,20 @@ def _python_transition(program: Program, t, writes) -> dict:
         comment=f"{t.index} {python_comment(t.name)}",
         pre=_tuple(f"({i.place}, {i.weight}, {i.select}, {i.keep})" for i in t.inputs),
         post=_tuple(f"({o.place}, {o.weight}, {o.slot})" for o in t.outputs),
+        output=_output_token(program, t),
         inhibit=_tuple(f"({p}, {w})" for p, w in t.inhibitors),
         after_start=_tuple(t.after_start), after_complete=_tuple(t.after_complete),
         writes_start=_tuple(writes[t.index][0]), writes_complete=_tuple(writes[t.index][1]),
         logic=logic)
+
+
+def _output_token(program: Program, t) -> str:
+    """`(slot, fields, (merged places))` of a transition's output token, or None."""
+    if t.output < 0:
+        return "None"
+    record = program.record(program.slots[t.output].record)
+    merged = sorted({i.place for i in t.inputs if i.merge})
+    return f"({t.output}, {len(record.fields)}, ({_tuple(merged)}))"
 
 
 def render_python(program: Program, env: jinja2.Environment) -> str:

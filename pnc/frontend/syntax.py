@@ -382,25 +382,28 @@ class TreeBuilder(Transformer):
     # ---- logic
     def logic_def(self, meta, children):
         name, *items = children
-        selects, starts, completes, guards, times = [], [], [], [], []
+        selects, starts, completes, guards, times, outputs = [], [], [], [], [], []
         for kind, value, span in items:
             {"select": selects, "on_start": starts, "on_complete": completes,
-             "guard": guards, "firing_time": times}[kind].append((value, span))
+             "guard": guards, "firing_time": times, "output": outputs}[kind].append((value, span))
         for what, found in (("guard", guards), ("firing_time", times), ("on start", starts),
-                            ("on complete", completes)):
+                            ("on complete", completes), ("output", outputs)):
             if len(found) > 1:
                 raise error(f"a second '{what}' in the logic of '{name.text}'", found[1][1],
                             "each logic block has at most one of each; combine them")
         return Logic(
             name.text, tuple(v for v, _ in selects), guards[0][0] if guards else None,
             times[0][0] if times else None, starts[0][0] if starts else (),
-            completes[0][0] if completes else (), name.span,
+            completes[0][0] if completes else (), name.span, outputs[0][0] if outputs else None,
         )
 
     def select_stmt(self, meta, children):
         var, place, where = children
         span = self.meta_span(meta)
         return ("select", Select(str(var), place.text, where, span), span)
+
+    def output_stmt(self, meta, children):
+        return ("output", str(children[0]), self.meta_span(meta))
 
     def guard_stmt(self, meta, children):
         return ("guard", children[0], self.meta_span(meta))

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field, replace
 from pnc.errors import Span, did_you_mean, error
 from pnc.model import (
     BOOL, FIXED, INT, Assign, Binary, Call, Conditional, EnumDecl, EnumValue, Expr, Fail, Field, If, Literal,
-    Name, Now, Stmt, TokenCount, Type, Unary, VarRef, Warn,
+    Name, Now, SetField, Stmt, TokenCount, Type, Unary, VarRef, Warn,
 )
 from pnc.frontend.syntax import DecimalLiteral
 
@@ -54,6 +54,8 @@ class Scope:
     ranges: dict[str, tuple[int, int]] = field(default_factory=dict)  # variable -> declared range
     field_ranges: dict[tuple[str, str], tuple[int, int]] = field(default_factory=dict)  # (record, field) -> range
     used_variables: set[str] = field(default_factory=set)
+    output: str | None = None                    # the logic's output token (`output o;`)
+    output_writable: bool = False                # its fields may be assigned (in `on start`)
 
     def members(self, member: str) -> list[str]:
         return [e.name for e in self.enums.values() if member in e.members]
@@ -247,12 +249,21 @@ class ExprChecker:
 
     def _assign(self, stmt: Assign) -> Stmt:
         scope = self.scope
+        head, _, rest = stmt.var.partition(".")
+        if head == scope.output and scope.output_writable:
+            target = self._field(Name(stmt.var, span=stmt.span), head, rest)
+            value = self.expect(stmt.value, target.type, f"the value assigned to '{stmt.var}'")
+            return SetField(head, rest, value, span=stmt.span)
         if stmt.var not in scope.variables:
             if stmt.var in scope.constants:
                 raise error(f"cannot assign to the constant '{stmt.var}'", stmt.span,
                             "declare it with 'var' to change it at run time")
-            if stmt.var.partition(".")[0] in scope.selects:
-                raise error(f"cannot assign to '{stmt.var}': selected tokens are read-only", stmt.span)
+            if head in scope.selects:
+                if head == scope.output:
+                    raise error(f"cannot assign to '{stmt.var}' here: the output token is made at the start",
+                                stmt.span, "assign its fields in 'on start'")
+                raise error(f"cannot assign to '{stmt.var}': selected tokens are read-only", stmt.span,
+                            "declare `output o;` and assign the fields of o, the token the transition puts out")
             raise error(f"unknown variable '{stmt.var}'", stmt.span,
                         did_you_mean(stmt.var, scope.variables) or "declare it with 'var'")
         scope.used_variables.add(stmt.var)

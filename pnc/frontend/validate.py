@@ -431,10 +431,6 @@ def resolve_arc(arc: Arc, weight: Expr, source_span: Span, target_span: Span, pl
     _check_endpoint(arc.target, target_span, places, transitions, module)
     _check_arc_kinds(arc, places, transitions)
     value = arc_weight(weight, scope)
-    typed_place = places.get(arc.target) or places.get(arc.source)
-    if typed_place and typed_place.token_type and value != 1 and not arc.inhibitor:
-        raise error(f"an arc touching the typed place '{typed_place.name}' must have weight 1, not {value}",
-                    weight.span, "each firing moves one structured token")
     return replace(arc, weight=value)
 
 
@@ -580,10 +576,34 @@ def resolve_one_logic(logic: Logic, places, arcs, scope: Scope) -> Logic:
     for select in logic.selects:
         selects.append(_resolve_select(select, logic.transition, places, arcs, local, checker))
     guard = checker.expect(logic.guard, BOOL, "a guard") if logic.guard is not None else None
+    if logic.output is not None:  # readable from here on: the start makes it
+        local.selects[logic.output] = _output_record(logic, places, arcs, local)
+        local.output = logic.output
     firing_time = (checker.expect(logic.firing_time, FIXED, "a firing time")
                    if logic.firing_time is not None else None)
+    local.output_writable = True
+    on_start = checker.statements(logic.on_start)
+    local.output_writable = False
     return replace(logic, selects=tuple(selects), guard=guard, firing_time=firing_time,
-                   on_start=checker.statements(logic.on_start), on_complete=checker.statements(logic.on_complete))
+                   on_start=on_start, on_complete=checker.statements(logic.on_complete))
+
+
+def _output_record(logic: Logic, places, arcs, local: Scope) -> str:
+    """The colour set of `output o;`: the one record type of the transition's typed output places."""
+    if logic.output in local.selects or logic.output in local.variables:
+        raise error(f"'{logic.output}' is already a name in this logic", logic.span)
+    records = sorted({places[a.target].token_type for a in arcs if a.source == logic.transition
+                      and not a.inhibitor and a.target in places and places[a.target].token_type})
+    if len(records) != 1:
+        raise error(f"`output {logic.output};` needs the typed output places of '{logic.transition}' to have one "
+                    f"token type; they have {', '.join(records) if records else 'none'}", logic.span,
+                    "give the transition an arc into a place of a colour set, e.g. places pOut: Colors;")
+    record = local.records[records[0]]
+    if not all(t.kind == "bool" for t in record.values()):
+        raise error(f"`output {logic.output};` needs a colour set (a token type of bool fields only), "
+                    f"not {records[0]}", logic.span,
+                    "declare e.g. token Colors { red: bool; blue: bool; }")
+    return records[0]
 
 
 def _resolve_select(select: Select, transition: str, places, arcs, local: Scope, checker) -> Select:
@@ -609,6 +629,8 @@ def _check_typed_outputs(arcs, places, logic_by_transition) -> None:
         if arc.inhibitor or place is None or place.token_type is None:
             continue
         logic = logic_by_transition.get(arc.source)
+        if logic is not None and logic.output is not None:
+            continue  # its output token (checked with the logic)
         sources = [s for s in (logic.selects if logic else ()) if places[s.place].token_type == place.token_type]
         if len(sources) != 1:
             raise error(f"transition '{arc.source}' puts a {place.token_type} token into '{place.name}' but "

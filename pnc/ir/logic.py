@@ -15,10 +15,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 
-from pnc.ir.program import (Clock, Const, Fail, Logic, Node, Op, Param, SelectStep, SetVar, Stmt, TokenField,
-                            Tokens, Var, Wake, WakeAll, WakeAny, WakeAt, WakeIf, WakePoll, Warn, When)
+from pnc.ir.program import (Clock, Const, Fail, Logic, Node, Op, Param, SelectStep, SetField, SetVar, Stmt,
+                            TokenField, Tokens, Var, Wake, WakeAll, WakeAny, WakeAt, WakeIf, WakePoll, Warn, When)
 from pnc.model import (Assign, Binary, Call, Conditional, EnumValue, Expr, Fail as FailStmt, Field, If, Literal,
-                       Model, Now, TokenCount, Unary, VarRef, Warn as WarnStmt)
+                       Model, Now, SetField as SetFieldStmt, TokenCount, Unary, VarRef, Warn as WarnStmt)
 from pnc.model import Logic as ModelLogic
 from pnc.model.evaluate import INT64_MAX, INT64_MIN, reads_now
 from pnc.model.visit import ExprVisitor
@@ -159,6 +159,10 @@ class _Lowering(ExprVisitor):
             low = None if variable.low is None else self.params.value(self.names.raw(variable.low))
             high = None if variable.high is None else self.params.value(self.names.raw(variable.high))
             return SetVar(param, value, low, high)
+        if isinstance(stmt, SetFieldStmt):
+            record, slot = self.slot_of[stmt.token]
+            return SetField(self.params.ref("slot", slot, record), self.names.field_index[(record, stmt.field)],
+                            self.visit(stmt.value))
         if isinstance(stmt, If):
             return When(self.visit(stmt.condition), self.body(stmt.then), self.body(stmt.otherwise))
         if isinstance(stmt, WarnStmt):
@@ -293,6 +297,8 @@ class _Renumber:
     def statement(self, stmt: Stmt) -> Stmt:
         if isinstance(stmt, SetVar):
             return SetVar(self.index(stmt.param), self.node(stmt.value), self.node(stmt.low), self.node(stmt.high))
+        if isinstance(stmt, SetField):
+            return SetField(self.index(stmt.param), stmt.field, self.node(stmt.value))
         if isinstance(stmt, When):
             return When(self.node(stmt.condition), self.body(stmt.then), self.body(stmt.otherwise))
         return replace(stmt, message=self.node(stmt.message))

@@ -16,7 +16,7 @@ from pnc.ir.logic import Names, lower_logic, share_bodies
 from pnc.ir.names import Namer, c_identifier, python_identifier
 from pnc.ir.ranges import Facts, declared_ranges, variable_ranges
 from pnc.ir.program import (EnumRow, InputRow, Logic, OutputRow, PlaceRow, Program, RecordRow, RunPolicy,
-                            SetVar, SlotRow, TokenField, Tokens, TransitionRow, Var, VariableRow, When,
+                            SetField, SetVar, SlotRow, TokenField, Tokens, TransitionRow, Var, VariableRow, When,
                             walk)
 from pnc.model import Model, TokenValue
 from pnc.model.interface import command_place, default_until, input_places, token_sources
@@ -196,7 +196,16 @@ def _select_slots(model: Model, name: str, t: int, places: list[PlaceRow], names
         place = names.place_index[select.place]
         slot_of[select.var] = (places[place].record, _new_slot(slots, places[place].record, t))
         select_at[place] = slot_of[select.var][1]
+    if logic is not None and logic.output is not None:
+        record = token_sources_record(model, name)
+        slot_of[logic.output] = (record, _new_slot(slots, record, t))
     return slot_of, select_at
+
+
+def token_sources_record(model: Model, transition: str) -> str:
+    """The record type of a transition's typed output places (one, validate checked)."""
+    return next(model.place(a.target).token_type for a in model.arcs
+                if a.source == transition and not a.inhibitor and model.place(a.target).token_type)
 
 
 def _mark_persistent(slots: list[SlotRow], arcs, bodies: tuple[Logic, ...], where) -> list[SlotRow]:
@@ -221,6 +230,8 @@ def _statements(stmts):
 def _trees(stmt):
     if isinstance(stmt, SetVar):
         return [t for t in (stmt.value, stmt.low, stmt.high) if t is not None]
+    if isinstance(stmt, SetField):
+        return [stmt.value]
     if isinstance(stmt, When):
         return [stmt.condition]
     return [stmt.message]
@@ -238,6 +249,8 @@ def _arcs(model: Model, net, t: int, name: str, places: list[PlaceRow], slot_of,
     (pnc.model.interface.token_sources)."""
     sources = token_sources(model)
     wanted = {src.name for (tr, _), src in sources.items() if tr == name and src.kind == "input"}
+    logic = model.logic_of(name)
+    merged = slot_of[logic.output][0] if logic is not None and logic.output is not None else None
     kept: dict[str, int] = {}
     inputs = []
     for p in range(len(places)):
@@ -248,7 +261,7 @@ def _arcs(model: Model, net, t: int, name: str, places: list[PlaceRow], slot_of,
         keep = select
         if record in wanted and select < 0 and record not in kept:
             keep = kept[record] = _new_slot(slots, record, t)
-        inputs.append(InputRow(p, weight, select, keep))
+        inputs.append(InputRow(p, weight, select, keep, record is not None and record == merged))
     outputs = []
     for p in range(len(places)):
         weight = int(net.post[t, p])
@@ -257,7 +270,7 @@ def _arcs(model: Model, net, t: int, name: str, places: list[PlaceRow], slot_of,
         slot = -1
         if places[p].record:
             source = sources[(name, places[p].name)]
-            slot = slot_of[source.name][1] if source.kind == "select" else kept[source.name]
+            slot = kept[source.name] if source.kind == "input" else slot_of[source.name][1]
         outputs.append(OutputRow(p, weight, slot))
     inhibitors = tuple((int(p), int(net.inhibit[t, p])) for p in range(len(places)) if net.inhibit[t, p])
     return tuple(inputs), tuple(outputs), inhibitors
@@ -313,6 +326,7 @@ def assigned(stmts) -> set[int]:
 def _transition_rows(model: Model, net, arcs, bodies, where, place_readers, var_readers) -> tuple[TransitionRow, ...]:
     namer = Namer(c_identifier)
     rows = []
+    outputs_token = [(lg := model.logic_of(name)) is not None and lg.output is not None for name in net.transitions]
     for t, name in enumerate(net.transitions):
         inputs, outputs, inhibitors = arcs[t]
         logic, row = where.get(t, (-1, -1))
@@ -328,9 +342,10 @@ def _transition_rows(model: Model, net, arcs, bodies, where, place_readers, var_
             for param in assigned(body.on_complete):
                 completed |= set(var_readers[values[param]])
         started.discard(t)  # it is firing: it cannot start again before it completes
+        output = next((o.slot for o in outputs if o.slot >= 0), -1) if outputs_token[t] else -1
         rows.append(TransitionRow(
             t, name, namer(name), model.transition(name).span.line, model.priority(name), model.firing_time(name),
             inputs, outputs, inhibitors, logic, row, logic >= 0 and bodies[logic].wake is not None,
-            tuple(sorted(started)), tuple(sorted(completed))))
+            tuple(sorted(started)), tuple(sorted(completed)), output))
     return tuple(rows)
 

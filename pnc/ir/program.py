@@ -125,6 +125,16 @@ class SetVar:
 
 
 @dataclass(frozen=True)
+class SetField:
+    """`o.f = value`: field `field` of the token in the slot named by parameter
+    `param` (a transition's output token, made at its start)."""
+
+    param: int
+    field: int
+    value: Node
+
+
+@dataclass(frozen=True)
 class When:
     condition: Node
     then: tuple["Stmt", ...]
@@ -141,7 +151,7 @@ class Fail:
     message: Node  # an index into Program.fail_messages
 
 
-Stmt = Union[SetVar, When, Warn, Fail]
+Stmt = Union[SetVar, SetField, When, Warn, Fail]
 
 
 # --------------------------------------------------------------------------
@@ -253,6 +263,7 @@ class InputRow:
     weight: int
     select: int       # global slot bound by a select on this place, or -1 (take the FIFO head)
     keep: int         # global slot that keeps the (first) token taken, or -1
+    merge: bool = False  # every token taken is OR-ed into the transition's output token (a colour set)
 
 
 @dataclass(frozen=True)
@@ -278,6 +289,8 @@ class TransitionRow:
     clock: bool                           # its start condition reads `now`
     after_start: tuple[int, ...]          # transitions to re-examine after it starts
     after_complete: tuple[int, ...]       # ... after it completes (itself included)
+    output: int = -1                      # global slot of its output token (`output o;`: all false, then
+                                          # the merged inputs, then `on start`), or -1
 
 
 @dataclass(frozen=True)

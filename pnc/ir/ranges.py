@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from pnc.ir.program import (Clock, Const, Fail, Logic, Node, Op, Param, SetVar, TokenField, Tokens, Var, Warn,
+from pnc.ir.program import (Clock, Const, Fail, Logic, Node, Op, Param, SetField, SetVar, TokenField, Tokens, Var, Warn,
                             When)
 from pnc.model.evaluate import INT64_MAX, INT64_MIN
 
@@ -254,6 +254,6 @@ def _run(evaluator: _Evaluator, stmts, state: dict[int, Interval], ranges: list[
                              ranges, facts)
             for v in state:
                 state[v] = _hull(then[v], otherwise[v])
-        else:
-            assert isinstance(stmt, (Warn, Fail)), stmt
+        else:  # a token field keeps its declared range (a colour set's bools: 0 .. 1)
+            assert isinstance(stmt, (Warn, Fail, SetField)), stmt
     return state

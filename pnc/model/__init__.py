@@ -77,6 +77,10 @@ class RecordDecl:
     def field_names(self) -> tuple[str, ...]:
         return tuple(f.name for f in self.fields)
 
+    def is_colour_set(self) -> bool:
+        """Every field a bool: a set of colours, merged by OR (GPenSIM's union)."""
+        return bool(self.fields) and all(f.type.kind == "bool" for f in self.fields)
+
 
 # --------------------------------------------------------------------------
 # Values.  An int/fixed value is a Python int (fixed already scaled), a bool is
@@ -207,6 +211,16 @@ class Assign(Stmt):
 
 
 @dataclass(frozen=True)
+class SetField(Stmt):
+    """`o.f = value;` in `on start`: a field of the transition's output token
+    (`output o;`, docs/language.md "Run-time logic")."""
+
+    token: str
+    field: str
+    value: Expr
+
+
+@dataclass(frozen=True)
 class If(Stmt):
     condition: Expr
     then: tuple[Stmt, ...]
@@ -311,6 +325,9 @@ class Logic:
     on_start: tuple[Stmt, ...] = ()
     on_complete: tuple[Stmt, ...] = ()
     span: Span = NO_SPAN
+    # `output o;`: the token put into the typed output places, made at the start
+    # from the field-wise OR of the tokens of its type taken (a colour set's union)
+    output: str | None = None
 
 
 @dataclass(frozen=True)

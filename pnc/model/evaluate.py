@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from typing import Callable, Mapping
 
 from pnc.model import (Assign, Binary, Call, Conditional, EnumValue, Expr, Fail, Field, If, Literal,
-                       Model, Now, Stmt, TokenCount, TokenValue, Unary, Value, VarRef, Warn)
+                       Model, Now, SetField, Stmt, TokenCount, TokenValue, Unary, Value, VarRef, Warn)
 
 INT64_MIN, INT64_MAX = -(2 ** 63), 2 ** 63 - 1
 
@@ -200,6 +200,12 @@ class Evaluator:
         for stmt in body:
             if isinstance(stmt, Assign):
                 self.assign(stmt, scope)
+            elif isinstance(stmt, SetField):
+                token = scope.bound[stmt.token]
+                index = self.field_index[(token.record, stmt.field)]
+                values = list(token.values)
+                values[index] = self.value(stmt.value, scope)
+                scope.bound[stmt.token] = TokenValue(token.record, tuple(values))
             elif isinstance(stmt, If):
                 self.execute(stmt.then if self.value(stmt.condition, scope) else stmt.otherwise, scope)
             elif isinstance(stmt, Warn):

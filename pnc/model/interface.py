@@ -73,13 +73,14 @@ def default_until(model: Model) -> int:
 @dataclass(frozen=True)
 class TokenSource:
     kind: str  # "select": the token bound to select variable `name`;
-    name: str  # "input": the first token taken of record type `name`
+    name: str  # "input": the first token taken of record type `name`; "output": `output name;`
 
 
 def token_sources(model: Model) -> dict[tuple[str, str], TokenSource]:
     """(transition, typed output place) -> where its tokens come from
-    (docs/semantics.md, "Tokens"): the first select on a place of the same
-    record type, else the first token of that type the transition takes."""
+    (docs/semantics.md, "Tokens"): its output token (`output o;`), else the
+    first select on a place of the same record type, else the first token of
+    that type the transition takes."""
     places = {p.name: p for p in model.places}
     sources = {}
     for arc in model.arcs:
@@ -92,6 +93,8 @@ def token_sources(model: Model) -> dict[tuple[str, str], TokenSource]:
 def _source_of(model: Model, transition: str, record: str, arc) -> TokenSource:
     places = {p.name: p for p in model.places}
     logic = model.logic_of(transition)
+    if logic is not None and logic.output is not None:
+        return TokenSource("output", logic.output)
     for select in (logic.selects if logic else ()):
         if places[select.place].token_type == record:
             return TokenSource("select", select.var)

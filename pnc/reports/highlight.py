@@ -16,8 +16,8 @@ from pygments.token import Comment, Keyword, Name, Number, Operator, Punctuation
 DECLARATIONS = ("module", "model", "modules", "dynamics", "logic", "enum", "token", "const", "var", "import",
                 "precision", "places", "transitions", "arcs", "inhibitors", "ports")
 #: keywords inside logic and expressions
-STATEMENTS = ("select", "from", "where", "guard", "on", "start", "complete", "firing_time", "if", "then", "else",
-              "warn", "fail", "in", "out", "inout", "unit", "and", "or", "not", "mod", "tokens", "now")
+STATEMENTS = ("select", "from", "where", "guard", "on", "start", "complete", "firing_time", "output", "if", "then",
+              "else", "warn", "fail", "in", "out", "inout", "unit", "and", "or", "not", "mod", "tokens", "now")
 CONSTANTS = ("true", "false")
 #: names with a meaning of their own in `dynamics` and in expressions
 BUILTINS = ("m0", "ft", "ip", "stop_at", "allothers", "abs", "min", "max", "clamp", "int", "fixed", "bool")

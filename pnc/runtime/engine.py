@@ -685,11 +685,14 @@ class Controller:
         if p.clock[t]:
             self._waits.pop(t, None)
         marking = self.marking
+        output = p.output[t]
         if p.plain_inputs[t]:
             for place, weight in p.enabling[t]:
                 marking[place] -= weight
+            if output is not None:  # made from nothing: every colour false
+                self.bound[output[0]] = (0,) * output[1]
         else:
-            self._take(p.pre[t])
+            self._take(p.pre[t], output)
         written = p.writes_start[t]
         before = [self.vars[i] for i in written] if written else None
         action = p.start[t]
@@ -704,8 +707,11 @@ class Controller:
         self._candidates |= p.after_start_mask[t]
         self._event(t, "start", written, before)
 
-    def _take(self, inputs):
+    def _take(self, inputs, output):
+        """Remove the input tokens: from a typed place the selected one (else the head), then the
+        next ones in FIFO order; those of the output token's colour set are OR-ed into it."""
         marking, queues, positions, bound = self.marking, self.queues, self.positions, self.bound
+        merged = None
         for place, weight, select, keep in inputs:
             marking[place] -= weight
             if place in queues:
@@ -713,7 +719,12 @@ class Controller:
                 token = queue.pop(positions[select] if select >= 0 else 0)
                 if keep >= 0:
                     bound[keep] = token
+                if output is not None and place in output[2]:
+                    for other in [token] + queue[:weight - 1]:
+                        merged = other if merged is None else tuple(a | b for a, b in zip(merged, other, strict=True))
                 del queue[:weight - 1]
+        if output is not None:
+            bound[output[0]] = merged if merged is not None else (0,) * output[1]
 
     def _complete(self, t):
         p = self.program

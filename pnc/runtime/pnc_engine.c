@@ -248,8 +248,9 @@ static inline void PNC(copy)(unsigned char *to, const unsigned char *from, unsig
     }
 }
 
-/* remove the token at `position` of typed place q (into slot `keep` of its record if not PNC_NONE) */
-static inline void PNC(take_token)(PNC(state) *s, int q, uint32_t position, unsigned keep) {
+/* remove the token at `position` of typed place q (into slot `keep` of its record if not PNC_NONE;
+   OR-ed into `merge` if not null: a colour set's bools, false = all bits 0, so bytes OR as fields do) */
+static inline void PNC(take_token)(PNC(state) *s, int q, uint32_t position, unsigned keep, unsigned char *merge) {
     int record = PNC_R8(PNC(typed_record)[q]);
     PNC_CELL_T previous = PNC_NO_CELL, cell = s->queue_head[q];
     while (position-- > 0u) {
@@ -258,6 +259,13 @@ static inline void PNC(take_token)(PNC(state) *s, int q, uint32_t position, unsi
     }
     if (keep != PNC_NONE) {
         PNC(copy)(PNC(slot_bytes)(s, record, keep), PNC(cell)(s, record, cell), PNC_R16(PNC(record_size)[record]));
+    }
+    if (merge != 0) {
+        const unsigned char *from = PNC(cell)(s, record, cell);
+        unsigned size = PNC_R16(PNC(record_size)[record]);
+        while (size-- > 0u) {
+            *merge++ |= *from++;
+        }
     }
     if (previous == PNC_NO_CELL) {
         s->queue_head[q] = s->next_cell[cell];
@@ -521,10 +529,22 @@ static inline void PNC(start)(PNC(state) *s, int t) {
     unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[t]);
     unsigned inputs = arc + PNC_R8(PNC(arc_inputs)[t]);
     int64_t duration;
+#if PNC_OUTPUT_TOKENS
+    unsigned char *output = 0;
+#endif
     s->current = (PNC_TRANSITION_T)t;
 #if PNC_CLOCKS > 0
     if (PNC_CLOCK_OF(t) != PNC_NONE) {
         s->wake[PNC_CLOCK_OF(t)] = PNC_NEVER;
+    }
+#endif
+#if PNC_OUTPUT_TOKENS
+    if (PNC_R8(PNC(output_record)[t]) != PNC_NONE) { /* made from nothing: every colour false */
+        unsigned size = PNC_R16(PNC(record_size)[PNC_R8(PNC(output_record)[t])]);
+        output = PNC(slot_bytes)(s, (int)PNC_R8(PNC(output_record)[t]), PNC_R8(PNC(output_cell)[t]));
+        while (size-- > 0u) {
+            output[size] = 0u;
+        }
     }
 #endif
     for (; arc < inputs; arc++) {
@@ -534,14 +554,20 @@ static inline void PNC(start)(PNC(state) *s, int t) {
         int q = PNC_R8(PNC(place_queue)[p]);
         if (q != (int)PNC_NONE) {
             unsigned token = PNC_R8(PNC(arc_extra)[arc]);
+            unsigned char *merge = 0;
             uint32_t k;
+#if PNC_OUTPUT_TOKENS
+            if (output != 0 && PNC_R8(PNC(typed_record)[q]) == PNC_R8(PNC(output_record)[t])) {
+                merge = output;
+            }
+#endif
             if (token != PNC_NONE && (token & PNC_SELECTED) != 0u) {
-                PNC(take_token)(s, q, s->positions[token & ~PNC_SELECTED], PNC_NONE);
+                PNC(take_token)(s, q, s->positions[token & ~PNC_SELECTED], PNC_NONE, merge);
             } else {
-                PNC(take_token)(s, q, 0u, token);
+                PNC(take_token)(s, q, 0u, token, merge);
             }
             for (k = 1; k < w; k++) {
-                PNC(take_token)(s, q, 0u, PNC_NONE);
+                PNC(take_token)(s, q, 0u, PNC_NONE, merge);
             }
         }
 #endif

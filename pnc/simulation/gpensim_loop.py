@@ -139,10 +139,11 @@ class GpensimSimulator(Simulator):
         return completed
 
     # ---- tokens: GPenSIM takes the newest tokens of a place, a selected one first
-    def _take_inputs(self, t: int, positions: dict) -> dict[str, TokenValue]:
+    def _take_inputs(self, t: int, positions: dict) -> tuple[dict[str, TokenValue], list[TokenValue]]:
         logic = self.logic[t]
         selected_at = {s.place: positions[s.var] for s in logic.selects} if logic else {}
         taken: dict[str, TokenValue] = {}
+        every: list[TokenValue] = []
         for p, weight in self.inputs[t]:
             self.counts[p] -= weight
             if p not in self.queues:
@@ -153,8 +154,9 @@ class GpensimSimulator(Simulator):
             while len(picked) < weight:
                 picked.append(queue.pop())
             taken.setdefault(picked[0].record, picked[0])
+            every += picked
         self._enabled = None
-        return taken
+        return taken, every
 
 
 def simulate_gpensim(model: Model, limits, *, until: int | None = None,

@@ -225,9 +225,11 @@ class Simulator:
     def _start(self, t: int, bound: dict, positions: dict) -> None:
         name = self.net.transitions[t]
         self._current = name
-        taken = self._take_inputs(t, positions)
+        taken, every_token = self._take_inputs(t, positions)
         before = dict(self.variables)
         logic = self.logic[t]
+        if logic is not None and logic.output is not None:
+            bound[logic.output] = self._output_token(t, every_token)
         scope = self._scope(bound)
         duration = self.model.firing_time(name)
         try:
@@ -246,19 +248,34 @@ class Simulator:
         self.seq += 1
         self.events.append(Event(self.now, "start", name, self._changes(before)))
 
-    def _take_inputs(self, t: int, positions: dict) -> dict[str, TokenValue]:
+    def _take_inputs(self, t: int, positions: dict) -> tuple[dict[str, TokenValue], list[TokenValue]]:
+        """Remove t's input tokens: (record -> the first token taken of it, every token taken).
+        From a typed place, the selected token (else the head), then the next ones in FIFO order."""
         logic = self.logic[t]
         selected_at = {s.place: positions[s.var] for s in logic.selects} if logic else {}
         taken: dict[str, TokenValue] = {}
+        every: list[TokenValue] = []
         for p, weight in self.inputs[t]:
             self.counts[p] -= weight
             if p in self.queues:
                 queue = self.queues[p]
-                first = queue.pop(selected_at.get(self.place_names[p], 0))
-                taken.setdefault(first.record, first)
+                picked = [queue.pop(selected_at.get(self.place_names[p], 0))] + queue[:weight - 1]
                 del queue[:weight - 1]
+                taken.setdefault(picked[0].record, picked[0])
+                every += picked
         self._enabled = None
-        return taken
+        return taken, every
+
+    def _output_token(self, t: int, every: list[TokenValue]) -> TokenValue:
+        """The start of `output o;`: the field-wise OR of the taken tokens of its colour set."""
+        record = next(self.model.place(name).token_type for p, _ in self.outputs[t]
+                      if self.model.place(name := self.place_names[p]).token_type)
+        width = len(self.model.record(record).fields)
+        merged = [False] * width
+        for token in every:
+            if token.record == record:
+                merged = [a or bool(b) for a, b in zip(merged, token.values, strict=True)]
+        return TokenValue(record, tuple(merged))
 
     def _earliest_due(self) -> int | None:
         due = [(f.completion, f.seq, t) for t, f in enumerate(self.firing) if f is not None and f.completion <= self.now]
@@ -289,7 +306,7 @@ class Simulator:
             self.counts[p] += weight
             if p in self.queues:
                 source = self.sources[(self.net.transitions[t], place)]
-                token = firing.bound[source.name] if source.kind == "select" else firing.taken[source.name]
+                token = firing.taken[source.name] if source.kind == "input" else firing.bound[source.name]
                 self.queues[p].extend([token] * weight)
         self._enabled = None
 

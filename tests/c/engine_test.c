@@ -60,6 +60,7 @@ struct tiny_state {
 #define PNC_CLOCK_STEP 0
 #define PNC_JOURNAL 1u
 #define PNC_HAS_QUEUES 1
+#define PNC_OUTPUT_TOKENS 0
 #define PNC_QUEUES 1u
 #define PNC_RECORDS 1u
 #define PNC_INPUT_COUNT 1u
