@@ -52,8 +52,8 @@ def test_the_initial_dynamics_are_gpensims(imported):
     _, model, trace = imported
     scale = model.tick_scale()
     resources = resource_places(model)
-    assert {p: n for p, n in model.dynamics.m0 if n and p not in resources} == \
-        {p: n for p, n in trace.m0.items() if n}
+    counts = {p: n if isinstance(n, int) else len(n) for p, n in model.dynamics.m0}  # coloured: colourless tokens
+    assert {p: n for p, n in counts.items() if n and p not in resources} == {p: n for p, n in trace.m0.items() if n}
     assert {t: model.firing_time(t) / scale for t in trace.ft} == pytest.approx(trace.ft)
     assert {t: model.priority(t) for t in trace.ip} == trace.ip
     assert clock_step_seconds(model) == trace.delta_t

@@ -169,12 +169,60 @@ def test_a_mutated_gpensim_folder_is_read_or_a_located_error(mutant):
         assert ": error: " in err.getvalue()
 
 
-def test_colours_nothing_reads_are_left_out_with_a_warning(tmp_path):
+def test_new_colours_make_a_colour_set_on_the_places_that_hold_them(tmp_path):
     result = model_with(tmp_path, tA_pre="function [fire, transition] = tA_pre(transition)\n"
-                        "transition.new_color = 'red';\nfire = 1;\n")
-    (warning,) = [w for w in result.warnings if "colours" in w.message]
-    assert "transition.new_color is left out here (line 2)" in warning.message
-    assert "nothing in the model reads colours" in warning.message and logic(result, "tA") is None
+                        "if ntokens('pIn') > 2\n  transition.new_color = 'red';\nelse\n"
+                        "  transition.new_color = {'blue', 'rush hour'};\nend\nfire = 1;\n")
+    model = result.model
+    assert [(r.name, r.field_names()) for r in model.records] == [("Colors", ("red", "blue", "rush_hour"))]
+    assert {p.name for p in model.places if p.token_type} == {"pMid", "pOut"}  # tB inherits: pOut too
+    text = print_model(model)
+    assert "o.red = true;" in text and "o.rush_hour = true;" in text and "o.blue = false" not in text
+    assert logic(result, "tB").output == "o" and reports(result) == []
+    assert not [w for w in result.warnings if "colour" in w.message]
+
+
+def test_override_clears_the_colours_it_does_not_name(tmp_path):
+    result = model_with(tmp_path, tA_pre="function [fire, transition] = tA_pre(transition)\n"
+                        "transition.new_color = 'red';\nfire = 1;\n",
+                        tB_pre="function [fire, transition] = tB_pre(transition)\n"
+                        "transition.new_color = {'green'};\ntransition.override = 1;\nfire = 1;\n")
+    text = print_model(result.model)
+    assert "o.red = false;" in text and "o.green = true;" in text and reports(result) == []
+
+
+def test_colour_selectors_become_selects(tmp_path):
+    selectors = {"tokenAnyColor('pMid', 1, {'red', 'blue'})": "(tok1.red or tok1.blue)",
+                 "tokenAllColor('pMid', 1, {'red', 'blue'})": "(tok1.red and tok1.blue)",
+                 "tokenEXColor('pMid', 1, {'red'})": "((tok1.red and not (tok1.blue)) and not (tok1.green))",
+                 "tokenWOAnyColor('pMid', 1, {'red'})": "not (tok1.red)",
+                 "tokenColorless('pMid', 1)": "((not (tok1.red) and not (tok1.blue)) and not (tok1.green))"}
+    for k, (call, where) in enumerate(selectors.items()):
+        folder = tmp_path / str(k)
+        folder.mkdir()
+        result = model_with(folder, tA_pre="function [fire, transition] = tA_pre(transition)\n"
+                            "transition.new_color = {'red', 'blue', 'green'};\nfire = 1;\n",
+                            tB_pre="function [fire, transition] = tB_pre(transition)\n"
+                            f"tokID = {call};\ntransition.selected_tokens = tokID;\nfire = tokID;\n")
+        assert f"select tok1 from pMid where {where};" in print_model(result.model), call
+        assert reports(result) == []
+
+
+def test_colour_selections_outside_the_subset_are_reported(tmp_path):
+    cases = {"tokID = tokenAnyColor('pMid', 1, {'red'});\nfire = tokID;\n": "not given to transition.selected_tokens",
+             "tokID = tokenAnyColor('pMid', 2, {'red'});\ntransition.selected_tokens = tokID;\nfire = tokID;\n":
+                 "for 2 tokens",
+             "tokID = tokenAnyColor('pIn', 1, {'red'});\ntransition.selected_tokens = tokID;\nfire = tokID;\n":
+                 "not an input place",
+             "c = get_color('pMid', 1);\nfire = 1;\n": "reads token colours"}
+    for k, (body, reason) in enumerate(cases.items()):
+        folder = tmp_path / str(k)
+        folder.mkdir()
+        result = model_with(folder, tA_pre="function [fire, transition] = tA_pre(transition)\n"
+                            "transition.new_color = 'red';\nfire = 1;\n",
+                            tB_pre="function [fire, transition] = tB_pre(transition)\n" + body)
+        (report,) = reports(result)
+        assert reason in report.message and report.span.file.endswith("tB_pre.m"), report.message
 
 
 def test_helper_functions_called_by_a_processor_are_inlined(tmp_path):

@@ -1,9 +1,12 @@
-% DEF of the capper: one bottle at a time gets a cap; caps are refilled
+% DEF of the capper: one bottle at a time gets a cap (a pressure cap for
+% sparkling water); caps are refilled
 function [png] = capper_pdf()
 png.PN_name = 'Capper';
 png.set_of_Ps = {'pCapQ', 'pCapperIdle', 'pCaps', 'pCapped'};
-png.set_of_Ts = {'tCap', 'tRefill'};
+png.set_of_Ts = {'tCap', 'tCapSparkling', 'tRefill'};
 png.set_of_As = {'pCapQ', 'tCap', 1, 'pCapperIdle', 'tCap', 1, 'pCaps', 'tCap', 1, ...
                  'tCap', 'pCapped', 1, 'tCap', 'pCapperIdle', 1, ...
+                 'pCapQ', 'tCapSparkling', 1, 'pCapperIdle', 'tCapSparkling', 1, 'pCaps', 'tCapSparkling', 1, ...
+                 'tCapSparkling', 'pCapped', 1, 'tCapSparkling', 'pCapperIdle', 1, ...
                  'tRefill', 'pCaps', 2};
-png.set_of_Ports = {'tCap'};
+png.set_of_Ports = {'tCap', 'tCapSparkling'};

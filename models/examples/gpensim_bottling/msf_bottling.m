@@ -13,8 +13,8 @@ global_info.line = 'running';       % 'running' until the order is done
 pns = pnstruct({'filler_pdf', 'capper_pdf', 'conveyor_pdf'});
 
 dyn.m0 = {'pEmpty', 12, 'pCaps', 3, 'pCapperIdle', 1};
-dyn.ft = {'tFeed', 2, 'tFill', 2.5, 'tCap', 1.5, 'tRefill', 4, 'allothers', 0.5};
-dyn.ip = {'tCap', 2, 'tConvey', 1};
+dyn.ft = {'tFeed', 2, 'tFill', 2.5, 'tCap', 1.5, 'tCapSparkling', 2, 'tRefill', 4, 'allothers', 0.5};
+dyn.ip = {'tCap', 2, 'tCapSparkling', 2, 'tConvey', 1};
 dyn.re = {'Operator', 1, inf};
 
 pni = initialdynamics(pns, dyn);

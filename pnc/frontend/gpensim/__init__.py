@@ -25,6 +25,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from pnc.errors import Diagnostic, PncError, Span, error
+from pnc.frontend.gpensim.colours import RECORD
 from pnc.frontend.gpensim.dynamics import dynamics_decl, model_precision, read_dynamics
 from pnc.frontend.gpensim.net import check_ports, module_name, read_def, with_place_ports
 from pnc.frontend.gpensim.processors import read_processor_files, translate_processors
@@ -59,17 +60,25 @@ def read_gpensim(path: Path):
                                  project)
     warnings += logic.warnings
     decls = [_with_arcs(m, logic.arcs.get(m.name, [])) for m in decls]
+    plan = logic.colours
+    if plan is not None:
+        decls = [replace(m, places=tuple(replace(p, token_type=RECORD) if p.name in plan.places else p
+                                         for p in m.places)) for m in decls]
     raw.m0 += [(place, n, evaluated.dynamics_call or decls[0].span, evaluated.dynamics_call or decls[0].span)
                for place, n in logic.m0]
     precision = model_precision(raw, transitions, logic.numbers)
     modules = [*decls, *(i for i in logic.items if isinstance(i, ModuleDecl))]
     items: list[object] = list(modules) + [i for i in logic.items if not isinstance(i, ModuleDecl)]
     anchor = evaluated.pnstruct_at or decls[0].span
+    if plan is not None:
+        items.insert(0, plan.record(anchor))
     if precision != DEFAULT_PRECISION:
         items.append(PrecisionDecl(precision, anchor))
     if evaluated.main is not None:
         items.append(ModelDecl(name, "", tuple((m.name, m.span) for m in modules), anchor))
-    items.append(dynamics_decl(raw, precision, transitions, warnings, evaluated.dynamics_call or anchor))
+    colourless = None if plan is None else \
+        (lambda place, at: plan.colourless(at) if place in plan.places else None)
+    items.append(dynamics_decl(raw, precision, transitions, warnings, evaluated.dynamics_call or anchor, colourless))
     source = project.display(evaluated.main or evaluated.defs[0].path)
     sources = [SourceFile(source_name(f, folder), file_sha256(f)) for f in project.used]
     files = _checked_logic(ParsedFile(str(source), tuple(items)), name, sources, warnings)

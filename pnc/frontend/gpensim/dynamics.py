@@ -324,8 +324,13 @@ def read_dynamics(evaluated: Evaluated, places: list[str], transitions: list[str
 
 
 def dynamics_decl(raw: RawDynamics, precision: int, transitions: list[str], warnings: list[Diagnostic],
-                  span: Span) -> DynamicsDecl:
-    """The dynamics block the importer writes (GPenSIM's run-time rules switched on)."""
+                  span: Span, colourless=None) -> DynamicsDecl:
+    """The dynamics block the importer writes (GPenSIM's run-time rules switched on).
+    `colourless(place, span)`: the initial token of a coloured place (else None: a plain place)."""
+
+    def initial(place: str, n: int, at: Span):
+        token = colourless(place, at) if colourless else None
+        return Literal(n, span=at, type=INT) if token is None else tuple([token] * n)
 
     def time(timed: Timed):
         value = rounded(timed.value, precision)
@@ -336,7 +341,7 @@ def dynamics_decl(raw: RawDynamics, precision: int, transitions: list[str], warn
 
     items = []
     if raw.m0:
-        items.append(DynamicsItem("m0", tuple(MapEntry(p, Literal(n, span=vs, type=INT), ns, vs)
+        items.append(DynamicsItem("m0", tuple(MapEntry(p, initial(p, n, vs), ns, vs)
                                               for p, n, ns, vs in raw.m0), span))
     times = [t for t in raw.ft if not (t.value == 0 and raw.allothers is not None and raw.allothers.value)]
     entries = [MapEntry(t.name, time(t), t.name_span, t.span) for t in times]

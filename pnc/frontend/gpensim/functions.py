@@ -10,7 +10,7 @@ a `Const` or a `Sym`.
 from __future__ import annotations
 
 from pnc.errors import Span
-from pnc.frontend.gpensim.paths import Const, Path, Sym, TokenIds, Untranslatable, numeric_type
+from pnc.frontend.gpensim.paths import Const, Path, Selection, Sym, TokenIds, Untranslatable, numeric_type
 from pnc.frontend.matlab.builtins import FUNCTIONS, OUTPUT
 from pnc.frontend.matlab.values import Cell, NumArray
 from pnc.model import INT, Binary, Call, Conditional, Expr, Literal, Name, Now, TokenCount
@@ -71,6 +71,39 @@ def token_any(executor, args: list, span: Span, path: Path):
 def token_ids(executor, args: list, span: Span, path: Path):
     """`tokIDs('p')`: the ids of p's tokens; pnc knows their number (`isempty`, `length`, `numel`)."""
     return TokenIds(place_argument(executor, args, span, "tokIDs"), span)
+
+
+COLOUR_SELECTORS = ("tokenAnyColor", "tokenAllColor", "tokenEXColor", "tokenWOAnyColor", "tokenWOAllColor",
+                    "tokenWOEXColor", "tokenColorless")
+
+
+def colour_selector(name: str):
+    """`tokenAnyColor('p', 1, {'red', ...})` and its kin: the oldest token of p with any / all /
+    exactly / none of ... the colours, as pnc's `select` (FIFO: the oldest first).  A select that
+    finds nothing keeps the transition from starting, so the ids read as found (1): the processor
+    must fire only with the token it asked for, and hand it to transition.selected_tokens."""
+    def handler(executor, args, span, path):
+        place = place_argument(executor, args, span, name)
+        if place not in executor.c.inputs:
+            raise Untranslatable(f"{name} on '{place}', which is not an input place of "
+                                 f"'{executor.c.transition}'", span)
+        if executor.phase != "pre":
+            raise Untranslatable(f"{name} outside a pre-processor", span)
+        wanted = executor.constant(args[1], span, "the number of tokens") if len(args) > 1 else 1.0
+        if wanted != 1:
+            raise Untranslatable(f"{name} for {wanted:g} tokens (pnc translates a selection of one token)", span)
+        colours: tuple[str, ...] = ()
+        if name != "tokenColorless":
+            value = executor.constant(args[2], span, "the colours") if len(args) > 2 else None
+            items = list(value.data) if isinstance(value, Cell) else [value]
+            if not items or not all(isinstance(c, str) for c in items):
+                raise Untranslatable(f"{name} needs its colours as strings", span)
+            colours = tuple(str(c) for c in items)
+        if any(s.place == place for s in path.selections):
+            raise Untranslatable(f"a second selection from '{place}'", span)
+        path.selections.append(Selection(f"tok{len(path.selections) + 1}", place, name, colours, span))
+        return Const(1.0)
+    return handler
 
 
 def size_of(name: str):
@@ -194,4 +227,5 @@ CALLS = {
     "and": _logical("and"), "or": _logical("or"), "not": _logical("not"),
     "true": lambda executor, args, span, path: Const(True), "false": lambda executor, args, span, path: Const(False),
     **{name: _numeric(name) for name in ("abs", "min", "max", "mod")},
+    **{name: colour_selector(name) for name in COLOUR_SELECTORS},
 }

@@ -65,6 +65,21 @@ class TokenIds:
     span: Span
 
 
+@dataclass(frozen=True)
+class Selection:
+    """A colour selector (`tokenAnyColor('p', 1, {'red'})`): pnc's `select var from p where ...`.
+    `kind` is the selector's name, `colours` the colours it names."""
+
+    var: str
+    place: str
+    kind: str
+    colours: tuple[str, ...]
+    span: Span
+
+    def same_as(self, other: Selection) -> bool:
+        return (self.place, self.kind, self.colours) == (other.place, other.kind, other.colours)
+
+
 @dataclass
 class TransitionArg:
     """The `transition` struct a processor receives and returns."""
@@ -88,6 +103,10 @@ class Path:
     acquired: list = field(default_factory=list)      # (resource, instances, span)
     released: list = field(default_factory=list)      # (owner transition, span)
     colours: list = field(default_factory=list)       # spans of colour assignments
+    selections: list = field(default_factory=list)    # Selection of each token* colour selector called
+    paint: tuple | None = None                        # transition.new_color's colours (None: not assigned)
+    override: bool = False                            # transition.override
+    handed: Span | None = None                        # where transition.selected_tokens was assigned
     first_effect: Span | None = None
     facts: list = field(default_factory=list)          # (condition, its value) of the forks taken to get here
 

@@ -33,7 +33,8 @@ from pnc.errors import Diagnostic, PncError, Span
 from pnc.frontend.gpensim.net import GpensimModule
 from pnc.frontend.gpensim.numbers import number_expr
 from pnc.frontend.gpensim.project import Project
-from pnc.frontend.gpensim.functions import CALLS, COLOUR_FUNCTIONS
+from pnc.frontend.gpensim.colours import OUTPUT, ColourPlan, painting, plan_colours, select_of, selections_of
+from pnc.frontend.gpensim.functions import CALLS
 from pnc.frontend.gpensim.paths import (
     Const, Context, Leaf, Processor, Untranslatable, Variable, enum_member, identifier,
 )
@@ -72,6 +73,7 @@ class Translation:
     warnings: list[Diagnostic] = field(default_factory=list)
     numbers: list[float] = field(default_factory=list)   # decimals the logic writes (for the precision)
     m0: list[tuple[str, int]] = field(default_factory=list)
+    colours: ColourPlan | None = None                    # the colour set, when the processors use colours
 
 
 def read_processor_files(project: Project, infos: list[GpensimModule], warnings: list[Diagnostic]) -> ProcessorFiles:
@@ -143,10 +145,15 @@ class _Translator:
         self.places = {p.name for m in decls for p in m.places}
         self.transitions = [t.name for m in decls for t in m.transitions]
         self.inputs = {t: {} for t in self.transitions}
+        self.outputs: dict[str, set[str]] = {t: set() for t in self.transitions}
         for m in decls:
             for arc, weight, _, _ in m.arcs:
                 if not arc.inhibitor and arc.target in self.inputs and arc.source in self.places:
                     self.inputs[arc.target][arc.source] = weight.value
+                if not arc.inhibitor and arc.source in self.outputs and arc.target in self.places:
+                    self.outputs[arc.source].add(arc.target)
+        self.plan: ColourPlan | None = None
+        self._painting: str | None = None   # the transition whose `on start` paints its output token
         self.resources = self.read_resources(resources, resources_at)
         self._helpers: dict[str, object] = {}
         self.assigned_fields = self.fields_assigned()
@@ -281,6 +288,7 @@ class _Translator:
     def assemble(self, context: Context, results) -> None:
         acquired: dict[str, list[tuple[str, int]]] = {}
         logic: dict[str, tuple] = {}
+        self.plan = self.out.colours = self.colour_plan(results)
         for transition, result in results.items():
             if isinstance(result, Untranslatable):
                 self.report(transition, result)
@@ -291,21 +299,26 @@ class _Translator:
                 self.report(transition, problem)
                 continue
             acquired[transition] = logic[transition][3]
-        for transition, (guard, on_start, on_complete, takes, releases, span) in logic.items():
+        for transition, (guard, on_start, on_complete, takes, releases, span, _) in logic.items():
             self.resource_arcs(transition, takes, releases, acquired, span)
         counters = dict(context.counters)
-        for transition, (guard, on_start, on_complete, _, _, span) in logic.items():
+        outputs = self.plan.outputs if self.plan else set()
+        for transition, (guard, on_start, on_complete, _, _, span, selects) in logic.items():
             if transition in counters:
                 on_complete = (_increment(counters.pop(transition), span),) + on_complete
-            if guard is not None or on_start or on_complete:
-                self.out.items.append(Logic(transition, (), guard, None, on_start, on_complete, span))
+            output = OUTPUT if transition in outputs else None
+            if guard is not None or on_start or on_complete or selects or output:
+                self.out.items.append(Logic(transition, tuple(selects), guard, None, on_start, on_complete, span,
+                                            output))
         for transition, counter in counters.items():
             span = Span("<timesfired>", 0, 0)
-            self.out.items.append(Logic(transition, (), None, None, (), (_increment(counter, span),), span))
+            self.out.items.append(Logic(transition, (), None, None, (), (_increment(counter, span),), span,
+                                        OUTPUT if transition in outputs else None))
+        for transition in sorted(outputs - set(logic) - set(counters), key=self.transitions.index):
+            self.out.items.append(Logic(transition, output=OUTPUT, span=Span("<colours>", 0, 0)))
         self.declarations(context, _names_in(i for i in self.out.items if isinstance(i, Logic)))
         self.out.numbers += context.numbers
         self.dropped(context)
-        self.colours_dropped(results, logic)
 
     def report(self, transition: str, problem: Untranslatable) -> None:
         self.out.warnings.append(Diagnostic(
@@ -315,13 +328,17 @@ class _Translator:
 
     def logic_parts(self, transition: str, result):
         (pre, post) = result
-        guard, on_start, takes, span = None, (), [], Span("<processor>", 0, 0)
+        guard, on_start, takes, span, selects = None, (), [], Span("<processor>", 0, 0), []
         if pre is not None:
             executor, tree = pre
             span = executor.processors[0].function.span
             self.check_leaves(executor, tree, transition)
             guard = _simplify_guard(self.guard(executor, tree))
+            if self.plan is not None:
+                selects = [select_of(s, self.plan) for s in selections_of(self.firing(executor, tree), transition)]
+            self._painting = transition if self.plan is not None and transition in self.plan.outputs else None
             on_start = self.statements(tree, executor) or ()
+            self._painting = None
             takes = self.acquisitions(executor, tree)
         on_complete, releases = (), []
         if post is not None:
@@ -329,7 +346,16 @@ class _Translator:
             span = span if pre is not None else executor.processors[0].function.span
             on_complete = self.statements(tree) or ()
             releases = self.releases(tree)
-        return guard, on_start, on_complete, takes, releases, span
+        return guard, on_start, on_complete, takes, releases, span, selects
+
+    def firing(self, executor: Executor, tree) -> list:
+        """The paths through a pre-processor tree on which the transition fires."""
+        return [leaf.path for leaf in _leaves(tree) if self.fire_of(executor, leaf) != Const(False)]
+
+    def colour_plan(self, results) -> ColourPlan | None:
+        paths = {t: self.firing(*r[0]) for t, r in results.items()
+                 if not isinstance(r, Untranslatable) and r[0] is not None}
+        return plan_colours(paths, {t: set(i) for t, i in self.inputs.items()}, self.outputs)
 
     def fire_of(self, executor: Executor, leaf: Leaf):
         total = Const(True)
@@ -361,7 +387,9 @@ class _Translator:
         if isinstance(tree, Leaf):
             if executor is not None and self.fire_of(executor, tree) == Const(False):
                 return None
-            return tuple(tree.path.effects[start:])
+            at = (tree.path.colours or [Span("<processor>", 0, 0)])[-1]
+            paint = painting(tree.path, self.plan, at) if self._painting else ()
+            return tuple(tree.path.effects[start:]) + paint
         head = tuple(next(_leaves(tree)).path.effects[start:tree.effects_before])
         then = self.statements(tree.then, executor, tree.effects_before)
         otherwise = self.statements(tree.otherwise, executor, tree.effects_before)
@@ -452,28 +480,6 @@ class _Translator:
         return number_expr(number, Span("<global_info>", 0, 0)) if variable.type == "fixed" or number != int(number) \
             else Literal(int(number), type=INT)
 
-    def colours_dropped(self, results, logic) -> None:
-        """`transition.new_color` in translated logic: pnc keeps no colours.  Say whether
-        anything reads them (then the transitions that do are reported already)."""
-        spans = sorted({s for t in logic for part in results[t] if part is not None
-                        for leaf in _leaves(part[1]) for s in leaf.path.colours},
-                       key=lambda s: (s.file, s.line, s.column))
-        if not spans:
-            return
-        read = any(isinstance(n, Apply) and isinstance(n.base, Ident) and n.base.name in COLOUR_FUNCTIONS
-                   for p in self.files.all() for n in walk(p.function.body))
-        by_file: dict[str, list[Span]] = {}
-        for span in spans:
-            by_file.setdefault(span.file, []).append(span)
-        for file, found in by_file.items():
-            consequence = ("the transitions that read colours are reported above" if read else
-                           "nothing in the model reads colours (no tokenAnyColor, get_color ...), so no firing "
-                           "changes")
-            self.out.warnings.append(Diagnostic(
-                "warning", f"pnc keeps no token colours: transition.new_color is left out here "
-                f"(line{'s' if len(found) > 1 else ''} {', '.join(str(s.line) for s in found[:8])}); "
-                f"{consequence}", found[0]))
-
     def dropped(self, context: Context) -> None:
         by_file: dict[str, list[Span]] = {}
         for what, span in context.dropped:
@@ -537,6 +543,8 @@ def _fold(expr: Expr) -> Expr:
         return expr
     then, otherwise = _fold(expr.then), _fold(expr.otherwise)
     c = expr.condition
+    if then == otherwise or any(_is_bool(then, v) and _is_bool(otherwise, v) for v in (True, False)):
+        return then
     if _is_bool(then, True) and _is_bool(otherwise, False):
         return c
     if _is_bool(then, False) and _is_bool(otherwise, True):
@@ -547,8 +555,6 @@ def _fold(expr: Expr) -> Expr:
         return Binary("or", c, otherwise, span=expr.span)
     if _is_bool(then, False):
         return Binary("and", Unary("not", c, span=expr.span), otherwise, span=expr.span)
-    if then == otherwise:
-        return then
     return Conditional(c, then, otherwise, span=expr.span)
 
 

@@ -252,6 +252,13 @@ class Executor:
             arg.fields[name] = value
             if name == "new_color":
                 path.colours.append(span)
+                path.paint = _colour_names(self.constant(value, span, "transition.new_color"), span)
+            elif name == "override":
+                path.override = bool(self.truth(value, span).value) if isinstance(value, Const) else None
+                if path.override is None:
+                    raise Untranslatable("transition.override from a run-time value", span)
+            else:
+                path.handed = span
             return
         if name == "additional_cost":
             self.c.dropped.append(("transition.additional_cost (firing costs)", span))
@@ -568,6 +575,14 @@ class Executor:
         if isinstance(value.value, tuple):
             raise Untranslatable(f"{what}", span)
         return value.value
+
+
+def _colour_names(value, span: Span) -> tuple[str, ...]:
+    """transition.new_color's value: a string or a cell of strings (empty: no colour)."""
+    items = list(value.data) if isinstance(value, (Cell, NumArray)) else [value]
+    if not all(isinstance(c, str) for c in items):
+        raise Untranslatable("transition.new_color takes strings", span)
+    return tuple(dict.fromkeys(str(c) for c in items if c != ""))
 
 
 def _as_number(sym: Sym) -> Sym:

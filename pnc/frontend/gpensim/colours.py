@@ -1,0 +1,143 @@
+"""GPenSIM's token colours -> a pnc colour set (docs/gpensim.md, "Token colours").
+
+GPenSIM v10 (firing_start, consume_tokens, the token*Color selectors): a token
+carries a set of strings; a firing's output tokens all get `new_color` if
+`override`, else `new_color` united with the colours of every token it
+consumed; the selectors pick the oldest tokens with any / all / exactly /
+none of some colours.  pnc says the same with one record of bools, `Colors`,
+one field per colour the processors name:
+- every place that can hold a coloured token gets that type: the outputs of
+  a transition that paints (new_color) or takes from such a place, and the
+  places a selector reads (a fixed point over the net);
+- a transition with such an output place declares `output o;` (the union is
+  built in), and each path of its pre-processors that fires sets `o.<colour> =
+  true` for its new colours and, under override, `false` for the others;
+- a selector becomes `select tokN from p where ...` (pnc's select is FIFO: the
+  oldest first, as GPenSIM's loop over the token bank).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from pnc.errors import Span
+from pnc.frontend.gpensim.paths import Path, Selection, Untranslatable, identifier
+from pnc.model import BOOL, Assign, Binary, Expr, FieldDecl, Literal, Name, Select, TokenLiteral, Unary
+from pnc.frontend.syntax import unresolved_type
+from pnc.model import RecordDecl
+
+RECORD = "Colors"
+OUTPUT = "o"
+RESERVED = {"in", "out", "on", "start", "complete", "if", "then", "else", "and", "or", "not", "mod", "true", "false",
+            "now", "tokens", "select", "from", "where", "guard", "output", "warn", "fail"}
+
+
+@dataclass
+class ColourPlan:
+    fields: dict[str, str]                          # colour (GPenSIM's string) -> field of Colors
+    places: set[str]                                # places that can hold coloured tokens
+    outputs: set[str] = field(default_factory=set)  # transitions that declare `output o;`
+
+    def record(self, span: Span) -> RecordDecl:
+        return RecordDecl(RECORD, tuple(FieldDecl(f, unresolved_type("bool"), span) for f in self.fields.values()),
+                          span)
+
+    def colourless(self, span: Span) -> TokenLiteral:
+        """GPenSIM's initial tokens: no colour."""
+        return TokenLiteral(RECORD, tuple((f, Literal(False, span=span, type=BOOL)) for f in self.fields.values()),
+                            span=span)
+
+
+def plan_colours(paths: dict[str, list[Path]], inputs: dict[str, set[str]],
+                 outputs: dict[str, set[str]]) -> ColourPlan | None:
+    """`paths`: the firing paths of each transition's pre-processors.  None: no colours."""
+    names = [c for ps in paths.values() for p in ps for c in (p.paint or ())]
+    names += [c for ps in paths.values() for p in ps for s in p.selections for c in s.colours]
+    selected = {s.place for ps in paths.values() for p in ps for s in p.selections}
+    painting = {t for t, ps in paths.items() if any(p.paint for p in ps)}
+    if not names and not selected:
+        return None
+    coloured = set(selected)
+    grown = True
+    while grown:
+        grown = False
+        for t, out in outputs.items():
+            if (t in painting or inputs.get(t, set()) & coloured) and not out <= coloured:
+                coloured |= out
+                grown = True
+    plan = ColourPlan(_fields(names), coloured)
+    plan.outputs = {t for t, out in outputs.items() if out & coloured}
+    return plan
+
+
+def _fields(colours: list[str]) -> dict[str, str]:
+    fields: dict[str, str] = {}
+    for colour in dict.fromkeys(colours):
+        name = identifier(colour)
+        name = "c_" + name if name in RESERVED else name
+        while name in fields.values():
+            name += "_"
+        fields[colour] = name
+    return fields
+
+
+def selections_of(firing: list[Path], transition: str) -> list[Selection]:
+    """The selections every firing path makes (pnc's selects hold on every start)."""
+    if not firing:
+        return []
+    first = firing[0].selections
+    for path in firing:
+        if len(path.selections) != len(first) or not all(a.same_as(b) for a, b in zip(path.selections, first,
+                                                                                      strict=True)):
+            span = (path.selections or first)[0].span
+            raise Untranslatable(f"the colour selections of '{transition}' differ between the ways it fires "
+                                 "(pnc's selects hold on every start)", span)
+        if path.selections and path.handed is None:
+            raise Untranslatable(f"the token {path.selections[0].kind} found is not given to "
+                                 "transition.selected_tokens: GPenSIM would take the newest token instead",
+                                 path.selections[0].span)
+    return list(first)
+
+
+def select_of(selection: Selection, plan: ColourPlan) -> Select:
+    span = selection.span
+    field_of = {c: Name(f"{selection.var}.{plan.fields[c]}", span=span) for c in plan.fields}
+    named = [field_of[c] for c in selection.colours]
+    others = [field_of[c] for c in plan.fields if c not in selection.colours]
+
+    def all_of(exprs: list[Expr]) -> Expr:
+        return _fold("and", exprs, True, span)
+
+    def any_of(exprs: list[Expr]) -> Expr:
+        return _fold("or", exprs, False, span)
+
+    def negated(exprs: list[Expr]) -> list[Expr]:
+        return [Unary("not", e, span=span) for e in exprs]
+
+    exactly = all_of(named + negated(others))
+    where = {
+        "tokenAnyColor": lambda: any_of(named), "tokenAllColor": lambda: all_of(named),
+        "tokenEXColor": lambda: exactly, "tokenWOAnyColor": lambda: all_of(negated(named)),
+        "tokenWOAllColor": lambda: Unary("not", all_of(named), span=span),
+        "tokenWOEXColor": lambda: Unary("not", exactly, span=span),
+        "tokenColorless": lambda: all_of(negated(list(field_of.values()))),
+    }[selection.kind]()
+    return Select(selection.var, selection.place, where, span)
+
+
+def painting(path: Path, plan: ColourPlan, span: Span) -> tuple:
+    """`o.<colour> = ...` for a firing path: its new colours true; under override, the others false."""
+    if path.paint is None and not path.override:
+        return ()
+    new = set(path.paint or ())
+    return tuple(Assign(f"{OUTPUT}.{name}", Literal(colour in new, span=span, type=BOOL), span=span)
+                 for colour, name in plan.fields.items() if colour in new or path.override)
+
+
+def _fold(op: str, exprs: list[Expr], empty: bool, span: Span) -> Expr:
+    if not exprs:
+        return Literal(empty, span=span, type=BOOL)
+    result = exprs[0]
+    for e in exprs[1:]:
+        result = Binary(op, result, e, span=span)
+    return result
