@@ -200,3 +200,17 @@ def test_data_files_next_to_the_model_are_read(tmp_path):
     main = ("global global_info\njobs = dlmread('jobs.txt');\nn = 0;\nfor i = 1:size(jobs)\n  n = n + jobs(i, 1);\nend\n"
             "pns = pnstruct('net_pdf');\ndyn.m0 = {'p1', n};\npni = initialdynamics(pns, dyn);\n")
     assert model_of(tmp_path, main).model.dynamics.m0 == (("p1", 5),)
+
+
+def test_tables_with_names_are_read_from_a_row_and_a_column_and_by_format(tmp_path):
+    """dlmread(file, '\\t', R1, C1) skips a column of names; textread reads it by a format."""
+    (tmp_path / "times.txt").write_text("Egersund\t0457\t-1\nHellvik\t0503\t12\n")
+    (tmp_path / "stations.txt").write_text("Egersund 2 30\nHellvik 1 45\n")
+    main = ("global global_info\ntimes = dlmread('times.txt', '\\t', 0, 1);\n"
+            "[names, tracks, ft] = textread('stations.txt', '%s %d %d');\n"
+            "pns = pnstruct('net_pdf');\n"
+            "dyn.m0 = {'p1', times(2, 1) - 500 + tracks(1), strjoin([names(2), {'2'}], ''), times(2, 2) + ft(2) - 45};\n"
+            "pni = initialdynamics(pns, dyn);\n")
+    defs = DEF.replace("{'p1', 'p2'}", "{'p1', 'Hellvik2'}").replace("'t1', 'p2'", "'t1', 'Hellvik2'") \
+        .replace("'p2', 't2'", "'Hellvik2', 't2'")
+    assert dict(model_of(tmp_path, main, defs).model.dynamics.m0) == {"p1": 5, "Hellvik2": 12}

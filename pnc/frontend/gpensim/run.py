@@ -11,6 +11,7 @@ looked for.  A DEF file given alone runs with an empty `global_info`.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -56,7 +57,7 @@ class _GPenSIMHooks:
         return {"pnstruct": self.pnstruct, "initialdynamics": self.initialdynamics, "gpensim": self.gpensim,
                 "addpath": self.addpath, "genpath": self.genpath, "rmpath": lambda i, a, s: NumArray(0, 0, ()),
                 "exist": self.exist, "cd": self.cd, "dlmread": self.read_numbers, "csvread": self.read_numbers,
-                "readmatrix": self.read_numbers, "load": self.read_numbers}
+                "readmatrix": self.read_numbers, "load": self.read_numbers, "textread": self.read_columns}
 
     def pnstruct(self, interp: Interpreter, args: list[Value], span: Span) -> Value:
         if self.result.pnstruct_at is not None:
@@ -125,21 +126,25 @@ class _GPenSIMHooks:
         return 2.0 if self.project.find(args[0]) is not None else 0.0
 
     def read_numbers(self, interp: Interpreter, args: list[Value], span: Span) -> Value:
-        """`dlmread('jobs.txt')`, `csvread(...)`, `load('x.txt')`: a numeric text file next to the model."""
+        """`dlmread('jobs.txt')`, `csvread(...)`, `load('x.txt')`: a numeric text file next to the model.
+        `dlmread(file, delimiter, R1, C1)` / `csvread(file, R1, C1)`: the numbers from row R1 and
+        column C1 on (0-based, as MATLAB counts them there), so a first column of names is skipped."""
         if not args or not isinstance(args[0], str):
             raise EvalError("reading a data file needs its name", span)
-        path = self.project.root / str(args[0]).replace("\\", "/")
-        try:
-            text = path.read_text(encoding="utf-8", errors="replace")
-        except OSError:
-            raise EvalError(f"there is no data file '{args[0]}' in the model's folder", span) from None
+        text = self.data_file(str(args[0]), span)
+        rest = list(args[1:])
+        delimiter = _delimiter(rest.pop(0), span) if rest and isinstance(rest[0], str) else None
+        if len(rest) not in (0, 2) or not all(isinstance(v, float) and v == int(v) and v >= 0 for v in rest):
+            raise EvalError("pnc reads a data file whole or from a row and a column (R1, C1)", span)
+        first_row, first_column = (int(rest[0]), int(rest[1])) if rest else (0, 0)
         rows = []
-        for line in text.splitlines():
+        for line in text.splitlines()[first_row:]:
             line = line.split("%")[0].strip()
             if not line:
                 continue
+            fields = line.split(delimiter) if delimiter else line.replace(",", " ").replace(";", " ").split()
             try:
-                rows.append([float(x) for x in line.replace(",", " ").replace(";", " ").split()])
+                rows.append([float(x) if x.strip() else 0.0 for x in fields[first_column:]])
             except ValueError:
                 raise EvalError(f"'{args[0]}' is not a file of numbers (line: {line[:40]!r})", span) from None
         width = max((len(r) for r in rows), default=0)
@@ -148,9 +153,53 @@ class _GPenSIMHooks:
             return data[0]
         return NumArray(len(rows), width, data)
 
+    def read_columns(self, interp: Interpreter, args: list[Value], span: Span) -> list[Value]:
+        """`[names, a, b] = textread('stations.txt', '%s %d %d')`: one column per conversion of the
+        format (%s a cell of strings, %d %f %u %n numbers, %*... skipped), whitespace between fields;
+        options 'headerlines', n and 'delimiter', d."""
+        if len(args) < 2 or not isinstance(args[0], str) or not isinstance(args[1], str):
+            raise EvalError("textread takes a file name and a format", span)
+        options = dict(zip(args[2::2], args[3::2], strict=False))
+        if len(args) % 2 or any(k not in ("headerlines", "delimiter") for k in options):
+            raise EvalError("pnc reads textread's 'headerlines' and 'delimiter' options only", span)
+        conversions = re.findall(r"%(\*?)\d*(?:\.\d+)?([sdfunq])", args[1])
+        if not conversions:
+            raise EvalError(f"textread's format {args[1]!r} has no conversion pnc reads", span)
+        delimiter = _delimiter(str(options["delimiter"]), span) if "delimiter" in options else None
+        lines = self.data_file(args[0], span).splitlines()[int(options.get("headerlines", 0)):]
+        fields = [f for line in lines for f in (line.split(delimiter) if delimiter else line.split())]
+        columns: list[list] = [[] for _ in conversions]
+        for k, text in enumerate(fields):
+            _, kind = conversions[k % len(conversions)]
+            try:
+                columns[k % len(conversions)].append(text if kind in "sq" else float(text))
+            except ValueError:
+                raise EvalError(f"textread: {text!r} in '{args[0]}' is not a number", span) from None
+        out: list[Value] = []
+        for (skip, kind), values in zip(conversions, columns, strict=True):
+            if not skip:
+                out.append(Cell(len(values), 1, tuple(values)) if kind in "sq" else
+                           NumArray(len(values), 1, tuple(values)))
+        return out
+
+    def data_file(self, name: str, span: Span) -> str:
+        path = self.project.root / name.replace("\\", "/")
+        try:
+            return path.read_text(encoding="utf-8", errors="replace")
+        except OSError:
+            raise EvalError(f"there is no data file '{name}' in the model's folder", span) from None
+
     def cd(self, interp: Interpreter, args: list[Value], span: Span) -> Value:
         interp.warn("cd: pnc reads files relative to the main file's folder and ignores cd", span)
         return NumArray(0, 0, ())
+
+
+def _delimiter(text: str, span: Span) -> str | None:
+    """dlmread's delimiter: MATLAB's escapes (`'\\t'`) mean what they say; whitespace splits on runs."""
+    value = text.replace("\\t", "\t").replace("\\n", "\n")
+    if not value:
+        raise EvalError("an empty delimiter", span)
+    return None if value.isspace() and value != "\t" else value
 
 
 def run_def_function(interp: Interpreter, mfile: MFile, path: Path, called_at: Span) -> DefFile:

@@ -243,6 +243,14 @@ def _strsplit(args: list[Value], span: Span) -> Value:
     return Cell.row(text.split(separator))
 
 
+def _strjoin(args: list[Value], span: Span) -> Value:
+    """`strjoin({'a', 'b'}, '-')`: the strings of a cell joined (a space between by default)."""
+    if not args or not isinstance(args[0], Cell):
+        raise EvalError("strjoin takes a cell of strings", span)
+    separator = _text(args[1], span) if len(args) > 1 else " "
+    return separator.join(_text(v, span) for v in args[0].data)
+
+
 def _strfind(args: list[Value], span: Span) -> Value:
     text, pattern = _text(args[0], span), _text(args[1], span)
     found = [float(i + 1) for i in range(len(text)) if pattern and text.startswith(pattern, i)]
@@ -300,7 +308,7 @@ FUNCTIONS = {
     "strcmp": _compare_strings(False), "strcmpi": _compare_strings(True),
     "isequal": lambda args, span: args[0] == args[1],
     "upper": _upper_lower(str.upper), "lower": _upper_lower(str.lower), "strtrim": _upper_lower(str.strip),
-    "ismember": _ismember, "logical": _logical, "char": _char, "strsplit": _strsplit,
+    "ismember": _ismember, "logical": _logical, "char": _char, "strsplit": _strsplit, "strjoin": _strjoin,
     "str2double": _str2double, "str2num": _str2double,
     "strfind": _strfind,
     "contains": lambda args, span: _text(args[1], span) in _text(args[0], span),

@@ -386,8 +386,9 @@ class Interpreter:
         return values
 
     def call(self, name: str, args: list[Value], span: Span, workspace: Workspace, nargout: int) -> list[Value]:
-        if name in self.hooks:
-            return [self.hooks[name](self, args, span)]
+        if name in self.hooks:  # a hook returns one value, or a list of them (several outputs)
+            value = self.hooks[name](self, args, span)
+            return value if isinstance(value, list) else [value]
         local = workspace.file.function(name) if workspace.file else None
         if local is not None:
             return self.call_function(local, workspace.file, args, span, nargout)
