@@ -271,3 +271,13 @@ def _items(folder):
     from pnc.frontend.gpensim import read_gpensim
     files, _, _, _ = read_gpensim(folder)
     return files[0].items
+
+
+def test_progress_bars_and_fields_gpensim_never_reads_are_left_out_by_name(tmp_path):
+    result = model_with(tmp_path, tA_pre="function [fire, transition] = tA_pre(transition)\n"
+                        "h = waitbar(0.5, 'running');\ntransition.selected_token = 1;\n"
+                        "fire = ntokens('pIn') > 1;\n")
+    assert print_model(result.model).count("guard (tokens(pIn) > 1);") == 1 and reports(result) == []
+    (field,) = [w.message for w in result.warnings if "selected_token " in w.message]
+    assert "GPenSIM never reads it back" in field
+    assert any("printing statement" in w.message for w in result.warnings)

@@ -139,8 +139,9 @@ def request_sr(executor, args: list, span: Span, path: Path):
 def request(executor, args: list, span: Span, path: Path):
     """GPenSIM v10's `request({'R', n, ...})` reserves like requestSR (resource_request_one_res)."""
     if len(args) != 1:
-        raise Untranslatable("request with other than one argument (GPenSIM v10's request takes the "
-                             "{'resource', instances} list; it returns false for two arguments)", span)
+        raise Untranslatable("request with other than one argument: GPenSIM 10 stops here ('request: function "
+                             "called with too many inputs'); its request takes only the {'resource', instances} "
+                             "list (request(transition.name, {...}) is an older GPenSIM's form)", span)
     return request_sr(executor, args, span, path)
 
 

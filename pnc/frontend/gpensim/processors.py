@@ -482,7 +482,10 @@ class _Translator:
 
     def dropped(self, context: Context) -> None:
         by_file: dict[str, list[Span]] = {}
-        for what, span in context.dropped:
+        for what, span in dict.fromkeys(context.dropped):
+            if what.startswith("transition."):  # not printing: named one by one
+                self.warn(what, span)
+                continue
             by_file.setdefault(span.file, []).append(span)
         for file, spans in by_file.items():
             lines = sorted({s.line for s in spans})

@@ -260,10 +260,11 @@ class Executor:
             else:
                 path.handed = span
             return
-        if name == "additional_cost":
-            self.c.dropped.append(("transition.additional_cost (firing costs)", span))
-            return
-        raise Untranslatable(f"transition.{name} is not a field GPenSIM reads back", span)
+        # GPenSIM reads back only the fields above; the others change nothing after the processor
+        arg.fields[name] = value
+        self.c.dropped.append((f"transition.{name} is left out: " + (
+            "pnc keeps no firing costs" if name == "additional_cost" else
+            "GPenSIM never reads it back, so it changes nothing"), span))
 
     def expression_statement(self, node: ExprStmt, path: Path) -> None:
         expr = node.expr

@@ -28,6 +28,7 @@ OUTPUT = frozenset({
     "set", "bar", "stairs", "scatter", "histogram", "hist", "pie", "text", "annotation", "colorbar", "view",
     "colormap", "xlim", "ylim", "clf", "savefig", "saveas", "print", "movegui", "shg", "commandwindow",
     "assert", "keyboard", "dbstop", "profile", "occupancy", "extractp", "extractt", "plot_gpensim",
+    "waitbar", "msgbox", "uiwait",
 })
 
 
