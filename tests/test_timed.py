@@ -6,11 +6,14 @@ timed semantics holds in every marking of the run."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
-from pnc.analysis.analyse import analyse_model, proven_bounds
+from pnc.analysis.analyse import analyse_model, proven_bounds, skeleton
+from pnc.analysis.reachability import explore
 from pnc.analysis.timed import required_split, split_net
 from pnc.frontend.load import load_text
 from pnc.model import Arc, Dynamics, Model, Place, Transition
@@ -145,3 +148,84 @@ def test_a_read_arc_in_flight_counts_in_the_inhibitor_rule():
     assert inhibitor_bounds(net)[net.index_of_place("p0")] == 2
     (result,) = analyse_model(model).results
     assert result.bounds["p0"] >= 2 and proven_bounds(model)["p0"] >= 2
+
+
+def split_states(split, model: Model, run) -> list[tuple[int, ...]]:
+    """The split-net marking after each start and completion of the run: the
+    original places get an unsplit transition's outputs at its start (the
+    atomic view), a split one's at its completion; `t:busy` while it fires."""
+    net, order = split.original, split.split
+    marking = np.concatenate([net.m0, np.tile([1, 0], len(order))]).astype(np.int64)
+    slot = {t: len(net.places) + 2 * i for i, t in enumerate(order)}
+    states = [tuple(marking)]
+    for event in run.events:
+        if event.kind not in ("start", "complete"):
+            continue
+        t = net.index_of_transition(event.transition)
+        n = len(net.places)
+        if event.kind == "start":
+            marking[:n] -= net.pre[t]
+            if t in slot:
+                marking[slot[t]: slot[t] + 2] = (0, 1)
+            else:
+                marking[:n] += net.post[t]
+        elif t in slot:
+            marking[:n] += net.post[t]
+            marking[slot[t]: slot[t] + 2] = (1, 0)
+        states.append(tuple(marking))
+    return states
+
+
+@settings(max_examples=120, deadline=None)
+@given(timed_nets(), st.sampled_from(["pnc", "gpensim"]), st.integers(1, 3))
+@example(load_text(INHIBITED, "inhibited.pn").model, "pnc", 1)
+@example(load_text(INHIBITED, "inhibited.pn").model, "gpensim", 2)
+def test_every_timed_run_is_a_run_of_the_split_net(model, semantics, delta_time):
+    """The theorem behind the timed verdicts (docs/analysis.md): a timed run,
+    under pnc's rules or GPenSIM's (whose clock steps of delta_time let a
+    completion fall anywhere in [t, t + delta_time]), only visits markings of
+    the split net; with no transition to split, of the atomic graph."""
+    model = replace(model, dynamics=replace(model.dynamics, semantics=semantics, delta_time=delta_time))
+    base = skeleton(model)
+    split = split_net(base, required_split(base))
+    space = explore(split.net, max_states=20_000, record_graph=False)
+    assume(space.complete)
+    reachable = {tuple(int(v) for v in m) for m in space.markings(np.arange(space.n_states))}
+    run = simulate(model)
+    assume(not run.reason.startswith("error"))
+    for state in split_states(split, model, run):
+        assert state in reachable
+
+
+# A transition inhibited only by what it produces itself (a dispatcher that
+# stops at its buffer's length, the capacity feeder) cannot start again while
+# its deposit is in flight: the atomic graph covers it, nothing is split.
+DISPATCHER = """
+module m { places pIn, pBuffer; transitions tDispatch, tServe;
+           arcs { pIn -> tDispatch -> pBuffer -> tServe; }
+           inhibitors { pBuffer -o tDispatch * 2; } }
+dynamics { m0 = { pIn: 5 }; ft = { tDispatch: 1, tServe: 3 }; stop_at = 30; }
+"""
+
+
+def test_a_transition_inhibited_by_its_own_output_is_not_split():
+    model = load_text(DISPATCHER, "dispatcher.pn").model
+    assert required_split(net_of(model)) == set()
+    (result,) = analyse_model(model).results
+    assert result.timed is None and result.bounds["pBuffer"] == 2
+    assert result.semantics["deadlock_free"] == ["untimed"]  # it deadlocks once pIn is used up
+    assert result.semantics["bounds"] == ["untimed", "timed"]
+    assert max(int(m[1]) for m in markings_of_run(model, simulate(model))) <= 2
+
+
+def test_the_composed_humanoid_needs_no_split_net():
+    """Its inhibitor arcs are the dispatchers' own buffer limits and the
+    environment's queue capacity, so its timed verdicts are the atomic ones."""
+    from pnc.analysis.analyse import close_model
+    from pnc.frontend.load import load
+
+    from conftest import REPO
+
+    model = load(REPO / "models" / "humanoid").model
+    closed = close_model(model)[0]
+    assert required_split(skeleton(closed)) == set()

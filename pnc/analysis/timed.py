@@ -18,9 +18,12 @@ run of the split net up to the deposits of the unsplit transitions in
 flight, which the split net has already made: its marking M' covers the
 timed marking M (M' >= M), with equality on every place that only split
 transitions produce into.  So, with `split` = `required_split(net)` (every
-transition producing into a place that some inhibitor arc reads):
-- every enabling test sees in M' what the timed run sees, so the split net
-  can follow the timed run step by step;
+transition producing into a place that an inhibitor arc of another
+transition reads):
+- every enabling test sees in M' what the timed run sees (where M' > M on
+  a place p that inhibits u, the deposit in flight is u's own, and u cannot
+  start while it is busy), so the split net can follow the timed run step
+  by step;
 - its bounds bound every timed run (upper bounds, not exact: the firing
   times may never let the worst case happen);
 - a dead marking of a timed run (nothing in flight, nothing can start) is a
@@ -60,9 +63,16 @@ class SplitNet:
 
 
 def required_split(net: Net) -> set[int]:
-    """Transitions whose deposits an inhibitor arc can miss while they are in flight."""
-    inhibiting = net.inhibit.any(axis=0)
-    return {int(t) for t in np.flatnonzero((net.post[:, inhibiting] > 0).any(axis=1))}
+    """Transitions whose deposits an inhibitor arc can miss while they are in
+    flight: t produces into a place p that inhibits some *other* transition.
+    p's inhibitor arcs on t itself cannot miss t's deposit: t does not start
+    again before that firing completes (the capacity feeder `env>p`, a
+    dispatcher that stops at its buffer's length)."""
+    split: set[int] = set()
+    for p in np.flatnonzero(net.inhibit.any(axis=0)):
+        readers = set(np.flatnonzero(net.inhibit[:, p]).tolist())
+        split |= {t for t in np.flatnonzero(net.post[:, p]).tolist() if readers - {t}}
+    return split
 
 
 def property_split(net: Net, compiled: CompiledFormula) -> set[int]:
