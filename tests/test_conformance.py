@@ -21,6 +21,7 @@ from pnc.model.net import net_of
 from pnc.frontend.pnml import read_pnml
 from pnc.analysis.engines import replay
 from pnc.analysis.reachability import explore
+from pnc.model import Model
 
 from conftest import MCC
 
@@ -40,12 +41,12 @@ def test_the_conformance_folder_is_there():
 EXAMINATIONS = {"RC": "ReachabilityCardinality", "RF": "ReachabilityFireability", "UB": "UpperBounds"}
 
 
-def mcc_formulas(model, name: str):
+def mcc_formulas(model, name: str, folder=MCC):
     """The net's 48 properties and the published answer of each."""
     properties, answers = [], {}
     for short, examination in EXAMINATIONS.items():
-        properties += read_properties(MCC / "properties" / name / f"{examination}.xml", model)
-        for line in (MCC / "oracles" / f"{name}-{short}.out").read_text().splitlines():
+        properties += read_properties(folder / "properties" / name / f"{examination}.xml", model)
+        for line in (folder / "oracles" / f"{name}-{short}.out").read_text().splitlines():
             if line.startswith("FORMULA "):
                 _, ident, value, *_ = line.split()
                 answers[ident] = value == "TRUE" if value in ("TRUE", "FALSE") else int(value)
@@ -127,3 +128,29 @@ def test_decision_diagrams_match_the_oracle_beyond_explicit_reach(path):
 
 def test_the_large_nets_are_there():
     assert len(LARGE) == 7 and all(p.stem in INDEX for p in LARGE)
+
+
+# The four of them the symbolic engine answers fastest (bench/properties.py --large runs all seven).
+LARGE_FORMULAS = ["FMS-PT-00010", "Eratosthenes-PT-050", "JoinFreeModules-PT-0005", "Kanban-PT-00010"]
+
+
+@pytest.mark.parametrize("name", LARGE_FORMULAS)
+def test_formulas_beyond_explicit_reach_match_the_oracle(name):
+    """--properties-only under --engine auto: what the explicit probe leaves
+    open, one symbolic reachable set answers (about 1e9 to 1e10 markings)."""
+    model = read_pnml(MCC / "large" / f"{name}.pnml")
+    properties, answers = mcc_formulas(model, name, MCC / "large")
+    model = Model(**{**model.__dict__, "properties": tuple(properties)})
+    (result,) = analyse_model(model, properties_only=True).results
+    assert {r.id: r.value for r in result.properties} == answers
+    assert "symbolic" in {r.method for r in result.properties}
+
+
+def test_a_small_budget_leaves_formulas_unknown_with_a_reason_and_answers_the_rest_right():
+    model = read_pnml(MCC / "Kanban-PT-00005.pnml")
+    properties, answers = mcc_formulas(model, "Kanban-PT-00005")
+    model = Model(**{**model.__dict__, "properties": tuple(properties)})
+    (result,) = analyse_model(model, properties_only=True, engine="explicit", max_states=1_000).results
+    unknown = [r for r in result.properties if r.value is None]
+    assert unknown and all("--max-states" in r.reason for r in unknown)
+    assert all(r.value == answers[r.id] for r in result.properties if r.value is not None)

@@ -5,11 +5,15 @@ witnesses (a shortest prefix and a short pumping loop)."""
 from __future__ import annotations
 
 
+import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from pnc.analysis.analyse import analyse_model
 from pnc.cli import main
 from pnc.frontend.load import load_text
+from pnc.model import Arc, Dynamics, Model, Place, Transition
 from pnc.model.net import net_of
 
 # b grows without bound; three b make `stop` possible, which ends everything.
@@ -107,3 +111,52 @@ def test_require_rejects_unknown_scopes_and_names(tmp_path, capsys, require, mes
     path.write_text(PRODUCER_CONSUMER)
     assert main(["analyse", str(path), "--require", require, "--no-progress"]) == 2
     assert message in capsys.readouterr().err
+
+
+@st.composite
+def growing_nets(draw):
+    """Small P/T nets (weights, no inhibitors) that often pump some place."""
+    n_p, n_t = draw(st.integers(2, 4)), draw(st.integers(1, 4))
+    places, transitions = [Place(f"p{i}") for i in range(n_p)], [Transition(f"t{i}") for i in range(n_t)]
+    arcs = []
+    for t in transitions:
+        for p in places:
+            kind = draw(st.sampled_from(["", "", "in", "out", "out"]))
+            if kind:
+                weight = draw(st.integers(1, 2))
+                arcs.append(Arc(p.name, t.name, weight) if kind == "in" else Arc(t.name, p.name, weight))
+    m0 = tuple((p.name, v) for p in places if (v := draw(st.integers(0, 2))))
+    return Model("grow", (), tuple(places), tuple(transitions), tuple(arcs), dynamics=Dynamics(m0=m0))
+
+
+def shortest_distance(net, target: np.ndarray, limit: int) -> int | None:
+    """Breadth-first over the net from m0: the fewest firings that reach `target` (up to `limit`)."""
+    level, seen = [net.m0.copy()], {tuple(net.m0)}
+    for depth in range(limit + 1):
+        if any((m == target).all() for m in level):
+            return depth
+        following = []
+        for m in level:
+            for t in np.flatnonzero(net.enabled(m)):
+                after = net.fire(m, int(t))
+                if tuple(after) not in seen:
+                    seen.add(tuple(after))
+                    following.append(after)
+        level = following
+    return None
+
+
+@settings(max_examples=80, deadline=None)
+@given(growing_nets())
+def test_every_omega_witness_pumps_its_place_after_a_shortest_prefix(model):
+    (result,) = analyse_model(model, max_states=5_000).results
+    net = net_of(model)
+    for place, witness in (result.pumping or {}).items():
+        if witness["pump_first"]:
+            continue  # Karp-Miller's: it pumps once those places have been pumped
+        p = net.index_of_place(place)
+        start = replay(net, witness["prefix"])
+        assert witness["loop"]
+        after = [replay(net, witness["prefix"] + witness["loop"] * k) for k in (1, 2, 3)]
+        assert (after[0] >= start).all() and after[2][p] > after[1][p] > after[0][p] > start[p]
+        assert shortest_distance(net, start, len(witness["prefix"])) == len(witness["prefix"])

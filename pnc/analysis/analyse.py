@@ -30,7 +30,7 @@ from pnc.model.interface import flows, input_places
 from pnc.model.net import Net, net_of
 from pnc.analysis import engines
 from pnc.analysis.progress import progress_for
-from pnc.analysis.properties import PropertyObserver, check_after, engine_answer, timed_answer
+from pnc.analysis.properties import answer_properties, check_after, timed_answer
 from pnc.analysis.reachability import StateSpace, explore
 from pnc.analysis.results import Deadlock, Report, ScopeResult
 from pnc.analysis.timed import check_timed, required_split, split_net, timed_split
@@ -220,16 +220,11 @@ def _properties_scope(scope, model, net, properties, structure, environment, clo
     """--properties-only: one explicit exploration, stopped once every property
     is decided; what it leaves open goes to the chosen engine."""
     inv_bounds, invariants = structure
-    observer = PropertyObserver(net, properties, inv_bounds, invariants=invariants)
-    seed = np.array([b if b is not None else 1 for b in inv_bounds], np.int64)
-    space = explore(net, bounds=seed, record_graph=False, observer=observer if observer.open else lambda *_: True,
-                    max_states=budget.max_states, max_memory_mib=budget.max_memory_mib, progress=report)
-    results = observer.results(space)
-    if engine != "explicit" and not space.complete:
-        results = [engine_answer(p, net, budget, engine, report) if r.value is None else r
-                   for p, r in zip(properties, results)]
-    return ScopeResult(scope, model.name, len(net.places), len(net.transitions), space.complete,
-                       space.stop_reason, round(space.seconds, 3), explored_states=space.n_states,
+    results, space = answer_properties(net, properties, inv_bounds, invariants, budget, engine, report)
+    complete = space is not None and space.complete
+    return ScopeResult(scope, model.name, len(net.places), len(net.transitions), complete,
+                       None if space is None else space.stop_reason, round(getattr(space, "seconds", 0.0), 3),
+                       explored_states=0 if space is None else space.n_states,
                        environment=list(environment), closure=list(closure),
                        properties=results, properties_only=True)
 
@@ -418,7 +413,7 @@ def _unbounded_facts(net: Net, space: StateSpace, own: list[int], inv_bounds, ma
     facts = _bounds_facts(net, bounds, omega, exact=cover.complete)
     if not cover.complete:
         facts["bounds"] = {net.places[p]: ("omega" if p in omega else None) for p in range(len(net.places))}
-    facts.update(pumping={net.places[p]: _pump(net, pump) for p, pump in sorted(cover.pumps.items())},
+    facts.update(pumping={net.places[p]: _pump(net, p, pump) for p, pump in sorted(cover.pumps.items())},
                  covering_witness=witness,
                  coverability_nodes=cover.nodes, coverability_complete=cover.complete,
                  reversible=None)
@@ -435,8 +430,8 @@ def _unbounded_facts(net: Net, space: StateSpace, own: list[int], inv_bounds, ma
     return facts
 
 
-def _pump(net: Net, pump) -> dict:
-    loop = list(pump.loop) if pump.needs else shorten_loop(net, list(pump.prefix), list(pump.loop))
+def _pump(net: Net, place: int, pump) -> dict:
+    loop = list(pump.loop) if pump.needs else shorten_loop(net, list(pump.prefix), list(pump.loop), [place])
     return {"prefix": [net.transitions[t] for t in pump.prefix], "loop": [net.transitions[t] for t in loop],
             "pump_first": [net.places[q] for q in pump.needs]}
 

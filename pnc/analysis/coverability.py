@@ -137,7 +137,8 @@ def _accelerate(successor: list[int], node: int, t: int, markings, parent, via, 
             if grown:
                 prefix = _path(ancestor, parent, via)
                 loop = _path(node, parent, via)[len(prefix):] + [t]
-                needs = tuple(q for q, e in enumerate(earlier) if e == OMEGA)
+                # ω at the ancestor, or made ω on the way down to this node: the loop may take from them
+                needs = tuple(q for q, s in enumerate(successor) if s == OMEGA)
                 loops_out.append(tuple(loop))
                 for p in grown:
                     pumps.setdefault(p, Pump(tuple(prefix), tuple(loop), needs))

@@ -37,8 +37,8 @@ class Progress:
         engine = event.get("engine")
         if self.bar is None:
             total = event.get("max_states", self.max_states)
-            self.bar = tqdm(total=total, file=self.stream, desc=self._describe(phase, engine), unit=" states", unit_scale=True, leave=False,
-                            dynamic_ncols=True, mininterval=0.2,
+            self.bar = tqdm(total=total, file=self.stream, desc=self._describe(phase, engine), unit=" states",
+                            unit_scale=True, leave=False, dynamic_ncols=True, mininterval=0.2,
                             bar_format="{desc} |{bar:20}| {percentage:3.0f}% of --max-states{postfix} "
                                        "[{elapsed}, {rate_fmt}]")
         if phase != self.phase:

@@ -1,6 +1,6 @@
 """Checking properties (pnc.model.properties) on a flat net.
 
-Two methods, cheapest first; each answer says which one gave it:
+Three methods, cheapest first; each answer says which one gave it:
 1. **structural** (`structural`): per-place upper bounds that hold in every
    run (P-invariants, the inhibitor rule) bound every linear atom, so some
    formulas are decided without exploring: `AG φ` when φ holds on the whole
@@ -16,6 +16,10 @@ Two methods, cheapest first; each answer says which one gave it:
    when it stops early (--max-states, memory, an unbounded net) they are
    unknown, never guessed.  On an unbounded net a `bound` whose places the
    witnessed pumping loop raises is "omega".
+3. **symbolic** (`symbolic_answers`): what the explicit graph cannot hold,
+   one reachable set of the decision-diagram engine answers for all the
+   open properties at once; `answer_properties` (--properties-only) runs
+   the engines in the order of `--engine auto`.
 """
 
 from __future__ import annotations
@@ -339,8 +343,102 @@ def check_after(net: Net, properties: list[Property], bounds, invariants, found,
     results = observer.results(space, why)
     if found is None or found.engine not in ("symbolic", "por"):
         return results  # the explicit engine stored what it saw; `auto` already tried the others
+    if found.engine == "symbolic":
+        return symbolic_answers(net, properties, results, budget, progress)
     return [engine_answer(prop, net, budget, found.engine, progress) if result.value is None else result
             for prop, result in zip(properties, results)]
+
+
+def answer_properties(net: Net, properties: list[Property], bounds, invariants, budget, engine: str = "auto",
+                      progress=None) -> tuple[list[PropertyResult], object]:
+    """--properties-only: every property, each engine only for what the ones
+    before it left open, in the order of `--engine auto` (engines/__init__):
+    structural; the explicit search on a probe of AUTO_PROBE_STATES, stopped
+    once all are decided; the symbolic engine, one reachable set for all of
+    them (at most AUTO_SYMBOLIC_SECONDS unless the budget sets a time); the
+    explicit search with the whole budget; partial-order reduction per
+    EF/AG property.  `engine` other than auto: that one alone.  Returns the
+    answers and the last explicit StateSpace (None if none ran)."""
+    from dataclasses import replace
+
+    from pnc.analysis import engines
+    from pnc.analysis.reachability import explore
+
+    seed = np.array([b if b is not None else 1 for b in bounds], np.int64)
+
+    def explicit(limit: int, asked: list[Property]):
+        observer = PropertyObserver(net, asked, bounds, invariants=invariants)
+        space = explore(net, bounds=seed, record_graph=False, observer=observer if observer.open else lambda *_: True,
+                        max_states=limit, max_memory_mib=budget.max_memory_mib, progress=progress)
+        return observer.results(space), space
+
+    probe = budget.max_states if engine == "explicit" else min(budget.max_states, engines.AUTO_PROBE_STATES)
+    space = None
+    if engine in ("auto", "explicit"):
+        results, space = explicit(probe, properties)
+    else:
+        results = PropertyObserver(net, properties, bounds, invariants=invariants).results(None, "not explored")
+    if engine in ("auto", "symbolic") and _is_open(results):
+        symbolic = budget if engine == "symbolic" or budget.seconds else \
+            replace(budget, seconds=engines.AUTO_SYMBOLIC_SECONDS)
+        results = symbolic_answers(net, properties, results, symbolic, progress)
+    if engine == "auto" and _is_open(results) and budget.max_states > probe:
+        asked = [p for p, r in zip(properties, results) if r.value is None]
+        again, space = explicit(budget.max_states, asked)
+        answered = {r.id: r for r in again}
+        results = [answered.get(r.id, r) for r in results]
+    if engine in ("auto", "por") and _is_open(results):
+        results = [engine_answer(p, net, budget, "por", progress) if r.value is None and p.kind != "bound" else r
+                   for p, r in zip(properties, results)]
+    return results, space
+
+
+def _is_open(results) -> bool:
+    return any(r.value is None for r in results)
+
+
+def symbolic_answers(net: Net, properties: list[Property], results: list[PropertyResult], budget,
+                     progress=None) -> list[PropertyResult]:
+    """The properties `results` leaves open, decided by the symbolic engine
+    over one reachable set (engines.answer_all); what it cannot decide stays
+    open, with its reason."""
+    from pnc.analysis import engines
+    from pnc.analysis.formulas import Predicate
+    from pnc.errors import PncError
+
+    searched = [i for i, r in enumerate(results) if r.value is None and properties[i].kind != "bound"]
+    bounded = [i for i, r in enumerate(results) if r.value is None and properties[i].kind == "bound"]
+    if not searched and not bounded:
+        return results
+    try:
+        predicates = []
+        for i in searched:
+            predicate = Predicate(properties[i].formula, net)
+            predicates.append(predicate if properties[i].kind == "EF" else predicate.negated())
+        weights = [{p: 1 for p in dict.fromkeys(properties[i].places)} for i in bounded]
+        found, maxima = engines.answer_all(net, predicates, weights, budget, progress=progress)
+    except PncError as problem:  # e.g. the priority filter, which the symbolic engine does not encode
+        reason = problem.diagnostics[0].message
+        return [replace_reason(r, reason) if r.value is None else r for r in results]
+    answers = list(results)
+    for i, one in zip(searched, found):
+        prop = properties[i]
+        if one.found is None:
+            answers[i] = replace_reason(results[i], f"the symbolic engine stopped ({one.stop_reason})")
+            continue
+        value = one.found if prop.kind == "EF" else not one.found
+        witness = tuple(one.witness.trace) if one.found and one.witness is not None else None
+        answers[i] = _answer(prop, value, "symbolic", witness=witness)
+    for i, bound in zip(bounded, maxima):
+        answers[i] = _answer(properties[i], bound.value, "symbolic") if bound.value is not None else \
+            replace_reason(results[i], "the symbolic engine stopped")
+    return answers
+
+
+def replace_reason(result: PropertyResult, reason: str) -> PropertyResult:
+    from dataclasses import replace
+
+    return replace(result, reason=reason)
 
 
 def engine_answer(prop: Property, net: Net, budget, engine: str, progress=None) -> PropertyResult:

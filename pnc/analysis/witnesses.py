@@ -95,19 +95,25 @@ def repeatable(net: Net, loop, growth) -> bool:
     return not (inhibitors & (np.asarray(growth) > 0)[None, :]).any()
 
 
-def shorten_loop(net: Net, prefix: list[int], loop: list[int]) -> list[int]:
-    """`loop` with every firing dropped that it does not need (module docstring)."""
+def shorten_loop(net: Net, prefix: list[int], loop: list[int], pumping=None) -> list[int]:
+    """`loop` with every firing dropped that it does not need (module
+    docstring).  `pumping`: place ids that must still grow (the witness of
+    those places); by default some place the loop pumps."""
     start = _replay(net, [int(v) for v in net.m0], prefix)
     if start is None:
         return loop
     effect = np.asarray(net.incidence)[list(loop)].sum(axis=0)
     pumped = effect > 0
+    if pumping is not None:
+        pumped = np.zeros_like(pumped)
+        pumped[list(pumping)] = True
+    needed = np.all if pumping is not None else np.any
     kept = list(loop)
     i = 0
     while i < len(kept):
         candidate = kept[:i] + kept[i + 1:]
         change = np.asarray(net.incidence)[candidate].sum(axis=0) if candidate else np.zeros_like(effect)
-        if candidate and (change >= 0).all() and (change[pumped] > 0).any() and \
+        if candidate and (change >= 0).all() and needed(change[pumped] > 0) and \
                 _replay(net, start, candidate) is not None and repeatable(net, candidate, change):
             kept = candidate
         else:

@@ -49,6 +49,7 @@ __all__ = [
     "explore",
     "replay",
     "search",
+    "answer_all",
     "search_all",
     "upper_bound",
 ]
@@ -191,6 +192,17 @@ def search_all(net: Net, predicates, budget: Budget | None = None, *, progress=N
     if not _symbolic_applies(net):
         raise error("the symbolic engine does not encode the classical priority filter")
     return symbolic.search_all(net, predicates, budget or Budget(), progress=_callback(progress))
+
+
+def answer_all(net: Net, predicates, weights, budget: Budget | None = None, *,
+               progress=None) -> tuple[list[SearchResult], list[BoundResult]]:
+    """search_all for `predicates` and upper_bound for each of `weights`
+    ({place: weight}), with the symbolic engine, over one reachable set."""
+    from pnc.analysis.engines import symbolic
+
+    if not _symbolic_applies(net):
+        raise error("the symbolic engine does not encode the classical priority filter")
+    return symbolic.answer_all(net, predicates, weights, budget or Budget(), progress=_callback(progress))
 
 
 def upper_bound(net: Net, weights: dict[str, int], budget: Budget | None = None, engine: str = "auto") -> BoundResult:

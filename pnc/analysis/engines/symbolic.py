@@ -635,9 +635,22 @@ def upper_bound(net: Net, weights: dict[str, int], budget: Budget) -> BoundResul
 def search_all(net: Net, predicates, budget: Budget, *, progress=None) -> list[SearchResult]:
     """EF p for many predicates over one reachable set (one fixpoint for all):
     a predicate whose symbolic form cannot be built is answered None."""
-    started = time.perf_counter()
+    return answer_all(net, predicates, (), budget, progress=progress)[0]
 
-    def finish(found: _Search, reached, _hit) -> list[SearchResult]:
+
+def answer_all(net: Net, predicates, weights, budget: Budget, *,
+               progress=None) -> tuple[list[SearchResult], list[BoundResult]]:
+    """search_all's answers for `predicates`, and upper_bound's for each of
+    `weights` ({place: weight}), over one reachable set."""
+    started = time.perf_counter()
+    vectors = []
+    for weight in weights:
+        w = np.zeros(len(net.places), np.int64)
+        for place, c in weight.items():
+            w[net.index_of_place(place)] = c
+        vectors.append(w)
+
+    def finish(found: _Search, reached, _hit):
         atoms, answers = Atoms(found.enc), []
         explored = found.enc.count(reached)
         for predicate in predicates:
@@ -652,9 +665,11 @@ def search_all(net: Net, predicates, budget: Budget, *, progress=None) -> list[S
             else:
                 answers.append(SearchResult(True, _witness(net, found.trace_to(hit)), "symbolic", None, explored,
                                             True, "found", seconds))
-        return answers
+        maxima = [BoundResult(found.enc.max_weighted(reached, w), True, "symbolic", None, explored) for w in vectors]
+        return answers, maxima
 
     try:
         return _run(net, budget, None, progress, finish)
     except OutOfBudget as out:
-        return [SearchResult(None, None, "symbolic", None, 0, False, out.reason) for _ in predicates]
+        return ([SearchResult(None, None, "symbolic", None, 0, False, out.reason) for _ in predicates],
+                [BoundResult(None, False, "symbolic") for _ in vectors])
