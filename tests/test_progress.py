@@ -63,7 +63,7 @@ def test_a_terminal_gets_a_bar_with_the_share_of_max_states_and_the_phases():
 def test_the_phases_after_the_exploration_are_reported():
     events = []
     model = load_text("module m { places a, b; transitions t, u; arcs { a -> t -> b -> u -> a; } "
-                      "inhibitors { b -o t; } } dynamics { m0 = { a: 1 }; }", "m.pn").model
+                      "inhibitors { b -o u * 2; } } dynamics { m0 = { a: 1 }; }", "m.pn").model
     analyse_scope("model", model, progress=events.append)
     phases = [e["phase"] for e in events]
     assert phases[0] == "invariants" and "explore" in phases and "liveness" in phases
