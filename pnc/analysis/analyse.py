@@ -222,8 +222,13 @@ def _properties_scope(scope, model, net, properties, structure, environment, clo
     inv_bounds, invariants = structure
     results, space = answer_properties(net, properties, inv_bounds, invariants, budget, engine, report)
     complete = space is not None and space.complete
+    stop = None if space is None else space.stop_reason
+    if not complete and all(r.value is not None for r in results):
+        stop = "decided"  # by the explicit search, or by an engine after it (pnc.analysis.properties)
+    elif space is None:
+        stop = f"not explored explicitly (--engine {engine})"
     return ScopeResult(scope, model.name, len(net.places), len(net.transitions), complete,
-                       None if space is None else space.stop_reason, round(getattr(space, "seconds", 0.0), 3),
+                       stop, round(getattr(space, "seconds", 0.0), 3),
                        explored_states=0 if space is None else space.n_states,
                        environment=list(environment), closure=list(closure),
                        properties=results, properties_only=True)
