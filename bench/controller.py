@@ -1,4 +1,4 @@
-"""Events per second: reference simulator vs generated Python vs compiled C (gcc -O2).
+"""Events per second: reference simulator vs generated Python vs compiled C (gcc -O2), trace on and off.
 
     python bench/controller.py [--repeat-c N]
 
@@ -24,7 +24,7 @@ sys.path.insert(0, str(REPO / "tests"))
 
 from pnc.backends.c import c_token_spelling  # noqa: E402
 from pnc.model import Arc, Dynamics, Model, Place, Transition  # noqa: E402
-from pnc.pipeline import lowered, render_files, simulate  # noqa: E402
+from pnc.pipeline import lowered, reference_simulate, render_files  # noqa: E402
 from pnc.simulation.run import format_trace  # noqa: E402
 from randomnets import load_python_controller, python_trace  # noqa: E402
 
@@ -75,7 +75,7 @@ def time_reference(model, until, tokens):
 
     limits(model)  # the analyser's bounds, cached: the generated code has them built in
     start = time.perf_counter()
-    trace = format_trace(model, simulate(model, until=until, tokens=tokens))
+    trace = format_trace(model, reference_simulate(model, until=until, tokens=tokens))
     return trace, time.perf_counter() - start
 
 
@@ -115,10 +115,14 @@ int main(int argc, char **argv) {
         out = (r == 0) ? stdout : NULL;   /* run 0 prints the trace; the timed runs only count lines */
         if (r == 1) start = clock();
         ctl_init(&s);
+#if PNC_TRACE
         ctl_set_trace(&s, emit, NULL);
+#endif
 %PUSHES%
         (void)ctl_run_until(&s, until);
+#if PNC_TRACE
         ctl_finish(&s, until);
+#endif
     }
     fprintf(stderr, "%.6f\\n", (double)(clock() - start) / CLOCKS_PER_SEC / repeat);
     return 0;
@@ -137,11 +141,15 @@ def time_c(model, until, tokens, directory: Path, repeat: int):
                           f"(void){spelling.push_function}(&s, &t{k}); }}")
     source = directory / "bench.c"
     source.write_text(C_BENCH.replace("%PUSHES%", "\n".join(pushes)), encoding="utf-8")
-    program = directory / "bench"
-    subprocess.run(["gcc", "-std=c99", "-O2", "-Wno-maybe-uninitialized", "-o", str(program), str(source)],
-                   check=True, capture_output=True)
-    result = subprocess.run([str(program), str(repeat), str(until)], capture_output=True, text=True, check=True)
-    return result.stdout, float(result.stderr.strip())
+    runs = []
+    for options in ([], ["-DPNC_TRACE=0", "-DPNC_CALLBACKS=0"]):  # trace on (its text is checked), then off
+        program = directory / "bench"
+        subprocess.run(["gcc", "-std=c99", "-O2", "-Wno-maybe-uninitialized", *options, "-o", str(program),
+                        str(source)], check=True, capture_output=True)
+        runs.append(subprocess.run([str(program), str(repeat), str(until)], capture_output=True, text=True,
+                                   check=True))
+    traced, lean = runs
+    return traced.stdout, float(traced.stderr.strip()), float(lean.stderr.strip())
 
 
 def main() -> int:
@@ -155,18 +163,54 @@ def main() -> int:
         with tempfile.TemporaryDirectory() as tmp:
             reference, t_ref = time_reference(model, until, tokens)
             python, t_py = time_python(model, until, tokens, Path(tmp))
-            c, t_c = time_c(model, until, tokens, Path(tmp), args.repeat_c)
+            c, t_c, t_lean = time_c(model, until, tokens, Path(tmp), args.repeat_c)
         if not (reference == python == c):
             print(f"{title}: TRACES DIFFER", file=sys.stderr)
             return 1
         events = count_events(reference)
-        rows.append((title, events, events / t_ref, events / t_py, events / t_c))
-    print(f"{'workload':32} {'events':>8} {'reference ev/s':>15} {'python ev/s':>12} {'C -O2 ev/s':>12} "
-          f"{'py/ref':>7} {'C/ref':>8} {'C/py':>7}")
-    for title, events, ref, py, c in rows:
-        print(f"{title:32} {events:8d} {ref:15,.0f} {py:12,.0f} {c:12,.0f} {py / ref:7.1f} {c / ref:8.0f} {c / py:7.0f}")
-    print("(all three traces identical; C time is the mean of --repeat-c runs without printing)")
+        rows.append((title, events, events / t_ref, events / t_py, events / t_c, events / t_lean))
+    print(f"{'workload':32} {'events':>8} {'reference ev/s':>15} {'python ev/s':>12} {'C ev/s':>12} "
+          f"{'C lean ev/s':>12} {'py/ref':>7} {'C/ref':>7} {'lean/ref':>8} {'C/py':>6}")
+    for title, events, ref, py, c, lean in rows:
+        print(f"{title:32} {events:8d} {ref:15,.0f} {py:12,.0f} {c:12,.0f} {lean:12,.0f} {py / ref:7.1f} "
+              f"{c / ref:7.0f} {lean / ref:8.0f} {c / py:6.0f}")
+    print("(all three traces identical; reference = pnc.simulation.reference, the oracle; C = gcc -O2 with the trace\n"
+          " formatted into a counter, C lean = -DPNC_TRACE=0 -DPNC_CALLBACKS=0; C times are the mean of --repeat-c runs)")
+    print()
+    print_targets(rows[0])
     return 0
+
+
+def print_targets(humanoid_row) -> None:
+    """Issue 8's targets for the humanoid, side by side with the issue's starting point and this run."""
+    from pnc.backends.footprint import footprints
+
+    model = humanoid()[0]
+    files = render_files(model, "humanoid")
+    with tempfile.TemporaryDirectory() as tmp:
+        header = Path(tmp) / "humanoid.h"
+        header.write_text(files["humanoid.h"], encoding="utf-8")
+        found = {(f.target, f.options): f for f in footprints(header, "humanoid")}
+    _, _, ref, py, c, lean = humanoid_row
+    rows = []
+    arm = found.get(("cortex-m3", "lean"))
+    if arm:
+        rows += [("Cortex-M3 -Os, trace off: flash", "48 KB", "<= 8,192 B", f"{arm.flash:,} B", arm.flash <= 8192),
+                 ("Cortex-M3: state beyond the queues", "18,520 B in all", "<= 1,024 B",
+                  f"{arm.state - arm.queues:,} B (+ {arm.queues:,} B queues)", arm.state - arm.queues <= 1024)]
+    avr = found.get(("atmega328p", "trace"))
+    if avr:
+        rows.append(("ATmega328P -Os, with the trace: flash", "116 KB", "<= 28,672 B", f"{avr.flash:,} B",
+                     avr.flash <= 28 * 1024))
+    rows += [("C on the host / reference, trace on", "90-160x", "(report)", f"{c / ref:,.0f}x", True),
+             ("C on the host / reference, trace off", "-", ">= 1000x", f"{lean / ref:,.0f}x", lean / ref >= 1000),
+             ("generated Python / reference", "2-3x", ">= 10x", f"{py / ref:.1f}x", py / ref >= 10),
+             ("generated C: header + runtime files", "310 KB", "<= 65,536 B", f"{len(files['humanoid.h']):,} B",
+              len(files["humanoid.h"]) <= 65536)]
+    print(f"{'issue 8 target (humanoid)':40} {'at the issue':>16} {'target':>12} {'now':>34}  met")
+    for title, before, target, now, met in rows:
+        print(f"{title:40} {before:>16} {target:>12} {now:>34}  {'yes' if met else 'NO'}")
+    print("(the ATmega328P firmware's own state, with its 16 command cells: make -C firmware size, tests/test_avr.py)")
 
 
 if __name__ == "__main__":

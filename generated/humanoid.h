@@ -69,6 +69,8 @@
 #define HUMANOID_ERR_ZENO (-8)
 #define HUMANOID_ERR_BAD_PLACE (-9)
 #define HUMANOID_ERR_IN_FLIGHT (-10)
+#define HUMANOID_ERR_FROZEN_CLOCK (-11)
+#define HUMANOID_ERR_POLICY (-12)
 
 /* how a run ends (humanoid_end_reason) */
 #define HUMANOID_END_STOP 0
@@ -692,6 +694,8 @@ struct humanoid_state {
     void *callback_ctx;
 #endif
 };
+/* the bytes of the state that are the token queues (their cells and links), for footprints */
+#define HUMANOID_QUEUE_BYTES (sizeof(((const humanoid_state *)0)->next_cell) + sizeof(((const humanoid_state *)0)->pool_Command))
 
 #define PNC(name) humanoid_##name
 /* ---- pnc's C runtime: pnc/runtime/pnc_engine.h, verbatim ---- */
@@ -773,6 +777,8 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
 #define PNC_ERR_ZENO (-8)
 #define PNC_ERR_BAD_PLACE (-9)
 #define PNC_ERR_IN_FLIGHT (-10)
+#define PNC_ERR_FROZEN_CLOCK (-11)  /* GPenSIM's rules: a clock step of 0 never reaches the stop time */
+#define PNC_ERR_POLICY (-12)        /* not under these run-time rules (advance_to under GPenSIM's) */
 
 #define PNC_END_STOP 0
 #define PNC_END_QUIESCENT 1
@@ -793,14 +799,17 @@ void PNC(init)(PNC(state) *s);
 int PNC(add_tokens)(PNC(state) *s, int place, uint32_t count);
 
 /* One instant, if it is before `until` ticks: 1 if more may follow, 0 if not (stopped,
- * or dead until a token is pushed), a negative error code once the run has failed. */
+ * or dead until a token is pushed), a negative error code once the run has failed.
+ * Under GPenSIM's rules (<N>_GPENSIM): one loop of GPenSIM's, if the clock is below
+ * `until` (the first loop always runs); `until` < 0: until GPenSIM's MAX_LOOP loops. */
 int PNC(step)(PNC(state) *s, int64_t until);
 
 /* Every instant strictly before `until` ticks: 0 (stopped or dead), or a negative error. */
 int PNC(run_until)(PNC(state) *s, int64_t until);
 
 /* Every instant strictly before `ticks`, then the clock held at `ticks`: tokens added or pushed now
- * arrive at the very beginning of that instant (a button pressed at a known time). */
+ * arrive at the very beginning of that instant (a button pressed at a known time).  Not under
+ * GPenSIM's rules (PNC_ERR_POLICY). */
 int PNC(advance_to)(PNC(state) *s, int64_t ticks);
 
 /* Why a run that stopped at `until` ends: the PNC_END_* code. */
@@ -879,7 +888,7 @@ typedef char humanoid_assert_division_truncates[(-7 / 2 == -3 && -7 % 2 == -1) ?
 #define PNC_CANDIDATE_BYTES 29u
 #define PNC_IN_FLIGHT 33u
 #define PNC_CLOCKS 0
-#define PNC_CLOCK_STEP 0
+#define PNC_GPENSIM 0
 #define PNC_JOURNAL 5u
 #define PNC_HAS_QUEUES 1
 #define PNC_OUTPUT_TOKENS 0
@@ -1575,7 +1584,16 @@ static void humanoid_init_tokens(humanoid_state *s);
  * Work per event: its arcs and logic, one bit per transition it marks, and
  * the start conditions of those candidates; inserting a firing moves at most
  * the firings in flight that complete later (the header states the bounds).
+ *
+ * Under GPenSIM's rules (PNC_GPENSIM, docs/gpensim.md "Run-time rules") a run
+ * is GPenSIM v10's loop instead: see "GPenSIM's loop" below.  Its clock is an
+ * IEEE-754 double, as GPenSIM's is, held as its bits and added in integer
+ * arithmetic (still no floating point).
  */
+
+#ifndef PNC_GPENSIM
+#define PNC_GPENSIM 0
+#endif
 
 /* ---- errors: the first one ends the run ---- */
 
@@ -1947,6 +1965,199 @@ static inline void PNC(fly)(PNC(state) *s, int t, int64_t completion) {
     s->flying = (PNC_FLYING_T)(s->flying + 1u);
 }
 
+#if PNC_GPENSIM
+/* ---- GPenSIM's clock: non-negative IEEE-754 doubles as their bits, in integer arithmetic ----
+ * For non-negative finite doubles the order of the bit patterns is the order
+ * of the numbers, so comparing clocks is comparing integers. */
+
+#define PNC_D_ONE (UINT64_C(1) << 52) /* the implicit bit of a normal double's significand */
+
+/* a + b, rounded to the nearest double, ties to even: a double addition */
+static inline uint64_t PNC(dadd)(uint64_t a, uint64_t b) {
+    uint64_t ma, mb, sum, low;
+    unsigned ea, eb, shift;
+    if (a < b) {
+        uint64_t larger = b;
+        b = a;
+        a = larger;
+    }
+    if (b == 0u) {
+        return a;
+    }
+    ea = (unsigned)(a >> 52);
+    eb = (unsigned)(b >> 52);
+    ma = a & (PNC_D_ONE - 1u);
+    mb = b & (PNC_D_ONE - 1u);
+    if (ea != 0u) {
+        ma |= PNC_D_ONE;
+    } else {
+        ea = 1u; /* subnormal */
+    }
+    if (eb != 0u) {
+        mb |= PNC_D_ONE;
+    } else {
+        eb = 1u;
+    }
+    ma <<= 3; /* three more bits: guard, round and sticky */
+    mb <<= 3;
+    shift = ea - eb;
+    if (shift > 55u) {
+        mb = 1u; /* all of b is below a's last bit: only the sticky bit is left */
+    } else if (shift > 0u) {
+        mb = (mb >> shift) | ((mb & ((UINT64_C(1) << shift) - 1u)) != 0u ? 1u : 0u);
+    }
+    sum = ma + mb;
+    if (sum >= (PNC_D_ONE << 4)) { /* a carry out of the 53 bits */
+        sum = (sum >> 1) | (sum & 1u);
+        ea++;
+    }
+    low = sum & 7u;
+    sum >>= 3;
+    if (low > 4u || (low == 4u && (sum & 1u) != 0u)) {
+        sum++;
+        if (sum == (PNC_D_ONE << 1)) {
+            sum >>= 1;
+            ea++;
+        }
+    }
+    if (sum < PNC_D_ONE) {
+        return sum; /* still subnormal */
+    }
+    if (ea >= 2047u) {
+        return UINT64_C(0x7FF0000000000000); /* infinity: no clock gets there */
+    }
+    return ((uint64_t)ea << 52) | (sum - PNC_D_ONE);
+}
+
+/* the double nearest n / d (0 < d < 2^62): what Python's n / d and MATLAB's reading of a decimal give */
+static inline uint64_t PNC(dratio)(uint64_t n, uint64_t d) {
+    uint64_t q = n / d, r = n % d, low;
+    int exponent = 0; /* the quotient is (q + r / d) * 2^exponent */
+    bool sticky = false;
+    if (n == 0u) {
+        return 0u;
+    }
+    while (q >= (UINT64_C(1) << 55)) {
+        sticky = sticky || (q & 1u) != 0u;
+        q >>= 1;
+        exponent++;
+    }
+    while (q < (UINT64_C(1) << 54)) { /* long division, one bit at a time: 55 significant bits */
+        r <<= 1;
+        q <<= 1;
+        if (r >= d) {
+            r -= d;
+            q |= 1u;
+        }
+        exponent--;
+    }
+    sticky = sticky || r != 0u;
+    low = q & 3u; /* the half bit and the next one */
+    q >>= 2;
+    exponent += 2;
+    if (low == 3u || (low == 2u && (sticky || (q & 1u) != 0u))) {
+        q++;
+        if (q == (PNC_D_ONE << 1)) {
+            q >>= 1;
+            exponent++;
+        }
+    }
+    return ((uint64_t)(exponent + 1075) << 52) | (q - PNC_D_ONE);
+}
+
+/* bit i of the 128-bit hi:lo, and whether any bit below i is set */
+static inline bool PNC(bit128)(uint64_t hi, uint64_t lo, unsigned i) {
+    return ((i >= 64u ? hi >> (i - 64u) : lo >> i) & 1u) != 0u;
+}
+
+static inline bool PNC(any_below128)(uint64_t hi, uint64_t lo, unsigned i) {
+    if (i == 0u) {
+        return false;
+    }
+    if (i < 64u) {
+        return (lo & ((UINT64_C(1) << i) - 1u)) != 0u;
+    }
+    return lo != 0u || (i > 64u && (hi & ((UINT64_C(1) << (i - 64u)) - 1u)) != 0u);
+}
+
+/* a clock in ticks: x * PNC_TICKS_PER_TU rounded to the nearest integer, ties to even.  The
+ * product is exact here and a double in Python (round(x * scale)); the two round differently
+ * only when x * scale lies within an ulp of a half tick, and GPenSIM's clock, a sum of steps
+ * of whole ticks, is always within a few ulps of whole ticks. */
+static inline int64_t PNC(dticks)(uint64_t x) {
+    uint64_t m = x & (PNC_D_ONE - 1u), scale = (uint64_t)PNC_TICKS_PER_TU;
+    uint64_t p0, p1, p2, p3, mid, lo, hi, q;
+    unsigned e = (unsigned)(x >> 52), shift;
+    if (e != 0u) {
+        m |= PNC_D_ONE;
+    } else {
+        e = 1u;
+    }
+    if (e >= 1075u) {
+        return INT64_MAX; /* 2^52 TU and more: no clock gets there */
+    }
+    shift = 1075u - e; /* x = m / 2^shift */
+    if (shift >= 120u) {
+        return 0; /* below half a tick */
+    }
+    /* m * scale as 128 bits, from 32-bit halves */
+    p0 = (m & 0xFFFFFFFFu) * (scale & 0xFFFFFFFFu);
+    p1 = (m & 0xFFFFFFFFu) * (scale >> 32);
+    p2 = (m >> 32) * (scale & 0xFFFFFFFFu);
+    p3 = (m >> 32) * (scale >> 32);
+    mid = (p0 >> 32) + (p1 & 0xFFFFFFFFu) + (p2 & 0xFFFFFFFFu);
+    lo = (p0 & 0xFFFFFFFFu) | (mid << 32);
+    hi = p3 + (p1 >> 32) + (p2 >> 32) + (mid >> 32);
+    q = shift >= 64u ? hi >> (shift - 64u) : (lo >> shift) | (hi << (64u - shift));
+    if (PNC(bit128)(hi, lo, shift - 1u) && (PNC(any_below128)(hi, lo, shift - 1u) || (q & 1u) != 0u)) {
+        q++;
+    }
+    return (int64_t)q;
+}
+
+/* GPenSIM's add_to_events_queue (rule G3): a new firing goes before the first one that completes
+ * later or at the same time (last in, first out), but right after an equal one of higher priority
+ * when priorities exist.  The ring is in completion order: the queue's. */
+static inline void PNC(gp_fly)(PNC(state) *s, int t, int64_t completion, uint64_t due) {
+    unsigned k = 0, i, at;
+#if PNC_IN_FLIGHT < PNC_TRANSITION_COUNT
+    if (s->flying == PNC_IN_FLIGHT) {
+        PNC(fail)(s, PNC_ERR_IN_FLIGHT, PNC_IN_FLIGHT);
+        return;
+    }
+#endif
+    while (k < s->flying) {
+        uint64_t queued = s->flying_due[PNC(ring)(s->flying_first + k)];
+        if (due < queued) {
+            break;
+        }
+        if (due == queued) {
+#if PNC_GP_PRIORITISED
+            if (PNC_PRIORITY_CLASS(t) < PNC_PRIORITY_CLASS(s->flying_transition[PNC(ring)(s->flying_first + k)])) {
+                k++;
+            }
+#endif
+            break;
+        }
+        k++;
+    }
+    for (i = s->flying; i > k; i--) {
+        unsigned to = PNC(ring)(s->flying_first + i), from = PNC(ring)(s->flying_first + i - 1u);
+        s->flying_when[to] = s->flying_when[from];
+        s->flying_transition[to] = s->flying_transition[from];
+        s->flying_due[to] = s->flying_due[from];
+    }
+    at = PNC(ring)(s->flying_first + k);
+    s->flying_when[at] = completion;
+    s->flying_transition[at] = (PNC_TRANSITION_T)t;
+    s->flying_due[at] = due;
+    s->flying = (PNC_FLYING_T)(s->flying + 1u);
+}
+#define PNC_UNSELECTED(left) ((left) - 1u) /* GPenSIM takes the newest token (rule G6) */
+#else
+#define PNC_UNSELECTED(left) 0u            /* the oldest token */
+#endif
+
 /* ---- trace output, piece by piece ---- */
 #if PNC_TRACE
 
@@ -2084,7 +2295,7 @@ static inline void PNC(warn)(PNC(state) *s, int message) {
 static inline void PNC(start)(PNC(state) *s, int t) {
     unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[t]);
     unsigned inputs = arc + PNC_R8(PNC(arc_inputs)[t]);
-    int64_t duration;
+    int64_t duration, completion;
 #if PNC_OUTPUT_TOKENS
     unsigned char *output = 0;
 #endif
@@ -2111,7 +2322,7 @@ static inline void PNC(start)(PNC(state) *s, int t) {
         if (q != (int)PNC_NONE) {
             unsigned token = PNC_R8(PNC(arc_extra)[arc]);
             unsigned char *merge = 0;
-            uint32_t k;
+            uint32_t k, left = (uint32_t)s->marking[p]; /* the tokens still in the queue */
 #if PNC_OUTPUT_TOKENS
             if (output != 0 && PNC_R8(PNC(typed_record)[q]) == PNC_R8(PNC(output_record)[t])) {
                 merge = output;
@@ -2120,11 +2331,12 @@ static inline void PNC(start)(PNC(state) *s, int t) {
             if (token != PNC_NONE && (token & PNC_SELECTED) != 0u) {
                 PNC(take_token)(s, q, s->positions[token & ~PNC_SELECTED], PNC_NONE, merge);
             } else {
-                PNC(take_token)(s, q, 0u, token, merge);
+                PNC(take_token)(s, q, PNC_UNSELECTED(left), token, merge);
             }
             for (k = 1; k < w; k++) {
-                PNC(take_token)(s, q, 0u, PNC_NONE, merge);
+                PNC(take_token)(s, q, PNC_UNSELECTED(left - k), PNC_NONE, merge);
             }
+            (void)left;
         }
 #endif
         s->marking[p] = (PNC_COUNT_T)(s->marking[p] - w);
@@ -2141,11 +2353,16 @@ static inline void PNC(start)(PNC(state) *s, int t) {
         PNC(fail)(s, PNC_ERR_NEGATIVE_FT, 0);
         return;
     }
-    duration = PNC(add)(s, s->now, duration);
+    completion = PNC(add)(s, s->now, duration);
     if (s->error != 0) {
         return;
     }
-    PNC(fly)(s, t, duration);
+#if PNC_GPENSIM
+    /* it is due when GPenSIM's clock reaches clock + firing time, added as doubles */
+    PNC(gp_fly)(s, t, completion, PNC(dadd)(s->clock, PNC(dratio)((uint64_t)duration, (uint64_t)PNC_TICKS_PER_TU)));
+#else
+    PNC(fly)(s, t, completion);
+#endif
     if (s->error != 0) {
         return;
     }
@@ -2260,12 +2477,117 @@ static inline bool PNC(next_instant)(const PNC(state) *s, int64_t *next) {
     if (earliest == PNC_NEVER) {
         return false;
     }
-#if PNC_CLOCK_STEP > 0
-    earliest = (earliest + (PNC_CLOCK_STEP - 1)) / PNC_CLOCK_STEP * PNC_CLOCK_STEP;
-#endif
     *next = earliest;
     return true;
 }
+
+#if PNC_GPENSIM
+/* ---- GPenSIM's loop (docs/gpensim.md, "Run-time rules", G1-G6) ----
+ * One loop: the transitions enabled at its start are visited once, in scan
+ * order (priority, then name), and each one still enabled, idle and allowed by
+ * its logic starts; then every firing due (its completion <= the clock, as
+ * doubles) completes, in the queue's order; the clock steps by PNC_GP_STEP
+ * only after a loop without completions.  The loop's events are stamped with
+ * the clock in ticks.  GPenSIM looks at every transition in every loop, so the
+ * work per loop is the whole net (its arcs and start conditions). */
+
+/* a transition that reads the clock is enabled: time alone could let it start */
+static inline bool PNC(gp_dead)(const PNC(state) *s) {
+#if PNC_CLOCKS > 0
+    unsigned c;
+    for (c = 0; c < PNC_CLOCKS; c++) {
+        if (PNC(enabled)(s, (int)PNC_CLOCK_TRANSITION(c))) {
+            return false;
+        }
+    }
+#endif
+    return s->flying == 0u;
+}
+
+/* has the run reached `until` ticks (until < 0: GPenSIM's MAX_LOOP loops)?  The first loop always runs */
+static inline bool PNC(gp_reached)(const PNC(state) *s, int64_t until) {
+    if (s->loops == 0u) {
+        return false;
+    }
+    if (until < 0) {
+        return s->loops >= (uint32_t)PNC_GP_MAX_LOOP;
+    }
+    return s->clock >= PNC(dratio)((uint64_t)until, (uint64_t)PNC_TICKS_PER_TU);
+}
+
+static inline void PNC(gp_loop)(PNC(state) *s, int64_t until) {
+    uint8_t visit[PNC_CANDIDATE_BYTES]; /* by rank: enabled at the loop's start */
+    unsigned rank;
+    uint32_t started = 0, completed = 0;
+    s->loops++;
+    s->now = PNC(dticks)(s->clock);
+    for (rank = 0; rank < PNC_TRANSITION_COUNT; rank++) {
+        if ((rank & 7u) == 0u) {
+            visit[rank >> 3] = 0u;
+        }
+        if (PNC(enabled)(s, (int)PNC_SCAN(rank))) {
+            visit[rank >> 3] = (uint8_t)(visit[rank >> 3] | (1u << (rank & 7u)));
+        }
+    }
+    for (rank = 0; rank < PNC_TRANSITION_COUNT; rank++) {
+        int t = (int)PNC_SCAN(rank);
+        if ((visit[rank >> 3] & (1u << (rank & 7u))) == 0u || PNC(busy)(s, t) || !PNC(enabled)(s, t)) {
+            continue;
+        }
+        s->current = (PNC_TRANSITION_T)t;
+        if (PNC(logic_try)(s, t)) {
+            PNC(start)(s, t);
+            started++;
+        }
+        if (s->error != 0) {
+            return;
+        }
+    }
+    while (s->flying > 0u && s->flying_due[s->flying_first] <= s->clock) {
+        int t = (int)s->flying_transition[s->flying_first];
+        s->flying_first = (PNC_FLYING_T)PNC(ring)(s->flying_first + 1u);
+        s->flying = (PNC_FLYING_T)(s->flying - 1u);
+        PNC(complete)(s, t);
+        if (s->error != 0) {
+            return;
+        }
+        completed++;
+    }
+    if (completed > 0u) { /* the clock stays: the loop repeats at the same time */
+        s->at_clock += started + completed;
+        if (s->at_clock > PNC_MAX_EVENTS_PER_INSTANT) {
+            PNC(fail)(s, PNC_ERR_ZENO, 0);
+        }
+        return;
+    }
+    s->at_clock = 0;
+    if (started == 0u && PNC(gp_dead)(s)) {
+        s->dead = true; /* no more events can come, until a token is pushed */
+    } else if (PNC_GP_STEP == 0u && started == 0u) {
+        if (until >= 0) {
+            PNC(fail)(s, PNC_ERR_FROZEN_CLOCK, 0); /* GPenSIM would loop forever */
+        } else {
+            s->loops = (uint32_t)PNC_GP_MAX_LOOP;
+        }
+    } else {
+        s->clock = PNC(dadd)(s->clock, PNC_GP_STEP);
+    }
+}
+
+static inline int PNC(gp_step)(PNC(state) *s, int64_t until) {
+    if (s->error != 0) {
+        return s->error;
+    }
+    if (s->dead || PNC(gp_reached)(s, until)) {
+        return 0;
+    }
+    PNC(gp_loop)(s, until);
+    if (s->error != 0) {
+        return s->error;
+    }
+    return (s->dead || PNC(gp_reached)(s, until)) ? 0 : 1;
+}
+#endif
 
 /* ---- the API ---- */
 
@@ -2302,6 +2624,10 @@ void PNC(init)(PNC(state) *s) {
 #endif
     PNC(init_variables)(s);
     PNC(init_tokens)(s);
+#if PNC_GPENSIM
+    s->now = PNC_GP_START_TICKS;
+    s->clock = PNC_GP_START;
+#endif
 }
 
 int PNC(add_tokens)(PNC(state) *s, int place, uint32_t count) {
@@ -2346,6 +2672,10 @@ static inline int PNC(push)(PNC(state) *s, int p, const void *token) {
 
 int PNC(step)(PNC(state) *s, int64_t until) {
     int64_t next = 0;
+#if PNC_GPENSIM
+    (void)next;
+    return PNC(gp_step)(s, until);
+#endif
     if (s->error != 0) {
         return s->error;
     }
@@ -2381,7 +2711,13 @@ int PNC(run_until)(PNC(state) *s, int64_t until) {
 }
 
 int PNC(advance_to)(PNC(state) *s, int64_t ticks) {
-    int result = PNC(run_until)(s, ticks);
+    int result;
+#if PNC_GPENSIM
+    (void)s;
+    (void)ticks;
+    return PNC_ERR_POLICY; /* GPenSIM's loop has no such event */
+#endif
+    result = PNC(run_until)(s, ticks);
     if (result == 0 && (s->dead || s->now > ticks)) {
         s->now = ticks; /* nothing was due in between */
 #if PNC_CLOCKS > 0
@@ -2487,6 +2823,12 @@ static inline void PNC(error_text)(PNC(state) *s) {
         PNC(out_rom)(s, PNC_PSTR(": "));
         where = PNC(fail_message)(s->error_arg);
         break;
+#if PNC_GPENSIM
+    case PNC_ERR_FROZEN_CLOCK:
+        PNC(out_rom)(s, PNC_PSTR("GPenSIM's clock step is 0 (every firing time is 0), so its clock never reaches "
+                                 "stop_at: GPenSIM would loop forever\n"));
+        return;
+#endif
     case PNC_ERR_IN_FLIGHT:
         PNC(out_rom)(s, PNC_PSTR("more firings in flight than the proven "));
         {
@@ -2511,6 +2853,11 @@ static inline void PNC(error_text)(PNC(state) *s) {
 void PNC(finish)(PNC(state) *s, int64_t until) {
     int reason = PNC(end_reason)(s), p;
     int64_t end = reason == PNC_END_STOP ? until : s->now;
+#if PNC_GPENSIM
+    if (reason == PNC_END_STOP && until < 0) {
+        end = PNC(dticks)(s->clock); /* a run of MAX_LOOP loops ends where its clock is */
+    }
+#endif
     unsigned k;
     if (s->write == 0) {
         return;
@@ -2548,6 +2895,12 @@ void PNC(finish)(PNC(state) *s, int64_t until) {
     }
     PNC(out_rom)(s, PNC_PSTR("\n"));
 }
+#endif
+
+/* the engine's own macros end with it: the next model's engine defines them again */
+#undef PNC_UNSELECTED
+#if PNC_GPENSIM
+#undef PNC_D_ONE
 #endif
 
 /* ---- end of pnc_engine.c ---- */
@@ -3747,7 +4100,13 @@ int humanoid_push_pRLbuffer(humanoid_state *s, const humanoid_Command *token) {
 #undef PNC_CANDIDATE_BYTES
 #undef PNC_IN_FLIGHT
 #undef PNC_CLOCKS
-#undef PNC_CLOCK_STEP
+#undef PNC_GPENSIM
+#undef PNC_GP_STEP
+#undef PNC_GP_START
+#undef PNC_GP_START_TICKS
+#undef PNC_GP_MAX_LOOP
+#undef PNC_GP_PRIORITISED
+#undef PNC_PRIORITY_CLASS
 #undef PNC_JOURNAL
 #undef PNC_HAS_QUEUES
 #undef PNC_OUTPUT_TOKENS

@@ -538,7 +538,7 @@ class Controller:
 
     def in_flight(self):
         """The firings in progress: (transition name, completion tick), in completion order."""
-        return [(self.program.transitions[t], c) for c, _, t in sorted(self._in_flight)]
+        return [(self.program.transitions[t], c) for t, c in self._flying()]
 
     def events(self):
         """The events since the last call."""
@@ -600,11 +600,17 @@ class Controller:
     def finish(self, until):
         """The trace's last two lines: why the run ended, and the marking with the firings in flight."""
         reason = self.end_reason(until)
-        end = until if reason == "stop" else self.now
+        end = self._stop_time(until) if reason == "stop" else self.now
         self._emit(Event(self.program, end, "end", -1, (), reason))
         marking = tuple((p, n) for p, n in enumerate(self.marking) if n)
-        flying = tuple((t, c) for c, _, t in sorted(self._in_flight))
-        self._emit(Event(self.program, end, "marking", -1, marking, "", flying))
+        self._emit(Event(self.program, end, "marking", -1, marking, "", self._flying()))
+
+    def _flying(self):
+        """(transition, completion tick) of the firings in flight, in completion order."""
+        return tuple((t, c) for c, _, t in sorted(self._in_flight))
+
+    def _stop_time(self, until):
+        return until
 
     # ---- the semantics ---------------------------------------------------
     def _fail_now(self, message):
@@ -696,9 +702,6 @@ class Controller:
         for wake in self._waits.values():
             if following is None or wake < following:
                 following = wake
-        step = self.program.clock_step
-        if following is not None and step:
-            following = -(-following // step) * step
         return following
 
     def _start(self, t):
@@ -725,27 +728,36 @@ class Controller:
         except (_RunError, _Fail, _RangeError) as problem:
             raise _attributed(p, t, problem) from None
         self.completion[t] = completion
-        heappush(self._in_flight, (completion, self._started, t))
-        self._started += 1
+        self._schedule(t, completion)
         self._candidates |= p.after_start_mask[t]
         self._event(t, "start", written, before)
 
+    def _schedule(self, t, completion):
+        heappush(self._in_flight, (completion, self._started, t))
+        self._started += 1
+
+    #: where the tokens no select chose are taken from: the oldest first (GPenSIM: the newest, rule G6)
+    _newest_first = False
+
     def _take(self, inputs, output):
-        """Remove the input tokens: from a typed place the selected one (else the head), then the
-        next ones in FIFO order; those of the output token's colour set are OR-ed into it."""
+        """Remove the input tokens: from a typed place the selected one (else the head; under
+        GPenSIM's rules the newest), then the next ones in that order; those of the output
+        token's colour set are OR-ed into it."""
         marking, queues, positions, bound = self.marking, self.queues, self.positions, self.bound
+        newest = self._newest_first
         merged = None
         for place, weight, select, keep in inputs:
             marking[place] -= weight
             if place in queues:
                 queue = queues[place]
-                token = queue.pop(positions[select] if select >= 0 else 0)
+                token = queue.pop(positions[select] if select >= 0 else -1 if newest else 0)
                 if keep >= 0:
                     bound[keep] = token
+                rest = len(queue) - (weight - 1) if newest else 0
                 if output is not None and place in output[2]:
-                    for other in [token] + queue[:weight - 1]:
+                    for other in [token] + queue[rest:rest + weight - 1]:
                         merged = other if merged is None else tuple(a | b for a, b in zip(merged, other, strict=True))
-                del queue[:weight - 1]
+                del queue[rest:rest + weight - 1]
         if output is not None:
             bound[output[0]] = merged if merged is not None else (0,) * output[1]
 
@@ -794,6 +806,147 @@ class Controller:
             self.trace(event.line)
 
 
+class GpensimController(Controller):
+    """One controller under GPenSIM v10's loop (docs/gpensim.md, "Run-time
+    rules"), for programs with `semantics = gpensim`.
+
+    A run is a sequence of loops.  The clock is a double in TU, as GPenSIM's
+    is (its sums decide which firings are due, so pnc's sums must be the
+    same): it starts at `start_seconds` and grows by `clock_step` after
+    every loop in which nothing completed.  One loop: the transitions enabled
+    at its start are visited once, in the scan order (priority, then name),
+    and each one still enabled, idle and allowed by its logic starts; then
+    every firing due completes, in GPenSIM's queue order; the loop's events
+    are stamped with the clock in ticks.  `run_until_ticks(until)` makes
+    loops while the clock is below `until` (the first loop always runs);
+    `until` None makes `max_loop` loops.  GPenSIM visits every transition in
+    every loop, so the work per loop is the whole net: GPenSIM's models are
+    small, and its rules leave nothing to skip."""
+
+    _newest_first = True  # GPenSIM takes a selected token first, then the newest ones (rule G6)
+
+    def __init__(self, program):
+        Controller.__init__(self, program)
+        self.now = program.start_at
+        self.clock = program.start_seconds
+        self.loops = 0
+        self._due = []          # (completion, a double in TU, transition), in GPenSIM's queue order
+        self._at_clock = 0      # events of the loops at this clock value (a zero-time cycle stops the run)
+
+    def run_until(self, until):
+        return self.run_until_ticks(None) if until is None else Controller.run_until(self, until)
+
+    def advance_to(self, ticks):
+        raise APIError("tokens at given times run under pnc's rules only (GPenSIM's loop has no such event)")
+
+    def step(self, until):
+        """One loop, unless the run has reached `until` ticks (None: max_loop loops).  True if more may follow."""
+        if self.error is not None or self.idle or self._reached(until):
+            return False
+        try:
+            self._loop(until)
+        except _RunError as problem:
+            self.error = str(problem)
+            return False
+        return not (self.idle or self._reached(until))
+
+    def _reached(self, until):
+        if self.loops == 0:
+            return False
+        if until is None:
+            return self.loops >= self.program.max_loop
+        return self.clock >= until / self.program.scale
+
+    def _loop(self, until):
+        p = self.program
+        self.loops += 1
+        self.now = round(self.clock * p.scale)
+        started = self._starts()
+        completed = self._completions()
+        if completed:  # the clock stays: the loop repeats at the same time
+            self._at_clock += started + completed
+            if self._at_clock > p.max_events:
+                raise _RunError("zeno: more than %d events at one instant" % p.max_events)
+            return
+        self._at_clock = 0
+        if not started and self._dead():
+            self.idle = True
+        elif p.clock_step == 0 and not started:
+            self._frozen_clock(until)
+        else:
+            self.clock += p.clock_step
+
+    def _frozen_clock(self, until):
+        if until is not None:
+            raise _RunError("GPenSIM's clock step is 0 (every firing time is 0), so its clock never reaches "
+                            "stop_at: GPenSIM would loop forever")
+        self.loops = self.program.max_loop
+
+    def _dead(self):
+        """Nothing in flight and nothing that time alone could let start: no more events can come."""
+        if self._due:
+            return False
+        clock = self.program.clock
+        return not any(clock[t] and self._enabled(t) for t in range(len(clock)))
+
+    def _enabled(self, t):
+        marking = self.marking
+        for place, weight in self.program.enabling[t]:
+            if marking[place] < weight:
+                return False
+        return all(marking[place] < weight for place, weight in self.program.inhibit[t])
+
+    def _starts(self):
+        p = self.program
+        started = 0
+        for t in [t for t in p.scan_order if self._enabled(t)]:  # enabled at the loop's start
+            if self.completion[t] is None and self._enabled(t):
+                check = p.try_[t]
+                if check is not None:
+                    self.current = t
+                    try:
+                        if not check(self):
+                            continue
+                    except _RunError as problem:
+                        raise _RunError("%s in %s" % (problem, p.transitions[t])) from None
+                self._start(t)
+                started += 1
+        return started
+
+    def _schedule(self, t, completion):
+        """add_to_events_queue: before the first firing that completes later or at the same
+        time (last in, first out), but after an equal one of higher priority when priorities exist."""
+        p = self.program
+        due = self.clock + (completion - self.now) / p.scale
+        queue = self._due
+        i = 0
+        while i < len(queue):
+            queued, other = queue[i]
+            if due < queued:
+                break
+            if due == queued:
+                if p.prioritised and p.priority[t] < p.priority[other]:
+                    i += 1
+                break
+            i += 1
+        queue.insert(i, (due, t))
+
+    def _completions(self):
+        queue, clock = self._due, self.clock
+        completed = 0
+        while queue and queue[0][0] <= clock:
+            self._complete(queue.pop(0)[1])
+            completed += 1
+        return completed
+
+    def _flying(self):
+        completion = self.completion
+        return tuple((t, completion[t]) for _, t in self._due)
+
+    def _stop_time(self, until):
+        return round(self.clock * self.program.scale) if until is None else until
+
+
 def run_main(program, controller_class, argv=None):
     """`python <model>.py --until T [--tokens PLACE=CSV]... [--commands CSV]`: print the trace."""
     parser = argparse.ArgumentParser(description="Run the generated controller and print its trace.")
@@ -826,6 +979,8 @@ def run_main(program, controller_class, argv=None):
                 parser.error(str(problem))
         else:
             pushes.append((place, item.partition("=")[2]))
+    if arrivals and program.semantics == "gpensim":
+        parser.error("--tokens PLACE@T: tokens at given times run under pnc's rules only, not GPenSIM's")
     for place, path in pushes:
         for token in program.read_tokens_csv(place, path):
             controller.push(place, token)
@@ -1544,8 +1699,7 @@ PROGRAM = Program(
     counter_max=255,  # a token counter's largest value
     default_until=DEFAULT_UNTIL,
     command_place=COMMAND_PLACE,
-    clock_step=None,  # run-time policy: instants only at multiples of this many ticks
-    retry='always',
+    semantics='pnc',  # the run-time rules: pnc's (docs/semantics.md) or GPenSIM v10's loop
     places=PLACES,
     m0=(0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0,),
     inputs=(0,),  # places tokens are pushed into from outside

@@ -28,7 +28,7 @@ from pnc.model import Model, TokenValue
 if TYPE_CHECKING:  # the phases are imported when they run
     from pnc.frontend.load import LoadResult
     from pnc.ir.limits import Limits
-    from pnc.ir.program import Program, RunPolicy
+    from pnc.ir.program import Program
     from pnc.simulation.run import Run
 
 #: the analyser's exploration cap when it is asked for bounds at compile/simulate time
@@ -81,12 +81,12 @@ def limits(model: Model) -> Limits:
     return run_limits(model, proven_bounds(model), proven_concurrency(model))
 
 
-def lowered(model: Model, base: str | None = None, policy: RunPolicy | None = None) -> Program:
-    """The model as the IR, with its proven bounds and run-time policy."""
+def lowered(model: Model, base: str | None = None) -> Program:
+    """The model as the IR, with its proven bounds; its run-time policy (pnc's
+    rules or GPenSIM's) is the model's `semantics`."""
     from pnc.ir.lower import lower
-    from pnc.ir.program import RunPolicy
 
-    return lower(model, proven_bounds(model), base, policy or RunPolicy(), proven_concurrency(model))
+    return lower(model, proven_bounds(model), base, proven_concurrency(model))
 
 
 def render_files(model: Model, base: str | None = None) -> dict[str, str]:
@@ -95,13 +95,6 @@ def render_files(model: Model, base: str | None = None) -> dict[str, str]:
     from pnc.backends.python import render_python
     from pnc.backends.templates import template_environment
 
-    if model.dynamics.semantics == "gpensim":
-        # ir (issue 8) builds GPenSIM's rules into the runtimes; until then, never compile pnc's rules silently
-        from pnc.errors import error
-
-        raise error(f"{model.name} runs under GPenSIM's rules (semantics = gpensim), which the generated "
-                    "controllers do not run yet", model.dynamics.span,
-                    "compile with `--semantics pnc` to get pnc's own rules (docs/semantics.md)")
     program = lowered(model, base)
     env = template_environment()
     return {
@@ -132,32 +125,34 @@ def simulate(model: Model, *, until: int | None = None,
              tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=()) -> Run:
     """One run of the Python runtime over the model's IR (what `pnc simulate`
     prints): from the initial marking until `until` ticks (default: the
-    model's `stop_at`, else DEFAULT_HORIZON_TU), after pushing `tokens`
+    model's `stop_at`, else DEFAULT_HORIZON_TU, or under GPenSIM's rules its
+    MAX_LOOP loops), after pushing `tokens`
     (place name -> tokens, FIFO order) at time 0, with the plain tokens of
     `arrivals` ((tick, place, count)) added at the beginning of their
     instant.  Run-time errors of the model end the run with reason
     `error: ...`; they are not exceptions."""
-    from pnc.model.interface import default_until
     from pnc.simulation.run import run_controller
 
-    if model.dynamics.semantics == "gpensim":
-        # until ir's runtimes run GPenSIM's rules (issue 8), GPenSIM models run in the reference simulator's
-        # GPenSIM loop, which tests/test_gpensim_oracle.py holds to GPenSIM's own traces
-        return reference_simulate(model, until=until, tokens=tokens, arrivals=arrivals)
+    if arrivals and model.dynamics.semantics == "gpensim":
+        raise _no_arrivals_under_gpensim()
     program, controller = python_controller(model)
-    return run_controller(program, controller, default_until(model) if until is None else until, tokens, arrivals)
+    return run_controller(program, controller, program.default_until if until is None else until, tokens, arrivals)
+
+
+def _no_arrivals_under_gpensim():
+    from pnc.errors import error
+
+    return error("plain tokens at given times (--tokens PLACE@T) run under pnc's rules only", hint="add --semantics pnc")
 
 
 def reference_simulate(model: Model, *, until: int | None = None,
                        tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=()) -> Run:
     """One run of the reference simulator (the oracle) with the model's run-time limits."""
     if model.dynamics.semantics == "gpensim":
-        from pnc.errors import error
         from pnc.simulation.gpensim_loop import simulate_gpensim
 
         if arrivals:
-            raise error("plain tokens at given times (--tokens PLACE@T) run under pnc's rules only",
-                        hint="add --semantics pnc")
+            raise _no_arrivals_under_gpensim()
         return simulate_gpensim(model, limits(model), until=until, tokens=tokens)
     from pnc.simulation.reference import simulate as run
 

@@ -392,6 +392,28 @@ def with_inputs(model: Model, seed: int) -> tuple[Model, list[tuple[int, str, in
     return model, sorted((rng.randrange(until), rng.choice(chosen), rng.randint(1, 2)) for _ in range(3))
 
 
+def under_gpensim(model: Model, seed: int) -> Model:
+    """The model under GPenSIM's rules (semantics = gpensim), with half of the seeds giving the
+    clock step (delta_time) themselves and the rest taking GPenSIM's quarter of the smallest
+    firing time when that is whole ticks; priorities from the model, or none (then GPenSIM's
+    order is by name alone)."""
+    from dataclasses import replace
+
+    from pnc.model.gpensim import clock_step_is_exact, smallest_firing_time
+
+    rng = random.Random(seed)
+    dynamics = replace(model.dynamics, semantics="gpensim")
+    smallest = smallest_firing_time(model)
+    if seed % 2 or not clock_step_is_exact(replace(model, dynamics=dynamics)):
+        dynamics = replace(dynamics, delta_time=rng.choice([max(1, smallest // 4), max(1, smallest // 3),
+                                                            rng.randint(1, max(1, smallest or 1))]))
+    if rng.random() < 0.3:
+        dynamics = replace(dynamics, priorities=())
+    if rng.random() < 0.3:
+        dynamics = replace(dynamics, start_at=rng.randrange(0, max(1, (model.dynamics.stop_at or 2) // 2)))
+    return replace(model, dynamics=dynamics)
+
+
 def runtime_trace(model: Model, until: int | None = None, tokens=None) -> str:
     """`pnc simulate`'s trace: the Python runtime over the IR."""
     from pnc.pipeline import simulate
@@ -436,8 +458,8 @@ def compile_c(sources: list[Path], output: Path, extra: list[str] = ()) -> None:
         raise AssertionError("gcc failed:\n" + result.stderr[-6000:])
 
 
-def run_program(args: list[str], timeout: float = 60) -> str:
-    result = subprocess.run(args, capture_output=True, text=True, timeout=timeout)
+def run_program(args: list[str], timeout: float = 60, input_text: str | None = None) -> str:
+    result = subprocess.run(args, capture_output=True, text=True, timeout=timeout, input=input_text)
     assert result.returncode == 0, result.stderr[-3000:]
     return result.stdout
 

@@ -99,14 +99,27 @@ int main(void) {{
 """
 
 
-@pytest.mark.parametrize("seed", [1003, 1011, 1017])
-def test_random_nets_run_on_the_uno_as_in_the_simulator(tmp_path, seed):
+def _uno_cases():
+    """(id, model): random nets under pnc's rules, and under GPenSIM's, whose clock is a double (an AVR's
+    `double` has 32 bits: the engine adds the 64-bit ones in integers), with GPenSIM's own sums (rules_clock)."""
+    from gpensim_oracle import ORACLE
+    from randomnets import under_gpensim
+
+    from pnc.frontend.load import load
+
+    yield from ((f"seed{seed}", lambda seed=seed: seeded_model(seed)) for seed in (1003, 1011, 1017))
+    yield "gpensim-seed1005", lambda: under_gpensim(seeded_model(1005), 1005)
+    yield "gpensim-rules_clock", lambda: load(ORACLE / "rules_clock").model
+
+
+@pytest.mark.parametrize("case", [make for _, make in _uno_cases()], ids=[name for name, _ in _uno_cases()])
+def test_random_nets_run_on_the_uno_as_in_the_simulator(tmp_path, case):
     require_tools(*AVR_TOOLS)
-    model = seeded_model(seed)
-    base = f"m{seed}"
+    model = case()
+    base = "m"
     for name, content in render_files(model, base).items():
         (tmp_path / name).write_text(content, encoding="utf-8")
-    until = model.dynamics.stop_at
+    until = -1 if model.dynamics.stop_at is None else model.dynamics.stop_at  # -1: GPenSIM's MAX_LOOP loops
     (tmp_path / "main.c").write_text(AVR_MAIN.format(n=base, N=base.upper(), until=until), encoding="utf-8")
     elf = tmp_path / "main.elf"
     run(["avr-gcc", "-mmcu=atmega328p", "-DF_CPU=16000000UL", "-Os", "-std=c99", "-Wall", "-Wextra", "-Werror",

@@ -163,14 +163,21 @@ def _commands_for(path: Path) -> list[str]:
     return ["--commands", str(figure5)] if figure5 and figure5.exists() else []
 
 
-@pytest.mark.parametrize("path", _repo_models(), ids=lambda p: p.name)
-def test_repository_model_three_backends_agree(tmp_path, path):
+def _repo_cases() -> list[tuple[Path, list[str]]]:
+    """Every repository model under its own rules; GPenSIM's models also under pnc's."""
+    cases = []
+    for path in _repo_models():
+        cases.append(pytest.param(path, [], id=path.name))
+        if any("gpensim" in part for part in path.parts[-2:]):
+            cases.append(pytest.param(path, ["--semantics", "pnc"], id=f"{path.name}-pnc-rules"))
+    return cases
+
+
+@pytest.mark.parametrize("path, rules", _repo_cases())
+def test_repository_model_three_backends_agree(tmp_path, path, rules):
     _need_gcc()
     commands = _commands_for(path)
     until = "440" if commands else "20"
-    # GPenSIM models run under GPenSIM's rules, which the generated controllers do not run yet (issue 8):
-    # until they do, all three are compared under pnc's own rules
-    rules = ["--semantics", "pnc"]
     reference = subprocess.run([sys.executable, "-m", "pnc.cli", "simulate", str(path), "--until", until, *commands,
                                 *rules], capture_output=True, text=True)
     assert reference.returncode == 0, reference.stderr

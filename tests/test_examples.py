@@ -37,9 +37,8 @@ MODELS = {
     "gpensim_bottling": ("gpensim_bottling", "60"),
 }
 
-#: GPenSIM models run under GPenSIM's rules, which the generated controllers do not run yet (issue 8);
-#: until they do, the three executions of a GPenSIM example are compared under pnc's own rules
-RULES = {"gpensim_printshop": ["--semantics", "pnc"], "gpensim_bottling": ["--semantics", "pnc"]}
+#: the run-time rules each example is compared under (GPenSIM's examples run GPenSIM's loop, in every execution)
+RULES: dict[str, list[str]] = {}
 
 
 def pnc(*args: str, check_rc: int | None = 0) -> subprocess.CompletedProcess:

@@ -29,7 +29,7 @@ def tables(**changes) -> dict:
     fixed) that nothing reads.  Precision 3."""
     base = dict(
         name="tiny", precision=3, scale=1000, max_events=100, counter_max=255, default_until=5000,
-        command_place="pCmd", clock_step=None, retry="always",
+        command_place="pCmd", semantics="pnc",
         places=("pIdle", "pBuf", "pCmd"), m0=(1, 0, 0), inputs=(2,), capacity={2: 2},
         place_records={2: "Cmd"}, queues0={2: []},
         record_fields={2: (("axis", "enum", 0, None, None), ("degrees", "fixed", -1, -90000, 90000))},

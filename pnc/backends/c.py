@@ -9,6 +9,7 @@ gets the narrowest integer type its values need.
 
 from __future__ import annotations
 
+import struct
 from dataclasses import dataclass
 
 import jinja2
@@ -138,7 +139,7 @@ def header_context(program: Program) -> dict:
         typed_places=[dict(index=p.index, c=p.c_name, record_c=program.record(p.record).c_name,
                            capacity=p.capacity, comment=_place_comment(p)) for p in typed],
         read=_READ,
-        clock_step=program.policy.clock_step or 0,
+        gpensim=_gpensim(program),
         var_arrays=[(bits, sum(1 for b, _ in storage if b == bits)) for bits in (8, 16, 32, 64)
                     if any(b == bits for b, _ in storage)],
         var_where=_list(_var_code(bits, i) for bits, i in storage),
@@ -152,6 +153,23 @@ def header_context(program: Program) -> dict:
     context.update(_logic(program, bodies))
     context["cost"] = _cost(program, context)
     return context
+
+
+def _double_bits(value: float) -> str:
+    return f"0x{struct.unpack('<Q', struct.pack('<d', value))[0]:016X}"
+
+
+def _gpensim(program: Program) -> dict | None:
+    """GPenSIM's loop parameters for the C engine: its doubles as their bits (the engine adds them in
+    integer arithmetic), priorities as their rank among the model's priorities."""
+    policy = program.policy
+    if not policy.gpensim:
+        return None
+    levels = sorted({t.priority for t in program.transitions})
+    return dict(step=_double_bits(policy.clock_step), step_text=repr(policy.clock_step),
+                start=_double_bits(policy.start_seconds), start_text=repr(policy.start_seconds),
+                start_ticks=policy.start_at, max_loop_c=f"{policy.max_loop}u", prioritised=policy.prioritised,
+                priority_class=_list(levels.index(t.priority) for t in program.transitions))
 
 
 def _field_type(kind: str, low: int, high: int) -> str:

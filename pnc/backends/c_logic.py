@@ -109,6 +109,12 @@ class CValue:
     def as_type(self, ctype: str) -> str:
         return self.text if self.ctype == ctype else f"({ctype}){self.text}"
 
+    def leading(self, ctype: str) -> str:
+        """As the first operand of an operation in `ctype`: a small literal is an `int`, 16 bits on
+        an AVR, so it is cast, or `4500 * 1000` would be computed (and overflow) in 16 bits."""
+        literal = self.low == self.high and self.text.strip("()-").isdigit()
+        return f"({ctype}){self.text}" if literal else self.as_type(ctype)
+
     @property
     def fits32(self) -> bool:
         return _fits(self.low, self.high, 32)
@@ -318,7 +324,7 @@ class CLogic:
             product = _exact("mul", a, b)
             if _fits(*product):
                 common = "int32_t" if _fits(*product, 32) and a.fits32 and b.fits32 else "int64_t"
-                return self.temp(f"{a.as_type(common)} * {b.as_type(common)} / {scale.as_type(common)}", low, high,
+                return self.temp(f"{a.leading(common)} * {b.as_type(common)} / {scale.as_type(common)}", low, high,
                                  common)
             return self.checked("fmul", low, high, a, b)
         assert op == "fdiv", op
@@ -327,7 +333,7 @@ class CLogic:
         quotient = _quotient(dividend, b) if _fits(*scaled) else None
         if quotient is not None and _fits(*quotient):
             common = "int32_t" if _fits(*scaled, 32) and _fits(*quotient, 32) and b.fits32 else "int64_t"
-            return self.temp(f"{a.as_type(common)} * {scale.as_type(common)} / {b.as_type(common)}", low, high,
+            return self.temp(f"{a.leading(common)} * {scale.as_type(common)} / {b.as_type(common)}", low, high,
                              common)
         return self.checked("fdiv", low, high, a, b)
 
@@ -337,7 +343,7 @@ class CLogic:
         if not _fits(*exact):
             return None
         common = "int32_t" if _fits(*exact, 32) and all(v.fits32 for v in values) else "int64_t"
-        names = dict(zip("ab", (v.as_type(common) for v in values)))
+        names = dict(zip("ab", (v.leading(common) if k == 0 else v.as_type(common) for k, v in enumerate(values))))
         return self.temp(pattern.format(**names), low, high, common)
 
     def _branch(self, condition: CValue, then, otherwise, low: int, high: int) -> CValue:

@@ -195,10 +195,11 @@ def python_context(program: Program) -> dict:
         sources=[(_docstring_text(path), sha) for path, sha in program.sources],
         class_name=program.python_class, base=program.base, precision=program.precision, scale=program.scale,
         max_events=MAX_EVENTS_PER_INSTANT, counter_max=program.limits.counter_max,
-        default_until=program.default_until,
+        default_until="None" if program.default_until is None else program.default_until,
         command_place=python_string(program.command_place) if program.command_place else "None",
         example_place=python_string(typed[0].name) if typed else "'<typed place>'",
-        clock_step=program.policy.clock_step, retry=python_string(program.policy.retry),
+        semantics=python_string(program.policy.semantics), gpensim=_gpensim(program),
+        controller_base="GpensimController" if program.policy.gpensim else "Controller",
         places=[dict(index=p.index, name_literal=python_string(p.name), note=_place_note(p)) for p in program.places],
         transitions=[_python_transition(program, t, writes) for t in program.transitions],
         m0=_tuple(p.m0 for p in program.places),
@@ -223,6 +224,16 @@ def python_context(program: Program) -> dict:
         logic=logic_source(program),
         logic_names=_tuple(f"_logic_{b.index}" for b in program.logic),
     )
+
+
+def _gpensim(program: Program) -> dict | None:
+    """GPenSIM's loop parameters as Python literals (floats print exactly: repr round-trips)."""
+    policy = program.policy
+    if not policy.gpensim:
+        return None
+    return dict(clock_step=repr(policy.clock_step), start_at=policy.start_at, start_seconds=repr(policy.start_seconds),
+                max_loop=policy.max_loop, prioritised=policy.prioritised,
+                priority=_tuple(t.priority for t in program.transitions))
 
 
 def _record_fields(record) -> str:

@@ -19,6 +19,8 @@ from pnc.ir.program import (EnumRow, InputRow, Logic, OutputRow, PlaceRow, Progr
                             SetField, SetVar, SlotRow, TokenField, Tokens, TransitionRow, Var, VariableRow, When,
                             walk)
 from pnc.model import Model, TokenValue
+from pnc.model.gpensim import DEFAULT_MAX_LOOP, clock_step_seconds, seconds
+from pnc.model.gpensim import scan_order as gpensim_scan_order
 from pnc.model.interface import command_place, default_until, input_places, token_sources
 from pnc.model.net import net_of
 
@@ -28,14 +30,39 @@ C_API_WORDS = frozenset({"state", "init", "add_tokens", "set_trace", "run_until"
 
 
 def lower(model: Model, bounds: dict[str, int | None], base: str | None = None,
-          policy: RunPolicy = RunPolicy(), in_flight: int | None = None) -> Program:
+          in_flight: int | None = None) -> Program:
     """The model as the IR.  `bounds` and `in_flight` (the analyser's proven
     bounds and most firings in flight) must be known here: they choose the
     counter width, the queue capacities and the size of the in-flight list."""
-    return build(model, base, run_limits(model, bounds, in_flight), policy)
+    return build(model, base, run_limits(model, bounds, in_flight))
 
 
-def build(model: Model, base: str | None, limits: Limits, policy: RunPolicy = RunPolicy()) -> Program:
+def run_policy(model: Model) -> RunPolicy:
+    """The run-time rules the model asks for (`semantics` in its dynamics),
+    with GPenSIM's numbers as pnc.model.gpensim defines them."""
+    if model.dynamics.semantics != "gpensim":
+        return RunPolicy()
+    start = model.dynamics.start_at
+    return RunPolicy("gpensim", clock_step_seconds(model), start, seconds(start, model.precision),
+                     model.dynamics.max_loop or DEFAULT_MAX_LOOP, any(model.priority(t.name) for t in model.transitions))
+
+
+def _scan_order(model: Model, transitions) -> tuple[int, ...]:
+    """pnc's: priority, then index; GPenSIM's: priority, then name (pnc.model.gpensim.scan_order)."""
+    if model.dynamics.semantics == "gpensim":
+        index = {t.name: t.index for t in transitions}
+        return tuple(index[model.transitions[i].name] for i in gpensim_scan_order(model))
+    return tuple(sorted(range(len(transitions)), key=lambda i: (-transitions[i].priority, i)))
+
+
+def _default_until(model: Model) -> int | None:
+    """The stop time of a run given none; None: GPenSIM's MAX_LOOP loops."""
+    if model.dynamics.semantics == "gpensim" and model.dynamics.stop_at is None:
+        return None
+    return default_until(model)
+
+
+def build(model: Model, base: str | None, limits: Limits) -> Program:
     net = net_of(model)
     names = Names(model, {name: i for i, name in enumerate(net.places)},
                   {v.name: i for i, v in enumerate(model.variables)},
@@ -67,16 +94,16 @@ def build(model: Model, base: str | None, limits: Limits, policy: RunPolicy = Ru
     variables = tuple(VariableRow(**{**v.__dict__, "range": r}) for v, r in zip(variables, ranges))
     return Program(
         name=model.name, base=c_identifier(base or model.name), python_class=_class_name(model.name),
-        precision=model.precision, scale=model.tick_scale(), limits=limits, policy=policy,
+        precision=model.precision, scale=model.tick_scale(), limits=limits, policy=run_policy(model),
         places=places, transitions=transitions,
         variables=variables,
         records=tuple(RecordRow(r.name, r.c_name, r.fields, sum(s.record == r.name for s in slots),
                                 sum(p.capacity for p in places if p.record == r.name),
                                 tuple(field_ranges[(r.name, i)] for i in range(len(r.fields)))) for r in records),
         enums=_enum_rows(model), logic=bodies, slots=tuple(slots),
-        scan_order=tuple(sorted(range(len(transitions)), key=lambda i: (-transitions[i].priority, i))),
+        scan_order=_scan_order(model, transitions),
         warn_messages=tuple(names.warn_ids), fail_messages=tuple(names.fail_ids),
-        default_until=default_until(model), command_place=_command_place_or_none(model),
+        default_until=_default_until(model), command_place=_command_place_or_none(model),
         sources=tuple((s.path, s.sha256) for s in model.sources))
 
 
@@ -118,9 +145,16 @@ def _command_place_or_none(model: Model) -> str | None:
         return None
 
 
+#: the classes of the Python runtime (pnc/runtime/engine.py), which a generated module defines too
+RUNTIME_CLASSES = frozenset({"Controller", "GpensimController", "Program", "Event", "APIError"})
+
+
 def _class_name(name: str) -> str:
     ident = python_identifier(name)
-    return ident[:1].upper() + ident[1:] + ("Controller" if not ident.endswith("Controller") else "")
+    stem = ident[:1].upper() + ident[1:]
+    stem = stem[:-len("Controller")] if stem.endswith("Controller") else stem
+    chosen = stem + "Controller"
+    return stem + "ModelController" if chosen in RUNTIME_CLASSES else chosen
 
 
 # --------------------------------------------------------------------------

@@ -342,14 +342,28 @@ class SlotRow:
 
 @dataclass(frozen=True)
 class RunPolicy:
-    """The run-time rules that are parameters of a run, not of the model.
+    """The run-time rules of every execution: pnc's own (docs/semantics.md) or GPenSIM v10's loop.
 
-    pnc's own semantics (docs/semantics.md) is the default.  `clock_step`
-    (ticks): instants happen only at multiples of it; `retry`: "always"
-    (starts are re-tried after every event) or "after_completions"."""
+    Under `semantics = "gpensim"` (docs/gpensim.md, rules G1-G6) a run is a
+    sequence of loops over a clock D that is an IEEE double in TU, from
+    `start_at` (ticks; its double is `start_seconds`): the transitions
+    enabled at a loop's start are visited once, in the scan order; then every
+    firing due (completion <= D, in doubles) completes, in GPenSIM's queue
+    order (a tie goes before the queued firing, or just after it when
+    `prioritised` and its priority is lower); D += `clock_step` (TU, a
+    double) only after a loop without completions.  Without a stop time a
+    run makes `max_loop` loops.  Unselected tokens are taken newest first."""
 
-    clock_step: int | None = None
-    retry: str = "always"
+    semantics: str = "pnc"             # "pnc" | "gpensim"
+    clock_step: float = 0.0            # GPenSIM's delta_T in TU
+    start_at: int = 0                  # ticks
+    start_seconds: float = 0.0         # the clock's first value, a double in TU
+    max_loop: int = 200                # loops of a run without a stop time (GPenSIM's MAX_LOOP)
+    prioritised: bool = False          # some priority is not 0 (GPenSIM's queue then looks at priorities)
+
+    @property
+    def gpensim(self) -> bool:
+        return self.semantics == "gpensim"
 
 
 @dataclass(frozen=True)
@@ -370,10 +384,10 @@ class Program:
     enums: tuple[EnumRow, ...]
     logic: tuple[Logic, ...]
     slots: tuple[SlotRow, ...]
-    scan_order: tuple[int, ...]    # priority, then index
+    scan_order: tuple[int, ...]    # priority, then index (GPenSIM: priority, then name)
     warn_messages: tuple[str, ...]
     fail_messages: tuple[str, ...]
-    default_until: int
+    default_until: int | None      # ticks; None: GPenSIM's max_loop loops (no stop_at)
     command_place: str | None
     sources: tuple[tuple[str, str], ...]  # (path, sha256)
 

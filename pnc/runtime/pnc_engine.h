@@ -76,6 +76,8 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
 #define PNC_ERR_ZENO (-8)
 #define PNC_ERR_BAD_PLACE (-9)
 #define PNC_ERR_IN_FLIGHT (-10)
+#define PNC_ERR_FROZEN_CLOCK (-11)  /* GPenSIM's rules: a clock step of 0 never reaches the stop time */
+#define PNC_ERR_POLICY (-12)        /* not under these run-time rules (advance_to under GPenSIM's) */
 
 #define PNC_END_STOP 0
 #define PNC_END_QUIESCENT 1
@@ -96,14 +98,17 @@ void PNC(init)(PNC(state) *s);
 int PNC(add_tokens)(PNC(state) *s, int place, uint32_t count);
 
 /* One instant, if it is before `until` ticks: 1 if more may follow, 0 if not (stopped,
- * or dead until a token is pushed), a negative error code once the run has failed. */
+ * or dead until a token is pushed), a negative error code once the run has failed.
+ * Under GPenSIM's rules (<N>_GPENSIM): one loop of GPenSIM's, if the clock is below
+ * `until` (the first loop always runs); `until` < 0: until GPenSIM's MAX_LOOP loops. */
 int PNC(step)(PNC(state) *s, int64_t until);
 
 /* Every instant strictly before `until` ticks: 0 (stopped or dead), or a negative error. */
 int PNC(run_until)(PNC(state) *s, int64_t until);
 
 /* Every instant strictly before `ticks`, then the clock held at `ticks`: tokens added or pushed now
- * arrive at the very beginning of that instant (a button pressed at a known time). */
+ * arrive at the very beginning of that instant (a button pressed at a known time).  Not under
+ * GPenSIM's rules (PNC_ERR_POLICY). */
 int PNC(advance_to)(PNC(state) *s, int64_t ticks);
 
 /* Why a run that stopped at `until` ends: the PNC_END_* code. */

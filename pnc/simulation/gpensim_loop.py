@@ -130,6 +130,10 @@ class GpensimSimulator(Simulator):
             i += 1
         self.queue.insert(i, (completion, t))
 
+    def _in_flight_order(self) -> list[int]:
+        """GPenSIM's completion order is its queue's (G3)."""
+        return [t for _, t in self.queue]
+
     def _completions(self) -> int:
         completed = 0
         while self.queue and self.queue[0][0] <= self.clock:

@@ -100,13 +100,16 @@ class Simulator:
             reason = dead_end_reason(self.model, self.counts)
         end = self.until if reason == "stop" else self.now
         marking = tuple((self.place_names[p], c) for p, c in enumerate(self.counts) if c)
-        in_flight = tuple((self.net.transitions[t], f.completion)
-                          for f, t in sorted(((f, t) for t, f in enumerate(self.firing) if f is not None),
-                                             key=lambda item: (item[0].completion, item[0].seq)))
+        in_flight = tuple((self.net.transitions[t], self.firing[t].completion) for t in self._in_flight_order())
         self.events.append(Event(end, "end", None, (), reason))
         self.events.append(Event(end, "marking", None, marking, in_flight=in_flight))
         return Run(tuple(self.events), end, reason, marking,
                    tuple((n, self.variables[n]) for n in self.var_order), self.model.precision, in_flight)
+
+    def _in_flight_order(self) -> list[int]:
+        """The transitions firing now, in completion order (completion, then start order)."""
+        return sorted((t for t, f in enumerate(self.firing) if f is not None),
+                      key=lambda t: (self.firing[t].completion, self.firing[t].seq))
 
     def _run_loop(self) -> str:
         if self.pending_error is not None:

@@ -46,11 +46,12 @@ class Run:
 # The runtime's run as a Run
 
 
-def run_controller(program: Program, controller_class, until: int,
+def run_controller(program: Program, controller_class, until: int | None,
                    tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=()) -> Run:
     """Push `tokens` at time 0 into a new controller, add the plain tokens of
     `arrivals` ((tick, place, count)) at their times, run it until `until`
-    ticks and finish it (its `end` and `marking` events)."""
+    ticks (None: GPenSIM's max_loop loops) and finish it (its `end` and
+    `marking` events)."""
     controller = controller_class()
     enums = {(e.name, m): i for e in program.enums for i, (m, _) in enumerate(e.members)}
     for place, values in (tokens or {}).items():
