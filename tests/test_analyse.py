@@ -139,7 +139,7 @@ def test_output_file_and_markdown(tmp_path, capsys):
     out = tmp_path / "report.md"
     assert main(["analyse", str(write(tmp_path, "mutex.pn", MUTEX)), "--format", "markdown", "-o", str(out)]) == 0
     assert capsys.readouterr().out == ""
-    assert "| model | `mutex` | yes | 3 | 4 | yes | 1 | yes | yes | yes | 0 | 0 |" in out.read_text()
+    assert "| model | `mutex` | yes | 3 | 4 | yes, timed too | 1 | yes, timed too | yes | yes | 0 | 0 | none |" in out.read_text()
 
 
 def test_every_module_and_the_composed_model_with_their_closure(tmp_path, capsys):

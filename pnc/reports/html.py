@@ -27,8 +27,10 @@ import jinja2
 from pnc.analysis.results import Report, ScopeResult
 from pnc.errors import PncError
 from pnc.model import Model, Module
+from pnc.reports import properties as words
 from pnc.reports import verdicts
 from pnc.reports.highlight import highlighted, stylesheet
+from pnc.reports.verdicts import short_count
 
 #: scopes with deadlocks and at most this many states get their state graph drawn
 MAX_STATE_GRAPH = 60
@@ -50,6 +52,7 @@ class Row:
     value: str
     verdict: str = ""  # "yes" | "no" | "unknown" | "" (not a verdict): the colour
     note: str = ""
+    holds: str = ""    # which runs the verdict is about ("" when it is not a verdict)
 
 
 @dataclass
@@ -57,6 +60,23 @@ class Step:
     transition: str
     where: str
     line: str  # highlighted HTML of the source line ("" when there is none)
+
+
+@dataclass
+class PropertyView:
+    """One property's row: its answer for the untimed and the timed runs."""
+
+    id: str
+    description: str
+    formula: str        # highlighted HTML
+    value: str
+    verdict: str        # the colour of the untimed answer
+    meaning: str
+    timed: str          # the answer for every timed run, in words ("" when not asked)
+    timed_verdict: str
+    steps: list[Step]   # the untimed witness, each step with its source line
+    steps_label: str
+    where: str          # file:line:col of the property
 
 
 @dataclass
@@ -74,6 +94,10 @@ class Section:
     t_invariants: list[str] = field(default_factory=list)
     approximations: list[str] = field(default_factory=list)
     state_graph: Figure | None = None
+    properties: list[PropertyView] = field(default_factory=list)
+    property_counts: str = ""
+    timed_summary: list[str] = field(default_factory=list)
+    summary_notes: tuple[str, ...] = ()  # bounded, deadlock-free, live, reversible: "timed too", "untimed only"
     problem: bool = False
     places_only: bool = False  # a module of shared places: nothing of its own to verify
 
@@ -86,19 +110,6 @@ def _environment() -> jinja2.Environment:
         autoescape=True)
     environment.filters["count"] = short_count
     return environment
-
-
-SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
-
-
-def short_count(value: int | None) -> str:
-    """A count as people read it: 14, 1,234,567, 2.98 × 10²⁸ (exact in the JSON)."""
-    if value is None:
-        return "unknown"
-    if value < 10**9:
-        return f"{value:,}"
-    exponent = len(str(value)) - 1
-    return f"{value / 10**exponent:.2f} × 10{str(exponent).translate(SUPERSCRIPT)}"
 
 
 def _css() -> str:
@@ -178,26 +189,56 @@ def _verdict(value) -> str:
 def _rows(r: ScopeResult) -> list[Row]:
     exploration = "complete" if r.complete else f"stopped ({r.stop_reason})"
     how = f"engine {r.engine}" + (f", {r.reduction}" if r.reduction else "")
-    rows = [Row("exploration", f"{exploration}: {r.explored_states:,} states in {r.seconds:.2f} s",
+    untimed_only = words.deadlock_free_untimed_only(r)
+    deadlock_note = (f"{len(r.deadlocks)} listed below" if r.deadlocks else
+                     "" if r.quiescent_states is None else
+                     f"{r.quiescent_states:,} quiescent marking{'s' if r.quiescent_states != 1 else ''}: only the "
+                     "environment can move (waiting for input, not a deadlock)")
+    if untimed_only:
+        deadlock_note = "; ".join(filter(None, [untimed_only[0].upper() + untimed_only[1:], deadlock_note]))
+    rows = [Row("exploration", f"{exploration}: {short_count(r.explored_states)} states in {r.seconds:.2f} s",
                 "" if r.complete else "unknown", how),
-            Row("reachable markings", short_count(r.states), "", _exact(r.states)),
-            Row("firings (edges)", short_count(r.edges), "", _exact(r.edges)),
-            Row("bounded", _verdict(r.bounded), _verdict(r.bounded), verdicts.bounds_text(r)),
-            Row("safe (1-bounded)", _verdict(r.safe), _verdict(r.safe)),
-            Row("deadlock-free", _verdict(r.deadlock_free), _verdict(r.deadlock_free),
-                f"{len(r.deadlocks)} listed below" if r.deadlocks else
-                "" if r.quiescent_states is None else
-                f"{r.quiescent_states:,} quiescent marking{'s' if r.quiescent_states != 1 else ''}: only the "
-                "environment can move (waiting for input, not a deadlock)"),
+            Row("reachable markings", short_count(r.states), "", _exact(r.states), holds="untimed runs"),
+            Row("firings (edges)", short_count(r.edges), "", _exact(r.edges), holds="untimed runs"),
+            Row("bounded", _verdict(r.bounded), _verdict(r.bounded), verdicts.bounds_text(r), _holds(r, "bounded")),
+            Row("safe (1-bounded)", _verdict(r.safe), _neutral_no(r.safe), holds=_holds(r, "safe")),
+            Row("deadlock-free", _verdict(r.deadlock_free), _verdict(r.deadlock_free), deadlock_note,
+                _holds(r, "deadlock_free")),
             Row("dead transitions", verdicts.names_text(r.dead_transitions),
-                "unknown" if r.dead_transitions is None else ("no" if r.dead_transitions else "yes")),
+                "unknown" if r.dead_transitions is None else ("no" if r.dead_transitions else "yes"),
+                holds=_holds(r, "dead_transitions")),
             Row("live (L4, every transition)", _verdict(r.live), _verdict(r.live),
                 "" if r.live is None or r.live or r.live_transitions is None
-                else f"{len(r.live_transitions)} of {r.transitions} transitions are live"),
-            Row("reversible", _verdict(r.reversible), _verdict(r.reversible)),
-            Row("home marking", _verdict(r.home_marking), _verdict(r.home_marking)),
-            Row("conservative", _verdict(r.conservative), _verdict(r.conservative))]
+                else f"{len(r.live_transitions)} of {r.transitions} transitions are live", _holds(r, "live")),
+            Row("reversible", _verdict(r.reversible), _verdict(r.reversible), holds=_holds(r, "reversible")),
+            Row("home marking", _verdict(r.home_marking), _verdict(r.home_marking), holds=_holds(r, "home_marking")),
+            Row("conservative", _verdict(r.conservative), _neutral_no(r.conservative),
+                holds=_holds(r, "conservative"))]
+    if r.untimed_bounds:
+        raised = [f"{p}: {v} untimed, {r.bounds[p]} timed" for p, v in r.untimed_bounds.items()
+                  if v != r.bounds.get(p)]
+        if raised:
+            rows[3].note += f"; raised for the timed runs (tokens in flight): {verdicts.names_text(raised)}"
     return rows
+
+
+def _summary_note(r: ScopeResult, verdict: str) -> str:
+    """Beside a verdict in the summary: whether it holds for the timed runs
+    too; for a deadlock-free "yes" that does not, say so (it is the verdict a
+    controls engineer reads first)."""
+    if words.timed_too(r, verdict):
+        return "timed too"
+    return "untimed only" if verdict == "deadlock_free" and words.deadlock_free_untimed_only(r) else ""
+
+
+def _neutral_no(value) -> str:
+    """The colour of a verdict that is a fact, not a fault, when it is "no"
+    (more than one token in a place, a changing token count)."""
+    return "" if value is False else _verdict(value)
+
+
+def _holds(r: ScopeResult, verdict: str) -> str:
+    return "untimed and timed runs" if words.timed_too(r, verdict) else "untimed runs"
 
 
 def _exact(value: int | None) -> str:
@@ -244,7 +285,38 @@ def _approximations(r: ScopeResult) -> list[str]:
     return notes
 
 
-def _section(model: Model, r: ScopeResult, drawn_templates: dict[str, str], pictures: bool) -> Section:
+def _property_views(r: ScopeResult, spans: dict[str, str]) -> list[PropertyView]:
+    views = []
+    for prop in r.properties:
+        timed = words.timed_text(prop, r)
+        witness = words.witness_text(prop)
+        trace = list(prop.witness or ()) + list(prop.loop or ())
+        views.append(PropertyView(
+            id=prop.id, description=prop.description, formula=highlighted(prop.formula).strip(),
+            value=words.value_text(prop), verdict=_answer_colour(prop.value, prop.kind),
+            meaning=words.meaning(prop) + (f", {words.method_text(prop)}" if prop.method else ""),
+            timed=timed, timed_verdict="" if not timed else "unknown" if prop.timed.get("value") is None else
+            _answer_colour(prop.timed["value"], prop.kind),
+            steps=_steps(trace, [spans.get(name, "") for name in trace]) if witness else [],
+            steps_label=("after firing" + (f", then repeating {' '.join(prop.loop)}" if prop.loop else ""))
+            if witness else "", where=prop.span))
+    return views
+
+
+def _answer_colour(value, kind: str) -> str:
+    """An answer's colour: AG true and a finite bound are good news, AG false
+    and ω bad; EF is a question either way (true: reachable, not a fault)."""
+    if value is None:
+        return "unknown"
+    if kind == "AG":
+        return "yes" if value else "no"
+    if kind == "bound":
+        return "no" if value == "omega" else "yes"
+    return ""
+
+
+def _section(model: Model, r: ScopeResult, drawn_templates: dict[str, str], pictures: bool,
+             spans: dict[str, str]) -> Section:
     module = next((m for m in model.modules if m.name == r.name), None) if r.scope == "module" else None
     figure, see = _scope_figure(model, r, drawn_templates) if pictures else (None, None)
     m0 = {p: t if isinstance(t, int) else len(t) for p, t in model.dynamics.m0}
@@ -257,23 +329,43 @@ def _section(model: Model, r: ScopeResult, drawn_templates: dict[str, str], pict
         invariants=[_equation(v, m0) for v in r.p_invariants],
         t_invariants=[_equation(v, None) for v in r.t_invariants],
         approximations=_approximations(r),
-        state_graph=_state_graph_figure(model, r) if pictures else None)
+        state_graph=_state_graph_figure(model, r) if pictures else None,
+        properties=_property_views(r, spans), property_counts=words.counts(r.properties),
+        timed_summary=words.timed_summary(r),
+        summary_notes=tuple(_summary_note(r, v) for v in ("bounded", "deadlock_free", "live", "reversible")))
     section.places_only = r.transitions == len(r.environment)
     if section.places_only:
         section.rows = [row for row in section.rows if row.label in ("exploration", "bounded", "safe (1-bounded)")]
         section.approximations.insert(0, "This module has places only (shared with the modules that use them): "
                                          "deadlock, liveness and reversibility are verdicts of the modules around it.")
-    section.problem = any(row.verdict in ("no", "unknown") for row in section.rows)
+    section.problem = any(row.verdict in ("no", "unknown") for row in section.rows) or any(
+        view.verdict == "no" for view in section.properties)
     return section
 
 
+def _transition_spans(model: Model) -> dict[str, str]:
+    """Each transition's declaration as `file:line:col`, by name (a split
+    net's `t:complete` too, for the timed witnesses)."""
+    from pnc.model.net import net_of
+
+    net = net_of(model)
+    spans = {name: str(span) for name, span in zip(net.transitions, net.transition_spans) if span}
+    return spans | {f"{name}:complete": span for name, span in spans.items()}
+
+
 def _subtitle(module: Module | None, r: ScopeResult) -> str:
-    parts = [f"{r.places} places, {r.transitions} transitions"]
+    own = r.transitions - len(r.environment)
+    parts = [f"{_plural(r.places, 'place')}, {_plural(own, 'transition')}"
+             + (f" (and {len(r.environment)} of the environment that closes it)" if r.environment else "")]
     if module is not None and module.instance_of:
         parts.insert(0, f"{module.instance_of}({', '.join(text for _, text in module.arguments)})")
     if module is not None and module.title:
         parts.insert(0, module.title)
     return " · ".join(parts)
+
+
+def _plural(n: int, word: str) -> str:
+    return f"{n:,} {word}" + ("" if n == 1 else "s")
 
 
 def _slug(name: str) -> str:
@@ -298,10 +390,12 @@ def analysis_html(report: Report, model: Model, pictures: bool = True) -> str:
     """The whole analysis report as one HTML page."""
     drawn_templates: dict[str, str] = {}
     ordered = sorted(report.results, key=lambda r: r.scope != "model")  # the composed model first
-    sections = [_section(model, r, drawn_templates, pictures) for r in ordered]
+    spans = _transition_spans(model)
+    sections = [_section(model, r, drawn_templates, pictures, spans) for r in ordered]
     return _environment().get_template("report.html.j2").render(
         kind="analysis", title=f"pnc analysis of {report.model}", version=report.pnc_version, model=model,
-        sections=sections, sources=_sources(model), css=_css(), run=None)
+        sections=sections, sources=_sources(model), css=_css(), run=None, legend=words.LEGEND,
+        not_asked=words.NOT_ASKED)
 
 
 # --------------------------------------------------------------------------
@@ -334,7 +428,7 @@ def simulation_html(model: Model, run, trace: str, figures: list[Figure]) -> str
         figures=figures, trace="\n".join(trace.splitlines()[:2000]), trace_lines=len(trace.splitlines()))
     return _environment().get_template("report.html.j2").render(
         kind="simulation", title=f"pnc simulation of {model.name}", version=_version(), model=model,
-        sections=[], sources=_sources(model), css=_css(), run=summary)
+        sections=[], sources=_sources(model), css=_css(), run=summary, legend="", not_asked="")
 
 
 #: the end of a run, in words (docs/semantics.md, "The end of a run")

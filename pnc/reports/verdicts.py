@@ -6,8 +6,10 @@ unknown is ever printed as a verdict.
 from __future__ import annotations
 
 import json
+import textwrap
 
 from pnc.analysis.results import Report, ScopeResult
+from pnc.reports import properties as words
 
 
 def render(report: Report, fmt: str) -> str:
@@ -22,8 +24,23 @@ def _verdict(value) -> str:
     return {True: "yes", False: "no", None: "unknown"}.get(value, str(value))
 
 
-def count_text(value) -> str:
-    return "unknown" if value is None else f"{value:,}"
+SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
+
+
+def short_count(value: int | None) -> str:
+    """A count as people read it: 14, 1,234,567, 2.98 × 10²⁸ (exact in the JSON)."""
+    if value is None:
+        return "unknown"
+    if value < 10**9:
+        return f"{value:,}"
+    exponent = len(str(value)) - 1
+    return f"{value / 10**exponent:.2f} × 10{str(exponent).translate(SUPERSCRIPT)}"
+
+
+def count_text(value: int | None) -> str:
+    """short_count, with the exact number after a short one."""
+    short = short_count(value)
+    return short if value is None or value < 10**9 else f"{short} ({value:,})"
 
 
 def names_text(names, limit: int = 12) -> str:
@@ -49,15 +66,15 @@ def bounds_text(result: ScopeResult) -> str:
 
 
 def _scope_text(r: ScopeResult) -> list[str]:
-    lines = [f"{r.scope} {r.name}: {r.places} places, {r.transitions} transitions"]
+    lines = [f"{r.scope} {r.name}: {_count(r.places, 'place')}, {_count(r.transitions, 'transition')}"]
     status = "complete" if r.complete else f"INCOMPLETE (stopped: {r.stop_reason})"
     engine = r.engine + (f", {r.reduction}" if r.reduction else "")
     lines.append(f"  exploration: {status}; engine {engine}; "
-                 f"{r.explored_states:,} states explored in {r.seconds:.2f} s")
+                 f"{_count(r.explored_states, 'state')} explored in {r.seconds:.2f} s")
     if r.properties_only:
         return lines + _properties_text(r)
     lines.append(f"  states: {count_text(r.states)}   edges (firings): {count_text(r.edges)}")
-    lines.append(f"  bounded: {_verdict(r.bounded)}   {bounds_text(r)}{_holds_for(r, 'bounds')}")
+    lines.append(f"  bounded: {_verdict(r.bounded)}   {bounds_text(r)}{_holds_for(r, 'bounded')}")
     if r.untimed_bounds:
         raised = [f"{p}: {v} untimed, {r.bounds[p]} timed" for p, v in r.untimed_bounds.items()
                   if v != r.bounds.get(p)]
@@ -68,7 +85,9 @@ def _scope_text(r: ScopeResult) -> list[str]:
         lines.append("  places only: no transition of its own to verify; deadlock-freedom, liveness and "
                      "reversibility are verdicts of the modules around it")
         return lines
+    untimed_only = words.deadlock_free_untimed_only(r)
     lines.append(f"  deadlock-free: {_verdict(r.deadlock_free)}{_holds_for(r, 'deadlock_free')}"
+                 + (f"   [untimed only: {untimed_only}]" if untimed_only else "")
                  + ("" if r.quiescent_states is None else
                     f"   quiescent markings (only the environment can move): {r.quiescent_states:,}"))
     for number, dead in enumerate(r.deadlocks, 1):
@@ -131,82 +150,91 @@ def pumping_text(pump: dict) -> str:
     return f"fire {' '.join(pump['prefix'])}, then repeat {loop}" if pump["prefix"] else f"repeat {loop} from m0"
 
 
+def _count(n: int, word: str) -> str:
+    """'1 place', '2 places', '2.98 × 10²⁸ states (29,830,...)'."""
+    return f"{count_text(n)} {word}" + ("" if n == 1 else "s")
+
+
 def _firings(n: int) -> str:
     return f"{n} firing" + ("" if n == 1 else "s")
 
 
 
 def _holds_for(r: ScopeResult, verdict: str) -> str:
-    semantics = r.semantics.get(verdict)
-    if not semantics:
-        return ""
-    return "   [untimed and timed]" if "timed" in semantics else "   [untimed only]"
+    return "   [timed too]" if words.timed_too(r, verdict) else ""
 
 
 def _timed_text(r: ScopeResult) -> list[str]:
-    timed = r.timed
-    if not timed:
-        return []
-    status = "complete" if timed["complete"] else f"INCOMPLETE ({timed['stop_reason']})"
-    lines = [f"  timed runs (start/complete split of {names_text(timed['split'])}): {status}, "
-             f"{timed['explored_states']:,} states"]
-    if timed["complete"]:
-        free = "yes" if timed["deadlock_free"] else "not proven"
-        lines.append(f"    deadlock-free in every timed run: {free}")
-    for dead in timed["possible_deadlocks"]:
-        marking = ", ".join(f"{p}={v}" for p, v in dead["marking"].items()) or "(empty)"
-        lines.append(f"    possible timed deadlock: {marking} after {' '.join(dead['trace']) or '(m0)'}")
-    return lines
-
-
-def _timed_value(prop) -> str:
-    value = prop.timed["value"]
-    if value is None and "possible_witness" in prop.timed:
-        return "possibly false" if prop.kind == "AG" else "possibly true"
-    return _property_value(value) + (" (upper bound)" if prop.kind == "bound" and value is not None else "")
-
-
-def _property_value(value) -> str:
-    if value is None or isinstance(value, bool):
-        return {True: "true", False: "false", None: "unknown"}[value]
-    return "unbounded (ω)" if value == "omega" else str(value)
+    return [f"  {line}" for line in words.timed_summary(r)]
 
 
 def _properties_text(r: ScopeResult) -> list[str]:
     if not r.properties:
         return []
-    lines = [f"  properties: {len(r.properties)}"]
+    lines = [f"  properties: {len(r.properties)} ({words.counts(r.properties)})"]
     for prop in r.properties:
-        how = f" ({prop.method})" if prop.method else f" ({prop.reason})"
-        timed = "" if prop.timed is None else f"; timed: {_timed_value(prop)}"
-        lines.append(f"    {prop.id}: {_property_value(prop.value)}{how}{timed}   {prop.formula}")
-        if prop.witness:
-            label = "reaching the bound" if prop.kind == "bound" else \
-                "witness" if prop.kind == "EF" else "counterexample"
-            lines.append(f"      {label} ({len(prop.witness)} firings): {' '.join(prop.witness)}")
-        if prop.loop:
-            lines.append(f"      then repeat: {' '.join(prop.loop)}")
+        timed = words.timed_text(prop, r)
+        tag = f"   [{timed}]" if timed == "timed too" else ""
+        described = f'   "{prop.description}"' if prop.description else ""
+        lines.append(f"    {prop.id}: {words.value_text(prop)}{tag}{described}")
+        how = words.method_text(prop)
+        lines.append(f"      {prop.formula}: {words.meaning(prop)}" + (f", {how}" if how else ""))
+        witness = words.witness_text(prop)
+        if witness:
+            lines.append(f"      {witness[0]}: {witness[1]}")
+        if timed and timed != "timed too":
+            lines.append(f"      timed runs: {timed}")
     return lines
 
+
 def render_text(report: Report) -> str:
-    out = [f"pnc {report.pnc_version} analysis of {report.model}", ""]
+    legend = textwrap.wrap(words.LEGEND, 110)
+    out = [f"pnc {report.pnc_version} analysis of {report.model}", "", *legend, ""]
     for result in report.results:
         out += _scope_text(result) + [""]
     return "\n".join(out)
+def _markdown_verdict(r: ScopeResult, verdict: str) -> str:
+    return _verdict(getattr(r, verdict)) + (", timed too" if words.timed_too(r, verdict) else "")
+
+
+def _markdown_properties(r: ScopeResult) -> list[str]:
+    if not r.properties:
+        return []
+    out = ["", f"## Properties of {r.scope} `{r.name}`", "",
+           "| property | untimed | timed runs | what it means | formula |", "| --- | --- | --- | --- | --- |"]
+    for prop in r.properties:
+        meaning = words.meaning(prop)
+        witness = words.witness_text(prop)
+        if witness:
+            meaning += f" ({witness[0]} `{witness[1]}`)"
+        how = words.method_text(prop)
+        described = f" ({prop.description})" if prop.description else ""
+        out.append(f"| `{prop.id}`{_cell(described)} | {words.value_text(prop)} "
+                   f"| {_cell(words.timed_text(prop, r)) or words.NOT_ASKED} | {_cell(meaning)}{', ' + how if how else ''} "
+                   f"| `{_cell(prop.formula)}` |")
+    return out
+
+
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|").replace("\n", " ")
 
 
 def render_markdown(report: Report) -> str:
-    out = [f"# Analysis of `{report.model}` (pnc {report.pnc_version})", "",
+    out = [f"# Analysis of `{report.model}` (pnc {report.pnc_version})", "", words.LEGEND, "",
            "| scope | name | complete | states | edges | bounded | k | deadlock-free | live | reversible |"
-           " dead transitions | guarded |",
-           "| --- | --- | --- | ---: | ---: | --- | ---: | --- | --- | --- | --- | ---: |"]
+           " dead transitions | guarded | properties |",
+           "| --- | --- | --- | ---: | ---: | --- | ---: | --- | --- | --- | --- | ---: | --- |"]
     for r in report.results:
         dead = "unknown" if r.dead_transitions is None else str(len(r.dead_transitions))
         k = "" if r.k_bound is None else r.k_bound
-        out.append(f"| {r.scope} | `{r.name}` | {_verdict(r.complete)} | {count_text(r.states)} "
-                   f"| {count_text(r.edges)} | {_verdict(r.bounded)} | {k} | {_verdict(r.deadlock_free)} "
-                   f"| {_verdict(r.live)} | {_verdict(r.reversible)} | {dead} | {len(r.guarded_transitions)} |")
+        behaviour = f"| {_markdown_verdict(r, 'deadlock_free')} | {_verdict(r.live)} | {_verdict(r.reversible)} "
+        if r.transitions == len(r.environment):  # a module of shared places: verdicts of the modules around it
+            behaviour, dead = "| places only | | ", ""
+        out.append(f"| {r.scope} | `{r.name}` | {_verdict(r.complete)} | {short_count(r.states)} "
+                   f"| {short_count(r.edges)} | {_markdown_verdict(r, 'bounded')} | {k} {behaviour}"
+                   f"| {dead} | {len(r.guarded_transitions)} | {words.counts(r.properties) or 'none'} |")
     for r in report.results:
+        out += _markdown_properties(r)
         omega = [p for p, b in r.bounds.items() if b == "omega"]
         if omega:
             out += ["", f"## Unbounded places (ω) of {r.scope} `{r.name}`", ""]
