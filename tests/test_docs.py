@@ -81,3 +81,13 @@ def test_make_firmware_uses_the_quick_starts_venv(tmp_path):
                           f"{build}/commands.inc"], capture_output=True, text=True, check=True)
     expected = "../.venv/bin/python csv2c.py" if (repo / ".venv" / "bin" / "python").exists() else "python3 csv2c.py"
     assert expected in run.stdout
+
+
+def test_ci_runs_every_command_the_readme_offers_after_quick_start_command_1():
+    readme = (DOCS.parent / "README.md").read_text(encoding="utf-8")
+    paragraph = readme[readme.index("More to try, after quick-start command 1:"):readme.index("After command 2 too:")]
+    commands = [c for c in re.findall(r"`([^`]+)`", " ".join(paragraph.split())) if c.startswith((".venv/", "make "))]
+    assert len(commands) >= 6
+    ci = (DOCS.parent / ".ci" / "run").read_text(encoding="utf-8")
+    stage = ci[ci.index("stage \"README 'More to try'"):ci.index("stage \"the HTML reports")]
+    assert [c for c in commands if c not in stage] == []
