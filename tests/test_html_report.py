@@ -99,7 +99,7 @@ def test_a_run_report_has_the_plots_and_the_trace(tmp_path, capsys):
     assert (tmp_path / "trace.txt").read_text().splitlines()[0] in page
 
 
-@pytest.mark.parametrize("kind", ["analysis", "simulation"])
+@pytest.mark.parametrize("kind", ["analysis", "mcc", "simulation"])
 def test_chromium_shows_the_reports_without_a_console_error_or_a_broken_image(kind, tmp_path, capsys):
     need("Chromium", chromium())
     need("Graphviz's dot", shutil.which("dot"))
@@ -107,6 +107,12 @@ def test_chromium_shows_the_reports_without_a_console_error_or_a_broken_image(ki
     if kind == "analysis":
         assert main(["analyse", "models/examples/philosophers.pn", "--format", "html", "-o", str(page),
                      "--no-progress"]) == 0
+    elif kind == "mcc":  # a PNML net with the MCC's formulas: the properties table, witnesses without sources
+        mcc = REPO / "tests" / "data" / "mcc"
+        assert main(["analyse", str(mcc / "Dekker-PT-010.pnml"), "--properties",
+                     str(mcc / "properties" / "Dekker-PT-010" / "ReachabilityFireability.xml"),
+                     "--format", "html", "-o", str(page), "--no-progress"]) == 0
+        assert "Dekker-PT-010-ReachabilityFireability-00" in page.read_text(encoding="utf-8")
     else:
         pytest.importorskip("matplotlib")
         assert main(["simulate", str(HUMANOID), "--commands", str(HUMANOID / "commands" / "figure5.csv"),

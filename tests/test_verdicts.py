@@ -73,3 +73,19 @@ def test_a_module_of_places_only_says_so_instead_of_unknown():
     model = load(Path(__file__).resolve().parents[1] / "models/examples/philosophers.pn").model
     text = render(analyse_model(model, module="table", progress=False), "text")
     assert "places only: no transition of its own to verify" in text and "unknown" not in text
+
+
+def test_a_module_unbounded_only_alone_says_the_composed_model_is_bounded():
+    from pathlib import Path
+
+    from pnc.frontend.load import load
+    from pnc.reports.html import analysis_html
+
+    model = load(Path(__file__).resolve().parents[1] / "models" / "examples" / "traffic_light.pn").model
+    report = analyse_model(model, progress=False)
+    note = ("Module Main is unbounded when analysed alone, its input ports fed by an environment that does not wait "
+            "for the rest of the machine; in the composed model its neighbours pace it, and every place is bounded "
+            "(model traffic).")
+    assert f"  {note}\n" in render(report, "text")
+    assert note in analysis_html(report, model, pictures=False)
+    assert "Module junction is unbounded" not in render(report, "text")  # bounded alone: nothing to explain

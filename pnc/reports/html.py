@@ -196,7 +196,8 @@ def _rows(r: ScopeResult) -> list[Row]:
                      "environment can move (waiting for input, not a deadlock)")
     if untimed_only:
         deadlock_note = "; ".join(filter(None, [untimed_only[0].upper() + untimed_only[1:], deadlock_note]))
-    rows = [Row("exploration", f"{exploration}: {short_count(r.explored_states)} states in {r.seconds:.2f} s",
+    explored = short_count(r.explored_states) + (" state" if r.explored_states == 1 else " states")
+    rows = [Row("exploration", f"{exploration}: {explored} in {r.seconds:.2f} s",
                 "" if r.complete else "unknown", how),
             Row("reachable markings", short_count(r.states), "", _exact(r.states), holds="untimed runs"),
             Row("firings (edges)", short_count(r.edges), "", _exact(r.edges), holds="untimed runs"),
@@ -269,8 +270,8 @@ def _source_line(where: str) -> str:
     return highlighted(text.strip()).rstrip("\n")
 
 
-def _approximations(r: ScopeResult) -> list[str]:
-    notes = []
+def _approximations(r: ScopeResult, composed: ScopeResult | None) -> list[str]:
+    notes = [note] if (note := verdicts.open_module_note(r, composed)) else []
     if not r.complete:
         notes.append(f"The exploration stopped ({r.stop_reason}) after {r.explored_states:,} states: verdicts that "
                      "need the whole state space are unknown; bounds come from invariants where they are proven.")
@@ -316,7 +317,7 @@ def _answer_colour(value, kind: str) -> str:
 
 
 def _section(model: Model, r: ScopeResult, drawn_templates: dict[str, str], pictures: bool,
-             spans: dict[str, str]) -> Section:
+             spans: dict[str, str], composed: ScopeResult | None) -> Section:
     module = next((m for m in model.modules if m.name == r.name), None) if r.scope == "module" else None
     figure, see = _scope_figure(model, r, drawn_templates) if pictures else (None, None)
     m0 = {p: t if isinstance(t, int) else len(t) for p, t in model.dynamics.m0}
@@ -328,7 +329,7 @@ def _section(model: Model, r: ScopeResult, drawn_templates: dict[str, str], pict
         omega=[(place, verdicts.pumping_text(pump)) for place, pump in (r.pumping or {}).items()],
         invariants=[_equation(v, m0) for v in r.p_invariants],
         t_invariants=[_equation(v, None) for v in r.t_invariants],
-        approximations=_approximations(r),
+        approximations=_approximations(r, composed),
         state_graph=_state_graph_figure(model, r) if pictures else None,
         properties=_property_views(r, spans), property_counts=words.counts(r.properties),
         timed_summary=words.timed_summary(r),
@@ -391,7 +392,8 @@ def analysis_html(report: Report, model: Model, pictures: bool = True) -> str:
     drawn_templates: dict[str, str] = {}
     ordered = sorted(report.results, key=lambda r: r.scope != "model")  # the composed model first
     spans = _transition_spans(model)
-    sections = [_section(model, r, drawn_templates, pictures, spans) for r in ordered]
+    composed = next((r for r in report.results if r.scope == "model"), None)
+    sections = [_section(model, r, drawn_templates, pictures, spans, composed) for r in ordered]
     return _environment().get_template("report.html.j2").render(
         kind="analysis", title=f"pnc analysis of {report.model}", version=report.pnc_version, model=model,
         sections=sections, sources=_sources(model), css=_css(), run=None, legend=words.LEGEND,

@@ -145,6 +145,17 @@ def skeleton_note(r: ScopeResult) -> str:
             "bounds and safety hold for the model itself.")
 
 
+def open_module_note(r: ScopeResult, composed: ScopeResult | None) -> str | None:
+    """For a module unbounded only because its environment feeds it at will:
+    what the composed model says (a controls engineer reads "unbounded" as a
+    fault of the machine, not of the module's test harness)."""
+    if r.scope != "module" or r.bounded is not False or composed is None or composed.bounded is not True:
+        return None
+    return (f"Module {r.name} is unbounded when analysed alone, its input ports fed by an environment that does "
+            f"not wait for the rest of the machine; in the composed model its neighbours pace it, and every place "
+            f"is bounded (model {composed.name}).")
+
+
 def pumping_text(pump: dict) -> str:
     loop = " ".join(pump["loop"])
     return f"fire {' '.join(pump['prefix'])}, then repeat {loop}" if pump["prefix"] else f"repeat {loop} from m0"
@@ -190,8 +201,10 @@ def _properties_text(r: ScopeResult) -> list[str]:
 def render_text(report: Report) -> str:
     legend = textwrap.wrap(words.LEGEND, 110)
     out = [f"pnc {report.pnc_version} analysis of {report.model}", "", *legend, ""]
+    composed = next((r for r in report.results if r.scope == "model"), None)
     for result in report.results:
-        out += _scope_text(result) + [""]
+        note = open_module_note(result, composed)
+        out += _scope_text(result) + ([f"  {note}"] if note else []) + [""]
     return "\n".join(out)
 def _markdown_verdict(r: ScopeResult, verdict: str) -> str:
     return _verdict(getattr(r, verdict)) + (", timed too" if words.timed_too(r, verdict) else "")
