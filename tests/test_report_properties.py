@@ -123,6 +123,7 @@ def test_the_markdown_report_has_a_properties_table_per_scope(servers):
 
 def test_an_mcc_formula_gets_no_timed_answer_and_the_report_says_not_asked(tmp_path):
     from conftest import MCC
+
     from pnc.cli import main
 
     net = MCC / "Kanban-PT-00005.pnml"
@@ -156,3 +157,24 @@ def test_the_html_report_shows_the_properties_and_which_runs_each_verdict_holds_
     assert all(where.endswith(f"servers.pn:{declared}:17") for _, where in steps)  # the template's declaration
     assert "stated at " in row and f"servers.pn:{stated}:10" in row
     assert re.search(r'<span class="\w+">AG</span> <span class="k">not</span>', row)  # the formula highlighted
+
+
+INHIBITED = """
+module m {
+    places pX, pDone;
+    transitions tA, tB, tC;
+    arcs { tA -> pX; tB -> pX; pX -> tC -> pDone; }
+    inhibitors { pX -o tA; pX -o tB; pDone -o tA * 3; pDone -o tB * 3; }
+}
+dynamics { ft = { tA: 1, tB: 1, tC: 5 }; stop_at = 30; }
+"""
+
+
+def test_possible_timed_deadlocks_and_raised_bounds_read_in_words():
+    """docs/analysis.md's example: two starts at one instant overfill pX in a timed run."""
+    text = render(analyse_model(load_text(INHIBITED, "m.pn").model, progress=False), "text")
+    assert "    raised for the timed runs (tokens in flight): pX: 1 untimed, 2 timed, pDone: 3 untimed, 5 timed" in text
+    assert ("  timed runs: explored with tA, tB, tC split into a start and a completion (66 markings): not proven "
+            "deadlock-free; possible timed deadlocks (the firing times may rule them out):\n"
+            "    pDone=3 after tB starts, tB completes, tC starts, tC completes,") in text
+    assert "  deadlock-free: no\n" in text  # found in the untimed runs: no "timed too", no "untimed only" either

@@ -74,8 +74,8 @@ def timed_summary(r: ScopeResult) -> list[str]:
     found = f"{timed['explored_states']:,} markings"
     if timed["deadlock_free"]:
         return [f"timed runs: {how} ({found}): deadlock-free in every timed run"]
-    lines = [f"timed runs: {how} ({found}): not proven deadlock-free; possible timed deadlocks (the firing times "
-             "may rule them out):"]
+    lines = [(f"timed runs: {how} ({found}): not proven deadlock-free; possible timed deadlocks (the firing times "
+              "may rule them out):")]
     for dead in timed["possible_deadlocks"]:
         marking = ", ".join(f"{p}={v}" for p, v in dead["marking"].items()) or "(empty)"
         lines.append(f"  {marking} after {timed_steps(dead['trace'], split) or 'nothing (m0)'}")

@@ -234,8 +234,8 @@ def _cell(text: str) -> str:
 
 def render_markdown(report: Report) -> str:
     out = [f"# Analysis of `{report.model}` (pnc {report.pnc_version})", "", words.LEGEND, "",
-           "| scope | name | complete | states | edges | bounded | k | deadlock-free | live | reversible |"
-           " dead transitions | guarded | properties |",
+           ("| scope | name | complete | states | edges | bounded | k | deadlock-free | live | reversible |"
+            " dead transitions | guarded | properties |"),
            "| --- | --- | --- | ---: | ---: | --- | ---: | --- | --- | --- | --- | ---: | --- |"]
     for r in report.results:
         dead = "unknown" if r.dead_transitions is None else str(len(r.dead_transitions))
