@@ -95,6 +95,14 @@ module m {
 """
 
 
+def test_properties_read_like_calls():
+    source = ("module m { places p, q; transitions t; arcs { p -> t -> q; } }\n"
+              "property safe \"one token\" : AG not (tokens ( p ) >= 1 and fireable ( t ));\n"
+              "property most:bound( p , q );\n")
+    assert layout(source).splitlines()[-2:] == [
+        'property safe "one token": AG not (tokens(p) >= 1 and fireable(t));', "property most: bound(p, q);"]
+
+
 def test_a_long_list_is_wrapped_after_a_comma():
     names = ", ".join(f"pPlace{n}" for n in range(20))
     formatted = layout(f"module m {{ places {names}; }}")

@@ -44,7 +44,7 @@ BLOCK_RULES = {"module_def", "template_def", "arcs_block", "inhibitors_block", "
 TIGHT_BEFORE = {",", ";", ":", ")", "]", "."}
 TIGHT_AFTER = {"(", "[", "."}
 #: rules in which "(" follows its name without a space
-CALL_RULES = {"call", "token_count", "template_def", "instance_def"}
+CALL_RULES = {"call", "token_count", "fireable", "place_bound", "template_def", "instance_def"}
 
 
 class _Comments:
