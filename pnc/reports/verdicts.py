@@ -170,7 +170,6 @@ def _firings(n: int) -> str:
     return f"{n} firing" + ("" if n == 1 else "s")
 
 
-
 def _holds_for(r: ScopeResult, verdict: str) -> str:
     return "   [timed too]" if words.timed_too(r, verdict) else ""
 
