@@ -99,7 +99,7 @@ def test_warnings_through_the_cli(tmp_path, capsys):
                      "dynamics { m0 = { pA: 1 }; }\n")
     assert main(["check", str(model)]) == 0
     captured = capsys.readouterr()
-    assert "w: 1 modules, 3 places, 3 transitions, 3 arcs" in captured.out
+    assert "w: 1 module, 3 places, 3 transitions, 3 arcs" in captured.out
     err = captured.err
     assert f"{model}:3:22: warning: transition 'tIdle' is not connected to any place" in err
     assert "transition 'tStuck' can never fire: its input place 'pLonely' has no initial tokens" in err
@@ -117,7 +117,7 @@ def test_check_verbose_lists_modules(tmp_path, capsys):
     model = tmp_path / "m.pn"
     model.write_text("module a { places p; transitions t; arcs { p -> t -> p; } }\ndynamics { m0 = { p: 1 }; }")
     assert main(["check", "-v", str(model)]) == 0
-    assert "  module a: 1 places, 1 transitions, 2 arcs" in capsys.readouterr().out
+    assert "  module a: 1 place, 1 transition, 2 arcs" in capsys.readouterr().out
 
 
 def test_missing_path_is_an_error(capsys):

@@ -25,14 +25,22 @@ def check(args) -> int:
     model = result.model
     n_arcs = sum(1 for a in model.arcs if not a.inhibitor)
     n_inhibitors = sum(1 for a in model.arcs if a.inhibitor)
-    print(f"{model.name}: {len(model.modules)} modules, {len(model.places)} places, "
-          f"{len(model.transitions)} transitions, {n_arcs} arcs, {n_inhibitors} inhibitor arcs, "
-          f"{len(model.variables)} variables, {len(model.logic)} logic blocks")
+    counts = [(len(model.modules), "module"), (len(model.places), "place"), (len(model.transitions), "transition"),
+              (n_arcs, "arc"), (n_inhibitors, "inhibitor arc"), (len(model.variables), "variable"),
+              (len(model.logic), "logic block"), (len(model.properties), "property")]
+    print(f"{model.name}: " + ", ".join(_counted(n, word) for n, word in counts))
     if args.verbose:
         for module in model.modules:
-            print(f"  module {module.name}: {len(module.places)} places, "
-                  f"{len(module.transitions)} transitions, {len(module.arcs)} arcs")
+            print(f"  module {module.name}: {_counted(len(module.places), 'place')}, "
+                  f"{_counted(len(module.transitions), 'transition')}, {_counted(len(module.arcs), 'arc')}")
     return EXIT_OK
+
+
+def _counted(n: int, word: str) -> str:
+    """'1 place', '3 places', '2 properties'."""
+    if n == 1:
+        return f"1 {word}"
+    return f"{n} {word[:-1]}ies" if word.endswith("y") else f"{n} {word}s"
 
 
 # --------------------------------------------------------------------------
