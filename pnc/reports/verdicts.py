@@ -66,7 +66,9 @@ def bounds_text(result: ScopeResult) -> str:
 
 
 def _scope_text(r: ScopeResult) -> list[str]:
-    lines = [f"{r.scope} {r.name}: {_count(r.places, 'place')}, {_count(r.transitions, 'transition')}"]
+    own = r.transitions - len(r.environment)
+    lines = [f"{r.scope} {r.name}: {_count(r.places, 'place')}, {_count(own, 'transition')}"
+             + (f" (and {len(r.environment)} of the environment that closes it)" if r.environment else "")]
     status = "complete" if r.complete else f"INCOMPLETE (stopped: {r.stop_reason})"
     engine = r.engine + (f", {r.reduction}" if r.reduction else "")
     lines.append(f"  exploration: {status}; engine {engine}; "
