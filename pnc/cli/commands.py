@@ -19,6 +19,7 @@ EXIT_OK, EXIT_FAILED = 0, 1
 
 def check(args) -> int:
     from pnc.pipeline import load
+    from pnc.reports.verdicts import counted
 
     result = load(args.path)
     print_warnings(result.warnings)
@@ -28,19 +29,14 @@ def check(args) -> int:
     counts = [(len(model.modules), "module"), (len(model.places), "place"), (len(model.transitions), "transition"),
               (n_arcs, "arc"), (n_inhibitors, "inhibitor arc"), (len(model.variables), "variable"),
               (len(model.logic), "logic block"), (len(model.properties), "property")]
-    print(f"{model.name}: " + ", ".join(_counted(n, word) for n, word in counts))
+    print(f"{model.name}: " + ", ".join(counted(n, word) for n, word in counts))
     if args.verbose:
         for module in model.modules:
-            print(f"  module {module.name}: {_counted(len(module.places), 'place')}, "
-                  f"{_counted(len(module.transitions), 'transition')}, {_counted(len(module.arcs), 'arc')}")
+            print(f"  module {module.name}: {counted(len(module.places), 'place')}, "
+                  f"{counted(len(module.transitions), 'transition')}, {counted(len(module.arcs), 'arc')}")
     return EXIT_OK
 
 
-def _counted(n: int, word: str) -> str:
-    """'1 place', '3 places', '2 properties'."""
-    if n == 1:
-        return f"1 {word}"
-    return f"{n} {word[:-1]}ies" if word.endswith("y") else f"{n} {word}s"
 
 
 # --------------------------------------------------------------------------

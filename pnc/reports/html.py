@@ -356,17 +356,13 @@ def _transition_spans(model: Model) -> dict[str, str]:
 
 def _subtitle(module: Module | None, r: ScopeResult) -> str:
     own = r.transitions - len(r.environment)
-    parts = [f"{_plural(r.places, 'place')}, {_plural(own, 'transition')}"
+    parts = [f"{verdicts.counted(r.places, 'place')}, {verdicts.counted(own, 'transition')}"
              + (f" (and {len(r.environment)} of the environment that closes it)" if r.environment else "")]
     if module is not None and module.instance_of:
         parts.insert(0, f"{module.instance_of}({', '.join(text for _, text in module.arguments)})")
     if module is not None and module.title:
         parts.insert(0, module.title)
     return " · ".join(parts)
-
-
-def _plural(n: int, word: str) -> str:
-    return f"{n:,} {word}" + ("" if n == 1 else "s")
 
 
 def _slug(name: str) -> str:

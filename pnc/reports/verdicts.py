@@ -67,12 +67,12 @@ def bounds_text(result: ScopeResult) -> str:
 
 def _scope_text(r: ScopeResult) -> list[str]:
     own = r.transitions - len(r.environment)
-    lines = [f"{r.scope} {r.name}: {_count(r.places, 'place')}, {_count(own, 'transition')}"
+    lines = [f"{r.scope} {r.name}: {counted(r.places, 'place')}, {counted(own, 'transition')}"
              + (f" (and {len(r.environment)} of the environment that closes it)" if r.environment else "")]
     status = "complete" if r.complete else f"INCOMPLETE (stopped: {r.stop_reason})"
     engine = r.engine + (f", {r.reduction}" if r.reduction else "")
     lines.append(f"  exploration: {status}; engine {engine}; "
-                 f"{_count(r.explored_states, 'state')} explored in {r.seconds:.2f} s")
+                 f"{counted(r.explored_states, 'state')} explored in {r.seconds:.2f} s")
     if r.properties_only:
         return lines + _properties_text(r)
     lines.append(f"  states: {count_text(r.states)}   edges (firings): {count_text(r.edges)}")
@@ -163,9 +163,11 @@ def pumping_text(pump: dict) -> str:
     return f"fire {' '.join(pump['prefix'])}, then repeat {loop}" if pump["prefix"] else f"repeat {loop} from m0"
 
 
-def _count(n: int, word: str) -> str:
-    """'1 place', '2 places', '2.98 × 10²⁸ states (29,830,...)'."""
-    return f"{count_text(n)} {word}" + ("" if n == 1 else "s")
+def counted(n: int, word: str) -> str:
+    """'1 place', '2 places', '3 properties', '2.98 × 10²⁸ (29,830,...) states'."""
+    if n == 1:
+        return f"1 {word}"
+    return f"{count_text(n)} " + (f"{word[:-1]}ies" if word.endswith("y") else f"{word}s")
 
 
 def _firings(n: int) -> str:
