@@ -2308,7 +2308,7 @@ static inline void PNC(start)(PNC(state) *s, int t) {
 #if PNC_OUTPUT_TOKENS
     if (PNC_R8(PNC(output_record)[t]) != PNC_NONE) { /* made from nothing: every colour false */
         unsigned size = PNC_R16(PNC(record_size)[PNC_R8(PNC(output_record)[t])]);
-        output = PNC(slot_bytes)(s, (int)PNC_R8(PNC(output_record)[t]), PNC_R8(PNC(output_cell)[t]));
+        output = PNC(slot_bytes)(s, (int)PNC_R8(PNC(output_record)[t]), PNC_OUTPUT_CELL(t));
         while (size-- > 0u) {
             output[size] = 0u;
         }
@@ -4110,6 +4110,7 @@ int humanoid_push_pRLbuffer(humanoid_state *s, const humanoid_Command *token) {
 #undef PNC_JOURNAL
 #undef PNC_HAS_QUEUES
 #undef PNC_OUTPUT_TOKENS
+#undef PNC_OUTPUT_CELL
 #undef PNC_QUEUES
 #undef PNC_RECORDS
 #undef PNC_INPUT_COUNT

@@ -142,3 +142,24 @@ def test_the_printer_writes_output_tokens():
     model = _model(random_coloured_model(3))
     again = _model(print_model(model))
     assert reference_trace(again) == reference_trace(model)
+
+
+def test_more_output_tokens_than_a_byte_counts(tmp_path):
+    """300 transitions with an output token: their slots are numbered past 255 in C.  (Not 300 typed
+    places: the C tables of queues hold up to 255 of them, issue 8.)"""
+    n = 300
+    text = "token C { red: bool; }\nmodule m { places pIn, pOut: C[400]; transitions " + \
+        ", ".join(f"t{i}" for i in range(n)) + "; arcs { " + " ".join(f"pIn -> t{i} -> pOut;" for i in range(n)) + \
+        " } }\n" + \
+        "\n".join(f"logic t{i} {{ output o; on start {{ o.red = now > {i % 3}; }} }}" for i in range(n)) + \
+        "\ndynamics { m0 = { pIn: 400 }; ft = { allothers: 1 }; stop_at = 3; }\n"
+    model = _model(text)
+    header = render_files(model, "many")["many.h"]
+    assert "static const uint16_t many_output_cell[300]" in header
+    for name, body in render_files(model, "many").items():
+        (tmp_path / name).write_text(body, encoding="utf-8")
+    assert python_trace(load_python_controller(tmp_path / "many.py"), 3000) == runtime_trace(model) \
+        == reference_trace(model)
+    if have_gcc():
+        compile_c([tmp_path / "many_trace.c"], tmp_path / "many_trace")
+        assert run_program([str(tmp_path / "many_trace"), "3"]) == runtime_trace(model)

@@ -247,7 +247,8 @@ def _structure(program: Program, queue_of, record_ids, cells, bodies, storage) -
         output_tokens=any(t.output >= 0 for t in program.transitions),
         output_record=_list(record_ids[program.slots[t.output].record] if t.output >= 0 else 255
                             for t in program.transitions),
-        output_cell=_list(cells[t.output] if t.output >= 0 else 255 for t in program.transitions),
+        output_cell=_list(cells[t.output] if t.output >= 0 else 0 for t in program.transitions),
+        output_cell_type=_unsigned(max([cells[t.output] for t in program.transitions if t.output >= 0] + [0])),
         queue_capacity=_list(p.capacity for p in typed),
         total_cells=total_cells, in_flight=program.limits.in_flight,
         flying_type=_unsigned(program.limits.in_flight + 1),

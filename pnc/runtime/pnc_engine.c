@@ -743,7 +743,7 @@ static inline void PNC(start)(PNC(state) *s, int t) {
 #if PNC_OUTPUT_TOKENS
     if (PNC_R8(PNC(output_record)[t]) != PNC_NONE) { /* made from nothing: every colour false */
         unsigned size = PNC_R16(PNC(record_size)[PNC_R8(PNC(output_record)[t])]);
-        output = PNC(slot_bytes)(s, (int)PNC_R8(PNC(output_record)[t]), PNC_R8(PNC(output_cell)[t]));
+        output = PNC(slot_bytes)(s, (int)PNC_R8(PNC(output_record)[t]), PNC_OUTPUT_CELL(t));
         while (size-- > 0u) {
             output[size] = 0u;
         }
