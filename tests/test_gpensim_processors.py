@@ -281,3 +281,10 @@ def test_progress_bars_and_fields_gpensim_never_reads_are_left_out_by_name(tmp_p
     (field,) = [w.message for w in result.warnings if "selected_token " in w.message]
     assert "GPenSIM never reads it back" in field
     assert any("printing statement" in w.message for w in result.warnings)
+
+
+def test_a_table_pnc_could_not_compute_is_reported_with_its_reason(tmp_path):
+    main = MAIN.replace("global_info.LIMIT = 3;", "global_info.LIMIT = 3;\nglobal_info.limits = dictionary('tA', 3);")
+    result = model_with(tmp_path, main, COMMON_PRE="function [fire, transition] = COMMON_PRE(transition)\n"
+                        "global global_info\nfire = ntokens('pMid') < global_info.limits(transition.name);\n")
+    assert reports(result) and all("'dictionary' is neither a MATLAB function" in r.message for r in reports(result))

@@ -37,7 +37,8 @@ from pnc.frontend.matlab.syntax import (
     Apply, Assign, BinOp, Brackets, CellIndex, Command, EndIndex, ExprStmt, Field, For, Global, Ident, If, Jump,
     Node, Number, Range, String, Switch, Transpose, Try, UnOp, While, walk,
 )
-from pnc.frontend.matlab.values import Cell, EvalError, NumArray, Struct, Value, describe, numel, scalar, truth
+from pnc.frontend.matlab.values import (Cell, EvalError, NumArray, Struct, Unknown, Value, describe, numel,
+                                        scalar, truth)
 from pnc.frontend.gpensim.numbers import number_expr
 from pnc.model import BOOL, INT, Assign as PncAssign, Binary, Call, Conditional, Expr, Literal, Name, \
     Unary
@@ -368,6 +369,8 @@ class Executor:
         return self.c.counters.setdefault(transition, f"timesfired_{identifier(transition)}")
 
     def index(self, base, args: list, span: Span):
+        if isinstance(base, Const) and isinstance(base.value, Unknown):  # say why it is unknown
+            raise Untranslatable(f"{base.value.reason} (at {base.value.span})", span)
         if isinstance(base, Const) and all(isinstance(a, Const) for a in args):
             return Const(_index_value(base.value, [a.value for a in args], span, braces=False))
         if isinstance(base, Sym) and all(isinstance(a, Const) and a.value == 1 for a in args):
