@@ -191,6 +191,14 @@ def test_override_clears_the_colours_it_does_not_name(tmp_path):
     assert "o.red = false;" in text and "o.green = true;" in text and reports(result) == []
 
 
+def painted_then(folder: Path, colours: str, tb_pre: str):
+    """The line with tA painting `colours` (a MATLAB value) and tB_pre's body `tb_pre`, in a new `folder`."""
+    folder.mkdir()
+    return model_with(folder, tA_pre=f"function [fire, transition] = tA_pre(transition)\n"
+                      f"transition.new_color = {colours};\nfire = 1;\n",
+                      tB_pre="function [fire, transition] = tB_pre(transition)\n" + tb_pre)
+
+
 def test_colour_selectors_become_selects(tmp_path):
     selectors = {"tokenAnyColor('pMid', 1, {'red', 'blue'})": "(tok1.red or tok1.blue)",
                  "tokenAllColor('pMid', 1, {'red', 'blue'})": "(tok1.red and tok1.blue)",
@@ -198,12 +206,8 @@ def test_colour_selectors_become_selects(tmp_path):
                  "tokenWOAnyColor('pMid', 1, {'red'})": "not (tok1.red)",
                  "tokenColorless('pMid', 1)": "((not (tok1.red) and not (tok1.blue)) and not (tok1.green))"}
     for k, (call, where) in enumerate(selectors.items()):
-        folder = tmp_path / str(k)
-        folder.mkdir()
-        result = model_with(folder, tA_pre="function [fire, transition] = tA_pre(transition)\n"
-                            "transition.new_color = {'red', 'blue', 'green'};\nfire = 1;\n",
-                            tB_pre="function [fire, transition] = tB_pre(transition)\n"
-                            f"tokID = {call};\ntransition.selected_tokens = tokID;\nfire = tokID;\n")
+        result = painted_then(tmp_path / str(k), "{'red', 'blue', 'green'}",
+                              f"tokID = {call};\ntransition.selected_tokens = tokID;\nfire = tokID;\n")
         assert f"select tok1 from pMid where {where};" in print_model(result.model), call
         assert reports(result) == []
 
@@ -216,11 +220,7 @@ def test_colour_selections_outside_the_subset_are_reported(tmp_path):
                  "not an input place",
              "c = get_color('pMid', 1);\nfire = 1;\n": "reads token colours"}
     for k, (body, reason) in enumerate(cases.items()):
-        folder = tmp_path / str(k)
-        folder.mkdir()
-        result = model_with(folder, tA_pre="function [fire, transition] = tA_pre(transition)\n"
-                            "transition.new_color = 'red';\nfire = 1;\n",
-                            tB_pre="function [fire, transition] = tB_pre(transition)\n" + body)
+        result = painted_then(tmp_path / str(k), "'red'", body)
         (report,) = reports(result)
         assert reason in report.message and report.span.file.endswith("tB_pre.m"), report.message
 

@@ -231,12 +231,12 @@ def _select_slots(model: Model, name: str, t: int, places: list[PlaceRow], names
         slot_of[select.var] = (places[place].record, _new_slot(slots, places[place].record, t))
         select_at[place] = slot_of[select.var][1]
     if logic is not None and logic.output is not None:
-        record = token_sources_record(model, name)
+        record = _output_record(model, name)
         slot_of[logic.output] = (record, _new_slot(slots, record, t))
     return slot_of, select_at
 
 
-def token_sources_record(model: Model, transition: str) -> str:
+def _output_record(model: Model, transition: str) -> str:
     """The record type of a transition's typed output places (one, validate checked)."""
     return next(model.place(a.target).token_type for a in model.arcs
                 if a.source == transition and not a.inhibitor and model.place(a.target).token_type)
