@@ -766,6 +766,14 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
 }
 #endif
 
+/* The rows of logic parameters are read where they are, in flash: with their widest fields first they need
+ * no padding between fields, and packed (GCC, Clang) none at the end either. */
+#if defined(__GNUC__)
+#define PNC_PACKED __attribute__((packed))
+#else
+#define PNC_PACKED
+#endif
+
 #define PNC_OK 0
 #define PNC_ERR_DIV_ZERO (-1)
 #define PNC_ERR_OVERFLOW (-2)
@@ -907,7 +915,7 @@ typedef char humanoid_assert_division_truncates[(-7 / 2 == -3 && -7 % 2 == -1) ?
 #define PNC_CELL_T uint8_t
 #define PNC_NO_CELL ((uint8_t)0xFFu)
 #define PNC_FLYING_T uint8_t
-#define PNC_READ_OFFSET(x) PNC_R16(x)
+#define PNC_READ_OFFSET(x) PNC_R8(x)
 #define PNC_READ_PLACE(x) PNC_R8(x)
 #define PNC_READ_RANK(x) PNC_R8(x)
 #define PNC_READ_CELL(x) ((uint8_t)PNC_R8(x))
@@ -920,420 +928,152 @@ typedef char humanoid_assert_division_truncates[(-7 / 2 == -3 && -7 % 2 == -1) ?
 #define PNC_CELLS (0u + HUMANOID_POOL_Command)
 
 
-/* per transition: its first arc (inputs, then inhibitors, then outputs) and how many inputs and inhibitors */
-static const uint16_t humanoid_arc_first[232] PNC_ROM = {
-    0, /* 0 tRejectCommand (line 12) */
-    1, /* 1 tHNdispatcher (line 13) */
-    4, /* 2 tHNaDispatcher (line 32) */
-    7, /* 3 tHNa0 (line 32) */
-    9, /* 4 tHNa+ON (line 33) */
-    11, /* 5 tHNa+Pause (line 33) */
-    13, /* 6 tHNa+ (line 33) */
-    15, /* 7 tHNa+Off (line 33) */
-    17, /* 8 tHNa-ON (line 34) */
-    19, /* 9 tHNa-Pause (line 34) */
-    21, /* 10 tHNa- (line 34) */
-    23, /* 11 tHNa-Off (line 34) */
-    25, /* 12 tHNbDispatcher (line 32) */
-    28, /* 13 tHNb0 (line 32) */
-    30, /* 14 tHNb+ON (line 33) */
-    32, /* 15 tHNb+Pause (line 33) */
-    34, /* 16 tHNb+ (line 33) */
-    36, /* 17 tHNb+Off (line 33) */
-    38, /* 18 tHNb-ON (line 34) */
-    40, /* 19 tHNb-Pause (line 34) */
-    42, /* 20 tHNb- (line 34) */
-    44, /* 21 tHNb-Off (line 34) */
-    46, /* 22 tHNgDispatcher (line 32) */
-    49, /* 23 tHNg0 (line 32) */
-    51, /* 24 tHNg+ON (line 33) */
-    53, /* 25 tHNg+Pause (line 33) */
-    55, /* 26 tHNg+ (line 33) */
-    57, /* 27 tHNg+Off (line 33) */
-    59, /* 28 tHNg-ON (line 34) */
-    61, /* 29 tHNg-Pause (line 34) */
-    63, /* 30 tHNg- (line 34) */
-    65, /* 31 tHNg-Off (line 34) */
-    67, /* 32 tLAdispatcher (line 13) */
-    70, /* 33 tLAaDispatcher (line 32) */
-    73, /* 34 tLAa0 (line 32) */
-    75, /* 35 tLAa+ON (line 33) */
-    77, /* 36 tLAa+Pause (line 33) */
-    79, /* 37 tLAa+ (line 33) */
-    81, /* 38 tLAa+Off (line 33) */
-    83, /* 39 tLAa-ON (line 34) */
-    85, /* 40 tLAa-Pause (line 34) */
-    87, /* 41 tLAa- (line 34) */
-    89, /* 42 tLAa-Off (line 34) */
-    91, /* 43 tLAbDispatcher (line 32) */
-    94, /* 44 tLAb0 (line 32) */
-    96, /* 45 tLAb+ON (line 33) */
-    98, /* 46 tLAb+Pause (line 33) */
-    100, /* 47 tLAb+ (line 33) */
-    102, /* 48 tLAb+Off (line 33) */
-    104, /* 49 tLAb-ON (line 34) */
-    106, /* 50 tLAb-Pause (line 34) */
-    108, /* 51 tLAb- (line 34) */
-    110, /* 52 tLAb-Off (line 34) */
-    112, /* 53 tLAgDispatcher (line 32) */
-    115, /* 54 tLAg0 (line 32) */
-    117, /* 55 tLAg+ON (line 33) */
-    119, /* 56 tLAg+Pause (line 33) */
-    121, /* 57 tLAg+ (line 33) */
-    123, /* 58 tLAg+Off (line 33) */
-    125, /* 59 tLAg-ON (line 34) */
-    127, /* 60 tLAg-Pause (line 34) */
-    129, /* 61 tLAg- (line 34) */
-    131, /* 62 tLAg-Off (line 34) */
-    133, /* 63 tRAdispatcher (line 13) */
-    136, /* 64 tRAaDispatcher (line 32) */
-    139, /* 65 tRAa0 (line 32) */
-    141, /* 66 tRAa+ON (line 33) */
-    143, /* 67 tRAa+Pause (line 33) */
-    145, /* 68 tRAa+ (line 33) */
-    147, /* 69 tRAa+Off (line 33) */
-    149, /* 70 tRAa-ON (line 34) */
-    151, /* 71 tRAa-Pause (line 34) */
-    153, /* 72 tRAa- (line 34) */
-    155, /* 73 tRAa-Off (line 34) */
-    157, /* 74 tRAbDispatcher (line 32) */
-    160, /* 75 tRAb0 (line 32) */
-    162, /* 76 tRAb+ON (line 33) */
-    164, /* 77 tRAb+Pause (line 33) */
-    166, /* 78 tRAb+ (line 33) */
-    168, /* 79 tRAb+Off (line 33) */
-    170, /* 80 tRAb-ON (line 34) */
-    172, /* 81 tRAb-Pause (line 34) */
-    174, /* 82 tRAb- (line 34) */
-    176, /* 83 tRAb-Off (line 34) */
-    178, /* 84 tRAgDispatcher (line 32) */
-    181, /* 85 tRAg0 (line 32) */
-    183, /* 86 tRAg+ON (line 33) */
-    185, /* 87 tRAg+Pause (line 33) */
-    187, /* 88 tRAg+ (line 33) */
-    189, /* 89 tRAg+Off (line 33) */
-    191, /* 90 tRAg-ON (line 34) */
-    193, /* 91 tRAg-Pause (line 34) */
-    195, /* 92 tRAg- (line 34) */
-    197, /* 93 tRAg-Off (line 34) */
-    199, /* 94 tLFdispatcher (line 26) */
-    202, /* 95 tLFgDispatcher (line 32) */
-    205, /* 96 tLFg0 (line 32) */
-    207, /* 97 tLFg+ON (line 33) */
-    209, /* 98 tLFg+Pause (line 33) */
-    211, /* 99 tLFg+ (line 33) */
-    213, /* 100 tLFg+Off (line 33) */
-    215, /* 101 tLFg-ON (line 34) */
-    217, /* 102 tLFg-Pause (line 34) */
-    219, /* 103 tLFg- (line 34) */
-    221, /* 104 tLFg-Off (line 34) */
-    223, /* 105 tRFdispatcher (line 26) */
-    226, /* 106 tRFgDispatcher (line 32) */
-    229, /* 107 tRFg0 (line 32) */
-    231, /* 108 tRFg+ON (line 33) */
-    233, /* 109 tRFg+Pause (line 33) */
-    235, /* 110 tRFg+ (line 33) */
-    237, /* 111 tRFg+Off (line 33) */
-    239, /* 112 tRFg-ON (line 34) */
-    241, /* 113 tRFg-Pause (line 34) */
-    243, /* 114 tRFg- (line 34) */
-    245, /* 115 tRFg-Off (line 34) */
-    247, /* 116 tTRdispatcher (line 13) */
-    250, /* 117 tTRaDispatcher (line 32) */
-    253, /* 118 tTRa0 (line 32) */
-    255, /* 119 tTRa+ON (line 33) */
-    257, /* 120 tTRa+Pause (line 33) */
-    259, /* 121 tTRa+ (line 33) */
-    261, /* 122 tTRa+Off (line 33) */
-    263, /* 123 tTRa-ON (line 34) */
-    265, /* 124 tTRa-Pause (line 34) */
-    267, /* 125 tTRa- (line 34) */
-    269, /* 126 tTRa-Off (line 34) */
-    271, /* 127 tTRbDispatcher (line 32) */
-    274, /* 128 tTRb0 (line 32) */
-    276, /* 129 tTRb+ON (line 33) */
-    278, /* 130 tTRb+Pause (line 33) */
-    280, /* 131 tTRb+ (line 33) */
-    282, /* 132 tTRb+Off (line 33) */
-    284, /* 133 tTRb-ON (line 34) */
-    286, /* 134 tTRb-Pause (line 34) */
-    288, /* 135 tTRb- (line 34) */
-    290, /* 136 tTRb-Off (line 34) */
-    292, /* 137 tTRgDispatcher (line 32) */
-    295, /* 138 tTRg0 (line 32) */
-    297, /* 139 tTRg+ON (line 33) */
-    299, /* 140 tTRg+Pause (line 33) */
-    301, /* 141 tTRg+ (line 33) */
-    303, /* 142 tTRg+Off (line 33) */
-    305, /* 143 tTRg-ON (line 34) */
-    307, /* 144 tTRg-Pause (line 34) */
-    309, /* 145 tTRg- (line 34) */
-    311, /* 146 tTRg-Off (line 34) */
-    313, /* 147 tLTdispatcher (line 13) */
-    316, /* 148 tLTaDispatcher (line 32) */
-    319, /* 149 tLTa0 (line 32) */
-    321, /* 150 tLTa+ON (line 33) */
-    323, /* 151 tLTa+Pause (line 33) */
-    325, /* 152 tLTa+ (line 33) */
-    327, /* 153 tLTa+Off (line 33) */
-    329, /* 154 tLTa-ON (line 34) */
-    331, /* 155 tLTa-Pause (line 34) */
-    333, /* 156 tLTa- (line 34) */
-    335, /* 157 tLTa-Off (line 34) */
-    337, /* 158 tLTbDispatcher (line 32) */
-    340, /* 159 tLTb0 (line 32) */
-    342, /* 160 tLTb+ON (line 33) */
-    344, /* 161 tLTb+Pause (line 33) */
-    346, /* 162 tLTb+ (line 33) */
-    348, /* 163 tLTb+Off (line 33) */
-    350, /* 164 tLTb-ON (line 34) */
-    352, /* 165 tLTb-Pause (line 34) */
-    354, /* 166 tLTb- (line 34) */
-    356, /* 167 tLTb-Off (line 34) */
-    358, /* 168 tLTgDispatcher (line 32) */
-    361, /* 169 tLTg0 (line 32) */
-    363, /* 170 tLTg+ON (line 33) */
-    365, /* 171 tLTg+Pause (line 33) */
-    367, /* 172 tLTg+ (line 33) */
-    369, /* 173 tLTg+Off (line 33) */
-    371, /* 174 tLTg-ON (line 34) */
-    373, /* 175 tLTg-Pause (line 34) */
-    375, /* 176 tLTg- (line 34) */
-    377, /* 177 tLTg-Off (line 34) */
-    379, /* 178 tRTdispatcher (line 13) */
-    382, /* 179 tRTaDispatcher (line 32) */
-    385, /* 180 tRTa0 (line 32) */
-    387, /* 181 tRTa+ON (line 33) */
-    389, /* 182 tRTa+Pause (line 33) */
-    391, /* 183 tRTa+ (line 33) */
-    393, /* 184 tRTa+Off (line 33) */
-    395, /* 185 tRTa-ON (line 34) */
-    397, /* 186 tRTa-Pause (line 34) */
-    399, /* 187 tRTa- (line 34) */
-    401, /* 188 tRTa-Off (line 34) */
-    403, /* 189 tRTbDispatcher (line 32) */
-    406, /* 190 tRTb0 (line 32) */
-    408, /* 191 tRTb+ON (line 33) */
-    410, /* 192 tRTb+Pause (line 33) */
-    412, /* 193 tRTb+ (line 33) */
-    414, /* 194 tRTb+Off (line 33) */
-    416, /* 195 tRTb-ON (line 34) */
-    418, /* 196 tRTb-Pause (line 34) */
-    420, /* 197 tRTb- (line 34) */
-    422, /* 198 tRTb-Off (line 34) */
-    424, /* 199 tRTgDispatcher (line 32) */
-    427, /* 200 tRTg0 (line 32) */
-    429, /* 201 tRTg+ON (line 33) */
-    431, /* 202 tRTg+Pause (line 33) */
-    433, /* 203 tRTg+ (line 33) */
-    435, /* 204 tRTg+Off (line 33) */
-    437, /* 205 tRTg-ON (line 34) */
-    439, /* 206 tRTg-Pause (line 34) */
-    441, /* 207 tRTg- (line 34) */
-    443, /* 208 tRTg-Off (line 34) */
-    445, /* 209 tLLdispatcher (line 26) */
-    448, /* 210 tLLgDispatcher (line 32) */
-    451, /* 211 tLLg0 (line 32) */
-    453, /* 212 tLLg+ON (line 33) */
-    455, /* 213 tLLg+Pause (line 33) */
-    457, /* 214 tLLg+ (line 33) */
-    459, /* 215 tLLg+Off (line 33) */
-    461, /* 216 tLLg-ON (line 34) */
-    463, /* 217 tLLg-Pause (line 34) */
-    465, /* 218 tLLg- (line 34) */
-    467, /* 219 tLLg-Off (line 34) */
-    469, /* 220 tRLdispatcher (line 26) */
-    472, /* 221 tRLgDispatcher (line 32) */
-    475, /* 222 tRLg0 (line 32) */
-    477, /* 223 tRLg+ON (line 33) */
-    479, /* 224 tRLg+Pause (line 33) */
-    481, /* 225 tRLg+ (line 33) */
-    483, /* 226 tRLg+Off (line 33) */
-    485, /* 227 tRLg-ON (line 34) */
-    487, /* 228 tRLg-Pause (line 34) */
-    489, /* 229 tRLg- (line 34) */
-    491, /* 230 tRLg-Off (line 34) */
-    493
+/* The arcs, stored once per shape: transitions that differ only by where their places start (the
+ * instances of one module template) share one. Per transition: its shape and the place its arcs count
+ * from; per shape: its first arc (inputs, then inhibitors, then outputs), how many inputs and
+ * inhibitors, and its logic body (0xFF: none). */
+static const uint8_t humanoid_arc_shape[231] PNC_ROM = {
+    0, 1, 2, 3, 4, 5, 6, 7, 8, 5, 9, 10, 11, 3, 4, 5,
+    6, 7, 8, 5, 9, 10, 12, 3, 4, 5, 6, 7, 8, 5, 9, 10,
+    13, 2, 3, 4, 5, 6, 7, 8, 5, 9, 10, 11, 3, 4, 5, 6,
+    7, 8, 5, 9, 10, 12, 3, 4, 5, 6, 7, 8, 5, 9, 10, 14,
+    2, 3, 4, 5, 6, 7, 8, 5, 9, 10, 11, 3, 4, 5, 6, 7,
+    8, 5, 9, 10, 12, 3, 4, 5, 6, 7, 8, 5, 9, 10, 15, 2,
+    3, 4, 5, 6, 7, 8, 5, 9, 10, 16, 2, 3, 4, 5, 6, 7,
+    8, 5, 9, 10, 17, 18, 19, 20, 21, 22, 23, 24, 21, 25, 26, 11,
+    3, 4, 5, 6, 7, 8, 5, 9, 10, 12, 3, 4, 5, 6, 7, 8,
+    5, 9, 10, 27, 2, 3, 4, 5, 6, 7, 8, 5, 9, 10, 11, 3,
+    4, 5, 6, 7, 8, 5, 9, 10, 12, 3, 4, 5, 6, 7, 8, 5,
+    9, 10, 28, 2, 3, 4, 5, 6, 7, 8, 5, 9, 10, 11, 3, 4,
+    5, 6, 7, 8, 5, 9, 10, 12, 3, 4, 5, 6, 7, 8, 5, 9,
+    10, 29, 2, 3, 4, 5, 6, 7, 8, 5, 9, 10, 30, 2, 3, 4,
+    5, 6, 7, 8, 5, 9, 10
 };
-static const uint8_t humanoid_arc_inputs[231] PNC_ROM = {
-    1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1, 1,
-    1, 1, 1, 1, 1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-    2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2,
-    1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1,
-    1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1,
-    1, 1, 1, 1, 1, 1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1,
-    1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1,
-    1, 1, 1, 1, 1, 1, 1
+static const uint8_t humanoid_arc_base[231] PNC_ROM = {
+    0, 0, 1, 2, 3, 4, 4, 2, 3, 6, 6, 2, 1, 8, 9, 10,
+    10, 8, 9, 12, 12, 8, 1, 14, 15, 16, 16, 14, 15, 18, 18, 14,
+    0, 20, 21, 22, 23, 23, 21, 22, 25, 25, 21, 20, 27, 28, 29, 29,
+    27, 28, 31, 31, 27, 20, 33, 34, 35, 35, 33, 34, 37, 37, 33, 0,
+    39, 40, 41, 42, 42, 40, 41, 44, 44, 40, 39, 46, 47, 48, 48, 46,
+    47, 50, 50, 46, 39, 52, 53, 54, 54, 52, 53, 56, 56, 52, 0, 58,
+    59, 60, 61, 61, 59, 60, 63, 63, 59, 0, 65, 66, 67, 68, 68, 66,
+    67, 70, 70, 66, 0, 72, 73, 74, 75, 75, 73, 74, 77, 77, 73, 72,
+    79, 80, 81, 81, 79, 80, 83, 83, 79, 72, 85, 86, 87, 87, 85, 86,
+    89, 89, 85, 0, 91, 92, 93, 94, 94, 92, 93, 96, 96, 92, 91, 98,
+    99, 100, 100, 98, 99, 102, 102, 98, 91, 104, 105, 106, 106, 104, 105, 108,
+    108, 104, 0, 110, 111, 112, 113, 113, 111, 112, 115, 115, 111, 110, 117, 118,
+    119, 119, 117, 118, 121, 121, 117, 110, 123, 124, 125, 125, 123, 124, 127, 127,
+    123, 0, 129, 130, 131, 132, 132, 130, 131, 134, 134, 130, 0, 136, 137, 138,
+    139, 139, 137, 138, 141, 141, 137
 };
-static const uint8_t humanoid_arc_inhibitors[231] PNC_ROM = {
-    0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
-    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
-    1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
-    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1,
-    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
-    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0,
-    0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0,
-    0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
-    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
-    0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
-    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
-    0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
-    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
-    0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0,
-    0, 0, 0, 0, 0, 0, 0
+static const uint8_t humanoid_arc_first[32] PNC_ROM = {
+    0, 1, 4, 7, 9, 11, 13, 15, 17, 19, 21, 23, 26, 29, 32, 35,
+    38, 41, 44, 47, 49, 51, 53, 55, 57, 59, 61, 63, 66, 69, 72, 75
 };
+static const uint8_t humanoid_arc_inputs[31] PNC_ROM = {
+    1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 1, 1, 1,
+    1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1
+};
+static const uint8_t humanoid_arc_inhibitors[31] PNC_ROM = {
+    0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1,
+    1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1
+};
+static const uint8_t humanoid_shape_body[31] PNC_ROM = {
+    0, 1, 2, 4, 8, 10, 12, 5, 14, 16, 5, 2, 2, 1, 1, 18,
+    18, 1, 3, 6, 9, 11, 13, 7, 15, 17, 7, 1, 1, 18, 18
+};
+#define PNC_SHAPE(t) PNC_R8(humanoid_arc_shape[t])
+/* the place of arc `arc` of transition t */
+#define PNC_ARC_PLACE(t, arc) (PNC_R8(humanoid_arc_base[t]) + PNC_R8(humanoid_arc_place[arc]))
 static const uint8_t humanoid_arc_place[] PNC_ROM = {
-    0, 0, 1, 1, 1, 2, 3, 3, 2, 3, 4, 4, 5, 5, 4, 4,
-    2, 3, 6, 6, 7, 7, 6, 6, 2, 1, 8, 9, 9, 8, 9, 10,
-    10, 11, 11, 10, 10, 8, 9, 12, 12, 13, 13, 12, 12, 8, 1, 14,
-    15, 15, 14, 15, 16, 16, 17, 17, 16, 16, 14, 15, 18, 18, 19, 19,
-    18, 18, 14, 0, 20, 20, 20, 21, 22, 22, 21, 22, 23, 23, 24, 24,
-    23, 23, 21, 22, 25, 25, 26, 26, 25, 25, 21, 20, 27, 28, 28, 27,
-    28, 29, 29, 30, 30, 29, 29, 27, 28, 31, 31, 32, 32, 31, 31, 27,
-    20, 33, 34, 34, 33, 34, 35, 35, 36, 36, 35, 35, 33, 34, 37, 37,
-    38, 38, 37, 37, 33, 0, 39, 39, 39, 40, 41, 41, 40, 41, 42, 42,
-    43, 43, 42, 42, 40, 41, 44, 44, 45, 45, 44, 44, 40, 39, 46, 47,
-    47, 46, 47, 48, 48, 49, 49, 48, 48, 46, 47, 50, 50, 51, 51, 50,
-    50, 46, 39, 52, 53, 53, 52, 53, 54, 54, 55, 55, 54, 54, 52, 53,
-    56, 56, 57, 57, 56, 56, 52, 0, 58, 58, 58, 59, 60, 60, 59, 60,
-    61, 61, 62, 62, 61, 61, 59, 60, 63, 63, 64, 64, 63, 63, 59, 0,
-    65, 65, 65, 66, 67, 67, 66, 67, 68, 68, 69, 69, 68, 68, 66, 67,
-    70, 70, 71, 71, 70, 70, 66, 0, 72, 72, 72, 73, 74, 74, 73, 74,
-    75, 75, 76, 76, 75, 75, 73, 74, 77, 77, 78, 78, 77, 77, 73, 72,
-    79, 80, 80, 79, 80, 81, 81, 82, 82, 81, 81, 79, 80, 83, 83, 84,
-    84, 83, 83, 79, 72, 85, 86, 86, 85, 86, 87, 87, 88, 88, 87, 87,
-    85, 86, 89, 89, 90, 90, 89, 89, 85, 0, 91, 91, 91, 92, 93, 93,
-    92, 93, 94, 94, 95, 95, 94, 94, 92, 93, 96, 96, 97, 97, 96, 96,
-    92, 91, 98, 99, 99, 98, 99, 100, 100, 101, 101, 100, 100, 98, 99, 102,
-    102, 103, 103, 102, 102, 98, 91, 104, 105, 105, 104, 105, 106, 106, 107, 107,
-    106, 106, 104, 105, 108, 108, 109, 109, 108, 108, 104, 0, 110, 110, 110, 111,
-    112, 112, 111, 112, 113, 113, 114, 114, 113, 113, 111, 112, 115, 115, 116, 116,
-    115, 115, 111, 110, 117, 118, 118, 117, 118, 119, 119, 120, 120, 119, 119, 117,
-    118, 121, 121, 122, 122, 121, 121, 117, 110, 123, 124, 124, 123, 124, 125, 125,
-    126, 126, 125, 125, 123, 124, 127, 127, 128, 128, 127, 127, 123, 0, 129, 129,
-    129, 130, 131, 131, 130, 131, 132, 132, 133, 133, 132, 132, 130, 131, 134, 134,
-    135, 135, 134, 134, 130, 0, 136, 136, 136, 137, 138, 138, 137, 138, 139, 139,
-    140, 140, 139, 139, 137, 138, 141, 141, 142, 142, 141, 141, 137
+    0, 0, 1, 1, 0, 1, 2, 1, 0, 0, 1, 0, 1, 1, 0, 2,
+    0, 0, 3, 1, 0, 4, 0, 0, 7, 8, 0, 13, 14, 0, 20, 20,
+    0, 39, 39, 0, 58, 58, 0, 65, 65, 0, 72, 72, 0, 1, 2, 1,
+    0, 0, 1, 0, 1, 1, 0, 2, 0, 0, 3, 1, 0, 4, 0, 0,
+    91, 91, 0, 110, 110, 0, 129, 129, 0, 136, 136
 };
 /* per arc: an inhibitor's weight; an input's 0x80 | j takes the token select j found, else the slot an
  * input keeps or an output copies (0xFF: none) */
 static const uint8_t humanoid_arc_extra[] PNC_ROM = {
     128, 128, 8, 0, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 128, 8, 1, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 128, 8, 2, 128, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 128, 8, 3, 128, 255, 255, 255, 255, 255,
+    255, 255, 255, 255, 255, 255, 255, 128, 255, 255, 128, 255, 255, 128, 8, 1,
+    128, 8, 2, 128, 8, 3, 128, 8, 4, 128, 8, 5, 128, 255, 255, 255,
     255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128,
-    8, 4, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 128, 8, 5, 128, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 8, 6, 128, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 8, 7, 128, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 128, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128, 8, 8,
-    128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 128, 8, 9, 128, 255, 255, 255, 255, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255
+    8, 6, 128, 8, 7, 128, 8, 8, 128, 8, 9
 };
 
-/* who reads what: the ranks of the transitions whose start condition reads a place / a variable */
-static const uint16_t humanoid_place_readers_first[144] PNC_ROM = {
-    0, 11, 15, 16, 19, 21, 22, 24, 25, 26, 29, 31, 32, 34, 35, 36,
-    39, 41, 42, 44, 45, 49, 50, 53, 55, 56, 58, 59, 60, 63, 65, 66,
-    68, 69, 70, 73, 75, 76, 78, 79, 83, 84, 87, 89, 90, 92, 93, 94,
-    97, 99, 100, 102, 103, 104, 107, 109, 110, 112, 113, 115, 116, 119, 121, 122,
-    124, 125, 127, 128, 131, 133, 134, 136, 137, 141, 142, 145, 147, 148, 150, 151,
-    152, 155, 157, 158, 160, 161, 162, 165, 167, 168, 170, 171, 175, 176, 179, 181,
-    182, 184, 185, 186, 189, 191, 192, 194, 195, 196, 199, 201, 202, 204, 205, 209,
-    210, 213, 215, 216, 218, 219, 220, 223, 225, 226, 228, 229, 230, 233, 235, 236,
-    238, 239, 241, 242, 245, 247, 248, 250, 251, 253, 254, 257, 259, 260, 262, 263
+/* who reads what: the ranks of the transitions whose start condition reads a place / a variable, each list
+ * stored once per pattern (its ranks less the lowest, the base), as the instances of a module template share it */
+static const uint8_t humanoid_place_readers_of[143] PNC_ROM = {
+    0, 1, 2, 3, 4, 2, 4, 2, 2, 3, 4, 2, 4, 2, 2, 3,
+    4, 2, 4, 2, 1, 2, 3, 4, 2, 4, 2, 2, 3, 4, 2, 4,
+    2, 2, 3, 4, 2, 4, 2, 1, 2, 3, 4, 2, 4, 2, 2, 3,
+    4, 2, 4, 2, 2, 3, 4, 2, 4, 2, 5, 2, 3, 4, 2, 4,
+    2, 5, 2, 3, 4, 2, 4, 2, 1, 2, 3, 4, 2, 4, 2, 2,
+    3, 4, 2, 4, 2, 2, 3, 4, 2, 4, 2, 1, 2, 3, 4, 2,
+    4, 2, 2, 3, 4, 2, 4, 2, 2, 3, 4, 2, 4, 2, 1, 2,
+    3, 4, 2, 4, 2, 2, 3, 4, 2, 4, 2, 2, 3, 4, 2, 4,
+    2, 5, 2, 3, 4, 2, 4, 2, 5, 2, 3, 4, 2, 4, 2
+};
+static const uint8_t humanoid_place_readers_base[143] PNC_ROM = {
+    0, 1, 2, 3, 5, 6, 9, 10, 12, 13, 15, 16, 19, 20, 22, 23,
+    25, 26, 29, 30, 32, 33, 34, 36, 37, 40, 41, 43, 44, 46, 47, 50,
+    51, 53, 54, 56, 57, 60, 61, 63, 64, 65, 67, 68, 71, 72, 74, 75,
+    77, 78, 81, 82, 84, 85, 87, 88, 91, 92, 94, 95, 96, 98, 99, 102,
+    103, 105, 106, 107, 109, 110, 113, 114, 116, 117, 118, 120, 121, 124, 125, 127,
+    128, 130, 131, 134, 135, 137, 138, 140, 141, 144, 145, 147, 148, 149, 151, 152,
+    155, 156, 158, 159, 161, 162, 165, 166, 168, 169, 171, 172, 175, 176, 178, 179,
+    180, 182, 183, 186, 187, 189, 190, 192, 193, 196, 197, 199, 200, 202, 203, 206,
+    207, 209, 210, 211, 213, 214, 217, 218, 220, 221, 222, 224, 225, 228, 229
+};
+static const uint8_t humanoid_place_readers_first[7] PNC_ROM = {
+    0, 11, 15, 16, 19, 21, 23
 };
 static const uint8_t humanoid_place_readers[] PNC_ROM = {
-    0, 1, 32, 63, 94, 105, 116, 147, 178, 209, 220, 1, 2, 12, 22, 2,
-    3, 4, 8, 5, 7, 6, 9, 11, 10, 12, 13, 14, 18, 15, 17, 16,
-    19, 21, 20, 22, 23, 24, 28, 25, 27, 26, 29, 31, 30, 32, 33, 43,
-    53, 33, 34, 35, 39, 36, 38, 37, 40, 42, 41, 43, 44, 45, 49, 46,
-    48, 47, 50, 52, 51, 53, 54, 55, 59, 56, 58, 57, 60, 62, 61, 63,
-    64, 74, 84, 64, 65, 66, 70, 67, 69, 68, 71, 73, 72, 74, 75, 76,
-    80, 77, 79, 78, 81, 83, 82, 84, 85, 86, 90, 87, 89, 88, 91, 93,
-    92, 94, 95, 95, 96, 97, 101, 98, 100, 99, 102, 104, 103, 105, 106, 106,
-    107, 108, 112, 109, 111, 110, 113, 115, 114, 116, 117, 127, 137, 117, 118, 119,
-    123, 120, 122, 121, 124, 126, 125, 127, 128, 129, 133, 130, 132, 131, 134, 136,
-    135, 137, 138, 139, 143, 140, 142, 141, 144, 146, 145, 147, 148, 158, 168, 148,
-    149, 150, 154, 151, 153, 152, 155, 157, 156, 158, 159, 160, 164, 161, 163, 162,
-    165, 167, 166, 168, 169, 170, 174, 171, 173, 172, 175, 177, 176, 178, 179, 189,
-    199, 179, 180, 181, 185, 182, 184, 183, 186, 188, 187, 189, 190, 191, 195, 192,
-    194, 193, 196, 198, 197, 199, 200, 201, 205, 202, 204, 203, 206, 208, 207, 209,
-    210, 210, 211, 212, 216, 213, 215, 214, 217, 219, 218, 220, 221, 221, 222, 223,
-    227, 224, 226, 225, 228, 230, 229
+    0, 1, 32, 63, 94, 105, 116, 147, 178, 209, 220, 0, 1, 11, 21, 0,
+    0, 1, 5, 0, 2, 0, 1
 };
-static const uint16_t humanoid_var_readers_first[133] PNC_ROM = {
-    0, 3, 6, 10, 14, 14, 14, 17, 20, 24, 28, 28, 28, 31, 34, 38,
-    42, 42, 42, 45, 48, 52, 56, 56, 56, 59, 62, 66, 70, 70, 70, 73,
-    76, 80, 84, 84, 84, 87, 90, 94, 98, 98, 98, 101, 104, 108, 112, 112,
-    112, 115, 118, 122, 126, 126, 126, 129, 132, 136, 140, 140, 140, 143, 146, 150,
-    154, 154, 154, 157, 160, 164, 168, 168, 168, 171, 174, 178, 182, 182, 182, 185,
-    188, 192, 196, 196, 196, 199, 202, 206, 210, 210, 210, 213, 216, 220, 224, 224,
-    224, 227, 230, 234, 238, 238, 238, 241, 244, 248, 252, 252, 252, 255, 258, 262,
-    266, 266, 266, 269, 272, 276, 280, 280, 280, 283, 286, 290, 294, 294, 294, 297,
-    300, 304, 308, 308, 308
+#define PNC_PLACE_READERS(x) PNC_R8(humanoid_place_readers_of[x])
+static const uint8_t humanoid_var_readers_of[132] PNC_ROM = {
+    0, 0, 1, 1, 2, 2, 0, 0, 1, 1, 2, 2, 0, 0, 1, 1,
+    2, 2, 0, 0, 1, 1, 2, 2, 0, 0, 1, 1, 2, 2, 0, 0,
+    1, 1, 2, 2, 0, 0, 1, 1, 2, 2, 0, 0, 1, 1, 2, 2,
+    0, 0, 1, 1, 2, 2, 0, 0, 1, 1, 2, 2, 0, 0, 1, 1,
+    2, 2, 0, 0, 1, 1, 2, 2, 0, 0, 1, 1, 2, 2, 0, 0,
+    1, 1, 2, 2, 0, 0, 1, 1, 2, 2, 0, 0, 1, 1, 2, 2,
+    0, 0, 1, 1, 2, 2, 0, 0, 1, 1, 2, 2, 0, 0, 1, 1,
+    2, 2, 0, 0, 1, 1, 2, 2, 0, 0, 1, 1, 2, 2, 0, 0,
+    1, 1, 2, 2
+};
+static const uint8_t humanoid_var_readers_base[132] PNC_ROM = {
+    3, 3, 5, 5, 0, 0, 13, 13, 15, 15, 0, 0, 23, 23, 25, 25,
+    0, 0, 34, 34, 36, 36, 0, 0, 44, 44, 46, 46, 0, 0, 54, 54,
+    56, 56, 0, 0, 65, 65, 67, 67, 0, 0, 75, 75, 77, 77, 0, 0,
+    85, 85, 87, 87, 0, 0, 96, 96, 98, 98, 0, 0, 107, 107, 109, 109,
+    0, 0, 118, 118, 120, 120, 0, 0, 128, 128, 130, 130, 0, 0, 138, 138,
+    140, 140, 0, 0, 149, 149, 151, 151, 0, 0, 159, 159, 161, 161, 0, 0,
+    169, 169, 171, 171, 0, 0, 180, 180, 182, 182, 0, 0, 190, 190, 192, 192,
+    0, 0, 200, 200, 202, 202, 0, 0, 211, 211, 213, 213, 0, 0, 222, 222,
+    224, 224, 0, 0
+};
+static const uint8_t humanoid_var_readers_first[4] PNC_ROM = {
+    0, 3, 7, 7
 };
 static const uint8_t humanoid_var_readers[] PNC_ROM = {
-    3, 4, 8, 3, 4, 8, 5, 7, 9, 11, 5, 7, 9, 11, 13, 14,
-    18, 13, 14, 18, 15, 17, 19, 21, 15, 17, 19, 21, 23, 24, 28, 23,
-    24, 28, 25, 27, 29, 31, 25, 27, 29, 31, 34, 35, 39, 34, 35, 39,
-    36, 38, 40, 42, 36, 38, 40, 42, 44, 45, 49, 44, 45, 49, 46, 48,
-    50, 52, 46, 48, 50, 52, 54, 55, 59, 54, 55, 59, 56, 58, 60, 62,
-    56, 58, 60, 62, 65, 66, 70, 65, 66, 70, 67, 69, 71, 73, 67, 69,
-    71, 73, 75, 76, 80, 75, 76, 80, 77, 79, 81, 83, 77, 79, 81, 83,
-    85, 86, 90, 85, 86, 90, 87, 89, 91, 93, 87, 89, 91, 93, 96, 97,
-    101, 96, 97, 101, 98, 100, 102, 104, 98, 100, 102, 104, 107, 108, 112, 107,
-    108, 112, 109, 111, 113, 115, 109, 111, 113, 115, 118, 119, 123, 118, 119, 123,
-    120, 122, 124, 126, 120, 122, 124, 126, 128, 129, 133, 128, 129, 133, 130, 132,
-    134, 136, 130, 132, 134, 136, 138, 139, 143, 138, 139, 143, 140, 142, 144, 146,
-    140, 142, 144, 146, 149, 150, 154, 149, 150, 154, 151, 153, 155, 157, 151, 153,
-    155, 157, 159, 160, 164, 159, 160, 164, 161, 163, 165, 167, 161, 163, 165, 167,
-    169, 170, 174, 169, 170, 174, 171, 173, 175, 177, 171, 173, 175, 177, 180, 181,
-    185, 180, 181, 185, 182, 184, 186, 188, 182, 184, 186, 188, 190, 191, 195, 190,
-    191, 195, 192, 194, 196, 198, 192, 194, 196, 198, 200, 201, 205, 200, 201, 205,
-    202, 204, 206, 208, 202, 204, 206, 208, 211, 212, 216, 211, 212, 216, 213, 215,
-    217, 219, 213, 215, 217, 219, 222, 223, 227, 222, 223, 227, 224, 226, 228, 230,
-    224, 226, 228, 230
+    0, 1, 5, 0, 2, 4, 6
 };
+#define PNC_VAR_READERS(x) PNC_R8(humanoid_var_readers_of[x])
 
-/* initial marking of the untyped places (typed ones get their tokens in init) */
-static const uint8_t humanoid_m0[143] PNC_ROM = {
-    0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0,
-    0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0,
-    0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0,
-    0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0,
-    0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1,
-    0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0,
-    0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1,
-    0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0,
-    0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0
+/* initial marking of the untyped places (typed ones get their tokens in init): the marked
+ * places and their counts */
+#define PNC_M0_MARKED 22
+static const uint8_t humanoid_m0_place[22] PNC_ROM = {
+    2, 8, 14, 21, 27, 33, 40, 46, 52, 59, 66, 73, 79, 85, 92, 98,
+    104, 111, 117, 123, 130, 137
+};
+static const uint8_t humanoid_m0_count[22] PNC_ROM = {
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1
 };
 
 /* the places tokens are pushed into from outside: a dead run with all of them empty is quiescent */
@@ -1396,38 +1136,42 @@ static inline unsigned char *humanoid_slot_bytes(humanoid_state *s, int record, 
     }
 }
 
-/* per variable: the array that holds it (0: 8 bits .. 3: 64 bits) and its index there */
-static const uint16_t humanoid_var_where[132] PNC_ROM = {
-    32768, 32769, 16384, 16385, 49152, 32770, 32771, 32772, 16386, 16387, 49153, 32773, 32774, 32775, 16388, 16389,
-    49154, 32776, 32777, 32778, 16390, 16391, 49155, 32779, 32780, 32781, 16392, 16393, 49156, 32782, 32783, 32784,
-    16394, 16395, 49157, 32785, 32786, 32787, 16396, 16397, 49158, 32788, 32789, 32790, 16398, 16399, 49159, 32791,
-    32792, 32793, 16400, 16401, 49160, 32794, 32795, 32796, 16402, 16403, 49161, 32797, 32798, 32799, 16404, 16405,
-    49162, 32800, 16406, 32801, 0, 1, 49163, 32802, 32803, 32804, 16407, 16408, 49164, 32805, 32806, 32807,
-    16409, 16410, 49165, 32808, 32809, 32810, 16411, 16412, 49166, 32811, 32812, 32813, 16413, 16414, 49167, 32814,
-    32815, 32816, 16415, 16416, 49168, 32817, 32818, 32819, 16417, 16418, 49169, 32820, 32821, 32822, 16419, 16420,
-    49170, 32823, 32824, 32825, 16421, 16422, 49171, 32826, 32827, 32828, 16423, 16424, 49172, 32829, 32830, 32831,
-    16425, 16426, 49173, 32832
+/* the variables by array (8 bits first) and index there: a logic body's row names a variable by its index in
+ * its array, and finds its number here (the journal and the readers go by number) */
+static const uint8_t humanoid_var_global[132] PNC_ROM = {
+    68, 69, 2, 3, 8, 9, 14, 15, 20, 21, 26, 27, 32, 33, 38, 39,
+    44, 45, 50, 51, 56, 57, 62, 63, 66, 74, 75, 80, 81, 86, 87, 92,
+    93, 98, 99, 104, 105, 110, 111, 116, 117, 122, 123, 128, 129, 0, 1, 5,
+    6, 7, 11, 12, 13, 17, 18, 19, 23, 24, 25, 29, 30, 31, 35, 36,
+    37, 41, 42, 43, 47, 48, 49, 53, 54, 55, 59, 60, 61, 65, 67, 71,
+    72, 73, 77, 78, 79, 83, 84, 85, 89, 90, 91, 95, 96, 97, 101, 102,
+    103, 107, 108, 109, 113, 114, 115, 119, 120, 121, 125, 126, 127, 131, 4, 10,
+    16, 22, 28, 34, 40, 46, 52, 58, 64, 70, 76, 82, 88, 94, 100, 106,
+    112, 118, 124, 130
 };
+#define PNC_VAR_GLOBAL(i) PNC_R8(humanoid_var_global[i])
 
 int64_t humanoid_var(const humanoid_state *s, int var) {
-    unsigned where, i;
+    unsigned i = 0;
     if (var < 0 || var >= 132) {
         return 0;
     }
-    where = PNC_R16(humanoid_var_where[var]);
-    i = where & 0x3FFFu;
-    switch (where >> 14) {
-    case 0:
-        return (int64_t)s->v8[i];
-    case 1:
-        return (int64_t)s->v16[i];
-    case 2:
-        return (int64_t)s->v32[i];
-    case 3:
-        return (int64_t)s->v64[i];
-    default:
-        return 0;
+    while (PNC_VAR_GLOBAL(i) != (unsigned)var) { /* a permutation: found before the end */
+        i++;
     }
+    if (i < 2u) {
+        return (int64_t)s->v8[i - 0u];
+    }
+    if (i < 45u) {
+        return (int64_t)s->v16[i - 2u];
+    }
+    if (i < 110u) {
+        return (int64_t)s->v32[i - 45u];
+    }
+    if (i < 132u) {
+        return (int64_t)s->v64[i - 110u];
+    }
+    return 0;
 }
 
 static inline void humanoid_init_variables(humanoid_state *s) {
@@ -1764,21 +1508,25 @@ static inline int PNC(take_candidate)(PNC(state) *s) {
     return -1;
 }
 
-static inline void PNC(mark_readers)(PNC(state) *s, unsigned first, unsigned last, const PNC_RANK_T *readers) {
+/* mark the ranks base + readers[first..last) */
+static inline void PNC(mark_readers)(PNC(state) *s, unsigned base, unsigned first, unsigned last,
+                                     const PNC_RANK_T *readers) {
     unsigned i;
     for (i = first; i < last; i++) {
-        PNC(mark_rank)(s, PNC_READ_RANK(readers[i]));
+        PNC(mark_rank)(s, base + PNC_READ_RANK(readers[i]));
     }
 }
 
 /* the transitions whose start condition reads place p */
 static inline void PNC(touch_place)(PNC(state) *s, int p) {
-    PNC(mark_readers)(s, PNC_READ_OFFSET(PNC(place_readers_first)[p]), PNC_READ_OFFSET(PNC(place_readers_first)[p + 1]),
-                      PNC(place_readers));
+    unsigned pattern = PNC_PLACE_READERS(p);
+    PNC(mark_readers)(s, PNC_READ_RANK(PNC(place_readers_base)[p]), PNC_READ_OFFSET(PNC(place_readers_first)[pattern]),
+                      PNC_READ_OFFSET(PNC(place_readers_first)[pattern + 1]), PNC(place_readers));
 }
 
 /* variable v is about to change from `old`: mark its readers (and note the old value for the trace) */
 static inline void PNC(touch_var)(PNC(state) *s, int v, int64_t old) {
+    unsigned pattern = PNC_VAR_READERS(v);
 #if PNC_TRACE
     unsigned i;
     for (i = 0; i < s->journal_count && s->journal_var[i] != (PNC_VAR_T)v; i++) {
@@ -1791,9 +1539,17 @@ static inline void PNC(touch_var)(PNC(state) *s, int v, int64_t old) {
 #else
     (void)old;
 #endif
-    PNC(mark_readers)(s, PNC_READ_OFFSET(PNC(var_readers_first)[v]), PNC_READ_OFFSET(PNC(var_readers_first)[v + 1]),
-                      PNC(var_readers));
+    PNC(mark_readers)(s, PNC_READ_RANK(PNC(var_readers_base)[v]), PNC_READ_OFFSET(PNC(var_readers_first)[pattern]),
+                      PNC_READ_OFFSET(PNC(var_readers_first)[pattern + 1]), PNC(var_readers));
 }
+
+#if PNC_VAR_COUNT > 0
+/* touch_var for the variable at `at` in var_global (a logic body's row names a variable by its array and
+ * its index there): one table read here instead of one at every assignment */
+static inline void PNC(touch_var_at)(PNC(state) *s, unsigned at, int64_t old) {
+    PNC(touch_var)(s, (int)PNC_VAR_GLOBAL(at), old);
+}
+#endif
 
 static inline bool PNC(busy)(const PNC(state) *s, int t) {
     return (s->busy[(unsigned)t >> 3] & (1u << ((unsigned)t & 7u))) != 0u;
@@ -1886,16 +1642,17 @@ static inline bool PNC(cells_free)(const PNC(state) *s, int record, uint32_t wan
 
 /* pnc.model.net's firing rule: enough tokens on every input arc, every inhibitor place below its weight */
 static inline bool PNC(enabled)(const PNC(state) *s, int t) {
-    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[t]);
-    unsigned inputs = arc + PNC_R8(PNC(arc_inputs)[t]);
-    unsigned inhibitors = inputs + PNC_R8(PNC(arc_inhibitors)[t]);
+    unsigned shape = PNC_SHAPE(t);
+    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[shape]);
+    unsigned inputs = arc + PNC_R8(PNC(arc_inputs)[shape]);
+    unsigned inhibitors = inputs + PNC_R8(PNC(arc_inhibitors)[shape]);
     for (; arc < inputs; arc++) {
-        if ((uint32_t)s->marking[PNC_READ_PLACE(PNC(arc_place)[arc])] < PNC_ARC_WEIGHT(arc)) {
+        if ((uint32_t)s->marking[PNC_ARC_PLACE(t, arc)] < PNC_ARC_WEIGHT(arc)) {
             return false;
         }
     }
     for (; arc < inhibitors; arc++) {
-        if ((uint32_t)s->marking[PNC_READ_PLACE(PNC(arc_place)[arc])] >= PNC_INHIBITOR_WEIGHT(arc)) {
+        if ((uint32_t)s->marking[PNC_ARC_PLACE(t, arc)] >= PNC_INHIBITOR_WEIGHT(arc)) {
             return false;
         }
     }
@@ -2293,8 +2050,9 @@ static inline void PNC(warn)(PNC(state) *s, int message) {
 /* ---- starting and completing ---- */
 
 static inline void PNC(start)(PNC(state) *s, int t) {
-    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[t]);
-    unsigned inputs = arc + PNC_R8(PNC(arc_inputs)[t]);
+    unsigned shape = PNC_SHAPE(t);
+    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[shape]);
+    unsigned inputs = arc + PNC_R8(PNC(arc_inputs)[shape]);
     int64_t duration, completion;
 #if PNC_OUTPUT_TOKENS
     unsigned char *output = 0;
@@ -2315,7 +2073,7 @@ static inline void PNC(start)(PNC(state) *s, int t) {
     }
 #endif
     for (; arc < inputs; arc++) {
-        int p = (int)PNC_READ_PLACE(PNC(arc_place)[arc]);
+        int p = (int)PNC_ARC_PLACE(t, arc);
         uint32_t w = PNC_ARC_WEIGHT(arc);
 #if PNC_HAS_QUEUES
         int q = PNC_R8(PNC(place_queue)[p]);
@@ -2374,10 +2132,12 @@ static inline void PNC(start)(PNC(state) *s, int t) {
 
 /* deposit the outputs of t: false after an overflow (the run's error) */
 static inline bool PNC(deposit)(PNC(state) *s, int t) {
-    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[t]) + PNC_R8(PNC(arc_inputs)[t]) + PNC_R8(PNC(arc_inhibitors)[t]);
-    unsigned last = PNC_READ_OFFSET(PNC(arc_first)[t + 1]);
+    unsigned shape = PNC_SHAPE(t);
+    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[shape]) + PNC_R8(PNC(arc_inputs)[shape])
+                   + PNC_R8(PNC(arc_inhibitors)[shape]);
+    unsigned last = PNC_READ_OFFSET(PNC(arc_first)[shape + 1]);
     for (; arc < last; arc++) {
-        int p = (int)PNC_READ_PLACE(PNC(arc_place)[arc]);
+        int p = (int)PNC_ARC_PLACE(t, arc);
         uint32_t w = PNC_ARC_WEIGHT(arc);
 #if PNC_HAS_QUEUES
         int q = PNC_R8(PNC(place_queue)[p]);
@@ -2597,9 +2357,17 @@ void PNC(init)(PNC(state) *s) {
     for (i = 0; i < (unsigned)sizeof *s; i++) {
         bytes[i] = 0u;
     }
+#if defined(PNC_M0_MARKED)
+#if PNC_M0_MARKED > 0
+    for (i = 0; i < PNC_M0_MARKED; i++) {
+        s->marking[PNC_READ_PLACE(PNC(m0_place)[i])] = (PNC_COUNT_T)PNC_READ_COUNT(PNC(m0_count)[i]);
+    }
+#endif
+#else
     for (i = 0; i < PNC_PLACE_COUNT; i++) {
         s->marking[i] = (PNC_COUNT_T)PNC_READ_COUNT(PNC(m0)[i]);
     }
+#endif
     for (i = 0; i < PNC_TRANSITION_COUNT; i++) {
         PNC(mark_rank)(s, i); /* everything is new: every transition is a candidate */
     }
@@ -2908,13 +2676,13 @@ void PNC(finish)(PNC(state) *s, int64_t until) {
 /* ---- the logic: one set of functions per shared body, one parameter row per transition ---- */
 
 /* tRejectCommand (line 12) */
-typedef struct { uint8_t p0; uint8_t p1; } humanoid_row0;
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row0;
 static const humanoid_row0 humanoid_row0s[1] PNC_ROM = {
     {10u, 0u} /* tRejectCommand */
 };
 
 /* tHNdispatcher and 5 more (line 13) */
-typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; } humanoid_row1;
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; uint8_t p2; } humanoid_row1;
 static const humanoid_row1 humanoid_row1s[6] PNC_ROM = {
     {0u, 0u, 0u} /* tHNdispatcher */,
     {1u, 0u, 1u} /* tLAdispatcher */,
@@ -2925,307 +2693,307 @@ static const humanoid_row1 humanoid_row1s[6] PNC_ROM = {
 };
 
 /* tHNaDispatcher and 20 more (line 32) */
-typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; uint8_t p4; int32_t p5; uint32_t p6; uint8_t p7; uint8_t p8; uint8_t p9; uint8_t p10; uint8_t g3; uint8_t g4; uint8_t g7; uint8_t g8; uint8_t g9; uint8_t g10; } humanoid_row2;
+typedef struct PNC_PACKED { int32_t p5; uint32_t p6; uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; uint8_t p4; uint8_t p7; uint8_t p8; uint8_t p9; uint8_t p10; } humanoid_row2;
 static const humanoid_row2 humanoid_row2s[21] PNC_ROM = {
-    {10u, 1u, 0u, 1u, 0u, -70000, 70000u, 0u, 1u, 0u, 2u, 1u, 0u, 2u, 3u, 4u, 5u} /* tHNaDispatcher */,
-    {10u, 1u, 1u, 4u, 3u, -63000, 63000u, 2u, 3u, 1u, 5u, 7u, 6u, 8u, 9u, 10u, 11u} /* tHNbDispatcher */,
-    {10u, 1u, 2u, 7u, 6u, -60000, 30000u, 4u, 5u, 2u, 8u, 13u, 12u, 14u, 15u, 16u, 17u} /* tHNgDispatcher */,
-    {10u, 20u, 0u, 10u, 9u, -30000, 130000u, 6u, 7u, 3u, 11u, 19u, 18u, 20u, 21u, 22u, 23u} /* tLAaDispatcher */,
-    {10u, 20u, 1u, 13u, 12u, -40000, 170000u, 8u, 9u, 4u, 14u, 25u, 24u, 26u, 27u, 28u, 29u} /* tLAbDispatcher */,
-    {10u, 20u, 2u, 16u, 15u, -40000, 170000u, 10u, 11u, 5u, 17u, 31u, 30u, 32u, 33u, 34u, 35u} /* tLAgDispatcher */,
-    {10u, 39u, 0u, 19u, 18u, -130000, 30000u, 12u, 13u, 6u, 20u, 37u, 36u, 38u, 39u, 40u, 41u} /* tRAaDispatcher */,
-    {10u, 39u, 1u, 22u, 21u, -170000, 40000u, 14u, 15u, 7u, 23u, 43u, 42u, 44u, 45u, 46u, 47u} /* tRAbDispatcher */,
-    {10u, 39u, 2u, 25u, 24u, -40000, 170000u, 16u, 17u, 8u, 26u, 49u, 48u, 50u, 51u, 52u, 53u} /* tRAgDispatcher */,
-    {10u, 58u, 2u, 28u, 27u, 0, 150000u, 18u, 19u, 9u, 29u, 55u, 54u, 56u, 57u, 58u, 59u} /* tLFgDispatcher */,
-    {10u, 65u, 2u, 31u, 30u, 0, 150000u, 20u, 21u, 10u, 32u, 61u, 60u, 62u, 63u, 64u, 65u} /* tRFgDispatcher */,
-    {10u, 72u, 1u, 36u, 35u, -40000, 40000u, 23u, 24u, 12u, 37u, 73u, 72u, 74u, 75u, 76u, 77u} /* tTRbDispatcher */,
-    {10u, 72u, 2u, 39u, 38u, -90000, 30000u, 25u, 26u, 13u, 40u, 79u, 78u, 80u, 81u, 82u, 83u} /* tTRgDispatcher */,
-    {10u, 91u, 0u, 42u, 41u, -50000, 45000u, 27u, 28u, 14u, 43u, 85u, 84u, 86u, 87u, 88u, 89u} /* tLTaDispatcher */,
-    {10u, 91u, 1u, 45u, 44u, -30000, 45000u, 29u, 30u, 15u, 46u, 91u, 90u, 92u, 93u, 94u, 95u} /* tLTbDispatcher */,
-    {10u, 91u, 2u, 48u, 47u, -15000, 90000u, 31u, 32u, 16u, 49u, 97u, 96u, 98u, 99u, 100u, 101u} /* tLTgDispatcher */,
-    {10u, 110u, 0u, 51u, 50u, -45000, 50000u, 33u, 34u, 17u, 52u, 103u, 102u, 104u, 105u, 106u, 107u} /* tRTaDispatcher */,
-    {10u, 110u, 1u, 54u, 53u, -45000, 30000u, 35u, 36u, 18u, 55u, 109u, 108u, 110u, 111u, 112u, 113u} /* tRTbDispatcher */,
-    {10u, 110u, 2u, 57u, 56u, -15000, 90000u, 37u, 38u, 19u, 58u, 115u, 114u, 116u, 117u, 118u, 119u} /* tRTgDispatcher */,
-    {10u, 129u, 2u, 60u, 59u, -145000, 0u, 39u, 40u, 20u, 61u, 121u, 120u, 122u, 123u, 124u, 125u} /* tLLgDispatcher */,
-    {10u, 136u, 2u, 63u, 62u, -145000, 0u, 41u, 42u, 21u, 64u, 127u, 126u, 128u, 129u, 130u, 131u} /* tRLgDispatcher */
+    {-70000, 70000u, 10u, 1u, 0u, 1u, 0u, 0u, 1u, 0u, 2u} /* tHNaDispatcher */,
+    {-63000, 63000u, 10u, 1u, 1u, 4u, 3u, 2u, 3u, 1u, 5u} /* tHNbDispatcher */,
+    {-60000, 30000u, 10u, 1u, 2u, 7u, 6u, 4u, 5u, 2u, 8u} /* tHNgDispatcher */,
+    {-30000, 130000u, 10u, 20u, 0u, 10u, 9u, 6u, 7u, 3u, 11u} /* tLAaDispatcher */,
+    {-40000, 170000u, 10u, 20u, 1u, 13u, 12u, 8u, 9u, 4u, 14u} /* tLAbDispatcher */,
+    {-40000, 170000u, 10u, 20u, 2u, 16u, 15u, 10u, 11u, 5u, 17u} /* tLAgDispatcher */,
+    {-130000, 30000u, 10u, 39u, 0u, 19u, 18u, 12u, 13u, 6u, 20u} /* tRAaDispatcher */,
+    {-170000, 40000u, 10u, 39u, 1u, 22u, 21u, 14u, 15u, 7u, 23u} /* tRAbDispatcher */,
+    {-40000, 170000u, 10u, 39u, 2u, 25u, 24u, 16u, 17u, 8u, 26u} /* tRAgDispatcher */,
+    {0, 150000u, 10u, 58u, 2u, 28u, 27u, 18u, 19u, 9u, 29u} /* tLFgDispatcher */,
+    {0, 150000u, 10u, 65u, 2u, 31u, 30u, 20u, 21u, 10u, 32u} /* tRFgDispatcher */,
+    {-40000, 40000u, 10u, 72u, 1u, 36u, 35u, 23u, 24u, 12u, 37u} /* tTRbDispatcher */,
+    {-90000, 30000u, 10u, 72u, 2u, 39u, 38u, 25u, 26u, 13u, 40u} /* tTRgDispatcher */,
+    {-50000, 45000u, 10u, 91u, 0u, 42u, 41u, 27u, 28u, 14u, 43u} /* tLTaDispatcher */,
+    {-30000, 45000u, 10u, 91u, 1u, 45u, 44u, 29u, 30u, 15u, 46u} /* tLTbDispatcher */,
+    {-15000, 90000u, 10u, 91u, 2u, 48u, 47u, 31u, 32u, 16u, 49u} /* tLTgDispatcher */,
+    {-45000, 50000u, 10u, 110u, 0u, 51u, 50u, 33u, 34u, 17u, 52u} /* tRTaDispatcher */,
+    {-45000, 30000u, 10u, 110u, 1u, 54u, 53u, 35u, 36u, 18u, 55u} /* tRTbDispatcher */,
+    {-15000, 90000u, 10u, 110u, 2u, 57u, 56u, 37u, 38u, 19u, 58u} /* tRTgDispatcher */,
+    {-145000, 0u, 10u, 129u, 2u, 60u, 59u, 39u, 40u, 20u, 61u} /* tLLgDispatcher */,
+    {-145000, 0u, 10u, 136u, 2u, 63u, 62u, 41u, 42u, 21u, 64u} /* tRLgDispatcher */
 };
 
 /* tTRaDispatcher (line 32) */
-typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; uint8_t p4; int16_t p5; uint16_t p6; uint8_t p7; uint8_t p8; uint8_t p9; uint8_t p10; uint8_t g3; uint8_t g4; uint8_t g7; uint8_t g8; uint8_t g9; uint8_t g10; } humanoid_row3;
+typedef struct PNC_PACKED { int16_t p5; uint16_t p6; uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; uint8_t p4; uint8_t p7; uint8_t p8; uint8_t p9; uint8_t p10; } humanoid_row3;
 static const humanoid_row3 humanoid_row3s[1] PNC_ROM = {
-    {10u, 72u, 0u, 33u, 22u, -30000, 30000u, 0u, 1u, 11u, 34u, 67u, 66u, 68u, 69u, 70u, 71u} /* tTRaDispatcher */
+    {-30000, 30000u, 10u, 72u, 0u, 33u, 22u, 0u, 1u, 11u, 34u} /* tTRaDispatcher */
 };
 
 /* tHNa0 and 20 more (line 32) */
-typedef struct { uint8_t p0; uint8_t p1; uint8_t g0; uint8_t g1; } humanoid_row4;
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row4;
 static const humanoid_row4 humanoid_row4s[21] PNC_ROM = {
-    {1u, 0u, 1u, 0u} /* tHNa0 */,
-    {4u, 3u, 7u, 6u} /* tHNb0 */,
-    {7u, 6u, 13u, 12u} /* tHNg0 */,
-    {10u, 9u, 19u, 18u} /* tLAa0 */,
-    {13u, 12u, 25u, 24u} /* tLAb0 */,
-    {16u, 15u, 31u, 30u} /* tLAg0 */,
-    {19u, 18u, 37u, 36u} /* tRAa0 */,
-    {22u, 21u, 43u, 42u} /* tRAb0 */,
-    {25u, 24u, 49u, 48u} /* tRAg0 */,
-    {28u, 27u, 55u, 54u} /* tLFg0 */,
-    {31u, 30u, 61u, 60u} /* tRFg0 */,
-    {36u, 35u, 73u, 72u} /* tTRb0 */,
-    {39u, 38u, 79u, 78u} /* tTRg0 */,
-    {42u, 41u, 85u, 84u} /* tLTa0 */,
-    {45u, 44u, 91u, 90u} /* tLTb0 */,
-    {48u, 47u, 97u, 96u} /* tLTg0 */,
-    {51u, 50u, 103u, 102u} /* tRTa0 */,
-    {54u, 53u, 109u, 108u} /* tRTb0 */,
-    {57u, 56u, 115u, 114u} /* tRTg0 */,
-    {60u, 59u, 121u, 120u} /* tLLg0 */,
-    {63u, 62u, 127u, 126u} /* tRLg0 */
+    {1u, 0u} /* tHNa0 */,
+    {4u, 3u} /* tHNb0 */,
+    {7u, 6u} /* tHNg0 */,
+    {10u, 9u} /* tLAa0 */,
+    {13u, 12u} /* tLAb0 */,
+    {16u, 15u} /* tLAg0 */,
+    {19u, 18u} /* tRAa0 */,
+    {22u, 21u} /* tRAb0 */,
+    {25u, 24u} /* tRAg0 */,
+    {28u, 27u} /* tLFg0 */,
+    {31u, 30u} /* tRFg0 */,
+    {36u, 35u} /* tTRb0 */,
+    {39u, 38u} /* tTRg0 */,
+    {42u, 41u} /* tLTa0 */,
+    {45u, 44u} /* tLTb0 */,
+    {48u, 47u} /* tLTg0 */,
+    {51u, 50u} /* tRTa0 */,
+    {54u, 53u} /* tRTb0 */,
+    {57u, 56u} /* tRTg0 */,
+    {60u, 59u} /* tLLg0 */,
+    {63u, 62u} /* tRLg0 */
 };
 
 /* tHNa+Off and 41 more (line 33) */
-typedef struct { uint8_t p0; uint8_t p1; uint8_t g0; uint8_t g1; } humanoid_row5;
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row5;
 static const humanoid_row5 humanoid_row5s[42] PNC_ROM = {
-    {1u, 0u, 3u, 2u} /* tHNa+Off */,
-    {1u, 0u, 3u, 2u} /* tHNa-Off */,
-    {3u, 2u, 9u, 8u} /* tHNb+Off */,
-    {3u, 2u, 9u, 8u} /* tHNb-Off */,
-    {5u, 4u, 15u, 14u} /* tHNg+Off */,
-    {5u, 4u, 15u, 14u} /* tHNg-Off */,
-    {7u, 6u, 21u, 20u} /* tLAa+Off */,
-    {7u, 6u, 21u, 20u} /* tLAa-Off */,
-    {9u, 8u, 27u, 26u} /* tLAb+Off */,
-    {9u, 8u, 27u, 26u} /* tLAb-Off */,
-    {11u, 10u, 33u, 32u} /* tLAg+Off */,
-    {11u, 10u, 33u, 32u} /* tLAg-Off */,
-    {13u, 12u, 39u, 38u} /* tRAa+Off */,
-    {13u, 12u, 39u, 38u} /* tRAa-Off */,
-    {15u, 14u, 45u, 44u} /* tRAb+Off */,
-    {15u, 14u, 45u, 44u} /* tRAb-Off */,
-    {17u, 16u, 51u, 50u} /* tRAg+Off */,
-    {17u, 16u, 51u, 50u} /* tRAg-Off */,
-    {19u, 18u, 57u, 56u} /* tLFg+Off */,
-    {19u, 18u, 57u, 56u} /* tLFg-Off */,
-    {21u, 20u, 63u, 62u} /* tRFg+Off */,
-    {21u, 20u, 63u, 62u} /* tRFg-Off */,
-    {24u, 23u, 75u, 74u} /* tTRb+Off */,
-    {24u, 23u, 75u, 74u} /* tTRb-Off */,
-    {26u, 25u, 81u, 80u} /* tTRg+Off */,
-    {26u, 25u, 81u, 80u} /* tTRg-Off */,
-    {28u, 27u, 87u, 86u} /* tLTa+Off */,
-    {28u, 27u, 87u, 86u} /* tLTa-Off */,
-    {30u, 29u, 93u, 92u} /* tLTb+Off */,
-    {30u, 29u, 93u, 92u} /* tLTb-Off */,
-    {32u, 31u, 99u, 98u} /* tLTg+Off */,
-    {32u, 31u, 99u, 98u} /* tLTg-Off */,
-    {34u, 33u, 105u, 104u} /* tRTa+Off */,
-    {34u, 33u, 105u, 104u} /* tRTa-Off */,
-    {36u, 35u, 111u, 110u} /* tRTb+Off */,
-    {36u, 35u, 111u, 110u} /* tRTb-Off */,
-    {38u, 37u, 117u, 116u} /* tRTg+Off */,
-    {38u, 37u, 117u, 116u} /* tRTg-Off */,
-    {40u, 39u, 123u, 122u} /* tLLg+Off */,
-    {40u, 39u, 123u, 122u} /* tLLg-Off */,
-    {42u, 41u, 129u, 128u} /* tRLg+Off */,
-    {42u, 41u, 129u, 128u} /* tRLg-Off */
+    {1u, 0u} /* tHNa+Off */,
+    {1u, 0u} /* tHNa-Off */,
+    {3u, 2u} /* tHNb+Off */,
+    {3u, 2u} /* tHNb-Off */,
+    {5u, 4u} /* tHNg+Off */,
+    {5u, 4u} /* tHNg-Off */,
+    {7u, 6u} /* tLAa+Off */,
+    {7u, 6u} /* tLAa-Off */,
+    {9u, 8u} /* tLAb+Off */,
+    {9u, 8u} /* tLAb-Off */,
+    {11u, 10u} /* tLAg+Off */,
+    {11u, 10u} /* tLAg-Off */,
+    {13u, 12u} /* tRAa+Off */,
+    {13u, 12u} /* tRAa-Off */,
+    {15u, 14u} /* tRAb+Off */,
+    {15u, 14u} /* tRAb-Off */,
+    {17u, 16u} /* tRAg+Off */,
+    {17u, 16u} /* tRAg-Off */,
+    {19u, 18u} /* tLFg+Off */,
+    {19u, 18u} /* tLFg-Off */,
+    {21u, 20u} /* tRFg+Off */,
+    {21u, 20u} /* tRFg-Off */,
+    {24u, 23u} /* tTRb+Off */,
+    {24u, 23u} /* tTRb-Off */,
+    {26u, 25u} /* tTRg+Off */,
+    {26u, 25u} /* tTRg-Off */,
+    {28u, 27u} /* tLTa+Off */,
+    {28u, 27u} /* tLTa-Off */,
+    {30u, 29u} /* tLTb+Off */,
+    {30u, 29u} /* tLTb-Off */,
+    {32u, 31u} /* tLTg+Off */,
+    {32u, 31u} /* tLTg-Off */,
+    {34u, 33u} /* tRTa+Off */,
+    {34u, 33u} /* tRTa-Off */,
+    {36u, 35u} /* tRTb+Off */,
+    {36u, 35u} /* tRTb-Off */,
+    {38u, 37u} /* tRTg+Off */,
+    {38u, 37u} /* tRTg-Off */,
+    {40u, 39u} /* tLLg+Off */,
+    {40u, 39u} /* tLLg-Off */,
+    {42u, 41u} /* tRLg+Off */,
+    {42u, 41u} /* tRLg-Off */
 };
 
 /* tTRa0 (line 32) */
-typedef struct { uint8_t p0; uint8_t p1; uint8_t g0; uint8_t g1; } humanoid_row6;
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row6;
 static const humanoid_row6 humanoid_row6s[1] PNC_ROM = {
-    {33u, 22u, 67u, 66u} /* tTRa0 */
+    {33u, 22u} /* tTRa0 */
 };
 
 /* tTRa+Off and 1 more (line 33) */
-typedef struct { uint8_t p0; uint8_t p1; uint8_t g0; uint8_t g1; } humanoid_row7;
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row7;
 static const humanoid_row7 humanoid_row7s[2] PNC_ROM = {
-    {1u, 0u, 69u, 68u} /* tTRa+Off */,
-    {1u, 0u, 69u, 68u} /* tTRa-Off */
+    {1u, 0u} /* tTRa+Off */,
+    {1u, 0u} /* tTRa-Off */
 };
 
 /* tHNa+ON and 20 more (line 33) */
-typedef struct { uint8_t p0; uint8_t p1; uint8_t g0; uint8_t g1; } humanoid_row8;
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row8;
 static const humanoid_row8 humanoid_row8s[21] PNC_ROM = {
-    {1u, 0u, 1u, 0u} /* tHNa+ON */,
-    {4u, 3u, 7u, 6u} /* tHNb+ON */,
-    {7u, 6u, 13u, 12u} /* tHNg+ON */,
-    {10u, 9u, 19u, 18u} /* tLAa+ON */,
-    {13u, 12u, 25u, 24u} /* tLAb+ON */,
-    {16u, 15u, 31u, 30u} /* tLAg+ON */,
-    {19u, 18u, 37u, 36u} /* tRAa+ON */,
-    {22u, 21u, 43u, 42u} /* tRAb+ON */,
-    {25u, 24u, 49u, 48u} /* tRAg+ON */,
-    {28u, 27u, 55u, 54u} /* tLFg+ON */,
-    {31u, 30u, 61u, 60u} /* tRFg+ON */,
-    {36u, 35u, 73u, 72u} /* tTRb+ON */,
-    {39u, 38u, 79u, 78u} /* tTRg+ON */,
-    {42u, 41u, 85u, 84u} /* tLTa+ON */,
-    {45u, 44u, 91u, 90u} /* tLTb+ON */,
-    {48u, 47u, 97u, 96u} /* tLTg+ON */,
-    {51u, 50u, 103u, 102u} /* tRTa+ON */,
-    {54u, 53u, 109u, 108u} /* tRTb+ON */,
-    {57u, 56u, 115u, 114u} /* tRTg+ON */,
-    {60u, 59u, 121u, 120u} /* tLLg+ON */,
-    {63u, 62u, 127u, 126u} /* tRLg+ON */
+    {1u, 0u} /* tHNa+ON */,
+    {4u, 3u} /* tHNb+ON */,
+    {7u, 6u} /* tHNg+ON */,
+    {10u, 9u} /* tLAa+ON */,
+    {13u, 12u} /* tLAb+ON */,
+    {16u, 15u} /* tLAg+ON */,
+    {19u, 18u} /* tRAa+ON */,
+    {22u, 21u} /* tRAb+ON */,
+    {25u, 24u} /* tRAg+ON */,
+    {28u, 27u} /* tLFg+ON */,
+    {31u, 30u} /* tRFg+ON */,
+    {36u, 35u} /* tTRb+ON */,
+    {39u, 38u} /* tTRg+ON */,
+    {42u, 41u} /* tLTa+ON */,
+    {45u, 44u} /* tLTb+ON */,
+    {48u, 47u} /* tLTg+ON */,
+    {51u, 50u} /* tRTa+ON */,
+    {54u, 53u} /* tRTb+ON */,
+    {57u, 56u} /* tRTg+ON */,
+    {60u, 59u} /* tLLg+ON */,
+    {63u, 62u} /* tRLg+ON */
 };
 
 /* tTRa+ON (line 33) */
-typedef struct { uint8_t p0; uint8_t p1; uint8_t g0; uint8_t g1; } humanoid_row9;
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row9;
 static const humanoid_row9 humanoid_row9s[1] PNC_ROM = {
-    {33u, 22u, 67u, 66u} /* tTRa+ON */
+    {33u, 22u} /* tTRa+ON */
 };
 
 /* tHNa+Pause and 41 more (line 33) */
-typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; uint8_t g0; uint8_t g1; uint8_t g2; uint8_t g3; } humanoid_row10;
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; } humanoid_row10;
 static const humanoid_row10 humanoid_row10s[42] PNC_ROM = {
-    {1u, 0u, 0u, 2u, 3u, 2u, 4u, 5u} /* tHNa+Pause */,
-    {1u, 0u, 0u, 2u, 3u, 2u, 4u, 5u} /* tHNa-Pause */,
-    {3u, 2u, 1u, 5u, 9u, 8u, 10u, 11u} /* tHNb+Pause */,
-    {3u, 2u, 1u, 5u, 9u, 8u, 10u, 11u} /* tHNb-Pause */,
-    {5u, 4u, 2u, 8u, 15u, 14u, 16u, 17u} /* tHNg+Pause */,
-    {5u, 4u, 2u, 8u, 15u, 14u, 16u, 17u} /* tHNg-Pause */,
-    {7u, 6u, 3u, 11u, 21u, 20u, 22u, 23u} /* tLAa+Pause */,
-    {7u, 6u, 3u, 11u, 21u, 20u, 22u, 23u} /* tLAa-Pause */,
-    {9u, 8u, 4u, 14u, 27u, 26u, 28u, 29u} /* tLAb+Pause */,
-    {9u, 8u, 4u, 14u, 27u, 26u, 28u, 29u} /* tLAb-Pause */,
-    {11u, 10u, 5u, 17u, 33u, 32u, 34u, 35u} /* tLAg+Pause */,
-    {11u, 10u, 5u, 17u, 33u, 32u, 34u, 35u} /* tLAg-Pause */,
-    {13u, 12u, 6u, 20u, 39u, 38u, 40u, 41u} /* tRAa+Pause */,
-    {13u, 12u, 6u, 20u, 39u, 38u, 40u, 41u} /* tRAa-Pause */,
-    {15u, 14u, 7u, 23u, 45u, 44u, 46u, 47u} /* tRAb+Pause */,
-    {15u, 14u, 7u, 23u, 45u, 44u, 46u, 47u} /* tRAb-Pause */,
-    {17u, 16u, 8u, 26u, 51u, 50u, 52u, 53u} /* tRAg+Pause */,
-    {17u, 16u, 8u, 26u, 51u, 50u, 52u, 53u} /* tRAg-Pause */,
-    {19u, 18u, 9u, 29u, 57u, 56u, 58u, 59u} /* tLFg+Pause */,
-    {19u, 18u, 9u, 29u, 57u, 56u, 58u, 59u} /* tLFg-Pause */,
-    {21u, 20u, 10u, 32u, 63u, 62u, 64u, 65u} /* tRFg+Pause */,
-    {21u, 20u, 10u, 32u, 63u, 62u, 64u, 65u} /* tRFg-Pause */,
-    {24u, 23u, 12u, 37u, 75u, 74u, 76u, 77u} /* tTRb+Pause */,
-    {24u, 23u, 12u, 37u, 75u, 74u, 76u, 77u} /* tTRb-Pause */,
-    {26u, 25u, 13u, 40u, 81u, 80u, 82u, 83u} /* tTRg+Pause */,
-    {26u, 25u, 13u, 40u, 81u, 80u, 82u, 83u} /* tTRg-Pause */,
-    {28u, 27u, 14u, 43u, 87u, 86u, 88u, 89u} /* tLTa+Pause */,
-    {28u, 27u, 14u, 43u, 87u, 86u, 88u, 89u} /* tLTa-Pause */,
-    {30u, 29u, 15u, 46u, 93u, 92u, 94u, 95u} /* tLTb+Pause */,
-    {30u, 29u, 15u, 46u, 93u, 92u, 94u, 95u} /* tLTb-Pause */,
-    {32u, 31u, 16u, 49u, 99u, 98u, 100u, 101u} /* tLTg+Pause */,
-    {32u, 31u, 16u, 49u, 99u, 98u, 100u, 101u} /* tLTg-Pause */,
-    {34u, 33u, 17u, 52u, 105u, 104u, 106u, 107u} /* tRTa+Pause */,
-    {34u, 33u, 17u, 52u, 105u, 104u, 106u, 107u} /* tRTa-Pause */,
-    {36u, 35u, 18u, 55u, 111u, 110u, 112u, 113u} /* tRTb+Pause */,
-    {36u, 35u, 18u, 55u, 111u, 110u, 112u, 113u} /* tRTb-Pause */,
-    {38u, 37u, 19u, 58u, 117u, 116u, 118u, 119u} /* tRTg+Pause */,
-    {38u, 37u, 19u, 58u, 117u, 116u, 118u, 119u} /* tRTg-Pause */,
-    {40u, 39u, 20u, 61u, 123u, 122u, 124u, 125u} /* tLLg+Pause */,
-    {40u, 39u, 20u, 61u, 123u, 122u, 124u, 125u} /* tLLg-Pause */,
-    {42u, 41u, 21u, 64u, 129u, 128u, 130u, 131u} /* tRLg+Pause */,
-    {42u, 41u, 21u, 64u, 129u, 128u, 130u, 131u} /* tRLg-Pause */
+    {1u, 0u, 0u, 2u} /* tHNa+Pause */,
+    {1u, 0u, 0u, 2u} /* tHNa-Pause */,
+    {3u, 2u, 1u, 5u} /* tHNb+Pause */,
+    {3u, 2u, 1u, 5u} /* tHNb-Pause */,
+    {5u, 4u, 2u, 8u} /* tHNg+Pause */,
+    {5u, 4u, 2u, 8u} /* tHNg-Pause */,
+    {7u, 6u, 3u, 11u} /* tLAa+Pause */,
+    {7u, 6u, 3u, 11u} /* tLAa-Pause */,
+    {9u, 8u, 4u, 14u} /* tLAb+Pause */,
+    {9u, 8u, 4u, 14u} /* tLAb-Pause */,
+    {11u, 10u, 5u, 17u} /* tLAg+Pause */,
+    {11u, 10u, 5u, 17u} /* tLAg-Pause */,
+    {13u, 12u, 6u, 20u} /* tRAa+Pause */,
+    {13u, 12u, 6u, 20u} /* tRAa-Pause */,
+    {15u, 14u, 7u, 23u} /* tRAb+Pause */,
+    {15u, 14u, 7u, 23u} /* tRAb-Pause */,
+    {17u, 16u, 8u, 26u} /* tRAg+Pause */,
+    {17u, 16u, 8u, 26u} /* tRAg-Pause */,
+    {19u, 18u, 9u, 29u} /* tLFg+Pause */,
+    {19u, 18u, 9u, 29u} /* tLFg-Pause */,
+    {21u, 20u, 10u, 32u} /* tRFg+Pause */,
+    {21u, 20u, 10u, 32u} /* tRFg-Pause */,
+    {24u, 23u, 12u, 37u} /* tTRb+Pause */,
+    {24u, 23u, 12u, 37u} /* tTRb-Pause */,
+    {26u, 25u, 13u, 40u} /* tTRg+Pause */,
+    {26u, 25u, 13u, 40u} /* tTRg-Pause */,
+    {28u, 27u, 14u, 43u} /* tLTa+Pause */,
+    {28u, 27u, 14u, 43u} /* tLTa-Pause */,
+    {30u, 29u, 15u, 46u} /* tLTb+Pause */,
+    {30u, 29u, 15u, 46u} /* tLTb-Pause */,
+    {32u, 31u, 16u, 49u} /* tLTg+Pause */,
+    {32u, 31u, 16u, 49u} /* tLTg-Pause */,
+    {34u, 33u, 17u, 52u} /* tRTa+Pause */,
+    {34u, 33u, 17u, 52u} /* tRTa-Pause */,
+    {36u, 35u, 18u, 55u} /* tRTb+Pause */,
+    {36u, 35u, 18u, 55u} /* tRTb-Pause */,
+    {38u, 37u, 19u, 58u} /* tRTg+Pause */,
+    {38u, 37u, 19u, 58u} /* tRTg-Pause */,
+    {40u, 39u, 20u, 61u} /* tLLg+Pause */,
+    {40u, 39u, 20u, 61u} /* tLLg-Pause */,
+    {42u, 41u, 21u, 64u} /* tRLg+Pause */,
+    {42u, 41u, 21u, 64u} /* tRLg-Pause */
 };
 
 /* tTRa+Pause and 1 more (line 33) */
-typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; uint8_t g0; uint8_t g1; uint8_t g2; uint8_t g3; } humanoid_row11;
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; } humanoid_row11;
 static const humanoid_row11 humanoid_row11s[2] PNC_ROM = {
-    {1u, 0u, 11u, 34u, 69u, 68u, 70u, 71u} /* tTRa+Pause */,
-    {1u, 0u, 11u, 34u, 69u, 68u, 70u, 71u} /* tTRa-Pause */
+    {1u, 0u, 11u, 34u} /* tTRa+Pause */,
+    {1u, 0u, 11u, 34u} /* tTRa-Pause */
 };
 
 /* tHNa+ and 20 more (line 33) */
-typedef struct { uint8_t p0; uint8_t p1; int32_t p2; uint32_t p3; uint8_t g0; uint8_t g1; } humanoid_row12;
+typedef struct PNC_PACKED { int32_t p2; uint32_t p3; uint8_t p0; uint8_t p1; } humanoid_row12;
 static const humanoid_row12 humanoid_row12s[21] PNC_ROM = {
-    {0u, 1u, -70000, 70000u, 0u, 1u} /* tHNa+ */,
-    {3u, 4u, -63000, 63000u, 6u, 7u} /* tHNb+ */,
-    {6u, 7u, -60000, 30000u, 12u, 13u} /* tHNg+ */,
-    {9u, 10u, -30000, 130000u, 18u, 19u} /* tLAa+ */,
-    {12u, 13u, -40000, 170000u, 24u, 25u} /* tLAb+ */,
-    {15u, 16u, -40000, 170000u, 30u, 31u} /* tLAg+ */,
-    {18u, 19u, -130000, 30000u, 36u, 37u} /* tRAa+ */,
-    {21u, 22u, -170000, 40000u, 42u, 43u} /* tRAb+ */,
-    {24u, 25u, -40000, 170000u, 48u, 49u} /* tRAg+ */,
-    {27u, 28u, 0, 150000u, 54u, 55u} /* tLFg+ */,
-    {30u, 31u, 0, 150000u, 60u, 61u} /* tRFg+ */,
-    {35u, 36u, -40000, 40000u, 72u, 73u} /* tTRb+ */,
-    {38u, 39u, -90000, 30000u, 78u, 79u} /* tTRg+ */,
-    {41u, 42u, -50000, 45000u, 84u, 85u} /* tLTa+ */,
-    {44u, 45u, -30000, 45000u, 90u, 91u} /* tLTb+ */,
-    {47u, 48u, -15000, 90000u, 96u, 97u} /* tLTg+ */,
-    {50u, 51u, -45000, 50000u, 102u, 103u} /* tRTa+ */,
-    {53u, 54u, -45000, 30000u, 108u, 109u} /* tRTb+ */,
-    {56u, 57u, -15000, 90000u, 114u, 115u} /* tRTg+ */,
-    {59u, 60u, -145000, 0u, 120u, 121u} /* tLLg+ */,
-    {62u, 63u, -145000, 0u, 126u, 127u} /* tRLg+ */
+    {-70000, 70000u, 0u, 1u} /* tHNa+ */,
+    {-63000, 63000u, 3u, 4u} /* tHNb+ */,
+    {-60000, 30000u, 6u, 7u} /* tHNg+ */,
+    {-30000, 130000u, 9u, 10u} /* tLAa+ */,
+    {-40000, 170000u, 12u, 13u} /* tLAb+ */,
+    {-40000, 170000u, 15u, 16u} /* tLAg+ */,
+    {-130000, 30000u, 18u, 19u} /* tRAa+ */,
+    {-170000, 40000u, 21u, 22u} /* tRAb+ */,
+    {-40000, 170000u, 24u, 25u} /* tRAg+ */,
+    {0, 150000u, 27u, 28u} /* tLFg+ */,
+    {0, 150000u, 30u, 31u} /* tRFg+ */,
+    {-40000, 40000u, 35u, 36u} /* tTRb+ */,
+    {-90000, 30000u, 38u, 39u} /* tTRg+ */,
+    {-50000, 45000u, 41u, 42u} /* tLTa+ */,
+    {-30000, 45000u, 44u, 45u} /* tLTb+ */,
+    {-15000, 90000u, 47u, 48u} /* tLTg+ */,
+    {-45000, 50000u, 50u, 51u} /* tRTa+ */,
+    {-45000, 30000u, 53u, 54u} /* tRTb+ */,
+    {-15000, 90000u, 56u, 57u} /* tRTg+ */,
+    {-145000, 0u, 59u, 60u} /* tLLg+ */,
+    {-145000, 0u, 62u, 63u} /* tRLg+ */
 };
 
 /* tTRa+ (line 33) */
-typedef struct { uint8_t p0; uint8_t p1; int16_t p2; uint16_t p3; uint8_t g0; uint8_t g1; } humanoid_row13;
+typedef struct PNC_PACKED { int16_t p2; uint16_t p3; uint8_t p0; uint8_t p1; } humanoid_row13;
 static const humanoid_row13 humanoid_row13s[1] PNC_ROM = {
-    {22u, 33u, -30000, 30000u, 66u, 67u} /* tTRa+ */
+    {-30000, 30000u, 22u, 33u} /* tTRa+ */
 };
 
 /* tHNa-ON and 20 more (line 34) */
-typedef struct { uint8_t p0; uint8_t p1; uint8_t g0; uint8_t g1; } humanoid_row14;
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row14;
 static const humanoid_row14 humanoid_row14s[21] PNC_ROM = {
-    {1u, 0u, 1u, 0u} /* tHNa-ON */,
-    {4u, 3u, 7u, 6u} /* tHNb-ON */,
-    {7u, 6u, 13u, 12u} /* tHNg-ON */,
-    {10u, 9u, 19u, 18u} /* tLAa-ON */,
-    {13u, 12u, 25u, 24u} /* tLAb-ON */,
-    {16u, 15u, 31u, 30u} /* tLAg-ON */,
-    {19u, 18u, 37u, 36u} /* tRAa-ON */,
-    {22u, 21u, 43u, 42u} /* tRAb-ON */,
-    {25u, 24u, 49u, 48u} /* tRAg-ON */,
-    {28u, 27u, 55u, 54u} /* tLFg-ON */,
-    {31u, 30u, 61u, 60u} /* tRFg-ON */,
-    {36u, 35u, 73u, 72u} /* tTRb-ON */,
-    {39u, 38u, 79u, 78u} /* tTRg-ON */,
-    {42u, 41u, 85u, 84u} /* tLTa-ON */,
-    {45u, 44u, 91u, 90u} /* tLTb-ON */,
-    {48u, 47u, 97u, 96u} /* tLTg-ON */,
-    {51u, 50u, 103u, 102u} /* tRTa-ON */,
-    {54u, 53u, 109u, 108u} /* tRTb-ON */,
-    {57u, 56u, 115u, 114u} /* tRTg-ON */,
-    {60u, 59u, 121u, 120u} /* tLLg-ON */,
-    {63u, 62u, 127u, 126u} /* tRLg-ON */
+    {1u, 0u} /* tHNa-ON */,
+    {4u, 3u} /* tHNb-ON */,
+    {7u, 6u} /* tHNg-ON */,
+    {10u, 9u} /* tLAa-ON */,
+    {13u, 12u} /* tLAb-ON */,
+    {16u, 15u} /* tLAg-ON */,
+    {19u, 18u} /* tRAa-ON */,
+    {22u, 21u} /* tRAb-ON */,
+    {25u, 24u} /* tRAg-ON */,
+    {28u, 27u} /* tLFg-ON */,
+    {31u, 30u} /* tRFg-ON */,
+    {36u, 35u} /* tTRb-ON */,
+    {39u, 38u} /* tTRg-ON */,
+    {42u, 41u} /* tLTa-ON */,
+    {45u, 44u} /* tLTb-ON */,
+    {48u, 47u} /* tLTg-ON */,
+    {51u, 50u} /* tRTa-ON */,
+    {54u, 53u} /* tRTb-ON */,
+    {57u, 56u} /* tRTg-ON */,
+    {60u, 59u} /* tLLg-ON */,
+    {63u, 62u} /* tRLg-ON */
 };
 
 /* tTRa-ON (line 34) */
-typedef struct { uint8_t p0; uint8_t p1; uint8_t g0; uint8_t g1; } humanoid_row15;
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row15;
 static const humanoid_row15 humanoid_row15s[1] PNC_ROM = {
-    {33u, 22u, 67u, 66u} /* tTRa-ON */
+    {33u, 22u} /* tTRa-ON */
 };
 
 /* tHNa- and 20 more (line 34) */
-typedef struct { uint8_t p0; uint8_t p1; int32_t p2; uint32_t p3; uint8_t g0; uint8_t g1; } humanoid_row16;
+typedef struct PNC_PACKED { int32_t p2; uint32_t p3; uint8_t p0; uint8_t p1; } humanoid_row16;
 static const humanoid_row16 humanoid_row16s[21] PNC_ROM = {
-    {0u, 1u, -70000, 70000u, 0u, 1u} /* tHNa- */,
-    {3u, 4u, -63000, 63000u, 6u, 7u} /* tHNb- */,
-    {6u, 7u, -60000, 30000u, 12u, 13u} /* tHNg- */,
-    {9u, 10u, -30000, 130000u, 18u, 19u} /* tLAa- */,
-    {12u, 13u, -40000, 170000u, 24u, 25u} /* tLAb- */,
-    {15u, 16u, -40000, 170000u, 30u, 31u} /* tLAg- */,
-    {18u, 19u, -130000, 30000u, 36u, 37u} /* tRAa- */,
-    {21u, 22u, -170000, 40000u, 42u, 43u} /* tRAb- */,
-    {24u, 25u, -40000, 170000u, 48u, 49u} /* tRAg- */,
-    {27u, 28u, 0, 150000u, 54u, 55u} /* tLFg- */,
-    {30u, 31u, 0, 150000u, 60u, 61u} /* tRFg- */,
-    {35u, 36u, -40000, 40000u, 72u, 73u} /* tTRb- */,
-    {38u, 39u, -90000, 30000u, 78u, 79u} /* tTRg- */,
-    {41u, 42u, -50000, 45000u, 84u, 85u} /* tLTa- */,
-    {44u, 45u, -30000, 45000u, 90u, 91u} /* tLTb- */,
-    {47u, 48u, -15000, 90000u, 96u, 97u} /* tLTg- */,
-    {50u, 51u, -45000, 50000u, 102u, 103u} /* tRTa- */,
-    {53u, 54u, -45000, 30000u, 108u, 109u} /* tRTb- */,
-    {56u, 57u, -15000, 90000u, 114u, 115u} /* tRTg- */,
-    {59u, 60u, -145000, 0u, 120u, 121u} /* tLLg- */,
-    {62u, 63u, -145000, 0u, 126u, 127u} /* tRLg- */
+    {-70000, 70000u, 0u, 1u} /* tHNa- */,
+    {-63000, 63000u, 3u, 4u} /* tHNb- */,
+    {-60000, 30000u, 6u, 7u} /* tHNg- */,
+    {-30000, 130000u, 9u, 10u} /* tLAa- */,
+    {-40000, 170000u, 12u, 13u} /* tLAb- */,
+    {-40000, 170000u, 15u, 16u} /* tLAg- */,
+    {-130000, 30000u, 18u, 19u} /* tRAa- */,
+    {-170000, 40000u, 21u, 22u} /* tRAb- */,
+    {-40000, 170000u, 24u, 25u} /* tRAg- */,
+    {0, 150000u, 27u, 28u} /* tLFg- */,
+    {0, 150000u, 30u, 31u} /* tRFg- */,
+    {-40000, 40000u, 35u, 36u} /* tTRb- */,
+    {-90000, 30000u, 38u, 39u} /* tTRg- */,
+    {-50000, 45000u, 41u, 42u} /* tLTa- */,
+    {-30000, 45000u, 44u, 45u} /* tLTb- */,
+    {-15000, 90000u, 47u, 48u} /* tLTg- */,
+    {-45000, 50000u, 50u, 51u} /* tRTa- */,
+    {-45000, 30000u, 53u, 54u} /* tRTb- */,
+    {-15000, 90000u, 56u, 57u} /* tRTg- */,
+    {-145000, 0u, 59u, 60u} /* tLLg- */,
+    {-145000, 0u, 62u, 63u} /* tRLg- */
 };
 
 /* tTRa- (line 34) */
-typedef struct { uint8_t p0; uint8_t p1; int16_t p2; uint16_t p3; uint8_t g0; uint8_t g1; } humanoid_row17;
+typedef struct PNC_PACKED { int16_t p2; uint16_t p3; uint8_t p0; uint8_t p1; } humanoid_row17;
 static const humanoid_row17 humanoid_row17s[1] PNC_ROM = {
-    {22u, 33u, -30000, 30000u, 66u, 67u} /* tTRa- */
+    {-30000, 30000u, 22u, 33u} /* tTRa- */
 };
 
 /* tLFdispatcher and 3 more (line 26) */
-typedef struct { uint8_t p0; uint8_t p1; uint8_t p2; } humanoid_row18;
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; uint8_t p2; } humanoid_row18;
 static const humanoid_row18 humanoid_row18s[4] PNC_ROM = {
     {3u, 0u, 3u} /* tLFdispatcher */,
     {4u, 0u, 4u} /* tRFdispatcher */,
@@ -3336,13 +3104,13 @@ static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
     if (t0) {
         int32_t t1 = (int32_t)((int64_t)s->slot_Command[p->p0].degrees);
         if ((int64_t)t1 != (int64_t)s->v32[p->p3]) {
-            humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
+            humanoid_touch_var_at(s, 45u + p->p3, (int64_t)s->v32[p->p3]);
             s->v32[p->p3] = t1;
         }
     } else {
         int32_t t2 = s->v32[p->p4] + (int32_t)s->slot_Command[p->p0].degrees;
         if ((int64_t)t2 != (int64_t)s->v32[p->p3]) {
-            humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
+            humanoid_touch_var_at(s, 45u + p->p3, (int64_t)s->v32[p->p3]);
             s->v32[p->p3] = t2;
         }
     }
@@ -3359,7 +3127,7 @@ static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
         int32_t t6 = s->v32[p->p3] < (int32_t)p->p6 ? s->v32[p->p3] : (int32_t)p->p6;
         int32_t t7 = (int32_t)p->p5 > t6 ? (int32_t)p->p5 : t6;
         if ((int64_t)t7 != (int64_t)s->v32[p->p3]) {
-            humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
+            humanoid_touch_var_at(s, 45u + p->p3, (int64_t)s->v32[p->p3]);
             s->v32[p->p3] = t7;
         }
     }
@@ -3368,7 +3136,7 @@ static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
     int32_t t10 = t9 * 1000 / 500;
     int32_t t11 = t10 / 1000;
     if ((int64_t)t11 != (int64_t)s->v16[p->p7]) {
-        humanoid_touch_var(s, (int)p->g7, (int64_t)s->v16[p->p7]);
+        humanoid_touch_var_at(s, 2u + p->p7, (int64_t)s->v16[p->p7]);
         s->v16[p->p7] = (int16_t)t11;
     }
     int32_t t12 = (int32_t)s->v16[p->p7] * 1000;
@@ -3379,23 +3147,23 @@ static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
     if (t16) {
         int32_t t17 = (int32_t)s->v16[p->p7] + 1;
         if ((int64_t)t17 != (int64_t)s->v16[p->p7]) {
-            humanoid_touch_var(s, (int)p->g7, (int64_t)s->v16[p->p7]);
+            humanoid_touch_var_at(s, 2u + p->p7, (int64_t)s->v16[p->p7]);
             s->v16[p->p7] = (int16_t)t17;
         }
     }
     int32_t t18 = (int32_t)((int64_t)0);
     if ((int64_t)t18 != (int64_t)s->v16[p->p8]) {
-        humanoid_touch_var(s, (int)p->g8, (int64_t)s->v16[p->p8]);
+        humanoid_touch_var_at(s, 2u + p->p8, (int64_t)s->v16[p->p8]);
         s->v16[p->p8] = (int16_t)t18;
     }
     int64_t t19 = s->now > (int64_t)s->slot_Command[p->p0].start_at ? s->now : (int64_t)s->slot_Command[p->p0].start_at;
     if (t19 != (int64_t)s->v64[p->p9]) {
-        humanoid_touch_var(s, (int)p->g9, (int64_t)s->v64[p->p9]);
+        humanoid_touch_var_at(s, 110u + p->p9, (int64_t)s->v64[p->p9]);
         s->v64[p->p9] = t19;
     }
     int32_t t20 = 0 > (int32_t)s->slot_Command[p->p0].duration ? 0 : (int32_t)s->slot_Command[p->p0].duration;
     if ((int64_t)t20 != (int64_t)s->v32[p->p10]) {
-        humanoid_touch_var(s, (int)p->g10, (int64_t)s->v32[p->p10]);
+        humanoid_touch_var_at(s, 45u + p->p10, (int64_t)s->v32[p->p10]);
         s->v32[p->p10] = t20;
     }
     int32_t t21 = (int32_t)s->v16[p->p7] > 0;
@@ -3444,13 +3212,13 @@ static int64_t humanoid_start3(humanoid_state *s, const humanoid_row3 *p) {
     if (t0) {
         int32_t t1 = (int32_t)((int64_t)s->slot_Command[p->p0].degrees);
         if ((int64_t)t1 != (int64_t)s->v32[p->p3]) {
-            humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
+            humanoid_touch_var_at(s, 45u + p->p3, (int64_t)s->v32[p->p3]);
             s->v32[p->p3] = t1;
         }
     } else {
         int32_t t2 = (int32_t)s->v16[p->p4] + (int32_t)s->slot_Command[p->p0].degrees;
         if ((int64_t)t2 != (int64_t)s->v32[p->p3]) {
-            humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
+            humanoid_touch_var_at(s, 45u + p->p3, (int64_t)s->v32[p->p3]);
             s->v32[p->p3] = t2;
         }
     }
@@ -3467,7 +3235,7 @@ static int64_t humanoid_start3(humanoid_state *s, const humanoid_row3 *p) {
         int32_t t6 = s->v32[p->p3] < (int32_t)p->p6 ? s->v32[p->p3] : (int32_t)p->p6;
         int32_t t7 = (int32_t)p->p5 > t6 ? (int32_t)p->p5 : t6;
         if ((int64_t)t7 != (int64_t)s->v32[p->p3]) {
-            humanoid_touch_var(s, (int)p->g3, (int64_t)s->v32[p->p3]);
+            humanoid_touch_var_at(s, 45u + p->p3, (int64_t)s->v32[p->p3]);
             s->v32[p->p3] = t7;
         }
     }
@@ -3476,7 +3244,7 @@ static int64_t humanoid_start3(humanoid_state *s, const humanoid_row3 *p) {
     int32_t t10 = t9 * 1000 / 500;
     int32_t t11 = t10 / 1000;
     if ((int64_t)t11 != (int64_t)s->v8[p->p7]) {
-        humanoid_touch_var(s, (int)p->g7, (int64_t)s->v8[p->p7]);
+        humanoid_touch_var_at(s, 0u + p->p7, (int64_t)s->v8[p->p7]);
         s->v8[p->p7] = (int8_t)t11;
     }
     int32_t t12 = (int32_t)s->v8[p->p7] * 1000;
@@ -3487,23 +3255,23 @@ static int64_t humanoid_start3(humanoid_state *s, const humanoid_row3 *p) {
     if (t16) {
         int32_t t17 = (int32_t)s->v8[p->p7] + 1;
         if ((int64_t)t17 != (int64_t)s->v8[p->p7]) {
-            humanoid_touch_var(s, (int)p->g7, (int64_t)s->v8[p->p7]);
+            humanoid_touch_var_at(s, 0u + p->p7, (int64_t)s->v8[p->p7]);
             s->v8[p->p7] = (int8_t)t17;
         }
     }
     int32_t t18 = (int32_t)((int64_t)0);
     if ((int64_t)t18 != (int64_t)s->v8[p->p8]) {
-        humanoid_touch_var(s, (int)p->g8, (int64_t)s->v8[p->p8]);
+        humanoid_touch_var_at(s, 0u + p->p8, (int64_t)s->v8[p->p8]);
         s->v8[p->p8] = (int8_t)t18;
     }
     int64_t t19 = s->now > (int64_t)s->slot_Command[p->p0].start_at ? s->now : (int64_t)s->slot_Command[p->p0].start_at;
     if (t19 != (int64_t)s->v64[p->p9]) {
-        humanoid_touch_var(s, (int)p->g9, (int64_t)s->v64[p->p9]);
+        humanoid_touch_var_at(s, 110u + p->p9, (int64_t)s->v64[p->p9]);
         s->v64[p->p9] = t19;
     }
     int32_t t20 = 0 > (int32_t)s->slot_Command[p->p0].duration ? 0 : (int32_t)s->slot_Command[p->p0].duration;
     if ((int64_t)t20 != (int64_t)s->v32[p->p10]) {
-        humanoid_touch_var(s, (int)p->g10, (int64_t)s->v32[p->p10]);
+        humanoid_touch_var_at(s, 45u + p->p10, (int64_t)s->v32[p->p10]);
         s->v32[p->p10] = t20;
     }
     int32_t t21 = (int32_t)s->v8[p->p7] > 0;
@@ -3586,7 +3354,7 @@ static int64_t humanoid_start10(humanoid_state *s, const humanoid_row10 *p) {
     (void)p;
     int32_t t0 = (int32_t)s->v16[p->p0] + 1;
     if ((int64_t)t0 != (int64_t)s->v16[p->p0]) {
-        humanoid_touch_var(s, (int)p->g0, (int64_t)s->v16[p->p0]);
+        humanoid_touch_var_at(s, 2u + p->p0, (int64_t)s->v16[p->p0]);
         s->v16[p->p0] = (int16_t)t0;
     }
     int32_t t1 = (int32_t)s->v16[p->p0] * 1000;
@@ -3616,7 +3384,7 @@ static int64_t humanoid_start11(humanoid_state *s, const humanoid_row11 *p) {
     (void)p;
     int32_t t0 = (int32_t)s->v8[p->p0] + 1;
     if ((int64_t)t0 != (int64_t)s->v8[p->p0]) {
-        humanoid_touch_var(s, (int)p->g0, (int64_t)s->v8[p->p0]);
+        humanoid_touch_var_at(s, 0u + p->p0, (int64_t)s->v8[p->p0]);
         s->v8[p->p0] = (int8_t)t0;
     }
     int32_t t1 = (int32_t)s->v8[p->p0] * 1000;
@@ -3646,11 +3414,11 @@ static void humanoid_complete12(humanoid_state *s, const humanoid_row12 *p) {
     int32_t t0 = s->v32[p->p0] + 500;
     int32_t t1 = t0 < s->v32[p->p1] ? t0 : s->v32[p->p1];
     if ((int64_t)t1 < (int64_t)p->p2 || (int64_t)t1 > (int64_t)p->p3) {
-        humanoid_fail(s, PNC_ERR_RANGE, (int)p->g0);
+        humanoid_fail(s, PNC_ERR_RANGE, (int)PNC_VAR_GLOBAL(45u + p->p0));
         return;
     }
     if ((int64_t)t1 != (int64_t)s->v32[p->p0]) {
-        humanoid_touch_var(s, (int)p->g0, (int64_t)s->v32[p->p0]);
+        humanoid_touch_var_at(s, 45u + p->p0, (int64_t)s->v32[p->p0]);
         s->v32[p->p0] = t1;
     }
 }
@@ -3669,11 +3437,11 @@ static void humanoid_complete13(humanoid_state *s, const humanoid_row13 *p) {
     int32_t t0 = (int32_t)s->v16[p->p0] + 500;
     int32_t t1 = t0 < s->v32[p->p1] ? t0 : s->v32[p->p1];
     if ((int64_t)t1 < (int64_t)p->p2 || (int64_t)t1 > (int64_t)p->p3) {
-        humanoid_fail(s, PNC_ERR_RANGE, (int)p->g0);
+        humanoid_fail(s, PNC_ERR_RANGE, (int)PNC_VAR_GLOBAL(2u + p->p0));
         return;
     }
     if ((int64_t)t1 != (int64_t)s->v16[p->p0]) {
-        humanoid_touch_var(s, (int)p->g0, (int64_t)s->v16[p->p0]);
+        humanoid_touch_var_at(s, 2u + p->p0, (int64_t)s->v16[p->p0]);
         s->v16[p->p0] = (int16_t)t1;
     }
 }
@@ -3708,11 +3476,11 @@ static void humanoid_complete16(humanoid_state *s, const humanoid_row16 *p) {
     int32_t t0 = s->v32[p->p0] - 500;
     int32_t t1 = t0 > s->v32[p->p1] ? t0 : s->v32[p->p1];
     if ((int64_t)t1 < (int64_t)p->p2 || (int64_t)t1 > (int64_t)p->p3) {
-        humanoid_fail(s, PNC_ERR_RANGE, (int)p->g0);
+        humanoid_fail(s, PNC_ERR_RANGE, (int)PNC_VAR_GLOBAL(45u + p->p0));
         return;
     }
     if ((int64_t)t1 != (int64_t)s->v32[p->p0]) {
-        humanoid_touch_var(s, (int)p->g0, (int64_t)s->v32[p->p0]);
+        humanoid_touch_var_at(s, 45u + p->p0, (int64_t)s->v32[p->p0]);
         s->v32[p->p0] = t1;
     }
 }
@@ -3731,11 +3499,11 @@ static void humanoid_complete17(humanoid_state *s, const humanoid_row17 *p) {
     int32_t t0 = (int32_t)s->v16[p->p0] - 500;
     int32_t t1 = t0 > s->v32[p->p1] ? t0 : s->v32[p->p1];
     if ((int64_t)t1 < (int64_t)p->p2 || (int64_t)t1 > (int64_t)p->p3) {
-        humanoid_fail(s, PNC_ERR_RANGE, (int)p->g0);
+        humanoid_fail(s, PNC_ERR_RANGE, (int)PNC_VAR_GLOBAL(2u + p->p0));
         return;
     }
     if ((int64_t)t1 != (int64_t)s->v16[p->p0]) {
-        humanoid_touch_var(s, (int)p->g0, (int64_t)s->v16[p->p0]);
+        humanoid_touch_var_at(s, 2u + p->p0, (int64_t)s->v16[p->p0]);
         s->v16[p->p0] = (int16_t)t1;
     }
 }
@@ -3767,24 +3535,7 @@ static bool humanoid_try18(humanoid_state *s, const humanoid_row18 *p) {
     return true;
 }
 
-/* per transition: its logic body (0xFF: none) and its row in that body's table */
-static const uint8_t humanoid_body_of[231] PNC_ROM = {
-    0, 1, 2, 4, 8, 10, 12, 5, 14, 10, 16, 5, 2, 4, 8, 10,
-    12, 5, 14, 10, 16, 5, 2, 4, 8, 10, 12, 5, 14, 10, 16, 5,
-    1, 2, 4, 8, 10, 12, 5, 14, 10, 16, 5, 2, 4, 8, 10, 12,
-    5, 14, 10, 16, 5, 2, 4, 8, 10, 12, 5, 14, 10, 16, 5, 1,
-    2, 4, 8, 10, 12, 5, 14, 10, 16, 5, 2, 4, 8, 10, 12, 5,
-    14, 10, 16, 5, 2, 4, 8, 10, 12, 5, 14, 10, 16, 5, 18, 2,
-    4, 8, 10, 12, 5, 14, 10, 16, 5, 18, 2, 4, 8, 10, 12, 5,
-    14, 10, 16, 5, 1, 3, 6, 9, 11, 13, 7, 15, 11, 17, 7, 2,
-    4, 8, 10, 12, 5, 14, 10, 16, 5, 2, 4, 8, 10, 12, 5, 14,
-    10, 16, 5, 1, 2, 4, 8, 10, 12, 5, 14, 10, 16, 5, 2, 4,
-    8, 10, 12, 5, 14, 10, 16, 5, 2, 4, 8, 10, 12, 5, 14, 10,
-    16, 5, 1, 2, 4, 8, 10, 12, 5, 14, 10, 16, 5, 2, 4, 8,
-    10, 12, 5, 14, 10, 16, 5, 2, 4, 8, 10, 12, 5, 14, 10, 16,
-    5, 18, 2, 4, 8, 10, 12, 5, 14, 10, 16, 5, 18, 2, 4, 8,
-    10, 12, 5, 14, 10, 16, 5
-};
+/* per transition: its row in its logic body's table */
 static const uint8_t humanoid_row_of[231] PNC_ROM = {
     0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 1, 1, 1, 1, 2,
     1, 2, 1, 3, 1, 3, 2, 2, 2, 4, 2, 4, 2, 5, 2, 5,
@@ -3805,7 +3556,7 @@ static const uint8_t humanoid_row_of[231] PNC_ROM = {
 #define PNC_FT(t) ((void)(t), INT64_C(0))     /* every constant firing time is 0 */
 
 static bool humanoid_logic_try(humanoid_state *s, int t) {
-    switch (PNC_R8(humanoid_body_of[t])) {
+    switch (PNC_R8(humanoid_shape_body[PNC_SHAPE(t)])) {
     case 0: {
         humanoid_row0 r;
         return humanoid_try0(s, PNC_ROW(r, humanoid_row0s[PNC_R8(humanoid_row_of[t])]));
@@ -3874,7 +3625,7 @@ static bool humanoid_logic_try(humanoid_state *s, int t) {
 
 /* on start, then the firing time (the constant one when the logic has none) */
 static int64_t humanoid_logic_start(humanoid_state *s, int t) {
-    switch (PNC_R8(humanoid_body_of[t])) {
+    switch (PNC_R8(humanoid_shape_body[PNC_SHAPE(t)])) {
     case 2: {
         humanoid_row2 r;
         return humanoid_start2(s, PNC_ROW(r, humanoid_row2s[PNC_R8(humanoid_row_of[t])]));
@@ -3919,7 +3670,7 @@ static int64_t humanoid_logic_start(humanoid_state *s, int t) {
 }
 
 static void humanoid_logic_complete(humanoid_state *s, int t) {
-    switch (PNC_R8(humanoid_body_of[t])) {
+    switch (PNC_R8(humanoid_shape_body[PNC_SHAPE(t)])) {
     case 12: {
         humanoid_row12 r;
         humanoid_complete12(s, PNC_ROW(r, humanoid_row12s[PNC_R8(humanoid_row_of[t])]));
@@ -3950,147 +3701,73 @@ static void humanoid_init_tokens(humanoid_state *s) {
     (void)s;
 }
 
-int humanoid_push_pCommandsBuffer(humanoid_state *s, const humanoid_Command *token) {
+/* 0, or HUMANOID_ERR_RANGE if a field of the token is outside its declared range (refused, the run goes on) */
+static int humanoid_check_Command(const humanoid_Command *token) {
     if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
-        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
+        return HUMANOID_ERR_RANGE; /* degrees */
     }
     if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
-        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
+        return HUMANOID_ERR_RANGE; /* start_at */
     }
     if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
-        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
+        return HUMANOID_ERR_RANGE; /* duration */
     }
-    return humanoid_push(s, 0, token);
+    return 0;
+}
+
+int humanoid_push_pCommandsBuffer(humanoid_state *s, const humanoid_Command *token) {
+    int refused = humanoid_check_Command(token);
+    return refused ? refused : humanoid_push(s, 0, token);
 }
 
 int humanoid_push_pHNbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
-        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
-        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
-        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
-    }
-    return humanoid_push(s, 1, token);
+    int refused = humanoid_check_Command(token);
+    return refused ? refused : humanoid_push(s, 1, token);
 }
 
 int humanoid_push_pLAbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
-        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
-        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
-        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
-    }
-    return humanoid_push(s, 20, token);
+    int refused = humanoid_check_Command(token);
+    return refused ? refused : humanoid_push(s, 20, token);
 }
 
 int humanoid_push_pRAbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
-        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
-        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
-        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
-    }
-    return humanoid_push(s, 39, token);
+    int refused = humanoid_check_Command(token);
+    return refused ? refused : humanoid_push(s, 39, token);
 }
 
 int humanoid_push_pLFbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
-        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
-        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
-        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
-    }
-    return humanoid_push(s, 58, token);
+    int refused = humanoid_check_Command(token);
+    return refused ? refused : humanoid_push(s, 58, token);
 }
 
 int humanoid_push_pRFbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
-        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
-        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
-        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
-    }
-    return humanoid_push(s, 65, token);
+    int refused = humanoid_check_Command(token);
+    return refused ? refused : humanoid_push(s, 65, token);
 }
 
 int humanoid_push_pTRbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
-        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
-        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
-        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
-    }
-    return humanoid_push(s, 72, token);
+    int refused = humanoid_check_Command(token);
+    return refused ? refused : humanoid_push(s, 72, token);
 }
 
 int humanoid_push_pLTbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
-        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
-        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
-        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
-    }
-    return humanoid_push(s, 91, token);
+    int refused = humanoid_check_Command(token);
+    return refused ? refused : humanoid_push(s, 91, token);
 }
 
 int humanoid_push_pRTbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
-        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
-        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
-        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
-    }
-    return humanoid_push(s, 110, token);
+    int refused = humanoid_check_Command(token);
+    return refused ? refused : humanoid_push(s, 110, token);
 }
 
 int humanoid_push_pLLbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
-        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
-        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
-        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
-    }
-    return humanoid_push(s, 129, token);
+    int refused = humanoid_check_Command(token);
+    return refused ? refused : humanoid_push(s, 129, token);
 }
 
 int humanoid_push_pRLbuffer(humanoid_state *s, const humanoid_Command *token) {
-    if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
-        return HUMANOID_ERR_RANGE; /* degrees outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
-        return HUMANOID_ERR_RANGE; /* start_at outside its declared range: refused, the run goes on */
-    }
-    if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
-        return HUMANOID_ERR_RANGE; /* duration outside its declared range: refused, the run goes on */
-    }
-    return humanoid_push(s, 136, token);
+    int refused = humanoid_check_Command(token);
+    return refused ? refused : humanoid_push(s, 136, token);
 }
 
 #undef PNC
@@ -4133,6 +3810,12 @@ int humanoid_push_pRLbuffer(humanoid_state *s, const humanoid_Command *token) {
 #undef PNC_READ_COUNT
 #undef PNC_ARC_WEIGHT
 #undef PNC_INHIBITOR_WEIGHT
+#undef PNC_SHAPE
+#undef PNC_ARC_PLACE
+#undef PNC_PLACE_READERS
+#undef PNC_VAR_READERS
+#undef PNC_VAR_GLOBAL
+#undef PNC_M0_MARKED
 #undef PNC_SCAN
 #undef PNC_RANK
 #undef PNC_CLOCK_OF

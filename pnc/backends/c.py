@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import struct
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import jinja2
 
@@ -91,9 +92,20 @@ def var_storage(program: Program) -> list[tuple[int, int]]:
     return where
 
 
+def _var_global_order(storage) -> list[int]:
+    """The variables by array (8 bits first) and index there: var_global[base of the array + index] = the variable."""
+    return sorted(range(len(storage)), key=lambda v: storage[v])
+
+
+def _var_global_bases(storage) -> dict[int, int]:
+    """Where each array's variables start in var_global."""
+    return {bits: sum(1 for b, _ in storage if b < bits) for bits in (8, 16, 32, 64)}
+
+
 def _c_bodies(program: Program, prefix: str, cells: dict[int, int], storage) -> list[CBody]:
     """The C bodies: an IR body's instances, split by the widths of their variables."""
     records = {r.name: r.c_name for r in program.records}
+    bases = _var_global_bases(storage)
     bodies: list[CBody] = []
     for body in program.logic:
         slot_params = [k for k, kind in enumerate(body.params) if kind == "slot"]
@@ -103,11 +115,12 @@ def _c_bodies(program: Program, prefix: str, cells: dict[int, int], storage) -> 
             groups.setdefault(tuple(storage[row[k]][0] for k in var_params), []).append(i)
         for widths, members in groups.items():
             rows = tuple(tuple(cells[v] if k in slot_params else storage[v][1] if k in var_params else v
-                               for k, v in enumerate(body.rows[i])) + tuple(body.rows[i][k] for k in var_params)
+                               for k, v in enumerate(body.rows[i]))
                          for i in members)
             slot_records = {k: records[program.slots[body.rows[members[0]][k]].record] for k in slot_params}
             bodies.append(CBody(len(bodies), body, tuple(body.instances[i] for i in members), rows, slot_records,
-                                dict(zip(var_params, widths)), prefix))
+                                dict(zip(var_params, widths)), {k: bases[bits] for k, bits in zip(var_params, widths)},
+                                prefix))
     return bodies
 
 
@@ -140,15 +153,18 @@ def header_context(program: Program) -> dict:
                            capacity=p.capacity, comment=_place_comment(p)) for p in typed],
         read=_READ,
         gpensim=_gpensim(program),
+        var_bases=_var_global_bases(storage),
         var_arrays=[(bits, sum(1 for b, _ in storage if b == bits)) for bits in (8, 16, 32, 64)
                     if any(b == bits for b, _ in storage)],
-        var_where=_list(_var_code(bits, i) for bits, i in storage),
-        var_where_type="uint16_t",
+        var_global=_list(_var_global_order(storage)),
     )
     context.update(_structure(program, queue_of, record_ids, cells, bodies, storage))
     ranged = {r["c"]: [f for f in r["fields"] if f["ranged"]] for r in context["records"]}
     for p in context["typed_places"]:
-        p["ranged_fields"] = ranged[p["record_c"]]
+        p["ranged"] = bool(ranged[p["record_c"]])
+    # one range check per record type that a push function takes, shared by its places' push functions
+    pushed = dict.fromkeys(p["record_c"] for p in context["typed_places"] if p["ranged"])
+    context["range_checks"] = [dict(record_c=c, fields=ranged[c]) for c in pushed]
     context.update(_trace_tables(program))
     context.update(_logic(program, bodies))
     context["cost"] = _cost(program, context)
@@ -195,34 +211,91 @@ def _records(program: Program, slot_totals: dict[str, int]) -> list[dict]:
     return rows
 
 
-def _structure(program: Program, queue_of, record_ids, cells, bodies, storage) -> dict:
-    """The net's tables: arcs, readers, queues, in flight, clock."""
-    rank = {t: r for r, t in enumerate(program.scan_order)}
-    arcs_of, arc_rows, places, weights, tokens = [], [], [], [], []
+def _initial_marking(program: Program) -> dict:
+    """The untyped places' initial marking, dense (a count per place) or sparse (the marked places and their
+    counts), whichever takes less flash: a robot's net marks a few places of many."""
+    m0 = [0 if p.record else p.m0 for p in program.places]
+    marked = [p for p, count in enumerate(m0) if count]
+    place_bytes, count_bytes = _C_SIZES[_unsigned(len(m0))], program.limits.counter_bits // 8
+    sparse = len(marked) * (place_bytes + count_bytes) < len(m0) * count_bytes
+    return dict(m0=_list(m0), m0_sparse=sparse, m0_marked=len(marked), m0_place=_list(marked),
+                m0_count=_list(m0[p] for p in marked))
+
+
+class _RelativeLists(NamedTuple):
+    """Lists of numbers, each stored as a pattern (its numbers less the lowest) plus that lowest one, the base:
+    the instances of one module template read the same pattern of transitions, so it is stored once."""
+    of: list[int]      # per list: its pattern
+    base: list[int]    # per list: its lowest number (0 for an empty list)
+    first: list[int]   # per pattern: its first entry in flat (and the end of the last)
+    flat: list[int]
+
+    def tables(self) -> dict:
+        return dict(of=_list(self.of), base=_list(self.base), first=_list(self.first), flat=_list(self.flat),
+                    patterns=len(self.first) - 1, pattern_type=_unsigned(len(self.first) - 1))
+
+
+def _relative_lists(lists) -> _RelativeLists:
+    index: dict[tuple[int, ...], int] = {}
+    of, base = [], []
+    for items in lists:
+        low = min(items, default=0)
+        of.append(index.setdefault(tuple(i - low for i in items), len(index)))
+        base.append(low)
+    first, flat = _offsets(index)
+    return _RelativeLists(of, base, first, flat)
+
+
+class _Shape(NamedTuple):
+    """What identical transitions share, with places relative to each one's base: the instances of one
+    module template differ only by where their places start, so their arcs are stored once."""
+    arcs: tuple[tuple[int, int, int], ...]   # (place - base, weight, extra): inputs, inhibitors, outputs
+    inputs: int
+    inhibitors: int
+    body: int                                # its logic body (255: none)
+
+
+class _Shapes(NamedTuple):
+    table: list[_Shape]   # the distinct shapes, in order of first use
+    of: list[int]         # per transition: its shape
+    base: list[int]       # per transition: the place its arcs' places count from (the lowest of them)
+
+
+def _arc_shapes(program: Program, cells, body_of) -> _Shapes:
+    """Every transition's arcs as a shared shape plus a place base (see _Shape)."""
+    index: dict[_Shape, int] = {}
+    of, base = [], []
     for t in program.transitions:
         body = program.logic[t.logic] if t.logic >= 0 else None
         row = body.rows[t.row] if body else ()
         select_index = {row[s.slot]: j for j, s in enumerate(body.selects)} if body else {}
-        arc_rows.append(len(places))
-        for i in t.inputs:
-            places.append(i.place)
-            weights.append(i.weight)
-            tokens.append(0x80 | select_index[i.select] if i.select >= 0 else (cells[i.keep] if i.keep >= 0 else 255))
-        for p, w in t.inhibitors:  # an inhibitor has no token: its weight goes there
-            places.append(p)
-            weights.append(1)
-            tokens.append(w)
-        for o in t.outputs:
-            places.append(o.place)
-            weights.append(o.weight)
-            tokens.append(cells[o.slot] if o.slot >= 0 else 255)
-        arcs_of.append((len(t.inputs), len(t.inhibitors)))
-    arc_rows.append(len(places))
-    place_first, place_readers = _offsets([[rank[t] for t in p.readers] for p in program.places])
-    var_first, var_readers = _offsets([[rank[t] for t in v.readers] for v in program.variables])
+        arcs = [(i.place, i.weight,
+                 0x80 | select_index[i.select] if i.select >= 0 else (cells[i.keep] if i.keep >= 0 else 255))
+                for i in t.inputs]
+        arcs += [(p, 1, w) for p, w in t.inhibitors]  # an inhibitor has no token: its weight goes there
+        arcs += [(o.place, o.weight, cells[o.slot] if o.slot >= 0 else 255) for o in t.outputs]
+        low = min((p for p, _, _ in arcs), default=0)
+        shape = _Shape(tuple((p - low, w, x) for p, w, x in arcs), len(t.inputs), len(t.inhibitors),
+                       body_of.get(t.index, 255))
+        of.append(index.setdefault(shape, len(index)))
+        base.append(low)
+    return _Shapes(list(index), of, base)
+
+
+def _structure(program: Program, queue_of, record_ids, cells, bodies, storage) -> dict:
+    """The net's tables: arcs, readers, queues, in flight, clock."""
+    rank = {t: r for r, t in enumerate(program.scan_order)}
+    body_of = {t: b.index for b in bodies for t in b.instances}
+    shapes = _arc_shapes(program, cells, body_of)
+    places = [p for shape in shapes.table for p, _, _ in shape.arcs]
+    weights = [w for shape in shapes.table for _, w, _ in shape.arcs]
+    tokens = [x for shape in shapes.table for _, _, x in shape.arcs]
+    arc_rows = _offsets([shape.arcs for shape in shapes.table])[0]
+    place_readers = _relative_lists([[rank[t] for t in p.readers] for p in program.places])
+    var_readers = _relative_lists([[rank[t] for t in v.readers] for v in program.variables])
     clocks = [t.index for t in program.transitions if t.clock]
     total_cells = sum(max(1, r.pool) for r in program.records)
-    offsets = max(len(places), len(place_readers), len(var_readers), 1)
+    offsets = max(len(places), len(place_readers.flat), len(var_readers.flat), 1)
     identity = list(program.scan_order) == list(range(len(program.transitions)))
     typed = [p for p in program.places if p.record]
     return dict(
@@ -231,16 +304,17 @@ def _structure(program: Program, queue_of, record_ids, cells, bodies, storage) -
         place_type=_unsigned(len(program.places)), var_type=_unsigned(len(program.variables)),
         offset_type=_unsigned(offsets), cell_type=_unsigned(total_cells + 1),
         no_cell=_max_of(_unsigned(total_cells + 1)),
-        arc_first=_list(arc_rows), arc_inputs=_list(i for i, _ in arcs_of), arc_inhibitors=_list(h for _, h in arcs_of),
+        arc_shape=_list(shapes.of), shape_type=_unsigned(len(shapes.table)), shape_count=len(shapes.table),
+        arc_base=_list(shapes.base), arc_inputs=_list(shape.inputs for shape in shapes.table),
+        arc_inhibitors=_list(shape.inhibitors for shape in shapes.table),
+        shape_body=_list(shape.body for shape in shapes.table),
         arc_place=_list(places), unit_weights=all(w == 1 for w in weights),
         weight_type=_unsigned(max(weights + [1])), arc_weight=_list(weights), arc_extra=_list(tokens),
         extra_type=_unsigned(max(tokens + [0])),
         has_extra=bool(typed) or any(t.inhibitors for t in program.transitions),
-        arc_rows=[dict(comment=_t_comment(t), first=arc_rows[t.index]) for t in program.transitions],
-        arc_total=arc_rows[-1],
-        place_readers_first=_list(place_first), place_readers=_list(place_readers),
-        var_readers_first=_list(var_first), var_readers=_list(var_readers),
-        m0=_list(0 if p.record else p.m0 for p in program.places),
+        arc_first=_list(arc_rows),
+        place_readers=place_readers.tables(), var_readers=var_readers.tables(),
+        **_initial_marking(program),
         inputs=[p.index for p in program.places if p.is_input],
         queues=len(typed), place_queue=_list(queue_of.get(p.index, 255) for p in program.places),
         typed_record=_list(record_ids[p.record] for p in typed),
@@ -261,14 +335,6 @@ def _structure(program: Program, queue_of, record_ids, cells, bodies, storage) -
         var_init=[(f"v{storage[v.index][0]}[{storage[v.index][1]}]", _narrow(c_int64(v.initial), storage[v.index][0]))
                   for v in program.variables if v.initial != 0],
     )
-
-
-_BITS_CODE = {8: 0, 16: 1, 32: 2, 64: 3}
-
-
-def _var_code(bits: int, index: int) -> int:
-    """Where a variable is, in one number: its array (2 bits) and its index there."""
-    return _BITS_CODE[bits] << 14 | index
 
 
 def _narrow(value: str, bits: int) -> str:
@@ -319,17 +385,22 @@ def _trace_tables(program: Program) -> dict:
     )
 
 
+_C_SIZES = {f"{sign}int{bits}_t": bits // 8 for sign in ("", "u") for bits in (8, 16, 32, 64)}
+
+
 def _logic(program: Program, bodies: list[CBody]) -> dict:
     functions, row_tables = [], []
-    body_of = {t: b.index for b in bodies for t in b.instances}
     row_of = {t: i for b in bodies for i, t in enumerate(b.instances)}
     for body in bodies:
         note = _body_note(program, body)
         if body.has_params:
             types = body.field_types()
-            fields = " ".join(f"{ty} {name};" for name, ty in zip(body.column_names(), types))
+            # the widest fields first: a row then needs no padding between them
+            order = sorted(range(len(types)), key=lambda k: -_C_SIZES[types[k]])
+            names = body.column_names()
+            fields = " ".join(f"{types[k]} {names[k]};" for k in order)
             rows = ",\n    ".join(
-                "{" + ", ".join(_c_value(v, ty) for v, ty in zip(row, types)) + "}"
+                "{" + ", ".join(_c_value(row[k], types[k]) for k in order) + "}"
                 + f" /* {c_comment(program.transitions[t].name)} */" for row, t in zip(body.rows, body.instances))
             row_tables.append(dict(type=body.row_type, fields=fields, table=f"{body.row_type}s", rows=rows,
                                    count=len(body.rows), note=note))
@@ -338,7 +409,6 @@ def _logic(program: Program, bodies: list[CBody]) -> dict:
     fts = [t.firing_time for t in program.transitions]
     return dict(
         row_tables=row_tables, functions=functions,
-        body_of=_list(body_of.get(t.index, 255) for t in program.transitions),
         row_of=_list(row_of.get(t.index, 0) for t in program.transitions), row_type=_unsigned(row_count),
         bodies=[dict(index=b.index, params=b.has_params, row_type=b.row_type, table=f"{b.row_type}s",
                      has_try=b.body.has_try, has_wake=b.body.wake is not None,

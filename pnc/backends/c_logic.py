@@ -68,15 +68,17 @@ def _fits(low: int, high: int, bits: int = 64) -> bool:
 class CBody:
     """The C spelling of one body for the instances whose variables have the
     same widths: its row type and the C value of every row.  A variable
-    parameter k is its index in the array of its width (`p<k>`) and, last in
-    the row, its index among all variables (`g<k>`)."""
+    parameter k is its index in the array of its width (`p<k>`); its index
+    among all variables (for the journal and its readers) is read from the
+    header's var_global table at var_base[k] + p<k>."""
 
     index: int                          # its number among the C bodies
     body: Logic
     instances: tuple[int, ...]          # transitions
-    rows: tuple[tuple[int, ...], ...]   # the row values, then the global index of each variable parameter
+    rows: tuple[tuple[int, ...], ...]   # the row values
     slot_records: dict[int, str]        # slot parameter -> record C name
     var_bits: dict[int, int]            # variable parameter -> the width of its array
+    var_base: dict[int, int]            # variable parameter -> where its array starts in var_global
     prefix: str
 
     @property
@@ -88,7 +90,7 @@ class CBody:
         return bool(self.body.params)
 
     def column_names(self) -> list[str]:
-        return [f"p{k}" for k in range(len(self.body.params))] + [f"g{k}" for k in sorted(self.var_bits)]
+        return [f"p{k}" for k in range(len(self.body.params))]
 
     def field_types(self) -> list[str]:
         return [c_int_type(min(column), max(column)) for column in zip(*self.rows)] if self.rows[0] else []
@@ -223,7 +225,7 @@ class CLogic:
         return f"s->v{self.body.var_bits[k]}[{self.param(k)}]"
 
     def var_index(self, k: int) -> str:
-        return f"(int)p->g{k}"
+        return f"(int)PNC_VAR_GLOBAL({self.body.var_base[k]}u + {self.param(k)})"
 
     def slot(self, k: int) -> str:
         return f"s->slot_{self.body.slot_records[k]}[{self.param(k)}]"
@@ -420,7 +422,8 @@ class CLogic:
             self.emit("}")
         target, bits = self.var(stmt.param), self.body.var_bits[stmt.param]
         self.emit(f"if ({value.as_type('int64_t')} != (int64_t){target}) {{")
-        self.emit(f"    {self.prefix}_touch_var(s, {index}, (int64_t){target});")
+        at = f"{self.body.var_base[stmt.param]}u + {self.param(stmt.param)}"
+        self.emit(f"    {self.prefix}_touch_var_at(s, {at}, (int64_t){target});")
         # the value is within the variable's proven range (pnc.ir.ranges): its width holds it
         self.emit(f"    {target} = {value.as_type(f'int{bits}_t')};")
         self.emit("}")

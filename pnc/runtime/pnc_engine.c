@@ -199,21 +199,25 @@ static inline int PNC(take_candidate)(PNC(state) *s) {
     return -1;
 }
 
-static inline void PNC(mark_readers)(PNC(state) *s, unsigned first, unsigned last, const PNC_RANK_T *readers) {
+/* mark the ranks base + readers[first..last) */
+static inline void PNC(mark_readers)(PNC(state) *s, unsigned base, unsigned first, unsigned last,
+                                     const PNC_RANK_T *readers) {
     unsigned i;
     for (i = first; i < last; i++) {
-        PNC(mark_rank)(s, PNC_READ_RANK(readers[i]));
+        PNC(mark_rank)(s, base + PNC_READ_RANK(readers[i]));
     }
 }
 
 /* the transitions whose start condition reads place p */
 static inline void PNC(touch_place)(PNC(state) *s, int p) {
-    PNC(mark_readers)(s, PNC_READ_OFFSET(PNC(place_readers_first)[p]), PNC_READ_OFFSET(PNC(place_readers_first)[p + 1]),
-                      PNC(place_readers));
+    unsigned pattern = PNC_PLACE_READERS(p);
+    PNC(mark_readers)(s, PNC_READ_RANK(PNC(place_readers_base)[p]), PNC_READ_OFFSET(PNC(place_readers_first)[pattern]),
+                      PNC_READ_OFFSET(PNC(place_readers_first)[pattern + 1]), PNC(place_readers));
 }
 
 /* variable v is about to change from `old`: mark its readers (and note the old value for the trace) */
 static inline void PNC(touch_var)(PNC(state) *s, int v, int64_t old) {
+    unsigned pattern = PNC_VAR_READERS(v);
 #if PNC_TRACE
     unsigned i;
     for (i = 0; i < s->journal_count && s->journal_var[i] != (PNC_VAR_T)v; i++) {
@@ -226,9 +230,17 @@ static inline void PNC(touch_var)(PNC(state) *s, int v, int64_t old) {
 #else
     (void)old;
 #endif
-    PNC(mark_readers)(s, PNC_READ_OFFSET(PNC(var_readers_first)[v]), PNC_READ_OFFSET(PNC(var_readers_first)[v + 1]),
-                      PNC(var_readers));
+    PNC(mark_readers)(s, PNC_READ_RANK(PNC(var_readers_base)[v]), PNC_READ_OFFSET(PNC(var_readers_first)[pattern]),
+                      PNC_READ_OFFSET(PNC(var_readers_first)[pattern + 1]), PNC(var_readers));
 }
+
+#if PNC_VAR_COUNT > 0
+/* touch_var for the variable at `at` in var_global (a logic body's row names a variable by its array and
+ * its index there): one table read here instead of one at every assignment */
+static inline void PNC(touch_var_at)(PNC(state) *s, unsigned at, int64_t old) {
+    PNC(touch_var)(s, (int)PNC_VAR_GLOBAL(at), old);
+}
+#endif
 
 static inline bool PNC(busy)(const PNC(state) *s, int t) {
     return (s->busy[(unsigned)t >> 3] & (1u << ((unsigned)t & 7u))) != 0u;
@@ -321,16 +333,17 @@ static inline bool PNC(cells_free)(const PNC(state) *s, int record, uint32_t wan
 
 /* pnc.model.net's firing rule: enough tokens on every input arc, every inhibitor place below its weight */
 static inline bool PNC(enabled)(const PNC(state) *s, int t) {
-    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[t]);
-    unsigned inputs = arc + PNC_R8(PNC(arc_inputs)[t]);
-    unsigned inhibitors = inputs + PNC_R8(PNC(arc_inhibitors)[t]);
+    unsigned shape = PNC_SHAPE(t);
+    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[shape]);
+    unsigned inputs = arc + PNC_R8(PNC(arc_inputs)[shape]);
+    unsigned inhibitors = inputs + PNC_R8(PNC(arc_inhibitors)[shape]);
     for (; arc < inputs; arc++) {
-        if ((uint32_t)s->marking[PNC_READ_PLACE(PNC(arc_place)[arc])] < PNC_ARC_WEIGHT(arc)) {
+        if ((uint32_t)s->marking[PNC_ARC_PLACE(t, arc)] < PNC_ARC_WEIGHT(arc)) {
             return false;
         }
     }
     for (; arc < inhibitors; arc++) {
-        if ((uint32_t)s->marking[PNC_READ_PLACE(PNC(arc_place)[arc])] >= PNC_INHIBITOR_WEIGHT(arc)) {
+        if ((uint32_t)s->marking[PNC_ARC_PLACE(t, arc)] >= PNC_INHIBITOR_WEIGHT(arc)) {
             return false;
         }
     }
@@ -728,8 +741,9 @@ static inline void PNC(warn)(PNC(state) *s, int message) {
 /* ---- starting and completing ---- */
 
 static inline void PNC(start)(PNC(state) *s, int t) {
-    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[t]);
-    unsigned inputs = arc + PNC_R8(PNC(arc_inputs)[t]);
+    unsigned shape = PNC_SHAPE(t);
+    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[shape]);
+    unsigned inputs = arc + PNC_R8(PNC(arc_inputs)[shape]);
     int64_t duration, completion;
 #if PNC_OUTPUT_TOKENS
     unsigned char *output = 0;
@@ -750,7 +764,7 @@ static inline void PNC(start)(PNC(state) *s, int t) {
     }
 #endif
     for (; arc < inputs; arc++) {
-        int p = (int)PNC_READ_PLACE(PNC(arc_place)[arc]);
+        int p = (int)PNC_ARC_PLACE(t, arc);
         uint32_t w = PNC_ARC_WEIGHT(arc);
 #if PNC_HAS_QUEUES
         int q = PNC_R8(PNC(place_queue)[p]);
@@ -809,10 +823,12 @@ static inline void PNC(start)(PNC(state) *s, int t) {
 
 /* deposit the outputs of t: false after an overflow (the run's error) */
 static inline bool PNC(deposit)(PNC(state) *s, int t) {
-    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[t]) + PNC_R8(PNC(arc_inputs)[t]) + PNC_R8(PNC(arc_inhibitors)[t]);
-    unsigned last = PNC_READ_OFFSET(PNC(arc_first)[t + 1]);
+    unsigned shape = PNC_SHAPE(t);
+    unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[shape]) + PNC_R8(PNC(arc_inputs)[shape])
+                   + PNC_R8(PNC(arc_inhibitors)[shape]);
+    unsigned last = PNC_READ_OFFSET(PNC(arc_first)[shape + 1]);
     for (; arc < last; arc++) {
-        int p = (int)PNC_READ_PLACE(PNC(arc_place)[arc]);
+        int p = (int)PNC_ARC_PLACE(t, arc);
         uint32_t w = PNC_ARC_WEIGHT(arc);
 #if PNC_HAS_QUEUES
         int q = PNC_R8(PNC(place_queue)[p]);
@@ -1032,9 +1048,17 @@ void PNC(init)(PNC(state) *s) {
     for (i = 0; i < (unsigned)sizeof *s; i++) {
         bytes[i] = 0u;
     }
+#if defined(PNC_M0_MARKED)
+#if PNC_M0_MARKED > 0
+    for (i = 0; i < PNC_M0_MARKED; i++) {
+        s->marking[PNC_READ_PLACE(PNC(m0_place)[i])] = (PNC_COUNT_T)PNC_READ_COUNT(PNC(m0_count)[i]);
+    }
+#endif
+#else
     for (i = 0; i < PNC_PLACE_COUNT; i++) {
         s->marking[i] = (PNC_COUNT_T)PNC_READ_COUNT(PNC(m0)[i]);
     }
+#endif
     for (i = 0; i < PNC_TRANSITION_COUNT; i++) {
         PNC(mark_rank)(s, i); /* everything is new: every transition is a candidate */
     }

@@ -65,6 +65,14 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
 }
 #endif
 
+/* The rows of logic parameters are read where they are, in flash: with their widest fields first they need
+ * no padding between fields, and packed (GCC, Clang) none at the end either. */
+#if defined(__GNUC__)
+#define PNC_PACKED __attribute__((packed))
+#else
+#define PNC_PACKED
+#endif
+
 #define PNC_OK 0
 #define PNC_ERR_DIV_ZERO (-1)
 #define PNC_ERR_OVERFLOW (-2)

@@ -89,15 +89,30 @@ struct tiny_state {
 #define PNC_CLOCK_TRANSITION(c) PNC_R8(tiny_clock_transitions[c])
 
 /* places: 0 pIdle, 1 pBuf, 2 pGo, 3 pCmd (typed); transitions: 0 tProduce, 1 tConsume, 2 tWait */
-static const uint8_t tiny_arc_first[4] = {0, 3, 4, 5};
-static const uint8_t tiny_arc_inputs[3] = {1, 1, 1};
-static const uint8_t tiny_arc_inhibitors[3] = {0, 0, 0};
-static const uint8_t tiny_arc_place[5] = {0, 0, 1, 1, 2};
-static const uint8_t tiny_arc_extra[5] = {0xFF, 0xFF, 0xFF, 0xFF, 0xFF};
-static const uint8_t tiny_place_readers_first[5] = {0, 1, 2, 3, 3};
-static const uint8_t tiny_place_readers[3] = {0, 1, 2};
+/* arcs by shape: tProduce has its own (pIdle -> pIdle + pBuf); tConsume and tWait share one (a single input
+ * arc), counted from their bases pBuf and pGo */
+static const uint8_t tiny_arc_shape[3] = {0, 1, 1};
+static const uint8_t tiny_arc_base[3] = {0, 1, 2};
+static const uint8_t tiny_arc_first[3] = {0, 3, 4};
+static const uint8_t tiny_arc_inputs[2] = {1, 1};
+static const uint8_t tiny_arc_inhibitors[2] = {0, 0};
+static const uint8_t tiny_arc_place[4] = {0, 0, 1, 0};
+static const uint8_t tiny_arc_extra[4] = {0xFF, 0xFF, 0xFF, 0xFF};
+#define PNC_SHAPE(t) PNC_R8(tiny_arc_shape[t])
+#define PNC_ARC_PLACE(t, arc) (PNC_R8(tiny_arc_base[t]) + PNC_R8(tiny_arc_place[arc]))
+/* readers by pattern: places 0..2 are each read by the transition of their rank (pattern {0}, base = the
+ * rank), pCmd and the variable by none */
+static const uint8_t tiny_place_readers_of[4] = {0, 0, 0, 1};
+static const uint8_t tiny_place_readers_base[4] = {0, 1, 2, 0};
+static const uint8_t tiny_place_readers_first[3] = {0, 1, 1};
+static const uint8_t tiny_place_readers[1] = {0};
+static const uint8_t tiny_var_readers_of[1] = {0};
+static const uint8_t tiny_var_readers_base[1] = {0};
 static const uint8_t tiny_var_readers_first[2] = {0, 0};
 static const uint8_t tiny_var_readers[1] = {0};
+#define PNC_PLACE_READERS(x) PNC_R8(tiny_place_readers_of[x])
+#define PNC_VAR_READERS(x) PNC_R8(tiny_var_readers_of[x])
+#define PNC_VAR_GLOBAL(i) (i)
 static const uint8_t tiny_m0[4] = {1, 0, 1, 0};
 static const uint8_t tiny_inputs[1] = {3};
 static const uint8_t tiny_place_queue[4] = {0xFF, 0xFF, 0xFF, 0};
