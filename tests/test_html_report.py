@@ -57,7 +57,7 @@ def test_the_report_has_the_verdicts_the_witness_and_its_source_lines(philosophe
     assert '<td class="no">no</td>' in page  # deadlock-free: no
     assert "Deadlock 1: <code>pLeft0=1, pLeft1=1, pLeft2=1</code>, after 3 firings" in page
     steps = re.findall(r'<li><code class="transition">(\w+)</code> <span class="where">([^<]+)</span>', page)
-    assert [name for name, _ in steps] == ["tTakeLeft2", "tTakeLeft1", "tTakeLeft0"]
+    assert [name for name, _ in steps] == ["tTakeLeft0", "tTakeLeft1", "tTakeLeft2"]
     assert all(where.endswith("philosophers.pn:11:17") for _, where in steps)
     assert 'class="highlight"><span class="k' in page  # the source line, highlighted by the pn lexer
     assert "the reachability graph: deadlocks and the shortest trace to each in red" in page

@@ -76,6 +76,49 @@ def test_state_count_edges_and_deadlocks_equal_a_naive_bfs(net):
         assert (marking == space.marking(int(s))).all() and not net.fireable(marking).any()
 
 
+@settings(max_examples=40, deadline=None)
+@given(nets())
+def test_an_observer_sees_every_state_once_in_bfs_order_with_its_fireable_pairs(net):
+    seen, pairs = [], 0
+
+    def observer(first, marking_t, fireable):
+        rows, ts = fireable
+        assert first == len(seen)
+        for row in range(marking_t.shape[1]):
+            marking = marking_t[:, row].astype(np.int64)
+            seen.append(tuple(int(v) for v in marking))
+            assert ts[rows == row].tolist() == np.flatnonzero(net.fireable(marking)).tolist()
+        nonlocal pairs
+        pairs += len(ts)
+        return False
+
+    space = explore(net, max_states=4_000, observer=observer)
+    assert len(seen) == space.n_states if space.complete else len(seen) <= space.n_states
+    assert seen == [tuple(int(v) for v in space.marking(s)) for s in range(len(seen))]
+    if space.complete:
+        assert pairs == space.n_edges
+
+
+def test_an_observer_that_has_decided_stops_the_search():
+    net = Net.build("grow", ["p0", "p1"], ["t0"], [[1, 0]], [[0, 1]], m0=np.array([3000, 0]))
+    space = explore(net, observer=lambda first, marking_t, fireable: bool((marking_t[1] >= 10).any()))
+    assert not space.complete and space.stop_reason == "decided" and space.n_states < 3001
+
+
+def test_keys_of_several_words_are_told_apart():
+    # two tokens going round a ring of 120 places: 120 * 121 / 2 markings, keys of several words
+    n = 120
+    pre, post = np.eye(n, dtype=np.int64), np.roll(np.eye(n, dtype=np.int64), 1, axis=1)
+    m0 = np.zeros(n, np.int64)
+    m0[0] = m0[n // 2] = 1
+    net = Net.build("ring", [f"p{i}" for i in range(n)], [f"t{i}" for i in range(n)], pre, post, m0=m0)
+    space = explore(net)
+    states, edges, _ = naive_bfs(net, 10_000)
+    assert space.layout.n_words >= 2
+    assert space.complete and (space.n_states, space.n_edges) == (len(states), edges) == (n * (n + 1) // 2, n * n)
+    assert {tuple(int(v) for v in space.marking(s)) for s in range(space.n_states)} == states
+
+
 @settings(max_examples=100, deadline=None)
 @given(nets(max_places=6, max_transitions=6, max_weight=3), st.integers(0, 2**32 - 1))
 def test_sparse_enabling_rule_equals_enabled_batch(net, seed):

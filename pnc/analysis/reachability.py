@@ -1,4 +1,4 @@
-"""Explicit-state exploration of a flat net: the reachability graph, with numpy.
+"""Explicit-state exploration of a flat net: the reachability graph.
 
 States are *packed* markings: each place gets a bit field wide enough for the
 largest count seen (or proven) so far, fields are laid into 64-bit words, and a
@@ -8,16 +8,21 @@ exact as long as no field leaves its width: the enabling rule keeps fields
 non-negative and an explicit "would overflow" test (same shape as an
 inhibitor test) widens the fields and repacks before that can happen.
 
-The search is breadth first.  A level's frontier is unpacked in chunks,
-the enabling rule is evaluated for the whole chunk at once (`enabling_matrix`,
-a sparse equivalent of `pnc.model.net.enabled_batch`, proven equal in the tests;
-priorities go through `pnc.model.net.priority_filter` itself), the successors of
-every (state, fireable transition) pair are formed by adding rows, and all of
-them are looked up in / inserted into an open-addressing hash table kept in
-numpy arrays (vectorised linear probing).  Each new state records its BFS
-parent and the transition that reached it, so shortest witness traces come
-for free; the successor ids of every firing are kept as a CSR graph for the
-liveness analysis.  Nothing here creates a Python object per state.
+The search is breadth first, in a compiled kernel (pnc.analysis.kernel,
+numba): the stored keys are the BFS queue, each state is unpacked once, its
+enabled transitions are found sparsely (only those indexed under a marked
+input place are tested; priorities keep the highest present, as
+`pnc.model.net.priority_filter`), and the successors of a chunk of states are
+probed into an open-addressing table partitioned by hash, so the table is
+walked region by region.  Each new state records its BFS parent and the
+transition that reached it, so shortest witness traces come for free; the
+successor ids of every firing are kept as a CSR graph for the liveness
+analysis.  Python drives the kernel between calls: growing arrays, widening
+fields, the search for pumping loops (unboundedness), budgets, progress, and
+the `goal`/`observer` hooks, which see the markings unpacked in batches
+(`enabling_matrix`, a numpy equivalent of `pnc.model.net.enabled_batch`,
+gives them the fireable pairs).  Nothing here creates a Python object per
+state.
 """
 
 from __future__ import annotations
@@ -29,6 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pnc.model.net import Net, priority_filter
+from pnc.analysis import kernel
 from pnc.analysis.progress import progress_for
 from pnc.analysis.statestore import StateStore
 
@@ -196,15 +202,36 @@ class Layout:
 
     @staticmethod
     def for_bits(bits: np.ndarray) -> "Layout":
+        """Fields at least `bits` wide, in as few words as they fit in; the
+        bits a word has left over widen its fields (in turn, narrowest
+        first), so a growing count seldom needs a repack of every state."""
+        bits = np.asarray(bits, np.int64).copy()
         word, shift = np.zeros(len(bits), np.int64), np.zeros(len(bits), np.int64)
-        current, offset = 0, 0
+        current, offset, members = 0, 0, [[]]
         for p, b in enumerate(bits):
             if offset + b > 63:  # bit 63 stays 0: no key is all ones
                 current, offset = current + 1, 0
-            word[p], shift[p] = current, offset
+                members.append([])
+            word[p] = current
+            members[current].append(p)
             offset += int(b)
-        one_bit = (64 * word + shift) if (np.asarray(bits) == 1).all() and sys.byteorder == "little" else None
-        return Layout(np.asarray(bits, np.int64), word, shift, current + 1, one_bit)
+        for places in members:
+            spare = 63 - int(bits[places].sum())
+            while spare > 0 and places:
+                for p in sorted(places, key=lambda p: bits[p]):
+                    if spare == 0 or bits[p] >= 62:
+                        break
+                    bits[p] += 1
+                    spare -= 1
+                if all(bits[p] >= 62 for p in places):
+                    break
+        for places in members:
+            offset = 0
+            for p in places:
+                shift[p] = offset
+                offset += int(bits[p])
+        one_bit = (64 * word + shift) if (bits == 1).all() and sys.byteorder == "little" else None
+        return Layout(bits, word, shift, current + 1, one_bit)
 
     @property
     def capacity(self) -> np.ndarray:
@@ -260,7 +287,7 @@ class StateSpace:
 
     net: Net
     complete: bool
-    stop_reason: str | None  # None | "max-states" | "memory" | "unbounded" | "decided" (by the observer)
+    stop_reason: str | None  # None | "max-states" | "memory" | "time" | "unbounded" | "found" | "decided"
     n_states: int
     n_edges: int
     layout: Layout
@@ -312,12 +339,71 @@ class StateSpace:
 # The search
 
 
+@dataclass(frozen=True, eq=False)
+class _KernelNet:
+    """The net as pnc.analysis.kernel reads it: arcs as CSR arrays.
+
+    Each transition with input arcs is indexed under its *rarest* input place
+    (the one fewest transitions read): it can be enabled only where that
+    place is marked, so a state tests only the transitions indexed under its
+    marked places.  Its arcs are tested rarest first, so a failing test comes
+    early."""
+
+    by_place_ptr: np.ndarray
+    by_place_t: np.ndarray
+    no_input_t: np.ndarray
+    in_ptr: np.ndarray
+    in_place: np.ndarray
+    in_weight: np.ndarray
+    inh_ptr: np.ndarray
+    inh_place: np.ndarray
+    inh_weight: np.ndarray
+    priority: np.ndarray
+    rise_ptr: np.ndarray    # the places each transition adds tokens to
+    rise_place: np.ndarray
+    rise_amount: np.ndarray
+
+    @staticmethod
+    def of(net: Net) -> "_KernelNet":
+        n_t, n_p = len(net.transitions), len(net.places)
+        readers = np.count_nonzero(net.pre > 0, axis=0)
+        in_ptr, in_place, in_weight, rarest = [0], [], [], np.full(n_t, -1, np.int64)
+        for t in range(n_t):
+            places = sorted(np.flatnonzero(net.pre[t] > 0), key=lambda p: (readers[p], p))
+            if places:
+                rarest[t] = places[0]
+            in_place += places
+            in_weight += [int(net.pre[t, p]) for p in places]
+            in_ptr.append(len(in_place))
+        indexed = np.flatnonzero(rarest >= 0)
+        order = indexed[np.argsort(rarest[indexed], kind="stable")]
+        by_place_ptr = np.zeros(n_p + 1, np.int64)
+        by_place_ptr[1:] = np.cumsum(np.bincount(rarest[indexed], minlength=n_p))
+        inh = _csr(net.inhibit > 0, net.inhibit)
+        rise = _csr(net.incidence > 0, net.incidence)
+        return _KernelNet(by_place_ptr, order.astype(np.int64), np.flatnonzero(rarest < 0).astype(np.int64),
+                          np.asarray(in_ptr, np.int64), np.asarray(in_place, np.int64),
+                          np.asarray(in_weight, np.int64), *inh, net.priority.astype(np.int64), *rise)
+
+
+def _csr(where: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Row pointers, columns and values of the True cells of a (T, P) mask."""
+    t, p = np.nonzero(where)
+    ptr = np.zeros(where.shape[0] + 1, np.int64)
+    ptr[1:] = np.cumsum(np.bincount(t, minlength=where.shape[0]))
+    return ptr, p.astype(np.int64), values[t, p].astype(np.int64)
+
+
 class _Explorer:
+    """Drives pnc.analysis.kernel: one call expands up to `rows_per_call`
+    states; between calls it grows the arrays, widens the bit fields,
+    searches for pumping loops, checks the budget and reports progress."""
+
     def __init__(self, net: Net, max_states: int, max_bytes: int, record_graph: bool,
                  bounds: np.ndarray | None, progress, goal=None, seconds: float | None = None,
                  bounded: np.ndarray | None = None, observer=None):
         self.net, self.max_states, self.max_bytes = net, max_states, max_bytes
-        self.observer = observer
+        self.observer, self.rule = observer, None
         self.record_graph = record_graph
         self.goal, self.found = goal, None
         self.deadline = None if seconds is None else time.perf_counter() + seconds
@@ -325,12 +411,12 @@ class _Explorer:
         # a new maximum there needs no search for a covered ancestor
         self.pumpable = np.ones(len(net.places), bool) if bounded is None else ~np.asarray(bounded, bool)
         self.checked_max = np.zeros(len(net.places), np.int64)
-        self.rule = EnablingRule.of(net)
+        self.tables = _KernelNet.of(net)
         self.incidence = net.incidence
         seed = np.maximum(net.m0, 1) if bounds is None else np.maximum(net.m0, np.maximum(bounds, 1))
         self.layout = Layout.for_bits(_bits_for(seed))
         self._refresh_layout()
-        self.store = StateStore(self.layout.n_words)
+        self.store = StateStore(self.layout.n_words, want_ids=record_graph)
         # a covering proves unboundedness only if the path can be replayed:
         # no priorities (a bigger marking may enable a preempting transition)
         self.monotone = not net.priority.any()
@@ -339,30 +425,8 @@ class _Explorer:
 
     def _refresh_layout(self) -> None:
         self.delta = self.layout.deltas(self.incidence)
-        capacity = self.layout.capacity
-        # t would overflow place p iff M[p] >= capacity[p] + 1 - C[t, p] (for C > 0);
-        # per transition a padded row of such tests (padding repeats a real test)
-        t, p = np.nonzero(self.incidence > 0)
-        thresholds = capacity[p] + 1 - self.incidence[t, p]
-        self.rise = None
-        if len(t):
-            counts = np.bincount(t, minlength=len(self.net.transitions))
-            width = int(counts.max())
-            rise_p = np.zeros((len(counts), width), np.int64)
-            rise_thr = np.full((len(counts), width), int(capacity.max()) + 1, np.int64)
-            starts = np.cumsum(counts) - counts
-            for row in np.flatnonzero(counts):
-                k = counts[row]
-                rise_p[row, :] = p[starts[row]]
-                rise_thr[row, :] = max(0, thresholds[starts[row]])
-                rise_p[row, :k] = p[starts[row]:starts[row] + k]
-                rise_thr[row, :k] = np.maximum(0, thresholds[starts[row]:starts[row] + k])
-            max_rise = np.maximum(self.incidence, 0).max(axis=0)
-        largest = max(int(capacity.max()) + 1, int(self.net.pre.max(initial=0)),
-                      int(self.net.inhibit.max(initial=0)))
-        self.dtype = _dtype_for(largest)
-        if len(t):
-            self.rise = (rise_p, rise_thr.astype(self.dtype), max_rise)
+        self.shift = self.layout.shift.astype(np.uint64)
+        self.capacity = self.layout.capacity.astype(np.uint64)
 
     def _widen(self, needed: np.ndarray) -> None:
         """Give overflowing places twice the bits and repack every stored key."""
@@ -370,153 +434,174 @@ class _Explorer:
         bits = np.where(needed, old.bits * 2, old.bits)
         self.layout = Layout.for_bits(np.minimum(bits, 62))
         count = self.store.count
-        keys = np.zeros((max(count, 1), self.layout.n_words), np.uint64)
+        keys = np.zeros((len(self.store.keys), self.layout.n_words), np.uint64)
         step = max(1, (1 << 22) // max(1, len(self.net.places)))
         for a in range(0, count, step):
             b = min(count, a + step)
             keys[a:b] = self.layout.pack(old.unpack_t(self.store.keys[a:b], np.int64).T)
-        self.store.keys = keys
-        self.store.n_words = self.layout.n_words
-        self.store.rehash()
+        self.store.repacked(keys)
         self._refresh_layout()
+        self._candidate_buffers()
 
-    def _fireable(self, marking_t: np.ndarray) -> np.ndarray:
-        return priority_filter(self.net, np.ascontiguousarray(self.rule.enabled_t(marking_t).T))
-
-    def _would_overflow(self, marking_t: np.ndarray, rows: np.ndarray, ts: np.ndarray) -> np.ndarray | None:
-        """Places whose field is too narrow for some successor, or None."""
-        if self.rise is None:
-            return None
-        rise_places, rise_thresholds, max_rise = self.rise
-        if (marking_t.max(axis=1) + max_rise <= self.layout.capacity).all():
-            return None  # no firing can reach a field's limit from this chunk
-        bad = np.zeros(len(ts), bool)
-        for j in range(rise_places.shape[1]):
-            bad |= marking_t[rise_places[ts, j], rows] >= rise_thresholds[ts, j]
-        if not bad.any():
-            return None
-        after = marking_t[:, rows[bad]].T.astype(np.int64) + self.incidence[ts[bad]]
-        return (after > self.layout.capacity[None, :]).any(axis=0)
+    def _candidate_buffers(self) -> None:
+        """The kernel's scratch space for one chunk's successors."""
+        n_words, n_t = self.layout.n_words, len(self.net.transitions)
+        size = max(4 * n_t, min(1 << 20, (1 << 21) // n_words))
+        self.buffers = (np.zeros((size, n_words), np.uint64), np.zeros(size, np.uint64),
+                        np.zeros(size, np.int64), np.zeros(size, np.int64),
+                        np.zeros((size, n_words), np.uint64), np.zeros(size, np.uint64), np.zeros(size, np.int64))
 
     def run(self) -> StateSpace:
         started = time.perf_counter()
-        net, n_p, n_t = self.net, len(self.net.places), len(self.net.transitions)
-        self.store.insert(self.layout.pack(net.m0[None, :]))
-        succ_chunks, out_degree, dead_chunks = [], [], []
+        net, n_t = self.net, len(self.net.transitions)
+        store = self.store
+        store.add_first(self.layout.pack(net.m0[None, :])[0])
+        self.cursor = np.zeros(7, np.int64)
+        self.cursor[kernel.COUNT], self.cursor[kernel.LEVEL_END] = 1, 0
+        self.levels = np.zeros(64, np.int64)
+        self.degree = np.zeros(self.ROWS_PER_CALL, np.int64)
+        self.needed = np.zeros(len(net.places), bool)
+        self._candidate_buffers()
+        self.successors = np.zeros(4 * len(self.buffers[2]) if self.record_graph else 0, np.int32)
+        self.succ_chunks, self.out_degree, self.dead_chunks = [], [], []
         self.graph_bytes = 0
-        self.parent = np.full(1 << 12, -1, np.int32)   # by state id (ids within a
-        self.via = np.full(1 << 12, -1, np.int32)      # chunk are not in candidate order)
-        place_max = net.m0.astype(np.int64).copy()
-        max_sum = int(net.m0.sum())
-        fired = np.zeros(n_t, bool)
-        n_edges, level, level_start, level_end = 0, 0, 0, 1
-        depth_starts = [0]
+        self.place_max = net.m0.astype(np.int64).copy()
+        self.fired = np.zeros(n_t, bool)
+        self.max_sum = int(net.m0.sum())
         stop, covering = None, None
-        chunk = max(256, (1 << 21) // max(1, n_p, n_t, len(self.rule.inputs.places) // 4))
-        while level_start < level_end and stop is None:
-            a = level_start
-            while a < level_end and stop is None:
-                b = min(level_end, a + chunk)
-                marking_t = self.layout.unpack_t(self.store.keys[a:b], self.dtype)
-                if self.goal is not None:
-                    hits = np.flatnonzero(self.goal(marking_t))
-                    if len(hits):
-                        self.found, stop = a + int(hits[0]), "found"
-                        break
-                pairs = None if self.net.priority.any() else self.rule.enabled_pairs(marking_t)
-                if pairs is None:
-                    rows, ts = np.nonzero(self._fireable(marking_t))
-                else:
-                    rows, ts = pairs
-                widen = self._would_overflow(marking_t, rows, ts)
-                if widen is not None:
-                    self._widen(widen)
-                    continue  # redo this chunk with the wider layout
-                if self.observer is not None and self.observer(a, marking_t, (rows, ts)):
-                    stop = "decided"
-                successors = self.store.keys[a + rows] + self.delta[ts]
-                ids, is_new = self.store.insert(successors, want_ids=self.record_graph)
-                self._record_parents(ids[is_new], a + rows[is_new], ts[is_new])
-                if self.record_graph:
-                    succ_chunks.append(ids.astype(np.int32))
-                degree = np.bincount(rows, minlength=b - a)
-                out_degree.append(degree)
-                dead_chunks.append(a + np.flatnonzero(degree == 0))
-                fired[ts] = True
-                n_edges += len(ts)
-                chunk_max = marking_t.max(axis=1).astype(np.int64)
-                if self.monotone and self._worth_a_covering_search(chunk_max):
-                    covering = self._find_covering(a, marking_t, place_max)
-                    stop = "unbounded" if covering is not None else stop
-                np.maximum(place_max, chunk_max, out=place_max)
-                max_sum = max(max_sum, int(marking_t.sum(axis=0, dtype=np.int64).max()))
-                a = b
-                stop = stop or self._limit_reached(succ_chunks)
-                self._report(level, level_end - b)  # after every chunk: within a wide level too
-            if stop == "found":
+        batch = min(self.ROWS_PER_CALL, max(256, (1 << 21) // max(1, len(net.places), n_t)))  # a goal's
+        while stop is None:
+            first = int(self.cursor[kernel.NEXT])
+            if first >= store.count:
                 break
-            new_start, new_end = level_end, self.store.count
-            if new_end > new_start:
-                depth_starts.append(new_start)
-            level += 1
-            level_start, level_end = new_start, new_end
+            watched = self.goal is not None or self.observer is not None
+            last = min(store.count, first + batch) if watched else store.count
+            if self.goal is not None:  # sees each state before it is expanded
+                hits = np.flatnonzero(self.goal(self.layout.unpack_t(store.keys[first:last], self._dtype())))
+                if len(hits):
+                    self.found, stop = first + int(hits[0]), "found"
+                    break
+            before = self.place_max.copy()
+            stop = self._expand(last, follow=not watched)
+            expanded = int(self.cursor[kernel.NEXT])
+            if self.observer is not None and expanded > first:
+                marking_t = self.layout.unpack_t(store.keys[first:expanded], self._dtype())
+                if self.observer(first, marking_t, self._fireable_pairs(marking_t)):
+                    stop = stop or "decided"
+            if self.monotone and self._worth_a_covering_search(self.place_max):
+                covering = self._find_covering(first, expanded, before)
+                stop = "unbounded" if covering is not None else stop
+            stop = stop or self._limit_reached()
+            self._report(int(self.cursor[kernel.N_LEVELS]) - 1, store.count - expanded)
         if self._own_bar:  # erase the bar drawn here (a caller's callable is the caller's)
             getattr(self.progress, "close", lambda: None)()
-        return self._result(stop, n_edges, succ_chunks, out_degree, dead_chunks,
-                            depth_starts, place_max, max_sum, fired, covering, started)
+        return self._result(stop, covering, started)
 
     def _report(self, level: int, frontier: int) -> None:
         self.progress({"engine": "explicit", "phase": "explore", "states": self.store.count, "level": level,
                        "frontier": frontier, "max_states": self.max_states})
 
-    def _limit_reached(self, succ_chunks) -> str | None:
+    ROWS_PER_CALL = 1 << 15
+
+    def _expand(self, last: int, follow: bool) -> str | None:
+        """One kernel call, repeated while it asks for more room or wider fields."""
+        store, k, cursor = self.store, self.tables, self.cursor
+        while True:
+            first = int(cursor[kernel.NEXT])
+            store.reserve(store.count + len(self.net.transitions))
+            status = kernel.expand(
+                store.keys, store.table, store.table_bits, store.ids, cursor, last, follow, self.ROWS_PER_CALL,
+                min(store.room(), self.max_states), self.layout.word, self.shift, self.capacity,
+                k.by_place_ptr, k.by_place_t, k.no_input_t, k.in_ptr, k.in_place, k.in_weight,
+                k.inh_ptr, k.inh_place, k.inh_weight, k.priority, not self.monotone,
+                k.rise_ptr, k.rise_place, k.rise_amount, self.delta,
+                store.parent, store.via, self.degree, self.successors, self.record_graph, self.levels,
+                self.place_max, self.fired, self.needed, *self.buffers)
+            store.count = int(cursor[kernel.COUNT])
+            self._collect(first)
+            if status == kernel.DONE:
+                return None
+            if status == kernel.ROOM and store.room() >= self.max_states:
+                return "max-states"  # (otherwise the store grows on the next round)
+            if status == kernel.FULL and cursor[kernel.N_LEVELS] >= len(self.levels):
+                self.levels = np.concatenate([self.levels, np.zeros(len(self.levels), np.int64)])
+            if status == kernel.OVERFLOW:
+                self._widen(self.needed)
+                self.needed[:] = False
+
+    def _fireable_pairs(self, marking_t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(state row, transition) of every fireable firing of a batch, in
+        row-major order: what an observer is shown (the kernel keeps none)."""
+        if self.rule is None:
+            self.rule = EnablingRule.of(self.net)
+        pairs = None if self.net.priority.any() else self.rule.enabled_pairs(marking_t)
+        if pairs is None:
+            pairs = np.nonzero(priority_filter(self.net, self.rule.enabled_t(marking_t).T))
+        return pairs
+
+    def _dtype(self):
+        return _dtype_for(int(self.layout.capacity.max()))
+
+    def _collect(self, first: int) -> None:
+        """Take the out-degrees (and successor ids) of the states a call expanded."""
+        cursor = self.cursor
+        rows, n_succ = int(cursor[kernel.ROWS]), int(cursor[kernel.N_SUCC])
+        if rows:
+            got = self.degree[:rows]
+            self.dead_chunks.append(first + np.flatnonzero(got == 0))
+            self.out_degree.append(got.astype(np.int32) if self.record_graph else np.array([got.sum()]))
+        if self.record_graph and n_succ:
+            self.succ_chunks.append(self.successors[:n_succ].copy())
+            self.graph_bytes += 4 * n_succ + 4 * rows
+        cursor[kernel.ROWS] = cursor[kernel.N_SUCC] = 0
+
+    def _limit_reached(self) -> str | None:
         if self.store.count >= self.max_states:
             return "max-states"
         if self.deadline is not None and time.perf_counter() > self.deadline:
             return "time"
-        if succ_chunks:
-            self.graph_bytes += succ_chunks[-1].nbytes
-        if self.store.nbytes() + self.graph_bytes + 8 * self.store.count > self.max_bytes:
+        if self.store.nbytes() + self.graph_bytes > self.max_bytes:
             return "memory"
         return None
 
-    def _record_parents(self, new_ids, parents, transitions) -> None:
-        if self.store.count > len(self.parent):
-            size = max(self.store.count, 2 * len(self.parent))
-            self.parent = np.concatenate([self.parent, np.full(size - len(self.parent), -1, np.int32)])
-            self.via = np.concatenate([self.via, np.full(size - len(self.via), -1, np.int32)])
-        self.parent[new_ids] = parents
-        self.via[new_ids] = transitions
-
-    def _worth_a_covering_search(self, chunk_max: np.ndarray) -> bool:
+    def _worth_a_covering_search(self, place_max: np.ndarray) -> bool:
         """Search for a covered ancestor only when a place that could be
         unbounded reaches twice the maximum it had at the last search: a
         pumping loop doubles a place quickly, and the search costs a walk
         over the BFS depth, so this keeps it to O(log max) walks per place
         (one at every new maximum made deep chains quadratic)."""
-        grown = self.pumpable & (chunk_max > 2 * self.checked_max)
+        grown = self.pumpable & (place_max > 2 * self.checked_max)
         if not grown.any():
             return False
-        self.checked_max[grown] = chunk_max[grown]
+        self.checked_max[grown] = place_max[grown]
         return True
 
-    def _find_covering(self, first, marking_t, place_max) -> tuple[int, int] | None:
-        """A state of this chunk that strictly covers one of its BFS ancestors
-        such that the path between them can be repeated forever: then the net
-        is unbounded.  Firing is monotone except for inhibitor arcs, so the
-        path replays from the bigger marking when no place that inhibits a
-        transition of the path has grown.  The ancestors of up to 32 states
-        are walked together, one vector step per BFS level, and compared in
-        blocks."""
-        record = np.flatnonzero((marking_t > place_max[:, None]).any(axis=0))[:32]
-        if not len(record):
+    def _find_covering(self, first: int, last: int, place_max: np.ndarray) -> tuple[int, int] | None:
+        """A state among first..last-1 that strictly covers one of its BFS
+        ancestors such that the path between them can be repeated forever:
+        then the net is unbounded.  Firing is monotone except for inhibitor
+        arcs, so the path replays from the bigger marking when no place that
+        inhibits a transition of the path has grown.  Only states that beat
+        `place_max` somewhere are candidates; the ancestors of up to 32 of
+        them are walked together, one vector step per BFS level, and compared
+        in blocks."""
+        records = []
+        step = max(256, (1 << 20) // max(1, len(self.net.places)))
+        for a in range(first, last, step):
+            marking_t = self.layout.unpack_t(self.store.keys[a:min(last, a + step)], np.int64)
+            found = np.flatnonzero((marking_t > place_max[:, None]).any(axis=0))[:32 - len(records)]
+            records += [(a + int(i), marking_t[:, i]) for i in found]
+            if len(records) == 32:
+                break
+        if not records:
             return None
-        states = first + record.astype(np.int64)
-        current = marking_t[:, record].astype(np.int64)          # (P, k)
-        chain, ids = [], self.parent[states].astype(np.int64)
+        states = np.array([s for s, _ in records], np.int64)
+        current = np.stack([m for _, m in records], axis=1)          # (P, k)
+        parent = self.store.parent
+        chain, ids = [], parent[states].astype(np.int64)
         while (ids >= 0).any():
             chain.append(ids)
-            ids = np.where(ids >= 0, self.parent[np.maximum(ids, 0)], -1)
+            ids = np.where(ids >= 0, parent[np.maximum(ids, 0)], -1)
         for block in range(0, len(chain), 256):
             ancestors = np.stack(chain[block:block + 256])         # (depth, k)
             valid = ancestors >= 0
@@ -534,15 +619,18 @@ class _Explorer:
             return True
         path = []
         while state != ancestor:
-            path.append(int(self.via[state]))
-            state = int(self.parent[state])
+            path.append(int(self.store.via[state]))
+            state = int(self.store.parent[state])
         inhibitors = self.net.inhibit[path] > 0
         return not (inhibitors & (growth > 0)[None, :]).any()
 
-    def _result(self, stop, n_edges, succ_chunks, out_degree, dead_chunks,
-                depth_starts, place_max, max_sum, fired, covering, started) -> StateSpace:
-        count = self.store.count
-        parent, via = self.parent[:count].copy(), self.via[:count].copy()
+    def _result(self, stop, covering, started) -> StateSpace:
+        count, out_degree, succ_chunks, dead_chunks = self.store.count, self.out_degree, self.succ_chunks, self.dead_chunks
+        n_edges = int(sum(int(d.sum()) for d in out_degree))
+        depth_starts = self.levels[:max(1, int(self.cursor[kernel.N_LEVELS]))]
+        place_max, fired = self.place_max, self.fired
+        max_sum = max(self.max_sum, int(self.cursor[kernel.MAX_SUM]))
+        parent, via = self.store.parent[:count].copy(), self.store.via[:count].copy()
         indptr = successors = None
         if self.record_graph:
             degrees = np.concatenate(out_degree) if out_degree else np.zeros(0, np.int64)
@@ -555,8 +643,7 @@ class _Explorer:
             self.net, stop is None, stop, count, n_edges, self.layout, self.store.keys[:count].copy(),
             parent, via, np.asarray(depth_starts, np.int64), place_max, max_sum, dead, fired,
             indptr, successors, covering, time.perf_counter() - started,
-            {"table_bytes": self.store.table_id.nbytes + self.store.table_fp.nbytes,
-             "expanded": int(sum(len(d) for d in out_degree))},
+            {"table_bytes": self.store.table_bytes(), "expanded": int(self.cursor[kernel.NEXT])},
         )
 
 
@@ -572,13 +659,14 @@ def explore(net: Net, *, max_states: int = 5_000_000, max_memory_mib: int = 4096
     `goal((P, n) markings) -> (n,) bool` stops the search at the first state
     (in BFS order, so with a shortest trace) where it holds: `stop_reason`
     "found", its id in `extra["found"]`.  `observer(first_id, marking_t,
-    (rows, ts))` sees every expanded chunk in BFS order (state ids first_id..,
-    their (P, n) markings and the fireable (state row, transition) pairs) and stops the search
-    (`stop_reason` "decided") by returning True: several on-the-fly checks
-    in one exploration (pnc.analysis.properties).  `seconds` is a time budget
-    (`stop_reason` "time").  `progress`: True for a bar on a terminal, or a
-    callable told `{"engine", "phase", "states", "level", "frontier",
-    "max_states"}` after every chunk (pnc.analysis.progress).
+    (rows, ts))` sees every expanded batch in BFS order (state ids
+    first_id.., their (P, n) markings and the fireable (state row,
+    transition) pairs) and stops the search (`stop_reason` "decided") by
+    returning True: several on-the-fly checks in one exploration.
+    `seconds` is a time budget (`stop_reason` "time").  `progress`: True for
+    a bar on a terminal, or a callable told `{"engine", "phase", "states",
+    "level", "frontier", "max_states"}` after every batch
+    (pnc.analysis.progress).
     """
     explorer = _Explorer(net, max_states, max_memory_mib << 20, record_graph, bounds, progress,
                          goal, seconds, bounded, observer)

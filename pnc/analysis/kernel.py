@@ -1,0 +1,382 @@
+"""The explicit explorer's inner loop, compiled (numba): expand states, and
+insert their successors into the visited-state table.
+
+The states are the rows of `keys` (packed markings, see
+pnc.analysis.reachability.Layout) numbered in insertion order, so the rows
+are the BFS queue: expanding state i appends its new successors at the end,
+and a BFS level ends where i catches up with the count of states known when
+the level began.
+
+Work goes in chunks of states within one level, each in three passes:
+1. every state of the chunk is unpacked once; its enabled transitions are
+   found sparsely (only the transitions indexed under a marked input place
+   are tested); the successors' keys (key + delta[t]) and their hashes are
+   written to a candidate buffer in (state, transition) order;
+2. the candidates are scattered by the top bits of their hash into
+   partitions, each of which maps onto one small region of the table;
+3. the partitions are probed one after the other (linear probing), so the
+   table is walked region by region and stays in the cache.  A random probe
+   per successor costs a trip to memory (about 80 ns on the shared machine,
+   more than the rest of the work on a successor); the two passes over the
+   buffer cost a few ns.
+
+Table slots are one uint64.  With one-word keys the slot holds the key
+itself (all ones is empty: bit 63 of a key is always 0) and, when state ids
+of known successors are wanted, a parallel int32 array holds the ids.  With
+longer keys the slot holds 32 bits of the hash above the state id + 1
+(0 is empty), and a fingerprint match is confirmed against the stored key.
+
+The probe meets new states in hash order; after each chunk they are
+renumbered in the order of the first firing that reaches them, which also
+gives them that firing's state as parent: ids, parents and traces are those
+of a plain BFS, whatever the hash.  Everything the caller must do between calls (grow the arrays,
+widen the fields, report progress, check budgets) is returned as a status.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+MIX1 = np.uint64(0xBF58476D1CE4E5B9)
+MIX2 = np.uint64(0x94D049BB133111EB)
+LOW32 = np.uint64(0xFFFFFFFF)
+EMPTY_KEY = np.uint64(0xFFFFFFFFFFFFFFFF)
+REGION_BITS = 12  # slots per partition of the table: 4096 x 8 bytes
+
+# statuses of `expand`: done; the state budget `room` is reached; a buffer
+# (levels, successors) is full; a bit field is too narrow
+DONE, ROOM, FULL, OVERFLOW = 0, 1, 2, 3
+# cursor fields (one int64 array, updated in place)
+NEXT, COUNT, LEVEL_END, N_LEVELS, ROWS, N_SUCC, MAX_SUM = range(7)
+
+
+@njit(cache=True)
+def _mix(h, word):
+    """One step of the key hash (splitmix64's finaliser over h ^ word).
+    Helpers take scalars only: passing an array to a compiled helper costs
+    two atomic reference-count updates per call, which tripled the probe."""
+    h ^= word
+    h ^= h >> np.uint64(30)
+    h *= MIX1
+    h ^= h >> np.uint64(27)
+    h *= MIX2
+    h ^= h >> np.uint64(31)
+    return h
+
+
+def empty_table(bits: int, n_words: int) -> np.ndarray:
+    return np.full(1 << bits, EMPTY_KEY if n_words == 1 else 0, np.uint64)
+
+
+@njit(cache=True)
+def rehash(keys, count, table, table_bits, ids) -> None:
+    """Fill `table` (empty, 2**table_bits slots) from keys[:count]."""
+    mask = np.int64(len(table) - 1)
+    one_word = keys.shape[1] == 1
+    for i in range(count):
+        h = np.uint64(0)
+        for w in range(keys.shape[1]):
+            h = _mix(h, keys[i, w])
+        slot = np.int64(h >> np.uint64(64 - table_bits))
+        if one_word:
+            while table[slot] != EMPTY_KEY:
+                slot = (slot + 1) & mask
+            table[slot] = keys[i, 0]
+            if len(ids):
+                ids[slot] = i
+        else:
+            while table[slot] != 0:
+                slot = (slot + 1) & mask
+            table[slot] = (h << np.uint64(32)) | np.uint64(i + 1)
+
+
+@njit(cache=True)
+def _probe(keys, count, table, table_bits, ids, candidates, hashes, order, n_cand,
+           cand_state, cand_t, parent, via, successors, n_succ, record, born_edge, born_slot) -> int:
+    """Pass 3 of `expand`: look every candidate up, in the order given; a new
+    key becomes state `count`.  For the states new in this chunk it keeps
+    the slot and the first firing (in (state, transition) order) that
+    reaches them, with its parent and transition.  The probe is written out
+    here, not called: see `_mix`."""
+    first_new = count
+    mask = np.int64(len(table) - 1)
+    down = np.uint64(64 - table_bits)
+    n_words = keys.shape[1]
+    keep_ids = len(ids) > 0
+    for position in range(n_cand):
+        h = hashes[position]
+        slot = np.int64(h >> down)
+        state = -1
+        found_at = slot
+        if n_words == 1:  # the slot holds the key
+            key = candidates[position, 0]
+            while True:
+                entry = table[slot]
+                if entry == key:
+                    if keep_ids:
+                        state = np.int64(ids[slot])
+                    break
+                if entry == EMPTY_KEY:
+                    table[slot] = key
+                    if keep_ids:
+                        ids[slot] = count
+                    keys[count, 0] = key
+                    state = count
+                    found_at = slot
+                    break
+                slot = (slot + 1) & mask
+        else:  # the slot holds a fingerprint (the hash's low half) and the id
+            tag = h << np.uint64(32)
+            while True:
+                entry = table[slot]
+                if entry == 0:
+                    for w in range(n_words):
+                        keys[count, w] = candidates[position, w]
+                    table[slot] = tag | np.uint64(count + 1)
+                    state = count
+                    found_at = slot
+                    break
+                if (entry & ~LOW32) == tag:
+                    other = np.int64(entry & LOW32) - 1
+                    same = True
+                    for w in range(n_words):
+                        if keys[other, w] != candidates[position, w]:
+                            same = False
+                            break
+                    if same:
+                        state = other
+                        break
+                slot = (slot + 1) & mask
+        e = order[position]
+        if state == count:
+            born_edge[count - first_new] = e
+            born_slot[count - first_new] = found_at
+            parent[count] = cand_state[e]
+            via[count] = cand_t[e]
+            count += 1
+        elif state >= first_new and e < born_edge[state - first_new]:
+            born_edge[state - first_new] = e
+            parent[state] = cand_state[e]
+            via[state] = cand_t[e]
+        if record:
+            successors[n_succ + e] = state
+    return count
+
+
+@njit(cache=True)
+def _renumber(keys, first_new, count, table, ids, parent, via, successors, n_succ, n_cand, record,
+              born_edge, born_slot, rank, scratch) -> None:
+    """Number the states new in a chunk in the order of their first firing,
+    as a plain BFS does (the probe met them in hash order): state ids,
+    parents and traces do not depend on the hash."""
+    n_new = count - first_new
+    if n_new < 2:
+        return
+    for k in range(n_new):
+        rank[born_edge[k]] = k
+    new_id = born_slot  # reused: the slots are read into the table first
+    next_id = first_new
+    for e in range(n_cand):
+        k = rank[e]
+        if k >= 0:
+            rank[e] = -1
+            born_edge[k] = next_id  # k's new id, for now
+            next_id += 1
+    n_words = keys.shape[1]
+    keep_ids = len(ids) > 0
+    for k in range(n_new):
+        slot = born_slot[k]
+        if n_words == 1:
+            if keep_ids:
+                ids[slot] = born_edge[k]
+        else:
+            table[slot] = (table[slot] & ~LOW32) | np.uint64(born_edge[k] + 1)
+    for k in range(n_new):  # keys, parents and transitions move to the new ids
+        for w in range(n_words):
+            scratch[k, w] = keys[first_new + k, w]
+    for k in range(n_new):
+        new_id[k] = parent[first_new + k]
+    for k in range(n_new):
+        parent[born_edge[k]] = new_id[k]
+    for k in range(n_new):
+        new_id[k] = via[first_new + k]
+    for k in range(n_new):
+        via[born_edge[k]] = new_id[k]
+    for k in range(n_new):
+        for w in range(n_words):
+            keys[born_edge[k], w] = scratch[k, w]
+    if record:
+        for e in range(n_succ, n_succ + n_cand):
+            if successors[e] >= first_new:
+                successors[e] = born_edge[successors[e] - first_new]
+
+
+@njit(cache=True)
+def expand(keys, table, table_bits, ids, cursor, last, follow, max_rows, room,
+           word, shift, capacity,
+           by_place_ptr, by_place_t, no_input_t, in_ptr, in_place, in_weight,
+           inh_ptr, inh_place, inh_weight, priority, use_priority,
+           rise_ptr, rise_place, rise_amount, delta,
+           parent, via, degree, successors, record, levels, place_max, fired, needed,
+           cand_keys, cand_hash, cand_state, cand_t, part_keys, part_hash, part_edge) -> int:
+    """Expand states from cursor[NEXT] on, up to `last` (or, with `follow`,
+    while unexpanded states exist), at most `max_rows` of them.  Stops with
+    ROOM before a state whose successors might not fit in `room` states;
+    with FULL when `levels` or the successor buffer is full; with OVERFLOW
+    before a state whose successor would leave a bit field (`needed` marks
+    the places)."""
+    n_places, n_transitions = len(word), len(in_ptr) - 1
+    n_words = keys.shape[1]
+    capacity_c = len(cand_t)
+    marking = np.zeros(n_places, np.int64)
+    enabled = np.zeros(n_transitions, np.int64)
+    i, count = cursor[NEXT], cursor[COUNT]
+    level_end, n_levels = cursor[LEVEL_END], cursor[N_LEVELS]
+    rows, n_succ, max_sum = cursor[ROWS], cursor[N_SUCC], cursor[MAX_SUM]
+    status = DONE
+    part_bits = max(0, table_bits - REGION_BITS)
+    counts = np.zeros((1 << part_bits) + 1, np.int64)
+    born_edge = np.empty(capacity_c, np.int64)
+    born_slot = np.empty(capacity_c, np.int64)
+    rank = np.full(capacity_c, -1, np.int64)
+    while status == DONE:
+        end = count if follow else last
+        if i >= end or rows >= max_rows:
+            break
+        if i == level_end:  # the first state of a new BFS level
+            if n_levels >= len(levels):
+                status = FULL
+                break
+            levels[n_levels] = i
+            n_levels += 1
+            level_end = count
+        if record and n_succ + capacity_c > len(successors):
+            status = FULL
+            break
+        chunk_end = min(end, level_end, i + (max_rows - rows))
+        # pass 1: the chunk's successors, in (state, transition) order
+        n_cand, first = 0, i
+        while i < chunk_end:
+            total = 0
+            for p in range(n_places):
+                value = np.int64((keys[i, word[p]] >> shift[p]) & capacity[p])
+                marking[p] = value
+                total += value
+            k = 0
+            for j in range(len(no_input_t)):
+                enabled[k] = no_input_t[j]
+                k += 1
+            for p in range(n_places):
+                if marking[p] > 0:
+                    for j in range(by_place_ptr[p], by_place_ptr[p + 1]):
+                        t = by_place_t[j]
+                        ok = True
+                        for a in range(in_ptr[t], in_ptr[t + 1]):
+                            if marking[in_place[a]] < in_weight[a]:
+                                ok = False
+                                break
+                        if ok:
+                            enabled[k] = t
+                            k += 1
+            if len(inh_place):
+                kept = 0
+                for j in range(k):
+                    t = enabled[j]
+                    ok = True
+                    for a in range(inh_ptr[t], inh_ptr[t + 1]):
+                        if marking[inh_place[a]] >= inh_weight[a]:
+                            ok = False
+                            break
+                    if ok:
+                        enabled[kept] = t
+                        kept += 1
+                k = kept
+            if use_priority and k > 1:
+                top = priority[enabled[0]]
+                for j in range(1, k):
+                    top = max(top, priority[enabled[j]])
+                kept = 0
+                for j in range(k):
+                    if priority[enabled[j]] == top:
+                        enabled[kept] = enabled[j]
+                        kept += 1
+                k = kept
+            for j in range(1, k):  # ascending transition order, as the dense rule gives
+                t = enabled[j]
+                m = j - 1
+                while m >= 0 and enabled[m] > t:
+                    enabled[m + 1] = enabled[m]
+                    m -= 1
+                enabled[m + 1] = t
+            if count + n_cand + k > room or n_cand + k > capacity_c:
+                if i == first:
+                    status = ROOM
+                break
+            overflow = False
+            for j in range(k):
+                t = enabled[j]
+                for a in range(rise_ptr[t], rise_ptr[t + 1]):
+                    p = rise_place[a]
+                    if marking[p] + rise_amount[a] > np.int64(capacity[p]):
+                        needed[p] = True
+                        overflow = True
+            if overflow:
+                if i == first:
+                    status = OVERFLOW
+                break
+            for j in range(k):
+                t = enabled[j]
+                for w in range(n_words):
+                    cand_keys[n_cand, w] = keys[i, w] + delta[t, w]
+                h = np.uint64(0)
+                for w in range(n_words):
+                    h = _mix(h, cand_keys[n_cand, w])
+                cand_hash[n_cand] = h
+                cand_state[n_cand] = i
+                cand_t[n_cand] = t
+                fired[t] = True
+                n_cand += 1
+            for p in range(n_places):
+                if marking[p] > place_max[p]:
+                    place_max[p] = marking[p]
+            if total > max_sum:
+                max_sum = total
+            degree[rows] = k
+            rows += 1
+            i += 1
+        if n_cand == 0:
+            continue
+        # pass 2: partitions by the top bits of the hash (one table region each)
+        source_keys, source_hash, order = cand_keys, cand_hash, part_edge
+        if part_bits > 0 and n_cand > (4 << part_bits):
+            counts[:] = 0
+            down = np.uint64(64 - part_bits)
+            for e in range(n_cand):
+                counts[np.int64(cand_hash[e] >> down) + 1] += 1
+            for g in range(1 << part_bits):
+                counts[g + 1] += counts[g]
+            for e in range(n_cand):
+                g = np.int64(cand_hash[e] >> down)
+                position = counts[g]
+                counts[g] = position + 1
+                part_edge[position] = e
+                part_hash[position] = cand_hash[e]
+                for w in range(n_words):
+                    part_keys[position, w] = cand_keys[e, w]
+            source_keys, source_hash = part_keys, part_hash
+        else:
+            for e in range(n_cand):
+                part_edge[e] = e
+        # pass 3: probe, region by region
+        first_new = count
+        count = _probe(keys, count, table, table_bits, ids, source_keys, source_hash, order, n_cand,
+                       cand_state, cand_t, parent, via, successors, n_succ, record, born_edge, born_slot)
+        _renumber(keys, first_new, count, table, ids, parent, via, successors, n_succ, n_cand, record,
+                  born_edge, born_slot, rank, part_keys)
+        if record:
+            n_succ += n_cand
+    cursor[NEXT], cursor[COUNT] = i, count
+    cursor[LEVEL_END], cursor[N_LEVELS] = level_end, n_levels
+    cursor[ROWS], cursor[N_SUCC], cursor[MAX_SUM] = rows, n_succ, max_sum
+    return status
