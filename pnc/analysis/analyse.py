@@ -28,7 +28,7 @@ from pnc.analysis.invariants import conservativeness, p_invariants, structural_b
 from pnc.model import Arc, Model, Module, Transition
 from pnc.model.interface import flows, input_places
 from pnc.model.net import Net, net_of
-from pnc.analysis import engines
+from pnc.analysis import composition, engines
 from pnc.analysis.progress import progress_for
 from pnc.analysis.properties import answer_properties, check_after, timed_answer
 from pnc.analysis.reachability import StateSpace, explore
@@ -492,8 +492,43 @@ def analyse_model(model: Model, *, module: str | None = None, max_states: int = 
     results = [analyse_scope("module", *close_module(model, m), **options,
                              properties=[p for p in model.properties if p.module == m.name]) for m in chosen]
     if module is None:
-        results.append(analyse_scope("model", *close_model(model), **options, properties=model.properties))
+        closed = close_model(model)
+        composed = analyse_scope("model", *closed, **options, properties=model.properties)
+        if not composed.complete and composed.stop_reason != "unbounded" and len(model.modules) > 1:
+            composed = _with_composition(composed, model, closed[0], options)
+        results.append(composed)
     return Report(__version__, model.name, tuple(results))
+
+
+COMPOSITION_SECONDS = 10.0  # per module
+
+
+def _with_composition(result: ScopeResult, model: Model, closed: Model, options: dict) -> ScopeResult:
+    """Bounds and dead transitions of an unfinished composed model from its
+    modules explored alone (pnc.analysis.composition: sound, never exact)."""
+    net = skeleton(closed, options["priorities"])
+    groups = {m.name: frozenset(t.name for t in m.transitions) for m in model.modules}
+    budget = engines.Budget(options["max_states"], options["max_memory_mib"], COMPOSITION_SECONDS)
+    projections = composition.project_modules(net, groups, budget, options["engine"])
+    bounds, source, dead = composition.combined(projections)
+    tighter = {p: b for p, b in bounds.items()
+               if not isinstance(result.bounds.get(p), int) or b < result.bounds[p]}
+    if not tighter and not dead:
+        return result
+    merged = [tighter.get(p, result.bounds.get(p)) for p in net.places]
+    facts = _bounds_facts(net, merged)
+    reasons = dict(result.bound_reasons or {})
+    reasons.update({p: f"module {source[p]} alone, its shared places free (composition)" for p in tighter})
+    known_dead = sorted(set(result.dead_transitions or ()) | set(dead))
+    facts.update(bound_reasons=reasons, composition={
+        "rule": "free-environment projection",
+        "bounds": sorted(tighter), "dead_transitions": dead,
+        "modules": {m.module: {"places": len(m.places), "complete": m.complete, "states": m.states,
+                               "engine": m.engine, "used": m.complete and not m.inhibitors}
+                    for m in projections}})
+    if dead:
+        facts.update(dead_transitions=known_dead, live=False)
+    return replace(result, **facts)
 
 
 def proven_bounds(model: Model, max_states: int = 100_000) -> dict[str, int | None]:

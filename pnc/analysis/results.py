@@ -71,6 +71,7 @@ class ScopeResult:
     reduction: str | None = None    # the reduction behind the verdicts (POR), None: the full state space
     quiescent_states: int | None = None  # markings where only the environment can move, inputs empty
     quiescent_witness: dict | None = None  # {"marking", "trace"} of the first one found
+    composition: dict | None = None  # verdicts from the modules alone (pnc.analysis.composition), when used
 
     @property
     def over_approximated(self) -> list[str]:

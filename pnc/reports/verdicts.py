@@ -100,6 +100,9 @@ def _scope_text(r: ScopeResult) -> list[str]:
         for name, span in zip(dead.trace, dead.trace_spans):
             lines.append(f"        {name}  ({span})")
     lines.append(f"  dead transitions: {names_text(r.dead_transitions)}{_holds_for(r, 'dead_transitions')}")
+    if r.composition:
+        lines.append(f"  from the modules alone ({r.composition['rule']}, docs/analysis.md): bounds of "
+                     f"{names_text(r.composition['bounds'])}; dead: {names_text(r.composition['dead_transitions'])}")
     live_note = "" if r.live is None or r.live or r.live_transitions is None else \
         f" ({len(r.live_transitions)} of the transitions are live)"
     lines.append(f"  live (L4, every transition): {_verdict(r.live)}{live_note}")
