@@ -167,7 +167,10 @@ def targets(naive_seconds: float) -> str:
     """Issue 10's targets measured in one run, as ratios."""
     import tempfile
 
+    from pnc.analysis.engines import Budget, explore as explore_with
+
     lines = ["| target | pnc | baseline | ratio | goal |", "| --- | --- | --- | ---: | --- |"]
+    naive_rates = {}
     for name in ("ResAllocation-PT-R003C010", "Kanban-PT-00005", "NeoElection-PT-3"):
         net = net_of(read_pnml(MCC / f"{name}.pnml"))
         best = None
@@ -177,10 +180,19 @@ def targets(naive_seconds: float) -> str:
             best = min(best or 1e9, time.perf_counter() - start)
         ours = space.n_states / best
         naive = naive_bfs(net, naive_seconds)
+        naive_rates[name] = naive["rate"]
         done = "complete" if naive["complete"] else f"{naive['states']:,} states in {naive['seconds']:.0f} s"
         lines.append(f"| exploration, {name} | {best:.2f} s, {ours / 1e6:.2f} M states/s, "
                      f"{space.bytes_per_state():.1f} B/state beyond the marking | naive BFS {naive['rate']:,.0f} "
                      f"states/s ({done}) | {ours / naive['rate']:.0f}x | >= 60x, <= 32 B/state |")
+    net = net_of(read_pnml(MCC / "NeoElection-PT-3.pnml"))
+    explore_with(net, Budget(max_states=1000), "por")  # the compiled search is loaded outside the timing
+    reduced = explore_with(net, Budget(max_states=100_000, seconds=120), "por", max_deadlocks=1)
+    rate = reduced.explored / reduced.seconds
+    lines.append(f"| partial-order reduction (stubborn sets), NeoElection-PT-3, first {reduced.explored:,} states "
+                 f"of the reduced graph | {reduced.seconds:.2f} s, {rate:,.0f} states/s | naive BFS "
+                 f"{naive_rates['NeoElection-PT-3']:,.0f} states/s (full graph) | "
+                 f"{rate / naive_rates['NeoElection-PT-3']:.1f}x | none |")
     with tempfile.TemporaryDirectory() as folder:
         folder = Path(folder)
         res = MCC / "ResAllocation-PT-R003C010.pnml"

@@ -9,11 +9,11 @@ import json
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from test_engines import nets
 
 from pnc.analysis.composition import combined, project_modules, projection_net
 from pnc.analysis.engines import Budget, explore
 from pnc.cli import main
-from test_engines import nets
 
 BUDGET = Budget(max_states=3000, seconds=60)
 

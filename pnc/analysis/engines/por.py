@@ -34,7 +34,6 @@ engine refuses nets that use them.
 from __future__ import annotations
 
 import time
-from collections import deque
 
 import numpy as np
 
@@ -53,71 +52,39 @@ VISIBLE_REDUCTION = "stubborn sets (visible predicate, ignoring proviso)"
 SEEDS = 6  # enabled transitions tried as the start of a set; the smallest set wins
 
 
+def _csr(rows: list[list[int]]) -> tuple[np.ndarray, np.ndarray]:
+    ptr = np.zeros(len(rows) + 1, np.int64)
+    ptr[1:] = np.cumsum([len(r) for r in rows])
+    return ptr, np.array([x for r in rows for x in r], np.int64)
+
+
 class _Structure:
-    """The net's dependency lists, in Python lists for the per-state closure."""
+    """The net's dependency lists as CSR arrays, for the compiled search
+    (pnc.analysis.engines.stubborn); the enabling index is the explicit
+    explorer's (each transition under its rarest input place)."""
 
     def __init__(self, net: Net):
-        self.net = net
-        n_t = len(net.transitions)
+        from pnc.analysis.reachability import _csr as csr_of
+        from pnc.analysis.reachability import _KernelNet
+
         pre, inhibit, change = net.pre, net.inhibit, net.post - net.pre
-        self.inputs = [[(int(p), int(pre[t, p])) for p in np.flatnonzero(pre[t])] for t in range(n_t)]
-        self.inhibitors = [[(int(p), int(inhibit[t, p])) for p in np.flatnonzero(inhibit[t])] for t in range(n_t)]
-        self.raisers = [list(map(int, np.flatnonzero(change[:, p] > 0))) for p in range(len(net.places))]
-        self.lowerers = [list(map(int, np.flatnonzero(change[:, p] < 0))) for p in range(len(net.places))]
         lowers, raises = change < 0, change > 0
         reads, inhibited = pre > 0, inhibit > 0
         # can t disable u?  t lowers a place u reads, or raises a place inhibiting u
-        disables = (lowers.astype(np.int64) @ reads.T.astype(np.int64) > 0) \
-            | (raises.astype(np.int64) @ inhibited.T.astype(np.int64) > 0)
+        # (products of 0/1 matrices in floats: BLAS, exact for these counts; integer products are not BLAS)
+        disables = (lowers.astype(np.float64) @ reads.T.astype(np.float64) > 0) \
+            | (raises.astype(np.float64) @ inhibited.T.astype(np.float64) > 0)
         both = disables | disables.T
         np.fill_diagonal(both, False)
-        self.conflicts = [list(map(int, np.flatnonzero(both[t]))) for t in range(n_t)]
+        k = _KernelNet.of(net)
+        self.arrays = (k.by_place_ptr, k.by_place_t, k.no_input_t, k.in_ptr, k.in_place, k.in_weight,
+                       k.inh_ptr, k.inh_place, k.inh_weight, *csr_of(change != 0, change),
+                       *_csr([list(np.flatnonzero(both[t])) for t in range(len(net.transitions))]),
+                       *_csr([list(np.flatnonzero(raises[:, p])) for p in range(len(net.places))]),
+                       *_csr([list(np.flatnonzero(lowers[:, p])) for p in range(len(net.places))]))
 
-    def stubborn(self, marking, enabled: list[int], visible: set[int] | None) -> list[int]:
-        """The enabled members of a stubborn set (the smallest of a few seeds)."""
-        best = None
-        enabled_set = set(enabled)
-        for seed in enabled[:SEEDS]:
-            members = self._closure(marking, seed, visible, enabled_set)
-            if best is None or len(members) < len(best):
-                best = members
-            if len(best) == 1:
-                break
-        return sorted(best)
 
-    def _closure(self, marking, seed: int, visible: set[int] | None, enabled: set[int]) -> set[int]:
-        """The enabled members of the closure of {seed}; stops as soon as it
-        holds every enabled transition (nothing left to reduce)."""
-        chosen, work = {seed}, [seed]
-        members = {seed}
-        added_visible = False
-        while work:
-            t = work.pop()
-            if t in enabled:
-                more = self.conflicts[t]
-                if visible is not None and not added_visible and t in visible:
-                    added_visible = True
-                    more = list(more) + list(visible)
-            else:
-                more = self._scapegoat(marking, t)
-            for u in more:
-                if u not in chosen:
-                    chosen.add(u)
-                    work.append(u)
-                    if u in enabled:
-                        members.add(u)
-                        if len(members) == len(enabled):
-                            return members
-        return members
-
-    def _enabled(self, marking, t: int) -> bool:
-        return all(marking[p] >= w for p, w in self.inputs[t]) and \
-            all(marking[p] < w for p, w in self.inhibitors[t])
-
-    def _scapegoat(self, marking, t: int) -> list[int]:
-        options = [self.raisers[p] for p, w in self.inputs[t] if marking[p] < w]
-        options += [self.lowerers[p] for p, w in self.inhibitors[t] if marking[p] >= w]
-        return min(options, key=len)
+_DTYPES = (np.int8, np.int16, np.int32, np.int64)
 
 
 def _visible(net: Net, predicate) -> set[int]:
@@ -140,84 +107,99 @@ def _check(net: Net) -> None:
 
 def _reduced_bfs(net: Net, budget: Budget, visible: set[int] | None, goal=None, max_deadlocks: int = 10,
                  progress=None):
-    """Breadth-first search of the reduced graph: (ids, parent, via, dead, found, stop)."""
+    """Breadth-first search of the reduced graph: (count, parent, via, dead,
+    found, stop, seconds, n_dead).  `goal((n, P) markings) -> (n,) bool`
+    sees each state before it is expanded."""
+    from pnc.analysis.engines import stubborn
+
     _check(net)
     structure = _Structure(net)
     started = time.perf_counter()
-    start = tuple(int(v) for v in net.m0)
-    index = {start: 0}
-    parent, via, markings = [-1], [-1], [start]
-    dead, found, stop = [], None, None
-    queue = deque([0])
-    while queue:
-        state = queue.popleft()
-        marking = markings[state]
-        if goal is not None and goal(marking):
-            found = state
-            stop = "found"
+    n_t, n_p = len(net.transitions), len(net.places)
+    dtype = next(d for d in _DTYPES if int(net.m0.max(initial=0)) <= np.iinfo(d).max // 2)
+    markings = np.zeros((1024, n_p), dtype)
+    markings[0] = net.m0
+    parent, via = np.full(1024, -1, np.int64), np.full(1024, -1, np.int64)
+    table_bits = 12
+    table = np.zeros(1 << table_bits, np.uint64)
+    stubborn.rehash(markings, 1, table, table_bits)
+    cursor = np.array([0, 1, 0], np.int64)
+    dead = np.zeros(max(1, max_deadlocks), np.int64)
+    watched = np.zeros(n_t, bool)
+    if visible is not None:
+        watched[sorted(visible)] = True
+    batch = max(256, (1 << 20) // max(1, n_p + n_t))
+    found, stop = None, None
+    while stop is None:
+        first, count = int(cursor[stubborn.NEXT]), int(cursor[stubborn.COUNT])
+        if first >= count:
             break
-        row = np.asarray(marking)
-        enabled = np.flatnonzero((row >= net.pre).all(axis=1)
-                                 & ~((net.inhibit > 0) & (row >= net.inhibit)).any(axis=1)).tolist()
-        if not enabled:
-            dead.append(state)
-            continue
-        fire = structure.stubborn(marking, enabled, visible)
-        successors = [_fire(marking, net, t) for t in fire]
-        if visible is not None and len(fire) < len(enabled) and any(s in index for s in successors):
-            fire, successors = enabled, [_fire(marking, net, t) for t in enabled]  # the ignoring proviso
-        for t, successor in zip(fire, successors):
-            if successor not in index:
-                index[successor] = len(markings)
-                markings.append(successor)
-                parent.append(state)
-                via.append(t)
-                queue.append(index[successor])
-        if len(markings) >= budget.max_states:
+        last = -1
+        if goal is not None:
+            last = min(count, first + batch)
+            hits = np.flatnonzero(goal(markings[first:last]))
+            if len(hits):
+                found, stop = first + int(hits[0]), "found"
+                break
+        room = min(len(markings), len(table) // 2, budget.max_states + n_t - 1)
+        status = stubborn.search(markings, table, table_bits, cursor, last, batch, room, dead, parent, via,
+                                 SEEDS, watched, visible is not None, *structure.arrays, np.iinfo(dtype).max)
+        count = int(cursor[stubborn.COUNT])
+        if status == stubborn.OVERFLOW:
+            dtype = _DTYPES[_DTYPES.index(dtype) + 1]
+            markings = markings.astype(dtype)
+        elif status == stubborn.ROOM and count < budget.max_states:
+            if count + n_t > len(markings):
+                size = 2 * len(markings)
+                markings = np.concatenate([markings, np.zeros_like(markings)])
+                parent, via = (np.concatenate([a, np.full(size - len(a), -1, np.int64)]) for a in (parent, via))
+            if count + n_t > len(table) // 2:
+                table_bits += 1
+                table = np.zeros(1 << table_bits, np.uint64)
+                stubborn.rehash(markings, count, table, table_bits)
+        if count >= budget.max_states:
             stop = "max-states"
-            break
-        if budget.seconds is not None and len(markings) % 1024 == 0 \
-                and time.perf_counter() - started > budget.seconds:
+        elif budget.seconds is not None and time.perf_counter() - started > budget.seconds:
             stop = "time"
-            break
-        if progress is not None and len(markings) % 65536 == 0:
-            progress(dict(engine="por", phase="explore", states=len(markings), level=None,
-                          frontier=len(queue), max_states=budget.max_states))
-    return markings, parent, via, dead, found, stop, time.perf_counter() - started
-
-
-def _fire(marking, net: Net, t: int) -> tuple:
-    return tuple(int(v) for v in np.asarray(marking) - net.pre[t] + net.post[t])
+        elif markings[:count].nbytes + table.nbytes + 16 * count > (budget.max_memory_mib << 20):
+            stop = "memory"
+        if progress is not None:
+            progress(dict(engine="por", phase="explore", states=count, level=None,
+                          frontier=count - int(cursor[stubborn.NEXT]), max_states=budget.max_states))
+    count, n_dead = int(cursor[stubborn.COUNT]), int(cursor[stubborn.N_DEAD])
+    return (count, parent, via, dead[:min(n_dead, len(dead))].tolist(), found, stop,
+            time.perf_counter() - started, n_dead)
 
 
 def _path(parent, via, state: int) -> list[int]:
     steps = []
     while parent[state] >= 0:
-        steps.append(via[state])
-        state = parent[state]
+        steps.append(int(via[state]))
+        state = int(parent[state])
     return steps[::-1]
 
 
 def explore(net: Net, budget: Budget, *, max_deadlocks: int = 10, progress=None) -> Exploration:
-    markings, parent, via, dead, _, stop, seconds = _reduced_bfs(net, budget, None, progress=progress)
+    count, parent, via, dead, _, stop, seconds, n_dead = _reduced_bfs(net, budget, None, None, max_deadlocks,
+                                                                       progress)
     deadlocks = tuple(witness(net, _path(parent, via, s)) for s in dead[:max_deadlocks])
     complete = stop is None
-    deadlock_free = False if dead else (True if complete else None)
-    return Exploration("por", REDUCTION, complete, stop, len(markings), deadlock_free=deadlock_free,
+    deadlock_free = False if n_dead else (True if complete else None)
+    return Exploration("por", REDUCTION, complete, stop, count, deadlock_free=deadlock_free,
                        deadlocks=deadlocks, seconds=seconds,
-                       notes=(f"reduced graph: {len(markings):,} states",))
+                       notes=(f"reduced graph: {count:,} states",))
 
 
 def search(net: Net, predicate, budget: Budget, *, progress=None) -> SearchResult:
     visible = _visible(net, predicate)
 
-    def goal(marking) -> bool:
-        return bool(np.asarray(predicate.evaluate(MarkingView(net, np.array([marking], np.int64))))[0])
+    def goal(markings: np.ndarray) -> np.ndarray:
+        return np.asarray(predicate.evaluate(MarkingView(net, markings.astype(np.int64))), bool)
 
-    markings, parent, via, _, found, stop, seconds = _reduced_bfs(net, budget, visible, goal, progress=progress)
+    count, parent, via, _, found, stop, seconds, _ = _reduced_bfs(net, budget, visible, goal, 0, progress)
     if found is not None:
         return SearchResult(True, witness(net, _path(parent, via, found)), "por", VISIBLE_REDUCTION,
-                            len(markings), False, "found", seconds)
+                            count, False, "found", seconds)
     if stop is None:
-        return SearchResult(False, None, "por", VISIBLE_REDUCTION, len(markings), True, None, seconds)
-    return SearchResult(None, None, "por", VISIBLE_REDUCTION, len(markings), False, stop, seconds)
+        return SearchResult(False, None, "por", VISIBLE_REDUCTION, count, True, None, seconds)
+    return SearchResult(None, None, "por", VISIBLE_REDUCTION, count, False, stop, seconds)

@@ -1,0 +1,253 @@
+"""The reduced breadth-first search of the partial-order engine, compiled
+(numba): per marking, the enabled transitions, a stubborn set among them
+(pnc.analysis.engines.por states the rules), the ignoring proviso, and the
+visited-state table.
+
+Markings are stored unpacked, one row of `markings` per state (the BFS
+queue, numbered in insertion order); a table slot is one uint64, 32 bits
+of the marking's hash above its state id + 1 (0 is empty).  Everything the
+caller must do between calls (grow the arrays, test the goal, check the
+budget, report progress) is returned as a status.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from pnc.analysis.kernel import LOW32, _mix
+
+# statuses of `search`
+DONE, ROOM, OVERFLOW = 0, 1, 2
+# cursor fields (one int64 array, updated in place)
+NEXT, COUNT, N_DEAD = range(3)
+
+
+@njit(cache=True)
+def _hash(row):
+    """FNV-style over the counts, then splitmix's finaliser."""
+    h = np.uint64(0xCBF29CE484222325)
+    for p in range(len(row)):
+        h = (h ^ np.uint64(row[p])) * np.uint64(0x100000001B3)
+    return _mix(np.uint64(0), h)
+
+
+@njit(cache=True)
+def _find(markings, table, table_bits, row, h) -> int:
+    """The state id of `row`, or -(slot + 1) of the empty slot where it goes."""
+    mask = np.int64(len(table) - 1)
+    slot = np.int64(h >> np.uint64(64 - table_bits))
+    tag = h << np.uint64(32)
+    while True:
+        entry = table[slot]
+        if entry == 0:
+            return -(slot + 1)
+        if (entry & ~LOW32) == tag:
+            other = np.int64(entry & LOW32) - 1
+            same = True
+            for p in range(len(row)):
+                if markings[other, p] != row[p]:
+                    same = False
+                    break
+            if same:
+                return other
+        slot = (slot + 1) & mask
+
+
+@njit(cache=True)
+def rehash(markings, count, table, table_bits) -> None:
+    """Fill `table` (empty) with the states 0..count-1."""
+    for i in range(count):
+        h = _hash(markings[i])
+        found = _find(markings, table, table_bits, markings[i], h)
+        table[-found - 1] = (h << np.uint64(32)) | np.uint64(i + 1)
+
+
+@njit(cache=True)
+def _enabled(marking, t, in_ptr, in_place, in_weight, inh_ptr, inh_place, inh_weight) -> bool:
+    for a in range(in_ptr[t], in_ptr[t + 1]):
+        if marking[in_place[a]] < in_weight[a]:
+            return False
+    for a in range(inh_ptr[t], inh_ptr[t + 1]):
+        if marking[inh_place[a]] >= inh_weight[a]:
+            return False
+    return True
+
+
+@njit(cache=True)
+def _successor(marking, t, successor, change_ptr, change_place, change) -> None:
+    successor[:] = marking
+    for a in range(change_ptr[t], change_ptr[t + 1]):
+        successor[change_place[a]] += change[a]
+
+
+@njit(cache=True)
+def _closure(marking, seed, is_enabled, n_enabled, visible, use_visible, chosen, work, members,
+             in_ptr, in_place, in_weight, inh_ptr, inh_place, inh_weight,
+             conflict_ptr, conflict_t, raise_ptr, raise_t, lower_ptr, lower_t) -> int:
+    """The enabled members of the closure of {seed} into `members`; returns
+    their number (stops early once every enabled transition is in).
+    `chosen` is all False on entry and on return."""
+    n_work, n_members = 1, 1
+    work[0] = seed
+    chosen[seed] = True
+    members[0] = seed
+    order = work  # `work` is also the list of chosen transitions, in order
+    added_visible = False
+    top = 0
+    while top < n_work and n_members < n_enabled:
+        t = order[top]
+        top += 1
+        if is_enabled[t]:
+            for j in range(conflict_ptr[t], conflict_ptr[t + 1]):
+                u = conflict_t[j]
+                if not chosen[u]:
+                    chosen[u] = True
+                    order[n_work] = u
+                    n_work += 1
+                    if is_enabled[u]:
+                        members[n_members] = u
+                        n_members += 1
+            if use_visible and not added_visible and visible[t]:
+                added_visible = True
+                for u in range(len(visible)):
+                    if visible[u] and not chosen[u]:
+                        chosen[u] = True
+                        order[n_work] = u
+                        n_work += 1
+                        if is_enabled[u]:
+                            members[n_members] = u
+                            n_members += 1
+        else:  # a scapegoat: the smallest set of transitions that could enable t
+            best_ptr, best_len, best_raise = -1, 1 << 62, True
+            for a in range(in_ptr[t], in_ptr[t + 1]):
+                p = in_place[a]
+                if marking[p] < in_weight[a] and raise_ptr[p + 1] - raise_ptr[p] < best_len:
+                    best_ptr, best_len, best_raise = p, raise_ptr[p + 1] - raise_ptr[p], True
+            for a in range(inh_ptr[t], inh_ptr[t + 1]):
+                p = inh_place[a]
+                if marking[p] >= inh_weight[a] and lower_ptr[p + 1] - lower_ptr[p] < best_len:
+                    best_ptr, best_len, best_raise = p, lower_ptr[p + 1] - lower_ptr[p], False
+            if best_ptr >= 0:
+                start = raise_ptr[best_ptr] if best_raise else lower_ptr[best_ptr]
+                for j in range(start, start + best_len):
+                    u = raise_t[j] if best_raise else lower_t[j]
+                    if not chosen[u]:
+                        chosen[u] = True
+                        order[n_work] = u
+                        n_work += 1
+                        if is_enabled[u]:
+                            members[n_members] = u
+                            n_members += 1
+    for j in range(n_work):
+        chosen[order[j]] = False
+    return n_members
+
+
+@njit(cache=True)
+def search(markings, table, table_bits, cursor, last, max_rows, room, dead, parent, via, seeds,
+           visible, use_visible, by_place_ptr, by_place_t, no_input_t,
+           in_ptr, in_place, in_weight, inh_ptr, inh_place, inh_weight, change_ptr, change_place, change,
+           conflict_ptr, conflict_t, raise_ptr, raise_t, lower_ptr, lower_t, limit) -> int:
+    """Expand states cursor[NEXT] .. last-1 of the reduced graph (with
+    `last` < 0: while unexpanded states exist), at most `max_rows`.  Stops
+    with ROOM before a state whose successors might not fit in `room`
+    states, with OVERFLOW before a successor that would exceed `limit`
+    tokens in a place (the markings' dtype)."""
+    n_t, n_p = len(in_ptr) - 1, markings.shape[1]
+    is_enabled = np.zeros(n_t, np.bool_)
+    enabled = np.zeros(n_t, np.int64)
+    chosen = np.zeros(n_t, np.bool_)
+    work = np.zeros(n_t + 1, np.int64)
+    members = np.zeros(n_t, np.int64)
+    best = np.zeros(n_t, np.int64)
+    fire = np.zeros(n_t, np.int64)
+    successor = np.zeros(n_p, markings.dtype)
+    i, count, n_dead = cursor[NEXT], cursor[COUNT], cursor[N_DEAD]
+    stop_at = i + max_rows
+    status = DONE
+    while i < (count if last < 0 else last) and i < stop_at:
+        if count + n_t > room:
+            status = ROOM
+            break
+        marking = markings[i]
+        k = 0
+        for j in range(len(no_input_t)):
+            t = no_input_t[j]
+            if _enabled(marking, t, in_ptr, in_place, in_weight, inh_ptr, inh_place, inh_weight):
+                enabled[k] = t
+                k += 1
+        for p in range(n_p):
+            if marking[p] > 0:
+                for j in range(by_place_ptr[p], by_place_ptr[p + 1]):
+                    t = by_place_t[j]
+                    if _enabled(marking, t, in_ptr, in_place, in_weight, inh_ptr, inh_place, inh_weight):
+                        enabled[k] = t
+                        k += 1
+        for j in range(1, k):  # ascending transition order: the seeds are the first enabled
+            t = enabled[j]
+            m = j - 1
+            while m >= 0 and enabled[m] > t:
+                enabled[m + 1] = enabled[m]
+                m -= 1
+            enabled[m + 1] = t
+        for j in range(k):
+            is_enabled[enabled[j]] = True
+        if k == 0:
+            if n_dead < len(dead):
+                dead[n_dead] = i
+            n_dead += 1
+            i += 1
+            continue
+        n_best = k + 1
+        for s in range(min(seeds, k)):
+            n = _closure(marking, enabled[s], is_enabled, k, visible, use_visible, chosen, work, members,
+                         in_ptr, in_place, in_weight, inh_ptr, inh_place, inh_weight,
+                         conflict_ptr, conflict_t, raise_ptr, raise_t, lower_ptr, lower_t)
+            if n < n_best:
+                n_best = n
+                best[:n] = members[:n]
+            if n_best == 1:
+                break
+        if n_best >= k:
+            n_fire = k
+            fire[:k] = enabled[:k]
+        else:
+            n_fire = n_best
+            fire[:n_fire] = np.sort(best[:n_fire])
+        overflow = False
+        for j in range(n_fire):
+            for a in range(change_ptr[fire[j]], change_ptr[fire[j] + 1]):
+                if marking[change_place[a]] + change[a] > limit:
+                    overflow = True
+        if use_visible and n_fire < k:  # the ignoring proviso: a visited successor expands everything
+            for j in range(n_fire):
+                _successor(marking, fire[j], successor, change_ptr, change_place, change)
+                if _find(markings, table, table_bits, successor, _hash(successor)) >= 0:
+                    n_fire = k
+                    fire[:k] = enabled[:k]
+                    break
+            if n_fire == k:
+                for j in range(k):
+                    for a in range(change_ptr[fire[j]], change_ptr[fire[j] + 1]):
+                        if marking[change_place[a]] + change[a] > limit:
+                            overflow = True
+        for j in range(k):
+            is_enabled[enabled[j]] = False
+        if overflow:
+            status = OVERFLOW
+            break
+        for j in range(n_fire):
+            t = fire[j]
+            _successor(marking, t, successor, change_ptr, change_place, change)
+            h = _hash(successor)
+            found = _find(markings, table, table_bits, successor, h)
+            if found < 0:
+                markings[count] = successor
+                table[-found - 1] = (h << np.uint64(32)) | np.uint64(count + 1)
+                parent[count] = i
+                via[count] = t
+                count += 1
+        i += 1
+    cursor[NEXT], cursor[COUNT], cursor[N_DEAD] = i, count, n_dead
+    return status
