@@ -127,7 +127,7 @@ def test_decision_diagrams_match_the_oracle_beyond_explicit_reach(path):
 
 
 def test_the_large_nets_are_there():
-    assert len(LARGE) == 7 and all(p.stem in INDEX for p in LARGE)
+    assert len(LARGE) == 11 and all(p.stem in INDEX for p in LARGE)
 
 
 # The four of them the symbolic engine answers fastest (bench/properties.py --large runs all seven).

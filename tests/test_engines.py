@@ -17,8 +17,8 @@ BUDGET = Budget(max_states=3000, seconds=60)
 
 
 @st.composite
-def nets(draw, max_places=5, max_transitions=5, max_weight=2, inhibitors=True):
-    """Random P/T nets (inhibitor arcs, no priorities: POR and symbolic do not encode the filter)."""
+def nets(draw, max_places=5, max_transitions=5, max_weight=2, inhibitors=True, priorities=False):
+    """Random P/T nets (inhibitor arcs; priorities, the classical filter, only when asked: POR refuses them)."""
     n_p = draw(st.integers(1, max_places))
     n_t = draw(st.integers(1, max_transitions))
     row = st.lists(st.integers(0, max_weight), min_size=n_p, max_size=n_p)
@@ -28,8 +28,9 @@ def nets(draw, max_places=5, max_transitions=5, max_weight=2, inhibitors=True):
                                                               min_size=n_t, max_size=n_t)))
     inhibit = inhibit if inhibitors and draw(st.booleans()) else np.zeros_like(inhibit)
     m0 = np.array(draw(st.lists(st.integers(0, 3), min_size=n_p, max_size=n_p)))
+    priority = np.array(draw(st.lists(st.integers(0, 2), min_size=n_t, max_size=n_t))) if priorities else None
     return Net.build("random", [f"p{i}" for i in range(n_p)], [f"t{i}" for i in range(n_t)],
-                     pre, post, inhibit, None, m0)
+                     pre, post, inhibit, priority, m0)
 
 
 def _dead(net: Net, marking_dict) -> bool:
@@ -45,6 +46,16 @@ def _replays_to(net: Net, found) -> None:
 @settings(max_examples=60, deadline=None)
 @given(nets())
 def test_symbolic_equals_explicit(net):
+    _symbolic_is_explicit(net)
+
+
+@settings(max_examples=40, deadline=None)
+@given(nets(priorities=True))
+def test_symbolic_equals_explicit_under_the_priority_filter(net):
+    _symbolic_is_explicit(net)
+
+
+def _symbolic_is_explicit(net):
     reference = explore(net, BUDGET, "explicit")
     if not reference.complete:
         return  # unbounded or too big for the reference: nothing to compare

@@ -6,7 +6,7 @@
 
 Engines (docs/analysis.md says what each proves):
 
-    explicit   the full reachability graph, numpy-vectorised BFS (exact, shortest witnesses)
+    explicit   the full reachability graph, a compiled BFS (exact, shortest witnesses)
     por        stubborn-set partial-order reduction (deadlocks; predicates made visible)
     symbolic   binary decision diagrams (oxidd): exact counts, bounds, deadlocks, liveness
     auto       explicit on a probe (AUTO_PROBE_STATES), then symbolic where that does not fit, then
@@ -68,17 +68,16 @@ def check_engine(engine: str) -> str:
     return engine
 
 
+def _por_applies(net: Net) -> bool:
+    """Stubborn sets do not commute under the classical priority filter
+    (pnc ignores priorities by default, see pnc.analysis.analyse.skeleton)."""
+    return not net.priority.any()
+
+
 def _left(budget: Budget, started: float) -> Budget:
     if budget.seconds is None:
         return budget
     return replace(budget, seconds=max(0.0, budget.seconds - (time.perf_counter() - started)))
-
-
-def _symbolic_applies(net: Net) -> bool:
-    """The symbolic engine encodes P/T nets with inhibitor arcs; the
-    classical priority filter is not encoded (pnc ignores priorities by
-    default, see pnc.analysis.analyse.skeleton)."""
-    return not net.priority.any()
 
 
 def explore(net: Net, budget: Budget | None = None, engine: str = "auto", *, liveness: bool = True,
@@ -100,9 +99,6 @@ def explore(net: Net, budget: Budget | None = None, engine: str = "auto", *, liv
     if engine == "symbolic":
         from pnc.analysis.engines import symbolic
 
-        if not _symbolic_applies(net):
-            raise error("the symbolic engine does not encode the classical priority filter; "
-                        "use --priorities ignored or another engine")
         return symbolic.explore(net, budget, progress=_callback(progress), seed_bounds=seed_bounds, **options)
     if engine == "por":
         from pnc.analysis.engines import por
@@ -121,21 +117,20 @@ def _auto(net: Net, budget: Budget, started: float, progress, seed_bounds, bound
     found = explicit.explore(net, probe, progress=progress, seed_bounds=seed_bounds, bounded=bounded, **options)
     if found.complete or found.stop_reason in ("unbounded", "time"):
         return found
-    if _symbolic_applies(net):
-        from pnc.analysis.engines import symbolic
+    from pnc.analysis.engines import symbolic
 
-        left = _left(budget, started)
-        symbolic_budget = left if left.seconds is not None else replace(left, seconds=AUTO_SYMBOLIC_SECONDS)
-        answer = symbolic.explore(net, symbolic_budget, progress=_callback(progress), seed_bounds=seed_bounds,
-                                  **options)
-        if answer.complete:
-            return answer
+    left = _left(budget, started)
+    symbolic_budget = left if left.seconds is not None else replace(left, seconds=AUTO_SYMBOLIC_SECONDS)
+    answer = symbolic.explore(net, symbolic_budget, progress=_callback(progress), seed_bounds=seed_bounds,
+                              **options)
+    if answer.complete:
+        return answer
     if budget.max_states > probe.max_states:
         found = explicit.explore(net, _left(budget, started), progress=progress, seed_bounds=seed_bounds,
                                  bounded=bounded, **options)
-        if found.complete or found.stop_reason == "unbounded" or not _symbolic_applies(net):
+        if found.complete or found.stop_reason == "unbounded" or not _por_applies(net):
             return found
-    elif not _symbolic_applies(net):
+    elif not _por_applies(net):
         return found
     return _then_por(net, found, budget, started, options["max_deadlocks"], progress)
 
@@ -168,7 +163,7 @@ def search(net: Net, predicate, budget: Budget | None = None, engine: str = "aut
         found = explicit.search(net, predicate, budget, progress=progress)
         if engine == "explicit" or found.found is not None:
             return found
-    if engine in ("auto", "symbolic") and hasattr(predicate, "symbolic") and _symbolic_applies(net):
+    if engine in ("auto", "symbolic") and hasattr(predicate, "symbolic"):
         from pnc.analysis.engines import symbolic
 
         found = symbolic.search(net, predicate, _left(budget, started), progress=_callback(progress))
@@ -176,6 +171,8 @@ def search(net: Net, predicate, budget: Budget | None = None, engine: str = "aut
             return found
     if engine == "symbolic":
         raise error("the symbolic engine needs the predicate's symbolic form")
+    if engine == "auto" and not _por_applies(net):
+        return found
     from pnc.analysis.engines import por
 
     reduced = por.search(net, predicate, _left(budget, started) if engine == "auto" else budget,
@@ -189,8 +186,6 @@ def search_all(net: Net, predicates, budget: Budget | None = None, *, progress=N
     observer hook)."""
     from pnc.analysis.engines import symbolic
 
-    if not _symbolic_applies(net):
-        raise error("the symbolic engine does not encode the classical priority filter")
     return symbolic.search_all(net, predicates, budget or Budget(), progress=_callback(progress))
 
 

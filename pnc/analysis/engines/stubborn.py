@@ -82,65 +82,53 @@ def _successor(marking, t, successor, change_ptr, change_place, change) -> None:
 
 
 @njit(cache=True)
-def _closure(marking, seed, is_enabled, n_enabled, visible, use_visible, chosen, work, members,
+def _closure(marking, seed, is_enabled, n_enabled, visible, visible_t, use_visible, chosen, work, members,
              in_ptr, in_place, in_weight, inh_ptr, inh_place, inh_weight,
              conflict_ptr, conflict_t, raise_ptr, raise_t, lower_ptr, lower_t) -> int:
     """The enabled members of the closure of {seed} into `members`; returns
     their number (stops early once every enabled transition is in).
+    `work` lists the chosen transitions in the order they were chosen;
     `chosen` is all False on entry and on return."""
-    n_work, n_members = 1, 1
     work[0] = seed
     chosen[seed] = True
     members[0] = seed
-    order = work  # `work` is also the list of chosen transitions, in order
-    added_visible = False
-    top = 0
+    n_work, n_members, top = 1, 1, 0
+    added_visible = not use_visible
     while top < n_work and n_members < n_enabled:
-        t = order[top]
+        t = work[top]
         top += 1
-        if is_enabled[t]:
-            for j in range(conflict_ptr[t], conflict_ptr[t + 1]):
-                u = conflict_t[j]
+        for step in range(2):  # what t brings: one or two lists of transitions
+            if is_enabled[t] and step == 0:  # every transition it can disable or be disabled by
+                source, a, b = conflict_t, conflict_ptr[t], conflict_ptr[t + 1]
+            elif is_enabled[t] and not added_visible and visible[t]:  # every visible one
+                added_visible = True
+                source, a, b = visible_t, 0, len(visible_t)
+            elif not is_enabled[t] and step == 0:  # a scapegoat: the fewest that could enable t
+                source, a, b = raise_t, 0, 0
+                best = 1 << 62
+                for arc in range(in_ptr[t], in_ptr[t + 1]):
+                    p = in_place[arc]
+                    if marking[p] < in_weight[arc] and raise_ptr[p + 1] - raise_ptr[p] < best:
+                        source, a, b = raise_t, raise_ptr[p], raise_ptr[p + 1]
+                        best = b - a
+                for arc in range(inh_ptr[t], inh_ptr[t + 1]):
+                    p = inh_place[arc]
+                    if marking[p] >= inh_weight[arc] and lower_ptr[p + 1] - lower_ptr[p] < best:
+                        source, a, b = lower_t, lower_ptr[p], lower_ptr[p + 1]
+                        best = b - a
+            else:
+                break
+            for j in range(a, b):
+                u = source[j]
                 if not chosen[u]:
                     chosen[u] = True
-                    order[n_work] = u
+                    work[n_work] = u
                     n_work += 1
                     if is_enabled[u]:
                         members[n_members] = u
                         n_members += 1
-            if use_visible and not added_visible and visible[t]:
-                added_visible = True
-                for u in range(len(visible)):
-                    if visible[u] and not chosen[u]:
-                        chosen[u] = True
-                        order[n_work] = u
-                        n_work += 1
-                        if is_enabled[u]:
-                            members[n_members] = u
-                            n_members += 1
-        else:  # a scapegoat: the smallest set of transitions that could enable t
-            best_ptr, best_len, best_raise = -1, 1 << 62, True
-            for a in range(in_ptr[t], in_ptr[t + 1]):
-                p = in_place[a]
-                if marking[p] < in_weight[a] and raise_ptr[p + 1] - raise_ptr[p] < best_len:
-                    best_ptr, best_len, best_raise = p, raise_ptr[p + 1] - raise_ptr[p], True
-            for a in range(inh_ptr[t], inh_ptr[t + 1]):
-                p = inh_place[a]
-                if marking[p] >= inh_weight[a] and lower_ptr[p + 1] - lower_ptr[p] < best_len:
-                    best_ptr, best_len, best_raise = p, lower_ptr[p + 1] - lower_ptr[p], False
-            if best_ptr >= 0:
-                start = raise_ptr[best_ptr] if best_raise else lower_ptr[best_ptr]
-                for j in range(start, start + best_len):
-                    u = raise_t[j] if best_raise else lower_t[j]
-                    if not chosen[u]:
-                        chosen[u] = True
-                        order[n_work] = u
-                        n_work += 1
-                        if is_enabled[u]:
-                            members[n_members] = u
-                            n_members += 1
     for j in range(n_work):
-        chosen[order[j]] = False
+        chosen[work[j]] = False
     return n_members
 
 
@@ -163,6 +151,7 @@ def search(markings, table, table_bits, cursor, last, max_rows, room, dead, pare
     best = np.zeros(n_t, np.int64)
     fire = np.zeros(n_t, np.int64)
     successor = np.zeros(n_p, markings.dtype)
+    visible_t = np.flatnonzero(visible)
     i, count, n_dead = cursor[NEXT], cursor[COUNT], cursor[N_DEAD]
     stop_at = i + max_rows
     status = DONE
@@ -201,7 +190,7 @@ def search(markings, table, table_bits, cursor, last, max_rows, room, dead, pare
             continue
         n_best = k + 1
         for s in range(min(seeds, k)):
-            n = _closure(marking, enabled[s], is_enabled, k, visible, use_visible, chosen, work, members,
+            n = _closure(marking, enabled[s], is_enabled, k, visible, visible_t, use_visible, chosen, work, members,
                          in_ptr, in_place, in_weight, inh_ptr, inh_place, inh_weight,
                          conflict_ptr, conflict_t, raise_ptr, raise_t, lower_ptr, lower_t)
             if n < n_best:

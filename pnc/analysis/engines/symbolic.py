@@ -101,6 +101,7 @@ class Encoding:
             k += int(self.bits[p])
         self.true, self.false = self.manager.true(), self.manager.false()
         self.capacity = (np.int64(1) << self.bits) - 1
+        self.structural = [self._enabling(t) for t in range(len(net.transitions))]
         self.transitions = [self._transition(t) for t in range(len(net.transitions))]
         # chaining order: deepest first, by the top-most variable a transition
         # touches (as saturation works bottom-up); measured on the composed
@@ -161,13 +162,22 @@ class Encoding:
             return self.false
         return below[0]
 
-    def _transition(self, t: int) -> _Transition:
-        net = self.net
-        enabled, overflow = self.true, self.false
+    def _enabling(self, t: int):
+        """En_t by tokens and inhibitor arcs alone."""
+        net, enabled = self.net, self.true
         for p in np.flatnonzero(net.pre[t]):
             enabled = enabled & self.at_least(int(p), int(net.pre[t, p]))
         for p in np.flatnonzero(net.inhibit[t]):
             enabled = enabled & ~self.at_least(int(p), int(net.inhibit[t, p]))
+        return enabled
+
+    def _transition(self, t: int) -> _Transition:
+        net = self.net
+        enabled, overflow = self.structural[t], self.false
+        # the classical priority filter (pnc.model.net.priority_filter): t may
+        # fire only where no transition of a higher priority is enabled
+        for u in np.flatnonzero(net.priority > net.priority[t]):
+            enabled = enabled & ~self.structural[int(u)]
         change = net.post[t] - net.pre[t]
         changed = [int(p) for p in np.flatnonzero(change)]
         relation = enabled
