@@ -87,7 +87,8 @@ def main(argv=None) -> int:
     rows = list(csv.DictReader((MCC / "EXPECTED.tsv").open(), delimiter="\t"))
     if args.large:
         index = {r["model_name"]: r for r in csv.DictReader((MCC / "ORACLE_INDEX_PT.tsv").open(), delimiter="\t")}
-        rows = [dict(index[path.stem], file=path.name) for path in sorted(folder.glob("*.pnml"))]
+        rows = [dict(index[path.stem], file=path.name) for path in sorted(folder.glob("*.pnml"))
+                if (folder / "properties" / path.stem).is_dir()]  # the state-space-only nets have no formulas
     if args.quick:
         rows = [r for r in rows if int(r["states"]) <= QUICK_STATES]
     if args.nets:

@@ -183,7 +183,7 @@ LAID_OUT = 300
 
 @pytest.mark.parametrize("pnml", MCC_NETS, ids=[p.stem for p in MCC_NETS])
 def test_every_mcc_net_draws(pnml, tmp_path):
-    """The 50 MCC nets, as `pnc draw` does it: every place and transition is a node, the uniform firing time
+    """The 54 MCC nets, as `pnc draw` does it: every place and transition is a node, the uniform firing time
     is said once, in the title, and a net too dense to read in one picture gets a force-directed layout."""
     model = load(pnml).model
     drawn, note = drawing.pictures(model, marking=drawing.initial_marking(model))
