@@ -195,8 +195,6 @@ def answer_all(net: Net, predicates, weights, budget: Budget | None = None, *,
     ({place: weight}), with the symbolic engine, over one reachable set."""
     from pnc.analysis.engines import symbolic
 
-    if not _symbolic_applies(net):
-        raise error("the symbolic engine does not encode the classical priority filter")
     return symbolic.answer_all(net, predicates, weights, budget or Budget(), progress=_callback(progress))
 
 
