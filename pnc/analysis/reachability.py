@@ -469,7 +469,9 @@ class _Explorer:
         self.fired = np.zeros(n_t, bool)
         self.max_sum = int(net.m0.sum())
         stop, covering = None, None
-        batch = min(self.ROWS_PER_CALL, max(256, (1 << 21) // max(1, len(net.places), n_t)))  # a goal's
+        # states per kernel call (and per goal/observer batch, per progress report): fewer for wide nets,
+        # so the display moves within a BFS level
+        batch = self.rows_per_call = min(self.ROWS_PER_CALL, max(256, (1 << 21) // max(1, len(net.places), n_t)))
         while stop is None:
             first = int(self.cursor[kernel.NEXT])
             if first >= store.count:
@@ -510,7 +512,7 @@ class _Explorer:
             first = int(cursor[kernel.NEXT])
             store.reserve(store.count + len(self.net.transitions))
             status = kernel.expand(
-                store.keys, store.table, store.table_bits, store.ids, cursor, last, follow, self.ROWS_PER_CALL,
+                store.keys, store.table, store.table_bits, store.ids, cursor, last, follow, self.rows_per_call,
                 min(store.room(), self.max_states), self.layout.word, self.shift, self.capacity,
                 k.by_place_ptr, k.by_place_t, k.no_input_t, k.in_ptr, k.in_place, k.in_weight,
                 k.inh_ptr, k.inh_place, k.inh_weight, k.priority, not self.monotone,
