@@ -74,9 +74,9 @@ def test_each_property_reads_as_its_answer_meaning_witness_and_timed_answer(serv
     assert "    slots: 2   [timed too]\n      bound(pSlots): never more than 2 tokens in a reachable marking" in model
     never = model[model.index("    never_both"):]
     assert never.startswith('    never_both: false   "wrong on purpose"\n')
-    assert "      after firing: tBStart tAStart\n" in never
-    assert ("      timed runs: possibly false, if the firing times allow: tBStart starts, tBStart completes, "
-            "tAStart starts, tAStart completes") in never
+    assert "      after firing: tAStart tBStart\n" in never
+    assert ("      timed runs: possibly false, if the firing times allow: tAStart starts, tBStart starts, "
+            "tAStart completes, tBStart completes") in never
 
 
 def test_a_deadlock_free_verdict_not_proven_for_timed_runs_says_why(servers):
@@ -115,9 +115,9 @@ def test_the_markdown_report_has_a_properties_table_per_scope(servers):
            "3 true, 1 false, 1 bound |" in markdown
     table = markdown[markdown.index("## Properties of model `servers`"):]
     assert "| property | untimed | timed runs | what it means | formula |" in table
-    assert ("| `never_both` (wrong on purpose) | false | possibly false, if the firing times allow: tBStart starts, "
-            "tBStart completes, tAStart starts, tAStart completes | violated in a reachable marking (after firing "
-            "`tBStart tAStart`), by exploring the reachable markings | `AG not ((tokens(pABusy) >= 1) and "
+    assert ("| `never_both` (wrong on purpose) | false | possibly false, if the firing times allow: tAStart starts, "
+            "tBStart starts, tAStart completes, tBStart completes | violated in a reachable marking (after firing "
+            "`tAStart tBStart`), by exploring the reachable markings | `AG not ((tokens(pABusy) >= 1) and "
             "(tokens(pBBusy) >= 1))` |") in table
 
 
@@ -150,7 +150,7 @@ def test_the_html_report_shows_the_properties_and_which_runs_each_verdict_holds_
     row = row[:row.index("</tr>")]
     assert '<div class="description">wrong on purpose</div>' in row and '<td class="no">false</td>' in row
     steps = re.findall(r'<li><code class="transition">(\w+)</code> <span class="where">([^<]+)</span>', row)
-    assert [name for name, _ in steps] == ["tBStart", "tAStart"]
+    assert [name for name, _ in steps] == ["tAStart", "tBStart"]
     lines = SERVERS.splitlines()
     declared = next(n for n, line in enumerate(lines, 1) if "transitions 't{N}Start'" in line)
     stated = next(n for n, line in enumerate(lines, 1) if line.startswith("property never_both"))
@@ -176,5 +176,5 @@ def test_possible_timed_deadlocks_and_raised_bounds_read_in_words():
     assert "    raised for the timed runs (tokens in flight): pX: 1 untimed, 2 timed, pDone: 3 untimed, 5 timed" in text
     assert ("  timed runs: explored with tA, tB, tC split into a start and a completion (66 markings): not proven "
             "deadlock-free; possible timed deadlocks (the firing times may rule them out):\n"
-            "    pDone=3 after tB starts, tB completes, tC starts, tC completes,") in text
+            "    pDone=3 after tA starts, tB starts, tA completes, tC starts,") in text
     assert "  deadlock-free: no\n" in text  # found in the untimed runs: no "timed too", no "untimed only" either

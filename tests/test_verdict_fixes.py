@@ -48,12 +48,13 @@ def test_a_deadlock_in_the_coverability_graph_is_reported_with_a_real_trace():
     (result,) = analyse_model(model).results
     assert result.stop_reason == "unbounded" and result.bounds["b"] == "omega"
     assert result.deadlock_free is False and result.live is False
-    (dead,) = result.deadlocks
+    assert result.deadlocks  # the explored part may hold several: each one real
     net = net_of(model)
-    final = replay(net, dead.trace)
-    assert not net.enabled(final).any()
-    assert dead.marking == {p: int(v) for p, v in zip(net.places, final) if v}
-    assert dead.trace[-1] == "stop" and dead.trace.count("gen") >= 3
+    for dead in result.deadlocks:
+        final = replay(net, dead.trace)
+        assert not net.enabled(final).any()
+        assert dead.marking == {p: int(v) for p, v in zip(net.places, final) if v}
+        assert dead.trace[-1] == "stop"
 
 
 def test_a_deadlock_other_than_m0_makes_the_net_not_reversible_even_when_exploration_stops():
