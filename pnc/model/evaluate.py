@@ -23,6 +23,7 @@ from typing import Callable, Mapping
 
 from pnc.model import (Assign, Binary, Call, Conditional, EnumValue, Expr, Fail, Field, If, Literal,
                        Model, Now, SetField, Stmt, TokenCount, TokenValue, Unary, Value, VarRef, Warn)
+from pnc.model.visit import walk
 
 INT64_MIN, INT64_MAX = -(2 ** 63), 2 ** 63 - 1
 
@@ -246,23 +247,7 @@ _DISPATCH = {
 def reads_now(expr: Expr | None) -> bool:
     """Does this expression read the clock?  (Only such guards can change
     without an event, so only they make the simulator re-check every tick.)"""
-    if expr is None:
-        return False
-    if isinstance(expr, Now):
-        return True
-    return any(reads_now(child) for child in children(expr))
-
-
-def children(expr: Expr) -> tuple[Expr, ...]:
-    if isinstance(expr, Unary):
-        return (expr.operand,)
-    if isinstance(expr, Binary):
-        return (expr.left, expr.right)
-    if isinstance(expr, Call):
-        return expr.args
-    if isinstance(expr, Conditional):
-        return (expr.condition, expr.then, expr.otherwise)
-    return ()
+    return any(isinstance(node, Now) for node in walk(expr))
 
 
 # --------------------------------------------------------------------------
