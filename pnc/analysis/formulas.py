@@ -14,7 +14,7 @@
   conditions), and `fold(algebra)`: that form walked with an engine's own
   `true/false/atom/and_/or_` callbacks, e.g. to build a decision diagram.
 `compile_value(places, net)` is the integer counterpart for `bound(...)`.
-pnc.model.properties defines the formulas; NOTES.md records this protocol.
+pnc.model.properties defines the formulas; pnc.analysis.engines.base.Predicate is the protocol.
 """
 
 from __future__ import annotations
@@ -293,7 +293,7 @@ def compile_value(places, net: Net) -> CompiledValue:
 
 
 # --------------------------------------------------------------------------
-# The engines' predicate protocol (NOTES.md, "engines, 2026-12-16")
+# The engines' predicate protocol (pnc.analysis.engines.base.Predicate)
 
 
 class Predicate:

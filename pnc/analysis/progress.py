@@ -1,7 +1,7 @@
 """The progress display of `pnc analyse`, on stderr, drawn with tqdm.
 
 Every phase reports through one callable, `progress(event)`, with the event
-keys of the engines' protocol (NOTES.md): `engine`, `phase` ("invariants",
+keys every engine reports (pnc.analysis.engines): `engine`, `phase` ("invariants",
 "explore", "liveness", "coverability", "timed", "symbolic", ...), and for
 counted phases `states`, `level`, `frontier`, `max_states`.  The explorer
 calls it after every chunk, so the display moves within a BFS level; a

@@ -127,7 +127,7 @@ class MarkingView:
 
 class Predicate(Protocol):
     """What a state formula offers the engines (props' formula objects
-    implement it; docs: /work/coord/NOTES.md, docs/analysis.md)."""
+    implement it; docs/analysis.md describes the engines)."""
 
     places: frozenset[str]
     transitions: frozenset[str]
