@@ -65,8 +65,8 @@ module spare {
 """
 
 
-def test_analyse_answers_bounds_and_dead_transitions_of_an_unfinished_composition(tmp_path, capsys):
-    n = 8
+def _ring(tmp_path, n: int = 8):
+    """n philosophers round a table, and a module whose place no invariant bounds."""
     forks = ", ".join(f"pFork{i}" for i in range(n))
     text = PHILOSOPHER + f"module table {{ places {forks}; }}\n" + "".join(
         f"module P{i} = Philosopher({i}, {i}, {(i + 1) % n});\n" for i in range(n))
@@ -74,7 +74,13 @@ def test_analyse_answers_bounds_and_dead_transitions_of_an_unfinished_compositio
     marked = ", ".join([f"pThink{i}: 1" for i in range(n)] + [f"pFork{i}: 1" for i in range(n)])
     text += f"dynamics {{ m0 = {{ {marked} }}; }}\n"
     (tmp_path / "ring.pn").write_text(text)
-    main(["analyse", str(tmp_path / "ring.pn"), "--engine", "explicit", "--max-states", "200",
+    return tmp_path / "ring.pn"
+
+
+def test_analyse_answers_bounds_and_dead_transitions_of_an_unfinished_composition(tmp_path, capsys):
+    n = 8
+    ring = _ring(tmp_path, n)
+    main(["analyse", str(ring), "--engine", "explicit", "--max-states", "200",
           "--format", "json", "--no-progress"])
     composed = json.loads(capsys.readouterr().out)["results"][-1]
     assert composed["scope"] == "model" and not composed["complete"]
@@ -83,3 +89,12 @@ def test_analyse_answers_bounds_and_dead_transitions_of_an_unfinished_compositio
     assert composed["dead_transitions"] == ["tGrow"] and composed["live"] is False
     assert composed["composition"]["modules"]["P0"]["complete"]
     assert all(composed["bounds"][f"pThink{i}"] == 1 for i in range(n))
+
+
+def test_the_html_report_says_which_verdicts_came_from_the_modules_alone(tmp_path):
+    ring = _ring(tmp_path)
+    main(["analyse", str(ring), "--engine", "explicit", "--max-states", "200",
+          "--format", "html", "-o", str(tmp_path / "ring.html"), "--no-progress"])
+    page = (tmp_path / "ring.html").read_text()
+    assert "From the modules alone (free-environment projection" in page
+    assert "the dead transitions tGrow come from each module explored on its own" in page

@@ -23,6 +23,13 @@ def test_an_input_less_transition_with_firing_time_0_is_named():
                      "instant (a run then stops with 'zeno')"]
 
 
+def test_a_zero_time_self_loop_is_named_as_one_not_as_input_less():
+    found = zero_time("module m { places p, q; transitions t; arcs { p -> t -> p; t -> q; } } "
+                      "dynamics { m0 = { p: 1 }; }")
+    assert found == ["transition 't' has firing time 0 and gives back every token it takes (from 'p'): it can fire "
+                     "without end at one instant (a run then stops with 'zeno')"]
+
+
 def test_a_firing_time_or_an_inhibitor_it_fills_stops_the_source():
     assert zero_time("module m { places p; transitions t; arcs { t -> p; } } dynamics { ft = { t: 1 }; }") == []
     assert zero_time("module m { places p; transitions t; arcs { t -> p; } inhibitors { p -o t * 3; } }") == []

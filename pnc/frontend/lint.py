@@ -291,6 +291,13 @@ def _maximise(objective: list[int], rows: list[list[int]], bounds: list[int]) ->
 def _zero_time_warning(model: Model, group: list[str], effect) -> Diagnostic:
     first = model.transition(group[0])
     if len(group) == 1 and not any(n < 0 for n in effect[group[0]].values()):
+        inputs = sorted({a.source for a in model.arcs if a.target == group[0] and not a.inhibitor})
+        if inputs:  # a self-loop: what it takes, it gives back at once
+            return Diagnostic(
+                "warning", f"transition '{group[0]}' has firing time 0 and gives back every token it takes (from "
+                f"{', '.join(repr(p) for p in inputs)}): it can fire without end at one instant (a run then stops "
+                "with 'zeno')", first.span,
+                "give it a firing time above 0, or let it use up a token it does not give back")
         return Diagnostic(
             "warning", f"transition '{group[0]}' has no input place and firing time 0: it can fire without end at "
             "one instant (a run then stops with 'zeno')", first.span,

@@ -282,6 +282,11 @@ def _approximations(r: ScopeResult, composed: ScopeResult | None) -> list[str]:
                      "busy firing; this over-approximates the timed model.")
     elif r.priorities == "filter":
         notes.append("Priorities (ip) filter: only the highest enabled priority fires (the classical rule).")
+    if r.composition:
+        notes.append(f"From the modules alone ({r.composition['rule']}, docs/analysis.md): the bounds of "
+                     f"{verdicts.names_text(r.composition['bounds'])} and the dead transitions "
+                     f"{verdicts.names_text(r.composition['dead_transitions'])} come from each module explored "
+                     "on its own, with the places it shares left free; they hold for the composed model.")
     notes += [f"Environment: {note}" for note in r.closure]
     return notes
 
