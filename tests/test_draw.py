@@ -122,10 +122,11 @@ def test_the_humanoid_is_drawn_as_its_composition_and_each_module_templates_once
 
 def test_one_module_or_one_template_on_request(tmp_path, capsys):
     status, out, _ = draw(capsys, str(REPO / "models/humanoid"), "--module", "LAb", "-o", str(tmp_path / "x.dot"))
-    assert status == 0 and out == f"wrote {tmp_path / 'x.LAb.dot'}\n"
-    assert "module LAb = AngleAxis(LA, b, beta, -40, 170)" in (tmp_path / "x.LAb.dot").read_text()
-    status, _, _ = draw(capsys, str(REPO / "models/humanoid"), "--module", "Link1", "-o", str(tmp_path / "x.dot"))
-    assert status == 0 and "4 instances: LF, RF, LL, RL" in (tmp_path / "x.Link1.dot").read_text()
+    assert status == 0 and out == f"wrote {tmp_path / 'x.dot'}\n"  # -o names the one picture asked for
+    assert "module LAb = AngleAxis(LA, b, beta, -40, 170)" in (tmp_path / "x.dot").read_text()
+    status, _, _ = draw(capsys, str(REPO / "models/humanoid"), "--module", "Link1", "-o", str(tmp_path / "y.dot"))
+    assert status == 0 and "4 instances: LF, RF, LL, RL" in (tmp_path / "y.dot").read_text()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["x.dot", "y.dot"]
     status, _, err = draw(capsys, str(REPO / "models/humanoid"), "--module", "HNx", "-o", str(tmp_path / "x.dot"))
     assert status == 2 and "no module or template 'HNx'" in err and "did you mean" in err
 
@@ -216,3 +217,49 @@ def test_a_wrong_file_name_is_refused_before_any_work(tmp_path, capsys):
     status, _, err = draw(capsys, str(REPO / "models/examples/mutex.pn"), "-o", str(tmp_path / "net.jpeg"))
     assert status == 2 and "must end in .svg, .png, .pdf or .dot" in err
     assert list(tmp_path.iterdir()) == []
+
+
+HOSTILE_MODULES = """
+module 'x/../../../ESCAPED' { places p1, p2; transitions t1; arcs { p1 -> t1 -> p2; } }
+module 'x/../../ESCAPED' { places q1, q2; transitions t2; arcs { q1 -> t2 -> q2; } }
+module 'line\\nbreak' { places r1; transitions t3; arcs { r1 -> t3; } }
+module '.hidden' { places s1; transitions t4; arcs { s1 -> t4; } }
+"""
+
+
+def test_module_pictures_never_leave_the_output_folder(tmp_path, capsys, monkeypatch):
+    """A module's name is mangled into its picture's file name: `/`, `..` and
+    a leading dot cannot steer the file out of -o's folder, and two names
+    that mangle alike get two files."""
+    monkeypatch.setattr(drawing, "MAX_LEGIBLE_NODES", 2)  # force one picture per module
+    deep = tmp_path / "a" / "b" / "c"
+    deep.mkdir(parents=True)
+    model_file = deep / "evil.pn"
+    model_file.write_text(HOSTILE_MODULES)
+    status, out, err = draw(capsys, str(model_file), "-o", str(deep / "out" / "net.dot"))
+    assert status == 0, err
+    written = sorted(p.name for p in (deep / "out").iterdir())
+    assert written == ["net.dot", "net.dot_hidden.dot", "net.line_bs_nbreak.dot", "net.x_slash_dot_dot_slash_dot_dot_"
+                       "slash_ESCAPED.dot", "net.x_slash_dot_dot_slash_dot_dot_slash_dot_dot_slash_ESCAPED.dot"]
+    outside = sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*") if p.is_file())
+    assert outside == ["a/b/c/evil.pn"] + [f"a/b/c/out/{name}" for name in written]
+
+
+def test_a_long_or_strange_name_gives_a_short_safe_file_stem():
+    from pnc.ir.names import file_stem
+
+    assert file_stem("humanoid") == "humanoid" and file_stem("") == "model" and file_stem("../..") == "dot_dot_slash_dot_dot"
+    long = file_stem("n" * 300)
+    assert len(long) == 80 and long != file_stem("n" * 301) and long.startswith("n" * 60)
+    assert file_stem("a\nb\x00") .isidentifier()
+
+
+def test_the_default_output_is_the_mangled_model_name_in_the_current_folder(tmp_path, capsys, monkeypatch):
+    model_file = tmp_path / "m.pn"
+    model_file.write_text(INHIBITED + "model '../../up' { modules cell; }\n")
+    work = tmp_path / "work"
+    work.mkdir()
+    monkeypatch.chdir(work)
+    status, out, err = draw(capsys, str(model_file))
+    assert status == 0, err
+    assert [p.name for p in work.iterdir()] == ["dot_dot_slash_dot_dot_slash_up.svg"]

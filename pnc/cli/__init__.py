@@ -105,7 +105,8 @@ def build_parser() -> argparse.ArgumentParser:
     draw.add_argument("path")
     draw.add_argument("-o", "--output", metavar="FILE",
                       help="FILE.svg, .png, .pdf or .dot (default: <model>.svg); a big model's module pictures "
-                           "go beside it as FILE-stem.<module>.svg")
+                           "go beside it as FILE-stem.<module>.svg, the module's name mangled to letters, "
+                           "digits and _")
     draw.add_argument("--module", help="draw only this module, or a template once")
     draw.add_argument("--marking", nargs="?", const="m0", metavar="PLACE=N,...",
                       help="draw tokens: the initial marking, or the one given")

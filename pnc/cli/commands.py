@@ -219,13 +219,14 @@ def _run_report(model: Model, run, args, added) -> str:
 
 
 def draw(args) -> int:
+    from pnc.ir.names import file_stem
     from pnc.pipeline import load
     from pnc.reports import drawing
 
     loaded = load(args.path)
     print_warnings(loaded.warnings)
     model = loaded.model
-    output = args.output or f"{model.name}.svg"
+    output = args.output or f"{file_stem(model.name)}.svg"
     drawing.output_format(output)  # a wrong suffix fails before any work
     if args.reachability:
         drawn, note = [_reachability_picture(model, args)], None

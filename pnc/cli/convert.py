@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 from pnc.errors import Diagnostic, Span, error
+from pnc.ir.names import file_stem
 from pnc.model import Model
 from pnc.output import write_atomically
 
@@ -34,7 +35,7 @@ def run_convert_command(args) -> int:
         return 0
     target = Path(args.output)
     if target.is_dir() or args.output.endswith(("/", "\\")):
-        target = target / (_file_stem(result.model) + suffix)
+        target = target / (file_stem(result.model.name) + suffix)
     try:
         write_atomically(target, text)
     except OSError as problem:
@@ -63,8 +64,3 @@ def _warn_about_pnml_losses(model: Model, path: str) -> None:
     if lost:
         print(Diagnostic("warning", "PNML holds the P/T net and its initial marking only; dropped: "
                          + "; ".join(lost), Span(str(path), 0, 0)).render(), file=sys.stderr)
-
-
-def _file_stem(model: Model) -> str:
-    safe = "".join(c if c.isalnum() or c in "-_" else "_" for c in model.name)
-    return safe or "model"

@@ -8,6 +8,8 @@ so nothing from the model is ever pasted into generated code:
   get a suffix, and two names that mangle alike are told apart by a counter
   in first-come order.  Feed names in model order and the result is
   deterministic and collision-free;
+- file names derived from model names (`pnc draw`'s module pictures,
+  `pnc convert -o DIR`) come from `file_stem`, built on the same spelling;
 - strings go through `c_string` / `python_string`, comments through
   `c_comment` / `python_comment`, which cannot end the comment early.
 """
@@ -15,6 +17,7 @@ so nothing from the model is ever pasted into generated code:
 from __future__ import annotations
 
 import builtins
+import hashlib
 import keyword
 import re
 
@@ -61,6 +64,22 @@ def python_identifier(name: str) -> str:
         text = "n_" + text
     if text in PYTHON_RESERVED:
         text += "_"
+    return text
+
+
+#: a file name stays well under the 255 bytes file systems allow, suffixes included
+MAX_FILE_STEM = 80
+
+
+def file_stem(name: str) -> str:
+    """A file name stem for a model name: only ASCII letters, digits and `_`,
+    so it can hold no `/`, `..`, newline or leading dot and always names a
+    file inside the folder it is joined to.  A long name is cut and told
+    apart by a hash of the whole name."""
+    text = re.sub(r"_+", "_", _spell(name)).strip("_") or "model"
+    if len(text) > MAX_FILE_STEM:
+        digest = hashlib.sha256(name.encode("utf-8")).hexdigest()[:10]
+        text = f"{text[:MAX_FILE_STEM - 11]}_{digest}"
     return text
 
 

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from pnc.errors import did_you_mean, error
+from pnc.ir.names import Namer, file_stem
 from pnc.model import Model, Module
 from pnc.output import write_all
 
@@ -45,10 +46,11 @@ DEADLOCK_FILL, WITNESS = "#f6c6c6", "#c0392b"
 
 @dataclass(frozen=True)
 class Picture:
-    """One picture to write: `suffix` is added to the output file's stem
-    ("" for the main picture, ".HNa" for module HNa)."""
+    """One picture to write: `part` names the module (or template) it shows
+    beside the main picture ("" for the main picture itself).  It is a model
+    name, so it becomes part of a file name only through write_pictures."""
 
-    suffix: str
+    part: str
     graph: object  # graphviz.Digraph
     engine: str = "dot"
 
@@ -261,7 +263,7 @@ def module_picture(model: Model, module: Module, marking: dict[str, int] | None 
         if not (place in declared or users.get(place) == [module.name]):
             _place_node(graph, model, place, marking, None, foreign=True)
     _arc_edges(graph, arcs, own_transitions)
-    return Picture(f".{instances[0].instance_of if instances else module.name}", graph)
+    return Picture(instances[0].instance_of if instances else module.name, graph)
 
 
 def _count(n: int, word: str) -> str:
@@ -309,8 +311,9 @@ def pictures(model: Model, module: str | None = None,
     With `module`, the one module (or template) named; a small model in one
     picture; a big one as its composition plus a picture per module, each
     template once."""
-    if module is not None:
-        return [_chosen_module(model, module, marking)], None
+    if module is not None:  # the one picture asked for goes to the -o file itself
+        chosen = _chosen_module(model, module, marking)
+        return [Picture("", chosen.graph, chosen.engine)], None
     nodes = len(model.places) + len(model.transitions)
     if nodes <= MAX_LEGIBLE_NODES and len(model.arcs) <= MAX_LEGIBLE_ARCS or len(model.modules) == 1:
         picture = net_picture(model, marking)
@@ -320,7 +323,7 @@ def pictures(model: Model, module: str | None = None,
         picture.graph.attr(overlap="false", splines="false")
         note = (f"{model.name} has {nodes} places and transitions and {len(model.arcs)} arcs in one module: "
                 "too many to read in one picture; drawn with a force-directed layout (zoom into the SVG)")
-        return [Picture(picture.suffix, picture.graph, "sfdp")], note
+        return [Picture(picture.part, picture.graph, "sfdp")], note
     drawn = [composition_picture(model, marking)]
     templates: dict[str, list[Module]] = {}
     for m in model.modules:
@@ -480,11 +483,22 @@ def output_format(path: str | Path) -> str | None:
     return FORMATS[suffix]
 
 
+def picture_files(drawn: list[Picture], path: str | Path) -> dict[str, Picture]:
+    """File name (inside `path`'s folder) -> picture: the main one is `path`,
+    the others <stem>.<part><ext> beside it.  A part is a module name, which
+    may hold `/`, `..` or a newline, so it is spelt by the project's one name
+    mangler (pnc.ir.names): every file lands in `path`'s folder, and two
+    names that mangle alike get a counter instead of overwriting each other."""
+    path = Path(path)
+    namer = Namer(file_stem)
+    return {path.name if not p.part else f"{path.stem}.{namer(p.part)}{path.suffix}": p for p in drawn}
+
+
 def write_pictures(drawn: list[Picture], path: str | Path) -> list[Path]:
-    """Write every picture: the main one at `path`, the others beside it as
-    <stem><suffix><ext>.  All are rendered before any is written."""
+    """Write every picture (picture_files names them); all are rendered
+    before any is written."""
     path = Path(path)
     fmt = output_format(path)
-    files = {path.stem + p.suffix + path.suffix: rendered(p, fmt) for p in drawn}
+    files = {name: rendered(p, fmt) for name, p in picture_files(drawn, path).items()}
     return write_all(path.parent, files)
 
