@@ -1,19 +1,27 @@
 """The `pnc` command line: the argument parser and `main`.
 
 Each subcommand is a function of pnc.cli.commands that runs the pipeline.
-Every user-facing problem is a `PncError`: printed here, exit status 2, never
-a traceback.  `--require` failures of `pnc analyse` exit with status 1.
+Exit statuses CI can tell apart:
+
+- 0: fine;
+- 1: a verdict failed (a `--require`d property of `pnc analyse`, a run of
+  `pnc simulate` that ended in an error, `pnc fmt --check`);
+- 2: bad input: every user-facing problem is a `PncError`, printed here with
+  its location, never a traceback;
+- 70 (EX_SOFTWARE): a bug in pnc.  One line, "internal error, please
+  report"; the traceback only under `--debug`.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+import traceback
 
 from pnc.version import __version__
 from pnc.errors import PncError
 
-EXIT_OK, EXIT_REQUIREMENT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_OK, EXIT_REQUIREMENT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL_ERROR = 0, 1, 2, 70
 
 
 def _command(name: str):
@@ -33,7 +41,8 @@ def build_parser() -> argparse.ArgumentParser:
                     "Python and C controllers.",
     )
     parser.add_argument("--version", action="version", version=f"pnc {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    parser.add_argument("--debug", action="store_true", help=DEBUG_HELP)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Subcommand)
 
     check = sub.add_parser("check", help="parse and validate a model (file or directory) and summarise it")
     check.add_argument("path", help="a .pn file, a directory of them, a GPenSIM .m file or folder, or a .pnml net")
@@ -139,6 +148,18 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+DEBUG_HELP = "on an internal error (exit 70), print Python's traceback too"
+
+
+class _Subcommand(argparse.ArgumentParser):
+    """Every subcommand also takes `--debug`, so it may follow the command
+    (`pnc analyse m.pn --debug`); SUPPRESS keeps the top level's value."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=DEBUG_HELP)
+
+
 def _semantics_options(command: argparse.ArgumentParser) -> None:
     choice = command.add_mutually_exclusive_group()
     choice.add_argument("--semantics", choices=["pnc", "gpensim"],
@@ -164,6 +185,17 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return EXIT_OK
+    except Exception as bug:  # noqa: BLE001 - the one place a bug in pnc becomes an exit status
+        return _internal_error(bug, getattr(args, "debug", False))
+
+
+def _internal_error(bug: BaseException, debug: bool) -> int:
+    if debug:
+        traceback.print_exception(bug, file=sys.stderr)
+    kind = "out of memory" if isinstance(bug, MemoryError) else type(bug).__name__
+    print(f"pnc: internal error, please report ({kind}; run again with --debug for the traceback)"
+          if not debug else f"pnc: internal error, please report ({kind})", file=sys.stderr)
+    return EXIT_INTERNAL_ERROR
 
 
 if __name__ == "__main__":
