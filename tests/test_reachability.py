@@ -219,3 +219,20 @@ def test_terminal_components_equal_networkx(n, seed):
     mine = {tuple(c.tolist()) for c in terminal_components(indptr, successors)}
     theirs = {tuple(c.tolist()) for c in terminal_components_networkx(indptr, successors)}
     assert mine == theirs
+
+
+def test_sparse_enabling_looks_up_a_marked_place_that_no_transition_reads():
+    """Regression (MCC QuasiCertifProtocol-PT-06, UpperBounds, --properties-only:
+    IndexError in all_pairs): the index of transitions by input place was sized
+    by the highest place read, so a marked output-only place of higher index
+    fell off its end.  64 transitions with 3 inputs each take the sparse path."""
+    n_t, n_p = 64, 10
+    pre, post = np.zeros((n_t, n_p), np.int64), np.zeros((n_t, n_p), np.int64)
+    for t in range(n_t):
+        pre[t, [(t + k) % (n_p - 1) for k in range(3)]] = 1
+        post[t, n_p - 1] = 1  # the sink: marked, never read
+    m0 = np.ones(n_p, np.int64)
+    net = Net.build("sink", [f"p{i}" for i in range(n_p)], [f"t{i}" for i in range(n_t)], pre, post, None, None, m0)
+    markings = np.array([m0, np.eye(n_p, dtype=np.int64)[n_p - 1], np.zeros(n_p, np.int64)])
+    assert (enabling_matrix(net, markings) == enabled_batch(net, markings)).all()
+    assert enabling_matrix(net, markings)[0].all() and not enabling_matrix(net, markings)[1:].any()

@@ -51,17 +51,18 @@ class _Threshold:
     starts: np.ndarray       # first arc of each of them
     places: np.ndarray
     weights: np.ndarray      # (arcs, 1), >= 0
+    n_places: int            # of the net: every place a marking may mark, read by an arc or not
     _cast: dict = field(default_factory=dict)
 
     @staticmethod
     def of(matrix: np.ndarray) -> "_Threshold":
         t, p = np.nonzero(matrix)  # row-major: sorted by transition
-        return _Threshold.of_arcs(t, p, matrix[t, p])
+        return _Threshold.of_arcs(t, p, matrix[t, p], matrix.shape[1])
 
     @staticmethod
-    def of_arcs(t: np.ndarray, p: np.ndarray, w: np.ndarray) -> "_Threshold":
+    def of_arcs(t: np.ndarray, p: np.ndarray, w: np.ndarray, n_places: int) -> "_Threshold":
         transitions, starts = np.unique(t, return_index=True)
-        return _Threshold(transitions, starts, p, np.maximum(w, 0).astype(np.int64)[:, None])
+        return _Threshold(transitions, starts, p, np.maximum(w, 0).astype(np.int64)[:, None], n_places)
 
     def groups(self) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
         """Transitions with the same number k of arcs, as (rows, (n_k, k) places,
@@ -125,9 +126,11 @@ class _Threshold:
     def _stages(self):
         """Index of transitions (rows) by their rarest input place (the one
         fewest transitions read, so it is marked least often), and every
-        transition's arcs padded with always-true tests (weight 0)."""
+        transition's arcs padded with always-true tests (weight 0).  The index
+        spans all the net's places, not only those read: `all_pairs` looks up
+        every marked place, and a place no transition reads may be marked."""
         if "stages" not in self._cast:
-            n_places = int(self.places.max()) + 1
+            n_places = self.n_places
             popularity = np.bincount(self.places, minlength=n_places)
             counts = np.diff(np.append(self.starts, len(self.places)))
             width = int(counts.max())
