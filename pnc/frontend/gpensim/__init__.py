@@ -29,7 +29,7 @@ from pnc.frontend.gpensim.colours import RECORD
 from pnc.frontend.gpensim.dynamics import dynamics_decl, model_precision, read_dynamics
 from pnc.frontend.gpensim.net import check_ports, module_name, read_def, with_place_ports
 from pnc.frontend.gpensim.processors import read_processor_files, translate_processors
-from pnc.frontend.gpensim.project import Project, is_def, is_processor_name
+from pnc.frontend.gpensim.project import Project, is_def, is_main, is_processor_name
 from pnc.frontend.gpensim.run import Evaluated, evaluate_defs, evaluate_main
 from pnc.frontend.sources import file_sha256, source_name
 from pnc.frontend.syntax import ModelDecl, ModuleDecl, ParsedFile, PrecisionDecl
@@ -43,7 +43,7 @@ def read_gpensim(path: Path):
     folder = path if path.is_dir() else path.parent
     project = Project(folder)
     evaluated, name = _evaluate(project, path)
-    warnings: list[Diagnostic] = list(evaluated.warnings)
+    warnings: list[Diagnostic] = list(project.warnings) + list(evaluated.warnings)
     decls, infos = [], []
     for d in evaluated.defs:
         decl, info = read_def(d, warnings)
@@ -123,7 +123,7 @@ def _evaluate(project: Project, path: Path) -> tuple[Evaluated, str]:
                         Span(str(path), 0, 0))
         return evaluate_defs(project, defs), path.resolve().name
     mfile = project.parse(path)
-    if mfile.script:
+    if mfile.script or is_main(mfile):
         return evaluate_main(project, path), path.stem
     if is_processor_name(path.stem) and not is_def(mfile):
         raise error(f"'{path.name}' is a GPenSIM processor file, not a model", Span(str(path), 0, 0),

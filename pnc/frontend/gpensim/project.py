@@ -11,9 +11,9 @@ import os
 import re
 from pathlib import Path
 
-from pnc.errors import Span, did_you_mean, error, register_source
+from pnc.errors import Diagnostic, PncError, Span, did_you_mean, error, register_source
 from pnc.frontend.matlab.parser import parse_matlab
-from pnc.frontend.matlab.syntax import Assign, Field, MFile, calls, walk
+from pnc.frontend.matlab.syntax import Assign, Command, Field, Ident, MFile, calls, walk
 
 #: the processor files GPenSIM looks for (v10: set_pre_post_files_register, by exact name)
 PROCESSOR = re.compile(r"^(COMMON_PRE|COMMON_POST|MOD_.+_PRE|MOD_.+_POST|.+_pre|.+_post)$")
@@ -30,6 +30,8 @@ class Project:
         self.folders: list[Path] = [root]
         self.parsed: dict[Path, MFile] = {}
         self.used: list[Path] = []
+        self.warnings: list[Diagnostic] = []   # files skipped on the way (a broken file the model does not use)
+        self.broken: set[Path] = set()
 
     # ---- reading
     def parse(self, file: Path) -> MFile:
@@ -54,12 +56,14 @@ class Project:
         """`addpath(text)`: the folders it names, relative to the main file's folder.  Returns a
         warning message when one does not exist."""
         missing = []
-        for part in text.split(os.pathsep) if os.pathsep in text else [text]:
+        for part in _path_parts(text):
             part = part.strip()
             if not part:
                 continue
             folder = Path(part.replace("\\", "/"))
             folder = folder if folder.is_absolute() else self.root / folder
+            if is_toolbox(folder):
+                continue  # GPenSIM itself: pnc has its functions built in, and must not run its code
             if folder.is_dir():
                 if all(folder.resolve() != f.resolve() for f in self.folders):
                     self.folders.append(folder)
@@ -70,7 +74,7 @@ class Project:
     def genpath(self, text: str) -> str:
         folder = Path(text.replace("\\", "/"))
         folder = folder if folder.is_absolute() else self.root / folder
-        if not folder.is_dir():
+        if not folder.is_dir() or is_toolbox(folder):
             return text
         found = [folder] + sorted(p for p in folder.rglob("*") if p.is_dir() and not p.name.startswith((".", "@", "+")))
         return os.pathsep.join(str(p.resolve()) for p in found)
@@ -98,21 +102,34 @@ class Project:
 
     # ---- what kind of file
     def main_candidates(self) -> list[Path]:
-        """Scripts in the root folder that call pnstruct: the main simulation files."""
-        found = []
+        """The main simulation files in the root folder: the files that reach pnstruct (a script, or a
+        function file such as `function main() ... end`, which GPenSIM users run by its name; directly
+        or through other files of the folder) and that no other such file runs.  A file that names
+        pnstruct but does not parse is the model's main file gone wrong: its syntax error stops the
+        import, at its line and column, rather than the model being read without it."""
+        files = {}
         for file in sorted(self.root.glob("*.m")):
-            mfile = self.peek(file)
-            if mfile is not None and mfile.script and calls(mfile.script, "pnstruct"):
-                found.append(file)
-        return found
+            if not is_processor_name(file.stem):
+                mfile = self.peek(file, strict=_names_pnstruct(file))
+                if mfile is not None:
+                    files[file.stem] = (file, mfile, names_used(mfile))
+        reaching = {stem for stem, (_, mfile, _) in files.items() if is_main(mfile)}
+        grew = True
+        while grew:
+            more = {stem for stem, (_, _, used) in files.items() if stem not in reaching and used & reaching}
+            reaching |= more
+            grew = bool(more)
+        called = {name for stem in reaching for name in files[stem][2] if name != stem}
+        return [files[stem][0] for stem in sorted(reaching) if stem not in called]
 
     def def_candidates(self) -> list[Path]:
         return [f for f in sorted(self.root.glob("*.m")) if not is_processor_name(f.stem)
-                and (m := self.peek(f)) is not None and is_def(m)]
+                and (m := self.peek(f, strict=_looks_like_def(f))) is not None and is_def(m)]
 
-    def peek(self, file: Path) -> MFile | None:
-        """Parse without counting the file as used; a file with syntax errors is skipped here
-        (it is reported if the model needs it)."""
+    def peek(self, file: Path, strict: bool = False) -> MFile | None:
+        """Parse without counting the file as used.  A file with syntax errors raises when `strict`
+        (the model needs it); otherwise it is skipped with a warning, once (the model may need it
+        later, and is then stopped at the error)."""
         resolved = file.resolve()
         if resolved in self.parsed:
             return self.parsed[resolved]
@@ -120,7 +137,15 @@ class Project:
             text = _read(resolved)
             register_source(str(self.display(resolved)), text)
             self.parsed[resolved] = parse_matlab(text, str(self.display(resolved)))
-        except Exception:  # noqa: BLE001 - any unreadable file is simply not a candidate
+        except PncError as problem:
+            if strict:
+                raise
+            if resolved not in self.broken:
+                self.broken.add(resolved)
+                first = problem.diagnostics[0]
+                self.warnings.append(Diagnostic(
+                    "warning", f"'{file.name}' does not parse ({first.message}); pnc skips it, as a file "
+                    "the model does not use", first.span, "GPenSIM stops on it if the model calls it"))
             return None
         return self.parsed[resolved]
 
@@ -132,6 +157,50 @@ class Project:
                     seen.add(file.stem)
                     found.append(file)
         return found
+
+
+def _path_parts(text: str) -> list[str]:
+    """The folders of a MATLAB path string: `;` separates them on Windows (where `C:\\...` holds a
+    colon), the system's separator elsewhere (genpath's own result)."""
+    if ";" in text or re.match(r"^[A-Za-z]:[\\/]", text):
+        return text.split(";")
+    return text.split(os.pathsep)
+
+
+#: files only GPenSIM's own folder holds (v10 and earlier)
+TOOLBOX_FILES = ("pnstruct.m", "gpensim.m", "initialdynamics.m")
+
+
+def is_toolbox(folder: Path) -> bool:
+    """A folder of GPenSIM itself: one holding its functions, or, when it does not exist here (the
+    author's machine), one named after it (`C:\\toolbox\\GPenSIM_v10`, `../gpensim`)."""
+    if folder.is_dir():
+        return any((folder / name).is_file() for name in TOOLBOX_FILES)
+    return "gpensim" in folder.name.lower()
+
+
+def is_main(mfile: MFile) -> bool:
+    """A script that calls pnstruct, or a function file whose own function (or a local function
+    it has) does: GPenSIM runs either by its name."""
+    if mfile.script:
+        return bool(calls(mfile.script, "pnstruct"))
+    return bool(mfile.functions) and any(calls(f.body, "pnstruct") for f in mfile.functions)
+
+
+def names_used(mfile: MFile) -> set[str]:
+    """The names a file uses (identifiers and command words): the files it may run."""
+    found = {n.name for n in walk((mfile.script, tuple(f.body for f in mfile.functions)))
+             if isinstance(n, (Ident, Command))}
+    return found - {f.name for f in mfile.functions[1:]}
+
+
+def _names_pnstruct(file: Path) -> bool:
+    """The file's text calls pnstruct outside comments (read before parsing, for a file that fails to)."""
+    return bool(re.search(r"^[^%\n]*\bpnstruct\s*\(", _read(file), re.MULTILINE))
+
+
+def _looks_like_def(file: Path) -> bool:
+    return bool(re.search(r"^[^%\n]*\.set_of_(Ps|Ts)\b", _read(file), re.MULTILINE))
 
 
 def is_def(mfile: MFile) -> bool:

@@ -234,7 +234,11 @@ def evaluate_main(project: Project, main: Path) -> Evaluated:
     interp = Interpreter(project.find_parsed, hooks.table())
     mfile = project.parse(main)
     try:
-        interp.run_script(mfile)
+        if mfile.script:
+            interp.run_script(mfile)
+        else:  # `function main() ... end`: GPenSIM users run it by its name, with no arguments
+            function = mfile.functions[0]
+            interp.call_function(function, mfile, [], function.span, 0)
     except StopScript:
         pass
     except EvalError as problem:  # a safety net: statements turn these into warnings or located errors

@@ -12,6 +12,7 @@ import math
 import re
 
 from pnc.errors import Span
+from pnc.frontend.matlab import arrays
 from pnc.frontend.matlab.values import (
     Cell, EvalError, MapValue, NumArray, Struct, Unknown, Value, describe, elements, format_number, is_numeric, numel,
     scalar,
@@ -321,4 +322,8 @@ FUNCTIONS = {
     "pi": lambda args, span: math.pi, "inf": lambda args, span: math.inf, "Inf": lambda args, span: math.inf,
     "nan": lambda args, span: math.nan, "NaN": lambda args, span: math.nan, "eps": lambda args, span: 2.0 ** -52,
     "cell": lambda args, span: Cell.row([NumArray(0, 0, ())] * int(_num(args[0], span))) if args else Cell(0, 0, ()),
+    **arrays.FUNCTIONS,
 }
+
+#: functions with several outputs (`[sorted, order] = sort(x)`): each returns all of them
+MULTI = arrays.MULTI

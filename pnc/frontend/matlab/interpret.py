@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 from pnc.errors import NO_SPAN, Diagnostic, Span, error
-from pnc.frontend.matlab.builtins import FUNCTIONS, OUTPUT, RANDOM
+from pnc.frontend.matlab.builtins import FUNCTIONS, MULTI, OUTPUT, RANDOM
 from pnc.frontend.matlab.syntax import (
     Apply, Assign, BinOp, Brackets, CellIndex, Colon, Command, DynamicField, EndIndex, ExprStmt, Field, For,
     Function, FunctionHandle, Global, Ident, If, Jump, MFile, Node, Number, Range, String, Switch, Transpose, Try,
@@ -415,6 +415,8 @@ class Interpreter:
             if name == "size" and nargout > 1 and len(args) == 1:  # [rows, cols] = size(x)
                 shape = FUNCTIONS["size"](args, span)
                 return [shape.data[0], shape.data[1]] + [1.0] * (nargout - 2)
+            if name in MULTI and nargout > 1:
+                return MULTI[name](args, span)[:nargout]
             return [FUNCTIONS[name](args, span)]
         mfile = self.find_file(name)
         if mfile is not None:
