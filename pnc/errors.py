@@ -106,7 +106,7 @@ def register_source(file: str, text: str) -> None:
 def _read_source(file: str) -> str | None:
     if file not in _source_cache:
         try:
-            _source_cache[file] = Path(file).read_text(encoding="utf-8")
+            _source_cache[file] = Path(file).read_text(encoding="utf-8-sig")
         except (OSError, UnicodeDecodeError):
             _source_cache[file] = None
     return _source_cache[file]

@@ -35,11 +35,12 @@ if TYPE_CHECKING:  # the phases are imported when they run
 BOUNDS_MAX_STATES = 2_000
 
 
-def load(path) -> LoadResult:
-    """Read and validate a model: a .pn file or folder, GPenSIM .m files, PNML."""
+def load(path, allow_roots=()) -> LoadResult:
+    """Read and validate a model: a .pn file or folder, GPenSIM .m files, PNML.
+    It reads files only inside its folder and `allow_roots` (docs/security.md)."""
     from pnc.frontend.load import load as load_model
 
-    return load_model(path)
+    return load_model(path, allow_roots)
 
 
 @functools.lru_cache(maxsize=32)

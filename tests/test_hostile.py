@@ -46,3 +46,234 @@ def test_exit_statuses_0_1_2_from_the_real_command_line(tmp_path):
     assert status("analyse", str(dead), "--no-progress", "--require", "deadlock-free") == 1
     assert status("analyse", MUTEX, "--no-progress", "--require", "no_such_verdict") == 2
     assert status("check", str(bad)) == 2
+
+
+# --------------------------------------------------------------------------
+# The sandbox: a model reads files only inside its folder and the --allow-root folders
+
+
+class FileWatch:
+    """Every file opened and every folder listed while pnc runs, seen through Python's audit
+    hooks (`open`, `os.listdir`, `os.scandir`), so a test sees reads no code path can hide."""
+
+    active: FileWatch | None = None
+    installed = False
+
+    def __init__(self):
+        self.opened: list[tuple[str, str]] = []
+        self.listed: list[str] = []
+
+    def __enter__(self):
+        if not FileWatch.installed:
+            sys.addaudithook(FileWatch._hook)  # cannot be removed: it only records while a watch is active
+            FileWatch.installed = True
+        FileWatch.active = self
+        return self
+
+    def __exit__(self, *exc):
+        FileWatch.active = None
+
+    @staticmethod
+    def _hook(event, args):
+        watch = FileWatch.active
+        if watch is None:
+            return
+        if event == "open" and isinstance(args[0], (str, bytes, Path)):
+            mode = args[1] if isinstance(args[1], str) else "r"
+            watch.opened.append((str(Path(str(args[0])).resolve()), mode or "r"))
+        elif event in ("os.listdir", "os.scandir") and args and args[0] is not None:
+            watch.listed.append(str(Path(str(args[0])).resolve()))
+        elif event == "os.rename":  # os.replace too: a staged file renamed onto its target
+            watch.opened.append((str(Path(str(args[1])).resolve()), "w"))
+
+    def touched_under(self, folder: Path) -> list[str]:
+        root = str(folder.resolve())
+        return sorted({p for p, _ in self.opened if p.startswith(root)} | {p for p in self.listed if p.startswith(root)})
+
+    def written(self) -> list[str]:
+        return sorted({p for p, mode in self.opened if any(c in mode for c in "wax+")})
+
+
+def _layout(tmp_path: Path) -> tuple[Path, Path, Path]:
+    """model/ (the model), outside/ (a secret beside it, and a folder with a DEF), out/ (outputs)."""
+    model, outside, out = tmp_path / "model", tmp_path / "outside", tmp_path / "out"
+    for folder in (model, outside, out):
+        folder.mkdir()
+    (outside / "secret.txt").write_text("1 2 3\n")
+    (outside / "names.txt").write_text("root x 0\n")
+    (outside / "lib_pdf.m").write_text(GPENSIM_DEF.replace("net_pdf", "lib_pdf"))
+    return model, outside, out
+
+
+GPENSIM_DEF = ("function [png] = net_pdf()\n"
+               "png.set_of_Ps = {'p1', 'p2'};\npng.set_of_Ts = {'t1'};\n"
+               "png.set_of_As = {'p1', 't1', 1, 't1', 'p2', 1};\n")
+GPENSIM_MAIN = "global global_info\n%s\npns = pnstruct('net_pdf');\ndyn.m0 = {'p1', 1};\npni = initialdynamics(pns, dyn);\n"
+
+#: every MATLAB function that takes a path, each aimed outside the model's folder
+READS_OUTSIDE = [
+    "x = dlmread('../outside/secret.txt');",
+    "x = csvread('%(outside)s/secret.txt');",
+    "x = readmatrix('../outside/secret.txt');",
+    "x = load('../outside/secret.txt');",
+    "[a, b, c] = textread('%(outside)s/names.txt', '%%s %%s %%d');",
+    "addpath('../outside');",
+    "addpath(genpath('%(outside)s'));",
+    "addpath(genpath('/'));",
+]
+
+
+@pytest.mark.parametrize("statement", READS_OUTSIDE)
+def test_a_gpensim_model_reads_nothing_outside_its_folder(tmp_path, capsys, statement):
+    model, outside, _ = _layout(tmp_path)
+    (model / "net_pdf.m").write_text(GPENSIM_DEF)
+    (model / "main.m").write_text(GPENSIM_MAIN % (statement % {"outside": outside}))
+    with FileWatch() as watch:
+        status = main(["check", str(model)])
+    err = capsys.readouterr().err
+    assert status == 2 and "Traceback" not in err
+    assert f"{model}/main.m:2:" in err and "--allow-root" in err, err
+    assert watch.touched_under(outside) == [] and not any(p == "/" for p in watch.listed)
+
+
+def test_allow_root_lets_the_model_read_there(tmp_path, capsys):
+    model, outside, _ = _layout(tmp_path)
+    (model / "net_pdf.m").write_text(GPENSIM_DEF)
+    (model / "main.m").write_text(GPENSIM_MAIN % "addpath('../outside');\nx = dlmread('../outside/secret.txt');")
+    assert main(["check", str(model), "--allow-root", str(outside)]) == 0, capsys.readouterr().err
+
+
+def test_the_gpensim_toolbox_folder_is_ignored_and_exist_takes_names_only(tmp_path, capsys):
+    model, outside, _ = _layout(tmp_path)
+    (model / "net_pdf.m").write_text(GPENSIM_DEF)
+    probes = ("addpath(genpath('C:\\GPenSIM\\v10'));\naddpath('/opt/gpensim-10');\n"
+              "if exist('../outside/lib_pdf') > 0 || exist('/etc/passwd') > 0\n  error('probed');\nend")
+    (model / "main.m").write_text(GPENSIM_MAIN % probes)
+    with FileWatch() as watch:
+        status = main(["check", str(model)])
+    assert status == 0, capsys.readouterr().err
+    assert watch.touched_under(outside) == []
+
+
+def test_a_link_inside_the_folder_that_leads_outside_is_outside(tmp_path, capsys):
+    model, outside, _ = _layout(tmp_path)
+    (model / "net_pdf.m").write_text(GPENSIM_DEF)
+    (model / "data.txt").symlink_to(outside / "secret.txt")
+    (model / "main.m").write_text(GPENSIM_MAIN % "x = dlmread('data.txt');")
+    assert main(["check", str(model)]) == 2
+    assert "outside the model's folder" in capsys.readouterr().err
+
+
+def test_a_dsl_import_outside_the_folder_is_a_located_error_naming_the_flag(tmp_path, capsys):
+    model, outside, _ = _layout(tmp_path)
+    (outside / "lib.pn").write_text("module lib { places q; transitions u; arcs { q -> u; } }\n")
+    (model / "m.pn").write_text('import "../outside/lib.pn";\nmodule m { places p; transitions t; arcs { p -> t; } }\n')
+    with FileWatch() as watch:
+        assert main(["check", str(model / "m.pn")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{model / 'm.pn'}:1:1: error: the imported file") and f"--allow-root {outside}" in err
+    assert watch.touched_under(outside) == []
+    assert main(["check", str(model / "m.pn"), "--allow-root", str(outside)]) == 0
+
+
+def test_a_string_read_from_a_data_file_becomes_a_name_only_when_it_is_printable(tmp_path, capsys):
+    model, _, _ = _layout(tmp_path)
+    (model / "net_pdf.m").write_text(GPENSIM_DEF)
+    (model / "names.txt").write_text("p\x1b[2Jx 1\n")
+    (model / "main.m").write_text((GPENSIM_MAIN % "[n, k] = textread('names.txt', '%s %d');")
+                                  .replace("{'p1', 1}", "{n{1}, 1}"))
+    assert main(["check", str(model)]) == 2  # the value is unknown, so it never becomes a place name
+    err = capsys.readouterr().err
+    assert "main.m:2:10: error:" in err and "\x1b" not in err
+
+
+# --------------------------------------------------------------------------
+# PNML numbers and names are checked at load
+
+
+def _pnml(place_name="p", marking="1", weight="1") -> str:
+    return ('<?xml version="1.0"?>\n<pnml xmlns="http://www.pnml.org/version-2009/grammar/pnml">'
+            '<net id="n" type="http://www.pnml.org/version-2009/grammar/ptnet"><page id="g">\n'
+            f'<place id="p1"><name><text>{place_name}</text></name>'
+            f'<initialMarking><text>{marking}</text></initialMarking></place>\n'
+            '<transition id="t1"><name><text>t</text></name></transition>\n'
+            f'<arc id="a1" source="p1" target="t1"><inscription><text>{weight}</text></inscription></arc>\n'
+            '</page></net></pnml>\n')
+
+
+@pytest.mark.parametrize(("fields", "message"), [
+    ({"marking": str(2 ** 63)}, "out of range: 9223372036854775808 is more than 9223372036854775807"),
+    ({"weight": str(2 ** 64)}, "out of range"),
+    ({"weight": "9" * 5000}, "expected a non-negative integer in <inscription>, found '999"),
+    ({"weight": "0"}, "an arc weight of 0"),
+    ({"marking": "-1"}, "expected a non-negative integer"),
+    ({"place_name": "a\n0.000 fire forged"}, "holds the control character '\\n'"),
+])
+def test_pnml_numbers_and_names_are_checked_at_load(tmp_path, capsys, fields, message):
+    net = tmp_path / "net.pnml"
+    net.write_text(_pnml(**fields))
+    assert main(["check", str(net)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{net}:") and message in err and "Traceback" not in err
+
+
+def test_the_largest_int64_marking_loads(tmp_path, capsys):
+    net = tmp_path / "net.pnml"
+    net.write_text(_pnml(marking=str(2 ** 63 - 1)))
+    assert main(["check", str(net)]) == 0, capsys.readouterr().err
+
+
+def test_a_utf8_bom_is_accepted(tmp_path, capsys):
+    model = tmp_path / "m.pn"
+    model.write_bytes(b"\xef\xbb\xbfmodule m { places p; transitions t; arcs { p -> t; } }\n")
+    assert main(["check", str(model)]) == 0, capsys.readouterr().err
+    gpensim = tmp_path / "g"
+    gpensim.mkdir()
+    (gpensim / "net_pdf.m").write_bytes(b"\xef\xbb\xbf" + GPENSIM_DEF.encode())
+    (gpensim / "main.m").write_bytes(b"\xef\xbb\xbf" + (GPENSIM_MAIN % "").encode())
+    assert main(["check", str(gpensim)]) == 0, capsys.readouterr().err
+
+
+# --------------------------------------------------------------------------
+# Every output lands where its option says
+
+
+def test_every_output_lands_where_its_option_says(tmp_path, capsys):
+    model, _, out = _layout(tmp_path)
+    source = REPO / "models" / "examples" / "mutex.pn"
+    (model / "m.pn").write_text(source.read_text())
+    path = str(model / "m.pn")
+    runs = [["analyse", path, "--no-progress", "-o", f"{out}/a/report.txt"],
+            ["analyse", path, "--no-progress", "--format", "html", "-o", f"{out}/report.html"],
+            ["compile", path, "-o", f"{out}/gen"],
+            ["convert", path, "-o", f"{out}/conv/"],
+            ["convert", path, "--to", "pnml", "-o", f"{out}/m.pnml"],
+            ["draw", path, "-o", f"{out}/net.svg"],
+            ["simulate", path, "--until", "20", "--trace", f"{out}/trace.txt", "--angles", f"{out}/angles.csv",
+             "--variables", f"{out}/vars.csv", "--report", f"{out}/run.html", "--plot", f"{out}/plot.svg"]]
+    with FileWatch() as watch:
+        for args in runs:
+            assert main(args) == 0, (args, capsys.readouterr().err)
+    # scratch files (the footprint's object files in the system's temporary folder) are gone again
+    # and the compiled kernels' cache (__pycache__ in pnc's own package) is no output of the model
+    lasting = [p for p in watch.written() if Path(p).exists() and not p.startswith(("/dev/", "/proc/"))
+               and "__pycache__" not in Path(p).parts]
+    assert lasting and all(p.startswith(str(out.resolve()) + "/") for p in lasting), lasting
+    assert watch.touched_under(model) == [str((model / "m.pn").resolve())]
+    leftovers = [p.name for p in out.rglob(".*")]
+    assert leftovers == []  # no .tmp or .bak staging file stays behind
+
+
+def test_the_pose_pictures_land_where_their_options_say(tmp_path, capsys):
+    import shutil
+
+    model, _, out = _layout(tmp_path)
+    shutil.copytree(REPO / "models" / "humanoid", model / "humanoid")
+    with FileWatch() as watch:
+        status = main(["simulate", str(model / "humanoid"), "--until", "2", "--trace", f"{out}/t.txt",
+                       "--pose", f"{out}/pose.png", "--pose-times", "1", "--pose-animation", f"{out}/pose.gif"])
+    assert status == 0, capsys.readouterr().err
+    lasting = [p for p in watch.written() if Path(p).exists() and not p.startswith(("/dev/", "/proc/"))
+               and "__pycache__" not in Path(p).parts]
+    assert sorted(Path(p).name for p in lasting) == ["pose.gif", "pose.png", "t.txt"]
+    assert all(p.startswith(str(out.resolve()) + "/") for p in lasting) and list(out.rglob(".*")) == []

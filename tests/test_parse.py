@@ -158,7 +158,10 @@ def test_directory_and_imports(tmp_path):
     assert model.dynamics.m0 == (("p", 2),)
     assert [s.path for s in model.sources] == ["a.pn", "b.pn", "sub/shared.pn"]
     assert model.name == tmp_path.name
-    single = load(tmp_path / "sub" / "shared.pn").model
+    with pytest.raises(PncError) as outside:  # ../b.pn is outside the folder of the file given
+        load(tmp_path / "sub" / "shared.pn")
+    assert outside.value.diagnostics[0].span.line == 1 and "--allow-root" in outside.value.diagnostics[0].hint
+    single = load(tmp_path / "sub" / "shared.pn", allow_roots=[tmp_path]).model
     assert [s.path for s in single.sources] == ["shared.pn", "../b.pn"]
 
 

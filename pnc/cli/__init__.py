@@ -47,6 +47,7 @@ def build_parser() -> argparse.ArgumentParser:
     check = sub.add_parser("check", help="parse and validate a model (file or directory) and summarise it")
     check.add_argument("path", help="a .pn file, a directory of them, a GPenSIM .m file or folder, or a .pnml net")
     check.add_argument("-v", "--verbose", action="store_true", help="also list the modules")
+    _sandbox_option(check)
     check.set_defaults(handler=_command("check"))
 
     analyse = sub.add_parser("analyse", aliases=["analyze"],
@@ -81,6 +82,7 @@ def build_parser() -> argparse.ArgumentParser:
                               "fit, then partial-order reduction for the deadlock verdict; or one engine "
                               "(docs/analysis.md)")
     analyse.add_argument("--no-progress", action="store_true", help="never draw a progress bar")
+    _sandbox_option(analyse)
     analyse.set_defaults(handler=_command("analyse"))
 
     simulate = sub.add_parser("simulate", help="run the model (timed semantics) and print the trace")
@@ -108,6 +110,7 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--pose-times", default="", help="comma-separated times for --pose")
     simulate.add_argument("--pose-animation", metavar="GIF", help="the pose moving through the whole run, as a GIF")
     _semantics_options(simulate)
+    _sandbox_option(simulate)
     simulate.set_defaults(handler=_command("simulate"))
 
     draw = sub.add_parser("draw", help="draw the net (or its reachability graph) with Graphviz")
@@ -124,6 +127,7 @@ def build_parser() -> argparse.ArgumentParser:
                            "the shortest trace to each in red")
     draw.add_argument("--priorities", choices=["ignored", "filter"], default="ignored",
                       help="for --reachability, as for pnc analyse")
+    _sandbox_option(draw)
     draw.set_defaults(handler=_command("draw"))
 
     fmt = sub.add_parser("fmt", help="rewrite .pn files in pnc's canonical layout (comments kept)")
@@ -138,14 +142,22 @@ def build_parser() -> argparse.ArgumentParser:
     compile_.add_argument("-o", "--output", required=True, metavar="DIR", help="output directory")
     compile_.add_argument("--name", help="base name of the generated files (default: the model name)")
     _semantics_options(compile_)
+    _sandbox_option(compile_)
     compile_.set_defaults(handler=_command("compile_"))
 
     convert = sub.add_parser("convert", help="convert GPenSIM files or PNML into pnc's DSL (or a model to PNML)")
     convert.add_argument("path", help="a GPenSIM DEF/main .m file or folder, a .pnml net, or a pnc model")
     convert.add_argument("-o", "--output", help="output file or directory (default: stdout)")
     convert.add_argument("--to", choices=["pn", "pnml"], default="pn", help="target format")
+    _sandbox_option(convert)
     convert.set_defaults(handler=_command("convert"))
     return parser
+
+
+def _sandbox_option(command: argparse.ArgumentParser) -> None:
+    command.add_argument("--allow-root", action="append", default=[], metavar="DIR",
+                         help="let the model read files (imports, GPenSIM addpath and data files) in DIR too; "
+                              "by default only inside its own folder (repeatable; docs/security.md)")
 
 
 DEBUG_HELP = "on an internal error (exit 70), print Python's traceback too"

@@ -21,7 +21,7 @@ def check(args) -> int:
     from pnc.pipeline import load
     from pnc.reports.verdicts import counted
 
-    result = load(args.path)
+    result = load(args.path, args.allow_root)
     print_warnings(result.warnings)
     model = result.model
     n_arcs = sum(1 for a in model.arcs if not a.inhibitor)
@@ -51,7 +51,7 @@ def analyse(args) -> int:
     from pnc.pipeline import load
     from pnc.reports.verdicts import render
 
-    loaded = load(args.path)
+    loaded = load(args.path, args.allow_root)
     print_warnings(loaded.warnings)
     model = attach_properties(loaded.model, args.path, getattr(args, "properties", None) or [])
     wanted = parse_requirements(args.require or "", model)
@@ -89,7 +89,7 @@ def simulate(args) -> int:
 
     from pnc.model.gpensim import with_semantics
 
-    loaded = load(args.path)
+    loaded = load(args.path, args.allow_root)
     print_warnings(loaded.warnings)
     model = with_semantics(loaded.model, args.semantics)
     until = parse_time(args.until, model.precision) if args.until else None
@@ -223,7 +223,7 @@ def draw(args) -> int:
     from pnc.pipeline import load
     from pnc.reports import drawing
 
-    loaded = load(args.path)
+    loaded = load(args.path, args.allow_root)
     print_warnings(loaded.warnings)
     model = loaded.model
     output = args.output or f"{file_stem(model.name)}.svg"
@@ -341,7 +341,7 @@ def compile_(args) -> int:
     from pnc.model.gpensim import with_semantics
     from pnc.pipeline import compile_model, load
 
-    loaded = load(args.path)
+    loaded = load(args.path, args.allow_root)
     print_warnings(loaded.warnings)
     written = compile_model(with_semantics(loaded.model, args.semantics), args.output, args.name)
     for path in written:

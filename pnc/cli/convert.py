@@ -23,7 +23,7 @@ def run_convert_command(args) -> int:
     from pnc.cli.show import print_warnings
     from pnc.pipeline import load
 
-    result = load(args.path)
+    result = load(args.path, args.allow_root)
     print_warnings(result.warnings)
     if args.to == "pnml":
         text, suffix = write_pnml(result.model), ".pnml"

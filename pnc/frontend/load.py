@@ -17,6 +17,7 @@ from pnc.errors import Diagnostic, Span, error
 from pnc.frontend.gpensim import read_gpensim
 from pnc.frontend.parse import parse_text
 from pnc.frontend.pnml import read_pnml
+from pnc.frontend.sandbox import Roots
 from pnc.frontend.sources import file_sha256, source_name, text_sha256
 from pnc.frontend.syntax import ImportDecl, ParsedFile
 from pnc.frontend.validate import build_model
@@ -33,20 +34,24 @@ class LoadResult:
 # Entry points
 
 
-def load(path: str | os.PathLike) -> LoadResult:
-    """Read a model from a .pn file, a directory, GPenSIM .m files or PNML."""
+def load(path: str | os.PathLike, allow_roots=()) -> LoadResult:
+    """Read a model from a .pn file, a directory, GPenSIM .m files or PNML.
+
+    The model reads files (imports, data files) only inside its own folder
+    and the `allow_roots` (pnc.frontend.sandbox)."""
     path = Path(path)
     if not path.exists():
         raise error(f"no such file or directory: '{path}'", hint="give a .pn file, a directory of .pn "
                     "files, a GPenSIM .m file or folder, or a .pnml file")
+    roots = Roots.of(path if path.is_dir() else path.parent, allow_roots)
     if path.is_dir():
-        return _load_directory(path)
+        return _load_directory(path, roots)
     suffix = path.suffix.lower()
     if suffix == ".m":
-        return _load_gpensim(path)
+        return _load_gpensim(path, roots)
     if suffix == ".pnml" or (suffix == ".xml" and looks_like_pnml(path)):
         return _load_pnml(path)
-    return _load_pn_files([path], default_name=path.stem, root=path.parent)
+    return _load_pn_files([path], default_name=path.stem, root=path.parent, roots=roots)
 
 
 def load_text(text: str, filename: str = "<string>") -> LoadResult:
@@ -63,12 +68,12 @@ def load_text(text: str, filename: str = "<string>") -> LoadResult:
 # Files, directories, imports
 
 
-def _load_directory(directory: Path) -> LoadResult:
+def _load_directory(directory: Path, roots: Roots) -> LoadResult:
     pn_files = sorted(directory.glob("*.pn"))
     if pn_files:
-        return _load_pn_files(pn_files, default_name=directory.resolve().name, root=directory)
+        return _load_pn_files(pn_files, default_name=directory.resolve().name, root=directory, roots=roots)
     if any(directory.glob("*.m")):
-        return _load_gpensim(directory)
+        return _load_gpensim(directory, roots)
     pnml = sorted(directory.glob("*.pnml"))
     if len(pnml) == 1:
         return _load_pnml(pnml[0])
@@ -76,25 +81,27 @@ def _load_directory(directory: Path) -> LoadResult:
                 Span(str(directory), 0, 0), "a model directory holds *.pn files; subdirectories are not read")
 
 
-def _load_pn_files(paths: list[Path], default_name: str, root: Path) -> LoadResult:
+def _load_pn_files(paths: list[Path], default_name: str, root: Path, roots: Roots) -> LoadResult:
     parsed: list[ParsedFile] = []
     files: list[tuple[Path, str]] = []
     seen: set[Path] = set()
     for path in paths:
-        _read_with_imports(path, parsed, files, seen)
+        _read_with_imports(path, parsed, files, seen, roots)
     sources = [SourceFile(source_name(path, root), text_sha256(text)) for path, text in files]
     model, warnings = build_model(parsed, default_name=default_name, sources=sources)
     return LoadResult(model, warnings)
 
 
 def _read_with_imports(path: Path, parsed: list[ParsedFile], files: list[tuple[Path, str]],
-                       seen: set[Path], imported_at: Span | None = None) -> None:
+                       seen: set[Path], roots: Roots, imported_at: Span | None = None) -> None:
     """Read `path` and, after it, each file it imports (pre-order, once each:
-    import cycles are fine)."""
+    import cycles are fine); only inside the allowed roots."""
     identity = path.resolve()
     if identity in seen:
         return
     seen.add(identity)
+    if imported_at is not None:
+        roots.check(path, imported_at, "the imported file")
     text = _read_text(path, imported_at)
     file = parse_text(text, str(path))
     parsed.append(file)
@@ -102,12 +109,12 @@ def _read_with_imports(path: Path, parsed: list[ParsedFile], files: list[tuple[P
     for item in file.items:
         if isinstance(item, ImportDecl):
             target = Path(os.path.normpath(path.parent / item.path))
-            _read_with_imports(target, parsed, files, seen, item.span)
+            _read_with_imports(target, parsed, files, seen, roots, item.span)
 
 
 def _read_text(path: Path, imported_at: Span | None) -> str:
     try:
-        return path.read_text(encoding="utf-8")
+        return path.read_text(encoding="utf-8-sig")
     except FileNotFoundError:
         raise error(f"cannot find the imported file '{path}'" if imported_at else f"no such file '{path}'",
                     imported_at or Span(str(path), 0, 0),
@@ -119,9 +126,9 @@ def _read_text(path: Path, imported_at: Span | None) -> str:
         raise error(f"cannot read '{path}': {problem.strerror}", imported_at or Span(str(path), 0, 0)) from None
 
 
-def _load_gpensim(path: Path) -> LoadResult:
+def _load_gpensim(path: Path, roots: Roots) -> LoadResult:
     """A GPenSIM DEF file, main simulation file, or a folder of them."""
-    files, warnings, sources, name = read_gpensim(path)
+    files, warnings, sources, name = read_gpensim(path, roots)
     model, more = build_model(files, default_name=name, sources=sources)
     return LoadResult(model, warnings + more)
 

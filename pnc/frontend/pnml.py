@@ -21,6 +21,7 @@ from pathlib import Path
 from pnc.errors import Span, error
 from pnc.model import Arc, Dynamics, Model, Module, Place, Transition
 
+INT64_MAX = 2 ** 63 - 1
 PNML_NS = "http://www.pnml.org/version-2009/grammar/pnml"
 PTNET_TYPE = "http://www.pnml.org/version-2009/grammar/ptnet"
 DEFAULT_PRECISION = 3
@@ -55,16 +56,31 @@ def _label_text(element: ET.Element, label: str) -> str | None:
 
 
 def _int_label(element: ET.Element, label: str, default: int, span: Span) -> int:
+    """A marking or weight: a whole number in the int64 range that the analyser and the
+    generated code count in (checked here, so no later phase overflows); a weight is at least 1."""
     text = _label_text(element, label)
     if text is None:
         return default
-    try:
-        value = int(text)
-    except ValueError:
-        raise error(f"expected a non-negative integer in <{label}>, found {text!r}", span) from None
-    if value < 0:
-        raise error(f"expected a non-negative integer in <{label}>, found {value}", span)
+    if len(text) > 40 or not text.lstrip("+").isdigit():
+        shown = text if len(text) <= 40 else text[:37] + "..."
+        raise error(f"expected a non-negative integer in <{label}>, found {shown!r}", span)
+    value = int(text)
+    if value > INT64_MAX:
+        raise error(f"the number in <{label}> is out of range: {value} is more than {INT64_MAX} (2^63 - 1)", span)
+    if value == 0 and label == "inscription":
+        raise error("an arc weight of 0 (<inscription> 0): a weight is at least 1", span,
+                    "leave the arc out, or give it weight 1")
     return value
+
+
+def _name(text: str | None, span: Span) -> str | None:
+    """A <name> or id as a pnc name: printable, since names reach traces and reports, where a
+    newline would forge a line."""
+    if text is not None and not text.isprintable():
+        bad = next(ch for ch in text if not ch.isprintable())
+        raise error(f"the PNML name {text!r} holds the control character {bad!r}", span,
+                    "names are printable text: no newline, tab or other control character")
+    return text
 
 
 def _is_inhibitor(arc: ET.Element) -> bool:
@@ -105,14 +121,14 @@ def _collect(raw: _Raw, element: ET.Element, line: int, path: Path) -> None:
     kind = _local(element.tag)
     span = Span(str(path), line, 1)
     if kind == "net":
-        raw.net_name = _label_text(element, "name") or element.get("id") or path.stem
+        raw.net_name = _name(_label_text(element, "name") or element.get("id"), span) or path.stem
     elif kind == "place":
         pid = _require_id(element, span)
-        raw.places.append((pid, _label_text(element, "name") or pid,
+        raw.places.append((pid, _name(_label_text(element, "name"), span) or pid,
                            _int_label(element, "initialMarking", 0, span), line))
     elif kind == "transition":
         tid = _require_id(element, span)
-        raw.transitions.append((tid, _label_text(element, "name") or tid, line))
+        raw.transitions.append((tid, _name(_label_text(element, "name"), span) or tid, line))
     elif kind == "arc":
         source, target = element.get("source"), element.get("target")
         if not source or not target:
@@ -125,7 +141,7 @@ def _require_id(element: ET.Element, span: Span) -> str:
     ident = element.get("id")
     if not ident:
         raise error(f"expected an 'id' attribute on <{_local(element.tag)}>", span)
-    return ident
+    return _name(ident, span)
 
 
 def _unique_names(pairs: list[tuple[str, str]], taken: set[str]) -> dict[str, str]:

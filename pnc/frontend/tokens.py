@@ -43,7 +43,7 @@ def read_tokens_csv(model: Model, place: str, path: str | Path) -> list[TokenVal
         raise error(f"'{place}' is not a typed place of {model.name}", hint=did_you_mean(place, typed))
     record = model.record(typed[place])
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        text = Path(path).read_text(encoding="utf-8-sig")
     except (OSError, UnicodeDecodeError) as problem:
         raise error(f"cannot read token file {path}: {problem}") from None
     header: list[tuple[str, int]] | None = None
@@ -173,7 +173,7 @@ def read_arrivals_csv(model: Model, place: str, path: str | Path) -> list[Arriva
     """An untyped place's CSV: a `time` column (TU) and an optional `count`."""
     untyped_place(model, place)
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        text = Path(path).read_text(encoding="utf-8-sig")
     except (OSError, UnicodeDecodeError) as problem:
         raise error(f"cannot read token file {path}: {problem}") from None
     header: dict[str, int] | None = None

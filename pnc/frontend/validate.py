@@ -325,8 +325,19 @@ def _unused_templates(decls: Declarations) -> list[Diagnostic]:
 
 def _check_no_parameters_left(modules: list[ModuleDecl]) -> None:
     for module in modules:
+        _check_printable(module.name, module.span, "the module name")
         for element in (*module.places, *module.transitions):
             _check_braces(element.name, element.span, "the name")
+            _check_printable(element.name, element.span, "the name")
+
+
+def _check_printable(name: str, span: Span, what: str) -> None:
+    """A name holds no newline or other control character: names reach traces, CSV headers, reports
+    and logs, where a newline would forge a line (a PNML name, a string a GPenSIM model read)."""
+    if not name.isprintable():
+        bad = next(ch for ch in name if not ch.isprintable())
+        raise error(f"{what} {name!r} holds the control character {bad!r}", span,
+                    "names are printable text: no newline, tab or other control character")
 
 
 def choose_modules(modules: list[ModuleDecl], model: ModelDecl | None) -> list[ModuleDecl]:

@@ -38,10 +38,11 @@ from pnc.frontend.validate import build_model
 from pnc.model import Logic, SourceFile
 
 
-def read_gpensim(path: Path):
-    """-> (parsed files, warnings, sources, model name)."""
+def read_gpensim(path: Path, roots=None):
+    """-> (parsed files, warnings, sources, model name).  The model reads files inside `roots`
+    only (pnc.frontend.sandbox; default: its own folder)."""
     folder = path if path.is_dir() else path.parent
-    project = Project(folder)
+    project = Project(folder, roots)
     evaluated, name = _evaluate(project, path)
     warnings: list[Diagnostic] = list(project.warnings) + list(evaluated.warnings)
     decls, infos = [], []

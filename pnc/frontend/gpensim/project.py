@@ -13,7 +13,11 @@ from pathlib import Path
 
 from pnc.errors import Diagnostic, PncError, Span, did_you_mean, error, register_source
 from pnc.frontend.matlab.parser import parse_matlab
+from pnc.frontend.sandbox import ALLOW_ROOT_HINT, Roots
 from pnc.frontend.matlab.syntax import Assign, Command, Field, Ident, MFile, calls, walk
+
+#: a name `exist` and the MATLAB path look up: a function or script name, never a path
+MATLAB_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]{0,62}$")
 
 #: the processor files GPenSIM looks for (v10: set_pre_post_files_register, by exact name)
 PROCESSOR = re.compile(r"^(COMMON_PRE|COMMON_POST|MOD_.+_PRE|MOD_.+_POST|.+_pre|.+_post)$")
@@ -24,9 +28,10 @@ def is_processor_name(stem: str) -> bool:
 
 
 class Project:
-    def __init__(self, root: Path):
+    def __init__(self, root: Path, roots: Roots | None = None):
         self.root = root                  # as the user gave it: diagnostics show paths under it so
         self.resolved_root = root.resolve()
+        self.roots = roots or Roots.of(root)  # where the model may read files (pnc.frontend.sandbox)
         self.folders: list[Path] = [root]
         self.parsed: dict[Path, MFile] = {}
         self.used: list[Path] = []
@@ -36,6 +41,9 @@ class Project:
     # ---- reading
     def parse(self, file: Path) -> MFile:
         file = file.resolve()
+        if not self.roots.contains(file):
+            raise error(f"'{file}' is outside the model's folder '{self.resolved_root}'",
+                        Span(str(file), 0, 0), ALLOW_ROOT_HINT)
         if file not in self.parsed:
             text = _read(file)
             register_source(str(self.display(file)), text)
@@ -54,16 +62,19 @@ class Project:
     # ---- the MATLAB path
     def add_folder(self, text: str, span: Span) -> str | None:
         """`addpath(text)`: the folders it names, relative to the main file's folder.  Returns a
-        warning message when one does not exist."""
+        warning message when one does not exist.  A folder outside the allowed roots is an error
+        (pnc.frontend.sandbox), except GPenSIM's own toolbox, which is ignored."""
         missing = []
         for part in _path_parts(text):
             part = part.strip()
             if not part:
                 continue
-            folder = Path(part.replace("\\", "/"))
-            folder = folder if folder.is_absolute() else self.root / folder
+            folder = self._folder(part)
             if is_toolbox(folder):
                 continue  # GPenSIM itself: pnc has its functions built in, and must not run its code
+            if not self.roots.contains(folder):
+                raise error(f"addpath('{part}'): the folder is outside the model's folder "
+                            f"'{self.resolved_root}'", span, ALLOW_ROOT_HINT)
             if folder.is_dir():
                 if all(folder.resolve() != f.resolve() for f in self.folders):
                     self.folders.append(folder)
@@ -71,18 +82,26 @@ class Project:
                 missing.append(part)
         return f"addpath: no folder {', '.join(missing)}" if missing else None
 
-    def genpath(self, text: str) -> str:
+    def _folder(self, text: str) -> Path:
         folder = Path(text.replace("\\", "/"))
-        folder = folder if folder.is_absolute() else self.root / folder
-        if not folder.is_dir() or is_toolbox(folder):
+        return folder if folder.is_absolute() else self.root / folder
+
+    def genpath(self, text: str) -> str:
+        """`genpath(text)`: the folder and its subfolders.  A folder outside the roots is not
+        walked (`genpath('/')` would walk the whole disk); addpath then refuses or ignores it."""
+        folder = self._folder(text)
+        if not self.roots.contains(folder) or not folder.is_dir() or is_toolbox(folder):
             return text
         found = [folder] + sorted(p for p in folder.rglob("*") if p.is_dir() and not p.name.startswith((".", "@", "+")))
         return os.pathsep.join(str(p.resolve()) for p in found)
 
     def find(self, name: str) -> Path | None:
+        """The file `name.m` on the path: `name` is a MATLAB name, never a path of its own."""
+        if not MATLAB_NAME.match(name):
+            return None
         for folder in self.folders:
             candidate = folder / f"{name}.m"
-            if candidate.is_file():
+            if candidate.is_file() and self.roots.contains(candidate):
                 return candidate
         return None
 
@@ -108,7 +127,7 @@ class Project:
         pnstruct but does not parse is the model's main file gone wrong: its syntax error stops the
         import, at its line and column, rather than the model being read without it."""
         files = {}
-        for file in sorted(self.root.glob("*.m")):
+        for file in self._own_files(self.root):
             if not is_processor_name(file.stem):
                 mfile = self.peek(file, strict=_names_pnstruct(file))
                 if mfile is not None:
@@ -123,7 +142,7 @@ class Project:
         return [files[stem][0] for stem in sorted(reaching) if stem not in called]
 
     def def_candidates(self) -> list[Path]:
-        return [f for f in sorted(self.root.glob("*.m")) if not is_processor_name(f.stem)
+        return [f for f in self._own_files(self.root) if not is_processor_name(f.stem)
                 and (m := self.peek(f, strict=_looks_like_def(f))) is not None and is_def(m)]
 
     def peek(self, file: Path, strict: bool = False) -> MFile | None:
@@ -149,10 +168,14 @@ class Project:
             return None
         return self.parsed[resolved]
 
+    def _own_files(self, folder: Path) -> list[Path]:
+        """The .m files of `folder`, without links that lead outside the roots."""
+        return [f for f in sorted(folder.glob("*.m")) if self.roots.contains(f)]
+
     def processor_files(self) -> list[Path]:
         seen, found = set(), []
         for folder in self.folders:
-            for file in sorted(folder.glob("*.m")):
+            for file in self._own_files(folder):
                 if is_processor_name(file.stem) and file.stem not in seen:
                     seen.add(file.stem)
                     found.append(file)
@@ -214,7 +237,7 @@ def is_def(mfile: MFile) -> bool:
 
 def _read(file: Path) -> str:
     try:
-        return file.read_text(encoding="utf-8")
+        return file.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError:
         return file.read_text(encoding="latin-1")
     except OSError as problem:

@@ -17,6 +17,7 @@ from pathlib import Path
 
 from pnc.errors import Diagnostic, Span, error
 from pnc.frontend.gpensim.project import Project
+from pnc.frontend.sandbox import MAX_DATA_FILE_BYTES, MAX_NAME_LENGTH
 from pnc.frontend.matlab.interpret import Interpreter, StopScript
 from pnc.frontend.matlab.syntax import MFile
 from pnc.frontend.matlab.values import Cell, EvalError, NumArray, Opaque, Struct, Unknown, Value, describe, span_of
@@ -110,7 +111,7 @@ class _GPenSIMHooks:
     def addpath(self, interp: Interpreter, args: list[Value], span: Span) -> Value:
         for arg in args:
             if isinstance(arg, str) and not arg.startswith("-"):
-                problem = self.project.add_folder(arg, span)
+                problem = self.project.add_folder(arg, span_of(arg, span))
                 if problem:
                     interp.warn(problem, span_of(arg, span), "GPenSIM would not find files there either")
         return NumArray(0, 0, ())
@@ -131,7 +132,7 @@ class _GPenSIMHooks:
         column C1 on (0-based, as MATLAB counts them there), so a first column of names is skipped."""
         if not args or not isinstance(args[0], str):
             raise EvalError("reading a data file needs its name", span)
-        text = self.data_file(str(args[0]), span)
+        text = self.data_file(args[0], span)
         rest = list(args[1:])
         delimiter = _delimiter(rest.pop(0), span) if rest and isinstance(rest[0], str) else None
         if len(rest) not in (0, 2) or not all(isinstance(v, float) and v == int(v) and v >= 0 for v in rest):
@@ -171,6 +172,10 @@ class _GPenSIMHooks:
         columns: list[list] = [[] for _ in conversions]
         for k, text in enumerate(fields):
             _, kind = conversions[k % len(conversions)]
+            if kind in "sq" and not (text.isprintable() and len(text) <= MAX_NAME_LENGTH):
+                # a string from a data file may become a place name, a trace line, a file name
+                raise EvalError(f"textread: a field of '{args[0]}' is not a name pnc accepts "
+                                f"({text[:40]!r}: printable text of at most {MAX_NAME_LENGTH} characters)", span)
             try:
                 columns[k % len(conversions)].append(text if kind in "sq" else float(text))
             except ValueError:
@@ -183,9 +188,16 @@ class _GPenSIMHooks:
         return out
 
     def data_file(self, name: str, span: Span) -> str:
+        """The text of a data file the model names: inside the allowed roots (else a located error
+        naming --allow-root), a regular file, at most MAX_DATA_FILE_BYTES."""
         path = self.project.root / name.replace("\\", "/")
+        self.project.roots.check(path, span_of(name, span), "the data file")
+        if not path.is_file():
+            raise EvalError(f"there is no data file '{name}' in the model's folder", span)
+        if path.stat().st_size > MAX_DATA_FILE_BYTES:
+            raise EvalError(f"the data file '{name}' is larger than {MAX_DATA_FILE_BYTES >> 20} MiB", span)
         try:
-            return path.read_text(encoding="utf-8", errors="replace")
+            return path.read_text(encoding="utf-8-sig", errors="replace")
         except OSError:
             raise EvalError(f"there is no data file '{name}' in the model's folder", span) from None
 
