@@ -277,3 +277,15 @@ def test_the_pose_pictures_land_where_their_options_say(tmp_path, capsys):
                and "__pycache__" not in Path(p).parts]
     assert sorted(Path(p).name for p in lasting) == ["pose.gif", "pose.png", "t.txt"]
     assert all(p.startswith(str(out.resolve()) + "/") for p in lasting) and list(out.rglob(".*")) == []
+
+
+@pytest.mark.parametrize("broken", ["x = (1 + ;", "if true\n  x = 1;\n"])
+def test_a_main_file_that_does_not_parse_is_a_located_error_not_dropped(tmp_path, capsys, broken):
+    """Issue 20 item 3 (main-file detection is the GPenSIM issue's): m0, ft and STOP_AT must not
+    silently vanish because the main file has a syntax error."""
+    model, _, _ = _layout(tmp_path)
+    (model / "net_pdf.m").write_text(GPENSIM_DEF)
+    (model / "main.m").write_text(GPENSIM_MAIN % broken)
+    assert main(["check", str(model)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{model / 'main.m'}:") and "Traceback" not in err
