@@ -109,6 +109,18 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--pose", help="draw the pose (stick figure) at chosen times to this PNG")
     simulate.add_argument("--pose-times", default="", help="comma-separated times for --pose")
     simulate.add_argument("--pose-animation", metavar="GIF", help="the pose moving through the whole run, as a GIF")
+    simulate.add_argument("--plant", choices=["ideal", "mujoco"], default="ideal",
+                          help="what the joint angles drive: 'ideal' (default: measured = commanded) or 'mujoco', "
+                               "the physics-simulated robot beside the model (robot/, needs pip install "
+                               "'pnc[robot]'); --angles then has <joint> and <joint>_measured columns, --plot draws "
+                               "commanded against measured")
+    simulate.add_argument("--robot", metavar="DIR", help="the robot's folder or joints.toml (default: robot/ beside "
+                                                         "the model)")
+    simulate.add_argument("--plant-block", action="append", default=[], metavar="JOINT@T",
+                          help="jam this joint of the plant from time T in TU (repeatable)")
+    simulate.add_argument("--video", metavar="MP4", help="film the simulated robot (with --plant mujoco)")
+    simulate.add_argument("--video-speed", metavar="X",
+                          help="the film runs X times as fast as the robot (default 1: real time)")
     _semantics_options(simulate)
     _sandbox_option(simulate)
     simulate.set_defaults(handler=_command("simulate"))

@@ -103,15 +103,30 @@ def simulate(args) -> int:
             print(f"pnc: note: no --until and no stop_at; stopping at {DEFAULT_HORIZON_TU} TU", file=sys.stderr)
     pushes, arrivals = tokens_from_args(model, args)
     _check_extras(model, args)
-    run = run_model(model, until=until, tokens=pushes, arrivals=arrivals)
+    if getattr(args, "plant", "ideal") == "mujoco":
+        from pnc.cli.robot import simulate_with_plant
+
+        if model.dynamics.semantics == "gpensim":
+            raise error("--plant mujoco runs under pnc's rules only", hint="add --semantics pnc")
+        stop = until if until is not None else python_program(model).default_until
+        run = simulate_with_plant(model, args, stop, pushes, arrivals)
+    else:
+        run = run_model(model, until=until, tokens=pushes, arrivals=arrivals)
     trace = format_trace(model, run)
     if args.trace:
         write_atomically(args.trace, trace)
     else:
         sys.stdout.write(trace)
-    added = [(0, place, len(tokens)) for place, tokens in pushes.items()] + arrivals
-    _write_extras(model, run, args, added)
+    if getattr(args, "plant", "ideal") != "mujoco":
+        added = [(0, place, len(tokens)) for place, tokens in pushes.items()] + arrivals
+        _write_extras(model, run, args, added)
     return EXIT_FAILED if run.reason.startswith("error") else EXIT_OK
+
+
+def python_program(model: Model):
+    from pnc.pipeline import python_controller
+
+    return python_controller(model)[0]
 
 
 def tokens_from_args(model: Model, args):
@@ -149,7 +164,20 @@ def _names(text: str | None) -> list[str]:
 
 def _check_extras(model: Model, args) -> None:
     """Bad names or file names of the pictures fail before the run, so nothing is half written."""
+    from pnc.cli.robot import plant_options_used
     from pnc.reports.plots import check_options
+
+    if getattr(args, "plant", "ideal") != "mujoco":
+        if plant_options_used(args):
+            raise error(f"{plant_options_used(args)[0]} needs a physics plant", hint="add --plant mujoco")
+    else:
+        unsupported = [o for o, name in (("--variables", "variables"), ("--report", "report"), ("--pose", "pose"),
+                                         ("--pose-animation", "pose_animation"), ("--places", "places"),
+                                         ("--plot-variables", "plot_variables"), ("--transitions", "transitions"))
+                       if getattr(args, name, None)]
+        if unsupported:
+            raise error(f"{unsupported[0]} draws the net's own run; with --plant mujoco, --angles, --plot and "
+                        "--video show the commanded and the measured angles", hint="run it without --plant")
 
     if not any(getattr(args, name, None) for name in ("plot", "report", "pose_animation")) and any(
             getattr(args, name, None) for name in ("places", "plot_variables", "transitions")):

@@ -530,3 +530,62 @@ class _temporary:
 
     def __exit__(self, *exc) -> None:
         self.path.unlink(missing_ok=True)
+
+
+# --------------------------------------------------------------------------
+# A run with a physics plant: commanded against measured
+
+#: a joint is drawn when its commanded angle moved, or its measured angle
+#: strayed from the commanded one by more than this (degrees): a joint the
+#: others' motion disturbs
+STRAYED_DEGREES = 0.5
+
+
+def plot_tracking(model: Model, plant_run, path: str | Path, arrivals=(), blocked=None) -> None:
+    """`pnc simulate --plant mujoco --plot FILE`: for every joint that moved
+    (or strayed),
+    the commanded angle (the net's, a step plot) and the measured one (the
+    physics), each command's deadline (end of its duration plus the settling
+    time) as a dot with the error there, and where a joint was blocked."""
+    fmt = _format_of(path)
+    plt = _pyplot()
+    blocked = blocked or {}
+    columns = {name: i for i, name in enumerate(plant_run.joints)}
+    first = plant_run.samples[0]
+    moving = [name for name, i in columns.items()
+              if any(s.commanded[i] != first.commanded[i] or abs(s.measured[i] - s.commanded[i]) > STRAYED_DEGREES
+                     for s in plant_run.samples)]
+    figure, axes = plt.subplots(max(1, len(moving)), 1, sharex=True, squeeze=False,
+                                figsize=(8, 1.9 * max(1, len(moving)) + 0.9))
+    times = [to_units(s.tick, model) for s in plant_run.samples]
+    for axis, name in zip(axes[:, 0], moving):
+        i = columns[name]
+        axis.step(times, [s.commanded[i] for s in plant_run.samples], where="post", color="tab:blue",
+                  linewidth=1.4, label="commanded (the net)")
+        axis.plot(times, [s.measured[i] for s in plant_run.samples], color="tab:orange", linewidth=1.4,
+                  label="measured (physics)")
+        _mark_deadlines(axis, model, [a for a in arrivals if a.joint == name])
+        if name in blocked:
+            axis.axvline(to_units(blocked[name], model), color="tab:red", linestyle=":", linewidth=1.5,
+                         label=f"blocked at t={to_units(blocked[name], model):g}")
+        axis.set_ylabel(f"{name} (°)")
+        axis.grid(True, alpha=0.3)
+        axis.legend(loc="best", fontsize="small", framealpha=0.9)
+    if not moving:
+        axes[0][0].text(0.5, 0.5, "no joint moved", ha="center", va="center", transform=axes[0][0].transAxes)
+    axes[-1][0].set_xlabel("time (TU)")
+    figure.suptitle(f"{model.name}: commanded against measured joint angles (MuJoCo plant)", fontsize="medium")
+    figure.tight_layout()
+    _save(figure, path, fmt)
+    plt.close(figure)
+
+
+def _mark_deadlines(axis, model: Model, arrivals) -> None:
+    """A dot at each command's deadline, labelled with the error there."""
+    for arrival in arrivals:
+        t = to_units(arrival.deadline, model)
+        colour = "tab:green" if arrival.arrived else "tab:red"
+        axis.plot(t, arrival.measured, "o", color=colour, markersize=4)
+        note = "next command" if arrival.superseded else f"error {arrival.error:.2f}°"
+        axis.annotate(note, (t, arrival.measured), textcoords="offset points", xytext=(4, -12),
+                      fontsize="x-small", color=colour)

@@ -52,17 +52,29 @@ def run_controller(program: Program, controller_class, until: int | None,
     `arrivals` ((tick, place, count)) at their times, run it until `until`
     ticks (None: GPenSIM's max_loop loops) and finish it (its `end` and
     `marking` events)."""
-    controller = controller_class()
-    enums = {(e.name, m): i for e in program.enums for i, (m, _) in enumerate(e.members)}
-    for place, values in (tokens or {}).items():
-        for token in values:
-            controller.push(place, tuple(_raw(enums, v) for v in token.values))
+    controller = started_controller(program, controller_class, tokens)
     for tick, place, count in sorted(arrivals):
         if tick >= until:
             break
         controller.advance_to(tick)
         controller.add_tokens(place, count)
     controller.run_until_ticks(until)
+    return finished_run(program, controller, until)
+
+
+def started_controller(program: Program, controller_class, tokens: Mapping[str, list[TokenValue]] | None = None):
+    """A new controller with `tokens` (place -> model tokens) pushed at time 0."""
+    controller = controller_class()
+    enums = {(e.name, m): i for e in program.enums for i, (m, _) in enumerate(e.members)}
+    for place, values in (tokens or {}).items():
+        for token in values:
+            controller.push(place, tuple(_raw(enums, v) for v in token.values))
+    return controller
+
+
+def finished_run(program: Program, controller, until: int) -> Run:
+    """Finish a controller that has run every instant before `until` (its
+    `end` and `marking` events) and return its run."""
     controller.finish(until)
     values = _Values(program)
     events = tuple(_event(values, e) for e in controller.events())
