@@ -24,6 +24,7 @@ sys.path.insert(0, str(REPO / "tests"))
 
 from pnc.backends.c import c_token_spelling  # noqa: E402
 from pnc.model import Arc, Dynamics, Model, Place, Transition  # noqa: E402
+from pnc.model.arcs import ArcKind  # noqa: E402
 from pnc.pipeline import lowered, reference_simulate, render_files  # noqa: E402
 from pnc.simulation.run import format_trace  # noqa: E402
 from randomnets import load_python_controller, python_trace  # noqa: E402
@@ -45,7 +46,7 @@ def large_random_net(seed: int = 7, size: int = 300) -> Model:
             arcs.append(Arc(f"r{k}", f"t{i}"))
             arcs.append(Arc(f"t{i}", f"r{k}"))
         if rng.random() < 0.2:
-            arcs.append(Arc(f"p{rng.randrange(size)}", f"t{i}", rng.randint(6, 9), inhibitor=True))
+            arcs.append(Arc(f"p{rng.randrange(size)}", f"t{i}", rng.randint(6, 9), kind=ArcKind.INHIBITOR))
     m0 = tuple((f"p{i}", rng.randint(1, 3)) for i in range(0, size, 3)) + tuple((f"r{k}", 2) for k in range(resources))
     firing = tuple((f"t{i}", rng.randint(1, 8) * 125) for i in range(size))
     priorities = tuple((f"t{i}", rng.randint(0, 3)) for i in range(size) if rng.random() < 0.3)

@@ -22,6 +22,7 @@ from hypothesis import strategies as st
 from pnc.model import (BOOL, FIXED, INT, Arc, Assign, Binary, Call, Conditional, Dynamics, EnumDecl, EnumValue,
                        FieldDecl, Field, If, Literal, Logic, Model, Now, Place, Port, RecordDecl, Select,
                        TokenCount, TokenValue, Transition, Type, Unary, VarRef, Variable, Warn)
+from pnc.model.arcs import ArcKind
 
 COLOR = Type("enum", "Color")
 MEMBERS = ("red", "green", "blue")
@@ -266,14 +267,14 @@ def random_model(r, nasty: bool = True) -> Model:
         if r.integers(0, 3) == 0:
             p = r.choice(b.places)
             if p.name not in {a.source for a in arcs if a.target == t.name}:
-                arcs.append(Arc(p.name, t.name, r.integers(1, 3), inhibitor=True))
+                arcs.append(Arc(p.name, t.name, r.integers(1, 3), kind=ArcKind.INHIBITOR))
         logic_block = _logic(b, r, t, typed_inputs)
         if logic_block is not None:
             logic.append(logic_block)
-    refilled = {a.target for a in arcs if not a.inhibitor and a.source in {t.name for t in transitions}}
+    refilled = {a.target for a in arcs if a.kind is ArcKind.NORMAL and a.source in {t.name for t in transitions}}
     firing_times = []
     for t in transitions:
-        sources = [a.source for a in arcs if a.target == t.name and not a.inhibitor]
+        sources = [a.source for a in arcs if a.target == t.name and a.kind is ArcKind.NORMAL]
         may_be_instant = any(s not in refilled for s in sources)
         ticks = r.integers(0 if may_be_instant else 1, 8) * scale // 4 or (0 if may_be_instant else 1)
         firing_times.append((t.name, ticks))

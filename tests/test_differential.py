@@ -19,6 +19,7 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, given, settings
 
+from pnc.model.arcs import ArcKind
 from pnc.pipeline import limits, render_files
 from pnc.ir.text import ticks_to_text
 from randomnets import (batch_driver, compile_c, have_gcc, load_python_controller, models, python_trace,
@@ -114,7 +115,7 @@ def test_random_batch_covers_the_semantics(batch):
     assert "end error:" in joined
     assert "end deadlock" in joined and "end stop" in joined
     assert any(lg.selects and any(s.where is not None for s in lg.selects) for _, m, _, _ in built for lg in m.logic)
-    assert any(a.inhibitor for _, m, _, _ in built for a in m.arcs)
+    assert any(a.kind is ArcKind.INHIBITOR for _, m, _, _ in built for a in m.arcs)
     assert sum(bool(schedule) for _, _, _, schedule in built) >= 5  # plain tokens at given times, in all three
 
 

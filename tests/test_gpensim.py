@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 
+from pnc.model.arcs import ArcKind
 from pnc.cli import main
 from pnc.errors import PncError
 from pnc.frontend.load import load
@@ -49,7 +50,7 @@ def test_hna_imports_with_its_places_transitions_and_arcs():
     assert [t.name for t in model.transitions] == ["tHNa+", "tHNa+ON", "tHNa+Off", "tHNa-", "tHNa-ON",
                                                    "tHNa-Off", "tHNa0", "tHNaDispatcher", "tHNaPause"]
     assert [(a.source, a.target) for a in model.arcs] == HNA_ARCS
-    assert all(a.weight == 1 and not a.inhibitor for a in model.arcs)
+    assert all(a.weight == 1 and a.kind is ArcKind.NORMAL for a in model.arcs)
     assert model.ports == ()
 
 
@@ -67,7 +68,7 @@ def test_folder_with_main_file_is_one_model():
     assert model.name == "factory"
     assert [m.name for m in model.modules] == ["producer", "consumer"]
     assert [p.name for p in model.places] == ["pIdle", "pBuffer", "pFree", "pDone"]
-    assert [(a.source, a.target, a.weight, a.inhibitor) for a in model.arcs][-2:] == [
+    assert [(a.source, a.target, a.weight, a.kind is ArcKind.INHIBITOR) for a in model.arcs][-2:] == [
         ("pDone", "tShip", 2, False), ("pDone", "tConsume", 4, True)]
     dyn = model.dynamics
     assert dyn.m0 == (("pIdle", 1), ("pFree", 3))

@@ -13,6 +13,7 @@ import pytest
 from gpensim_oracle import models, oracle
 from pnc.frontend.gpensim.processors import RESOURCE_MODULE
 from pnc.frontend.load import load
+from pnc.model.arcs import ArcKind
 from pnc.model.gpensim import clock_step_seconds
 from pnc.backends.printer import print_model
 from pnc.pipeline import simulate
@@ -40,8 +41,8 @@ def test_the_net_is_gpensims(imported):
     _, model, trace = imported
     resources = resource_places(model)
     places = [p for p in model.places if p.name not in resources]
-    arcs = [a for a in model.arcs if not a.inhibitor and not {a.source, a.target} & resources]
-    inhibitors = [a for a in model.arcs if a.inhibitor]
+    arcs = [a for a in model.arcs if a.kind is ArcKind.NORMAL and not {a.source, a.target} & resources]
+    inhibitors = [a for a in model.arcs if a.kind is ArcKind.INHIBITOR]
     assert (len(places), len(model.transitions), len(arcs), len(inhibitors)) == \
         (trace.places, trace.transitions, trace.arcs, trace.inhibitors)
     assert sorted(p.name for p in places) == sorted(trace.m0)

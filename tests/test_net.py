@@ -3,8 +3,13 @@
 from __future__ import annotations
 
 import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
+from pnc.analysis.reachability import enabling_matrix
 from pnc.model import Arc, Dynamics, Model, Place, Transition
+from pnc.model import arcs as arcs_rule
+from pnc.model.arcs import ARC_RULES, ArcKind
 from pnc.model.net import enabled_batch, net_of, priority_filter
 
 
@@ -15,7 +20,7 @@ def _model(arcs, m0=(), priorities=()):
 
 
 def test_enabling_needs_every_input_and_respects_inhibitors():
-    net = net_of(_model([Arc("p", "t", 2), Arc("t", "q"), Arc("q", "u", 1, inhibitor=True), Arc("p", "u")]))
+    net = net_of(_model([Arc("p", "t", 2), Arc("t", "q"), Arc("q", "u", 1, kind=ArcKind.INHIBITOR), Arc("p", "u")]))
     markings = np.array([[0, 0], [1, 0], [2, 0], [2, 1], [1, 1]])
     assert enabled_batch(net, markings).tolist() == [
         [False, False], [False, True], [True, True], [True, False], [False, False]]
@@ -23,7 +28,7 @@ def test_enabling_needs_every_input_and_respects_inhibitors():
 
 
 def test_two_inhibitor_arcs_from_one_place_hold_below_the_smaller_weight():
-    net = net_of(_model([Arc("p", "t", 3, inhibitor=True), Arc("p", "t", 2, inhibitor=True), Arc("t", "q")]))
+    net = net_of(_model([Arc("p", "t", 3, kind=ArcKind.INHIBITOR), Arc("p", "t", 2, kind=ArcKind.INHIBITOR), Arc("t", "q")]))
     assert net.inhibit[0, 0] == 2
     assert enabled_batch(net, np.array([[1, 0], [2, 0]]))[:, 0].tolist() == [True, False]
 
@@ -39,3 +44,39 @@ def test_priority_filter_keeps_only_the_highest_enabled_level():
     assert enabled.tolist() == [[True, True]]
     assert priority_filter(net, enabled).tolist() == [[False, True]]
     assert net.fireable(net.m0).tolist() == [False, True]
+
+
+def _declared_arcs(net, t):
+    """Transition t's input arcs and output arcs as `pnc.model.arcs` states them."""
+    inputs = [(ArcKind.NORMAL, int(p), int(net.pre[t, p])) for p in np.flatnonzero(net.pre[t])]
+    inputs += [(ArcKind.INHIBITOR, int(p), int(net.inhibit[t, p])) for p in np.flatnonzero(net.inhibit[t])]
+    return inputs, [(int(p), int(net.post[t, p])) for p in np.flatnonzero(net.post[t])]
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 2), st.integers(0, 2), st.integers(1, 3),
+                          st.sampled_from(sorted(ARC_RULES, key=lambda k: k.value)), st.booleans()), max_size=10),
+       st.lists(st.tuples(st.integers(0, 3), st.integers(0, 3), st.integers(0, 3)), min_size=1, max_size=6))
+def test_the_matrix_rule_and_the_explorers_rule_are_the_declared_one(arcs, markings):
+    """net_of merges repeated arcs as ArcRule.merge says, and enabled_batch,
+    Net.fire and the explorer's EnablingRule agree with arcs.enabled/fire."""
+    places, transitions = ("p0", "p1", "p2"), ("t0", "t1", "t2")
+    model_arcs = [Arc(places[p], transitions[t], w, kind) if into or kind is not ArcKind.NORMAL
+                  else Arc(transitions[t], places[p], w) for p, t, w, kind, into in arcs]
+    model = Model("m", (), tuple(Place(n) for n in places), tuple(Transition(n) for n in transitions),
+                  tuple(model_arcs))
+    net = net_of(model)
+    for t, name in enumerate(transitions):
+        merged: dict = {}
+        for arc in (a for a in model_arcs if a.target == name):
+            key = (arc.kind, places.index(arc.source))
+            merged[key] = ARC_RULES[arc.kind].merge(merged[key], arc.weight) if key in merged else arc.weight
+        assert sorted(_declared_arcs(net, t)[0], key=str) == sorted(((k, p, w) for (k, p), w in merged.items()),
+                                                                    key=str)
+    markings = np.array(markings, np.int64)
+    expected = [[arcs_rule.enabled(m, _declared_arcs(net, t)[0]) for t in range(3)] for m in markings.tolist()]
+    assert enabled_batch(net, markings).tolist() == expected
+    assert enabling_matrix(net, markings).tolist() == expected
+    for m in markings:
+        for t in np.flatnonzero(net.enabled(m)):
+            assert net.fire(m, int(t)).tolist() == arcs_rule.fire(m.tolist(), *_declared_arcs(net, int(t)))

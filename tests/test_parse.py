@@ -6,6 +6,7 @@ import pytest
 
 from pnc.errors import PncError
 from pnc.model import FIXED, INT, Binary, Call, EnumValue, Field, Literal, TokenValue, VarRef
+from pnc.model.arcs import ArcKind
 from pnc.frontend.load import load, load_text
 
 FACTORY = """
@@ -38,7 +39,7 @@ def test_modules_compose_and_shared_places_merge():
 
 def test_chains_triples_weights_and_inhibitors():
     model = load_text(FACTORY, "factory.pn").model
-    arcs = [(a.source, a.target, a.weight, a.inhibitor) for a in model.arcs]
+    arcs = [(a.source, a.target, a.weight, a.kind is ArcKind.INHIBITOR) for a in model.arcs]
     assert arcs == [
         ("pIdle", "tProduce", 1, False), ("tProduce", "pIdle", 1, False), ("tProduce", "pBuffer", 2, False),
         ("pBuffer", "tConsume", 2, False), ("tConsume", "p-Done+", 1, False), ("p-Done+", "tProduce", 5, True),

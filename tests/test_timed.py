@@ -17,6 +17,7 @@ from pnc.analysis.reachability import explore
 from pnc.analysis.timed import required_split, split_net
 from pnc.frontend.load import load_text
 from pnc.model import Arc, Dynamics, Model, Place, Transition
+from pnc.model.arcs import ArcKind
 from pnc.model.net import net_of
 from pnc.model.properties import Compare, Linear, Or, Property
 from pnc.pipeline import simulate
@@ -74,8 +75,8 @@ def timed_nets(draw):
             if kind in ("out", "guarded out"):
                 arcs.append(Arc(t.name, p.name, draw(st.integers(1, 2))))
             if kind in ("inhibit", "guarded out"):  # guarded: produce only while p is low (the pattern)
-                arcs.append(Arc(p.name, t.name, draw(st.integers(1, 3)), inhibitor=True))
-    consumers = {a.target for a in arcs if not a.inhibitor}
+                arcs.append(Arc(p.name, t.name, draw(st.integers(1, 3)), kind=ArcKind.INHIBITOR))
+    consumers = {a.target for a in arcs if a.kind is ArcKind.NORMAL}
     # a transition with no input could fire at time 0 forever: give those a positive time
     times = tuple((t.name, draw(st.integers(0 if t.name in consumers else 1, 4))) for t in transitions)
     m0 = tuple((p.name, v) for p in places if (v := draw(st.integers(0, 2))))

@@ -26,6 +26,7 @@ from pnc.analysis.coverability import karp_miller
 from pnc.errors import did_you_mean, error
 from pnc.analysis.invariants import conservativeness, p_invariants, structural_bounds, t_invariants
 from pnc.model import Arc, Model, Module, Transition
+from pnc.model.arcs import ArcKind
 from pnc.model.interface import flows, input_places
 from pnc.model.net import Net, net_of
 from pnc.analysis import composition, engines
@@ -61,9 +62,10 @@ def _with_environment(model: Model, name: str, places, transitions, arcs, feed, 
     for place in feed:
         t = _fresh(f"env>{place}", taken)
         capacity = model.place(place).capacity
-        need = capacity or max([a.weight for a in arcs if a.source == place and not a.inhibitor], default=1)
+        need = capacity or max([a.weight for a in arcs if a.source == place and a.kind is ArcKind.NORMAL],
+                               default=1)
         env_t.append(Transition(t, model.place(place).span, module="<environment>"))
-        env_arcs += [Arc(place, t, need, inhibitor=True), Arc(t, place, 1)]
+        env_arcs += [Arc(place, t, need, kind=ArcKind.INHIBITOR), Arc(t, place, 1)]
         if capacity:
             notes.append(f"{place}: fed by {t} (pushes one token at a time while the queue has room: "
                          f"fewer than its capacity {capacity})")

@@ -7,6 +7,7 @@ from xml.sax.saxutils import escape, quoteattr
 
 from pnc.frontend.pnml import PNML_NS, PTNET_TYPE
 from pnc.model import Model
+from pnc.model.arcs import ArcKind
 
 
 def write_pnml(model: Model) -> str:
@@ -27,7 +28,7 @@ def write_pnml(model: Model) -> str:
         out.append(f"      <arc id=\"a{number}\" source={quoteattr(arc.source)} target={quoteattr(arc.target)}>")
         if arc.weight != 1:
             out.append(f"        <inscription><text>{arc.weight}</text></inscription>")
-        if arc.inhibitor:
+        if arc.kind is ArcKind.INHIBITOR:
             out.append('        <type value="inhibitor"/>')
         out.append("      </arc>")
     out += ["    </page>", "  </net>", "</pnml>", ""]

@@ -17,6 +17,7 @@ from pnc.model import (
     FIXED, Assign, Binary, Call, Conditional, EnumValue, Expr, Fail, Field, If, Literal, Logic, Model, Module,
     Now, SetField, Stmt, TokenCount, TokenValue, Type, Unary, Variable, VarRef, Warn,
 )
+from pnc.model.arcs import ARC_RULES
 from pnc.model.properties import Property
 
 _PLAIN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -153,7 +154,7 @@ class Printer:
             lines.append(INDENT + "arcs {")
             for a in m.arcs:
                 weight = f" * {a.weight}" if a.weight != 1 else ""
-                lines.append(f"{INDENT * 2}{element(a.source)} {'-o' if a.inhibitor else '->'} "
+                lines.append(f"{INDENT * 2}{element(a.source)} {ARC_RULES[a.kind].arrow} "
                              f"{element(a.target)}{weight};")
             lines.append(INDENT + "}")
         if m.ports:

@@ -13,6 +13,7 @@ import sys
 from pnc.cli.show import print_warnings
 from pnc.errors import PncError, did_you_mean, error
 from pnc.model import Model, TokenValue
+from pnc.model.arcs import ArcKind
 
 EXIT_OK, EXIT_FAILED = 0, 1
 
@@ -24,8 +25,8 @@ def check(args) -> int:
     result = load(args.path, args.allow_root)
     print_warnings(result.warnings)
     model = result.model
-    n_arcs = sum(1 for a in model.arcs if not a.inhibitor)
-    n_inhibitors = sum(1 for a in model.arcs if a.inhibitor)
+    n_arcs = sum(1 for a in model.arcs if a.kind is ArcKind.NORMAL)
+    n_inhibitors = sum(1 for a in model.arcs if a.kind is ArcKind.INHIBITOR)
     counts = [(len(model.modules), "module"), (len(model.places), "place"), (len(model.transitions), "transition"),
               (n_arcs, "arc"), (n_inhibitors, "inhibitor arc"), (len(model.variables), "variable"),
               (len(model.logic), "logic block"), (len(model.properties), "property")]

@@ -7,6 +7,7 @@ from fractions import Fraction
 
 from pnc.errors import Diagnostic, PncError
 from pnc.model import Literal, Model
+from pnc.model.arcs import ARC_RULES, ArcKind
 from pnc.model.interface import input_places
 
 
@@ -31,13 +32,13 @@ def _never_enabled(model: Model) -> list[Diagnostic]:
     """A transition with an (untyped) input place that starts empty and that
     no transition ever fills can never fire.  Typed places and `in` ports
     are skipped: their tokens come from outside (pushed commands, a button)."""
-    produced = {a.target for a in model.arcs if not a.inhibitor}
+    produced = {a.target for a in model.arcs if a.kind is ArcKind.NORMAL}
     initial = {place for place, tokens in model.dynamics.m0 if tokens}
     typed = {p.name for p in model.places if p.token_type} | set(input_places(model))
     places = {p.name for p in model.places}
     warnings, reported = [], set()
     for arc in model.arcs:
-        if arc.inhibitor or arc.target in reported or arc.source not in places:
+        if arc.kind is not ArcKind.NORMAL or arc.target in reported or arc.source not in places:
             continue
         if arc.source in produced or arc.source in initial or arc.source in typed:
             continue
@@ -52,21 +53,20 @@ def _repeated_arcs(model: Model) -> list[Diagnostic]:
     """The same arc written twice (easy in long GPenSIM triple lists) is
     allowed, but the net then adds the weights (or, for inhibitors, the
     weights must agree, see `check_inhibitor_repeats`): say so, at the second one."""
-    first: dict[tuple[str, str, bool], list] = {}
+    first: dict[tuple[str, str, ArcKind], list] = {}
     for arc in model.arcs:
-        first.setdefault((arc.source, arc.target, arc.inhibitor), []).append(arc)
+        first.setdefault((arc.source, arc.target, arc.kind), []).append(arc)
     warnings = []
-    for (source, target, inhibitor), arcs in first.items():
+    for (source, target, kind), arcs in first.items():
         if len(arcs) < 2:
             continue
-        if inhibitor:
+        if kind is ArcKind.INHIBITOR:
             effect = "one applies"  # validate rejects repeated inhibitors whose weights differ
         else:
             effect = f"the weights add up to {sum(a.weight for a in arcs)}"
-        kind = "inhibitor arc" if inhibitor else "arc"
-        arrow = "-o" if inhibitor else "->"
-        warnings.append(Diagnostic("warning", f"{kind} {source} {arrow} {target} is written {len(arcs)} times; "
-                                   f"{effect}", arcs[1].span))
+        name = "inhibitor arc" if kind is ArcKind.INHIBITOR else "arc"
+        warnings.append(Diagnostic("warning", f"{name} {source} {ARC_RULES[kind].arrow} {target} is written "
+                                   f"{len(arcs)} times; {effect}", arcs[1].span))
     return warnings
 
 
@@ -76,7 +76,7 @@ def check_inhibitor_repeats(arcs) -> None:
     is not ours to guess."""
     weights: dict[tuple[str, str], object] = {}
     for arc in arcs:
-        if not arc.inhibitor:
+        if arc.kind is not ArcKind.INHIBITOR:
             continue
         earlier = weights.setdefault((arc.source, arc.target), arc)
         if earlier.weight != arc.weight:
@@ -125,7 +125,7 @@ def _effects(model: Model) -> dict[str, dict[str, int]]:
     effect: dict[str, dict[str, int]] = defaultdict(lambda: defaultdict(int))
     transitions = {t.name for t in model.transitions}
     for arc in model.arcs:
-        if arc.inhibitor:
+        if arc.kind is not ArcKind.NORMAL:
             continue
         if arc.target in transitions:
             effect[arc.target][arc.source] -= arc.weight
@@ -141,7 +141,7 @@ def _repeatable(model: Model, candidates: set[str]) -> set[str]:
     effect = _effects(model)
     inhibiting = defaultdict(set)
     for arc in model.arcs:
-        if arc.inhibitor:
+        if arc.kind is ArcKind.INHIBITOR:
             inhibiting[arc.source].add(arc.target)
     kept = set(candidates)
     while True:
@@ -222,7 +222,7 @@ def _repeating_part(model: Model, group: list[str], effect) -> list[str]:
     place losing tokens (C x >= 0) and no inhibiting place gaining any: an
     exact linear program, which the weights need (a -> t * 2 -> b -> u -> a
     is a cycle that halves its tokens each round)."""
-    inhibiting = {a.source for a in model.arcs if a.inhibitor and a.target in group}
+    inhibiting = {a.source for a in model.arcs if a.kind is ArcKind.INHIBITOR and a.target in group}
     places = sorted({p for t in group for p in effect[t]})
     if _each_place_feeds_one(group, places, effect, inhibiting):
         return group  # firing each once is a repetition: no LP needed
@@ -291,7 +291,7 @@ def _maximise(objective: list[int], rows: list[list[int]], bounds: list[int]) ->
 def _zero_time_warning(model: Model, group: list[str], effect) -> Diagnostic:
     first = model.transition(group[0])
     if len(group) == 1 and not any(n < 0 for n in effect[group[0]].values()):
-        inputs = sorted({a.source for a in model.arcs if a.target == group[0] and not a.inhibitor})
+        inputs = sorted({a.source for a in model.arcs if a.target == group[0] and a.kind is ArcKind.NORMAL})
         if inputs:  # a self-loop: what it takes, it gives back at once
             return Diagnostic(
                 "warning", f"transition '{group[0]}' has firing time 0 and gives back every token it takes (from "

@@ -20,6 +20,7 @@ from pathlib import Path
 
 from pnc.errors import Span, error
 from pnc.model import Arc, Dynamics, Model, Module, Place, Transition
+from pnc.model.arcs import ArcKind
 
 INT64_MAX = 2 ** 63 - 1
 PNML_NS = "http://www.pnml.org/version-2009/grammar/pnml"
@@ -34,7 +35,7 @@ class _Raw:
     net_name: str = ""
     places: list[tuple[str, str, int, int]] = field(default_factory=list)   # id, name, m0, line
     transitions: list[tuple[str, str, int]] = field(default_factory=list)   # id, name, line
-    arcs: list[tuple[str, str, str, int, bool, int]] = field(default_factory=list)  # id, src, dst, w, inh, line
+    arcs: list[tuple[str, str, str, int, ArcKind, int]] = field(default_factory=list)  # id, src, dst, w, kind, line
 
 
 def _local(tag: str) -> str:
@@ -83,12 +84,12 @@ def _name(text: str | None, span: Span) -> str | None:
     return text
 
 
-def _is_inhibitor(arc: ET.Element) -> bool:
+def _arc_kind(arc: ET.Element) -> ArcKind:
     kind = arc.get("arctype") or arc.get("type") or ""
     type_node = _child(arc, "type")
     if type_node is not None:
         kind = type_node.get("value") or _label_text(arc, "type") or kind
-    return kind.strip().lower() == "inhibitor"
+    return ArcKind.INHIBITOR if kind.strip().lower() == "inhibitor" else ArcKind.NORMAL
 
 
 def _parse(path: Path) -> _Raw:
@@ -134,7 +135,7 @@ def _collect(raw: _Raw, element: ET.Element, line: int, path: Path) -> None:
         if not source or not target:
             raise error("expected an <arc> with 'source' and 'target' attributes", span)
         raw.arcs.append((element.get("id", ""), source, target,
-                         _int_label(element, "inscription", 1, span), _is_inhibitor(element), line))
+                         _int_label(element, "inscription", 1, span), _arc_kind(element), line))
 
 
 def _require_id(element: ET.Element, span: Span) -> str:
@@ -188,12 +189,12 @@ def pnml_names(path: str | Path) -> dict[str, str]:
 
 
 def _arc(place_names, transition_names, raw_arc, file: str) -> Arc:
-    ident, source, target, weight, inhibitor, line = raw_arc
+    ident, source, target, weight, kind, line = raw_arc
     span = Span(file, line, 1)
     if source in place_names and target in transition_names:
-        return Arc(place_names[source], transition_names[target], weight, inhibitor, span)
-    if source in transition_names and target in place_names and not inhibitor:
-        return Arc(transition_names[source], place_names[target], weight, False, span)
+        return Arc(place_names[source], transition_names[target], weight, kind, span)
+    if source in transition_names and target in place_names and kind is ArcKind.NORMAL:
+        return Arc(transition_names[source], place_names[target], weight, ArcKind.NORMAL, span)
     known = set(place_names) | set(transition_names)
     missing = next((end for end in (source, target) if end not in known), None)
     if missing is not None:

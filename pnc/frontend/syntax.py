@@ -21,6 +21,7 @@ from pnc.model import (
     Arc, Assign, Binary, BOOL, Call, Conditional, EnumDecl, Expr, Fail, FieldDecl, If, INT, Literal, Logic,
     Name, Now, Place, Port, RecordDecl, Select, Stmt, TokenCount, TokenLiteral, Transition, Type, Unary, Warn,
 )
+from pnc.model.arcs import ARC_KIND_OF_ARROW, ArcKind
 
 
 @dataclass(frozen=True)
@@ -327,7 +328,8 @@ class TreeBuilder(Transformer):
         arcs = []
         for group in children:
             for arc, weight, source_span, target_span in group:
-                arcs.append((Arc(arc.source, arc.target, 1, True, arc.span), weight, source_span, target_span))
+                arcs.append((Arc(arc.source, arc.target, 1, ArcKind.INHIBITOR, arc.span), weight, source_span,
+                             target_span))
         return ("arcs", arcs)
 
     def chain(self, meta, children):
@@ -335,8 +337,8 @@ class TreeBuilder(Transformer):
         arcs, source = [], first
         for op, target, weight in hops:
             span = self.join(source.span, target.span)
-            arcs.append((Arc(source.text, target.text, 1, op == "-o", span), weight or Literal(1, span=span, type=INT),
-                         source.span, target.span))
+            arcs.append((Arc(source.text, target.text, 1, ARC_KIND_OF_ARROW[op], span),
+                         weight or Literal(1, span=span, type=INT), source.span, target.span))
             source = target
         return arcs
 
@@ -348,7 +350,7 @@ class TreeBuilder(Transformer):
         source, _op, target, weight = children
         weight = _weight_expr(weight)
         span = self.join(source.span, target.span)
-        return [(Arc(source.text, target.text, 1, True, span), weight or Literal(1, span=span, type=INT),
+        return [(Arc(source.text, target.text, 1, ArcKind.INHIBITOR, span), weight or Literal(1, span=span, type=INT),
                  source.span, target.span)]
 
     def triples(self, meta, children):
@@ -356,8 +358,8 @@ class TreeBuilder(Transformer):
 
     def triple(self, meta, children):
         source, target, weight = children
-        return (Arc(source.text, target.text, 1, False, self.join(source.span, target.span)), _weight_expr(weight),
-                source.span, target.span)
+        return (Arc(source.text, target.text, 1, ArcKind.NORMAL, self.join(source.span, target.span)),
+                _weight_expr(weight), source.span, target.span)
 
     def signed_number(self, meta, children):
         sign, number = children

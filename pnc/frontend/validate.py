@@ -29,6 +29,7 @@ from pnc.model import (
     BOOL, FIXED, INT, Arc, Constant, EnumDecl, Expr, FieldDecl, Literal, Logic, Model, Module, Name, Place,
     Port, RecordDecl, Select, SourceFile, Transition, Type, Variable,
 )
+from pnc.model.arcs import ArcKind
 from pnc.frontend.syntax import (
     ConstDecl, DecimalLiteral, DynamicsDecl, ImportDecl, InstanceDecl, ModelDecl, ModuleDecl, ParsedFile,
     PrecisionDecl, PropertyDecl, VarDecl,
@@ -458,7 +459,7 @@ def _check_endpoint(name: str, span: Span, places, transitions, module: ModuleDe
 
 
 def _check_arc_kinds(arc: Arc, places, transitions) -> None:
-    if arc.inhibitor and arc.source in transitions:
+    if arc.kind is ArcKind.INHIBITOR and arc.source in transitions:
         raise error(f"inhibitor arc from the transition '{arc.source}': an inhibitor arc goes from a place "
                     "to a transition", arc.span, f"write it as 'place -o {arc.source}'")
     if arc.source in places and arc.target in places:
@@ -609,7 +610,7 @@ def _output_record(logic: Logic, places, arcs, local: Scope) -> str:
     if logic.output in local.selects or logic.output in local.variables:
         raise error(f"'{logic.output}' is already a name in this logic", logic.span)
     records = sorted({places[a.target].token_type for a in arcs if a.source == logic.transition
-                      and not a.inhibitor and a.target in places and places[a.target].token_type})
+                      and a.kind is ArcKind.NORMAL and a.target in places and places[a.target].token_type})
     if len(records) != 1:
         raise error(f"`output {logic.output};` needs the typed output places of '{logic.transition}' to have one "
                     f"token type; they have {', '.join(records) if records else 'none'}", logic.span,
@@ -631,7 +632,7 @@ def _resolve_select(select: Select, transition: str, places, arcs, local: Scope,
     if place.token_type is None:
         raise error(f"select from '{select.place}', which holds plain tokens", select.span,
                     f"declare a token type for it: places {select.place}: RecordName;")
-    if not any(a.source == select.place and a.target == transition and not a.inhibitor for a in arcs):
+    if not any(a.source == select.place and a.target == transition and a.kind is ArcKind.NORMAL for a in arcs):
         raise error(f"select from '{select.place}', which is not an input place of '{transition}'", select.span,
                     f"add an arc {select.place} -> {transition}")
     local.selects[select.var] = place.token_type
@@ -663,7 +664,7 @@ def resolve_properties(decls: Declarations, chosen, places, transitions, arcs_of
 def _check_typed_outputs(arcs, places, logic_by_transition) -> None:
     for arc in arcs:
         place = places.get(arc.target)
-        if arc.inhibitor or place is None or place.token_type is None:
+        if arc.kind is not ArcKind.NORMAL or place is None or place.token_type is None:
             continue
         logic = logic_by_transition.get(arc.source)
         if logic is not None and logic.output is not None:

@@ -19,6 +19,7 @@ from pnc.ir.program import (EnumRow, InputRow, Logic, OutputRow, PlaceRow, Progr
                             SetField, SetVar, SlotRow, TokenField, Tokens, TransitionRow, Var, VariableRow, When,
                             walk)
 from pnc.model import Model, TokenValue
+from pnc.model.arcs import ArcKind
 from pnc.model.gpensim import DEFAULT_MAX_LOOP, clock_step_seconds, seconds
 from pnc.model.gpensim import scan_order as gpensim_scan_order
 from pnc.model.interface import command_place, default_until, input_places, token_sources
@@ -239,7 +240,7 @@ def _select_slots(model: Model, name: str, t: int, places: list[PlaceRow], names
 def _output_record(model: Model, transition: str) -> str:
     """The record type of a transition's typed output places (one, validate checked)."""
     return next(model.place(a.target).token_type for a in model.arcs
-                if a.source == transition and not a.inhibitor and model.place(a.target).token_type)
+                if a.source == transition and a.kind is ArcKind.NORMAL and model.place(a.target).token_type)
 
 
 def _mark_persistent(slots: list[SlotRow], arcs, bodies: tuple[Logic, ...], where) -> list[SlotRow]:

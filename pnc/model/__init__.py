@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from typing import Union
 
 from pnc.errors import NO_SPAN, Span
+from pnc.model.arcs import ArcKind
 from pnc.model.properties import Property
 
 # --------------------------------------------------------------------------
@@ -264,13 +265,15 @@ class Transition:
 
 @dataclass(frozen=True)
 class Arc:
-    """A normal arc place->transition or transition->place, or an inhibitor
-    arc (always place->transition: enabled only while tokens(place) < weight)."""
+    """An arc place->transition or transition->place.  Its `kind` says what it
+    does (`pnc.model.arcs.ARC_RULES`): a normal arc moves tokens, an inhibitor
+    arc (always place->transition) lets the transition fire only while
+    tokens(place) < weight."""
 
     source: str
     target: str
     weight: int = 1
-    inhibitor: bool = False
+    kind: ArcKind = ArcKind.NORMAL
     span: Span = NO_SPAN
 
 

@@ -12,13 +12,14 @@ from dataclasses import dataclass
 
 from pnc.errors import error
 from pnc.model import Model
+from pnc.model.arcs import ArcKind
 
 #: the horizon of a run, in TU, when neither --until nor stop_at is given
 DEFAULT_HORIZON_TU = 1000
 
 
 def flows(arcs, places: set[str]) -> tuple[set[str], set[str]]:
-    consumed = {a.source for a in arcs if not a.inhibitor and a.source in places}
+    consumed = {a.source for a in arcs if a.kind is ArcKind.NORMAL and a.source in places}
     produced = {a.target for a in arcs if a.target in places}
     return consumed, produced
 
@@ -47,7 +48,8 @@ def dead_end_reason(model: Model, counts) -> str:
 def command_place(model: Model) -> str:
     """The place `--commands` pushes into: the unique typed `in` port place
     that no transition produces into."""
-    produced = {a.target for a in model.arcs if not a.inhibitor and a.source not in {p.name for p in model.places}}
+    places = {p.name for p in model.places}
+    produced = {a.target for a in model.arcs if a.kind is ArcKind.NORMAL and a.source not in places}
     typed = {p.name for p in model.places if p.token_type}
     candidates = sorted({port.place for port in model.ports
                          if port.direction == "in" and port.place in typed and port.place not in produced},
@@ -84,7 +86,7 @@ def token_sources(model: Model) -> dict[tuple[str, str], TokenSource]:
     places = {p.name: p for p in model.places}
     sources = {}
     for arc in model.arcs:
-        if arc.inhibitor or arc.source in places or not places[arc.target].token_type:
+        if arc.kind is not ArcKind.NORMAL or arc.source in places or not places[arc.target].token_type:
             continue
         sources[(arc.source, arc.target)] = _source_of(model, arc.source, places[arc.target].token_type, arc)
     return sources
@@ -99,7 +101,8 @@ def _source_of(model: Model, transition: str, record: str, arc) -> TokenSource:
         if places[select.place].token_type == record:
             return TokenSource("select", select.var)
     for a in model.arcs:
-        if not a.inhibitor and a.target == transition and places.get(a.source) and places[a.source].token_type == record:
+        if a.kind is ArcKind.NORMAL and a.target == transition and places.get(a.source) \
+                and places[a.source].token_type == record:
             return TokenSource("input", record)
     raise error(f"transition '{transition}' puts tokens into typed place '{arc.target}' but takes no "
                 f"token of type {record} to copy", arc.span,

@@ -1,7 +1,8 @@
-"""The flat place/transition net and the one firing rule.
+"""The flat place/transition net and its firing rule over whole markings.
 
-Every execution of a model (the untimed analyser, the reference simulator,
-the tables of the generated controllers) uses the enabling rule written here:
+The rule of each kind of arc is declared once, in `pnc.model.arcs`; here it
+takes the matrix form every execution of a model (the untimed analyser, the
+reference simulator, the tables of the generated controllers) reads:
 
     t is enabled at marking M  iff  for every place p:
         M[p] >= pre[t, p]                      (enough tokens on every input arc)
@@ -28,6 +29,7 @@ import numpy as np
 
 from pnc.errors import NO_SPAN, Span
 from pnc.model import Model
+from pnc.model.arcs import ARC_RULES, ArcKind
 
 
 def _frozen(array: np.ndarray) -> np.ndarray:
@@ -115,12 +117,11 @@ def net_of(model: Model) -> Net:
     t_index = {name: i for i, name in enumerate(transitions)}
     shape = (len(transitions), len(places))
     pre, post, inhibit = np.zeros(shape, np.int64), np.zeros(shape, np.int64), np.zeros(shape, np.int64)
+    inputs = {ArcKind.NORMAL: pre, ArcKind.INHIBITOR: inhibit}  # the matrix of each kind of input arc
     for arc in model.arcs:
-        if arc.inhibitor:  # two inhibitor arcs p -o t both hold only below the smaller weight
-            t, p = t_index[arc.target], p_index[arc.source]
-            inhibit[t, p] = arc.weight if inhibit[t, p] == 0 else min(inhibit[t, p], arc.weight)
-        elif arc.source in p_index:
-            pre[t_index[arc.target], p_index[arc.source]] += arc.weight
+        if arc.source in p_index:  # repeated arcs of one kind act as one (ArcRule.merge)
+            matrix, t, p = inputs[arc.kind], t_index[arc.target], p_index[arc.source]
+            matrix[t, p] = ARC_RULES[arc.kind].merge(int(matrix[t, p]), arc.weight) if matrix[t, p] else arc.weight
         else:
             post[t_index[arc.source], p_index[arc.target]] += arc.weight
     m0 = np.zeros(len(places), np.int64)

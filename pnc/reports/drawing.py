@@ -31,6 +31,7 @@ from pathlib import Path
 from pnc.errors import did_you_mean, error
 from pnc.ir.names import Namer, file_stem
 from pnc.model import Model, Module
+from pnc.model.arcs import ArcKind
 from pnc.output import write_all
 
 #: more places and transitions than this are not legible in one picture
@@ -164,7 +165,7 @@ def _arc_edges(graph, arcs, transitions: set[str]) -> None:
         tail = _id("t" if arc.source in transitions else "p", arc.source)
         head = _id("t" if arc.target in transitions else "p", arc.target)
         attributes = {"label": str(arc.weight)} if arc.weight != 1 else {}
-        if arc.inhibitor:
+        if arc.kind is ArcKind.INHIBITOR:
             attributes.update(arrowhead="odot", style="dashed")
         graph.edge(tail, head, **attributes)
 
@@ -295,7 +296,7 @@ def composition_picture(model: Model, marking: dict[str, int] | None = None) -> 
         if arc.source in owner and arc.target in shared:
             edge = (_id("m", owner[arc.source]), _id("p", arc.target), False)
         elif arc.target in owner and arc.source in shared:
-            edge = (_id("p", arc.source), _id("m", owner[arc.target]), arc.inhibitor)
+            edge = (_id("p", arc.source), _id("m", owner[arc.target]), arc.kind is ArcKind.INHIBITOR)
         else:
             continue
         if edge not in seen:

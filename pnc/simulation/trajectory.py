@@ -20,6 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 from pnc.model import FIXED, EnumValue, Model, Value, Variable
+from pnc.model.arcs import ArcKind
 from pnc.output import write_atomically
 
 
@@ -163,7 +164,7 @@ def token_trajectories(model: Model, run, added=()) -> dict[str, tuple]:
     taken: dict[str, list[tuple[str, int]]] = {t.name: [] for t in model.transitions}
     given: dict[str, list[tuple[str, int]]] = {t.name: [] for t in model.transitions}
     for arc in model.arcs:
-        if not arc.inhibitor:
+        if arc.kind is ArcKind.NORMAL:
             (taken[arc.target] if arc.target in taken else given[arc.source]).append(
                 (arc.source if arc.target in taken else arc.target, arc.weight))
     points = {place: [(0, n)] for place, n in counts.items()}

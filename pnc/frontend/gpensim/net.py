@@ -28,6 +28,7 @@ from pnc.frontend.gpensim.run import DefFile
 from pnc.frontend.matlab.values import Cell, NumArray, Unknown, Value, describe, span_of
 from pnc.frontend.syntax import ModuleDecl
 from pnc.model import INT, Arc, Literal, Place, Port, Transition
+from pnc.model.arcs import ArcKind
 
 DEF_FIELDS = ("PN_name", "set_of_Ps", "set_of_Ts", "set_of_As", "set_of_Is", "set_of_Ports")
 IGNORED_FIELDS = {
@@ -90,7 +91,7 @@ class _DefReader:
             return list(value.data)
         return list(value.data)
 
-    def triples(self, name: str, inhibitor: bool) -> list[tuple[Arc, object, Span, Span]]:
+    def triples(self, name: str, kind: ArcKind) -> list[tuple[Arc, object, Span, Span]]:
         value = self.d.struct.get(name)
         if value is None:
             return []
@@ -113,7 +114,7 @@ class _DefReader:
                     "warning", f"the arc '{source}' -> '{target}' is given twice in {name}; GPenSIM keeps the "
                     "last weight, and so does pnc", ends[0]))
             arc_span = Span(ends[0].file, ends[0].line, ends[0].column, ends[1].end_line, ends[1].end_column)
-            arcs[key] = (Arc(str(source), str(target), 1, inhibitor, arc_span),
+            arcs[key] = (Arc(str(source), str(target), 1, kind, arc_span),
                          self.weight(weight, name), ends[0], ends[1])
         return list(arcs.values())
 
@@ -152,7 +153,7 @@ def read_def(d: DefFile, warnings: list[Diagnostic]) -> tuple[ModuleDecl, Gpensi
     reader = _DefReader(d, warnings)
     places = tuple(Place(n, s) for n, s in reader.names("set_of_Ps"))
     transitions = tuple(Transition(n, s) for n, s in reader.names("set_of_Ts"))
-    arcs = tuple(reader.triples("set_of_As", False) + reader.triples("set_of_Is", True))
+    arcs = tuple(reader.triples("set_of_As", ArcKind.NORMAL) + reader.triples("set_of_Is", ArcKind.INHIBITOR))
     ports = reader.names("set_of_Ports")
     reader.warn_other_fields()
     name = module_name(d.name)

@@ -43,6 +43,7 @@ from pnc.frontend.matlab.syntax import Apply, Assign, Field, Ident, MFile, Strin
 from pnc.frontend.matlab.builtins import FUNCTIONS
 from pnc.frontend.matlab.values import Cell, NumArray, Struct, Value
 from pnc.frontend.syntax import ConstDecl, ModuleDecl, VarDecl, unresolved_type
+from pnc.model.arcs import ArcKind
 from pnc.model.visit import walk as walk_expr
 from pnc.model import BOOL, INT, Arc, Assign as PncAssign, Binary, Conditional, EnumDecl, Expr, If, Literal, Logic, \
     Name, Place, Port, Unary
@@ -148,9 +149,9 @@ class _Translator:
         self.outputs: dict[str, set[str]] = {t: set() for t in self.transitions}
         for m in decls:
             for arc, weight, _, _ in m.arcs:
-                if not arc.inhibitor and arc.target in self.inputs and arc.source in self.places:
+                if arc.kind is ArcKind.NORMAL and arc.target in self.inputs and arc.source in self.places:
                     self.inputs[arc.target][arc.source] = weight.value
-                if not arc.inhibitor and arc.source in self.outputs and arc.target in self.places:
+                if arc.kind is ArcKind.NORMAL and arc.source in self.outputs and arc.target in self.places:
                     self.outputs[arc.source].add(arc.target)
         self.plan: ColourPlan | None = None
         self._painting: str | None = None   # the transition whose `on start` paints its output token
@@ -570,7 +571,7 @@ def _increment(counter: str, span: Span):
 
 
 def _arc(source: str, target: str, weight: int, span: Span):
-    return (Arc(source, target, 1, False, span), Literal(weight, span=span, type=INT), span, span)
+    return (Arc(source, target, 1, ArcKind.NORMAL, span), Literal(weight, span=span, type=INT), span, span)
 
 
 def _type_of(variable: Variable):
