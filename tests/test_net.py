@@ -80,3 +80,16 @@ def test_the_matrix_rule_and_the_explorers_rule_are_the_declared_one(arcs, marki
     for m in markings:
         for t in np.flatnonzero(net.enabled(m)):
             assert net.fire(m, int(t)).tolist() == arcs_rule.fire(m.tolist(), *_declared_arcs(net, int(t)))
+
+
+def test_the_compiled_form_holds_each_kind_of_arc_once_in_csr():
+    net = net_of(_model([Arc("p", "t", 2), Arc("q", "t", 3, kind=ArcKind.INHIBITOR), Arc("t", "q"),
+                         Arc("p", "u"), Arc("u", "p")]))
+    compiled = net.compiled
+    assert compiled.kinds == {ArcKind.NORMAL, ArcKind.INHIBITOR}
+    assert compiled.input_arcs(0) == [(ArcKind.NORMAL, 0, 2), (ArcKind.INHIBITOR, 1, 3)]
+    assert compiled.input_arcs(1) == [(ArcKind.NORMAL, 0, 1)]
+    assert compiled.post.row(0) == [(1, 1)] and compiled.post.row(1) == [(0, 1)]
+    assert compiled.change.row(0) == [(0, -2), (1, 1)] and compiled.change.row(1) == []
+    assert compiled.inputs[ArcKind.INHIBITOR].ptr.tolist() == [0, 1, 1]
+    assert net_of(_model([Arc("p", "t")])).compiled.kinds == {ArcKind.NORMAL}

@@ -18,6 +18,7 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 
+from pnc.model.arcs import ArcKind
 from pnc.model.net import Net
 
 OMEGA = -1  # in a coverability marking: unboundedly many tokens
@@ -82,8 +83,7 @@ def _replay(net: Net, sequence: list[int]) -> list[int] | None:
 
 
 def karp_miller(net: Net, max_nodes: int = 100_000) -> Coverability:
-    pre_arcs = [[(int(p), int(net.pre[t, p])) for p in net.pre[t].nonzero()[0]]
-                for t in range(len(net.transitions))]
+    pre_arcs = [net.compiled.inputs[ArcKind.NORMAL].row(t) for t in range(len(net.transitions))]
     change = [[int(v) for v in row] for row in net.incidence]
     root = tuple(int(v) for v in net.m0)
     index = {root: 0}

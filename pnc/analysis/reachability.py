@@ -33,7 +33,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from pnc.model.net import Net, priority_filter
+from pnc.model.arcs import ArcKind
+from pnc.model.net import Net, csr_of, priority_filter
 from pnc.analysis import kernel
 from pnc.analysis.progress import progress_for
 from pnc.analysis.statestore import StateStore
@@ -369,32 +370,26 @@ class _KernelNet:
     @staticmethod
     def of(net: Net) -> "_KernelNet":
         n_t, n_p = len(net.transitions), len(net.places)
-        readers = np.count_nonzero(net.pre > 0, axis=0)
+        compiled = net.compiled
+        normal = compiled.inputs[ArcKind.NORMAL]
+        readers = np.bincount(normal.place, minlength=n_p)
         in_ptr, in_place, in_weight, rarest = [0], [], [], np.full(n_t, -1, np.int64)
         for t in range(n_t):
-            places = sorted(np.flatnonzero(net.pre[t] > 0), key=lambda p: (readers[p], p))
-            if places:
-                rarest[t] = places[0]
-            in_place += places
-            in_weight += [int(net.pre[t, p]) for p in places]
+            arcs = sorted(normal.row(t), key=lambda arc: (readers[arc[0]], arc[0]))
+            if arcs:
+                rarest[t] = arcs[0][0]
+            in_place += [p for p, _ in arcs]
+            in_weight += [w for _, w in arcs]
             in_ptr.append(len(in_place))
         indexed = np.flatnonzero(rarest >= 0)
         order = indexed[np.argsort(rarest[indexed], kind="stable")]
         by_place_ptr = np.zeros(n_p + 1, np.int64)
         by_place_ptr[1:] = np.cumsum(np.bincount(rarest[indexed], minlength=n_p))
-        inh = _csr(net.inhibit > 0, net.inhibit)
-        rise = _csr(net.incidence > 0, net.incidence)
+        inh = compiled.inputs[ArcKind.INHIBITOR]
+        rise = csr_of(net.incidence > 0, net.incidence)
         return _KernelNet(by_place_ptr, order.astype(np.int64), np.flatnonzero(rarest < 0).astype(np.int64),
                           np.asarray(in_ptr, np.int64), np.asarray(in_place, np.int64),
                           np.asarray(in_weight, np.int64), *inh, net.priority.astype(np.int64), *rise)
-
-
-def _csr(where: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Row pointers, columns and values of the True cells of a (T, P) mask."""
-    t, p = np.nonzero(where)
-    ptr = np.zeros(where.shape[0] + 1, np.int64)
-    ptr[1:] = np.cumsum(np.bincount(t, minlength=where.shape[0]))
-    return ptr, p.astype(np.int64), values[t, p].astype(np.int64)
 
 
 class _Explorer:

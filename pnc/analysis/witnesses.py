@@ -23,6 +23,7 @@ from collections import deque
 
 import numpy as np
 
+from pnc.model import arcs as arc_rule
 from pnc.model.net import Net
 
 
@@ -122,9 +123,11 @@ def shorten_loop(net: Net, prefix: list[int], loop: list[int], pumping=None) -> 
 
 
 def _replay(net: Net, marking: list[int], sequence) -> list[int] | None:
-    pre, change, inhibit = net.pre.tolist(), net.incidence.tolist(), net.inhibit.tolist()
+    """The marking after firing `sequence` by the declared rule, or None if a firing is not enabled."""
+    compiled = net.compiled
     for t in sequence:
-        if any(m < w for m, w in zip(marking, pre[t])) or any(w and m >= w for m, w in zip(marking, inhibit[t])):
+        inputs = compiled.input_arcs(t)
+        if not arc_rule.enabled(marking, inputs):
             return None
-        marking = [m + c for m, c in zip(marking, change[t])]
+        marking = arc_rule.fire(marking, inputs, compiled.post.row(t))
     return marking

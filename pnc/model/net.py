@@ -19,17 +19,23 @@ transitions of the highest priority present fire) only when asked to.
 
 Markings are numpy int64 rows indexed by place id (the model's composition
 order); transitions are indexed in the same way.  Arrays are read-only.
+
+`Net.compiled` is the same net in the sparse form the engines read
+(`CompiledNet`): one CSR matrix per kind of input arc, the outputs and the
+change of marking; each engine derives its own form from it.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
+from typing import NamedTuple
 
 import numpy as np
 
 from pnc.errors import NO_SPAN, Span
 from pnc.model import Model
-from pnc.model.arcs import ARC_RULES, ArcKind
+from pnc.model.arcs import ARC_RULES, ArcKind, InputArc
 
 
 def _frozen(array: np.ndarray) -> np.ndarray:
@@ -84,11 +90,69 @@ class Net:
         """C[t, p] = post - pre: the change of marking when t fires."""
         return self.post - self.pre
 
+    @cached_property
+    def compiled(self) -> "CompiledNet":
+        """The sparse form the engines read (computed once per net)."""
+        return CompiledNet.of(self)
+
     def index_of_place(self, name: str) -> int:
         return self.places.index(name)
 
     def index_of_transition(self, name: str) -> int:
         return self.transitions.index(name)
+
+
+class Csr(NamedTuple):
+    """A sparse (T, P) matrix by rows: transition t's cells are the places
+    `place[ptr[t]:ptr[t + 1]]` (ascending) with their values `weight[...]`;
+    int64 arrays, as the compiled kernels take them."""
+
+    ptr: np.ndarray
+    place: np.ndarray
+    weight: np.ndarray
+
+    @staticmethod
+    def of(matrix: np.ndarray) -> "Csr":
+        """The nonzero cells of a dense (T, P) matrix."""
+        return csr_of(matrix != 0, matrix)
+
+    def row(self, t: int) -> list[tuple[int, int]]:
+        """(place, value) of transition t's cells, as Python ints."""
+        a, b = int(self.ptr[t]), int(self.ptr[t + 1])
+        return list(zip(self.place[a:b].tolist(), self.weight[a:b].tolist()))
+
+
+def csr_of(where: np.ndarray, values: np.ndarray) -> Csr:
+    """Row pointers, columns and values of the True cells of a (T, P) mask."""
+    t, p = np.nonzero(where)
+    ptr = np.zeros(where.shape[0] + 1, np.int64)
+    ptr[1:] = np.cumsum(np.bincount(t, minlength=where.shape[0]))
+    return Csr(ptr, p.astype(np.int64), values[t, p].astype(np.int64))
+
+
+@dataclass(frozen=True, eq=False)
+class CompiledNet:
+    """A net as the engines read it.  `inputs[kind]` holds the (merged) input
+    arcs of each kind in `pnc.model.arcs.ARC_RULES` (a kind with no arc in the
+    net has an empty matrix); `post` the output arcs; `change` the nonzero
+    cells of post - pre (what firing does to the marking); `kinds` the kinds
+    of input arc the net uses, which an engine checks against the kinds it
+    implements."""
+
+    inputs: dict[ArcKind, Csr]
+    post: Csr
+    change: Csr
+    kinds: frozenset[ArcKind]
+
+    @staticmethod
+    def of(net: Net) -> "CompiledNet":
+        inputs = {ArcKind.NORMAL: Csr.of(net.pre), ArcKind.INHIBITOR: Csr.of(net.inhibit)}
+        kinds = frozenset(kind for kind, matrix in inputs.items() if len(matrix.place))
+        return CompiledNet(inputs, Csr.of(net.post), Csr.of(net.post - net.pre), kinds)
+
+    def input_arcs(self, t: int) -> list[InputArc]:
+        """Transition t's input arcs in the declared form (`pnc.model.arcs.enabled`, `fire`)."""
+        return [(kind, place, weight) for kind, matrix in self.inputs.items() for place, weight in matrix.row(t)]
 
 
 def enabled_batch(net: Net, markings: np.ndarray) -> np.ndarray:

@@ -64,7 +64,6 @@ class _Structure:
     explorer's (each transition under its rarest input place)."""
 
     def __init__(self, net: Net):
-        from pnc.analysis.reachability import _csr as csr_of
         from pnc.analysis.reachability import _KernelNet
 
         pre, inhibit, change = net.pre, net.inhibit, net.post - net.pre
@@ -78,7 +77,7 @@ class _Structure:
         np.fill_diagonal(both, False)
         k = _KernelNet.of(net)
         self.arrays = (k.by_place_ptr, k.by_place_t, k.no_input_t, k.in_ptr, k.in_place, k.in_weight,
-                       k.inh_ptr, k.inh_place, k.inh_weight, *csr_of(change != 0, change),
+                       k.inh_ptr, k.inh_place, k.inh_weight, *net.compiled.change,
                        *_csr([list(np.flatnonzero(both[t])) for t in range(len(net.transitions))]),
                        *_csr([list(np.flatnonzero(raises[:, p])) for p in range(len(net.places))]),
                        *_csr([list(np.flatnonzero(lowers[:, p])) for p in range(len(net.places))]))
