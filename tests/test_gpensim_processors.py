@@ -35,7 +35,7 @@ def logic(result, transition: str):
 
 
 def reports(result) -> list:
-    return [w for w in result.warnings if "cannot translate" in w.message]
+    return [w for w in result.warnings if "cannot translate" in w.message or "this statement of the processor logic" in w.message]
 
 
 def test_common_pre_dispatches_on_the_transition_name(tmp_path):
@@ -78,9 +78,9 @@ def test_an_assignment_on_an_attempt_that_does_not_fire_is_reported(tmp_path):
                         "global_info.count = global_info.count + 1;   % counts the attempts\n"
                         "fire = global_info.count > 2;\n")
     (report,) = reports(result)
-    assert "'tA'" in report.message and "at every such attempt" in report.message
+    assert "'tA'" in report.message and "at every attempt" in report.message and "approximately" in report.message
     assert (report.span.file.endswith("tA_pre.m"), report.span.line, report.span.column) == (True, 3, 1)
-    assert logic(result, "tA") is None
+    assert logic(result, "tA").guard is not None   # kept, with the assignment made when a firing starts
 
 
 def test_random_numbers_and_gpensims_internals_are_reported(tmp_path):
@@ -221,7 +221,7 @@ def test_colour_selections_outside_the_subset_are_reported(tmp_path):
              "c = get_color('pMid', 1);\nfire = 1;\n": "reads token colours"}
     for k, (body, reason) in enumerate(cases.items()):
         result = painted_then(tmp_path / str(k), "'red'", body)
-        (report,) = reports(result)
+        report = reports(result)[0]   # the statement itself; what uses its value is named after it
         assert reason in report.message and report.span.file.endswith("tB_pre.m"), report.message
 
 
@@ -269,7 +269,7 @@ def test_translated_logic_that_fails_pnc_checks_is_left_out_not_fatal(tmp_path):
 
 def _items(folder):
     from pnc.frontend.gpensim import read_gpensim
-    files, _, _, _ = read_gpensim(folder)
+    files, _, _, _, _ = read_gpensim(folder)
     return files[0].items
 
 

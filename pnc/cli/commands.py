@@ -31,6 +31,8 @@ def check(args) -> int:
               (n_arcs, "arc"), (n_inhibitors, "inhibitor arc"), (len(model.variables), "variable"),
               (len(model.logic), "logic block"), (len(model.properties), "property")]
     print(f"{model.name}: " + ", ".join(counted(n, word) for n, word in counts))
+    if result.migration is not None:
+        print(result.migration.line())
     if args.verbose:
         for module in model.modules:
             print(f"  module {module.name}: {counted(len(module.places), 'place')}, "

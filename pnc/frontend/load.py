@@ -28,6 +28,7 @@ from pnc.model import Model, SourceFile
 class LoadResult:
     model: Model
     warnings: list[Diagnostic] = field(default_factory=list)
+    migration: object = None   # GPenSIM models: how much processor logic came along (processors.MigrationScore)
 
 
 # --------------------------------------------------------------------------
@@ -128,9 +129,9 @@ def _read_text(path: Path, imported_at: Span | None) -> str:
 
 def _load_gpensim(path: Path, roots: Roots) -> LoadResult:
     """A GPenSIM DEF file, main simulation file, or a folder of them."""
-    files, warnings, sources, name = read_gpensim(path, roots)
+    files, warnings, sources, name, score = read_gpensim(path, roots)
     model, more = build_model(files, default_name=name, sources=sources)
-    return LoadResult(model, warnings + more)
+    return LoadResult(model, warnings + more, score if score is not None and score.total else None)
 
 
 def _load_pnml(path: Path) -> LoadResult:

@@ -39,8 +39,8 @@ from pnc.model import Logic, SourceFile
 
 
 def read_gpensim(path: Path, roots=None):
-    """-> (parsed files, warnings, sources, model name).  The model reads files inside `roots`
-    only (pnc.frontend.sandbox; default: its own folder)."""
+    """-> (parsed files, warnings, sources, model name, migration score of the processor logic).  The
+    model reads files inside `roots` only (pnc.frontend.sandbox; default: its own folder)."""
     folder = path if path.is_dir() else path.parent
     project = Project(folder, roots)
     evaluated, name = _evaluate(project, path)
@@ -82,11 +82,11 @@ def read_gpensim(path: Path, roots=None):
     items.append(dynamics_decl(raw, precision, transitions, warnings, evaluated.dynamics_call or anchor, colourless))
     source = project.display(evaluated.main or evaluated.defs[0].path)
     sources = [SourceFile(source_name(f, folder), file_sha256(f)) for f in project.used]
-    files = _checked_logic(ParsedFile(str(source), tuple(items)), name, sources, warnings)
-    return files, warnings, sources, name
+    files = _checked_logic(ParsedFile(str(source), tuple(items)), name, sources, warnings, logic.score)
+    return files, warnings, sources, name, logic.score
 
 
-def _checked_logic(parsed: ParsedFile, name: str, sources, warnings: list[Diagnostic]) -> list[ParsedFile]:
+def _checked_logic(parsed: ParsedFile, name: str, sources, warnings: list[Diagnostic], score=None) -> list[ParsedFile]:
     """A safety net for the translator: a logic block that pnc's checks reject is left out, with
     the reason, rather than stopping the whole import (errors of the net itself still stop it)."""
     try:
@@ -102,6 +102,8 @@ def _checked_logic(parsed: ParsedFile, name: str, sources, warnings: list[Diagno
             build_model([ParsedFile(parsed.path, tuple(base + kept + [block]))], default_name=name, sources=sources)
             kept.append(block)
         except PncError as problem:
+            if score is not None:
+                score.drop(block.transition)
             first = problem.diagnostics[0]
             warnings.append(Diagnostic("warning", f"the logic pnc translated for '{block.transition}' does not pass "
                                        f"pnc's checks ({first.message}); '{block.transition}' keeps none of it",

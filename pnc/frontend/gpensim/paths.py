@@ -51,6 +51,27 @@ class Const:
 
 
 @dataclass(frozen=True)
+class LeftOut:
+    """The value of a local variable that a statement pnc left out would have set: whatever uses
+    it is left out too (named with the statement it came from)."""
+
+    name: str
+    span: Span
+
+
+@dataclass(frozen=True)
+class Omission:
+    """A statement of a processor pnc left out: where, why, and what that changes in the run."""
+
+    transition: str
+    span: Span
+    reason: str
+    effect: str
+    locals_only: tuple[str, ...] | None = None   # the local variables it sets, when that is all it does
+    kept: bool = False                           # translated, but it runs at other moments than in GPenSIM
+
+
+@dataclass(frozen=True)
 class Marker:
     """`global_info`, GPenSIM's `PN`, the processor's `transition` argument."""
 
@@ -159,6 +180,8 @@ class Context:
     numbers: list = field(default_factory=list)    # the decimals the logic writes (they choose the precision)
     dropped: list = field(default_factory=list)   # (what, span) of printing statements left out
     widen: dict = field(default_factory=dict)      # variable -> type its assignments need
+    omitted: dict = field(default_factory=dict)    # (transition, span) -> Omission, the statements left out
+    read_left_out: set = field(default_factory=set)  # (transition, line, column) of left-out values read later
 
 
 def identifier(name: str) -> str:

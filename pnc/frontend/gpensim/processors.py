@@ -19,8 +19,12 @@ each transition; here the result becomes
   post-processor an arc t -> R (`release('tX')`: the instances tX took);
 - `global_info` fields the processors assign: variables (a string-valued one
   an enum); fields they only read: constants; `timesfired('tX')`: a counter.
-What is outside the subset is reported with file:line:col, and the
-transition keeps no logic at all (never half of it).
+A statement outside the subset costs only itself (symbolic.Executor.leave_out
+names it with file:line:col, the reason and its effect on the run); what
+still cannot be translated as a whole (resources taken on some paths only, a
+selection not handed to the transition ...) costs the transition its logic,
+reported at the construct.  `MigrationScore` counts the transitions by how
+much of their logic came along, for `pnc check`.
 """
 
 from __future__ import annotations
@@ -36,7 +40,7 @@ from pnc.frontend.gpensim.project import Project
 from pnc.frontend.gpensim.colours import OUTPUT, ColourPlan, painting, plan_colours, select_of, selections_of
 from pnc.frontend.gpensim.functions import CALLS
 from pnc.frontend.gpensim.paths import (
-    Const, Context, Leaf, Processor, Untranslatable, Variable, enum_member, identifier,
+    Const, Context, Leaf, Omission, Processor, Untranslatable, Variable, enum_member, identifier,
 )
 from pnc.frontend.gpensim.symbolic import Executor
 from pnc.frontend.matlab.syntax import Apply, Assign, Field, Ident, MFile, String, walk
@@ -75,6 +79,35 @@ class Translation:
     numbers: list[float] = field(default_factory=list)   # decimals the logic writes (for the precision)
     m0: list[tuple[str, int]] = field(default_factory=list)
     colours: ColourPlan | None = None                    # the colour set, when the processors use colours
+    score: MigrationScore | None = None                  # how much of the processor logic came along
+
+
+@dataclass
+class MigrationScore:
+    """The transitions that have processor files, by how much of their logic pnc translated: all of
+    it, all but some statements (each named in a warning), or none (the reason named)."""
+
+    fully: list[str] = field(default_factory=list)
+    partly: list[str] = field(default_factory=list)
+    not_at_all: list[str] = field(default_factory=list)
+
+    def drop(self, transition: str) -> None:
+        """A transition whose translated logic did not pass pnc's checks after all."""
+        for group in (self.fully, self.partly):
+            if transition in group:
+                group.remove(transition)
+        if transition not in self.not_at_all:
+            self.not_at_all.append(transition)
+
+    @property
+    def total(self) -> int:
+        return len(self.fully) + len(self.partly) + len(self.not_at_all)
+
+    def line(self) -> str:
+        """The one-line score `pnc check` prints."""
+        share = f" ({100 * len(self.fully) / self.total:.0f} %)" if self.total else ""
+        return (f"migration: {len(self.fully)} of {self.total} transitions with processor files translated fully"
+                f"{share}, {len(self.partly)} partly, {len(self.not_at_all)} not at all")
 
 
 def read_processor_files(project: Project, infos: list[GpensimModule], warnings: list[Diagnostic]) -> ProcessorFiles:
@@ -300,6 +333,7 @@ class _Translator:
                 self.report(transition, problem)
                 continue
             acquired[transition] = logic[transition][3]
+        self.out.score = self.omissions(context, results, logic)
         for transition, (guard, on_start, on_complete, takes, releases, span, _) in logic.items():
             self.resource_arcs(transition, takes, releases, acquired, span)
         counters = dict(context.counters)
@@ -320,6 +354,33 @@ class _Translator:
         self.declarations(context, _names_in(i for i in self.out.items if isinstance(i, Logic)))
         self.out.numbers += context.numbers
         self.dropped(context)
+
+    def omissions(self, context: Context, results, logic) -> MigrationScore:
+        """One warning per statement left out of a transition that keeps the rest of its logic, and the
+        migration score."""
+        score = MigrationScore()
+        costly = [o for key, o in context.omitted.items() if o.locals_only is None or key in context.read_left_out]
+        partial = {o.transition for o in costly}
+        for transition in results:
+            group = score.not_at_all if transition not in logic else \
+                score.partly if transition in partial else score.fully
+            group.append(transition)
+        for key, omission in context.omitted.items():
+            if omission.transition not in logic:
+                continue
+            if omission in costly:
+                what = "translates this statement of the processor logic of '{}' approximately" if omission.kept \
+                    else "leaves out this statement of the processor logic of '{}'"
+                self.out.warnings.append(Diagnostic(
+                    "warning", f"pnc {what.format(omission.transition)}: {omission.reason}; {omission.effect}",
+                    omission.span, "the rest of its logic is translated; write this part in pnc's DSL "
+                    "(docs/gpensim.md, 'Processor files')"))
+            else:  # it sets local variables nothing reads: leaving it out changes nothing
+                names = ", ".join(f"'{n}'" for n in omission.locals_only)
+                self.out.warnings.append(Diagnostic(
+                    "warning", f"pnc leaves out this statement of the processor logic of '{omission.transition}': "
+                    f"{omission.reason}; nothing reads {names} afterwards, so the run is the same", omission.span))
+        return score
 
     def report(self, transition: str, problem: Untranslatable) -> None:
         self.out.warnings.append(Diagnostic(
@@ -368,10 +429,12 @@ class _Translator:
         for leaf in _leaves(tree):
             fire = self.fire_of(executor, leaf)
             if leaf.path.effects and not (isinstance(fire, Const) and fire.value):
-                raise Untranslatable(
-                    "this assignment also runs on attempts where the pre-processors do not let "
-                    f"'{transition}' fire; GPenSIM makes it at every such attempt, pnc's `on start` only when a "
-                    "firing starts", leaf.path.first_effect)
+                span = leaf.path.first_effect
+                key = (transition, span.file, span.line, span.column)
+                executor.c.omitted.setdefault(key, Omission(
+                    transition, span, "this assignment also runs on attempts where the pre-processors do not let "
+                    f"'{transition}' fire", "pnc makes it when a firing starts (`on start`), where GPenSIM makes "
+                    "it at every attempt, every loop", kept=True))
 
     def guard(self, executor: Executor, tree) -> Expr:
         if isinstance(tree, Leaf):

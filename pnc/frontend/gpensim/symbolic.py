@@ -28,8 +28,8 @@ from pnc.frontend.gpensim.functions import (
     CALLS, COLOUR_FUNCTIONS, FUNCTION_OPERATORS, OUTPUT_FUNCTIONS, RESOURCE_FUNCTIONS,
 )
 from pnc.frontend.gpensim.paths import (
-    Const, Context, Fork, Leaf, Marker, Path, Processor, Sym, TransitionArg, Untranslatable, Variable, enum_member,
-    identifier, numeric_type,
+    Const, Context, Fork, Leaf, LeftOut, Marker, Omission, Path, Processor, Sym, TransitionArg, Untranslatable,
+    Variable, enum_member, identifier, numeric_type,
 )
 from pnc.frontend.matlab.builtins import FUNCTIONS, RANDOM
 from pnc.frontend.matlab.operations import WholeIndex, binary_value, index_value
@@ -53,6 +53,7 @@ class Executor:
         self.leaves = 0
         self.ends: list = []   # (indexed value, argument count) while an index's arguments are evaluated
         self.phase = processors[0].kind if processors else "pre"
+        self.current = processors[0] if processors else None
 
     # ---- the tree
     def run(self):
@@ -101,6 +102,7 @@ class Executor:
 
     def enter(self, processor: Processor, path: Path) -> None:
         function = processor.function
+        self.current = processor
         path.locals = {}
         if function.inputs:
             path.locals[function.inputs[0]] = TransitionArg(self.c.transition)
@@ -151,24 +153,93 @@ class Executor:
             inlined = self.helper_call(node, frames, path)
             if inlined is not None:
                 return inlined
-        if isinstance(node, Assign):
-            self.assign(node, path)
-        elif isinstance(node, ExprStmt):
-            self.expression_statement(node, path)
-        elif isinstance(node, If):
-            return self.if_statement(node, frames, path)
-        elif isinstance(node, Switch):
-            return self.switch_statement(node, frames, path)
-        elif isinstance(node, For):
+        try:  # a statement outside the subset costs only itself (leave_out says what that changes)
+            if isinstance(node, Assign):
+                self.assign(node, path)
+                return None
+            if isinstance(node, ExprStmt):
+                self.expression_statement(node, path)
+                return None
+            plan = self.plan(node, frames, path)
+        except Untranslatable as problem:
+            self.leave_out(node, problem, path)
+            return None
+        if plan is None:
+            return self.other_statement(node, frames, path)
+        if plan[0] == "resume":
+            return self.resume(plan[1], path)
+        _, condition, then_frames, else_frames, span = plan
+        return self.fork(condition, then_frames, else_frames, path, span)
+
+    def plan(self, node: Node, frames: tuple, path: Path):
+        """Where a compound statement goes, decided before anything after it runs (so that what
+        goes wrong in it is told from what goes wrong later): ("resume", frames), ("fork",
+        condition, then frames, else frames, span), or None for a simple statement."""
+        if isinstance(node, If):
+            return self.if_plan(node, frames, path)
+        if isinstance(node, Switch):
+            return self.switch_plan(node, frames, path)
+        if isinstance(node, For):
             if not _no_jumps(node.body):
                 raise Untranslatable("break and continue in a loop", node.span)
             items = self.constant(self.eval(node.iterable, path), node.iterable.span, "the loop's range")
-            return self.resume(frames + (("for", node.var, _iterate(items), 0, node.body),), path)
-        elif isinstance(node, While):
+            return ("resume", frames + (("for", node.var, _iterate(items), 0, node.body),))
+        if isinstance(node, While):
             condition = self.truth(self.eval(node.condition, path), node.condition.span)
             if not (isinstance(condition, Const) and not condition.value):
                 raise Untranslatable("a while loop on a run-time value", node.span)
-        elif isinstance(node, Global):
+            return ("resume", frames)
+        if isinstance(node, Try):
+            raise Untranslatable("try/catch", node.span)
+        if isinstance(node, Command) and node.name not in OUTPUT_FUNCTIONS and node.name not in ("clc", "format", "hold"):
+            raise Untranslatable(f"the command '{node.name}'", node.span)
+        return None
+
+    def leave_out(self, node: Node, problem: Untranslatable, path: Path) -> None:
+        """A statement outside the subset: the path goes on without it, and the statement is named
+        with what that changes in the run.  What it would have set is no longer known: `fire`
+        becomes true (the guard is dropped, never made stricter than GPenSIM's), a local variable
+        a `LeftOut` (what uses it is left out in turn)."""
+        effects, names = [], []
+        for target in _targets(node):
+            effects.append(self.forget(target, node.span, path))
+            if isinstance(path.locals.get(getattr(target, "name", "")), LeftOut):
+                names.append(target.name)
+        for call in _called(node):
+            effect = _CALL_EFFECTS.get(call)
+            if effect:
+                effects.append(effect)
+        locals_only = tuple(names) if names and len(names) == len(effects) else None
+        if not effects:
+            effects.append("nothing the run depends on is lost")
+        reason = problem.reason
+        if (problem.span.line, problem.span.column) != (node.span.line, node.span.column):
+            reason += f" (at {problem.span.line}:{problem.span.column})"
+        key = (self.c.transition, node.span.file, node.span.line, node.span.column)
+        self.c.omitted.setdefault(key, Omission(self.c.transition, node.span, reason,
+                                                "; ".join(dict.fromkeys(effects)), locals_only))
+
+    def forget(self, target: Node, span: Span, path: Path) -> str:
+        """What leaving out an assignment to `target` changes."""
+        if isinstance(target, Ident):
+            outputs = self.current.function.outputs if self.current is not None else ()
+            if self.phase == "pre" and target.name in {"fire", *outputs[:1]}:
+                path.locals[target.name] = Const(True)
+                return "guard dropped: the transition may fire when GPenSIM would not"
+            path.locals[target.name] = LeftOut(target.name, span)
+            return f"'{target.name}' is not known after it, and what uses it is left out too"
+        if isinstance(target, Field) and isinstance(target.base, Ident):
+            base = path.locals.get(target.base.name)
+            if isinstance(base, Marker) and base.kind == "global_info":
+                return f"global_info.{target.name} keeps its value here, where GPenSIM changes it"
+            if isinstance(base, TransitionArg):
+                return _FIELD_EFFECTS.get(target.name, f"transition.{target.name} is not set")
+            path.locals[target.base.name] = LeftOut(target.base.name, span)
+            return f"'{target.base.name}' is not known after it, and what uses it is left out too"
+        return "an assignment is lost"
+
+    def other_statement(self, node: Node, frames: tuple, path: Path):
+        if isinstance(node, Global):
             for name in node.names:
                 path.locals[name] = Marker({"global_info": "global_info", "PN": "PN"}.get(name, "global"))
         elif isinstance(node, Jump):
@@ -176,16 +247,12 @@ class Executor:
                 raise Untranslatable(f"'{node.kind}' outside a loop pnc unrolls", node.span)
             return self.resume(_after_return(frames), path)
         elif isinstance(node, Command):
-            if node.name not in OUTPUT_FUNCTIONS and node.name not in ("clc", "format", "hold"):
-                raise Untranslatable(f"the command '{node.name}'", node.span)
             self.c.dropped.append((node.name, node.span))
-        elif isinstance(node, Try):
-            raise Untranslatable("try/catch", node.span)
         else:
             raise Untranslatable(f"a {type(node).__name__} statement", node.span)
         return None
 
-    def if_statement(self, node: If, frames: tuple, path: Path):
+    def if_plan(self, node: If, frames: tuple, path: Path):
         (condition_node, body), rest = node.clauses[0], node.clauses[1:]
         condition = path.known(self.truth(self.eval(condition_node, path), condition_node.span))
         otherwise: tuple = ()
@@ -196,10 +263,10 @@ class Executor:
         then_frames = frames + (("block", body, 0),)
         else_frames = frames + (("block", otherwise, 0),)
         if isinstance(condition, Const):
-            return self.resume(then_frames if condition.value else else_frames, path)
-        return self.fork(condition, then_frames, else_frames, path, condition_node.span)
+            return ("resume", then_frames if condition.value else else_frames)
+        return ("fork", condition, then_frames, else_frames, condition_node.span)
 
-    def switch_statement(self, node: Switch, frames: tuple, path: Path):
+    def switch_plan(self, node: Switch, frames: tuple, path: Path):
         subject = self.eval(node.subject, path)
         for index, (value_node, body) in enumerate(node.cases):
             value = self.constant(self.eval(value_node, path), value_node.span, "a case value")
@@ -209,11 +276,10 @@ class Executor:
             rest = Switch(node.span, node.subject, node.cases[index + 1:], node.otherwise)
             if isinstance(match, Const):
                 if match.value:
-                    return self.resume(frames + (("block", body, 0),), path)
+                    return ("resume", frames + (("block", body, 0),))
                 continue
-            return self.fork(match, frames + (("block", body, 0),), frames + (("block", (rest,), 0),), path,
-                             value_node.span)
-        return self.resume(frames + (("block", node.otherwise or (), 0),), path)
+            return ("fork", match, frames + (("block", body, 0),), frames + (("block", (rest,), 0),), value_node.span)
+        return ("resume", frames + (("block", node.otherwise or (), 0),))
 
     def assign(self, node: Assign, path: Path) -> None:
         if len(node.targets) != 1:
@@ -284,7 +350,12 @@ class Executor:
             return Const(node.value)
         if isinstance(node, Ident):
             if node.name in path.locals:
-                return path.locals[node.name]
+                value = path.locals[node.name]
+                if isinstance(value, LeftOut):
+                    self.c.read_left_out.add((self.c.transition, value.span.file, value.span.line, value.span.column))
+                    raise Untranslatable(f"it uses '{node.name}', set by a statement pnc left out (line "
+                                         f"{value.span.line})", node.span)
+                return value
             return self.call(node.name, [], node.span, path)
         if isinstance(node, Field):
             return self.field(node, path)
@@ -579,6 +650,35 @@ class Executor:
         if isinstance(value.value, tuple):
             raise Untranslatable(f"{what}", span)
         return value.value
+
+
+_CALL_EFFECTS = {
+    "requestSR": "the resource is not taken: the transition may fire while GPenSIM waits for it",
+    "request": "the resource is not taken: the transition may fire while GPenSIM waits for it",
+    "requestAR": "the resource is not taken: the transition may fire while GPenSIM waits for it",
+    "requestWR": "the resource is not taken: the transition may fire while GPenSIM waits for it",
+    "requestGR": "the resource is not taken: the transition may fire while GPenSIM waits for it",
+    "release": "the resources are not given back here",
+    "error": "GPenSIM stops the simulation here; pnc goes on",
+}
+
+_FIELD_EFFECTS = {
+    "selected_tokens": "the token choice is lost: the transition takes its newest tokens, not the ones selected",
+    "new_color": "the colour is lost: the output tokens do not get it",
+    "override": "the override is lost: the output tokens keep the input tokens' colours",
+}
+
+
+def _targets(node: Node) -> list:
+    """The targets of every assignment in a statement (an `if` or a loop included)."""
+    return [t for n in walk(node) if isinstance(n, Assign) for t in n.targets if not
+            (isinstance(t, Ident) and t.name == "~")]
+
+
+def _called(node: Node) -> list[str]:
+    names = [n.base.name for n in walk(node) if isinstance(n, Apply) and isinstance(n.base, Ident)]
+    names += [n.expr.name for n in walk(node) if isinstance(n, ExprStmt) and isinstance(n.expr, Ident)]
+    return names
 
 
 def _colour_names(value, span: Span) -> tuple[str, ...]:

@@ -1,0 +1,99 @@
+"""Processors translated statement by statement: a construct outside the subset
+costs only its statement, which is named with file:line:col, the reason and
+what leaving it out changes in the run; `pnc check` prints the migration score."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from pnc.backends.printer import print_model
+from pnc.cli import main
+from pnc.frontend.load import load
+
+DEF = ("function [png] = line_pdf()\npng.PN_name = 'Line';\n"
+       "png.set_of_Ps = {'pIn', 'pOut'};\npng.set_of_Ts = {'t1', 't2'};\n"
+       "png.set_of_As = {'pIn', 't1', 1, 't1', 'pOut', 1, 'pIn', 't2', 1, 't2', 'pOut', 1};\n")
+MAIN = ("global global_info\nglobal_info.count = 0;\nglobal_info.STOP_AT = 20;\n"
+        "pns = pnstruct('line_pdf');\ndyn.m0 = {'pIn', 4};\ndyn.ft = {'t1', 2, 't2', 2};\n"
+        "dyn.re = {'R', 1, inf};\npni = initialdynamics(pns, dyn);\n")
+
+
+def model_with(tmp_path: Path, **processors: str):
+    (tmp_path / "line_pdf.m").write_text(DEF)
+    (tmp_path / "main.m").write_text(MAIN)
+    for name, text in processors.items():
+        (tmp_path / f"{name}.m").write_text(text)
+    return load(tmp_path)
+
+
+def left_out(result) -> list:
+    return [w for w in result.warnings if "this statement of the processor logic" in w.message]
+
+
+def test_an_untranslatable_statement_costs_only_itself(tmp_path):
+    result = model_with(tmp_path, t1_pre="function [fire, transition] = t1_pre(transition)\nglobal global_info\n"
+                        "h = weird_call(3);\nfire = global_info.count < 3;\n"
+                        "if fire, global_info.count = global_info.count + 1; end\n")
+    text = print_model(result.model)
+    assert "guard (count < 3);" in text and "count = (count + 1);" in text
+    (warning,) = left_out(result)
+    assert warning.span.line == 3 and warning.span.column == 1 and warning.span.file.endswith("t1_pre.m")
+    assert "'weird_call'" in warning.message and "nothing reads 'h' afterwards" in warning.message
+    assert result.migration.fully == ["t1"]
+
+
+def test_an_assignment_on_attempts_that_do_not_fire_is_kept_and_named(tmp_path):
+    result = model_with(tmp_path, t1_pre="function [fire, transition] = t1_pre(transition)\nglobal global_info\n"
+                        "global_info.count = global_info.count + 1;\nfire = global_info.count < 3;\n")
+    text = print_model(result.model)
+    assert "guard ((count + 1) < 3);" in text and "count = (count + 1);" in text
+    (warning,) = left_out(result)
+    assert warning.span.line == 3 and "at every attempt" in warning.message
+    assert result.migration.partly == ["t1"]
+
+
+def test_a_dropped_guard_is_named_with_its_effect_and_the_rest_is_kept(tmp_path):
+    result = model_with(tmp_path, t1_pre="function [fire, transition] = t1_pre(transition)\n"
+                        "granted = requestSR({'R', 1});\nc = get_color('pIn', 1);\n"
+                        "fire = granted && strcmp(c{1}, 'b');\n",
+                        t1_post="function [transition] = t1_post(transition)\nrelease();\n")
+    warnings = left_out(result)
+    assert [w.span.line for w in warnings] == [3, 4]
+    assert "'c' is not known after it" in warnings[0].message
+    assert "guard dropped: the transition may fire when GPenSIM would not" in warnings[1].message
+    arcs = {(a.source, a.target) for a in result.model.arcs}
+    assert ("R", "t1") in arcs and ("t1", "R") in arcs   # the requestSR and release are kept
+    assert result.migration.partly == ["t1"] and result.migration.not_at_all == []
+
+
+def test_the_shared_resource_is_kept_beside_what_is_left_out(tmp_path, capsys):
+    """The issue's case: with one shared resource GPenSIM runs t1@2 t1@4 t2@6 t2@8 (one at a time);
+    an `error(...)` on a branch no longer costs the resource."""
+    pre = ("function [fire, transition] = COMMON_PRE(transition)\n"
+           "if ntokens('pIn') < 0, error('impossible'); end\n"
+           "fire = requestSR({'R', 1});\n")
+    post = "function [transition] = COMMON_POST(transition)\nrelease();\n"
+    result = model_with(tmp_path, COMMON_PRE=pre, COMMON_POST=post)
+    arcs = {(a.source, a.target) for a in result.model.arcs}
+    assert {("R", "t1"), ("R", "t2"), ("t1", "R"), ("t2", "R")} <= arcs
+    assert main(["simulate", str(tmp_path)]) == 0
+    starts = [line.split()[0] for line in capsys.readouterr().out.splitlines() if " start " in line]
+    assert len(starts) == len(set(starts))   # never two firings at once
+
+
+def test_if_with_an_untranslatable_condition_is_left_out_as_one_statement(tmp_path):
+    result = model_with(tmp_path, t1_post="function [transition] = t1_post(transition)\nglobal global_info\n"
+                        "if get_place('pOut').tokens > 2\n  global_info.count = 5;\nend\n"
+                        "global_info.count = global_info.count + 1;\n")
+    (warning,) = left_out(result)
+    assert warning.span.line == 3 and "global_info.count keeps its value here" in warning.message
+    assert "count = (count + 1);" in print_model(result.model)
+
+
+def test_pnc_check_prints_the_migration_score(tmp_path, capsys):
+    model_with(tmp_path, t1_pre="function [fire, transition] = t1_pre(transition)\nfire = rand() < 2;\n",
+               t2_pre="function [fire, transition] = t2_pre(transition)\nfire = ntokens('pIn') > 1;\n")
+    assert main(["check", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "migration: 1 of 2 transitions with processor files translated fully (50 %), 1 partly, 0 not at all" \
+        in out
