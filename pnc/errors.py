@@ -54,11 +54,12 @@ class Diagnostic:
             source_lines = text.splitlines()
             if 0 < self.span.line <= len(source_lines):
                 src = source_lines[self.span.line - 1].expandtabs(1)
-                lines.append("    " + src)
                 width = 1
                 if self.span.end_line in (None, self.span.line) and self.span.end_column:
                     width = max(1, self.span.end_column - self.span.column)
-                lines.append("    " + " " * (self.span.column - 1) + "^" + "~" * (width - 1))
+                src, column, width = _window(src, self.span.column, width)
+                lines.append("    " + src)
+                lines.append("    " + " " * (column - 1) + "^" + "~" * (width - 1))
         if self.hint:
             lines.append(f"    hint: {self.hint}")
         return "\n".join(lines)
@@ -69,6 +70,24 @@ class Diagnostic:
         if self.span.file == NO_SPAN.file:
             return "pnc"
         return str(self.span) if self.span.line else self.span.file
+
+
+#: the most of a source line a diagnostic shows (a generated or hostile file may hold a 1 MB line)
+SHOWN_LINE = 120
+
+
+def _window(src: str, column: int, width: int) -> tuple[str, int, int]:
+    """The part of a long line around `column`, with `...` where it is cut; the caret's column
+    and width in that part."""
+    if len(src) <= SHOWN_LINE:
+        return src, column, width
+    start = max(0, min(column - 1 - SHOWN_LINE // 3, len(src) - SHOWN_LINE))
+    part = src[start:start + SHOWN_LINE]
+    prefix = "..." if start else ""
+    suffix = "..." if start + SHOWN_LINE < len(src) else ""
+    column = column - start + len(prefix)
+    width = max(1, min(width, len(part) + len(prefix) - column + 1))
+    return prefix + part + suffix, column, width
 
 
 class PncError(Exception):

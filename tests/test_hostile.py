@@ -289,3 +289,48 @@ def test_a_main_file_that_does_not_parse_is_a_located_error_not_dropped(tmp_path
     assert main(["check", str(model)]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"{model / 'main.m'}:") and "Traceback" not in err
+
+
+# --------------------------------------------------------------------------
+# Readers with explicit limits: a located error, never a RecursionError
+
+
+DSL_BASE = "module m { places p; transitions t; arcs { p -> t -> p; } var x: int = 0; }\n"
+
+
+def _nested(kind: str, n: int) -> str:
+    if kind == "if":
+        return DSL_BASE + "logic t { on complete { " + "if x == 0 { " * n + "x = 1; " + "} " * n + "} }\n"
+    if kind == "unary":
+        return DSL_BASE + "logic t { on complete { x = " + "-" * n + "1; } }\n"
+    if kind == "not":
+        return DSL_BASE + "logic t { guard " + "not " * n + "true; }\n"
+    if kind == "sum":
+        return "const K: int = " + " + ".join(["1"] * n) + ";\n" + DSL_BASE
+    if kind == "ifexpr":
+        return DSL_BASE + "logic t { firing_time = " + "if x == 0 then 1 else " * n + "2; }\n"
+    raise ValueError(kind)
+
+
+@pytest.mark.parametrize(("kind", "deep", "fine"), [("if", 244, 90), ("unary", 490, 190), ("not", 600, 190),
+                                                    ("sum", 331, 190), ("ifexpr", 400, 190)])
+def test_dsl_nesting_has_a_located_limit(tmp_path, capsys, kind, deep, fine):
+    model = tmp_path / "m.pn"
+    model.write_text(_nested(kind, deep))
+    assert main(["check", str(model)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{model}:") and "nesting deeper than 200 levels" in err
+    model.write_text(_nested(kind, fine) + "dynamics { stop_at = 2; }\n")
+    assert main(["check", str(model)]) == 0, capsys.readouterr().err
+    assert main(["compile", str(model), "-o", str(tmp_path / "out")]) == 0, capsys.readouterr().err
+    assert main(["convert", str(model)]) == 0, capsys.readouterr().err
+
+
+@pytest.mark.parametrize("digits", [20, 4301, 100_000])
+def test_an_integer_literal_of_any_length_is_a_located_range_error(tmp_path, capsys, digits):
+    model = tmp_path / "m.pn"
+    model.write_text(DSL_BASE + "logic t { on complete { x = " + "9" * digits + "; } }\n")
+    assert main(["check", str(model)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{model}:2:29: error: the number ") and "is out of range" in err and "int64" in err
+    assert len(err) < 1000

@@ -12,7 +12,7 @@ import difflib
 import re
 from functools import lru_cache
 
-from lark import Lark, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+from lark import Lark, Token, Tree, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 from lark.exceptions import VisitError
 
 from pnc.errors import Diagnostic, PncError, Span, register_source
@@ -35,12 +35,60 @@ def parse_text(text: str, filename: str) -> ParsedFile:
     except UnexpectedInput as problem:
         raise PncError([syntax_diagnostic(problem, text, filename), *unclosed_block_notes(problem, text, filename)]
                        ) from None
+    check_limits(tree, filename)
     try:
         return ParsedFile(filename, TreeBuilder(filename).transform(tree))
     except VisitError as problem:  # a PncError raised by a builder rule
         if isinstance(problem.orig_exc, PncError):
             raise problem.orig_exc from None
         raise
+
+
+# --------------------------------------------------------------------------
+# Limits: what the later phases (recursive over the tree) can take
+
+#: levels of the parse tree (blocks, operators, terms of a sum: about two per nested `if`).  The
+#: tree builder, the type checker, the constant folder and the code generators walk the tree
+#: recursively, about three Python frames a level, so this keeps them inside Python's default
+#: recursion limit with room to spare.
+MAX_NESTING = 200
+#: int64 has 19 digits; a literal longer than this is out of range whatever its digits
+MAX_INT_DIGITS = 19
+MAX_DECIMAL_CHARS = 40
+
+
+def check_limits(tree: Tree, filename: str) -> None:
+    """Walk the tree iteratively, before any recursive phase does: a located error for nesting
+    deeper than MAX_NESTING and for a number no int64 can hold (rather than Python's 4300-digit
+    limit or a RecursionError later)."""
+    stack: list[tuple[Tree | Token, int]] = [(tree, 1)]
+    while stack:
+        node, depth = stack.pop()
+        if isinstance(node, Token):
+            _check_number(node, filename)
+            continue
+        if depth > MAX_NESTING:
+            raise PncError(Diagnostic("error", f"nesting deeper than {MAX_NESTING} levels (blocks, operators or "
+                                      "terms of one expression)", _node_span(node, filename),
+                                      "split the expression or the blocks (a const, a second logic block)"))
+        stack.extend((child, depth + 1) for child in node.children if child is not None)
+
+
+def _check_number(token: Token, filename: str) -> None:
+    digits = token.lstrip("+-").lstrip("0")
+    if token.type == "INT" and len(digits) > MAX_INT_DIGITS or token.type == "DECIMAL" and len(token) > MAX_DECIMAL_CHARS:
+        shown = token if len(token) <= 30 else f"{token[:12]}...{token[-6:]} ({len(token)} characters)"
+        raise PncError(Diagnostic("error", f"the number {shown} is out of range",
+                                  Span(filename, token.line, token.column, token.end_line, token.end_column),
+                                  f"ints and fixed-point values (scaled by 10^precision) are int64: at most "
+                                  f"{INT64_MAX:,}"))
+
+
+def _node_span(node: Tree, filename: str) -> Span:
+    meta = node.meta
+    if getattr(meta, "empty", True):
+        return Span(filename, 1, 1)
+    return Span(filename, meta.line, meta.column, meta.line, meta.column + 1)
 
 
 # --------------------------------------------------------------------------
@@ -226,7 +274,7 @@ def _power_operator(text: str, position: int, span: Span) -> Diagnostic:
     base = _NUMBER_BEFORE.search(text[:start])
     exponent = _NUMBER_AFTER.match(text[start + len(operator):])
     hint = "write the value as a number, e.g. 1000 for 10**3"
-    if base and exponent and len(exponent.group(1)) < 4:
+    if base and exponent and len(exponent.group(1)) < 4 and len(base.group(1)) <= MAX_INT_DIGITS:
         value = int(base.group(1)) ** int(exponent.group(1))
         written = f"{base.group(1)}{operator}{exponent.group(1)}"
         hint = (f"write {written} as {value}" if value <= INT64_MAX else
