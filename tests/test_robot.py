@@ -168,6 +168,23 @@ def test_figure_5_on_the_simulated_humanoid_every_joint_arrives_within_1_degree(
     assert max(abs(c - m) for c, m in zip(last.commanded, last.measured)) < 1.0
 
 
+def test_a_random_script_on_the_simulated_humanoid_every_checked_command_arrives(humanoid, robot, tmp_path):
+    """bench/robot.py measures 20 of these; one runs here (seed 1: 12 commands on 10 joints)."""
+    require_mujoco()
+    from robotscripts import random_script, write_script
+
+    from pnc.frontend.tokens import read_tokens_csv
+    from pnc.model.interface import command_place
+
+    script = write_script(tmp_path / "random.csv", random_script(robot, seed=1))
+    place = command_place(humanoid)
+    plant_run = mujoco_run(humanoid, robot, 170, {place: read_tokens_csv(humanoid, place, str(script))})
+    found = arrivals(plant_run, modules(robot), TICKS)
+    checked = [a for a in found if not a.superseded]
+    assert len(found) == 12 and len(checked) >= 8
+    assert all(a.arrived for a in checked), [(a.joint, a.target, round(a.error, 3)) for a in checked]
+
+
 def test_a_blocked_joint_does_not_arrive_and_the_others_do(humanoid, robot):
     require_mujoco()
     plant_run = mujoco_run(humanoid, robot, 250, figure5_tokens(humanoid), [("HN.alpha", 150 * TICKS)])
