@@ -334,3 +334,31 @@ def test_an_integer_literal_of_any_length_is_a_located_range_error(tmp_path, cap
     err = capsys.readouterr().err
     assert err.startswith(f"{model}:2:29: error: the number ") and "is out of range" in err and "int64" in err
     assert len(err) < 1000
+
+
+def _mcc(formula: str) -> str:
+    return ('<?xml version="1.0"?>\n<property-set xmlns="http://mcc.lip6.fr/">\n<property><id>P</id>'
+            f'<formula><exists-path><finally>{formula}</finally></exists-path></formula></property>\n'
+            '</property-set>\n')
+
+
+COMPARE = "<integer-le><tokens-count><place>p</place></tokens-count><integer-constant>1</integer-constant></integer-le>"
+
+
+@pytest.mark.parametrize(("formula", "message"), [
+    ("<negation>" * 400 + COMPARE + "</negation>" * 400, "nesting deeper than 100 levels in a formula"),
+    ("<equivalence>" * 18 + COMPARE + COMPARE + ("</equivalence>" + COMPARE) * 17 + "</equivalence>",
+     "more than 10,000 terms once its implications, equivalences"),
+    ("<integer-le><integer-product>" + "<integer-constant>1000000000</integer-constant>" * 50
+     + "</integer-product><integer-constant>1</integer-constant></integer-le>", "is out of range"),
+    ("<integer-le><integer-constant>" + "9" * 5000 + "</integer-constant><integer-constant>1</integer-constant>"
+     "</integer-le>", "expected an integer in <integer-constant>"),
+])
+def test_mcc_formulas_have_located_limits(tmp_path, capsys, formula, message):
+    model = tmp_path / "m.pn"
+    model.write_text("module m { places p; transitions t; arcs { p -> t -> p; } }\ndynamics { m0 = { p: 1 }; }\n")
+    properties = tmp_path / "f.xml"
+    properties.write_text(_mcc(formula))
+    assert main(["analyse", str(model), "--no-progress", "--properties", str(properties)]) == 2
+    err = capsys.readouterr().err
+    assert f"\n{properties}:" in err and message in err and "Traceback" not in err

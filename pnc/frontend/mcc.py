@@ -36,6 +36,14 @@ from pnc.model.properties import (
     And, Compare, Deadlock, Fireable, Formula, Linear, Not, Or, Property, Truth,
 )
 
+#: formulas nested deeper than this are refused (the checkers walk formulas recursively)
+MAX_FORMULA_DEPTH = 100
+#: the most nodes a formula may have once implication, equivalence and exclusive-disjunction are
+#: written with and/or/not: each equivalence doubles its operands, so 18 nested ones in 1 KB of
+#: XML would be 2^18 copies
+MAX_FORMULA_NODES = 10_000
+INT64_MAX = 2 ** 63 - 1
+
 COMPARISONS = {"integer-le": "<=", "integer-lt": "<", "integer-eq": "==", "integer-ne": "!=",
                "integer-ge": ">=", "integer-gt": ">"}
 TEMPORAL = {("exists-path", "finally"): "EF", ("all-paths", "globally"): "AG"}
@@ -111,6 +119,10 @@ class _Reader:
         description = element.find("{*}description")
         name = ident.text.strip()
         kind, body, places = self._quantified(self._only_child(formula))
+        if body is not None and _expanded_size(body, {}) > MAX_FORMULA_NODES:
+            raise error(f"the formula of '{name}' has more than {MAX_FORMULA_NODES:,} terms once its "
+                        "implications, equivalences and exclusive-disjunctions are expanded", self.span(element),
+                        "nested <equivalence> doubles its operands at each level")
         return Property(name, kind, body, places, self.span(element), semantics="untimed",
                         description=(description.text or "").strip() if description is not None else "")
 
@@ -128,25 +140,28 @@ class _Reader:
         return kind, self.formula(self._only_child(inner)), ()
 
     # ---- state formulas
-    def formula(self, element: ET.Element) -> Formula:
+    def formula(self, element: ET.Element, depth: int = 1) -> Formula:
         tag, span = _local(element.tag), self.span(element)
+        if depth > MAX_FORMULA_DEPTH:
+            raise error(f"nesting deeper than {MAX_FORMULA_DEPTH} levels in a formula", span)
         inner = self._children(element)
+        deeper = depth + 1
         if tag in ("true", "false"):
             return Truth(tag == "true", span=span)
         if tag == "deadlock":
             return Deadlock(span=span)
         if tag == "negation":
-            return Not(self.formula(self._only_child(element)), span=span)
+            return Not(self.formula(self._only_child(element), deeper), span=span)
         if tag in ("conjunction", "disjunction"):
-            return (And if tag == "conjunction" else Or)(tuple(self.formula(c) for c in inner), span=span)
+            return (And if tag == "conjunction" else Or)(tuple(self.formula(c, deeper) for c in inner), span=span)
         if tag in ("exclusive-disjunction", "implication", "equivalence"):
-            return self._derived(tag, [self.formula(c) for c in inner], element)
+            return self._derived(tag, [self.formula(c, deeper) for c in inner], element)
         if tag == "is-fireable":
             return Fireable(tuple(self._name(t, self.transitions, "transition") for t in inner), span=span)
         if tag in COMPARISONS:
             if len(inner) != 2:
                 raise error(f"expected two integer expressions in <{tag}>, found {len(inner)}", span)
-            return Compare(COMPARISONS[tag], self.integer(inner[0]), self.integer(inner[1]), span=span)
+            return Compare(COMPARISONS[tag], self.integer(inner[0], deeper), self.integer(inner[1], deeper), span=span)
         raise error(f"unknown element <{tag}> in a state formula", span,
                     did_you_mean(tag, ["negation", "conjunction", "disjunction", "is-fireable", "deadlock",
                                        *COMPARISONS]))
@@ -162,24 +177,35 @@ class _Reader:
         return same if tag == "equivalence" else Not(same, span=span)
 
     # ---- integer expressions
-    def integer(self, element: ET.Element) -> Linear:
+    def integer(self, element: ET.Element, depth: int = 1) -> Linear:
+        """An integer expression; every constant and coefficient, also of a sum or product, in int64."""
+        term = self._integer(element, depth)
+        if any(abs(v) > INT64_MAX for v in (term.constant, *(c for _, c in term.coefficients))):
+            raise error(f"<{_local(element.tag)}> is out of range: its numbers must fit in int64 "
+                        f"(at most {INT64_MAX:,})", self.span(element))
+        return term
+
+    def _integer(self, element: ET.Element, depth: int) -> Linear:
         tag, span = _local(element.tag), self.span(element)
+        if depth > MAX_FORMULA_DEPTH:
+            raise error(f"nesting deeper than {MAX_FORMULA_DEPTH} levels in a formula", span)
         inner = self._children(element)
         if tag == "integer-constant":
-            try:
-                return Linear((), int((element.text or "").strip()))
-            except ValueError:
-                raise error(f"expected an integer in <integer-constant>, found {element.text!r}", span) from None
+            text = (element.text or "").strip()
+            if not (text.lstrip("+-").isdigit() and len(text) <= 40):
+                shown = text if len(text) <= 40 else text[:37] + "..."
+                raise error(f"expected an integer in <integer-constant>, found {shown!r}", span)
+            return Linear((), int(text))
         if tag == "tokens-count":
             return Linear.of((self._name(p, self.places, "place"), 1) for p in inner)
         if tag in ("integer-sum", "integer-difference") and inner:
-            terms = [self.integer(c) for c in inner]
+            terms = [self.integer(c, depth + 1) for c in inner]
             total = terms[0]
             for term in terms[1:]:
                 total = total.plus(term, 1 if tag == "integer-sum" else -1)
             return total
         if tag == "integer-product" and inner:
-            return self._product([self.integer(c) for c in inner], span)
+            return self._product([self.integer(c, depth + 1) for c in inner], span)
         raise error(f"unknown element <{tag}> in an integer expression", span,
                     did_you_mean(tag, ["integer-constant", "tokens-count", "integer-sum", "integer-difference"]))
 
@@ -211,3 +237,14 @@ def attach_properties(model: Model, model_path: str | Path, files: list[str]) ->
     added = [prop for file in files for prop in read_properties(file, model, aliases)]
     check_unique(list(model.properties) + added)
     return replace(model, properties=model.properties + tuple(added))
+
+
+def _expanded_size(formula: Formula, seen: dict[int, int]) -> int:
+    """Nodes of `formula` written out as a tree (operands shared by an expansion counted each
+    time), computed over the shared graph, so in time linear in its XML."""
+    key = id(formula)
+    if key not in seen:
+        operands = (formula.operand,) if isinstance(formula, Not) else getattr(formula, "operands", ())
+        seen[key] = 1 + sum(_expanded_size(f, seen) for f in operands)
+    return seen[key]
+
