@@ -97,3 +97,78 @@ def test_pnc_check_prints_the_migration_score(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "migration: 1 of 2 transitions with processor files translated fully (50 %), 1 partly, 0 not at all" \
         in out
+
+
+CHAIN = ("function [png] = chain_pdf()\npng.PN_name = 'chain';\npng.set_of_Ps = {'p1', 'p2', 'p3'};\n"
+         "png.set_of_Ts = {'t1', 't2'};\n"
+         "png.set_of_As = {'p1', 't1', 1, 't1', 'p2', 1, 'p2', 't2', 1, 't2', 'p3', 1};\n")
+
+
+def chain(tmp_path: Path, **processors: str):
+    (tmp_path / "chain_pdf.m").write_text(CHAIN)
+    (tmp_path / "main.m").write_text("global global_info\nglobal_info.STOP_AT = 10;\npns = pnstruct('chain_pdf');\n"
+                                     "dyn.m0 = {'p1', 3};\ndyn.ft = {'t1', 1, 't2', 1};\ndyn.re = {'R', 1, inf};\n"
+                                     "pni = initialdynamics(pns, dyn);\nsim = gpensim(pni);\n")
+    for name, text in processors.items():
+        (tmp_path / f"{name}.m").write_text(text)
+    return tmp_path
+
+
+def starts(capsys, path: Path) -> list[str]:
+    assert main(["simulate", str(path)]) == 0
+    return [f"{line.split()[2]}@{float(line.split()[0]):g}" for line in capsys.readouterr().out.splitlines()
+            if " start " in line]
+
+
+def test_release_in_a_pre_processor_gives_the_resource_back(tmp_path, capsys):
+    """The issue's case: t2_pre releases what t1 took.  GPenSIM (the issue's trace, by completion):
+    t1@1 t2@2 t1@2.25 t2@3.25 t1@3.5 t2@4.5; pnc deadlocked after t2@2.  pnc now returns the
+    resource when t2 completes (named: GPenSIM returns it when t2's pre-processor runs), so all
+    three parts go through, in GPenSIM's order."""
+    path = chain(tmp_path, t1_pre="function [fire, transition] = t1_pre(transition)\nfire = requestSR({'R', 1});\n",
+                 t2_pre="function [fire, transition] = t2_pre(transition)\nrelease('t1'); fire = 1;\n")
+    result = load(path)
+    (warning,) = left_out(result)
+    assert "approximately: release in a pre-processor" in warning.message and warning.span.line == 2
+    assert ("t2", "R") in {(a.source, a.target) for a in result.model.arcs}
+    assert [s.split("@")[0] for s in starts(capsys, path)] == ["t1", "t2", "t1", "t2", "t1", "t2"]
+
+
+def test_fire_on_a_colour_selection_alone_keeps_the_colour_guard(tmp_path, capsys):
+    """The issue's case: `fire = tokID` without selected_tokens.  GPenSIM: tA@1 tA@2 (tB never, no
+    token is 'b'); pnc fired tB too, the guard lost with the whole logic."""
+    (tmp_path / "net_pdf.m").write_text(
+        "function [png] = net_pdf()\npng.PN_name = 'net';\npng.set_of_Ps = {'pStart', 'pQ', 'pA', 'pB'};\n"
+        "png.set_of_Ts = {'tGen', 'tA', 'tB'};\npng.set_of_As = {'pStart', 'tGen', 1, 'tGen', 'pQ', 1, "
+        "'pQ', 'tA', 1, 'tA', 'pA', 1, 'pQ', 'tB', 1, 'tB', 'pB', 1};\n")
+    (tmp_path / "main.m").write_text("global global_info\nglobal_info.STOP_AT = 10;\npns = pnstruct('net_pdf');\n"
+                                     "dyn.m0 = {'pStart', 2};\ndyn.ft = {'tGen', 1, 'tA', 1, 'tB', 1};\n"
+                                     "pni = initialdynamics(pns, dyn);\nsim = gpensim(pni);\n")
+    (tmp_path / "tGen_pre.m").write_text("function [fire, transition] = tGen_pre(transition)\n"
+                                         "transition.new_color = 'a';\nfire = 1;\n")
+    for name, colour in (("tA", "a"), ("tB", "b")):
+        (tmp_path / f"{name}_pre.m").write_text(f"function [fire, transition] = {name}_pre(transition)\n"
+                                                f"tokID = tokenAnyColor('pQ', 1, {{'{colour}'}});\nfire = tokID;\n")
+    assert [s for s in starts(capsys, tmp_path) if not s.startswith("tGen")] == ["tA@1", "tA@2"]
+    assert load(tmp_path).migration.partly == ["tA", "tB"]
+
+
+def test_resource_max_cap_limits_the_uses(tmp_path, capsys):
+    """The issue's case: with dyn.re = {'R', 1, 2} GPenSIM fires t1 twice (pnc fired it five times)."""
+    path = chain(tmp_path, t1_pre="function [fire, transition] = t1_pre(transition)\nfire = requestSR({'R', 1});\n",
+                 t1_post="function [transition] = t1_post(transition)\nrelease();\n")
+    main_file = path / "main.m"
+    main_file.write_text(main_file.read_text().replace("{'R', 1, inf}", "{'R', 1, 2}")
+                         .replace("{'p1', 3}", "{'p1', 5}"))
+    result = load(path)
+    assert ("R_uses", 2) in result.model.dynamics.m0 and not result.warnings
+    assert [s.split("@")[0] for s in starts(capsys, path)].count("t1") == 2
+
+
+def test_max_cap_of_several_instances_is_counted_together_and_said(tmp_path):
+    path = chain(tmp_path, t1_pre="function [fire, transition] = t1_pre(transition)\nfire = requestSR({'R', 1});\n")
+    main_file = path / "main.m"
+    main_file.write_text(main_file.read_text().replace("{'R', 1, inf}", "{'R', 2, 3}"))
+    result = load(path)
+    assert ("R_uses", 6) in result.model.dynamics.m0
+    assert any("MAX_CAP 3 is a limit per instance" in w.message for w in result.warnings)

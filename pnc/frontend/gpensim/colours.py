@@ -21,7 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from pnc.errors import Span
-from pnc.frontend.gpensim.paths import Path, Selection, Untranslatable, identifier
+from pnc.frontend.gpensim.paths import Omission, Path, Selection, Untranslatable, identifier
 from pnc.model import BOOL, Assign, Binary, Expr, FieldDecl, Literal, Name, Select, TokenLiteral, Unary
 from pnc.frontend.syntax import unresolved_type
 from pnc.model import RecordDecl
@@ -81,8 +81,11 @@ def _fields(colours: list[str]) -> dict[str, str]:
     return fields
 
 
-def selections_of(firing: list[Path], transition: str) -> list[Selection]:
-    """The selections every firing path makes (pnc's selects hold on every start)."""
+def selections_of(firing: list[Path], transition: str, omitted: dict | None = None) -> list[Selection]:
+    """The selections every firing path makes (pnc's selects hold on every start).  A selection
+    whose token is not handed to `transition.selected_tokens` (`fire = tokID` alone) still guards
+    the firing in GPenSIM, but the firing then takes the place's newest tokens: pnc keeps the
+    guard and takes the token found, and names the difference in `omitted`."""
     if not firing:
         return []
     first = firing[0].selections
@@ -92,7 +95,13 @@ def selections_of(firing: list[Path], transition: str) -> list[Selection]:
             span = (path.selections or first)[0].span
             raise Untranslatable(f"the colour selections of '{transition}' differ between the ways it fires "
                                  "(pnc's selects hold on every start)", span)
-        if path.selections and path.handed is None:
+        if path.selections and path.handed is None and omitted is not None:
+            found = path.selections[0]
+            omitted.setdefault((transition, found.span.file, found.span.line, found.span.column), Omission(
+                transition, found.span, f"the token {found.kind} finds is not given to transition.selected_tokens",
+                "pnc keeps the colour guard and takes the token found; GPenSIM takes the newest tokens of "
+                f"'{found.place}', which may be of other colours", kept=True))
+        elif path.selections and path.handed is None:
             raise Untranslatable(f"the token {path.selections[0].kind} found is not given to "
                                  "transition.selected_tokens: GPenSIM would take the newest token instead",
                                  path.selections[0].span)

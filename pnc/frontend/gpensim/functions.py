@@ -10,7 +10,7 @@ a `Const` or a `Sym`.
 from __future__ import annotations
 
 from pnc.errors import Span
-from pnc.frontend.gpensim.paths import Const, Path, Selection, Sym, TokenIds, Untranslatable, numeric_type
+from pnc.frontend.gpensim.paths import Const, Omission, Path, Selection, Sym, TokenIds, Untranslatable, numeric_type
 from pnc.frontend.matlab.builtins import FUNCTIONS, OUTPUT
 from pnc.frontend.matlab.values import Cell, NumArray
 from pnc.model import INT, Binary, Call, Conditional, Expr, Literal, Name, Now, TokenCount
@@ -146,13 +146,25 @@ def request(executor, args: list, span: Span, path: Path):
 
 
 def release(executor, args: list, span: Span, path: Path):
-    if executor.phase != "post":
-        raise Untranslatable("release() in a pre-processor", span)
+    """`release()` / `release('tY')`: the resources this transition (or tY) took go back.  In a
+    post-processor: an arc back, at the completion.  In a pre-processor GPenSIM gives them back when
+    the pre-processor runs; pnc's arcs give tokens at a completion, so they come back when this
+    transition completes, one firing time later than in GPenSIM (named, as an approximation)."""
     owner = executor.c.transition
     if args:
         if not isinstance(args[0], Const) or not isinstance(args[0].value, str):
             raise Untranslatable("release takes a transition name", span)
         owner = str(args[0].value)
+        if owner not in executor.c.transitions:
+            raise Untranslatable(f"release('{owner}'): '{owner}' is not a transition", span)
+    if executor.phase == "pre":
+        transition = executor.c.transition
+        key = (transition, span.file, span.line, span.column)
+        executor.c.omitted.setdefault(key, Omission(
+            transition, span, "release in a pre-processor",
+            f"pnc gives the resources back when '{transition}' completes, GPenSIM as soon as its pre-processor "
+            "runs: another transition waiting for them starts up to one firing time later than in GPenSIM",
+            kept=True))
     path.released.append((owner, span))
     return Const(NumArray(0, 0, ()))
 

@@ -188,6 +188,7 @@ class _Translator:
                     self.outputs[arc.source].add(arc.target)
         self.plan: ColourPlan | None = None
         self._painting: str | None = None   # the transition whose `on start` paints its output token
+        self.caps: dict[str, int] = {}      # resource -> the uses MAX_CAP leaves it (all instances)
         self.resources = self.read_resources(resources, resources_at)
         self._helpers: dict[str, object] = {}
         self.assigned_fields = self.fields_assigned()
@@ -206,11 +207,23 @@ class _Translator:
             if not isinstance(name, str) or not isinstance(instances, (float, int)) or instances != int(instances):
                 self.warn(f"dyn.re: '{name}' needs a whole number of instances; ignored", span)
                 continue
-            if isinstance(cap, (float, int)) and not math.isinf(cap):
-                self.warn(f"resource '{name}': MAX_CAP {cap:g} (a limit on each instance's total use) is not "
-                          "modelled; pnc's instances never wear out", span)
+            if isinstance(cap, (float, int)) and not isinstance(cap, bool) and not math.isinf(cap):
+                self.read_cap(str(name), int(instances), cap, span)
             found[str(name)] = (int(instances), getattr(name, "span", span))
         return found
+
+    def read_cap(self, name: str, instances: int, cap: float, span: Span | None) -> None:
+        """MAX_CAP: each instance of the resource may be used `cap` times in all.  pnc counts the uses
+        left in a place of their own (`R_uses`, never refilled), taken with the resource: exact for
+        one instance; for several, the uses of all instances are counted together."""
+        if cap != int(cap) or cap < 0:
+            self.warn(f"resource '{name}': MAX_CAP {cap:g} is not a whole number of uses; ignored", span)
+            return
+        self.caps[name] = instances * int(cap)
+        if instances > 1:
+            self.warn(f"resource '{name}': MAX_CAP {cap:g} is a limit per instance; pnc counts the {instances} "
+                      f"instances' uses together ({instances * int(cap)} in all), so an instance may be used "
+                      "more often than GPenSIM lets it while another is used less", span)
 
     def bodies(self) -> list:
         """The bodies of the processors and of the helper functions they call (transitively)."""
@@ -397,17 +410,21 @@ class _Translator:
             self.check_leaves(executor, tree, transition)
             guard = _simplify_guard(self.guard(executor, tree))
             if self.plan is not None:
-                selects = [select_of(s, self.plan) for s in selections_of(self.firing(executor, tree), transition)]
+                selects = [select_of(s, self.plan) for s in selections_of(self.firing(executor, tree), transition,
+                                                                    executor.c.omitted)]
             self._painting = transition if self.plan is not None and transition in self.plan.outputs else None
             on_start = self.statements(tree, executor) or ()
             self._painting = None
             takes = self.acquisitions(executor, tree)
+            early = self.releases(tree, executor)
         on_complete, releases = (), []
         if post is not None:
             executor, tree = post
             span = span if pre is not None else executor.processors[0].function.span
             on_complete = self.statements(tree) or ()
             releases = self.releases(tree)
+        if pre is not None:
+            releases = sorted(set(releases) | set(early))
         return guard, on_start, on_complete, takes, releases, span, selects
 
     def firing(self, executor: Executor, tree) -> list:
@@ -480,9 +497,13 @@ class _Translator:
             found = taken
         return found or []
 
-    def releases(self, tree) -> list[str]:
+    def releases(self, tree, executor: Executor | None = None) -> list[str]:
+        """The transitions whose resources the tree gives back, the same on every path (of a
+        pre-processor: every path on which the transition fires)."""
         found = None
         for leaf in _leaves(tree):
+            if executor is not None and self.fire_of(executor, leaf) == Const(False):
+                continue
             released = sorted({owner for owner, _ in leaf.path.released})
             if found is not None and released != found:
                 span = (leaf.path.released or [(None, Span("<post>", 0, 0))])[0][1]
@@ -496,9 +517,16 @@ class _Translator:
         arcs = self.out.arcs.setdefault(module, [])
         for resource, count in takes:
             arcs.append(_arc(self.resource_place(resource), transition, count, span))
+            if resource in self.caps:
+                arcs.append(_arc(self.uses_place(resource), transition, count, span))
         for owner in releases:
             for resource, count in acquired.get(owner, []):
                 arcs.append(_arc(transition, self.resource_place(resource), count, span))
+
+    def uses_place(self, resource: str) -> str:
+        names = self.places | set(self.transitions) | set(self.resources)
+        name = f"{resource}_uses"
+        return name if name not in names else f"{resource}_resource_uses"
 
     def resource_place(self, resource: str) -> str:
         names = self.places | set(self.transitions)
@@ -528,10 +556,12 @@ class _Translator:
                                           span=Span("<timesfired>", 0, 0)))
         if self.resources:
             places = tuple(Place(self.resource_place(r), s) for r, (_, s) in self.resources.items())
+            places += tuple(Place(self.uses_place(r), s) for r, (_, s) in self.resources.items() if r in self.caps)
             ports = tuple(Port(p.name, "inout", p.span) for p in places)
             self.out.items.append(ModuleDecl(RESOURCE_MODULE, "GPenSIM's resources (dyn.re)", places, (), (), ports,
                                              (), (), (), places[0].span))
             self.out.m0 = [(self.resource_place(r), n) for r, (n, _) in self.resources.items() if n]
+            self.out.m0 += [(self.uses_place(r), self.caps[r]) for r in self.resources if self.caps.get(r)]
 
     def initial(self, value: Value, variable: Variable, enums: dict[str, tuple[str, ...]]) -> Expr:
         if variable.type.startswith("enum:"):
