@@ -907,7 +907,6 @@ typedef char humanoid_assert_division_truncates[(-7 / 2 == -3 && -7 % 2 == -1) ?
 #define PNC_COUNT_MAX 255u
 #define PNC_TICKS_PER_TU INT64_C(1000)
 #define PNC_PRECISION 3
-#define PNC_VALUE_MAX 24
 #define PNC_COUNT_T humanoid_count
 #define PNC_RANK_T uint8_t
 #define PNC_TRANSITION_T uint8_t
@@ -4011,7 +4010,6 @@ int humanoid_push_pRLbuffer(humanoid_state *s, const humanoid_Command *token) {
 #undef PNC_COUNT_MAX
 #undef PNC_TICKS_PER_TU
 #undef PNC_PRECISION
-#undef PNC_VALUE_MAX
 #undef PNC_COUNT_T
 #undef PNC_RANK_T
 #undef PNC_TRANSITION_T

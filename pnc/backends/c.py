@@ -15,6 +15,7 @@ from typing import NamedTuple
 
 import jinja2
 
+from pnc.backends.c_engine import header_defines, header_undefs
 from pnc.backends.c_logic import CBody, body_functions, c_int64, c_int_type, c_signed_bits
 from pnc.errors import error
 from pnc.ir.limits import MAX_EVENTS_PER_INSTANT
@@ -168,6 +169,7 @@ def header_context(program: Program) -> dict:
     context.update(_trace_tables(program))
     context.update(_logic(program, bodies))
     context["cost"] = _cost(program, context)
+    context["pnc_defines"], context["pnc_undefs"] = header_defines(context), header_undefs(context)
     return context
 
 
@@ -375,14 +377,12 @@ def _trace_tables(program: Program) -> dict:
         total += len(e.members)
     warn_at = [add(m) for m in program.warn_messages]
     fail_at = [add(m) for m in program.fail_messages]
-    longest = max([len(m.encode("utf-8")) for e in program.enums for m, _ in e.members] + [0])
     return dict(
         name_chunks=[c_string("".join(piece.decode("utf-8") + "\0" for piece in chunk)) for chunk in chunks],
         place_name_at=_list(place_at), transition_name_at=_list(transition_at), var_name_at=_list(var_at),
         enum_name_at=_list(enum_at), enum_first=_list(enum_first), warn_at=_list(warn_at), fail_at=_list(fail_at),
         var_kind=_list(_KINDS[v.kind] for v in program.variables),
         var_enum=_list(max(v.enum, 0) for v in program.variables),
-        value_max=max(24, longest + 1),
     )
 
 

@@ -48,45 +48,10 @@ struct tiny_state {
     void *callback_ctx;
 };
 
-#define PNC(name) tiny_##name
+/* the configuration macros (PNC(name) and the PNC_* the engine reads), written from their declaration in
+ * pnc/backends/c_engine.py by tests/test_runtime_c.py, where TINY_CONFIG holds this model's values */
+#include "engine_test_config.h"
 #include "pnc_engine.h"
-
-#define PNC_PLACE_COUNT 4
-#define PNC_TRANSITION_COUNT 3
-#define PNC_VAR_COUNT 1
-#define PNC_CANDIDATE_BYTES 1u
-#define PNC_IN_FLIGHT 3u
-#define PNC_CLOCKS 1
-#define PNC_CLOCK_STEP 0
-#define PNC_JOURNAL 1u
-#define PNC_HAS_QUEUES 1
-#define PNC_OUTPUT_TOKENS 0
-#define PNC_QUEUES 1u
-#define PNC_RECORDS 1u
-#define PNC_INPUT_COUNT 1u
-#define PNC_MAX_EVENTS_PER_INSTANT 100u
-#define PNC_COUNT_MAX 255u
-#define PNC_TICKS_PER_TU INT64_C(1000)
-#define PNC_PRECISION 3
-#define PNC_VALUE_MAX 24
-#define PNC_COUNT_T tiny_count
-#define PNC_RANK_T uint8_t
-#define PNC_TRANSITION_T uint8_t
-#define PNC_VAR_T uint8_t
-#define PNC_CELL_T uint8_t
-#define PNC_NO_CELL ((uint8_t)0xFFu)
-#define PNC_FLYING_T uint8_t
-#define PNC_READ_OFFSET(x) PNC_R8(x)
-#define PNC_READ_PLACE(x) PNC_R8(x)
-#define PNC_READ_RANK(x) PNC_R8(x)
-#define PNC_READ_CELL(x) ((uint8_t)PNC_R8(x))
-#define PNC_READ_COUNT(x) PNC_R8(x)
-#define PNC_ARC_WEIGHT(arc) 1u
-#define PNC_INHIBITOR_WEIGHT(arc) PNC_R8(tiny_arc_extra[arc])
-#define PNC_SCAN(rank) (rank)
-#define PNC_RANK(t) ((unsigned)(t))
-#define PNC_CLOCK_OF(t) PNC_R8(tiny_clock_of[t])
-#define PNC_CLOCK_TRANSITION(c) PNC_R8(tiny_clock_transitions[c])
 
 /* places: 0 pIdle, 1 pBuf, 2 pGo, 3 pCmd (typed); transitions: 0 tProduce, 1 tConsume, 2 tWait */
 /* arcs by shape: tProduce has its own (pIdle -> pIdle + pBuf); tConsume and tWait share one (a single input
@@ -98,8 +63,6 @@ static const uint8_t tiny_arc_inputs[2] = {1, 1};
 static const uint8_t tiny_arc_inhibitors[2] = {0, 0};
 static const uint8_t tiny_arc_place[4] = {0, 0, 1, 0};
 static const uint8_t tiny_arc_extra[4] = {0xFF, 0xFF, 0xFF, 0xFF};
-#define PNC_SHAPE(t) PNC_R8(tiny_arc_shape[t])
-#define PNC_ARC_PLACE(t, arc) (PNC_R8(tiny_arc_base[t]) + PNC_R8(tiny_arc_place[arc]))
 /* readers by pattern: places 0..2 are each read by the transition of their rank (pattern {0}, base = the
  * rank), pCmd and the variable by none */
 static const uint8_t tiny_place_readers_of[4] = {0, 0, 0, 1};
@@ -110,9 +73,6 @@ static const uint8_t tiny_var_readers_of[1] = {0};
 static const uint8_t tiny_var_readers_base[1] = {0};
 static const uint8_t tiny_var_readers_first[2] = {0, 0};
 static const uint8_t tiny_var_readers[1] = {0};
-#define PNC_PLACE_READERS(x) PNC_R8(tiny_place_readers_of[x])
-#define PNC_VAR_READERS(x) PNC_R8(tiny_var_readers_of[x])
-#define PNC_VAR_GLOBAL(i) (i)
 static const uint8_t tiny_m0[4] = {1, 0, 1, 0};
 static const uint8_t tiny_inputs[1] = {3};
 static const uint8_t tiny_place_queue[4] = {0xFF, 0xFF, 0xFF, 0};
