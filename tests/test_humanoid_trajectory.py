@@ -4,14 +4,19 @@ from __future__ import annotations
 
 import sys
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from pnc.errors import PncError
 from pnc.model import FIXED, INT, Model, Variable
+from pnc.simulation.robot import load_robot
 from pnc.simulation.trajectory import (angle_rows, angles_csv, default_pose_ticks, format_decimal, movement_ends,
                             trajectories, write_angles)
+
+#: the humanoid's robot description: its [[link]] tables are the stick figure
+HUMANOID_ROBOT = load_robot(Path(__file__).resolve().parent.parent / "models" / "humanoid" / "robot" / "joints.toml")
 
 
 @dataclass(frozen=True)
@@ -91,18 +96,20 @@ def test_movement_ends_are_reversals_rests_and_the_last_change():
 
 
 def test_forward_kinematics_moves_what_the_angles_say():
-    from pnc.reports.plots import forward_kinematics
+    from pnc.reports.plots import body_of, forward_kinematics
 
-    rest = forward_kinematics({})
+    body = body_of(HUMANOID_ROBOT)
+
+    rest = forward_kinematics({}, body)
     assert np.allclose(rest["HN"][1], [0, 0, 0.8])                   # head on top of the torso
     assert np.allclose(rest["LL"][1], [-0.1, 0, -0.9])               # left foot under the left hip
-    bent = forward_kinematics({"TR.beta": 90.0})
+    bent = forward_kinematics({"TR.beta": 90.0}, body)
     assert np.allclose(bent["TR"][1], [0.55, 0, 0])                   # torso turned about y, onto x
     assert np.allclose(bent["HN"][1], [0.8, 0, 0])                    # and the head with it
-    elbow = forward_kinematics({"LF.gamma": 90.0})
+    elbow = forward_kinematics({"LF.gamma": 90.0}, body)
     assert np.allclose(elbow["LF"][1] - elbow["LF"][0], [0, 0.27, 0])  # forearm flexed forward
-    mirrored_l = forward_kinematics({"LA.alpha": 90.0})["LA"]
-    mirrored_r = forward_kinematics({"RA.alpha": -90.0})["RA"]
+    mirrored_l = forward_kinematics({"LA.alpha": 90.0}, body)["LA"]
+    mirrored_r = forward_kinematics({"RA.alpha": -90.0}, body)["RA"]
     assert np.allclose(mirrored_l[1] - mirrored_l[0], mirrored_r[1] - mirrored_r[0])  # Table I mirror
 
 
@@ -115,7 +122,7 @@ def test_plots_are_pngs_even_when_nothing_moved(tmp_path):
     still = run_of((5000, "end", None, (), "stop"))
     for name, run in (("moving", moving), ("still", still)):
         plot_run(robot, run, tmp_path / f"{name}.png")
-        plot_pose(robot, run, tmp_path / f"{name}_pose.png", [0, 1000])
+        plot_pose(robot, run, tmp_path / f"{name}_pose.png", [0, 1000], robot=HUMANOID_ROBOT)
         for picture in (tmp_path / f"{name}.png", tmp_path / f"{name}_pose.png"):
             assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
@@ -135,7 +142,7 @@ def test_pose_of_a_model_without_joint_angles_is_an_error(tmp_path):
 
     other = Model("pump", (), (), (), (), variables=(Variable("level", INT, 0, 0, 9),))
     with pytest.raises(PncError) as problem:
-        plot_pose(other, run_of((1000, "end", None, (), "stop")), tmp_path / "x.png", [0])
+        plot_pose(other, run_of((1000, "end", None, (), "stop")), tmp_path / "x.png", [0], robot=HUMANOID_ROBOT)
     assert "none of its joint angles" in str(problem.value)
 
 
@@ -145,4 +152,4 @@ def test_negative_pose_time_is_an_error(tmp_path):
 
     robot = Model("robot", (), (), (), (), variables=(Variable("HN.alpha", FIXED, 0, -70_000, 70_000),))
     with pytest.raises(PncError):
-        plot_pose(robot, run_of((1000, "end", None, (), "stop")), tmp_path / "x.png", [-1])
+        plot_pose(robot, run_of((1000, "end", None, (), "stop")), tmp_path / "x.png", [-1], robot=HUMANOID_ROBOT)

@@ -12,6 +12,7 @@ import pytest
 from pnc.cli import main
 from pnc.frontend.load import load, load_text
 from pnc.pipeline import simulate
+from pnc.simulation.robot import load_robot
 from pnc.simulation.trajectory import token_trajectories
 
 pytest.importorskip("matplotlib", reason="matplotlib is in the test extra; install pnc[test]")
@@ -142,8 +143,9 @@ def test_the_pose_animation_is_a_gif_of_the_whole_run(tmp_path):
     run = simulate(model)
     ticks = animation_ticks(model, run, frames=5)
     assert ticks[0] == 0 and 4000 in ticks and ticks == sorted(set(ticks))  # the movement's end is a frame
+    robot = load_robot(REPO / "models/humanoid/robot/joints.toml")  # its stick figure
     for name in ("a.gif", "b.gif"):
-        animate_pose(model, run, tmp_path / name, frames=5)
+        animate_pose(model, run, tmp_path / name, frames=5, robot=robot)
     assert (tmp_path / "a.gif").read_bytes() == (tmp_path / "b.gif").read_bytes()
     with Image.open(tmp_path / "a.gif") as film:
         assert film.n_frames == len(ticks)
@@ -155,7 +157,10 @@ def test_an_animation_needs_a_humanoid_and_a_gif(tmp_path):
     from pnc.reports.plots import animate_pose
 
     model = load_text(COUNTER, "m.pn").model
+    robot = load_robot(REPO / "models/humanoid/robot/joints.toml")
     with pytest.raises(PncError, match="has none of its joint angles"):
+        animate_pose(model, simulate(model), tmp_path / "x.gif", robot=robot)
+    with pytest.raises(PncError, match=r"draws the robot described beside the model \(robot/joints.toml"):
         animate_pose(model, simulate(model), tmp_path / "x.gif")
 
 

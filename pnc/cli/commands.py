@@ -215,11 +215,20 @@ def _write_extras(model: Model, run, args, added) -> None:
         from pnc.reports.plots import plot_pose
 
         times = [parse_time(t, model.precision, "--pose-times") for t in args.pose_times.split(",") if t.strip()]
-        plot_pose(model, run, args.pose, times)
+        plot_pose(model, run, args.pose, times, robot=_robot_beside(args))
     if getattr(args, "pose_animation", None):
         from pnc.reports.plots import animate_pose
 
-        animate_pose(model, run, args.pose_animation)
+        animate_pose(model, run, args.pose_animation, robot=_robot_beside(args))
+
+
+def _robot_beside(args):
+    """The robot described beside the model (robot/joints.toml), or None:
+    its [[link]] tables are the stick figure --pose draws."""
+    from pnc.simulation.robot import load_robot, robot_path
+
+    path = robot_path(args.path)
+    return load_robot(path) if path is not None else None
 
 
 def _run_report(model: Model, run, args, added) -> str:
@@ -236,9 +245,10 @@ def _run_report(model: Model, run, args, added) -> str:
         figures.append(Figure("the run over time",
                               data_uri(plots.figure_bytes(plots.run_figure(model, run, selection, added),
                                                           close=True), "image/png")))
-        if plots.has_pose(model):
+        robot = _robot_beside(args)
+        if plots.has_pose(model, robot):
             figures.append(Figure("the pose at the ends of the movements (forward kinematics)",
-                                  data_uri(plots.figure_bytes(plots.pose_figure(model, run), close=True),
+                                  data_uri(plots.figure_bytes(plots.pose_figure(model, run, robot=robot), close=True),
                                            "image/png")))
     except PncError as problem:  # no matplotlib: the page still has the run and the trace
         figures.append(Figure("plots", missing=problem.diagnostics[0].message))

@@ -311,7 +311,8 @@ class Segment:
     rest.  `parent` is the link whose frame it moves with (None: the pelvis),
     `attach` the joint in the parent's frame, `rest` the unit direction at
     rest, `length` its length.  `mirror` negates alpha for the right side, so
-    that Table I's mirror-image ranges give mirror-image motions."""
+    that Table I's mirror-image ranges give mirror-image motions; `one_dof`:
+    the link's only angle is gamma (a forearm or a leg)."""
 
     link: str
     parent: str | None
@@ -319,22 +320,17 @@ class Segment:
     rest: tuple[float, float, float]
     length: float
     mirror: bool = False
+    one_dof: bool = False
 
 
-# x: to the robot's right side, y: forward, z: up (figure 2); pelvis at 0.
-BODY = (
-    Segment("TR", None, (0.0, 0.0, 0.0), (0, 0, 1), 0.55),
-    Segment("HN", "TR", (0.0, 0.0, 0.55), (0, 0, 1), 0.25),
-    Segment("LA", "TR", (-0.2, 0.0, 0.5), (0, 0, -1), 0.3),
-    Segment("RA", "TR", (0.2, 0.0, 0.5), (0, 0, -1), 0.3, mirror=True),
-    Segment("LF", "LA", (0.0, 0.0, 0.0), (0, 0, -1), 0.27),
-    Segment("RF", "RA", (0.0, 0.0, 0.0), (0, 0, -1), 0.27, mirror=True),
-    Segment("LT", None, (-0.1, 0.0, 0.0), (0, 0, -1), 0.45),
-    Segment("RT", None, (0.1, 0.0, 0.0), (0, 0, -1), 0.45, mirror=True),
-    Segment("LL", "LT", (0.0, 0.0, 0.0), (0, 0, -1), 0.45),
-    Segment("RL", "RT", (0.0, 0.0, 0.0), (0, 0, -1), 0.45, mirror=True),
-)
-ONE_DOF = {"LF", "RF", "LL", "RL"}  # gamma only: elbow and knee flexion
+def body_of(robot) -> tuple[Segment, ...]:
+    """The stick figure of the robot described beside the model (the
+    [[link]] tables of robot/joints.toml, pnc.simulation.robot): x to the
+    robot's right side, y forward, z up (figure 2), the pelvis at 0."""
+    names = set(robot.names)
+    return tuple(Segment(link.name, link.parent or None, link.attach, link.rest, link.length, link.mirror,
+                         one_dof=f"{link.name}.gamma" in names and not {f"{link.name}.alpha", f"{link.name}.beta"}
+                         & names) for link in robot.links)
 
 
 def rotation(alpha: float, beta: float, gamma: float) -> np.ndarray:
@@ -351,7 +347,7 @@ def joint_rotation(segment: Segment, angles: dict[str, float]) -> np.ndarray:
     along z, where a turn about z would not show: its one angle (gamma in
     Table I) is drawn as what it is on a body, the flexion of the elbow or
     knee about the lateral axis."""
-    if segment.link in ONE_DOF:
+    if segment.one_dof:
         return rotation(angles.get(f"{segment.link}.gamma", 0.0), 0.0, 0.0)
     alpha = angles.get(f"{segment.link}.alpha", 0.0)
     beta = angles.get(f"{segment.link}.beta", 0.0)
@@ -359,12 +355,13 @@ def joint_rotation(segment: Segment, angles: dict[str, float]) -> np.ndarray:
     return rotation(-alpha if segment.mirror else alpha, beta, gamma)
 
 
-def forward_kinematics(angles: dict[str, float]) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+def forward_kinematics(angles: dict[str, float], body: tuple[Segment, ...]
+                       ) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """Each link's (start point, end point, rotation) for angles in degrees.
     A child's joint sits at its parent's end (or at `attach` in the parent's
     frame when the parent is the torso); rotations compose down the chain."""
     placed: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
-    for segment in BODY:
+    for segment in body:
         if segment.parent is None:
             base, parent_rotation = np.array(segment.attach, float), np.eye(3)
         else:
@@ -381,26 +378,35 @@ def _angles_at(model: Model, run, tick: int) -> dict[str, float]:
     return {name: to_units(t.value_at(tick), model) for name, t in trajectories(model, run).items()}
 
 
-def has_pose(model: Model) -> bool:
-    """Whether the model has some of the humanoid's joint angles (HN.alpha ...)."""
-    known = {f"{s.link}.{axis}" for s in BODY for axis in ("alpha", "beta", "gamma")}
-    return bool(known & {v.name for v in model.variables})
+def has_pose(model: Model, robot) -> bool:
+    """Whether a robot with a stick figure is described beside the model and
+    the model has some of its joint angles (HN.alpha ...)."""
+    return bool(robot is not None and robot.links and set(robot.names) & {v.name for v in model.variables})
 
 
-def plot_pose(model: Model, run, path: str | Path, times=()) -> None:
+def _need_pose(model: Model, robot, option: str) -> tuple[Segment, ...]:
+    if robot is None or not robot.links:
+        raise error(f"{option} draws the robot described beside the model (robot/joints.toml and its [[link]] "
+                    f"tables), and {model.name} has none", hint="models/humanoid/robot/joints.toml is one")
+    if not has_pose(model, robot):
+        raise error(f"{option} draws a humanoid, but {model.name} has none of its joint angles",
+                    hint="name the angles as models/humanoid does: HN.alpha, TR.beta, LF.gamma, ...")
+    return body_of(robot)
+
+
+def plot_pose(model: Model, run, path: str | Path, times=(), robot=None) -> None:
     """The stick figure at each of `times` (in ticks, as every time in pnc;
     default: 0 and the ends of the movements), front view above, side view
     below."""
-    if not has_pose(model):
-        raise error(f"--pose draws a humanoid, but {model.name} has none of its joint angles",
-                    hint="name the angles as models/humanoid does: HN.alpha, TR.beta, LF.gamma, ...")
+    _need_pose(model, robot, "--pose")
     plt = _pyplot()
-    figure = pose_figure(model, run, times)
+    figure = pose_figure(model, run, times, robot)
     _save(figure, path)
     plt.close(figure)
 
 
-def pose_figure(model: Model, run, times=()):
+def pose_figure(model: Model, run, times=(), robot=None):
+    body = _need_pose(model, robot, "the pose")
     plt = _pyplot()
     ticks = [int(t) for t in times] or default_pose_ticks(model, run)
     if any(t < 0 for t in ticks):
@@ -408,7 +414,7 @@ def pose_figure(model: Model, run, times=()):
     figure, axes = plt.subplots(2, len(ticks), figsize=(2.3 * len(ticks) + 0.6, 6.4), squeeze=False)
     for column, tick in enumerate(ticks):
         angles = _angles_at(model, run, tick)
-        links = forward_kinematics(angles)
+        links = forward_kinematics(angles, body)
         _draw_view(axes[0][column], links, FRONT)
         _draw_view(axes[1][column], links, SIDE)
         axes[0][column].set_title(f"t = {format_decimal(tick, model.precision)}", fontsize="medium")
@@ -443,11 +449,13 @@ def _draw_view(axis, links, view: tuple[int, float]) -> None:
     for link, (start, end, _) in links.items():
         line(start, end, color=_colour(link), linewidth=3 if link in ("TR", "HN") else 2.2,
              solid_capstyle="round")
-    _, head, head_turn = links["HN"]
-    line(head, head + head_turn @ np.array([0.0, 0.1, -0.04]), color="black", linewidth=1.5)  # the nose
-    axis.plot(sign * head[horizontal], head[2], "o", color="black", markersize=9, markerfacecolor="white")
+    if "HN" in links:
+        _, head, head_turn = links["HN"]
+        line(head, head + head_turn @ np.array([0.0, 0.1, -0.04]), color="black", linewidth=1.5)  # the nose
+        axis.plot(sign * head[horizontal], head[2], "o", color="black", markersize=9, markerfacecolor="white")
     for left, right in (("LA", "RA"), ("LT", "RT")):  # shoulder and hip girdles
-        line(links[left][0], links[right][0], color="grey", linewidth=2)
+        if left in links and right in links:
+            line(links[left][0], links[right][0], color="grey", linewidth=2)
     axis.set_xlim(-0.85, 0.85)
     axis.set_ylim(-1.0, 1.0)
     axis.set_aspect("equal")
@@ -483,13 +491,11 @@ def _nice_step(at_least: float) -> int:
         scale *= 10
 
 
-def animate_pose(model: Model, run, path: str | Path, frames: int = ANIMATION_FRAMES) -> None:
+def animate_pose(model: Model, run, path: str | Path, frames: int = ANIMATION_FRAMES, robot=None) -> None:
     """`pnc simulate --pose-animation FILE.gif`: the stick figure, front and
     side view, moving through the run (one frame per time step, 10 per
     second of film), with the clock and the angles that are not 0."""
-    if not has_pose(model):
-        raise error(f"--pose-animation draws a humanoid, but {model.name} has none of its joint angles",
-                    hint="name the angles as models/humanoid does: HN.alpha, TR.beta, LF.gamma, ...")
+    body = _need_pose(model, robot, "--pose-animation")
     if Path(path).suffix.lower() != ".gif":
         raise error(f"cannot animate into '{path}': the file name must end in .gif")
     plt = _pyplot()
@@ -501,7 +507,7 @@ def animate_pose(model: Model, run, path: str | Path, frames: int = ANIMATION_FR
 
     def draw(tick: int):
         values = {name: to_units(t.value_at(tick), model) for name, t in angles.items()}
-        links = forward_kinematics(values)
+        links = forward_kinematics(values, body)
         for axis, view, title in ((front, FRONT, "front"), (side, SIDE, "side (robot's right)")):
             axis.clear()
             _draw_view(axis, links, view)

@@ -48,14 +48,31 @@ class Joint:
 
 
 @dataclass(frozen=True)
+class Link:
+    """One link of the stick figure pnc draws (--pose): it hangs from
+    `parent`'s frame ("" for the pelvis) at `attach` (all 0: the parent's
+    end), points along `rest` with every angle 0, and is `length` long;
+    `mirror` negates its alpha (the right side)."""
+
+    name: str
+    parent: str
+    attach: tuple[float, float, float]
+    rest: tuple[float, float, float]
+    length: float
+    mirror: bool = False
+
+
+@dataclass(frozen=True)
 class Robot:
     """The robot beside a model: its joints in the file's order, the MJCF
-    file of its physics model and the TU-to-seconds scale."""
+    file of its physics model, the TU-to-seconds scale and the links of its
+    stick figure (parents first)."""
 
     path: Path
     joints: tuple[Joint, ...]
     mjcf: Path
     seconds_per_tu: float
+    links: tuple[Link, ...] = ()
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -96,7 +113,25 @@ def load_robot(path: str | Path) -> Robot:
     scale = data.get("seconds_per_tu")
     if not isinstance(scale, (int, float)) or scale <= 0:
         raise error(f"{path}: seconds_per_tu must be a number above 0, got {scale!r}")
-    return Robot(path, joints, path.parent / str(data.get("mjcf", "")), float(scale))
+    links = tuple(_link(path, row, number) for number, row in enumerate(data.get("link", []), 1))
+    drawn = set()
+    for link in links:
+        if link.parent and link.parent not in drawn:
+            raise error(f"{path}: link {link.name} hangs from {link.parent}, which is not listed before it")
+        drawn.add(link.name)
+    return Robot(path, joints, path.parent / str(data.get("mjcf", "")), float(scale), links)
+
+
+def _link(path: Path, row: dict, number: int) -> Link:
+    try:
+        attach, rest = tuple(float(v) for v in row["attach"]), tuple(float(v) for v in row["rest"])
+        if len(attach) != 3 or len(rest) != 3:
+            raise ValueError
+        return Link(str(row["name"]), str(row.get("parent", "")), attach, rest, float(row["length"]),
+                    bool(row.get("mirror", False)))
+    except (KeyError, TypeError, ValueError):
+        raise error(f"{path}: link {number}: needs name, attach = [x, y, z], rest = [x, y, z] and length",
+                    hint="parent and mirror are optional") from None
 
 
 def _joint(path: Path, row: dict, number: int) -> Joint:
