@@ -230,3 +230,20 @@ def test_bad_plant_options_are_refused_before_the_run(tmp_path, options, message
                          check=False, capture_output=True, text=True, cwd=tmp_path)
     assert run.returncode == 2 and message in run.stderr and "Traceback" not in run.stderr
     assert run.stdout == "" and list(tmp_path.iterdir()) == []
+
+
+def test_the_python_example_drives_the_simulated_humanoid(tmp_path):
+    """examples/python/drive_humanoid.py --plant mujoco: the generated controller
+    (generated/humanoid.py, not pnc's) and the physics in lock step."""
+    require_mujoco()
+    example = REPO / "examples" / "python" / "drive_humanoid.py"
+    run = subprocess.run([sys.executable, str(example), "--plant", "mujoco", "--until", "130"], check=False,
+                         capture_output=True, text=True, cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    lines = run.stdout.splitlines()
+    assert lines[0] == ("t=0.000 HN.alpha=0.000 HN.gamma=0.000 TR.beta=0.000 "
+                        "measured HN.alpha=0.000 HN.gamma=0.000 TR.beta=0.000")
+    last = dict(item.split("=") for item in lines[-2].split(" measured ")[1].split())
+    assert lines[-2].startswith("t=130.000 HN.alpha=4.500 HN.gamma=5.000 TR.beta=-40.000 measured ")
+    assert abs(float(last["TR.beta"]) + 40) < 1 and abs(float(last["HN.gamma"]) - 5) < 1
+    assert abs(float(last["HN.alpha"]) - 4.5) < 1  # still moving (--until: every instant before 130)

@@ -6,7 +6,13 @@ pushes the commands into its command buffer, lets a callback stand in for the
 servos (one call per completed move), runs the clock to 440 TU and prints the
 commanded angles along the way.
 
-    python examples/python/drive_humanoid.py [--generated DIR] [--commands CSV] [--until T]
+With `--plant mujoco` (needs pnc and `pip install 'pnc[robot]'`) the angles
+drive the physics-simulated humanoid instead (models/humanoid/robot/), in lock
+step: every 2 ms of robot time the controller runs up to that instant and its
+angles become the servos' set-points; each line then also shows what the
+physics measured.  This is the servo driver of a real robot, ten lines long.
+
+    python examples/python/drive_humanoid.py [--generated DIR] [--commands CSV] [--until T] [--plant mujoco]
 """
 
 from __future__ import annotations
@@ -60,11 +66,39 @@ def angles_line(controller, time: Decimal, names: list[str]) -> str:
     return f"t={time:.3f} " + " ".join(f"{name}={values[name]:.3f}" for name in names)
 
 
+class PhysicsServos:
+    """The joints of the simulated humanoid, driven by the controller's angles."""
+
+    def __init__(self, controller, scale: int):
+        from pnc.simulation.mujoco_plant import MujocoPlant
+        from pnc.simulation.robot import load_robot
+
+        robot = load_robot(ROOT / "models/humanoid/robot/joints.toml")
+        self.controller, self.scale, self.tick = controller, scale, 0
+        self.plant = MujocoPlant(robot, scale)
+        self.names = robot.names
+        self.index = [controller.program.variables.index(name) for name in robot.names]
+
+    def run_until_ticks(self, until: int) -> None:
+        """Controller and physics in lock step, up to (not including) `until`."""
+        while self.tick < until:
+            self.controller.run_until_ticks(self.tick + 1)  # every instant up to and including this tick
+            commanded = [self.controller.vars[i] / self.scale for i in self.index]
+            self.plant.step(self.tick, commanded)
+            self.tick += self.plant.period_ticks
+        self.controller.run_until_ticks(until)
+
+    def measured(self) -> dict[str, float]:
+        return dict(zip(self.names, self.plant.measure(self.tick, [])))
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--generated", type=Path, default=ROOT / "generated", help="folder of humanoid.py")
     parser.add_argument("--commands", type=Path, default=ROOT / "models/humanoid/commands/figure5.csv")
     parser.add_argument("--until", type=Decimal, default=Decimal(440), help="stop time in TU")
+    parser.add_argument("--plant", choices=["none", "mujoco"], default="none",
+                        help="mujoco: drive the physics-simulated humanoid and print what it measured too")
     args = parser.parse_args(argv)
 
     module = load_controller_module(args.generated)
@@ -78,13 +112,22 @@ def main(argv: list[str] | None = None) -> int:
     attach_servos(controller, module, moves)
     names = sorted({f"{members[c['module'].lower()]}.{members[c['axis'].lower()]}" for c in commands})
 
-    one_tick = Decimal(1) / module.SCALE
+    servos = PhysicsServos(controller, module.SCALE) if args.plant == "mujoco" else None
+    clock = servos or controller
+
+    def report(time: Decimal) -> None:
+        line = angles_line(controller, time, names)
+        if servos is not None:
+            measured = servos.measured()
+            line += " measured " + " ".join(f"{name}={round(measured[name], 3) + 0.0:.3f}" for name in names)
+        print(line)
+
     for checkpoint in CHECKPOINTS:
         if checkpoint < args.until:
-            controller.run_until(Decimal(checkpoint) + one_tick)  # everything up to and including t
-            print(angles_line(controller, Decimal(checkpoint), names))
-    controller.run_until(args.until)  # as `pnc simulate --until`: every instant before it
-    print(angles_line(controller, args.until, names))
+            clock.run_until_ticks(checkpoint * module.SCALE + 1)  # everything up to and including t
+            report(Decimal(checkpoint))
+    clock.run_until_ticks(int(args.until * module.SCALE))  # as `pnc simulate --until`: every instant before it
+    report(args.until)
     if controller.error is not None:
         print(f"run-time error: {controller.error}", file=sys.stderr)
         return 1
