@@ -82,12 +82,13 @@ def limits(model: Model) -> Limits:
     return run_limits(model, proven_bounds(model), proven_concurrency(model))
 
 
-def lowered(model: Model, base: str | None = None) -> Program:
+def lowered(model: Model, base: str | None = None, grow: bool = False) -> Program:
     """The model as the IR, with its proven bounds; its run-time policy (pnc's
-    rules or GPenSIM's) is the model's `semantics`."""
+    rules or GPenSIM's) is the model's `semantics`.  `grow`: for a simulation,
+    whose queues without a declared or proven capacity are unbounded."""
     from pnc.ir.lower import lower
 
-    return lower(model, proven_bounds(model), base, proven_concurrency(model))
+    return lower(model, proven_bounds(model), base, proven_concurrency(model), grow)
 
 
 def render_files(model: Model, base: str | None = None) -> dict[str, str]:
@@ -114,16 +115,17 @@ def compile_model(model: Model, directory: str | Path, base: str | None = None) 
 
 
 @functools.lru_cache(maxsize=8)
-def python_controller(model: Model, base: str | None = None):
-    """(IR, controller class) of the generated Python module, executed in memory."""
+def python_controller(model: Model, base: str | None = None, grow: bool = False):
+    """(IR, controller class) of the generated Python module, executed in memory (`grow`: with a
+    simulation's unbounded queues, see lowered)."""
     from pnc.backends.python import load_python_module
 
-    program = lowered(model, base)
+    program = lowered(model, base, grow)
     return program, load_python_module(program).CONTROLLER
 
 
 def simulate(model: Model, *, until: int | None = None,
-             tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=()) -> Run:
+             tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=(), grow: bool = False) -> Run:
     """One run of the Python runtime over the model's IR (what `pnc simulate`
     prints): from the initial marking until `until` ticks (default: the
     model's `stop_at`, else DEFAULT_HORIZON_TU, or under GPenSIM's rules its
@@ -131,12 +133,13 @@ def simulate(model: Model, *, until: int | None = None,
     (place name -> tokens, FIFO order) at time 0, with the plain tokens of
     `arrivals` ((tick, place, count)) added at the beginning of their
     instant.  Run-time errors of the model end the run with reason
-    `error: ...`; they are not exceptions."""
+    `error: ...`; they are not exceptions.  `grow` (what `pnc simulate` runs):
+    a queue with neither a declared nor a proven capacity never overflows."""
     from pnc.simulation.run import run_controller
 
     if arrivals and model.dynamics.semantics == "gpensim":
         raise _no_arrivals_under_gpensim()
-    program, controller = python_controller(model)
+    program, controller = python_controller(model, grow=grow)
     return run_controller(program, controller, program.default_until if until is None else until, tokens, arrivals)
 
 

@@ -114,7 +114,7 @@ def simulate(args) -> int:
         stop = until if until is not None else python_program(model).default_until
         run = simulate_with_plant(model, args, stop, pushes, arrivals)
     else:
-        run = run_model(model, until=until, tokens=pushes, arrivals=arrivals)
+        run = run_model(model, until=until, tokens=pushes, arrivals=arrivals, grow=True)
     trace = format_trace(model, run)
     if args.trace:
         write_atomically(args.trace, trace)
@@ -384,13 +384,29 @@ def compile_(args) -> int:
 
     loaded = load(args.path, args.allow_root)
     print_warnings(loaded.warnings)
-    written = compile_model(with_semantics(loaded.model, args.semantics), args.output, args.name)
+    model = with_semantics(loaded.model, args.semantics)
+    written = compile_model(model, args.output, args.name)
     for path in written:
         print(f"wrote {path}")
+    _name_guessed_capacities(model)
     header = next(p for p in written if p.suffix == ".h")
     for line in describe(footprints(header, header.stem), header.name):
         print(line)
     return EXIT_OK
+
+
+def _name_guessed_capacities(model: Model) -> None:
+    """The queues whose capacity in the controllers is a guess (neither declared nor proven): a
+    run that needs more ends with a queue overflow there, where `pnc simulate` goes on."""
+    from pnc.ir.limits import DEFAULT_QUEUE_CAPACITY
+    from pnc.pipeline import limits
+
+    guessed = [p for p, origin in limits(model).capacity_origin.items() if origin == "default"]
+    if guessed:
+        print(f"pnc: note: the queue capacity of {', '.join(repr(p) for p in guessed)} is a guess "
+              f"({DEFAULT_QUEUE_CAPACITY} tokens: no declared [N] and no proven bound); the controllers end with "
+              "a queue overflow beyond it, where `pnc simulate` goes on; declare the capacity (`p: T[N]`) "
+              "to choose it", file=sys.stderr)
 
 
 # --------------------------------------------------------------------------

@@ -31,11 +31,12 @@ C_API_WORDS = frozenset({"state", "init", "add_tokens", "set_trace", "run_until"
 
 
 def lower(model: Model, bounds: dict[str, int | None], base: str | None = None,
-          in_flight: int | None = None) -> Program:
+          in_flight: int | None = None, grow: bool = False) -> Program:
     """The model as the IR.  `bounds` and `in_flight` (the analyser's proven
     bounds and most firings in flight) must be known here: they choose the
-    counter width, the queue capacities and the size of the in-flight list."""
-    return build(model, base, run_limits(model, bounds, in_flight))
+    counter width, the queue capacities and the size of the in-flight list
+    (`grow`: a simulation's, pnc.ir.limits.run_limits)."""
+    return build(model, base, run_limits(model, bounds, in_flight, grow))
 
 
 def run_policy(model: Model) -> RunPolicy:
