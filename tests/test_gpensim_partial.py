@@ -83,7 +83,7 @@ def test_the_shared_resource_is_kept_beside_what_is_left_out(tmp_path, capsys):
 
 def test_if_with_an_untranslatable_condition_is_left_out_as_one_statement(tmp_path):
     result = model_with(tmp_path, t1_post="function [transition] = t1_post(transition)\nglobal global_info\n"
-                        "if get_place('pOut').tokens > 2\n  global_info.count = 5;\nend\n"
+                        "if weird_call('pOut') > 2\n  global_info.count = 5;\nend\n"
                         "global_info.count = global_info.count + 1;\n")
     (warning,) = left_out(result)
     assert warning.span.line == 3 and "global_info.count keeps its value here" in warning.message
@@ -172,3 +172,25 @@ def test_max_cap_of_several_instances_is_counted_together_and_said(tmp_path):
     result = load(path)
     assert ("R_uses", 6) in result.model.dynamics.m0
     assert any("MAX_CAP 3 is a limit per instance" in w.message for w in result.warnings)
+
+
+def test_error_in_a_processor_stops_the_run_as_gpensim_does(tmp_path, capsys):
+    path = chain(tmp_path, t1_post="function [transition] = t1_post(transition)\n"
+                 "if ntokens('p1') <= 1\n    error('the buffer is full');\nend\n")
+    result = load(path)
+    assert not left_out(result) and result.migration.fully == ["t1"]
+    assert 'fail "the buffer is full";' in print_model(result.model)
+    assert main(["simulate", str(path)]) == 1
+    assert "end error: fail in t1: the buffer is full" in capsys.readouterr().out
+
+
+def test_get_place_tokens_and_strncmp(tmp_path):
+    main_file = chain(tmp_path, t1_pre="function [fire, transition] = t1_pre(transition)\nglobal global_info\n"
+                      "fire = get_place('p2').tokens < 2 && strncmp(global_info.mode, 'run', 3);\n",
+                      t2_post="function [transition] = t2_post(transition)\nglobal global_info\n"
+                      "global_info.mode = 'stopped';\n") / "main.m"
+    main_file.write_text(main_file.read_text().replace("global_info.STOP_AT = 10;",
+                                                       "global_info.STOP_AT = 10;\nglobal_info.mode = 'running';"))
+    result = load(tmp_path)
+    assert not left_out(result)
+    assert "guard ((tokens(p2) < 2) and (mode == ModeValue.running));" in print_model(result.model)

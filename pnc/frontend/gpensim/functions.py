@@ -57,6 +57,35 @@ def get_trans(executor, args: list, span: Span, path: Path):
     return Const(("transition", str(args[0].value)))
 
 
+def get_place(executor, args: list, span: Span, path: Path):
+    """`get_place('p')`: GPenSIM's place record; pnc reads its `.tokens` (ntokens)."""
+    return Const(("place", place_argument(executor, args, span, "get_place")))
+
+
+def strncmp(executor, args: list, span: Span, path: Path, fold: bool = False):
+    """`strncmp(a, b, n)`: the first n characters equal.  On a string-valued variable (an enum of
+    the strings it takes): true for each member that begins so."""
+    if len(args) != 3:
+        raise Untranslatable("strncmp takes two strings and a length", span)
+    a, b, n = args
+    length = int(executor.constant(n, span, "strncmp's length"))
+
+    def head(text: str) -> str:
+        return (text.lower() if fold else text)[:length]
+
+    if isinstance(a, Const) and isinstance(b, Const):
+        return Const(isinstance(a.value, str) and isinstance(b.value, str) and len(a.value) >= length and
+                     len(b.value) >= length and head(a.value) == head(b.value))
+    if isinstance(b, Sym):
+        a, b = b, a
+    if not (isinstance(a, Sym) and a.type.startswith("enum:") and isinstance(b, Const) and isinstance(b.value, str)):
+        raise Untranslatable("strncmp on run-time values pnc does not hold as strings", span)
+    if len(b.value) < length:
+        return Const(False)
+    members = [m for m in executor.c.enums[a.type[5:]] if len(m) >= length and head(m) == head(b.value)]
+    return executor.any_of([executor.equals(a, Const(m), span) for m in members], span)
+
+
 def token_any(executor, args: list, span: Span, path: Path):
     """`tokenAny('p', n)` (and the oldest/newest selections `tokenArrivedEarly/Late`, which on
     uncoloured tokens pick as many): token ids, non-zero when p holds n tokens.  As a number: 1 if
@@ -233,7 +262,8 @@ CALLS = {
     "get_trans": get_trans, "tokenAny": token_any, "tokenArrivedEarly": token_any, "tokenArrivedLate": token_any,
     "tokIDs": token_ids, "requestSR": request_sr, "request": request,
     **{name: size_of(name) for name in ("isempty", "length", "numel")},
-    "release": release, "strcmp": strcmp,
+    "release": release, "strcmp": strcmp, "get_place": get_place, "strncmp": strncmp,
+    "strncmpi": lambda executor, args, span, path: strncmp(executor, args, span, path, fold=True),
     "strcmpi": lambda executor, args, span, path: strcmp(executor, args, span, path, fold=True),
     "isequal": lambda executor, args, span, path: executor.equals(args[0], args[1], span),
     "ismember": ismember,

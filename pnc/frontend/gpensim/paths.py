@@ -130,6 +130,7 @@ class Path:
     handed: Span | None = None                        # where transition.selected_tokens was assigned
     first_effect: Span | None = None
     facts: list = field(default_factory=list)          # (condition, its value) of the forks taken to get here
+    stopped: bool = False                              # ends in error(...): the run stops there
 
     def known(self, value):
         """A condition this path has already decided, as a Const; else the value itself."""

@@ -487,8 +487,8 @@ class _Translator:
         requests = [s for leaf in _leaves(tree) for _, _, s in leaf.path.acquired]
         for leaf in _leaves(tree):
             fire = self.fire_of(executor, leaf)
-            if isinstance(fire, Const) and not fire.value:
-                continue
+            if isinstance(fire, Const) and not fire.value or leaf.path.stopped:
+                continue   # a path that does not fire, or stops the run (error): it takes nothing
             taken = sorted((r, n) for r, n, _ in leaf.path.acquired)
             if found is not None and taken != found:
                 span = requests[0] if requests else executor.processors[0].function.span
@@ -502,7 +502,7 @@ class _Translator:
         pre-processor: every path on which the transition fires)."""
         found = None
         for leaf in _leaves(tree):
-            if executor is not None and self.fire_of(executor, leaf) == Const(False):
+            if executor is not None and self.fire_of(executor, leaf) == Const(False) or leaf.path.stopped:
                 continue
             released = sorted({owner for owner, _ in leaf.path.released})
             if found is not None and released != found:

@@ -40,8 +40,8 @@ from pnc.frontend.matlab.syntax import (
 from pnc.frontend.matlab.values import (Cell, EvalError, NumArray, Struct, Unknown, Value, describe, numel,
                                         scalar, truth)
 from pnc.frontend.gpensim.numbers import number_expr
-from pnc.model import BOOL, INT, Assign as PncAssign, Binary, Call, Conditional, Expr, Literal, Name, \
-    Unary
+from pnc.model import BOOL, INT, Assign as PncAssign, Binary, Call, Conditional, Expr, Fail as PncFail, \
+    Literal, Name, Unary
 
 MAX_LEAVES = 512
 COMPARISONS = {"==": "==", "~=": "!=", "!=": "!=", "<": "<", "<=": "<=", ">": ">", ">=": ">="}
@@ -154,6 +154,8 @@ class Executor:
             if inlined is not None:
                 return inlined
         try:  # a statement outside the subset costs only itself (leave_out says what that changes)
+            if _is_error_call(node, path):
+                return self.stop_with_error(node, path)
             if isinstance(node, Assign):
                 self.assign(node, path)
                 return None
@@ -237,6 +239,19 @@ class Executor:
             path.locals[target.base.name] = LeftOut(target.base.name, span)
             return f"'{target.base.name}' is not known after it, and what uses it is left out too"
         return "an assignment is lost"
+
+    def stop_with_error(self, node: ExprStmt, path: Path):
+        """`error('...')`: GPenSIM stops the simulation there.  pnc's `fail "..."` stops the run as
+        the firing starts (a pre-processor: the path fires, so that its `on start` runs) or completes
+        (a post-processor); nothing after it runs."""
+        args = [self.eval(a, path) for a in node.expr.args] if isinstance(node.expr, Apply) else []
+        message = args[0].value if args and isinstance(args[0], Const) and isinstance(args[0].value, str) else "error"
+        path.effects.append(PncFail(message, span=node.span))
+        path.first_effect = path.first_effect or node.span
+        path.stopped = True
+        if self.phase == "pre":
+            path.fires.append((Const(True), node.span))
+        return self.resume((), path)
 
     def other_statement(self, node: Node, frames: tuple, path: Path):
         if isinstance(node, Global):
@@ -415,6 +430,10 @@ class Executor:
             if not base.value.has(node.name):
                 raise Untranslatable(f"there is no field '{node.name}'", node.span)
             return Const(base.value.get(node.name))
+        if isinstance(base, Const) and isinstance(base.value, tuple) and base.value[0] == "place":
+            if node.name == "tokens":
+                return CALLS["ntokens"](self, [Const(base.value[1])], node.span, path)
+            raise Untranslatable(f"get_place(...).{node.name} (pnc reads .tokens)", node.span)
         if isinstance(base, Const) and isinstance(base.value, tuple) and base.value[0] == "transition":
             return self.transition_record(base.value[1], node.name, node.span)
         raise Untranslatable(f"'.{node.name}' of a run-time value", node.span)
@@ -667,6 +686,12 @@ _FIELD_EFFECTS = {
     "new_color": "the colour is lost: the output tokens do not get it",
     "override": "the override is lost: the output tokens keep the input tokens' colours",
 }
+
+
+def _is_error_call(node: Node, path: Path) -> bool:
+    expr = node.expr if isinstance(node, ExprStmt) else None
+    base = expr.base if isinstance(expr, Apply) else expr
+    return isinstance(base, Ident) and base.name == "error" and "error" not in path.locals
 
 
 def _targets(node: Node) -> list:
