@@ -3,13 +3,15 @@
 # The firmware is the same main.c as on the Cortex-M3, with console_avr.c
 # (USART0).  Its options: no completion callback (the firmware uses none), and
 # the command queues share a pool of AVR_POOL cells instead of one per
-# possible token (a script needing more stops with "queue overflow").
+# possible token (a script needing more stops with "queue overflow").  The
+# compiler, its flags and the clock come from the targets registry (targets.mk).
 
-AVR_CC ?= avr-gcc
-AVR_SIZE ?= avr-size
-AVR_MCU ?= atmega328p
+include $(FIRMWARE)/targets.mk
+
+AVR_CC ?= $(ATMEGA328P_CC)
+AVR_SIZE ?= $(ATMEGA328P_SIZE)
 AVR_POOL ?= 16
-AVR_CFLAGS := -mmcu=$(AVR_MCU) -DF_CPU=16000000UL -Os -std=c99 \
+AVR_CFLAGS := $(ATMEGA328P_FLAGS) -DF_CPU=$(ATMEGA328P_CPU_HZ)UL -std=c99 \
               -Wall -Wextra -pedantic -Wconversion -Wshadow -Werror \
               -ffunction-sections -fdata-sections \
               -DPNC_CALLBACKS=0 -DHUMANOID_POOL_Command=$(AVR_POOL)

@@ -1,14 +1,16 @@
 # The Cortex-M3 toolchain, the start-up objects and the QEMU command line,
 # shared by firmware/Makefile and examples/c/Makefile (include it after
-# setting FIRMWARE, the directory of this file, and BUILD).
+# setting FIRMWARE, the directory of this file, and BUILD).  The compiler,
+# its flags and the emulator come from the targets registry (targets.mk).
 
-CROSS ?= arm-none-eabi-
-QEMU ?= qemu-system-arm
+include $(FIRMWARE)/targets.mk
+
+QEMU ?= $(CORTEX_M3_EMULATOR)
 QEMU_TIMEOUT ?= 60
 
-ARM_CC := $(CROSS)gcc
-ARM_SIZE := $(CROSS)size
-ARM_CFLAGS := -mcpu=cortex-m3 -mthumb -Os -ffreestanding -std=c99 \
+ARM_CC := $(CORTEX_M3_CC)
+ARM_SIZE := $(CORTEX_M3_SIZE)
+ARM_CFLAGS := $(CORTEX_M3_FLAGS) -std=c99 \
               -Wall -Wextra -pedantic -Wconversion -Wshadow -Werror \
               -ffunction-sections -fdata-sections
 # No C library and no crt0: startup.c is the entry point, libc_min.c gives
@@ -26,7 +28,7 @@ ARM_RUNTIME := $(addprefix $(ARM_BUILD)/,startup.o semihost.o console_semihost.o
 # Semihosting output goes to its own chardev on stdout, so the program's text
 # is not mixed with QEMU's own messages (which stay on stderr); the serial
 # port and the monitor are off.  `timeout` guards against a hung program.
-QEMU_RUN := timeout $(QEMU_TIMEOUT) $(QEMU) -M lm3s6965evb -nographic -serial null -monitor none \
+QEMU_RUN := timeout $(QEMU_TIMEOUT) $(QEMU) -M $(CORTEX_M3_BOARD) -nographic -serial null -monitor none \
             -chardev stdio,id=semihost -semihosting-config enable=on,target=native,chardev=semihost \
             -kernel
 

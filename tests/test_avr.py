@@ -23,17 +23,19 @@ import pytest
 from randomnets import reference_trace, seeded_model
 from test_firmware import FIRMWARE, make, require_tools, run, simulator_trace
 
+from pnc.backends.targets import target
 from pnc.pipeline import render_files
 
-AVR_TOOLS = ("avr-gcc", "avr-size", "make", "qemu-system-avr", "simavr")
-FLASH = 32 * 1024
-RAM = 2 * 1024
+UNO = target("atmega328p")
+AVR_TOOLS = (UNO.compiler, UNO.size, "make", *UNO.emulators)
+FLASH = UNO.flash
+RAM = UNO.ram
 CONTROLLER_FLASH = 28 * 1024
 STATE = 1536
 
 
 def avr_size(path: Path) -> tuple[int, int, int]:
-    text, data, bss = (int(n) for n in run(["avr-size", path]).stdout.splitlines()[1].split()[:3])
+    text, data, bss = (int(n) for n in run([UNO.size, path]).stdout.splitlines()[1].split()[:3])
     return text, data, bss
 
 
@@ -122,7 +124,7 @@ def test_random_nets_run_on_the_uno_as_in_the_simulator(tmp_path, case):
     until = -1 if model.dynamics.stop_at is None else model.dynamics.stop_at  # -1: GPenSIM's MAX_LOOP loops
     (tmp_path / "main.c").write_text(AVR_MAIN.format(n=base, N=base.upper(), until=until), encoding="utf-8")
     elf = tmp_path / "main.elf"
-    run(["avr-gcc", "-mmcu=atmega328p", "-DF_CPU=16000000UL", "-Os", "-std=c99", "-Wall", "-Wextra", "-Werror",
+    run([UNO.compiler, *UNO.flags, f"-DF_CPU={UNO.cpu_hz}UL", "-std=c99", "-Wall", "-Wextra", "-Werror",
          "-pedantic", "-Wconversion", "-Wshadow", "-DPNC_CALLBACKS=0", "-I", tmp_path, "-I", FIRMWARE,
          tmp_path / "main.c", FIRMWARE / "console_avr.c", "-o", elf])
     result = run([sys.executable, FIRMWARE / "avr_run.py", elf], timeout=180)

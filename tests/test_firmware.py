@@ -21,19 +21,22 @@ from pathlib import Path
 
 import pytest
 
+from pnc.backends.targets import target
+
 REPO = Path(__file__).resolve().parents[1]
 FIRMWARE = REPO / "firmware"
 GENERATED = REPO / "generated"
 MODEL = REPO / "models" / "humanoid"
 COMMANDS = MODEL / "commands" / "figure5.csv"
 UNTIL = "440"
-CROSS_TOOLS = ("arm-none-eabi-gcc", "arm-none-eabi-size", "arm-none-eabi-nm", "qemu-system-arm", "make")
+CORTEX_M3 = target("cortex-m3")
+CROSS_TOOLS = (*CORTEX_M3.tools, "make")
 HOST_TOOLS = ("gcc", "make")
 QEMU_TIMEOUT = 60
 # Sanity limits for the controller object: half the LM3S6965's 256 KiB of
 # flash (the humanoid's 231 transitions take about 60 KB at -Os), and no RAM
 # of its own beyond a little constant data, since the state is the caller's.
-FLASH_LIMIT = 128 * 1024
+FLASH_LIMIT = CORTEX_M3.flash // 2
 RAM_LIMIT = 4 * 1024
 
 
@@ -168,7 +171,7 @@ def test_controller_footprint(firmware_build, capsys):
     text, data, bss = section_sizes(make(FIRMWARE, firmware_build, "size").stdout)
     # The whole firmware: its .bss is mostly the (static) controller state.
     fw_text, fw_data, fw_bss = section_sizes(
-        run(["arm-none-eabi-size", firmware_build / "cortex-m" / "fw.elf"]).stdout)
+        run([CORTEX_M3.size, firmware_build / "cortex-m" / "fw.elf"]).stdout)
     with capsys.disabled():
         print(f"\ncontroller object (Cortex-M3, -Os): flash {text + data} B (text {text} + data {data}), "
               f"RAM {data + bss} B (data {data} + bss {bss}); "
@@ -180,7 +183,7 @@ def test_controller_footprint(firmware_build, capsys):
 def test_firmware_links_no_c_library(firmware_build):
     """Bare metal: no newlib, no heap, no stdio in the image; only libgcc's
     64-bit division helpers besides our own code."""
-    symbols = run(["arm-none-eabi-nm", firmware_build / "cortex-m" / "fw.elf"]).stdout
+    symbols = run([CORTEX_M3.nm, firmware_build / "cortex-m" / "fw.elf"]).stdout
     defined = {line.split()[-1] for line in symbols.splitlines() if len(line.split()) == 3}
     assert {"reset_handler", "main", "humanoid_run_until", "semihost_write0"} <= defined
     assert not defined & {"malloc", "free", "_sbrk", "printf", "puts", "_write", "_exit", "__libc_init_array"}

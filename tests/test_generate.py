@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pytest
 
+from pnc.backends.targets import TARGETS, target
 from pnc.cli import main
 from pnc.pipeline import render_files
 from pnc.frontend.load import load_text
@@ -230,7 +231,7 @@ def test_generated_c_api_pushes_runs_and_reads(tmp_path):
 
 
 def test_compile_reports_the_footprint_per_target(tmp_path, capsys):
-    for compiler in ("arm-none-eabi-gcc", "avr-gcc"):
+    for compiler in (t.compiler for t in TARGETS):
         if not shutil.which(compiler):
             if CI:
                 pytest.fail(f"{compiler} is required in CI")
@@ -239,8 +240,8 @@ def test_compile_reports_the_footprint_per_target(tmp_path, capsys):
     source.write_text(API_MODEL, encoding="utf-8")
     assert main(["compile", str(source), "-o", str(tmp_path / "out")]) == 0
     report = capsys.readouterr().out
-    for target in ("cortex-m3", "atmega328p"):
-        line = next(line for line in report.splitlines() if line.startswith(target))
+    for name in (t.name for t in TARGETS):
+        line = next(line for line in report.splitlines() if line.startswith(name))
         sizes = [int(n) for n in re.findall(r"(?:flash|state) (\d+) B", line)]
         assert len(sizes) == 4 and all(0 < n < 16384 for n in sizes), line
         with_trace, lean = sizes[0], sizes[2]
@@ -248,11 +249,12 @@ def test_compile_reports_the_footprint_per_target(tmp_path, capsys):
 
 
 def test_headers_cross_compile_strictly_for_cortex_m(hostile, tmp_path):
-    gcc = shutil.which("arm-none-eabi-gcc")
+    cortex = target("cortex-m3")
+    gcc = shutil.which(cortex.compiler)
     if not gcc:
         if CI:
-            pytest.fail("arm-none-eabi-gcc is required in CI")
-        pytest.skip("arm-none-eabi-gcc not installed (CI installs it)")
+            pytest.fail(f"{cortex.compiler} is required in CI")
+        pytest.skip(f"{cortex.compiler} not installed (CI installs it)")
     _, out = hostile
     model = load_text(API_MODEL).model
     for name, content in render_files(model, "api").items():
@@ -261,7 +263,7 @@ def test_headers_cross_compile_strictly_for_cortex_m(hostile, tmp_path):
         unit = tmp_path / f"{base}_unit.c"
         unit.write_text(f'#define {base.upper()}_IMPLEMENTATION\n#include "{header}"\n{base}_state state;\n',
                         encoding="utf-8")
-        built = subprocess.run([gcc, "-mcpu=cortex-m3", "-mthumb", "-Os", "-ffreestanding", "-c", *STRICT_C,
+        built = subprocess.run([gcc, *cortex.flags, "-c", *STRICT_C,
                                 str(unit), "-o", str(tmp_path / f"{base}.o")], capture_output=True, text=True)
         assert built.returncode == 0, built.stderr
 

@@ -23,6 +23,7 @@ from pathlib import Path
 import pytest
 
 from pnc.backends.c_engine import ENGINE_MACROS, HEADER_MACROS, OPTIONS, define_lines
+from pnc.backends.targets import TARGETS
 from randomnets import SANITIZE, STRICT_C
 
 HERE = Path(__file__).resolve().parent
@@ -76,8 +77,7 @@ def test_the_engine_keeps_its_promises(tmp_path):
 
 @pytest.mark.parametrize("compiler, flags", [
     ("gcc", ["-O2", "-DPNC_TRACE=0", "-DPNC_CALLBACKS=0"]),
-    ("arm-none-eabi-gcc", ["-mcpu=cortex-m3", "-mthumb", "-Os", "-ffreestanding"]),
-    ("avr-gcc", ["-mmcu=atmega328p", "-Os"]),
+    *((t.compiler, list(t.flags)) for t in TARGETS),
 ])
 def test_the_engine_compiles_strictly_everywhere(tmp_path, compiler, flags):
     """Every target, and with the options off: the engine alone, no warnings."""

@@ -1,6 +1,7 @@
 """What a generated C header costs on the embedded targets: flash and RAM of
 the controller object alone and the size of one state, measured with each
-target's cross compiler when it is installed (`pnc compile` prints them)."""
+target's cross compiler when it is installed (`pnc compile` prints them).
+The targets are the registry's (`pnc.backends.targets.TARGETS`)."""
 
 from __future__ import annotations
 
@@ -10,20 +11,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-
-@dataclass(frozen=True)
-class Target:
-    name: str
-    compiler: str
-    size: str
-    flags: tuple[str, ...]
-
-
-TARGETS = (
-    Target("cortex-m3", "arm-none-eabi-gcc", "arm-none-eabi-size",
-           ("-mcpu=cortex-m3", "-mthumb", "-Os", "-ffreestanding")),
-    Target("atmega328p", "avr-gcc", "avr-size", ("-mmcu=atmega328p", "-Os")),
-)
+from pnc.backends.targets import TARGETS, Target
 #: the options measured: everything, and the lean build
 OPTIONS = (("trace", ()), ("lean", ("-DPNC_TRACE=0", "-DPNC_CALLBACKS=0")))
 
