@@ -74,7 +74,7 @@ def simulate_with_plant(model: Model, args, until: int, pushes, arrivals):
     blocks = blocks_of(robot, model, args)
     if getattr(args, "plot", None):
         check_options(model, args.plot)
-    program, controller = python_controller(model)
+    program, controller = python_controller(model, grow=True)  # as pnc simulate without a plant runs
     initial = {row.name: row.initial / model.tick_scale() for row in program.variables}
     plant = MujocoPlant(robot, model.tick_scale(), [initial[name] for name in robot.names])
     for joint, tick in blocks:
