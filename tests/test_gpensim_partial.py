@@ -194,3 +194,12 @@ def test_get_place_tokens_and_strncmp(tmp_path):
     result = load(tmp_path)
     assert not left_out(result)
     assert "guard ((tokens(p2) < 2) and (mode == ModeValue.running));" in print_model(result.model)
+
+
+def test_the_html_report_shows_the_migration_score_and_what_was_left_out(tmp_path):
+    model_with(tmp_path, t1_pre="function [fire, transition] = t1_pre(transition)\nfire = rand() < 2;\n")
+    out = tmp_path / "report.html"
+    assert main(["analyse", str(tmp_path), "--format", "html", "-o", str(out), "--no-progress"]) == 0
+    page = out.read_text()
+    assert "Migrated from GPenSIM" in page and "migration: 0 of 1 transitions with processor files" in page
+    assert "t1_pre.m:2:1: pnc leaves out this statement" in page

@@ -66,7 +66,7 @@ def analyse(args) -> int:
     if args.format == "html":
         from pnc.reports.html import analysis_html
 
-        text = analysis_html(report, loaded.model)
+        text = analysis_html(report, loaded.model, migration=loaded.migration, warnings=loaded.warnings)
     else:
         text = render(report, args.format)
     if args.output:

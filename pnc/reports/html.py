@@ -388,8 +388,10 @@ def _sources(model: Model) -> list[tuple[str, str]]:
     return listed
 
 
-def analysis_html(report: Report, model: Model, pictures: bool = True) -> str:
-    """The whole analysis report as one HTML page."""
+def analysis_html(report: Report, model: Model, pictures: bool = True, migration=None, warnings=()) -> str:
+    """The whole analysis report as one HTML page.  `migration`, for a model read from GPenSIM files:
+    its migration score (pnc.frontend.gpensim.processors.MigrationScore), shown with the `warnings`
+    about the processor logic pnc left out or approximated."""
     drawn_templates: dict[str, str] = {}
     ordered = sorted(report.results, key=lambda r: r.scope != "model")  # the composed model first
     spans = _transition_spans(model)
@@ -398,7 +400,9 @@ def analysis_html(report: Report, model: Model, pictures: bool = True) -> str:
     return _environment().get_template("report.html.j2").render(
         kind="analysis", title=f"pnc analysis of {report.model}", version=report.pnc_version, model=model,
         sections=sections, sources=_sources(model), css=_css(), run=None, legend=words.LEGEND,
-        not_asked=words.NOT_ASKED)
+        not_asked=words.NOT_ASKED, migration=migration.line() if migration is not None else None,
+        migration_notes=[f"{w.span.file}:{w.span.line}:{w.span.column}: {w.message}" for w in warnings
+                         if "processor logic" in w.message])
 
 
 # --------------------------------------------------------------------------
