@@ -138,3 +138,8 @@ def test_sort_with_two_outputs_and_cells_of_strings(tmp_path):
             + BODY.replace("{'pIn', 3}", "{names{1}, order(1) + s(1)}"))
     _, dyn = read_dynamics(folder(tmp_path, **{"main.m": text}))
     assert dyn.m0 == (("pIn", 12),)
+
+
+def test_a_main_file_named_like_a_processor_is_still_the_main_file(tmp_path):
+    result, dyn = read_dynamics(folder(tmp_path, **{"msf_line_pre.m": BODY}))
+    assert dyn.m0 == (("pIn", 3),) and not result.warnings

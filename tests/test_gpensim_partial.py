@@ -203,3 +203,21 @@ def test_the_html_report_shows_the_migration_score_and_what_was_left_out(tmp_pat
     page = out.read_text()
     assert "Migrated from GPenSIM" in page and "migration: 0 of 1 transitions with processor files" in page
     assert "t1_pre.m:2:1: pnc leaves out this statement" in page
+
+
+def test_release_in_a_pre_processor_against_gpensims_recorded_trace():
+    """GPenSIM 10's own trace of the issue's model (tests/data/gpensim_approximate: kept out of the
+    oracle models, whose every firing time must match).  pnc fires the same transitions in the same
+    order; the resource comes back at t2's completion instead of its start, so t1 restarts up to one
+    firing time later, as its warning says."""
+    from gpensim_oracle import read_trace
+
+    from pnc.pipeline import simulate
+
+    folder = Path(__file__).parent / "data" / "gpensim_approximate" / "release_in_pre"
+    recorded = read_trace(folder / "gpensim_v10.trace")
+    assert [(s, c, t) for s, c, t in recorded.fires] == [
+        (0, 1, "t1"), (1, 2, "t2"), (1.25, 2.25, "t1"), (2.25, 3.25, "t2"), (2.5, 3.5, "t1"), (3.5, 4.5, "t2")]
+    run = simulate(load(folder).model)
+    completed = [e.transition for e in run.events if e.kind == "complete"]
+    assert completed == [t for _, _, t in recorded.fires]

@@ -36,7 +36,7 @@ from pathlib import Path
 from pnc.errors import Diagnostic, PncError, Span
 from pnc.frontend.gpensim.net import GpensimModule
 from pnc.frontend.gpensim.numbers import number_expr
-from pnc.frontend.gpensim.project import Project
+from pnc.frontend.gpensim.project import Project, is_main
 from pnc.frontend.gpensim.colours import OUTPUT, ColourPlan, painting, plan_colours, select_of, selections_of
 from pnc.frontend.gpensim.functions import CALLS
 from pnc.frontend.gpensim.paths import (
@@ -147,6 +147,8 @@ def _load(project: Project, path: Path, warnings: list[Diagnostic]) -> Processor
         warnings.append(Diagnostic("warning", f"pnc cannot read the processor file '{path.name}': {first.message}; "
                                    "it is not translated", first.span))
         return None
+    if is_main(mfile):
+        return None   # a main simulation file named like a processor (msf_pre.m): GPenSIM runs no such transition
     if not mfile.is_function_file:
         warnings.append(Diagnostic("warning", f"'{path.name}' is a script; GPenSIM calls processor files as "
                                    "functions, and pnc does not translate it", Span(mfile.path, 1, 1)))

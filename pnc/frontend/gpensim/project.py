@@ -127,11 +127,10 @@ class Project:
         pnstruct but does not parse is the model's main file gone wrong: its syntax error stops the
         import, at its line and column, rather than the model being read without it."""
         files = {}
-        for file in self._own_files(self.root):
-            if not is_processor_name(file.stem):
-                mfile = self.peek(file, strict=_names_pnstruct(file))
-                if mfile is not None:
-                    files[file.stem] = (file, mfile, names_used(mfile))
+        for file in self._own_files(self.root):   # a main file may be named like a processor (msf_pre.m)
+            mfile = self.peek(file, strict=_names_pnstruct(file))
+            if mfile is not None:
+                files[file.stem] = (file, mfile, names_used(mfile))
         reaching = {stem for stem, (_, mfile, _) in files.items() if is_main(mfile)}
         grew = True
         while grew:

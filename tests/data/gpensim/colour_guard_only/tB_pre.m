@@ -1,0 +1,3 @@
+function [fire, transition] = tB_pre(transition)
+tokID = tokenAnyColor('pQ', 1, {'b'});
+fire = tokID;

@@ -1,0 +1,2 @@
+function [transition] = t1_post(transition)
+release();
