@@ -362,3 +362,38 @@ def test_mcc_formulas_have_located_limits(tmp_path, capsys, formula, message):
     assert main(["analyse", str(model), "--no-progress", "--properties", str(properties)]) == 2
     err = capsys.readouterr().err
     assert f"\n{properties}:" in err and message in err and "Traceback" not in err
+
+
+# --------------------------------------------------------------------------
+# The MATLAB interpreter: MATLAB's edge values and budgets give located diagnostics
+
+EDGE_VALUES = ["x = sqrt(-1);", "x = log(0);", "x = 10^400;", "x = 1:inf;", "x = floor(inf);", "x = 2^1024;",
+               "x = exp(1000);", "x = [1 2 3](inf);", "x = zeros(1,3); x(nan) = 1;", "x = sprintf('%d', inf);",
+               "x = char(1e10);", "x = char(-1);", "x = ceil(nan);", "x = zeros(nan);", "x = cell(inf);",
+               "x = 'abc'; y = x(inf);", "x = int2str(1e400);", "x = num2str(nan);",
+               "global_info.STOP_AT = inf;", "global_info.STOP_AT = nan;", "global_info.MAX_LOOP = inf;",
+               "global_info.DELTA_TIME = nan;"]
+BUDGETS = ["x = zeros(1e6,1e6);", "x = cell(1e9);", "x(1e9) = 1;", "x = ones(1e5,1e5);",
+           "x = linspace(0, 1, 1e9);", "x = repmat([1 2], 1e5, 1e5);", "x = 'a'; for i = 1:40, x = [x x]; end",
+           "x = {1}; for i = 1:40, x = [x x]; end", "for i = 1:1e10, end",
+           "x = 1; for i = 1:1e5, for j = 1:1e5, x = x + 1; end, end"]
+
+
+@pytest.mark.parametrize("statement", EDGE_VALUES + BUDGETS)
+def test_matlab_edge_values_and_budgets_are_located(tmp_path, capsys, statement):
+    model, _, _ = _layout(tmp_path)
+    (model / "net_pdf.m").write_text(GPENSIM_DEF)
+    (model / "main.m").write_text(GPENSIM_MAIN % statement)
+    status = main(["check", str(model)])
+    err = capsys.readouterr().err
+    assert status in (0, 2) and "Traceback" not in err and "internal error" not in err, err
+    assert status == 0 or f"{model / 'main.m'}:2:" in err, err
+
+
+def test_a_nan_arc_weight_in_a_def_is_a_located_error(tmp_path, capsys):
+    model, _, _ = _layout(tmp_path)
+    (model / "net_pdf.m").write_text(GPENSIM_DEF.replace("'t1', 1, 't1'", "'t1', nan, 't1'"))
+    (model / "main.m").write_text(GPENSIM_MAIN % "")
+    assert main(["check", str(model)]) == 2
+    err = capsys.readouterr().err
+    assert "net_pdf.m:4:" in err and "NaN" in err

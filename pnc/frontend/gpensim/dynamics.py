@@ -23,7 +23,7 @@ from pnc.frontend.gpensim.run import Evaluated
 from pnc.frontend.matlab.interpret import Interpreter, Workspace
 from pnc.frontend.matlab.parser import parse_matlab
 from pnc.frontend.matlab.syntax import Apply, ExprStmt, Ident, walk
-from pnc.frontend.matlab.values import Cell, EvalError, NumArray, Unknown, Value, describe, scalar, span_of
+from pnc.frontend.matlab.values import Cell, EvalError, NumArray, Unknown, Value, describe, is_whole, scalar, span_of
 from pnc.frontend.syntax import DynamicsDecl, DynamicsItem, MapEntry
 from pnc.model import INT, Literal, Name
 
@@ -170,8 +170,7 @@ class _Reader:
             self.warn(f"{what} is not a constant ({value.reason}); pnc starts the place empty", span,
                       f"the value comes from {value.span}; write the number in the converted model's m0")
             return None
-        if isinstance(value, bool) or not isinstance(value, (float, int)) or value < 0 or value != int(value) \
-                or math.isinf(value):
+        if isinstance(value, bool) or not isinstance(value, (float, int)) or value < 0 or not is_whole(value):
             raise PncError(Diagnostic("error", f"{what} must be a whole number of tokens, not {describe(value)}",
                                       span))
         return int(value)
@@ -209,7 +208,7 @@ class _Reader:
             return seconds + 60 * minutes + 3600 * hours
         if isinstance(value, str):
             return self.random_time(str(value), what, span)
-        if isinstance(value, bool) or not isinstance(value, (float, int)) or value < 0 or math.isinf(value):
+        if isinstance(value, bool) or not isinstance(value, (float, int)) or not math.isfinite(value) or value < 0:
             raise PncError(Diagnostic("error", f"{what} must be a non-negative number or [h m s], not "
                                       f"{describe(value)}", span))
         return float(value)
@@ -258,7 +257,7 @@ class _Reader:
             if isinstance(value, Unknown):
                 self.warn(f"the priority of '{name}' is not a constant ({value.reason}); ignored", value_span)
                 continue
-            if isinstance(value, bool) or not isinstance(value, (float, int)) or value != int(value):
+            if isinstance(value, bool) or not isinstance(value, (float, int)) or not is_whole(value):
                 raise PncError(Diagnostic("error", f"the priority of '{name}' must be a whole number, not "
                                           f"{describe(value)}", value_span))
             self.raw.ip.append((name, int(value), name_span, value_span))
@@ -287,7 +286,7 @@ class _Reader:
 
     def option(self, name: str, value: Value, span: Span) -> None:
         if name == "MAX_LOOP":
-            if isinstance(value, (float, int)) and not isinstance(value, bool) and value >= 1:
+            if isinstance(value, (float, int)) and not isinstance(value, bool) and math.isfinite(value) and value >= 1:
                 self.raw.max_loop = (int(value), span)
             else:
                 self.warn(f"global_info.MAX_LOOP is {describe(value)}, not a number of loops; ignored", span)

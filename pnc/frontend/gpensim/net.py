@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 from pnc.errors import Diagnostic, Span, error
 from pnc.frontend.gpensim.run import DefFile
-from pnc.frontend.matlab.values import Cell, NumArray, Unknown, Value, describe, span_of
+from pnc.frontend.matlab.values import Cell, NumArray, Unknown, Value, describe, format_number, is_whole, span_of
 from pnc.frontend.syntax import ModuleDecl
 from pnc.model import INT, Arc, Literal, Place, Port, Transition
 from pnc.model.arcs import ArcKind
@@ -124,8 +124,8 @@ class _DefReader:
             raise error(f"pnc cannot compute this weight in {name}: {value.reason}", value.span)
         if isinstance(value, bool) or not isinstance(value, (float, int)):
             raise error(f"an arc weight in {name} must be a number, not {describe(value)}", span)
-        if value != int(value) or math.isinf(value):
-            raise error(f"arc weight {value} in {name} is not a whole number", span,
+        if not is_whole(value):
+            raise error(f"arc weight {format_number(value)} in {name} is not a whole number", span,
                         "weights count tokens: a positive integer")
         return Literal(int(value), span=span, type=INT)
 

@@ -10,6 +10,7 @@ that is rounded, with a warning).
 
 from __future__ import annotations
 
+import math
 from decimal import ROUND_HALF_EVEN, Decimal
 
 from pnc.model import INT, Expr, Literal, Unary
@@ -20,7 +21,10 @@ MAX_PRECISION = 6
 
 
 def decimal_text(value: float) -> str:
-    """`3.0` -> "3", `0.1` -> "0.1", `1e-05` -> "0.00001"."""
+    """`3.0` -> "3", `0.1` -> "0.1", `1e-05` -> "0.00001".  Inf and NaN have no decimal: the
+    readers of times and counts refuse them first (a ValueError here is a bug of theirs)."""
+    if not math.isfinite(value):
+        raise ValueError(f"no decimal for {value}")
     if value == int(value):
         return str(int(value))
     text = format(Decimal(repr(float(value))), "f")

@@ -13,7 +13,7 @@ import itertools
 import math
 
 from pnc.errors import Span
-from pnc.frontend.matlab.values import Cell, EvalError, NumArray, Value, describe, scalar
+from pnc.frontend.matlab.values import Cell, EvalError, NumArray, Value, check_elements, describe, numel, scalar
 
 
 def _vector(value: Value, span: Span, what: str) -> tuple[list[float], bool]:
@@ -110,7 +110,7 @@ def _flip(args: list[Value], span: Span) -> Value:
 def _linspace(args: list[Value], span: Span) -> Value:
     """`linspace(a, b, n)` (n = 100 by default), end points exact, as MATLAB computes it."""
     a, b = scalar(args[0], "linspace's start", span), scalar(args[1], "linspace's end", span)
-    n = int(math.floor(scalar(args[2], "linspace's count", span))) if len(args) > 2 else 100
+    n = check_elements(math.floor(scalar(args[2], "linspace's count", span)), span) if len(args) > 2 else 100
     if n < 1:
         return NumArray(1, 0, ())
     if n == 1:
@@ -128,6 +128,7 @@ def _repmat(args: list[Value], span: Span) -> Value:
             [int(scalar(shape, "repmat's count", span))] * 2
     rows, cols = (counts + [counts[0]])[:2] if len(counts) == 1 else counts[:2]
     value = args[0]
+    check_elements(float(rows) * cols * max(1, numel(value)), span, "repmat's result")
     if isinstance(value, str):
         if rows != 1:
             raise EvalError("pnc repeats a string along its row only (repmat('ab', 1, n))", span)

@@ -15,7 +15,7 @@ from pnc.errors import Span
 from pnc.frontend.matlab import arrays
 from pnc.frontend.matlab.values import (
     Cell, EvalError, MapValue, NumArray, Struct, Unknown, Value, describe, elements, format_number, is_numeric, numel,
-    scalar,
+    scalar, check_elements,
 )
 
 RANDOM = frozenset({"rand", "randi", "randn", "randperm", "unifrnd", "normrnd", "exprnd", "poissrnd", "binornd",
@@ -80,7 +80,9 @@ def _size(args: list[Value], span: Span) -> Value:
 
 
 def _filled(fill: float, args: list[Value], span: Span) -> Value:
-    dims = [int(_num(a, span)) for a in args] or [1]
+    dims = [_num(a, span) for a in args] or [1.0]
+    check_elements(dims[0] * (dims[0] if len(dims) == 1 else dims[1]), span)
+    dims = [max(0, int(d)) for d in dims]
     rows, cols = (dims[0], dims[0]) if len(dims) == 1 else (dims[0], dims[1])
     if rows * cols == 1:
         return fill
@@ -321,7 +323,8 @@ FUNCTIONS = {
     "true": lambda args, span: True, "false": lambda args, span: False,
     "pi": lambda args, span: math.pi, "inf": lambda args, span: math.inf, "Inf": lambda args, span: math.inf,
     "nan": lambda args, span: math.nan, "NaN": lambda args, span: math.nan, "eps": lambda args, span: 2.0 ** -52,
-    "cell": lambda args, span: Cell.row([NumArray(0, 0, ())] * int(_num(args[0], span))) if args else Cell(0, 0, ()),
+    "cell": lambda args, span: Cell.row([NumArray(0, 0, ())] * check_elements(_num(args[0], span), span, "the cell"))
+    if args else Cell(0, 0, ()),
     **arrays.FUNCTIONS,
 }
 

@@ -39,6 +39,9 @@ MAX_LOOP_ITERATIONS = 100_000
 OPERATOR_FUNCTIONS = {"gt": ">", "ge": ">=", "lt": "<", "le": "<=", "eq": "==", "ne": "~=", "plus": "+",
                       "minus": "-", "times": ".*", "mtimes": "*", "rdivide": "./", "mrdivide": "/", "power": ".^"}
 MAX_CALL_DEPTH = 64
+#: expressions evaluated in one run: nested loops (each within MAX_LOOP_ITERATIONS) could
+#: otherwise multiply into 10^10 steps.  A count, not a clock, so every machine gives the same answer.
+MAX_STEPS = 1_000_000
 
 Hook = Callable[["Interpreter", list, Span], Value]
 
@@ -75,6 +78,7 @@ class Interpreter:
         self.globals: dict[str, Value] = {}
         self.warnings: list[Diagnostic] = []
         self.depth = 0
+        self.steps = 0
         self._ends: list[tuple[Value, int, int]] = []  # (indexed value, argument count, argument position)
         self.assigned_at: dict[tuple[str, ...], Span] = {}  # ("png", "set_of_As") -> the last assignment's target
 
@@ -315,10 +319,21 @@ class Interpreter:
 
     # ---- expressions
     def expression(self, node: Node, workspace: Workspace) -> Value:
+        """The value of `node`.  Python's own numeric failures (`log(0)`, `10^400` as an int,
+        `floor(inf)` as an index, an array too large for memory) become an EvalError at the
+        innermost expression, so each is a located warning or error, never a traceback."""
         handler = _EXPRESSIONS.get(type(node))
         if handler is None:
             raise EvalError(f"pnc cannot evaluate {type(node).__name__}", node.span)
-        return handler(self, node, workspace)
+        self.steps += 1
+        if self.steps > MAX_STEPS:
+            raise error(f"the MATLAB code runs more than {MAX_STEPS:,} evaluation steps; pnc stops here",
+                        node.span, "pnc evaluates what a model computes before it simulates: loops over "
+                        "constants, not long computations")
+        try:
+            return handler(self, node, workspace)
+        except (ArithmeticError, ValueError, MemoryError) as problem:
+            raise EvalError(numeric_reason(problem), node.span) from None
 
     def single(self, value: Value, span: Span) -> Value:
         if isinstance(value, CsList):
@@ -608,3 +623,18 @@ _EXPRESSIONS = {
     Transpose: Interpreter.transpose, Range: Interpreter.range_expression, EndIndex: Interpreter.end_index,
     FunctionHandle: Interpreter.function_handle,
 }
+
+
+def numeric_reason(problem: BaseException) -> str:
+    """Why Python refused a MATLAB computation, in MATLAB's terms."""
+    text = str(problem)
+    if isinstance(problem, MemoryError):
+        return "the value does not fit in memory"
+    if isinstance(problem, OverflowError) or "infinity" in text:
+        return "a value is infinite or too large (MATLAB's Inf), where pnc needs a finite number"
+    if "NaN" in text or "nan" in text:
+        return "a value is NaN, where pnc needs a number"
+    if "math domain error" in text:
+        return "the result is complex or undefined (sqrt of a negative number, log of 0); pnc computes real numbers"
+    return f"pnc cannot compute this ({type(problem).__name__}: {text[:80]})"
+

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from pnc.errors import Span
 from pnc.frontend.matlab.values import (
     Cell, EvalError, MapValue, NumArray, Opaque, Struct, Value, as_index, describe, elements, numel, scalar,
-    unknown_of,
+    unknown_of, check_elements,
 )
 
 
@@ -126,6 +126,7 @@ def concatenate(rows: list[list[Value]], span: Span) -> Value:
         return unknown
     if not flat:
         return NumArray(0, 0, ())
+    check_elements(sum(len(v) if isinstance(v, str) else numel(v) for v in flat), span, "the joined array")
     if any(isinstance(v, Cell) for v in flat):
         return _concatenate_cells(rows, span)
     if all(isinstance(v, str) for v in flat):
@@ -247,6 +248,7 @@ def set_index(base: Value, indices: list, value: Value, braces: bool, span: Span
 def _placed(items: list, positions: list[int], new: list, fill, span: Span) -> list:
     if len(new) != len(positions):
         raise EvalError(f"{len(new)} values into {len(positions)} places", span)
+    check_elements(max(positions, default=-1) + 1, span, "the array after this assignment")
     for position, item in zip(positions, new):
         while len(items) <= position:
             items.append(fill)

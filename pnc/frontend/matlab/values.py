@@ -14,6 +14,8 @@
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -138,6 +140,20 @@ class EvalError(Exception):
         self.reason, self.span = reason, span
 
 
+#: the most elements one MATLAB value may hold (`zeros(1e6, 1e6)`, `cell(1e9)`, `x(1e9) = 1`
+#: would exhaust memory): a model's tables are small
+MAX_ELEMENTS = 1_000_000
+
+
+def check_elements(count: float, span: Span, what: str = "the array") -> int:
+    """`count` as a whole number of elements, within MAX_ELEMENTS (an EvalError otherwise)."""
+    if count != count or count in (float("inf"), float("-inf")):
+        raise EvalError(f"{what} would have {count} elements", span)
+    if count > MAX_ELEMENTS:
+        raise EvalError(f"{what} would have {int(count):,} elements; pnc evaluates at most {MAX_ELEMENTS:,}", span)
+    return max(0, int(count))
+
+
 def unknown_of(*values: Value) -> Unknown | None:
     """The first Unknown among `values` (looking inside cells), if any."""
     for value in values:
@@ -225,8 +241,15 @@ def describe(value: Value) -> str:
     return type(value).__name__
 
 
+def is_whole(value: float) -> bool:
+    """A finite whole number (`int(value)` is defined): never Inf or NaN."""
+    return math.isfinite(value) and value == int(value)
+
+
 def format_number(value: float) -> str:
-    """`3`, `0.25`, `1e-05` -> as MATLAB's num2str shows them (short form)."""
+    """`3`, `0.25`, `1e-05` -> as MATLAB's num2str shows them (short form): `Inf`, `NaN` too."""
+    if not math.isfinite(value):
+        return "NaN" if value != value else ("Inf" if value > 0 else "-Inf")
     if value == int(value) and abs(value) < 1e15:
         return str(int(value))
     return repr(float(value))
@@ -234,6 +257,6 @@ def format_number(value: float) -> str:
 
 def as_index(value: Value, span: Span) -> int:
     number = scalar(value, "an index", span)
-    if number != int(number) or number < 1:
+    if not is_whole(number) or number < 1:
         raise EvalError(f"index {format_number(number)} is not a positive integer", span)
     return int(number)
