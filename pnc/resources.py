@@ -9,6 +9,8 @@ first on sys.path), those packages do not exist and the folders sit beside
 
 from __future__ import annotations
 
+import os
+import tempfile
 from importlib import resources
 from pathlib import Path
 
@@ -19,3 +21,19 @@ def data_dir(folder: str):
         return resources.files(f"pnc.{folder}")
     except ModuleNotFoundError:
         return Path(__file__).resolve().parent.parent / folder
+
+
+def cache_dir() -> Path:
+    """A folder for what pnc computes once per install and reuses across
+    processes (the parser tables): $XDG_CACHE_HOME/pnc or ~/.cache/pnc, else
+    the temporary folder where the home is not writable.  Never in the
+    package itself, which an install may keep read-only."""
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    for folder in (Path(base) / "pnc", Path(tempfile.gettempdir()) / f"pnc-{os.getuid()}"):
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError:
+            continue
+        if os.access(folder, os.W_OK):
+            return folder
+    return Path(tempfile.gettempdir())

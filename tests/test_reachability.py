@@ -236,3 +236,48 @@ def test_sparse_enabling_looks_up_a_marked_place_that_no_transition_reads():
     markings = np.array([m0, np.eye(n_p, dtype=np.int64)[n_p - 1], np.zeros(n_p, np.int64)])
     assert (enabling_matrix(net, markings) == enabled_batch(net, markings)).all()
     assert enabling_matrix(net, markings)[0].all() and not enabling_matrix(net, markings)[1:].any()
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(2, 60), st.integers(0, 2**32 - 1))
+def test_small_graph_components_equal_scipys(n, seed):
+    """The Python Tarjan of small graphs and SciPy's SCCs: the same partition."""
+    from pnc.analysis import liveness
+
+    rng = np.random.default_rng(seed)
+    degree = rng.integers(0, 3, n)
+    indptr = np.concatenate([[0], np.cumsum(degree)])
+    successors = rng.integers(0, n, int(degree.sum())).astype(np.int32)
+    count, labels = liveness._tarjan(indptr.tolist(), successors.tolist())
+    small, liveness.SMALL_GRAPH = liveness.SMALL_GRAPH, 0
+    try:
+        their_count, theirs = liveness.strong_components(indptr, successors)
+    finally:
+        liveness.SMALL_GRAPH = small
+    assert count == their_count
+    assert len({(a, b) for a, b in zip(labels.tolist(), theirs.tolist())}) == count  # a bijection of labels
+
+
+@settings(max_examples=25, deadline=None)
+@given(nets())
+def test_interpreted_kernels_equal_the_compiled_ones(net):
+    """The explorer's kernels run interpreted below kernel.INTERPRETED_STATES
+    and compiled above (pnc.analysis.jit): one code, the same state space."""
+    from pnc.analysis import jit, kernel
+
+    jit.compiled(kernel, kernel.KERNELS)  # from here on every explore runs compiled
+    compiled = explore(net, max_states=300)
+    saved, limit, work = dict(jit._COMPILED), kernel.INTERPRETED_STATES, kernel.INTERPRETED_WORK
+    jit._COMPILED.clear()
+    kernel.INTERPRETED_STATES = kernel.INTERPRETED_WORK = 10**9
+    try:
+        interpreted = explore(net, max_states=300)
+    finally:
+        jit._COMPILED.update(saved)
+        kernel.INTERPRETED_STATES, kernel.INTERPRETED_WORK = limit, work
+    assert (interpreted.n_states, interpreted.n_edges, interpreted.stop_reason) == \
+        (compiled.n_states, compiled.n_edges, compiled.stop_reason)
+    for s in range(interpreted.n_states):
+        assert (interpreted.marking(s) == compiled.marking(s)).all()
+        assert interpreted.path(s) == compiled.path(s)
+    assert (np.asarray(interpreted.dead_states) == np.asarray(compiled.dead_states)).all()

@@ -1,5 +1,6 @@
-"""The explicit explorer's inner loop, compiled (numba): expand states, and
-insert their successors into the visited-state table.
+"""The explicit explorer's inner loop, compiled (numba) once the net is worth
+it (pnc.analysis.jit; `for_states`): expand states, and insert their
+successors into the visited-state table.
 
 The states are the rows of `keys` (packed markings, see
 pnc.analysis.reachability.Layout) numbered in insertion order, so the rows
@@ -35,8 +36,11 @@ widen the fields, report progress, check budgets) is returned as a status.
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
-from numba import njit
+
+from pnc.analysis import jit
 
 MIX1 = np.uint64(0xBF58476D1CE4E5B9)
 MIX2 = np.uint64(0x94D049BB133111EB)
@@ -51,7 +55,6 @@ DONE, ROOM, FULL, OVERFLOW = 0, 1, 2, 3
 NEXT, COUNT, LEVEL_END, N_LEVELS, ROWS, N_SUCC, MAX_SUM = range(7)
 
 
-@njit(cache=True)
 def _mix(h, word):
     """One step of the key hash (splitmix64's finaliser over h ^ word).
     Helpers take scalars only: passing an array to a compiled helper costs
@@ -69,7 +72,6 @@ def empty_table(bits: int, n_words: int) -> np.ndarray:
     return np.full(1 << bits, EMPTY_KEY if n_words == 1 else 0, np.uint64)
 
 
-@njit(cache=True)
 def rehash(keys, count, table, table_bits, ids) -> None:
     """Fill `table` (empty, 2**table_bits slots) from keys[:count]."""
     mask = np.int64(len(table) - 1)
@@ -91,7 +93,6 @@ def rehash(keys, count, table, table_bits, ids) -> None:
             table[slot] = (h << np.uint64(32)) | np.uint64(i + 1)
 
 
-@njit(cache=True)
 def _probe(keys, count, table, table_bits, ids, candidates, hashes, order, n_cand,
            cand_state, cand_t, parent, via, successors, n_succ, record, born_edge, born_slot) -> int:
     """Pass 3 of `expand`: look every candidate up, in the order given; a new
@@ -164,7 +165,6 @@ def _probe(keys, count, table, table_bits, ids, candidates, hashes, order, n_can
     return count
 
 
-@njit(cache=True)
 def _renumber(keys, first_new, count, table, ids, parent, via, successors, n_succ, n_cand, record,
               born_edge, born_slot, rank, scratch) -> None:
     """Number the states new in a chunk in the order of their first firing,
@@ -212,7 +212,6 @@ def _renumber(keys, first_new, count, table, ids, parent, via, successors, n_suc
                 successors[e] = born_edge[successors[e] - first_new]
 
 
-@njit(cache=True)
 def expand(keys, table, table_bits, ids, cursor, last, follow, max_rows, room,
            word, shift, capacity,
            by_place_ptr, by_place_t, no_input_t, in_ptr, in_place, in_weight,
@@ -380,3 +379,29 @@ def expand(keys, table, table_bits, ids, cursor, last, follow, max_rows, room,
     cursor[LEVEL_END], cursor[N_LEVELS] = level_end, n_levels
     cursor[ROWS], cursor[N_SUCC], cursor[MAX_SUM] = rows, n_succ, max_sum
     return status
+
+
+#: the kernels, helpers first (the order pnc.analysis.jit compiles them in)
+KERNELS = ("_mix", "rehash", "_probe", "_renumber", "expand")
+#: below this many states the kernels run interpreted: loading numba and the
+#: cached machine code costs more than interpreting them for that long (about
+#: 1.5 s of CPU; interpreted, a state costs some microseconds per place and
+#: transition, so wide nets get fewer: `interpreted_states`)
+INTERPRETED_STATES = 2_000
+INTERPRETED_WORK = 100_000  # states x (places + transitions)
+
+
+def interpreted_states(n_places: int, n_transitions: int) -> int:
+    """How many states a net of this width explores interpreted."""
+    return min(INTERPRETED_STATES, max(64, INTERPRETED_WORK // max(1, n_places + n_transitions)))
+
+
+def for_states(states: int, interpret_below: int | None = None):
+    """The kernels (a namespace of `KERNELS`) to use on a store of `states`
+    states: this module's plain functions below the threshold (unless they
+    are compiled already), their compiled versions from there on."""
+    module = sys.modules[__name__]
+    limit = INTERPRETED_STATES if interpret_below is None else interpret_below
+    if states < limit and not jit.is_compiled(module):
+        return module
+    return jit.compiled(module, KERNELS)

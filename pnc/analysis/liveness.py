@@ -10,7 +10,9 @@ The components come from SciPy's strongly connected components on the CSR
 graph (Pearce's iterative variant of Tarjan's algorithm, in C): linear in
 states + edges, with no sort and no Python object per state.  A component is
 terminal iff no edge leaves it.  networkx's `attracting_components` stays as
-the tests' independent oracle (`terminal_components_networkx`).
+the tests' independent oracle (`terminal_components_networkx`).  Graphs of
+fewer than `SMALL_GRAPH` states take an iterative Tarjan in Python instead:
+importing scipy.sparse costs more than the search on them.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 MAX_TERMINAL_COMPONENTS = 1000
+SMALL_GRAPH = 5_000
 
 
 @dataclass(frozen=True)
@@ -34,6 +37,8 @@ class Liveness:
 
 def strong_components(indptr: np.ndarray, successors: np.ndarray) -> tuple[int, np.ndarray]:
     """(number of SCCs, label of each state), linear time."""
+    if len(indptr) - 1 < SMALL_GRAPH:
+        return _tarjan(indptr.tolist(), successors.tolist())
     from scipy.sparse import csr_matrix
     from scipy.sparse.csgraph import connected_components
 
@@ -41,6 +46,48 @@ def strong_components(indptr: np.ndarray, successors: np.ndarray) -> tuple[int, 
     graph = csr_matrix((np.ones(len(successors), np.int8), successors.astype(np.int32, copy=False),
                         indptr), shape=(n, n))
     return connected_components(graph, directed=True, connection="strong")
+
+
+def _tarjan(indptr: list[int], successors: list[int]) -> tuple[int, np.ndarray]:
+    """Tarjan's algorithm with an explicit stack (no recursion limit)."""
+    n = len(indptr) - 1
+    index, low, label = [-1] * n, [0] * n, [-1] * n
+    stack, on_stack, counter, count = [], [False] * n, 0, 0
+    for root in range(n):
+        if index[root] >= 0:
+            continue
+        work = [(root, indptr[root])]
+        index[root] = low[root] = counter
+        counter += 1
+        stack.append(root)
+        on_stack[root] = True
+        while work:
+            v, edge = work[-1]
+            if edge < indptr[v + 1]:
+                work[-1] = (v, edge + 1)
+                w = successors[edge]
+                if index[w] < 0:
+                    index[w] = low[w] = counter
+                    counter += 1
+                    stack.append(w)
+                    on_stack[w] = True
+                    work.append((w, indptr[w]))
+                elif on_stack[w]:
+                    low[v] = min(low[v], index[w])
+                continue
+            work.pop()
+            if work:
+                parent = work[-1][0]
+                low[parent] = min(low[parent], low[v])
+            if low[v] == index[v]:
+                while True:
+                    w = stack.pop()
+                    on_stack[w] = False
+                    label[w] = count
+                    if w == v:
+                        break
+                count += 1
+    return count, np.asarray(label, np.int64)
 
 
 def terminal_labels(indptr: np.ndarray, successors: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -35,7 +35,7 @@ import numpy as np
 
 from pnc.model.arcs import ArcKind
 from pnc.model.net import Net, csr_of, priority_filter
-from pnc.analysis import kernel
+from pnc.analysis import jit, kernel
 from pnc.analysis.progress import progress_for
 from pnc.analysis.statestore import StateStore
 
@@ -420,6 +420,7 @@ class _Explorer:
         self.monotone = not net.priority.any()
         self.progress = progress_for(progress, net.name, max_states)
         self._own_bar = not callable(progress)
+        self.interpret_below = kernel.interpreted_states(len(net.places), len(net.transitions))
 
     def _refresh_layout(self) -> None:
         self.delta = self.layout.deltas(self.incidence)
@@ -509,14 +510,16 @@ class _Explorer:
         while True:
             first = int(cursor[kernel.NEXT])
             store.reserve(store.count + len(self.net.transitions))
-            status = kernel.expand(
-                store.keys, store.table, store.table_bits, store.ids, cursor, last, follow, self.rows_per_call,
-                min(store.room(), self.max_states), self.layout.word, self.shift, self.capacity,
-                k.by_place_ptr, k.by_place_t, k.no_input_t, k.in_ptr, k.in_place, k.in_weight,
-                k.inh_ptr, k.inh_place, k.inh_weight, k.priority, not self.monotone,
-                k.rise_ptr, k.rise_place, k.rise_amount, self.delta,
-                store.parent, store.via, self.degree, self.successors, self.record_graph, self.levels,
-                self.place_max, self.fired, self.needed, *self.buffers)
+            kernels, rows = self._kernels()
+            with jit.interpreted():
+                status = kernels.expand(
+                    store.keys, store.table, store.table_bits, store.ids, cursor, last, follow, rows,
+                    min(store.room(), self.max_states), self.layout.word, self.shift, self.capacity,
+                    k.by_place_ptr, k.by_place_t, k.no_input_t, k.in_ptr, k.in_place, k.in_weight,
+                    k.inh_ptr, k.inh_place, k.inh_weight, k.priority, not self.monotone,
+                    k.rise_ptr, k.rise_place, k.rise_amount, self.delta,
+                    store.parent, store.via, self.degree, self.successors, self.record_graph, self.levels,
+                    self.place_max, self.fired, self.needed, *self.buffers)
             store.count = int(cursor[kernel.COUNT])
             self._collect(first)
             if status == kernel.DONE:
@@ -528,6 +531,14 @@ class _Explorer:
             if status == kernel.OVERFLOW:
                 self._widen(self.needed)
                 self.needed[:] = False
+
+    def _kernels(self):
+        """The kernels for the next call and the states it may expand: the
+        interpreted ones only up to their threshold (then the compiled ones)."""
+        kernels = kernel.for_states(self.store.count, self.interpret_below)
+        if kernels is kernel:
+            return kernels, max(1, min(self.rows_per_call, self.interpret_below - int(self.cursor[kernel.NEXT])))
+        return kernels, self.rows_per_call
 
     def _fireable_pairs(self, marking_t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(state row, transition) of every fireable firing of a batch, in

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pnc.analysis import kernel
+from pnc.analysis import jit, kernel
 
 
 class StateStore:
@@ -35,7 +35,7 @@ class StateStore:
     def add_first(self, key: np.ndarray) -> None:
         self.keys[0] = key
         self.count = 1
-        kernel.rehash(self.keys, self.count, self.table, self.table_bits, self.ids)
+        _rehash(self.keys, self.count, self.table, self.table_bits, self.ids)
 
     def room(self) -> int:
         """How many states fit before something must grow."""
@@ -51,19 +51,25 @@ class StateStore:
             while needed > self.MAX_LOAD * (1 << bits):
                 bits += 1
             self._new_table(bits)
-            kernel.rehash(self.keys, self.count, self.table, self.table_bits, self.ids)
+            _rehash(self.keys, self.count, self.table, self.table_bits, self.ids)
 
     def repacked(self, keys: np.ndarray) -> None:
         """Take the keys in a new layout and rebuild the table for them."""
         self.keys, self.n_words = keys, keys.shape[1]
         self._new_table(self.table_bits)
-        kernel.rehash(self.keys, self.count, self.table, self.table_bits, self.ids)
+        _rehash(self.keys, self.count, self.table, self.table_bits, self.ids)
 
     def nbytes(self) -> int:
         return self.keys[: self.count].nbytes + self.table_bytes() + 8 * self.count
 
     def table_bytes(self) -> int:
         return self.table.nbytes + self.ids.nbytes
+
+
+def _rehash(keys, count, table, table_bits, ids) -> None:
+    kernels = kernel.for_states(count)
+    with jit.interpreted():
+        kernels.rehash(keys, count, table, table_bits, ids)
 
 
 def _grown(array: np.ndarray, size: int, fill) -> np.ndarray:

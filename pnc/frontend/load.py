@@ -14,9 +14,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from pnc.errors import Diagnostic, Span, error
-from pnc.frontend.gpensim import read_gpensim
 from pnc.frontend.parse import parse_text
-from pnc.frontend.pnml import read_pnml
 from pnc.frontend.sandbox import Roots
 from pnc.frontend.sources import file_sha256, source_name, text_sha256
 from pnc.frontend.syntax import ImportDecl, ParsedFile
@@ -129,12 +127,16 @@ def _read_text(path: Path, imported_at: Span | None) -> str:
 
 def _load_gpensim(path: Path, roots: Roots) -> LoadResult:
     """A GPenSIM DEF file, main simulation file, or a folder of them."""
+    from pnc.frontend.gpensim import read_gpensim  # here: its MATLAB interpreter costs a DSL user's start-up
+
     files, warnings, sources, name, score = read_gpensim(path, roots)
     model, more = build_model(files, default_name=name, sources=sources)
     return LoadResult(model, warnings + more, score if score is not None and score.total else None)
 
 
 def _load_pnml(path: Path) -> LoadResult:
+    from pnc.frontend.pnml import read_pnml  # here: only PNML users pay for the XML reader
+
     model = read_pnml(path)
     if not model.places and not model.transitions:
         raise error("the PNML net has no places and no transitions: expected at least one <place>",

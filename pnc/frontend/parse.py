@@ -16,15 +16,22 @@ from lark import Lark, Token, Tree, UnexpectedCharacters, UnexpectedInput, Unexp
 from lark.exceptions import VisitError
 
 from pnc.errors import Diagnostic, PncError, Span, register_source
-from pnc.resources import data_dir
+from pnc.resources import cache_dir, data_dir
 from pnc.frontend.syntax import ParsedFile, TreeBuilder
 
 
 @lru_cache(maxsize=1)
 def grammar() -> Lark:
+    """The LALR parser.  Building its tables costs more CPU than the rest of
+    `pnc check` together, so they are pickled into pnc's cache folder; Lark
+    keys the file by the grammar's and options' digest and rebuilds when they
+    change (or when the file is unreadable, as while another process writes it)."""
+    import lark
+
     text = (data_dir("grammar") / "pnc.lark").read_text(encoding="utf-8")
+    cache = cache_dir() / f"grammar-lark{lark.__version__}.pickle"
     return Lark(text, parser="lalr", lexer="contextual", propagate_positions=True,
-                maybe_placeholders=True)
+                maybe_placeholders=True, cache=str(cache))
 
 
 def parse_text(text: str, filename: str) -> ParsedFile:

@@ -15,7 +15,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from pnc.analysis.kernel import LOW32, _mix
+from pnc.analysis import jit, kernel
+from pnc.analysis.kernel import LOW32
+
+_mix = jit.compiled(kernel, kernel.KERNELS)._mix  # this module is imported only to run compiled
 
 # statuses of `search`
 DONE, ROOM, OVERFLOW = 0, 1, 2

@@ -1,0 +1,67 @@
+"""What a command costs before it does anything: CPU time and peak memory of
+`pnc check` and `pnc analyse` on a small net, against a bare `python -c pass`.
+
+    python bench/startup.py [--runs 5] [--net models/examples/mutex.pn] [--python PATH]
+
+Each command runs `--runs` times as a fresh process (the kernels' caches warm
+from the first run on, which is the "warm install" of the targets); the table
+gives the least CPU time (user + system, from the children's rusage: the load
+of the other processes on the machine inflates wall time, not this) and the
+peak resident memory, and the ratio to the bare interpreter.  Targets
+(issue 19): check <= 2x, analyse <= 3x, memory <= 100 MiB.  Also shown: the
+first-ever run's cost is not measured here; `pnc analyse` says when it
+compiles kernels for the first time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+TARGETS = {"check": 2.0, "analyse": 3.0}
+MEMORY_TARGET_MIB = 100
+
+
+def measure(argv: list[str], runs: int) -> tuple[float, float]:
+    """Least CPU seconds and largest peak memory (MiB) over `runs` fresh processes
+    (each child's own rusage, from wait4)."""
+    env = dict(os.environ, PYTHONPATH=str(REPO))
+    env.pop("PYTHONDONTWRITEBYTECODE", None)  # a warm install has its bytecode
+    best, peak = float("inf"), 0.0
+    for _ in range(runs):
+        child = subprocess.Popen(argv, cwd=REPO, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        _, status, usage = os.wait4(child.pid, 0)
+        child.returncode = os.waitstatus_to_exitcode(status)
+        if child.returncode not in (0, 1):
+            raise SystemExit(f"{' '.join(argv)} failed ({child.returncode}):\n{child.stderr.read().decode()}")
+        best = min(best, usage.ru_utime + usage.ru_stime)
+        peak = max(peak, usage.ru_maxrss / 1024)  # KiB on Linux
+    return best, peak
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=5)
+    parser.add_argument("--net", default="models/examples/mutex.pn")
+    parser.add_argument("--python", default=sys.executable)
+    args = parser.parse_args()
+    rows = [("python -c pass", [args.python, "-c", "pass"]),
+            ("pnc check", [args.python, "-m", "pnc", "check", args.net]),
+            ("pnc analyse", [args.python, "-m", "pnc", "analyse", args.net])]
+    measure(rows[2][1], 1)  # warm the kernels' cache (not counted)
+    print(f"{'command':<16} {'CPU s':>7} {'ratio':>6} {'target':>7} {'peak MiB':>9}")
+    bare = None
+    for label, argv in rows:
+        cpu, peak = measure(argv, args.runs)
+        bare = bare or cpu
+        target = TARGETS.get(label.split()[-1])
+        print(f"{label:<16} {cpu:7.3f} {cpu / bare:6.1f} {f'<= {target:.0f}x' if target else '':>7} {peak:9.1f}")
+    print(f"(net: {args.net}; least of {args.runs} runs; memory target <= {MEMORY_TARGET_MIB} MiB)")
+
+
+if __name__ == "__main__":
+    main()
