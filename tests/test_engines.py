@@ -183,3 +183,33 @@ def test_deep_chains_and_long_buffers_are_explored_completely():
                        [[1, 1, 0, 0], [0, 0, 1, 1]], [[1, 0, 1, 0], [0, 1, 0, 1]], m0=np.array([1, 2000, 0, 1]))
     found = explore(buffer, Budget(), "explicit")
     assert found.states == 2001 and found.bounds["pBuf"] == 2000 and found.reversible is True
+
+
+def _cycle(tokens: int) -> Net:
+    """Issue 21's net: two places, two transitions, `tokens` tokens going round."""
+    return Net.build("cycle", ["pIdle", "pBusy"], ["tStart", "tStop"], np.array([[1, 0], [0, 1]]),
+                     np.array([[0, 1], [1, 0]]), m0=np.array([tokens, 0]))
+
+
+def test_the_symbolic_engine_keeps_its_time_budget_within_one_transitions_turns():
+    """A place of a million tokens is a million turns of one transition's
+    fixpoint; the budget is checked in that loop too (it hung auto)."""
+    from pnc.analysis.engines import symbolic
+
+    found = symbolic.explore(_cycle(1_000_000), Budget(seconds=0.0))
+    assert (found.complete, found.stop_reason) == (False, "time")
+
+
+def test_auto_is_a_portfolio_whose_rounds_grow_until_one_engine_finishes(monkeypatch):
+    """Budgets by states and rounds, not by the clock: a symbolic round of no
+    time fails, and the explicit rounds grow 8-fold until one is complete."""
+    from pnc.analysis import engines
+
+    monkeypatch.setattr(engines, "AUTO_PROBE_STATES", 100)
+    monkeypatch.setattr(engines, "AUTO_FIRST_SYMBOLIC_SECONDS", 0.0)
+    rounds = []
+    real = engines._symbolic_round
+    monkeypatch.setattr(engines, "_symbolic_round", lambda *a: rounds.append(a[3]) or real(*a))
+    found = explore(_cycle(5_000), Budget(max_states=100_000))
+    assert (found.engine, found.complete, found.states) == ("explicit", True, 5_001)
+    assert rounds == [0.0, 0.0]  # after the 100- and the 800-state rounds; the 6,400-state one finished

@@ -9,8 +9,9 @@ Engines (docs/analysis.md says what each proves):
     explicit   the full reachability graph, a compiled BFS (exact, shortest witnesses)
     por        stubborn-set partial-order reduction (deadlocks; predicates made visible)
     symbolic   binary decision diagrams (oxidd): exact counts, bounds, deadlocks, liveness
-    auto       explicit on a probe (AUTO_PROBE_STATES), then symbolic where that does not fit, then
-               explicit with the whole budget, then por for the deadlock verdict
+    auto       a portfolio: rounds of explicit (from AUTO_PROBE_STATES states) and symbolic (from
+               AUTO_FIRST_SYMBOLIC_SECONDS), budgets growing AUTO_GROWTH-fold, the first complete
+               answer wins; then por for the deadlock verdict
 
 Each result names the engine and the reduction that answered.  Witnesses are
 always firing sequences of the full net.  Engines are imported when used, so
@@ -22,6 +23,7 @@ from __future__ import annotations
 import time
 from dataclasses import replace
 
+from pnc.analysis.progress import progress_for
 from pnc.analysis.engines.base import (
     ENGINES,
     BoundResult,
@@ -57,8 +59,12 @@ __all__ = [
 
 #: `auto`: the explicit engine's first try, in states (a few seconds at most)
 AUTO_PROBE_STATES = 250_000
-#: `auto`: the symbolic engine's time when the budget sets none
+#: `auto`: the symbolic engine's time in its last round when the budget sets none
 AUTO_SYMBOLIC_SECONDS = 60.0
+#: `auto`: the symbolic engine's first round, in seconds
+AUTO_FIRST_SYMBOLIC_SECONDS = 2.0
+#: `auto`: how much each round's budgets grow
+AUTO_GROWTH = 8
 
 
 def check_engine(engine: str) -> str:
@@ -104,35 +110,58 @@ def explore(net: Net, budget: Budget | None = None, engine: str = "auto", *, liv
         from pnc.analysis.engines import por
 
         return por.explore(net, budget, max_deadlocks=max_deadlocks, progress=_callback(progress))
-    return _auto(net, budget, started, progress, seed_bounds, bounded, options)
+    display = progress_for(progress, net.name, budget.max_states) if progress is True else progress
+    try:  # one display for every round of every engine (the symbolic engine draws none of its own)
+        return _auto(net, budget, started, display, seed_bounds, bounded, options)
+    finally:
+        if display is not progress:
+            getattr(display, "close", lambda: None)()
 
 
 def _auto(net: Net, budget: Budget, started: float, progress, seed_bounds, bounded, options) -> Exploration:
-    """explicit on a probe of AUTO_PROBE_STATES; then symbolic (for at most
-    AUTO_SYMBOLIC_SECONDS unless the budget says otherwise); then explicit
-    with the whole budget; then POR for the deadlock verdict."""
+    """A portfolio that never hangs on one engine: rounds of the explicit
+    engine on a state budget and the symbolic engine on a time budget, each
+    round's budgets AUTO_GROWTH times the last, the first complete answer
+    wins.  A round's restart costs at most the work of the rounds before, so
+    the total stays within a constant factor of the faster engine's alone
+    (the doubling argument of restarts).  Once the explicit engine has had
+    all of --max-states, the symbolic engine gets what is left (at most
+    AUTO_SYMBOLIC_SECONDS with no --time-limit), and then POR gives the
+    deadlock verdict."""
     from pnc.analysis.engines import explicit
 
-    probe = replace(budget, max_states=min(budget.max_states, AUTO_PROBE_STATES))
-    found = explicit.explore(net, probe, progress=progress, seed_bounds=seed_bounds, bounded=bounded, **options)
-    if found.complete or found.stop_reason in ("unbounded", "time"):
+    states, seconds, symbolic_lost = min(budget.max_states, AUTO_PROBE_STATES), AUTO_FIRST_SYMBOLIC_SECONDS, False
+    while True:
+        found = explicit.explore(net, replace(_left(budget, started), max_states=states), progress=progress,
+                                 seed_bounds=seed_bounds, bounded=bounded, **options)
+        if found.complete or found.stop_reason in ("unbounded", "time"):
+            return found
+        last_round = states >= budget.max_states
+        if not symbolic_lost:
+            answer = _symbolic_round(net, budget, started, None if last_round else seconds, progress,
+                                     seed_bounds, options)
+            if answer.complete:
+                return answer
+            symbolic_lost = answer.stop_reason != "time"  # memory or unbounded: no bigger round helps
+        if last_round:
+            break
+        states, seconds = min(budget.max_states, states * AUTO_GROWTH), seconds * AUTO_GROWTH
+    if not _por_applies(net):
         return found
+    return _then_por(net, found, budget, started, options["max_deadlocks"], progress)
+
+
+def _symbolic_round(net: Net, budget: Budget, started: float, seconds: float | None, progress, seed_bounds,
+                    options) -> Exploration:
+    """The symbolic engine for `seconds` (None: the last round, all that is left),
+    never past the caller's time budget."""
     from pnc.analysis.engines import symbolic
 
     left = _left(budget, started)
-    symbolic_budget = left if left.seconds is not None else replace(left, seconds=AUTO_SYMBOLIC_SECONDS)
-    answer = symbolic.explore(net, symbolic_budget, progress=_callback(progress), seed_bounds=seed_bounds,
-                              **options)
-    if answer.complete:
-        return answer
-    if budget.max_states > probe.max_states:
-        found = explicit.explore(net, _left(budget, started), progress=progress, seed_bounds=seed_bounds,
-                                 bounded=bounded, **options)
-        if found.complete or found.stop_reason == "unbounded" or not _por_applies(net):
-            return found
-    elif not _por_applies(net):
-        return found
-    return _then_por(net, found, budget, started, options["max_deadlocks"], progress)
+    cap = AUTO_SYMBOLIC_SECONDS if seconds is None else seconds
+    limit = cap if left.seconds is None else min(cap, left.seconds) if seconds is not None else left.seconds
+    return symbolic.explore(net, replace(left, seconds=limit), progress=_callback(progress),
+                            seed_bounds=seed_bounds, **options)
 
 
 def _callback(progress):

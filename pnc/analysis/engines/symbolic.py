@@ -373,6 +373,7 @@ class _Search:
                     reached = grown
                     if not tr.repeats:
                         break
+                    self._check_budget()  # a place of a million tokens is a million turns
                     if (reached & tr.overflow).satisfiable():
                         raise Overflow(self._overflowing(tr, reached))
                     grown = reached | enc.image(tr, reached)
