@@ -151,11 +151,14 @@ def skeleton(model: Model, priorities: str = "ignored") -> Net:
 def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_states=DEFAULT_MAX_STATES,
                   max_memory_mib=4096, max_deadlocks=10, progress=False, priorities="ignored",
                   engine="auto", seconds: float | None = None, properties=(),
-                  properties_only=False) -> ScopeResult:
+                  properties_only=False, on_answer=None) -> ScopeResult:
     """The verdicts of one closed scope, and its `properties`.  `properties_only`:
     nothing else, and the search stops as soon as every property is decided.
-    `progress`: True for a bar on a terminal, or a callable (pnc.analysis.progress)."""
+    `progress`: True for a bar on a terminal, or a callable (pnc.analysis.progress).
+    `on_answer(scope, PropertyResult)` hears each property's answer the moment
+    it is decided (pnc.analysis.properties.Announcer)."""
     report = progress_for(progress, f"{scope} {model.name}", max_states)
+    announce = None if on_answer is None else lambda result: on_answer(scope, result)
     try:
         report({"phase": "invariants"})
         net = skeleton(model, priorities)
@@ -164,7 +167,7 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_s
         budget = engines.Budget(max_states, max_memory_mib, seconds)
         if properties_only:
             return _properties_scope(scope, model, net, list(properties), (inv_bounds, p_inv.vectors),
-                                     environment, closure, budget, engine, report)
+                                     environment, closure, budget, engine, report, announce)
         t_inv = t_invariants(net, seconds=INVARIANT_SECONDS)
         seed = np.array([b if b is not None else 1 for b in inv_bounds], np.int64)
         bounded = np.array([b is not None for b in inv_bounds], bool)
@@ -185,7 +188,7 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_s
             facts["bound_reasons"] = {net.places[p]: why for p, why in enumerate(bound_reasons) if why}
         report({"phase": "properties"})
         facts["properties"] = check_after(net, list(properties), inv_bounds, p_inv.vectors, found, budget, engine,
-                                          report)
+                                          report, on_answer=announce)
         timed_limits = dict(budget=_timed_budget(budget, found), engine=_timed_engine(engine, found),
                             max_deadlocks=max_deadlocks,
                             progress=lambda event: report({**event, "phase": "timed runs (split net)"}))
@@ -218,11 +221,12 @@ def _timed_engine(engine: str, found) -> str:
 
 
 def _properties_scope(scope, model, net, properties, structure, environment, closure, budget, engine,
-                      report) -> ScopeResult:
+                      report, announce=None) -> ScopeResult:
     """--properties-only: one explicit exploration, stopped once every property
     is decided; what it leaves open goes to the chosen engine."""
     inv_bounds, invariants = structure
-    results, space = answer_properties(net, properties, inv_bounds, invariants, budget, engine, report)
+    results, space = answer_properties(net, properties, inv_bounds, invariants, budget, engine, report,
+                                       on_answer=announce)
     complete = space is not None and space.complete
     stop = None if space is None else space.stop_reason
     if not complete and all(r.value is not None for r in results):
@@ -471,18 +475,21 @@ def _partial_facts(net: Net, space: StateSpace | None, inv_bounds: list[int | No
 
 def analyse_model(model: Model, *, module: str | None = None, max_states: int = DEFAULT_MAX_STATES,
                   max_memory_mib: int = 4096, max_deadlocks: int = 10, progress: bool = False,
-                  priorities: str = "ignored", engine: str = "auto", properties_only: bool = False) -> Report:
+                  priorities: str = "ignored", engine: str = "auto", properties_only: bool = False,
+                  on_answer=None) -> Report:
     """Analyse every module (closed by its ports) and the composed model, or
     only `module`.  A model of one module (a PNML net) gives one result.
     Each scope checks the properties declared for it: a module its own, the
-    composed model all of them (`properties_only`: only those)."""
+    composed model all of them (`properties_only`: only those).
+    `on_answer(scope, PropertyResult)`: told each answer as soon as it is decided."""
     if max_states < 1:
         raise error(f"expected a positive number for --max-states, found {max_states}")
     if priorities not in ("ignored", "filter"):
         raise error(f"expected 'ignored' or 'filter' for priorities, found {priorities!r}")
     engines.check_engine(engine)
     options = dict(max_states=max_states, max_memory_mib=max_memory_mib, max_deadlocks=max_deadlocks,
-                   progress=progress, priorities=priorities, engine=engine, properties_only=properties_only)
+                   progress=progress, priorities=priorities, engine=engine, properties_only=properties_only,
+                   on_answer=on_answer)
     names = [m.name for m in model.modules]
     if module is not None:
         if module not in names:

@@ -68,6 +68,31 @@ class PropertyResult:
         return data
 
 
+class Announcer:
+    """Tells `listener(PropertyResult)` each property's answer once, the moment
+    it is decided (a search that is killed later keeps what it announced).
+    An answer found during a search comes without its witness (the final
+    report has it); unknowns are not announced."""
+
+    def __init__(self, listener=None):
+        self.listener, self.told = listener, set()
+
+    def __call__(self, result: PropertyResult) -> None:
+        if self.listener is None or result.value is None or result.id in self.told:
+            return
+        self.told.add(result.id)
+        self.listener(result)
+
+    def all(self, results) -> list:
+        for result in results:
+            self(result)
+        return results
+
+
+def _announcer(on_answer) -> Announcer:
+    return on_answer if isinstance(on_answer, Announcer) else Announcer(on_answer)
+
+
 # --------------------------------------------------------------------------
 # 1. structural: interval bounds of linear atoms
 
@@ -99,13 +124,15 @@ def _three_valued(node, bounds):
 
 
 def structural(prop: Property, compiled, net: Net, bounds: list[int | None],
-               invariants=()) -> PropertyResult | None:
+               invariants=(), equation=None) -> PropertyResult | None:
     """The answer from the per-place bounds and the P-invariants alone, or
-    None (`compiled`: the property's CompiledFormula or CompiledValue)."""
+    with `equation` (a pnc.analysis.stateequation.StateEquation of `net`)
+    the state equation too, or None (`compiled`: the property's
+    CompiledFormula or CompiledValue)."""
     if prop.kind == "bound":
-        top = upper_bound(compiled, bounds)
+        top, method = _top(compiled, bounds, equation)
         if top is not None and top == int(net.m0[list(compiled.places)].sum()):
-            return _answer(prop, top, "structural", witness=())
+            return _answer(prop, top, method, witness=())
         return None
     node = compiled.nnf()
     value = _three_valued(node, bounds)
@@ -115,10 +142,27 @@ def structural(prop: Property, compiled, net: Net, bounds: list[int | None],
         return _answer(prop, False, "structural")
     unwanted = negate(node) if prop.kind == "AG" else node  # AG φ holds iff no marking satisfies not φ
     conjuncts = _dnf(unwanted)
+    if conjuncts is None:
+        return None
     m0 = [int(v) for v in net.m0]
-    if conjuncts is not None and all(_refuted(c, bounds, invariants, m0) for c in conjuncts):
+    open_ = [c for c in conjuncts if not _refuted(c, bounds, invariants, m0)]
+    if not open_:
         return _answer(prop, prop.kind == "AG", "structural")
+    if equation is not None and all(equation.infeasible(c) for c in open_):
+        return _answer(prop, prop.kind == "AG", equation.METHOD)
     return None
+
+
+def _top(compiled, bounds, equation) -> tuple[int | None, str]:
+    """The least upper bound of a CompiledValue known without a search, and
+    the method that gave it ("structural" when the per-place bounds do as well)."""
+    top = upper_bound(compiled, bounds)
+    if equation is None:
+        return top, "structural"
+    solved = equation.maximum(compiled.places)
+    if solved is not None and (top is None or solved < top):
+        return solved, equation.METHOD
+    return top, "structural"
 
 
 MAX_CONJUNCTS = 64
@@ -189,19 +233,31 @@ class PropertyObserver:
     (`pnc analyse` explores everything anyway, for its other verdicts)."""
 
     def __init__(self, net: Net, properties: list[Property], bounds: list[int | None],
-                 stop_when_decided: bool = True, invariants=()):
+                 stop_when_decided: bool = True, invariants=(), state_equation: bool = False,
+                 on_answer=None):
         self.net, self.properties, self.stop_when_decided = net, properties, stop_when_decided
+        self.announce = _announcer(on_answer)
         self.decided: dict[str, PropertyResult] = {}
         self.found: dict[str, int] = {}          # property -> state id (EF true / AG false)
         self.best: dict[str, tuple[int, int]] = {}  # bound -> (value, state id)
+        self.top_method: dict[str, str] = {}     # bound -> the method of its upper bound
         self.open = []
+        equation = None
+        if state_equation and properties:
+            from pnc.analysis import stateequation
+
+            equation = stateequation.of(net) if stateequation.refusal(net) is None else None
         for prop in properties:
             compiled = compile_value(prop.places, net) if prop.kind == "bound" else compile_formula(prop.formula, net)
-            answer = structural(prop, compiled, net, bounds, invariants)
+            answer = structural(prop, compiled, net, bounds, invariants, equation)
             if answer is not None:
                 self.decided[prop.name] = answer
-            else:
-                self.open.append((prop, compiled, upper_bound(compiled, bounds) if prop.kind == "bound" else None))
+                self.announce(answer)
+                continue
+            top = None
+            if prop.kind == "bound":
+                top, self.top_method[prop.name] = _top(compiled, bounds, equation)
+            self.open.append((prop, compiled, top))
 
     def __call__(self, first: int, marking_t: np.ndarray, fireable) -> bool:
         still_open = []
@@ -214,12 +270,16 @@ class PropertyObserver:
                     self.best[prop.name] = (int(values[row]), first + row)
                 if top is not None and self.best[prop.name][0] >= top:
                     self.found[prop.name] = self.best[prop.name][1]
+                    by_equation = self.top_method.get(prop.name) == "state equation"
+                    self.announce(_answer(prop, self.best[prop.name][0],
+                                          "explicit, state equation" if by_equation else "explicit"))
                     continue
             else:
                 holds = compiled.holds(marking_t, batch=batch)
                 hits = holds if prop.kind == "EF" else ~holds
                 if hits.any():
                     self.found[prop.name] = first + int(hits.argmax())
+                    self.announce(_answer(prop, prop.kind == "EF", "explicit"))
                     continue
             still_open.append((prop, compiled, top))
         self.open = still_open
@@ -247,7 +307,10 @@ class PropertyObserver:
     def _bound_result(self, prop: Property, space, trace) -> PropertyResult:
         if prop.name in self.found or space.complete:
             value, state = self.best[prop.name]
-            return _answer(prop, value, "explicit", witness=trace or self._trace(space, state))
+            method = "explicit"
+            if not space.complete and self.top_method.get(prop.name) == "state equation":
+                method = "explicit, state equation"  # the search met the bound the equation proves
+            return _answer(prop, value, method, witness=trace or self._trace(space, state))
         if space.stop_reason == "unbounded" and space.covering is not None:
             ancestor, state = space.covering
             pumped = space.marking(state) > space.marking(ancestor)
@@ -329,28 +392,32 @@ def observe_space(observer: PropertyObserver, net: Net, space) -> None:
 
 
 def check_after(net: Net, properties: list[Property], bounds, invariants, found, budget, engine: str = "auto",
-                progress=None) -> list[PropertyResult]:
+                progress=None, on_answer=None) -> list[PropertyResult]:
     """Every property of a scope that `found` (an engines.Exploration of
     `net`) explored: structural answers first, then the explicit states it
     stored, then, for what is still open, the engine that answered when it
     was not the explicit one (the symbolic engine decides EF/AG and bounds
     where the explicit graph does not fit)."""
-    observer = PropertyObserver(net, properties, bounds, stop_when_decided=False, invariants=invariants)
+    complete = found is not None and found.complete
+    announce = _announcer(on_answer)
+    observer = PropertyObserver(net, properties, bounds, stop_when_decided=False, invariants=invariants,
+                                state_equation=not complete, on_answer=announce)
     space = getattr(found, "space", None)
     if observer.open and space is not None:
         observe_space(observer, net, space)
     why = f"the {found.engine} engine stopped ({found.stop_reason})" if found is not None else "not explored"
-    results = observer.results(space, why)
+    results = announce.all(observer.results(space, why))
     if found is None or found.engine not in ("symbolic", "por"):
         return results  # the explicit engine stored what it saw; `auto` already tried the others
     if found.engine == "symbolic":
-        return symbolic_answers(net, properties, results, budget, progress)
-    return [engine_answer(prop, net, budget, found.engine, progress) if result.value is None else result
-            for prop, result in zip(properties, results)]
+        return announce.all(symbolic_answers(net, properties, results, budget, progress))
+    return [announce(answer) or answer for answer in
+            (engine_answer(prop, net, budget, found.engine, progress) if result.value is None else result
+             for prop, result in zip(properties, results))]
 
 
 def answer_properties(net: Net, properties: list[Property], bounds, invariants, budget, engine: str = "auto",
-                      progress=None) -> tuple[list[PropertyResult], object]:
+                      progress=None, on_answer=None) -> tuple[list[PropertyResult], object]:
     """--properties-only: every property, each engine only for what the ones
     before it left open, in the order of `--engine auto` (engines/__init__):
     structural; the explicit search on a probe of AUTO_PROBE_STATES, stopped
@@ -361,35 +428,47 @@ def answer_properties(net: Net, properties: list[Property], bounds, invariants, 
     answers and the last explicit StateSpace (None if none ran)."""
     from dataclasses import replace
 
-    from pnc.analysis import engines
+    from pnc.analysis import engines, kernel
     from pnc.analysis.reachability import explore
 
     seed = np.array([b if b is not None else 1 for b in bounds], np.int64)
 
-    def explicit(limit: int, asked: list[Property]):
-        observer = PropertyObserver(net, asked, bounds, invariants=invariants)
+    announce = _announcer(on_answer)
+
+    def explicit(limit: int, asked: list[Property], state_equation: bool = engine == "auto"):
+        observer = PropertyObserver(net, asked, bounds, invariants=invariants, state_equation=state_equation,
+                                    on_answer=announce)
         space = explore(net, bounds=seed, record_graph=False, observer=observer if observer.open else lambda *_: True,
                         max_states=limit, max_memory_mib=budget.max_memory_mib, progress=progress)
-        return observer.results(space), space
+        return announce.all(observer.results(space)), space
+
+    def merged(results, asked, limit):
+        again, space = explicit(limit, asked)
+        answered = {r.id: r for r in again}
+        return [answered.get(r.id, r) for r in results], space
 
     probe = budget.max_states if engine == "explicit" else min(budget.max_states, engines.AUTO_PROBE_STATES)
     space = None
     if engine in ("auto", "explicit"):
-        results, space = explicit(probe, properties)
+        # a glance first (the interpreted kernels' share, no solver loaded), then the state equation
+        # for what is still open, before the probe proper
+        glance = min(probe, kernel.interpreted_states(len(net.places), len(net.transitions)))
+        results, space = explicit(glance, properties, state_equation=False)
+        if _is_open(results) and (probe > glance or not space.complete):
+            results, space = merged(results, [p for p, r in zip(properties, results) if r.value is None], probe)
     else:
         results = PropertyObserver(net, properties, bounds, invariants=invariants).results(None, "not explored")
     if engine in ("auto", "symbolic") and _is_open(results):
         symbolic = budget if engine == "symbolic" or budget.seconds else \
             replace(budget, seconds=engines.AUTO_SYMBOLIC_SECONDS)
-        results = symbolic_answers(net, properties, results, symbolic, progress)
+        results = announce.all(symbolic_answers(net, properties, results, symbolic, progress))
     if engine == "auto" and _is_open(results) and budget.max_states > probe:
-        asked = [p for p, r in zip(properties, results) if r.value is None]
-        again, space = explicit(budget.max_states, asked)
-        answered = {r.id: r for r in again}
-        results = [answered.get(r.id, r) for r in results]
+        results, space = merged(results, [p for p, r in zip(properties, results) if r.value is None],
+                                budget.max_states)
     if engine in ("auto", "por") and _is_open(results):
-        results = [engine_answer(p, net, budget, "por", progress) if r.value is None and p.kind != "bound" else r
-                   for p, r in zip(properties, results)]
+        results = [announce(r) or r for r in
+                   (engine_answer(p, net, budget, "por", progress) if r.value is None and p.kind != "bound" else r
+                    for p, r in zip(properties, results))]
     return results, space
 
 

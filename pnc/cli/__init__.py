@@ -83,6 +83,9 @@ def build_parser() -> argparse.ArgumentParser:
                               "(docs/analysis.md)")
     analyse.add_argument("--no-progress", action="store_true", help="never draw a progress bar")
     _sandbox_option(analyse)
+    analyse.add_argument("--stream", metavar="FILE",
+                         help="write each property's answer to FILE as one JSON line the moment it is decided "
+                              "('-': stderr), so a run stopped by a time limit keeps what it answered")
     analyse.set_defaults(handler=_command("analyse"))
 
     simulate = sub.add_parser("simulate", help="run the model (timed semantics) and print the trace")

@@ -58,11 +58,13 @@ def analyse(args) -> int:
     print_warnings(loaded.warnings)
     model = attach_properties(loaded.model, args.path, getattr(args, "properties", None) or [])
     wanted = parse_requirements(args.require or "", model)
-    report = analyse_model(model, module=args.module, max_states=args.max_states,
-                           max_memory_mib=args.max_memory, max_deadlocks=args.max_deadlocks,
-                           progress=not args.no_progress, priorities=getattr(args, "priorities", None) or "ignored",
-                           properties_only=getattr(args, "properties_only", False),
-                           engine=getattr(args, "engine", None) or "auto")
+    with AnswerStream(getattr(args, "stream", None), terminal=not args.no_progress) as stream:
+        report = analyse_model(model, module=args.module, max_states=args.max_states,
+                               max_memory_mib=args.max_memory, max_deadlocks=args.max_deadlocks,
+                               progress=not args.no_progress,
+                               priorities=getattr(args, "priorities", None) or "ignored",
+                               properties_only=getattr(args, "properties_only", False),
+                               engine=getattr(args, "engine", None) or "auto", on_answer=stream)
     if args.format == "html":
         from pnc.reports.html import analysis_html
 
@@ -77,6 +79,42 @@ def analyse(args) -> int:
     for problem in problems:
         print(f"pnc analyse: requirement not met: {problem}", file=sys.stderr)
     return EXIT_FAILED if problems else EXIT_OK
+
+
+class AnswerStream:
+    """Where `pnc analyse` tells each property's answer as it is decided: one
+    JSON line per answer to --stream's file (flushed at once), and on a
+    terminal one line above the progress bar."""
+
+    def __init__(self, path: str | None, terminal: bool):
+        self.path, self.file = path, None
+        self.terminal = terminal and sys.stderr.isatty()
+
+    def __enter__(self):
+        if self.path == "-":
+            self.file = sys.stderr
+        elif self.path:
+            try:
+                self.file = open(self.path, "w", encoding="utf-8")
+            except OSError as problem:
+                raise error(f"cannot write the answer stream '{self.path}': {problem.strerror}") from None
+        return self
+
+    def __exit__(self, *_) -> None:
+        if self.file is not None and self.file is not sys.stderr:
+            self.file.close()
+
+    def __call__(self, scope: str, result) -> None:
+        import json
+
+        if self.file is not None:
+            self.file.write(json.dumps({"scope": scope, **result.to_json()}) + "\n")
+            self.file.flush()
+        if self.terminal and self.file is not sys.stderr:
+            from tqdm import tqdm
+
+            value = {True: "true", False: "false"}.get(result.value, result.value)
+            tqdm.write(f"pnc: {result.id}: {value} ({result.method})", file=sys.stderr)
 
 
 # --------------------------------------------------------------------------

@@ -23,7 +23,10 @@ LEGEND = ("Untimed runs: every order in which the transitions can fire, each fir
 #: how an answer was found, in words
 METHODS = {"structural": "proven from the structure (place bounds, P-invariants)",
            "explicit": "by exploring the reachable markings",
-           "symbolic": "by a symbolic exploration (decision diagrams)"}
+           "symbolic": "by a symbolic exploration (decision diagrams)",
+           "state equation": "proven by the state equation (an integer programme over the firing counts)",
+           "explicit, state equation": "by exploring the reachable markings up to the bound the state equation "
+                                       "proves"}
 
 
 def timed_too(r: ScopeResult, verdict: str) -> bool:

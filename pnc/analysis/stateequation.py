@@ -1,0 +1,162 @@
+"""The state equation as a linear programme: "not reachable" and place bounds
+without a search.
+
+Every marking M reached from m0 by a firing sequence with Parikh vector x
+(how often each transition fired) satisfies
+
+    M = m0 + C^T x,    x >= 0 integer,    M >= 0,
+
+C the (T, P) incidence matrix.  So if no integer x >= 0 makes m0 + C^T x a
+marking that satisfies a conjunction of linear atoms (pnc.analysis.formulas:
+sum(c * M[p]) <= b), no reachable marking satisfies it: EF φ is false (AG ¬φ
+true) when that holds for every conjunct of φ's disjunctive normal form.
+And max sum(M[P]) over the equation's solutions bounds the places P.
+
+The equation is an over-approximation (a solution need not be reachable: a
+transition may have to fire before it is enabled), so it proves only "no"
+and upper bounds, never "yes".  Soundness for each kind of arc:
+- normal arcs: C is post - pre, the equation above;
+- inhibitor arcs only forbid firings: every run of the net is a run of the
+  net without them, so the equation of the net without them still holds;
+- priorities likewise only forbid firings.
+Any other kind (reset arcs: a firing empties a place by an amount C cannot
+say) would make the equation wrong: `refusal` names it, and the method is
+not used.  Each problem goes to HiGHS (scipy.optimize): the LP relaxation
+first (an infeasible relaxation is a proof; it is also the cheap case), then
+the integer programme where the relaxation is feasible.  A bound is the
+integer programme's dual bound (a proven upper bound even when the solver
+stops at a gap), rounded down.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pnc.model.net import Net
+
+#: the arc kinds whose firing rule the state equation over-approximates soundly
+HANDLES = frozenset({"normal", "inhibitor"})
+#: seconds HiGHS may spend on one problem (a problem it does not finish proves nothing)
+SECONDS_PER_PROBLEM = 2.0
+#: rounding slack of the floating-point solver on integer data
+EPS = 1e-6
+METHOD = "state equation"
+
+
+def arc_kinds(net: Net) -> set[str]:
+    """The kinds of arcs `net` has ("normal", "inhibitor", and any kind a
+    newer net form declares in `arc_kinds`)."""
+    kinds = set(getattr(net, "arc_kinds", ()) or ())
+    if (net.pre != 0).any() or (net.post != 0).any():
+        kinds.add("normal")
+    if (net.inhibit != 0).any():
+        kinds.add("inhibitor")
+    return kinds
+
+
+def refusal(net: Net) -> str | None:
+    """Why the state equation is not sound for `net` (None: it is)."""
+    other = sorted(arc_kinds(net) - HANDLES)
+    if other:
+        return f"the state equation does not handle {', '.join(other)} arcs"
+    return None
+
+
+class StateEquation:
+    """The equation of one net, with the problems it answered remembered."""
+
+    METHOD = METHOD
+
+    def __init__(self, net: Net):
+        self.net = net
+        self.refused = refusal(net)
+        self.c_t = np.asarray(net.incidence, np.float64).T  # (P, T): M = m0 + c_t @ x
+        self.m0 = np.asarray(net.m0, np.float64)
+        self._answers: dict = {}
+
+    def infeasible(self, conjunct) -> bool:
+        """True when no solution of the equation satisfies every atom of
+        `conjunct` (pnc.analysis.formulas.Atom: sum(c * M[p]) <= bound)."""
+        if self.refused is not None:
+            return False
+        key = tuple(sorted((a.places, a.coefficients, a.bound) for a in conjunct))
+        if key not in self._answers:
+            self._answers[key] = self._infeasible(conjunct)
+        return self._answers[key]
+
+    def _infeasible(self, conjunct) -> bool:
+        rows, limits = self._rows(conjunct)
+        if _solve(rows, limits, None, integral=False) == "infeasible":
+            return True
+        return _solve(rows, limits, None, integral=True) == "infeasible"
+
+    def maximum(self, places: tuple[int, ...]) -> int | None:
+        """An upper bound of sum(M[p] for p in places) over the reachable
+        markings (None: the equation allows any value, or no answer in time)."""
+        if self.refused is not None:
+            return None
+        key = ("max", tuple(sorted(places)))
+        if key not in self._answers:
+            self._answers[key] = self._maximum(places)
+        return self._answers[key]
+
+    def _maximum(self, places) -> int | None:
+        weights = np.zeros(len(self.m0))
+        weights[list(places)] = 1.0
+        rows, limits = self._rows(())
+        objective = -(weights @ self.c_t)  # maximise weights . (m0 + c_t x)
+        found = _solve(rows, limits, objective, integral=True)
+        if not isinstance(found, float):
+            return None
+        return math.floor(weights @ self.m0 - found + EPS)
+
+    def _rows(self, conjunct) -> tuple[np.ndarray, np.ndarray]:
+        """A_ub x <= b_ub over x: M >= 0 (-c_t x <= m0), and each atom
+        a . (m0 + c_t x) <= bound."""
+        rows, limits = [-self.c_t], [self.m0]
+        for atom in conjunct:
+            a = np.zeros(len(self.m0))
+            for p, c in zip(atom.places, atom.coefficients):
+                a[p] += c
+            rows.append((a @ self.c_t)[None, :])
+            limits.append(np.array([atom.bound - a @ self.m0]))
+        return np.vstack(rows), np.concatenate(limits)
+
+
+def _solve(rows: np.ndarray, limits: np.ndarray, objective, integral: bool):
+    """"infeasible", the minimum (a proven lower bound of the objective: the
+    dual bound of an integer programme), or None (unbounded, or stopped)."""
+    from scipy.optimize import LinearConstraint, linprog, milp
+
+    n = rows.shape[1]
+    cost = np.zeros(n) if objective is None else objective
+    if not integral:
+        found = linprog(cost, A_ub=rows, b_ub=limits, bounds=(0, None), method="highs",
+                        options={"time_limit": SECONDS_PER_PROBLEM})
+        return "infeasible" if found.status == 2 else (float(found.fun) if found.status == 0 else None)
+    found = milp(cost, constraints=LinearConstraint(rows, -np.inf, limits), integrality=np.ones(n),
+                 bounds=(0, np.inf), options={"time_limit": SECONDS_PER_PROBLEM})
+    if found.status == 2:
+        return "infeasible"
+    if objective is None or found.status not in (0, 1):
+        return None
+    dual = getattr(found, "mip_dual_bound", None)
+    if dual is None or not np.isfinite(dual):
+        return float(found.fun) if found.status == 0 and getattr(found, "mip_gap", 1.0) == 0 else None
+    return float(dual)
+
+
+_EQUATIONS: dict[int, StateEquation] = {}
+
+
+def of(net: Net) -> StateEquation:
+    """The one StateEquation of `net` (the several observers of one analysis
+    share its answers)."""
+    equation = _EQUATIONS.get(id(net))
+    if equation is None or equation.net is not net:
+        if len(_EQUATIONS) > 16:
+            _EQUATIONS.clear()
+        equation = _EQUATIONS[id(net)] = StateEquation(net)
+    return equation

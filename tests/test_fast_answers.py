@@ -1,0 +1,121 @@
+"""Answers without a search, and answers as they are found (issue 19): the
+state equation against the explicit engine on random nets, its refusal of
+arc kinds it does not handle, and the answer stream."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from test_reachability import nets
+
+from pnc.analysis import stateequation
+from pnc.analysis.formulas import Atom
+from pnc.analysis.reachability import explore
+from pnc.model.net import Net
+
+REPO = Path(__file__).resolve().parents[1]
+MCC = REPO / "tests" / "data" / "mcc"
+
+
+@st.composite
+def conjuncts(draw, n_places: int):
+    """1-3 atoms sum(c * M[p]) <= b over the net's places."""
+    atoms = []
+    for _ in range(draw(st.integers(1, 3))):
+        places = draw(st.lists(st.integers(0, n_places - 1), min_size=1, max_size=3, unique=True))
+        coefficients = draw(st.lists(st.integers(-2, 2).filter(bool), min_size=len(places), max_size=len(places)))
+        atoms.append(Atom(tuple(places), tuple(coefficients), draw(st.integers(-4, 4))))
+    return atoms
+
+
+def _holds(atom: Atom, marking: np.ndarray) -> bool:
+    return sum(c * int(marking[p]) for p, c in zip(atom.places, atom.coefficients)) <= atom.bound
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.data())
+def test_the_state_equation_never_refutes_a_reachable_marking(data):
+    """Where it says "infeasible", no reachable marking satisfies the atoms;
+    its bound of a place set is at least the largest reachable sum (inhibitor
+    arcs and priorities included: they only forbid firings)."""
+    net = data.draw(nets())
+    space = explore(net, max_states=3_000)
+    if not space.complete:
+        return
+    markings = [space.marking(s) for s in range(space.n_states)]
+    equation = stateequation.StateEquation(net)
+    conjunct = data.draw(conjuncts(len(net.places)))
+    if equation.infeasible(conjunct):
+        assert not any(all(_holds(a, m) for a in conjunct) for m in markings)
+    places = tuple(data.draw(st.lists(st.integers(0, len(net.places) - 1), min_size=1, unique=True)))
+    top = equation.maximum(places)
+    assert top is None or top >= max(int(m[list(places)].sum()) for m in markings)
+
+
+def test_the_state_equation_proves_what_a_search_could_not_finish():
+    """A token that can never come back: `pGone` stays empty forever, in a net
+    whose other part has more states than the search may store."""
+    pre = np.array([[1, 0, 0], [0, 0, 0]])    # tLeak: pSource -> pSink; tGrow: -> pSink (unbounded)
+    post = np.array([[0, 1, 0], [0, 1, 0]])
+    net = Net.build("leak", ["pSource", "pSink", "pGone"], ["tLeak", "tGrow"], pre, post, m0=np.array([1, 0, 0]))
+    equation = stateequation.StateEquation(net)
+    assert equation.infeasible([Atom((2,), (-1,), -1)])      # pGone >= 1: never
+    assert not equation.infeasible([Atom((1,), (-1,), -5)])  # pSink >= 5: the equation allows it (and so does the net)
+    assert equation.maximum((0,)) == 1 and equation.maximum((1,)) is None  # pSink is unbounded
+
+
+def test_the_state_equation_refuses_arc_kinds_it_does_not_handle_by_name():
+    net = Net.build("n", ["p"], ["t"], np.array([[1]]), np.array([[0]]), m0=np.array([1]))
+    assert stateequation.refusal(net) is None
+    object.__setattr__(net, "arc_kinds", ("normal", "reset"))
+    assert stateequation.refusal(net) == "the state equation does not handle reset arcs"
+    equation = stateequation.StateEquation(net)
+    assert not equation.infeasible([Atom((0,), (-1,), -5)]) and equation.maximum((0,)) is None
+
+
+def _published(name: str, short: str) -> dict:
+    answers = {}
+    for line in (MCC / "oracles" / f"{name}-{short}.out").read_text().splitlines():
+        if line.startswith("FORMULA "):
+            _, ident, value, *_ = line.split()
+            answers[ident] = value == "TRUE" if value in ("TRUE", "FALSE") else int(value)
+    return answers
+
+
+def test_answers_are_announced_once_each_as_they_are_decided_and_agree_with_the_report():
+    from pnc.analysis.analyse import analyse_model
+    from pnc.frontend.mcc import attach_properties
+    from pnc.frontend.pnml import read_pnml
+
+    name = "Philosophers-PT-000010"
+    path = MCC / f"{name}.pnml"
+    files = [str(MCC / "properties" / name / f"{e}.xml") for e in ("ReachabilityCardinality", "UpperBounds")]
+    heard = []
+    report = analyse_model(attach_properties(read_pnml(path), path, files), properties_only=True,
+                           on_answer=lambda scope, result: heard.append((scope, result)))
+    final = {r.id: r for r in report.results[0].properties}
+    assert len(heard) == len({r.id for _, r in heard}) == len(final)  # each once, all of them decided
+    published = {**_published(name, "RC"), **_published(name, "UB")}
+    for scope, result in heard:
+        assert scope == "model" and result.value == final[result.id].value == published[result.id]
+    assert {"structural", "state equation"} <= {r.method for _, r in heard}
+
+
+def test_the_answer_stream_is_written_line_by_line(tmp_path):
+    name = "Philosophers-PT-000010"
+    stream = tmp_path / "answers.jsonl"
+    done = subprocess.run([sys.executable, "-m", "pnc", "analyse", str(MCC / f"{name}.pnml"), "--properties",
+                           str(MCC / "properties" / name / "UpperBounds.xml"), "--properties-only",
+                           "--no-progress", "--stream", str(stream)], cwd=REPO, capture_output=True, text=True,
+                          check=False)
+    assert done.returncode == 0, done.stderr
+    lines = [json.loads(line) for line in stream.read_text().splitlines()]
+    published = _published(name, "UB")
+    assert sorted(line["id"] for line in lines) == sorted(published)
+    assert all(line["value"] == published[line["id"]] and line["scope"] == "model" for line in lines)
