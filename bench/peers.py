@@ -19,7 +19,10 @@ and, for the rows whose net is not there, from `--mcc DIR`, a folder of the
 MCC's `INPUTS/<name>.tgz` unpacked (`<name>/model.pnml` and the formula files;
 `fetch` github:yanntm/pnmcc-models-2021); rows with no net are listed as such.
 Also printed: the answers pnc gave for each formula file and how many
-methods answered (structural, state equation, explicit, symbolic, ...).
+methods answered (structural, state equation, explicit, symbolic, ...),
+and with `--against TREE` the same pnc run from another source tree (e.g.
+an export of the main branch before a change).  Each tree runs once on a
+net of 59,049 states before the table, so the kernels' caches are warm.
 """
 
 from __future__ import annotations
@@ -55,13 +58,14 @@ def locate(name: str, mcc: Path | None) -> tuple[Path, Path] | None:
     return None
 
 
-def measure(argv: list[str], timeout: float) -> dict:
+def measure(argv: list[str], timeout: float, tree: Path = REPO) -> dict:
     """CPU seconds (None when killed at `timeout` wall seconds), peak MiB,
     exit status and stdout of one process, from its own rusage (wait4; never
     Popen.wait, which would reap the child and lose it)."""
     with tempfile.TemporaryFile() as out:
-        child = subprocess.Popen(argv, cwd=REPO, stdout=out, stderr=subprocess.DEVNULL,
-                                 env=dict(os.environ, PYTHONPATH=str(REPO)))
+        env = dict(os.environ, PYTHONPATH=str(tree))
+        env.pop("PYTHONDONTWRITEBYTECODE", None)  # an installed pnc has its bytecode
+        child = subprocess.Popen(argv, cwd=tree, stdout=out, stderr=subprocess.DEVNULL, env=env)
         timer = threading.Timer(timeout, lambda: os.kill(child.pid, signal.SIGKILL))
         timer.start()
         _, status, usage = os.wait4(child.pid, 0)
@@ -74,11 +78,11 @@ def measure(argv: list[str], timeout: float) -> dict:
             "status": child.returncode, "stdout": text}
 
 
-def run_pnc(pnml: Path, folder: Path, work: str, timeout: float) -> dict:
+def run_pnc(pnml: Path, folder: Path, work: str, timeout: float, tree: Path = REPO) -> dict:
     argv = [sys.executable, "-m", "pnc", "analyse", str(pnml), "--no-progress"]
     if work != "SS":
         argv += ["--properties", str(folder / f"{FILES[work]}.xml"), "--properties-only", "--format", "json"]
-    got = measure(argv, timeout)
+    got = measure(argv, timeout, tree)
     if work != "SS" and got["cpu"] is not None and got["status"] in (0, 1):
         properties = json.loads(got["stdout"])["results"][0]["properties"]
         got["answered"] = sum(p["value"] is not None for p in properties)
@@ -115,9 +119,15 @@ def main(argv=None) -> int:
     parser.add_argument("--mcc", type=Path, help="unpacked MCC INPUTS for the nets not in tests/data/mcc")
     parser.add_argument("--timeout", type=float, default=120.0, help="wall seconds per process")
     parser.add_argument("--rows", default="", help="only these nets (comma-separated)")
+    parser.add_argument("--against", type=Path, metavar="TREE",
+                        help="also run pnc from another source tree (e.g. the main branch): a 'before' column")
     args = parser.parse_args(argv)
     rows = [r for r in ROWS if not args.rows or r[0] in args.rows.split(",")]
-    print(f"{'work':<32} {'verifypn s':>10} {'pnc s':>8} {'pnc/vpn':>8} {'pnc MiB':>8} {'answered':>9}  by")
+    for tree in [REPO] + ([args.against.resolve()] if args.against else []):  # compile/load the kernels once
+        measure([sys.executable, "-m", "pnc", "analyse", str(MCC / "Philosophers-PT-000010.pnml"), "--no-progress"],
+                args.timeout * 4, tree)
+    print(f"{'work':<32} {'verifypn s':>10} {'pnc s':>8} {'pnc/vpn':>8} {'pnc MiB':>8} {'answered':>9} "
+          + (f"{'before s':>9} {'MiB':>5} " if args.against else "") + " by")
     for name, work in rows:
         where = locate(name, args.mcc)
         label = f"{work} {name}"
@@ -132,8 +142,12 @@ def main(argv=None) -> int:
             ratio = f"{mine['cpu'] / theirs['cpu']:.1f}x"
         answered = f"{mine['answered']}/{mine['asked']}" if "asked" in mine else ""
         by = ", ".join(f"{m} {n}" for m, n in sorted(mine.get("methods", {}).items()))
+        before = ""
+        if args.against:
+            old = run_pnc(pnml, folder, work, args.timeout, args.against.resolve())
+            before = f"{_seconds(old):>9} {old['mib']:>5.0f} "
         print(f"{label:<32} {_seconds(theirs):>10} {_seconds(mine):>8} {ratio:>8} {mine['mib']:>8.0f} "
-              f"{answered:>9}  {by}", flush=True)
+              f"{answered:>9} {before} {by}", flush=True)
     if not args.verifypn:
         print("(verifypn not installed: pass --verifypn PATH or put verifypn-linux64 on PATH; "
               "../shared/peers/verifypn.md builds it)")

@@ -1,7 +1,7 @@
 """What a command costs before it does anything: CPU time and peak memory of
 `pnc check` and `pnc analyse` on a small net, against a bare `python -c pass`.
 
-    python bench/startup.py [--runs 5] [--net models/examples/mutex.pn] [--python PATH]
+    python bench/startup.py [--runs 5] [--net models/examples/mutex.pn] [--python PATH] [--against TREE]
 
 Each command runs `--runs` times as a fresh process (the kernels' caches warm
 from the first run on, which is the "warm install" of the targets); the table
@@ -26,14 +26,14 @@ TARGETS = {"check": 2.0, "analyse": 3.0}
 MEMORY_TARGET_MIB = 100
 
 
-def measure(argv: list[str], runs: int) -> tuple[float, float]:
+def measure(argv: list[str], runs: int, tree: Path = REPO) -> tuple[float, float]:
     """Least CPU seconds and largest peak memory (MiB) over `runs` fresh processes
     (each child's own rusage, from wait4)."""
-    env = dict(os.environ, PYTHONPATH=str(REPO))
+    env = dict(os.environ, PYTHONPATH=str(tree))
     env.pop("PYTHONDONTWRITEBYTECODE", None)  # a warm install has its bytecode
     best, peak = float("inf"), 0.0
     for _ in range(runs):
-        child = subprocess.Popen(argv, cwd=REPO, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        child = subprocess.Popen(argv, cwd=tree, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
         _, status, usage = os.wait4(child.pid, 0)
         child.returncode = os.waitstatus_to_exitcode(status)
         if child.returncode not in (0, 1):
@@ -48,18 +48,26 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--net", default="models/examples/mutex.pn")
     parser.add_argument("--python", default=sys.executable)
+    parser.add_argument("--against", type=Path, metavar="TREE",
+                        help="another source tree (e.g. the main branch) measured side by side")
     args = parser.parse_args()
     rows = [("python -c pass", [args.python, "-c", "pass"]),
             ("pnc check", [args.python, "-m", "pnc", "check", args.net]),
             ("pnc analyse", [args.python, "-m", "pnc", "analyse", args.net])]
-    measure(rows[2][1], 1)  # warm the kernels' cache (not counted)
-    print(f"{'command':<16} {'CPU s':>7} {'ratio':>6} {'target':>7} {'peak MiB':>9}")
+    trees = [REPO] + ([args.against.resolve()] if args.against else [])
+    for tree in trees:
+        measure(rows[2][1], 1, tree)  # warm the kernels' and the parser's caches (not counted)
+    print(f"{'command':<16} " + " ".join(f"{'CPU s':>7} {'ratio':>6} {'MiB':>6}" for _ in trees)
+          + f" {'target':>7}" + ("   (columns: this tree, then --against)" if args.against else ""))
     bare = None
     for label, argv in rows:
-        cpu, peak = measure(argv, args.runs)
-        bare = bare or cpu
+        cells = []
+        for tree in trees:
+            cpu, peak = measure(argv, args.runs, tree)
+            bare = bare or cpu
+            cells.append(f"{cpu:7.3f} {cpu / bare:6.1f} {peak:6.1f}")
         target = TARGETS.get(label.split()[-1])
-        print(f"{label:<16} {cpu:7.3f} {cpu / bare:6.1f} {f'<= {target:.0f}x' if target else '':>7} {peak:9.1f}")
+        print(f"{label:<16} " + " ".join(cells) + f" {f'<= {target:.0f}x' if target else '':>7}")
     print(f"(net: {args.net}; least of {args.runs} runs; memory target <= {MEMORY_TARGET_MIB} MiB)")
 
 

@@ -71,9 +71,12 @@ def test_the_state_equation_proves_what_a_search_could_not_finish():
 
 
 def test_the_state_equation_refuses_arc_kinds_it_does_not_handle_by_name():
-    net = Net.build("n", ["p"], ["t"], np.array([[1]]), np.array([[0]]), m0=np.array([1]))
-    assert stateequation.refusal(net) is None
-    object.__setattr__(net, "arc_kinds", ("normal", "reset"))
+    from pnc.model.arcs import ArcKind
+
+    net = Net.build("n", ["p"], ["t"], np.array([[1]]), np.array([[0]]), np.array([[2]]), m0=np.array([1]))
+    assert stateequation.refusal(net) is None  # normal and inhibitor arcs
+    net.compiled  # noqa: B018 (computed once per net; a reset arc is a kind the net form reports)
+    object.__setattr__(net.compiled, "kinds", net.compiled.kinds | {ArcKind.RESET})
     assert stateequation.refusal(net) == "the state equation does not handle reset arcs"
     equation = stateequation.StateEquation(net)
     assert not equation.infeasible([Atom((0,), (-1,), -5)]) and equation.maximum((0,)) is None

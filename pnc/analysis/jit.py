@@ -23,6 +23,7 @@ packed keys and the hash rely on it).
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import os
 import sys
 import types
@@ -68,7 +69,10 @@ def _cache_present(module: types.ModuleType) -> bool:
     source (__pycache__) or in the per-user cache folder numba falls back to."""
     source = module.__file__ or ""
     stem = os.path.splitext(os.path.basename(source))[0] + "."
-    folders = [os.path.join(os.path.dirname(source), "__pycache__")]
+    parent = os.path.abspath(os.path.dirname(source))
+    folders = [os.path.join(parent, "__pycache__"),  # numba's per-user fallback for a read-only install:
+               os.path.join(os.path.expanduser("~"), ".cache", "numba",
+                            f"{os.path.basename(parent)}_{hashlib.sha1(parent.encode()).hexdigest()}")]
     if os.environ.get("NUMBA_CACHE_DIR"):
         folders.append(os.environ["NUMBA_CACHE_DIR"])
     for folder in folders:

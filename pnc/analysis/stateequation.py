@@ -34,10 +34,11 @@ import math
 
 import numpy as np
 
+from pnc.model.arcs import ArcKind, unsupported_kinds
 from pnc.model.net import Net
 
 #: the arc kinds whose firing rule the state equation over-approximates soundly
-HANDLES = frozenset({"normal", "inhibitor"})
+HANDLES = frozenset({ArcKind.NORMAL, ArcKind.INHIBITOR})
 #: seconds HiGHS may spend on one problem (a problem it does not finish proves nothing)
 SECONDS_PER_PROBLEM = 2.0
 #: rounding slack of the floating-point solver on integer data
@@ -45,20 +46,10 @@ EPS = 1e-6
 METHOD = "state equation"
 
 
-def arc_kinds(net: Net) -> set[str]:
-    """The kinds of arcs `net` has ("normal", "inhibitor", and any kind a
-    newer net form declares in `arc_kinds`)."""
-    kinds = set(getattr(net, "arc_kinds", ()) or ())
-    if (net.pre != 0).any() or (net.post != 0).any():
-        kinds.add("normal")
-    if (net.inhibit != 0).any():
-        kinds.add("inhibitor")
-    return kinds
-
-
 def refusal(net: Net) -> str | None:
-    """Why the state equation is not sound for `net` (None: it is)."""
-    other = sorted(arc_kinds(net) - HANDLES)
+    """Why the state equation is not sound for `net` (None: it is): the
+    kinds of input arc it uses (pnc.model.arcs) that it does not handle."""
+    other = unsupported_kinds(net.compiled.kinds, HANDLES)
     if other:
         return f"the state equation does not handle {', '.join(other)} arcs"
     return None
