@@ -221,3 +221,12 @@ def test_release_in_a_pre_processor_against_gpensims_recorded_trace():
     run = simulate(load(folder).model)
     completed = [e.transition for e in run.events if e.kind == "complete"]
     assert completed == [t for _, _, t in recorded.fires]
+
+
+def test_the_two_output_form_of_token_arrived_early(tmp_path):
+    result = model_with(tmp_path, t1_pre="function [fire, transition] = t1_pre(transition)\n"
+                        "[tok, ~] = tokenArrivedEarly('pIn', 1);\n[ids, n] = tokenArrivedLate('pIn', 3);\n"
+                        "fire = tok && n >= 2;\n")
+    assert not left_out(result)
+    text = print_model(result.model)
+    assert "tokens(pIn) >= 1" in text and "tokens(pIn) >= 3" in text

@@ -97,6 +97,20 @@ def token_any(executor, args: list, span: Span, path: Path):
     return Sym("int", Conditional(available, one, Literal(0, span=span, type=INT), span=span), one, one)
 
 
+def tokens_available(executor, args: list, span: Span, path: Path):
+    """The second output of `[ids, n] = tokenAny('p', k)` (and tokenArrivedEarly/Late): how many
+    of the k tokens wanted p holds, min(ntokens('p'), k)."""
+    wanted = int(executor.constant(args[1], span, "the number of tokens")) if len(args) > 1 else 1
+    count = ntokens(executor, args[:1], span, path)
+    k = Literal(wanted, span=span, type=INT)
+    return count.map("int", lambda x: Conditional(Binary(">=", x, k, span=span), k, x, span=span))
+
+
+#: functions whose second output pnc translates: [first, second] = f(...)
+SECOND_OUTPUTS = {"tokenAny": tokens_available, "tokenArrivedEarly": tokens_available,
+                  "tokenArrivedLate": tokens_available}
+
+
 def token_ids(executor, args: list, span: Span, path: Path):
     """`tokIDs('p')`: the ids of p's tokens; pnc knows their number (`isempty`, `length`, `numel`)."""
     return TokenIds(place_argument(executor, args, span, "tokIDs"), span)

@@ -25,7 +25,7 @@ import copy
 
 from pnc.errors import Span
 from pnc.frontend.gpensim.functions import (
-    CALLS, COLOUR_FUNCTIONS, FUNCTION_OPERATORS, OUTPUT_FUNCTIONS, RESOURCE_FUNCTIONS,
+    CALLS, COLOUR_FUNCTIONS, FUNCTION_OPERATORS, OUTPUT_FUNCTIONS, RESOURCE_FUNCTIONS, SECOND_OUTPUTS,
 )
 from pnc.frontend.gpensim.paths import (
     Const, Context, Fork, Leaf, LeftOut, Marker, Omission, Path, Processor, Sym, TransitionArg, Untranslatable,
@@ -297,9 +297,23 @@ class Executor:
         return ("resume", frames + (("block", node.otherwise or (), 0),))
 
     def assign(self, node: Assign, path: Path) -> None:
+        if len(node.targets) == 2 and self.second_output(node.value, path) is not None:
+            first, second = self.eval(node.value, path), self.second_output(node.value, path)
+            for target, value in zip(node.targets, (first, second)):
+                self.store(target, value, node.span, path)
+            return
         if len(node.targets) != 1:
             raise Untranslatable("an assignment to several outputs of a function pnc does not know", node.span)
         self.store(node.targets[0], self.eval(node.value, path), node.span, path)
+
+    def second_output(self, call: Node, path: Path):
+        """`[ids, n] = tokenArrivedEarly('p', 2)`: the second output of a function that has one pnc
+        translates (SECOND_OUTPUTS), else None."""
+        if not (isinstance(call, Apply) and isinstance(call.base, Ident) and call.base.name in SECOND_OUTPUTS
+                and call.base.name not in path.locals):
+            return None
+        args = [self.eval(a, path) for a in call.args]
+        return SECOND_OUTPUTS[call.base.name](self, args, call.span, path)
 
     def store(self, target: Node, value, span: Span, path: Path) -> None:
         if isinstance(target, Ident):
