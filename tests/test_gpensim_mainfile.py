@@ -127,6 +127,7 @@ def test_addpath_to_gpensim_itself_is_ignored_and_inside_the_folder_it_works(tmp
     ("mean([2 4 6])", 4),
     ("length(repmat('ab', 1, 2))", 4),
     ("numel(repmat({'x'}, 1, 3))", 3),
+    ("strncmp('pInput', 'pIn', 3) + strncmpi('ABC', 'abd', 2) + strncmp('ab', 'abc', 3)", 2),
 ])
 def test_matlab_array_builtins_in_the_main_file(tmp_path, expression, tokens):
     _, dyn = read_dynamics(folder(tmp_path, **{"main.m": BODY.replace("{'pIn', 3}", f"{{'pIn', {expression}}}")}))

@@ -166,6 +166,19 @@ def _same(a: Value, b: Value, fold: bool) -> bool:
     return a.lower() == b.lower() if fold else a == b
 
 
+def _prefix_equal(args: list[Value], span: Span, fold: bool) -> Value:
+    """`strncmp(a, b, n)`: both strings have n characters and the first n are equal."""
+    if len(args) != 3:
+        raise EvalError("strncmp takes two strings and a length", span)
+    n = int(_num(args[2], span))
+    a, b = args[0], args[1]
+    if not (isinstance(a, str) and isinstance(b, str)):
+        return False
+    if fold:
+        a, b = a.lower(), b.lower()
+    return len(a) >= n and len(b) >= n and a[:n] == b[:n]
+
+
 def _struct(args: list[Value], span: Span) -> Value:
     if len(args) % 2:
         raise EvalError("struct takes name, value pairs", span)
@@ -310,6 +323,8 @@ FUNCTIONS = {
     "num2str": _num2str, "int2str": lambda args, span: str(int(_round_half_away(_num(args[0], span)))),
     "sprintf": _sprintf, "strcat": _strcat,
     "strcmp": _compare_strings(False), "strcmpi": _compare_strings(True),
+    "strncmp": lambda args, span: _prefix_equal(args, span, False),
+    "strncmpi": lambda args, span: _prefix_equal(args, span, True),
     "isequal": lambda args, span: args[0] == args[1],
     "upper": _upper_lower(str.upper), "lower": _upper_lower(str.lower), "strtrim": _upper_lower(str.strip),
     "ismember": _ismember, "logical": _logical, "char": _char, "strsplit": _strsplit, "strjoin": _strjoin,
