@@ -230,3 +230,11 @@ def test_the_two_output_form_of_token_arrived_early(tmp_path):
     assert not left_out(result)
     text = print_model(result.model)
     assert "tokens(pIn) >= 1" in text and "tokens(pIn) >= 3" in text
+
+
+def test_a_helper_call_on_a_left_out_value_costs_only_the_call(tmp_path):
+    (tmp_path / "check_it.m").write_text("function ok = check_it(c)\nok = c > 1;\n")
+    result = model_with(tmp_path, t1_pre="function [fire, transition] = t1_pre(transition)\n"
+                        "c = weird_call();\nok = check_it(c);\nfire = ntokens('pIn') > 1;\n")
+    assert [w.span.line for w in left_out(result)] == [2, 3]
+    assert "guard (tokens(pIn) > 1);" in print_model(result.model)

@@ -130,9 +130,13 @@ class Executor:
         if found is None:
             return None
         function, _ = found
-        if len(targets) > max(1, len(function.outputs)):
-            raise Untranslatable(f"'{base.name}' has {len(function.outputs)} outputs", node.span)
-        args = [self.eval(a, path) for a in call.args] if isinstance(call, Apply) else []
+        try:  # what goes wrong before the callee runs costs only this call statement
+            if len(targets) > max(1, len(function.outputs)):
+                raise Untranslatable(f"'{base.name}' has {len(function.outputs)} outputs", node.span)
+            args = [self.eval(a, path) for a in call.args] if isinstance(call, Apply) else []
+        except Untranslatable as problem:
+            self.leave_out(node, problem, path)
+            return self.resume(frames, path)
         callee = {name: value for name, value in zip(function.inputs, args)}
         frame = ("return_to", targets, copy.deepcopy(path.locals), function)
         path.locals = callee
