@@ -397,3 +397,15 @@ def test_a_nan_arc_weight_in_a_def_is_a_located_error(tmp_path, capsys):
     assert main(["check", str(model)]) == 2
     err = capsys.readouterr().err
     assert "net_pdf.m:4:" in err and "NaN" in err
+
+
+# Crashes bench/fuzz.py found (each was a traceback before)
+@pytest.mark.parametrize("statement", ["dyn.re = {'r', inf, inf};", "dyn.ft = {'t1', 1e308};",
+                                       "dyn.ft = {'allOthers', 1e300};"])
+def test_fuzz_found_inf_and_huge_numbers_in_the_dynamics(tmp_path, capsys, statement):
+    model, _, _ = _layout(tmp_path)
+    (model / "net_pdf.m").write_text(GPENSIM_DEF)
+    (model / "main.m").write_text((GPENSIM_MAIN % "").replace("pni =", statement + "\npni ="))
+    status = main(["check", str(model)])
+    err = capsys.readouterr().err
+    assert status in (0, 2) and "internal error" not in err and "Traceback" not in err, err

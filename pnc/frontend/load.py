@@ -127,9 +127,23 @@ def _read_text(path: Path, imported_at: Span | None) -> str:
 
 def _load_gpensim(path: Path, roots: Roots) -> LoadResult:
     """A GPenSIM DEF file, main simulation file, or a folder of them."""
-    from pnc.frontend.gpensim import read_gpensim  # here: its MATLAB interpreter costs a DSL user's start-up
+    # imported here: the MATLAB interpreter costs a DSL user's start-up
+    from decimal import InvalidOperation
 
-    files, warnings, sources, name, score = read_gpensim(path, roots)
+    from pnc.frontend.gpensim import read_gpensim
+    from pnc.frontend.gpensim.paths import Untranslatable
+    from pnc.frontend.matlab.values import EvalError
+
+    try:
+        files, warnings, sources, name, score = read_gpensim(path, roots)
+    except (EvalError, Untranslatable) as problem:  # a safety net, as below, with the place it happened
+        raise error(f"pnc cannot read this GPenSIM model here: {problem.reason}", problem.span) from None
+    except (ArithmeticError, ValueError, InvalidOperation) as problem:
+        # a safety net: a number of the model (Inf, NaN, 1e308) that reached a converter which
+        # did not expect it; the readers check their values, so this names the file at least
+        raise error(f"pnc cannot use a number of this GPenSIM model ({type(problem).__name__}: "
+                    f"{str(problem)[:80]})", Span(str(path), 0, 0),
+                    "a time, count or weight is Inf, NaN or too large; run with --debug and report it") from None
     model, more = build_model(files, default_name=name, sources=sources)
     return LoadResult(model, warnings + more, score if score is not None and score.total else None)
 

@@ -28,6 +28,9 @@ from pnc.frontend.syntax import DynamicsDecl, DynamicsItem, MapEntry
 from pnc.model import INT, Literal, Name
 
 ALL_OTHERS = "allothers"
+#: the largest time pnc's clock holds: int64 ticks at the finest precision (6 decimals)
+MAX_TIME = 9e12
+
 GLOBAL_OPTIONS = ("STOP_AT", "START_AT", "DELTA_TIME", "MAX_LOOP")
 UNSUPPORTED_OPTIONS = {
     "REAL_TIME": "GPenSIM's real-time mode (the clock follows the wall clock); pnc simulates in model time",
@@ -211,6 +214,9 @@ class _Reader:
         if isinstance(value, bool) or not isinstance(value, (float, int)) or not math.isfinite(value) or value < 0:
             raise PncError(Diagnostic("error", f"{what} must be a non-negative number or [h m s], not "
                                       f"{describe(value)}", span))
+        if value > MAX_TIME:  # times are int64 ticks at up to 6 decimals
+            raise PncError(Diagnostic("error", f"{what} is {describe(value)}, more than the {MAX_TIME:.0e} TU pnc's "
+                                      "64-bit clock holds", span))
         return float(value)
 
     def random_time(self, text: str, what: str, span: Span) -> float | None:

@@ -19,7 +19,6 @@ processor files (`GpensimModule.ports`), which apply to them differently.
 
 from __future__ import annotations
 
-import math
 import re
 from dataclasses import dataclass, field
 

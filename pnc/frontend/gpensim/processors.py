@@ -45,7 +45,7 @@ from pnc.frontend.gpensim.paths import (
 from pnc.frontend.gpensim.symbolic import Executor
 from pnc.frontend.matlab.syntax import Apply, Assign, Field, Ident, MFile, String, walk
 from pnc.frontend.matlab.builtins import FUNCTIONS
-from pnc.frontend.matlab.values import Cell, NumArray, Struct, Value
+from pnc.frontend.matlab.values import Cell, NumArray, Struct, Value, is_whole
 from pnc.frontend.syntax import ConstDecl, ModuleDecl, VarDecl, unresolved_type
 from pnc.model.arcs import ArcKind
 from pnc.model.visit import walk as walk_expr
@@ -206,7 +206,7 @@ class _Translator:
         found = {}
         for i in range(0, len(items), 3):
             name, instances, cap = items[i:i + 3]
-            if not isinstance(name, str) or not isinstance(instances, (float, int)) or instances != int(instances):
+            if not isinstance(name, str) or not isinstance(instances, (float, int)) or not is_whole(instances):
                 self.warn(f"dyn.re: '{name}' needs a whole number of instances; ignored", span)
                 continue
             if isinstance(cap, (float, int)) and not isinstance(cap, bool) and not math.isinf(cap):
