@@ -409,3 +409,34 @@ def test_fuzz_found_inf_and_huge_numbers_in_the_dynamics(tmp_path, capsys, state
     status = main(["check", str(model)])
     err = capsys.readouterr().err
     assert status in (0, 2) and "internal error" not in err and "Traceback" not in err, err
+
+
+# --------------------------------------------------------------------------
+# Names in reports: text, never markup
+
+
+MARKUP = ("module m { places 'p$^$', 'a`|b'; transitions 't$x$'; arcs { 'p$^$' -> 't$x$' -> 'a`|b'; } }\n"
+          "dynamics { m0 = { 'p$^$': 2 }; ft = { 't$x$': 1 }; }\n")
+
+
+def test_a_mathtext_name_does_not_stop_simulate_plot(tmp_path, capsys):
+    pytest.importorskip("matplotlib")
+    model = tmp_path / "m.pn"
+    model.write_text(MARKUP)
+    status = main(["simulate", str(model), "--until", "5", "--plot", str(tmp_path / "p.svg"),
+                   "--places", "p$^$,a`|b", "--transitions", "t$x$"])
+    assert status == 0, capsys.readouterr().err
+    assert "p$^$" in (tmp_path / "p.svg").read_text()
+
+
+def test_backticks_and_bars_in_names_cannot_forge_markdown_table_cells(tmp_path, capsys):
+    model = tmp_path / "m.pn"
+    model.write_text(MARKUP + "model 'x`|y' { modules m; }\n")
+    assert main(["analyse", str(model), "--no-progress", "--format", "markdown"]) == 0
+    out = capsys.readouterr().out
+    row = next(line for line in out.splitlines() if line.startswith("| model"))
+    header = next(line for line in out.splitlines() if line.startswith("| scope"))
+    assert row.replace("\\|", "").count("|") == header.count("|")
+    assert "| `` x`\\|y `` |" in row
+    dead = next(line for line in out.splitlines() if "after" in line and line.startswith("- "))
+    assert dead.startswith("- `` a`\\|b=2 `` after ")

@@ -46,6 +46,8 @@ def _pyplot():
                     hint="pip install 'pnc[plot]'  (or: pip install matplotlib)") from None
     matplotlib.use("Agg")  # files only, never a window
     matplotlib.rcParams["svg.hashsalt"] = "pnc"  # the SVG's ids are the same on every run
+    # names from the model are text, never mathtext: 'p$^$' would otherwise stop the plot
+    matplotlib.rcParams["text.parse_math"] = False
     import matplotlib.pyplot as plt
 
     return plt

@@ -6,6 +6,7 @@ unknown is ever printed as a verdict.
 from __future__ import annotations
 
 import json
+import re
 import textwrap
 
 from pnc.analysis.results import Report, ScopeResult
@@ -219,18 +220,18 @@ def _markdown_verdict(r: ScopeResult, verdict: str) -> str:
 def _markdown_properties(r: ScopeResult) -> list[str]:
     if not r.properties:
         return []
-    out = ["", f"## Properties of {r.scope} `{r.name}`", "",
+    out = ["", f"## Properties of {r.scope} {_code(r.name)}", "",
            "| property | untimed | timed runs | what it means | formula |", "| --- | --- | --- | --- | --- |"]
     for prop in r.properties:
         meaning = words.meaning(prop)
         witness = words.witness_text(prop)
         if witness:
-            meaning += f" ({witness[0]} `{witness[1]}`)"
+            meaning += f" ({witness[0]} {_code(witness[1])})"
         how = words.method_text(prop)
         described = f" ({prop.description})" if prop.description else ""
-        out.append(f"| `{prop.id}`{_cell(described)} | {words.value_text(prop)} "
+        out.append(f"| {_code(prop.id)}{_cell(described)} | {words.value_text(prop)} "
                    f"| {_cell(words.timed_text(prop, r)) or words.NOT_ASKED} | {_cell(meaning)}{', ' + how if how else ''} "
-                   f"| `{_cell(prop.formula)}` |")
+                   f"| {_code(prop.formula)} |")
     return out
 
 
@@ -238,8 +239,19 @@ def _cell(text: str) -> str:
     return text.replace("|", "\\|").replace("\n", " ")
 
 
+def _code(text) -> str:
+    """`text` as a Markdown code span inside a table: a model name may hold backticks and `|`
+    (`'a`|b'`), which would end the span or split the cell and forge a verdict column.  The fence
+    is longer than any run of backticks inside; `|` is escaped, as GitHub's tables need."""
+    text = _cell(str(text))
+    longest = max((len(run) for run in re.findall(r"`+", text)), default=0)
+    fence = "`" * (longest + 1)
+    padded = f" {text} " if longest or text.startswith(" ") else text
+    return f"{fence}{padded}{fence}"
+
+
 def render_markdown(report: Report) -> str:
-    out = [f"# Analysis of `{report.model}` (pnc {report.pnc_version})", "", words.LEGEND, "",
+    out = [f"# Analysis of {_code(report.model)} (pnc {report.pnc_version})", "", words.LEGEND, "",
            ("| scope | name | complete | states | edges | bounded | k | deadlock-free | live | reversible |"
             " dead transitions | guarded | properties |"),
            "| --- | --- | --- | ---: | ---: | --- | ---: | --- | --- | --- | --- | ---: | --- |"]
@@ -249,23 +261,23 @@ def render_markdown(report: Report) -> str:
         behaviour = f"| {_markdown_verdict(r, 'deadlock_free')} | {_verdict(r.live)} | {_verdict(r.reversible)} "
         if r.transitions == len(r.environment):  # a module of shared places: verdicts of the modules around it
             behaviour, dead = "| places only | | ", ""
-        out.append(f"| {r.scope} | `{r.name}` | {_verdict(r.complete)} | {short_count(r.states)} "
+        out.append(f"| {r.scope} | {_code(r.name)} | {_verdict(r.complete)} | {short_count(r.states)} "
                    f"| {short_count(r.edges)} | {_markdown_verdict(r, 'bounded')} | {k} {behaviour}"
                    f"| {dead} | {len(r.guarded_transitions)} | {words.counts(r.properties) or 'none'} |")
     for r in report.results:
         out += _markdown_properties(r)
         omega = [p for p, b in r.bounds.items() if b == "omega"]
         if omega:
-            out += ["", f"## Unbounded places (ω) of {r.scope} `{r.name}`", ""]
+            out += ["", f"## Unbounded places (ω) of {r.scope} {_code(r.name)}", ""]
             for place in omega:
                 pump = (r.pumping or {}).get(place)
-                out.append(f"- `{place}`" + (f": {pumping_text(pump)}" if pump else ""))
+                out.append(f"- {_code(place)}" + (f": {pumping_text(pump)}" if pump else ""))
         if r.deadlocks:
-            out += ["", f"## Deadlocks of {r.scope} `{r.name}`", ""]
+            out += ["", f"## Deadlocks of {r.scope} {_code(r.name)}", ""]
             for dead in r.deadlocks:
                 marking = ", ".join(f"{p}={v}" for p, v in dead.marking.items()) or "(empty)"
-                out.append(f"- `{marking}` after `{' '.join(dead.trace) or '(m0)'}`")
-    notes = [f"- {r.scope} `{r.name}`: {skeleton_note(r)}" for r in report.results if r.over_approximated]
+                out.append(f"- {_code(marking)} after {_code(' '.join(dead.trace) or '(m0)')}")
+    notes = [f"- {r.scope} {_code(r.name)}: {skeleton_note(r)}" for r in report.results if r.over_approximated]
     if notes:
         out += ["", "## What is approximated", ""] + notes
     return "\n".join(out) + "\n"
