@@ -3,11 +3,14 @@
 Every file is first written in full to a temporary file beside its target;
 only when all of them are on disk are they renamed into place.  A problem
 with the destination (missing folder that cannot be made, no permission,
-full disk) is a `PncError` naming the path, never a traceback.
+full disk) is a `PncError` naming the path, never a traceback.  What a run
+that was killed left behind (its `.tmp` files, a `.bak` of a target it was
+replacing) is cleaned up by the next write of the same file.
 """
 
 from __future__ import annotations
 
+import glob
 import os
 import tempfile
 from pathlib import Path
@@ -34,6 +37,8 @@ def write_all(directory: str | Path, files: dict[str, str | bytes]) -> list[Path
     try:
         for name in sorted(files):
             target = directory / name
+            if directory.is_dir():
+                _clean_stale(directory, name)
             if name not in special:
                 staged.append((_stage(target, files[name]), target))
         _replace_all(staged)
@@ -49,6 +54,37 @@ def write_all(directory: str | Path, files: dict[str, str | bytes]) -> list[Path
         for tmp, _ in staged:
             tmp.unlink(missing_ok=True)
     return [target for _, target in staged]
+
+
+def _clean_stale(directory: Path, name: str) -> None:
+    """Remove what a run that was killed (kill -9, power loss) left of `name`: its staged
+    `.name.<pid>.*.tmp` files, and its `.name.<pid>.bak` backup, which is put back when the
+    target itself is missing (the run died between its two renames).  Only files of a process
+    that no longer runs are touched."""
+    for leftover in directory.glob(f".{glob.escape(name)}.*"):
+        pid = leftover.name[len(name) + 2:].split(".", 1)[0]
+        if leftover.suffix not in (".tmp", ".bak") or not pid.isdigit() or _running(int(pid)):
+            continue
+        target = directory / name
+        try:
+            if leftover.suffix == ".bak" and not target.exists():
+                os.replace(leftover, target)
+            else:
+                leftover.unlink()
+        except OSError:
+            pass  # not ours to remove (permissions): the next write still works
+
+
+def _running(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:
+        return True  # it exists, under another user
+    return True
 
 
 def _is_special(target: Path) -> bool:
@@ -89,7 +125,7 @@ def _replace_all(staged: list[tuple[Path, Path]]) -> None:
 def _stage(target: Path, content: str | bytes) -> Path:
     data = content.encode("utf-8") if isinstance(content, str) else content
     target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.{os.getpid()}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)

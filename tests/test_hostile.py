@@ -3,6 +3,7 @@ allowed roots, explicit limits instead of crashes."""
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -440,3 +441,28 @@ def test_backticks_and_bars_in_names_cannot_forge_markdown_table_cells(tmp_path,
     assert "| `` x`\\|y `` |" in row
     dead = next(line for line in out.splitlines() if "after" in line and line.startswith("- "))
     assert dead.startswith("- `` a`\\|b=2 `` after ")
+
+
+# --------------------------------------------------------------------------
+# Outputs after a killed run
+
+
+def _dead_pid() -> int:
+    child = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True,
+                           text=True, check=True)
+    return int(child.stdout)
+
+
+def test_the_next_run_cleans_what_a_killed_run_left(tmp_path):
+    from pnc.output import write_all
+
+    dead = _dead_pid()
+    (tmp_path / f".a.txt.{dead}.x1y2.tmp").write_text("half")
+    (tmp_path / f".b.txt.{dead}.bak").write_text("old b")  # killed between its two renames: b.txt is gone
+    (tmp_path / f".c.txt.{dead}.bak").write_text("older c")
+    (tmp_path / "c.txt").write_text("c")
+    (tmp_path / f".a.txt.{os.getpid()}.live.tmp").write_text("ours")  # a running process's file stays
+    write_all(tmp_path, {"a.txt": "new a", "b.txt": "new b", "c.txt": "new c"})
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([f".a.txt.{os.getpid()}.live.tmp", "a.txt", "b.txt",
+                                                                 "c.txt"])
+    assert [(tmp_path / n).read_text() for n in ("a.txt", "b.txt", "c.txt")] == ["new a", "new b", "new c"]
