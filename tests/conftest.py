@@ -52,6 +52,25 @@ def golden(update_goldens):
 
 
 @pytest.fixture
+def count_calls(monkeypatch):
+    """count_calls(owner, name) wraps owner.name and returns a function that
+    tells how often it was called since: a test bounds work by steps, never
+    by wall time (which a loaded machine stretches)."""
+
+    def wrap(owner, name: str):
+        original, calls = getattr(owner, name), [0]
+
+        def counted(*args, **kwargs):
+            calls[0] += 1
+            return original(*args, **kwargs)
+
+        monkeypatch.setattr(owner, name, counted)
+        return lambda: calls[0]
+
+    return wrap
+
+
+@pytest.fixture
 def repo_root(monkeypatch) -> Path:
     """Run the test from the repository root (golden messages hold relative paths)."""
     monkeypatch.chdir(REPO)

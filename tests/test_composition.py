@@ -15,7 +15,7 @@ from pnc.analysis.composition import combined, project_modules, projection_net
 from pnc.analysis.engines import Budget, explore
 from pnc.cli import main
 
-BUDGET = Budget(max_states=3000, seconds=60)
+BUDGET = Budget(max_states=3000)  # by states alone: a verdict must not depend on the machine's load
 
 
 @settings(max_examples=60, deadline=None)

@@ -6,14 +6,15 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from pnc.analysis.engines import Budget, explore, replay, search, search_all, upper_bound
 from pnc.analysis.engines.base import MarkingView
 from pnc.model.net import Net
 
-BUDGET = Budget(max_states=3000, seconds=60)
+# bounded by states alone: a verdict must not depend on how loaded the machine is
+BUDGET = Budget(max_states=3000)
 
 
 @st.composite
@@ -57,8 +58,7 @@ def test_symbolic_equals_explicit_under_the_priority_filter(net):
 
 def _symbolic_is_explicit(net):
     reference = explore(net, BUDGET, "explicit")
-    if not reference.complete:
-        return  # unbounded or too big for the reference: nothing to compare
+    assume(reference.complete)  # unbounded or too big for the reference: nothing to compare
     found = explore(net, BUDGET, "symbolic")
     assert found.complete and found.engine == "symbolic"
     assert (found.states, found.edges, found.max_token_sum) == (reference.states, reference.edges,
@@ -77,8 +77,7 @@ def _symbolic_is_explicit(net):
 @given(nets(max_places=6, max_transitions=6))
 def test_stubborn_sets_keep_every_deadlock(net):
     reference = explore(net, BUDGET, "explicit", max_deadlocks=10_000)
-    if not reference.complete:
-        return
+    assume(reference.complete)
     reduced = explore(net, BUDGET, "por", max_deadlocks=10_000)
     assert reduced.complete and reduced.reduction and reduced.explored <= reference.states
     assert reduced.deadlock_free == reference.deadlock_free
@@ -117,8 +116,7 @@ class AtLeast:
 @given(nets(), st.integers(0, 5), st.integers(0, 4), st.booleans())
 def test_search_agrees_on_every_engine(net, which, k, by_transition):
     reference = explore(net, BUDGET, "explicit")
-    if not reference.complete:
-        return
+    assume(reference.complete)
     predicate = AtLeast(transition=net.transitions[which % len(net.transitions)]) if by_transition \
         else AtLeast(net.places[which % len(net.places)], k)
     if by_transition:
@@ -138,8 +136,7 @@ def test_search_agrees_on_every_engine(net, which, k, by_transition):
 @given(nets(), st.lists(st.integers(0, 2), min_size=6, max_size=6))
 def test_upper_bounds_agree(net, weights):
     reference = explore(net, BUDGET, "explicit")
-    if not reference.complete:
-        return
+    assume(reference.complete)
     w = {p: weights[i] for i, p in enumerate(net.places)}
     markings = reference.space.markings(np.arange(reference.states))
     expected = int((markings @ np.array([w[p] for p in net.places])).max())

@@ -279,9 +279,7 @@ def test_backslashes_and_quotes_in_names_cannot_break_the_python_module(tmp_path
     assert python_trace(module, 1000) == reference_trace(model)
 
 
-def test_generated_python_waits_on_the_clock_cheaply(tmp_path):
-    import time
-
+def test_generated_python_waits_on_the_clock_cheaply(tmp_path, count_calls):
     model = load_text("""
         module m { places p, q; transitions t, u; arcs { p -> t; q -> u; } }
         logic t { guard now >= 400.125; }
@@ -289,9 +287,9 @@ def test_generated_python_waits_on_the_clock_cheaply(tmp_path):
         dynamics { m0 = { p: 1, q: 1 }; ft = { t: 1, u: 1 }; stop_at = 500; }""").model
     (tmp_path / "w.py").write_text(render_files(model, "w")["w.py"], encoding="utf-8")
     module = load_python_controller(tmp_path / "w.py")
-    started = time.perf_counter()
+    instants = count_calls(module.Controller, "_next_instant")
     out = python_trace(module, 500_000)
-    assert time.perf_counter() - started < 2  # ticks are skipped, not polled one by one
+    assert instants() <= 10  # the clock jumps to the next wake-up: 500 000 ticks are skipped, not polled
     assert out == reference_trace(model) and "400.125 start t" in out
 
 

@@ -275,10 +275,10 @@ def test_command_place_must_be_unique():
         command_place(model)
 
 
-def test_a_long_wait_on_the_clock_is_cheap_and_exact():
-    import time
+def test_a_long_wait_on_the_clock_is_cheap_and_exact(count_calls):
+    from pnc.simulation.reference import Simulator
 
-    started = time.perf_counter()
+    instants = count_calls(Simulator, "_next_instant")
     lines = trace("""
         var late: bool = false;
         module m { places p, q; transitions t, u; arcs { p -> t; q -> u; } }
@@ -287,4 +287,4 @@ def test_a_long_wait_on_the_clock_is_cheap_and_exact():
         dynamics { m0 = { p: 1, q: 1 }; ft = { t: 1, u: 1 }; stop_at = 500; }""")
     assert lines[:2] == ["3.500 start u", "4.500 complete u"]
     assert lines[2] == "400.125 start t"
-    assert time.perf_counter() - started < 5  # 500 000 ticks are skipped, not polled one by one
+    assert instants() <= 10  # the clock jumps to the next wake-up: 500 000 ticks are skipped, not polled
