@@ -19,6 +19,7 @@ from pnc.pipeline import compile_model, reference_simulate, simulate
 from pnc.simulation.run import format_trace
 from pnc.simulation.trajectory import token_trajectories
 from randomnets import seeded_model
+from tools import require_tools
 
 BUTTON = """
 # each press of the button (a token from outside) asks for one 5 TU crossing phase
@@ -114,12 +115,10 @@ def test_bad_schedules_are_clear_errors(tmp_path):
 
 def test_the_c_trace_program_takes_the_same_schedule(tmp_path):
     """The C engine (`advance_to`) and the generated trace program: a CSV of time,count for a plain place."""
-    import shutil
-
+    
     from randomnets import compile_c, run_program
 
-    if shutil.which("gcc") is None:
-        pytest.skip("gcc not installed (CI installs it)")
+    require_tools("gcc")
     compile_model(MODEL, tmp_path)
     (tmp_path / "presses.csv").write_text("time, count\n2, 1\n3.5, 2\n20, 1\n")
     compile_c([tmp_path / "button_trace.c"], tmp_path / "trace")

@@ -11,7 +11,6 @@
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -24,17 +23,14 @@ from pnc.pipeline import limits, render_files
 from pnc.ir.text import ticks_to_text
 from randomnets import (batch_driver, compile_c, have_gcc, load_python_controller, models, python_trace,
                         reference_trace, run_program, seeded_model, with_inputs)
+from tools import require
 
 REPO = Path(__file__).resolve().parent.parent
 SEEDS = range(1000, 1060)
-CI = os.environ.get("CI") == "true"
 
 
 def _need_gcc():
-    if not have_gcc():
-        if CI:
-            pytest.fail("gcc is required in CI")
-        pytest.skip("gcc not installed (CI installs it)")
+    require("gcc", have_gcc())
 
 
 @pytest.fixture(scope="session")

@@ -4,7 +4,6 @@ templates drawn once, deterministic bytes, clear errors."""
 
 from __future__ import annotations
 
-import os
 import re
 import shutil
 import xml.etree.ElementTree as ElementTree
@@ -16,6 +15,7 @@ from conftest import MCC
 from pnc.cli import main
 from pnc.frontend.load import load, load_text
 from pnc.reports import drawing
+from tools import require
 
 REPO = Path(__file__).resolve().parents[1]
 EXAMPLES = sorted(p for p in (REPO / "models" / "examples").iterdir() if p.suffix == ".pn" or p.is_dir())
@@ -25,10 +25,7 @@ EXAMPLES = sorted(p for p in (REPO / "models" / "examples").iterdir() if p.suffi
 @pytest.fixture(autouse=True)
 def graphviz_dot():
     """Skip locally, fail under CI=true (.ci/run installs Debian's graphviz)."""
-    if shutil.which("dot") is None:
-        if os.environ.get("CI") == "true":
-            pytest.fail("CI=true but Graphviz's dot is not installed")
-        pytest.skip("Graphviz's dot is not installed (Debian: apt install graphviz)")
+    require("Graphviz's dot", shutil.which("dot"), "Debian: apt install graphviz")
 
 
 def draw(capsys, *args: str) -> tuple[int, str, str]:

@@ -11,14 +11,13 @@ trace byte for byte.
 from __future__ import annotations
 
 import json
-import os
-import shutil
 import subprocess
 import sys
 from functools import cache
 from pathlib import Path
 
 import pytest
+from tools import require_tools
 
 REPO = Path(__file__).resolve().parent.parent
 EXAMPLES = REPO / "models" / "examples"
@@ -59,10 +58,7 @@ def report(example: str) -> dict:
 
 
 def need_gcc() -> None:
-    if shutil.which("gcc") is None:
-        if os.environ.get("CI"):
-            pytest.fail("gcc is required in CI")
-        pytest.skip("gcc not installed (CI installs it)")
+    require_tools("gcc")
 
 
 def test_every_example_is_listed():

@@ -12,9 +12,7 @@ the tools), so a CI machine can never pass them by not running them.
 
 from __future__ import annotations
 
-import os
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -22,6 +20,7 @@ from pathlib import Path
 import pytest
 
 from pnc.backends.targets import target
+import tools as tools_needed
 
 REPO = Path(__file__).resolve().parents[1]
 FIRMWARE = REPO / "firmware"
@@ -42,14 +41,8 @@ RAM_LIMIT = 4 * 1024
 
 def require_tools(*tools: str) -> None:
     """Skip (locally) or fail (CI=true) when a tool is not on PATH."""
-    missing = [tool for tool in tools if shutil.which(tool) is None]
-    if not missing:
-        return
-    reason = (f"{', '.join(missing)} not installed (Debian: gcc make gcc-arm-none-eabi "
-              f"libnewlib-arm-none-eabi qemu-system-arm; .ci/run installs them)")
-    if os.environ.get("CI") == "true":
-        pytest.fail(f"CI=true but {reason}")
-    pytest.skip(reason)
+    tools_needed.require_tools(*tools, hint="Debian: gcc make gcc-arm-none-eabi libnewlib-arm-none-eabi "
+                               "qemu-system-arm; .ci/run installs them")
 
 
 def run(command: list, timeout: float = 120, **kwargs) -> subprocess.CompletedProcess:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import os
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -17,9 +16,9 @@ from pnc.pipeline import render_files
 from pnc.frontend.load import load_text
 from randomnets import (STRICT_C, compile_c, have_gcc, load_python_controller, python_trace, reference_trace,
                         run_program)
+from tools import require, require_tools
 
 REPO = Path(__file__).resolve().parent.parent
-CI = os.environ.get("CI") == "true"
 
 HOSTILE = """
 token Cmd { n: int; }
@@ -39,10 +38,7 @@ dynamics { m0 = { 'pHNa+': 2, 'q??/': [Cmd{n: 3}, Cmd{n: 4}] }; ft = { allothers
 
 
 def _need_gcc():
-    if not have_gcc():
-        if CI:
-            pytest.fail("gcc is required in CI")
-        pytest.skip("gcc not installed (CI installs it)")
+    require("gcc", have_gcc())
 
 
 @pytest.fixture(scope="module")
@@ -231,11 +227,7 @@ def test_generated_c_api_pushes_runs_and_reads(tmp_path):
 
 
 def test_compile_reports_the_footprint_per_target(tmp_path, capsys):
-    for compiler in (t.compiler for t in TARGETS):
-        if not shutil.which(compiler):
-            if CI:
-                pytest.fail(f"{compiler} is required in CI")
-            pytest.skip(f"{compiler} not installed (CI installs it)")
+    require_tools(*(t.compiler for t in TARGETS))
     source = tmp_path / "api.pn"
     source.write_text(API_MODEL, encoding="utf-8")
     assert main(["compile", str(source), "-o", str(tmp_path / "out")]) == 0
@@ -250,11 +242,8 @@ def test_compile_reports_the_footprint_per_target(tmp_path, capsys):
 
 def test_headers_cross_compile_strictly_for_cortex_m(hostile, tmp_path):
     cortex = target("cortex-m3")
-    gcc = shutil.which(cortex.compiler)
-    if not gcc:
-        if CI:
-            pytest.fail(f"{cortex.compiler} is required in CI")
-        pytest.skip(f"{cortex.compiler} not installed (CI installs it)")
+    require_tools(cortex.compiler)
+    gcc = cortex.compiler
     _, out = hostile
     model = load_text(API_MODEL).model
     for name, content in render_files(model, "api").items():

@@ -11,7 +11,6 @@ IEEE doubles in integer arithmetic, adds, divides and rounds as Python's floats 
 
 from __future__ import annotations
 
-import os
 import random
 import struct
 from fractions import Fraction
@@ -27,8 +26,8 @@ from randomnets import (batch_driver, compile_c, have_gcc, load_python_controlle
                         run_program, runtime_trace, seeded_model, under_gpensim)
 from randomnets import models as nets
 from test_colours import random_coloured_model
+from tools import require
 
-CI = os.environ.get("CI") == "true"
 ORACLE_MODELS = models()
 SEEDS = range(24)
 COLOUR_SEEDS = range(8)
@@ -36,10 +35,7 @@ IDS = [m.name for m in ORACLE_MODELS] + [f"seed{s}" for s in SEEDS] + [f"colours
 
 
 def _need_gcc():
-    if not have_gcc():
-        if CI:
-            pytest.fail("gcc is required in CI")
-        pytest.skip("gcc not installed (CI installs it)")
+    require("gcc", have_gcc())
 
 
 def _cases():

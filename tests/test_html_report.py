@@ -6,7 +6,6 @@ broken image (the screenshot is kept under the pytest tmp folder)."""
 from __future__ import annotations
 
 import base64
-import os
 import re
 import shutil
 import xml.etree.ElementTree as ElementTree
@@ -16,17 +15,14 @@ import pytest
 
 from browser import chromium, check_page
 from pnc.cli import main
+from tools import require
 
 REPO = Path(__file__).resolve().parents[1]
 HUMANOID = REPO / "models" / "humanoid"
 
 
 def need(tool: str, found) -> None:
-    """Skip locally, fail under CI=true (.ci/run installs Graphviz and Chromium)."""
-    if not found:
-        if os.environ.get("CI") == "true":
-            pytest.fail(f"CI=true but {tool} is not installed")
-        pytest.skip(f"{tool} is not installed")
+    require(tool, found, ".ci/run installs Graphviz and Chromium")
 
 
 @pytest.fixture(scope="module")

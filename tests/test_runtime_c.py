@@ -14,7 +14,6 @@ declaration: none read that nobody declares, none declared that it never reads.
 
 from __future__ import annotations
 
-import os
 import re
 import shutil
 import subprocess
@@ -25,6 +24,7 @@ import pytest
 from pnc.backends.c_engine import ENGINE_MACROS, HEADER_MACROS, OPTIONS, define_lines
 from pnc.backends.targets import TARGETS
 from randomnets import SANITIZE, STRICT_C
+from tools import require_tools
 
 HERE = Path(__file__).resolve().parent
 RUNTIME = HERE.parent / "pnc" / "runtime"
@@ -57,12 +57,8 @@ def _config_dir(tmp_path: Path) -> Path:
 
 
 def _need(tool: str) -> str:
-    found = shutil.which(tool)
-    if found is None:
-        if os.environ.get("CI") == "true":
-            pytest.fail(f"{tool} is required in CI")
-        pytest.skip(f"{tool} not installed (CI installs it)")
-    return found
+    require_tools(tool)
+    return shutil.which(tool)
 
 
 def test_the_engine_keeps_its_promises(tmp_path):
