@@ -466,3 +466,14 @@ def test_the_next_run_cleans_what_a_killed_run_left(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted([f".a.txt.{os.getpid()}.live.tmp", "a.txt", "b.txt",
                                                                  "c.txt"])
     assert [(tmp_path / n).read_text() for n in ("a.txt", "b.txt", "c.txt")] == ["new a", "new b", "new c"]
+
+
+@pytest.mark.parametrize("call", ["and(1)", "or()", "not()"])
+def test_fuzz_found_a_logical_function_with_too_few_operands_in_a_processor(tmp_path, capsys, call):
+    model, _, _ = _layout(tmp_path)
+    (model / "net_pdf.m").write_text(GPENSIM_DEF)
+    (model / "main.m").write_text(GPENSIM_MAIN % "")
+    (model / "COMMON_PRE.m").write_text(f"function [fire, transition] = COMMON_PRE(transition)\nfire = {call};\n")
+    status = main(["check", str(model)])
+    err = capsys.readouterr().err
+    assert status in (0, 2) and "internal error" not in err and "Traceback" not in err, err

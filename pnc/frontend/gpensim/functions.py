@@ -246,6 +246,8 @@ def floored_mod(executor, a: Sym, b: Sym, span: Span) -> Sym:
 
 def _logical(op: str):
     def handler(executor, args, span, path):
+        if len(args) < (1 if op == "not" else 2):  # `and` / `or` / `not` called with too few operands
+            raise Untranslatable(f"'{op}' needs {'an operand' if op == 'not' else 'two operands'}", span)
         if op == "not":
             return executor.unary("~", args[0], span)
         result = executor.truth(args[0], span)
