@@ -388,7 +388,7 @@ KERNELS = ("_mix", "rehash", "_probe", "_renumber", "expand")
 #: 1.5 s of CPU; interpreted, a state costs some microseconds per place and
 #: transition, so wide nets get fewer: `interpreted_states`)
 INTERPRETED_STATES = 2_000
-INTERPRETED_WORK = 100_000  # states x (places + transitions)
+INTERPRETED_WORK = 40_000  # states x (places + transitions): at most some 0.2 s interpreted
 
 
 def interpreted_states(n_places: int, n_transitions: int) -> int:

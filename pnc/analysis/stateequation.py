@@ -24,13 +24,15 @@ say) would make the equation wrong: `refusal` names it, and the method is
 not used.  Each problem goes to HiGHS (scipy.optimize): the LP relaxation
 first (an infeasible relaxation is a proof; it is also the cheap case), then
 the integer programme where the relaxation is feasible.  A bound is the
-integer programme's dual bound (a proven upper bound even when the solver
-stops at a gap), rounded down.
+relaxation's maximum, rounded down, tightened by the integer programme's
+dual bound (a proven upper bound even when the solver stops at a gap)
+unless m0 already meets it.
 """
 
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 
@@ -40,7 +42,11 @@ from pnc.model.net import Net
 #: the arc kinds whose firing rule the state equation over-approximates soundly
 HANDLES = frozenset({ArcKind.NORMAL, ArcKind.INHIBITOR})
 #: seconds HiGHS may spend on one problem (a problem it does not finish proves nothing)
-SECONDS_PER_PROBLEM = 2.0
+SECONDS_PER_PROBLEM = 0.5
+#: CPU seconds all the problems of one net may take together: past them the
+#: equation answers nothing more and the search decides (a formula's DNF can
+#: have 64 conjuncts, an MCC file 16 formulas)
+SECONDS_PER_NET = 4.0
 #: rounding slack of the floating-point solver on integer data
 EPS = 1e-6
 METHOD = "state equation"
@@ -66,6 +72,7 @@ class StateEquation:
         self.c_t = np.asarray(net.incidence, np.float64).T  # (P, T): M = m0 + c_t @ x
         self.m0 = np.asarray(net.m0, np.float64)
         self._answers: dict = {}
+        self.seconds = 0.0  # CPU time spent on this net's problems
 
     def infeasible(self, conjunct) -> bool:
         """True when no solution of the equation satisfies every atom of
@@ -74,8 +81,20 @@ class StateEquation:
             return False
         key = tuple(sorted((a.places, a.coefficients, a.bound) for a in conjunct))
         if key not in self._answers:
-            self._answers[key] = self._infeasible(conjunct)
+            if self._spent():
+                return False
+            self._answers[key] = self._timed(self._infeasible, conjunct)
         return self._answers[key]
+
+    def _spent(self) -> bool:
+        return self.seconds >= SECONDS_PER_NET
+
+    def _timed(self, solve, argument):
+        started = time.process_time()
+        try:
+            return solve(argument)
+        finally:
+            self.seconds += time.process_time() - started
 
     def _infeasible(self, conjunct) -> bool:
         rows, limits = self._rows(conjunct)
@@ -90,7 +109,9 @@ class StateEquation:
             return None
         key = ("max", tuple(sorted(places)))
         if key not in self._answers:
-            self._answers[key] = self._maximum(places)
+            if self._spent():
+                return None
+            self._answers[key] = self._timed(self._maximum, places)
         return self._answers[key]
 
     def _maximum(self, places) -> int | None:
@@ -98,10 +119,16 @@ class StateEquation:
         weights[list(places)] = 1.0
         rows, limits = self._rows(())
         objective = -(weights @ self.c_t)  # maximise weights . (m0 + c_t x)
+        relaxed = _solve(rows, limits, objective, integral=False)
+        if not isinstance(relaxed, float):
+            return None  # unbounded even over the reals: so over the integers
+        top = math.floor(weights @ self.m0 - relaxed + EPS)
+        if top <= weights @ self.m0:
+            return top  # m0 meets the relaxation's bound: no integer programme needed
         found = _solve(rows, limits, objective, integral=True)
         if not isinstance(found, float):
-            return None
-        return math.floor(weights @ self.m0 - found + EPS)
+            return top
+        return min(top, math.floor(weights @ self.m0 - found + EPS))
 
     def _rows(self, conjunct) -> tuple[np.ndarray, np.ndarray]:
         """A_ub x <= b_ub over x: M >= 0 (-c_t x <= m0), and each atom
