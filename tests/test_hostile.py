@@ -477,3 +477,11 @@ def test_fuzz_found_a_logical_function_with_too_few_operands_in_a_processor(tmp_
     status = main(["check", str(model)])
     err = capsys.readouterr().err
     assert status in (0, 2) and "internal error" not in err and "Traceback" not in err, err
+
+
+def test_two_pnml_elements_with_one_id_are_a_located_error(tmp_path, capsys):
+    net = tmp_path / "net.pnml"
+    net.write_text(_pnml(place_name="t").replace('<transition id="t1">', '<transition id="t">'))
+    assert main(["check", str(net)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{net}:4:1: error: two PNML elements are both called 't'")

@@ -145,13 +145,15 @@ def _require_id(element: ET.Element, span: Span) -> str:
     return _name(ident, span)
 
 
-def _unique_names(pairs: list[tuple[str, str]], taken: set[str]) -> dict[str, str]:
-    """id -> name; an element whose name is already used keeps its id instead."""
+def _unique_names(elements: list[tuple[str, str, int]], taken: set[str], file: str) -> dict[str, str]:
+    """id -> name for (id, name, line) triples; an element whose name is already used keeps its
+    id instead."""
     names = {}
-    for ident, name in pairs:
+    for ident, name, line in elements:
         chosen = name if name not in taken else ident
         if chosen in taken:
-            raise error(f"two PNML elements are both called {chosen!r}; expected unique ids")
+            raise error(f"two PNML elements are both called {chosen!r}; expected unique ids",
+                        Span(file, max(line, 1), 1))
         taken.add(chosen)
         names[ident] = chosen
     return names
@@ -163,8 +165,8 @@ def read_pnml(path: str | Path) -> Model:
     raw = _parse(path)
     file = str(path)
     taken: set[str] = set()
-    place_names = _unique_names([(i, n) for i, n, _, _ in raw.places], taken)
-    transition_names = _unique_names([(i, n) for i, n, _ in raw.transitions], taken)
+    place_names = _unique_names([(i, n, line) for i, n, _, line in raw.places], taken, file)
+    transition_names = _unique_names(raw.transitions, taken, file)
     places = tuple(Place(place_names[i], Span(file, line, 1), module=raw.net_name)
                    for i, _, _, line in raw.places)
     transitions = tuple(Transition(transition_names[i], Span(file, line, 1), module=raw.net_name)
@@ -183,8 +185,8 @@ def pnml_names(path: str | Path) -> dict[str, str]:
     files such as the MCC's name elements by id)."""
     raw = _parse(Path(path))
     taken: set[str] = set()
-    names = _unique_names([(i, n) for i, n, _, _ in raw.places], taken)
-    names.update(_unique_names([(i, n) for i, n, _ in raw.transitions], taken))
+    names = _unique_names([(i, n, line) for i, n, _, line in raw.places], taken, str(path))
+    names.update(_unique_names(raw.transitions, taken, str(path)))
     return names
 
 
