@@ -138,7 +138,7 @@ def test_auto_answers_with_decision_diagrams_where_the_explicit_graph_does_not_f
 def test_output_file_and_markdown(tmp_path, capsys):
     out = tmp_path / "report.md"
     assert main(["analyse", str(write(tmp_path, "mutex.pn", MUTEX)), "--format", "markdown", "-o", str(out)]) == 0
-    assert capsys.readouterr().out == ""
+    assert capsys.readouterr().out == f"wrote {out} (markdown: 1 scope analysed)\n"  # the report is in the file
     assert "| model | `mutex` | yes | 3 | 4 | yes, timed too | 1 | yes, timed too | yes | yes | 0 | 0 | none |" in out.read_text()
 
 

@@ -83,8 +83,12 @@ def test_mutex_is_safe_live_and_reversible_with_the_mutual_exclusion_invariant()
     # states: each process idle/waiting/critical, never both critical: 3 * 3 - 1
     assert r["states"] == 8
     assert {"pSem": 1, "pCrit1": 1, "pCrit2": 1} in r["p_invariants"]
-    pnc("analyse", "models/examples/mutex.pn", "--module", "process1",
-        "--require", "deadlock-free,bounded,safe,live,reversible")
+    # process1 alone never loses the semaphore to process2: its verdicts are about it alone, so a
+    # requirement on them alone fails (the composed model meets them: the next test)
+    alone = pnc("analyse", "models/examples/mutex.pn", "--module", "process1",
+                "--require", "deadlock-free,bounded,safe,live,reversible", check_rc=1)
+    assert ("requirement not met: module process1: deadlock-free holds for module process1 alone; pSem is written "
+            "by process2; not checked on the composed model (analysed with --module)") in alone.stderr
 
 
 def test_mutex_meets_every_requirement():

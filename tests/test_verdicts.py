@@ -28,16 +28,14 @@ def report_of(source: str, fmt: str) -> str:
 def test_a_firing_time_is_not_a_guard_and_the_note_names_the_real_reason():
     text = report_of(PRIORITIES_ONLY, "text")
     assert "guarded transitions" not in text
-    assert ("Deadlock-freedom, the deadlocks, liveness, reversibility, the home marking, the state count, the "
-            "edge count and the quiescent markings hold for the P/T skeleton only, because priorities are ignored; "
-            "bounds and safety hold for the model itself.") in text
+    assert "deadlock-free: no   [for the P/T skeleton only: priorities are ignored]" in text
 
 
 def test_guards_are_named_as_the_reason():
     source = PRIORITIES_ONLY.replace("firing_time = 2;", "guard x < 3;").replace("ip = { t1: 2 };", "")
     text = report_of(source, "text")
     assert "guarded transitions: t1" in text
-    assert "only, because the guard of t1 is not evaluated;" in text
+    assert "[for the P/T skeleton only: the guard of t1 is not evaluated]" in text
 
 
 def test_one_firing_is_singular():

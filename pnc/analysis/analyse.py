@@ -111,6 +111,30 @@ def close_module(model: Model, module: Module):
     return _with_environment(model, module.name, places, module.transitions, arcs, feed, drain, (module,))
 
 
+def written_elsewhere(model: Model, module: Module) -> dict[str, list[str]]:
+    """The places of `module` alone that other modules' transitions change
+    and that its closure neither feeds nor drains (place -> those modules):
+    analysed alone, such a place only changes when the module changes it, so
+    a verdict of the module alone need not hold in the composed model (a
+    place read only through an inhibitor arc stays empty, say)."""
+    if not module.transitions:  # places only: the modules around it are judged
+        return {}
+    closed, environment, _ = close_module(model, module)
+    own = {t.name for t in module.transitions}
+    fed_or_drained = {a.source for a in closed.arcs if a.target in environment} | \
+        {a.target for a in closed.arcs if a.source in environment}
+    scope = {p.name for p in closed.places} - fed_or_drained
+    owner = {t.name: t.module for t in model.transitions}
+    writers: dict[str, set[str]] = {}
+    for arc in model.arcs:
+        if arc.inhibitor:
+            continue
+        place, transition = (arc.source, arc.target) if arc.source in scope else (arc.target, arc.source)
+        if place in scope and transition in owner and transition not in own:
+            writers.setdefault(place, set()).add(owner[transition] or model.name)
+    return {p: sorted(writers[p]) for p in sorted(writers, key=[q.name for q in closed.places].index)}
+
+
 def close_model(model: Model):
     """The composed model: `in` ports that no transition produces are fed,
     `out` ports that no transition consumes are drained."""
@@ -498,8 +522,9 @@ def analyse_model(model: Model, *, module: str | None = None, max_states: int = 
         chosen = [next(m for m in model.modules if m.name == module)]
     else:
         chosen = list(model.modules) if len(model.modules) > 1 else []
-    results = [analyse_scope("module", *close_module(model, m), **options,
-                             properties=[p for p in model.properties if p.module == m.name]) for m in chosen]
+    results = [replace(analyse_scope("module", *close_module(model, m), **options,
+                                     properties=[p for p in model.properties if p.module == m.name]),
+                       written_elsewhere=written_elsewhere(model, m)) for m in chosen]
     if module is None:
         closed = close_model(model)
         composed = analyse_scope("model", *closed, **options, properties=model.properties)

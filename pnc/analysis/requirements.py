@@ -1,9 +1,11 @@
 """`pnc analyse --require [SCOPE:]PROP,...`: the verdicts a CI run insists on.
 
-Each requirement names a verdict (REQUIREMENTS), `properties` (every AG/EF
-property of the scope holds) or one property, for one composition scope:
-the composed model alone, every module (closed by its ports), one module,
-or all of them.  A verdict that fails *or is unknown* fails the requirement.
+Each requirement names a verdict (REQUIREMENTS), `properties` (every
+property of the scope holds: AG and EF true, bound(...) a proven number) or
+one property, for one composition scope: the composed model alone, every
+module (closed by its ports), one module, or all of them.  A verdict that
+fails *or is unknown* fails the requirement, for every kind alike: a
+bound(...) property fails when its answer is unknown or ω.
 """
 
 from __future__ import annotations
@@ -76,7 +78,11 @@ def _in_scope(result: ScopeResult, scope: str) -> bool:
 
 
 def failed_requirements(report: Report, wanted: list[Requirement]) -> list[str]:
-    """Each requirement that fails or is unknown, in words (empty: all met)."""
+    """Each requirement that fails or is unknown, in words (empty: all met).
+    A verdict of a module alone whose places other modules change
+    (`ScopeResult.module_alone`) is met only when the composed model of the
+    same report meets it too (re-checked on the composition)."""
+    composed = next((r for r in report.results if r.scope == "model"), None)
     problems = []
     for req in wanted:
         chosen = [r for r in report.results if _in_scope(r, req.scope)]
@@ -85,15 +91,37 @@ def failed_requirements(report: Report, wanted: list[Requirement]) -> list[str]:
         for result in chosen:
             if result.transitions == len(result.environment) and req.scope == "all":
                 continue  # places only: nothing of its own to require
-            for name, verdict in _verdicts(result, req.name):
-                if verdict is not True:
-                    state = "unknown" if verdict is None else "fails"
-                    problems.append(f"{result.scope} {result.name}: {name} {state}")
+            problems += _scope_problems(result, req.name, composed)
     return problems
+
+
+def _scope_problems(result: ScopeResult, name: str, composed: ScopeResult | None) -> list[str]:
+    problems = []
+    for label, verdict in _verdicts(result, name):
+        where = f"{result.scope} {result.name}: {label}"
+        if not _met(verdict):
+            problems.append(f"{where} {'unknown' if verdict in (None, 'omega') else 'fails'}"
+                            + (" (unbounded: ω)" if verdict == "omega" else ""))
+        elif result.module_alone():
+            again = None if composed is None else dict(_verdicts(composed, name)).get(label, None)
+            if not _met(again):
+                checked = ("not checked on the composed model (analysed with --module)" if composed is None
+                           else f"the composed model {composed.name}: {_word(again)}")
+                problems.append(f"{where} holds {result.module_alone()[0]}; {checked}")
+    return problems
+
+
+def _met(verdict) -> bool:
+    """True, or a proven bound (an int): a property of every kind means the same."""
+    return verdict is True or (isinstance(verdict, int) and not isinstance(verdict, bool))
+
+
+def _word(verdict) -> str:
+    return {True: "holds", False: "fails", None: "unknown", "omega": "unbounded (ω)"}.get(verdict, str(verdict))
 
 
 def _verdicts(result: ScopeResult, name: str):
     if name in REQUIREMENTS:
         return [(name, REQUIREMENTS[name](result))]
-    checked = [p for p in result.properties if p.kind != "bound" and (name == "properties" or p.id == name)]
+    checked = [p for p in result.properties if name in ("properties", p.id)]
     return [(f"property {p.id}", p.value) for p in checked]

@@ -72,6 +72,7 @@ class ScopeResult:
     quiescent_states: int | None = None  # markings where only the environment can move, inputs empty
     quiescent_witness: dict | None = None  # {"marking", "trace"} of the first one found
     composition: dict | None = None  # verdicts from the modules alone (pnc.analysis.composition), when used
+    written_elsewhere: dict = field(default_factory=dict)  # a module's place -> the other modules that change it
 
     @property
     def over_approximated(self) -> list[str]:
@@ -79,13 +80,68 @@ class ScopeResult:
         ignored priorities (the default) widen it."""
         return list(SKELETON_ONLY) if self.guarded_transitions or self.priorities == "ignored" else []
 
+    def approximation_reasons(self) -> list[str]:
+        """Why the skeleton has more behaviour than the model, in words."""
+        reasons = []
+        guarded = self.guarded_transitions
+        if len(guarded) == 1:
+            reasons.append(f"the guard of {guarded[0]} is not evaluated")
+        elif 1 < len(guarded) <= 3:
+            reasons.append(f"the guards of {', '.join(guarded)} are not evaluated")
+        elif guarded:
+            reasons.append(f"the guards of {len(guarded)} transitions are not evaluated")
+        if self.priorities == "ignored":
+            reasons.append("priorities are ignored")
+        return reasons
+
+    def caveats(self, verdict: str) -> list[str]:
+        """What limits `verdict` (a field name, e.g. "deadlock_free"), in
+        words a report prints beside it: empty when it holds for the model
+        itself.  Extra behaviour of the skeleton (guards not evaluated,
+        priorities ignored) cannot add tokens, so upper bounds, a transition
+        found dead and an AG found true stand; the other answers may be
+        artefacts of it."""
+        found = []
+        skeleton_bound = verdict in ("bounded", "safe") and getattr(self, verdict) is False
+        dead_none = verdict == "dead_transitions" and self.dead_transitions == []
+        if self.over_approximated and (verdict in SKELETON_ONLY or skeleton_bound or dead_none):
+            found.append(skeleton_caveat(self))
+        return found + self.module_alone()
+
+    def property_caveats(self, prop) -> list[str]:
+        """`caveats` for one PropertyResult: an AG found false, an EF found
+        true and an ω may come from behaviour the model does not have."""
+        found = []
+        artefact = (prop.kind == "AG" and prop.value is False) or (prop.kind == "EF" and prop.value is True) \
+            or prop.value == "omega"
+        if self.over_approximated and artefact:
+            found.append(skeleton_caveat(self))
+        return found + self.module_alone()
+
+    def module_alone(self) -> list[str]:
+        """For a module whose places other modules change: every verdict is
+        about the module alone, those places changed by it only."""
+        if self.scope != "module" or not self.written_elsewhere:
+            return []
+        by = [f"{place} is written by {' and '.join(modules)}" for place, modules in self.written_elsewhere.items()]
+        return [f"for module {self.name} alone; " + "; ".join(by)]
+
     def to_json(self) -> dict:
         data = asdict(self)
         data["deadlocks"] = [{"marking": d.marking, "trace": list(d.trace), "trace_spans": list(d.trace_spans)}
                              for d in self.deadlocks]
         data["over_approximated"] = self.over_approximated
-        data["properties"] = [p.to_json() for p in self.properties]
+        data["caveats"] = {v: self.caveats(v) for v in CAVEATED if self.caveats(v)}
+        data["properties"] = [{**p.to_json(), "caveats": self.property_caveats(p)} for p in self.properties]
         return data
+
+
+#: the verdicts that `ScopeResult.caveats` qualifies (JSON: "caveats")
+CAVEATED = ("bounded", "safe", "deadlock_free", "dead_transitions", "live", "reversible", "home_marking", "states")
+
+
+def skeleton_caveat(r: ScopeResult) -> str:
+    return "for the P/T skeleton only: " + " and ".join(r.approximation_reasons())
 
 
 @dataclass(frozen=True)

@@ -73,6 +73,7 @@ def analyse(args) -> int:
         text = render(report, args.format)
     if args.output:
         write_atomically(args.output, text)
+        print(f"wrote {args.output} ({args.format}: {_scopes_word(report)})")
     else:
         sys.stdout.write(text)
     problems = failed_requirements(report, wanted)
@@ -115,6 +116,11 @@ class AnswerStream:
 
             value = {True: "true", False: "false"}.get(result.value, result.value)
             tqdm.write(f"pnc: {result.id}: {value} ({result.method})", file=sys.stderr)
+
+
+def _scopes_word(report) -> str:
+    n = len(report.results)
+    return f"{n} scope" + ("" if n == 1 else "s") + " analysed"
 
 
 # --------------------------------------------------------------------------

@@ -53,6 +53,7 @@ class Row:
     verdict: str = ""  # "yes" | "no" | "unknown" | "" (not a verdict): the colour
     note: str = ""
     holds: str = ""    # which runs the verdict is about ("" when it is not a verdict)
+    caveat: str = ""   # what limits the verdict (ScopeResult.caveats), shown in its own cell
 
 
 @dataclass
@@ -77,6 +78,7 @@ class PropertyView:
     steps: list[Step]   # the untimed witness, each step with its source line
     steps_label: str
     where: str          # file:line:col of the property
+    caveat: str = ""    # what limits the answer (ScopeResult.property_caveats)
 
 
 @dataclass
@@ -98,6 +100,7 @@ class Section:
     property_counts: str = ""
     timed_summary: list[str] = field(default_factory=list)
     summary_notes: tuple[str, ...] = ()  # bounded, deadlock-free, live, reversible: "timed too", "untimed only"
+    summary_caveats: tuple[tuple[str, str], ...] = ()  # the same four: (short, whole) caveat, or ("", "")
     problem: bool = False
     places_only: bool = False  # a module of shared places: nothing of its own to verify
 
@@ -220,7 +223,34 @@ def _rows(r: ScopeResult) -> list[Row]:
                   if v != r.bounds.get(p)]
         if raised:
             rows[3].note += f"; raised for the timed runs (tokens in flight): {verdicts.names_text(raised)}"
-    return rows
+    return [_qualified(row, r) for row in rows]
+
+
+#: a row's label -> the ScopeResult verdict whose caveats it carries
+ROW_VERDICTS = {"reachable markings": "states", "firings (edges)": "states", "bounded": "bounded",
+                "safe (1-bounded)": "safe", "deadlock-free": "deadlock_free", "dead transitions": "dead_transitions",
+                "live (L4, every transition)": "live", "reversible": "reversible", "home marking": "home_marking"}
+
+
+def _qualified(row: Row, r: ScopeResult) -> Row:
+    """The row with its verdict's caveats; a "yes" that holds only under
+    them is not shown as plain good news."""
+    caveats = r.caveats(ROW_VERDICTS[row.label]) if row.label in ROW_VERDICTS else []
+    if not caveats:
+        return row
+    row.caveat = "; ".join(caveats)
+    if row.verdict == "yes":
+        row.verdict = "qualified"
+    return row
+
+
+def _summary_caveat(r: ScopeResult, verdict: str) -> tuple[str, str]:
+    """(the few words in the verdict table's cell, the whole caveat)."""
+    caveats = r.caveats(verdict)
+    if not caveats:
+        return "", ""
+    short = "; ".join(c.split(":")[0].split(";")[0] for c in caveats)
+    return short, "; ".join(caveats)
 
 
 def _summary_note(r: ScopeResult, verdict: str) -> str:
@@ -305,8 +335,16 @@ def _property_views(r: ScopeResult, spans: dict[str, str]) -> list[PropertyView]
             _answer_colour(prop.timed["value"], prop.kind),
             steps=_steps(trace, [spans.get(name, "") for name in trace]) if witness else [],
             steps_label=("after firing" + (f", then repeating {' '.join(prop.loop)}" if prop.loop else ""))
-            if witness else "", where=prop.span))
+            if witness else "", where=prop.span, caveat="; ".join(r.property_caveats(prop))))
+        if views[-1].caveat and views[-1].verdict == "yes":
+            views[-1].verdict = "qualified"
     return views
+
+
+def _property_counts(r: ScopeResult) -> str:
+    """'1 true', and the scope's caveat when some answer carries one."""
+    caveats = dict.fromkeys(c.split(";")[0] for p in r.properties for c in r.property_caveats(p))
+    return words.counts(r.properties) + "".join(f" ({c})" for c in caveats)
 
 
 def _answer_colour(value, kind: str) -> str:
@@ -331,14 +369,15 @@ def _section(model: Model, r: ScopeResult, drawn_templates: dict[str, str], pict
         result=r, rows=_rows(r), figure=figure, see_figure=see,
         deadlocks=[(", ".join(f"{p}={v}" for p, v in d.marking.items()) or "(empty)",
                     _steps(d.trace, d.trace_spans)) for d in r.deadlocks],
-        omega=[(place, verdicts.pumping_text(pump)) for place, pump in (r.pumping or {}).items()],
+        omega=[(place, verdicts.pumping_text(pump, r.pumping)) for place, pump in (r.pumping or {}).items()],
         invariants=[_equation(v, m0) for v in r.p_invariants],
         t_invariants=[_equation(v, None) for v in r.t_invariants],
         approximations=_approximations(r, composed),
         state_graph=_state_graph_figure(model, r) if pictures else None,
-        properties=_property_views(r, spans), property_counts=words.counts(r.properties),
+        properties=_property_views(r, spans), property_counts=_property_counts(r),
         timed_summary=words.timed_summary(r),
-        summary_notes=tuple(_summary_note(r, v) for v in ("bounded", "deadlock_free", "live", "reversible")))
+        summary_notes=tuple(_summary_note(r, v) for v in ("bounded", "deadlock_free", "live", "reversible")),
+        summary_caveats=tuple(_summary_caveat(r, v) for v in ("bounded", "deadlock_free", "live", "reversible")))
     section.places_only = r.transitions == len(r.environment)
     if section.places_only:
         section.rows = [row for row in section.rows if row.label in ("exploration", "bounded", "safe (1-bounded)")]

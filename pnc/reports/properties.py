@@ -20,6 +20,12 @@ LEGEND = ("Untimed runs: every order in which the transitions can fire, each fir
           "whatever the firing times. Every verdict holds for the untimed runs; those marked \"timed too\" hold "
           "for every timed run as well.")
 
+#: once, when some verdict is tagged "for the P/T skeleton only" (ScopeResult.caveats)
+SKELETON_LEGEND = ("A verdict tagged \"for the P/T skeleton only\" is about the net without its run-time logic (the "
+                   "guards it names not evaluated, priorities ignored): that logic can only forbid firings, so it "
+                   "may add a deadlock, kill a transition or rule a witness out. Upper bounds, safety, transitions "
+                   "found dead and AG properties found true hold for the model itself.")
+
 #: how an answer was found, in words
 METHODS = {"structural": "proven from the structure (place bounds, P-invariants)",
            "explicit": "by exploring the reachable markings",

@@ -70,20 +70,23 @@ def _scope_text(r: ScopeResult) -> list[str]:
     own = r.transitions - len(r.environment)
     lines = [f"{r.scope} {r.name}: {counted(r.places, 'place')}, {counted(own, 'transition')}"
              + (f" (and {len(r.environment)} of the environment that closes it)" if r.environment else "")]
+    if r.module_alone():
+        lines.append(f"  analysed {r.module_alone()[0].removeprefix('for ')}: its verdicts need not hold in the "
+                     "composed model (a place declared a port of the module is fed or drained instead)")
     status = "complete" if r.complete else f"INCOMPLETE (stopped: {r.stop_reason})"
     engine = r.engine + (f", {r.reduction}" if r.reduction else "")
     lines.append(f"  exploration: {status}; engine {engine}; "
                  f"{counted(r.explored_states, 'state')} explored in {r.seconds:.2f} s")
     if r.properties_only:
         return lines + _properties_text(r)
-    lines.append(f"  states: {count_text(r.states)}   edges (firings): {count_text(r.edges)}")
+    lines.append(f"  states: {count_text(r.states)}   edges (firings): {count_text(r.edges)}{_holds_for(r, 'states')}")
     lines.append(f"  bounded: {_verdict(r.bounded)}   {bounds_text(r)}{_holds_for(r, 'bounded')}")
     if r.untimed_bounds:
         raised = [f"{p}: {v} untimed, {r.bounds[p]} timed" for p, v in r.untimed_bounds.items()
                   if v != r.bounds.get(p)]
         lines.append(f"    raised for the timed runs (tokens in flight): {names_text(raised)}")
     for place, pump in (r.pumping or {}).items():
-        lines.append(f"    ω {place}: {pumping_text(pump)}")
+        lines.append(f"    ω {place}: {pumping_text(pump, r.pumping)}")
     if r.transitions == len(r.environment):  # a module of shared places
         lines.append("  places only: no transition of its own to verify; deadlock-freedom, liveness and "
                      "reversibility are verdicts of the modules around it")
@@ -106,9 +109,10 @@ def _scope_text(r: ScopeResult) -> list[str]:
                      f"{names_text(r.composition['bounds'])}; dead: {names_text(r.composition['dead_transitions'])}")
     live_note = "" if r.live is None or r.live or r.live_transitions is None else \
         f" ({len(r.live_transitions)} of the transitions are live)"
-    lines.append(f"  live (L4, every transition): {_verdict(r.live)}{live_note}")
+    lines.append(f"  live (L4, every transition): {_verdict(r.live)}{live_note}{_holds_for(r, 'live')}")
     lines.append(f"  reversible: {_verdict(r.reversible)}   home marking: {_verdict(r.home_marking)}"
-                 + ("" if r.terminal_components is None else f"   terminal SCCs: {r.terminal_components}"))
+                 + ("" if r.terminal_components is None else f"   terminal SCCs: {r.terminal_components}")
+                 + _holds_for(r, "reversible"))
     capped = {kind: "" if r.invariants_complete.get(kind, True) else " (search capped)" for kind in "pt"}
     lines.append(f"  P-invariants: {len(r.p_invariants)}{capped['p']}   "
                  f"T-invariants: {len(r.t_invariants)}{capped['t']}   conservative: {_verdict(r.conservative)}")
@@ -120,8 +124,6 @@ def _scope_text(r: ScopeResult) -> list[str]:
                      "higher one is busy)" if r.priorities == "ignored" else " (only the highest enabled fire)"))
     if r.guarded_transitions:
         lines.append(f"  guarded transitions: {names_text(r.guarded_transitions)}")
-    if r.over_approximated:
-        lines.append(f"  {skeleton_note(r)}")
     return lines
 
 
@@ -162,9 +164,19 @@ def open_module_note(r: ScopeResult, composed: ScopeResult | None) -> str | None
             f"is bounded (model {composed.name}).")
 
 
-def pumping_text(pump: dict) -> str:
-    loop = " ".join(pump["loop"])
-    return f"fire {' '.join(pump['prefix'])}, then repeat {loop}" if pump["prefix"] else f"repeat {loop} from m0"
+def pumping_text(pump: dict, pumping: dict | None = None) -> str:
+    """An ω witness as it replays: the prefix, then the loop; a loop that
+    takes from places already ω there (`pump_first`) repeats with their own
+    loops (from `pumping`, every place's witness) before it in each round."""
+    first = [q for q in pump.get("pump_first") or ()]
+    feeding = [t for q in first for t in ((pumping or {}).get(q) or {}).get("loop", ())]
+    loop = " ".join(feeding + list(pump["loop"]))
+    text = f"fire {' '.join(pump['prefix'])}, then repeat {loop}" if pump["prefix"] else f"repeat {loop} from m0"
+    if first:
+        names = " and ".join(first)
+        text += (f" (each round pumps {names} first, by {'their' if len(first) > 1 else 'its'} own loop "
+                 f"{' '.join(feeding)})" if feeding else f" (each round needs {names} pumped first: see its witness)")
+    return text
 
 
 def counted(n: int, word: str) -> str:
@@ -179,7 +191,11 @@ def _firings(n: int) -> str:
 
 
 def _holds_for(r: ScopeResult, verdict: str) -> str:
-    return "   [timed too]" if words.timed_too(r, verdict) else ""
+    """The tags a verdict carries where it stands: "timed too", and what
+    limits it (ScopeResult.caveats)."""
+    # the places behind "module alone" are named once, under the scope's heading
+    tags = (["timed too"] if words.timed_too(r, verdict) else []) + [c.split(";")[0] for c in r.caveats(verdict)]
+    return "".join(f"   [{tag}]" for tag in tags)
 
 
 def _timed_text(r: ScopeResult) -> list[str]:
@@ -192,7 +208,8 @@ def _properties_text(r: ScopeResult) -> list[str]:
     lines = [f"  properties: {len(r.properties)} ({words.counts(r.properties)})"]
     for prop in r.properties:
         timed = words.timed_text(prop, r)
-        tag = f"   [{timed}]" if timed == "timed too" else ""
+        tags = (["timed too"] if timed == "timed too" else []) + r.property_caveats(prop)
+        tag = "".join(f"   [{t}]" for t in tags)
         described = f'   "{prop.description}"' if prop.description else ""
         lines.append(f"    {prop.id}: {words.value_text(prop)}{tag}{described}")
         how = words.method_text(prop)
@@ -207,6 +224,8 @@ def _properties_text(r: ScopeResult) -> list[str]:
 
 def render_text(report: Report) -> str:
     legend = textwrap.wrap(words.LEGEND, 110)
+    if any(r.over_approximated for r in report.results):
+        legend += [""] + textwrap.wrap(words.SKELETON_LEGEND, 110)
     out = [f"pnc {report.pnc_version} analysis of {report.model}", "", *legend, ""]
     composed = next((r for r in report.results if r.scope == "model"), None)
     for result in report.results:
@@ -214,7 +233,8 @@ def render_text(report: Report) -> str:
         out += _scope_text(result) + ([f"  {note}"] if note else []) + [""]
     return "\n".join(out)
 def _markdown_verdict(r: ScopeResult, verdict: str) -> str:
-    return _verdict(getattr(r, verdict)) + (", timed too" if words.timed_too(r, verdict) else "")
+    tags = (["timed too"] if words.timed_too(r, verdict) else []) + r.caveats(verdict)
+    return _verdict(getattr(r, verdict)) + "".join(f", {_cell(tag)}" for tag in tags)
 
 
 def _markdown_properties(r: ScopeResult) -> list[str]:
@@ -229,7 +249,8 @@ def _markdown_properties(r: ScopeResult) -> list[str]:
             meaning += f" ({witness[0]} {_code(witness[1])})"
         how = words.method_text(prop)
         described = f" ({prop.description})" if prop.description else ""
-        out.append(f"| {_code(prop.id)}{_cell(described)} | {words.value_text(prop)} "
+        caveats = "".join(f" ({_cell(c)})" for c in r.property_caveats(prop))
+        out.append(f"| {_code(prop.id)}{_cell(described)} | {words.value_text(prop)}{caveats} "
                    f"| {_cell(words.timed_text(prop, r)) or words.NOT_ASKED} | {_cell(meaning)}{', ' + how if how else ''} "
                    f"| {_code(prop.formula)} |")
     return out
@@ -258,7 +279,8 @@ def render_markdown(report: Report) -> str:
     for r in report.results:
         dead = "unknown" if r.dead_transitions is None else str(len(r.dead_transitions))
         k = "" if r.k_bound is None else r.k_bound
-        behaviour = f"| {_markdown_verdict(r, 'deadlock_free')} | {_verdict(r.live)} | {_verdict(r.reversible)} "
+        behaviour = (f"| {_markdown_verdict(r, 'deadlock_free')} | {_markdown_verdict(r, 'live')} "
+                     f"| {_markdown_verdict(r, 'reversible')} ")
         if r.transitions == len(r.environment):  # a module of shared places: verdicts of the modules around it
             behaviour, dead = "| places only | | ", ""
         out.append(f"| {r.scope} | {_code(r.name)} | {_verdict(r.complete)} | {short_count(r.states)} "
@@ -271,7 +293,7 @@ def render_markdown(report: Report) -> str:
             out += ["", f"## Unbounded places (ω) of {r.scope} {_code(r.name)}", ""]
             for place in omega:
                 pump = (r.pumping or {}).get(place)
-                out.append(f"- {_code(place)}" + (f": {pumping_text(pump)}" if pump else ""))
+                out.append(f"- {_code(place)}" + (f": {pumping_text(pump, r.pumping)}" if pump else ""))
         if r.deadlocks:
             out += ["", f"## Deadlocks of {r.scope} {_code(r.name)}", ""]
             for dead in r.deadlocks:
