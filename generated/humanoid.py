@@ -444,9 +444,14 @@ def _format(program, event):
 class Controller:
     """One controller: its marking, queues, variables, clock and firings.
 
-    `run_until(t)` processes every instant strictly before t (TU); `step(t)`
-    one instant (ticks).  `finish(t)` writes the trace's `end` and `marking`
-    lines.  `trace`, if set, is called with every trace line."""
+    Times are in TU (an int, a str such as "12.5", or a Decimal) at every
+    method whose name does not say `_ticks`:
+    `run_until(t)` processes every instant strictly before t; `advance_to(t)`
+    also holds the clock at t (tokens added then arrive at its beginning);
+    `finish(t)` writes the trace's `end` and `marking` lines for a run
+    stopped at t.  `run_until_ticks`, `advance_to_ticks`, `finish_ticks` and
+    `step_ticks` (one instant) take ticks (1 TU = SCALE ticks), as the trace's
+    events and `now` are.  `trace`, if set, is called with every trace line."""
 
     def __init__(self, program):
         p = program
@@ -546,22 +551,30 @@ class Controller:
         return events
 
     # ---- running it ------------------------------------------------------
+    def ticks(self, time, what="time"):
+        """A time in TU (int, str, Decimal; a float by its shortest text) as ticks, exactly."""
+        try:
+            ticks = Decimal(str(time)) * self.program.scale
+        except ArithmeticError:
+            raise APIError("%s: %r is not a time in TU" % (what, time)) from None
+        if not ticks.is_finite() or ticks != ticks.to_integral_value():
+            raise APIError("%s: %r has more than %d decimals" % (what, time, self.program.precision))
+        return int(ticks)
+
     def run_until(self, until):
         """Process every instant strictly before `until` (TU: int, str or Decimal)."""
-        try:
-            ticks = Decimal(str(until)) * self.program.scale
-        except ArithmeticError:
-            raise APIError("run_until: %r is not a time in TU" % (until,)) from None
-        if not ticks.is_finite() or ticks != ticks.to_integral_value():
-            raise APIError("run_until: %r has more than %d decimals" % (until, self.program.precision))
-        return self.run_until_ticks(int(ticks))
+        return self.run_until_ticks(self.ticks(until, "run_until"))
 
     def run_until_ticks(self, until):
-        while self.step(until):
+        while self.step_ticks(until):
             pass
         return self.error is None
 
-    def advance_to(self, ticks):
+    def advance_to(self, time):
+        """`advance_to_ticks` at `time` in TU (int, str or Decimal)."""
+        return self.advance_to_ticks(self.ticks(time, "advance_to"))
+
+    def advance_to_ticks(self, ticks):
         """Process every instant strictly before `ticks`, then hold the clock
         at `ticks`: tokens pushed or added now arrive at the very beginning
         of that instant (a button pressed at a known time)."""
@@ -571,7 +584,7 @@ class Controller:
             self._candidates |= self.program.clock_mask
         return self.error is None
 
-    def step(self, until):
+    def step_ticks(self, until):
         """One instant, if it is before `until` ticks.  True if more may follow."""
         if self.error is not None or self.idle or self.now >= until:
             return False
@@ -598,7 +611,12 @@ class Controller:
         return "quiescent" if inputs and not any(self.marking[p] for p in inputs) else "deadlock"
 
     def finish(self, until):
-        """The trace's last two lines: why the run ended, and the marking with the firings in flight."""
+        """`finish_ticks` for a run stopped at `until` in TU (int, str or Decimal)."""
+        return self.finish_ticks(self.ticks(until, "finish"))
+
+    def finish_ticks(self, until):
+        """The trace's last two lines: why the run ended (it was run until
+        `until` ticks), and the marking with the firings in flight."""
         reason = self.end_reason(until)
         end = self._stop_time(until) if reason == "stop" else self.now
         self._emit(Event(self.program, end, "end", -1, (), reason))
@@ -836,10 +854,13 @@ class GpensimController(Controller):
     def run_until(self, until):
         return self.run_until_ticks(None) if until is None else Controller.run_until(self, until)
 
-    def advance_to(self, ticks):
+    def advance_to_ticks(self, ticks):
         raise APIError("tokens at given times run under pnc's rules only (GPenSIM's loop has no such event)")
 
-    def step(self, until):
+    def finish(self, until):
+        return self.finish_ticks(None) if until is None else Controller.finish(self, until)
+
+    def step_ticks(self, until):
         """One loop, unless the run has reached `until` ticks (None: max_loop loops).  True if more may follow."""
         if self.error is not None or self.idle or self._reached(until):
             return False
@@ -987,10 +1008,10 @@ def run_main(program, controller_class, argv=None):
     for tick, place, count in sorted(arrivals):
         if tick >= until:
             break
-        controller.advance_to(tick)
+        controller.advance_to_ticks(tick)
         controller.add_tokens(place, count)
     controller.run_until_ticks(until)
-    controller.finish(until)
+    controller.finish_ticks(until)
     return 0
 
 # ---- the model: tables and logic, generated by pnc ----

@@ -17,7 +17,7 @@ so `import pnc` stays cheap:
     result = pnc.load("models/humanoid")           # LoadResult: .model, .warnings
     report = pnc.analyse(result.model)            # analysis Report (.to_json())
     files = pnc.compile(result.model, "out")      # paths written
-    run = pnc.simulate(result.model, until=1000)  # simulation Run (.events, .reason)
+    run = pnc.simulate(result.model, until=440)   # simulation Run (.events in ticks, .reason); until in TU
 """
 
 from __future__ import annotations
@@ -48,10 +48,21 @@ def compile(model, directory, base=None):  # noqa: A001 - the verb users know, a
 
 
 def simulate(model, *, until=None, tokens=None):
-    """Run the model (pnc's Python runtime over its IR; `until` in ticks; `tokens`: place -> tokens)."""
+    """Run the model (pnc's Python runtime over its IR), as `pnc simulate` does.
+
+    `until`: the stop time in TU (an int, a str such as "12.5" or a Decimal;
+    default: the model's stop_at, else 1000 TU).  `tokens`: place -> what
+    `--tokens`/`--commands` give: for a typed place a list of records (dicts
+    {field: value}) or a CSV path; for a plain place a count (tokens at time
+    0), a list of times in TU (one token at each; or (time, count) pairs) or a
+    CSV path.  The Run's event times are ticks (Run.precision decimals of a
+    TU).  Bad input raises pnc.errors.PncError, which says what is wrong."""
+    from pnc.frontend.tokens import api_tokens, parse_time
     from pnc.pipeline import simulate as run
 
-    return run(model, until=until, tokens=tokens)
+    ticks = None if until is None else parse_time(str(until), model.precision, "pnc.simulate(until=...)")
+    pushes, arrivals = api_tokens(model, tokens)
+    return run(model, until=ticks, tokens=pushes, arrivals=arrivals)
 
 
 __all__ = ["__version__", "load", "analyse", "compile", "simulate"]

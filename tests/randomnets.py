@@ -441,10 +441,10 @@ def python_trace(module, until: int, pushes=(), arrivals=()) -> str:
     for tick, place, count in arrivals:
         if tick >= until:
             break
-        c.advance_to(tick)
+        c.advance_to_ticks(tick)
         c.add_tokens(place, count)
     c.run_until_ticks(until)
-    c.finish(until)
+    c.finish_ticks(until)
     return "".join(line + "\n" for line in lines)
 
 

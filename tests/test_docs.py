@@ -1,6 +1,8 @@
 """Every ```pn block of README.md and docs/*.md is a complete model that
 `pnc check` accepts without a zero-time warning, and that simulates without
-firing endlessly at one instant."""
+firing endlessly at one instant; and what the docs say it prints is true:
+each `<!-- expect: ARGS => LINE -->` after a block runs `pnc ARGS` on it,
+and LINE must be one of the lines it prints."""
 
 from __future__ import annotations
 
@@ -39,6 +41,33 @@ def test_doc_example_checks(source, tmp_path):
                                capture_output=True, text=True)
     assert "Traceback" not in simulated.stderr
     assert " end zeno" not in simulated.stdout and "zeno:" not in simulated.stdout
+
+
+EXPECT = re.compile(r"^<!-- expect: (.*?) => (.*?) -->$", re.M)
+
+
+def claims():
+    """(doc:line, the pn block before it, pnc arguments, a line it prints) per `expect` comment."""
+    for doc in [DOCS.parent / "README.md", *sorted(DOCS.glob("*.md"))]:
+        text = doc.read_text(encoding="utf-8")
+        for match in EXPECT.finditer(text):
+            before = list(BLOCK.finditer(text[:match.start()]))
+            line = text[:match.start()].count("\n") + 1
+            yield pytest.param(before[-1].group(1), match.group(1).split(), match.group(2), id=f"{doc.name}:{line}")
+
+
+def test_the_docs_claim_what_their_first_example_prints():
+    assert len([c for c in claims() if c.id.startswith("language.md")]) >= 3
+
+
+@pytest.mark.parametrize("source, args, line", list(claims()))
+def test_what_the_docs_say_an_example_prints_it_prints(source, args, line, tmp_path):
+    path = tmp_path / "example.pn"
+    path.write_text(source, encoding="utf-8")
+    run = subprocess.run([sys.executable, "-m", "pnc.cli", args[0], str(path), *args[1:]], capture_output=True,
+                         text=True)
+    assert "Traceback" not in run.stderr
+    assert line in [printed.strip() for printed in run.stdout.splitlines()], run.stdout
 
 
 def test_the_readme_language_example_prints_the_trace_it_shows(tmp_path):

@@ -183,7 +183,7 @@ def test_generated_python_is_an_importable_controller(tmp_path):
     for _ in range(3):
         assert c.push("pCmd", {"axis": "alpha", "degrees": 0})
     assert not c.push("pCmd", {"axis": "alpha", "degrees": 0})  # capacity 4: overflow is reported
-    c.finish(1000)
+    c.finish(1)  # TU, as run_until
     assert c.events()[-2].line == "0.500 end error: queue overflow in pCmd"
 
 

@@ -50,7 +50,7 @@ def run(program: Program, until: int) -> list[str]:
     lines: list[str] = []
     controller.trace = lines.append
     controller.run_until_ticks(until)
-    controller.finish(until)
+    controller.finish_ticks(until)
     return lines
 
 
@@ -104,7 +104,7 @@ def test_a_dead_run_waiting_for_input_is_quiescent_and_a_closed_one_deadlocked()
     controller = Controller(program)
     assert controller.push("pCmd", {"axis": "beta", "degrees": "12.5"})
     controller.run_until_ticks(1000)
-    controller.finish(1000)
+    controller.finish_ticks(1000)
     assert [e.line for e in controller.events()] == ["0.000 end deadlock", "0.000 marking pCmd=1"]
     closed = Program(**tables(m0=(0, 0, 0), inputs=()))
     assert run(closed, 1000)[-2] == "0.000 end deadlock"
@@ -127,6 +127,8 @@ def test_a_dead_run_waiting_for_input_is_quiescent_and_a_closed_one_deadlocked()
     (lambda c: c.add_tokens("pBuf", -1), "add_tokens: the count is an int >= 0, got -1"),
     (lambda c: c.on_complete("tEat", print), "tiny has no transition 'tEat'"),
     (lambda c: c.run_until("soon"), "run_until: 'soon' is not a time in TU"),
+    (lambda c: c.advance_to("0.0005"), "advance_to: '0.0005' has more than 3 decimals"),
+    (lambda c: c.finish("later"), "finish: 'later' is not a time in TU"),
 ])
 def test_every_api_error_says_what_is_wrong(call, message):
     controller = Controller(Program(**tables()))
@@ -142,7 +144,7 @@ def test_a_full_queue_refuses_the_token_and_ends_the_run():
     assert controller.push("pCmd", (1, 2500))
     assert not controller.push("pCmd", {"axis": "alpha", "degrees": 1})
     controller.run_until_ticks(1000)
-    controller.finish(1000)
+    controller.finish_ticks(1000)
     assert controller.events()[-2].line == "0.000 end error: queue overflow in pCmd"
 
 
@@ -166,3 +168,19 @@ def test_the_runtime_is_lint_clean():
         pytest.skip("ruff not installed (pip install -e '.[test]')")
     result = subprocess.run([ruff, "check", "--no-cache", *RUFF_RULES, str(RUNTIME)], capture_output=True, text=True)
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_every_time_of_the_api_is_in_tu_unless_its_name_says_ticks():
+    """run_until, advance_to and finish take TU; *_ticks take ticks (issue 21: three units in one API)."""
+    program = Program(**tables())
+    in_tu, in_ticks = Controller(program), Controller(program)
+    for controller in (in_tu, in_ticks):
+        assert controller.push("pCmd", {"axis": "beta", "degrees": "12.5"})
+    in_tu.advance_to("0.125")
+    in_ticks.advance_to_ticks(125)
+    assert in_tu.now == in_ticks.now == 125
+    in_tu.run_until(1)
+    in_ticks.run_until_ticks(1000)
+    in_tu.finish(1)
+    in_ticks.finish_ticks(1000)
+    assert [e.line for e in in_tu.events()] == [e.line for e in in_ticks.events()]

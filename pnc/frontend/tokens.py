@@ -220,3 +220,84 @@ def _arrival(model: Model, place: str, header: dict[str, int], cells, path: str,
                         Span(path, number, column, number, column + max(1, len(text))))
         count = int(text)
     return ticks, place, count
+
+
+# --------------------------------------------------------------------------
+# Tokens given in Python (`pnc.simulate(m, tokens=...)`): what the CLI's
+# --tokens and --commands take, as plain values.
+
+API_TOKENS = "pnc.simulate(tokens=...)"
+
+
+def api_tokens(model: Model, given) -> tuple[dict[str, list[TokenValue]], list[Arrival]]:
+    """(pushes, arrivals) from `{place: ...}`: for a typed place a list of
+    records (dicts {field: value}, or TokenValue) or a CSV path; for a plain
+    place a count (tokens at time 0), a list of times in TU (one token at
+    each; `(time, count)` pairs too) or a CSV path of time,count rows."""
+    pushes: dict[str, list[TokenValue]] = {}
+    arrivals: list[Arrival] = []
+    typed = {p.name: p.token_type for p in model.places if p.token_type}
+    known = [p.name for p in model.places]
+    for place, value in (given or {}).items():
+        if place not in known:
+            raise error(f"{API_TOKENS}: '{place}' is not a place of {model.name}", hint=did_you_mean(place, known))
+        if isinstance(value, (str, Path)):
+            if place in typed:
+                pushes.setdefault(place, []).extend(read_tokens_csv(model, place, value))
+            else:
+                arrivals += read_arrivals_csv(model, place, value)
+        elif place in typed:
+            record = model.record(typed[place])
+            pushes.setdefault(place, []).extend(_api_record(model, record, place, t) for t in _listed(place, value))
+        else:
+            arrivals += _api_arrivals(model, place, value)
+    return pushes, sorted(arrivals)
+
+
+def _listed(place: str, value) -> list:
+    if isinstance(value, (list, tuple)):
+        return list(value)
+    raise error(f"{API_TOKENS}: '{place}' holds records: give a list of dicts {{field: value}} or a CSV path, "
+                f"got {type(value).__name__}")
+
+
+def _api_record(model: Model, record, place: str, token) -> TokenValue:
+    if isinstance(token, TokenValue):
+        return token
+    if not isinstance(token, dict):
+        raise error(f"{API_TOKENS}: a {record.name} token of '{place}' is a dict {{field: value}}, "
+                    f"got {token!r}")
+    fields = record.field_names()
+    unknown = [name for name in token if name not in fields]
+    missing = [name for name in fields if name not in token]
+    if unknown or missing:
+        raise error(f"{API_TOKENS}: a {record.name} token has the fields {', '.join(fields)}"
+                    + (f"; unknown: {', '.join(map(str, unknown))}" if unknown else "")
+                    + (f"; missing: {', '.join(missing)}" if missing else ""),
+                    hint=did_you_mean(str(unknown[0]), fields) if unknown else None)
+    cells = {name: (_text(token[name]), 1) for name in fields}
+    values = tuple(_field_value(model, f, cells[f.name], API_TOKENS, 1) for f in record.fields)
+    return TokenValue(record.name, values)
+
+
+def _text(value) -> str:
+    if isinstance(value, EnumValue):
+        return value.member
+    return str(value).lower() if isinstance(value, bool) else str(value)
+
+
+def _api_arrivals(model: Model, place: str, value) -> list[Arrival]:
+    if isinstance(value, int) and not isinstance(value, bool):
+        if value < 0:
+            raise error(f"{API_TOKENS}: '{place}': a count of tokens is >= 0, got {value}")
+        return [(0, place, value)] if value else []
+    if not isinstance(value, (list, tuple)):
+        raise error(f"{API_TOKENS}: '{place}' holds plain tokens: give a count, a list of times in TU or a CSV "
+                    f"path, got {type(value).__name__}")
+    found = []
+    for item in value:
+        time, count = item if isinstance(item, (list, tuple)) and len(item) == 2 else (item, 1)
+        if isinstance(count, bool) or not isinstance(count, int) or count < 0:
+            raise error(f"{API_TOKENS}: '{place}': a count of tokens is an int >= 0, got {count!r}")
+        found.append((parse_time(str(time), model.precision, f"{API_TOKENS} '{place}'"), place, count))
+    return found

@@ -106,7 +106,7 @@ def run_with_plant(program: Program, controller_class, plant: Plant, until: int,
     while True:
         while pending and pending[0][0] <= min(tick, until - 1):
             at, place, count = pending.pop(0)
-            controller.advance_to(at)
+            controller.advance_to_ticks(at)
             controller.add_tokens(place, count)
         controller.run_until_ticks(min(tick + 1, until))  # every instant up to and including tick
         commanded = tuple(controller.vars[i] / scale for i in index)

@@ -56,7 +56,7 @@ def run_controller(program: Program, controller_class, until: int | None,
     for tick, place, count in sorted(arrivals):
         if tick >= until:
             break
-        controller.advance_to(tick)
+        controller.advance_to_ticks(tick)
         controller.add_tokens(place, count)
     controller.run_until_ticks(until)
     return finished_run(program, controller, until)
@@ -75,7 +75,7 @@ def started_controller(program: Program, controller_class, tokens: Mapping[str, 
 def finished_run(program: Program, controller, until: int) -> Run:
     """Finish a controller that has run every instant before `until` (its
     `end` and `marking` events) and return its run."""
-    controller.finish(until)
+    controller.finish_ticks(until)
     values = _Values(program)
     events = tuple(_event(values, e) for e in controller.events())
     end, marking = events[-2], events[-1]

@@ -1,0 +1,79 @@
+"""The Python API (`pnc.simulate`) takes what the CLI takes (issue 21, items
+6 and 7): `until` in TU, plain tokens as a count or as times in TU (a button
+press), records as dicts, and a bad value is a PncError that says what is
+wrong, never a raw TypeError."""
+
+from __future__ import annotations
+
+import pytest
+
+import pnc
+from pnc.errors import PncError
+from pnc.frontend.load import load_text
+from pnc.simulation.run import format_trace
+
+BUTTON = """
+module m {
+    places pButton, pLit;
+    transitions tLight;
+    arcs { pButton -> tLight -> pLit; }
+}
+dynamics { ft = { tLight: 1 }; }
+"""
+
+RECORDS = """
+enum Color { red, green }
+token Tok { n: int; c: Color; }
+module m {
+    places pQ: Tok, pOut;
+    transitions tTake;
+    arcs { pQ -> tTake -> pOut; }
+}
+dynamics { ft = { tTake: 0.5 }; }
+"""
+
+
+def lines(model, **options) -> list[str]:
+    return format_trace(model, pnc.simulate(model, **options)).splitlines()
+
+
+def test_until_is_in_tu():
+    model = load_text(BUTTON.replace("tLight: 1", "tLight: 10"), "m.pn").model  # still firing at the end
+    assert lines(model, until=3, tokens={"pButton": 1})[-2] == "3.000 end stop"
+    assert lines(model, until="2.5", tokens={"pButton": 1})[-2] == "2.500 end stop"
+
+
+def test_plain_tokens_as_a_count_or_as_times_in_tu():
+    model = load_text(BUTTON, "m.pn").model
+    counted = lines(model, until=10, tokens={"pButton": 2})
+    assert counted[-1] == "2.000 marking pLit=2"
+    timed = lines(model, until=10, tokens={"pButton": [2, "12.5", (5, 2)]})
+    assert [line for line in timed if "start" in line] == [
+        "2.000 start tLight", "5.000 start tLight", "6.000 start tLight"]
+    assert timed[-1] == "7.000 marking pLit=3"  # 12.5 TU is after the end of the run
+
+
+def test_records_as_dicts():
+    model = load_text(RECORDS, "m.pn").model
+    run = pnc.simulate(model, until=5, tokens={"pQ": [{"n": 1, "c": "green"}, {"n": 2, "c": "red"}]})
+    assert format_trace(model, run).splitlines()[-1] == "1.000 marking pOut=2"
+
+
+@pytest.mark.parametrize("tokens, message", [
+    ({"pButon": 2}, "pnc.simulate(tokens=...): 'pButon' is not a place of m"),
+    ({"pButton": -1}, "'pButton': a count of tokens is >= 0, got -1"),
+    ({"pButton": ["soon"]}, "expects a non-negative time in TU"),
+    ({"pButton": 1.5}, "'pButton' holds plain tokens: give a count, a list of times in TU or a CSV path, got float"),
+])
+def test_bad_tokens_say_what_is_wrong(tokens, message):
+    model = load_text(BUTTON, "m.pn").model
+    with pytest.raises(PncError) as problem:
+        pnc.simulate(model, until=1, tokens=tokens)
+    assert message in str(problem.value)
+
+
+def test_a_record_with_a_wrong_field_says_which():
+    model = load_text(RECORDS, "m.pn").model
+    with pytest.raises(PncError) as problem:
+        pnc.simulate(model, until=1, tokens={"pQ": [{"n": 1, "colour": "red"}]})
+    assert "a Tok token has the fields n, c; unknown: colour; missing: c" in str(problem.value)
