@@ -169,3 +169,9 @@ def test_a_syntax_error_writes_nothing(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "unknown keyword 'transition'; did you mean 'transitions'?" in err
     assert good.read_text() == "module m{places p;}"
+
+
+def test_consecutive_declarations_stay_on_their_own_lines():
+    source = "enum A { x, y }\nenum B { z }\ntoken T { a: A; b: B; }\nenum C { w };\nconst K = 2;\n"
+    assert layout(source) == ("enum A { x, y }\nenum B { z }\ntoken T {\n    a: A;\n    b: B;\n}\n\n"
+                              "enum C { w };\nconst K = 2;\n")

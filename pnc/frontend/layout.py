@@ -7,7 +7,8 @@ comment, and written again token by token:
   `token`, `model`, an `if` body) opens at the end of its line; its contents
   are indented by four spaces, one statement per line, and it closes on a
   line of its own (`} else {` stays together);
-- a map, a token literal and an enum stay on one line: `{ pIdle: 1, pRun: 0 }`;
+- a map, a token literal and an enum stay on one line: `{ pIdle: 1, pRun: 0 }`
+  (an enum is a statement of its own: the next one starts a new line);
 - one space around operators, arrows and `=`, after `,` and `:`, none
   inside `(...)` and `[...]`, around `.` or after a unary minus;
 - a line longer than MAX_WIDTH is wrapped after a comma, the rest indented
@@ -260,8 +261,8 @@ def _write_token(out: _Writer, token: Token, rule: str, following: Token | None,
             out.continuation = True
             space = False
         out.put(text, space)
-        if text == ";":
-            out.end_line()
+        if text == ";" or (text == "}" and rule == "enum_def" and str(following) != ";"):
+            out.end_line()  # a statement ends; an enum is one too, with or without its `;`
             out.continuation = False
     out.previous = (token, rule)
 
