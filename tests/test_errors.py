@@ -22,7 +22,11 @@ def test_there_is_a_case_for_each_required_mistake():
                 "type_mismatch", "too_many_decimals",
                 # what a new user tripped over (issue 11)
                 "syntax_transition_singular", "syntax_slash_comment", "syntax_non_ascii_name",
-                "syntax_power_operator", "syntax_missing_brace_at_end"}
+                "syntax_power_operator", "syntax_missing_brace_at_end",
+                # and again (issue 21)
+                "duplicate_place_in_module", "duplicate_transition_in_module", "syntax_missing_semicolon_after_arcs",
+                "syntax_equals_in_if", "syntax_unit_after_number", "syntax_unit_tu", "syntax_quoted_time",
+                "syntax_curly_quotes"}
     assert required <= {c.stem for c in CASES}
 
 

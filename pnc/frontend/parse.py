@@ -133,6 +133,13 @@ MISTAKES: dict[str, list[str]] = {
         "module m { ports in a }",
         "model x { modules m }",
     ],
+    "missing ';' at the end of the arc chain": [
+        "module m { arcs { p -> t -> q q -> t; } }",
+        "module m { arcs { p -> t q -> t; } }",
+        "module m { arcs { p -> t * 2 q -> t; } }",
+        "module m { arcs { p -> t -> q } }",
+        "module m { inhibitors { p -o t q -o t; } }",
+    ],
     "missing ';' at the end of the statement": [
         "dynamics { stop_at = 1 }",
         "dynamics { m0 = { p: 1 } ft = { t: 1 }; }",
@@ -238,7 +245,36 @@ TEXT_MISTAKES: dict[str, list[str]] = {
         "module m { transitions tÜber, t2; }",
         "module m { places État; }",
     ],
+    "'==' compares; '=' only assigns": [
+        "logic t { guard x + 1 = 2; }",
+        "logic t { guard tokens(p) = 2; }",
+        "logic t { guard (x = 1); }",
+        "logic t { on start { if x = 1 { x = 2; } } }",
+        "logic t { on start { if x > 0 and y = 1 { x = 2; } } }",
+    ],
+    "a time or number takes no unit": [
+        "dynamics { ft = { t: 2s }; }",
+        "dynamics { ft = { t: 2 TU }; }",
+        "dynamics { stop_at = 10s; }",
+        "logic t { firing_time = 2 ms; }",
+        "dynamics { ft = { t: 0.5 sec }; }",
+    ],
+    "a time or number is written without quotes": [
+        'dynamics { ft = { t: "2 ms" }; }',
+        'dynamics { ft = { t: "2" }; }',
+        'dynamics { stop_at = "10 s"; }',
+    ],
+    "curly quotes": [
+        "module m \u201ccell\u201d { places p; }",
+        "module m { places \u2018p\u2019; }",
+    ],
 }
+
+#: words written after a number as if it had a unit (`2s`, `2 TU`, `0.5 sec`)
+UNITS = {"s", "sec", "secs", "second", "seconds", "ms", "msec", "us", "µs", "ns", "min", "mins", "minute",
+         "minutes", "h", "hr", "hrs", "hour", "hours", "tu", "tus", "tick", "ticks"}
+_UNIT_TEXT = re.compile(r"^\s*-?\d+(\.\d+)?\s*([A-Za-zµ]+)?\s*$")
+CURLY_QUOTES = {"\u201c": '"', "\u201d": '"', "\u201e": '"', "\u2018": "'", "\u2019": "'", "\u201a": "'"}
 
 #: the first characters of a name, and of a whole word, for the hints
 _WORD = re.compile(r"[^\W]+")
@@ -259,11 +295,48 @@ def _text_mistake(problem: UnexpectedInput, text: str, span: Span) -> Diagnostic
                           "write # a comment  (GPenSIM's MATLAB '%' works too)")
     if at[:1] == "^" or (at[:1] == "*" and text[position - 1:position] == "*"):
         return _power_operator(text, position, span)
+    if at[:1] in CURLY_QUOTES:
+        return _curly_quote(at[:1], span)
     if at[:1] and not at[:1].isascii() and at[:1].isalpha():
         return _non_ascii_name(text, position, span)
-    if isinstance(problem, UnexpectedToken) and problem.token.type == "NAME":
+    if isinstance(problem, UnexpectedToken):
+        return _token_mistake(problem, text, position, span)
+    return None
+
+
+def _token_mistake(problem: UnexpectedToken, text: str, position: int, span: Span) -> Diagnostic | None:
+    """`=` where a comparison fits, a unit after a number, a quoted time, a misspelt keyword."""
+    token, accepts = problem.token, set(problem.accepts)
+    if token.type == "EQUAL" and "COMPARE" in accepts:
+        return Diagnostic("error", "'==' compares; '=' only assigns a variable in 'on start' or 'on complete' "
+                          "(found '=')", span, "write == to compare: x == 1")
+    if token.type == "NAME" and str(token).lower() in UNITS and _NUMBER_END.search(text[:position]):
+        number = _NUMBER_END.search(text[:position]).group(1)
+        return Diagnostic("error", f"a time or number takes no unit: '{token}' after {number}", span,
+                          f"write {number}: firing times and stop_at are in TU, the model's one unit of time "
+                          "(a TU is whatever the model means by it; `precision` sets its decimals)")
+    if token.type == "STRING" and {"INT", "DECIMAL"} & accepts:
+        match = _UNIT_TEXT.match(str(token)[1:-1])
+        if match:
+            number = str(token)[1:-1].strip().split()[0].rstrip("abcdefghijklmnopqrstuvwxyzµABCDEFGHIJKLMNOPQRSTUVWXYZ")
+            return Diagnostic("error", f"a time or number is written without quotes (found {token})", span,
+                              f"write {number}" + (" (in TU, the model's one unit of time: no unit is written)"
+                                                   if match.group(2) else ""))
+    if token.type == "NAME":
         return _misspelt_keyword(problem, span)
     return None
+
+
+_NUMBER_END = re.compile(r"(-?\d+(?:\.\d+)?)\s*$")
+
+
+def _curly_quote(char: str, span: Span) -> Diagnostic:
+    straight = CURLY_QUOTES[char]
+    what = "a string" if straight == '"' else "a quoted name"
+    where = Span(span.file, span.line, span.column, span.line, span.column + 1)
+    return Diagnostic("error", f"curly quotes ({char}) are not pn quotes", where,
+                      f"{what} is written with straight quotes: {straight}...{straight} (an editor's 'smart "
+                      "quotes' turn them curly)")
 
 
 def _error_position(problem: UnexpectedInput) -> int | None:

@@ -362,6 +362,7 @@ def compose(modules: list[ModuleDecl], records: dict[str, RecordDecl]):
     places: dict[str, Place] = {}
     transitions: dict[str, Transition] = {}
     for module in modules:
+        _check_declared_once(module)
         for place in module.places:
             _add_place(places, transitions, replace(place, module=module.name), records)
         for transition in module.transitions:
@@ -369,7 +370,8 @@ def compose(modules: list[ModuleDecl], records: dict[str, RecordDecl]):
                 first = transitions[transition.name]
                 raise PncError([
                     Diagnostic("error", f"transition '{transition.name}' is declared in module {module.name} "
-                               f"and in module {first.module}", transition.span,
+                               f"at {_line_column(transition.span)} and in module {first.module} at "
+                               f"{_line_column(first.span, transition.span)}", transition.span,
                                "a transition belongs to one module; places may be shared, transitions not"),
                     Diagnostic("note", "first declared here", first.span)])
             if transition.name in places:
@@ -377,6 +379,27 @@ def compose(modules: list[ModuleDecl], records: dict[str, RecordDecl]):
                             transition.span)
             transitions[transition.name] = replace(transition, module=module.name)
     return places, transitions
+
+
+def _line_column(span, other=None) -> str:
+    """line:column, with the file when `other` is in another one."""
+    where = f"{span.line}:{span.column}"
+    return where if other is None or other.file == span.file else f"{span.file}:{where}"
+
+
+def _check_declared_once(module: ModuleDecl) -> None:
+    """A place or transition named twice in one module is a slip (modules
+    share places by declaring them each; one module declares a name once)."""
+    for kind, elements in (("place", module.places), ("transition", module.transitions)):
+        seen = {}
+        for element in elements:
+            first = seen.setdefault(element.name, element)
+            if first is not element:
+                raise PncError([
+                    Diagnostic("error", f"{kind} '{element.name}' is declared twice in module {module.name}, at "
+                               f"{_line_column(first.span)} and at {_line_column(element.span)}", element.span,
+                               f"remove one of them (a module declares each {kind} once)"),
+                    Diagnostic("note", "first declared here", first.span)])
 
 
 def _add_place(places, transitions, place: Place, records) -> None:
