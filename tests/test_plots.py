@@ -173,3 +173,15 @@ def test_a_wrong_name_fails_before_the_run_and_writes_nothing(tmp_path, capsys):
     assert main(["simulate", traffic, "--trace", str(trace), "--pose-animation", str(tmp_path / "x.mp4")]) == 2
     assert "must end in .gif" in capsys.readouterr().err
     assert not list(tmp_path.iterdir())
+
+
+def test_a_legend_never_covers_the_curves():
+    _, _, figure = figure_of(COUNTER, places=["pIn", "pOut"], variables=["depth", "b"])
+    figure.canvas.draw()
+    renderer = figure.canvas.get_renderer()
+    for axis in figure.axes:
+        legend = axis.get_legend()
+        assert legend is not None
+        inside, beside = axis.get_window_extent(renderer), legend.get_window_extent(renderer)
+        assert beside.x0 >= inside.x1  # right of the panel, whatever the data
+        assert beside.x1 <= figure.get_window_extent(renderer).x1 + 1  # and not cut off

@@ -243,7 +243,7 @@ def _draw_tokens(axis, model: Model, counts: dict[str, tuple], places: tuple[str
     axis.yaxis.get_major_locator().set_params(integer=True)
     axis.grid(True, alpha=0.3)
     if len(places) > 1:
-        axis.legend(loc="upper left", fontsize="small", framealpha=0.9, ncol=min(4, len(places)))
+        _legend_beside(axis)
 
 
 def _draw_variable(axis, trajectory: Trajectory, model: Model, end: int) -> None:
@@ -267,7 +267,14 @@ def _draw_variable(axis, trajectory: Trajectory, model: Model, end: int) -> None
     span = (low_high[1] - low_high[0]) or 1.0
     axis.set_ylim(low_high[0] - 0.08 * span, low_high[1] + 0.12 * span)
     axis.grid(True, alpha=0.3)
-    axis.legend(loc="upper left", fontsize="small", framealpha=0.9)
+    _legend_beside(axis)
+
+
+def _legend_beside(axis) -> None:
+    """The legend right of the panel, never over the curves (tight_layout
+    makes room for it)."""
+    axis.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize="small",
+                frameon=False)
 
 
 def with_unit(value: float, unit: str | None) -> str:
