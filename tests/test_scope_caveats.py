@@ -155,3 +155,21 @@ def test_an_omega_witness_that_needs_another_place_pumped_replays_as_written():
     rounds = [replay(net, ["tFeed"] + ["tFeed", "tPress"] * k) for k in (1, 2, 3)]
     assert all(m is not None for m in rounds)
     assert [int(m[pressed]) for m in rounds] == [1, 2, 3]
+
+
+def test_properties_only_gives_the_timed_answers_a_full_analysis_gives():
+    """--properties-only kept no timed answer: no "timed too" tag (issue 21)."""
+    import re
+
+    text = (Path(__file__).resolve().parents[1] / "docs/analysis.md").read_text(encoding="utf-8")
+    source = re.search(r"## Properties\n.*?```pn\n(.*?)```", text, re.S).group(1)
+    _, full = analysed(source, module=None)
+    _, only = analysed(source, properties_only=True)
+    composed = next(r for r in full.results if r.scope == "model")
+    alone = next(r for r in only.results if r.scope == "model")
+    from pnc.reports import properties as words
+
+    assert [words.timed_text(p, alone) for p in alone.properties] == \
+        [words.timed_text(p, composed) for p in composed.properties]
+    assert [words.timed_text(p, alone) for p in alone.properties].count("timed too") == 3
+    assert [p.witness for p in alone.properties] == [p.witness for p in composed.properties]

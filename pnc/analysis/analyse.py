@@ -234,7 +234,7 @@ TIMED_TIME_FACTOR, TIMED_MIN_SECONDS = 3.0, 10.0
 def _timed_budget(budget: engines.Budget, found) -> engines.Budget:
     """The split net has more states than the atomic graph; its exploration is
     an extra answer, so it may not cost much more than the atomic one did."""
-    allowed = max(TIMED_MIN_SECONDS, TIMED_TIME_FACTOR * found.seconds)
+    allowed = max(TIMED_MIN_SECONDS, TIMED_TIME_FACTOR * getattr(found, "seconds", 0.0))
     return replace(budget, seconds=allowed if budget.seconds is None else min(budget.seconds, allowed))
 
 
@@ -251,6 +251,10 @@ def _properties_scope(scope, model, net, properties, structure, environment, clo
     inv_bounds, invariants = structure
     results, space = answer_properties(net, properties, inv_bounds, invariants, budget, engine, report,
                                        on_answer=announce)
+    results, timed = _timed_properties_only(model, net, properties, results, structure,
+                                            dict(budget=_timed_budget(budget, space), engine=engine,
+                                                 max_deadlocks=0, progress=lambda e: report(
+                                                     {**e, "phase": "timed runs (split net)"})))
     complete = space is not None and space.complete
     stop = None if space is None else space.stop_reason
     if not complete and all(r.value is not None for r in results):
@@ -261,7 +265,27 @@ def _properties_scope(scope, model, net, properties, structure, environment, clo
                        stop, round(getattr(space, "seconds", 0.0), 3),
                        explored_states=0 if space is None else space.n_states,
                        environment=list(environment), closure=list(closure),
-                       properties=results, properties_only=True)
+                       properties=results, properties_only=True, timed=timed)
+
+
+def _timed_properties_only(model: Model, net: Net, properties, results, structure, limits: dict):
+    """--properties-only: the answers for every timed run, as a full analysis
+    gives them: from the atomic graph where it covers the timed runs, else
+    from the split net (explored for the properties alone; its summary is
+    the second value, None when it was not needed)."""
+    asked = [p for p in properties if p.semantics == "both"]
+    if not asked:
+        return results, None
+    base = skeleton(model, "ignored")
+    split = timed_split(base, properties, bool(net.priority.any()))
+    summary = None
+    if split is None:
+        timed = {p.name: timed_answer(r, "atomic graph") for p, r in zip(properties, results) if p in asked}
+    else:
+        check = check_timed(base, split, properties, *structure, **limits)
+        timed = {r.id: timed_answer(r, "split net") for r in check.properties}
+        summary = check.to_json()
+    return [replace(r, timed=timed.get(r.id)) for r in results], summary
 
 
 def _exploration_facts(scope, model, net, found, invariants, environment, closure) -> dict:
