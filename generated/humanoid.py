@@ -15,7 +15,11 @@ Use it:
     c.push('pCommandsBuffer', {...fields...})      # a token into a typed input place
     c.on_complete(TRANSITION_NAME, callback)       # callback(controller) after it completes
     c.run_until(440)                                # advance the clock (TU)
-    c.marking_dict(), c.variables(), c.events()     # read it
+    c.advance_to("12.5"); c.add_tokens(PLACE, 1)    # a plain token at 12.5 TU
+    c.marking_dict(), c.variables(), c.events()     # read it (event times and c.now in ticks)
+
+Every time a method takes is in TU unless its name says `_ticks`
+(run_until_ticks, advance_to_ticks, finish_ticks, step_ticks): SCALE ticks = 1 TU.
 
 Run it:  python humanoid.py --until T [--tokens PLACE=CSV]... [--commands CSV]
 """

@@ -57,12 +57,9 @@ def simulate(model, *, until=None, tokens=None):
     0), a list of times in TU (one token at each; or (time, count) pairs) or a
     CSV path.  The Run's event times are ticks (Run.precision decimals of a
     TU).  Bad input raises pnc.errors.PncError, which says what is wrong."""
-    from pnc.frontend.tokens import api_tokens, parse_time
-    from pnc.pipeline import simulate as run
+    from pnc.pipeline import simulate_tu
 
-    ticks = None if until is None else parse_time(str(until), model.precision, "pnc.simulate(until=...)")
-    pushes, arrivals = api_tokens(model, tokens)
-    return run(model, until=ticks, tokens=pushes, arrivals=arrivals)
+    return simulate_tu(model, until, tokens)
 
 
 __all__ = ["__version__", "load", "analyse", "compile", "simulate"]

@@ -143,6 +143,16 @@ def simulate(model: Model, *, until: int | None = None,
     return run_controller(program, controller, program.default_until if until is None else until, tokens, arrivals)
 
 
+def simulate_tu(model: Model, until=None, tokens=None) -> Run:
+    """`pnc.simulate`: `simulate` with `until` in TU (int, str, Decimal) and
+    `tokens` as the CLI takes them (pnc.frontend.tokens.api_tokens)."""
+    from pnc.frontend.tokens import api_tokens, parse_time
+
+    ticks = None if until is None else parse_time(str(until), model.precision, "pnc.simulate(until=...)")
+    pushes, arrivals = api_tokens(model, tokens)
+    return simulate(model, until=ticks, tokens=pushes, arrivals=arrivals)
+
+
 def _no_arrivals_under_gpensim():
     from pnc.errors import error
 
