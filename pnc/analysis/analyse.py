@@ -127,7 +127,7 @@ def written_elsewhere(model: Model, module: Module) -> dict[str, list[str]]:
     owner = {t.name: t.module for t in model.transitions}
     writers: dict[str, set[str]] = {}
     for arc in model.arcs:
-        if arc.inhibitor:
+        if arc.kind in (ArcKind.INHIBITOR, ArcKind.READ):  # these test a place, they do not write it
             continue
         place, transition = (arc.source, arc.target) if arc.source in scope else (arc.target, arc.source)
         if place in scope and transition in owner and transition not in own:
