@@ -9,8 +9,11 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
+from pnc.analysis.coverability import karp_miller
 from pnc.analysis.engines import Budget, explore, replay, search, search_all, upper_bound
 from pnc.analysis.engines.base import MarkingView
+from pnc.model import arcs as arc_rule
+from pnc.model.arcs import ArcKind
 from pnc.model.net import Net
 
 # bounded by states alone: a verdict must not depend on how loaded the machine is
@@ -210,3 +213,56 @@ def test_auto_is_a_portfolio_whose_rounds_grow_until_one_engine_finishes(monkeyp
     found = explore(_cycle(5_000), Budget(max_states=100_000))
     assert (found.engine, found.complete, found.states) == ("explicit", True, 5_001)
     assert rounds == [0.0, 0.0]  # after the 100- and the 800-state rounds; the 6,400-state one finished
+
+
+def _declared_reachability(net: Net, limit: int = 3000):
+    """Breadth-first search by the declared rule alone (pnc.model.arcs), the
+    oracle the engines derive their own forms from: (markings, edges, the
+    transitions that fire somewhere), or None past `limit` markings."""
+    compiled = net.compiled
+    arcs = [(compiled.input_arcs(t), compiled.post.row(t)) for t in range(len(net.transitions))]
+    start = tuple(int(v) for v in net.m0)
+    seen, queue, edges, fired = {start}, [start], 0, set()
+    while queue:
+        marking = queue.pop()
+        for t, (inputs, outputs) in enumerate(arcs):
+            if arc_rule.enabled(marking, inputs):
+                after = tuple(arc_rule.fire(marking, inputs, outputs))
+                edges, fired = edges + 1, fired | {t}
+                if after not in seen:
+                    seen.add(after)
+                    queue.append(after)
+                    if len(seen) > limit:
+                        return None
+    return seen, edges, fired
+
+
+@settings(max_examples=60, deadline=None)
+@given(nets())
+def test_every_engine_follows_the_declared_firing_rule(net):
+    """The explicit engine reaches exactly what the declared rule reaches (and
+    the other engines are held to the explicit one above); Karp-Miller, on the
+    nets without inhibitor arcs it takes, finds the same fireable transitions."""
+    oracle = _declared_reachability(net)
+    assume(oracle is not None)
+    markings, edges, fired = oracle
+    found = explore(net, BUDGET, "explicit")
+    assert found.complete and (found.states, found.edges) == (len(markings), edges)
+    assert found.bounds == {p: max(m[i] for m in markings) for i, p in enumerate(net.places)}
+    assert found.n_deadlocks == sum(not any(arc_rule.enabled(m, net.compiled.input_arcs(t))
+                                            for t in range(len(net.transitions))) for m in markings)
+    if ArcKind.INHIBITOR not in net.compiled.kinds:
+        assert {t for t, ok in enumerate(karp_miller(net).fireable) if ok} == fired
+
+
+def test_an_engine_refuses_a_kind_of_arc_it_does_not_implement_by_name(monkeypatch):
+    from pnc.analysis.engines import base
+    from pnc.errors import PncError
+
+    net = Net.build("n", ["p"], ["t"], [[0]], [[1]], inhibit=[[2]])
+    monkeypatch.setitem(base.ARC_KINDS, "symbolic", frozenset({ArcKind.NORMAL}))
+    with pytest.raises(PncError, match="the symbolic engine does not implement inhibitor arcs"):
+        explore(net, BUDGET, "symbolic")
+    with pytest.raises(PncError, match="the symbolic engine does not implement inhibitor arcs"):
+        explore(net, BUDGET, "auto")  # auto may run it
+    assert explore(net, BUDGET, "explicit").states == 3  # 0, 1, 2 tokens: t stops at 2

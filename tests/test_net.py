@@ -28,7 +28,8 @@ def test_enabling_needs_every_input_and_respects_inhibitors():
 
 
 def test_two_inhibitor_arcs_from_one_place_hold_below_the_smaller_weight():
-    net = net_of(_model([Arc("p", "t", 3, kind=ArcKind.INHIBITOR), Arc("p", "t", 2, kind=ArcKind.INHIBITOR), Arc("t", "q")]))
+    inhibitor = ArcKind.INHIBITOR
+    net = net_of(_model([Arc("p", "t", 3, kind=inhibitor), Arc("p", "t", 2, kind=inhibitor), Arc("t", "q")]))
     assert net.inhibit[0, 0] == 2
     assert enabled_batch(net, np.array([[1, 0], [2, 0]]))[:, 0].tolist() == [True, False]
 

@@ -22,11 +22,12 @@ from dataclasses import replace
 import numpy as np
 
 from pnc.version import __version__
+from pnc.analysis.coverability import ARC_KINDS as COVERABILITY_ARC_KINDS
 from pnc.analysis.coverability import karp_miller
 from pnc.errors import did_you_mean, error
 from pnc.analysis.invariants import conservativeness, p_invariants, structural_bounds, t_invariants
 from pnc.model import Arc, Model, Module, Transition
-from pnc.model.arcs import ArcKind
+from pnc.model.arcs import ArcKind, unsupported_kinds
 from pnc.model.interface import flows, input_places
 from pnc.model.net import Net, net_of
 from pnc.analysis import composition, engines
@@ -459,7 +460,7 @@ def _unbounded_facts(net: Net, space: StateSpace, own: list[int], inv_bounds, ma
     loop = shorten_loop(net, prefix, loop)
     pumped = {int(p) for p in np.flatnonzero(np.asarray(net.incidence)[loop].sum(axis=0) > 0)}
     witness = {"prefix": [net.transitions[t] for t in prefix], "loop": [net.transitions[t] for t in loop]}
-    if net.inhibit.any():  # Karp–Miller needs monotone firing: keep to what the witness proves
+    if unsupported_kinds(net.compiled.kinds, COVERABILITY_ARC_KINDS):  # keep to what the witness proves
         facts = _bounds_facts(net, [b for b in inv_bounds], pumped)
         facts["bounds"] = {net.places[p]: ("omega" if p in pumped else b) for p, b in enumerate(inv_bounds)}
         facts.update(covering_witness=witness, reversible=None,

@@ -21,6 +21,9 @@ from dataclasses import dataclass
 from pnc.model.arcs import ArcKind
 from pnc.model.net import Net
 
+#: the kinds of arc Karp–Miller implements: it needs monotone firing (more tokens never disable)
+ARC_KINDS = frozenset({ArcKind.NORMAL})
+
 OMEGA = -1  # in a coverability marking: unboundedly many tokens
 
 

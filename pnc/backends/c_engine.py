@@ -205,7 +205,8 @@ def _tables(c: dict) -> dict[str, str]:
         bodies[f"PNC_FIRST_CELL_{r['id']}"] = f"(0u{''.join(pools[:i])})"
     bodies["PNC_CELLS"] = f"(0u{''.join(pools)})"
     bodies["PNC_SHAPE"] = f"{read[c['shape_type']]}({n}_arc_shape[t])"
-    bodies["PNC_ARC_PLACE"] = f"({read[c['place_type']]}({n}_arc_base[t]) + {read[c['place_type']]}({n}_arc_place[arc]))"
+    place = read[c["place_type"]]
+    bodies["PNC_ARC_PLACE"] = f"({place}({n}_arc_base[t]) + {place}({n}_arc_place[arc]))"
     for what in ("place", "var"):
         readers = c[f"{what}_readers"]
         bodies[f"PNC_{what.upper()}_READERS"] = f"{read[readers['pattern_type']]}({n}_{what}_readers_of[x])"

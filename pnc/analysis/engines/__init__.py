@@ -25,6 +25,7 @@ from dataclasses import replace
 
 from pnc.analysis.progress import progress_for
 from pnc.analysis.engines.base import (
+    ARC_KINDS,
     ENGINES,
     BoundResult,
     Budget,
@@ -33,12 +34,14 @@ from pnc.analysis.engines.base import (
     Predicate,
     SearchResult,
     Witness,
+    check_arc_kinds,
     replay,
 )
 from pnc.errors import did_you_mean, error
 from pnc.model.net import Net
 
 __all__ = [
+    "ARC_KINDS",
     "ENGINES",
     "BoundResult",
     "Budget",
@@ -47,6 +50,7 @@ __all__ = [
     "Predicate",
     "SearchResult",
     "Witness",
+    "check_arc_kinds",
     "check_engine",
     "explore",
     "replay",
@@ -67,10 +71,13 @@ AUTO_FIRST_SYMBOLIC_SECONDS = 2.0
 AUTO_GROWTH = 8
 
 
-def check_engine(engine: str) -> str:
+def check_engine(engine: str, net: Net | None = None) -> str:
+    """`engine` if it is one, and (given `net`) if it implements the net's kinds of arc."""
     if engine not in ENGINES:
         raise error(f"unknown engine '{engine}'; expected one of {', '.join(ENGINES)}",
                     hint=did_you_mean(engine, ENGINES))
+    if net is not None:
+        check_arc_kinds(net, engine)
     return engine
 
 
@@ -94,7 +101,7 @@ def explore(net: Net, budget: Budget | None = None, engine: str = "auto", *, liv
     world outside (the closure of open ports); a marking where only they can
     move and every place they feed is empty is *quiescent*, counted apart
     from deadlocks (where nothing at all can move)."""
-    check_engine(engine)
+    check_engine(engine, net)
     budget = budget or Budget()
     started = time.perf_counter()
     options = dict(liveness=liveness, max_deadlocks=max_deadlocks, environment=environment)
@@ -183,7 +190,7 @@ def _then_por(net, earlier: Exploration, budget, started, max_deadlocks, progres
 
 def search(net: Net, predicate, budget: Budget | None = None, engine: str = "auto", *, progress=None) -> SearchResult:
     """EF `predicate` (pnc.analysis.engines.base.Predicate) on `net`."""
-    check_engine(engine)
+    check_engine(engine, net)
     budget = budget or Budget()
     started = time.perf_counter()
     if engine in ("auto", "explicit"):
@@ -215,6 +222,7 @@ def search_all(net: Net, predicates, budget: Budget | None = None, *, progress=N
     observer hook)."""
     from pnc.analysis.engines import symbolic
 
+    check_arc_kinds(net, "symbolic")
     return symbolic.search_all(net, predicates, budget or Budget(), progress=_callback(progress))
 
 
@@ -224,12 +232,13 @@ def answer_all(net: Net, predicates, weights, budget: Budget | None = None, *,
     ({place: weight}), with the symbolic engine, over one reachable set."""
     from pnc.analysis.engines import symbolic
 
+    check_arc_kinds(net, "symbolic")
     return symbolic.answer_all(net, predicates, weights, budget or Budget(), progress=_callback(progress))
 
 
 def upper_bound(net: Net, weights: dict[str, int], budget: Budget | None = None, engine: str = "auto") -> BoundResult:
     """max over reachable M of sum(weights[p] * M(p))."""
-    check_engine(engine)
+    check_engine(engine, net)
     budget = budget or Budget()
     started = time.perf_counter()
     if engine == "por":

@@ -14,10 +14,28 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from pnc.errors import error
+from pnc.model.arcs import ArcKind, unsupported_kinds
 from pnc.model.net import Net, enabled_batch, priority_filter
 
 #: the engines `engine=` accepts; "auto" picks among the others (pnc.analysis.engines.choose)
 ENGINES = ("auto", "explicit", "por", "symbolic")
+
+#: the kinds of arc (pnc.model.arcs) each engine implements; it refuses a net with any other, by name
+ARC_KINDS: dict[str, frozenset[ArcKind]] = {
+    "explicit": frozenset({ArcKind.NORMAL, ArcKind.INHIBITOR}),
+    "por": frozenset({ArcKind.NORMAL, ArcKind.INHIBITOR}),
+    "symbolic": frozenset({ArcKind.NORMAL, ArcKind.INHIBITOR}),
+}
+
+
+def check_arc_kinds(net: Net, engine: str) -> None:
+    """Refuse, by name, a net whose arcs `engine` does not implement ("auto": every engine it may run)."""
+    for name in [e for e in ENGINES if e != "auto"] if engine == "auto" else [engine]:
+        missing = unsupported_kinds(net.compiled.kinds, ARC_KINDS[name])
+        if missing:
+            raise error(f"the {name} engine does not implement {' and '.join(missing)} arcs",
+                        hint=f"it implements {', '.join(sorted(k.value for k in ARC_KINDS[name]))} arcs")
 
 
 @dataclass(frozen=True)
