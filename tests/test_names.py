@@ -5,13 +5,13 @@ from __future__ import annotations
 import ast
 import keyword
 import subprocess
-import shutil
 
 import pytest
 from hypothesis import given, strategies as st
 
 from pnc.ir.names import (C_KEYWORDS, PYTHON_RESERVED, Namer, c_comment, c_identifier, c_string, python_comment,
                        python_identifier, python_string)
+from tools import require_tools
 
 HOSTILE = ["pHNa+", "pHNa-", "x*/y", "__init__", "int", "while", '"; DROP', "p x", "p_x", "p__x", "9lives",
            "a??/b", "t*/", "/*c", "self", "None", "main", "é", "", "_", "__", "HN.alpha", "HN_dot_alpha"]
@@ -77,8 +77,8 @@ def test_c_comments_cannot_end_early(text):
     assert clean.isascii() and "\n" not in clean
 
 
-@pytest.mark.skipif(shutil.which("gcc") is None, reason="gcc not installed (CI installs it)")
 def test_c_strings_compile_to_the_same_bytes(tmp_path):
+    require_tools("gcc")
     texts = ['"; DROP', "x*/y", "a??/b", "tab\there", "back\\slash", "é ü", "new\nline", "?? ??= ??/"]
     program = tmp_path / "s.c"
     body = "\n".join(f"    puts({c_string(t)});" for t in texts)
