@@ -468,7 +468,7 @@ def test_the_next_run_cleans_what_a_killed_run_left(tmp_path):
     assert [(tmp_path / n).read_text() for n in ("a.txt", "b.txt", "c.txt")] == ["new a", "new b", "new c"]
 
 
-@pytest.mark.parametrize("call", ["and(1)", "or()", "not()"])
+@pytest.mark.parametrize("call", ["and(1)", "or()", "not()", "repmat()", "zeros(1) + strrep()", "max()"])
 def test_fuzz_found_a_logical_function_with_too_few_operands_in_a_processor(tmp_path, capsys, call):
     model, _, _ = _layout(tmp_path)
     (model / "net_pdf.m").write_text(GPENSIM_DEF)

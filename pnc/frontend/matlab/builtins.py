@@ -343,5 +343,19 @@ FUNCTIONS = {
     **arrays.FUNCTIONS,
 }
 
+
+def _guarded(name: str, function):
+    """`function` with too few arguments (`repmat()`, `and(1)`) as an EvalError at the call,
+    not an IndexError: the import-time interpreter and the processor translator both call these."""
+    def run(args, span):
+        try:
+            return function(args, span)
+        except IndexError:
+            raise EvalError(f"{name} is called with too few arguments ({len(args)})", span) from None
+    return run
+
+
+FUNCTIONS = {name: _guarded(name, function) for name, function in FUNCTIONS.items()}
+
 #: functions with several outputs (`[sorted, order] = sort(x)`): each returns all of them
 MULTI = arrays.MULTI
