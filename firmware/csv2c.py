@@ -11,7 +11,7 @@ generated header.  The output holds:
     RUN_UNTIL_TICKS         the end time in ticks of the model's clock
     COMMAND_COUNT           how many tokens
     static const <n>_<Record> commands[]   one initialiser per CSV row
-    static int push_commands(<n>_state *s) pushes them in CSV order
+    static int push_commands(<n>_state *s) pushes them in CSV order: how many were refused
 
 No timestamps: the same inputs give the same bytes.
 """
@@ -63,17 +63,18 @@ def render(model: Model, place: str, tokens: list[TokenValue], csv_path: Path, u
         *(rows or ["    {0},"]),
         "};",
         "",
+        "/* how many were refused (a full queue: the run goes on without them) */",
         f"static int push_commands({spelling.state_type} *s)",
         "{",
+        "    int refused = 0;",
         "    for (int i = 0; i < COMMAND_COUNT; ++i) {",
         f"        {spelling.record_type} token;",
         "        pnc_rom_copy(&token, &commands[i], (unsigned)sizeof token);",
-        f"        int status = {spelling.push_function}(s, &token);",
-        "        if (status != 0) {",
-        "            return status;",
+        f"        if ({spelling.push_function}(s, &token) != 0) {{",
+        "            ++refused;",
         "        }",
         "    }",
-        "    return 0;",
+        "    return refused;",
         "}",
         "",
     ])

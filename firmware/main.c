@@ -4,6 +4,11 @@
  * (output by semihosting), on the ATmega328P (its UART) and on the host
  * (stdio); see console.h.
  *
+ * The main loop is a timer-driven one (docs/firmware.md): one
+ * humanoid_tick(now) per tick of the model's clock, here with the tick
+ * counted by the loop itself so that every emulator prints the same trace;
+ * on a board `now` is the count of a 1 ms timer interrupt.
+ *
  * commands.inc is written at build time by csv2c.py from the command CSV:
  * the tokens as C initialisers, push_commands() and RUN_UNTIL_TICKS.
  * The controller streams its trace piece by piece (each line ends with its
@@ -25,16 +30,22 @@ static void write_trace(void *context, const char *text, uint32_t length)
 
 int main(void)
 {
+    int status = HUMANOID_OK, refused;
     humanoid_init(&controller);
     humanoid_set_trace(&controller, write_trace, 0);
-    /* A refused token (a full queue) is not handled here: the controller
-     * keeps the error, run_until returns it at once, and the trace ends with
-     * `end error: queue overflow in ...`, exactly as in pnc simulate. */
-    (void)push_commands(&controller);
-    int status = humanoid_run_until(&controller, RUN_UNTIL_TICKS);
+    /* The script arrives at time 0.  A token the queue has no room for is
+     * refused (HUMANOID_ERR_FULL) and the run goes on without it, as in pnc
+     * simulate; the exit status says so (2). */
+    refused = push_commands(&controller);
+    /* tick(now) runs every instant before `now`: the events of tick t run in
+     * the call for t + 1, stamped t.  The last call, at RUN_UNTIL_TICKS, ends
+     * the run where pnc simulate --until ends it. */
+    for (int64_t now = 0; now <= RUN_UNTIL_TICKS && status >= 0; ++now) {
+        status = humanoid_tick(&controller, now);
+    }
     /* The trace's last two lines: how the run ended and the final marking. */
     humanoid_finish(&controller, RUN_UNTIL_TICKS);
     /* A negative status is a run-time error; the trace already says which. */
-    console_exit(status < 0 ? 1 : 0);
+    console_exit(status < 0 ? 1 : refused > 0 ? 2 : 0);
     return 0;
 }

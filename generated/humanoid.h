@@ -71,6 +71,8 @@
 #define HUMANOID_ERR_IN_FLIGHT (-10)
 #define HUMANOID_ERR_FROZEN_CLOCK (-11)
 #define HUMANOID_ERR_POLICY (-12)
+#define HUMANOID_ERR_FULL (-13)                       /* push refused: the queue is full (the run goes on) */
+#define HUMANOID_ERR_PAST (-14)                       /* tick refused: a time before the clock */
 
 /* how a run ends (humanoid_end_reason) */
 #define HUMANOID_END_STOP 0
@@ -681,6 +683,7 @@ struct humanoid_state {
     int16_t error;                                 /* 0 or a HUMANOID_ERR_* code: the run has ended */
     int16_t error_arg;                             /* the place, variable or message of the error */
     uint8_t error_transition, current;
+    int64_t dead_at;                               /* when it went dead (the trace's end) */
     bool dead;                                     /* nothing in flight, nothing can start */
 #if PNC_TRACE
     uint8_t journal_count;                         /* the variables an event changed, and their old values */
@@ -787,6 +790,9 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
 #define PNC_ERR_IN_FLIGHT (-10)
 #define PNC_ERR_FROZEN_CLOCK (-11)  /* GPenSIM's rules: a clock step of 0 never reaches the stop time */
 #define PNC_ERR_POLICY (-12)        /* not under these run-time rules (advance_to under GPenSIM's) */
+/* refusals: the call did nothing, and the run goes on (not the run's error) */
+#define PNC_ERR_FULL (-13)          /* push: the place's queue (or its pool of cells) is full */
+#define PNC_ERR_PAST (-14)          /* tick: a time before the controller's clock */
 
 #define PNC_END_STOP 0
 #define PNC_END_QUIESCENT 1
@@ -800,25 +806,48 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
 
 #endif /* PNC_ENGINE_COMMON */
 
+/* The real-time contract.
+ *
+ * One context: every function below that takes a state (push, add_tokens, tick, step, ...) must be
+ * called from one execution context at a time: the main loop, or one task.  The engine takes no locks
+ * and disables no interrupts, so an interrupt handler that pushes a token while a step runs corrupts
+ * the queues: an interrupt handler records what arrived, and the main loop pushes it (docs/firmware.md).
+ *
+ * A timer-driven main loop calls tick(s, now_ticks) with the timer's count, and pushes what arrived
+ * between two calls; a token pushed after tick(s, t) arrives at t, at the beginning of the instant t
+ * (as `pnc simulate` pushes a script at 0), and its events run in the next call.  So an event due at
+ * t runs in the first call with now_ticks > t: the added latency is one call (one timer period).
+ * A push into a full queue is refused with PNC_ERR_FULL and the run goes on; room(s, place) says how
+ * many tokens a place still takes.  A token with a field outside its declared range (an enum member
+ * beyond its enum, a number outside `in lo .. hi`) is refused with PNC_ERR_RANGE. */
+
 /* Initialise (or reset) a controller: initial marking, tokens and variables, time 0. */
 void PNC(init)(PNC(state) *s);
 
 /* Add `count` plain tokens to an untyped place: 0, or a negative error. */
 int PNC(add_tokens)(PNC(state) *s, int place, uint32_t count);
 
-/* One instant, if it is before `until` ticks: 1 if more may follow, 0 if not (stopped,
+/* One instant, if it is before `until_ticks`: 1 if more may follow, 0 if not (stopped,
  * or dead until a token is pushed), a negative error code once the run has failed.
  * Under GPenSIM's rules (<N>_GPENSIM): one loop of GPenSIM's, if the clock is below
- * `until` (the first loop always runs); `until` < 0: until GPenSIM's MAX_LOOP loops. */
-int PNC(step)(PNC(state) *s, int64_t until);
+ * `until_ticks` (the first loop always runs); `until_ticks` < 0: until GPenSIM's MAX_LOOP loops. */
+int PNC(step)(PNC(state) *s, int64_t until_ticks);
 
-/* Every instant strictly before `until` ticks: 0 (stopped or dead), or a negative error. */
-int PNC(run_until)(PNC(state) *s, int64_t until);
+/* Every instant strictly before `until_ticks`: 0 (stopped or dead), or a negative error.  For a
+ * scripted run (all tokens pushed first, then the clock run to the end), not for a real-time loop:
+ * on an idle controller it runs every event up to until_ticks at once. */
+int PNC(run_until)(PNC(state) *s, int64_t until_ticks);
 
 /* Every instant strictly before `ticks`, then the clock held at `ticks`: tokens added or pushed now
  * arrive at the very beginning of that instant (a button pressed at a known time).  Not under
  * GPenSIM's rules (PNC_ERR_POLICY). */
 int PNC(advance_to)(PNC(state) *s, int64_t ticks);
+
+/* The entry point of a timer-driven main loop (the real-time contract above): every instant strictly
+ * before `now_ticks`, then the clock held at now_ticks, so tokens pushed before the next call arrive at
+ * now_ticks.  0, PNC_ERR_PAST (now_ticks is before the clock: nothing done, the run goes on), or the
+ * run's negative error.  Not under GPenSIM's rules (PNC_ERR_POLICY). */
+int PNC(tick)(PNC(state) *s, int64_t now_ticks);
 
 /* Why a run that stopped at `until` ends: the PNC_END_* code. */
 int PNC(end_reason)(const PNC(state) *s);
@@ -828,6 +857,11 @@ int64_t PNC(var)(const PNC(state) *s, int var);
 
 /* The token count of a place; 0 for a bad index. */
 uint32_t PNC(tokens)(const PNC(state) *s, int place);
+
+/* How many more tokens a place takes now: a typed place's free queue slots (its capacity, and the cells
+ * left in the pool its record's queues share), an untyped place's room below the counter's maximum; 0 for
+ * a bad index. */
+uint32_t PNC(room)(const PNC(state) *s, int place);
 
 /* The run's error code (0: none), and the place, variable or message it names. */
 int PNC(error)(const PNC(state) *s);
@@ -859,27 +893,38 @@ void PNC(on_complete)(PNC(state) *s, void (*callback)(void *ctx, PNC(state) *s, 
 /* ---- end of pnc_engine.h ---- */
 #undef PNC
 
-/* pCommandsBuffer (line 11), Command queue of 64, bound unproven: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
+/* pCommandsBuffer (line 11), Command queue of 64, bound unproven: 0; refused, the run going on: HUMANOID_ERR_RANGE (a field outside its range),
+ * HUMANOID_ERR_FULL (no room: humanoid_room); or the run's error */
 int humanoid_push_pCommandsBuffer(humanoid_state *s, const humanoid_Command *token);
-/* pHNbuffer (line 12), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
+/* pHNbuffer (line 12), Command queue of 8, proven bound 8: 0; refused, the run going on: HUMANOID_ERR_RANGE (a field outside its range),
+ * HUMANOID_ERR_FULL (no room: humanoid_room); or the run's error */
 int humanoid_push_pHNbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pLAbuffer (line 12), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
+/* pLAbuffer (line 12), Command queue of 8, proven bound 8: 0; refused, the run going on: HUMANOID_ERR_RANGE (a field outside its range),
+ * HUMANOID_ERR_FULL (no room: humanoid_room); or the run's error */
 int humanoid_push_pLAbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pRAbuffer (line 12), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
+/* pRAbuffer (line 12), Command queue of 8, proven bound 8: 0; refused, the run going on: HUMANOID_ERR_RANGE (a field outside its range),
+ * HUMANOID_ERR_FULL (no room: humanoid_room); or the run's error */
 int humanoid_push_pRAbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pLFbuffer (line 25), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
+/* pLFbuffer (line 25), Command queue of 8, proven bound 8: 0; refused, the run going on: HUMANOID_ERR_RANGE (a field outside its range),
+ * HUMANOID_ERR_FULL (no room: humanoid_room); or the run's error */
 int humanoid_push_pLFbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pRFbuffer (line 25), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
+/* pRFbuffer (line 25), Command queue of 8, proven bound 8: 0; refused, the run going on: HUMANOID_ERR_RANGE (a field outside its range),
+ * HUMANOID_ERR_FULL (no room: humanoid_room); or the run's error */
 int humanoid_push_pRFbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pTRbuffer (line 12), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
+/* pTRbuffer (line 12), Command queue of 8, proven bound 8: 0; refused, the run going on: HUMANOID_ERR_RANGE (a field outside its range),
+ * HUMANOID_ERR_FULL (no room: humanoid_room); or the run's error */
 int humanoid_push_pTRbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pLTbuffer (line 12), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
+/* pLTbuffer (line 12), Command queue of 8, proven bound 8: 0; refused, the run going on: HUMANOID_ERR_RANGE (a field outside its range),
+ * HUMANOID_ERR_FULL (no room: humanoid_room); or the run's error */
 int humanoid_push_pLTbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pRTbuffer (line 12), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
+/* pRTbuffer (line 12), Command queue of 8, proven bound 8: 0; refused, the run going on: HUMANOID_ERR_RANGE (a field outside its range),
+ * HUMANOID_ERR_FULL (no room: humanoid_room); or the run's error */
 int humanoid_push_pRTbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pLLbuffer (line 25), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
+/* pLLbuffer (line 25), Command queue of 8, proven bound 8: 0; refused, the run going on: HUMANOID_ERR_RANGE (a field outside its range),
+ * HUMANOID_ERR_FULL (no room: humanoid_room); or the run's error */
 int humanoid_push_pLLbuffer(humanoid_state *s, const humanoid_Command *token);
-/* pRLbuffer (line 25), Command queue of 8, proven bound 8: 0, HUMANOID_ERR_RANGE (a field outside its range: not pushed), or the run's error */
+/* pRLbuffer (line 25), Command queue of 8, proven bound 8: 0; refused, the run going on: HUMANOID_ERR_RANGE (a field outside its range),
+ * HUMANOID_ERR_FULL (no room: humanoid_room); or the run's error */
 int humanoid_push_pRLbuffer(humanoid_state *s, const humanoid_Command *token);
 
 #ifdef HUMANOID_IMPLEMENTATION
@@ -2538,6 +2583,7 @@ static inline void PNC(gp_loop)(PNC(state) *s, int64_t until) {
     s->at_clock = 0;
     if (started == 0u && PNC(gp_dead)(s)) {
         s->dead = true; /* no more events can come, until a token is pushed */
+        s->dead_at = s->now;
     } else if (PNC_GP_STEP == 0u && started == 0u) {
         if (until >= 0) {
             PNC(fail)(s, PNC_ERR_FROZEN_CLOCK, 0); /* GPenSIM would loop forever */
@@ -2643,8 +2689,7 @@ static inline int PNC(push)(PNC(state) *s, int p, const void *token) {
     }
     if ((uint32_t)s->marking[p] + 1u > PNC_R32(PNC(queue_capacity)[q]) ||
         !PNC(append_token)(s, q, (const unsigned char *)token)) {
-        PNC(fail)(s, PNC_ERR_QUEUE_OVERFLOW, p);
-        return s->error;
+        return PNC_ERR_FULL; /* refused: the caller keeps the token, the run goes on */
     }
     s->marking[p] = (PNC_COUNT_T)(s->marking[p] + 1u);
     PNC(touch_place)(s, p);
@@ -2671,6 +2716,7 @@ int PNC(step)(PNC(state) *s, int64_t until) {
     }
     if (!PNC(next_instant)(s, &next)) {
         s->dead = true; /* until a token is pushed */
+        s->dead_at = s->now; /* the trace's end: tick holds the clock beyond it */
         return 0;
     }
     s->now = next;
@@ -2715,6 +2761,21 @@ int PNC(advance_to)(PNC(state) *s, int64_t ticks) {
     return result;
 }
 
+int PNC(tick)(PNC(state) *s, int64_t now_ticks) {
+#if PNC_GPENSIM
+    (void)s;
+    (void)now_ticks;
+    return PNC_ERR_POLICY;
+#endif
+    if (s->error != 0) {
+        return s->error;
+    }
+    if (now_ticks < s->now) {
+        return PNC_ERR_PAST; /* a clock that went back (a wrapped timer): the controller's time never does */
+    }
+    return PNC(advance_to)(s, now_ticks);
+}
+
 int PNC(end_reason)(const PNC(state) *s) {
     unsigned i;
     if (s->error != 0) {
@@ -2738,6 +2799,28 @@ int PNC(end_reason)(const PNC(state) *s) {
 
 uint32_t PNC(tokens)(const PNC(state) *s, int place) {
     return (place >= 0 && place < PNC_PLACE_COUNT) ? (uint32_t)s->marking[place] : 0u;
+}
+
+uint32_t PNC(room)(const PNC(state) *s, int place) {
+    uint32_t left;
+    if (place < 0 || place >= PNC_PLACE_COUNT) {
+        return 0u;
+    }
+    left = (uint32_t)PNC_COUNT_MAX - (uint32_t)s->marking[place];
+#if PNC_HAS_QUEUES
+    if (PNC_R8(PNC(place_queue)[place]) != PNC_NONE) {
+        int q = PNC_R8(PNC(place_queue)[place]);
+        uint32_t free_cells = 0;
+        PNC_CELL_T cell = s->free_cell[PNC_R8(PNC(typed_record)[q])];
+        left = PNC_R32(PNC(queue_capacity)[q]) - (uint32_t)s->marking[place];
+        while (free_cells < left && cell != PNC_NO_CELL) { /* the pool may be shared: count its free cells */
+            free_cells++;
+            cell = s->next_cell[cell];
+        }
+        left = free_cells;
+    }
+#endif
+    return left;
 }
 
 int PNC(error)(const PNC(state) *s) {
@@ -2835,7 +2918,7 @@ static inline void PNC(error_text)(PNC(state) *s) {
 
 void PNC(finish)(PNC(state) *s, int64_t until) {
     int reason = PNC(end_reason)(s), p;
-    int64_t end = reason == PNC_END_STOP ? until : s->now;
+    int64_t end = reason == PNC_END_STOP ? until : reason == PNC_END_ERROR ? s->now : s->dead_at;
 #if PNC_GPENSIM
     if (reason == PNC_END_STOP && until < 0) {
         end = PNC(dticks)(s->clock); /* a run of MAX_LOOP loops ends where its clock is */
@@ -3918,6 +4001,15 @@ static void humanoid_init_tokens(humanoid_state *s) {
 
 /* 0, or HUMANOID_ERR_RANGE if a field of the token is outside its declared range (refused, the run goes on) */
 static int humanoid_check_Command(const humanoid_Command *token) {
+    if ((unsigned)token->module >= 10u) {
+        return HUMANOID_ERR_RANGE; /* module: not a member */
+    }
+    if ((unsigned)token->axis >= 3u) {
+        return HUMANOID_ERR_RANGE; /* axis: not a member */
+    }
+    if ((unsigned)token->action >= 2u) {
+        return HUMANOID_ERR_RANGE; /* action: not a member */
+    }
     if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
         return HUMANOID_ERR_RANGE; /* degrees */
     }

@@ -183,6 +183,7 @@ static void load_Command(humanoid_state *s, int place, const char *path) {
     char *header_cells[MAX_CELLS], *cells[MAX_CELLS];
     char header_line[4096];
     int columns = 0, line = 0, field[6], i;
+    long pushed = 0, refused = 0, first_refused = 0;
     FILE *file = fopen(path, "r");
     if (file == NULL) {
         bad(path, 0, "cannot open", path);
@@ -224,48 +225,57 @@ static void load_Command(humanoid_state *s, int place, const char *path) {
             token.degrees = (int32_t)cell_in_range(path, line, cells[field[3]], 3, (-INT64_C(360000)), INT64_C(360000));
             token.start_at = (int32_t)cell_in_range(path, line, cells[field[4]], 3, INT64_C(0), INT64_C(1000000000));
             token.duration = (int32_t)cell_in_range(path, line, cells[field[5]], 3, (-INT64_C(100000000)), INT64_C(100000000));
+            int status = 0;
             switch (place) {
             case 0:
-                (void)humanoid_push_pCommandsBuffer(s, &token);
+                status = humanoid_push_pCommandsBuffer(s, &token);
                 break;
             case 1:
-                (void)humanoid_push_pHNbuffer(s, &token);
+                status = humanoid_push_pHNbuffer(s, &token);
                 break;
             case 20:
-                (void)humanoid_push_pLAbuffer(s, &token);
+                status = humanoid_push_pLAbuffer(s, &token);
                 break;
             case 39:
-                (void)humanoid_push_pRAbuffer(s, &token);
+                status = humanoid_push_pRAbuffer(s, &token);
                 break;
             case 58:
-                (void)humanoid_push_pLFbuffer(s, &token);
+                status = humanoid_push_pLFbuffer(s, &token);
                 break;
             case 65:
-                (void)humanoid_push_pRFbuffer(s, &token);
+                status = humanoid_push_pRFbuffer(s, &token);
                 break;
             case 72:
-                (void)humanoid_push_pTRbuffer(s, &token);
+                status = humanoid_push_pTRbuffer(s, &token);
                 break;
             case 91:
-                (void)humanoid_push_pLTbuffer(s, &token);
+                status = humanoid_push_pLTbuffer(s, &token);
                 break;
             case 110:
-                (void)humanoid_push_pRTbuffer(s, &token);
+                status = humanoid_push_pRTbuffer(s, &token);
                 break;
             case 129:
-                (void)humanoid_push_pLLbuffer(s, &token);
+                status = humanoid_push_pLLbuffer(s, &token);
                 break;
             case 136:
-                (void)humanoid_push_pRLbuffer(s, &token);
+                status = humanoid_push_pRLbuffer(s, &token);
                 break;
             default:
                 break;
+            }
+            pushed++;
+            if (status == HUMANOID_ERR_FULL && refused++ == 0) {
+                first_refused = pushed;
             }
         }
     }
     fclose(file);
     if (columns == 0) {
         bad(path, 1, "missing header row", "");
+    }
+    if (refused > 0) { /* as pnc simulate says it (pnc.simulation.run.refusal_note) */
+        fprintf(stderr, "warning: %s was full: %ld of the %ld tokens pushed into it refused (the first is token %ld): "
+                "the run goes on without them\n", humanoid_place_name(place), refused, pushed, first_refused);
     }
 }
 

@@ -137,10 +137,10 @@ def test_firmware_trace_equals_simulator_for_a_busy_script(tmp_path):
     assert qemu == reference
 
 
-def test_firmware_ends_a_queue_overflow_like_the_simulator(tmp_path):
-    """More commands than the command queue holds: the run-time error path on
-    the target.  Same trace as pnc simulate (ending `end error: queue
-    overflow ...`), and a failing exit status from both."""
+def test_firmware_refuses_what_the_queue_has_no_room_for_like_the_simulator(tmp_path):
+    """More commands than the command queue holds: the surplus is refused, on
+    the target as in pnc simulate, and the run goes on with the others.  Same
+    trace; pnc simulate warns, the firmware exits with status 2."""
     require_tools(*CROSS_TOOLS)
     script = tmp_path / "too_many.csv"
     script.write_text("module,axis,action,degrees,start_at,duration\n"
@@ -151,11 +151,10 @@ def test_firmware_ends_a_queue_overflow_like_the_simulator(tmp_path):
                           capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=QEMU_TIMEOUT + 10)
     simulator = subprocess.run([sys.executable, "-m", "pnc.cli", "simulate", MODEL, "--commands", script,
                                 "--until", UNTIL], cwd=REPO, capture_output=True, text=True, timeout=120)
-    assert "end error: queue overflow in pCommandsBuffer" in simulator.stdout
+    assert "warning: pCommandsBuffer was full: 6 of the 70 tokens pushed into it refused" in simulator.stderr
+    assert "end error" not in simulator.stdout and simulator.returncode == 0
     assert qemu.stdout == simulator.stdout
-    # Both fail: pnc simulate with its run-time-error status, QEMU with main's 1.
-    assert simulator.returncode != 0
-    assert qemu.returncode != 0 and "Error 1" in qemu.stderr
+    assert qemu.returncode != 0 and "Error 2" in qemu.stderr
 
 
 def test_controller_footprint(firmware_build, capsys):

@@ -182,9 +182,8 @@ def test_generated_python_is_an_importable_controller(tmp_path):
     assert c.events() == []
     for _ in range(3):
         assert c.push("pCmd", {"axis": "alpha", "degrees": 0})
-    assert not c.push("pCmd", {"axis": "alpha", "degrees": 0})  # capacity 4: overflow is reported
-    c.finish(1)  # TU, as run_until
-    assert c.events()[-2].line == "0.500 end error: queue overflow in pCmd"
+    assert not c.push("pCmd", {"axis": "alpha", "degrees": 0})  # capacity 4: refused, and the run goes on
+    assert c.marking_dict()["pCmd"] == 4 and c.error is None
 
 
 C_API_MAIN = r"""
@@ -210,7 +209,8 @@ int main(void) {
     api_format_var(&s, API_V_angle, text, sizeof text);
     printf("%d %s %lld %u\n", completions, text, (long long)api_var(&s, API_V_moves), api_tokens(&s, API_P_pCmd));
     for (i = 0; i < 4; i++) result = api_push_pCmd(&s, &alpha);
-    printf("%d %d\n", result == API_ERR_QUEUE_OVERFLOW, api_add_tokens(&s, API_P_pCmd, 1) == API_ERR_BAD_PLACE);
+    printf("%d %d\n", result == API_ERR_FULL && api_error(&s) == API_OK && api_room(&s, API_P_pCmd) == 0u,
+           api_add_tokens(&s, API_P_pCmd, 1) == API_ERR_BAD_PLACE);
     return 0;
 }
 """

@@ -270,12 +270,17 @@ def test_a_command_for_a_missing_axis_is_dropped_with_a_warning(tmp_path):
     assert {name for name, changes in got.items() if changes} == {"LF.gamma"}
 
 
-def test_more_commands_than_the_buffer_holds_is_a_run_time_error(tmp_path):
+def test_more_commands_than_the_buffer_holds_are_refused_and_the_run_goes_on(tmp_path):
     commands = tmp_path / "many.csv"
     commands.write_text(HEADER + "\n" + "HN,alpha,add,0.5,0,1\n" * 65)
     result = pnc("simulate", MODEL, "--commands", commands, "--until", 100)
-    assert result.returncode == 1
-    assert result.stdout.splitlines()[-2] == "0.000 end error: queue overflow in pCommandsBuffer"
+    assert result.returncode == 0
+    assert "warning: pCommandsBuffer was full: 1 of the 65 tokens pushed into it refused (the first is token 65)" \
+        in result.stderr
+    # the 64 it took run: 64 moves of 0.5 degrees
+    lines = result.stdout.splitlines()
+    assert lines[-2] == "64.000 end quiescent"
+    assert [line for line in lines if "HN.alpha=" in line][-1] == "64.000 complete tHNa+ HN.alpha=32.000"
 
 
 def test_an_unknown_link_in_the_script_is_a_located_error(tmp_path):

@@ -138,14 +138,14 @@ def test_every_api_error_says_what_is_wrong(call, message):
     assert isinstance(problem.value, ValueError)  # what callers already catch
 
 
-def test_a_full_queue_refuses_the_token_and_ends_the_run():
+def test_a_full_queue_refuses_the_token_and_the_run_goes_on():
     controller = Controller(Program(**tables()))
     assert controller.push("pCmd", {"axis": 0, "degrees": 1})
     assert controller.push("pCmd", (1, 2500))
     assert not controller.push("pCmd", {"axis": "alpha", "degrees": 1})
     controller.run_until_ticks(1000)
     controller.finish_ticks(1000)
-    assert controller.events()[-2].line == "0.000 end error: queue overflow in pCmd"
+    assert controller.error is None and " end error" not in controller.events()[-2].line
 
 
 def test_the_runtime_imports_nothing_but_the_standard_library():

@@ -4,7 +4,8 @@
  * writes: the whole controller in one C99 header, with a caller-owned state
  * struct, no heap and no stdio.  This program pushes the paper's four sample
  * commands (figure 5), lets a completion callback stand in for the servos
- * (one call per completed move), runs the clock to 440 TU and prints the
+ * (one call per completed move), runs the clock to 440 TU in a timer-driven
+ * loop (one humanoid_tick per tick, docs/firmware.md) and prints the
  * commanded angles along the way, exactly as examples/python/drive_humanoid.py
  * does with the generated Python controller.
  *
@@ -127,26 +128,27 @@ static void print_servo_moves(void)
 
 int main(void)
 {
+    unsigned next = 0; /* the next checkpoint to print */
     humanoid_init(&robot);
     for (unsigned i = 0; i < COUNT_OF(figure5); ++i) {
         if (humanoid_push_pCommandsBuffer(&robot, &figure5[i]) != HUMANOID_OK) {
-            console_write("the command buffer is full\n");
+            console_write("the command buffer is full\n"); /* HUMANOID_ERR_FULL: see humanoid_room */
             return 1;
         }
     }
     attach_servos();
-    for (unsigned i = 0; i < COUNT_OF(checkpoints); ++i) {
-        /* run_until(T) handles every instant before T (nothing happens at T
-         * itself, as at STOP_AT): one tick more includes the moves at T. */
-        if (humanoid_run_until(&robot, TU(checkpoints[i]) + 1) != HUMANOID_OK) {
+    /* A timer-driven loop: on a board `now` is the count of the timer
+     * interrupt, one tick each millisecond (here 1 TU = 1000 ticks). */
+    for (int64_t now = 0; now <= TU(UNTIL_TU); ++now) {
+        /* tick(now) runs every instant before `now`: the moves at T are done
+         * in the call for T + 1 tick. */
+        if (humanoid_tick(&robot, now) != HUMANOID_OK) {
             console_write("run-time error\n");
             return 1;
         }
-        print_angles(TU(checkpoints[i]));
-    }
-    if (humanoid_run_until(&robot, TU(UNTIL_TU)) != HUMANOID_OK) {
-        console_write("run-time error\n");
-        return 1;
+        if (next < COUNT_OF(checkpoints) && now == TU(checkpoints[next]) + 1) {
+            print_angles(TU(checkpoints[next++]));
+        }
     }
     print_angles(TU(UNTIL_TU));
     print_servo_moves();

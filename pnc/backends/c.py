@@ -203,7 +203,8 @@ def _records(program: Program, slot_totals: dict[str, int]) -> list[dict]:
     for i, r in enumerate(program.records):
         fields = [dict(c=f[1], name=c_comment(f[0]), name_c=c_string(f[0]), kind=f[2], enum=f[3],
                        members=enum_sizes[f[3]] if f[2] == "enum" else 0, type=_field_type(f[2], *span),
-                       ranged=f[2] in ("int", "fixed") and span != (INT64_MIN, INT64_MAX),
+                       ranged=(f[2] in ("int", "fixed") and span != (INT64_MIN, INT64_MAX))
+                       or (f[2] == "enum" and enum_sizes[f[3]] < 1 << (8 * _C_SIZES[_unsigned(span[1])])),
                        low=c_int64(span[0]), high=c_int64(span[1]))
                   for f, span in zip(r.fields, r.ranges)]
         pool = max(1, r.pool)

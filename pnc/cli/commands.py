@@ -132,7 +132,7 @@ def simulate(args) -> int:
     from pnc.model.interface import DEFAULT_HORIZON_TU
     from pnc.output import write_atomically
     from pnc.pipeline import load, simulate as run_model
-    from pnc.simulation.run import format_trace
+    from pnc.simulation.run import format_trace, refusal_note
 
     from pnc.model.gpensim import with_semantics
 
@@ -159,6 +159,9 @@ def simulate(args) -> int:
         run = simulate_with_plant(model, args, stop, pushes, arrivals)
     else:
         run = run_model(model, until=until, tokens=pushes, arrivals=arrivals, grow=True)
+    for place in dict.fromkeys(place for place, _ in run.refused):
+        print("pnc: " + refusal_note(place, len(pushes[place]), [i for p, i in run.refused if p == place]),
+              file=sys.stderr)
     trace = format_trace(model, run)
     if args.trace:
         write_atomically(args.trace, trace)

@@ -130,6 +130,12 @@ def _text(value, precision):
     return "%s%d.%0*d" % (sign, whole, precision, frac) if precision else "%s%d" % (sign, whole)
 
 
+def refusal_note(place, pushed, refused):
+    """The warning for tokens a full queue refused (`pnc simulate`, the generated CLIs, the C trace program)."""
+    return ("warning: %s was full: %d of the %d tokens pushed into it refused (the first is token %d): "
+            "the run goes on without them" % (place, len(refused), pushed, refused[0] + 1))
+
+
 def _parse_fixed(text, precision):
     """'-1.25' -> scaled int, exactly; None if not a number with <= precision decimals."""
     text = text.strip()
@@ -454,7 +460,8 @@ class Controller:
     # ---- the environment ------------------------------------------------
     def push(self, place, token):
         """Put a token into a typed place (see Program.raw_token).  Returns
-        False when it does not fit: the run then ends with a queue overflow."""
+        False when it does not fit (the queue is full, see room): the token is
+        refused and the run goes on."""
         p = self.program.place(place)
         if p not in self.program.typed:
             raise APIError("push: %s holds plain tokens, not records; use add_tokens(%r, n)"
@@ -463,7 +470,6 @@ class Controller:
         if self.error is not None:
             return False
         if self.marking[p] + 1 > self.program.capacity[p]:
-            self._fail_now("queue overflow in " + self.program.places[p])
             return False
         self.queues[p].append(raw)
         self.marking[p] += 1
@@ -980,8 +986,10 @@ def run_main(program, controller_class, argv=None):
     if arrivals and program.semantics == "gpensim":
         parser.error("--tokens PLACE@T: tokens at given times run under pnc's rules only, not GPenSIM's")
     for place, path in pushes:
-        for token in program.read_tokens_csv(place, path):
-            controller.push(place, token)
+        tokens = program.read_tokens_csv(place, path)
+        refused = [i for i, token in enumerate(tokens) if not controller.push(place, token)]
+        if refused:
+            sys.stderr.write(refusal_note(place, len(tokens), refused) + "\n")
     for tick, place, count in sorted(arrivals):
         if tick >= until:
             break

@@ -1014,6 +1014,7 @@ static inline void PNC(gp_loop)(PNC(state) *s, int64_t until) {
     s->at_clock = 0;
     if (started == 0u && PNC(gp_dead)(s)) {
         s->dead = true; /* no more events can come, until a token is pushed */
+        s->dead_at = s->now;
     } else if (PNC_GP_STEP == 0u && started == 0u) {
         if (until >= 0) {
             PNC(fail)(s, PNC_ERR_FROZEN_CLOCK, 0); /* GPenSIM would loop forever */
@@ -1119,8 +1120,7 @@ static inline int PNC(push)(PNC(state) *s, int p, const void *token) {
     }
     if ((uint32_t)s->marking[p] + 1u > PNC_R32(PNC(queue_capacity)[q]) ||
         !PNC(append_token)(s, q, (const unsigned char *)token)) {
-        PNC(fail)(s, PNC_ERR_QUEUE_OVERFLOW, p);
-        return s->error;
+        return PNC_ERR_FULL; /* refused: the caller keeps the token, the run goes on */
     }
     s->marking[p] = (PNC_COUNT_T)(s->marking[p] + 1u);
     PNC(touch_place)(s, p);
@@ -1147,6 +1147,7 @@ int PNC(step)(PNC(state) *s, int64_t until) {
     }
     if (!PNC(next_instant)(s, &next)) {
         s->dead = true; /* until a token is pushed */
+        s->dead_at = s->now; /* the trace's end: tick holds the clock beyond it */
         return 0;
     }
     s->now = next;
@@ -1191,6 +1192,21 @@ int PNC(advance_to)(PNC(state) *s, int64_t ticks) {
     return result;
 }
 
+int PNC(tick)(PNC(state) *s, int64_t now_ticks) {
+#if PNC_GPENSIM
+    (void)s;
+    (void)now_ticks;
+    return PNC_ERR_POLICY;
+#endif
+    if (s->error != 0) {
+        return s->error;
+    }
+    if (now_ticks < s->now) {
+        return PNC_ERR_PAST; /* a clock that went back (a wrapped timer): the controller's time never does */
+    }
+    return PNC(advance_to)(s, now_ticks);
+}
+
 int PNC(end_reason)(const PNC(state) *s) {
     unsigned i;
     if (s->error != 0) {
@@ -1214,6 +1230,28 @@ int PNC(end_reason)(const PNC(state) *s) {
 
 uint32_t PNC(tokens)(const PNC(state) *s, int place) {
     return (place >= 0 && place < PNC_PLACE_COUNT) ? (uint32_t)s->marking[place] : 0u;
+}
+
+uint32_t PNC(room)(const PNC(state) *s, int place) {
+    uint32_t left;
+    if (place < 0 || place >= PNC_PLACE_COUNT) {
+        return 0u;
+    }
+    left = (uint32_t)PNC_COUNT_MAX - (uint32_t)s->marking[place];
+#if PNC_HAS_QUEUES
+    if (PNC_R8(PNC(place_queue)[place]) != PNC_NONE) {
+        int q = PNC_R8(PNC(place_queue)[place]);
+        uint32_t free_cells = 0;
+        PNC_CELL_T cell = s->free_cell[PNC_R8(PNC(typed_record)[q])];
+        left = PNC_R32(PNC(queue_capacity)[q]) - (uint32_t)s->marking[place];
+        while (free_cells < left && cell != PNC_NO_CELL) { /* the pool may be shared: count its free cells */
+            free_cells++;
+            cell = s->next_cell[cell];
+        }
+        left = free_cells;
+    }
+#endif
+    return left;
 }
 
 int PNC(error)(const PNC(state) *s) {
@@ -1311,7 +1349,7 @@ static inline void PNC(error_text)(PNC(state) *s) {
 
 void PNC(finish)(PNC(state) *s, int64_t until) {
     int reason = PNC(end_reason)(s), p;
-    int64_t end = reason == PNC_END_STOP ? until : s->now;
+    int64_t end = reason == PNC_END_STOP ? until : reason == PNC_END_ERROR ? s->now : s->dead_at;
 #if PNC_GPENSIM
     if (reason == PNC_END_STOP && until < 0) {
         end = PNC(dticks)(s->clock); /* a run of MAX_LOOP loops ends where its clock is */

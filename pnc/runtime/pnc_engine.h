@@ -86,6 +86,9 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
 #define PNC_ERR_IN_FLIGHT (-10)
 #define PNC_ERR_FROZEN_CLOCK (-11)  /* GPenSIM's rules: a clock step of 0 never reaches the stop time */
 #define PNC_ERR_POLICY (-12)        /* not under these run-time rules (advance_to under GPenSIM's) */
+/* refusals: the call did nothing, and the run goes on (not the run's error) */
+#define PNC_ERR_FULL (-13)          /* push: the place's queue (or its pool of cells) is full */
+#define PNC_ERR_PAST (-14)          /* tick: a time before the controller's clock */
 
 #define PNC_END_STOP 0
 #define PNC_END_QUIESCENT 1
@@ -99,25 +102,48 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
 
 #endif /* PNC_ENGINE_COMMON */
 
+/* The real-time contract.
+ *
+ * One context: every function below that takes a state (push, add_tokens, tick, step, ...) must be
+ * called from one execution context at a time: the main loop, or one task.  The engine takes no locks
+ * and disables no interrupts, so an interrupt handler that pushes a token while a step runs corrupts
+ * the queues: an interrupt handler records what arrived, and the main loop pushes it (docs/firmware.md).
+ *
+ * A timer-driven main loop calls tick(s, now_ticks) with the timer's count, and pushes what arrived
+ * between two calls; a token pushed after tick(s, t) arrives at t, at the beginning of the instant t
+ * (as `pnc simulate` pushes a script at 0), and its events run in the next call.  So an event due at
+ * t runs in the first call with now_ticks > t: the added latency is one call (one timer period).
+ * A push into a full queue is refused with PNC_ERR_FULL and the run goes on; room(s, place) says how
+ * many tokens a place still takes.  A token with a field outside its declared range (an enum member
+ * beyond its enum, a number outside `in lo .. hi`) is refused with PNC_ERR_RANGE. */
+
 /* Initialise (or reset) a controller: initial marking, tokens and variables, time 0. */
 void PNC(init)(PNC(state) *s);
 
 /* Add `count` plain tokens to an untyped place: 0, or a negative error. */
 int PNC(add_tokens)(PNC(state) *s, int place, uint32_t count);
 
-/* One instant, if it is before `until` ticks: 1 if more may follow, 0 if not (stopped,
+/* One instant, if it is before `until_ticks`: 1 if more may follow, 0 if not (stopped,
  * or dead until a token is pushed), a negative error code once the run has failed.
  * Under GPenSIM's rules (<N>_GPENSIM): one loop of GPenSIM's, if the clock is below
- * `until` (the first loop always runs); `until` < 0: until GPenSIM's MAX_LOOP loops. */
-int PNC(step)(PNC(state) *s, int64_t until);
+ * `until_ticks` (the first loop always runs); `until_ticks` < 0: until GPenSIM's MAX_LOOP loops. */
+int PNC(step)(PNC(state) *s, int64_t until_ticks);
 
-/* Every instant strictly before `until` ticks: 0 (stopped or dead), or a negative error. */
-int PNC(run_until)(PNC(state) *s, int64_t until);
+/* Every instant strictly before `until_ticks`: 0 (stopped or dead), or a negative error.  For a
+ * scripted run (all tokens pushed first, then the clock run to the end), not for a real-time loop:
+ * on an idle controller it runs every event up to until_ticks at once. */
+int PNC(run_until)(PNC(state) *s, int64_t until_ticks);
 
 /* Every instant strictly before `ticks`, then the clock held at `ticks`: tokens added or pushed now
  * arrive at the very beginning of that instant (a button pressed at a known time).  Not under
  * GPenSIM's rules (PNC_ERR_POLICY). */
 int PNC(advance_to)(PNC(state) *s, int64_t ticks);
+
+/* The entry point of a timer-driven main loop (the real-time contract above): every instant strictly
+ * before `now_ticks`, then the clock held at now_ticks, so tokens pushed before the next call arrive at
+ * now_ticks.  0, PNC_ERR_PAST (now_ticks is before the clock: nothing done, the run goes on), or the
+ * run's negative error.  Not under GPenSIM's rules (PNC_ERR_POLICY). */
+int PNC(tick)(PNC(state) *s, int64_t now_ticks);
 
 /* Why a run that stopped at `until` ends: the PNC_END_* code. */
 int PNC(end_reason)(const PNC(state) *s);
@@ -127,6 +153,11 @@ int64_t PNC(var)(const PNC(state) *s, int var);
 
 /* The token count of a place; 0 for a bad index. */
 uint32_t PNC(tokens)(const PNC(state) *s, int place);
+
+/* How many more tokens a place takes now: a typed place's free queue slots (its capacity, and the cells
+ * left in the pool its record's queues share), an untyped place's room below the counter's maximum; 0 for
+ * a bad index. */
+uint32_t PNC(room)(const PNC(state) *s, int place);
 
 /* The run's error code (0: none), and the place, variable or message it names. */
 int PNC(error)(const PNC(state) *s);

@@ -100,7 +100,7 @@ def run_with_plant(program: Program, controller_class, plant: Plant, until: int,
     scale = 10 ** program.precision
     sample_ticks = sample_ticks or round(float(SAMPLE_TU) * scale)
     index = _variable_index(program, plant.joints)
-    controller = started_controller(program, controller_class, tokens)
+    controller, refused = started_controller(program, controller_class, tokens)
     pending = sorted(arrivals)
     samples, tick = [], 0
     while True:
@@ -121,7 +121,7 @@ def run_with_plant(program: Program, controller_class, plant: Plant, until: int,
         tick = min(tick + plant.period_ticks, until)
     controller.run_until_ticks(until)
     initial = tuple((row.name, row.initial) for row in program.variables)
-    return PlantRun(finished_run(program, controller, until), plant.joints, tuple(samples), initial)
+    return PlantRun(finished_run(program, controller, until, refused), plant.joints, tuple(samples), initial)
 
 
 def _variable_index(program: Program, names: Sequence[str]) -> list[int]:

@@ -13,7 +13,8 @@ purpose.  `pnc simulate` runs the Python runtime over the IR
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+
+from dataclasses import dataclass, replace
 from typing import Mapping
 
 import numpy as np
@@ -69,15 +70,19 @@ class Simulator:
         self.arrivals: list[tuple[int, str, int]] = []  # plain tokens due later: (tick, place, count)
 
     # ---- the environment ------------------------------------------------
-    def push(self, place: str, tokens: list[TokenValue]) -> None:
+    def push(self, place: str, tokens: list[TokenValue]) -> list[int]:
+        """Push `tokens` in order; the indices of those refused because the queue was full (the run goes
+        on without them, as the generated controllers' push refuses them)."""
         p = self.place_index[place]
-        for token in tokens:
+        refused = []
+        for i, token in enumerate(tokens):
             if self.pending_error is None and not self._room(p, 1):
-                self.pending_error = f"queue overflow in {place}"
-            if self.pending_error is None:
+                refused.append(i)
+            elif self.pending_error is None:
                 self.queues[p].append(token)
                 self.counts[p] += 1
                 self._enabled = None
+        return refused
 
     def add_tokens(self, place: str, count: int) -> None:
         p = self.place_index[place]
@@ -348,7 +353,6 @@ def simulate(model: Model, limits: Limits, *, until: int | None = None,
 def run_simulator(simulator: Simulator, tokens: Mapping[str, list[TokenValue]] | None, arrivals=()) -> Run:
     """Push `tokens` (place name -> tokens, FIFO order) at time 0, schedule
     the plain `arrivals`, then run."""
-    for place, values in (tokens or {}).items():
-        simulator.push(place, list(values))
+    refused = tuple((place, i) for place, values in (tokens or {}).items() for i in simulator.push(place, list(values)))
     simulator.arrivals = sorted(a for a in arrivals if a[0] < simulator.until)  # none at or after the end
-    return simulator.run()
+    return replace(simulator.run(), refused=refused)

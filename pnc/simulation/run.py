@@ -40,6 +40,7 @@ class Run:
     variables: tuple[tuple[str, Value], ...]
     precision: int = 3
     in_flight: tuple[tuple[str, int], ...] = ()  # (transition, completion tick) at the end, in completion order
+    refused: tuple[tuple[str, int], ...] = ()   # pushes refused (a full queue): (place, index among its tokens)
 
 
 # --------------------------------------------------------------------------
@@ -52,36 +53,43 @@ def run_controller(program: Program, controller_class, until: int | None,
     `arrivals` ((tick, place, count)) at their times, run it until `until`
     ticks (None: GPenSIM's max_loop loops) and finish it (its `end` and
     `marking` events)."""
-    controller = started_controller(program, controller_class, tokens)
+    controller, refused = started_controller(program, controller_class, tokens)
     for tick, place, count in sorted(arrivals):
         if tick >= until:
             break
         controller.advance_to_ticks(tick)
         controller.add_tokens(place, count)
     controller.run_until_ticks(until)
-    return finished_run(program, controller, until)
+    return finished_run(program, controller, until, refused)
 
 
 def started_controller(program: Program, controller_class, tokens: Mapping[str, list[TokenValue]] | None = None):
-    """A new controller with `tokens` (place -> model tokens) pushed at time 0."""
+    """A new controller with `tokens` (place -> model tokens) pushed at time 0, and the pushes a full queue
+    refused ((place, index among its tokens): the run goes on without them)."""
     controller = controller_class()
     enums = {(e.name, m): i for e in program.enums for i, (m, _) in enumerate(e.members)}
-    for place, values in (tokens or {}).items():
-        for token in values:
-            controller.push(place, tuple(_raw(enums, v) for v in token.values))
-    return controller
+    refused = tuple((place, i) for place, values in (tokens or {}).items() for i, token in enumerate(values)
+                    if not controller.push(place, tuple(_raw(enums, v) for v in token.values)))
+    return controller, refused
 
 
-def finished_run(program: Program, controller, until: int) -> Run:
+def finished_run(program: Program, controller, until: int, refused: tuple[tuple[str, int], ...] = ()) -> Run:
     """Finish a controller that has run every instant before `until` (its
-    `end` and `marking` events) and return its run."""
+    `end` and `marking` events) and return its run (with the pushes `refused`)."""
     controller.finish_ticks(until)
     values = _Values(program)
     events = tuple(_event(values, e) for e in controller.events())
     end, marking = events[-2], events[-1]
     return Run(events, end.time, end.message, marking.changes,
                tuple((v.name, values.value(v.index, raw)) for v, raw in zip(program.variables, controller.vars)),
-               program.precision, marking.in_flight)
+               program.precision, marking.in_flight, refused)
+
+
+def refusal_note(place: str, pushed: int, refused: list[int]) -> str:
+    """The warning for the tokens a full queue refused; the generated Python CLI prints the same
+    (pnc.runtime.engine.refusal_note: the runtime imports nothing of pnc), the C trace program too."""
+    return (f"warning: {place} was full: {len(refused)} of the {pushed} tokens pushed into it refused "
+            f"(the first is token {refused[0] + 1}): the run goes on without them")
 
 
 def _raw(enums, value) -> int:

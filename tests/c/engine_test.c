@@ -38,6 +38,7 @@ struct tiny_state {
     int16_t error;
     int16_t error_arg;
     uint8_t error_transition, current;
+    int64_t dead_at;
     bool dead;
     uint8_t journal_count;
     uint8_t journal_var[1];
@@ -215,12 +216,30 @@ int main(void) {
     CHECK(tiny_push(&s, 3, &cmd) == PNC_OK && tiny_push(&s, 3, &cmd) == PNC_OK);
     CHECK(tiny_run_until(&s, 5000) == 0 && tiny_end_reason(&s) == PNC_END_DEADLOCK && tiny_tokens(&s, 3) == 2u);
 
-    /* a full queue refuses the token: the run ends with a queue overflow in pCmd */
-    CHECK(tiny_push(&s, 3, &cmd) == PNC_ERR_QUEUE_OVERFLOW && tiny_error(&s) == PNC_ERR_QUEUE_OVERFLOW);
+    /* a full queue refuses the token with a status, and the run goes on */
+    CHECK(tiny_room(&s, 3) == 0u && tiny_room(&s, 9) == 0u);
+    CHECK(tiny_push(&s, 3, &cmd) == PNC_ERR_FULL && tiny_error(&s) == 0 && tiny_tokens(&s, 3) == 2u);
     trace_length = 0;
     tiny_set_trace(&s, record, NULL);
     tiny_finish(&s, 5000);
-    CHECK(strstr(trace, "end error: queue overflow in pCmd\n") != NULL);
+    CHECK(strstr(trace, "end deadlock\n") != NULL);
+
+    /* tick(now): the instants before now, then the clock held at now, so a token pushed between two
+     * calls arrives at the earlier one, and an idle controller does not run ahead of the clock */
+    tiny_init(&s);
+    s.marking[0] = 0;
+    CHECK(tiny_room(&s, 3) == 2u && tiny_room(&s, 1) == 255u);
+    CHECK(tiny_tick(&s, 0) == 0 && tiny_tick(&s, 7000) == 0 && tiny_end_reason(&s) == PNC_END_QUIESCENT);
+    trace_length = 0;
+    tiny_set_trace(&s, record, NULL);
+    CHECK(tiny_add_tokens(&s, 1, 1) == PNC_OK);
+    CHECK(tiny_tick(&s, 7001) == 0 && strcmp(trace, "7.000 start tConsume\n") == 0);
+    CHECK(tiny_tick(&s, 7500) == 0 && strcmp(trace, "7.000 start tConsume\n") == 0);
+    CHECK(tiny_tick(&s, 7501) == 0 && strcmp(trace, "7.000 start tConsume\n7.500 complete tConsume\n") == 0);
+    CHECK(tiny_tick(&s, 7000) == PNC_ERR_PAST && tiny_error(&s) == 0);
+    trace_length = 0;
+    tiny_finish(&s, 9000);
+    CHECK(strcmp(trace, "7.500 end quiescent\n7.500 marking\n") == 0); /* where it went quiet, not the clock */
 
     /* bad places and counts are refused with a code, never an out-of-bounds write */
     CHECK(tiny_add_tokens(&s, 9, 1) == PNC_ERR_BAD_PLACE && tiny_add_tokens(&s, 3, 1) == PNC_ERR_BAD_PLACE);

@@ -1,0 +1,90 @@
+/* The real-time contract of a generated controller (the humanoid, generated/humanoid.h), on the host:
+ * tick(now) in a timer-driven loop, refusals with a status that leave the run going, range checks.
+ * tests/test_realtime_c.py builds it with the strict flags and the sanitizers. */
+#include <stdio.h>
+#include <string.h>
+
+#define HUMANOID_IMPLEMENTATION
+#include "humanoid.h"
+
+#define TU(x) ((int64_t)(x) * HUMANOID_TICKS_PER_TU)
+
+static int failures = 0;
+#define CHECK(condition)                                                                    \
+    do {                                                                                    \
+        if (!(condition)) {                                                                 \
+            fprintf(stderr, "%s:%d: failed: %s\n", __FILE__, __LINE__, #condition);         \
+            failures++;                                                                     \
+        }                                                                                   \
+    } while (0)
+
+static char first_line[128];
+static size_t first_length = 0;
+static int lines = 0;
+static void record(void *ctx, const char *text, uint32_t length) {
+    (void)ctx;
+    if (lines == 0 && first_length + length < sizeof first_line) {
+        memcpy(first_line + first_length, text, length);
+        first_length += length;
+        first_line[first_length] = '\0';
+    }
+    lines += text[length - 1] == '\n';
+}
+
+static humanoid_state s;
+
+static int64_t gamma_at(int64_t from, int64_t to) {
+    for (int64_t now = from; now <= to; ++now) {
+        CHECK(humanoid_tick(&s, now) == HUMANOID_OK);
+    }
+    return humanoid_var(&s, HUMANOID_V_HN_dot_gamma);
+}
+
+int main(void) {
+    humanoid_Command move = {HUMANOID_Link_HN, HUMANOID_Axis_gamma, HUMANOID_Action_add, TU(5), 0, TU(2)};
+    int i, result = 0;
+
+    /* an idle controller: a command pushed at 10 TU starts at 10 TU and moves over its 2 TU, not at once */
+    humanoid_init(&s);
+    humanoid_set_trace(&s, record, 0);
+    CHECK(gamma_at(0, TU(10)) == 0 && lines == 0);
+    CHECK(humanoid_push_pCommandsBuffer(&s, &move) == HUMANOID_OK);
+    CHECK(gamma_at(TU(10) + 1, TU(11)) > 0 && humanoid_var(&s, HUMANOID_V_HN_dot_gamma) < TU(5));
+    CHECK(strncmp(first_line, "10.000 start ", 13) == 0);
+    CHECK(gamma_at(TU(11) + 1, TU(13)) == TU(5));
+    CHECK(humanoid_tick(&s, TU(12)) == HUMANOID_ERR_PAST && humanoid_error(&s) == HUMANOID_OK);
+
+    /* a full queue refuses with a status, the run goes on, and room says when it takes tokens again */
+    humanoid_init(&s);
+    CHECK(humanoid_room(&s, HUMANOID_P_pCommandsBuffer) == HUMANOID_CAPACITY_pCommandsBuffer);
+    for (i = 0; i < (int)HUMANOID_CAPACITY_pCommandsBuffer + 1; i++) {
+        result = humanoid_push_pCommandsBuffer(&s, &move);
+    }
+    CHECK(result == HUMANOID_ERR_FULL && humanoid_error(&s) == HUMANOID_OK);
+    CHECK(humanoid_room(&s, HUMANOID_P_pCommandsBuffer) == 0u);
+    CHECK(gamma_at(0, TU(3)) > 0 && humanoid_room(&s, HUMANOID_P_pCommandsBuffer) > 0u);
+    CHECK(humanoid_push_pCommandsBuffer(&s, &move) == HUMANOID_OK);
+
+    /* a field outside its declared range is refused, never run: enum members too */
+    humanoid_init(&s);
+    {
+        humanoid_Command bad = move;
+        bad.module = 12;
+        CHECK(humanoid_push_pCommandsBuffer(&s, &bad) == HUMANOID_ERR_RANGE);
+        bad = move;
+        bad.axis = 7;
+        CHECK(humanoid_push_pCommandsBuffer(&s, &bad) == HUMANOID_ERR_RANGE);
+        bad = move;
+        bad.action = 9;
+        CHECK(humanoid_push_pCommandsBuffer(&s, &bad) == HUMANOID_ERR_RANGE);
+        bad = move;
+        bad.degrees = TU(361);
+        CHECK(humanoid_push_pCommandsBuffer(&s, &bad) == HUMANOID_ERR_RANGE);
+    }
+    CHECK(humanoid_tokens(&s, HUMANOID_P_pCommandsBuffer) == 0u && humanoid_error(&s) == HUMANOID_OK);
+
+    if (failures == 0) {
+        puts("ok");
+    }
+    return failures == 0 ? 0 : 1;
+}
