@@ -10,6 +10,7 @@
 #                     trace on stdout, the measured stack on stderr)
 #   make size         flash/RAM footprints, Cortex-M3 and ATmega328P side by side
 #   make stack        its worst-case stack depth (and proof of no recursion)
+#   make run-stress   the inbox under 10 000 posts from random interrupts, under QEMU
 #   make host         build $(BUILD)/host/fw with the host compiler
 #   make run-host     build and run that
 #
@@ -35,7 +36,7 @@ HEADER := $(GEN)/humanoid.h
 HOST_BUILD := $(BUILD)/host
 HOST_CFLAGS := -std=c99 -O2 -Wall -Wextra -pedantic -Wconversion -Wshadow -Werror
 
-.PHONY: all cortex-m run size stack host run-host avr run-avr clean
+.PHONY: all cortex-m run run-stress size stack host run-host avr run-avr clean
 all: cortex-m
 
 cortex-m: $(ARM_BUILD)/fw.elf
@@ -57,7 +58,7 @@ $(AVR_BUILD)/main.o: $(BUILD)/commands.inc $(HEADER) console.h
 $(AVR_BUILD)/controller.o: $(HEADER)
 $(AVR_BUILD)/console_avr.o: console.h
 
-$(AVR_BUILD)/fw.elf: $(AVR_BUILD)/main.o $(AVR_BUILD)/controller.o $(AVR_BUILD)/console_avr.o
+$(AVR_BUILD)/fw.elf: $(AVR_BUILD)/main.o $(AVR_BUILD)/controller.o $(AVR_BUILD)/console_avr.o avr_ram.ld
 	$(AVR_CC) $(AVR_CFLAGS) $(AVR_LDFLAGS) $(filter %.o,$^) -o $@
 
 run-avr: $(AVR_BUILD)/fw.elf
@@ -71,6 +72,12 @@ $(ARM_BUILD)/%.elf: $(ARM_BUILD)/%.o $(ARM_RUNTIME) lm3s6965.ld
 
 ELF ?= $(ARM_BUILD)/fw.elf
 run: $(ELF)
+	$(QEMU_RUN) $<
+
+# The inbox under random interrupts (inbox_stress.c): 10 000 posts from SysTick at random
+# intervals while the main loop ticks, the queues checked after every tick.
+$(ARM_BUILD)/inbox_stress.o: $(HEADER) console.h
+run-stress: $(ARM_BUILD)/inbox_stress.elf
 	$(QEMU_RUN) $<
 
 # The footprints side by side: the controller object alone for each target,

@@ -16,6 +16,9 @@ extern uint32_t __bss_start, __bss_end;
 
 void reset_handler(void) __attribute__((noreturn));
 static void fault_handler(void) __attribute__((noreturn));
+/* A program that runs the SysTick timer defines its handler (firmware/inbox_stress.c); without one,
+ * a SysTick interrupt is unexpected and reported as a fault. */
+void systick_handler(void) __attribute__((weak, alias("unexpected_interrupt")));
 
 void reset_handler(void)
 {
@@ -37,8 +40,14 @@ static void fault_handler(void)
     console_exit(70);
 }
 
+void unexpected_interrupt(void);
+void unexpected_interrupt(void)
+{
+    fault_handler();
+}
+
 /* The ARMv7-M vector table: the initial stack pointer, then the handlers of
- * the 15 system exceptions (reset first).  A struct, so the stack address and
+ * the 15 system exceptions (reset first, SysTick last).  A struct, so the stack address and
  * the function pointers keep their own types; the peripheral interrupts are
  * never enabled, so their entries are not needed. */
 struct vector_table {
@@ -61,6 +70,6 @@ static const struct vector_table vectors = {
         fault_handler, /* DebugMonitor */
         0,             /* reserved */
         fault_handler, /* PendSV */
-        fault_handler, /* SysTick */
+        systick_handler,
     },
 };

@@ -657,6 +657,23 @@ typedef struct {
 #define HUMANOID_POOL_Command 144u
 #endif
 
+
+/* The inbox (docs/firmware.md, "Interrupts"): commands an interrupt posts (humanoid_post_<place>), taken
+ * into their queues by the next humanoid_tick.  Letters, a power of 2 from 2 to 128, per build. */
+#ifndef HUMANOID_INBOX
+#if defined(__AVR__)
+#define HUMANOID_INBOX 4u                          /* 2 KiB of RAM: four commands between two ticks */
+#else
+#define HUMANOID_INBOX 8u
+#endif
+#endif
+typedef struct {
+    uint8_t place;                                 /* the place it goes to */
+    union {
+        humanoid_Command Command;
+    } token;
+} humanoid_letter;
+
 typedef uint8_t humanoid_count;
 typedef struct humanoid_state humanoid_state;
 
@@ -680,10 +697,12 @@ struct humanoid_state {
     humanoid_Command pool_Command[HUMANOID_POOL_Command];          /* queue cells of Command */
     humanoid_Command slot_Command[11];          /* tokens bound by selects / kept for outputs */
     uint16_t positions[1];                        /* where each select found its token */
+    volatile uint8_t inbox_head;                   /* letters posted: written by the interrupt only */
+    volatile uint8_t inbox_tail;                   /* letters taken: written by tick only */
+    humanoid_letter inbox[HUMANOID_INBOX];
     int16_t error;                                 /* 0 or a HUMANOID_ERR_* code: the run has ended */
     int16_t error_arg;                             /* the place, variable or message of the error */
     uint8_t error_transition, current;
-    int64_t dead_at;                               /* when it went dead (the trace's end) */
     bool dead;                                     /* nothing in flight, nothing can start */
 #if PNC_TRACE
     uint8_t journal_count;                         /* the variables an event changed, and their old values */
@@ -811,7 +830,9 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
  * One context: every function below that takes a state (push, add_tokens, tick, step, ...) must be
  * called from one execution context at a time: the main loop, or one task.  The engine takes no locks
  * and disables no interrupts, so an interrupt handler that pushes a token while a step runs corrupts
- * the queues: an interrupt handler records what arrived, and the main loop pushes it (docs/firmware.md).
+ * the queues.  The one exception is <model>_post_<place> (generated for each typed input place): it
+ * hands a token from one interrupt handler to the inbox, a lock-free single-producer ring that
+ * tick drains (the memory-ordering assumption is next to the code in pnc_engine.c; docs/firmware.md).
  *
  * A timer-driven main loop calls tick(s, now_ticks) with the timer's count, and pushes what arrived
  * between two calls; a token pushed after tick(s, t) arrives at t, at the beginning of the instant t
@@ -927,11 +948,16 @@ int humanoid_push_pLLbuffer(humanoid_state *s, const humanoid_Command *token);
  * HUMANOID_ERR_FULL (no room: humanoid_room); or the run's error */
 int humanoid_push_pRLbuffer(humanoid_state *s, const humanoid_Command *token);
 
+/* pCommandsBuffer (line 11), Command queue of 64, bound unproven, from an interrupt (the one call an interrupt may make): 0, or refused with
+ * HUMANOID_ERR_RANGE (a field outside its range) or HUMANOID_ERR_FULL (the inbox is full) */
+int humanoid_post_pCommandsBuffer(humanoid_state *s, const humanoid_Command *token);
+
 #ifdef HUMANOID_IMPLEMENTATION
 
 /* assumptions, checked at compile time (C99 has no _Static_assert) */
 typedef char humanoid_assert_int64_is_8_bytes[(sizeof(int64_t) == 8) ? 1 : -1];
 typedef char humanoid_assert_division_truncates[(-7 / 2 == -3 && -7 % 2 == -1) ? 1 : -1];
+typedef char humanoid_assert_inbox_is_a_power_of_2[(HUMANOID_INBOX >= 2u && HUMANOID_INBOX <= 128u && (HUMANOID_INBOX & (HUMANOID_INBOX - 1u)) == 0u) ? 1 : -1];
 
 /* the engine's view of this model */
 #define PNC(name) humanoid_##name
@@ -948,6 +974,7 @@ typedef char humanoid_assert_division_truncates[(-7 / 2 == -3 && -7 % 2 == -1) ?
 #define PNC_QUEUES 11u
 #define PNC_RECORDS 1u
 #define PNC_INPUT_COUNT 1u
+#define PNC_INBOX HUMANOID_INBOX
 #define PNC_MAX_EVENTS_PER_INSTANT 100000u
 #define PNC_COUNT_MAX 255u
 #define PNC_TICKS_PER_TU INT64_C(1000)
@@ -968,6 +995,7 @@ typedef char humanoid_assert_division_truncates[(-7 / 2 == -3 && -7 % 2 == -1) ?
 #define PNC_ARC_WEIGHT(arc) 1u                   /* every input and output arc has weight 1 */
 #define PNC_SCAN(rank) (rank)                      /* every priority is the same: rank = index */
 #define PNC_RANK(t) ((unsigned)(t))
+#define PNC_LETTER_T humanoid_letter
 #define PNC_FIRST_CELL_0 (0u)
 #define PNC_CELLS (0u + HUMANOID_POOL_Command)
 
@@ -1517,7 +1545,7 @@ static const uint8_t humanoid_var_enum[132] PNC_ROM = {
     0, 0, 0, 0
 };
 
-static inline const char *humanoid_text(uint16_t at) {
+static inline const char *humanoid_text(unsigned at) {
     switch (at >> 13) {
     case 0:
         return humanoid_text0 + (at & 0x1FFFu);
@@ -1841,7 +1869,7 @@ static inline void PNC(copy)(unsigned char *to, const unsigned char *from, unsig
 /* remove the token at `position` of typed place q (into slot `keep` of its record if not PNC_NONE;
    OR-ed into `merge` if not null: a colour set's bools, false = all bits 0, so bytes OR as fields do) */
 static inline void PNC(take_token)(PNC(state) *s, int q, uint32_t position, unsigned keep, unsigned char *merge) {
-    int record = PNC_R8(PNC(typed_record)[q]);
+    int record = (int)PNC_R8(PNC(typed_record)[q]);
     PNC_CELL_T previous = PNC_NO_CELL, cell = s->queue_head[q];
     while (position-- > 0u) {
         previous = cell;
@@ -1871,7 +1899,7 @@ static inline void PNC(take_token)(PNC(state) *s, int q, uint32_t position, unsi
 
 /* append a copy of `token` to typed place q; false if the pool of its record is exhausted */
 static inline bool PNC(append_token)(PNC(state) *s, int q, const unsigned char *token) {
-    int record = PNC_R8(PNC(typed_record)[q]);
+    int record = (int)PNC_R8(PNC(typed_record)[q]);
     PNC_CELL_T cell = s->free_cell[record];
     if (cell == PNC_NO_CELL) {
         return false;
@@ -1956,6 +1984,13 @@ static inline int PNC(best_startable)(PNC(state) *s) {
 }
 
 /* ---- the firings in flight: a ring sorted by (completion, start order) ---- */
+
+/* A dead run has nothing in flight, so the ring's first slot keeps when it went dead: the trace's end
+ * (tick and advance_to hold the clock beyond it) without a field of its own in the state. */
+static inline void PNC(mark_dead_at)(PNC(state) *s) {
+    s->flying_first = 0;
+    s->flying_when[0] = s->now;
+}
 
 static inline unsigned PNC(ring)(unsigned i) {
     return i >= PNC_IN_FLIGHT ? i - PNC_IN_FLIGHT : i;
@@ -2225,10 +2260,17 @@ static inline uint32_t PNC(value_text)(char *buf, int kind, int enum_id, int64_t
     uint64_t magnitude = value < 0 ? (uint64_t)(-(value + 1)) + 1u : (uint64_t)value;
     if (kind == 2) {
         if (value) {
-            buf[0] = 't', buf[1] = 'r', buf[2] = 'u', buf[3] = 'e';
+            buf[0] = 't';
+            buf[1] = 'r';
+            buf[2] = 'u';
+            buf[3] = 'e';
             return 4;
         }
-        buf[0] = 'f', buf[1] = 'a', buf[2] = 'l', buf[3] = 's', buf[4] = 'e';
+        buf[0] = 'f';
+        buf[1] = 'a';
+        buf[2] = 'l';
+        buf[3] = 's';
+        buf[4] = 'e';
         return 5;
     }
     if (kind == 3) {
@@ -2336,7 +2378,7 @@ static inline void PNC(start)(PNC(state) *s, int t) {
         int p = (int)PNC_ARC_PLACE(t, arc);
         uint32_t w = PNC_ARC_WEIGHT(arc);
 #if PNC_HAS_QUEUES
-        int q = PNC_R8(PNC(place_queue)[p]);
+        int q = (int)PNC_R8(PNC(place_queue)[p]);
         if (q != (int)PNC_NONE) {
             unsigned token = PNC_R8(PNC(arc_extra)[arc]);
             unsigned char *merge = 0;
@@ -2400,9 +2442,9 @@ static inline bool PNC(deposit)(PNC(state) *s, int t) {
         int p = (int)PNC_ARC_PLACE(t, arc);
         uint32_t w = PNC_ARC_WEIGHT(arc);
 #if PNC_HAS_QUEUES
-        int q = PNC_R8(PNC(place_queue)[p]);
+        int q = (int)PNC_R8(PNC(place_queue)[p]);
         if (q != (int)PNC_NONE) {
-            int record = PNC_R8(PNC(typed_record)[q]);
+            int record = (int)PNC_R8(PNC(typed_record)[q]);
             uint32_t k;
             if ((uint64_t)s->marking[p] + w > PNC_R32(PNC(queue_capacity)[q]) || !PNC(cells_free)(s, record, w)) {
                 PNC(fail)(s, PNC_ERR_QUEUE_OVERFLOW, p);
@@ -2583,7 +2625,7 @@ static inline void PNC(gp_loop)(PNC(state) *s, int64_t until) {
     s->at_clock = 0;
     if (started == 0u && PNC(gp_dead)(s)) {
         s->dead = true; /* no more events can come, until a token is pushed */
-        s->dead_at = s->now;
+        PNC(mark_dead_at)(s);
     } else if (PNC_GP_STEP == 0u && started == 0u) {
         if (until >= 0) {
             PNC(fail)(s, PNC_ERR_FROZEN_CLOCK, 0); /* GPenSIM would loop forever */
@@ -2683,7 +2725,7 @@ int PNC(add_tokens)(PNC(state) *s, int place, uint32_t count) {
 #if PNC_HAS_QUEUES
 /* the push_<place> functions: append a token to typed place p */
 static inline int PNC(push)(PNC(state) *s, int p, const void *token) {
-    int q = PNC_R8(PNC(place_queue)[p]);
+    int q = (int)PNC_R8(PNC(place_queue)[p]);
     if (s->error != 0) {
         return s->error;
     }
@@ -2695,6 +2737,58 @@ static inline int PNC(push)(PNC(state) *s, int p, const void *token) {
     PNC(touch_place)(s, p);
     s->dead = false;
     return PNC_OK;
+}
+#endif
+
+#if PNC_INBOX > 0
+/* ---- the inbox: a lock-free ring of letters, one producer (an interrupt), one consumer (tick) ----
+ * The producer writes only inbox_head and the letter at head; the consumer writes only inbox_tail.
+ * Both indices are uint8_t, so each load and store of one is a single access on every target
+ * (an 8-bit AVR included), and they count modulo 256: head - tail is the number of letters
+ * waiting (PNC_INBOX, a power of 2 up to 128, divides 256).
+ *
+ * Memory ordering: the producer must write a letter before it publishes it (the store to
+ * inbox_head), and the consumer must read a letter after it saw it published (the load of
+ * inbox_head) and before it hands the slot back (the store to inbox_tail).  The indices are
+ * volatile and PNC_INBOX_BARRIER() keeps the compiler from moving the letter's accesses across
+ * them.  That is all a single core needs: an interrupt sees the interrupted code's stores in
+ * program order (Cortex-M, AVR).  With the producer on another core or a DMA engine, define
+ * PNC_INBOX_BARRIER() as that machine's data memory barrier (e.g. __DMB() on a Cortex-M7 or an
+ * RP2040's two M0+ cores). */
+#ifndef PNC_INBOX_BARRIER
+#if defined(__GNUC__)
+#define PNC_INBOX_BARRIER() __asm__ __volatile__("" ::: "memory")
+#else
+#define PNC_INBOX_BARRIER() ((void)0) /* volatile accesses alone: no reordering across them is assumed */
+#endif
+#endif
+
+/* the post_<place> functions (the producer): PNC_OK, or PNC_ERR_FULL with the letter not posted */
+static inline int PNC(post)(PNC(state) *s, int p, const void *token, unsigned size) {
+    uint8_t head = s->inbox_head; /* only the producer writes it */
+    PNC_LETTER_T *letter;
+    if ((uint8_t)(head - s->inbox_tail) >= PNC_INBOX) {
+        return PNC_ERR_FULL;
+    }
+    letter = &s->inbox[head & (PNC_INBOX - 1u)];
+    letter->place = (uint8_t)p;
+    PNC(copy)((unsigned char *)&letter->token, (const unsigned char *)token, size);
+    PNC_INBOX_BARRIER(); /* the letter is complete before it is published */
+    s->inbox_head = (uint8_t)(head + 1u);
+    return PNC_OK;
+}
+
+/* the consumer, at the start of tick: the letters posted so far, in order, into their queues.  A letter
+ * whose queue is full waits there (and the ones behind it): the inbox fills and the producer is told */
+static inline void PNC(drain)(PNC(state) *s) {
+    uint8_t tail = s->inbox_tail, head = s->inbox_head;
+    PNC_INBOX_BARRIER(); /* the letters are read after head was */
+    while (tail != head && PNC(push)(s, s->inbox[tail & (PNC_INBOX - 1u)].place,
+                                     &s->inbox[tail & (PNC_INBOX - 1u)].token) == PNC_OK) {
+        tail = (uint8_t)(tail + 1u);
+    }
+    PNC_INBOX_BARRIER(); /* and before their slots are handed back */
+    s->inbox_tail = tail;
 }
 #endif
 
@@ -2716,7 +2810,7 @@ int PNC(step)(PNC(state) *s, int64_t until) {
     }
     if (!PNC(next_instant)(s, &next)) {
         s->dead = true; /* until a token is pushed */
-        s->dead_at = s->now; /* the trace's end: tick holds the clock beyond it */
+        PNC(mark_dead_at)(s);
         return 0;
     }
     s->now = next;
@@ -2773,6 +2867,9 @@ int PNC(tick)(PNC(state) *s, int64_t now_ticks) {
     if (now_ticks < s->now) {
         return PNC_ERR_PAST; /* a clock that went back (a wrapped timer): the controller's time never does */
     }
+#if PNC_INBOX > 0
+    PNC(drain)(s); /* posted since the last call: they arrive at the clock that call held */
+#endif
     return PNC(advance_to)(s, now_ticks);
 }
 
@@ -2809,7 +2906,7 @@ uint32_t PNC(room)(const PNC(state) *s, int place) {
     left = (uint32_t)PNC_COUNT_MAX - (uint32_t)s->marking[place];
 #if PNC_HAS_QUEUES
     if (PNC_R8(PNC(place_queue)[place]) != PNC_NONE) {
-        int q = PNC_R8(PNC(place_queue)[place]);
+        int q = (int)PNC_R8(PNC(place_queue)[place]);
         uint32_t free_cells = 0;
         PNC_CELL_T cell = s->free_cell[PNC_R8(PNC(typed_record)[q])];
         left = PNC_R32(PNC(queue_capacity)[q]) - (uint32_t)s->marking[place];
@@ -2847,7 +2944,7 @@ uint32_t PNC(format_var)(const PNC(state) *s, int var, char *buf, uint32_t size)
         return 0u;
     }
     if (var >= 0 && var < PNC_VAR_COUNT) {
-        n = PNC(value_text)(text, PNC_R8(PNC(var_kind)[var]), PNC_R8(PNC(var_enum)[var]), PNC(var)(s, var));
+        n = PNC(value_text)(text, (int)PNC_R8(PNC(var_kind)[var]), (int)PNC_R8(PNC(var_enum)[var]), PNC(var)(s, var));
     }
     if (n > size - 1u) {
         n = size - 1u;
@@ -2918,7 +3015,7 @@ static inline void PNC(error_text)(PNC(state) *s) {
 
 void PNC(finish)(PNC(state) *s, int64_t until) {
     int reason = PNC(end_reason)(s), p;
-    int64_t end = reason == PNC_END_STOP ? until : reason == PNC_END_ERROR ? s->now : s->dead_at;
+    int64_t end = reason == PNC_END_STOP ? until : reason == PNC_END_ERROR ? s->now : s->flying_when[0];
 #if PNC_GPENSIM
     if (reason == PNC_END_STOP && until < 0) {
         end = PNC(dticks)(s->clock); /* a run of MAX_LOOP loops ends where its clock is */
@@ -4077,6 +4174,12 @@ int humanoid_push_pRLbuffer(humanoid_state *s, const humanoid_Command *token) {
     return refused ? refused : humanoid_push(s, 136, token);
 }
 
+
+int humanoid_post_pCommandsBuffer(humanoid_state *s, const humanoid_Command *token) {
+    int refused = humanoid_check_Command(token);
+    return refused ? refused : humanoid_post(s, 0, token, (unsigned)sizeof *token);
+}
+
 #undef PNC
 #undef PNC_PLACE_COUNT
 #undef PNC_TRANSITION_COUNT
@@ -4098,6 +4201,8 @@ int humanoid_push_pRLbuffer(humanoid_state *s, const humanoid_Command *token) {
 #undef PNC_QUEUES
 #undef PNC_RECORDS
 #undef PNC_INPUT_COUNT
+#undef PNC_INBOX
+#undef PNC_LETTER_T
 #undef PNC_MAX_EVENTS_PER_INSTANT
 #undef PNC_COUNT_MAX
 #undef PNC_TICKS_PER_TU

@@ -21,7 +21,7 @@ from pathlib import Path
 import pytest
 
 from randomnets import reference_trace, seeded_model
-from test_firmware import FIRMWARE, make, require_tools, run, simulator_trace
+from test_firmware import FIRMWARE, GENERATED, make, require_tools, run, simulator_trace
 
 from pnc.backends.targets import target
 from pnc.pipeline import render_files
@@ -31,7 +31,9 @@ AVR_TOOLS = (UNO.compiler, UNO.size, "make", *UNO.emulators)
 FLASH = UNO.flash
 RAM = UNO.ram
 CONTROLLER_FLASH = 28 * 1024
-STATE = 1536
+# issue 8's target for one state with the firmware's 16 command cells, plus the inbox the interrupts post
+# into (docs/firmware.md): its two indices and 4 letters of a 15-byte command and its place
+STATE = 1536 + 2 + 4 * 16
 
 
 def avr_size(path: Path) -> tuple[int, int, int]:
@@ -73,6 +75,16 @@ def test_the_firmware_fits_an_arduino_uno(avr_build, avr_runs, capsys):
     assert controller <= CONTROLLER_FLASH
     assert data + bss + stack <= RAM
     assert 0 < stack < 1024
+
+
+def test_the_link_fails_when_the_stack_would_not_fit(tmp_path):
+    """avr_ram.ld: .data + .bss must leave AVR_STACK bytes of the 2 KiB; 1 KiB of stack does not fit."""
+    require_tools(*AVR_TOOLS)
+    failed = subprocess.run(["make", "-s", "-C", FIRMWARE, f"BUILD={tmp_path}", f"GEN={GENERATED}",
+                             f"PYTHON={sys.executable}", "AVR_STACK=1024", "avr"],
+                            capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=300)
+    assert failed.returncode != 0
+    assert "leave less RAM for the stack than AVR_STACK" in failed.stderr
 
 
 def test_the_state_and_its_tables_fit_and_tables_stay_in_flash(avr_build):

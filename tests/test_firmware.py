@@ -157,6 +157,21 @@ def test_firmware_refuses_what_the_queue_has_no_room_for_like_the_simulator(tmp_
     assert qemu.returncode != 0 and "Error 2" in qemu.stderr
 
 
+def test_the_inbox_survives_random_interrupts(tmp_path):
+    """firmware/inbox_stress.c on the Cortex-M3: 10 000 posts from SysTick at random intervals while the main
+    loop ticks and checks the queues after every tick (a push straight from the interrupt fails that check).
+    Every post is taken or refused with a status, both refusals happen, and every command taken is
+    consumed once."""
+    require_tools(*CROSS_TOOLS)
+    output = make(FIRMWARE, tmp_path, "run-stress", timeout=QEMU_TIMEOUT + 60).stdout
+    assert output.endswith("ok\n"), output
+    counts = {key: int(value) for key, value in re.findall(r"(\w+)=(\d+)", output)}
+    assert counts["posted"] == 10000
+    assert counts["taken"] + counts["refused_full"] + counts["refused_range"] == 10000
+    assert counts["refused_full"] > 0 and counts["refused_range"] > 0 and counts["taken"] > 1000
+    assert counts["consumed"] == counts["taken"]
+
+
 def test_controller_footprint(firmware_build, capsys):
     """`arm-none-eabi-size` of the controller object alone (firmware/controller.c
     holds nothing but the header's implementation)."""

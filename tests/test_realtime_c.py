@@ -12,6 +12,8 @@ from __future__ import annotations
 import subprocess
 from pathlib import Path
 
+import pytest
+
 from randomnets import SANITIZE, STRICT_C
 from test_runtime_c import _need
 
@@ -27,3 +29,20 @@ def test_the_humanoid_keeps_the_real_time_contract(tmp_path):
     assert built.returncode == 0, built.stderr
     run = subprocess.run([str(program)], capture_output=True, text=True, timeout=120)
     assert run.returncode == 0 and run.stdout == "ok\n", run.stdout + run.stderr
+
+
+# clang -Weverything's warnings the generated C keeps, on purpose (docs/firmware.md, "Compilers"):
+CLANG_ACCEPTED = (
+    "-Wno-padded",                      # the state struct is laid out by field, not packed by hand
+    "-Wno-packed",                      # the logic rows are packed for their flash reads, needed or not
+    "-Wno-declaration-after-statement",  # C99 code: declarations where they are used
+)
+
+
+@pytest.mark.parametrize("options", [[], ["-DPNC_TRACE=0", "-DPNC_CALLBACKS=0"]])
+def test_the_humanoid_header_is_clang_weverything_clean(tmp_path, options):
+    clang = _need("clang")
+    built = subprocess.run([clang, "-std=c99", "-Weverything", "-Werror", *CLANG_ACCEPTED, *options, "-I",
+                            str(GENERATED), "-c", "-o", str(tmp_path / "controller.o"),
+                            str(HERE.parent / "firmware" / "controller.c")], capture_output=True, text=True)
+    assert built.returncode == 0, built.stderr

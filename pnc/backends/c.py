@@ -166,6 +166,10 @@ def header_context(program: Program) -> dict:
     # one range check per record type that a push function takes, shared by its places' push functions
     pushed = dict.fromkeys(p["record_c"] for p in context["typed_places"] if p["ranged"])
     context["range_checks"] = [dict(record_c=c, fields=ranged[c]) for c in pushed]
+    # the typed input places take commands from interrupts through the inbox
+    posted = [p for p in context["typed_places"] if p["index"] in context["inputs"]]
+    context["inbox"] = dict(places=posted, records=list(dict.fromkeys(p["record_c"] for p in posted))) \
+        if posted else None
     context.update(_trace_tables(program))
     context.update(_logic(program, bodies))
     context["cost"] = _cost(program, context)

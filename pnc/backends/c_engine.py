@@ -58,6 +58,8 @@ ENGINE_MACROS: tuple[Macro, ...] = (
     Macro("PNC_QUEUES", meaning="typed places"),
     Macro("PNC_RECORDS", meaning="record types"),
     Macro("PNC_INPUT_COUNT", meaning="places tokens are pushed into from outside"),
+    Macro("PNC_INBOX", meaning="letters of the inbox interrupts post into (<N>_INBOX; 0: no typed input place)"),
+    Macro("PNC_LETTER_T", meaning="the type of an inbox letter (a place and a token)", when="PNC_INBOX > 0"),
     Macro("PNC_MAX_EVENTS_PER_INSTANT", meaning="firings at one instant before a run stops with 'zeno'"),
     Macro("PNC_COUNT_MAX", meaning="the most tokens a place may hold (the counter type's range)"),
     Macro("PNC_TICKS_PER_TU", meaning="clock ticks per time unit (10**precision)"),
@@ -167,6 +169,7 @@ def _counts(c: dict) -> dict[str, str]:
         "PNC_JOURNAL": f"{c['journal']}u", "PNC_HAS_QUEUES": _flag(c["queues"]),
         "PNC_OUTPUT_TOKENS": _flag(c["output_tokens"]), "PNC_QUEUES": f"{c['queues']}u",
         "PNC_RECORDS": f"{len(c['records'])}u", "PNC_INPUT_COUNT": f"{len(c['inputs'])}u",
+        "PNC_INBOX": f"{c['N']}_INBOX" if c["inbox"] else "0u",
         "PNC_MAX_EVENTS_PER_INSTANT": f"{c['max_events']}u", "PNC_COUNT_MAX": f"{c['counter_max']}u",
         "PNC_TICKS_PER_TU": f"INT64_C({c['scale']})", "PNC_PRECISION": str(c["precision"]),
     })
@@ -197,6 +200,8 @@ def _tables(c: dict) -> dict[str, str]:
         if c["identity_scan"] else f"{read[c['rank_type']]}({n}_scan[rank])",
         "PNC_RANK": "((unsigned)(t))" if c["identity_scan"] else f"{read[c['rank_type']]}({n}_rank[t])",
     }
+    if c["inbox"]:
+        bodies["PNC_LETTER_T"] = f"{n}_letter"
     if c["clocks"]:
         bodies["PNC_CLOCK_OF"] = f"PNC_R8({n}_clock_of[t])"
         bodies["PNC_CLOCK_TRANSITION"] = f"{read[c['transition_type']]}({n}_clock_transitions[c])"

@@ -272,7 +272,7 @@ static inline void PNC(copy)(unsigned char *to, const unsigned char *from, unsig
 /* remove the token at `position` of typed place q (into slot `keep` of its record if not PNC_NONE;
    OR-ed into `merge` if not null: a colour set's bools, false = all bits 0, so bytes OR as fields do) */
 static inline void PNC(take_token)(PNC(state) *s, int q, uint32_t position, unsigned keep, unsigned char *merge) {
-    int record = PNC_R8(PNC(typed_record)[q]);
+    int record = (int)PNC_R8(PNC(typed_record)[q]);
     PNC_CELL_T previous = PNC_NO_CELL, cell = s->queue_head[q];
     while (position-- > 0u) {
         previous = cell;
@@ -302,7 +302,7 @@ static inline void PNC(take_token)(PNC(state) *s, int q, uint32_t position, unsi
 
 /* append a copy of `token` to typed place q; false if the pool of its record is exhausted */
 static inline bool PNC(append_token)(PNC(state) *s, int q, const unsigned char *token) {
-    int record = PNC_R8(PNC(typed_record)[q]);
+    int record = (int)PNC_R8(PNC(typed_record)[q]);
     PNC_CELL_T cell = s->free_cell[record];
     if (cell == PNC_NO_CELL) {
         return false;
@@ -387,6 +387,13 @@ static inline int PNC(best_startable)(PNC(state) *s) {
 }
 
 /* ---- the firings in flight: a ring sorted by (completion, start order) ---- */
+
+/* A dead run has nothing in flight, so the ring's first slot keeps when it went dead: the trace's end
+ * (tick and advance_to hold the clock beyond it) without a field of its own in the state. */
+static inline void PNC(mark_dead_at)(PNC(state) *s) {
+    s->flying_first = 0;
+    s->flying_when[0] = s->now;
+}
 
 static inline unsigned PNC(ring)(unsigned i) {
     return i >= PNC_IN_FLIGHT ? i - PNC_IN_FLIGHT : i;
@@ -656,10 +663,17 @@ static inline uint32_t PNC(value_text)(char *buf, int kind, int enum_id, int64_t
     uint64_t magnitude = value < 0 ? (uint64_t)(-(value + 1)) + 1u : (uint64_t)value;
     if (kind == 2) {
         if (value) {
-            buf[0] = 't', buf[1] = 'r', buf[2] = 'u', buf[3] = 'e';
+            buf[0] = 't';
+            buf[1] = 'r';
+            buf[2] = 'u';
+            buf[3] = 'e';
             return 4;
         }
-        buf[0] = 'f', buf[1] = 'a', buf[2] = 'l', buf[3] = 's', buf[4] = 'e';
+        buf[0] = 'f';
+        buf[1] = 'a';
+        buf[2] = 'l';
+        buf[3] = 's';
+        buf[4] = 'e';
         return 5;
     }
     if (kind == 3) {
@@ -767,7 +781,7 @@ static inline void PNC(start)(PNC(state) *s, int t) {
         int p = (int)PNC_ARC_PLACE(t, arc);
         uint32_t w = PNC_ARC_WEIGHT(arc);
 #if PNC_HAS_QUEUES
-        int q = PNC_R8(PNC(place_queue)[p]);
+        int q = (int)PNC_R8(PNC(place_queue)[p]);
         if (q != (int)PNC_NONE) {
             unsigned token = PNC_R8(PNC(arc_extra)[arc]);
             unsigned char *merge = 0;
@@ -831,9 +845,9 @@ static inline bool PNC(deposit)(PNC(state) *s, int t) {
         int p = (int)PNC_ARC_PLACE(t, arc);
         uint32_t w = PNC_ARC_WEIGHT(arc);
 #if PNC_HAS_QUEUES
-        int q = PNC_R8(PNC(place_queue)[p]);
+        int q = (int)PNC_R8(PNC(place_queue)[p]);
         if (q != (int)PNC_NONE) {
-            int record = PNC_R8(PNC(typed_record)[q]);
+            int record = (int)PNC_R8(PNC(typed_record)[q]);
             uint32_t k;
             if ((uint64_t)s->marking[p] + w > PNC_R32(PNC(queue_capacity)[q]) || !PNC(cells_free)(s, record, w)) {
                 PNC(fail)(s, PNC_ERR_QUEUE_OVERFLOW, p);
@@ -1014,7 +1028,7 @@ static inline void PNC(gp_loop)(PNC(state) *s, int64_t until) {
     s->at_clock = 0;
     if (started == 0u && PNC(gp_dead)(s)) {
         s->dead = true; /* no more events can come, until a token is pushed */
-        s->dead_at = s->now;
+        PNC(mark_dead_at)(s);
     } else if (PNC_GP_STEP == 0u && started == 0u) {
         if (until >= 0) {
             PNC(fail)(s, PNC_ERR_FROZEN_CLOCK, 0); /* GPenSIM would loop forever */
@@ -1114,7 +1128,7 @@ int PNC(add_tokens)(PNC(state) *s, int place, uint32_t count) {
 #if PNC_HAS_QUEUES
 /* the push_<place> functions: append a token to typed place p */
 static inline int PNC(push)(PNC(state) *s, int p, const void *token) {
-    int q = PNC_R8(PNC(place_queue)[p]);
+    int q = (int)PNC_R8(PNC(place_queue)[p]);
     if (s->error != 0) {
         return s->error;
     }
@@ -1126,6 +1140,58 @@ static inline int PNC(push)(PNC(state) *s, int p, const void *token) {
     PNC(touch_place)(s, p);
     s->dead = false;
     return PNC_OK;
+}
+#endif
+
+#if PNC_INBOX > 0
+/* ---- the inbox: a lock-free ring of letters, one producer (an interrupt), one consumer (tick) ----
+ * The producer writes only inbox_head and the letter at head; the consumer writes only inbox_tail.
+ * Both indices are uint8_t, so each load and store of one is a single access on every target
+ * (an 8-bit AVR included), and they count modulo 256: head - tail is the number of letters
+ * waiting (PNC_INBOX, a power of 2 up to 128, divides 256).
+ *
+ * Memory ordering: the producer must write a letter before it publishes it (the store to
+ * inbox_head), and the consumer must read a letter after it saw it published (the load of
+ * inbox_head) and before it hands the slot back (the store to inbox_tail).  The indices are
+ * volatile and PNC_INBOX_BARRIER() keeps the compiler from moving the letter's accesses across
+ * them.  That is all a single core needs: an interrupt sees the interrupted code's stores in
+ * program order (Cortex-M, AVR).  With the producer on another core or a DMA engine, define
+ * PNC_INBOX_BARRIER() as that machine's data memory barrier (e.g. __DMB() on a Cortex-M7 or an
+ * RP2040's two M0+ cores). */
+#ifndef PNC_INBOX_BARRIER
+#if defined(__GNUC__)
+#define PNC_INBOX_BARRIER() __asm__ __volatile__("" ::: "memory")
+#else
+#define PNC_INBOX_BARRIER() ((void)0) /* volatile accesses alone: no reordering across them is assumed */
+#endif
+#endif
+
+/* the post_<place> functions (the producer): PNC_OK, or PNC_ERR_FULL with the letter not posted */
+static inline int PNC(post)(PNC(state) *s, int p, const void *token, unsigned size) {
+    uint8_t head = s->inbox_head; /* only the producer writes it */
+    PNC_LETTER_T *letter;
+    if ((uint8_t)(head - s->inbox_tail) >= PNC_INBOX) {
+        return PNC_ERR_FULL;
+    }
+    letter = &s->inbox[head & (PNC_INBOX - 1u)];
+    letter->place = (uint8_t)p;
+    PNC(copy)((unsigned char *)&letter->token, (const unsigned char *)token, size);
+    PNC_INBOX_BARRIER(); /* the letter is complete before it is published */
+    s->inbox_head = (uint8_t)(head + 1u);
+    return PNC_OK;
+}
+
+/* the consumer, at the start of tick: the letters posted so far, in order, into their queues.  A letter
+ * whose queue is full waits there (and the ones behind it): the inbox fills and the producer is told */
+static inline void PNC(drain)(PNC(state) *s) {
+    uint8_t tail = s->inbox_tail, head = s->inbox_head;
+    PNC_INBOX_BARRIER(); /* the letters are read after head was */
+    while (tail != head && PNC(push)(s, s->inbox[tail & (PNC_INBOX - 1u)].place,
+                                     &s->inbox[tail & (PNC_INBOX - 1u)].token) == PNC_OK) {
+        tail = (uint8_t)(tail + 1u);
+    }
+    PNC_INBOX_BARRIER(); /* and before their slots are handed back */
+    s->inbox_tail = tail;
 }
 #endif
 
@@ -1147,7 +1213,7 @@ int PNC(step)(PNC(state) *s, int64_t until) {
     }
     if (!PNC(next_instant)(s, &next)) {
         s->dead = true; /* until a token is pushed */
-        s->dead_at = s->now; /* the trace's end: tick holds the clock beyond it */
+        PNC(mark_dead_at)(s);
         return 0;
     }
     s->now = next;
@@ -1204,6 +1270,9 @@ int PNC(tick)(PNC(state) *s, int64_t now_ticks) {
     if (now_ticks < s->now) {
         return PNC_ERR_PAST; /* a clock that went back (a wrapped timer): the controller's time never does */
     }
+#if PNC_INBOX > 0
+    PNC(drain)(s); /* posted since the last call: they arrive at the clock that call held */
+#endif
     return PNC(advance_to)(s, now_ticks);
 }
 
@@ -1240,7 +1309,7 @@ uint32_t PNC(room)(const PNC(state) *s, int place) {
     left = (uint32_t)PNC_COUNT_MAX - (uint32_t)s->marking[place];
 #if PNC_HAS_QUEUES
     if (PNC_R8(PNC(place_queue)[place]) != PNC_NONE) {
-        int q = PNC_R8(PNC(place_queue)[place]);
+        int q = (int)PNC_R8(PNC(place_queue)[place]);
         uint32_t free_cells = 0;
         PNC_CELL_T cell = s->free_cell[PNC_R8(PNC(typed_record)[q])];
         left = PNC_R32(PNC(queue_capacity)[q]) - (uint32_t)s->marking[place];
@@ -1278,7 +1347,7 @@ uint32_t PNC(format_var)(const PNC(state) *s, int var, char *buf, uint32_t size)
         return 0u;
     }
     if (var >= 0 && var < PNC_VAR_COUNT) {
-        n = PNC(value_text)(text, PNC_R8(PNC(var_kind)[var]), PNC_R8(PNC(var_enum)[var]), PNC(var)(s, var));
+        n = PNC(value_text)(text, (int)PNC_R8(PNC(var_kind)[var]), (int)PNC_R8(PNC(var_enum)[var]), PNC(var)(s, var));
     }
     if (n > size - 1u) {
         n = size - 1u;
@@ -1349,7 +1418,7 @@ static inline void PNC(error_text)(PNC(state) *s) {
 
 void PNC(finish)(PNC(state) *s, int64_t until) {
     int reason = PNC(end_reason)(s), p;
-    int64_t end = reason == PNC_END_STOP ? until : reason == PNC_END_ERROR ? s->now : s->dead_at;
+    int64_t end = reason == PNC_END_STOP ? until : reason == PNC_END_ERROR ? s->now : s->flying_when[0];
 #if PNC_GPENSIM
     if (reason == PNC_END_STOP && until < 0) {
         end = PNC(dticks)(s->clock); /* a run of MAX_LOOP loops ends where its clock is */

@@ -107,7 +107,9 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
  * One context: every function below that takes a state (push, add_tokens, tick, step, ...) must be
  * called from one execution context at a time: the main loop, or one task.  The engine takes no locks
  * and disables no interrupts, so an interrupt handler that pushes a token while a step runs corrupts
- * the queues: an interrupt handler records what arrived, and the main loop pushes it (docs/firmware.md).
+ * the queues.  The one exception is <model>_post_<place> (generated for each typed input place): it
+ * hands a token from one interrupt handler to the inbox, a lock-free single-producer ring that
+ * tick drains (the memory-ordering assumption is next to the code in pnc_engine.c; docs/firmware.md).
  *
  * A timer-driven main loop calls tick(s, now_ticks) with the timer's count, and pushes what arrived
  * between two calls; a token pushed after tick(s, t) arrives at t, at the beginning of the instant t

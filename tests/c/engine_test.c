@@ -38,7 +38,6 @@ struct tiny_state {
     int16_t error;
     int16_t error_arg;
     uint8_t error_transition, current;
-    int64_t dead_at;
     bool dead;
     uint8_t journal_count;
     uint8_t journal_var[1];

@@ -83,6 +83,29 @@ int main(void) {
     }
     CHECK(humanoid_tokens(&s, HUMANOID_P_pCommandsBuffer) == 0u && humanoid_error(&s) == HUMANOID_OK);
 
+    /* the inbox (an interrupt's way in): posts are refused with a status when it is full or a field is out of
+     * range, tick takes them into the queue in order, and a letter for a full queue waits in the inbox */
+    humanoid_init(&s);
+    for (i = 0; i < (int)HUMANOID_INBOX; i++) {
+        CHECK(humanoid_post_pCommandsBuffer(&s, &move) == HUMANOID_OK);
+    }
+    CHECK(humanoid_post_pCommandsBuffer(&s, &move) == HUMANOID_ERR_FULL);
+    CHECK(humanoid_tokens(&s, HUMANOID_P_pCommandsBuffer) == 0u);
+    CHECK(humanoid_tick(&s, 0) == HUMANOID_OK && s.inbox_head == s.inbox_tail);
+    CHECK(humanoid_tokens(&s, HUMANOID_P_pCommandsBuffer) == HUMANOID_INBOX);
+    {
+        humanoid_Command bad = move;
+        bad.axis = 7;
+        CHECK(humanoid_post_pCommandsBuffer(&s, &bad) == HUMANOID_ERR_RANGE && s.inbox_head == s.inbox_tail);
+    }
+    humanoid_init(&s);
+    for (i = 0; i < (int)HUMANOID_CAPACITY_pCommandsBuffer; i++) {
+        CHECK(humanoid_push_pCommandsBuffer(&s, &move) == HUMANOID_OK);
+    }
+    CHECK(humanoid_post_pCommandsBuffer(&s, &move) == HUMANOID_OK);
+    CHECK(humanoid_tick(&s, 0) == HUMANOID_OK && (uint8_t)(s.inbox_head - s.inbox_tail) == 1u);
+    CHECK(gamma_at(1, TU(2)) > 0 && s.inbox_head == s.inbox_tail); /* taken once the dispatcher made room */
+
     if (failures == 0) {
         puts("ok");
     }
