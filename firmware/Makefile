@@ -8,6 +8,7 @@
 #   make avr          build $(BUILD)/avr/fw.elf
 #   make run-avr      build it and run it (AVR_EMULATOR=qemu|simavr; the
 #                     trace on stdout, the measured stack on stderr)
+#   make bench-avr    the worst call of tick on the ATmega328P at 16 MHz (simavr), three scenarios
 #   make size         flash/RAM footprints, Cortex-M3 and ATmega328P side by side
 #   make stack        its worst-case stack depth (and proof of no recursion)
 #   make run-stress   the inbox under 10 000 posts from random interrupts, under QEMU
@@ -36,7 +37,7 @@ HEADER := $(GEN)/humanoid.h
 HOST_BUILD := $(BUILD)/host
 HOST_CFLAGS := -std=c99 -O2 -Wall -Wextra -pedantic -Wconversion -Wshadow -Werror
 
-.PHONY: all cortex-m run run-stress size stack host run-host avr run-avr clean
+.PHONY: all cortex-m run run-stress size stack host run-host avr run-avr bench-avr clean
 all: cortex-m
 
 cortex-m: $(ARM_BUILD)/fw.elf
@@ -63,6 +64,24 @@ $(AVR_BUILD)/fw.elf: $(AVR_BUILD)/main.o $(AVR_BUILD)/controller.o $(AVR_BUILD)/
 
 run-avr: $(AVR_BUILD)/fw.elf
 	$(AVR_RUN) $<
+
+# The work per call on the ATmega328P at 16 MHz (bench_avr.c, under simavr): the worst tick of
+# figure 5, of 22 axes moving, of a burst of 24 commands, with the lean controller.
+# 24 command cells, for the burst, and an inbox of 2 (the bench posts nothing); the lean build's stack is smaller than the firmware's (measured:
+# the report line), so the link keeps 320 B for it.
+BENCH_FLAGS := -DPNC_TRACE=0 -UHUMANOID_POOL_Command -DHUMANOID_POOL_Command=24 -DHUMANOID_INBOX=2u $(BENCH_EXTRA)
+$(AVR_BUILD)/bench.elf: AVR_STACK := 300
+$(AVR_BUILD)/bench_avr.o: bench_avr.c $(HEADER) console.h | $(AVR_BUILD)
+	$(AVR_CC) $(AVR_CFLAGS) $(BENCH_FLAGS) $(INCLUDES) -c $< -o $@
+
+$(AVR_BUILD)/bench_controller.o: controller.c $(HEADER) | $(AVR_BUILD)
+	$(AVR_CC) $(AVR_CFLAGS) $(BENCH_FLAGS) $(INCLUDES) -c $< -o $@
+
+$(AVR_BUILD)/bench.elf: $(AVR_BUILD)/bench_avr.o $(AVR_BUILD)/bench_controller.o $(AVR_BUILD)/console_avr.o avr_ram.ld
+	$(AVR_CC) $(AVR_CFLAGS) $(AVR_LDFLAGS) $(filter %.o,$^) -o $@
+
+bench-avr: $(AVR_BUILD)/bench.elf
+	$(PYTHON) $(FIRMWARE)/avr_run.py --emulator simavr --timeout 900 $<
 
 # Any other one-file program on the same start-up code, from SOURCES (the
 # tests build small probes this way: exit status, fault handling).

@@ -2695,6 +2695,14 @@ void PNC(init)(PNC(state) *s) {
 #endif
     PNC(init_variables)(s);
     PNC(init_tokens)(s);
+    /* The all-candidates pass, here and not in the first call of a real-time loop: a transition the initial
+     * marking does not enable is no candidate until a place it reads changes (which marks it again), as the
+     * first instant would have found.  What stays is enabled; its guard is examined by that instant. */
+    for (i = 0; i < PNC_TRANSITION_COUNT; i++) {
+        if (!PNC(enabled)(s, (int)PNC_SCAN(i))) {
+            s->candidates[i >> 3] = (uint8_t)(s->candidates[i >> 3] & ~(1u << (i & 7u)));
+        }
+    }
 #if PNC_GPENSIM
     s->now = PNC_GP_START_TICKS;
     s->clock = PNC_GP_START;

@@ -52,7 +52,9 @@ def avr_build(tmp_path_factory) -> Path:
 @pytest.fixture(scope="module")
 def avr_runs(avr_build) -> dict[str, subprocess.CompletedProcess]:
     elf = avr_build / "avr" / "fw.elf"
-    return {emulator: run([sys.executable, FIRMWARE / "avr_run.py", "--emulator", emulator, elf])
+    # a call of tick per 1 ms tick: 440 001 calls, which simavr takes its time over on a loaded machine
+    return {emulator: run([sys.executable, FIRMWARE / "avr_run.py", "--emulator", emulator, "--timeout", "600", elf],
+                          timeout=660)
             for emulator in ("qemu", "simavr")}
 
 

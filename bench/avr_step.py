@@ -1,0 +1,62 @@
+"""The worst call of the controller on the ATmega328P at 16 MHz, before and now, side by side.
+
+    python bench/avr_step.py [--before REV]
+
+Runs firmware/bench_avr.c (`make -C firmware bench-avr`: a tick per 1 ms, every call timed by Timer1
+under simavr) twice: on the committed generated/humanoid.h, and on the header of git revision REV (by
+default the commit before the real-time API, where the loop's call was advance_to; tick is advance_to
+plus the inbox).  Prints one row per scenario: the worst call in ms, the tick it happened at, and
+issue 16's target.  Needs avr-gcc, simavr and make.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+BEFORE = "44f28fb"  # main before issue 16's real-time API
+TARGETS = {"figure5": "<= 1 ms", "22axes": "<= 2 ms", "burst24": "<= 2 ms"}
+LINE = re.compile(r"^(\w+) us=(\d+) tick=(\d+) refused=(\d+)$", re.MULTILINE)
+
+
+def measure(header_dir: Path, build: Path, extra: str = "") -> dict[str, tuple[int, int, int]]:
+    """scenario -> (worst microseconds, at tick, refused pushes)."""
+    result = subprocess.run(["make", "-s", "-C", str(REPO / "firmware"), f"BUILD={build}", f"GEN={header_dir}",
+                             f"PYTHON={sys.executable}", f"BENCH_EXTRA={extra}", "bench-avr"],
+                            capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=3600)
+    if result.returncode != 0:
+        raise SystemExit(f"bench-avr failed:\n{result.stdout}\n{result.stderr}")
+    return {name: (int(us), int(tick), int(refused)) for name, us, tick, refused in LINE.findall(result.stdout)}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--before", default=BEFORE, help=f"the git revision to compare with (default {BEFORE})")
+    args = parser.parse_args(argv)
+    with tempfile.TemporaryDirectory() as scratch:
+        old = Path(scratch) / "before"
+        old.mkdir()
+        header = subprocess.run(["git", "-C", str(REPO), "show", f"{args.before}:generated/humanoid.h"],
+                                capture_output=True, text=True, check=True).stdout
+        (old / "humanoid.h").write_text(header, encoding="utf-8")
+        extra = "" if "_tick(" in header else "-Dhumanoid_tick=humanoid_advance_to"
+        before = measure(old, Path(scratch) / "build-before", extra)
+        now = measure(REPO / "generated", Path(scratch) / "build-now")
+    print("ATmega328P at 16 MHz (simavr), lean controller, one call per 1 ms tick: the worst call")
+    print(f"{'scenario':<10} {'before (' + args.before + ')':>22} {'now':>22} {'target':>9}")
+    for name, target in TARGETS.items():
+        cells = []
+        for run in (before, now):
+            us, tick, refused = run.get(name, (0, 0, 0))
+            cells.append(f"{us / 1000:.3f} ms @ tick {tick}" + (f" ({refused} refused)" if refused else ""))
+        print(f"{name:<10} {cells[0]:>22} {cells[1]:>22} {target:>9}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

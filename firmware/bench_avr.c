@@ -1,0 +1,138 @@
+/* The work per call on the ATmega328P at 16 MHz: `make -C firmware bench-avr` (under simavr, whose
+ * timers count the emulated cycles).
+ *
+ * A timer-driven loop calls humanoid_tick(now) once per tick (1 ms at 1 TU = 1 s), and Timer1
+ * (clk/64: 4 us a count, 262 ms before it wraps) times every call.  Three scenarios, each from
+ * init; each prints its worst call, in microseconds, and the tick of that call:
+ *   figure5   the paper's four commands, run to 440 TU;
+ *   22axes    one goto per axis, all 22 moving at once over 60 TU;
+ *   burst24   24 commands pushed at one instant (at 10 TU) into a busy controller.
+ * The controller is built lean (-DPNC_TRACE=0 -DPNC_CALLBACKS=0), as firmware that drives servos is. */
+
+#include <avr/io.h>
+
+#include "humanoid.h"
+
+#include "console.h"
+
+#define TU(x) ((int64_t)(x) * HUMANOID_TICKS_PER_TU)
+
+static humanoid_state robot;
+
+static void write_number(uint32_t value)
+{
+    char text[12];
+    int n = (int)sizeof text - 1;
+    text[n] = '\0';
+    do {
+        text[--n] = (char)('0' + value % 10u);
+        value /= 10u;
+    } while (value != 0u);
+    console_write(&text[n]);
+}
+
+static humanoid_Command command(uint8_t link, uint8_t axis, uint8_t action, int32_t degrees, int32_t start_at,
+                                int32_t duration)
+{
+    humanoid_Command c;
+    c.module = link;
+    c.axis = axis;
+    c.action = action;
+    c.degrees = degrees;
+    c.start_at = start_at;
+    c.duration = duration;
+    return c;
+}
+
+/* the worst call from `from` to `until`; push(now) hands in what arrives at that tick */
+static void measure(const char *name, int64_t until, int (*push)(int64_t now))
+{
+    uint16_t worst = 0;
+    int64_t worst_at = 0;
+    int refused = 0;
+    for (int64_t now = 0; now <= until; ++now) {
+        uint16_t start, spent;
+        refused += push(now);
+        start = TCNT1;
+        if (humanoid_tick(&robot, now) < 0) {
+            console_write(name);
+            console_write(" error\n");
+            return;
+        }
+        spent = (uint16_t)(TCNT1 - start);
+        if (spent > worst) {
+            worst = spent;
+            worst_at = now;
+        }
+    }
+    console_write(name);
+    console_write(" us=");
+    write_number((uint32_t)worst * 4u);
+    console_write(" tick=");
+    write_number((uint32_t)worst_at);
+    console_write(" refused=");
+    write_number((uint32_t)refused);
+    console_write("\n");
+}
+
+static int push_figure5(int64_t now)
+{
+    static const humanoid_Command figure5[] PNC_ROM = {
+        {HUMANOID_Link_HN, HUMANOID_Axis_gamma, HUMANOID_Action_add, 5000, 0, 60000},
+        {HUMANOID_Link_TR, HUMANOID_Axis_beta, HUMANOID_Action_x_goto, -40000, 60000, 60000},
+        {HUMANOID_Link_HN, HUMANOID_Axis_alpha, HUMANOID_Action_x_goto, 30000, 120000, 60000},
+        {HUMANOID_Link_HN, HUMANOID_Axis_alpha, HUMANOID_Action_x_goto, -30000, 180000, 60000},
+    };
+    int refused = 0;
+    if (now == 0) {
+        for (unsigned i = 0; i < 4u; i++) {
+            humanoid_Command c;
+            pnc_rom_copy(&c, &figure5[i], (unsigned)sizeof c);
+            refused += humanoid_push_pCommandsBuffer(&robot, &c) != HUMANOID_OK;
+        }
+    }
+    return refused;
+}
+
+/* the 22 axes: every link's, as the model has them (the legs' and feet's gamma only) */
+static const uint8_t axis_link[22] PNC_ROM = {0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 4, 5, 5, 5, 6, 6, 6, 7, 7, 7, 8, 9};
+static const uint8_t axis_of[22] PNC_ROM = {0, 1, 2, 0, 1, 2, 0, 1, 2, 2, 2, 0, 1, 2, 0, 1, 2, 0, 1, 2, 2, 2};
+
+static int push_22(int64_t now)
+{
+    int refused = 0;
+    if (now == 0) {
+        for (unsigned i = 0; i < 22u; i++) {
+            humanoid_Command c = command((uint8_t)PNC_R8(axis_link[i]), (uint8_t)PNC_R8(axis_of[i]), HUMANOID_Action_x_goto, 30000, 0, 60000);
+            refused += humanoid_push_pCommandsBuffer(&robot, &c) != HUMANOID_OK;
+        }
+    }
+    return refused;
+}
+
+static int push_burst(int64_t now)
+{
+    int refused = 0;
+    if (now == TU(10)) {
+        for (unsigned i = 0; i < 24u; i++) {
+            humanoid_Command c = command((uint8_t)PNC_R8(axis_link[i % 22u]), (uint8_t)PNC_R8(axis_of[i % 22u]), HUMANOID_Action_add,
+                                         (int32_t)(5000 + 1000 * (int32_t)i), TU(10), 20000);
+            refused += humanoid_push_pCommandsBuffer(&robot, &c) != HUMANOID_OK;
+        }
+    }
+    return refused;
+}
+
+int main(void)
+{
+    TCCR1A = 0;
+    TCCR1B = _BV(CS11) | _BV(CS10); /* clk / 64 */
+    humanoid_init(&robot);
+    measure("figure5", TU(440), push_figure5);
+    humanoid_init(&robot);
+    measure("22axes", TU(70), push_22);
+    humanoid_init(&robot);
+    measure("burst24", TU(40), push_burst);
+    console_exit(0);
+    return 0;
+}
