@@ -2,7 +2,8 @@
  *
  * SysTick fires at random intervals (its reload value is drawn anew in every interrupt) and its
  * handler posts a random command through humanoid_post_pCommandsBuffer, the one call an
- * interrupt may make (docs/firmware.md).  One command in eight has a field outside its range
+ * interrupt may make (docs/firmware.md); one interrupt in 32 posts a burst of 12, more than the
+ * inbox holds.  One command in eight has a field outside its range
  * (an enum beyond its members, degrees beyond 360).  Meanwhile the main loop calls
  * humanoid_tick(now) once per tick, as a timer-driven firmware does, and checks after every
  * call that the token queues are intact: each typed place's list is as long as its marking,
@@ -67,7 +68,10 @@ static humanoid_Command random_command(void)
 
 void systick_handler(void)
 {
-    if (posted < STRESS_PUSHES) {
+    /* one interrupt in 32 posts a burst of 12, more than the inbox holds: some are refused as full
+     * however fast the main loop drains it */
+    unsigned burst = next_random() % 32u == 0u ? 12u : 1u;
+    while (burst-- > 0u && posted < STRESS_PUSHES) {
         humanoid_Command c = random_command();
         int status = humanoid_post_pCommandsBuffer(&robot, &c);
         if (status == HUMANOID_OK) {
@@ -80,8 +84,8 @@ void systick_handler(void)
             other = other + 1u;
         }
         posted = posted + 1u;
-        SYST_RVR = 300u + next_random() % 6000u; /* the next interrupt, 300 to 6300 cycles on */
     }
+    SYST_RVR = 300u + next_random() % 6000u; /* the next interrupt, 300 to 6300 cycles on */
 }
 
 static void count_consumed(void *context, humanoid_state *s, int transition)
