@@ -485,3 +485,21 @@ def test_two_pnml_elements_with_one_id_are_a_located_error(tmp_path, capsys):
     assert main(["check", str(net)]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"{net}:4:1: error: two PNML elements are both called 't'")
+
+
+def test_fuzz_found_nested_brackets_in_a_processor_are_evaluated_once_each(tmp_path, capsys, monkeypatch):
+    """`{{{...}}}` 20 deep in a processor file took 2^20 evaluations (each item twice per level)."""
+    import shutil
+
+    from pnc.frontend.gpensim import symbolic
+
+    model = tmp_path / "resources"
+    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "resources", model)
+    pre = model / "tLoad_pre.m"
+    pre.write_text(pre.read_text().replace("(transition)\n", "(transition)" + "{" * 20 + "\n" + "}" * 20, 1))
+    calls = []
+    original = symbolic.Executor.eval
+    monkeypatch.setattr(symbolic.Executor, "eval", lambda self, node, path: calls.append(1) or original(self, node, path))
+    assert main(["check", str(model)]) in (0, 2)
+    assert "internal error" not in capsys.readouterr().err
+    assert len(calls) < 10_000

@@ -486,9 +486,11 @@ class Executor:
         raise Untranslatable("indexing with a run-time value", span)
 
     def brackets(self, node: Brackets, path: Path):
-        values = [self.eval(item, path) for row in node.rows for item in row]
+        # each item once: evaluating it again per row doubled the work at every level of nesting
+        evaluated = [[self.eval(item, path) for item in row] for row in node.rows]
+        values = [v for row in evaluated for v in row]
         if all(isinstance(v, Const) for v in values):
-            rows = [[v.value for v in (self.eval(item, path) for item in row)] for row in node.rows]
+            rows = [[v.value for v in row] for row in evaluated]
             if node.kind == "{":
                 return Const(Cell.row(v for r in rows for v in r) if len(rows) <= 1 else
                              Cell(len(rows), len(rows[0]), tuple(v for r in rows for v in r)))
