@@ -333,7 +333,8 @@ def test_an_integer_literal_of_any_length_is_a_located_range_error(tmp_path, cap
     model.write_text(DSL_BASE + "logic t { on complete { x = " + "9" * digits + "; } }\n")
     assert main(["check", str(model)]) == 2
     err = capsys.readouterr().err
-    assert err.startswith(f"{model}:2:29: error: the number ") and "is out of range" in err and "int64" in err
+    assert err.startswith(f"{model}:2:29: error: the number ") and "is outside the 64-bit range of pnc numbers" in err
+    assert "int64" in err
     assert len(err) < 1000
 
 

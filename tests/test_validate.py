@@ -193,7 +193,8 @@ def test_an_empty_pnml_net_is_an_error(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("text, message, line_col", [
-    ("const N = 99999999999999999999;", "this number is outside the 64-bit range of pnc numbers", "1:11"),
+    ("const N = 99999999999999999999;",
+         "the number 99999999999999999999 is outside the 64-bit range of pnc numbers", "1:11"),
     ("var x: fixed = 9999999999999999.5;", "this number is outside the 64-bit range", "1:16"),
     ("dynamics { stop_at = 99999999999999999; }", "this constant is outside the 64-bit range", "1:22"),
     ("dynamics { m0 = { pA: 4294967296 }; }", "initial marking 4294967296 for 'pA' is larger than a token counter",

@@ -85,7 +85,7 @@ def _check_number(token: Token, filename: str) -> None:
     digits = token.lstrip("+-").lstrip("0")
     if token.type == "INT" and len(digits) > MAX_INT_DIGITS or token.type == "DECIMAL" and len(token) > MAX_DECIMAL_CHARS:
         shown = token if len(token) <= 30 else f"{token[:12]}...{token[-6:]} ({len(token)} characters)"
-        raise PncError(Diagnostic("error", f"the number {shown} is out of range",
+        raise PncError(Diagnostic("error", f"the number {shown} is outside the 64-bit range of pnc numbers",
                                   Span(filename, token.line, token.column, token.end_line, token.end_column),
                                   f"ints and fixed-point values (scaled by 10^precision) are int64: at most "
                                   f"{INT64_MAX:,}"))
