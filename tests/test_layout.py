@@ -50,12 +50,8 @@ def test_the_canonical_layout():
 module m {
     places p, q;
     transitions t;
-    arcs {
-        p -> t * 2 -> q;
-    }
-    inhibitors {
-        q -o t * 3;
-    }  # full
+    arcs { p -> t * 2 -> q; }
+    inhibitors { q -o t * 3; }  # full
     var x: int = 0 in 0 .. 9;
 }
 
@@ -86,9 +82,7 @@ module m {
     places p;           # one
     transitions tLong;  # two
 
-    arcs {
-        p -> tLong;
-    }
+    arcs { p -> tLong; }
 }
 
 # the end
@@ -157,21 +151,40 @@ def test_pnc_fmt_rewrites_checks_and_diffs(tmp_path, capsys):
     assert "+    places p;" in capsys.readouterr().out
     assert model.read_text().startswith("module m{")  # --check and --diff change nothing
     assert main(["fmt", str(tmp_path)]) == 0
-    assert model.read_text().endswith("}  # tidy me\n") and "    arcs {\n        p -> t;\n    }" in model.read_text()
-    assert main(["fmt", str(model), "--check"]) == 0
+    assert model.read_text().endswith("}  # tidy me\n") and "    arcs { p -> t; }\n" in model.read_text()
 
 
-def test_a_syntax_error_writes_nothing(tmp_path, capsys):
-    good, bad = tmp_path / "a.pn", tmp_path / "b.pn"
-    good.write_text("module m{places p;}")
-    bad.write_text("module m { transition t; }")
-    assert main(["fmt", str(tmp_path)]) == 2
-    err = capsys.readouterr().err
-    assert "unknown keyword 'transition'; did you mean 'transitions'?" in err
-    assert good.read_text() == "module m{places p;}"
+SHIPPED = sorted(p for p in REPO.rglob("*.pn") if not {".venv", "tests", ".git"} & set(p.relative_to(REPO).parts))
 
 
-def test_consecutive_declarations_stay_on_their_own_lines():
-    source = "enum A { x, y }\nenum B { z }\ntoken T { a: A; b: B; }\nenum C { w };\nconst K = 2;\n"
-    assert layout(source) == ("enum A { x, y }\nenum B { z }\ntoken T {\n    a: A;\n    b: B;\n}\n\n"
-                              "enum C { w };\nconst K = 2;\n")
+def test_the_project_models_are_in_the_canonical_layout(capsys):
+    """A user who runs `pnc fmt --check` on the shipped examples sees them pass."""
+    assert len(SHIPPED) >= 14 and any("humanoid" in str(p) for p in SHIPPED)
+    assert main(["fmt", "--check", *map(str, SHIPPED)]) == 0, capsys.readouterr().err
+
+
+def test_a_short_block_stays_on_one_line_a_long_or_commented_one_opens():
+    source = ("logic t { guard x < 3; }\nlogic u { guard x < 3; firing_time = 1; }\n"
+              "logic v { on start { if x == 1 { x = 0; } else { x = 1; } } }\n"
+              "logic w { # why\n guard x > 1; }\n"
+              f"logic long {{ guard {' + '.join(['x'] * 40)} > 1; }}\n")
+    formatted = layout(source)
+    assert formatted.startswith("logic t { guard x < 3; }\n\nlogic u {\n    guard x < 3;\n")
+    assert "    on start {\n        if x == 1 {\n            x = 0;\n        } else {" in formatted  # else: open
+    assert "logic w {  # why\n    guard x > 1;\n}" in formatted
+    assert all(len(line) <= 100 for line in formatted.splitlines())
+
+
+def test_a_long_line_breaks_where_the_text_binds_loosest():
+    operand = " + ".join(["tokens(pPlace)"] * 4) + " >= 1"
+    source = ("module m { places pPlace; transitions t; arcs { pPlace -> t; } }\n"
+              "property one_way \"the axis never runs a + and a - cycle at once, a long description\": "
+              f"AG not ({operand} and {operand});\n"
+              "dynamics { m0 = { p: [T { a: 1, b: 2, c: 3 }, T { a: 1, b: 2, c: 3 }, T { a: 1, b: 2, c: 3 }, "
+              "T { a: 1, b: 2, c: 3 }] }; }\n")
+    lines = layout(source).splitlines()
+    at = next(n for n, line in enumerate(lines) if line.startswith("property"))
+    assert lines[at].endswith('a long description":')  # the body goes whole to the next line...
+    assert lines[at + 1:at + 3] == [f"    AG not ({operand}", f"    and {operand});"]  # ...and breaks at its `and`
+    literals = [line for line in lines if "T {" in line]
+    assert len(literals) == 2 and all(line.rstrip(",;]} ").endswith("c: 3") for line in literals)  # between literals

@@ -7,12 +7,18 @@ comment, and written again token by token:
   `token`, `model`, an `if` body) opens at the end of its line; its contents
   are indented by four spaces, one statement per line, and it closes on a
   line of its own (`} else {` stays together);
+- a short block stays on one line: `arcs { p -> t; }`, `on start { k = k + 1; }`
+  when it holds one statement, no block, no comment, is not part of an
+  `if ... else` and fits (SHORT_BLOCK_RULES; a module and `dynamics` always
+  open);
 - a map, a token literal and an enum stay on one line: `{ pIdle: 1, pRun: 0 }`
   (an enum is a statement of its own: the next one starts a new line);
 - one space around operators, arrows and `=`, after `,` and `:`, none
   inside `(...)` and `[...]`, around `.` or after a unary minus;
-- a line longer than MAX_WIDTH is wrapped after a comma, the rest indented
-  one more level;
+- a line longer than MAX_WIDTH is wrapped after a comma, before `and`, `or`,
+  a `+` or `-`, or after a property's `:`, the rest indented one more level;
+  a break outside brackets wins over one inside them (a list of token
+  literals wraps between the literals, not inside one);
 - a comment stays where it was: at the end of the line of the token before
   it, or on a line of its own before the token after it; a blank line
   written between two statements stays (one, however many there were), and
@@ -41,6 +47,8 @@ MAX_WIDTH = 100
 #: rules whose braces are blocks: contents on their own lines
 BLOCK_RULES = {"module_def", "template_def", "arcs_block", "inhibitors_block", "dynamics_def", "logic_def",
                "block", "record_def", "model_def"}
+#: blocks that stay on one line when they are short (see `_short_blocks`)
+SHORT_BLOCK_RULES = {"arcs_block", "inhibitors_block", "logic_def", "block", "record_def", "model_def"}
 #: no space before these; none after the openers
 TIGHT_BEFORE = {",", ";", ":", ")", "]", "."}
 TIGHT_AFTER = {"(", "[", "."}
@@ -85,6 +93,7 @@ class _Writer:
     continuation: bool = False   # the current line continues a wrapped statement
     blank_pending: bool = False  # a blank line before the next line
     previous: tuple[Token, str] | None = None
+    inline_until: int = -1  # index of the `}` that closes the short block being written on one line
     trailing: dict[int, int] = field(default_factory=dict)  # line index -> where its trailing comment starts
 
     def indent(self) -> str:
@@ -184,6 +193,7 @@ def layout(text: str, filename: str = "<text>") -> str:
     pending = sorted(comments.found, key=lambda c: c.start_pos)
     tokens = list(_tokens(tree))
     chunks = _chunk_lengths(tokens)
+    short = _short_blocks(tokens, [c.start_pos for c in pending])
     out = _Writer()
     last_line = 0
     for index, (token, rule) in enumerate(tokens):
@@ -195,7 +205,9 @@ def layout(text: str, filename: str = "<text>") -> str:
             out.comment(comment, trailing)
             last_line = comment.end_line or comment.line
         following = tokens[index + 1][0] if index + 1 < len(tokens) else None
-        _write_token(out, token, rule, following, source_lines, last_line, chunks.get(index))
+        if index in short and len(out.current) + 1 + short[index][1] <= MAX_WIDTH:
+            out.inline_until = short[index][0]
+        _write_token(out, token, rule, following, source_lines, last_line, chunks.get(index), index)
         last_line = token.end_line or token.line
     for comment in pending:  # after the last token
         trailing = out.previous is not None and comment.line == out.previous[0].end_line
@@ -207,48 +219,104 @@ def layout(text: str, filename: str = "<text>") -> str:
     return "\n".join(out.aligned()) + "\n" if out.lines else ""
 
 
-def _breaks_before(tokens, index: int) -> bool:
-    """A wrapped line may start here: after a comma, or at an `and`/`or`."""
-    token, rule = tokens[index]
-    return index > 0 and (str(tokens[index - 1][0]) == "," or (str(token) in ("and", "or")
-                                                              and rule in ("binary_and", "binary_or")))
+def _break_rank(tokens, index: int) -> int | None:
+    """Whether a wrapped line may start here, and how loosely the text binds
+    there (lower: looser): after a comma or a property's `:` (0), at an `or`
+    (1), an `and` (2), a binary `+`/`-` (3); None where it may not."""
+    if index == 0:
+        return None
+    (token, rule), (before, before_rule) = tokens[index], tokens[index - 1]
+    if str(before) == "," or (str(before) == ":" and before_rule == "property_def"):
+        return 0
+    if str(token) == "or" and rule == "binary_or":
+        return 1
+    if str(token) == "and" and rule == "binary_and":
+        return 2
+    if token.type == "ADD_OP" and rule == "binary":
+        return 3
+    return None
+
+
+def _rendered_lengths(tokens) -> list[int]:
+    """Each token's width in the layout, with the space before it."""
+    return [len(str(token)) + (1 if index and _space_before(tokens[index - 1], token, rule) else 0)
+            for index, (token, rule) in enumerate(tokens)]
 
 
 def _chunk_lengths(tokens) -> dict[int, int]:
     """For each place a line may break: how long the text is from there to
-    the next such place (or the end of the statement), for greedy filling."""
-    lengths, open_at, length = {}, None, 0
+    the next place that binds as loosely or looser (shallower in brackets,
+    or as shallow with a lower rank; or the end of the statement), for
+    greedy filling. Measuring so keeps a bracketed item, or an operand of an
+    `and`, whole: it goes to the next line as one piece."""
+    widths = _rendered_lengths(tokens)
+    breaks: list[tuple[int, tuple[int, int]]] = []  # (index, (bracket depth, rank)) still open
+    lengths: dict[int, int] = {}
+    depth = 0
     for index, (token, rule) in enumerate(tokens):
         text = str(token)
         ends = text == ";" or (text in "{}" and rule in BLOCK_RULES)
-        if _breaks_before(tokens, index) or ends:
-            if open_at is not None:
-                lengths[open_at] = length
-            open_at, length = (None, 0) if ends else (index, 0)
-        if open_at is not None:
-            previous = tokens[index - 1] if index else None
-            length += len(text) + (1 if index != open_at and _space_before(previous, token, rule) else 0)
-    if open_at is not None:
-        lengths[open_at] = length
+        rank = _break_rank(tokens, index)
+        if rank is not None or ends:
+            level = (depth, rank if rank is not None else -1)
+            for start, start_level in breaks:
+                if ends or level <= start_level:
+                    lengths[start] = sum(widths[start:index]) - widths[start] + len(str(tokens[start][0]))
+            breaks = [] if ends else [(s, lv) for s, lv in breaks if lv < level] + [(index, level)]
+        if text in "([{" and rule not in BLOCK_RULES:
+            depth += 1
+        elif text in ")]}" and rule not in BLOCK_RULES:
+            depth -= 1
+    for start, _ in breaks:
+        lengths[start] = sum(widths[start:]) - widths[start] + len(str(tokens[start][0]))
     return lengths
 
 
+def _short_blocks(tokens, comment_positions: list[int]) -> dict[int, tuple[int, int]]:
+    """The blocks that may stay on one line: for the index of each one's `{`,
+    the index of its `}` and the width of `{ ... }`. Such a block holds
+    exactly one statement, no block and no comment, and is not part of an
+    `if ... else` (both branches open, so they line up)."""
+    found: dict[int, tuple[int, int]] = {}
+    widths = _rendered_lengths(tokens)
+    opened: list[int] = []
+    for index, (token, rule) in enumerate(tokens):
+        if rule not in BLOCK_RULES or str(token) not in "{}":
+            continue
+        if str(token) == "{":
+            opened.append(index)
+            continue
+        start = opened.pop()
+        inner = tokens[start + 1:index]
+        statements = sum(1 for t, r in inner if str(t) == ";" or (str(t) == "}" and r == "enum_def"))
+        nested = any(r in BLOCK_RULES and str(t) in "{}" for t, r in inner)
+        commented = any(tokens[start][0].start_pos < c < token.start_pos for c in comment_positions)
+        beside_else = str(tokens[start - 1][0]) == "else" or (
+            index + 1 < len(tokens) and str(tokens[index + 1][0]) == "else")
+        if rule in SHORT_BLOCK_RULES and statements == 1 and str(inner[-1][0]) == ";" and not (
+                nested or commented or beside_else):
+            found[start] = (index, 2 + sum(widths[start + 1:index]) + 1)
+    return found
+
+
 def _write_token(out: _Writer, token: Token, rule: str, following: Token | None, source_lines: list[str],
-                 last_line: int, chunk: int | None) -> None:
+                 last_line: int, chunk: int | None, index: int) -> None:
     text = str(token)
     block = rule in BLOCK_RULES
     if not out.current and last_line and _blank_between(source_lines, last_line, token.line):
         out.blank_pending = True
-    if text == "}" and block:
+    if out.inline_until >= 0 and block and text in "{}":  # a short block, on one line
+        out.put(text, True)
+        if index == out.inline_until:
+            out.inline_until = -1
+            _close_line_after_block(out, following)
+    elif text == "}" and block:
         out.end_line()
         out.continuation = False
         out.blank_pending = False  # no blank line before a closing brace
         out.depth -= 1
         out.put("}", False)
-        if following is None or str(following) not in ("else", ";"):
-            out.end_line()
-            if out.depth == 0:
-                out.blank_pending = True  # top-level blocks are apart
+        _close_line_after_block(out, following)
     elif text == "{" and block:
         out.put("{", True)
         out.end_line()
@@ -261,10 +329,18 @@ def _write_token(out: _Writer, token: Token, rule: str, following: Token | None,
             out.continuation = True
             space = False
         out.put(text, space)
-        if text == ";" or (text == "}" and rule == "enum_def" and str(following) != ";"):
+        ends_statement = text == ";" and out.inline_until < 0
+        if ends_statement or (text == "}" and rule == "enum_def" and str(following) != ";"):
             out.end_line()  # a statement ends; an enum is one too, with or without its `;`
             out.continuation = False
     out.previous = (token, rule)
+
+
+def _close_line_after_block(out: _Writer, following: Token | None) -> None:
+    if following is None or str(following) not in ("else", ";"):
+        out.end_line()
+        if out.depth == 0:
+            out.blank_pending = True  # top-level blocks are apart
 
 
 # --------------------------------------------------------------------------
