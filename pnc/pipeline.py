@@ -125,7 +125,8 @@ def python_controller(model: Model, base: str | None = None, grow: bool = False)
 
 
 def simulate(model: Model, *, until: int | None = None,
-             tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=(), grow: bool = False) -> Run:
+             tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=(), grow: bool = False,
+             watch=None) -> Run:
     """One run of the Python runtime over the model's IR (what `pnc simulate`
     prints): from the initial marking until `until` ticks (default: the
     model's `stop_at`, else DEFAULT_HORIZON_TU, or under GPenSIM's rules its
@@ -134,13 +135,16 @@ def simulate(model: Model, *, until: int | None = None,
     `arrivals` ((tick, place, count)) added at the beginning of their
     instant.  Run-time errors of the model end the run with reason
     `error: ...`; they are not exceptions.  `grow` (what `pnc simulate` runs):
-    a queue with neither a declared nor a proven capacity never overflows."""
+    a queue with neither a declared nor a proven capacity never overflows.
+    `watch` (pnc.simulation.run.Watch) stops a long run at an event count
+    or a memory ceiling, with reason `limit: ...`."""
     from pnc.simulation.run import run_controller
 
     if arrivals and model.dynamics.semantics == "gpensim":
         raise _no_arrivals_under_gpensim()
     program, controller = python_controller(model, grow=grow)
-    return run_controller(program, controller, program.default_until if until is None else until, tokens, arrivals)
+    return run_controller(program, controller, program.default_until if until is None else until, tokens, arrivals,
+                          watch)
 
 
 def simulate_tu(model: Model, until=None, tokens=None) -> Run:

@@ -15,7 +15,7 @@ import networkx as nx
 PNC = Path(__file__).resolve().parent.parent / "pnc"
 
 #: foundation modules every phase may use
-BASE = {"pnc.errors", "pnc.resources", "pnc.output", "pnc.version"}
+BASE = {"pnc.errors", "pnc.resources", "pnc.output", "pnc.version", "pnc.memory"}
 
 #: package -> the packages it may import (besides itself and BASE)
 ALLOWED = {

@@ -207,7 +207,7 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_s
             facts.update(_quiescence(found, environment))
         elif found.stop_reason == "unbounded":
             report({"phase": "coverability"})
-            facts.update(_unbounded_facts(net, found.space, own, inv_bounds, max_deadlocks))
+            facts.update(_unbounded_facts(net, found.space, own, inv_bounds, max_deadlocks, max_memory_mib))
         else:
             facts.update(_partial_facts(net, found.space, inv_bounds))
             facts["bound_reasons"] = {net.places[p]: why for p, why in enumerate(bound_reasons) if why}
@@ -453,7 +453,8 @@ def _complete_facts(net: Net, found: engines.Exploration, own: list[int]) -> dic
     return facts
 
 
-def _unbounded_facts(net: Net, space: StateSpace, own: list[int], inv_bounds, max_deadlocks: int) -> dict:
+def _unbounded_facts(net: Net, space: StateSpace, own: list[int], inv_bounds, max_deadlocks: int,
+                     max_memory_mib: int) -> dict:
     ancestor, state = earliest_covering(net, space) or space.covering
     prefix = space.path(ancestor)
     loop = shortest_loop(net, space, ancestor) or space.path_between(ancestor, state)
@@ -466,7 +467,7 @@ def _unbounded_facts(net: Net, space: StateSpace, own: list[int], inv_bounds, ma
         facts.update(covering_witness=witness, reversible=None,
                      pumping={net.places[p]: dict(witness, pump_first=[]) for p in sorted(pumped)})
         return facts
-    cover = karp_miller(net)
+    cover = karp_miller(net, max_memory_mib=max_memory_mib)
     omega = {p for p, b in enumerate(cover.bounds) if b is None} | pumped
     # an unfinished coverability graph proves the ω it found, nothing else
     bounds = list(cover.bounds) if cover.complete else [None] * len(net.places)

@@ -18,6 +18,7 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 
+from pnc.memory import Ceiling
 from pnc.model.arcs import ArcKind
 from pnc.model.net import Net
 
@@ -43,6 +44,7 @@ class Coverability:
     fireable: tuple[bool, ...]       # transition enabled in some coverability node
     dead_nodes: tuple[int, ...] = ()  # nodes where no transition is enabled, in BFS order
     tree: tuple = ()                 # (parent, via, loops per node, markings): for `realise`
+    stop_reason: str | None = None   # why it is not complete: "max-nodes" or "memory"
 
     def realise(self, net: Net, node: int, max_repeats: int = 1 << 12):
         """A real firing sequence from m0 to a marking of `node` (its finite
@@ -85,7 +87,13 @@ def _replay(net: Net, sequence: list[int]) -> list[int] | None:
     return marking
 
 
-def karp_miller(net: Net, max_nodes: int = 100_000) -> Coverability:
+#: nodes between two looks at the process's memory (pnc.memory)
+NODES_PER_MEMORY_CHECK = 1024
+
+
+def karp_miller(net: Net, max_nodes: int = 100_000, max_memory_mib: int | None = None) -> Coverability:
+    """The coverability graph, breadth first, of at most `max_nodes` nodes, stopping (incomplete)
+    when the process's RSS reaches `max_memory_mib` (--max-memory)."""
     pre_arcs = [net.compiled.inputs[ArcKind.NORMAL].row(t) for t in range(len(net.transitions))]
     change = [[int(v) for v in row] for row in net.incidence]
     root = tuple(int(v) for v in net.m0)
@@ -95,7 +103,15 @@ def karp_miller(net: Net, max_nodes: int = 100_000) -> Coverability:
     fireable = [False] * len(net.transitions)
     dead = []
     queue = deque([0])
-    while queue and len(markings) < max_nodes:
+    ceiling, stop, expanded = Ceiling(max_memory_mib), None, 0
+    while queue:
+        expanded += 1
+        if len(markings) >= max_nodes:
+            stop = "max-nodes"
+            break
+        if expanded % NODES_PER_MEMORY_CHECK == 1 and ceiling.reached():
+            stop = "memory"
+            break
         node = queue.popleft()
         enabled = [t for t, arcs in enumerate(pre_arcs) if _enabled(markings[node], arcs)]
         if not enabled:
@@ -115,7 +131,7 @@ def karp_miller(net: Net, max_nodes: int = 100_000) -> Coverability:
     bounds = tuple(None if any(m[p] == OMEGA for m in markings) else max(m[p] for m in markings)
                    for p in range(len(net.places)))
     return Coverability(not queue, len(markings), bounds, pumps, tuple(fireable), tuple(dead),
-                        (parent, via, loops, markings))
+                        (parent, via, loops, markings), None if not queue else stop)
 
 
 def _path(node: int, parent, via) -> list[int]:

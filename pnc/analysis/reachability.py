@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from pnc.memory import Ceiling
 from pnc.model.arcs import ArcKind
 from pnc.model.net import Net, csr_of, priority_filter
 from pnc.analysis import jit, kernel
@@ -397,10 +398,10 @@ class _Explorer:
     states; between calls it grows the arrays, widens the bit fields,
     searches for pumping loops, checks the budget and reports progress."""
 
-    def __init__(self, net: Net, max_states: int, max_bytes: int, record_graph: bool,
+    def __init__(self, net: Net, max_states: int, ceiling: Ceiling, record_graph: bool,
                  bounds: np.ndarray | None, progress, goal=None, seconds: float | None = None,
                  bounded: np.ndarray | None = None, observer=None):
-        self.net, self.max_states, self.max_bytes = net, max_states, max_bytes
+        self.net, self.max_states, self.ceiling = net, max_states, ceiling
         self.observer, self.rule = observer, None
         self.record_graph = record_graph
         self.goal, self.found = goal, None
@@ -463,7 +464,6 @@ class _Explorer:
         self._candidate_buffers()
         self.successors = np.zeros(4 * len(self.buffers[2]) if self.record_graph else 0, np.int32)
         self.succ_chunks, self.out_degree, self.dead_chunks = [], [], []
-        self.graph_bytes = 0
         self.place_max = net.m0.astype(np.int64).copy()
         self.fired = np.zeros(n_t, bool)
         self.max_sum = int(net.m0.sum())
@@ -483,7 +483,11 @@ class _Explorer:
                     self.found, stop = first + int(hits[0]), "found"
                     break
             before = self.place_max.copy()
-            stop = self._expand(last, follow=not watched)
+            try:
+                stop = self._expand(last, follow=not watched)
+            except MemoryError:  # an allocation the ceiling did not foresee (ulimit -v): keep what is found
+                stop = "memory"
+                break
             expanded = int(self.cursor[kernel.NEXT])
             if self.observer is not None and expanded > first:
                 marking_t = self.layout.unpack_t(store.keys[first:expanded], self._dtype())
@@ -509,7 +513,11 @@ class _Explorer:
         store, k, cursor = self.store, self.tables, self.cursor
         while True:
             first = int(cursor[kernel.NEXT])
-            store.reserve(store.count + len(self.net.transitions))
+            needed = store.count + len(self.net.transitions)
+            growth = store.growth_bytes(needed)
+            if growth and self.ceiling.would_pass(growth):
+                return "memory"  # stop before the copy, which needs the old and the new arrays at once
+            store.reserve(needed)
             kernels, rows = self._kernels()
             with jit.interpreted():
                 status = kernels.expand(
@@ -529,6 +537,8 @@ class _Explorer:
             if status == kernel.FULL and cursor[kernel.N_LEVELS] >= len(self.levels):
                 self.levels = np.concatenate([self.levels, np.zeros(len(self.levels), np.int64)])
             if status == kernel.OVERFLOW:
+                if self.ceiling.would_pass(2 * store.keys.nbytes):  # the repacked keys are up to twice as wide
+                    return "memory"
                 self._widen(self.needed)
                 self.needed[:] = False
 
@@ -563,7 +573,6 @@ class _Explorer:
             self.out_degree.append(got.astype(np.int32) if self.record_graph else np.array([got.sum()]))
         if self.record_graph and n_succ:
             self.succ_chunks.append(self.successors[:n_succ].copy())
-            self.graph_bytes += 4 * n_succ + 4 * rows
         cursor[kernel.ROWS] = cursor[kernel.N_SUCC] = 0
 
     def _limit_reached(self) -> str | None:
@@ -571,7 +580,7 @@ class _Explorer:
             return "max-states"
         if self.deadline is not None and time.perf_counter() > self.deadline:
             return "time"
-        if self.store.nbytes() + self.graph_bytes > self.max_bytes:
+        if self.ceiling.reached():
             return "memory"
         return None
 
@@ -674,12 +683,15 @@ def explore(net: Net, *, max_states: int = 5_000_000, max_memory_mib: int = 4096
     first_id.., their (P, n) markings and the fireable (state row,
     transition) pairs) and stops the search (`stop_reason` "decided") by
     returning True: several on-the-fly checks in one exploration.
-    `seconds` is a time budget (`stop_reason` "time").  `progress`: True for
+    `seconds` is a time budget (`stop_reason` "time").  `max_memory_mib`
+    is a ceiling on the process's RSS (pnc.memory), checked after every
+    kernel call and before every growth of the store (`stop_reason`
+    "memory", also when an allocation fails with MemoryError).  `progress`: True for
     a bar on a terminal, or a callable told `{"engine", "phase", "states",
     "level", "frontier", "max_states"}` after every batch
     (pnc.analysis.progress).
     """
-    explorer = _Explorer(net, max_states, max_memory_mib << 20, record_graph, bounds, progress,
+    explorer = _Explorer(net, max_states, Ceiling(max_memory_mib), record_graph, bounds, progress,
                          goal, seconds, bounded, observer)
     space = explorer.run()
     if explorer.found is not None:

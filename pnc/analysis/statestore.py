@@ -26,11 +26,14 @@ class StateStore:
         self.count = 0
         self._new_table(13)
 
+    def _keeps_ids(self) -> bool:
+        return self.want_ids and self.n_words == 1  # longer keys have the id in the slot
+
     def _new_table(self, bits: int) -> None:
-        self.table_bits = bits
-        self.table = kernel.empty_table(bits, self.n_words)
-        keep_ids = self.want_ids and self.n_words == 1  # longer keys have the id in the slot
-        self.ids = np.zeros(1 << bits if keep_ids else 0, np.int32)
+        # allocate first: a MemoryError leaves the store as it was
+        table = kernel.empty_table(bits, self.n_words)
+        ids = np.zeros(1 << bits if self._keeps_ids() else 0, np.int32)
+        self.table_bits, self.table, self.ids = bits, table, ids
 
     def add_first(self, key: np.ndarray) -> None:
         self.keys[0] = key
@@ -41,15 +44,30 @@ class StateStore:
         """How many states fit before something must grow."""
         return min(len(self.keys), int(self.MAX_LOAD * len(self.table)))
 
-    def reserve(self, needed: int) -> None:
-        if needed > len(self.keys):
-            size = max(needed, 2 * len(self.keys))
-            self.keys = _grown(self.keys, size, 0)
-            self.parent, self.via = _grown(self.parent, size, -1), _grown(self.via, size, -1)
+    def _grown_sizes(self, needed: int) -> tuple[int | None, int | None]:
+        """(new number of key rows, new table bits) that `needed` states take; None: no growth."""
+        size = max(needed, 2 * len(self.keys)) if needed > len(self.keys) else None
+        bits = None
         if needed > self.MAX_LOAD * len(self.table):
             bits = self.table_bits
             while needed > self.MAX_LOAD * (1 << bits):
                 bits += 1
+        return size, bits
+
+    def growth_bytes(self, needed: int) -> int:
+        """The bytes `reserve(needed)` would allocate (the old arrays live while they are copied)."""
+        size, bits = self._grown_sizes(needed)
+        extra = 0 if size is None else size * (8 * self.n_words + 8)
+        if bits is not None:
+            extra += (1 << bits) * (8 + (4 if self._keeps_ids() else 0))
+        return extra
+
+    def reserve(self, needed: int) -> None:
+        size, bits = self._grown_sizes(needed)
+        if size is not None:
+            keys, parent, via = _grown(self.keys, size, 0), _grown(self.parent, size, -1), _grown(self.via, size, -1)
+            self.keys, self.parent, self.via = keys, parent, via
+        if bits is not None:
             self._new_table(bits)
             _rehash(self.keys, self.count, self.table, self.table_bits, self.ids)
 

@@ -21,6 +21,9 @@ import traceback
 from pnc.version import __version__
 from pnc.errors import PncError
 
+#: `pnc simulate --max-events`: about 1 GiB of events in memory, hours of a humanoid's run
+DEFAULT_MAX_EVENTS = 5_000_000
+
 EXIT_OK, EXIT_REQUIREMENT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL_ERROR = 0, 1, 2, 70
 
 
@@ -57,7 +60,8 @@ def build_parser() -> argparse.ArgumentParser:
     analyse.add_argument("--max-states", type=int, default=5_000_000,
                          help="stop exploring after this many states (the report says complete: false)")
     analyse.add_argument("--max-memory", type=int, default=4096, metavar="MIB",
-                         help="stop exploring before the state store passes this many MiB")
+                         help="stop exploring when pnc's resident memory (RSS) would pass this many MiB, with the "
+                              "partial report (stop reason 'memory')")
     analyse.add_argument("--max-deadlocks", type=int, default=10, help="how many dead markings to report")
     analyse.add_argument("--format", choices=["text", "json", "markdown", "html"], default="text",
                          help="html: one self-contained page with pictures, witnesses and their source lines "
@@ -124,6 +128,14 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--video", metavar="MP4", help="film the simulated robot (with --plant mujoco)")
     simulate.add_argument("--video-speed", metavar="X",
                           help="the film runs X times as fast as the robot (default 1: real time)")
+    simulate.add_argument("--max-events", type=int, default=DEFAULT_MAX_EVENTS, metavar="N",
+                          help="stop the run after about N events, with the trace so far and 'end limit: ...' "
+                               f"(exit status 1; default {DEFAULT_MAX_EVENTS:,})")
+    simulate.add_argument("--max-memory", type=int, default=4096, metavar="MIB",
+                          help="stop the run when pnc's resident memory reaches this many MiB, with the trace so "
+                               "far and 'end limit: memory' (exit status 1)")
+    simulate.add_argument("--no-progress", action="store_true",
+                          help="never show the run's time and event count on a terminal")
     _semantics_options(simulate)
     _sandbox_option(simulate)
     simulate.set_defaults(handler=_command("simulate"))

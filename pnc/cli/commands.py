@@ -2,8 +2,8 @@
 (pnc.pipeline) and prints.  No phase of the pipeline knows about argparse.
 
 Exit status: 0 fine, 1 a `--require`d property fails (analyse) or the run
-ended in a run-time error (simulate); bad input is a `PncError`, which
-pnc.cli prints with status 2.
+ended in a run-time error or stopped at --max-events/--max-memory
+(simulate); bad input is a `PncError`, which pnc.cli prints with status 2.
 """
 
 from __future__ import annotations
@@ -132,7 +132,7 @@ def simulate(args) -> int:
     from pnc.model.interface import DEFAULT_HORIZON_TU
     from pnc.output import write_atomically
     from pnc.pipeline import load, simulate as run_model
-    from pnc.simulation.run import format_trace, refusal_note
+    from pnc.simulation.run import Watch, format_trace, refusal_note
 
     from pnc.model.gpensim import with_semantics
 
@@ -158,7 +158,11 @@ def simulate(args) -> int:
         stop = until if until is not None else python_program(model).default_until
         run = simulate_with_plant(model, args, stop, pushes, arrivals)
     else:
-        run = run_model(model, until=until, tokens=pushes, arrivals=arrivals, grow=True)
+        with _SimulationProgress(not args.no_progress and sys.stderr.isatty(), model.precision) as progress:
+            watch = Watch(args.max_events, args.max_memory, progress)
+            run = run_model(model, until=until, tokens=pushes, arrivals=arrivals, grow=True, watch=watch)
+        if run.reason.startswith("limit"):
+            print(f"pnc simulate: the run stopped early ({run.reason}); the trace ends there", file=sys.stderr)
     for place in dict.fromkeys(place for place, _ in run.refused):
         print("pnc: " + refusal_note(place, len(pushes[place]), [i for p, i in run.refused if p == place]),
               file=sys.stderr)
@@ -170,7 +174,33 @@ def simulate(args) -> int:
     if getattr(args, "plant", "ideal") != "mujoco":
         added = [(0, place, len(tokens)) for place, tokens in pushes.items()] + arrivals
         _write_extras(model, run, args, added)
-    return EXIT_FAILED if run.reason.startswith("error") else EXIT_OK
+    return EXIT_FAILED if run.reason.startswith(("error", "limit")) else EXIT_OK
+
+
+class _SimulationProgress:
+    """`pnc simulate`'s line on a terminal: the model time reached and the events so far, at most
+    twice a second (a display only: nothing of the run depends on the clock)."""
+
+    def __init__(self, shown: bool, precision: int):
+        self.shown, self.precision, self.last = shown, precision, 0.0
+
+    def __enter__(self):
+        return self if self.shown else None
+
+    def __call__(self, now: int, events: int) -> None:
+        import time
+
+        from pnc.ir.text import ticks_to_text
+
+        if time.monotonic() - self.last >= 0.5:
+            self.last = time.monotonic()
+            sys.stderr.write(f"\rpnc simulate: {ticks_to_text(now, self.precision)} TU, {events:,} events ")
+            sys.stderr.flush()
+
+    def __exit__(self, *_) -> None:
+        if self.shown and self.last:
+            sys.stderr.write("\r\033[K")
+            sys.stderr.flush()
 
 
 def python_program(model: Model):

@@ -9,10 +9,11 @@ docs/semantics.md, "Trace format".
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Mapping
 
 from pnc.ir.program import Program
+from pnc.memory import Ceiling
 from pnc.ir.text import format_value, ticks_to_text
 from pnc.model import EnumValue, Model, TokenValue, Value
 
@@ -35,7 +36,7 @@ class Event:
 class Run:
     events: tuple[Event, ...]
     end_time: int
-    reason: str                     # "stop" | "quiescent" | "deadlock" | "error: <message>"
+    reason: str                     # "stop" | "quiescent" | "deadlock" | "error: <message>" | "limit: <what>"
     marking: tuple[tuple[str, int], ...]
     variables: tuple[tuple[str, Value], ...]
     precision: int = 3
@@ -47,20 +48,61 @@ class Run:
 # The runtime's run as a Run
 
 
+#: instants between two looks at the memory (and two updates of the progress line)
+INSTANTS_PER_CHECK = 256
+
+
+class Watch:
+    """What keeps a long run in bounds (`pnc simulate --max-events/--max-memory`):
+    between instants it counts the events and measures the process's RSS
+    (pnc.memory), and it stops the run at the first limit reached, or when an
+    allocation fails with MemoryError.  `progress(now_ticks, events)`, if
+    given, is told where the run is at every check (a line on a terminal)."""
+
+    def __init__(self, max_events: int | None = None, max_memory_mib: int | None = None, progress=None):
+        self.max_events, self.ceiling, self.progress = max_events, Ceiling(max_memory_mib), progress
+        self.events: list = []       # the runtime's events taken so far, in order
+        self.stopped: str | None = None  # the limit that stopped the run, as the trace's `end` says it
+
+    def run(self, controller, until) -> bool:
+        """`controller.run_until_ticks(until)`, checked; False if a limit stopped it."""
+        steps = 0
+        try:
+            while self.stopped is None and controller.step_ticks(until):
+                steps += 1
+                self._check(controller, steps % INSTANTS_PER_CHECK == 0)
+        except MemoryError:  # what the ceiling did not foresee (ulimit -v): keep the run so far
+            self.stopped = "limit: out of memory"
+        return self.stopped is None
+
+    def _check(self, controller, probe: bool) -> None:
+        """The events after each instant; the memory and the progress line every few instants."""
+        self.events.extend(controller.events())
+        if self.max_events is not None and len(self.events) >= self.max_events:
+            self.stopped = f"limit: {len(self.events)} events (--max-events {self.max_events})"
+        elif probe and self.ceiling.reached():
+            self.stopped = f"limit: memory (--max-memory {self.ceiling.mib} MiB)"
+        elif probe and self.progress is not None:
+            self.progress(controller.now, len(self.events))
+
+
 def run_controller(program: Program, controller_class, until: int | None,
-                   tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=()) -> Run:
+                   tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=(),
+                   watch: Watch | None = None) -> Run:
     """Push `tokens` at time 0 into a new controller, add the plain tokens of
     `arrivals` ((tick, place, count)) at their times, run it until `until`
     ticks (None: GPenSIM's max_loop loops) and finish it (its `end` and
-    `marking` events)."""
+    `marking` events).  `watch` stops it early at its limits: the run ends
+    then, with reason `limit: ...`, where it stopped."""
+    watch = watch or Watch()
     controller, refused = started_controller(program, controller_class, tokens)
     for tick, place, count in sorted(arrivals):
-        if tick >= until:
+        if tick >= until or not watch.run(controller, tick):
             break
         controller.advance_to_ticks(tick)
         controller.add_tokens(place, count)
-    controller.run_until_ticks(until)
-    return finished_run(program, controller, until, refused)
+    watch.run(controller, until)
+    return finished_run(program, controller, until, refused, watch)
 
 
 def started_controller(program: Program, controller_class, tokens: Mapping[str, list[TokenValue]] | None = None):
@@ -73,14 +115,20 @@ def started_controller(program: Program, controller_class, tokens: Mapping[str, 
     return controller, refused
 
 
-def finished_run(program: Program, controller, until: int, refused: tuple[tuple[str, int], ...] = ()) -> Run:
+def finished_run(program: Program, controller, until: int, refused: tuple[tuple[str, int], ...] = (),
+                 watch: Watch | None = None) -> Run:
     """Finish a controller that has run every instant before `until` (its
-    `end` and `marking` events) and return its run (with the pushes `refused`)."""
-    controller.finish_ticks(until)
+    `end` and `marking` events) and return its run (with the pushes `refused`).
+    A run a `watch` stopped ends where it stopped, with the watch's reason."""
+    stopped = watch.stopped if watch is not None else None
+    controller.finish_ticks(controller.now if stopped else until)
     values = _Values(program)
-    events = tuple(_event(values, e) for e in controller.events())
+    taken = (watch.events if watch is not None else []) + controller.events()
+    events = [_event(values, e) for e in taken]
+    if stopped:
+        events[-2] = replace(events[-2], message=stopped)
     end, marking = events[-2], events[-1]
-    return Run(events, end.time, end.message, marking.changes,
+    return Run(tuple(events), end.time, end.message, marking.changes,
                tuple((v.name, values.value(v.index, raw)) for v, raw in zip(program.variables, controller.vars)),
                program.precision, marking.in_flight, refused)
 

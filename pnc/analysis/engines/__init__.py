@@ -143,7 +143,7 @@ def _auto(net: Net, budget: Budget, started: float, progress, seed_bounds, bound
                                  seed_bounds=seed_bounds, bounded=bounded, **options)
         if found.complete or found.stop_reason in ("unbounded", "time"):
             return found
-        last_round = states >= budget.max_states
+        last_round = states >= budget.max_states or found.stop_reason == "memory"  # a bigger round needs more
         if not symbolic_lost:
             answer = _symbolic_round(net, budget, started, None if last_round else seconds, progress,
                                      seed_bounds, options)

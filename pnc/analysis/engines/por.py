@@ -45,6 +45,7 @@ from pnc.analysis.engines.base import (
     witness,
 )
 from pnc.errors import error
+from pnc.memory import Ceiling
 from pnc.model.net import Net
 
 REDUCTION = "stubborn sets (deadlock-preserving)"
@@ -128,6 +129,7 @@ def _reduced_bfs(net: Net, budget: Budget, visible: set[int] | None, goal=None, 
     if visible is not None:
         watched[sorted(visible)] = True
     batch = max(256, (1 << 20) // max(1, n_p + n_t))
+    ceiling = Ceiling(budget.max_memory_mib)
     found, stop = None, None
     while stop is None:
         first, count = int(cursor[stubborn.NEXT]), int(cursor[stubborn.COUNT])
@@ -144,30 +146,56 @@ def _reduced_bfs(net: Net, budget: Budget, visible: set[int] | None, goal=None, 
         status = stubborn.search(markings, table, table_bits, cursor, last, batch, room, dead, parent, via,
                                  SEEDS, watched, visible is not None, *structure.arrays, np.iinfo(dtype).max)
         count = int(cursor[stubborn.COUNT])
-        if status == stubborn.OVERFLOW:
-            dtype = _DTYPES[_DTYPES.index(dtype) + 1]
-            markings = markings.astype(dtype)
-        elif status == stubborn.ROOM and count < budget.max_states:
-            if count + n_t > len(markings):
-                size = 2 * len(markings)
-                markings = np.concatenate([markings, np.zeros_like(markings)])
-                parent, via = (np.concatenate([a, np.full(size - len(a), -1, np.int64)]) for a in (parent, via))
-            if count + n_t > len(table) // 2:
-                table_bits += 1
-                table = np.zeros(1 << table_bits, np.uint64)
-                stubborn.rehash(markings, count, table, table_bits)
-        if count >= budget.max_states:
-            stop = "max-states"
-        elif budget.seconds is not None and time.perf_counter() - started > budget.seconds:
-            stop = "time"
-        elif markings[:count].nbytes + table.nbytes + 16 * count > (budget.max_memory_mib << 20):
+        try:
+            if status == stubborn.OVERFLOW and ceiling.would_pass(2 * markings.nbytes):
+                stop = "memory"  # before the wider copy, which needs the old and the new markings at once
+            elif status == stubborn.OVERFLOW:
+                dtype = _DTYPES[_DTYPES.index(dtype) + 1]
+                markings = markings.astype(dtype)
+            elif status == stubborn.ROOM and count < budget.max_states:
+                if ceiling.would_pass(_growth_bytes(markings, table, count, n_t)):
+                    stop = "memory"
+                else:
+                    markings, parent, via, table, table_bits = _grown(markings, parent, via, table, table_bits,
+                                                                      count, n_t)
+        except MemoryError:  # an allocation the ceiling did not foresee (ulimit -v): keep what is found
             stop = "memory"
+        stop = stop or _limit_reached(count, budget, started, ceiling)
         if progress is not None:
             progress(dict(engine="por", phase="explore", states=count, level=None,
                           frontier=count - int(cursor[stubborn.NEXT]), max_states=budget.max_states))
     count, n_dead = int(cursor[stubborn.COUNT]), int(cursor[stubborn.N_DEAD])
     return (count, parent, via, dead[:min(n_dead, len(dead))].tolist(), found, stop,
             time.perf_counter() - started, n_dead)
+
+
+def _limit_reached(count: int, budget: Budget, started: float, ceiling: Ceiling) -> str | None:
+    if count >= budget.max_states:
+        return "max-states"
+    if budget.seconds is not None and time.perf_counter() - started > budget.seconds:
+        return "time"
+    return "memory" if ceiling.reached() else None
+
+
+def _growth_bytes(markings: np.ndarray, table: np.ndarray, count: int, n_t: int) -> int:
+    """What `_grown` allocates: the new arrays, while the old ones are copied."""
+    extra = 2 * (markings.nbytes + 16 * len(markings)) if count + n_t > len(markings) else 0
+    return extra + (2 * table.nbytes if count + n_t > len(table) // 2 else 0)
+
+
+def _grown(markings, parent, via, table, table_bits: int, count: int, n_t: int):
+    """The store with room for `n_t` more states: the markings doubled, the hash table twice the slots."""
+    from pnc.analysis.engines import stubborn
+
+    if count + n_t > len(markings):
+        size = 2 * len(markings)
+        markings = np.concatenate([markings, np.zeros_like(markings)])
+        parent, via = (np.concatenate([a, np.full(size - len(a), -1, np.int64)]) for a in (parent, via))
+    if count + n_t > len(table) // 2:
+        table_bits += 1
+        table = np.zeros(1 << table_bits, np.uint64)
+        stubborn.rehash(markings, count, table, table_bits)
+    return markings, parent, via, table, table_bits
 
 
 def _path(parent, via, state: int) -> list[int]:

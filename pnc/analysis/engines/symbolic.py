@@ -48,6 +48,7 @@ from pnc.analysis.engines.base import (
     environment_places,
     marking_dict,
 )
+from pnc.memory import Ceiling
 from pnc.model.net import Net
 
 MAX_BITS = 24          # a field wider than this means "too wide to encode" (likely unbounded)
@@ -332,12 +333,15 @@ class _Search:
 
     def __init__(self, enc: Encoding, budget: Budget, started: float, progress):
         self.enc, self.budget, self.started, self.progress = enc, budget, started, progress
+        self.ceiling = Ceiling(budget.max_memory_mib)
         self.records: list[tuple[int, object]] = []
         self.rounds = 0
 
     def _check_budget(self) -> None:
         if self.budget.seconds is not None and time.perf_counter() - self.started > self.budget.seconds:
             raise OutOfBudget("time")
+        if self.ceiling.reached():
+            raise OutOfBudget("memory")
 
     def run(self, goal=None):
         """The fixpoint, or the first markings meeting `goal` (returns
@@ -448,9 +452,10 @@ def _run(net: Net, budget: Budget, seed_bounds, progress, finish, goal_of=None):
         except Exception as problem:  # oxidd's DDMemoryError
             if type(problem).__name__ != "DDMemoryError" and not isinstance(problem, MemoryError):
                 raise
-            if nodes >= most:
+            grown = min(most, nodes * 8)
+            if nodes >= most or Ceiling(budget.max_memory_mib).would_pass(grown * BYTES_PER_NODE):
                 raise OutOfBudget("memory") from None
-            nodes = min(most, nodes * 8)
+            nodes = grown
 
 
 def explore(net: Net, budget: Budget, *, liveness: bool = True, max_deadlocks: int = 10, progress=None,
