@@ -10,12 +10,13 @@ a line duplicated, a control character or a UTF-8 BOM added.  Every mutant is re
 by the reader's own entry point; the outcome is one of
 
 - accepted: it loads;
-- rejected: a PncError, counted as located when its first diagnostic has a file and a line;
+- rejected: a PncError, counted as located when its first diagnostic has a file and a line
+  (a rejection without one is a failure too: its message and input are kept);
 - crash: any other exception (its type and innermost pnc frame are the signature);
 - hang: more than --timeout seconds (SIGALRM).
 
-The table at the end counts them per reader; the exit status is 1 when there is a crash or a
-hang, and `--save DIR` keeps each crashing input.  tests/test_fuzz.py runs a short run with
+The table at the end counts them per reader; the exit status is 1 when there is a crash, a
+hang or a rejection without a location, and `--save DIR` keeps each such input.  tests/test_fuzz.py runs a short run with
 hypothesis choosing the seeds; a crash found here becomes a case in tests/test_hostile.py.
 """
 
@@ -198,10 +199,11 @@ class Tally:
     crashes: dict[str, tuple[str, str]] = field(default_factory=dict)  # signature -> (reader, input)
     hangs: list[tuple[str, str]] = field(default_factory=list)
     tracebacks: dict[str, str] = field(default_factory=dict)
+    unlocated_inputs: dict[str, tuple[str, str]] = field(default_factory=dict)  # message -> (reader, input)
 
 
 def run_mutant(seed: Seed, text: str, tally: Tally, timeout: float) -> str | None:
-    """Read one mutant; returns a crash signature (or "hang"), else None."""
+    """Read one mutant; returns a crash signature, "hang" or "unlocated" (a rejection without a line), else None."""
     tally.mutants[seed.reader] += 1
     with tempfile.TemporaryDirectory() as scratch:
         signal.signal(signal.SIGALRM, _alarm)
@@ -211,7 +213,12 @@ def run_mutant(seed: Seed, text: str, tally: Tally, timeout: float) -> str | Non
             tally.accepted[seed.reader] += 1
         except PncError as problem:
             span = problem.diagnostics[0].span
-            (tally.located if span.file != "<builtin>" and span.line else tally.unlocated)[seed.reader] += 1
+            if span.file != "<builtin>" and span.line:
+                tally.located[seed.reader] += 1
+            else:
+                tally.unlocated[seed.reader] += 1
+                tally.unlocated_inputs.setdefault(problem.diagnostics[0].message, (seed.reader, text))
+                return "unlocated"
         except Hang:
             tally.hangs.append((seed.reader, text))
             return "hang"
@@ -253,6 +260,7 @@ def report(tally: Tally) -> str:
         lines.append(f"| {reader} | {tally.mutants[reader]:,} | {tally.accepted[reader]:,} | "
                      f"{tally.located[reader]:,} | {tally.unlocated[reader]:,} | {crashes} | {hangs} |")
     lines += [f"crash: {signature} ({reader})" for signature, (reader, _) in sorted(tally.crashes.items())]
+    lines += [f"no location: {message} ({reader})" for message, (reader, _) in sorted(tally.unlocated_inputs.items())]
     return "\n".join(lines)
 
 
@@ -273,10 +281,10 @@ def main() -> int:
     if args.save:
         folder = Path(args.save)
         folder.mkdir(parents=True, exist_ok=True)
-        found = list(tally.crashes.values()) + tally.hangs
+        found = list(tally.crashes.values()) + tally.hangs + list(tally.unlocated_inputs.values())
         for number, (reader, text) in enumerate(found):
             (folder / f"{number:03d}.{reader}").write_text(text, encoding="utf-8", errors="surrogatepass")
-    return 1 if tally.crashes or tally.hangs else 0
+    return 1 if tally.crashes or tally.hangs or tally.unlocated_inputs else 0
 
 
 if __name__ == "__main__":

@@ -1,5 +1,5 @@
 """A short run of bench/fuzz.py (the long one: `python bench/fuzz.py --count 100000`): hypothesis
-picks the mutants; every one is accepted or rejected with a PncError, none crashes or hangs."""
+picks the mutants; every one is accepted or rejected with a located PncError, none crashes or hangs."""
 
 from __future__ import annotations
 
@@ -33,5 +33,4 @@ def test_mutants_never_crash_a_reader(reader, data):
     text = fuzz.mutate(next(iter(seed.files.values())), reader, rng)
     tally = fuzz.Tally()
     outcome = fuzz.run_mutant(seed, text, tally, timeout=60)
-    assert outcome is None, (outcome, tally.tracebacks.get(outcome, ""), text[:2000])
-    assert not tally.unlocated[reader] or reader == "gpensim", "a rejection without a location"
+    assert outcome is None, (outcome, tally.tracebacks.get(outcome, ""), list(tally.unlocated_inputs), text[:2000])

@@ -504,3 +504,30 @@ def test_fuzz_found_nested_brackets_in_a_processor_are_evaluated_once_each(tmp_p
     assert main(["check", str(model)]) in (0, 2)
     assert "internal error" not in capsys.readouterr().err
     assert len(calls) < 10_000
+
+
+# The two rejections bench/fuzz.py found with no location (a safety net's message, the file at line 0)
+@pytest.mark.parametrize("time, shown", [("[0 0 nan]", "NaN"), ("[0 -1 14]", "-46"), ("[0 0 inf]", "Inf")])
+def test_fuzz_found_a_nan_in_an_h_m_s_firing_time_is_located(tmp_path, capsys, time, shown):
+    model, _, _ = _layout(tmp_path)
+    (model / "net_pdf.m").write_text(GPENSIM_DEF)
+    (model / "main.m").write_text((GPENSIM_MAIN % "").replace("pni =", f"dyn.ft = {{'t1', {time}}};\npni ="))
+    assert main(["check", str(model)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{model / 'main.m'}:5:") and "must be a non-negative number or [h m s]" in err, err
+    assert shown in err
+
+
+@pytest.mark.parametrize("count, shown", [("Inf", "Inf"), ("NaN", "NaN"), ("2.5", "2.5"), ("0", "0"),
+                                          ("1e300", "1e+300")])
+def test_fuzz_found_requestsr_of_inf_instances_is_a_located_warning(tmp_path, capsys, count, shown):
+    import shutil
+
+    model = tmp_path / "resources"
+    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "resources", model)
+    pre = model / "tLoad_pre.m"
+    pre.write_text(pre.read_text().replace("requestSR({'Robot', 1})", f"requestSR({{'Robot', {count}}})"))
+    assert main(["check", str(model)]) == 0  # the statement is left out of the translation, with a warning
+    err = capsys.readouterr().err
+    assert err.startswith(f"{pre}:3:1: warning: pnc leaves out this statement"), err
+    assert f"requestSR's instances of 'Robot' is the number {shown}: expected a whole number from 1 to 2^62" in err

@@ -208,7 +208,7 @@ class _Reader:
             return None
         if isinstance(value, NumArray) and len(value.data) == 3:
             hours, minutes, seconds = value.data
-            return seconds + 60 * minutes + 3600 * hours
+            value = seconds + 60 * minutes + 3600 * hours  # then checked as a number: [0 0 NaN] is NaN
         if isinstance(value, str):
             return self.random_time(str(value), what, span)
         if isinstance(value, bool) or not isinstance(value, (float, int)) or not math.isfinite(value) or value < 0:

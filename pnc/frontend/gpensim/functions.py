@@ -12,7 +12,7 @@ from __future__ import annotations
 from pnc.errors import Span
 from pnc.frontend.gpensim.paths import Const, Omission, Path, Selection, Sym, TokenIds, Untranslatable, numeric_type
 from pnc.frontend.matlab.builtins import FUNCTIONS, OUTPUT
-from pnc.frontend.matlab.values import Cell, NumArray
+from pnc.frontend.matlab.values import Cell, NumArray, describe, is_whole
 from pnc.model import INT, Binary, Call, Conditional, Expr, Literal, Name, Now, TokenCount
 
 FUNCTION_OPERATORS = {"ge": ">=", "gt": ">", "le": "<=", "lt": "<", "eq": "==", "ne": "!=",
@@ -62,13 +62,26 @@ def get_place(executor, args: list, span: Span, path: Path):
     return Const(("place", place_argument(executor, args, span, "get_place")))
 
 
+#: the largest count a GPenSIM function may ask for: pnc's token counts are 64-bit
+MAX_COUNT = 2 ** 62
+
+
+def _whole(value, span: Span, what: str, least: int = 0) -> int:
+    """A count a function was given (`requestSR({'R', n})`, `tokenAny('p', n)`), checked: Inf,
+    NaN, 2.5 or a string is a located error, not a crash in `int()`."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not is_whole(value) \
+            or not least <= value <= MAX_COUNT:
+        raise Untranslatable(f"{what} is {describe(value)}: expected a whole number from {least} to 2^62", span)
+    return int(value)
+
+
 def strncmp(executor, args: list, span: Span, path: Path, fold: bool = False):
     """`strncmp(a, b, n)`: the first n characters equal.  On a string-valued variable (an enum of
     the strings it takes): true for each member that begins so."""
     if len(args) != 3:
         raise Untranslatable("strncmp takes two strings and a length", span)
     a, b, n = args
-    length = int(executor.constant(n, span, "strncmp's length"))
+    length = _whole(executor.constant(n, span, "strncmp's length"), span, "strncmp's length")
 
     def head(text: str) -> str:
         return (text.lower() if fold else text)[:length]
@@ -91,8 +104,9 @@ def token_any(executor, args: list, span: Span, path: Path):
     uncoloured tokens pick as many): token ids, non-zero when p holds n tokens.  As a number: 1 if
     so, else 0 (the ids themselves matter only with colours); a start that fired had them."""
     place = place_argument(executor, args, span, "tokenAny")
-    wanted = executor.constant(args[1], span, "the number of tokens") if len(args) > 1 else 1.0
-    available = Binary(">=", TokenCount(place, span=span), Literal(int(wanted), span=span, type=INT), span=span)
+    wanted = _whole(executor.constant(args[1], span, "the number of tokens"), span, "the number of tokens") \
+        if len(args) > 1 else 1
+    available = Binary(">=", TokenCount(place, span=span), Literal(wanted, span=span, type=INT), span=span)
     one = Literal(1, span=span, type=INT)
     return Sym("int", Conditional(available, one, Literal(0, span=span, type=INT), span=span), one, one)
 
@@ -100,7 +114,8 @@ def token_any(executor, args: list, span: Span, path: Path):
 def tokens_available(executor, args: list, span: Span, path: Path):
     """The second output of `[ids, n] = tokenAny('p', k)` (and tokenArrivedEarly/Late): how many
     of the k tokens wanted p holds, min(ntokens('p'), k)."""
-    wanted = int(executor.constant(args[1], span, "the number of tokens")) if len(args) > 1 else 1
+    wanted = _whole(executor.constant(args[1], span, "the number of tokens"), span, "the number of tokens") \
+        if len(args) > 1 else 1
     count = ntokens(executor, args[:1], span, path)
     k = Literal(wanted, span=span, type=INT)
     return count.map("int", lambda x: Conditional(Binary(">=", x, k, span=span), k, x, span=span))
@@ -173,7 +188,7 @@ def request_sr(executor, args: list, span: Span, path: Path):
         resource, count = items[i], items[i + 1]
         if not isinstance(resource, str) or resource not in executor.c.resources:
             raise Untranslatable(f"'{resource}' is not a resource of dyn.re", span)
-        path.acquired.append((str(resource), int(count), span))
+        path.acquired.append((str(resource), _whole(count, span, f"requestSR's instances of '{resource}'", 1), span))
     # granted: the start takes the instances from the resource's place, so whenever the
     # transition can start, they are there (checked by the caller on every path that fires)
     return Const(True)
