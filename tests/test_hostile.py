@@ -531,3 +531,82 @@ def test_fuzz_found_requestsr_of_inf_instances_is_a_located_warning(tmp_path, ca
     err = capsys.readouterr().err
     assert err.startswith(f"{pre}:3:1: warning: pnc leaves out this statement"), err
     assert f"requestSR's instances of 'Robot' is the number {shown}: expected a whole number from 1 to 2^62" in err
+
+
+# --------------------------------------------------------------------------
+# The rest of the path-taking functions and outputs (the target: 0 files outside the allowed roots)
+
+#: the MATLAB functions READS_OUTSIDE does not try, each aimed outside: ignored, unknown or refused
+OTHER_PATH_FUNCTIONS = [
+    "cd('../outside');", "cd ../outside", "cd('%(outside)s');",
+    "pns2 = pnstruct('../outside/lib_pdf');", "pns2 = pnstruct('%(outside)s/lib_pdf.m');",
+    "x = exist('%(outside)s/secret.txt');", "x = exist('../outside/lib_pdf', 'file');",
+    "run('../outside/lib_pdf.m');", "x = fileread('../outside/secret.txt');",
+    "x = importdata('../outside/secret.txt');", "x = xlsread('../outside/secret.txt');",
+    "x = readtable('../outside/secret.txt');", "type('../outside/secret.txt');", "x = dir('../outside');",
+    "x = ls('../outside');", "x = what('../outside');", "x = which('lib_pdf');",
+    "fid = fopen('../outside/secret.txt'); x = fgetl(fid);", "rmpath('../outside');",
+    "x = textscan('../outside/names.txt', '%%s');", "x = dlmread('/proc/self/environ');",
+]
+
+
+def _files(folder: Path) -> dict[str, int]:
+    return {str(p): p.stat().st_mtime_ns for p in folder.rglob("*") if p.is_file()}
+
+
+@pytest.mark.parametrize("statement", OTHER_PATH_FUNCTIONS)
+def test_no_other_matlab_function_reads_outside_the_folder(tmp_path, capsys, statement):
+    model, outside, _ = _layout(tmp_path)
+    (model / "net_pdf.m").write_text(GPENSIM_DEF)
+    (model / "main.m").write_text(GPENSIM_MAIN % (statement % {"outside": outside}))
+    with FileWatch() as watch:
+        status = main(["check", str(model)])
+    captured = capsys.readouterr()
+    assert status in (0, 2) and "Traceback" not in captured.err and "internal error" not in captured.err
+    assert watch.touched_under(outside) == [] and not any(p.startswith("/proc/self") for p, _ in watch.opened)
+    assert "root x 0" not in captured.err + captured.out and "1 2 3" not in captured.err + captured.out
+
+
+def test_the_other_outputs_land_where_their_options_say(tmp_path, capsys):
+    """`analyse --stream`, a big model's `draw -o` (one picture per module beside it, drawn by
+    Graphviz's own process, so the folder is compared before and after as well), `fmt PATH`."""
+    import shutil
+
+    model, outside, out = _layout(tmp_path)
+    shutil.copytree(REPO / "models" / "humanoid", model / "humanoid")
+    (model / "m.pn").write_text((REPO / "models" / "examples" / "mutex.pn").read_text())
+    before = {**_files(model), **_files(outside)}
+    runs = [["analyse", str(model / "m.pn"), "--no-progress", "--stream", f"{out}/answers.jsonl", "--format",
+             "json", "-o", f"{out}/report.json"],
+            ["draw", str(model / "humanoid"), "-o", f"{out}/draw/h.svg"]]
+    with FileWatch() as watch:
+        for args in runs:
+            assert main(args) == 0, (args, capsys.readouterr().err)
+    lasting = [p for p in watch.written() if Path(p).exists() and not p.startswith(("/dev/", "/proc/"))
+               and "__pycache__" not in Path(p).parts]
+    assert all(p.startswith(str(out.resolve()) + "/") for p in lasting), lasting
+    assert {**_files(model), **_files(outside)} == before  # nothing beside the model changed
+    assert len(list((out / "draw").glob("h.*.svg"))) > 1 and (out / "answers.jsonl").exists()
+    assert list(out.rglob(".*")) == []
+    (model / "m.pn").write_text((model / "m.pn").read_text().replace("\n    ", "\n  "))  # fmt has work to do
+    with FileWatch() as watch:
+        assert main(["fmt", str(model / "m.pn")]) == 0
+    assert [p for p in watch.written() if Path(p).exists()] == [str((model / "m.pn").resolve())]
+
+
+def test_simulate_video_lands_where_its_option_says(tmp_path):
+    """The film is written by ffmpeg's own process: the folders are compared before and after."""
+    pytest.importorskip("mujoco")
+    pytest.importorskip("imageio_ffmpeg")
+    import shutil
+
+    model, _, out = _layout(tmp_path)
+    shutil.copytree(REPO / "models" / "humanoid", model / "humanoid")
+    before = _files(model)
+    run = subprocess.run([sys.executable, "-m", "pnc", "simulate", str(model / "humanoid"), "--plant", "mujoco",
+                          "--until", "0.5", "--video", f"{out}/run.mp4", "--trace", f"{out}/t.txt"],
+                         capture_output=True, text=True, cwd=tmp_path, check=False,
+                         env=os.environ | {"MUJOCO_GL": "egl"})
+    assert run.returncode == 0, run.stderr
+    assert sorted(p.name for p in out.rglob("*")) == ["run.mp4", "t.txt"]
+    assert _files(model) == before and sorted(p.name for p in tmp_path.iterdir()) == ["model", "out", "outside"]
