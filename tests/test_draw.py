@@ -58,8 +58,8 @@ def test_the_notation_places_tokens_bars_weights_inhibitors_ports():
     assert note is None
     assert dot.count("shape=circle") == 3 and dot.count("shape=rect") == 2
     assert 'label=7' in dot  # seven tokens are written as a number
-    assert re.search(r"fillcolor=black[^\]]*xlabel=tLoad\b", dot)  # immediate: a black bar
-    assert re.search(r"fillcolor=white[^\]]*xlabel=\"tPack\n1.5 TU\"", dot)  # timed: white, with its time
+    assert re.search(r"label=tLoad\b[^}]*fillcolor=black", dot)  # immediate: a black bar
+    assert re.search(r"label=\"tPack\n1.5 TU\"[^}]*fillcolor=white", dot)  # timed: white, with its time
     assert re.search(r"label=2\]", dot)  # the weight of pBuffer -> tPack
     assert "arrowhead=odot" in dot  # the inhibitor arc
     assert dot.count("peripheries=2") == 2 and "pRaw (in port)" in dot and "pDone (out port)" in dot
@@ -88,7 +88,7 @@ def test_modules_are_clusters_and_shared_places_sit_between_them():
     model = load(REPO / "models/examples/traffic_light.pn").model
     (picture,), _ = drawing.pictures(model)
     body = picture.graph.source
-    assert body.count("subgraph cluster_") == 3  # Main, Side and junction (pedestrians has no transition)
+    assert len(re.findall(r"subgraph cluster_\d+ ", body)) == 3  # Main, Side and junction (pedestrians has no transition)
     assert "module Main = Road(Main, Side)" in body  # an instance names its template and arguments
     clusters = re.findall(r"subgraph cluster_\d+ \{(.*?)\n\t\}", body, re.S)
     assert not any("pClear" in c for c in clusters)  # shared by both roads and the junction
@@ -260,3 +260,53 @@ def test_the_default_output_is_the_mangled_model_name_in_the_current_folder(tmp_
     status, out, err = draw(capsys, str(model_file))
     assert status == 0, err
     assert [p.name for p in work.iterdir()] == ["dot_dot_slash_dot_dot_slash_up.svg"]
+
+
+def _boxes(picture) -> tuple[tuple[float, ...], dict[str, tuple], dict[str, tuple[tuple, set[str]]]]:
+    """dot's layout of a picture: the whole box, each name's caption box,
+    each module frame's box with the node ids inside it."""
+    import json
+
+    laid = json.loads(drawing.rendered(picture, "json"))
+    box = lambda text: tuple(float(v) for v in text.split(","))  # noqa: E731
+    names = {n: o["name"] for n, o in enumerate(laid["objects"]) if "nodes" not in o}
+    captions, frames = {}, {}
+    for thing in laid["objects"]:
+        if "bb" not in thing:
+            continue
+        inside = {names[n] for n in thing.get("nodes", [])}
+        if re.fullmatch(r"cluster_[pt][0-9a-f]+", thing["name"]):
+            captions[thing["name"][len("cluster_"):]] = box(thing["bb"])
+        else:
+            frames[thing["name"]] = (box(thing["bb"]), inside)
+    return box(laid["bb"]), captions, frames
+
+
+def _within(inner, outer) -> bool:
+    return outer[0] <= inner[0] and outer[1] <= inner[1] and inner[2] <= outer[2] and inner[3] <= outer[3]
+
+
+def _overlap(a, b) -> bool:
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+
+
+@pytest.mark.parametrize("path", [*EXAMPLES, REPO / "models" / "humanoid"], ids=lambda p: p.name)
+def test_every_name_is_drawn_inside_its_modules_frame_and_the_picture(path):
+    """A name sits under its node, inside its module's frame, in no other
+    frame, and inside the picture (issue 21: `pRobotIdle` in the cell's
+    machine frame, `pCommandsBuffer` cut off at the left edge). Graphviz puts
+    an `xlabel` wherever it finds room after the layout; a caption is a
+    frameless cluster, so dot lays it out inside its module."""
+    model = load(path).model
+    drawn, _ = drawing.pictures(model)
+    for picture in drawn:
+        assert "xlabel" not in picture.graph.source
+        whole, captions, frames = _boxes(picture)
+        assert captions
+        for node, caption in captions.items():
+            assert _within(caption, whole), f"{bytes.fromhex(node[1:]).decode()} is cut off"
+            for name, (frame, inside) in frames.items():
+                if node in inside:
+                    assert _within(caption, frame), f"{bytes.fromhex(node[1:]).decode()} sticks out of {name}"
+                else:
+                    assert not _overlap(caption, frame), f"{bytes.fromhex(node[1:]).decode()} lies in {name}"

@@ -8,7 +8,9 @@ Petri nets:
 - an arc carries its weight when it is not 1; an inhibitor arc ends in a
   small circle;
 - each module is a cluster; a place that several modules share sits
-  between their clusters.
+  between their clusters;
+- a name is written beneath its node, inside its module's frame (never in
+  another's, never cut off at the picture's edge: see `_captioned`).
 
 A model too big to read in one picture is drawn as its composition (the
 modules and the places they share) plus one picture per module, a module
@@ -141,23 +143,34 @@ def _place_node(graph, model: Model, place: str, marking: dict[str, int] | None,
     declared = model.place(place)
     name = place + (f": {declared.token_type}" if declared.token_type else "") + (
         f"[{declared.capacity}]" if declared.capacity else "")
-    attributes = {"shape": "circle", "fixedsize": "true", "width": "0.42", "label": tokens_label(count),
-                  "xlabel": _label(name)}
+    attributes = {"shape": "circle", "fixedsize": "true", "width": "0.42", "label": tokens_label(count)}
+    caption = name
     if port:
         words = {"in": "in port", "out": "out port"}.get(port, "port")
-        attributes.update(peripheries="2", color={"in": INPUT_PORT, "out": OUTPUT_PORT}.get(port, "black"),
-                          xlabel=_label(f"{name} ({words})"))
+        attributes.update(peripheries="2", color={"in": INPUT_PORT, "out": OUTPUT_PORT}.get(port, "black"))
+        caption = f"{name} ({words})"
     if foreign:
         attributes.update(style="dashed", color=SHARED, fontcolor=SHARED)
-    graph.node(_id("p", place), **attributes)
+    _captioned(graph, _id("p", place), caption, attributes, SHARED if foreign else "black")
 
 
 def _transition_node(graph, model: Model, transition: str, uniform: bool) -> None:
     time = _time_label(model, transition, uniform)
     timed = time is not None
-    graph.node(_id("t", transition), shape="rect", fixedsize="true", width="0.14" if timed else "0.09", height="0.5",
-               label="", style="filled", fillcolor=TIMED_FILL if timed else "black",
-               xlabel=_label(transition + (f"\n{time}" if time else "")))
+    attributes = {"shape": "rect", "fixedsize": "true", "width": "0.14" if timed else "0.09", "height": "0.5",
+                  "label": "", "style": "filled", "fillcolor": TIMED_FILL if timed else "black"}
+    _captioned(graph, _id("t", transition), transition + (f"\n{time}" if time else ""), attributes, "black")
+
+
+def _captioned(graph, node: str, caption: str, attributes: dict[str, str], color: str) -> None:
+    """A node with its name beneath it, as the label of a frameless cluster
+    of its own. Graphviz places an `xlabel` after the layout, wherever it
+    finds room: in another module's frame, or cut off at the picture's
+    edge; a cluster's label is part of the layout, inside its module's frame."""
+    with graph.subgraph(name=f"cluster_{node}") as frame:
+        frame.attr(label=_label(caption), labelloc="b", peripheries="0", margin="2", fontname=FONT,
+                   fontsize="10", fontcolor=color, style="")
+        frame.node(node, **attributes)
 
 
 def _arc_edges(graph, arcs, transitions: set[str]) -> None:
