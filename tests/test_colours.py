@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 
 from pnc.errors import PncError
+from pnc.backends.printer import print_model
 from pnc.frontend.load import load_text
 from pnc.pipeline import render_files
 from randomnets import batch_driver, compile_c, have_gcc, load_python_controller, python_trace, reference_trace, \
@@ -28,7 +29,7 @@ def _model(text: str):
 
 def random_coloured_model(seed: int) -> str:
     """A small net over one colour set: weights up to 2 on typed places, output tokens whose
-    colours are set from tokens(), other colours and constants, selects on colours."""
+    colours are set from tokens(), other colours and constants, selects and peeks on colours."""
     r = random.Random(seed)
     places = [f"p{i}" for i in range(r.randint(3, 5))]
     lines = ["precision 1;", f"token C {{ {' '.join(f'{c}: bool;' for c in COLOURS)} }}", "module m {",
@@ -45,7 +46,8 @@ def random_coloured_model(seed: int) -> str:
         typed = [p for p in sources if p != "pSrc"]
         if typed and r.random() < 0.5:
             colour = r.choice(COLOURS)
-            items.append(f"select x from {typed[0]} where {'not ' if r.random() < 0.5 else ''}x.{colour};")
+            verb = "peek" if r.random() < 0.4 else "select"   # peek: the token guards, the arc takes its own
+            items.append(f"{verb} x from {typed[0]} where {'not ' if r.random() < 0.5 else ''}x.{colour};")
         items.append("output o;")
         sets = []
         for colour in r.sample(COLOURS, r.randint(0, 2)):
@@ -94,6 +96,31 @@ dynamics { m0 = { pIn: 4 }; ft = { allothers: 1 }; }
     trace = reference_trace(model)
     assert "marking pBoth=2" in trace and "tOne" not in trace
     assert runtime_trace(model) == trace
+
+
+def test_a_peek_guards_and_the_arc_takes_its_own_token():
+    """`peek`: the token found only guards the start; the arc takes the head (pnc's rules) or the
+    newest token (GPenSIM's, here the blue one), whose colour then reaches pOut."""
+    text = """
+token C { red: bool; blue: bool; }
+module m {
+    places pQ: C, pOut: C, pRed, pBlue;
+    transitions tTake, tRed, tBlue;
+    arcs { pQ -> tTake -> pOut; pOut -> tRed -> pRed; pOut -> tBlue -> pBlue; }
+}
+logic tTake { peek x from pQ where x.red; output o; }
+logic tRed { select x from pOut where x.red; }
+logic tBlue { select x from pOut where x.blue; }
+dynamics { m0 = { pQ: [C{red: true, blue: false}, C{red: false, blue: true}] };
+           ft = { allothers: 1 }; stop_at = 1.5; SEMANTICS }
+"""
+    pnc_rules = _model(text.replace("SEMANTICS", ""))
+    gpensim = _model(text.replace("SEMANTICS", "semantics = gpensim;"))
+    assert "peek x from pQ where x.red;" in print_model(pnc_rules)
+    selecting = _model(text.replace("SEMANTICS", "semantics = gpensim;").replace("peek x", "select x"))
+    for model, first in ((pnc_rules, "tRed"), (gpensim, "tBlue"), (selecting, "tRed")):
+        trace = reference_trace(model)
+        assert f"1.000 start {first}" in trace and runtime_trace(model) == trace, trace
 
 
 def test_generated_python_and_c_make_the_same_colours(tmp_path: Path):

@@ -136,7 +136,7 @@ def test_release_in_a_pre_processor_gives_the_resource_back(tmp_path, capsys):
 
 def test_fire_on_a_colour_selection_alone_keeps_the_colour_guard(tmp_path, capsys):
     """The issue's case: `fire = tokID` without selected_tokens.  GPenSIM: tA@1 tA@2 (tB never, no
-    token is 'b'); pnc fired tB too, the guard lost with the whole logic."""
+    token is 'b'); pnc fired tB too, the guard lost with the whole logic.  Now exact: pnc's `peek`."""
     (tmp_path / "net_pdf.m").write_text(
         "function [png] = net_pdf()\npng.PN_name = 'net';\npng.set_of_Ps = {'pStart', 'pQ', 'pA', 'pB'};\n"
         "png.set_of_Ts = {'tGen', 'tA', 'tB'};\npng.set_of_As = {'pStart', 'tGen', 1, 'tGen', 'pQ', 1, "
@@ -150,7 +150,9 @@ def test_fire_on_a_colour_selection_alone_keeps_the_colour_guard(tmp_path, capsy
         (tmp_path / f"{name}_pre.m").write_text(f"function [fire, transition] = {name}_pre(transition)\n"
                                                 f"tokID = tokenAnyColor('pQ', 1, {{'{colour}'}});\nfire = tokID;\n")
     assert [s for s in starts(capsys, tmp_path) if not s.startswith("tGen")] == ["tA@1", "tA@2"]
-    assert load(tmp_path).migration.partly == ["tA", "tB"]
+    loaded = load(tmp_path)
+    assert loaded.migration.fully == ["tGen", "tA", "tB"]   # a peek: the guard, and the newest token taken
+    assert [lg.selects[0].takes for lg in loaded.model.logic if lg.transition in ("tA", "tB")] == [False, False]
 
 
 def test_resource_max_cap_limits_the_uses(tmp_path, capsys):

@@ -213,7 +213,8 @@ def test_colour_selectors_become_selects(tmp_path):
 
 
 def test_colour_selections_outside_the_subset_are_reported(tmp_path):
-    cases = {"tokID = tokenAnyColor('pMid', 1, {'red'});\nfire = tokID;\n": "not given to transition.selected_tokens",
+    cases = {"tokID = tokenAnyColor('pMid', 1, {'red'});\nif ntokens('pOut') > 0\n  transition.selected_tokens = tokID;"
+             "\nend\nfire = tokID;\n": "not given to transition.selected_tokens",   # on some paths only
              "tokID = tokenAnyColor('pMid', 2, {'red'});\ntransition.selected_tokens = tokID;\nfire = tokID;\n":
                  "for 2 tokens",
              "tokID = tokenAnyColor('pIn', 1, {'red'});\ntransition.selected_tokens = tokID;\nfire = tokID;\n":

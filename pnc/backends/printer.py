@@ -23,7 +23,7 @@ from pnc.model.properties import Property
 _PLAIN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 KEYWORDS = frozenset("""
     module model modules dynamics logic enum token const var import precision places transitions arcs
-    inhibitors ports in out inout select from where guard on start complete firing_time if then else warn
+    inhibitors ports in out inout select peek from where guard on start complete firing_time if then else warn
     fail and or not mod true false now tokens property fireable output
 """.split())
 INDENT = "    "
@@ -130,7 +130,7 @@ class Printer:
         lines = [f"{pad}logic {element(lg.transition)} {{"]
         for s in lg.selects:
             where = f" where {self.expr(s.where)}" if s.where is not None else ""
-            lines.append(f"{inner}select {s.var} from {element(s.place)}{where};")
+            lines.append(f"{inner}{'select' if s.takes else 'peek'} {s.var} from {element(s.place)}{where};")
         if lg.guard is not None:
             lines.append(f"{inner}guard {self.expr(lg.guard)};")
         if lg.output is not None:

@@ -445,6 +445,11 @@ class TreeBuilder(Transformer):
         span = self.meta_span(meta)
         return ("select", Select(str(var), place.text, where, span), span)
 
+    def peek_stmt(self, meta, children):
+        var, place, where = children
+        span = self.meta_span(meta)
+        return ("select", Select(str(var), place.text, where, span, takes=False), span)
+
     def output_stmt(self, meta, children):
         return ("output", str(children[0]), self.meta_span(meta))
 

@@ -692,7 +692,8 @@ def _check_typed_outputs(arcs, places, logic_by_transition) -> None:
         logic = logic_by_transition.get(arc.source)
         if logic is not None and logic.output is not None:
             continue  # its output token (checked with the logic)
-        sources = [s for s in (logic.selects if logic else ()) if places[s.place].token_type == place.token_type]
+        sources = [s for s in (logic.selects if logic else ())
+                   if s.takes and places[s.place].token_type == place.token_type]
         if len(sources) != 1:
             raise error(f"transition '{arc.source}' puts a {place.token_type} token into '{place.name}' but "
                         f"{'selects no' if not sources else 'selects more than one'} {place.token_type} token "

@@ -231,7 +231,8 @@ def _select_slots(model: Model, name: str, t: int, places: list[PlaceRow], names
     for select in (logic.selects if logic else ()):
         place = names.place_index[select.place]
         slot_of[select.var] = (places[place].record, _new_slot(slots, places[place].record, t))
-        select_at[place] = slot_of[select.var][1]
+        if select.takes:  # a peek's token only guards: the arc takes what it takes without a select
+            select_at[place] = slot_of[select.var][1]
     if logic is not None and logic.output is not None:
         record = _output_record(model, name)
         slot_of[logic.output] = (record, _new_slot(slots, record, t))

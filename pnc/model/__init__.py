@@ -310,12 +310,15 @@ class Constant:
 @dataclass(frozen=True)
 class Select:
     """`select cmd from pX where <cond>`: bind the first token of pX, in FIFO
-    order, for which cond holds.  No match: the transition may not start."""
+    order, for which cond holds.  No match: the transition may not start.
+    `takes` False (`peek cmd from pX where <cond>`): the token only guards the
+    start; the arc from pX takes the tokens it takes without a select."""
 
     var: str
     place: str
     where: Expr | None = None
     span: Span = NO_SPAN
+    takes: bool = True
 
 
 @dataclass(frozen=True)

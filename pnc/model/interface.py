@@ -98,7 +98,7 @@ def _source_of(model: Model, transition: str, record: str, arc) -> TokenSource:
     if logic is not None and logic.output is not None:
         return TokenSource("output", logic.output)
     for select in (logic.selects if logic else ()):
-        if places[select.place].token_type == record:
+        if select.takes and places[select.place].token_type == record:
             return TokenSource("select", select.var)
     for a in model.arcs:
         if a.kind is ArcKind.NORMAL and a.target == transition and places.get(a.source) \

@@ -145,7 +145,7 @@ class GpensimSimulator(Simulator):
     # ---- tokens: GPenSIM takes the newest tokens of a place, a selected one first
     def _take_inputs(self, t: int, positions: dict) -> tuple[dict[str, TokenValue], list[TokenValue]]:
         logic = self.logic[t]
-        selected_at = {s.place: positions[s.var] for s in logic.selects} if logic else {}
+        selected_at = {s.place: positions[s.var] for s in logic.selects if s.takes} if logic else {}
         taken: dict[str, TokenValue] = {}
         every: list[TokenValue] = []
         for p, weight in self.inputs[t]:

@@ -260,7 +260,7 @@ class Simulator:
         """Remove t's input tokens: (record -> the first token taken of it, every token taken).
         From a typed place, the selected token (else the head), then the next ones in FIFO order."""
         logic = self.logic[t]
-        selected_at = {s.place: positions[s.var] for s in logic.selects} if logic else {}
+        selected_at = {s.place: positions[s.var] for s in logic.selects if s.takes} if logic else {}
         taken: dict[str, TokenValue] = {}
         every: list[TokenValue] = []
         for p, weight in self.inputs[t]:

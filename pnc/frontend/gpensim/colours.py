@@ -29,7 +29,7 @@ from pnc.model import RecordDecl
 RECORD = "Colors"
 OUTPUT = "o"
 RESERVED = {"in", "out", "on", "start", "complete", "if", "then", "else", "and", "or", "not", "mod", "true", "false",
-            "now", "tokens", "select", "from", "where", "guard", "output", "warn", "fail"}
+            "now", "tokens", "select", "peek", "from", "where", "guard", "output", "warn", "fail"}
 
 
 @dataclass
@@ -81,14 +81,23 @@ def _fields(colours: list[str]) -> dict[str, str]:
     return fields
 
 
-def selections_of(firing: list[Path], transition: str, omitted: dict | None = None) -> list[Selection]:
-    """The selections every firing path makes (pnc's selects hold on every start).  A selection
-    whose token is not handed to `transition.selected_tokens` (`fire = tokID` alone) still guards
-    the firing in GPenSIM, but the firing then takes the place's newest tokens: pnc keeps the
-    guard and takes the token found, and names the difference in `omitted`."""
+def selections_of(firing: list[Path], transition: str, omitted: dict | None = None) -> tuple[list[Selection], bool]:
+    """The selections every firing path makes (pnc's selects hold on every start), and whether the
+    firing takes the tokens they find.  A selection whose token is not handed to
+    `transition.selected_tokens` (`fire = tokID` alone) still guards the firing in GPenSIM, but the
+    firing then takes the place's newest tokens: on every path, that is pnc's `peek` (False); on
+    some paths only, pnc keeps the guard and takes the token found, and names the difference in
+    `omitted`."""
     if not firing:
-        return []
+        return [], True
     first = firing[0].selections
+    if first and all(path.handed is None for path in firing):
+        for path in firing:
+            if len(path.selections) != len(first) or not all(a.same_as(b) for a, b in zip(path.selections, first,
+                                                                                          strict=True)):
+                break
+        else:
+            return list(first), False
     for path in firing:
         if len(path.selections) != len(first) or not all(a.same_as(b) for a, b in zip(path.selections, first,
                                                                                       strict=True)):
@@ -105,10 +114,10 @@ def selections_of(firing: list[Path], transition: str, omitted: dict | None = No
             raise Untranslatable(f"the token {path.selections[0].kind} found is not given to "
                                  "transition.selected_tokens: GPenSIM would take the newest token instead",
                                  path.selections[0].span)
-    return list(first)
+    return list(first), True
 
 
-def select_of(selection: Selection, plan: ColourPlan) -> Select:
+def select_of(selection: Selection, plan: ColourPlan, takes: bool = True) -> Select:
     span = selection.span
     field_of = {c: Name(f"{selection.var}.{plan.fields[c]}", span=span) for c in plan.fields}
     named = [field_of[c] for c in selection.colours]
@@ -131,7 +140,7 @@ def select_of(selection: Selection, plan: ColourPlan) -> Select:
         "tokenWOEXColor": lambda: Unary("not", exactly, span=span),
         "tokenColorless": lambda: all_of(negated(list(field_of.values()))),
     }[selection.kind]()
-    return Select(selection.var, selection.place, where, span)
+    return Select(selection.var, selection.place, where, span, takes)
 
 
 def painting(path: Path, plan: ColourPlan, span: Span) -> tuple:

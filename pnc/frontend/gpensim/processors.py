@@ -412,8 +412,8 @@ class _Translator:
             self.check_leaves(executor, tree, transition)
             guard = _simplify_guard(self.guard(executor, tree))
             if self.plan is not None:
-                selects = [select_of(s, self.plan) for s in selections_of(self.firing(executor, tree), transition,
-                                                                    executor.c.omitted)]
+                found, takes = selections_of(self.firing(executor, tree), transition, executor.c.omitted)
+                selects = [select_of(s, self.plan, takes) for s in found]
             self._painting = transition if self.plan is not None and transition in self.plan.outputs else None
             on_start = self.statements(tree, executor) or ()
             self._painting = None
