@@ -2,9 +2,11 @@
 
     python bench/unconnected.py [--sizes 5000,10000,20000]
 
-Prints, per size, the seconds of each phase (the parse, the tree builder, validation) and of the
-whole `load`, and the ratio to the smallest size: a linear reader doubles when the size doubles.
-The target is 20,000 places in at most 2 s on an idle machine; on a loaded one, compare the ratios.
+Prints, per size, the CPU seconds (time.process_time: what the machine's load does not change) of
+each phase (the parse, the tree builder, validation), of the whole `load`, and of the whole `pnc
+check` (the load and its warnings rendered: one per unconnected place), and the ratio to the
+smallest size: a linear reader doubles when the size doubles. The target is 20,000 places in at
+most 2 s.
 """
 
 from __future__ import annotations
@@ -29,12 +31,24 @@ def model_text(places: int) -> str:
 
 
 def seconds(function) -> float:
-    start = time.perf_counter()
+    """CPU seconds of one call (this process's, so other people's jobs do not count)."""
+    start = time.process_time()
     function()
-    return time.perf_counter() - start
+    return time.process_time() - start
 
 
-def measure(places: int, folder: Path) -> tuple[float, float, float, float]:
+def check(path: Path) -> None:
+    """`pnc check PATH` in this process, its output thrown away."""
+    import contextlib
+    import io
+
+    from pnc.cli import main as pnc_main
+
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        assert pnc_main(["check", str(path)]) == 0
+
+
+def measure(places: int, folder: Path) -> tuple[float, float, float, float, float]:
     text = model_text(places)
     path = folder / f"unconnected_{places}.pn"
     path.write_text(text)
@@ -43,7 +57,7 @@ def measure(places: int, folder: Path) -> tuple[float, float, float, float]:
     build = seconds(lambda: parse_text(text, str(path)))
     validate = seconds(lambda: build_model([parsed]))
     whole = seconds(lambda: load(path))
-    return parse, build - parse, validate, whole
+    return parse, build - parse, validate, whole, seconds(lambda: check(path))
 
 
 def main() -> None:
@@ -51,15 +65,17 @@ def main() -> None:
     options.add_argument("--sizes", default="5000,10000,20000")
     sizes = [int(s) for s in options.parse_args().sizes.split(",")]
     grammar()  # built once, as in a run of pnc
-    print("| places | lark parse | tree builder | validate | whole load | load / smallest | size / smallest |")
-    print("| ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+    print("CPU seconds")
+    print("| places | lark parse | tree builder | validate | whole load | pnc check | check / smallest | "
+          "size / smallest |")
+    print("| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
     with tempfile.TemporaryDirectory() as scratch:
         base = None
         for size in sizes:
-            parse, build, validate, whole = measure(size, Path(scratch))
-            base = base or (size, whole)
-            print(f"| {size:,} | {parse:.2f} s | {build:.2f} s | {validate:.2f} s | {whole:.2f} s | "
-                  f"{whole / base[1]:.2f} | {size / base[0]:.2f} |")
+            parse, build, validate, whole, checked = measure(size, Path(scratch))
+            base = base or (size, checked)
+            print(f"| {size:,} | {parse:.2f} s | {build:.2f} s | {validate:.2f} s | {whole:.2f} s | {checked:.2f} s | "
+                  f"{checked / base[1]:.2f} | {size / base[0]:.2f} |")
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@ code-generation problems.
 from __future__ import annotations
 
 import difflib
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable
@@ -51,14 +52,13 @@ class Diagnostic:
         lines = [head]
         text = source_text if source_text is not None else _read_source(self.span.file)
         if text is not None and self.span.line:
-            source_lines = text.splitlines()
+            source_lines = _lines_of(text)
             if 0 < self.span.line <= len(source_lines):
-                src = source_lines[self.span.line - 1].expandtabs(1)
                 width = 1
                 if self.span.end_line in (None, self.span.line) and self.span.end_column:
                     width = max(1, self.span.end_column - self.span.column)
-                src, column, width = _window(src, self.span.column, width)
-                lines.append("    " + src)
+                src, column, width = _window(source_lines[self.span.line - 1], self.span.column, width)
+                lines.append("    " + src.expandtabs(1))  # a tab is one column, as the caret counts it
                 lines.append("    " + " " * (column - 1) + "^" + "~" * (width - 1))
         if self.hint:
             lines.append(f"    hint: {self.hint}")
@@ -70,6 +70,13 @@ class Diagnostic:
         if self.span.file == NO_SPAN.file:
             return "pnc"
         return str(self.span) if self.span.line else self.span.file
+
+
+@functools.lru_cache(maxsize=16)
+def _lines_of(text: str) -> tuple[str, ...]:
+    """A source's lines, split once for all its diagnostics (20,000 warnings about one file
+    split it 20,000 times: quadratic).  A str caches its hash, so a hit costs no pass over it."""
+    return tuple(text.splitlines())
 
 
 #: the most of a source line a diagnostic shows (a generated or hostile file may hold a 1 MB line)
