@@ -129,7 +129,7 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--video-speed", metavar="X",
                           help="the film runs X times as fast as the robot (default 1: real time)")
     simulate.add_argument("--max-events", type=int, default=DEFAULT_MAX_EVENTS, metavar="N",
-                          help="stop the run after about N events, with the trace so far and 'end limit: ...' "
+                          help="stop the run after the instant of its N-th event, with the trace so far and 'end limit: ...' "
                                f"(exit status 1; default {DEFAULT_MAX_EVENTS:,})")
     simulate.add_argument("--max-memory", type=int, default=4096, metavar="MIB",
                           help="stop the run when pnc's resident memory reaches this many MiB, with the trace so "
