@@ -39,6 +39,9 @@
 #ifndef HUMANOID_H
 #define HUMANOID_H
 
+/* This `pnc compile`'s build id: humanoid.py and humanoid_trace.c carry the same and refuse a mix. */
+#define HUMANOID_BUILD_ID 0xa67170807dce5e
+
 #include <stdbool.h>
 #include <stdint.h>
 

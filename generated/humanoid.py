@@ -4016,6 +4016,31 @@ class HumanoidController(Controller):
 
 CONTROLLER = HumanoidController  # the controller class, under a fixed name
 
+BUILD_ID = "a67170807dce5e"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
+
+
+def _refuse_a_mix(module_file):
+    """Refuse to run beside a humanoid.h of another `pnc compile`: the files of one compile go together."""
+    import os
+    import re
+
+    if not module_file:
+        return  # run in memory (pnc simulate): nothing is beside it
+    header = os.path.join(os.path.dirname(os.path.abspath(module_file)), "humanoid.h")
+    try:
+        with open(header, "rb") as file:
+            found = re.search(rb"#define \w+_BUILD_ID 0x([0-9a-f]+)", file.read())
+    except OSError:
+        return  # used alone: no header beside it
+    theirs = found.group(1).decode() if found else "none"
+    if theirs != BUILD_ID:
+        raise ImportError("%s and %s come from different runs of pnc compile (build ids %s and %s): compile the "
+                          "model again (pnc compile MODEL -o DIR) and keep the files it writes together"
+                          % (module_file, header, BUILD_ID, theirs))
+
+
+_refuse_a_mix(globals().get("__file__"))
+
 
 def read_tokens_csv(place, path):
     """The tokens of a CSV file for a typed place (the rules of `pnc simulate --tokens`)."""

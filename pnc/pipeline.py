@@ -92,18 +92,21 @@ def lowered(model: Model, base: str | None = None, grow: bool = False) -> Progra
 
 
 def render_files(model: Model, base: str | None = None) -> dict[str, str]:
-    """Every output file's name and content; nothing is written here."""
+    """Every output file's name and content, all with one build id (pnc.backends.build_id);
+    nothing is written here."""
+    from pnc.backends import build_id
     from pnc.backends.c import render_header, render_trace_program
     from pnc.backends.python import render_python
     from pnc.backends.templates import template_environment
 
     program = lowered(model, base)
     env = template_environment()
-    return {
-        f"{program.base}.py": render_python(program, env),
-        f"{program.base}.h": render_header(program, env),
-        f"{program.base}_trace.c": render_trace_program(program, env),
-    }
+    placeholder = build_id.stand_in()
+    return build_id.stamped({
+        f"{program.base}.py": render_python(program, env, build_id=placeholder),
+        f"{program.base}.h": render_header(program, env, build_id=placeholder),
+        f"{program.base}_trace.c": render_trace_program(program, env, build_id=placeholder),
+    }, placeholder)
 
 
 def compile_model(model: Model, directory: str | Path, base: str | None = None) -> list[Path]:

@@ -15,6 +15,7 @@ from typing import NamedTuple
 
 import jinja2
 
+from pnc.backends.build_id import ZERO as ZERO_BUILD_ID
 from pnc.backends.c_engine import header_defines, header_undefs
 from pnc.backends.c_logic import CBody, body_functions, c_int64, c_int_type, c_signed_bits
 from pnc.errors import error
@@ -489,13 +490,14 @@ def initialiser(program: Program, record: str, raw: tuple[int, ...]) -> str:
     return "{" + ", ".join(cells) + "}"
 
 
-def render_header(program: Program, env: jinja2.Environment) -> str:
+def render_header(program: Program, env: jinja2.Environment, build_id: str = ZERO_BUILD_ID) -> str:
     return env.get_template("controller.h.j2").render(
-        engine_h=runtime_file("pnc_engine.h"), engine_c=runtime_file("pnc_engine.c"), **header_context(program))
+        engine_h=runtime_file("pnc_engine.h"), engine_c=runtime_file("pnc_engine.c"), build_id=build_id,
+        **header_context(program))
 
 
-def render_trace_program(program: Program, env: jinja2.Environment) -> str:
-    context = header_context(program)
+def render_trace_program(program: Program, env: jinja2.Environment, build_id: str = ZERO_BUILD_ID) -> str:
+    context = dict(header_context(program), build_id=build_id)
     used = {p.record for p in program.places if p.record}
     records = [dict(r, used=program.records[r["id"]].name in used) for r in context["records"]]
     enum_first, total = [], 0

@@ -13,6 +13,7 @@ import re
 
 import jinja2
 
+from pnc.backends.build_id import ZERO as ZERO_BUILD_ID
 from pnc.ir.limits import MAX_EVENTS_PER_INSTANT
 from pnc.ir.names import python_comment, python_string
 from pnc.ir.program import (Clock, Const, Fail, Logic, Node, Op, Param, Program, SetField, SetVar, TokenField,
@@ -297,8 +298,9 @@ def _output_token(program: Program, t) -> str:
     return f"({t.output}, {len(record.fields)}, ({_tuple(merged)}))"
 
 
-def render_python(program: Program, env: jinja2.Environment) -> str:
-    return env.get_template("controller.py.j2").render(runtime=runtime_source(), **python_context(program))
+def render_python(program: Program, env: jinja2.Environment, build_id: str = ZERO_BUILD_ID) -> str:
+    return env.get_template("controller.py.j2").render(runtime=runtime_source(), build_id=build_id,
+                                                       **python_context(program))
 
 
 def load_python_module(program: Program):
