@@ -66,7 +66,10 @@ def test_the_humanoid_report_draws_each_template_once(tmp_path, capsys):
     assert main(["analyse", str(HUMANOID), "--format", "html", "-o", str(path), "--max-states", "20000",
                  "--no-progress"]) == 0
     page = path.read_text(encoding="utf-8")
-    assert page.count('id="template-AngleAxis"') == 1 and page.count('href="#template-AngleAxis"') == 21
+    assert page.count('id="template-AngleAxis"') == 1
+    # the 22 axes agree: one section tells them all, so none points back at the template's picture
+    assert "the same verdicts for all 22 instances of AngleAxis: HNa, HNb" in page
+    assert page.count('href="#template-AngleAxis"') == 0 and 'id="module-HNb"' not in page
     assert page.count("<img ") == 1 + 1 + 3  # the composition, Commands, and the templates Link3, AngleAxis, Link1
     assert "the composition: modules and the places they share" in page
 

@@ -550,7 +550,8 @@ def analyse_model(model: Model, *, module: str | None = None, max_states: int = 
         chosen = list(model.modules) if len(model.modules) > 1 else []
     results = [replace(analyse_scope("module", *close_module(model, m), **options,
                                      properties=[p for p in model.properties if p.module == m.name]),
-                       written_elsewhere=written_elsewhere(model, m)) for m in chosen]
+                       written_elsewhere=written_elsewhere(model, m), template=m.instance_of,
+                       own_names=tuple(e.name for e in (*m.places, *m.transitions))) for m in chosen]
     if module is None:
         closed = close_model(model)
         composed = analyse_scope("model", *closed, **options, properties=model.properties)

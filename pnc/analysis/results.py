@@ -73,6 +73,8 @@ class ScopeResult:
     quiescent_witness: dict | None = None  # {"marking", "trace"} of the first one found
     composition: dict | None = None  # verdicts from the modules alone (pnc.analysis.composition), when used
     written_elsewhere: dict = field(default_factory=dict)  # a module's place -> the other modules that change it
+    template: str | None = None     # the module's template, for an instance (the reports merge agreeing ones)
+    own_names: tuple = ()           # its places and transitions in declaration order (reports only, not JSON)
 
     @property
     def over_approximated(self) -> list[str]:
@@ -128,6 +130,7 @@ class ScopeResult:
 
     def to_json(self) -> dict:
         data = asdict(self)
+        del data["own_names"]  # the reports' means of comparing instances; the JSON names them elsewhere
         data["deadlocks"] = [{"marking": d.marking, "trace": list(d.trace), "trace_spans": list(d.trace_spans)}
                              for d in self.deadlocks]
         data["over_approximated"] = self.over_approximated

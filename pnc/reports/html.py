@@ -435,7 +435,13 @@ def analysis_html(report: Report, model: Model, pictures: bool = True, migration
     ordered = sorted(report.results, key=lambda r: r.scope != "model")  # the composed model first
     spans = _transition_spans(model)
     composed = next((r for r in report.results if r.scope == "model"), None)
-    sections = [_section(model, r, drawn_templates, pictures, spans, composed) for r in ordered]
+    sections = []
+    for r, members in verdicts.instance_groups(ordered):  # agreeing instances of a template: one section
+        section = _section(model, r, drawn_templates, pictures, spans, composed)
+        together = verdicts.instances_text(members, report.results)
+        if together:
+            section.subtitle += f" · {together}"
+        sections.append(section)
     return _environment().get_template("report.html.j2").render(
         kind="analysis", title=f"pnc analysis of {report.model}", version=report.pnc_version, model=model,
         sections=sections, sources=_sources(model), css=_css(), run=None, legend=words.LEGEND,

@@ -222,25 +222,72 @@ def _properties_text(r: ScopeResult) -> list[str]:
     return lines
 
 
+# --------------------------------------------------------------------------
+# Instances of one template whose verdicts agree are said once
+
+
+def _instance_signature(r: ScopeResult) -> tuple[str, ...]:
+    """The text block of a module, with its own names (places, transitions,
+    properties, the module's) replaced by their positions and the run time
+    left out: two instances of a template with the same signature have the
+    same verdicts, told in their own names."""
+    names = [*r.own_names, *(p.id for p in r.properties), r.name]
+    position = {name: f"\x00{n}\x00" for n, name in enumerate(names)}
+    pattern = re.compile("(?<![A-Za-z0-9_])(" + "|".join(re.escape(n) for n in sorted(position, key=len, reverse=True))
+                         + ")(?![A-Za-z0-9_])")
+    lines = [re.sub(r" in \d+\.\d+ s$", "", line) for line in _scope_text(r)]
+    return tuple(pattern.sub(lambda m: position[m.group(1)], line) for line in lines)
+
+
+def instance_groups(results) -> list[tuple[ScopeResult, tuple[ScopeResult, ...]]]:
+    """The results to show, each with the instances it stands for: the
+    first instance of a template stands for every later one whose verdicts
+    agree with it (itself included; a result that is no instance, or agrees
+    with none, stands for itself alone). The text, Markdown and HTML reports
+    all group so."""
+    groups: dict[object, list[ScopeResult]] = {}
+    for r in results:
+        key = (r.template, _instance_signature(r)) if r.scope == "module" and r.template else id(r)
+        groups.setdefault(key, []).append(r)
+    return [(members[0], tuple(members)) for members in groups.values()]
+
+
+def instances_text(members: tuple[ScopeResult, ...], results) -> str | None:
+    """"the same verdicts for all 22 instances of AngleAxis: HNa, ...", or
+    None for a result that stands for itself alone."""
+    if len(members) < 2:
+        return None
+    template = members[0].template
+    instances = sum(1 for r in results if r.scope == "module" and r.template == template)
+    share = f"all {instances}" if instances == len(members) else f"{len(members)} of the {instances}"
+    return (f"the same verdicts for {share} instances of {template}: {', '.join(m.name for m in members)} "
+            f"(told for {members[0].name}; each of the others in its own names)")
+
+
 def render_text(report: Report) -> str:
     legend = textwrap.wrap(words.LEGEND, 110)
     if any(r.over_approximated for r in report.results):
         legend += [""] + textwrap.wrap(words.SKELETON_LEGEND, 110)
     out = [f"pnc {report.pnc_version} analysis of {report.model}", "", *legend, ""]
     composed = next((r for r in report.results if r.scope == "model"), None)
-    for result in report.results:
+    for result, members in instance_groups(report.results):
         note = open_module_note(result, composed)
-        out += _scope_text(result) + ([f"  {note}"] if note else []) + [""]
+        block = _scope_text(result)
+        together = instances_text(members, report.results)
+        if together:
+            block.insert(1, "  " + together)
+        out += block + ([f"  {note}"] if note else []) + [""]
     return "\n".join(out)
 def _markdown_verdict(r: ScopeResult, verdict: str) -> str:
     tags = (["timed too"] if words.timed_too(r, verdict) else []) + r.caveats(verdict)
     return _verdict(getattr(r, verdict)) + "".join(f", {_cell(tag)}" for tag in tags)
 
 
-def _markdown_properties(r: ScopeResult) -> list[str]:
+def _markdown_properties(r: ScopeResult, together: str | None = None) -> list[str]:
     if not r.properties:
         return []
-    out = ["", f"## Properties of {r.scope} {_code(r.name)}", "",
+    out = ["", f"## Properties of {r.scope} {_code(r.name)}", *(["", _cell(together[0].upper() + together[1:]) + "."]
+                                                              if together else []), "",
            "| property | untimed | timed runs | what it means | formula |", "| --- | --- | --- | --- | --- |"]
     for prop in r.properties:
         meaning = words.meaning(prop)
@@ -276,18 +323,21 @@ def render_markdown(report: Report) -> str:
            ("| scope | name | complete | states | edges | bounded | k | deadlock-free | live | reversible |"
             " dead transitions | guarded | properties |"),
            "| --- | --- | --- | ---: | ---: | --- | ---: | --- | --- | --- | --- | ---: | --- |"]
-    for r in report.results:
+    shown = instance_groups(report.results)
+    together = {r.name: instances_text(members, report.results) for r, members in shown}
+    for r, _ in shown:
         dead = "unknown" if r.dead_transitions is None else str(len(r.dead_transitions))
         k = "" if r.k_bound is None else r.k_bound
         behaviour = (f"| {_markdown_verdict(r, 'deadlock_free')} | {_markdown_verdict(r, 'live')} "
                      f"| {_markdown_verdict(r, 'reversible')} ")
         if r.transitions == len(r.environment):  # a module of shared places: verdicts of the modules around it
             behaviour, dead = "| places only | | ", ""
-        out.append(f"| {r.scope} | {_code(r.name)} | {_verdict(r.complete)} | {short_count(r.states)} "
+        name = _code(r.name) + (f" ({_cell(together[r.name])})" if together[r.name] else "")
+        out.append(f"| {r.scope} | {name} | {_verdict(r.complete)} | {short_count(r.states)} "
                    f"| {short_count(r.edges)} | {_markdown_verdict(r, 'bounded')} | {k} {behaviour}"
                    f"| {dead} | {len(r.guarded_transitions)} | {words.counts(r.properties) or 'none'} |")
-    for r in report.results:
-        out += _markdown_properties(r)
+    for r, _ in shown:
+        out += _markdown_properties(r, together[r.name])
         omega = [p for p, b in r.bounds.items() if b == "omega"]
         if omega:
             out += ["", f"## Unbounded places (ω) of {r.scope} {_code(r.name)}", ""]
@@ -299,7 +349,9 @@ def render_markdown(report: Report) -> str:
             for dead in r.deadlocks:
                 marking = ", ".join(f"{p}={v}" for p, v in dead.marking.items()) or "(empty)"
                 out.append(f"- {_code(marking)} after {_code(' '.join(dead.trace) or '(m0)')}")
-    notes = [f"- {r.scope} {_code(r.name)}: {skeleton_note(r)}" for r in report.results if r.over_approximated]
+    notes = [f"- {r.scope} {_code(r.name)}" + (f" (and {len(members) - 1} more instances of {r.template})"
+                                               if len(members) > 1 else "") + f": {skeleton_note(r)}"
+             for r, members in shown if r.over_approximated]
     if notes:
         out += ["", "## What is approximated", ""] + notes
     return "\n".join(out) + "\n"

@@ -1,0 +1,61 @@
+"""Instances of one template whose verdicts agree are told once, in the
+text, Markdown and HTML reports alike (issue 21: the humanoid's 22 axes
+were 22 near-identical blocks); an instance whose verdicts differ keeps its
+own block, and the JSON keeps every result."""
+
+from __future__ import annotations
+
+from pnc.analysis.analyse import analyse_model
+from pnc.frontend.load import load_text
+from pnc.reports import verdicts
+from pnc.reports.html import analysis_html
+
+AXES = """
+module Axis(A) {
+    places 'p{A}Idle', 'p{A}Busy';
+    transitions 't{A}Go', 't{A}Back';
+    arcs { 'p{A}Idle' -> 't{A}Go' -> 'p{A}Busy' -> 't{A}Back' -> 'p{A}Idle'; }
+    property '{A}_one': AG tokens('p{A}Idle') + tokens('p{A}Busy') == 1;
+}
+module X = Axis(X);
+module Y = Axis(Y);
+module Z = Axis(Z);
+module W = Axis(W);
+module stuck { places pStuck; transitions tStuck; arcs { pStuck -> tStuck; } }
+dynamics { m0 = { pXIdle: 1, pYIdle: 1, pZIdle: 1, pWIdle: 2, pStuck: 1 }; }
+"""
+
+
+def _report():
+    model = load_text(AXES, "axes.pn").model
+    return model, analyse_model(model)
+
+
+def test_agreeing_instances_are_told_once_and_a_differing_one_alone():
+    model, report = _report()
+    text = verdicts.render_text(report)
+    assert "the same verdicts for 3 of the 4 instances of Axis: X, Y, Z (told for X" in text
+    assert "\nmodule X:" in text and "\nmodule Y:" not in text and "\nmodule Z:" not in text
+    assert "\nmodule W:" in text  # two tokens: 2-bounded, and its property fails: its own block
+    assert "\nmodule stuck:" in text and "\nmodel axes:" in text
+    assert len(report.to_json()["results"]) == 6 and "own_names" not in report.to_json()["results"][0]
+    assert report.to_json()["results"][0]["template"] == "Axis"
+
+
+def test_markdown_and_html_group_the_same_instances():
+    model, report = _report()
+    markdown = verdicts.render_markdown(report)
+    rows = [line for line in markdown.splitlines() if line.startswith("| module")]
+    assert [row.split("|")[2].split()[0] for row in rows] == ["`X`", "`W`", "`stuck`"]
+    assert "the same verdicts for 3 of the 4 instances of Axis: X, Y, Z" in rows[0]
+    assert "## Properties of module `Y`" not in markdown and "## Properties of module `W`" in markdown
+    page = analysis_html(report, model, pictures=False)
+    assert "the same verdicts for 3 of the 4 instances of Axis: X, Y, Z" in page
+    assert 'id="module-X"' in page and 'id="module-Y"' not in page and 'id="module-W"' in page
+
+
+def test_all_instances_agreeing_say_all():
+    model = load_text(AXES.replace("pWIdle: 2", "pWIdle: 1"), "axes.pn").model
+    text = verdicts.render_text(analyse_model(model))
+    assert "the same verdicts for all 4 instances of Axis: X, Y, Z, W (told for X" in text
+    assert text.count("\nmodule ") == 2  # X for the four, and stuck
