@@ -212,6 +212,29 @@ def test_colour_selectors_become_selects(tmp_path):
         assert reports(result) == []
 
 
+def test_get_color_hands_a_tokens_colours_on(tmp_path):
+    """`new_color = get_color(...)`: the colours of the token found (a colour selector's, or the
+    oldest that tokenArrivedEarly picks), only those under override (tests/data/gpensim/colour_copy
+    has GPenSIM's trace)."""
+    picks = {"tokID = tokenArrivedEarly('pMid', 1);\ncolors = get_color('pMid', tokID);\n":
+             ("select tok1 from pMid;", "o.red = tok1.red;"),
+             "tokID = tokenAnyColor('pMid', 1, {'red'});\nif (tokID)\n  colors = get_color('pMid', tokID);\n"
+             "  transition.new_color = colors;\nend\n":
+             ("select tok1 from pMid where tok1.red;", "o.red = (o.red or tok1.red);")}
+    for k, (pick, (select, copy)) in enumerate(picks.items()):
+        override = "transition.override = 1;\n" if k == 0 else ""
+        body = pick + ("transition.new_color = colors;\n" if k == 0 else "") + override + \
+            "transition.selected_tokens = tokID;\nfire = tokID;\n"
+        result = painted_then(tmp_path / str(k), "{'red', 'blue'}", body)
+        text = print_model(result.model)
+        assert select in text and copy in text and reports(result) == [], text
+        assert ("o.blue = tok1.blue;" if k == 0 else "o.blue = (o.blue or tok1.blue);") in text, text
+    late = painted_then(tmp_path / "late", "'red'", "tokID = tokenArrivedLate('pMid', 1);\n"
+                        "transition.new_color = get_color('pMid', tokID);\ntransition.selected_tokens = tokID;\n"
+                        "fire = tokID;\n")
+    assert "no selection of one token found" in reports(late)[0].message   # the newest: not a select
+
+
 def test_colour_selections_outside_the_subset_are_reported(tmp_path):
     cases = {"tokID = tokenAnyColor('pMid', 1, {'red'});\nif ntokens('pOut') > 0\n  transition.selected_tokens = tokID;"
              "\nend\nfire = tokID;\n": "not given to transition.selected_tokens",   # on some paths only
@@ -219,7 +242,7 @@ def test_colour_selections_outside_the_subset_are_reported(tmp_path):
                  "for 2 tokens",
              "tokID = tokenAnyColor('pIn', 1, {'red'});\ntransition.selected_tokens = tokID;\nfire = tokID;\n":
                  "not an input place",
-             "c = get_color('pMid', 1);\nfire = 1;\n": "reads token colours"}
+             "c = get_color('pMid', 1);\nfire = 1;\n": "no selection of one token found"}
     for k, (body, reason) in enumerate(cases.items()):
         result = painted_then(tmp_path / str(k), "'red'", body)
         report = reports(result)[0]   # the statement itself; what uses its value is named after it

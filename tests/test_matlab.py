@@ -66,8 +66,9 @@ def test_structs_are_values_copied_on_assignment():
 
 def test_strings_and_cells_concatenate():
     values = run("n = 3; p = ['p' int2str(n) '_' num2str(2.5)]; c = [{'a'}, {'b', 'c'}]; "
-                 "t = strcat('x', 'y '); q = sprintf('%s=%d', 'k', 4);")
+                 "t = strcat('x', 'y '); q = sprintf('%s=%d', 'k', 4); a = append('Tech', 'Lead ', 'Dev');")
     assert (values["p"], values["t"], values["q"]) == ("p3_2.5", "xy", "k=4")
+    assert values["a"] == "TechLead Dev"   # append keeps the blank strcat drops
     assert values["c"] == Cell.row(["a", "b", "c"])
 
 

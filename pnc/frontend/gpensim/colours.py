@@ -54,7 +54,7 @@ def plan_colours(paths: dict[str, list[Path]], inputs: dict[str, set[str]],
     names = [c for ps in paths.values() for p in ps for c in (p.paint or ())]
     names += [c for ps in paths.values() for p in ps for s in p.selections for c in s.colours]
     selected = {s.place for ps in paths.values() for p in ps for s in p.selections}
-    painting = {t for t, ps in paths.items() if any(p.paint for p in ps)}
+    painting = {t for t, ps in paths.items() if any(p.paint or p.copy for p in ps)}
     if not names and not selected:
         return None
     coloured = set(selected)
@@ -119,6 +119,8 @@ def selections_of(firing: list[Path], transition: str, omitted: dict | None = No
 
 def select_of(selection: Selection, plan: ColourPlan, takes: bool = True) -> Select:
     span = selection.span
+    if selection.kind == "tokenAny":   # the oldest token, whatever its colours (get_color of tokenAny's pick)
+        return Select(selection.var, selection.place, None, span, takes)
     field_of = {c: Name(f"{selection.var}.{plan.fields[c]}", span=span) for c in plan.fields}
     named = [field_of[c] for c in selection.colours]
     others = [field_of[c] for c in plan.fields if c not in selection.colours]
@@ -144,7 +146,14 @@ def select_of(selection: Selection, plan: ColourPlan, takes: bool = True) -> Sel
 
 
 def painting(path: Path, plan: ColourPlan, span: Span) -> tuple:
-    """`o.<colour> = ...` for a firing path: its new colours true; under override, the others false."""
+    """`o.<colour> = ...` for a firing path: its new colours true; under override, the others false.
+    `new_color = get_color(...)` sets the colours of the token copied (`tok.c`), and under override
+    only those."""
+    if path.copy is not None:
+        def copied(name: str) -> Expr:
+            mine = Name(f"{path.copy}.{name}", span=span)
+            return mine if path.override else Binary("or", Name(f"{OUTPUT}.{name}", span=span), mine, span=span)
+        return tuple(Assign(f"{OUTPUT}.{name}", copied(name), span=span) for name in plan.fields.values())
     if path.paint is None and not path.override:
         return ()
     new = set(path.paint or ())

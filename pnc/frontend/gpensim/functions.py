@@ -10,7 +10,9 @@ a `Const` or a `Sym`.
 from __future__ import annotations
 
 from pnc.errors import Span
-from pnc.frontend.gpensim.paths import Const, Omission, Path, Selection, Sym, TokenIds, Untranslatable, numeric_type
+from pnc.frontend.gpensim.paths import (
+    Const, Omission, Path, Selection, Sym, TokenColours, TokenIds, Untranslatable, numeric_type,
+)
 from pnc.frontend.matlab.builtins import FUNCTIONS, OUTPUT
 from pnc.frontend.matlab.values import Cell, NumArray, describe, is_whole
 from pnc.model import INT, Binary, Call, Conditional, Expr, Literal, Name, Now, TokenCount
@@ -99,13 +101,14 @@ def strncmp(executor, args: list, span: Span, path: Path, fold: bool = False):
     return executor.any_of([executor.equals(a, Const(m), span) for m in members], span)
 
 
-def token_any(executor, args: list, span: Span, path: Path):
+def token_any(executor, args: list, span: Span, path: Path, name: str = "tokenAny"):
     """`tokenAny('p', n)` (and the oldest/newest selections `tokenArrivedEarly/Late`, which on
     uncoloured tokens pick as many): token ids, non-zero when p holds n tokens.  As a number: 1 if
     so, else 0 (the ids themselves matter only with colours); a start that fired had them."""
     place = place_argument(executor, args, span, "tokenAny")
     wanted = _whole(executor.constant(args[1], span, "the number of tokens"), span, "the number of tokens") \
         if len(args) > 1 else 1
+    path.picks[place] = name if wanted == 1 else "several"
     available = Binary(">=", TokenCount(place, span=span), Literal(wanted, span=span, type=INT), span=span)
     one = Literal(1, span=span, type=INT)
     return Sym("int", Conditional(available, one, Literal(0, span=span, type=INT), span=span), one, one)
@@ -162,6 +165,29 @@ def colour_selector(name: str):
         path.selections.append(Selection(f"tok{len(path.selections) + 1}", place, name, colours, span))
         return Const(1.0)
     return handler
+
+
+#: the token picks whose token is the oldest of the place: pnc's `select` without `where`
+OLDEST_PICKS = ("tokenAny", "tokenArrivedEarly")
+
+
+def get_color(executor, args: list, span: Span, path: Path):
+    """`get_color('p', tokID)`: the colours of the token a selection found in p (a colour selector's,
+    or the oldest token `tokenAny`/`tokenArrivedEarly('p', 1)` picked, which becomes a `select`
+    without `where`).  What pnc translates of it: handing the colours on (`new_color = colors`)."""
+    place = place_argument(executor, args, span, "get_color")
+    found = next((s for s in path.selections if s.place == place), None)
+    if found is None:
+        if path.picks.get(place) not in OLDEST_PICKS or executor.phase != "pre":
+            raise Untranslatable("'get_color' of a token no selection of one token found in "
+                                 f"'{place}' (pnc reads the colours of a colour selector's token, or of the "
+                                 "oldest token tokenAny/tokenArrivedEarly picks)", span)
+        if place not in executor.c.inputs:
+            raise Untranslatable(f"'get_color' on '{place}', which is not an input place of "
+                                 f"'{executor.c.transition}'", span)
+        found = Selection(f"tok{len(path.selections) + 1}", place, "tokenAny", (), span)
+        path.selections.append(found)
+    return TokenColours(found.var, place, span)
 
 
 def size_of(name: str):
@@ -290,10 +316,12 @@ def _numeric(name: str):
 
 CALLS = {
     "ntokens": ntokens, "current_time": current_time, "timesfired": timesfired,
-    "get_trans": get_trans, "tokenAny": token_any, "tokenArrivedEarly": token_any, "tokenArrivedLate": token_any,
+    "get_trans": get_trans,
+    **{name: (lambda n: lambda executor, args, span, path: token_any(executor, args, span, path, n))(name)
+       for name in ("tokenAny", "tokenArrivedEarly", "tokenArrivedLate")},
     "tokIDs": token_ids, "requestSR": request_sr, "request": request,
     **{name: size_of(name) for name in ("isempty", "length", "numel")},
-    "release": release, "strcmp": strcmp, "get_place": get_place, "strncmp": strncmp,
+    "release": release, "strcmp": strcmp, "get_color": get_color, "get_place": get_place, "strncmp": strncmp,
     "strncmpi": lambda executor, args, span, path: strncmp(executor, args, span, path, fold=True),
     "strcmpi": lambda executor, args, span, path: strcmp(executor, args, span, path, fold=True),
     "isequal": lambda executor, args, span, path: executor.equals(args[0], args[1], span),

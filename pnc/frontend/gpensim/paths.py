@@ -87,6 +87,15 @@ class TokenIds:
 
 
 @dataclass(frozen=True)
+class TokenColours:
+    """`get_color('p', tokID)`: the colours of the token selection `var` found in p."""
+
+    var: str
+    place: str
+    span: Span
+
+
+@dataclass(frozen=True)
 class Selection:
     """A colour selector (`tokenAnyColor('p', 1, {'red'})`): pnc's `select var from p where ...`.
     `kind` is the selector's name, `colours` the colours it names."""
@@ -126,6 +135,8 @@ class Path:
     colours: list = field(default_factory=list)       # spans of colour assignments
     selections: list = field(default_factory=list)    # Selection of each token* colour selector called
     paint: tuple | None = None                        # transition.new_color's colours (None: not assigned)
+    copy: str | None = None                           # new_color = get_color(...): the selection copied
+    picks: dict = field(default_factory=dict)         # place -> the token* function that last picked from it
     override: bool = False                            # transition.override
     handed: Span | None = None                        # where transition.selected_tokens was assigned
     first_effect: Span | None = None

@@ -28,7 +28,8 @@ from pnc.frontend.gpensim.functions import (
     CALLS, COLOUR_FUNCTIONS, FUNCTION_OPERATORS, OUTPUT_FUNCTIONS, RESOURCE_FUNCTIONS, SECOND_OUTPUTS,
 )
 from pnc.frontend.gpensim.paths import (
-    Const, Context, Fork, Leaf, LeftOut, Marker, Omission, Path, Processor, Sym, TransitionArg, Untranslatable,
+    Const, Context, Fork, Leaf, LeftOut, Marker, Omission, Path, Processor, Sym, TokenColours, TransitionArg,
+    Untranslatable,
     Variable, enum_member, identifier, numeric_type,
 )
 from pnc.frontend.matlab.builtins import FUNCTIONS, RANDOM
@@ -350,9 +351,13 @@ class Executor:
     def assign_transition_field(self, arg: TransitionArg, name: str, value, span: Span, path: Path) -> None:
         if name in ("new_color", "override", "selected_tokens"):
             arg.fields[name] = value
-            if name == "new_color":
+            if name == "new_color" and isinstance(value, TokenColours):
+                path.colours.append(span)
+                path.paint, path.copy = None, value.var   # the colours of the token a selection found
+            elif name == "new_color":
                 path.colours.append(span)
                 path.paint = _colour_names(self.constant(value, span, "transition.new_color"), span)
+                path.copy = None
             elif name == "override":
                 path.override = bool(self.truth(value, span).value) if isinstance(value, Const) else None
                 if path.override is None:
@@ -684,6 +689,10 @@ class Executor:
         return sym
 
     def constant(self, value, span: Span, what: str) -> Value:
+        if isinstance(value, TokenColours):
+            raise Untranslatable(f"the colours get_color read from '{value.place}' used as strings (pnc holds "
+                                 "a token's colours as a set of flags, not GPenSIM's list of strings; it "
+                                 "translates handing them on, transition.new_color = colors)", span)
         if not isinstance(value, Const):
             raise Untranslatable(f"{what} must be known when the model is read", span)
         if isinstance(value.value, tuple):

@@ -144,6 +144,14 @@ def _strcat(args: list[Value], span: Span) -> Value:
     return "".join(_text(a, span).rstrip(" \t") for a in args)
 
 
+def _append(args: list[Value], span: Span) -> Value:
+    """MATLAB's `append`: strcat that keeps trailing white space (a cell among the arguments: one
+    string per element)."""
+    if any(isinstance(a, Cell) for a in args):
+        return _strcat(args, span)
+    return "".join(_text(a, span) for a in args)
+
+
 def _compare_strings(fold):
     def compare(args: list[Value], span: Span) -> Value:
         if len(args) != 2:
@@ -321,7 +329,7 @@ FUNCTIONS = {
     "iscell": lambda args, span: isinstance(args[0], Cell),
     "isstruct": lambda args, span: isinstance(args[0], Struct),
     "num2str": _num2str, "int2str": lambda args, span: str(int(_round_half_away(_num(args[0], span)))),
-    "sprintf": _sprintf, "strcat": _strcat,
+    "sprintf": _sprintf, "strcat": _strcat, "append": _append,
     "strcmp": _compare_strings(False), "strcmpi": _compare_strings(True),
     "strncmp": lambda args, span: _prefix_equal(args, span, False),
     "strncmpi": lambda args, span: _prefix_equal(args, span, True),

@@ -1,0 +1,3 @@
+function [fire, transition] = tGenA_pre(transition)
+transition.new_color = 'a';
+fire = 1;

@@ -1,0 +1,3 @@
+function [fire, transition] = tGenX_pre(transition)
+transition.new_color = 'x';
+fire = 1;
