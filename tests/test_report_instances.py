@@ -59,3 +59,28 @@ def test_all_instances_agreeing_say_all():
     text = verdicts.render_text(analyse_model(model))
     assert "the same verdicts for all 4 instances of Axis: X, Y, Z, W (told for X" in text
     assert text.count("\nmodule ") == 2  # X for the four, and stuck
+
+
+def test_a_witness_says_when_it_need_not_be_the_shortest():
+    """--properties-only gives the explicit engine's shortest witness, as a
+    full analysis does; the symbolic engine and partial-order reduction find
+    a witness, often longer (paint_shop: 13 firings, 17 with POR, 23
+    symbolic), and the report says so (issue 21)."""
+    from pathlib import Path
+
+    from pnc.reports import properties as words
+
+    source = (Path(__file__).resolve().parents[1] / "models/examples/paint_shop.pn").read_text(encoding="utf-8")
+    model = load_text(source + "\nproperty three: EF tokens(pShipped) >= 3;\n", "paint_shop.pn").model
+
+    def answer(**options):
+        result = next(r for r in analyse_model(model, **options).results if r.scope == "model")
+        return next(p for p in result.properties if p.id == "three")
+
+    full, only = answer(), answer(properties_only=True)
+    assert full.value is True and only.witness == full.witness and len(full.witness) == 13
+    assert words.witness_text(only)[0] == "after firing"
+    for engine in ("por", "symbolic"):
+        other = answer(properties_only=True, engine=engine)
+        assert other.value is True and len(other.witness) >= 13  # 17 and 23 when written
+        assert "a shorter sequence may exist: --engine explicit finds the shortest" in words.witness_text(other)[0]

@@ -161,7 +161,11 @@ def witness_text(prop) -> tuple[str, str] | None:
     """(label, firing sequence) of the untimed witness, if there is one."""
     if not prop.witness and not prop.loop:
         return None
-    label = "after firing"
+    engine = (prop.method or "").split(",")[0]
+    # a breadth-first search (explicit) finds a shortest sequence; the symbolic engine and partial-order
+    # reduction find one, often longer (issue 21: 17 firings where 9 do)
+    label = "after firing" if engine in ("", "explicit", "structural") else \
+        f"after firing (found by the {engine} engine; a shorter sequence may exist: --engine explicit finds the shortest)"
     steps = " ".join(prop.witness or ()) or "nothing (m0)"
     if prop.loop:
         steps += f", then repeat {' '.join(prop.loop)}"
