@@ -197,7 +197,7 @@ Wake = Union[WakeIf, WakeAt, WakeAll, WakeAny, WakePoll]
 
 @dataclass(frozen=True)
 class SelectStep:
-    """`select` into the slot named by parameter `slot`, from the place named
+    """`select` (or `peek`) into the slot named by parameter `slot`, from the place named
     by parameter `place`: the first token in FIFO order for which `where` holds."""
 
     slot: int
@@ -261,7 +261,8 @@ class PlaceRow:
 class InputRow:
     place: int
     weight: int
-    select: int       # global slot bound by a select on this place, or -1 (take the FIFO head)
+    select: int       # global slot bound by a select on this place, or -1 (take the FIFO head; a peek's slot
+                      # is never named here: its token only guards)
     keep: int         # global slot that keeps the (first) token taken, or -1
     merge: bool = False  # every token taken is OR-ed into the transition's output token (a colour set)
 
