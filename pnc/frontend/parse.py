@@ -264,6 +264,11 @@ TEXT_MISTAKES: dict[str, list[str]] = {
         'dynamics { ft = { t: "2" }; }',
         'dynamics { stop_at = "10 s"; }',
     ],
+    "an enum member is written without quotes": [
+        'logic t { guard x == "red"; }',
+        'logic t { select c from p where c.kind == "cola"; }',
+        'logic t { on start { x = "red"; } }',
+    ],
     "curly quotes": [
         "module m \u201ccell\u201d { places p; }",
         "module m { places \u2018p\u2019; }",
@@ -322,6 +327,10 @@ def _token_mistake(problem: UnexpectedToken, text: str, position: int, span: Spa
             return Diagnostic("error", f"a time or number is written without quotes (found {token})", span,
                               f"write {number}" + (" (in TU, the model's one unit of time: no unit is written)"
                                                    if match.group(2) else ""))
+    if token.type == "STRING" and "NAME" in accepts and re.fullmatch(r"[A-Za-z_]\w*", str(token)[1:-1]):
+        member = str(token)[1:-1]
+        return Diagnostic("error", f"an enum member is written without quotes (found {token})", span,
+                          f"write {member}: a string is only a title or a warn/fail message")
     if token.type == "NAME":
         return _misspelt_keyword(problem, span)
     return None
