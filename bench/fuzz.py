@@ -1,6 +1,7 @@
 """Grammar-aware mutation fuzzing of pnc's four readers (issue 20).
 
     python bench/fuzz.py --count 100000 [--seed 1] [--readers dsl,gpensim,pnml,mcc] [--save DIR]
+    python bench/fuzz.py --sum chunk-*.txt      # one table for the tables of several runs
 
 Each mutant is a seed input (the example models, the GPenSIM oracle models, MCC nets and
 formula files) changed at the level of its tokens: a token deleted, repeated or swapped, a
@@ -264,6 +265,28 @@ def report(tally: Tally) -> str:
     return "\n".join(lines)
 
 
+def summed(reports: list[Path]) -> str:
+    """One table for the tables of several runs (the chunks of a long run, `--sum`)."""
+    totals: dict[str, list[int]] = {}
+    extra: list[str] = []
+    for path in reports:
+        for line in path.read_text(encoding="utf-8", errors="replace").splitlines():
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            if len(cells) == 7 and cells[1].replace(",", "").isdigit():
+                row = totals.setdefault(cells[0], [0] * 6)
+                for i, cell in enumerate(cells[1:]):
+                    row[i] += int(cell.replace(",", ""))
+            elif line.startswith(("crash:", "no location:")):
+                extra.append(f"{line} [{path.name}]")
+    lines = ["| reader | mutants | accepted | rejected, located | rejected, no location | crashes | hangs |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    for reader, row in sorted(totals.items()):
+        lines.append(f"| {reader} | " + " | ".join(f"{n:,}" for n in row) + " |")
+    total = [sum(row[i] for row in totals.values()) for i in range(6)]
+    lines.append("| all | " + " | ".join(f"{n:,}" for n in total) + f" |  ({len(reports)} runs)")
+    return "\n".join(lines + extra)
+
+
 def main() -> int:
     options = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     options.add_argument("--count", type=int, default=1000)
@@ -272,7 +295,11 @@ def main() -> int:
     options.add_argument("--timeout", type=float, default=30.0, help="seconds before a mutant counts as a hang")
     options.add_argument("--save", metavar="DIR", help="keep each crashing or hanging input here")
     options.add_argument("--verbose", action="store_true", help="print the end of each crash's traceback")
+    options.add_argument("--sum", nargs="+", metavar="REPORT", help="only add up the tables these runs printed")
     args = options.parse_args()
+    if args.sum:
+        print(summed([Path(p) for p in args.sum]))
+        return 0
     tally = fuzz(args.count, args.seed, set(args.readers.split(",")), args.timeout)
     print(report(tally))
     if args.verbose:

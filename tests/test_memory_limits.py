@@ -145,3 +145,30 @@ def test_a_memory_error_while_simulating_ends_the_run_with_its_trace():
     watch = Watch()
     assert watch.run(Controller(), 100) is False
     assert watch.stopped == "limit: out of memory" and watch.events == ["e"] * 4
+
+
+class _StillPlant:
+    """A plant with no joints that never moves: the controller runs beside it, as with MuJoCo."""
+
+    joints: tuple[str, ...] = ()
+    period_ticks = 1000
+
+    def measure(self, tick, commanded):
+        return ()
+
+    def step(self, tick, commanded):
+        pass
+
+
+@pytest.mark.parametrize("limit, probe, reason", [
+    (dict(max_events=300), 64 << 20, "limit: 30"), (dict(max_memory_mib=64), 8 * GIB, "limit: memory")])
+def test_a_run_beside_a_plant_stops_at_the_limits_too(limit, probe, reason):
+    from pnc.pipeline import python_controller
+    from pnc.simulation.plant import run_with_plant
+    from pnc.simulation.run import Watch
+
+    program, controller = python_controller(load(TRAFFIC).model, grow=True)
+    with memory.probed_by(lambda: probe):
+        run = run_with_plant(program, controller, _StillPlant(), 10 ** 12, watch=Watch(**limit)).run
+    assert run.reason.startswith(reason) and run.events[-2].message == run.reason
+    assert run.end_time < 10 ** 12

@@ -161,8 +161,8 @@ def simulate(args) -> int:
         with _SimulationProgress(not args.no_progress and sys.stderr.isatty(), model.precision) as progress:
             watch = Watch(args.max_events, args.max_memory, progress)
             run = run_model(model, until=until, tokens=pushes, arrivals=arrivals, grow=True, watch=watch)
-        if run.reason.startswith("limit"):
-            print(f"pnc simulate: the run stopped early ({run.reason}); the trace ends there", file=sys.stderr)
+    if run.reason.startswith("limit"):
+        print(f"pnc simulate: the run stopped early ({run.reason}); the trace ends there", file=sys.stderr)
     for place in dict.fromkeys(place for place, _ in run.refused):
         print("pnc: " + refusal_note(place, len(pushes[place]), [i for p, i in run.refused if p == place]),
               file=sys.stderr)

@@ -69,6 +69,7 @@ def simulate_with_plant(model: Model, args, until: int, pushes, arrivals):
     from pnc.reports.plots import check_options
     from pnc.simulation.mujoco_plant import MujocoPlant, VideoRecorder
     from pnc.simulation.plant import run_with_plant
+    from pnc.simulation.run import Watch
 
     robot = robot_of(model, args)
     blocks = blocks_of(robot, model, args)
@@ -80,8 +81,9 @@ def simulate_with_plant(model: Model, args, until: int, pushes, arrivals):
     for joint, tick in blocks:
         plant.block(joint, tick)
     video = VideoRecorder(plant, args.video, _speed(args)) if getattr(args, "video", None) else None
+    watch = Watch(getattr(args, "max_events", None), getattr(args, "max_memory", None))
     plant_run = run_with_plant(program, controller, plant, until, pushes, arrivals,
-                               observers=[video] if video else [])
+                               observers=[video] if video else [], watch=watch)
     _write_outputs(model, robot, plant, plant_run, args, video)
     return plant_run.run
 

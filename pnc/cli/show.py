@@ -8,5 +8,6 @@ from pnc.errors import Diagnostic
 
 
 def print_warnings(warnings: list[Diagnostic]) -> None:
-    for warning in warnings:
-        print(warning.render(), file=sys.stderr)
+    """All of them in one write: stderr is unbuffered, and a model may earn 20,000 of them."""
+    if warnings:
+        sys.stderr.write("".join(warning.render() + "\n" for warning in warnings))

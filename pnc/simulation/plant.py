@@ -28,7 +28,7 @@ from typing import Protocol
 from pnc.ir.program import Program
 from pnc.ir.text import ticks_to_text
 from pnc.model import TokenValue
-from pnc.simulation.run import Run, finished_run, started_controller
+from pnc.simulation.run import Run, Watch, finished_run, started_controller
 
 #: angles are sampled for --angles and the plot every this many TU
 SAMPLE_TU = "0.1"
@@ -94,9 +94,12 @@ Observer = Callable[[Sample], None]
 
 def run_with_plant(program: Program, controller_class, plant: Plant, until: int,
                    tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=(),
-                   sample_ticks: int | None = None, observers: Sequence[Observer] = ()) -> PlantRun:
+                   sample_ticks: int | None = None, observers: Sequence[Observer] = (),
+                   watch: Watch | None = None) -> PlantRun:
     """Run the controller and `plant` in lock step from 0 to `until` ticks;
-    keep a sample every `sample_ticks` (default SAMPLE_TU) and at the end."""
+    keep a sample every `sample_ticks` (default SAMPLE_TU) and at the end.
+    `watch` stops both at its limits (pnc.simulation.run.Watch)."""
+    watch = watch or Watch()
     scale = 10 ** program.precision
     sample_ticks = sample_ticks or round(float(SAMPLE_TU) * scale)
     index = _variable_index(program, plant.joints)
@@ -108,7 +111,8 @@ def run_with_plant(program: Program, controller_class, plant: Plant, until: int,
             at, place, count = pending.pop(0)
             controller.advance_to_ticks(at)
             controller.add_tokens(place, count)
-        controller.run_until_ticks(min(tick + 1, until))  # every instant up to and including tick
+        if not watch.run(controller, min(tick + 1, until)):  # every instant up to and including tick
+            break
         commanded = tuple(controller.vars[i] / scale for i in index)
         sample = Sample(tick, commanded, tuple(plant.measure(tick, commanded)))
         for observer in observers:
@@ -119,9 +123,9 @@ def run_with_plant(program: Program, controller_class, plant: Plant, until: int,
             break
         plant.step(tick, commanded)
         tick = min(tick + plant.period_ticks, until)
-    controller.run_until_ticks(until)
+    watch.run(controller, until)
     initial = tuple((row.name, row.initial) for row in program.variables)
-    return PlantRun(finished_run(program, controller, until, refused), plant.joints, tuple(samples), initial)
+    return PlantRun(finished_run(program, controller, until, refused, watch), plant.joints, tuple(samples), initial)
 
 
 def _variable_index(program: Program, names: Sequence[str]) -> list[int]:

@@ -63,14 +63,14 @@ class Watch:
         self.max_events, self.ceiling, self.progress = max_events, Ceiling(max_memory_mib), progress
         self.events: list = []       # the runtime's events taken so far, in order
         self.stopped: str | None = None  # the limit that stopped the run, as the trace's `end` says it
+        self.instants = 0            # over every call: a plant's loop runs one or two instants a call
 
     def run(self, controller, until) -> bool:
         """`controller.run_until_ticks(until)`, checked; False if a limit stopped it."""
-        steps = 0
         try:
             while self.stopped is None and controller.step_ticks(until):
-                steps += 1
-                self._check(controller, steps % INSTANTS_PER_CHECK == 0)
+                self.instants += 1
+                self._check(controller, self.instants % INSTANTS_PER_CHECK == 0)
         except MemoryError:  # what the ceiling did not foresee (ulimit -v): keep the run so far
             self.stopped = "limit: out of memory"
         return self.stopped is None
