@@ -610,3 +610,26 @@ def test_simulate_video_lands_where_its_option_says(tmp_path):
     assert run.returncode == 0, run.stderr
     assert sorted(p.name for p in out.rglob("*")) == ["run.mp4", "t.txt"]
     assert _files(model) == before and sorted(p.name for p in tmp_path.iterdir()) == ["model", "out", "outside"]
+
+
+@pytest.mark.parametrize("statement, deep", [
+    ("x = " + "-" * 300 + "1;", "-"), ("x = " + "~" * 60 + "1;", "~"), ("x = " + "(" * 60 + "1" + ")" * 60 + ";", "("),
+    ("x = " + "[" * 60 + "1" + "]" * 60 + ";", "["), ("if 1\n" * 60 + "x = 1;\n" + "end\n" * 60, "if"),
+    ("x = " + "-(" * 40 + "1" + ")" * 40 + ";", "-("),
+])
+def test_fuzz_found_a_long_run_of_unary_minus_in_matlab_is_a_located_nesting_error(tmp_path, capsys, statement, deep):
+    """300 `-` in a row passed the parser and overflowed the interpreter's stack (RecursionError)."""
+    model, _, _ = _layout(tmp_path)
+    (model / "net_pdf.m").write_text(GPENSIM_DEF)
+    (model / "main.m").write_text(GPENSIM_MAIN % statement)
+    assert main(["check", str(model)]) == 2
+    err = capsys.readouterr().err
+    assert f"{model / 'main.m'}:" in err and "nesting deeper than 50 levels" in err, err
+    assert "internal error" not in err and "Traceback" not in err
+
+
+def test_matlab_nesting_of_fifty_levels_still_reads(tmp_path, capsys):
+    model, _, _ = _layout(tmp_path)
+    (model / "net_pdf.m").write_text(GPENSIM_DEF)
+    (model / "main.m").write_text(GPENSIM_MAIN % ("x = " + "-" * 45 + "1;\ny = " + "(" * 20 + "1" + ")" * 20 + ";"))
+    assert main(["check", str(model)]) == 0, capsys.readouterr().err

@@ -18,6 +18,11 @@ from pnc.frontend.matlab.syntax import (
     UnOp, While,
 )
 
+#: levels of nesting (blocks, brackets, unary operators) a file may use: the parser, the
+#: interpreter and the processor translator recurse over them, a few Python frames a level, so
+#: this keeps every one of them far inside Python's recursion limit (no real model nests 50 deep)
+MAX_NESTING = 50
+
 _COMPARISONS = ("==", "~=", "!=", "<", "<=", ">", ">=")
 _BLOCK_ENDS = ("end", "else", "elseif", "case", "otherwise", "catch", "function")
 
@@ -40,6 +45,7 @@ class _Parser:
         self.tokens, self.path, self.pos = tokens, file, 0
         self.index_depth = 0  # inside x(...) or x{...}: `end` is an index
         self.list_depth = 0   # inside [...] or {...}: `f (1)` is two elements
+        self.nesting = 0      # blocks, expressions and unary operators open here (MAX_NESTING)
 
     # ---- tokens
     def peek(self, ahead: int = 0) -> Token:
@@ -122,12 +128,21 @@ class _Parser:
         return [], first
 
     # ---- statements
+    def nest(self) -> None:
+        """One level deeper (closed by `self.nesting -= 1`): a located error past MAX_NESTING."""
+        self.nesting += 1
+        if self.nesting > MAX_NESTING:
+            raise error(f"nesting deeper than {MAX_NESTING} levels (blocks, brackets or operators)",
+                        self.peek().span, "split the expression or the blocks into several statements")
+
     def block(self, terminators: tuple[str, ...]) -> tuple[Node, ...]:
         statements: list[Node] = []
+        self.nest()
         self.skip_separators()
         while not (self.peek().kind == "eof" or self.peek().is_keyword(*terminators)):
             statements.append(self.statement())
             self.skip_separators()
+        self.nesting -= 1
         return tuple(statements)
 
     def end_of_block(self, opening: Token) -> Token:
@@ -276,7 +291,10 @@ class _Parser:
 
     # ---- expressions
     def expression(self) -> Node:
-        return self.binary(0)
+        self.nest()
+        node = self.binary(0)
+        self.nesting -= 1
+        return node
 
     def binary(self, level: int) -> Node:
         if level == len(_LEVELS):
@@ -318,7 +336,9 @@ class _Parser:
     def unary(self) -> Node:
         if self.peek().is_op("-", "+", "~", "!"):
             token = self.advance()
+            self.nest()
             operand = self.unary()
+            self.nesting -= 1
             return UnOp(_join(token.span, operand.span), "~" if token.text == "!" else token.text, operand)
         return self.power()
 
