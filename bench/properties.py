@@ -15,11 +15,14 @@ stops long before the big nets are done and every formula it cannot decide
 must say "unknown" instead of guessing. Each answer is compared with the
 published one (tests/data/mcc/oracles). The table gives, per net and budget,
 the formulas answered, how many of those are wrong (must be 0), the methods
-that answered (structural, explicit, symbolic, ...) and the seconds; the last
+that answered (structural, explicit, symbolic, ...) and the CPU seconds; the last
 rows give the totals and the share answered (issue 12's target: every answer
 right, >= 95 % answered). `--quick`: only the nets with at most 100,000 states.
 `--large`: the nets beyond explicit reach, whose formulas the symbolic engine
 answers (their published answers are in tests/data/mcc/large/oracles).
+`--without-reductions`: a third column, the default budget on the nets as they
+are (no structural reductions, pnc.analysis.reduce), for before/after in one
+run; "redu" counts the answers found on a reduced net (besides their method).
 """
 
 from __future__ import annotations
@@ -57,16 +60,17 @@ def published(folder: Path, name: str) -> dict:
 def run(path: Path, name: str, **options) -> tuple[list, float]:
     """`pnc analyse path --properties ... --properties-only` in this process."""
     files = [str(path.parent / "properties" / name / f"{examination}.xml") for examination in EXAMINATIONS.values()]
-    start = time.perf_counter()
+    start = time.process_time()  # CPU: the machine is shared
     model = attach_properties(read_pnml(path), path, files)
     (result,) = analyse_model(model, properties_only=True, **options).results
-    return list(result.properties), time.perf_counter() - start
+    return list(result.properties), time.process_time() - start
 
 
 def score(results: list, answers: dict) -> dict:
     answered = [r for r in results if r.value is not None]
     wrong = [r.id for r in answered if r.value != answers[r.id]]
     methods = Counter((r.method or "?").split(",")[0] for r in answered)
+    methods.update("reduced" for r in answered if r.reduction)  # how many ran on a reduced net
     return {"asked": len(results), "answered": len(answered), "wrong": wrong, "methods": methods}
 
 
@@ -82,6 +86,8 @@ def main(argv=None) -> int:
                         help="--max-states of the second column (explicit engine)")
     parser.add_argument("--nets", default="", help="comma-separated model names (default: all 43)")
     parser.add_argument("--large", action="store_true", help="the nets of tests/data/mcc/large instead")
+    parser.add_argument("--without-reductions", action="store_true",
+                        help="a third column: the default budget without the structural reductions (before/after)")
     args = parser.parse_args(argv)
     folder = MCC / "large" if args.large else MCC
     rows = list(csv.DictReader((MCC / "EXPECTED.tsv").open(), delimiter="\t"))
@@ -96,6 +102,8 @@ def main(argv=None) -> int:
         rows = [r for r in rows if r["model_name"] in chosen]
     budgets = {"default (auto)": {}, f"explicit, {args.small_budget:,} states":
                {"engine": "explicit", "max_states": args.small_budget}}
+    if args.without_reductions:
+        budgets["auto, no reductions"] = {"reductions": False}
     totals = {label: Counter() for label in budgets}
     print(f"{'net':<36} {'states':>9} | " + " | ".join(f"{label:^43}" for label in budgets))
     print(f"{'':<36} {'':>9} | " + " | ".join(f"{'answered':>8} {'wrong':>5} {'s':>6}  {'by':<20}"

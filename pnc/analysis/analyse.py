@@ -27,10 +27,11 @@ from pnc.analysis.coverability import karp_miller
 from pnc.errors import did_you_mean, error
 from pnc.analysis.invariants import conservativeness, p_invariants, structural_bounds, t_invariants
 from pnc.model import Arc, Model, Module, Transition
+from pnc.model.properties import Truth
 from pnc.model.arcs import ArcKind, unsupported_kinds
 from pnc.model.interface import flows, input_places
 from pnc.model.net import Net, net_of
-from pnc.analysis import composition, engines
+from pnc.analysis import composition, engines, reduce, simplify
 from pnc.analysis.progress import progress_for
 from pnc.analysis.properties import answer_properties, check_after, timed_answer
 from pnc.analysis.reachability import StateSpace, explore
@@ -176,9 +177,10 @@ def skeleton(model: Model, priorities: str = "ignored") -> Net:
 def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_states=DEFAULT_MAX_STATES,
                   max_memory_mib=4096, max_deadlocks=10, progress=False, priorities="ignored",
                   engine="auto", seconds: float | None = None, properties=(),
-                  properties_only=False, on_answer=None) -> ScopeResult:
+                  properties_only=False, on_answer=None, reductions=True) -> ScopeResult:
     """The verdicts of one closed scope, and its `properties`.  `properties_only`:
-    nothing else, and the search stops as soon as every property is decided.
+    nothing else, and the search stops as soon as every property is decided,
+    on the net reduced for them (pnc.analysis.reduce) unless not `reductions`.
     `progress`: True for a bar on a terminal, or a callable (pnc.analysis.progress).
     `on_answer(scope, PropertyResult)` hears each property's answer the moment
     it is decided (pnc.analysis.properties.Announcer)."""
@@ -192,7 +194,7 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_s
         budget = engines.Budget(max_states, max_memory_mib, seconds)
         if properties_only:
             return _properties_scope(scope, model, net, list(properties), (inv_bounds, p_inv.vectors),
-                                     environment, closure, budget, engine, report, announce)
+                                     environment, closure, budget, engine, report, announce, reductions)
         t_inv = t_invariants(net, seconds=INVARIANT_SECONDS)
         seed = np.array([b if b is not None else 1 for b in inv_bounds], np.int64)
         bounded = np.array([b is not None for b in inv_bounds], bool)
@@ -246,12 +248,11 @@ def _timed_engine(engine: str, found) -> str:
 
 
 def _properties_scope(scope, model, net, properties, structure, environment, closure, budget, engine,
-                      report, announce=None) -> ScopeResult:
+                      report, announce=None, reductions=True) -> ScopeResult:
     """--properties-only: one explicit exploration, stopped once every property
     is decided; what it leaves open goes to the chosen engine."""
-    inv_bounds, invariants = structure
-    results, space = answer_properties(net, properties, inv_bounds, invariants, budget, engine, report,
-                                       on_answer=announce)
+    results, space, reduction = _answer_reduced(net, properties, structure, budget, engine, report, announce,
+                                                reductions)
     results, timed = _timed_properties_only(model, net, properties, results, structure,
                                             dict(budget=_timed_budget(budget, space), engine=engine,
                                                  max_deadlocks=0, progress=lambda e: report(
@@ -266,7 +267,39 @@ def _properties_scope(scope, model, net, properties, structure, environment, clo
                        stop, round(getattr(space, "seconds", 0.0), 3),
                        explored_states=0 if space is None else space.n_states,
                        environment=list(environment), closure=list(closure),
-                       properties=results, properties_only=True, timed=timed)
+                       properties=results, properties_only=True, timed=timed,
+                       reduction=reduction.summary() if reduction is not None else None)
+
+
+def _answer_reduced(net, properties, structure, budget, engine, report, announce, reductions: bool):
+    """The answers of `properties`, simplified (pnc.analysis.simplify) on the
+    net reduced for them (pnc.analysis.reduce; `reductions` False: as they
+    are, on `net` itself), each with its own formula's text and its witness
+    mapped back to `net`; the last explicit space, and the Reduction (None:
+    none used)."""
+    if not reductions:
+        return (*answer_properties(net, properties, *structure, budget, engine, report, on_answer=announce), None)
+    asked = simplify.simplified(net, properties)
+    reduction = reduce.for_properties(net, asked)
+    if reduction is None or not reduction.reduced or not reduction.net.places:  # no place: constant formulas
+        reduction, small, (bounds, invariants) = None, net, structure
+    else:
+        small = reduction.net
+        p_inv = p_invariants(small, seconds=INVARIANT_SECONDS)
+        bounds, invariants = structural_bounds(small, p_inv)[0], p_inv.vectors
+    originals = {p.name: p for p in properties}
+    folded = {p.name for p in asked if p.kind != "bound" and isinstance(p.formula, Truth)}
+
+    def mapped(result):
+        method = simplify.METHOD if result.id in folded else result.method
+        if reduction is None:
+            return replace(result, formula=originals[result.id].text(), method=method)
+        return replace(result, witness=reduction.trace(result.witness), loop=reduction.trace(result.loop),
+                       reduction=reduction.summary(), formula=originals[result.id].text(), method=method)
+
+    heard = None if announce is None else (lambda result: announce(mapped(result)))
+    results, space = answer_properties(small, asked, bounds, invariants, budget, engine, report, on_answer=heard)
+    return [mapped(r) for r in results], space, reduction
 
 
 def _timed_properties_only(model: Model, net: Net, properties, results, structure, limits: dict):
@@ -526,12 +559,13 @@ def _partial_facts(net: Net, space: StateSpace | None, inv_bounds: list[int | No
 def analyse_model(model: Model, *, module: str | None = None, max_states: int = DEFAULT_MAX_STATES,
                   max_memory_mib: int = 4096, max_deadlocks: int = 10, progress: bool = False,
                   priorities: str = "ignored", engine: str = "auto", properties_only: bool = False,
-                  on_answer=None) -> Report:
+                  on_answer=None, reductions: bool = True) -> Report:
     """Analyse every module (closed by its ports) and the composed model, or
     only `module`.  A model of one module (a PNML net) gives one result.
     Each scope checks the properties declared for it: a module its own, the
     composed model all of them (`properties_only`: only those).
-    `on_answer(scope, PropertyResult)`: told each answer as soon as it is decided."""
+    `on_answer(scope, PropertyResult)`: told each answer as soon as it is decided.
+    `reductions` False: --properties-only explores the net as it is (pnc.analysis.reduce)."""
     if max_states < 1:
         raise error(f"expected a positive number for --max-states, found {max_states}")
     if priorities not in ("ignored", "filter"):
@@ -539,7 +573,7 @@ def analyse_model(model: Model, *, module: str | None = None, max_states: int = 
     engines.check_engine(engine)
     options = dict(max_states=max_states, max_memory_mib=max_memory_mib, max_deadlocks=max_deadlocks,
                    progress=progress, priorities=priorities, engine=engine, properties_only=properties_only,
-                   on_answer=on_answer)
+                   on_answer=on_answer, reductions=reductions)
     names = [m.name for m in model.modules]
     if module is not None:
         if module not in names:

@@ -52,6 +52,7 @@ class PropertyResult:
     description: str = ""
     span: str = ""
     timed: dict | None = None        # the answer for every timed run (`timed_answer`), when asked
+    reduction: str | None = None     # the structural reductions of the net `method` ran on (pnc.analysis.reduce)
 
     def to_json(self) -> dict:
         data = {"id": self.id, "value": self.value, "kind": self.kind, "formula": self.formula,
@@ -59,6 +60,8 @@ class PropertyResult:
                 "semantics": "untimed (atomic firing)", "timed": self.timed}
         if self.loop is not None:
             data["loop"] = list(self.loop)
+        if self.reduction is not None:
+            data["reduction"] = self.reduction
         if self.reason is not None:
             data["reason"] = self.reason
         if self.description:

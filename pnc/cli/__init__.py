@@ -81,6 +81,9 @@ def build_parser() -> argparse.ArgumentParser:
                               "(ReachabilityCardinality, ReachabilityFireability, UpperBounds; repeatable)")
     analyse.add_argument("--properties-only", action="store_true",
                          help="check only the properties, and stop exploring once they are all decided")
+    analyse.add_argument("--no-reductions", action="store_true",
+                         help="--properties-only: explore the net as it is, without first shrinking it by the "
+                              "structural reductions that keep the properties' answers (docs/analysis.md)")
     analyse.add_argument("--engine", choices=["auto", "explicit", "por", "symbolic"], default="auto",
                          help="'auto' (default): the explicit state space, then decision diagrams where it does not "
                               "fit, then partial-order reduction for the deadlock verdict; or one engine "

@@ -64,7 +64,8 @@ def analyse(args) -> int:
                                progress=not args.no_progress,
                                priorities=getattr(args, "priorities", None) or "ignored",
                                properties_only=getattr(args, "properties_only", False),
-                               engine=getattr(args, "engine", None) or "auto", on_answer=stream)
+                               engine=getattr(args, "engine", None) or "auto", on_answer=stream,
+                               reductions=not getattr(args, "no_reductions", False))
     if args.format == "html":
         from pnc.reports.html import analysis_html
 
