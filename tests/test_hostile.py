@@ -633,3 +633,31 @@ def test_matlab_nesting_of_fifty_levels_still_reads(tmp_path, capsys):
     (model / "net_pdf.m").write_text(GPENSIM_DEF)
     (model / "main.m").write_text(GPENSIM_MAIN % ("x = " + "-" * 45 + "1;\ny = " + "(" * 20 + "1" + ")" * 20 + ";"))
     assert main(["check", str(model)]) == 0, capsys.readouterr().err
+
+
+@pytest.mark.parametrize("value, shown", [("NaN", "NaN"), ("nan", "NaN"), ("-Inf", "-Inf")])
+def test_fuzz_found_a_nan_global_info_field_the_processors_use_is_located(tmp_path, capsys, value, shown):
+    import shutil
+
+    model = tmp_path / "modules"
+    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "modules", model)
+    main_file = model / "msf_modules.m"
+    main_file.write_text(main_file.read_text().replace("global_info.pressed = 0;", f"global_info.pressed = {value};"))
+    assert main(["check", str(model)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{main_file}:7:1: error: global_info.pressed starts as {shown}, which pnc's int and "
+                          "fixed-point values cannot hold"), err
+
+
+def test_fuzz_found_pnstruct_named_bare_makes_the_main_file(tmp_path, capsys):
+    """`pns = pnstruct` calls pnstruct with no arguments, as MATLAB does: the file is the main file (it was
+    not, and the folder was rejected with no line: no DEF file and no main file)."""
+    import shutil
+
+    model = tmp_path / "folders"
+    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "folders", model)
+    main_file = next(p for p in model.glob("*.m") if "pnstruct(" in p.read_text())
+    main_file.write_text(main_file.read_text().replace("pnstruct(", "pnstruct\n(", 1))
+    assert main(["check", str(model)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{main_file}:"), err

@@ -58,7 +58,7 @@ def read_gpensim(path: Path, roots=None):
     warnings += more
     files = read_processor_files(project, infos, warnings)
     logic = translate_processors(files, infos, decls, evaluated.global_info, raw.resources, raw.resources_at,
-                                 project)
+                                 project, evaluated.global_info_at)
     warnings += logic.warnings
     decls = [_with_arcs(m, logic.arcs.get(m.name, [])) for m in decls]
     plan = logic.colours

@@ -33,7 +33,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from pnc.errors import Diagnostic, PncError, Span
+from pnc.errors import NO_SPAN, Diagnostic, PncError, Span
 from pnc.frontend.gpensim.net import GpensimModule
 from pnc.frontend.gpensim.numbers import number_expr
 from pnc.frontend.gpensim.project import Project, is_main
@@ -45,7 +45,7 @@ from pnc.frontend.gpensim.paths import (
 from pnc.frontend.gpensim.symbolic import Executor
 from pnc.frontend.matlab.syntax import Apply, Assign, Field, Ident, MFile, String, walk
 from pnc.frontend.matlab.builtins import FUNCTIONS
-from pnc.frontend.matlab.values import Cell, NumArray, Struct, Value, is_whole
+from pnc.frontend.matlab.values import Cell, NumArray, Struct, Value, format_number, is_whole
 from pnc.frontend.syntax import ConstDecl, ModuleDecl, VarDecl, unresolved_type
 from pnc.model.arcs import ArcKind
 from pnc.model.visit import walk as walk_expr
@@ -174,9 +174,10 @@ def chains(files: ProcessorFiles, infos: list[GpensimModule], transition: str):
 
 class _Translator:
     def __init__(self, files: ProcessorFiles, infos, decls: list[ModuleDecl], global_info: Struct,
-                 resources: Value, resources_at: Span | None, project: Project):
+                 resources: Value, resources_at: Span | None, project: Project,
+                 global_info_at: dict[str, Span] | None = None):
         self.files, self.infos, self.decls, self.project = files, infos, decls, project
-        self.global_info = global_info
+        self.global_info, self.global_info_at = global_info, global_info_at or {}
         self.out = Translation()
         self.places = {p.name for m in decls for p in m.places}
         self.transitions = [t.name for m in decls for t in m.transitions]
@@ -263,7 +264,7 @@ class _Translator:
     def variables(self, types: dict[str, str]) -> tuple[dict[str, Variable], dict[str, tuple[str, ...]]]:
         variables, enums = {}, {}
         for name, strings in self.assigned_fields.items():
-            initial = self.global_info.get(name)
+            initial = self.finite(name, self.global_info.get(name), "starts as")
             if isinstance(initial, str) or strings:
                 members = tuple(dict.fromkeys(enum_member(str(s)) for s in [initial, *strings] if isinstance(s, str)))
                 enum = identifier(name[:1].upper() + name[1:] + "Value")
@@ -549,7 +550,7 @@ class _Translator:
                                           self.initial(initial, variable, context.enums),
                                           span=spans.get(name, Span("<global_info>", 0, 0))))
         for name in sorted(context.used_constants):
-            value = context.constants[name]
+            value = self.finite(name, context.constants[name], "is")
             if isinstance(value, (float, int)) and not isinstance(value, bool) and value != int(value):
                 self.out.numbers.append(float(value))
             self.out.items.append(ConstDecl(name, None, _literal(value), Span("<global_info>", 0, 0)))
@@ -564,6 +565,16 @@ class _Translator:
                                              (), (), (), places[0].span))
             self.out.m0 = [(self.resource_place(r), n) for r, (n, _) in self.resources.items() if n]
             self.out.m0 += [(self.uses_place(r), self.caps[r]) for r in self.resources if self.caps.get(r)]
+
+    def finite(self, name: str, value: Value, verb: str) -> Value:
+        """A global_info number the translated logic holds: Inf and NaN have no int64 or
+        fixed-point value, so they are a located error (GPenSIM's doubles take them)."""
+        if isinstance(value, float) and not math.isfinite(value):
+            raise PncError(Diagnostic("error", f"global_info.{name} {verb} {format_number(value)}, which pnc's int "
+                                      "and fixed-point values cannot hold", self.global_info_at.get(name, NO_SPAN),
+                                      "give it a finite value (the processors that read or assign it become pnc "
+                                      "logic)"))
+        return value
 
     def initial(self, value: Value, variable: Variable, enums: dict[str, tuple[str, ...]]) -> Expr:
         if variable.type.startswith("enum:"):
@@ -593,8 +604,10 @@ class _Translator:
 
 
 def translate_processors(files: ProcessorFiles, infos, decls, global_info: Struct, resources: Value,
-                         resources_at: Span | None, project: Project) -> Translation:
-    return _Translator(files, infos, decls, global_info, resources, resources_at, project).run()
+                         resources_at: Span | None, project: Project,
+                         global_info_at: dict[str, Span] | None = None) -> Translation:
+    """`global_info_at`: where the main file assigns each global_info field (for located errors)."""
+    return _Translator(files, infos, decls, global_info, resources, resources_at, project, global_info_at).run()
 
 
 def _names_in(logic_blocks) -> set[str]:

@@ -205,8 +205,15 @@ def is_main(mfile: MFile) -> bool:
     """A script that calls pnstruct, or a function file whose own function (or a local function
     it has) does: GPenSIM runs either by its name."""
     if mfile.script:
-        return bool(calls(mfile.script, "pnstruct"))
-    return bool(mfile.functions) and any(calls(f.body, "pnstruct") for f in mfile.functions)
+        return _reaches_pnstruct(mfile.script)
+    return bool(mfile.functions) and any(_reaches_pnstruct(f.body) for f in mfile.functions)
+
+
+def _reaches_pnstruct(body) -> bool:
+    """`pnstruct(...)`, and `pns = pnstruct` or `pnstruct` alone: MATLAB calls a function named
+    bare, with no arguments (then pnstruct's own error says what it takes, at its line)."""
+    return bool(calls(body, "pnstruct")) or any(isinstance(n, (Ident, Command)) and n.name == "pnstruct"
+                                                for n in walk(body))
 
 
 def names_used(mfile: MFile) -> set[str]:
