@@ -73,3 +73,30 @@ def test_downstream_transitions_are_not_blamed():
 def test_the_shipped_models_fire_finitely_often_per_instant(path):
     warnings = load(REPO / path).warnings
     assert [w.message for w in warnings if "without end" in w.message] == []
+
+
+PORTS = """
+module m {
+    places pIn, pOut, pBoth, pLeft;
+    transitions t;
+    arcs { pIn -> t -> pOut; pBoth -> t -> pBoth; pLeft -> t; }
+    ports in pIn, pLeft, %s pOut, pBoth;
+}
+"""
+
+
+def test_a_port_without_direction_that_is_used_one_way_is_named():
+    """`ports in pIn, pLeft;` gives `in` to pIn only (issue 21: a newcomer's
+    module was analysed with pLeft fed and drained)."""
+    warned = [w for w in load_text(PORTS % "", "m.pn").warnings if "has no direction" in w.message]
+    assert [w.message.split("'")[1] for w in warned] == ["pLeft", "pOut"]
+    assert "write in pLeft" in warned[0].hint and "write out pOut" in warned[1].hint
+    stated = [w for w in load_text(PORTS.replace("pLeft,", "inout pLeft,") % "out", "m.pn").warnings
+              if "has no direction" in w.message]
+    assert stated == []  # written inout, or a port used both ways (pBoth): nothing to say
+
+
+def test_the_shipped_models_have_no_one_way_inout_port():
+    for path in [*sorted((REPO / "models" / "examples").iterdir()), REPO / "models" / "humanoid"]:
+        if path.suffix == ".pn" or path.is_dir():
+            assert not [w for w in load(path).warnings if "has no direction" in w.message], path

@@ -13,10 +13,32 @@ from pnc.model.interface import input_places
 
 def model_warnings(model: Model, used_variables: set[str]) -> list[Diagnostic]:
     warnings = _unconnected(model) + _never_enabled(model) + _repeated_arcs(model) + zero_time_warnings(model)
+    warnings += _one_way_inout_ports(model)
     for variable in model.variables:
         if variable.name not in used_variables:
             warnings.append(Diagnostic("warning", f"variable '{variable.name}' is never used", variable.span))
     return warnings
+
+
+def _one_way_inout_ports(model: Model) -> list[Diagnostic]:
+    """A port written without a direction is inout; when the module only
+    takes from it (or only puts into it) the writer most likely meant `in`
+    (`out`): `ports in a, b;` gives `in` to a only (issue 21)."""
+    found = []
+    for module in model.modules:
+        own = {t.name for t in module.transitions}
+        for port in (p for p in module.ports if p.unstated):  # GPenSIM's ports have no direction to write
+            normal = [a for a in module.arcs if a.kind is ArcKind.NORMAL]
+            takes = any(a.source == port.place and a.target in own for a in normal)
+            gives = any(a.target == port.place and a.source in own for a in normal)
+            if takes != gives:
+                meant = "in" if takes else "out"
+                found.append(Diagnostic(
+                    "warning", f"port '{port.place}' of module {module.name} has no direction, so it is inout, "
+                    f"but the module only {'takes from' if takes else 'puts into'} it", port.span,
+                    f"write {meant} {port.place} (a direction applies to the one name after it: "
+                    f"ports in a, in b;), or inout {port.place} to keep it both ways"))
+    return found
 
 
 def _unconnected(model: Model) -> list[Diagnostic]:

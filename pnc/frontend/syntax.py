@@ -315,7 +315,7 @@ class TreeBuilder(Transformer):
 
     def port_decl(self, meta, children):
         direction, name = children
-        return Port(name.text, direction or "inout", self.meta_span(meta))
+        return Port(name.text, direction or "inout", self.meta_span(meta), unstated=direction is None)
 
     def port_direction(self, meta, children):
         return str(children[0])

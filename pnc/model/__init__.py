@@ -282,6 +282,7 @@ class Port:
     place: str
     direction: str = "inout"  # "in" | "out" | "inout"
     span: Span = NO_SPAN
+    unstated: bool = field(default=False, compare=False)  # inout because no direction was written (lint warns)
 
 
 @dataclass(frozen=True)
