@@ -661,3 +661,16 @@ def test_fuzz_found_pnstruct_named_bare_makes_the_main_file(tmp_path, capsys):
     assert main(["check", str(model)]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"{main_file}:"), err
+
+
+def test_fuzz_found_a_main_file_naming_pnstruct_bare_with_a_syntax_error_is_located(tmp_path, capsys):
+    import shutil
+
+    model = tmp_path / "folders"
+    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "folders", model)
+    main_file = next(p for p in model.glob("*.m") if "pnstruct(" in p.read_text())
+    main_file.write_text(main_file.read_text().replace("pnstruct({'source_pdf', 'sink_pdf', 'relay_pdf'})",
+                                                       ",({'source_pdf', 'sink_pdf' pnstruct 'relay_pdf'})", 1))
+    assert main(["check", str(model)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{main_file}:7:"), err

@@ -224,8 +224,9 @@ def names_used(mfile: MFile) -> set[str]:
 
 
 def _names_pnstruct(file: Path) -> bool:
-    """The file's text calls pnstruct outside comments (read before parsing, for a file that fails to)."""
-    return bool(re.search(r"^[^%\n]*\bpnstruct\s*\(", _read(file), re.MULTILINE))
+    """The file's text names pnstruct outside comments (read before parsing, for a file that fails
+    to): `pnstruct(...)`, or pnstruct named bare, which MATLAB calls too."""
+    return bool(re.search(r"^[^%\n]*\bpnstruct\b", _read(file), re.MULTILINE))
 
 
 def _looks_like_def(file: Path) -> bool:
