@@ -88,7 +88,8 @@ def test_modules_are_clusters_and_shared_places_sit_between_them():
     model = load(REPO / "models/examples/traffic_light.pn").model
     (picture,), _ = drawing.pictures(model)
     body = picture.graph.source
-    assert len(re.findall(r"subgraph cluster_\d+ ", body)) == 3  # Main, Side and junction (pedestrians has no transition)
+    # Main, Side and junction (pedestrians has no transition)
+    assert len(re.findall(r"subgraph cluster_\d+ ", body)) == 3
     assert "module Main = Road(Main, Side)" in body  # an instance names its template and arguments
     clusters = re.findall(r"subgraph cluster_\d+ \{(.*?)\n\t\}", body, re.S)
     assert not any("pClear" in c for c in clusters)  # shared by both roads and the junction

@@ -165,7 +165,8 @@ def witness_text(prop) -> tuple[str, str] | None:
     # a breadth-first search (explicit) finds a shortest sequence; the symbolic engine and partial-order
     # reduction find one, often longer (issue 21: 17 firings where 9 do)
     label = "after firing" if engine in ("", "explicit", "structural") else \
-        f"after firing (found by the {engine} engine; a shorter sequence may exist: --engine explicit finds the shortest)"
+        (f"after firing (found by the {engine} engine; a shorter sequence may exist: "
+         "--engine explicit finds the shortest)")
     steps = " ".join(prop.witness or ()) or "nothing (m0)"
     if prop.loop:
         steps += f", then repeat {' '.join(prop.loop)}"
