@@ -209,11 +209,16 @@ def rules_for(properties: list[Property]) -> tuple:
 
 
 def _work_of(net: Net, places: frozenset[str], transitions: frozenset[str]) -> _Work:
-    def row(matrix, t):
-        return {net.places[p]: int(matrix[t, p]) for p in np.flatnonzero(matrix[t])}
+    def rows(matrix) -> list[dict[str, int]]:
+        found: list[dict[str, int]] = [{} for _ in net.transitions]
+        ts, ps = np.nonzero(matrix)
+        for t, p, w in zip(ts.tolist(), ps.tolist(), matrix[ts, ps].tolist()):
+            found[t][net.places[p]] = w
+        return found
 
-    return _Work({p: int(m) for p, m in zip(net.places, net.m0)},
-                 {name: _Transition(name, row(net.pre, t), row(net.post, t), row(net.inhibit, t), (name,))
+    pre, post, inhibit = rows(net.pre), rows(net.post), rows(net.inhibit)
+    return _Work({p: int(m) for p, m in zip(net.places, net.m0.tolist())},
+                 {name: _Transition(name, pre[t], post[t], inhibit[t], (name,))
                   for t, name in enumerate(net.transitions)}, places, transitions)
 
 
@@ -369,7 +374,7 @@ def sequence_fusion(work: _Work) -> bool:
         for h in producers:
             _fuse(work, h, consumer, p)
         del work.transitions[consumer.name]
-        work.remove_places([p])
+        del work.places[p]  # no arc left touches it: its producers were fused, its consumer removed
         fused += 1
     work.applied["sequence fusions"] += fused
     return bool(fused)
@@ -395,10 +400,10 @@ def _fuse(work: _Work, producer: _Transition, consumer: _Transition, p: str) -> 
     post = {q: w for q, w in producer.post.items() if q != p}
     for q, w in consumer.post.items():
         post[q] = post.get(q, 0) + w
+    del work.transitions[producer.name]
     name = _fresh(f"{producer.name}.{consumer.name}", work.transitions)
-    fused = _Transition(name, producer.pre, post, producer.inhibit, producer.sequence + consumer.sequence)
-    work.transitions = {(name if key == producer.name else key): (fused if key == producer.name else t)
-                        for key, t in work.transitions.items()}
+    work.transitions[name] = _Transition(name, producer.pre, post, producer.inhibit,
+                                         producer.sequence + consumer.sequence)
 
 
 def _fresh(name: str, taken) -> str:
