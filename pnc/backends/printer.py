@@ -118,11 +118,13 @@ class Printer:
         return text + ";"
 
     def variable(self, v: Variable) -> str:
-        text = f"var {v.name}: {v.type} = {self.value(v.initial, v.type)}"
+        text = f"{v.direction} {v.name}: {v.type} = {self.value(v.initial, v.type)}"
         if v.low is not None:
             text += f" in {self.value(v.low, v.type)} .. {self.value(v.high, v.type)}"
         if v.unit is not None:
             text += f" unit {string(v.unit)}"
+        if v.follows is not None:
+            text += f" follows {v.follows}"
         return text + ";"
 
     def logic(self, lg: Logic, depth: int) -> list[str]:

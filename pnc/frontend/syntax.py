@@ -66,6 +66,9 @@ class VarDecl:
     span: Span | None = None
     module: str | None = None
     unit: str | None = None  # what its values measure, for plots ("°", "mm")
+    direction: str = "var"   # "var" | "input" (the environment writes it) | "output" (the environment reads it)
+    follows: str | None = None          # an input's output, copied into it by the ideal plant
+    follows_span: Span | None = None
 
 
 @dataclass(frozen=True)
@@ -245,9 +248,13 @@ class TreeBuilder(Transformer):
                          self.meta_span(meta))
 
     def var_def(self, meta, children):
-        name, type_name, initial, low, high, unit = children
+        kind, name, type_name, initial, low, high, unit, follows = children
         return VarDecl(name.text, unresolved_type(str(type_name)), initial, low, high, self.meta_span(meta),
-                       unit=_string_value(unit) if unit else None)
+                       unit=_string_value(unit) if unit else None, direction=kind,
+                       follows=follows.text if follows else None, follows_span=follows.span if follows else None)
+
+    def var_kind(self, meta, children):
+        return str(children[0])
 
     # ---- modules
     def module_def(self, meta, children):

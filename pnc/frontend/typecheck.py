@@ -56,6 +56,7 @@ class Scope:
     used_variables: set[str] = field(default_factory=set)
     output: str | None = None                    # the logic's output token (`output o;`)
     output_writable: bool = False                # its fields may be assigned (in `on start`)
+    inputs: frozenset[str] = frozenset()         # variables the environment writes (`input`): read-only here
 
     def members(self, member: str) -> list[str]:
         return [e.name for e in self.enums.values() if member in e.members]
@@ -270,6 +271,10 @@ class ExprChecker:
                             "declare `output o;` and assign the fields of o, the token the transition puts out")
             raise error(f"unknown variable '{stmt.var}'", stmt.span,
                         did_you_mean(stmt.var, scope.variables) or "declare it with 'var'")
+        if stmt.var in scope.inputs:
+            raise error(f"cannot assign to the input '{stmt.var}': the environment writes it", stmt.span,
+                        "the net only reads an input; declare what the net commands as an `output` (an input may "
+                        "`follows` it)")
         scope.used_variables.add(stmt.var)
         value = self.expect(stmt.value, scope.variables[stmt.var], f"the value assigned to '{stmt.var}'")
         if isinstance(value, Literal) and stmt.var in scope.ranges:

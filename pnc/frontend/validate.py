@@ -80,6 +80,7 @@ def build_model(files: list[ParsedFile], default_name: str = "model",
     variables, var_module = resolve_variables(decls, chosen, scope)
     scope.variables = {v.name: v.type for v in variables}
     scope.ranges = {v.name: (v.low, v.high) for v in variables if v.low is not None}
+    scope.inputs = frozenset(v.name for v in variables if v.is_input)
     logic_of, all_logic = resolve_logic(decls, chosen, places, transitions, arcs_of, scope)
     all_arcs = tuple(a for m in chosen for a in arcs_of[m.name])
     check_inhibitor_repeats(all_arcs)
@@ -536,7 +537,32 @@ def resolve_variables(decls: Declarations, chosen: list[ModuleDecl], scope: Scop
     for decl, module in ordered:
         with within(by_name.get(module)):
             _add_variable(decl, module, decls, scope, variables, owner, spans)
+    by_var = {v.name: v for v in variables}
+    for decl, module in ordered:
+        if decl.follows is not None:
+            with within(by_name.get(module)):
+                _check_follows(decl, by_var)
     return variables, owner
+
+
+def _check_follows(decl: VarDecl, by_var: dict[str, Variable]) -> None:
+    """`input X ... follows Y;`: Y is an output of X's type whose every value X's range holds (the ideal
+    plant copies Y into X, so it must never write a value the input does not accept)."""
+    followed = by_var.get(decl.follows)
+    if followed is None:
+        raise error(f"unknown variable '{decl.follows}' after 'follows'", decl.follows_span,
+                    did_you_mean(decl.follows, list(by_var))
+                    or "name the output this input measures")
+    if not followed.is_output:
+        raise error(f"'{decl.follows}' is not an output: an input follows what the net commands", decl.follows_span,
+                    f"declare it `output {decl.follows}: ...` instead of `{followed.direction} ...`")
+    own = by_var[decl.name]
+    if followed.type != own.type:
+        raise error(f"the input '{decl.name}' is {own.type} but the output '{decl.follows}' it follows is "
+                    f"{followed.type}", decl.follows_span, "an ideal plant copies the value: give them one type")
+    if own.low is not None and (followed.low is None or followed.low < own.low or followed.high > own.high):
+        raise error(f"the output '{decl.follows}' can hold values outside the range of the input '{decl.name}'",
+                    decl.follows_span, f"give '{decl.follows}' a range within the input's `in LO .. HI`, so the ideal plant never writes a value the input refuses")
 
 
 def _add_variable(decl, module, decls, scope, variables, owner, spans) -> None:
@@ -565,7 +591,18 @@ def resolve_variable(decl: VarDecl, module: str | None, decls: Declarations, sco
             raise error(f"empty range for '{decl.name}': the low end is above the high end", decl.low.span)
         if not low <= initial <= high:
             raise error(f"the initial value of '{decl.name}' is outside its range", decl.initial.span)
-    return Variable(decl.name, var_type, initial, low, high, decl.span, module, decl.unit)
+    _check_direction(decl, var_type)
+    return Variable(decl.name, var_type, initial, low, high, decl.span, module, decl.unit, decl.direction,
+                    decl.follows)
+
+
+def _check_direction(decl: VarDecl, var_type) -> None:
+    if decl.follows is not None and decl.direction != "input":
+        raise error(f"only an input follows an output; '{decl.name}' is declared with '{decl.direction}'",
+                    decl.follows_span, f"write `input {decl.name}: ...` for a value the environment writes")
+    if decl.direction == "input" and is_numeric(var_type) and decl.low is None:
+        raise error(f"the input '{decl.name}' needs its range: the values the environment may write",
+                    decl.span, "write `in LO .. HI` after its initial value (a sensor's span, in its unit)")
 
 
 def resolve_logic(decls: Declarations, chosen, places, transitions, arcs_of, scope: Scope):

@@ -298,6 +298,18 @@ class Variable:
     span: Span = NO_SPAN
     module: str | None = None
     unit: str | None = None  # `unit "°"`: what the values measure, for plots and reports
+    # `input` / `output` (docs/language.md, "Inputs and outputs"): "input" is written by the environment and only
+    # read by the net; "output" is written by the net and read by the environment (a set-point, an enable line)
+    direction: str = "var"
+    follows: str | None = None  # an input's output: what the ideal plant (measured = commanded) copies into it
+
+    @property
+    def is_input(self) -> bool:
+        return self.direction == "input"
+
+    @property
+    def is_output(self) -> bool:
+        return self.direction == "output"
 
 
 @dataclass(frozen=True)
@@ -425,6 +437,14 @@ class Model:
 
     def record(self, name: str) -> RecordDecl:
         return next(r for r in self.records if r.name == name)
+
+    def inputs(self) -> tuple[Variable, ...]:
+        """The variables the environment writes, in declaration order."""
+        return tuple(v for v in self.variables if v.is_input)
+
+    def outputs(self) -> tuple[Variable, ...]:
+        """The variables the environment reads, in declaration order."""
+        return tuple(v for v in self.variables if v.is_output)
 
     def enum(self, name: str) -> EnumDecl:
         return next(e for e in self.enums if e.name == name)
