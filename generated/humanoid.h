@@ -40,7 +40,7 @@
 #define HUMANOID_H
 
 /* This `pnc compile`'s build id: humanoid.py and humanoid_trace.c carry the same and refuse a mix. */
-#define HUMANOID_BUILD_ID 0xa67170807dce5e
+#define HUMANOID_BUILD_ID 0xc572070246f30d
 
 #include <stdbool.h>
 #include <stdint.h>
@@ -982,6 +982,7 @@ typedef char humanoid_assert_inbox_is_a_power_of_2[(HUMANOID_INBOX >= 2u && HUMA
 #define PNC_COUNT_MAX 255u
 #define PNC_TICKS_PER_TU INT64_C(1000)
 #define PNC_PRECISION 3
+#define PNC_IO 0
 #define PNC_COUNT_T humanoid_count
 #define PNC_RANK_T uint8_t
 #define PNC_TRANSITION_T uint8_t
@@ -1815,9 +1816,15 @@ static inline void PNC(touch_place)(PNC(state) *s, int p) {
                       PNC_READ_OFFSET(PNC(place_readers_first)[pattern + 1]), PNC(place_readers));
 }
 
+/* the transitions whose start condition reads variable v */
+static inline void PNC(mark_var_readers)(PNC(state) *s, int v) {
+    unsigned pattern = PNC_VAR_READERS(v);
+    PNC(mark_readers)(s, PNC_READ_RANK(PNC(var_readers_base)[v]), PNC_READ_OFFSET(PNC(var_readers_first)[pattern]),
+                      PNC_READ_OFFSET(PNC(var_readers_first)[pattern + 1]), PNC(var_readers));
+}
+
 /* variable v is about to change from `old`: mark its readers (and note the old value for the trace) */
 static inline void PNC(touch_var)(PNC(state) *s, int v, int64_t old) {
-    unsigned pattern = PNC_VAR_READERS(v);
 #if PNC_TRACE
     unsigned i;
     for (i = 0; i < s->journal_count && s->journal_var[i] != (PNC_VAR_T)v; i++) {
@@ -1830,8 +1837,10 @@ static inline void PNC(touch_var)(PNC(state) *s, int v, int64_t old) {
 #else
     (void)old;
 #endif
-    PNC(mark_readers)(s, PNC_READ_RANK(PNC(var_readers_base)[v]), PNC_READ_OFFSET(PNC(var_readers_first)[pattern]),
-                      PNC_READ_OFFSET(PNC(var_readers_first)[pattern + 1]), PNC(var_readers));
+#if PNC_IO
+    PNC(io_touched)(s, v); /* an output about to change: the ideal plant and the output hook see it after the event */
+#endif
+    PNC(mark_var_readers)(s, v);
 }
 
 #if PNC_VAR_COUNT > 0
@@ -2430,6 +2439,9 @@ static inline void PNC(start)(PNC(state) *s, int t) {
         return;
     }
     PNC(set_busy)(s, t, true);
+#if PNC_IO
+    PNC(io_event)(s);
+#endif
 #if PNC_TRACE
     PNC(event_line)(s, t, PNC_PSTR(" start "));
 #endif
@@ -2482,6 +2494,9 @@ static inline void PNC(complete)(PNC(state) *s, int t) {
     if (s->error != 0) {
         return;
     }
+#if PNC_IO
+    PNC(io_event)(s);
+#endif
 #if PNC_TRACE
     PNC(event_line)(s, t, PNC_PSTR(" complete "));
 #endif
@@ -4191,6 +4206,7 @@ int humanoid_post_pCommandsBuffer(humanoid_state *s, const humanoid_Command *tok
     return refused ? refused : humanoid_post(s, 0, token, (unsigned)sizeof *token);
 }
 
+
 #undef PNC
 #undef PNC_PLACE_COUNT
 #undef PNC_TRANSITION_COUNT
@@ -4237,6 +4253,7 @@ int humanoid_post_pCommandsBuffer(humanoid_state *s, const humanoid_Command *tok
 #undef PNC_PLACE_READERS
 #undef PNC_VAR_READERS
 #undef PNC_VAR_GLOBAL
+#undef PNC_IO
 #undef PNC_M0_MARKED
 #undef PNC_SCAN
 #undef PNC_RANK

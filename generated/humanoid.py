@@ -180,6 +180,9 @@ class Program:
     """One model's tables (written by pnc's Python back end) and the logic
     instantiated for each transition.  Shared by all its controllers."""
 
+    io_inputs = ()   # (variable, the output it follows or -1, low, high, readers) per input
+    io_outputs = ()  # the variables of the outputs
+
     def __init__(self, **tables):
         for name, value in tables.items():
             setattr(self, name, value)
@@ -197,11 +200,65 @@ class Program:
         self.enabling = [tuple((p, w) for p, w, _, _ in self.pre[t]) for t in range(count)]
         self.typed = frozenset(self.capacity)
         self.plain_inputs = [not any(p in self.typed for p, _ in self.enabling[t]) for t in range(count)]
+        self._io_tables(bit)
         self.try_, self.wake, self.start, self.complete = ([None] * count for _ in range(4))
         for t, instance in enumerate(self.logic_rows):
             if instance is not None:
                 body, row = instance
                 self.try_[t], self.wake[t], self.start[t], self.complete[t] = self.logic[body](*row)
+
+    def _io_tables(self, bit):
+        """Inputs by name, their readers, and per event the (output, input) pairs an ideal plant copies."""
+        self.input_of = {self.variables[row[0]]: k for k, row in enumerate(self.io_inputs)}
+        self.input_readers_mask = [_mask(bit, row[4]) for row in self.io_inputs]
+        followed = {}
+        for k, row in enumerate(self.io_inputs):
+            if row[1] >= 0:
+                followed.setdefault(row[1], []).append(k)
+
+        def follows(written):
+            return tuple((v, k) for v in written for k in followed.get(v, ()))
+
+        self.follow_start = [follows(w) for w in self.writes_start]
+        self.follow_complete = [follows(w) for w in self.writes_complete]
+
+    def input(self, name):
+        if isinstance(name, int) and 0 <= name < len(self.io_inputs):
+            return name
+        if name in self.input_of:
+            return self.input_of[name]
+        inputs = list(self.input_of)
+        raise APIError("%s has no input %r%s" % (self.name, name, _close(name, inputs) if inputs
+                                                 else " (it declares no `input`)"))
+
+    def raw_input(self, k, value):
+        """A value for input k as the environment gives it (as in `variables()`: int, str/Decimal TU-like
+        decimal for fixed, bool, enum member name) -> its raw value; None when outside the declared range."""
+        var, _, low, high, _ = self.io_inputs[k]
+        kind = self.var_kinds[var]
+        if kind == "bool":
+            if not isinstance(value, bool) and value not in (0, 1):
+                raise APIError("set_input: %s is a bool, got %r" % (self.variables[var], value))
+            raw = int(value)
+        elif kind == "enum":
+            members = self.enum_members[self.var_enums[var]]
+            if value not in members:
+                raise APIError("set_input: %s is one of %s, got %r" % (self.variables[var], ", ".join(members), value))
+            raw = members.index(value)
+        else:
+            raw = self._raw_number(var, kind, value)
+        return raw if low <= raw <= high else None
+
+    def _raw_number(self, var, kind, value):
+        if isinstance(value, bool):
+            raise APIError("set_input: %s is %s, got %r" % (self.variables[var], kind, value))
+        try:
+            exact = Decimal(str(value)) * (self.scale if kind == "fixed" else 1)
+        except ArithmeticError:
+            raise APIError("set_input: %r is not a number for %s" % (value, self.variables[var])) from None
+        if not exact.is_finite() or exact != exact.to_integral_value():
+            raise APIError("set_input: %r has more decimals than %s holds" % (value, self.variables[var]))
+        return int(exact)
 
     def place(self, place):
         if isinstance(place, int) and 0 <= place < len(self.places):
@@ -483,6 +540,11 @@ class Controller:
         self._waits = {}            # transition -> wake-up tick (blocked by the clock)
         self._events = []
         self._callbacks = {}
+        # per input: still read from the ideal plant (measured = commanded) until the environment writes it
+        self.ideal = [row[1] >= 0 for row in p.io_inputs]
+        for row in p.io_inputs:
+            if row[1] >= 0:
+                self.vars[row[0]] = self.vars[row[1]]
 
     # ---- the environment ------------------------------------------------
     def push(self, place, token):
@@ -521,6 +583,45 @@ class Controller:
         self._candidates |= self.program.readers_mask[p]
         self.idle = False
         return True
+
+    def set_input(self, name, value):
+        """The environment writes input `name` (a sensor's reading), as from now: it is seen from the very
+        beginning of the current instant (`advance_to(t)`, then `set_input`).  From its first write the input
+        no longer follows its output (no ideal plant).  False when the value is outside the input's declared
+        range: it is refused and the input keeps its value."""
+        k = self.program.input(name)
+        raw = self.program.raw_input(k, value)
+        if raw is None:
+            return False
+        return self.set_input_raw(k, raw)
+
+    def set_input_raw(self, k, raw):
+        """`set_input` with input number k (declaration order) and a raw value (fixed scaled, enum index)."""
+        p = self.program
+        var, _, low, high, _ = p.io_inputs[k]
+        if not low <= raw <= high:
+            return False
+        self.ideal[k] = False
+        if self.error is None:
+            if self.vars[var] != raw:
+                self.vars[var] = raw
+                self._candidates |= p.input_readers_mask[k]
+            self.idle = False
+        return True
+
+    def outputs(self):
+        """The outputs' values (what the environment reads: set-points, enable lines), as `variables()` gives them."""
+        values = self.variables()
+        return {name: values[name] for name in (self.program.variables[v] for v in self.program.io_outputs)}
+
+    def _follow(self, pairs):
+        """The ideal plant: every input that still follows an output the event wrote now reads it."""
+        values, p = self.vars, self.program
+        for out, k in pairs:
+            var = p.io_inputs[k][0]
+            if self.ideal[k] and values[var] != values[out]:
+                values[var] = values[out]
+                self._candidates |= p.input_readers_mask[k]
 
     def on_complete(self, transition, callback):
         """callback(controller) runs after `transition` completes (and its trace line)."""
@@ -758,6 +859,8 @@ class Controller:
         self.completion[t] = completion
         self._schedule(t, completion)
         self._candidates |= p.after_start_mask[t]
+        if p.follow_start[t]:
+            self._follow(p.follow_start[t])
         self._event(t, "start", written, before)
 
     def _schedule(self, t, completion):
@@ -811,6 +914,8 @@ class Controller:
             except (_RunError, _Fail, _RangeError) as problem:
                 raise _attributed(p, t, problem) from None
         self._candidates |= p.after_complete_mask[t]
+        if p.follow_complete[t]:
+            self._follow(p.follow_complete[t])
         self._event(t, "complete", written, before)
         callbacks = self._callbacks.get(t)
         if callbacks:
@@ -4016,7 +4121,7 @@ class HumanoidController(Controller):
 
 CONTROLLER = HumanoidController  # the controller class, under a fixed name
 
-BUILD_ID = "a67170807dce5e"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
+BUILD_ID = "c572070246f30d"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
 
 
 def _refuse_a_mix(module_file):

@@ -129,16 +129,16 @@ def python_controller(model: Model, base: str | None = None, grow: bool = False)
 
 def simulate(model: Model, *, until: int | None = None,
              tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=(), grow: bool = False,
-             watch=None) -> Run:
+             watch=None, inputs=()) -> Run:
     """One run of the Python runtime over the model's IR (what `pnc simulate`
     prints): from the initial marking until `until` ticks (default: the
     model's `stop_at`, else DEFAULT_HORIZON_TU, or under GPenSIM's rules its
     MAX_LOOP loops), after pushing `tokens`
     (place name -> tokens, FIFO order) at time 0, with the plain tokens of
-    `arrivals` ((tick, place, count)) added at the beginning of their
-    instant.  Run-time errors of the model end the run with reason
-    `error: ...`; they are not exceptions.  `grow` (what `pnc simulate` runs):
-    a queue with neither a declared nor a proven capacity never overflows.
+    `arrivals` ((tick, place, count)) added and the sensor values of `inputs`
+    ((tick, input, value)) written at the beginning of their instant.
+    Run-time errors of the model end the run with reason `error: ...`;
+    they are not exceptions.  `grow` (what `pnc simulate` runs): a queue with neither a declared nor a proven capacity never overflows.
     `watch` (pnc.simulation.run.Watch) stops a long run at an event count
     or a memory ceiling, with reason `limit: ...`."""
     from pnc.simulation.run import run_controller
@@ -147,7 +147,7 @@ def simulate(model: Model, *, until: int | None = None,
         raise _no_arrivals_under_gpensim()
     program, controller = python_controller(model, grow=grow)
     return run_controller(program, controller, program.default_until if until is None else until, tokens, arrivals,
-                          watch)
+                          watch, inputs)
 
 
 def simulate_tu(model: Model, until=None, tokens=None) -> Run:
@@ -167,14 +167,15 @@ def _no_arrivals_under_gpensim():
 
 
 def reference_simulate(model: Model, *, until: int | None = None,
-                       tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=()) -> Run:
-    """One run of the reference simulator (the oracle) with the model's run-time limits."""
+                       tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=(), inputs=()) -> Run:
+    """One run of the reference simulator (the oracle) with the model's run-time limits; `inputs`: sensor
+    values (tick, input, value) written at their times."""
     if model.dynamics.semantics == "gpensim":
         from pnc.simulation.gpensim_loop import simulate_gpensim
 
-        if arrivals:
+        if arrivals or inputs:
             raise _no_arrivals_under_gpensim()
         return simulate_gpensim(model, limits(model), until=until, tokens=tokens)
     from pnc.simulation.reference import simulate as run
 
-    return run(model, limits(model), until=until, tokens=tokens, arrivals=arrivals)
+    return run(model, limits(model), until=until, tokens=tokens, arrivals=arrivals, inputs=inputs)

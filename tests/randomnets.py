@@ -367,12 +367,14 @@ STRICT_C = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wconversio
 SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=undefined", "-O0"]
 
 
-def reference_trace(model: Model, until: int | None = None, tokens=None, arrivals=()) -> str:
-    """The oracle's trace: the Model-level reference simulator (pnc.simulation.reference)."""
+def reference_trace(model: Model, until: int | None = None, tokens=None, arrivals=(), inputs=()) -> str:
+    """The oracle's trace: the Model-level reference simulator (pnc.simulation.reference); `inputs`:
+    sensor values (tick, input, value) written at their times."""
     from pnc.pipeline import reference_simulate
     from pnc.simulation.run import format_trace
 
-    return format_trace(model, reference_simulate(model, until=until, tokens=tokens, arrivals=arrivals))
+    return format_trace(model, reference_simulate(model, until=until, tokens=tokens, arrivals=arrivals,
+                                                  inputs=inputs))
 
 
 def with_inputs(model: Model, seed: int) -> tuple[Model, list[tuple[int, str, int]]]:

@@ -23,6 +23,7 @@ from pnc.ir.limits import MAX_EVENTS_PER_INSTANT
 from pnc.ir.lower import enum_indices, raw_token
 from pnc.ir.names import c_comment, c_string
 from pnc.ir.program import Program
+from pnc.ir.text import ticks_to_text
 from pnc.model.evaluate import INT64_MAX, INT64_MIN
 from pnc.resources import data_dir
 from pnc.version import __version__
@@ -159,6 +160,7 @@ def header_context(program: Program) -> dict:
         var_arrays=[(bits, sum(1 for b, _ in storage if b == bits)) for bits in (8, 16, 32, 64)
                     if any(b == bits for b, _ in storage)],
         var_global=_list(_var_global_order(storage)),
+        io=_io(program, storage),
     )
     context.update(_structure(program, queue_of, record_ids, cells, bodies, storage))
     ranged = {r["c"]: [f for f in r["fields"] if f["ranged"]] for r in context["records"]}
@@ -288,6 +290,43 @@ def _arc_shapes(program: Program, cells, body_of) -> _Shapes:
         of.append(index.setdefault(shape, len(index)))
         base.append(low)
     return _Shapes(list(index), of, base)
+
+
+def _io(program: Program, storage) -> dict | None:
+    """The inputs and outputs (docs/firmware.md, "Inputs and outputs"): where each is stored, its raw range, and
+    which inputs follow which outputs (the ideal plant); None when the model declares neither."""
+    if not program.inputs and not program.outputs:
+        return None
+    out_number = {v.index: k for k, v in enumerate(program.outputs)}
+
+    def row(k: int, v) -> dict:
+        bits, at = storage[v.index]
+        low, high = (v.low, v.high) if v.kind in ("int", "fixed") and v.low is not None else v.range
+        return dict(k=k, c=v.c_name, var=v.index, where=f"v{bits}[{at}]", ctype=f"int{bits}_t", kind=v.kind,
+                    low=c_int64(low), high=c_int64(high), comment=c_comment(_io_note(program, v, low, high)))
+
+    inputs = [row(k, v) for k, v in enumerate(program.inputs)]
+    for i, v in zip(inputs, program.inputs, strict=True):
+        i["follows"] = out_number.get(v.follows, -1)
+    outputs = [row(k, v) for k, v in enumerate(program.outputs)]
+    for o in outputs:
+        o["followers"] = [i for i in inputs if i["follows"] == o["k"]]
+    return dict(inputs=inputs, outputs=outputs,
+                var_output=_list(out_number.get(v.index, 255) for v in program.variables))
+
+
+def _io_note(program: Program, v, low: int, high: int) -> str:
+    """`HN.alpha: fixed -70.000 .. 70.000 °, raw x 1000`: what a driver needs to know of one input or output."""
+    def text(raw: int) -> str:
+        return ticks_to_text(raw, program.precision) if v.kind == "fixed" else str(raw)
+
+    unit = (v.unit or "").replace("°", "deg")  # C comments are ASCII
+    note = f"{v.name}: {v.kind} {text(low)} .. {text(high)}" + (f" {unit}" if unit else "")
+    if v.kind == "fixed":
+        note += f", raw = value x {program.scale}"
+    if v.follows >= 0:
+        note += f"; follows {program.variables[v.follows].name}"
+    return note
 
 
 def _structure(program: Program, queue_of, record_ids, cells, bodies, storage) -> dict:

@@ -84,6 +84,8 @@ ENGINE_MACROS: tuple[Macro, ...] = (
     Macro("PNC_VAR_READERS", "(x)", "the reader pattern of variable x", "var_readers"),
     Macro("PNC_VAR_GLOBAL", "(i)", "the number of the variable stored at index i", "var_global",
           when="PNC_VAR_COUNT > 0"),
+    Macro("PNC_IO", meaning="1: the model declares inputs or outputs (io_touched before an output changes, io_event "
+          "after each event: the ideal plant and the output hook)"),
     Macro("PNC_M0_MARKED", meaning="the untyped places marked in m0, when m0 is stored sparsely", block="m0",
           when="defined(PNC_M0_MARKED)"),
     Macro("PNC_SCAN", "(rank)", "the transition of a rank in the start order"),
@@ -172,6 +174,7 @@ def _counts(c: dict) -> dict[str, str]:
         "PNC_INBOX": f"{c['N']}_INBOX" if c["inbox"] else "0u",
         "PNC_MAX_EVENTS_PER_INSTANT": f"{c['max_events']}u", "PNC_COUNT_MAX": f"{c['counter_max']}u",
         "PNC_TICKS_PER_TU": f"INT64_C({c['scale']})", "PNC_PRECISION": str(c["precision"]),
+        "PNC_IO": _flag(c["io"]),
     })
     return bodies
 

@@ -224,7 +224,17 @@ def python_context(program: Program) -> dict:
         fail_messages=_tuple(python_string(m) for m in program.fail_messages),
         logic=logic_source(program),
         logic_names=_tuple(f"_logic_{b.index}" for b in program.logic),
+        io_inputs=[dict(row=_tuple([v.index, v.follows, *_input_range(v), "(" + _tuple(v.readers) + ")"]),
+                        comment=python_comment(v.name)) for v in program.inputs],
+        io_outputs=_tuple(v.index for v in program.outputs),
     )
+
+
+def _input_range(v) -> tuple[int, int]:
+    """The raw values the environment may write into an input (bool 0..1; an enum is checked by its name)."""
+    if v.kind in ("int", "fixed"):
+        return v.low, v.high
+    return v.range
 
 
 def _gpensim(program: Program) -> dict | None:

@@ -104,6 +104,9 @@ def build_parser() -> argparse.ArgumentParser:
                           help="tokens from outside (repeatable): a CSV of records pushed into a typed place at "
                                "time 0; for a plain place, a CSV with columns time[,count], or PLACE@T1,T2,... (one "
                                "token at each time in TU: a button press)")
+    simulate.add_argument("--inputs", metavar="CSV",
+                          help="recorded sensor values written into the model's inputs: a CSV with the columns time "
+                               "(TU), input, value (an input not written reads the ideal plant: its output)")
     simulate.add_argument("--variables", metavar="CSV",
                           help="write every variable's values over time as CSV (one row per instant with a change)")
     simulate.add_argument("--angles", metavar="CSV", help="the same for the ranged variables only (the angles)")

@@ -150,6 +150,7 @@ def simulate(args) -> int:
         else:
             print(f"pnc: note: no --until and no stop_at; stopping at {DEFAULT_HORIZON_TU} TU", file=sys.stderr)
     pushes, arrivals = tokens_from_args(model, args)
+    inputs = _inputs_from_args(model, args)
     _check_extras(model, args)
     if getattr(args, "plant", "ideal") == "mujoco":
         from pnc.cli.robot import simulate_with_plant
@@ -157,11 +158,14 @@ def simulate(args) -> int:
         if model.dynamics.semantics == "gpensim":
             raise error("--plant mujoco runs under pnc's rules only", hint="add --semantics pnc")
         stop = until if until is not None else python_program(model).default_until
+        if inputs:
+            raise error("--inputs and --plant mujoco both write the inputs", hint="choose one")
         run = simulate_with_plant(model, args, stop, pushes, arrivals)
     else:
         with _SimulationProgress(not args.no_progress and sys.stderr.isatty(), model.precision) as progress:
             watch = Watch(args.max_events, args.max_memory, progress)
-            run = run_model(model, until=until, tokens=pushes, arrivals=arrivals, grow=True, watch=watch)
+            run = run_model(model, until=until, tokens=pushes, arrivals=arrivals, grow=True, watch=watch,
+                            inputs=inputs)
     if run.reason.startswith("limit"):
         print(f"pnc simulate: the run stopped early ({run.reason}); the trace ends there", file=sys.stderr)
     for place in dict.fromkeys(place for place, _ in run.refused):
@@ -237,6 +241,17 @@ def tokens_from_args(model: Model, args):
         else:
             arrivals += read_arrivals_csv(model, place, path)
     return pushes, sorted(arrivals)
+
+
+def _inputs_from_args(model: Model, args) -> list:
+    """`--inputs CSV`: the recorded sensor values, (tick, input, value) in time order."""
+    if not getattr(args, "inputs", None):
+        return []
+    from pnc.frontend.tokens import read_inputs_csv
+
+    if model.dynamics.semantics == "gpensim":
+        raise error("recorded inputs (--inputs) run under pnc's rules only", hint="add --semantics pnc")
+    return read_inputs_csv(model, args.inputs)
 
 
 def _names(text: str | None) -> list[str]:

@@ -223,6 +223,63 @@ def _arrival(model: Model, place: str, header: dict[str, int], cells, path: str,
 
 
 # --------------------------------------------------------------------------
+# Recorded sensor values (`pnc simulate --inputs CSV`): the columns time, input, value
+
+
+def read_inputs_csv(model: Model, path: str | Path) -> list[tuple[int, str, Value]]:
+    """(tick, input, value) per row, in time order (rows at one time in file order)."""
+    inputs = {v.name: v for v in model.inputs()}
+    try:
+        text = Path(path).read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError) as problem:
+        raise error(f"cannot read the inputs file {path}: {problem}") from None
+    header: dict[str, int] | None = None
+    found = []
+    for number, line in enumerate(text.splitlines(), 1):
+        cells = _cells(line)
+        if not cells:
+            continue
+        if header is None:
+            header = _inputs_header(cells, str(path), number)
+            continue
+        if len(cells) != len(header):
+            raise error(f"expected {len(header)} cells (as in the header), got {len(cells)}", Span(str(path), number, 1))
+        found.append((number, _input_row(model, inputs, header, cells, str(path), number)))
+    if header is None:
+        raise error("missing header row (expected time, input, value)", Span(str(path), 1, 1))
+    return [row for _, row in sorted(found, key=lambda f: (f[1][0], f[0]))]
+
+
+def _inputs_header(cells, path: str, number: int) -> dict[str, int]:
+    names = [name for name, _ in cells]
+    for name, column in cells:
+        if name not in ("time", "input", "value") or names.count(name) > 1:
+            raise error(f"unexpected column '{name}': a file of sensor values has the columns time, input, value",
+                        Span(path, number, column, number, column + len(name)),
+                        did_you_mean(name, ["time", "input", "value"]))
+    for name in ("time", "input", "value"):
+        if name not in names:
+            raise error(f"missing column {name}", Span(path, number, 1), "the header is: time, input, value")
+    return {name: i for i, name in enumerate(names)}
+
+
+def _input_row(model: Model, inputs, header: dict[str, int], cells, path: str, number: int):
+    ticks, _, _ = _arrival(model, "", {"time": header["time"]}, cells, path, number)
+    name, column = cells[header["input"]]
+    if name not in inputs:
+        raise error(f"'{name}' is not an input of the model", Span(path, number, column, number, column + len(name)),
+                    did_you_mean(name, list(inputs)) or (f"its inputs: {', '.join(inputs)}" if inputs
+                                                         else "the model declares no `input`"))
+    variable = inputs[name]
+    value = _value(model, variable.type, cells[header["value"]], name, path, number)
+    if variable.low is not None and not variable.low <= value <= variable.high:
+        text, column = cells[header["value"]]
+        raise error(f"{name}: {text} is outside the input's range", Span(path, number, column),
+                    "the input declares `in LO .. HI`: what the environment may write")
+    return ticks, name, value
+
+
+# --------------------------------------------------------------------------
 # Tokens given in Python (`pnc.simulate(m, tokens=...)`): what the CLI's
 # --tokens and --commands take, as plain values.
 

@@ -92,7 +92,8 @@ def build(model: Model, base: str | None, limits: Limits) -> Program:
     ranges = variable_ranges(_facts(model, places, variables, field_ranges, limits), [
         (bodies[logic], bodies[logic].rows[row], {k: slots[v].record for k, v in enumerate(bodies[logic].rows[row])
                                                   if bodies[logic].params[k] == "slot"})
-        for _, (logic, row) in sorted(where.items())], [v.initial for v in variables])
+        for _, (logic, row) in sorted(where.items())], [v.initial for v in variables],
+        _input_ranges(model, variables))
     variables = tuple(VariableRow(**{**v.__dict__, "range": r}) for v, r in zip(variables, ranges))
     return Program(
         name=model.name, base=c_identifier(base or model.name), python_class=_class_name(model.name),
@@ -212,10 +213,27 @@ def _variable_rows(model: Model, names: Names, readers: list[tuple[int, ...]]) -
     def raw(value):
         return None if value is None else names.raw(value)
 
+    index = {v.name: i for i, v in enumerate(model.variables)}
     return tuple(VariableRow(i, v.name, namer(v.name), v.span.line, v.type.kind,
                              enum_ids.get(v.type.name, -1) if v.type.kind == "enum" else -1,
-                             names.raw(v.initial), raw(v.low), raw(v.high), readers[i])
+                             names.raw(v.initial), raw(v.low), raw(v.high), readers[i],
+                             direction=v.direction, follows=index[v.follows] if v.follows else -1, unit=v.unit)
                  for i, v in enumerate(model.variables))
+
+
+def _input_ranges(model: Model, variables: tuple[VariableRow, ...]) -> dict[int, tuple[int, int]]:
+    """An input holds whatever the environment may write: its declared range (bool 0..1, an enum its members)."""
+    pinned = {}
+    for v in variables:
+        if v.direction != "input":
+            continue
+        if v.kind == "enum":
+            pinned[v.index] = (0, len(model.enums[v.enum].members) - 1)
+        elif v.kind == "bool":
+            pinned[v.index] = (0, 1)
+        else:
+            pinned[v.index] = (min(v.low, v.initial), max(v.high, v.initial))
+    return pinned
 
 
 # --------------------------------------------------------------------------

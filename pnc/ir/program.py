@@ -307,6 +307,9 @@ class VariableRow:
     high: int | None
     readers: tuple[int, ...]  # transitions whose start condition reads it
     range: tuple[int, int] = (-(2 ** 63), 2 ** 63 - 1)  # every value it can hold (pnc.ir.ranges)
+    direction: str = "var"  # "input": the environment writes it; "output": the environment reads it
+    follows: int = -1       # an input's output (its index): what the ideal plant copies into it
+    unit: str | None = None  # what its values measure (`unit "°"`), for the generated code's comments
 
 
 @dataclass(frozen=True)
@@ -402,3 +405,11 @@ class Program:
 
     def record(self, name: str) -> RecordRow:
         return next(r for r in self.records if r.name == name)
+
+    @property
+    def inputs(self) -> tuple[VariableRow, ...]:
+        return tuple(v for v in self.variables if v.direction == "input")
+
+    @property
+    def outputs(self) -> tuple[VariableRow, ...]:
+        return tuple(v for v in self.variables if v.direction == "output")

@@ -202,13 +202,20 @@ def program_facts(program) -> Facts:
 
 
 def variable_ranges(facts: Facts, instances: list[tuple[Logic, tuple[int, ...], dict[int, str]]],
-                    initial: list[int]) -> list[Interval]:
+                    initial: list[int], pinned: dict[int, Interval] | None = None) -> list[Interval]:
     """The range of every variable over every run.  `instances`: each
-    transition's (body, row, slot parameter -> record)."""
-    ranges = [(value, value) for value in initial]
+    transition's (body, row, slot parameter -> record).  `pinned`: variables
+    whose range is given, not computed (an input: whatever the environment
+    may write, its declared range)."""
+    pinned = pinned or {}
+
+    def pin(ranges: list[Interval]) -> list[Interval]:
+        return [pinned.get(v, r) for v, r in enumerate(ranges)]
+
+    ranges = pin([(value, value) for value in initial])
     for rounds in range(ROUNDS + 2):
         before = list(ranges)
-        ranges = _assigned(facts, instances, ranges, list(ranges))
+        ranges = pin(_assigned(facts, instances, ranges, list(ranges)))
         if ranges == before:
             break
         if rounds >= ROUNDS:  # still growing: widen the end that grows
@@ -216,7 +223,7 @@ def variable_ranges(facts: Facts, instances: list[tuple[Logic, tuple[int, ...], 
     # narrowing: the ranges are closed under every assignment; what the assignments
     # produce from them, with the initial values, is closed too and can only be smaller
     for _ in range(2):
-        ranges = _assigned(facts, instances, ranges, [(value, value) for value in initial])
+        ranges = pin(_assigned(facts, instances, ranges, pin([(value, value) for value in initial])))
     return ranges
 
 

@@ -215,9 +215,15 @@ static inline void PNC(touch_place)(PNC(state) *s, int p) {
                       PNC_READ_OFFSET(PNC(place_readers_first)[pattern + 1]), PNC(place_readers));
 }
 
+/* the transitions whose start condition reads variable v */
+static inline void PNC(mark_var_readers)(PNC(state) *s, int v) {
+    unsigned pattern = PNC_VAR_READERS(v);
+    PNC(mark_readers)(s, PNC_READ_RANK(PNC(var_readers_base)[v]), PNC_READ_OFFSET(PNC(var_readers_first)[pattern]),
+                      PNC_READ_OFFSET(PNC(var_readers_first)[pattern + 1]), PNC(var_readers));
+}
+
 /* variable v is about to change from `old`: mark its readers (and note the old value for the trace) */
 static inline void PNC(touch_var)(PNC(state) *s, int v, int64_t old) {
-    unsigned pattern = PNC_VAR_READERS(v);
 #if PNC_TRACE
     unsigned i;
     for (i = 0; i < s->journal_count && s->journal_var[i] != (PNC_VAR_T)v; i++) {
@@ -230,8 +236,10 @@ static inline void PNC(touch_var)(PNC(state) *s, int v, int64_t old) {
 #else
     (void)old;
 #endif
-    PNC(mark_readers)(s, PNC_READ_RANK(PNC(var_readers_base)[v]), PNC_READ_OFFSET(PNC(var_readers_first)[pattern]),
-                      PNC_READ_OFFSET(PNC(var_readers_first)[pattern + 1]), PNC(var_readers));
+#if PNC_IO
+    PNC(io_touched)(s, v); /* an output about to change: the ideal plant and the output hook see it after the event */
+#endif
+    PNC(mark_var_readers)(s, v);
 }
 
 #if PNC_VAR_COUNT > 0
@@ -830,6 +838,9 @@ static inline void PNC(start)(PNC(state) *s, int t) {
         return;
     }
     PNC(set_busy)(s, t, true);
+#if PNC_IO
+    PNC(io_event)(s);
+#endif
 #if PNC_TRACE
     PNC(event_line)(s, t, PNC_PSTR(" start "));
 #endif
@@ -882,6 +893,9 @@ static inline void PNC(complete)(PNC(state) *s, int t) {
     if (s->error != 0) {
         return;
     }
+#if PNC_IO
+    PNC(io_event)(s);
+#endif
 #if PNC_TRACE
     PNC(event_line)(s, t, PNC_PSTR(" complete "));
 #endif

@@ -53,7 +53,12 @@ class Simulator:
             if not isinstance(tokens, int):
                 self.queues[self.place_index[place]] = list(tokens)
         self.variables = {v.name: v.initial for v in model.variables}
-        self.var_order = [v.name for v in model.variables]
+        self.var_order = [v.name for v in model.variables if not v.is_input]  # the net never writes an input
+        # the ideal plant (measured = commanded): input -> the output it follows, until the environment writes it
+        self.following = {v.name: v.follows for v in model.inputs() if v.follows is not None}
+        self.input_types = {v.name: v.type for v in model.inputs()}
+        self._follow()
+        self.input_writes: list[tuple[int, str, Value]] = []  # sensor values due later: (tick, input, value)
         self.logic = [model.logic_of(t) for t in self.net.transitions]
         self.scan_order = sorted(range(len(self.net.transitions)),
                                  key=lambda t: (-int(self.net.priority[t]), t))
@@ -93,10 +98,19 @@ class Simulator:
             self._enabled = None
 
     def _arrive(self) -> None:
-        """The tokens due now arrive at the very beginning of the instant."""
+        """The tokens and the sensor values due now arrive at the very beginning of the instant."""
         while self.arrivals and self.arrivals[0][0] <= self.now:
             _, place, count = self.arrivals.pop(0)
             self.add_tokens(place, count)
+        while self.input_writes and self.input_writes[0][0] <= self.now:
+            _, name, value = self.input_writes.pop(0)
+            self.following.pop(name, None)  # written by the environment: no longer the ideal plant
+            self.variables[name] = bool(value) if self.input_types[name].kind == "bool" else value
+
+    def _follow(self) -> None:
+        """The ideal plant after every event: an input that follows an output reads its value."""
+        for name, output in self.following.items():
+            self.variables[name] = self.variables[output]
 
     # ---- the run --------------------------------------------------------
     def run(self) -> Run:
@@ -137,6 +151,8 @@ class Simulator:
         times = [f.completion for f in self.firing if f is not None]
         if self.arrivals:  # an arrival is an event: the clock stops there
             times.append(self.arrivals[0][0])
+        if self.input_writes:  # so is a sensor value
+            times.append(self.input_writes[0][0])
         if any(self.clock_dependent):
             times += [w for t in range(len(self.firing)) if (w := self._clock_wake(t)) is not None]
         return min(times) if times else None
@@ -254,6 +270,7 @@ class Simulator:
             raise RunError(f"fail in {name}: {failed.message}") from None
         self.firing[t] = _Firing(completion, self.seq, bound, taken)
         self.seq += 1
+        self._follow()
         self.events.append(Event(self.now, "start", name, self._changes(before)))
 
     def _take_inputs(self, t: int, positions: dict) -> tuple[dict[str, TokenValue], list[TokenValue]]:
@@ -304,6 +321,7 @@ class Simulator:
             raise RunError(f"{problem.message} in {name}") from None
         except FailStatement as failed:
             raise RunError(f"fail in {name}: {failed.message}") from None
+        self._follow()
         self.events.append(Event(self.now, "complete", name, self._changes(before)))
 
     def _deposit(self, t: int, firing: _Firing) -> None:
@@ -336,23 +354,27 @@ def _row(row: np.ndarray) -> tuple[tuple[int, int], ...]:
 
 
 def simulate(model: Model, limits: Limits, *, until: int | None = None,
-             tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=()) -> Run:
+             tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=(), inputs=()) -> Run:
     """Run `model` with the run-time `limits` (pnc.ir.limits.run_limits: the
     same queue capacities and counter widths as the generated code) from its
     initial marking until `until` ticks (default: its `stop_at`, else
     DEFAULT_HORIZON_TU), after pushing `tokens` (place name -> tokens, FIFO
     order) at time 0, and with plain tokens `arrivals` ((tick, place, count))
-    added at the very beginning of their instant.  Run-time errors of the
+    and sensor values `inputs` ((tick, input, model value)) at the very
+    beginning of their instant (an input not written follows its output).  Run-time errors of the
     model end the run with reason `error: ...`; they are not exceptions."""
     if model.dynamics.semantics != "pnc":
         raise ValueError("a model under GPenSIM's rules runs in pnc.simulation.gpensim_loop (pnc.pipeline.simulate "
                          "chooses)")
-    return run_simulator(Simulator(model, limits, default_until(model) if until is None else until), tokens, arrivals)
+    return run_simulator(Simulator(model, limits, default_until(model) if until is None else until), tokens, arrivals,
+                         inputs)
 
 
-def run_simulator(simulator: Simulator, tokens: Mapping[str, list[TokenValue]] | None, arrivals=()) -> Run:
+def run_simulator(simulator: Simulator, tokens: Mapping[str, list[TokenValue]] | None, arrivals=(),
+                  inputs=()) -> Run:
     """Push `tokens` (place name -> tokens, FIFO order) at time 0, schedule
-    the plain `arrivals`, then run."""
+    the plain `arrivals` and the sensor values `inputs`, then run."""
     refused = tuple((place, i) for place, values in (tokens or {}).items() for i in simulator.push(place, list(values)))
     simulator.arrivals = sorted(a for a in arrivals if a[0] < simulator.until)  # none at or after the end
+    simulator.input_writes = sorted((w for w in inputs if w[0] < simulator.until), key=lambda w: w[0])
     return replace(simulator.run(), refused=refused)

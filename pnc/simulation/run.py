@@ -88,19 +88,27 @@ class Watch:
 
 def run_controller(program: Program, controller_class, until: int | None,
                    tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=(),
-                   watch: Watch | None = None) -> Run:
+                   watch: Watch | None = None, inputs=()) -> Run:
     """Push `tokens` at time 0 into a new controller, add the plain tokens of
-    `arrivals` ((tick, place, count)) at their times, run it until `until`
-    ticks (None: GPenSIM's max_loop loops) and finish it (its `end` and
-    `marking` events).  `watch` stops it early at its limits: the run ends
-    then, with reason `limit: ...`, where it stopped."""
+    `arrivals` ((tick, place, count)) and write the sensor values of `inputs`
+    ((tick, input, model value)) at their times, run it until `until` ticks
+    (None: GPenSIM's max_loop loops) and finish it (its `end` and `marking`
+    events).  `watch` stops it early at its limits: the run ends then, with
+    reason `limit: ...`, where it stopped."""
     watch = watch or Watch()
     controller, refused = started_controller(program, controller_class, tokens)
-    for tick, place, count in sorted(arrivals):
-        if tick >= until or not watch.run(controller, tick):
+    enums = {(e.name, m): i for e in program.enums for i, (m, _) in enumerate(e.members)}
+    numbers = {v.name: k for k, v in enumerate(program.inputs)}
+    due = sorted([(tick, 0, i, place, count) for i, (tick, place, count) in enumerate(arrivals)]
+                 + [(tick, 1, i, name, value) for i, (tick, name, value) in enumerate(inputs)], key=lambda d: d[:3])
+    for tick, kind, _, what, amount in due:
+        if (until is not None and tick >= until) or not watch.run(controller, tick):
             break
         controller.advance_to_ticks(tick)
-        controller.add_tokens(place, count)
+        if kind == 0:
+            controller.add_tokens(what, amount)
+        else:
+            controller.set_input_raw(numbers[what], _raw(enums, amount))
     watch.run(controller, until)
     return finished_run(program, controller, until, refused, watch)
 
