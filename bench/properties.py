@@ -22,7 +22,9 @@ right, >= 95 % answered). `--quick`: only the nets with at most 100,000 states.
 answers (their published answers are in tests/data/mcc/large/oracles).
 `--without-reductions`: a third column, the default budget on the nets as they
 are (no structural reductions, pnc.analysis.reduce), for before/after in one
-run; "redu" counts the answers found on a reduced net (besides their method).
+run, with the ratio of CPU seconds with / without per net and over all nets
+(each net is run once untimed first, so that no column pays its one-time costs);
+"redu" counts the answers found on a reduced net (besides their method).
 """
 
 from __future__ import annotations
@@ -44,6 +46,7 @@ from pnc.frontend.pnml import read_pnml  # noqa: E402
 MCC = REPO / "tests" / "data" / "mcc"
 EXAMINATIONS = {"RC": "ReachabilityCardinality", "RF": "ReachabilityFireability", "UB": "UpperBounds"}
 QUICK_STATES = 100_000
+WARM_UP = "NeoElection-PT-2"
 
 
 def published(folder: Path, name: str) -> dict:
@@ -109,12 +112,18 @@ def main(argv=None) -> int:
     print(f"{'':<36} {'':>9} | " + " | ".join(f"{'answered':>8} {'wrong':>5} {'s':>6}  {'by':<20}"
                                                   for _ in budgets))
     failed = False
+    # once untimed, a net every phase answers on (simplification, reductions, the state equation, the
+    # explicit search), so that no column pays the one-time imports (scipy, the cached kernels)
+    run(MCC / f"{WARM_UP}.pnml", WARM_UP)
     for row in rows:
         name, path = row["model_name"], folder / row["file"]
         answers = published(folder, name)
-        cells = []
+        cells, seconds_of = [], []
+        if args.without_reductions:  # this net's one-time costs (kernels compiled for its layout) paid untimed
+            run(path, name)
         for label, options in budgets.items():
             results, seconds = run(path, name, **options)
+            seconds_of.append(seconds)
             got = score(results, answers)
             failed |= bool(got["wrong"]) or got["asked"] != len(answers)
             totals[label].update(asked=got["asked"], answered=got["answered"], wrong=len(got["wrong"]),
@@ -125,8 +134,14 @@ def main(argv=None) -> int:
             for ident in got["wrong"]:
                 print(f"  WRONG {ident}: pnc {next(r.value for r in results if r.id == ident)}, "
                       f"published {answers[ident]}", file=sys.stderr)
+        if args.without_reductions:  # after / before, CPU, this net
+            cells.append(f"{seconds_of[0] / max(seconds_of[-1], 1e-3):>5.2f}x")
         print(f"{name:<36} {_count(row['states']):>9} | " + " | ".join(cells), flush=True)
     print()
+    if args.without_reductions:
+        after, before = totals["default (auto)"]["seconds"], totals["auto, no reductions"]["seconds"]
+        print(f"with reductions / without, CPU over all nets: {after:.1f} s / {before:.1f} s = "
+              f"{after / max(before, 1e-3):.2f}x")
     for label, total in totals.items():
         share = total["answered"] / total["asked"] if total["asked"] else 0.0
         methods = ", ".join(f"{k[3:]} {v}" for k, v in sorted(total.items()) if k.startswith("by "))
