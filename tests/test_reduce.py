@@ -189,3 +189,7 @@ property x: EF fireable(tDead);
     (answer,) = result.properties
     assert answer.value is False and answer.method == simplify.METHOD
     assert answer.formula == model.properties[0].text()  # the answer shows the formula that was asked
+    from pnc.analysis.results import Report
+    from pnc.reports.verdicts import render
+
+    assert "proven by simplifying the formula" in render(Report("0", "fold", (result,)), "text")

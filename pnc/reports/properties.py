@@ -32,7 +32,9 @@ METHODS = {"structural": "proven from the structure (place bounds, P-invariants)
            "symbolic": "by a symbolic exploration (decision diagrams)",
            "state equation": "proven by the state equation (an integer programme over the firing counts)",
            "explicit, state equation": "by exploring the reachable markings up to the bound the state equation "
-                                       "proves"}
+                                       "proves",
+           "query simplification": "proven by simplifying the formula (transitions that never fire, places "
+                                   "that never change)"}
 
 
 def timed_too(r: ScopeResult, verdict: str) -> bool:
