@@ -154,3 +154,11 @@ def test_convert_into_an_unwritable_place_is_a_located_error(tmp_path):
     run = cli("convert", "models/examples/mutex.pn", "--to", "pnml", "-o", str(target))
     assert run.returncode == 2 and "Traceback" not in run.stderr
     assert f"{target}: error: cannot write '{target}'" in run.stderr
+
+
+def test_what_convert_writes_is_in_the_canonical_layout(tmp_path):
+    """`pnc convert X -o x.pn` then `pnc fmt --check x.pn` passes (issue 21)."""
+    out = tmp_path / "bottling.pn"
+    assert cli("convert", str(REPO / "models/examples/gpensim_bottling"), "-o", str(out)).returncode == 0
+    assert cli("fmt", "--check", str(out)).returncode == 0
+    assert "logic tFeed { guard (line == LineValue.running); }" in out.read_text(encoding="utf-8")

@@ -54,7 +54,27 @@ def convert_to_pn(model: Model, warnings: list[Diagnostic]) -> str:
         header.append(f"# {where}{warning.message}")
         if warning.hint:
             header.append(f"#     {warning.hint}")
-    return "\n".join(header) + "\n" + print_model(model)
+    return _canonical("\n".join(header) + "\n" + print_model(model))
+
+
+#: above this many lines (a PNML net of thousands of transitions) convert keeps the printer's layout:
+#: pnc fmt's proof (two parses, two layouts) would take ten times as long as the conversion
+CANONICAL_MAX_LINES = 2000
+
+
+def _canonical(text: str) -> str:
+    """The converted model in `pnc fmt`'s layout, so that `pnc fmt --check`
+    passes on what convert wrote (issue 21); the printer's own text if the
+    layout cannot prove it says the same (a bug of pnc fmt, never a lost line)."""
+    from pnc.errors import PncError
+    from pnc.frontend.layout import format_source
+
+    if text.count("\n") > CANONICAL_MAX_LINES:
+        return text
+    try:
+        return format_source(text, "<converted>")
+    except PncError:
+        return text
 
 
 def _warn_about_pnml_losses(model: Model, path: str) -> None:
