@@ -159,6 +159,10 @@ def method_text(prop) -> str:
     return METHODS.get(prop.method, f"by the {prop.method} engine")
 
 
+#: the engines whose witnesses are real firing sequences, not always the shortest
+NOT_SHORTEST = ("symbolic", "por")
+
+
 def witness_text(prop) -> tuple[str, str] | None:
     """(label, firing sequence) of the untimed witness, if there is one."""
     if not prop.witness and not prop.loop:
@@ -166,7 +170,7 @@ def witness_text(prop) -> tuple[str, str] | None:
     engine = (prop.method or "").split(",")[0]
     # a breadth-first search (explicit) finds a shortest sequence; the symbolic engine and partial-order
     # reduction find one, often longer (issue 21: 17 firings where 9 do)
-    label = "after firing" if engine in ("", "explicit", "structural") else \
+    label = "after firing" if engine not in NOT_SHORTEST else \
         (f"after firing (found by the {engine} engine; a shorter sequence may exist: "
          "--engine explicit finds the shortest)")
     steps = " ".join(prop.witness or ()) or "nothing (m0)"
