@@ -229,3 +229,17 @@ def test_repeated_arcs_warn_and_inhibitors_with_two_weights_are_an_error():
     first, note = problem.value.diagnostics
     assert first.message == "inhibitor arc q -o t is written twice with different weights (2 and 3)"
     assert (first.span.line, first.span.column, note.span.column) == (2, 28, 16)
+
+
+def test_a_misspelt_name_in_a_chain_is_reported_once():
+    """`p -> tX -> q` puts tX in two arcs; its misspelling was reported twice
+    (issue 21's newcomer walk)."""
+    import pytest
+
+    from pnc.errors import PncError
+    from pnc.frontend.load import load_text
+
+    with pytest.raises(PncError) as raised:
+        load_text("module m { places p, q; transitions tLoad; arcs { p -> tload -> q; } }", "m.pn")
+    messages = [d.message for d in raised.value.diagnostics]
+    assert messages == ["unknown place or transition 'tload' in an arc of module m"]

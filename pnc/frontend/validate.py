@@ -437,8 +437,8 @@ def resolve_structure(chosen: list[ModuleDecl], places, transitions, scope: Scop
             try:
                 with within(m):
                     resolve(m, places, transitions, scope, arcs_of, ports_of)
-            except PncError as problem:
-                problems += problem.diagnostics
+            except PncError as problem:  # once each: a name in a chain `p -> tX -> q` is in two arcs
+                problems += [d for d in dict.fromkeys(problem.diagnostics) if d not in problems]
         if len(problems) >= MAX_REPORTED:
             break
     if problems:
