@@ -176,3 +176,49 @@ def test_a_model_without_inputs_or_outputs_has_no_io_code():
                       "m.pn").model
     files = render_files(model, "m")
     assert "set_input" not in files["m.h"] and "    io_inputs=(" not in files["m.py"]
+
+
+# --------------------------------------------------------------------------
+# A plant closes the loop: pnc.simulation.plant.run_with_plant writes what it measures into the
+# inputs that follow the joints' outputs
+
+
+class LaggingPlant:
+    """Each joint reaches its set-point `lag` ticks late; a blocked joint never leaves 0."""
+
+    measures = True
+
+    def __init__(self, joints, lag: int, blocked=()):
+        self.joints, self.period_ticks, self.lag, self.blocked = tuple(joints), 10, lag, set(blocked)
+        self.history: list[tuple[int, tuple[float, ...]]] = []
+
+    def measure(self, tick, commanded):
+        seen = [c for t, c in self.history if t <= tick - self.lag]
+        late = seen[-1] if seen else (0.0,) * len(self.joints)
+        return tuple(0.0 if j in self.blocked else v for j, v in zip(self.joints, late))
+
+    def step(self, tick, commanded):
+        self.history.append((tick, tuple(commanded)))
+
+
+def _plant_trace(plant) -> str:
+    from pnc.pipeline import python_controller
+    from pnc.simulation.plant import run_with_plant
+    from pnc.simulation.run import format_trace
+
+    model = _model()
+    program, controller = python_controller(model)
+    return format_trace(model, run_with_plant(program, controller, plant, model.dynamics.stop_at).run)
+
+
+def test_a_lagging_plant_delays_the_arrival_and_a_blocked_joint_faults_by_the_net():
+    trace = _plant_trace(LaggingPlant(["A.set", "B.set"], lag=250, blocked=["B.set"]))
+    assert "2.50 start tAArrived lamp=true" in trace  # the encoder says 30 only 2.5 TU after the command
+    assert "1.00 start tAArrived" not in trace
+    assert "5.00 start tBTimeout" in trace and "tBArrived" not in trace  # the net's own timeout, at its deadline
+
+
+def test_an_ideal_plant_leaves_the_run_as_it_was():
+    from pnc.simulation.plant import IdealPlant
+
+    assert _plant_trace(IdealPlant(["A.set", "B.set"], period_ticks=10)) == reference_trace(_model())

@@ -243,7 +243,8 @@ def read_inputs_csv(model: Model, path: str | Path) -> list[tuple[int, str, Valu
             header = _inputs_header(cells, str(path), number)
             continue
         if len(cells) != len(header):
-            raise error(f"expected {len(header)} cells (as in the header), got {len(cells)}", Span(str(path), number, 1))
+            raise error(f"expected {len(header)} cells (as in the header), got {len(cells)}",
+                        Span(str(path), number, 1))
         found.append((number, _input_row(model, inputs, header, cells, str(path), number)))
     if header is None:
         raise error("missing header row (expected time, input, value)", Span(str(path), 1, 1))

@@ -562,7 +562,8 @@ def _check_follows(decl: VarDecl, by_var: dict[str, Variable]) -> None:
                     f"{followed.type}", decl.follows_span, "an ideal plant copies the value: give them one type")
     if own.low is not None and (followed.low is None or followed.low < own.low or followed.high > own.high):
         raise error(f"the output '{decl.follows}' can hold values outside the range of the input '{decl.name}'",
-                    decl.follows_span, f"give '{decl.follows}' a range within the input's `in LO .. HI`, so the ideal plant never writes a value the input refuses")
+                    decl.follows_span, f"give '{decl.follows}' a range within the input's `in LO .. HI`, "
+                    "so the ideal plant never writes a value the input refuses")
 
 
 def _add_variable(decl, module, decls, scope, variables, owner, spans) -> None:

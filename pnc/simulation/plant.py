@@ -7,11 +7,15 @@ without a plant is today's run.  The MuJoCo plant (pnc.simulation.
 mujoco_plant) steps a physics model instead.
 
 `run_with_plant` steps the generated Python controller and a plant in lock
-step: at each control tick t the controller first runs every instant up to
-and including t, its angles become the plant's set-points, and the plant
-advances one period.  The controller does not read the plant (the model has
-no inputs yet), so the run's events, its trace and its commanded angles are
-those of the run without a plant, event for event.  Times are ticks, as
+step: at each control tick t the controller runs every instant before t, the
+plant's measured angles are written into the inputs that follow the joints'
+angles (`input HN.alpha_measured ... follows HN.alpha`: the encoders), the
+controller runs the instant t, its angles become the plant's set-points, and
+the plant advances one period.  So a model that reads its encoders sees the
+robot (a move can complete when the joint arrives, a jammed joint can time
+out); a model without such inputs runs as without a plant.  The ideal plant
+writes nothing (its inputs follow their outputs exactly, as without a plant),
+so its run is the run without a plant, event for event.  Times are ticks, as
 everywhere in pnc; a plant converts them with the robot's `seconds_per_tu`.
 
 `arrivals` measures the loop: for each command a joint executed, the
@@ -55,6 +59,8 @@ class Plant(Protocol):
 
 class IdealPlant:
     """Measured = commanded: the joints are where the net says they are."""
+
+    measures = False  # nothing to write into the inputs: they follow their outputs exactly
 
     def __init__(self, joints: Sequence[str], period_ticks: int = 1):
         self.joints = tuple(joints)
@@ -103,6 +109,7 @@ def run_with_plant(program: Program, controller_class, plant: Plant, until: int,
     scale = 10 ** program.precision
     sample_ticks = sample_ticks or round(float(SAMPLE_TU) * scale)
     index = _variable_index(program, plant.joints)
+    encoders = _encoders(program, index) if getattr(plant, "measures", True) else []
     controller, refused = started_controller(program, controller_class, tokens)
     pending = sorted(arrivals)
     samples, tick = [], 0
@@ -111,10 +118,17 @@ def run_with_plant(program: Program, controller_class, plant: Plant, until: int,
             at, place, count = pending.pop(0)
             controller.advance_to_ticks(at)
             controller.add_tokens(place, count)
+        before = tuple(controller.vars[i] / scale for i in index)
+        measured = tuple(plant.measure(tick, before))
+        if encoders and tick < until:
+            if not watch.run(controller, tick):
+                break
+            controller.advance_to_ticks(tick)  # the encoders are read at the beginning of the instant
+            _write_encoders(controller, encoders, measured, scale)
         if not watch.run(controller, min(tick + 1, until)):  # every instant up to and including tick
             break
         commanded = tuple(controller.vars[i] / scale for i in index)
-        sample = Sample(tick, commanded, tuple(plant.measure(tick, commanded)))
+        sample = Sample(tick, commanded, measured if encoders else tuple(plant.measure(tick, commanded)))
         for observer in observers:
             observer(sample)
         if tick % sample_ticks == 0 or tick >= until:
@@ -126,6 +140,21 @@ def run_with_plant(program: Program, controller_class, plant: Plant, until: int,
     watch.run(controller, until)
     initial = tuple((row.name, row.initial) for row in program.variables)
     return PlantRun(finished_run(program, controller, until, refused, watch), plant.joints, tuple(samples), initial)
+
+
+def _encoders(program: Program, joints: Sequence[int]) -> list[tuple[int, int, int, int]]:
+    """(joint column, input number, low, high) of each input that follows a joint's angle."""
+    found = []
+    for k, row in enumerate(program.inputs):
+        if row.follows in joints:
+            found.append((joints.index(row.follows), k, row.low, row.high))
+    return found
+
+
+def _write_encoders(controller, encoders, measured: Sequence[float], scale: int) -> None:
+    """The measured angles into the inputs (raw, clamped to what the encoder can say)."""
+    for column, k, low, high in encoders:
+        controller.set_input_raw(k, min(max(round(measured[column] * scale), low), high))
 
 
 def _variable_index(program: Program, names: Sequence[str]) -> list[int]:

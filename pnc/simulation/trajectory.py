@@ -48,8 +48,9 @@ class Trajectory:
 
 
 def ranged_variables(model: Model) -> tuple[Variable, ...]:
-    """The variables with a declared range, in declaration order (the angles)."""
-    return tuple(v for v in model.variables if v.low is not None and v.high is not None)
+    """The variables with a declared range that the net writes, in declaration order (the angles); an input is
+    the environment's (the trace does not list it: with a plant, --angles shows it as `<joint>_measured`)."""
+    return tuple(v for v in model.variables if v.low is not None and v.high is not None and not v.is_input)
 
 
 def trajectories(model: Model, run, variables: tuple[Variable, ...] | None = None) -> dict[str, Trajectory]:
