@@ -650,9 +650,13 @@ class _Explorer:
         depth_starts = self.levels[:max(1, int(self.cursor[kernel.N_LEVELS]))]
         place_max, fired = self.place_max, self.fired
         max_sum = max(self.max_sum, int(self.cursor[kernel.MAX_SUM]))
-        parent, via = self.store.parent[:count].copy(), self.store.via[:count].copy()
+        # at the memory ceiling, views: a copy would need the store twice, past the ceiling just kept
+        copied = (lambda a: a) if stop == "memory" else np.copy
+        parent, via = copied(self.store.parent[:count]), copied(self.store.via[:count])
         indptr = successors = None
-        if self.record_graph:
+        if stop == "memory":  # nothing reads the graph of an unfinished search, and joining its chunks copies it
+            succ_chunks = self.succ_chunks = []
+        elif self.record_graph:
             degrees = np.concatenate(out_degree) if out_degree else np.zeros(0, np.int64)
             indptr = np.zeros(count + 1, np.int64)
             indptr[1:len(degrees) + 1] = np.cumsum(degrees)
@@ -660,7 +664,7 @@ class _Explorer:
             successors = np.concatenate(succ_chunks) if succ_chunks else np.zeros(0, np.int32)
         dead = np.concatenate(dead_chunks) if dead_chunks else np.zeros(0, np.int64)
         return StateSpace(
-            self.net, stop is None, stop, count, n_edges, self.layout, self.store.keys[:count].copy(),
+            self.net, stop is None, stop, count, n_edges, self.layout, copied(self.store.keys[:count]),
             parent, via, np.asarray(depth_starts, np.int64), place_max, max_sum, dead, fired,
             indptr, successors, covering, time.perf_counter() - started,
             {"table_bytes": self.store.table_bytes(), "expanded": int(self.cursor[kernel.NEXT])},
