@@ -674,3 +674,28 @@ def test_fuzz_found_a_main_file_naming_pnstruct_bare_with_a_syntax_error_is_loca
     assert main(["check", str(model)]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"{main_file}:7:"), err
+
+
+@pytest.mark.parametrize("value", ["1e-300", "0.0000001"])
+def test_fuzz_found_a_global_info_value_pnc_cannot_hold_is_located_at_its_assignment(tmp_path, capsys, value):
+    """The variables and constants made of global_info fields had no line (`<global_info>`)."""
+    import shutil
+
+    model = tmp_path / "processors"
+    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "processors", model)
+    main_file = model / "msf_processors.m"
+    main_file.write_text(main_file.read_text().replace("global_info.heat = 0.5;", f"global_info.heat = {value};"))
+    assert main(["check", str(model)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{main_file}:10:") and "decimals" in err, err
+
+
+def test_fuzz_found_several_main_files_is_located_at_a_pnstruct(tmp_path, capsys):
+    model, _, _ = _layout(tmp_path)
+    (model / "net_pdf.m").write_text(GPENSIM_DEF)
+    (model / "main.m").write_text(GPENSIM_MAIN % "")
+    (model / "other.m").write_text("x = 1;\npns = pnstruct('net_pdf');\n")
+    assert main(["check", str(model)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith((f"{model / 'main.m'}:3:7: error: ", f"{model / 'other.m'}:2:7: error: ")), err
+    assert "holds several main simulation files" in err

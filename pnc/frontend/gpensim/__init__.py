@@ -117,7 +117,7 @@ def _evaluate(project: Project, path: Path) -> tuple[Evaluated, str]:
         if len(mains) > 1:
             listing = ", ".join(m.name for m in mains)
             raise error(f"'{path}' holds several main simulation files (scripts calling pnstruct): {listing}",
-                        Span(str(path), 0, 0), f"give the one to read: pnc check {project.display(mains[0])}")
+                        project.pnstruct_span(mains[1]), f"give the one to read: pnc check {project.display(mains[0])}")
         if mains:
             return evaluate_main(project, mains[0]), path.resolve().name
         defs = project.def_candidates()

@@ -543,17 +543,15 @@ class _Translator:
         for enum, members in context.enums.items():
             if enum in enums:
                 self.out.items.append(EnumDecl(enum, members, Span("<global_info>", 0, 0)))
-        spans = {}
         for name, variable in variables.items():
-            initial = self.global_info.get(name)
+            initial, span = self.global_info.get(name), self.field_span(name)
             self.out.items.append(VarDecl(variable.name, _type_of(variable),
-                                          self.initial(initial, variable, context.enums),
-                                          span=spans.get(name, Span("<global_info>", 0, 0))))
+                                          self.initial(initial, variable, context.enums, span), span=span))
         for name in sorted(context.used_constants):
             value = self.finite(name, context.constants[name], "is")
             if isinstance(value, (float, int)) and not isinstance(value, bool) and value != int(value):
                 self.out.numbers.append(float(value))
-            self.out.items.append(ConstDecl(name, None, _literal(value), Span("<global_info>", 0, 0)))
+            self.out.items.append(ConstDecl(name, None, _literal(value, self.field_span(name)), self.field_span(name)))
         for counter in sorted(context.counters.values()):
             self.out.items.append(VarDecl(counter, unresolved_type("int"), Literal(0, type=INT),
                                           span=Span("<timesfired>", 0, 0)))
@@ -576,7 +574,11 @@ class _Translator:
                                       "logic)"))
         return value
 
-    def initial(self, value: Value, variable: Variable, enums: dict[str, tuple[str, ...]]) -> Expr:
+    def field_span(self, name: str) -> Span:
+        """Where the main file assigns global_info.`name` (what a problem with its value points at)."""
+        return self.global_info_at.get(name, Span("<global_info>", 0, 0))
+
+    def initial(self, value: Value, variable: Variable, enums: dict[str, tuple[str, ...]], span: Span) -> Expr:
         if variable.type.startswith("enum:"):
             return Name(enum_member(value) if isinstance(value, str) else enums[variable.type[5:]][0])
         if variable.type == "bool":
@@ -584,8 +586,8 @@ class _Translator:
         number = float(value) if isinstance(value, (bool, float, int)) else 0.0
         if number != int(number):
             self.out.numbers.append(number)
-        return number_expr(number, Span("<global_info>", 0, 0)) if variable.type == "fixed" or number != int(number) \
-            else Literal(int(number), type=INT)
+        return number_expr(number, span) if variable.type == "fixed" or number != int(number) \
+            else Literal(int(number), span=span, type=INT)
 
     def dropped(self, context: Context) -> None:
         by_file: dict[str, list[Span]] = {}
@@ -686,9 +688,9 @@ def _type_of(variable: Variable):
     return unresolved_type(variable.type[5:] if variable.type.startswith("enum:") else variable.type)
 
 
-def _literal(value: Value) -> Expr:
+def _literal(value: Value, span: Span) -> Expr:
     if isinstance(value, bool):
-        return Literal(value, type=BOOL)
+        return Literal(value, span=span, type=BOOL)
     if isinstance(value, (float, int)):
-        return number_expr(float(value), Span("<global_info>", 0, 0))
-    raise Untranslatable(f"the constant {value!r}", Span("<global_info>", 0, 0))
+        return number_expr(float(value), span)
+    raise Untranslatable(f"the constant {value!r}", span)

@@ -140,6 +140,14 @@ class Project:
         called = {name for stem in reaching for name in files[stem][2] if name != stem}
         return [files[stem][0] for stem in sorted(reaching) if stem not in called]
 
+    def pnstruct_span(self, file: Path) -> Span:
+        """Where a main file names pnstruct (what makes it one), else its first line."""
+        mfile = self.peek(file)
+        for node in walk((mfile.script, tuple(f.body for f in mfile.functions))) if mfile is not None else ():
+            if isinstance(node, (Ident, Command)) and node.name == "pnstruct":
+                return node.span
+        return Span(str(self.display(file)), 1, 1)
+
     def def_candidates(self) -> list[Path]:
         return [f for f in self._own_files(self.root) if not is_processor_name(f.stem)
                 and (m := self.peek(f, strict=_looks_like_def(f))) is not None and is_def(m)]
