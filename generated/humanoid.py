@@ -843,7 +843,7 @@ class Controller:
         output = p.output[t]
         if p.plain_inputs[t]:
             for place, weight in p.enabling[t]:
-                marking[place] -= weight
+                marking[place] -= weight or marking[place]  # weight 0: a reset arc, every token goes
             if output is not None:  # made from nothing: every colour false
                 self.bound[output[0]] = (0,) * output[1]
         else:
@@ -878,6 +878,10 @@ class Controller:
         newest = self._newest_first
         merged = None
         for place, weight, select, keep in inputs:
+            if not weight:  # a reset arc: every token left goes, none kept or merged
+                marking[place] = 0
+                queues.get(place, []).clear()
+                continue
             marking[place] -= weight
             if place in queues:
                 queue = queues[place]
@@ -4121,7 +4125,7 @@ class HumanoidController(Controller):
 
 CONTROLLER = HumanoidController  # the controller class, under a fixed name
 
-BUILD_ID = "c572070246f30d"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
+BUILD_ID = "84a2c824bf3778"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
 
 
 def _refuse_a_mix(module_file):

@@ -395,6 +395,23 @@ def with_inputs(model: Model, seed: int) -> tuple[Model, list[tuple[int, str, in
     return model, sorted((rng.randrange(until), rng.choice(chosen), rng.randint(1, 2)) for _ in range(3))
 
 
+def with_resets(model: Model, seed: int) -> Model:
+    """The model with reset arcs (pnc.model.arcs: firing empties the place) from random places,
+    plain and typed, into about half of its transitions, drawn from the seed; some on a place
+    the transition also takes from (the normal arc takes first, the reset the rest)."""
+    from dataclasses import replace
+
+    rng = random.Random(seed)
+    resets = [Arc(rng.choice(model.places).name, t.name, 1, kind=ArcKind.RESET)
+              for t in model.transitions if rng.random() < 0.5]
+    return replace(model, arcs=model.arcs + tuple(resets))
+
+
+@st.composite
+def models_with_resets(draw, nasty: bool = True) -> Model:
+    return with_resets(random_model(_Drawn(draw), nasty), draw(st.integers(0, 1 << 30)))
+
+
 def under_gpensim(model: Model, seed: int) -> Model:
     """The model under GPenSIM's rules (semantics = gpensim), with half of the seeds giving the
     clock step (delta_time) themselves and the rest taking GPenSIM's quarter of the smallest

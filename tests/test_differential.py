@@ -22,11 +22,12 @@ from pnc.model.arcs import ArcKind
 from pnc.pipeline import limits, render_files
 from pnc.ir.text import ticks_to_text
 from randomnets import (batch_driver, compile_c, have_gcc, load_python_controller, models, python_trace,
-                        reference_trace, run_program, seeded_model, with_inputs)
+                        models_with_resets, reference_trace, run_program, seeded_model, with_inputs, with_resets)
 from tools import require
 
 REPO = Path(__file__).resolve().parent.parent
 SEEDS = range(1000, 1060)
+RESET_SEEDS = range(1000, 1024)  # these models again, with reset arcs (randomnets.with_resets)
 
 
 def _need_gcc():
@@ -39,11 +40,13 @@ def batch(tmp_path_factory):
     _need_gcc()
     directory = tmp_path_factory.mktemp("batch")
     bases, built, arrivals = [], [], {}
-    for seed in SEEDS:
+    for seed, resets in [*((seed, False) for seed in SEEDS), *((seed, True) for seed in RESET_SEEDS)]:
         model, schedule = seeded_model(seed), []
+        if resets:
+            model = with_resets(model, seed)
         if seed % 2:  # plain tokens at given times, for half of them
             model, schedule = with_inputs(model, seed)
-        base = f"m{seed}"
+        base = f"r{seed}" if resets else f"m{seed}"
         for name, content in render_files(model, base).items():
             (directory / name).write_text(content, encoding="utf-8")
         bases.append(base)
@@ -87,7 +90,7 @@ def most_in_flight(trace: str) -> int:
     return most
 
 
-@pytest.mark.parametrize("k", range(len(SEEDS)))
+@pytest.mark.parametrize("k", range(len(SEEDS) + len(RESET_SEEDS)))
 def test_random_model_three_backends_agree(batch, k):
     directory, program, built = batch
     seed, model, base, schedule = built[k]
@@ -112,6 +115,9 @@ def test_random_batch_covers_the_semantics(batch):
     assert "end deadlock" in joined and "end stop" in joined
     assert any(lg.selects and any(s.where is not None for s in lg.selects) for _, m, _, _ in built for lg in m.logic)
     assert any(a.kind is ArcKind.INHIBITOR for _, m, _, _ in built for a in m.arcs)
+    resets = [(reference_trace(m), m) for _, m, _, _ in built if any(a.kind is ArcKind.RESET for a in m.arcs)]
+    assert len(resets) >= 20 and sum(" start " in trace for trace, _ in resets) >= 15
+    assert any(any(a.kind is ArcKind.RESET and m.place(a.source).token_type for a in m.arcs) for _, m in resets)
     assert sum(bool(schedule) for _, _, _, schedule in built) >= 5  # plain tokens at given times, in all three
 
 
@@ -332,3 +338,9 @@ def test_guards_on_the_clock_agree_in_all_three(tmp_path):
     assert python_trace(load_python_controller(tmp_path / "clk.py"), model.dynamics.stop_at) == expected
     compile_c([tmp_path / "clk_trace.c"], tmp_path / "clk")
     assert run_program([str(tmp_path / "clk"), "5"]) == expected
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(models_with_resets())
+def test_hypothesis_reference_equals_generated_python_with_reset_arcs(tmp_path_factory, model):
+    test_hypothesis_reference_equals_generated_python.hypothesis.inner_test(tmp_path_factory, model)

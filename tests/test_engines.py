@@ -21,8 +21,9 @@ BUDGET = Budget(max_states=3000)
 
 
 @st.composite
-def nets(draw, max_places=5, max_transitions=5, max_weight=2, inhibitors=True, priorities=False):
-    """Random P/T nets (inhibitor arcs; priorities, the classical filter, only when asked: POR refuses them)."""
+def nets(draw, max_places=5, max_transitions=5, max_weight=2, inhibitors=True, priorities=False, resets=False):
+    """Random P/T nets (inhibitor arcs; priorities, the classical filter, and reset arcs only when
+    asked: POR refuses priorities, and only some engines implement reset arcs)."""
     n_p = draw(st.integers(1, max_places))
     n_t = draw(st.integers(1, max_transitions))
     row = st.lists(st.integers(0, max_weight), min_size=n_p, max_size=n_p)
@@ -33,8 +34,10 @@ def nets(draw, max_places=5, max_transitions=5, max_weight=2, inhibitors=True, p
     inhibit = inhibit if inhibitors and draw(st.booleans()) else np.zeros_like(inhibit)
     m0 = np.array(draw(st.lists(st.integers(0, 3), min_size=n_p, max_size=n_p)))
     priority = np.array(draw(st.lists(st.integers(0, 2), min_size=n_t, max_size=n_t))) if priorities else None
+    reset = np.array(draw(st.lists(st.lists(st.integers(0, 3).map(lambda x: x == 0), min_size=n_p, max_size=n_p),
+                                   min_size=n_t, max_size=n_t))) if resets else None
     return Net.build("random", [f"p{i}" for i in range(n_p)], [f"t{i}" for i in range(n_t)],
-                     pre, post, inhibit, priority, m0)
+                     pre, post, inhibit, priority, m0, reset=reset)
 
 
 def _dead(net: Net, marking_dict) -> bool:
@@ -238,20 +241,35 @@ def _declared_reachability(net: Net, limit: int = 3000):
 
 
 @settings(max_examples=60, deadline=None)
-@given(nets())
+@given(nets(resets=True))
 def test_every_engine_follows_the_declared_firing_rule(net):
-    """The explicit engine reaches exactly what the declared rule reaches (and
-    the other engines are held to the explicit one above); Karp-Miller, on the
-    nets without inhibitor arcs it takes, finds the same fireable transitions."""
+    """Every engine that declares the net's kinds of arc (base.ARC_KINDS)
+    reaches exactly what the declared rule reaches, and every other refuses
+    the net by the name of the kind; `auto` runs one that implements them.
+    The POR engine gives no state counts: it is held to the deadlocks, here
+    and above.  Karp-Miller, on the nets with normal arcs alone it takes,
+    finds the same fireable transitions."""
+    from pnc.analysis.engines import base
+    from pnc.errors import PncError
+
     oracle = _declared_reachability(net)
     assume(oracle is not None)
     markings, edges, fired = oracle
-    found = explore(net, BUDGET, "explicit")
-    assert found.complete and (found.states, found.edges) == (len(markings), edges)
-    assert found.bounds == {p: max(m[i] for m in markings) for i, p in enumerate(net.places)}
-    assert found.n_deadlocks == sum(not any(arc_rule.enabled(m, net.compiled.input_arcs(t))
-                                            for t in range(len(net.transitions))) for m in markings)
-    if ArcKind.INHIBITOR not in net.compiled.kinds:
+    dead = sum(not any(arc_rule.enabled(m, net.compiled.input_arcs(t)) for t in range(len(net.transitions)))
+               for m in markings)
+    for engine, kinds in [*base.ARC_KINDS.items(), ("auto", None)]:
+        missing = arc_rule.unsupported_kinds(net.compiled.kinds, kinds) if kinds else []
+        if missing:
+            with pytest.raises(PncError, match=f"the {engine} engine does not implement {missing[0]}"):
+                explore(net, BUDGET, engine)
+            continue
+        found = explore(net, BUDGET, engine)
+        assert found.complete and found.deadlock_free == (dead == 0)
+        if found.engine != "por":  # a reduced graph gives no counts
+            assert (found.states, found.edges) == (len(markings), edges)
+            assert found.bounds == {p: max(m[i] for m in markings) for i, p in enumerate(net.places)}
+            assert found.n_deadlocks == dead
+    if net.compiled.kinds <= {ArcKind.NORMAL}:
         assert {t for t, ok in enumerate(karp_miller(net).fireable) if ok} == fired
 
 
@@ -263,6 +281,5 @@ def test_an_engine_refuses_a_kind_of_arc_it_does_not_implement_by_name(monkeypat
     monkeypatch.setitem(base.ARC_KINDS, "symbolic", frozenset({ArcKind.NORMAL}))
     with pytest.raises(PncError, match="the symbolic engine does not implement inhibitor arcs"):
         explore(net, BUDGET, "symbolic")
-    with pytest.raises(PncError, match="the symbolic engine does not implement inhibitor arcs"):
-        explore(net, BUDGET, "auto")  # auto may run it
+    assert explore(net, BUDGET, "auto").engine == "explicit"  # auto keeps to the engines that take the net
     assert explore(net, BUDGET, "explicit").states == 3  # 0, 1, 2 tokens: t stops at 2

@@ -51,6 +51,7 @@ def _declared_arcs(net, t):
     """Transition t's input arcs and output arcs as `pnc.model.arcs` states them."""
     inputs = [(ArcKind.NORMAL, int(p), int(net.pre[t, p])) for p in np.flatnonzero(net.pre[t])]
     inputs += [(ArcKind.INHIBITOR, int(p), int(net.inhibit[t, p])) for p in np.flatnonzero(net.inhibit[t])]
+    inputs += [(ArcKind.RESET, int(p), 1) for p in np.flatnonzero(net.reset[t])]
     return inputs, [(int(p), int(net.post[t, p])) for p in np.flatnonzero(net.post[t])]
 
 
@@ -62,8 +63,9 @@ def test_the_matrix_rule_and_the_explorers_rule_are_the_declared_one(arcs, marki
     """net_of merges repeated arcs as ArcRule.merge says, and enabled_batch,
     Net.fire and the explorer's EnablingRule agree with arcs.enabled/fire."""
     places, transitions = ("p0", "p1", "p2"), ("t0", "t1", "t2")
-    model_arcs = [Arc(places[p], transitions[t], w, kind) if into or kind is not ArcKind.NORMAL
-                  else Arc(transitions[t], places[p], w) for p, t, w, kind, into in arcs]
+    model_arcs = [Arc(places[p], transitions[t], 1 if kind is ArcKind.RESET else w, kind)  # a reset arc has no weight
+                  if into or kind is not ArcKind.NORMAL else Arc(transitions[t], places[p], w)
+                  for p, t, w, kind, into in arcs]
     model = Model("m", (), tuple(Place(n) for n in places), tuple(Transition(n) for n in transitions),
                   tuple(model_arcs))
     net = net_of(model)

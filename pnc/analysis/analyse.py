@@ -171,7 +171,7 @@ def skeleton(model: Model, priorities: str = "ignored") -> Net:
     if priorities == "filter" or not net.priority.any():
         return net
     return Net.build(net.name, net.places, net.transitions, net.pre, net.post, net.inhibit, None, net.m0,
-                     net.place_spans, net.transition_spans)
+                     net.place_spans, net.transition_spans, net.reset)
 
 
 def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_states=DEFAULT_MAX_STATES,
@@ -681,4 +681,5 @@ def _with_free_inputs(net: Net, places: list[str]) -> Net:
                      np.vstack([net.pre, zeros]), np.vstack([net.post, extra]),
                      np.vstack([net.inhibit, zeros]), np.concatenate([net.priority, np.zeros(len(places), np.int64)]),
                      net.m0, net.place_spans, net.transition_spans + tuple(net.place_spans[net.index_of_place(p)]
-                                                                            for p in places))
+                                                                            for p in places),
+                     np.vstack([net.reset, zeros]))

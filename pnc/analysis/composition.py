@@ -53,15 +53,15 @@ def projection_net(net: Net, transitions: frozenset[str]) -> Net:
     """N_M: the transitions `transitions` of `net` on their places that no
     other transition changes."""
     own = np.array([t in transitions for t in net.transitions])
-    touched = ((net.pre[own] > 0) | (net.post[own] > 0) | (net.inhibit[own] > 0)).any(axis=0)
-    changed_outside = (net.incidence[~own] != 0).any(axis=0)
+    touched = ((net.pre[own] > 0) | (net.post[own] > 0) | (net.inhibit[own] > 0) | (net.reset[own] > 0)).any(axis=0)
+    changed_outside = ((net.incidence[~own] != 0) | (net.reset[~own] > 0)).any(axis=0)
     keep = touched & ~changed_outside
     places = [p for p, k in zip(net.places, keep) if k]
     names = [t for t, o in zip(net.transitions, own) if o]
     return Net.build(f"{net.name}|{'+'.join(sorted(transitions))[:40]}", places, names,
                      net.pre[own][:, keep], net.post[own][:, keep], net.inhibit[own][:, keep], None,
                      net.m0[keep], [s for s, k in zip(net.place_spans, keep) if k],
-                     [s for s, o in zip(net.transition_spans, own) if o])
+                     [s for s, o in zip(net.transition_spans, own) if o], net.reset[own][:, keep])
 
 
 def project_modules(net: Net, modules: dict[str, frozenset[str]], budget: engines.Budget,

@@ -13,6 +13,10 @@ opposite sign; rows whose support contains another row's support are not
 minimal and are dropped.  It can blow up, so the number of rows is capped:
 past the cap the result says `complete=False` (and the bounds it gives are
 still valid, just maybe not all found).
+
+A reset arc breaks every weighted token sum (what it takes depends on the
+marking), so on a net with reset arcs no invariant is claimed: the results
+are empty and incomplete, and conservativeness is unknown.
 """
 
 from __future__ import annotations
@@ -114,12 +118,16 @@ def _vectors(rows: np.ndarray, n: int) -> tuple[tuple[int, ...], ...]:
     return tuple(sorted(found, reverse=True))
 
 
+#: what the invariants of a net with reset arcs are: none proven (see the module docstring)
+NONE_PROVEN = Invariants((), False)
+
+
 def p_invariants(net: Net, max_rows: int = MAX_ROWS, seconds: float | None = 5.0) -> Invariants:
-    return farkas(net.incidence.T, max_rows, seconds)
+    return NONE_PROVEN if net.has_resets else farkas(net.incidence.T, max_rows, seconds)
 
 
 def t_invariants(net: Net, max_rows: int = MAX_ROWS, seconds: float | None = 5.0) -> Invariants:
-    return farkas(net.incidence, max_rows, seconds)
+    return NONE_PROVEN if net.has_resets else farkas(net.incidence, max_rows, seconds)
 
 
 def invariant_bounds(net: Net, invariants: Invariants) -> list[int | None]:
@@ -138,6 +146,8 @@ def invariant_bounds(net: Net, invariants: Invariants) -> list[int | None]:
 def conservativeness(net: Net, invariants: Invariants) -> tuple[bool | None, bool]:
     """(conservative: some positive invariant covers every place, strictly
     conservative: the plain token count never changes)."""
+    if net.has_resets:
+        return None, False
     strictly = not net.incidence.sum(axis=1).any()
     covered = np.zeros(len(net.places), bool)
     for y in invariants.vectors:

@@ -216,7 +216,7 @@ def expand(keys, table, table_bits, ids, cursor, last, follow, max_rows, room,
            word, shift, capacity,
            by_place_ptr, by_place_t, no_input_t, in_ptr, in_place, in_weight,
            inh_ptr, inh_place, inh_weight, priority, use_priority,
-           rise_ptr, rise_place, rise_amount, delta,
+           rise_ptr, rise_place, rise_amount, delta, reset_ptr, reset_place, reset_taken,
            parent, via, degree, successors, record, levels, place_max, fired, needed,
            cand_keys, cand_hash, cand_state, cand_t, part_keys, part_hash, part_edge) -> int:
     """Expand states from cursor[NEXT] on, up to `last` (or, with `follow`,
@@ -328,6 +328,9 @@ def expand(keys, table, table_bits, ids, cursor, last, follow, max_rows, room,
                 t = enabled[j]
                 for w in range(n_words):
                     cand_keys[n_cand, w] = keys[i, w] + delta[t, w]
+                for a in range(reset_ptr[t], reset_ptr[t + 1]):  # a reset arc: what delta left beyond post goes
+                    p = reset_place[a]
+                    cand_keys[n_cand, word[p]] -= np.uint64(marking[p] - reset_taken[a]) << shift[p]
                 h = np.uint64(0)
                 for w in range(n_words):
                     h = _mix(h, cand_keys[n_cand, w])

@@ -435,7 +435,7 @@ def answer_properties(net: Net, properties: list[Property], bounds, invariants, 
     from pnc.analysis.reachability import explore
 
     seed = np.array([b if b is not None else 1 for b in bounds], np.int64)
-
+    engine = engines.check_engine(engine, net)  # "auto" keeps to the engines that take the net's arcs
     announce = _announcer(on_answer)
 
     def explicit(limit: int, asked: list[Property], state_equation: bool = engine == "auto"):

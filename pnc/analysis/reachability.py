@@ -367,6 +367,9 @@ class _KernelNet:
     rise_ptr: np.ndarray    # the places each transition adds tokens to
     rise_place: np.ndarray
     rise_amount: np.ndarray
+    reset_ptr: np.ndarray   # the places each transition empties (reset arcs), with what its normal arc there takes
+    reset_place: np.ndarray
+    reset_taken: np.ndarray
 
     @staticmethod
     def of(net: Net) -> "_KernelNet":
@@ -390,7 +393,8 @@ class _KernelNet:
         rise = csr_of(net.incidence > 0, net.incidence)
         return _KernelNet(by_place_ptr, order.astype(np.int64), np.flatnonzero(rarest < 0).astype(np.int64),
                           np.asarray(in_ptr, np.int64), np.asarray(in_place, np.int64),
-                          np.asarray(in_weight, np.int64), *inh, net.priority.astype(np.int64), *rise)
+                          np.asarray(in_weight, np.int64), *inh, net.priority.astype(np.int64), *rise,
+                          *csr_of(net.reset != 0, net.pre))
 
 
 class _Explorer:
@@ -419,6 +423,9 @@ class _Explorer:
         # a covering proves unboundedness only if the path can be replayed:
         # no priorities (a bigger marking may enable a preempting transition)
         self.monotone = not net.priority.any()
+        # ... and no reset arc: a loop through one may cover its start and then repeat itself
+        # without growing (boundedness of reset nets is undecidable), so their bounds are only searched
+        self.pumps = self.monotone and not net.has_resets
         self.progress = progress_for(progress, net.name, max_states)
         self._own_bar = not callable(progress)
         self.interpret_below = kernel.interpreted_states(len(net.places), len(net.transitions))
@@ -493,7 +500,7 @@ class _Explorer:
                 marking_t = self.layout.unpack_t(store.keys[first:expanded], self._dtype())
                 if self.observer(first, marking_t, self._fireable_pairs(marking_t)):
                     stop = stop or "decided"
-            if self.monotone and self._worth_a_covering_search(self.place_max):
+            if self.pumps and self._worth_a_covering_search(self.place_max):
                 covering = self._find_covering(first, expanded, before)
                 stop = "unbounded" if covering is not None else stop
             stop = stop or self._limit_reached()
@@ -525,7 +532,7 @@ class _Explorer:
                     min(store.room(), self.max_states), self.layout.word, self.shift, self.capacity,
                     k.by_place_ptr, k.by_place_t, k.no_input_t, k.in_ptr, k.in_place, k.in_weight,
                     k.inh_ptr, k.inh_place, k.inh_weight, k.priority, not self.monotone,
-                    k.rise_ptr, k.rise_place, k.rise_amount, self.delta,
+                    k.rise_ptr, k.rise_place, k.rise_amount, self.delta, k.reset_ptr, k.reset_place, k.reset_taken,
                     store.parent, store.via, self.degree, self.successors, self.record_graph, self.levels,
                     self.place_max, self.fired, self.needed, *self.buffers)
             store.count = int(cursor[kernel.COUNT])

@@ -105,8 +105,9 @@ def split_net(net: Net, split: set[int]) -> SplitNet:
         places += [_fresh(net.transitions[t] + IDLE, taken), _fresh(net.transitions[t] + BUSY, taken)]
     transitions = list(net.transitions) + [_fresh(net.transitions[t] + COMPLETE, taken) for t in order]
     shape = (n_t + k, n_p + 2 * k)
-    pre, post, inhibit = np.zeros(shape, np.int64), np.zeros(shape, np.int64), np.zeros(shape, np.int64)
+    pre, post, inhibit, reset = (np.zeros(shape, np.int64) for _ in range(4))
     pre[:n_t, :n_p], post[:n_t, :n_p], inhibit[:n_t, :n_p] = net.pre, net.post, net.inhibit
+    reset[:n_t, :n_p] = net.reset  # a start empties the reset places, as the simulator's does
     for i, t in enumerate(order):
         idle, busy, complete = n_p + 2 * i, n_p + 2 * i + 1, n_t + i
         post[t, :n_p] = 0              # the start gives nothing yet ...
@@ -116,7 +117,7 @@ def split_net(net: Net, split: set[int]) -> SplitNet:
     m0 = np.concatenate([net.m0, np.tile([1, 0], k)]).astype(np.int64)
     spans = net.transition_spans + tuple(net.transition_spans[t] for t in order)
     place_spans = net.place_spans + tuple(net.transition_spans[t] for t in order for _ in range(2))
-    built = Net.build(net.name, places, transitions, pre, post, inhibit, None, m0, place_spans, spans)
+    built = Net.build(net.name, places, transitions, pre, post, inhibit, None, m0, place_spans, spans, reset)
     return SplitNet(built, net, tuple(order))
 
 
@@ -187,7 +188,7 @@ def check_timed(net: Net, split: set[int], properties, bounds, invariants=(), *,
     from pnc.analysis.results import Deadlock
 
     unprioritised = Net.build(net.name, net.places, net.transitions, net.pre, net.post, net.inhibit, None, net.m0,
-                              net.place_spans, net.transition_spans)
+                              net.place_spans, net.transition_spans, net.reset)
     split_net_ = split_net(unprioritised, split)
     full = split_net_.net
     extra = len(full.places) - len(net.places)

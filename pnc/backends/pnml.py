@@ -28,8 +28,8 @@ def write_pnml(model: Model) -> str:
         out.append(f"      <arc id=\"a{number}\" source={quoteattr(arc.source)} target={quoteattr(arc.target)}>")
         if arc.weight != 1:
             out.append(f"        <inscription><text>{arc.weight}</text></inscription>")
-        if arc.kind is ArcKind.INHIBITOR:
-            out.append('        <type value="inhibitor"/>')
+        if arc.kind is not ArcKind.NORMAL:
+            out.append(f'        <type value="{arc.kind.value}"/>')
         out.append("      </arc>")
     out += ["    </page>", "  </net>", "</pnml>", ""]
     return "\n".join(out)

@@ -27,8 +27,10 @@ def check(args) -> int:
     model = result.model
     n_arcs = sum(1 for a in model.arcs if a.kind is ArcKind.NORMAL)
     n_inhibitors = sum(1 for a in model.arcs if a.kind is ArcKind.INHIBITOR)
+    n_resets = sum(1 for a in model.arcs if a.kind is ArcKind.RESET)
     counts = [(len(model.modules), "module"), (len(model.places), "place"), (len(model.transitions), "transition"),
-              (n_arcs, "arc"), (n_inhibitors, "inhibitor arc"), (len(model.variables), "variable"),
+              (n_arcs, "arc"), (n_inhibitors, "inhibitor arc")] + [(n_resets, "reset arc")] * bool(n_resets) + [
+              (len(model.variables), "variable"),
               (len(model.logic), "logic block"), (len(model.properties), "property")]
     print(f"{model.name}: " + ", ".join(counted(n, word) for n, word in counts))
     if result.migration is not None:

@@ -2,8 +2,9 @@
 
 `read_pnml` reads a P/T net as the Model Checking Contest publishes it into a
 one-module `Model`: places, transitions, arcs with their `inscription`
-weights, `initialMarking`, inhibitor arcs (`<type value="inhibitor"/>` or an
-`arctype` attribute, as some tools write them), all pages flattened.  Names
+weights, `initialMarking`, inhibitor and reset arcs (`<type value="inhibitor"/>`,
+`<type value="reset"/>`, or an `arctype` attribute, as some tools write them),
+all pages flattened.  Names
 come from `<name><text>` and fall back to the element's id (also when two
 elements would share a name).  Every transition fires in 1 TU and there are no
 priorities, so the timed simulator and the untimed analyser both apply.
@@ -89,7 +90,7 @@ def _arc_kind(arc: ET.Element) -> ArcKind:
     type_node = _child(arc, "type")
     if type_node is not None:
         kind = type_node.get("value") or _label_text(arc, "type") or kind
-    return ArcKind.INHIBITOR if kind.strip().lower() == "inhibitor" else ArcKind.NORMAL
+    return {"inhibitor": ArcKind.INHIBITOR, "reset": ArcKind.RESET}.get(kind.strip().lower(), ArcKind.NORMAL)
 
 
 def _parse(path: Path) -> _Raw:
@@ -202,4 +203,4 @@ def _arc(place_names, transition_names, raw_arc, file: str) -> Arc:
     if missing is not None:
         raise error(f"arc {ident!r} refers to {missing!r}, which is no place or transition", span)
     raise error(f"arc {ident!r} must join a place and a transition "
-                f"(inhibitor arcs go from a place to a transition)", span)
+                f"(inhibitor and reset arcs go from a place to a transition)", span)

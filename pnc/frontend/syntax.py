@@ -353,6 +353,10 @@ class TreeBuilder(Transformer):
         op, target, weight = children
         return (str(op), target, _weight_expr(weight))
 
+    def reset_hop(self, meta, children):
+        op, target = children
+        return (str(op), target, None)  # a reset arc has no weight
+
     def inhibitor_chain(self, meta, children):
         source, _op, target, weight = children
         weight = _weight_expr(weight)

@@ -29,7 +29,7 @@ from pnc.model import (
     BOOL, FIXED, INT, Arc, Constant, EnumDecl, Expr, FieldDecl, Literal, Logic, Model, Module, Name, Place,
     Port, RecordDecl, Select, SourceFile, Transition, Type, Variable,
 )
-from pnc.model.arcs import ArcKind
+from pnc.model.arcs import ARC_RULES, ArcKind
 from pnc.frontend.syntax import (
     ConstDecl, DecimalLiteral, DynamicsDecl, ImportDecl, InstanceDecl, ModelDecl, ModuleDecl, ParsedFile,
     PrecisionDecl, PropertyDecl, VarDecl,
@@ -483,9 +483,11 @@ def _check_endpoint(name: str, span: Span, places, transitions, module: ModuleDe
 
 
 def _check_arc_kinds(arc: Arc, places, transitions) -> None:
-    if arc.kind is ArcKind.INHIBITOR and arc.source in transitions:
-        raise error(f"inhibitor arc from the transition '{arc.source}': an inhibitor arc goes from a place "
-                    "to a transition", arc.span, f"write it as 'place -o {arc.source}'")
+    if arc.kind is not ArcKind.NORMAL and arc.source in transitions:  # inhibitor and reset arcs
+        kind = arc.kind.value
+        raise error(f"{kind} arc from the transition '{arc.source}': {'an' if kind[0] in 'aeiou' else 'a'} {kind} "
+                    "arc goes from a place to a transition", arc.span,
+                    f"write it as 'place {ARC_RULES[arc.kind].arrow} {arc.source}'")
     if arc.source in places and arc.target in places:
         raise error(f"arc from place '{arc.source}' to place '{arc.target}': an arc joins a place and a "
                     "transition", arc.span, "put a transition between them")

@@ -301,7 +301,8 @@ def _arcs(model: Model, net, t: int, name: str, places: list[PlaceRow], slot_of,
           slots: list[SlotRow]):
     """(inputs, outputs, inhibitors) of transition t.  An input keeps its
     first token in a slot when an output copies that record without a select
-    (pnc.model.interface.token_sources)."""
+    (pnc.model.interface.token_sources).  A reset arc is an input of weight 0
+    (it needs nothing and takes every token left), after the normal inputs."""
     sources = token_sources(model)
     wanted = {src.name for (tr, _), src in sources.items() if tr == name and src.kind == "input"}
     logic = model.logic_of(name)
@@ -317,6 +318,7 @@ def _arcs(model: Model, net, t: int, name: str, places: list[PlaceRow], slot_of,
         if record in wanted and select < 0 and record not in kept:
             keep = kept[record] = _new_slot(slots, record, t)
         inputs.append(InputRow(p, weight, select, keep, record is not None and record == merged))
+    inputs += [InputRow(p, 0, -1, -1) for p in range(len(places)) if net.reset[t, p]]
     outputs = []
     for p in range(len(places)):
         weight = int(net.post[t, p])

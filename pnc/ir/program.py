@@ -260,7 +260,7 @@ class PlaceRow:
 @dataclass(frozen=True)
 class InputRow:
     place: int
-    weight: int
+    weight: int       # 0: a reset arc (every token left goes; pnc.model.arcs)
     select: int       # global slot bound by a select on this place, or -1 (take the FIFO head; a peek's slot
                       # is never named here: its token only guards)
     keep: int         # global slot that keeps the (first) token taken, or -1

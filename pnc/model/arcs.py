@@ -6,15 +6,21 @@ it does is its *kind*:
     kind        written    enables t at marking M      when t fires, p loses
     normal      p -> t     M[p] >= w                   w
     inhibitor   p -o t     M[p] <  w                   nothing
+    reset       p ->> t    always                      every token it still holds
     (an output arc t -> p is always normal: when t fires, p gains w)
 
-`ArcKind.RESET` (t empties p when it fires) and `ArcKind.READ` (t needs w
-tokens on p and takes none) are reserved: the language does not accept them
-yet, and an engine that meets one refuses it by name (`unsupported_kinds`).
+A reset arc has no weight (it is 1).  Firing takes what the input arcs say
+kind by kind, in the order of `ARC_RULES` (so a transition with a normal and
+a reset arc on p takes w and then the rest: p is empty before the outputs
+give theirs), and then every output arc gives its weight.
+
+`ArcKind.READ` (t needs w tokens on p and takes none) is reserved: the
+language does not accept it yet.  An engine that meets a kind it does not
+implement refuses the net by name (`unsupported_kinds`).
 
 Several arcs of one kind between the same place and transition act as one
-arc: normal weights add up, and two inhibitor arcs hold only below the
-smaller weight (`ArcRule.merge`).
+arc: normal weights add up, two inhibitor arcs hold only below the smaller
+weight, two reset arcs are one (`ArcRule.merge`).
 
 This table is the one statement of the rule.  The engines each derive their
 own form of it (numpy batches in `pnc.model.net`, the compiled kernels, the
@@ -35,7 +41,7 @@ class ArcKind(enum.Enum):
 
     NORMAL = "normal"
     INHIBITOR = "inhibitor"
-    RESET = "reset"  # reserved
+    RESET = "reset"
     READ = "read"    # reserved
 
 
@@ -45,8 +51,8 @@ class ArcRule:
 
     kind: ArcKind
     arrow: str                           # how the DSL writes it
-    enables: Callable[[int, int], bool]  # (tokens on p, w) -> does this arc let t fire?
-    takes: Callable[[int, int], int]     # (tokens on p, w) -> tokens t takes from p when it fires
+    enables: Callable[[int, int], bool]  # (tokens on p before, w) -> does this arc let t fire?
+    takes: Callable[[int, int], int]     # (tokens p still holds, w) -> tokens t takes from p when it fires
     merge: Callable[[int, int], int]     # (w of the arcs so far, w of one more) -> the weight of both
 
 
@@ -55,6 +61,8 @@ ARC_RULES: dict[ArcKind, ArcRule] = {
                             lambda w, more: w + more),
     ArcKind.INHIBITOR: ArcRule(ArcKind.INHIBITOR, "-o", lambda tokens, w: tokens < w, lambda tokens, w: 0,
                                lambda w, more: min(w, more)),
+    ArcKind.RESET: ArcRule(ArcKind.RESET, "->>", lambda tokens, w: True, lambda tokens, w: tokens,
+                           lambda w, more: 1),
 }
 
 #: the kind of an input arc by its DSL arrow
@@ -73,12 +81,14 @@ def enabled(marking: Sequence[int], inputs: Iterable[InputArc]) -> bool:
 
 
 def fire(marking: Sequence[int], inputs: Iterable[InputArc], outputs: Iterable[tuple[int, int]]) -> list[int]:
-    """The marking after an enabled transition fires atomically: every input
-    arc takes what its rule says (from the marking before the firing), then
-    every output arc (place, weight) gives its weight."""
+    """The marking after an enabled transition fires atomically: the input
+    arcs take what their rules say, kind by kind in the order of `ARC_RULES`
+    (each from what the arcs before it left), then every output arc (place,
+    weight) gives its weight."""
     after = list(marking)
-    for kind, place, weight in inputs:
-        after[place] -= ARC_RULES[kind].takes(marking[place], weight)
+    order = list(ARC_RULES)
+    for kind, place, weight in sorted(inputs, key=lambda arc: order.index(arc[0])):
+        after[place] -= ARC_RULES[kind].takes(after[place], weight)
     for place, weight in outputs:
         after[place] += weight
     return after

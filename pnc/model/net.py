@@ -8,9 +8,11 @@ reference simulator, the tables of the generated controllers) reads:
         M[p] >= pre[t, p]                      (enough tokens on every input arc)
         and (inhibit[t, p] == 0 or M[p] < inhibit[t, p])   (inhibitor arcs)
 
-Firing t takes pre[t] from M and adds post[t].  The simulator splits a firing
-into its start (take pre) and its completion (add post); the analyser fires
-atomically.  Priorities: `priority[t]`, higher first.  The simulator starts
+Firing t takes pre[t] from M, empties the places p with reset[t, p] (reset
+arcs: whatever is left there), and adds post[t].  `incidence` (post - pre)
+is the change of marking only where no reset arc is.  The simulator splits
+a firing into its start (take pre, empty the reset places) and its
+completion (add post); the analyser fires atomically.  Priorities: `priority[t]`, higher first.  The simulator starts
 enabled transitions in priority order within an instant; since a busy
 higher-priority transition lets lower ones start, the untimed analysis by
 default ignores priorities (an over-approximation, like dropping guards) and
@@ -56,13 +58,15 @@ class Net:
     m0: np.ndarray        # (P,)
     place_spans: tuple[Span, ...] = ()
     transition_spans: tuple[Span, ...] = ()
+    reset: np.ndarray | None = None  # (T, P) 1 = a reset arc (Net.build gives zeros for none)
 
     @staticmethod
     def build(name, places, transitions, pre, post, inhibit=None, priority=None, m0=None,
-              place_spans=(), transition_spans=()) -> "Net":
+              place_spans=(), transition_spans=(), reset=None) -> "Net":
         n_t, n_p = len(transitions), len(places)
         shape = (n_t, n_p)
         inhibit = np.zeros(shape, np.int64) if inhibit is None else inhibit
+        reset = np.zeros(shape, np.int64) if reset is None else (np.reshape(reset, shape) != 0)
         priority = np.zeros(n_t, np.int64) if priority is None else priority
         m0 = np.zeros(n_p, np.int64) if m0 is None else m0
         return Net(
@@ -71,6 +75,7 @@ class Net:
             _frozen(np.reshape(inhibit, shape)), _frozen(priority), _frozen(m0),
             tuple(place_spans) or (NO_SPAN,) * n_p,
             tuple(transition_spans) or (NO_SPAN,) * n_t,
+            _frozen(np.reshape(reset, shape)),
         )
 
     # ---- the firing rule -------------------------------------------------
@@ -83,12 +88,19 @@ class Net:
         return priority_filter(self, self.enabled(marking)[None, :])[0]
 
     def fire(self, marking: np.ndarray, t: int) -> np.ndarray:
-        return np.asarray(marking) - self.pre[t] + self.post[t]
+        after = np.asarray(marking) - self.pre[t]
+        return np.where(self.reset[t] != 0, 0, after) + self.post[t]
 
     @property
     def incidence(self) -> np.ndarray:
-        """C[t, p] = post - pre: the change of marking when t fires."""
+        """C[t, p] = post - pre: the change of marking when t fires (where t
+        has no reset arc: there the change depends on the marking)."""
         return self.post - self.pre
+
+    @property
+    def has_resets(self) -> bool:
+        """Does some transition empty a place (reset arcs: `incidence` is not the whole effect)?"""
+        return bool(self.reset.any())
 
     @cached_property
     def compiled(self) -> "CompiledNet":
@@ -146,7 +158,8 @@ class CompiledNet:
 
     @staticmethod
     def of(net: Net) -> "CompiledNet":
-        inputs = {ArcKind.NORMAL: Csr.of(net.pre), ArcKind.INHIBITOR: Csr.of(net.inhibit)}
+        inputs = {ArcKind.NORMAL: Csr.of(net.pre), ArcKind.INHIBITOR: Csr.of(net.inhibit),
+                  ArcKind.RESET: Csr.of(net.reset)}
         kinds = frozenset(kind for kind, matrix in inputs.items() if len(matrix.place))
         return CompiledNet(inputs, Csr.of(net.post), Csr.of(net.post - net.pre), kinds)
 
@@ -180,8 +193,8 @@ def net_of(model: Model) -> Net:
     p_index = {name: i for i, name in enumerate(places)}
     t_index = {name: i for i, name in enumerate(transitions)}
     shape = (len(transitions), len(places))
-    pre, post, inhibit = np.zeros(shape, np.int64), np.zeros(shape, np.int64), np.zeros(shape, np.int64)
-    inputs = {ArcKind.NORMAL: pre, ArcKind.INHIBITOR: inhibit}  # the matrix of each kind of input arc
+    pre, post, inhibit, reset = (np.zeros(shape, np.int64) for _ in range(4))
+    inputs = {ArcKind.NORMAL: pre, ArcKind.INHIBITOR: inhibit, ArcKind.RESET: reset}  # each kind's matrix
     for arc in model.arcs:
         if arc.source in p_index:  # repeated arcs of one kind act as one (ArcRule.merge)
             matrix, t, p = inputs[arc.kind], t_index[arc.target], p_index[arc.source]
@@ -193,4 +206,4 @@ def net_of(model: Model) -> Net:
         m0[p_index[place]] = tokens if isinstance(tokens, int) else len(tokens)
     priority = np.array([model.priority(t) for t in transitions], np.int64)
     return Net.build(model.name, places, transitions, pre, post, inhibit, priority, m0,
-                     [p.span for p in model.places], [t.span for t in model.transitions])
+                     [p.span for p in model.places], [t.span for t in model.transitions], reset)

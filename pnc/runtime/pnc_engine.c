@@ -339,7 +339,8 @@ static inline bool PNC(cells_free)(const PNC(state) *s, int record, uint32_t wan
 
 /* ---- enabling ---- */
 
-/* pnc.model.net's firing rule: enough tokens on every input arc, every inhibitor place below its weight */
+/* pnc.model.net's firing rule: enough tokens on every input arc (a reset arc, weight 0, needs none),
+ * every inhibitor place below its weight */
 static inline bool PNC(enabled)(const PNC(state) *s, int t) {
     unsigned shape = PNC_SHAPE(t);
     unsigned arc = PNC_READ_OFFSET(PNC(arc_first)[shape]);
@@ -790,7 +791,12 @@ static inline void PNC(start)(PNC(state) *s, int t) {
         uint32_t w = PNC_ARC_WEIGHT(arc);
 #if PNC_HAS_QUEUES
         int q = (int)PNC_R8(PNC(place_queue)[p]);
-        if (q != (int)PNC_NONE) {
+        if (q != (int)PNC_NONE && w == 0u) { /* a reset arc: every token left goes, none kept or merged */
+            while (s->marking[p] > 0) {
+                PNC(take_token)(s, q, 0u, PNC_NONE, 0);
+                s->marking[p] = (PNC_COUNT_T)(s->marking[p] - 1);
+            }
+        } else if (q != (int)PNC_NONE) {
             unsigned token = PNC_R8(PNC(arc_extra)[arc]);
             unsigned char *merge = 0;
             uint32_t k, left = (uint32_t)s->marking[p]; /* the tokens still in the queue */
@@ -810,7 +816,7 @@ static inline void PNC(start)(PNC(state) *s, int t) {
             (void)left;
         }
 #endif
-        s->marking[p] = (PNC_COUNT_T)(s->marking[p] - w);
+        s->marking[p] = w == 0u ? (PNC_COUNT_T)0 : (PNC_COUNT_T)(s->marking[p] - w); /* 0: a reset arc */
         PNC(touch_place)(s, p);
     }
 #if PNC_TRACE

@@ -66,6 +66,7 @@ class Simulator:
                                 for lg in self.logic]
         self.inputs = [_row(self.net.pre[t]) for t in range(len(self.net.transitions))]
         self.outputs = [_row(self.net.post[t]) for t in range(len(self.net.transitions))]
+        self.resets = [[p for p, _ in _row(self.net.reset[t])] for t in range(len(self.net.transitions))]
         self.firing: list[_Firing | None] = [None] * len(self.net.transitions)
         self.seq = 0
         self.now = 0
@@ -250,6 +251,9 @@ class Simulator:
         name = self.net.transitions[t]
         self._current = name
         taken, every_token = self._take_inputs(t, positions)
+        for p in self.resets[t]:  # a reset arc empties p once the normal arcs took theirs: its tokens go
+            self.counts[p] = 0
+            self.queues.get(p, []).clear()
         before = dict(self.variables)
         logic = self.logic[t]
         if logic is not None and logic.output is not None:

@@ -35,6 +35,7 @@ from pnc.analysis.engines.base import (
     SearchResult,
     Witness,
     check_arc_kinds,
+    choose,
     replay,
 )
 from pnc.errors import did_you_mean, error
@@ -52,6 +53,7 @@ __all__ = [
     "Witness",
     "check_arc_kinds",
     "check_engine",
+    "choose",
     "explore",
     "replay",
     "search",
@@ -72,11 +74,13 @@ AUTO_GROWTH = 8
 
 
 def check_engine(engine: str, net: Net | None = None) -> str:
-    """`engine` if it is one, and (given `net`) if it implements the net's kinds of arc."""
+    """`engine` if it is one, and (given `net`) if it implements the net's
+    kinds of arc; "auto" becomes the one engine that can take them when some cannot (`choose`)."""
     if engine not in ENGINES:
         raise error(f"unknown engine '{engine}'; expected one of {', '.join(ENGINES)}",
                     hint=did_you_mean(engine, ENGINES))
     if net is not None:
+        engine = choose(net, engine)
         check_arc_kinds(net, engine)
     return engine
 
@@ -101,7 +105,7 @@ def explore(net: Net, budget: Budget | None = None, engine: str = "auto", *, liv
     world outside (the closure of open ports); a marking where only they can
     move and every place they feed is empty is *quiescent*, counted apart
     from deadlocks (where nothing at all can move)."""
-    check_engine(engine, net)
+    engine = check_engine(engine, net)
     budget = budget or Budget()
     started = time.perf_counter()
     options = dict(liveness=liveness, max_deadlocks=max_deadlocks, environment=environment)
@@ -190,7 +194,7 @@ def _then_por(net, earlier: Exploration, budget, started, max_deadlocks, progres
 
 def search(net: Net, predicate, budget: Budget | None = None, engine: str = "auto", *, progress=None) -> SearchResult:
     """EF `predicate` (pnc.analysis.engines.base.Predicate) on `net`."""
-    check_engine(engine, net)
+    engine = check_engine(engine, net)
     budget = budget or Budget()
     started = time.perf_counter()
     if engine in ("auto", "explicit"):
@@ -238,7 +242,7 @@ def answer_all(net: Net, predicates, weights, budget: Budget | None = None, *,
 
 def upper_bound(net: Net, weights: dict[str, int], budget: Budget | None = None, engine: str = "auto") -> BoundResult:
     """max over reachable M of sum(weights[p] * M(p))."""
-    check_engine(engine, net)
+    engine = check_engine(engine, net)
     budget = budget or Budget()
     started = time.perf_counter()
     if engine == "por":

@@ -21,9 +21,10 @@ from pnc.model.net import Net, enabled_batch, priority_filter
 #: the engines `engine=` accepts; "auto" picks among the others (pnc.analysis.engines.choose)
 ENGINES = ("auto", "explicit", "por", "symbolic")
 
-#: the kinds of arc (pnc.model.arcs) each engine implements; it refuses a net with any other, by name
+#: the kinds of arc (pnc.model.arcs) each engine implements; it refuses a net with any other, by name.
+#: `auto` runs the engines that implement all of a net's kinds (`choose`), in this order of preference.
 ARC_KINDS: dict[str, frozenset[ArcKind]] = {
-    "explicit": frozenset({ArcKind.NORMAL, ArcKind.INHIBITOR}),
+    "explicit": frozenset({ArcKind.NORMAL, ArcKind.INHIBITOR, ArcKind.RESET}),
     "por": frozenset({ArcKind.NORMAL, ArcKind.INHIBITOR}),
     "symbolic": frozenset({ArcKind.NORMAL, ArcKind.INHIBITOR}),
 }
@@ -36,6 +37,16 @@ def check_arc_kinds(net: Net, engine: str) -> None:
         if missing:
             raise error(f"the {name} engine does not implement {' and '.join(missing)} arcs",
                         hint=f"it implements {', '.join(sorted(k.value for k in ARC_KINDS[name]))} arcs")
+
+
+def choose(net: Net, engine: str) -> str:
+    """The engine that runs: `engine`, or, for "auto" on a net that some
+    engine of the portfolio cannot take, the first in ARC_KINDS that can
+    (none: "auto", refused by `check_arc_kinds`)."""
+    able = [name for name, kinds in ARC_KINDS.items() if not unsupported_kinds(net.compiled.kinds, kinds)]
+    if engine != "auto" or len(able) == len(ARC_KINDS) or not able:
+        return engine
+    return able[0]
 
 
 @dataclass(frozen=True)
