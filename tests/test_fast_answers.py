@@ -122,3 +122,32 @@ def test_the_answer_stream_is_written_line_by_line(tmp_path):
     published = _published(name, "UB")
     assert sorted(line["id"] for line in lines) == sorted(published)
     assert all(line["value"] == published[line["id"]] and line["scope"] == "model" for line in lines)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.data())
+def test_the_state_equation_never_calls_a_net_with_a_reachable_deadlock_deadlock_free(data):
+    """Where its deadlock programme is infeasible, the search finds no dead
+    marking (inhibitor arcs included: a reason to be disabled each)."""
+    from pnc.analysis.invariants import p_invariants, structural_bounds
+
+    net = data.draw(nets())
+    net = Net.build(net.name, net.places, net.transitions, net.pre, net.post, net.inhibit, None, net.m0)
+    space = explore(net, max_states=3_000)
+    if not space.complete:
+        return
+    bounds, _ = structural_bounds(net, p_invariants(net, seconds=2.0))
+    if stateequation.StateEquation(net).deadlock_free(bounds):
+        assert not len(space.dead_states)
+
+
+def test_the_state_equation_proves_a_cycle_deadlock_free():
+    """a -> t0 -> b -> t1 -> a with one token: never dead, and the equation says so."""
+    from pnc.model.properties import Deadlock, Property
+    from pnc.analysis.properties import PropertyObserver
+
+    net = Net.build("cycle", ["a", "b"], ["t0", "t1"], np.array([[1, 0], [0, 1]]), np.array([[0, 1], [1, 0]]),
+                    m0=np.array([1, 0]))
+    observer = PropertyObserver(net, [Property("stuck", "EF", Deadlock())], [1, 1], state_equation=True)
+    (answer,) = observer.results(None)
+    assert answer.value is False and answer.method == "state equation"

@@ -137,6 +137,8 @@ def structural(prop: Property, compiled, net: Net, bounds: list[int | None],
         if top is not None and top == int(net.m0[list(compiled.places)].sum()):
             return _answer(prop, top, method, witness=())
         return None
+    if equation is not None and _asks_for_a_deadlock(prop) and equation.deadlock_free(bounds):
+        return _answer(prop, prop.kind == "AG", equation.METHOD)  # no solution of the equation is dead
     node = compiled.nnf()
     value = _three_valued(node, bounds)
     if prop.kind == "AG" and value is True:
@@ -154,6 +156,15 @@ def structural(prop: Property, compiled, net: Net, bounds: list[int | None],
     if equation is not None and all(equation.infeasible(c) for c in open_):
         return _answer(prop, prop.kind == "AG", equation.METHOD)
     return None
+
+
+def _asks_for_a_deadlock(prop: Property) -> bool:
+    """EF deadlock, or AG not deadlock (the state equation's deadlock programme decides both)."""
+    from pnc.model.properties import Deadlock, Not
+
+    formula = prop.formula
+    return (prop.kind == "EF" and isinstance(formula, Deadlock)) or \
+        (prop.kind == "AG" and isinstance(formula, Not) and isinstance(formula.operand, Deadlock))
 
 
 def _top(compiled, bounds, equation) -> tuple[int | None, str]:

@@ -130,6 +130,51 @@ class StateEquation:
             return top
         return min(top, math.floor(weights @ self.m0 - found + EPS))
 
+    def deadlock_free(self, bounds: list[int | None]) -> bool:
+        """True when no solution of the equation is a dead marking, so no
+        reachable marking is one (False: no proof).  A marking is dead when
+        each transition has a reason to be disabled: a normal input arc
+        (p, w) with M[p] <= w - 1, or an inhibitor arc (p, w) with M[p] >= w;
+        a binary variable per reason chooses it, and an input arc's reason
+        needs the place's upper bound `bounds[p]` (its big M: a place with
+        none makes no proof)."""
+        if self.refused is not None or self._spent():
+            return False
+        key = ("deadlock", tuple(bounds))
+        if key not in self._answers:
+            self._answers[key] = self._timed(self._deadlock_free, bounds)
+        return self._answers[key]
+
+    def _deadlock_free(self, bounds) -> bool:
+        compiled = self.net.compiled
+        n_p, n_t = self.c_t.shape
+        reasons = []  # (transition, place, weight, is an inhibitor)
+        for t in range(n_t):
+            mine = [(t, p, w, kind is ArcKind.INHIBITOR) for kind, p, w in compiled.input_arcs(t)]
+            if not mine:
+                return False  # always enabled: no dead marking at all, which the search sees at m0
+            reasons += mine
+        if any(not inhibitor and bounds[p] is None for _, p, _, inhibitor in reasons):
+            return False
+        rows, limits = [np.hstack([-self.c_t, np.zeros((n_p, len(reasons)))])], [self.m0]
+        for r, (t, p, w, inhibitor) in enumerate(reasons):
+            row = np.zeros(n_t + len(reasons))
+            if inhibitor:  # M[p] >= w z:  -c_t[p] x + w z <= m0[p]
+                row[:n_t], row[n_t + r], limit = -self.c_t[p], w, self.m0[p]
+            else:  # M[p] <= w - 1 + U (1 - z):  c_t[p] x + U z <= w - 1 + U - m0[p]
+                top = bounds[p]
+                row[:n_t], row[n_t + r], limit = self.c_t[p], top, w - 1 + top - self.m0[p]
+            rows.append(row[None, :])
+            limits.append(np.array([limit]))
+        for t in range(n_t):  # at least one reason per transition: -sum z <= -1
+            row = np.zeros(n_t + len(reasons))
+            row[[n_t + r for r, reason in enumerate(reasons) if reason[0] == t]] = -1.0
+            rows.append(row[None, :])
+            limits.append(np.array([-1.0]))
+        a, b = np.vstack(rows), np.concatenate(limits)
+        upper = np.concatenate([np.full(n_t, np.inf), np.ones(len(reasons))])
+        return _solve_bounded(a, b, upper) == "infeasible"
+
     def _rows(self, conjunct) -> tuple[np.ndarray, np.ndarray]:
         """A_ub x <= b_ub over x: M >= 0 (-c_t x <= m0), and each atom
         a . (m0 + c_t x) <= bound."""
@@ -164,6 +209,20 @@ def _solve(rows: np.ndarray, limits: np.ndarray, objective, integral: bool):
     if dual is None or not np.isfinite(dual):
         return float(found.fun) if found.status == 0 and getattr(found, "mip_gap", 1.0) == 0 else None
     return float(dual)
+
+
+def _solve_bounded(rows: np.ndarray, limits: np.ndarray, upper: np.ndarray):
+    """"infeasible" or None: the integer programme A x <= b, 0 <= x <= upper."""
+    from scipy.optimize import Bounds, LinearConstraint, linprog, milp
+
+    relaxed = linprog(np.zeros(rows.shape[1]), A_ub=rows, b_ub=limits, bounds=list(zip([0] * len(upper), upper)),
+                      method="highs", options={"time_limit": SECONDS_PER_PROBLEM})
+    if relaxed.status == 2:
+        return "infeasible"
+    found = milp(np.zeros(rows.shape[1]), constraints=LinearConstraint(rows, -np.inf, limits),
+                 integrality=np.ones(rows.shape[1]), bounds=Bounds(0, upper),
+                 options={"time_limit": SECONDS_PER_PROBLEM})
+    return "infeasible" if found.status == 2 else None
 
 
 _EQUATIONS: dict[int, StateEquation] = {}
