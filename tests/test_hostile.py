@@ -699,3 +699,18 @@ def test_fuzz_found_several_main_files_is_located_at_a_pnstruct(tmp_path, capsys
     err = capsys.readouterr().err
     assert err.startswith((f"{model / 'main.m'}:3:7: error: ", f"{model / 'other.m'}:2:7: error: ")), err
     assert "holds several main simulation files" in err
+
+
+@pytest.mark.parametrize("call", ["tokenAnyColor('pOut', {'x'})", "tokenAnyColor('pOut', 'x', {'x'})",
+                                  "tokenAnyColor('pOut', [1 2], {'x'})"])
+def test_fuzz_found_a_colour_selector_given_a_cell_for_its_count_is_a_located_warning(tmp_path, capsys, call):
+    import shutil
+
+    model = tmp_path / "colour_copy"
+    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "colour_copy", model)
+    pre = model / "tAnyX_pre.m"
+    pre.write_text(pre.read_text().replace("tokenAnyColor('pOut', 1, {'x'})", call))
+    status = main(["check", str(model)])
+    err = capsys.readouterr().err
+    assert status in (0, 2) and "internal error" not in err, err
+    assert f"{pre}:2:" in err and "pnc translates a selection of one token" in err, err

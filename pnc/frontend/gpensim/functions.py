@@ -14,7 +14,7 @@ from pnc.frontend.gpensim.paths import (
     Const, Omission, Path, Selection, Sym, TokenColours, TokenIds, Untranslatable, numeric_type,
 )
 from pnc.frontend.matlab.builtins import FUNCTIONS, OUTPUT
-from pnc.frontend.matlab.values import Cell, NumArray, describe, is_whole
+from pnc.frontend.matlab.values import Cell, NumArray, describe, format_number, is_whole
 from pnc.model import INT, Binary, Call, Conditional, Expr, Literal, Name, Now, TokenCount
 
 FUNCTION_OPERATORS = {"ge": ">=", "gt": ">", "le": "<=", "lt": "<", "eq": "==", "ne": "!=",
@@ -151,8 +151,9 @@ def colour_selector(name: str):
         if executor.phase != "pre":
             raise Untranslatable(f"{name} outside a pre-processor", span)
         wanted = executor.constant(args[1], span, "the number of tokens") if len(args) > 1 else 1.0
-        if wanted != 1:
-            raise Untranslatable(f"{name} for {wanted:g} tokens (pnc translates a selection of one token)", span)
+        if wanted != 1:  # a cell or a string too (found by bench/fuzz.py: {'x'} crashed the message)
+            count = format_number(wanted) if isinstance(wanted, (int, float)) else describe(wanted)
+            raise Untranslatable(f"{name} for {count} tokens (pnc translates a selection of one token)", span)
         colours: tuple[str, ...] = ()
         if name != "tokenColorless":
             value = executor.constant(args[2], span, "the colours") if len(args) > 2 else None
