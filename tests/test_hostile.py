@@ -714,3 +714,18 @@ def test_fuzz_found_a_colour_selector_given_a_cell_for_its_count_is_a_located_wa
     err = capsys.readouterr().err
     assert status in (0, 2) and "internal error" not in err, err
     assert f"{pre}:2:" in err and "pnc translates a selection of one token" in err, err
+
+
+def test_fuzz_found_a_processor_helper_that_calls_itself_is_a_located_warning(tmp_path, capsys):
+    """A helper called by its own name ran the translation into Python's recursion limit."""
+    import shutil
+
+    model = tmp_path / "colour_copy"
+    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "colour_copy", model)
+    pre = model / "tMove_pre.m"
+    pre.write_text(pre.read_text() + "\nfunction c = helper(p, t)\nc = helper(p, t);\n")
+    pre.write_text(pre.read_text().replace("colors = get_color('pQ', tokenId);", "colors = helper('pQ', tokenId);"))
+    status = main(["check", str(model)])
+    err = capsys.readouterr().err
+    assert status in (0, 2) and "internal error" not in err, err
+    assert f"{pre}:" in err and "helper functions call each other deeper than 16 levels" in err, err

@@ -48,6 +48,11 @@ MAX_LEAVES = 512
 COMPARISONS = {"==": "==", "~=": "!=", "!=": "!=", "<": "<", "<=": "<=", ">": ">", ">=": ">="}
 
 
+#: helper functions a processor may have open at once: the translation runs each call (no
+#: recursion: a processor that calls itself is found by bench/fuzz.py, not by a GPenSIM model)
+MAX_HELPER_DEPTH = 16
+
+
 class Executor:
     def __init__(self, context: Context, processors: list[Processor]):
         self.c, self.processors = context, processors
@@ -134,6 +139,9 @@ class Executor:
         try:  # what goes wrong before the callee runs costs only this call statement
             if len(targets) > max(1, len(function.outputs)):
                 raise Untranslatable(f"'{base.name}' has {len(function.outputs)} outputs", node.span)
+            if sum(1 for f in frames if f[0] == "return_to") >= MAX_HELPER_DEPTH:
+                raise Untranslatable(f"helper functions call each other deeper than {MAX_HELPER_DEPTH} levels "
+                                     "(a recursion?)", node.span)
             args = [self.eval(a, path) for a in call.args] if isinstance(call, Apply) else []
         except Untranslatable as problem:
             self.leave_out(node, problem, path)
