@@ -128,3 +128,11 @@ def test_a_reset_arc_from_a_transition_is_refused_with_its_place(tmp_path: Path,
     assert f"{path}:4:12: error: reset arc from the transition 't': a reset arc goes from a place to a " \
            "transition" in err
     assert "write it as 'place ->> t'" in err
+
+
+def test_a_reset_arc_is_drawn_with_a_double_arrowhead():
+    from pnc.reports import drawing
+
+    (picture,), _ = drawing.pictures(load_text(COUNTER, "counter.pn").model)
+    dot = picture.graph.source
+    assert dot.count("arrowhead=normalnormal") == 2 and dot.count("arrowhead=odot") == 2

@@ -6,7 +6,7 @@ Petri nets:
 - a transition is a bar: black when it fires in no time, white with its
   firing time when it takes time;
 - an arc carries its weight when it is not 1; an inhibitor arc ends in a
-  small circle;
+  small circle, a reset arc in a double arrowhead;
 - each module is a cluster; a place that several modules share sits
   between their clusters;
 - a name is written beneath its node, inside its module's frame (never in
@@ -180,6 +180,8 @@ def _arc_edges(graph, arcs, transitions: set[str]) -> None:
         attributes = {"label": str(arc.weight)} if arc.weight != 1 else {}
         if arc.kind is ArcKind.INHIBITOR:
             attributes.update(arrowhead="odot", style="dashed")
+        if arc.kind is ArcKind.RESET:
+            attributes.update(arrowhead="normalnormal")  # the double arrowhead of a reset arc
         graph.edge(tail, head, **attributes)
 
 
