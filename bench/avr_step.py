@@ -21,17 +21,17 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 BEFORE = "44f28fb"  # main before issue 16's real-time API
 TARGETS = {"figure5": "<= 1 ms", "22axes": "<= 2 ms", "burst24": "<= 2 ms"}
-LINE = re.compile(r"^(\w+) us=(\d+) tick=(\d+) refused=(\d+)$", re.MULTILINE)
+LINE = re.compile(r"^(\w+) us=(\d+) tick=(\d+) refused=(\d+) behind=(\d+)$", re.MULTILINE)
 
 
-def measure(header_dir: Path, build: Path, extra: str = "") -> dict[str, tuple[int, int, int]]:
-    """scenario -> (worst microseconds, at tick, refused pushes)."""
+def measure(header_dir: Path, build: Path, extra: str = "") -> dict[str, tuple[int, int, int, int]]:
+    """scenario -> (worst microseconds, at tick, refused pushes, ticks of added latency)."""
     result = subprocess.run(["make", "-s", "-C", str(REPO / "firmware"), f"BUILD={build}", f"GEN={header_dir}",
                              f"PYTHON={sys.executable}", f"BENCH_EXTRA={extra}", "bench-avr"],
                             capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=3600)
     if result.returncode != 0:
         raise SystemExit(f"bench-avr failed:\n{result.stdout}\n{result.stderr}")
-    return {name: (int(us), int(tick), int(refused)) for name, us, tick, refused in LINE.findall(result.stdout)}
+    return {name: tuple(int(x) for x in numbers) for name, *numbers in LINE.findall(result.stdout)}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -52,8 +52,9 @@ def main(argv: list[str] | None = None) -> int:
     for name, target in TARGETS.items():
         cells = []
         for run in (before, now):
-            us, tick, refused = run.get(name, (0, 0, 0))
-            cells.append(f"{us / 1000:.3f} ms @ tick {tick}" + (f" ({refused} refused)" if refused else ""))
+            us, tick, refused, behind = run.get(name, (0, 0, 0, 0))
+            cells.append(f"{us / 1000:.3f} ms @ tick {tick}" + (f" ({refused} refused)" if refused else "")
+                         + (f" +{behind} ticks" if behind else ""))
         print(f"{name:<10} {cells[0]:>22} {cells[1]:>22} {target:>9}")
     return 0
 

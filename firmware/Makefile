@@ -115,7 +115,7 @@ $(AVR_BUILD)/controller_lean.o: controller.c $(HEADER) | $(AVR_BUILD)
 
 # Worst-case stack of the controller's entry points, from GCC's own call
 # graph of the same code (-fno-ipa-icf keeps a node for every function).
-STACK_ROOTS ?= humanoid_run_until humanoid_finish humanoid_push_pCommandsBuffer
+STACK_ROOTS ?= humanoid_tick humanoid_run_until humanoid_finish humanoid_push_pCommandsBuffer
 stack: $(ARM_BUILD)/stack/controller.ci stack_usage.py
 	$(PYTHON) stack_usage.py $< $(STACK_ROOTS)
 

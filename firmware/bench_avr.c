@@ -50,16 +50,24 @@ static void measure(const char *name, int64_t until, int (*push)(int64_t now))
     uint16_t worst = 0;
     int64_t worst_at = 0;
     int refused = 0;
+    int64_t behind = 0; /* the most ticks the controller's clock trailed the caller's, work left */
     for (int64_t now = 0; now <= until; ++now) {
         uint16_t start, spent;
+        int status;
         refused += push(now);
         start = TCNT1;
-        if (humanoid_tick(&robot, now) < 0) {
+        status = humanoid_tick(&robot, now);
+        spent = (uint16_t)(TCNT1 - start);
+        if (status < 0) {
             console_write(name);
             console_write(" error\n");
             return;
         }
-        spent = (uint16_t)(TCNT1 - start);
+#ifdef HUMANOID_WORK_LEFT
+        if (status == HUMANOID_WORK_LEFT && now - robot.now > behind) {
+            behind = now - robot.now;
+        }
+#endif
         if (spent > worst) {
             worst = spent;
             worst_at = now;
@@ -72,6 +80,8 @@ static void measure(const char *name, int64_t until, int (*push)(int64_t now))
     write_number((uint32_t)worst_at);
     console_write(" refused=");
     write_number((uint32_t)refused);
+    console_write(" behind=");
+    write_number((uint32_t)behind);
     console_write("\n");
 }
 

@@ -180,7 +180,7 @@ int main(void)
     SYST_CSR = 7u; /* the processor clock, the interrupt on, counting */
     for (;;) {
         int status = humanoid_tick(&robot, ++now);
-        if (status != HUMANOID_OK) {
+        if (status < 0) { /* 0, or HUMANOID_WORK_LEFT: the next call goes on */
             return fail("tick returned an error");
         }
         if (!queues_intact()) {

@@ -38,10 +38,14 @@ int main(void)
      * simulate; the exit status says so (2). */
     refused = push_commands(&controller);
     /* tick(now) runs every instant before `now`: the events of tick t run in
-     * the call for t + 1, stamped t.  The last call, at RUN_UNTIL_TICKS, ends
-     * the run where pnc simulate --until ends it. */
+     * the call for t + 1, stamped t, or in the next calls when an instant is
+     * more work than one call does (HUMANOID_WORK_LEFT).  The last calls, at
+     * RUN_UNTIL_TICKS, end the run where pnc simulate --until ends it. */
     for (int64_t now = 0; now <= RUN_UNTIL_TICKS && status >= 0; ++now) {
         status = humanoid_tick(&controller, now);
+    }
+    while (status == HUMANOID_WORK_LEFT) {
+        status = humanoid_tick(&controller, RUN_UNTIL_TICKS);
     }
     /* The trace's last two lines: how the run ended and the final marking. */
     humanoid_finish(&controller, RUN_UNTIL_TICKS);

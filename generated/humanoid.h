@@ -32,6 +32,8 @@
  * each scanning at most 64 queued tokens) and its guard, which has no loops.
  * Nothing costs time between events: a guard on `now` schedules its wake-up
  * (0 transition(s) read the clock; each is re-examined once per instant).
+ * humanoid_tick does at most HUMANOID_TICK_WORK of those units (a candidate examined, a start, a
+ * completion) per call; the rest of an instant goes on in the next calls (HUMANOID_WORK_LEFT).
  *
  * Trace: humanoid_set_trace(s, write, ctx) calls write(ctx, text, length) with the
  * trace piece by piece (not NUL-terminated); every line ends with '\n'.
@@ -40,7 +42,7 @@
 #define HUMANOID_H
 
 /* This `pnc compile`'s build id: humanoid.py and humanoid_trace.c carry the same and refuse a mix. */
-#define HUMANOID_BUILD_ID 0x84a2c824bf3778
+#define HUMANOID_BUILD_ID 0xb3406bb4ce64c2
 
 #include <stdbool.h>
 #include <stdint.h>
@@ -76,6 +78,13 @@
 #define HUMANOID_ERR_POLICY (-12)
 #define HUMANOID_ERR_FULL (-13)                       /* push refused: the queue is full (the run goes on) */
 #define HUMANOID_ERR_PAST (-14)                       /* tick refused: a time before the clock */
+#define HUMANOID_WORK_LEFT 2                          /* tick: not an error; the open instant goes on in the next call */
+
+/* The work one tick may do (docs/firmware.md, "Work per call"): units of one candidate examined, one
+ * start or one completion; an instant that needs more goes on in the next calls, per build. */
+#ifndef HUMANOID_TICK_WORK
+#define HUMANOID_TICK_WORK 14u
+#endif
 
 /* how a run ends (humanoid_end_reason) */
 #define HUMANOID_END_STOP 0
@@ -707,6 +716,8 @@ struct humanoid_state {
     int16_t error_arg;                             /* the place, variable or message of the error */
     uint8_t error_transition, current;
     bool dead;                                     /* nothing in flight, nothing can start */
+    uint8_t instant;                               /* 0, or where the open instant goes on (tick's work ran out) */
+    uint32_t instant_events;                       /* events of the open instant, for the zeno bound */
 #if PNC_TRACE
     uint8_t journal_count;                         /* the variables an event changed, and their old values */
     uint8_t journal_var[5];
@@ -815,6 +826,8 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
 /* refusals: the call did nothing, and the run goes on (not the run's error) */
 #define PNC_ERR_FULL (-13)          /* push: the place's queue (or its pool of cells) is full */
 #define PNC_ERR_PAST (-14)          /* tick: a time before the controller's clock */
+/* not an error: tick's work per call ran out with an instant open; the next call goes on with it */
+#define PNC_WORK_LEFT 2
 
 #define PNC_END_STOP 0
 #define PNC_END_QUIESCENT 1
@@ -869,8 +882,12 @@ int PNC(advance_to)(PNC(state) *s, int64_t ticks);
 
 /* The entry point of a timer-driven main loop (the real-time contract above): every instant strictly
  * before `now_ticks`, then the clock held at now_ticks, so tokens pushed before the next call arrive at
- * now_ticks.  0, PNC_ERR_PAST (now_ticks is before the clock: nothing done, the run goes on), or the
- * run's negative error.  Not under GPenSIM's rules (PNC_ERR_POLICY). */
+ * now_ticks.  0; PNC_WORK_LEFT (positive, not an error) when the call's work ran out first: at most
+ * <N>_TICK_WORK units (a candidate examined, a start, a completion), so its time is bounded, and the
+ * next call goes on where this one stopped, the events keeping their model times and order (the trace
+ * is the same); PNC_ERR_PAST (now_ticks is before the clock: nothing done, the run goes on), or the
+ * run's negative error.  While work is left, the inbox waits: letters posted then arrive when the open
+ * instant is done.  Not under GPenSIM's rules (PNC_ERR_POLICY). */
 int PNC(tick)(PNC(state) *s, int64_t now_ticks);
 
 /* Why a run that stopped at `until` ends: the PNC_END_* code. */
@@ -978,6 +995,7 @@ typedef char humanoid_assert_inbox_is_a_power_of_2[(HUMANOID_INBOX >= 2u && HUMA
 #define PNC_RECORDS 1u
 #define PNC_INPUT_COUNT 1u
 #define PNC_INBOX HUMANOID_INBOX
+#define PNC_TICK_WORK HUMANOID_TICK_WORK
 #define PNC_MAX_EVENTS_PER_INSTANT 100000u
 #define PNC_COUNT_MAX 255u
 #define PNC_TICKS_PER_TU INT64_C(1000)
@@ -1685,6 +1703,18 @@ static inline int64_t PNC(div)(PNC(state) *s, int64_t a, int64_t b) {
     return a / b;
 }
 
+/* trunc(a / b) for |a| < 2^47 and 0 < |b| < 2^15, as the generated logic proves them: the magnitude's
+ * upper 32 bits, then the remainder with the lower 16, each a 32-bit division.  A 64-bit division is a
+ * library loop of 64 steps on an 8-bit AVR; this is two of 32. */
+static inline int64_t PNC(div_narrow)(int64_t a, int32_t b) {
+    uint64_t magnitude = a < 0 ? (uint64_t)(-a) : (uint64_t)a;
+    uint32_t divisor = b < 0 ? (uint32_t)(-b) : (uint32_t)b;
+    uint32_t upper = (uint32_t)(magnitude >> 16);
+    uint32_t lower = ((upper % divisor) << 16) | (uint32_t)(magnitude & 0xFFFFu);
+    uint64_t quotient = ((uint64_t)(upper / divisor) << 16) | (uint64_t)(lower / divisor);
+    return (a < 0) != (b < 0) ? -(int64_t)quotient : (int64_t)quotient;
+}
+
 static inline int64_t PNC(mod)(PNC(state) *s, int64_t a, int64_t b) {
     if (b == 0) {
         PNC(fail)(s, PNC_ERR_DIV_ZERO, 0);
@@ -1960,40 +1990,39 @@ static inline bool PNC(enabled)(const PNC(state) *s, int t) {
     return true;
 }
 
-/* the first candidate in scan order that can start now, or -1 (the others
- * looked at are no longer candidates; an error also gives -1) */
-static inline int PNC(best_startable)(PNC(state) *s) {
-    for (;;) {
-        int rank = PNC(take_candidate)(s);
-        int t;
-        if (rank < 0) {
-            return -1;
-        }
-        t = (int)PNC_SCAN(rank);
-        if (PNC(busy)(s, t)) {
-            continue;
-        }
-        if (!PNC(enabled)(s, t)) {
-#if PNC_CLOCKS > 0
-            if (PNC_CLOCK_OF(t) != PNC_NONE) {
-                s->wake[PNC_CLOCK_OF(t)] = PNC_NEVER;
-            }
-#endif
-            continue;
-        }
-        s->current = (PNC_TRANSITION_T)t;
-        if (PNC(logic_try)(s, t)) {
-            return t;
-        }
-        if (s->error != 0) {
-            return -1;
-        }
+#define PNC_NO_CANDIDATE (-2)
+
+/* Take the first candidate in scan order off the candidates and examine it: the transition if it can
+ * start now, -1 if it cannot (an error also gives -1), PNC_NO_CANDIDATE if there is none.  One candidate
+ * per call, so that an instant can stop between two of them (tick's work per call). */
+static inline int PNC(examine)(PNC(state) *s) {
+    int rank = PNC(take_candidate)(s);
+    int t;
+    if (rank < 0) {
+        return PNC_NO_CANDIDATE;
+    }
+    t = (int)PNC_SCAN(rank);
+    if (PNC(busy)(s, t)) {
+        return -1;
+    }
+    if (!PNC(enabled)(s, t)) {
 #if PNC_CLOCKS > 0
         if (PNC_CLOCK_OF(t) != PNC_NONE) {
-            s->wake[PNC_CLOCK_OF(t)] = PNC(logic_wake)(s, t);
+            s->wake[PNC_CLOCK_OF(t)] = PNC_NEVER;
         }
 #endif
+        return -1;
     }
+    s->current = (PNC_TRANSITION_T)t;
+    if (PNC(logic_try)(s, t)) {
+        return t;
+    }
+#if PNC_CLOCKS > 0
+    if (s->error == 0 && PNC_CLOCK_OF(t) != PNC_NONE) {
+        s->wake[PNC_CLOCK_OF(t)] = PNC(logic_wake)(s, t);
+    }
+#endif
+    return -1;
 }
 
 /* ---- the firings in flight: a ring sorted by (completion, start order) ---- */
@@ -2513,42 +2542,71 @@ static inline void PNC(complete)(PNC(state) *s, int t) {
 #endif
 }
 
-/* one instant: starts before completions, until nothing changes */
-static inline void PNC(instant)(PNC(state) *s) {
-    uint32_t events = 0;
-    bool changed;
-    do {
-        int t;
-        changed = false;
-        while ((t = PNC(best_startable)(s)) >= 0) {
-            PNC(start)(s, t);
+/* s->instant: where the open instant is (0: none is open) */
+#define PNC_INSTANT_STARTS 1u      /* starting what can start, candidate by candidate */
+#define PNC_INSTANT_COMPLETIONS 2u /* completing the firings due, in their order */
+#define PNC_INSTANT_CHANGED 4u     /* this round started or completed something: another round follows */
+
+/* an event of the instant: false (the run's error) past the zero-time cycle bound */
+static inline bool PNC(count_event)(PNC(state) *s) {
+    if (++s->instant_events > PNC_MAX_EVENTS_PER_INSTANT) {
+        PNC(fail)(s, PNC_ERR_ZENO, 0);
+        return false;
+    }
+    s->instant = (uint8_t)(s->instant | PNC_INSTANT_CHANGED);
+    return true;
+}
+
+/* One instant: rounds of starts (every candidate that can start, in scan order) then completions (every
+ * firing due, in completion order), until a round changes nothing.  *work is what this call may still
+ * do: each candidate examined, each start and each completion costs one.  true when the instant is done
+ * (or the run failed); false when the work ran out first: the instant stays open in s->instant, and the
+ * next call goes on exactly where this one stopped, at the same model time, so the events and their
+ * order are the same as in one go. */
+static inline bool PNC(instant)(PNC(state) *s, uint32_t *work) {
+    if (s->instant == 0u) {
+        s->instant = PNC_INSTANT_STARTS;
+        s->instant_events = 0;
+    }
+    for (;;) {
+        if ((s->instant & PNC_INSTANT_STARTS) != 0u) {
+            int t;
+            if (*work == 0u) {
+                return false;
+            }
+            --*work;
+            t = PNC(examine)(s);
+            if (t == PNC_NO_CANDIDATE) {
+                s->instant = (uint8_t)((s->instant & PNC_INSTANT_CHANGED) | PNC_INSTANT_COMPLETIONS);
+            } else if (t >= 0) {
+                *work -= *work > 0u ? 1u : 0u; /* an examined transition starts at once: its select is bound */
+                PNC(start)(s, t);
+                if (s->error != 0 || !PNC(count_event)(s)) {
+                    return true;
+                }
+            }
             if (s->error != 0) {
-                return;
+                return true;
             }
-            if (++events > PNC_MAX_EVENTS_PER_INSTANT) {
-                PNC(fail)(s, PNC_ERR_ZENO, 0);
-                return;
+        } else if (s->flying > 0u && s->flying_when[s->flying_first] <= s->now) {
+            int t = (int)s->flying_transition[s->flying_first];
+            if (*work == 0u) {
+                return false;
             }
-            changed = true;
-        }
-        if (s->error != 0) {
-            return;
-        }
-        while (s->flying > 0u && s->flying_when[s->flying_first] <= s->now) {
-            t = (int)s->flying_transition[s->flying_first];
+            --*work;
             s->flying_first = (PNC_FLYING_T)PNC(ring)(s->flying_first + 1u);
             s->flying = (PNC_FLYING_T)(s->flying - 1u);
             PNC(complete)(s, t);
-            if (s->error != 0) {
-                return;
+            if (s->error != 0 || !PNC(count_event)(s)) {
+                return true;
             }
-            if (++events > PNC_MAX_EVENTS_PER_INSTANT) {
-                PNC(fail)(s, PNC_ERR_ZENO, 0);
-                return;
-            }
-            changed = true;
+        } else if ((s->instant & PNC_INSTANT_CHANGED) != 0u) {
+            s->instant = PNC_INSTANT_STARTS; /* a new round */
+        } else {
+            s->instant = 0u;
+            return true;
         }
-    } while (changed);
+    }
 }
 
 /* the next instant: the earliest completion or wake-up; false if there is none */
@@ -2824,19 +2882,30 @@ static inline void PNC(drain)(PNC(state) *s) {
 }
 #endif
 
-int PNC(step)(PNC(state) *s, int64_t until) {
-    int64_t next = 0;
-#if PNC_GPENSIM
-    (void)next;
-    return PNC(gp_step)(s, until);
+/* the clock moved: re-examine what reads it */
+static inline void PNC(clock_moved)(PNC(state) *s) {
+#if PNC_CLOCKS > 0
+    unsigned c;
+    for (c = 0; c < PNC_CLOCKS; c++) {
+        PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
+    }
+#else
+    (void)s;
 #endif
+}
+
+/* step within *work: PNC_WORK_LEFT when the work ran out in the instant (still open) */
+static inline int PNC(step_within)(PNC(state) *s, int64_t until, uint32_t *work) {
+    int64_t next = 0;
     if (s->error != 0) {
         return s->error;
     }
-    if (s->dead || s->now >= until) {
+    if (s->instant == 0u && (s->dead || s->now >= until)) {
         return 0;
     }
-    PNC(instant)(s);
+    if (!PNC(instant)(s, work)) {
+        return PNC_WORK_LEFT;
+    }
     if (s->error != 0) {
         return s->error;
     }
@@ -2846,15 +2915,35 @@ int PNC(step)(PNC(state) *s, int64_t until) {
         return 0;
     }
     s->now = next;
-#if PNC_CLOCKS > 0
-    {
-        unsigned c;
-        for (c = 0; c < PNC_CLOCKS; c++) { /* the clock moved: re-examine what reads it */
-            PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
-        }
-    }
-#endif
+    PNC(clock_moved)(s);
     return 1;
+}
+
+/* every instant before `ticks` within *work, then the clock held at `ticks` (advance_to) */
+static inline int PNC(advance_within)(PNC(state) *s, int64_t ticks, uint32_t *work) {
+    int result;
+    do {
+        result = PNC(step_within)(s, ticks, work);
+    } while (result == 1);
+    if (result == 0 && (s->dead || s->now > ticks)) {
+        s->now = ticks; /* nothing was due in between */
+        PNC(clock_moved)(s);
+    }
+    return result;
+}
+
+/* as much work as a call of step, run_until and advance_to may do: all of it (the zeno bound ends an
+ * instant that never ends) */
+#define PNC_ALL_WORK UINT32_MAX
+
+int PNC(step)(PNC(state) *s, int64_t until) {
+    uint32_t work = PNC_ALL_WORK;
+#if PNC_GPENSIM
+    (void)work;
+    return PNC(gp_step)(s, until);
+#else
+    return PNC(step_within)(s, until, &work);
+#endif
 }
 
 int PNC(run_until)(PNC(state) *s, int64_t until) {
@@ -2866,33 +2955,25 @@ int PNC(run_until)(PNC(state) *s, int64_t until) {
 }
 
 int PNC(advance_to)(PNC(state) *s, int64_t ticks) {
-    int result;
+    uint32_t work = PNC_ALL_WORK;
 #if PNC_GPENSIM
     (void)s;
     (void)ticks;
+    (void)work;
     return PNC_ERR_POLICY; /* GPenSIM's loop has no such event */
+#else
+    return PNC(advance_within)(s, ticks, &work);
 #endif
-    result = PNC(run_until)(s, ticks);
-    if (result == 0 && (s->dead || s->now > ticks)) {
-        s->now = ticks; /* nothing was due in between */
-#if PNC_CLOCKS > 0
-        {
-            unsigned c;
-            for (c = 0; c < PNC_CLOCKS; c++) {
-                PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
-            }
-        }
-#endif
-    }
-    return result;
 }
 
 int PNC(tick)(PNC(state) *s, int64_t now_ticks) {
+    uint32_t work = PNC_TICK_WORK;
 #if PNC_GPENSIM
     (void)s;
     (void)now_ticks;
+    (void)work;
     return PNC_ERR_POLICY;
-#endif
+#else
     if (s->error != 0) {
         return s->error;
     }
@@ -2900,9 +2981,12 @@ int PNC(tick)(PNC(state) *s, int64_t now_ticks) {
         return PNC_ERR_PAST; /* a clock that went back (a wrapped timer): the controller's time never does */
     }
 #if PNC_INBOX > 0
-    PNC(drain)(s); /* posted since the last call: they arrive at the clock that call held */
+    if (s->instant == 0u) {
+        PNC(drain)(s); /* posted since the last call: they arrive at the clock that call held */
+    }
 #endif
-    return PNC(advance_to)(s, now_ticks);
+    return PNC(advance_within)(s, now_ticks, &work);
+#endif
 }
 
 int PNC(end_reason)(const PNC(state) *s) {
@@ -3094,6 +3178,11 @@ void PNC(finish)(PNC(state) *s, int64_t until) {
 
 /* the engine's own macros end with it: the next model's engine defines them again */
 #undef PNC_UNSELECTED
+#undef PNC_NO_CANDIDATE
+#undef PNC_INSTANT_STARTS
+#undef PNC_INSTANT_COMPLETIONS
+#undef PNC_INSTANT_CHANGED
+#undef PNC_ALL_WORK
 #if PNC_GPENSIM
 #undef PNC_D_ONE
 #endif
@@ -3436,32 +3525,33 @@ static bool humanoid_try0(humanoid_state *s, const humanoid_row0 *p) {
         PNC_CELL_T c;
         uint16_t i = 0;
         for (c = s->queue_head[PNC_R8(humanoid_place_queue[p->p1])]; c != PNC_NO_CELL; c = s->next_cell[c], i++) {
-            s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0];
-            int32_t t0 = (int32_t)s->slot_Command[p->p0].module == 3;
+            const humanoid_Command *queued = &s->pool_Command[c - PNC_FIRST_CELL_0];
+            (void)queued;
+            int32_t t0 = (int32_t)(*queued).module == 3;
             int32_t t1;
             if (t0) {
                 t1 = 1;
             } else {
-                int32_t t2 = (int32_t)s->slot_Command[p->p0].module == 4;
+                int32_t t2 = (int32_t)(*queued).module == 4;
                 t1 = (int32_t)(t2 != 0);
             }
             int32_t t3;
             if (t1) {
                 t3 = 1;
             } else {
-                int32_t t4 = (int32_t)s->slot_Command[p->p0].module == 8;
+                int32_t t4 = (int32_t)(*queued).module == 8;
                 t3 = (int32_t)(t4 != 0);
             }
             int32_t t5;
             if (t3) {
                 t5 = 1;
             } else {
-                int32_t t6 = (int32_t)s->slot_Command[p->p0].module == 9;
+                int32_t t6 = (int32_t)(*queued).module == 9;
                 t5 = (int32_t)(t6 != 0);
             }
             int32_t t7;
             if (t5) {
-                int32_t t8 = (int32_t)s->slot_Command[p->p0].axis != 2;
+                int32_t t8 = (int32_t)(*queued).axis != 2;
                 t7 = (int32_t)(t8 != 0);
             } else {
                 t7 = 0;
@@ -3471,6 +3561,7 @@ static bool humanoid_try0(humanoid_state *s, const humanoid_row0 *p) {
             }
         }
         if (c == PNC_NO_CELL) { return false; }
+        s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0]; /* the token found, bound once */
         s->positions[0] = i;
     }
     return true;
@@ -3491,13 +3582,15 @@ static bool humanoid_try1(humanoid_state *s, const humanoid_row1 *p) {
         PNC_CELL_T c;
         uint16_t i = 0;
         for (c = s->queue_head[PNC_R8(humanoid_place_queue[p->p1])]; c != PNC_NO_CELL; c = s->next_cell[c], i++) {
-            s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0];
-            int32_t t0 = (int32_t)s->slot_Command[p->p0].module == (int32_t)p->p2;
+            const humanoid_Command *queued = &s->pool_Command[c - PNC_FIRST_CELL_0];
+            (void)queued;
+            int32_t t0 = (int32_t)(*queued).module == (int32_t)p->p2;
             if (t0) {
                 break;
             }
         }
         if (c == PNC_NO_CELL) { return false; }
+        s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0]; /* the token found, bound once */
         s->positions[0] = i;
     }
     return true;
@@ -3511,13 +3604,15 @@ static bool humanoid_try2(humanoid_state *s, const humanoid_row2 *p) {
         PNC_CELL_T c;
         uint16_t i = 0;
         for (c = s->queue_head[PNC_R8(humanoid_place_queue[p->p1])]; c != PNC_NO_CELL; c = s->next_cell[c], i++) {
-            s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0];
-            int32_t t0 = (int32_t)s->slot_Command[p->p0].axis == (int32_t)p->p2;
+            const humanoid_Command *queued = &s->pool_Command[c - PNC_FIRST_CELL_0];
+            (void)queued;
+            int32_t t0 = (int32_t)(*queued).axis == (int32_t)p->p2;
             if (t0) {
                 break;
             }
         }
         if (c == PNC_NO_CELL) { return false; }
+        s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0]; /* the token found, bound once */
         s->positions[0] = i;
     }
     return true;
@@ -3566,49 +3661,47 @@ static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
         humanoid_touch_var_at(s, 2u + p->p7, (int64_t)s->v16[p->p7]);
         s->v16[p->p7] = (int16_t)t11;
     }
-    int32_t t12 = (int32_t)s->v16[p->p7] * 1000;
-    int32_t t13 = t12 * 500 / 1000;
-    int32_t t14 = s->v32[p->p3] - s->v32[p->p4];
-    int32_t t15 = t14 < 0 ? -t14 : t14;
-    int32_t t16 = t13 < t15;
-    if (t16) {
-        int32_t t17 = (int32_t)s->v16[p->p7] + 1;
-        if ((int64_t)t17 != (int64_t)s->v16[p->p7]) {
+    int32_t t12 = (int32_t)s->v16[p->p7] * 500;
+    int32_t t13 = s->v32[p->p3] - s->v32[p->p4];
+    int32_t t14 = t13 < 0 ? -t13 : t13;
+    int32_t t15 = t12 < t14;
+    if (t15) {
+        int32_t t16 = (int32_t)s->v16[p->p7] + 1;
+        if ((int64_t)t16 != (int64_t)s->v16[p->p7]) {
             humanoid_touch_var_at(s, 2u + p->p7, (int64_t)s->v16[p->p7]);
-            s->v16[p->p7] = (int16_t)t17;
+            s->v16[p->p7] = (int16_t)t16;
         }
     }
-    int32_t t18 = (int32_t)((int64_t)0);
-    if ((int64_t)t18 != (int64_t)s->v16[p->p8]) {
+    int32_t t17 = (int32_t)((int64_t)0);
+    if ((int64_t)t17 != (int64_t)s->v16[p->p8]) {
         humanoid_touch_var_at(s, 2u + p->p8, (int64_t)s->v16[p->p8]);
-        s->v16[p->p8] = (int16_t)t18;
+        s->v16[p->p8] = (int16_t)t17;
     }
-    int64_t t19 = s->now > (int64_t)s->slot_Command[p->p0].start_at ? s->now : (int64_t)s->slot_Command[p->p0].start_at;
-    if (t19 != (int64_t)s->v64[p->p9]) {
+    int64_t t18 = s->now > (int64_t)s->slot_Command[p->p0].start_at ? s->now : (int64_t)s->slot_Command[p->p0].start_at;
+    if (t18 != (int64_t)s->v64[p->p9]) {
         humanoid_touch_var_at(s, 110u + p->p9, (int64_t)s->v64[p->p9]);
-        s->v64[p->p9] = t19;
+        s->v64[p->p9] = t18;
     }
-    int32_t t20 = 0 > (int32_t)s->slot_Command[p->p0].duration ? 0 : (int32_t)s->slot_Command[p->p0].duration;
-    if ((int64_t)t20 != (int64_t)s->v32[p->p10]) {
+    int32_t t19 = 0 > (int32_t)s->slot_Command[p->p0].duration ? 0 : (int32_t)s->slot_Command[p->p0].duration;
+    if ((int64_t)t19 != (int64_t)s->v32[p->p10]) {
         humanoid_touch_var_at(s, 45u + p->p10, (int64_t)s->v32[p->p10]);
-        s->v32[p->p10] = t20;
+        s->v32[p->p10] = t19;
     }
-    int32_t t21 = (int32_t)s->v16[p->p7] > 0;
-    int32_t t22;
-    if (t21) {
-        int32_t t23 = (int32_t)s->v16[p->p7] * 1000;
-        int32_t t24 = t23 * 250 / 1000;
-        int32_t t25 = s->v32[p->p10] < t24;
-        t22 = (int32_t)(t25 != 0);
+    int32_t t20 = (int32_t)s->v16[p->p7] > 0;
+    int32_t t21;
+    if (t20) {
+        int32_t t22 = (int32_t)s->v16[p->p7] * 250;
+        int32_t t23 = s->v32[p->p10] < t22;
+        t21 = (int32_t)(t23 != 0);
     } else {
-        t22 = 0;
+        t21 = 0;
     }
-    if (t22) {
+    if (t21) {
         humanoid_warn(s, (int)2);
     }
-    int64_t t26 = (int64_t)s->slot_Command[p->p0].start_at - s->now;
-    int32_t t27 = (int32_t)((int64_t)0 > t26 ? (int64_t)0 : t26);
-    return (int64_t)t27;
+    int64_t t24 = (int64_t)s->slot_Command[p->p0].start_at - s->now;
+    int32_t t25 = (int32_t)((int64_t)0 > t24 ? (int64_t)0 : t24);
+    return (int64_t)t25;
 }
 
 /* tTRaDispatcher (line 32) */
@@ -3619,13 +3712,15 @@ static bool humanoid_try3(humanoid_state *s, const humanoid_row3 *p) {
         PNC_CELL_T c;
         uint16_t i = 0;
         for (c = s->queue_head[PNC_R8(humanoid_place_queue[p->p1])]; c != PNC_NO_CELL; c = s->next_cell[c], i++) {
-            s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0];
-            int32_t t0 = (int32_t)s->slot_Command[p->p0].axis == (int32_t)p->p2;
+            const humanoid_Command *queued = &s->pool_Command[c - PNC_FIRST_CELL_0];
+            (void)queued;
+            int32_t t0 = (int32_t)(*queued).axis == (int32_t)p->p2;
             if (t0) {
                 break;
             }
         }
         if (c == PNC_NO_CELL) { return false; }
+        s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0]; /* the token found, bound once */
         s->positions[0] = i;
     }
     return true;
@@ -3674,49 +3769,47 @@ static int64_t humanoid_start3(humanoid_state *s, const humanoid_row3 *p) {
         humanoid_touch_var_at(s, 0u + p->p7, (int64_t)s->v8[p->p7]);
         s->v8[p->p7] = (int8_t)t11;
     }
-    int32_t t12 = (int32_t)s->v8[p->p7] * 1000;
-    int32_t t13 = t12 * 500 / 1000;
-    int32_t t14 = s->v32[p->p3] - (int32_t)s->v16[p->p4];
-    int32_t t15 = t14 < 0 ? -t14 : t14;
-    int32_t t16 = t13 < t15;
-    if (t16) {
-        int32_t t17 = (int32_t)s->v8[p->p7] + 1;
-        if ((int64_t)t17 != (int64_t)s->v8[p->p7]) {
+    int32_t t12 = (int32_t)s->v8[p->p7] * 500;
+    int32_t t13 = s->v32[p->p3] - (int32_t)s->v16[p->p4];
+    int32_t t14 = t13 < 0 ? -t13 : t13;
+    int32_t t15 = t12 < t14;
+    if (t15) {
+        int32_t t16 = (int32_t)s->v8[p->p7] + 1;
+        if ((int64_t)t16 != (int64_t)s->v8[p->p7]) {
             humanoid_touch_var_at(s, 0u + p->p7, (int64_t)s->v8[p->p7]);
-            s->v8[p->p7] = (int8_t)t17;
+            s->v8[p->p7] = (int8_t)t16;
         }
     }
-    int32_t t18 = (int32_t)((int64_t)0);
-    if ((int64_t)t18 != (int64_t)s->v8[p->p8]) {
+    int32_t t17 = (int32_t)((int64_t)0);
+    if ((int64_t)t17 != (int64_t)s->v8[p->p8]) {
         humanoid_touch_var_at(s, 0u + p->p8, (int64_t)s->v8[p->p8]);
-        s->v8[p->p8] = (int8_t)t18;
+        s->v8[p->p8] = (int8_t)t17;
     }
-    int64_t t19 = s->now > (int64_t)s->slot_Command[p->p0].start_at ? s->now : (int64_t)s->slot_Command[p->p0].start_at;
-    if (t19 != (int64_t)s->v64[p->p9]) {
+    int64_t t18 = s->now > (int64_t)s->slot_Command[p->p0].start_at ? s->now : (int64_t)s->slot_Command[p->p0].start_at;
+    if (t18 != (int64_t)s->v64[p->p9]) {
         humanoid_touch_var_at(s, 110u + p->p9, (int64_t)s->v64[p->p9]);
-        s->v64[p->p9] = t19;
+        s->v64[p->p9] = t18;
     }
-    int32_t t20 = 0 > (int32_t)s->slot_Command[p->p0].duration ? 0 : (int32_t)s->slot_Command[p->p0].duration;
-    if ((int64_t)t20 != (int64_t)s->v32[p->p10]) {
+    int32_t t19 = 0 > (int32_t)s->slot_Command[p->p0].duration ? 0 : (int32_t)s->slot_Command[p->p0].duration;
+    if ((int64_t)t19 != (int64_t)s->v32[p->p10]) {
         humanoid_touch_var_at(s, 45u + p->p10, (int64_t)s->v32[p->p10]);
-        s->v32[p->p10] = t20;
+        s->v32[p->p10] = t19;
     }
-    int32_t t21 = (int32_t)s->v8[p->p7] > 0;
-    int32_t t22;
-    if (t21) {
-        int32_t t23 = (int32_t)s->v8[p->p7] * 1000;
-        int32_t t24 = t23 * 250 / 1000;
-        int32_t t25 = s->v32[p->p10] < t24;
-        t22 = (int32_t)(t25 != 0);
+    int32_t t20 = (int32_t)s->v8[p->p7] > 0;
+    int32_t t21;
+    if (t20) {
+        int32_t t22 = (int32_t)s->v8[p->p7] * 250;
+        int32_t t23 = s->v32[p->p10] < t22;
+        t21 = (int32_t)(t23 != 0);
     } else {
-        t22 = 0;
+        t21 = 0;
     }
-    if (t22) {
+    if (t21) {
         humanoid_warn(s, (int)2);
     }
-    int64_t t26 = (int64_t)s->slot_Command[p->p0].start_at - s->now;
-    int32_t t27 = (int32_t)((int64_t)0 > t26 ? (int64_t)0 : t26);
-    return (int64_t)t27;
+    int64_t t24 = (int64_t)s->slot_Command[p->p0].start_at - s->now;
+    int32_t t25 = (int32_t)((int64_t)0 > t24 ? (int64_t)0 : t24);
+    return (int64_t)t25;
 }
 
 /* tHNa0 and 20 more (line 32) */
@@ -3784,17 +3877,15 @@ static int64_t humanoid_start10(humanoid_state *s, const humanoid_row10 *p) {
         humanoid_touch_var_at(s, 2u + p->p0, (int64_t)s->v16[p->p0]);
         s->v16[p->p0] = (int16_t)t0;
     }
-    int32_t t1 = (int32_t)s->v16[p->p0] * 1000;
-    int64_t t2 = (int64_t)t1 * (int64_t)s->v32[p->p3] / (int64_t)1000;
-    int32_t t3 = (int32_t)s->v16[p->p1] * 1000;
-    int64_t t4 = t2 * (int64_t)1000 / (int64_t)t3;
-    int64_t t5 = humanoid_add(s, s->v64[p->p2], t4);
+    int64_t t1 = (int64_t)s->v16[p->p0] * (int64_t)s->v32[p->p3];
+    int64_t t2 = humanoid_div_narrow(t1, (int32_t)s->v16[p->p1]);
+    int64_t t3 = humanoid_add(s, s->v64[p->p2], t2);
     if (s->error) return 0;
-    int64_t t6 = t5 - s->now;
-    int64_t t7 = humanoid_sub(s, t6, (int64_t)250);
+    int64_t t4 = t3 - s->now;
+    int64_t t5 = humanoid_sub(s, t4, (int64_t)250);
     if (s->error) return 0;
-    int64_t t8 = (int64_t)0 > t7 ? (int64_t)0 : t7;
-    return t8;
+    int64_t t6 = (int64_t)0 > t5 ? (int64_t)0 : t5;
+    return t6;
 }
 
 /* tTRa+Pause and 1 more (line 32) */
@@ -3814,17 +3905,15 @@ static int64_t humanoid_start11(humanoid_state *s, const humanoid_row11 *p) {
         humanoid_touch_var_at(s, 0u + p->p0, (int64_t)s->v8[p->p0]);
         s->v8[p->p0] = (int8_t)t0;
     }
-    int32_t t1 = (int32_t)s->v8[p->p0] * 1000;
-    int64_t t2 = (int64_t)t1 * (int64_t)s->v32[p->p3] / (int64_t)1000;
-    int32_t t3 = (int32_t)s->v8[p->p1] * 1000;
-    int64_t t4 = t2 * (int64_t)1000 / (int64_t)t3;
-    int64_t t5 = humanoid_add(s, s->v64[p->p2], t4);
+    int64_t t1 = (int64_t)s->v8[p->p0] * (int64_t)s->v32[p->p3];
+    int64_t t2 = humanoid_div_narrow(t1, (int32_t)s->v8[p->p1]);
+    int64_t t3 = humanoid_add(s, s->v64[p->p2], t2);
     if (s->error) return 0;
-    int64_t t6 = t5 - s->now;
-    int64_t t7 = humanoid_sub(s, t6, (int64_t)250);
+    int64_t t4 = t3 - s->now;
+    int64_t t5 = humanoid_sub(s, t4, (int64_t)250);
     if (s->error) return 0;
-    int64_t t8 = (int64_t)0 > t7 ? (int64_t)0 : t7;
-    return t8;
+    int64_t t6 = (int64_t)0 > t5 ? (int64_t)0 : t5;
+    return t6;
 }
 
 /* tHNa+ and 20 more (line 32) */
@@ -3943,11 +4032,12 @@ static bool humanoid_try18(humanoid_state *s, const humanoid_row18 *p) {
         PNC_CELL_T c;
         uint16_t i = 0;
         for (c = s->queue_head[PNC_R8(humanoid_place_queue[p->p1])]; c != PNC_NO_CELL; c = s->next_cell[c], i++) {
-            s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0];
-            int32_t t0 = (int32_t)s->slot_Command[p->p0].module == (int32_t)p->p2;
+            const humanoid_Command *queued = &s->pool_Command[c - PNC_FIRST_CELL_0];
+            (void)queued;
+            int32_t t0 = (int32_t)(*queued).module == (int32_t)p->p2;
             int32_t t1;
             if (t0) {
-                int32_t t2 = (int32_t)s->slot_Command[p->p0].axis == 2;
+                int32_t t2 = (int32_t)(*queued).axis == 2;
                 t1 = (int32_t)(t2 != 0);
             } else {
                 t1 = 0;
@@ -3957,6 +4047,7 @@ static bool humanoid_try18(humanoid_state *s, const humanoid_row18 *p) {
             }
         }
         if (c == PNC_NO_CELL) { return false; }
+        s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0]; /* the token found, bound once */
         s->positions[0] = i;
     }
     return true;
@@ -4236,6 +4327,7 @@ int humanoid_post_pCommandsBuffer(humanoid_state *s, const humanoid_Command *tok
 #undef PNC_INPUT_COUNT
 #undef PNC_INBOX
 #undef PNC_LETTER_T
+#undef PNC_TICK_WORK
 #undef PNC_MAX_EVENTS_PER_INSTANT
 #undef PNC_COUNT_MAX
 #undef PNC_TICKS_PER_TU

@@ -4125,7 +4125,7 @@ class HumanoidController(Controller):
 
 CONTROLLER = HumanoidController  # the controller class, under a fixed name
 
-BUILD_ID = "84a2c824bf3778"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
+BUILD_ID = "b3406bb4ce64c2"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
 
 
 def _refuse_a_mix(module_file):

@@ -484,12 +484,19 @@ def run_program(args: list[str], timeout: float = 60, input_text: str | None = N
     return result.stdout
 
 
-def batch_driver(bases: list[str], arrivals: dict[str, list[tuple[int, int, int]]] | None = None) -> str:
+def batch_driver(bases: list[str], arrivals: dict[str, list[tuple[int, int, int]]] | None = None,
+                 tick_work: int | None = None) -> str:
     """One C program running any of several generated controllers: `prog K UNTIL_TICKS`;
-    `arrivals`: per base, plain tokens (tick, place index, count) to add at their times."""
+    `arrivals`: per base, plain tokens (tick, place index, count) to add at their times.  With
+    `tick_work`, the controllers run as a real-time loop does, through tick with that much work per
+    call: every instant is spread over calls (the caller calls again while work is left)."""
     lines = ["#include <stdio.h>", "#include <stdlib.h>"]
     for base in bases:
+        if tick_work is not None:
+            lines += [f"#define {base.upper()}_TICK_WORK {tick_work}u"]
         lines += [f"#define {base.upper()}_IMPLEMENTATION", f'#include "{base}.h"']
+    if tick_work is not None:
+        lines += _tick_through(bases)
     lines += ["static void print_trace(void *ctx, const char *text, uint32_t length) "
               "{ (void)ctx; fwrite(text, 1, length, stdout); }",
               "int main(int argc, char **argv) {", "    int k;", "    int64_t until;",
@@ -499,12 +506,28 @@ def batch_driver(bases: list[str], arrivals: dict[str, list[tuple[int, int, int]
         lines += [f"    case {k}: {{", f"        static {base}_state s;", f"        {base}_init(&s);",
                   f"        {base}_set_trace(&s, print_trace, NULL);"]
         for tick, place, count in (arrivals or {}).get(base, ()):
-            lines += [f"        if (INT64_C({tick}) < until) {{", f"            (void){base}_advance_to(&s, INT64_C({tick}));",
+            advance = f"{base}_advance_to" if tick_work is None else f"{base}_tick_through"
+            lines += [f"        if (INT64_C({tick}) < until) {{", f"            (void){advance}(&s, INT64_C({tick}));",
                       f"            (void){base}_add_tokens(&s, {place}, {count}u);", "        }"]
+        if tick_work is not None:
+            lines += [f"        (void){base}_tick_through(&s, until);"]
         lines += [f"        (void){base}_run_until(&s, until);", f"        {base}_finish(&s, until);", "        break;",
                   "    }"]
     lines += ["    default:", "        return 2;", "    }", "    return 0;", "}"]
     return "\n".join(lines) + "\n"
+
+
+def _tick_through(bases: list[str]) -> list[str]:
+    """<base>_tick_through(s, now): tick until every instant before now is done (GPenSIM's rules have no
+    tick: the run_until after it runs them)."""
+    lines = []
+    for base in bases:
+        lines += [f"static int {base}_tick_through({base}_state *s, int64_t now) {{", f"#ifdef {base.upper()}_GPENSIM",
+                  f"    return {base}_advance_to(s, now); /* PNC_ERR_POLICY: nothing done, as the plain driver */",
+                  "#else", "    int result;",
+                  f"    while ((result = {base}_tick(s, now)) == {base.upper()}_WORK_LEFT) {{", "    }",
+                  "    return result;", "#endif", "}"]
+    return lines
 
 
 def python_executable() -> str:

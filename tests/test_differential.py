@@ -2,7 +2,9 @@
 
 - 30 seeded random models (tests/randomnets.py) are generated, their C
   headers compiled ONCE into one sanitized program (address + undefined
-  behaviour), and each model's three traces compared;
+  behaviour), and each model's three traces compared; and once more run
+  through tick with one unit of work per call, every instant spread over
+  calls, as a real-time loop runs them;
 - hypothesis drives many more random models through reference vs Python
   (in-process, no compiler, so it stays fast);
 - every model in the repository (the humanoid with its figure-5 commands)
@@ -57,6 +59,10 @@ def batch(tmp_path_factory):
     driver.write_text(batch_driver(bases, arrivals), encoding="utf-8")
     program = directory / "driver"
     compile_c([driver], program, ["-I", str(directory)])
+    # the same controllers in a real-time loop with one unit of work per tick: every instant spread over calls
+    spread = directory / "driver_by_tick.c"
+    spread.write_text(batch_driver(bases, arrivals, tick_work=1), encoding="utf-8")
+    compile_c([spread], directory / "driver_by_tick", ["-I", str(directory)])
     return directory, program, built
 
 
@@ -98,8 +104,10 @@ def test_random_model_three_backends_agree(batch, k):
     expected = reference_trace(model, arrivals=schedule)
     python = python_trace(load_python_controller(directory / f"{base}.py"), until, arrivals=schedule)
     c = run_program([str(program), str(k), str(until)])
+    spread = run_program([str(directory / "driver_by_tick"), str(k), str(until)])
     assert python == expected, f"seed {seed}: generated Python differs from the reference"
     assert c == expected, f"seed {seed}: compiled C differs from the reference"
+    assert spread == expected, f"seed {seed}: compiled C, its instants spread over ticks, differs from the reference"
     assert most_in_flight(expected) <= limits(model).in_flight, f"seed {seed}: the in-flight bound is not sound"
     assert values_outside_ranges(model) == [], f"seed {seed}: a variable's proven range is not sound"
 

@@ -192,7 +192,7 @@ def test_firmware_links_no_c_library(firmware_build):
     64-bit division helpers besides our own code."""
     symbols = run([CORTEX_M3.nm, firmware_build / "cortex-m" / "fw.elf"]).stdout
     defined = {line.split()[-1] for line in symbols.splitlines() if len(line.split()) == 3}
-    assert {"reset_handler", "main", "humanoid_run_until", "semihost_write0"} <= defined
+    assert {"reset_handler", "main", "humanoid_tick", "semihost_write0"} <= defined
     assert not defined & {"malloc", "free", "_sbrk", "printf", "puts", "_write", "_exit", "__libc_init_array"}
 
 
@@ -209,7 +209,8 @@ def test_controller_stack_is_bounded_and_has_no_recursion(firmware_build, capsys
               for m in re.finditer(r"^(\w+): worst-case stack (\d+) bytes, no recursion", output, re.MULTILINE)}
     with capsys.disabled():
         print("\n" + output.strip())
-    assert set(depths) == {"humanoid_run_until", "humanoid_finish", "humanoid_push_pCommandsBuffer"}
+    assert set(depths) == {"humanoid_tick", "humanoid_run_until", "humanoid_finish", "humanoid_push_pCommandsBuffer"}
+    assert 0 < depths["humanoid_tick"] <= STACK_RESERVE - UNSIZED_ALLOWANCE
     assert 0 < depths["humanoid_run_until"] <= STACK_RESERVE - UNSIZED_ALLOWANCE
 
 

@@ -141,8 +141,9 @@ int main(void)
      * interrupt, one tick each millisecond (here 1 TU = 1000 ticks). */
     for (int64_t now = 0; now <= TU(UNTIL_TU); ++now) {
         /* tick(now) runs every instant before `now`: the moves at T are done
-         * in the call for T + 1 tick. */
-        if (humanoid_tick(&robot, now) != HUMANOID_OK) {
+         * in the call for T + 1 tick (or a few calls later, HUMANOID_WORK_LEFT,
+         * when an instant is more work than one call does). */
+        if (humanoid_tick(&robot, now) < 0) {
             console_write("run-time error\n");
             return 1;
         }

@@ -20,6 +20,10 @@ from pnc.backends.c_engine import header_defines, header_undefs
 from pnc.backends.c_logic import CBody, body_functions, c_int64, c_int_type, c_signed_bits
 from pnc.errors import error
 from pnc.ir.limits import MAX_EVENTS_PER_INSTANT
+
+#: tick's work per call by default (units: a candidate examined, a start, a completion): on an ATmega328P
+#: at 16 MHz the humanoid's worst call stays under 1 ms with it (bench/avr_step.py, docs/firmware.md)
+TICK_WORK = 14
 from pnc.ir.lower import enum_indices, raw_token
 from pnc.ir.names import c_comment, c_string
 from pnc.ir.program import Program
@@ -142,7 +146,7 @@ def header_context(program: Program) -> dict:
     context = dict(
         n=n, N=N, version=__version__, model_name=c_comment(program.name),
         sources=[(c_comment(path), sha) for path, sha in program.sources],
-        precision=program.precision, scale=program.scale, max_events=MAX_EVENTS_PER_INSTANT,
+        precision=program.precision, scale=program.scale, max_events=MAX_EVENTS_PER_INSTANT, tick_work=TICK_WORK,
         place_count=len(program.places), transition_count=len(program.transitions),
         var_count=len(program.variables), counter_max=program.limits.counter_max,
         counter_type=f"uint{program.limits.counter_bits}_t", counter_note=_counter_note(program),

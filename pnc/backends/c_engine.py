@@ -60,6 +60,7 @@ ENGINE_MACROS: tuple[Macro, ...] = (
     Macro("PNC_INPUT_COUNT", meaning="places tokens are pushed into from outside"),
     Macro("PNC_INBOX", meaning="letters of the inbox interrupts post into (<N>_INBOX; 0: no typed input place)"),
     Macro("PNC_LETTER_T", meaning="the type of an inbox letter (a place and a token)", when="PNC_INBOX > 0"),
+    Macro("PNC_TICK_WORK", meaning="the work one tick may do (<N>_TICK_WORK: candidates examined, starts, completions)"),
     Macro("PNC_MAX_EVENTS_PER_INSTANT", meaning="firings at one instant before a run stops with 'zeno'"),
     Macro("PNC_COUNT_MAX", meaning="the most tokens a place may hold (the counter type's range)"),
     Macro("PNC_TICKS_PER_TU", meaning="clock ticks per time unit (10**precision)"),
@@ -172,7 +173,7 @@ def _counts(c: dict) -> dict[str, str]:
         "PNC_OUTPUT_TOKENS": _flag(c["output_tokens"]), "PNC_QUEUES": f"{c['queues']}u",
         "PNC_RECORDS": f"{len(c['records'])}u", "PNC_INPUT_COUNT": f"{len(c['inputs'])}u",
         "PNC_INBOX": f"{c['N']}_INBOX" if c["inbox"] else "0u",
-        "PNC_MAX_EVENTS_PER_INSTANT": f"{c['max_events']}u", "PNC_COUNT_MAX": f"{c['counter_max']}u",
+        "PNC_TICK_WORK": f"{c['N']}_TICK_WORK", "PNC_MAX_EVENTS_PER_INSTANT": f"{c['max_events']}u", "PNC_COUNT_MAX": f"{c['counter_max']}u",
         "PNC_TICKS_PER_TU": f"INT64_C({c['scale']})", "PNC_PRECISION": str(c["precision"]),
         "PNC_IO": _flag(c["io"]),
     })

@@ -188,6 +188,7 @@ class CLogic:
         self.depth = 1
         self.temps = 0
         self.bail = "return 0;"
+        self.scanned: set[int] = set()
         self.flow = entry_flow(program, body, self.facts, False)
 
     def start(self, bail: str, after_guard: bool = False) -> None:
@@ -228,6 +229,8 @@ class CLogic:
         return f"(int)PNC_VAR_GLOBAL({self.body.var_base[k]}u + {self.param(k)})"
 
     def slot(self, k: int) -> str:
+        if k in self.scanned:  # a select's where-clause reads the queued token in place (no copy per token)
+            return "(*queued)"
         return f"s->slot_{self.body.slot_records[k]}[{self.param(k)}]"
 
     def _record(self, k: int):
@@ -265,6 +268,10 @@ class CLogic:
         if op == "if":
             condition = self.expr(args[0])
             return self._branch(condition, lambda: self.expr(args[1]), lambda: self.expr(args[2]), low, high)
+        if op in ("fmul", "fdiv"):
+            unscaled = self._unscaled(op, args, low, high)
+            if unscaled is not None:
+                return unscaled
         values = [self.expr(a) for a in args]
         if op in _COMPARE:
             decided = _decided(op, *values)
@@ -292,6 +299,25 @@ class CLogic:
                              f"{below.as_type(common)}", low, high, common)
         return self._arithmetic(op, values, low, high)
 
+    def _unscaled(self, op: str, args: list[Node], low: int, high: int) -> CValue | None:
+        """fmul(int_to_fixed(x), b) is exactly x * b, and fdiv(a, int_to_fixed(y)) exactly trunc(a / y): the
+        scale cancels, so a counter times a duration needs no division (a 64-bit one on an 8-bit chip).
+        Only where the intervals prove the scaled form cannot overflow either, so the errors stay the same."""
+        scaled = [isinstance(a, Op) and a.op == "scale" for a in args]
+        if op == "fmul" and any(scaled):
+            x, b = (args[0].args[0], args[1]) if scaled[0] else (args[1].args[0], args[0])
+            (x_low, x_high), b_range = self.flow.interval(x), self.flow.interval(b)
+            corners = [p * q * self.scale for p in (x_low, x_high) for q in b_range]
+            if not (_fits(x_low * self.scale, x_high * self.scale) and _fits(min(corners), max(corners))):
+                return None
+            return self._arithmetic("mul", [self.expr(x), self.expr(b)], low, high)
+        if op == "fdiv" and scaled[1]:
+            (a_low, a_high), (y_low, y_high) = self.flow.interval(args[0]), self.flow.interval(args[1].args[0])
+            if not (_fits(a_low * self.scale, a_high * self.scale) and _fits(y_low * self.scale, y_high * self.scale)):
+                return None
+            return self._arithmetic("div", [self.expr(args[0]), self.expr(args[1].args[0])], low, high)
+        return None
+
     def _common(self, *values: CValue) -> str:
         return "int32_t" if all(v.fits32 for v in values) else "int64_t"
 
@@ -317,6 +343,12 @@ class CLogic:
                 self.checked("mul", low, high, a, scale)
         if op == "unscale":  # by the scale, never 0: cannot fail
             return self._plain("{a} / {b}", _quotient(a, scale), low, high, a, scale)
+        if op == "div" and _quotient(a, b) is not None and not (a.fits32 and b.fits32) \
+                and _fits(a.low, a.high, 48) and _fits(b.low, b.high, 16):
+            # a 64-bit dividend by a small divisor: two 32-bit divisions (the engine's div_narrow), not one
+            # of 64 bits, a slow library loop on an 8-bit chip
+            return self.temp(f"{self.prefix}_div_narrow({a.as_type('int64_t')}, {b.as_type('int32_t')})", low, high,
+                             "int64_t")
         if op in ("div", "mod"):
             quotient = _quotient(a, b)
             pattern = "{a} / {b}" if op == "div" else "{a} % {b}"
@@ -440,9 +472,13 @@ class CLogic:
             self.emit(f"for (c = s->queue_head[PNC_R8({self.prefix}_place_queue[{self.param(select.place)}])]; "
                       f"c != PNC_NO_CELL; c = s->next_cell[c], i++) {{")
             self.depth += 1
-            self.emit(f"{self.slot(select.slot)} = s->pool_{record}[c - PNC_FIRST_CELL_{first}];")
+            cell = f"s->pool_{record}[c - PNC_FIRST_CELL_{first}]"
             if select.where is not None:
+                self.emit(f"const {self.prefix}_{record} *queued = &{cell};")
+                self.emit("(void)queued;")
+                self.scanned = {select.slot}
                 value = self.expr(select.where)
+                self.scanned = set()
                 self.emit(f"if ({value.text}) {{")
                 self.emit("    break;")
                 self.emit("}")
@@ -451,6 +487,7 @@ class CLogic:
             self.depth -= 1
             self.emit("}")
             self.emit(f"if (c == PNC_NO_CELL) {{ {missing} }}")
+            self.emit(f"{self.slot(select.slot)} = {cell}; /* the token found, bound once */")
             if found_position:
                 self.emit(f"s->positions[{j}] = i;")
             else:

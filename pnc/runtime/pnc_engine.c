@@ -84,6 +84,18 @@ static inline int64_t PNC(div)(PNC(state) *s, int64_t a, int64_t b) {
     return a / b;
 }
 
+/* trunc(a / b) for |a| < 2^47 and 0 < |b| < 2^15, as the generated logic proves them: the magnitude's
+ * upper 32 bits, then the remainder with the lower 16, each a 32-bit division.  A 64-bit division is a
+ * library loop of 64 steps on an 8-bit AVR; this is two of 32. */
+static inline int64_t PNC(div_narrow)(int64_t a, int32_t b) {
+    uint64_t magnitude = a < 0 ? (uint64_t)(-a) : (uint64_t)a;
+    uint32_t divisor = b < 0 ? (uint32_t)(-b) : (uint32_t)b;
+    uint32_t upper = (uint32_t)(magnitude >> 16);
+    uint32_t lower = ((upper % divisor) << 16) | (uint32_t)(magnitude & 0xFFFFu);
+    uint64_t quotient = ((uint64_t)(upper / divisor) << 16) | (uint64_t)(lower / divisor);
+    return (a < 0) != (b < 0) ? -(int64_t)quotient : (int64_t)quotient;
+}
+
 static inline int64_t PNC(mod)(PNC(state) *s, int64_t a, int64_t b) {
     if (b == 0) {
         PNC(fail)(s, PNC_ERR_DIV_ZERO, 0);
@@ -359,40 +371,39 @@ static inline bool PNC(enabled)(const PNC(state) *s, int t) {
     return true;
 }
 
-/* the first candidate in scan order that can start now, or -1 (the others
- * looked at are no longer candidates; an error also gives -1) */
-static inline int PNC(best_startable)(PNC(state) *s) {
-    for (;;) {
-        int rank = PNC(take_candidate)(s);
-        int t;
-        if (rank < 0) {
-            return -1;
-        }
-        t = (int)PNC_SCAN(rank);
-        if (PNC(busy)(s, t)) {
-            continue;
-        }
-        if (!PNC(enabled)(s, t)) {
-#if PNC_CLOCKS > 0
-            if (PNC_CLOCK_OF(t) != PNC_NONE) {
-                s->wake[PNC_CLOCK_OF(t)] = PNC_NEVER;
-            }
-#endif
-            continue;
-        }
-        s->current = (PNC_TRANSITION_T)t;
-        if (PNC(logic_try)(s, t)) {
-            return t;
-        }
-        if (s->error != 0) {
-            return -1;
-        }
+#define PNC_NO_CANDIDATE (-2)
+
+/* Take the first candidate in scan order off the candidates and examine it: the transition if it can
+ * start now, -1 if it cannot (an error also gives -1), PNC_NO_CANDIDATE if there is none.  One candidate
+ * per call, so that an instant can stop between two of them (tick's work per call). */
+static inline int PNC(examine)(PNC(state) *s) {
+    int rank = PNC(take_candidate)(s);
+    int t;
+    if (rank < 0) {
+        return PNC_NO_CANDIDATE;
+    }
+    t = (int)PNC_SCAN(rank);
+    if (PNC(busy)(s, t)) {
+        return -1;
+    }
+    if (!PNC(enabled)(s, t)) {
 #if PNC_CLOCKS > 0
         if (PNC_CLOCK_OF(t) != PNC_NONE) {
-            s->wake[PNC_CLOCK_OF(t)] = PNC(logic_wake)(s, t);
+            s->wake[PNC_CLOCK_OF(t)] = PNC_NEVER;
         }
 #endif
+        return -1;
     }
+    s->current = (PNC_TRANSITION_T)t;
+    if (PNC(logic_try)(s, t)) {
+        return t;
+    }
+#if PNC_CLOCKS > 0
+    if (s->error == 0 && PNC_CLOCK_OF(t) != PNC_NONE) {
+        s->wake[PNC_CLOCK_OF(t)] = PNC(logic_wake)(s, t);
+    }
+#endif
+    return -1;
 }
 
 /* ---- the firings in flight: a ring sorted by (completion, start order) ---- */
@@ -912,42 +923,71 @@ static inline void PNC(complete)(PNC(state) *s, int t) {
 #endif
 }
 
-/* one instant: starts before completions, until nothing changes */
-static inline void PNC(instant)(PNC(state) *s) {
-    uint32_t events = 0;
-    bool changed;
-    do {
-        int t;
-        changed = false;
-        while ((t = PNC(best_startable)(s)) >= 0) {
-            PNC(start)(s, t);
+/* s->instant: where the open instant is (0: none is open) */
+#define PNC_INSTANT_STARTS 1u      /* starting what can start, candidate by candidate */
+#define PNC_INSTANT_COMPLETIONS 2u /* completing the firings due, in their order */
+#define PNC_INSTANT_CHANGED 4u     /* this round started or completed something: another round follows */
+
+/* an event of the instant: false (the run's error) past the zero-time cycle bound */
+static inline bool PNC(count_event)(PNC(state) *s) {
+    if (++s->instant_events > PNC_MAX_EVENTS_PER_INSTANT) {
+        PNC(fail)(s, PNC_ERR_ZENO, 0);
+        return false;
+    }
+    s->instant = (uint8_t)(s->instant | PNC_INSTANT_CHANGED);
+    return true;
+}
+
+/* One instant: rounds of starts (every candidate that can start, in scan order) then completions (every
+ * firing due, in completion order), until a round changes nothing.  *work is what this call may still
+ * do: each candidate examined, each start and each completion costs one.  true when the instant is done
+ * (or the run failed); false when the work ran out first: the instant stays open in s->instant, and the
+ * next call goes on exactly where this one stopped, at the same model time, so the events and their
+ * order are the same as in one go. */
+static inline bool PNC(instant)(PNC(state) *s, uint32_t *work) {
+    if (s->instant == 0u) {
+        s->instant = PNC_INSTANT_STARTS;
+        s->instant_events = 0;
+    }
+    for (;;) {
+        if ((s->instant & PNC_INSTANT_STARTS) != 0u) {
+            int t;
+            if (*work == 0u) {
+                return false;
+            }
+            --*work;
+            t = PNC(examine)(s);
+            if (t == PNC_NO_CANDIDATE) {
+                s->instant = (uint8_t)((s->instant & PNC_INSTANT_CHANGED) | PNC_INSTANT_COMPLETIONS);
+            } else if (t >= 0) {
+                *work -= *work > 0u ? 1u : 0u; /* an examined transition starts at once: its select is bound */
+                PNC(start)(s, t);
+                if (s->error != 0 || !PNC(count_event)(s)) {
+                    return true;
+                }
+            }
             if (s->error != 0) {
-                return;
+                return true;
             }
-            if (++events > PNC_MAX_EVENTS_PER_INSTANT) {
-                PNC(fail)(s, PNC_ERR_ZENO, 0);
-                return;
+        } else if (s->flying > 0u && s->flying_when[s->flying_first] <= s->now) {
+            int t = (int)s->flying_transition[s->flying_first];
+            if (*work == 0u) {
+                return false;
             }
-            changed = true;
-        }
-        if (s->error != 0) {
-            return;
-        }
-        while (s->flying > 0u && s->flying_when[s->flying_first] <= s->now) {
-            t = (int)s->flying_transition[s->flying_first];
+            --*work;
             s->flying_first = (PNC_FLYING_T)PNC(ring)(s->flying_first + 1u);
             s->flying = (PNC_FLYING_T)(s->flying - 1u);
             PNC(complete)(s, t);
-            if (s->error != 0) {
-                return;
+            if (s->error != 0 || !PNC(count_event)(s)) {
+                return true;
             }
-            if (++events > PNC_MAX_EVENTS_PER_INSTANT) {
-                PNC(fail)(s, PNC_ERR_ZENO, 0);
-                return;
-            }
-            changed = true;
+        } else if ((s->instant & PNC_INSTANT_CHANGED) != 0u) {
+            s->instant = PNC_INSTANT_STARTS; /* a new round */
+        } else {
+            s->instant = 0u;
+            return true;
         }
-    } while (changed);
+    }
 }
 
 /* the next instant: the earliest completion or wake-up; false if there is none */
@@ -1223,19 +1263,30 @@ static inline void PNC(drain)(PNC(state) *s) {
 }
 #endif
 
-int PNC(step)(PNC(state) *s, int64_t until) {
-    int64_t next = 0;
-#if PNC_GPENSIM
-    (void)next;
-    return PNC(gp_step)(s, until);
+/* the clock moved: re-examine what reads it */
+static inline void PNC(clock_moved)(PNC(state) *s) {
+#if PNC_CLOCKS > 0
+    unsigned c;
+    for (c = 0; c < PNC_CLOCKS; c++) {
+        PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
+    }
+#else
+    (void)s;
 #endif
+}
+
+/* step within *work: PNC_WORK_LEFT when the work ran out in the instant (still open) */
+static inline int PNC(step_within)(PNC(state) *s, int64_t until, uint32_t *work) {
+    int64_t next = 0;
     if (s->error != 0) {
         return s->error;
     }
-    if (s->dead || s->now >= until) {
+    if (s->instant == 0u && (s->dead || s->now >= until)) {
         return 0;
     }
-    PNC(instant)(s);
+    if (!PNC(instant)(s, work)) {
+        return PNC_WORK_LEFT;
+    }
     if (s->error != 0) {
         return s->error;
     }
@@ -1245,15 +1296,35 @@ int PNC(step)(PNC(state) *s, int64_t until) {
         return 0;
     }
     s->now = next;
-#if PNC_CLOCKS > 0
-    {
-        unsigned c;
-        for (c = 0; c < PNC_CLOCKS; c++) { /* the clock moved: re-examine what reads it */
-            PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
-        }
-    }
-#endif
+    PNC(clock_moved)(s);
     return 1;
+}
+
+/* every instant before `ticks` within *work, then the clock held at `ticks` (advance_to) */
+static inline int PNC(advance_within)(PNC(state) *s, int64_t ticks, uint32_t *work) {
+    int result;
+    do {
+        result = PNC(step_within)(s, ticks, work);
+    } while (result == 1);
+    if (result == 0 && (s->dead || s->now > ticks)) {
+        s->now = ticks; /* nothing was due in between */
+        PNC(clock_moved)(s);
+    }
+    return result;
+}
+
+/* as much work as a call of step, run_until and advance_to may do: all of it (the zeno bound ends an
+ * instant that never ends) */
+#define PNC_ALL_WORK UINT32_MAX
+
+int PNC(step)(PNC(state) *s, int64_t until) {
+    uint32_t work = PNC_ALL_WORK;
+#if PNC_GPENSIM
+    (void)work;
+    return PNC(gp_step)(s, until);
+#else
+    return PNC(step_within)(s, until, &work);
+#endif
 }
 
 int PNC(run_until)(PNC(state) *s, int64_t until) {
@@ -1265,33 +1336,25 @@ int PNC(run_until)(PNC(state) *s, int64_t until) {
 }
 
 int PNC(advance_to)(PNC(state) *s, int64_t ticks) {
-    int result;
+    uint32_t work = PNC_ALL_WORK;
 #if PNC_GPENSIM
     (void)s;
     (void)ticks;
+    (void)work;
     return PNC_ERR_POLICY; /* GPenSIM's loop has no such event */
+#else
+    return PNC(advance_within)(s, ticks, &work);
 #endif
-    result = PNC(run_until)(s, ticks);
-    if (result == 0 && (s->dead || s->now > ticks)) {
-        s->now = ticks; /* nothing was due in between */
-#if PNC_CLOCKS > 0
-        {
-            unsigned c;
-            for (c = 0; c < PNC_CLOCKS; c++) {
-                PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
-            }
-        }
-#endif
-    }
-    return result;
 }
 
 int PNC(tick)(PNC(state) *s, int64_t now_ticks) {
+    uint32_t work = PNC_TICK_WORK;
 #if PNC_GPENSIM
     (void)s;
     (void)now_ticks;
+    (void)work;
     return PNC_ERR_POLICY;
-#endif
+#else
     if (s->error != 0) {
         return s->error;
     }
@@ -1299,9 +1362,12 @@ int PNC(tick)(PNC(state) *s, int64_t now_ticks) {
         return PNC_ERR_PAST; /* a clock that went back (a wrapped timer): the controller's time never does */
     }
 #if PNC_INBOX > 0
-    PNC(drain)(s); /* posted since the last call: they arrive at the clock that call held */
+    if (s->instant == 0u) {
+        PNC(drain)(s); /* posted since the last call: they arrive at the clock that call held */
+    }
 #endif
-    return PNC(advance_to)(s, now_ticks);
+    return PNC(advance_within)(s, now_ticks, &work);
+#endif
 }
 
 int PNC(end_reason)(const PNC(state) *s) {
@@ -1493,6 +1559,11 @@ void PNC(finish)(PNC(state) *s, int64_t until) {
 
 /* the engine's own macros end with it: the next model's engine defines them again */
 #undef PNC_UNSELECTED
+#undef PNC_NO_CANDIDATE
+#undef PNC_INSTANT_STARTS
+#undef PNC_INSTANT_COMPLETIONS
+#undef PNC_INSTANT_CHANGED
+#undef PNC_ALL_WORK
 #if PNC_GPENSIM
 #undef PNC_D_ONE
 #endif

@@ -89,6 +89,8 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
 /* refusals: the call did nothing, and the run goes on (not the run's error) */
 #define PNC_ERR_FULL (-13)          /* push: the place's queue (or its pool of cells) is full */
 #define PNC_ERR_PAST (-14)          /* tick: a time before the controller's clock */
+/* not an error: tick's work per call ran out with an instant open; the next call goes on with it */
+#define PNC_WORK_LEFT 2
 
 #define PNC_END_STOP 0
 #define PNC_END_QUIESCENT 1
@@ -143,8 +145,12 @@ int PNC(advance_to)(PNC(state) *s, int64_t ticks);
 
 /* The entry point of a timer-driven main loop (the real-time contract above): every instant strictly
  * before `now_ticks`, then the clock held at now_ticks, so tokens pushed before the next call arrive at
- * now_ticks.  0, PNC_ERR_PAST (now_ticks is before the clock: nothing done, the run goes on), or the
- * run's negative error.  Not under GPenSIM's rules (PNC_ERR_POLICY). */
+ * now_ticks.  0; PNC_WORK_LEFT (positive, not an error) when the call's work ran out first: at most
+ * <N>_TICK_WORK units (a candidate examined, a start, a completion), so its time is bounded, and the
+ * next call goes on where this one stopped, the events keeping their model times and order (the trace
+ * is the same); PNC_ERR_PAST (now_ticks is before the clock: nothing done, the run goes on), or the
+ * run's negative error.  While work is left, the inbox waits: letters posted then arrive when the open
+ * instant is done.  Not under GPenSIM's rules (PNC_ERR_POLICY). */
 int PNC(tick)(PNC(state) *s, int64_t now_ticks);
 
 /* Why a run that stopped at `until` ends: the PNC_END_* code. */

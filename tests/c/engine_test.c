@@ -39,6 +39,8 @@ struct tiny_state {
     int16_t error_arg;
     uint8_t error_transition, current;
     bool dead;
+    uint8_t instant;
+    uint32_t instant_events;
     uint8_t journal_count;
     uint8_t journal_var[1];
     int64_t journal_old[1];
@@ -186,6 +188,15 @@ static void completed(void *ctx, tiny_state *s, int transition) {
     completions += transition == 1;
 }
 
+/* tick(now) until the controller has done every instant before now (each call does PNC_TICK_WORK at most) */
+static int tick_through(tiny_state *s, int64_t now) {
+    int result;
+    do {
+        result = tiny_tick(s, now);
+    } while (result == PNC_WORK_LEFT);
+    return result;
+}
+
 int main(void) {
     static tiny_state s;
     tiny_Cmd cmd = {1, 2500};
@@ -228,13 +239,17 @@ int main(void) {
     tiny_init(&s);
     s.marking[0] = 0;
     CHECK(tiny_room(&s, 3) == 2u && tiny_room(&s, 1) == 255u);
-    CHECK(tiny_tick(&s, 0) == 0 && tiny_tick(&s, 7000) == 0 && tiny_end_reason(&s) == PNC_END_QUIESCENT);
+    CHECK(tiny_tick(&s, 0) == 0);
+    /* tWait's guard polls the clock: 7000 instants are more than one call's work (PNC_TICK_WORK), so the
+     * call stops with work left and the controller's clock behind; the next calls go on from there */
+    CHECK(tiny_tick(&s, 7000) == PNC_WORK_LEFT && s.now < 7000 && tiny_error(&s) == 0);
+    CHECK(tick_through(&s, 7000) == 0 && s.now == 7000 && tiny_end_reason(&s) == PNC_END_QUIESCENT);
     trace_length = 0;
     tiny_set_trace(&s, record, NULL);
     CHECK(tiny_add_tokens(&s, 1, 1) == PNC_OK);
-    CHECK(tiny_tick(&s, 7001) == 0 && strcmp(trace, "7.000 start tConsume\n") == 0);
-    CHECK(tiny_tick(&s, 7500) == 0 && strcmp(trace, "7.000 start tConsume\n") == 0);
-    CHECK(tiny_tick(&s, 7501) == 0 && strcmp(trace, "7.000 start tConsume\n7.500 complete tConsume\n") == 0);
+    CHECK(tick_through(&s, 7001) == 0 && strcmp(trace, "7.000 start tConsume\n") == 0);
+    CHECK(tick_through(&s, 7500) == 0 && strcmp(trace, "7.000 start tConsume\n") == 0);
+    CHECK(tick_through(&s, 7501) == 0 && strcmp(trace, "7.000 start tConsume\n7.500 complete tConsume\n") == 0);
     CHECK(tiny_tick(&s, 7000) == PNC_ERR_PAST && tiny_error(&s) == 0);
     trace_length = 0;
     tiny_finish(&s, 9000);

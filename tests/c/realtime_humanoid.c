@@ -33,9 +33,67 @@ static void record(void *ctx, const char *text, uint32_t length) {
 
 static humanoid_state s;
 
+/* the whole trace of a run, to compare two ways of running the same commands */
+static char whole[1 << 16];
+static size_t whole_length = 0;
+static void record_whole(void *ctx, const char *text, uint32_t length) {
+    (void)ctx;
+    if (whole_length + length < sizeof whole) {
+        memcpy(whole + whole_length, text, length);
+        whole_length += length;
+        whole[whole_length] = '\0';
+    }
+}
+
+/* 24 commands for 22 axes, pushed at one instant (10 TU) into a controller already moving one joint */
+static void push_burst(void) {
+    static const uint8_t link[22] = {0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 4, 5, 5, 5, 6, 6, 6, 7, 7, 7, 8, 9};
+    static const uint8_t axis[22] = {0, 1, 2, 0, 1, 2, 0, 1, 2, 2, 2, 0, 1, 2, 0, 1, 2, 0, 1, 2, 2, 2};
+    int i;
+    for (i = 0; i < 24; i++) {
+        humanoid_Command c = {link[i % 22], axis[i % 22], HUMANOID_Action_add, (int32_t)(TU(5) + TU(1) * i), (int32_t)TU(10),
+                              (int32_t)TU(20)};
+        CHECK(humanoid_push_pCommandsBuffer(&s, &c) == HUMANOID_OK);
+    }
+}
+
+/* The burst's instants are more work than one tick does: they are spread over calls (tick says so with
+ * HUMANOID_WORK_LEFT and the clock trails), and the trace is the one run_until writes in one go. */
+static void check_spread_instants(void) {
+    humanoid_Command first = {HUMANOID_Link_HN, HUMANOID_Axis_gamma, HUMANOID_Action_add, TU(5), 0, TU(20)};
+    static char expected[sizeof whole];
+    int64_t now, behind = 0;
+    int left = 0;
+    humanoid_init(&s);
+    humanoid_set_trace(&s, record_whole, 0);
+    CHECK(humanoid_push_pCommandsBuffer(&s, &first) == HUMANOID_OK);
+    CHECK(humanoid_advance_to(&s, TU(10)) == HUMANOID_OK);
+    push_burst();
+    CHECK(humanoid_run_until(&s, TU(40)) == HUMANOID_OK);
+    memcpy(expected, whole, whole_length + 1);
+    whole_length = 0;
+    humanoid_init(&s);
+    humanoid_set_trace(&s, record_whole, 0);
+    CHECK(humanoid_push_pCommandsBuffer(&s, &first) == HUMANOID_OK);
+    for (now = 0; now <= TU(40); ++now) {
+        int status = humanoid_tick(&s, now);
+        CHECK(status == HUMANOID_OK || status == HUMANOID_WORK_LEFT);
+        if (status == HUMANOID_WORK_LEFT) {
+            left++;
+            behind = now - s.now > behind ? now - s.now : behind;
+        }
+        if (now == TU(10)) {
+            CHECK(status == HUMANOID_OK); /* the controller is idle before the burst: its clock is at 10 TU */
+            push_burst();
+        }
+    }
+    CHECK(left > 0 && behind > 1 && behind < TU(1)); /* spread over calls, and caught up long before 40 TU */
+    CHECK(whole_length > 0 && strcmp(whole, expected) == 0);
+}
+
 static int64_t gamma_at(int64_t from, int64_t to) {
     for (int64_t now = from; now <= to; ++now) {
-        CHECK(humanoid_tick(&s, now) == HUMANOID_OK);
+        CHECK(humanoid_tick(&s, now) >= 0); /* 0, or work left for the next call */
     }
     return humanoid_var(&s, HUMANOID_V_HN_dot_gamma);
 }
@@ -105,6 +163,8 @@ int main(void) {
     CHECK(humanoid_post_pCommandsBuffer(&s, &move) == HUMANOID_OK);
     CHECK(humanoid_tick(&s, 0) == HUMANOID_OK && (uint8_t)(s.inbox_head - s.inbox_tail) == 1u);
     CHECK(gamma_at(1, TU(2)) > 0 && s.inbox_head == s.inbox_tail); /* taken once the dispatcher made room */
+
+    check_spread_instants();
 
     if (failures == 0) {
         puts("ok");
