@@ -19,18 +19,6 @@
 
 static humanoid_state robot;
 
-static void write_number(uint32_t value)
-{
-    char text[12];
-    int n = (int)sizeof text - 1;
-    text[n] = '\0';
-    do {
-        text[--n] = (char)('0' + value % 10u);
-        value /= 10u;
-    } while (value != 0u);
-    console_write(&text[n]);
-}
-
 static humanoid_Command command(uint8_t link, uint8_t axis, uint8_t action, int32_t degrees, int32_t start_at,
                                 int32_t duration)
 {
@@ -75,13 +63,13 @@ static void measure(const char *name, int64_t until, int (*push)(int64_t now))
     }
     console_write(name);
     console_write(" us=");
-    write_number((uint32_t)worst * 4u);
+    console_write_decimal((uint32_t)worst * 4u, 1);
     console_write(" tick=");
-    write_number((uint32_t)worst_at);
+    console_write_decimal((uint32_t)worst_at, 1);
     console_write(" refused=");
-    write_number((uint32_t)refused);
+    console_write_decimal((uint32_t)refused, 1);
     console_write(" behind=");
-    write_number((uint32_t)behind);
+    console_write_decimal((uint32_t)behind, 1);
     console_write("\n");
 }
 

@@ -13,6 +13,20 @@ void console_write(const char *text);
 /* Write `length` bytes of text (no NUL needed): a piece of a controller's trace. */
 void console_write_n(const char *text, uint32_t length);
 
+/* Write `value` in decimal, at least `min_digits` digits (zeros in front): the programs built on
+ * this console print numbers without stdio, which the boards do not have. */
+static inline void console_write_decimal(uint32_t value, int min_digits)
+{
+    char text[12];
+    int n = (int)sizeof text - 1;
+    text[n] = '\0';
+    do {
+        text[--n] = (char)('0' + value % 10u);
+        value /= 10u;
+    } while (value != 0u || (int)sizeof text - 1 - n < min_digits);
+    console_write(&text[n]);
+}
+
 /* End the program with this exit status.  Never returns. */
 void console_exit(int status) __attribute__((noreturn));
 

@@ -150,15 +150,8 @@ static int queues_intact(void)
 
 static void write_count(const char *name, uint32_t value)
 {
-    char text[12];
-    int n = (int)sizeof text - 1;
-    text[n] = '\0';
-    do {
-        text[--n] = (char)('0' + value % 10u);
-        value /= 10u;
-    } while (value != 0u);
     console_write(name);
-    console_write(&text[n]);
+    console_write_decimal(value, 1);
 }
 
 static int fail(const char *what)

@@ -73,25 +73,12 @@ static void attach_servos(void)
     humanoid_on_complete(&robot, servo, servo_moves);
 }
 
-/* Decimal digits without stdio (the board has none); at least min_digits. */
-static void write_digits(uint64_t value, int min_digits)
-{
-    char text[24];
-    int n = (int)sizeof text - 1;
-    text[n] = '\0';
-    do {
-        text[--n] = (char)('0' + value % 10u);
-        value /= 10u;
-    } while (value != 0u || (int)sizeof text - 1 - n < min_digits);
-    console_write(&text[n]);
-}
-
 /* A non-negative time in ticks as TU with the model's decimals: "60.000". */
 static void write_time(int64_t ticks)
 {
-    write_digits((uint64_t)(ticks / HUMANOID_TICKS_PER_TU), 1);
+    console_write_decimal((uint32_t)(ticks / HUMANOID_TICKS_PER_TU), 1);
     console_write(".");
-    write_digits((uint64_t)(ticks % HUMANOID_TICKS_PER_TU), HUMANOID_PRECISION);
+    console_write_decimal((uint32_t)(ticks % HUMANOID_TICKS_PER_TU), HUMANOID_PRECISION);
 }
 
 /* `t=60.000 HN.alpha=0.000 HN.gamma=5.000 TR.beta=0.000` */
@@ -119,7 +106,7 @@ static void print_servo_moves(void)
             console_write(separator);
             console_write(humanoid_transition_name(t));
             console_write(" ");
-            write_digits(servo_moves[t], 1);
+            console_write_decimal(servo_moves[t], 1);
             separator = ", ";
         }
     }

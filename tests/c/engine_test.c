@@ -173,14 +173,7 @@ static void record(void *ctx, const char *text, uint32_t length) {
     trace[trace_length] = '\0';
 }
 
-static int failures = 0;
-#define CHECK(condition)                                                   \
-    do {                                                                   \
-        if (!(condition)) {                                                \
-            fprintf(stderr, "%s:%d: failed: %s\n", __FILE__, __LINE__, #condition); \
-            failures++;                                                    \
-        }                                                                  \
-    } while (0)
+#include "check.h"
 
 static int completions = 0;
 static void completed(void *ctx, tiny_state *s, int transition) {
@@ -267,8 +260,5 @@ int main(void) {
     tiny_init(&s);
     CHECK(tiny_fmul(&s, -7500, 2500) == -18750 && tiny_div(&s, -7, 2) == -3 && tiny_mod(&s, -7, 2) == -1);
 
-    if (failures == 0) {
-        puts("ok");
-    }
-    return failures == 0 ? 0 : 1;
+    return checks_passed();
 }

@@ -9,14 +9,7 @@
 
 #define TU(x) ((int64_t)(x) * HUMANOID_TICKS_PER_TU)
 
-static int failures = 0;
-#define CHECK(condition)                                                                    \
-    do {                                                                                    \
-        if (!(condition)) {                                                                 \
-            fprintf(stderr, "%s:%d: failed: %s\n", __FILE__, __LINE__, #condition);         \
-            failures++;                                                                     \
-        }                                                                                   \
-    } while (0)
+#include "check.h"
 
 static char first_line[128];
 static size_t first_length = 0;
@@ -166,8 +159,5 @@ int main(void) {
 
     check_spread_instants();
 
-    if (failures == 0) {
-        puts("ok");
-    }
-    return failures == 0 ? 0 : 1;
+    return checks_passed();
 }
