@@ -44,18 +44,19 @@ def main(argv: list[str] | None = None) -> int:
         header = subprocess.run(["git", "-C", str(REPO), "show", f"{args.before}:generated/humanoid.h"],
                                 capture_output=True, text=True, check=True).stdout
         (old / "humanoid.h").write_text(header, encoding="utf-8")
-        extra = "" if "_tick(" in header else "-Dhumanoid_tick=humanoid_advance_to"
+        has_tick = "_tick(" in header or "PNC(tick)(" in header  # the engine pasted in names it PNC(tick)
+        extra = "" if has_tick else "-Dhumanoid_tick=humanoid_advance_to"
         before = measure(old, Path(scratch) / "build-before", extra)
         now = measure(REPO / "generated", Path(scratch) / "build-now")
     print("ATmega328P at 16 MHz (simavr), lean controller, one call per 1 ms tick: the worst call")
-    print(f"{'scenario':<10} {'before (' + args.before + ')':>22} {'now':>22} {'target':>9}")
+    print(f"{'scenario':<10} {'before (' + args.before + ')':>32} {'now':>32} {'target':>9}")
     for name, target in TARGETS.items():
         cells = []
         for run in (before, now):
             us, tick, refused, behind = run.get(name, (0, 0, 0, 0))
             cells.append(f"{us / 1000:.3f} ms @ tick {tick}" + (f" ({refused} refused)" if refused else "")
                          + (f" +{behind} ticks" if behind else ""))
-        print(f"{name:<10} {cells[0]:>22} {cells[1]:>22} {target:>9}")
+        print(f"{name:<10} {cells[0]:>32} {cells[1]:>32} {target:>9}")
     return 0
 
 
