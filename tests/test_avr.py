@@ -32,8 +32,9 @@ FLASH = UNO.flash
 RAM = UNO.ram
 CONTROLLER_FLASH = 28 * 1024
 # issue 8's target for one state with the firmware's 16 command cells, plus the inbox the interrupts post
-# into (docs/firmware.md): its two indices and 4 letters of a 15-byte command and its place
-STATE = 1536 + 2 + 4 * 16
+# into (docs/firmware.md): its two indices and 4 letters of a 15-byte command and its place; plus where an
+# instant spread over ticks goes on, and its event count (docs/firmware.md, "Work per call"): 5 B
+STATE = 1536 + 2 + 4 * 16 + 5
 
 
 def avr_size(path: Path) -> tuple[int, int, int]:
