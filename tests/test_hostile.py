@@ -729,3 +729,16 @@ def test_fuzz_found_a_processor_helper_that_calls_itself_is_a_located_warning(tm
     err = capsys.readouterr().err
     assert status in (0, 2) and "internal error" not in err, err
     assert f"{pre}:" in err and "helper functions call each other deeper than 16 levels" in err, err
+
+
+@pytest.mark.parametrize("statement", ["addpath('" + "[" * 300 + "');", "addpath(genpath('" + "x" * 1000 + "'));",
+                                       "addpath(['a', char(0), 'b']);"])
+def test_fuzz_found_a_folder_name_the_system_cannot_take_is_no_folder(tmp_path, capsys, statement):
+    """addpath of a 300-character name raised OSError (File name too long) from Path.is_dir."""
+    model, _, _ = _layout(tmp_path)
+    (model / "net_pdf.m").write_text(GPENSIM_DEF)
+    (model / "main.m").write_text(GPENSIM_MAIN % statement)
+    status = main(["check", str(model)])
+    err = capsys.readouterr().err
+    assert status in (0, 2) and "internal error" not in err and "Traceback" not in err, err
+    assert f"{model / 'main.m'}:2:" in err, err

@@ -69,13 +69,16 @@ class Project:
             part = part.strip()
             if not part:
                 continue
+            if _unnamable(part):
+                missing.append(part.encode("unicode_escape").decode())
+                continue
             folder = self._folder(part)
             if is_toolbox(folder):
                 continue  # GPenSIM itself: pnc has its functions built in, and must not run its code
             if not self.roots.contains(folder):
                 raise error(f"addpath('{part}'): the folder is outside the model's folder "
                             f"'{self.resolved_root}'", span, ALLOW_ROOT_HINT)
-            if folder.is_dir():
+            if _is_dir(folder):
                 if all(folder.resolve() != f.resolve() for f in self.folders):
                     self.folders.append(folder)
             else:
@@ -89,8 +92,10 @@ class Project:
     def genpath(self, text: str) -> str:
         """`genpath(text)`: the folder and its subfolders.  A folder outside the roots is not
         walked (`genpath('/')` would walk the whole disk); addpath then refuses or ignores it."""
+        if _unnamable(text):
+            return text
         folder = self._folder(text)
-        if not self.roots.contains(folder) or not folder.is_dir() or is_toolbox(folder):
+        if not self.roots.contains(folder) or not _is_dir(folder) or is_toolbox(folder):
             return text
         found = [folder] + sorted(p for p in folder.rglob("*") if p.is_dir() and not p.name.startswith((".", "@", "+")))
         return os.pathsep.join(str(p.resolve()) for p in found)
@@ -204,9 +209,23 @@ TOOLBOX_FILES = ("pnstruct.m", "gpensim.m", "initialdynamics.m")
 def is_toolbox(folder: Path) -> bool:
     """A folder of GPenSIM itself: one holding its functions, or, when it does not exist here (the
     author's machine), one named after it (`C:\\toolbox\\GPenSIM_v10`, `../gpensim`)."""
-    if folder.is_dir():
+    if _is_dir(folder):
         return any((folder / name).is_file() for name in TOOLBOX_FILES)
     return "gpensim" in folder.name.lower()
+
+
+def _unnamable(text: str) -> bool:
+    """A folder name with a control character (a NUL byte): no file system has it."""
+    return any(ord(c) < 32 for c in text)
+
+
+def _is_dir(folder: Path) -> bool:
+    """A folder that exists; a name the system cannot take (longer than NAME_MAX, a NUL byte:
+    a model's addpath text) is none, not an OSError (found by bench/fuzz.py)."""
+    try:
+        return folder.is_dir()
+    except (OSError, ValueError):
+        return False
 
 
 def is_main(mfile: MFile) -> bool:
