@@ -742,3 +742,15 @@ def test_fuzz_found_a_folder_name_the_system_cannot_take_is_no_folder(tmp_path, 
     err = capsys.readouterr().err
     assert status in (0, 2) and "internal error" not in err and "Traceback" not in err, err
     assert f"{model / 'main.m'}:2:" in err, err
+
+
+def test_fuzz_found_a_folder_whose_only_script_does_not_parse_gets_its_syntax_error(tmp_path, capsys):
+    import shutil
+
+    model = tmp_path / "folders"
+    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "folders", model)
+    main_file = next(p for p in model.glob("*.m") if "pnstruct(" in p.read_text())
+    main_file.write_text(main_file.read_text().replace("pnstruct({", "pnstructclc{", 1))
+    assert main(["check", str(model)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{main_file}:7:"), err

@@ -121,6 +121,8 @@ def _evaluate(project: Project, path: Path) -> tuple[Evaluated, str]:
         if mains:
             return evaluate_main(project, mains[0]), path.resolve().name
         defs = project.def_candidates()
+        for broken in sorted(project.broken) if not defs else ():  # the main file gone wrong, most likely
+            project.peek(broken, strict=True)                       # its syntax error, at its line
         if not defs:
             raise error(f"no GPenSIM DEF file (png.set_of_Ps ...) and no main simulation file in '{path}'",
                         Span(str(path), 0, 0))
