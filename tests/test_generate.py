@@ -292,3 +292,42 @@ def test_compile_name_option_sets_the_base_name(tmp_path, capsys):
     assert "wrote " in printed and "my_minus_robot.h" in printed
     header = (tmp_path / "out" / "my_minus_robot.h").read_text(encoding="utf-8")
     assert "int my_minus_robot_push_pCmd(my_minus_robot_state *s, const my_minus_robot_Cmd *token);" in header
+
+
+SETTLED_MODEL = """
+var level: int = 1 in -3 .. 1;
+var high: int = 0;
+var low: int = 0;
+var held: int = 0;
+module m {
+    places pGo, pDone;
+    transitions tSet;
+    arcs { pGo -> tSet -> pDone; }
+}
+logic tSet {
+    on complete {
+        high = max(4611686018427387904, level * 100);
+        low = min(level, 2000000000);
+        held = clamp(level * 100, -1000000000, 1000000000);
+    }
+}
+dynamics { m0 = { pGo: 1 }; stop_at = 10; }
+"""
+
+
+def test_a_min_max_or_clamp_its_ranges_settle_compiles_strictly(tmp_path):
+    """max(4611686018427387904, level * 100) with level in -3 .. 1: the operand is known, and the
+    comparison `INT64_C(4611686018427387904) > (int64_t)t` gcc's -Wtype-limits rejects (found in a
+    random model of tests/test_differential.py) is not written; the three executions agree."""
+    require("gcc", have_gcc())
+    model = load_text(SETTLED_MODEL).model
+    for name, content in render_files(model, "settled").items():
+        (tmp_path / name).write_text(content, encoding="utf-8")
+    header = (tmp_path / "settled.h").read_text(encoding="utf-8")
+    assert "INT64_C(4611686018427387904) >" not in header
+    compile_c([tmp_path / "settled_trace.c"], tmp_path / "trace")
+    expected = reference_trace(model, until=10)
+    assert run_program([str(tmp_path / "trace"), "10"]) == expected
+    module = load_python_controller(tmp_path / "settled.py")
+    assert python_trace(module, until=10) == expected
+    assert "complete tSet high=4611686018427387904 low=1 held=100\n" in expected

@@ -285,18 +285,11 @@ class CLogic:
         if op == "not":
             return self.temp(f"!{values[0].text}", 0, 1)
         if op in ("min", "max"):
-            a, b = values
-            common = self._common(a, b)
-            sign = "<" if op == "min" else ">"
-            return self.temp(f"{a.as_type(common)} {sign} {b.as_type(common)} ? {a.as_type(common)} : "
-                             f"{b.as_type(common)}", low, high, common)
+            return self._min_max(op, *values, low, high)
         if op == "clamp":
             x, lo, hi = values
-            common = self._common(x, lo, hi)
-            below = self.temp(f"{x.as_type(common)} < {hi.as_type(common)} ? {x.as_type(common)} : "
-                              f"{hi.as_type(common)}", min(x.low, hi.low), min(x.high, hi.high), common)
-            return self.temp(f"{lo.as_type(common)} > {below.as_type(common)} ? {lo.as_type(common)} : "
-                             f"{below.as_type(common)}", low, high, common)
+            below = self._min_max("min", x, hi, min(x.low, hi.low), min(x.high, hi.high))
+            return self._min_max("max", lo, below, low, high)
         return self._arithmetic(op, values, low, high)
 
     def _unscaled(self, op: str, args: list[Node], low: int, high: int) -> CValue | None:
@@ -324,6 +317,21 @@ class CLogic:
     def _truth(self, node: Node) -> CValue:
         value = self.expr(node)
         return CValue(f"({value.text} != 0)", "int", 0, 1)
+
+    def _min_max(self, op: str, a: CValue, b: CValue, low: int, high: int) -> CValue:
+        """min(a, b) / max(a, b): `a < b ? a : b`, or the operand itself where the intervals settle which
+        one it is (the comparison there would upset -Wtype-limits: a wide constant against a narrow type)."""
+        first_wins = _decided("le" if op == "min" else "ge", a, b)
+        second_wins = _decided("le" if op == "min" else "ge", b, a)
+        if first_wins or second_wins:
+            chosen, other = (a, b) if first_wins else (b, a)
+            if other.text.startswith("t"):
+                self.emit(f"(void){other.text};")  # evaluated for its errors only
+            return chosen
+        common = self._common(a, b)
+        sign = "<" if op == "min" else ">"
+        return self.temp(f"{a.as_type(common)} {sign} {b.as_type(common)} ? {a.as_type(common)} : "
+                         f"{b.as_type(common)}", low, high, common)
 
     def _arithmetic(self, op: str, values: list[CValue], low: int, high: int) -> CValue:
         """An operation that can fail: plain C where the intervals prove it cannot, else the checked helper."""
