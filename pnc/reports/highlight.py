@@ -13,12 +13,12 @@ from pygments.lexer import RegexLexer, bygroups, words
 from pygments.token import Comment, Keyword, Name, Number, Operator, Punctuation, String, Text
 
 #: declarations and block keywords of the language
-DECLARATIONS = ("module", "model", "modules", "dynamics", "logic", "enum", "token", "const", "var", "import",
-                "precision", "places", "transitions", "arcs", "inhibitors", "ports", "property")
+DECLARATIONS = ("module", "model", "modules", "dynamics", "logic", "enum", "token", "const", "var", "input",
+                "import", "precision", "places", "transitions", "arcs", "inhibitors", "ports", "property")
 #: keywords inside logic and expressions
-STATEMENTS = ("select", "from", "where", "guard", "on", "start", "complete", "firing_time", "output", "if", "then",
-              "else", "warn", "fail", "in", "out", "inout", "unit", "and", "or", "not", "mod", "tokens", "now",
-              "fireable", "bound")
+STATEMENTS = ("select", "peek", "from", "where", "guard", "on", "start", "complete", "firing_time", "output", "if",
+              "then", "else", "warn", "fail", "in", "out", "inout", "unit", "and", "or", "not", "mod", "tokens", "now",
+              "fireable", "bound", "follows")
 CONSTANTS = ("true", "false")
 #: names with a meaning of their own in `dynamics` and in expressions
 BUILTINS = ("m0", "ft", "ip", "stop_at", "allothers", "abs", "min", "max", "clamp", "int", "fixed", "bool",
@@ -39,7 +39,7 @@ class PnLexer(RegexLexer):
             (r"[#%].*?$", Comment.Single),
             (r'"(?:[^"\\\n]|\\.)*"', String.Double),
             (r"'[^'\n]+'", Name.Variable),  # a quoted element name: 'pHNa+'
-            (r"(-o|->)", Operator),
+            (r"(-o|->>|->)", Operator),
             (words(DECLARATIONS, suffix=r"\b"), Keyword.Declaration),
             (words(STATEMENTS, suffix=r"\b"), Keyword),
             (words(CONSTANTS, suffix=r"\b"), Keyword.Constant),
