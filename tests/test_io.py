@@ -92,15 +92,7 @@ RECORDINGS = {
 def test_reference_python_and_c_agree_with_and_without_a_plant(tmp_path, name):
     require("gcc", have_gcc())
     model = _model()
-    writes = RECORDINGS[name]
-    until = model.dynamics.stop_at
-    expected = reference_trace(model, inputs=writes)
-    for file, content in render_files(model, "joints").items():
-        (tmp_path / file).write_text(content, encoding="utf-8")
-    assert _python_trace(load_python_controller(tmp_path / "joints.py"), until, writes) == expected
-    (tmp_path / "driver.c").write_text(_c_driver("joints", until, writes, model.inputs()), encoding="utf-8")
-    compile_c([tmp_path / "driver.c"], tmp_path / "driver", ["-I", str(tmp_path)])
-    assert run_program([str(tmp_path / "driver")]) == expected
+    _agree_in_all_three(tmp_path, model, RECORDINGS[name])
 
 
 def test_the_ideal_plant_arrives_and_a_blocked_joint_times_out():
@@ -148,7 +140,11 @@ def _random_recording(seed: int) -> list[tuple[int, str, int]]:
 def test_random_recordings_agree_in_all_three(tmp_path, seed):
     require("gcc", have_gcc())
     model = _model()
-    writes = _random_recording(seed)
+    _agree_in_all_three(tmp_path, model, _random_recording(seed))
+
+
+def _agree_in_all_three(tmp_path, model, writes) -> None:
+    """The reference simulator's trace with these sensor values, and the generated Python's and C's."""
     until = model.dynamics.stop_at
     expected = reference_trace(model, inputs=writes)
     for file, content in render_files(model, "joints").items():

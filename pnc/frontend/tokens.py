@@ -176,23 +176,27 @@ def read_arrivals_csv(model: Model, place: str, path: str | Path) -> list[Arriva
         text = Path(path).read_text(encoding="utf-8-sig")
     except (OSError, UnicodeDecodeError) as problem:
         raise error(f"cannot read token file {path}: {problem}") from None
-    header: dict[str, int] | None = None
-    found: list[Arrival] = []
+    rows = _rows(text, str(path), _arrival_header, f"time, and optionally count: {place} holds plain tokens")
+    return sorted(_arrival(model, place, header, cells, str(path), number) for header, number, cells in rows)
+
+
+def _rows(text: str, path: str, read_header, expected: str):
+    """A CSV file's rows after its header, one at a time: (header, line number, cells), each row as wide as
+    the header (`read_header(cells, path, number)` reads the first non-blank line); a file without a
+    header row is an error that names what it should hold (`expected`)."""
+    header = None
     for number, line in enumerate(text.splitlines(), 1):
         cells = _cells(line)
         if not cells:
             continue
         if header is None:
-            header = _arrival_header(cells, str(path), number)
+            header = read_header(cells, path, number)
             continue
         if len(cells) != len(header):
-            raise error(f"expected {len(header)} cells (as in the header), got {len(cells)}",
-                        Span(str(path), number, 1))
-        found.append(_arrival(model, place, header, cells, str(path), number))
+            raise error(f"expected {len(header)} cells (as in the header), got {len(cells)}", Span(path, number, 1))
+        yield header, number, cells
     if header is None:
-        raise error(f"missing header row (expected time, and optionally count: {place} holds plain tokens)",
-                    Span(str(path), 1, 1))
-    return sorted(found)
+        raise error(f"missing header row (expected {expected})", Span(path, 1, 1))
 
 
 def _arrival_header(cells, path: str, number: int) -> dict[str, int]:
@@ -233,21 +237,8 @@ def read_inputs_csv(model: Model, path: str | Path) -> list[tuple[int, str, Valu
         text = Path(path).read_text(encoding="utf-8-sig")
     except (OSError, UnicodeDecodeError) as problem:
         raise error(f"cannot read the inputs file {path}: {problem}") from None
-    header: dict[str, int] | None = None
-    found = []
-    for number, line in enumerate(text.splitlines(), 1):
-        cells = _cells(line)
-        if not cells:
-            continue
-        if header is None:
-            header = _inputs_header(cells, str(path), number)
-            continue
-        if len(cells) != len(header):
-            raise error(f"expected {len(header)} cells (as in the header), got {len(cells)}",
-                        Span(str(path), number, 1))
-        found.append((number, _input_row(model, inputs, header, cells, str(path), number)))
-    if header is None:
-        raise error("missing header row (expected time, input, value)", Span(str(path), 1, 1))
+    found = [(number, _input_row(model, inputs, header, cells, str(path), number))
+             for header, number, cells in _rows(text, str(path), _inputs_header, "time, input, value")]
     return [row for _, row in sorted(found, key=lambda f: (f[1][0], f[0]))]
 
 
