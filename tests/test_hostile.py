@@ -381,13 +381,18 @@ BUDGETS = ["x = zeros(1e6,1e6);", "x = cell(1e9);", "x(1e9) = 1;", "x = ones(1e5
            "x = 1; for i = 1:1e5, for j = 1:1e5, x = x + 1; end, end"]
 
 
-@pytest.mark.parametrize("statement", EDGE_VALUES + BUDGETS)
-def test_matlab_edge_values_and_budgets_are_located(tmp_path, capsys, statement):
+def _check_main_with(tmp_path, capsys, statement: str) -> tuple[Path, int, str]:
+    """`pnc check` on a GPenSIM folder whose main file runs `statement` on its line 2: (folder, status, stderr)."""
     model, _, _ = _layout(tmp_path)
     (model / "net_pdf.m").write_text(GPENSIM_DEF)
     (model / "main.m").write_text(GPENSIM_MAIN % statement)
     status = main(["check", str(model)])
-    err = capsys.readouterr().err
+    return model, status, capsys.readouterr().err
+
+
+@pytest.mark.parametrize("statement", EDGE_VALUES + BUDGETS)
+def test_matlab_edge_values_and_budgets_are_located(tmp_path, capsys, statement):
+    model, status, err = _check_main_with(tmp_path, capsys, statement)
     assert status in (0, 2) and "Traceback" not in err and "internal error" not in err, err
     assert status == 0 or f"{model / 'main.m'}:2:" in err, err
 
@@ -735,11 +740,7 @@ def test_fuzz_found_a_processor_helper_that_calls_itself_is_a_located_warning(tm
                                        "addpath(['a', char(0), 'b']);"])
 def test_fuzz_found_a_folder_name_the_system_cannot_take_is_no_folder(tmp_path, capsys, statement):
     """addpath of a 300-character name raised OSError (File name too long) from Path.is_dir."""
-    model, _, _ = _layout(tmp_path)
-    (model / "net_pdf.m").write_text(GPENSIM_DEF)
-    (model / "main.m").write_text(GPENSIM_MAIN % statement)
-    status = main(["check", str(model)])
-    err = capsys.readouterr().err
+    model, status, err = _check_main_with(tmp_path, capsys, statement)
     assert status in (0, 2) and "internal error" not in err and "Traceback" not in err, err
     assert f"{model / 'main.m'}:2:" in err, err
 
