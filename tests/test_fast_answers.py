@@ -10,7 +10,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from test_reachability import nets
 
@@ -134,9 +134,8 @@ def test_the_state_equation_never_calls_a_net_with_a_reachable_deadlock_deadlock
     net = data.draw(nets())
     net = Net.build(net.name, net.places, net.transitions, net.pre, net.post, net.inhibit, None, net.m0)
     space = explore(net, max_states=3_000)
-    if not space.complete:
-        return
-    bounds, _ = structural_bounds(net, p_invariants(net, seconds=2.0))
+    assume(space.complete)
+    bounds, _ = structural_bounds(net, p_invariants(net, seconds=None))  # bounded by rows, not by the clock
     if stateequation.StateEquation(net).deadlock_free(bounds):
         assert not len(space.dead_states)
 
