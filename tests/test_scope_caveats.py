@@ -49,7 +49,8 @@ def test_a_module_verdict_that_another_module_falsifies_is_scoped_in_every_forma
     module_a = next(r for r in report.results if r.name == "A")
     assert module_a.written_elsewhere == {"pAlarm": ["B"]}
     text = render(report, "text")
-    assert f"a_never_alarmed: true   [timed too]   [{ALONE}]" in text
+    assert "a_never_alarmed: true   [timed too]   [for module A alone]" in text
+    assert "analysed module A alone; pAlarm is written by B" in text  # why, once under the heading
     assert "deadlock-free: no   [for module A alone]" in text
     assert f"| true ({ALONE}) |" in render(report, "markdown")
     data = json.loads(render(report, "json"))["results"][0]
@@ -87,7 +88,8 @@ def test_the_cli_fails_the_alarm_requirement(tmp_path, capsys):
 def test_a_skeleton_verdict_carries_its_caveat_in_its_own_cell():
     model, report = analysed(GUARDED)
     text = render(report, "text")
-    assert f"deadlock-free: yes   [timed too]   [{SKELETON}]" in text
+    assert "deadlock-free: yes   [timed too]   [for the P/T skeleton only]" in text
+    assert text.count(f"why [{SKELETON.replace(': ', ']: ')}\n") == 1
     assert text.count("for the P/T skeleton only\" is about the net without its run-time logic") == 1
     assert "bounded: yes   1-bounded (safe)   [timed too]\n" in text  # bounds hold for the model itself
     assert f"| yes, timed too, {SKELETON} |" in render(report, "markdown")

@@ -28,14 +28,16 @@ def report_of(source: str, fmt: str) -> str:
 def test_a_firing_time_is_not_a_guard_and_the_note_names_the_real_reason():
     text = report_of(PRIORITIES_ONLY, "text")
     assert "guarded transitions" not in text
-    assert "deadlock-free: no   [for the P/T skeleton only: priorities are ignored]" in text
+    assert "deadlock-free: no   [for the P/T skeleton only]" in text
+    assert text.count("why [for the P/T skeleton only]: priorities are ignored\n") == 1
 
 
 def test_guards_are_named_as_the_reason():
     source = PRIORITIES_ONLY.replace("firing_time = 2;", "guard x < 3;").replace("ip = { t1: 2 };", "")
     text = report_of(source, "text")
     assert "guarded transitions: t1" in text
-    assert "[for the P/T skeleton only: the guard of t1 is not evaluated]" in text
+    assert "why [for the P/T skeleton only]: the guard of t1 is not evaluated\n" in text
+    assert "[for the P/T skeleton only: the guard" not in text  # the reason is told once, not at each verdict
 
 
 def test_one_firing_is_singular():

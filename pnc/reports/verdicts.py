@@ -9,7 +9,7 @@ import json
 import re
 import textwrap
 
-from pnc.analysis.results import Report, ScopeResult
+from pnc.analysis.results import CAVEATED, Report, ScopeResult, skeleton_caveat
 from pnc.reports import properties as words
 
 
@@ -77,6 +77,7 @@ def _scope_text(r: ScopeResult) -> list[str]:
     engine = r.engine + (f", {r.reduction}" if r.reduction else "")
     lines.append(f"  exploration: {status}; engine {engine}; "
                  f"{counted(r.explored_states, 'state')} explored in {r.seconds:.2f} s")
+    lines += _skeleton_line(r)
     if r.properties_only:
         return lines + _properties_text(r)
     lines.append(f"  states: {count_text(r.states)}   edges (firings): {count_text(r.edges)}{_holds_for(r, 'states')}")
@@ -136,17 +137,7 @@ SKELETON_WORDS = {"deadlock_free": "deadlock-freedom", "deadlocks": "the deadloc
 
 def skeleton_note(r: ScopeResult) -> str:
     """Which verdicts hold for the P/T skeleton only, and the real reasons why."""
-    reasons = []
-    if r.guarded_transitions:
-        guarded = r.guarded_transitions
-        if len(guarded) == 1:
-            reasons.append(f"the guard of {guarded[0]} is not evaluated")
-        elif len(guarded) <= 3:
-            reasons.append(f"the guards of {', '.join(guarded)} are not evaluated")
-        else:
-            reasons.append(f"the guards of {len(guarded)} transitions are not evaluated")
-    if r.priorities == "ignored":
-        reasons.append("priorities are ignored")
+    reasons = r.approximation_reasons()
     verdicts = [word for word in (SKELETON_WORDS.get(name, name) for name in r.over_approximated) if word]
     listed = ", ".join(verdicts[:-1]) + " and " + verdicts[-1] if len(verdicts) > 1 else "".join(verdicts)
     return (f"{listed[0].upper()}{listed[1:]} hold for the P/T skeleton only, because {' and '.join(reasons)}; "
@@ -193,9 +184,26 @@ def _firings(n: int) -> str:
 def _holds_for(r: ScopeResult, verdict: str) -> str:
     """The tags a verdict carries where it stands: "timed too", and what
     limits it (ScopeResult.caveats)."""
-    # the places behind "module alone" are named once, under the scope's heading
-    tags = (["timed too"] if words.timed_too(r, verdict) else []) + [c.split(";")[0] for c in r.caveats(verdict)]
+    # the places behind "module alone" and the skeleton's reasons are said
+    # once, under the scope's heading (`_skeleton_line`)
+    tags = (["timed too"] if words.timed_too(r, verdict) else []) + [_short(c) for c in r.caveats(verdict)]
     return "".join(f"   [{tag}]" for tag in tags)
+
+
+def _short(caveat: str) -> str:
+    """A caveat's few words, its reasons left to the scope's heading:
+    "for the P/T skeleton only", "for module A alone"."""
+    return caveat.split(";")[0].split(":")[0]
+
+
+def _skeleton_line(r: ScopeResult) -> list[str]:
+    """Why the verdicts tagged "for the P/T skeleton only" are so, once per
+    scope rather than beside each of them."""
+    caveats = [c for v in CAVEATED for c in r.caveats(v)] + [c for p in r.properties for c in r.property_caveats(p)]
+    tagged = skeleton_caveat(r) in caveats
+    if not r.over_approximated or not tagged:
+        return []
+    return [f"  why [for the P/T skeleton only]: {' and '.join(r.approximation_reasons())}"]
 
 
 def _timed_text(r: ScopeResult) -> list[str]:
@@ -208,7 +216,7 @@ def _properties_text(r: ScopeResult) -> list[str]:
     lines = [f"  properties: {len(r.properties)} ({words.counts(r.properties)})"]
     for prop in r.properties:
         timed = words.timed_text(prop, r)
-        tags = (["timed too"] if timed == "timed too" else []) + r.property_caveats(prop)
+        tags = (["timed too"] if timed == "timed too" else []) + [_short(c) for c in r.property_caveats(prop)]
         tag = "".join(f"   [{t}]" for t in tags)
         described = f'   "{prop.description}"' if prop.description else ""
         lines.append(f"    {prop.id}: {words.value_text(prop)}{tag}{described}")
