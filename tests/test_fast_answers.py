@@ -110,6 +110,66 @@ def test_answers_are_announced_once_each_as_they_are_decided_and_agree_with_the_
     assert {"structural", "state equation"} <= {r.method for _, r in heard}
 
 
+class _Killed(Exception):
+    """Stands for a time limit's kill: the run ends where it is."""
+
+
+def _full_analysis(name: str, progress, on_answer=None, max_states: int = 30_000):
+    """A full `pnc analyse` (not --properties-only) of an MCC net with its
+    three formula files, stopped by a state budget (never by the clock)."""
+    from pnc.analysis.analyse import analyse_model
+    from pnc.frontend.mcc import attach_properties
+    from pnc.frontend.pnml import read_pnml
+
+    path = MCC / f"{name}.pnml"
+    files = [str(MCC / "properties" / name / f"{e}.xml")
+             for e in ("ReachabilityCardinality", "ReachabilityFireability", "UpperBounds")]
+    return analyse_model(attach_properties(read_pnml(path), path, files), max_states=max_states,
+                         engine="explicit", progress=progress, on_answer=on_answer)
+
+
+def test_a_full_analysis_tells_each_answer_the_moment_the_search_finds_it():
+    name = "Philosophers-PT-000010"
+    explored, heard = [0], []
+
+    def progress(event):
+        if event.get("phase") == "explore":
+            explored[0] = event["states"]
+
+    report = _full_analysis(name, progress, lambda scope, result: heard.append((explored[0], scope, result)))
+    (result,) = report.results
+    assert result.stop_reason == "max-states"
+    published = {**_published(name, "RC"), **_published(name, "RF"), **_published(name, "UB")}
+    final = {r.id: r for r in result.properties}
+    assert len(heard) == len({r.id for _, _, r in heard})  # each once
+    for _, scope, answer in heard:
+        assert scope == "model" and answer.value == final[answer.id].value == published[answer.id]
+    during = [r for states, _, r in heard if 0 < states < result.explored_states and r.method == "explicit"]
+    assert len(during) >= 10  # found by the search, told before it stopped
+    assert all(states == 0 for states, _, r in heard if r.method == "structural")  # before the search
+    unheard = _full_analysis(name, progress=None).results[0]
+    assert [r.to_json() for r in unheard.properties] == [r.to_json() for r in result.properties]
+
+
+def test_a_full_analysis_killed_in_its_search_keeps_the_answers_it_told():
+    name = "Philosophers-PT-000010"
+    heard = []
+
+    def progress(event):  # a kill once the search has seen 13,000 states
+        if event.get("phase") == "explore" and event["states"] >= 13_000:
+            raise _Killed
+
+    try:
+        _full_analysis(name, progress, lambda scope, result: heard.append(result))
+    except _Killed:
+        pass
+    else:
+        raise AssertionError("the run was not stopped")
+    published = {**_published(name, "RC"), **_published(name, "RF"), **_published(name, "UB")}
+    assert sum(r.method == "explicit" for r in heard) >= 10
+    assert all(r.value == published[r.id] for r in heard)
+
+
 def test_the_answer_stream_is_written_line_by_line(tmp_path):
     name = "Philosophers-PT-000010"
     stream = tmp_path / "answers.jsonl"

@@ -33,7 +33,7 @@ from pnc.model.interface import flows, input_places
 from pnc.model.net import Net, net_of
 from pnc.analysis import composition, engines, reduce, simplify
 from pnc.analysis.progress import progress_for
-from pnc.analysis.properties import answer_properties, check_after, timed_answer
+from pnc.analysis.properties import Announcer, PropertyObserver, answer_properties, check_after, timed_answer
 from pnc.analysis.reachability import StateSpace, explore
 from pnc.analysis.results import Deadlock, Report, ScopeResult
 from pnc.analysis.timed import check_timed, required_split, split_net, timed_split
@@ -185,7 +185,7 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_s
     `on_answer(scope, PropertyResult)` hears each property's answer the moment
     it is decided (pnc.analysis.properties.Announcer)."""
     report = progress_for(progress, f"{scope} {model.name}", max_states)
-    announce = None if on_answer is None else lambda result: on_answer(scope, result)
+    announce = None if on_answer is None else Announcer(lambda result: on_answer(scope, result))
     try:
         report({"phase": "invariants"})
         net = skeleton(model, priorities)
@@ -199,7 +199,8 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_s
         seed = np.array([b if b is not None else 1 for b in inv_bounds], np.int64)
         bounded = np.array([b is not None for b in inv_bounds], bool)
         found = engines.explore(net, budget, engine, max_deadlocks=max_deadlocks, progress=report,
-                                seed_bounds=seed, bounded=bounded, environment=frozenset(environment))
+                                seed_bounds=seed, bounded=bounded, environment=frozenset(environment),
+                                observer=_live_answers(net, list(properties), inv_bounds, p_inv.vectors, announce))
         own = [i for i, t in enumerate(model.transitions) if t.name not in set(environment)]
         facts = _exploration_facts(scope, model, net, found, (p_inv, t_inv), environment, closure)
         if found.complete and found.engine == "por":
@@ -228,6 +229,20 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_s
         return ScopeResult(**facts)
     finally:
         getattr(report, "close", lambda: None)()
+
+
+def _live_answers(net: Net, properties, bounds, invariants, announce) -> PropertyObserver | None:
+    """A full analysis decides the properties after its exploration (so the
+    report's answers are those of the graph the verdicts come from); this
+    observer tells `announce` before it, the structural answers at once and
+    each one the explicit search finds (EF true, AG false, a bound met) in
+    the batch where it finds it, so a run killed later keeps them.  None
+    when nobody listens or nothing is asked."""
+    if announce is None or not properties:
+        return None
+    observer = PropertyObserver(net, properties, bounds, stop_when_decided=False, invariants=invariants,
+                                on_answer=announce)
+    return observer if observer.watching else None
 
 
 #: the split net's exploration gets this many times the atomic one's time (at least TIMED_MIN_SECONDS)

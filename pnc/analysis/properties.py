@@ -273,6 +273,11 @@ class PropertyObserver:
                 top, self.top_method[prop.name] = _top(compiled, bounds, equation)
             self.open.append((prop, compiled, top))
 
+    @property
+    def watching(self) -> bool:
+        """Whether a property is left to decide (the explorer skips the batches otherwise)."""
+        return bool(self.open)
+
     def __call__(self, first: int, marking_t: np.ndarray, fireable) -> bool:
         still_open = []
         batch = Batch(self.net, marking_t, fireable)

@@ -482,7 +482,8 @@ class _Explorer:
             first = int(self.cursor[kernel.NEXT])
             if first >= store.count:
                 break
-            watched = self.goal is not None or self.observer is not None
+            observing = self.observer is not None and getattr(self.observer, "watching", True)
+            watched = self.goal is not None or observing
             last = min(store.count, first + batch) if watched else store.count
             if self.goal is not None:  # sees each state before it is expanded
                 hits = np.flatnonzero(self.goal(self.layout.unpack_t(store.keys[first:last], self._dtype())))
@@ -496,7 +497,7 @@ class _Explorer:
                 stop = "memory"
                 break
             expanded = int(self.cursor[kernel.NEXT])
-            if self.observer is not None and expanded > first:
+            if observing and expanded > first:
                 marking_t = self.layout.unpack_t(store.keys[first:expanded], self._dtype())
                 if self.observer(first, marking_t, self._fireable_pairs(marking_t)):
                     stop = stop or "decided"
@@ -693,7 +694,8 @@ def explore(net: Net, *, max_states: int = 5_000_000, max_memory_mib: int = 4096
     (rows, ts))` sees every expanded batch in BFS order (state ids
     first_id.., their (P, n) markings and the fireable (state row,
     transition) pairs) and stops the search (`stop_reason` "decided") by
-    returning True: several on-the-fly checks in one exploration.
+    returning True: several on-the-fly checks in one exploration; an
+    observer whose `watching` is false is not shown the batches.
     `seconds` is a time budget (`stop_reason` "time").  `max_memory_mib`
     is a ceiling on the process's RSS (pnc.memory), checked after every
     kernel call and before every growth of the store (`stop_reason`

@@ -66,7 +66,8 @@ def analyse(args) -> int:
                                progress=not args.no_progress,
                                priorities=getattr(args, "priorities", None) or "ignored",
                                properties_only=getattr(args, "properties_only", False),
-                               engine=getattr(args, "engine", None) or "auto", on_answer=stream,
+                               engine=getattr(args, "engine", None) or "auto",
+                               on_answer=stream if stream.listened else None,
                                reductions=not getattr(args, "no_reductions", False))
     if args.format == "html":
         from pnc.reports.html import analysis_html
@@ -103,6 +104,11 @@ class AnswerStream:
             except OSError as problem:
                 raise error(f"cannot write the answer stream '{self.path}': {problem.strerror}") from None
         return self
+
+    @property
+    def listened(self) -> bool:
+        """Whether anyone hears the answers (else the analysis need not tell them as it goes)."""
+        return self.file is not None or self.terminal
 
     def __exit__(self, *_) -> None:
         if self.file is not None and self.file is not sys.stderr:
@@ -203,6 +209,11 @@ class _SimulationProgress:
             self.last = time.monotonic()
             sys.stderr.write(f"\rpnc simulate: {ticks_to_text(now, self.precision)} TU, {events:,} events ")
             sys.stderr.flush()
+
+    @property
+    def listened(self) -> bool:
+        """Whether anyone hears the answers (else the analysis need not tell them as it goes)."""
+        return self.file is not None or self.terminal
 
     def __exit__(self, *_) -> None:
         if self.shown and self.last:

@@ -99,12 +99,14 @@ def _left(budget: Budget, started: float) -> Budget:
 
 def explore(net: Net, budget: Budget | None = None, engine: str = "auto", *, liveness: bool = True,
             max_deadlocks: int = 10, progress=None, seed_bounds=None, bounded=None,
-            environment=frozenset()) -> Exploration:
+            environment=frozenset(), observer=None) -> Exploration:
     """The reachable markings of `net` with the chosen engine (see the module
     docstring).  `environment`: names of the transitions that stand for the
     world outside (the closure of open ports); a marking where only they can
     move and every place they feed is empty is *quiescent*, counted apart
-    from deadlocks (where nothing at all can move)."""
+    from deadlocks (where nothing at all can move).  `observer`: shown every
+    batch the explicit engine expands (pnc.analysis.reachability.explore's
+    observer; it cannot stop the search), in each round of `auto`."""
     engine = check_engine(engine, net)
     budget = budget or Budget()
     started = time.perf_counter()
@@ -112,7 +114,8 @@ def explore(net: Net, budget: Budget | None = None, engine: str = "auto", *, liv
     if engine == "explicit":
         from pnc.analysis.engines import explicit
 
-        return explicit.explore(net, budget, progress=progress, seed_bounds=seed_bounds, bounded=bounded, **options)
+        return explicit.explore(net, budget, progress=progress, seed_bounds=seed_bounds, bounded=bounded,
+                                observer=observer, **options)
     if engine == "symbolic":
         from pnc.analysis.engines import symbolic
 
@@ -123,13 +126,14 @@ def explore(net: Net, budget: Budget | None = None, engine: str = "auto", *, liv
         return por.explore(net, budget, max_deadlocks=max_deadlocks, progress=_callback(progress))
     display = progress_for(progress, net.name, budget.max_states) if progress is True else progress
     try:  # one display for every round of every engine (the symbolic engine draws none of its own)
-        return _auto(net, budget, started, display, seed_bounds, bounded, options)
+        return _auto(net, budget, started, display, seed_bounds, bounded, options, observer)
     finally:
         if display is not progress:
             getattr(display, "close", lambda: None)()
 
 
-def _auto(net: Net, budget: Budget, started: float, progress, seed_bounds, bounded, options) -> Exploration:
+def _auto(net: Net, budget: Budget, started: float, progress, seed_bounds, bounded, options,
+          observer=None) -> Exploration:
     """A portfolio that never hangs on one engine: rounds of the explicit
     engine on a state budget and the symbolic engine on a time budget, each
     round's budgets AUTO_GROWTH times the last, the first complete answer
@@ -144,7 +148,7 @@ def _auto(net: Net, budget: Budget, started: float, progress, seed_bounds, bound
     states, seconds, symbolic_lost = min(budget.max_states, AUTO_PROBE_STATES), AUTO_FIRST_SYMBOLIC_SECONDS, False
     while True:
         found = explicit.explore(net, replace(_left(budget, started), max_states=states), progress=progress,
-                                 seed_bounds=seed_bounds, bounded=bounded, **options)
+                                 seed_bounds=seed_bounds, bounded=bounded, observer=observer, **options)
         if found.complete or found.stop_reason in ("unbounded", "time"):
             return found
         last_round = states >= budget.max_states or found.stop_reason == "memory"  # a bigger round needs more
