@@ -450,13 +450,32 @@ class _Explorer:
         self._refresh_layout()
         self._candidate_buffers()
 
-    def _candidate_buffers(self) -> None:
-        """The kernel's scratch space for one chunk's successors."""
+    #: the candidate buffers' first size, in successors (they grow with the states stored)
+    FIRST_BUFFER = 1 << 12
+
+    def _buffer_size(self) -> int:
+        """Candidates per chunk: 16 per state stored (a power of two), at
+        least one state's worth, at most 2 MiB per buffer: a small net's
+        search never touches megabytes it does not need (a freed buffer
+        goes back to the heap, and the next exploration's zeroed one
+        would be written over page by page)."""
         n_words, n_t = self.layout.n_words, len(self.net.transitions)
-        size = max(4 * n_t, min(1 << 20, (1 << 21) // n_words))
+        wanted = 1 << max(self.FIRST_BUFFER.bit_length() - 1, (16 * self.store.count).bit_length())
+        return max(4 * n_t, min(1 << 20, (1 << 21) // n_words, wanted))
+
+    def _candidate_buffers(self) -> None:
+        """The kernel's scratch space for one chunk's successors (and the
+        successor ids of one call, when the graph is kept)."""
+        size, n_words = self._buffer_size(), self.layout.n_words
         self.buffers = (np.zeros((size, n_words), np.uint64), np.zeros(size, np.uint64),
                         np.zeros(size, np.int64), np.zeros(size, np.int64),
                         np.zeros((size, n_words), np.uint64), np.zeros(size, np.uint64), np.zeros(size, np.int64))
+        self.successors = np.zeros(4 * size if self.record_graph else 0, np.int32)
+
+    def _grow_buffers(self) -> None:
+        """Four times bigger buffers once the states stored ask for them."""
+        if self._buffer_size() >= 4 * len(self.buffers[2]):
+            self._candidate_buffers()
 
     def run(self) -> StateSpace:
         started = time.perf_counter()
@@ -469,7 +488,6 @@ class _Explorer:
         self.degree = np.zeros(self.ROWS_PER_CALL, np.int64)
         self.needed = np.zeros(len(net.places), bool)
         self._candidate_buffers()
-        self.successors = np.zeros(4 * len(self.buffers[2]) if self.record_graph else 0, np.int32)
         self.succ_chunks, self.out_degree, self.dead_chunks = [], [], []
         self.place_max = net.m0.astype(np.int64).copy()
         self.fired = np.zeros(n_t, bool)
@@ -526,6 +544,7 @@ class _Explorer:
             if growth and self.ceiling.would_pass(growth):
                 return "memory"  # stop before the copy, which needs the old and the new arrays at once
             store.reserve(needed)
+            self._grow_buffers()
             kernels, rows = self._kernels()
             with jit.interpreted():
                 status = kernels.expand(
