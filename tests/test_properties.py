@@ -21,7 +21,7 @@ from pnc.frontend.load import load_text
 from pnc.frontend.mcc import read_properties
 from pnc.frontend.pnml import read_pnml
 from pnc.model.net import Net, net_of
-from pnc.model.properties import And, Compare, Deadlock, Fireable, Linear, Not, Or, Property, Truth
+from pnc.model.properties import BOUND, EF, And, Compare, Deadlock, Fireable, Linear, Not, Or, Property, Truth
 
 from conftest import MCC
 from test_reachability import naive_bfs, nets
@@ -52,10 +52,10 @@ def evaluate(formula, net: Net, marking: tuple[int, ...]) -> bool:
 
 
 def brute_force(prop: Property, net: Net, reachable) -> bool | int:
-    if prop.kind == "bound":
+    if prop.kind is BOUND:
         return max(sum(m[net.index_of_place(p)] for p in set(prop.places)) for m in reachable)
     values = [evaluate(prop.formula, net, m) for m in reachable]
-    return any(values) if prop.kind == "EF" else all(values)
+    return any(values) if prop.kind is EF else all(values)
 
 
 @st.composite
@@ -114,18 +114,18 @@ def test_every_answer_equals_the_brute_force_one(case):
 def test_witnesses_replay_and_reach_what_they_claim(case):
     net, props = case
     for prop, result in zip(props, check_properties(net, props, max_states=1500)):
-        if not result.witness and prop.kind != "bound":
+        if not result.witness and prop.kind is not BOUND:
             continue
         marking = net.m0.copy()
         for name in result.witness or ():
             t = net.index_of_transition(name)
             assert net.fireable(marking)[t]
             marking = net.fire(marking, t)
-        if prop.kind == "bound":
+        if prop.kind is BOUND:
             if isinstance(result.value, int):
                 assert sum(int(marking[net.index_of_place(p)]) for p in set(prop.places)) == result.value
         else:
-            assert evaluate(prop.formula, net, tuple(int(v) for v in marking)) == (prop.kind == "EF")
+            assert evaluate(prop.formula, net, tuple(int(v) for v in marking)) == (prop.kind is EF)
 
 
 class _Evaluate:
@@ -240,7 +240,7 @@ def test_the_cli_prints_properties_and_json_gives_ids_and_values(tmp_path, capsy
 def test_mcc_formulas_read_with_their_ids_and_kinds():
     model = read_pnml(MCC / "Philosophers-PT-000005.pnml")
     found = read_properties(MCC / "properties" / "Philosophers-PT-000005" / "UpperBounds.xml", model)
-    assert len(found) == 16 and {p.kind for p in found} == {"bound"}
+    assert len(found) == 16 and {p.kind for p in found} == {BOUND}
     assert found[0].name == "Philosophers-PT-000005-UpperBounds-00"
 
 

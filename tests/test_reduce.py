@@ -25,7 +25,7 @@ from pnc.frontend.pnml import read_pnml
 from pnc.model import Model
 from pnc.model.arcs import ArcKind
 from pnc.model.net import Net, net_of
-from pnc.model.properties import Compare, Deadlock, Fireable, Linear, Property
+from pnc.model.properties import BOUND, EF, Compare, Deadlock, Fireable, Linear, Property
 
 LIMIT = 2_000
 
@@ -79,7 +79,7 @@ def test_the_reduced_net_shows_the_properties_what_the_original_shows(data):
         return
     places, transitions = reduce.visible(net, properties)
     assert seen_by(net, big, places, transitions) == seen_by(reduction.net, small, places, transitions)
-    if any(p.kind == "EF" and isinstance(p.formula, Deadlock) for p in properties):
+    if any(p.kind is EF and isinstance(p.formula, Deadlock) for p in properties):
         dead = [m for m in big if not net.enabled(np.array(m)).any()]
         dead_small = [m for m in small if not reduction.net.enabled(np.array(m)).any()]
         assert bool(dead) == bool(dead_small)
@@ -158,11 +158,11 @@ def test_mcc_answers_on_the_reduced_net_are_published_and_their_witnesses_replay
     net = net_of(model)
     by_name = {p.name: p for p in properties}
     for answer in result.properties:
-        if answer.witness is None or answer.kind == "bound":
+        if answer.witness is None or answer.kind is BOUND:
             continue
         end = replay(net, answer.witness)  # raises if a step is not fireable on the original
         holds = compile_formula(by_name[answer.id].formula, net).holds(end[:, None], net.fireable(end)[None, :])[0]
-        assert holds == (answer.kind == "EF")  # EF true: the witness ends where φ holds; AG false: where it fails
+        assert holds == (answer.kind is EF)  # EF true: the witness ends where φ holds; AG false: where it fails
 
 
 def test_formulas_fold_what_holds_in_every_run():

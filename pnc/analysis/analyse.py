@@ -303,7 +303,7 @@ def _answer_reduced(net, properties, structure, budget, engine, report, announce
         p_inv = p_invariants(small, seconds=INVARIANT_SECONDS)
         bounds, invariants = structural_bounds(small, p_inv)[0], p_inv.vectors
     originals = {p.name: p for p in properties}
-    folded = {p.name for p in asked if p.kind != "bound" and isinstance(p.formula, Truth)}
+    folded = {p.name for p in asked if p.kind.asks_formula and isinstance(p.formula, Truth)}
 
     def mapped(result):
         method = simplify.METHOD if result.id in folded else result.method

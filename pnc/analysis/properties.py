@@ -31,7 +31,7 @@ import numpy as np
 
 from pnc.analysis.formulas import AllOf, AnyOf, Atom, Batch, compile_formula, compile_value, negate
 from pnc.model.net import Net
-from pnc.model.properties import Property
+from pnc.model.properties import Property, PropertyKind
 
 UNKNOWN = None
 
@@ -42,7 +42,7 @@ class PropertyResult:
     "omega" (bound), None when unknown (`reason` says why)."""
 
     id: str
-    kind: str
+    kind: PropertyKind
     value: bool | int | str | None
     method: str | None = None        # "structural" | "explicit" | ...
     witness: tuple[str, ...] | None = None  # EF true / AG false: a firing sequence from m0; bound: to the maximum
@@ -55,7 +55,7 @@ class PropertyResult:
     reduction: str | None = None     # the structural reductions of the net `method` ran on (pnc.analysis.reduce)
 
     def to_json(self) -> dict:
-        data = {"id": self.id, "value": self.value, "kind": self.kind, "formula": self.formula,
+        data = {"id": self.id, "value": self.value, "kind": str(self.kind), "formula": self.formula,
                 "method": self.method, "witness": None if self.witness is None else list(self.witness),
                 "semantics": "untimed (atomic firing)", "timed": self.timed}
         if self.loop is not None:
@@ -132,29 +132,26 @@ def structural(prop: Property, compiled, net: Net, bounds: list[int | None],
     with `equation` (a pnc.analysis.stateequation.StateEquation of `net`)
     the state equation too, or None (`compiled`: the property's
     CompiledFormula or CompiledValue)."""
-    if prop.kind == "bound":
+    if not prop.kind.asks_formula:
         top, method = _top(compiled, bounds, equation)
         if top is not None and top == int(net.m0[list(compiled.places)].sum()):
             return _answer(prop, top, method, witness=())
         return None
     if equation is not None and _asks_for_a_deadlock(prop) and equation.deadlock_free(bounds):
-        return _answer(prop, prop.kind == "AG", equation.METHOD)  # no solution of the equation is dead
+        return _answer(prop, prop.kind.value(False), equation.METHOD)  # no solution of the equation is dead
     node = compiled.nnf()
-    value = _three_valued(node, bounds)
-    if prop.kind == "AG" and value is True:
-        return _answer(prop, True, "structural")
-    if prop.kind == "EF" and value is False:
-        return _answer(prop, False, "structural")
-    unwanted = negate(node) if prop.kind == "AG" else node  # AG φ holds iff no marking satisfies not φ
-    conjuncts = _dnf(unwanted)
+    unreached = prop.kind.value(False)  # the answer when no marking is a target (AG: no marking violates φ)
+    if _three_valued(node, bounds) is unreached:  # φ is that everywhere: AG φ true, EF φ false
+        return _answer(prop, unreached, "structural")
+    conjuncts = _dnf(prop.kind.target(node, negate))
     if conjuncts is None:
         return None
     m0 = [int(v) for v in net.m0]
     open_ = [c for c in conjuncts if not _refuted(c, bounds, invariants, m0)]
     if not open_:
-        return _answer(prop, prop.kind == "AG", "structural")
+        return _answer(prop, unreached, "structural")
     if equation is not None and all(equation.infeasible(c) for c in open_):
-        return _answer(prop, prop.kind == "AG", equation.METHOD)
+        return _answer(prop, unreached, equation.METHOD)
     return None
 
 
@@ -162,9 +159,10 @@ def _asks_for_a_deadlock(prop: Property) -> bool:
     """EF deadlock, or AG not deadlock (the state equation's deadlock programme decides both)."""
     from pnc.model.properties import Deadlock, Not
 
-    formula = prop.formula
-    return (prop.kind == "EF" and isinstance(formula, Deadlock)) or \
-        (prop.kind == "AG" and isinstance(formula, Not) and isinstance(formula.operand, Deadlock))
+    def negated(formula):
+        return formula.operand if isinstance(formula, Not) else Not(formula)
+
+    return isinstance(prop.kind.target(prop.formula, negated), Deadlock)
 
 
 def _top(compiled, bounds, equation) -> tuple[int | None, str]:
@@ -262,14 +260,14 @@ class PropertyObserver:
 
             equation = stateequation.of(net) if stateequation.refusal(net) is None else None
         for prop in properties:
-            compiled = compile_value(prop.places, net) if prop.kind == "bound" else compile_formula(prop.formula, net)
+            compiled = compile_formula(prop.formula, net) if prop.kind.asks_formula else compile_value(prop.places, net)
             answer = structural(prop, compiled, net, bounds, invariants, equation)
             if answer is not None:
                 self.decided[prop.name] = answer
                 self.announce(answer)
                 continue
             top = None
-            if prop.kind == "bound":
+            if not prop.kind.asks_formula:
                 top, self.top_method[prop.name] = _top(compiled, bounds, equation)
             self.open.append((prop, compiled, top))
 
@@ -282,7 +280,7 @@ class PropertyObserver:
         still_open = []
         batch = Batch(self.net, marking_t, fireable)
         for prop, compiled, top in self.open:
-            if prop.kind == "bound":
+            if not prop.kind.asks_formula:
                 values = compiled.value(marking_t)
                 row = int(values.argmax())
                 if prop.name not in self.best or values[row] > self.best[prop.name][0]:
@@ -295,10 +293,10 @@ class PropertyObserver:
                     continue
             else:
                 holds = compiled.holds(marking_t, batch=batch)
-                hits = holds if prop.kind == "EF" else ~holds
+                hits = prop.kind.target(holds, np.logical_not)
                 if hits.any():
                     self.found[prop.name] = first + int(hits.argmax())
-                    self.announce(_answer(prop, prop.kind == "EF", "explicit"))
+                    self.announce(_answer(prop, prop.kind.value(True), "explicit"))
                     continue
             still_open.append((prop, compiled, top))
         self.open = still_open
@@ -315,12 +313,12 @@ class PropertyObserver:
         if space is None:
             return _answer(prop, UNKNOWN, None, reason=not_explored)
         trace = self._trace(space, self.found.get(prop.name))
-        if prop.kind == "bound":
+        if not prop.kind.asks_formula:
             return self._bound_result(prop, space, trace)
         if prop.name in self.found:
-            return _answer(prop, prop.kind == "EF", "explicit", witness=trace)
+            return _answer(prop, prop.kind.value(True), "explicit", witness=trace)
         if space.complete:
-            return _answer(prop, prop.kind == "AG", "explicit")
+            return _answer(prop, prop.kind.value(False), "explicit")
         return _answer(prop, UNKNOWN, None, reason=_why_unknown(space))
 
     def _bound_result(self, prop: Property, space, trace) -> PropertyResult:
@@ -353,14 +351,13 @@ def timed_answer(over: PropertyResult, source: str) -> dict:
     upper bound); AG false and EF true are only possible, with the witness."""
     if over.value is None:
         return {"value": None, "source": source, "reason": over.reason}
-    if over.kind == "bound":
+    if not over.kind.asks_formula:
         return {"value": over.value, "source": source, "exact": False,
                 "note": "an upper bound: no timed run exceeds it"}
-    if over.value == (over.kind == "AG"):
+    if over.value == over.kind.value(False):
         return {"value": over.value, "source": source}
     return {"value": None, "source": source, "possible_witness": list(over.witness or ()),
-            "reason": "possibly " + ("false" if over.kind == "AG" else "true") +
-                      ": the witness may need firing times the model does not have"}
+            "reason": over.kind.possibly + ": the witness may need firing times the model does not have"}
 
 
 def _why_unknown(space) -> str:
@@ -486,7 +483,8 @@ def answer_properties(net: Net, properties: list[Property], bounds, invariants, 
                                 budget.max_states)
     if engine in ("auto", "por") and _is_open(results):
         results = [announce(r) or r for r in
-                   (engine_answer(p, net, budget, "por", progress) if r.value is None and p.kind != "bound" else r
+                   (engine_answer(p, net, budget, "por", progress) if r.value is None and engines.answers("por", p.kind)
+                    else r
                     for p, r in zip(properties, results))]
     return results, space
 
@@ -504,15 +502,16 @@ def symbolic_answers(net: Net, properties: list[Property], results: list[Propert
     from pnc.analysis.formulas import Predicate
     from pnc.errors import PncError
 
-    searched = [i for i, r in enumerate(results) if r.value is None and properties[i].kind != "bound"]
-    bounded = [i for i, r in enumerate(results) if r.value is None and properties[i].kind == "bound"]
+    open_ = [i for i, r in enumerate(results) if r.value is None]
+    searched = [i for i in open_ if properties[i].kind.question == "reachability"]
+    bounded = [i for i in open_ if properties[i].kind.question == "bound"]
     if not searched and not bounded:
         return results
     try:
         predicates = []
         for i in searched:
             predicate = Predicate(properties[i].formula, net)
-            predicates.append(predicate if properties[i].kind == "EF" else predicate.negated())
+            predicates.append(properties[i].kind.target(predicate, Predicate.negated))
         weights = [{p: 1 for p in dict.fromkeys(properties[i].places)} for i in bounded]
         found, maxima = engines.answer_all(net, predicates, weights, budget, progress=progress)
     except PncError as problem:  # e.g. the priority filter, which the symbolic engine does not encode
@@ -524,7 +523,7 @@ def symbolic_answers(net: Net, properties: list[Property], results: list[Propert
         if one.found is None:
             answers[i] = replace_reason(results[i], f"the symbolic engine stopped ({one.stop_reason})")
             continue
-        value = one.found if prop.kind == "EF" else not one.found
+        value = prop.kind.value(one.found)
         witness = tuple(one.witness.trace) if one.found and one.witness is not None else None
         answers[i] = _answer(prop, value, "symbolic", witness=witness)
     for i, bound in zip(bounded, maxima):
@@ -545,22 +544,22 @@ def engine_answer(prop: Property, net: Net, budget, engine: str, progress=None) 
     from pnc.analysis.formulas import Predicate
     from pnc.errors import PncError
 
+    refused = engines.refusal(engine, prop.kind)
+    if refused:
+        return _answer(prop, UNKNOWN, None, reason=refused)
     try:
-        if prop.kind == "bound":
-            if engine == "por":
-                return _answer(prop, UNKNOWN, None, reason="partial-order reduction does not preserve bounds")
+        if prop.kind.question == "bound":
             bound = engines.upper_bound(net, {p: 1 for p in dict.fromkeys(prop.places)}, budget, engine)
             witness = None if bound.witness is None else tuple(bound.witness.trace)
             return _answer(prop, bound.value, bound.engine if bound.value is not None else None, witness=witness,
                            reason=None if bound.value is not None else f"the {bound.engine} engine stopped")
-        predicate = Predicate(prop.formula, net)
-        asked = predicate if prop.kind == "EF" else predicate.negated()
+        asked = prop.kind.target(Predicate(prop.formula, net), Predicate.negated)
         found = engines.search(net, asked, budget, engine, progress=progress)
     except PncError as problem:  # e.g. an engine that cannot encode this net
         return _answer(prop, UNKNOWN, None, reason=problem.diagnostics[0].message)
     if found.found is None:
         return _answer(prop, UNKNOWN, None, reason=f"the {found.engine} engine stopped ({found.stop_reason})")
-    value = found.found if prop.kind == "EF" else not found.found
+    value = prop.kind.value(found.found)
     witness = tuple(found.witness.trace) if found.found and found.witness is not None else None
     method = found.engine + (f", {found.reduction}" if found.reduction else "")
     return _answer(prop, value, method, witness=witness)

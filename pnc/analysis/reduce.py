@@ -175,7 +175,7 @@ def visible(net: Net, properties: list[Property]) -> tuple[frozenset[str], froze
     places: set[str] = set()
     transitions: set[str] = set()
     for prop in properties:
-        if prop.kind == "bound":
+        if not prop.kind.asks_formula:
             places.update(prop.places)
             continue
         places |= places_read(prop.formula)
@@ -203,7 +203,7 @@ def rules_for(properties: list[Property]) -> tuple:
     """The rules that keep the answers of `properties`: all of them, but
     sequence fusion where a formula asks for deadlocks (it turns a marking
     that enables only the consumer t into one after t, which may be dead)."""
-    if any(prop.kind != "bound" and mentions_deadlock(prop.formula) for prop in properties):
+    if any(prop.kind.asks_formula and mentions_deadlock(prop.formula) for prop in properties):
         return tuple(rule for rule in RULES if rule is not sequence_fusion)
     return RULES
 

@@ -114,9 +114,7 @@ class ScopeResult:
         """`caveats` for one PropertyResult: an AG found false, an EF found
         true and an ω may come from behaviour the model does not have."""
         found = []
-        artefact = (prop.kind == "AG" and prop.value is False) or (prop.kind == "EF" and prop.value is True) \
-            or prop.value == "omega"
-        if self.over_approximated and artefact:
+        if self.over_approximated and prop.kind.doubtful(prop.value):
             found.append(skeleton_caveat(self))
         return found + self.module_alone()
 

@@ -45,7 +45,7 @@ def simplified(net: Net, properties: list[Property]) -> list[Property]:
         return list(properties)
     found = []
     for prop in properties:
-        if prop.kind == "bound":
+        if not prop.kind.asks_formula:
             found.append(prop)
             continue
         formula = fold(prop.formula, constant, dead)

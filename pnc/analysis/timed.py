@@ -166,9 +166,9 @@ def timed_split(net: Net, properties, priorities_filtered: bool) -> set[int] | N
 
     split = required_split(net)
     for prop in properties:
-        if prop.semantics != "both" or prop.kind == "bound":
+        if prop.semantics != "both" or not prop.kind.asks_formula:
             continue
-        asked = prop.formula if prop.kind == "AG" else Not(prop.formula)  # EF phi false == AG not phi
+        asked = prop.kind.invariant(prop.formula, Not)  # EF phi false == AG not phi
         split |= property_split(net, compile_formula(asked, net))
     return split if split or priorities_filtered else None
 

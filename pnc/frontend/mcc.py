@@ -33,7 +33,7 @@ from pnc.frontend.pnml import pnml_names
 from pnc.frontend.properties import check_unique
 from pnc.model import Model
 from pnc.model.properties import (
-    And, Compare, Deadlock, Fireable, Formula, Linear, Not, Or, Property, Truth,
+    KINDS, And, Compare, Deadlock, Fireable, Formula, Linear, Not, Or, Property, PropertyKind, Truth,
 )
 
 #: formulas nested deeper than this are refused (the checkers walk formulas recursively)
@@ -46,7 +46,9 @@ INT64_MAX = 2 ** 63 - 1
 
 COMPARISONS = {"integer-le": "<=", "integer-lt": "<", "integer-eq": "==", "integer-ne": "!=",
                "integer-ge": ">=", "integer-gt": ">"}
-TEMPORAL = {("exists-path", "finally"): "EF", ("all-paths", "globally"): "AG"}
+#: the property kinds by their MCC elements (a path quantifier and a temporal operator, or place-bound)
+MCC_KINDS = {kind.mcc: kind for kind in KINDS.values() if kind.mcc}
+QUANTIFIERS = {kind.mcc[0] for kind in KINDS.values() if kind.asks_formula}
 
 
 def read_properties(path: str | Path, model: Model, aliases: Mapping[str, str] | None = None) -> list[Property]:
@@ -126,12 +128,13 @@ class _Reader:
         return Property(name, kind, body, places, self.span(element), semantics="untimed",
                         description=(description.text or "").strip() if description is not None else "")
 
-    def _quantified(self, element: ET.Element) -> tuple[str, Formula | None, tuple[str, ...]]:
+    def _quantified(self, element: ET.Element) -> tuple[PropertyKind, Formula | None, tuple[str, ...]]:
         tag = _local(element.tag)
-        if tag == "place-bound":
-            return "bound", None, tuple(self._name(p, self.places, "place") for p in self._children(element))
-        inner = self._only_child(element) if tag in ("exists-path", "all-paths") else None
-        kind = TEMPORAL.get((tag, _local(inner.tag) if inner is not None else ""))
+        kind = MCC_KINDS.get((tag,))
+        if kind is not None and not kind.asks_formula:
+            return kind, None, tuple(self._name(p, self.places, "place") for p in self._children(element))
+        inner = self._only_child(element) if tag in QUANTIFIERS else None
+        kind = MCC_KINDS.get((tag, _local(inner.tag) if inner is not None else ""))
         if kind is None:
             shown = f"<{tag}>" + (f"<{_local(inner.tag)}>" if inner is not None else "")
             raise error(f"pnc checks EF, AG and place-bound formulas, not {shown}", self.span(element),

@@ -36,9 +36,9 @@ class PropertyScope:
 
 
 def resolve_property(decl: PropertyDecl, scope: PropertyScope) -> Property:
-    if decl.kind == "bound":
+    if not decl.kind.asks_formula:
         places = tuple(_place(name, span, scope) for name, span in decl.places)
-        return Property(decl.name, "bound", None, places, decl.span, scope.module, decl.description)
+        return Property(decl.name, decl.kind, None, places, decl.span, scope.module, decl.description)
     formula = Formulas(scope).formula(decl.expr)
     return Property(decl.name, decl.kind, formula, (), decl.span, scope.module, decl.description)
 

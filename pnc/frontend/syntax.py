@@ -22,6 +22,7 @@ from pnc.model import (
     Name, Now, Place, Port, RecordDecl, Select, Stmt, TokenCount, TokenLiteral, Transition, Type, Unary, Warn,
 )
 from pnc.model.arcs import ARC_KIND_OF_ARROW, ArcKind
+from pnc.model.properties import AG, BOUND, EF, PropertyKind
 
 
 @dataclass(frozen=True)
@@ -44,7 +45,7 @@ class PropertyDecl:
     pnc.frontend.properties turns the expression into a formula."""
 
     name: str
-    kind: str                                   # "AG" | "EF" | "bound"
+    kind: PropertyKind
     expr: Expr | None
     places: tuple[tuple[str, Span], ...]        # bound(...)
     description: str
@@ -422,13 +423,13 @@ class TreeBuilder(Transformer):
                             name.span)
 
     def always(self, meta, children):
-        return ("AG", children[0], ())
+        return (AG, children[0], ())
 
     def eventually(self, meta, children):
-        return ("EF", children[0], ())
+        return (EF, children[0], ())
 
     def place_bound(self, meta, children):
-        return ("bound", None, tuple((c.text, c.span) for c in children if c is not None))
+        return (BOUND, None, tuple((c.text, c.span) for c in children if c is not None))
 
     def fireable(self, meta, children):
         return FireableRef(tuple((c.text, c.span) for c in children if c is not None), span=self.meta_span(meta))

@@ -24,7 +24,143 @@ from pnc.errors import NO_SPAN, Span
 
 #: comparison operators of `Compare`, and what each becomes under `not`
 NEGATED = {"<": ">=", "<=": ">", "==": "!=", "!=": "==", ">=": "<", ">": "<="}
-KINDS = ("AG", "EF", "bound")
+
+
+class PropertyKind:
+    """A kind of property: one subclass per kind, one instance each (`AG`,
+    `EF`, `BOUND`), and everything that differs between kinds declared on
+    it: what it asks (`asks_formula`), which question of the engines
+    answers it (`question`, pnc.analysis.engines.QUESTIONS says which
+    engines answer which), the Model Checking Contest's element for it
+    (`mcc`), its text in the DSL and what its answers mean in a report.
+    `str(kind)` is its DSL keyword, as JSON and the reports write it; code
+    asks the kind, never compares its keyword.  A new kind (LTL, CTL) is a
+    new subclass here, its grammar rule, and the engines' entry point its
+    `question` names (docs/where-to-change-what.md)."""
+
+    keyword: str
+    asks_formula: bool = True
+    question: str = "reachability"
+    mcc: tuple[str, ...] = ()
+
+    def __str__(self) -> str:
+        return self.keyword
+
+    __repr__ = __str__
+
+    def __reduce__(self):
+        return kind_of, (self.keyword,)  # unpickled, a kind is the one instance again
+
+    def text(self, prop: "Property", name: Callable[[str], str]) -> str:
+        raise NotImplementedError
+
+    def meaning(self, value, places: int) -> str:
+        """A decided answer `value` in words, for a reader who does not read CTL."""
+        raise NotImplementedError
+
+    def colour(self, value) -> str:
+        """A decided answer's colour in the HTML report: "yes" good news, "no" bad, "" neither."""
+        return ""
+
+    def doubtful(self, value) -> bool:
+        """Whether the answer may come from behaviour an over-approximation
+        (a module's skeleton) adds: a marking found, or the tokens unbounded."""
+        return False
+
+
+class Reachability(PropertyKind):
+    """A temporal operator over a state formula φ that one search for a
+    marking decides: the search looks for `target(φ)`; finding one gives
+    `when_found`, a complete search that finds none `not when_found`."""
+
+    when_found: bool
+    holding: str      # meaning(True)
+    failing: str      # meaning(False)
+
+    def target(self, formula, negate):
+        """What the search looks for, in any form of φ with its `negate`."""
+        return formula if self.when_found else negate(formula)
+
+    def invariant(self, formula, negate):
+        """The formula every marking satisfies when no target is reachable."""
+        return negate(formula) if self.when_found else formula
+
+    def value(self, found: bool) -> bool:
+        """The answer once a complete search found (True) or did not find (False) a target."""
+        return found if self.when_found else not found
+
+    @property
+    def possibly(self) -> str:
+        """A found target's answer when the search ran on an over-approximation."""
+        return "possibly true" if self.when_found else "possibly false"
+
+    def text(self, prop: "Property", name: Callable[[str], str]) -> str:
+        return f"{self} {show(prop.formula, name)}"
+
+    def meaning(self, value, places: int) -> str:
+        return self.holding if value else self.failing
+
+    def doubtful(self, value) -> bool:
+        return value is self.when_found
+
+
+class Always(Reachability):
+    """AG φ: φ holds in every reachable marking (an invariant)."""
+
+    keyword, when_found = "AG", False
+    mcc = ("all-paths", "globally")
+    holding, failing = "holds in every reachable marking", "violated in a reachable marking"
+
+    def colour(self, value) -> str:
+        return "yes" if value else "no"
+
+
+class Eventually(Reachability):
+    """EF φ: some reachable marking satisfies φ (a question: true is no fault)."""
+
+    keyword, when_found = "EF", True
+    mcc = ("exists-path", "finally")
+    holding, failing = "some reachable marking satisfies it", "no reachable marking satisfies it"
+
+
+class Bound(PropertyKind):
+    """bound(P): the most tokens the places P hold together in a reachable
+    marking (an int, or "omega"), answered by the engines' upper bound."""
+
+    keyword = "bound"
+    asks_formula = False
+    question = "bound"
+    mcc = ("place-bound",)
+
+    def text(self, prop: "Property", name: Callable[[str], str]) -> str:
+        return f"bound({', '.join(name(p) for p in prop.places)})"
+
+    def meaning(self, value, places: int) -> str:
+        if value == "omega":
+            return "the tokens grow without bound"
+        together = " together" if places > 1 else ""
+        return f"never more than {value} token{'s' if value != 1 else ''}{together} in a reachable marking"
+
+    def colour(self, value) -> str:
+        return "no" if value == "omega" else "yes"
+
+    def doubtful(self, value) -> bool:
+        return value == "omega"
+
+
+AG, EF, BOUND = Always(), Eventually(), Bound()
+#: every kind by its DSL keyword
+KINDS: dict[str, PropertyKind] = {kind.keyword: kind for kind in (AG, EF, BOUND)}
+
+
+def kind_of(keyword: "str | PropertyKind") -> PropertyKind:
+    """The kind a keyword names (a PropertyKind stays itself)."""
+    if isinstance(keyword, PropertyKind):
+        return keyword
+    try:
+        return KINDS[keyword]
+    except KeyError:
+        raise ValueError(f"no property kind {keyword!r} (kinds: {', '.join(KINDS)})") from None
 
 
 @dataclass(frozen=True)
@@ -111,8 +247,8 @@ class Deadlock(Formula):
 @dataclass(frozen=True)
 class Property:
     name: str
-    kind: str                          # "AG" | "EF" | "bound"
-    formula: Formula | None = None     # AG / EF
+    kind: PropertyKind                 # a keyword of KINDS is taken for its kind
+    formula: Formula | None = None     # a kind that asks_formula (AG, EF)
     places: tuple[str, ...] = ()       # bound
     span: Span = NO_SPAN
     module: str | None = None          # declared in this module (checked in its scope too)
@@ -121,12 +257,12 @@ class Property:
     #: classical atomic semantics only (the MCC defines its formulas on it)
     semantics: str = "both"
 
+    def __post_init__(self):
+        object.__setattr__(self, "kind", kind_of(self.kind))
+
     def text(self, name: Callable[[str], str] | None = None) -> str:
         """The property's body in the DSL's syntax (after `property NAME:`)."""
-        name = name or quoted
-        if self.kind == "bound":
-            return f"bound({', '.join(name(p) for p in self.places)})"
-        return f"{self.kind} {show(self.formula, name)}"
+        return self.kind.text(self, name or quoted)
 
     def __str__(self) -> str:
         return self.text()

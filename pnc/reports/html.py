@@ -347,16 +347,10 @@ def _property_counts(r: ScopeResult) -> str:
     return words.counts(r.properties) + "".join(f" ({c})" for c in caveats)
 
 
-def _answer_colour(value, kind: str) -> str:
-    """An answer's colour: AG true and a finite bound are good news, AG false
-    and ω bad; EF is a question either way (true: reachable, not a fault)."""
-    if value is None:
-        return "unknown"
-    if kind == "AG":
-        return "yes" if value else "no"
-    if kind == "bound":
-        return "no" if value == "omega" else "yes"
-    return ""
+def _answer_colour(value, kind) -> str:
+    """An answer's colour (`PropertyKind.colour`: AG true and a finite bound
+    are good news, AG false and ω bad, EF neither)."""
+    return "unknown" if value is None else kind.colour(value)
 
 
 def _section(model: Model, r: ScopeResult, drawn_templates: dict[str, str], pictures: bool,

@@ -143,14 +143,7 @@ def meaning(prop) -> str:
     """What the untimed answer means, for a reader who does not read CTL."""
     if prop.value is None:
         return f"not decided: {prop.reason}" if prop.reason else "not decided"
-    if prop.kind == "AG":
-        return "holds in every reachable marking" if prop.value else "violated in a reachable marking"
-    if prop.kind == "EF":
-        return "some reachable marking satisfies it" if prop.value else "no reachable marking satisfies it"
-    together = " together" if len(prop.formula.split(",")) > 1 else ""
-    if prop.value == "omega":
-        return "the tokens grow without bound"
-    return f"never more than {prop.value} token{'s' if prop.value != 1 else ''}{together} in a reachable marking"
+    return prop.kind.meaning(prop.value, places=len(prop.formula.split(",")))
 
 
 def method_text(prop) -> str:
@@ -187,13 +180,13 @@ def timed_text(prop, r: ScopeResult) -> str:
         return ""
     value = timed.get("value")
     if "possible_witness" in timed:
-        possibly = "possibly false" if prop.kind == "AG" else "possibly true"
+        possibly = prop.kind.possibly
         split = (r.timed or {}).get("split", ()) if timed.get("source") == "split net" else ()
         steps = timed_steps(timed["possible_witness"], split) or "nothing (m0)"
         return f"{possibly}, if the firing times allow: {steps}"
     if value is None:
         return f"unknown ({timed['reason']})" if timed.get("reason") else "unknown"
-    if prop.kind == "bound":
+    if not prop.kind.asks_formula:
         if value == prop.value:
             return "timed too"
         return "unbounded (ω)" if value == "omega" else f"at most {value} (tokens in flight)"

@@ -27,6 +27,7 @@ from pnc.analysis.progress import progress_for
 from pnc.analysis.engines.base import (
     ARC_KINDS,
     ENGINES,
+    QUESTIONS,
     BoundResult,
     Budget,
     Exploration,
@@ -34,16 +35,20 @@ from pnc.analysis.engines.base import (
     Predicate,
     SearchResult,
     Witness,
+    answers,
     check_arc_kinds,
     choose,
+    refusal,
     replay,
 )
 from pnc.errors import did_you_mean, error
 from pnc.model.net import Net
+from pnc.model.properties import BOUND
 
 __all__ = [
     "ARC_KINDS",
     "ENGINES",
+    "QUESTIONS",
     "BoundResult",
     "Budget",
     "Exploration",
@@ -51,10 +56,12 @@ __all__ = [
     "Predicate",
     "SearchResult",
     "Witness",
+    "answers",
     "check_arc_kinds",
     "check_engine",
     "choose",
     "explore",
+    "refusal",
     "replay",
     "search",
     "answer_all",
@@ -249,8 +256,9 @@ def upper_bound(net: Net, weights: dict[str, int], budget: Budget | None = None,
     engine = check_engine(engine, net)
     budget = budget or Budget()
     started = time.perf_counter()
-    if engine == "por":
-        raise error("partial-order reduction does not preserve bounds; use explicit, symbolic or auto")
+    if not answers(engine, BOUND):
+        able = ", ".join(name for name, asked in QUESTIONS.items() if BOUND.question in asked)
+        raise error(f"{refusal(engine, BOUND)}; use {able} or auto")
     if engine in ("auto", "explicit"):
         from pnc.analysis.engines import explicit
 

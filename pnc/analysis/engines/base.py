@@ -30,6 +30,30 @@ ARC_KINDS: dict[str, frozenset[ArcKind]] = {
 }
 
 
+#: the questions each engine answers, by the `question` of a property kind (pnc.model.properties):
+#: "reachability" (`search`: is a marking satisfying a predicate reachable?) and "bound"
+#: (`upper_bound`); a question an engine does not answer has its reason in REFUSED
+QUESTIONS: dict[str, frozenset[str]] = {
+    "explicit": frozenset({"reachability", "bound"}),
+    "por": frozenset({"reachability"}),
+    "symbolic": frozenset({"reachability", "bound"}),
+}
+REFUSED = {("por", "bound"): "partial-order reduction does not preserve bounds"}
+
+
+def answers(engine: str, kind) -> bool:
+    """Whether `engine` ("auto": some engine) answers properties of `kind` (a PropertyKind)."""
+    return any(kind.question in QUESTIONS[name] for name in QUESTIONS) if engine == "auto" else \
+        kind.question in QUESTIONS[engine]
+
+
+def refusal(engine: str, kind) -> str | None:
+    """Why `engine` does not answer properties of `kind`, or None when it does."""
+    if answers(engine, kind):
+        return None
+    return REFUSED.get((engine, kind.question), f"the {engine} engine does not answer {kind} properties")
+
+
 def check_arc_kinds(net: Net, engine: str) -> None:
     """Refuse, by name, a net whose arcs `engine` does not implement ("auto": every engine it may run)."""
     for name in [e for e in ENGINES if e != "auto"] if engine == "auto" else [engine]:
