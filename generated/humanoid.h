@@ -42,7 +42,7 @@
 #define HUMANOID_H
 
 /* This `pnc compile`'s build id: humanoid.py and humanoid_trace.c carry the same and refuse a mix. */
-#define HUMANOID_BUILD_ID 0xb3406bb4ce64c2
+#define HUMANOID_BUILD_ID 0x581b872bee706e
 
 #include <stdbool.h>
 #include <stdint.h>
@@ -826,6 +826,8 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
 /* refusals: the call did nothing, and the run goes on (not the run's error) */
 #define PNC_ERR_FULL (-13)          /* push: the place's queue (or its pool of cells) is full */
 #define PNC_ERR_PAST (-14)          /* tick: a time before the controller's clock */
+/* an error of the run again: a random draw's bad parameter (lo > hi, a negative sigma or mean) */
+#define PNC_ERR_RANDOM (-15)
 /* not an error: tick's work per call ran out with an instant open; the next call goes on with it */
 #define PNC_WORK_LEFT 2
 
@@ -988,6 +990,7 @@ typedef char humanoid_assert_inbox_is_a_power_of_2[(HUMANOID_INBOX >= 2u && HUMA
 #define PNC_IN_FLIGHT 33u
 #define PNC_CLOCKS 0
 #define PNC_GPENSIM 0
+#define PNC_RANDOM 0
 #define PNC_JOURNAL 5u
 #define PNC_HAS_QUEUES 1
 #define PNC_OUTPUT_TOKENS 0
@@ -1648,6 +1651,9 @@ static void humanoid_init_tokens(humanoid_state *s);
 #ifndef PNC_GPENSIM
 #define PNC_GPENSIM 0
 #endif
+#ifndef PNC_RANDOM
+#define PNC_RANDOM 0
+#endif
 
 /* ---- errors: the first one ends the run ---- */
 
@@ -1762,6 +1768,139 @@ static inline int64_t PNC(max)(int64_t a, int64_t b) {
 static inline int64_t PNC(clamp)(int64_t x, int64_t lo, int64_t hi) {
     return PNC(max)(lo, PNC(min)(x, hi));
 }
+
+#if PNC_RANDOM
+/* ---- random draws (pnc.model.draws, bit for bit; docs/semantics.md, "Random draws") ----
+ * A draw is a function of (seed, transition, its firing count, the draw's site, a word number), never
+ * the next number of a sequence: the order in which anything is evaluated does not matter.  Integers
+ * only (64-bit multiplications, no division but one modulo): the same values on an AVR as on a PC. */
+
+static inline uint64_t PNC(mix64)(uint64_t z) { /* SplitMix64's finaliser */
+    z = (z ^ (z >> 30)) * UINT64_C(0xBF58476D1CE4E5B9);
+    z = (z ^ (z >> 27)) * UINT64_C(0x94D049BB133111EB);
+    return z ^ (z >> 31);
+}
+
+/* word j of draw `site` of the firing under way (s->current) */
+static inline uint64_t PNC(word)(const PNC(state) *s, unsigned site, unsigned j) {
+    uint64_t key[4];
+    uint64_t z = s->seed;
+    unsigned i;
+    key[0] = (uint64_t)s->current;
+    key[1] = (uint64_t)s->started[s->current];
+    key[2] = (uint64_t)site;
+    key[3] = (uint64_t)j;
+    for (i = 0; i < 4u; i++) {
+        z = PNC(mix64)(z + UINT64_C(0x9E3779B97F4A7C15) * (key[i] + 1u));
+    }
+    return z;
+}
+
+/* floor(a * b / 2^32) in 32-bit halves (no 128-bit integer); at or above 2^63 it is an overflow */
+static inline int64_t PNC(mul_q32)(PNC(state) *s, uint64_t a, uint64_t b) {
+    const uint64_t limit = (uint64_t)INT64_MAX, low32 = UINT64_C(0xFFFFFFFF);
+    uint64_t a1 = a >> 32, a0 = a & low32, b1 = b >> 32, b0 = b & low32;
+    uint64_t high = a1 * b1, parts[3], sum;
+    unsigned i;
+    if (high > (limit >> 32)) {
+        PNC(fail)(s, PNC_ERR_OVERFLOW, 0);
+        return 0;
+    }
+    sum = high << 32;
+    parts[0] = a1 * b0;
+    parts[1] = a0 * b1;
+    parts[2] = (a0 * b0) >> 32;
+    for (i = 0; i < 3u; i++) {
+        if (parts[i] > limit - sum) {
+            PNC(fail)(s, PNC_ERR_OVERFLOW, 0);
+            return 0;
+        }
+        sum += parts[i];
+    }
+    return (int64_t)sum;
+}
+
+/* -log2(u / 2^53) with 32 fraction bits (truncated), u in [1, 2^53]: the bits of log2 by repeated squaring */
+static inline uint64_t PNC(neg_log2_q32)(uint64_t u) {
+    unsigned k = 0, i;
+    uint64_t x;
+    uint32_t fraction = 0;
+    while (k < 63u && (u >> (k + 1u)) != 0u) {
+        k++;
+    }
+    x = k <= 31u ? u << (31u - k) : u >> (k - 31u); /* u / 2^k in Q31: [2^31, 2^32) */
+    for (i = 0; i < 32u; i++) {
+        x = (x * x) >> 31;
+        fraction <<= 1;
+        if (x >= (UINT64_C(1) << 32)) {
+            x >>= 1;
+            fraction |= 1u;
+        }
+    }
+    return (UINT64_C(53) << 32) - (((uint64_t)k << 32) + fraction);
+}
+
+/* randi(lo, hi), and unifrnd on raw fixed values: lo + w mod (hi - lo + 1) */
+static inline int64_t PNC(randi)(PNC(state) *s, unsigned site, int64_t lo, int64_t hi) {
+    uint64_t span;
+    if (lo > hi) {
+        PNC(fail)(s, PNC_ERR_RANDOM, 0);
+        return 0;
+    }
+    span = (uint64_t)hi - (uint64_t)lo;
+    if (span > (uint64_t)INT64_MAX) {
+        PNC(fail)(s, PNC_ERR_OVERFLOW, 0);
+        return 0;
+    }
+    return (int64_t)((uint64_t)lo + PNC(word)(s, site, 0u) % (span + 1u));
+}
+
+static inline int64_t PNC(unifrnd)(PNC(state) *s, unsigned site, int64_t a, int64_t b) {
+    return PNC(randi)(s, site, a, b);
+}
+
+/* rand(): [0, 1) on the grid of the precision */
+static inline int64_t PNC(rand)(PNC(state) *s, unsigned site) {
+    return (int64_t)(PNC(word)(s, site, 0u) % (uint64_t)PNC_TICKS_PER_TU);
+}
+
+/* normrnd(mu, sigma): Irwin-Hall, twelve 16-bit uniforms (the quarters of three words) */
+static inline int64_t PNC(normrnd)(PNC(state) *s, unsigned site, int64_t mu, int64_t sigma) {
+    int64_t total = 0, product;
+    unsigned j, q;
+    if (sigma < 0) {
+        PNC(fail)(s, PNC_ERR_RANDOM, 0);
+        return 0;
+    }
+    for (j = 0; j < 3u; j++) {
+        uint64_t w = PNC(word)(s, site, j);
+        for (q = 0; q < 4u; q++) {
+            total += (int64_t)((w >> (16u * q)) & 0xFFFFu);
+        }
+    }
+    product = PNC(mul)(s, sigma, total - INT64_C(393210));
+    if (s->error) {
+        return 0;
+    }
+    product = PNC(div)(s, product, INT64_C(65535));
+    return s->error ? 0 : PNC(add)(s, mu, product);
+}
+
+static inline int64_t PNC(randn)(PNC(state) *s, unsigned site) {
+    return PNC(normrnd)(s, site, 0, PNC_TICKS_PER_TU);
+}
+
+/* exprnd(mu): floor(mu * E / 2^32), E = -ln U in Q32 = -log2 U times ln 2 (2977044471 / 2^32) */
+static inline int64_t PNC(exprnd)(PNC(state) *s, unsigned site, int64_t mu) {
+    int64_t e;
+    if (mu < 0) {
+        PNC(fail)(s, PNC_ERR_RANDOM, 0);
+        return 0;
+    }
+    e = PNC(mul_q32)(s, PNC(neg_log2_q32)((PNC(word)(s, site, 0u) >> 11) + 1u), UINT64_C(2977044471));
+    return s->error ? 0 : PNC(mul_q32)(s, (uint64_t)mu, (uint64_t)e);
+}
+#endif
 
 /* ---- wake-up times (pnc.model.evaluate.wake_time); PNC_NEVER: not by time alone ---- */
 
@@ -2402,6 +2541,9 @@ static inline void PNC(start)(PNC(state) *s, int t) {
     unsigned char *output = 0;
 #endif
     s->current = (PNC_TRANSITION_T)t;
+#if PNC_RANDOM
+    s->started[t]++; /* the counter of this firing's draws */
+#endif
 #if PNC_CLOCKS > 0
     if (PNC_CLOCK_OF(t) != PNC_NONE) {
         s->wake[PNC_CLOCK_OF(t)] = PNC_NEVER;
@@ -2791,6 +2933,13 @@ void PNC(init)(PNC(state) *s) {
 #endif
 }
 
+#if PNC_RANDOM
+void PNC(init_seeded)(PNC(state) *s, uint64_t seed) {
+    PNC(init)(s);
+    s->seed = seed;
+}
+#endif
+
 int PNC(add_tokens)(PNC(state) *s, int place, uint32_t count) {
     if (place < 0 || place >= PNC_PLACE_COUNT
 #if PNC_HAS_QUEUES
@@ -3088,6 +3237,11 @@ static inline void PNC(error_text)(PNC(state) *s) {
     case PNC_ERR_NEGATIVE_FT:
         PNC(out_rom)(s, PNC_PSTR("negative firing time in "));
         break;
+#if PNC_RANDOM
+    case PNC_ERR_RANDOM:
+        PNC(out_rom)(s, PNC_PSTR("bad random parameter in "));
+        break;
+#endif
     case PNC_ERR_QUEUE_OVERFLOW:
         PNC(out_rom)(s, PNC_PSTR("queue overflow in "));
         where = PNC(place_name)(s->error_arg);
@@ -4318,6 +4472,7 @@ int humanoid_post_pCommandsBuffer(humanoid_state *s, const humanoid_Command *tok
 #undef PNC_GP_MAX_LOOP
 #undef PNC_GP_PRIORITISED
 #undef PNC_PRIORITY_CLASS
+#undef PNC_RANDOM
 #undef PNC_JOURNAL
 #undef PNC_HAS_QUEUES
 #undef PNC_OUTPUT_TOKENS

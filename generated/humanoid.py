@@ -117,6 +117,62 @@ def _clamp(x, lo, hi):
     return _max(lo, _min(x, hi))
 
 
+# ---- random draws (pnc.model.draws, bit for bit; docs/semantics.md, "Random draws") ----
+
+_MASK64 = 2 ** 64 - 1
+
+
+def _mix64(z):
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & _MASK64
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & _MASK64
+    return z ^ (z >> 31)
+
+
+def _word(c, site, j):
+    """Word j of draw `site` of the firing under way: keyed by (seed, transition, its firing count, site, j)."""
+    z = c.seed
+    for w in (c.current, c.started[c.current], site, j):
+        z = _mix64((z + 0x9E3779B97F4A7C15 * (w + 1)) & _MASK64)
+    return z
+
+
+def _neg_log2_q32(u):
+    k = u.bit_length() - 1
+    x = u << (31 - k) if k <= 31 else u >> (k - 31)
+    fraction = 0
+    for _ in range(32):
+        x = (x * x) >> 31
+        fraction <<= 1
+        if x >= 2 ** 32:
+            x >>= 1
+            fraction |= 1
+    return (53 << 32) - ((k << 32) + fraction)
+
+
+def _draw(c, kind, scale, site, *args):
+    if kind in ("randi", "unifrnd"):
+        lo, hi = args
+        if lo > hi:
+            raise _RunError("bad random parameter")
+        return lo + _word(c, site, 0) % (_chk(hi - lo) + 1)
+    if kind == "rand":
+        return _word(c, site, 0) % scale
+    if kind in ("normrnd", "randn"):
+        mu, sigma = args if kind == "normrnd" else (0, scale)
+        if sigma < 0:
+            raise _RunError("bad random parameter")
+        total = 0
+        for j in range(3):
+            w = _word(c, site, j)
+            total += (w & 0xFFFF) + ((w >> 16) & 0xFFFF) + ((w >> 32) & 0xFFFF) + (w >> 48)
+        return _chk(mu + _div(_chk(sigma * (total - 393210)), 65535))
+    mu = args[0]  # exprnd
+    if mu < 0:
+        raise _RunError("bad random parameter")
+    e = _chk((_neg_log2_q32((_word(c, site, 0) >> 11) + 1) * 2977044471) >> 32)
+    return _chk((mu * e) >> 32)
+
+
 # ---- wake-up times (pnc.model.evaluate.wake_time) ----
 
 def _wtry(part, now):
@@ -520,9 +576,13 @@ class Controller:
     `step_ticks` (one instant) take ticks (1 TU = SCALE ticks), as the trace's
     events and `now` are.  `trace`, if set, is called with every trace line."""
 
-    def __init__(self, program):
+    def __init__(self, program, seed=0):
         p = program
+        if not isinstance(seed, int) or isinstance(seed, bool) or not 0 <= seed <= _MASK64:
+            raise APIError("the seed must be an int in 0 .. 2**64 - 1, not %r" % (seed,))
         self.program = p
+        self.seed = seed            # keys the random draws (docs/semantics.md, "Random draws")
+        self.started = [0] * len(p.transitions)  # per transition: its firings so far (the draws' counter)
         self.now = 0
         self.marking = list(p.m0)
         self.queues = {q: list(tokens) for q, tokens in p.queues0.items()}
@@ -837,6 +897,7 @@ class Controller:
         p = self.program
         self.current = t
         self._candidates &= ~p.bit[t]
+        self.started[t] += 1
         if p.clock[t]:
             self._waits.pop(t, None)
         marking = self.marking
@@ -962,8 +1023,8 @@ class GpensimController(Controller):
 
     _newest_first = True  # GPenSIM takes a selected token first, then the newest ones (rule G6)
 
-    def __init__(self, program):
-        Controller.__init__(self, program)
+    def __init__(self, program, seed=0):
+        Controller.__init__(self, program, seed)
         self.now = program.start_at
         self.clock = program.start_seconds
         self.loops = 0
@@ -1094,11 +1155,15 @@ def run_main(program, controller_class, argv=None):
     parser.add_argument("--tokens", action="append", default=[], metavar="PLACE=CSV|PLACE@T1,T2",
                         help="records for a typed place; for a plain place, a CSV of time[,count] or the times")
     parser.add_argument("--commands", help="CSV of tokens for the command input place")
+    parser.add_argument("--seed", type=int, default=0, help="the seed of the random draws (default 0)")
     args = parser.parse_args(argv)
     until = program.default_until if args.until is None else _parse_fixed(args.until, program.precision)
     if until is None or until < 0:
         parser.error("--until expects a time in TU with at most %d decimals" % program.precision)
-    controller = controller_class()
+    try:
+        controller = controller_class(seed=args.seed)
+    except APIError as problem:
+        parser.error(str(problem))
     out = sys.stdout
     controller.trace = lambda line: out.write(line + "\n")
     pushes, arrivals = [], []
@@ -4119,13 +4184,13 @@ PROGRAM = Program(
 class HumanoidController(Controller):
     """One controller of humanoid (pnc's runtime over PROGRAM)."""
 
-    def __init__(self):
-        Controller.__init__(self, PROGRAM)
+    def __init__(self, seed=0):
+        Controller.__init__(self, PROGRAM, seed)
 
 
 CONTROLLER = HumanoidController  # the controller class, under a fixed name
 
-BUILD_ID = "b3406bb4ce64c2"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
+BUILD_ID = "581b872bee706e"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
 
 
 def _refuse_a_mix(module_file):

@@ -47,7 +47,7 @@ def compile(model, directory, base=None):  # noqa: A001 - the verb users know, a
     return compile_model(model, directory, base)
 
 
-def simulate(model, *, until=None, tokens=None):
+def simulate(model, *, until=None, tokens=None, seed=0):
     """Run the model (pnc's Python runtime over its IR), as `pnc simulate` does.
 
     `until`: the stop time in TU (an int, a str such as "12.5" or a Decimal;
@@ -55,11 +55,12 @@ def simulate(model, *, until=None, tokens=None):
     `--tokens`/`--commands` give: for a typed place a list of records (dicts
     {field: value}) or a CSV path; for a plain place a count (tokens at time
     0), a list of times in TU (one token at each; or (time, count) pairs) or a
-    CSV path.  The Run's event times are ticks (Run.precision decimals of a
-    TU).  Bad input raises pnc.errors.PncError, which says what is wrong."""
+    CSV path.  `seed` (an int in 0 .. 2**64 - 1): the run's random draws
+    (docs/semantics.md, "Random draws"; the same seed gives the same run).  The Run's event times are
+    ticks (Run.precision decimals of a TU).  Bad input raises pnc.errors.PncError, which says what is wrong."""
     from pnc.pipeline import simulate_tu
 
-    return simulate_tu(model, until, tokens)
+    return simulate_tu(model, until, tokens, seed)
 
 
 __all__ = ["__version__", "load", "analyse", "compile", "simulate"]

@@ -129,7 +129,7 @@ def python_controller(model: Model, base: str | None = None, grow: bool = False)
 
 def simulate(model: Model, *, until: int | None = None,
              tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=(), grow: bool = False,
-             watch=None, inputs=()) -> Run:
+             watch=None, inputs=(), seed: int = 0) -> Run:
     """One run of the Python runtime over the model's IR (what `pnc simulate`
     prints): from the initial marking until `until` ticks (default: the
     model's `stop_at`, else DEFAULT_HORIZON_TU, or under GPenSIM's rules its
@@ -140,24 +140,25 @@ def simulate(model: Model, *, until: int | None = None,
     Run-time errors of the model end the run with reason `error: ...`;
     they are not exceptions.  `grow` (what `pnc simulate` runs): a queue with neither a declared nor a proven capacity never overflows.
     `watch` (pnc.simulation.run.Watch) stops a long run at an event count
-    or a memory ceiling, with reason `limit: ...`."""
+    or a memory ceiling, with reason `limit: ...`.  `seed` keys the random draws (docs/semantics.md,
+    "Random draws")."""
     from pnc.simulation.run import run_controller
 
     if arrivals and model.dynamics.semantics == "gpensim":
         raise _no_arrivals_under_gpensim()
     program, controller = python_controller(model, grow=grow)
     return run_controller(program, controller, program.default_until if until is None else until, tokens, arrivals,
-                          watch, inputs)
+                          watch, inputs, seed)
 
 
-def simulate_tu(model: Model, until=None, tokens=None) -> Run:
-    """`pnc.simulate`: `simulate` with `until` in TU (int, str, Decimal) and
-    `tokens` as the CLI takes them (pnc.frontend.tokens.api_tokens)."""
+def simulate_tu(model: Model, until=None, tokens=None, seed: int = 0) -> Run:
+    """`pnc.simulate`: `simulate` with `until` in TU (int, str, Decimal),
+    `tokens` as the CLI takes them (pnc.frontend.tokens.api_tokens) and the seed of the random draws."""
     from pnc.frontend.tokens import api_tokens, parse_time
 
     ticks = None if until is None else parse_time(str(until), model.precision, "pnc.simulate(until=...)")
     pushes, arrivals = api_tokens(model, tokens)
-    return simulate(model, until=ticks, tokens=pushes, arrivals=arrivals)
+    return simulate(model, until=ticks, tokens=pushes, arrivals=arrivals, seed=seed)
 
 
 def _no_arrivals_under_gpensim():
@@ -167,15 +168,16 @@ def _no_arrivals_under_gpensim():
 
 
 def reference_simulate(model: Model, *, until: int | None = None,
-                       tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=(), inputs=()) -> Run:
+                       tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=(), inputs=(),
+                       seed: int = 0) -> Run:
     """One run of the reference simulator (the oracle) with the model's run-time limits; `inputs`: sensor
-    values (tick, input, value) written at their times."""
+    values (tick, input, value) written at their times; `seed` keys the random draws."""
     if model.dynamics.semantics == "gpensim":
         from pnc.simulation.gpensim_loop import simulate_gpensim
 
         if arrivals or inputs:
             raise _no_arrivals_under_gpensim()
-        return simulate_gpensim(model, limits(model), until=until, tokens=tokens)
+        return simulate_gpensim(model, limits(model), until=until, tokens=tokens, seed=seed)
     from pnc.simulation.reference import simulate as run
 
-    return run(model, limits(model), until=until, tokens=tokens, arrivals=arrivals, inputs=inputs)
+    return run(model, limits(model), until=until, tokens=tokens, arrivals=arrivals, inputs=inputs, seed=seed)

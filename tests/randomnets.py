@@ -61,9 +61,12 @@ class _Drawn:
 
 
 class _Builder:
-    def __init__(self, r, precision: int, nasty: bool):
+    def __init__(self, r, precision: int, nasty: bool, draws: bool = False):
         self.r, self.precision, self.scale = r, precision, 10 ** precision
         self.nasty = nasty
+        self.draws = draws       # random draws may appear (randi, unifrnd ...: pnc.model.draws)
+        self.drawing = False     # ... here: in on start, a firing time, on complete
+        self.sites = 0           # the draws of the logic block so far (each one's site)
         self.vars: list[Variable] = []
         self.places: list[Place] = []
         self.bound: list[str] = []  # select variables in scope
@@ -82,6 +85,8 @@ class _Builder:
     # ---- expressions ----
     def expr(self, kind: str, depth: int):
         r = self.r
+        if self.drawing and kind in ("int", "fixed") and r.integers(0, 3) == 0:
+            return self._draw(kind, depth)
         leaf = depth <= 0 or r.integers(0, 2) == 0
         if kind == "int":
             return self._int_leaf() if leaf else self._int_node(depth)
@@ -90,6 +95,23 @@ class _Builder:
         if kind == "bool":
             return self._bool_leaf() if leaf else self._bool_node(depth)
         return self._enum(depth)
+
+    def _draw(self, kind: str, depth: int):
+        """A random draw; its arguments may be anything (a bad one is the run's error in every execution)."""
+        r = self.r
+        if kind == "int":
+            func = "randi"
+            lo = self.expr("int", depth - 1) if r.integers(0, 3) == 0 else Literal(r.integers(-5, 3), type=INT)
+            args = (lo, Literal(r.integers(3, 40), type=INT) if r.integers(0, 5) else self.expr("int", depth - 1))
+        else:
+            func = r.choice(("unifrnd", "rand", "randn", "normrnd", "exprnd"))
+            def small(lo, hi):
+                return Literal(r.integers(lo, hi) * self.scale // 2, type=FIXED) if r.integers(0, 4) \
+                    else self.expr("fixed", depth - 1)
+            args = {"unifrnd": lambda: (small(-2, 2), small(2, 6)), "rand": lambda: (), "randn": lambda: (),
+                    "normrnd": lambda: (small(-2, 6), small(0, 3)), "exprnd": lambda: (small(0, 4),)}[func]()
+        self.sites += 1
+        return Call(func, args, type=INT if kind == "int" else FIXED, site=self.sites - 1)
 
     def _vars_of(self, kind: str):
         return [v for v in self.vars if v.type.kind == kind]
@@ -235,10 +257,10 @@ def _token(r, scale: int) -> TokenValue:
                                r.booleans()))
 
 
-def random_model(r, nasty: bool = True) -> Model:
+def random_model(r, nasty: bool = True, draws: bool = False) -> Model:
     precision = r.choice((0, 1, 2, 3, 3))
     scale = 10 ** precision
-    b = _Builder(r, precision, nasty)
+    b = _Builder(r, precision, nasty, draws)
     for i in range(r.integers(0, 4)):
         kind = r.choice(("int", "fixed", "bool", "enum"))
         type_ = {"int": INT, "fixed": FIXED, "bool": BOOL, "enum": COLOR}[kind]
@@ -326,13 +348,14 @@ def _logic(b: _Builder, r, t: Transition, typed_inputs) -> Logic | None:
             selects.append(Select(var, p.name, where))
     b.bound = [s.var for s in selects]
     guard = b.expr("bool", 2) if r.integers(0, 2) == 0 else None
-    on_start = tuple(b.statements(1, r.integers(0, 2)))
+    b.drawing, b.sites = b.draws, 0  # a firing evaluates these once: draws are allowed
+    on_start = tuple(b.statements(1, r.integers(0, 2) + b.draws))
     firing_time = None
-    if r.integers(0, 4) == 0:
+    if r.integers(0, 4 - 2 * b.draws) == 0:
         firing_time = Call("max", (b.expr("fixed", 1), Literal(r.choice((-1, 1, 2)) * b.scale // 2 or 1, type=FIXED)),
                            type=FIXED)
     on_complete = tuple(b.statements(1, r.integers(0, 2)))
-    b.bound = []
+    b.bound, b.drawing = [], False
     return Logic(t.name, tuple(selects), guard, firing_time, on_start, on_complete)
 
 
@@ -346,12 +369,12 @@ def _instant_safe(logic: Logic, firing_times: dict[str, int]) -> Logic:
 
 
 @st.composite
-def models(draw, nasty: bool = True) -> Model:
-    return random_model(_Drawn(draw), nasty)
+def models(draw, nasty: bool = True, draws: bool = False) -> Model:
+    return random_model(_Drawn(draw), nasty, draws)
 
 
-def seeded_model(seed: int, nasty: bool = True) -> Model:
-    return random_model(_Seeded(seed), nasty)
+def seeded_model(seed: int, nasty: bool = True, draws: bool = False) -> Model:
+    return random_model(_Seeded(seed), nasty, draws)
 
 
 # --------------------------------------------------------------------------

@@ -161,6 +161,29 @@ def _guarded(model: Model) -> list[str]:
             if lg.guard is not None or any(select.where is not None for select in lg.selects)]
 
 
+def _drawing(model: Model) -> list[str]:
+    """Transitions whose logic draws random numbers (pnc.model.draws)."""
+    from pnc.model.visit import walk
+
+    def draws(logic) -> bool:
+        roots = [logic.firing_time, *_statement_exprs(logic.on_start), *_statement_exprs(logic.on_complete)]
+        return any(getattr(node, "site", None) is not None for root in roots for node in walk(root))
+
+    return [lg.transition for lg in model.logic if draws(lg)]
+
+
+def _statement_exprs(stmts) -> list:
+    from pnc.model import If
+
+    found = []
+    for stmt in stmts:
+        if isinstance(stmt, If):
+            found += [stmt.condition, *_statement_exprs(stmt.then), *_statement_exprs(stmt.otherwise)]
+        elif hasattr(stmt, "value"):
+            found.append(stmt.value)
+    return found
+
+
 def skeleton(model: Model, priorities: str = "ignored") -> Net:
     """The net the analysis explores.  By default priorities are ignored: in
     the timed semantics a busy higher-priority transition lets lower ones
@@ -348,7 +371,8 @@ def _exploration_facts(scope, model, net, found, invariants, environment, closur
         t_invariants=[{net.transitions[t]: c for t, c in enumerate(x) if c} for x in t_inv.vectors],
         invariants_complete={"p": p_inv.complete, "t": t_inv.complete},
         conservative=conservative, strictly_conservative=strictly,
-        guarded_transitions=_guarded(model), environment=list(environment), closure=list(closure),
+        guarded_transitions=_guarded(model), random_draws=_drawing(model), environment=list(environment),
+        closure=list(closure),
         deadlocks=[_deadlock(net, w) for w in found.deadlocks], explored_states=found.explored,
         priorities=priorities_of(model, net), engine=found.engine, reduction=found.reduction,
     )

@@ -57,6 +57,9 @@ class ScopeResult:
     conservative: bool | None = None
     strictly_conservative: bool | None = None
     guarded_transitions: list = field(default_factory=list)
+    # transitions whose logic draws random numbers: each draw is a free choice over its range, never one
+    # sampled value (nothing here depends on the seed)
+    random_draws: list = field(default_factory=list)
     environment: list = field(default_factory=list)
     closure: list = field(default_factory=list)
     bytes_per_state: float | None = None

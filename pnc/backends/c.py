@@ -160,6 +160,7 @@ def header_context(program: Program) -> dict:
                            capacity=p.capacity, comment=_place_comment(p)) for p in typed],
         read=_READ,
         gpensim=_gpensim(program),
+        random=program.draws,
         var_bases=_var_global_bases(storage),
         var_arrays=[(bits, sum(1 for b, _ in storage if b == bits)) for bits in (8, 16, 32, 64)
                     if any(b == bits for b, _ in storage)],

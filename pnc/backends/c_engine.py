@@ -50,6 +50,7 @@ ENGINE_MACROS: tuple[Macro, ...] = (
     Macro("PNC_GP_PRIORITISED", meaning="1: completions are ordered by priority", when="PNC_GPENSIM"),
     Macro("PNC_PRIORITY_CLASS", "(t)", "transition t's place among the model's priorities",
           when="PNC_GP_PRIORITISED"),
+    Macro("PNC_RANDOM", meaning="1: some logic draws random numbers (a seed, a firing count per transition)"),
     Macro("PNC_JOURNAL", meaning="variable writes one firing's logic can make (the undo journal)"),
     Macro("PNC_HAS_QUEUES", meaning="1: the model has typed places (token queues)"),
     Macro("PNC_OUTPUT_TOKENS", meaning="1: some transition builds its output token (`output o;`)"),
@@ -157,7 +158,7 @@ def _counts(c: dict) -> dict[str, str]:
         "PNC": f"{c['n']}_##name", "PNC_PLACE_COUNT": str(c["place_count"]),
         "PNC_TRANSITION_COUNT": str(c["transition_count"]), "PNC_VAR_COUNT": str(c["var_count"]),
         "PNC_CANDIDATE_BYTES": f"{(c['transition_count'] + 7) // 8}u", "PNC_IN_FLIGHT": f"{c['in_flight']}u",
-        "PNC_CLOCKS": str(c["clocks"]), "PNC_GPENSIM": _flag(g),
+        "PNC_CLOCKS": str(c["clocks"]), "PNC_GPENSIM": _flag(g), "PNC_RANDOM": _flag(c["random"]),
     }
     if g:
         bodies.update({

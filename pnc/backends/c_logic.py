@@ -28,8 +28,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from pnc.ir.program import (Clock, Const, Fail, Logic, Node, Op, Param, Program, SetField, SetVar, TokenField,
-                            Tokens, Var, Wake, WakeAll, WakeAny, WakeAt, WakeIf, WakePoll, Warn, When)
+from pnc.ir.program import (DRAW_OPS, Clock, Const, Fail, Logic, Node, Op, Param, Program, SetField, SetVar,
+                            TokenField, Tokens, Var, Wake, WakeAll, WakeAny, WakeAt, WakeIf, WakePoll, Warn, When)
 from pnc.ir.ranges import Facts, _Evaluator, _hull, program_facts
 from pnc.model.evaluate import INT64_MIN
 
@@ -211,7 +211,10 @@ class CLogic:
 
     def checked(self, helper: str, low: int, high: int, *args: CValue) -> CValue:
         """A checked int64 helper of the engine (the error ends the run, as pnc.model.evaluate's)."""
-        text = f"{self.prefix}_{helper}(s, {', '.join(a.as_type('int64_t') for a in args)})"
+        return self._call_checked(f"{self.prefix}_{helper}(s, {', '.join(a.as_type('int64_t') for a in args)})",
+                                  low, high)
+
+    def _call_checked(self, text: str, low: int, high: int) -> CValue:
         name = f"t{self.temps}"
         self.temps += 1
         self.emit(f"int64_t {name} = {text};")
@@ -268,6 +271,10 @@ class CLogic:
         if op == "if":
             condition = self.expr(args[0])
             return self._branch(condition, lambda: self.expr(args[1]), lambda: self.expr(args[2]), low, high)
+        if op in DRAW_OPS:  # the engine's draw (pnc_engine.c): the site, then the raw arguments
+            values = [self.expr(a) for a in args[1:]]
+            text = ", ".join([f"{args[0].value}u", *(v.as_type("int64_t") for v in values)])
+            return self._call_checked(f"{self.prefix}_{op}(s, {text})", low, high)
         if op in ("fmul", "fdiv"):
             unscaled = self._unscaled(op, args, low, high)
             if unscaled is not None:

@@ -27,6 +27,17 @@ DEFAULT_MAX_EVENTS = 5_000_000
 EXIT_OK, EXIT_REQUIREMENT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL_ERROR = 0, 1, 2, 70
 
 
+def _seed(text: str) -> int:
+    """--seed: an int in 0 .. 2**64 - 1 (argparse reports anything else, exit status 2)."""
+    try:
+        value = int(text, 10)
+    except ValueError:
+        value = -1
+    if not 0 <= value < 2 ** 64:
+        raise argparse.ArgumentTypeError(f"expected an int in 0 .. 2**64 - 1, not {text!r}")
+    return value
+
+
 def _command(name: str):
     """The handler `pnc.cli.commands.<name>`, imported only when it runs, so
     `pnc --version` and `pnc check` do not pay for numpy or the analyser."""
@@ -99,6 +110,9 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("path")
     simulate.add_argument("--until", help="stop at this time in TU (default: the model's stop_at)")
     simulate.add_argument("--trace", help="write the trace to this file instead of stdout")
+    simulate.add_argument("--seed", type=_seed, default=0, metavar="N",
+                          help="the seed of the model's random draws (randi, rand, normrnd ...; default 0): the same "
+                               "seed gives the same run in pnc simulate, the Python and the C controller")
     simulate.add_argument("--commands", help="CSV of tokens to push into the model's command input place")
     simulate.add_argument("--tokens", action="append", default=[], metavar="PLACE=CSV|PLACE@T1,T2",
                           help="tokens from outside (repeatable): a CSV of records pushed into a typed place at "

@@ -173,7 +173,7 @@ def simulate(args) -> int:
         with _SimulationProgress(not args.no_progress and sys.stderr.isatty(), model.precision) as progress:
             watch = Watch(args.max_events, args.max_memory, progress)
             run = run_model(model, until=until, tokens=pushes, arrivals=arrivals, grow=True, watch=watch,
-                            inputs=inputs)
+                            inputs=inputs, seed=args.seed)
     if run.reason.startswith("limit"):
         print(f"pnc simulate: the run stopped early ({run.reason}); the trace ends there", file=sys.stderr)
     for place in dict.fromkeys(place for place, _ in run.refused):

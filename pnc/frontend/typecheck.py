@@ -18,12 +18,14 @@ from pnc.model import (
     Name, Now, SetField, Stmt, TokenCount, Type, Unary, VarRef, Warn,
 )
 from pnc.frontend.syntax import DecimalLiteral, FireableRef
+from pnc.model.draws import DISTRIBUTIONS
 
 ARITHMETIC = {"+", "-", "*", "/", "mod"}
 ORDERING = {"<", "<=", ">", ">="}
 EQUALITY = {"==", "!="}
 LOGICAL = {"and", "or"}
-BUILTINS = {"abs": 1, "min": 2, "max": 2, "clamp": 3, "int": 1, "fixed": 1}
+BUILTINS = {"abs": 1, "min": 2, "max": 2, "clamp": 3, "int": 1, "fixed": 1,
+            **{name: arity for name, (arity, _) in DISTRIBUTIONS.items()}}
 
 
 def is_numeric(t: Type | None) -> bool:
@@ -57,6 +59,9 @@ class Scope:
     output: str | None = None                    # the logic's output token (`output o;`)
     output_writable: bool = False                # its fields may be assigned (in `on start`)
     inputs: frozenset[str] = frozenset()         # variables the environment writes (`input`): read-only here
+    draws: list[int] | None = None               # the logic's random draws so far ([count]); None: none allowed
+    no_draw: str = "here"                        # where a draw is not allowed, for the error
+
 
     def members(self, member: str) -> list[str]:
         return [e.name for e in self.enums.values() if member in e.members]
@@ -219,12 +224,37 @@ class ExprChecker:
         for arg, original in zip(args, expr.args):
             if not is_numeric(arg.type):
                 raise error(f"type mismatch: {expr.func}() needs numbers, but this is {arg.type}", original.span)
+        if expr.func in DISTRIBUTIONS:
+            return self._draw(expr, args)
         if expr.func in ("int", "fixed"):
             return replace(expr, args=tuple(args), type=INT if expr.func == "int" else FIXED)
         common = INT if all(a.type == INT for a in args) else FIXED
         if common == FIXED:
             args = [to_fixed(a, self.scope.precision) for a in args]
         return replace(expr, args=tuple(args), type=common)
+
+    def _draw(self, expr: Call, args: list[Expr]) -> Expr:
+        """A random draw: numbered in its logic block (its key in the run's stream), only where
+        it is evaluated once per firing (on start, the firing time, on complete)."""
+        scope = self.scope
+        if scope.constant_only:
+            raise error(f"{expr.func}() draws a random number; a constant value is needed here", expr.span,
+                        "write the number, or draw it in `on start` into a variable")
+        if scope.draws is None:
+            raise error(f"{expr.func}() draws a random number, which is not allowed {scope.no_draw}", expr.span,
+                        "draw it in `on start` (or in `firing_time`, `on complete`): a guard and a where clause "
+                        "are evaluated whenever the transition is considered and change nothing")
+        kind = DISTRIBUTIONS[expr.func][1]
+        if kind == "int":
+            for arg, original in zip(args, expr.args):
+                if arg.type != INT:
+                    raise error(f"type mismatch: {expr.func}() draws ints, so its bounds must be int, "
+                                f"but this is {arg.type}", original.span, "use unifrnd(a, b) for a fixed value")
+        else:
+            args = [to_fixed(a, self.scope.precision) for a in args]
+        site = scope.draws[0]
+        scope.draws[0] += 1
+        return replace(expr, args=tuple(args), type=INT if kind == "int" else FIXED, site=site)
 
     def _Conditional(self, expr: Conditional) -> Expr:
         condition = self._need(self.check(expr.condition), BOOL, "the condition of 'if'")

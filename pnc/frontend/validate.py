@@ -649,21 +649,24 @@ def _resolve_logic_block(logic: Logic, transitions, seen: dict[str, Span], place
 
 
 def resolve_one_logic(logic: Logic, places, arcs, scope: Scope) -> Logic:
-    local = replace(scope, selects={}, constant_only=False)
+    local = replace(scope, selects={}, constant_only=False, draws=None)
     local.used_variables = scope.used_variables
     checker = ExprChecker(local)
     selects = []
+    local.no_draw = "in a where clause"
     for select in logic.selects:
         selects.append(_resolve_select(select, logic.transition, places, arcs, local, checker))
+    local.no_draw = "in a guard"
     guard = checker.expect(logic.guard, BOOL, "a guard") if logic.guard is not None else None
+    local.draws = [0]  # from here on each firing evaluates every expression at most once
     if logic.output is not None:  # readable from here on: the start makes it
         local.selects[logic.output] = _output_record(logic, places, arcs, local)
         local.output = logic.output
-    firing_time = (checker.expect(logic.firing_time, FIXED, "a firing time")
-                   if logic.firing_time is not None else None)
-    local.output_writable = True
+    local.output_writable = True  # (in the order a firing runs them: its draws are numbered so)
     on_start = checker.statements(logic.on_start)
     local.output_writable = False
+    firing_time = (checker.expect(logic.firing_time, FIXED, "a firing time")
+                   if logic.firing_time is not None else None)
     return replace(logic, selects=tuple(selects), guard=guard, firing_time=firing_time,
                    on_start=on_start, on_complete=checker.statements(logic.on_complete))
 

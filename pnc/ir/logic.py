@@ -132,6 +132,9 @@ class _Lowering(ExprVisitor):
             return Op("unscale", (inner,)) if _is(e.args[0], "fixed") else inner
         if e.func == "fixed":
             return self.fixed(e.args[0])
+        if e.site is not None:  # a random draw: its site, then its arguments (ints, or fixed)
+            pick = self.fixed if _is(e, "fixed") else self.visit
+            return Op(e.func, (Const(e.site), *(pick(a) for a in e.args)))
         pick = self.fixed if _is(e, "fixed") else self.visit
         return Op(e.func, tuple(pick(a) for a in e.args))
 

@@ -85,7 +85,10 @@ OPS = {
     "and": 2, "or": 2,
     "clamp": 3,      # max(lo, min(x, hi))
     "if": 3,         # cond ? a : b
+    # random draws (pnc.model.draws): the first argument is a Const, the draw's site in its body
+    "randi": 3, "unifrnd": 3, "rand": 1, "randn": 1, "normrnd": 3, "exprnd": 2,
 }
+DRAW_OPS = frozenset({"randi", "unifrnd", "rand", "randn", "normrnd", "exprnd"})
 
 
 @dataclass(frozen=True)
@@ -108,6 +111,20 @@ def walk(node: Node):
         current = stack.pop()
         yield current
         stack.extend(reversed(children(current)))
+
+
+def body_roots(body) -> list[Node]:
+    """Every expression of a body that a firing evaluates (its firing time and its statements')."""
+    roots: list[Node] = [] if body.firing_time is None else [body.firing_time]
+    pending = list(body.on_start) + list(body.on_complete)
+    while pending:
+        stmt = pending.pop()
+        if isinstance(stmt, When):
+            roots.append(stmt.condition)
+            pending += list(stmt.then) + list(stmt.otherwise)
+        elif isinstance(stmt, (SetVar, SetField)):
+            roots.append(stmt.value)
+    return roots
 
 
 # --------------------------------------------------------------------------
@@ -405,6 +422,13 @@ class Program:
 
     def record(self, name: str) -> RecordRow:
         return next(r for r in self.records if r.name == name)
+
+    @property
+    def draws(self) -> bool:
+        """Does some logic draw random numbers (the runtimes then keep a seed and a firing count
+        per transition)?"""
+        return any(isinstance(node, Op) and node.op in DRAW_OPS for body in self.logic
+                   for root in body_roots(body) for node in walk(root))
 
     @property
     def inputs(self) -> tuple[VariableRow, ...]:

@@ -21,8 +21,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from pnc.ir.program import (Clock, Const, Fail, Logic, Node, Op, Param, SetField, SetVar, TokenField, Tokens, Var, Warn,
-                            When)
+from pnc.ir.program import (DRAW_OPS, Clock, Const, Fail, Logic, Node, Op, Param, SetField, SetVar, TokenField,
+                            Tokens, Var, Warn, When)
+from pnc.model.draws import draw_interval
 from pnc.model.evaluate import INT64_MAX, INT64_MIN
 
 #: rounds before a growing range is widened
@@ -101,6 +102,8 @@ class _Evaluator:
             return BOOL
         if op == "if":
             return _hull(self.value(args[1], state), self.value(args[2], state))
+        if op in DRAW_OPS:  # a free choice over every value the draw can take
+            return _clip(*draw_interval(op, [self.value(a, state) for a in args[1:]], self.facts.scale))
         a = self.value(args[0], state)
         if op == "neg":
             return _clip(-a[1], -a[0])

@@ -174,10 +174,14 @@ class Binary(Expr):
 
 @dataclass(frozen=True)
 class Call(Expr):
-    """Built-in functions: abs, min, max, clamp, int, fixed."""
+    """Built-in functions: abs, min, max, clamp, int, fixed, and the random draws of
+    pnc.model.draws (randi, unifrnd, rand, randn, normrnd, exprnd)."""
 
     func: str
     args: tuple[Expr, ...]
+    # a random draw's number in its logic block (the order written), set by the validator:
+    # the key of its value in the run's stream (docs/semantics.md, "Random draws")
+    site: int | None = field(default=None, kw_only=True)
 
 
 @dataclass(frozen=True)

@@ -99,6 +99,9 @@ class Scope:
     now: int
     bound: dict[str, TokenValue]
     warn: Callable[[str], None] = lambda message: None
+    # a random draw: (distribution, raw arguments, site) -> raw value (pnc.model.draws.draw, keyed by the
+    # run's seed and the firing under way); None where the logic draws nothing
+    draw: Callable[[str, list[int], int], int] | None = None
 
 
 class Evaluator:
@@ -178,6 +181,9 @@ class Evaluator:
             return self.as_fixed(args[0], scope)
         fixed = is_fixed(expr)
         values = [self.as_fixed(a, scope) if fixed else self.value(a, scope) for a in args]
+        if expr.site is not None:
+            assert scope.draw is not None, "a draw outside a firing"
+            return scope.draw(f, values, expr.site)
         if f == "abs":
             return checked(abs(values[0]))
         if f == "min":

@@ -22,7 +22,7 @@ STATEMENTS = ("select", "peek", "from", "where", "guard", "on", "start", "comple
 CONSTANTS = ("true", "false")
 #: names with a meaning of their own in `dynamics` and in expressions
 BUILTINS = ("m0", "ft", "ip", "stop_at", "allothers", "abs", "min", "max", "clamp", "int", "fixed", "bool",
-            "AG", "EF", "deadlock")
+            "randi", "unifrnd", "rand", "randn", "normrnd", "exprnd", "AG", "EF", "deadlock")
 
 
 class PnLexer(RegexLexer):

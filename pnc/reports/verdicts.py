@@ -125,6 +125,9 @@ def _scope_text(r: ScopeResult) -> list[str]:
                      "higher one is busy)" if r.priorities == "ignored" else " (only the highest enabled fire)"))
     if r.guarded_transitions:
         lines.append(f"  guarded transitions: {names_text(r.guarded_transitions)}")
+    if r.random_draws:
+        lines.append(f"  random draws: {names_text(r.random_draws)} (each a free choice over its range: the "
+                     "verdicts hold for every value drawn, whatever the seed)")
     return lines
 
 

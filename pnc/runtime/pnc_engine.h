@@ -89,6 +89,8 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
 /* refusals: the call did nothing, and the run goes on (not the run's error) */
 #define PNC_ERR_FULL (-13)          /* push: the place's queue (or its pool of cells) is full */
 #define PNC_ERR_PAST (-14)          /* tick: a time before the controller's clock */
+/* an error of the run again: a random draw's bad parameter (lo > hi, a negative sigma or mean) */
+#define PNC_ERR_RANDOM (-15)
 /* not an error: tick's work per call ran out with an instant open; the next call goes on with it */
 #define PNC_WORK_LEFT 2
 

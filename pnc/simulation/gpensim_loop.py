@@ -29,10 +29,10 @@ from pnc.simulation.run import Run
 
 
 class GpensimSimulator(Simulator):
-    def __init__(self, model: Model, limits, until: int | None):
+    def __init__(self, model: Model, limits, until: int | None, seed: int = 0):
         self.scale = model.tick_scale()
         self.stop = None if until is None else until / self.scale
-        super().__init__(model, limits, until if until is not None else 0)
+        super().__init__(model, limits, until if until is not None else 0, seed)
         self.scan_order = scan_order(model)
         self.step_seconds = clock_step_seconds(model)
         self.max_loops = max_loop(model) if until is None else None
@@ -164,7 +164,8 @@ class GpensimSimulator(Simulator):
 
 
 def simulate_gpensim(model: Model, limits, *, until: int | None = None,
-                     tokens=None) -> Run:
+                     tokens=None, seed: int = 0) -> Run:
     """One run under GPenSIM's rules: until `until` ticks, else the model's stop_at, else
     GPenSIM's MAX_LOOP loops (see pnc.simulation.reference.simulate for the rest)."""
-    return run_simulator(GpensimSimulator(model, limits, model.dynamics.stop_at if until is None else until), tokens)
+    return run_simulator(GpensimSimulator(model, limits, model.dynamics.stop_at if until is None else until, seed),
+                         tokens)

@@ -20,7 +20,7 @@ from typing import Mapping
 import numpy as np
 
 from pnc.ir.limits import MAX_EVENTS_PER_INSTANT, Limits, zeno_message
-from pnc.model import Model, TokenValue, Value
+from pnc.model import Model, TokenValue, Value, draws
 from pnc.model.evaluate import Evaluator, FailStatement, RunError, Scope, checked, reads_now, wake_time
 from pnc.model.interface import dead_end_reason, default_until, token_sources
 from pnc.model.net import net_of
@@ -38,8 +38,10 @@ class _Firing:
 class Simulator:
     """One run of one model.  Mutable working state, private to `simulate`."""
 
-    def __init__(self, model: Model, limits: Limits, until: int):
+    def __init__(self, model: Model, limits: Limits, until: int, seed: int = 0):
         self.model, self.until = model, until
+        self.seed = seed
+        self.scale = model.tick_scale()
         self.net = net_of(model)
         self.evaluator = Evaluator(model)
         self.limits = limits
@@ -68,6 +70,7 @@ class Simulator:
         self.outputs = [_row(self.net.post[t]) for t in range(len(self.net.transitions))]
         self.resets = [[p for p, _ in _row(self.net.reset[t])] for t in range(len(self.net.transitions))]
         self.firing: list[_Firing | None] = [None] * len(self.net.transitions)
+        self.started = [0] * len(self.net.transitions)  # per transition: its firings so far (the draws' counter)
         self.seq = 0
         self.now = 0
         self.events: list[Event] = []
@@ -240,8 +243,14 @@ class Simulator:
         scope.bound.pop(select.var, None)
         return None
 
-    def _scope(self, bound: dict) -> Scope:
-        return Scope(self.variables, self._count_of, self.now, bound, self._warn)
+    def _scope(self, bound: dict, firing: int | None = None) -> Scope:
+        """What logic reads; `firing`: the transition whose start or completion runs (its draws)."""
+        scope = Scope(self.variables, self._count_of, self.now, bound, self._warn)
+        if firing is not None:
+            counter = self.started[firing]
+            scope.draw = lambda kind, args, site: draws.draw(
+                kind, args, self.scale, lambda j: draws.word(self.seed, firing, counter, site, j))
+        return scope
 
     def _count_of(self, place: str) -> int:
         return self.counts[self.place_index[place]]
@@ -258,7 +267,8 @@ class Simulator:
         logic = self.logic[t]
         if logic is not None and logic.output is not None:
             bound[logic.output] = self._output_token(t, every_token)
-        scope = self._scope(bound)
+        self.started[t] += 1
+        scope = self._scope(bound, t)
         duration = self.model.firing_time(name)
         try:
             if logic is not None:
@@ -320,7 +330,7 @@ class Simulator:
         logic = self.logic[t]
         try:
             if logic is not None:
-                self.evaluator.execute(logic.on_complete, self._scope(firing.bound))
+                self.evaluator.execute(logic.on_complete, self._scope(firing.bound, t))
         except RunError as problem:
             raise RunError(f"{problem.message} in {name}") from None
         except FailStatement as failed:
@@ -358,20 +368,21 @@ def _row(row: np.ndarray) -> tuple[tuple[int, int], ...]:
 
 
 def simulate(model: Model, limits: Limits, *, until: int | None = None,
-             tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=(), inputs=()) -> Run:
+             tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=(), inputs=(), seed: int = 0) -> Run:
     """Run `model` with the run-time `limits` (pnc.ir.limits.run_limits: the
     same queue capacities and counter widths as the generated code) from its
     initial marking until `until` ticks (default: its `stop_at`, else
     DEFAULT_HORIZON_TU), after pushing `tokens` (place name -> tokens, FIFO
     order) at time 0, and with plain tokens `arrivals` ((tick, place, count))
     and sensor values `inputs` ((tick, input, model value)) at the very
-    beginning of their instant (an input not written follows its output).  Run-time errors of the
+    beginning of their instant (an input not written follows its output); `seed` keys the random
+    draws (docs/semantics.md, "Random draws").  Run-time errors of the
     model end the run with reason `error: ...`; they are not exceptions."""
     if model.dynamics.semantics != "pnc":
         raise ValueError("a model under GPenSIM's rules runs in pnc.simulation.gpensim_loop (pnc.pipeline.simulate "
                          "chooses)")
-    return run_simulator(Simulator(model, limits, default_until(model) if until is None else until), tokens, arrivals,
-                         inputs)
+    return run_simulator(Simulator(model, limits, default_until(model) if until is None else until, seed), tokens,
+                         arrivals, inputs)
 
 
 def run_simulator(simulator: Simulator, tokens: Mapping[str, list[TokenValue]] | None, arrivals=(),

@@ -88,15 +88,15 @@ class Watch:
 
 def run_controller(program: Program, controller_class, until: int | None,
                    tokens: Mapping[str, list[TokenValue]] | None = None, arrivals=(),
-                   watch: Watch | None = None, inputs=()) -> Run:
+                   watch: Watch | None = None, inputs=(), seed: int = 0) -> Run:
     """Push `tokens` at time 0 into a new controller, add the plain tokens of
     `arrivals` ((tick, place, count)) and write the sensor values of `inputs`
     ((tick, input, model value)) at their times, run it until `until` ticks
     (None: GPenSIM's max_loop loops) and finish it (its `end` and `marking`
     events).  `watch` stops it early at its limits: the run ends then, with
-    reason `limit: ...`, where it stopped."""
+    reason `limit: ...`, where it stopped.  `seed` keys the random draws."""
     watch = watch or Watch()
-    controller, refused = started_controller(program, controller_class, tokens)
+    controller, refused = started_controller(program, controller_class, tokens, seed)
     enums = {(e.name, m): i for e in program.enums for i, (m, _) in enumerate(e.members)}
     numbers = {v.name: k for k, v in enumerate(program.inputs)}
     due = sorted([(tick, 0, i, place, count) for i, (tick, place, count) in enumerate(arrivals)]
@@ -113,10 +113,11 @@ def run_controller(program: Program, controller_class, until: int | None,
     return finished_run(program, controller, until, refused, watch)
 
 
-def started_controller(program: Program, controller_class, tokens: Mapping[str, list[TokenValue]] | None = None):
-    """A new controller with `tokens` (place -> model tokens) pushed at time 0, and the pushes a full queue
-    refused ((place, index among its tokens): the run goes on without them)."""
-    controller = controller_class()
+def started_controller(program: Program, controller_class, tokens: Mapping[str, list[TokenValue]] | None = None,
+                       seed: int = 0):
+    """A new controller (its random draws keyed by `seed`) with `tokens` (place -> model tokens) pushed at
+    time 0, and the pushes a full queue refused ((place, index among its tokens): the run goes on without them)."""
+    controller = controller_class(seed=seed) if seed else controller_class()
     enums = {(e.name, m): i for e in program.enums for i, (m, _) in enumerate(e.members)}
     refused = tuple((place, i) for place, values in (tokens or {}).items() for i, token in enumerate(values)
                     if not controller.push(place, tuple(_raw(enums, v) for v in token.values)))
