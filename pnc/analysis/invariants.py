@@ -23,7 +23,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 import time
-from math import gcd
 
 import numpy as np
 
@@ -40,14 +39,20 @@ class Invariants:
 
 
 def _normalise(rows: np.ndarray) -> np.ndarray:
-    out = rows.copy()
-    for i, row in enumerate(out):
-        divisor = 0
-        for value in row:
-            divisor = gcd(divisor, int(value))
-        if divisor > 1:
-            out[i] //= divisor
-    return out
+    """Each row divided by the gcd of its entries."""
+    divisor = np.gcd.reduce(rows, axis=1) if rows.shape[1] else np.ones(len(rows), np.int64)
+    return rows // np.maximum(divisor, 1)[:, None]
+
+
+def _unique_rows(rows: np.ndarray) -> np.ndarray:
+    """The distinct rows in ascending lexicographic order (np.unique(rows,
+    axis=0), without its structured-dtype sort and its import of numpy.ma)."""
+    if len(rows) < 2:
+        return rows
+    ordered = rows[np.lexsort(rows.T[::-1])]
+    fresh = np.ones(len(ordered), bool)
+    fresh[1:] = (ordered[1:] != ordered[:-1]).any(axis=1)
+    return ordered[fresh]
 
 
 def _supports(rows: np.ndarray, width: int) -> np.ndarray:
@@ -60,7 +65,7 @@ def _drop_non_minimal(old: np.ndarray, new: np.ndarray, width: int) -> np.ndarra
     contains no other row's, and the old rows that contain no new row's."""
     if len(new) == 0:
         return old
-    new = np.unique(new, axis=0)
+    new = _unique_rows(new)
     s_old, s_new = _supports(old, width), _supports(new, width)
     keep_new = np.ones(len(new), bool)
     keep_old = np.ones(len(old), bool)
@@ -79,12 +84,11 @@ def _drop_non_minimal(old: np.ndarray, new: np.ndarray, width: int) -> np.ndarra
 
 
 def _next_column(rows: np.ndarray, remaining: list[int]) -> int:
-    """The column whose elimination creates the fewest rows (a classic heuristic)."""
-    def growth(column: int) -> int:
-        values = rows[:, column]
-        pos, neg = int((values > 0).sum()), int((values < 0).sum())
-        return pos * neg - pos - neg
-    return min(remaining, key=growth)
+    """The column whose elimination creates the fewest rows (a classic
+    heuristic; the first such in `remaining`)."""
+    values = rows[:, remaining]
+    pos, neg = (values > 0).sum(axis=0), (values < 0).sum(axis=0)
+    return remaining[int(np.argmin(pos * neg - pos - neg))]
 
 
 def farkas(matrix: np.ndarray, max_rows: int = MAX_ROWS, seconds: float | None = 5.0) -> Invariants:
