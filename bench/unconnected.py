@@ -2,7 +2,7 @@
 
     python bench/unconnected.py [--sizes 5000,10000,20000]
 
-Prints, per size, the CPU seconds (time.process_time: what the machine's load does not change) of
+Prints, per size, the CPU seconds (time.process_time, the least of three runs) of
 each phase (the parse, the tree builder, validation), of the whole `load`, and of the whole `pnc
 check` (the load and its warnings rendered: one per unconnected place), and the ratio to the
 smallest size: a linear reader doubles when the size doubles. The target is 20,000 places in at
@@ -30,11 +30,15 @@ def model_text(places: int) -> str:
     return f"module m {{ places {names}; transitions t; arcs {{ p0 -> t; }} }}\n"
 
 
-def seconds(function) -> float:
-    """CPU seconds of one call (this process's, so other people's jobs do not count)."""
-    start = time.process_time()
-    function()
-    return time.process_time() - start
+def seconds(function, repeat: int = 3) -> float:
+    """CPU seconds of one call, the least of `repeat` (this process's, so other people's jobs count
+    only through the caches and cores they share, which the least of three mostly leaves out)."""
+    best = float("inf")
+    for _ in range(repeat):
+        start = time.process_time()
+        function()
+        best = min(best, time.process_time() - start)
+    return best
 
 
 def check(path: Path) -> None:

@@ -13,7 +13,6 @@ import re
 from functools import lru_cache
 
 from lark import Lark, Token, Tree, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
-from lark.exceptions import VisitError
 
 from pnc.errors import Diagnostic, PncError, Span, register_source
 from pnc.resources import cache_dir, data_dir
@@ -31,7 +30,28 @@ def grammar() -> Lark:
     text = (data_dir("grammar") / "pnc.lark").read_text(encoding="utf-8")
     cache = cache_dir() / f"grammar-lark{lark.__version__}.pickle"
     return Lark(text, parser="lalr", lexer="contextual", propagate_positions=True,
-                maybe_placeholders=True, cache=str(cache))
+                maybe_placeholders=True, cache=str(cache), transformer=_NamesAsTokens())
+
+
+class _NamesAsTokens:
+    """Run by Lark as it parses: an `element_name` (a place, a transition, a module...) becomes its
+    one token, retyped ELEMENT_NAME, instead of a Tree, and so does a place declared without a type
+    or a capacity.  A big net is mostly names, and a Tree costs Lark a node and a position
+    propagation, and `build_syntax` a visit, for what the token already says; `build_syntax` turns
+    these tokens into `Named`s."""
+
+    @staticmethod
+    def element_name(children):
+        return children[0].update(ELEMENT_NAME)
+
+    @staticmethod
+    def place_decl(children):
+        name, type_name, _capacity = children
+        return name if type_name is None else Tree("place_decl", children)
+
+
+#: the type of the tokens `_NamesAsTokens` leaves in Lark's tree
+ELEMENT_NAME = "ELEMENT_NAME"
 
 
 def parse_text(text: str, filename: str) -> ParsedFile:
@@ -42,13 +62,7 @@ def parse_text(text: str, filename: str) -> ParsedFile:
     except UnexpectedInput as problem:
         raise PncError([syntax_diagnostic(problem, text, filename), *unclosed_block_notes(problem, text, filename)]
                        ) from None
-    check_limits(tree, filename)
-    try:
-        return ParsedFile(filename, TreeBuilder(filename).transform(tree))
-    except VisitError as problem:  # a PncError raised by a builder rule
-        if isinstance(problem.orig_exc, PncError):
-            raise problem.orig_exc from None
-        raise
+    return ParsedFile(filename, build_syntax(tree, TreeBuilder(filename)))
 
 
 # --------------------------------------------------------------------------
@@ -64,21 +78,65 @@ MAX_INT_DIGITS = 19
 MAX_DECIMAL_CHARS = 40
 
 
-def check_limits(tree: Tree, filename: str) -> None:
-    """Walk the tree iteratively, before any recursive phase does: a located error for nesting
-    deeper than MAX_NESTING and for a number no int64 can hold (rather than Python's 4300-digit
-    limit or a RecursionError later)."""
-    stack: list[tuple[Tree | Token, int]] = [(tree, 1)]
+def build_syntax(tree: Tree, builder: TreeBuilder):
+    """Lark's tree -> syntax objects, bottom up with an explicit stack, so no tree is too deep for
+    this walk; on the way down it gives a located error for nesting deeper than MAX_NESTING (the
+    later phases recurse) and for a number no int64 can hold (rather than Python's 4300-digit
+    limit), before the rule that reads the number runs.
+
+    One dict look-up and one call per node: Lark's own Transformer builds a `v_args` wrapper per
+    node and recurses through generators, which cost more than the rules themselves on a big file
+    (bench/unconnected.py)."""
+    rules: dict[str, object] = {}
+    values: list = []  # the built subtrees, in order, of the nodes being built
+    # (node, depth, None) to build; (node, -k, its children) once its k subtrees are pushed
+    stack: list[tuple[Tree, int, list | None]] = [(tree, 1, None)]
     while stack:
-        node, depth = stack.pop()
-        if isinstance(node, Token):
-            _check_number(node, filename)
-            continue
-        if depth > MAX_NESTING:
-            raise PncError(Diagnostic("error", f"nesting deeper than {MAX_NESTING} levels (blocks, operators or "
-                                      "terms of one expression)", _node_span(node, filename),
-                                      "split the expression or the blocks (a const, a second logic block)"))
-        stack.extend((child, depth + 1) for child in node.children if child is not None)
+        node, depth, built = stack.pop()
+        if depth > 0:
+            if depth > MAX_NESTING:
+                raise PncError(Diagnostic("error", f"nesting deeper than {MAX_NESTING} levels (blocks, operators "
+                                          "or terms of one expression)", _node_span(node, builder.file),
+                                          "split the expression or the blocks (a const, a second logic block)"))
+            built, subtrees = _leaves_built(node.children, builder)
+            if subtrees:  # build them first, then come back to this node
+                stack.append((node, -len(subtrees), built))
+                stack.extend([(child, depth + 1, None) for child in reversed(subtrees)])
+                continue
+        else:
+            done = values[depth:]
+            del values[depth:]
+            if len(done) == len(built):
+                built = done
+            else:  # the subtrees' places among the tokens (and Nones)
+                subtree = iter(done)
+                built = [next(subtree) if isinstance(child, Tree) else child for child in built]
+        rule = rules.get(node.data) or rules.setdefault(node.data, _rule(builder, node.data))
+        values.append(rule(node.meta, built))
+    return values[0]
+
+
+def _leaves_built(children: list, builder: TreeBuilder) -> tuple[list, list[Tree]]:
+    """A node's children with its names made `Named` and its numbers checked, and its subtrees."""
+    built, subtrees = [], []
+    for child in children:
+        if isinstance(child, Tree):
+            subtrees.append(child)
+        elif child is not None:
+            if child.type == ELEMENT_NAME:
+                child = builder.element_name(child)
+            elif child.type in _NUMBERS:
+                _check_number(child, builder.file)
+        built.append(child)
+    return built, subtrees
+
+
+def _rule(builder: TreeBuilder, name: str):
+    method = getattr(builder, name, None)
+    return method or (lambda meta, children: builder.__default__(name, children, meta))
+
+
+_NUMBERS = frozenset({"INT", "DECIMAL"})
 
 
 def _check_number(token: Token, filename: str) -> None:

@@ -1,6 +1,6 @@
 """The parse tree of one .pn file, as pnc's own frozen dataclasses.
 
-`TreeBuilder` (a Lark Transformer) turns Lark's tree into these objects; no
+`TreeBuilder` (one method per grammar rule) turns Lark's tree into these objects; no
 Lark `Tree` or `Token` survives it.  What is here is still *unresolved*:
 names are plain strings, expressions are `Name`s with `type=None`, numbers
 with a decimal point are `DecimalLiteral`s (their scale depends on the
@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from lark import Token, Transformer, v_args
+from lark import Token
 
 from pnc.errors import Span, error
 from pnc.model import (
@@ -185,12 +185,11 @@ def _weight_expr(weight):
     return weight[1] if isinstance(weight, tuple) else weight
 
 
-@v_args(meta=True)
-class TreeBuilder(Transformer):
-    """Lark tree -> syntax objects.  One method per grammar rule."""
+class TreeBuilder:
+    """Lark tree -> syntax objects.  One method per grammar rule, called as `rule(meta, children)` with
+    its children already built (pnc.frontend.parse.build_syntax walks the tree)."""
 
     def __init__(self, file: str):
-        super().__init__()
         self.file = file
 
     # ---- spans
@@ -207,8 +206,9 @@ class TreeBuilder(Transformer):
         return Span(first.file, first.line, first.column, last.end_line, last.end_column)
 
     # ---- names
-    def element_name(self, meta, children):
-        return Named(_unquote(children[0]), self.token_span(children[0]))
+    def element_name(self, token: Token) -> Named:
+        """An `element_name` of the grammar: its one token (pnc.frontend.parse keeps no Tree for it)."""
+        return Named(_unquote(token), self.token_span(token))
 
     def dotted_name(self, meta, children):
         return Named(".".join(str(c) for c in children), self.meta_span(meta))
@@ -308,7 +308,8 @@ class TreeBuilder(Transformer):
         return grouped
 
     def places_stmt(self, meta, children):
-        return ("places", [c for c in children])
+        # a place with neither a type nor a capacity comes as its name (pnc.frontend.parse._NamesAsTokens)
+        return ("places", [c if isinstance(c, Place) else Place(c.text, c.span) for c in children])
 
     def place_decl(self, meta, children):
         name, type_name, capacity = children
