@@ -128,10 +128,11 @@ def _mix64(z):
     return z ^ (z >> 31)
 
 
-def _word(c, site, j):
-    """Word j of draw `site` of the firing under way: keyed by (seed, transition, its firing count, site, j)."""
+def _word(c, site, moment, j):
+    """Word j of draw `site` of the transition under way: keyed by (seed, transition, its firing count,
+    0 or in a guard 1 + the moment, site, j)."""
     z = c.seed
-    for w in (c.current, c.started[c.current], site, j):
+    for w in (c.current, c.started[c.current], c._moment() + 1 if moment else 0, site, j):
         z = _mix64((z + 0x9E3779B97F4A7C15 * (w + 1)) & _MASK64)
     return z
 
@@ -149,27 +150,27 @@ def _neg_log2_q32(u):
     return (53 << 32) - ((k << 32) + fraction)
 
 
-def _draw(c, kind, scale, site, *args):
+def _draw(c, kind, scale, site, moment, *args):
     if kind in ("randi", "unifrnd"):
         lo, hi = args
         if lo > hi:
             raise _RunError("bad random parameter")
-        return lo + _word(c, site, 0) % (_chk(hi - lo) + 1)
+        return lo + _word(c, site, moment, 0) % (_chk(hi - lo) + 1)
     if kind == "rand":
-        return _word(c, site, 0) % scale
+        return _word(c, site, moment, 0) % scale
     if kind in ("normrnd", "randn"):
         mu, sigma = args if kind == "normrnd" else (0, scale)
         if sigma < 0:
             raise _RunError("bad random parameter")
         total = 0
         for j in range(3):
-            w = _word(c, site, j)
+            w = _word(c, site, moment, j)
             total += (w & 0xFFFF) + ((w >> 16) & 0xFFFF) + ((w >> 32) & 0xFFFF) + (w >> 48)
         return _chk(mu + _div(_chk(sigma * (total - 393210)), 65535))
     mu = args[0]  # exprnd
     if mu < 0:
         raise _RunError("bad random parameter")
-    e = _chk((_neg_log2_q32((_word(c, site, 0) >> 11) + 1) * 2977044471) >> 32)
+    e = _chk((_neg_log2_q32((_word(c, site, moment, 0) >> 11) + 1) * 2977044471) >> 32)
     return _chk((mu * e) >> 32)
 
 
@@ -995,6 +996,10 @@ class Controller:
             changes = ()
         self._emit(Event(self.program, self.now, kind, t, changes, ""))
 
+    def _moment(self):
+        """When a guard's draws are drawn again: at every instant (GPenSIM's rules: every loop)."""
+        return self.now
+
     def _warn(self, message):
         self._emit(Event(self.program, self.now, "warn", self.current, (), self.program.warn_messages[message]))
 
@@ -1050,6 +1055,9 @@ class GpensimController(Controller):
             self.error = str(problem)
             return False
         return not (self.idle or self._reached(until))
+
+    def _moment(self):
+        return self.loops  # GPenSIM runs a pre-processor once per loop
 
     def _reached(self, until):
         if self.loops == 0:
@@ -4190,7 +4198,7 @@ class HumanoidController(Controller):
 
 CONTROLLER = HumanoidController  # the controller class, under a fixed name
 
-BUILD_ID = "581b872bee706e"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
+BUILD_ID = "0b64683b058454"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
 
 
 def _refuse_a_mix(module_file):

@@ -67,6 +67,7 @@ class _Builder:
         self.draws = draws       # random draws may appear (randi, unifrnd ...: pnc.model.draws)
         self.drawing = False     # ... here: in on start, a firing time, on complete
         self.sites = 0           # the draws of the logic block so far (each one's site)
+        self.moment = False      # draws in a guard
         self.vars: list[Variable] = []
         self.places: list[Place] = []
         self.bound: list[str] = []  # select variables in scope
@@ -111,7 +112,7 @@ class _Builder:
             args = {"unifrnd": lambda: (small(-2, 2), small(2, 6)), "rand": lambda: (), "randn": lambda: (),
                     "normrnd": lambda: (small(-2, 6), small(0, 3)), "exprnd": lambda: (small(0, 4),)}[func]()
         self.sites += 1
-        return Call(func, args, type=INT if kind == "int" else FIXED, site=self.sites - 1)
+        return Call(func, args, type=INT if kind == "int" else FIXED, site=self.sites - 1, moment=self.moment)
 
     def _vars_of(self, kind: str):
         return [v for v in self.vars if v.type.kind == kind]
@@ -347,8 +348,10 @@ def _logic(b: _Builder, r, t: Transition, typed_inputs) -> Logic | None:
                 where = b.expr("bool", 2)
             selects.append(Select(var, p.name, where))
     b.bound = [s.var for s in selects]
+    b.drawing, b.sites = b.draws, 0  # draws are allowed from here on (not in a where clause)
+    b.moment = True  # a guard's draws are drawn again at every moment
     guard = b.expr("bool", 2) if r.integers(0, 2) == 0 else None
-    b.drawing, b.sites = b.draws, 0  # a firing evaluates these once: draws are allowed
+    b.moment = False
     on_start = tuple(b.statements(1, r.integers(0, 2) + b.draws))
     firing_time = None
     if r.integers(0, 4 - 2 * b.draws) == 0:

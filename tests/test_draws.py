@@ -23,7 +23,7 @@ from pnc.frontend.load import load_text
 from pnc.model import draws
 from pnc.pipeline import limits, render_files
 from randomnets import (compile_c, have_gcc, load_python_controller, models, reference_trace, run_program,
-                        seeded_model)
+                        seeded_model, under_gpensim)
 from tools import require
 
 SCALE = 1000
@@ -50,7 +50,7 @@ dynamics { m0 = { pIn: 30 }; stop_at = 200; }
 
 
 def _values(kind: str, args: list[int], count: int, seed: int = 5) -> list[int]:
-    return [draws.draw(kind, args, SCALE, lambda j, n=n: draws.word(seed, 0, n, 0, j)) for n in range(count)]
+    return [draws.draw(kind, args, SCALE, lambda j, n=n: draws.word(seed, 0, n, 0, 0, j)) for n in range(count)]
 
 
 # ---- the reference stream -------------------------------------------------------------------------------
@@ -58,11 +58,14 @@ def _values(kind: str, args: list[int], count: int, seed: int = 5) -> list[int]:
 def test_the_stream_is_pinned():
     """Changing the mixing changes every seeded run: this pins it (docs/semantics.md gives the formula)."""
     assert draws.mix64(0) == 0
-    assert draws.word(0, 0, 1, 0, 0) == draws.mix64(draws.mix64(draws.mix64(draws.mix64(
-        draws.GOLDEN) + 2 * draws.GOLDEN & draws.MASK) + draws.GOLDEN & draws.MASK) + draws.GOLDEN & draws.MASK)
-    words = {draws.word(seed, t, n, site, j) for seed in (0, 1) for t in range(3) for n in range(3)
-             for site in range(3) for j in range(2)}
-    assert len(words) == 2 * 3 * 3 * 3 * 2  # every key its own word
+    z = 0
+    for w in (0, 1, 0, 0, 0):
+        z = draws.mix64((z + draws.GOLDEN * (w + 1)) & draws.MASK)
+    assert draws.word(0, 0, 1, 0, 0, 0) == z
+    assert draws.word(7, 3, 2, 0, 1, 0) == 0x475C64154C13539D
+    words = {draws.word(seed, t, n, m, site, j) for seed in (0, 1) for t in range(3) for n in range(3)
+             for m in range(2) for site in range(3) for j in range(2)}
+    assert len(words) == 2 * 3 * 3 * 2 * 3 * 2  # every key its own word
 
 
 def test_neg_log2_is_exact_at_powers_of_two_and_monotone():
@@ -119,7 +122,6 @@ def _check(text: str):
 
 
 @pytest.mark.parametrize("logic, message", [
-    ("guard rand() < 0.5;", "rand() draws a random number, which is not allowed in a guard"),
     ("select k from pQ where randi(0, 1) == 1;", "not allowed in a where clause"),
     ("on start { n = randi(1.5, 3); }", "randi() draws ints, so its bounds must be int"),
     ("on start { n = randi(1); }", "randi() takes 2 argument(s), not 1"),
@@ -143,6 +145,18 @@ dynamics {{ m0 = {{ pA: 1 }}; }}
         _check(text)
     shown = caught.value.render()
     assert message in shown and "m.pn:8:" in shown and "^" in shown
+
+
+def test_a_guard_may_draw_and_is_then_re_examined_as_one_that_reads_the_clock():
+    model = _check("""module m { places p, q; transitions t; arcs { p -> t -> q; }
+        logic t { guard randi(1, 4) == 1; } }
+        dynamics { m0 = { p: 3 }; stop_at = 10; }""")
+    from pnc.model.evaluate import reads_now
+
+    assert reads_now(model.logic_of("t").guard)
+    traces = {_seeded_reference(model, seed) for seed in range(6)}
+    assert len(traces) > 1  # the seed decides when t fires
+    assert all(trace.count(" start t") == 3 for trace in traces)
 
 
 def test_a_draw_is_not_a_constant():
@@ -217,6 +231,8 @@ def batch(tmp_path_factory):
     built = []
     for seed in DRAW_SEEDS:
         model, base = seeded_model(seed, draws=True), f"d{seed}"
+        if seed % 2:  # half of them under GPenSIM's loop: a guard's draws are drawn again at every loop
+            model = under_gpensim(model, seed)
         for name, content in render_files(model, base).items():
             (directory / name).write_text(content, encoding="utf-8")
         _HEADERS[base] = (directory / f"{base}.h").read_text(encoding="utf-8")

@@ -166,7 +166,8 @@ def _drawing(model: Model) -> list[str]:
     from pnc.model.visit import walk
 
     def draws(logic) -> bool:
-        roots = [logic.firing_time, *_statement_exprs(logic.on_start), *_statement_exprs(logic.on_complete)]
+        roots = [logic.guard, logic.firing_time, *_statement_exprs(logic.on_start),
+                 *_statement_exprs(logic.on_complete)]
         return any(getattr(node, "site", None) is not None for root in roots for node in walk(root))
 
     return [lg.transition for lg in model.logic if draws(lg)]

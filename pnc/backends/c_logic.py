@@ -272,8 +272,8 @@ class CLogic:
             condition = self.expr(args[0])
             return self._branch(condition, lambda: self.expr(args[1]), lambda: self.expr(args[2]), low, high)
         if op in DRAW_OPS:  # the engine's draw (pnc_engine.c): the site, then the raw arguments
-            values = [self.expr(a) for a in args[1:]]
-            text = ", ".join([f"{args[0].value}u", *(v.as_type("int64_t") for v in values)])
+            values = [self.expr(a) for a in args[2:]]
+            text = ", ".join([f"{args[0].value}u", f"{args[1].value}u", *(v.as_type("int64_t") for v in values)])
             return self._call_checked(f"{self.prefix}_{op}(s, {text})", low, high)
         if op in ("fmul", "fdiv"):
             unscaled = self._unscaled(op, args, low, high)

@@ -50,10 +50,11 @@ _CALLS = {"add": "_chk({0} + {1})", "sub": "_chk({0} - {1})", "mul": "_chk({0} *
           "eq": "({0} == {1})", "ne": "({0} != {1})", "lt": "({0} < {1})", "le": "({0} <= {1})",
           "gt": "({0} > {1})", "ge": "({0} >= {1})",
           "and": "(bool({0}) and bool({1}))", "or": "(bool({0}) or bool({1}))", "if": "({1} if {0} else {2})",
-          "randi": "_draw(c, 'randi', {scale}, {0}, {1}, {2})",
-          "unifrnd": "_draw(c, 'unifrnd', {scale}, {0}, {1}, {2})",
-          "rand": "_draw(c, 'rand', {scale}, {0})", "randn": "_draw(c, 'randn', {scale}, {0})",
-          "normrnd": "_draw(c, 'normrnd', {scale}, {0}, {1}, {2})", "exprnd": "_draw(c, 'exprnd', {scale}, {0}, {1})"}
+          "randi": "_draw(c, 'randi', {scale}, {0}, {1}, {2}, {3})",
+          "unifrnd": "_draw(c, 'unifrnd', {scale}, {0}, {1}, {2}, {3})",
+          "rand": "_draw(c, 'rand', {scale}, {0}, {1})", "randn": "_draw(c, 'randn', {scale}, {0}, {1})",
+          "normrnd": "_draw(c, 'normrnd', {scale}, {0}, {1}, {2}, {3})",
+          "exprnd": "_draw(c, 'exprnd', {scale}, {0}, {1}, {2})"}
 
 
 class PythonLogic:

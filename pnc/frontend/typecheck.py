@@ -61,6 +61,7 @@ class Scope:
     inputs: frozenset[str] = frozenset()         # variables the environment writes (`input`): read-only here
     draws: list[int] | None = None               # the logic's random draws so far ([count]); None: none allowed
     no_draw: str = "here"                        # where a draw is not allowed, for the error
+    draw_moment: bool = False                    # draws here are re-drawn at every moment (a guard's)
 
 
     def members(self, member: str) -> list[str]:
@@ -242,8 +243,8 @@ class ExprChecker:
                         "write the number, or draw it in `on start` into a variable")
         if scope.draws is None:
             raise error(f"{expr.func}() draws a random number, which is not allowed {scope.no_draw}", expr.span,
-                        "draw it in `on start` (or in `firing_time`, `on complete`): a guard and a where clause "
-                        "are evaluated whenever the transition is considered and change nothing")
+                        "draw it in the guard (or in `on start`, `firing_time`, `on complete`): a where clause is "
+                        "evaluated for every token it is tried on")
         kind = DISTRIBUTIONS[expr.func][1]
         if kind == "int":
             for arg, original in zip(args, expr.args):
@@ -254,7 +255,8 @@ class ExprChecker:
             args = [to_fixed(a, self.scope.precision) for a in args]
         site = scope.draws[0]
         scope.draws[0] += 1
-        return replace(expr, args=tuple(args), type=INT if kind == "int" else FIXED, site=site)
+        return replace(expr, args=tuple(args), type=INT if kind == "int" else FIXED, site=site,
+                       moment=scope.draw_moment)
 
     def _Conditional(self, expr: Conditional) -> Expr:
         condition = self._need(self.check(expr.condition), BOOL, "the condition of 'if'")

@@ -656,9 +656,9 @@ def resolve_one_logic(logic: Logic, places, arcs, scope: Scope) -> Logic:
     local.no_draw = "in a where clause"
     for select in logic.selects:
         selects.append(_resolve_select(select, logic.transition, places, arcs, local, checker))
-    local.no_draw = "in a guard"
+    local.draws, local.draw_moment = [0], True  # a guard's draws: drawn again at every moment it is evaluated at
     guard = checker.expect(logic.guard, BOOL, "a guard") if logic.guard is not None else None
-    local.draws = [0]  # from here on each firing evaluates every expression at most once
+    local.draw_moment = False  # from here on each firing evaluates every expression at most once
     if logic.output is not None:  # readable from here on: the start makes it
         local.selects[logic.output] = _output_record(logic, places, arcs, local)
         local.output = logic.output

@@ -134,7 +134,7 @@ class _Lowering(ExprVisitor):
             return self.fixed(e.args[0])
         if e.site is not None:  # a random draw: its site, then its arguments (ints, or fixed)
             pick = self.fixed if _is(e, "fixed") else self.visit
-            return Op(e.func, (Const(e.site), *(pick(a) for a in e.args)))
+            return Op(e.func, (Const(e.site), Const(int(e.moment)), *(pick(a) for a in e.args)))
         pick = self.fixed if _is(e, "fixed") else self.visit
         return Op(e.func, tuple(pick(a) for a in e.args))
 

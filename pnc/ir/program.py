@@ -85,8 +85,9 @@ OPS = {
     "and": 2, "or": 2,
     "clamp": 3,      # max(lo, min(x, hi))
     "if": 3,         # cond ? a : b
-    # random draws (pnc.model.draws): the first argument is a Const, the draw's site in its body
-    "randi": 3, "unifrnd": 3, "rand": 1, "randn": 1, "normrnd": 3, "exprnd": 2,
+    # random draws (pnc.model.draws): the first two arguments are Consts, the draw's site in its body and
+    # 1 in a guard (drawn again at every instant, or every loop under GPenSIM's rules), else 0
+    "randi": 4, "unifrnd": 4, "rand": 2, "randn": 2, "normrnd": 4, "exprnd": 3,
 }
 DRAW_OPS = frozenset({"randi", "unifrnd", "rand", "randn", "normrnd", "exprnd"})
 
@@ -114,8 +115,8 @@ def walk(node: Node):
 
 
 def body_roots(body) -> list[Node]:
-    """Every expression of a body that a firing evaluates (its firing time and its statements')."""
-    roots: list[Node] = [] if body.firing_time is None else [body.firing_time]
+    """Every expression of a body but its where clauses: its guard, firing time and statements'."""
+    roots: list[Node] = [node for node in (body.guard, body.firing_time) if node is not None]
     pending = list(body.on_start) + list(body.on_complete)
     while pending:
         stmt = pending.pop()

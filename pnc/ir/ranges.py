@@ -103,7 +103,7 @@ class _Evaluator:
         if op == "if":
             return _hull(self.value(args[1], state), self.value(args[2], state))
         if op in DRAW_OPS:  # a free choice over every value the draw can take
-            return _clip(*draw_interval(op, [self.value(a, state) for a in args[1:]], self.facts.scale))
+            return _clip(*draw_interval(op, [self.value(a, state) for a in args[2:]], self.facts.scale))
         a = self.value(args[0], state)
         if op == "neg":
             return _clip(-a[1], -a[0])

@@ -182,6 +182,9 @@ class Call(Expr):
     # a random draw's number in its logic block (the order written), set by the validator:
     # the key of its value in the run's stream (docs/semantics.md, "Random draws")
     site: int | None = field(default=None, kw_only=True)
+    # a draw in a guard: re-drawn at every moment the guard is evaluated at (the instant under pnc's rules,
+    # the loop under GPenSIM's), so a transition that waits on it is re-examined as one that reads `now`
+    moment: bool = field(default=False, kw_only=True)
 
 
 @dataclass(frozen=True)

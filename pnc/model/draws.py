@@ -54,10 +54,11 @@ def mix64(z: int) -> int:
     return z ^ (z >> 31)
 
 
-def word(seed: int, stream: int, counter: int, site: int, j: int) -> int:
-    """The j-th 64-bit word of draw `site` of firing `counter` of transition `stream`."""
+def word(seed: int, stream: int, counter: int, moment: int, site: int, j: int) -> int:
+    """The j-th 64-bit word of draw `site` of firing `counter` of transition `stream`; `moment`: 0 in a
+    firing, 1 + the instant (pnc's rules, in ticks) or the loop (GPenSIM's) in a guard."""
     z = seed & MASK
-    for w in (stream, counter, site, j):
+    for w in (stream, counter, moment, site, j):
         z = mix64((z + GOLDEN * (w + 1)) & MASK)
     return z
 

@@ -99,9 +99,9 @@ class Scope:
     now: int
     bound: dict[str, TokenValue]
     warn: Callable[[str], None] = lambda message: None
-    # a random draw: (distribution, raw arguments, site) -> raw value (pnc.model.draws.draw, keyed by the
-    # run's seed and the firing under way); None where the logic draws nothing
-    draw: Callable[[str, list[int], int], int] | None = None
+    # a random draw: (distribution, raw arguments, site, in a guard) -> raw value (pnc.model.draws.draw, keyed
+    # by the run's seed, the transition and its firings; in a guard also the moment); None where nothing draws
+    draw: Callable[[str, list[int], int, bool], int] | None = None
 
 
 class Evaluator:
@@ -183,7 +183,7 @@ class Evaluator:
         values = [self.as_fixed(a, scope) if fixed else self.value(a, scope) for a in args]
         if expr.site is not None:
             assert scope.draw is not None, "a draw outside a firing"
-            return scope.draw(f, values, expr.site)
+            return scope.draw(f, values, expr.site, expr.moment)
         if f == "abs":
             return checked(abs(values[0]))
         if f == "min":
@@ -252,8 +252,9 @@ _DISPATCH = {
 
 def reads_now(expr: Expr | None) -> bool:
     """Does this expression read the clock?  (Only such guards can change
-    without an event, so only they make the simulator re-check every tick.)"""
-    return any(isinstance(node, Now) for node in walk(expr))
+    without an event, so only they make the simulator re-check every tick.)  A draw in a guard
+    does: it is drawn again at every moment (docs/semantics.md, "Random draws")."""
+    return any(isinstance(node, Now) or (isinstance(node, Call) and node.moment) for node in walk(expr))
 
 
 # --------------------------------------------------------------------------

@@ -159,16 +159,22 @@ static inline uint64_t PNC(mix64)(uint64_t z) { /* SplitMix64's finaliser */
     return z ^ (z >> 31);
 }
 
-/* word j of draw `site` of the firing under way (s->current) */
-static inline uint64_t PNC(word)(const PNC(state) *s, unsigned site, unsigned j) {
-    uint64_t key[4];
+/* word j of draw `site` of the transition under way (s->current); `moment` 1 in a guard: drawn again at
+ * every instant (GPenSIM's rules: every loop) */
+static inline uint64_t PNC(word)(const PNC(state) *s, unsigned site, unsigned moment, unsigned j) {
+    uint64_t key[5];
     uint64_t z = s->seed;
     unsigned i;
     key[0] = (uint64_t)s->current;
     key[1] = (uint64_t)s->started[s->current];
-    key[2] = (uint64_t)site;
-    key[3] = (uint64_t)j;
-    for (i = 0; i < 4u; i++) {
+#if PNC_GPENSIM
+    key[2] = moment != 0u ? (uint64_t)s->loops + 1u : 0u;
+#else
+    key[2] = moment != 0u ? (uint64_t)s->now + 1u : 0u;
+#endif
+    key[3] = (uint64_t)site;
+    key[4] = (uint64_t)j;
+    for (i = 0; i < 5u; i++) {
         z = PNC(mix64)(z + UINT64_C(0x9E3779B97F4A7C15) * (key[i] + 1u));
     }
     return z;
@@ -219,7 +225,7 @@ static inline uint64_t PNC(neg_log2_q32)(uint64_t u) {
 }
 
 /* randi(lo, hi), and unifrnd on raw fixed values: lo + w mod (hi - lo + 1) */
-static inline int64_t PNC(randi)(PNC(state) *s, unsigned site, int64_t lo, int64_t hi) {
+static inline int64_t PNC(randi)(PNC(state) *s, unsigned site, unsigned moment, int64_t lo, int64_t hi) {
     uint64_t span;
     if (lo > hi) {
         PNC(fail)(s, PNC_ERR_RANDOM, 0);
@@ -230,20 +236,20 @@ static inline int64_t PNC(randi)(PNC(state) *s, unsigned site, int64_t lo, int64
         PNC(fail)(s, PNC_ERR_OVERFLOW, 0);
         return 0;
     }
-    return (int64_t)((uint64_t)lo + PNC(word)(s, site, 0u) % (span + 1u));
+    return (int64_t)((uint64_t)lo + PNC(word)(s, site, moment, 0u) % (span + 1u));
 }
 
-static inline int64_t PNC(unifrnd)(PNC(state) *s, unsigned site, int64_t a, int64_t b) {
-    return PNC(randi)(s, site, a, b);
+static inline int64_t PNC(unifrnd)(PNC(state) *s, unsigned site, unsigned moment, int64_t a, int64_t b) {
+    return PNC(randi)(s, site, moment, a, b);
 }
 
 /* rand(): [0, 1) on the grid of the precision */
-static inline int64_t PNC(rand)(PNC(state) *s, unsigned site) {
-    return (int64_t)(PNC(word)(s, site, 0u) % (uint64_t)PNC_TICKS_PER_TU);
+static inline int64_t PNC(rand)(PNC(state) *s, unsigned site, unsigned moment) {
+    return (int64_t)(PNC(word)(s, site, moment, 0u) % (uint64_t)PNC_TICKS_PER_TU);
 }
 
 /* normrnd(mu, sigma): Irwin-Hall, twelve 16-bit uniforms (the quarters of three words) */
-static inline int64_t PNC(normrnd)(PNC(state) *s, unsigned site, int64_t mu, int64_t sigma) {
+static inline int64_t PNC(normrnd)(PNC(state) *s, unsigned site, unsigned moment, int64_t mu, int64_t sigma) {
     int64_t total = 0, product;
     unsigned j, q;
     if (sigma < 0) {
@@ -251,7 +257,7 @@ static inline int64_t PNC(normrnd)(PNC(state) *s, unsigned site, int64_t mu, int
         return 0;
     }
     for (j = 0; j < 3u; j++) {
-        uint64_t w = PNC(word)(s, site, j);
+        uint64_t w = PNC(word)(s, site, moment, j);
         for (q = 0; q < 4u; q++) {
             total += (int64_t)((w >> (16u * q)) & 0xFFFFu);
         }
@@ -264,18 +270,18 @@ static inline int64_t PNC(normrnd)(PNC(state) *s, unsigned site, int64_t mu, int
     return s->error ? 0 : PNC(add)(s, mu, product);
 }
 
-static inline int64_t PNC(randn)(PNC(state) *s, unsigned site) {
-    return PNC(normrnd)(s, site, 0, PNC_TICKS_PER_TU);
+static inline int64_t PNC(randn)(PNC(state) *s, unsigned site, unsigned moment) {
+    return PNC(normrnd)(s, site, moment, 0, PNC_TICKS_PER_TU);
 }
 
 /* exprnd(mu): floor(mu * E / 2^32), E = -ln U in Q32 = -log2 U times ln 2 (2977044471 / 2^32) */
-static inline int64_t PNC(exprnd)(PNC(state) *s, unsigned site, int64_t mu) {
+static inline int64_t PNC(exprnd)(PNC(state) *s, unsigned site, unsigned moment, int64_t mu) {
     int64_t e;
     if (mu < 0) {
         PNC(fail)(s, PNC_ERR_RANDOM, 0);
         return 0;
     }
-    e = PNC(mul_q32)(s, PNC(neg_log2_q32)((PNC(word)(s, site, 0u) >> 11) + 1u), UINT64_C(2977044471));
+    e = PNC(mul_q32)(s, PNC(neg_log2_q32)((PNC(word)(s, site, moment, 0u) >> 11) + 1u), UINT64_C(2977044471));
     return s->error ? 0 : PNC(mul_q32)(s, (uint64_t)mu, (uint64_t)e);
 }
 #endif

@@ -42,6 +42,9 @@ class GpensimSimulator(Simulator):
         self.queue: list[tuple[float, int]] = []   # (completion in doubles, transition), GPenSIM's EIP order
         self.loops = 0
 
+    def _moment(self) -> int:
+        return self.loops  # GPenSIM runs a pre-processor once per loop: a guard's draws are drawn again each loop
+
     # ---- the loop
     def _run_loop(self) -> str:
         if self.pending_error is not None:

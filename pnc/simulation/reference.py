@@ -221,7 +221,7 @@ class Simulator:
         logic = self.logic[t]
         if logic is None:
             return {}, {}
-        scope = self._scope({})
+        scope = self._scope({}, t)
         positions: dict[str, int] = {}
         try:
             for select in logic.selects:
@@ -247,10 +247,14 @@ class Simulator:
         """What logic reads; `firing`: the transition whose start or completion runs (its draws)."""
         scope = Scope(self.variables, self._count_of, self.now, bound, self._warn)
         if firing is not None:
-            counter = self.started[firing]
-            scope.draw = lambda kind, args, site: draws.draw(
-                kind, args, self.scale, lambda j: draws.word(self.seed, firing, counter, site, j))
+            counter, moment = self.started[firing], 1 + self._moment()
+            scope.draw = lambda kind, args, site, in_guard: draws.draw(kind, args, self.scale, lambda j: draws.word(
+                self.seed, firing, counter, moment if in_guard else 0, site, j))
         return scope
+
+    def _moment(self) -> int:
+        """When a guard's draws are drawn again: at every instant (GPenSIM's rules: every loop)."""
+        return self.now
 
     def _count_of(self, place: str) -> int:
         return self.counts[self.place_index[place]]
