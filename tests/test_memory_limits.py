@@ -172,3 +172,61 @@ def test_a_run_beside_a_plant_stops_at_the_limits_too(limit, probe, reason):
         run = run_with_plant(program, controller, _StillPlant(), 10 ** 12, watch=Watch(**limit)).run
     assert run.reason.startswith(reason) and run.events[-2].message == run.reason
     assert run.end_time < 10 ** 12
+
+
+def _ceiling_after_the_exploration(monkeypatch):
+    """An RSS far below the ceiling while the explicit engine explores, far above it after each
+    exploration: every exploration completes and the work after it meets the ceiling."""
+    from pnc.analysis.engines import explicit
+
+    after = [False]
+
+    def exploring(*args, **kwargs):
+        after[0] = False
+        space = real(*args, **kwargs)
+        after[0] = True
+        return space
+
+    real = explicit.explore_graph
+    monkeypatch.setattr(explicit, "explore_graph", exploring)
+    return memory.probed_by(lambda: 8 * GIB if after[0] else 1 << 20)
+
+
+def test_the_ceiling_watches_the_terminal_sccs_after_a_complete_exploration(monkeypatch):
+    net = _net(PHILOSOPHERS)
+    with _ceiling_after_the_exploration(monkeypatch):
+        found = engines.explore(net, Budget(max_memory_mib=4096), "explicit")
+    assert found.complete and found.stop_reason == "memory" and found.graph is None
+    assert found.states and found.deadlock_free is not None  # what the graph itself says stays
+    assert found.live_transitions is None and found.reversible is None and found.home_marking is None
+    assert "--max-memory 4096 MiB" in found.notes[0]
+
+
+def test_a_memory_error_in_the_terminal_sccs_leaves_them_unknown(monkeypatch):
+    from pnc.analysis.engines import explicit
+
+    def no_memory(indptr, successors):
+        raise MemoryError
+
+    monkeypatch.setattr(explicit, "analyse_graph", no_memory)
+    found = engines.explore(_net(PHILOSOPHERS), Budget(), "explicit")
+    assert found.complete and found.stop_reason == "memory" and found.live_transitions is None
+
+
+def test_analyse_reports_the_ceiling_after_a_complete_exploration(monkeypatch, capsys):
+    """The partial report: exit 0, the exploration complete, the SCCs' verdicts unknown and why; a
+    --require'd verdict left unknown exits 1 (docs/security.md)."""
+    command = ["analyse", TRAFFIC, "--no-progress", "--engine", "explicit", "--max-memory", "64"]
+    with _ceiling_after_the_exploration(monkeypatch):
+        assert main([*command, "--format", "json"]) == 0
+    scope = next(r for r in json.loads(capsys.readouterr().out)["results"] if r["scope"] == "model")
+    assert scope["complete"] is True and scope["stop_reason"] == "memory"
+    assert scope["live"] is None and scope["home_marking"] is None and scope["states"] > 0
+    with _ceiling_after_the_exploration(monkeypatch):
+        assert main(command) == 0
+    text = capsys.readouterr().out
+    assert ("exploration: complete, then stopped (memory) before the terminal SCCs: liveness, reversibility "
+            "and the home marking are unknown") in text
+    assert "live (L4, every transition): unknown" in text
+    with _ceiling_after_the_exploration(monkeypatch):
+        assert main([*command, "--require", "live"]) == 1

@@ -190,7 +190,7 @@ def _verdict(value) -> str:
 
 
 def _rows(r: ScopeResult) -> list[Row]:
-    exploration = "complete" if r.complete else f"stopped ({r.stop_reason})"
+    exploration = "complete" + verdicts.after_complete(r) if r.complete else f"stopped ({r.stop_reason})"
     how = f"engine {r.engine}" + (f", {r.reduction}" if r.reduction else "")
     untimed_only = words.deadlock_free_untimed_only(r)
     deadlock_note = (f"{len(r.deadlocks)} listed below" if r.deadlocks else

@@ -66,6 +66,15 @@ def bounds_text(result: ScopeResult) -> str:
     return "; ".join(parts) or "no places"
 
 
+def after_complete(r: ScopeResult) -> str:
+    """What a complete exploration's status adds when the work after it stopped (the memory ceiling
+    reached before the terminal SCCs): "" when it did not."""
+    if r.stop_reason != "memory":
+        return ""
+    return (", then stopped (memory) before the terminal SCCs: liveness, reversibility and the home "
+            "marking are unknown")
+
+
 def _scope_text(r: ScopeResult) -> list[str]:
     own = r.transitions - len(r.environment)
     lines = [f"{r.scope} {r.name}: {counted(r.places, 'place')}, {counted(own, 'transition')}"
@@ -73,7 +82,7 @@ def _scope_text(r: ScopeResult) -> list[str]:
     if r.module_alone():
         lines.append(f"  analysed {r.module_alone()[0].removeprefix('for ')}: its verdicts need not hold in the "
                      "composed model (a place declared a port of the module is fed or drained instead)")
-    status = "complete" if r.complete else f"INCOMPLETE (stopped: {r.stop_reason})"
+    status = "complete" + after_complete(r) if r.complete else f"INCOMPLETE (stopped: {r.stop_reason})"
     engine = r.engine + (f", {r.reduction}" if r.reduction else "")
     lines.append(f"  exploration: {status}; engine {engine}; "
                  f"{counted(r.explored_states, 'state')} explored in {r.seconds:.2f} s")

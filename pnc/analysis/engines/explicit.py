@@ -18,7 +18,12 @@ from pnc.analysis.engines.base import (
 from pnc.analysis.liveness import analyse_graph, live_transitions
 from pnc.analysis.reachability import EnablingRule, StateSpace
 from pnc.analysis.reachability import explore as explore_graph
+from pnc.memory import Ceiling
 from pnc.model.net import Net, priority_filter
+
+#: what the terminal SCCs take at their peak (pnc.analysis.liveness: SciPy's CSR copy of the graph,
+#: each edge's source and target component, each state's label): bytes per edge and per state
+SCC_BYTES_PER_EDGE, SCC_BYTES_PER_STATE = 20, 48
 
 
 def fireable_rows(net: Net, space: StateSpace):
@@ -62,27 +67,48 @@ def explore(net: Net, budget: Budget, *, liveness: bool = True, max_deadlocks: i
                  bounds={p: int(v) for p, v in zip(net.places, space.place_max)},
                  max_token_sum=int(space.max_token_sum), deadlock_free=not space.dead_states.size,
                  dead_transitions=tuple(t for t, f in zip(net.transitions, space.fired) if not f))
+    ceiling = Ceiling(budget.max_memory_mib)
     if liveness:
-        if callable(progress):
-            progress({"engine": "explicit", "phase": "liveness"})
-        graph = analyse_graph(space.indptr, space.successors)
-        live = live_transitions(graph, fireable_rows(net, space))
-        facts.update(live_transitions=tuple(t for t, ok in zip(net.transitions, live) if ok),
-                     reversible=graph.reversible, home_marking=graph.n_terminal == 1)
-        facts.update(notes=(f"terminal SCCs: {graph.n_terminal}",), graph=graph)
-    if environment:
-        facts.update(_quiescent(net, space, environment))
+        facts.update(_liveness(net, space, progress, ceiling))
+    if environment and facts["stop_reason"] is None:  # (not when the ceiling already stopped the work)
+        facts.update(_quiescent(net, space, environment, ceiling))
     return Exploration(**facts)
 
 
-def _quiescent(net: Net, space: StateSpace, environment) -> dict:
+def _liveness(net: Net, space: StateSpace, progress, ceiling: Ceiling) -> dict:
+    """Liveness, reversibility and the home marking from the terminal SCCs of the complete graph.
+    The memory ceiling watches this work too: when the SCCs would pass it (or numpy runs out of
+    memory), the three stay unknown and the exploration, complete, says why (stop_reason memory)."""
+    need = SCC_BYTES_PER_EDGE * int(space.n_edges) + SCC_BYTES_PER_STATE * int(space.n_states)
+    if ceiling.would_pass(need):
+        return _stopped_after(ceiling, "the terminal SCCs")
+    if callable(progress):
+        progress({"engine": "explicit", "phase": "liveness"})
+    try:
+        graph = analyse_graph(space.indptr, space.successors)
+        live = live_transitions(graph, fireable_rows(net, space))
+    except MemoryError:
+        return _stopped_after(ceiling, "the terminal SCCs")
+    return dict(live_transitions=tuple(t for t, ok in zip(net.transitions, live) if ok),
+                reversible=graph.reversible, home_marking=graph.n_terminal == 1,
+                notes=(f"terminal SCCs: {graph.n_terminal}",), graph=graph)
+
+
+def _stopped_after(ceiling: Ceiling, work: str) -> dict:
+    return dict(stop_reason="memory", notes=(f"{work} were not computed: {ceiling.reason()}",))
+
+
+def _quiescent(net: Net, space: StateSpace, environment, ceiling: Ceiling) -> dict:
     """How many explored markings are quiescent (only the environment can
-    move, every place it feeds is empty), and the first (a shortest trace)."""
+    move, every place it feeds is empty), and the first (a shortest trace);
+    nothing (unknown) when the memory ceiling is reached on the way."""
     env, fed = environment_places(net, environment)
     rows = fireable_rows(net, space)
     count, first = 0, None
     step = 1 << 16
     for a in range(0, space.n_states, step):
+        if ceiling.reached():
+            return _stopped_after(ceiling, "the quiescent markings")
         states = np.arange(a, min(space.n_states, a + step))
         quiet = ~rows(states)[:, ~env].any(axis=1) & (space.markings(states)[:, fed] == 0).all(axis=1)
         count += int(quiet.sum())
