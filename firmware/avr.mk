@@ -16,7 +16,7 @@ AVR_CFLAGS := $(ATMEGA328P_FLAGS) -DF_CPU=$(ATMEGA328P_CPU_HZ)UL -std=c99 \
               -ffunction-sections -fdata-sections \
               -DPNC_CALLBACKS=0 -DHUMANOID_POOL_Command=$(AVR_POOL)
 # RAM kept for the stack: the link fails with less (avr_ram.ld).  The firmware's deepest stack,
-# measured under both emulators (avr_run.py's report), is 366 B.
+# measured under both emulators (avr_run.py's report), is 377 B.
 AVR_STACK ?= 400
 AVR_LDFLAGS = -Wl,--gc-sections -Wl,--defsym=__pnc_stack_reserve=$(AVR_STACK) \
               -Wl,--defsym=__pnc_ram_end=0x800100+$(ATMEGA328P_RAM) $(FIRMWARE)/avr_ram.ld

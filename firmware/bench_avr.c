@@ -27,7 +27,7 @@ static humanoid_Command command(uint8_t link, uint8_t axis, uint8_t action, int3
     c.axis = axis;
     c.action = action;
     c.degrees = degrees;
-    c.start_at = start_at;
+    c.start_at = (__typeof__(c.start_at))start_at; /* a time (uint32_t) now, int32_t in headers before it */
     c.duration = duration;
     return c;
 }

@@ -4,10 +4,10 @@
  * (output by semihosting), on the ATmega328P (its UART) and on the host
  * (stdio); see console.h.
  *
- * The main loop is a timer-driven one (docs/firmware.md): one
- * humanoid_tick(now) per tick of the model's clock, here with the tick
- * counted by the loop itself so that every emulator prints the same trace;
- * on a board `now` is the count of a 1 ms timer interrupt.
+ * The main loop is a timer-driven one (docs/firmware.md): humanoid_tick(now)
+ * with `now` the tick of the model's clock, here counted by the loop itself so
+ * that every emulator prints the same trace, and idle stretches skipped (a
+ * tickless loop); on a board `now` is the count of a 1 ms timer interrupt.
  *
  * commands.inc is written at build time by csv2c.py from the command CSV:
  * the tokens as C initialisers, push_commands() and RUN_UNTIL_TICKS.
@@ -28,6 +28,22 @@ static void write_trace(void *context, const char *text, uint32_t length)
     console_write_n(text, length);
 }
 
+/* The tick of the next call: the next tick while work is left, else the one
+ * after the next event (nothing is due before), never past the end. */
+static int64_t next_call(int64_t now, int status)
+{
+    int64_t next = now + 1;
+    if (status != HUMANOID_WORK_LEFT) {
+        int64_t due = humanoid_next_event(&controller);
+        if (due >= RUN_UNTIL_TICKS) {
+            next = RUN_UNTIL_TICKS;
+        } else if (due >= next) {
+            next = due + 1;
+        }
+    }
+    return next < RUN_UNTIL_TICKS ? next : RUN_UNTIL_TICKS;
+}
+
 int main(void)
 {
     int status = HUMANOID_OK, refused;
@@ -39,13 +55,18 @@ int main(void)
     refused = push_commands(&controller);
     /* tick(now) runs every instant before `now`: the events of tick t run in
      * the call for t + 1, stamped t, or in the next calls when an instant is
-     * more work than one call does (HUMANOID_WORK_LEFT).  The last calls, at
-     * RUN_UNTIL_TICKS, end the run where pnc simulate --until ends it. */
-    for (int64_t now = 0; now <= RUN_UNTIL_TICKS && status >= 0; ++now) {
+     * more work than one call does (HUMANOID_WORK_LEFT: the timer goes on,
+     * one tick a call, while the controller's clock trails).  The calls an
+     * idle controller would spend doing nothing are skipped, as a tickless
+     * loop sleeps until the timer passes humanoid_next_event: some 2 000
+     * calls for figure 5 instead of one per tick (440 001), the same trace.
+     * The last calls, at RUN_UNTIL_TICKS, end the run where pnc simulate
+     * --until ends it. */
+    for (int64_t now = 0;; now = next_call(now, status)) {
         status = humanoid_tick(&controller, now);
-    }
-    while (status == HUMANOID_WORK_LEFT) {
-        status = humanoid_tick(&controller, RUN_UNTIL_TICKS);
+        if (status < 0 || (now == RUN_UNTIL_TICKS && status != HUMANOID_WORK_LEFT)) {
+            break;
+        }
     }
     /* The trace's last two lines: how the run ended and the final marking. */
     humanoid_finish(&controller, RUN_UNTIL_TICKS);

@@ -4,7 +4,7 @@
  *   axis.pn  sha256 f355cc5cd93f5cf0247a16ad700e9fbf8e78deeb00f0bfe3674e9872fb0f5adb
  *   dispatcher.pn  sha256 c91df7dfad4553e50a13a68d3c251db50462764516dfb90d6ea9ca3bcd06c3cc
  *   humanoid.pn  sha256 01347e842b7566912a534b22ef7b8ec65622fc5f09330d44f372f7daff6be68f
- *   types.pn  sha256 00f2486bcdd246095c7a9a746ad8a721d810896ba49149e05c755dafaf3b57d2
+ *   types.pn  sha256 6e3dc0bfdd1ee0fff2f3393de1d2650f19b624fa5f071d50a929e23caf7fd830
  *   links.pn  sha256 f866da953429448699fb53a6d5d92c6443af212201d2fe8e4fb7e8407cb0e688
  *
  * C99, <stdint.h> and <stdbool.h> only: no heap, no recursion, no floating
@@ -42,7 +42,7 @@
 #define HUMANOID_H
 
 /* This `pnc compile`'s build id: humanoid.py and humanoid_trace.c carry the same and refuse a mix. */
-#define HUMANOID_BUILD_ID 0x0b64683b058454
+#define HUMANOID_BUILD_ID 0x533e63ec2cc65f
 
 #include <stdbool.h>
 #include <stdint.h>
@@ -627,7 +627,7 @@ typedef struct {
     uint8_t axis; /* axis: enum */
     uint8_t action; /* action: enum */
     int32_t degrees; /* degrees: fixed */
-    int32_t start_at; /* start_at: fixed */
+    uint32_t start_at; /* start_at: time: the low 32 bits of its ticks */
     int32_t duration; /* duration: fixed */
 } humanoid_Command; /* Command */
 
@@ -891,6 +891,14 @@ int PNC(advance_to)(PNC(state) *s, int64_t ticks);
  * run's negative error.  While work is left, the inbox waits: letters posted then arrive when the open
  * instant is done.  Not under GPenSIM's rules (PNC_ERR_POLICY). */
 int PNC(tick)(PNC(state) *s, int64_t now_ticks);
+
+/* When the next call of tick has work: the earliest tick t whose instant is not done (an instant open, a
+ * token pushed or posted, an input written, a completion or a wake-up due), so tick(s, now) does nothing
+ * for every now <= t and the first call with now > t runs it; PNC_NEVER when nothing is due until a token
+ * is pushed (or the run failed).  A tickless loop sleeps until the timer passes it (firmware/main.c skips
+ * the calls in between: the trace is the same).  Conservative: a model whose guards read the clock is due
+ * at every tick.  Not under GPenSIM's rules (the clock). */
+int64_t PNC(next_event)(const PNC(state) *s);
 
 /* Why a run that stopped at `until` ends: the PNC_END_* code. */
 int PNC(end_reason)(const PNC(state) *s);
@@ -1907,6 +1915,18 @@ static inline int64_t PNC(exprnd)(PNC(state) *s, unsigned site, unsigned moment,
     return s->error ? 0 : PNC(mul_q32)(s, (uint64_t)mu, (uint64_t)e);
 }
 #endif
+
+/* ---- times in tokens (`field: time;`): the low 32 bits of their ticks ----
+ * A token keeps a time in 32 bits, so a command record stays small (an AVR's queue cells), and the clock
+ * never expires: read, the bits are the time nearest the clock (serial-number arithmetic, RFC 1982: the
+ * signed difference from the clock's low 32 bits).  Exact while the time is within 2^31 - 1 ticks of the
+ * clock when it is read, before or after (24.8 days at 1 ms a tick): a command is read when its axis takes
+ * it, so it may be sent up to 24.8 days ahead, and wait up to 24.8 days past its time. */
+static inline int64_t PNC(time_of)(const PNC(state) *s, uint32_t low) {
+    uint32_t ahead = low - (uint32_t)((uint64_t)s->now & UINT32_C(0xFFFFFFFF));
+    return ahead <= UINT32_C(0x7FFFFFFF) ? s->now + (int64_t)ahead
+                                          : s->now - (int64_t)(UINT32_C(0xFFFFFFFF) - ahead) - 1;
+}
 
 /* ---- wake-up times (pnc.model.evaluate.wake_time); PNC_NEVER: not by time alone ---- */
 
@@ -3144,6 +3164,29 @@ int PNC(tick)(PNC(state) *s, int64_t now_ticks) {
 #endif
 }
 
+int64_t PNC(next_event)(const PNC(state) *s) {
+    int64_t next = PNC_NEVER;
+#if PNC_GPENSIM
+    (void)next;
+    return s->now; /* tick is not for GPenSIM's loop: no promise */
+#else
+    bool pending = s->instant != 0u || s->candidates_low < (uint8_t)PNC_CANDIDATE_BYTES; /* a push, an input */
+#if PNC_INBOX > 0
+    pending = pending || s->inbox_tail != s->inbox_head; /* letters the next call takes in */
+#endif
+    if (s->error != 0) {
+        return PNC_NEVER; /* every call returns the error */
+    }
+    if (pending) {
+        return s->now;
+    }
+    if (s->dead || !PNC(next_instant)(s, &next)) {
+        return PNC_NEVER; /* until a token is pushed or an input written */
+    }
+    return next;
+#endif
+}
+
 int PNC(end_reason)(const PNC(state) *s) {
     unsigned i;
     if (s->error != 0) {
@@ -3837,7 +3880,7 @@ static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
         humanoid_touch_var_at(s, 2u + p->p8, (int64_t)s->v16[p->p8]);
         s->v16[p->p8] = (int16_t)t17;
     }
-    int64_t t18 = s->now > (int64_t)s->slot_Command[p->p0].start_at ? s->now : (int64_t)s->slot_Command[p->p0].start_at;
+    int64_t t18 = s->now > humanoid_time_of(s, s->slot_Command[p->p0].start_at) ? s->now : humanoid_time_of(s, s->slot_Command[p->p0].start_at);
     if (t18 != (int64_t)s->v64[p->p9]) {
         humanoid_touch_var_at(s, 110u + p->p9, (int64_t)s->v64[p->p9]);
         s->v64[p->p9] = t18;
@@ -3859,9 +3902,9 @@ static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
     if (t21) {
         humanoid_warn(s, (int)2);
     }
-    int64_t t24 = (int64_t)s->slot_Command[p->p0].start_at - s->now;
-    int32_t t25 = (int32_t)((int64_t)0 > t24 ? (int64_t)0 : t24);
-    return (int64_t)t25;
+    int64_t t24 = humanoid_time_of(s, s->slot_Command[p->p0].start_at) - s->now;
+    int64_t t25 = (int64_t)0 > t24 ? (int64_t)0 : t24;
+    return t25;
 }
 
 /* tTRaDispatcher (line 32) */
@@ -3945,7 +3988,7 @@ static int64_t humanoid_start3(humanoid_state *s, const humanoid_row3 *p) {
         humanoid_touch_var_at(s, 0u + p->p8, (int64_t)s->v8[p->p8]);
         s->v8[p->p8] = (int8_t)t17;
     }
-    int64_t t18 = s->now > (int64_t)s->slot_Command[p->p0].start_at ? s->now : (int64_t)s->slot_Command[p->p0].start_at;
+    int64_t t18 = s->now > humanoid_time_of(s, s->slot_Command[p->p0].start_at) ? s->now : humanoid_time_of(s, s->slot_Command[p->p0].start_at);
     if (t18 != (int64_t)s->v64[p->p9]) {
         humanoid_touch_var_at(s, 110u + p->p9, (int64_t)s->v64[p->p9]);
         s->v64[p->p9] = t18;
@@ -3967,9 +4010,9 @@ static int64_t humanoid_start3(humanoid_state *s, const humanoid_row3 *p) {
     if (t21) {
         humanoid_warn(s, (int)2);
     }
-    int64_t t24 = (int64_t)s->slot_Command[p->p0].start_at - s->now;
-    int32_t t25 = (int32_t)((int64_t)0 > t24 ? (int64_t)0 : t24);
-    return (int64_t)t25;
+    int64_t t24 = humanoid_time_of(s, s->slot_Command[p->p0].start_at) - s->now;
+    int64_t t25 = (int64_t)0 > t24 ? (int64_t)0 : t24;
+    return t25;
 }
 
 /* tHNa0 and 20 more (line 32) */
@@ -4392,9 +4435,6 @@ static int humanoid_check_Command(const humanoid_Command *token) {
     }
     if ((int64_t)token->degrees < (-INT64_C(360000)) || (int64_t)token->degrees > INT64_C(360000)) {
         return HUMANOID_ERR_RANGE; /* degrees */
-    }
-    if ((int64_t)token->start_at < INT64_C(0) || (int64_t)token->start_at > INT64_C(1000000000)) {
-        return HUMANOID_ERR_RANGE; /* start_at */
     }
     if ((int64_t)token->duration < (-INT64_C(100000000)) || (int64_t)token->duration > INT64_C(100000000)) {
         return HUMANOID_ERR_RANGE; /* duration */

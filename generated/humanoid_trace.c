@@ -4,7 +4,7 @@
  *   axis.pn  sha256 f355cc5cd93f5cf0247a16ad700e9fbf8e78deeb00f0bfe3674e9872fb0f5adb
  *   dispatcher.pn  sha256 c91df7dfad4553e50a13a68d3c251db50462764516dfb90d6ea9ca3bcd06c3cc
  *   humanoid.pn  sha256 01347e842b7566912a534b22ef7b8ec65622fc5f09330d44f372f7daff6be68f
- *   types.pn  sha256 00f2486bcdd246095c7a9a746ad8a721d810896ba49149e05c755dafaf3b57d2
+ *   types.pn  sha256 6e3dc0bfdd1ee0fff2f3393de1d2650f19b624fa5f071d50a929e23caf7fd830
  *   links.pn  sha256 f866da953429448699fb53a6d5d92c6443af212201d2fe8e4fb7e8407cb0e688
  *
  * Usage: humanoid_trace T [PLACE CSVFILE]...
@@ -22,7 +22,7 @@
 
 #define HUMANOID_IMPLEMENTATION
 #include "humanoid.h"
-#if HUMANOID_BUILD_ID != 0x0b64683b058454
+#if HUMANOID_BUILD_ID != 0x533e63ec2cc65f
 #error "humanoid_trace.c and humanoid.h come from different runs of pnc compile: compile the model again (pnc compile MODEL -o DIR) and build with the files it writes, together"
 #endif
 
@@ -226,7 +226,7 @@ static void load_Command(humanoid_state *s, int place, const char *path) {
             token.axis = (uint8_t)cell_enum(path, line, cells[field[1]], 1, 3);
             token.action = (uint8_t)cell_enum(path, line, cells[field[2]], 2, 2);
             token.degrees = (int32_t)cell_in_range(path, line, cells[field[3]], 3, (-INT64_C(360000)), INT64_C(360000));
-            token.start_at = (int32_t)cell_in_range(path, line, cells[field[4]], 3, INT64_C(0), INT64_C(1000000000));
+            token.start_at = (uint32_t)((uint64_t)cell_in_range(path, line, cells[field[4]], 3, 0, INT64_MAX) & UINT32_C(0xFFFFFFFF)); /* its low 32 bits */
             token.duration = (int32_t)cell_in_range(path, line, cells[field[5]], 3, (-INT64_C(100000000)), INT64_C(100000000));
             int status = 0;
             switch (place) {

@@ -21,7 +21,8 @@ from pathlib import Path
 import pytest
 
 from randomnets import reference_trace, seeded_model
-from test_firmware import FIRMWARE, GENERATED, make, require_tools, run, simulator_trace
+from test_firmware import (FIRMWARE, GENERATED, WRAP_SCRIPT, WRAP_UNTIL, make, require_tools, run, simulator_trace,
+                           wrap_reference)
 
 from pnc.backends.targets import target
 from pnc.pipeline import render_files
@@ -53,9 +54,10 @@ def avr_build(tmp_path_factory) -> Path:
 @pytest.fixture(scope="module")
 def avr_runs(avr_build) -> dict[str, subprocess.CompletedProcess]:
     elf = avr_build / "avr" / "fw.elf"
-    # a call of tick per 1 ms tick: 440 001 calls, which simavr takes its time over on a loaded machine
-    return {emulator: run([sys.executable, FIRMWARE / "avr_run.py", "--emulator", emulator, "--timeout", "600", elf],
-                          timeout=660)
+    # main.c skips the calls an idle controller would spend doing nothing (humanoid_next_event): 825 calls
+    # instead of one per tick (440 001), 282 of them with work left (an instant spread over calls)
+    return {emulator: run([sys.executable, FIRMWARE / "avr_run.py", "--emulator", emulator, "--timeout", "300", elf],
+                          timeout=360)
             for emulator in ("qemu", "simavr")}
 
 
@@ -64,6 +66,19 @@ def test_the_uno_prints_the_simulators_trace(avr_runs, emulator):
     trace = avr_runs[emulator].stdout
     assert "HN.gamma=5.000" in trace and trace.endswith("\n")
     assert trace == simulator_trace()
+
+
+def test_command_times_past_the_old_cap_and_a_32_bit_wrap_on_the_uno(tmp_path):
+    """test_firmware's chain of commands to 5 000 000 TU, past 2^32 ticks, on the 8-bit core (both emulators)."""
+    require_tools(*AVR_TOOLS)
+    script = tmp_path / "wrap.csv"
+    script.write_text(WRAP_SCRIPT)
+    reference = wrap_reference(script)
+    make(FIRMWARE, tmp_path, "avr", COMMANDS=str(script), UNTIL=WRAP_UNTIL)
+    for emulator in ("qemu", "simavr"):
+        trace = run([sys.executable, FIRMWARE / "avr_run.py", "--emulator", emulator, "--timeout", "300",
+                     tmp_path / "avr" / "fw.elf"], timeout=360).stdout
+        assert trace == reference, emulator
 
 
 def test_the_firmware_fits_an_arduino_uno(avr_build, avr_runs, capsys):

@@ -137,6 +137,48 @@ def test_firmware_trace_equals_simulator_for_a_busy_script(tmp_path):
     assert qemu == reference
 
 
+# Command times past the old cap of start_at (10^6 TU, 11.6 days at 1 ms a tick) and past the wrap of a 32-bit
+# tick count (2^32 ticks = 4 294 967.296 TU): a chain of commands for one axis, each taken when the one before
+# ends, within 24.8 days of its time (the horizon of a time in a token, docs/language.md); the fourth moves
+# across the wrap, the fifth's start is past it (its low 32 bits wrapped).  The loop skips idle stretches
+# (humanoid_next_event), so five million TU are a few hundred calls.
+WRAP_SCRIPT = """\
+module,axis,action,degrees,start_at,duration
+HN,gamma,add,1,0,100000
+HN,gamma,add,1,2000000,100000
+HN,gamma,add,1,4000000,100000
+HN,gamma,add,2,4294966,2
+HN,gamma,goto,0,5000000,10
+"""
+WRAP_UNTIL = "5000100"
+
+
+def wrap_reference(script: Path) -> str:
+    """The reference simulator's trace of WRAP_SCRIPT; the generated Python controller's is the same."""
+    reference = run([sys.executable, "-m", "pnc.cli", "simulate", MODEL, "--commands", script,
+                     "--until", WRAP_UNTIL], cwd=REPO).stdout
+    python = run([sys.executable, GENERATED / "humanoid.py", "--commands", script, "--until", WRAP_UNTIL]).stdout
+    assert python == reference
+    assert "4294967.500 complete tHNg+ HN.gamma=4.500" in reference  # a step after the wrap (4 294 967.296)
+    assert "5000000.000 start tHNg-Pause" in reference and "5000010.000 end quiescent" in reference
+    return reference
+
+
+def test_command_times_past_the_old_cap_and_a_32_bit_wrap(tmp_path):
+    require_tools(*CROSS_TOOLS, *HOST_TOOLS)
+    script = tmp_path / "wrap.csv"
+    script.write_text(WRAP_SCRIPT)
+    reference = wrap_reference(script)
+    qemu = make(FIRMWARE, tmp_path, "run", COMMANDS=str(script), UNTIL=WRAP_UNTIL,
+                timeout=QEMU_TIMEOUT + 60).stdout
+    host = make(FIRMWARE, tmp_path, "run-host", COMMANDS=str(script), UNTIL=WRAP_UNTIL).stdout
+    generated = run([compile_generated_trace_program(tmp_path), WRAP_UNTIL, command_place_argument(),
+                     script]).stdout
+    assert qemu == reference
+    assert host == reference
+    assert generated == reference
+
+
 def test_firmware_refuses_what_the_queue_has_no_room_for_like_the_simulator(tmp_path):
     """More commands than the command queue holds: the surplus is refused, on
     the target as in pnc simulate, and the run goes on with the others.  Same

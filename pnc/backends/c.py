@@ -214,11 +214,12 @@ def _records(program: Program, slot_totals: dict[str, int]) -> list[dict]:
     rows, first = [], 0
     for i, r in enumerate(program.records):
         fields = [dict(c=f[1], name=c_comment(f[0]), name_c=c_string(f[0]), kind=f[2], enum=f[3],
-                       members=enum_sizes[f[3]] if f[2] == "enum" else 0, type=_field_type(f[2], *span),
-                       ranged=(f[2] in ("int", "fixed") and span != (INT64_MIN, INT64_MAX))
+                       members=enum_sizes[f[3]] if f[2] == "enum" else 0,
+                       type="uint32_t" if r.is_time(k) else _field_type(f[2], *span), time=r.is_time(k),
+                       ranged=(f[2] in ("int", "fixed") and span != (INT64_MIN, INT64_MAX) and not r.is_time(k))
                        or (f[2] == "enum" and enum_sizes[f[3]] < 1 << (8 * _C_SIZES[_unsigned(span[1])])),
                        low=c_int64(span[0]), high=c_int64(span[1]))
-                  for f, span in zip(r.fields, r.ranges)]
+                  for k, (f, span) in enumerate(zip(r.fields, r.ranges))]
         pool = max(1, r.pool)
         rows.append(dict(c=r.c_name, name=c_comment(r.name), id=i, fields=fields, pool=pool,
                          slots=max(1, slot_totals.get(r.name, 0)), first_cell=first))
@@ -524,8 +525,10 @@ def initialiser(program: Program, record: str, raw: tuple[int, ...]) -> str:
     rec = program.record(record)
     enums = program.enums
     cells = []
-    for (_name, _c_field, kind, enum), value in zip(rec.fields, raw):
-        if kind == "enum":
+    for k, ((_name, _c_field, kind, enum), value) in enumerate(zip(rec.fields, raw)):
+        if rec.is_time(k):
+            cells.append(f"UINT32_C({value % 2 ** 32})")  # its low 32 bits of ticks (PNC(time_of) reads them)
+        elif kind == "enum":
             cells.append(f"{program.base.upper()}_{enums[enum].c_name}_{enums[enum].members[value][1]}")
         elif kind == "bool":
             cells.append("true" if value else "false")

@@ -250,7 +250,10 @@ class CLogic:
             return CValue(self.var(node.param), f"int{self.body.var_bits[node.param]}_t", low, high)
         if isinstance(node, TokenField):
             record = self._record(node.param)
-            return CValue(f"{self.slot(node.param)}.{record.fields[node.field][1]}", "field", low, high)
+            text = f"{self.slot(node.param)}.{record.fields[node.field][1]}"
+            if record.is_time(node.field):  # its low 32 bits, read as the time nearest the clock
+                return CValue(f"{self.prefix}_time_of(s, {text})", "int64_t", low, high)
+            return CValue(text, "field", low, high)
         if isinstance(node, Clock):
             return CValue("s->now", "int64_t", low, high)
         if isinstance(node, Tokens):

@@ -112,6 +112,8 @@ class Printer:
 
     # ---- declarations
     def field_text(self, f) -> str:
+        if f.clock:
+            return f"{f.name}: time;"
         text = f"{f.name}: {f.type}"
         if f.low is not None:
             text += f" in {self.value(f.low, f.type)} .. {self.value(f.high, f.type)}"

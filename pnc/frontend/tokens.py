@@ -105,7 +105,7 @@ def _field_value(model: Model, field_decl, cell: tuple[str, int], path: str, num
     if not isinstance(value, (bool, EnumValue)) and not field_decl.in_range(value):
         text, column = cell
         raise error(f"field {field_decl.name}: {text} is outside its range", Span(path, number, column),
-                    "the token type declares `in LO .. HI` for it")
+                    "a time is 0 or later" if field_decl.clock else "the token type declares `in LO .. HI` for it")
     return value
 
 

@@ -219,8 +219,21 @@ def resolve_record(record: RecordDecl, decls: Declarations) -> RecordDecl:
     for i, f in enumerate(record.fields):
         if f.name in names[:i]:
             raise error(f"field '{f.name}' appears twice in token {record.name}", f.span)
-    return replace(record, fields=tuple(FieldDecl(f.name, resolve_type(f.type.name, f.span, decls), f.span,
-                                                  f.low, f.high) for f in record.fields))
+    return replace(record, fields=tuple(_resolve_field(f, decls) for f in record.fields))
+
+
+# a time field's raw values: from 0 to the largest tick count
+TIME_RANGE = (0, 2 ** 63 - 1)
+
+
+def _resolve_field(f: FieldDecl, decls: Declarations) -> FieldDecl:
+    """A field's type; `time` is a fixed >= 0 that the C controller keeps in 32 bits (FieldDecl.clock)."""
+    if f.type.name == "time" and "time" not in decls.enums:
+        if f.low is not None:
+            raise error(f"a time field has no range: '{f.name}' holds any time from 0 on", f.low.span,
+                        "the C controller reads it relative to its clock (docs/language.md, \"Times in tokens\")")
+        return FieldDecl(f.name, FIXED, f.span, clock=True)
+    return FieldDecl(f.name, resolve_type(f.type.name, f.span, decls), f.span, f.low, f.high)
 
 
 def resolve_field_ranges(record: RecordDecl, scope: Scope) -> RecordDecl:
@@ -228,6 +241,9 @@ def resolve_field_ranges(record: RecordDecl, scope: Scope) -> RecordDecl:
     checker = ExprChecker(replace(scope, constant_only=True))
     fields = []
     for f in record.fields:
+        if f.clock:
+            fields.append(FieldDecl(f.name, f.type, f.span, *TIME_RANGE, clock=True))
+            continue
         low = high = None
         if f.low is not None:
             if not is_numeric(f.type):

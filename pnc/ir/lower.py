@@ -102,7 +102,8 @@ def build(model: Model, base: str | None, limits: Limits) -> Program:
         variables=variables,
         records=tuple(RecordRow(r.name, r.c_name, r.fields, sum(s.record == r.name for s in slots),
                                 sum(p.capacity for p in places if p.record == r.name),
-                                tuple(field_ranges[(r.name, i)] for i in range(len(r.fields)))) for r in records),
+                                tuple(field_ranges[(r.name, i)] for i in range(len(r.fields))), r.clocks)
+                 for r in records),
         enums=_enum_rows(model), logic=bodies, slots=tuple(slots),
         scan_order=_scan_order(model, transitions),
         warn_messages=tuple(names.warn_ids), fail_messages=tuple(names.fail_ids),
@@ -184,7 +185,7 @@ def _record_rows(model: Model) -> list[RecordRow]:
         field_namer = Namer(c_identifier)
         fields = tuple((f.name, field_namer(f.name), f.type.kind,
                         enum_ids.get(f.type.name, -1) if f.type.kind == "enum" else -1) for f in record.fields)
-        rows.append(RecordRow(record.name, c_name, fields, 0, 0))
+        rows.append(RecordRow(record.name, c_name, fields, 0, 0, clocks=tuple(f.clock for f in record.fields)))
     return rows
 
 

@@ -338,6 +338,10 @@ class RecordRow:
     slots: int             # number of slots of this type
     pool: int              # total queue cells of this type
     ranges: tuple[tuple[int, int], ...] = ()       # per field: the raw values a token can hold
+    clocks: tuple[bool, ...] = ()                  # per field: a time (`time`: the C keeps its low 32 bits)
+
+    def is_time(self, field: int) -> bool:
+        return bool(self.clocks) and self.clocks[field]
 
 
 @dataclass(frozen=True)

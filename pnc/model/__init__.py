@@ -63,6 +63,9 @@ class FieldDecl:
     span: Span = NO_SPAN
     low: object = None
     high: object = None
+    # `field: time;`: an absolute time of the model's clock, a fixed >= 0; the generated C keeps its low
+    # 32 bits of ticks and reads them as the time nearest its clock (docs/language.md, "Times in tokens")
+    clock: bool = False
 
     def in_range(self, value) -> bool:
         return (self.low is None or value >= self.low) and (self.high is None or value <= self.high)

@@ -21,7 +21,7 @@ STATEMENTS = ("select", "peek", "from", "where", "guard", "on", "start", "comple
               "fireable", "bound", "follows")
 CONSTANTS = ("true", "false")
 #: names with a meaning of their own in `dynamics` and in expressions
-BUILTINS = ("m0", "ft", "ip", "stop_at", "allothers", "abs", "min", "max", "clamp", "int", "fixed", "bool",
+BUILTINS = ("m0", "ft", "ip", "stop_at", "allothers", "abs", "min", "max", "clamp", "int", "fixed", "bool", "time",
             "randi", "unifrnd", "rand", "randn", "normrnd", "exprnd", "AG", "EF", "deadlock")
 
 

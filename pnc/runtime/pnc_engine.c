@@ -286,6 +286,18 @@ static inline int64_t PNC(exprnd)(PNC(state) *s, unsigned site, unsigned moment,
 }
 #endif
 
+/* ---- times in tokens (`field: time;`): the low 32 bits of their ticks ----
+ * A token keeps a time in 32 bits, so a command record stays small (an AVR's queue cells), and the clock
+ * never expires: read, the bits are the time nearest the clock (serial-number arithmetic, RFC 1982: the
+ * signed difference from the clock's low 32 bits).  Exact while the time is within 2^31 - 1 ticks of the
+ * clock when it is read, before or after (24.8 days at 1 ms a tick): a command is read when its axis takes
+ * it, so it may be sent up to 24.8 days ahead, and wait up to 24.8 days past its time. */
+static inline int64_t PNC(time_of)(const PNC(state) *s, uint32_t low) {
+    uint32_t ahead = low - (uint32_t)((uint64_t)s->now & UINT32_C(0xFFFFFFFF));
+    return ahead <= UINT32_C(0x7FFFFFFF) ? s->now + (int64_t)ahead
+                                          : s->now - (int64_t)(UINT32_C(0xFFFFFFFF) - ahead) - 1;
+}
+
 /* ---- wake-up times (pnc.model.evaluate.wake_time); PNC_NEVER: not by time alone ---- */
 
 static inline int64_t PNC(wake_part)(PNC(state) *s, int64_t part) {
@@ -1519,6 +1531,29 @@ int PNC(tick)(PNC(state) *s, int64_t now_ticks) {
     }
 #endif
     return PNC(advance_within)(s, now_ticks, &work);
+#endif
+}
+
+int64_t PNC(next_event)(const PNC(state) *s) {
+    int64_t next = PNC_NEVER;
+#if PNC_GPENSIM
+    (void)next;
+    return s->now; /* tick is not for GPenSIM's loop: no promise */
+#else
+    bool pending = s->instant != 0u || s->candidates_low < (uint8_t)PNC_CANDIDATE_BYTES; /* a push, an input */
+#if PNC_INBOX > 0
+    pending = pending || s->inbox_tail != s->inbox_head; /* letters the next call takes in */
+#endif
+    if (s->error != 0) {
+        return PNC_NEVER; /* every call returns the error */
+    }
+    if (pending) {
+        return s->now;
+    }
+    if (s->dead || !PNC(next_instant)(s, &next)) {
+        return PNC_NEVER; /* until a token is pushed or an input written */
+    }
+    return next;
 #endif
 }
 

@@ -155,6 +155,14 @@ int PNC(advance_to)(PNC(state) *s, int64_t ticks);
  * instant is done.  Not under GPenSIM's rules (PNC_ERR_POLICY). */
 int PNC(tick)(PNC(state) *s, int64_t now_ticks);
 
+/* When the next call of tick has work: the earliest tick t whose instant is not done (an instant open, a
+ * token pushed or posted, an input written, a completion or a wake-up due), so tick(s, now) does nothing
+ * for every now <= t and the first call with now > t runs it; PNC_NEVER when nothing is due until a token
+ * is pushed (or the run failed).  A tickless loop sleeps until the timer passes it (firmware/main.c skips
+ * the calls in between: the trace is the same).  Conservative: a model whose guards read the clock is due
+ * at every tick.  Not under GPenSIM's rules (the clock). */
+int64_t PNC(next_event)(const PNC(state) *s);
+
 /* Why a run that stopped at `until` ends: the PNC_END_* code. */
 int PNC(end_reason)(const PNC(state) *s);
 
