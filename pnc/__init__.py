@@ -47,7 +47,7 @@ def compile(model, directory, base=None):  # noqa: A001 - the verb users know, a
     return compile_model(model, directory, base)
 
 
-def simulate(model, *, until=None, tokens=None, seed=0):
+def simulate(model, *, until=None, tokens=None, seed=0, max_events=5_000_000, max_memory_mib=4096):
     """Run the model (pnc's Python runtime over its IR), as `pnc simulate` does.
 
     `until`: the stop time in TU (an int, a str such as "12.5" or a Decimal;
@@ -56,11 +56,15 @@ def simulate(model, *, until=None, tokens=None, seed=0):
     {field: value}) or a CSV path; for a plain place a count (tokens at time
     0), a list of times in TU (one token at each; or (time, count) pairs) or a
     CSV path.  `seed` (an int in 0 .. 2**64 - 1): the run's random draws
-    (docs/semantics.md, "Random draws"; the same seed gives the same run).  The Run's event times are
-    ticks (Run.precision decimals of a TU).  Bad input raises pnc.errors.PncError, which says what is wrong."""
+    (docs/semantics.md, "Random draws"; the same seed gives the same run).
+    `max_events` and `max_memory_mib` are `pnc simulate`'s --max-events and --max-memory, with
+    their defaults (None: no limit): the run stops after the instant of its `max_events`-th
+    event, or once the process's RSS reaches `max_memory_mib` MiB, and its reason is then
+    "limit: ..." (as the trace's `end` line says), never a MemoryError.  The Run's event times are ticks (Run.precision decimals of a
+    TU).  Bad input raises pnc.errors.PncError, which says what is wrong."""
     from pnc.pipeline import simulate_tu
 
-    return simulate_tu(model, until, tokens, seed)
+    return simulate_tu(model, until, tokens, seed, limits=(max_events, max_memory_mib))
 
 
 __all__ = ["__version__", "load", "analyse", "compile", "simulate"]

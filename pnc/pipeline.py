@@ -151,14 +151,31 @@ def simulate(model: Model, *, until: int | None = None,
                           watch, inputs, seed)
 
 
-def simulate_tu(model: Model, until=None, tokens=None, seed: int = 0) -> Run:
+def simulate_tu(model: Model, until=None, tokens=None, seed: int = 0, limits=(None, None)) -> Run:
     """`pnc.simulate`: `simulate` with `until` in TU (int, str, Decimal),
-    `tokens` as the CLI takes them (pnc.frontend.tokens.api_tokens) and the seed of the random draws."""
+    `tokens` as the CLI takes them (pnc.frontend.tokens.api_tokens), the seed of the random draws
+    and `limits` (max events, max MiB of RSS; None: none), checked as `pnc simulate` checks them."""
     from pnc.frontend.tokens import api_tokens, parse_time
+    from pnc.simulation.run import Watch
 
     ticks = None if until is None else parse_time(str(until), model.precision, "pnc.simulate(until=...)")
+    max_events, max_memory_mib = (_api_limit(value, name) for value, name in zip(limits, API_LIMITS))
     pushes, arrivals = api_tokens(model, tokens)
-    return simulate(model, until=ticks, tokens=pushes, arrivals=arrivals, seed=seed)
+    return simulate(model, until=ticks, tokens=pushes, arrivals=arrivals, seed=seed,
+                    watch=Watch(max_events, max_memory_mib))
+
+
+#: the keyword arguments of `pnc.simulate` that bound a run, in `simulate_tu`'s `limits` order
+API_LIMITS = ("max_events", "max_memory_mib")
+
+
+def _api_limit(value, name: str) -> int | None:
+    """A limit as given to pnc.simulate: None, or a positive int (a located-in-words PncError else)."""
+    from pnc.errors import error
+
+    if value is None or (isinstance(value, int) and not isinstance(value, bool) and value > 0):
+        return value
+    raise error(f"pnc.simulate({name}=...) takes a positive int or None (no limit), not {value!r}")
 
 
 def _no_arrivals_under_gpensim():

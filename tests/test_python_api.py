@@ -5,6 +5,9 @@ wrong, never a raw TypeError."""
 
 from __future__ import annotations
 
+import inspect
+from pathlib import Path
+
 import pytest
 
 import pnc
@@ -77,3 +80,33 @@ def test_a_record_with_a_wrong_field_says_which():
     with pytest.raises(PncError) as problem:
         pnc.simulate(model, until=1, tokens={"pQ": [{"n": 1, "colour": "red"}]})
     assert "a Tok token has the fields n, c; unknown: colour; missing: c" in str(problem.value)
+
+
+TRAFFIC = str(Path(__file__).resolve().parents[1] / "models" / "examples" / "traffic_light.pn")
+
+
+def test_the_simulate_limits_of_the_cli_bound_a_run_of_the_api():
+    """max_events and max_memory_mib are --max-events and --max-memory, with the same defaults; the run
+    stops where the CLI's would, with the same reason and trace."""
+    from pnc import memory
+    from pnc.cli import DEFAULT_MAX_EVENTS, build_parser
+
+    defaults = inspect.signature(pnc.simulate).parameters
+    options = build_parser().parse_args(["simulate", "m.pn"])
+    assert defaults["max_events"].default == options.max_events == DEFAULT_MAX_EVENTS
+    assert defaults["max_memory_mib"].default == options.max_memory
+    model = pnc.load(TRAFFIC).model
+    run = pnc.simulate(model, until=10**9, max_events=500)
+    assert run.reason == "limit: 500 events (--max-events 500)"  # the 500th event ends its instant
+    assert [e.kind for e in run.events[-2:]] == ["end", "marking"] and len(run.events) == 502
+    with memory.probed_by(lambda: 8 << 30):
+        assert pnc.simulate(model, until=10**9, max_memory_mib=64).reason == "limit: memory (--max-memory 64 MiB)"
+    with memory.probed_by(lambda: 8 << 30):  # no ceiling: the run reaches its end
+        assert pnc.simulate(model, until=100, max_memory_mib=None).reason == "stop"
+
+
+@pytest.mark.parametrize("limits", [{"max_events": 0}, {"max_events": "5"}, {"max_memory_mib": -1},
+                                    {"max_events": True}, {"max_memory_mib": 1.5}])
+def test_a_bad_limit_is_a_pnc_error(limits):
+    with pytest.raises(PncError, match=r"pnc.simulate\(max_\w+=\.\.\.\) takes a positive int or None"):
+        pnc.simulate(load_text(BUTTON, "m.pn").model, until=1, **limits)
