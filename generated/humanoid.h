@@ -42,7 +42,7 @@
 #define HUMANOID_H
 
 /* This `pnc compile`'s build id: humanoid.py and humanoid_trace.c carry the same and refuse a mix. */
-#define HUMANOID_BUILD_ID 0x533e63ec2cc65f
+#define HUMANOID_BUILD_ID 0x9b4959bd2c0ae4
 
 #include <stdbool.h>
 #include <stdint.h>
@@ -2074,7 +2074,8 @@ static inline void PNC(copy)(unsigned char *to, const unsigned char *from, unsig
 }
 
 /* remove the token at `position` of typed place q (into slot `keep` of its record if not PNC_NONE;
-   OR-ed into `merge` if not null: a colour set's bools, false = all bits 0, so bytes OR as fields do) */
+   OR-ed into `merge` if not null: a colour set's bools, false = all bits 0, so bytes OR as fields do;
+   its value fields' bytes are masked out) */
 static inline void PNC(take_token)(PNC(state) *s, int q, uint32_t position, unsigned keep, unsigned char *merge) {
     int record = (int)PNC_R8(PNC(typed_record)[q]);
     PNC_CELL_T previous = PNC_NO_CELL, cell = s->queue_head[q];
@@ -2085,13 +2086,17 @@ static inline void PNC(take_token)(PNC(state) *s, int q, uint32_t position, unsi
     if (keep != PNC_NONE) {
         PNC(copy)(PNC(slot_bytes)(s, record, keep), PNC(cell)(s, record, cell), PNC_R16(PNC(record_size)[record]));
     }
+#if PNC_OUTPUT_TOKENS
     if (merge != 0) {
         const unsigned char *from = PNC(cell)(s, record, cell);
-        unsigned size = PNC_R16(PNC(record_size)[record]);
-        while (size-- > 0u) {
-            *merge++ |= *from++;
+        unsigned size = PNC_R16(PNC(record_size)[record]), at;
+        for (at = 0u; at < size; at++) { /* the colours only: a value field stays 0 */
+            merge[at] = (unsigned char)(merge[at] | (from[at] & PNC(merged_byte)(record, at)));
         }
     }
+#else
+    (void)merge;
+#endif
     if (previous == PNC_NO_CELL) {
         s->queue_head[q] = s->next_cell[cell];
     } else {

@@ -952,7 +952,10 @@ class Controller:
                     bound[keep] = token
                 rest = len(queue) - (weight - 1) if newest else 0
                 if output is not None and place in output[2]:
+                    mask = output[3]
                     for other in [token] + queue[rest:rest + weight - 1]:
+                        if mask is not None:  # value fields are not merged: they stay 0
+                            other = tuple(b if m else 0 for b, m in zip(other, mask, strict=True))
                         merged = other if merged is None else tuple(a | b for a, b in zip(merged, other, strict=True))
                 del queue[rest:rest + weight - 1]
         if output is not None:
@@ -4198,7 +4201,7 @@ class HumanoidController(Controller):
 
 CONTROLLER = HumanoidController  # the controller class, under a fixed name
 
-BUILD_ID = "533e63ec2cc65f"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
+BUILD_ID = "9b4959bd2c0ae4"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
 
 
 def _refuse_a_mix(module_file):

@@ -22,7 +22,7 @@
 
 #define HUMANOID_IMPLEMENTATION
 #include "humanoid.h"
-#if HUMANOID_BUILD_ID != 0x533e63ec2cc65f
+#if HUMANOID_BUILD_ID != 0x9b4959bd2c0ae4
 #error "humanoid_trace.c and humanoid.h come from different runs of pnc compile: compile the model again (pnc compile MODEL -o DIR) and build with the files it writes, together"
 #endif
 

@@ -1,6 +1,7 @@
 """Colour sets and output tokens (docs/language.md "Run-time logic"): a token
-type of bool fields only is a set of colours; `output o;` is the token a
-transition puts out, made at its start from the OR of the colours it takes.
+type with bool fields is a set of colours; `output o;` is the token a
+transition puts out, made at its start from the OR of the colours it takes
+(its value fields, ints and enums, start at zero).
 
 The reference simulator (the oracle), the Python runtime, the generated
 Python and the generated C agree on seeded random coloured nets.
@@ -32,7 +33,8 @@ def random_coloured_model(seed: int) -> str:
     colours are set from tokens(), other colours and constants, selects and peeks on colours."""
     r = random.Random(seed)
     places = [f"p{i}" for i in range(r.randint(3, 5))]
-    lines = ["precision 1;", f"token C {{ {' '.join(f'{c}: bool;' for c in COLOURS)} }}", "module m {",
+    lines = ["precision 1;", "enum K { k0, k1, k2 }",
+             f"token C {{ {' '.join(f'{c}: bool;' for c in COLOURS)} n: int; k: K; }}", "module m {",
              f"    places pSrc, {', '.join(p + ': C' for p in places)};"]
     transitions, arcs, logic = [], [], []
     for k in range(r.randint(3, 6)):
@@ -47,9 +49,14 @@ def random_coloured_model(seed: int) -> str:
         if typed and r.random() < 0.5:
             colour = r.choice(COLOURS)
             verb = "peek" if r.random() < 0.4 else "select"   # peek: the token guards, the arc takes its own
-            items.append(f"{verb} x from {typed[0]} where {'not ' if r.random() < 0.5 else ''}x.{colour};")
+            value = r.choice(["", " and x.n < 2", " or x.k == k1"])   # value fields: GPenSIM's colours as data
+            items.append(f"{verb} x from {typed[0]} where ({'not ' if r.random() < 0.5 else ''}x.{colour}{value});")
         items.append("output o;")
         sets = []
+        if any(i.startswith(("select", "peek")) for i in items) and r.random() < 0.6:
+            sets.append(r.choice(["o.n = x.n + 1;", "o.k = x.k;", "o.n = x.n * 2 - 1; o.k = k2;"]))
+        elif r.random() < 0.4:
+            sets.append(r.choice(["o.n = tokens(pSrc);", "o.k = k1;", "o.n = o.n + 3;"]))
         for colour in r.sample(COLOURS, r.randint(0, 2)):
             value = r.choice(["true", "false", f"tokens({r.choice(places)}) > 1", f"not o.{r.choice(COLOURS)}",
                               f"o.{r.choice(COLOURS)} or now > 3"])
@@ -61,7 +68,8 @@ def random_coloured_model(seed: int) -> str:
     lines += logic
     times = ", ".join(f"{t}: {r.choice(['0.5', '1', '1.5', '2'])}" for t in transitions)
     def token():
-        return "C{" + ", ".join(f"{c}: {r.choice(['true', 'false'])}" for c in COLOURS) + "}"
+        return "C{" + ", ".join(f"{c}: {r.choice(['true', 'false'])}" for c in COLOURS) + \
+            f", n: {r.randint(0, 2)}, k: {r.choice(['k0', 'k1', 'k2'])}}}"
     marked = ", ".join(f"{p}: [{', '.join(token() for _ in range(r.randint(1, 3)))}]" for p in places[:2])
     lines.append(f"dynamics {{ m0 = {{ pSrc: {r.randint(2, 6)}, {marked} }}; ft = {{ {times} }}; stop_at = 12; }}")
     return "\n".join(lines) + "\n"

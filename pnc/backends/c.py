@@ -221,7 +221,9 @@ def _records(program: Program, slot_totals: dict[str, int]) -> list[dict]:
                        low=c_int64(span[0]), high=c_int64(span[1]))
                   for k, (f, span) in enumerate(zip(r.fields, r.ranges))]
         pool = max(1, r.pool)
+        kinds = {f[2] == "bool" for f in r.fields}
         rows.append(dict(c=r.c_name, name=c_comment(r.name), id=i, fields=fields, pool=pool,
+                         values=kinds == {True, False},   # a colour set with value fields: its merge is masked
                          slots=max(1, slot_totals.get(r.name, 0)), first_cell=first))
         first += pool
     return rows

@@ -424,9 +424,11 @@ class CLogic:
                 self.flow.assign(stmt)
             elif isinstance(stmt, SetField):
                 record = self._record(stmt.param)
-                name, c_field, kind, _ = record.fields[stmt.field]
-                assert kind == "bool", f"output token field {name} of {record.name}: only colour sets are written"
-                self.emit(f"{self.slot(stmt.param)}.{c_field} = {self.expr(stmt.value).as_type('bool')};")
+                _, c_field, kind, _ = record.fields[stmt.field]
+                # a value field (int, fixed, enum) of a colour set: its declared range sets its C width
+                ctype = "bool" if kind == "bool" else f"int{c_signed_bits(*record.ranges[stmt.field])}_t" \
+                    if kind != "enum" else c_int_type(*record.ranges[stmt.field])
+                self.emit(f"{self.slot(stmt.param)}.{c_field} = {self.expr(stmt.value).as_type(ctype)};")
             elif isinstance(stmt, When):
                 condition = self.expr(stmt.condition)
                 before = self.flow

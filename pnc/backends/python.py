@@ -305,12 +305,15 @@ def _python_transition(program: Program, t, writes) -> dict:
 
 
 def _output_token(program: Program, t) -> str:
-    """`(slot, fields, (merged places))` of a transition's output token, or None."""
+    """`(slot, fields, (merged places), values)` of a transition's output token, or None; `values`:
+    None for a colour set of bools only, else a 1 per field merged (a bool), 0 per value field (kept at 0)."""
     if t.output < 0:
         return "None"
     record = program.record(program.slots[t.output].record)
     merged = sorted({i.place for i in t.inputs if i.merge})
-    return f"({t.output}, {len(record.fields)}, ({_tuple(merged)}))"
+    kinds = [kind for _, _, kind, _ in record.fields]
+    values = "None" if all(k == "bool" for k in kinds) else f"({_tuple(int(k == 'bool') for k in kinds)})"
+    return f"({t.output}, {len(record.fields)}, ({_tuple(merged)}), {values})"
 
 
 def render_python(program: Program, env: jinja2.Environment, build_id: str = ZERO_BUILD_ID) -> str:

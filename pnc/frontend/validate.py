@@ -698,8 +698,8 @@ def _output_record(logic: Logic, places, arcs, local: Scope) -> str:
                     f"token type; they have {', '.join(records) if records else 'none'}", logic.span,
                     "give the transition an arc into a place of a colour set, e.g. places pOut: Colors;")
     record = local.records[records[0]]
-    if not all(t.kind == "bool" for t in record.values()):
-        raise error(f"`output {logic.output};` needs a colour set (a token type of bool fields only), "
+    if not any(t.kind == "bool" for t in record.values()):
+        raise error(f"`output {logic.output};` needs a colour set (a token type with bool fields, its colours), "
                     f"not {records[0]}", logic.span,
                     "declare e.g. token Colors { red: bool; blue: bool; }")
     return records[0]

@@ -83,8 +83,9 @@ class RecordDecl:
         return tuple(f.name for f in self.fields)
 
     def is_colour_set(self) -> bool:
-        """Every field a bool: a set of colours, merged by OR (GPenSIM's union)."""
-        return bool(self.fields) and all(f.type.kind == "bool" for f in self.fields)
+        """A bool field or more: a set of colours, merged by OR (GPenSIM's union); its other fields are
+        values (GPenSIM's colours read as strings and numbers), which an output token starts at zero."""
+        return any(f.type.kind == "bool" for f in self.fields)
 
 
 # --------------------------------------------------------------------------

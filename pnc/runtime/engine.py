@@ -925,7 +925,10 @@ class Controller:
                     bound[keep] = token
                 rest = len(queue) - (weight - 1) if newest else 0
                 if output is not None and place in output[2]:
+                    mask = output[3]
                     for other in [token] + queue[rest:rest + weight - 1]:
+                        if mask is not None:  # value fields are not merged: they stay 0
+                            other = tuple(b if m else 0 for b, m in zip(other, mask, strict=True))
                         merged = other if merged is None else tuple(a | b for a, b in zip(merged, other, strict=True))
                 del queue[rest:rest + weight - 1]
         if output is not None:

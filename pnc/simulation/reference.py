@@ -20,7 +20,7 @@ from typing import Mapping
 import numpy as np
 
 from pnc.ir.limits import MAX_EVENTS_PER_INSTANT, Limits, zeno_message
-from pnc.model import Model, TokenValue, Value, draws
+from pnc.model import EnumValue, Model, TokenValue, Value, draws
 from pnc.model.evaluate import Evaluator, FailStatement, RunError, Scope, checked, reads_now, wake_time
 from pnc.model.interface import dead_end_reason, default_until, token_sources
 from pnc.model.net import net_of
@@ -310,14 +310,18 @@ class Simulator:
         return taken, every
 
     def _output_token(self, t: int, every: list[TokenValue]) -> TokenValue:
-        """The start of `output o;`: the field-wise OR of the taken tokens of its colour set."""
+        """The start of `output o;`: the field-wise OR of the taken tokens of its colour set; its value
+        fields (int, fixed, enum) start at zero, the enum's first member."""
         record = next(self.model.place(name).token_type for p, _ in self.outputs[t]
                       if self.model.place(name := self.place_names[p]).token_type)
-        width = len(self.model.record(record).fields)
-        merged = [False] * width
+        fields = self.model.record(record).fields
+        merged = [False if f.type.kind == "bool" else
+                  EnumValue(f.type.name, self.model.enum(f.type.name).members[0]) if f.type.kind == "enum" else 0
+                  for f in fields]
         for token in every:
             if token.record == record:
-                merged = [a or bool(b) for a, b in zip(merged, token.values, strict=True)]
+                merged = [a or bool(b) if f.type.kind == "bool" else a
+                          for f, a, b in zip(fields, merged, token.values, strict=True)]
         return TokenValue(record, tuple(merged))
 
     def _earliest_due(self) -> int | None:
