@@ -312,3 +312,65 @@ def test_a_table_pnc_could_not_compute_is_reported_with_its_reason(tmp_path):
     result = model_with(tmp_path, main, COMMON_PRE="function [fire, transition] = COMMON_PRE(transition)\n"
                         "global global_info\nfire = ntokens('pMid') < global_info.limits(transition.name);\n")
     assert reports(result) and all("'dictionary' is neither a MATLAB function" in r.message for r in reports(result))
+
+
+def _starts(result, transition: str) -> int:
+    from pnc.pipeline import simulate
+    return sum(1 for e in simulate(result.model).events if e.kind == "start" and e.transition == transition)
+
+
+def test_colours_read_back_by_position_are_value_fields(tmp_path):
+    """GPenSIM's colours are a list of strings: `colors{k}` is the colour set's value field at<k> (an
+    enum of the strings written there, or a number where str2num reads one); tests/data/gpensim/
+    colour_values has GPenSIM's trace.  The issue's example: the token's colours are {'a', 'b'}, so
+    colour 1 is never 'b' and tB never fires (pnc fired it on every token before)."""
+    never = painted_then(tmp_path / "never", "{'a', 'b'};\ntransition.override = 1", "tokID = tokenArrivedEarly('pMid', 1);\n"
+                         "fire = strcmp(get_color('pMid', tokID){1}, 'b');\ntransition.selected_tokens = tokID;\n")
+    text = print_model(never.model)
+    assert "enum ColourText { none, a, b }" in text and "at1: ColourText;" in text, text
+    assert "guard (tok1.at1 == ColourText.b);" in text and reports(never) == [], text
+    assert _starts(never, "tA") == 5 and _starts(never, "tB") == 0
+    counted = painted_then(tmp_path / "counted", "{'job', '7'};\ntransition.override = 1", "tokID = tokenArrivedEarly('pMid', 1);\n"
+                           "colors = get_color('pMid', tokID);\nn = str2num(colors{2});\n"
+                           "transition.new_color = {colors{1}, num2str(n * 2)};\ntransition.override = 1;\n"
+                           "transition.selected_tokens = tokID;\nfire = n > 5;\n")
+    text = print_model(counted.model)
+    assert "at2: int;" in text and "guard (tok1.at2 > 5);" in text, text
+    assert "o.at1 = tok1.at1;" in text and "o.at2 = (tok1.at2 * 2);" in text and reports(counted) == [], text
+    assert "o.job = (tok1.at1 == ColourText.job);" in text, text   # the colour flags follow the values
+
+
+def test_colours_by_position_where_gpensim_sorts_them(tmp_path):
+    """new_color from COMMON_PRE is united with the others' (MATLAB's union: sorted, each once): known
+    strings are sorted when the model is read; run-time ones are named.  A reader of a place that a
+    transition fills without override (GPenSIM sorts the union of its colours) is named too."""
+    common = "function [fire, transition] = COMMON_PRE(transition)\nif strcmp(transition.name, 'tA')\n" \
+             "  transition.new_color = {'zeta', 'alpha'};\n  transition.override = 1;\nend\nfire = 1;\n"
+    reader = "function [fire, transition] = tB_pre(transition)\ntokID = tokenArrivedEarly('pMid', 1);\n" \
+             "colors = get_color('pMid', tokID);\nfire = strcmp(colors{1}, 'alpha');\n" \
+             "transition.selected_tokens = tokID;\n"
+    (tmp_path / "sorted").mkdir()
+    sorted_ = model_with(tmp_path / "sorted", COMMON_PRE=common, tB_pre=reader)
+    text = print_model(sorted_.model)
+    assert "o.at1 = ColourText.alpha;" in text and reports(sorted_) == [], text
+    assert _starts(sorted_, "tB") == 5
+    (tmp_path / "runtime").mkdir()
+    runtime = model_with(tmp_path / "runtime", COMMON_PRE=common.replace(
+        "{'zeta', 'alpha'}", "{'zeta', num2str(ntokens('pIn'))}"), tB_pre=reader)
+    assert any("GPenSIM sorts them" in w.message for w in reports(runtime)), reports(runtime)
+    (tmp_path / "inherited").mkdir()
+    inherited = model_with(tmp_path / "inherited", COMMON_PRE=common.replace("  transition.override = 1;\n", ""),
+                           tB_pre=reader)
+    found = [w for w in reports(inherited) if "by position" in w.message]
+    assert found and "approximately" in found[0].message and "without override" in found[0].message
+
+
+def test_colours_read_back_outside_the_subset_are_named(tmp_path):
+    """Each is the located warning of a statement left out, never a crash of the translation."""
+    cases = ["colors{'a'}", "colors{[1 2]}", "colors{0}", "colors{1} + 1", "num2str(nan)", "colors",
+             "num2str(colors{1})", "strcmp(colors{1}, 3)", "{colors{1}, 3}"]
+    for k, case in enumerate(cases):
+        body = ("tokID = tokenArrivedEarly('pMid', 1);\ncolors = get_color('pMid', tokID);\n"
+                f"fire = {case};\ntransition.selected_tokens = tokID;\n")
+        found = reports(painted_then(tmp_path / str(k), "{'a', '1'};\ntransition.override = 1", body))
+        assert found and found[0].span.file.endswith("tB_pre.m") and found[0].span.line == 4, (case, found)

@@ -26,6 +26,8 @@ from pathlib import Path
 
 from pnc.errors import Diagnostic, PncError, Span, error
 from pnc.frontend.gpensim.colours import RECORD
+from pnc.frontend.gpensim.paths import TEXT
+from pnc.frontend.gpensim.symbolic import COLOUR_TEXT, NO_COLOUR, colour_member
 from pnc.frontend.gpensim.dynamics import dynamics_decl, model_precision, read_dynamics
 from pnc.frontend.gpensim.net import check_ports, module_name, read_def, with_place_ports
 from pnc.frontend.gpensim.processors import read_processor_files, translate_processors
@@ -35,7 +37,7 @@ from pnc.frontend.sources import file_sha256, source_name
 from pnc.frontend.syntax import ModelDecl, ModuleDecl, ParsedFile, PrecisionDecl
 from pnc.frontend.gpensim.numbers import DEFAULT_PRECISION
 from pnc.frontend.validate import build_model
-from pnc.model import Logic, SourceFile
+from pnc.model import EnumDecl, Logic, SourceFile
 
 
 def read_gpensim(path: Path, roots=None):
@@ -73,6 +75,8 @@ def read_gpensim(path: Path, roots=None):
     anchor = evaluated.pnstruct_at or decls[0].span
     if plan is not None:
         items.insert(0, plan.record(anchor))
+        if TEXT in plan.slots.values():   # the strings the colours hold by position
+            items.insert(0, EnumDecl(COLOUR_TEXT, (NO_COLOUR, *(colour_member(t) for t in plan.texts)), anchor))
     if precision != DEFAULT_PRECISION:
         items.append(PrecisionDecl(precision, anchor))
     if evaluated.main is not None:

@@ -18,11 +18,15 @@ one field per colour the processors name:
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
 from pnc.errors import Span
-from pnc.frontend.gpensim.paths import Omission, Path, Selection, Untranslatable, identifier
-from pnc.model import BOOL, Assign, Binary, Expr, FieldDecl, Literal, Name, Select, TokenLiteral, Unary
+from pnc.frontend.gpensim.paths import TEXT, Const, NumberText, Omission, Path, Selection, Untranslatable, \
+    identifier
+from pnc.model import BOOL, INT, Assign, Binary, Expr, FieldDecl, Literal, Name, Select, TokenLiteral, Unary
+from pnc.frontend.gpensim.numbers import number_expr
+from pnc.frontend.gpensim.symbolic import COLOUR_TEXT, NO_COLOUR, colour_member, number_text, slot_field
 from pnc.frontend.syntax import unresolved_type
 from pnc.model import RecordDecl
 
@@ -37,15 +41,21 @@ class ColourPlan:
     fields: dict[str, str]                          # colour (GPenSIM's string) -> field of Colors
     places: set[str]                                # places that can hold coloured tokens
     outputs: set[str] = field(default_factory=set)  # transitions that declare `output o;`
+    slots: dict[int, str] = field(default_factory=dict)  # colour position read back -> TEXT / "int" / "fixed"
+    texts: tuple[str, ...] = ()                     # the strings text positions hold (ColourText's members)
 
     def record(self, span: Span) -> RecordDecl:
-        return RecordDecl(RECORD, tuple(FieldDecl(f, unresolved_type("bool"), span) for f in self.fields.values()),
-                          span)
+        flags = tuple(FieldDecl(f, unresolved_type("bool"), span) for f in self.fields.values())
+        values = tuple(FieldDecl(slot_field(k), unresolved_type(COLOUR_TEXT if kind == TEXT else kind), span)
+                       for k, kind in sorted(self.slots.items()))
+        return RecordDecl(RECORD, flags + values, span)
 
     def colourless(self, span: Span) -> TokenLiteral:
         """GPenSIM's initial tokens: no colour."""
-        return TokenLiteral(RECORD, tuple((f, Literal(False, span=span, type=BOOL)) for f in self.fields.values()),
-                            span=span)
+        values = tuple((slot_field(k), Name(f"{COLOUR_TEXT}.{NO_COLOUR}", span=span) if kind == TEXT else
+                        Literal(0, span=span, type=INT)) for k, kind in sorted(self.slots.items()))
+        return TokenLiteral(RECORD, tuple((f, Literal(False, span=span, type=BOOL)) for f in self.fields.values())
+                            + values, span=span)
 
 
 def plan_colours(paths: dict[str, list[Path]], inputs: dict[str, set[str]],
@@ -54,7 +64,7 @@ def plan_colours(paths: dict[str, list[Path]], inputs: dict[str, set[str]],
     names = [c for ps in paths.values() for p in ps for c in (p.paint or ())]
     names += [c for ps in paths.values() for p in ps for s in p.selections for c in s.colours]
     selected = {s.place for ps in paths.values() for p in ps for s in p.selections}
-    painting = {t for t, ps in paths.items() if any(p.paint or p.copy for p in ps)}
+    painting = {t for t, ps in paths.items() if any(p.paint or p.copy or p.values for p in ps)}
     if not names and not selected:
         return None
     coloured = set(selected)
@@ -74,7 +84,7 @@ def _fields(colours: list[str]) -> dict[str, str]:
     fields: dict[str, str] = {}
     for colour in dict.fromkeys(colours):
         name = identifier(colour)
-        name = "c_" + name if name in RESERVED else name
+        name = "c_" + name if name in RESERVED or re.fullmatch(r"at\d+", name) else name
         while name in fields.values():
             name += "_"
         fields[colour] = name
@@ -153,12 +163,54 @@ def painting(path: Path, plan: ColourPlan, span: Span) -> tuple:
         def copied(name: str) -> Expr:
             mine = Name(f"{path.copy}.{name}", span=span)
             return mine if path.override else Binary("or", Name(f"{OUTPUT}.{name}", span=span), mine, span=span)
-        return tuple(Assign(f"{OUTPUT}.{name}", copied(name), span=span) for name in plan.fields.values())
+        values = tuple(Assign(f"{OUTPUT}.{slot_field(k)}", Name(f"{path.copy}.{slot_field(k)}", span=span), span=span)
+                       for k in sorted(plan.slots)) if path.override else ()
+        return tuple(Assign(f"{OUTPUT}.{name}", copied(name), span=span) for name in plan.fields.values()) + values
+    if path.values is not None and any(not isinstance(item, Const) for item, _ in path.values):
+        return _painted_values(path, plan, span)
     if path.paint is None and not path.override:
         return ()
     new = set(path.paint or ())
     return tuple(Assign(f"{OUTPUT}.{name}", Literal(colour in new, span=span, type=BOOL), span=span)
-                 for colour, name in plan.fields.items() if colour in new or path.override)
+                 for colour, name in plan.fields.items() if colour in new or path.override) + \
+        _positions(path, plan, span)
+
+
+def _positions(path: Path, plan: ColourPlan, span: Span) -> tuple:
+    """`o.at<k> = ...`: the colours by position, under override (without it GPenSIM sorts the union
+    of new_color and the input tokens' colours, positions pnc does not keep)."""
+    if not path.override or not path.values:
+        return ()
+    return tuple(Assign(f"{OUTPUT}.{slot_field(k)}", value, span=span)
+                 for k, (_, value) in enumerate(path.values, 1) if k in plan.slots and value is not None)
+
+
+def _painted_values(path: Path, plan: ColourPlan, span: Span) -> tuple:
+    """new_color with colours known at run time (`{colors{1}, num2str(n + 1)}`): each colour flag is
+    whether one of them is that colour; then the positions."""
+    flags = []
+    for colour, name in plan.fields.items():
+        matches = _fold("or", [m for item, _ in path.values if (m := _is_colour(item, colour, plan, span)) is not None],
+                        False, span)
+        if not path.override:
+            matches = Binary("or", Name(f"{OUTPUT}.{name}", span=span), matches, span=span)
+        flags.append(Assign(f"{OUTPUT}.{name}", matches, span=span))
+    return tuple(flags) + _positions(path, plan, span)
+
+
+def _is_colour(item, colour: str, plan: ColourPlan, span: Span) -> Expr | None:
+    """Whether colour `item` of new_color is the string `colour` (None: never)."""
+    number = number_text(colour)
+    if isinstance(item, Const):
+        return Literal(True, span=span, type=BOOL) if str(item.value) == colour else None
+    if isinstance(item, NumberText):
+        return None if number is None else Binary("==", item.sym.q, number_expr(number, span), span=span)
+    field_name = Name(f"{item.var}.{slot_field(item.index)}", span=span)
+    if plan.slots.get(item.index, TEXT) == TEXT:
+        if colour not in plan.texts:
+            return None
+        return Binary("==", field_name, Name(f"{COLOUR_TEXT}.{colour_member(colour)}", span=span), span=span)
+    return None if number is None else Binary("==", field_name, number_expr(number, span), span=span)
 
 
 def _fold(op: str, exprs: list[Expr], empty: bool, span: Span) -> Expr:

@@ -11,10 +11,11 @@ from __future__ import annotations
 
 from pnc.errors import Span
 from pnc.frontend.gpensim.paths import (
-    Const, Omission, Path, Selection, Sym, TokenColours, TokenIds, Untranslatable, numeric_type,
+    ColourItem, Const, NumberText, Omission, Path, Selection, Sym, TokenColours, TokenIds, Untranslatable,
+    numeric_type,
 )
 from pnc.frontend.matlab.builtins import FUNCTIONS, OUTPUT
-from pnc.frontend.matlab.values import Cell, NumArray, describe, format_number, is_whole
+from pnc.frontend.matlab.values import Cell, EvalError, NumArray, describe, format_number, is_whole
 from pnc.model import INT, Binary, Call, Conditional, Expr, Literal, Name, Now, TokenCount
 
 FUNCTION_OPERATORS = {"ge": ">=", "gt": ">", "le": "<=", "lt": "<", "eq": "==", "ne": "!=",
@@ -315,7 +316,40 @@ def _numeric(name: str):
     return handler
 
 
+def num2str(executor, args: list, span: Span, path: Path):
+    """`num2str(x)`: a run-time number's text, as a colour holds it (pnc keeps the number)."""
+    if args and all(isinstance(a, Const) for a in args):
+        return _folded("num2str", args, span)
+    if len(args) == 1 and isinstance(args[0], ColourItem):
+        return args[0]   # the text of a colour is itself
+    if len(args) == 1 and isinstance(args[0], Sym) and args[0].type in ("int", "fixed"):
+        return NumberText(args[0])
+    raise Untranslatable("'num2str' of a run-time value that is not a number (pnc writes numbers into token "
+                         "colours)", span)
+
+
+def _folded(name: str, args: list, span: Span) -> Const:
+    try:
+        return Const(FUNCTIONS[name]([a.value for a in args], span))
+    except EvalError as problem:
+        raise Untranslatable(problem.reason, problem.span) from None
+    except (ValueError, OverflowError):   # num2str(NaN), num2str(Inf): MATLAB's texts, no pnc value
+        raise Untranslatable(f"'{name}' of {describe(args[0].value)}", span) from None
+
+
+def str2num(executor, args: list, span: Span, path: Path):
+    """`str2num(colors{k})`, `str2double(...)`: the number a token's colour holds."""
+    if len(args) == 1 and isinstance(args[0], Const):
+        return _folded("str2double", args, span)
+    if len(args) == 1 and isinstance(args[0], NumberText):
+        return args[0].sym
+    if len(args) == 1 and isinstance(args[0], ColourItem):
+        return executor.slot_sym(args[0], "number")
+    raise Untranslatable("'str2num' of a run-time value that is not a token's colour", span)
+
+
 CALLS = {
+    "num2str": num2str, "str2num": str2num, "str2double": str2num,
     "ntokens": ntokens, "current_time": current_time, "timesfired": timesfired,
     "get_trans": get_trans,
     **{name: (lambda n: lambda executor, args, span, path: token_any(executor, args, span, path, n))(name)

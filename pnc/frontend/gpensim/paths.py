@@ -96,6 +96,37 @@ class TokenColours:
 
 
 @dataclass(frozen=True)
+class ColourItem:
+    """`colors{k}` of get_color's colours: the k-th colour (1-based) of the token selection `var`
+    found, a string or a number written as text.  pnc holds it in the colour set's value field
+    `at<k>` (docs/gpensim.md, "Colours read back")."""
+
+    var: str
+    place: str
+    index: int
+    span: Span
+
+
+@dataclass(frozen=True)
+class NumberText:
+    """`num2str(x)` of a run-time number: its text, as a colour holds it (pnc keeps the number)."""
+
+    sym: Sym
+
+
+@dataclass(frozen=True)
+class ColourList:
+    """`transition.new_color = {...}` with colours known only at run time: each item a Const string,
+    a ColourItem or a NumberText."""
+
+    items: tuple
+
+
+#: the kinds of value a colour position holds: text (an enum of the strings written) or a number
+TEXT = "text"
+
+
+@dataclass(frozen=True)
 class Selection:
     """A colour selector (`tokenAnyColor('p', 1, {'red'})`): pnc's `select var from p where ...`.
     `kind` is the selector's name, `colours` the colours it names."""
@@ -136,6 +167,7 @@ class Path:
     selections: list = field(default_factory=list)    # Selection of each token* colour selector called
     paint: tuple | None = None                        # transition.new_color's colours (None: not assigned)
     copy: str | None = None                           # new_color = get_color(...): the selection copied
+    values: tuple | None = None                       # new_color's colours in order: (item, its pnc value)
     picks: dict = field(default_factory=dict)         # place -> the token* function that last picked from it
     override: bool = False                            # transition.override
     handed: Span | None = None                        # where transition.selected_tokens was assigned
@@ -194,6 +226,16 @@ class Context:
     widen: dict = field(default_factory=dict)      # variable -> type its assignments need
     omitted: dict = field(default_factory=dict)    # (transition, span) -> Omission, the statements left out
     read_left_out: set = field(default_factory=set)  # (transition, line, column) of left-out values read later
+    # colours read back by position (colors{k}): position -> TEXT / "int" / "fixed", as the last pass
+    # decided (`slot_types`) and as this pass uses them (`slot_uses`: position -> kinds); the strings
+    # written into text positions (the members of their enum)
+    slot_types: dict = field(default_factory=dict)
+    slot_uses: dict = field(default_factory=dict)
+    slot_texts: set = field(default_factory=set)
+    slot_reads: dict = field(default_factory=dict)   # (transition, place) -> span of a colors{k} read there
+    slot_writes: dict = field(default_factory=dict)  # (transition, position) -> the kinds it writes there
+    slot_text_reads: dict = field(default_factory=dict)  # (transition, place, position) -> span: a string
+    #                                                      compared where pnc holds numbers
 
 
 def identifier(name: str) -> str:

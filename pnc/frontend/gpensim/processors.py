@@ -40,9 +40,9 @@ from pnc.frontend.gpensim.project import Project, is_main
 from pnc.frontend.gpensim.colours import OUTPUT, ColourPlan, painting, plan_colours, select_of, selections_of
 from pnc.frontend.gpensim.functions import CALLS
 from pnc.frontend.gpensim.paths import (
-    Const, Context, Leaf, Omission, Processor, Untranslatable, Variable, enum_member, identifier,
+    TEXT, Const, Context, Leaf, Omission, Processor, Untranslatable, Variable, enum_member, identifier,
 )
-from pnc.frontend.gpensim.symbolic import Executor
+from pnc.frontend.gpensim.symbolic import COLOUR_TEXT, Executor
 from pnc.frontend.matlab.syntax import Apply, Assign, Field, Ident, MFile, String, walk
 from pnc.frontend.matlab.builtins import FUNCTIONS
 from pnc.frontend.matlab.values import Cell, NumArray, Struct, Value, format_number, is_whole
@@ -302,19 +302,25 @@ class _Translator:
     # ---- one pass over every transition
     def run(self) -> Translation:
         types: dict[str, str] = {}
-        for _ in range(4):  # a variable assigned a fixed value is widened from int to fixed, then all again
-            context, results = self.translate_all(types)
-            if not context.widen:
+        slots: tuple[dict, set] = ({}, set())
+        for _ in range(5):  # a variable assigned a fixed value is widened from int to fixed, then all again;
+            context, results = self.translate_all(types, slots)   # so are the kinds of colour positions
+            decided = (_slot_kinds(context.slot_uses), context.slot_texts)
+            if not context.widen and decided == slots:
                 break
             types.update(context.widen)
+            slots = decided
         self.assemble(context, results)
         return self.out
 
-    def translate_all(self, types):
+    def translate_all(self, types, slots: tuple[dict, set] = ({}, set())):
         variables, enums = self.variables(types)
         constants = {n: v for n, v in self.global_info.fields if n not in variables}
+        if slots[1]:
+            enums[COLOUR_TEXT] = tuple(sorted(slots[1]))
         context = Context("", {}, self.places, set(self.transitions), variables, constants, enums,
                           set(self.resources), {}, self.find_function)
+        context.slot_types = dict(slots[0])
         results = {}
         for transition in self.transitions:
             pre, post = chains(self.files, self.infos, transition)
@@ -338,7 +344,7 @@ class _Translator:
     def assemble(self, context: Context, results) -> None:
         acquired: dict[str, list[tuple[str, int]]] = {}
         logic: dict[str, tuple] = {}
-        self.plan = self.out.colours = self.colour_plan(results)
+        self.plan = self.out.colours = self.colour_plan(results, context)
         for transition, result in results.items():
             if isinstance(result, Untranslatable):
                 self.report(transition, result)
@@ -434,10 +440,43 @@ class _Translator:
         """The paths through a pre-processor tree on which the transition fires."""
         return [leaf.path for leaf in _leaves(tree) if self.fire_of(executor, leaf) != Const(False)]
 
-    def colour_plan(self, results) -> ColourPlan | None:
+    def colour_plan(self, results, context: Context) -> ColourPlan | None:
         paths = {t: self.firing(*r[0]) for t, r in results.items()
                  if not isinstance(r, Untranslatable) and r[0] is not None}
-        return plan_colours(paths, {t: set(i) for t, i in self.inputs.items()}, self.outputs)
+        plan = plan_colours(paths, {t: set(i) for t, i in self.inputs.items()}, self.outputs)
+        if plan is not None:
+            plan.slots = dict(context.slot_types)
+            plan.texts = tuple(sorted(context.slot_texts)) if TEXT in plan.slots.values() else ()
+            self.positions_read(context, paths)
+        return plan
+
+    def positions_read(self, context: Context, paths: dict) -> None:
+        """A colour read by position (colors{k}) is GPenSIM's only if every token the place can hold
+        has its colours in that order: made under override (GPenSIM sorts a union), with the kind of
+        value pnc holds there.  Each reader that may see another token is named, approximately."""
+        def named(transition: str, span: Span, why: str) -> None:
+            context.omitted.setdefault((transition, span.file, span.line, span.column), Omission(
+                transition, span, f"colours read back by position (colors{{k}}) from a place {why}",
+                "pnc reads the positions such a token would have under override; GPenSIM's may differ", kept=True))
+        for (reader, place), span in context.slot_reads.items():
+            for writer in sorted(t for t, out in self.outputs.items() if place in out):
+                firing = paths.get(writer, [])
+                if not all(p.override for p in firing):   # GPenSIM's union of colours is sorted
+                    named(reader, span, f"that '{writer}' fills without override (GPenSIM sorts the union of "
+                          "the colours then)")
+                    break
+        for (reader, place, k), span in context.slot_text_reads.items():
+            writers = [t for t, out in self.outputs.items() if place in out]
+            if any(TEXT in context.slot_writes.get((w, k), ()) for w in writers):
+                named(reader, span, f"where colour {k} may be a string, which pnc holds as a number there")
+        for (writer, k), kinds in context.slot_writes.items():
+            kind = context.slot_types.get(k, TEXT)
+            clash = any((w == TEXT) != (kind == TEXT) and w != "numtext" for w in kinds)
+            read = any(place in self.outputs.get(writer, ()) for (_, place) in context.slot_reads)
+            if clash and read:
+                span = next(iter(context.slot_reads.values()))
+                named(writer, paths[writer][0].colours[-1] if paths.get(writer) and paths[writer][0].colours
+                      else span, f"fed by new_color with colour {k} of the other kind ({'a string' if kind != TEXT else 'a number'}) than pnc holds there")
 
     def fire_of(self, executor: Executor, leaf: Leaf):
         total = Const(True)
@@ -694,3 +733,15 @@ def _literal(value: Value, span: Span) -> Expr:
     if isinstance(value, (float, int)):
         return number_expr(float(value), span)
     raise Untranslatable(f"the constant {value!r}", span)
+
+
+def _slot_kinds(uses: dict) -> dict:
+    """The kind of value each colour position read back holds: a number where a number is read or
+    written there (an int, a fixed if one is fixed) and no string is, else text (an enum)."""
+    kinds = {}
+    for index, used in uses.items():
+        if TEXT in used or not used & {"number", "int", "fixed"}:
+            kinds[index] = TEXT if "number" not in used else "fixed" if "fixed" in used else "int"
+        else:
+            kinds[index] = "fixed" if "fixed" in used else "int"
+    return kinds

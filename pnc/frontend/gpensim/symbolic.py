@@ -22,15 +22,15 @@ Anything outside the translated subset raises `Untranslatable`, located.
 from __future__ import annotations
 
 import copy
+from pathlib import PurePath
 
 from pnc.errors import Span
 from pnc.frontend.gpensim.functions import (
     CALLS, COLOUR_FUNCTIONS, FUNCTION_OPERATORS, OUTPUT_FUNCTIONS, RESOURCE_FUNCTIONS, SECOND_OUTPUTS,
 )
 from pnc.frontend.gpensim.paths import (
-    Const, Context, Fork, Leaf, LeftOut, Marker, Omission, Path, Processor, Sym, TokenColours, TransitionArg,
-    Untranslatable,
-    Variable, enum_member, identifier, numeric_type,
+    TEXT, ColourItem, ColourList, Const, Context, Fork, Leaf, LeftOut, Marker, NumberText, Omission, Path,
+    Processor, Sym, TokenColours, TransitionArg, Untranslatable, Variable, enum_member, identifier, numeric_type,
 )
 from pnc.frontend.matlab.builtins import FUNCTIONS, RANDOM
 from pnc.frontend.matlab.operations import WholeIndex, binary_value, index_value
@@ -38,7 +38,7 @@ from pnc.frontend.matlab.syntax import (
     Apply, Assign, BinOp, Brackets, CellIndex, Command, EndIndex, ExprStmt, Field, For, Global, Ident, If, Jump,
     Node, Number, Range, String, Switch, Transpose, Try, UnOp, While, walk,
 )
-from pnc.frontend.matlab.values import (Cell, EvalError, NumArray, Struct, Unknown, Value, describe, numel,
+from pnc.frontend.matlab.values import (Cell, EvalError, NumArray, Struct, Unknown, Value, describe, is_whole, numel,
                                         scalar, truth)
 from pnc.frontend.gpensim.numbers import number_expr
 from pnc.model import BOOL, INT, Assign as PncAssign, Binary, Call, Conditional, Expr, Fail as PncFail, \
@@ -329,6 +329,10 @@ class Executor:
         return SECOND_OUTPUTS[call.base.name](self, args, call.span, path)
 
     def store(self, target: Node, value, span: Span, path: Path) -> None:
+        if isinstance(target, Ident) and isinstance(value, (ColourItem, NumberText, ColourList, TokenColours)) and \
+                self.phase == "pre" and self.current is not None and \
+                target.name == (self.current.function.outputs[0] if self.current.function.outputs else "fire"):
+            self.truth(value, span)   # a colour is no answer to "fire?": named, the guard dropped
         if isinstance(target, Ident):
             if target.name != "~":
                 path.locals[target.name] = value
@@ -362,9 +366,18 @@ class Executor:
             if name == "new_color" and isinstance(value, TokenColours):
                 path.colours.append(span)
                 path.paint, path.copy = None, value.var   # the colours of the token a selection found
+                path.values = None
+            elif name == "new_color" and isinstance(value, (ColourList, ColourItem, NumberText)):
+                items = value.items if isinstance(value, ColourList) else (value,)
+                path.colours.append(span)
+                path.paint = tuple(str(i.value) for i in items if isinstance(i, Const))
+                path.values = self.valued(self.ordered(items, span), span)
+                path.copy = None
             elif name == "new_color":
                 path.colours.append(span)
                 path.paint = _colour_names(self.constant(value, span, "transition.new_color"), span)
+                path.values = self.valued(self.ordered(tuple(Const(c) for c in path.paint), span), span) \
+                    if self.c.slot_types else None
                 path.copy = None
             elif name == "override":
                 path.override = bool(self.truth(value, span).value) if isinstance(value, Const) else None
@@ -378,6 +391,23 @@ class Executor:
         self.c.dropped.append((f"transition.{name} is left out: " + (
             "pnc keeps no firing costs" if name == "additional_cost" else
             "GPenSIM never reads it back, so it changes nothing"), span))
+
+    def ordered(self, items: tuple, span: Span) -> tuple:
+        """new_color's colours as the output token holds them: in the order given when the transition's
+        own pre-processor (tX_pre) is its only one; else GPenSIM unites them with the others' (MATLAB's
+        union: sorted, each once), which pnc can do only for colours known when the model is read."""
+        own = len(self.processors) == 1 and PurePath(self.processors[0].file).name == f"{self.c.transition}_pre.m"
+        if own or len(items) <= 1:
+            return items
+        if all(isinstance(i, Const) for i in items):
+            return tuple(Const(t) for t in sorted({str(i.value) for i in items}))
+        raise Untranslatable("new_color's colours from run-time values in a MOD_/COMMON_PRE file, or beside "
+                             "another pre-processor: GPenSIM sorts them (MATLAB's union), and pnc keeps the "
+                             "positions of such colours only as tX_pre gives them", span)
+
+    def valued(self, items: tuple, span: Span) -> tuple:
+        """(item, the pnc value its position holds, None: not held) for each of new_color's colours."""
+        return tuple((item, self.slot_value(item, k, span)) for k, item in enumerate(items, 1))
 
     def expression_statement(self, node: ExprStmt, path: Path) -> None:
         expr = node.expr
@@ -436,7 +466,10 @@ class Executor:
         if isinstance(node, Brackets):
             return self.brackets(node, path)
         if isinstance(node, CellIndex):
-            base = self.constant(self.eval(node.base, path), node.span, "a cell array")
+            colours = self.eval(node.base, path)
+            if isinstance(colours, TokenColours):
+                return self.colour_item(colours, [self.eval(a, path) for a in node.args], node.span)
+            base = self.constant(colours, node.span, "a cell array")
             args = [self.constant(self.eval(a, path), a.span, "an index") for a in node.args]
             return Const(_index_value(base, args, node.span, braces=True))
         raise Untranslatable(f"the expression {type(node).__name__}", node.span)
@@ -518,7 +551,63 @@ class Executor:
                 raise Untranslatable("this array", node.span) from None
         if len(values) == 1 and node.kind == "[":
             return values[0]
+        if node.kind == "{" and len(node.rows) <= 1 and all(
+                isinstance(v, (ColourItem, NumberText)) or isinstance(v, Const) and isinstance(v.value, str)
+                for v in values):
+            return ColourList(tuple(values))   # new_color's colours, some known only at run time
         raise Untranslatable("an array of run-time values", node.span)
+
+    # ---- colours read back by position (docs/gpensim.md, "Colours read back")
+    def colour_item(self, colours: TokenColours, args: list, span: Span) -> ColourItem:
+        if len(args) != 1 or not isinstance(args[0], Const) or isinstance(args[0].value, (str, bool)) or \
+                not isinstance(args[0].value, (float, int)) or not is_whole(args[0].value) or args[0].value < 1:
+            raise Untranslatable("a token's colours indexed by a run-time value (pnc reads colors{k}, k a number)",
+                                 span)
+        index = int(args[0].value)
+        self.c.slot_reads.setdefault((self.c.transition, colours.place), span)
+        return ColourItem(colours.var, colours.place, index, span)
+
+    def slot_type(self, index: int, use: str) -> str:
+        """The kind of value colour position `index` holds (TEXT, "int", "fixed"), as the last pass
+        decided it (a number where str2num reads one, else text); `use` (TEXT, "int", "fixed",
+        "number", "numtext") is recorded for the next pass."""
+        self.c.slot_uses.setdefault(index, set()).add(use)
+        decided = self.c.slot_types.get(index)
+        if decided is None:
+            return "int" if use == "number" else use if use in ("int", "fixed") else TEXT
+        return decided
+
+    def slot_sym(self, item: ColourItem, use: str) -> Sym:
+        kind = self.slot_type(item.index, use)
+        type_ = f"enum:{COLOUR_TEXT}" if kind == TEXT else kind
+        return Sym.same(type_, Name(f"{item.var}.{slot_field(item.index)}", span=item.span))
+
+    def slot_value(self, item, index: int, span: Span) -> Expr | None:
+        """The pnc value of colour `item` written at position `index` of new_color; None where the
+        position holds the other kind of value (named if a reader of the output reads it there)."""
+        wrote = self.c.slot_writes.setdefault((self.c.transition, index), set())
+        if isinstance(item, Const):
+            text = str(item.value)
+            number = number_text(text)
+            kind = self.slot_type(index, "numtext" if number is not None else TEXT)
+            wrote.add(TEXT if number is None else "numtext")
+            if kind == TEXT:
+                self.c.slot_texts.add(text)
+                return Name(f"{COLOUR_TEXT}.{colour_member(text)}", span=span)
+            return None if number is None else self.lift(Const(number), span).q
+        if isinstance(item, NumberText):
+            kind = self.slot_type(index, item.sym.type)
+            wrote.add(item.sym.type)
+            if kind == TEXT:
+                return None
+            return item.sym.q if kind == item.sym.type or kind == "fixed" else Call("int", (item.sym.q,), span=span)
+        source, kind = self.c.slot_types.get(item.index, TEXT), self.c.slot_types.get(index, TEXT)
+        self.slot_type(item.index, source)
+        self.slot_type(index, source)
+        wrote.add(source)
+        if (source == TEXT) != (kind == TEXT):
+            return None
+        return Name(f"{item.var}.{slot_field(item.index)}", span=span)
 
     # ---- calls
     def call(self, name: str, args: list, span: Span, path: Path):
@@ -623,6 +712,22 @@ class Executor:
         return result
 
     def equals(self, a, b, span: Span):
+        if isinstance(b, ColourItem):
+            a, b = b, a
+        if isinstance(a, ColourItem):
+            if isinstance(b, Const) and isinstance(b.value, str):
+                number = number_text(str(b.value))
+                if self.c.slot_types.get(a.index) in ("int", "fixed"):   # a number, as num2str writes it
+                    if number is None:
+                        self.c.slot_text_reads.setdefault((self.c.transition, a.place, a.index), span)
+                        return Const(False)
+                    return self.arithmetic_or_compare("==", [self.slot_sym(a, "number"), Const(number)], span)
+                a = self.slot_sym(a, TEXT)
+            elif isinstance(b, ColourItem):
+                kind = self.c.slot_types.get(a.index, TEXT)
+                a, b = self.slot_sym(a, kind), self.slot_sym(b, kind)
+            else:
+                raise Untranslatable("a token's colour compared with a value that is not a string", span)
         if isinstance(a, Const) and isinstance(b, Const):
             return Const(a.value == b.value if not (isinstance(a.value, str) and isinstance(b.value, str))
                          else str(a.value) == str(b.value))
@@ -630,11 +735,16 @@ class Executor:
             a, b = b, a
         if not isinstance(a, Sym):
             raise Untranslatable("comparing run-time values pnc does not hold", span)
+        if isinstance(b, Sym) and a.type.startswith("enum:"):   # two strings held at run time
+            if a.type != b.type:
+                raise Untranslatable("comparing strings of two different kinds", span)
+            return a.join(b, "bool", lambda x, y: Binary("==", x, y, span=span))
         if a.type.startswith("enum:") and isinstance(b, Const) and isinstance(b.value, str):
             enum = a.type[5:]
-            if str(b.value) not in self.c.enums[enum]:
+            if str(b.value) not in self.c.enums.get(enum, ()):
                 return Const(False)
-            member = Name(enum_member(str(b.value)), span=span)
+            member = Name(f"{COLOUR_TEXT}.{colour_member(str(b.value))}" if enum == COLOUR_TEXT else
+                          enum_member(str(b.value)), span=span)
             return a.map("bool", lambda x: Binary("==", x, member, span=span))
         return self.arithmetic_or_compare("==", [a, b], span)
 
@@ -646,6 +756,9 @@ class Executor:
                 return Const(truth(value.value, span))
             except EvalError as problem:
                 raise Untranslatable(problem.reason, span) from None
+        if isinstance(value, (ColourItem, NumberText, ColourList, TokenColours)):
+            raise Untranslatable("a token's colour (read back with get_color) as a condition: pnc compares such "
+                                 "colours (strcmp) and reads numbers from them (str2num)", span)
         if not isinstance(value, Sym):
             raise Untranslatable(f"the truth of {describe(value)}", span)
         if value.type == "bool":
@@ -659,6 +772,11 @@ class Executor:
         """A Const as a pnc expression (a named constant by its name)."""
         if isinstance(value, Sym):
             return value
+        if isinstance(value, NumberText):
+            return value.sym
+        if isinstance(value, ColourItem):
+            raise Untranslatable("a token's colour (colors{k}) used as a value: pnc compares it (strcmp), reads "
+                                 "a number from it (str2num, str2double) and hands it on in new_color", span)
         if not isinstance(value, Const):
             raise Untranslatable("this value in an expression", span)
         v = value.value
@@ -697,6 +815,10 @@ class Executor:
         return sym
 
     def constant(self, value, span: Span, what: str) -> Value:
+        if isinstance(value, (ColourItem, NumberText, ColourList)):
+            raise Untranslatable(f"a token's colour (read back with get_color) as {what}: pnc compares such "
+                                 "colours (strcmp), reads numbers from them (str2num, str2double) and hands "
+                                 "them on in new_color", span)
         if isinstance(value, TokenColours):
             raise Untranslatable(f"the colours get_color read from '{value.place}' used as strings (pnc holds "
                                  "a token's colours as a set of flags, not GPenSIM's list of strings; it "
@@ -805,3 +927,29 @@ def _index_value(base: Value, args: list, span: Span, braces: bool) -> Value:
         raise Untranslatable(problem.reason, span) from None
 
 
+
+
+#: the enum of the strings a token's colours hold by position, and its member for no colour
+COLOUR_TEXT = "ColourText"
+NO_COLOUR = "none"
+
+
+def slot_field(index: int) -> str:
+    """The colour set's value field for colour `index` (1-based) of GPenSIM's list."""
+    return f"at{index}"
+
+
+def colour_member(text: str) -> str:
+    member = enum_member(text)
+    return member + "_" if member == NO_COLOUR else member
+
+
+def number_text(text: str) -> float | None:
+    """The number a string is, when num2str writes that number so (`'2'`, `'0.5'`); else None."""
+    try:
+        number = float(text)
+    except ValueError:
+        return None
+    if number != number or number in (float("inf"), float("-inf")):
+        return None
+    return number if FUNCTIONS["num2str"]([number], None) == text else None

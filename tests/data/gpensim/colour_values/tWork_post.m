@@ -1,0 +1,3 @@
+function [] = tWork_post(transition)
+global global_info
+global_info.worked = global_info.worked + 1;
