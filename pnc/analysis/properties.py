@@ -155,14 +155,34 @@ def structural(prop: Property, compiled, net: Net, bounds: list[int | None],
     return None
 
 
+def by_siphons(net: Net, properties: list[Property], results: list[PropertyResult]) -> list[PropertyResult]:
+    """The open deadlock questions (EF deadlock, AG not deadlock) of `results`
+    decided by siphons and traps (pnc.analysis.siphons: every set of places
+    that could be the empty ones of a dead marking holds a trap marked at
+    m0), where the argument proves that no reachable marking is dead.  Asked
+    after a search has had its probe: most nets' deadlocks are found sooner
+    by it, and the argument's cuts cost up to siphons.SECONDS_PER_NET."""
+    asked = [i for i, (p, r) in enumerate(zip(properties, results)) if r.value is None and _asks_for_a_deadlock(p)]
+    if not asked:
+        return results
+    from pnc.analysis import siphons
+
+    if not siphons.deadlock_free(net):
+        return results
+    answers = list(results)
+    for i in asked:
+        answers[i] = _answer(properties[i], properties[i].kind.value(False), siphons.METHOD)
+    return answers
+
+
 def _asks_for_a_deadlock(prop: Property) -> bool:
     """EF deadlock, or AG not deadlock (the state equation's deadlock programme decides both)."""
-    from pnc.model.properties import Deadlock, Not
+    from pnc.model.properties import Deadlock, Not, Reachability
 
     def negated(formula):
         return formula.operand if isinstance(formula, Not) else Not(formula)
 
-    return isinstance(prop.kind.target(prop.formula, negated), Deadlock)
+    return isinstance(prop.kind, Reachability) and isinstance(prop.kind.target(prop.formula, negated), Deadlock)
 
 
 def _top(compiled, bounds, equation) -> tuple[int | None, str]:
@@ -422,7 +442,10 @@ def check_after(net: Net, properties: list[Property], bounds, invariants, found,
     if observer.open and space is not None:
         observe_space(observer, net, space)
     why = f"the {found.engine} engine stopped ({found.stop_reason})" if found is not None else "not explored"
-    results = announce.all(observer.results(space, why))
+    results = observer.results(space, why)
+    if not complete:
+        results = by_siphons(net, properties, results)
+    results = announce.all(results)
     if found is None or found.engine not in ("symbolic", "por"):
         return results  # the explicit engine stored what it saw; `auto` already tried the others
     if found.engine == "symbolic":
@@ -474,6 +497,8 @@ def answer_properties(net: Net, properties: list[Property], bounds, invariants, 
             results, space = merged(results, [p for p, r in zip(properties, results) if r.value is None], probe)
     else:
         results = PropertyObserver(net, properties, bounds, invariants=invariants).results(None, "not explored")
+    if engine == "auto" and _is_open(results):
+        results = announce.all(by_siphons(net, properties, results))
     if engine in ("auto", "symbolic") and _is_open(results):
         symbolic = budget if engine == "symbolic" or budget.seconds else \
             replace(budget, seconds=engines.AUTO_SYMBOLIC_SECONDS)
