@@ -374,3 +374,18 @@ def test_colours_read_back_outside_the_subset_are_named(tmp_path):
                 f"fire = {case};\ntransition.selected_tokens = tokID;\n")
         found = reports(painted_then(tmp_path / str(k), "{'a', '1'};\ntransition.override = 1", body))
         assert found and found[0].span.file.endswith("tB_pre.m") and found[0].span.line == 4, (case, found)
+
+
+def test_colours_and_strings_compared_in_part_or_case_folded(tmp_path):
+    """strncmp on a colour read back: the strings written there that begin so; strcmpi (on a colour
+    or a string-valued global_info field) folds the case, as MATLAB does."""
+    result = painted_then(tmp_path / "n", "{'Junior', 'x'};\ntransition.override = 1",
+                          "tokID = tokenArrivedEarly('pMid', 1);\ncolors = get_color('pMid', tokID);\n"
+                          "fire = strncmp(colors{1}, 'Jun', 3) && strcmpi(colors{2}, 'X');\n"
+                          "transition.selected_tokens = tokID;\n")
+    text = print_model(result.model)
+    assert "guard ((tok1.at1 == ColourText.Junior) and (tok1.at2 == ColourText.x));" in text, text
+    assert reports(result) == [] and _starts(result, "tB") == 5
+    folded = model_with(tmp_path, tB_pre="function [fire, transition] = tB_pre(transition)\nglobal global_info\n"
+                        "fire = strcmpi(global_info.mode, 'IDLE');\nglobal_info.mode = 'busy';\n")
+    assert "guard (mode == ModeValue.idle);" in print_model(folded.model), print_model(folded.model)

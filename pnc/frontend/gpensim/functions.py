@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from pnc.errors import Span
 from pnc.frontend.gpensim.paths import (
-    ColourItem, Const, NumberText, Omission, Path, Selection, Sym, TokenColours, TokenIds, Untranslatable,
+    TEXT, ColourItem, Const, NumberText, Omission, Path, Selection, Sym, TokenColours, TokenIds, Untranslatable,
     numeric_type,
 )
 from pnc.frontend.matlab.builtins import FUNCTIONS, OUTPUT
@@ -92,14 +92,24 @@ def strncmp(executor, args: list, span: Span, path: Path, fold: bool = False):
     if isinstance(a, Const) and isinstance(b, Const):
         return Const(isinstance(a.value, str) and isinstance(b.value, str) and len(a.value) >= length and
                      len(b.value) >= length and head(a.value) == head(b.value))
-    if isinstance(b, Sym):
+    if isinstance(b, (Sym, ColourItem)):
         a, b = b, a
+    a = _as_text(executor, a, span)
     if not (isinstance(a, Sym) and a.type.startswith("enum:") and isinstance(b, Const) and isinstance(b.value, str)):
         raise Untranslatable("strncmp on run-time values pnc does not hold as strings", span)
     if len(b.value) < length:
         return Const(False)
-    members = [m for m in executor.c.enums[a.type[5:]] if len(m) >= length and head(m) == head(b.value)]
+    members = [m for m in executor.c.enums.get(a.type[5:], ()) if len(m) >= length and head(m) == head(b.value)]
     return executor.any_of([executor.equals(a, Const(m), span) for m in members], span)
+
+
+def _as_text(executor, value, span: Span):
+    """A token's colour read back (colors{k}) as the string it holds, where pnc holds strings there."""
+    if isinstance(value, ColourItem):
+        if executor.c.slot_types.get(value.index, TEXT) != TEXT:
+            raise Untranslatable(f"colour {value.index} compared as a string where pnc holds numbers", span)
+        return executor.slot_sym(value, TEXT)
+    return value
 
 
 def token_any(executor, args: list, span: Span, path: Path, name: str = "tokenAny"):
@@ -265,6 +275,13 @@ def strcmp(executor, args: list, span: Span, path: Path, fold: bool = False):
         same = isinstance(a.value, str) and isinstance(b.value, str) and \
             (a.value.lower() == b.value.lower() if fold else a.value == b.value)
         return Const(same)
+    if fold:   # strcmpi on a string held at run time: each of its strings that equals, case folded
+        if isinstance(b, (Sym, ColourItem)):
+            a, b = b, a
+        a = _as_text(executor, a, span)
+        if isinstance(a, Sym) and a.type.startswith("enum:") and isinstance(b, Const) and isinstance(b.value, str):
+            members = [m for m in executor.c.enums.get(a.type[5:], ()) if m.lower() == str(b.value).lower()]
+            return executor.any_of([executor.equals(a, Const(m), span) for m in members], span)
     return executor.equals(a, b, span)
 
 
