@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from pnc import memory
@@ -230,3 +231,37 @@ def test_analyse_reports_the_ceiling_after_a_complete_exploration(monkeypatch, c
     assert "live (L4, every transition): unknown" in text
     with _ceiling_after_the_exploration(monkeypatch):
         assert main([*command, "--require", "live"]) == 1
+
+
+def test_the_ceiling_watches_the_join_of_a_complete_graph(monkeypatch):
+    """Joining the successor chunks into one graph copies them (under `ulimit -v` a 4-million-state
+    net died there): past the ceiling, or on a MemoryError, the search stays complete without its graph."""
+    from pnc.analysis import reachability
+
+    done = [False]
+    result = reachability._Explorer._result
+
+    def finishing(self, *args):
+        done[0] = True
+        return result(self, *args)
+
+    monkeypatch.setattr(reachability._Explorer, "_result", finishing)
+    net = _net(PHILOSOPHERS)
+    with memory.probed_by(lambda: 8 * GIB if done[0] else 1 << 20):
+        found = engines.explore(net, Budget(max_memory_mib=4096), "explicit")
+    assert found.complete and found.space.indptr is None and found.stop_reason == "memory"
+    assert found.states == found.space.n_states and found.live_transitions is None
+    monkeypatch.setattr(reachability._Explorer, "_result", result)
+
+    class NoMemoryToJoin:  # numpy as the explorer sees it: out of memory for the join's first copy
+        def __getattr__(self, name):
+            if name == "concatenate" and done[0]:
+                done[0] = False
+                raise MemoryError
+            return getattr(np, name)
+
+    done[0] = False
+    monkeypatch.setattr(reachability._Explorer, "_result", finishing)
+    monkeypatch.setattr(reachability, "np", NoMemoryToJoin())
+    found = engines.explore(net, Budget(max_memory_mib=4096), "explicit")
+    assert found.complete and found.space.indptr is None and found.stop_reason == "memory"

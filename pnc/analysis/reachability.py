@@ -671,27 +671,45 @@ class _Explorer:
         inhibitors = self.net.inhibit[path] > 0
         return not (inhibitors & (growth > 0)[None, :]).any()
 
+    def _joined_graph(self, count: int, out_degree, succ_chunks):
+        """The CSR graph (indptr, successors) of a complete exploration, or (None, None) when joining
+        its chunks would pass the memory ceiling or runs out of memory: the search stays complete,
+        and the work that needs the graph (the terminal SCCs) is left undone."""
+        edges = sum(len(chunk) for chunk in succ_chunks)
+        if self.ceiling.would_pass(4 * edges + 16 * (count + 1)):
+            return None, None
+        try:
+            degrees = np.concatenate(out_degree) if out_degree else np.zeros(0, np.int64)
+            indptr = np.zeros(count + 1, np.int64)
+            indptr[1:len(degrees) + 1] = np.cumsum(degrees)
+            indptr[len(degrees) + 1:] = indptr[len(degrees)]
+            return indptr, np.concatenate(succ_chunks) if succ_chunks else np.zeros(0, np.int32)
+        except MemoryError:
+            return None, None
+
     def _result(self, stop, covering, started) -> StateSpace:
         count, out_degree, succ_chunks, dead_chunks = self.store.count, self.out_degree, self.succ_chunks, self.dead_chunks
         n_edges = int(sum(int(d.sum()) for d in out_degree))
         depth_starts = self.levels[:max(1, int(self.cursor[kernel.N_LEVELS]))]
         place_max, fired = self.place_max, self.fired
         max_sum = max(self.max_sum, int(self.cursor[kernel.MAX_SUM]))
+        store = self.store
         # at the memory ceiling, views: a copy would need the store twice, past the ceiling just kept
-        copied = (lambda a: a) if stop == "memory" else np.copy
-        parent, via = copied(self.store.parent[:count]), copied(self.store.via[:count])
+        stored = (store.parent[:count], store.via[:count], store.keys[:count])
+        if stop != "memory" and not self.ceiling.would_pass(sum(a.nbytes for a in stored)):
+            try:
+                stored = tuple(np.copy(a) for a in stored)
+            except MemoryError:  # (ulimit -v) the views serve as well
+                pass
+        parent, via, keys = stored
         indptr = successors = None
         if stop == "memory":  # nothing reads the graph of an unfinished search, and joining its chunks copies it
             succ_chunks = self.succ_chunks = []
         elif self.record_graph:
-            degrees = np.concatenate(out_degree) if out_degree else np.zeros(0, np.int64)
-            indptr = np.zeros(count + 1, np.int64)
-            indptr[1:len(degrees) + 1] = np.cumsum(degrees)
-            indptr[len(degrees) + 1:] = indptr[len(degrees)]
-            successors = np.concatenate(succ_chunks) if succ_chunks else np.zeros(0, np.int32)
+            indptr, successors = self._joined_graph(count, out_degree, succ_chunks)
         dead = np.concatenate(dead_chunks) if dead_chunks else np.zeros(0, np.int64)
         return StateSpace(
-            self.net, stop is None, stop, count, n_edges, self.layout, copied(self.store.keys[:count]),
+            self.net, stop is None, stop, count, n_edges, self.layout, keys,
             parent, via, np.asarray(depth_starts, np.int64), place_max, max_sum, dead, fired,
             indptr, successors, covering, time.perf_counter() - started,
             {"table_bytes": self.store.table_bytes(), "expanded": int(self.cursor[kernel.NEXT])},

@@ -80,7 +80,7 @@ def _liveness(net: Net, space: StateSpace, progress, ceiling: Ceiling) -> dict:
     The memory ceiling watches this work too: when the SCCs would pass it (or numpy runs out of
     memory), the three stay unknown and the exploration, complete, says why (stop_reason memory)."""
     need = SCC_BYTES_PER_EDGE * int(space.n_edges) + SCC_BYTES_PER_STATE * int(space.n_states)
-    if ceiling.would_pass(need):
+    if space.indptr is None or ceiling.would_pass(need):  # (no graph: joining it would have passed the ceiling)
         return _stopped_after(ceiling, "the terminal SCCs")
     if callable(progress):
         progress({"engine": "explicit", "phase": "liveness"})
