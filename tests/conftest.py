@@ -18,6 +18,13 @@ REPO = Path(__file__).resolve().parent.parent
 #: the Model Checking Contest nets, formulas and oracles (provenance in its README.md)
 MCC = REPO / "tests" / "data" / "mcc"
 
+
+def one_transition_net(module: str, source: str, transition: str, target: str, dynamics: str) -> str:
+    """The smallest net a test runs: module `module`, whose one transition moves a token from
+    `source` to `target`, and the dynamics block holding `dynamics`."""
+    return (f"module {module} {{\n    places {source}, {target};\n    transitions {transition};\n"
+            f"    arcs {{ {source} -> {transition} -> {target}; }}\n}}\ndynamics {{ {dynamics} }}\n")
+
 # Under CI the property tests draw the same examples every run, so a landing is
 # never decided by luck; locally they explore new examples each time.  A busy
 # 2-core CI machine must not fail a test for being slow either.

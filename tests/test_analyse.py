@@ -12,6 +12,8 @@ from pnc.analysis.analyse import analyse_model, proven_bounds
 from pnc.cli import main
 from pnc.frontend.load import load, load_text
 
+from conftest import one_transition_net
+
 REPO = Path(__file__).resolve().parents[1]
 
 FACTORY = """
@@ -47,14 +49,7 @@ dynamics { m0 = { idle1: 1, idle2: 1, lock: 1 }; }
 """
 
 # one-shot: after `go` nothing can fire (a deadlock after one step)
-ONESHOT = """
-module oneshot {
-    places a, b;
-    transitions go;
-    arcs { a -> go -> b; }
-}
-dynamics { m0 = { a: 1 }; }
-"""
+ONESHOT = one_transition_net("oneshot", "a", "go", "b", "m0 = { a: 1 };")
 
 REQUIRED_KEYS = {"scope", "name", "places", "transitions", "complete", "states", "edges", "bounded", "bounds",
                  "deadlock_free", "deadlocks", "dead_transitions", "live", "reversible", "p_invariants",
@@ -90,7 +85,7 @@ def test_deadlock_is_reported_with_its_trace_and_source_line(tmp_path, capsys):
     assert main(["analyse", str(path), "--no-progress"]) == 0
     text = capsys.readouterr().out
     assert "deadlock-free: no" in text and "deadlock 1: b=1" in text
-    assert f"go  ({path}:4:" in text  # the transition's declaration line
+    assert f"go  ({path}:3:" in text  # the transition's declaration line
     code, report = run_json(capsys, path)
     (result,) = report["results"]
     assert result["deadlocks"] == [{"marking": {"b": 1}, "trace": ["go"], "trace_spans": [result["deadlocks"][0]["trace_spans"][0]]}]

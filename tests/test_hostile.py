@@ -111,6 +111,24 @@ GPENSIM_DEF = ("function [png] = net_pdf()\n"
                "png.set_of_As = {'p1', 't1', 1, 't1', 'p2', 1};\n")
 GPENSIM_MAIN = "global global_info\n%s\npns = pnstruct('net_pdf');\ndyn.m0 = {'p1', 1};\npni = initialdynamics(pns, dyn);\n"
 
+
+def _gpensim_folder(tmp_path: Path, statement: str = "", *, dynamics: str = "",
+                    definition: str = GPENSIM_DEF) -> tuple[Path, Path]:
+    """`_layout`'s model/ as a GPenSIM folder: `definition` as net_pdf.m and a main file that runs
+    `statement` on its line 2 and `dynamics` just before initialdynamics; (model, outside)."""
+    model, outside, _ = _layout(tmp_path)
+    (model / "net_pdf.m").write_text(definition)
+    main_file = GPENSIM_MAIN % statement
+    (model / "main.m").write_text(main_file.replace("pni =", f"{dynamics}\npni =") if dynamics else main_file)
+    return model, outside
+
+
+def _watched(*args: str) -> tuple[int, FileWatch]:
+    """`pnc ARGS` under a FileWatch: (exit status, what it opened and listed)."""
+    with FileWatch() as watch:
+        status = main(list(args))
+    return status, watch
+
 #: every MATLAB function that takes a path, each aimed outside the model's folder
 READS_OUTSIDE = [
     "x = dlmread('../outside/secret.txt');",
@@ -126,11 +144,8 @@ READS_OUTSIDE = [
 
 @pytest.mark.parametrize("statement", READS_OUTSIDE)
 def test_a_gpensim_model_reads_nothing_outside_its_folder(tmp_path, capsys, statement):
-    model, outside, _ = _layout(tmp_path)
-    (model / "net_pdf.m").write_text(GPENSIM_DEF)
-    (model / "main.m").write_text(GPENSIM_MAIN % (statement % {"outside": outside}))
-    with FileWatch() as watch:
-        status = main(["check", str(model)])
+    model, outside = _gpensim_folder(tmp_path, statement % {"outside": tmp_path / "outside"})
+    status, watch = _watched("check", str(model))
     err = capsys.readouterr().err
     assert status == 2 and "Traceback" not in err
     assert f"{model}/main.m:2:" in err and "--allow-root" in err, err
@@ -138,29 +153,22 @@ def test_a_gpensim_model_reads_nothing_outside_its_folder(tmp_path, capsys, stat
 
 
 def test_allow_root_lets_the_model_read_there(tmp_path, capsys):
-    model, outside, _ = _layout(tmp_path)
-    (model / "net_pdf.m").write_text(GPENSIM_DEF)
-    (model / "main.m").write_text(GPENSIM_MAIN % "addpath('../outside');\nx = dlmread('../outside/secret.txt');")
+    model, outside = _gpensim_folder(tmp_path, "addpath('../outside');\nx = dlmread('../outside/secret.txt');")
     assert main(["check", str(model), "--allow-root", str(outside)]) == 0, capsys.readouterr().err
 
 
 def test_the_gpensim_toolbox_folder_is_ignored_and_exist_takes_names_only(tmp_path, capsys):
-    model, outside, _ = _layout(tmp_path)
-    (model / "net_pdf.m").write_text(GPENSIM_DEF)
     probes = ("addpath(genpath('C:\\GPenSIM\\v10'));\naddpath('/opt/gpensim-10');\n"
               "if exist('../outside/lib_pdf') > 0 || exist('/etc/passwd') > 0\n  error('probed');\nend")
-    (model / "main.m").write_text(GPENSIM_MAIN % probes)
-    with FileWatch() as watch:
-        status = main(["check", str(model)])
+    model, outside = _gpensim_folder(tmp_path, probes)
+    status, watch = _watched("check", str(model))
     assert status == 0, capsys.readouterr().err
     assert watch.touched_under(outside) == []
 
 
 def test_a_link_inside_the_folder_that_leads_outside_is_outside(tmp_path, capsys):
-    model, outside, _ = _layout(tmp_path)
-    (model / "net_pdf.m").write_text(GPENSIM_DEF)
+    model, outside = _gpensim_folder(tmp_path, "x = dlmread('data.txt');")
     (model / "data.txt").symlink_to(outside / "secret.txt")
-    (model / "main.m").write_text(GPENSIM_MAIN % "x = dlmread('data.txt');")
     assert main(["check", str(model)]) == 2
     assert "outside the model's folder" in capsys.readouterr().err
 
@@ -383,9 +391,7 @@ BUDGETS = ["x = zeros(1e6,1e6);", "x = cell(1e9);", "x(1e9) = 1;", "x = ones(1e5
 
 def _check_main_with(tmp_path, capsys, statement: str) -> tuple[Path, int, str]:
     """`pnc check` on a GPenSIM folder whose main file runs `statement` on its line 2: (folder, status, stderr)."""
-    model, _, _ = _layout(tmp_path)
-    (model / "net_pdf.m").write_text(GPENSIM_DEF)
-    (model / "main.m").write_text(GPENSIM_MAIN % statement)
+    model, _ = _gpensim_folder(tmp_path, statement)
     status = main(["check", str(model)])
     return model, status, capsys.readouterr().err
 
@@ -398,9 +404,7 @@ def test_matlab_edge_values_and_budgets_are_located(tmp_path, capsys, statement)
 
 
 def test_a_nan_arc_weight_in_a_def_is_a_located_error(tmp_path, capsys):
-    model, _, _ = _layout(tmp_path)
-    (model / "net_pdf.m").write_text(GPENSIM_DEF.replace("'t1', 1, 't1'", "'t1', nan, 't1'"))
-    (model / "main.m").write_text(GPENSIM_MAIN % "")
+    model, _ = _gpensim_folder(tmp_path, definition=GPENSIM_DEF.replace("'t1', 1, 't1'", "'t1', nan, 't1'"))
     assert main(["check", str(model)]) == 2
     err = capsys.readouterr().err
     assert "net_pdf.m:4:" in err and "NaN" in err
@@ -410,9 +414,7 @@ def test_a_nan_arc_weight_in_a_def_is_a_located_error(tmp_path, capsys):
 @pytest.mark.parametrize("statement", ["dyn.re = {'r', inf, inf};", "dyn.ft = {'t1', 1e308};",
                                        "dyn.ft = {'allOthers', 1e300};"])
 def test_fuzz_found_inf_and_huge_numbers_in_the_dynamics(tmp_path, capsys, statement):
-    model, _, _ = _layout(tmp_path)
-    (model / "net_pdf.m").write_text(GPENSIM_DEF)
-    (model / "main.m").write_text((GPENSIM_MAIN % "").replace("pni =", statement + "\npni ="))
+    model, _ = _gpensim_folder(tmp_path, dynamics=statement)
     status = main(["check", str(model)])
     err = capsys.readouterr().err
     assert status in (0, 2) and "internal error" not in err and "Traceback" not in err, err
@@ -476,9 +478,7 @@ def test_the_next_run_cleans_what_a_killed_run_left(tmp_path):
 
 @pytest.mark.parametrize("call", ["and(1)", "or()", "not()", "repmat()", "zeros(1) + strrep()", "max()"])
 def test_fuzz_found_a_logical_function_with_too_few_operands_in_a_processor(tmp_path, capsys, call):
-    model, _, _ = _layout(tmp_path)
-    (model / "net_pdf.m").write_text(GPENSIM_DEF)
-    (model / "main.m").write_text(GPENSIM_MAIN % "")
+    model, _ = _gpensim_folder(tmp_path)
     (model / "COMMON_PRE.m").write_text(f"function [fire, transition] = COMMON_PRE(transition)\nfire = {call};\n")
     status = main(["check", str(model)])
     err = capsys.readouterr().err
@@ -514,9 +514,7 @@ def test_fuzz_found_nested_brackets_in_a_processor_are_evaluated_once_each(tmp_p
 # The two rejections bench/fuzz.py found with no location (a safety net's message, the file at line 0)
 @pytest.mark.parametrize("time, shown", [("[0 0 nan]", "NaN"), ("[0 -1 14]", "-46"), ("[0 0 inf]", "Inf")])
 def test_fuzz_found_a_nan_in_an_h_m_s_firing_time_is_located(tmp_path, capsys, time, shown):
-    model, _, _ = _layout(tmp_path)
-    (model / "net_pdf.m").write_text(GPENSIM_DEF)
-    (model / "main.m").write_text((GPENSIM_MAIN % "").replace("pni =", f"dyn.ft = {{'t1', {time}}};\npni ="))
+    model, _ = _gpensim_folder(tmp_path, dynamics=f"dyn.ft = {{'t1', {time}}};")
     assert main(["check", str(model)]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"{model / 'main.m'}:5:") and "must be a non-negative number or [h m s]" in err, err
@@ -561,11 +559,8 @@ def _files(folder: Path) -> dict[str, int]:
 
 @pytest.mark.parametrize("statement", OTHER_PATH_FUNCTIONS)
 def test_no_other_matlab_function_reads_outside_the_folder(tmp_path, capsys, statement):
-    model, outside, _ = _layout(tmp_path)
-    (model / "net_pdf.m").write_text(GPENSIM_DEF)
-    (model / "main.m").write_text(GPENSIM_MAIN % (statement % {"outside": outside}))
-    with FileWatch() as watch:
-        status = main(["check", str(model)])
+    model, outside = _gpensim_folder(tmp_path, statement % {"outside": tmp_path / "outside"})
+    status, watch = _watched("check", str(model))
     captured = capsys.readouterr()
     assert status in (0, 2) and "Traceback" not in captured.err and "internal error" not in captured.err
     assert watch.touched_under(outside) == [] and not any(p.startswith("/proc/self") for p, _ in watch.opened)
@@ -654,30 +649,29 @@ def test_fuzz_found_a_nan_global_info_field_the_processors_use_is_located(tmp_pa
                           "fixed-point values cannot hold"), err
 
 
-def test_fuzz_found_pnstruct_named_bare_makes_the_main_file(tmp_path, capsys):
-    """`pns = pnstruct` calls pnstruct with no arguments, as MATLAB does: the file is the main file (it was
-    not, and the folder was rejected with no line: no DEF file and no main file)."""
+def _checked_folders_main(tmp_path, capsys, old: str, new: str) -> tuple[Path, str]:
+    """`pnc check` (it must refuse) of the oracle's `folders` model with its main file's first `old`
+    made `new`: (the main file, stderr)."""
     import shutil
 
     model = tmp_path / "folders"
     shutil.copytree(REPO / "tests" / "data" / "gpensim" / "folders", model)
     main_file = next(p for p in model.glob("*.m") if "pnstruct(" in p.read_text())
-    main_file.write_text(main_file.read_text().replace("pnstruct(", "pnstruct\n(", 1))
+    main_file.write_text(main_file.read_text().replace(old, new, 1))
     assert main(["check", str(model)]) == 2
-    err = capsys.readouterr().err
+    return main_file, capsys.readouterr().err
+
+
+def test_fuzz_found_pnstruct_named_bare_makes_the_main_file(tmp_path, capsys):
+    """`pns = pnstruct` calls pnstruct with no arguments, as MATLAB does: the file is the main file (it was
+    not, and the folder was rejected with no line: no DEF file and no main file)."""
+    main_file, err = _checked_folders_main(tmp_path, capsys, "pnstruct(", "pnstruct\n(")
     assert err.startswith(f"{main_file}:"), err
 
 
 def test_fuzz_found_a_main_file_naming_pnstruct_bare_with_a_syntax_error_is_located(tmp_path, capsys):
-    import shutil
-
-    model = tmp_path / "folders"
-    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "folders", model)
-    main_file = next(p for p in model.glob("*.m") if "pnstruct(" in p.read_text())
-    main_file.write_text(main_file.read_text().replace("pnstruct({'source_pdf', 'sink_pdf', 'relay_pdf'})",
-                                                       ",({'source_pdf', 'sink_pdf' pnstruct 'relay_pdf'})", 1))
-    assert main(["check", str(model)]) == 2
-    err = capsys.readouterr().err
+    main_file, err = _checked_folders_main(tmp_path, capsys, "pnstruct({'source_pdf', 'sink_pdf', 'relay_pdf'})",
+                                           ",({'source_pdf', 'sink_pdf' pnstruct 'relay_pdf'})")
     assert err.startswith(f"{main_file}:7:"), err
 
 
@@ -746,12 +740,5 @@ def test_fuzz_found_a_folder_name_the_system_cannot_take_is_no_folder(tmp_path, 
 
 
 def test_fuzz_found_a_folder_whose_only_script_does_not_parse_gets_its_syntax_error(tmp_path, capsys):
-    import shutil
-
-    model = tmp_path / "folders"
-    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "folders", model)
-    main_file = next(p for p in model.glob("*.m") if "pnstruct(" in p.read_text())
-    main_file.write_text(main_file.read_text().replace("pnstruct({", "pnstructclc{", 1))
-    assert main(["check", str(model)]) == 2
-    err = capsys.readouterr().err
+    main_file, err = _checked_folders_main(tmp_path, capsys, "pnstruct({", "pnstructclc{")
     assert err.startswith(f"{main_file}:7:"), err

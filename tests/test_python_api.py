@@ -15,14 +15,9 @@ from pnc.errors import PncError
 from pnc.frontend.load import load_text
 from pnc.simulation.run import format_trace
 
-BUTTON = """
-module m {
-    places pButton, pLit;
-    transitions tLight;
-    arcs { pButton -> tLight -> pLit; }
-}
-dynamics { ft = { tLight: 1 }; }
-"""
+from conftest import one_transition_net
+
+BUTTON = one_transition_net("m", "pButton", "tLight", "pLit", "ft = { tLight: 1 };")
 
 RECORDS = """
 enum Color { red, green }
