@@ -42,7 +42,7 @@
 #define HUMANOID_H
 
 /* This `pnc compile`'s build id: humanoid.py and humanoid_trace.c carry the same and refuse a mix. */
-#define HUMANOID_BUILD_ID 0x9b4959bd2c0ae4
+#define HUMANOID_BUILD_ID 0xc2ec64f266a4c2
 
 #include <stdbool.h>
 #include <stdint.h>

@@ -123,3 +123,70 @@ def test_the_test_model_configures_every_macro_the_engine_needs():
     assert sorted(unconditional - set(TINY_CONFIG)) == []
     with pytest.raises(KeyError, match="PNC_CLOCK_STEP is not declared"):
         define_lines({"PNC_CLOCK_STEP": "0"})
+
+
+#: the trace program's tables for the test model (pnc/runtime/pnc_trace.h): pCmd holds Cmd tokens
+#: (axis an enum of x, y, z; degrees a fixed number in [-180, 180]), the other places plain tokens
+TINY_TRACE_TABLES = r"""
+#define PNC_TP_PLACES 4
+#define PNC_TP_PRECISION 3
+#define PNC_TP_TYPED 1
+#define PNC_TP_GPENSIM 0
+#include "pnc_trace.h"
+#define PNC_TP_MAX_FIELDS 2
+union pnc_tp_token { tiny_Cmd r0; };
+static const int pnc_tp_record_of[] = { -1, -1, -1, 0 };
+static const char *const pnc_tp_enum_members[] = { "x", "y", "z", "" };
+static const int pnc_tp_enum_first[] = { 0 };
+static const struct pnc_tp_field pnc_tp_fields[] = {
+    { "axis", (uint16_t)offsetof(tiny_Cmd, axis), (uint8_t)sizeof(((tiny_Cmd *)0)->axis),
+      PNC_TP_ENUM, 0, 0, 0, 3, INT64_C(0), INT64_C(2) },
+    { "degrees", (uint16_t)offsetof(tiny_Cmd, degrees), (uint8_t)sizeof(((tiny_Cmd *)0)->degrees),
+      PNC_TP_NUMBER, 3, 1, -1, 0, INT64_C(-180000), INT64_C(180000) },
+};
+static const struct pnc_tp_record pnc_tp_records[] = { { 0, 2 } };
+#include "pnc_trace.c"
+"""
+
+
+@pytest.fixture(scope="module")
+def trace_program(tmp_path_factory) -> Path:
+    """The trace runtime (pnc/runtime/pnc_trace.c) on the test model, built with the strict flags and sanitizers."""
+    gcc = _need("gcc")
+    tmp_path = tmp_path_factory.mktemp("trace")
+    text = TEST.read_text(encoding="utf-8")
+    source = tmp_path / "trace_test.c"
+    source.write_text(text[:text.index("/* ---- the checks ---- */")] + TINY_TRACE_TABLES, encoding="utf-8")
+    program = tmp_path / "trace_test"
+    built = subprocess.run([gcc, *STRICT_C, *SANITIZE, "-I", str(RUNTIME), "-I", str(_config_dir(tmp_path)),
+                            "-o", str(program), str(source)], capture_output=True, text=True)
+    assert built.returncode == 0, built.stderr
+    return program
+
+
+def test_the_trace_runtime_reads_typed_and_plain_tokens_on_its_own(tmp_path, trace_program):
+    program = trace_program
+    (tmp_path / "cmds.csv").write_text("# three commands\ndegrees, axis\n90.5, Y\n-180, x\n\n1, z\n", encoding="utf-8")
+    (tmp_path / "go.csv").write_text("time,count\n1.5,1\n", encoding="utf-8")
+    run = subprocess.run([str(program), "3", "pCmd", "cmds.csv", "pGo", "go.csv"], cwd=tmp_path,
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stderr
+    # pCmd's pool holds two tokens: the third is refused, and the run goes on
+    assert run.stderr == ("warning: pCmd was full: 1 of the 3 tokens pushed into it refused (the first is token 3): "
+                          "the run goes on without them\n")
+    assert "tWait" in run.stdout  # pGo's token arrived at 1.5, after the clock's 1.25
+
+
+@pytest.mark.parametrize("rows, message", [
+    ("axis,degrees\nw,1\n", "cmds.csv:2: unknown value: 'w'"),
+    ("axis,degrees\nx,180.001\n", "cmds.csv:2: outside the field's range: '180.001'"),
+    ("axis,degrees\nx,1.0001\n", "cmds.csv:2: bad number: '1.0001'"),
+    ("axis\nx\n", "cmds.csv:1: missing column: ''"),
+    ("axis,degrees\nx\n", "cmds.csv:2: wrong number of cells: 'x'"),
+])
+def test_the_trace_runtime_stops_at_a_bad_cell_with_its_line(tmp_path, trace_program, rows, message):
+    program = trace_program
+    (tmp_path / "cmds.csv").write_text(rows, encoding="utf-8")
+    run = subprocess.run([str(program), "3", "pCmd", "cmds.csv"], cwd=tmp_path, capture_output=True, text=True,
+                         timeout=60)
+    assert (run.returncode, run.stderr.strip()) == (2, message)

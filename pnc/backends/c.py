@@ -548,14 +548,19 @@ def render_header(program: Program, env: jinja2.Environment, build_id: str = ZER
 def render_trace_program(program: Program, env: jinja2.Environment, build_id: str = ZERO_BUILD_ID) -> str:
     context = dict(header_context(program), build_id=build_id)
     used = {p.record for p in program.places if p.record}
-    records = [dict(r, used=program.records[r["id"]].name in used) for r in context["records"]]
+    records, first = [], 0
+    for r in context["records"]:
+        held = program.records[r["id"]].name in used
+        records.append(dict(r, used=held, first_field=first if held else 0))
+        first += len(r["fields"]) if held else 0
     enum_first, total = [], 0
     for e in program.enums:
         enum_first.append(str(total))
         total += len(e.members)
     record_ids = {r.name: i for i, r in enumerate(program.records)}
     return env.get_template("trace.c.j2").render(**{
-        **context, "records": records,
+        **context, "records": records, "trace_h": runtime_file("pnc_trace.h"), "trace_c": runtime_file("pnc_trace.c"),
+        "max_fields": max((len(r["fields"]) for r in records if r["used"]), default=1),
         "enum_names": [c_string(m) for e in program.enums for m, _ in e.members],
         "enum_first_list": ", ".join(enum_first) or "0",
         "place_record_list": ", ".join(str(record_ids.get(p.record, -1)) for p in program.places) or "0"})
