@@ -1,6 +1,10 @@
 """From parsed files to a validated `Model`: compose, resolve, check.
 
-The order matters and is this:
+`build_model` runs the named phases of PHASES in their order, each a
+function from the typed result of the one before to its own (`Sources` ->
+`Typed` -> `Composed` -> `Declared` -> `Checked` -> the Model and its
+warnings); a phase derives the scope it hands on (`dataclasses.replace`)
+rather than changing the one it was given.  The order matters and is this:
 1. collect declarations from all files (precision first: it scales every
    decimal and time), each name once;
 2. instantiate templates (text substitution of `{P}` in names, parameters
@@ -56,63 +60,167 @@ class Declarations:
     properties: list[PropertyDecl] = field(default_factory=list)  # the top level's
 
 
-def build_model(files: list[ParsedFile], default_name: str = "model",
-                sources: list[SourceFile] | None = None) -> tuple[Model, list[Diagnostic]]:
-    from pnc.frontend.dynamics import build_dynamics
-    from pnc.frontend.lint import check_inhibitor_repeats, model_warnings
+@dataclass(frozen=True)
+class Sources:
+    """The front end's input: the parsed files, the model's name when no
+    `model` block names it, and the source files' hashes for the model."""
 
-    decls = collect(files)
+    files: list[ParsedFile]
+    default_name: str = "model"
+    sources: tuple[SourceFile, ...] = ()
+
+
+@dataclass(frozen=True)
+class Typed:
+    """After `type_declarations`: every declaration collected, the records
+    with their field ranges, the constants folded, and the scope that
+    types an expression over them (no places or variables yet)."""
+
+    source: Sources
+    decls: Declarations
+    records: dict[str, RecordDecl]
+    constants: tuple[Constant, ...]
+    scope: Scope
+
+
+@dataclass(frozen=True)
+class Composed:
+    """After `compose_modules`: the model's modules (templates instantiated)
+    composed into one net, its arcs and ports resolved per module."""
+
+    typed: Typed
+    chosen: list[ModuleDecl]
+    places: dict[str, Place]
+    transitions: dict[str, Transition]
+    arcs_of: dict[str, tuple[Arc, ...]]
+    ports_of: dict[str, tuple[Port, ...]]
+    scope: Scope
+
+
+@dataclass(frozen=True)
+class Declared:
+    """After `declare_variables`: the variables, the module of each, and the
+    scope that types the logic (places, variables, their ranges, the inputs)."""
+
+    composed: Composed
+    variables: tuple[Variable, ...]
+    var_module: dict[str, str]
+    scope: Scope
+
+
+@dataclass(frozen=True)
+class Checked:
+    """After `check_behaviour`: the logic typed per module, the dynamics in
+    ticks, and the properties resolved per module."""
+
+    declared: Declared
+    logic_of: dict[str, tuple[Logic, ...]]
+    logic: tuple[Logic, ...]
+    dynamics: object
+    properties_of: dict[str, tuple]
+
+
+def type_declarations(source: Sources) -> Typed:
+    """Collect every file's declarations, then type the records' fields and
+    fold the constants (in order: a constant may name the ones before it)."""
+    decls = collect(source.files)
     records = {name: resolve_record(r, decls) for name, r in decls.records.items()}
     scope = Scope(decls.precision, decls.enums, {n: {f.name: f.type for f in r.fields} for n, r in records.items()},
                   {})
     constants = resolve_constants(decls, scope)
-    scope.constants = {c.name: Literal(c.value, span=c.span, type=c.type) for c in constants}
+    scope = replace(scope, constants={c.name: Literal(c.value, span=c.span, type=c.type) for c in constants})
     records = {name: resolve_field_ranges(r, scope) for name, r in records.items()}
-    scope.field_ranges = {(r.name, f.name): (f.low, f.high) for r in records.values() for f in r.fields
-                          if f.low is not None}
-    modules = [instantiate(m, decls) if isinstance(m, InstanceDecl) else m for m in decls.modules]
+    scope = replace(scope, field_ranges={(r.name, f.name): (f.low, f.high) for r in records.values()
+                                         for f in r.fields if f.low is not None})
+    return Typed(source, decls, records, tuple(constants), scope)
+
+
+def compose_modules(typed: Typed) -> Composed:
+    """Instantiate the templates, compose the chosen modules into one net and
+    resolve each module's arcs and ports against it."""
+    modules = [instantiate(m, typed.decls) if isinstance(m, InstanceDecl) else m for m in typed.decls.modules]
     _check_no_parameters_left(modules)
-    chosen = choose_modules(modules, decls.model)
-    places, transitions = compose(chosen, records)
-    scope.places = frozenset(places)
-    scope.constants = {c.name: Literal(c.value, span=c.span, type=c.type) for c in constants}
+    chosen = choose_modules(modules, typed.decls.model)
+    places, transitions = compose(chosen, typed.records)
+    scope = replace(typed.scope, places=frozenset(places))
     arcs_of, ports_of = resolve_structure(chosen, places, transitions, scope)
-    variables, var_module = resolve_variables(decls, chosen, scope)
-    scope.variables = {v.name: v.type for v in variables}
-    scope.ranges = {v.name: (v.low, v.high) for v in variables if v.low is not None}
-    scope.inputs = frozenset(v.name for v in variables if v.is_input)
-    logic_of, all_logic = resolve_logic(decls, chosen, places, transitions, arcs_of, scope)
-    all_arcs = tuple(a for m in chosen for a in arcs_of[m.name])
-    check_inhibitor_repeats(all_arcs)
-    dynamics = build_dynamics(decls.dynamics, places, transitions, scope)
-    _check_not_empty(places, transitions, files, decls)  # last: a more specific error comes first
-    properties_of = resolve_properties(decls, chosen, places, transitions, arcs_of, scope)
+    return Composed(typed, chosen, places, transitions, arcs_of, ports_of, scope)
+
+
+def declare_variables(composed: Composed) -> Declared:
+    """Type the variables (top level and per module) against the net."""
+    variables, var_module = resolve_variables(composed.typed.decls, composed.chosen, composed.scope)
+    scope = replace(composed.scope, variables={v.name: v.type for v in variables},
+                    ranges={v.name: (v.low, v.high) for v in variables if v.low is not None},
+                    inputs=frozenset(v.name for v in variables if v.is_input))
+    return Declared(composed, tuple(variables), var_module, scope)
+
+
+def check_behaviour(declared: Declared) -> Checked:
+    """Type the logic, convert the dynamics to ticks and resolve the
+    properties; a model with no place and no transition is refused here,
+    after the more specific errors of the phases before."""
+    from pnc.frontend.dynamics import build_dynamics
+    from pnc.frontend.lint import check_inhibitor_repeats
+
+    c, scope = declared.composed, declared.scope
+    decls = c.typed.decls
+    logic_of, all_logic = resolve_logic(decls, c.chosen, c.places, c.transitions, c.arcs_of, scope)
+    check_inhibitor_repeats(tuple(a for m in c.chosen for a in c.arcs_of[m.name]))
+    dynamics = build_dynamics(decls.dynamics, c.places, c.transitions, scope)
+    _check_not_empty(c.places, c.transitions, c.typed.source.files, decls)
+    properties_of = resolve_properties(decls, c.chosen, c.places, c.transitions, c.arcs_of, scope)
+    return Checked(declared, logic_of, tuple(all_logic), dynamics, properties_of)
+
+
+def assemble(checked: Checked) -> tuple[Model, list[Diagnostic]]:
+    """The Model of the checked parts, and the warnings on it."""
+    from pnc.frontend.lint import model_warnings
+
+    declared = checked.declared
+    c = declared.composed
+    decls, source = c.typed.decls, c.typed.source
     built_modules = tuple(
-        Module(m.name, m.title, tuple(places[p.name] for p in m.places),
-               tuple(transitions[t.name] for t in m.transitions), arcs_of[m.name], ports_of[m.name],
-               tuple(v for v in variables if var_module.get(v.name) == m.name), logic_of[m.name], m.span,
-               properties=properties_of[m.name], instance_of=m.instance_of, arguments=m.arguments)
-        for m in chosen
+        Module(m.name, m.title, tuple(c.places[p.name] for p in m.places),
+               tuple(c.transitions[t.name] for t in m.transitions), c.arcs_of[m.name], c.ports_of[m.name],
+               tuple(v for v in declared.variables if declared.var_module.get(v.name) == m.name),
+               checked.logic_of[m.name], m.span, properties=checked.properties_of[m.name],
+               instance_of=m.instance_of, arguments=m.arguments)
+        for m in c.chosen
     )
     model = Model(
-        name=decls.model.name if decls.model else default_name,
+        name=decls.model.name if decls.model else source.default_name,
         modules=built_modules,
-        places=tuple(places.values()),
-        transitions=tuple(transitions.values()),
-        arcs=all_arcs,
+        places=tuple(c.places.values()),
+        transitions=tuple(c.transitions.values()),
+        arcs=tuple(a for m in c.chosen for a in c.arcs_of[m.name]),
         ports=tuple(p for m in built_modules for p in m.ports),
         enums=tuple(decls.enums.values()),
-        records=tuple(records.values()),
-        constants=tuple(constants),
-        variables=tuple(variables),
-        logic=tuple(all_logic),
-        dynamics=dynamics,
+        records=tuple(c.typed.records.values()),
+        constants=c.typed.constants,
+        variables=declared.variables,
+        logic=checked.logic,
+        dynamics=checked.dynamics,
         precision=decls.precision,
-        sources=tuple(sources or ()),
+        sources=source.sources,
         span=decls.model.span if decls.model else NO_SPAN,
-        properties=tuple(p for props in properties_of.values() for p in props),
+        properties=tuple(p for props in checked.properties_of.values() for p in props),
     )
-    return model, model_warnings(model, scope.used_variables) + _unused_templates(decls)
+    return model, model_warnings(model, declared.scope.used_variables) + _unused_templates(decls)
+
+
+#: the front end's phases after parsing, in their order: each takes the result of the one before
+#: (which carries the results before it) and returns its own, typed; none changes what it was given
+PHASES = (type_declarations, compose_modules, declare_variables, check_behaviour, assemble)
+
+
+def build_model(files: list[ParsedFile], default_name: str = "model",
+                sources: list[SourceFile] | None = None) -> tuple[Model, list[Diagnostic]]:
+    """The validated Model of parsed files and its warnings: PHASES in order."""
+    result = Sources(files, default_name, tuple(sources or ()))
+    for phase in PHASES:
+        result = phase(result)
+    return result
 
 
 def _check_not_empty(places, transitions, files: list[ParsedFile], decls: Declarations) -> None:
@@ -257,8 +365,9 @@ def resolve_field_ranges(record: RecordDecl, scope: Scope) -> RecordDecl:
 
 
 def resolve_constants(decls: Declarations, scope: Scope) -> list[Constant]:
+    """The constants, folded in order (each may name the ones before it), in a scope of their own."""
     resolved = []
-    scope.constant_only = True
+    scope = replace(scope, constant_only=True, constants=dict(scope.constants))
     checker = ExprChecker(scope)
     for const in decls.constants:
         if const.type is not None:
@@ -269,7 +378,6 @@ def resolve_constants(decls: Declarations, scope: Scope) -> list[Constant]:
         folded = evaluate_constant(value, scope.precision)
         resolved.append(Constant(const.name, value.type, folded, const.span))
         scope.constants[const.name] = Literal(folded, span=const.span, type=value.type)
-    scope.constant_only = False
     return resolved
 
 
