@@ -226,31 +226,32 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_s
                                 seed_bounds=seed, bounded=bounded, environment=frozenset(environment),
                                 observer=_live_answers(net, list(properties), inv_bounds, p_inv.vectors, announce))
         own = [i for i, t in enumerate(model.transitions) if t.name not in set(environment)]
-        facts = _exploration_facts(scope, model, net, found, (p_inv, t_inv), environment, closure)
+        # the scope's result, refined verdict by verdict: each step below is a replace() of named fields
+        result = _exploration_facts(scope, model, net, found, (p_inv, t_inv), environment, closure)
         if found.complete and found.engine == "por":
-            facts.update(_partial_facts(net, found.space, inv_bounds), deadlock_free=found.deadlock_free)
+            result = replace(result, **_partial_facts(net, found.space, inv_bounds), deadlock_free=found.deadlock_free)
         elif found.complete:
-            facts.update(_complete_facts(net, found, own))
-            facts.update(_quiescence(found, environment))
+            result = replace(result, **_complete_facts(net, found, own), **_quiescence(found, environment))
         elif found.stop_reason == "unbounded":
             report({"phase": "coverability"})
-            facts.update(_unbounded_facts(net, found.space, own, inv_bounds, max_deadlocks, max_memory_mib))
+            result = replace(result, **_unbounded_facts(net, found.space, own, inv_bounds, max_deadlocks,
+                                                        max_memory_mib))
         else:
-            facts.update(_partial_facts(net, found.space, inv_bounds))
-            facts["bound_reasons"] = {net.places[p]: why for p, why in enumerate(bound_reasons) if why}
+            result = replace(result, **_partial_facts(net, found.space, inv_bounds),
+                             bound_reasons={net.places[p]: why for p, why in enumerate(bound_reasons) if why})
         report({"phase": "properties"})
-        facts["properties"] = check_after(net, list(properties), inv_bounds, p_inv.vectors, found, budget, engine,
-                                          report, on_answer=announce)
+        result = replace(result, properties=check_after(net, list(properties), inv_bounds, p_inv.vectors, found,
+                                                        budget, engine, report, on_answer=announce))
         timed_limits = dict(budget=_timed_budget(budget, found), engine=_timed_engine(engine, found),
                             max_deadlocks=max_deadlocks,
                             progress=lambda event: report({**event, "phase": "timed runs (split net)"}))
-        facts.update(_timed_facts(model, facts, (inv_bounds, p_inv.vectors), own, list(properties),
-                                  priorities == "filter", timed_limits))
-        facts.update(_deadlock_consequences(net, facts))
+        result = replace(result, **_timed_facts(model, result, (inv_bounds, p_inv.vectors), own, list(properties),
+                                                priorities == "filter", timed_limits))
+        result = replace(result, **_deadlock_consequences(net, result))
         if not own:  # a scope of places only (a shared resource): no behaviour of its own to judge
-            facts.update(deadlock_free=None, deadlocks=[], live=None, reversible=None, home_marking=None,
-                         quiescent_states=None)
-        return ScopeResult(**facts)
+            result = replace(result, deadlock_free=None, deadlocks=[], live=None, reversible=None,
+                             home_marking=None, quiescent_states=None)
+        return result
     finally:
         getattr(report, "close", lambda: None)()
 
@@ -361,11 +362,11 @@ def _timed_properties_only(model: Model, net: Net, properties, results, structur
     return [replace(r, timed=timed.get(r.id)) for r in results], summary
 
 
-def _exploration_facts(scope, model, net, found, invariants, environment, closure) -> dict:
-    """What every scope reports, whatever the engine found."""
+def _exploration_facts(scope, model, net, found, invariants, environment, closure) -> ScopeResult:
+    """What every scope reports, whatever the engine found (the verdicts after it refine it)."""
     p_inv, t_inv = invariants
     conservative, strictly = conservativeness(net, p_inv)
-    facts = dict(
+    result = ScopeResult(
         scope=scope, name=model.name, places=len(net.places), transitions=len(net.transitions),
         complete=found.complete, stop_reason=found.stop_reason, seconds=round(found.seconds, 3),
         p_invariants=[{net.places[p]: c for p, c in enumerate(y) if c} for y in p_inv.vectors],
@@ -378,8 +379,8 @@ def _exploration_facts(scope, model, net, found, invariants, environment, closur
         priorities=priorities_of(model, net), engine=found.engine, reduction=found.reduction,
     )
     if found.deadlock_free is False:
-        facts.update(deadlock_free=False, live=False)
-    return facts
+        result = replace(result, deadlock_free=False, live=False)
+    return result
 
 
 def priorities_of(model: Model, net: Net) -> str:
@@ -403,24 +404,24 @@ def _quiescence(found: engines.Exploration, environment) -> dict:
                 {"marking": found.quiescent_witness.marking, "trace": list(found.quiescent_witness.trace)})
 
 
-def _deadlock_consequences(net: Net, facts: dict) -> dict:
+def _deadlock_consequences(net: Net, result: ScopeResult) -> dict:
     """What reachable deadlocks decide even where the graph is not complete:
     from a dead marking other than m0, m0 is out of reach (not reversible);
     two different dead markings cannot both be reached from each other (no
     home marking)."""
-    if facts.get("reversible") is not None and facts.get("home_marking") is not None:
+    if result.reversible is not None and result.home_marking is not None:
         return {}
     start = {net.places[p]: int(v) for p, v in enumerate(net.m0) if v}
-    dead = [d.marking for d in facts.get("deadlocks", [])]
+    dead = [d.marking for d in result.deadlocks]
     out = {}
-    if facts.get("reversible") is None and any(m != start for m in dead):
+    if result.reversible is None and any(m != start for m in dead):
         out["reversible"] = False
-    if facts.get("home_marking") is None and len({tuple(sorted(m.items())) for m in dead}) > 1:
+    if result.home_marking is None and len({tuple(sorted(m.items())) for m in dead}) > 1:
         out["home_marking"] = False
     return out
 
 
-def _timed_facts(model: Model, facts: dict, structure, own: list[int], properties, filtered: bool,
+def _timed_facts(model: Model, result: ScopeResult, structure, own: list[int], properties, filtered: bool,
                  limits: dict) -> dict:
     """The verdicts for every timed run (pnc.analysis.timed), and which
     semantics each reported verdict holds for.  Where the atomic graph does
@@ -432,30 +433,30 @@ def _timed_facts(model: Model, facts: dict, structure, own: list[int], propertie
     inv_bounds, invariants = structure
     base = skeleton(model, "ignored")
     split = timed_split(base, properties, filtered and net_of(model).priority.any())
-    untimed = facts["properties"]
+    untimed = result.properties
     covered = split is None
     if covered:  # the atomic graph over-approximates every timed run, for every question asked
         timed = {p.name: timed_answer(r, "atomic graph") for p, r in zip(properties, untimed)
                  if p.semantics == "both"}
-        out = {"semantics": _semantics(facts, covered=True, timed_deadlock_free=facts.get("deadlock_free"))}
+        out = {"semantics": _semantics(result, covered=True, timed_deadlock_free=result.deadlock_free)}
     else:
-        skip = "" if facts["complete"] or facts["stop_reason"] == "unbounded" else \
-            f"the split net was not explored: the atomic exploration already stopped ({facts['stop_reason']})"
+        skip = "" if result.complete or result.stop_reason == "unbounded" else \
+            f"the split net was not explored: the atomic exploration already stopped ({result.stop_reason})"
         check = check_timed(base, split, properties, inv_bounds, invariants, **limits, skip=skip)
         timed = {r.id: timed_answer(r, "split net") for r in check.properties}
         own_names = {base.transitions[t] for t in own}
         shown = check if check.dead_transitions is None else \
             replace(check, dead_transitions=[t for t in check.dead_transitions if t in own_names])
-        out = {"timed": shown.to_json(), **_timed_bounds(base, facts, check, inv_bounds)}
-        out["semantics"] = _semantics({**facts, **out}, covered=False, timed_deadlock_free=check.deadlock_free)
+        out = {"timed": shown.to_json(), **_timed_bounds(base, result, check, inv_bounds)}
+        out["semantics"] = _semantics(replace(result, **out), covered=False, timed_deadlock_free=check.deadlock_free)
     out["properties"] = [replace(r, timed=timed.get(r.id)) for r in untimed]
     return out
 
 
-def _timed_bounds(net: Net, facts: dict, check, inv_bounds) -> dict:
+def _timed_bounds(net: Net, result: ScopeResult, check, inv_bounds) -> dict:
     """Bounds that hold for both semantics: the split net's maxima, or the
     structural bounds when its exploration stopped; ω stays ω."""
-    atomic = facts.get("bounds", {})
+    atomic = result.bounds
     if check.complete:
         sound = [check.bounds[p] for p in net.places]
     else:
@@ -464,20 +465,20 @@ def _timed_bounds(net: Net, facts: dict, check, inv_bounds) -> dict:
     out = _bounds_facts(net, sound, omega)
     if any(atomic.get(p) != out["bounds"][p] for p in net.places):
         out["untimed_bounds"] = atomic
-    if out["safe"] is None and facts.get("safe") is False:  # an exact untimed maximum above 1
+    if out["safe"] is None and result.safe is False:  # an exact untimed maximum above 1
         out["safe"] = False
     return out
 
 
-def _semantics(facts: dict, covered: bool, timed_deadlock_free) -> dict:
+def _semantics(result: ScopeResult, covered: bool, timed_deadlock_free) -> dict:
     """Verdict -> the semantics it holds for ("untimed": atomic firing, the
     classical reachability graph; "timed": every run of the timed
     simulator, whatever the firing times, as an over-approximation)."""
     both, untimed = ["untimed", "timed"], ["untimed"]
-    deadlock_free = facts.get("deadlock_free")
+    deadlock_free = result.deadlock_free
     return {
-        "bounds": both, "bounded": both if facts.get("bounded") is True else untimed,
-        "safe": both if facts.get("safe") is True else untimed,
+        "bounds": both, "bounded": both if result.bounded is True else untimed,
+        "safe": both if result.safe is True else untimed,
         "deadlock_free": both if deadlock_free is True and timed_deadlock_free is True else untimed,
         "deadlocks": untimed,
         "dead_transitions": both if covered else untimed,
