@@ -336,3 +336,24 @@ def test_the_engines_predicate_protocol_means_the_formula(data):
     assert list(predicate.evaluate(_View(net, markings))) == expected
     assert list(predicate.negated().evaluate(_View(net, markings))) == [not e for e in expected]
     assert predicate.places <= set(net.places) and predicate.transitions <= set(net.transitions)
+
+
+def test_each_property_kind_is_one_object_that_some_engine_answers():
+    import pickle
+
+    from pnc.analysis import engines
+    from pnc.frontend.mcc import MCC_KINDS
+    from pnc.model.properties import AG, KINDS, kind_of
+
+    assert list(KINDS) == ["AG", "EF", "bound"]
+    for keyword, kind in KINDS.items():
+        assert str(kind) == keyword and kind_of(keyword) is kind and pickle.loads(pickle.dumps(kind)) is kind
+        assert engines.answers("auto", kind) and engines.answers("explicit", kind)
+        assert MCC_KINDS[kind.mcc] is kind
+    assert [engines.refusal("por", kind) for kind in KINDS.values()] == \
+        [None, None, "partial-order reduction does not preserve bounds"]
+    assert Property("p", "AG", Truth(True)).kind is AG
+    with pytest.raises(ValueError, match="no property kind 'AF'"):
+        Property("p", "AF", Truth(True))
+    # what a complete search says, per kind: EF φ is true when φ is reached, AG φ when not φ is not
+    assert [(KINDS[k].value(True), KINDS[k].value(False)) for k in ("AG", "EF")] == [(False, True), (True, False)]
