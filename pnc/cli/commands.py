@@ -51,14 +51,17 @@ def check(args) -> int:
 def analyse(args) -> int:
     from pnc.analysis.analyse import analyse_model
     from pnc.analysis.requirements import failed_requirements, parse_requirements
-    from pnc.frontend.mcc import attach_properties
     from pnc.output import write_atomically
     from pnc.pipeline import load
     from pnc.reports.verdicts import render
 
     loaded = load(args.path, args.allow_root)
     print_warnings(loaded.warnings)
-    model = attach_properties(loaded.model, args.path, getattr(args, "properties", None) or [])
+    model = loaded.model
+    if getattr(args, "properties", None):
+        from pnc.frontend.mcc import attach_properties
+
+        model = attach_properties(model, args.path, args.properties)
     wanted = parse_requirements(args.require or "", model)
     with AnswerStream(getattr(args, "stream", None), terminal=not args.no_progress) as stream:
         report = analyse_model(model, module=args.module, max_states=args.max_states,

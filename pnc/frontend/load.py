@@ -13,13 +13,18 @@ import os
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+from typing import TYPE_CHECKING
+
 from pnc.errors import Diagnostic, Span, error
-from pnc.frontend.parse import parse_text
 from pnc.frontend.sandbox import Roots
 from pnc.frontend.sources import file_sha256, source_name, text_sha256
-from pnc.frontend.syntax import ImportDecl, ParsedFile
-from pnc.frontend.validate import build_model
 from pnc.model import Model, SourceFile
+
+if TYPE_CHECKING:
+    from pnc.frontend.syntax import ParsedFile
+
+# The DSL's parser (Lark and its tables) and the model builder are imported by the readers that
+# need them: a PNML net is read without them.
 
 
 @dataclass(frozen=True)
@@ -56,6 +61,9 @@ def load(path: str | os.PathLike, allow_roots=()) -> LoadResult:
 def load_text(text: str, filename: str = "<string>") -> LoadResult:
     """Parse and validate one model given as text (imports are not followed
     unless `filename` is a real path)."""
+    from pnc.frontend.parse import parse_text
+    from pnc.frontend.validate import build_model
+
     parsed = [parse_text(text, filename)]
     sources = [SourceFile(filename, text_sha256(text))]
     model, warnings = build_model(parsed, default_name=Path(filename).stem.strip("<>") or "model",
@@ -81,6 +89,8 @@ def _load_directory(directory: Path, roots: Roots) -> LoadResult:
 
 
 def _load_pn_files(paths: list[Path], default_name: str, root: Path, roots: Roots) -> LoadResult:
+    from pnc.frontend.validate import build_model
+
     parsed: list[ParsedFile] = []
     files: list[tuple[Path, str]] = []
     seen: set[Path] = set()
@@ -95,6 +105,9 @@ def _read_with_imports(path: Path, parsed: list[ParsedFile], files: list[tuple[P
                        seen: set[Path], roots: Roots, imported_at: Span | None = None) -> None:
     """Read `path` and, after it, each file it imports (pre-order, once each:
     import cycles are fine); only inside the allowed roots."""
+    from pnc.frontend.parse import parse_text
+    from pnc.frontend.syntax import ImportDecl
+
     identity = path.resolve()
     if identity in seen:
         return
@@ -133,6 +146,7 @@ def _load_gpensim(path: Path, roots: Roots) -> LoadResult:
     from pnc.frontend.gpensim import read_gpensim
     from pnc.frontend.gpensim.paths import Untranslatable
     from pnc.frontend.matlab.values import EvalError
+    from pnc.frontend.validate import build_model
 
     try:
         files, warnings, sources, name, score = read_gpensim(path, roots)

@@ -30,10 +30,9 @@ from typing import Mapping
 from pnc.errors import Span, did_you_mean, error
 from pnc.frontend.load import looks_like_pnml
 from pnc.frontend.pnml import pnml_names
-from pnc.frontend.properties import check_unique
 from pnc.model import Model
 from pnc.model.properties import (
-    KINDS, And, Compare, Deadlock, Fireable, Formula, Linear, Not, Or, Property, PropertyKind, Truth,
+    KINDS, And, Compare, Deadlock, Fireable, Formula, Linear, Not, Or, Property, PropertyKind, Truth, check_unique,
 )
 
 #: formulas nested deeper than this are refused (the checkers walk formulas recursively)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from pnc.errors import Diagnostic, PncError, Span, did_you_mean, error
+from pnc.errors import PncError, Span, did_you_mean, error
 from pnc.model import BOOL, INT, Binary, Call, Conditional, Expr, Literal, Name, Now, TokenCount, Unary
 from pnc.model.properties import And, Compare, Deadlock, Fireable, Formula, Linear, Not, Or, Property, Truth
 from pnc.frontend.syntax import DecimalLiteral, FireableRef, PropertyDecl
@@ -41,15 +41,6 @@ def resolve_property(decl: PropertyDecl, scope: PropertyScope) -> Property:
         return Property(decl.name, decl.kind, None, places, decl.span, scope.module, decl.description)
     formula = Formulas(scope).formula(decl.expr)
     return Property(decl.name, decl.kind, formula, (), decl.span, scope.module, decl.description)
-
-
-def check_unique(properties: list[Property]) -> None:
-    seen: dict[str, Span] = {}
-    for prop in properties:
-        if prop.name in seen:
-            raise PncError([Diagnostic("error", f"property '{prop.name}' is declared twice", prop.span),
-                            Diagnostic("note", "first declared here", seen[prop.name])])
-        seen[prop.name] = prop.span
 
 
 def _place(name: str, span: Span, scope: PropertyScope) -> str:

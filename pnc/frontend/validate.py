@@ -834,7 +834,8 @@ def resolve_properties(decls: Declarations, chosen, places, transitions, arcs_of
     """Module name (None: the top level) -> its checked properties.  A module's
     property reads the module's own places (those it declares or its arcs
     touch) and transitions, so it can be checked on the module alone too."""
-    from pnc.frontend.properties import PropertyScope, check_unique, resolve_property
+    from pnc.frontend.properties import PropertyScope, resolve_property
+    from pnc.model.properties import check_unique
 
     found: dict[str | None, tuple] = {}
     composed = frozenset(places) | frozenset(transitions)

@@ -20,7 +20,7 @@ import re
 from dataclasses import dataclass, field
 from typing import Callable
 
-from pnc.errors import NO_SPAN, Span
+from pnc.errors import NO_SPAN, Diagnostic, PncError, Span
 
 #: comparison operators of `Compare`, and what each becomes under `not`
 NEGATED = {"<": ">=", "<=": ">", "==": "!=", "!=": "==", ">=": "<", ">": "<="}
@@ -317,3 +317,13 @@ def show(formula: Formula, name: Callable[[str], str] = quoted) -> str:
 def _operand(formula: Formula, name) -> str:
     text = show(formula, name)
     return f"({text})" if isinstance(formula, (And, Or, Compare)) else text
+
+
+def check_unique(properties: list[Property]) -> None:
+    """Each property's name once (an error at the second, with a note at the first)."""
+    seen: dict[str, Span] = {}
+    for prop in properties:
+        if prop.name in seen:
+            raise PncError([Diagnostic("error", f"property '{prop.name}' is declared twice", prop.span),
+                            Diagnostic("note", "first declared here", seen[prop.name])])
+        seen[prop.name] = prop.span
