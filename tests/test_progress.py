@@ -8,7 +8,7 @@ import io
 
 import numpy as np
 
-from pnc.analysis.analyse import analyse_scope
+from pnc.analysis.analyse import ScopeOptions, analyse_scope
 from pnc.analysis.progress import Progress, progress_for, silent
 from pnc.analysis.reachability import explore
 from pnc.cli import main
@@ -64,7 +64,7 @@ def test_the_phases_after_the_exploration_are_reported():
     events = []
     model = load_text("module m { places a, b; transitions t, u; arcs { a -> t -> b -> u -> a; } "
                       "inhibitors { b -o u * 2; } } dynamics { m0 = { a: 1 }; }", "m.pn").model
-    analyse_scope("model", model, progress=events.append)
+    analyse_scope("model", model, options=ScopeOptions(progress=events.append))
     phases = [e["phase"] for e in events]
     assert phases[0] == "invariants" and "explore" in phases and "liveness" in phases
     assert "timed runs (split net)" in phases

@@ -17,7 +17,7 @@ documented in docs/analysis.md.
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -198,27 +198,43 @@ def skeleton(model: Model, priorities: str = "ignored") -> Net:
                      net.place_spans, net.transition_spans, net.reset)
 
 
-def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, max_states=DEFAULT_MAX_STATES,
-                  max_memory_mib=4096, max_deadlocks=10, progress=False, priorities="ignored",
-                  engine="auto", seconds: float | None = None, properties=(),
-                  properties_only=False, on_answer=None, reductions=True) -> ScopeResult:
-    """The verdicts of one closed scope, and its `properties`.  `properties_only`:
-    nothing else, and the search stops as soon as every property is decided,
-    on the net reduced for them (pnc.analysis.reduce) unless not `reductions`.
-    `progress`: True for a bar on a terminal, or a callable (pnc.analysis.progress).
-    `on_answer(scope, PropertyResult)` hears each property's answer the moment
-    it is decided (pnc.analysis.properties.Announcer)."""
-    report = progress_for(progress, f"{scope} {model.name}", max_states)
+@dataclass(frozen=True)
+class ScopeOptions:
+    """How one scope is analysed (`analyse_model`'s options, the same for every scope).
+    `properties_only`: no verdict but the properties, the search stopped as soon as
+    every one is decided, on the net reduced for them (pnc.analysis.reduce) unless
+    not `reductions`.  `progress`: True for a bar on a terminal, or a callable
+    (pnc.analysis.progress).  `on_answer(scope, PropertyResult)` hears each
+    property's answer the moment it is decided (pnc.analysis.properties.Announcer)."""
+
+    max_states: int = DEFAULT_MAX_STATES
+    max_memory_mib: int = 4096
+    max_deadlocks: int = 10
+    progress: object = False
+    priorities: str = "ignored"
+    engine: str = "auto"
+    seconds: float | None = None
+    properties_only: bool = False
+    on_answer: object = None
+    reductions: bool = True
+
+
+def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, properties=(),
+                  options: ScopeOptions = ScopeOptions()) -> ScopeResult:
+    """The verdicts of one closed scope, and its `properties` (ScopeOptions says how)."""
+    max_states, max_memory_mib, max_deadlocks = options.max_states, options.max_memory_mib, options.max_deadlocks
+    priorities, engine, on_answer = options.priorities, options.engine, options.on_answer
+    report = progress_for(options.progress, f"{scope} {model.name}", max_states)
     announce = None if on_answer is None else Announcer(lambda result: on_answer(scope, result))
     try:
         report({"phase": "invariants"})
         net = skeleton(model, priorities)
         p_inv = p_invariants(net, seconds=INVARIANT_SECONDS)
         inv_bounds, bound_reasons = structural_bounds(net, p_inv)
-        budget = engines.Budget(max_states, max_memory_mib, seconds)
-        if properties_only:
+        budget = engines.Budget(max_states, max_memory_mib, options.seconds)
+        if options.properties_only:
             return _properties_scope(scope, model, net, list(properties), (inv_bounds, p_inv.vectors),
-                                     environment, closure, budget, engine, report, announce, reductions)
+                                     environment, closure, budget, engine, report, announce, options.reductions)
         t_inv = t_invariants(net, seconds=INVARIANT_SECONDS)
         seed = np.array([b if b is not None else 1 for b in inv_bounds], np.int64)
         bounded = np.array([b is not None for b in inv_bounds], bool)
@@ -612,9 +628,9 @@ def analyse_model(model: Model, *, module: str | None = None, max_states: int = 
     if priorities not in ("ignored", "filter"):
         raise error(f"expected 'ignored' or 'filter' for priorities, found {priorities!r}")
     engines.check_engine(engine)
-    options = dict(max_states=max_states, max_memory_mib=max_memory_mib, max_deadlocks=max_deadlocks,
-                   progress=progress, priorities=priorities, engine=engine, properties_only=properties_only,
-                   on_answer=on_answer, reductions=reductions)
+    options = ScopeOptions(max_states=max_states, max_memory_mib=max_memory_mib, max_deadlocks=max_deadlocks,
+                           progress=progress, priorities=priorities, engine=engine, properties_only=properties_only,
+                           on_answer=on_answer, reductions=reductions)
     names = [m.name for m in model.modules]
     if module is not None:
         if module not in names:
@@ -623,13 +639,13 @@ def analyse_model(model: Model, *, module: str | None = None, max_states: int = 
         chosen = [next(m for m in model.modules if m.name == module)]
     else:
         chosen = list(model.modules) if len(model.modules) > 1 else []
-    results = [replace(analyse_scope("module", *close_module(model, m), **options,
+    results = [replace(analyse_scope("module", *close_module(model, m), options=options,
                                      properties=[p for p in model.properties if p.module == m.name]),
                        written_elsewhere=written_elsewhere(model, m), template=m.instance_of,
                        own_names=tuple(e.name for e in (*m.places, *m.transitions))) for m in chosen]
     if module is None:
         closed = close_model(model)
-        composed = analyse_scope("model", *closed, **options, properties=model.properties)
+        composed = analyse_scope("model", *closed, options=options, properties=model.properties)
         if not composed.complete and composed.stop_reason != "unbounded" and len(model.modules) > 1:
             composed = _with_composition(composed, model, closed[0], options)
         results.append(composed)
@@ -639,13 +655,13 @@ def analyse_model(model: Model, *, module: str | None = None, max_states: int = 
 COMPOSITION_SECONDS = 10.0  # per module
 
 
-def _with_composition(result: ScopeResult, model: Model, closed: Model, options: dict) -> ScopeResult:
+def _with_composition(result: ScopeResult, model: Model, closed: Model, options: ScopeOptions) -> ScopeResult:
     """Bounds and dead transitions of an unfinished composed model from its
     modules explored alone (pnc.analysis.composition: sound, never exact)."""
-    net = skeleton(closed, options["priorities"])
+    net = skeleton(closed, options.priorities)
     groups = {m.name: frozenset(t.name for t in m.transitions) for m in model.modules}
-    budget = engines.Budget(options["max_states"], options["max_memory_mib"], COMPOSITION_SECONDS)
-    projections = composition.project_modules(net, groups, budget, options["engine"])
+    budget = engines.Budget(options.max_states, options.max_memory_mib, COMPOSITION_SECONDS)
+    projections = composition.project_modules(net, groups, budget, options.engine)
     bounds, source, dead = composition.combined(projections)
     tighter = {p: b for p, b in bounds.items()
                if not isinstance(result.bounds.get(p), int) or b < result.bounds[p]}
