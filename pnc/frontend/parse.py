@@ -42,7 +42,9 @@ class _NamesAsTokens:
 
     @staticmethod
     def element_name(children):
-        return children[0].update(ELEMENT_NAME)
+        token = children[0]
+        token.type = ELEMENT_NAME  # in place: the lexer made it for this parse alone (a copy costs as much as the Tree)
+        return token
 
     @staticmethod
     def place_decl(children):
