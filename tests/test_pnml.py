@@ -56,6 +56,17 @@ def test_reads_names_weights_markings_inhibitors_and_nested_pages(tmp_path):
     assert model.places[0].span.file == str(path) and model.places[0].span.line == 6
 
 
+def test_a_file_rewritten_at_once_with_as_many_bytes_is_read_anew(tmp_path):
+    """The parse is kept per content, so a rewrite within the clock's resolution is seen."""
+    from pnc.frontend.pnml import pnml_names
+
+    path = write(tmp_path, NET)
+    assert dict(read_pnml(path).dynamics.m0) == {"start": 3}
+    write(tmp_path, NET.replace("<text>3</text>", "<text>5</text>"))
+    assert dict(read_pnml(path).dynamics.m0) == {"start": 5}
+    assert pnml_names(path)["P0"] == "start"
+
+
 def test_round_trip_through_write_pnml(tmp_path):
     model = read_pnml(write(tmp_path, NET))
     again = read_pnml(write(tmp_path, write_pnml(model), "again.pnml"))

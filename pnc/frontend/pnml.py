@@ -93,6 +93,25 @@ def _arc_kind(arc: ET.Element) -> ArcKind:
     return {"inhibitor": ArcKind.INHIBITOR, "reset": ArcKind.RESET}.get(kind.strip().lower(), ArcKind.NORMAL)
 
 
+_LAST_PARSED: dict[tuple, _Raw] = {}
+
+
+def _parsed(path: Path) -> _Raw:
+    """`_parse(path)`, once per version of the file: `read_pnml` and
+    `pnml_names` (the names --properties' formulas use) read the same file,
+    and the XML is most of the cost of reading a net."""
+    from pnc.frontend.sources import file_sha256
+
+    try:  # by content: a file rewritten within the clock's resolution is another file
+        key = (str(path.resolve()), file_sha256(path))
+    except OSError:
+        return _parse(path)  # its own located error
+    if key not in _LAST_PARSED:
+        _LAST_PARSED.clear()
+        _LAST_PARSED[key] = _parse(path)
+    return _LAST_PARSED[key]
+
+
 def _parse(path: Path) -> _Raw:
     raw = _Raw()
     parser = ET.XMLPullParser(events=("start", "end"))
@@ -163,7 +182,7 @@ def _unique_names(elements: list[tuple[str, str, int]], taken: set[str], file: s
 def read_pnml(path: str | Path) -> Model:
     """A PNML P/T net as a one-module `Model` (see the module docstring)."""
     path = Path(path)
-    raw = _parse(path)
+    raw = _parsed(path)
     file = str(path)
     taken: set[str] = set()
     place_names = _unique_names([(i, n, line) for i, n, _, line in raw.places], taken, file)
@@ -184,7 +203,7 @@ def read_pnml(path: str | Path) -> Model:
 def pnml_names(path: str | Path) -> dict[str, str]:
     """PNML id -> the name `read_pnml` gives that place or transition (formula
     files such as the MCC's name elements by id)."""
-    raw = _parse(Path(path))
+    raw = _parsed(Path(path))
     taken: set[str] = set()
     names = _unique_names([(i, n, line) for i, n, _, line in raw.places], taken, str(path))
     names.update(_unique_names(raw.transitions, taken, str(path)))
