@@ -363,6 +363,10 @@ def test_colours_by_position_where_gpensim_sorts_them(tmp_path):
                            tB_pre=reader)
     found = [w for w in reports(inherited) if "by position" in w.message]
     assert found and "approximately" in found[0].message and "without override" in found[0].message
+    (tmp_path / "unwritten").mkdir()   # no new_color anywhere: the tokens have no colours to read back
+    unwritten = model_with(tmp_path / "unwritten", tB_pre=reader.replace(
+        "tokenArrivedEarly('pMid', 1)", "tokenAnyColor('pMid', 1, {'alpha'})").replace("fire = strcmp", "fire = ~strcmp"))
+    assert any("no transition.new_color of the model writes" in w.message for w in reports(unwritten))
 
 
 def test_colours_read_back_outside_the_subset_are_named(tmp_path):

@@ -234,6 +234,8 @@ class Context:
     slot_texts: set = field(default_factory=set)
     slot_reads: dict = field(default_factory=dict)   # (transition, place) -> span of a colors{k} read there
     slot_writes: dict = field(default_factory=dict)  # (transition, position) -> the kinds it writes there
+    unwritten: bool = False                          # colours read by position that no new_color writes
+    painted: bool = False                            # some transition.new_color is assigned
     slot_text_reads: dict = field(default_factory=dict)  # (transition, place, position) -> span: a string
     #                                                      compared where pnc holds numbers
 

@@ -302,10 +302,11 @@ class _Translator:
     # ---- one pass over every transition
     def run(self) -> Translation:
         types: dict[str, str] = {}
-        slots: tuple[dict, set] = ({}, set())
+        slots: tuple[dict, set, bool] = ({}, set(), False)
         for _ in range(5):  # a variable assigned a fixed value is widened from int to fixed, then all again;
             context, results = self.translate_all(types, slots)   # so are the kinds of colour positions
-            decided = (_slot_kinds(context.slot_uses), context.slot_texts)
+            unwritten = slots[2] or bool(context.slot_reads) and not context.painted
+            decided = (_slot_kinds(context.slot_uses) if not unwritten else {}, context.slot_texts, unwritten)
             if not context.widen and decided == slots:
                 break
             types.update(context.widen)
@@ -313,7 +314,7 @@ class _Translator:
         self.assemble(context, results)
         return self.out
 
-    def translate_all(self, types, slots: tuple[dict, set] = ({}, set())):
+    def translate_all(self, types, slots: tuple[dict, set, bool] = ({}, set(), False)):
         variables, enums = self.variables(types)
         constants = {n: v for n, v in self.global_info.fields if n not in variables}
         if slots[1]:
@@ -321,6 +322,7 @@ class _Translator:
         context = Context("", {}, self.places, set(self.transitions), variables, constants, enums,
                           set(self.resources), {}, self.find_function)
         context.slot_types = dict(slots[0])
+        context.unwritten = slots[2]
         results = {}
         for transition in self.transitions:
             pre, post = chains(self.files, self.infos, transition)
@@ -460,10 +462,12 @@ class _Translator:
                 "pnc reads the positions such a token would have under override; GPenSIM's may differ", kept=True))
         for (reader, place), span in context.slot_reads.items():
             for writer in sorted(t for t, out in self.outputs.items() if place in out):
+                plain = writer not in paths and not chains(self.files, self.infos, writer)[0]
                 firing = paths.get(writer, [])
-                if not all(p.override for p in firing):   # GPenSIM's union of colours is sorted
+                if plain or not all(p.override for p in firing):   # GPenSIM's union of colours is sorted
                     named(reader, span, f"that '{writer}' fills without override (GPenSIM sorts the union of "
-                          "the colours then)")
+                          "the colours then)" if not plain else f"that '{writer}' fills with the colours it takes "
+                          "(no pre-processor: GPenSIM sorts their union)")
                     break
         for (reader, place, k), span in context.slot_text_reads.items():
             writers = [t for t, out in self.outputs.items() if place in out]

@@ -363,6 +363,7 @@ class Executor:
     def assign_transition_field(self, arg: TransitionArg, name: str, value, span: Span, path: Path) -> None:
         if name in ("new_color", "override", "selected_tokens"):
             arg.fields[name] = value
+            self.c.painted = self.c.painted or name == "new_color"
             if name == "new_color" and isinstance(value, TokenColours):
                 path.colours.append(span)
                 path.paint, path.copy = None, value.var   # the colours of the token a selection found
@@ -564,6 +565,9 @@ class Executor:
             raise Untranslatable("a token's colours indexed by a run-time value (pnc reads colors{k}, k a number)",
                                  span)
         index = int(args[0].value)
+        if self.c.unwritten:
+            raise Untranslatable("colours read by position that no transition.new_color of the model writes (the "
+                                 "tokens have no colours: GPenSIM stops on colors{k})", span)
         self.c.slot_reads.setdefault((self.c.transition, colours.place), span)
         return ColourItem(colours.var, colours.place, index, span)
 
