@@ -16,6 +16,7 @@ transition refills, so no zero-time cycle runs into the Zeno limit.
 from __future__ import annotations
 
 import random
+from dataclasses import replace
 
 from hypothesis import strategies as st
 
@@ -258,7 +259,9 @@ def _token(r, scale: int) -> TokenValue:
                                r.booleans()))
 
 
-def random_model(r, nasty: bool = True, draws: bool = False) -> Model:
+def random_model(r, nasty: bool = True, draws: bool = False, places: tuple[int, int] = (1, 5),
+                 transitions: tuple[int, int] = (1, 5)) -> Model:
+    """`places`, `transitions`: how many of each, drawn between the two (wide_model asks for hundreds)."""
     precision = r.choice((0, 1, 2, 3, 3))
     scale = 10 ** precision
     b = _Builder(r, precision, nasty, draws)
@@ -271,12 +274,12 @@ def random_model(r, nasty: bool = True, draws: bool = False) -> Model:
             unit = 1 if kind == "int" else scale
             low, high = -20 * unit, 20 * unit
         b.vars.append(Variable(r.choice((f"v{i}", f"m{i}.x")) if not nasty else f"v{i}", type_, initial, low, high))
-    n_places = r.integers(1, 5)
+    n_places = r.integers(*places)
     for i in range(n_places):
         typed = r.integers(0, 2) == 0
         capacity = r.choice((None, 2, 4, 8)) if typed else None
         b.places.append(Place(b.name("p", i), token_type=RECORD if typed else None, capacity=capacity))
-    transitions = [Transition(b.name("t", i)) for i in range(r.integers(1, 5))]
+    transitions = [Transition(b.name("t", i)) for i in range(r.integers(*transitions))]
     arcs, logic = [], []
     for t in transitions:
         inputs = _pick_places(r, b.places, 0, 2)
@@ -378,6 +381,18 @@ def models(draw, nasty: bool = True, draws: bool = False) -> Model:
 
 def seeded_model(seed: int, nasty: bool = True, draws: bool = False) -> Model:
     return random_model(_Seeded(seed), nasty, draws)
+
+
+#: a wide model's transitions: past 255, so the C engine's transition, rank and logic-body indices are 16-bit
+WIDE_TRANSITIONS = (256, 300)
+
+
+def wide_model(seed: int) -> Model:
+    """A random model with more than 255 transitions (and about as many places), seeded.  Logic on one
+    transition in four (and on every one that selects), so that one of hundreds of random run-time errors
+    does not end every run at its first instant."""
+    model = random_model(_Seeded(seed), False, places=(200, 280), transitions=WIDE_TRANSITIONS)
+    return replace(model, logic=tuple(lg for i, lg in enumerate(model.logic) if i % 4 == 0 or lg.selects))
 
 
 # --------------------------------------------------------------------------

@@ -270,7 +270,7 @@ class _Shape(NamedTuple):
     arcs: tuple[tuple[int, int, int], ...]   # (place - base, weight, extra): inputs, inhibitors, outputs
     inputs: int
     inhibitors: int
-    body: int                                # its logic body (255: none)
+    body: int                                # its logic body (the largest number of its table's type: none)
 
 
 class _Shapes(NamedTuple):
@@ -279,8 +279,8 @@ class _Shapes(NamedTuple):
     base: list[int]       # per transition: the place its arcs' places count from (the lowest of them)
 
 
-def _arc_shapes(program: Program, cells, body_of) -> _Shapes:
-    """Every transition's arcs as a shared shape plus a place base (see _Shape)."""
+def _arc_shapes(program: Program, cells, body_of, no_body: int) -> _Shapes:
+    """Every transition's arcs as a shared shape plus a place base (see _Shape); `no_body`: a shape without logic."""
     index: dict[_Shape, int] = {}
     of, base = [], []
     for t in program.transitions:
@@ -294,7 +294,7 @@ def _arc_shapes(program: Program, cells, body_of) -> _Shapes:
         arcs += [(o.place, o.weight, cells[o.slot] if o.slot >= 0 else 255) for o in t.outputs]
         low = min((p for p, _, _ in arcs), default=0)
         shape = _Shape(tuple((p - low, w, x) for p, w, x in arcs), len(t.inputs), len(t.inhibitors),
-                       body_of.get(t.index, 255))
+                       body_of.get(t.index, no_body))
         of.append(index.setdefault(shape, len(index)))
         base.append(low)
     return _Shapes(list(index), of, base)
@@ -341,7 +341,7 @@ def _structure(program: Program, queue_of, record_ids, cells, bodies, storage) -
     """The net's tables: arcs, readers, queues, in flight, clock."""
     rank = {t: r for r, t in enumerate(program.scan_order)}
     body_of = {t: b.index for b in bodies for t in b.instances}
-    shapes = _arc_shapes(program, cells, body_of)
+    shapes = _arc_shapes(program, cells, body_of, _no(len(bodies)))
     places = [p for shape in shapes.table for p, _, _ in shape.arcs]
     weights = [w for shape in shapes.table for _, w, _ in shape.arcs]
     tokens = [x for shape in shapes.table for _, _, x in shape.arcs]
@@ -363,7 +363,7 @@ def _structure(program: Program, queue_of, record_ids, cells, bodies, storage) -
         shape_type=_unsigned(len(shapes.table)), shape_count=len(shapes.table),
         arc_base=_list(shapes.base), arc_inputs=_list(shape.inputs for shape in shapes.table),
         arc_inhibitors=_list(shape.inhibitors for shape in shapes.table),
-        shape_body=_list(shape.body for shape in shapes.table),
+        shape_body=_list(shape.body for shape in shapes.table), body_type=_unsigned(len(bodies)),
         arc_place=_list(places), unit_weights=all(w == 1 for w in weights),
         weight_type=_unsigned(max(weights + [1])), arc_weight=_list(weights), arc_extra=_list(tokens),
         extra_type=_unsigned(max(tokens + [0])),
@@ -383,7 +383,8 @@ def _structure(program: Program, queue_of, record_ids, cells, bodies, storage) -
         total_cells=total_cells, in_flight=program.limits.in_flight,
         flying_type=_unsigned(program.limits.in_flight + 1),
         clocks=len(clocks), clock_transitions=_list(clocks),
-        clock_of=_list(clocks.index(t.index) if t.clock else 255 for t in program.transitions),
+        clock_slot_type=_unsigned(len(clocks)), no_clock=_max_of(_unsigned(len(clocks))),
+        clock_of=_list(clocks.index(t.index) if t.clock else _no(len(clocks)) for t in program.transitions),
         selects=max([len(b.body.selects) for b in bodies] + [1]),
         initial_tokens=[dict(place=p.index, record_c=program.record(p.record).c_name,
                              init=initialiser(program, p.record, tok), comment=c_comment(p.name))
@@ -395,6 +396,12 @@ def _structure(program: Program, queue_of, record_ids, cells, bodies, storage) -
 
 def _narrow(value: str, bits: int) -> str:
     return value if bits == 64 else f"(int{bits}_t){value}"
+
+
+def _no(count: int) -> int:
+    """The entry that means "none" in a table of indices below `count`: the largest number of the table's type
+    (`_unsigned(count)`: 255 up to 255 indices, 65535 beyond), which no index reaches."""
+    return int(_max_of(_unsigned(count)).rstrip("u"), 16)
 
 
 def _max_of(c_type: str) -> str:

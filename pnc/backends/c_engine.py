@@ -69,6 +69,7 @@ ENGINE_MACROS: tuple[Macro, ...] = (
     Macro("PNC_COUNT_T", meaning="the type of a place's token count"),
     Macro("PNC_RANK_T", meaning="the type of a transition's rank in the start order"),
     Macro("PNC_TRANSITION_T", meaning="the type of a transition index"),
+    Macro("PNC_PLACE_T", meaning="the type of a place index"),
     Macro("PNC_VAR_T", meaning="the type of a variable index"),
     Macro("PNC_CELL_T", meaning="the type of a token cell index"),
     Macro("PNC_NO_CELL", meaning="the cell index that means none"),
@@ -92,7 +93,8 @@ ENGINE_MACROS: tuple[Macro, ...] = (
           when="defined(PNC_M0_MARKED)"),
     Macro("PNC_SCAN", "(rank)", "the transition of a rank in the start order"),
     Macro("PNC_RANK", "(t)", "transition t's rank in the start order"),
-    Macro("PNC_CLOCK_OF", "(t)", "transition t's wake-up slot", when="PNC_CLOCKS > 0"),
+    Macro("PNC_CLOCK_OF", "(t)", "transition t's wake-up slot (PNC_NO_CLOCK: none)", when="PNC_CLOCKS > 0"),
+    Macro("PNC_NO_CLOCK", meaning="the wake-up slot that means none", when="PNC_CLOCKS > 0"),
     Macro("PNC_CLOCK_TRANSITION", "(c)", "the transition of wake-up slot c", when="PNC_CLOCKS > 0"),
 )
 
@@ -185,7 +187,7 @@ def _types(c: dict) -> dict[str, str]:
     read, n = c["read"], c["n"]
     return {
         "PNC_COUNT_T": f"{n}_count", "PNC_RANK_T": c["rank_type"], "PNC_TRANSITION_T": c["transition_type"],
-        "PNC_VAR_T": c["var_type"], "PNC_CELL_T": c["cell_type"], "PNC_NO_CELL": f"(({c['cell_type']}){c['no_cell']})",
+        "PNC_PLACE_T": c["place_type"], "PNC_VAR_T": c["var_type"], "PNC_CELL_T": c["cell_type"], "PNC_NO_CELL": f"(({c['cell_type']}){c['no_cell']})",
         "PNC_FLYING_T": c["flying_type"], "PNC_READ_OFFSET": f"{read[c['offset_type']]}(x)",
         "PNC_READ_PLACE": f"{read[c['place_type']]}(x)", "PNC_READ_RANK": f"{read[c['rank_type']]}(x)",
         "PNC_READ_CELL": f"(({c['cell_type']}){read[c['cell_type']]}(x))",
@@ -208,7 +210,8 @@ def _tables(c: dict) -> dict[str, str]:
     if c["inbox"]:
         bodies["PNC_LETTER_T"] = f"{n}_letter"
     if c["clocks"]:
-        bodies["PNC_CLOCK_OF"] = f"PNC_R8({n}_clock_of[t])"
+        bodies["PNC_CLOCK_OF"] = f"{read[c['clock_slot_type']]}({n}_clock_of[t])"
+        bodies["PNC_NO_CLOCK"] = c["no_clock"]
         bodies["PNC_CLOCK_TRANSITION"] = f"{read[c['transition_type']]}({n}_clock_transitions[c])"
     pools = [f" + {N}_POOL_{r['c']}" for r in c["records"]]
     for i, r in enumerate(c["records"]):

@@ -290,6 +290,9 @@ class CLogic:
                     if value.text.startswith("t"):
                         self.emit(f"(void){value.text};")  # evaluated for its errors only
                 return CValue(str(int(decided)), "int32_t", int(decided), int(decided))
+            if values[0].text == values[1].text:  # `now <= now`: one value, a known answer (-Wtautological-compare)
+                same = int(op in ("eq", "le", "ge"))
+                return CValue(str(same), "int32_t", same, same)
             common = self._common(*values)
             return self.temp(f"{values[0].as_type(common)} {_COMPARE[op]} {values[1].as_type(common)}", 0, 1)
         if op == "not":

@@ -45,8 +45,13 @@ static inline void PNC(fail)(PNC(state) *s, int code, int arg) {
 
 /* ---- checked int64 arithmetic (pnc.model.evaluate); after an error the result is 0 ---- */
 
+/* add and sub compute in uint64_t, where wrapping is defined, and overflowed when the result's sign is
+ * wrong (operands of one sign, a sum of the other; operands of different signs, a difference with b's):
+ * the comparisons `a > INT64_MAX - b` they replace made avr-gcc assume "no signed overflow" wherever a
+ * constant b was inlined, and -Wstrict-overflow (in -Wall at -Os) fails the build */
 static inline int64_t PNC(add)(PNC(state) *s, int64_t a, int64_t b) {
-    if ((b > 0 && a > INT64_MAX - b) || (b < 0 && a < INT64_MIN - b)) {
+    uint64_t sum = (uint64_t)a + (uint64_t)b;
+    if ((((uint64_t)a ^ sum) & ((uint64_t)b ^ sum)) >> 63 != 0u) {
         PNC(fail)(s, PNC_ERR_OVERFLOW, 0);
         return 0;
     }
@@ -54,7 +59,8 @@ static inline int64_t PNC(add)(PNC(state) *s, int64_t a, int64_t b) {
 }
 
 static inline int64_t PNC(sub)(PNC(state) *s, int64_t a, int64_t b) {
-    if ((b < 0 && a > INT64_MAX + b) || (b > 0 && a < INT64_MIN + b)) {
+    uint64_t difference = (uint64_t)a - (uint64_t)b;
+    if ((((uint64_t)a ^ (uint64_t)b) & ((uint64_t)a ^ difference)) >> 63 != 0u) {
         PNC(fail)(s, PNC_ERR_OVERFLOW, 0);
         return 0;
     }
@@ -341,7 +347,7 @@ static inline void PNC(mark_rank)(PNC(state) *s, unsigned rank) {
     unsigned byte = rank >> 3;
     s->candidates[byte] = (uint8_t)(s->candidates[byte] | (1u << (rank & 7u)));
     if (byte < s->candidates_low) {
-        s->candidates_low = (uint8_t)byte;
+        s->candidates_low = (PNC_RANK_T)byte;
     }
 }
 
@@ -357,11 +363,11 @@ static inline int PNC(take_candidate)(PNC(state) *s) {
                 bit++;
             }
             s->candidates[byte] = (uint8_t)(s->candidates[byte] & ~(1u << bit));
-            s->candidates_low = (uint8_t)byte;
+            s->candidates_low = (PNC_RANK_T)byte;
             return (int)(byte * 8u + bit);
         }
     }
-    s->candidates_low = (uint8_t)PNC_CANDIDATE_BYTES;
+    s->candidates_low = (PNC_RANK_T)PNC_CANDIDATE_BYTES;
     return -1;
 }
 
@@ -547,7 +553,7 @@ static inline int PNC(examine)(PNC(state) *s) {
     }
     if (!PNC(enabled)(s, t)) {
 #if PNC_CLOCKS > 0
-        if (PNC_CLOCK_OF(t) != PNC_NONE) {
+        if (PNC_CLOCK_OF(t) != PNC_NO_CLOCK) {
             s->wake[PNC_CLOCK_OF(t)] = PNC_NEVER;
         }
 #endif
@@ -558,7 +564,7 @@ static inline int PNC(examine)(PNC(state) *s) {
         return t;
     }
 #if PNC_CLOCKS > 0
-    if (s->error == 0 && PNC_CLOCK_OF(t) != PNC_NONE) {
+    if (s->error == 0 && PNC_CLOCK_OF(t) != PNC_NO_CLOCK) {
         s->wake[PNC_CLOCK_OF(t)] = PNC(logic_wake)(s, t);
     }
 #endif
@@ -919,7 +925,7 @@ static inline void PNC(warn)(PNC(state) *s, int message) {
     }
     PNC(out_time)(s, s->now);
     PNC(out_rom)(s, PNC_PSTR(" warn "));
-    PNC(out_rom)(s, PNC(transition_name)(s->current));
+    PNC(out_rom)(s, PNC(transition_name)((int)s->current));
     PNC(out_rom)(s, PNC_PSTR(" "));
     PNC(out_rom)(s, PNC(warn_message)(message));
     PNC(out_rom)(s, PNC_PSTR("\n"));
@@ -946,7 +952,7 @@ static inline void PNC(start)(PNC(state) *s, int t) {
     s->started[t]++; /* the counter of this firing's draws */
 #endif
 #if PNC_CLOCKS > 0
-    if (PNC_CLOCK_OF(t) != PNC_NONE) {
+    if (PNC_CLOCK_OF(t) != PNC_NO_CLOCK) {
         s->wake[PNC_CLOCK_OF(t)] = PNC_NEVER;
     }
 #endif
@@ -1411,7 +1417,7 @@ static inline int PNC(post)(PNC(state) *s, int p, const void *token, unsigned si
         return PNC_ERR_FULL;
     }
     letter = &s->inbox[head & (PNC_INBOX - 1u)];
-    letter->place = (uint8_t)p;
+    letter->place = (PNC_PLACE_T)p;
     PNC(copy)((unsigned char *)&letter->token, (const unsigned char *)token, size);
     PNC_INBOX_BARRIER(); /* the letter is complete before it is published */
     s->inbox_head = (uint8_t)(head + 1u);
@@ -1423,7 +1429,7 @@ static inline int PNC(post)(PNC(state) *s, int p, const void *token, unsigned si
 static inline void PNC(drain)(PNC(state) *s) {
     uint8_t tail = s->inbox_tail, head = s->inbox_head;
     PNC_INBOX_BARRIER(); /* the letters are read after head was */
-    while (tail != head && PNC(push)(s, s->inbox[tail & (PNC_INBOX - 1u)].place,
+    while (tail != head && PNC(push)(s, (int)s->inbox[tail & (PNC_INBOX - 1u)].place,
                                      &s->inbox[tail & (PNC_INBOX - 1u)].token) == PNC_OK) {
         tail = (uint8_t)(tail + 1u);
     }
@@ -1646,7 +1652,7 @@ uint32_t PNC(format_var)(const PNC(state) *s, int var, char *buf, uint32_t size)
 }
 
 static inline void PNC(error_text)(PNC(state) *s) {
-    const char *where = PNC(transition_name)(s->error_transition);
+    const char *where = PNC(transition_name)((int)s->error_transition);
     switch (s->error) {
     case PNC_ERR_DIV_ZERO:
         PNC(out_rom)(s, PNC_PSTR("division by zero in "));
@@ -1746,7 +1752,7 @@ void PNC(finish)(PNC(state) *s, int64_t until) {
     for (k = 0; k < s->flying; k++) {
         unsigned i = PNC(ring)(s->flying_first + k);
         PNC(out_rom)(s, PNC_PSTR(" "));
-        PNC(out_rom)(s, PNC(transition_name)(s->flying_transition[i]));
+        PNC(out_rom)(s, PNC(transition_name)((int)s->flying_transition[i]));
         PNC(out_rom)(s, PNC_PSTR("@"));
         PNC(out_time)(s, s->flying_when[i]);
     }
