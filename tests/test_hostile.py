@@ -742,3 +742,25 @@ def test_fuzz_found_a_folder_name_the_system_cannot_take_is_no_folder(tmp_path, 
 def test_fuzz_found_a_folder_whose_only_script_does_not_parse_gets_its_syntax_error(tmp_path, capsys):
     main_file, err = _checked_folders_main(tmp_path, capsys, "pnstruct({", "pnstructclc{")
     assert err.startswith(f"{main_file}:7:"), err
+
+
+@pytest.mark.parametrize("call", ["pns ({", "pns =({"])
+def test_fuzz_found_a_folder_whose_script_lost_its_pnstruct_is_located_at_the_script(tmp_path, capsys, call):
+    """Its DEF files sit in sub-folders the main file adds: with no pnstruct call, the folder had neither,
+    and the error named only the folder (no line)."""
+    main_file, err = _checked_folders_main(tmp_path, capsys, "pns = pnstruct({", call)
+    assert err.startswith(f"{main_file}:1:1: error: no GPenSIM DEF file") and "calls no pnstruct" in err, err
+
+
+@pytest.mark.parametrize("cap", ["NaN", "nan", "-inf", "2.5"])
+def test_fuzz_found_a_nan_max_cap_of_a_resource_is_a_located_warning(tmp_path, capsys, cap):
+    """`dyn.re = {'R', 1, NaN}` reached int(NaN): a safety net's error with no line."""
+    import shutil
+
+    model = tmp_path / "resource_max_cap"
+    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "resource_max_cap", model)
+    main_file = model / "msf_max_cap.m"
+    main_file.write_text(main_file.read_text().replace("dyn.re = {'R', 1, 2};", f"dyn.re = {{'R', 1, {cap}}};"))
+    assert main(["check", str(model)]) == 0
+    err = capsys.readouterr().err
+    assert "internal error" not in err and ":0:" not in err and "cannot use a number" not in err, err

@@ -128,8 +128,7 @@ def _evaluate(project: Project, path: Path) -> tuple[Evaluated, str]:
         for broken in sorted(project.broken) if not defs else ():  # the main file gone wrong, most likely
             project.peek(broken, strict=True)                       # its syntax error, at its line
         if not defs:
-            raise error(f"no GPenSIM DEF file (png.set_of_Ps ...) and no main simulation file in '{path}'",
-                        Span(str(path), 0, 0))
+            raise _no_model_in(project, path)
         return evaluate_defs(project, defs), path.resolve().name
     mfile = project.parse(path)
     if mfile.script or is_main(mfile):
@@ -142,6 +141,18 @@ def _evaluate(project: Project, path: Path) -> tuple[Evaluated, str]:
                     "a DEF file is a function that sets set_of_Ps, set_of_Ts and set_of_As")
     evaluated = evaluate_defs(project, [path])
     return evaluated, module_name(evaluated.defs[0].name)
+
+
+def _no_model_in(project: Project, path: Path) -> PncError:
+    """A folder with neither a main file nor a DEF file: located at its first script, which is
+    most likely the main file with its pnstruct call gone (a slip, or a mutant of the fuzzer)."""
+    message = f"no GPenSIM DEF file (png.set_of_Ps ...) and no main simulation file in '{path}'"
+    scripts = project.scripts()
+    if not scripts:
+        return error(message, Span(str(path), 0, 0))
+    return error(message, Span(str(project.display(scripts[0])), 1, 1),
+                 f"'{scripts[0].name}' is a script but calls no pnstruct, so it is not a main file: a main file "
+                 "builds the net with pns = pnstruct('name_pdf') (or pnstruct({...}))")
 
 
 def _with_arcs(module: ModuleDecl, arcs: list) -> ModuleDecl:

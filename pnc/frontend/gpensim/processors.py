@@ -219,7 +219,7 @@ class _Translator:
         """MAX_CAP: each instance of the resource may be used `cap` times in all.  pnc counts the uses
         left in a place of their own (`R_uses`, never refilled), taken with the resource: exact for
         one instance; for several, the uses of all instances are counted together."""
-        if cap != int(cap) or cap < 0:
+        if math.isnan(cap) or cap != int(cap) or cap < 0:  # (int(NaN) raises)
             self.warn(f"resource '{name}': MAX_CAP {cap:g} is not a whole number of uses; ignored", span)
             return
         self.caps[name] = instances * int(cap)

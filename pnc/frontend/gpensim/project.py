@@ -153,6 +153,10 @@ class Project:
                 return node.span
         return Span(str(self.display(file)), 1, 1)
 
+    def scripts(self) -> list[Path]:
+        """The scripts (not function files) of the root folder that parse."""
+        return [f for f in self._own_files(self.root) if (m := self.peek(f)) is not None and m.script]
+
     def def_candidates(self) -> list[Path]:
         return [f for f in self._own_files(self.root) if not is_processor_name(f.stem)
                 and (m := self.peek(f, strict=_looks_like_def(f))) is not None and is_def(m)]
