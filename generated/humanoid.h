@@ -42,7 +42,7 @@
 #define HUMANOID_H
 
 /* This `pnc compile`'s build id: humanoid.py and humanoid_trace.c carry the same and refuse a mix. */
-#define HUMANOID_BUILD_ID 0x3c7e9777897610
+#define HUMANOID_BUILD_ID 0xca06c29c0031e8
 
 #include <stdbool.h>
 #include <stdint.h>
@@ -693,9 +693,8 @@ typedef struct humanoid_state humanoid_state;
 struct humanoid_state {
     int64_t now;                                   /* ticks */
     humanoid_count marking[143];
-    int8_t v8[2];                                /* the variables of 8 bits (their proven ranges) */
-    int16_t v16[43];                                /* the variables of 16 bits (their proven ranges) */
-    int32_t v32[65];                                /* the variables of 32 bits (their proven ranges) */
+    int16_t v16[44];                                /* the variables of 16 bits (their proven ranges) */
+    int32_t v32[66];                                /* the variables of 32 bits (their proven ranges) */
     int64_t v64[22];                                /* the variables of 64 bits (their proven ranges) */
     uint8_t candidates[29];                      /* by rank: may start now */
     uint8_t candidates_low;
@@ -1156,16 +1155,16 @@ static const uint8_t humanoid_arc_shape[231] PNC_ROM = {
     9, /* 114 tRFg- (line 33) */
     10, /* 115 tRFg-Off (line 33) */
     17, /* 116 tTRdispatcher (line 13) */
-    18, /* 117 tTRaDispatcher (line 32) */
-    19, /* 118 tTRa0 (line 32) */
-    20, /* 119 tTRa+ON (line 32) */
-    21, /* 120 tTRa+Pause (line 32) */
-    22, /* 121 tTRa+ (line 32) */
-    23, /* 122 tTRa+Off (line 33) */
-    24, /* 123 tTRa-ON (line 33) */
-    21, /* 124 tTRa-Pause (line 33) */
-    25, /* 125 tTRa- (line 33) */
-    26, /* 126 tTRa-Off (line 33) */
+    2, /* 117 tTRaDispatcher (line 32) */
+    3, /* 118 tTRa0 (line 32) */
+    4, /* 119 tTRa+ON (line 32) */
+    5, /* 120 tTRa+Pause (line 32) */
+    6, /* 121 tTRa+ (line 32) */
+    7, /* 122 tTRa+Off (line 33) */
+    8, /* 123 tTRa-ON (line 33) */
+    5, /* 124 tTRa-Pause (line 33) */
+    9, /* 125 tTRa- (line 33) */
+    10, /* 126 tTRa-Off (line 33) */
     11, /* 127 tTRbDispatcher (line 32) */
     3, /* 128 tTRb0 (line 32) */
     4, /* 129 tTRb+ON (line 32) */
@@ -1186,7 +1185,7 @@ static const uint8_t humanoid_arc_shape[231] PNC_ROM = {
     5, /* 144 tTRg-Pause (line 33) */
     9, /* 145 tTRg- (line 33) */
     10, /* 146 tTRg-Off (line 33) */
-    27, /* 147 tLTdispatcher (line 13) */
+    18, /* 147 tLTdispatcher (line 13) */
     2, /* 148 tLTaDispatcher (line 32) */
     3, /* 149 tLTa0 (line 32) */
     4, /* 150 tLTa+ON (line 32) */
@@ -1217,7 +1216,7 @@ static const uint8_t humanoid_arc_shape[231] PNC_ROM = {
     5, /* 175 tLTg-Pause (line 33) */
     9, /* 176 tLTg- (line 33) */
     10, /* 177 tLTg-Off (line 33) */
-    28, /* 178 tRTdispatcher (line 13) */
+    19, /* 178 tRTdispatcher (line 13) */
     2, /* 179 tRTaDispatcher (line 32) */
     3, /* 180 tRTa0 (line 32) */
     4, /* 181 tRTa+ON (line 32) */
@@ -1248,7 +1247,7 @@ static const uint8_t humanoid_arc_shape[231] PNC_ROM = {
     5, /* 206 tRTg-Pause (line 33) */
     9, /* 207 tRTg- (line 33) */
     10, /* 208 tRTg-Off (line 33) */
-    29, /* 209 tLLdispatcher (line 25) */
+    20, /* 209 tLLdispatcher (line 25) */
     2, /* 210 tLLgDispatcher (line 32) */
     3, /* 211 tLLg0 (line 32) */
     4, /* 212 tLLg+ON (line 32) */
@@ -1259,7 +1258,7 @@ static const uint8_t humanoid_arc_shape[231] PNC_ROM = {
     5, /* 217 tLLg-Pause (line 33) */
     9, /* 218 tLLg- (line 33) */
     10, /* 219 tLLg-Off (line 33) */
-    30, /* 220 tRLdispatcher (line 25) */
+    21, /* 220 tRLdispatcher (line 25) */
     2, /* 221 tRLgDispatcher (line 32) */
     3, /* 222 tRLg0 (line 32) */
     4, /* 223 tRLg+ON (line 32) */
@@ -1288,21 +1287,21 @@ static const uint8_t humanoid_arc_base[231] PNC_ROM = {
     123, 0, 129, 130, 131, 132, 132, 130, 131, 134, 134, 130, 0, 136, 137, 138,
     139, 139, 137, 138, 141, 141, 137
 };
-static const uint8_t humanoid_arc_first[32] PNC_ROM = {
+static const uint8_t humanoid_arc_first[23] PNC_ROM = {
     0, 1, 4, 7, 9, 11, 13, 15, 17, 19, 21, 23, 26, 29, 32, 35,
-    38, 41, 44, 47, 49, 51, 53, 55, 57, 59, 61, 63, 66, 69, 72, 75
+    38, 41, 44, 47, 50, 53, 56
 };
-static const uint8_t humanoid_arc_inputs[31] PNC_ROM = {
+static const uint8_t humanoid_arc_inputs[22] PNC_ROM = {
     1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 1, 1, 1,
-    1, 1, 2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1
+    1, 1, 1, 1, 1, 1
 };
-static const uint8_t humanoid_arc_inhibitors[31] PNC_ROM = {
+static const uint8_t humanoid_arc_inhibitors[22] PNC_ROM = {
     0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1,
-    1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1
+    1, 1, 1, 1, 1, 1
 };
-static const uint8_t humanoid_shape_body[31] PNC_ROM = {
-    0, 1, 2, 4, 8, 10, 12, 5, 14, 16, 5, 2, 2, 1, 1, 18,
-    18, 1, 3, 6, 9, 11, 13, 7, 15, 17, 7, 1, 1, 18, 18
+static const uint8_t humanoid_shape_body[22] PNC_ROM = {
+    0, 1, 2, 3, 5, 6, 7, 4, 8, 9, 4, 2, 2, 1, 1, 10,
+    10, 1, 1, 1, 10, 10
 };
 #define PNC_SHAPE(t) PNC_R8(humanoid_arc_shape[t])
 /* the place of arc `arc` of transition t */
@@ -1310,18 +1309,16 @@ static const uint8_t humanoid_shape_body[31] PNC_ROM = {
 static const uint8_t humanoid_arc_place[] PNC_ROM = {
     0, 0, 1, 1, 0, 1, 2, 1, 0, 0, 1, 0, 1, 1, 0, 2,
     0, 0, 3, 1, 0, 4, 0, 0, 7, 8, 0, 13, 14, 0, 20, 20,
-    0, 39, 39, 0, 58, 58, 0, 65, 65, 0, 72, 72, 0, 1, 2, 1,
-    0, 0, 1, 0, 1, 1, 0, 2, 0, 0, 3, 1, 0, 4, 0, 0,
-    91, 91, 0, 110, 110, 0, 129, 129, 0, 136, 136
+    0, 39, 39, 0, 58, 58, 0, 65, 65, 0, 72, 72, 0, 91, 91, 0,
+    110, 110, 0, 129, 129, 0, 136, 136
 };
 /* per arc: an inhibitor's weight; an input's 0x80 | j takes the token select j found, else the slot an
  * input keeps or an output copies (0xFF: none) */
 static const uint8_t humanoid_arc_extra[] PNC_ROM = {
     128, 128, 8, 0, 128, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255,
     255, 255, 255, 255, 255, 255, 255, 128, 255, 255, 128, 255, 255, 128, 8, 1,
-    128, 8, 2, 128, 8, 3, 128, 8, 4, 128, 8, 5, 128, 255, 255, 255,
-    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 128,
-    8, 6, 128, 8, 7, 128, 8, 8, 128, 8, 9
+    128, 8, 2, 128, 8, 3, 128, 8, 4, 128, 8, 5, 128, 8, 6, 128,
+    8, 7, 128, 8, 8, 128, 8, 9
 };
 
 /* who reads what: the ranks of the transitions whose start condition reads a place / a variable, each list
@@ -1461,11 +1458,11 @@ static inline unsigned char *humanoid_slot_bytes(humanoid_state *s, int record, 
 /* the variables by array (8 bits first) and index there: a logic body's row names a variable by its index in
  * its array, and finds its number here (the journal and the readers go by number) */
 static const uint8_t humanoid_var_global[132] PNC_ROM = {
-    68, 69, 2, 3, 8, 9, 14, 15, 20, 21, 26, 27, 32, 33, 38, 39,
-    44, 45, 50, 51, 56, 57, 62, 63, 66, 74, 75, 80, 81, 86, 87, 92,
-    93, 98, 99, 104, 105, 110, 111, 116, 117, 122, 123, 128, 129, 0, 1, 5,
-    6, 7, 11, 12, 13, 17, 18, 19, 23, 24, 25, 29, 30, 31, 35, 36,
-    37, 41, 42, 43, 47, 48, 49, 53, 54, 55, 59, 60, 61, 65, 67, 71,
+    2, 3, 8, 9, 14, 15, 20, 21, 26, 27, 32, 33, 38, 39, 44, 45,
+    50, 51, 56, 57, 62, 63, 68, 69, 74, 75, 80, 81, 86, 87, 92, 93,
+    98, 99, 104, 105, 110, 111, 116, 117, 122, 123, 128, 129, 0, 1, 5, 6,
+    7, 11, 12, 13, 17, 18, 19, 23, 24, 25, 29, 30, 31, 35, 36, 37,
+    41, 42, 43, 47, 48, 49, 53, 54, 55, 59, 60, 61, 65, 66, 67, 71,
     72, 73, 77, 78, 79, 83, 84, 85, 89, 90, 91, 95, 96, 97, 101, 102,
     103, 107, 108, 109, 113, 114, 115, 119, 120, 121, 125, 126, 127, 131, 4, 10,
     16, 22, 28, 34, 40, 46, 52, 58, 64, 70, 76, 82, 88, 94, 100, 106,
@@ -1481,14 +1478,11 @@ int64_t humanoid_var(const humanoid_state *s, int var) {
     while (PNC_VAR_GLOBAL(i) != (unsigned)var) { /* a permutation: found before the end */
         i++;
     }
-    if (i < 2u) {
-        return (int64_t)s->v8[i - 0u];
-    }
-    if (i < 45u) {
-        return (int64_t)s->v16[i - 2u];
+    if (i < 44u) {
+        return (int64_t)s->v16[i - 0u];
     }
     if (i < 110u) {
-        return (int64_t)s->v32[i - 45u];
+        return (int64_t)s->v32[i - 44u];
     }
     if (i < 132u) {
         return (int64_t)s->v64[i - 110u];
@@ -3423,9 +3417,9 @@ static const humanoid_row1 humanoid_row1s[6] PNC_ROM = {
     {7u, 0u, 7u} /* tRTdispatcher */
 };
 
-/* tHNaDispatcher and 20 more (line 32) */
+/* tHNaDispatcher and 21 more (line 32) */
 typedef struct PNC_PACKED { int32_t p5; uint32_t p6; uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; uint8_t p4; uint8_t p7; uint8_t p8; uint8_t p9; uint8_t p10; } humanoid_row2;
-static const humanoid_row2 humanoid_row2s[21] PNC_ROM = {
+static const humanoid_row2 humanoid_row2s[22] PNC_ROM = {
     {-70000, 70000u, 10u, 1u, 0u, 1u, 0u, 0u, 1u, 0u, 2u} /* tHNaDispatcher */,
     {-63000, 63000u, 10u, 1u, 1u, 4u, 3u, 2u, 3u, 1u, 5u} /* tHNbDispatcher */,
     {-60000, 30000u, 10u, 1u, 2u, 7u, 6u, 4u, 5u, 2u, 8u} /* tHNgDispatcher */,
@@ -3437,27 +3431,22 @@ static const humanoid_row2 humanoid_row2s[21] PNC_ROM = {
     {-40000, 170000u, 10u, 39u, 2u, 25u, 24u, 16u, 17u, 8u, 26u} /* tRAgDispatcher */,
     {0, 150000u, 10u, 58u, 2u, 28u, 27u, 18u, 19u, 9u, 29u} /* tLFgDispatcher */,
     {0, 150000u, 10u, 65u, 2u, 31u, 30u, 20u, 21u, 10u, 32u} /* tRFgDispatcher */,
-    {-40000, 40000u, 10u, 72u, 1u, 36u, 35u, 23u, 24u, 12u, 37u} /* tTRbDispatcher */,
-    {-90000, 30000u, 10u, 72u, 2u, 39u, 38u, 25u, 26u, 13u, 40u} /* tTRgDispatcher */,
-    {-50000, 45000u, 10u, 91u, 0u, 42u, 41u, 27u, 28u, 14u, 43u} /* tLTaDispatcher */,
-    {-30000, 45000u, 10u, 91u, 1u, 45u, 44u, 29u, 30u, 15u, 46u} /* tLTbDispatcher */,
-    {-15000, 90000u, 10u, 91u, 2u, 48u, 47u, 31u, 32u, 16u, 49u} /* tLTgDispatcher */,
-    {-45000, 50000u, 10u, 110u, 0u, 51u, 50u, 33u, 34u, 17u, 52u} /* tRTaDispatcher */,
-    {-45000, 30000u, 10u, 110u, 1u, 54u, 53u, 35u, 36u, 18u, 55u} /* tRTbDispatcher */,
-    {-15000, 90000u, 10u, 110u, 2u, 57u, 56u, 37u, 38u, 19u, 58u} /* tRTgDispatcher */,
-    {-145000, 0u, 10u, 129u, 2u, 60u, 59u, 39u, 40u, 20u, 61u} /* tLLgDispatcher */,
-    {-145000, 0u, 10u, 136u, 2u, 63u, 62u, 41u, 42u, 21u, 64u} /* tRLgDispatcher */
+    {-30000, 30000u, 10u, 72u, 0u, 34u, 33u, 22u, 23u, 11u, 35u} /* tTRaDispatcher */,
+    {-40000, 40000u, 10u, 72u, 1u, 37u, 36u, 24u, 25u, 12u, 38u} /* tTRbDispatcher */,
+    {-90000, 30000u, 10u, 72u, 2u, 40u, 39u, 26u, 27u, 13u, 41u} /* tTRgDispatcher */,
+    {-50000, 45000u, 10u, 91u, 0u, 43u, 42u, 28u, 29u, 14u, 44u} /* tLTaDispatcher */,
+    {-30000, 45000u, 10u, 91u, 1u, 46u, 45u, 30u, 31u, 15u, 47u} /* tLTbDispatcher */,
+    {-15000, 90000u, 10u, 91u, 2u, 49u, 48u, 32u, 33u, 16u, 50u} /* tLTgDispatcher */,
+    {-45000, 50000u, 10u, 110u, 0u, 52u, 51u, 34u, 35u, 17u, 53u} /* tRTaDispatcher */,
+    {-45000, 30000u, 10u, 110u, 1u, 55u, 54u, 36u, 37u, 18u, 56u} /* tRTbDispatcher */,
+    {-15000, 90000u, 10u, 110u, 2u, 58u, 57u, 38u, 39u, 19u, 59u} /* tRTgDispatcher */,
+    {-145000, 0u, 10u, 129u, 2u, 61u, 60u, 40u, 41u, 20u, 62u} /* tLLgDispatcher */,
+    {-145000, 0u, 10u, 136u, 2u, 64u, 63u, 42u, 43u, 21u, 65u} /* tRLgDispatcher */
 };
 
-/* tTRaDispatcher (line 32) */
-typedef struct PNC_PACKED { int16_t p5; uint16_t p6; uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; uint8_t p4; uint8_t p7; uint8_t p8; uint8_t p9; uint8_t p10; } humanoid_row3;
-static const humanoid_row3 humanoid_row3s[1] PNC_ROM = {
-    {-30000, 30000u, 10u, 72u, 0u, 33u, 22u, 0u, 1u, 11u, 34u} /* tTRaDispatcher */
-};
-
-/* tHNa0 and 20 more (line 32) */
-typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row4;
-static const humanoid_row4 humanoid_row4s[21] PNC_ROM = {
+/* tHNa0 and 21 more (line 32) */
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row3;
+static const humanoid_row3 humanoid_row3s[22] PNC_ROM = {
     {1u, 0u} /* tHNa0 */,
     {4u, 3u} /* tHNb0 */,
     {7u, 6u} /* tHNg0 */,
@@ -3469,21 +3458,22 @@ static const humanoid_row4 humanoid_row4s[21] PNC_ROM = {
     {25u, 24u} /* tRAg0 */,
     {28u, 27u} /* tLFg0 */,
     {31u, 30u} /* tRFg0 */,
-    {36u, 35u} /* tTRb0 */,
-    {39u, 38u} /* tTRg0 */,
-    {42u, 41u} /* tLTa0 */,
-    {45u, 44u} /* tLTb0 */,
-    {48u, 47u} /* tLTg0 */,
-    {51u, 50u} /* tRTa0 */,
-    {54u, 53u} /* tRTb0 */,
-    {57u, 56u} /* tRTg0 */,
-    {60u, 59u} /* tLLg0 */,
-    {63u, 62u} /* tRLg0 */
+    {34u, 33u} /* tTRa0 */,
+    {37u, 36u} /* tTRb0 */,
+    {40u, 39u} /* tTRg0 */,
+    {43u, 42u} /* tLTa0 */,
+    {46u, 45u} /* tLTb0 */,
+    {49u, 48u} /* tLTg0 */,
+    {52u, 51u} /* tRTa0 */,
+    {55u, 54u} /* tRTb0 */,
+    {58u, 57u} /* tRTg0 */,
+    {61u, 60u} /* tLLg0 */,
+    {64u, 63u} /* tRLg0 */
 };
 
-/* tHNa+Off and 41 more (line 33) */
-typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row5;
-static const humanoid_row5 humanoid_row5s[42] PNC_ROM = {
+/* tHNa+Off and 43 more (line 33) */
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row4;
+static const humanoid_row4 humanoid_row4s[44] PNC_ROM = {
     {1u, 0u} /* tHNa+Off */,
     {1u, 0u} /* tHNa-Off */,
     {3u, 2u} /* tHNb+Off */,
@@ -3506,44 +3496,33 @@ static const humanoid_row5 humanoid_row5s[42] PNC_ROM = {
     {19u, 18u} /* tLFg-Off */,
     {21u, 20u} /* tRFg+Off */,
     {21u, 20u} /* tRFg-Off */,
-    {24u, 23u} /* tTRb+Off */,
-    {24u, 23u} /* tTRb-Off */,
-    {26u, 25u} /* tTRg+Off */,
-    {26u, 25u} /* tTRg-Off */,
-    {28u, 27u} /* tLTa+Off */,
-    {28u, 27u} /* tLTa-Off */,
-    {30u, 29u} /* tLTb+Off */,
-    {30u, 29u} /* tLTb-Off */,
-    {32u, 31u} /* tLTg+Off */,
-    {32u, 31u} /* tLTg-Off */,
-    {34u, 33u} /* tRTa+Off */,
-    {34u, 33u} /* tRTa-Off */,
-    {36u, 35u} /* tRTb+Off */,
-    {36u, 35u} /* tRTb-Off */,
-    {38u, 37u} /* tRTg+Off */,
-    {38u, 37u} /* tRTg-Off */,
-    {40u, 39u} /* tLLg+Off */,
-    {40u, 39u} /* tLLg-Off */,
-    {42u, 41u} /* tRLg+Off */,
-    {42u, 41u} /* tRLg-Off */
+    {23u, 22u} /* tTRa+Off */,
+    {23u, 22u} /* tTRa-Off */,
+    {25u, 24u} /* tTRb+Off */,
+    {25u, 24u} /* tTRb-Off */,
+    {27u, 26u} /* tTRg+Off */,
+    {27u, 26u} /* tTRg-Off */,
+    {29u, 28u} /* tLTa+Off */,
+    {29u, 28u} /* tLTa-Off */,
+    {31u, 30u} /* tLTb+Off */,
+    {31u, 30u} /* tLTb-Off */,
+    {33u, 32u} /* tLTg+Off */,
+    {33u, 32u} /* tLTg-Off */,
+    {35u, 34u} /* tRTa+Off */,
+    {35u, 34u} /* tRTa-Off */,
+    {37u, 36u} /* tRTb+Off */,
+    {37u, 36u} /* tRTb-Off */,
+    {39u, 38u} /* tRTg+Off */,
+    {39u, 38u} /* tRTg-Off */,
+    {41u, 40u} /* tLLg+Off */,
+    {41u, 40u} /* tLLg-Off */,
+    {43u, 42u} /* tRLg+Off */,
+    {43u, 42u} /* tRLg-Off */
 };
 
-/* tTRa0 (line 32) */
-typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row6;
-static const humanoid_row6 humanoid_row6s[1] PNC_ROM = {
-    {33u, 22u} /* tTRa0 */
-};
-
-/* tTRa+Off and 1 more (line 33) */
-typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row7;
-static const humanoid_row7 humanoid_row7s[2] PNC_ROM = {
-    {1u, 0u} /* tTRa+Off */,
-    {1u, 0u} /* tTRa-Off */
-};
-
-/* tHNa+ON and 20 more (line 32) */
-typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row8;
-static const humanoid_row8 humanoid_row8s[21] PNC_ROM = {
+/* tHNa+ON and 21 more (line 32) */
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row5;
+static const humanoid_row5 humanoid_row5s[22] PNC_ROM = {
     {1u, 0u} /* tHNa+ON */,
     {4u, 3u} /* tHNb+ON */,
     {7u, 6u} /* tHNg+ON */,
@@ -3555,27 +3534,22 @@ static const humanoid_row8 humanoid_row8s[21] PNC_ROM = {
     {25u, 24u} /* tRAg+ON */,
     {28u, 27u} /* tLFg+ON */,
     {31u, 30u} /* tRFg+ON */,
-    {36u, 35u} /* tTRb+ON */,
-    {39u, 38u} /* tTRg+ON */,
-    {42u, 41u} /* tLTa+ON */,
-    {45u, 44u} /* tLTb+ON */,
-    {48u, 47u} /* tLTg+ON */,
-    {51u, 50u} /* tRTa+ON */,
-    {54u, 53u} /* tRTb+ON */,
-    {57u, 56u} /* tRTg+ON */,
-    {60u, 59u} /* tLLg+ON */,
-    {63u, 62u} /* tRLg+ON */
+    {34u, 33u} /* tTRa+ON */,
+    {37u, 36u} /* tTRb+ON */,
+    {40u, 39u} /* tTRg+ON */,
+    {43u, 42u} /* tLTa+ON */,
+    {46u, 45u} /* tLTb+ON */,
+    {49u, 48u} /* tLTg+ON */,
+    {52u, 51u} /* tRTa+ON */,
+    {55u, 54u} /* tRTb+ON */,
+    {58u, 57u} /* tRTg+ON */,
+    {61u, 60u} /* tLLg+ON */,
+    {64u, 63u} /* tRLg+ON */
 };
 
-/* tTRa+ON (line 32) */
-typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row9;
-static const humanoid_row9 humanoid_row9s[1] PNC_ROM = {
-    {33u, 22u} /* tTRa+ON */
-};
-
-/* tHNa+Pause and 41 more (line 32) */
-typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; } humanoid_row10;
-static const humanoid_row10 humanoid_row10s[42] PNC_ROM = {
+/* tHNa+Pause and 43 more (line 32) */
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; } humanoid_row6;
+static const humanoid_row6 humanoid_row6s[44] PNC_ROM = {
     {1u, 0u, 0u, 2u} /* tHNa+Pause */,
     {1u, 0u, 0u, 2u} /* tHNa-Pause */,
     {3u, 2u, 1u, 5u} /* tHNb+Pause */,
@@ -3598,38 +3572,33 @@ static const humanoid_row10 humanoid_row10s[42] PNC_ROM = {
     {19u, 18u, 9u, 29u} /* tLFg-Pause */,
     {21u, 20u, 10u, 32u} /* tRFg+Pause */,
     {21u, 20u, 10u, 32u} /* tRFg-Pause */,
-    {24u, 23u, 12u, 37u} /* tTRb+Pause */,
-    {24u, 23u, 12u, 37u} /* tTRb-Pause */,
-    {26u, 25u, 13u, 40u} /* tTRg+Pause */,
-    {26u, 25u, 13u, 40u} /* tTRg-Pause */,
-    {28u, 27u, 14u, 43u} /* tLTa+Pause */,
-    {28u, 27u, 14u, 43u} /* tLTa-Pause */,
-    {30u, 29u, 15u, 46u} /* tLTb+Pause */,
-    {30u, 29u, 15u, 46u} /* tLTb-Pause */,
-    {32u, 31u, 16u, 49u} /* tLTg+Pause */,
-    {32u, 31u, 16u, 49u} /* tLTg-Pause */,
-    {34u, 33u, 17u, 52u} /* tRTa+Pause */,
-    {34u, 33u, 17u, 52u} /* tRTa-Pause */,
-    {36u, 35u, 18u, 55u} /* tRTb+Pause */,
-    {36u, 35u, 18u, 55u} /* tRTb-Pause */,
-    {38u, 37u, 19u, 58u} /* tRTg+Pause */,
-    {38u, 37u, 19u, 58u} /* tRTg-Pause */,
-    {40u, 39u, 20u, 61u} /* tLLg+Pause */,
-    {40u, 39u, 20u, 61u} /* tLLg-Pause */,
-    {42u, 41u, 21u, 64u} /* tRLg+Pause */,
-    {42u, 41u, 21u, 64u} /* tRLg-Pause */
+    {23u, 22u, 11u, 35u} /* tTRa+Pause */,
+    {23u, 22u, 11u, 35u} /* tTRa-Pause */,
+    {25u, 24u, 12u, 38u} /* tTRb+Pause */,
+    {25u, 24u, 12u, 38u} /* tTRb-Pause */,
+    {27u, 26u, 13u, 41u} /* tTRg+Pause */,
+    {27u, 26u, 13u, 41u} /* tTRg-Pause */,
+    {29u, 28u, 14u, 44u} /* tLTa+Pause */,
+    {29u, 28u, 14u, 44u} /* tLTa-Pause */,
+    {31u, 30u, 15u, 47u} /* tLTb+Pause */,
+    {31u, 30u, 15u, 47u} /* tLTb-Pause */,
+    {33u, 32u, 16u, 50u} /* tLTg+Pause */,
+    {33u, 32u, 16u, 50u} /* tLTg-Pause */,
+    {35u, 34u, 17u, 53u} /* tRTa+Pause */,
+    {35u, 34u, 17u, 53u} /* tRTa-Pause */,
+    {37u, 36u, 18u, 56u} /* tRTb+Pause */,
+    {37u, 36u, 18u, 56u} /* tRTb-Pause */,
+    {39u, 38u, 19u, 59u} /* tRTg+Pause */,
+    {39u, 38u, 19u, 59u} /* tRTg-Pause */,
+    {41u, 40u, 20u, 62u} /* tLLg+Pause */,
+    {41u, 40u, 20u, 62u} /* tLLg-Pause */,
+    {43u, 42u, 21u, 65u} /* tRLg+Pause */,
+    {43u, 42u, 21u, 65u} /* tRLg-Pause */
 };
 
-/* tTRa+Pause and 1 more (line 32) */
-typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; uint8_t p2; uint8_t p3; } humanoid_row11;
-static const humanoid_row11 humanoid_row11s[2] PNC_ROM = {
-    {1u, 0u, 11u, 34u} /* tTRa+Pause */,
-    {1u, 0u, 11u, 34u} /* tTRa-Pause */
-};
-
-/* tHNa+ and 20 more (line 32) */
-typedef struct PNC_PACKED { int32_t p2; uint32_t p3; uint8_t p0; uint8_t p1; } humanoid_row12;
-static const humanoid_row12 humanoid_row12s[21] PNC_ROM = {
+/* tHNa+ and 21 more (line 32) */
+typedef struct PNC_PACKED { int32_t p2; uint32_t p3; uint8_t p0; uint8_t p1; } humanoid_row7;
+static const humanoid_row7 humanoid_row7s[22] PNC_ROM = {
     {-70000, 70000u, 0u, 1u} /* tHNa+ */,
     {-63000, 63000u, 3u, 4u} /* tHNb+ */,
     {-60000, 30000u, 6u, 7u} /* tHNg+ */,
@@ -3641,27 +3610,22 @@ static const humanoid_row12 humanoid_row12s[21] PNC_ROM = {
     {-40000, 170000u, 24u, 25u} /* tRAg+ */,
     {0, 150000u, 27u, 28u} /* tLFg+ */,
     {0, 150000u, 30u, 31u} /* tRFg+ */,
-    {-40000, 40000u, 35u, 36u} /* tTRb+ */,
-    {-90000, 30000u, 38u, 39u} /* tTRg+ */,
-    {-50000, 45000u, 41u, 42u} /* tLTa+ */,
-    {-30000, 45000u, 44u, 45u} /* tLTb+ */,
-    {-15000, 90000u, 47u, 48u} /* tLTg+ */,
-    {-45000, 50000u, 50u, 51u} /* tRTa+ */,
-    {-45000, 30000u, 53u, 54u} /* tRTb+ */,
-    {-15000, 90000u, 56u, 57u} /* tRTg+ */,
-    {-145000, 0u, 59u, 60u} /* tLLg+ */,
-    {-145000, 0u, 62u, 63u} /* tRLg+ */
+    {-30000, 30000u, 33u, 34u} /* tTRa+ */,
+    {-40000, 40000u, 36u, 37u} /* tTRb+ */,
+    {-90000, 30000u, 39u, 40u} /* tTRg+ */,
+    {-50000, 45000u, 42u, 43u} /* tLTa+ */,
+    {-30000, 45000u, 45u, 46u} /* tLTb+ */,
+    {-15000, 90000u, 48u, 49u} /* tLTg+ */,
+    {-45000, 50000u, 51u, 52u} /* tRTa+ */,
+    {-45000, 30000u, 54u, 55u} /* tRTb+ */,
+    {-15000, 90000u, 57u, 58u} /* tRTg+ */,
+    {-145000, 0u, 60u, 61u} /* tLLg+ */,
+    {-145000, 0u, 63u, 64u} /* tRLg+ */
 };
 
-/* tTRa+ (line 32) */
-typedef struct PNC_PACKED { int16_t p2; uint16_t p3; uint8_t p0; uint8_t p1; } humanoid_row13;
-static const humanoid_row13 humanoid_row13s[1] PNC_ROM = {
-    {-30000, 30000u, 22u, 33u} /* tTRa+ */
-};
-
-/* tHNa-ON and 20 more (line 33) */
-typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row14;
-static const humanoid_row14 humanoid_row14s[21] PNC_ROM = {
+/* tHNa-ON and 21 more (line 33) */
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row8;
+static const humanoid_row8 humanoid_row8s[22] PNC_ROM = {
     {1u, 0u} /* tHNa-ON */,
     {4u, 3u} /* tHNb-ON */,
     {7u, 6u} /* tHNg-ON */,
@@ -3673,27 +3637,22 @@ static const humanoid_row14 humanoid_row14s[21] PNC_ROM = {
     {25u, 24u} /* tRAg-ON */,
     {28u, 27u} /* tLFg-ON */,
     {31u, 30u} /* tRFg-ON */,
-    {36u, 35u} /* tTRb-ON */,
-    {39u, 38u} /* tTRg-ON */,
-    {42u, 41u} /* tLTa-ON */,
-    {45u, 44u} /* tLTb-ON */,
-    {48u, 47u} /* tLTg-ON */,
-    {51u, 50u} /* tRTa-ON */,
-    {54u, 53u} /* tRTb-ON */,
-    {57u, 56u} /* tRTg-ON */,
-    {60u, 59u} /* tLLg-ON */,
-    {63u, 62u} /* tRLg-ON */
+    {34u, 33u} /* tTRa-ON */,
+    {37u, 36u} /* tTRb-ON */,
+    {40u, 39u} /* tTRg-ON */,
+    {43u, 42u} /* tLTa-ON */,
+    {46u, 45u} /* tLTb-ON */,
+    {49u, 48u} /* tLTg-ON */,
+    {52u, 51u} /* tRTa-ON */,
+    {55u, 54u} /* tRTb-ON */,
+    {58u, 57u} /* tRTg-ON */,
+    {61u, 60u} /* tLLg-ON */,
+    {64u, 63u} /* tRLg-ON */
 };
 
-/* tTRa-ON (line 33) */
-typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; } humanoid_row15;
-static const humanoid_row15 humanoid_row15s[1] PNC_ROM = {
-    {33u, 22u} /* tTRa-ON */
-};
-
-/* tHNa- and 20 more (line 33) */
-typedef struct PNC_PACKED { int32_t p2; uint32_t p3; uint8_t p0; uint8_t p1; } humanoid_row16;
-static const humanoid_row16 humanoid_row16s[21] PNC_ROM = {
+/* tHNa- and 21 more (line 33) */
+typedef struct PNC_PACKED { int32_t p2; uint32_t p3; uint8_t p0; uint8_t p1; } humanoid_row9;
+static const humanoid_row9 humanoid_row9s[22] PNC_ROM = {
     {-70000, 70000u, 0u, 1u} /* tHNa- */,
     {-63000, 63000u, 3u, 4u} /* tHNb- */,
     {-60000, 30000u, 6u, 7u} /* tHNg- */,
@@ -3705,27 +3664,22 @@ static const humanoid_row16 humanoid_row16s[21] PNC_ROM = {
     {-40000, 170000u, 24u, 25u} /* tRAg- */,
     {0, 150000u, 27u, 28u} /* tLFg- */,
     {0, 150000u, 30u, 31u} /* tRFg- */,
-    {-40000, 40000u, 35u, 36u} /* tTRb- */,
-    {-90000, 30000u, 38u, 39u} /* tTRg- */,
-    {-50000, 45000u, 41u, 42u} /* tLTa- */,
-    {-30000, 45000u, 44u, 45u} /* tLTb- */,
-    {-15000, 90000u, 47u, 48u} /* tLTg- */,
-    {-45000, 50000u, 50u, 51u} /* tRTa- */,
-    {-45000, 30000u, 53u, 54u} /* tRTb- */,
-    {-15000, 90000u, 56u, 57u} /* tRTg- */,
-    {-145000, 0u, 59u, 60u} /* tLLg- */,
-    {-145000, 0u, 62u, 63u} /* tRLg- */
-};
-
-/* tTRa- (line 33) */
-typedef struct PNC_PACKED { int16_t p2; uint16_t p3; uint8_t p0; uint8_t p1; } humanoid_row17;
-static const humanoid_row17 humanoid_row17s[1] PNC_ROM = {
-    {-30000, 30000u, 22u, 33u} /* tTRa- */
+    {-30000, 30000u, 33u, 34u} /* tTRa- */,
+    {-40000, 40000u, 36u, 37u} /* tTRb- */,
+    {-90000, 30000u, 39u, 40u} /* tTRg- */,
+    {-50000, 45000u, 42u, 43u} /* tLTa- */,
+    {-30000, 45000u, 45u, 46u} /* tLTb- */,
+    {-15000, 90000u, 48u, 49u} /* tLTg- */,
+    {-45000, 50000u, 51u, 52u} /* tRTa- */,
+    {-45000, 30000u, 54u, 55u} /* tRTb- */,
+    {-15000, 90000u, 57u, 58u} /* tRTg- */,
+    {-145000, 0u, 60u, 61u} /* tLLg- */,
+    {-145000, 0u, 63u, 64u} /* tRLg- */
 };
 
 /* tLFdispatcher and 3 more (line 25) */
-typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; uint8_t p2; } humanoid_row18;
-static const humanoid_row18 humanoid_row18s[4] PNC_ROM = {
+typedef struct PNC_PACKED { uint8_t p0; uint8_t p1; uint8_t p2; } humanoid_row10;
+static const humanoid_row10 humanoid_row10s[4] PNC_ROM = {
     {3u, 0u, 3u} /* tLFdispatcher */,
     {4u, 0u, 4u} /* tRFdispatcher */,
     {8u, 0u, 8u} /* tLLdispatcher */,
@@ -3811,7 +3765,7 @@ static bool humanoid_try1(humanoid_state *s, const humanoid_row1 *p) {
     return true;
 }
 
-/* tHNaDispatcher and 20 more (line 32) */
+/* tHNaDispatcher and 21 more (line 32) */
 static bool humanoid_try2(humanoid_state *s, const humanoid_row2 *p) {
     (void)s;
     (void)p;
@@ -3833,7 +3787,7 @@ static bool humanoid_try2(humanoid_state *s, const humanoid_row2 *p) {
     return true;
 }
 
-/* tHNaDispatcher and 20 more (line 32) */
+/* tHNaDispatcher and 21 more (line 32) */
 static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
     (void)s;
     (void)p;
@@ -3841,13 +3795,13 @@ static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
     if (t0) {
         int32_t t1 = (int32_t)((int64_t)s->slot_Command[p->p0].degrees);
         if ((int64_t)t1 != (int64_t)s->v32[p->p3]) {
-            humanoid_touch_var_at(s, 45u + p->p3, (int64_t)s->v32[p->p3]);
+            humanoid_touch_var_at(s, 44u + p->p3, (int64_t)s->v32[p->p3]);
             s->v32[p->p3] = t1;
         }
     } else {
         int32_t t2 = s->v32[p->p4] + (int32_t)s->slot_Command[p->p0].degrees;
         if ((int64_t)t2 != (int64_t)s->v32[p->p3]) {
-            humanoid_touch_var_at(s, 45u + p->p3, (int64_t)s->v32[p->p3]);
+            humanoid_touch_var_at(s, 44u + p->p3, (int64_t)s->v32[p->p3]);
             s->v32[p->p3] = t2;
         }
     }
@@ -3864,7 +3818,7 @@ static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
         int32_t t6 = s->v32[p->p3] < (int32_t)p->p6 ? s->v32[p->p3] : (int32_t)p->p6;
         int32_t t7 = (int32_t)p->p5 > t6 ? (int32_t)p->p5 : t6;
         if ((int64_t)t7 != (int64_t)s->v32[p->p3]) {
-            humanoid_touch_var_at(s, 45u + p->p3, (int64_t)s->v32[p->p3]);
+            humanoid_touch_var_at(s, 44u + p->p3, (int64_t)s->v32[p->p3]);
             s->v32[p->p3] = t7;
         }
     }
@@ -3873,7 +3827,7 @@ static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
     int32_t t10 = t9 * 1000 / 500;
     int32_t t11 = t10 / 1000;
     if ((int64_t)t11 != (int64_t)s->v16[p->p7]) {
-        humanoid_touch_var_at(s, 2u + p->p7, (int64_t)s->v16[p->p7]);
+        humanoid_touch_var_at(s, 0u + p->p7, (int64_t)s->v16[p->p7]);
         s->v16[p->p7] = (int16_t)t11;
     }
     int32_t t12 = (int32_t)s->v16[p->p7] * 500;
@@ -3883,13 +3837,13 @@ static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
     if (t15) {
         int32_t t16 = (int32_t)s->v16[p->p7] + 1;
         if ((int64_t)t16 != (int64_t)s->v16[p->p7]) {
-            humanoid_touch_var_at(s, 2u + p->p7, (int64_t)s->v16[p->p7]);
+            humanoid_touch_var_at(s, 0u + p->p7, (int64_t)s->v16[p->p7]);
             s->v16[p->p7] = (int16_t)t16;
         }
     }
     int32_t t17 = (int32_t)((int64_t)0);
     if ((int64_t)t17 != (int64_t)s->v16[p->p8]) {
-        humanoid_touch_var_at(s, 2u + p->p8, (int64_t)s->v16[p->p8]);
+        humanoid_touch_var_at(s, 0u + p->p8, (int64_t)s->v16[p->p8]);
         s->v16[p->p8] = (int16_t)t17;
     }
     int64_t t18 = s->now > humanoid_time_of(s, s->slot_Command[p->p0].start_at) ? s->now : humanoid_time_of(s, s->slot_Command[p->p0].start_at);
@@ -3899,7 +3853,7 @@ static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
     }
     int32_t t19 = 0 > (int32_t)s->slot_Command[p->p0].duration ? 0 : (int32_t)s->slot_Command[p->p0].duration;
     if ((int64_t)t19 != (int64_t)s->v32[p->p10]) {
-        humanoid_touch_var_at(s, 45u + p->p10, (int64_t)s->v32[p->p10]);
+        humanoid_touch_var_at(s, 44u + p->p10, (int64_t)s->v32[p->p10]);
         s->v32[p->p10] = t19;
     }
     int32_t t20 = (int32_t)s->v16[p->p7] > 0;
@@ -3919,177 +3873,45 @@ static int64_t humanoid_start2(humanoid_state *s, const humanoid_row2 *p) {
     return t25;
 }
 
-/* tTRaDispatcher (line 32) */
+/* tHNa0 and 21 more (line 32) */
 static bool humanoid_try3(humanoid_state *s, const humanoid_row3 *p) {
-    (void)s;
-    (void)p;
-    {
-        PNC_CELL_T c;
-        uint16_t i = 0;
-        for (c = s->queue_head[PNC_R8(humanoid_place_queue[p->p1])]; c != PNC_NO_CELL; c = s->next_cell[c], i++) {
-            const humanoid_Command *queued = &s->pool_Command[c - PNC_FIRST_CELL_0];
-            (void)queued;
-            int32_t t0 = (int32_t)(*queued).axis == (int32_t)p->p2;
-            if (t0) {
-                break;
-            }
-        }
-        if (c == PNC_NO_CELL) { return false; }
-        s->slot_Command[p->p0] = s->pool_Command[c - PNC_FIRST_CELL_0]; /* the token found, bound once */
-        s->positions[0] = i;
-    }
-    return true;
-}
-
-/* tTRaDispatcher (line 32) */
-static int64_t humanoid_start3(humanoid_state *s, const humanoid_row3 *p) {
-    (void)s;
-    (void)p;
-    int32_t t0 = (int32_t)s->slot_Command[p->p0].action == 1;
-    if (t0) {
-        int32_t t1 = (int32_t)((int64_t)s->slot_Command[p->p0].degrees);
-        if ((int64_t)t1 != (int64_t)s->v32[p->p3]) {
-            humanoid_touch_var_at(s, 45u + p->p3, (int64_t)s->v32[p->p3]);
-            s->v32[p->p3] = t1;
-        }
-    } else {
-        int32_t t2 = (int32_t)s->v16[p->p4] + (int32_t)s->slot_Command[p->p0].degrees;
-        if ((int64_t)t2 != (int64_t)s->v32[p->p3]) {
-            humanoid_touch_var_at(s, 45u + p->p3, (int64_t)s->v32[p->p3]);
-            s->v32[p->p3] = t2;
-        }
-    }
-    int32_t t3 = s->v32[p->p3] < (int32_t)p->p5;
-    int32_t t4;
-    if (t3) {
-        t4 = 1;
-    } else {
-        int32_t t5 = s->v32[p->p3] > (int32_t)p->p6;
-        t4 = (int32_t)(t5 != 0);
-    }
-    if (t4) {
-        humanoid_warn(s, (int)1);
-        int32_t t6 = s->v32[p->p3] < (int32_t)p->p6 ? s->v32[p->p3] : (int32_t)p->p6;
-        int32_t t7 = (int32_t)p->p5 > t6 ? (int32_t)p->p5 : t6;
-        if ((int64_t)t7 != (int64_t)s->v32[p->p3]) {
-            humanoid_touch_var_at(s, 45u + p->p3, (int64_t)s->v32[p->p3]);
-            s->v32[p->p3] = t7;
-        }
-    }
-    int32_t t8 = s->v32[p->p3] - (int32_t)s->v16[p->p4];
-    int32_t t9 = t8 < 0 ? -t8 : t8;
-    int32_t t10 = t9 * 1000 / 500;
-    int32_t t11 = t10 / 1000;
-    if ((int64_t)t11 != (int64_t)s->v8[p->p7]) {
-        humanoid_touch_var_at(s, 0u + p->p7, (int64_t)s->v8[p->p7]);
-        s->v8[p->p7] = (int8_t)t11;
-    }
-    int32_t t12 = (int32_t)s->v8[p->p7] * 500;
-    int32_t t13 = s->v32[p->p3] - (int32_t)s->v16[p->p4];
-    int32_t t14 = t13 < 0 ? -t13 : t13;
-    int32_t t15 = t12 < t14;
-    if (t15) {
-        int32_t t16 = (int32_t)s->v8[p->p7] + 1;
-        if ((int64_t)t16 != (int64_t)s->v8[p->p7]) {
-            humanoid_touch_var_at(s, 0u + p->p7, (int64_t)s->v8[p->p7]);
-            s->v8[p->p7] = (int8_t)t16;
-        }
-    }
-    int32_t t17 = (int32_t)((int64_t)0);
-    if ((int64_t)t17 != (int64_t)s->v8[p->p8]) {
-        humanoid_touch_var_at(s, 0u + p->p8, (int64_t)s->v8[p->p8]);
-        s->v8[p->p8] = (int8_t)t17;
-    }
-    int64_t t18 = s->now > humanoid_time_of(s, s->slot_Command[p->p0].start_at) ? s->now : humanoid_time_of(s, s->slot_Command[p->p0].start_at);
-    if (t18 != (int64_t)s->v64[p->p9]) {
-        humanoid_touch_var_at(s, 110u + p->p9, (int64_t)s->v64[p->p9]);
-        s->v64[p->p9] = t18;
-    }
-    int32_t t19 = 0 > (int32_t)s->slot_Command[p->p0].duration ? 0 : (int32_t)s->slot_Command[p->p0].duration;
-    if ((int64_t)t19 != (int64_t)s->v32[p->p10]) {
-        humanoid_touch_var_at(s, 45u + p->p10, (int64_t)s->v32[p->p10]);
-        s->v32[p->p10] = t19;
-    }
-    int32_t t20 = (int32_t)s->v8[p->p7] > 0;
-    int32_t t21;
-    if (t20) {
-        int32_t t22 = (int32_t)s->v8[p->p7] * 250;
-        int32_t t23 = s->v32[p->p10] < t22;
-        t21 = (int32_t)(t23 != 0);
-    } else {
-        t21 = 0;
-    }
-    if (t21) {
-        humanoid_warn(s, (int)2);
-    }
-    int64_t t24 = humanoid_time_of(s, s->slot_Command[p->p0].start_at) - s->now;
-    int64_t t25 = (int64_t)0 > t24 ? (int64_t)0 : t24;
-    return t25;
-}
-
-/* tHNa0 and 20 more (line 32) */
-static bool humanoid_try4(humanoid_state *s, const humanoid_row4 *p) {
     (void)s;
     (void)p;
     int32_t t0 = s->v32[p->p0] == s->v32[p->p1];
     return t0 != 0;
 }
 
-/* tHNa+Off and 41 more (line 33) */
-static bool humanoid_try5(humanoid_state *s, const humanoid_row5 *p) {
+/* tHNa+Off and 43 more (line 33) */
+static bool humanoid_try4(humanoid_state *s, const humanoid_row4 *p) {
     (void)s;
     (void)p;
     int32_t t0 = (int32_t)s->v16[p->p0] == (int32_t)s->v16[p->p1];
     return t0 != 0;
 }
 
-/* tTRa0 (line 32) */
-static bool humanoid_try6(humanoid_state *s, const humanoid_row6 *p) {
-    (void)s;
-    (void)p;
-    int32_t t0 = s->v32[p->p0] == (int32_t)s->v16[p->p1];
-    return t0 != 0;
-}
-
-/* tTRa+Off and 1 more (line 33) */
-static bool humanoid_try7(humanoid_state *s, const humanoid_row7 *p) {
-    (void)s;
-    (void)p;
-    int32_t t0 = (int32_t)s->v8[p->p0] == (int32_t)s->v8[p->p1];
-    return t0 != 0;
-}
-
-/* tHNa+ON and 20 more (line 32) */
-static bool humanoid_try8(humanoid_state *s, const humanoid_row8 *p) {
+/* tHNa+ON and 21 more (line 32) */
+static bool humanoid_try5(humanoid_state *s, const humanoid_row5 *p) {
     (void)s;
     (void)p;
     int32_t t0 = s->v32[p->p0] > s->v32[p->p1];
     return t0 != 0;
 }
 
-/* tTRa+ON (line 32) */
-static bool humanoid_try9(humanoid_state *s, const humanoid_row9 *p) {
-    (void)s;
-    (void)p;
-    int32_t t0 = s->v32[p->p0] > (int32_t)s->v16[p->p1];
-    return t0 != 0;
-}
-
-/* tHNa+Pause and 41 more (line 32) */
-static bool humanoid_try10(humanoid_state *s, const humanoid_row10 *p) {
+/* tHNa+Pause and 43 more (line 32) */
+static bool humanoid_try6(humanoid_state *s, const humanoid_row6 *p) {
     (void)s;
     (void)p;
     int32_t t0 = (int32_t)s->v16[p->p0] < (int32_t)s->v16[p->p1];
     return t0 != 0;
 }
 
-/* tHNa+Pause and 41 more (line 32) */
-static int64_t humanoid_start10(humanoid_state *s, const humanoid_row10 *p) {
+/* tHNa+Pause and 43 more (line 32) */
+static int64_t humanoid_start6(humanoid_state *s, const humanoid_row6 *p) {
     (void)s;
     (void)p;
     int32_t t0 = (int32_t)s->v16[p->p0] + 1;
     if ((int64_t)t0 != (int64_t)s->v16[p->p0]) {
-        humanoid_touch_var_at(s, 2u + p->p0, (int64_t)s->v16[p->p0]);
+        humanoid_touch_var_at(s, 0u + p->p0, (int64_t)s->v16[p->p0]);
         s->v16[p->p0] = (int16_t)t0;
     }
     int64_t t1 = (int64_t)s->v16[p->p0] * (int64_t)s->v32[p->p3];
@@ -4103,144 +3925,62 @@ static int64_t humanoid_start10(humanoid_state *s, const humanoid_row10 *p) {
     return t6;
 }
 
-/* tTRa+Pause and 1 more (line 32) */
-static bool humanoid_try11(humanoid_state *s, const humanoid_row11 *p) {
-    (void)s;
-    (void)p;
-    int32_t t0 = (int32_t)s->v8[p->p0] < (int32_t)s->v8[p->p1];
-    return t0 != 0;
-}
-
-/* tTRa+Pause and 1 more (line 32) */
-static int64_t humanoid_start11(humanoid_state *s, const humanoid_row11 *p) {
-    (void)s;
-    (void)p;
-    int32_t t0 = (int32_t)s->v8[p->p0] + 1;
-    if ((int64_t)t0 != (int64_t)s->v8[p->p0]) {
-        humanoid_touch_var_at(s, 0u + p->p0, (int64_t)s->v8[p->p0]);
-        s->v8[p->p0] = (int8_t)t0;
-    }
-    int64_t t1 = (int64_t)s->v8[p->p0] * (int64_t)s->v32[p->p3];
-    int64_t t2 = humanoid_div_narrow(t1, (int32_t)s->v8[p->p1]);
-    int64_t t3 = humanoid_add(s, s->v64[p->p2], t2);
-    if (s->error) return 0;
-    int64_t t4 = t3 - s->now;
-    int64_t t5 = humanoid_sub(s, t4, (int64_t)250);
-    if (s->error) return 0;
-    int64_t t6 = (int64_t)0 > t5 ? (int64_t)0 : t5;
-    return t6;
-}
-
-/* tHNa+ and 20 more (line 32) */
-static int64_t humanoid_start12(humanoid_state *s, const humanoid_row12 *p) {
+/* tHNa+ and 21 more (line 32) */
+static int64_t humanoid_start7(humanoid_state *s, const humanoid_row7 *p) {
     (void)s;
     (void)p;
     return (int64_t)250;
 }
 
-/* tHNa+ and 20 more (line 32) */
-static void humanoid_complete12(humanoid_state *s, const humanoid_row12 *p) {
+/* tHNa+ and 21 more (line 32) */
+static void humanoid_complete7(humanoid_state *s, const humanoid_row7 *p) {
     (void)s;
     (void)p;
     int32_t t0 = s->v32[p->p0] + 500;
     int32_t t1 = t0 < s->v32[p->p1] ? t0 : s->v32[p->p1];
     if ((int64_t)t1 < (int64_t)p->p2 || (int64_t)t1 > (int64_t)p->p3) {
-        humanoid_fail(s, PNC_ERR_RANGE, (int)PNC_VAR_GLOBAL(45u + p->p0));
+        humanoid_fail(s, PNC_ERR_RANGE, (int)PNC_VAR_GLOBAL(44u + p->p0));
         return;
     }
     if ((int64_t)t1 != (int64_t)s->v32[p->p0]) {
-        humanoid_touch_var_at(s, 45u + p->p0, (int64_t)s->v32[p->p0]);
+        humanoid_touch_var_at(s, 44u + p->p0, (int64_t)s->v32[p->p0]);
         s->v32[p->p0] = t1;
     }
 }
 
-/* tTRa+ (line 32) */
-static int64_t humanoid_start13(humanoid_state *s, const humanoid_row13 *p) {
-    (void)s;
-    (void)p;
-    return (int64_t)250;
-}
-
-/* tTRa+ (line 32) */
-static void humanoid_complete13(humanoid_state *s, const humanoid_row13 *p) {
-    (void)s;
-    (void)p;
-    int32_t t0 = (int32_t)s->v16[p->p0] + 500;
-    int32_t t1 = t0 < s->v32[p->p1] ? t0 : s->v32[p->p1];
-    if ((int64_t)t1 < (int64_t)p->p2 || (int64_t)t1 > (int64_t)p->p3) {
-        humanoid_fail(s, PNC_ERR_RANGE, (int)PNC_VAR_GLOBAL(2u + p->p0));
-        return;
-    }
-    if ((int64_t)t1 != (int64_t)s->v16[p->p0]) {
-        humanoid_touch_var_at(s, 2u + p->p0, (int64_t)s->v16[p->p0]);
-        s->v16[p->p0] = (int16_t)t1;
-    }
-}
-
-/* tHNa-ON and 20 more (line 33) */
-static bool humanoid_try14(humanoid_state *s, const humanoid_row14 *p) {
+/* tHNa-ON and 21 more (line 33) */
+static bool humanoid_try8(humanoid_state *s, const humanoid_row8 *p) {
     (void)s;
     (void)p;
     int32_t t0 = s->v32[p->p0] < s->v32[p->p1];
     return t0 != 0;
 }
 
-/* tTRa-ON (line 33) */
-static bool humanoid_try15(humanoid_state *s, const humanoid_row15 *p) {
-    (void)s;
-    (void)p;
-    int32_t t0 = s->v32[p->p0] < (int32_t)s->v16[p->p1];
-    return t0 != 0;
-}
-
-/* tHNa- and 20 more (line 33) */
-static int64_t humanoid_start16(humanoid_state *s, const humanoid_row16 *p) {
+/* tHNa- and 21 more (line 33) */
+static int64_t humanoid_start9(humanoid_state *s, const humanoid_row9 *p) {
     (void)s;
     (void)p;
     return (int64_t)250;
 }
 
-/* tHNa- and 20 more (line 33) */
-static void humanoid_complete16(humanoid_state *s, const humanoid_row16 *p) {
+/* tHNa- and 21 more (line 33) */
+static void humanoid_complete9(humanoid_state *s, const humanoid_row9 *p) {
     (void)s;
     (void)p;
     int32_t t0 = s->v32[p->p0] - 500;
     int32_t t1 = t0 > s->v32[p->p1] ? t0 : s->v32[p->p1];
     if ((int64_t)t1 < (int64_t)p->p2 || (int64_t)t1 > (int64_t)p->p3) {
-        humanoid_fail(s, PNC_ERR_RANGE, (int)PNC_VAR_GLOBAL(45u + p->p0));
+        humanoid_fail(s, PNC_ERR_RANGE, (int)PNC_VAR_GLOBAL(44u + p->p0));
         return;
     }
     if ((int64_t)t1 != (int64_t)s->v32[p->p0]) {
-        humanoid_touch_var_at(s, 45u + p->p0, (int64_t)s->v32[p->p0]);
+        humanoid_touch_var_at(s, 44u + p->p0, (int64_t)s->v32[p->p0]);
         s->v32[p->p0] = t1;
     }
 }
 
-/* tTRa- (line 33) */
-static int64_t humanoid_start17(humanoid_state *s, const humanoid_row17 *p) {
-    (void)s;
-    (void)p;
-    return (int64_t)250;
-}
-
-/* tTRa- (line 33) */
-static void humanoid_complete17(humanoid_state *s, const humanoid_row17 *p) {
-    (void)s;
-    (void)p;
-    int32_t t0 = (int32_t)s->v16[p->p0] - 500;
-    int32_t t1 = t0 > s->v32[p->p1] ? t0 : s->v32[p->p1];
-    if ((int64_t)t1 < (int64_t)p->p2 || (int64_t)t1 > (int64_t)p->p3) {
-        humanoid_fail(s, PNC_ERR_RANGE, (int)PNC_VAR_GLOBAL(2u + p->p0));
-        return;
-    }
-    if ((int64_t)t1 != (int64_t)s->v16[p->p0]) {
-        humanoid_touch_var_at(s, 2u + p->p0, (int64_t)s->v16[p->p0]);
-        s->v16[p->p0] = (int16_t)t1;
-    }
-}
-
 /* tLFdispatcher and 3 more (line 25) */
-static bool humanoid_try18(humanoid_state *s, const humanoid_row18 *p) {
+static bool humanoid_try10(humanoid_state *s, const humanoid_row10 *p) {
     (void)s;
     (void)p;
     {
@@ -4277,14 +4017,14 @@ static const uint8_t humanoid_row_of[231] PNC_ROM = {
     6, 6, 6, 12, 6, 12, 6, 13, 6, 13, 7, 7, 7, 14, 7, 14,
     7, 15, 7, 15, 8, 8, 8, 16, 8, 16, 8, 17, 8, 17, 0, 9,
     9, 9, 18, 9, 18, 9, 19, 9, 19, 1, 10, 10, 10, 20, 10, 20,
-    10, 21, 10, 21, 3, 0, 0, 0, 0, 0, 0, 0, 1, 0, 1, 11,
-    11, 11, 22, 11, 22, 11, 23, 11, 23, 12, 12, 12, 24, 12, 24, 12,
-    25, 12, 25, 4, 13, 13, 13, 26, 13, 26, 13, 27, 13, 27, 14, 14,
-    14, 28, 14, 28, 14, 29, 14, 29, 15, 15, 15, 30, 15, 30, 15, 31,
-    15, 31, 5, 16, 16, 16, 32, 16, 32, 16, 33, 16, 33, 17, 17, 17,
-    34, 17, 34, 17, 35, 17, 35, 18, 18, 18, 36, 18, 36, 18, 37, 18,
-    37, 2, 19, 19, 19, 38, 19, 38, 19, 39, 19, 39, 3, 20, 20, 20,
-    40, 20, 40, 20, 41, 20, 41
+    10, 21, 10, 21, 3, 11, 11, 11, 22, 11, 22, 11, 23, 11, 23, 12,
+    12, 12, 24, 12, 24, 12, 25, 12, 25, 13, 13, 13, 26, 13, 26, 13,
+    27, 13, 27, 4, 14, 14, 14, 28, 14, 28, 14, 29, 14, 29, 15, 15,
+    15, 30, 15, 30, 15, 31, 15, 31, 16, 16, 16, 32, 16, 32, 16, 33,
+    16, 33, 5, 17, 17, 17, 34, 17, 34, 17, 35, 17, 35, 18, 18, 18,
+    36, 18, 36, 18, 37, 18, 37, 19, 19, 19, 38, 19, 38, 19, 39, 19,
+    39, 2, 20, 20, 20, 40, 20, 40, 20, 41, 20, 41, 3, 21, 21, 21,
+    42, 21, 42, 21, 43, 21, 43
 };
 #define PNC_FT(t) ((void)(t), INT64_C(0))     /* every constant firing time is 0 */
 
@@ -4318,37 +4058,13 @@ static bool humanoid_logic_try(humanoid_state *s, int t) {
         humanoid_row6 r;
         return humanoid_try6(s, PNC_ROW(r, humanoid_row6s[PNC_R8(humanoid_row_of[t])]));
     }
-    case 7: {
-        humanoid_row7 r;
-        return humanoid_try7(s, PNC_ROW(r, humanoid_row7s[PNC_R8(humanoid_row_of[t])]));
-    }
     case 8: {
         humanoid_row8 r;
         return humanoid_try8(s, PNC_ROW(r, humanoid_row8s[PNC_R8(humanoid_row_of[t])]));
     }
-    case 9: {
-        humanoid_row9 r;
-        return humanoid_try9(s, PNC_ROW(r, humanoid_row9s[PNC_R8(humanoid_row_of[t])]));
-    }
     case 10: {
         humanoid_row10 r;
         return humanoid_try10(s, PNC_ROW(r, humanoid_row10s[PNC_R8(humanoid_row_of[t])]));
-    }
-    case 11: {
-        humanoid_row11 r;
-        return humanoid_try11(s, PNC_ROW(r, humanoid_row11s[PNC_R8(humanoid_row_of[t])]));
-    }
-    case 14: {
-        humanoid_row14 r;
-        return humanoid_try14(s, PNC_ROW(r, humanoid_row14s[PNC_R8(humanoid_row_of[t])]));
-    }
-    case 15: {
-        humanoid_row15 r;
-        return humanoid_try15(s, PNC_ROW(r, humanoid_row15s[PNC_R8(humanoid_row_of[t])]));
-    }
-    case 18: {
-        humanoid_row18 r;
-        return humanoid_try18(s, PNC_ROW(r, humanoid_row18s[PNC_R8(humanoid_row_of[t])]));
     }
     default:
         (void)s;
@@ -4363,33 +4079,17 @@ static int64_t humanoid_logic_start(humanoid_state *s, int t) {
         humanoid_row2 r;
         return humanoid_start2(s, PNC_ROW(r, humanoid_row2s[PNC_R8(humanoid_row_of[t])]));
     }
-    case 3: {
-        humanoid_row3 r;
-        return humanoid_start3(s, PNC_ROW(r, humanoid_row3s[PNC_R8(humanoid_row_of[t])]));
+    case 6: {
+        humanoid_row6 r;
+        return humanoid_start6(s, PNC_ROW(r, humanoid_row6s[PNC_R8(humanoid_row_of[t])]));
     }
-    case 10: {
-        humanoid_row10 r;
-        return humanoid_start10(s, PNC_ROW(r, humanoid_row10s[PNC_R8(humanoid_row_of[t])]));
+    case 7: {
+        humanoid_row7 r;
+        return humanoid_start7(s, PNC_ROW(r, humanoid_row7s[PNC_R8(humanoid_row_of[t])]));
     }
-    case 11: {
-        humanoid_row11 r;
-        return humanoid_start11(s, PNC_ROW(r, humanoid_row11s[PNC_R8(humanoid_row_of[t])]));
-    }
-    case 12: {
-        humanoid_row12 r;
-        return humanoid_start12(s, PNC_ROW(r, humanoid_row12s[PNC_R8(humanoid_row_of[t])]));
-    }
-    case 13: {
-        humanoid_row13 r;
-        return humanoid_start13(s, PNC_ROW(r, humanoid_row13s[PNC_R8(humanoid_row_of[t])]));
-    }
-    case 16: {
-        humanoid_row16 r;
-        return humanoid_start16(s, PNC_ROW(r, humanoid_row16s[PNC_R8(humanoid_row_of[t])]));
-    }
-    case 17: {
-        humanoid_row17 r;
-        return humanoid_start17(s, PNC_ROW(r, humanoid_row17s[PNC_R8(humanoid_row_of[t])]));
+    case 9: {
+        humanoid_row9 r;
+        return humanoid_start9(s, PNC_ROW(r, humanoid_row9s[PNC_R8(humanoid_row_of[t])]));
     }
     case 0: {
         humanoid_row0 r;
@@ -4404,24 +4104,14 @@ static int64_t humanoid_logic_start(humanoid_state *s, int t) {
 
 static void humanoid_logic_complete(humanoid_state *s, int t) {
     switch (PNC_R8(humanoid_shape_body[PNC_SHAPE(t)])) {
-    case 12: {
-        humanoid_row12 r;
-        humanoid_complete12(s, PNC_ROW(r, humanoid_row12s[PNC_R8(humanoid_row_of[t])]));
+    case 7: {
+        humanoid_row7 r;
+        humanoid_complete7(s, PNC_ROW(r, humanoid_row7s[PNC_R8(humanoid_row_of[t])]));
         break;
     }
-    case 13: {
-        humanoid_row13 r;
-        humanoid_complete13(s, PNC_ROW(r, humanoid_row13s[PNC_R8(humanoid_row_of[t])]));
-        break;
-    }
-    case 16: {
-        humanoid_row16 r;
-        humanoid_complete16(s, PNC_ROW(r, humanoid_row16s[PNC_R8(humanoid_row_of[t])]));
-        break;
-    }
-    case 17: {
-        humanoid_row17 r;
-        humanoid_complete17(s, PNC_ROW(r, humanoid_row17s[PNC_R8(humanoid_row_of[t])]));
+    case 9: {
+        humanoid_row9 r;
+        humanoid_complete9(s, PNC_ROW(r, humanoid_row9s[PNC_R8(humanoid_row_of[t])]));
         break;
     }
     default:

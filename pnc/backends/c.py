@@ -89,14 +89,43 @@ def slot_cells(program: Program) -> tuple[dict[int, int], dict[str, int]]:
 
 
 def var_storage(program: Program) -> list[tuple[int, int]]:
-    """Per variable: the width of the array that holds it (its proven range's) and its index there."""
+    """Per variable: the width of the array that holds it and its index there: its proven range's, or wider
+    where that lets instances of a logic body share one C function (_share_widths)."""
+    bits = _share_widths(program, [c_signed_bits(*v.range) for v in program.variables])
     counts: dict[int, int] = {}
     where = []
-    for v in program.variables:
-        bits = c_signed_bits(*v.range)
-        where.append((bits, counts.get(bits, 0)))
-        counts[bits] = counts.get(bits, 0) + 1
+    for width in bits:
+        where.append((width, counts.get(width, 0)))
+        counts[width] = counts.get(width, 0) + 1
     return where
+
+
+def _share_widths(program: Program, bits: list[int]) -> list[int]:
+    """The instances of a body whose variables are all as narrow or narrower than those of a bigger group of
+    its instances join that group (widened to its widths): one C function less for a few bytes of RAM.  The
+    humanoid's TR.alpha (16 bits where the other angles have 32) and TRa_n, TRa_k (8 where the others have
+    16) made seven one-instance copies of the axis's bodies, 1.1 KB of Cortex-M3 flash, for 4 B of state.
+    Instances of other widths (a body shared by `goal == angle` and `k == n`) stay apart."""
+    changed = True
+    while changed:  # widening a variable may let another body's instances join: until nothing moves
+        changed = False
+        for body in program.logic:
+            var_params = [k for k, kind in enumerate(body.params) if kind == "var"]
+            groups: dict[tuple[int, ...], list[tuple[int, ...]]] = {}
+            for row in body.rows:
+                groups.setdefault(tuple(bits[row[k]] for k in var_params), []).append(row)
+            for widths, rows in sorted(groups.items(), key=lambda g: len(g[1])):
+                wider = [w for w, r in groups.items() if len(r) > len(rows) and w != widths
+                         and all(a <= b for a, b in zip(widths, w))]
+                if not wider:
+                    continue
+                into = max(wider, key=lambda w: len(groups[w]))
+                for row in rows:
+                    for k, width in zip(var_params, into):
+                        bits[row[k]] = max(bits[row[k]], width)
+                changed = True
+                break
+    return bits
 
 
 def _var_global_order(storage) -> list[int]:
