@@ -329,3 +329,49 @@ def test_the_python_controller_refuses_a_bad_seed(tmp_path):
         with pytest.raises(ValueError, match="seed"):
             module.CONTROLLER(seed=bad)
     assert Path(tmp_path / "m.py").exists()
+
+
+# ---- a GPenSIM model with random numbers ----------------------------------------------------------------
+
+GPENSIM_FILES = {
+    "main.m": "global global_info\nglobal_info.STOP_AT = 40;\nglobal_info.P = 3;\npns = pnstruct({'m_pdf'});\n"
+              "dyn.m0 = {'pA', 6};\ndyn.ft = {'t1', 'unifrnd(1, 3)', 't2', 1, 'allothers', '0.5 + exprnd(1)'};\n"
+              "pni = initialdynamics(pns, dyn);\nsim = gpensim(pni);\n",
+    "m_pdf.m": "function [png] = m_pdf()\npng.PN_name = 'M';\npng.set_of_Ps = {'pA', 'pB', 'pC'};\n"
+               "png.set_of_Ts = {'t1', 't2', 't3'};\n"
+               "png.set_of_As = {'pA', 't1', 1, 't1', 'pB', 1, 'pB', 't2', 1, 't2', 'pC', 1, 'pC', 't3', 1, "
+               "'t3', 'pA', 1};\n",
+    "t2_pre.m": "function [fire, transition] = t2_pre(transition)\nglobal global_info\n"
+                "v = randi([1, global_info.P]);\nif v == 1\n    fire = 1;\nelse\n    fire = 0;\nend\n",
+    "t3_post.m": "function [] = t3_post(transition)\nglobal global_info\n"
+                 "global_info.late = normrnd(2, 0.5);\n",
+}
+
+
+def test_a_gpensim_model_draws_the_same_in_the_three_executions(tmp_path):
+    import pnc
+
+    for name, text in GPENSIM_FILES.items():
+        (tmp_path / name).write_text(text, encoding="utf-8")
+    (tmp_path / "main.m").write_text(GPENSIM_FILES["main.m"].replace("global_info.P = 3;\n",
+                                                                     "global_info.P = 3;\nglobal_info.late = 0;\n"))
+    loaded = pnc.load(str(tmp_path))
+    model = loaded.model
+    assert model.logic_of("t1").firing_time.func == "unifrnd"
+    assert model.logic_of("t3").firing_time is not None  # allothers' random time
+    assert model.logic_of("t2").guard is not None and model.logic_of("t3").on_complete
+    assert sum("Mersenne Twister" in w.message for w in loaded.warnings) == 1
+    out = tmp_path / "out"
+    pnc.compile(model, out)
+    module = load_python_controller(out / f"{model.name}.py")
+    until = model.dynamics.stop_at
+    runs = set()
+    if have_gcc():
+        compile_c([out / f"{model.name}_trace.c"], out / "trace", ["-I", str(out)])
+    for seed in (0, 1, 99):
+        expected = _seeded_reference(model, seed)
+        runs.add(expected)
+        assert _python_trace(module, until, seed) == expected
+        if have_gcc():
+            assert run_program([str(out / "trace"), "--seed", str(seed), str(until / model.tick_scale())]) == expected
+    assert len(runs) == 3 and all(" start t2" in run and "late=" in run for run in runs)

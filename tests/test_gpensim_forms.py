@@ -74,10 +74,15 @@ def test_what_is_not_a_constant_is_reported_where_it_is_used(tmp_path):
     result = model_of(tmp_path, main)
     found = messages(result)
     assert any(m.startswith("the firing time of 't1' is not a constant ('unifrnd' draws a random number") for m in found)
-    mean = next(w for w in result.warnings if "'unifrnd(2, 4)'" in w.message)
-    assert "uses its mean, 3" in mean.message and (mean.span.line, mean.span.column) == (4, 26)
+    drawn = next(w for w in result.warnings if "'unifrnd(2, 4)'" in w.message)
+    assert "pnc draws it at every firing too" in drawn.message and "in distribution" in drawn.message
+    assert (drawn.span.line, drawn.span.column) == (4, 26)
+    assert sum("Mersenne" in m for m in found) == 1  # said once
+    # the clock step takes the means (GPenSIM's one sample of them cannot be matched); each firing draws
     assert dict(result.model.dynamics.firing_times) == {"t2": 3000}
     assert result.model.dynamics.default_firing_time == 1500  # randn's mean is 0
+    assert str(result.model.logic_of("t2").firing_time.func) == "unifrnd"
+    assert result.model.logic_of("t1").firing_time.type.kind == "fixed"  # allothers: 1.5 + 0.5 * randn()
 
 
 def test_a_weight_that_is_not_a_constant_is_an_error(tmp_path):

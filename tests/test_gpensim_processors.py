@@ -85,11 +85,33 @@ def test_an_assignment_on_an_attempt_that_does_not_fire_is_reported(tmp_path):
 
 def test_random_numbers_and_gpensims_internals_are_reported(tmp_path):
     result = model_with(tmp_path, COMMON_PRE="function [fire, transition] = COMMON_PRE(transition)\n"
-                        "global PN\nif strcmp(transition.name, 'tA')\n  fire = rand() < 0.5;\n"
+                        "global PN\nif strcmp(transition.name, 'tA')\n  fire = randperm(3) < 2;\n"
                         "else\n  fire = PN.X(1) > 0;\nend\n")
     found = {w.message.split("'")[1]: w for w in reports(result)}
-    assert "'rand' draws a random number" in found["tA"].message and found["tA"].span.line == 4
+    assert "'randperm' draws random numbers pnc does not draw" in found["tA"].message and found["tA"].span.line == 4
     assert "GPenSIM's internal state PN" in found["tB"].message and found["tB"].span.line == 6
+
+
+def test_random_numbers_in_processors_are_drawn_from_pncs_stream(tmp_path):
+    result = model_with(tmp_path, COMMON_PRE="function [fire, transition] = COMMON_PRE(transition)\n"
+                        "if strcmp(transition.name, 'tA')\n  v = randi([1, 4]);\n  if v == 1\n    fire = 1;\n"
+                        "  else\n    fire = 0;\n  end\nelse\n  fire = rand(1) < 0.5;\nend\n")
+    assert reports(result) == []
+    guard = logic(result, "tA").guard
+    from pnc.model.visit import walk
+
+    draws = [n for n in walk(guard) if getattr(n, "site", None) is not None]
+    assert [d.func for d in draws] == ["randi"] and draws[0].moment  # drawn again at every loop, as GPenSIM
+    assert [n.func for n in walk(logic(result, "tB").guard) if getattr(n, "site", None) is not None] == ["rand"]
+
+
+def test_a_drawn_number_read_twice_is_not_drawn_twice(tmp_path):
+    result = model_with(tmp_path, COMMON_PRE="function [fire, transition] = COMMON_PRE(transition)\n"
+                        "global global_info\nr = rand();\nif r < 0.3\n  fire = 1;\nelseif r < 0.6\n  fire = 1;\n"
+                        "else\n  fire = 0;\nend\n")
+    found = [w.message for w in reports(result) if "'tA'" in w.message]
+    assert "read in more than one place" in found[0] and "guard dropped" in found[-1]  # left out, as GPenSIM's
+    assert all("cannot translate" not in m for m in found)  # only that statement and what reads it
 
 
 def test_conditional_resources_are_reported(tmp_path):

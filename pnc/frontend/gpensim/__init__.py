@@ -28,7 +28,7 @@ from pnc.errors import Diagnostic, PncError, Span, error
 from pnc.frontend.gpensim.colours import RECORD
 from pnc.frontend.gpensim.paths import TEXT
 from pnc.frontend.gpensim.symbolic import COLOUR_TEXT, NO_COLOUR, colour_member
-from pnc.frontend.gpensim.dynamics import dynamics_decl, model_precision, read_dynamics
+from pnc.frontend.gpensim.dynamics import dynamics_decl, model_precision, random_firing_times, read_dynamics
 from pnc.frontend.gpensim.net import check_ports, module_name, read_def, with_place_ports
 from pnc.frontend.gpensim.processors import read_processor_files, translate_processors
 from pnc.frontend.gpensim.project import Project, is_def, is_main, is_processor_name
@@ -70,6 +70,7 @@ def read_gpensim(path: Path, roots=None):
     raw.m0 += [(place, n, evaluated.dynamics_call or decls[0].span, evaluated.dynamics_call or decls[0].span)
                for place, n in logic.m0]
     precision = model_precision(raw, transitions, logic.numbers)
+    logic.items = _with_random_times(logic.items, random_firing_times(raw, transitions))
     modules = [*decls, *(i for i in logic.items if isinstance(i, ModuleDecl))]
     items: list[object] = list(modules) + [i for i in logic.items if not isinstance(i, ModuleDecl)]
     anchor = evaluated.pnstruct_at or decls[0].span
@@ -88,6 +89,14 @@ def read_gpensim(path: Path, roots=None):
     sources = [SourceFile(source_name(f, folder), file_sha256(f)) for f in project.used]
     files = _checked_logic(ParsedFile(str(source), tuple(items)), name, sources, warnings, logic.score)
     return files, warnings, sources, name, logic.score
+
+
+def _with_random_times(items: list, times: dict) -> list:
+    """The logic blocks with the firing_time of each random firing-time string (drawn at every firing)."""
+    items = [replace(i, firing_time=times[i.transition]) if isinstance(i, Logic) and i.transition in times else i
+             for i in items]
+    have = {i.transition for i in items if isinstance(i, Logic)}
+    return items + [Logic(t, firing_time=expr, span=expr.span) for t, expr in times.items() if t not in have]
 
 
 def _checked_logic(parsed: ParsedFile, name: str, sources, warnings: list[Diagnostic], score=None) -> list[ParsedFile]:

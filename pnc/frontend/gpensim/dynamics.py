@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 
 from pnc.errors import Diagnostic, PncError, Span, did_you_mean
 from pnc.frontend.gpensim.numbers import choose_precision, decimal_text, number_expr, rounded
+from pnc.frontend.gpensim.random_times import NotADraw, firing_time_expr
 from pnc.frontend.gpensim.run import Evaluated
 from pnc.frontend.matlab.interpret import Interpreter, Workspace
 from pnc.frontend.matlab.parser import parse_matlab
@@ -85,6 +86,9 @@ class RawDynamics:
     resources: Value = None
     resources_at: Span | None = None
     span: Span | None = None
+    # firing-time strings pnc draws at every firing: transition (or allothers) -> its firing_time expression
+    random_ft: dict = field(default_factory=dict)
+    random_numbers: list = field(default_factory=list)  # the decimals those expressions write
 
     def times(self, transitions: list[str]) -> list[float]:
         """Every time the model holds, for its precision; with GPenSIM's clock step."""
@@ -108,6 +112,8 @@ class RawDynamics:
 class _Reader:
     def __init__(self, evaluated: Evaluated, places: list[str], transitions: list[str]):
         self.e, self.places, self.transitions = evaluated, places, transitions
+        self.current_key = ALL_OTHERS   # the ft entry being read (its random firing time, if any)
+        self.told_random = False        # the note on pnc's stream is given once
         self.warnings: list[Diagnostic] = []
         self.raw = RawDynamics(span=evaluated.dynamics_call)
 
@@ -182,6 +188,8 @@ class _Reader:
     def ft(self) -> None:
         for name, value, name_span, value_span in self.pairs("ft"):
             key = self.transition_key(name, name_span)
+            self.current_key = key
+            self.raw.random_ft.pop(key, None)  # a time given twice: the last one counts, as in GPenSIM
             seconds = self.time(value, f"the firing time of '{name}'", value_span)
             if seconds is None:
                 continue
@@ -241,9 +249,22 @@ class _Reader:
         if not any(isinstance(n, Apply) and isinstance(n.base, Ident) and n.base.name in MEANS
                    for n in walk(statements[0].expr)):
             return mean
-        self.warn(f"{what} is '{text}', a random delay GPenSIM draws at every firing; pnc runs "
-                  f"deterministically and uses its mean, {decimal_text(mean)}", span,
-                  "write the time you want in the converted model's ft")
+        numbers: list[float] = []
+        try:
+            self.raw.random_ft[self.current_key] = firing_time_expr(statements[0].expr, numbers)
+            self.raw.random_numbers += numbers
+        except NotADraw:
+            self.warn(f"{what} is '{text}', a random delay GPenSIM draws at every firing; pnc draws rand, randi, "
+                      f"randn, unifrnd, normrnd and exprnd, not this, and uses its mean, {decimal_text(mean)}", span,
+                      "write the time you want in the converted model's ft, or a firing_time with pnc's draws")
+            return mean
+        if not self.told_random:
+            self.told_random = True
+            self.warn(f"{what} is '{text}', a random delay GPenSIM draws at every firing: pnc draws it at every "
+                      "firing too, from its own seeded stream (pnc simulate --seed), so runs match GPenSIM's in "
+                      "distribution, not firing by firing (MATLAB's Mersenne Twister cannot be matched); GPenSIM's "
+                      f"clock step takes one sample of it, pnc its mean, {decimal_text(mean)}", span,
+                      "docs/gpensim.md, 'Random numbers'")
         return mean
 
     def check_zero_times(self) -> None:
@@ -369,4 +390,14 @@ def dynamics_decl(raw: RawDynamics, precision: int, transitions: list[str], warn
 
 
 def model_precision(raw: RawDynamics, transitions: list[str], extra=()) -> int:
-    return choose_precision([*raw.times(transitions), *extra])
+    return choose_precision([*raw.times(transitions), *raw.random_numbers, *extra])
+
+
+def random_firing_times(raw: RawDynamics, transitions: list[str]) -> dict:
+    """transition -> the firing_time expression of its random firing-time string (`allothers`' for
+    every transition whose own time is 0, as GPenSIM gives it)."""
+    given = {t.name: t.value for t in raw.ft}
+    times = {t: raw.random_ft[t] for t in transitions if t in raw.random_ft}
+    if ALL_OTHERS in raw.random_ft:
+        times.update({t: raw.random_ft[ALL_OTHERS] for t in transitions if not given.get(t) and t not in times})
+    return times

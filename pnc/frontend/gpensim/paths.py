@@ -238,6 +238,7 @@ class Context:
     painted: bool = False                            # some transition.new_color is assigned
     slot_text_reads: dict = field(default_factory=dict)  # (transition, place, position) -> span: a string
     #                                                      compared where pnc holds numbers
+    undrawn: set = field(default_factory=set)  # (transition, file, line, column) of draws read in several places
 
 
 def identifier(name: str) -> str:

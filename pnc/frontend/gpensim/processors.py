@@ -42,17 +42,19 @@ from pnc.frontend.gpensim.functions import CALLS
 from pnc.frontend.gpensim.paths import (
     TEXT, Const, Context, Leaf, Omission, Processor, Untranslatable, Variable, enum_member, identifier,
 )
-from pnc.frontend.gpensim.symbolic import COLOUR_TEXT, Executor
+from pnc.frontend.gpensim.symbolic import COLOUR_TEXT, DRAWN, Executor
 from pnc.frontend.matlab.syntax import Apply, Assign, Field, Ident, MFile, String, walk
 from pnc.frontend.matlab.builtins import FUNCTIONS
 from pnc.frontend.matlab.values import Cell, NumArray, Struct, Value, format_number, is_whole
 from pnc.frontend.syntax import ConstDecl, ModuleDecl, VarDecl, unresolved_type
 from pnc.model.arcs import ArcKind
 from pnc.model.visit import walk as walk_expr
-from pnc.model import BOOL, INT, Arc, Assign as PncAssign, Binary, Conditional, EnumDecl, Expr, If, Literal, Logic, \
-    Name, Place, Port, Unary
+from pnc.model import BOOL, INT, Arc, Assign as PncAssign, Binary, Call, Conditional, EnumDecl, Expr, If, Literal, \
+    Logic, Name, Place, Port, Unary
 
 RESOURCE_MODULE = "resources"
+#: translations of one pre-processor, each without one more draw that its guard reads twice
+MAX_REDRAWS = 8
 
 
 @dataclass
@@ -330,10 +332,21 @@ class _Translator:
                 continue
             context.transition, context.inputs = transition, self.inputs[transition]
             try:
-                results[transition] = (self.translate(context, pre), self.translate(context, post))
+                results[transition] = (self.translate_drawing(context, pre), self.translate(context, post))
             except Untranslatable as problem:
                 results[transition] = problem
         return context, results
+
+    def translate_drawing(self, context: Context, processors: list[Processor]):
+        """`translate`, again without each random draw whose number the guard reads twice (that
+        statement is then left out, named, as any statement outside the subset)."""
+        for _ in range(MAX_REDRAWS):
+            result = self.translate(context, processors)
+            repeated = None if result is None else _repeated_draw(self.guard(*result), (), ())
+            if repeated is None:
+                return result
+            context.undrawn.add((context.transition, repeated.file, repeated.line, repeated.column))
+        return result
 
     def translate(self, context: Context, processors: list[Processor]):
         if not processors:
@@ -436,6 +449,10 @@ class _Translator:
             releases = self.releases(tree)
         if pre is not None:
             releases = sorted(set(releases) | set(early))
+        repeated = _repeated_draw(guard, on_start, on_complete)
+        if repeated is not None:
+            raise Untranslatable("the random number drawn here is read in more than one place (pnc would draw it "
+                                 "again at each; GPenSIM draws it once)", repeated)
         return guard, on_start, on_complete, takes, releases, span, selects
 
     def firing(self, executor: Executor, tree) -> list:
@@ -677,6 +694,37 @@ def _names_in(logic_blocks) -> set[str]:
         statements(logic.on_start)
         statements(logic.on_complete)
     return names
+
+
+def _repeated_draw(guard, on_start, on_complete) -> Span | None:
+    """Where a number a processor draws once is read in several places (the guard and `on start`, two
+    conditions): pnc would draw it anew at each, which is not GPenSIM's run."""
+    seen: set[tuple] = set()
+    repeated: list[Span] = []
+
+    def expressions(expr):
+        for node in walk_expr(expr):
+            if isinstance(node, Call) and node.func in DRAWN:
+                key = (node.span.file, node.span.line, node.span.column)
+                if key in seen and not repeated:
+                    repeated.append(node.span)
+                seen.add(key)
+
+    def statements(stmts):
+        for stmt in stmts:
+            if isinstance(stmt, PncAssign):
+                expressions(stmt.value)
+            elif isinstance(stmt, If):
+                expressions(stmt.condition)
+                statements(stmt.then)
+                statements(stmt.otherwise)
+            elif hasattr(stmt, "value"):
+                expressions(stmt.value)
+
+    expressions(guard)
+    statements(on_start)
+    statements(on_complete)
+    return repeated[0] if repeated else None
 
 
 def _leaves(tree):

@@ -45,6 +45,8 @@ from pnc.model import BOOL, INT, Assign as PncAssign, Binary, Call, Conditional,
     Literal, Name, Unary
 
 MAX_LEAVES = 512
+#: the random functions pnc translates, into its draws of the same names (pnc.model.draws)
+DRAWN = frozenset({"rand", "randi", "randn", "unifrnd", "normrnd", "exprnd"})
 COMPARISONS = {"==": "==", "~=": "!=", "!=": "!=", "<": "<", "<=": "<=", ">": ">", ">=": ">="}
 
 
@@ -620,8 +622,11 @@ class Executor:
             return handler(self, args, span, path)
         if name in FUNCTION_OPERATORS:
             return self.arithmetic_or_compare(FUNCTION_OPERATORS[name], args, span)
+        if name in DRAWN:
+            return self.draw(name, args, span)
         if name in RANDOM:
-            raise Untranslatable(f"'{name}' draws a random number; pnc's logic is deterministic", span)
+            raise Untranslatable(f"'{name}' draws random numbers pnc does not draw (it draws rand, randi, randn, "
+                                 "unifrnd, normrnd and exprnd)", span)
         if name in RESOURCE_FUNCTIONS:
             raise Untranslatable(f"'{name}' (pnc translates requestSR, which names the resources it takes)", span)
         if name in COLOUR_FUNCTIONS:
@@ -636,6 +641,28 @@ class Executor:
                 raise Untranslatable(problem.reason, problem.span) from None
         raise Untranslatable(f"'{name}' is not in the subset of MATLAB pnc translates", span)
 
+
+    def draw(self, name: str, args: list, span: Span) -> Sym:
+        """One random number from pnc's stream (docs/semantics.md, "Random draws"): GPenSIM's own stream
+        (MATLAB's Mersenne Twister) cannot be matched, so the run matches GPenSIM in distribution."""
+        if (self.c.transition, span.file, span.line, span.column) in self.c.undrawn:
+            raise Untranslatable(f"the number '{name}' draws here is read in more than one place, and pnc would "
+                                 "draw it again at each (GPenSIM draws it once)", span)
+        arity = {"rand": 0, "randn": 0, "randi": 1, "unifrnd": 2, "normrnd": 2, "exprnd": 1}[name]
+        values, sizes = args[:arity], args[arity:]
+        if len(values) < arity or any(not (isinstance(a, Const) and _is_one(a.value)) for a in sizes):
+            raise Untranslatable(f"'{name}' with these arguments (pnc draws one number at a time)", span)
+        if name == "randi":
+            bounds = values[0].value if isinstance(values[0], Const) else None
+            data = tuple(bounds.data) if isinstance(bounds, NumArray) else (bounds,)
+            data = (1.0, *data) if len(data) == 1 else data
+            if len(data) != 2 or not all(isinstance(v, (int, float)) and float(v) == int(v) for v in data):
+                raise Untranslatable("'randi' with bounds that are not two whole numbers known when the model is "
+                                     "read", span)
+            bounds = tuple(Literal(int(v), span=span, type=INT) for v in data)
+            return Sym.same("int", Call("randi", bounds, span=span))
+        lifted = [_as_number(self.lift(a, span)) for a in values]
+        return Sym("fixed", *(Call(name, tuple(getattr(a, view) for a in lifted), span=span) for view in "gsq"))
 
     # ---- operators
     def binary(self, node: BinOp, path: Path):
@@ -957,3 +984,9 @@ def number_text(text: str) -> float | None:
     if number != number or number in (float("inf"), float("-inf")):
         return None
     return number if FUNCTIONS["num2str"]([number], None) == text else None
+
+
+def _is_one(value) -> bool:
+    """A size argument that asks for one number (`rand(1)`, `randn(1, 1)`)."""
+    data = value.data if isinstance(value, NumArray) else (value,)
+    return all(isinstance(v, (int, float)) and float(v) == 1.0 for v in data)
