@@ -42,7 +42,7 @@
 #define HUMANOID_H
 
 /* This `pnc compile`'s build id: humanoid.py and humanoid_trace.c carry the same and refuse a mix. */
-#define HUMANOID_BUILD_ID 0xca06c29c0031e8
+#define HUMANOID_BUILD_ID 0xa4d862e3949b7d
 
 #include <stdbool.h>
 #include <stdint.h>

@@ -23,7 +23,7 @@
 
 #define HUMANOID_IMPLEMENTATION
 #include "humanoid.h"
-#if HUMANOID_BUILD_ID != 0xca06c29c0031e8
+#if HUMANOID_BUILD_ID != 0xa4d862e3949b7d
 #error "humanoid_trace.c and humanoid.h come from different runs of pnc compile: compile the model again (pnc compile MODEL -o DIR) and build with the files it writes, together"
 #endif
 

@@ -91,7 +91,7 @@ def test_if_with_an_untranslatable_condition_is_left_out_as_one_statement(tmp_pa
 
 
 def test_pnc_check_prints_the_migration_score(tmp_path, capsys):
-    model_with(tmp_path, t1_pre="function [fire, transition] = t1_pre(transition)\nfire = rand() < 2;\n",
+    model_with(tmp_path, t1_pre="function [fire, transition] = t1_pre(transition)\nfire = weird_call('pIn') < 2;\n",
                t2_pre="function [fire, transition] = t2_pre(transition)\nfire = ntokens('pIn') > 1;\n")
     assert main(["check", str(tmp_path)]) == 0
     out = capsys.readouterr().out
@@ -199,7 +199,7 @@ def test_get_place_tokens_and_strncmp(tmp_path):
 
 
 def test_the_html_report_shows_the_migration_score_and_what_was_left_out(tmp_path):
-    model_with(tmp_path, t1_pre="function [fire, transition] = t1_pre(transition)\nfire = rand() < 2;\n")
+    model_with(tmp_path, t1_pre="function [fire, transition] = t1_pre(transition)\nfire = weird_call('pIn') < 2;\n")
     out = tmp_path / "report.html"
     assert main(["analyse", str(tmp_path), "--format", "html", "-o", str(out), "--no-progress"]) == 0
     page = out.read_text()

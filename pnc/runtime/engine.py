@@ -926,10 +926,11 @@ class Controller:
                 rest = len(queue) - (weight - 1) if newest else 0
                 if output is not None and place in output[2]:
                     mask = output[3]
-                    for other in [token] + queue[rest:rest + weight - 1]:
-                        if mask is not None:  # value fields are not merged: they stay 0
-                            other = tuple(b if m else 0 for b, m in zip(other, mask, strict=True))
-                        merged = other if merged is None else tuple(a | b for a, b in zip(merged, other, strict=True))
+                    for taken in [token] + queue[rest:rest + weight - 1]:
+                        colours = taken if mask is None else tuple(  # value fields are not merged: they stay 0
+                            b if m else 0 for b, m in zip(taken, mask, strict=True))
+                        merged = colours if merged is None else tuple(
+                            a | b for a, b in zip(merged, colours, strict=True))
                 del queue[rest:rest + weight - 1]
         if output is not None:
             bound[output[0]] = merged if merged is not None else (0,) * output[1]
