@@ -12,7 +12,9 @@ The pipeline (pnc.pipeline strings the phases together, in this order):
     pnc.cli         the `pnc` command
 
 The Python API is four functions; each imports its phase only when called,
-so `import pnc` stays cheap:
+so `import pnc` stays cheap.  `analyse`, `compile` and `simulate` take the
+model or what `load` returned (a LoadResult, whose warnings are then the
+caller's to show):
 
     result = pnc.load("models/humanoid")           # LoadResult: .model, .warnings
     report = pnc.analyse(result.model)            # analysis Report (.to_json())
@@ -37,14 +39,14 @@ def analyse(model, **options):
     Options are those of pnc.analysis.analyse.analyse_model."""
     from pnc.analysis.analyse import analyse_model
 
-    return analyse_model(model, **options)
+    return analyse_model(_model_of(model), **options)
 
 
 def compile(model, directory, base=None):  # noqa: A001 - the verb users know, as in `pnc compile`
     """Write the Python controller and the C header into `directory`."""
     from pnc.pipeline import compile_model
 
-    return compile_model(model, directory, base)
+    return compile_model(_model_of(model), directory, base)
 
 
 def simulate(model, *, until=None, tokens=None, seed=0, max_events=5_000_000, max_memory_mib=4096):
@@ -64,7 +66,20 @@ def simulate(model, *, until=None, tokens=None, seed=0, max_events=5_000_000, ma
     TU).  Bad input raises pnc.errors.PncError, which says what is wrong."""
     from pnc.pipeline import simulate_tu
 
-    return simulate_tu(model, until, tokens, seed, limits=(max_events, max_memory_mib))
+    return simulate_tu(_model_of(model), until, tokens, seed, limits=(max_events, max_memory_mib))
+
+
+def _model_of(model):
+    """The Model itself, from a Model or from `load`'s LoadResult; anything else is a TypeError
+    that says what to pass (rather than an AttributeError deep inside a phase)."""
+    from pnc.frontend.load import LoadResult
+    from pnc.model import Model
+
+    if isinstance(model, LoadResult):
+        return model.model
+    if isinstance(model, Model):
+        return model
+    raise TypeError(f"expected a model: pnc.load(path) or its .model, not {type(model).__name__}")
 
 
 __all__ = ["__version__", "load", "analyse", "compile", "simulate"]

@@ -105,3 +105,22 @@ def test_the_simulate_limits_of_the_cli_bound_a_run_of_the_api():
 def test_a_bad_limit_is_a_pnc_error(limits):
     with pytest.raises(PncError, match=r"pnc.simulate\(max_\w+=\.\.\.\) takes a positive int or None"):
         pnc.simulate(load_text(BUTTON, "m.pn").model, until=1, **limits)
+
+
+def test_the_verbs_take_what_load_returned(tmp_path: Path):
+    """`pnc.simulate(pnc.load(path))` works as the model itself does; the LoadResult's warnings
+    stay the caller's to show."""
+    source = tmp_path / "button.pn"
+    source.write_text(BUTTON)
+    result = pnc.load(source)
+    assert pnc.simulate(result, tokens={"pButton": [1, 2]}).events == pnc.simulate(
+        result.model, tokens={"pButton": [1, 2]}).events
+    assert pnc.analyse(result).to_json() == pnc.analyse(result.model).to_json()
+    written = pnc.compile(result, tmp_path / "out")
+    assert {Path(path).name for path in written} == {Path(path).name for path in pnc.compile(result.model, tmp_path / "again")}
+
+
+@pytest.mark.parametrize("wrong", ["models/humanoid", 42, None])
+def test_a_verb_given_no_model_says_what_to_pass(wrong):
+    with pytest.raises(TypeError, match=r"pnc.load\(path\) or its .model"):
+        pnc.simulate(wrong)
