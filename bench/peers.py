@@ -23,6 +23,12 @@ methods answered (structural, state equation, explicit, symbolic, ...),
 and with `--against TREE` the same pnc run from another source tree (e.g.
 an export of the main branch before a change).  Each tree runs once on a
 net of 59,049 states before the table, so the kernels' caches are warm.
+
+`--files`: instead of the table's rows, every formula file (RC, RF, UB) of
+every net in tests/data/mcc (issue 19's second target: the sum of CPU times
+against verifypn's), each answer compared with the published one
+(tests/data/mcc/oracles; "wrong" must stay 0 in every column), with the
+sums per column at the end.
 """
 
 from __future__ import annotations
@@ -78,6 +84,24 @@ def measure(argv: list[str], timeout: float, tree: Path = REPO) -> dict:
             "status": child.returncode, "stdout": text}
 
 
+def published(name: str, work: str) -> dict:
+    """Formula id -> the published answer (True/False or an int); {} when none is here."""
+    oracle = MCC / "oracles" / f"{name}-{work}.out"
+    answers = {}
+    for line in oracle.read_text().splitlines() if oracle.exists() else ():
+        if line.startswith("FORMULA "):
+            _, ident, value, *_ = line.split()
+            answers[ident] = value == "TRUE" if value in ("TRUE", "FALSE") else int(value)
+    return answers
+
+
+def wrong(got: dict, name: str, work: str) -> int:
+    """How many of pnc's answers differ from the published ones."""
+    expected = published(name, work)
+    return sum(ident in expected and value is not None and value != expected[ident]
+               for ident, value in got.get("values", {}).items())
+
+
 def run_pnc(pnml: Path, folder: Path, work: str, timeout: float, tree: Path = REPO) -> dict:
     argv = [sys.executable, "-m", "pnc", "analyse", str(pnml), "--no-progress"]
     if work != "SS":
@@ -87,6 +111,7 @@ def run_pnc(pnml: Path, folder: Path, work: str, timeout: float, tree: Path = RE
         properties = json.loads(got["stdout"])["results"][0]["properties"]
         got["answered"] = sum(p["value"] is not None for p in properties)
         got["asked"] = len(properties)
+        got["values"] = {p["id"]: p["value"] for p in properties}
         methods: dict[str, int] = {}
         for p in properties:
             if p["value"] is not None:
@@ -121,11 +146,15 @@ def main(argv=None) -> int:
     parser.add_argument("--rows", default="", help="only these nets (comma-separated)")
     parser.add_argument("--against", type=Path, metavar="TREE",
                         help="also run pnc from another source tree (e.g. the main branch): a 'before' column")
+    parser.add_argument("--files", action="store_true",
+                        help="every formula file of the nets in tests/data/mcc, answers checked, with sums")
     args = parser.parse_args(argv)
     rows = [r for r in ROWS if not args.rows or r[0] in args.rows.split(",")]
     for tree in [REPO] + ([args.against.resolve()] if args.against else []):  # compile/load the kernels once
         measure([sys.executable, "-m", "pnc", "analyse", str(MCC / "Philosophers-PT-000010.pnml"), "--no-progress"],
                 args.timeout * 4, tree)
+    if args.files:
+        return files_table(args)
     print(f"{'work':<32} {'verifypn s':>10} {'pnc s':>8} {'pnc/vpn':>8} {'pnc MiB':>8} {'answered':>9} "
           + (f"{'before s':>9} {'MiB':>5} " if args.against else "") + " by")
     for name, work in rows:
@@ -151,6 +180,34 @@ def main(argv=None) -> int:
     if not args.verifypn:
         print("(verifypn not installed: pass --verifypn PATH or put verifypn-linux64 on PATH; "
               "../shared/peers/verifypn.md builds it)")
+    return 0
+
+
+def files_table(args) -> int:
+    """--files: one row per net and formula file, then the sums of each column."""
+    trees = {"pnc": REPO} | ({"before": args.against.resolve()} if args.against else {})
+    names = sorted(p.stem for p in MCC.glob("*.pnml") if not args.rows or p.stem in args.rows.split(","))
+    totals = {column: [0.0, 0, 0, 0] for column in [*(["verifypn"] if args.verifypn else []), *trees]}
+    print(f"{'work':<44} " + " ".join(f"{c + ' s':>10} {'wrong':>5}" for c in totals) + "  by (pnc)")
+    for name in names:
+        for work in FILES:
+            pnml, folder = locate(name, None)
+            got = {c: run_pnc(pnml, folder, work, args.timeout, tree) for c, tree in trees.items()}
+            if args.verifypn:
+                got = {"verifypn": run_verifypn(args.verifypn, pnml, folder, work, args.timeout)} | got
+            cells = []
+            for column, found in got.items():
+                bad = 0 if column == "verifypn" else wrong(found, name, work)
+                total = totals[column]
+                total[0] += found["cpu"] or 0.0
+                total[1] += found["cpu"] is None
+                total[2] += bad
+                total[3] += found.get("answered", 0)
+                cells.append(f"{_seconds(found):>10} {bad:>5}")
+            by = ", ".join(f"{m} {n}" for m, n in sorted(got["pnc"].get("methods", {}).items()))
+            print(f"{work + ' ' + name:<44} " + " ".join(cells) + f"  {by}", flush=True)
+    for column, (cpu, killed, bad, answered) in totals.items():
+        print(f"sum {column}: {cpu:.1f} s CPU, {answered} answered, {bad} wrong, {killed} killed at the timeout")
     return 0
 
 

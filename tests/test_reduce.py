@@ -12,7 +12,7 @@ from collections import deque
 import numpy as np
 import pytest
 from conftest import MCC
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from test_reachability import nets
 
@@ -25,7 +25,15 @@ from pnc.frontend.pnml import read_pnml
 from pnc.model import Model
 from pnc.model.arcs import ArcKind
 from pnc.model.net import Net, net_of
-from pnc.model.properties import BOUND, EF, Compare, Deadlock, Fireable, Linear, Property
+from pnc.model.properties import (
+    BOUND,
+    EF,
+    Compare,
+    Deadlock,
+    Fireable,
+    Linear,
+    Property,
+)
 
 LIMIT = 2_000
 
@@ -86,6 +94,91 @@ def test_the_reduced_net_shows_the_properties_what_the_original_shows(data):
     kept = [net.index_of_place(p) for p in reduction.net.places]
     for marking, trace in small.items():  # every reduced run is a run of the original, to the same marking
         assert tuple(int(v) for v in replay(net, reduction.trace(trace))[kept]) == marking
+
+
+@st.composite
+def sparse_nets(draw, max_places=7, max_transitions=6) -> Net:
+    """Nets whose transitions read and write one or two places each (weights
+    1 and 2, an inhibitor arc now and then): the shapes of sequences, forks
+    and copies where the agglomerations and implicit places apply."""
+    n_p, n_t = draw(st.integers(2, max_places)), draw(st.integers(1, max_transitions))
+    pre, post, inhibit = (np.zeros((n_t, n_p), np.int64) for _ in range(3))
+    for t in range(n_t):
+        for matrix in (pre, post):
+            for p in draw(st.lists(st.integers(0, n_p - 1), min_size=1, max_size=draw(st.integers(1, 2)), unique=True)):
+                matrix[t, p] = draw(st.sampled_from((1, 1, 1, 2)))
+        if draw(st.integers(0, 5)) == 0:
+            inhibit[t, draw(st.integers(0, n_p - 1))] = draw(st.integers(1, 2))
+    m0 = np.array(draw(st.lists(st.sampled_from((0, 0, 1, 2)), min_size=n_p, max_size=n_p)))
+    return Net.build("sparse", [f"p{i}" for i in range(n_p)], [f"t{i}" for i in range(n_t)], pre, post, inhibit,
+                     None, m0)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.data())
+def test_agglomerations_and_implicit_places_keep_what_the_properties_see(data):
+    """The same check on sparse nets, where every rule applies now and then;
+    and, whatever is asked, a deadlock is reachable in one net if and only if
+    in the other."""
+    net = data.draw(sparse_nets())
+    properties = [Property("b", "bound", places=(data.draw(st.sampled_from(net.places)),))]
+    if data.draw(st.integers(0, 3)) == 0:
+        properties += data.draw(asked(net))
+    reduction = reduce.for_properties(net, properties)
+    big, small = reachable(net), reachable(reduction.net)
+    assume(big is not None and small is not None)
+    places, transitions = reduce.visible(net, properties)
+    assert seen_by(net, big, places, transitions) == seen_by(reduction.net, small, places, transitions)
+    dead = any(not net.enabled(np.array(m)).any() for m in big)
+    assert dead == any(not reduction.net.enabled(np.array(m)).any() for m in small)
+    kept = [net.index_of_place(p) for p in reduction.net.places]
+    for marking, trace in small.items():
+        assert tuple(int(v) for v in replay(net, reduction.trace(trace))[kept]) == marking
+
+
+def test_a_transition_waits_for_its_consumers_and_its_witness_replays():
+    """Pre-agglomeration: `go` moves a token from idle (read by go alone) to
+    busy (filled by go alone); busy's consumers a and b become go;a and go;b."""
+    places = ["idle", "busy", "left", "right"]
+    pre = np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 1, 0, 0]])
+    post = np.array([[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
+    net = Net.build("pre", places, ["go", "a", "b"], pre, post, m0=np.array([2, 0, 0, 0]))
+    properties = [Property("b", "bound", places=("left",))]
+    reduction = reduce.for_properties(net, properties)
+    assert reduction.applied["pre-agglomerations"] == 1
+    assert reduction.net.transitions == ("go.a", "go.b") and "busy" not in reduction.net.places
+    assert reduction.trace(("go.b", "go.a")) == ("go", "b", "go", "a")
+    assert tuple(replay(net, reduction.trace(("go.b", "go.a")))) == (0, 0, 1, 1)
+    # a formula reading idle keeps go where it is, and so does one that asks for deadlocks
+    reading = [Property("i", "EF", Compare(">=", Linear.of([("idle", 1)]), Linear((), 1)))]
+    assert "pre-agglomerations" not in reduce.for_properties(net, reading).applied
+    asking = [*properties, Property("d", "EF", Deadlock())]
+    assert "pre-agglomerations" not in reduce.for_properties(net, asking).applied
+
+
+def test_an_implicit_place_goes_and_a_needed_one_stays():
+    """`mutex` and `free` both guard `enter`, which takes 2 tokens of mutex
+    and 1 of free; mutex = 2 free + 1 is an invariant, so mutex holds 3
+    tokens whenever free holds one: mutex is implicit (y = 2 on free).  With
+    1 token in mutex at m0 it is the one that disables `enter`: not
+    implicit, it stays."""
+    places = ["free", "busy", "mutex"]
+    pre = np.array([[1, 0, 2], [0, 1, 0]])
+    post = np.array([[0, 1, 0], [1, 0, 2]])
+    properties = [Property("b", "bound", places=("busy",))]
+
+    def reduced(m0):
+        return reduce.for_properties(Net.build("imp", places, ["enter", "leave"], pre, post, m0=np.array(m0)),
+                                     properties)
+
+    kept = reduced([1, 0, 3])
+    assert kept.applied == {"implicit places": 1} and kept.net.places == ("free", "busy")
+    assert "mutex" in reduced([1, 0, 1]).net.places  # (there free is the implicit one: enter never fires)
+    # an inhibitor arc on the place would be lost with it: never a candidate
+    inhibit = np.zeros_like(pre)
+    inhibit[1, 2] = 4
+    guarded = Net.build("imp", places, ["enter", "leave"], pre, post, inhibit, m0=np.array([1, 0, 3]))
+    assert "mutex" in reduce.for_properties(guarded, properties).net.places
 
 
 def test_exact_rules_keep_the_state_count():

@@ -43,6 +43,26 @@ The rules, and why each is sound (M ranges over the reachable markings):
   among others is not kept (`not deadlock and a == 0` holds after h, while
   t is enabled, and may hold nowhere after h;t): there the rule is not
   used.  State counts are not kept.
+- pre-agglomeration: a transition h whose only output is w tokens on a place
+  p, empty at m0 and filled by h alone, each consumer f of p taking w; h's
+  input places feed h alone; no inhibitor arc on p, on h's inputs or on h;
+  none of them visible.  Then h may always wait until just before the f that
+  takes its tokens: h's inputs keep their tokens longer, but nothing else
+  reads them, and p gets them later, but only the f's read p.  Every run of
+  the original becomes one of the net where each f is h;f and h and p are
+  gone, with the same marking on every place but p and h's inputs (the
+  firings of h whose tokens no f took are dropped); every run of that net is
+  one of the original.  A deadlock of either net leads to one of the other
+  (h fired until it is disabled), but as with sequence fusion a formula that
+  asks for deadlocks among others is not kept: not used there.  State counts
+  are not kept.
+- implicit places (pnc.analysis.implicit): a place the state equation proves
+  never to be the only reason a transition is disabled (Colom and Silva's
+  structurally implicit places) goes, with its arcs: every run stays a run,
+  with the same enabled transitions and deadlocks; a place with an inhibitor
+  arc on it is never one.  Markings that differ only there merge.  Run after
+  the other rules reach their fixpoint (it solves a small problem per place),
+  and the others again after it when it removed something.
 
 Each rule declares the arc kinds it handles (pnc.model.arcs); a net with
 another kind (reset arcs) is refused by name, and priorities (the classical
@@ -53,6 +73,7 @@ reported; the full analysis explores the original net.
 
 from __future__ import annotations
 
+import time
 from collections import Counter
 from dataclasses import dataclass, field
 
@@ -73,6 +94,8 @@ METHOD = "structural reductions"
 HANDLES = frozenset({ArcKind.NORMAL, ArcKind.INHIBITOR})
 #: rounds of all the rules before giving up on a fixpoint (each round removes something or ends)
 MAX_ROUNDS = 64
+#: CPU seconds the implicit places' linear programmes may take on one net, all rounds together
+PROGRAMME_SECONDS = 1.0
 
 
 @dataclass
@@ -100,6 +123,7 @@ class _Work:
     visible_places: frozenset[str]
     visible_transitions: frozenset[str]
     applied: Counter = field(default_factory=Counter)
+    programme_seconds: float = PROGRAMME_SECONDS  # CPU the implicit places' programmes may still take
 
     def remove_places(self, places) -> None:
         """Drop `places` and every arc that touches them."""
@@ -193,10 +217,18 @@ def for_properties(net: Net, properties: list[Property]) -> Reduction | None:
     work = _work_of(net, *visible(net, properties))
     rules = rules_for(properties)
     for _ in range(MAX_ROUNDS):
-        changed = [rule(work) for rule in rules]  # every rule, each round
-        if not any(changed):
+        _fixpoint(work, rules)
+        if not implicit_places(work):  # the linear programmes last: each pass of them costs a solver call per place
             break
     return _reduction(net, work)
+
+
+def _fixpoint(work: _Work, rules) -> None:
+    """Apply every rule, round after round, until none changes anything."""
+    for _ in range(MAX_ROUNDS):
+        changed = [rule(work) for rule in rules]  # every rule, each round
+        if not any(changed):
+            return
 
 
 def rules_for(properties: list[Property]) -> tuple:
@@ -204,7 +236,7 @@ def rules_for(properties: list[Property]) -> tuple:
     sequence fusion where a formula asks for deadlocks (it turns a marking
     that enables only the consumer t into one after t, which may be dead)."""
     if any(prop.kind.asks_formula and mentions_deadlock(prop.formula) for prop in properties):
-        return tuple(rule for rule in RULES if rule is not sequence_fusion)
+        return tuple(rule for rule in RULES if rule not in MERGING_DEADLOCKS)
     return RULES
 
 
@@ -222,15 +254,21 @@ def _work_of(net: Net, places: frozenset[str], transitions: frozenset[str]) -> _
                   for t, name in enumerate(net.transitions)}, places, transitions)
 
 
-def _reduction(net: Net, work: _Work) -> Reduction:
-    places = list(work.places)
-    index = {p: i for i, p in enumerate(places)}
-    shape = (len(work.transitions), len(places))
+def _matrices(work: _Work) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The (T, P) pre, post and inhibitor matrices of the net under reduction."""
+    index = {p: i for i, p in enumerate(work.places)}
+    shape = (len(work.transitions), len(work.places))
     pre, post, inhibit = np.zeros(shape, np.int64), np.zeros(shape, np.int64), np.zeros(shape, np.int64)
     for t, transition in enumerate(work.transitions.values()):
         for matrix, arcs in ((pre, transition.pre), (post, transition.post), (inhibit, transition.inhibit)):
             for p, w in arcs.items():
                 matrix[t, index[p]] = w
+    return pre, post, inhibit
+
+
+def _reduction(net: Net, work: _Work) -> Reduction:
+    places = list(work.places)
+    pre, post, inhibit = _matrices(work)
     spans = dict(zip(net.places, net.place_spans))
     t_spans = dict(zip(net.transitions, net.transition_spans))
     reduced = Net.build(net.name, places, list(work.transitions), pre, post, inhibit, None,
@@ -412,8 +450,84 @@ def _fresh(name: str, taken) -> str:
     return name
 
 
-#: the exact rules first (they keep the markings), then the ones that merge them
-RULES = (dead_transitions, constant_places, parallel_places, duplicate_transitions, sink_places, sequence_fusion)
+def pre_agglomeration(work: _Work) -> bool:
+    """Fuse a transition h whose only output is a place p with each consumer
+    f of p (see the module's docstring for the conditions); h and p go."""
+    readers, writers, inhibited = work.readers(), work.writers(), work.inhibited()
+    used: set[str] = set()
+    fused = 0
+    for h in list(work.transitions.values()):
+        p = _postponable(work, h, readers, writers, inhibited)
+        if p is None or h.name in used or any(f.name in used for f in readers[p]):
+            continue
+        used.update([h.name, *(f.name for f in readers[p])])
+        for f in readers[p]:
+            _fuse_before(work, h, f, p)
+        del work.transitions[h.name]
+        del work.places[p]  # no arc left touches it: h is gone, its consumers were fused
+        fused += 1
+    work.applied["pre-agglomerations"] += fused
+    return bool(fused)
+
+
+def _postponable(work: _Work, h: _Transition, readers, writers, inhibited) -> str | None:
+    """The place p when h may always wait until just before a consumer of p
+    fires: h puts w tokens on p alone, nothing else fills p, empty at m0, each
+    consumer takes w; h's inputs feed h alone; no inhibitor arc on any of
+    them; none of them visible."""
+    if h.name in work.visible_transitions or h.inhibit or len(h.post) != 1:
+        return None
+    ((p, w),) = h.post.items()
+    if p in work.visible_places or p in h.pre or work.places[p] or inhibited[p] or writers[p] != [h]:
+        return None
+    consumers = readers[p]
+    if not consumers or any(f.name in work.visible_transitions or f.pre[p] != w for f in consumers):
+        return None
+    if any(q in work.visible_places or inhibited[q] or readers[q] != [h] for q in h.pre):
+        return None
+    return p
+
+
+def _fuse_before(work: _Work, producer: _Transition, consumer: _Transition, p: str) -> None:
+    """Consumer f becomes h;f: h's inputs and f's inputs but p, f's outputs."""
+    pre = {q: w for q, w in consumer.pre.items() if q != p}
+    for q, w in producer.pre.items():
+        pre[q] = pre.get(q, 0) + w
+    del work.transitions[consumer.name]
+    name = _fresh(f"{producer.name}.{consumer.name}", work.transitions)
+    work.transitions[name] = _Transition(name, pre, dict(consumer.post), consumer.inhibit,
+                                         producer.sequence + consumer.sequence)
+
+
+def implicit_places(work: _Work) -> bool:
+    """Remove the invisible places the state equation proves implicit
+    (pnc.analysis.implicit): none is ever the only reason a transition is
+    disabled, so every run stays a run.  A place with an inhibitor arc on it
+    is never one."""
+    from pnc.analysis import implicit
+
+    places = list(work.places)
+    inhibited, readers = work.inhibited(), work.readers()
+    candidates = [i for i, p in enumerate(places)
+                  if p not in work.visible_places and not inhibited[p] and readers[p]]
+    if not candidates or work.programme_seconds <= 0:
+        return False
+    pre, post, _ = _matrices(work)
+    m0 = np.array([work.places[p] for p in places], np.int64)
+    started = time.process_time()
+    gone = [places[i] for i in implicit.implicit_places(pre, post, m0, candidates, seconds=work.programme_seconds)]
+    work.programme_seconds -= time.process_time() - started
+    work.remove_places(gone)
+    work.applied["implicit places"] += len(gone)
+    return bool(gone)
+
+
+#: the exact rules first (they keep the markings), then the ones that merge them;
+#: implicit places (a linear programme per place) run apart, after these reach their fixpoint
+RULES = (dead_transitions, constant_places, parallel_places, duplicate_transitions, sink_places, sequence_fusion,
+         pre_agglomeration)
+#: the rules that may turn a marking that enables a transition into a dead one (see `rules_for`)
+MERGING_DEADLOCKS = (sequence_fusion, pre_agglomeration)
 
 
 def mentions_deadlock(formula) -> bool:
