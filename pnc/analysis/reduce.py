@@ -410,7 +410,7 @@ def sequence_fusion(work: _Work) -> bool:
         producers = writers[p]
         used.update([consumer.name, *(h.name for h in producers)])
         for h in producers:
-            _fuse(work, h, consumer, p)
+            _fuse(work, h, consumer, p, replacing=h)
         del work.transitions[consumer.name]
         del work.places[p]  # no arc left touches it: its producers were fused, its consumer removed
         fused += 1
@@ -433,15 +433,23 @@ def _lone_consumer(work: _Work, p: str, readers, writers, inhibited) -> _Transit
     return t
 
 
-def _fuse(work: _Work, producer: _Transition, consumer: _Transition, p: str) -> None:
-    """Producer h becomes h;t: its inputs, its outputs but p, and t's outputs."""
-    post = {q: w for q, w in producer.post.items() if q != p}
-    for q, w in consumer.post.items():
-        post[q] = post.get(q, 0) + w
-    del work.transitions[producer.name]
-    name = _fresh(f"{producer.name}.{consumer.name}", work.transitions)
-    work.transitions[name] = _Transition(name, producer.pre, post, producer.inhibit,
-                                         producer.sequence + consumer.sequence)
+def _fuse(work: _Work, first: _Transition, then: _Transition, p: str, replacing: _Transition) -> None:
+    """`replacing` (first or then) becomes first;then, where p is the one place
+    first fills and then empties (w tokens each way): first's inputs, then's
+    other inputs, first's other outputs, then's outputs, and the inhibitor
+    arcs of the one of them that has any (neither rule fuses two that both do)."""
+    def added(*parts: dict[str, int]) -> dict[str, int]:
+        total: dict[str, int] = {}
+        for arcs in parts:
+            for q, w in arcs.items():
+                if q != p:
+                    total[q] = total.get(q, 0) + w
+        return total
+
+    del work.transitions[replacing.name]
+    name = _fresh(f"{first.name}.{then.name}", work.transitions)
+    work.transitions[name] = _Transition(name, added(first.pre, then.pre), added(first.post, then.post),
+                                         first.inhibit or then.inhibit, first.sequence + then.sequence)
 
 
 def _fresh(name: str, taken) -> str:
@@ -462,7 +470,7 @@ def pre_agglomeration(work: _Work) -> bool:
             continue
         used.update([h.name, *(f.name for f in readers[p])])
         for f in readers[p]:
-            _fuse_before(work, h, f, p)
+            _fuse(work, h, f, p, replacing=f)
         del work.transitions[h.name]
         del work.places[p]  # no arc left touches it: h is gone, its consumers were fused
         fused += 1
@@ -486,17 +494,6 @@ def _postponable(work: _Work, h: _Transition, readers, writers, inhibited) -> st
     if any(q in work.visible_places or inhibited[q] or readers[q] != [h] for q in h.pre):
         return None
     return p
-
-
-def _fuse_before(work: _Work, producer: _Transition, consumer: _Transition, p: str) -> None:
-    """Consumer f becomes h;f: h's inputs and f's inputs but p, f's outputs."""
-    pre = {q: w for q, w in consumer.pre.items() if q != p}
-    for q, w in producer.pre.items():
-        pre[q] = pre.get(q, 0) + w
-    del work.transitions[consumer.name]
-    name = _fresh(f"{producer.name}.{consumer.name}", work.transitions)
-    work.transitions[name] = _Transition(name, pre, dict(consumer.post), consumer.inhibit,
-                                         producer.sequence + consumer.sequence)
 
 
 def implicit_places(work: _Work) -> bool:
