@@ -30,10 +30,10 @@ Two searches for y, cheapest first.  y on one place q (k times a
 neighbour's tokens: the copies, complements and scaled twins that most
 implicit places of real nets are): (a) and (b) are then bounds on k alone,
 solved exactly in fractions, with no solver.  y on all the places: the
-linear programme, by HiGHS (scipy.optimize), only on nets of
-`PROGRAMME_MIN_PLACES` places or more, where importing scipy (about 0.4 s of
-CPU) is small beside the search it may save; on a smaller net the search
-itself costs less than that.  HiGHS computes in floating point, so a y it
+linear programme, by HiGHS (pnc.analysis.lp), only on nets of
+`PROGRAMME_MIN_PLACES` places or more: on the smaller nets of
+tests/data/mcc the programmes (up to 0.5 s of CPU a formula file) cost more
+than the search they shortened (bench/README.md).  HiGHS computes in floating point, so a y it
 returns is a proof only after (a) and (b) are checked again in exact
 rational arithmetic (`_holds`): a rounding error can lose a removal but never
 make one.
@@ -66,7 +66,7 @@ def implicit_places(pre: np.ndarray, post: np.ndarray, m0: np.ndarray, candidate
     incidence = (post - pre).T.astype(np.int64)  # (P, T)
     inputs = pre.T.astype(np.int64)
     touches = (incidence != 0) | (inputs != 0)
-    programme = _programme(post - pre) if len(m0) >= PROGRAMME_MIN_PLACES else None
+    programme = len(m0) >= PROGRAMME_MIN_PLACES
     kept = np.ones(len(m0), bool)
     found: list[int] = []
     started = time.process_time()
@@ -75,8 +75,8 @@ def implicit_places(pre: np.ndarray, post: np.ndarray, m0: np.ndarray, candidate
             break
         kept[p] = False
         weights = _one_place(p, kept, touches, incidence, inputs, m0)
-        if weights is None and programme is not None:
-            weights = _weights(p, kept, programme, incidence, inputs, m0)
+        if weights is None and programme:
+            weights = _weights(p, kept, incidence, inputs, m0)
         if weights is not None and _holds(p, weights, incidence, inputs, m0):
             found.append(p)
         else:
@@ -105,27 +105,18 @@ def _one_place(p, kept, touches, incidence, inputs, m0) -> dict[int, Fraction] |
     return None
 
 
-def _programme(incidence_tp: np.ndarray):
-    """What each place's linear programme shares: the rows of (a), by column
-    (so the kept places' columns are sliced out cheaply), and the solver."""
-    from scipy import sparse
-    from scipy.optimize import linprog
-
-    return sparse.csc_matrix(incidence_tp.astype(np.float64)), linprog, sparse
-
-
-def _weights(p, kept, programme, incidence, inputs, m0) -> dict[int, Fraction] | None:
+def _weights(p, kept, incidence, inputs, m0) -> dict[int, Fraction] | None:
     """y over all the kept places, from the linear programme (None: none
     found), read as small fractions (checked exactly after)."""
-    by_transition, linprog, sparse = programme
+    from pnc.analysis import lp
+
     others = np.flatnonzero(kept)
     readers = np.flatnonzero(inputs[p])
-    rows_a = by_transition[:, others]                                   # y . C[:, t] <= C[p, t]
+    rows_a = incidence[others].T                                        # y . C[:, t] <= C[p, t]
     rows_b = m0[others][None, :] - inputs[others][:, readers].T        # y . (m0 - Pre[:, t]) <= m0[p] - Pre[p, t]
-    b_ub = np.concatenate([incidence[p], m0[p] - inputs[p, readers]]).astype(np.float64)
-    found = linprog(np.ones(len(others)), A_ub=sparse.vstack([rows_a, sparse.csc_matrix(rows_b, dtype=np.float64)]),
-                    b_ub=b_ub, bounds=(0, None), method="highs", options={"time_limit": SECONDS_PER_PLACE})
-    if found.status != 0:
+    limits = np.concatenate([incidence[p], m0[p] - inputs[p, readers]])
+    found = lp.minimise(np.ones(len(others)), np.vstack([rows_a, rows_b]), limits, seconds=SECONDS_PER_PLACE)
+    if found.status != lp.OPTIMAL:
         return None
     weights = {int(q): Fraction(float(v)).limit_denominator(DENOMINATOR) for q, v in zip(others, found.x) if v > 1e-12}
     return {q: w for q, w in weights.items() if w > 0}

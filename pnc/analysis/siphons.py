@@ -13,7 +13,7 @@ preset without containing a marked trap, no reachable marking is dead.
 
 The search for such a set is an integer programme over a binary per place
 (each transition's preset holds a chosen place; at least one place), solved
-by HiGHS (scipy.optimize.milp), with cuts: for a solution D, the largest
+by HiGHS (pnc.analysis.lp), with cuts: for a solution D, the largest
 trap Q inside D (a fixpoint: drop each place an output transition of which
 puts nothing back into what is left); Q marked at m0 excludes every D that
 contains Q (the empty places of a dead reachable marking never do), and the
@@ -117,13 +117,13 @@ def _search(net: Net) -> bool:
 def _solve(rows: np.ndarray, lower: np.ndarray, upper: np.ndarray):
     """True when no binary d satisfies lower <= rows d <= upper; the places of
     a smallest solution (bool per place) otherwise; None when HiGHS stops."""
-    from scipy.optimize import Bounds, LinearConstraint, milp
+    from pnc.analysis import lp
 
     n = rows.shape[1]
-    found = milp(np.ones(n), constraints=LinearConstraint(rows, lower, upper), integrality=np.ones(n),
-                 bounds=Bounds(0, 1), options={"time_limit": SECONDS_PER_PROBLEM})
-    if found.status == 2:
+    found = lp.minimise(np.ones(n), rows, upper, lower=lower, upper=np.ones(n), integral=True,
+                        seconds=SECONDS_PER_PROBLEM)
+    if found.status == lp.INFEASIBLE:
         return True
-    if found.status != 0 or found.x is None:
+    if found.status != lp.OPTIMAL or found.x is None:
         return None
     return found.x > 0.5

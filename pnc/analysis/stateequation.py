@@ -21,7 +21,7 @@ and upper bounds, never "yes".  Soundness for each kind of arc:
 - priorities likewise only forbid firings.
 Any other kind (reset arcs: a firing empties a place by an amount C cannot
 say) would make the equation wrong: `refusal` names it, and the method is
-not used.  Each problem goes to HiGHS (scipy.optimize): the LP relaxation
+not used.  Each problem goes to HiGHS (pnc.analysis.lp): the LP relaxation
 first (an infeasible relaxation is a proof; it is also the cheap case), then
 the integer programme where the relaxation is feasible.  A bound is the
 relaxation's maximum, rounded down, tightened by the integer programme's
@@ -191,38 +191,31 @@ class StateEquation:
 def _solve(rows: np.ndarray, limits: np.ndarray, objective, integral: bool):
     """"infeasible", the minimum (a proven lower bound of the objective: the
     dual bound of an integer programme), or None (unbounded, or stopped)."""
-    from scipy.optimize import LinearConstraint, linprog, milp
+    from pnc.analysis import lp
 
-    n = rows.shape[1]
-    cost = np.zeros(n) if objective is None else objective
-    if not integral:
-        found = linprog(cost, A_ub=rows, b_ub=limits, bounds=(0, None), method="highs",
-                        options={"time_limit": SECONDS_PER_PROBLEM})
-        return "infeasible" if found.status == 2 else (float(found.fun) if found.status == 0 else None)
-    found = milp(cost, constraints=LinearConstraint(rows, -np.inf, limits), integrality=np.ones(n),
-                 bounds=(0, np.inf), options={"time_limit": SECONDS_PER_PROBLEM})
-    if found.status == 2:
+    cost = np.zeros(rows.shape[1]) if objective is None else objective
+    found = lp.minimise(cost, rows, limits, integral=integral, seconds=SECONDS_PER_PROBLEM)
+    if found.status == lp.INFEASIBLE:
         return "infeasible"
-    if objective is None or found.status not in (0, 1):
+    if not integral:
+        return found.value if found.status == lp.OPTIMAL else None
+    if objective is None:
         return None
-    dual = getattr(found, "mip_dual_bound", None)
-    if dual is None or not np.isfinite(dual):
-        return float(found.fun) if found.status == 0 and getattr(found, "mip_gap", 1.0) == 0 else None
-    return float(dual)
+    if found.dual_bound is not None:
+        return found.dual_bound
+    return found.value if found.status == lp.OPTIMAL and found.gap == 0 else None
 
 
 def _solve_bounded(rows: np.ndarray, limits: np.ndarray, upper: np.ndarray):
     """"infeasible" or None: the integer programme A x <= b, 0 <= x <= upper."""
-    from scipy.optimize import Bounds, LinearConstraint, linprog, milp
+    from pnc.analysis import lp
 
-    relaxed = linprog(np.zeros(rows.shape[1]), A_ub=rows, b_ub=limits, bounds=list(zip([0] * len(upper), upper)),
-                      method="highs", options={"time_limit": SECONDS_PER_PROBLEM})
-    if relaxed.status == 2:
-        return "infeasible"
-    found = milp(np.zeros(rows.shape[1]), constraints=LinearConstraint(rows, -np.inf, limits),
-                 integrality=np.ones(rows.shape[1]), bounds=Bounds(0, upper),
-                 options={"time_limit": SECONDS_PER_PROBLEM})
-    return "infeasible" if found.status == 2 else None
+    cost = np.zeros(rows.shape[1])
+    for integral in (False, True):  # the relaxation first: infeasible there is the cheap proof
+        if lp.minimise(cost, rows, limits, upper=upper, integral=integral,
+                       seconds=SECONDS_PER_PROBLEM).status == lp.INFEASIBLE:
+            return "infeasible"
+    return None
 
 
 _EQUATIONS: dict[int, StateEquation] = {}
