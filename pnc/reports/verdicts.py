@@ -101,18 +101,7 @@ def _scope_text(r: ScopeResult) -> list[str]:
         lines.append("  places only: no transition of its own to verify; deadlock-freedom, liveness and "
                      "reversibility are verdicts of the modules around it")
         return lines
-    untimed_only = words.deadlock_free_untimed_only(r)
-    lines.append(f"  deadlock-free: {_verdict(r.deadlock_free)}{_holds_for(r, 'deadlock_free')}"
-                 + (f"   [untimed only: {untimed_only}]" if untimed_only else "")
-                 + ("" if r.quiescent_states is None else
-                    f"   quiescent markings (only the environment can move): {r.quiescent_states:,}"))
-    for number, dead in enumerate(r.deadlocks, 1):
-        marking = ", ".join(f"{p}={v}" for p, v in dead.marking.items()) or "(empty)"
-        lines.append(f"    deadlock {number}: {marking}")
-        kind = "shortest trace" if r.engine == "explicit" else "trace"
-        lines.append(f"      {kind} ({_firings(len(dead.trace))}):" + ("" if dead.trace else " m0 itself"))
-        for name, span in zip(dead.trace, dead.trace_spans):
-            lines.append(f"        {name}  ({span})")
+    lines += _deadlocks_text(r)
     lines.append(f"  dead transitions: {names_text(r.dead_transitions)}{_holds_for(r, 'dead_transitions')}")
     if r.composition:
         lines.append(f"  from the modules alone ({r.composition['rule']}, docs/analysis.md): bounds of "
@@ -126,9 +115,29 @@ def _scope_text(r: ScopeResult) -> list[str]:
     capped = {kind: "" if r.invariants_complete.get(kind, True) else " (search capped)" for kind in "pt"}
     lines.append(f"  P-invariants: {len(r.p_invariants)}{capped['p']}   "
                  f"T-invariants: {len(r.t_invariants)}{capped['t']}   conservative: {_verdict(r.conservative)}")
-    lines += _timed_text(r) + _properties_text(r)
-    for note in r.closure:
-        lines.append(f"  environment: {note}")
+    return lines + _timed_text(r) + _properties_text(r) + _model_notes(r)
+
+
+def _deadlocks_text(r: ScopeResult) -> list[str]:
+    """The deadlock-freedom verdict, then each deadlock found with its trace."""
+    untimed_only = words.deadlock_free_untimed_only(r)
+    lines = [f"  deadlock-free: {_verdict(r.deadlock_free)}{_holds_for(r, 'deadlock_free')}"
+             + (f"   [untimed only: {untimed_only}]" if untimed_only else "")
+             + ("" if r.quiescent_states is None else
+                f"   quiescent markings (only the environment can move): {r.quiescent_states:,}")]
+    for number, dead in enumerate(r.deadlocks, 1):
+        marking = ", ".join(f"{p}={v}" for p, v in dead.marking.items()) or "(empty)"
+        lines.append(f"    deadlock {number}: {marking}")
+        kind = "shortest trace" if r.engine == "explicit" else "trace"
+        lines.append(f"      {kind} ({_firings(len(dead.trace))}):" + ("" if dead.trace else " m0 itself"))
+        for name, span in zip(dead.trace, dead.trace_spans):
+            lines.append(f"        {name}  ({span})")
+    return lines
+
+
+def _model_notes(r: ScopeResult) -> list[str]:
+    """What the verdicts assumed of the model: its environment, priorities, guards and random draws."""
+    lines = [f"  environment: {note}" for note in r.closure]
     if r.priorities != "none":
         lines.append(f"  priorities (ip): {r.priorities}" + (" (every enabled transition may fire, as while a "
                      "higher one is busy)" if r.priorities == "ignored" else " (only the highest enabled fire)"))
