@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from pnc.backends import footprint
-from pnc.backends.targets import TARGETS, makefile, target
+from pnc.backends.targets import TARGETS, Target, makefile, target
 
 FIRMWARE = Path(__file__).resolve().parents[1] / "firmware"
 
@@ -38,5 +38,19 @@ def test_the_linker_script_and_the_registry_agree_on_the_cortex_m3s_memory():
 def test_every_target_is_named_once_and_the_footprint_measures_each():
     assert len({t.name for t in TARGETS}) == len({t.make_prefix for t in TARGETS}) == len(TARGETS)
     assert footprint.TARGETS is TARGETS
-    with pytest.raises(KeyError, match="no target 'rp2040'; the targets are cortex-m3, atmega328p"):
-        target("rp2040")
+    names = ", ".join(t.name for t in TARGETS)  # a new entry must not break this test (walk-through 2)
+    with pytest.raises(KeyError, match=re.escape(f"no target 'pdp-11'; the targets are {names}")):
+        target("pdp-11")
+
+
+def test_a_target_nothing_emulates_is_built_and_measured_only():
+    """An RP2040 or an ESP32 has no emulator in the registry: its make variables leave the emulator out."""
+    pico = Target("rp2040", "RP2040", "arm-none-eabi-gcc", "arm-none-eabi-size", "arm-none-eabi-nm",
+                  ("-mcpu=cortex-m0plus", "-mthumb", "-Os"), (), flash=2 << 20, ram=264 << 10,
+                  cpu_hz=125_000_000, board="pico")
+    written = re.findall(r"^(RP2040_\w+) [?:]= (.*)$", makefile((pico,)), re.MULTILINE)
+    assert written == [("RP2040_CC", "arm-none-eabi-gcc"), ("RP2040_SIZE", "arm-none-eabi-size"),
+                       ("RP2040_NM", "arm-none-eabi-nm"), ("RP2040_FLAGS", "-mcpu=cortex-m0plus -mthumb -Os"),
+                       ("RP2040_BOARD", "pico"), ("RP2040_CPU_HZ", "125000000"), ("RP2040_FLASH", "2097152"),
+                       ("RP2040_RAM", "270336")]
+    assert pico.tools == ("arm-none-eabi-gcc", "arm-none-eabi-size", "arm-none-eabi-nm")

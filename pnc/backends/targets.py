@@ -30,7 +30,7 @@ class Target:
     size: str                  # the binutils size tool (Berkeley format: text, data, bss)
     nm: str                    # the binutils symbol lister
     flags: tuple[str, ...]     # code generation: the CPU and the optimisation the footprint is measured at
-    emulators: tuple[str, ...]  # programs that run its firmware (the first is the default)
+    emulators: tuple[str, ...]  # programs that run its firmware (the first is the default; none: built only)
     flash: int                 # bytes of program memory
     ram: int                   # bytes of data memory
     cpu_hz: int                # the core clock the firmware is built for (F_CPU)
@@ -59,20 +59,20 @@ def target(name: str) -> Target:
     raise KeyError(f"no target {name!r}; the targets are {', '.join(t.name for t in TARGETS)}")
 
 
-def makefile() -> str:
+def makefile(targets: tuple[Target, ...] = TARGETS) -> str:
     """firmware/targets.mk: each target's tools, flags and limits as make variables."""
     lines = ["# The MCU targets, written by `python -m pnc.backends.targets --mk` from",
              "# pnc/backends/targets.py (the one registry): edit that file, then run the command.",
              "# A `?=` variable may be overridden (`make CORTEX_M3_CC=...`).",
              "ifndef PNC_TARGETS_MK", "PNC_TARGETS_MK := 1"]
-    for t in TARGETS:
+    for t in targets:
         p = t.make_prefix
         lines += ["", f"# {t.name}",
                   f"{p}_CC ?= {t.compiler}",
                   f"{p}_SIZE ?= {t.size}",
                   f"{p}_NM ?= {t.nm}",
                   f"{p}_FLAGS := {' '.join(t.flags)}",
-                  f"{p}_EMULATOR ?= {t.emulators[0]}",
+                  *([f"{p}_EMULATOR ?= {t.emulators[0]}"] if t.emulators else []),  # none: it builds, nothing runs it
                   f"{p}_BOARD := {t.board}",
                   f"{p}_CPU_HZ := {t.cpu_hz}",
                   f"{p}_FLASH := {t.flash}",
@@ -88,8 +88,8 @@ def main(argv: list[str] | None = None) -> int:
         sys.stdout.write(makefile())
     else:
         for t in TARGETS:
-            print(f"{t.name}: {t.compiler} {' '.join(t.flags)}; {t.size}; {', '.join(t.emulators)}; "
-                  f"flash {t.flash} B, RAM {t.ram} B")
+            runs = ", ".join(t.emulators) or "no emulator"
+            print(f"{t.name}: {t.compiler} {' '.join(t.flags)}; {t.size}; {runs}; flash {t.flash} B, RAM {t.ram} B")
     return 0
 
 
