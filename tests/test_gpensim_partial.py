@@ -240,3 +240,14 @@ def test_a_helper_call_on_a_left_out_value_costs_only_the_call(tmp_path):
                         "c = weird_call();\nok = check_it(c);\nfire = ntokens('pIn') > 1;\n")
     assert [w.span.line for w in left_out(result)] == [2, 3]
     assert "guard (tokens(pIn) > 1);" in print_model(result.model)
+
+
+def test_a_run_time_priority_change_is_named_with_its_effect(tmp_path):
+    """GPenSIM's priorset/priorinc/priordec change who wins a conflict; pnc's priorities are fixed,
+    so leaving them out is not 'nothing lost' (Romssa Arena's queue choice)."""
+    result = model_with(tmp_path, t1_post="function [] = t1_post(transition)\np = get_priority('t2');\n"
+                        "priorset('t2', p + 1);\npriorinc('t1');\n")
+    messages = {w.span.line: w.message for w in left_out(result)}
+    assert "'get_priority' reads or changes a priority at run time" in messages[2]
+    assert all("the priority change is lost" in messages[line] for line in (3, 4)), messages
+    assert result.migration.partly == ["t1"]

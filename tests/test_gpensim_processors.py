@@ -7,6 +7,7 @@ these tests pin the translation of each construct and the located reports.
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -415,3 +416,86 @@ def test_colours_and_strings_compared_in_part_or_case_folded(tmp_path):
     folded = model_with(tmp_path, tB_pre="function [fire, transition] = tB_pre(transition)\nglobal global_info\n"
                         "fire = strcmpi(global_info.mode, 'IDLE');\nglobal_info.mode = 'busy';\n")
     assert "guard (mode == ModeValue.idle);" in print_model(folded.model), print_model(folded.model)
+
+
+ONCE = {
+    "tA_pre": "function [fire, transition] = tA_pre(transition)\nglobal global_info\nr = rand;\n"
+              "if r < 0.5\n  a = 1;\nelse\n  a = 0;\nend\nif r >= 0.5\n  b = 1;\nelse\n  b = 0;\nend\n"
+              "global_info.count = global_info.count + a + b;\nfire = 1;\n",
+    "tB_post": "function [] = tB_post(transition)\nglobal global_info\nd = normrnd(0, 1);\n"
+               "if d < -1\n  d = -1;\nend\nglobal_info.low = min(global_info.low, d);\n",
+}
+
+
+def test_a_number_drawn_once_and_read_twice_is_one_draw_in_every_execution(tmp_path):
+    """`r = rand;` read by two conditions (football_MSF's colour choice), a draw clamped and then
+    used (Od1nB's bus delay): GPenSIM draws once, so a + b is 1 at every firing and the clamped
+    value is never below -1.  pnc draws into a variable first, in the reference, the Python
+    runtime, the generated Python and the generated C."""
+    from randomnets import compile_c, have_gcc, load_python_controller, run_program
+    from test_draws import _python_trace, _seeded_reference
+
+    import pnc
+
+    main = MAIN.replace("global_info.count = 0;", "global_info.count = 0;\nglobal_info.low = 0;\n"
+                        "global_info.STOP_AT = 20;")
+    result = model_with(tmp_path, main, **ONCE)
+    assert reports(result) == [] and sorted(result.migration.fully) == ["tA", "tB"]
+    text = print_model(result.model)
+    assert text.count("rand()") == 1 and text.count("normrnd(") == 1, text
+    model, out = result.model, tmp_path / "out"
+    pnc.compile(model, out)
+    module = load_python_controller(out / f"{model.name}.py")
+    until = model.dynamics.stop_at
+    if have_gcc():
+        compile_c([out / f"{model.name}_trace.c"], out / "trace", ["-I", str(out)])
+    lows = set()
+    for seed in range(6):
+        expected = _seeded_reference(model, seed)
+        assert [int(c) for c in re.findall(r"count=(\d+)", expected)] == [1, 2, 3, 4, 5], expected  # a + b == 1
+        lows |= {float(v) for v in re.findall(r"low=(-?[0-9.]+)", expected)}
+        assert _python_trace(module, until, seed) == expected
+        if have_gcc():
+            assert run_program([str(out / "trace"), "--seed", str(seed), str(until / model.tick_scale())]) == expected
+    assert min(lows) == -1.0, lows  # clamped on some seed, never below
+
+
+def test_break_and_continue_in_a_loop_pnc_unrolls(tmp_path):
+    """The loop's range is known when the model is read, so it is unrolled and each path skips what
+    a jump skips (GPenSIM 10's trace: tests/data/gpensim/loop_jumps)."""
+    result = model_with(tmp_path, tA_pre="function [fire, transition] = tA_pre(transition)\nfire = 1;\n"
+                        "for k = [3 5]\n  if ntokens('pIn') ~= k\n    continue;\n  end\n  fire = 0;\nend\n",
+                        tB_pre="function [fire, transition] = tB_pre(transition)\nn = 0;\nfor k = 1:10\n"
+                        "  if k > ntokens('pMid')\n    break;\n  end\n  n = n + 1;\nend\nfire = n == 2;\n")
+    assert reports(result) == [] and sorted(result.migration.fully) == ["tA", "tB"]
+    text = print_model(result.model)
+    assert "guard ((tokens(pIn) != 3) and (tokens(pIn) != 5));" in text
+    tb = next(line for line in text.splitlines() if "logic tB" in line or "tokens(pMid)" in line)
+    assert "(1 > tokens(pMid))" in text and "(3 > tokens(pMid))" in text and "(4 > tokens(pMid))" not in text, tb
+
+
+def test_a_jump_outside_a_loop_is_named(tmp_path):
+    result = model_with(tmp_path, tA_pre="function [fire, transition] = tA_pre(transition)\nfire = 1;\nbreak;\n")
+    (report,) = [w for w in reports(result) if "'tA'" in w.message]
+    assert "'break' outside a loop" in report.message and report.span.line == 3
+
+
+def test_a_number_the_guard_and_the_firing_both_read_costs_only_its_statement(tmp_path):
+    result = model_with(tmp_path, tA_pre="function [fire, transition] = tA_pre(transition)\nglobal global_info\n"
+                        "r = rand;\nfire = r < 0.5;\nglobal_info.count = global_info.count + r;\n",
+                        tB_pre="function [fire, transition] = tB_pre(transition)\nfire = ntokens('pMid') > 1;\n")
+    found = [w for w in reports(result) if "'tA'" in w.message]
+    assert found and found[0].span.line == 3 and "read in more than one place" in found[0].message
+    assert all("cannot translate" not in w.message for w in found) and result.migration.not_at_all == []
+
+
+def test_a_draw_made_in_a_loop_is_not_merged_into_one_number(tmp_path):
+    """`for k = 1:2, x = rand; ...` draws twice in GPenSIM; reading each number twice must not
+    become one draw (pnc cannot tell the reads apart), so it is not translated, and named."""
+    result = model_with(tmp_path, tA_pre="function [fire, transition] = tA_pre(transition)\nglobal global_info\n"
+                        "for k = 1:2\n  x = rand;\n  if x < 0.5\n    a = 1;\n  else\n    a = 0;\n  end\n"
+                        "  if x >= 0.5\n    a = a + 1;\n  end\n  global_info.count = global_info.count + a;\nend\n"
+                        "fire = 1;\n")
+    text = print_model(result.model)
+    assert "drawn_tA" not in text
+    assert any("more than once on one" in w.message for w in reports(result)), [w.message for w in reports(result)]

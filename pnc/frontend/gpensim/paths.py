@@ -174,6 +174,7 @@ class Path:
     first_effect: Span | None = None
     facts: list = field(default_factory=list)          # (condition, its value) of the forks taken to get here
     stopped: bool = False                              # ends in error(...): the run stops there
+    drawn: dict = field(default_factory=dict)          # (file, line, column) of a draw -> times drawn on this path
 
     def known(self, value):
         """A condition this path has already decided, as a Const; else the value itself."""
@@ -239,6 +240,8 @@ class Context:
     slot_text_reads: dict = field(default_factory=dict)  # (transition, place, position) -> span: a string
     #                                                      compared where pnc holds numbers
     undrawn: set = field(default_factory=set)  # (transition, file, line, column) of draws read in several places
+    redrawn: set = field(default_factory=set)  # (transition, file, line, column) of draws made twice on a path
+    #                                            (a loop, a helper called twice): several numbers, one site
 
 
 def identifier(name: str) -> str:

@@ -37,6 +37,7 @@ from pnc.errors import NO_SPAN, Diagnostic, PncError, Span
 from pnc.frontend.gpensim.net import GpensimModule
 from pnc.frontend.gpensim.numbers import number_expr
 from pnc.frontend.gpensim.project import Project, is_main
+from pnc.frontend.gpensim.draws import draws_in, hoist, repeated_draw, site_of
 from pnc.frontend.gpensim.colours import OUTPUT, ColourPlan, painting, plan_colours, select_of, selections_of
 from pnc.frontend.gpensim.functions import CALLS
 from pnc.frontend.gpensim.paths import (
@@ -196,6 +197,9 @@ class _Translator:
         self.caps: dict[str, int] = {}      # resource -> the uses MAX_CAP leaves it (all instances)
         self.resources = self.read_resources(resources, resources_at)
         self._helpers: dict[str, object] = {}
+        # names taken, so the variable of a number drawn once gets a name of its own (draws.hoist)
+        self._drawn_names = set(self.places) | set(self.transitions) | {n for n, _ in global_info.fields}
+        self._redrawn: set = set()   # draws made more than once on one path (Context.redrawn)
         self.assigned_fields = self.fields_assigned()
 
     # ---- what the processors share
@@ -342,11 +346,20 @@ class _Translator:
         statement is then left out, named, as any statement outside the subset)."""
         for _ in range(MAX_REDRAWS):
             result = self.translate(context, processors)
-            repeated = None if result is None else _repeated_draw(self.guard(*result), (), ())
+            repeated = None if result is None else self.read_twice(result)
             if repeated is None:
                 return result
             context.undrawn.add((context.transition, repeated.file, repeated.line, repeated.column))
         return result
+
+    def read_twice(self, result) -> Span | None:
+        """A draw whose number the guard reads twice, or the guard and what the firing does both read
+        (the guard draws at every loop, `on start` once per firing): None if there is none."""
+        guard = _fold(self.guard(*result))
+        in_guard = {site_of(call) for call in draws_in(guard)}
+        effects = tuple(stmt for leaf in _leaves(result[1]) for stmt in leaf.path.effects)
+        shared = [call.span for call in draws_in(effects) if site_of(call) in in_guard]
+        return repeated_draw(guard) or (shared[0] if shared else None)
 
     def translate(self, context: Context, processors: list[Processor]):
         if not processors:
@@ -360,6 +373,7 @@ class _Translator:
         acquired: dict[str, list[tuple[str, int]]] = {}
         logic: dict[str, tuple] = {}
         self.plan = self.out.colours = self.colour_plan(results, context)
+        self._redrawn = context.redrawn
         for transition, result in results.items():
             if isinstance(result, Untranslatable):
                 self.report(transition, result)
@@ -449,11 +463,28 @@ class _Translator:
             releases = self.releases(tree)
         if pre is not None:
             releases = sorted(set(releases) | set(early))
-        repeated = _repeated_draw(guard, on_start, on_complete)
-        if repeated is not None:
-            raise Untranslatable("the random number drawn here is read in more than one place (pnc would draw it "
-                                 "again at each; GPenSIM draws it once)", repeated)
+        on_start, on_complete = self.drawn_once(transition, guard, on_start, on_complete)
         return guard, on_start, on_complete, takes, releases, span, selects
+
+    def drawn_once(self, transition: str, guard, on_start: tuple, on_complete: tuple) -> tuple[tuple, tuple]:
+        """`on start` and `on complete` with each number drawn once and read several times drawn
+        into a variable of its own (pnc.frontend.gpensim.draws).  A number the guard also reads was
+        left out before (read_twice); one that reaches here anyway is not translated."""
+        in_guard = {site_of(call) for call in draws_in(guard)}
+        shared = [call for call in draws_in((on_start, on_complete)) if site_of(call) in in_guard]
+        if shared:
+            raise Untranslatable("the random number drawn here is read by the guard and by what the firing does "
+                                 "(pnc would draw it again for each; GPenSIM draws it once)", shared[0].span)
+        blocks = []
+        for block in (on_start, on_complete):
+            block, declarations, problem = hoist(block, transition, self._drawn_names, self._redrawn)
+            if problem is not None:
+                raise Untranslatable("the random number drawn here is read in more than one place, and drawn with "
+                                     "other arguments on another path or more than once on one (a loop, a helper "
+                                     "called twice): pnc cannot tell whose number each read is", problem)
+            self.out.items += declarations
+            blocks.append(block)
+        return blocks[0], blocks[1]
 
     def firing(self, executor: Executor, tree) -> list:
         """The paths through a pre-processor tree on which the transition fires."""
@@ -694,37 +725,6 @@ def _names_in(logic_blocks) -> set[str]:
         statements(logic.on_start)
         statements(logic.on_complete)
     return names
-
-
-def _repeated_draw(guard, on_start, on_complete) -> Span | None:
-    """Where a number a processor draws once is read in several places (the guard and `on start`, two
-    conditions): pnc would draw it anew at each, which is not GPenSIM's run."""
-    seen: set[tuple] = set()
-    repeated: list[Span] = []
-
-    def expressions(expr):
-        for node in walk_expr(expr):
-            if isinstance(node, Call) and node.func in DRAWN:
-                key = (node.span.file, node.span.line, node.span.column)
-                if key in seen and not repeated:
-                    repeated.append(node.span)
-                seen.add(key)
-
-    def statements(stmts):
-        for stmt in stmts:
-            if isinstance(stmt, PncAssign):
-                expressions(stmt.value)
-            elif isinstance(stmt, If):
-                expressions(stmt.condition)
-                statements(stmt.then)
-                statements(stmt.otherwise)
-            elif hasattr(stmt, "value"):
-                expressions(stmt.value)
-
-    expressions(guard)
-    statements(on_start)
-    statements(on_complete)
-    return repeated[0] if repeated else None
 
 
 def _leaves(tree):

@@ -197,8 +197,6 @@ class Executor:
         if isinstance(node, Switch):
             return self.switch_plan(node, frames, path)
         if isinstance(node, For):
-            if not _no_jumps(node.body):
-                raise Untranslatable("break and continue in a loop", node.span)
             items = self.constant(self.eval(node.iterable, path), node.iterable.span, "the loop's range")
             return ("resume", frames + (("for", node.var, _iterate(items), 0, node.body),))
         if isinstance(node, While):
@@ -273,9 +271,9 @@ class Executor:
             for name in node.names:
                 path.locals[name] = Marker({"global_info": "global_info", "PN": "PN"}.get(name, "global"))
         elif isinstance(node, Jump):
-            if node.kind != "return":
-                raise Untranslatable(f"'{node.kind}' outside a loop pnc unrolls", node.span)
-            return self.resume(_after_return(frames), path)
+            if node.kind == "return":
+                return self.resume(_after_return(frames), path)
+            return self.resume(_after_jump(frames, node), path)
         elif isinstance(node, Command):
             self.c.dropped.append((node.name, node.span))
         else:
@@ -623,12 +621,15 @@ class Executor:
         if name in FUNCTION_OPERATORS:
             return self.arithmetic_or_compare(FUNCTION_OPERATORS[name], args, span)
         if name in DRAWN:
-            return self.draw(name, args, span)
+            return self.draw(name, args, span, path)
         if name in RANDOM:
             raise Untranslatable(f"'{name}' draws random numbers pnc does not draw (it draws rand, randi, randn, "
                                  "unifrnd, normrnd and exprnd)", span)
         if name in RESOURCE_FUNCTIONS:
             raise Untranslatable(f"'{name}' (pnc translates requestSR, which names the resources it takes)", span)
+        if name in PRIORITY_FUNCTIONS:
+            raise Untranslatable(f"'{name}' reads or changes a priority at run time; pnc's priorities are fixed "
+                                 "when the model is read", span)
         if name in COLOUR_FUNCTIONS:
             raise Untranslatable(f"'{name}' reads token colours, which pnc does not translate yet", span)
         if name in OUTPUT_FUNCTIONS:
@@ -642,12 +643,16 @@ class Executor:
         raise Untranslatable(f"'{name}' is not in the subset of MATLAB pnc translates", span)
 
 
-    def draw(self, name: str, args: list, span: Span) -> Sym:
+    def draw(self, name: str, args: list, span: Span, path: Path) -> Sym:
         """One random number from pnc's stream (docs/semantics.md, "Random draws"): GPenSIM's own stream
         (MATLAB's Mersenne Twister) cannot be matched, so the run matches GPenSIM in distribution."""
         if (self.c.transition, span.file, span.line, span.column) in self.c.undrawn:
             raise Untranslatable(f"the number '{name}' draws here is read in more than one place, and pnc would "
                                  "draw it again at each (GPenSIM draws it once)", span)
+        site = (span.file, span.line, span.column)
+        path.drawn[site] = path.drawn.get(site, 0) + 1
+        if path.drawn[site] > 1:
+            self.c.redrawn.add((self.c.transition, *site))
         arity = {"rand": 0, "randn": 0, "randi": 1, "unifrnd": 2, "normrnd": 2, "exprnd": 1}[name]
         values, sizes = args[:arity], args[arity:]
         if len(values) < arity or any(not (isinstance(a, Const) and _is_one(a.value)) for a in sizes):
@@ -869,7 +874,12 @@ _CALL_EFFECTS = {
     "requestGR": "the resource is not taken: the transition may fire while GPenSIM waits for it",
     "release": "the resources are not given back here",
     "error": "GPenSIM stops the simulation here; pnc goes on",
+    **{name: "the priority change is lost: where transitions compete, pnc keeps the priorities dyn.ip gives and "
+              "may start another one than GPenSIM" for name in ("priorset", "priorinc", "priordec")},
 }
+
+#: GPenSIM's run-time priorities: pnc's are fixed when the model is read (the scan order of every execution)
+PRIORITY_FUNCTIONS = frozenset({"get_priority", "priorset", "priorinc", "priordec", "priorcomp"})
 
 _FIELD_EFFECTS = {
     "selected_tokens": "the token choice is lost: the transition takes its newest tokens, not the ones selected",
@@ -938,8 +948,16 @@ def _iterate(value: Value) -> list:
     return [Const(value)]
 
 
-def _no_jumps(body) -> bool:
-    return not any(isinstance(n, Jump) and n.kind in ("break", "continue") for n in walk(body))
+def _after_jump(frames: tuple, jump: Jump) -> tuple:
+    """The frames after `break` (the loop is left) or `continue` (its next item): the loop is
+    unrolled, so this path skips the rest of the body, and after `break` the loop's frame."""
+    for index in range(len(frames) - 1, -1, -1):
+        kind = frames[index][0]
+        if kind == "for":
+            return frames[:index + 1] if jump.kind == "continue" else frames[:index]
+        if kind in ("exit", "return_to"):
+            break
+    raise Untranslatable(f"'{jump.kind}' outside a loop", jump.span)
 
 
 def _after_return(frames: tuple) -> tuple:

@@ -408,7 +408,8 @@ class Interpreter:
         if local is not None:
             return self.call_function(local, workspace.file, args, span, nargout)
         if name in RANDOM:
-            raise EvalError(f"'{name}' draws a random number; pnc runs models deterministically", span)
+            raise EvalError(f"'{name}' draws a random number before the run; pnc draws only while the model "
+                            "runs (in processors and firing times)", span)
         if name == "nargin":
             return [float(workspace.nargin)]
         if name == "nargout":

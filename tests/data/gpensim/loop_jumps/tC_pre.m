@@ -1,0 +1,2 @@
+function [fire, transition] = tC_pre(transition)
+fire = ntokens('pA') >= 1;
