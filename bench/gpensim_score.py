@@ -44,6 +44,14 @@ MODELS = [
      "proposed_model/football_MSF.m"),
 ]
 
+#: main files counted apart (not in the total), with why: GPenSIM 10 itself does not run them as they
+#: stand, so no translation of their logic can be checked against GPenSIM (issue 17's "13th model")
+APART = [
+    ("rbrage/RailwayCapacityAnalysis", "d9fc3c06eb7920dfae883db7fd5c94696f040335", "RailwaySim.m",
+     "GPenSIM 10 does not run it: its helpers/ folder is on no path (init_results_files, RailwaySim.m:8), "
+     "and COMMON_PRE calls the two-argument request GPenSIM 10 refuses"),
+]
+
 
 @dataclass
 class Row:
@@ -108,11 +116,11 @@ def score(main_file: Path) -> tuple[int, int, int, str]:
     return len(migration.fully), len(migration.partly), len(migration.not_at_all), ""
 
 
-def run(mirrors: Path | None, cache: Path) -> list[Row]:
+def run(mirrors: Path | None, cache: Path, models=MODELS) -> list[Row]:
     rows = []
     trees: dict[tuple[str, str], Path] = {}
     with tempfile.TemporaryDirectory() as scratch:
-        for repo, commit, main in MODELS:
+        for repo, commit, main, *_ in models:
             if (repo, commit) not in trees:
                 tree = Path(scratch) / f"{len(trees)}"
                 tree.mkdir()
@@ -124,17 +132,32 @@ def run(mirrors: Path | None, cache: Path) -> list[Row]:
     return rows
 
 
-def table(rows: list[Row]) -> str:
+def _row(r: Row) -> str:
+    shown = "/".join(Path(r.model).parts[-2:]) if len(r.model) > 40 else r.model
+    return (f"| `{shown}` | {r.repo} @ {r.commit} | {r.total} | "
+            f"{r.fully} | {r.partly} | {r.not_at_all} | {_share(r.fully, r.total)} |"
+            + (f" {r.problem}" if r.problem else ""))
+
+
+def _share(part: int, whole: int) -> str:
+    """A percentage with one decimal: 314 of 350 is 89.7, not a rounded 90."""
+    return f"{100 * part / whole:.1f}" if whole else "-"
+
+
+def table(rows: list[Row], apart: list[Row] = (), reasons=()) -> str:
     lines = ["| model | repository @ commit | with processors | fully | partly | not at all | fully % |",
              "|---|---|---:|---:|---:|---:|---:|"]
-    for r in rows:
-        share = f"{100 * r.fully / r.total:.0f}" if r.total else "-"
-        lines.append(f"| `{r.model}` | {r.repo} @ {r.commit} | {r.total} | {r.fully} | {r.partly} | "
-                     f"{r.not_at_all} | {share} |" + (f" {r.problem}" if r.problem else ""))
+    lines += [_row(r) for r in rows]
     total = [sum(getattr(r, f) for r in rows) for f in ("fully", "partly", "not_at_all")]
     n = sum(total)
-    lines.append(f"| **all {len(rows)}** | | {n} | {total[0]} | {total[1]} | {total[2]} | "
-                 f"{100 * total[0] / n if n else 0:.0f} |")
+    lines.append(f"| **all {len(rows)}** | | {n} | {total[0]} | {total[1]} | {total[2]} | {_share(total[0], n)} |")
+    for r, why in zip(apart, reasons):
+        lines.append(_row(r) + f" counted apart: {why}")
+    if apart:
+        whole = n + sum(r.total for r in apart)
+        fully = total[0] + sum(r.fully for r in apart)
+        lines.append(f"| all {len(rows) + len(apart)}, with those apart | | {whole} | {fully} | | | "
+                     f"{_share(fully, whole)} |")
     return "\n".join(lines)
 
 
@@ -145,7 +168,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="where repositories are cloned when no mirror holds them")
     args = parser.parse_args(argv)
     args.cache.mkdir(parents=True, exist_ok=True)
-    print(table(run(args.mirrors, args.cache)))
+    print(table(run(args.mirrors, args.cache), run(args.mirrors, args.cache, APART), [a[3] for a in APART]))
     return 0
 
 
