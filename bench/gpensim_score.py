@@ -7,7 +7,8 @@ as a local mirror keeps them) or else cloned from GitHub into `--cache`.  For
 each main file the script extracts the repository's tree at the commit, runs
 `pnc check`'s reading of it, and prints one row: the transitions that have
 processor files, translated fully, partly, not at all (docs/gpensim.md, "The
-migration score"), and the total.
+migration score"), and the total; then the main files counted apart (APART: GPenSIM itself does
+not run them), each with why, and the total with them.
 
     python bench/gpensim_score.py --mirrors /path/to/mirrors
     python bench/gpensim_score.py --cache ~/.cache/pnc-gpensim     # clones from GitHub
