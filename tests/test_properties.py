@@ -349,7 +349,7 @@ def test_each_property_kind_is_one_object_that_some_engine_answers():
     for keyword, kind in KINDS.items():
         assert str(kind) == keyword and kind_of(keyword) is kind and pickle.loads(pickle.dumps(kind)) is kind
         assert engines.answers("auto", kind) and engines.answers("explicit", kind)
-        assert MCC_KINDS[kind.mcc] is kind
+        assert kind.mcc == () or MCC_KINDS[kind.mcc] is kind  # a kind of pnc's own has no MCC element
     assert [engines.refusal("por", kind) for kind in KINDS.values()] == \
         [None, None, "partial-order reduction does not preserve bounds"]
     assert Property("p", "AG", Truth(True)).kind is AG

@@ -47,7 +47,7 @@ COMPARISONS = {"integer-le": "<=", "integer-lt": "<", "integer-eq": "==", "integ
                "integer-ge": ">=", "integer-gt": ">"}
 #: the property kinds by their MCC elements (a path quantifier and a temporal operator, or place-bound)
 MCC_KINDS = {kind.mcc: kind for kind in KINDS.values() if kind.mcc}
-QUANTIFIERS = {kind.mcc[0] for kind in KINDS.values() if kind.asks_formula}
+QUANTIFIERS = {mcc[0] for mcc, kind in MCC_KINDS.items() if kind.asks_formula}  # a kind may have no MCC element
 
 
 def read_properties(path: str | Path, model: Model, aliases: Mapping[str, str] | None = None) -> list[Property]:
