@@ -38,15 +38,16 @@ def analyse(model, **options):
     """Verify each module (closed by its ports) and the composed model.
     Options are those of pnc.analysis.analyse.analyse_model."""
     from pnc.analysis.analyse import analyse_model
+    from pnc.pipeline import model_of
 
-    return analyse_model(_model_of(model), **options)
+    return analyse_model(model_of(model), **options)
 
 
 def compile(model, directory, base=None):  # noqa: A001 - the verb users know, as in `pnc compile`
     """Write the Python controller and the C header into `directory`."""
-    from pnc.pipeline import compile_model
+    from pnc.pipeline import compile_model, model_of
 
-    return compile_model(_model_of(model), directory, base)
+    return compile_model(model_of(model), directory, base)
 
 
 def simulate(model, *, until=None, tokens=None, seed=0, max_events=5_000_000, max_memory_mib=4096):
@@ -64,22 +65,9 @@ def simulate(model, *, until=None, tokens=None, seed=0, max_events=5_000_000, ma
     event, or once the process's RSS reaches `max_memory_mib` MiB, and its reason is then
     "limit: ..." (as the trace's `end` line says), never a MemoryError.  The Run's event times are ticks (Run.precision decimals of a
     TU).  Bad input raises pnc.errors.PncError, which says what is wrong."""
-    from pnc.pipeline import simulate_tu
+    from pnc.pipeline import model_of, simulate_tu
 
-    return simulate_tu(_model_of(model), until, tokens, seed, limits=(max_events, max_memory_mib))
-
-
-def _model_of(model):
-    """The Model itself, from a Model or from `load`'s LoadResult; anything else is a TypeError
-    that says what to pass (rather than an AttributeError deep inside a phase)."""
-    from pnc.frontend.load import LoadResult
-    from pnc.model import Model
-
-    if isinstance(model, LoadResult):
-        return model.model
-    if isinstance(model, Model):
-        return model
-    raise TypeError(f"expected a model: pnc.load(path) or its .model, not {type(model).__name__}")
+    return simulate_tu(model_of(model), until, tokens, seed, limits=(max_events, max_memory_mib))
 
 
 __all__ = ["__version__", "load", "analyse", "compile", "simulate"]

@@ -43,6 +43,19 @@ def load(path, allow_roots=()) -> LoadResult:
     return load_model(path, allow_roots)
 
 
+def model_of(model) -> Model:
+    """The Model itself, from a Model or from `load`'s LoadResult (the Python API takes either);
+    anything else is a TypeError that says what to pass, rather than an AttributeError deep
+    inside a phase."""
+    from pnc.frontend.load import LoadResult
+
+    if isinstance(model, LoadResult):
+        return model.model
+    if isinstance(model, Model):
+        return model
+    raise TypeError(f"expected a model: pnc.load(path) or its .model, not {type(model).__name__}")
+
+
 @functools.lru_cache(maxsize=32)
 def proven_bounds(model: Model) -> dict[str, int | None]:
     """The analyser's proven token bounds (`pnc.analysis.analyse.proven_bounds`:

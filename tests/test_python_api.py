@@ -115,9 +115,17 @@ def test_the_verbs_take_what_load_returned(tmp_path: Path):
     result = pnc.load(source)
     assert pnc.simulate(result, tokens={"pButton": [1, 2]}).events == pnc.simulate(
         result.model, tokens={"pButton": [1, 2]}).events
-    assert pnc.analyse(result).to_json() == pnc.analyse(result.model).to_json()
+    assert verdicts(pnc.analyse(result)) == verdicts(pnc.analyse(result.model))
     written = pnc.compile(result, tmp_path / "out")
     assert {Path(path).name for path in written} == {Path(path).name for path in pnc.compile(result.model, tmp_path / "again")}
+
+
+def verdicts(report) -> dict:
+    """The report's JSON without the scopes' measured seconds."""
+    answer = report.to_json()
+    for scope in answer["results"]:
+        scope.pop("seconds", None)
+    return answer
 
 
 @pytest.mark.parametrize("wrong", ["models/humanoid", 42, None])
