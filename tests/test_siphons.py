@@ -70,12 +70,19 @@ PUMP = "module m { places c, " + ", ".join(f"p{i}" for i in range(7)) + "; trans
 
 
 def test_an_unbounded_net_the_search_cannot_finish_is_proved_deadlock_free():
-    """PUMP: decided by siphons and traps, with --properties-only and in a full analysis."""
+    """PUMP: decided by siphons and traps, with --properties-only (on the net
+    as it is) and in a full analysis.  With the structural reductions the
+    counter c is an implicit place (it never drops below the 1 token each
+    transition needs), the ring left is bounded, and the search decides."""
     from pnc.analysis.analyse import analyse_model
     from pnc.frontend.load import load_text
 
     model = load_text(PUMP, "pump.pn").model
-    for properties_only in (True, False):
-        (result,) = [r for r in analyse_model(model, properties_only=properties_only).results if r.scope == "model"]
+    for properties_only, reductions in ((True, False), (False, True)):
+        (result,) = [r for r in analyse_model(model, properties_only=properties_only, reductions=reductions).results
+                     if r.scope == "model"]
         answers = {p.id: (p.value, p.method) for p in result.properties}
         assert answers == {"stuck": (False, siphons.METHOD), "moving": (True, siphons.METHOD)}
+    (result,) = [r for r in analyse_model(model, properties_only=True).results if r.scope == "model"]
+    assert {p.id: p.value for p in result.properties} == {"stuck": False, "moving": True}
+    assert result.reduction == "structural reductions (implicit places 1): 8 places, 7 transitions -> 7, 7"
