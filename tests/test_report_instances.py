@@ -77,9 +77,14 @@ def test_a_witness_says_when_it_need_not_be_the_shortest():
         result = next(r for r in analyse_model(model, **options).results if r.scope == "model")
         return next(p for p in result.properties if p.id == "three")
 
-    full, only = answer(), answer(properties_only=True)
+    full, only = answer(), answer(properties_only=True, reductions=False)
     assert full.value is True and only.witness == full.witness and len(full.witness) == 13
     assert words.witness_text(only)[0] == "after firing"
+    # with the reductions one transition is pre-agglomerated with its consumers: the witness is shortest
+    # on the reduced net, not necessarily on this one, and the report says so
+    reduced = answer(properties_only=True)
+    assert "pre-agglomerations" in reduced.reduction and reduced.value is True and len(reduced.witness) >= 13
+    assert words.witness_text(reduced)[0].startswith("after firing (found on the reduced net")
     for engine in ("por", "symbolic"):
         other = answer(properties_only=True, engine=engine)
         assert other.value is True and len(other.witness) >= 13  # 17 and 23 when written

@@ -525,6 +525,14 @@ RULES = (dead_transitions, constant_places, parallel_places, duplicate_transitio
          pre_agglomeration)
 #: the rules that may turn a marking that enables a transition into a dead one (see `rules_for`)
 MERGING_DEADLOCKS = (sequence_fusion, pre_agglomeration)
+#: the names (in `Reduction.applied`) of the rules that fuse transitions: a shortest witness on the
+#: reduced net counts each fused transition as one firing, so mapped back it need not be a shortest one
+FUSING = ("sequence fusions", "pre-agglomerations")
+
+
+def fuses(summary: str | None) -> bool:
+    """Does a reduction's `summary` (the answers' `reduction`) name a rule that fuses transitions?"""
+    return summary is not None and summary.startswith(METHOD) and any(rule in summary for rule in FUSING)
 
 
 def mentions_deadlock(formula) -> bool:

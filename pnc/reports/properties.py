@@ -163,9 +163,15 @@ def witness_text(prop) -> tuple[str, str] | None:
     engine = (prop.method or "").split(",")[0]
     # a breadth-first search (explicit) finds a shortest sequence; the symbolic engine and partial-order
     # reduction find one, often longer (issue 21: 17 firings where 9 do)
+    from pnc.analysis.reduce import fuses
+
     label = "after firing" if engine not in NOT_SHORTEST else \
         (f"after firing (found by the {engine} engine; a shorter sequence may exist: "
          "--engine explicit finds the shortest)")
+    if engine not in NOT_SHORTEST and fuses(getattr(prop, "reduction", None)):
+        # shortest on the reduced net, where a fused transition is one firing of several
+        label = ("after firing (found on the reduced net, where fused transitions count as one firing; "
+                 "a shorter sequence may exist: --no-reductions finds the shortest)")
     steps = " ".join(prop.witness or ()) or "nothing (m0)"
     if prop.loop:
         steps += f", then repeat {' '.join(prop.loop)}"
