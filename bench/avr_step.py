@@ -3,7 +3,7 @@
     python bench/avr_step.py [--before REV]
 
 Runs firmware/bench_avr.c (`make -C firmware bench-avr`: a tick per 1 ms, every call timed by Timer1
-under simavr) twice: on the committed generated/humanoid.h, and on the header of git revision REV (by
+under simavr; its waitingN scenarios dispatch a command past N commands waiting in the shared buffer) twice: on the committed generated/humanoid.h, and on the header of git revision REV (by
 default the commit before the real-time API, where the loop's call was advance_to; tick is advance_to
 plus the inbox).  Prints one row per scenario: the worst call in ms, the tick it happened at, and
 issue 16's target.  Needs avr-gcc, simavr and make.
@@ -20,18 +20,20 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
 BEFORE = "44f28fb"  # main before issue 16's real-time API
-TARGETS = {"figure5": "<= 1 ms", "22axes": "<= 2 ms", "burst24": "<= 2 ms"}
-LINE = re.compile(r"^(\w+) us=(\d+) tick=(\d+) refused=(\d+) behind=(\d+)$", re.MULTILINE)
+TARGETS = {"figure5": "<= 1 ms", "22axes": "<= 2 ms", "burst24": "<= 2 ms", "waiting0": "", "waiting4": "",
+           "waiting8": "", "waiting12": ""}
+CYCLES_PER_US = 16  # 16 MHz
+LINE = re.compile(r"^(\w+) us=(\d+) tick=(\d+) refused=(\d+) behind=(\d+)(?: total=(\d+))?$", re.MULTILINE)
 
 
-def measure(header_dir: Path, build: Path, extra: str = "") -> dict[str, tuple[int, int, int, int]]:
-    """scenario -> (worst microseconds, at tick, refused pushes, ticks of added latency)."""
+def measure(header_dir: Path, build: Path, extra: str = "") -> dict[str, tuple[int, ...]]:
+    """scenario -> (worst microseconds, at tick, refused pushes, ticks of added latency, all calls' us)."""
     result = subprocess.run(["make", "-s", "-C", str(REPO / "firmware"), f"BUILD={build}", f"GEN={header_dir}",
                              f"PYTHON={sys.executable}", f"BENCH_EXTRA={extra}", "bench-avr"],
                             capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=3600)
     if result.returncode != 0:
         raise SystemExit(f"bench-avr failed:\n{result.stdout}\n{result.stderr}")
-    return {name: tuple(int(x) for x in numbers) for name, *numbers in LINE.findall(result.stdout)}
+    return {name: tuple(int(x or 0) for x in numbers) for name, *numbers in LINE.findall(result.stdout)}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -53,11 +55,35 @@ def main(argv: list[str] | None = None) -> int:
     for name, target in TARGETS.items():
         cells = []
         for run in (before, now):
-            us, tick, refused, behind = run.get(name, (0, 0, 0, 0))
+            us, tick, refused, behind = run.get(name, (0, 0, 0, 0, 0))[:4]
             cells.append(f"{us / 1000:.3f} ms @ tick {tick}" + (f" ({refused} refused)" if refused else "")
                          + (f" +{behind} ticks" if behind else ""))
         print(f"{name:<10} {cells[0]:>32} {cells[1]:>32} {target:>9}")
+    print_waiting(args.before, before, now)
     return 0
+
+
+def print_waiting(rev: str, before: dict, now: dict) -> None:
+    """The waitingN scenarios: the cycles of one TU (a dispatch past N waiting commands, the head's and
+    the torso's moves), and what each waiting command adds to it."""
+    counts = [n for n in (0, 4, 8, 12) if f"waiting{n}" in before and f"waiting{n}" in now]
+    if len(counts) < 2:
+        return
+    print()
+    print("N commands waiting in pCommandsBuffer, a command dispatched past them each TU: cycles per TU")
+    print(f"{'N waiting':>10} {'before (' + rev + ')':>20} {'now':>12}")
+    per_tu = {}
+    for n in counts:
+        per_tu[n] = [run[f"waiting{n}"][4] * CYCLES_PER_US / 20 for run in (before, now)]
+        print(f"{n:10d} {per_tu[n][0]:20,.0f} {per_tu[n][1]:12,.0f}")
+    # from the first N > 0: with commands waiting, the other links' dispatchers are enabled and examined
+    # whenever the buffer changes (their cost does not grow with N); what grows with N is the scan
+    first, last = counts[1], counts[-1]
+    added = [(per_tu[last][k] - per_tu[first][k]) / (last - first) for k in (0, 1)]
+    worst = [(run[f"waiting{last}"][0] - run[f"waiting{first}"][0]) * CYCLES_PER_US / (last - first)
+             for run in (before, now)]
+    print(f"each waiting command (N = {first} to {last}) adds {added[0]:,.0f} cycles per TU before, {added[1]:,.0f} "
+          f"now; to the worst call {worst[0]:,.0f} before, {worst[1]:,.0f} now")
 
 
 if __name__ == "__main__":

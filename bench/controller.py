@@ -1,12 +1,16 @@
 """Events per second: reference simulator vs generated Python vs compiled C (gcc -O2), trace on and off.
 
-    python bench/controller.py [--repeat-c N]
+    python bench/controller.py [--repeat-c N] [--before REV] [--only-waiting]
 
 Two workloads: the humanoid with the figure-5 commands (until 440 TU), and a
 large random P/T net (300 places, 300 transitions, priorities, inhibitors,
 firing times).  An event is one trace line of kind start/complete.  Each
 back end produces its full trace (the C one through the emit callback, into
 a counter); the three traces are checked to be equal before timing counts.
+
+Then the generated Python humanoid with N commands waiting in pCommandsBuffer (for the head, whose
+link buffer is full) while a command for the torso is dispatched past them once per TU: the time of
+one such dispatch, the committed generated/humanoid.py against REV's (default main), side by side.
 """
 
 from __future__ import annotations
@@ -153,10 +157,59 @@ def time_c(model, until, tokens, directory: Path, repeat: int):
     return traced.stdout, float(traced.stderr.strip()), float(lean.stderr.strip())
 
 
+WAITING = (0, 8, 16, 32, 48)
+HN, TR, ALPHA, BETA, ADD, GOTO = 0, 5, 0, 1, 0, 1  # the humanoid's enum members, raw
+
+
+def dispatch_past_waiting(module, waiting: int, repeat: int = 5) -> tuple[float, str]:
+    """Seconds per dispatch of a torso command past `waiting` head commands, and the run's trace."""
+    best, lines = float("inf"), []
+    for _ in range(repeat):
+        c = module.CONTROLLER()
+        lines = []
+        c.trace = lines.append
+        for i in range(9 + waiting):  # one moving, 8 in the head's buffer, the rest waiting
+            c.push("pCommandsBuffer", (HN, ALPHA, GOTO, 30_000 if i % 2 == 0 else -30_000, 0, 100_000))
+        c.advance_to_ticks(1000)
+        spent = 0.0
+        for tu in range(1, 21):
+            c.push("pCommandsBuffer", (TR, BETA, ADD, 500, 0, 500))
+            start = time.perf_counter()
+            c.advance_to_ticks(tu * 1000 + 1)  # the instant of the push, and nothing more
+            spent += time.perf_counter() - start
+            c.advance_to_ticks((tu + 1) * 1000)
+        assert c.tokens("pCommandsBuffer") == waiting, "the head's commands are not waiting"
+        best = min(best, spent / 20)
+    return best, "".join(line + "\n" for line in lines)
+
+
+def waiting_table(before: str) -> None:
+    header = subprocess.run(["git", "-C", str(REPO), "show", f"{before}:generated/humanoid.py"],
+                            capture_output=True, text=True, check=True).stdout
+    with tempfile.TemporaryDirectory() as tmp:
+        (Path(tmp) / "before.py").write_text(header, encoding="utf-8")
+        old = load_python_controller(Path(tmp) / "before.py")
+        now = load_python_controller(REPO / "generated" / "humanoid.py")
+        print(f"generated Python humanoid: one dispatch past N commands waiting in pCommandsBuffer (us)")
+        print(f"{'N waiting':>10} {'before (' + before + ')':>16} {'now':>10} {'before/now':>11}")
+        for waiting in WAITING:
+            (t_old, trace_old), (t_now, trace_now) = (dispatch_past_waiting(m, waiting) for m in (old, now))
+            if trace_old != trace_now:
+                raise SystemExit(f"N={waiting}: the traces before and now differ")
+            print(f"{waiting:10d} {t_old * 1e6:16.0f} {t_now * 1e6:10.0f} {t_old / t_now:11.1f}")
+        print("(the best of 5 runs of 20 dispatches each; the traces before and now are identical)")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat-c", type=int, default=20, help="timed C runs to average (default 20)")
+    parser.add_argument("--before", default="main", help="the revision whose generated Python the waiting "
+                        "commands are timed against (default main)")
+    parser.add_argument("--only-waiting", action="store_true", help="only the table of waiting commands")
     args = parser.parse_args()
+    if args.only_waiting:
+        waiting_table(args.before)
+        return 0
     workloads = [("humanoid (figure 5, 440 TU)", *humanoid()),
                  ("random net 310p/300t (100 TU)", large_random_net(), 100_000, {})]
     rows = []
@@ -179,6 +232,8 @@ def main() -> int:
           " formatted into a counter, C lean = -DPNC_TRACE=0 -DPNC_CALLBACKS=0; C times are the mean of --repeat-c runs)")
     print()
     print_targets(rows[0])
+    print()
+    waiting_table(args.before)
     return 0
 
 

@@ -233,11 +233,71 @@ def _parse_fixed(text, precision):
     return sign * (int(whole or "0") * 10 ** precision + int((frac + "0" * precision)[:precision] or "0"))
 
 
+class _IndexedQueue(list):
+    """A typed place's queue that counts its tokens by the value (key) of one field, its index field
+    (docs/ir.md, "The queue index"): a select whose where clause begins with `token.field == key` tests
+    only the tokens of its key, and none when the queue holds none."""
+
+    __slots__ = ("field", "counts")
+
+    def __init__(self, tokens, field, keys):
+        super().__init__(tokens)
+        self.field = field
+        self.counts = [0] * keys
+        for token in self:
+            self.counts[token[field]] += 1
+
+    def append(self, token):
+        super().append(token)
+        self.counts[token[self.field]] += 1
+
+    def extend(self, tokens):
+        tokens = list(tokens)
+        super().extend(tokens)
+        for token in tokens:
+            self.counts[token[self.field]] += 1
+
+    def pop(self, position=-1):
+        token = super().pop(position)
+        self.counts[token[self.field]] -= 1
+        return token
+
+    def __delitem__(self, where):
+        gone = self[where] if isinstance(where, slice) else [self[where]]
+        super().__delitem__(where)
+        for token in gone:
+            self.counts[token[self.field]] -= 1
+
+    def clear(self):
+        super().clear()
+        self.counts = [0] * len(self.counts)
+
+
+def _at_keys(queue, field, keys):
+    """The positions a select whose where clause begins with `token.field == k` (k one of `keys`) has to
+    test, in FIFO order: through the index when the queue is indexed by that field, else every one."""
+    if queue.__class__ is not _IndexedQueue or queue.field != field:
+        return range(len(queue))
+    counts = queue.counts
+    wanted = sum(counts[k] for k in set(keys) if 0 <= k < len(counts))
+    return _positions_of(queue, field, keys, wanted) if wanted else ()
+
+
+def _positions_of(queue, field, keys, wanted):
+    for i, token in enumerate(queue):
+        if token[field] in keys:
+            yield i
+            wanted -= 1
+            if not wanted:
+                return
+
+
 class Program:
     """One model's tables (written by pnc's Python back end) and the logic
     instantiated for each transition.  Shared by all its controllers."""
 
     io_inputs = ()   # (variable, the output it follows or -1, low, high, readers) per input
+    index = {}       # indexed typed place -> (its index field, the field's number of values)
     io_outputs = ()  # the variables of the outputs
 
     def __init__(self, **tables):
@@ -586,7 +646,9 @@ class Controller:
         self.started = [0] * len(p.transitions)  # per transition: its firings so far (the draws' counter)
         self.now = 0
         self.marking = list(p.m0)
-        self.queues = {q: list(tokens) for q, tokens in p.queues0.items()}
+        index = p.index
+        self.queues = {q: _IndexedQueue(tokens, *index[q]) if q in index else list(tokens)
+                       for q, tokens in p.queues0.items()}
         self.vars = list(p.var_init)
         self.bound = [None] * p.slot_count
         self.positions = [0] * p.slot_count
@@ -861,7 +923,7 @@ class Controller:
                     continue
             if p.clock[t]:
                 self._waits.pop(t, None)  # structurally disabled: only an event can change that
-        self._candidates = 0
+        self._candidates = p.all_mask
         return -1
 
     def _logic_allows(self, t, check):
@@ -1742,7 +1804,9 @@ ENUM_MEMBERS = (
 def _logic_0(p0, p1):  # tRejectCommand
     def try_(c):
         B = c.bound
-        for i, token in enumerate(c.queues[p1]):
+        queue = c.queues[p1]
+        for i in _at_keys(queue, 0, (3, 4, 8, 9)):
+            token = queue[i]
             B[p0] = token
             if (bool((bool((bool((bool((B[p0][0] == 3)) or bool((B[p0][0] == 4)))) or bool((B[p0][0] == 8)))) or bool((B[p0][0] == 9)))) and bool((B[p0][1] != 2))):
                 c.positions[p0] = i
@@ -1760,7 +1824,9 @@ def _logic_0(p0, p1):  # tRejectCommand
 def _logic_1(p0, p1, p2):  # tHNdispatcher and 5 more
     def try_(c):
         B = c.bound
-        for i, token in enumerate(c.queues[p1]):
+        queue = c.queues[p1]
+        for i in _at_keys(queue, 0, (p2,)):
+            token = queue[i]
             B[p0] = token
             if (B[p0][0] == p2):
                 c.positions[p0] = i
@@ -1898,7 +1964,9 @@ def _logic_8(p0, p1, p2, p3):  # tHNa- and 21 more
 def _logic_9(p0, p1, p2):  # tLFdispatcher and 3 more
     def try_(c):
         B = c.bound
-        for i, token in enumerate(c.queues[p1]):
+        queue = c.queues[p1]
+        for i in _at_keys(queue, 0, (p2,)):
+            token = queue[i]
             B[p0] = token
             if (bool((B[p0][0] == p2)) and bool((B[p0][1] == 2))):
                 c.positions[p0] = i
@@ -1925,6 +1993,7 @@ PROGRAM = Program(
     capacity={0: 64, 1: 8, 20: 8, 39: 8, 58: 8, 65: 8, 72: 8, 91: 8, 110: 8, 129: 8, 136: 8},  # typed place -> queue capacity
     place_records={0: 'Command', 1: 'Command', 20: 'Command', 39: 'Command', 58: 'Command', 65: 'Command', 72: 'Command', 91: 'Command', 110: 'Command', 129: 'Command', 136: 'Command'},
     queues0={0: [], 1: [], 20: [], 39: [], 58: [], 65: [], 72: [], 91: [], 110: [], 129: [], 136: []},  # typed place -> initial tokens
+    index={0: (0, 10)},  # indexed typed place -> (index field, its number of values): docs/ir.md, "The queue index"
     # typed place -> ((field name, kind, enum index or -1, low, high), ...); low/high: the declared range
     record_fields={0: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 9223372036854775807,), ('duration', 'fixed', -1, -100000000, 100000000,),), 1: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 9223372036854775807,), ('duration', 'fixed', -1, -100000000, 100000000,),), 20: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 9223372036854775807,), ('duration', 'fixed', -1, -100000000, 100000000,),), 39: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 9223372036854775807,), ('duration', 'fixed', -1, -100000000, 100000000,),), 58: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 9223372036854775807,), ('duration', 'fixed', -1, -100000000, 100000000,),), 65: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 9223372036854775807,), ('duration', 'fixed', -1, -100000000, 100000000,),), 72: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 9223372036854775807,), ('duration', 'fixed', -1, -100000000, 100000000,),), 91: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 9223372036854775807,), ('duration', 'fixed', -1, -100000000, 100000000,),), 110: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 9223372036854775807,), ('duration', 'fixed', -1, -100000000, 100000000,),), 129: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 9223372036854775807,), ('duration', 'fixed', -1, -100000000, 100000000,),), 136: (('module', 'enum', 0, None, None,), ('axis', 'enum', 1, None, None,), ('action', 'enum', 2, None, None,), ('degrees', 'fixed', -1, -360000, 360000,), ('start_at', 'fixed', -1, 0, 9223372036854775807,), ('duration', 'fixed', -1, -100000000, 100000000,),)},
     # per place: the transitions whose start condition reads it
@@ -4202,7 +4271,7 @@ class HumanoidController(Controller):
 
 CONTROLLER = HumanoidController  # the controller class, under a fixed name
 
-BUILD_ID = "a4d862e3949b7d"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
+BUILD_ID = "a0342551affc27"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
 
 
 def _refuse_a_mix(module_file):

@@ -448,6 +448,37 @@ def with_resets(model: Model, seed: int) -> Model:
     return replace(model, arcs=model.arcs + tuple(resets))
 
 
+def with_keyed_selects(model: Model, seed: int) -> Model:
+    """The model with every select's where clause led by a test of the token's colour, `k.c == red`
+    (or `k.c == red or k.c == v0`, an enum variable), and its typed places long enough (at least 12, four
+    per colour) to be indexed by that field (pnc.ir.index): the index, against the scan of the reference."""
+    from dataclasses import replace
+
+    rng = random.Random(seed)
+    enum_vars = [v.name for v in model.variables if v.type == COLOR]
+
+    def value():
+        if enum_vars and rng.random() < 0.3:
+            return VarRef(rng.choice(enum_vars), type=COLOR)
+        return Literal(EnumValue("Color", rng.choice(MEMBERS)), type=COLOR)
+
+    def keyed(select: Select) -> Select:
+        test = Binary("==", Field(select.var, "c", type=COLOR), value(), type=BOOL)
+        if rng.random() < 0.3:
+            test = Binary("or", test, Binary("==", value(), Field(select.var, "c", type=COLOR), type=BOOL), type=BOOL)
+        where = test if select.where is None else Binary("and", test, select.where, type=BOOL)
+        return replace(select, where=where)
+
+    logic = tuple(replace(lg, selects=tuple(keyed(s) for s in lg.selects)) for lg in model.logic)
+    places = tuple(replace(p, capacity=rng.choice((None, 12, 16))) if p.token_type else p for p in model.places)
+    return replace(model, logic=logic, places=places)
+
+
+@st.composite
+def models_with_keyed_selects(draw, nasty: bool = True) -> Model:
+    return with_keyed_selects(random_model(_Drawn(draw), nasty), draw(st.integers(0, 1 << 30)))
+
+
 @st.composite
 def models_with_resets(draw, nasty: bool = True) -> Model:
     return with_resets(random_model(_Drawn(draw), nasty), draw(st.integers(0, 1 << 30)))

@@ -36,8 +36,9 @@ CONTROLLER_FLASH = 28 * 1024
 # into (docs/firmware.md): its two indices and 4 letters of a 15-byte command and its place; plus where an
 # instant spread over ticks goes on, and its event count (docs/firmware.md, "Work per call"): 5 B; and the
 # 4 B that let TR's axes share the other axes' logic functions (TR.alpha in 32 bits, TRa_n and TRa_k in 16:
-# pnc.backends.c._share_widths, 2.5 KB less flash here)
-STATE = 1536 + 2 + 4 * 16 + 5 + 4
+# pnc.backends.c._share_widths, 2.5 KB less flash here); and the queue index of the shared command buffer,
+# one cell number per link (docs/ir.md, "The queue index"), less the byte a select's found cell saves
+STATE = 1536 + 2 + 4 * 16 + 5 + 4 + 10 - 1
 
 
 def avr_size(path: Path) -> tuple[int, int, int]:

@@ -1,6 +1,7 @@
 """Reference simulator == generated Python == compiled C, byte for byte.
 
-- 30 seeded random models (tests/randomnets.py) are generated, their C
+- 60 seeded random models (tests/randomnets.py), 24 of them again with reset
+  arcs and 24 with selects through the queue index, are generated, their C
   headers compiled ONCE into one sanitized program (address + undefined
   behaviour), and each model's three traces compared; and once more run
   through tick with one unit of work per call, every instant spread over
@@ -21,15 +22,17 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 
 from pnc.model.arcs import ArcKind
-from pnc.pipeline import limits, render_files
+from pnc.pipeline import limits, lowered, render_files
 from pnc.ir.text import ticks_to_text
-from randomnets import (batch_driver, compile_c, have_gcc, load_python_controller, models, python_trace,
-                        models_with_resets, reference_trace, run_program, seeded_model, with_inputs, with_resets)
+from randomnets import (batch_driver, compile_c, have_gcc, load_python_controller, models, models_with_keyed_selects,
+                        models_with_resets, python_trace, reference_trace, run_program, seeded_model, with_inputs,
+                        with_keyed_selects, with_resets)
 from tools import require
 
 REPO = Path(__file__).resolve().parent.parent
 SEEDS = range(1000, 1060)
 RESET_SEEDS = range(1000, 1024)  # these models again, with reset arcs (randomnets.with_resets)
+KEYED_SEEDS = range(1000, 1024)  # and with selects led by a colour test, their places indexed (with_keyed_selects)
 
 
 def _need_gcc():
@@ -42,13 +45,16 @@ def batch(tmp_path_factory):
     _need_gcc()
     directory = tmp_path_factory.mktemp("batch")
     bases, built, arrivals = [], [], {}
-    for seed, resets in [*((seed, False) for seed in SEEDS), *((seed, True) for seed in RESET_SEEDS)]:
+    for seed, variant in [*((seed, "m") for seed in SEEDS), *((seed, "r") for seed in RESET_SEEDS),
+                          *((seed, "k") for seed in KEYED_SEEDS)]:
         model, schedule = seeded_model(seed), []
-        if resets:
+        if variant == "r":
             model = with_resets(model, seed)
+        if variant == "k":
+            model = with_keyed_selects(model, seed)
         if seed % 2:  # plain tokens at given times, for half of them
             model, schedule = with_inputs(model, seed)
-        base = f"r{seed}" if resets else f"m{seed}"
+        base = f"{variant}{seed}"
         for name, content in render_files(model, base).items():
             (directory / name).write_text(content, encoding="utf-8")
         bases.append(base)
@@ -96,7 +102,7 @@ def most_in_flight(trace: str) -> int:
     return most
 
 
-@pytest.mark.parametrize("k", range(len(SEEDS) + len(RESET_SEEDS)))
+@pytest.mark.parametrize("k", range(len(SEEDS) + len(RESET_SEEDS) + len(KEYED_SEEDS)))
 def test_random_model_three_backends_agree(batch, k):
     directory, program, built = batch
     seed, model, base, schedule = built[k]
@@ -127,6 +133,23 @@ def test_random_batch_covers_the_semantics(batch):
     assert len(resets) >= 20 and sum(" start " in trace for trace, _ in resets) >= 15
     assert any(any(a.kind is ArcKind.RESET and m.place(a.source).token_type for a in m.arcs) for _, m in resets)
     assert sum(bool(schedule) for _, _, _, schedule in built) >= 5  # plain tokens at given times, in all three
+    keyed = [lowered(m) for _, m, base, _ in built if base.startswith("k")]
+    assert sum(any(p.index_field >= 0 for p in program.places) for program in keyed) >= 10
+    assert sum(any(s.key_field >= 0 and len(s.key_values) > 1 for b in program.logic for s in b.selects)
+               for program in keyed) >= 3  # a choice of keys
+    indexed_starts = [program.transitions[t].name for program in keyed for b in program.logic
+                      if any(s.key_field >= 0 for s in b.selects) for t in b.instances]
+    assert len(indexed_starts) >= 10
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(models_with_keyed_selects())
+def test_hypothesis_the_queue_index_finds_what_the_scan_finds(tmp_path_factory, model):
+    """Selects through the queue index (pnc.ir.index) against the reference simulator's scan."""
+    directory = tmp_path_factory.mktemp("keyed")
+    (directory / "k.py").write_text(render_files(model, "k")["k.py"], encoding="utf-8")
+    module = load_python_controller(directory / "k.py")
+    assert python_trace(module, model.dynamics.stop_at) == reference_trace(model)
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])

@@ -197,6 +197,7 @@ def header_context(program: Program) -> dict:
         io=_io(program, storage),
     )
     context.update(_structure(program, queue_of, record_ids, cells, bodies, storage))
+    context.update(_queue_index(program, typed))
     ranged = {r["c"]: [f for f in r["fields"] if f["ranged"]] for r in context["records"]}
     for p in context["typed_places"]:
         p["ranged"] = bool(ranged[p["record_c"]])
@@ -364,6 +365,22 @@ def _io_note(program: Program, v, low: int, high: int) -> str:
     if v.follows >= 0:
         note += f"; follows {program.variables[v.follows].name}"
     return note
+
+
+def _queue_index(program: Program, typed) -> dict:
+    """The queue index (pnc.ir.index): per queue its first cell number in the state's first_of (0xFFFF:
+    not indexed) and its number of keys; per indexed queue, the field its key is read from."""
+    bases, base = [], 0
+    for p in typed:
+        bases.append(base if p.index_field >= 0 else 0xFFFF)
+        base += p.index_keys
+    record_ids = {r.name: i for i, r in enumerate(program.records)}
+    keyed = [dict(queue=q, record_c=program.record(p.record).c_name, record_id=record_ids[p.record],
+                  field_c=program.record(p.record).fields[p.index_field][1],
+                  comment=f"{c_comment(p.name)}: {c_comment(program.record(p.record).fields[p.index_field][0])}")
+             for q, p in enumerate(typed) if p.index_field >= 0]
+    return dict(index_cells=base, queue_index=_list(bases), queue_keys=_list(p.index_keys for p in typed),
+                keyed_queues=keyed)
 
 
 def _structure(program: Program, queue_of, record_ids, cells, bodies, storage) -> dict:
@@ -553,7 +570,8 @@ def _cost(program: Program, context: dict) -> dict:
     var_marks = max([len(v.readers) for v in program.variables] + [0])
     arcs = max([len(t.inputs) + len(t.inhibitors) + len(t.outputs) for t in program.transitions] + [0])
     capacity = max([p.capacity for p in program.places] + [0])
-    return dict(arcs=arcs, place_marks=place_marks, var_marks=var_marks, capacity=capacity,
+    indexed = sum(p.index_field >= 0 for p in program.places)
+    return dict(arcs=arcs, place_marks=place_marks, var_marks=var_marks, capacity=capacity, indexed=indexed,
                 selects=context["selects"], in_flight=context["in_flight"], transitions=len(program.transitions),
                 clocks=context["clocks"])
 

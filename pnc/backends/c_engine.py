@@ -57,6 +57,7 @@ ENGINE_MACROS: tuple[Macro, ...] = (
     Macro("PNC_OUTPUT_CELL", "(t)", "the slot cell of transition t's output token", "output_cell",
           when="PNC_OUTPUT_TOKENS"),
     Macro("PNC_QUEUES", meaning="typed places"),
+    Macro("PNC_INDEX_CELLS", meaning="cells of the queue index (first_of: per indexed queue, one per key; 0: none)"),
     Macro("PNC_RECORDS", meaning="record types"),
     Macro("PNC_INPUT_COUNT", meaning="places tokens are pushed into from outside"),
     Macro("PNC_INBOX", meaning="letters of the inbox interrupts post into (<N>_INBOX; 0: no typed input place)"),
@@ -174,6 +175,7 @@ def _counts(c: dict) -> dict[str, str]:
     bodies.update({
         "PNC_JOURNAL": f"{c['journal']}u", "PNC_HAS_QUEUES": _flag(c["queues"]),
         "PNC_OUTPUT_TOKENS": _flag(c["output_tokens"]), "PNC_QUEUES": f"{c['queues']}u",
+        "PNC_INDEX_CELLS": f"{c['index_cells']}u",
         "PNC_RECORDS": f"{len(c['records'])}u", "PNC_INPUT_COUNT": f"{len(c['inputs'])}u",
         "PNC_INBOX": f"{c['N']}_INBOX" if c["inbox"] else "0u",
         "PNC_TICK_WORK": f"{c['N']}_TICK_WORK", "PNC_MAX_EVENTS_PER_INSTANT": f"{c['max_events']}u", "PNC_COUNT_MAX": f"{c['counter_max']}u",

@@ -483,17 +483,17 @@ class CLogic:
         self.emit(f"    {target} = {value.as_type(f'int{bits}_t')};")
         self.emit("}")
 
-    def selects(self, found_position: bool, missing: str) -> None:
-        """Bind the body's selects, each to the first matching token in FIFO order."""
+    def selects(self, keep_found: bool, missing: str) -> None:
+        """Bind the body's selects, each to the first matching token in FIFO order (`keep_found`: and
+        note its cell, which the start takes)."""
         for j, select in enumerate(self.body.body.selects):
             record = self.body.slot_records[select.slot]
             first = next(i for i, r in enumerate(self.program.records) if r.c_name == record)
             self.emit("{")
             self.depth += 1
+            self.emit(f"int q = (int)PNC_R8({self.prefix}_place_queue[{self.param(select.place)}]);")
             self.emit("PNC_CELL_T c;")
-            self.emit("uint16_t i = 0;")
-            self.emit(f"for (c = s->queue_head[PNC_R8({self.prefix}_place_queue[{self.param(select.place)}])]; "
-                      f"c != PNC_NO_CELL; c = s->next_cell[c], i++) {{")
+            self.emit(f"for (c = {self._select_start(select)}; c != PNC_NO_CELL; c = s->next_cell[c]) {{")
             self.depth += 1
             cell = f"s->pool_{record}[c - PNC_FIRST_CELL_{first}]"
             if select.where is not None:
@@ -511,12 +511,29 @@ class CLogic:
             self.emit("}")
             self.emit(f"if (c == PNC_NO_CELL) {{ {missing} }}")
             self.emit(f"{self.slot(select.slot)} = {cell}; /* the token found, bound once */")
-            if found_position:
-                self.emit(f"s->positions[{j}] = i;")
-            else:
-                self.emit("(void)i;")
+            if keep_found:
+                self.emit(f"s->found[{j}] = c;")
             self.depth -= 1
             self.emit("}")
+
+    @staticmethod
+    def _key(value: CValue) -> str:
+        """A key value as the index takes it: an unsigned (PNC_NO_KEY when it is none: no token holds it)."""
+        if 0 <= value.low and value.high < 0xFFFF:
+            return f"(unsigned){value.text}"
+        wide = value.as_type("int64_t")
+        return f"({wide} < 0 || {wide} >= 0xFFFF ? PNC_NO_KEY : (unsigned){wide})"
+
+    def _select_start(self, select) -> str:
+        """Where a select's scan of queue q starts: the head, or through the queue index (pnc.ir.index)
+        the first token of its key, or nowhere when none of its keys is there."""
+        if select.key_field < 0:
+            return "s->queue_head[q]"
+        keys = [self._key(self.expr(value)) for value in select.key_values]
+        if len(keys) == 1:
+            return f"{self.prefix}_index_seek(s, q, {keys[0]})"
+        held = " || ".join(f"{self.prefix}_index_holds(s, q, {key})" for key in keys)
+        return f"({held}) ? s->queue_head[q] : PNC_NO_CELL"
 
 
 def _constant(value: int) -> CValue:

@@ -132,7 +132,7 @@ def logic_factory(body: Logic, scale: int, note: str) -> str:
         lines = ["def try_(c):"]
         for s in body.selects:
             condition = emit.expr(s.where) if s.where is not None else "True"
-            lines += [f"    for i, token in enumerate(c.queues[p{s.place}]):", f"        B[p{s.slot}] = token",
+            lines += [*_scan(emit, s), f"        B[p{s.slot}] = token",
                       f"        if {condition}:", f"            c.positions[p{s.slot}] = i", "            break",
                       "    else:", "        return False"]
         lines.append(f"    return bool({emit.expr(body.guard)})" if body.guard is not None else "    return True")
@@ -145,7 +145,7 @@ def logic_factory(body: Logic, scale: int, note: str) -> str:
         else:
             for s in body.selects:
                 condition = emit.expr(s.where) if s.where is not None else "True"
-                lines += [f"    for token in c.queues[p{s.place}]:", f"        B[p{s.slot}] = token",
+                lines += [*_scan(emit, s), f"        B[p{s.slot}] = token",
                           f"        if {condition}:", "            break", "    else:", "        return None"]
             lines.append(f"    return {emit.wake(body.wake)}")
         blocks.append(_with_locals(lines))
@@ -163,6 +163,17 @@ def logic_factory(body: Logic, scale: int, note: str) -> str:
     inner = "\n\n".join("\n".join("    " + line if line else line for line in block.splitlines()) for block in blocks)
     return (f"def _logic_{body.index}({params}):  # {note}\n" + (inner + "\n\n" if inner else "")
             + f"    return {', '.join(names)}")
+
+
+def _scan(emit: PythonLogic, s) -> list[str]:
+    """The loop over the tokens a select tests, `i` and `token`: every one, or through the queue index
+    (pnc.ir.index) only those of its key."""
+    if s.key_field < 0:
+        return [f"    for i, token in enumerate(c.queues[p{s.place}]):"]
+    keys = [emit.expr(value) for value in s.key_values]
+    choice = f"({keys[0]},)" if len(keys) == 1 else f"({', '.join(keys)})"
+    return [f"    queue = c.queues[p{s.place}]", f"    for i in _at_keys(queue, {s.key_field}, {choice}):",
+            "        token = queue[i]"]
 
 
 _LOCALS = (("V", "    V = c.vars"), ("M", "    M = c.marking"), ("B", "    B = c.bound"), ("now", "    now = c.now"))
@@ -213,6 +224,7 @@ def python_context(program: Program) -> dict:
         capacity=", ".join(f"{p.index}: {p.capacity}" for p in typed),
         place_records=", ".join(f"{p.index}: {python_string(p.record)}" for p in typed),
         queues0=", ".join(f"{p.index}: [{', '.join(repr(tok) for tok in p.m0_tokens)}]" for p in typed),
+        index=", ".join(f"{p.index}: ({p.index_field}, {p.index_keys})" for p in typed if p.index_field >= 0),
         readers=[dict(list=_tuple(p.readers), comment=f"{p.index} {python_comment(p.name)}") for p in program.places],
         firing_time=_tuple(t.firing_time for t in program.transitions),
         scan_order=_tuple(program.scan_order),

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from pnc.errors import PncError
 from pnc.ir.limits import Limits, run_limits
+from pnc.ir.index import index_queues
 from pnc.ir.logic import Names, lower_logic, share_bodies
 from pnc.ir.names import Namer, c_identifier, python_identifier
 from pnc.ir.ranges import Facts, declared_ranges, variable_ranges
@@ -87,6 +88,7 @@ def build(model: Model, base: str | None, limits: Limits) -> Program:
     var_readers = _readers(len(model.variables), [r[1] for r in reads])
     transitions = _transition_rows(model, net, arcs, bodies, where, place_readers, var_readers)
     places = tuple(PlaceRow(**{**p.__dict__, "readers": place_readers[p.index]}) for p in places)
+    places, bodies = index_queues(places, records, [len(e.members) for e in _enum_rows(model)], bodies)
     field_ranges = _field_ranges(model)
     variables = _variable_rows(model, names, var_readers)
     ranges = variable_ranges(_facts(model, places, variables, field_ranges, limits), [

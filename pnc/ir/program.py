@@ -221,6 +221,10 @@ class SelectStep:
     slot: int
     place: int
     where: Node | None
+    # the where clause's leading conjunct `token.F == v1 or token.F == v2 ...` when every instance's queue
+    # is indexed by field F or not at all (pnc.ir.index): F, and the values (no token read, no error)
+    key_field: int = -1
+    key_values: tuple["Node", ...] = ()
 
 
 PARAM_KINDS = ("var", "place", "slot", "value")
@@ -269,6 +273,8 @@ class PlaceRow:
     bound: int | None
     is_input: bool       # tokens are pushed into it from outside (pnc.model.interface.input_places)
     readers: tuple[int, ...]  # transitions whose start condition reads this place
+    index_field: int = -1  # the field its tokens are indexed by (pnc.ir.index), or -1: not indexed
+    index_keys: int = 0    # the values of that field (an enum's members, a bool's two)
 
     def bound_note(self) -> str:
         """How the generated code states this place's bound in its comments."""

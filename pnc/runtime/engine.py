@@ -206,11 +206,71 @@ def _parse_fixed(text, precision):
     return sign * (int(whole or "0") * 10 ** precision + int((frac + "0" * precision)[:precision] or "0"))
 
 
+class _IndexedQueue(list):
+    """A typed place's queue that counts its tokens by the value (key) of one field, its index field
+    (docs/ir.md, "The queue index"): a select whose where clause begins with `token.field == key` tests
+    only the tokens of its key, and none when the queue holds none."""
+
+    __slots__ = ("field", "counts")
+
+    def __init__(self, tokens, field, keys):
+        super().__init__(tokens)
+        self.field = field
+        self.counts = [0] * keys
+        for token in self:
+            self.counts[token[field]] += 1
+
+    def append(self, token):
+        super().append(token)
+        self.counts[token[self.field]] += 1
+
+    def extend(self, tokens):
+        tokens = list(tokens)
+        super().extend(tokens)
+        for token in tokens:
+            self.counts[token[self.field]] += 1
+
+    def pop(self, position=-1):
+        token = super().pop(position)
+        self.counts[token[self.field]] -= 1
+        return token
+
+    def __delitem__(self, where):
+        gone = self[where] if isinstance(where, slice) else [self[where]]
+        super().__delitem__(where)
+        for token in gone:
+            self.counts[token[self.field]] -= 1
+
+    def clear(self):
+        super().clear()
+        self.counts = [0] * len(self.counts)
+
+
+def _at_keys(queue, field, keys):
+    """The positions a select whose where clause begins with `token.field == k` (k one of `keys`) has to
+    test, in FIFO order: through the index when the queue is indexed by that field, else every one."""
+    if queue.__class__ is not _IndexedQueue or queue.field != field:
+        return range(len(queue))
+    counts = queue.counts
+    wanted = sum(counts[k] for k in set(keys) if 0 <= k < len(counts))
+    return _positions_of(queue, field, keys, wanted) if wanted else ()
+
+
+def _positions_of(queue, field, keys, wanted):
+    for i, token in enumerate(queue):
+        if token[field] in keys:
+            yield i
+            wanted -= 1
+            if not wanted:
+                return
+
+
 class Program:
     """One model's tables (written by pnc's Python back end) and the logic
     instantiated for each transition.  Shared by all its controllers."""
 
     io_inputs = ()   # (variable, the output it follows or -1, low, high, readers) per input
+    index = {}       # indexed typed place -> (its index field, the field's number of values)
     io_outputs = ()  # the variables of the outputs
 
     def __init__(self, **tables):
@@ -559,7 +619,9 @@ class Controller:
         self.started = [0] * len(p.transitions)  # per transition: its firings so far (the draws' counter)
         self.now = 0
         self.marking = list(p.m0)
-        self.queues = {q: list(tokens) for q, tokens in p.queues0.items()}
+        index = p.index
+        self.queues = {q: _IndexedQueue(tokens, *index[q]) if q in index else list(tokens)
+                       for q, tokens in p.queues0.items()}
         self.vars = list(p.var_init)
         self.bound = [None] * p.slot_count
         self.positions = [0] * p.slot_count
@@ -834,7 +896,7 @@ class Controller:
                     continue
             if p.clock[t]:
                 self._waits.pop(t, None)  # structurally disabled: only an event can change that
-        self._candidates = 0
+        self._candidates = p.all_mask
         return -1
 
     def _logic_allows(self, t, check):

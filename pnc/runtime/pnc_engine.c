@@ -449,15 +449,83 @@ static inline void PNC(copy)(unsigned char *to, const unsigned char *from, unsig
     }
 }
 
-/* remove the token at `position` of typed place q (into slot `keep` of its record if not PNC_NONE;
+#if PNC_INDEX_CELLS > 0
+/* ---- the queue index (pnc/ir/index.py): for each indexed queue and each value (key) of its index
+ * field, first_of holds a cell of the queue with no token of that key before it (the first token of that
+ * key, once a select has sought it), or PNC_NO_CELL when the queue holds none.  A select whose where
+ * clause begins with `token.field == key` starts there instead of at the head: the tokens it skips have
+ * another key, so its where clause is false for each of them (and that first test cannot fail). ---- */
+#define PNC_NOT_INDEXED 0xFFFFu
+
+/* a token was appended to queue q, in `cell` */
+static inline void PNC(index_appended)(PNC(state) *s, int q, PNC_CELL_T cell) {
+    unsigned base = PNC_R16(PNC(queue_index)[q]);
+    unsigned key;
+    if (base == PNC_NOT_INDEXED) {
+        return;
+    }
+    key = PNC(cell_key)(s, q, cell);
+    if (key < PNC_R16(PNC(queue_keys)[q]) && s->first_of[base + key] == PNC_NO_CELL) {
+        s->first_of[base + key] = cell;
+    }
+}
+
+/* `cell` (still linked to its successor) leaves queue q: an entry naming it moves on to its successor */
+static inline void PNC(index_removed)(PNC(state) *s, int q, PNC_CELL_T cell) {
+    unsigned base = PNC_R16(PNC(queue_index)[q]);
+    PNC_CELL_T *entry, *last;
+    if (base == PNC_NOT_INDEXED) {
+        return;
+    }
+    last = &s->first_of[base + PNC_R16(PNC(queue_keys)[q])];
+    for (entry = &s->first_of[base]; entry < last; entry++) {
+        if (*entry == cell) {
+            *entry = s->next_cell[cell];
+        }
+    }
+}
+
+/* where a select for tokens of key `key` in queue q starts: the first such token (the index entry moves up
+ * to it), PNC_NO_CELL if there is none; the head when q is not indexed.  A key outside the field's values
+ * (PNC_NO_KEY for one that is not even an unsigned) is held by no token. */
+#define PNC_NO_KEY 0xFFFFu
+static inline PNC_CELL_T PNC(index_seek)(PNC(state) *s, int q, unsigned key) {
+    unsigned base = PNC_R16(PNC(queue_index)[q]);
+    PNC_CELL_T *entry, cell;
+    if (base == PNC_NOT_INDEXED) {
+        return s->queue_head[q];
+    }
+    if (key >= PNC_R16(PNC(queue_keys)[q])) {
+        return PNC_NO_CELL;
+    }
+    entry = &s->first_of[base + key];
+    cell = *entry;
+    while (cell != PNC_NO_CELL && PNC(cell_key)(s, q, cell) != key) {
+        cell = s->next_cell[cell];
+    }
+    *entry = cell;
+    return cell;
+}
+
+/* may queue q hold a token of key `key` (a select whose where clause begins with a choice of keys)? */
+static inline bool PNC(index_holds)(const PNC(state) *s, int q, unsigned key) {
+    unsigned base = PNC_R16(PNC(queue_index)[q]);
+    if (base == PNC_NOT_INDEXED) {
+        return true;
+    }
+    return key < PNC_R16(PNC(queue_keys)[q]) && s->first_of[base + key] != PNC_NO_CELL;
+}
+#endif
+
+/* remove the token in `cell` of typed place q (into slot `keep` of its record if not PNC_NONE;
    OR-ed into `merge` if not null: a colour set's bools, false = all bits 0, so bytes OR as fields do;
    its value fields' bytes are masked out) */
-static inline void PNC(take_token)(PNC(state) *s, int q, uint32_t position, unsigned keep, unsigned char *merge) {
+static inline void PNC(take_token)(PNC(state) *s, int q, PNC_CELL_T cell, unsigned keep, unsigned char *merge) {
     int record = (int)PNC_R8(PNC(typed_record)[q]);
-    PNC_CELL_T previous = PNC_NO_CELL, cell = s->queue_head[q];
-    while (position-- > 0u) {
-        previous = cell;
-        cell = s->next_cell[cell];
+    PNC_CELL_T previous = PNC_NO_CELL, walk = s->queue_head[q];
+    while (walk != cell) { /* a pointer walk: the list is singly linked */
+        previous = walk;
+        walk = s->next_cell[walk];
     }
     if (keep != PNC_NONE) {
         PNC(copy)(PNC(slot_bytes)(s, record, keep), PNC(cell)(s, record, cell), PNC_R16(PNC(record_size)[record]));
@@ -481,6 +549,9 @@ static inline void PNC(take_token)(PNC(state) *s, int q, uint32_t position, unsi
     if (s->queue_tail[q] == cell) {
         s->queue_tail[q] = previous;
     }
+#if PNC_INDEX_CELLS > 0
+    PNC(index_removed)(s, q, cell);
+#endif
     s->next_cell[cell] = s->free_cell[record];
     s->free_cell[record] = cell;
 }
@@ -501,6 +572,9 @@ static inline bool PNC(append_token)(PNC(state) *s, int q, const unsigned char *
         s->next_cell[s->queue_tail[q]] = cell;
     }
     s->queue_tail[q] = cell;
+#if PNC_INDEX_CELLS > 0
+    PNC(index_appended)(s, q, cell);
+#endif
     return true;
 }
 
@@ -793,9 +867,9 @@ static inline void PNC(gp_fly)(PNC(state) *s, int t, int64_t completion, uint64_
     s->flying_due[at] = due;
     s->flying = (PNC_FLYING_T)(s->flying + 1u);
 }
-#define PNC_UNSELECTED(left) ((left) - 1u) /* GPenSIM takes the newest token (rule G6) */
+#define PNC_UNSELECTED(s, q) ((s)->queue_tail[q]) /* GPenSIM takes the newest token (rule G6) */
 #else
-#define PNC_UNSELECTED(left) 0u            /* the oldest token */
+#define PNC_UNSELECTED(s, q) ((s)->queue_head[q]) /* the oldest token */
 #endif
 
 /* ---- trace output, piece by piece ---- */
@@ -972,27 +1046,26 @@ static inline void PNC(start)(PNC(state) *s, int t) {
         int q = (int)PNC_R8(PNC(place_queue)[p]);
         if (q != (int)PNC_NONE && w == 0u) { /* a reset arc: every token left goes, none kept or merged */
             while (s->marking[p] > 0) {
-                PNC(take_token)(s, q, 0u, PNC_NONE, 0);
+                PNC(take_token)(s, q, s->queue_head[q], PNC_NONE, 0);
                 s->marking[p] = (PNC_COUNT_T)(s->marking[p] - 1);
             }
         } else if (q != (int)PNC_NONE) {
             unsigned token = PNC_R8(PNC(arc_extra)[arc]);
             unsigned char *merge = 0;
-            uint32_t k, left = (uint32_t)s->marking[p]; /* the tokens still in the queue */
+            uint32_t k;
 #if PNC_OUTPUT_TOKENS
             if (output != 0 && PNC_R8(PNC(typed_record)[q]) == PNC_R8(PNC(output_record)[t])) {
                 merge = output;
             }
 #endif
             if (token != PNC_NONE && (token & PNC_SELECTED) != 0u) {
-                PNC(take_token)(s, q, s->positions[token & ~PNC_SELECTED], PNC_NONE, merge);
+                PNC(take_token)(s, q, s->found[token & ~PNC_SELECTED], PNC_NONE, merge);
             } else {
-                PNC(take_token)(s, q, PNC_UNSELECTED(left), token, merge);
+                PNC(take_token)(s, q, PNC_UNSELECTED(s, q), token, merge);
             }
             for (k = 1; k < w; k++) {
-                PNC(take_token)(s, q, PNC_UNSELECTED(left - k), PNC_NONE, merge);
+                PNC(take_token)(s, q, PNC_UNSELECTED(s, q), PNC_NONE, merge);
             }
-            (void)left;
         }
 #endif
         s->marking[p] = w == 0u ? (PNC_COUNT_T)0 : (PNC_COUNT_T)(s->marking[p] - w); /* 0: a reset arc */
@@ -1315,6 +1388,11 @@ void PNC(init)(PNC(state) *s) {
         s->queue_head[i] = PNC_NO_CELL;
         s->queue_tail[i] = PNC_NO_CELL;
     }
+#if PNC_INDEX_CELLS > 0
+    for (i = 0; i < PNC_INDEX_CELLS; i++) {
+        s->first_of[i] = PNC_NO_CELL; /* every queue is empty */
+    }
+#endif
     for (i = 0; i < PNC_RECORDS; i++) {
         PNC_CELL_T first = PNC_READ_CELL(PNC(record_first_cell)[i]), last = PNC_READ_CELL(PNC(record_first_cell)[i + 1]);
         PNC_CELL_T cell;
@@ -1762,6 +1840,8 @@ void PNC(finish)(PNC(state) *s, int64_t until) {
 
 /* the engine's own macros end with it: the next model's engine defines them again */
 #undef PNC_UNSELECTED
+#undef PNC_NOT_INDEXED
+#undef PNC_NO_KEY
 #undef PNC_NO_CANDIDATE
 #undef PNC_INSTANT_STARTS
 #undef PNC_INSTANT_COMPLETIONS

@@ -34,7 +34,7 @@ struct tiny_state {
     uint8_t free_cell[1];
     tiny_Cmd pool_Cmd[2];
     tiny_Cmd slot_Cmd[1];
-    uint16_t positions[1];
+    uint8_t found[1];
     int16_t error;
     int16_t error_arg;
     uint8_t error_transition, current;
