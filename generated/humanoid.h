@@ -44,7 +44,7 @@
 #define HUMANOID_H
 
 /* This `pnc compile`'s build id: humanoid.py and humanoid_trace.c carry the same and refuse a mix. */
-#define HUMANOID_BUILD_ID 0xa0342551affc27
+#define HUMANOID_BUILD_ID 0x70bdfa1250b5a7
 
 #include <stdbool.h>
 #include <stdint.h>

@@ -17,6 +17,7 @@ Use it:
     c.run_until(440)                                # advance the clock (TU)
     c.advance_to("12.5"); c.add_tokens(PLACE, 1)    # a plain token at 12.5 TU
     c.marking_dict(), c.variables(), c.events()     # read it (event times and c.now in ticks)
+    c.next_event()                                  # the tick the next advance_to has work at (None: nothing due)
 
 Every time a method takes is in TU unless its name says `_ticks`
 (run_until_ticks, advance_to_ticks, finish_ticks, step_ticks): SCALE ticks = 1 TU.
@@ -655,9 +656,10 @@ class Controller:
         self.completion = [None] * len(p.transitions)
         self.error = None
         self.idle = False
+        self._dead_at = None        # when the run went dead (the trace's end: a later advance_to holds the clock)
         self.current = -1
         self.trace = None
-        self._candidates = p.all_mask
+        self._candidates = 0
         self._in_flight = []        # heap of (completion, start order, transition)
         self._started = 0
         self._waits = {}            # transition -> wake-up tick (blocked by the clock)
@@ -668,6 +670,12 @@ class Controller:
         for row in p.io_inputs:
             if row[1] >= 0:
                 self.vars[row[0]] = self.vars[row[1]]
+        # The all-candidates pass, here and not in the first instant (as the C's init): a transition the
+        # initial marking does not enable is no candidate until a place it reads changes, as that instant
+        # would have found.  What stays is enabled; its logic is examined by that instant.
+        for t in range(len(p.transitions)):
+            if self._enabled_by_marking(t):
+                self._candidates |= p.bit[t]
 
     # ---- the environment ------------------------------------------------
     def push(self, place, token):
@@ -775,6 +783,21 @@ class Controller:
             out[name] = value
         return out
 
+    def next_event(self):
+        """When the next `advance_to_ticks` has work (the C's `<n>_next_event`, docs/firmware.md): the earliest
+        tick t whose instant is not done (a token pushed or added, an input written, a completion or a
+        wake-up due), so `advance_to_ticks(now)` does nothing for every now <= t and the first call with
+        now > t runs it; None when nothing is due until a token is pushed or an input written (or the run
+        failed).  A host loop may sleep until its clock passes it.  Conservative: a model whose guards read
+        the clock is due at every tick.  In ticks, as `now`."""
+        if self.error is not None:
+            return None
+        if self._candidates:
+            return self.now  # a push, an input, the clock moved under a guard that reads it
+        if self.idle:
+            return None
+        return self._next_instant()
+
     def in_flight(self):
         """The firings in progress: (transition name, completion tick), in completion order."""
         return [(self.program.transitions[t], c) for t, c in self._flying()]
@@ -830,6 +853,7 @@ class Controller:
         following = self._next_instant()
         if following is None:
             self.idle = True  # dead, until someone pushes a token
+            self._dead_at = self.now
             return False
         self.now = following
         self._candidates |= self.program.clock_mask  # the clock moved: re-examine what reads it
@@ -853,6 +877,8 @@ class Controller:
         `until` ticks), and the marking with the firings in flight."""
         reason = self.end_reason(until)
         end = self._stop_time(until) if reason == "stop" else self.now
+        if reason != "stop" and self.idle and self._dead_at is not None:
+            end = self._dead_at  # as the C's: when it went dead, not where advance_to held the clock since
         self._emit(Event(self.program, end, "end", -1, (), reason))
         marking = tuple((p, n) for p, n in enumerate(self.marking) if n)
         self._emit(Event(self.program, end, "marking", -1, marking, "", self._flying()))
@@ -893,6 +919,12 @@ class Controller:
             if not changed:
                 return
 
+    def _enabled_by_marking(self, t):
+        """pnc.model.net's firing rule: enough tokens on every input arc, every inhibitor place below its weight."""
+        p, marking = self.program, self.marking
+        return (all(marking[place] >= weight for place, weight in p.enabling[t])
+                and all(marking[place] < weight for place, weight in p.inhibit[t]))
+
     def _best_startable(self):
         """The first candidate in scan order that can start now, or -1; the
         candidates found unable to start are no longer candidates."""
@@ -923,7 +955,7 @@ class Controller:
                     continue
             if p.clock[t]:
                 self._waits.pop(t, None)  # structurally disabled: only an event can change that
-        self._candidates = p.all_mask
+        self._candidates = 0
         return -1
 
     def _logic_allows(self, t, check):
@@ -1107,6 +1139,9 @@ class GpensimController(Controller):
 
     def advance_to_ticks(self, ticks):
         raise APIError("tokens at given times run under pnc's rules only (GPenSIM's loop has no such event)")
+
+    def next_event(self):
+        raise APIError("next_event is for a real-time loop under pnc's rules (GPenSIM's loop has no such event)")
 
     def finish(self, until):
         return self.finish_ticks(None) if until is None else Controller.finish(self, until)
@@ -4271,7 +4306,7 @@ class HumanoidController(Controller):
 
 CONTROLLER = HumanoidController  # the controller class, under a fixed name
 
-BUILD_ID = "a0342551affc27"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
+BUILD_ID = "70bdfa1250b5a7"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
 
 
 def _refuse_a_mix(module_file):

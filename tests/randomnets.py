@@ -521,22 +521,38 @@ def load_python_controller(path: Path):
     return module
 
 
-def python_trace(module, until: int, pushes=(), arrivals=()) -> str:
+def python_trace(module, until: int, pushes=(), arrivals=(), tickless: bool = False) -> str:
     """Run a generated Python controller in-process; `pushes` are (place, raw token tuple),
-    `arrivals` (tick, place, count) in time order."""
+    `arrivals` (tick, place, count) in time order.  `tickless`: as a host loop that sleeps until
+    next_event, advancing the clock only to next_event + 1 (after a call at next_event itself, which
+    must do nothing) and to the arrivals."""
     lines: list[str] = []
     c = module.CONTROLLER()
     c.trace = lines.append
+    advance = (lambda ticks: _sleep_through(c, lines, ticks)) if tickless else c.advance_to_ticks
     for place, token in pushes:
         c.push(place, token)
     for tick, place, count in arrivals:
         if tick >= until:
             break
-        c.advance_to_ticks(tick)
+        advance(tick)
         c.add_tokens(place, count)
+    if tickless:
+        advance(until)
     c.run_until_ticks(until)
     c.finish_ticks(until)
     return "".join(line + "\n" for line in lines)
+
+
+def _sleep_through(c, lines: list[str], ticks: int) -> None:
+    """advance_to_ticks(ticks) in the calls a loop that sleeps until next_event makes."""
+    while (due := c.next_event()) is not None and due < ticks:
+        if due > c.now:
+            written = len(lines)
+            c.advance_to_ticks(due)
+            assert len(lines) == written, f"next_event said {due}, but advance_to_ticks({due}) ran events"
+        c.advance_to_ticks(due + 1)
+    c.advance_to_ticks(ticks)
 
 
 def have_gcc() -> bool:
@@ -569,8 +585,9 @@ def batch_driver(bases: list[str], arrivals: dict[str, list[tuple[int, int, int]
         lines += [f"#define {base.upper()}_IMPLEMENTATION", f'#include "{base}.h"']
     if tick_work is not None:
         lines += _tick_through(bases)
+    counted = " trace_bytes += length;" if tick_work is not None else ""
     lines += ["static void print_trace(void *ctx, const char *text, uint32_t length) "
-              "{ (void)ctx; fwrite(text, 1, length, stdout); }",
+              f"{{ (void)ctx; fwrite(text, 1, length, stdout);{counted} }}",
               "int main(int argc, char **argv) {", "    int k;", "    int64_t until;",
               "    if (argc != 3) return 2;", "    k = atoi(argv[1]);", "    until = (int64_t)atoll(argv[2]);",
               "    switch (k) {"]
@@ -590,15 +607,28 @@ def batch_driver(bases: list[str], arrivals: dict[str, list[tuple[int, int, int]
 
 
 def _tick_through(bases: list[str]) -> list[str]:
-    """<base>_tick_through(s, now): tick until every instant before now is done (GPenSIM's rules have no
-    tick: the run_until after it runs them)."""
-    lines = []
+    """<base>_tick_through(s, now): tick until every instant before now is done, as a tickless loop does:
+    a call only at next_event + 1 (and again while work is left), after a call at next_event itself that
+    must write nothing (else next_event was late: exit 3).  GPenSIM's rules have no tick: the run_until
+    after it runs them."""
+    lines = ["static unsigned long trace_bytes; /* written so far: a call that must do nothing writes none */"]
     for base in bases:
-        lines += [f"static int {base}_tick_through({base}_state *s, int64_t now) {{", f"#ifdef {base.upper()}_GPENSIM",
+        N = base.upper()
+        lines += [f"static int {base}_tick_through({base}_state *s, int64_t now) {{", f"#ifdef {N}_GPENSIM",
                   f"    return {base}_advance_to(s, now); /* PNC_ERR_POLICY: nothing done, as the plain driver */",
-                  "#else", "    int result;",
-                  f"    while ((result = {base}_tick(s, now)) == {base.upper()}_WORK_LEFT) {{", "    }",
-                  "    return result;", "#endif", "}"]
+                  "#else", "    for (;;) {", f"        int64_t due = {base}_next_event(s), call = now;", "        int result;",
+                  "        if (due != PNC_NEVER && due < now) {",
+                  "            unsigned long before = trace_bytes;",
+                  "            if (s->instant == 0u && due > s->now) { /* an open instant goes on at its own time */",
+                  f"                (void){base}_tick(s, due);",
+                  "                if (trace_bytes != before) {",
+                  '                    fprintf(stderr, "next_event said %lld, but tick(%lld) ran events\\n", '
+                  "(long long)due, (long long)due);",
+                  "                    exit(3);", "                }", "            }",
+                  "            call = due + 1;", "        }",
+                  f"        result = {base}_tick(s, call);",
+                  f"        if (result < 0 || (result != {N}_WORK_LEFT && call == now)) {{", "            return result;",
+                  "        }", "    }", "#endif", "}"]
     return lines
 
 

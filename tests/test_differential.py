@@ -5,7 +5,8 @@
   headers compiled ONCE into one sanitized program (address + undefined
   behaviour), and each model's three traces compared; and once more run
   through tick with one unit of work per call, every instant spread over
-  calls, as a real-time loop runs them;
+  calls, by a loop that sleeps until next_event (C and Python: a call at
+  next_event itself must run nothing), as a real-time loop runs them;
 - hypothesis drives many more random models through reference vs Python
   (in-process, no compiler, so it stays fast);
 - every model in the repository (the humanoid with its figure-5 commands)
@@ -108,12 +109,15 @@ def test_random_model_three_backends_agree(batch, k):
     seed, model, base, schedule = built[k]
     until = model.dynamics.stop_at
     expected = reference_trace(model, arrivals=schedule)
-    python = python_trace(load_python_controller(directory / f"{base}.py"), until, arrivals=schedule)
+    module = load_python_controller(directory / f"{base}.py")
+    python = python_trace(module, until, arrivals=schedule)
+    tickless = python_trace(module, until, arrivals=schedule, tickless=True)
     c = run_program([str(program), str(k), str(until)])
     spread = run_program([str(directory / "driver_by_tick"), str(k), str(until)])
     assert python == expected, f"seed {seed}: generated Python differs from the reference"
     assert c == expected, f"seed {seed}: compiled C differs from the reference"
     assert spread == expected, f"seed {seed}: compiled C, its instants spread over ticks, differs from the reference"
+    assert tickless == expected, f"seed {seed}: generated Python, sleeping until next_event, differs from the reference"
     assert most_in_flight(expected) <= limits(model).in_flight, f"seed {seed}: the in-flight bound is not sound"
     assert values_outside_ranges(model) == [], f"seed {seed}: a variable's proven range is not sound"
 
@@ -149,7 +153,9 @@ def test_hypothesis_the_queue_index_finds_what_the_scan_finds(tmp_path_factory, 
     directory = tmp_path_factory.mktemp("keyed")
     (directory / "k.py").write_text(render_files(model, "k")["k.py"], encoding="utf-8")
     module = load_python_controller(directory / "k.py")
-    assert python_trace(module, model.dynamics.stop_at) == reference_trace(model)
+    expected = reference_trace(model)
+    assert python_trace(module, model.dynamics.stop_at) == expected
+    assert python_trace(module, model.dynamics.stop_at, tickless=True) == expected
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
