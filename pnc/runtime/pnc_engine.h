@@ -157,7 +157,8 @@ int PNC(tick)(PNC(state) *s, int64_t now_ticks);
 
 /* When the next call of tick has work: the earliest tick t whose instant is not done (an instant open, a
  * token pushed or posted, an input written, a completion or a wake-up due), so tick(s, now) does nothing
- * for every now <= t and the first call with now > t runs it; PNC_NEVER when nothing is due until a token
+ * for every now <= t (but go on with an instant left open at t: work left) and the first call with now > t
+ * runs it; PNC_NEVER when nothing is due until a token
  * is pushed (or the run failed).  A tickless loop sleeps until the timer passes it (firmware/main.c skips
  * the calls in between: the trace is the same).  Conservative: a model whose guards read the clock is due
  * at every tick.  Not under GPenSIM's rules (the clock). */
