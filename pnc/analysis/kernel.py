@@ -37,6 +37,7 @@ widen the fields, report progress, check budgets) is returned as a status.
 from __future__ import annotations
 
 import sys
+from typing import NamedTuple
 
 import numpy as np
 
@@ -93,13 +94,95 @@ def rehash(keys, count, table, table_bits, ids) -> None:
             table[slot] = (h << np.uint64(32)) | np.uint64(i + 1)
 
 
-def _probe(keys, count, table, table_bits, ids, candidates, hashes, order, n_cand,
-           cand_state, cand_t, parent, via, successors, n_succ, record, born_edge, born_slot) -> int:
+class Store(NamedTuple):
+    """The visited states, as pnc.analysis.statestore.StateStore keeps them: the
+    packed keys (one row per state, the BFS queue), the hash table of
+    2**table_bits slots, the slots' state ids (one-word keys with the graph
+    kept; else empty), and each state's BFS parent and transition."""
+
+    keys: np.ndarray
+    table: np.ndarray
+    table_bits: int
+    ids: np.ndarray
+    parent: np.ndarray
+    via: np.ndarray
+
+
+class Packing(NamedTuple):
+    """Where each place's count sits in a key (its word, shift and the
+    field's capacity), and what each transition adds to a key (`delta`, one
+    row of words per transition); pnc.analysis.reachability.Layout."""
+
+    word: np.ndarray
+    shift: np.ndarray
+    capacity: np.ndarray
+    delta: np.ndarray
+
+
+class Arcs(NamedTuple):
+    """The net's arcs as CSR arrays (pnc.analysis.reachability.kernel_arcs):
+    each transition with inputs indexed under its rarest input place
+    (`by_place_*`; `no_input_t` are the others); its normal inputs rarest
+    first, its inhibitor arcs, the places it adds tokens to (`rise_*`) and
+    the places its reset arcs empty, with what its normal arc there takes
+    (`reset_*`); priorities apply only with `use_priority`."""
+
+    by_place_ptr: np.ndarray
+    by_place_t: np.ndarray
+    no_input_t: np.ndarray
+    in_ptr: np.ndarray
+    in_place: np.ndarray
+    in_weight: np.ndarray
+    inh_ptr: np.ndarray
+    inh_place: np.ndarray
+    inh_weight: np.ndarray
+    priority: np.ndarray
+    use_priority: bool
+    rise_ptr: np.ndarray
+    rise_place: np.ndarray
+    rise_amount: np.ndarray
+    reset_ptr: np.ndarray
+    reset_place: np.ndarray
+    reset_taken: np.ndarray
+
+
+class Tallies(NamedTuple):
+    """What a call writes besides the states: each expanded state's
+    out-degree, the successor ids (with `record`), the first state of each
+    BFS level, the most tokens seen per place, the transitions fired, and
+    the places whose bit field was too narrow."""
+
+    degree: np.ndarray
+    successors: np.ndarray
+    record: bool
+    levels: np.ndarray
+    place_max: np.ndarray
+    fired: np.ndarray
+    needed: np.ndarray
+
+
+class Candidates(NamedTuple):
+    """Scratch space for one chunk's successors: their keys, hashes, the
+    state and transition of each firing, and the same partitioned by hash
+    (`part_edge[position]` is the firing at that position)."""
+
+    keys: np.ndarray
+    hash: np.ndarray
+    state: np.ndarray
+    t: np.ndarray
+    part_keys: np.ndarray
+    part_hash: np.ndarray
+    part_edge: np.ndarray
+
+
+def _probe(store, count, candidates, hashes, order, n_cand, cand, out, n_succ, born_edge, born_slot) -> int:
     """Pass 3 of `expand`: look every candidate up, in the order given; a new
     key becomes state `count`.  For the states new in this chunk it keeps
     the slot and the first firing (in (state, transition) order) that
     reaches them, with its parent and transition.  The probe is written out
     here, not called: see `_mix`."""
+    keys, table, table_bits, ids, parent, via = store
+    cand_state, cand_t, successors, record = cand.state, cand.t, out.successors, out.record
     first_new = count
     mask = np.int64(len(table) - 1)
     down = np.uint64(64 - table_bits)
@@ -165,11 +248,12 @@ def _probe(keys, count, table, table_bits, ids, candidates, hashes, order, n_can
     return count
 
 
-def _renumber(keys, first_new, count, table, ids, parent, via, successors, n_succ, n_cand, record,
-              born_edge, born_slot, rank, scratch) -> None:
+def _renumber(store, first_new, count, out, n_succ, n_cand, born_edge, born_slot, rank, scratch) -> None:
     """Number the states new in a chunk in the order of their first firing,
     as a plain BFS does (the probe met them in hash order): state ids,
     parents and traces do not depend on the hash."""
+    keys, table, _, ids, parent, via = store
+    successors, record = out.successors, out.record
     n_new = count - first_new
     if n_new < 2:
         return
@@ -212,19 +296,20 @@ def _renumber(keys, first_new, count, table, ids, parent, via, successors, n_suc
                 successors[e] = born_edge[successors[e] - first_new]
 
 
-def expand(keys, table, table_bits, ids, cursor, last, follow, max_rows, room,
-           word, shift, capacity,
-           by_place_ptr, by_place_t, no_input_t, in_ptr, in_place, in_weight,
-           inh_ptr, inh_place, inh_weight, priority, use_priority,
-           rise_ptr, rise_place, rise_amount, delta, reset_ptr, reset_place, reset_taken,
-           parent, via, degree, successors, record, levels, place_max, fired, needed,
-           cand_keys, cand_hash, cand_state, cand_t, part_keys, part_hash, part_edge) -> int:
+def expand(store, cursor, last, follow, max_rows, room, packing, arcs, out, cand) -> int:
     """Expand states from cursor[NEXT] on, up to `last` (or, with `follow`,
     while unexpanded states exist), at most `max_rows` of them.  Stops with
     ROOM before a state whose successors might not fit in `room` states;
-    with FULL when `levels` or the successor buffer is full; with OVERFLOW
-    before a state whose successor would leave a bit field (`needed` marks
-    the places)."""
+    with FULL when `out.levels` or the successor buffer is full; with
+    OVERFLOW before a state whose successor would leave a bit field
+    (`out.needed` marks the places).  The tuples are unpacked into locals
+    here: the loops below read plain arrays, as fast as loose arguments."""
+    keys, table, table_bits, ids, parent, via = store
+    word, shift, capacity, delta = packing
+    (by_place_ptr, by_place_t, no_input_t, in_ptr, in_place, in_weight, inh_ptr, inh_place, inh_weight, priority,
+     use_priority, rise_ptr, rise_place, rise_amount, reset_ptr, reset_place, reset_taken) = arcs
+    degree, successors, record, levels, place_max, fired, needed = out
+    cand_keys, cand_hash, cand_state, cand_t, part_keys, part_hash, part_edge = cand
     n_places, n_transitions = len(word), len(in_ptr) - 1
     n_words = keys.shape[1]
     capacity_c = len(cand_t)
@@ -372,10 +457,9 @@ def expand(keys, table, table_bits, ids, cursor, last, follow, max_rows, room,
                 part_edge[e] = e
         # pass 3: probe, region by region
         first_new = count
-        count = _probe(keys, count, table, table_bits, ids, source_keys, source_hash, order, n_cand,
-                       cand_state, cand_t, parent, via, successors, n_succ, record, born_edge, born_slot)
-        _renumber(keys, first_new, count, table, ids, parent, via, successors, n_succ, n_cand, record,
-                  born_edge, born_slot, rank, part_keys)
+        count = _probe(store, count, source_keys, source_hash, order, n_cand, cand, out, n_succ, born_edge,
+                       born_slot)
+        _renumber(store, first_new, count, out, n_succ, n_cand, born_edge, born_slot, rank, part_keys)
         if record:
             n_succ += n_cand
     cursor[NEXT], cursor[COUNT] = i, count

@@ -344,8 +344,7 @@ class StateSpace:
 # The search
 
 
-@dataclass(frozen=True, eq=False)
-class _KernelNet:
+def kernel_arcs(net: Net) -> kernel.Arcs:
     """The net as pnc.analysis.kernel reads it: arcs as CSR arrays.
 
     Each transition with input arcs is indexed under its *rarest* input place
@@ -353,48 +352,29 @@ class _KernelNet:
     place is marked, so a state tests only the transitions indexed under its
     marked places.  Its arcs are tested rarest first, so a failing test comes
     early."""
-
-    by_place_ptr: np.ndarray
-    by_place_t: np.ndarray
-    no_input_t: np.ndarray
-    in_ptr: np.ndarray
-    in_place: np.ndarray
-    in_weight: np.ndarray
-    inh_ptr: np.ndarray
-    inh_place: np.ndarray
-    inh_weight: np.ndarray
-    priority: np.ndarray
-    rise_ptr: np.ndarray    # the places each transition adds tokens to
-    rise_place: np.ndarray
-    rise_amount: np.ndarray
-    reset_ptr: np.ndarray   # the places each transition empties (reset arcs), with what its normal arc there takes
-    reset_place: np.ndarray
-    reset_taken: np.ndarray
-
-    @staticmethod
-    def of(net: Net) -> "_KernelNet":
-        n_t, n_p = len(net.transitions), len(net.places)
-        compiled = net.compiled
-        normal = compiled.inputs[ArcKind.NORMAL]
-        readers = np.bincount(normal.place, minlength=n_p)
-        in_ptr, in_place, in_weight, rarest = [0], [], [], np.full(n_t, -1, np.int64)
-        for t in range(n_t):
-            arcs = sorted(normal.row(t), key=lambda arc: (readers[arc[0]], arc[0]))
-            if arcs:
-                rarest[t] = arcs[0][0]
-            in_place += [p for p, _ in arcs]
-            in_weight += [w for _, w in arcs]
-            in_ptr.append(len(in_place))
-        indexed = np.flatnonzero(rarest >= 0)
-        order = indexed[np.argsort(rarest[indexed], kind="stable")]
-        by_place_ptr = np.zeros(n_p + 1, np.int64)
-        by_place_ptr[1:] = np.cumsum(np.bincount(rarest[indexed], minlength=n_p))
-        inh = compiled.inputs[ArcKind.INHIBITOR]
-        rise = csr_of(net.incidence > 0, net.incidence)
-        return _KernelNet(by_place_ptr, order.astype(np.int64), np.flatnonzero(rarest < 0).astype(np.int64),
-                          np.asarray(in_ptr, np.int64), np.asarray(in_place, np.int64),
-                          np.asarray(in_weight, np.int64), *inh, net.priority.astype(np.int64), *rise,
-                          *csr_of(net.reset != 0, net.pre))
+    n_t, n_p = len(net.transitions), len(net.places)
+    compiled = net.compiled
+    normal = compiled.inputs[ArcKind.NORMAL]
+    readers = np.bincount(normal.place, minlength=n_p)
+    in_ptr, in_place, in_weight, rarest = [0], [], [], np.full(n_t, -1, np.int64)
+    for t in range(n_t):
+        arcs = sorted(normal.row(t), key=lambda arc: (readers[arc[0]], arc[0]))
+        if arcs:
+            rarest[t] = arcs[0][0]
+        in_place += [p for p, _ in arcs]
+        in_weight += [w for _, w in arcs]
+        in_ptr.append(len(in_place))
+    indexed = np.flatnonzero(rarest >= 0)
+    order = indexed[np.argsort(rarest[indexed], kind="stable")]
+    by_place_ptr = np.zeros(n_p + 1, np.int64)
+    by_place_ptr[1:] = np.cumsum(np.bincount(rarest[indexed], minlength=n_p))
+    inh = compiled.inputs[ArcKind.INHIBITOR]
+    rise = csr_of(net.incidence > 0, net.incidence)
+    # the priority filter runs only where some transition has a priority (0 everywhere: every enabled one fires)
+    return kernel.Arcs(by_place_ptr, order.astype(np.int64), np.flatnonzero(rarest < 0).astype(np.int64),
+                       np.asarray(in_ptr, np.int64), np.asarray(in_place, np.int64),
+                       np.asarray(in_weight, np.int64), *inh, net.priority.astype(np.int64),
+                       bool(net.priority.any()), *rise, *csr_of(net.reset != 0, net.pre))
 
 
 class _Explorer:
@@ -414,7 +394,7 @@ class _Explorer:
         # a new maximum there needs no search for a covered ancestor
         self.pumpable = np.ones(len(net.places), bool) if bounded is None else ~np.asarray(bounded, bool)
         self.checked_max = np.zeros(len(net.places), np.int64)
-        self.tables = _KernelNet.of(net)
+        self.arcs = kernel_arcs(net)
         self.incidence = net.incidence
         seed = np.maximum(net.m0, 1) if bounds is None else np.maximum(net.m0, np.maximum(bounds, 1))
         self.layout = Layout.for_bits(_bits_for(seed))
@@ -467,14 +447,15 @@ class _Explorer:
         """The kernel's scratch space for one chunk's successors (and the
         successor ids of one call, when the graph is kept)."""
         size, n_words = self._buffer_size(), self.layout.n_words
-        self.buffers = (np.zeros((size, n_words), np.uint64), np.zeros(size, np.uint64),
-                        np.zeros(size, np.int64), np.zeros(size, np.int64),
-                        np.zeros((size, n_words), np.uint64), np.zeros(size, np.uint64), np.zeros(size, np.int64))
+        self.buffers = kernel.Candidates(np.zeros((size, n_words), np.uint64), np.zeros(size, np.uint64),
+                                         np.zeros(size, np.int64), np.zeros(size, np.int64),
+                                         np.zeros((size, n_words), np.uint64), np.zeros(size, np.uint64),
+                                         np.zeros(size, np.int64))
         self.successors = np.zeros(4 * size if self.record_graph else 0, np.int32)
 
     def _grow_buffers(self) -> None:
         """Four times bigger buffers once the states stored ask for them."""
-        if self._buffer_size() >= 4 * len(self.buffers[2]):
+        if self._buffer_size() >= 4 * len(self.buffers.state):
             self._candidate_buffers()
 
     def run(self) -> StateSpace:
@@ -536,7 +517,7 @@ class _Explorer:
 
     def _expand(self, last: int, follow: bool) -> str | None:
         """One kernel call, repeated while it asks for more room or wider fields."""
-        store, k, cursor = self.store, self.tables, self.cursor
+        store, cursor = self.store, self.cursor
         while True:
             first = int(cursor[kernel.NEXT])
             needed = store.count + len(self.net.transitions)
@@ -548,13 +529,11 @@ class _Explorer:
             kernels, rows = self._kernels()
             with jit.interpreted():
                 status = kernels.expand(
-                    store.keys, store.table, store.table_bits, store.ids, cursor, last, follow, rows,
-                    min(store.room(), self.max_states), self.layout.word, self.shift, self.capacity,
-                    k.by_place_ptr, k.by_place_t, k.no_input_t, k.in_ptr, k.in_place, k.in_weight,
-                    k.inh_ptr, k.inh_place, k.inh_weight, k.priority, not self.monotone,
-                    k.rise_ptr, k.rise_place, k.rise_amount, self.delta, k.reset_ptr, k.reset_place, k.reset_taken,
-                    store.parent, store.via, self.degree, self.successors, self.record_graph, self.levels,
-                    self.place_max, self.fired, self.needed, *self.buffers)
+                    kernel.Store(store.keys, store.table, store.table_bits, store.ids, store.parent, store.via),
+                    cursor, last, follow, rows, min(store.room(), self.max_states),
+                    kernel.Packing(self.layout.word, self.shift, self.capacity, self.delta), self.arcs,
+                    kernel.Tallies(self.degree, self.successors, self.record_graph, self.levels, self.place_max,
+                                   self.fired, self.needed), self.buffers)
             store.count = int(cursor[kernel.COUNT])
             self._collect(first)
             if status == kernel.DONE:

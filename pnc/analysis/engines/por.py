@@ -65,7 +65,7 @@ class _Structure:
     explorer's (each transition under its rarest input place)."""
 
     def __init__(self, net: Net):
-        from pnc.analysis.reachability import _KernelNet
+        from pnc.analysis.reachability import kernel_arcs
 
         pre, inhibit, change = net.pre, net.inhibit, net.post - net.pre
         lowers, raises = change < 0, change > 0
@@ -76,12 +76,13 @@ class _Structure:
             | (raises.astype(np.float64) @ inhibited.T.astype(np.float64) > 0)
         both = disables | disables.T
         np.fill_diagonal(both, False)
-        k = _KernelNet.of(net)
-        self.arrays = (k.by_place_ptr, k.by_place_t, k.no_input_t, k.in_ptr, k.in_place, k.in_weight,
-                       k.inh_ptr, k.inh_place, k.inh_weight, *net.compiled.change,
-                       *_csr([list(np.flatnonzero(both[t])) for t in range(len(net.transitions))]),
-                       *_csr([list(np.flatnonzero(raises[:, p])) for p in range(len(net.places))]),
-                       *_csr([list(np.flatnonzero(lowers[:, p])) for p in range(len(net.places))]))
+        from pnc.analysis.engines import stubborn
+
+        self.arcs = kernel_arcs(net)
+        self.deps = stubborn.Dependencies(*net.compiled.change,
+                                          *_csr([list(np.flatnonzero(both[t])) for t in range(len(net.transitions))]),
+                                          *_csr([list(np.flatnonzero(raises[:, p])) for p in range(len(net.places))]),
+                                          *_csr([list(np.flatnonzero(lowers[:, p])) for p in range(len(net.places))]))
 
 
 _DTYPES = (np.int8, np.int16, np.int32, np.int64)
@@ -105,6 +106,58 @@ def _check(net: Net) -> None:
                     "use --priorities ignored or another engine")
 
 
+class _Store:
+    """The reduced graph's states as the compiled search reads them
+    (pnc.analysis.engines.stubborn.Visited), grown between its calls: the
+    markings widened to the next integer type when a count would overflow,
+    the arrays doubled when the next state's successors might not fit."""
+
+    def __init__(self, net: Net):
+        self.dtype = next(d for d in _DTYPES if int(net.m0.max(initial=0)) <= np.iinfo(d).max // 2)
+        self.markings = np.zeros((1024, len(net.places)), self.dtype)
+        self.markings[0] = net.m0
+        self.parent, self.via = np.full(1024, -1, np.int64), np.full(1024, -1, np.int64)
+        self.table_bits = 12
+        self.table = np.zeros(1 << self.table_bits, np.uint64)
+        self.n_t = len(net.transitions)
+
+    def visited(self):
+        from pnc.analysis.engines import stubborn
+
+        return stubborn.Visited(self.markings, self.table, self.table_bits, self.parent, self.via)
+
+    def room(self, max_states: int) -> int:
+        return min(len(self.markings), len(self.table) // 2, max_states + self.n_t - 1)
+
+    def after(self, status: int, count: int, budget: Budget, ceiling: Ceiling) -> str | None:
+        """What a call's status asks: wider markings, or more room (None), or a stop ("memory")."""
+        from pnc.analysis.engines import stubborn
+
+        try:
+            if status == stubborn.OVERFLOW and ceiling.would_pass(2 * self.markings.nbytes):
+                return "memory"  # before the wider copy, which needs the old and the new markings at once
+            if status == stubborn.OVERFLOW:
+                self.dtype = _DTYPES[_DTYPES.index(self.dtype) + 1]
+                self.markings = self.markings.astype(self.dtype)
+            elif status == stubborn.ROOM and count < budget.max_states:
+                if ceiling.would_pass(_growth_bytes(self.markings, self.table, count, self.n_t)):
+                    return "memory"
+                self.markings, self.parent, self.via, self.table, self.table_bits = _grown(
+                    self.markings, self.parent, self.via, self.table, self.table_bits, count, self.n_t)
+        except MemoryError:  # an allocation the ceiling did not foresee (ulimit -v): keep what is found
+            return "memory"
+        return None
+
+
+def _visibility(net: Net, visible: set[int] | None):
+    from pnc.analysis.engines import stubborn
+
+    watched = np.zeros(len(net.transitions), bool)
+    if visible is not None:
+        watched[sorted(visible)] = True
+    return stubborn.Visible(watched, np.flatnonzero(watched).astype(np.int64), visible is not None)
+
+
 def _reduced_bfs(net: Net, budget: Budget, visible: set[int] | None, goal=None, max_deadlocks: int = 10,
                  progress=None):
     """Breadth-first search of the reduced graph: (count, parent, via, dead,
@@ -113,22 +166,13 @@ def _reduced_bfs(net: Net, budget: Budget, visible: set[int] | None, goal=None, 
     from pnc.analysis.engines import stubborn
 
     _check(net)
-    structure = _Structure(net)
+    structure, seen = _Structure(net), _visibility(net, visible)
     started = time.perf_counter()
-    n_t, n_p = len(net.transitions), len(net.places)
-    dtype = next(d for d in _DTYPES if int(net.m0.max(initial=0)) <= np.iinfo(d).max // 2)
-    markings = np.zeros((1024, n_p), dtype)
-    markings[0] = net.m0
-    parent, via = np.full(1024, -1, np.int64), np.full(1024, -1, np.int64)
-    table_bits = 12
-    table = np.zeros(1 << table_bits, np.uint64)
-    stubborn.rehash(markings, 1, table, table_bits)
+    store = _Store(net)
+    stubborn.rehash(store.markings, 1, store.table, store.table_bits)
     cursor = np.array([0, 1, 0], np.int64)
     dead = np.zeros(max(1, max_deadlocks), np.int64)
-    watched = np.zeros(n_t, bool)
-    if visible is not None:
-        watched[sorted(visible)] = True
-    batch = max(256, (1 << 20) // max(1, n_p + n_t))
+    batch = max(256, (1 << 20) // max(1, len(net.places) + len(net.transitions)))
     ceiling = Ceiling(budget.max_memory_mib)
     found, stop = None, None
     while stop is None:
@@ -138,34 +182,19 @@ def _reduced_bfs(net: Net, budget: Budget, visible: set[int] | None, goal=None, 
         last = -1
         if goal is not None:
             last = min(count, first + batch)
-            hits = np.flatnonzero(goal(markings[first:last]))
+            hits = np.flatnonzero(goal(store.markings[first:last]))
             if len(hits):
                 found, stop = first + int(hits[0]), "found"
                 break
-        room = min(len(markings), len(table) // 2, budget.max_states + n_t - 1)
-        status = stubborn.search(markings, table, table_bits, cursor, last, batch, room, dead, parent, via,
-                                 SEEDS, watched, visible is not None, *structure.arrays, np.iinfo(dtype).max)
+        status = stubborn.search(store.visited(), cursor, last, batch, store.room(budget.max_states), dead,
+                                 SEEDS, seen, structure.arcs, structure.deps, np.iinfo(store.dtype).max)
         count = int(cursor[stubborn.COUNT])
-        try:
-            if status == stubborn.OVERFLOW and ceiling.would_pass(2 * markings.nbytes):
-                stop = "memory"  # before the wider copy, which needs the old and the new markings at once
-            elif status == stubborn.OVERFLOW:
-                dtype = _DTYPES[_DTYPES.index(dtype) + 1]
-                markings = markings.astype(dtype)
-            elif status == stubborn.ROOM and count < budget.max_states:
-                if ceiling.would_pass(_growth_bytes(markings, table, count, n_t)):
-                    stop = "memory"
-                else:
-                    markings, parent, via, table, table_bits = _grown(markings, parent, via, table, table_bits,
-                                                                      count, n_t)
-        except MemoryError:  # an allocation the ceiling did not foresee (ulimit -v): keep what is found
-            stop = "memory"
-        stop = stop or _limit_reached(count, budget, started, ceiling)
+        stop = store.after(status, count, budget, ceiling) or _limit_reached(count, budget, started, ceiling)
         if progress is not None:
             progress(dict(engine="por", phase="explore", states=count, level=None,
                           frontier=count - int(cursor[stubborn.NEXT]), max_states=budget.max_states))
     count, n_dead = int(cursor[stubborn.COUNT]), int(cursor[stubborn.N_DEAD])
-    return (count, parent, via, dead[:min(n_dead, len(dead))].tolist(), found, stop,
+    return (count, store.parent, store.via, dead[:min(n_dead, len(dead))].tolist(), found, stop,
             time.perf_counter() - started, n_dead)
 
 

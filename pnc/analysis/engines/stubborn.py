@@ -12,6 +12,8 @@ budget, report progress) is returned as a status.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from numba import njit
 
@@ -66,6 +68,45 @@ def rehash(markings, count, table, table_bits) -> None:
         table[-found - 1] = (h << np.uint64(32)) | np.uint64(i + 1)
 
 
+class Dependencies(NamedTuple):
+    """What the search reads beside the explicit explorer's arcs
+    (pnc.analysis.kernel.Arcs: its enabling index and the normal and
+    inhibitor inputs), built by pnc.analysis.engines.por._Structure: each
+    transition's change of the marking, and the dependency lists: the
+    transitions each one can disable or be disabled by (`conflict_*`), and
+    per place those that add to it (`raise_*`) and take from it (`lower_*`)."""
+
+    change_ptr: np.ndarray
+    change_place: np.ndarray
+    change: np.ndarray
+    conflict_ptr: np.ndarray
+    conflict_t: np.ndarray
+    raise_ptr: np.ndarray
+    raise_t: np.ndarray
+    lower_ptr: np.ndarray
+    lower_t: np.ndarray
+
+
+class Visited(NamedTuple):
+    """The states: one marking per row (the BFS queue), the hash table of
+    2**table_bits slots, each state's BFS parent and transition."""
+
+    markings: np.ndarray
+    table: np.ndarray
+    table_bits: int
+    parent: np.ndarray
+    via: np.ndarray
+
+
+class Visible(NamedTuple):
+    """The transitions a predicate sees, as a mask and as ids; `used` is
+    False for the deadlock search (nothing is visible)."""
+
+    mask: np.ndarray
+    ids: np.ndarray
+    used: bool
+
+
 @njit(cache=True)
 def _enabled(marking, t, in_ptr, in_place, in_weight, inh_ptr, inh_place, inh_weight) -> bool:
     for a in range(in_ptr[t], in_ptr[t + 1]):
@@ -85,13 +126,16 @@ def _successor(marking, t, successor, change_ptr, change_place, change) -> None:
 
 
 @njit(cache=True)
-def _closure(marking, seed, is_enabled, n_enabled, visible, visible_t, use_visible, chosen, work, members,
-             in_ptr, in_place, in_weight, inh_ptr, inh_place, inh_weight,
-             conflict_ptr, conflict_t, raise_ptr, raise_t, lower_ptr, lower_t) -> int:
+def _closure(marking, seed, is_enabled, n_enabled, visible, chosen, work, members, arcs, deps) -> int:
     """The enabled members of the closure of {seed} into `members`; returns
     their number (stops early once every enabled transition is in).
     `work` lists the chosen transitions in the order they were chosen;
     `chosen` is all False on entry and on return."""
+    visible_mask, visible_t, use_visible = visible
+    in_ptr, in_place, in_weight = arcs.in_ptr, arcs.in_place, arcs.in_weight
+    inh_ptr, inh_place, inh_weight = arcs.inh_ptr, arcs.inh_place, arcs.inh_weight
+    conflict_ptr, conflict_t, raise_ptr, raise_t = deps.conflict_ptr, deps.conflict_t, deps.raise_ptr, deps.raise_t
+    lower_ptr, lower_t = deps.lower_ptr, deps.lower_t
     work[0] = seed
     chosen[seed] = True
     members[0] = seed
@@ -103,7 +147,7 @@ def _closure(marking, seed, is_enabled, n_enabled, visible, visible_t, use_visib
         for step in range(2):  # what t brings: one or two lists of transitions
             if is_enabled[t] and step == 0:  # every transition it can disable or be disabled by
                 source, a, b = conflict_t, conflict_ptr[t], conflict_ptr[t + 1]
-            elif is_enabled[t] and not added_visible and visible[t]:  # every visible one
+            elif is_enabled[t] and not added_visible and visible_mask[t]:  # every visible one
                 added_visible = True
                 source, a, b = visible_t, 0, len(visible_t)
             elif not is_enabled[t] and step == 0:  # a scapegoat: the fewest that could enable t
@@ -136,15 +180,18 @@ def _closure(marking, seed, is_enabled, n_enabled, visible, visible_t, use_visib
 
 
 @njit(cache=True)
-def search(markings, table, table_bits, cursor, last, max_rows, room, dead, parent, via, seeds,
-           visible, use_visible, by_place_ptr, by_place_t, no_input_t,
-           in_ptr, in_place, in_weight, inh_ptr, inh_place, inh_weight, change_ptr, change_place, change,
-           conflict_ptr, conflict_t, raise_ptr, raise_t, lower_ptr, lower_t, limit) -> int:
+def search(visited, cursor, last, max_rows, room, dead, seeds, visible, arcs, deps, limit) -> int:
     """Expand states cursor[NEXT] .. last-1 of the reduced graph (with
     `last` < 0: while unexpanded states exist), at most `max_rows`.  Stops
     with ROOM before a state whose successors might not fit in `room`
     states, with OVERFLOW before a successor that would exceed `limit`
     tokens in a place (the markings' dtype)."""
+    markings, table, table_bits, parent, via = visited
+    by_place_ptr, by_place_t, no_input_t = arcs.by_place_ptr, arcs.by_place_t, arcs.no_input_t
+    in_ptr, in_place, in_weight = arcs.in_ptr, arcs.in_place, arcs.in_weight
+    inh_ptr, inh_place, inh_weight = arcs.inh_ptr, arcs.inh_place, arcs.inh_weight
+    change_ptr, change_place, change = deps.change_ptr, deps.change_place, deps.change
+    use_visible = visible.used
     n_t, n_p = len(in_ptr) - 1, markings.shape[1]
     is_enabled = np.zeros(n_t, np.bool_)
     enabled = np.zeros(n_t, np.int64)
@@ -154,7 +201,6 @@ def search(markings, table, table_bits, cursor, last, max_rows, room, dead, pare
     best = np.zeros(n_t, np.int64)
     fire = np.zeros(n_t, np.int64)
     successor = np.zeros(n_p, markings.dtype)
-    visible_t = np.flatnonzero(visible)
     i, count, n_dead = cursor[NEXT], cursor[COUNT], cursor[N_DEAD]
     stop_at = i + max_rows
     status = DONE
@@ -193,9 +239,7 @@ def search(markings, table, table_bits, cursor, last, max_rows, room, dead, pare
             continue
         n_best = k + 1
         for s in range(min(seeds, k)):
-            n = _closure(marking, enabled[s], is_enabled, k, visible, visible_t, use_visible, chosen, work, members,
-                         in_ptr, in_place, in_weight, inh_ptr, inh_place, inh_weight,
-                         conflict_ptr, conflict_t, raise_ptr, raise_t, lower_ptr, lower_t)
+            n = _closure(marking, enabled[s], is_enabled, k, visible, chosen, work, members, arcs, deps)
             if n < n_best:
                 n_best = n
                 best[:n] = members[:n]
