@@ -1,5 +1,5 @@
 # The humanoid controller as Cortex-M3 firmware (QEMU lm3s6965evb), as
-# ATmega328P firmware (an Arduino Uno: qemu-system-avr or simavr) and as a
+# AVR firmware (an ATmega2560, Arduino Mega 2560: qemu-system-avr or simavr) and as a
 # host program, all printing the trace of the sample commands.
 #
 #   make cortex-m     build $(BUILD)/cortex-m/fw.elf
@@ -8,8 +8,8 @@
 #   make avr          build $(BUILD)/avr/fw.elf
 #   make run-avr      build it and run it (AVR_EMULATOR=qemu|simavr; the
 #                     trace on stdout, the measured stack on stderr)
-#   make bench-avr    the worst call of tick on the ATmega328P at 16 MHz (simavr), three scenarios
-#   make size         flash/RAM footprints, Cortex-M3 and ATmega328P side by side
+#   make bench-avr    the worst call of tick on the AVR at 16 MHz (simavr), three scenarios
+#   make size         flash/RAM footprints, Cortex-M3 and the AVR side by side
 #   make stack        its worst-case stack depth (and proof of no recursion)
 #   make run-stress   the inbox under 10 000 posts from random interrupts, under QEMU
 #   make host         build $(BUILD)/host/fw with the host compiler
@@ -65,12 +65,12 @@ $(AVR_BUILD)/fw.elf: $(AVR_BUILD)/main.o $(AVR_BUILD)/controller.o $(AVR_BUILD)/
 run-avr: $(AVR_BUILD)/fw.elf
 	$(AVR_RUN) $<
 
-# The work per call on the ATmega328P at 16 MHz (bench_avr.c, under simavr): the worst tick of
+# The work per call on the AVR at 16 MHz (bench_avr.c, under simavr): the worst tick of
 # figure 5, of 22 axes moving, of a burst of 24 commands, with the lean controller.
 # 24 command cells, for the burst, and an inbox of 2 (the bench posts nothing); the lean build's stack is smaller than the firmware's (measured:
-# the report line), so the link keeps 320 B for it.
+# the report line), so the link keeps 600 B for it.
 BENCH_FLAGS := -DPNC_TRACE=0 -UHUMANOID_POOL_Command -DHUMANOID_POOL_Command=24 -DHUMANOID_INBOX=2u $(BENCH_EXTRA)
-$(AVR_BUILD)/bench.elf: AVR_STACK := 300
+$(AVR_BUILD)/bench.elf: AVR_STACK := 600
 $(AVR_BUILD)/bench_avr.o: bench_avr.c $(HEADER) console.h | $(AVR_BUILD)
 	$(AVR_CC) $(AVR_CFLAGS) $(BENCH_FLAGS) $(INCLUDES) -c $< -o $@
 
@@ -81,7 +81,7 @@ $(AVR_BUILD)/bench.elf: $(AVR_BUILD)/bench_avr.o $(AVR_BUILD)/bench_controller.o
 	$(AVR_CC) $(AVR_CFLAGS) $(AVR_LDFLAGS) $(filter %.o,$^) -o $@
 
 bench-avr: $(AVR_BUILD)/bench.elf
-	$(PYTHON) $(FIRMWARE)/avr_run.py --emulator simavr --timeout 900 $<
+	$(AVR_RUN_ON) --emulator simavr --timeout 900 $<
 
 # Any other one-file program on the same start-up code, from SOURCES (the
 # tests build small probes this way: exit status, fault handling).

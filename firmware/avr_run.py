@@ -1,13 +1,17 @@
-"""Run an ATmega328P program under an emulator and print what it wrote to its UART.
+"""Run an AVR program under an emulator and print what it wrote to its UART.
 
-    python avr_run.py [--emulator qemu|simavr] [--timeout S] FW.ELF
+    python avr_run.py [--emulator qemu|simavr] [--mcu atmega328p] [--board uno] [--timeout S] FW.ELF
+
+The MCU (simavr's -m) and the board (qemu-system-avr's -M) are the targets
+registry's (firmware/targets.mk): an ATmega328P on an Uno by default, an
+ATmega2560 on a Mega 2560 for the humanoid's firmware (firmware/avr.mk).
 
 The program (console_avr.c) writes its text, then one report line
 `##avr stack=<bytes> status=<n>`, then sleeps with interrupts off.  The text
 goes to stdout byte for byte, the report to stderr, and the exit status is
 the program's.
 
-- qemu-system-avr -M uno prints the UART raw on -serial stdio but never exits:
+- qemu-system-avr -M <board> prints the UART raw on -serial stdio but never exits:
   it is stopped at the EOT.
 - simavr exits by itself when the program sleeps with interrupts off, but
   writes the UART to stderr a line at a time between colour codes, a newline
@@ -25,8 +29,8 @@ import time
 REPORT = re.compile(rb"(?:^|\n)##avr (stack=\d+ status=(\d+))\n")
 
 
-def run_qemu(elf: str, timeout: float) -> bytes:
-    process = subprocess.Popen(["qemu-system-avr", "-M", "uno", "-nographic", "-serial", "stdio",
+def run_qemu(elf: str, timeout: float, board: str = "uno") -> bytes:
+    process = subprocess.Popen(["qemu-system-avr", "-M", board, "-nographic", "-serial", "stdio",
                                 "-monitor", "none", "-bios", elf], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     output = bytearray()
     deadline = time.monotonic() + timeout
@@ -61,8 +65,8 @@ def simavr_text(uart: bytes) -> bytes:
     return bytes(text)
 
 
-def run_simavr(elf: str, timeout: float) -> bytes:
-    result = subprocess.run(["simavr", "-m", "atmega328p", "-f", "16000000", elf], capture_output=True,
+def run_simavr(elf: str, timeout: float, mcu: str = "atmega328p") -> bytes:
+    result = subprocess.run(["simavr", "-m", mcu, "-f", "16000000", elf], capture_output=True,
                             timeout=timeout)
     return simavr_text(result.stderr)
 
@@ -71,9 +75,14 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("elf")
     parser.add_argument("--emulator", choices=("qemu", "simavr"), default="qemu")
+    parser.add_argument("--mcu", default="atmega328p", help="simavr's MCU (the registry's target name)")
+    parser.add_argument("--board", default="uno", help="qemu-system-avr's machine (the registry's board)")
     parser.add_argument("--timeout", type=float, default=120)
     args = parser.parse_args(argv)
-    output = (run_qemu if args.emulator == "qemu" else run_simavr)(args.elf, args.timeout)
+    if args.emulator == "qemu":
+        output = run_qemu(args.elf, args.timeout, args.board)
+    else:
+        output = run_simavr(args.elf, args.timeout, args.mcu)
     found = REPORT.search(output)
     if found is None:
         raise SystemExit(f"avr_run: the program did not end (no report line under {args.emulator})")

@@ -1,10 +1,12 @@
-"""The controllers on an 8-bit ATmega328P (an Arduino Uno), emulated.
+"""The controllers on 8-bit AVRs, emulated.
 
 The humanoid's firmware (firmware/main.c, console_avr.c and the committed
-generated/humanoid.h) runs the figure-5 commands under qemu-system-avr and
-under simavr; its UART output must be byte-identical to `pnc simulate`, and it
-must fit the chip: 32 KiB of flash, 2 KiB of RAM with the stack it really
-used (painted and measured by console_avr.c).  A few random nets run there too.
+generated/humanoid.h) runs the figure-5 commands on an ATmega2560 (an Arduino
+Mega 2560: its closed loop needs more RAM than an Uno has, docs/firmware.md
+"Which AVR") under qemu-system-avr and under simavr; its UART output must be
+byte-identical to `pnc simulate`, and it must fit the chip with the stack it
+really used (painted and measured by console_avr.c).  A few random nets run on
+an ATmega328P (an Arduino Uno).
 
 Needs avr-gcc, avr-libc, qemu-system-avr and simavr (Debian: gcc-avr avr-libc
 qemu-system-misc simavr); without them these tests skip locally and fail
@@ -28,17 +30,16 @@ from pnc.backends.targets import target
 from pnc.pipeline import render_files
 
 UNO = target("atmega328p")
+MEGA = target("atmega2560")  # the humanoid's firmware (firmware/avr.mk)
 AVR_TOOLS = (UNO.compiler, UNO.size, "make", *UNO.emulators)
-FLASH = UNO.flash
-RAM = UNO.ram
-CONTROLLER_FLASH = 28 * 1024
-# issue 8's target for one state with the firmware's 16 command cells, plus the inbox the interrupts post
-# into (docs/firmware.md): its two indices and 4 letters of a 15-byte command and its place; plus where an
-# instant spread over ticks goes on, and its event count (docs/firmware.md, "Work per call"): 5 B; and the
-# 4 B that let TR's axes share the other axes' logic functions (TR.alpha in 32 bits, TRa_n and TRa_k in 16:
-# pnc.backends.c._share_widths, 2.5 KB less flash here); and the queue index of the shared command buffer,
-# one cell number per link (docs/ir.md, "The queue index"), less the byte a select's found cell saves
-STATE = 1536 + 2 + 4 * 16 + 5 + 4 + 10 - 1
+FLASH = MEGA.flash
+RAM = MEGA.ram
+#: the closed-loop humanoid's controller object with the trace measured 41.3 KB (docs/firmware.md)
+CONTROLLER_FLASH = 48 * 1024
+#: one state with the firmware's 16 command cells and the 4-letter inbox measured 1 975 B with the closed
+#: loop (an encoder, a wake-up slot and two places more per axis): it stays within an Uno's 2 KiB, the stack
+#: does not (docs/firmware.md, "Which AVR")
+STATE = 2 * 1024
 
 
 def avr_size(path: Path) -> tuple[int, int, int]:
@@ -65,7 +66,7 @@ def avr_runs(avr_build) -> dict[str, subprocess.CompletedProcess]:
 
 
 @pytest.mark.parametrize("emulator", ["qemu", "simavr"])
-def test_the_uno_prints_the_simulators_trace(avr_runs, emulator):
+def test_the_mega_prints_the_simulators_trace(avr_runs, emulator):
     trace = avr_runs[emulator].stdout
     assert "HN.gamma=5.000" in trace and trace.endswith("\n")
     assert trace == simulator_trace()
@@ -84,13 +85,13 @@ def test_command_times_past_the_old_cap_and_a_32_bit_wrap_on_the_uno(tmp_path):
         assert trace == reference, emulator
 
 
-def test_the_firmware_fits_an_arduino_uno(avr_build, avr_runs, capsys):
+def test_the_firmware_fits_an_arduino_mega(avr_build, avr_runs, capsys):
     text, data, bss = avr_size(avr_build / "avr" / "fw.elf")
     controller = sum(avr_size(avr_build / "avr" / "controller.o")[:2])
     stack = int(re.search(r"stack=(\d+)", avr_runs["qemu"].stderr).group(1))
     assert stack == int(re.search(r"stack=(\d+)", avr_runs["simavr"].stderr).group(1))
     with capsys.disabled():
-        print(f"\nATmega328P firmware: flash {text + data} B of {FLASH} (controller {controller} B); "
+        print(f"\nATmega2560 firmware: flash {text + data} B of {FLASH} (controller {controller} B); "
               f"RAM {data + bss} B static + {stack} B stack (measured) of {RAM}")
     assert text + data <= FLASH
     assert controller <= CONTROLLER_FLASH
@@ -99,10 +100,10 @@ def test_the_firmware_fits_an_arduino_uno(avr_build, avr_runs, capsys):
 
 
 def test_the_link_fails_when_the_stack_would_not_fit(tmp_path):
-    """avr_ram.ld: .data + .bss must leave AVR_STACK bytes of the 2 KiB; 1 KiB of stack does not fit."""
+    """avr_ram.ld: .data + .bss must leave AVR_STACK bytes of the RAM; all of it for the stack does not fit."""
     require_tools(*AVR_TOOLS)
     failed = subprocess.run(["make", "-s", "-C", FIRMWARE, f"BUILD={tmp_path}", f"GEN={GENERATED}",
-                             f"PYTHON={sys.executable}", "AVR_STACK=1024", "avr"],
+                             f"PYTHON={sys.executable}", f"AVR_STACK={MEGA.ram}", "avr"],
                             capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=300)
     assert failed.returncode != 0
     assert "leave less RAM for the stack than AVR_STACK" in failed.stderr
@@ -110,7 +111,7 @@ def test_the_link_fails_when_the_stack_would_not_fit(tmp_path):
 
 def test_the_state_and_its_tables_fit_and_tables_stay_in_flash(avr_build):
     """The controller keeps no RAM of its own (its tables and names are PROGMEM),
-    and one state with the firmware's 16 command cells is at most 1.5 KiB."""
+    and one state with the firmware's 16 command cells is at most 2 KiB."""
     text, data, bss = avr_size(avr_build / "avr" / "controller.o")
     assert data == 0 and bss == 0
     _, _, main_bss = avr_size(avr_build / "avr" / "main.o")

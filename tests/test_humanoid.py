@@ -111,9 +111,10 @@ def test_check_reads_the_whole_humanoid():
     result = pnc("check", MODEL, "-v")
     assert result.returncode == 0, result.stderr
     summary = result.stdout.splitlines()[0]
-    # Commands + 10 links + 22 angle submodules; 22 axes x 6 helper/angle variables
-    assert summary.startswith("humanoid: 33 modules, ")
-    assert "132 variables" in summary
+    # Commands + 10 links + 22 angle submodules; 22 axes x 7 variables (the angle, its encoder, 5 helpers);
+    # 22 axes x 13 transitions + 10 link dispatchers + tRejectCommand; 22 x 6 + 10 + 2 properties
+    assert summary.startswith("humanoid: 33 modules, 187 places, 297 transitions, ")
+    assert "154 variables" in summary and "144 properties" in summary
     for module in ("HN", "HNa", "TRb", "RLg", "Commands"):
         assert f"  module {module}:" in result.stdout
     alone = pnc("check", MODEL / "humanoid.pn")        # its imports make the file the whole model
@@ -124,7 +125,10 @@ def test_every_angle_has_its_table_i_range():
     from pnc.frontend.load import load
 
     model = load(MODEL).model
-    ranged = {v.name: (v.low, v.high) for v in model.variables if v.low is not None}
+    ranged = {v.name: (v.low, v.high) for v in model.variables if v.low is not None and not v.is_input}
+    # each angle's encoder reads the whole turn (docs/humanoid.md, "Closing the loop")
+    encoders = {v.name: (v.low, v.high) for v in model.variables if v.is_input}
+    assert encoders == {f"{name}_measured": (-180 * model.tick_scale(), 180 * model.tick_scale()) for name in ANGLES}
     scale = model.tick_scale()
     expected = {}
     for link, roms in TABLE_I.items():
@@ -132,7 +136,7 @@ def test_every_angle_has_its_table_i_range():
             if rom is not None:
                 expected[f"{link}.{axis}"] = (rom[0] * scale, rom[1] * scale)
     assert ranged == expected
-    assert [v.name for v in model.variables if v.low is not None] == ANGLES
+    assert [v.name for v in model.variables if v.low is not None and not v.is_input] == ANGLES
 
 
 def test_figure5_commands_file_is_the_paper_s():
@@ -318,27 +322,37 @@ def test_analyse_verifies_every_module(tmp_path):
     results = json.loads(report.read_text())["results"]
     modules = {r["name"]: r for r in results if r["scope"] == "module"}
     assert len(modules) == 33
-    for name, r in modules.items():
-        assert r["complete"] and r["bounded"] and r["deadlock_free"] and r["live"] and r["reversible"], name
-        assert r["dead_transitions"] == [], name
-    axes = [r for name, r in modules.items() if len(name) == 3]
+    axes = {name: r for name, r in modules.items() if len(name) == 3}
     assert len(axes) == 22
-    # one token circulates per axis (the P-invariant pIdle + p + p+ + p+Ready + p- + p-Ready = 1), and the
-    # environment fills the link buffer up to its capacity of 8: 6 x 9 markings
-    for r in axes:
-        assert r["states"] == 6 * 9 and r["k_bound"] == 8
+    for name, r in modules.items():
+        assert r["complete"] and r["bounded"] and r["deadlock_free"], name
+        assert r["dead_transitions"] == [], name
+        # a fault is for good (until init): an axis that reaches its fault place never leaves it
+        assert (r["live"], r["reversible"]) == ((False, False) if name in axes else (True, True)), name
+    # one token circulates per axis (the P-invariant pIdle + p + p+ + p+Ready + p- + p-Ready + pSettle + pFault
+    # = 1), and the environment fills the link buffer up to its capacity of 8: 8 x 9 markings
+    for r in axes.values():
+        assert r["states"] == 8 * 9 and r["k_bound"] == 8
         idle = next(p for p in r["bounds"] if p.endswith("Idle"))
         assert all(b == 1 for p, b in r["bounds"].items() if not p.endswith("buffer"))
-        assert any(inv.get(idle) == 1 and len(inv) == 6 for inv in r["p_invariants"])
+        assert any(inv.get(idle) == 1 and len(inv) == 8 for inv in r["p_invariants"])
+        # the loop's properties: fault within the timeout, refusal per axis (docs/humanoid.md, "Closing the loop")
+        verdicts = {p["id"][4:]: p for p in r["properties"]}
+        for prop in ("one_command", "fault_stops", "fault_refuses", "times_out"):
+            assert verdicts[prop]["value"] is True and verdicts[prop]["timed"]["value"] is True, prop
+        assert verdicts["fault_reachable"]["value"] is True
     for link in ("HN", "LA", "RA", "LF", "RF", "TR", "LT", "RT", "LL", "RL"):
         assert modules[link]["bounds"][f"p{link}buffer"] == 8   # the inhibitor arc's bound
     composed = next(r for r in results if r["scope"] == "model")
     assert composed["engine"] == "symbolic" and composed["complete"] is True
-    # every combination: 65 queue fillings x 9 per link buffer x 6 states per axis
-    assert composed["states"] == 65 * 9 ** 10 * 6 ** 22
-    assert composed["deadlock_free"] and composed["live"] and composed["reversible"] and composed["home_marking"]
-    assert composed["bounds"]["pCommandsBuffer"] == 64 and composed["bounds"]["pHNbuffer"] == 8
-    assert composed["quiescent_states"] == 1 and composed["quiescent_witness"]["trace"] == []
+    # every combination: 65 queue fillings x 9 per link buffer x 8 states per axis
+    assert composed["states"] == 65 * 9 ** 10 * 8 ** 22
+    assert composed["deadlock_free"]
+    # every property holds in the composed model too, the other axes going on while one is faulted among them
+    assert all(p["value"] is True for p in composed["properties"])
+    assert {"others_go_on", "others_move"} <= {p["id"] for p in composed["properties"]}
+    # quiescent: every axis idle or faulted, every buffer empty (m0 among them)
+    assert composed["quiescent_states"] == 2 ** 22 and composed["quiescent_witness"]["trace"] == []
     # the same predicate as the traces' `end quiescent` (pnc.model.interface.dead_end_reason)
     from pnc.model.interface import dead_end_reason
     from pnc.pipeline import load

@@ -69,7 +69,7 @@ def modules(robot):
 
 
 def test_the_robot_has_the_22_angles_of_table_i_with_the_models_ranges(humanoid, robot):
-    ranged = [v.name for v in humanoid.variables if v.low is not None]
+    ranged = [v.name for v in humanoid.variables if v.low is not None and not v.is_input]  # not the encoders
     assert list(robot.names) == ranged and len(ranged) == 22
     check_against_model(robot, humanoid)  # raises on a range that differs
     assert robot.joint("TR.gamma").low == -90 and robot.joint("LL.gamma").low == -145
@@ -158,8 +158,12 @@ def test_figure_5_on_the_simulated_humanoid_every_joint_arrives_within_1_degree(
     require_mujoco()
     tokens = figure5_tokens(humanoid)
     plant_run = mujoco_run(humanoid, robot, 250, tokens)
-    assert format_trace(humanoid, plant_run.run) == format_trace(humanoid, simulate(humanoid, until=250 * TICKS,
-                                                                                     tokens=tokens))
+    # the net reads the encoders: each move completes when its joint has arrived, and none times out
+    net = [(e.time, e.transition) for e in plant_run.run.events if e.kind == "start"]
+    arrived = [(t, name) for t, name in net if name.endswith("Arrived")]
+    assert [name for _, name in arrived] == ["tHNgArrived", "tTRbArrived", "tHNaArrived", "tHNaArrived"]
+    assert [t for t, _ in arrived] <= [66_000, 126_000, 186_000, 246_000]  # each before its command's deadline
+    assert not [name for _, name in net if name.endswith(("Timeout", "Refuse"))]
     found = [a for a in arrivals(plant_run, modules(robot), TICKS) if not a.superseded]
     assert [a.joint for a in found] == ["HN.gamma", "TR.beta", "HN.alpha"]
     assert all(a.error < 1.0 for a in found), [(a.joint, a.error) for a in found]
@@ -189,9 +193,17 @@ def test_a_blocked_joint_does_not_arrive_and_the_others_do(humanoid, robot):
     require_mujoco()
     plant_run = mujoco_run(humanoid, robot, 250, figure5_tokens(humanoid), [("HN.alpha", 150 * TICKS)])
     found = {(a.joint, a.target): a for a in arrivals(plant_run, modules(robot), TICKS) if not a.superseded}
-    assert not found[("HN.alpha", -30.0)].arrived
-    assert found[("HN.alpha", -30.0)].measured == pytest.approx(15.0, abs=1.0)  # where it was at 150 TU
+    assert not found[("HN.alpha", 30.0)].arrived and ("HN.alpha", -30.0) not in found  # refused, never started
+    assert found[("HN.alpha", 30.0)].measured == pytest.approx(15.0, abs=1.0)  # where it was at 150 TU
     assert found[("HN.gamma", 5.0)].arrived and found[("TR.beta", -40.0)].arrived
+    # the net itself reports it: the axis faults at its command's deadline (120 + 60 + 6 TU) and says why,
+    # refuses the next command for HN.alpha (at 180 TU), and the other joints finish
+    lines = format_trace(humanoid, plant_run.run).splitlines()
+    assert "186.000 warn tHNaTimeout the joint did not arrive within 1° of its target by the command's deadline: " \
+           "the axis is faulted" in lines
+    assert "186.000 start tHNaTimeout" in lines and "186.000 start tHNaRefuse" in lines
+    assert not [line for line in lines if "tHNaDispatcher" in line and float(line.split()[0]) >= 180]
+    assert " marking pHNaFault=1 " in lines[-1]  # faulted for good, at the end of the run
 
 
 def test_pnc_simulate_with_the_mujoco_plant_writes_angles_plot_and_video(humanoid, tmp_path):

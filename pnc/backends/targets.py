@@ -35,6 +35,7 @@ class Target:
     ram: int                   # bytes of data memory
     cpu_hz: int                # the core clock the firmware is built for (F_CPU)
     board: str                 # the board the emulators run
+    ram_start: int = 0         # the data address of the first byte of RAM (an AVR's registers and I/O come first)
 
     @property
     def tools(self) -> tuple[str, ...]:
@@ -47,7 +48,13 @@ TARGETS: tuple[Target, ...] = (
            ("-mcpu=cortex-m3", "-mthumb", "-Os", "-ffreestanding"), ("qemu-system-arm",),
            flash=256 * 1024, ram=64 * 1024, cpu_hz=50_000_000, board="lm3s6965evb"),
     Target("atmega328p", "ATMEGA328P", "avr-gcc", "avr-size", "avr-nm", ("-mmcu=atmega328p", "-Os"),
-           ("qemu-system-avr", "simavr"), flash=32 * 1024, ram=2 * 1024, cpu_hz=16_000_000, board="uno"),
+           ("qemu-system-avr", "simavr"), flash=32 * 1024, ram=2 * 1024, cpu_hz=16_000_000, board="uno",
+           ram_start=0x100),
+    # the humanoid's AVR firmware: its closed loop needs more than the ATmega328P's 2 KiB of RAM
+    # (docs/firmware.md, "Which AVR"); the same AVR core and clock, 8 KiB of RAM and 256 KiB of flash
+    Target("atmega2560", "ATMEGA2560", "avr-gcc", "avr-size", "avr-nm", ("-mmcu=atmega2560", "-Os"),
+           ("qemu-system-avr", "simavr"), flash=256 * 1024, ram=8 * 1024, cpu_hz=16_000_000, board="mega2560",
+           ram_start=0x200),
 )
 
 
@@ -68,6 +75,7 @@ def makefile(targets: tuple[Target, ...] = TARGETS) -> str:
     for t in targets:
         p = t.make_prefix
         lines += ["", f"# {t.name}",
+                  f"{p}_NAME := {t.name}",
                   f"{p}_CC ?= {t.compiler}",
                   f"{p}_SIZE ?= {t.size}",
                   f"{p}_NM ?= {t.nm}",
@@ -76,7 +84,8 @@ def makefile(targets: tuple[Target, ...] = TARGETS) -> str:
                   f"{p}_BOARD := {t.board}",
                   f"{p}_CPU_HZ := {t.cpu_hz}",
                   f"{p}_FLASH := {t.flash}",
-                  f"{p}_RAM := {t.ram}"]
+                  f"{p}_RAM := {t.ram}",
+                  f"{p}_RAM_START := {t.ram_start:#x}"]
     return "\n".join(lines + ["", "endif"]) + "\n"
 
 
