@@ -5,15 +5,22 @@ the composed state space does not fit."""
 from __future__ import annotations
 
 import json
+from types import SimpleNamespace
 
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from test_engines import nets
 
-from pnc.analysis.composition import combined, project_modules, projection_net
+from test_properties import formulas
+
+from pnc.analysis.composition import combined, free_projection, project_modules, projection_net, timed_invariants
 from pnc.analysis.engines import Budget, explore
+from pnc.analysis.invariants import p_invariants, structural_bounds
+from pnc.analysis.properties import check_properties
+from pnc.analysis.timed import split_net
 from pnc.cli import main
+from pnc.model.properties import AG, Property
 
 BUDGET = Budget(max_states=3000)  # by states alone: a verdict must not depend on the machine's load
 
@@ -30,6 +37,44 @@ def test_module_bounds_and_dead_transitions_hold_in_the_composition(net, data):
     for place, bound in bounds.items():
         assert whole.bounds[place] is not None and whole.bounds[place] <= bound
     assert set(dead) <= set(whole.dead_transitions)
+
+
+@settings(max_examples=150, deadline=None)
+@given(nets(max_places=6, max_transitions=8, max_weight=1), st.data())
+def test_an_invariant_its_modules_prove_alone_holds_in_every_timed_run_of_the_composition(net, data):
+    """Formulas over one random module's places and transitions (as a module's properties are), against
+    the truth: N with every transition split into its start and its completion (every order of events a
+    timed run can have, whatever the firing times), and the atomic N, explored completely.  About one
+    example in ten is proven this way (the others are false, or need the whole net)."""
+    owner = data.draw(st.lists(st.integers(0, 3), min_size=len(net.transitions), max_size=len(net.transitions)))
+    modules = {f"m{k}": frozenset(t for t, o in zip(net.transitions, owner) if o == k) for k in range(4)}
+    mine = sorted(modules[data.draw(st.sampled_from(sorted(m for m in modules if modules[m])))])
+    rows = [net.transitions.index(t) for t in mine]
+    touched = sorted({int(p) for t in rows for p in np.flatnonzero(net.pre[t] + net.post[t] + net.inhibit[t])})
+    view = SimpleNamespace(places=[net.places[p] for p in touched or [0]], transitions=mine)
+    props = [Property(f"f{i}", data.draw(st.sampled_from(["AG", "EF"])), data.draw(formulas(view, 2)))
+             for i in range(3)]
+    bounds, _ = structural_bounds(net, p_invariants(net))
+    proven = timed_invariants(net, modules, props, bounds)
+    every_event = split_net(net, set(range(len(net.transitions)))).net
+    for prop in props:
+        if prop.name not in proven:
+            continue
+        assert proven[prop.name]["value"] is (prop.kind is AG)
+        for truth_net in (every_event, net):
+            (truth,) = check_properties(truth_net, [prop], max_states=20_000)
+            assert truth.value in (None, proven[prop.name]["value"]), (prop, truth_net.name)
+
+
+def test_the_free_projection_keeps_the_shared_places_for_the_environment():
+    net, module = _two_modules()
+    free = free_projection(net, module, [1, 1, 3])
+    assert free.places == ("pA", "pB", "pShared")
+    assert free.transitions == ("tAB", "tBA", "env+pShared", "env-pShared")
+    add, take = free.transitions.index("env+pShared"), free.transitions.index("env-pShared")
+    assert free.inhibit[add].tolist() == [0, 0, 3] and free.pre[take].tolist() == [0, 0, 1]
+    # tBA adds to pShared and tOther takes from it: no invariant bounds it, so nothing is proven this way
+    assert free_projection(net, module, structural_bounds(net, p_invariants(net))[0]) is None
 
 
 def test_the_projection_keeps_the_places_only_the_module_changes():

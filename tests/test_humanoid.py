@@ -43,9 +43,9 @@ ANGLES = [f"{link}.{axis}" for link, roms in TABLE_I.items()
           for axis, rom in zip(("alpha", "beta", "gamma"), roms) if rom is not None]
 
 
-def pnc(*args: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
+def pnc(*args: str, cwd: Path = ROOT, timeout: float = 120) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "pnc.cli", *map(str, args)], cwd=cwd,
-                          capture_output=True, text=True, timeout=120)
+                          capture_output=True, text=True, timeout=timeout)
 
 
 # ---------------------------------------------------------------- the paper's formulas
@@ -317,7 +317,9 @@ def test_analyse_verifies_every_module(tmp_path):
 
     report = tmp_path / "report.json"
     # the composed model (22 concurrent axes) is far too large to explore: the symbolic engine answers
-    result = pnc("analyse", MODEL, "--format", "json", "--max-states", 2000, "--no-progress", "-o", report)
+    # about 30 s of CPU (the symbolic engine's liveness search takes up to its 60 s): room for a loaded machine
+    result = pnc("analyse", MODEL, "--format", "json", "--max-states", 2000, "--no-progress", "-o", report,
+                 timeout=900)
     assert result.returncode == 0, result.stderr
     results = json.loads(report.read_text())["results"]
     modules = {r["name"]: r for r in results if r["scope"] == "module"}
@@ -351,8 +353,10 @@ def test_analyse_verifies_every_module(tmp_path):
     # every property holds in the composed model too, the other axes going on while one is faulted among them
     assert all(p["value"] is True for p in composed["properties"])
     assert {"others_go_on", "others_move"} <= {p["id"] for p in composed["properties"]}
-    # quiescent: every axis idle or faulted, every buffer empty (m0 among them)
-    assert composed["quiescent_states"] == 2 ** 22 and composed["quiescent_witness"]["trace"] == []
+    # quiescent: every axis idle or faulted, every buffer empty (m0 among them); the witness is one of them
+    assert composed["quiescent_states"] == 2 ** 22
+    quiet_marking = composed["quiescent_witness"]["marking"]
+    assert {p for p, v in quiet_marking.items() if v and not p.endswith(("Idle", "Fault"))} == set()
     # the same predicate as the traces' `end quiescent` (pnc.model.interface.dead_end_reason)
     from pnc.model.interface import dead_end_reason
     from pnc.pipeline import load

@@ -448,18 +448,29 @@ def _timed_facts(model: Model, result: ScopeResult, structure, own: list[int], p
     scope's structural bounds and P-invariants (they hold for timed runs too)."""
     inv_bounds, invariants = structure
     base = skeleton(model, "ignored")
-    split = timed_split(base, properties, filtered and net_of(model).priority.any())
     untimed = result.properties
+    # EF found true (AG found false) in the atomic graph: the split net runs every atomic run too (each firing a
+    # start and its completion at once), so the timed answer is the same "possibly" with the same witness;
+    # only the other answers need the split net to see what the formula reads
+    found = {p.name for p, r in zip(properties, untimed) if p.kind.asks_formula and r.value == p.kind.value(True)}
+    asked = [p for p in properties if p.name not in found]
+    filtered = filtered and net_of(model).priority.any()
+    split = timed_split(base, asked, filtered)
+    proven = {} if split is None or filtered else _timed_by_modules(model, base, asked, untimed, inv_bounds)
+    if proven:  # the invariants the modules they read prove alone need no split of the whole model
+        asked = [p for p in asked if p.name not in proven]
+        split = timed_split(base, asked, filtered)
     covered = split is None
+    timed = {p.name: timed_answer(r, "atomic graph") for p, r in zip(properties, untimed)
+             if p.semantics == "both" and (covered or p.name in found)}
+    timed.update(proven)
     if covered:  # the atomic graph over-approximates every timed run, for every question asked
-        timed = {p.name: timed_answer(r, "atomic graph") for p, r in zip(properties, untimed)
-                 if p.semantics == "both"}
         out = {"semantics": _semantics(result, covered=True, timed_deadlock_free=result.deadlock_free)}
     else:
         skip = "" if result.complete or result.stop_reason == "unbounded" else \
             f"the split net was not explored: the atomic exploration already stopped ({result.stop_reason})"
-        check = check_timed(base, split, properties, inv_bounds, invariants, **limits, skip=skip)
-        timed = {r.id: timed_answer(r, "split net") for r in check.properties}
+        check = check_timed(base, split, asked, inv_bounds, invariants, **limits, skip=skip)
+        timed.update({r.id: timed_answer(r, "split net") for r in check.properties})
         own_names = {base.transitions[t] for t in own}
         shown = check if check.dead_transitions is None else \
             replace(check, dead_transitions=[t for t in check.dead_transitions if t in own_names])
@@ -467,6 +478,18 @@ def _timed_facts(model: Model, result: ScopeResult, structure, own: list[int], p
         out["semantics"] = _semantics(replace(result, **out), covered=False, timed_deadlock_free=check.deadlock_free)
     out["properties"] = [replace(r, timed=timed.get(r.id)) for r in untimed]
     return out
+
+
+def _timed_by_modules(model: Model, net: Net, properties, untimed, bounds) -> dict:
+    """Timed answers of a composed model's invariants (AG true, EF false in the
+    atomic graph) from the modules they read, alone (pnc.analysis.composition)."""
+    if len(model.modules) < 2:
+        return {}
+    answered = {r.id: r for r in untimed}
+    invariants = [p for p in properties if p.semantics == "both" and p.kind.asks_formula
+                  and answered[p.name].value == p.kind.value(False)]
+    groups = {m.name: frozenset(t.name for t in m.transitions) for m in model.modules}
+    return composition.timed_invariants(net, groups, invariants, bounds)
 
 
 def _timed_bounds(net: Net, result: ScopeResult, check, inv_bounds) -> dict:

@@ -95,3 +95,109 @@ def combined(projections: list[ModuleProjection]) -> tuple[dict, dict, list[str]
                 bounds[place], source[place] = bound, projection.module
         dead += projection.dead_transitions
     return bounds, source, sorted(set(dead))
+
+
+# --------------------------------------------------------------------------
+# Timed answers of a composed model's invariants, module by module
+
+#: the most states a module's free projection (or its split net) may have for a timed proof
+TIMED_PROOF_STATES = 200_000
+
+
+def free_projection(net: Net, transitions: frozenset[str], bounds) -> Net | None:
+    """N_T with its shared places free: the transitions `transitions` on every
+    place they touch, where each place S that some other transition changes
+    (takes from or gives to: a read arc lets a token go while its firing
+    lasts) is given to the environment (`env+S` adds a token while S holds fewer
+    than its bound, `env-S` takes one).  Unlike `projection_net` the shared
+    places stay, with every arc to them: a firing of T acts on them as in
+    the composed net N, and a firing outside T changes only them, which the
+    environment repeats one token at a time (every value in between lies
+    within the bound).  So every run of N, atomic or timed (starts and
+    completions of T's firings are the same in both; the others are the
+    environment's), is a run of this net on the places it keeps, and
+    `fireable(t)` of t in T, which reads only those places, has the same
+    value in both.  None when a shared place has no bound (`bounds`: N's
+    structural bounds, which hold for timed runs too)."""
+    own = np.array([t in transitions for t in net.transitions])
+    touched = ((net.pre[own] > 0) | (net.post[own] > 0) | (net.inhibit[own] > 0) | (net.reset[own] > 0)).any(axis=0)
+    # a read arc (pre = post) changes its place too in a timed run: the token is away while the firing lasts
+    shared = touched & ((net.pre[~own] > 0) | (net.post[~own] > 0) | (net.reset[~own] > 0)).any(axis=0)
+    if any(bounds[p] is None for p in np.flatnonzero(shared)):
+        return None
+    keep = np.flatnonzero(touched)
+    free = [int(p) for p in np.flatnonzero(shared)]
+    n_env = 2 * len(free)
+    pre, post, inhibit, reset = (np.vstack([m[own][:, keep], np.zeros((n_env, len(keep)), np.int64)])
+                                 for m in (net.pre, net.post, net.inhibit, net.reset))
+    column = {int(p): i for i, p in enumerate(keep)}
+    names = [t for t, o in zip(net.transitions, own) if o]
+    spans = [s for s, o in zip(net.transition_spans, own) if o]
+    for i, p in enumerate(free):
+        add, take = len(names), len(names) + 1
+        post[add, column[p]], inhibit[add, column[p]], pre[take, column[p]] = 1, int(bounds[p]), 1
+        names += [f"env+{net.places[p]}", f"env-{net.places[p]}"]
+        spans += [net.place_spans[p]] * 2
+    return Net.build(f"{net.name}|free", [net.places[p] for p in keep], names, pre, post, inhibit, None,
+                     net.m0[keep], [net.place_spans[p] for p in keep], spans, reset)
+
+
+def _names_read(net: Net, prop) -> list[str]:
+    from pnc.analysis.formulas import compile_formula
+
+    return [net.places[p] for p in compile_formula(prop.formula, net).places]
+
+
+def modules_read(net: Net, groups: dict[str, frozenset[str]], compiled) -> list[frozenset[str]]:
+    """The transitions of the modules a formula reads, smallest first: the
+    modules it asks `fireable` of, with, for each place it reads that none
+    of them touches, the modules that change it (every other place they
+    share stays free); then every module that changes a place it reads."""
+    asked = {net.transitions[t] for t in compiled.transitions}
+    changers = {int(p): {net.transitions[t] for t in np.flatnonzero((net.pre[:, p] > 0) | (net.post[:, p] > 0)
+                                                                    | (net.reset[:, p] > 0))}
+                for p in compiled.places}
+    touched = (net.pre > 0) | (net.post > 0) | (net.inhibit > 0) | (net.reset > 0)
+    index = {t: i for i, t in enumerate(net.transitions)}
+
+    def of(names) -> frozenset[str]:
+        return frozenset().union(*(ts for ts in groups.values() if ts & names))
+
+    small = of(asked)
+    for p, changing in changers.items():
+        if not any(touched[index[t], p] for t in small):
+            small |= of(changing)
+    large = small | of(set().union(*changers.values()))
+    return [ts for ts in dict.fromkeys((small, large)) if ts]
+
+
+def timed_invariants(net: Net, groups: dict[str, frozenset[str]], properties, bounds) -> dict:
+    """Property name -> its timed answer, for the invariants (AG, and EF read
+    as AG not) of `properties` that the modules they read prove alone: the
+    start/complete split net (pnc.analysis.timed) of their free projection,
+    explored completely, satisfies the invariant, so every timed run of the
+    composed net does.  A composed model's invariants are then answered
+    without splitting the whole model; the others are left out."""
+    from pnc.analysis.formulas import compile_formula
+    from pnc.analysis.properties import check_properties
+    from pnc.analysis.timed import split_net, timed_split
+
+    answers: dict = {}
+    nets: dict = {}
+    for prop in properties:
+        for transitions in modules_read(net, groups, compile_formula(prop.formula, net)):
+            if len(transitions) * 2 > len(net.transitions):
+                break  # nothing gained over the composed model itself
+            if transitions not in nets:
+                nets[transitions] = free_projection(net, transitions, bounds)
+            free = nets[transitions]
+            if free is None or not set(_names_read(net, prop)) <= set(free.places):
+                continue
+            timed = split_net(free, timed_split(free, [prop], False) or set()).net
+            answer, = check_properties(timed, [prop], max_states=TIMED_PROOF_STATES)
+            if answer.value == prop.kind.value(False):
+                modules = sorted(m for m, ts in groups.items() if ts and ts <= transitions)
+                answers[prop.name] = {"value": answer.value, "source": f"split net of {', '.join(modules)} alone, "
+                                      "the places they share free (composition)"}
+                break
+    return answers

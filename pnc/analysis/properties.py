@@ -100,15 +100,36 @@ def _announcer(on_answer) -> Announcer:
 # 1. structural: interval bounds of linear atoms
 
 
-def _atom_range(atom: Atom, bounds) -> tuple[float, float]:
+def _atom_range(atom: Atom, bounds, lows=None) -> tuple[float, float]:
+    """The least and the largest value of the atom's sum with every M[p] in
+    lows[p] .. bounds[p] (lows None: 0; a bound None: unbounded)."""
     low = high = 0.0
     for p, c in zip(atom.places, atom.coefficients):
         top = np.inf if bounds[p] is None else bounds[p]
+        bottom = 0 if lows is None else lows[p]
         if c > 0:
-            high += c * top
+            low, high = low + c * bottom, high + c * top
         else:
-            low += c * top
+            low, high = low + c * top, high + c * bottom
     return low, high
+
+
+def _narrowed(conjunct: list[Atom], bounds):
+    """The box 0 .. bounds narrowed by the conjunct's atoms on one place each
+    (`c * M[p] <= k`): (lows, highs), or None when some place is left no
+    value."""
+    lows, highs = [0] * len(bounds), list(bounds)
+    for atom in conjunct:
+        if len(atom.places) != 1:
+            continue
+        (p,), (c,) = atom.places, atom.coefficients
+        if c > 0:
+            highs[p] = atom.bound // c if highs[p] is None else min(highs[p], atom.bound // c)
+        else:
+            lows[p] = max(lows[p], -(-atom.bound // c))
+        if highs[p] is not None and lows[p] > highs[p]:
+            return None
+    return lows, highs
 
 
 def _three_valued(node, bounds):
@@ -224,11 +245,17 @@ def _dnf(node) -> list[list[Atom]] | None:
 
 
 def _refuted(conjunct: list[Atom], bounds, invariants, m0: list[int]) -> bool:
-    """No marking satisfies every atom: one atom is out of the places' bounds,
-    or some P-invariant y (y . M <= y . m0 in every run, timed ones too:
-    tokens in flight only lower it) cannot reach the weight the atoms'
-    lower bounds put on it (`sum(a_p * M[p]) >= k` over disjoint places)."""
-    if any(_atom_range(atom, bounds)[0] > atom.bound for atom in conjunct):
+    """No marking satisfies every atom: the atoms on one place each leave no
+    value in common (`M[p] >= 1` and `not fireable(t)` with p t's only input
+    place), one atom is out of the places' bounds so narrowed, or some
+    P-invariant y (y . M <= y . m0 in every run, timed ones too: tokens in
+    flight only lower it) cannot reach the weight the atoms' lower bounds
+    put on it (`sum(a_p * M[p]) >= k` over disjoint places)."""
+    box = _narrowed(conjunct, bounds)
+    if box is None:
+        return True
+    low_of, bounds = box
+    if any(_atom_range(atom, bounds, low_of)[0] > atom.bound for atom in conjunct):
         return True
     floors = [(atom.places, [-c for c in atom.coefficients], -atom.bound) for atom in conjunct
               if all(c < 0 for c in atom.coefficients) and atom.bound < 0]

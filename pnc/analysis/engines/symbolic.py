@@ -208,9 +208,14 @@ class Encoding:
         return np.array([sum(1 << i for i, v in enumerate(vs) if cube[v]) for vs in self.cur], np.int64)
 
     def state(self, marking) -> object:
+        """The one marking as a cube, built from the last variable up: each
+        literal then sits above the diagram it is joined to (one new node per
+        bit, where joining the places' cubes in place order rebuilt it)."""
+        literals = sorted(((v, (int(value) >> i) & 1) for p, value in enumerate(marking)
+                           for i, v in enumerate(self.cur[p])), reverse=True)
         out = self.true
-        for p, value in enumerate(marking):
-            out = out & self.equals(p, int(value))
+        for v, bit in literals:
+            out = (self.var(v) if bit else ~self.var(v)) & out
         return out
 
     def count(self, states) -> int:
@@ -548,18 +553,23 @@ def _liveness(enc: Encoding, reached, budget: Budget, started: float, dead=None,
             live = [tr for tr in enc.transitions if (reached & tr.enabled).satisfiable()]
             return dict(reversible=True, home_marking=True,
                         live_transitions=tuple(enc.net.transitions[tr.index] for tr in live))
-        live = [tr for tr in enc.transitions
-                if _backward(enc, reached, reached & tr.enabled, budget, started) == reached]
         # a terminal component below m0: walk down until forward(s) is inside backward(s)
-        state = init
+        # (from m0 itself they are the whole reachable set and `home`)
+        forward, back = reached, home
         while True:
-            forward = _forward(enc, reached, state, budget, started)
-            back = _backward(enc, reached, state, budget, started)
             outside = forward & ~back
             if not outside.satisfiable():
                 break
             state = enc.state(enc.marking(outside))
+            forward = _forward(enc, reached, state, budget, started)
+            back = _backward(enc, reached, state, budget, started)
         unique = _backward(enc, reached, forward, budget, started) == reached
+        # A live transition can fire again from every marking, so it is enabled somewhere in this terminal
+        # component (`forward`); when the component is the only one (a home marking), every marking reaches
+        # it and that is enough: no backward search per transition.
+        candidates = [tr for tr in enc.transitions if (forward & tr.enabled).satisfiable()]
+        live = candidates if unique else \
+            [tr for tr in candidates if _backward(enc, reached, reached & tr.enabled, budget, started) == reached]
         return dict(reversible=False, home_marking=unique,
                     live_transitions=tuple(enc.net.transitions[tr.index] for tr in live))
     except OutOfBudget:
