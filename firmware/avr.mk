@@ -24,7 +24,7 @@ AVR_CFLAGS := $($(AVR_MCU)_FLAGS) -DF_CPU=$($(AVR_MCU)_CPU_HZ)UL -std=c99 \
               -ffunction-sections -fdata-sections \
               -DPNC_CALLBACKS=0 -DHUMANOID_POOL_Command=$(AVR_POOL)
 # RAM kept for the stack: the link fails with less (avr_ram.ld).  The firmware's deepest stack,
-# measured under both emulators (avr_run.py's report), is 396 B on the ATmega2560 (3-byte return
+# measured under both emulators (avr_run.py's report), is 394 B on the ATmega2560 (3-byte return
 # addresses), 377 B on the ATmega328P with the open loop.
 AVR_STACK ?= 1024
 AVR_LDFLAGS = -Wl,--gc-sections -Wl,--defsym=__pnc_stack_reserve=$(AVR_STACK) \

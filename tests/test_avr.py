@@ -40,6 +40,8 @@ CONTROLLER_FLASH = 48 * 1024
 #: loop (an encoder, a wake-up slot and two places more per axis): it stays within an Uno's 2 KiB, the stack
 #: does not (docs/firmware.md, "Which AVR")
 STATE = 2 * 1024
+#: avr_run.py's options for the firmware's chip (its defaults are the Uno's, for the random nets below)
+ON_THE_MEGA = ("--mcu", MEGA.name, "--board", MEGA.board)
 
 
 def avr_size(path: Path) -> tuple[int, int, int]:
@@ -60,8 +62,8 @@ def avr_runs(avr_build) -> dict[str, subprocess.CompletedProcess]:
     elf = avr_build / "avr" / "fw.elf"
     # main.c skips the calls an idle controller would spend doing nothing (humanoid_next_event): 825 calls
     # instead of one per tick (440 001), 282 of them with work left (an instant spread over calls)
-    return {emulator: run([sys.executable, FIRMWARE / "avr_run.py", "--emulator", emulator, "--timeout", "300", elf],
-                          timeout=360)
+    return {emulator: run([sys.executable, FIRMWARE / "avr_run.py", "--emulator", emulator, *ON_THE_MEGA,
+                           "--timeout", "300", elf], timeout=360)
             for emulator in ("qemu", "simavr")}
 
 
@@ -72,7 +74,7 @@ def test_the_mega_prints_the_simulators_trace(avr_runs, emulator):
     assert trace == simulator_trace()
 
 
-def test_command_times_past_the_old_cap_and_a_32_bit_wrap_on_the_uno(tmp_path):
+def test_command_times_past_the_old_cap_and_a_32_bit_wrap_on_the_mega(tmp_path):
     """test_firmware's chain of commands to 5 000 000 TU, past 2^32 ticks, on the 8-bit core (both emulators)."""
     require_tools(*AVR_TOOLS)
     script = tmp_path / "wrap.csv"
@@ -80,8 +82,8 @@ def test_command_times_past_the_old_cap_and_a_32_bit_wrap_on_the_uno(tmp_path):
     reference = wrap_reference(script)
     make(FIRMWARE, tmp_path, "avr", COMMANDS=str(script), UNTIL=WRAP_UNTIL)
     for emulator in ("qemu", "simavr"):
-        trace = run([sys.executable, FIRMWARE / "avr_run.py", "--emulator", emulator, "--timeout", "300",
-                     tmp_path / "avr" / "fw.elf"], timeout=360).stdout
+        trace = run([sys.executable, FIRMWARE / "avr_run.py", "--emulator", emulator, *ON_THE_MEGA, "--timeout",
+                     "300", tmp_path / "avr" / "fw.elf"], timeout=360).stdout
         assert trace == reference, emulator
 
 

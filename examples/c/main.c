@@ -130,11 +130,14 @@ int main(void)
         /* tick(now) runs every instant before `now`: the moves at T are done
          * in the call for T + 1 tick (or a few calls later, HUMANOID_WORK_LEFT,
          * when an instant is more work than one call does). */
-        if (humanoid_tick(&robot, now) < 0) {
+        int status = humanoid_tick(&robot, now);
+        if (status < 0) {
             console_write("run-time error\n");
             return 1;
         }
-        if (next < COUNT_OF(checkpoints) && now == TU(checkpoints[next]) + 1) {
+        /* the angles at a checkpoint, once its instant is done (the closed loop's arrivals make some
+         * instants more work than one call: nothing else happens until 0.25 TU later) */
+        if (next < COUNT_OF(checkpoints) && now > TU(checkpoints[next]) && status != HUMANOID_WORK_LEFT) {
             print_angles(TU(checkpoints[next++]));
         }
     }

@@ -449,12 +449,8 @@ def _timed_facts(model: Model, result: ScopeResult, structure, own: list[int], p
     inv_bounds, invariants = structure
     base = skeleton(model, "ignored")
     untimed = result.properties
-    # EF found true (AG found false) in the atomic graph: the split net runs every atomic run too (each firing a
-    # start and its completion at once), so the timed answer is the same "possibly" with the same witness;
-    # only the other answers need the split net to see what the formula reads
-    found = {p.name for p, r in zip(properties, untimed) if p.kind.asks_formula and r.value == p.kind.value(True)}
-    asked = [p for p in properties if p.name not in found]
     filtered = filtered and net_of(model).priority.any()
+    asked = list(properties)
     split = timed_split(base, asked, filtered)
     proven = {} if split is None or filtered else _timed_by_modules(model, base, asked, untimed, inv_bounds)
     if proven:  # the invariants the modules they read prove alone need no split of the whole model
@@ -462,7 +458,7 @@ def _timed_facts(model: Model, result: ScopeResult, structure, own: list[int], p
         split = timed_split(base, asked, filtered)
     covered = split is None
     timed = {p.name: timed_answer(r, "atomic graph") for p, r in zip(properties, untimed)
-             if p.semantics == "both" and (covered or p.name in found)}
+             if p.semantics == "both" and covered}
     timed.update(proven)
     if covered:  # the atomic graph over-approximates every timed run, for every question asked
         out = {"semantics": _semantics(result, covered=True, timed_deadlock_free=result.deadlock_free)}
