@@ -44,7 +44,7 @@
 #define HUMANOID_H
 
 /* This `pnc compile`'s build id: humanoid.py and humanoid_trace.c carry the same and refuse a mix. */
-#define HUMANOID_BUILD_ID 0x74615940c17e6a
+#define HUMANOID_BUILD_ID 0x1859df1decabb3
 
 #include <stdbool.h>
 #include <stdint.h>
@@ -1035,7 +1035,7 @@ int PNC(tick)(PNC(state) *s, int64_t now_ticks);
  * runs it; PNC_NEVER when nothing is due until a token
  * is pushed (or the run failed).  A tickless loop sleeps until the timer passes it (firmware/main.c skips
  * the calls in between: the trace is the same).  Conservative: a model whose guards read the clock is due
- * at every tick.  Not under GPenSIM's rules (the clock). */
+ * at every tick while such a transition has its tokens.  Not under GPenSIM's rules (the clock). */
 int64_t PNC(next_event)(const PNC(state) *s);
 
 /* Why a run that stopped at `until` ends: the PNC_END_* code. */
@@ -3641,12 +3641,16 @@ static inline void PNC(drain)(PNC(state) *s) {
 }
 #endif
 
-/* the clock moved: re-examine what reads it */
+/* the clock moved: re-examine what reads it, where its tokens are there (one without them cannot start
+ * whatever the time, and becomes a candidate when they arrive, as every transition does): an idle axis's
+ * timeout costs an instant nothing */
 static inline void PNC(clock_moved)(PNC(state) *s) {
 #if PNC_CLOCKS > 0
     unsigned c;
     for (c = 0; c < PNC_CLOCKS; c++) {
-        PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
+        if (PNC(enabled)(s, (int)PNC_CLOCK_TRANSITION(c))) {
+            PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
+        }
     }
 #else
     (void)s;

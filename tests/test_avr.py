@@ -34,9 +34,9 @@ MEGA = target("atmega2560")  # the humanoid's firmware (firmware/avr.mk)
 AVR_TOOLS = (UNO.compiler, UNO.size, "make", *UNO.emulators)
 FLASH = MEGA.flash
 RAM = MEGA.ram
-#: the closed-loop humanoid's controller object with the trace measured 36.6 KB (docs/firmware.md)
+#: the closed-loop humanoid's controller object with the trace measured 37.1 KB (docs/firmware.md)
 CONTROLLER_FLASH = 48 * 1024
-#: one state with the firmware's 16 command cells and the 4-letter inbox measured 1 979 B with the closed
+#: one state with the firmware's 16 command cells and the 4-letter inbox measured 1 988 B with the closed
 #: loop (an encoder, a wake-up slot and two places more per axis): it stays within an Uno's 2 KiB, the stack
 #: does not (docs/firmware.md, "Which AVR")
 STATE = 2 * 1024
@@ -60,8 +60,8 @@ def avr_build(tmp_path_factory) -> Path:
 @pytest.fixture(scope="module")
 def avr_runs(avr_build) -> dict[str, subprocess.CompletedProcess]:
     elf = avr_build / "avr" / "fw.elf"
-    # main.c skips the calls an idle controller would spend doing nothing (humanoid_next_event): 825 calls
-    # instead of one per tick (440 001), 282 of them with work left (an instant spread over calls)
+    # main.c skips the calls an idle controller would spend doing nothing (humanoid_next_event): 827 calls
+    # instead of one per tick (440 001), 284 of them with work left (an instant spread over calls)
     return {emulator: run([sys.executable, FIRMWARE / "avr_run.py", "--emulator", emulator, *ON_THE_MEGA,
                            "--timeout", "300", elf], timeout=360)
             for emulator in ("qemu", "simavr")}

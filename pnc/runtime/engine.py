@@ -286,7 +286,7 @@ class Program:
         self.after_start_mask = [_mask(bit, ts) for ts in self.after_start]
         self.after_complete_mask = [_mask(bit, ts) for ts in self.after_complete]
         self.readers_mask = [_mask(bit, ts) for ts in self.readers]
-        self.clock_mask = _mask(bit, [t for t in range(count) if self.clock[t]])
+        self.clock_transitions = [t for t in range(count) if self.clock[t]]
         self.enabling = [tuple((p, w) for p, w, _, _ in self.pre[t]) for t in range(count)]
         self.typed = frozenset(self.capacity)
         self.plain_inputs = [not any(p in self.typed for p, _ in self.enabling[t]) for t in range(count)]
@@ -761,7 +761,7 @@ class Controller:
         wake-up due), so `advance_to_ticks(now)` does nothing for every now <= t and the first call with
         now > t runs it; None when nothing is due until a token is pushed or an input written (or the run
         failed).  A host loop may sleep until its clock passes it.  Conservative: a model whose guards read
-        the clock is due at every tick.  In ticks, as `now`."""
+        the clock is due at every tick while such a transition has its tokens.  In ticks, as `now`."""
         if self.error is not None:
             return None
         if self._candidates:
@@ -810,7 +810,7 @@ class Controller:
         self.run_until_ticks(ticks)
         if self.error is None and (self.idle or self.now > ticks):
             self.now = ticks  # nothing was due in between
-            self._candidates |= self.program.clock_mask
+            self._clock_moved()
         return self.error is None
 
     def step_ticks(self, until):
@@ -828,8 +828,16 @@ class Controller:
             self._dead_at = self.now
             return False
         self.now = following
-        self._candidates |= self.program.clock_mask  # the clock moved: re-examine what reads it
+        self._clock_moved()
         return True
+
+    def _clock_moved(self):
+        """The clock moved: re-examine what reads it, where its tokens are there (the C's clock_moved: one
+        without them cannot start whatever the time, and becomes a candidate when they arrive)."""
+        p = self.program
+        for t in p.clock_transitions:
+            if self._enabled_by_marking(t):
+                self._candidates |= p.bit[t]
 
     def end_reason(self, until):
         """Why a run that stopped at `until` ends: stop, quiescent, deadlock or error: ..."""

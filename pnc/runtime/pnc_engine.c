@@ -1516,12 +1516,16 @@ static inline void PNC(drain)(PNC(state) *s) {
 }
 #endif
 
-/* the clock moved: re-examine what reads it */
+/* the clock moved: re-examine what reads it, where its tokens are there (one without them cannot start
+ * whatever the time, and becomes a candidate when they arrive, as every transition does): an idle axis's
+ * timeout costs an instant nothing */
 static inline void PNC(clock_moved)(PNC(state) *s) {
 #if PNC_CLOCKS > 0
     unsigned c;
     for (c = 0; c < PNC_CLOCKS; c++) {
-        PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
+        if (PNC(enabled)(s, (int)PNC_CLOCK_TRANSITION(c))) {
+            PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
+        }
     }
 #else
     (void)s;

@@ -161,7 +161,7 @@ int PNC(tick)(PNC(state) *s, int64_t now_ticks);
  * runs it; PNC_NEVER when nothing is due until a token
  * is pushed (or the run failed).  A tickless loop sleeps until the timer passes it (firmware/main.c skips
  * the calls in between: the trace is the same).  Conservative: a model whose guards read the clock is due
- * at every tick.  Not under GPenSIM's rules (the clock). */
+ * at every tick while such a transition has its tokens.  Not under GPenSIM's rules (the clock). */
 int64_t PNC(next_event)(const PNC(state) *s);
 
 /* Why a run that stopped at `until` ends: the PNC_END_* code. */
