@@ -8,6 +8,8 @@
 #   make avr          build $(BUILD)/avr/fw.elf
 #   make run-avr      build it and run it (AVR_EMULATOR=qemu|simavr; the
 #                     trace on stdout, the measured stack on stderr)
+#   make run-servos   the AVR firmware's servo pulses (two PCA9685 boards on I2C) under simavr,
+#                     checked against the commanded angles (needs libsimavr-dev)
 #   make bench-avr    the worst call of tick on the AVR at 16 MHz (simavr), three scenarios
 #   make size         flash/RAM footprints, Cortex-M3 and the AVR side by side
 #   make stack        its worst-case stack depth (and proof of no recursion)
@@ -37,7 +39,7 @@ HEADER := $(GEN)/humanoid.h
 HOST_BUILD := $(BUILD)/host
 HOST_CFLAGS := -std=c99 -O2 -Wall -Wextra -pedantic -Wconversion -Wshadow -Werror
 
-.PHONY: all cortex-m run run-stress size stack host run-host avr run-avr bench-avr clean
+.PHONY: all cortex-m run run-stress size stack host run-host avr run-avr run-servos bench-avr clean
 all: cortex-m
 
 cortex-m: $(ARM_BUILD)/fw.elf
@@ -55,15 +57,31 @@ $(ARM_BUILD)/fw.elf: $(ARM_BUILD)/main.o $(ARM_BUILD)/controller.o $(ARM_RUNTIME
 
 avr: $(AVR_BUILD)/fw.elf
 
-$(AVR_BUILD)/main.o: $(BUILD)/commands.inc $(HEADER) console.h
-$(AVR_BUILD)/controller.o: $(HEADER)
+$(AVR_BUILD)/main.o: $(BUILD)/commands.inc $(HEADER) console.h servo.h
+$(AVR_BUILD)/controller.o: $(HEADER) servo.h
 $(AVR_BUILD)/console_avr.o: console.h
+$(AVR_BUILD)/servo_pca9685.o: $(HEADER) servo.h
+# the firmware drives the joints' servos (servo.h); the lean objects and the bench do not
+$(AVR_BUILD)/main.o $(AVR_BUILD)/controller.o $(AVR_BUILD)/servo_pca9685.o: AVR_CFLAGS += -DFIRMWARE_SERVOS
 
-$(AVR_BUILD)/fw.elf: $(AVR_BUILD)/main.o $(AVR_BUILD)/controller.o $(AVR_BUILD)/console_avr.o avr_ram.ld
+$(AVR_BUILD)/fw.elf: $(AVR_BUILD)/main.o $(AVR_BUILD)/controller.o $(AVR_BUILD)/servo_pca9685.o \
+                     $(AVR_BUILD)/console_avr.o avr_ram.ld
 	$(AVR_CC) $(AVR_CFLAGS) $(AVR_LDFLAGS) $(filter %.o,$^) -o $@
 
 run-avr: $(AVR_BUILD)/fw.elf
 	$(AVR_RUN) $<
+
+# The servos' signals: the firmware under simavr with two PCA9685 boards on its I2C bus
+# (servo_sim.c, on Debian's libsimavr), every joint's pulse checked against the angle the
+# reference simulator commands (servo_check.py: at the end of each command, and at every instant).
+SIMAVR_FLAGS = $(shell pkg-config --cflags --libs simavr 2>/dev/null || echo -I/usr/include/simavr -lsimavr)
+$(BUILD)/servo_sim: servo_sim.c
+	mkdir -p $(BUILD)
+	$(HOSTCC) -std=gnu99 -O2 -Wall -Wextra -Werror $< $(SIMAVR_FLAGS) -o $@
+
+run-servos: $(AVR_BUILD)/fw.elf $(BUILD)/servo_sim
+	$(PYTHON) $(FIRMWARE)/servo_check.py $(MODEL) $(COMMANDS) --until $(UNTIL) --sim $(BUILD)/servo_sim \
+	    --mcu $($(AVR_MCU)_NAME) $<
 
 # The work per call on the AVR at 16 MHz (bench_avr.c, under simavr): the worst tick of
 # figure 5, of 22 axes moving, of a burst of 24 commands, with the lean controller.

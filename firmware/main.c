@@ -19,6 +19,15 @@
 #include "commands.inc"
 #include "console.h"
 
+/* The AVR firmware drives the joints' servos (servo.h: two PCA9685 boards on I2C): the
+ * controller marks each joint it moves, and the loop sends the marked ones after each tick. */
+#ifdef FIRMWARE_SERVOS
+#include "servo.h"
+#else
+#define servo_start(s) ((void)(s))
+#define servo_flush(s) ((void)(s))
+#endif
+
 /* Static, so the controller's state lives in .bss rather than on the stack. */
 static humanoid_state controller;
 
@@ -49,6 +58,7 @@ int main(void)
     int status = HUMANOID_OK, refused;
     humanoid_init(&controller);
     humanoid_set_trace(&controller, write_trace, 0);
+    servo_start(&controller);
     /* The script arrives at time 0.  A token the queue has no room for is
      * refused (HUMANOID_ERR_FULL) and the run goes on without it, as in pnc
      * simulate; the exit status says so (2). */
@@ -64,6 +74,7 @@ int main(void)
      * --until ends it. */
     for (int64_t now = 0;; now = next_call(now, status)) {
         status = humanoid_tick(&controller, now);
+        servo_flush(&controller);
         if (status < 0 || (now == RUN_UNTIL_TICKS && status != HUMANOID_WORK_LEFT)) {
             break;
         }
