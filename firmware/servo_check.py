@@ -70,7 +70,7 @@ class Instant:
 def run_firmware(sim: str, mcu: str, elf: str, log: Path, timeout: float) -> tuple[str, str]:
     """(the trace, the report line) of FW.ELF under servo_sim; the channel log goes to `log`."""
     uart = log.with_suffix(".uart")
-    result = subprocess.run([sim, "-m", mcu, "-o", str(uart), "-l", str(log), elf], capture_output=True,
+    result = subprocess.run([sim, "-m", mcu, "-o", str(uart), "-l", str(log), elf], capture_output=True, check=False,
                             timeout=timeout)
     if result.returncode != 0:
         raise SystemExit(f"servo_check: {sim} failed ({result.returncode}): {result.stderr.decode(errors='replace')}")

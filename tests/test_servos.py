@@ -18,12 +18,11 @@ import sys
 from pathlib import Path
 
 import pytest
-
 import tools
 from test_firmware import COMMANDS, FIRMWARE, MODEL, UNTIL, make, require_tools, run
 
 sys.path.insert(0, str(FIRMWARE))
-import servo_check  # noqa: E402  (firmware/ is not a package: its scripts import each other by name)
+import servo_check
 
 SIMAVR_HEADER = Path("/usr/include/simavr/sim_avr.h")
 
@@ -40,7 +39,7 @@ def servo_run(tmp_path_factory) -> subprocess.CompletedProcess:
     make(FIRMWARE, build, "avr", str(build / "servo_sim"))
     return subprocess.run([sys.executable, FIRMWARE / "servo_check.py", MODEL, COMMANDS, build / "avr" / "fw.elf",
                            "--until", UNTIL, "--sim", build / "servo_sim", "--mcu", "atmega2560"],
-                          capture_output=True, text=True, timeout=900, cwd=FIRMWARE)
+                          capture_output=True, text=True, timeout=900, cwd=FIRMWARE, check=False)
 
 
 def test_every_joint_pulse_matches_its_commanded_angle(servo_run, capsys):
@@ -57,7 +56,7 @@ def test_every_joint_pulse_matches_its_commanded_angle(servo_run, capsys):
 
 def test_the_end_of_each_figure5_command_is_in_the_table(servo_run):
     """Figure 5's four commands: HN.gamma +5 by 60, TR.beta to -40 by 120, HN.alpha to 30 by 180, to -30 by 240."""
-    rows = re.findall(r"^\| ([\d.]+) \| (\S+) \| (-?[\d.]+) \|", servo_run.stdout, re.M)
+    rows = re.findall(r"^\| ([\d.]+) \| (\S+) \| (-?[\d.]+) \|", servo_run.stdout, re.MULTILINE)
     assert rows == [("60.000", "HN.gamma", "5.000"), ("120.000", "TR.beta", "-40.000"),
                     ("180.000", "HN.alpha", "30.000"), ("240.000", "HN.alpha", "-30.000")]
 
