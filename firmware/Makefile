@@ -73,7 +73,7 @@ run-avr: $(AVR_BUILD)/fw.elf
 
 # The servos' signals: the firmware under simavr with two PCA9685 boards on its I2C bus
 # (servo_sim.c, on Debian's libsimavr), every joint's pulse checked against the angle the
-# reference simulator commands (servo_check.py: at the end of each command, and at every instant).
+# controller commands in `pnc simulate` (servo_check.py: at every instant, and so at the end of each command).
 SIMAVR_FLAGS = $(shell pkg-config --cflags --libs simavr 2>/dev/null || echo -I/usr/include/simavr -lsimavr)
 $(BUILD)/servo_sim: servo_sim.c
 	mkdir -p $(BUILD)
