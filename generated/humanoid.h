@@ -44,7 +44,7 @@
 #define HUMANOID_H
 
 /* This `pnc compile`'s build id: humanoid.py and humanoid_trace.c carry the same and refuse a mix. */
-#define HUMANOID_BUILD_ID 0x1859df1decabb3
+#define HUMANOID_BUILD_ID 0x7cd329e52d2e8c
 
 #include <stdbool.h>
 #include <stdint.h>

@@ -885,8 +885,9 @@ class Controller:
         `until` ticks), and the marking with the firings in flight."""
         reason = self.end_reason(until)
         end = self._stop_time(until) if reason == "stop" else self.now
-        if reason != "stop" and self.idle and self._dead_at is not None:
+        if self.error is None and reason != "stop" and self.idle and self._dead_at is not None:
             end = self._dead_at  # as the C's: when it went dead, not where advance_to held the clock since
+            # (an error ends the run where it failed: tokens added to a dead run can overflow later)
         self._emit(Event(self.program, end, "end", -1, (), reason))
         marking = tuple((p, n) for p, n in enumerate(self.marking) if n)
         self._emit(Event(self.program, end, "marking", -1, marking, "", self._flying()))
@@ -5153,7 +5154,7 @@ class HumanoidController(Controller):
 
 CONTROLLER = HumanoidController  # the controller class, under a fixed name
 
-BUILD_ID = "1859df1decabb3"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
+BUILD_ID = "7cd329e52d2e8c"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
 
 
 def _refuse_a_mix(module_file):

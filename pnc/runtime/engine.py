@@ -857,8 +857,9 @@ class Controller:
         `until` ticks), and the marking with the firings in flight."""
         reason = self.end_reason(until)
         end = self._stop_time(until) if reason == "stop" else self.now
-        if reason != "stop" and self.idle and self._dead_at is not None:
+        if self.error is None and reason != "stop" and self.idle and self._dead_at is not None:
             end = self._dead_at  # as the C's: when it went dead, not where advance_to held the clock since
+            # (an error ends the run where it failed: tokens added to a dead run can overflow later)
         self._emit(Event(self.program, end, "end", -1, (), reason))
         marking = tuple((p, n) for p, n in enumerate(self.marking) if n)
         self._emit(Event(self.program, end, "marking", -1, marking, "", self._flying()))
