@@ -49,8 +49,8 @@ def test_a_target_nothing_emulates_is_built_and_measured_only():
                   ("-mcpu=cortex-m0plus", "-mthumb", "-Os"), (), flash=2 << 20, ram=264 << 10,
                   cpu_hz=125_000_000, board="pico")
     written = re.findall(r"^(RP2040_\w+) [?:]= (.*)$", makefile((pico,)), re.MULTILINE)
-    assert written == [("RP2040_CC", "arm-none-eabi-gcc"), ("RP2040_SIZE", "arm-none-eabi-size"),
+    assert written == [("RP2040_NAME", "rp2040"), ("RP2040_CC", "arm-none-eabi-gcc"), ("RP2040_SIZE", "arm-none-eabi-size"),
                        ("RP2040_NM", "arm-none-eabi-nm"), ("RP2040_FLAGS", "-mcpu=cortex-m0plus -mthumb -Os"),
                        ("RP2040_BOARD", "pico"), ("RP2040_CPU_HZ", "125000000"), ("RP2040_FLASH", "2097152"),
-                       ("RP2040_RAM", "270336")]
+                       ("RP2040_RAM", "270336"), ("RP2040_RAM_START", "0x0")]
     assert pico.tools == ("arm-none-eabi-gcc", "arm-none-eabi-size", "arm-none-eabi-nm")
