@@ -123,6 +123,20 @@ def _gpensim_folder(tmp_path: Path, statement: str = "", *, dynamics: str = "",
     return model, outside
 
 
+def _fixture_with(tmp_path: Path, fixture: str, file: str, old: str, new: str) -> tuple[Path, Path]:
+    """A copy of the GPenSIM test model tests/data/gpensim/`fixture` in which the first `old` of its
+    `file` is made `new` (the mutant a fuzz finding came from): (the model folder, that file)."""
+    import shutil
+
+    model = tmp_path / fixture
+    shutil.copytree(REPO / "tests" / "data" / "gpensim" / fixture, model)
+    changed = model / file
+    text = changed.read_text()
+    assert old in text, f"{fixture}/{file} no longer holds {old!r}"
+    changed.write_text(text.replace(old, new, 1))
+    return model, changed
+
+
 def _watched(*args: str) -> tuple[int, FileWatch]:
     """`pnc ARGS` under a FileWatch: (exit status, what it opened and listed)."""
     with FileWatch() as watch:
@@ -495,14 +509,10 @@ def test_two_pnml_elements_with_one_id_are_a_located_error(tmp_path, capsys):
 
 def test_fuzz_found_nested_brackets_in_a_processor_are_evaluated_once_each(tmp_path, capsys, monkeypatch):
     """`{{{...}}}` 20 deep in a processor file took 2^20 evaluations (each item twice per level)."""
-    import shutil
-
     from pnc.frontend.gpensim import symbolic
 
-    model = tmp_path / "resources"
-    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "resources", model)
-    pre = model / "tLoad_pre.m"
-    pre.write_text(pre.read_text().replace("(transition)\n", "(transition)" + "{" * 20 + "\n" + "}" * 20, 1))
+    model, _ = _fixture_with(tmp_path, "resources", "tLoad_pre.m", "(transition)\n",
+                             "(transition)" + "{" * 20 + "\n" + "}" * 20)
     calls = []
     original = symbolic.Executor.eval
     monkeypatch.setattr(symbolic.Executor, "eval", lambda self, node, path: calls.append(1) or original(self, node, path))
@@ -524,12 +534,8 @@ def test_fuzz_found_a_nan_in_an_h_m_s_firing_time_is_located(tmp_path, capsys, t
 @pytest.mark.parametrize("count, shown", [("Inf", "Inf"), ("NaN", "NaN"), ("2.5", "2.5"), ("0", "0"),
                                           ("1e300", "1e+300")])
 def test_fuzz_found_requestsr_of_inf_instances_is_a_located_warning(tmp_path, capsys, count, shown):
-    import shutil
-
-    model = tmp_path / "resources"
-    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "resources", model)
-    pre = model / "tLoad_pre.m"
-    pre.write_text(pre.read_text().replace("requestSR({'Robot', 1})", f"requestSR({{'Robot', {count}}})"))
+    model, pre = _fixture_with(tmp_path, "resources", "tLoad_pre.m",
+                               "requestSR({'Robot', 1})", f"requestSR({{'Robot', {count}}})")
     assert main(["check", str(model)]) == 0  # the statement is left out of the translation, with a warning
     err = capsys.readouterr().err
     assert err.startswith(f"{pre}:3:1: warning: pnc leaves out this statement"), err
@@ -637,12 +643,8 @@ def test_matlab_nesting_of_fifty_levels_still_reads(tmp_path, capsys):
 
 @pytest.mark.parametrize("value, shown", [("NaN", "NaN"), ("nan", "NaN"), ("-Inf", "-Inf")])
 def test_fuzz_found_a_nan_global_info_field_the_processors_use_is_located(tmp_path, capsys, value, shown):
-    import shutil
-
-    model = tmp_path / "modules"
-    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "modules", model)
-    main_file = model / "msf_modules.m"
-    main_file.write_text(main_file.read_text().replace("global_info.pressed = 0;", f"global_info.pressed = {value};"))
+    model, main_file = _fixture_with(tmp_path, "modules", "msf_modules.m",
+                                     "global_info.pressed = 0;", f"global_info.pressed = {value};")
     assert main(["check", str(model)]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"{main_file}:7:1: error: global_info.pressed starts as {shown}, which pnc's int and "
@@ -678,12 +680,8 @@ def test_fuzz_found_a_main_file_naming_pnstruct_bare_with_a_syntax_error_is_loca
 @pytest.mark.parametrize("value", ["1e-300", "0.0000001"])
 def test_fuzz_found_a_global_info_value_pnc_cannot_hold_is_located_at_its_assignment(tmp_path, capsys, value):
     """The variables and constants made of global_info fields had no line (`<global_info>`)."""
-    import shutil
-
-    model = tmp_path / "processors"
-    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "processors", model)
-    main_file = model / "msf_processors.m"
-    main_file.write_text(main_file.read_text().replace("global_info.heat = 0.5;", f"global_info.heat = {value};"))
+    model, main_file = _fixture_with(tmp_path, "processors", "msf_processors.m",
+                                     "global_info.heat = 0.5;", f"global_info.heat = {value};")
     assert main(["check", str(model)]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"{main_file}:10:") and "decimals" in err, err
@@ -703,12 +701,7 @@ def test_fuzz_found_several_main_files_is_located_at_a_pnstruct(tmp_path, capsys
 @pytest.mark.parametrize("call", ["tokenAnyColor('pOut', {'x'})", "tokenAnyColor('pOut', 'x', {'x'})",
                                   "tokenAnyColor('pOut', [1 2], {'x'})"])
 def test_fuzz_found_a_colour_selector_given_a_cell_for_its_count_is_a_located_warning(tmp_path, capsys, call):
-    import shutil
-
-    model = tmp_path / "colour_copy"
-    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "colour_copy", model)
-    pre = model / "tAnyX_pre.m"
-    pre.write_text(pre.read_text().replace("tokenAnyColor('pOut', 1, {'x'})", call))
+    model, pre = _fixture_with(tmp_path, "colour_copy", "tAnyX_pre.m", "tokenAnyColor('pOut', 1, {'x'})", call)
     status = main(["check", str(model)])
     err = capsys.readouterr().err
     assert status in (0, 2) and "internal error" not in err, err
@@ -717,13 +710,9 @@ def test_fuzz_found_a_colour_selector_given_a_cell_for_its_count_is_a_located_wa
 
 def test_fuzz_found_a_processor_helper_that_calls_itself_is_a_located_warning(tmp_path, capsys):
     """A helper called by its own name ran the translation into Python's recursion limit."""
-    import shutil
-
-    model = tmp_path / "colour_copy"
-    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "colour_copy", model)
-    pre = model / "tMove_pre.m"
+    model, pre = _fixture_with(tmp_path, "colour_copy", "tMove_pre.m", "colors = get_color('pQ', tokenId);",
+                               "colors = helper('pQ', tokenId);")
     pre.write_text(pre.read_text() + "\nfunction c = helper(p, t)\nc = helper(p, t);\n")
-    pre.write_text(pre.read_text().replace("colors = get_color('pQ', tokenId);", "colors = helper('pQ', tokenId);"))
     status = main(["check", str(model)])
     err = capsys.readouterr().err
     assert status in (0, 2) and "internal error" not in err, err
@@ -755,12 +744,8 @@ def test_fuzz_found_a_folder_whose_script_lost_its_pnstruct_is_located_at_the_sc
 @pytest.mark.parametrize("cap", ["NaN", "nan", "-inf", "2.5"])
 def test_fuzz_found_a_nan_max_cap_of_a_resource_is_a_located_warning(tmp_path, capsys, cap):
     """`dyn.re = {'R', 1, NaN}` reached int(NaN): a safety net's error with no line."""
-    import shutil
-
-    model = tmp_path / "resource_max_cap"
-    shutil.copytree(REPO / "tests" / "data" / "gpensim" / "resource_max_cap", model)
-    main_file = model / "msf_max_cap.m"
-    main_file.write_text(main_file.read_text().replace("dyn.re = {'R', 1, 2};", f"dyn.re = {{'R', 1, {cap}}};"))
+    model, _ = _fixture_with(tmp_path, "resource_max_cap", "msf_max_cap.m",
+                             "dyn.re = {'R', 1, 2};", f"dyn.re = {{'R', 1, {cap}}};")
     assert main(["check", str(model)]) == 0
     err = capsys.readouterr().err
     assert "internal error" not in err and ":0:" not in err and "cannot use a number" not in err, err
