@@ -44,7 +44,7 @@
 #define HUMANOID_H
 
 /* This `pnc compile`'s build id: humanoid.py and humanoid_trace.c carry the same and refuse a mix. */
-#define HUMANOID_BUILD_ID 0x7cd329e52d2e8c
+#define HUMANOID_BUILD_ID 0xb7835549955b9e
 
 #include <stdbool.h>
 #include <stdint.h>
@@ -2954,6 +2954,14 @@ static inline int64_t PNC(dticks)(uint64_t x) {
     return (int64_t)q;
 }
 
+#if PNC_GPENSIM && PNC_GP_DYNAMIC_PRIORITY
+/* transition t's priority now: its priority variable's value (GPenSIM's priorset), else the fixed one */
+static inline int64_t PNC(gp_priority)(const PNC(state) *s, int t) {
+    unsigned var = PNC_PRIORITY_VAR(t);
+    return var == 0u ? PNC_PRIORITY_FIXED(t) : PNC(var)(s, (int)var - 1);
+}
+#endif
+
 /* GPenSIM's add_to_events_queue (rule G3): a new firing goes before the first one that completes
  * later or at the same time (last in, first out), but right after an equal one of higher priority
  * when priorities exist.  The ring is in completion order: the queue's. */
@@ -2971,7 +2979,11 @@ static inline void PNC(gp_fly)(PNC(state) *s, int t, int64_t completion, uint64_
             break;
         }
         if (due == queued) {
-#if PNC_GP_PRIORITISED
+#if PNC_GP_DYNAMIC_PRIORITY
+            if (PNC(gp_priority)(s, t) < PNC(gp_priority)(s, (int)s->flying_transition[PNC(ring)(s->flying_first + k)])) {
+                k++;
+            }
+#elif PNC_GP_PRIORITISED
             if (PNC_PRIORITY_CLASS(t) < PNC_PRIORITY_CLASS(s->flying_transition[PNC(ring)(s->flying_first + k)])) {
                 k++;
             }
@@ -3406,12 +3418,44 @@ static inline bool PNC(gp_reached)(const PNC(state) *s, int64_t until) {
     return s->clock >= PNC(dratio)((uint64_t)until, (uint64_t)PNC_TICKS_PER_TU);
 }
 
-static inline void PNC(gp_loop)(PNC(state) *s, int64_t until) {
+#if PNC_GP_DYNAMIC_PRIORITY
+/* firing_start's order when priorities change at run time: the transitions enabled at the loop's start,
+ * sorted by their priorities then, highest first, ties in name order (MATLAB's stable sort); an
+ * insertion sort, since GPenSIM's nets are small.  Returns how many. */
+static inline unsigned PNC(gp_visit_order)(const PNC(state) *s, PNC_TRANSITION_T *order) {
+    unsigned i, n = 0;
+    for (i = 0; i < PNC_TRANSITION_COUNT; i++) {
+        int t = (int)PNC_NAME_ORDER(i);
+        int64_t priority;
+        unsigned j;
+        if (!PNC(enabled)(s, t)) {
+            continue;
+        }
+        priority = PNC(gp_priority)(s, t);
+        for (j = n; j > 0u && PNC(gp_priority)(s, (int)order[j - 1u]) < priority; j--) {
+            order[j] = order[j - 1u];
+        }
+        order[j] = (PNC_TRANSITION_T)t;
+        n++;
+    }
+    return n;
+}
+#endif
+
+/* start the transitions visited in one loop that are still enabled, idle and allowed by their logic */
+static inline uint32_t PNC(gp_starts)(PNC(state) *s) {
+    uint32_t started = 0;
+#if PNC_GP_DYNAMIC_PRIORITY
+    PNC_TRANSITION_T order[PNC_TRANSITION_COUNT];
+    unsigned i, visits = PNC(gp_visit_order)(s, order);
+    for (i = 0; i < visits; i++) {
+        int t = (int)order[i];
+        if (PNC(busy)(s, t) || !PNC(enabled)(s, t)) {
+            continue;
+        }
+#else
     uint8_t visit[PNC_CANDIDATE_BYTES]; /* by rank: enabled at the loop's start */
     unsigned rank;
-    uint32_t started = 0, completed = 0;
-    s->loops++;
-    s->now = PNC(dticks)(s->clock);
     for (rank = 0; rank < PNC_TRANSITION_COUNT; rank++) {
         if ((rank & 7u) == 0u) {
             visit[rank >> 3] = 0u;
@@ -3425,14 +3469,26 @@ static inline void PNC(gp_loop)(PNC(state) *s, int64_t until) {
         if ((visit[rank >> 3] & (1u << (rank & 7u))) == 0u || PNC(busy)(s, t) || !PNC(enabled)(s, t)) {
             continue;
         }
+#endif
         s->current = (PNC_TRANSITION_T)t;
         if (PNC(logic_try)(s, t)) {
             PNC(start)(s, t);
             started++;
         }
         if (s->error != 0) {
-            return;
+            return started;
         }
+    }
+    return started;
+}
+
+static inline void PNC(gp_loop)(PNC(state) *s, int64_t until) {
+    uint32_t started, completed = 0;
+    s->loops++;
+    s->now = PNC(dticks)(s->clock);
+    started = PNC(gp_starts)(s);
+    if (s->error != 0) {
+        return;
     }
     while (s->flying > 0u && s->flying_due[s->flying_first] <= s->clock) {
         int t = (int)s->flying_transition[s->flying_first];
@@ -5474,6 +5530,10 @@ static void humanoid_io_event(humanoid_state *s) {
 #undef PNC_GP_MAX_LOOP
 #undef PNC_GP_PRIORITISED
 #undef PNC_PRIORITY_CLASS
+#undef PNC_GP_DYNAMIC_PRIORITY
+#undef PNC_PRIORITY_VAR
+#undef PNC_PRIORITY_FIXED
+#undef PNC_NAME_ORDER
 #undef PNC_RANDOM
 #undef PNC_JOURNAL
 #undef PNC_HAS_QUEUES

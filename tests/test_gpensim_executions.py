@@ -31,7 +31,44 @@ from tools import require
 ORACLE_MODELS = models()
 SEEDS = range(24)
 COLOUR_SEEDS = range(8)
-IDS = [m.name for m in ORACLE_MODELS] + [f"seed{s}" for s in SEEDS] + [f"colours{s}" for s in COLOUR_SEEDS]
+PRIORITY_SEEDS = range(10)
+IDS = [m.name for m in ORACLE_MODELS] + [f"seed{s}" for s in SEEDS] + [f"colours{s}" for s in COLOUR_SEEDS] + \
+    [f"priorities{s}" for s in PRIORITY_SEEDS]
+
+
+def random_priority_model(seed: int) -> str:
+    """A random net under GPenSIM's rules whose priorities change at run time (GPenSIM's priorset):
+    transitions that compete for shared places, each priority an int variable that `on start` and
+    `on complete` set, raise and lower, from constants and from other priorities."""
+    rng = random.Random(seed)
+    n = rng.randint(3, 7)
+    names = [f"t{rng.choice('xyzw')}{k}" for k in range(n)]   # names out of index order: GPenSIM sorts them
+    shared = [f"pR{k}" for k in range(rng.randint(1, 3))]
+    arcs, logic = [], []
+    for k, t in enumerate(names):
+        resource = rng.choice(shared)
+        arcs += [f"pIn -> {t} -> pOut{k};", f"{resource} -> {t} -> {resource};"]
+        blocks = []
+        for when in ("start", "complete"):
+            changes = []
+            for _ in range(rng.randint(0, 2)):
+                target, other = rng.choice(names), rng.choice(names)
+                value = rng.choice([f"{rng.randint(-3, 3)}", f"p_{target} + {rng.randint(1, 3)}",
+                                    f"p_{target} - {rng.randint(1, 3)}", f"p_{other} - 1", f"p_{other} + 1"])
+                changes.append(f"p_{target} = {value};")
+            if changes:
+                blocks.append(f"on {when} {{ {' '.join(changes)} }}")
+        if blocks:
+            logic.append(f"logic {t} {{ {' '.join(blocks)} }}")
+    variables = [f"var p_{t}: int = {rng.randint(-2, 3)};" for t in names]
+    ip = ", ".join(f"{t}: p_{t}" if rng.random() < 0.8 else f"{t}: {rng.randint(0, 2)}" for t in names)
+    ft = ", ".join(f"{t}: {rng.choice(['1', '1.5', '2', '0.5'])}" for t in names)
+    m0 = ", ".join([f"pIn: {rng.randint(4, 14)}"] + [f"{r}: {rng.randint(1, 2)}" for r in shared])
+    places = ", ".join(["pIn", *shared, *(f"pOut{k}" for k in range(n))])
+    return "\n".join([*variables, f"module m {{ places {places}; transitions {', '.join(names)};",
+                      "arcs {", *arcs, "} }", *logic,
+                      f"dynamics {{ m0 = {{ {m0} }}; ft = {{ {ft} }}; ip = {{ {ip} }}; stop_at = 12; "
+                      "semantics = gpensim; }"])
 
 
 def _need_gcc():
@@ -43,7 +80,8 @@ def _cases():
     return [(m.name, load(m).model) for m in ORACLE_MODELS] + \
         [(f"seed{s}", under_gpensim(seeded_model(s), s)) for s in SEEDS] + \
         [(f"colours{s}", under_gpensim(load_text(random_coloured_model(s), "colours.pn").model, s))
-         for s in COLOUR_SEEDS]
+         for s in COLOUR_SEEDS] + \
+        [(f"priorities{s}", load_text(random_priority_model(s), "priorities.pn").model) for s in PRIORITY_SEEDS]
 
 
 @pytest.fixture(scope="module")
@@ -77,6 +115,9 @@ def test_every_execution_runs_gpensims_loop(batch, k):
 def test_the_random_nets_exercise_gpensims_rules(batch):
     _, cases = batch
     randoms = [model for name, model in cases if name.startswith(("seed", "colours"))]
+    changing = [model for name, model in cases if name.startswith("priorities")]
+    # the run-time priorities change the order: some run starts a transition of lower initial priority first
+    assert sum(_starts_below_initial_priority(model) for model in changing) >= 3
     joined = "".join(reference_trace(model) for model in randoms)
     assert joined.count(" start ") > 100 and " complete " in joined
     assert "end stop" in joined and ("end deadlock" in joined or "end quiescent" in joined)
@@ -87,6 +128,16 @@ def test_the_random_nets_exercise_gpensims_rules(batch):
     assert any(any(p for _, p in m.dynamics.priorities) for m in randoms)
     assert any(p.token_type for m in randoms for p in m.places)  # typed places: GPenSIM takes the newest
     assert any(lg.output for m in randoms for lg in m.logic)  # colour sets: the union of what is taken
+
+
+def _starts_below_initial_priority(model) -> bool:
+    """Does some loop start a transition while an enabled one of higher initial priority waits?"""
+    lines = [line.split() for line in reference_trace(model).splitlines()]
+    starts: dict[str, list[str]] = {}
+    for words in lines:
+        if len(words) >= 3 and words[1] == "start":
+            starts.setdefault(words[0], []).append(words[2])
+    return any(model.priority(a) < model.priority(b) for names in starts.values() for a, b in zip(names, names[1:]))
 
 
 @settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])

@@ -56,7 +56,9 @@ def test_the_initial_dynamics_are_gpensims(imported):
     counts = {p: n if isinstance(n, int) else len(n) for p, n in model.dynamics.m0}  # coloured: colourless tokens
     assert {p: n for p, n in counts.items() if n and p not in resources} == {p: n for p, n in trace.m0.items() if n}
     assert {t: model.firing_time(t) / scale for t in trace.ft} == pytest.approx(trace.ft)
-    assert {t: model.priority(t) for t in trace.ip} == trace.ip
+    changing = {t for t in trace.ip if model.priority_var(t)}   # compared at the end, below
+    assert {t: model.priority(t) for t in trace.ip if t not in changing} == \
+        {t: p for t, p in trace.ip.items() if t not in changing}
     assert clock_step_seconds(model) == trace.delta_t
     assert model.dynamics.semantics == "gpensim"
 
@@ -88,6 +90,20 @@ def test_the_simulation_is_gpensims(model_dir):
     assert got == expected
     resources = resource_places(model)
     assert {p: n for p, n in run.marking if p not in resources} == trace.marking
+    final = dict(run.variables)   # GPenSIM's trace holds the priorities the run ended with
+    assert {t: final[v] for t in trace.ip if (v := model.priority_var(t))} == \
+        {t: p for t, p in trace.ip.items() if model.priority_var(t)}
+
+
+def test_priorities_change_at_run_time_as_in_gpensim():
+    """priorset, priorinc, priordec and get_priority (a value read once, written into two
+    priorities): pnc's priorities are variables, and each loop visits in their order then."""
+    model_dir = next(m for m in MODELS if m.name == "run_time_priority")
+    model = load(model_dir).model
+    assert {t.name: model.priority_var(t.name) for t in model.transitions} == \
+        {"tA": "priority_tA", "tB": "priority_tB", "tC": "priority_tC"}
+    assert [model.priority(t) for t in ("tA", "tB", "tC")] == [3, 2, 1]
+    assert [t for _, _, t in oracle(model_dir).fires][:5] == ["tA", "tB", "tA", "tC", "tB"]
 
 
 @pytest.mark.parametrize("model_dir", MODELS, ids=[m.name for m in MODELS])

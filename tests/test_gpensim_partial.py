@@ -242,12 +242,23 @@ def test_a_helper_call_on_a_left_out_value_costs_only_the_call(tmp_path):
     assert "guard (tokens(pIn) > 1);" in print_model(result.model)
 
 
-def test_a_run_time_priority_change_is_named_with_its_effect(tmp_path):
-    """GPenSIM's priorset/priorinc/priordec change who wins a conflict; pnc's priorities are fixed,
-    so leaving them out is not 'nothing lost' (Romssa Arena's queue choice)."""
+def test_a_run_time_priority_change_becomes_a_priority_variable(tmp_path):
+    """GPenSIM's priorset/priorinc/priordec change who wins a conflict: each priority they change
+    becomes an int variable the dynamics name (Romssa Arena's queue choice); a value read before it
+    changes keeps what it read."""
     result = model_with(tmp_path, t1_post="function [] = t1_post(transition)\np = get_priority('t2');\n"
-                        "priorset('t2', p + 1);\npriorinc('t1');\n")
+                        "priorset('t2', p + 1);\npriorinc('t1');\npriordec('t1', p);\n")
+    assert not left_out(result)
+    assert result.migration.fully == ["t1"]
+    model = result.model
+    assert (model.priority_var("t1"), model.priority_var("t2")) == ("priority_t1", "priority_t2")
+    text = print_model(model)
+    assert ("priority_t2_read = priority_t2;\n        priority_t2 = (priority_t2 + 1);\n"
+            "        priority_t1 = (priority_t1 + 1);\n        priority_t1 = (priority_t1 - priority_t2_read);") in text
+
+
+def test_a_priority_change_pnc_cannot_translate_is_named_with_its_effect(tmp_path):
+    result = model_with(tmp_path, t1_post="function [] = t1_post(transition)\npriorset('t2', 0.5);\n")
     messages = {w.span.line: w.message for w in left_out(result)}
-    assert "'get_priority' reads or changes a priority at run time" in messages[2]
-    assert all("the priority change is lost" in messages[line] for line in (3, 4)), messages
+    assert "not a whole number" in messages[2] and "the priority change is lost" in messages[2]
     assert result.migration.partly == ["t1"]

@@ -192,6 +192,11 @@ def skeleton(model: Model, priorities: str = "ignored") -> Net:
     over-approximates (like dropping guards).  "filter" applies the classical
     prioritised rule (pnc.model.net.priority_filter)."""
     net = net_of(model)
+    if priorities == "filter" and model.dynamics.priority_vars:
+        t, var = model.dynamics.priority_vars[0]
+        raise error(f"the priority of '{t}' changes at run time (the variable '{var}'): the classical "
+                    "prioritised rule needs fixed priorities", model.dynamics.span,
+                    "analyse with priorities ignored (the default)")
     if priorities == "filter" or not net.priority.any():
         return net
     return Net.build(net.name, net.places, net.transitions, net.pre, net.post, net.inhibit, None, net.m0,

@@ -229,7 +229,11 @@ def _gpensim(program: Program) -> dict | None:
     return dict(step=_double_bits(policy.clock_step), step_text=repr(policy.clock_step),
                 start=_double_bits(policy.start_seconds), start_text=repr(policy.start_seconds),
                 start_ticks=policy.start_at, max_loop_c=f"{policy.max_loop}u", prioritised=policy.prioritised,
-                priority_class=_list(levels.index(t.priority) for t in program.transitions))
+                priority_class=_list(levels.index(t.priority) for t in program.transitions),
+                dynamic_priority=bool(policy.priority_vars),
+                priority_var=_list(v + 1 for v in policy.priority_vars),
+                priority_fixed=_list(f"INT64_C({t.priority})" for t in program.transitions),
+                name_order=_list(policy.name_order))
 
 
 def _field_type(kind: str, low: int, high: int) -> str:

@@ -50,6 +50,12 @@ ENGINE_MACROS: tuple[Macro, ...] = (
     Macro("PNC_GP_PRIORITISED", meaning="1: completions are ordered by priority", when="PNC_GPENSIM"),
     Macro("PNC_PRIORITY_CLASS", "(t)", "transition t's place among the model's priorities",
           when="PNC_GP_PRIORITISED"),
+    Macro("PNC_GP_DYNAMIC_PRIORITY", meaning="1: some priority is a variable (GPenSIM's priorset)",
+          when="PNC_GPENSIM"),
+    Macro("PNC_PRIORITY_VAR", "(t)", "1 + the variable holding transition t's priority; 0: fixed",
+          when="PNC_GP_DYNAMIC_PRIORITY"),
+    Macro("PNC_PRIORITY_FIXED", "(t)", "transition t's fixed priority", when="PNC_GP_DYNAMIC_PRIORITY"),
+    Macro("PNC_NAME_ORDER", "(i)", "the i-th transition by name", when="PNC_GP_DYNAMIC_PRIORITY"),
     Macro("PNC_RANDOM", meaning="1: some logic draws random numbers (a seed, a firing count per transition)"),
     Macro("PNC_JOURNAL", meaning="variable writes one firing's logic can make (the undo journal)"),
     Macro("PNC_HAS_QUEUES", meaning="1: the model has typed places (token queues)"),
@@ -172,6 +178,12 @@ def _counts(c: dict) -> dict[str, str]:
         })
         if g["prioritised"]:
             bodies["PNC_PRIORITY_CLASS"] = f"PNC_R16({c['n']}_priority_class[t])"
+        bodies["PNC_GP_DYNAMIC_PRIORITY"] = _flag(g["dynamic_priority"])
+        if g["dynamic_priority"]:
+            n = c["n"]
+            bodies.update({"PNC_PRIORITY_VAR": f"PNC_R16({n}_priority_var[t])",
+                           "PNC_PRIORITY_FIXED": f"PNC_R64({n}_priority_fixed[t])",
+                           "PNC_NAME_ORDER": f"PNC_R16({n}_name_order[i])"})
     bodies.update({
         "PNC_JOURNAL": f"{c['journal']}u", "PNC_HAS_QUEUES": _flag(c["queues"]),
         "PNC_OUTPUT_TOKENS": _flag(c["output_tokens"]), "PNC_QUEUES": f"{c['queues']}u",

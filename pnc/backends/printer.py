@@ -195,8 +195,9 @@ class Printer:
             if d.default_firing_time:
                 items.append(f"allothers: {fixed_text(d.default_firing_time, self.precision)}")
             entries.append(f"ft = {{ {', '.join(items)} }};")
-        if d.priorities:
-            entries.append("ip = { " + ", ".join(f"{element(t)}: {v}" for t, v in d.priorities) + " };")
+        if d.priorities or d.priority_vars:
+            entries.append("ip = { " + ", ".join([f"{element(t)}: {v}" for t, v in d.priorities] +
+                                                 [f"{element(t)}: {v}" for t, v in d.priority_vars]) + " };")
         if d.stop_at is not None:
             entries.append(f"stop_at = {fixed_text(d.stop_at, self.precision)};")
         if d.semantics != "pnc":

@@ -261,7 +261,9 @@ def _gpensim(program: Program) -> dict | None:
         return None
     return dict(clock_step=repr(policy.clock_step), start_at=policy.start_at, start_seconds=repr(policy.start_seconds),
                 max_loop=policy.max_loop, prioritised=policy.prioritised,
-                priority=_tuple(t.priority for t in program.transitions))
+                priority=_tuple(t.priority for t in program.transitions),
+                priority_vars=_tuple(policy.priority_vars) if policy.priority_vars else "",
+                name_order=_tuple(policy.name_order))
 
 
 def _record_fields(record) -> str:

@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from pnc.errors import NO_SPAN, Span, did_you_mean, error
-from pnc.model import FIXED, INT, Dynamics, Expr, TokenLiteral, TokenValue, Type
+from pnc.model import FIXED, INT, Dynamics, Expr, Name, TokenLiteral, TokenValue, Type
 from pnc.frontend.syntax import DynamicsDecl, DynamicsItem, MapEntry
 from pnc.frontend.typecheck import MAX_TOKEN_COUNT, ExprChecker, Scope, evaluate_constant
 
@@ -35,10 +35,14 @@ def build_dynamics(decl: DynamicsDecl | None, places, transitions, scope: Scope)
         seen[key] = item.span
         values[key] = _ENTRY[key](item, places, transitions, replace(scope, constant_only=True))
     ft = values.get("ft", ((), 0))
+    ip = values.get("ip", ((), ()))
+    if ip[1] and values.get("semantics") != "gpensim":
+        raise error(f"the priority of '{ip[1][0][0]}' changes at run time (the variable '{ip[1][0][1]}'): "
+                    "pnc runs that under GPenSIM's rules only", seen["ip"], "write `semantics = gpensim;`")
     if values.get("semantics") == "gpensim" and "delta_time" not in values:
         _check_quarter_step(ft, transitions, scope, seen["semantics"])
     return Dynamics(m0=values.get("m0", ()), firing_times=ft[0], default_firing_time=ft[1],
-                    priorities=values.get("ip", ()), stop_at=values.get("stop_at"), span=decl.span,
+                    priorities=ip[0], priority_vars=ip[1], stop_at=values.get("stop_at"), span=decl.span,
                     semantics=values.get("semantics", "pnc"), delta_time=values.get("delta_time"),
                     max_loop=values.get("max_loop"), start_at=values.get("start_at", 0))
 
@@ -132,11 +136,19 @@ def _ft(item: DynamicsItem, places, transitions, scope: Scope):
 
 
 def _ip(item: DynamicsItem, places, transitions, scope: Scope):
-    priorities = []
+    """(constant priorities, priority variables): `t: 2`, or `t: v` with v an int variable whose
+    current value is t's priority (GPenSIM's priorset; docs/gpensim.md, "Run-time rules")."""
+    priorities, variables = [], []
     for entry in _map_entries(item):
         _need_transition(entry, "ip", transitions, places)
+        if isinstance(entry.value, Name) and entry.value.name in scope.variables:
+            if scope.variables[entry.value.name] != INT:
+                raise error(f"the priority of '{entry.key}' is the variable '{entry.value.name}', which is not "
+                            "an int", entry.value_span, "a priority variable is declared `var v: int = ...;`")
+            variables.append((entry.key, entry.value.name))
+            continue
         priorities.append((entry.key, _constant(entry.value, INT, f"the priority of '{entry.key}'", scope)))
-    return tuple(priorities)
+    return tuple(priorities), tuple(variables)
 
 
 def _stop_at(item: DynamicsItem, places, transitions, scope: Scope):

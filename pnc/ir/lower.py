@@ -46,8 +46,14 @@ def run_policy(model: Model) -> RunPolicy:
     if model.dynamics.semantics != "gpensim":
         return RunPolicy()
     start = model.dynamics.start_at
+    variables = {v.name: i for i, v in enumerate(model.variables)}
+    changing = [model.priority_var(t.name) for t in model.transitions]
+    dynamic = any(v is not None for v in changing)
     return RunPolicy("gpensim", clock_step_seconds(model), start, seconds(start, model.precision),
-                     model.dynamics.max_loop or DEFAULT_MAX_LOOP, any(model.priority(t.name) for t in model.transitions))
+                     model.dynamics.max_loop or DEFAULT_MAX_LOOP,
+                     dynamic or any(model.priority(t.name) for t in model.transitions),
+                     tuple(-1 if v is None else variables[v] for v in changing) if dynamic else (),
+                     tuple(gpensim_scan_order(model, by_name_only=True)) if dynamic else ())
 
 
 def _scan_order(model: Model, transitions) -> tuple[int, ...]:

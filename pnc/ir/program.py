@@ -392,6 +392,11 @@ class RunPolicy:
     start_seconds: float = 0.0         # the clock's first value, a double in TU
     max_loop: int = 200                # loops of a run without a stop time (GPenSIM's MAX_LOOP)
     prioritised: bool = False          # some priority is not 0 (GPenSIM's queue then looks at priorities)
+    # per transition, the variable whose value is its priority (priorset; -1: fixed), and the
+    # transitions by name: a loop's visit order is then a stable sort of that by the priorities at its
+    # start. Both empty when every priority is fixed.
+    priority_vars: tuple[int, ...] = ()
+    name_order: tuple[int, ...] = ()
 
     @property
     def gpensim(self) -> bool:

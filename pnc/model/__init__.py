@@ -395,6 +395,9 @@ class Dynamics:
     firing_times: tuple[tuple[str, int], ...] = ()  # explicit ft per transition
     default_firing_time: int = 0                    # `allothers`
     priorities: tuple[tuple[str, int], ...] = ()    # ip; default 0, higher first
+    # ip entries that name an int variable: the transition's priority is its current value (GPenSIM's
+    # priorset/priorinc/priordec; `priorities` holds its initial value)
+    priority_vars: tuple[tuple[str, str], ...] = ()
     stop_at: int | None = None
     span: Span = NO_SPAN
     semantics: str = "pnc"                          # "pnc" | "gpensim"
@@ -466,7 +469,15 @@ class Model:
         return dict(self.dynamics.firing_times).get(transition, self.dynamics.default_firing_time)
 
     def priority(self, transition: str) -> int:
+        """The priority the run starts with (a priority variable's initial value)."""
+        var = self.priority_var(transition)
+        if var is not None:
+            return int(next(v.initial for v in self.variables if v.name == var))
         return dict(self.dynamics.priorities).get(transition, 0)
+
+    def priority_var(self, transition: str) -> str | None:
+        """The int variable whose value is the transition's priority, or None: fixed."""
+        return dict(self.dynamics.priority_vars).get(transition)
 
     def tick_scale(self) -> int:
         """Ticks per TU, 10**precision; also the scale of fixed-point values."""

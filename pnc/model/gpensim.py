@@ -19,13 +19,15 @@ from pnc.model import Model
 DEFAULT_MAX_LOOP = 200
 
 
-def scan_order(model: Model) -> list[int]:
+def scan_order(model: Model, by_name_only: bool = False) -> list[int]:
     """Transition indices in the order GPenSIM visits enabled transitions:
-    priority descending, ties by name in character-code order (pnstruct
-    sorts names with MATLAB's unique(); firing_start sorts priorities with a
-    stable sort)."""
+    priority descending (the priorities the run starts with), ties by name in
+    character-code order (pnstruct sorts names with MATLAB's unique();
+    firing_start sorts priorities with a stable sort); `by_name_only`: by
+    name alone, the order a stable sort by run-time priorities starts from."""
     names = [t.name for t in model.transitions]
-    return sorted(range(len(names)), key=lambda i: (-model.priority(names[i]), [ord(c) for c in names[i]]))
+    return sorted(range(len(names)), key=lambda i: (0 if by_name_only else -model.priority(names[i]),
+                                                    [ord(c) for c in names[i]]))
 
 
 def smallest_firing_time(model: Model) -> int:

@@ -1187,10 +1187,23 @@ class GpensimController(Controller):
                 return False
         return all(marking[place] < weight for place, weight in self.program.inhibit[t])
 
+    def _priority(self, t):
+        """t's priority now: its priority variable's value (GPenSIM's priorset), else the fixed one."""
+        var = self.program.priority_vars[t] if self.program.priority_vars else -1
+        return self.program.priority[t] if var < 0 else self.vars[var]
+
+    def _visit_order(self):
+        """firing_start's order, from the priorities at the loop's start: a stable sort, highest first,
+        of the transitions in name order (the fixed scan order when no priority changes)."""
+        p = self.program
+        if not p.priority_vars:
+            return p.scan_order
+        return sorted(p.name_order, key=lambda t: -self._priority(t))
+
     def _starts(self):
         p = self.program
         started = 0
-        for t in [t for t in p.scan_order if self._enabled(t)]:  # enabled at the loop's start
+        for t in [t for t in self._visit_order() if self._enabled(t)]:  # enabled at the loop's start
             if self.completion[t] is None and self._enabled(t):
                 check = p.try_[t]
                 if check is not None:
@@ -1216,7 +1229,7 @@ class GpensimController(Controller):
             if due < queued:
                 break
             if due == queued:
-                if p.prioritised and p.priority[t] < p.priority[other]:
+                if p.prioritised and self._priority(t) < self._priority(other):
                     i += 1
                 break
             i += 1

@@ -36,7 +36,10 @@ class GpensimSimulator(Simulator):
         self.scan_order = scan_order(model)
         self.step_seconds = clock_step_seconds(model)
         self.max_loops = max_loop(model) if until is None else None
-        self.prioritised = any(self.net.priority[t] for t in range(len(self.net.transitions)))
+        self.priority_vars = [model.priority_var(name) for name in self.net.transitions]
+        self.prioritised = any(self.net.priority[t] for t in range(len(self.net.transitions))) or \
+            any(self.priority_vars)
+        self.name_order = scan_order(model, by_name_only=True)
         self.clock = model.dynamics.start_at / self.scale
         self.now = model.dynamics.start_at
         self.queue: list[tuple[float, int]] = []   # (completion in doubles, transition), GPenSIM's EIP order
@@ -102,9 +105,21 @@ class GpensimSimulator(Simulator):
         return not any(enabled[t] and self.clock_dependent[t] for t in range(len(enabled)))
 
     # ---- one loop's starts and completions
+    def _priority(self, t: int) -> int:
+        """t's priority now: a priority variable's value (priorset), else dyn.ip's."""
+        var = self.priority_vars[t]
+        return int(self.net.priority[t]) if var is None else int(self.variables[var])
+
+    def _visit_order(self) -> list[int]:
+        """firing_start's order, computed at the loop's start from the priorities then (MATLAB's
+        stable sort by priority, descending, of the transitions in name order)."""
+        if not any(self.priority_vars):
+            return self.scan_order
+        return sorted(self.name_order, key=lambda t: -self._priority(t))
+
     def _starts(self) -> int:
         enabled = self._enabled_vector()
-        visit = [t for t in self.scan_order if enabled[t]]
+        visit = [t for t in self._visit_order() if enabled[t]]
         started = 0
         for t in visit:
             if self.firing[t] is None and self._enabled_vector()[t]:
@@ -127,7 +142,7 @@ class GpensimSimulator(Simulator):
             if completion < queued:
                 break
             if completion == queued:
-                if self.prioritised and self.net.priority[t] < self.net.priority[other]:
+                if self.prioritised and self._priority(t) < self._priority(other):
                     i += 1
                 break
             i += 1

@@ -34,10 +34,10 @@ from pnc.frontend.gpensim.processors import read_processor_files, translate_proc
 from pnc.frontend.gpensim.project import Project, is_def, is_main, is_processor_name
 from pnc.frontend.gpensim.run import Evaluated, evaluate_defs, evaluate_main
 from pnc.frontend.sources import file_sha256, source_name
-from pnc.frontend.syntax import ModelDecl, ModuleDecl, ParsedFile, PrecisionDecl
+from pnc.frontend.syntax import ModelDecl, ModuleDecl, ParsedFile, PrecisionDecl, VarDecl, unresolved_type
 from pnc.frontend.gpensim.numbers import DEFAULT_PRECISION
 from pnc.frontend.validate import build_model
-from pnc.model import EnumDecl, Logic, SourceFile
+from pnc.model import INT, EnumDecl, Literal, Logic, SourceFile
 
 
 def read_gpensim(path: Path, roots=None):
@@ -84,11 +84,22 @@ def read_gpensim(path: Path, roots=None):
         items.append(ModelDecl(name, "", tuple((m.name, m.span) for m in modules), anchor))
     colourless = None if plan is None else \
         (lambda place, at: plan.colourless(at) if place in plan.places else None)
-    items.append(dynamics_decl(raw, precision, transitions, warnings, evaluated.dynamics_call or anchor, colourless))
+    items += _priority_variables(raw, logic.priorities, logic.priority_copies, evaluated.dynamics_call or anchor)
+    items.append(dynamics_decl(raw, precision, transitions, warnings, evaluated.dynamics_call or anchor, colourless,
+                               logic.priorities))
     source = project.display(evaluated.main or evaluated.defs[0].path)
     sources = [SourceFile(source_name(f, folder), file_sha256(f)) for f in project.used]
     files = _checked_logic(ParsedFile(str(source), tuple(items)), name, sources, warnings, logic.score)
     return files, warnings, sources, name, logic.score
+
+
+def _priority_variables(raw, priorities: dict[str, str], copies: list[str], span) -> list:
+    """`var priority_tX: int = <dyn.ip's value, else 0>;` for each priority the processors change,
+    and the copies that keep a priority read before it changed."""
+    given = {t: n for t, n, _, _ in raw.ip}
+    return [VarDecl(var, unresolved_type("int"), Literal(given.get(t, 0), span=span, type=INT), span=span)
+            for t, var in priorities.items()] + \
+        [VarDecl(c, unresolved_type("int"), Literal(0, span=span, type=INT), span=span) for c in copies]
 
 
 def _with_random_times(items: list, times: dict) -> list:

@@ -350,9 +350,10 @@ def read_dynamics(evaluated: Evaluated, places: list[str], transitions: list[str
 
 
 def dynamics_decl(raw: RawDynamics, precision: int, transitions: list[str], warnings: list[Diagnostic],
-                  span: Span, colourless=None) -> DynamicsDecl:
+                  span: Span, colourless=None, priorities: dict | None = None) -> DynamicsDecl:
     """The dynamics block the importer writes (GPenSIM's run-time rules switched on).
-    `colourless(place, span)`: the initial token of a coloured place (else None: a plain place)."""
+    `colourless(place, span)`: the initial token of a coloured place (else None: a plain place);
+    `priorities`: transition -> the variable its priority is (the processors change it)."""
 
     def initial(place: str, n: int, at: Span):
         token = colourless(place, at) if colourless else None
@@ -375,9 +376,11 @@ def dynamics_decl(raw: RawDynamics, precision: int, transitions: list[str], warn
         entries.append(MapEntry(ALL_OTHERS, time(raw.allothers), raw.allothers.name_span, raw.allothers.span))
     if entries:
         items.append(DynamicsItem("ft", tuple(entries), span))
-    if raw.ip:
-        items.append(DynamicsItem("ip", tuple(MapEntry(t, Literal(n, span=vs, type=INT), ns, vs)
-                                              for t, n, ns, vs in raw.ip), span))
+    priorities = priorities or {}
+    fixed = [MapEntry(t, Literal(n, span=vs, type=INT), ns, vs) for t, n, ns, vs in raw.ip if t not in priorities]
+    changing = [MapEntry(t, Name(var, span=span), span, span) for t, var in priorities.items()]
+    if fixed or changing:
+        items.append(DynamicsItem("ip", tuple(fixed + changing), span))
     for key in ("stop_at", "start_at", "delta_time"):
         timed = getattr(raw, key)
         if timed is not None:

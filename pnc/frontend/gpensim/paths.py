@@ -221,6 +221,8 @@ class Context:
     resources: set[str]
     counters: dict[str, str]               # transition -> its times-fired variable (asked for on the way)
     find_function: object = None           # name -> (Function, file) of a helper function, or None
+    priorities: dict = field(default_factory=dict)  # transition -> its priority variable (priorset, get_priority)
+    priority_copies: set = field(default_factory=set)  # <priority variable>_read: a value read before a priorset
     used_constants: set[str] = field(default_factory=set)
     numbers: list = field(default_factory=list)    # the decimals the logic writes (they choose the precision)
     dropped: list = field(default_factory=list)   # (what, span) of printing statements left out

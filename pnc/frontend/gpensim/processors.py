@@ -83,6 +83,8 @@ class Translation:
     m0: list[tuple[str, int]] = field(default_factory=list)
     colours: ColourPlan | None = None                    # the colour set, when the processors use colours
     score: MigrationScore | None = None                  # how much of the processor logic came along
+    priorities: dict[str, str] = field(default_factory=dict)  # transition -> its priority variable (priorset)
+    priority_copies: list[str] = field(default_factory=list)  # a priority read before a priorset changed it
 
 
 @dataclass
@@ -403,6 +405,9 @@ class _Translator:
         for transition in sorted(outputs - set(logic) - set(counters), key=self.transitions.index):
             self.out.items.append(Logic(transition, output=OUTPUT, span=Span("<colours>", 0, 0)))
         self.declarations(context, _names_in(i for i in self.out.items if isinstance(i, Logic)))
+        used = _names_in(i for i in self.out.items if isinstance(i, Logic))
+        self.out.priorities = {t: v for t, v in context.priorities.items() if v in used}
+        self.out.priority_copies = sorted(c for c in context.priority_copies if c in used)
         self.out.numbers += context.numbers
         self.dropped(context)
 

@@ -22,6 +22,7 @@ Anything outside the translated subset raises `Untranslatable`, located.
 from __future__ import annotations
 
 import copy
+import dataclasses
 from pathlib import PurePath
 
 from pnc.errors import Span
@@ -41,6 +42,7 @@ from pnc.frontend.matlab.syntax import (
 from pnc.frontend.matlab.values import (Cell, EvalError, NumArray, Struct, Unknown, Value, describe, is_whole, numel,
                                         scalar, truth)
 from pnc.frontend.gpensim.numbers import number_expr
+from pnc.model.visit import walk as walk_expr
 from pnc.model import BOOL, INT, Assign as PncAssign, Binary, Call, Conditional, Expr, Fail as PncFail, \
     Literal, Name, Unary
 
@@ -627,9 +629,10 @@ class Executor:
                                  "unifrnd, normrnd and exprnd)", span)
         if name in RESOURCE_FUNCTIONS:
             raise Untranslatable(f"'{name}' (pnc translates requestSR, which names the resources it takes)", span)
+        if name in PRIORITY_FUNCTIONS and name != "priorcomp":
+            return self.priority_call(name, args, span, path)
         if name in PRIORITY_FUNCTIONS:
-            raise Untranslatable(f"'{name}' reads or changes a priority at run time; pnc's priorities are fixed "
-                                 "when the model is read", span)
+            raise Untranslatable(f"'{name}' (pnc translates get_priority, priorset, priorinc and priordec)", span)
         if name in COLOUR_FUNCTIONS:
             raise Untranslatable(f"'{name}' reads token colours, which pnc does not translate yet", span)
         if name in OUTPUT_FUNCTIONS:
@@ -642,6 +645,49 @@ class Executor:
                 raise Untranslatable(problem.reason, problem.span) from None
         raise Untranslatable(f"'{name}' is not in the subset of MATLAB pnc translates", span)
 
+
+    # ---- run-time priorities (GPenSIM's priorset/priorinc/priordec; docs/gpensim.md, "Run-time rules")
+    def priority_call(self, name: str, args: list, span: Span, path: Path):
+        """`get_priority('tX')` reads tX's priority; `priorset('tX', v)`, `priorinc('tX', v)` and
+        `priordec('tX', v)` (v 1 by default) change it: tX's priority becomes the int variable
+        `priority_tX`, read and written as a global_info field is."""
+        if not args or not isinstance(args[0], Const) or not isinstance(args[0].value, str):
+            raise Untranslatable(f"'{name}' needs a transition name known when the model is read", span)
+        transition = str(args[0].value)
+        if transition not in self.c.transitions:
+            raise Untranslatable(f"'{transition}' is not a transition (GPenSIM stops here)", span)
+        var = self.c.priorities.setdefault(transition, f"priority_{identifier(transition)}")
+        key = f"<priority of {transition}>"   # no global_info field can be called so
+        current = path.assigned.get(key) or Sym.same("int", Name(var, span=span))
+        if name == "get_priority":
+            return current
+        if name == "priorset" and len(args) != 2 or name != "priorset" and len(args) > 2:
+            raise Untranslatable(f"'{name}' with {len(args)} arguments", span)
+        step = self.lift(args[1] if len(args) == 2 else Const(1.0), span)
+        if step.type != "int":
+            raise Untranslatable(f"a priority that is not a whole number ('{name}'): pnc's priorities are ints",
+                                 span)
+        value = step if name == "priorset" else \
+            self.arithmetic_or_compare("+" if name == "priorinc" else "-", [current, step], span)
+        self.keep_reads(var, path, span)
+        path.effects.append(PncAssign(var, value.q, span=span))
+        path.first_effect = path.first_effect or span
+        path.assigned[key] = Sym("int", value.g, value.s, Name(var, span=span))
+        return Const(NumArray(0, 0, ()))
+
+    def keep_reads(self, var: str, path: Path, span: Span) -> None:
+        """Before `var` is assigned: a local that read it (`p = get_priority('tX'); priorset('tX', p - 1);
+        priorset('tY', p - 1)`) must keep the value it read, so `var` is copied into `<var>_read` first
+        and such locals read the copy (pnc's logic has no local variables)."""
+        stale = [k for k, v in path.locals.items() if isinstance(v, Sym) and _reads(v.q, var)]
+        if not stale:
+            return
+        copy_ = f"{var}_read"
+        self.c.priority_copies.add(copy_)
+        path.effects.append(PncAssign(copy_, Name(var, span=span), span=span))
+        for k in stale:
+            old = path.locals[k]
+            path.locals[k] = Sym(old.type, old.g, old.s, _renamed(old.q, var, copy_))
 
     def draw(self, name: str, args: list, span: Span, path: Path) -> Sym:
         """One random number from pnc's stream (docs/semantics.md, "Random draws"): GPenSIM's own stream
@@ -886,6 +932,24 @@ _FIELD_EFFECTS = {
     "new_color": "the colour is lost: the output tokens do not get it",
     "override": "the override is lost: the output tokens keep the input tokens' colours",
 }
+
+
+def _reads(expr: Expr, var: str) -> bool:
+    return any(isinstance(n, Name) and n.name == var for n in walk_expr(expr))
+
+
+def _renamed(expr: Expr, var: str, to: str) -> Expr:
+    """`expr` with every read of `var` reading `to` instead."""
+    if isinstance(expr, Name):
+        return dataclasses.replace(expr, name=to) if expr.name == var else expr
+    changes = {}
+    for f in dataclasses.fields(expr):
+        value = getattr(expr, f.name)
+        if isinstance(value, Expr):
+            changes[f.name] = _renamed(value, var, to)
+        elif isinstance(value, tuple) and value and all(isinstance(v, Expr) for v in value):
+            changes[f.name] = tuple(_renamed(v, var, to) for v in value)
+    return dataclasses.replace(expr, **changes) if changes else expr
 
 
 def _is_error_call(node: Node, path: Path) -> bool:
