@@ -1,7 +1,7 @@
 """What a command costs before it does anything: CPU time and peak memory of
 `pnc check` and `pnc analyse` on a small net, against a bare `python -c pass`.
 
-    python bench/startup.py [--runs 5] [--net models/examples/mutex.pn] [--python PATH] [--against TREE]
+    python bench/startup.py [--runs 5] [--net models/examples/mutex.pn] [--python PATH] [--against TREE] [--naive]
 
 Each command runs `--runs` times as a fresh process (the kernels' caches warm
 from the first run on, which is the "warm install" of the targets); the table
@@ -11,6 +11,11 @@ peak resident memory, and the ratio to the bare interpreter.  Targets
 (issue 19): check <= 2x, analyse <= 3x, memory <= 100 MiB.  Also shown: the
 first-ever run's cost is not measured here; `pnc analyse` says when it
 compiles kernels for the first time.
+
+`--naive` adds issue 19's whole-process target: `pnc analyse` on the MCC net
+ResAllocation-PT-R003C010 (823,552 markings), CPU time as above, against the
+naive Python BFS of bench/reachability.py run once in this process (its CPU
+time: some 30 s), target >= 30x.
 """
 
 from __future__ import annotations
@@ -24,6 +29,8 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 TARGETS = {"check": 2.0, "analyse": 3.0}
 MEMORY_TARGET_MIB = 100
+WHOLE_NET = Path("tests/data/mcc/ResAllocation-PT-R003C010.pnml")
+WHOLE_TARGET = 30.0
 
 
 def measure(argv: list[str], runs: int, tree: Path = REPO) -> tuple[float, float]:
@@ -50,6 +57,8 @@ def main() -> None:
     parser.add_argument("--python", default=sys.executable)
     parser.add_argument("--against", type=Path, metavar="TREE",
                         help="another source tree (e.g. the main branch) measured side by side")
+    parser.add_argument("--naive", action="store_true",
+                        help=f"also the whole `pnc analyse` of {WHOLE_NET.stem} against a naive Python BFS")
     args = parser.parse_args()
     rows = [("python -c pass", [args.python, "-c", "pass"]),
             ("pnc check", [args.python, "-m", "pnc", "check", args.net]),
@@ -69,6 +78,33 @@ def main() -> None:
         target = TARGETS.get(label.split()[-1])
         print(f"{label:<16} " + " ".join(cells) + f" {f'<= {target:.0f}x' if target else '':>7}")
     print(f"(net: {args.net}; least of {args.runs} runs; memory target <= {MEMORY_TARGET_MIB} MiB)")
+    if args.naive:
+        whole_against_naive(args.python, trees, args.runs)
+
+
+def whole_against_naive(python: str, trees: list[Path], runs: int) -> None:
+    """The whole `pnc analyse` of WHOLE_NET in each tree (least CPU of `runs`) against the naive BFS."""
+    import time
+
+    sys.path.insert(0, str(REPO / "bench"))
+    sys.path.insert(0, str(REPO))
+    from reachability import naive_bfs
+
+    from pnc.frontend.pnml import read_pnml
+    from pnc.model.net import net_of
+
+    argv = [python, "-m", "pnc", "analyse", str(REPO / WHOLE_NET), "--no-progress", "--format", "json"]
+    for tree in trees:
+        measure(argv, 1, tree)  # the kernels' caches, as above
+    cells = [measure(argv, runs, tree) for tree in trees]
+    started = time.process_time()
+    naive = naive_bfs(net_of(read_pnml(REPO / WHOLE_NET)))
+    naive_cpu = time.process_time() - started
+    print(f"\nwhole `pnc analyse` {WHOLE_NET.stem} ({naive['states']:,} markings), against a naive Python BFS "
+          f"({naive_cpu:.2f} s CPU):")
+    print(f"{'':<16} " + " ".join(f"{'CPU s':>7} {'ratio':>6} {'MiB':>6}" for _ in trees) + f" {'target':>7}")
+    print(f"{'pnc analyse':<16} " + " ".join(f"{cpu:7.3f} {naive_cpu / cpu:5.1f}x {peak:6.1f}" for cpu, peak in cells)
+          + f" {f'>= {WHOLE_TARGET:.0f}x':>7}")
 
 
 if __name__ == "__main__":

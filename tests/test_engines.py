@@ -153,14 +153,7 @@ def test_upper_bounds_agree(net, weights):
 def test_counts_beyond_int64_are_exact():
     # 40 independent two-place toggles: 2**40 markings; 70 of them: beyond int64
     k = 70
-    pre = np.zeros((2 * k, 2 * k), np.int64)
-    post = np.zeros_like(pre)
-    for i in range(k):
-        pre[2 * i, 2 * i] = post[2 * i, 2 * i + 1] = 1
-        pre[2 * i + 1, 2 * i + 1] = post[2 * i + 1, 2 * i] = 1
-    m0 = np.array([1, 0] * k)
-    net = Net.build("toggles", [f"p{i}" for i in range(2 * k)], [f"t{i}" for i in range(2 * k)], pre, post, m0=m0)
-    found = explore(net, Budget(max_states=1000), "auto")
+    found = explore(_toggles(k), Budget(max_states=1000), "auto")
     assert found.engine == "symbolic" and found.states == 2 ** k and isinstance(found.states, int)
     assert found.edges == k * 2 ** k and found.deadlock_free is True and found.reversible is True
 
@@ -210,12 +203,62 @@ def test_auto_is_a_portfolio_whose_rounds_grow_until_one_engine_finishes(monkeyp
 
     monkeypatch.setattr(engines, "AUTO_PROBE_STATES", 100)
     monkeypatch.setattr(engines, "AUTO_FIRST_SYMBOLIC_SECONDS", 0.0)
+    monkeypatch.setattr(engines, "AUTO_EARLY_SYMBOLIC_SECONDS", 0.0)
     rounds = []
     real = engines._symbolic_round
     monkeypatch.setattr(engines, "_symbolic_round", lambda *a: rounds.append(a[3]) or real(*a))
     found = explore(_cycle(5_000), Budget(max_states=100_000))
     assert (found.engine, found.complete, found.states) == ("explicit", True, 5_001)
-    assert rounds == [0.0, 0.0]  # after the 100- and the 800-state rounds; the 6,400-state one finished
+    # after the 100- and the 800-state rounds; then the early one, as the 6,400-state round is about to
+    # go past the interpreted kernels (2,000 states on this narrow net), and that round again finishes
+    assert rounds == [0.0, 0.0, 0.0]
+
+
+def _toggles(k: int) -> Net:
+    """k independent two-place toggles: 2**k markings on a net of 2k places and 2k transitions."""
+    pre = np.zeros((2 * k, 2 * k), np.int64)
+    post = np.zeros_like(pre)
+    for i in range(k):
+        pre[2 * i, 2 * i] = post[2 * i, 2 * i + 1] = 1
+        pre[2 * i + 1, 2 * i + 1] = post[2 * i + 1, 2 * i] = 1
+    return Net.build("toggles", [f"p{i}" for i in range(2 * k)], [f"t{i}" for i in range(2 * k)], pre, post,
+                     m0=np.array([1, 0] * k))
+
+
+def test_auto_asks_the_decision_diagrams_before_it_loads_the_compiled_kernels(monkeypatch):
+    """4,096 markings, past the interpreted kernels of a net this wide: the symbolic engine answers
+    without numba; where it does not in its time, the explicit round runs again, compiled, and
+    gives the same facts."""
+    from pnc.analysis import engines, jit
+
+    def no_numba(*_):
+        raise AssertionError("the compiled kernels were loaded")
+
+    monkeypatch.setattr(engines, "AUTO_EARLY_SYMBOLIC_SECONDS", 60.0)  # (no clock in this test)
+    monkeypatch.setattr(jit, "is_compiled", lambda module: False)
+    with monkeypatch.context() as patched:
+        patched.setattr(jit, "compiled", no_numba)
+        early = explore(_toggles(12), Budget())
+    assert (early.engine, early.complete, early.states) == ("symbolic", True, 4096)
+    assert engines.EARLY_NOTE in early.notes
+    monkeypatch.setattr(engines, "AUTO_EARLY_SYMBOLIC_SECONDS", 0.0)
+    compiled = explore(_toggles(12), Budget())
+    assert (compiled.engine, compiled.complete, compiled.stop_reason) == ("explicit", True, None)
+    for fact in ("states", "edges", "bounds", "max_token_sum", "deadlock_free", "reversible", "live_transitions"):
+        assert getattr(early, fact) == getattr(compiled, fact), fact
+
+
+def test_the_split_net_gets_auto_again_after_the_early_symbolic_round():
+    """The timed analysis keeps to the engine that answered the atomic graph, unless that was the early
+    round: the explicit engine has not had its budget there."""
+    from pnc.analysis import engines
+    from pnc.analysis.analyse import _timed_engine
+    from pnc.analysis.engines.base import Exploration
+
+    early = Exploration("symbolic", None, True, None, 4, notes=("2 chaining rounds", engines.EARLY_NOTE))
+    later = Exploration("symbolic", None, True, None, 4, notes=("2 chaining rounds",))
+    assert (_timed_engine("auto", early), _timed_engine("auto", later)) == ("auto", "symbolic")
+    assert _timed_engine("explicit", early) == "explicit"
 
 
 def _declared_reachability(net: Net, limit: int = 3000):

@@ -258,6 +258,24 @@ def test_small_graph_components_equal_scipys(n, seed):
     assert len({(a, b) for a, b in zip(labels.tolist(), theirs.tolist())}) == count  # a bijection of labels
 
 
+def test_an_interpreted_only_search_stops_where_the_compiled_kernels_would_take_over():
+    """The same search as far as it goes (the auto portfolio asks the symbolic engine there)."""
+    from pnc.analysis import kernel
+    from pnc.analysis.reachability import INTERPRETED
+
+    k = 10  # toggles of two places and two transitions: 1,024 markings, a few more than run interpreted
+    pre = np.kron(np.eye(k, dtype=np.int64), np.eye(2, dtype=np.int64))
+    post = np.kron(np.eye(k, dtype=np.int64), np.array([[0, 1], [1, 0]]))
+    net = Net.build("toggles", [f"p{i}" for i in range(2 * k)], [f"t{i}" for i in range(2 * k)], pre, post,
+                    m0=np.array([1, 0] * k))
+    limit = kernel.interpreted_states(2 * k, 2 * k)
+    full, early = explore(net), explore(net, interpreted_only=True)
+    assert full.complete and full.n_states == 2 ** k > limit
+    assert (early.complete, early.stop_reason) == (False, INTERPRETED) and limit <= early.n_states < full.n_states
+    for s in range(early.n_states):
+        assert (early.marking(s) == full.marking(s)).all() and early.path(s) == full.path(s)
+
+
 @settings(max_examples=25, deadline=None)
 @given(nets())
 def test_interpreted_kernels_equal_the_compiled_ones(net):

@@ -304,8 +304,12 @@ def _timed_budget(budget: engines.Budget, found) -> engines.Budget:
 
 def _timed_engine(engine: str, found) -> str:
     """The engine that answered the atomic graph answers the split net (under
-    `auto`): trying the others again there costs their whole budgets."""
-    return found.engine if engine == "auto" else engine
+    `auto`): trying the others again there costs their whole budgets.  Not
+    after the symbolic engine's early round, before the explicit engine had
+    its budget: the split net gets `auto` again."""
+    if engine != "auto" or engines.EARLY_NOTE in found.notes:
+        return engine
+    return found.engine
 
 
 def _properties_scope(scope, model, net, properties, structure, environment, closure, budget, engine,

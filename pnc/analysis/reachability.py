@@ -292,7 +292,7 @@ class StateSpace:
 
     net: Net
     complete: bool
-    stop_reason: str | None  # None | "max-states" | "memory" | "time" | "unbounded" | "found" | "decided"
+    stop_reason: str | None  # None | "max-states" | "memory" | "time" | "unbounded" | "found" | "decided" | INTERPRETED
     n_states: int
     n_edges: int
     layout: Layout
@@ -377,6 +377,11 @@ def kernel_arcs(net: Net) -> kernel.Arcs:
                        bool(net.priority.any()), *rise, *csr_of(net.reset != 0, net.pre))
 
 
+#: the stop reason of an exploration asked to run `interpreted_only` that got as far as the compiled
+#: kernels (pnc.analysis.kernel.interpreted_states)
+INTERPRETED = "interpreted-only"
+
+
 class _Explorer:
     """Drives pnc.analysis.kernel: one call expands up to `rows_per_call`
     states; between calls it grows the arrays, widens the bit fields,
@@ -384,8 +389,9 @@ class _Explorer:
 
     def __init__(self, net: Net, max_states: int, ceiling: Ceiling, record_graph: bool,
                  bounds: np.ndarray | None, progress, goal=None, seconds: float | None = None,
-                 bounded: np.ndarray | None = None, observer=None):
+                 bounded: np.ndarray | None = None, observer=None, interpreted_only: bool = False):
         self.net, self.max_states, self.ceiling = net, max_states, ceiling
+        self.interpreted_only = interpreted_only
         self.observer, self.rule = observer, None
         self.record_graph = record_graph
         self.goal, self.found = goal, None
@@ -495,6 +501,8 @@ class _Explorer:
             except MemoryError:  # an allocation the ceiling did not foresee (ulimit -v): keep what is found
                 stop = "memory"
                 break
+            if stop == INTERPRETED:  # mid-batch: the caller runs the search again, and it sees this batch whole
+                break
             expanded = int(self.cursor[kernel.NEXT])
             if observing and expanded > first:
                 marking_t = self.layout.unpack_t(store.keys[first:expanded], self._dtype())
@@ -524,6 +532,8 @@ class _Explorer:
             growth = store.growth_bytes(needed)
             if growth and self.ceiling.would_pass(growth):
                 return "memory"  # stop before the copy, which needs the old and the new arrays at once
+            if self.interpreted_only and store.count >= self.interpret_below:
+                return INTERPRETED  # where `_kernels` would go compiled (by the count alone, as there)
             store.reserve(needed)
             self._grow_buffers()
             kernels, rows = self._kernels()
@@ -552,7 +562,7 @@ class _Explorer:
         """The kernels for the next call and the states it may expand: the
         interpreted ones only up to their threshold (then the compiled ones)."""
         kernels = kernel.for_states(self.store.count, self.interpret_below)
-        if kernels is kernel:
+        if kernels is kernel or self.interpreted_only:  # (the same calls, whichever kernels this process has)
             return kernels, max(1, min(self.rows_per_call, self.interpret_below - int(self.cursor[kernel.NEXT])))
         return kernels, self.rows_per_call
 
@@ -698,7 +708,7 @@ class _Explorer:
 def explore(net: Net, *, max_states: int = 5_000_000, max_memory_mib: int = 4096,
             record_graph: bool = True, bounds: np.ndarray | None = None,
             progress=False, goal=None, seconds: float | None = None,
-            bounded: np.ndarray | None = None, observer=None) -> StateSpace:
+            bounded: np.ndarray | None = None, observer=None, interpreted_only: bool = False) -> StateSpace:
     """Breadth-first reachability graph of `net` from its m0 (see module docstring).
 
     `bounds` (per place, e.g. from P-invariants) only chooses the initial
@@ -718,10 +728,11 @@ def explore(net: Net, *, max_states: int = 5_000_000, max_memory_mib: int = 4096
     "memory", also when an allocation fails with MemoryError).  `progress`: True for
     a bar on a terminal, or a callable told `{"engine", "phase", "states",
     "level", "frontier", "max_states"}` after every batch
-    (pnc.analysis.progress).
+    (pnc.analysis.progress).  `interpreted_only`: stop (`stop_reason` INTERPRETED) where the
+    compiled kernels would take over, before numba is loaded; up to there, the same search.
     """
     explorer = _Explorer(net, max_states, Ceiling(max_memory_mib), record_graph, bounds, progress,
-                         goal, seconds, bounded, observer)
+                         goal, seconds, bounded, observer, interpreted_only)
     space = explorer.run()
     if explorer.found is not None:
         space.extra["found"] = explorer.found

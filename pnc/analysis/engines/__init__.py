@@ -11,7 +11,8 @@ Engines (docs/analysis.md says what each proves):
     symbolic   binary decision diagrams (oxidd): exact counts, bounds, deadlocks, liveness
     auto       a portfolio: rounds of explicit (from AUTO_PROBE_STATES states) and symbolic (from
                AUTO_FIRST_SYMBOLIC_SECONDS), budgets growing AUTO_GROWTH-fold, the first complete
-               answer wins; then por for the deadlock verdict
+               answer wins; then por for the deadlock verdict.  Before explicit first loads its
+               compiled kernels, symbolic has AUTO_EARLY_SYMBOLIC_SECONDS
 
 Each result names the engine and the reduction that answered.  Witnesses are
 always firing sequences of the full net.  Engines are imported when used, so
@@ -78,6 +79,15 @@ AUTO_SYMBOLIC_SECONDS = 60.0
 AUTO_FIRST_SYMBOLIC_SECONDS = 2.0
 #: `auto`: how much each round's budgets grow
 AUTO_GROWTH = 8
+#: `auto`: the symbolic engine's round when the explicit engine is about to load its compiled kernels,
+#: in seconds.  Loading them (numba's import and its cached machine code) costs some 0.65 s of CPU
+#: before the first compiled state; this round costs at most 0.25 s more where it fails, and answers a
+#: net the decision diagrams count at once without them (ResAllocation-PT-R003C010's 823,552 markings:
+#: 0.06 s)
+AUTO_EARLY_SYMBOLIC_SECONDS = 0.25
+#: the note on an answer of that round: the explicit engine has not had its budget (so the split net
+#: of the timed analysis gets `auto` too, pnc.analysis.analyse._timed_engine)
+EARLY_NOTE = "answered before the explicit engine loaded its compiled kernels"
 
 
 def check_engine(engine: str, net: Net | None = None) -> str:
@@ -149,13 +159,27 @@ def _auto(net: Net, budget: Budget, started: float, progress, seed_bounds, bound
     (the doubling argument of restarts).  Once the explicit engine has had
     all of --max-states, the symbolic engine gets what is left (at most
     AUTO_SYMBOLIC_SECONDS with no --time-limit), and then POR gives the
-    deadlock verdict."""
+    deadlock verdict.  Before the explicit engine first goes past its interpreted
+    kernels, the symbolic engine has AUTO_EARLY_SYMBOLIC_SECONDS; then that explicit
+    round runs again, compiled.  Where that happens depends on the net alone
+    (pnc.analysis.kernel.interpreted_states), never on what the process loaded before."""
     from pnc.analysis.engines import explicit
+    from pnc.analysis.reachability import INTERPRETED
 
     states, seconds, symbolic_lost = min(budget.max_states, AUTO_PROBE_STATES), AUTO_FIRST_SYMBOLIC_SECONDS, False
+    early = True
     while True:
         found = explicit.explore(net, replace(_left(budget, started), max_states=states), progress=progress,
-                                 seed_bounds=seed_bounds, bounded=bounded, observer=observer, **options)
+                                 seed_bounds=seed_bounds, bounded=bounded, observer=observer,
+                                 interpreted_only=early, **options)
+        if found.stop_reason == INTERPRETED:
+            early = False
+            answer = _symbolic_round(net, budget, started, AUTO_EARLY_SYMBOLIC_SECONDS, progress, seed_bounds,
+                                     options)
+            if answer.complete:
+                return replace(answer, notes=(*answer.notes, EARLY_NOTE))
+            symbolic_lost = answer.stop_reason != "time"
+            continue  # the same explicit round, compiled
         if found.complete or found.stop_reason in ("unbounded", "time"):
             return found
         last_round = states >= budget.max_states or found.stop_reason == "memory"  # a bigger round needs more
