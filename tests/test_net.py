@@ -49,25 +49,33 @@ def test_priority_filter_keeps_only_the_highest_enabled_level():
 
 def _declared_arcs(net, t):
     """Transition t's input arcs and output arcs as `pnc.model.arcs` states them."""
-    inputs = [(ArcKind.NORMAL, int(p), int(net.pre[t, p])) for p in np.flatnonzero(net.pre[t])]
-    inputs += [(ArcKind.INHIBITOR, int(p), int(net.inhibit[t, p])) for p in np.flatnonzero(net.inhibit[t])]
-    inputs += [(ArcKind.RESET, int(p), 1) for p in np.flatnonzero(net.reset[t])]
+    inputs = [(kind, int(p), int(matrix[t, p])) for kind, matrix in net.inputs.items() for p in np.flatnonzero(matrix[t])]
     return inputs, [(int(p), int(net.post[t, p])) for p in np.flatnonzero(net.post[t])]
 
 
-@settings(max_examples=60, deadline=None)
-@given(st.lists(st.tuples(st.integers(0, 2), st.integers(0, 2), st.integers(1, 3),
-                          st.sampled_from(sorted(ARC_RULES, key=lambda k: k.value)), st.booleans()), max_size=10),
-       st.lists(st.tuples(st.integers(0, 3), st.integers(0, 3), st.integers(0, 3)), min_size=1, max_size=6))
-def test_the_matrix_rule_and_the_explorers_rule_are_the_declared_one(arcs, markings):
-    """net_of merges repeated arcs as ArcRule.merge says, and enabled_batch,
-    Net.fire and the explorer's EnablingRule agree with arcs.enabled/fire."""
+_ARCS = st.lists(st.tuples(st.integers(0, 2), st.integers(0, 2), st.integers(1, 3),
+                           st.sampled_from(sorted(ARC_RULES, key=lambda k: k.value)), st.booleans()), max_size=10)
+_MARKINGS = st.lists(st.tuples(st.integers(0, 3), st.integers(0, 3), st.integers(0, 3)), min_size=1, max_size=6)
+
+
+def _random_model(arcs) -> tuple[Model, list[Arc]]:
+    """Three places and three transitions with the drawn arcs (place, transition, weight, kind, into t)."""
     places, transitions = ("p0", "p1", "p2"), ("t0", "t1", "t2")
-    model_arcs = [Arc(places[p], transitions[t], 1 if kind is ArcKind.RESET else w, kind)  # a reset arc has no weight
+    model_arcs = [Arc(places[p], transitions[t], w if ARC_RULES[kind].weighted else 1, kind)
                   if into or kind is not ArcKind.NORMAL else Arc(transitions[t], places[p], w)
                   for p, t, w, kind, into in arcs]
     model = Model("m", (), tuple(Place(n) for n in places), tuple(Transition(n) for n in transitions),
                   tuple(model_arcs))
+    return model, model_arcs
+
+
+@settings(max_examples=60, deadline=None)
+@given(_ARCS, _MARKINGS)
+def test_the_matrix_rule_and_the_explorers_rule_are_the_declared_one(arcs, markings):
+    """net_of merges repeated arcs as ArcRule.merge says, and enabled_batch,
+    Net.fire and the explorer's EnablingRule agree with arcs.enabled/fire."""
+    model, model_arcs = _random_model(arcs)
+    places, transitions = [p.name for p in model.places], [t.name for t in model.transitions]
     net = net_of(model)
     for t, name in enumerate(transitions):
         merged: dict = {}
@@ -83,6 +91,31 @@ def test_the_matrix_rule_and_the_explorers_rule_are_the_declared_one(arcs, marki
     for m in markings:
         for t in np.flatnonzero(net.enabled(m)):
             assert net.fire(m, int(t)).tolist() == arcs_rule.fire(m.tolist(), *_declared_arcs(net, int(t)))
+
+
+@settings(max_examples=60, deadline=None)
+@given(_ARCS, _MARKINGS)
+def test_the_questions_about_the_structure_follow_the_declared_rule(arcs, markings):
+    """Net.touched, moves, may_change and linear, which the analyses ask
+    instead of naming a kind, agree with the arcs and with arcs.fire: a
+    firing changes only places it may change, takes only where it moves
+    tokens, and a linear net's firing is m + incidence."""
+    model, model_arcs = _random_model(arcs)
+    net = net_of(model)
+    for t, name in enumerate(t.name for t in model.transitions):
+        joined = {p for p, place in enumerate(model.places) for a in model_arcs
+                  if {a.source, a.target} == {name, place.name}}
+        assert set(np.flatnonzero(net.touched[t]).tolist()) == joined
+    for m in np.array(markings, np.int64):
+        for t in np.flatnonzero(net.enabled(m)):
+            inputs, outputs = _declared_arcs(net, int(t))
+            after = np.array(arcs_rule.fire(m.tolist(), inputs, outputs))
+            assert not ((after != m) & ~net.may_change[t]).any()
+            taken = np.array(arcs_rule.fire(m.tolist(), inputs, []))
+            assert not ((taken != m) & ~net.moves[t]).any()
+            if net.linear:
+                assert after.tolist() == (m + net.incidence[t]).tolist()
+    assert net.linear == all(ARC_RULES[kind].linear for kind in net.compiled.kinds)
 
 
 def test_the_compiled_form_holds_each_kind_of_arc_once_in_csr():

@@ -117,7 +117,7 @@ def test_pnml_reads_the_arctype_attribute_too(tmp_path: Path):
 </page></net></pnml>
 """, encoding="utf-8")
     net = net_of(read_pnml(path))
-    assert net.reset.tolist() == [[1]] and net.pre.tolist() == [[0]]
+    assert net.inputs[ArcKind.RESET].tolist() == [[1]] and net.pre.tolist() == [[0]]
 
 
 def test_a_reset_arc_from_a_transition_is_refused_with_its_place(tmp_path: Path, capsys):

@@ -199,8 +199,7 @@ def skeleton(model: Model, priorities: str = "ignored") -> Net:
                     "analyse with priorities ignored (the default)")
     if priorities == "filter" or not net.priority.any():
         return net
-    return Net.build(net.name, net.places, net.transitions, net.pre, net.post, net.inhibit, None, net.m0,
-                     net.place_spans, net.transition_spans, net.reset)
+    return net.derived(priority=False)
 
 
 @dataclass(frozen=True)
@@ -762,9 +761,9 @@ def _with_free_inputs(net: Net, places: list[str]) -> Net:
     for row, place in enumerate(places):
         extra[row, net.index_of_place(place)] = 1
     zeros = np.zeros_like(extra)
-    return Net.build(net.name, net.places, net.transitions + tuple(f"push>{p}" for p in places),
-                     np.vstack([net.pre, zeros]), np.vstack([net.post, extra]),
-                     np.vstack([net.inhibit, zeros]), np.concatenate([net.priority, np.zeros(len(places), np.int64)]),
-                     net.m0, net.place_spans, net.transition_spans + tuple(net.place_spans[net.index_of_place(p)]
-                                                                            for p in places),
-                     np.vstack([net.reset, zeros]))
+    return net.derived(transitions=net.transitions + tuple(f"push>{p}" for p in places),
+                       inputs={kind: np.vstack([matrix, zeros]) for kind, matrix in net.inputs.items()},
+                       post=np.vstack([net.post, extra]),
+                       priority=np.concatenate([net.priority, np.zeros(len(places), np.int64)]),
+                       transition_spans=net.transition_spans + tuple(net.place_spans[net.index_of_place(p)]
+                                                                     for p in places))

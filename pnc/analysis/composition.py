@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pnc.analysis import engines
+from pnc.model.arcs import ArcKind
 from pnc.model.net import Net
 
 
@@ -53,15 +54,10 @@ def projection_net(net: Net, transitions: frozenset[str]) -> Net:
     """N_M: the transitions `transitions` of `net` on their places that no
     other transition changes."""
     own = np.array([t in transitions for t in net.transitions])
-    touched = ((net.pre[own] > 0) | (net.post[own] > 0) | (net.inhibit[own] > 0) | (net.reset[own] > 0)).any(axis=0)
-    changed_outside = ((net.incidence[~own] != 0) | (net.reset[~own] > 0)).any(axis=0)
+    touched = net.touched[own].any(axis=0)
+    changed_outside = net.may_change[~own].any(axis=0)
     keep = touched & ~changed_outside
-    places = [p for p, k in zip(net.places, keep) if k]
-    names = [t for t, o in zip(net.transitions, own) if o]
-    return Net.build(f"{net.name}|{'+'.join(sorted(transitions))[:40]}", places, names,
-                     net.pre[own][:, keep], net.post[own][:, keep], net.inhibit[own][:, keep], None,
-                     net.m0[keep], [s for s, k in zip(net.place_spans, keep) if k],
-                     [s for s, o in zip(net.transition_spans, own) if o], net.reset[own][:, keep])
+    return net.restricted(f"{net.name}|{'+'.join(sorted(transitions))[:40]}", own, keep)
 
 
 def project_modules(net: Net, modules: dict[str, frozenset[str]], budget: engines.Budget,
@@ -120,16 +116,18 @@ def free_projection(net: Net, transitions: frozenset[str], bounds) -> Net | None
     value in both.  None when a shared place has no bound (`bounds`: N's
     structural bounds, which hold for timed runs too)."""
     own = np.array([t in transitions for t in net.transitions])
-    touched = ((net.pre[own] > 0) | (net.post[own] > 0) | (net.inhibit[own] > 0) | (net.reset[own] > 0)).any(axis=0)
+    touched = net.touched[own].any(axis=0)
     # a read arc (pre = post) changes its place too in a timed run: the token is away while the firing lasts
-    shared = touched & ((net.pre[~own] > 0) | (net.post[~own] > 0) | (net.reset[~own] > 0)).any(axis=0)
+    shared = touched & net.moves[~own].any(axis=0)
     if any(bounds[p] is None for p in np.flatnonzero(shared)):
         return None
     keep = np.flatnonzero(touched)
     free = [int(p) for p in np.flatnonzero(shared)]
     n_env = 2 * len(free)
-    pre, post, inhibit, reset = (np.vstack([m[own][:, keep], np.zeros((n_env, len(keep)), np.int64)])
-                                 for m in (net.pre, net.post, net.inhibit, net.reset))
+    inputs = {kind: np.vstack([m[own][:, keep], np.zeros((n_env, len(keep)), np.int64)])
+              for kind, m in net.inputs.items()}
+    pre, inhibit = inputs[ArcKind.NORMAL], inputs[ArcKind.INHIBITOR]
+    post = np.vstack([net.post[own][:, keep], np.zeros((n_env, len(keep)), np.int64)])
     column = {int(p): i for i, p in enumerate(keep)}
     names = [t for t, o in zip(net.transitions, own) if o]
     spans = [s for s, o in zip(net.transition_spans, own) if o]
@@ -138,8 +136,8 @@ def free_projection(net: Net, transitions: frozenset[str], bounds) -> Net | None
         post[add, column[p]], inhibit[add, column[p]], pre[take, column[p]] = 1, int(bounds[p]), 1
         names += [f"env+{net.places[p]}", f"env-{net.places[p]}"]
         spans += [net.place_spans[p]] * 2
-    return Net.build(f"{net.name}|free", [net.places[p] for p in keep], names, pre, post, inhibit, None,
-                     net.m0[keep], [net.place_spans[p] for p in keep], spans, reset)
+    return Net.of_arcs(f"{net.name}|free", [net.places[p] for p in keep], names, inputs, post, None,
+                       net.m0[keep], [net.place_spans[p] for p in keep], spans)
 
 
 def _names_read(net: Net, prop) -> list[str]:
@@ -154,10 +152,8 @@ def modules_read(net: Net, groups: dict[str, frozenset[str]], compiled) -> list[
     of them touches, the modules that change it (every other place they
     share stays free); then every module that changes a place it reads."""
     asked = {net.transitions[t] for t in compiled.transitions}
-    changers = {int(p): {net.transitions[t] for t in np.flatnonzero((net.pre[:, p] > 0) | (net.post[:, p] > 0)
-                                                                    | (net.reset[:, p] > 0))}
-                for p in compiled.places}
-    touched = (net.pre > 0) | (net.post > 0) | (net.inhibit > 0) | (net.reset > 0)
+    changers = {int(p): {net.transitions[t] for t in np.flatnonzero(net.moves[:, p])} for p in compiled.places}
+    touched = net.touched
     index = {t: i for i, t in enumerate(net.transitions)}
 
     def of(names) -> frozenset[str]:

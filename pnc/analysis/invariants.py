@@ -14,9 +14,10 @@ minimal and are dropped.  It can blow up, so the number of rows is capped:
 past the cap the result says `complete=False` (and the bounds it gives are
 still valid, just maybe not all found).
 
-A reset arc breaks every weighted token sum (what it takes depends on the
-marking), so on a net with reset arcs no invariant is claimed: the results
-are empty and incomplete, and conservativeness is unknown.
+An arc whose take depends on the marking (a kind that is not `linear` in
+`pnc.model.arcs`: a reset arc) breaks every weighted token sum, so on a net
+with such arcs (`Net.linear` false) no invariant is claimed: the results are
+empty and incomplete, and conservativeness is unknown.
 """
 
 from __future__ import annotations
@@ -122,16 +123,16 @@ def _vectors(rows: np.ndarray, n: int) -> tuple[tuple[int, ...], ...]:
     return tuple(sorted(found, reverse=True))
 
 
-#: what the invariants of a net with reset arcs are: none proven (see the module docstring)
+#: what the invariants of a net that is not linear are: none proven (see the module docstring)
 NONE_PROVEN = Invariants((), False)
 
 
 def p_invariants(net: Net, max_rows: int = MAX_ROWS, seconds: float | None = 5.0) -> Invariants:
-    return NONE_PROVEN if net.has_resets else farkas(net.incidence.T, max_rows, seconds)
+    return farkas(net.incidence.T, max_rows, seconds) if net.linear else NONE_PROVEN
 
 
 def t_invariants(net: Net, max_rows: int = MAX_ROWS, seconds: float | None = 5.0) -> Invariants:
-    return NONE_PROVEN if net.has_resets else farkas(net.incidence, max_rows, seconds)
+    return farkas(net.incidence, max_rows, seconds) if net.linear else NONE_PROVEN
 
 
 def invariant_bounds(net: Net, invariants: Invariants) -> list[int | None]:
@@ -150,7 +151,7 @@ def invariant_bounds(net: Net, invariants: Invariants) -> list[int | None]:
 def conservativeness(net: Net, invariants: Invariants) -> tuple[bool | None, bool]:
     """(conservative: some positive invariant covers every place, strictly
     conservative: the plain token count never changes)."""
-    if net.has_resets:
+    if not net.linear:
         return None, False
     strictly = not net.incidence.sum(axis=1).any()
     covered = np.zeros(len(net.places), bool)

@@ -374,7 +374,7 @@ def kernel_arcs(net: Net) -> kernel.Arcs:
     return kernel.Arcs(by_place_ptr, order.astype(np.int64), np.flatnonzero(rarest < 0).astype(np.int64),
                        np.asarray(in_ptr, np.int64), np.asarray(in_place, np.int64),
                        np.asarray(in_weight, np.int64), *inh, net.priority.astype(np.int64),
-                       bool(net.priority.any()), *rise, *csr_of(net.reset != 0, net.pre))
+                       bool(net.priority.any()), *rise, *csr_of(net.inputs[ArcKind.RESET] != 0, net.pre))
 
 
 #: the stop reason of an exploration asked to run `interpreted_only` that got as far as the compiled
@@ -411,7 +411,7 @@ class _Explorer:
         self.monotone = not net.priority.any()
         # ... and no reset arc: a loop through one may cover its start and then repeat itself
         # without growing (boundedness of reset nets is undecidable), so their bounds are only searched
-        self.pumps = self.monotone and not net.has_resets
+        self.pumps = self.monotone and net.linear
         self.progress = progress_for(progress, net.name, max_states)
         self._own_bar = not callable(progress)
         self.interpret_below = kernel.interpreted_states(len(net.places), len(net.transitions))

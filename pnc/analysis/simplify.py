@@ -61,8 +61,7 @@ def fixed(net: Net) -> tuple[dict[str, int], frozenset[str]]:
 
     _, live = reduce.may_fire(net)
     firing = [net.index_of_transition(t) for t in live]
-    changed = ((net.pre[firing] != net.post[firing]) | (net.reset[firing] != 0)).any(axis=0) if firing \
-        else np.zeros(len(net.places), bool)  # (a reset arc changes its place whatever pre and post say)
+    changed = net.may_change[firing].any(axis=0) if firing else np.zeros(len(net.places), bool)
     constant = {p: int(m) for p, m, moves in zip(net.places, net.m0, changed) if not moves}
     return constant, frozenset(net.transitions) - live
 

@@ -46,6 +46,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from pnc.analysis.formulas import AllOf, AnyOf, Atom, CompiledFormula
+from pnc.model.arcs import ArcKind
 from pnc.model.net import Net
 
 COMPLETE, IDLE, BUSY = ":complete", ":idle", ":busy"
@@ -105,9 +106,11 @@ def split_net(net: Net, split: set[int]) -> SplitNet:
         places += [_fresh(net.transitions[t] + IDLE, taken), _fresh(net.transitions[t] + BUSY, taken)]
     transitions = list(net.transitions) + [_fresh(net.transitions[t] + COMPLETE, taken) for t in order]
     shape = (n_t + k, n_p + 2 * k)
-    pre, post, inhibit, reset = (np.zeros(shape, np.int64) for _ in range(4))
-    pre[:n_t, :n_p], post[:n_t, :n_p], inhibit[:n_t, :n_p] = net.pre, net.post, net.inhibit
-    reset[:n_t, :n_p] = net.reset  # a start empties the reset places, as the simulator's does
+    inputs = {kind: np.zeros(shape, np.int64) for kind in net.inputs}
+    for kind, matrix in net.inputs.items():  # a start takes what every kind takes, as the simulator's does
+        inputs[kind][:n_t, :n_p] = matrix
+    pre, post = inputs[ArcKind.NORMAL], np.zeros(shape, np.int64)
+    post[:n_t, :n_p] = net.post
     for i, t in enumerate(order):
         idle, busy, complete = n_p + 2 * i, n_p + 2 * i + 1, n_t + i
         post[t, :n_p] = 0              # the start gives nothing yet ...
@@ -117,7 +120,7 @@ def split_net(net: Net, split: set[int]) -> SplitNet:
     m0 = np.concatenate([net.m0, np.tile([1, 0], k)]).astype(np.int64)
     spans = net.transition_spans + tuple(net.transition_spans[t] for t in order)
     place_spans = net.place_spans + tuple(net.transition_spans[t] for t in order for _ in range(2))
-    built = Net.build(net.name, places, transitions, pre, post, inhibit, None, m0, place_spans, spans, reset)
+    built = Net.of_arcs(net.name, places, transitions, inputs, post, None, m0, place_spans, spans)
     return SplitNet(built, net, tuple(order))
 
 
@@ -187,8 +190,7 @@ def check_timed(net: Net, split: set[int], properties, bounds, invariants=(), *,
     from pnc.analysis.properties import check_after
     from pnc.analysis.results import Deadlock
 
-    unprioritised = Net.build(net.name, net.places, net.transitions, net.pre, net.post, net.inhibit, None, net.m0,
-                              net.place_spans, net.transition_spans, net.reset)
+    unprioritised = net.derived(priority=False)
     split_net_ = split_net(unprioritised, split)
     full = split_net_.net
     extra = len(full.places) - len(net.places)

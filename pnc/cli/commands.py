@@ -13,9 +13,17 @@ import sys
 from pnc.cli.show import print_warnings
 from pnc.errors import PncError, did_you_mean, error
 from pnc.model import Model, TokenValue
-from pnc.model.arcs import ArcKind
+from pnc.model.arcs import ARC_RULES, ArcKind
 
 EXIT_OK, EXIT_FAILED = 0, 1
+
+
+def _arc_counts(model: Model) -> list[tuple[int, str]]:
+    """(count, word) of the arcs of each kind: the normal and inhibitor ones always, another kind where used."""
+    counts = [(sum(1 for a in model.arcs if a.kind is kind), "arc" if kind is ArcKind.NORMAL else f"{kind.value} arc")
+              for kind in ARC_RULES]
+    return [(n, word) for kind, (n, word) in zip(ARC_RULES, counts)
+            if n or kind in (ArcKind.NORMAL, ArcKind.INHIBITOR)]
 
 
 def check(args) -> int:
@@ -25,12 +33,8 @@ def check(args) -> int:
     result = load(args.path, args.allow_root)
     print_warnings(result.warnings)
     model = result.model
-    n_arcs = sum(1 for a in model.arcs if a.kind is ArcKind.NORMAL)
-    n_inhibitors = sum(1 for a in model.arcs if a.kind is ArcKind.INHIBITOR)
-    n_resets = sum(1 for a in model.arcs if a.kind is ArcKind.RESET)
     counts = [(len(model.modules), "module"), (len(model.places), "place"), (len(model.transitions), "transition"),
-              (n_arcs, "arc"), (n_inhibitors, "inhibitor arc")] + [(n_resets, "reset arc")] * bool(n_resets) + [
-              (len(model.variables), "variable"),
+              *_arc_counts(model), (len(model.variables), "variable"),
               (len(model.logic), "logic block"), (len(model.properties), "property")]
     print(f"{model.name}: " + ", ".join(counted(n, word) for n, word in counts))
     if result.migration is not None:

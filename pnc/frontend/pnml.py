@@ -21,7 +21,7 @@ from pathlib import Path
 
 from pnc.errors import Span, error
 from pnc.model import Arc, Dynamics, Model, Module, Place, Transition
-from pnc.model.arcs import ArcKind
+from pnc.model.arcs import ARC_RULES, ArcKind
 
 INT64_MAX = 2 ** 63 - 1
 PNML_NS = "http://www.pnml.org/version-2009/grammar/pnml"
@@ -90,7 +90,7 @@ def _arc_kind(arc: ET.Element) -> ArcKind:
     type_node = _child(arc, "type")
     if type_node is not None:
         kind = type_node.get("value") or _label_text(arc, "type") or kind
-    return {"inhibitor": ArcKind.INHIBITOR, "reset": ArcKind.RESET}.get(kind.strip().lower(), ArcKind.NORMAL)
+    return {kind.value: kind for kind in ARC_RULES}.get(kind.strip().lower(), ArcKind.NORMAL)  # by the kind's name
 
 
 _LAST_PARSED: dict[tuple, _Raw] = {}
@@ -221,5 +221,6 @@ def _arc(place_names, transition_names, raw_arc, file: str) -> Arc:
     missing = next((end for end in (source, target) if end not in known), None)
     if missing is not None:
         raise error(f"arc {ident!r} refers to {missing!r}, which is no place or transition", span)
+    others = [kind.value for kind in ARC_RULES if kind is not ArcKind.NORMAL]
     raise error(f"arc {ident!r} must join a place and a transition "
-                f"(inhibitor and reset arcs go from a place to a transition)", span)
+                f"({', '.join(others[:-1])} and {others[-1]} arcs go from a place to a transition)", span)

@@ -607,7 +607,7 @@ def _check_endpoint(name: str, span: Span, places, transitions, module: ModuleDe
 
 
 def _check_arc_kinds(arc: Arc, places, transitions) -> None:
-    if arc.kind is not ArcKind.NORMAL and arc.source in transitions:  # inhibitor and reset arcs
+    if arc.kind is not ArcKind.NORMAL and arc.source in transitions:  # every kind but normal starts at a place
         kind = arc.kind.value
         raise error(f"{kind} arc from the transition '{arc.source}': {'an' if kind[0] in 'aeiou' else 'a'} {kind} "
                     "arc goes from a place to a transition", arc.span,

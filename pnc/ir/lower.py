@@ -327,7 +327,7 @@ def _arcs(model: Model, net, t: int, name: str, places: list[PlaceRow], slot_of,
         if record in wanted and select < 0 and record not in kept:
             keep = kept[record] = _new_slot(slots, record, t)
         inputs.append(InputRow(p, weight, select, keep, record is not None and record == merged))
-    inputs += [InputRow(p, 0, -1, -1) for p in range(len(places)) if net.reset[t, p]]
+    inputs += [InputRow(p, 0, -1, -1) for p in range(len(places)) if net.inputs[ArcKind.RESET][t, p]]
     outputs = []
     for p in range(len(places)):
         weight = int(net.post[t, p])

@@ -47,22 +47,31 @@ class ArcKind(enum.Enum):
 
 @dataclass(frozen=True)
 class ArcRule:
-    """The untimed rule of one kind of input arc p -> t of weight w."""
+    """The untimed rule of one kind of input arc p -> t of weight w, and what
+    follows from it for the code that asks about a kind rather than firing it."""
 
     kind: ArcKind
     arrow: str                           # how the DSL writes it
     enables: Callable[[int, int], bool]  # (tokens on p before, w) -> does this arc let t fire?
     takes: Callable[[int, int], int]     # (tokens p still holds, w) -> tokens t takes from p when it fires
     merge: Callable[[int, int], int]     # (w of the arcs so far, w of one more) -> the weight of both
+    # (enables and takes are also applied to whole numpy rows, so they use only comparisons and arithmetic)
+    weighted: bool = True     # False: the arc has no weight (its cell in a matrix is 1)
+    takes_tokens: bool = True  # may a firing take tokens from p through this arc?
+    linear: bool = True       # what it takes is fixed by the arc (0 or w): then post - pre is the whole change
+    picture: tuple[tuple[str, str], ...] = ()  # how the pictures draw it (Graphviz edge attributes)
 
 
 ARC_RULES: dict[ArcKind, ArcRule] = {
     ArcKind.NORMAL: ArcRule(ArcKind.NORMAL, "->", lambda tokens, w: tokens >= w, lambda tokens, w: w,
                             lambda w, more: w + more),
-    ArcKind.INHIBITOR: ArcRule(ArcKind.INHIBITOR, "-o", lambda tokens, w: tokens < w, lambda tokens, w: 0,
-                               lambda w, more: min(w, more)),
-    ArcKind.RESET: ArcRule(ArcKind.RESET, "->>", lambda tokens, w: True, lambda tokens, w: tokens,
-                           lambda w, more: 1),
+    ArcKind.INHIBITOR: ArcRule(ArcKind.INHIBITOR, "-o", lambda tokens, w: tokens < w, lambda tokens, w: 0 * w,
+                               lambda w, more: min(w, more), takes_tokens=False,
+                               picture=(("arrowhead", "odot"), ("style", "dashed"))),
+    ArcKind.RESET: ArcRule(ArcKind.RESET, "->>", lambda tokens, w: tokens >= 0,  # always (no marking is negative)
+                           lambda tokens, w: tokens,
+                           lambda w, more: 1, weighted=False, linear=False,
+                           picture=(("arrowhead", "normalnormal"),)),  # a double arrowhead
 }
 
 #: the kind of an input arc by its DSL arrow

@@ -2,17 +2,23 @@
 
 The rule of each kind of arc is declared once, in `pnc.model.arcs`; here it
 takes the matrix form every execution of a model (the untimed analyser, the
-reference simulator, the tables of the generated controllers) reads:
+reference simulator, the tables of the generated controllers) reads: one
+(T, P) matrix per kind of input arc, `inputs[kind]` (`pre` is the normal
+arcs', `inhibit` the inhibitor arcs'), and the outputs `post`.
 
-    t is enabled at marking M  iff  for every place p:
-        M[p] >= pre[t, p]                      (enough tokens on every input arc)
-        and (inhibit[t, p] == 0 or M[p] < inhibit[t, p])   (inhibitor arcs)
+    t is enabled at marking M  iff  every arc of every kind enables it
+        (ArcRule.enables: M[p] >= pre[t, p]; M[p] < inhibit[t, p] where
+        there is an inhibitor arc; ...)
 
-Firing t takes pre[t] from M, empties the places p with reset[t, p] (reset
-arcs: whatever is left there), and adds post[t].  `incidence` (post - pre)
-is the change of marking only where no reset arc is.  The simulator splits
-a firing into its start (take pre, empty the reset places) and its
-completion (add post); the analyser fires atomically.  Priorities: `priority[t]`, higher first.  The simulator starts
+Firing t takes what each kind's arcs take (ArcRule.takes, kind by kind in
+the order of ARC_RULES) and adds post[t].  `incidence` (post - pre) is the
+change of marking where t has no arc of a kind that is not `linear` (one
+whose take depends on the marking); the questions about the structure that
+do not fire (which places a transition touches, moves or may change) are
+`touched`, `moves` and `may_change`, asked of every kind by its
+declaration.  The simulator splits a firing into its start (take what the
+input arcs take) and its completion (add post); the analyser fires
+atomically.  Priorities: `priority[t]`, higher first.  The simulator starts
 enabled transitions in priority order within an instant; since a busy
 higher-priority transition lets lower ones start, the untimed analysis by
 default ignores priorities (an over-approximation, like dropping guards) and
@@ -51,32 +57,72 @@ class Net:
     name: str
     places: tuple[str, ...]
     transitions: tuple[str, ...]
-    pre: np.ndarray       # (T, P) tokens taken
+    inputs: dict[ArcKind, np.ndarray]  # (T, P) per kind of ARC_RULES, in its order: the weight, 0 = no arc
     post: np.ndarray      # (T, P) tokens given
-    inhibit: np.ndarray   # (T, P) inhibitor weight, 0 = no inhibitor arc
     priority: np.ndarray  # (T,)
     m0: np.ndarray        # (P,)
     place_spans: tuple[Span, ...] = ()
     transition_spans: tuple[Span, ...] = ()
-    reset: np.ndarray | None = None  # (T, P) 1 = a reset arc (Net.build gives zeros for none)
 
     @staticmethod
     def build(name, places, transitions, pre, post, inhibit=None, priority=None, m0=None,
-              place_spans=(), transition_spans=(), reset=None) -> "Net":
+              place_spans=(), transition_spans=(), **other_kinds) -> "Net":
+        """A net from its normal and inhibitor matrices; `other_kinds` gives
+        the matrix of any other kind of input arc by its name (`reset=...`)."""
+        inputs = {ArcKind.NORMAL: pre, ArcKind.INHIBITOR: inhibit}
+        inputs.update((ArcKind(kind), matrix) for kind, matrix in other_kinds.items())
+        return Net.of_arcs(name, places, transitions, inputs, post, priority, m0, place_spans, transition_spans)
+
+    @staticmethod
+    def of_arcs(name, places, transitions, inputs, post, priority=None, m0=None,
+                place_spans=(), transition_spans=()) -> "Net":
+        """A net from one (T, P) matrix per kind of input arc (`inputs`: a
+        kind left out, or None, has no arc)."""
         n_t, n_p = len(transitions), len(places)
         shape = (n_t, n_p)
-        inhibit = np.zeros(shape, np.int64) if inhibit is None else inhibit
-        reset = np.zeros(shape, np.int64) if reset is None else (np.reshape(reset, shape) != 0)
+
+        def matrix(kind):
+            given = inputs.get(kind)
+            cells = np.zeros(shape, np.int64) if given is None else np.reshape(given, shape)
+            return _frozen(cells if ARC_RULES[kind].weighted else cells != 0)
+
         priority = np.zeros(n_t, np.int64) if priority is None else priority
         m0 = np.zeros(n_p, np.int64) if m0 is None else m0
         return Net(
-            name, tuple(places), tuple(transitions),
-            _frozen(np.reshape(pre, shape)), _frozen(np.reshape(post, shape)),
-            _frozen(np.reshape(inhibit, shape)), _frozen(priority), _frozen(m0),
+            name, tuple(places), tuple(transitions), {kind: matrix(kind) for kind in ARC_RULES},
+            _frozen(np.reshape(post, shape)), _frozen(priority), _frozen(m0),
             tuple(place_spans) or (NO_SPAN,) * n_p,
             tuple(transition_spans) or (NO_SPAN,) * n_t,
-            _frozen(np.reshape(reset, shape)),
         )
+
+    def derived(self, name=None, places=None, transitions=None, inputs=None, post=None, priority=None, m0=None,
+                place_spans=None, transition_spans=None) -> "Net":
+        """This net with the parts given replaced (priority=False: none)."""
+        return Net.of_arcs(self.name if name is None else name, self.places if places is None else places,
+                           self.transitions if transitions is None else transitions,
+                           self.inputs if inputs is None else inputs, self.post if post is None else post,
+                           None if priority is False else self.priority if priority is None else priority,
+                           self.m0 if m0 is None else m0, self.place_spans if place_spans is None else place_spans,
+                           self.transition_spans if transition_spans is None else transition_spans)
+
+    def restricted(self, name: str, own: np.ndarray, keep: np.ndarray) -> "Net":
+        """The transitions `own` (a bool mask) on the places `keep` (a mask or
+        indices), every kind of arc kept, no priorities."""
+        kept = np.flatnonzero(keep) if np.asarray(keep).dtype == bool else np.asarray(keep, np.int64)
+        return Net.of_arcs(name, [self.places[p] for p in kept], [t for t, o in zip(self.transitions, own) if o],
+                           {kind: matrix[own][:, kept] for kind, matrix in self.inputs.items()},
+                           self.post[own][:, kept], None, self.m0[kept], [self.place_spans[p] for p in kept],
+                           [s for s, o in zip(self.transition_spans, own) if o])
+
+    @property
+    def pre(self) -> np.ndarray:
+        """(T, P) the weights of the normal input arcs: tokens taken."""
+        return self.inputs[ArcKind.NORMAL]
+
+    @property
+    def inhibit(self) -> np.ndarray:
+        """(T, P) inhibitor weights, 0 = no inhibitor arc."""
+        return self.inputs[ArcKind.INHIBITOR]
 
     # ---- the firing rule -------------------------------------------------
     def enabled(self, marking: np.ndarray) -> np.ndarray:
@@ -88,19 +134,45 @@ class Net:
         return priority_filter(self, self.enabled(marking)[None, :])[0]
 
     def fire(self, marking: np.ndarray, t: int) -> np.ndarray:
-        after = np.asarray(marking) - self.pre[t]
-        return np.where(self.reset[t] != 0, 0, after) + self.post[t]
+        """The marking after t fires: each kind's arcs take what its rule
+        says, in the order of ARC_RULES, then the outputs give theirs."""
+        after = np.asarray(marking)
+        for kind in self.compiled.kinds_in_order:
+            weights = self.inputs[kind][t]
+            after = after - np.where(weights != 0, ARC_RULES[kind].takes(after, weights), 0)
+        return after + self.post[t]
 
     @property
     def incidence(self) -> np.ndarray:
         """C[t, p] = post - pre: the change of marking when t fires (where t
-        has no reset arc: there the change depends on the marking)."""
+        has no arc of a kind that is not `linear`: there the change depends
+        on the marking)."""
         return self.post - self.pre
 
-    @property
-    def has_resets(self) -> bool:
-        """Does some transition empty a place (reset arcs: `incidence` is not the whole effect)?"""
-        return bool(self.reset.any())
+    @cached_property
+    def linear(self) -> bool:
+        """Is `incidence` the whole effect of every firing (no arc of a kind
+        whose take depends on the marking)?  What the invariants need."""
+        return all(ARC_RULES[kind].linear for kind in self.compiled.kinds)
+
+    @cached_property
+    def touched(self) -> np.ndarray:
+        """(T, P) bool: t has an arc of some kind to or from p."""
+        return (self.post > 0) | np.logical_or.reduce([m != 0 for m in self.inputs.values()])
+
+    @cached_property
+    def moves(self) -> np.ndarray:
+        """(T, P) bool: a firing of t may take tokens from p or give some to
+        it (an output arc, or an input arc of a kind that takes tokens)."""
+        return (self.post > 0) | np.logical_or.reduce(
+            [m != 0 for kind, m in self.inputs.items() if ARC_RULES[kind].takes_tokens])
+
+    @cached_property
+    def may_change(self) -> np.ndarray:
+        """(T, P) bool: a firing of t may leave p with other tokens than it
+        found (the incidence, or an arc of a kind whose take is not linear)."""
+        return (self.incidence != 0) | np.logical_or.reduce(
+            [m != 0 for kind, m in self.inputs.items() if not ARC_RULES[kind].linear])
 
     @cached_property
     def compiled(self) -> "CompiledNet":
@@ -158,10 +230,14 @@ class CompiledNet:
 
     @staticmethod
     def of(net: Net) -> "CompiledNet":
-        inputs = {ArcKind.NORMAL: Csr.of(net.pre), ArcKind.INHIBITOR: Csr.of(net.inhibit),
-                  ArcKind.RESET: Csr.of(net.reset)}
+        inputs = {kind: Csr.of(matrix) for kind, matrix in net.inputs.items()}
         kinds = frozenset(kind for kind, matrix in inputs.items() if len(matrix.place))
         return CompiledNet(inputs, Csr.of(net.post), Csr.of(net.post - net.pre), kinds)
+
+    @property
+    def kinds_in_order(self) -> list[ArcKind]:
+        """The kinds the net uses, in the order of ARC_RULES (the order firing takes them in)."""
+        return [kind for kind in self.inputs if kind in self.kinds]
 
     def input_arcs(self, t: int) -> list[InputArc]:
         """Transition t's input arcs in the declared form (`pnc.model.arcs.enabled`, `fire`)."""
@@ -169,11 +245,14 @@ class CompiledNet:
 
 
 def enabled_batch(net: Net, markings: np.ndarray) -> np.ndarray:
-    """(N, P) markings -> (N, T) bool: the enabling rule for many markings at once."""
+    """(N, P) markings -> (N, T) bool: the enabling rule for many markings at
+    once, each kind of arc the net uses by its rule."""
     m = markings[:, None, :]
-    ok = (m >= net.pre[None, :, :]).all(axis=2)
-    inhibited = ((net.inhibit[None, :, :] > 0) & (m >= net.inhibit[None, :, :])).any(axis=2)
-    return ok & ~inhibited
+    ok = np.ones((markings.shape[0], len(net.transitions)), bool)
+    for kind in net.compiled.kinds_in_order:
+        weights = net.inputs[kind][None, :, :]
+        ok &= ((weights == 0) | ARC_RULES[kind].enables(m, weights)).all(axis=2)
+    return ok
 
 
 def priority_filter(net: Net, enabled: np.ndarray) -> np.ndarray:
@@ -193,8 +272,8 @@ def net_of(model: Model) -> Net:
     p_index = {name: i for i, name in enumerate(places)}
     t_index = {name: i for i, name in enumerate(transitions)}
     shape = (len(transitions), len(places))
-    pre, post, inhibit, reset = (np.zeros(shape, np.int64) for _ in range(4))
-    inputs = {ArcKind.NORMAL: pre, ArcKind.INHIBITOR: inhibit, ArcKind.RESET: reset}  # each kind's matrix
+    inputs = {kind: np.zeros(shape, np.int64) for kind in ARC_RULES}  # each kind's matrix
+    post = np.zeros(shape, np.int64)
     for arc in model.arcs:
         if arc.source in p_index:  # repeated arcs of one kind act as one (ArcRule.merge)
             matrix, t, p = inputs[arc.kind], t_index[arc.target], p_index[arc.source]
@@ -205,5 +284,5 @@ def net_of(model: Model) -> Net:
     for place, tokens in model.dynamics.m0:
         m0[p_index[place]] = tokens if isinstance(tokens, int) else len(tokens)
     priority = np.array([model.priority(t) for t in transitions], np.int64)
-    return Net.build(model.name, places, transitions, pre, post, inhibit, priority, m0,
-                     [p.span for p in model.places], [t.span for t in model.transitions], reset)
+    return Net.of_arcs(model.name, places, transitions, inputs, post, priority, m0,
+                       [p.span for p in model.places], [t.span for t in model.transitions])

@@ -33,7 +33,7 @@ from pathlib import Path
 from pnc.errors import did_you_mean, error
 from pnc.ir.names import Namer, file_stem
 from pnc.model import Model, Module
-from pnc.model.arcs import ArcKind
+from pnc.model.arcs import ARC_RULES, ArcKind
 from pnc.output import write_all
 
 #: more places and transitions than this are not legible in one picture
@@ -178,10 +178,7 @@ def _arc_edges(graph, arcs, transitions: set[str]) -> None:
         tail = _id("t" if arc.source in transitions else "p", arc.source)
         head = _id("t" if arc.target in transitions else "p", arc.target)
         attributes = {"label": str(arc.weight)} if arc.weight != 1 else {}
-        if arc.kind is ArcKind.INHIBITOR:
-            attributes.update(arrowhead="odot", style="dashed")
-        if arc.kind is ArcKind.RESET:
-            attributes.update(arrowhead="normalnormal")  # the double arrowhead of a reset arc
+        attributes.update(ARC_RULES[arc.kind].picture)
         graph.edge(tail, head, **attributes)
 
 

@@ -9,8 +9,12 @@ TextMate grammar in editors/ too).
 
 from __future__ import annotations
 
+import re
+
 from pygments.lexer import RegexLexer, bygroups, words
 from pygments.token import Comment, Keyword, Name, Number, Operator, Punctuation, String, Text
+
+from pnc.model.arcs import ARC_KIND_OF_ARROW
 
 #: declarations and block keywords of the language
 DECLARATIONS = ("module", "model", "modules", "dynamics", "logic", "enum", "token", "const", "var", "input",
@@ -23,6 +27,10 @@ CONSTANTS = ("true", "false")
 #: names with a meaning of their own in `dynamics` and in expressions
 BUILTINS = ("m0", "ft", "ip", "stop_at", "allothers", "abs", "min", "max", "clamp", "int", "fixed", "bool", "time",
             "randi", "unifrnd", "rand", "randn", "normrnd", "exprnd", "AG", "EF", "deadlock")
+
+
+#: the arrows of the arcs (pnc.model.arcs), the longest first so that "->>" is not read as "->"
+_ARROWS = "(" + "|".join(re.escape(arrow) for arrow in sorted(ARC_KIND_OF_ARROW, key=len, reverse=True)) + ")"
 
 
 class PnLexer(RegexLexer):
@@ -39,7 +47,7 @@ class PnLexer(RegexLexer):
             (r"[#%].*?$", Comment.Single),
             (r'"(?:[^"\\\n]|\\.)*"', String.Double),
             (r"'[^'\n]+'", Name.Variable),  # a quoted element name: 'pHNa+'
-            (r"(-o|->>|->)", Operator),
+            (_ARROWS, Operator),
             (words(DECLARATIONS, suffix=r"\b"), Keyword.Declaration),
             (words(STATEMENTS, suffix=r"\b"), Keyword),
             (words(CONSTANTS, suffix=r"\b"), Keyword.Constant),

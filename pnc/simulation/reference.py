@@ -21,6 +21,7 @@ import numpy as np
 
 from pnc.ir.limits import MAX_EVENTS_PER_INSTANT, Limits, zeno_message
 from pnc.model import EnumValue, Model, TokenValue, Value, draws
+from pnc.model.arcs import ARC_RULES, ArcKind
 from pnc.model.evaluate import Evaluator, FailStatement, RunError, Scope, checked, reads_now, wake_time
 from pnc.model.interface import dead_end_reason, default_until, token_sources
 from pnc.model.net import net_of
@@ -68,7 +69,10 @@ class Simulator:
                                 for lg in self.logic]
         self.inputs = [_row(self.net.pre[t]) for t in range(len(self.net.transitions))]
         self.outputs = [_row(self.net.post[t]) for t in range(len(self.net.transitions))]
-        self.resets = [[p for p, _ in _row(self.net.reset[t])] for t in range(len(self.net.transitions))]
+        # the input arcs of the other kinds (the normal ones are `inputs`), in the order firing takes them in
+        self.other_arcs = [[(ARC_RULES[kind], p, w) for kind in self.net.compiled.kinds_in_order
+                            if kind is not ArcKind.NORMAL for p, w in self.net.compiled.inputs[kind].row(t)]
+                           for t in range(len(self.net.transitions))]
         self.firing: list[_Firing | None] = [None] * len(self.net.transitions)
         self.started = [0] * len(self.net.transitions)  # per transition: its firings so far (the draws' counter)
         self.seq = 0
@@ -264,9 +268,10 @@ class Simulator:
         name = self.net.transitions[t]
         self._current = name
         taken, every_token = self._take_inputs(t, positions)
-        for p in self.resets[t]:  # a reset arc empties p once the normal arcs took theirs: its tokens go
-            self.counts[p] = 0
-            self.queues.get(p, []).clear()
+        for rule, p, weight in self.other_arcs[t]:  # what they take once the normal arcs took theirs
+            gone = int(rule.takes(self.counts[p], weight))
+            self.counts[p] -= gone
+            del self.queues.get(p, [])[:gone]  # from a typed place, its oldest tokens
         before = dict(self.variables)
         logic = self.logic[t]
         if logic is not None and logic.output is not None:
