@@ -262,3 +262,19 @@ def test_a_priority_change_pnc_cannot_translate_is_named_with_its_effect(tmp_pat
     messages = {w.span.line: w.message for w in left_out(result)}
     assert "not a whole number" in messages[2] and "the priority change is lost" in messages[2]
     assert result.migration.partly == ["t1"]
+
+
+def test_a_priority_read_before_it_changes_is_copied_only_where_read_again(tmp_path):
+    """get_priority's value read after a priorset (here in a branch) reads a copy made before the
+    change; a value not read again costs no copy."""
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    unread = model_with(tmp_path / "a", t1_post="function [] = t1_post(transition)\np = get_priority('t2');\n"
+                        "priorset('t2', p + 1);\n")
+    assert "_read" not in print_model(unread.model)
+    result = model_with(tmp_path / "b", t1_post="function [] = t1_post(transition)\np = get_priority('t2');\n"
+                        "priorset('t2', p + 1);\nif ntokens('pOut') > 1\n    priorset('t1', p);\nend\n")
+    assert not left_out(result)
+    text = print_model(result.model)
+    assert "priority_t2_read = priority_t2;\n        priority_t2 = (priority_t2 + 1);" in text
+    assert "priority_t1 = priority_t2_read;" in text

@@ -110,3 +110,11 @@ def test_containers_map_holds_lookup_tables():
                  "global_info.T('t1') = 3;\ny = global_info.T('t1') + m.Count;\nk = keys(m);\nh = isKey(m, 'z');")
     assert (values["x"], values["y"], values["h"]) == (2.0, 6.0, False)
     assert values["k"] == Cell.row(["a", "b", "c"])
+
+
+def test_clear_with_a_semicolon_clears_the_workspace():
+    """`clear;` at the top of a main file (Romssa Arena's) is MATLAB's command form: the variables
+    before it are gone, nothing is reported."""
+    interpreter = Interpreter(lambda name: None, {})
+    workspace = interpreter.run_script(parse_matlab("a = 1;\nclear;\nb = 2;\n", "t.m"))
+    assert workspace.variables == {"b": 2.0} and not interpreter.warnings

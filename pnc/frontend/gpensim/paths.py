@@ -175,6 +175,10 @@ class Path:
     facts: list = field(default_factory=list)          # (condition, its value) of the forks taken to get here
     stopped: bool = False                              # ends in error(...): the run stops there
     drawn: dict = field(default_factory=dict)          # (file, line, column) of a draw -> times drawn on this path
+    # copies of a priority a local read before a priorset changed it: copy -> (its place in effects,
+    # the priority variable, span), made only if the local is read afterwards; and how many per variable
+    pending_copies: dict = field(default_factory=dict)
+    copies: dict = field(default_factory=dict)
 
     def known(self, value):
         """A condition this path has already decided, as a Const; else the value itself."""

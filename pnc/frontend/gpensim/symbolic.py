@@ -104,6 +104,8 @@ class Executor:
         return Leaf(path)
 
     def fork(self, condition: Sym, then_frames: tuple, else_frames: tuple, path: Path, span: Span):
+        for copy_ in list(path.pending_copies):   # the branches share the effects so far: make them now
+            self.make_copy(copy_, path)
         other = copy.deepcopy(path)
         path.facts.append((condition, True))
         other.facts.append((condition, False))
@@ -434,6 +436,7 @@ class Executor:
                     self.c.read_left_out.add((self.c.transition, value.span.file, value.span.line, value.span.column))
                     raise Untranslatable(f"it uses '{node.name}', set by a statement pnc left out (line "
                                          f"{value.span.line})", node.span)
+                self.used_copies(value, path)
                 return value
             return self.call(node.name, [], node.span, path)
         if isinstance(node, Field):
@@ -678,16 +681,30 @@ class Executor:
     def keep_reads(self, var: str, path: Path, span: Span) -> None:
         """Before `var` is assigned: a local that read it (`p = get_priority('tX'); priorset('tX', p - 1);
         priorset('tY', p - 1)`) must keep the value it read, so `var` is copied into `<var>_read` first
-        and such locals read the copy (pnc's logic has no local variables)."""
+        and such locals read the copy (pnc's logic has no local variables); the copy is made only if one
+        of them is read afterwards."""
         stale = [k for k, v in path.locals.items() if isinstance(v, Sym) and _reads(v.q, var)]
         if not stale:
             return
-        copy_ = f"{var}_read"
-        self.c.priority_copies.add(copy_)
-        path.effects.append(PncAssign(copy_, Name(var, span=span), span=span))
+        path.copies[var] = path.copies.get(var, 0) + 1
+        copy_ = f"{var}_read" + (str(path.copies[var]) if path.copies[var] > 1 else "")
+        path.pending_copies[copy_] = (len(path.effects), var, span)   # made when a local reads it (used_copies)
         for k in stale:
             old = path.locals[k]
             path.locals[k] = Sym(old.type, old.g, old.s, _renamed(old.q, var, copy_))
+
+    def used_copies(self, value, path: Path) -> None:
+        """A local read now that reads a pending copy of a priority: the copy is made where it was due."""
+        if not path.pending_copies or not isinstance(value, Sym):
+            return
+        for copy_ in [c for c in path.pending_copies if _reads(value.q, c)]:
+            self.make_copy(copy_, path)
+
+    def make_copy(self, copy_: str, path: Path) -> None:
+        at, var, span = path.pending_copies.pop(copy_)
+        path.effects.insert(at, PncAssign(copy_, Name(var, span=span), span=span))
+        path.pending_copies = {c: (i + 1 if i >= at else i, v, s) for c, (i, v, s) in path.pending_copies.items()}
+        self.c.priority_copies.add(copy_)
 
     def draw(self, name: str, args: list, span: Span, path: Path) -> Sym:
         """One random number from pnc's stream (docs/semantics.md, "Random draws"): GPenSIM's own stream

@@ -166,6 +166,9 @@ class Interpreter:
                 self.warn(f"pnc cannot run this assignment: {problem.reason}", problem.span)
 
     def expression_statement(self, node: ExprStmt, workspace: Workspace) -> None:
+        if isinstance(node.expr, Ident) and node.expr.name == "clear" and "clear" not in workspace.variables:
+            self.clear((), workspace)   # `clear;`: the command form with nothing after it
+            return
         try:
             if isinstance(node.expr, (Ident, Apply)) and self._names_function(node.expr, workspace):
                 self.call_expression(node.expr, workspace, 0)

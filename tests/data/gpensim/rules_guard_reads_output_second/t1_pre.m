@@ -1,0 +1,2 @@
+function [fire, transition] = t1_pre(transition)
+fire = ntokens('pOut') < 1;
