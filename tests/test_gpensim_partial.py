@@ -278,3 +278,36 @@ def test_a_priority_read_before_it_changes_is_copied_only_where_read_again(tmp_p
     text = print_model(result.model)
     assert "priority_t2_read = priority_t2;\n        priority_t2 = (priority_t2 + 1);" in text
     assert "priority_t1 = priority_t2_read;" in text
+
+
+def test_a_global_info_array_processors_shorten_is_two_cursors(tmp_path):
+    """`X(1)`, `X(end)`, `X = X(2:end)`, `X(end) = []`, `X = []`, isempty and length on an array of
+    numbers the main file gives (EvgeneDudkin's sprint_firing_times): pnc keeps the positions of its
+    first and last elements left (tests/data/gpensim/array_schedule runs it against GPenSIM 10)."""
+    (tmp_path / "main.m").write_text(MAIN.replace("global_info.count = 0;", "global_info.times = [1 4 6.5];"))
+    (tmp_path / "line_pdf.m").write_text(DEF)
+    (tmp_path / "t1_pre.m").write_text(
+        "function [fire, transition] = t1_pre(transition)\nglobal global_info\n"
+        "if isempty(global_info.times) || current_time() < global_info.times(1)\n    fire = 0;\n    return\nend\n"
+        "if length(global_info.times) > 1\n    global_info.times = global_info.times(2:end);\n"
+        "else\n    global_info.times = [];\nend\nfire = 1;\n")
+    (tmp_path / "t2_pre.m").write_text(
+        "function [fire, transition] = t2_pre(transition)\nglobal global_info\n"
+        "if numel(global_info.times) >= 2 && current_time() >= global_info.times(end) - 3\n"
+        "    global_info.times(end) = [];\n    fire = 1;\nelse\n    fire = 0;\nend\n")
+    result = load(tmp_path)
+    assert not left_out(result) and result.migration.fully == ["t1", "t2"]
+    text = print_model(result.model)
+    assert "var times_first: int = 1;" in text and "var times_last: int = 3;" in text
+    assert "times_first = (times_first + 1);" in text and "times_first = (times_last + 1);" in text
+    assert "times_last = (times_last - 1);" in text
+    assert "(if (times_first == 1) then 1.000 else (if (times_first == 2) then 4.000 else 6.500))" in text
+
+
+def test_an_array_given_another_value_is_named(tmp_path):
+    (tmp_path / "main.m").write_text(MAIN.replace("global_info.count = 0;", "global_info.times = [1 4];"))
+    (tmp_path / "line_pdf.m").write_text(DEF)
+    (tmp_path / "t1_post.m").write_text("function [] = t1_post(transition)\nglobal global_info\n"
+                                        "global_info.times = [global_info.times 9];\n")
+    messages = {w.span.line: w.message for w in left_out(load(tmp_path))}
+    assert "global_info.times" in messages[3] and "keeps its value here" in messages[3]

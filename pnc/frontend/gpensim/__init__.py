@@ -84,7 +84,7 @@ def read_gpensim(path: Path, roots=None):
         items.append(ModelDecl(name, "", tuple((m.name, m.span) for m in modules), anchor))
     colourless = None if plan is None else \
         (lambda place, at: plan.colourless(at) if place in plan.places else None)
-    items += _priority_variables(raw, logic.priorities, logic.priority_copies, evaluated.dynamics_call or anchor)
+    items += _priority_variables(raw, logic.priorities, logic.int_copies, evaluated.dynamics_call or anchor)
     items.append(dynamics_decl(raw, precision, transitions, warnings, evaluated.dynamics_call or anchor, colourless,
                                logic.priorities))
     source = project.display(evaluated.main or evaluated.defs[0].path)

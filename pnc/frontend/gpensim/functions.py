@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from pnc.errors import Span
 from pnc.frontend.gpensim.paths import (
-    TEXT, ColourItem, Const, NumberText, Omission, Path, Selection, Sym, TokenColours, TokenIds, Untranslatable,
-    numeric_type,
+    TEXT, ArrayView, ColourItem, Const, NumberText, Omission, Path, Selection, Sym, TokenColours, TokenIds,
+    Untranslatable, array_length, numeric_type,
 )
 from pnc.frontend.matlab.builtins import FUNCTIONS, OUTPUT
 from pnc.frontend.matlab.values import Cell, EvalError, NumArray, describe, format_number, is_whole
@@ -204,6 +204,11 @@ def get_color(executor, args: list, span: Span, path: Path):
 
 def size_of(name: str):
     def handler(executor, args, span, path):
+        if len(args) == 1 and isinstance(args[0], ArrayView):   # a global_info array processors shorten
+            length = array_length(args[0], span)
+            if name == "isempty":
+                return length.map("bool", lambda n: Binary("<=", n, Literal(0, span=span, type=INT), span=span))
+            return length
         if args and isinstance(args[0], TokenIds):
             count = TokenCount(args[0].place, span=span)
             if name == "isempty":

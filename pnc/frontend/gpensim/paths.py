@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from pnc.errors import Span
 from pnc.frontend.matlab.syntax import Function
 from pnc.frontend.matlab.values import Value
-from pnc.model import Expr
+from pnc.model import INT, Binary, Expr, Literal
 
 
 class Untranslatable(Exception):
@@ -155,6 +155,41 @@ class Variable:
     type: str
 
 
+@dataclass(frozen=True)
+class ArrayField:
+    """A global_info array of numbers known when the model is read that processors only shorten
+    (`X = X(2:end)`, `X(end) = []`, `X = []`): pnc keeps it as two int variables, the positions of
+    its first and last elements left (`<X>_first`, `<X>_last`; 1 and N at the start)."""
+
+    name: str                  # the global_info field
+    values: tuple[float, ...]
+    first: str                 # pnc's variables
+    last: str
+
+
+@dataclass(frozen=True)
+class ArrayView:
+    """The elements `first .. last` (int Syms, 1-based) of an ArrayField, as a path has it now."""
+
+    array: ArrayField
+    first: "Sym"
+    last: "Sym"
+
+
+def array_length(view: ArrayView, span: Span) -> "Sym":
+    """The number of elements a view holds: last - first + 1."""
+    one = Literal(1, span=span, type=INT)
+    return view.last.join(view.first, "int", lambda a, b: Binary("+", Binary("-", a, b, span=span), one, span=span))
+
+
+@dataclass(frozen=True)
+class SymRange:
+    """`a:b` with a run-time end (`2:end` of an ArrayView), step 1."""
+
+    start: object
+    stop: object
+
+
 @dataclass
 class Path:
     locals: dict = field(default_factory=dict)
@@ -226,7 +261,8 @@ class Context:
     counters: dict[str, str]               # transition -> its times-fired variable (asked for on the way)
     find_function: object = None           # name -> (Function, file) of a helper function, or None
     priorities: dict = field(default_factory=dict)  # transition -> its priority variable (priorset, get_priority)
-    priority_copies: set = field(default_factory=set)  # <priority variable>_read: a value read before a priorset
+    arrays: dict = field(default_factory=dict)    # global_info field -> ArrayField (numbers, only shortened)
+    int_copies: set = field(default_factory=set)  # <int variable>_read: a value read before it changed
     used_constants: set[str] = field(default_factory=set)
     numbers: list = field(default_factory=list)    # the decimals the logic writes (they choose the precision)
     dropped: list = field(default_factory=list)   # (what, span) of printing statements left out

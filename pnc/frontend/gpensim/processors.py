@@ -41,7 +41,7 @@ from pnc.frontend.gpensim.draws import draws_in, hoist, repeated_draw, site_of
 from pnc.frontend.gpensim.colours import OUTPUT, ColourPlan, painting, plan_colours, select_of, selections_of
 from pnc.frontend.gpensim.functions import CALLS
 from pnc.frontend.gpensim.paths import (
-    TEXT, Const, Context, Leaf, Omission, Processor, Untranslatable, Variable, enum_member, identifier,
+    TEXT, ArrayField, Const, Context, Leaf, Omission, Processor, Untranslatable, Variable, enum_member, identifier,
 )
 from pnc.frontend.gpensim.symbolic import COLOUR_TEXT, DRAWN, Executor
 from pnc.frontend.matlab.syntax import Apply, Assign, Field, Ident, MFile, String, walk
@@ -84,7 +84,7 @@ class Translation:
     colours: ColourPlan | None = None                    # the colour set, when the processors use colours
     score: MigrationScore | None = None                  # how much of the processor logic came along
     priorities: dict[str, str] = field(default_factory=dict)  # transition -> its priority variable (priorset)
-    priority_copies: list[str] = field(default_factory=list)  # a priority read before a priorset changed it
+    int_copies: list[str] = field(default_factory=list)  # an int variable's value read before it changed
 
 
 @dataclass
@@ -262,6 +262,10 @@ class _Translator:
             for node in walk(body):
                 if isinstance(node, Assign):
                     for target in node.targets:
+                        if isinstance(target, Apply) and isinstance(target.base, Field):  # X(end) = []
+                            target = target.base
+                            if not isinstance(self.global_info.get(target.name), NumArray):
+                                continue   # not an array pnc knows: read as before, its reason named
                         if isinstance(target, Field) and isinstance(target.base, Ident) and \
                                 target.base.name == "global_info":
                             values = fields.setdefault(target.name, [])
@@ -269,9 +273,24 @@ class _Translator:
                                 values.append(node.value.value)
         return fields
 
+    def array_fields(self) -> dict[str, ArrayField]:
+        """The global_info fields processors assign that start as a row or column of numbers: they
+        become ArrayFields (processors can only shorten them; anything else is named where it is)."""
+        arrays = {}
+        for name in self.assigned_fields:
+            initial = self.global_info.get(name)
+            if isinstance(initial, NumArray) and min(initial.rows, initial.cols) == 1 and \
+                    all(math.isfinite(v) for v in initial.data):
+                base = identifier(name)
+                arrays[name] = ArrayField(name, tuple(initial.data), f"{base}_first", f"{base}_last")
+        return arrays
+
     def variables(self, types: dict[str, str]) -> tuple[dict[str, Variable], dict[str, tuple[str, ...]]]:
         variables, enums = {}, {}
+        arrays = self.array_fields()
         for name, strings in self.assigned_fields.items():
+            if name in arrays:
+                continue
             initial = self.finite(name, self.global_info.get(name), "starts as")
             if isinstance(initial, str) or strings:
                 members = tuple(dict.fromkeys(enum_member(str(s)) for s in [initial, *strings] if isinstance(s, str)))
@@ -329,6 +348,7 @@ class _Translator:
             enums[COLOUR_TEXT] = tuple(sorted(slots[1]))
         context = Context("", {}, self.places, set(self.transitions), variables, constants, enums,
                           set(self.resources), {}, self.find_function)
+        context.arrays = self.array_fields()
         context.slot_types = dict(slots[0])
         context.unwritten = slots[2]
         results = {}
@@ -407,7 +427,7 @@ class _Translator:
         self.declarations(context, _names_in(i for i in self.out.items if isinstance(i, Logic)))
         used = _names_in(i for i in self.out.items if isinstance(i, Logic))
         self.out.priorities = {t: v for t, v in context.priorities.items() if v in used}
-        self.out.priority_copies = sorted(c for c in context.priority_copies if c in used)
+        self.out.int_copies = sorted(c for c in context.int_copies if c in used)
         self.out.numbers += context.numbers
         self.dropped(context)
 
@@ -648,6 +668,12 @@ class _Translator:
             if isinstance(value, (float, int)) and not isinstance(value, bool) and value != int(value):
                 self.out.numbers.append(float(value))
             self.out.items.append(ConstDecl(name, None, _literal(value, self.field_span(name)), self.field_span(name)))
+        for array in context.arrays.values():
+            if array.first in used or array.last in used:
+                span = self.field_span(array.name)
+                self.out.items.append(VarDecl(array.first, unresolved_type("int"), Literal(1, type=INT), span=span))
+                self.out.items.append(VarDecl(array.last, unresolved_type("int"), Literal(len(array.values), type=INT),
+                                              span=span))
         for counter in sorted(context.counters.values()):
             self.out.items.append(VarDecl(counter, unresolved_type("int"), Literal(0, type=INT),
                                           span=Span("<timesfired>", 0, 0)))

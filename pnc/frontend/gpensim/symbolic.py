@@ -30,8 +30,9 @@ from pnc.frontend.gpensim.functions import (
     CALLS, COLOUR_FUNCTIONS, FUNCTION_OPERATORS, OUTPUT_FUNCTIONS, RESOURCE_FUNCTIONS, SECOND_OUTPUTS,
 )
 from pnc.frontend.gpensim.paths import (
-    TEXT, ColourItem, ColourList, Const, Context, Fork, Leaf, LeftOut, Marker, NumberText, Omission, Path,
-    Processor, Sym, TokenColours, TransitionArg, Untranslatable, Variable, enum_member, identifier, numeric_type,
+    TEXT, ArrayView, ColourItem, ColourList, Const, Context, Fork, Leaf, LeftOut, Marker, NumberText, Omission, Path,
+    Processor, Sym, SymRange, TokenColours, TransitionArg, Untranslatable, Variable, array_length, enum_member,
+    identifier, numeric_type,
 )
 from pnc.frontend.matlab.builtins import FUNCTIONS, RANDOM
 from pnc.frontend.matlab.operations import WholeIndex, binary_value, index_value
@@ -247,6 +248,8 @@ class Executor:
                 return "guard dropped: the transition may fire when GPenSIM would not"
             path.locals[target.name] = LeftOut(target.name, span)
             return f"'{target.name}' is not known after it, and what uses it is left out too"
+        if _array_target(target, path, self.c.arrays):
+            return f"global_info.{target.base.name} keeps its elements here, where GPenSIM changes it"
         if isinstance(target, Field) and isinstance(target.base, Ident):
             base = path.locals.get(target.base.name)
             if isinstance(base, Marker) and base.kind == "global_info":
@@ -341,6 +344,9 @@ class Executor:
             if target.name != "~":
                 path.locals[target.name] = value
             return
+        if _array_target(target, path, self.c.arrays):
+            self.delete_from_array(target, value, span, path)
+            return
         if isinstance(target, Field) and isinstance(target.base, Ident):
             base = path.locals.get(target.base.name)
             if isinstance(base, Marker) and base.kind == "global_info":
@@ -358,6 +364,9 @@ class Executor:
                              "fields and the transition's fields)", target.span)
 
     def assign_global(self, name: str, value, span: Span, path: Path) -> None:
+        if name in self.c.arrays:
+            self.assign_array(name, value, span, path)
+            return
         variable = self.c.variables[name]
         sym = self.as_type(value, variable, span)
         path.effects.append(PncAssign(variable.name, sym.q, span=span))
@@ -453,12 +462,16 @@ class Executor:
                 self.ends.pop()
             return self.index(base, args, node.span)
         if isinstance(node, Range):
+            if node.step is None and self.ends and isinstance(self.ends[-1][0], ArrayView):
+                return SymRange(self.eval(node.start, path), self.eval(node.stop, path))
             parts = [self.constant(self.eval(p, path), p.span, "a range end")
                      for p in (node.start, node.step or Number(node.span, 1.0, "1"), node.stop)]
             start, step, stop = (float(scalar(p, "a range end", node.span)) for p in parts)
             count = int((stop - start) / step + 1e-10) + 1 if step and (stop - start) / step >= 0 else 0
             return Const(NumArray.row(start + i * step for i in range(count)))
         if isinstance(node, EndIndex):
+            if self.ends and isinstance(self.ends[-1][0], ArrayView):
+                return ArrayEnd(self.ends[-1][0])
             if not self.ends or not isinstance(self.ends[-1][0], Const):
                 raise Untranslatable("'end' in an index of a run-time value", node.span)
             base, count = self.ends[-1]
@@ -511,6 +524,10 @@ class Executor:
     def global_field(self, name: str, span: Span, path: Path):
         if name in path.assigned:
             return path.assigned[name]
+        if name in self.c.arrays:
+            array = self.c.arrays[name]
+            return ArrayView(array, Sym.same("int", Name(array.first, span=span)),
+                             Sym.same("int", Name(array.last, span=span)))
         if name in self.c.variables:
             variable = self.c.variables[name]
             return Sym.same(variable.type, Name(variable.name, span=span))
@@ -529,6 +546,8 @@ class Executor:
         return self.c.counters.setdefault(transition, f"timesfired_{identifier(transition)}")
 
     def index(self, base, args: list, span: Span):
+        if isinstance(base, ArrayView):
+            return self.array_index(base, args, span)
         if isinstance(base, Const) and isinstance(base.value, Unknown):  # say why it is unknown
             raise Untranslatable(f"{base.value.reason} (at {base.value.span})", span)
         if isinstance(base, Const) and all(isinstance(a, Const) for a in args):
@@ -678,6 +697,78 @@ class Executor:
         path.assigned[key] = Sym("int", value.g, value.s, Name(var, span=span))
         return Const(NumArray(0, 0, ()))
 
+    # ---- global_info arrays that processors shorten (paths.ArrayField)
+    def array_index(self, view: ArrayView, args: list, span: Span):
+        """`X(k)`, `X(end)`: an element (a chain of conditionals over its position); `X(a:b)`: a view."""
+        if len(args) != 1:
+            raise Untranslatable(f"global_info.{view.array.name} indexed by {len(args)} subscripts", span)
+        arg = args[0]
+        if isinstance(arg, SymRange):
+            return ArrayView(view.array, self.position(view, arg.start, span), self.position(view, arg.stop, span))
+        self.c.numbers += [v for v in view.array.values if v != int(v)]   # they choose the precision
+        return array_element(view.array, self.position(view, arg, span), span)
+
+    def position(self, view: ArrayView, k, span: Span) -> Sym:
+        """Where element k of a view is in its array: `end` its last, else first + k - 1."""
+        if isinstance(k, ArrayEnd):
+            return view.last
+        if isinstance(k, Const) and isinstance(k.value, (int, float)) and not isinstance(k.value, bool) \
+                and is_whole(k.value):
+            if k.value == 1:
+                return view.first
+            return self.arithmetic_or_compare("+", [view.first, Const(float(k.value - 1))], span)
+        if not isinstance(k, (Sym, Const)):
+            raise Untranslatable(f"global_info.{view.array.name} indexed by this", span)
+        at = self.lift(k, span)
+        if at.type != "int":
+            raise Untranslatable(f"global_info.{view.array.name} indexed by a value that is not a whole number", span)
+        return self.arithmetic_or_compare("-", [self.arithmetic_or_compare("+", [view.first, at], span),
+                                                Const(1.0)], span)
+
+    def assign_array(self, name: str, value, span: Span, path: Path) -> None:
+        array = self.c.arrays[name]
+        current = self.global_field(name, span, path)
+        if _is_empty(value):
+            value = ArrayView(array, self.arithmetic_or_compare("+", [current.last, Const(1.0)], span), current.last)
+        if not isinstance(value, ArrayView) or value.array is not array:
+            raise Untranslatable(f"global_info.{name} given a value that is not a part of it (pnc translates "
+                                 f"shortening it: X = X(2:end), X(end) = [], X = [])", span)
+        self.set_cursors(array, value, span, path)
+
+    def delete_from_array(self, target: Apply, value, span: Span, path: Path) -> None:
+        """`global_info.X(end) = []`, `global_info.X(1) = []`."""
+        array = self.c.arrays[target.base.name]
+        view = self.global_field(array.name, span, path)
+        if not _is_empty(value) or len(target.args) != 1:
+            raise Untranslatable(f"this assignment to an element of global_info.{array.name} (pnc translates "
+                                 "deleting its first or last one)", span)
+        arg = target.args[0]
+        if isinstance(arg, EndIndex):
+            shorter = ArrayView(array, view.first, self.arithmetic_or_compare("-", [view.last, Const(1.0)], span))
+        elif isinstance(arg, Number) and arg.value == 1:
+            shorter = ArrayView(array, self.arithmetic_or_compare("+", [view.first, Const(1.0)], span), view.last)
+        else:
+            raise Untranslatable(f"deleting an element inside global_info.{array.name} (pnc translates deleting "
+                                 "its first or last one)", span)
+        self.set_cursors(array, shorter, span, path)
+
+    def set_cursors(self, array, view: ArrayView, span: Span, path: Path) -> None:
+        first, last = view.first.q, view.last.q
+        changes = [(var, q) for var, q in ((array.first, first), (array.last, last))
+                   if not (isinstance(q, Name) and q.name == var)]
+        if len(changes) == 2 and _reads(last, array.first):   # the new last is computed from the old first
+            copy_ = f"{array.first}_read"
+            self.c.int_copies.add(copy_)
+            path.effects.append(PncAssign(copy_, Name(array.first, span=span), span=span))
+            changes[1] = (array.last, _renamed(last, array.first, copy_))
+        for var, q in changes:
+            self.keep_reads(var, path, span)
+            path.effects.append(PncAssign(var, q, span=span))
+            path.first_effect = path.first_effect or span
+        path.assigned[array.name] = ArrayView(
+            array, Sym("int", view.first.g, view.first.s, Name(array.first, span=span)),
+            Sym("int", view.last.g, view.last.s, Name(array.last, span=span)))
+
     def keep_reads(self, var: str, path: Path, span: Span) -> None:
         """Before `var` is assigned: a local that read it (`p = get_priority('tX'); priorset('tX', p - 1);
         priorset('tY', p - 1)`) must keep the value it read, so `var` is copied into `<var>_read` first
@@ -704,7 +795,7 @@ class Executor:
         at, var, span = path.pending_copies.pop(copy_)
         path.effects.insert(at, PncAssign(copy_, Name(var, span=span), span=span))
         path.pending_copies = {c: (i + 1 if i >= at else i, v, s) for c, (i, v, s) in path.pending_copies.items()}
-        self.c.priority_copies.add(copy_)
+        self.c.int_copies.add(copy_)
 
     def draw(self, name: str, args: list, span: Span, path: Path) -> Sym:
         """One random number from pnc's stream (docs/semantics.md, "Random draws"): GPenSIM's own stream
@@ -869,6 +960,8 @@ class Executor:
 
     def lift(self, value, span: Span) -> Sym:
         """A Const as a pnc expression (a named constant by its name)."""
+        if isinstance(value, ArrayEnd):   # `end` where a number is wanted: the view's length
+            value = array_length(value.view, span)
         if isinstance(value, Sym):
             return value
         if isinstance(value, NumberText):
@@ -949,6 +1042,43 @@ _FIELD_EFFECTS = {
     "new_color": "the colour is lost: the output tokens do not get it",
     "override": "the override is lost: the output tokens keep the input tokens' colours",
 }
+
+
+@dataclasses.dataclass(frozen=True)
+class ArrayEnd:
+    """`end` in an index of an ArrayView: its last element, or its length where a number is wanted."""
+
+    view: ArrayView
+
+
+def _array_target(target: Node, path: Path, arrays: dict) -> bool:
+    """`global_info.X(...)` with X an array processors shorten."""
+    return isinstance(target, Apply) and isinstance(target.base, Field) and isinstance(target.base.base, Ident) \
+        and getattr(path.locals.get(target.base.base.name), "kind", None) == "global_info" \
+        and target.base.name in arrays
+
+
+def _is_empty(value) -> bool:
+    """`[]`, `{}` (the bracket evaluator makes an empty `[]` the empty string)."""
+    return isinstance(value, Const) and (value.value == "" or isinstance(value.value, (NumArray, Cell))
+                                         and not value.value.data)
+
+
+def array_element(array, position: Sym, span: Span) -> Sym:
+    """The element at `position` of a known array: `if position == 1 then v1 else if ... else vN`
+    (GPenSIM stops on a position outside the array; pnc reads the last element there)."""
+    kind = "int" if all(float(v) == int(v) for v in array.values) else "fixed"
+
+    def literal(v: float) -> Expr:
+        return Literal(int(v), span=span, type=INT) if kind == "int" else number_expr(v, span)
+
+    def chain(at: Expr) -> Expr:
+        expr = literal(array.values[-1])
+        for k in range(len(array.values) - 1, 0, -1):
+            expr = Conditional(Binary("==", at, Literal(k, span=span, type=INT), span=span),
+                               literal(array.values[k - 1]), expr, span=span)
+        return expr
+    return position.map(kind, chain)
 
 
 def _reads(expr: Expr, var: str) -> bool:
