@@ -110,6 +110,34 @@ def test_answers_are_announced_once_each_as_they_are_decided_and_agree_with_the_
     assert {"structural", "state equation"} <= {r.method for _, r in heard}
 
 
+def test_properties_the_glance_leaves_open_go_to_the_decision_diagrams_before_the_compiled_kernels(monkeypatch):
+    """--properties-only on 59,049 markings: past the glance, the state equation and then the symbolic
+    engine's early round answer the rest, without numba; the same answers as the published ones and as
+    the compiled probe's when that round has no time."""
+    from pnc.analysis import engines, jit
+    from pnc.analysis.analyse import analyse_model
+    from pnc.frontend.mcc import attach_properties
+    from pnc.frontend.pnml import read_pnml
+
+    def no_numba(*_):
+        raise AssertionError("the compiled kernels were loaded")
+
+    name = "Philosophers-PT-000010"
+    path = MCC / f"{name}.pnml"
+    model = attach_properties(read_pnml(path), path, [str(MCC / "properties" / name / "ReachabilityCardinality.xml")])
+    monkeypatch.setattr(engines, "AUTO_EARLY_SYMBOLIC_SECONDS", 60.0)  # (no clock in this test)
+    monkeypatch.setattr(jit, "is_compiled", lambda module: False)
+    with monkeypatch.context() as patched:
+        patched.setattr(jit, "compiled", no_numba)
+        early = analyse_model(model, properties_only=True).results[0].properties
+    assert {r.method for r in early} == {"structural", "state equation", "symbolic"}
+    monkeypatch.setattr(engines, "AUTO_EARLY_SYMBOLIC_SECONDS", 0.0)
+    probed = analyse_model(model, properties_only=True).results[0].properties
+    assert {r.method for r in probed} == {"structural", "state equation", "explicit"}
+    published = _published(name, "RC")
+    assert [r.value for r in early] == [r.value for r in probed] == [published[r.id] for r in early]
+
+
 class _Killed(Exception):
     """Stands for a time limit's kill: the run ends where it is."""
 

@@ -520,6 +520,9 @@ def answer_properties(net: Net, properties: list[Property], bounds, invariants, 
         # for what is still open, before the probe proper
         glance = min(probe, kernel.interpreted_states(len(net.places), len(net.transitions)))
         results, space = explicit(glance, properties, state_equation=False)
+        if engine == "auto" and _is_open(results) and probe > glance and not space.complete:
+            results = _before_the_compiled_kernels(net, properties, results, (bounds, invariants), budget,
+                                                   progress, announce)
         if _is_open(results) and (probe > glance or not space.complete):
             results, space = merged(results, [p for p, r in zip(properties, results) if r.value is None], probe)
     else:
@@ -539,6 +542,29 @@ def answer_properties(net: Net, properties: list[Property], bounds, invariants, 
                     else r
                     for p, r in zip(properties, results))]
     return results, space
+
+
+def _before_the_compiled_kernels(net: Net, properties, results, structure, budget, progress, announce):
+    """Where the explicit probe would load its compiled kernels (the glance saw the interpreted kernels'
+    share): the state equation, then the symbolic engine for AUTO_EARLY_SYMBOLIC_SECONDS
+    (pnc.analysis.engines: loading numba costs more), on what is still open."""
+    from dataclasses import replace
+
+    from pnc.analysis import engines
+
+    bounds, invariants = structure
+    asked = [i for i, r in enumerate(results) if r.value is None]
+    solved = PropertyObserver(net, [properties[i] for i in asked], bounds, invariants=invariants,
+                              state_equation=True, on_answer=announce).results(None, "not explored")
+    results = list(results)
+    for i, answer in zip(asked, solved):
+        results[i] = answer if answer.value is not None else results[i]
+    if not _is_open(results):
+        return results
+    early = replace(budget, seconds=engines.AUTO_EARLY_SYMBOLIC_SECONDS if budget.seconds is None
+                    else min(budget.seconds, engines.AUTO_EARLY_SYMBOLIC_SECONDS))
+    answered = announce.all(symbolic_answers(net, properties, results, early, progress))
+    return [new if new.value is not None else old for old, new in zip(results, answered)]
 
 
 def _is_open(results) -> bool:
