@@ -131,7 +131,7 @@ def test_the_checker_sees_a_broken_image_and_a_console_error(tmp_path):
 
 
 def test_huge_counts_are_short_in_the_page_and_exact_in_a_note():
-    from pnc.reports.html import short_count
+    from pnc.reports.numbers import short_count
 
     assert short_count(29_830_872_746_366_822_928_183_459_840) == "2.98 × 10²⁸"
     assert short_count(123_456_789) == "123,456,789" and short_count(None) == "unknown"

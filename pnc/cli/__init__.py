@@ -15,6 +15,7 @@ Exit statuses CI can tell apart:
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import traceback
 
@@ -229,6 +230,10 @@ def _semantics_options(command: argparse.ArgumentParser) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    # numpy's OpenBLAS starts a thread per core when numpy is imported, some 20 ms of CPU (6 % of a
+    # small `pnc analyse`, bench/startup.py); pnc's arrays are integers, its linear programmes HiGHS's,
+    # and the few float products (POR's dependencies) are small: one thread does them.  Yours if set.
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "handler", None):

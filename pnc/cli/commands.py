@@ -28,7 +28,7 @@ def _arc_counts(model: Model) -> list[tuple[int, str]]:
 
 def check(args) -> int:
     from pnc.pipeline import load
-    from pnc.reports.verdicts import counted
+    from pnc.reports.numbers import counted
 
     result = load(args.path, args.allow_root)
     print_warnings(result.warnings)

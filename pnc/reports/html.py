@@ -30,7 +30,7 @@ from pnc.model import Model, Module
 from pnc.reports import properties as words
 from pnc.reports import verdicts
 from pnc.reports.highlight import highlighted, stylesheet
-from pnc.reports.verdicts import short_count
+from pnc.reports.numbers import counted, short_count
 
 #: scopes with deadlocks and at most this many states get their state graph drawn
 MAX_STATE_GRAPH = 60
@@ -394,7 +394,7 @@ def _transition_spans(model: Model) -> dict[str, str]:
 
 def _subtitle(module: Module | None, r: ScopeResult) -> str:
     own = r.transitions - len(r.environment)
-    parts = [f"{verdicts.counted(r.places, 'place')}, {verdicts.counted(own, 'transition')}"
+    parts = [f"{counted(r.places, 'place')}, {counted(own, 'transition')}"
              + (f" (and {len(r.environment)} of the environment that closes it)" if r.environment else "")]
     if module is not None and module.instance_of:
         parts.insert(0, f"{module.instance_of}({', '.join(text for _, text in module.arguments)})")

@@ -11,6 +11,7 @@ import textwrap
 
 from pnc.analysis.results import CAVEATED, Report, ScopeResult, skeleton_caveat
 from pnc.reports import properties as words
+from pnc.reports.numbers import count_text, counted, short_count
 
 
 def render(report: Report, fmt: str) -> str:
@@ -23,25 +24,6 @@ def render(report: Report, fmt: str) -> str:
 
 def _verdict(value) -> str:
     return {True: "yes", False: "no", None: "unknown"}.get(value, str(value))
-
-
-SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
-
-
-def short_count(value: int | None) -> str:
-    """A count as people read it: 14, 1,234,567, 2.98 × 10²⁸ (exact in the JSON)."""
-    if value is None:
-        return "unknown"
-    if value < 10**9:
-        return f"{value:,}"
-    exponent = len(str(value)) - 1
-    return f"{value / 10**exponent:.2f} × 10{str(exponent).translate(SUPERSCRIPT)}"
-
-
-def count_text(value: int | None) -> str:
-    """short_count, with the exact number after a short one."""
-    short = short_count(value)
-    return short if value is None or value < 10**9 else f"{short} ({value:,})"
 
 
 def names_text(names, limit: int = 12) -> str:
@@ -189,13 +171,6 @@ def pumping_text(pump: dict, pumping: dict | None = None) -> str:
         text += (f" (each round pumps {names} first, by {'their' if len(first) > 1 else 'its'} own loop "
                  f"{' '.join(feeding)})" if feeding else f" (each round needs {names} pumped first: see its witness)")
     return text
-
-
-def counted(n: int, word: str) -> str:
-    """'1 place', '2 places', '3 properties', '2.98 × 10²⁸ (29,830,...) states'."""
-    if n == 1:
-        return f"1 {word}"
-    return f"{count_text(n)} " + (f"{word[:-1]}ies" if word.endswith("y") else f"{word}s")
 
 
 def _firings(n: int) -> str:
