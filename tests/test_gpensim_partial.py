@@ -311,3 +311,13 @@ def test_an_array_given_another_value_is_named(tmp_path):
                                         "global_info.times = [global_info.times 9];\n")
     messages = {w.span.line: w.message for w in left_out(load(tmp_path))}
     assert "global_info.times" in messages[3] and "keeps its value here" in messages[3]
+
+
+def test_an_assignment_under_if_fire_runs_only_when_it_fires(tmp_path):
+    """`fire = ...; if fire && n > 1, global_info.x = ...; end`: the branch decides fire, so the
+    assignment runs only on attempts that fire: exact, not named as an approximation."""
+    result = model_with(tmp_path, t1_pre="function [fire, transition] = t1_pre(transition)\nglobal global_info\n"
+                        "fire = ntokens('pIn') >= 2;\nif fire && global_info.count < 3\n"
+                        "    global_info.count = global_info.count + 1;\nelseif ~fire\n    return\nend\n")
+    assert not left_out(result) and result.migration.fully == ["t1"]
+    assert "count = (count + 1);" in print_model(result.model)

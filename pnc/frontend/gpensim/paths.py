@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from pnc.errors import Span
 from pnc.frontend.matlab.syntax import Function
 from pnc.frontend.matlab.values import Value
-from pnc.model import INT, Binary, Expr, Literal
+from pnc.model import INT, Binary, Expr, Literal, Unary
 
 
 class Untranslatable(Exception):
@@ -216,11 +216,34 @@ class Path:
     copies: dict = field(default_factory=dict)
 
     def known(self, value):
-        """A condition this path has already decided, as a Const; else the value itself."""
+        """A condition this path has already decided, as a Const; else the value itself.  A decided
+        `a and b` decided a and b too (`if fire && n > 1`), a failed `a or b` both, `not a` a."""
         for condition, outcome in self.facts:
-            if value == condition:
-                return Const(outcome)
+            for implied, holds in _implied(condition, outcome):
+                if _same(value, implied):
+                    return Const(holds)
         return value
+
+
+def _same(a, b) -> bool:
+    """The same run-time value: equal in the views that read the state the attempt started from (a
+    local's `q` view may since read a copy of a variable the actions changed)."""
+    if isinstance(a, Sym) and isinstance(b, Sym):
+        return (a.type, a.g, a.s) == (b.type, b.g, b.s)
+    return a == b
+
+
+def _implied(condition, outcome: bool):
+    """(condition, outcome) and what it decides of the conditions it is made of."""
+    yield condition, outcome
+    if not isinstance(condition, Sym):
+        return
+    views = (condition.g, condition.s, condition.q)
+    if all(isinstance(x, Unary) and x.op == "not" for x in views):
+        yield from _implied(Sym("bool", *(x.operand for x in views)), not outcome)
+    elif all(isinstance(x, Binary) and x.op == ("and" if outcome else "or") for x in views):
+        for side in ("left", "right"):
+            yield from _implied(Sym("bool", *(getattr(x, side) for x in views)), outcome)
 
 
 @dataclass
