@@ -11,6 +11,7 @@
 #   make run-servos   the AVR firmware's servo pulses (two PCA9685 boards on I2C) under simavr,
 #                     checked against the commanded angles (needs libsimavr-dev)
 #   make bench-avr    the worst call of tick on the AVR at 16 MHz (simavr), three scenarios
+#   make profile-avr  where the cycles of those calls go, by function and call site (needs libsimavr-dev)
 #   make size         flash/RAM footprints, Cortex-M3 and the AVR side by side
 #   make stack        its worst-case stack depth (and proof of no recursion)
 #   make run-stress   the inbox under 10 000 posts from random interrupts, under QEMU
@@ -39,7 +40,7 @@ HEADER := $(GEN)/humanoid.h
 HOST_BUILD := $(BUILD)/host
 HOST_CFLAGS := -std=c99 -O2 -Wall -Wextra -pedantic -Wconversion -Wshadow -Werror
 
-.PHONY: all cortex-m run run-stress size stack host run-host avr run-avr run-servos bench-avr clean
+.PHONY: all cortex-m run run-stress size stack host run-host avr run-avr run-servos bench-avr profile-avr clean
 all: cortex-m
 
 cortex-m: $(ARM_BUILD)/fw.elf
@@ -87,7 +88,7 @@ run-servos: $(AVR_BUILD)/fw.elf $(BUILD)/servo_sim
 # figure 5, of 22 axes moving, of a burst of 24 commands, with the lean controller.
 # 24 command cells, for the burst, and an inbox of 2 (the bench posts nothing); the lean build's stack is smaller than the firmware's (measured:
 # the report line), so the link keeps 600 B for it.
-BENCH_FLAGS := -DPNC_TRACE=0 -UHUMANOID_POOL_Command -DHUMANOID_POOL_Command=24 -DHUMANOID_INBOX=2u $(BENCH_EXTRA)
+BENCH_FLAGS := -g -DPNC_TRACE=0 -UHUMANOID_POOL_Command -DHUMANOID_POOL_Command=24 -DHUMANOID_INBOX=2u $(BENCH_EXTRA)
 $(AVR_BUILD)/bench.elf: AVR_STACK := 600
 $(AVR_BUILD)/bench_avr.o: bench_avr.c $(HEADER) console.h | $(AVR_BUILD)
 	$(AVR_CC) $(AVR_CFLAGS) $(BENCH_FLAGS) $(INCLUDES) -c $< -o $@
@@ -152,3 +153,12 @@ run-host: $(HOST_BUILD)/fw
 
 clean:
 	rm -rf $(BUILD)
+
+# Where the cycles of the bench's calls of tick go (profile_sim.c on Debian's libsimavr, every
+# instruction counted by its address and its call sites; profile_avr.py maps them to functions and lines).
+$(BUILD)/profile_sim: profile_sim.c
+	mkdir -p $(BUILD)
+	$(HOSTCC) -std=gnu99 -O2 -Wall -Wextra -Werror $< $(SIMAVR_FLAGS) -o $@
+
+profile-avr: $(AVR_BUILD)/bench.elf $(BUILD)/profile_sim
+	$(PYTHON) $(FIRMWARE)/profile_avr.py --sim $(BUILD)/profile_sim --mcu $($(AVR_MCU)_NAME) $(PROFILE_FLAGS) $<
