@@ -1,12 +1,13 @@
-"""The worst call of the controller on the ATmega328P at 16 MHz, before and now, side by side.
+"""The worst call of the controller on an AVR at 16 MHz, before and now, side by side.
 
-    python bench/avr_step.py [--before REV]
+    python bench/avr_step.py [--before REV] [--mcu ATMEGA328P]
 
 Runs firmware/bench_avr.c (`make -C firmware bench-avr`: a tick per 1 ms, every call timed by Timer1
 under simavr; its waitingN scenarios dispatch a command past N commands waiting in the shared buffer) twice: on the committed generated/humanoid.h, and on the header of git revision REV (by
 default the commit before the real-time API, where the loop's call was advance_to; tick is advance_to
 plus the inbox).  Prints one row per scenario: the worst call in ms, the tick it happened at, and
-issue 16's target.  Needs avr-gcc, simavr and make.
+issue 16's target.  The MCU is the firmware's (firmware/avr.mk's AVR_MCU: a make prefix of the
+targets registry) unless --mcu names another.  Needs avr-gcc, simavr and make.
 """
 
 from __future__ import annotations
@@ -26,10 +27,16 @@ CYCLES_PER_US = 16  # 16 MHz
 LINE = re.compile(r"^(\w+) us=(\d+) tick=(\d+) refused=(\d+) behind=(\d+)(?: total=(\d+))?$", re.MULTILINE)
 
 
-def measure(header_dir: Path, build: Path, extra: str = "") -> dict[str, tuple[int, ...]]:
+def firmware_mcu() -> str:
+    """The MCU firmware/avr.mk builds for by default (its make prefix, ATMEGA2560)."""
+    found = re.search(r"^AVR_MCU \?= (\w+)$", (REPO / "firmware" / "avr.mk").read_text(encoding="utf-8"), re.MULTILINE)
+    return found.group(1) if found else "ATMEGA328P"
+
+
+def measure(header_dir: Path, build: Path, mcu: str, extra: str = "") -> dict[str, tuple[int, ...]]:
     """scenario -> (worst microseconds, at tick, refused pushes, ticks of added latency, all calls' us)."""
     result = subprocess.run(["make", "-s", "-C", str(REPO / "firmware"), f"BUILD={build}", f"GEN={header_dir}",
-                             f"PYTHON={sys.executable}", f"BENCH_EXTRA={extra}", "bench-avr"],
+                             f"PYTHON={sys.executable}", f"BENCH_EXTRA={extra}", f"AVR_MCU={mcu}", "bench-avr"],
                             capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=3600)
     if result.returncode != 0:
         raise SystemExit(f"bench-avr failed:\n{result.stdout}\n{result.stderr}")
@@ -39,6 +46,7 @@ def measure(header_dir: Path, build: Path, extra: str = "") -> dict[str, tuple[i
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--before", default=BEFORE, help=f"the git revision to compare with (default {BEFORE})")
+    parser.add_argument("--mcu", default=firmware_mcu(), help="the targets registry's make prefix (ATMEGA328P ...)")
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory() as scratch:
         old = Path(scratch) / "before"
@@ -48,9 +56,9 @@ def main(argv: list[str] | None = None) -> int:
         (old / "humanoid.h").write_text(header, encoding="utf-8")
         has_tick = "_tick(" in header or "PNC(tick)(" in header  # the engine pasted in names it PNC(tick)
         extra = "" if has_tick else "-Dhumanoid_tick=humanoid_advance_to"
-        before = measure(old, Path(scratch) / "build-before", extra)
-        now = measure(REPO / "generated", Path(scratch) / "build-now")
-    print("ATmega328P at 16 MHz (simavr), lean controller, one call per 1 ms tick: the worst call")
+        before = measure(old, Path(scratch) / "build-before", args.mcu, extra)
+        now = measure(REPO / "generated", Path(scratch) / "build-now", args.mcu)
+    print(f"{args.mcu.lower()} at 16 MHz (simavr), lean controller, one call per 1 ms tick: the worst call")
     print(f"{'scenario':<10} {'before (' + args.before + ')':>32} {'now':>32} {'target':>9}")
     for name, target in TARGETS.items():
         cells = []

@@ -9,9 +9,9 @@
 #
 # The humanoid's firmware runs on an ATmega2560 (an Arduino Mega 2560): its
 # closed loop (an encoder per joint, a deadline per command: docs/firmware.md,
-# "Which AVR") leaves one controller state of 1 925 B with 16 command cells,
+# "Which AVR") leaves one controller state of 1 996 B with 16 command cells,
 # which the ATmega328P's 2 KiB cannot hold with a stack.  `make AVR_MCU=ATMEGA328P`
-# builds for the Uno all the same (the link fails on the RAM check).
+# builds for the Uno all the same (the link fails: flash and RAM).
 
 include $(FIRMWARE)/targets.mk
 
@@ -24,7 +24,7 @@ AVR_CFLAGS := $($(AVR_MCU)_FLAGS) -DF_CPU=$($(AVR_MCU)_CPU_HZ)UL -std=c99 \
               -ffunction-sections -fdata-sections \
               -DPNC_CALLBACKS=0 -DHUMANOID_POOL_Command=$(AVR_POOL)
 # RAM kept for the stack: the link fails with less (avr_ram.ld).  The firmware's deepest stack,
-# measured under both emulators (avr_run.py's report), is 394 B on the ATmega2560 (3-byte return
+# measured under both emulators (avr_run.py's report), is 397 B on the ATmega2560 (3-byte return
 # addresses), 377 B on the ATmega328P with the open loop.
 AVR_STACK ?= 1024
 AVR_LDFLAGS = -Wl,--gc-sections -Wl,--defsym=__pnc_stack_reserve=$(AVR_STACK) \

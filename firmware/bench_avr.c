@@ -1,4 +1,4 @@
-/* The work per call on the ATmega328P at 16 MHz: `make -C firmware bench-avr` (under simavr, whose
+/* The work per call on an AVR at 16 MHz (the firmware's, AVR_MCU): `make -C firmware bench-avr` (under simavr, whose
  * timers count the emulated cycles).
  *
  * A timer-driven loop calls humanoid_tick(now) once per tick (1 ms at 1 TU = 1 s), and Timer1

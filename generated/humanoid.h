@@ -44,7 +44,7 @@
 #define HUMANOID_H
 
 /* This `pnc compile`'s build id: humanoid.py and humanoid_trace.c carry the same and refuse a mix. */
-#define HUMANOID_BUILD_ID 0xb7835549955b9e
+#define HUMANOID_BUILD_ID 0x11cdc605252ce7
 
 #include <stdbool.h>
 #include <stdint.h>
@@ -837,6 +837,7 @@ struct humanoid_state {
     uint16_t flying_transition[33];
     uint8_t flying_first, flying;
     int64_t wake[22];                               /* wake-up tick of each clock transition */
+    int64_t wake_first;                            /* the earliest of them, as the last instant left them */
     uint8_t next_cell[0u + HUMANOID_POOL_Command]; /* the queues' linked lists */
     uint8_t queue_head[11], queue_tail[11];
     uint8_t free_cell[1];
@@ -2120,7 +2121,15 @@ static inline void humanoid_io_touched(humanoid_state *s, int v) {
         s->io_changed[o >> 3] = (uint8_t)(s->io_changed[o >> 3] | (1u << (o & 7u)));
     }
 }
-static void humanoid_io_event(humanoid_state *s);
+static void humanoid_io_flush(humanoid_state *s);
+
+/* after each event: pass on the outputs it wrote, if it wrote any (most starts write none: a test per eight
+ * outputs, no call) */
+static inline void humanoid_io_event(humanoid_state *s) {
+    if (s->io_changed[0] != 0u || s->io_changed[1] != 0u || s->io_changed[2] != 0u) {
+        humanoid_io_flush(s);
+    }
+}
 
 /* ---- pnc's C runtime: pnc/runtime/pnc_engine.c, verbatim ---- */
 /* pnc_engine.c: pnc's C engine, the timed semantics of docs/semantics.md over one model's tables.
@@ -2468,9 +2477,18 @@ static inline int64_t PNC(wake_cmp)(int op, int64_t bound, int64_t now) {
 
 /* ---- the candidates: one bit per transition, by rank (scan order) ---- */
 
+/* bit i (0..7) of a byte: an AVR shifts by a variable count in a loop, one bit a turn, so it reads the bit
+ * from a table in flash (marking a candidate is the engine's most frequent operation) */
+#if defined(__AVR__)
+static const uint8_t PNC(bits)[8] PNC_ROM = {1u, 2u, 4u, 8u, 16u, 32u, 64u, 128u};
+#define PNC_BIT(i) PNC_R8(PNC(bits)[(i) & 7u])
+#else
+#define PNC_BIT(i) (1u << ((i) & 7u))
+#endif
+
 static inline void PNC(mark_rank)(PNC(state) *s, unsigned rank) {
     unsigned byte = rank >> 3;
-    s->candidates[byte] = (uint8_t)(s->candidates[byte] | (1u << (rank & 7u)));
+    s->candidates[byte] = (uint8_t)(s->candidates[byte] | PNC_BIT(rank));
     if (byte < s->candidates_low) {
         s->candidates_low = (PNC_RANK_T)byte;
     }
@@ -2548,11 +2566,11 @@ static inline void PNC(touch_var_at)(PNC(state) *s, unsigned at, int64_t old) {
 #endif
 
 static inline bool PNC(busy)(const PNC(state) *s, int t) {
-    return (s->busy[(unsigned)t >> 3] & (1u << ((unsigned)t & 7u))) != 0u;
+    return (s->busy[(unsigned)t >> 3] & PNC_BIT((unsigned)t)) != 0u;
 }
 
 static inline void PNC(set_busy)(PNC(state) *s, int t, bool busy) {
-    unsigned byte = (unsigned)t >> 3, bit = 1u << ((unsigned)t & 7u);
+    unsigned byte = (unsigned)t >> 3, bit = PNC_BIT((unsigned)t);
     s->busy[byte] = (uint8_t)(busy ? (s->busy[byte] | bit) : (s->busy[byte] & ~bit));
 }
 
@@ -3368,14 +3386,24 @@ static inline bool PNC(instant)(PNC(state) *s, uint32_t *work) {
     }
 }
 
-/* the next instant: the earliest completion or wake-up; false if there is none */
-static inline bool PNC(next_instant)(const PNC(state) *s, int64_t *next) {
-    int64_t earliest = s->flying > 0u ? s->flying_when[s->flying_first] : PNC_NEVER;
 #if PNC_CLOCKS > 0
+/* the earliest wake-up tick (PNC_NEVER if none) */
+static inline int64_t PNC(first_wake)(const PNC(state) *s) {
+    int64_t earliest = PNC_NEVER;
     unsigned c;
     for (c = 0; c < PNC_CLOCKS; c++) {
         earliest = PNC(min)(earliest, s->wake[c]);
     }
+    return earliest;
+}
+#endif
+
+/* the next instant: the earliest completion or wake-up; false if there is none.  The wake-ups change
+ * only inside an instant, and step_within keeps their earliest in s->wake_first after each one */
+static inline bool PNC(next_instant)(const PNC(state) *s, int64_t *next) {
+    int64_t earliest = s->flying > 0u ? s->flying_when[s->flying_first] : PNC_NEVER;
+#if PNC_CLOCKS > 0
+    earliest = PNC(min)(earliest, s->wake_first);
 #endif
     if (earliest == PNC_NEVER) {
         return false;
@@ -3563,6 +3591,7 @@ void PNC(init)(PNC(state) *s) {
     for (i = 0; i < PNC_CLOCKS; i++) {
         s->wake[i] = PNC_NEVER;
     }
+    s->wake_first = PNC_NEVER;
 #endif
 #if PNC_HAS_QUEUES
     for (i = 0; i < PNC_QUEUES; i++) {
@@ -3697,14 +3726,19 @@ static inline void PNC(drain)(PNC(state) *s) {
 }
 #endif
 
-/* the clock moved: re-examine what reads it, where its tokens are there (one without them cannot start
- * whatever the time, and becomes a candidate when they arrive, as every transition does): an idle axis's
- * timeout costs an instant nothing */
+/* the clock moved: re-examine what reads it and is due, that is whose wake-up tick has come (wake_time's
+ * lower bound: before it, time alone cannot let it start, and anything else that could marks it through
+ * its readers).  One not enabled, or whose guard does not wait for the clock, has PNC_NEVER there and
+ * becomes a candidate when a place or a variable it reads changes, as every transition does: an idle or
+ * moving axis's timeout costs an instant nothing, and a waiting one only once its deadline is there. */
 static inline void PNC(clock_moved)(PNC(state) *s) {
 #if PNC_CLOCKS > 0
     unsigned c;
+    if (s->wake_first > s->now) {
+        return; /* none is due: the common case, one comparison */
+    }
     for (c = 0; c < PNC_CLOCKS; c++) {
-        if (PNC(enabled)(s, (int)PNC_CLOCK_TRANSITION(c))) {
+        if (s->wake[c] <= s->now) {
             PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
         }
     }
@@ -3728,6 +3762,9 @@ static inline int PNC(step_within)(PNC(state) *s, int64_t until, uint32_t *work)
     if (s->error != 0) {
         return s->error;
     }
+#if PNC_CLOCKS > 0
+    s->wake_first = PNC(first_wake)(s); /* the one scan of the wake-ups per instant */
+#endif
     if (!PNC(next_instant)(s, &next)) {
         s->dead = true; /* until a token is pushed */
         PNC(mark_dead_at)(s);
@@ -4720,7 +4757,7 @@ static bool humanoid_try11(humanoid_state *s, const humanoid_row11 *p) {
     if (s->error) return false;
     int32_t t3 = (int32_t)s->v16[p->p2] * 250;
     int32_t t4 = s->v32[p->p1] > t3 ? s->v32[p->p1] : t3;
-    int32_t t5 = (int32_t)((int64_t)t4 * (int64_t)1000 / (int64_t)10000);
+    int32_t t5 = t4 / 10;
     int32_t t6 = t5 > 2000 ? t5 : 2000;
     int64_t t7 = humanoid_add(s, t2, (int64_t)t6);
     if (s->error) return false;
@@ -4747,7 +4784,7 @@ static int64_t humanoid_wake11_0(humanoid_state *s, const humanoid_row11 *p) {
     if (s->error) return PNC_WAKE_ERROR;
     int32_t t3 = (int32_t)s->v16[p->p2] * 250;
     int32_t t4 = s->v32[p->p1] > t3 ? s->v32[p->p1] : t3;
-    int32_t t5 = (int32_t)((int64_t)t4 * (int64_t)1000 / (int64_t)10000);
+    int32_t t5 = t4 / 10;
     int32_t t6 = t5 > 2000 ? t5 : 2000;
     int64_t t7 = humanoid_add(s, t2, (int64_t)t6);
     if (s->error) return PNC_WAKE_ERROR;
@@ -5389,14 +5426,20 @@ int64_t humanoid_output(const humanoid_state *s, int output) {
     }
 }
 
-/* after each event: every output it wrote goes to the inputs that follow it (while they do) and to the hook */
-static void humanoid_io_event(humanoid_state *s) {
-    unsigned k;
-    for (k = 0; k < 22u; k++) {
-        unsigned bit = 1u << (k & 7u);
-        if ((s->io_changed[k >> 3] & bit) != 0u) {
-            int64_t raw = humanoid_output(s, (int)k);
-            s->io_changed[k >> 3] = (uint8_t)(s->io_changed[k >> 3] & ~bit);
+/* every output the event wrote goes to the inputs that follow it (while they do) and to the hook, in output
+ * order; a byte of the changed bits at a time (a variable shift is a loop on an 8-bit AVR) */
+static void humanoid_io_flush(humanoid_state *s) {
+    unsigned byte;
+    for (byte = 0; byte < 3u; byte++) {
+        while (s->io_changed[byte] != 0u) {
+            unsigned bits = s->io_changed[byte], bit = 1u, k = byte * 8u;
+            int64_t raw;
+            while ((bits & bit) == 0u) {
+                bit <<= 1;
+                k++;
+            }
+            s->io_changed[byte] = (uint8_t)(bits & ~bit);
+            raw = humanoid_output(s, (int)k);
             switch (k) {
             case 0u:
                 if ((s->io_ideal[0] & 1u) != 0u) {

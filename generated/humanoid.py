@@ -42,8 +42,9 @@ The engine is event-driven (docs/ir.md, "The engine"):
 - firings in flight wait in a heap ordered by (completion time, start order);
 - a transition whose start condition reads the clock and is held back by it
   gets a wake-up time (the first tick at which time alone could let it
-  start); the clock jumps to the earliest completion or wake-up.  At every
-  instant such transitions are re-examined, as the semantics says.
+  start); the clock jumps to the earliest completion or wake-up, and such
+  a transition is re-examined when its wake-up tick has come (the semantics
+  re-checks it every tick; wake_time's bound proves the ticks before idle).
 
 Work per event: its arcs, its logic, and the start conditions of the
 transitions it marked, plus one heap operation (log of the firings in flight).
@@ -314,7 +315,6 @@ class Program:
         self.after_start_mask = [_mask(bit, ts) for ts in self.after_start]
         self.after_complete_mask = [_mask(bit, ts) for ts in self.after_complete]
         self.readers_mask = [_mask(bit, ts) for ts in self.readers]
-        self.clock_transitions = [t for t in range(count) if self.clock[t]]
         self.enabling = [tuple((p, w) for p, w, _, _ in self.pre[t]) for t in range(count)]
         self.typed = frozenset(self.capacity)
         self.plain_inputs = [not any(p in self.typed for p, _ in self.enabling[t]) for t in range(count)]
@@ -860,11 +860,11 @@ class Controller:
         return True
 
     def _clock_moved(self):
-        """The clock moved: re-examine what reads it, where its tokens are there (the C's clock_moved: one
-        without them cannot start whatever the time, and becomes a candidate when they arrive)."""
-        p = self.program
-        for t in p.clock_transitions:
-            if self._enabled_by_marking(t):
+        """The clock moved: re-examine what reads it and is due, whose wake-up tick has come (the C's
+        clock_moved: before it time alone cannot let it start, and whatever else could marks it)."""
+        p, now = self.program, self.now
+        for t, wake in self._waits.items():
+            if wake <= now:
                 self._candidates |= p.bit[t]
 
     def end_reason(self, until):
@@ -5167,7 +5167,7 @@ class HumanoidController(Controller):
 
 CONTROLLER = HumanoidController  # the controller class, under a fixed name
 
-BUILD_ID = "b7835549955b9e"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
+BUILD_ID = "11cdc605252ce7"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
 
 
 def _refuse_a_mix(module_file):

@@ -34,9 +34,9 @@ MEGA = target("atmega2560")  # the humanoid's firmware (firmware/avr.mk)
 AVR_TOOLS = (UNO.compiler, UNO.size, "make", *UNO.emulators)
 FLASH = MEGA.flash
 RAM = MEGA.ram
-#: the closed-loop humanoid's controller object with the trace measured 37.1 KB (docs/firmware.md)
+#: the closed-loop humanoid's controller object with the trace measured 37.3 KB (docs/firmware.md)
 CONTROLLER_FLASH = 48 * 1024
-#: one state with the firmware's 16 command cells and the 4-letter inbox measured 1 988 B with the closed
+#: one state with the firmware's 16 command cells and the 4-letter inbox measured 1 996 B with the closed
 #: loop (an encoder, a wake-up slot and two places more per axis): it stays within an Uno's 2 KiB, the stack
 #: does not (docs/firmware.md, "Which AVR")
 STATE = 2 * 1024

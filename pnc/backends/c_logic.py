@@ -307,9 +307,22 @@ class CLogic:
 
     def _unscaled(self, op: str, args: list[Node], low: int, high: int) -> CValue | None:
         """fmul(int_to_fixed(x), b) is exactly x * b, and fdiv(a, int_to_fixed(y)) exactly trunc(a / y): the
-        scale cancels, so a counter times a duration needs no division (a 64-bit one on an 8-bit chip).
+        scale cancels, so a counter times a duration needs no division (a 64-bit one on an 8-bit chip); so
+        it does for an integer literal, which arrives already made fixed (`x / 10`: a constant 10 * scale).
         Only where the intervals prove the scaled form cannot overflow either, so the errors stay the same."""
         scaled = [isinstance(a, Op) and a.op == "scale" for a in args]
+        whole = [isinstance(a, Const) and a.value != 0 and a.value % self.scale == 0 for a in args]
+        if op == "fdiv" and whole[1]:  # `x / 10`: the literal made fixed at compile time, 10 * scale
+            (a_low, a_high), y = self.flow.interval(args[0]), args[1].value // self.scale
+            if not _fits(a_low * self.scale, a_high * self.scale):
+                return None
+            return self._arithmetic("div", [self.expr(args[0]), _constant(y)], low, high)
+        if op == "fmul" and any(whole) and not any(scaled):  # `x * 3`: a * (3 * scale) / scale is a * 3
+            x, y = (args[1], args[0].value) if whole[0] else (args[0], args[1].value)
+            x_low, x_high = self.flow.interval(x)
+            if not _fits(min(x_low * y, x_high * y), max(x_low * y, x_high * y)):
+                return None
+            return self._arithmetic("mul", [self.expr(x), _constant(y // self.scale)], low, high)
         if op == "fmul" and any(scaled):
             x, b = (args[0].args[0], args[1]) if scaled[0] else (args[1].args[0], args[0])
             (x_low, x_high), b_range = self.flow.interval(x), self.flow.interval(b)

@@ -343,9 +343,18 @@ static inline int64_t PNC(wake_cmp)(int op, int64_t bound, int64_t now) {
 
 /* ---- the candidates: one bit per transition, by rank (scan order) ---- */
 
+/* bit i (0..7) of a byte: an AVR shifts by a variable count in a loop, one bit a turn, so it reads the bit
+ * from a table in flash (marking a candidate is the engine's most frequent operation) */
+#if defined(__AVR__)
+static const uint8_t PNC(bits)[8] PNC_ROM = {1u, 2u, 4u, 8u, 16u, 32u, 64u, 128u};
+#define PNC_BIT(i) PNC_R8(PNC(bits)[(i) & 7u])
+#else
+#define PNC_BIT(i) (1u << ((i) & 7u))
+#endif
+
 static inline void PNC(mark_rank)(PNC(state) *s, unsigned rank) {
     unsigned byte = rank >> 3;
-    s->candidates[byte] = (uint8_t)(s->candidates[byte] | (1u << (rank & 7u)));
+    s->candidates[byte] = (uint8_t)(s->candidates[byte] | PNC_BIT(rank));
     if (byte < s->candidates_low) {
         s->candidates_low = (PNC_RANK_T)byte;
     }
@@ -423,11 +432,11 @@ static inline void PNC(touch_var_at)(PNC(state) *s, unsigned at, int64_t old) {
 #endif
 
 static inline bool PNC(busy)(const PNC(state) *s, int t) {
-    return (s->busy[(unsigned)t >> 3] & (1u << ((unsigned)t & 7u))) != 0u;
+    return (s->busy[(unsigned)t >> 3] & PNC_BIT((unsigned)t)) != 0u;
 }
 
 static inline void PNC(set_busy)(PNC(state) *s, int t, bool busy) {
-    unsigned byte = (unsigned)t >> 3, bit = 1u << ((unsigned)t & 7u);
+    unsigned byte = (unsigned)t >> 3, bit = PNC_BIT((unsigned)t);
     s->busy[byte] = (uint8_t)(busy ? (s->busy[byte] | bit) : (s->busy[byte] & ~bit));
 }
 
@@ -1243,14 +1252,24 @@ static inline bool PNC(instant)(PNC(state) *s, uint32_t *work) {
     }
 }
 
-/* the next instant: the earliest completion or wake-up; false if there is none */
-static inline bool PNC(next_instant)(const PNC(state) *s, int64_t *next) {
-    int64_t earliest = s->flying > 0u ? s->flying_when[s->flying_first] : PNC_NEVER;
 #if PNC_CLOCKS > 0
+/* the earliest wake-up tick (PNC_NEVER if none) */
+static inline int64_t PNC(first_wake)(const PNC(state) *s) {
+    int64_t earliest = PNC_NEVER;
     unsigned c;
     for (c = 0; c < PNC_CLOCKS; c++) {
         earliest = PNC(min)(earliest, s->wake[c]);
     }
+    return earliest;
+}
+#endif
+
+/* the next instant: the earliest completion or wake-up; false if there is none.  The wake-ups change
+ * only inside an instant, and step_within keeps their earliest in s->wake_first after each one */
+static inline bool PNC(next_instant)(const PNC(state) *s, int64_t *next) {
+    int64_t earliest = s->flying > 0u ? s->flying_when[s->flying_first] : PNC_NEVER;
+#if PNC_CLOCKS > 0
+    earliest = PNC(min)(earliest, s->wake_first);
 #endif
     if (earliest == PNC_NEVER) {
         return false;
@@ -1438,6 +1457,7 @@ void PNC(init)(PNC(state) *s) {
     for (i = 0; i < PNC_CLOCKS; i++) {
         s->wake[i] = PNC_NEVER;
     }
+    s->wake_first = PNC_NEVER;
 #endif
 #if PNC_HAS_QUEUES
     for (i = 0; i < PNC_QUEUES; i++) {
@@ -1572,14 +1592,19 @@ static inline void PNC(drain)(PNC(state) *s) {
 }
 #endif
 
-/* the clock moved: re-examine what reads it, where its tokens are there (one without them cannot start
- * whatever the time, and becomes a candidate when they arrive, as every transition does): an idle axis's
- * timeout costs an instant nothing */
+/* the clock moved: re-examine what reads it and is due, that is whose wake-up tick has come (wake_time's
+ * lower bound: before it, time alone cannot let it start, and anything else that could marks it through
+ * its readers).  One not enabled, or whose guard does not wait for the clock, has PNC_NEVER there and
+ * becomes a candidate when a place or a variable it reads changes, as every transition does: an idle or
+ * moving axis's timeout costs an instant nothing, and a waiting one only once its deadline is there. */
 static inline void PNC(clock_moved)(PNC(state) *s) {
 #if PNC_CLOCKS > 0
     unsigned c;
+    if (s->wake_first > s->now) {
+        return; /* none is due: the common case, one comparison */
+    }
     for (c = 0; c < PNC_CLOCKS; c++) {
-        if (PNC(enabled)(s, (int)PNC_CLOCK_TRANSITION(c))) {
+        if (s->wake[c] <= s->now) {
             PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
         }
     }
@@ -1603,6 +1628,9 @@ static inline int PNC(step_within)(PNC(state) *s, int64_t until, uint32_t *work)
     if (s->error != 0) {
         return s->error;
     }
+#if PNC_CLOCKS > 0
+    s->wake_first = PNC(first_wake)(s); /* the one scan of the wake-ups per instant */
+#endif
     if (!PNC(next_instant)(s, &next)) {
         s->dead = true; /* until a token is pushed */
         PNC(mark_dead_at)(s);

@@ -29,6 +29,7 @@ struct tiny_state {
     uint8_t flying_transition[3];
     uint8_t flying_first, flying;
     int64_t wake[1];
+    int64_t wake_first;
     uint8_t next_cell[2];
     uint8_t queue_head[1], queue_tail[1];
     uint8_t free_cell[1];
@@ -208,8 +209,9 @@ int main(void) {
     CHECK(completions == 2);
     /* tConsume's guard runs when pBuf changes, never at 1.25 or 1.5 */
     CHECK(consume_checks == 2);
-    /* tWait's guard runs at 0 (wake-up 1.25), at 1 (an instant: the clock moved) and at 1.25 */
-    CHECK(wait_checks == 3);
+    /* tWait's guard runs at 0 (wake-up 1.25) and at 1.25; not at 1, an instant before its wake-up: time
+     * alone cannot let it start before 1.25, and nothing else it reads changed */
+    CHECK(wait_checks == 2);
     CHECK(tiny_end_reason(&s) == PNC_END_STOP);
 
     /* a dead run with an empty input place is quiescent; a token left in it makes it a deadlock */
