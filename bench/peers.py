@@ -118,24 +118,44 @@ def locate(name: str, mcc: Path | None) -> tuple[Path, Path] | None:
     return None
 
 
+#: GNU time, for each process's own peak memory: a child of this Python starts with this process's
+#: resident set as its high-water mark (Linux keeps it across exec), so rusage alone would put a
+#: floor of some 30 MiB under every peak; GNU time's child is forked from a small process
+GNU_TIME = Path("/usr/bin/time")
+
+
 def measure(argv: list[str], timeout: float, tree: Path = REPO) -> dict:
-    """CPU seconds (None when killed at `timeout` wall seconds), peak MiB,
-    exit status and stdout of one process, from its own rusage (wait4; never
-    Popen.wait, which would reap the child and lose it)."""
-    with tempfile.TemporaryFile() as out:
+    """CPU seconds (None when killed at `timeout` wall seconds), peak MiB
+    (None when killed and GNU time is there), exit status and stdout of one
+    process, from its own rusage (wait4; never Popen.wait, which would reap
+    the child and lose it) and GNU time's %M where it is installed."""
+    with tempfile.TemporaryFile() as out, tempfile.NamedTemporaryFile("r") as peak:
         env = dict(os.environ, PYTHONPATH=str(tree))
         env.pop("PYTHONDONTWRITEBYTECODE", None)  # an installed pnc has its bytecode
-        child = subprocess.Popen(argv, cwd=tree, stdout=out, stderr=subprocess.DEVNULL, env=env)
-        timer = threading.Timer(timeout, lambda: os.kill(child.pid, signal.SIGKILL))
+        timed = GNU_TIME.exists()
+        wrapped = [str(GNU_TIME), "-f", "%M", "-o", peak.name, *argv] if timed else argv
+        child = subprocess.Popen(wrapped, cwd=tree, stdout=out, stderr=subprocess.DEVNULL, env=env,
+                                 start_new_session=True)
+        timer = threading.Timer(timeout, _kill_group, [child.pid])
         timer.start()
         _, status, usage = os.wait4(child.pid, 0)
         timer.cancel()
         child.returncode = os.waitstatus_to_exitcode(status)
         out.seek(0)
         text = out.read().decode(errors="replace")
+        kib = peak.read().split()[-1:] if timed else [str(usage.ru_maxrss)]
     killed = child.returncode < 0
-    return {"cpu": None if killed else usage.ru_utime + usage.ru_stime, "mib": usage.ru_maxrss / 1024,
+    return {"cpu": None if killed else usage.ru_utime + usage.ru_stime,
+            "mib": int(kib[0]) / 1024 if kib and kib[0].isdigit() else None,
             "status": child.returncode, "stdout": text}
+
+
+def _kill_group(pid: int) -> None:
+    """SIGKILL the process and what it started (GNU time's child); it may have just ended."""
+    try:
+        os.killpg(pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
 
 
 #: verifypn's (and the MCC oracles') answer lines: `FORMULA id TRUE|FALSE|N ...`, `STATE_SPACE STATES N ...`
@@ -272,7 +292,7 @@ def rows_table(args) -> int:
         before = ""
         if args.against:
             old = run_pnc(pnml, folder, work, args.timeout, args.against.resolve())
-            before = f"{_seconds(old):>9} {old['mib']:>5.0f} "
+            before = f"{_seconds(old):>9} {_mib(old):>5} "
         print(f"{label:<32} {_row_cells(mine, theirs, published(name, work, folder))} {before} {_by(mine)}",
               flush=True)
     if not args.verifypn:
@@ -284,15 +304,19 @@ def rows_table(args) -> int:
 def _row_cells(mine: dict, theirs: dict | None, expected: dict) -> str:
     """Seconds, ratio, memory, answered (verifypn/pnc of asked), agreement and wrong answers (verifypn/pnc)."""
     ratio, agree, answered, bad = "—", "", f"{mine['answered']}/{mine['asked']}", f"{wrong(mine, expected)}"
-    theirs_mib = "—"
     if theirs is not None:
         if theirs["cpu"] and mine["cpu"] is not None:
-            ratio = f"{mine['cpu'] / theirs['cpu']:.1f}x"
+            quotient = mine["cpu"] / theirs["cpu"]
+            ratio = f"{quotient:.2f}x" if quotient < 0.1 else f"{quotient:.1f}x"
         same, both = agreement(mine, theirs)
         agree, answered = f"{same}/{both}", f"{theirs['answered']}/{answered}"
-        bad, theirs_mib = f"{wrong(theirs, expected)}/{bad}", f"{theirs['mib']:.0f}"
-    return (f"{_seconds(theirs):>8} {_seconds(mine):>8} {ratio:>8} {theirs_mib:>7} {mine['mib']:>7.0f} "
+        bad = f"{wrong(theirs, expected)}/{bad}"
+    return (f"{_seconds(theirs):>8} {_seconds(mine):>8} {ratio:>8} {_mib(theirs):>7} {_mib(mine):>7} "
             f"{answered:>11} {agree:>6} {bad:>5}")
+
+
+def _mib(got: dict | None) -> str:
+    return "—" if got is None or got["mib"] is None else f"{got['mib']:.0f}"
 
 
 def _by(mine: dict) -> str:
@@ -300,7 +324,7 @@ def _by(mine: dict) -> str:
     if "engine" in mine:
         states = mine["values"].get("STATES")
         return f"{mine['engine']}, " + (f"{states:,} states" if states is not None else "incomplete")
-    return ", ".join(f"{m} {n}" for m, n in sorted(mine.get("methods", {}).items()))
+    return ", ".join(f"({m}) {n}" if ", " in m else f"{m} {n}" for m, n in sorted(mine.get("methods", {}).items()))
 
 
 def files_table(args) -> int:
