@@ -13,8 +13,9 @@ state space.  pnc runs what a user runs,
 installed (`verifypn-linux64` on PATH or `--verifypn`; bench/README.md says how
 to build it), runs `verifypn-linux64 -n -x 1,...,16 NET.pnml FILE.xml` and
 `verifypn-linux64 -e NET.pnml`, as the issue's table did.  Each process is
-measured by its own rusage (user + system CPU, peak memory), so the load of
-other processes on the machine counts little.  Both tools' answers are read
+measured by its own rusage (user + system CPU), so the load of other
+processes on the machine counts little, and by GNU time's peak memory where
+/usr/bin/time is installed.  Both tools' answers are read
 (verifypn's `FORMULA id TRUE|FALSE|N` and `STATE_SPACE STATES N` lines, pnc's
 JSON) and compared with each other ("agree": equal answers among the formulas
 both answered) and with the published ones ("wrong", which must stay 0).
@@ -244,6 +245,7 @@ def _seconds(got: dict | None) -> str:
     if got is None:
         return "—"
     return "timeout" if got["cpu"] is None else f"{got['cpu']:.2f}"
+
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
