@@ -561,8 +561,8 @@ def _before_the_compiled_kernels(net: Net, properties, results, structure, budge
         results[i] = answer if answer.value is not None else results[i]
     if not _is_open(results):
         return results
-    early = replace(budget, seconds=engines.AUTO_EARLY_SYMBOLIC_SECONDS if budget.seconds is None
-                    else min(budget.seconds, engines.AUTO_EARLY_SYMBOLIC_SECONDS))
+    seconds = engines.early_symbolic_seconds()
+    early = replace(budget, seconds=seconds if budget.seconds is None else min(budget.seconds, seconds))
     answered = announce.all(symbolic_answers(net, properties, results, early, progress))
     return [new if new.value is not None else old for old, new in zip(results, answered)]
 

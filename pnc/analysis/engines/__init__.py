@@ -21,6 +21,7 @@ always firing sequences of the full net.  Engines are imported when used, so
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import replace
 
@@ -85,6 +86,21 @@ AUTO_GROWTH = 8
 #: net the decision diagrams count at once without them (ResAllocation-PT-R003C010's 823,552 markings:
 #: 0.06 s)
 AUTO_EARLY_SYMBOLIC_SECONDS = 0.25
+#: the most that round's clock is stretched on a busy machine (early_symbolic_seconds)
+AUTO_EARLY_STRETCH = 8.0
+
+
+def early_symbolic_seconds() -> float:
+    """AUTO_EARLY_SYMBOLIC_SECONDS of CPU, as wall time: the round weighs that much CPU against numba's
+    load, and where the machine runs more processes than it has cores (the load average) the clock
+    passes faster than this process's CPU time (at most AUTO_EARLY_STRETCH times)."""
+    try:
+        busy = os.getloadavg()[0] / (os.cpu_count() or 1)
+    except OSError:  # no load average on this system
+        busy = 1.0
+    return AUTO_EARLY_SYMBOLIC_SECONDS * min(AUTO_EARLY_STRETCH, max(1.0, busy))
+
+
 #: the note on an answer of that round: the explicit engine has not had its budget (so the split net
 #: of the timed analysis gets `auto` too, pnc.analysis.analyse._timed_engine)
 EARLY_NOTE = "answered before the explicit engine loaded its compiled kernels"
@@ -174,7 +190,7 @@ def _auto(net: Net, budget: Budget, started: float, progress, seed_bounds, bound
                                  interpreted_only=early, **options)
         if found.stop_reason == INTERPRETED:
             early = False
-            answer = _symbolic_round(net, budget, started, AUTO_EARLY_SYMBOLIC_SECONDS, progress, seed_bounds,
+            answer = _symbolic_round(net, budget, started, early_symbolic_seconds(), progress, seed_bounds,
                                      options)
             if answer.complete:
                 return replace(answer, notes=(*answer.notes, EARLY_NOTE))
