@@ -62,10 +62,21 @@ def test_symbolic_equals_explicit_under_the_priority_filter(net):
     _symbolic_is_explicit(net)
 
 
-def _symbolic_is_explicit(net):
+@settings(max_examples=60, deadline=None)
+@given(nets(max_weight=3))
+def test_saturation_and_chaining_each_equal_explicit(net):
+    """The symbolic engine's two ways to its reachable set (`auto` and
+    --engine symbolic pick by symbolic.method_for), each on the same nets."""
+    _symbolic_is_explicit(net, "saturation")
+    _symbolic_is_explicit(net, "chaining")
+
+
+def _symbolic_is_explicit(net, method=None):
+    from pnc.analysis.engines import symbolic
+
     reference = explore(net, BUDGET, "explicit")
     assume(reference.complete)  # unbounded or too big for the reference: nothing to compare
-    found = explore(net, BUDGET, "symbolic")
+    found = explore(net, BUDGET, "symbolic") if method is None else symbolic.explore(net, BUDGET, method=method)
     assert found.complete and found.engine == "symbolic"
     assert (found.states, found.edges, found.max_token_sum) == (reference.states, reference.edges,
                                                                 reference.max_token_sum)
@@ -194,6 +205,17 @@ def test_the_symbolic_engine_keeps_its_time_budget_within_one_transitions_turns(
 
     found = symbolic.explore(_cycle(1_000_000), Budget(seconds=0.0))
     assert (found.complete, found.stop_reason) == (False, "time")
+
+
+def test_saturation_counts_a_place_of_many_tokens_exactly():
+    """A million tokens going round: one MDD node of a million arcs, where
+    binary counters fire one token per image (the test above)."""
+    from pnc.analysis.engines import symbolic
+
+    found = symbolic.explore(_cycle(200_000), Budget(seconds=600), method="saturation")
+    assert (found.complete, found.states, found.edges, found.bounds) == (True, 200_001, 400_000,
+                                                                          {"pIdle": 200_000, "pBusy": 200_000})
+    assert found.reversible is True and set(found.live_transitions) == {"tStart", "tStop"}
 
 
 def test_auto_is_a_portfolio_whose_rounds_grow_until_one_engine_finishes(monkeypatch):

@@ -8,7 +8,8 @@ Engines (docs/analysis.md says what each proves):
 
     explicit   the full reachability graph, a compiled BFS (exact, shortest witnesses)
     por        stubborn-set partial-order reduction (deadlocks; predicates made visible)
-    symbolic   binary decision diagrams (oxidd): exact counts, bounds, deadlocks, liveness
+    symbolic   decision diagrams: saturation over an MDD or chaining over BDDs (oxidd), exact counts,
+               bounds, deadlocks, liveness
     auto       a portfolio: rounds of explicit (from AUTO_PROBE_STATES states) and symbolic (from
                AUTO_FIRST_SYMBOLIC_SECONDS), budgets growing AUTO_GROWTH-fold, the first complete
                answer wins; then por for the deadlock verdict.  Before explicit first loads its

@@ -13,9 +13,19 @@ En_t(x) (x_p >= pre, x_p < inhibitor weight) and x'_p = x_p + C[t, p] for the
 places it changes, a carry-chain adder per place.  The image of a set S is
 (exists x_changed. S & R_t)[x' -> x], the pre-image the same backwards.
 
-Exploration is breadth first, level by level (kept for witnesses: a trace to
-any found marking is rebuilt backwards through the levels with pre-images, so
-it is a shortest firing sequence of the full net).  On the fixpoint:
+The reachable set comes from one of two searches (`method_for` picks):
+
+- saturation (`pnc.analysis.engines.saturation`): a multi-valued diagram, one
+  level per place, each node closed under its own events before its parent
+  is built, then read into this encoding (`_from_diagram`), with every field
+  exactly as wide as its place's largest value.  It answers the whole set
+  (no early stop), and keeps no records: a witness is searched for by
+  chaining towards its target, in as much time again as saturation took;
+- chaining (`_Search`): each transition applied in turn to the whole set,
+  with records a witness is rebuilt from, stopping at the first marking of a
+  goal (what EF searches use).
+
+On the fixpoint:
 
 - states = |Reach| (exact, Python int: sat_count is arbitrary precision);
 - edges = sum over t of |Reach & En_t|;
@@ -28,8 +38,10 @@ it is a shortest firing sequence of the full net).  On the fixpoint:
   EF En_t (one backward fixpoint per transition), and home markings exist iff
   every marking reaches the one terminal component found from m0.
 
-Priorities (the classical filter) are not encoded: pnc ignores them by
-default, and `auto` keeps the explicit engine where they apply.
+Priorities (the classical filter) are encoded in chaining's relations
+only: saturation's are products of local ones, so a net with priorities is
+chained.  pnc ignores priorities by default, and `auto` keeps the explicit
+engine where they apply.
 """
 
 from __future__ import annotations
@@ -54,6 +66,8 @@ from pnc.model.net import Net
 MAX_BITS = 24          # a field wider than this means "too wide to encode" (likely unbounded)
 MIN_NODES = 1 << 20    # oxidd allocates its node table up front: start small, grow on demand
 BYTES_PER_NODE = 24
+CHAINING_SPREAD = 0.35  # method_for: the mean span (a fraction of the places) from which safe nets are chained
+WITNESS_SECONDS = 1.0  # after saturation: the least time its witnesses' searches get (see _Saturated)
 
 
 class Overflow(Exception):
@@ -342,6 +356,10 @@ class _Search:
         self.records: list[tuple[int, object]] = []
         self.rounds = 0
 
+    @property
+    def note(self) -> str:
+        return f"{self.rounds} chaining rounds, {self.enc.n_cur} state variables"
+
     def _check_budget(self) -> None:
         if self.budget.seconds is not None and time.perf_counter() - self.started > self.budget.seconds:
             raise OutOfBudget("time")
@@ -436,21 +454,146 @@ def _witness(net: Net, steps: list[int]) -> Witness:
     return Witness(tuple(net.transitions[t] for t in steps), marking_dict(net, marking))
 
 
-def _run(net: Net, budget: Budget, seed_bounds, progress, finish, goal_of=None):
+class _Saturated:
+    """The reachable set saturation built (`pnc.analysis.engines.saturation`),
+    as `finish` reads a search: the diagram itself, and its encoding, the
+    set's BDD and witnesses on demand (a chaining search towards the target
+    keeps the records a trace is rebuilt from; saturation itself keeps none)."""
+
+    def __init__(self, net: Net, bits: np.ndarray, nodes: int, budget: Budget, diagram, root: int, took: float):
+        self.net, self.bits, self.nodes, self.diagram, self.root = net, bits, nodes, diagram, root
+        self.note = f"saturation ({len(diagram.kids)} MDD nodes), {int(bits.sum())} state variables"
+        self.last: _Search | None = None
+        self._enc = self._reached = None
+        # the witnesses' searches together get as much time again as saturation took (at least a
+        # second), within the budget: chaining is what saturation replaces where it is slow
+        seconds = max(WITNESS_SECONDS, took)
+        self.witnesses = Budget(budget.max_states, budget.max_memory_mib,
+                                seconds if budget.seconds is None else min(seconds, budget.seconds))
+        self.since = time.perf_counter()
+
+    @property
+    def enc(self) -> Encoding:
+        if self._enc is None:
+            self._enc = Encoding(self.net, self.bits, self.nodes)
+        return self._enc
+
+    def bdd(self, node: int):
+        """A set of the diagram (a node of it) in the encoding."""
+        return _from_diagram(self.enc, self.diagram, node)
+
+    @property
+    def reached(self):
+        if self._reached is None:
+            self._reached = self.bdd(self.root)
+        return self._reached
+
+    def trace_to(self, target) -> list[int]:
+        """A firing sequence to some marking of `target`; the last search's
+        records serve again when they already reach the target.  Raises
+        OutOfBudget when the witnesses' time is spent."""
+        if self.last is None or not (self.last.records[-1][1] & target).satisfiable():
+            self.last = _Search(self.enc, self.witnesses, self.since, None)
+            self.last.run(target)
+        return self.last.trace_to(target)
+
+
+def saturates(net: Net) -> bool:
+    """Whether saturation applies: its relations are products of local ones,
+    which the classical priority filter is not."""
+    return not net.priority.any()
+
+
+def method_for(net: Net) -> str:
+    """How the whole reachable set is built: saturation where it applies,
+    except where no place starts with more than one token and transitions
+    span on average CHAINING_SPREAD of the places or more: there chaining
+    wins (measured with bench/saturation.py over the 43 nets of
+    tests/data/mcc, the 11 of its large/ and the 12 held-out ones: Dekker-PT-020,
+    mean span 0.40, chaining 3.3 s and saturation over 60; PhilosophersDyn-PT-10,
+    0.41, saturation over 60; the others of that kind above 0.35 have at most
+    6,144 markings, and those of that kind left to saturation span at most
+    0.34, SimpleLoadBal-PT-02)."""
+    if not saturates(net):
+        return "chaining"
+    starts_safe = int(net.m0.max(initial=0)) <= 1
+    return "chaining" if starts_safe and mean_span(net) >= CHAINING_SPREAD else "saturation"
+
+
+def mean_span(net: Net) -> float:
+    """The mean over transitions of the places between the first and the last
+    one each touches (in the diagram's order), as a fraction of all places."""
+    order = place_order(net)
+    level = np.empty(len(order), np.int64)
+    level[order] = np.arange(len(order))
+    touched = [level[np.flatnonzero(row)] for row in (net.pre > 0) | (net.post > 0) | (net.inhibit > 0)]
+    spans = [int(where.max() - where.min()) + 1 for where in touched if len(where)]
+    return float(np.mean(spans)) / len(order) if spans else 0.0
+
+
+def _saturate(net: Net, budget: Budget, started: float):
+    """(diagram, root): the reachable set by saturation (raises OutOfBudget)."""
+    from pnc.analysis.engines import saturation
+
+    diagram = saturation.Diagram(net, place_order(net), budget.seconds, budget.max_memory_mib, started)
+    try:
+        return diagram, diagram.reachable(net.m0)
+    except saturation.Stopped as stop:
+        raise OutOfBudget(stop.reason) from None
+    except saturation.Unbounded:
+        raise OutOfBudget("unbounded") from None
+
+
+def _from_diagram(enc: Encoding, diagram, root: int):
+    """The BDD of an MDD: each node's arcs split on its place's bits, the
+    least significant first (the encoding's order), shared per node."""
+    done = {0: enc.false, 1: enc.true}
+
+    def split(entries, variables, i: int):
+        if not entries:
+            return enc.false
+        if i == len(variables):
+            return entries[0][1]
+        high = [e for e in entries if (e[0] >> i) & 1]
+        low = [e for e in entries if not (e[0] >> i) & 1]
+        return enc.var(variables[i]).ite(split(high, variables, i + 1), split(low, variables, i + 1))
+
+    for node in reversed(diagram.live_nodes(root)):
+        variables = enc.cur[diagram.order[diagram.level[node]]]
+        done[node] = split([(value, done[child]) for value, child in diagram.kids[node]], variables, 0)
+    return done[root]
+
+
+def _run(net: Net, budget: Budget, seed_bounds, progress, finish, goal_of=None, method: str = "chaining",
+         lazy: bool = False):
     """finish(search, reached, hit) on a wide enough encoding, or raises OutOfBudget.
+    `method`: "chaining" (the search below, which stops at the first marking
+    meeting the goal) or "saturation" (the whole reachable set, no goal;
+    `lazy`: finish gets None for `reached` and asks the search for what it needs).
     The node table starts small (oxidd allocates it up front) and grows 8x
     whenever it fills, up to the memory budget."""
     started = time.perf_counter()
     bits = _initial_bits(net, seed_bounds)
     nodes, most = MIN_NODES, max(MIN_NODES, (budget.max_memory_mib << 20) // BYTES_PER_NODE)
+    if method == "saturation":  # the encoding exactly as wide as the largest values (and the arcs' weights)
+        diagram, root = _saturate(net, budget, started)
+        took = time.perf_counter() - started
+        bits = np.maximum(bits, _initial_bits(net, diagram.maxima(root)))
+        # room for the set's BDD from the start (each MDD arc splits on its place's bits)
+        arcs = diagram.arcs(root) * int(bits.max())
+        while nodes < min(most, 4 * arcs):
+            nodes *= 8
     while True:
         try:
+            if method == "saturation":  # (the encoding is built when first used, inside this loop)
+                saturated = _Saturated(net, bits, nodes, budget, diagram, root, took)
+                return finish(saturated, None if lazy else saturated.reached, None)
             enc = Encoding(net, bits, nodes)
             search = _Search(enc, budget, started, progress)
             reached, hit = search.run(None if goal_of is None else goal_of(enc))
             return finish(search, reached, hit)
         except Overflow as wide:
-            bits = bits.copy()
+            bits = bits.copy()  # (saturation's widths are exact: only chaining overflows)
             bits[wide.places] *= 2
             if bits.max() > MAX_BITS:
                 raise OutOfBudget("unbounded") from None
@@ -464,10 +607,13 @@ def _run(net: Net, budget: Budget, seed_bounds, progress, finish, goal_of=None):
 
 
 def explore(net: Net, budget: Budget, *, liveness: bool = True, max_deadlocks: int = 10, progress=None,
-            seed_bounds=None, environment=frozenset()) -> Exploration:
+            seed_bounds=None, environment=frozenset(), method: str | None = None) -> Exploration:
+    """The reachable set's facts; `method` "chaining", "saturation" or None (`method_for`)."""
     started = time.perf_counter()
 
     def finish(search: _Search, reached, _hit) -> Exploration:
+        if isinstance(search, _Saturated):
+            return _saturated_facts(search, budget, started, liveness, max_deadlocks, environment)
         enc = search.enc
         any_enabled = enc.false
         edges = 0
@@ -477,38 +623,75 @@ def explore(net: Net, budget: Budget, *, liveness: bool = True, max_deadlocks: i
             any_enabled = any_enabled | here
         dead = reached & ~any_enabled
         n_dead = enc.count(dead)
-        deadlocks = []
-        remaining = dead
+        bounds = {name: enc.field_max(reached, p) for p, name in enumerate(net.places)}
+        facts = dict(states=enc.count(reached), edges=edges, bounds=bounds,
+                     max_token_sum=enc.max_weighted(reached, np.ones(len(net.places), np.int64)),
+                     deadlock_free=n_dead == 0, n_deadlocks=n_dead,
+                     dead_transitions=tuple(net.transitions[tr.index] for tr in enc.transitions
+                                            if not (reached & tr.enabled).satisfiable()))
+        facts.update(_by_bdd(search, reached, lambda: dead, n_dead, budget, started, liveness, max_deadlocks,
+                             environment))
+        return Exploration("symbolic", None, True, None, facts["states"], seconds=time.perf_counter() - started,
+                           notes=(search.note,), **facts)
+
+    try:
+        return _run(net, budget, seed_bounds, progress, finish, method=method or method_for(net), lazy=True)
+    except OutOfBudget as out:
+        return Exploration("symbolic", None, False, out.reason, 0, seconds=time.perf_counter() - started)
+
+
+def _saturated_facts(search: _Saturated, budget: Budget, started: float, liveness: bool, max_deadlocks: int,
+                     environment) -> Exploration:
+    """Counts, bounds and deadlocks read off the diagram itself; the encoding
+    is built only for what needs it (witnesses, liveness, quiescence)."""
+    diagram, root, net = search.diagram, search.root, search.net
+    enabled = diagram.enabled_counts(root)
+    dead = diagram.dead(root)
+    n_dead = diagram.count(dead)
+    maxima = diagram.maxima(root)
+    facts = dict(states=diagram.count(root), edges=sum(enabled),
+                 bounds={name: int(maxima[p]) for p, name in enumerate(net.places)},
+                 max_token_sum=diagram.max_sum(root), deadlock_free=n_dead == 0, n_deadlocks=n_dead,
+                 dead_transitions=tuple(net.transitions[t] for t, n in enumerate(enabled) if not n))
+    if liveness or environment or (n_dead and max_deadlocks):
+        facts.update(_by_bdd(search, search.reached, lambda: search.bdd(dead), n_dead, budget, started, liveness,
+                             max_deadlocks, environment))
+    return Exploration("symbolic", None, True, None, facts["states"], seconds=time.perf_counter() - started,
+                       notes=(search.note,), **facts)
+
+
+def _by_bdd(search, reached, dead_set, n_dead: int, budget: Budget, started: float, liveness: bool,
+            max_deadlocks: int, environment) -> dict:
+    """The facts read from the set's BDD: deadlock witnesses, liveness, quiescence."""
+    enc, net, facts = search.enc, search.enc.net, {}
+    deadlocks = []
+    dead = dead_set() if n_dead else enc.false
+    remaining = dead
+    try:  # (saturation keeps no records: its witnesses are searched for, and may run out of time)
         while len(deadlocks) < min(max_deadlocks, n_dead):
             one = enc.state(enc.marking(remaining))
             deadlocks.append(_witness(net, search.trace_to(one)))
             remaining = remaining & ~one
-        bounds = {name: enc.field_max(reached, p) for p, name in enumerate(net.places)}
-        facts = dict(states=enc.count(reached), edges=edges, bounds=bounds,
-                     max_token_sum=enc.max_weighted(reached, np.ones(len(net.places), np.int64)),
-                     deadlock_free=n_dead == 0, deadlocks=tuple(deadlocks), n_deadlocks=n_dead,
-                     dead_transitions=tuple(net.transitions[tr.index] for tr in enc.transitions
-                                            if not (reached & tr.enabled).satisfiable()))
-        if liveness:
-            facts.update(_liveness(enc, reached, budget, started, dead, n_dead))
-        if environment:
-            env, fed = environment_places(net, environment)
-            quiet = reached
-            for tr in enc.transitions:
-                if not env[tr.index]:
-                    quiet = quiet & ~tr.enabled
-            for p in np.flatnonzero(fed):
-                quiet = quiet & enc.equals(int(p), 0)
-            facts["quiescent"] = enc.count(quiet)
-            if facts["quiescent"]:
+    except OutOfBudget:
+        pass
+    facts["deadlocks"] = tuple(deadlocks)
+    if liveness:
+        facts.update(_liveness(enc, reached, budget, started, dead, n_dead))
+    if environment:
+        env, fed = environment_places(net, environment)
+        quiet = reached
+        for tr in enc.transitions:
+            if not env[tr.index]:
+                quiet = quiet & ~tr.enabled
+        for p in np.flatnonzero(fed):
+            quiet = quiet & enc.equals(int(p), 0)
+        facts["quiescent"] = enc.count(quiet)
+        if facts["quiescent"]:
+            try:
                 facts["quiescent_witness"] = _witness(net, search.trace_to(enc.state(enc.marking(quiet))))
-        return Exploration("symbolic", None, True, None, facts["states"], seconds=time.perf_counter() - started,
-                           notes=(f"{search.rounds} chaining rounds, {enc.n_cur} state variables",), **facts)
-
-    try:
-        return _run(net, budget, seed_bounds, progress, finish)
-    except OutOfBudget as out:
-        return Exploration("symbolic", None, False, out.reason, 0, seconds=time.perf_counter() - started)
+            except OutOfBudget:
+                pass
+    return facts
 
 
 def _chain(enc: Encoding, reached, start, step, budget: Budget, started: float):
@@ -653,7 +836,7 @@ def upper_bound(net: Net, weights: dict[str, int], budget: Budget) -> BoundResul
         return BoundResult(found.enc.max_weighted(reached, w), True, "symbolic", None, found.enc.count(reached))
 
     try:
-        return _run(net, budget, None, None, finish)
+        return _run(net, budget, None, None, finish, method=method_for(net))
     except OutOfBudget:
         return BoundResult(None, False, "symbolic")
 
@@ -688,14 +871,19 @@ def answer_all(net: Net, predicates, weights, budget: Budget, *,
             seconds = time.perf_counter() - started
             if not hit.satisfiable():
                 answers.append(SearchResult(False, None, "symbolic", None, explored, True, None, seconds))
-            else:
-                answers.append(SearchResult(True, _witness(net, found.trace_to(hit)), "symbolic", None, explored,
-                                            True, "found", seconds))
+                continue
+            try:
+                trace = found.trace_to(hit)
+            except OutOfBudget as out:  # true, but no witness in time: unknown (a verdict comes with its witness)
+                answers.append(SearchResult(None, None, "symbolic", None, explored, False, f"witness: {out.reason}"))
+                continue
+            answers.append(SearchResult(True, _witness(net, trace), "symbolic", None, explored, True, "found",
+                                        seconds))
         maxima = [BoundResult(found.enc.max_weighted(reached, w), True, "symbolic", None, explored) for w in vectors]
         return answers, maxima
 
     try:
-        return _run(net, budget, None, progress, finish)
+        return _run(net, budget, None, progress, finish, method=method_for(net))
     except OutOfBudget as out:
         return ([SearchResult(None, None, "symbolic", None, 0, False, out.reason) for _ in predicates],
                 [BoundResult(None, False, "symbolic") for _ in vectors])
