@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import sys
 import time
+from contextlib import contextmanager
 
 import numpy as np
 
@@ -127,7 +128,7 @@ class Diagram:
     # ---- saturation ------------------------------------------------------------
     def _check(self) -> None:
         self.work += 1
-        if self.work % CHECK_EVERY:
+        if self.work % CHECK_EVERY != 1:  # the first node too: a budget already spent stops at once
             return
         if self.seconds is not None and time.perf_counter() - self.started > self.seconds:
             raise Stopped("time")
@@ -186,17 +187,23 @@ class Diagram:
         self.fire_cache[key] = found
         return found
 
-    def reachable(self, m0) -> int:
-        """The saturated root above the initial marking (built bottom-up, each node saturated)."""
+    @contextmanager
+    def _deep(self):
+        """Room on the stack for recursions through every level."""
         limit = sys.getrecursionlimit()
         sys.setrecursionlimit(max(limit, 8 * self.levels + 1000))
         try:
+            yield
+        finally:
+            sys.setrecursionlimit(limit)
+
+    def reachable(self, m0) -> int:
+        """The saturated root above the initial marking (built bottom-up, each node saturated)."""
+        with self._deep():
             node = 1
             for level in reversed(range(self.levels)):
                 node = self.saturate(level, {int(m0[self.order[level]]): node})
             return node
-        finally:
-            sys.setrecursionlimit(limit)
 
     # ---- reading the set ----------------------------------------------------------
     def live_nodes(self, root: int) -> list[int]:
@@ -251,18 +258,20 @@ class Diagram:
                 out.append(counts[root])
                 continue
             passing: dict = {}
-
-            def below(n: int) -> int:
-                level = self.level[n]
-                if level > self.bottom[t]:
-                    return counts[n]
-                if n not in passing:
-                    rule = rules.get(level)
-                    passing[n] = sum(below(c) for v, c in self.kids[n]
-                                     if rule is None or self.step(rule, v) is not None)
-                return passing[n]
-            out.append(sum(into[n] * below(n) for n in by_level[min(rules)]))
+            with self._deep():
+                out.append(sum(into[n] * self._passing(n, t, counts, passing) for n in by_level[min(rules)]))
         return out
+
+    def _passing(self, n: int, t: int, counts: dict, memo: dict) -> int:
+        """How many paths below node n pass t's guards."""
+        level = self.level[n]
+        if level > self.bottom[t]:
+            return counts[n]
+        if n not in memo:
+            rule = self.local[t].get(level)
+            memo[n] = sum(self._passing(c, t, counts, memo) for v, c in self.kids[n]
+                          if rule is None or self.step(rule, v) is not None)
+        return memo[n]
 
     def without_enabled(self, root: int, t: int) -> int:
         """The markings of the set that do not enable t (t's guards are a
@@ -282,7 +291,8 @@ class Diagram:
                         children[value] = left
                 found = memo[n] = self.node(level, children)
             return found
-        return keep(root) if rules else 0
+        with self._deep():
+            return keep(root) if rules else 0
 
     def dead(self, root: int) -> int:
         """The markings of the set where nothing is enabled."""

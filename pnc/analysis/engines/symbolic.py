@@ -20,7 +20,7 @@ The reachable set comes from one of two searches (`method_for` picks):
   is built, then read into this encoding (`_from_diagram`), with every field
   exactly as wide as its place's largest value.  It answers the whole set
   (no early stop), and keeps no records: a witness is searched for by
-  chaining towards its target, in as much time again as saturation took;
+  chaining towards its target, within the same budget;
 - chaining (`_Search`): each transition applied in turn to the whole set,
   with records a witness is rebuilt from, stopping at the first marking of a
   goal (what EF searches use).
@@ -67,7 +67,6 @@ MAX_BITS = 24          # a field wider than this means "too wide to encode" (lik
 MIN_NODES = 1 << 20    # oxidd allocates its node table up front: start small, grow on demand
 BYTES_PER_NODE = 24
 CHAINING_SPREAD = 0.35  # method_for: the mean span (a fraction of the places) from which safe nets are chained
-WITNESS_SECONDS = 1.0  # after saturation: the least time its witnesses' searches get (see _Saturated)
 
 
 class Overflow(Exception):
@@ -460,17 +459,12 @@ class _Saturated:
     set's BDD and witnesses on demand (a chaining search towards the target
     keeps the records a trace is rebuilt from; saturation itself keeps none)."""
 
-    def __init__(self, net: Net, bits: np.ndarray, nodes: int, budget: Budget, diagram, root: int, took: float):
+    def __init__(self, net: Net, bits: np.ndarray, nodes: int, budget: Budget, diagram, root: int, started: float):
         self.net, self.bits, self.nodes, self.diagram, self.root = net, bits, nodes, diagram, root
         self.note = f"saturation ({len(diagram.kids)} MDD nodes), {int(bits.sum())} state variables"
         self.last: _Search | None = None
         self._enc = self._reached = None
-        # the witnesses' searches together get as much time again as saturation took (at least a
-        # second), within the budget: chaining is what saturation replaces where it is slow
-        seconds = max(WITNESS_SECONDS, took)
-        self.witnesses = Budget(budget.max_states, budget.max_memory_mib,
-                                seconds if budget.seconds is None else min(seconds, budget.seconds))
-        self.since = time.perf_counter()
+        self.budget, self.started = budget, started  # the witnesses' searches are within the same budget
 
     @property
     def enc(self) -> Encoding:
@@ -491,9 +485,9 @@ class _Saturated:
     def trace_to(self, target) -> list[int]:
         """A firing sequence to some marking of `target`; the last search's
         records serve again when they already reach the target.  Raises
-        OutOfBudget when the witnesses' time is spent."""
+        OutOfBudget when the budget is spent."""
         if self.last is None or not (self.last.records[-1][1] & target).satisfiable():
-            self.last = _Search(self.enc, self.witnesses, self.since, None)
+            self.last = _Search(self.enc, self.budget, self.started, None)
             self.last.run(target)
         return self.last.trace_to(target)
 
@@ -577,7 +571,6 @@ def _run(net: Net, budget: Budget, seed_bounds, progress, finish, goal_of=None, 
     nodes, most = MIN_NODES, max(MIN_NODES, (budget.max_memory_mib << 20) // BYTES_PER_NODE)
     if method == "saturation":  # the encoding exactly as wide as the largest values (and the arcs' weights)
         diagram, root = _saturate(net, budget, started)
-        took = time.perf_counter() - started
         bits = np.maximum(bits, _initial_bits(net, diagram.maxima(root)))
         # room for the set's BDD from the start (each MDD arc splits on its place's bits)
         arcs = diagram.arcs(root) * int(bits.max())
@@ -586,7 +579,7 @@ def _run(net: Net, budget: Budget, seed_bounds, progress, finish, goal_of=None, 
     while True:
         try:
             if method == "saturation":  # (the encoding is built when first used, inside this loop)
-                saturated = _Saturated(net, bits, nodes, budget, diagram, root, took)
+                saturated = _Saturated(net, bits, nodes, budget, diagram, root, started)
                 return finish(saturated, None if lazy else saturated.reached, None)
             enc = Encoding(net, bits, nodes)
             search = _Search(enc, budget, started, progress)
@@ -667,13 +660,12 @@ def _by_bdd(search, reached, dead_set, n_dead: int, budget: Budget, started: flo
     deadlocks = []
     dead = dead_set() if n_dead else enc.false
     remaining = dead
-    try:  # (saturation keeps no records: its witnesses are searched for, and may run out of time)
-        while len(deadlocks) < min(max_deadlocks, n_dead):
-            one = enc.state(enc.marking(remaining))
-            deadlocks.append(_witness(net, search.trace_to(one)))
-            remaining = remaining & ~one
-    except OutOfBudget:
-        pass
+    # (saturation keeps no records: its witnesses are searched for, within the budget; where that runs
+    # out, the exploration stops like any other, so a deadlock is never reported without its witness)
+    while len(deadlocks) < min(max_deadlocks, n_dead):
+        one = enc.state(enc.marking(remaining))
+        deadlocks.append(_witness(net, search.trace_to(one)))
+        remaining = remaining & ~one
     facts["deadlocks"] = tuple(deadlocks)
     if liveness:
         facts.update(_liveness(enc, reached, budget, started, dead, n_dead))
@@ -687,10 +679,7 @@ def _by_bdd(search, reached, dead_set, n_dead: int, budget: Budget, started: flo
             quiet = quiet & enc.equals(int(p), 0)
         facts["quiescent"] = enc.count(quiet)
         if facts["quiescent"]:
-            try:
-                facts["quiescent_witness"] = _witness(net, search.trace_to(enc.state(enc.marking(quiet))))
-            except OutOfBudget:
-                pass
+            facts["quiescent_witness"] = _witness(net, search.trace_to(enc.state(enc.marking(quiet))))
     return facts
 
 
