@@ -348,3 +348,18 @@ def test_an_engine_refuses_a_kind_of_arc_it_does_not_implement_by_name(monkeypat
         explore(net, BUDGET, "symbolic")
     assert explore(net, BUDGET, "auto").engine == "explicit"  # auto keeps to the engines that take the net
     assert explore(net, BUDGET, "explicit").states == 3  # 0, 1, 2 tokens: t stops at 2
+
+
+@pytest.mark.parametrize("n_transitions", [0, 1, 3])
+@pytest.mark.parametrize("method", [None, "saturation", "chaining"])
+def test_a_net_with_no_place_has_one_marking_in_every_engine(n_transitions, method):
+    """A module of transitions with no arcs projects to a net with no place (the compositional timed
+    proof builds such nets): one marking, dead exactly when there is no transition."""
+    empty = np.zeros((n_transitions, 0), np.int64)
+    net = Net.build("none", [], [f"t{i}" for i in range(n_transitions)], empty, empty, empty, m0=np.zeros(0, np.int64))
+    from pnc.analysis.engines import symbolic
+
+    for found in (explore(net, BUDGET, "explicit"), explore(net, BUDGET, "auto"),
+                  explore(net, BUDGET, "symbolic") if method is None else symbolic.explore(net, BUDGET, method=method)):
+        assert found.complete and (found.states, found.edges) == (1, n_transitions)
+        assert (found.deadlock_free, found.dead_transitions, found.reversible) == (n_transitions > 0, (), True)

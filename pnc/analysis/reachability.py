@@ -577,7 +577,7 @@ class _Explorer:
         return pairs
 
     def _dtype(self):
-        return _dtype_for(int(self.layout.capacity.max()))
+        return _dtype_for(int(self.layout.capacity.max(initial=0)))  # (a net with no place has one state)
 
     def _collect(self, first: int) -> None:
         """Take the out-degrees (and successor ids) of the states a call expanded."""

@@ -207,8 +207,9 @@ class Diagram:
 
     # ---- reading the set ----------------------------------------------------------
     def live_nodes(self, root: int) -> list[int]:
-        """The nodes under `root`, root first, each before its children (levels grow)."""
-        seen, out, stack = {root}, [], [root]
+        """The nodes under `root`, root first, each before its children (levels grow); none when `root`
+        is a terminal (the set of a net with no place)."""
+        seen, out, stack = {root}, [], [root] if root > 1 else []
         while stack:
             n = stack.pop()
             out.append(n)

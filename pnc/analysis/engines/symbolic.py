@@ -573,7 +573,7 @@ def _run(net: Net, budget: Budget, seed_bounds, progress, finish, goal_of=None, 
         diagram, root = _saturate(net, budget, started)
         bits = np.maximum(bits, _initial_bits(net, diagram.maxima(root)))
         # room for the set's BDD from the start (each MDD arc splits on its place's bits)
-        arcs = diagram.arcs(root) * int(bits.max())
+        arcs = diagram.arcs(root) * int(bits.max(initial=0))
         while nodes < min(most, 4 * arcs):
             nodes *= 8
     while True:
