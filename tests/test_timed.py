@@ -18,7 +18,7 @@ from pnc.analysis.timed import required_split, split_net
 from pnc.frontend.load import load_text
 from pnc.model import Arc, Dynamics, Model, Place, Transition
 from pnc.model.arcs import ArcKind
-from pnc.model.net import net_of
+from pnc.model.net import Net, net_of
 from pnc.model.properties import Compare, Linear, Or, Property
 from pnc.pipeline import simulate
 
@@ -230,3 +230,21 @@ def test_the_composed_humanoid_needs_no_split_net():
     model = load(REPO / "models" / "humanoid").model
     closed = close_model(model)[0]
     assert required_split(skeleton(closed)) == set()
+
+
+def test_fireable_of_a_transition_with_no_input_place_reads_whether_it_is_busy():
+    """`fireable(t)` of a t without input places is true in every atomic marking, and false in a timed
+    run while t's firing lasts: the split must hold t (tests/test_composition.py's random nets found the
+    compositional proof answering `AG fireable(t)` true)."""
+    from pnc.analysis.properties import check_properties
+    from pnc.analysis.timed import timed_split
+    from pnc.model.properties import AG, Fireable
+    from pnc.model.properties import Property as Prop
+
+    free = [[0]]
+    net = Net.build("free", ["p"], ["t"], np.array(free), np.array(free), np.array(free), m0=np.array([0]))
+    prop = Prop("f", AG, Fireable(("t",)))
+    split = timed_split(net, [prop], False)
+    assert split == {0}
+    (answer,) = check_properties(split_net(net, split).net, [prop], max_states=100)
+    assert (answer.value, answer.witness) == (False, ("t",))

@@ -30,7 +30,9 @@ transition reads):
   dead marking of the split net: deadlock-free here means deadlock-free there;
 - an invariant `AG phi` that is *downward closed* (it stays true when tokens
   are removed: linear atoms `sum(c*M) <= k` with c >= 0, under and/or) and
-  holds here, holds in every timed run.
+  holds here, holds in every timed run, once each transition it needs
+  fireable (or all of them for `deadlock`) is split: whether t is busy is in
+  no place of the atomic net (`asked_idle`).
 For any other formula, splitting also every transition that produces into a
 place it reads (and each transition it asks `fireable` of, or all of them
 for `deadlock`) makes M' equal M on what it reads: `AG phi` true here is
@@ -48,6 +50,7 @@ import numpy as np
 from pnc.analysis.formulas import AllOf, AnyOf, Atom, CompiledFormula
 from pnc.model.arcs import ArcKind
 from pnc.model.net import Net
+from pnc.model.properties import Deadlock, Fireable, Not, children
 
 COMPLETE, IDLE, BUSY = ":complete", ":idle", ":busy"
 
@@ -78,13 +81,35 @@ def required_split(net: Net) -> set[int]:
 
 def property_split(net: Net, compiled: CompiledFormula) -> set[int]:
     """What to split so that the split net sees exactly what the formula
-    reads (module docstring); nothing for a downward-closed formula."""
+    reads (module docstring): the transitions it needs idle (`asked_idle`),
+    and for a formula that is not downward closed, every producer of a place
+    it reads and each transition it asks `fireable` of."""
     if downward_closed(compiled.nnf()):
-        return set()
+        return asked_idle(net, compiled.formula)
     reads = np.zeros(len(net.places), bool)
     reads[list(compiled.places)] = True
     producers = {int(t) for t in np.flatnonzero((net.post[:, reads] > 0).any(axis=1))}
-    return producers | set(compiled.transitions)
+    return producers | set(compiled.transitions)  # (every transition asked idle among them)
+
+
+def asked_idle(net: Net, formula) -> set[int]:
+    """The transitions whose `fireable` the formula needs true (under an even
+    number of negations; every transition for such a `deadlock`, which a
+    firing in flight ends).  A timed run cannot start t while t is busy, and
+    no place of the atomic net shows that: `fireable(t)` of a t with no input
+    place compiles to true, so `AG fireable(t)` held in the atomic graph and
+    not in a timed run (tests/test_composition.py's random nets found it).  A
+    negated one needs nothing: fewer tokens and a busy t only keep t from firing."""
+    names: set[str] = set()
+    stack = [(formula, True)]
+    while stack:
+        node, positive = stack.pop()
+        if isinstance(node, Fireable) and positive:
+            names.update(node.transitions)
+        elif isinstance(node, Deadlock) and positive:
+            return set(range(len(net.transitions)))
+        stack.extend((child, positive != isinstance(node, Not)) for child in children(node))
+    return {net.index_of_transition(t) for t in names}
 
 
 def downward_closed(node) -> bool:
@@ -165,7 +190,6 @@ def timed_split(net: Net, properties, priorities_filtered: bool) -> set[int] | N
     (no inhibitor arc, no classical priority filter, only downward-closed
     invariants)."""
     from pnc.analysis.formulas import compile_formula
-    from pnc.model.properties import Not
 
     split = required_split(net)
     for prop in properties:
