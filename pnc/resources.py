@@ -10,13 +10,13 @@ first on sys.path), those packages do not exist and the folders sit beside
 from __future__ import annotations
 
 import os
-import tempfile
-from importlib import resources
 from pathlib import Path
 
 
 def data_dir(folder: str):
     """The `grammar` or `templates` folder, as a Traversable (has `/` and `read_text`)."""
+    from importlib import resources  # here: importlib.resources (zipfile...) costs `pnc check` some 5 ms
+
     try:
         return resources.files(f"pnc.{folder}")
     except ModuleNotFoundError:
@@ -29,11 +29,17 @@ def cache_dir() -> Path:
     the temporary folder where the home is not writable.  Never in the
     package itself, which an install may keep read-only."""
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    for folder in (Path(base) / "pnc", Path(tempfile.gettempdir()) / f"pnc-{os.getuid()}"):
-        try:
-            folder.mkdir(parents=True, exist_ok=True)
-        except OSError:
-            continue
-        if os.access(folder, os.W_OK):
-            return folder
-    return Path(tempfile.gettempdir())
+    if _writable(Path(base) / "pnc"):
+        return Path(base) / "pnc"
+    import tempfile  # only here: tempfile (shutil, random...) costs every command some 5 ms
+
+    fallback = Path(tempfile.gettempdir()) / f"pnc-{os.getuid()}"
+    return fallback if _writable(fallback) else Path(tempfile.gettempdir())
+
+
+def _writable(folder: Path) -> bool:
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return False
+    return os.access(folder, os.W_OK)
