@@ -8,9 +8,13 @@ from the first run on, which is the "warm install" of the targets); the table
 gives the least CPU time (user + system, from the children's rusage: the load
 of the other processes on the machine inflates wall time, not this) and the
 peak resident memory, and the ratio to the bare interpreter.  Targets
-(issue 19): check <= 2x, analyse <= 3x, memory <= 100 MiB.  Also shown: the
-first-ever run's cost is not measured here; `pnc analyse` says when it
-compiles kernels for the first time.
+(issue 19): check <= 2x, analyse <= 3x, memory <= 100 MiB.  Two anchors are
+measured: the interpreter itself (`--python`, the strict one the ratios use),
+and `python3 -c pass` as the shell finds `python3` on PATH, which under pyenv
+is a shim script that starts a shell and costs several times the interpreter
+(the issue's "0.13 s CPU here" is that one); the last lines say which target
+is met against which anchor.  The first-ever run's cost is not measured
+here; `pnc analyse` says when it compiles kernels for the first time.
 
 `--naive` adds issue 19's whole-process target: `pnc analyse` on the MCC net
 ResAllocation-PT-R003C010 (823,552 markings), CPU time as above, against the
@@ -22,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -63,23 +68,39 @@ def main() -> None:
     rows = [("python -c pass", [args.python, "-c", "pass"]),
             ("pnc check", [args.python, "-m", "pnc", "check", args.net]),
             ("pnc analyse", [args.python, "-m", "pnc", "analyse", args.net])]
+    on_path = shutil.which("python3")
     trees = [REPO] + ([args.against.resolve()] if args.against else [])
     for tree in trees:
         measure(rows[2][1], 1, tree)  # warm the kernels' and the parser's caches (not counted)
     print(f"{'command':<16} " + " ".join(f"{'CPU s':>7} {'ratio':>6} {'MiB':>6}" for _ in trees)
           + f" {'target':>7}" + ("   (columns: this tree, then --against)" if args.against else ""))
-    bare = None
+    cpu_of: dict[str, list[float]] = {}
     for label, argv in rows:
         cells = []
         for tree in trees:
             cpu, peak = measure(argv, args.runs, tree)
-            bare = bare or cpu
-            cells.append(f"{cpu:7.3f} {cpu / bare:6.1f} {peak:6.1f}")
+            cpu_of.setdefault(label, []).append(cpu)
+            cells.append(f"{cpu:7.3f} {cpu / cpu_of['python -c pass'][0]:6.1f} {peak:6.1f}")
         target = TARGETS.get(label.split()[-1])
         print(f"{label:<16} " + " ".join(cells) + f" {f'<= {target:.0f}x' if target else '':>7}")
-    print(f"(net: {args.net}; least of {args.runs} runs; memory target <= {MEMORY_TARGET_MIB} MiB)")
+    shim = measure([on_path, "-c", "pass"], args.runs)[0] if on_path else None
+    print(f"(net: {args.net}; least of {args.runs} runs; memory target <= {MEMORY_TARGET_MIB} MiB; "
+          f"ratios to the interpreter {args.python})")
+    print_anchors(cpu_of, shim, on_path)
     if args.naive:
         whole_against_naive(args.python, trees, args.runs)
+
+
+def print_anchors(cpu_of: dict[str, list[float]], shim: float | None, on_path: str | None) -> None:
+    """This tree's check and analyse against each anchor: the interpreter, and `python3` as PATH finds it."""
+    anchors = [("the interpreter (python -c pass)", cpu_of["python -c pass"][0])]
+    if shim is not None:
+        anchors.append((f"`python3 -c pass` on PATH ({on_path})", shim))
+    for name, anchor in anchors:
+        verdicts = [f"pnc {command} {cpu_of[f'pnc {command}'][0] / anchor:.1f}x "
+                    f"({'met' if cpu_of[f'pnc {command}'][0] <= target * anchor else 'missed'}: <= {target:.0f}x)"
+                    for command, target in TARGETS.items()]
+        print(f"against {name}, {anchor:.3f} s CPU: " + "; ".join(verdicts))
 
 
 def whole_against_naive(python: str, trees: list[Path], runs: int) -> None:
