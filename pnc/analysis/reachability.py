@@ -72,7 +72,7 @@ class _Threshold:
         if "groups" not in self._cast:
             counts = np.diff(np.append(self.starts, len(self.places)))
             found = []
-            for k in np.unique(counts):
+            for k in sorted(set(counts.tolist())):  # np.unique(counts) would import numpy.ma (~12 ms CPU)
                 rows = np.flatnonzero(counts == k)
                 arc = self.starts[rows][:, None] + np.arange(k)[None, :]
                 found.append((rows, self.places[arc], self.weights[arc, 0]))
