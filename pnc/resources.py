@@ -14,13 +14,23 @@ from pathlib import Path
 
 
 def data_dir(folder: str):
-    """The `grammar` or `templates` folder, as a Traversable (has `/` and `read_text`)."""
-    from importlib import resources  # here: importlib.resources (zipfile...) costs `pnc check` some 5 ms
+    """The `grammar` or `templates` folder, as a Traversable (has `/` and `read_text`).
+
+    A package on disk is its folder, as a Path; only one inside an archive
+    (a zipped install) goes through importlib.resources, whose import and
+    `files()` cost `pnc check` some 10 ms of CPU."""
+    import importlib
 
     try:
-        return resources.files(f"pnc.{folder}")
+        package = importlib.import_module(f"pnc.{folder}")
     except ModuleNotFoundError:
         return Path(__file__).resolve().parent.parent / folder
+    on_disk = [Path(entry) for entry in getattr(package, "__path__", ()) if Path(entry).is_dir()]
+    if on_disk:
+        return on_disk[0]
+    from importlib import resources
+
+    return resources.files(package)
 
 
 def cache_dir() -> Path:
