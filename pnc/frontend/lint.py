@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 from collections import defaultdict
-from fractions import Fraction
+from typing import TYPE_CHECKING
 
 from pnc.errors import Diagnostic, PncError
 from pnc.model import Literal, Model
 from pnc.model.arcs import ARC_RULES, ArcKind
 from pnc.model.interface import input_places
+
+if TYPE_CHECKING:
+    from fractions import Fraction
 
 
 def model_warnings(model: Model, used_variables: set[str]) -> list[Diagnostic]:
@@ -281,6 +284,8 @@ def _maximise(objective: list[int], rows: list[list[int]], bounds: list[int]) ->
     """max objective . x subject to rows . x <= bounds, x >= 0, for bounds >= 0
     (so x = 0 is a vertex to start from): the simplex method over exact
     fractions with Bland's rule, which cannot cycle.  Tiny problems only."""
+    from fractions import Fraction  # here: fractions (and decimal) cost every `pnc check` some 3 ms
+
     n, m = len(objective), len(rows)
     table = [[Fraction(v) for v in row] + [Fraction(int(i == k)) for k in range(m)] + [Fraction(b)]
              for i, (row, b) in enumerate(zip(rows, bounds))]
