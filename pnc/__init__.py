@@ -24,10 +24,7 @@ caller's to show):
 
 from __future__ import annotations
 
-from pnc import classcache
 from pnc.version import __version__
-
-classcache.install()  # before any pnc module defines its dataclasses
 
 
 def load(path):

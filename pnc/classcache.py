@@ -14,17 +14,23 @@ misses; the file starts over past `MAX_ENTRIES`).
 `install()` hooks the name `exec` that the dataclasses module calls: the hook
 answers from the cache for the classes of pnc's own modules and hands every
 other call (other libraries' dataclasses, which it never stores) to the
-builtin unchanged.  What runs is byte for byte what `exec` would have
-compiled; a missing, unreadable or foreign cache file only costs the compile.
+builtin unchanged.  Only the `pnc` command installs it (pnc/__main__.py), so a
+program that imports pnc keeps the dataclasses module untouched; the command
+too when PNC_NO_CLASS_CACHE is set (to anything but "" or "0").  What runs is
+byte for byte what `exec` would have compiled; a missing, unreadable or
+foreign cache file, or a damaged entry, only costs the compile.
 """
 
-from __future__ import annotations
-
+# No `from __future__ import annotations` here: exec and compile called from this module inherit its
+# future flags, and the methods' annotations would become strings (inspect.signature would say so).
 import builtins
 import marshal
 import os
 import sys
+import types
 
+#: set (to anything but "" or "0"), the `pnc` command compiles every dataclass afresh, as Python does
+OPT_OUT = "PNC_NO_CLASS_CACHE"
 #: a cache file past this many methods is started again (classes edited over many versions)
 MAX_ENTRIES = 4096
 
@@ -37,7 +43,7 @@ def install() -> None:
     """Route the dataclasses module's `exec` through the cache (once per process)."""
     import dataclasses
 
-    if getattr(dataclasses, "exec", None) is _cached_exec:
+    if getattr(dataclasses, "exec", None) is _cached_exec or os.environ.get(OPT_OUT, "0") not in ("", "0"):
         return
     _marshalled.update(_read(_cache_file()))
     dataclasses.exec = _cached_exec
@@ -49,13 +55,23 @@ def install() -> None:
 def _cached_exec(source, globals=None, locals=None, /):  # the builtin exec's own signature
     if not isinstance(source, str) or not _is_pnc(globals):
         return builtins.exec(source, globals, locals)
-    stored = _marshalled.get(source)
-    if stored is not None:
-        return builtins.exec(marshal.loads(stored), globals, locals)
-    code = compile(source, "<string>", "exec")
+    code = _stored_code(source)
+    if code is not None:
+        return builtins.exec(code, globals, locals)
+    code = compile(source, "<string>", "exec", dont_inherit=True)
     _marshalled[source] = marshal.dumps(code)
     _new.append(source)
     return builtins.exec(code, globals, locals)
+
+
+def _stored_code(source: str):
+    """The cached code of `source`, or None where there is none or the entry is damaged."""
+    stored = _marshalled.get(source)
+    try:
+        code = marshal.loads(stored) if isinstance(stored, bytes) else None
+    except (EOFError, ValueError, TypeError):
+        code = None
+    return code if isinstance(code, types.CodeType) else None
 
 
 def _is_pnc(namespace) -> bool:
@@ -64,10 +80,12 @@ def _is_pnc(namespace) -> bool:
 
 
 def _cache_file() -> str | None:
+    """Per interpreter (marshal's format is), and per layout of the table (the "-2": the first one's code
+    was compiled with this module's future flags, its annotations strings)."""
     from pnc.resources import cache_dir
 
     tag = sys.implementation.cache_tag
-    return None if tag is None else os.path.join(cache_dir(), f"dataclass-methods.{tag}.marshal")
+    return None if tag is None else os.path.join(cache_dir(), f"dataclass-methods-2.{tag}.marshal")
 
 
 def _read(path: str | None) -> dict[str, bytes]:

@@ -86,4 +86,4 @@ def test_import_pnc_loads_no_phase():
 
     code = "import sys, pnc, pnc.cli; print(sorted(m for m in sys.modules if m.startswith(('numpy', 'lark', 'pnc.'))))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "['pnc.classcache', 'pnc.cli', 'pnc.errors', 'pnc.resources', 'pnc.version']"
+    assert out.strip() == "['pnc.cli', 'pnc.errors', 'pnc.version']"

@@ -1,5 +1,5 @@
 import sys
 
-from pnc.cli import main
+from pnc.__main__ import main
 
 sys.exit(main())
