@@ -231,8 +231,9 @@ def test_auto_is_a_portfolio_whose_rounds_grow_until_one_engine_finishes(monkeyp
     monkeypatch.setattr(engines, "_symbolic_round", lambda *a: rounds.append(a[3]) or real(*a))
     found = explore(_cycle(5_000), Budget(max_states=100_000))
     assert (found.engine, found.complete, found.states) == ("explicit", True, 5_001)
-    # after the 100- and the 800-state rounds; then the early one, as the 6,400-state round is about to
-    # go past the interpreted kernels (2,000 states on this narrow net), and that round again finishes
+    # after the 100- and the 800-state rounds; then the early one, as the 6,400-state round's search in
+    # numpy runs out of its work (this cycle is 5,001 levels deep, levels.LEVEL_PRICE each), and that
+    # round again finishes, compiled
     assert rounds == [0.0, 0.0, 0.0]
 
 
@@ -248,15 +249,16 @@ def _toggles(k: int) -> Net:
 
 
 def test_auto_asks_the_decision_diagrams_before_it_loads_the_compiled_kernels(monkeypatch):
-    """4,096 markings, past the interpreted kernels of a net this wide: the symbolic engine answers
-    without numba; where it does not in its time, the explicit round runs again, compiled, and
-    gives the same facts."""
-    from pnc.analysis import engines, jit
+    """4,096 markings, past the explicit engine's first round (the search in numpy, its budget made
+    small here): the symbolic engine answers without numba; where it does not in its time, the
+    explicit round runs again, compiled, and gives the same facts."""
+    from pnc.analysis import engines, jit, levels
 
     def no_numba(*_):
         raise AssertionError("the compiled kernels were loaded")
 
     monkeypatch.setattr(engines, "AUTO_EARLY_SYMBOLIC_SECONDS", 60.0)  # (no clock in this test)
+    monkeypatch.setattr(levels, "LEVEL_WORK", 2_000)
     monkeypatch.setattr(jit, "is_compiled", lambda module: False)
     with monkeypatch.context() as patched:
         patched.setattr(jit, "compiled", no_numba)

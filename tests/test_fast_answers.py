@@ -111,9 +111,10 @@ def test_answers_are_announced_once_each_as_they_are_decided_and_agree_with_the_
 
 
 def test_properties_the_glance_leaves_open_go_to_the_decision_diagrams_before_the_compiled_kernels(monkeypatch):
-    """--properties-only on 59,049 markings: past the glance, the state equation and then the symbolic
-    engine's early round answer the rest, without numba; the same answers as the published ones and as
-    the compiled probe's when that round has no time."""
+    """--properties-only on 59,049 markings: the glance (the search in numpy, pnc.analysis.levels, up to
+    its budget) finds some witnesses; past it, the state equation and then the symbolic engine's early
+    round answer the rest, without numba; the same answers as the published ones and as the compiled
+    probe's when that round has no time."""
     from pnc.analysis import engines, jit
     from pnc.analysis.analyse import analyse_model
     from pnc.frontend.mcc import attach_properties
@@ -130,7 +131,7 @@ def test_properties_the_glance_leaves_open_go_to_the_decision_diagrams_before_th
     with monkeypatch.context() as patched:
         patched.setattr(jit, "compiled", no_numba)
         early = analyse_model(model, properties_only=True).results[0].properties
-    assert {r.method for r in early} == {"structural", "state equation", "symbolic"}
+    assert {r.method for r in early} == {"structural", "explicit", "state equation", "symbolic"}
     monkeypatch.setattr(engines, "AUTO_EARLY_SYMBOLIC_SECONDS", 0.0)
     probed = analyse_model(model, properties_only=True).results[0].properties
     assert {r.method for r in probed} == {"structural", "state equation", "explicit"}

@@ -276,6 +276,68 @@ def test_an_interpreted_only_search_stops_where_the_compiled_kernels_would_take_
         assert (early.marking(s) == full.marking(s)).all() and early.path(s) == full.path(s)
 
 
+def test_the_first_round_without_numba_stops_where_its_budget_of_work_runs_out(monkeypatch):
+    """levels.first_round, the search without numba, as far as its budget of work goes: the same
+    markings at the same BFS depths as the compiled search (the auto portfolio asks the symbolic
+    engine there); within the budget, the whole state space."""
+    from pnc.analysis import levels
+    from pnc.analysis.reachability import INTERPRETED
+
+    k = 10  # toggles of two places and two transitions: 1,024 markings
+    pre = np.kron(np.eye(k, dtype=np.int64), np.eye(2, dtype=np.int64))
+    post = np.kron(np.eye(k, dtype=np.int64), np.array([[0, 1], [1, 0]]))
+    net = Net.build("toggles", [f"p{i}" for i in range(2 * k)], [f"t{i}" for i in range(2 * k)], pre, post,
+                    m0=np.array([1, 0] * k))
+    options = {"max_states": 10_000, "max_memory_mib": 4096, "record_graph": True}
+    full, whole = explore(net), levels.first_round(net, **options)
+    assert full.complete and whole.complete and whole.n_states == full.n_states == 2 ** k
+    assert whole.n_edges == full.n_edges and whole.extra["explorer"] == "levels"
+    monkeypatch.setattr(levels, "LEVEL_WORK", 2_000)
+    early = levels.first_round(net, **options)
+    assert (early.complete, early.stop_reason) == (False, INTERPRETED) and 0 < early.n_states < full.n_states
+    depth = {tuple(full.marking(s)): len(full.path(s)) for s in range(full.n_states)}
+    for s in range(early.n_states):
+        assert depth[tuple(early.marking(s))] == len(early.path(s))
+
+
+def _replayed(net: Net, path: list[int]) -> np.ndarray:
+    marking = np.array(net.m0)
+    for t in path:
+        assert net.fireable(marking)[t]
+        marking = net.fire(marking, t)
+    return marking
+
+
+@settings(max_examples=60, deadline=None)
+@given(nets(), st.integers(1, 400))
+def test_the_level_explorer_finds_the_compiled_explorers_state_space(net, max_states):
+    """pnc.analysis.levels against the kernels: the same markings, edges, dead states and
+    depths (BFS both), each path a firing sequence to its marking, the same stop at --max-states."""
+    from pnc.analysis import levels
+
+    mine = levels.explore(net, max_states=max_states, record_graph=True, work=10**9)
+    if not mine.complete:
+        theirs = explore(net, max_states=max_states)
+        assert mine.stop_reason == "max-states" and mine.n_states == max_states
+        assert not theirs.complete and theirs.stop_reason in ("max-states", "unbounded")
+        return
+    theirs = explore(net, max_states=10_000)  # (the kernels stop where the store might fill: no room left)
+    assert theirs.complete and mine.n_states == theirs.n_states
+    assert mine.n_edges == theirs.n_edges and len(mine.dead_states) == len(theirs.dead_states)
+    assert (mine.place_max == theirs.place_max).all() and mine.max_token_sum == theirs.max_token_sum
+    assert (mine.fired == theirs.fired).all()
+    depth = {tuple(theirs.marking(s)): len(theirs.path(s)) for s in range(theirs.n_states)}
+    for s in range(mine.n_states):
+        assert (_replayed(net, mine.path(s)) == mine.marking(s)).all()
+        assert depth[tuple(mine.marking(s))] == len(mine.path(s))
+    successors = {tuple(mine.marking(s)): sorted(tuple(mine.marking(int(t))) for t in
+                                                  mine.successors[mine.indptr[s]:mine.indptr[s + 1]])
+                  for s in range(mine.n_states)}
+    for s in range(theirs.n_states):
+        assert successors[tuple(theirs.marking(s))] == sorted(
+            tuple(theirs.marking(int(t))) for t in theirs.successors[theirs.indptr[s]:theirs.indptr[s + 1]])
+
+
 @settings(max_examples=25, deadline=None)
 @given(nets())
 def test_interpreted_kernels_equal_the_compiled_ones(net):

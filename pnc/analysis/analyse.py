@@ -17,6 +17,7 @@ documented in docs/analysis.md.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -233,12 +234,12 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, prope
     try:
         report({"phase": "invariants"})
         net = skeleton(model, priorities)
+        budget = engines.Budget(max_states, max_memory_mib, options.seconds)
+        if options.properties_only:  # the invariants of the net the properties are answered on, when asked
+            return _properties_scope(scope, model, net, list(properties), _lazy_structure(net),
+                                     environment, closure, budget, engine, report, announce, options.reductions)
         p_inv = p_invariants(net, seconds=INVARIANT_SECONDS)
         inv_bounds, bound_reasons = structural_bounds(net, p_inv)
-        budget = engines.Budget(max_states, max_memory_mib, options.seconds)
-        if options.properties_only:
-            return _properties_scope(scope, model, net, list(properties), (inv_bounds, p_inv.vectors),
-                                     environment, closure, budget, engine, report, announce, options.reductions)
         t_inv = t_invariants(net, seconds=INVARIANT_SECONDS)
         seed = np.array([b if b is not None else 1 for b in inv_bounds], np.int64)
         bounded = np.array([b is not None for b in inv_bounds], bool)
@@ -311,6 +312,19 @@ def _timed_engine(engine: str, found) -> str:
     return found.engine
 
 
+def _lazy_structure(net: Net):
+    """A function giving `net`'s structural bounds and P-invariants (`structural_bounds`,
+    `p_invariants`), computed the first time it is called: --properties-only answers on the net
+    reduced for the properties, so the whole net's (Farkas's algorithm: seconds on a large net)
+    are seldom needed."""
+
+    @functools.cache
+    def structure() -> tuple[list, tuple]:
+        p_inv = p_invariants(net, seconds=INVARIANT_SECONDS)
+        return structural_bounds(net, p_inv)[0], p_inv.vectors
+    return structure
+
+
 def _properties_scope(scope, model, net, properties, structure, environment, closure, budget, engine,
                       report, announce=None, reductions=True) -> ScopeResult:
     """--properties-only: one explicit exploration, stopped once every property
@@ -342,11 +356,11 @@ def _answer_reduced(net, properties, structure, budget, engine, report, announce
     mapped back to `net`; the last explicit space, and the Reduction (None:
     none used)."""
     if not reductions:
-        return (*answer_properties(net, properties, *structure, budget, engine, report, on_answer=announce), None)
+        return (*answer_properties(net, properties, *structure(), budget, engine, report, on_answer=announce), None)
     asked = simplify.simplified(net, properties)
     reduction = reduce.for_properties(net, asked)
     if reduction is None or not reduction.reduced or not reduction.net.places:  # no place: constant formulas
-        reduction, small, (bounds, invariants) = None, net, structure
+        reduction, small, (bounds, invariants) = None, net, structure()
     else:
         small = reduction.net
         p_inv = p_invariants(small, seconds=INVARIANT_SECONDS)
@@ -380,7 +394,7 @@ def _timed_properties_only(model: Model, net: Net, properties, results, structur
     if split is None:
         timed = {p.name: timed_answer(r, "atomic graph") for p, r in zip(properties, results) if p in asked}
     else:
-        check = check_timed(base, split, properties, *structure, **limits)
+        check = check_timed(base, split, properties, *structure(), **limits)
         timed = {r.id: timed_answer(r, "split net") for r in check.properties}
         summary = check.to_json()
     return [replace(r, timed=timed.get(r.id)) for r in results], summary

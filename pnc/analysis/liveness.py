@@ -11,8 +11,9 @@ graph (Pearce's iterative variant of Tarjan's algorithm, in C): linear in
 states + edges, with no sort and no Python object per state.  A component is
 terminal iff no edge leaves it.  networkx's `attracting_components` stays as
 the tests' independent oracle (`terminal_components_networkx`).  Graphs of
-fewer than `SMALL_GRAPH` states take an iterative Tarjan in Python instead:
-importing scipy.sparse costs more than the search on them.
+fewer than `SMALL_GRAPH` states and edges together take an iterative Tarjan
+in Python instead: importing scipy.sparse (some 0.25 s of CPU) costs more
+than the search on them (about 1 us per state or edge).
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 MAX_TERMINAL_COMPONENTS = 1000
-SMALL_GRAPH = 5_000
+SMALL_GRAPH = 200_000
 
 
 @dataclass(frozen=True)
@@ -37,7 +38,7 @@ class Liveness:
 
 def strong_components(indptr: np.ndarray, successors: np.ndarray) -> tuple[int, np.ndarray]:
     """(number of SCCs, label of each state), linear time."""
-    if len(indptr) - 1 < SMALL_GRAPH:
+    if len(indptr) - 1 + len(successors) < SMALL_GRAPH:
         return _tarjan(indptr.tolist(), successors.tolist())
     from scipy.sparse import csr_matrix
     from scipy.sparse.csgraph import connected_components

@@ -289,7 +289,10 @@ def _answer(prop: Property, value, method: str, witness=None, loop=None, reason=
 class PropertyObserver:
     """An observer for `explore`: evaluates every open property on each chunk
     of expanded states.  `stop_when_decided=False` lets the exploration go on
-    (`pnc analyse` explores everything anyway, for its other verdicts)."""
+    (`pnc analyse` explores everything anyway, for its other verdicts).
+    `state_equation`: True to try it on every property before the search,
+    "bounds" on the bounds only (one cheap programme each, which lets the
+    search stop where it meets them), False on none."""
 
     def __init__(self, net: Net, properties: list[Property], bounds: list[int | None],
                  stop_when_decided: bool = True, invariants=(), state_equation: bool = False,
@@ -308,7 +311,8 @@ class PropertyObserver:
             equation = stateequation.of(net) if stateequation.refusal(net) is None else None
         for prop in properties:
             compiled = compile_formula(prop.formula, net) if prop.kind.asks_formula else compile_value(prop.places, net)
-            answer = structural(prop, compiled, net, bounds, invariants, equation)
+            solving = equation if state_equation is True or not prop.kind.asks_formula else None
+            answer = structural(prop, compiled, net, bounds, invariants, solving)
             if answer is not None:
                 self.decided[prop.name] = answer
                 self.announce(answer)
@@ -494,18 +498,21 @@ def answer_properties(net: Net, properties: list[Property], bounds, invariants, 
     answers and the last explicit StateSpace (None if none ran)."""
     from dataclasses import replace
 
-    from pnc.analysis import engines, kernel
-    from pnc.analysis.reachability import explore
+    from pnc.analysis import engines, levels
+    from pnc.analysis.reachability import INTERPRETED, explore
 
     seed = np.array([b if b is not None else 1 for b in bounds], np.int64)
     engine = engines.check_engine(engine, net)  # "auto" keeps to the engines that take the net's arcs
     announce = _announcer(on_answer)
 
-    def explicit(limit: int, asked: list[Property], state_equation: bool = engine == "auto"):
+    def explicit(limit: int, asked: list[Property], state_equation: bool | str = engine == "auto",
+                 first: bool = False):
         observer = PropertyObserver(net, asked, bounds, invariants=invariants, state_equation=state_equation,
                                     on_answer=announce)
-        space = explore(net, bounds=seed, record_graph=False, observer=observer if observer.open else lambda *_: True,
-                        max_states=limit, max_memory_mib=budget.max_memory_mib, progress=progress)
+        search = levels.first_round if first else explore
+        space = search(net, bounds=seed, record_graph=False, observer=observer if observer.open else lambda *_: True,
+                       max_states=limit, max_memory_mib=budget.max_memory_mib, progress=progress,
+                       bounded=np.array([b is not None for b in bounds], bool))
         return announce.all(observer.results(space)), space
 
     def merged(results, asked, limit):
@@ -516,14 +523,15 @@ def answer_properties(net: Net, properties: list[Property], bounds, invariants, 
     probe = budget.max_states if engine == "explicit" else min(budget.max_states, engines.AUTO_PROBE_STATES)
     space = None
     if engine in ("auto", "explicit"):
-        # a glance first (the interpreted kernels' share, no solver loaded), then the state equation
-        # for what is still open, before the probe proper
-        glance = min(probe, kernel.interpreted_states(len(net.places), len(net.transitions)))
-        results, space = explicit(glance, properties, state_equation=False)
-        if engine == "auto" and _is_open(results) and probe > glance and not space.complete:
+        # a glance first (the search without numba, pnc.analysis.levels, up to its budget; the state
+        # equation on the bounds only), then the state equation for what is still open, before the probe
+        results, space = explicit(probe, properties, state_equation="bounds" if engine == "auto" else False,
+                                  first=True)
+        glanced = space.stop_reason == INTERPRETED
+        if engine == "auto" and _is_open(results) and glanced:
             results = _before_the_compiled_kernels(net, properties, results, (bounds, invariants), budget,
                                                    progress, announce)
-        if _is_open(results) and (probe > glance or not space.complete):
+        if _is_open(results) and glanced:
             results, space = merged(results, [p for p, r in zip(properties, results) if r.value is None], probe)
     else:
         results = PropertyObserver(net, properties, bounds, invariants=invariants).results(None, "not explored")

@@ -270,7 +270,7 @@ class Layout:
         return out
 
 
-def _bits_for(values: np.ndarray) -> np.ndarray:
+def bits_for(values: np.ndarray) -> np.ndarray:
     return np.maximum(1, np.ceil(np.log2(np.asarray(values, np.float64) + 1)).astype(np.int64))
 
 
@@ -403,7 +403,7 @@ class _Explorer:
         self.arcs = kernel_arcs(net)
         self.incidence = net.incidence
         seed = np.maximum(net.m0, 1) if bounds is None else np.maximum(net.m0, np.maximum(bounds, 1))
-        self.layout = Layout.for_bits(_bits_for(seed))
+        self.layout = Layout.for_bits(bits_for(seed))
         self._refresh_layout()
         self.store = StateStore(self.layout.n_words, want_ids=record_graph)
         # a covering proves unboundedness only if the path can be replayed:
@@ -729,7 +729,8 @@ def explore(net: Net, *, max_states: int = 5_000_000, max_memory_mib: int = 4096
     a bar on a terminal, or a callable told `{"engine", "phase", "states",
     "level", "frontier", "max_states"}` after every batch
     (pnc.analysis.progress).  `interpreted_only`: stop (`stop_reason` INTERPRETED) where the
-    compiled kernels would take over, before numba is loaded; up to there, the same search.
+    compiled kernels would take over, before numba is loaded; up to there, the same search
+    (pnc.analysis.levels.first_round goes further without numba where it takes the net).
     """
     explorer = _Explorer(net, max_states, Ceiling(max_memory_mib), record_graph, bounds, progress,
                          goal, seconds, bounded, observer, interpreted_only)

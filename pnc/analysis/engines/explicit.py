@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from pnc.analysis import levels
 from pnc.analysis.engines.base import (
     BoundResult,
     Budget,
@@ -52,11 +53,12 @@ def _progress(progress, phase: str, budget: Budget):
 def explore(net: Net, budget: Budget, *, liveness: bool = True, max_deadlocks: int = 10, progress=None,
             seed_bounds: np.ndarray | None = None, bounded: np.ndarray | None = None,
             environment=frozenset(), observer=None, interpreted_only: bool = False) -> Exploration:
-    """The reachability graph and what it proves; `interpreted_only`: pnc.analysis.reachability.explore's."""
-    space = explore_graph(net, max_states=budget.max_states, max_memory_mib=budget.max_memory_mib,
-                          record_graph=liveness, bounds=seed_bounds, progress=_progress(progress, "explore", budget),
-                          seconds=budget.seconds, bounded=bounded, observer=observer,
-                          interpreted_only=interpreted_only)
+    """The reachability graph and what it proves; `interpreted_only`: the first round, without numba
+    (pnc.analysis.levels.first_round: stopped with reachability.INTERPRETED where it runs out)."""
+    search = levels.first_round if interpreted_only else explore_graph
+    space = search(net, max_states=budget.max_states, max_memory_mib=budget.max_memory_mib,
+                   record_graph=liveness, bounds=seed_bounds, progress=_progress(progress, "explore", budget),
+                   seconds=budget.seconds, bounded=bounded, observer=observer)
     deadlocks = tuple(witness(net, space.path(int(s))) for s in space.dead_states[:max_deadlocks])
     facts = dict(engine="explicit", reduction=None, complete=space.complete, stop_reason=space.stop_reason,
                  explored=int(space.n_states), deadlocks=deadlocks, seconds=space.seconds, space=space,
