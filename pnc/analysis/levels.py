@@ -11,8 +11,9 @@ transition) pairs (reachability.EnablingRule, the net's priority filter),
 the successors as rows `marking + incidence[t]`, and the new ones among them
 by a dict over the rows' bytes (the one Python step per successor).  Levels
 are cheap while they are wide; `explore` stops at a budget of work
-(`LEVEL_WORK`: successors plus a price per level) so that deep, narrow
-state spaces go to the compiled explorer early.
+(`LEVEL_WORK`, about 0.3 s: successors, states by the input arcs they
+test, a price per level) so that large state spaces and deep, narrow ones
+go to the compiled explorer early.
 
 The result is the explorer's StateSpace (reachability.StateSpace): BFS ids,
 parents and the transitions that reached each state (so witnesses are
@@ -37,10 +38,9 @@ from pnc.model.net import Net, priority_filter
 
 #: the arc kinds whose firing is `marking + incidence[t]` where the enabling rule allows it
 HANDLES = frozenset({ArcKind.NORMAL, ArcKind.INHIBITOR})
-#: the work of one exploration by default: successors generated plus LEVEL_PRICE per level
-LEVEL_WORK = 200_000
-#: what one level costs beyond its successors, in successors (its dozen numpy calls: some 0.15 ms,
-#: against 1-2 us a successor)
+#: the work of one exploration by default, in units of about a microsecond (`_work`): some 0.3 s
+LEVEL_WORK = 300_000
+#: what one level costs beyond its states and successors (its dozen numpy calls: some 0.15 ms)
 LEVEL_PRICE = 150
 #: the most cells (states x places) the stored markings may take
 MAX_CELLS = 1 << 25
@@ -161,8 +161,7 @@ def explore(net: Net, *, max_states: int, record_graph: bool = False, observer=N
     as reachability.explore gives it (`observer`, `goal`, `max_states` and
     `record_graph` alike), or None where `refusal` says this explorer does
     not apply.  `work` (default LEVEL_WORK): the search stops (`stop_reason`
-    BUDGET) before a level would take its successors plus LEVEL_PRICE per
-    level past it, or at a count past half of what its rows hold (`bounds`:
+    BUDGET) before a level whose work (`_work`) would take it past that, or at a count past half of what its rows hold (`bounds`:
     every place's proven bound, or None, which choose them); `progress` a
     callable told each level as reachability's explorer tells it;
     `max_memory_mib` the ceiling on the process's memory (pnc.memory;
@@ -184,7 +183,7 @@ def explore(net: Net, *, max_states: int, record_graph: bool = False, observer=N
                 stop, levels.found = "found", first + int(hits[0])
                 break
         pairs = levels.fireable(frontier)
-        spent += len(pairs[0]) + LEVEL_PRICE
+        spent += _work(net, len(frontier), len(pairs[0]))
         stop = _limit(levels, spent, len(pairs[0]), limits)
         if stop is not None:
             break
@@ -207,6 +206,14 @@ def explore(net: Net, *, max_states: int, record_graph: bool = False, observer=N
     if stop == "found":
         space.extra["found"] = levels.found
     return space
+
+
+def _work(net: Net, states: int, successors: int) -> int:
+    """What a level of `states` states and `successors` firings costs, in about microseconds (measured
+    on the MCC nets): per successor its row and its bytes' lookup, more on wide nets; per state the
+    test of every input arc, vectorised; LEVEL_PRICE the level."""
+    arcs = net.compiled.inputs[ArcKind.NORMAL].place.size + net.compiled.inputs[ArcKind.INHIBITOR].place.size
+    return successors * (100 + len(net.places)) // 200 + states * arcs // 400 + LEVEL_PRICE
 
 
 def _limit(levels: _Levels, spent: int, successors: int, limits) -> str | None:

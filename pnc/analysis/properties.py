@@ -327,6 +327,12 @@ class PropertyObserver:
         """Whether a property is left to decide (the explorer skips the batches otherwise)."""
         return bool(self.open)
 
+    @property
+    def reads_fireable(self) -> bool:
+        """Whether an open property reads which transitions are fireable (else the explorer need
+        not find a batch's fireable pairs for it: a bound, a formula over token counts)."""
+        return any(prop.kind.asks_formula and compiled.transitions for prop, compiled, _ in self.open)
+
     def __call__(self, first: int, marking_t: np.ndarray, fireable) -> bool:
         still_open = []
         batch = Batch(self.net, marking_t, fireable)

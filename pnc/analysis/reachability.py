@@ -506,7 +506,8 @@ class _Explorer:
             expanded = int(self.cursor[kernel.NEXT])
             if observing and expanded > first:
                 marking_t = self.layout.unpack_t(store.keys[first:expanded], self._dtype())
-                if self.observer(first, marking_t, self._fireable_pairs(marking_t)):
+                pairs = self._fireable_pairs(marking_t) if getattr(self.observer, "reads_fireable", True) else None
+                if self.observer(first, marking_t, pairs):
                     stop = stop or "decided"
             if self.pumps and self._worth_a_covering_search(self.place_max):
                 covering = self._find_covering(first, expanded, before)
