@@ -153,27 +153,73 @@ def _neg_log2_q32(u):
 
 
 def _draw(c, kind, scale, site, moment, *args):
+    return _distribution(kind, scale, lambda j: _word(c, site, moment, j), args)
+
+
+def _distribution(kind, scale, word_of, args):
+    """The raw value of distribution `kind` on raw `args`; `word_of(j)` is the draw's j-th word."""
     if kind in ("randi", "unifrnd"):
         lo, hi = args
         if lo > hi:
             raise _RunError("bad random parameter")
-        return lo + _word(c, site, moment, 0) % (_chk(hi - lo) + 1)
+        return lo + word_of(0) % (_chk(hi - lo) + 1)
     if kind == "rand":
-        return _word(c, site, moment, 0) % scale
+        return word_of(0) % scale
     if kind in ("normrnd", "randn"):
         mu, sigma = args if kind == "normrnd" else (0, scale)
         if sigma < 0:
             raise _RunError("bad random parameter")
         total = 0
         for j in range(3):
-            w = _word(c, site, moment, j)
+            w = word_of(j)
             total += (w & 0xFFFF) + ((w >> 16) & 0xFFFF) + ((w >> 32) & 0xFFFF) + (w >> 48)
         return _chk(mu + _div(_chk(sigma * (total - 393210)), 65535))
     mu = args[0]  # exprnd
     if mu < 0:
         raise _RunError("bad random parameter")
-    e = _chk((_neg_log2_q32((_word(c, site, moment, 0) >> 11) + 1) * 2977044471) >> 32)
+    e = _chk((_neg_log2_q32((word_of(0) >> 11) + 1) * 2977044471) >> 32)
     return _chk((mu * e) >> 32)
+
+
+# ---- arrays, made when the run starts (pnc.model.draws.array_values) ----
+
+_ARRAY_STREAM = 2 ** 32 - 1
+
+
+def _array_word(seed, array, element, stage, j):
+    z = seed
+    for w in (_ARRAY_STREAM, array, element, stage, j):
+        z = _mix64((z + 0x9E3779B97F4A7C15 * (w + 1)) & _MASK64)
+    return z
+
+
+def _array_values(seed, scale, array, length, stages):
+    """Array `array`'s raw values: its base stage (a list, or one draw per element), then each sort,
+    reverse or shuffle (Fisher-Yates from the end)."""
+    base = stages[0]
+    if base[0] == "list":
+        values = list(base[1])
+    else:
+        values = [_distribution(base[1], scale, lambda j, i=i: _array_word(seed, array, i, 0, j), base[2])
+                  for i in range(length)]
+    for stage in range(1, len(stages)):
+        op = stages[stage][0]
+        if op == "sort":
+            values.sort()
+        elif op == "reverse":
+            values.reverse()
+        else:
+            for i in range(length - 1, 0, -1):
+                j = _array_word(seed, array, i, stage, 0) % (i + 1)
+                values[i], values[j] = values[j], values[i]
+    return tuple(values)
+
+
+def _element(c, array, index):
+    values = c.arrays[array]
+    if not 1 <= index <= len(values):
+        raise _RunError("index of %s out of range" % c.program.array_names[array])
+    return values[index - 1]
 
 
 # ---- wake-up times (pnc.model.evaluate.wake_time) ----
@@ -301,6 +347,8 @@ class Program:
     io_inputs = ()   # (variable, the output it follows or -1, low, high, readers) per input
     index = {}       # indexed typed place -> (its index field, the field's number of values)
     io_outputs = ()  # the variables of the outputs
+    arrays = ()      # per array: (length, stages), made when a run starts (pnc.model.draws.array_values)
+    array_names = ()
 
     def __init__(self, **tables):
         for name, value in tables.items():
@@ -651,6 +699,7 @@ class Controller:
         self.queues = {q: _IndexedQueue(tokens, *index[q]) if q in index else list(tokens)
                        for q, tokens in p.queues0.items()}
         self.vars = list(p.var_init)
+        self.arrays = [_array_values(seed, p.scale, a, length, stages) for a, (length, stages) in enumerate(p.arrays)]
         self.bound = [None] * p.slot_count
         self.positions = [0] * p.slot_count
         self.completion = [None] * len(p.transitions)
@@ -5167,7 +5216,7 @@ class HumanoidController(Controller):
 
 CONTROLLER = HumanoidController  # the controller class, under a fixed name
 
-BUILD_ID = "11cdc605252ce7"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
+BUILD_ID = "8cc29a1a0aacb4"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
 
 
 def _refuse_a_mix(module_file):

@@ -20,7 +20,8 @@ from dataclasses import replace
 
 from hypothesis import strategies as st
 
-from pnc.model import (BOOL, FIXED, INT, Arc, Assign, Binary, Call, Conditional, Dynamics, EnumDecl, EnumValue,
+from pnc.model import (BOOL, FIXED, INT, Arc, Array, ArraySource, Assign, Binary, Call, Conditional, Dynamics,
+                       Element, EnumDecl, EnumValue,
                        FieldDecl, Field, If, Literal, Logic, Model, Now, Place, Port, RecordDecl, Select,
                        TokenCount, TokenValue, Transition, Type, Unary, VarRef, Variable, Warn)
 from pnc.model.arcs import ArcKind
@@ -634,3 +635,93 @@ def _tick_through(bases: list[str]) -> list[str]:
 
 def python_executable() -> str:
     return sys.executable
+
+
+def with_arrays(model: Model, seed: int) -> Model:
+    """The model with arrays made when the run starts (docs/language.md, "Arrays"): an int array drawn by
+    randi (sometimes sorted, reversed or shuffled), a fixed one of normrnd or exprnd draws, an enum list
+    shuffled; and about a third of the int, fixed and enum literals of its logic replaced by elements of
+    them, indexed by a literal or by an int variable folded into the array's length, now and then one past
+    the end (the error `index of X out of range`, in every execution)."""
+    rng = random.Random(seed)
+    scale = model.tick_scale()
+    def wrapped(source: ArraySource) -> ArraySource:
+        for step in rng.choice(((), ("sort",), ("reverse",), ("shuffle",), ("sort", "reverse"), ("shuffle", "sort"))):
+            source = ArraySource(step, inner=source)
+        return source
+
+    arrays = (Array("ai", INT, rng.randint(1, 9), wrapped(ArraySource("draw", draw="randi",
+                                                                        args=(rng.randint(-5, 0), rng.randint(0, 30))))),
+              Array("af", FIXED, rng.randint(1, 40), wrapped(rng.choice((
+                  ArraySource("draw", draw="normrnd", args=(rng.randint(0, 8) * scale, rng.randint(0, 3) * scale)),
+                  ArraySource("draw", draw="exprnd", args=(rng.randint(0, 4) * scale,)))))),
+              Array("ac", COLOR, 4, ArraySource("shuffle", inner=ArraySource("list", values=(0, 1, 2, 2)))))
+    types = {a.type: a for a in arrays}
+    int_vars = [v.name for v in model.variables if v.type == INT]
+
+    def index(array: Array):
+        if int_vars and rng.random() < 0.4:
+            folded = Call("abs", (Binary("mod", VarRef(rng.choice(int_vars), type=INT),
+                                         Literal(array.length, type=INT), type=INT),), type=INT)
+            return Binary("+", folded, Literal(1, type=INT), type=INT)
+        return Literal(rng.randint(1, array.length + (rng.random() < 0.3)), type=INT)
+
+    def expr(e):
+        if isinstance(e, Literal) and e.type in types and rng.random() < 0.35:
+            array = types[e.type]
+            return Element(array.name, index(array), type=array.type)
+        if isinstance(e, Unary):
+            return replace(e, operand=expr(e.operand))
+        if isinstance(e, Binary):
+            return replace(e, left=expr(e.left), right=expr(e.right))
+        if isinstance(e, Call) and e.func not in ("clamp",):
+            return replace(e, args=tuple(expr(a) for a in e.args))
+        if isinstance(e, Conditional):
+            return replace(e, condition=expr(e.condition), then=expr(e.then), otherwise=expr(e.otherwise))
+        return e
+
+    def stmts(body):
+        out = []
+        for s in body:
+            if isinstance(s, If):
+                s = replace(s, condition=expr(s.condition), then=stmts(s.then), otherwise=stmts(s.otherwise))
+            elif hasattr(s, "value"):
+                s = replace(s, value=expr(s.value))
+            out.append(s)
+        return tuple(out)
+
+    logic = tuple(replace(lg, guard=expr(lg.guard) if lg.guard is not None else None,
+                          firing_time=expr(lg.firing_time) if lg.firing_time is not None else None,
+                          selects=tuple(replace(s, where=expr(s.where) if s.where is not None else None)
+                                        for s in lg.selects),
+                          on_start=stmts(lg.on_start), on_complete=stmts(lg.on_complete)) for lg in model.logic)
+    return replace(model, arrays=arrays, logic=logic)
+
+
+def seeded_python_trace(module, until: int, seed: int) -> str:
+    """The trace of a generated Python module's controller whose draws (and arrays) are keyed by `seed`."""
+    lines: list[str] = []
+    c = module.CONTROLLER(seed=seed)
+    c.trace = lines.append
+    c.run_until_ticks(until)
+    c.finish_ticks(until)
+    return "".join(line + "\n" for line in lines)
+
+
+def seeded_driver(bases: list[str], seeded: set[str]) -> str:
+    """`prog K SEED UNTIL`: controller K of `bases`, its draws keyed by SEED (those in `seeded`: the
+    others draw nothing and have no seed)."""
+    lines = ["#include <stdio.h>", "#include <stdlib.h>"]
+    for base in bases:
+        lines += [f"#define {base.upper()}_IMPLEMENTATION", f'#include "{base}.h"']
+    lines += ["static void out(void *ctx, const char *text, uint32_t length) { (void)ctx; fwrite(text, 1, length, stdout); }",
+              "int main(int argc, char **argv) {", "    uint64_t seed; int64_t until;", "    if (argc != 4) return 2;",
+              "    seed = (uint64_t)strtoull(argv[2], NULL, 10);", "    until = (int64_t)atoll(argv[3]);",
+              "    switch (atoi(argv[1])) {"]
+    for k, base in enumerate(bases):
+        init = f"{base}_init_seeded(&s, seed);" if base in seeded else f"(void)seed; {base}_init(&s);"
+        lines += [f"    case {k}: {{", f"        static {base}_state s;", f"        {init}",
+                  f"        {base}_set_trace(&s, out, NULL);", f"        (void){base}_run_until(&s, until);",
+                  f"        {base}_finish(&s, until);", "        break;", "    }"]
+    lines += ["    default: return 2;", "    }", "    return 0;", "}"]
+    return "\n".join(lines) + "\n"

@@ -23,7 +23,7 @@ from pnc.frontend.load import load_text
 from pnc.model import draws
 from pnc.pipeline import limits, render_files
 from randomnets import (compile_c, have_gcc, load_python_controller, models, reference_trace, run_program,
-                        seeded_model, under_gpensim)
+                        seeded_driver, seeded_model, seeded_python_trace, under_gpensim)
 from tools import require
 
 SCALE = 1000
@@ -193,32 +193,8 @@ def _seeded_reference(model, seed: int) -> str:
     return format_trace(model, reference_simulate(model, seed=seed))
 
 
-def _python_trace(module, until: int, seed: int) -> str:
-    lines: list[str] = []
-    c = module.CONTROLLER(seed=seed)
-    c.trace = lines.append
-    c.run_until_ticks(until)
-    c.finish_ticks(until)
-    return "".join(line + "\n" for line in lines)
-
-
 def _driver(bases: list[str]) -> str:
-    """`prog K SEED UNTIL`: controller K of `bases`, its draws keyed by SEED."""
-    lines = ["#include <stdio.h>", "#include <stdlib.h>"]
-    for base in bases:
-        lines += [f"#define {base.upper()}_IMPLEMENTATION", f'#include "{base}.h"']
-    lines += ["static void out(void *ctx, const char *text, uint32_t length) { (void)ctx; fwrite(text, 1, length, stdout); }",
-              "int main(int argc, char **argv) {", "    uint64_t seed; int64_t until;", "    if (argc != 4) return 2;",
-              "    seed = (uint64_t)strtoull(argv[2], NULL, 10);", "    until = (int64_t)atoll(argv[3]);",
-              "    switch (atoi(argv[1])) {"]
-    for k, base in enumerate(bases):
-        init = f"{base}_init_seeded(&s, seed);" if f"{base}_init_seeded" in _HEADERS[base] else \
-            f"(void)seed; {base}_init(&s);"
-        lines += [f"    case {k}: {{", f"        static {base}_state s;", f"        {init}",
-                  f"        {base}_set_trace(&s, out, NULL);", f"        (void){base}_run_until(&s, until);",
-                  f"        {base}_finish(&s, until);", "        break;", "    }"]
-    lines += ["    default: return 2;", "    }", "    return 0;", "}"]
-    return "\n".join(lines) + "\n"
+    return seeded_driver(bases, {base for base in bases if f"{base}_init_seeded" in _HEADERS[base]})
 
 
 _HEADERS: dict[str, str] = {}
@@ -250,7 +226,7 @@ def test_three_executions_agree_on_random_nets_with_draws(batch, k):
     module = load_python_controller(directory / f"{base}.py")
     for seed in RUN_SEEDS:
         expected = _seeded_reference(model, seed)
-        assert _python_trace(module, until, seed) == expected, f"{base} seed {seed}: Python differs"
+        assert seeded_python_trace(module, until, seed) == expected, f"{base} seed {seed}: Python differs"
         assert run_program([str(directory / "driver"), str(k), str(seed), str(until)]) == expected, \
             f"{base} seed {seed}: C differs"
 
@@ -279,7 +255,7 @@ def test_hypothesis_reference_equals_generated_python_with_draws(tmp_path_factor
     directory = tmp_path_factory.mktemp("hypdraws")
     (directory / "h.py").write_text(render_files(model, "h")["h.py"], encoding="utf-8")
     module = load_python_controller(directory / "h.py")
-    assert _python_trace(module, model.dynamics.stop_at, seed) == _seeded_reference(model, seed)
+    assert seeded_python_trace(module, model.dynamics.stop_at, seed) == _seeded_reference(model, seed)
     assert limits(model) is not None
 
 
@@ -371,7 +347,7 @@ def test_a_gpensim_model_draws_the_same_in_the_three_executions(tmp_path):
     for seed in (0, 1, 99):
         expected = _seeded_reference(model, seed)
         runs.add(expected)
-        assert _python_trace(module, until, seed) == expected
+        assert seeded_python_trace(module, until, seed) == expected
         if have_gcc():
             assert run_program([str(out / "trace"), "--seed", str(seed), str(until / model.tick_scale())]) == expected
     assert len(runs) == 3 and all(" start t2" in run and "late=" in run for run in runs)

@@ -34,7 +34,7 @@ TEMPLATES = HERE.parent / "templates"
 #: the test model's configuration: 4 places, 3 transitions, 1 variable, one clock, one queue of Cmd tokens
 TINY_CONFIG = {
     "PNC": "tiny_##name", "PNC_PLACE_COUNT": "4", "PNC_TRANSITION_COUNT": "3", "PNC_VAR_COUNT": "1",
-    "PNC_CANDIDATE_BYTES": "1u", "PNC_IN_FLIGHT": "3u", "PNC_CLOCKS": "1", "PNC_GPENSIM": "0", "PNC_RANDOM": "0",
+    "PNC_CANDIDATE_BYTES": "1u", "PNC_IN_FLIGHT": "3u", "PNC_CLOCKS": "1", "PNC_GPENSIM": "0", "PNC_RANDOM": "0", "PNC_ARRAYS": "0",
     "PNC_JOURNAL": "1u", "PNC_HAS_QUEUES": "1", "PNC_OUTPUT_TOKENS": "0", "PNC_IO": "0", "PNC_QUEUES": "1u", "PNC_INDEX_CELLS": "0u",
     "PNC_RECORDS": "1u", "PNC_INPUT_COUNT": "1u", "PNC_INBOX": "0u", "PNC_TICK_WORK": "8u", "PNC_MAX_EVENTS_PER_INSTANT": "100u",
     "PNC_COUNT_MAX": "255u",

@@ -190,6 +190,7 @@ def header_context(program: Program) -> dict:
         read=_READ,
         gpensim=_gpensim(program),
         random=program.draws,
+        arrays=_arrays(program),
         var_bases=_var_global_bases(storage),
         var_arrays=[(bits, sum(1 for b, _ in storage if b == bits)) for bits in (8, 16, 32, 64)
                     if any(b == bits for b, _ in storage)],
@@ -213,6 +214,33 @@ def header_context(program: Program) -> dict:
     context["cost"] = _cost(program, context)
     context["pnc_defines"], context["pnc_undefs"] = header_defines(context), header_undefs(context)
     return context
+
+
+_ARRAY_BASES = {"list": 0, "randi": 1, "unifrnd": 2, "rand": 3, "randn": 4, "normrnd": 5, "exprnd": 6}
+_ARRAY_STEPS = {"sort": 1, "reverse": 2, "shuffle": 3}
+
+
+def _arrays(program: Program) -> dict | None:
+    """The arrays' tables (pnc_engine.c's init_arrays reads them), or None: the model has none."""
+    if not program.arrays:
+        return None
+    first, base, args, listed, steps = [0], [], [], [], []
+    width = max(len(a.stages) - 1 for a in program.arrays) or 1
+    for a in program.arrays:
+        first.append(first[-1] + a.length)
+        head = a.stages[0]
+        if head[0] == "list":
+            base.append(0)
+            args += [len(listed), 0]
+            listed += list(head[1])
+        else:
+            base.append(_ARRAY_BASES[head[1]])
+            args += (list(head[2]) + [0, 0])[:2]
+        own = [_ARRAY_STEPS[stage[0]] for stage in a.stages[1:]]
+        steps += own + [0] * (width - len(own))
+    return dict(count=len(program.arrays), total=first[-1], first=_list(f"{v}u" for v in first), base=_list(base),
+                args=_list(f"INT64_C({v})" for v in args), list=_list(f"INT64_C({v})" for v in listed or [0]),
+                list_count=max(len(listed), 1), steps=width, step=_list(steps))
 
 
 def _double_bits(value: float) -> str:
@@ -480,6 +508,7 @@ def _trace_tables(program: Program) -> dict:
     place_at = [add(p.name) for p in program.places]
     transition_at = [add(t.name) for t in program.transitions]
     var_at = [add(v.name) for v in program.variables]
+    array_at = [add(a.name) for a in program.arrays]
     enum_at = [add(m) for e in program.enums for m, _ in e.members]
     enum_first, total = [], 0
     for e in program.enums:
@@ -492,6 +521,7 @@ def _trace_tables(program: Program) -> dict:
         place_name_at=_list(place_at), transition_name_at=_list(transition_at), var_name_at=_list(var_at),
         enum_name_at=_list(enum_at), enum_first=_list(enum_first), warn_at=_list(warn_at), fail_at=_list(fail_at),
         var_kind=_list(_KINDS[v.kind] for v in program.variables),
+        array_name_at=_list(array_at),
         var_enum=_list(max(v.enum, 0) for v in program.variables),
     )
 

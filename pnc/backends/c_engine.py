@@ -57,6 +57,19 @@ ENGINE_MACROS: tuple[Macro, ...] = (
     Macro("PNC_PRIORITY_FIXED", "(t)", "transition t's fixed priority", when="PNC_GP_DYNAMIC_PRIORITY"),
     Macro("PNC_NAME_ORDER", "(i)", "the i-th transition by name", when="PNC_GP_DYNAMIC_PRIORITY"),
     Macro("PNC_RANDOM", meaning="1: some logic draws random numbers (a seed, a firing count per transition)"),
+    Macro("PNC_ARRAYS", meaning="1: the model has arrays, made when a run starts (implies PNC_RANDOM)"),
+    Macro("PNC_ARRAY_COUNT", meaning="arrays", block="arrays", when="PNC_ARRAYS"),
+    Macro("PNC_ARRAY_STEPS", meaning="the most sort/reverse/shuffle steps of an array", block="arrays",
+          when="PNC_ARRAYS"),
+    Macro("PNC_ARRAY_FIRST", "(a)", "where array a's values start in the state's array_values (a + 1: its end)",
+          block="arrays", when="PNC_ARRAYS"),
+    Macro("PNC_ARRAY_BASE", "(a)", "how array a's values are made: PNC_ARRAY_LISTED or a distribution",
+          block="arrays", when="PNC_ARRAYS"),
+    Macro("PNC_ARRAY_ARG", "(a, k)", "argument k of array a's draw (a list: where its values start)",
+          block="arrays", when="PNC_ARRAYS"),
+    Macro("PNC_ARRAY_LIST", "(i)", "the i-th listed value of the arrays", block="arrays", when="PNC_ARRAYS"),
+    Macro("PNC_ARRAY_STEP", "(a, k)", "array a's k-th step (PNC_ARRAY_SORT, _REVERSE, _SHUFFLE; 0: none)",
+          block="arrays", when="PNC_ARRAYS"),
     Macro("PNC_JOURNAL", meaning="variable writes one firing's logic can make (the undo journal)"),
     Macro("PNC_HAS_QUEUES", meaning="1: the model has typed places (token queues)"),
     Macro("PNC_OUTPUT_TOKENS", meaning="1: some transition builds its output token (`output o;`)"),
@@ -168,7 +181,17 @@ def _counts(c: dict) -> dict[str, str]:
         "PNC_TRANSITION_COUNT": str(c["transition_count"]), "PNC_VAR_COUNT": str(c["var_count"]),
         "PNC_CANDIDATE_BYTES": f"{(c['transition_count'] + 7) // 8}u", "PNC_IN_FLIGHT": f"{c['in_flight']}u",
         "PNC_CLOCKS": str(c["clocks"]), "PNC_GPENSIM": _flag(g), "PNC_RANDOM": _flag(c["random"]),
+        "PNC_ARRAYS": _flag(c["arrays"]),
     }
+    a = c["arrays"]
+    if a:
+        n = c["n"]
+        bodies.update({"PNC_ARRAY_COUNT": f"{a['count']}u", "PNC_ARRAY_STEPS": f"{a['steps']}u",
+                       "PNC_ARRAY_FIRST": f"((unsigned)PNC_R32({n}_array_first[a]))",
+                       "PNC_ARRAY_BASE": f"PNC_R8({n}_array_base[a])",
+                       "PNC_ARRAY_ARG": f"PNC_R64({n}_array_arg[2u * (a) + (k)])",
+                       "PNC_ARRAY_LIST": f"PNC_R64({n}_array_list[i])",
+                       "PNC_ARRAY_STEP": f"PNC_R8({n}_array_step[{a['steps']}u * (a) + (k)])"})
     if g:
         bodies.update({
             "PNC_GP_STEP": f"UINT64_C({g['step']}) /* GPenSIM's delta_T, {g['step_text']} TU: a double's bits */",

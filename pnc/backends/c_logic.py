@@ -28,7 +28,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from pnc.ir.program import (DRAW_OPS, Clock, Const, Fail, Logic, Node, Op, Param, Program, SetField, SetVar,
+from pnc.ir.program import (DRAW_OPS, Clock, Const, Element, Fail, Logic, Node, Op, Param, Program, SetField, SetVar,
                             TokenField, Tokens, Var, Wake, WakeAll, WakeAny, WakeAt, WakeIf, WakePoll, Warn, When)
 from pnc.ir.ranges import Facts, _Evaluator, _hull, program_facts
 from pnc.model.evaluate import INT64_MIN
@@ -260,6 +260,10 @@ class CLogic:
             # through a function: a cast of a narrow counter would let gcc flag
             # comparisons with negative constants as always false (-Wtype-limits)
             return CValue(f"{self.prefix}_count_of(s, (int){self.param(node.param)})", "int64_t", low, high)
+        if isinstance(node, Element):  # the engine's X[i] (pnc_engine.c): the index checked
+            index = self.expr(node.index)
+            return self._call_checked(f"{self.prefix}_element(s, {node.array}u, {index.as_type('int64_t')})",
+                                      low, high)
         assert isinstance(node, Op), node
         return self._op(node, low, high)
 

@@ -14,8 +14,8 @@ import re
 from pnc.errors import error
 
 from pnc.model import (
-    FIXED, Assign, Binary, Call, Conditional, EnumValue, Expr, Fail, Field, If, Literal, Logic, Model, Module,
-    Now, SetField, Stmt, TokenCount, TokenValue, Type, Unary, Variable, VarRef, Warn,
+    FIXED, INT, Array, ArraySource, Assign, Binary, Call, Conditional, Element, EnumValue, Expr, Fail, Field, If,
+    Literal, Logic, Model, Module, Now, SetField, Stmt, TokenCount, TokenValue, Type, Unary, Variable, VarRef, Warn,
 )
 from pnc.model.arcs import ARC_RULES
 from pnc.model.properties import Property
@@ -87,6 +87,8 @@ class Printer:
             return f"{e.func}({', '.join(self.expr(a) for a in e.args)})"
         if isinstance(e, Conditional):
             return f"(if {self.expr(e.condition)} then {self.expr(e.then)} else {self.expr(e.otherwise)})"
+        if isinstance(e, Element):
+            return f"{e.array}[{self.expr(e.index)}]"
         raise TypeError(f"cannot print {type(e).__name__}")
 
     def statements(self, stmts: tuple[Stmt, ...], depth: int) -> list[str]:
@@ -128,6 +130,22 @@ class Printer:
         if v.follows is not None:
             text += f" follows {v.follows}"
         return text + ";"
+
+    def array(self, a: Array) -> str:
+        return f"array {a.name}: {a.type}[{a.length}] = {self.array_source(a.source, a.type)};"
+
+    def array_source(self, source: ArraySource, type_: Type) -> str:
+        if source.inner is not None:
+            return f"{source.op}({self.array_source(source.inner, type_)})"
+        if source.op == "draw":
+            kind = INT if source.draw == "randi" else FIXED
+            return f"{source.draw}({', '.join(self.value(v, kind) for v in source.args)})"
+        return f"[{', '.join(self.raw_value(v, type_) for v in source.values)}]"
+
+    def raw_value(self, raw: int, type_: Type) -> str:
+        if type_.kind == "enum":
+            return f"{type_.name}.{self.model.enum(type_.name).members[raw]}"
+        return self.value(bool(raw), type_) if type_.kind == "bool" else self.value(raw, type_)
 
     def logic(self, lg: Logic, depth: int) -> list[str]:
         pad, inner = INDENT * depth, INDENT * (depth + 1)
@@ -222,6 +240,7 @@ class Printer:
             out.append(f"token {r.name} {{ " + " ".join(self.field_text(f) for f in r.fields) + " }")
         for c in m.constants:
             out.append(f"const {c.name}: {c.type} = {self.value(c.value, c.type)};")
+        out += [self.array(a) for a in m.arrays]
         if len(out) > 3:
             out.append("")
         for kind, item in self._top_level_order():

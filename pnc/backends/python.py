@@ -16,7 +16,7 @@ import jinja2
 from pnc.backends.build_id import ZERO as ZERO_BUILD_ID
 from pnc.ir.limits import MAX_EVENTS_PER_INSTANT
 from pnc.ir.names import python_comment, python_string
-from pnc.ir.program import (Clock, Const, Fail, Logic, Node, Op, Param, Program, SetField, SetVar, TokenField,
+from pnc.ir.program import (Clock, Const, Element, Fail, Logic, Node, Op, Param, Program, SetField, SetVar, TokenField,
                             Tokens, Var, Wake, WakeAll, WakeAny, WakeAt, WakeIf, WakePoll, Warn, When)
 from pnc.resources import data_dir
 from pnc.version import __version__
@@ -79,6 +79,8 @@ class PythonLogic:
             return "now"
         if isinstance(node, Op):
             return _CALLS[node.op].format(*(self.expr(a) for a in node.args), scale=self.scale)
+        if isinstance(node, Element):
+            return f"_element(c, {node.array}, {self.expr(node.index)})"
         raise AssertionError(f"cannot format {node!r}")
 
     def body(self, stmts, depth: int) -> list[str]:
@@ -234,6 +236,9 @@ def python_context(program: Program) -> dict:
         var_kinds=_tuple(python_string(v.kind) for v in program.variables),
         var_enums=_tuple(v.enum for v in program.variables),
         var_init=_tuple(v.initial for v in program.variables),
+        arrays=[dict(row=repr((a.length, a.stages)), comment=f"{python_comment(a.name)}{_line_note(a.line)}")
+                for a in program.arrays],
+        array_names=_tuple(python_string(a.name) for a in program.arrays),
         enums=[_tuple(python_string(m) for m, _ in e.members) for e in program.enums],
         record_fields=", ".join(f"{p.index}: ({_record_fields(records[p.record])})" for p in typed),
         slot_count=len(program.slots),

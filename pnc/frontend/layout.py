@@ -167,7 +167,7 @@ def _space_before(previous: tuple[Token, str] | None, token: Token, rule: str) -
         return False
     if text == "(" and rule in CALL_RULES:
         return False
-    if text == "[" and rule == "place_decl":
+    if text == "[" and rule in ("place_decl", "array_def", "element"):
         return False
     if before_text == "-" and before_rule in ("negate", "signed_number"):
         return False

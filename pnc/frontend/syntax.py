@@ -33,6 +33,32 @@ class DecimalLiteral(Expr):
 
 
 @dataclass(frozen=True)
+class ListLiteral(Expr):
+    """`[a, b, ...]` as written: only an array's initial values (docs/language.md, "Arrays")."""
+
+    items: tuple[Expr, ...]
+
+
+@dataclass(frozen=True)
+class ElementRef(Expr):
+    """`X[i]` as written; the validator checks that X is an array."""
+
+    array: str
+    index: Expr
+
+
+@dataclass(frozen=True)
+class ArrayDecl:
+    """`array X: fixed[550] = sort(normrnd(58500, 1200));` as written."""
+
+    name: str
+    type: Type
+    length: int
+    initial: Expr
+    span: Span
+
+
+@dataclass(frozen=True)
 class FireableRef(Expr):
     """`fireable(t, ...)` as written: only property formulas may use it."""
 
@@ -253,6 +279,10 @@ class TreeBuilder:
         return VarDecl(name.text, unresolved_type(str(type_name)), initial, low, high, self.meta_span(meta),
                        unit=_string_value(unit) if unit else None, direction=kind,
                        follows=follows.text if follows else None, follows_span=follows.span if follows else None)
+
+    def array_def(self, meta, children):
+        name, type_name, length, initial = children
+        return ArrayDecl(name.text, unresolved_type(str(type_name)), int(length), initial, self.meta_span(meta))
 
     def var_kind(self, meta, children):
         return str(children[0])
@@ -539,6 +569,13 @@ class TreeBuilder:
     def call(self, meta, children):
         func, *args = children
         return Call(str(func), tuple(a for a in args if a is not None), span=self.meta_span(meta))
+
+    def element(self, meta, children):
+        name, index = children
+        return ElementRef(str(name), index, span=self.meta_span(meta))
+
+    def list_literal(self, meta, children):
+        return ListLiteral(tuple(c for c in children if c is not None), span=self.meta_span(meta))
 
     def name_ref(self, meta, children):
         return Name(children[0].text, span=children[0].span)

@@ -14,10 +14,10 @@ from dataclasses import dataclass, field, replace
 
 from pnc.errors import Span, did_you_mean, error
 from pnc.model import (
-    BOOL, FIXED, INT, Assign, Binary, Call, Conditional, EnumDecl, EnumValue, Expr, Fail, Field, If, Literal,
+    BOOL, FIXED, INT, Assign, Binary, Call, Conditional, Element, EnumDecl, EnumValue, Expr, Fail, Field, If, Literal,
     Name, Now, SetField, Stmt, TokenCount, Type, Unary, VarRef, Warn,
 )
-from pnc.frontend.syntax import DecimalLiteral, FireableRef
+from pnc.frontend.syntax import DecimalLiteral, ElementRef, FireableRef, ListLiteral
 from pnc.model.draws import DISTRIBUTIONS
 
 ARITHMETIC = {"+", "-", "*", "/", "mod"}
@@ -62,6 +62,7 @@ class Scope:
     draws: list[int] | None = None               # the logic's random draws so far ([count]); None: none allowed
     no_draw: str = "here"                        # where a draw is not allowed, for the error
     draw_moment: bool = False                    # draws here are re-drawn at every moment (a guard's)
+    arrays: dict[str, tuple[Type, int]] = field(default_factory=dict)  # array -> (element type, length)
 
 
     def members(self, member: str) -> list[str]:
@@ -162,6 +163,9 @@ class ExprChecker:
             known += list(scope.variables) + list(scope.selects)
         if scope.constant_only and expr.name in scope.variables:
             return error(f"'{expr.name}' is a variable; a constant value is needed here", expr.span)
+        if expr.name in scope.arrays:
+            return error(f"'{expr.name}' is an array; logic reads one element at a time", expr.span,
+                         f"write {expr.name}[i], i from 1 to {scope.arrays[expr.name][1]}")
         return error(f"unknown name '{expr.name}'", expr.span,
                      did_you_mean(expr.name, known) or "declare it with 'var' or 'const'")
 
@@ -257,6 +261,19 @@ class ExprChecker:
         scope.draws[0] += 1
         return replace(expr, args=tuple(args), type=INT if kind == "int" else FIXED, site=site,
                        moment=scope.draw_moment)
+
+    def _ElementRef(self, expr: ElementRef) -> Expr:
+        self._not_in_constant(expr, f"'{expr.array}[...]'")
+        if expr.array not in self.scope.arrays:
+            raise error(f"'{expr.array}' is not an array", expr.span,
+                        did_you_mean(expr.array, self.scope.arrays) or "declare it: array X: int[3] = [1, 2, 3];")
+        element, _ = self.scope.arrays[expr.array]
+        index = self._need(self.check(expr.index), INT, f"the index of '{expr.array}'")
+        return Element(expr.array, index, span=expr.span, type=element)
+
+    def _ListLiteral(self, expr: ListLiteral) -> Expr:
+        raise error("a list [...] is only the values of an array", expr.span,
+                    "declare it: array X: int[3] = [1, 2, 3]; and read X[i]")
 
     def _Conditional(self, expr: Conditional) -> Expr:
         condition = self._need(self.check(expr.condition), BOOL, "the condition of 'if'")

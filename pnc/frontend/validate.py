@@ -30,12 +30,13 @@ from dataclasses import dataclass, field, fields, is_dataclass, replace
 
 from pnc.errors import NO_SPAN, Diagnostic, PncError, Span, did_you_mean, error
 from pnc.model import (
-    BOOL, FIXED, INT, Arc, Constant, EnumDecl, Expr, FieldDecl, Literal, Logic, Model, Module, Name, Place,
+    BOOL, FIXED, INT, Arc, Array, Constant, EnumDecl, Expr, FieldDecl, Literal, Logic, Model, Module, Name, Place,
     Port, RecordDecl, Select, SourceFile, Transition, Type, Variable,
 )
 from pnc.model.arcs import ARC_RULES, ArcKind
+from pnc.frontend.arrays import resolve_arrays
 from pnc.frontend.syntax import (
-    ConstDecl, DecimalLiteral, DynamicsDecl, ImportDecl, InstanceDecl, ModelDecl, ModuleDecl, ParsedFile,
+    ArrayDecl, ConstDecl, DecimalLiteral, DynamicsDecl, ImportDecl, InstanceDecl, ModelDecl, ModuleDecl, ParsedFile,
     PrecisionDecl, PropertyDecl, VarDecl,
 )
 from pnc.frontend.typecheck import MAX_TOKEN_COUNT, ExprChecker, Scope, evaluate_constant, is_numeric
@@ -58,6 +59,7 @@ class Declarations:
     # top-level variables and logic, interleaved with module names, in reading order
     sequence: list[object] = field(default_factory=list)
     properties: list[PropertyDecl] = field(default_factory=list)  # the top level's
+    arrays: list[ArrayDecl] = field(default_factory=list)
 
 
 @dataclass(frozen=True)
@@ -106,6 +108,7 @@ class Declared:
     variables: tuple[Variable, ...]
     var_module: dict[str, str]
     scope: Scope
+    arrays: tuple[Array, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -153,7 +156,10 @@ def declare_variables(composed: Composed) -> Declared:
     scope = replace(composed.scope, variables={v.name: v.type for v in variables},
                     ranges={v.name: (v.low, v.high) for v in variables if v.low is not None},
                     inputs=frozenset(v.name for v in variables if v.is_input))
-    return Declared(composed, tuple(variables), var_module, scope)
+    decls = composed.typed.decls
+    arrays = resolve_arrays(decls.arrays, scope, lambda name, span: resolve_type(name, span, decls))
+    scope = replace(scope, arrays={a.name: (a.type, a.length) for a in arrays})
+    return Declared(composed, tuple(variables), var_module, scope, arrays)
 
 
 def check_behaviour(declared: Declared) -> Checked:
@@ -200,6 +206,7 @@ def assemble(checked: Checked) -> tuple[Model, list[Diagnostic]]:
         constants=c.typed.constants,
         variables=declared.variables,
         logic=checked.logic,
+        arrays=declared.arrays,
         dynamics=checked.dynamics,
         precision=decls.precision,
         sources=source.sources,
@@ -296,6 +303,8 @@ def _collect_item(item, decls: Declarations, seen: dict[str, Span]) -> None:
         decls.constants.append(item)
     elif isinstance(item, VarDecl):
         decls.sequence.append(("var", item))
+    elif isinstance(item, ArrayDecl):
+        decls.arrays.append(item)
     elif isinstance(item, Logic):
         decls.sequence.append(("logic", item))
     elif isinstance(item, PropertyDecl):

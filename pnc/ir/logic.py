@@ -15,10 +15,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 
-from pnc.ir.program import (Clock, Const, Fail, Logic, Node, Op, Param, SelectStep, SetField, SetVar, Stmt,
+from pnc.ir.program import (Clock, Const, Element, Fail, Logic, Node, Op, Param, SelectStep, SetField, SetVar, Stmt,
                             TokenField, Tokens, Var, Wake, WakeAll, WakeAny, WakeAt, WakeIf, WakePoll, Warn, When)
 from pnc.model import (Assign, Binary, Call, Conditional, EnumValue, Expr, Fail as FailStmt, Field, If, Literal,
                        Model, Now, SetField as SetFieldStmt, TokenCount, Unary, VarRef, Warn as WarnStmt)
+from pnc.model import Element as ModelElement
 from pnc.model import Logic as ModelLogic
 from pnc.model.evaluate import INT64_MAX, INT64_MIN, reads_now
 from pnc.model.visit import ExprVisitor
@@ -41,6 +42,7 @@ class Names:
     enum_index: dict[tuple[str, str], int]
     field_index: dict[tuple[str, str], int]
     warn_ids: dict[str, int] = field(default_factory=dict)
+    array_index: dict[str, int] = field(default_factory=dict)
     fail_ids: dict[str, int] = field(default_factory=dict)
 
     def raw(self, value) -> int:
@@ -103,6 +105,9 @@ class _Lowering(ExprVisitor):
     def visit_Field(self, e: Field) -> Node:
         record, slot = self.slot_of[e.token]
         return TokenField(self.params.ref("slot", slot, record), self.names.field_index[(record, e.field)])
+
+    def visit_Element(self, e: ModelElement) -> Node:
+        return Element(self.names.array_index[e.array], self.visit(e.index))
 
     def visit_Now(self, e: Now) -> Node:
         return Clock()
@@ -289,6 +294,8 @@ class _Renumber:
             return TokenField(self.index(node.param), node.field)
         if isinstance(node, Op):
             return Op(node.op, tuple(self.node(a) for a in node.args))
+        if isinstance(node, Element):
+            return Element(node.array, self.node(node.index))
         return node
 
     def select(self, s: SelectStep) -> SelectStep:

@@ -16,11 +16,12 @@ from pnc.ir.index import index_queues
 from pnc.ir.logic import Names, lower_logic, share_bodies
 from pnc.ir.names import Namer, c_identifier, python_identifier
 from pnc.ir.ranges import Facts, declared_ranges, variable_ranges
-from pnc.ir.program import (EnumRow, InputRow, Logic, OutputRow, PlaceRow, Program, RecordRow, RunPolicy,
+from pnc.ir.program import (ArrayRow, EnumRow, InputRow, Logic, OutputRow, PlaceRow, Program, RecordRow, RunPolicy,
                             SetField, SetVar, SlotRow, TokenField, Tokens, TransitionRow, Var, VariableRow, When,
                             walk)
 from pnc.model import Model, TokenValue
 from pnc.model.arcs import ArcKind
+from pnc.model.draws import array_interval
 from pnc.model.gpensim import DEFAULT_MAX_LOOP, clock_step_seconds, seconds
 from pnc.model.gpensim import scan_order as gpensim_scan_order
 from pnc.model.interface import command_place, default_until, input_places, token_sources
@@ -76,7 +77,8 @@ def build(model: Model, base: str | None, limits: Limits) -> Program:
     names = Names(model, {name: i for i, name in enumerate(net.places)},
                   {v.name: i for i, v in enumerate(model.variables)},
                   {(e.name, m): i for e in model.enums for i, m in enumerate(e.members)},
-                  {(r.name, f.name): i for r in model.records for i, f in enumerate(r.fields)})
+                  {(r.name, f.name): i for r in model.records for i, f in enumerate(r.fields)},
+                  array_index={a.name: i for i, a in enumerate(model.arrays)})
     records = _record_rows(model)
     places = _place_rows(model, net, limits, names)
     slots: list[SlotRow] = []
@@ -116,7 +118,16 @@ def build(model: Model, base: str | None, limits: Limits) -> Program:
         scan_order=_scan_order(model, transitions),
         warn_messages=tuple(names.warn_ids), fail_messages=tuple(names.fail_ids),
         default_until=_default_until(model), command_place=_command_place_or_none(model),
-        sources=tuple((s.path, s.sha256) for s in model.sources))
+        sources=tuple((s.path, s.sha256) for s in model.sources), arrays=_array_rows(model))
+
+
+def _array_rows(model: Model) -> tuple[ArrayRow, ...]:
+    namer = Namer(c_identifier)
+    enum_ids = {e.name: i for i, e in enumerate(model.enums)}
+    return tuple(ArrayRow(i, a.name, namer(a.name), a.span.line, a.type.kind,
+                          enum_ids.get(a.type.name, -1) if a.type.kind == "enum" else -1, a.length,
+                          a.source.stages(), array_interval(a.source.stages(), model.tick_scale()))
+                 for i, a in enumerate(model.arrays))
 
 
 def raw_token(program_enums: dict[tuple[str, str], int], token: TokenValue) -> tuple[int, ...]:
@@ -147,7 +158,8 @@ def _field_ranges(model: Model) -> dict[tuple[str, int], tuple[int, int]]:
 def _facts(model: Model, places, variables, field_ranges, limits: Limits) -> Facts:
     declared = declared_ranges(variables, [len(e.members) for e in model.enums])
     place_max = [p.capacity if p.record else (p.bound if p.bound is not None else limits.counter_max) for p in places]
-    return Facts(model.tick_scale(), declared, [v.kind for v in variables], place_max, field_ranges)
+    return Facts(model.tick_scale(), declared, [v.kind for v in variables], place_max, field_ranges,
+                 tuple(array_interval(a.source.stages(), model.tick_scale()) for a in model.arrays))
 
 
 def _command_place_or_none(model: Model) -> str | None:

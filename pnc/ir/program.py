@@ -14,7 +14,7 @@ differ between instances only through *parameters*, and each instance
 (transition) has one row of parameter values.  The 22 axes of the humanoid
 are 22 rows of the same ten bodies.
 
-Expressions are `Const`, `Param`, `Var`, `Tokens`, `TokenField`, `Clock` and
+Expressions are `Const`, `Param`, `Var`, `Tokens`, `TokenField`, `Clock`, `Element` (an array's) and
 `Op` nodes; `Op.op` is one of `OPS` (the arithmetic is pnc.model.evaluate's,
 and every runtime implements each op exactly so).
 """
@@ -65,6 +65,15 @@ class TokenField:
 
 
 @dataclass(frozen=True)
+class Element:
+    """Element `index` (from 1) of array `array` (its place in Program.arrays); outside 1 .. its length
+    is the error `index of <array> out of range`."""
+
+    array: int
+    index: "Node"
+
+
+@dataclass(frozen=True)
 class Clock:
     """`now`, in ticks (a fixed-point value: one tick is one unit of the scale)."""
 
@@ -98,10 +107,12 @@ class Op:
     args: tuple["Node", ...]
 
 
-Node = Union[Const, Param, Var, Tokens, TokenField, Clock, Op]
+Node = Union[Const, Param, Var, Tokens, TokenField, Clock, Op, Element]
 
 
 def children(node: Node) -> tuple[Node, ...]:
+    if isinstance(node, Element):
+        return (node.index,)
     return node.args if isinstance(node, Op) else ()
 
 
@@ -337,6 +348,27 @@ class VariableRow:
 
 
 @dataclass(frozen=True)
+class ArrayRow:
+    """A read-only array, made when the run starts: `stages` as pnc.model.draws.array_values reads
+    them (("list", raw values) or ("draw", kind, raw args), then ("sort",), ("reverse",), ("shuffle",))."""
+
+    index: int
+    name: str
+    c_name: str
+    line: int
+    kind: str              # int | fixed | bool | enum
+    enum: int              # enum index for kind "enum", else -1
+    length: int
+    stages: tuple[tuple, ...]
+    range: tuple[int, int]  # every value an element can hold
+
+    @property
+    def seeded(self) -> bool:
+        """Does making it read the run's seed (a draw, a shuffle)?"""
+        return any(stage[0] in ("draw", "shuffle") for stage in self.stages)
+
+
+@dataclass(frozen=True)
 class RecordRow:
     name: str
     c_name: str
@@ -427,6 +459,7 @@ class Program:
     default_until: int | None      # ticks; None: GPenSIM's max_loop loops (no stop_at)
     command_place: str | None
     sources: tuple[tuple[str, str], ...]  # (path, sha256)
+    arrays: tuple[ArrayRow, ...] = ()
 
     def logic_of(self, transition: int) -> tuple[Logic, tuple[int, ...]] | None:
         """The body and the parameter row of a transition's logic."""
@@ -441,10 +474,11 @@ class Program:
 
     @property
     def draws(self) -> bool:
-        """Does some logic draw random numbers (the runtimes then keep a seed and a firing count
-        per transition)?"""
-        return any(isinstance(node, Op) and node.op in DRAW_OPS for body in self.logic
-                   for root in body_roots(body) for node in walk(root))
+        """Does some logic draw random numbers, or is there an array to make when a run starts (the
+        runtimes then keep a seed and a firing count per transition)?"""
+        return bool(self.arrays) or any(
+            isinstance(node, Op) and node.op in DRAW_OPS for body in self.logic
+            for root in body_roots(body) for node in walk(root))
 
     @property
     def inputs(self) -> tuple[VariableRow, ...]:

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from pnc.ir.program import (DRAW_OPS, Clock, Const, Fail, Logic, Node, Op, Param, SetField, SetVar, TokenField,
+from pnc.ir.program import (DRAW_OPS, Clock, Const, Element, Fail, Logic, Node, Op, Param, SetField, SetVar, TokenField,
                             Tokens, Var, Warn, When)
 from pnc.model.draws import draw_interval
 from pnc.model.evaluate import INT64_MAX, INT64_MIN
@@ -73,6 +73,7 @@ class Facts:
     var_kinds: list[str]
     place_max: list[int]
     field_ranges: dict[tuple[str, int], Interval]  # (record, field) -> range of its raw values
+    array_ranges: tuple[Interval, ...] = ()         # per array: every value an element can hold
 
 
 class _Evaluator:
@@ -94,6 +95,8 @@ class _Evaluator:
             return self.facts.field_ranges.get((self.slot_records[node.param], node.field), FULL)
         if isinstance(node, Clock):
             return 0, INT64_MAX
+        if isinstance(node, Element):  # made when the run starts: any value the array can hold
+            return self.facts.array_ranges[node.array]
         return self._op(node, state)
 
     def _op(self, node: Op, state) -> Interval:
@@ -201,7 +204,7 @@ def program_facts(program) -> Facts:
                  for p in program.places]
     fields = {(r.name, i): span for r in program.records for i, span in enumerate(r.ranges)}
     return Facts(program.scale, declared_ranges(program.variables, [len(e.members) for e in program.enums]),
-                 [v.kind for v in program.variables], place_max, fields)
+                 [v.kind for v in program.variables], place_max, fields, tuple(a.range for a in program.arrays))
 
 
 def variable_ranges(facts: Facts, instances: list[tuple[Logic, tuple[int, ...], dict[int, str]]],

@@ -192,6 +192,15 @@ class Call(Expr):
 
 
 @dataclass(frozen=True)
+class Element(Expr):
+    """`X[i]`: element i (1 to its length, as MATLAB counts) of the array X, whose values are drawn or
+    given when the run starts and never change (docs/language.md, "Arrays")."""
+
+    array: str
+    index: Expr
+
+
+@dataclass(frozen=True)
 class Conditional(Expr):
     """`if c then a else b` as an expression."""
 
@@ -332,6 +341,39 @@ class Constant:
 
 
 @dataclass(frozen=True)
+class ArraySource:
+    """How an array's values are made when the run starts (pnc.model.draws.array_values): `op` "list"
+    (`values`: raw values), "draw" (one draw of `draw` on the raw `args` per element), or "sort",
+    "reverse", "shuffle" of `inner`."""
+
+    op: str
+    values: tuple[int, ...] = ()
+    draw: str | None = None
+    args: tuple[int, ...] = ()
+    inner: "ArraySource | None" = None
+
+    def stages(self) -> tuple[tuple, ...]:
+        """The steps from the innermost out, as every execution reads them: ("list", values) or ("draw",
+        kind, args), then ("sort",), ("reverse",) or ("shuffle",) for each step around it."""
+        if self.inner is not None:
+            return self.inner.stages() + ((self.op,),)
+        return (("list", self.values),) if self.op == "list" else (("draw", self.draw, self.args),)
+
+
+@dataclass(frozen=True)
+class Array:
+    """A read-only array (`array X: fixed[n] = ...;`): its `length` values of `type` are made when the
+    run starts, from the run's seed where `source` draws, and logic reads them with `X[i]`."""
+
+    name: str
+    type: Type
+    length: int
+    source: ArraySource
+    span: Span = NO_SPAN
+    module: str | None = None
+
+
+@dataclass(frozen=True)
 class Select:
     """`select cmd from pX where <cond>`: bind the first token of pX, in FIFO
     order, for which cond holds.  No match: the transition may not start.
@@ -438,6 +480,7 @@ class Model:
     sources: tuple[SourceFile, ...] = ()
     span: Span = NO_SPAN
     properties: tuple[Property, ...] = ()  # every property: the modules' ones, then the top level's
+    arrays: tuple[Array, ...] = ()  # read-only, made when the run starts (docs/language.md, "Arrays")
 
     # ---- lookups (cheap helpers; the model itself stays frozen) ----
     def place(self, name: str) -> Place:

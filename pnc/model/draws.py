@@ -34,6 +34,7 @@ from __future__ import annotations
 
 from typing import Callable
 
+from pnc.model import EnumValue
 from pnc.model.evaluate import RunError, checked, trunc_div
 
 MASK = 2 ** 64 - 1
@@ -119,3 +120,62 @@ def draw_interval(kind: str, args: list[tuple[int, int]], scale: int) -> tuple[i
         return mu_lo - spread, mu_hi + spread
     (_, mu_hi), = args
     return 0, mul_q32(max(mu_hi, 0), mul_q32(53 << 32, LN2_Q32)) if mu_hi < 2 ** 56 else 2 ** 63 - 1
+
+
+# ---- arrays made when the run starts (docs/semantics.md, "Random draws") ----
+#: the stream of the arrays' draws: no transition has this index
+ARRAY_STREAM = 2 ** 32 - 1
+
+
+def array_word(seed: int, array: int, element: int, stage: int, j: int) -> int:
+    """The j-th word of the draw of `element` (0-based) at `stage` (0: the elements' own draws, k: the
+    k-th sort/reverse/shuffle) of array number `array` (its place in the model's arrays)."""
+    return word(seed, ARRAY_STREAM, array, element, stage, j)
+
+
+def array_values(stages: tuple[tuple, ...], length: int, scale: int,
+                 word_of: Callable[[int, int, int], int]) -> list[int]:
+    """The raw values of an array: `stages` from the innermost out, ("list", values) or ("draw", kind,
+    args) first, then ("sort",), ("reverse",), ("shuffle",); `word_of(element, stage, j)` its words.
+    A shuffle is Fisher-Yates from the end: element i swaps with w mod (i + 1), w its word."""
+    base = stages[0]
+    if base[0] == "list":
+        values = list(base[1])
+    else:
+        values = [draw(base[1], list(base[2]), scale, lambda j, i=i: word_of(i, 0, j)) for i in range(length)]
+    for stage, (op, *_) in enumerate(stages[1:], start=1):
+        if op == "sort":
+            values.sort()
+        elif op == "reverse":
+            values.reverse()
+        else:
+            for i in range(length - 1, 0, -1):
+                j = word_of(i, stage, 0) % (i + 1)
+                values[i], values[j] = values[j], values[i]
+    return values
+
+
+def array_interval(stages: tuple[tuple, ...], scale: int) -> tuple[int, int]:
+    """Every raw value an array made by `stages` can hold (sorting and shuffling keep the values)."""
+    base = stages[0]
+    if base[0] == "list":
+        return (min(base[1]), max(base[1])) if base[1] else (0, 0)
+    return draw_interval(base[1], [(a, a) for a in base[2]], scale)
+
+
+def model_arrays(model, seed: int) -> dict[str, tuple]:
+    """Every array of `model` (a pnc.model.Model) as the run with `seed` makes it: name -> its values
+    (ints, scaled fixed values, bools, EnumValues)."""
+    scale = model.tick_scale()
+    made = {}
+    for number, array in enumerate(model.arrays):
+        raw = array_values(array.source.stages(), array.length, scale,
+                           lambda i, stage, j, n=number: array_word(seed, n, i, stage, j))
+        if array.type.kind == "enum":
+            members = model.enum(array.type.name).members
+            made[array.name] = tuple(EnumValue(array.type.name, members[v]) for v in raw)
+        elif array.type.kind == "bool":
+            made[array.name] = tuple(bool(v) for v in raw)
+        else:
+            made[array.name] = tuple(raw)
+    return made

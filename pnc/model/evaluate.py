@@ -18,10 +18,10 @@ Expressions carry their `type` (pnc.frontend.validate sets it); they contain no 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable, Mapping
 
-from pnc.model import (Assign, Binary, Call, Conditional, EnumValue, Expr, Fail, Field, If, Literal,
+from pnc.model import (Assign, Binary, Call, Conditional, Element, EnumValue, Expr, Fail, Field, If, Literal,
                        Model, Now, SetField, Stmt, TokenCount, TokenValue, Unary, Value, VarRef, Warn)
 from pnc.model.visit import walk
 
@@ -102,6 +102,8 @@ class Scope:
     # a random draw: (distribution, raw arguments, site, in a guard) -> raw value (pnc.model.draws.draw, keyed
     # by the run's seed, the transition and its firings; in a guard also the moment); None where nothing draws
     draw: Callable[[str, list[int], int, bool], int] | None = None
+    # the arrays' values, made when the run started (pnc.model.draws.array_values)
+    arrays: dict[str, tuple[Value, ...]] = field(default_factory=dict)
 
 
 class Evaluator:
@@ -194,6 +196,13 @@ class Evaluator:
             return max(values[1], min(values[0], values[2]))
         raise AssertionError(f"unknown function {f!r}")
 
+    def _element(self, expr: Element, scope: Scope) -> Value:
+        values = scope.arrays[expr.array]
+        index = self.value(expr.index, scope)
+        if not 1 <= index <= len(values):
+            raise RunError(index_out_of_range(expr.array))
+        return values[index - 1]
+
     def _conditional(self, expr: Conditional, scope: Scope) -> Value:
         branch = expr.then if self.value(expr.condition, scope) else expr.otherwise
         return self.as_fixed(branch, scope) if is_fixed(expr) else self.value(branch, scope)
@@ -235,6 +244,10 @@ def out_of_range(var: str) -> str:
     return f"{var} out of range"
 
 
+def index_out_of_range(array: str) -> str:
+    return f"index of {array} out of range"
+
+
 
 
 _COMPARE: Mapping[str, Callable[[object, object], bool]] = {
@@ -246,7 +259,7 @@ _COMPARE: Mapping[str, Callable[[object, object], bool]] = {
 _DISPATCH = {
     Literal: Evaluator._literal, VarRef: Evaluator._var, Field: Evaluator._field, Now: Evaluator._now,
     TokenCount: Evaluator._tokens, Unary: Evaluator._unary, Binary: Evaluator._binary,
-    Call: Evaluator._call, Conditional: Evaluator._conditional,
+    Call: Evaluator._call, Conditional: Evaluator._conditional, Element: Evaluator._element,
 }
 
 

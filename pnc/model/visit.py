@@ -11,10 +11,11 @@ from __future__ import annotations
 
 from typing import Callable
 
-from pnc.model import Binary, Call, Conditional, Expr, Field, Literal, Name, Now, TokenCount, TokenLiteral, Unary, VarRef
+from pnc.model import (Binary, Call, Conditional, Element, Expr, Field, Literal, Name, Now, TokenCount, TokenLiteral,
+                       Unary, VarRef)
 
 #: every expression node class
-NODES = (Literal, Name, VarRef, Field, Now, TokenCount, Unary, Binary, Call, Conditional, TokenLiteral)
+NODES = (Literal, Name, VarRef, Field, Now, TokenCount, Unary, Binary, Call, Conditional, TokenLiteral, Element)
 
 
 class ExprVisitor:
@@ -46,6 +47,8 @@ def children(expr: Expr) -> tuple[Expr, ...]:
         return (expr.condition, expr.then, expr.otherwise)
     if isinstance(expr, TokenLiteral):
         return tuple(value for _, value in expr.fields)
+    if isinstance(expr, Element):
+        return (expr.index,)
     return ()
 
 

@@ -18,7 +18,7 @@ from pnc.model.arcs import ARC_KIND_OF_ARROW
 
 #: declarations and block keywords of the language
 DECLARATIONS = ("module", "model", "modules", "dynamics", "logic", "enum", "token", "const", "var", "input",
-                "import", "precision", "places", "transitions", "arcs", "inhibitors", "ports", "property")
+                "import", "precision", "places", "transitions", "arcs", "inhibitors", "ports", "property", "array")
 #: keywords inside logic and expressions
 STATEMENTS = ("select", "peek", "from", "where", "guard", "on", "start", "complete", "firing_time", "output", "if",
               "then", "else", "warn", "fail", "in", "out", "inout", "unit", "and", "or", "not", "mod", "tokens", "now",
@@ -26,7 +26,8 @@ STATEMENTS = ("select", "peek", "from", "where", "guard", "on", "start", "comple
 CONSTANTS = ("true", "false")
 #: names with a meaning of their own in `dynamics` and in expressions
 BUILTINS = ("m0", "ft", "ip", "stop_at", "allothers", "abs", "min", "max", "clamp", "int", "fixed", "bool", "time",
-            "randi", "unifrnd", "rand", "randn", "normrnd", "exprnd", "AG", "EF", "deadlock")
+            "randi", "unifrnd", "rand", "randn", "normrnd", "exprnd", "sort", "reverse", "shuffle", "AG", "EF",
+            "deadlock")
 
 
 #: the arrows of the arcs (pnc.model.arcs), the longest first so that "->>" is not read as "->"

@@ -32,6 +32,9 @@
 #ifndef PNC_RANDOM
 #define PNC_RANDOM 0
 #endif
+#ifndef PNC_ARRAYS
+#define PNC_ARRAYS 0
+#endif
 
 /* ---- errors: the first one ends the run ---- */
 
@@ -165,12 +168,20 @@ static inline uint64_t PNC(mix64)(uint64_t z) { /* SplitMix64's finaliser */
     return z ^ (z >> 31);
 }
 
+/* the word of a key (pnc.model.draws.word): the seed mixed with the key's five words in turn */
+static inline uint64_t PNC(mix_key)(uint64_t seed, const uint64_t key[5]) {
+    uint64_t z = seed;
+    unsigned i;
+    for (i = 0; i < 5u; i++) {
+        z = PNC(mix64)(z + UINT64_C(0x9E3779B97F4A7C15) * (key[i] + 1u));
+    }
+    return z;
+}
+
 /* word j of draw `site` of the transition under way (s->current); `moment` 1 in a guard: drawn again at
  * every instant (GPenSIM's rules: every loop) */
 static inline uint64_t PNC(word)(const PNC(state) *s, unsigned site, unsigned moment, unsigned j) {
     uint64_t key[5];
-    uint64_t z = s->seed;
-    unsigned i;
     key[0] = (uint64_t)s->current;
     key[1] = (uint64_t)s->started[s->current];
 #if PNC_GPENSIM
@@ -180,10 +191,7 @@ static inline uint64_t PNC(word)(const PNC(state) *s, unsigned site, unsigned mo
 #endif
     key[3] = (uint64_t)site;
     key[4] = (uint64_t)j;
-    for (i = 0; i < 5u; i++) {
-        z = PNC(mix64)(z + UINT64_C(0x9E3779B97F4A7C15) * (key[i] + 1u));
-    }
-    return z;
+    return PNC(mix_key)(s->seed, key);
 }
 
 /* floor(a * b / 2^32) in 32-bit halves (no 128-bit integer); at or above 2^63 it is an overflow */
@@ -230,8 +238,10 @@ static inline uint64_t PNC(neg_log2_q32)(uint64_t u) {
     return (UINT64_C(53) << 32) - (((uint64_t)k << 32) + fraction);
 }
 
+/* The distributions on their words w (one, or three for normrnd), raw arguments and raw results. */
+
 /* randi(lo, hi), and unifrnd on raw fixed values: lo + w mod (hi - lo + 1) */
-static inline int64_t PNC(randi)(PNC(state) *s, unsigned site, unsigned moment, int64_t lo, int64_t hi) {
+static inline int64_t PNC(randi_of)(PNC(state) *s, uint64_t w, int64_t lo, int64_t hi) {
     uint64_t span;
     if (lo > hi) {
         PNC(fail)(s, PNC_ERR_RANDOM, 0);
@@ -242,7 +252,44 @@ static inline int64_t PNC(randi)(PNC(state) *s, unsigned site, unsigned moment, 
         PNC(fail)(s, PNC_ERR_OVERFLOW, 0);
         return 0;
     }
-    return (int64_t)((uint64_t)lo + PNC(word)(s, site, moment, 0u) % (span + 1u));
+    return (int64_t)((uint64_t)lo + w % (span + 1u));
+}
+
+/* normrnd(mu, sigma): Irwin-Hall, twelve 16-bit uniforms (the quarters of three words) */
+static inline int64_t PNC(normrnd_of)(PNC(state) *s, const uint64_t w[3], int64_t mu, int64_t sigma) {
+    int64_t total = 0, product;
+    unsigned j, q;
+    if (sigma < 0) {
+        PNC(fail)(s, PNC_ERR_RANDOM, 0);
+        return 0;
+    }
+    for (j = 0; j < 3u; j++) {
+        for (q = 0; q < 4u; q++) {
+            total += (int64_t)((w[j] >> (16u * q)) & 0xFFFFu);
+        }
+    }
+    product = PNC(mul)(s, sigma, total - INT64_C(393210));
+    if (s->error) {
+        return 0;
+    }
+    product = PNC(div)(s, product, INT64_C(65535));
+    return s->error ? 0 : PNC(add)(s, mu, product);
+}
+
+/* exprnd(mu): floor(mu * E / 2^32), E = -ln U in Q32 = -log2 U times ln 2 (2977044471 / 2^32) */
+static inline int64_t PNC(exprnd_of)(PNC(state) *s, uint64_t w, int64_t mu) {
+    int64_t e;
+    if (mu < 0) {
+        PNC(fail)(s, PNC_ERR_RANDOM, 0);
+        return 0;
+    }
+    e = PNC(mul_q32)(s, PNC(neg_log2_q32)((w >> 11) + 1u), UINT64_C(2977044471));
+    return s->error ? 0 : PNC(mul_q32)(s, (uint64_t)mu, (uint64_t)e);
+}
+
+/* The draws of a transition's logic: the words of its firing (or, in a guard, of the moment) */
+static inline int64_t PNC(randi)(PNC(state) *s, unsigned site, unsigned moment, int64_t lo, int64_t hi) {
+    return PNC(randi_of)(s, PNC(word)(s, site, moment, 0u), lo, hi);
 }
 
 static inline int64_t PNC(unifrnd)(PNC(state) *s, unsigned site, unsigned moment, int64_t a, int64_t b) {
@@ -254,42 +301,117 @@ static inline int64_t PNC(rand)(PNC(state) *s, unsigned site, unsigned moment) {
     return (int64_t)(PNC(word)(s, site, moment, 0u) % (uint64_t)PNC_TICKS_PER_TU);
 }
 
-/* normrnd(mu, sigma): Irwin-Hall, twelve 16-bit uniforms (the quarters of three words) */
 static inline int64_t PNC(normrnd)(PNC(state) *s, unsigned site, unsigned moment, int64_t mu, int64_t sigma) {
-    int64_t total = 0, product;
-    unsigned j, q;
-    if (sigma < 0) {
-        PNC(fail)(s, PNC_ERR_RANDOM, 0);
-        return 0;
-    }
+    uint64_t w[3];
+    unsigned j;
     for (j = 0; j < 3u; j++) {
-        uint64_t w = PNC(word)(s, site, moment, j);
-        for (q = 0; q < 4u; q++) {
-            total += (int64_t)((w >> (16u * q)) & 0xFFFFu);
-        }
+        w[j] = PNC(word)(s, site, moment, j);
     }
-    product = PNC(mul)(s, sigma, total - INT64_C(393210));
-    if (s->error) {
-        return 0;
-    }
-    product = PNC(div)(s, product, INT64_C(65535));
-    return s->error ? 0 : PNC(add)(s, mu, product);
+    return PNC(normrnd_of)(s, w, mu, sigma);
 }
 
 static inline int64_t PNC(randn)(PNC(state) *s, unsigned site, unsigned moment) {
     return PNC(normrnd)(s, site, moment, 0, PNC_TICKS_PER_TU);
 }
 
-/* exprnd(mu): floor(mu * E / 2^32), E = -ln U in Q32 = -log2 U times ln 2 (2977044471 / 2^32) */
 static inline int64_t PNC(exprnd)(PNC(state) *s, unsigned site, unsigned moment, int64_t mu) {
-    int64_t e;
-    if (mu < 0) {
-        PNC(fail)(s, PNC_ERR_RANDOM, 0);
+    return PNC(exprnd_of)(s, PNC(word)(s, site, moment, 0u), mu);
+}
+
+#if PNC_ARRAYS
+/* ---- arrays, made when the run starts (pnc.model.draws.array_values, bit for bit) ----
+ * An array's values: its list, or one draw per element keyed by (2^32 - 1, the array, the element, 0, j),
+ * then each step: a sort (insertion: no recursion, no heap), a reversal, or a shuffle (Fisher-Yates from
+ * the end, element i with w mod (i + 1), w the word of (2^32 - 1, the array, i, the step's number, 0)). */
+
+static inline uint64_t PNC(array_word)(const PNC(state) *s, unsigned a, unsigned element, unsigned stage,
+                                       unsigned j) {
+    uint64_t key[5];
+    key[0] = UINT64_C(0xFFFFFFFF);
+    key[1] = (uint64_t)a;
+    key[2] = (uint64_t)element;
+    key[3] = (uint64_t)stage;
+    key[4] = (uint64_t)j;
+    return PNC(mix_key)(s->seed, key);
+}
+
+/* element i of array a as its base stage makes it: a listed value, or its draw */
+static int64_t PNC(array_made)(PNC(state) *s, unsigned a, unsigned i) {
+    unsigned kind = PNC_ARRAY_BASE(a), j;
+    int64_t x = PNC_ARRAY_ARG(a, 0u), y = PNC_ARRAY_ARG(a, 1u);
+    uint64_t w[3];
+    if (kind == PNC_ARRAY_LISTED) {
+        return PNC_ARRAY_LIST((unsigned)x + i);
+    }
+    for (j = 0; j < 3u; j++) {
+        w[j] = PNC(array_word)(s, a, i, 0u, j);
+    }
+    switch (kind) {
+    case PNC_ARRAY_RAND:
+        return (int64_t)(w[0] % (uint64_t)PNC_TICKS_PER_TU);
+    case PNC_ARRAY_NORMRND:
+        return PNC(normrnd_of)(s, w, x, y);
+    case PNC_ARRAY_RANDN:
+        return PNC(normrnd_of)(s, w, 0, PNC_TICKS_PER_TU);
+    case PNC_ARRAY_EXPRND:
+        return PNC(exprnd_of)(s, w[0], x);
+    default: /* randi, unifrnd */
+        return PNC(randi_of)(s, w[0], x, y);
+    }
+}
+
+static void PNC(array_apply)(PNC(state) *s, unsigned a, unsigned stage, unsigned step) {
+    int64_t *v = &s->array_values[PNC_ARRAY_FIRST(a)];
+    unsigned length = PNC_ARRAY_FIRST(a + 1u) - PNC_ARRAY_FIRST(a), i, k;
+    int64_t x;
+    for (i = length; i-- > 1u;) {
+        if (step == PNC_ARRAY_SHUFFLE) {
+            k = (unsigned)(PNC(array_word)(s, a, i, stage, 0u) % (uint64_t)(i + 1u));
+            x = v[i];
+            v[i] = v[k];
+            v[k] = x;
+        } else if (step == PNC_ARRAY_REVERSE && length - 1u - i < i) {
+            k = length - 1u - i;
+            x = v[i];
+            v[i] = v[k];
+            v[k] = x;
+        }
+    }
+    if (step == PNC_ARRAY_SORT) {
+        for (i = 1u; i < length; i++) {
+            x = v[i];
+            for (k = i; k > 0u && v[k - 1u] > x; k--) {
+                v[k] = v[k - 1u];
+            }
+            v[k] = x;
+        }
+    }
+}
+
+/* every array's values for the run's seed (its draws' parameters were checked when the model was read) */
+static void PNC(init_arrays)(PNC(state) *s) {
+    unsigned a, i, stage;
+    for (a = 0; a < PNC_ARRAY_COUNT; a++) {
+        unsigned first = PNC_ARRAY_FIRST(a), length = PNC_ARRAY_FIRST(a + 1u) - first;
+        for (i = 0; i < length; i++) {
+            s->array_values[first + i] = PNC(array_made)(s, a, i);
+        }
+        for (stage = 1u; stage <= PNC_ARRAY_STEPS && PNC_ARRAY_STEP(a, stage - 1u) != 0u; stage++) {
+            PNC(array_apply)(s, a, stage, PNC_ARRAY_STEP(a, stage - 1u));
+        }
+    }
+}
+
+/* X[index], from 1 */
+static inline int64_t PNC(element)(PNC(state) *s, unsigned a, int64_t index) {
+    unsigned first = PNC_ARRAY_FIRST(a), length = PNC_ARRAY_FIRST(a + 1u) - first;
+    if (index < 1 || index > (int64_t)length) {
+        PNC(fail)(s, PNC_ERR_INDEX, (int)a);
         return 0;
     }
-    e = PNC(mul_q32)(s, PNC(neg_log2_q32)((PNC(word)(s, site, moment, 0u) >> 11) + 1u), UINT64_C(2977044471));
-    return s->error ? 0 : PNC(mul_q32)(s, (uint64_t)mu, (uint64_t)e);
+    return s->array_values[first + (unsigned)(index - 1)];
 }
+#endif
 #endif
 
 /* ---- times in tokens (`field: time;`): the low 32 bits of their ticks ----
@@ -1479,6 +1601,9 @@ void PNC(init)(PNC(state) *s) {
     }
 #endif
     PNC(init_variables)(s);
+#if PNC_ARRAYS
+    PNC(init_arrays)(s);
+#endif
     PNC(init_tokens)(s);
     /* The all-candidates pass, here and not in the first call of a real-time loop: a transition the initial
      * marking does not enable is no candidate until a place it reads changes (which marks it again), as the
@@ -1498,6 +1623,9 @@ void PNC(init)(PNC(state) *s) {
 void PNC(init_seeded)(PNC(state) *s, uint64_t seed) {
     PNC(init)(s);
     s->seed = seed;
+#if PNC_ARRAYS
+    PNC(init_arrays)(s); /* made again from this seed */
+#endif
 }
 #endif
 
@@ -1836,6 +1964,13 @@ static inline void PNC(error_text)(PNC(state) *s) {
 #if PNC_RANDOM
     case PNC_ERR_RANDOM:
         PNC(out_rom)(s, PNC_PSTR("bad random parameter in "));
+        break;
+#endif
+#if PNC_ARRAYS
+    case PNC_ERR_INDEX:
+        PNC(out_rom)(s, PNC_PSTR("index of "));
+        PNC(out_rom)(s, PNC(array_name)(s->error_arg));
+        PNC(out_rom)(s, PNC_PSTR(" out of range in "));
         break;
 #endif
     case PNC_ERR_QUEUE_OVERFLOW:

@@ -91,6 +91,20 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
 #define PNC_ERR_PAST (-14)          /* tick: a time before the controller's clock */
 /* an error of the run again: a random draw's bad parameter (lo > hi, a negative sigma or mean) */
 #define PNC_ERR_RANDOM (-15)
+/* an error of the run: an array read outside 1 .. its length (error_arg: the array) */
+#define PNC_ERR_INDEX (-16)
+
+/* how an array's values are made (PNC_ARRAY_BASE), and its steps (PNC_ARRAY_STEP) */
+#define PNC_ARRAY_LISTED 0u
+#define PNC_ARRAY_RANDI 1u
+#define PNC_ARRAY_UNIFRND 2u
+#define PNC_ARRAY_RAND 3u
+#define PNC_ARRAY_RANDN 4u
+#define PNC_ARRAY_NORMRND 5u
+#define PNC_ARRAY_EXPRND 6u
+#define PNC_ARRAY_SORT 1u
+#define PNC_ARRAY_REVERSE 2u
+#define PNC_ARRAY_SHUFFLE 3u
 /* not an error: tick's work per call ran out with an instant open; the next call goes on with it */
 #define PNC_WORK_LEFT 2
 

@@ -56,6 +56,7 @@ class Simulator:
             if not isinstance(tokens, int):
                 self.queues[self.place_index[place]] = list(tokens)
         self.variables = {v.name: v.initial for v in model.variables}
+        self.arrays = draws.model_arrays(model, seed)  # made once, when the run starts
         self.var_order = [v.name for v in model.variables if not v.is_input]  # the net never writes an input
         # the ideal plant (measured = commanded): input -> the output it follows, until the environment writes it
         self.following = {v.name: v.follows for v in model.inputs() if v.follows is not None}
@@ -249,7 +250,7 @@ class Simulator:
 
     def _scope(self, bound: dict, firing: int | None = None) -> Scope:
         """What logic reads; `firing`: the transition whose start or completion runs (its draws)."""
-        scope = Scope(self.variables, self._count_of, self.now, bound, self._warn)
+        scope = Scope(self.variables, self._count_of, self.now, bound, self._warn, arrays=self.arrays)
         if firing is not None:
             counter, moment = self.started[firing], 1 + self._moment()
             scope.draw = lambda kind, args, site, in_guard: draws.draw(kind, args, self.scale, lambda j: draws.word(
