@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -227,3 +228,86 @@ def test_hypothesis_reference_equals_generated_python_with_arrays(tmp_path_facto
     (directory / "h.py").write_text(render_files(model, "h")["h.py"], encoding="utf-8")
     module = load_python_controller(directory / "h.py")
     assert seeded_python_trace(module, model.dynamics.stop_at, seed) == _reference(model, seed)
+
+
+# ---- GPenSIM main files that draw arrays -----------------------------------------------------------------
+
+DRAWN_ARRIVALS = Path(__file__).parent / "data" / "gpensim_random" / "drawn_arrivals"
+
+
+def test_a_main_file_that_draws_arrival_times_keeps_them_as_an_array_in_every_execution(tmp_path):
+    """`sort(normrnd(10, 3, [1, 20]), 'descend')` popped from the end by tArrive_pre (Romssa Arena's
+    pattern): an array made when the run starts, the same in the four executions; the processor's
+    logic translated fully (GPenSIM's means over runs: bench/gpensim_random.py, docs/gpensim.md)."""
+    import pnc
+
+    loaded = pnc.load(str(DRAWN_ARRIVALS))
+    model = loaded.model
+    (array,) = model.arrays
+    assert (array.name, array.length) == ("ARRIVE", 20)
+    assert array.source.stages() == (("draw", "normrnd", (10000, 3000)), ("sort",), ("reverse",))
+    assert not [w for w in loaded.warnings if "leaves out" in w.message]
+    same_in_every_execution = _executions(model, tmp_path)
+    arrived = set()
+    for seed in (0, 1, 99):
+        arrived.add(same_in_every_execution(seed).count("start tArrive"))
+    assert len(arrived) > 1 and all(0 < n <= 20 for n in arrived)
+
+
+def _executions(model, tmp_path):
+    """A check of one seed: the reference's trace, once `pnc simulate`, the generated Python and the
+    compiled C were found to print it too."""
+    import pnc
+
+    out = tmp_path / "out"
+    pnc.compile(model, out)
+    module = load_python_controller(out / f"{model.name}.py")
+    until = model.dynamics.stop_at
+    if have_gcc():
+        compile_c([out / f"{model.name}_trace.c"], out / "trace", ["-I", str(out)])
+
+    def check(seed: int) -> str:
+        expected = _reference(model, seed)
+        assert runtime_trace_seeded(model, seed) == expected
+        assert seeded_python_trace(module, until, seed) == expected
+        if have_gcc():
+            assert run_program([str(out / "trace"), "--seed", str(seed), str(until / model.tick_scale())]) == expected
+        return expected
+    return check
+
+
+def test_a_permutation_of_a_list_and_a_drawn_row_are_known_as_draws_of_the_main_file():
+    from pnc.frontend.matlab.drawn import drawn_array, drawn_selection, drawn_step
+    from pnc.frontend.matlab.values import Cell, Drawn, NumArray
+    from pnc.errors import NO_SPAN
+
+    row = drawn_array("normrnd", [5.0, 2.0, NumArray.row([1, 4])], NO_SPAN)
+    assert (row.length, row.stages) == (4, (("draw", "normrnd", (5.0, 2.0)),))
+    assert drawn_step("sort", [row, "descend"], NO_SPAN).stages[1:] == (("sort",), ("reverse",))
+    assert drawn_array("normrnd", [5.0, 2.0, NumArray.row([3, 4])], NO_SPAN) is None   # a matrix: not kept
+    order = drawn_array("randperm", [3.0], NO_SPAN)
+    shuffled = drawn_selection(Cell.row(["A", "B", "C"]), [order], NO_SPAN)
+    assert isinstance(shuffled, Drawn) and shuffled.stages == (("list", ("A", "B", "C")), ("shuffle",))
+    assert drawn_selection(Cell.row(["A", "B"]), [order], NO_SPAN) is None                # lengths differ
+
+
+SHUFFLED_COLOURS = Path(__file__).parent / "data" / "gpensim_random" / "shuffled_colours"
+
+
+def test_a_colour_list_the_main_file_shuffles_is_handed_out_in_its_drawn_order(tmp_path):
+    """`colours(randperm(numel(colours)))` read at a run-time index into new_color (sbthepotato's pattern):
+    an enum array shuffled when the run starts.  Whatever the order, two of the four tokens are 'A': GPenSIM 10
+    fires tA twice and tOther twice in every run (5 of 5 under Octave, bench/gpensim_random.py --runs 5), and
+    so does pnc for every seed, in every execution; the order itself follows the seed."""
+    import pnc
+
+    model = pnc.load(str(SHUFFLED_COLOURS)).model
+    (array,) = model.arrays
+    assert array.type.kind == "enum" and array.source.op == "shuffle"
+    same_in_every_execution = _executions(model, tmp_path)
+    orders = set()
+    for seed in range(6):
+        trace = same_in_every_execution(seed)
+        assert trace.count("complete tA\n") == 2 and trace.count("complete tOther\n") == 2, trace
+        orders.add(tuple(line.split()[-1] for line in trace.splitlines() if " complete t" in line))
+    assert len(orders) > 1

@@ -433,7 +433,8 @@ def test_a_number_drawn_once_and_read_twice_is_one_draw_in_every_execution(tmp_p
     value is never below -1.  pnc draws into a variable first, in the reference, the Python
     runtime, the generated Python and the generated C."""
     from randomnets import compile_c, have_gcc, load_python_controller, run_program
-    from test_draws import _python_trace, _seeded_reference
+    from randomnets import seeded_python_trace
+    from test_draws import _seeded_reference
 
     import pnc
 
@@ -454,7 +455,7 @@ def test_a_number_drawn_once_and_read_twice_is_one_draw_in_every_execution(tmp_p
         expected = _seeded_reference(model, seed)
         assert [int(c) for c in re.findall(r"count=(\d+)", expected)] == [1, 2, 3, 4, 5], expected  # a + b == 1
         lows |= {float(v) for v in re.findall(r"low=(-?[0-9.]+)", expected)}
-        assert _python_trace(module, until, seed) == expected
+        assert seeded_python_trace(module, until, seed) == expected
         if have_gcc():
             assert run_program([str(out / "trace"), "--seed", str(seed), str(until / model.tick_scale())]) == expected
     assert min(lows) == -1.0, lows  # clamped on some seed, never below

@@ -18,7 +18,7 @@ from lark import Token
 
 from pnc.errors import Span, error
 from pnc.model import (
-    Arc, Assign, Binary, BOOL, Call, Conditional, EnumDecl, Expr, Fail, FieldDecl, If, INT, Literal, Logic,
+    Arc, Assign, Binary, BOOL, Call, Conditional, Element, EnumDecl, Expr, Fail, FieldDecl, If, INT, Literal, Logic,
     Name, Now, Place, Port, RecordDecl, Select, Stmt, TokenCount, TokenLiteral, Transition, Type, Unary, Warn,
 )
 from pnc.model.arcs import ARC_KIND_OF_ARROW, ArcKind
@@ -37,14 +37,6 @@ class ListLiteral(Expr):
     """`[a, b, ...]` as written: only an array's initial values (docs/language.md, "Arrays")."""
 
     items: tuple[Expr, ...]
-
-
-@dataclass(frozen=True)
-class ElementRef(Expr):
-    """`X[i]` as written; the validator checks that X is an array."""
-
-    array: str
-    index: Expr
 
 
 @dataclass(frozen=True)
@@ -572,7 +564,7 @@ class TreeBuilder:
 
     def element(self, meta, children):
         name, index = children
-        return ElementRef(str(name), index, span=self.meta_span(meta))
+        return Element(str(name), index, span=self.meta_span(meta))  # typed by the validator
 
     def list_literal(self, meta, children):
         return ListLiteral(tuple(c for c in children if c is not None), span=self.meta_span(meta))

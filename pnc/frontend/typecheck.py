@@ -17,7 +17,7 @@ from pnc.model import (
     BOOL, FIXED, INT, Assign, Binary, Call, Conditional, Element, EnumDecl, EnumValue, Expr, Fail, Field, If, Literal,
     Name, Now, SetField, Stmt, TokenCount, Type, Unary, VarRef, Warn,
 )
-from pnc.frontend.syntax import DecimalLiteral, ElementRef, FireableRef, ListLiteral
+from pnc.frontend.syntax import DecimalLiteral, FireableRef, ListLiteral
 from pnc.model.draws import DISTRIBUTIONS
 
 ARITHMETIC = {"+", "-", "*", "/", "mod"}
@@ -262,7 +262,7 @@ class ExprChecker:
         return replace(expr, args=tuple(args), type=INT if kind == "int" else FIXED, site=site,
                        moment=scope.draw_moment)
 
-    def _ElementRef(self, expr: ElementRef) -> Expr:
+    def _Element(self, expr: Element) -> Expr:
         self._not_in_constant(expr, f"'{expr.array}[...]'")
         if expr.array not in self.scope.arrays:
             raise error(f"'{expr.array}' is not an array", expr.span,

@@ -22,9 +22,9 @@ import re
 from dataclasses import dataclass, field
 
 from pnc.errors import Span
-from pnc.frontend.gpensim.paths import TEXT, Const, NumberText, Omission, Path, Selection, Untranslatable, \
-    identifier
-from pnc.model import BOOL, INT, Assign, Binary, Expr, FieldDecl, Literal, Name, Select, TokenLiteral, Unary
+from pnc.frontend.gpensim.paths import TEXT, ArrayText, Const, NumberText, Omission, Path, Selection, \
+    Untranslatable, identifier
+from pnc.model import BOOL, INT, Assign, Binary, Element, Expr, FieldDecl, Literal, Name, Select, TokenLiteral, Unary
 from pnc.frontend.gpensim.numbers import number_expr
 from pnc.frontend.gpensim.symbolic import COLOUR_TEXT, NO_COLOUR, colour_member, number_text, slot_field
 from pnc.frontend.syntax import unresolved_type
@@ -62,6 +62,8 @@ def plan_colours(paths: dict[str, list[Path]], inputs: dict[str, set[str]],
                  outputs: dict[str, set[str]]) -> ColourPlan | None:
     """`paths`: the firing paths of each transition's pre-processors.  None: no colours."""
     names = [c for ps in paths.values() for p in ps for c in (p.paint or ())]
+    names += [text for ps in paths.values() for p in ps for item, _ in (p.values or ()) if isinstance(item, ArrayText)
+              for text, _ in item.members]   # each string a shuffled row can give
     names += [c for ps in paths.values() for p in ps for s in p.selections for c in s.colours]
     selected = {s.place for ps in paths.values() for p in ps for s in p.selections}
     painting = {t for t, ps in paths.items() if any(p.paint or p.copy or p.values for p in ps)}
@@ -205,6 +207,10 @@ def _is_colour(item, colour: str, plan: ColourPlan, span: Span) -> Expr | None:
         return Literal(True, span=span, type=BOOL) if str(item.value) == colour else None
     if isinstance(item, NumberText):
         return None if number is None else Binary("==", item.sym.q, number_expr(number, span), span=span)
+    if isinstance(item, ArrayText):
+        member = dict(item.members).get(colour)
+        return None if member is None else Binary("==", Element(item.array, item.index.q, span=span),
+                                                  Name(f"{item.enum}.{member}", span=span), span=span)
     field_name = Name(f"{item.var}.{slot_field(item.index)}", span=span)
     if plan.slots.get(item.index, TEXT) == TEXT:
         if colour not in plan.texts:

@@ -16,7 +16,8 @@ from dataclasses import fields, replace
 
 from pnc.errors import Span
 from pnc.frontend.gpensim.symbolic import DRAWN
-from pnc.frontend.syntax import VarDecl, unresolved_type
+from pnc.frontend.gpensim.numbers import number_expr
+from pnc.frontend.syntax import ArrayDecl, ListLiteral, VarDecl, unresolved_type
 from pnc.model import FIXED, INT, Assign, Call, Expr, Literal, Name, Stmt
 from pnc.model.visit import walk as walk_expr
 
@@ -113,3 +114,32 @@ def _substitute(node, calls: dict):
     changes = {f.name: _substitute(getattr(node, f.name), calls) for f in fields(node)
                if f.name not in ("span", "type") and isinstance(getattr(node, f.name), (Expr, Stmt, tuple))}
     return replace(node, **changes) if changes else node
+
+
+def drawn_declaration(array, span: Span) -> ArrayDecl:
+    """The pnc array of a global_info array the main file draws (paths.ArrayField with a `drawn`):
+    `array A: fixed[550] = reverse(sort(normrnd(58500, 1200)));`, made from pnc's seed when the run starts,
+    in distribution what GPenSIM drew (docs/gpensim.md, "Random numbers")."""
+    stages, kind = array.drawn.stages, array.element_kind
+
+    def number(v: float) -> Expr:
+        return Literal(int(v), span=span, type=INT) if kind == "int" else number_expr(v, span)
+
+    base = stages[0]
+    if base[0] == "list":
+        initial: Expr = ListLiteral(tuple(number(v) for v in base[1]), span=span)
+    else:  # randi's bounds are ints; every other draw's parameters are fixed
+        initial = Call(base[1], tuple(number(v) for v in base[2]), span=span)
+    for stage in stages[1:]:
+        initial = Call(stage[0], (initial,), span=span)
+    return ArrayDecl(array.array, unresolved_type(kind), array.length, initial, span)
+
+
+def text_array_declaration(name: str, enum: str, members: dict[str, str], drawn, span: Span) -> ArrayDecl:
+    """`array cr: CrValue[72] = shuffle([CrValue.A, ...]);`: a row of strings the main file shuffles
+    (`C(randperm(n))`), one enum member per string, shuffled when the run starts."""
+    items = tuple(Name(f"{enum}.{members[text]}", span=span) for text in drawn.stages[0][1])
+    initial: Expr = ListLiteral(items, span=span)
+    for stage in drawn.stages[1:]:
+        initial = Call(stage[0], (initial,), span=span)
+    return ArrayDecl(name, unresolved_type(enum), drawn.length, initial, span)

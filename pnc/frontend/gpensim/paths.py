@@ -115,6 +115,18 @@ class NumberText:
 
 
 @dataclass(frozen=True)
+class ArrayText:
+    """`global_info.C(i)` of a row of strings the main file shuffles (`C(randperm(n))`): element i of
+    pnc's array `array` (of the enum `enum`, a member per string), made when the run starts."""
+
+    array: str
+    enum: str
+    members: tuple[tuple[str, str], ...]   # (the string, its enum member)
+    index: Sym
+    span: Span
+
+
+@dataclass(frozen=True)
 class ColourList:
     """`transition.new_color = {...}` with colours known only at run time: each item a Const string,
     a ColourItem or a NumberText."""
@@ -165,6 +177,24 @@ class ArrayField:
     values: tuple[float, ...]
     first: str                 # pnc's variables
     last: str
+    # an array the main file draws (pnc.frontend.matlab.values.Drawn): its values are pnc's array `array`,
+    # made when the run starts; `values` is then empty
+    drawn: object = None
+    array: str = ""
+
+    @property
+    def length(self) -> int:
+        return self.drawn.length if self.drawn is not None else len(self.values)
+
+    @property
+    def element_kind(self) -> str:
+        """"int" or "fixed": what its elements are (randi draws ints; a list of whole numbers is ints)."""
+        if self.drawn is None:
+            return "int" if all(float(v) == int(v) for v in self.values) else "fixed"
+        base = self.drawn.stages[0]
+        if base[0] == "list":
+            return "int" if all(float(v).is_integer() for v in base[1]) else "fixed"
+        return "int" if base[1] == "randi" else "fixed"
 
 
 @dataclass(frozen=True)
@@ -285,6 +315,7 @@ class Context:
     find_function: object = None           # name -> (Function, file) of a helper function, or None
     priorities: dict = field(default_factory=dict)  # transition -> its priority variable (priorset, get_priority)
     arrays: dict = field(default_factory=dict)    # global_info field -> ArrayField (numbers, only shortened)
+    text_arrays: dict = field(default_factory=dict)  # global_info field -> (pnc array, enum, members, Drawn) read
     int_copies: set = field(default_factory=set)  # <int variable>_read: a value read before it changed
     used_constants: set[str] = field(default_factory=set)
     numbers: list = field(default_factory=list)    # the decimals the logic writes (they choose the precision)

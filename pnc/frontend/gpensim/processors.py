@@ -37,7 +37,8 @@ from pnc.errors import NO_SPAN, Diagnostic, PncError, Span
 from pnc.frontend.gpensim.net import GpensimModule
 from pnc.frontend.gpensim.numbers import number_expr
 from pnc.frontend.gpensim.project import Project, is_main
-from pnc.frontend.gpensim.draws import draws_in, hoist, repeated_draw, site_of
+from pnc.frontend.gpensim.draws import (draws_in, drawn_declaration, hoist, repeated_draw, site_of,
+                                        text_array_declaration)
 from pnc.frontend.gpensim.colours import OUTPUT, ColourPlan, painting, plan_colours, select_of, selections_of
 from pnc.frontend.gpensim.functions import CALLS
 from pnc.frontend.gpensim.paths import (
@@ -46,7 +47,7 @@ from pnc.frontend.gpensim.paths import (
 from pnc.frontend.gpensim.symbolic import COLOUR_TEXT, DRAWN, Executor
 from pnc.frontend.matlab.syntax import Apply, Assign, Field, Ident, MFile, String, walk
 from pnc.frontend.matlab.builtins import FUNCTIONS
-from pnc.frontend.matlab.values import Cell, NumArray, Struct, Value, format_number, is_whole
+from pnc.frontend.matlab.values import Cell, Drawn, NumArray, Struct, Value, format_number, is_whole
 from pnc.frontend.syntax import ConstDecl, ModuleDecl, VarDecl, unresolved_type
 from pnc.model.arcs import ArcKind
 from pnc.model.visit import walk as walk_expr
@@ -264,7 +265,7 @@ class _Translator:
                     for target in node.targets:
                         if isinstance(target, Apply) and isinstance(target.base, Field):  # X(end) = []
                             target = target.base
-                            if not isinstance(self.global_info.get(target.name), NumArray):
+                            if not isinstance(self.global_info.get(target.name), (NumArray, Drawn)):
                                 continue   # not an array pnc knows: read as before, its reason named
                         if isinstance(target, Field) and isinstance(target.base, Ident) and \
                                 target.base.name == "global_info":
@@ -279,10 +280,12 @@ class _Translator:
         arrays = {}
         for name in self.assigned_fields:
             initial = self.global_info.get(name)
+            base = identifier(name)
             if isinstance(initial, NumArray) and min(initial.rows, initial.cols) == 1 and \
                     all(math.isfinite(v) for v in initial.data):
-                base = identifier(name)
                 arrays[name] = ArrayField(name, tuple(initial.data), f"{base}_first", f"{base}_last")
+            elif isinstance(initial, Drawn) and all(not isinstance(v, str) for v in initial.stages[0][-1]):
+                arrays[name] = ArrayField(name, (), f"{base}_first", f"{base}_last", initial, base)
         return arrays
 
     def variables(self, types: dict[str, str]) -> tuple[dict[str, Variable], dict[str, tuple[str, ...]]]:
@@ -669,11 +672,17 @@ class _Translator:
                 self.out.numbers.append(float(value))
             self.out.items.append(ConstDecl(name, None, _literal(value, self.field_span(name)), self.field_span(name)))
         for array in context.arrays.values():
-            if array.first in used or array.last in used:
-                span = self.field_span(array.name)
-                self.out.items.append(VarDecl(array.first, unresolved_type("int"), Literal(1, type=INT), span=span))
-                self.out.items.append(VarDecl(array.last, unresolved_type("int"), Literal(len(array.values), type=INT),
-                                              span=span))
+            span = self.field_span(array.name)
+            for cursor, initial in ((array.first, 1), (array.last, array.length)):
+                if cursor in used:  # (popped from the end only: the first element never moves)
+                    self.out.items.append(VarDecl(cursor, unresolved_type("int"), Literal(initial, type=INT),
+                                                  span=span))
+            if array.drawn is not None and (array.first in used or array.last in used):
+                self.out.items.append(drawn_declaration(array, span))
+        for name, (array, enum, members, drawn) in context.text_arrays.items():  # shuffled rows of strings
+            span = self.field_span(name)
+            self.out.items.append(EnumDecl(enum, tuple(m for _, m in members), span))
+            self.out.items.append(text_array_declaration(array, enum, dict(members), drawn, span))
         for counter in sorted(context.counters.values()):
             self.out.items.append(VarDecl(counter, unresolved_type("int"), Literal(0, type=INT),
                                           span=Span("<timesfired>", 0, 0)))

@@ -30,9 +30,9 @@ from pnc.frontend.gpensim.functions import (
     CALLS, COLOUR_FUNCTIONS, FUNCTION_OPERATORS, OUTPUT_FUNCTIONS, RESOURCE_FUNCTIONS, SECOND_OUTPUTS,
 )
 from pnc.frontend.gpensim.paths import (
-    TEXT, ArrayView, ColourItem, ColourList, Const, Context, Fork, Leaf, LeftOut, Marker, NumberText, Omission, Path,
-    Processor, Sym, SymRange, TokenColours, TransitionArg, Untranslatable, Variable, array_length, enum_member,
-    identifier, numeric_type,
+    TEXT, ArrayText, ArrayView, ColourItem, ColourList, Const, Context, Fork, Leaf, LeftOut, Marker, NumberText,
+    Omission, Path, Processor, Sym, SymRange, TokenColours, TransitionArg, Untranslatable, Variable, array_length,
+    enum_member, identifier, numeric_type,
 )
 from pnc.frontend.matlab.builtins import FUNCTIONS, RANDOM
 from pnc.frontend.matlab.operations import WholeIndex, binary_value, index_value
@@ -40,12 +40,12 @@ from pnc.frontend.matlab.syntax import (
     Apply, Assign, BinOp, Brackets, CellIndex, Command, EndIndex, ExprStmt, Field, For, Global, Ident, If, Jump,
     Node, Number, Range, String, Switch, Transpose, Try, UnOp, While, walk,
 )
-from pnc.frontend.matlab.values import (Cell, EvalError, NumArray, Struct, Unknown, Value, describe, is_whole, numel,
-                                        scalar, truth)
+from pnc.frontend.matlab.values import (Cell, Drawn, EvalError, NumArray, Struct, Unknown, Value, describe, is_whole,
+                                        numel, scalar, truth)
 from pnc.frontend.gpensim.numbers import number_expr
 from pnc.model.visit import walk as walk_expr
-from pnc.model import BOOL, INT, Assign as PncAssign, Binary, Call, Conditional, Expr, Fail as PncFail, \
-    Literal, Name, Unary
+from pnc.model import BOOL, INT, Assign as PncAssign, Binary, Call, Conditional, Element, Expr, \
+    Fail as PncFail, Literal, Name, Unary
 
 MAX_LEAVES = 512
 #: the random functions pnc translates, into its draws of the same names (pnc.model.draws)
@@ -369,6 +369,8 @@ class Executor:
             return
         variable = self.c.variables[name]
         sym = self.as_type(value, variable, span)
+        if variable.type == "int":  # a local that read the old value keeps it (`i = n + 1; n = n + 1; C(i)`)
+            self.keep_reads(variable.name, path, span)
         path.effects.append(PncAssign(variable.name, sym.q, span=span))
         path.first_effect = path.first_effect or span
         path.assigned[name] = Sym(variable.type, sym.g, sym.s, Name(variable.name, span=span))
@@ -381,7 +383,7 @@ class Executor:
                 path.colours.append(span)
                 path.paint, path.copy = None, value.var   # the colours of the token a selection found
                 path.values = None
-            elif name == "new_color" and isinstance(value, (ColourList, ColourItem, NumberText)):
+            elif name == "new_color" and isinstance(value, (ColourList, ColourItem, NumberText, ArrayText)):
                 items = value.items if isinstance(value, ColourList) else (value,)
                 path.colours.append(span)
                 path.paint = tuple(str(i.value) for i in items if isinstance(i, Const))
@@ -548,6 +550,10 @@ class Executor:
     def index(self, base, args: list, span: Span):
         if isinstance(base, ArrayView):
             return self.array_index(base, args, span)
+        if isinstance(base, Const) and isinstance(base.value, Drawn) and base.name is not None and len(args) == 1:
+            text = self.text_array(base, args[0], span)
+            if text is not None:
+                return text
         if isinstance(base, Const) and isinstance(base.value, Unknown):  # say why it is unknown
             raise Untranslatable(f"{base.value.reason} (at {base.value.span})", span)
         if isinstance(base, Const) and all(isinstance(a, Const) for a in args):
@@ -623,6 +629,9 @@ class Executor:
                 self.c.slot_texts.add(text)
                 return Name(f"{COLOUR_TEXT}.{colour_member(text)}", span=span)
             return None if number is None else self.lift(Const(number), span).q
+        if isinstance(item, ArrayText):  # its flags are painted; pnc keeps no position for it
+            wrote.add(TEXT)
+            return None
         if isinstance(item, NumberText):
             kind = self.slot_type(index, item.sym.type)
             wrote.add(item.sym.type)
@@ -697,6 +706,20 @@ class Executor:
         path.assigned[key] = Sym("int", value.g, value.s, Name(var, span=span))
         return Const(NumArray(0, 0, ()))
 
+    def text_array(self, base: Const, index, span: Span) -> ArrayText | None:
+        """`global_info.C(i)` of a shuffled row of strings: an element of pnc's enum array (None: not such a row)."""
+        stages = base.value.stages
+        if stages[0][0] != "list" or not all(isinstance(v, str) for v in stages[0][1]):
+            return None
+        at = self.lift(index, span)
+        if at.type != "int":
+            raise Untranslatable(f"global_info.{base.name} indexed by a value that is not a whole number", span)
+        name = identifier(base.name)
+        enum = identifier(base.name[:1].upper() + base.name[1:] + "Value")
+        members = tuple((text, colour_member(text)) for text in dict.fromkeys(stages[0][1]))
+        self.c.text_arrays[base.name] = (name, enum, members, base.value)
+        return ArrayText(name, enum, members, at, span)
+
     # ---- global_info arrays that processors shorten (paths.ArrayField)
     def array_index(self, view: ArrayView, args: list, span: Span):
         """`X(k)`, `X(end)`: an element (a chain of conditionals over its position); `X(a:b)`: a view."""
@@ -705,6 +728,10 @@ class Executor:
         arg = args[0]
         if isinstance(arg, SymRange):
             return ArrayView(view.array, self.position(view, arg.start, span), self.position(view, arg.stop, span))
+        if view.array.drawn is not None:  # drawn by the main file: pnc's array, made when the run starts
+            self.c.numbers += [v for v in view.array.drawn.stages[0][-1] if v != int(v)]
+            return self.position(view, arg, span).map(view.array.element_kind,
+                                                      lambda at: Element(view.array.array, at, span=span))
         self.c.numbers += [v for v in view.array.values if v != int(v)]   # they choose the precision
         return array_element(view.array, self.position(view, arg, span), span)
 
@@ -1067,7 +1094,7 @@ def _is_empty(value) -> bool:
 def array_element(array, position: Sym, span: Span) -> Sym:
     """The element at `position` of a known array: `if position == 1 then v1 else if ... else vN`
     (GPenSIM stops on a position outside the array; pnc reads the last element there)."""
-    kind = "int" if all(float(v) == int(v) for v in array.values) else "fixed"
+    kind = array.element_kind
 
     def literal(v: float) -> Expr:
         return Literal(int(v), span=span, type=INT) if kind == "int" else number_expr(v, span)

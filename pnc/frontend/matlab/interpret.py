@@ -22,6 +22,7 @@ from typing import Callable
 
 from pnc.errors import NO_SPAN, Diagnostic, Span, error
 from pnc.frontend.matlab.builtins import FUNCTIONS, MULTI, OUTPUT, RANDOM
+from pnc.frontend.matlab.drawn import drawn_array, drawn_selection, drawn_step
 from pnc.frontend.matlab.syntax import (
     Apply, Assign, BinOp, Brackets, CellIndex, Colon, Command, DynamicField, EndIndex, ExprStmt, Field, For,
     Function, FunctionHandle, Global, Ident, If, Jump, MFile, Node, Number, Range, String, Switch, Transpose, Try,
@@ -31,7 +32,7 @@ from pnc.frontend.matlab.operations import (
     CsList, WholeIndex, binary_value, concatenate, elementwise, index_value, new_map, set_index,
 )
 from pnc.frontend.matlab.values import (
-    Cell, EvalError, MapValue, Num, NumArray, Struct, Text, Unknown, Value, describe, elements, numel, scalar, truth,
+    Cell, Drawn, EvalError, MapValue, Num, NumArray, Struct, Text, Unknown, Value, describe, elements, numel, scalar, truth,
     unknown_of,
 )
 
@@ -393,7 +394,11 @@ class Interpreter:
             base = self.single(self.expression(node.base, workspace), node.base.span)
             if isinstance(base, Unknown):
                 return [base]
-            return [index_value(base, self.indices(node.args, base, workspace), False, node.span)]
+            indices = self.indices(node.args, base, workspace, drawn=True)
+            if any(isinstance(i, Drawn) for i in indices):  # C(randperm(n)): C shuffled when the run starts
+                selected = drawn_selection(base, indices, node.span)
+                return [selected if selected is not None else next(i for i in indices if isinstance(i, Drawn))]
+            return [index_value(base, indices, False, node.span)]
         return [self.single(self.expression(node, workspace), node.span)]
 
     def arguments(self, nodes, workspace: Workspace) -> list[Value]:
@@ -410,6 +415,11 @@ class Interpreter:
         local = workspace.file.function(name) if workspace.file else None
         if local is not None:
             return self.call_function(local, workspace.file, args, span, nargout)
+        if name in RANDOM and unknown_of(*args) is None and (drawn := drawn_array(name, args, span)) is not None:
+            return [drawn]
+        if name in ("sort", "fliplr", "flipud", "flip") and args and isinstance(args[0], Drawn) and nargout <= 1:
+            stepped = drawn_step(name, args, span)
+            return [stepped if stepped is not None else args[0]]
         if name in RANDOM:
             raise EvalError(f"'{name}' draws a random number before the run; pnc draws only while the model "
                             "runs (in processors and firing times)", span)
@@ -460,7 +470,10 @@ class Interpreter:
             return base
         return index_value(base, self.indices(node.args, base, workspace), True, node.span)
 
-    def indices(self, nodes, base: Value, workspace: Workspace) -> list:
+    def indices(self, nodes, base: Value, workspace: Workspace, drawn: bool = False) -> list:
+        """The values of the subscripts; `drawn`: a Drawn one is kept (`C(randperm(n))`, where the caller
+        knows what to do with it), else it is what it was before pnc knew such draws: a random number
+        pnc cannot compute here."""
         result = []
         for position, node in enumerate(nodes):
             if isinstance(node, Colon):
@@ -468,8 +481,10 @@ class Interpreter:
                 continue
             self._ends.append((base, len(nodes), position))
             try:
-                result.append(self.known(self.single(self.expression(node, workspace), node.span), "an index",
-                                         node.span))
+                value = self.single(self.expression(node, workspace), node.span)
+                if isinstance(value, Drawn) and not drawn:
+                    raise EvalError(value.reason, value.span)
+                result.append(value if isinstance(value, Drawn) else self.known(value, "an index", node.span))
             finally:
                 self._ends.pop()
         return result

@@ -127,6 +127,17 @@ class Unknown:
 
 
 @dataclass(frozen=True)
+class Drawn(Unknown):
+    """An array drawn before the run (`sort(normrnd(mu, sd, [1, n]))`, `C(randperm(n))`): unknown to the
+    MATLAB pnc runs, but a value pnc can make when its run starts (docs/language.md, "Arrays").
+    `stages` from the inside out: ("draw", distribution, its arguments) or ("list", values: numbers
+    or strings), then ("sort",), ("reverse",), ("shuffle",)."""
+
+    length: int = 0
+    stages: tuple = ()
+
+
+@dataclass(frozen=True)
 class Opaque:
     kind: str                       # "net" | "dynamics" | "results"
     payload: Any = field(default=None, compare=False)
