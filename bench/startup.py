@@ -7,7 +7,8 @@ Each command runs `--runs` times as a fresh process (the kernels' caches warm
 from the first run on, which is the "warm install" of the targets); the table
 gives the least CPU time (user + system, from the children's rusage: the load
 of the other processes on the machine inflates wall time, not this) and the
-peak resident memory, and the ratio to the bare interpreter.  Targets
+peak resident memory, and the ratio to the bare interpreter.  With --against,
+the two trees' runs alternate, so a drift of the load weighs on both alike.  Targets
 (issue 19): check <= 2x, analyse <= 3x, memory <= 100 MiB.  Two anchors are
 measured: the interpreter itself (`--python`, the strict one the ratios use),
 and `python3 -c pass` as the shell finds `python3` on PATH, which under pyenv
@@ -41,18 +42,29 @@ WHOLE_TARGET = 30.0
 def measure(argv: list[str], runs: int, tree: Path = REPO) -> tuple[float, float]:
     """Least CPU seconds and largest peak memory (MiB) over `runs` fresh processes
     (each child's own rusage, from wait4)."""
+    return measure_side_by_side(argv, runs, [tree])[0]
+
+
+def measure_side_by_side(argv: list[str], runs: int, trees: list[Path]) -> list[tuple[float, float]]:
+    """`measure` for each tree, their runs taken in turn (one of each tree, `runs` times), so that a
+    change of the machine's load in the meantime weighs on every tree alike."""
+    best, peak = [float("inf")] * len(trees), [0.0] * len(trees)
+    for _ in range(runs):
+        for i, tree in enumerate(trees):
+            cpu, memory = run_once(argv, tree)
+            best[i], peak[i] = min(best[i], cpu), max(peak[i], memory)
+    return list(zip(best, peak))
+
+
+def run_once(argv: list[str], tree: Path) -> tuple[float, float]:
     env = dict(os.environ, PYTHONPATH=str(tree))
     env.pop("PYTHONDONTWRITEBYTECODE", None)  # a warm install has its bytecode
-    best, peak = float("inf"), 0.0
-    for _ in range(runs):
-        child = subprocess.Popen(argv, cwd=tree, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-        _, status, usage = os.wait4(child.pid, 0)
-        child.returncode = os.waitstatus_to_exitcode(status)
-        if child.returncode not in (0, 1):
-            raise SystemExit(f"{' '.join(argv)} failed ({child.returncode}):\n{child.stderr.read().decode()}")
-        best = min(best, usage.ru_utime + usage.ru_stime)
-        peak = max(peak, usage.ru_maxrss / 1024)  # KiB on Linux
-    return best, peak
+    child = subprocess.Popen(argv, cwd=tree, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(child.pid, 0)
+    child.returncode = os.waitstatus_to_exitcode(status)
+    if child.returncode not in (0, 1):
+        raise SystemExit(f"{' '.join(argv)} failed ({child.returncode}):\n{child.stderr.read().decode()}")
+    return usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024  # KiB on Linux
 
 
 def main() -> None:
@@ -77,8 +89,7 @@ def main() -> None:
     cpu_of: dict[str, list[float]] = {}
     for label, argv in rows:
         cells = []
-        for tree in trees:
-            cpu, peak = measure(argv, args.runs, tree)
+        for cpu, peak in measure_side_by_side(argv, args.runs, trees):
             cpu_of.setdefault(label, []).append(cpu)
             cells.append(f"{cpu:7.3f} {cpu / cpu_of['python -c pass'][0]:6.1f} {peak:6.1f}")
         target = TARGETS.get(label.split()[-1])
@@ -117,7 +128,7 @@ def whole_against_naive(python: str, trees: list[Path], runs: int) -> None:
     argv = [python, "-m", "pnc", "analyse", str(REPO / WHOLE_NET), "--no-progress", "--format", "json"]
     for tree in trees:
         measure(argv, 1, tree)  # the kernels' caches, as above
-    cells = [measure(argv, runs, tree) for tree in trees]
+    cells = measure_side_by_side(argv, runs, trees)
     started = time.process_time()
     naive = naive_bfs(net_of(read_pnml(REPO / WHOLE_NET)))
     naive_cpu = time.process_time() - started
