@@ -3,6 +3,16 @@
     python bench/reachability.py [--timeout 60] [--quick] [--no-peers]
     python bench/reachability.py --rates     # pnc's exploration rate on the million-state MCC nets
     python bench/reachability.py --targets   # issue 10's targets, side by side with the naive BFS
+    python bench/reachability.py --instructions [--against TREE]   # the kernels' work, counted
+
+--instructions counts the machine instructions of fixed workloads (the
+explicit explorer's and the partial-order engine's compiled kernels, see
+`COUNTED`) under valgrind's callgrind, in this tree and in the checkout TREE,
+side by side: a count does not depend on the load of the machine, where a
+time varies by 15 % and more on a shared one.  Each workload runs once
+uncounted (numba loads its machine code), then once counted; callgrind is
+started with instrumentation off and switched on around the counted run
+only, by client requests from a small C helper compiled here with `cc`.
 
 The naive baseline (`naive_bfs`) is what anyone would write first: a dict of
 markings and a deque, every transition tested in every state, in pure
@@ -25,6 +35,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import subprocess
 import sys
 import time
@@ -342,6 +353,90 @@ def rates() -> str:
     return "\n".join(lines)
 
 
+#: --instructions' workloads: label, MCC net, engine, successor graph kept, state budget (None: all)
+COUNTED = (("explicit, one-word keys", "ResAllocation-PT-R003C010", "explicit", False, 200_000),
+           ("explicit, graph kept", "Kanban-PT-00005", "explicit", True, 100_000),
+           ("explicit, multi-word keys", "NeoElection-PT-3", "explicit", False, 20_000),
+           ("POR, deadlock search", "NeoElection-PT-3", "por", False, 10_000),
+           ("POR, whole reduced graph", "Philosophers-PT-000010", "por", False, None))
+
+_CLIENT_REQUESTS = r"""
+#include <valgrind/callgrind.h>
+void counting_on(void) { CALLGRIND_START_INSTRUMENTATION; CALLGRIND_ZERO_STATS; }
+void counting_off(const char *label) { CALLGRIND_DUMP_STATS_AT(label); CALLGRIND_STOP_INSTRUMENTATION; }
+"""
+
+# run in a fresh interpreter of the tree measured (sys.argv: tree, helper library, COUNTED as JSON, MCC)
+_COUNTING_CHILD = r"""
+import ctypes, json, sys
+from pathlib import Path
+sys.path.insert(0, sys.argv[1])
+COUNTED, MCC = json.loads(sys.argv[3]), Path(sys.argv[4])
+from pnc.analysis.engines import Budget, explore as explore_with
+from pnc.analysis.reachability import explore
+from pnc.frontend.pnml import read_pnml
+from pnc.model.net import net_of
+
+helper = ctypes.CDLL(sys.argv[2])
+for label, name, engine, record_graph, states in COUNTED:
+    net = net_of(read_pnml(MCC / f"{name}.pnml"))
+    if engine == "explicit":
+        run = lambda: explore(net, record_graph=record_graph, max_states=states or 5_000_000)
+    else:
+        run = lambda: explore_with(net, Budget(max_states=states or 5_000_000), engine, max_deadlocks=1)
+    run()  # uncounted: numba loads the kernels' machine code
+    helper.counting_on()
+    run()
+    helper.counting_off(label.encode())
+"""
+
+
+def instructions(trees: list[Path]) -> str:
+    """`COUNTED` under callgrind in each tree, as a table of instruction counts and their ratio."""
+    import shutil
+    import tempfile
+
+    if not shutil.which("valgrind") or not shutil.which("cc"):
+        raise SystemExit("--instructions needs valgrind (with its headers) and a C compiler (cc)")
+    counts = []
+    with tempfile.TemporaryDirectory() as folder:
+        folder = Path(folder)
+        (folder / "requests.c").write_text(_CLIENT_REQUESTS)
+        helper = folder / "requests.so"
+        subprocess.run(["cc", "-O1", "-shared", "-fPIC", "-o", str(helper), str(folder / "requests.c")], check=True)
+        runs = [subprocess.Popen(["valgrind", "--tool=callgrind", "--instr-atstart=no",
+                                  f"--callgrind-out-file={folder / f'tree{number}.out'}", sys.executable, "-c",
+                                  _COUNTING_CHILD, str(tree), str(helper), json.dumps(COUNTED), str(MCC)],
+                                 cwd=tree, env={**os.environ, "PYTHONHASHSEED": "0"}, stdout=subprocess.DEVNULL,
+                                 stderr=subprocess.PIPE, text=True)
+                for number, tree in enumerate(trees)]  # side by side: the counts do not depend on the load
+        for number, run in enumerate(runs):
+            _, errors = run.communicate()
+            if run.returncode:
+                raise SystemExit(f"the counted run in {trees[number]} failed:\n{errors[-2000:]}")
+            counts.append(_dumped_counts(folder, f"tree{number}.out"))
+    head = "| workload | net | " + " | ".join(f"instructions, {tree}" for tree in trees)
+    head += " | ratio |" if len(trees) == 2 else " |"
+    lines = [head, "|" + " --- |" * (2 + len(trees) + (len(trees) == 2))]
+    for label, name, _, _, states in COUNTED:
+        row = [label, name + (f", first {states:,} states" if states else "")]
+        row += [f"{c[label]:,}" for c in counts]
+        if len(trees) == 2:
+            row.append(f"{counts[0][label] / counts[1][label]:.4f}")
+        lines.append("| " + " | ".join(row) + " |")
+    return "\n".join(lines)
+
+
+def _dumped_counts(folder: Path, stem: str) -> dict[str, int]:
+    """Each dump's label (its trigger) and its instruction count (callgrind's summary line)."""
+    found = {}
+    for dump in folder.glob(stem + ".*"):
+        text = dump.read_text()
+        label = text.split("Client Request: ", 1)[1].split("\n", 1)[0]
+        found[label] = int(text.split("\nsummary: ", 1)[1].split()[0])
+    return found
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--timeout", type=float, default=60.0, help="seconds per peer run")
@@ -351,7 +446,14 @@ def main(argv=None) -> int:
     parser.add_argument("--targets", action="store_true", help="issue 10's targets against the naive BFS")
     parser.add_argument("--naive-seconds", type=float, default=60.0,
                         help="time cap of the naive BFS on each million-state net (its rate is measured)")
+    parser.add_argument("--instructions", action="store_true",
+                        help="count the kernels' instructions on fixed workloads (valgrind), see --against")
+    parser.add_argument("--against", type=Path, metavar="TREE",
+                        help="with --instructions: also in this checkout, side by side (columns: this tree, TREE)")
     args = parser.parse_args(argv)
+    if args.instructions:
+        print(instructions([REPO] + ([args.against.resolve()] if args.against else [])))
+        return 0
     if args.rates:
         print(rates())
         return 0
