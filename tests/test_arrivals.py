@@ -8,7 +8,7 @@ import subprocess
 import sys
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from pnc.cli import main
@@ -70,8 +70,7 @@ def test_too_many_tokens_is_the_usual_overflow_error():
 def test_the_runtime_and_the_reference_agree_on_random_nets_and_schedules(seed, schedule):
     model = seeded_model(seed)
     plain = [p.name for p in model.places if not p.token_type]
-    if not plain:
-        return
+    assume(plain)
     scale = 10 ** model.precision
     arrivals = sorted((tick * scale // 2, plain[(tick + count) % len(plain)], count) for tick, count in schedule)
     both(model, arrivals, until=25 * scale)

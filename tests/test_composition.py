@@ -8,7 +8,7 @@ import json
 from types import SimpleNamespace
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from test_engines import nets
 
@@ -31,8 +31,7 @@ def test_module_bounds_and_dead_transitions_hold_in_the_composition(net, data):
     owner = data.draw(st.lists(st.integers(0, 2), min_size=len(net.transitions), max_size=len(net.transitions)))
     modules = {f"m{k}": frozenset(t for t, o in zip(net.transitions, owner) if o == k) for k in range(3)}
     whole = explore(net, BUDGET, "explicit", liveness=False)
-    if not whole.complete:
-        return
+    assume(whole.complete)
     bounds, _, dead = combined(project_modules(net, modules, BUDGET, "explicit"))
     for place, bound in bounds.items():
         assert whole.bounds[place] is not None and whole.bounds[place] <= bound

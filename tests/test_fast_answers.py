@@ -46,8 +46,7 @@ def test_the_state_equation_never_refutes_a_reachable_marking(data):
     arcs and priorities included: they only forbid firings)."""
     net = data.draw(nets())
     space = explore(net, max_states=3_000)
-    if not space.complete:
-        return
+    assume(space.complete)
     markings = [space.marking(s) for s in range(space.n_states)]
     equation = stateequation.StateEquation(net)
     conjunct = data.draw(conjuncts(len(net.places)))

@@ -9,7 +9,7 @@ import re
 from pathlib import Path
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from pnc.cli import main
@@ -137,8 +137,7 @@ SAMPLES = [(REPO / "models" / "examples" / name).read_text(encoding="utf-8")
 @given(st.sampled_from(SAMPLES), st.integers(0, 2**32))
 def test_the_layout_does_not_depend_on_the_spacing(source, seed):
     respaced = _respaced(source, seed)
-    if grammar().parse(respaced) != grammar().parse(source):  # a space that joined two tokens: not a respacing
-        return
+    assume(grammar().parse(respaced) == grammar().parse(source))  # a space that joined two tokens: not a respacing
     assert layout(respaced) == layout(source)
 
 

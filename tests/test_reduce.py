@@ -83,8 +83,7 @@ def test_the_reduced_net_shows_the_properties_what_the_original_shows(data):
     properties = data.draw(asked(net))
     reduction = reduce.for_properties(net, properties)
     big, small = reachable(net), reachable(reduction.net)
-    if big is None or small is None:
-        return
+    assume(big is not None and small is not None)
     places, transitions = reduce.visible(net, properties)
     assert seen_by(net, big, places, transitions) == seen_by(reduction.net, small, places, transitions)
     if any(p.kind is EF and isinstance(p.formula, Deadlock) for p in properties):
