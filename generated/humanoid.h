@@ -44,7 +44,7 @@
 #define HUMANOID_H
 
 /* This `pnc compile`'s build id: humanoid.py and humanoid_trace.c carry the same and refuse a mix. */
-#define HUMANOID_BUILD_ID 0x8cc29a1a0aacb4
+#define HUMANOID_BUILD_ID 0x40c78c67b8f9dc
 
 #include <stdbool.h>
 #include <stdint.h>

@@ -72,7 +72,7 @@ class _RangeError(Exception):
 
 
 class APIError(ValueError):
-    """A wrong call of the controller's API (an unknown place, a bad token, ...)."""
+    """A wrong call of the controller's API (an unknown place, a bad token, a bad line of a token file, ...)."""
 
 
 # ---- checked arithmetic (pnc.model.evaluate, bit for bit) ----
@@ -526,7 +526,7 @@ class Program:
             if row is None:
                 missing = [field[0] for field in fields if field[0] not in header]
                 if missing:
-                    raise SystemExit("%s:%d: missing columns: %s" % (path, number, ", ".join(missing)))
+                    raise APIError("%s:%d: missing columns: %s" % (path, number, ", ".join(missing)))
                 continue
             tokens.append(tuple(self._cell(row[name], kind, enum, path, number, low, high)
                                 for name, kind, enum, low, high in fields))
@@ -551,12 +551,12 @@ class Program:
         for number, header, row in _csv_rows(path):
             if row is None:
                 if "time" not in header or any(c not in ("time", "count") for c in header):
-                    raise SystemExit("%s:%d: the header of plain tokens is: time, count" % (path, number))
+                    raise APIError("%s:%d: the header of plain tokens is: time, count" % (path, number))
                 continue
             tick = _parse_fixed(row["time"], self.precision)
             count = row.get("count", "1")
             if tick is None or tick < 0 or not count.isdigit():
-                raise SystemExit("%s:%d: bad time or count" % (path, number))
+                raise APIError("%s:%d: bad time or count" % (path, number))
             found.append((tick, place, int(count)))
         return found
 
@@ -569,17 +569,17 @@ class Program:
         if kind == "enum":
             lowered = [m.lower() for m in self.enum_members[enum]]
             if text.lower() not in lowered:
-                raise SystemExit("%s:%d: unknown value %r" % (path, number, text))
+                raise APIError("%s:%d: unknown value %r" % (path, number, text))
             return lowered.index(text.lower())
         if kind == "bool":
             if text.lower() not in ("true", "false"):
-                raise SystemExit("%s:%d: expected true or false, got %r" % (path, number, text))
+                raise APIError("%s:%d: expected true or false, got %r" % (path, number, text))
             return 1 if text.lower() == "true" else 0
         value = _parse_fixed(text, self.precision if kind == "fixed" else 0)
         if value is None:
-            raise SystemExit("%s:%d: bad number %r" % (path, number, text))
+            raise APIError("%s:%d: bad number %r" % (path, number, text))
         if low is not None and not low <= value <= high:
-            raise SystemExit("%s:%d: %r is outside the field's range" % (path, number, text))
+            raise APIError("%s:%d: %r is outside the field's range" % (path, number, text))
         return value
 
 
@@ -587,21 +587,25 @@ def _csv_rows(path):
     """(line number, header, row) for each row of a CSV file, `#` comments and
     blank lines skipped: first (number, header, None), then a dict per row."""
     header = None
-    with open(path, encoding="utf-8") as handle:
-        for number, raw_line in enumerate(handle, 1):
-            line = raw_line.split("#", 1)[0].strip()
-            if not line:
-                continue
-            cells = [cell.strip() for cell in line.split(",")]
-            if header is None:
-                header = cells
-                yield number, header, None
-                continue
-            if len(cells) != len(header):
-                raise SystemExit("%s:%d: expected %d cells, got %d" % (path, number, len(header), len(cells)))
-            yield number, header, dict(zip(header, cells, strict=True))
+    try:
+        with open(path, encoding="utf-8") as handle:
+            lines = handle.read().split("\n")  # (universal newlines: as iterating the file)
+    except (OSError, UnicodeDecodeError) as problem:
+        raise APIError("cannot read %s: %s" % (path, problem)) from None
+    for number, raw_line in enumerate(lines, 1):
+        line = raw_line.split("#", 1)[0].strip()
+        if not line:
+            continue
+        cells = [cell.strip() for cell in line.split(",")]
+        if header is None:
+            header = cells
+            yield number, header, None
+            continue
+        if len(cells) != len(header):
+            raise APIError("%s:%d: expected %d cells, got %d" % (path, number, len(header), len(cells)))
+        yield number, header, dict(zip(header, cells, strict=True))
     if header is None:
-        raise SystemExit("%s:1: missing header row" % path)
+        raise APIError("%s:1: missing header row" % path)
 
 
 def _attributed(program, t, problem):
@@ -1367,7 +1371,10 @@ def run_main(program, controller_class, argv=None):
     if arrivals and program.semantics == "gpensim":
         parser.error("--tokens PLACE@T: tokens at given times run under pnc's rules only, not GPenSIM's")
     for place, path in pushes:
-        tokens = program.read_tokens_csv(place, path)
+        try:
+            tokens = program.read_tokens_csv(place, path)
+        except APIError as problem:
+            parser.error(str(problem))
         refused = [i for i, token in enumerate(tokens) if not controller.push(place, token)]
         if refused:
             sys.stderr.write(refusal_note(place, len(tokens), refused) + "\n")
@@ -5216,7 +5223,7 @@ class HumanoidController(Controller):
 
 CONTROLLER = HumanoidController  # the controller class, under a fixed name
 
-BUILD_ID = "8cc29a1a0aacb4"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
+BUILD_ID = "40c78c67b8f9dc"  # this `pnc compile`'s: humanoid.h and humanoid_trace.c carry the same
 
 
 def _refuse_a_mix(module_file):

@@ -95,6 +95,18 @@ def test_the_generated_pythons_host_program_takes_the_same_schedule(tmp_path):
         assert out == both(MODEL, PRESSES)
 
 
+def test_the_generated_pythons_host_program_says_which_line_of_a_schedule_is_wrong(tmp_path):
+    """Exit 2 with file:line, as the C trace program does, not a SystemExit from the runtime's library."""
+    compile_model(MODEL, tmp_path)
+    bad, missing = tmp_path / "bad.csv", tmp_path / "missing.csv"
+    bad.write_text("time, count\n2, 1\n3.5, x\n")
+    for path, message in ((bad, f"{bad}:3: bad time or count"),
+                          (missing, f"cannot read {missing}: [Errno 2] No such file or directory: '{missing}'")):
+        run = subprocess.run([sys.executable, str(tmp_path / "button.py"), "--tokens", f"pButton={path}"],
+                             capture_output=True, text=True)
+        assert (run.returncode, run.stderr.splitlines()[-1]) == (2, f"button.py: error: {message}")
+
+
 def test_bad_schedules_are_clear_errors(tmp_path):
     typed = load_text("token C { n: int; } module m { places pIn: C, pOut; transitions t; "
                       "arcs { pIn -> t -> pOut; } ports in pIn; }", "m.pn").model
