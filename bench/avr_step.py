@@ -7,7 +7,9 @@ under simavr; its waitingN scenarios dispatch a command past N commands waiting 
 default the commit before the real-time API, where the loop's call was advance_to; tick is advance_to
 plus the inbox).  Prints one row per scenario: the worst call in ms, the tick it happened at, and
 issue 16's target.  The MCU is the firmware's (firmware/avr.mk's AVR_MCU: a make prefix of the
-targets registry) unless --mcu names another.  Needs avr-gcc, simavr and make.
+targets registry) unless --mcu names another; on the ATmega328P the bench has the 16 command cells that
+fit its RAM beside its stack (firmware/avr.mk), so pushes beyond them are refused (counted), and a header
+whose state does not fit is said so.  Needs avr-gcc, simavr and make.
 """
 
 from __future__ import annotations
@@ -38,6 +40,8 @@ def measure(header_dir: Path, build: Path, mcu: str, extra: str = "") -> dict[st
     result = subprocess.run(["make", "-s", "-C", str(REPO / "firmware"), f"BUILD={build}", f"GEN={header_dir}",
                              f"PYTHON={sys.executable}", f"BENCH_EXTRA={extra}", f"AVR_MCU={mcu}", "bench-avr"],
                             capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=3600)
+    if result.returncode != 0 and "leave less RAM for the stack" in result.stderr:
+        return {}  # the header's state does not fit this MCU with the bench's cells and stack (avr_ram.ld)
     if result.returncode != 0:
         raise SystemExit(f"bench-avr failed:\n{result.stdout}\n{result.stderr}")
     return {name: tuple(int(x or 0) for x in numbers) for name, *numbers in LINE.findall(result.stdout)}
@@ -63,6 +67,9 @@ def main(argv: list[str] | None = None) -> int:
     for name, target in TARGETS.items():
         cells = []
         for run in (before, now):
+            if not run:
+                cells.append("does not fit (RAM)")
+                continue
             us, tick, refused, behind = run.get(name, (0, 0, 0, 0, 0))[:4]
             cells.append(f"{us / 1000:.3f} ms @ tick {tick}" + (f" ({refused} refused)" if refused else "")
                          + (f" +{behind} ticks" if behind else ""))
@@ -74,7 +81,8 @@ def main(argv: list[str] | None = None) -> int:
 def print_waiting(rev: str, before: dict, now: dict) -> None:
     """The waitingN scenarios: the cycles of one TU (a dispatch past N waiting commands, the head's and
     the torso's moves), and what each waiting command adds to it."""
-    counts = [n for n in (0, 4, 8, 12) if f"waiting{n}" in before and f"waiting{n}" in now]
+    counts = [n for n in (0, 4, 8, 12) if f"waiting{n}" in before and f"waiting{n}" in now
+              and not before[f"waiting{n}"][2] and not now[f"waiting{n}"][2]]
     if len(counts) < 2:
         return
     print()

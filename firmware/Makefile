@@ -76,7 +76,7 @@ run-avr: $(AVR_BUILD)/fw.elf
 # (servo_sim.c, on Debian's libsimavr), every joint's pulse checked against the angle the
 # controller commands in `pnc simulate` (servo_check.py: at every instant, and so at the end of each command).
 SIMAVR_FLAGS = $(shell pkg-config --cflags --libs simavr 2>/dev/null || echo -I/usr/include/simavr -lsimavr)
-$(BUILD)/servo_sim: servo_sim.c
+$(BUILD)/servo_sim: servo_sim.c sim_start.h
 	mkdir -p $(BUILD)
 	$(HOSTCC) -std=gnu99 -O2 -Wall -Wextra -Werror $< $(SIMAVR_FLAGS) -o $@
 
@@ -88,8 +88,10 @@ run-servos: $(AVR_BUILD)/fw.elf $(BUILD)/servo_sim
 # figure 5, of 22 axes moving, of a burst of 24 commands, with the lean controller.
 # 24 command cells, for the burst, and an inbox of 2 (the bench posts nothing); the lean build's stack is smaller than the firmware's (measured:
 # the report line), so the link keeps 600 B for it.
-BENCH_FLAGS := -g -DPNC_TRACE=0 -UHUMANOID_POOL_Command -DHUMANOID_POOL_Command=24 -DHUMANOID_INBOX=2u $(BENCH_EXTRA)
-$(AVR_BUILD)/bench.elf: AVR_STACK := 600
+BENCH_POOL ?= 24
+BENCH_STACK ?= 600
+BENCH_FLAGS := -g -DPNC_TRACE=0 -UHUMANOID_POOL_Command -DHUMANOID_POOL_Command=$(BENCH_POOL) -DHUMANOID_INBOX=2u $(BENCH_EXTRA)
+$(AVR_BUILD)/bench.elf: AVR_STACK := $(BENCH_STACK)
 $(AVR_BUILD)/bench_avr.o: bench_avr.c $(HEADER) console.h | $(AVR_BUILD)
 	$(AVR_CC) $(AVR_CFLAGS) $(BENCH_FLAGS) $(INCLUDES) -c $< -o $@
 
@@ -156,7 +158,7 @@ clean:
 
 # Where the cycles of the bench's calls of tick go (profile_sim.c on Debian's libsimavr, every
 # instruction counted by its address and its call sites; profile_avr.py maps them to functions and lines).
-$(BUILD)/profile_sim: profile_sim.c
+$(BUILD)/profile_sim: profile_sim.c sim_start.h
 	mkdir -p $(BUILD)
 	$(HOSTCC) -std=gnu99 -O2 -Wall -Wextra -Werror $< $(SIMAVR_FLAGS) -o $@
 

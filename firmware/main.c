@@ -31,11 +31,28 @@
 /* Static, so the controller's state lives in .bss rather than on the stack. */
 static humanoid_state controller;
 
+#if PNC_TRACE
 static void write_trace(void *context, const char *text, uint32_t length)
 {
     (void)context;
     console_write_n(text, length);
 }
+#define mark_clock() ((void)0)
+#else
+/* The lean build (the Uno's: no trace, docs/firmware.md "A worked example") writes where the
+ * controller's clock stands after each call that moved it, `@<ticks>` a line, so that a check can
+ * place what the servos put out in the run's time (servo_check.py). */
+static void mark_clock(void)
+{
+    static int64_t marked = -1;
+    if (controller.now != marked) {
+        marked = controller.now;
+        console_write("@");
+        console_write_decimal((uint32_t)marked, 1);
+        console_write("\n");
+    }
+}
+#endif
 
 /* The tick of the next call: the next tick while work is left, else the one
  * after the next event (nothing is due before), never past the end. */
@@ -57,7 +74,9 @@ int main(void)
 {
     int status = HUMANOID_OK, refused;
     humanoid_init(&controller);
+#if PNC_TRACE
     humanoid_set_trace(&controller, write_trace, 0);
+#endif
     servo_start(&controller);
     /* The script arrives at time 0.  A token the queue has no room for is
      * refused (HUMANOID_ERR_FULL) and the run goes on without it, as in pnc
@@ -75,12 +94,15 @@ int main(void)
     for (int64_t now = 0;; now = next_call(now, status)) {
         status = humanoid_tick(&controller, now);
         servo_flush(&controller);
+        mark_clock();
         if (status < 0 || (now == RUN_UNTIL_TICKS && status != HUMANOID_WORK_LEFT)) {
             break;
         }
     }
+#if PNC_TRACE
     /* The trace's last two lines: how the run ended and the final marking. */
     humanoid_finish(&controller, RUN_UNTIL_TICKS);
+#endif
     /* A negative status is a run-time error; the trace already says which. */
     console_exit(status < 0 ? 1 : refused > 0 ? 2 : 0);
     return 0;

@@ -23,10 +23,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "avr_uart.h"
-#include "sim_avr.h"
-#include "sim_elf.h"
-#include "sim_io.h"
+#include "sim_start.h"
 
 #define WORDS (1u << 17) /* 256 KiB of flash */
 #define DEPTH 64u
@@ -132,7 +129,6 @@ int main(int argc, char *argv[])
     long entry = -1;
     int option, state;
     int inside;
-    elf_firmware_t firmware;
     while ((option = getopt(argc, argv, "m:f:e:w")) != -1) {
         if (option == 'm') {
             mcu = optarg;
@@ -150,21 +146,10 @@ int main(int argc, char *argv[])
         fprintf(stderr, "usage: %s [-m MCU] [-f HZ] [-e ENTRY [-w]] FW.ELF\n", argv[0]);
         return 2;
     }
-    memset(&firmware, 0, sizeof firmware);
-    avr_t *avr = avr_make_mcu_by_name(mcu);
-    if (avr == NULL || elf_read_firmware(argv[optind], &firmware) != 0) {
-        fprintf(stderr, "profile_sim: cannot make the MCU %s or read %s\n", mcu, argv[optind]);
+    avr_t *avr = sim_start("profile_sim", mcu, hz, argv[optind], uart_byte);
+    if (avr == NULL) {
         return 2;
     }
-    firmware.frequency = (uint32_t)hz;
-    avr_init(avr);
-    avr->log = LOG_ERROR;
-    avr_load_firmware(avr, &firmware);
-    uint32_t flags = 0;
-    avr_ioctl(avr, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
-    flags &= ~(uint32_t)(AVR_UART_FLAG_STDIO | AVR_UART_FLAG_POLL_SLEEP);
-    avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
-    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT), uart_byte, NULL);
     inside = entry < 0;
     do {
         uint32_t pc = avr->pc / 2u;

@@ -9,6 +9,9 @@ the firmware had written by then.  The check:
 
 - the firmware's trace (its UART) is `pnc simulate`'s for the same commands, byte for byte, so
   each line is one event of the run and its position says when the controller's clock passed it;
+  a lean firmware (the Uno's, without the trace) writes instead where the controller's clock stands
+  after each call that moved it (`@<ticks>` lines, firmware/main.c): they must rise to the end time,
+  the run must end with status 0, and the first mark past an instant says when the clock passed it;
 - output n (the header's HUMANOID_OUT_ numbering, the model's declaration order) drives channel
   n % 16 of the board at 0x40 + n / 16 (firmware/servo.h), and every other channel stays off;
 - every driven channel runs at 50 Hz (within 1 %: PRE_SCALE 121 gives 50.03 Hz);
@@ -111,6 +114,34 @@ def instants(run, lines: list[str], joints: list[Joint], initial: dict[str, int]
     return out
 
 
+def clock_marks(text: str) -> list[tuple[int, int]]:
+    """A lean firmware's `@<ticks>` lines: (UART bytes before the line, ticks).  The firmware writes a
+    mark after the flush of its call, so the pulses of the instants that call ran are logged before
+    the mark's first byte, and those of the next call's instants at its end or later."""
+    marks, position = [], 0
+    for line in text.splitlines(keepends=True):
+        if not line.startswith("@") or not line[1:].strip().isdigit():
+            raise SystemExit(f"servo_check: not a clock mark of the lean firmware: {line!r}")
+        marks.append((position, int(line[1:])))
+        position += len(line.encode())
+    return marks
+
+
+def marked_instants(steps: list[Instant], marks: list[tuple[int, int]], until: int, failures: list[str]) -> list[Instant]:
+    """The instants with their boundaries where the lean firmware's clock first passed them."""
+    times = [ticks for _, ticks in marks]
+    if times != sorted(set(times)) or not times or times[-1] != until:
+        failures.append(f"the clock marks do not rise to the end time {until}: {times[:3]} .. {times[-3:]}")
+    out = []
+    for step in steps:
+        passed = next((position for position, ticks in marks if ticks > step.time), None)
+        if passed is None:
+            failures.append(f"the clock never passed the instant at {step.time} ticks")
+            continue
+        out.append(Instant(step.time, passed, step.angles))
+    return out
+
+
 def channel_states(log, instants_: list[Instant]):
     """For each instant, {(board, channel): (width ns, period ns)} as the boards stood at its boundary."""
     state, k = {}, 0
@@ -202,7 +233,11 @@ def main(argv: list[str] | None = None) -> int:
     log = Path(args.log or Path(args.elf).with_suffix(".servos.log"))
     trace, report = run_firmware(args.sim, args.mcu, args.elf, log, args.timeout)
     print(f"servo_check: {args.elf} under {Path(args.sim).name} ({args.mcu}): {report}")
-    if trace != reference:
+    lean = trace.startswith("@")
+    if lean and not report.endswith("status=0"):
+        print(f"servo_check: the lean firmware ended with {report}", file=sys.stderr)
+        return 1
+    if not lean and trace != reference:
         mismatch = next(i for i, (a, b) in enumerate(zip(trace.splitlines() + [""], reference.splitlines() + [""]))
                         if a != b)
         print(f"servo_check: the firmware's trace is not pnc simulate's (line {mismatch + 1})", file=sys.stderr)
@@ -211,6 +246,8 @@ def main(argv: list[str] | None = None) -> int:
     initial = {row.name: row.initial for row in program.variables}
     steps = instants(run, reference.splitlines(keepends=True), joints, initial)
     check = Check(args.min_us, args.max_us, 10 ** program.precision, [])
+    if lean:
+        steps = marked_instants(steps, clock_marks(trace), until, check.failures)
     table = dict.fromkeys(command_ends(run, args.model, program, joints, steps), None)
     for i, (instant, boards) in enumerate(zip(steps, channel_states(read_log(log), steps))):
         for n, joint in enumerate(joints):

@@ -25,10 +25,7 @@
 #include <unistd.h>
 
 #include "avr_twi.h"
-#include "avr_uart.h"
-#include "sim_avr.h"
-#include "sim_elf.h"
-#include "sim_io.h"
+#include "sim_start.h"
 
 #define BOARDS 2
 #define CHANNELS 16
@@ -168,20 +165,10 @@ static void uart_byte(struct avr_irq_t *irq, uint32_t value, void *param)
     uart_bytes++;
 }
 
-static void quiet_uart(avr_t *avr)
-{
-    uint32_t flags = 0;
-    avr_ioctl(avr, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
-    flags &= ~(uint32_t)(AVR_UART_FLAG_STDIO | AVR_UART_FLAG_POLL_SLEEP);
-    avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
-    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT), uart_byte, NULL);
-}
-
 int main(int argc, char *argv[])
 {
     const char *mcu = "atmega2560", *log_path = NULL, *uart_path = NULL;
     unsigned long hz = 16000000ul;
-    elf_firmware_t firmware;
     static pca9685 boards[BOARDS];
     int option, state;
     while ((option = getopt(argc, argv, "m:f:o:l:")) != -1) {
@@ -203,18 +190,14 @@ int main(int argc, char *argv[])
     }
     log_file = log_path ? fopen(log_path, "w") : stderr;
     uart_file = uart_path ? fopen(uart_path, "wb") : stdout;
-    memset(&firmware, 0, sizeof firmware);
-    avr_t *avr = avr_make_mcu_by_name(mcu);
-    if (log_file == NULL || uart_file == NULL || avr == NULL || elf_read_firmware(argv[optind], &firmware) != 0) {
-        fprintf(stderr, "servo_sim: cannot open the log or the UART file, make the MCU %s, or read %s\n", mcu,
-                argv[optind]);
+    if (log_file == NULL || uart_file == NULL) {
+        fprintf(stderr, "servo_sim: cannot open the log or the UART file\n");
         return 2;
     }
-    firmware.frequency = (uint32_t)hz;
-    avr_init(avr);
-    avr->log = LOG_ERROR; /* simavr's own messages ("Loaded ...") stay out of the UART's bytes */
-    avr_load_firmware(avr, &firmware);
-    quiet_uart(avr);
+    avr_t *avr = sim_start("servo_sim", mcu, hz, argv[optind], uart_byte);
+    if (avr == NULL) {
+        return 2;
+    }
     for (unsigned b = 0; b < BOARDS; b++) {
         pca9685_attach(avr, &boards[b], (uint8_t)(0x40u + b));
     }

@@ -23,7 +23,7 @@
 
 #define HUMANOID_IMPLEMENTATION
 #include "humanoid.h"
-#if HUMANOID_BUILD_ID != 0x40c78c67b8f9dc
+#if HUMANOID_BUILD_ID != 0xb99759c2a43d63
 #error "humanoid_trace.c and humanoid.h come from different runs of pnc compile: compile the model again (pnc compile MODEL -o DIR) and build with the files it writes, together"
 #endif
 

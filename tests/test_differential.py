@@ -15,8 +15,10 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
+from decimal import Decimal
 from pathlib import Path
 
 import pytest
@@ -70,7 +72,32 @@ def batch(tmp_path_factory):
     spread = directory / "driver_by_tick.c"
     spread.write_text(batch_driver(bases, arrivals, tick_work=1), encoding="utf-8")
     compile_c([spread], directory / "driver_by_tick", ["-I", str(directory)])
+    # and each controller keeping the times in the state the other way than its default on this host
+    # (docs/firmware.md, "Times in the state"): 64 where its firing times are proven short, 32 elsewhere
+    other = [f"-D{base.upper()}_TIME_BITS={64 if _short_firing_times(directory / f'{base}.h') else 32}"
+             for base in bases]
+    compile_c([driver], directory / "driver_other_times", ["-I", str(directory), *other])
     return directory, program, built
+
+
+def _short_firing_times(header: Path) -> bool:
+    return "#define PNC_LONG_FT 0" in header.read_text(encoding="utf-8")
+
+
+def _stops_at_a_firing_too_long_for_32_bits(trace: str, expected: str, scale: int) -> bool:
+    """A model whose firing times are not proven short, its times kept in 32 bits: the trace is the
+    reference's up to a start whose firing time is beyond 2^31 - 1 ticks, where the run ends with that
+    error (docs/firmware.md, "Times in the state") instead; the reference's firing ends that far on."""
+    mine, theirs = trace.splitlines(), expected.splitlines()
+    cut = next((i for i, line in enumerate(mine) if " end error: firing time beyond 2^31 - 1 ticks" in line), None)
+    if cut is None or cut >= len(theirs) or mine[:cut] != theirs[:cut]:
+        return False
+    when, _, transition = theirs[cut].partition(" start ")
+    if not transition or mine[cut] != f"{when} end error: firing time beyond 2^31 - 1 ticks (TIME_BITS 32) in {transition}":
+        return False
+    ends = [line.split()[0] for line in theirs[cut + 1:] if line.endswith(f" complete {transition}")]
+    ends += re.findall(rf"(?<![\w*/]){re.escape(transition)}@([-\d.]+)", theirs[-1])
+    return bool(ends) and (Decimal(ends[0]) - Decimal(when)) * scale > 2**31 - 1
 
 
 def values_outside_ranges(model) -> list[str]:
@@ -118,6 +145,9 @@ def test_random_model_three_backends_agree(batch, k):
     assert c == expected, f"seed {seed}: compiled C differs from the reference"
     assert spread == expected, f"seed {seed}: compiled C, its instants spread over ticks, differs from the reference"
     assert tickless == expected, f"seed {seed}: generated Python, sleeping until next_event, differs from the reference"
+    other = run_program([str(directory / "driver_other_times"), str(k), str(until)])
+    assert other == expected or _stops_at_a_firing_too_long_for_32_bits(other, expected, 10 ** model.precision), \
+        f"seed {seed}: compiled C, its times kept the other way, differs from the reference"
     assert most_in_flight(expected) <= limits(model).in_flight, f"seed {seed}: the in-flight bound is not sound"
     assert values_outside_ranges(model) == [], f"seed {seed}: a variable's proven range is not sound"
 

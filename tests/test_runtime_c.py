@@ -47,7 +47,7 @@ TINY_CONFIG = {
     "PNC_CLOCK_TRANSITION": "PNC_R8(tiny_clock_transitions[c])", "PNC_SHAPE": "PNC_R8(tiny_arc_shape[t])",
     "PNC_ARC_PLACE": "(PNC_R8(tiny_arc_base[t]) + PNC_R8(tiny_arc_place[arc]))",
     "PNC_PLACE_READERS": "PNC_R8(tiny_place_readers_of[x])", "PNC_VAR_READERS": "PNC_R8(tiny_var_readers_of[x])",
-    "PNC_VAR_GLOBAL": "(i)",
+    "PNC_VAR_GLOBAL": "(i)", "PNC_TIME_BITS": "TINY_TIME_BITS", "PNC_WHEN_T": "tiny_when", "PNC_LONG_FT": "1",
 }
 
 
@@ -62,10 +62,12 @@ def _need(tool: str) -> str:
     return shutil.which(tool)
 
 
-def test_the_engine_keeps_its_promises(tmp_path):
+@pytest.mark.parametrize("time_bits", [64, 32])
+def test_the_engine_keeps_its_promises(tmp_path, time_bits):
     gcc = _need("gcc")
     program = tmp_path / "engine_test"
-    built = subprocess.run([gcc, *STRICT_C, *SANITIZE, "-I", str(RUNTIME), "-I", str(_config_dir(tmp_path)),
+    built = subprocess.run([gcc, *STRICT_C, *SANITIZE, f"-DTINY_TIME_BITS={time_bits}", "-I", str(RUNTIME),
+                            "-I", str(_config_dir(tmp_path)),
                             "-o", str(program), str(TEST)], capture_output=True, text=True)
     assert built.returncode == 0, built.stderr
     run = subprocess.run([str(program)], capture_output=True, text=True, timeout=60)
@@ -74,6 +76,8 @@ def test_the_engine_keeps_its_promises(tmp_path):
 
 @pytest.mark.parametrize("compiler, flags", [
     ("gcc", ["-O2", "-DPNC_TRACE=0", "-DPNC_CALLBACKS=0"]),
+    ("gcc", ["-O2", "-DTINY_TIME_BITS=32"]),
+    ("gcc", ["-O2", "-DTINY_TIME_BITS=32", "-DPNC_TRACE=0"]),
     *((t.compiler, list(t.flags)) for t in TARGETS),
 ])
 def test_the_engine_compiles_strictly_everywhere(tmp_path, compiler, flags):

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import pytest
 import tools
+from pnc.backends.targets import TARGETS
 from test_firmware import COMMANDS, FIRMWARE, MODEL, UNTIL, make, require_tools, run
 
 sys.path.insert(0, str(FIRMWARE))
@@ -32,14 +33,27 @@ def require_simavr_library() -> None:
     tools.require("libsimavr-dev", SIMAVR_HEADER.exists(), "Debian: libsimavr-dev; .ci/run installs it")
 
 
-@pytest.fixture(scope="module")
-def servo_run(tmp_path_factory) -> subprocess.CompletedProcess:
+#: the Mega's firmware prints the trace (build/avr), the Uno's is the lean one (build/avr-atmega328p: no
+#: trace, its clock marks instead; docs/firmware.md, "A worked example")
+BUILDS = {"atmega2560": ("ATMEGA2560", "avr"), "atmega328p": ("ATMEGA328P", "avr-atmega328p")}
+
+
+@pytest.fixture(scope="module", params=list(BUILDS))
+def servo_build(request, tmp_path_factory) -> tuple[str, Path, subprocess.CompletedProcess]:
     require_simavr_library()
+    mcu = request.param
+    make_mcu, directory = BUILDS[mcu]
     build = tmp_path_factory.mktemp("servos")
-    make(FIRMWARE, build, "avr", str(build / "servo_sim"))
-    return subprocess.run([sys.executable, FIRMWARE / "servo_check.py", MODEL, COMMANDS, build / "avr" / "fw.elf",
-                           "--until", UNTIL, "--sim", build / "servo_sim", "--mcu", "atmega2560"],
-                          capture_output=True, text=True, timeout=900, cwd=FIRMWARE, check=False)
+    make(FIRMWARE, build, "avr", str(build / "servo_sim"), AVR_MCU=make_mcu)
+    elf = build / directory / "fw.elf"
+    return mcu, elf, subprocess.run([sys.executable, FIRMWARE / "servo_check.py", MODEL, COMMANDS, elf,
+                                     "--until", UNTIL, "--sim", build / "servo_sim", "--mcu", mcu],
+                                    capture_output=True, text=True, timeout=900, cwd=FIRMWARE, check=False)
+
+
+@pytest.fixture(scope="module")
+def servo_run(servo_build) -> subprocess.CompletedProcess:
+    return servo_build[2]
 
 
 def test_every_joint_pulse_matches_its_commanded_angle(servo_run, capsys):
@@ -59,6 +73,16 @@ def test_the_end_of_each_figure5_command_is_in_the_table(servo_run):
     rows = re.findall(r"^\| ([\d.]+) \| (\S+) \| (-?[\d.]+) \|", servo_run.stdout, re.MULTILINE)
     assert rows == [("60.000", "HN.gamma", "5.000"), ("120.000", "TR.beta", "-40.000"),
                     ("180.000", "HN.alpha", "30.000"), ("240.000", "HN.alpha", "-30.000")]
+
+
+def test_the_firmware_leaves_the_stack_it_measured(servo_build):
+    """The link kept AVR_STACK bytes (avr_ram.ld); what the run measured fits in the RAM left over."""
+    mcu, elf, servo_run = servo_build
+    stack = int(re.search(r"stack=(\d+) status=0", servo_run.stdout).group(1))
+    text, data, bss = map(int, run(["avr-size", elf]).stdout.splitlines()[1].split()[:3])
+    target = next(t for t in TARGETS if t.name == mcu)
+    assert text + data <= target.flash
+    assert target.ram - (data + bss) >= stack, f"{mcu}: {data + bss} B static, {stack} B of stack"
 
 
 def test_the_driver_builds_for_the_uno_too(tmp_path):

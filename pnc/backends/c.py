@@ -17,7 +17,8 @@ import jinja2
 
 from pnc.backends.build_id import ZERO as ZERO_BUILD_ID
 from pnc.backends.c_engine import header_defines, header_undefs
-from pnc.backends.c_logic import CBody, body_functions, c_int64, c_int_type, c_signed_bits
+from pnc.backends.c_logic import CBody, body_functions, c_int64, c_int_type, c_signed_bits, firing_time_high
+from pnc.backends.targets import TARGETS
 from pnc.errors import error
 from pnc.ir.limits import MAX_EVENTS_PER_INSTANT
 
@@ -34,6 +35,8 @@ from pnc.version import __version__
 
 #: a C99 compiler need not accept longer string literals (-Woverlength-strings)
 STRING_CHUNK = 4000
+#: the longest firing time a 32-bit kept completion holds (<N>_TIME_BITS 32: ticks after the clock's epoch)
+LONGEST_32BIT_TIME = 2**31 - 1
 _KINDS = {"int": 0, "fixed": 1, "bool": 2, "enum": 3}
 #: how the engine reads a constant table of each type (from flash on an AVR)
 _READ = {"uint8_t": "PNC_R8", "uint16_t": "PNC_R16", "uint32_t": "PNC_R32", "int64_t": "PNC_R64"}
@@ -548,7 +551,12 @@ def _logic(program: Program, bodies: list[CBody]) -> dict:
         functions += body_functions(program, body, note)
     row_count = max([len(b.rows) for b in bodies] + [1])
     fts = [t.firing_time for t in program.transitions]
+    overridden = {t for b in bodies if b.body.firing_time is not None for t in b.instances}
+    longest = max([ft for t, ft in enumerate(fts) if t not in overridden]
+                  + [firing_time_high(program, b) for b in bodies if b.body.firing_time is not None] + [0])
     return dict(
+        long_ft=longest > LONGEST_32BIT_TIME,
+        time32_targets=" || ".join(f"defined({t.predefined})" for t in TARGETS if t.time_bits == 32) or "0",
         row_tables=row_tables, functions=functions,
         row_of=_list(row_of.get(t.index, 0) for t in program.transitions), row_type=_unsigned(row_count),
         bodies=[dict(index=b.index, params=b.has_params, row_type=b.row_type, table=f"{b.row_type}s",

@@ -42,6 +42,11 @@ ENGINE_MACROS: tuple[Macro, ...] = (
     Macro("PNC_CANDIDATE_BYTES", meaning="bytes of the candidate bit set (one bit per transition)"),
     Macro("PNC_IN_FLIGHT", meaning="firings that can be in flight at once (the state's flying arrays)"),
     Macro("PNC_CLOCKS", meaning="transitions whose guard waits on the clock (wake-up slots)"),
+    Macro("PNC_TIME_BITS", meaning="32: completions and wake-ups kept as ticks after the clock's epoch "
+          "(<N>_TIME_BITS, docs/firmware.md); 64: as ticks"),
+    Macro("PNC_WHEN_T", meaning="the type of a kept completion or wake-up (uint32_t or int64_t)"),
+    Macro("PNC_LONG_FT", meaning="1: a firing time may exceed 2^31 - 1 ticks (the intervals do not prove "
+          "otherwise): checked under TIME_BITS 32"),
     Macro("PNC_GPENSIM", meaning="1: GPenSIM's run-time rules (sampled clock, completion queue)"),
     Macro("PNC_GP_STEP", meaning="GPenSIM's delta_T as a double's bits", when="PNC_GPENSIM"),
     Macro("PNC_GP_START", meaning="the clock's start as a double's bits", when="PNC_GPENSIM"),
@@ -182,6 +187,7 @@ def _counts(c: dict) -> dict[str, str]:
         "PNC_CANDIDATE_BYTES": f"{(c['transition_count'] + 7) // 8}u", "PNC_IN_FLIGHT": f"{c['in_flight']}u",
         "PNC_CLOCKS": str(c["clocks"]), "PNC_GPENSIM": _flag(g), "PNC_RANDOM": _flag(c["random"]),
         "PNC_ARRAYS": _flag(c["arrays"]),
+        "PNC_TIME_BITS": f"{c['N']}_TIME_BITS", "PNC_WHEN_T": f"{c['n']}_when", "PNC_LONG_FT": _flag(c["long_ft"]),
     }
     a = c["arrays"]
     if a:

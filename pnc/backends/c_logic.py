@@ -632,6 +632,15 @@ def body_functions(program: Program, body: CBody, note: str) -> list[str]:
     return blocks
 
 
+def firing_time_high(program: Program, body: CBody) -> int:
+    """The most ticks the body's firing time can be in any of its instances (the top of its interval,
+    after its guard held and its on_start ran), which decides whether 32 bits keep its completions."""
+    emit = CLogic(program, body, program_facts(program))
+    emit.start("return 0;", after_guard=True)
+    emit.statements(body.body.on_start)
+    return emit.expr(body.body.firing_time).high
+
+
 def _wake_functions(program: Program, body: CBody, note: str, params: str, facts: Facts) -> list[str]:
     """`<n>_wake<k>`: the first tick at which time alone could let the
     instance start (PNC_NEVER: not before an event).  Each part of the guard

@@ -36,6 +36,8 @@ class Target:
     cpu_hz: int                # the core clock the firmware is built for (F_CPU)
     board: str                 # the board the emulators run
     ram_start: int = 0         # the data address of the first byte of RAM (an AVR's registers and I/O come first)
+    predefined: str = ""       # the macro its compiler predefines for it (the generated header's per-target defaults)
+    time_bits: int = 64        # the default <N>_TIME_BITS of a model whose firing times are not proven short
 
     @property
     def tools(self) -> tuple[str, ...]:
@@ -46,15 +48,15 @@ class Target:
 TARGETS: tuple[Target, ...] = (
     Target("cortex-m3", "CORTEX_M3", "arm-none-eabi-gcc", "arm-none-eabi-size", "arm-none-eabi-nm",
            ("-mcpu=cortex-m3", "-mthumb", "-Os", "-ffreestanding"), ("qemu-system-arm",),
-           flash=256 * 1024, ram=64 * 1024, cpu_hz=50_000_000, board="lm3s6965evb"),
+           flash=256 * 1024, ram=64 * 1024, cpu_hz=50_000_000, board="lm3s6965evb", predefined="__ARM_ARCH_7M__"),
     Target("atmega328p", "ATMEGA328P", "avr-gcc", "avr-size", "avr-nm", ("-mmcu=atmega328p", "-Os"),
            ("qemu-system-avr", "simavr"), flash=32 * 1024, ram=2 * 1024, cpu_hz=16_000_000, board="uno",
-           ram_start=0x100),
+           ram_start=0x100, predefined="__AVR_ATmega328P__", time_bits=32),
     # the humanoid's AVR firmware: its closed loop needs more than the ATmega328P's 2 KiB of RAM
     # (docs/firmware.md, "Which AVR"); the same AVR core and clock, 8 KiB of RAM and 256 KiB of flash
     Target("atmega2560", "ATMEGA2560", "avr-gcc", "avr-size", "avr-nm", ("-mmcu=atmega2560", "-Os"),
            ("qemu-system-avr", "simavr"), flash=256 * 1024, ram=8 * 1024, cpu_hz=16_000_000, board="mega2560",
-           ram_start=0x200),
+           ram_start=0x200, predefined="__AVR_ATmega2560__", time_bits=32),
 )
 
 

@@ -863,7 +863,6 @@ class Controller:
         self.run_until_ticks(ticks)
         if self.error is None and (self.idle or self.now > ticks):
             self.now = ticks  # nothing was due in between
-            self._clock_moved()
         return self.error is None
 
     def step_ticks(self, until):
@@ -871,6 +870,7 @@ class Controller:
         if self.error is not None or self.idle or self.now >= until:
             return False
         try:
+            self._wakes_due()
             self._instant()
         except _RunError as problem:
             self.error = str(problem)
@@ -881,12 +881,12 @@ class Controller:
             self._dead_at = self.now
             return False
         self.now = following
-        self._clock_moved()
         return True
 
-    def _clock_moved(self):
-        """The clock moved: re-examine what reads it and is due, whose wake-up tick has come (the C's
-        clock_moved: before it time alone cannot let it start, and whatever else could marks it)."""
+    def _wakes_due(self):
+        """An instant begins: re-examine what reads the clock and is due, whose wake-up tick has come (the C's
+        mark_woken: before it time alone cannot let it start, and whatever else could marks it).  Not where
+        the clock is set: advance_to looks at the next instant and holds the clock before it."""
         p, now = self.program, self.now
         for t, wake in self._waits.items():
             if wake <= now:

@@ -426,6 +426,108 @@ static inline int64_t PNC(time_of)(const PNC(state) *s, uint32_t low) {
                                           : s->now - (int64_t)(UINT32_C(0xFFFFFFFF) - ahead) - 1;
 }
 
+/* the firings in flight are a ring of PNC_IN_FLIGHT slots (fly, below) */
+static inline unsigned PNC(ring)(unsigned i) {
+    return i >= PNC_IN_FLIGHT ? i - PNC_IN_FLIGHT : i;
+}
+
+/* ---- the times the state keeps: completions of the firings in flight, wake-up ticks ----
+ * PNC_TIME_BITS 64: the ticks themselves.  PNC_TIME_BITS 32 (<N>_TIME_BITS, docs/firmware.md): ticks after
+ * the clock's epoch, `now` with its low 31 bits cleared, so a kept time within 2^31 - 1 ticks of the clock
+ * always fits below UINT32_MAX (never) and a time is due when it is at most the clock's low 31 bits, a
+ * 32-bit comparison.  Exact: a firing time beyond 2^31 - 1 ticks is the run's error (PNC_ERR_LONG_FT) unless
+ * the intervals prove there is none (PNC_LONG_FT 0); a wake-up beyond it is brought forward to it, where the
+ * transition is examined once more, finds its guard still false and sets its wake-up again (no event, no
+ * trace).  When the clock crosses into another epoch, every kept time is moved (clock_to): once in 2^31
+ * ticks, 24.8 days at 1 ms a tick. */
+#if PNC_GPENSIM && PNC_TIME_BITS != 64
+#error "GPenSIM's run-time rules keep 64-bit times"
+#endif
+#if PNC_TIME_BITS == 32
+#define PNC_WHEN_NEVER UINT32_MAX
+#define PNC_EPOCH_MASK UINT32_C(0x7FFFFFFF)
+#define PNC_TIME_LIMIT INT64_C(0x7FFFFFFF) /* the farthest a kept time may be from the clock */
+
+/* the clock's ticks since its epoch */
+static inline uint32_t PNC(since_epoch)(const PNC(state) *s) {
+    return (uint32_t)((uint64_t)s->now & PNC_EPOCH_MASK);
+}
+
+static inline int64_t PNC(at)(const PNC(state) *s, PNC_WHEN_T when) {
+    return when == PNC_WHEN_NEVER ? PNC_NEVER : s->now - (int64_t)PNC(since_epoch)(s) + (int64_t)when;
+}
+
+/* `ticks`, from the clock to the clock + PNC_TIME_LIMIT, as kept */
+static inline PNC_WHEN_T PNC(keep)(const PNC(state) *s, int64_t ticks) {
+    return (uint32_t)(ticks - s->now) + PNC(since_epoch)(s);
+}
+
+static inline bool PNC(due)(const PNC(state) *s, PNC_WHEN_T when) {
+    return when <= PNC(since_epoch)(s);
+}
+
+/* a wake-up as kept: never, or brought forward to the farthest time a kept time may be */
+static inline PNC_WHEN_T PNC(wake_when)(const PNC(state) *s, int64_t ticks) {
+    if (ticks == PNC_NEVER) {
+        return PNC_WHEN_NEVER;
+    }
+    return PNC(keep)(s, ticks - s->now > PNC_TIME_LIMIT ? s->now + PNC_TIME_LIMIT : PNC(max)(ticks, s->now));
+}
+
+static inline uint32_t PNC(moved)(PNC_WHEN_T when, uint32_t shift) {
+    return when == PNC_WHEN_NEVER ? when : when - shift;
+}
+
+/* every kept time relative to the epoch of the clock at `ticks`: the live ones are within
+ * PNC_TIME_LIMIT of it, so they move by the difference of the epochs modulo 2^32 (its low 32 bits are
+ * the difference of the clocks' bit 31s), forwards or back: advance_to brings the clock back from an
+ * instant it looked at to `ticks`, and a dead controller's clock may jump by any amount */
+static inline void PNC(clock_to)(PNC(state) *s, int64_t ticks) {
+    uint64_t other_epoch = ((uint64_t)ticks ^ (uint64_t)s->now) & ~(uint64_t)PNC_EPOCH_MASK;
+    uint32_t shift = ((uint32_t)(uint64_t)ticks & ~PNC_EPOCH_MASK) - ((uint32_t)(uint64_t)s->now & ~PNC_EPOCH_MASK);
+    unsigned k;
+    s->now = ticks;
+    if (other_epoch == 0u) {
+        return; /* the common case: the same epoch, nothing moves */
+    }
+    for (k = 0; k < s->flying; k++) {
+        unsigned i = PNC(ring)(s->flying_first + k);
+        s->flying_when[i] -= shift;
+    }
+#if PNC_CLOCKS > 0
+    for (k = 0; k < PNC_CLOCKS; k++) {
+        s->wake[k] = PNC(moved)(s->wake[k], shift);
+    }
+    s->wake_first = PNC(moved)(s->wake_first, shift);
+#endif
+}
+#else
+#define PNC_WHEN_NEVER PNC_NEVER
+
+static inline int64_t PNC(at)(const PNC(state) *s, PNC_WHEN_T when) {
+    (void)s;
+    return when;
+}
+
+static inline PNC_WHEN_T PNC(keep)(const PNC(state) *s, int64_t ticks) {
+    (void)s;
+    return ticks;
+}
+
+static inline bool PNC(due)(const PNC(state) *s, PNC_WHEN_T when) {
+    return when <= s->now;
+}
+
+static inline PNC_WHEN_T PNC(wake_when)(const PNC(state) *s, int64_t ticks) {
+    (void)s;
+    return ticks;
+}
+
+static inline void PNC(clock_to)(PNC(state) *s, int64_t ticks) {
+    s->now = ticks;
+}
+#endif
+
 /* ---- wake-up times (pnc.model.evaluate.wake_time); PNC_NEVER: not by time alone ---- */
 
 static inline int64_t PNC(wake_part)(PNC(state) *s, int64_t part) {
@@ -759,7 +861,7 @@ static inline int PNC(examine)(PNC(state) *s) {
     if (!PNC(enabled)(s, t)) {
 #if PNC_CLOCKS > 0
         if (PNC_CLOCK_OF(t) != PNC_NO_CLOCK) {
-            s->wake[PNC_CLOCK_OF(t)] = PNC_NEVER;
+            s->wake[PNC_CLOCK_OF(t)] = PNC_WHEN_NEVER;
         }
 #endif
         return -1;
@@ -770,7 +872,7 @@ static inline int PNC(examine)(PNC(state) *s) {
     }
 #if PNC_CLOCKS > 0
     if (s->error == 0 && PNC_CLOCK_OF(t) != PNC_NO_CLOCK) {
-        s->wake[PNC_CLOCK_OF(t)] = PNC(logic_wake)(s, t);
+        s->wake[PNC_CLOCK_OF(t)] = PNC(wake_when)(s, PNC(logic_wake)(s, t));
     }
 #endif
     return -1;
@@ -779,18 +881,22 @@ static inline int PNC(examine)(PNC(state) *s) {
 /* ---- the firings in flight: a ring sorted by (completion, start order) ---- */
 
 /* A dead run has nothing in flight, so the ring's first slot keeps when it went dead: the trace's end
- * (tick and advance_to hold the clock beyond it) without a field of its own in the state. */
+ * (tick and advance_to hold the clock beyond it) without a field of its own in the state; with 32-bit kept
+ * times (relative to the clock, which goes on) the trace keeps it in dead_at. */
 static inline void PNC(mark_dead_at)(PNC(state) *s) {
     s->flying_first = 0;
+#if PNC_TIME_BITS == 32
+#if PNC_TRACE
+    s->dead_at = s->now; /* kept times are near the clock, and a dead run's clock goes on */
+#endif
+#else
     s->flying_when[0] = s->now;
+#endif
 }
 
-static inline unsigned PNC(ring)(unsigned i) {
-    return i >= PNC_IN_FLIGHT ? i - PNC_IN_FLIGHT : i;
-}
-
-static inline void PNC(fly)(PNC(state) *s, int t, int64_t completion) {
+static inline void PNC(fly)(PNC(state) *s, int t, int64_t completion_ticks) {
     unsigned k = s->flying;
+    PNC_WHEN_T completion = PNC(keep)(s, completion_ticks);
 #if PNC_IN_FLIGHT < PNC_TRANSITION_COUNT
     if (k == PNC_IN_FLIGHT) { /* beyond the proven bound: tokens were added where the proof did not allow */
         PNC(fail)(s, PNC_ERR_IN_FLIGHT, PNC_IN_FLIGHT);
@@ -1170,7 +1276,7 @@ static inline void PNC(start)(PNC(state) *s, int t) {
 #endif
 #if PNC_CLOCKS > 0
     if (PNC_CLOCK_OF(t) != PNC_NO_CLOCK) {
-        s->wake[PNC_CLOCK_OF(t)] = PNC_NEVER;
+        s->wake[PNC_CLOCK_OF(t)] = PNC_WHEN_NEVER;
     }
 #endif
 #if PNC_OUTPUT_TOKENS
@@ -1229,6 +1335,12 @@ static inline void PNC(start)(PNC(state) *s, int t) {
     if (s->error != 0) {
         return;
     }
+#if PNC_TIME_BITS == 32 && PNC_LONG_FT
+    if (duration > PNC_TIME_LIMIT) { /* beyond what a kept completion holds (<N>_TIME_BITS 64 holds it) */
+        PNC(fail)(s, PNC_ERR_LONG_FT, 0);
+        return;
+    }
+#endif
 #if PNC_GPENSIM
     /* it is due when GPenSIM's clock reaches clock + firing time, added as doubles */
     PNC(gp_fly)(s, t, completion, PNC(dadd)(s->clock, PNC(dratio)((uint64_t)duration, (uint64_t)PNC_TICKS_PER_TU)));
@@ -1322,6 +1434,29 @@ static inline bool PNC(count_event)(PNC(state) *s) {
     return true;
 }
 
+/* an instant begins: re-examine what reads the clock and is due, that is whose wake-up tick has come (wake_time's
+ * lower bound: before it, time alone cannot let it start, and anything else that could marks it through
+ * its readers).  One not enabled, or whose guard does not wait for the clock, has PNC_NEVER there and
+ * becomes a candidate when a place or a variable it reads changes, as every transition does: an idle or
+ * moving axis's timeout costs an instant nothing, and a waiting one only once its deadline is there.  At the
+ * beginning of the instant, not where the clock is set: advance_to looks at the next instant and holds the
+ * clock before it, where a wake-up marked then would have next_event poll every tick until it is due. */
+static inline void PNC(mark_woken)(PNC(state) *s) {
+#if PNC_CLOCKS > 0
+    unsigned c;
+    if (!PNC(due)(s, s->wake_first)) {
+        return; /* none is due: the common case, one comparison */
+    }
+    for (c = 0; c < PNC_CLOCKS; c++) {
+        if (PNC(due)(s, s->wake[c])) {
+            PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
+        }
+    }
+#else
+    (void)s;
+#endif
+}
+
 /* One instant: rounds of starts (every candidate that can start, in scan order) then completions (every
  * firing due, in completion order), until a round changes nothing.  *work is what this call may still
  * do: each candidate examined, each start and each completion costs one.  true when the instant is done
@@ -1330,6 +1465,7 @@ static inline bool PNC(count_event)(PNC(state) *s) {
  * order are the same as in one go. */
 static inline bool PNC(instant)(PNC(state) *s, uint32_t *work) {
     if (s->instant == 0u) {
+        PNC(mark_woken)(s);
         s->instant = PNC_INSTANT_STARTS;
         s->instant_events = 0;
     }
@@ -1353,7 +1489,7 @@ static inline bool PNC(instant)(PNC(state) *s, uint32_t *work) {
             if (s->error != 0) {
                 return true;
             }
-        } else if (s->flying > 0u && s->flying_when[s->flying_first] <= s->now) {
+        } else if (s->flying > 0u && PNC(due)(s, s->flying_when[s->flying_first])) {
             int t = (int)s->flying_transition[s->flying_first];
             if (*work == 0u) {
                 return false;
@@ -1376,11 +1512,11 @@ static inline bool PNC(instant)(PNC(state) *s, uint32_t *work) {
 
 #if PNC_CLOCKS > 0
 /* the earliest wake-up tick (PNC_NEVER if none) */
-static inline int64_t PNC(first_wake)(const PNC(state) *s) {
-    int64_t earliest = PNC_NEVER;
+static inline PNC_WHEN_T PNC(first_wake)(const PNC(state) *s) {
+    PNC_WHEN_T earliest = PNC_WHEN_NEVER;
     unsigned c;
     for (c = 0; c < PNC_CLOCKS; c++) {
-        earliest = PNC(min)(earliest, s->wake[c]);
+        earliest = s->wake[c] < earliest ? s->wake[c] : earliest;
     }
     return earliest;
 }
@@ -1389,14 +1525,14 @@ static inline int64_t PNC(first_wake)(const PNC(state) *s) {
 /* the next instant: the earliest completion or wake-up; false if there is none.  The wake-ups change
  * only inside an instant, and step_within keeps their earliest in s->wake_first after each one */
 static inline bool PNC(next_instant)(const PNC(state) *s, int64_t *next) {
-    int64_t earliest = s->flying > 0u ? s->flying_when[s->flying_first] : PNC_NEVER;
+    PNC_WHEN_T earliest = s->flying > 0u ? s->flying_when[s->flying_first] : PNC_WHEN_NEVER;
 #if PNC_CLOCKS > 0
-    earliest = PNC(min)(earliest, s->wake_first);
+    earliest = s->wake_first < earliest ? s->wake_first : earliest;
 #endif
-    if (earliest == PNC_NEVER) {
+    if (earliest == PNC_WHEN_NEVER) {
         return false;
     }
-    *next = earliest;
+    *next = PNC(at)(s, earliest);
     return true;
 }
 
@@ -1577,9 +1713,9 @@ void PNC(init)(PNC(state) *s) {
     }
 #if PNC_CLOCKS > 0
     for (i = 0; i < PNC_CLOCKS; i++) {
-        s->wake[i] = PNC_NEVER;
+        s->wake[i] = PNC_WHEN_NEVER;
     }
-    s->wake_first = PNC_NEVER;
+    s->wake_first = PNC_WHEN_NEVER;
 #endif
 #if PNC_HAS_QUEUES
     for (i = 0; i < PNC_QUEUES; i++) {
@@ -1720,27 +1856,6 @@ static inline void PNC(drain)(PNC(state) *s) {
 }
 #endif
 
-/* the clock moved: re-examine what reads it and is due, that is whose wake-up tick has come (wake_time's
- * lower bound: before it, time alone cannot let it start, and anything else that could marks it through
- * its readers).  One not enabled, or whose guard does not wait for the clock, has PNC_NEVER there and
- * becomes a candidate when a place or a variable it reads changes, as every transition does: an idle or
- * moving axis's timeout costs an instant nothing, and a waiting one only once its deadline is there. */
-static inline void PNC(clock_moved)(PNC(state) *s) {
-#if PNC_CLOCKS > 0
-    unsigned c;
-    if (s->wake_first > s->now) {
-        return; /* none is due: the common case, one comparison */
-    }
-    for (c = 0; c < PNC_CLOCKS; c++) {
-        if (s->wake[c] <= s->now) {
-            PNC(mark_rank)(s, PNC_RANK(PNC_CLOCK_TRANSITION(c)));
-        }
-    }
-#else
-    (void)s;
-#endif
-}
-
 /* step within *work: PNC_WORK_LEFT when the work ran out in the instant (still open) */
 static inline int PNC(step_within)(PNC(state) *s, int64_t until, uint32_t *work) {
     int64_t next = 0;
@@ -1764,8 +1879,7 @@ static inline int PNC(step_within)(PNC(state) *s, int64_t until, uint32_t *work)
         PNC(mark_dead_at)(s);
         return 0;
     }
-    s->now = next;
-    PNC(clock_moved)(s);
+    PNC(clock_to)(s, next);
     return 1;
 }
 
@@ -1776,8 +1890,7 @@ static inline int PNC(advance_within)(PNC(state) *s, int64_t ticks, uint32_t *wo
         result = PNC(step_within)(s, ticks, work);
     } while (result == 1);
     if (result == 0 && (s->dead || s->now > ticks)) {
-        s->now = ticks; /* nothing was due in between */
-        PNC(clock_moved)(s);
+        PNC(clock_to)(s, ticks); /* nothing was due in between */
     }
     return result;
 }
@@ -1961,6 +2074,11 @@ static inline void PNC(error_text)(PNC(state) *s) {
     case PNC_ERR_NEGATIVE_FT:
         PNC(out_rom)(s, PNC_PSTR("negative firing time in "));
         break;
+#if PNC_TIME_BITS == 32 && PNC_LONG_FT
+    case PNC_ERR_LONG_FT:
+        PNC(out_rom)(s, PNC_PSTR("firing time beyond 2^31 - 1 ticks (TIME_BITS 32) in "));
+        break;
+#endif
 #if PNC_RANDOM
     case PNC_ERR_RANDOM:
         PNC(out_rom)(s, PNC_PSTR("bad random parameter in "));
@@ -2016,7 +2134,11 @@ static inline void PNC(error_text)(PNC(state) *s) {
 
 void PNC(finish)(PNC(state) *s, int64_t until) {
     int reason = PNC(end_reason)(s), p;
+#if PNC_TIME_BITS == 32
+    int64_t end = reason == PNC_END_STOP ? until : reason == PNC_END_ERROR ? s->now : s->dead_at;
+#else
     int64_t end = reason == PNC_END_STOP ? until : reason == PNC_END_ERROR ? s->now : s->flying_when[0];
+#endif
 #if PNC_GPENSIM
     if (reason == PNC_END_STOP && until < 0) {
         end = PNC(dticks)(s->clock); /* a run of MAX_LOOP loops ends where its clock is */
@@ -2055,7 +2177,7 @@ void PNC(finish)(PNC(state) *s, int64_t until) {
         PNC(out_rom)(s, PNC_PSTR(" "));
         PNC(out_rom)(s, PNC(transition_name)((int)s->flying_transition[i]));
         PNC(out_rom)(s, PNC_PSTR("@"));
-        PNC(out_time)(s, s->flying_when[i]);
+        PNC(out_time)(s, PNC(at)(s, s->flying_when[i]));
     }
     PNC(out_rom)(s, PNC_PSTR("\n"));
 }
@@ -2072,4 +2194,9 @@ void PNC(finish)(PNC(state) *s, int64_t until) {
 #undef PNC_ALL_WORK
 #if PNC_GPENSIM
 #undef PNC_D_ONE
+#endif
+#undef PNC_WHEN_NEVER
+#if PNC_TIME_BITS == 32
+#undef PNC_EPOCH_MASK
+#undef PNC_TIME_LIMIT
 #endif

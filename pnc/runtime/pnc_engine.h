@@ -105,6 +105,8 @@ static inline void pnc_rom_copy(void *to, const void *from, unsigned size) {
 #define PNC_ARRAY_SORT 1u
 #define PNC_ARRAY_REVERSE 2u
 #define PNC_ARRAY_SHUFFLE 3u
+/* a firing time beyond 2^31 - 1 ticks where completions are kept in 32 bits (<N>_TIME_BITS 32) */
+#define PNC_ERR_LONG_FT (-17)
 /* not an error: tick's work per call ran out with an instant open; the next call goes on with it */
 #define PNC_WORK_LEFT 2
 

@@ -16,6 +16,15 @@ typedef struct {
     uint8_t axis;
     int64_t degrees;
 } tiny_Cmd;
+/* the kept times: TINY_TIME_BITS 64 (the default) or 32 (tests/test_runtime_c.py builds both) */
+#ifndef TINY_TIME_BITS
+#define TINY_TIME_BITS 64
+#endif
+#if TINY_TIME_BITS == 32
+typedef uint32_t tiny_when;
+#else
+typedef int64_t tiny_when;
+#endif
 typedef uint8_t tiny_count;
 typedef struct tiny_state tiny_state;
 struct tiny_state {
@@ -25,11 +34,11 @@ struct tiny_state {
     uint8_t candidates[1];
     uint8_t candidates_low;
     uint8_t busy[1];
-    int64_t flying_when[3];
+    tiny_when flying_when[3];
     uint8_t flying_transition[3];
     uint8_t flying_first, flying;
-    int64_t wake[1];
-    int64_t wake_first;
+    tiny_when wake[1];
+    tiny_when wake_first;
     uint8_t next_cell[2];
     uint8_t queue_head[1], queue_tail[1];
     uint8_t free_cell[1];
@@ -42,6 +51,9 @@ struct tiny_state {
     bool dead;
     uint8_t instant;
     uint32_t instant_events;
+#if TINY_TIME_BITS == 32
+    int64_t dead_at;
+#endif
     uint8_t journal_count;
     uint8_t journal_var[1];
     int64_t journal_old[1];
