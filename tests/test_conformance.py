@@ -60,7 +60,7 @@ def test_state_space_and_formulas_match_the_mcc_oracle(row):
     assert (len(net.places), len(net.transitions)) == (int(row["places"]), int(row["transitions"]))
     properties, answers = mcc_formulas(model, row["model_name"])
     assert len(properties) == len(answers) == 48
-    observer = PropertyObserver(net, properties, structural_bounds(net, p_invariants(net, seconds=2.0))[0],
+    observer = PropertyObserver(net, properties, structural_bounds(net, p_invariants(net))[0],
                                 stop_when_decided=False)
     space = explore(net, record_graph=False, observer=observer)
     assert space.complete
@@ -116,7 +116,7 @@ def test_decision_diagrams_match_the_oracle_beyond_explicit_reach(path):
 
     row = INDEX[path.stem]
     net = net_of(read_pnml(path))
-    found = explore_with(net, Budget(seconds=300), "symbolic", liveness=False)
+    found = explore_with(net, Budget(), "symbolic", liveness=False)  # no clock: memory and states alone
     assert found.complete and found.engine == "symbolic"
     assert (found.states, found.edges, max(found.bounds.values()), found.max_token_sum, not found.deadlock_free) == \
         (int(row["states"]), int(row["firings"]), int(row["max_tokens_in_place"]), int(row["max_token_sum"]),

@@ -207,25 +207,44 @@ def test_the_symbolic_engine_keeps_its_time_budget_within_one_transitions_turns(
     assert (found.complete, found.stop_reason) == (False, "time")
 
 
+@pytest.mark.parametrize("method", ["chaining", "saturation"])
+def test_the_symbolic_engine_stops_at_its_work_budget_the_same_way_every_time(method):
+    """Work, not seconds: a budget too small stops at "work", and a run's work is
+    counted from what it builds, so two runs spend exactly the same and a budget
+    of exactly that finishes (on any machine, under any load)."""
+    from pnc.analysis.engines import symbolic
+
+    assert symbolic.explore(_cycle(1_000_000), Budget(work=1_000), method=method).stop_reason == "work"
+    net = _cycle(300)
+    first, again = (symbolic.explore(net, Budget(), method=method) for _ in range(2))
+    assert first.complete and first.states == 301 and first.work == again.work > 0
+    exact = symbolic.explore(net, Budget(work=first.work), method=method)
+    assert (exact.complete, exact.work, exact.live_transitions) == (True, first.work, first.live_transitions)
+    # one unit less: the last part (the liveness search) runs out, and says so by not answering
+    short = symbolic.explore(net, Budget(work=first.work - 1), method=method)
+    assert (short.complete, short.stop_reason) == (False, "work") or \
+        (short.complete, short.live_transitions, short.states) == (True, None, 301)
+
+
 def test_saturation_counts_a_place_of_many_tokens_exactly():
     """A million tokens going round: one MDD node of a million arcs, where
     binary counters fire one token per image (the test above)."""
     from pnc.analysis.engines import symbolic
 
-    found = symbolic.explore(_cycle(200_000), Budget(seconds=600), method="saturation")
+    found = symbolic.explore(_cycle(200_000), Budget(), method="saturation")
     assert (found.complete, found.states, found.edges, found.bounds) == (True, 200_001, 400_000,
                                                                           {"pIdle": 200_000, "pBusy": 200_000})
     assert found.reversible is True and set(found.live_transitions) == {"tStart", "tStop"}
 
 
 def test_auto_is_a_portfolio_whose_rounds_grow_until_one_engine_finishes(monkeypatch):
-    """Budgets by states and rounds, not by the clock: a symbolic round of no
-    time fails, and the explicit rounds grow 8-fold until one is complete."""
+    """Budgets by states and work, not by the clock: a symbolic round of no
+    work fails, and the explicit rounds grow 8-fold until one is complete."""
     from pnc.analysis import engines
 
     monkeypatch.setattr(engines, "AUTO_PROBE_STATES", 100)
-    monkeypatch.setattr(engines, "AUTO_FIRST_SYMBOLIC_SECONDS", 0.0)
-    monkeypatch.setattr(engines, "AUTO_EARLY_SYMBOLIC_SECONDS", 0.0)
+    monkeypatch.setattr(engines, "AUTO_FIRST_SYMBOLIC_WORK", 0)
+    monkeypatch.setattr(engines, "AUTO_EARLY_SYMBOLIC_WORK", 0)
     rounds = []
     real = engines._symbolic_round
     monkeypatch.setattr(engines, "_symbolic_round", lambda *a: rounds.append(a[3]) or real(*a))
@@ -234,7 +253,7 @@ def test_auto_is_a_portfolio_whose_rounds_grow_until_one_engine_finishes(monkeyp
     # after the 100- and the 800-state rounds; then the early one, as the 6,400-state round's search in
     # numpy runs out of its work (this cycle is 5,001 levels deep, levels.LEVEL_PRICE each), and that
     # round again finishes, compiled
-    assert rounds == [0.0, 0.0, 0.0]
+    assert rounds == [0, 0, 0]
 
 
 def _toggles(k: int) -> Net:
@@ -250,14 +269,13 @@ def _toggles(k: int) -> Net:
 
 def test_auto_asks_the_decision_diagrams_before_it_loads_the_compiled_kernels(monkeypatch):
     """4,096 markings, past the explicit engine's first round (the search in numpy, its budget made
-    small here): the symbolic engine answers without numba; where it does not in its time, the
+    small here): the symbolic engine answers without numba; where it does not within its work, the
     explicit round runs again, compiled, and gives the same facts."""
     from pnc.analysis import engines, jit, levels
 
     def no_numba(*_):
         raise AssertionError("the compiled kernels were loaded")
 
-    monkeypatch.setattr(engines, "AUTO_EARLY_SYMBOLIC_SECONDS", 60.0)  # (no clock in this test)
     monkeypatch.setattr(levels, "LEVEL_WORK", 2_000)
     monkeypatch.setattr(jit, "is_compiled", lambda module: False)
     with monkeypatch.context() as patched:
@@ -265,7 +283,7 @@ def test_auto_asks_the_decision_diagrams_before_it_loads_the_compiled_kernels(mo
         early = explore(_toggles(12), Budget())
     assert (early.engine, early.complete, early.states) == ("symbolic", True, 4096)
     assert engines.EARLY_NOTE in early.notes
-    monkeypatch.setattr(engines, "AUTO_EARLY_SYMBOLIC_SECONDS", 0.0)
+    monkeypatch.setattr(engines, "AUTO_EARLY_SYMBOLIC_WORK", 0)
     compiled = explore(_toggles(12), Budget())
     assert (compiled.engine, compiled.complete, compiled.stop_reason) == ("explicit", True, None)
     for fact in ("states", "edges", "bounds", "max_token_sum", "deadlock_free", "reversible", "live_transitions"):

@@ -125,13 +125,12 @@ def test_properties_the_glance_leaves_open_go_to_the_decision_diagrams_before_th
     name = "Philosophers-PT-000010"
     path = MCC / f"{name}.pnml"
     model = attach_properties(read_pnml(path), path, [str(MCC / "properties" / name / "ReachabilityCardinality.xml")])
-    monkeypatch.setattr(engines, "AUTO_EARLY_SYMBOLIC_SECONDS", 60.0)  # (no clock in this test)
     monkeypatch.setattr(jit, "is_compiled", lambda module: False)
     with monkeypatch.context() as patched:
         patched.setattr(jit, "compiled", no_numba)
         early = analyse_model(model, properties_only=True).results[0].properties
     assert {r.method for r in early} == {"structural", "explicit", "state equation", "symbolic"}
-    monkeypatch.setattr(engines, "AUTO_EARLY_SYMBOLIC_SECONDS", 0.0)
+    monkeypatch.setattr(engines, "AUTO_EARLY_SYMBOLIC_WORK", 0)
     probed = analyse_model(model, properties_only=True).results[0].properties
     assert {r.method for r in probed} == {"structural", "state equation", "explicit"}
     published = _published(name, "RC")

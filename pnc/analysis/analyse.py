@@ -41,7 +41,6 @@ from pnc.analysis.timed import check_timed, required_split, split_net, timed_spl
 from pnc.analysis.witnesses import earliest_covering, shorten_loop, shortest_loop
 
 DEFAULT_MAX_STATES = 5_000_000
-INVARIANT_SECONDS = 2.0
 
 
 # --------------------------------------------------------------------------
@@ -238,9 +237,9 @@ def analyse_scope(scope: str, model: Model, environment=(), closure=(), *, prope
         if options.properties_only:  # the invariants of the net the properties are answered on, when asked
             return _properties_scope(scope, model, net, list(properties), _lazy_structure(net),
                                      environment, closure, budget, engine, report, announce, options.reductions)
-        p_inv = p_invariants(net, seconds=INVARIANT_SECONDS)
+        p_inv = p_invariants(net)
         inv_bounds, bound_reasons = structural_bounds(net, p_inv)
-        t_inv = t_invariants(net, seconds=INVARIANT_SECONDS)
+        t_inv = t_invariants(net)
         seed = np.array([b if b is not None else 1 for b in inv_bounds], np.int64)
         bounded = np.array([b is not None for b in inv_bounds], bool)
         found = engines.explore(net, budget, engine, max_deadlocks=max_deadlocks, progress=report,
@@ -291,15 +290,21 @@ def _live_answers(net: Net, properties, bounds, invariants, announce) -> Propert
     return observer if observer.watching else None
 
 
-#: the split net's exploration gets this many times the atomic one's time (at least TIMED_MIN_SECONDS)
-TIMED_TIME_FACTOR, TIMED_MIN_SECONDS = 3.0, 10.0
+#: the split net's exploration gets this many times the atomic one's states and symbolic work, and at
+#: least TIMED_MIN_STATES states and TIMED_MIN_WORK work (about 10 s of the symbolic engine): budgets of
+#: states and work, not of time, so that the timed verdicts do not depend on the machine's load
+TIMED_FACTOR, TIMED_MIN_STATES, TIMED_MIN_WORK = 3, 1_000_000, 10 * engines.WORK_PER_SECOND
 
 
 def _timed_budget(budget: engines.Budget, found) -> engines.Budget:
     """The split net has more states than the atomic graph; its exploration is
-    an extra answer, so it may not cost much more than the atomic one did."""
-    allowed = max(TIMED_MIN_SECONDS, TIMED_TIME_FACTOR * getattr(found, "seconds", 0.0))
-    return replace(budget, seconds=allowed if budget.seconds is None else min(budget.seconds, allowed))
+    an extra answer, so it may not cost much more than the atomic one did
+    (`found`: an engines.Exploration, a StateSpace or None)."""
+    explored = getattr(found, "explored", None)
+    explored = getattr(found, "n_states", 0) if explored is None else explored
+    states = min(budget.max_states, max(TIMED_MIN_STATES, TIMED_FACTOR * int(explored)))
+    work = max(TIMED_MIN_WORK, TIMED_FACTOR * getattr(found, "work", 0))
+    return replace(budget, max_states=states, work=work if budget.work is None else min(budget.work, work))
 
 
 def _timed_engine(engine: str, found) -> str:
@@ -320,7 +325,7 @@ def _lazy_structure(net: Net):
 
     @functools.cache
     def structure() -> tuple[list, tuple]:
-        p_inv = p_invariants(net, seconds=INVARIANT_SECONDS)
+        p_inv = p_invariants(net)
         return structural_bounds(net, p_inv)[0], p_inv.vectors
     return structure
 
@@ -363,7 +368,7 @@ def _answer_reduced(net, properties, structure, budget, engine, report, announce
         reduction, small, (bounds, invariants) = None, net, structure()
     else:
         small = reduction.net
-        p_inv = p_invariants(small, seconds=INVARIANT_SECONDS)
+        p_inv = p_invariants(small)
         bounds, invariants = structural_bounds(small, p_inv)[0], p_inv.vectors
     originals = {p.name: p for p in properties}
     folded = {p.name for p in asked if p.kind.asks_formula and isinstance(p.formula, Truth)}
@@ -693,7 +698,8 @@ def analyse_model(model: Model, *, module: str | None = None, max_states: int = 
     return Report(__version__, model.name, tuple(results))
 
 
-COMPOSITION_SECONDS = 10.0  # per module
+#: each module's projection gets at most this many states and this much symbolic work (about 10 s)
+COMPOSITION_STATES, COMPOSITION_WORK = 1_000_000, 10 * engines.WORK_PER_SECOND
 
 
 def _with_composition(result: ScopeResult, model: Model, closed: Model, options: ScopeOptions) -> ScopeResult:
@@ -701,7 +707,8 @@ def _with_composition(result: ScopeResult, model: Model, closed: Model, options:
     modules explored alone (pnc.analysis.composition: sound, never exact)."""
     net = skeleton(closed, options.priorities)
     groups = {m.name: frozenset(t.name for t in m.transitions) for m in model.modules}
-    budget = engines.Budget(options.max_states, options.max_memory_mib, COMPOSITION_SECONDS)
+    budget = engines.Budget(min(options.max_states, COMPOSITION_STATES), options.max_memory_mib, options.seconds,
+                            COMPOSITION_WORK)
     projections = composition.project_modules(net, groups, budget, options.engine)
     bounds, source, dead = composition.combined(projections)
     tighter = {p: b for p, b in bounds.items()

@@ -30,6 +30,11 @@ import numpy as np
 from pnc.model.net import Net
 
 MAX_ROWS = 2000
+#: the Farkas algorithm's work cap, in matrix cells visited (each column's elimination reads every row):
+#: about 2 s of CPU at the 3.5e8 cells/s measured here (NeoElection-PT-3's 972 places need 1.5e9).  A cap
+#: of work, not of time, so that the invariants (and every structural bound from them) do not depend on
+#: the machine's load
+MAX_CELLS = 700_000_000
 _MAX_COEFFICIENT = 1 << 40
 
 
@@ -92,14 +97,20 @@ def _next_column(rows: np.ndarray, remaining: list[int]) -> int:
     return remaining[int(np.argmin(pos * neg - pos - neg))]
 
 
-def farkas(matrix: np.ndarray, max_rows: int = MAX_ROWS, seconds: float | None = 5.0) -> Invariants:
+def farkas(matrix: np.ndarray, max_rows: int = MAX_ROWS, seconds: float | None = None,
+           max_cells: int | None = MAX_CELLS) -> Invariants:
     """Minimal semi-positive y with y @ matrix = 0 (matrix: (n, m) integer).
-    Stops with complete=False past `max_rows` rows or `seconds`."""
+    Stops with complete=False past `max_rows` rows, `max_cells` cells visited
+    or a caller's `seconds` (wall time; None: no clock)."""
     deadline = time.perf_counter() + (float("inf") if seconds is None else seconds)
     n, m = matrix.shape
     rows = np.concatenate([np.asarray(matrix, np.int64), np.eye(n, dtype=np.int64)], axis=1)
     remaining = [c for c in range(m) if rows[:, c].any()]
+    cells = 0
     while remaining:
+        cells += rows.size
+        if max_cells is not None and cells > max_cells:
+            return Invariants(_vectors(rows, n), False)  # (the rows already done with every column)
         column = _next_column(rows, remaining)
         remaining.remove(column)
         values = rows[:, column]
@@ -127,11 +138,11 @@ def _vectors(rows: np.ndarray, n: int) -> tuple[tuple[int, ...], ...]:
 NONE_PROVEN = Invariants((), False)
 
 
-def p_invariants(net: Net, max_rows: int = MAX_ROWS, seconds: float | None = 5.0) -> Invariants:
+def p_invariants(net: Net, max_rows: int = MAX_ROWS, seconds: float | None = None) -> Invariants:
     return farkas(net.incidence.T, max_rows, seconds) if net.linear else NONE_PROVEN
 
 
-def t_invariants(net: Net, max_rows: int = MAX_ROWS, seconds: float | None = 5.0) -> Invariants:
+def t_invariants(net: Net, max_rows: int = MAX_ROWS, seconds: float | None = None) -> Invariants:
     return farkas(net.incidence, max_rows, seconds) if net.linear else NONE_PROVEN
 
 

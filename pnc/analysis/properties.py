@@ -432,7 +432,7 @@ def check_properties(net: Net, properties: list[Property], *, bounds: list[int |
     from pnc.analysis.invariants import p_invariants, structural_bounds
     from pnc.analysis.reachability import explore
 
-    invariants = p_invariants(net, seconds=2.0)
+    invariants = p_invariants(net)
     if bounds is None:
         bounds, _ = structural_bounds(net, invariants)
     observer = PropertyObserver(net, properties, bounds, invariants=invariants.vectors)
@@ -498,7 +498,7 @@ def answer_properties(net: Net, properties: list[Property], bounds, invariants, 
     before it left open, in the order of `--engine auto` (engines/__init__):
     structural; the explicit search on a probe of AUTO_PROBE_STATES, stopped
     once all are decided; the symbolic engine, one reachable set for all of
-    them (at most AUTO_SYMBOLIC_SECONDS unless the budget sets a time); the
+    them (at most AUTO_SYMBOLIC_WORK unless the budget sets its work); the
     explicit search with the whole budget; partial-order reduction per
     EF/AG property.  `engine` other than auto: that one alone.  Returns the
     answers and the last explicit StateSpace (None if none ran)."""
@@ -544,8 +544,7 @@ def answer_properties(net: Net, properties: list[Property], bounds, invariants, 
     if engine == "auto" and _is_open(results):
         results = announce.all(by_siphons(net, properties, results))
     if engine in ("auto", "symbolic") and _is_open(results):
-        symbolic = budget if engine == "symbolic" or budget.seconds else \
-            replace(budget, seconds=engines.AUTO_SYMBOLIC_SECONDS)
+        symbolic = budget if engine == "symbolic" else replace(budget, work=engines.symbolic_work(budget, None))
         results = announce.all(symbolic_answers(net, properties, results, symbolic, progress))
     if engine == "auto" and _is_open(results) and budget.max_states > probe:
         results, space = merged(results, [p for p, r in zip(properties, results) if r.value is None],
@@ -560,7 +559,7 @@ def answer_properties(net: Net, properties: list[Property], bounds, invariants, 
 
 def _before_the_compiled_kernels(net: Net, properties, results, structure, budget, progress, announce):
     """Where the explicit probe would load its compiled kernels (the glance saw the interpreted kernels'
-    share): the state equation, then the symbolic engine for AUTO_EARLY_SYMBOLIC_SECONDS
+    share): the state equation, then the symbolic engine for AUTO_EARLY_SYMBOLIC_WORK
     (pnc.analysis.engines: loading numba costs more), on what is still open."""
     from dataclasses import replace
 
@@ -575,8 +574,7 @@ def _before_the_compiled_kernels(net: Net, properties, results, structure, budge
         results[i] = answer if answer.value is not None else results[i]
     if not _is_open(results):
         return results
-    seconds = engines.early_symbolic_seconds()
-    early = replace(budget, seconds=seconds if budget.seconds is None else min(budget.seconds, seconds))
+    early = replace(budget, work=engines.symbolic_work(budget, engines.AUTO_EARLY_SYMBOLIC_WORK))
     answered = announce.all(symbolic_answers(net, properties, results, early, progress))
     return [new if new.value is not None else old for old, new in zip(results, answered)]
 

@@ -68,6 +68,8 @@ def _stopped(timed: dict) -> str:
     after = f" after {timed['explored_states']:,} states" if timed.get("explored_states") else ""
     if reason == "time":
         return f"their exploration ran out of time{after}"
+    if reason == "work":
+        return f"their exploration ran out of its work budget{after}"
     return f"their exploration stopped ({reason}){after}"
 
 

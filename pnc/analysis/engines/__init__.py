@@ -11,9 +11,11 @@ Engines (docs/analysis.md says what each proves):
     symbolic   decision diagrams: saturation over an MDD or chaining over BDDs (oxidd), exact counts,
                bounds, deadlocks, liveness
     auto       a portfolio: rounds of explicit (from AUTO_PROBE_STATES states) and symbolic (from
-               AUTO_FIRST_SYMBOLIC_SECONDS), budgets growing AUTO_GROWTH-fold, the first complete
+               AUTO_FIRST_SYMBOLIC_WORK), budgets growing AUTO_GROWTH-fold, the first complete
                answer wins; then por for the deadlock verdict.  Before explicit first loads its
-               compiled kernels, symbolic has AUTO_EARLY_SYMBOLIC_SECONDS
+               compiled kernels, symbolic has AUTO_EARLY_SYMBOLIC_WORK.  Every budget of auto's
+               own is of states or work (base.Meter), never of time: the same net gets the same
+               engine, answers and witnesses on any machine, under any load
 
 Each result names the engine and the reduction that answered.  Witnesses are
 always firing sequences of the full net.  Engines are imported when used, so
@@ -22,7 +24,6 @@ always firing sequences of the full net.  Engines are imported when used, so
 
 from __future__ import annotations
 
-import os
 import time
 from dataclasses import replace
 
@@ -75,32 +76,25 @@ __all__ = [
 
 #: `auto`: the explicit engine's first try, in states (a few seconds at most)
 AUTO_PROBE_STATES = 250_000
-#: `auto`: the symbolic engine's time in its last round when the budget sets none
-AUTO_SYMBOLIC_SECONDS = 60.0
-#: `auto`: the symbolic engine's first round, in seconds
-AUTO_FIRST_SYMBOLIC_SECONDS = 2.0
+#: the symbolic engine's work (base.Meter units) that weighs about one second of CPU on the machine
+#: it was measured on (docs/analysis.md: `python bench/work.py`); auto's budgets below are multiples
+WORK_PER_SECOND = 3_000_000
+#: `auto`: the symbolic engine's work in its last round when the budget sets none (about 60 s)
+AUTO_SYMBOLIC_WORK = 60 * WORK_PER_SECOND
+#: `auto`: the symbolic engine's first round (about 2 s)
+AUTO_FIRST_SYMBOLIC_WORK = 2 * WORK_PER_SECOND
 #: `auto`: how much each round's budgets grow
 AUTO_GROWTH = 8
-#: `auto`: the symbolic engine's round when the explicit engine is about to load its compiled kernels,
-#: in seconds.  Loading them (numba's import and its cached machine code) costs some 0.65 s of CPU
+#: `auto`: the symbolic engine's round when the explicit engine is about to load its compiled kernels
+#: (about 0.25 s).  Loading them (numba's import and its cached machine code) costs some 0.65 s of CPU
 #: before the first compiled state; this round costs at most 0.25 s more where it fails, and answers a
 #: net the decision diagrams count at once without them (ResAllocation-PT-R003C010's 823,552 markings:
 #: 0.06 s)
-AUTO_EARLY_SYMBOLIC_SECONDS = 0.25
-#: the most that round's clock is stretched on a busy machine (early_symbolic_seconds)
-AUTO_EARLY_STRETCH = 8.0
+AUTO_EARLY_SYMBOLIC_WORK = WORK_PER_SECOND // 4
 
 
-def early_symbolic_seconds() -> float:
-    """AUTO_EARLY_SYMBOLIC_SECONDS of CPU, as wall time: the round weighs that much CPU against numba's
-    load, and where the machine runs more processes than it has cores (the load average) the clock
-    passes faster than this process's CPU time (at most AUTO_EARLY_STRETCH times)."""
-    try:
-        busy = os.getloadavg()[0] / (os.cpu_count() or 1)
-    except OSError:  # no load average on this system
-        busy = 1.0
-    return AUTO_EARLY_SYMBOLIC_SECONDS * min(AUTO_EARLY_STRETCH, max(1.0, busy))
-
+#: the stop reasons after which a bigger round may finish: its budget ran out (memory or unbounded: no round helps)
+OUT_OF_TIME = ("work", "time")
 
 #: the note on an answer of that round: the explicit engine has not had its budget (so the split net
 #: of the timed analysis gets `auto` too, pnc.analysis.analyse._timed_engine)
@@ -169,21 +163,22 @@ def explore(net: Net, budget: Budget | None = None, engine: str = "auto", *, liv
 def _auto(net: Net, budget: Budget, started: float, progress, seed_bounds, bounded, options,
           observer=None) -> Exploration:
     """A portfolio that never hangs on one engine: rounds of the explicit
-    engine on a state budget and the symbolic engine on a time budget, each
+    engine on a state budget and the symbolic engine on a work budget, each
     round's budgets AUTO_GROWTH times the last, the first complete answer
     wins.  A round's restart costs at most the work of the rounds before, so
     the total stays within a constant factor of the faster engine's alone
     (the doubling argument of restarts).  Once the explicit engine has had
-    all of --max-states, the symbolic engine gets what is left (at most
-    AUTO_SYMBOLIC_SECONDS with no --time-limit), and then POR gives the
+    all of --max-states, the symbolic engine gets the rest (the budget's
+    work, AUTO_SYMBOLIC_WORK without one), and then POR gives the
     deadlock verdict.  Before the explicit engine first goes past its interpreted
-    kernels, the symbolic engine has AUTO_EARLY_SYMBOLIC_SECONDS; then that explicit
+    kernels, the symbolic engine has AUTO_EARLY_SYMBOLIC_WORK; then that explicit
     round runs again, compiled.  Where that happens depends on the net alone
-    (pnc.analysis.kernel.interpreted_states), never on what the process loaded before."""
+    (pnc.analysis.kernel.interpreted_states), never on what the process loaded before.
+    A caller's `budget.seconds` (wall time) also bounds every round."""
     from pnc.analysis.engines import explicit
     from pnc.analysis.reachability import INTERPRETED
 
-    states, seconds, symbolic_lost = min(budget.max_states, AUTO_PROBE_STATES), AUTO_FIRST_SYMBOLIC_SECONDS, False
+    states, work, symbolic_lost = min(budget.max_states, AUTO_PROBE_STATES), AUTO_FIRST_SYMBOLIC_WORK, False
     early = True
     while True:
         found = explicit.explore(net, replace(_left(budget, started), max_states=states), progress=progress,
@@ -191,40 +186,44 @@ def _auto(net: Net, budget: Budget, started: float, progress, seed_bounds, bound
                                  interpreted_only=early, **options)
         if found.stop_reason == INTERPRETED:
             early = False
-            answer = _symbolic_round(net, budget, started, early_symbolic_seconds(), progress, seed_bounds,
+            answer = _symbolic_round(net, budget, started, AUTO_EARLY_SYMBOLIC_WORK, progress, seed_bounds,
                                      options)
             if answer.complete:
                 return replace(answer, notes=(*answer.notes, EARLY_NOTE))
-            symbolic_lost = answer.stop_reason != "time"
+            symbolic_lost = answer.stop_reason not in OUT_OF_TIME
             continue  # the same explicit round, compiled
         if found.complete or found.stop_reason in ("unbounded", "time"):
             return found
         last_round = states >= budget.max_states or found.stop_reason == "memory"  # a bigger round needs more
         if not symbolic_lost:
-            answer = _symbolic_round(net, budget, started, None if last_round else seconds, progress,
+            answer = _symbolic_round(net, budget, started, None if last_round else work, progress,
                                      seed_bounds, options)
             if answer.complete:
                 return answer
-            symbolic_lost = answer.stop_reason != "time"  # memory or unbounded: no bigger round helps
+            symbolic_lost = answer.stop_reason not in OUT_OF_TIME  # memory or unbounded: no bigger round helps
         if last_round:
             break
-        states, seconds = min(budget.max_states, states * AUTO_GROWTH), seconds * AUTO_GROWTH
+        states, work = min(budget.max_states, states * AUTO_GROWTH), work * AUTO_GROWTH
     if not _por_applies(net):
         return found
     return _then_por(net, found, budget, started, options["max_deadlocks"], progress)
 
 
-def _symbolic_round(net: Net, budget: Budget, started: float, seconds: float | None, progress, seed_bounds,
+def symbolic_work(budget: Budget, work: int | None) -> int:
+    """A round of `work` (None: the last round) within the caller's budget: the
+    budget's own work where it sets one, AUTO_SYMBOLIC_WORK where it does not."""
+    most = AUTO_SYMBOLIC_WORK if budget.work is None else budget.work
+    return most if work is None else min(work, most)
+
+
+def _symbolic_round(net: Net, budget: Budget, started: float, work: int | None, progress, seed_bounds,
                     options) -> Exploration:
-    """The symbolic engine for `seconds` (None: the last round, all that is left),
-    never past the caller's time budget."""
+    """The symbolic engine for `work` (None: the last round, all there is),
+    never past the caller's wall-time budget (if any)."""
     from pnc.analysis.engines import symbolic
 
-    left = _left(budget, started)
-    cap = AUTO_SYMBOLIC_SECONDS if seconds is None else seconds
-    limit = cap if left.seconds is None else min(cap, left.seconds) if seconds is not None else left.seconds
-    return symbolic.explore(net, replace(left, seconds=limit), progress=_callback(progress),
-                            seed_bounds=seed_bounds, **options)
+    return symbolic.explore(net, replace(_left(budget, started), work=symbolic_work(budget, work)),
+                            progress=_callback(progress), seed_bounds=seed_bounds, **options)
 
 
 def _callback(progress):

@@ -75,11 +75,37 @@ def choose(net: Net, engine: str) -> str:
 
 @dataclass(frozen=True)
 class Budget:
-    """Limits of one engine run: states stored, memory, wall time (None: no limit)."""
+    """Limits of one engine run: states stored, memory, the symbolic engine's
+    work (`Meter`'s units, counted the same on every machine) and wall time
+    (None: no limit).  pnc's own limits are states, memory and work, so an
+    answer never depends on the machine's speed or load; `seconds` is a
+    caller's explicit wall-clock limit."""
 
     max_states: int = 5_000_000
     max_memory_mib: int = 4096
     seconds: float | None = None
+    work: int | None = None
+
+
+class OutOfWork(Exception):
+    """A Meter's limit is spent."""
+
+
+class Meter:
+    """The symbolic engine's work, in units counted from what it builds, never
+    from a clock: a decision-diagram node that an image reads (the BDDs) or
+    a node, union or image the saturation creates (the MDD).  The units of
+    the two weigh about the same CPU time (docs/analysis.md gives the
+    measured rates), so one limit serves a whole exploration, its witnesses
+    and its liveness search."""
+
+    def __init__(self, limit: int | None):
+        self.limit, self.spent = limit, 0
+
+    def spend(self, units: int) -> None:
+        self.spent += units
+        if self.limit is not None and self.spent > self.limit:
+            raise OutOfWork()
 
 
 @dataclass(frozen=True)
@@ -121,6 +147,7 @@ class Exploration:
     quiescent: int | None = None           # markings where only the environment can move, inputs empty
     quiescent_witness: Witness | None = None
     seconds: float = 0.0
+    work: int = 0              # the symbolic engine's work (Meter units) spent on it
     space: Any = None
     graph: Any = None          # the explicit engine's terminal SCCs (pnc.analysis.liveness.Liveness)
     notes: tuple[str, ...] = ()

@@ -35,11 +35,16 @@ from contextlib import contextmanager
 
 import numpy as np
 
+from pnc.analysis.engines.base import Meter, OutOfWork
 from pnc.memory import Ceiling
 from pnc.model.net import Net
 
 MAX_TOKENS = 1 << 24   # as symbolic.MAX_BITS: a place beyond this is taken for unbounded
 CHECK_EVERY = 4096     # budget checks, in saturated nodes
+#: a step of saturation's Python loops (an arc visited, an event tried), in the work meter's units: three
+#: of the decision-diagram nodes an oxidd image reads (bench/work.py: some 0.8 M steps and 2-4 M nodes per
+#: CPU second)
+STEP_WORK = 3
 
 
 class Unbounded(Exception):
@@ -56,7 +61,7 @@ class Diagram:
     """The nodes of one net's quasi-reduced MDD and the saturation over them."""
 
     def __init__(self, net: Net, order: list[int], seconds: float | None = None,
-                 max_memory_mib: int | None = None, started: float | None = None):
+                 max_memory_mib: int | None = None, started: float | None = None, meter: Meter | None = None):
         self.net, self.order = net, list(order)
         self.levels = len(order)
         self.level_of_place = np.empty(len(order), np.int64)
@@ -69,6 +74,7 @@ class Diagram:
         self.fire_cache: dict = {}
         self.started = time.perf_counter() if started is None else started
         self.seconds, self.ceiling, self.work = seconds, Ceiling(max_memory_mib), 0
+        self.meter, self.counted, self.steps = meter or Meter(None), 0, 0
         self._events()
 
     # ---- the events ----------------------------------------------------------
@@ -118,6 +124,7 @@ class Diagram:
         found = self.union_cache.get(key)
         if found is None:
             children = dict(self.kids[a])
+            self.steps += len(self.kids[b])
             for value, child in self.kids[b]:
                 here = children.get(value)
                 children[value] = child if here is None else self.union(here, child)
@@ -126,10 +133,22 @@ class Diagram:
         return found
 
     # ---- saturation ------------------------------------------------------------
+    def built(self) -> int:
+        """The work done so far, in the meter's units: every node created and every step of the
+        loops of a saturation, an image and a union (an arc visited, an event tried)."""
+        return STEP_WORK * (len(self.kids) + self.steps)
+
     def _check(self) -> None:
         self.work += 1
         if self.work % CHECK_EVERY != 1:  # the first node too: a budget already spent stops at once
             return
+        built = self.built()
+        try:
+            self.meter.spend(built - self.counted)
+        except OutOfWork:
+            raise Stopped("work") from None
+        finally:
+            self.counted = built
         if self.seconds is not None and time.perf_counter() - self.started > self.seconds:
             raise Stopped("time")
         if self.ceiling.reached():
@@ -145,6 +164,7 @@ class Diagram:
             while pending:
                 i = pending.pop()
                 waiting.discard(i)
+                self.steps += len(events)
                 for t in events:
                     j = self.step(self.local[t][level], i)
                     if j is None:
@@ -170,9 +190,11 @@ class Diagram:
         key = (q, t)
         found = self.fire_cache.get(key)
         if found is not None:
+            self.steps += 1
             return found
         rule = self.local[t].get(level)
         children: dict = {}
+        self.steps += len(self.kids[q])
         for i, child in self.kids[q]:
             j = i if rule is None else self.step(rule, i)
             if j is None:
@@ -203,7 +225,9 @@ class Diagram:
             node = 1
             for level in reversed(range(self.levels)):
                 node = self.saturate(level, {int(m0[self.order[level]]): node})
-            return node
+        self.meter.spent += self.built() - self.counted  # the last stretch, past the last check: done, counted
+        self.counted = self.built()
+        return node
 
     # ---- reading the set ----------------------------------------------------------
     def live_nodes(self, root: int) -> list[int]:

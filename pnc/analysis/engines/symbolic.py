@@ -55,6 +55,8 @@ from pnc.analysis.engines.base import (
     BoundResult,
     Budget,
     Exploration,
+    Meter,
+    OutOfWork,
     SearchResult,
     Witness,
     environment_places,
@@ -81,6 +83,41 @@ class OutOfBudget(Exception):
         self.reason = reason
 
 
+#: an image's work is the size of the set it reads, measured at every SAMPLE_IMAGES-th image (counting a
+#: diagram's nodes costs about as much as an image that hits oxidd's cache; sets grow smoothly in between)
+SAMPLE_IMAGES = 32
+
+
+class _Limits:
+    """One call's budget as it is spent: the work meter (base.Meter: the nodes
+    each image reads), the memory ceiling and the caller's wall clock, if any."""
+
+    def __init__(self, budget: Budget):
+        self.budget, self.started = budget, time.perf_counter()
+        self.meter, self.ceiling = Meter(budget.work), Ceiling(budget.max_memory_mib)
+        self._images, self._size = 0, 1
+
+    def read(self, states) -> None:
+        """An image reads `states`: its nodes are the work (as last sampled)."""
+        if self._images % SAMPLE_IMAGES == 0:
+            self._size = max(1, states.node_count())
+        self._images += 1
+        try:
+            self.meter.spend(self._size)
+        except OutOfWork:
+            raise OutOfBudget("work") from None
+
+    def seconds(self) -> float:
+        """Wall time since the call began (reported, never a limit of pnc's own)."""
+        return time.perf_counter() - self.started
+
+    def check(self) -> None:
+        if self.budget.seconds is not None and time.perf_counter() - self.started > self.budget.seconds:
+            raise OutOfBudget("time")
+        if self.ceiling.reached():
+            raise OutOfBudget("memory")
+
+
 @dataclass
 class _Transition:
     index: int
@@ -97,11 +134,11 @@ class _Transition:
 class Encoding:
     """The variables of a net's markings in one oxidd manager."""
 
-    def __init__(self, net: Net, bits: np.ndarray, nodes: int):
+    def __init__(self, net: Net, bits: np.ndarray, nodes: int, limits: _Limits | None = None):
         import oxidd.bdd as obdd
         from oxidd.util import BooleanOperator
 
-        self.net, self.bits = net, np.asarray(bits, np.int64)
+        self.net, self.bits, self.limits = net, np.asarray(bits, np.int64), limits
         self.AND = BooleanOperator.AND
         self.manager = obdd.BDDManager(nodes, max(1 << 16, nodes // 4), 1)
         total = int(self.bits.sum())
@@ -210,9 +247,13 @@ class Encoding:
 
     # ---- images -------------------------------------------------------------
     def image(self, tr: _Transition, states):
+        if self.limits is not None:
+            self.limits.read(states)
         return states.apply_exists(self.AND, tr.relation, tr.cur_changed).substitute(tr.to_cur)
 
     def preimage(self, tr: _Transition, states):
+        if self.limits is not None:
+            self.limits.read(states)
         return states.substitute(tr.to_nxt).apply_exists(self.AND, tr.relation, tr.nxt_changed)
 
     def marking(self, states) -> np.ndarray:
@@ -349,21 +390,14 @@ class _Search:
     marking first in record i has a predecessor through record i's
     transition in record i - 1, so a witness is rebuilt backwards."""
 
-    def __init__(self, enc: Encoding, budget: Budget, started: float, progress):
-        self.enc, self.budget, self.started, self.progress = enc, budget, started, progress
-        self.ceiling = Ceiling(budget.max_memory_mib)
+    def __init__(self, enc: Encoding, limits: _Limits, progress):
+        self.enc, self.limits, self.progress = enc, limits, progress
         self.records: list[tuple[int, object]] = []
         self.rounds = 0
 
     @property
     def note(self) -> str:
         return f"{self.rounds} chaining rounds, {self.enc.n_cur} state variables"
-
-    def _check_budget(self) -> None:
-        if self.budget.seconds is not None and time.perf_counter() - self.started > self.budget.seconds:
-            raise OutOfBudget("time")
-        if self.ceiling.reached():
-            raise OutOfBudget("memory")
 
     def run(self, goal=None):
         """The fixpoint, or the first markings meeting `goal` (returns
@@ -399,14 +433,14 @@ class _Search:
                     reached = grown
                     if not tr.repeats:
                         break
-                    self._check_budget()  # a place of a million tokens is a million turns
+                    self.limits.check()  # a place of a million tokens is a million turns
                     if (reached & tr.overflow).satisfiable():
                         raise Overflow(self._overflowing(tr, reached))
                     grown = reached | enc.image(tr, reached)
                     if grown == reached:
                         break
                 seen[tr.index] = reached
-                self._check_budget()  # after each transition: a round of a wide net can be long
+                self.limits.check()  # after each transition: a round of a wide net can be long
             if self.progress is not None:
                 self.progress(dict(engine="symbolic", phase="explore", level=self.rounds,
                                    states=None, frontier=None, max_states=None))
@@ -459,17 +493,17 @@ class _Saturated:
     set's BDD and witnesses on demand (a chaining search towards the target
     keeps the records a trace is rebuilt from; saturation itself keeps none)."""
 
-    def __init__(self, net: Net, bits: np.ndarray, nodes: int, budget: Budget, diagram, root: int, started: float):
+    def __init__(self, net: Net, bits: np.ndarray, nodes: int, limits: _Limits, diagram, root: int):
         self.net, self.bits, self.nodes, self.diagram, self.root = net, bits, nodes, diagram, root
         self.note = f"saturation ({len(diagram.kids)} MDD nodes), {int(bits.sum())} state variables"
         self.last: _Search | None = None
         self._enc = self._reached = None
-        self.budget, self.started = budget, started  # the witnesses' searches are within the same budget
+        self.limits = limits  # the witnesses' searches are within the same budget
 
     @property
     def enc(self) -> Encoding:
         if self._enc is None:
-            self._enc = Encoding(self.net, self.bits, self.nodes)
+            self._enc = Encoding(self.net, self.bits, self.nodes, self.limits)
         return self._enc
 
     def bdd(self, node: int):
@@ -487,7 +521,7 @@ class _Saturated:
         records serve again when they already reach the target.  Raises
         OutOfBudget when the budget is spent."""
         if self.last is None or not (self.last.records[-1][1] & target).satisfiable():
-            self.last = _Search(self.enc, self.budget, self.started, None)
+            self.last = _Search(self.enc, self.limits, None)
             self.last.run(target)
         return self.last.trace_to(target)
 
@@ -525,11 +559,13 @@ def mean_span(net: Net) -> float:
     return float(np.mean(spans)) / len(order) if spans else 0.0
 
 
-def _saturate(net: Net, budget: Budget, started: float):
+def _saturate(net: Net, limits: _Limits):
     """(diagram, root): the reachable set by saturation (raises OutOfBudget)."""
     from pnc.analysis.engines import saturation
 
-    diagram = saturation.Diagram(net, place_order(net), budget.seconds, budget.max_memory_mib, started)
+    budget = limits.budget
+    diagram = saturation.Diagram(net, place_order(net), budget.seconds, budget.max_memory_mib, limits.started,
+                                 limits.meter)
     try:
         return diagram, diagram.reachable(net.m0)
     except saturation.Stopped as stop:
@@ -558,7 +594,7 @@ def _from_diagram(enc: Encoding, diagram, root: int):
     return done[root]
 
 
-def _run(net: Net, budget: Budget, seed_bounds, progress, finish, goal_of=None, method: str = "chaining",
+def _run(net: Net, limits: _Limits, seed_bounds, progress, finish, goal_of=None, method: str = "chaining",
          lazy: bool = False):
     """finish(search, reached, hit) on a wide enough encoding, or raises OutOfBudget.
     `method`: "chaining" (the search below, which stops at the first marking
@@ -566,11 +602,11 @@ def _run(net: Net, budget: Budget, seed_bounds, progress, finish, goal_of=None, 
     `lazy`: finish gets None for `reached` and asks the search for what it needs).
     The node table starts small (oxidd allocates it up front) and grows 8x
     whenever it fills, up to the memory budget."""
-    started = time.perf_counter()
+    budget = limits.budget
     bits = _initial_bits(net, seed_bounds)
     nodes, most = MIN_NODES, max(MIN_NODES, (budget.max_memory_mib << 20) // BYTES_PER_NODE)
     if method == "saturation":  # the encoding exactly as wide as the largest values (and the arcs' weights)
-        diagram, root = _saturate(net, budget, started)
+        diagram, root = _saturate(net, limits)
         bits = np.maximum(bits, _initial_bits(net, diagram.maxima(root)))
         # room for the set's BDD from the start (each MDD arc splits on its place's bits)
         arcs = diagram.arcs(root) * int(bits.max(initial=0))
@@ -579,10 +615,10 @@ def _run(net: Net, budget: Budget, seed_bounds, progress, finish, goal_of=None, 
     while True:
         try:
             if method == "saturation":  # (the encoding is built when first used, inside this loop)
-                saturated = _Saturated(net, bits, nodes, budget, diagram, root, started)
+                saturated = _Saturated(net, bits, nodes, limits, diagram, root)
                 return finish(saturated, None if lazy else saturated.reached, None)
-            enc = Encoding(net, bits, nodes)
-            search = _Search(enc, budget, started, progress)
+            enc = Encoding(net, bits, nodes, limits)
+            search = _Search(enc, limits, progress)
             reached, hit = search.run(None if goal_of is None else goal_of(enc))
             return finish(search, reached, hit)
         except Overflow as wide:
@@ -602,11 +638,11 @@ def _run(net: Net, budget: Budget, seed_bounds, progress, finish, goal_of=None, 
 def explore(net: Net, budget: Budget, *, liveness: bool = True, max_deadlocks: int = 10, progress=None,
             seed_bounds=None, environment=frozenset(), method: str | None = None) -> Exploration:
     """The reachable set's facts; `method` "chaining", "saturation" or None (`method_for`)."""
-    started = time.perf_counter()
+    limits = _Limits(budget)
 
     def finish(search: _Search, reached, _hit) -> Exploration:
         if isinstance(search, _Saturated):
-            return _saturated_facts(search, budget, started, liveness, max_deadlocks, environment)
+            return _saturated_facts(search, limits, liveness, max_deadlocks, environment)
         enc = search.enc
         any_enabled = enc.false
         edges = 0
@@ -622,24 +658,28 @@ def explore(net: Net, budget: Budget, *, liveness: bool = True, max_deadlocks: i
                      deadlock_free=n_dead == 0, n_deadlocks=n_dead,
                      dead_transitions=tuple(net.transitions[tr.index] for tr in enc.transitions
                                             if not (reached & tr.enabled).satisfiable()))
-        facts.update(_by_bdd(search, reached, lambda: dead, n_dead, budget, started, liveness, max_deadlocks,
-                             environment))
-        return Exploration("symbolic", None, True, None, facts["states"], seconds=time.perf_counter() - started,
-                           notes=(search.note,), **facts)
+        facts.update(_by_bdd(search, reached, lambda: dead, n_dead, limits, liveness, max_deadlocks, environment))
+        return Exploration("symbolic", None, True, None, facts["states"], seconds=limits.seconds(),
+                           work=limits.meter.spent, notes=(search.note,), **facts)
 
     try:
-        return _run(net, budget, seed_bounds, progress, finish, method=method or method_for(net), lazy=True)
+        return _run(net, limits, seed_bounds, progress, finish, method=method or method_for(net), lazy=True)
     except OutOfBudget as out:
-        return Exploration("symbolic", None, False, out.reason, 0, seconds=time.perf_counter() - started)
+        return Exploration("symbolic", None, False, out.reason, 0, seconds=limits.seconds(), work=limits.meter.spent)
 
 
-def _saturated_facts(search: _Saturated, budget: Budget, started: float, liveness: bool, max_deadlocks: int,
+def _saturated_facts(search: _Saturated, limits: _Limits, liveness: bool, max_deadlocks: int,
                      environment) -> Exploration:
     """Counts, bounds and deadlocks read off the diagram itself; the encoding
     is built only for what needs it (witnesses, liveness, quiescence)."""
+    from pnc.analysis.engines.saturation import Stopped
+
     diagram, root, net = search.diagram, search.root, search.net
     enabled = diagram.enabled_counts(root)
-    dead = diagram.dead(root)
+    try:
+        dead = diagram.dead(root)
+    except Stopped as stop:
+        raise OutOfBudget(stop.reason) from None
     n_dead = diagram.count(dead)
     maxima = diagram.maxima(root)
     facts = dict(states=diagram.count(root), edges=sum(enabled),
@@ -647,13 +687,13 @@ def _saturated_facts(search: _Saturated, budget: Budget, started: float, livenes
                  max_token_sum=diagram.max_sum(root), deadlock_free=n_dead == 0, n_deadlocks=n_dead,
                  dead_transitions=tuple(net.transitions[t] for t, n in enumerate(enabled) if not n))
     if liveness or environment or (n_dead and max_deadlocks):
-        facts.update(_by_bdd(search, search.reached, lambda: search.bdd(dead), n_dead, budget, started, liveness,
+        facts.update(_by_bdd(search, search.reached, lambda: search.bdd(dead), n_dead, limits, liveness,
                              max_deadlocks, environment))
-    return Exploration("symbolic", None, True, None, facts["states"], seconds=time.perf_counter() - started,
-                       notes=(search.note,), **facts)
+    return Exploration("symbolic", None, True, None, facts["states"], seconds=limits.seconds(),
+                       work=limits.meter.spent, notes=(search.note,), **facts)
 
 
-def _by_bdd(search, reached, dead_set, n_dead: int, budget: Budget, started: float, liveness: bool,
+def _by_bdd(search, reached, dead_set, n_dead: int, limits: _Limits, liveness: bool,
             max_deadlocks: int, environment) -> dict:
     """The facts read from the set's BDD: deadlock witnesses, liveness, quiescence."""
     enc, net, facts = search.enc, search.enc.net, {}
@@ -668,7 +708,7 @@ def _by_bdd(search, reached, dead_set, n_dead: int, budget: Budget, started: flo
         remaining = remaining & ~one
     facts["deadlocks"] = tuple(deadlocks)
     if liveness:
-        facts.update(_liveness(enc, reached, budget, started, dead, n_dead))
+        facts.update(_liveness(enc, reached, limits, dead, n_dead))
     if environment:
         env, fed = environment_places(net, environment)
         quiet = reached
@@ -678,12 +718,14 @@ def _by_bdd(search, reached, dead_set, n_dead: int, budget: Budget, started: flo
         for p in np.flatnonzero(fed):
             quiet = quiet & enc.equals(int(p), 0)
         facts["quiescent"] = enc.count(quiet)
-        if facts["quiescent"]:
-            facts["quiescent_witness"] = _witness(net, search.trace_to(enc.state(enc.marking(quiet))))
+        if facts["quiescent"]:  # m0 when it is one (no search: the empty trace), else one found by search
+            init = enc.state(net.m0)
+            target = init if (quiet & init).satisfiable() else enc.state(enc.marking(quiet))
+            facts["quiescent_witness"] = _witness(net, search.trace_to(target))
     return facts
 
 
-def _chain(enc: Encoding, reached, start, step, budget: Budget, started: float):
+def _chain(enc: Encoding, reached, start, step, limits: _Limits):
     """The closure of `start` inside `reached` under `step(transition, set)`
     (image or pre-image), by chaining with local fixpoints, like the search."""
     seen = start & reached
@@ -698,29 +740,28 @@ def _chain(enc: Encoding, reached, start, step, budget: Budget, started: float):
                 seen, changed = grown, True
                 if not tr.repeats:
                     break
-        if budget.seconds is not None and time.perf_counter() - started > budget.seconds:
-            raise OutOfBudget("time")
+        limits.check()
     return seen
 
 
-def _backward(enc: Encoding, reached, target, budget: Budget, started: float):
+def _backward(enc: Encoding, reached, target, limits: _Limits):
     """The markings of `reached` from which some marking of `target` is reachable."""
-    return _chain(enc, reached, target, enc.preimage, budget, started)
+    return _chain(enc, reached, target, enc.preimage, limits)
 
 
-def _forward(enc: Encoding, reached, source, budget: Budget, started: float):
-    return _chain(enc, reached, source, enc.image, budget, started)
+def _forward(enc: Encoding, reached, source, limits: _Limits):
+    return _chain(enc, reached, source, enc.image, limits)
 
 
-def _liveness(enc: Encoding, reached, budget: Budget, started: float, dead=None, n_dead: int = 0) -> dict:
+def _liveness(enc: Encoding, reached, limits: _Limits, dead=None, n_dead: int = 0) -> dict:
     try:
         init = enc.state(enc.net.m0)
         if n_dead:  # a dead marking is a terminal component where nothing fires: nothing is live
             if n_dead > 1:  # two terminal components: no home marking, not reversible
                 return dict(reversible=False, home_marking=False, live_transitions=())
-            home = _backward(enc, reached, dead, budget, started) == reached
+            home = _backward(enc, reached, dead, limits) == reached
             return dict(reversible=home and enc.count(reached) == 1, home_marking=home, live_transitions=())
-        home = _backward(enc, reached, init, budget, started)
+        home = _backward(enc, reached, init, limits)
         if home == reached:  # reversible: one terminal component, everything
             live = [tr for tr in enc.transitions if (reached & tr.enabled).satisfiable()]
             return dict(reversible=True, home_marking=True,
@@ -733,15 +774,15 @@ def _liveness(enc: Encoding, reached, budget: Budget, started: float, dead=None,
             if not outside.satisfiable():
                 break
             state = enc.state(enc.marking(outside))
-            forward = _forward(enc, reached, state, budget, started)
-            back = _backward(enc, reached, state, budget, started)
-        unique = _backward(enc, reached, forward, budget, started) == reached
+            forward = _forward(enc, reached, state, limits)
+            back = _backward(enc, reached, state, limits)
+        unique = _backward(enc, reached, forward, limits) == reached
         # A live transition can fire again from every marking, so it is enabled somewhere in this terminal
         # component (`forward`); when the component is the only one (a home marking), every marking reaches
         # it and that is enough: no backward search per transition.
         candidates = [tr for tr in enc.transitions if (forward & tr.enabled).satisfiable()]
         live = candidates if unique else \
-            [tr for tr in candidates if _backward(enc, reached, reached & tr.enabled, budget, started) == reached]
+            [tr for tr in candidates if _backward(enc, reached, reached & tr.enabled, limits) == reached]
         return dict(reversible=False, home_marking=unique,
                     live_transitions=tuple(enc.net.transitions[tr.index] for tr in live))
     except OutOfBudget:
@@ -801,19 +842,19 @@ class Atoms:
 
 
 def search(net: Net, predicate, budget: Budget, *, progress=None) -> SearchResult:
-    started = time.perf_counter()
+    limits = _Limits(budget)
 
     def finish(found: _Search, reached, hit) -> SearchResult:
-        seconds = time.perf_counter() - started
+        seconds = limits.seconds()
         if hit is None:
             return SearchResult(False, None, "symbolic", None, found.enc.count(reached), True, None, seconds)
         return SearchResult(True, _witness(net, found.trace_to(hit)), "symbolic", None, found.enc.count(reached),
                             False, "found", seconds)
 
     try:
-        return _run(net, budget, None, progress, finish, lambda enc: predicate.symbolic(Atoms(enc)))
+        return _run(net, limits, None, progress, finish, lambda enc: predicate.symbolic(Atoms(enc)))
     except OutOfBudget as out:
-        return SearchResult(None, None, "symbolic", None, 0, False, out.reason, time.perf_counter() - started)
+        return SearchResult(None, None, "symbolic", None, 0, False, out.reason, limits.seconds())
 
 
 def upper_bound(net: Net, weights: dict[str, int], budget: Budget) -> BoundResult:
@@ -825,7 +866,7 @@ def upper_bound(net: Net, weights: dict[str, int], budget: Budget) -> BoundResul
         return BoundResult(found.enc.max_weighted(reached, w), True, "symbolic", None, found.enc.count(reached))
 
     try:
-        return _run(net, budget, None, None, finish, method=method_for(net))
+        return _run(net, _Limits(budget), None, None, finish, method=method_for(net))
     except OutOfBudget:
         return BoundResult(None, False, "symbolic")
 
@@ -840,7 +881,7 @@ def answer_all(net: Net, predicates, weights, budget: Budget, *,
                progress=None) -> tuple[list[SearchResult], list[BoundResult]]:
     """search_all's answers for `predicates`, and upper_bound's for each of
     `weights` ({place: weight}), over one reachable set."""
-    started = time.perf_counter()
+    limits = _Limits(budget)
     vectors = []
     for weight in weights:
         w = np.zeros(len(net.places), np.int64)
@@ -857,7 +898,7 @@ def answer_all(net: Net, predicates, weights, budget: Budget, *,
             except OutOfBudget as out:
                 answers.append(SearchResult(None, None, "symbolic", None, explored, False, out.reason))
                 continue
-            seconds = time.perf_counter() - started
+            seconds = limits.seconds()
             if not hit.satisfiable():
                 answers.append(SearchResult(False, None, "symbolic", None, explored, True, None, seconds))
                 continue
@@ -872,7 +913,7 @@ def answer_all(net: Net, predicates, weights, budget: Budget, *,
         return answers, maxima
 
     try:
-        return _run(net, budget, None, progress, finish, method=method_for(net))
+        return _run(net, limits, None, progress, finish, method=method_for(net))
     except OutOfBudget as out:
         return ([SearchResult(None, None, "symbolic", None, 0, False, out.reason) for _ in predicates],
                 [BoundResult(None, False, "symbolic") for _ in vectors])
