@@ -84,8 +84,8 @@ def _cache_file() -> str | None:
     was compiled with this module's future flags, its annotations strings)."""
     from pnc.resources import cache_dir
 
-    tag = sys.implementation.cache_tag
-    return None if tag is None else os.path.join(cache_dir(), f"dataclass-methods-2.{tag}.marshal")
+    tag, folder = sys.implementation.cache_tag, cache_dir()
+    return None if tag is None or folder is None else os.path.join(folder, f"dataclass-methods-2.{tag}.marshal")
 
 
 def _read(path: str | None) -> dict[str, bytes]:

@@ -28,9 +28,10 @@ def grammar() -> Lark:
     import lark
 
     text = (data_dir("grammar") / "pnc.lark").read_text(encoding="utf-8")
-    cache = cache_dir() / f"grammar-lark{lark.__version__}.pickle"
+    folder = cache_dir()  # None: no folder pnc may trust with a pickle, so the tables are built afresh
+    cache = False if folder is None else str(folder / f"grammar-lark{lark.__version__}.pickle")
     return Lark(text, parser="lalr", lexer="contextual", propagate_positions=True,
-                maybe_placeholders=True, cache=str(cache), transformer=_NamesAsTokens())
+                maybe_placeholders=True, cache=cache, transformer=_NamesAsTokens())
 
 
 class _NamesAsTokens:
