@@ -288,7 +288,8 @@ def test_the_first_round_without_numba_stops_where_its_budget_of_work_runs_out(m
     post = np.kron(np.eye(k, dtype=np.int64), np.array([[0, 1], [1, 0]]))
     net = Net.build("toggles", [f"p{i}" for i in range(2 * k)], [f"t{i}" for i in range(2 * k)], pre, post,
                     m0=np.array([1, 0] * k))
-    options = {"max_states": 10_000, "max_memory_mib": 4096, "record_graph": True}
+    options = {"max_states": 10_000, "max_memory_mib": 4096, "record_graph": True,
+               "bounds": np.ones(2 * k, np.int64), "bounded": np.ones(2 * k, bool)}  # (P-invariants: 1 each)
     full, whole = explore(net), levels.first_round(net, **options)
     assert full.complete and whole.complete and whole.n_states == full.n_states == 2 ** k
     assert whole.n_edges == full.n_edges and whole.extra["explorer"] == "levels"
@@ -298,6 +299,8 @@ def test_the_first_round_without_numba_stops_where_its_budget_of_work_runs_out(m
     depth = {tuple(full.marking(s)): len(full.path(s)) for s in range(full.n_states)}
     for s in range(early.n_states):
         assert depth[tuple(early.marking(s))] == len(early.path(s))
+    unproven = levels.first_round(net, **{**options, "bounded": np.zeros(2 * k, bool)})
+    assert "explorer" not in unproven.extra  # not proven bounded: the interpreted kernels, which find pumping
 
 
 def _replayed(net: Net, path: list[int]) -> np.ndarray:

@@ -236,7 +236,8 @@ def first_round(net: Net, *, max_states: int, max_memory_mib: int, record_graph:
     """reachability.explore(net, interpreted_only=True, ...) with its arguments, by this explorer where
     it takes the net (else by the interpreted kernels): its StateSpace, with reachability.INTERPRETED
     as the stop reason where the budget ran out, so the caller goes on to the compiled kernels (or to
-    another engine).  `bounds` (the seed of the bit fields) are proven where `bounded` says so."""
+    another engine).  `bounds` (the seed of the bit fields) are proven where `bounded` says so; where
+    they are not all proven, the interpreted kernels run."""
     from dataclasses import replace
 
     from pnc.analysis import reachability
@@ -244,9 +245,12 @@ def first_round(net: Net, *, max_states: int, max_memory_mib: int, record_graph:
     proven = None
     if bounds is not None and bounded is not None and np.asarray(bounded, bool).all():
         proven = [int(b) for b in bounds]
-    space = explore(net, max_states=max_states, record_graph=record_graph, observer=observer,
-                    progress=progress if callable(progress) else None, bounds=proven,
-                    max_memory_mib=max_memory_mib, seconds=seconds)
+    # a net not proven bounded may be unbounded: the interpreted kernels search for pumping loops
+    # and prove it before another engine is tried (this search would only run out of its budget)
+    space = None if proven is None else explore(
+        net, max_states=max_states, record_graph=record_graph, observer=observer,
+        progress=progress if callable(progress) else None, bounds=proven, max_memory_mib=max_memory_mib,
+        seconds=seconds)
     if space is None:
         return reachability.explore(net, max_states=max_states, max_memory_mib=max_memory_mib,
                                     record_graph=record_graph, bounds=bounds, bounded=bounded, progress=progress,
